@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Install every Debian 12 package that roughvib's build, tests and benchmarks need.
+# Idempotent: re-running it installs nothing new. Run as root (or with sudo).
+set -euo pipefail
+
+packages=(
+  # toolchain
+  cmake g++ make pkg-config git
+  # libraries found by find_package (see README "Dependencies")
+  libeigen3-dev      # dense linear algebra: LCP matrices, covariance
+  libfftw3-dev       # spectra
+  libceres-dev       # nonlinear least squares for fits
+  libhdf5-dev        # native record / results storage
+  libcli11-dev       # command line parsing
+  nlohmann-json3-dev # JSON input/output
+  libgtest-dev libgmock-dev  # unit tests
+  libbenchmark-dev   # benchmarks under bench/
+  # test oracles
+  python3 python3-numpy python3-scipy python3-jsonschema
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

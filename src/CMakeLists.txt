@@ -1,0 +1,4 @@
+# One library per folder; dependencies point one way:
+#   cli -> report -> fit/sim/signal -> model/io
+add_subdirectory(model)
+add_subdirectory(cli)

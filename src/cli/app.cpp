@@ -1,0 +1,48 @@
+#include <exception>
+#include <ostream>
+
+#include "cli/cli.h"
+#include "cli/commands.h"
+#include "model/errors.h"
+#include "model/version.h"
+
+namespace roughvib::cli {
+
+int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{
+      "roughvib: roughness-induced slider vibration, from rig measurements to the physical "
+      "model (closed forms of the paper, Sections 2-3 and Eq. 40)",
+      "roughvib"};
+  app.set_version_flag("--version", std::string("roughvib ") + kVersion + " (" + kGitDescribe +
+                                        ", " + kBuildType + ")");
+  app.require_subcommand(1);
+  const Streams io{&out, &err};
+  SetupPredict(app, io);
+  SetupReproduce(app, io);
+  SetupSchema(app, io);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    out << app.help();
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::CallForVersion&) {
+    out << app.version() << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    err << "roughvib: error: " << e.what() << "\n";
+    err << "Run with --help for usage.\n";
+    return 2;
+  } catch (const roughvib::Error& e) {
+    err << "roughvib: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "roughvib: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace roughvib::cli

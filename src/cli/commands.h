@@ -1,0 +1,19 @@
+// Subcommands: each has a setup function that registers its options on the app and arranges
+// for its run function to be called (CLI11's subcommand-in-files pattern).
+#pragma once
+#include <iosfwd>
+
+#include <CLI/CLI.hpp>
+
+namespace roughvib::cli {
+
+struct Streams {
+  std::ostream* out;
+  std::ostream* err;
+};
+
+void SetupPredict(CLI::App& app, const Streams& io);
+void SetupReproduce(CLI::App& app, const Streams& io);
+void SetupSchema(CLI::App& app, const Streams& io);
+
+}  // namespace roughvib::cli

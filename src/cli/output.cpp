@@ -1,0 +1,111 @@
+#include "cli/output.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "model/errors.h"
+#include "model/version.h"
+
+namespace roughvib::cli {
+
+Table::Table(std::vector<std::string> headers, std::vector<Align> align)
+    : headers_(std::move(headers)), align_(std::move(align)) {
+  align_.resize(headers_.size(), Align::kLeft);
+}
+
+void Table::AddRow(std::vector<std::string> cells) {
+  cells.resize(headers_.size());
+  rows_.push_back(std::move(cells));
+}
+
+void Table::Print(std::ostream& os) const {
+  std::vector<size_t> width(headers_.size());
+  for (size_t c = 0; c < headers_.size(); ++c) {
+    width[c] = headers_[c].size();
+    for (const auto& r : rows_) width[c] = std::max(width[c], r[c].size());
+  }
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string s;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      const size_t pad = width[c] - cells[c].size();
+      if (c) s += "  ";
+      if (align_[c] == Align::kRight) s += std::string(pad, ' ') + cells[c];
+      else s += cells[c] + (c + 1 < cells.size() ? std::string(pad, ' ') : "");
+    }
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    os << s << "\n";
+  };
+  line(headers_);
+  std::vector<std::string> rule;
+  for (size_t c = 0; c < headers_.size(); ++c) rule.push_back(std::string(width[c], '-'));
+  line(rule);
+  for (const auto& r : rows_) line(r);
+}
+
+std::string Num(double v, int significant) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, v);
+  return buf;
+}
+
+std::string Num(const std::optional<double>& v, int significant) {
+  return v ? Num(*v, significant) : "-";
+}
+
+std::string Percent(double ours, double ref) {
+  if (ref == 0) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%+.2f%%", 100.0 * (ours - ref) / std::fabs(ref));
+  return buf;
+}
+
+nlohmann::json Provenance(const std::string& command) {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return {{"tool", "roughvib"},   {"version", kVersion}, {"git", kGitDescribe},
+          {"build_type", kBuildType}, {"command", command}, {"date_utc", stamp}};
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::random_device rd;
+  std::string name = ".";
+  name.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+  name.append("-").append(std::to_string(rd()));
+  const fs::path tmp = dir / name;
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw Error(path + ": cannot create temporary file " + tmp.string() + ": " +
+                        std::strerror(errno));
+    f << content;
+    f.flush();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw Error(path + ": write failed (disk full?); the original file is untouched");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot rename temporary file into place: " + ec.message());
+  }
+}
+
+}  // namespace roughvib::cli

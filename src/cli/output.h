@@ -1,0 +1,41 @@
+// Output helpers shared by the subcommands: aligned text tables, number formatting, provenance
+// and atomic file writes.
+#pragma once
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace roughvib::cli {
+
+// A plain-text table: text columns left-aligned, numeric columns right-aligned.
+class Table {
+ public:
+  enum class Align { kLeft, kRight };
+  explicit Table(std::vector<std::string> headers, std::vector<Align> align = {});
+  void AddRow(std::vector<std::string> cells);
+  void Print(std::ostream& os) const;
+
+ private:
+  std::vector<std::string> headers_;
+  std::vector<Align> align_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+// %.*g formatting; "-" for an empty optional.
+std::string Num(double v, int significant = 6);
+std::string Num(const std::optional<double>& v, int significant = 6);
+// Relative difference (ours - ref) / |ref| as a signed percentage string, "-" if ref == 0.
+std::string Percent(double ours, double ref);
+
+// Provenance block carried by every JSON output: tool, version, git, build type, UTC time.
+nlohmann::json Provenance(const std::string& command);
+
+// Writes `content` to `path` atomically: a temporary file in the same directory, flushed and
+// renamed into place, so a failed write never leaves a half-written or clobbered output.
+// Throws roughvib::Error naming the path on failure.
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+}  // namespace roughvib::cli

@@ -1,0 +1,191 @@
+// `roughvib reproduce`: every closed-form number the paper prints, beside ours under Table 1 as
+// printed (m = 2e-5 kg) and under the corrected reading (m = 4e-5 kg).
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/output.h"
+#include "model/model.h"
+
+namespace roughvib::cli {
+
+namespace {
+
+struct Row {
+  std::string quantity;
+  std::string where;
+  std::string paper_text;  // as printed, so the number of digits the paper gives is known
+  double paper_scale;      // paper_text * paper_scale = SI value (Table 2 prints kHz)
+  std::string unit;        // SI unit of paper, printed, corrected
+  // Modifies the Table 1 parameters for this row (Table 2's variations); null = none.
+  std::function<void(model::SliderParameters&)> vary;
+  std::function<std::optional<double>(const model::ClosedFormResult&)> quantity_of;
+  bool experiment = false;  // Section 6 parameters instead of Table 1
+};
+
+double PaperValue(const Row& r) { return std::stod(r.paper_text) * r.paper_scale; }
+
+// Half a unit in the last digit the paper prints, in SI: the paper's rounding interval.
+double PaperHalfUlp(const Row& r) {
+  std::string t = r.paper_text;
+  const auto e = t.find_first_of("eE");
+  int exp10 = 0;
+  if (e != std::string::npos) {
+    exp10 = std::stoi(t.substr(e + 1));
+    t = t.substr(0, e);
+  }
+  const auto dot = t.find('.');
+  const int decimals = dot == std::string::npos ? 0 : static_cast<int>(t.size() - dot - 1);
+  return 0.5 * std::pow(10.0, exp10 - decimals) * r.paper_scale;
+}
+
+std::vector<Row> Rows() {
+  using R = model::ClosedFormResult;
+  auto f_b = [](const R& r) { return r.f_b_Hz; };
+  auto xdot1 = [](const R& r) { return r.xdot_E_m_s; };
+  auto f_c = [](const R& r) { return r.f_c_Hz; };
+  auto f_m = [](const R& r) { return r.f_m_Hz; };
+  const std::string t2 = "Table 2, closed form (38): ";
+  std::vector<Row> rows = {
+      {"f_b", "Sec. 4.2, Eq. (8)", "11917.2", 1, "Hz", nullptr, f_b},
+      {"xdot_E", "Sec. 4.2, Eq. (4)", "2.09780436", 1, "m/s", nullptr, xdot1},
+      {"f_c", "Sec. 4.3, Eq. (28)", "20511.4", 1, "Hz", nullptr, f_c},
+      {"x(0)", "Sec. 4.3, r sin(phi_E)", "21.4", 1e-6, "m", nullptr,
+       [](const R& r) { return r.x0_m; }},
+      {"phi(0)", "Sec. 4.3, Eq. (22)", "8.6e-3", 1, "rad", nullptr,
+       [](const R& r) { return r.phi_E_small_angle_rad; }},
+      {"xdot(0)", "Sec. 4.3, Eq. (24)", "1.22", 1, "m/s", nullptr,
+       [](const R& r) { return r.xdot_E_rocking_m_s; }},
+      {"phidot(0)", "Sec. 4.3, Eq. (25)", "-351.6", 1, "rad/s", nullptr,
+       [](const R& r) { return r.phidot_E_rad_s; }},
+      {"f_m", t2 + "Table 1 parameters", "10.3", 1e3, "Hz", nullptr, f_m},
+      {"f_m", t2 + "v_v/2 (v_s/2)", "20.5", 1e3, "Hz",
+       [](model::SliderParameters& p) { p.speed_m_s /= 2; }, f_m},
+      {"f_m", t2 + "m/2", "20.5", 1e3, "Hz", [](model::SliderParameters& p) { p.mass_kg /= 2; }, f_m},
+      {"f_m", t2 + "2F", "20.5", 1e3, "Hz", [](model::SliderParameters& p) { p.load_N *= 2; }, f_m},
+      {"f_m", t2 + "2v_v (2v_s)", "5.1", 1e3, "Hz",
+       [](model::SliderParameters& p) { p.speed_m_s *= 2; }, f_m},
+      {"f_m", t2 + "2m", "5.1", 1e3, "Hz", [](model::SliderParameters& p) { p.mass_kg *= 2; }, f_m},
+      {"f_m", t2 + "F/2", "5.1", 1e3, "Hz", [](model::SliderParameters& p) { p.load_N /= 2; }, f_m},
+      {"f_m", t2 + "k_l = 0.5", "9.5", 1e3, "Hz", [](model::SliderParameters& p) { p.kl = 0.5; }, f_m},
+      {"f_m", t2 + "eps = 0.20", "23.8", 1e3, "Hz", [](model::SliderParameters& p) { p.eps = 0.20; }, f_m},
+      {"f_m", t2 + "eps = 0.25", "18.5", 1e3, "Hz", [](model::SliderParameters& p) { p.eps = 0.25; }, f_m},
+      {"f_m", t2 + "xi = 2 deg", "23.8", 1e3, "Hz",
+       [](model::SliderParameters& p) { p.xi_rad = model::DegToRad(2.0); }, f_m},
+  };
+  Row exp{"f_m", "Sec. 6, Eq. (40), experiment", "142", 1, "Hz", nullptr, f_m};
+  exp.experiment = true;
+  rows.push_back(exp);
+  return rows;
+}
+
+struct Evaluated {
+  Row row;
+  double paper;
+  std::optional<double> printed, corrected;
+  bool agrees_printed = false, agrees_corrected = false;
+};
+
+std::optional<double> Evaluate(const Row& row, const char* preset) {
+  model::SliderParameters p = model::Preset(row.experiment ? "paper-experiment" : preset);
+  if (row.vary) row.vary(p);
+  return row.quantity_of(model::SolveClosedForm(p));
+}
+
+std::vector<Evaluated> EvaluateAll() {
+  std::vector<Evaluated> out;
+  for (const auto& row : Rows()) {
+    Evaluated e{row, PaperValue(row), Evaluate(row, "paper-table1"),
+                Evaluate(row, "paper-table1-corrected")};
+    const double tol = PaperHalfUlp(row) * (1 + 1e-9);
+    e.agrees_printed = e.printed && std::fabs(*e.printed - e.paper) <= tol;
+    e.agrees_corrected = e.corrected && std::fabs(*e.corrected - e.paper) <= tol;
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+const char* Reading(const Evaluated& e) {
+  if (e.agrees_printed && e.agrees_corrected) return "both";
+  if (e.agrees_corrected) return "corrected";
+  if (e.agrees_printed) return "printed";
+  return "neither";
+}
+
+struct ReproduceOptions {
+  bool json = false;
+  std::string output;
+};
+
+void RunReproduce(const ReproduceOptions& o, const Streams& io) {
+  const auto rows = EvaluateAll();
+  std::ostringstream text;
+  if (o.json) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const auto& e : rows) {
+      auto opt = [](const std::optional<double>& v) {
+        return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+      };
+      auto rel = [&](const std::optional<double>& v) {
+        return v ? nlohmann::json((*v - e.paper) / std::fabs(e.paper)) : nlohmann::json(nullptr);
+      };
+      arr.push_back({{"quantity", e.row.quantity},
+                     {"where", e.row.where},
+                     {"paper", e.paper},
+                     {"paper_as_printed", e.row.paper_text},
+                     {"printed", opt(e.printed)},
+                     {"corrected", opt(e.corrected)},
+                     {"unit", e.row.unit},
+                     {"printed_rel_diff", rel(e.printed)},
+                     {"corrected_rel_diff", rel(e.corrected)},
+                     {"agrees_printed", e.agrees_printed},
+                     {"agrees_corrected", e.agrees_corrected},
+                     {"reading", Reading(e)}});
+    }
+    nlohmann::json j = {
+        {"rows", arr},
+        {"readings",
+         {{"printed", "Table 1 as printed: m = 2e-5 kg"},
+          {"corrected", "Table 1 with m = 4e-5 kg (shared/docs/physics-notes.md)"}}},
+        {"agreement_rule",
+         "agrees when |ours - paper| <= half a unit in the last digit the paper prints"},
+        {"provenance", Provenance("reproduce")}};
+    text << j.dump(2) << "\n";
+  } else {
+    text << "Closed-form numbers of the paper beside ours.\n"
+            "  printed   = Table 1 as printed (m = 2e-5 kg)\n"
+            "  corrected = Table 1 with m = 4e-5 kg (the reading the simulation sections used)\n"
+            "  agrees    = ours rounds to the paper's printed digits\n\n";
+    using A = Table::Align;
+    Table t({"quantity", "where", "paper", "printed", "diff", "corrected", "diff", "unit", "agrees"},
+            {A::kLeft, A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kLeft,
+             A::kLeft});
+    for (const auto& e : rows) {
+      t.AddRow({e.row.quantity, e.row.where, Num(e.paper, 9), Num(e.printed, 9),
+                e.printed ? Percent(*e.printed, e.paper) : "-", Num(e.corrected, 9),
+                e.corrected ? Percent(*e.corrected, e.paper) : "-", e.row.unit, Reading(e)});
+    }
+    t.Print(text);
+    text << "\nTable 2 prints 23.8 kHz for eps = 0.20 and xi = 2 deg; Eq. (40) gives about 20.5 kHz "
+            "for both\n(a misprint in the table, see shared/docs/physics-notes.md).\n";
+  }
+  if (o.output.empty()) *io.out << text.str();
+  else WriteFileAtomic(o.output, text.str());
+}
+
+}  // namespace
+
+void SetupReproduce(CLI::App& app, const Streams& io) {
+  auto opt = std::make_shared<ReproduceOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "reproduce", "Every closed-form number the paper prints, under both readings of Table 1");
+  sub->add_flag("--json", opt->json,
+                "Rows as JSON objects (quantity, where, paper, printed, corrected, unit, ...)");
+  sub->add_option("-o,--output", opt->output, "Write to this file (atomically) instead of stdout");
+  sub->callback([opt, io] { RunReproduce(*opt, io); });
+}
+
+}  // namespace roughvib::cli

@@ -1,0 +1,20 @@
+// `roughvib schema NAME`: prints the JSON Schema generated from the same description that drives
+// the parser, so data_schema/ can never drift from the code (a test compares them).
+#include <memory>
+#include <ostream>
+
+#include "cli/commands.h"
+#include "model/model.h"
+
+namespace roughvib::cli {
+
+void SetupSchema(CLI::App& app, const Streams& io) {
+  auto name = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand("schema", "Print the JSON Schema of an input file layout");
+  sub->add_option("name", *name, "Layout: params")->required()->check(CLI::IsMember({"params"}));
+  sub->callback([name, io] {
+    if (*name == "params") *io.out << model::ParametersJsonSchema().dump(2) << "\n";
+  });
+}
+
+}  // namespace roughvib::cli

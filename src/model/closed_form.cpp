@@ -1,0 +1,257 @@
+#include "model/closed_form.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "model/internal/root_finding.h"
+
+namespace roughvib::model {
+
+double VerticalVelocity(double speed_m_s, double xi_rad) { return speed_m_s * std::tan(xi_rad); }
+
+double KEps(double eps) { return (1.0 - eps) / (1.0 + eps); }
+
+double PostImpactVelocity(double xdot_S_m_s, double v_v_m_s, double eps) {
+  return -eps * xdot_S_m_s + v_v_m_s * (1.0 + eps);
+}
+
+double SteadyLaunchVelocity(double v_v_m_s, double eps) { return v_v_m_s / KEps(eps); }
+
+double ImpactImpulse(double mass_kg, double xdot_E_m_s) { return 2.0 * xdot_E_m_s * mass_kg; }
+
+double BounceHeight(double mass_kg, double xdot_E_m_s, double load_N) {
+  return mass_kg * xdot_E_m_s * xdot_E_m_s / (2.0 * load_N);
+}
+
+double BounceFrequency(double load_N, double mass_kg, double v_v_m_s, double eps) {
+  return load_N / (2.0 * mass_kg * v_v_m_s) * KEps(eps);
+}
+
+double KLr(double kl, double kr) { return (1.0 + kl * kl + 12.0 * kr * kr) / (1.0 + kl * kl); }
+
+double RelativeNormalVelocity(const ImpactStart& s, double r_m, double v_v_m_s) {
+  const double c = std::cos(s.phi_rad);
+  return -v_v_m_s * c + s.xdot_m_s * c - r_m * s.phidot_rad_s;
+}
+
+double CompressionImpulse(const ImpactStart& s, double mass_kg, double inertia_kg_m2, double r_m,
+                          double v_v_m_s) {
+  const double c = std::cos(s.phi_rad);
+  const double g_nS = RelativeNormalVelocity(s, r_m, v_v_m_s);
+  return -inertia_kg_m2 * mass_kg * g_nS / (mass_kg * r_m * r_m + inertia_kg_m2 * c * c);
+}
+
+namespace {
+
+// Launch height over width, Lambda = m xdot_E^2 / (F w), of the scaled Eq. (21).
+double LaunchHeightRatio(const SliderParameters& p) {
+  const double xdot_E = SteadyLaunchVelocity(VerticalVelocity(p.speed_m_s, p.xi_rad), p.eps);
+  return p.mass_kg * xdot_E / p.load_N * xdot_E / p.width_m;  // ordered to delay overflow
+}
+
+std::optional<double> Finite(double v) {
+  if (std::isfinite(v)) return v;
+  return std::nullopt;
+}
+
+}  // namespace
+
+RockingAngleSolution SolveRockingAngle(const SliderParameters& p) {
+  RockingAngleSolution out;
+  const double kr = p.kr;
+  if (kr == 0) {  // no lever arm: pure bouncing, Eq. (21) has the single root phi = 0
+    out.phi_E_rad = 0.0;
+    out.roots_rad = {0.0};
+    return out;
+  }
+  const double a = (1.0 + p.kl * p.kl) / 12.0;
+  const double lambda = LaunchHeightRatio(p);
+  if (!std::isfinite(lambda)) {
+    out.note = "launch height m xdot_E^2/(F w) overflows: no steady rocking orbit";
+    return out;
+  }
+  const double b = a * kr * lambda;
+  auto g = [&](double phi) {
+    const double c = std::cos(phi);
+    const double s = kr * kr + a * c * c;
+    return phi * s * s - b * c * c * c;
+  };
+  // Scan [0, pi/2] for sign changes, then refine each bracket. The grid is fine enough that two
+  // roots closer than pi/2/4096 rad (a fold of the branch) may merge into one bracket; at a fold
+  // the two roots coincide anyway.
+  constexpr int kGrid = 4096;
+  const double top = std::numbers::pi / 2;
+  double x0 = 0, g0 = g(0);
+  for (int i = 1; i <= kGrid; ++i) {
+    const double x1 = top * i / kGrid;
+    const double g1 = g(x1);
+    if (g0 == 0) {
+      out.roots_rad.push_back(x0);
+    } else if ((g0 < 0) != (g1 < 0) && g1 != 0) {
+      auto r = internal::BrentRoot(g, x0, x1, g0, g1, 1e-300);
+      out.roots_rad.push_back(r.root);
+    }
+    x0 = x1;
+    g0 = g1;
+  }
+  if (out.roots_rad.empty()) {
+    out.note = "Eq. (21) has no root on [0, pi/2)";
+    return out;
+  }
+  out.phi_E_rad = out.roots_rad.front();
+  if (out.roots_rad.size() > 1) {
+    std::ostringstream s;
+    s << "Eq. (21) has " << out.roots_rad.size()
+      << " roots; the smallest (the small-angle branch) is taken";
+    out.note = s.str();
+  }
+  return out;
+}
+
+const char* RegimeName(Regime r) {
+  switch (r) {
+    case Regime::kSteadyBouncing: return "steady-bouncing";
+    case Regime::kLargeRocking: return "large-rocking";
+    case Regime::kNoSteadyBouncing: return "no-steady-bouncing";
+  }
+  return "?";
+}
+
+ClosedFormResult SolveClosedForm(const SliderParameters& p) {
+  p.Validate();
+  ClosedFormResult r;
+  r.inputs = p;
+  const double m = p.mass_kg, F = p.load_N, w = p.width_m;
+  r.v_v_m_s = VerticalVelocity(p.speed_m_s, p.xi_rad);
+  r.K_eps = KEps(p.eps);
+  r.K_lr = KLr(p.kl, p.kr);
+
+  auto no_steady = [&](const std::string& why) {
+    if (r.regime == Regime::kSteadyBouncing) {
+      r.regime = Regime::kNoSteadyBouncing;
+      r.regime_reason = why;
+    }
+  };
+  if (!std::isfinite(r.v_v_m_s)) no_steady("v_v = v_s tan(xi) overflows");
+
+  // Section 2.
+  r.xdot_E_m_s = Finite(r.v_v_m_s / r.K_eps);
+  if (!r.xdot_E_m_s) {
+    no_steady("xdot_E = v_v / K_eps overflows (eps -> 1: K_eps = " + std::to_string(r.K_eps) + ")");
+  } else {
+    r.impulse_N_s = Finite(ImpactImpulse(m, *r.xdot_E_m_s));
+    r.bounce_height_m = Finite(BounceHeight(m, *r.xdot_E_m_s, F));
+    // Eq. (8) written as F / (2 m xdot_E), identical to F K_eps / (2 m v_v).
+    const double f_b = F / (2.0 * m * *r.xdot_E_m_s);
+    if (std::isfinite(f_b) && f_b > 0) {
+      r.f_b_Hz = f_b;
+    } else {
+      no_steady("bounce period 2 m xdot_E / F is not finite and positive");
+    }
+    if (!r.bounce_height_m) no_steady("bounce height m xdot_E^2 / (2F) overflows");
+  }
+
+  // Section 3 with the small-angle approximation, Eqs. (22)-(28).
+  const double K = 1.0 / (r.K_lr * r.K_eps);  // |K| of Eq. (22)
+  if (r.xdot_E_m_s) {
+    r.phi_E_small_angle_rad =
+        Finite(12.0 * m * r.v_v_m_s * r.v_v_m_s / (F * w) * p.kr / (1 + p.kl * p.kl) * K * K);
+    r.xdot_E_rocking_m_s = Finite(r.v_v_m_s * K);
+    r.phidot_E_rad_s = Finite(-12.0 * r.v_v_m_s / w * p.kr / (1 + p.kl * p.kl) * K);
+    if (r.f_b_Hz) r.f_c_Hz = Finite(*r.f_b_Hz * r.K_lr);
+    if (r.f_c_Hz) r.f_m_Hz = *r.f_c_Hz / 2.0;
+    if (r.phi_E_small_angle_rad)
+      r.x0_m = Finite(p.contact_offset_m() * std::sin(*r.phi_E_small_angle_rad));
+  }
+
+  // Section 3 without it: Eq. (21), then Eqs. (17)-(20) at that angle.
+  const RockingAngleSolution sol = SolveRockingAngle(p);
+  r.phi_E_roots_rad = sol.roots_rad;
+  if (!sol.note.empty() && sol.roots_rad.size() > 1) r.warnings.push_back(sol.note);
+  if (!sol.phi_E_rad) {
+    no_steady(sol.note);
+  } else {
+    r.phi_E_rad = sol.phi_E_rad;
+    const double c = std::cos(*sol.phi_E_rad);
+    const double a = (1.0 + p.kl * p.kl) / 12.0;
+    if (r.xdot_E_m_s) {
+      const double xdot = *r.xdot_E_m_s * a * c * c / (p.kr * p.kr + a * c * c);
+      r.xdot_E_rocking_exact_m_s = Finite(xdot);
+      r.phidot_E_exact_rad_s = Finite(-p.kr * xdot / (a * w * c));
+      const double f = F / (2.0 * m * xdot);
+      if (std::isfinite(f) && f > 0) r.f_c_exact_Hz = f;
+    }
+    // The small-angle forms are off by about phi^2/2 relative; say so when that exceeds 1%.
+    if (*sol.phi_E_rad > 0.1 && r.phi_E_small_angle_rad) {
+      std::ostringstream s;
+      s.precision(4);
+      s << "rocking angle phi_E = " << *sol.phi_E_rad
+        << " rad is not small: Eqs. (22)-(28) (small-angle) differ from the exact Eq. (21) "
+           "solution (phi_E small-angle = "
+        << *r.phi_E_small_angle_rad << " rad)";
+      r.warnings.push_back(s.str());
+    }
+  }
+  if (r.regime == Regime::kSteadyBouncing && r.phi_E_rad && *r.phi_E_rad > kLargeRockingAngle_rad) {
+    r.regime = Regime::kLargeRocking;
+    std::ostringstream s;
+    s.precision(4);
+    s << "the symmetric rocking orbit of Eq. (21) needs phi_E = " << *r.phi_E_rad
+      << " rad > pi/4; the small-angle results (22)-(28) do not apply";
+    r.regime_reason = s.str();
+    r.phi_E_small_angle_rad.reset();
+    r.xdot_E_rocking_m_s.reset();
+    r.phidot_E_rad_s.reset();
+    r.f_c_Hz.reset();
+    r.f_m_Hz.reset();
+    r.x0_m.reset();
+  }
+  if (r.regime == Regime::kNoSteadyBouncing) {
+    // Quantities of the steady orbit do not exist; keep only what does not depend on it.
+    r.impulse_N_s.reset();
+    r.f_b_Hz.reset();
+    r.f_c_Hz.reset();
+    r.f_m_Hz.reset();
+    r.f_c_exact_Hz.reset();
+  }
+  return r;
+}
+
+nlohmann::json ToJson(const ClosedFormResult& r) {
+  auto opt = [](const std::optional<double>& v) -> nlohmann::json {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  nlohmann::json j;
+  j["inputs"] = {{"mass_kg", r.inputs.mass_kg},     {"load_N", r.inputs.load_N},
+                 {"speed_m_s", r.inputs.speed_m_s}, {"xi_rad", r.inputs.xi_rad},
+                 {"xi_deg", r.inputs.xi_deg()},     {"eps", r.inputs.eps},
+                 {"kl", r.inputs.kl},               {"kr", r.inputs.kr},
+                 {"width_m", r.inputs.width_m}};
+  j["regime"] = RegimeName(r.regime);
+  if (!r.regime_reason.empty()) j["regime_reason"] = r.regime_reason;
+  j["warnings"] = r.warnings;
+  j["v_v_m_s"] = r.v_v_m_s;
+  j["K_eps"] = r.K_eps;
+  j["K_lr"] = r.K_lr;
+  j["xdot_E_m_s"] = opt(r.xdot_E_m_s);
+  j["impulse_N_s"] = opt(r.impulse_N_s);
+  j["bounce_height_m"] = opt(r.bounce_height_m);
+  j["f_b_Hz"] = opt(r.f_b_Hz);
+  j["phi_E_rad"] = opt(r.phi_E_rad);
+  j["phi_E_roots_rad"] = r.phi_E_roots_rad;
+  j["phi_E_small_angle_rad"] = opt(r.phi_E_small_angle_rad);
+  j["xdot_E_rocking_m_s"] = opt(r.xdot_E_rocking_m_s);
+  j["phidot_E_rad_s"] = opt(r.phidot_E_rad_s);
+  j["f_c_Hz"] = opt(r.f_c_Hz);
+  j["f_m_Hz"] = opt(r.f_m_Hz);
+  j["xdot_E_rocking_exact_m_s"] = opt(r.xdot_E_rocking_exact_m_s);
+  j["phidot_E_exact_rad_s"] = opt(r.phidot_E_exact_rad_s);
+  j["f_c_exact_Hz"] = opt(r.f_c_exact_Hz);
+  j["x0_m"] = opt(r.x0_m);
+  return j;
+}
+
+}  // namespace roughvib::model

@@ -1,0 +1,43 @@
+# The CLI is tested as users run it: the built binary, success and failure paths.
+if(EXISTS /usr/bin/python3)
+  set(ROUGHVIB_PYTHON /usr/bin/python3)  # Debian's, which has numpy/scipy/jsonschema
+else()
+  set(ROUGHVIB_PYTHON ${Python3_EXECUTABLE})
+endif()
+set(CLITEST ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/clitest.py $<TARGET_FILE:roughvib>)
+
+add_test(NAME cli.predict.table1_json COMMAND ${CLITEST} predict-table1)
+add_test(NAME cli.predict.experiment_json COMMAND ${CLITEST} predict-experiment)
+add_test(NAME cli.reproduce.json COMMAND ${CLITEST} reproduce)
+add_test(NAME cli.schema.params_up_to_date
+         COMMAND ${CLITEST} schema ${PROJECT_SOURCE_DIR}/data_schema/params.schema.json)
+add_test(NAME cli.predict.example_params
+         COMMAND ${CLITEST} validate-examples ${PROJECT_SOURCE_DIR}/data_schema/params.schema.json
+                 ${PROJECT_SOURCE_DIR}/examples/params)
+
+# name | exit code | regex | arguments
+function(cli_expect name code regex)
+  add_test(NAME cli.${name} COMMAND ${CLITEST} expect ${code} ${regex} -- ${ARGN})
+endfunction()
+cli_expect(predict.human_table 0 "f_m +\\(40\\) +20511.3723 +Hz" predict --preset paper-table1)
+cli_expect(predict.flags 0 "f_b +\\(8\\) +11917.2219" predict --mass-kg 4e-5 --load-N 2
+           --speed-m-s 10 --xi-deg 4 --eps 0.5 --kl 0.2 --kr 0.25 --width-m 0.01)
+cli_expect(predict.bad_eps 2 "eps = 1 is outside the allowed range 0 <= eps < 1" predict
+           --preset paper-table1 --eps 1)
+cli_expect(predict.bad_xi 2 "xi = 90 deg is outside the allowed range 0 < xi < 90 deg" predict
+           --preset paper-table1 --xi-deg 90)
+cli_expect(predict.missing 2 "missing: --load-N --speed-m-s --xi-deg --eps --kl --kr --width-m"
+           predict --mass-kg 1)
+cli_expect(predict.preset_and_params 2 "excludes" predict --preset paper-table1 --params
+           ${PROJECT_SOURCE_DIR}/examples/params/paper-experiment.json)
+cli_expect(predict.bad_params_key 2 "bad-key.json: mass: unknown key" predict --params
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-key.json)
+cli_expect(predict.bad_params_syntax 2 "bad-syntax.json:3:.*invalid JSON" predict --params
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-syntax.json)
+cli_expect(predict.bad_params_range 2 "bad-range.json: kr: value 0.7 is outside the allowed range 0 <= kr <= 0.5"
+           predict --params ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-range.json)
+cli_expect(predict.no_steady_state 0 "regime: large-rocking" predict --preset paper-table1
+           --eps 0.999999999999999)
+cli_expect(unknown_subcommand 2 "error" frobnicate)
+cli_expect(version 0 "roughvib 0\\.1\\.0" --version)
+cli_expect(reproduce.human 0 "Sec. 6, Eq. \\(40\\), experiment +142 +141.771278" reproduce)
