@@ -1,21 +1,10 @@
 #include "cli/output.h"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <ctime>
-#include <filesystem>
-#include <fstream>
-#include <random>
 #include <sstream>
 
-#include "model/errors.h"
-#include "model/version.h"
 
 namespace roughvib::cli {
 
@@ -69,43 +58,6 @@ std::string Percent(double ours, double ref) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%+.2f%%", 100.0 * (ours - ref) / std::fabs(ref));
   return buf;
-}
-
-nlohmann::json Provenance(const std::string& command) {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return {{"tool", "roughvib"},   {"version", kVersion}, {"git", kGitDescribe},
-          {"build_type", kBuildType}, {"command", command}, {"date_utc", stamp}};
-}
-
-void WriteFileAtomic(const std::string& path, const std::string& content) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::random_device rd;
-  std::string name = ".";
-  name.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid()));
-  name.append("-").append(std::to_string(rd()));
-  const fs::path tmp = dir / name;
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error(path + ": cannot create temporary file " + tmp.string() + ": " +
-                        std::strerror(errno));
-    f << content;
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error(path + ": write failed (disk full?); the original file is untouched");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(path + ": cannot rename temporary file into place: " + ec.message());
-  }
 }
 
 }  // namespace roughvib::cli

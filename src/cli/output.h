@@ -1,5 +1,4 @@
-// Output helpers shared by the subcommands: aligned text tables, number formatting, provenance
-// and atomic file writes.
+// Output helpers shared by the subcommands: aligned text tables and number formatting.
 #pragma once
 #include <optional>
 #include <ostream>
@@ -7,6 +6,9 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "model/provenance.h"
 
 namespace roughvib::cli {
 
@@ -30,12 +32,7 @@ std::string Num(const std::optional<double>& v, int significant = 6);
 // Relative difference (ours - ref) / |ref| as a signed percentage string, "-" if ref == 0.
 std::string Percent(double ours, double ref);
 
-// Provenance block carried by every JSON output: tool, version, git, build type, UTC time.
-nlohmann::json Provenance(const std::string& command);
-
-// Writes `content` to `path` atomically: a temporary file in the same directory, flushed and
-// renamed into place, so a failed write never leaves a half-written or clobbered output.
-// Throws roughvib::Error naming the path on failure.
-void WriteFileAtomic(const std::string& path, const std::string& content);
+using io::WriteFileAtomic;
+using model::Provenance;
 
 }  // namespace roughvib::cli

@@ -3,6 +3,7 @@ add_library(roughvib_model
   closed_form.cpp
   parameters.cpp
   config.cpp
+  provenance.cpp
   internal/root_finding.cpp
 )
 target_include_directories(roughvib_model PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)

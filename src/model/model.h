@@ -5,4 +5,5 @@
 #include "model/config.h"
 #include "model/errors.h"
 #include "model/parameters.h"
+#include "model/provenance.h"
 #include "model/version.h"
