@@ -5,15 +5,17 @@
 
 #include "cli/commands.h"
 #include "model/model.h"
+#include "sim/scene.h"
 
 namespace roughvib::cli {
 
 void SetupSchema(CLI::App& app, const Streams& io) {
   auto name = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("schema", "Print the JSON Schema of an input file layout");
-  sub->add_option("name", *name, "Layout: params")->required()->check(CLI::IsMember({"params"}));
+  sub->add_option("name", *name, "Layout: params | scene")->required()->check(CLI::IsMember({"params", "scene"}));
   sub->callback([name, io] {
     if (*name == "params") *io.out << model::ParametersJsonSchema().dump(2) << "\n";
+    if (*name == "scene") *io.out << sim::SceneJsonSchema().dump(2) << "\n";
   });
 }
 

@@ -1,0 +1,114 @@
+// `roughvib simulate SCENE.json`: one run of the event-driven impact simulator (Section 4).
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/output.h"
+#include "model/model.h"
+#include "sim/engine.h"
+#include "sim/scene.h"
+
+namespace roughvib::cli {
+
+namespace {
+
+struct SimulateOptions {
+  std::string scene;
+  std::vector<std::string> set;
+  std::string output;  // .csv: the time series
+  bool json = false;
+};
+
+std::string SeriesCsv(const sim::SimulationResult& r) {
+  static const std::vector<std::pair<std::string, std::string>> kUnits = {
+      {"x", "m"}, {"phi", "rad"}, {"xdot", "m/s"}, {"phidot", "rad/s"}};
+  std::ostringstream os;
+  os << "# roughvib simulate: time series, uniform dt = " << r.series.dt_s << " s\n";
+  os << "time_s";
+  std::vector<const std::vector<double>*> cols;
+  size_t n = 0;
+  for (const auto& [name, unit] : kUnits) {
+    auto it = r.series.channels.find(name);
+    if (it == r.series.channels.end()) continue;
+    std::string u = unit;
+    for (auto& ch : u) if (ch == '/') ch = '_';
+    os << "," << name << "_" << u;
+    cols.push_back(&it->second);
+    n = it->second.size();
+  }
+  os << "\n";
+  char buf[32];
+  for (size_t k = 0; k < n; ++k) {
+    std::snprintf(buf, sizeof buf, "%.17g", static_cast<double>(k) * r.series.dt_s);
+    os << buf;
+    for (const auto* c : cols) {
+      std::snprintf(buf, sizeof buf, "%.17g", (*c)[k]);
+      os << "," << buf;
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+void RunSimulate(const SimulateOptions& o, const Streams& io) {
+  const sim::Scene scene = sim::ReadScene(o.scene, o.set);
+  sim::SimulateOptions so;
+  so.progress = ::isatty(2) && !o.json;
+  so.keep_series = !o.output.empty();
+  const sim::SimulationResult r = sim::Simulate(scene, so);
+  if (!o.output.empty()) {
+    const bool csv = o.output.size() >= 4 && o.output.substr(o.output.size() - 4) == ".csv";
+    if (!csv) throw Error(o.output + ": unsupported output type (expected a .csv file name)");
+    WriteFileAtomic(o.output, SeriesCsv(r));
+  }
+  nlohmann::json j = sim::ToJson(r.summary);
+  if (o.json) {
+    j["scene"] = sim::SceneToJson(scene);
+    j["scene_file"] = o.scene;
+    j["overrides"] = o.set;
+    j["provenance"] = Provenance("simulate");
+    *io.out << j.dump(2) << "\n";
+    return;
+  }
+  const auto& s = r.summary;
+  *io.out << "Simulation of " << o.scene << "\n"
+          << "  regime: " << sim::RegimeName(s.regime) << " (" << s.message << ")\n"
+          << "  impacts: " << s.impacts << " in " << Num(s.simulated_s) << " s simulated, "
+          << Num(s.wall_s, 3) << " s wall\n"
+          << "  impact period (2nd half): " << Num(s.impact_period_s, 10) << " s"
+          << (s.impact_period_s ? " (" + Num(1.0 / *s.impact_period_s, 10) + " Hz)" : "") << "\n"
+          << "  xdot after impact (2nd half mean): " << Num(s.xdot_E_m_s, 10) << " m/s\n"
+          << "  max penetration: " << Num(s.max_penetration_m) << " m\n"
+          << "  built: ";
+  for (const auto& b : s.built) *io.out << b << " ";
+  *io.out << "\n";
+  if (!s.lcp_sizes.empty()) {
+    *io.out << "  LCP sizes used:";
+    for (const auto& [k, v] : s.lcp_sizes) *io.out << " " << k << " x" << v;
+    *io.out << ", " << s.lcp_pivots << " pivots, worst residual " << Num(s.max_lcp_residual) << "\n";
+  }
+  for (const auto& w : s.warnings) *io.out << "warning: " << w << "\n";
+}
+
+}  // namespace
+
+void SetupSimulate(CLI::App& app, const Streams& io) {
+  auto opt = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand("simulate", "Event-driven impact simulation of a scene (Section 4)");
+  sub->add_option("scene", opt->scene, "Scene file (data_schema/scene.schema.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--set", opt->set, "Override a scene key: --set body.mass_kg=4e-5 (repeatable)");
+  sub->add_option("-o,--output", opt->output, "Write the time series (.csv), atomically");
+  sub->add_flag("--json", opt->json, "Print the run summary as JSON");
+  sub->callback([opt, io] { RunSimulate(*opt, io); });
+}
+
+}  // namespace roughvib::cli

@@ -1,0 +1,2 @@
+roughvib_gtest(sim_tests engine_test.cpp)
+target_link_libraries(sim_tests PRIVATE roughvib_sim)
