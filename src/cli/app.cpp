@@ -36,6 +36,9 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
     err << "roughvib: error: " << e.what() << "\n";
     err << "Run with --help for usage.\n";
     return 2;
+  } catch (const roughvib::RunFailed& e) {
+    err << "roughvib: run failed: " << e.what() << "\n";
+    return 1;
   } catch (const roughvib::Error& e) {
     err << "roughvib: error: " << e.what() << "\n";
     return 2;

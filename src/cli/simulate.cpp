@@ -68,6 +68,7 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
     if (!csv) throw Error(o.output + ": unsupported output type (expected a .csv file name)");
     WriteFileAtomic(o.output, SeriesCsv(r));
   }
+  const bool failed = r.summary.regime == sim::Regime::kImpactCheckFailed;
   nlohmann::json j = sim::ToJson(r.summary);
   if (o.json) {
     j["scene"] = sim::SceneToJson(scene);
@@ -75,6 +76,7 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
     j["overrides"] = o.set;
     j["provenance"] = Provenance("simulate");
     *io.out << j.dump(2) << "\n";
+    if (failed) throw RunFailed(o.scene + ": " + r.summary.message);
     return;
   }
   const auto& s = r.summary;
@@ -95,6 +97,7 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
     *io.out << ", " << s.lcp_pivots << " pivots, worst residual " << Num(s.max_lcp_residual) << "\n";
   }
   for (const auto& w : s.warnings) *io.out << "warning: " << w << "\n";
+  if (failed) throw RunFailed(o.scene + ": " + s.message);
 }
 
 }  // namespace

@@ -36,4 +36,11 @@ class ConfigError : public Error {
   std::string key_path_;
 };
 
+// A computation that ran but cannot vouch for its result (a failed post-impact check, a solver
+// that did not converge). The CLI prints what() and exits with 1.
+class RunFailed : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace roughvib

@@ -26,6 +26,7 @@ const char* RegimeName(Regime r) {
     case Regime::kZeno: return "zeno";
     case Regime::kUnstableRotation: return "unstable-rotation";
     case Regime::kImpactBudget: return "impact-budget";
+    case Regime::kImpactCheckFailed: return "impact-check-failed";
   }
   return "?";
 }
@@ -158,7 +159,7 @@ class Engine {
 
   internal::ContactSet Kinematics(const State& s, const std::vector<int>& active) const;
   void Sample(const State& s0, double t0, double t1);
-  void Fail(const std::string& what, const State& s, double t) const;
+  std::string Dump(const std::string& what, const State& s, double t) const;
 
   const Scene& scene_;
   const SimulateOptions& opt_;
@@ -360,13 +361,13 @@ void Engine::Sample(const State& s0, double t0, double t1) {
   }
 }
 
-void Engine::Fail(const std::string& what, const State& s, double t) const {
+std::string Engine::Dump(const std::string& what, const State& s, double t) const {
   std::ostringstream m;
   m.precision(17);
-  m << (scene_.source.empty() ? "simulation" : scene_.source) << ": post-impact check failed at t = "
-    << t << " s: " << what << " state dump: x = " << s.x << " m, phi = " << s.phi
-    << " rad, xdot = " << s.xd << " m/s, phidot = " << s.phid << " rad/s";
-  throw SimulationError(m.str());
+  m << "post-impact check failed at t = " << t << " s: " << what << " state before the impact: x = "
+    << s.x << " m, phi = " << s.phi << " rad, xdot = " << s.xd << " m/s, phidot = " << s.phid
+    << " rad/s (replay with initial.kind = explicit)";
+  return m.str();
 }
 
 SimulationResult Engine::Run() {
@@ -431,7 +432,10 @@ SimulationResult Engine::Run() {
       z0_ = PZ(c, s);
       if (scene_.initial.kind == InitialKind::kExplicit) z0_ = slider_ ? -scene_.body.kl * scene_.body.width_m / 2 : 0.0;
     } else if (scene_.initial.kind == InitialKind::kSteady) {
-      s.x = saw_->Height(U(c, s, 0.0)) - (c.a * std::sin(s.phi) + c.b * std::cos(s.phi));
+      // The lowest height at which no contact point is below the sawtooth: at least one touches.
+      s.x = -kInf;
+      for (const auto& p : points_)
+        s.x = std::max(s.x, saw_->Height(U(p, s, 0.0)) - (p.a * std::sin(s.phi) + p.b * std::cos(s.phi)));
     }
   }
 
@@ -442,6 +446,7 @@ SimulationResult Engine::Run() {
   double last_flight = kInf;
   int short_flights = 0;
   int shrinking = 0;
+  double shrink_start_t = 0;
   const bool tolerance_events = scene_.numerics.events == EventMethod::kTolerance;
   const bool show_progress = opt_.progress;
   int last_pct = -1;
@@ -506,7 +511,14 @@ SimulationResult Engine::Run() {
     qd(0) = pre.xd;
     if (slider_) qd(1) = pre.phid;
     const internal::ImpactOutcome out = internal::ResolveImpact(qd, Minv_, cs, law_);
-    if (!out.failure.empty()) Fail(out.failure, pre, t_hit);
+    if (!out.failure.empty()) {
+      sum.regime = Regime::kImpactCheckFailed;
+      sum.regime_time_s = t_hit;
+      sum.message = Dump(out.failure, pre, t_hit);
+      t = t_hit;
+      s = pre;
+      break;
+    }
     ++sum.impacts;
     if (out.lcp_size > 0) {
       sum.lcp_sizes[out.lcp_size] += 2;  // compression and expansion
@@ -545,21 +557,31 @@ SimulationResult Engine::Run() {
     const double vref = std::fabs(v_v_) + std::fabs(qd(0)) + 1e-300;
     if (sum.impacts > 1 && flight < 1e-9 * std::max(t_hit, 1e-300)) ++short_flights;
     else short_flights = 0;
-    shrinking = (flight < 0.999 * last_flight) ? shrinking + 1 : 0;
-    last_flight = flight;
-    if (short_flights >= 3 || (sep < 1e-12 * vref && sum.impacts > 1 && flight < 1e-6 * t_hit)) {
-      sum.regime = sep < 1e-9 * vref ? Regime::kPersistentContact : Regime::kZeno;
-      sum.regime_time_s = t_hit;
-      sum.message = sum.regime == Regime::kPersistentContact
-                        ? "a contact stays closed: it leaves each impact with no separation velocity"
-                        : "impacts accumulate: flights shrink towards zero";
-      t = t_hit;
-      break;
+    if (flight < 0.999 * last_flight) {
+      if (shrinking++ == 0) shrink_start_t = t;  // t: the previous impact
+    } else {
+      shrinking = 0;
     }
-    if (shrinking >= 60 && flight < 1e-6 * t_hit) {
-      sum.regime = Regime::kZeno;
-      sum.regime_time_s = t_hit;
-      sum.message = "impacts accumulate: 60 flights in a row shrinking geometrically";
+    last_flight = flight;
+    const bool stuck = short_flights >= 3 || (sep < 1e-12 * vref && sum.impacts > 1 && flight < 1e-6 * t_hit);
+    if (stuck || (shrinking >= 60 && flight < 1e-6 * t_hit)) {
+      // Flights that shrank impact after impact are Zeno accumulation (a ball settling on a
+      // ramp: in the ramp's frame a bouncing ball with restitution eps); otherwise the contact
+      // simply stayed closed.
+      const bool zeno = shrinking >= 10;
+      sum.regime = zeno ? Regime::kZeno : Regime::kPersistentContact;
+      sum.regime_time_s = zeno ? shrink_start_t : t_hit;
+      std::ostringstream msg;
+      msg.precision(6);
+      if (zeno) {
+        msg << "impacts accumulate from t = " << shrink_start_t << " s: " << shrinking
+            << " flights in a row shrinking towards zero, then the contact persists (t = " << t_hit
+            << " s)";
+      } else {
+        msg << "a contact stays closed from t = " << t_hit
+            << " s: it leaves each impact with no separation velocity";
+      }
+      sum.message = msg.str();
       t = t_hit;
       break;
     }

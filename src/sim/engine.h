@@ -20,9 +20,12 @@ enum class Regime {
   kZeno,               // impacts accumulated: flights shrinking geometrically towards zero
   kUnstableRotation,   // |phi| exceeded pi/4: the slider tips over (paper: k_l > 0.5, mu > 0.5)
   kImpactBudget,       // numerics.max_impacts reached before duration_s
+  kImpactCheckFailed,  // a post-impact check failed (contact approaching, impulse < 0, friction
+                       // outside the cone, an LCP Lemke could not solve); message dumps the state
 };
 const char* RegimeName(Regime r);  // "bouncing", "no-impacts", "persistent-contact", "zeno",
-                                   // "unstable-rotation", "impact-budget"
+                                   // "unstable-rotation", "impact-budget",
+                                   // "impact-check-failed"
 
 struct SimulateOptions {
   bool progress = false;        // progress bar on stderr (the CLI sets it when stderr is a tty)
@@ -74,13 +77,6 @@ struct SimulationResult {
   SimulationSummary summary;
   TimeSeries series;
   std::vector<ImpactRecord> impacts;   // only with output.impacts
-};
-
-// Error thrown when a post-impact check fails (a contact still approaching, a negative impulse,
-// friction outside the cone): the message dumps the state so the failure can be replayed.
-class SimulationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 SimulationResult Simulate(const Scene& scene, const SimulateOptions& options = {});

@@ -79,37 +79,50 @@ Phase ScalarPhase(double gN, double gT, const Delassus& G, double mu, bool frict
 // With friction (per contact: LR = mu LN + LT >= 0 | gT+ >= 0, LL = mu LN - LT >= 0 | gT- >= 0):
 //   z = (LN, LR, gT-),  w = (gN, gT+, LL) = A z + q,
 //   A = [[GNN - GNT mu, GNT, 0], [GTN - GTT mu, GTT, I], [2 mu, -I, 0]],  q = (gN, gT, 0).
+//
+// The LCP is solved in units of the impact: velocities over V (the largest approach or sliding
+// velocity), impulses over P = V / max diag(G_NN). Complementarity is unchanged by such positive
+// diagonal scalings, but Lemke's covering vector and pivot tolerances are not unit-free: with a
+// 1e-9 kg body G reaches 1e14 and q 1e-4, and unscaled the ratio tests misjudge.
 Phase LcpPhase(const Eigen::VectorXd& gN, const Eigen::VectorXd& gT, const Delassus& G, double mu,
                bool friction, double tol) {
   Phase p;
   const Eigen::Index n = gN.size();
   LcpOptions opt;
   opt.tolerance = tol;
+  const double V = std::max(gN.cwiseAbs().maxCoeff(), friction ? gT.cwiseAbs().maxCoeff() : 0.0);
+  const double Gs = G.NN.diagonal().cwiseAbs().maxCoeff();
+  if (!(V > 0) || !(Gs > 0)) {  // nothing approaches: no impulse
+    p.LN = p.LT = Eigen::VectorXd::Zero(n);
+    return p;
+  }
+  const double P = V / Gs;
   if (!friction) {
-    const LcpResult r = SolveLcp(G.NN, gN, opt);
+    const LcpResult r = SolveLcp(G.NN / Gs, gN / V, opt);
     p.pivots = r.pivots;
     p.residual = r.residual;
-    p.LN = r.z;
+    p.LN = r.z * P;
     p.LT = Eigen::VectorXd::Zero(n);
     if (r.status != LcpStatus::kSolved)
       p.failure = "normal LCP (size " + std::to_string(n) + "): " + r.message;
     return p;
   }
+  // z' = (LN / P, LR / P, gT- / V), w' = (gN / V, gT+ / V, LL / P).
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * n, 3 * n);
-  A.block(0, 0, n, n) = G.NN - mu * G.NT;
-  A.block(0, n, n, n) = G.NT;
-  A.block(n, 0, n, n) = G.TN - mu * G.TT;
-  A.block(n, n, n, n) = G.TT;
+  A.block(0, 0, n, n) = (G.NN - mu * G.NT) / Gs;
+  A.block(0, n, n, n) = G.NT / Gs;
+  A.block(n, 0, n, n) = (G.TN - mu * G.TT) / Gs;
+  A.block(n, n, n, n) = G.TT / Gs;
   A.block(n, 2 * n, n, n) = Eigen::MatrixXd::Identity(n, n);
   A.block(2 * n, 0, n, n) = 2 * mu * Eigen::MatrixXd::Identity(n, n);
   A.block(2 * n, n, n, n) = -Eigen::MatrixXd::Identity(n, n);
   Eigen::VectorXd q(3 * n);
-  q << gN, gT, Eigen::VectorXd::Zero(n);
+  q << gN / V, gT / V, Eigen::VectorXd::Zero(n);
   const LcpResult r = SolveLcp(A, q, opt);
   p.pivots = r.pivots;
   p.residual = r.residual;
-  p.LN = r.z.head(n);
-  p.LT = r.z.segment(n, n) - mu * p.LN;
+  p.LN = r.z.head(n) * P;
+  p.LT = r.z.segment(n, n) * P - mu * p.LN;
   if (r.status != LcpStatus::kSolved)
     p.failure = "frictional LCP (size " + std::to_string(3 * n) + "): " + r.message;
   return p;
@@ -169,7 +182,12 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
   // |q|, i.e. to the approach velocities; 1e-8 of the largest leaves two orders of room.
   out.failure = !comp.failure.empty() ? comp.failure : exp.failure;
   if (out.failure.empty()) {
-    const double vscale = gN_S.cwiseAbs().maxCoeff() + gT_S.cwiseAbs().maxCoeff();
+    // Rounding in gdot = W^T qdot + w_hat is relative to its terms, not to their sum (which
+    // can cancel to ~0 for a grazing contact): scale by |W|^T |qdot| + |w_hat|.
+    const Eigen::VectorXd terms =
+        c.W_N.cwiseAbs().transpose() * qdot_S.cwiseAbs() + c.wN_hat.cwiseAbs();
+    const double vscale = gN_S.cwiseAbs().maxCoeff() + gT_S.cwiseAbs().maxCoeff() +
+                          terms.maxCoeff();
     const double vtol = 1e-8 * vscale;
     std::ostringstream why;
     for (Eigen::Index i = 0; i < p; ++i) {
