@@ -41,3 +41,34 @@ cli_expect(predict.no_steady_state 0 "regime: large-rocking" predict --preset pa
 cli_expect(unknown_subcommand 2 "error" frobnicate)
 cli_expect(version 0 "roughvib 0\\.1\\.0" --version)
 cli_expect(reproduce.human 0 "Sec. 6, Eq. \\(40\\), experiment +142 +141.771278" reproduce)
+
+# Simulator (issue 5): each shipped scene builds only what it needs.
+set(SCENES ${PROJECT_SOURCE_DIR}/examples/scenes)
+add_test(NAME cli.schema.scene_up_to_date
+         COMMAND ${CLITEST} schema ${PROJECT_SOURCE_DIR}/data_schema/scene.schema.json scene)
+add_test(NAME cli.simulate.scenes_validate
+         COMMAND ${CLITEST} validate-scenes ${PROJECT_SOURCE_DIR}/data_schema/scene.schema.json ${SCENES})
+foreach(reading "" "-corrected")
+  foreach(ball ball-ideal ball-sawtooth)
+    add_test(NAME cli.simulate.built.${ball}${reading}
+             COMMAND ${CLITEST} simulate-built ${SCENES}/${ball}${reading}.json +impact:scalar-law
+                     -impact:lcp-lemke-normal -impact:lcp-lemke-normal+friction
+                     -tangential-unknowns +body:point-1dof -outputs:x,phi,xdot,phidot,impact-log)
+  endforeach()
+  add_test(NAME cli.simulate.built.slider-ideal${reading}
+           COMMAND ${CLITEST} simulate-built ${SCENES}/slider-ideal${reading}.json
+                   +impact:lcp-lemke-normal -tangential-unknowns +body:slider-2dof -lcp:6)
+  add_test(NAME cli.simulate.built.slider-sawtooth${reading}
+           COMMAND ${CLITEST} simulate-built ${SCENES}/slider-sawtooth${reading}.json
+                   +impact:lcp-lemke-normal+friction +tangential-unknowns -impact:lcp-lemke-normal)
+endforeach()
+cli_expect(simulate.unknown_key 2 "bad-scene.json: body.colour: unknown key" simulate
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-scene.json)
+cli_expect(simulate.bad_set 2 "restitution.normal: value 1.5 is outside the allowed range 0 <= normal < 1"
+           simulate ${SCENES}/ball-ideal.json --set restitution.normal=1.5)
+cli_expect(simulate.point_pair 2 "contacts.kind: \"pair\" needs body.kind \"slider\"" simulate
+           ${SCENES}/ball-ideal.json --set contacts.kind=pair)
+cli_expect(simulate.human 0 "impact period \\(2nd half\\): 8.39121743.e-05 s" simulate
+           ${SCENES}/ball-ideal-corrected.json)
+cli_expect(simulate.persistent 0 "regime: zeno" simulate ${SCENES}/ball-sawtooth-corrected.json
+           --set load_N=1e3 --set duration_s=1e-4)

@@ -96,15 +96,49 @@ elif check == "reproduce":
     near("Sec. 4.2 f_b corrected", by["Sec. 4.2, Eq. (8)"]["corrected"], 11917.2, 1e-5)
     print(f"ok {len(rows)} rows")
 elif check == "schema":
-    code, out, err = run(["schema", "params"])
+    # schema FILE [NAME]: NAME defaults to "params"
+    name = args[1] if len(args) > 1 else "params"
+    code, out, err = run(["schema", name])
     if code != 0:
         fail(err)
     with open(args[0]) as f:
         committed = json.load(f)
     if json.loads(out) != committed:
-        fail(f"{args[0]} differs from `roughvib schema params`; regenerate it with "
-             f"`build/bin/roughvib schema params > {args[0]}`")
+        fail(f"{args[0]} differs from `roughvib schema {name}`; regenerate it with "
+             f"`build/bin/roughvib schema {name} > {args[0]}`")
     print("ok schema up to date")
+elif check == "simulate-built":
+    # simulate-built SCENE +part -part ...: what the run summary says was built and used
+    scene, wants = args[0], args[1:]
+    j = run_json(["simulate", scene, "--json", "--set", "duration_s=0.002"])
+    for k in ["impacts", "max_penetration_m", "regime", "wall_s", "impact_period_s",
+              "xdot_E_m_s", "built"]:
+        if k not in j:
+            fail(f"summary lacks {k}")
+    for w in wants:
+        sign, part = w[0], w[1:]
+        if part.startswith("lcp:"):
+            used = part[4:] in j["lcp_sizes"]
+            if (sign == "+") != used:
+                fail(f"LCP size {part[4:]} used = {used}, expected {sign}: {j['lcp_sizes']}")
+        elif (sign == "+") != (part in j["built"]):
+            fail(f"built {j['built']} should {'' if sign == '+' else 'not '}contain {part}")
+    if j["regime"] != "bouncing":
+        fail(f"regime {j['regime']}: {j['message']}")
+    if j["max_penetration_m"] > 1e-12:
+        fail(f"max_penetration_m = {j['max_penetration_m']}")
+    print("ok", scene, j["built"], j["lcp_sizes"])
+elif check == "validate-scenes":
+    import jsonschema
+    with open(args[0]) as f:
+        schema = json.load(f)
+    files = sorted(glob.glob(os.path.join(args[1], "*.json")))
+    if not files:
+        fail("no scenes")
+    for path in files:
+        with open(path) as f:
+            jsonschema.validate(json.load(f), schema)
+        print("ok", path)
 elif check == "validate-examples":
     import jsonschema
     with open(args[0]) as f:
