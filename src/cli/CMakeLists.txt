@@ -5,6 +5,7 @@ add_library(roughvib_cli
   reproduce.cpp
   schema.cpp
   simulate.cpp
+  convergence.cpp
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

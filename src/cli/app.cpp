@@ -21,6 +21,7 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupReproduce(app, io);
   SetupSchema(app, io);
   SetupSimulate(app, io);
+  SetupConvergence(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -16,5 +16,6 @@ void SetupPredict(CLI::App& app, const Streams& io);
 void SetupReproduce(CLI::App& app, const Streams& io);
 void SetupSchema(CLI::App& app, const Streams& io);
 void SetupSimulate(CLI::App& app, const Streams& io);
+void SetupConvergence(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli

@@ -105,12 +105,23 @@ class Engine {
   }
   // RK4 with steps of at most h from s0 (the paper's integrator). For this right-hand side RK4 is
   // exact up to rounding, so its cost shows up in run time, not in accuracy.
+  // Steps are taken on the grid k h from the flight start; the last grid state is cached, so a
+  // sequence of increasing queries costs one step each (the event search queries in order).
   State Rk4(const State& s0, double tau) const {
     const double h = scene_.numerics.rk4_step_s;
-    State s = s0;
-    double done = 0;
-    while (done < tau) {
-      const double dt = std::min(h, tau - done);
+    const bool same_flight = rk4_.valid && rk4_.s0.x == s0.x && rk4_.s0.xd == s0.xd &&
+                             rk4_.s0.phi == s0.phi && rk4_.s0.phid == s0.phid;
+    const long k_target = static_cast<long>(std::floor(tau / h));
+    if (!same_flight || rk4_.k > k_target) rk4_ = {true, s0, 0, s0};
+    while (rk4_.k < k_target) {
+      rk4_.s = Rk4Step(rk4_.s, h);
+      ++rk4_.k;
+    }
+    const double rest = tau - static_cast<double>(rk4_.k) * h;
+    return rest > 0 ? Rk4Step(rk4_.s, rest) : rk4_.s;
+  }
+  State Rk4Step(State s, double dt) const {
+    {
       // y' = (xd, phid, -g, 0); stages written out.
       const double k1x = s.xd, k1xd = -g_;
       const double k2x = s.xd + 0.5 * dt * k1xd, k2xd = -g_;
@@ -119,10 +130,16 @@ class Engine {
       s.x += dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
       s.xd += dt / 6 * (k1xd + 2 * k2xd + 2 * k3xd + k4xd);
       s.phi += dt * s.phid;
-      done += dt;
     }
     return s;
   }
+  struct Rk4Cache {
+    bool valid = false;
+    State s0;
+    long k = 0;
+    State s;
+  };
+  mutable Rk4Cache rk4_;
 
   // ---- contact geometry ----
   double PY(const ContactPoint& c, double phi) const {

@@ -1,0 +1,88 @@
+#include "sim/convergence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "model/closed_form.h"
+
+namespace roughvib::sim {
+
+namespace {
+
+ConvergenceRow RunOne(Scene s, FlightMethod flight, EventMethod events, double step,
+                      double tol, int repeats) {
+  s.numerics.flight = flight;
+  s.numerics.events = events;
+  if (step > 0) s.numerics.rk4_step_s = step;
+  if (tol > 0) s.numerics.penetration_tolerance_m = tol;
+  s.output.impacts = false;
+  SimulateOptions o;
+  o.keep_series = false;  // only the summary: the series would cost time, not accuracy
+  ConvergenceRow row;
+  row.flight = flight;
+  row.events = events;
+  row.step_s = (flight == FlightMethod::kRk4 || events == EventMethod::kTolerance) ? s.numerics.rk4_step_s : 0;
+  row.tolerance_m = events == EventMethod::kTolerance ? s.numerics.penetration_tolerance_m : 0;
+  row.wall_s = 1e300;
+  for (int k = 0; k < std::max(1, repeats); ++k) {
+    const SimulationResult r = Simulate(s, o);
+    row.wall_s = std::min(row.wall_s, r.summary.wall_s);
+    row.impacts = r.summary.impacts;
+    row.period_s = r.summary.impact_period_s;
+    row.xdot_E_m_s = r.summary.xdot_E_m_s;
+    row.max_penetration_m = r.summary.max_penetration_m;
+    row.regime = RegimeName(r.summary.regime);
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s flight, %s", flight == FlightMethod::kExact ? "exact" : "RK4",
+                events == EventMethod::kExact ? "exact events" : "events to tolerance");
+  row.setting = buf;
+  return row;
+}
+
+}  // namespace
+
+ConvergenceResult RunConvergence(const Scene& scene, const ConvergenceOptions& opt) {
+  ConvergenceResult out;
+  const int R = opt.repeats;
+  // Settings, cheapest-to-describe first.
+  out.rows.push_back(RunOne(scene, FlightMethod::kExact, EventMethod::kExact, 0, 0, R));
+  for (double tol : opt.tolerances_m)
+    out.rows.push_back(RunOne(scene, FlightMethod::kExact, EventMethod::kTolerance, 0, tol, R));
+  for (double h : opt.rk4_steps_s)
+    out.rows.push_back(RunOne(scene, FlightMethod::kRk4, EventMethod::kTolerance, h,
+                              scene.numerics.penetration_tolerance_m, R));
+  out.rows.push_back(RunOne(scene, FlightMethod::kRk4, EventMethod::kExact, 1e-7, 0, R));
+
+  const bool closed_form =
+      scene.body.kind == BodyKind::kPoint && scene.surface.kind == SurfaceKind::kIdeal;
+  if (closed_form) {
+    model::SliderParameters p;
+    p.mass_kg = scene.body.mass_kg;
+    p.load_N = scene.load_N;
+    p.speed_m_s = scene.speed_m_s;
+    p.xi_rad = scene.surface.xi_rad;
+    p.eps = scene.restitution.normal;
+    p.kl = scene.body.kl;
+    p.kr = 0;
+    p.width_m = scene.body.width_m;
+    const auto cf = model::SolveClosedForm(p);
+    if (cf.f_b_Hz) out.reference_period_s = 1.0 / *cf.f_b_Hz;
+    out.reference_xdot_E_m_s = cf.xdot_E_m_s;
+    out.reference = "closed form: period 1/f_b of Eq. (8), xdot_E of Eq. (4)";
+  } else {
+    out.reference_period_s = out.rows.front().period_s;
+    out.reference_xdot_E_m_s = out.rows.front().xdot_E_m_s;
+    out.reference = "the exact-flight, exact-event run (no closed form for this scene)";
+  }
+  for (auto& r : out.rows) {
+    if (r.period_s && out.reference_period_s)
+      r.period_rel_error = std::fabs(*r.period_s / *out.reference_period_s - 1);
+    if (r.xdot_E_m_s && out.reference_xdot_E_m_s)
+      r.xdot_rel_error = std::fabs(*r.xdot_E_m_s / *out.reference_xdot_E_m_s - 1);
+  }
+  return out;
+}
+
+}  // namespace roughvib::sim
