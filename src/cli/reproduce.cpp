@@ -1,5 +1,6 @@
-// `roughvib reproduce`: every closed-form number the paper prints, beside ours under Table 1 as
-// printed (m = 2e-5 kg) and under the corrected reading (m = 4e-5 kg).
+// `roughvib reproduce`: every number of the paper we compute (closed forms and simulations),
+// beside ours under Table 1 as printed (m = 2e-5 kg) and under the corrected reading
+// (m = 4e-5 kg).
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "model/model.h"
+#include "sim/engine.h"
 
 namespace roughvib::cli {
 
@@ -22,9 +24,48 @@ struct Row {
   std::string unit;        // SI unit of paper, printed, corrected
   // Modifies the Table 1 parameters for this row (Table 2's variations); null = none.
   std::function<void(model::SliderParameters&)> vary;
-  std::function<std::optional<double>(const model::ClosedFormResult&)> quantity_of;
+  // The quantity under a parameter set: a closed form, or a simulation of the scene the paper
+  // describes at that row.
+  std::function<std::optional<double>(const model::SliderParameters&)> evaluate;
   bool experiment = false;  // Section 6 parameters instead of Table 1
+  // Relative tolerance of agreement beyond the paper's rounding (simulation rows: the paper's
+  // own method differs from ours by its RK4 step and 0.01 um penetration tolerance, which move
+  // the frequency by ~1e-7 relative: `roughvib convergence` on the ball scenes).
+  double rel_tol = 0;
 };
+
+using ClosedFormQuantity = std::function<std::optional<double>(const model::ClosedFormResult&)>;
+std::function<std::optional<double>(const model::SliderParameters&)> Closed(ClosedFormQuantity q) {
+  return [q](const model::SliderParameters& p) { return q(model::SolveClosedForm(p)); };
+}
+
+// Section 4.2's numerical example: the ball on a 1 um, 4 deg sawtooth, 0.01 s from the steady
+// state of Eq. (4). Returns the mean impact frequency or xdot_E of the second half.
+std::optional<double> BallSawtooth(const model::SliderParameters& p, bool frequency) {
+  sim::Scene s;
+  s.body.kind = sim::BodyKind::kPoint;
+  s.body.mass_kg = p.mass_kg;
+  s.body.width_m = p.width_m;  // not used by a point body; keeps the closed form's checks happy
+  s.body.kl = p.kl;
+  s.contacts.kind = sim::ContactsKind::kSingle;
+  s.surface.kind = sim::SurfaceKind::kSawtooth;
+  s.surface.xi_rad = p.xi_rad;
+  s.surface.tooth_height_m = 1e-6;
+  s.load_N = p.load_N;
+  s.speed_m_s = p.speed_m_s;
+  s.restitution.normal = p.eps;
+  s.duration_s = 0.01;
+  s.output.impacts = false;
+  s.output.channels.clear();
+  sim::SimulateOptions o;
+  o.keep_series = false;
+  const sim::SimulationResult r = sim::Simulate(s, o);
+  if (frequency) {
+    if (!r.summary.impact_period_s) return std::nullopt;
+    return 1.0 / *r.summary.impact_period_s;
+  }
+  return r.summary.xdot_E_m_s;
+}
 
 double PaperValue(const Row& r) { return std::stod(r.paper_text) * r.paper_scale; }
 
@@ -44,23 +85,23 @@ double PaperHalfUlp(const Row& r) {
 
 std::vector<Row> Rows() {
   using R = model::ClosedFormResult;
-  auto f_b = [](const R& r) { return r.f_b_Hz; };
-  auto xdot1 = [](const R& r) { return r.xdot_E_m_s; };
-  auto f_c = [](const R& r) { return r.f_c_Hz; };
-  auto f_m = [](const R& r) { return r.f_m_Hz; };
+  auto f_b = Closed([](const R& r) { return r.f_b_Hz; });
+  auto xdot1 = Closed([](const R& r) { return r.xdot_E_m_s; });
+  auto f_c = Closed([](const R& r) { return r.f_c_Hz; });
+  auto f_m = Closed([](const R& r) { return r.f_m_Hz; });
   const std::string t2 = "Table 2, closed form (38): ";
   std::vector<Row> rows = {
       {"f_b", "Sec. 4.2, Eq. (8)", "11917.2", 1, "Hz", nullptr, f_b},
       {"xdot_E", "Sec. 4.2, Eq. (4)", "2.09780436", 1, "m/s", nullptr, xdot1},
       {"f_c", "Sec. 4.3, Eq. (28)", "20511.4", 1, "Hz", nullptr, f_c},
       {"x(0)", "Sec. 4.3, r sin(phi_E)", "21.4", 1e-6, "m", nullptr,
-       [](const R& r) { return r.x0_m; }},
+       Closed([](const R& r) { return r.x0_m; })},
       {"phi(0)", "Sec. 4.3, Eq. (22)", "8.6e-3", 1, "rad", nullptr,
-       [](const R& r) { return r.phi_E_small_angle_rad; }},
+       Closed([](const R& r) { return r.phi_E_small_angle_rad; })},
       {"xdot(0)", "Sec. 4.3, Eq. (24)", "1.22", 1, "m/s", nullptr,
-       [](const R& r) { return r.xdot_E_rocking_m_s; }},
+       Closed([](const R& r) { return r.xdot_E_rocking_m_s; })},
       {"phidot(0)", "Sec. 4.3, Eq. (25)", "-351.6", 1, "rad/s", nullptr,
-       [](const R& r) { return r.phidot_E_rad_s; }},
+       Closed([](const R& r) { return r.phidot_E_rad_s; })},
       {"f_m", t2 + "Table 1 parameters", "10.3", 1e3, "Hz", nullptr, f_m},
       {"f_m", t2 + "v_v/2 (v_s/2)", "20.5", 1e3, "Hz",
        [](model::SliderParameters& p) { p.speed_m_s /= 2; }, f_m},
@@ -79,6 +120,17 @@ std::vector<Row> Rows() {
   Row exp{"f_m", "Sec. 6, Eq. (40), experiment", "142", 1, "Hz", nullptr, f_m};
   exp.experiment = true;
   rows.push_back(exp);
+  // Simulation rows (Section 4.2's numerical example).
+  Row f_sim{"f (simulated)", "Sec. 4.2, simulation: ball on 1 um sawtooth", "11917.1756", 1, "Hz",
+            nullptr, [](const model::SliderParameters& p) { return BallSawtooth(p, true); }};
+  f_sim.rel_tol = 1e-6;
+  rows.push_back(f_sim);
+  Row x_sim{"xdot_E (simulated)", "Sec. 4.2, simulation: ball on 1 um sawtooth", "2.0978", 1,
+            "m/s", nullptr, [](const model::SliderParameters& p) { return BallSawtooth(p, false); }};
+  // "The final digit for the post-impact velocity alternated between 7 and 8": +-1 in the 4th
+  // decimal, 5e-5 relative.
+  x_sim.rel_tol = 5e-5;
+  rows.push_back(x_sim);
   return rows;
 }
 
@@ -92,7 +144,7 @@ struct Evaluated {
 std::optional<double> Evaluate(const Row& row, const char* preset) {
   model::SliderParameters p = model::Preset(row.experiment ? "paper-experiment" : preset);
   if (row.vary) row.vary(p);
-  return row.quantity_of(model::SolveClosedForm(p));
+  return row.evaluate(p);
 }
 
 std::vector<Evaluated> EvaluateAll() {
@@ -100,7 +152,8 @@ std::vector<Evaluated> EvaluateAll() {
   for (const auto& row : Rows()) {
     Evaluated e{row, PaperValue(row), Evaluate(row, "paper-table1"),
                 Evaluate(row, "paper-table1-corrected")};
-    const double tol = PaperHalfUlp(row) * (1 + 1e-9);
+    const double tol =
+        std::max(PaperHalfUlp(row) * (1 + 1e-9), row.rel_tol * std::fabs(PaperValue(row)));
     e.agrees_printed = e.printed && std::fabs(*e.printed - e.paper) <= tol;
     e.agrees_corrected = e.corrected && std::fabs(*e.corrected - e.paper) <= tol;
     out.push_back(std::move(e));
@@ -136,6 +189,7 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
                      {"where", e.row.where},
                      {"paper", e.paper},
                      {"paper_as_printed", e.row.paper_text},
+                     {"rel_tol", e.row.rel_tol},
                      {"printed", opt(e.printed)},
                      {"corrected", opt(e.corrected)},
                      {"unit", e.row.unit},
@@ -151,7 +205,8 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
          {{"printed", "Table 1 as printed: m = 2e-5 kg"},
           {"corrected", "Table 1 with m = 4e-5 kg (shared/docs/physics-notes.md)"}}},
         {"agreement_rule",
-         "agrees when |ours - paper| <= half a unit in the last digit the paper prints"},
+         "agrees when |ours - paper| <= half a unit in the last digit the paper prints (simulation "
+         "rows: or within rel_tol)"},
         {"provenance", Provenance("reproduce")}};
     text << j.dump(2) << "\n";
   } else {
