@@ -22,18 +22,21 @@ struct ConvergenceCliOptions {
   std::string csv;
   bool json = false;
   int repeats = 3;
+  int phases = 8;
 };
 
 std::string Csv(const sim::ConvergenceResult& r) {
   std::ostringstream os;
   os << "# roughvib convergence; reference: " << r.reference << "\n";
-  os << "setting,step_s,tolerance_m,impacts,period_s,period_rel_error,xdot_E_m_s,xdot_rel_error,"
-        "wall_s,max_penetration_m,regime\n";
+  os << "setting,step_s,tolerance_m,runs,impacts,period_s,period_rel_error,period_rel_sem,"
+        "xdot_E_m_s,xdot_rel_error,xdot_rel_sem,wall_s,max_penetration_m,regime\n";
   auto o = [](const std::optional<double>& v) { return v ? Num(*v, 17) : std::string(""); };
   for (const auto& row : r.rows) {
     os << '"' << row.setting << "\"," << Num(row.step_s, 17) << "," << Num(row.tolerance_m, 17)
-       << "," << row.impacts << "," << o(row.period_s) << "," << o(row.period_rel_error) << ","
-       << o(row.xdot_E_m_s) << "," << o(row.xdot_rel_error) << "," << Num(row.wall_s, 6) << ","
+       << "," << row.runs << "," << row.impacts << "," << o(row.period_s) << ","
+       << o(row.period_rel_error) << "," << Num(row.period_rel_sem, 6) << "," << o(row.xdot_E_m_s)
+       << "," << o(row.xdot_rel_error) << "," << Num(row.xdot_rel_sem, 6) << ","
+       << Num(row.wall_s, 6) << ","
        << Num(row.max_penetration_m, 6) << "," << row.regime << "\n";
   }
   return os.str();
@@ -43,6 +46,7 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   sim::ConvergenceOptions co;
   co.repeats = o.repeats;
+  co.phases = o.phases;
   const sim::ConvergenceResult r = sim::RunConvergence(scene, co);
   if (!o.csv.empty()) WriteFileAtomic(o.csv, Csv(r));
   if (o.json) {
@@ -55,6 +59,8 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
                       {"tolerance_m", row.tolerance_m}, {"impacts", row.impacts},
                       {"period_s", opt(row.period_s)}, {"period_rel_error", opt(row.period_rel_error)},
                       {"xdot_E_m_s", opt(row.xdot_E_m_s)}, {"xdot_rel_error", opt(row.xdot_rel_error)},
+                      {"period_rel_sem", row.period_rel_sem}, {"xdot_rel_sem", row.xdot_rel_sem},
+                      {"runs", row.runs},
                       {"wall_s", row.wall_s}, {"max_penetration_m", row.max_penetration_m},
                       {"regime", row.regime}});
     *io.out << nlohmann::json{{"reference", r.reference},
@@ -69,14 +75,16 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
   }
   *io.out << "Error against run time for " << o.scene << "\nreference: " << r.reference << "\n\n";
   using A = Table::Align;
-  Table t({"setting", "step [s]", "tol [m]", "impacts", "period err", "xdot_E err", "wall [s]",
-           "max pen. [m]", "regime"},
+  Table t({"setting", "step [s]", "tol [m]", "runs", "impacts", "period err", "+-sem", "xdot_E err",
+           "+-sem", "wall [s]", "max pen. [m]", "regime"},
           {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight,
-           A::kLeft});
+           A::kRight, A::kRight, A::kRight, A::kLeft});
   for (const auto& row : r.rows)
     t.AddRow({row.setting, row.step_s > 0 ? Num(row.step_s, 2) : "-",
-              row.tolerance_m > 0 ? Num(row.tolerance_m, 2) : "-", std::to_string(row.impacts),
-              Num(row.period_rel_error, 2), Num(row.xdot_rel_error, 2), Num(row.wall_s, 3),
+              row.tolerance_m > 0 ? Num(row.tolerance_m, 2) : "-", std::to_string(row.runs),
+              std::to_string(row.impacts), Num(row.period_rel_error, 2),
+              Num(row.period_rel_sem, 2), Num(row.xdot_rel_error, 2), Num(row.xdot_rel_sem, 2),
+              Num(row.wall_s, 3),
               Num(row.max_penetration_m, 2), row.regime});
   t.Print(*io.out);
 }
@@ -92,6 +100,8 @@ void SetupConvergence(CLI::App& app, const Streams& io) {
   sub->add_option("-o,--csv", opt->csv, "Also write the table as CSV (atomically)");
   sub->add_option("--repeats", opt->repeats, "Timing repeats per setting (minimum reported)")
       ->check(CLI::Range(1, 100));
+  sub->add_option("--phases", opt->phases, "Sawtooth phases averaged per setting (chaotic scenes)")
+      ->check(CLI::Range(1, 1000));
   sub->add_flag("--json", opt->json, "Print the table as JSON");
   sub->callback([opt, io] { RunConvergenceCli(*opt, io); });
 }

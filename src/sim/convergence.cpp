@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "model/closed_form.h"
 
@@ -11,7 +12,7 @@ namespace roughvib::sim {
 namespace {
 
 ConvergenceRow RunOne(Scene s, FlightMethod flight, EventMethod events, double step,
-                      double tol, int repeats) {
+                      double tol, int repeats, int phases) {
   s.numerics.flight = flight;
   s.numerics.events = events;
   if (step > 0) s.numerics.rk4_step_s = step;
@@ -24,16 +25,40 @@ ConvergenceRow RunOne(Scene s, FlightMethod flight, EventMethod events, double s
   row.events = events;
   row.step_s = (flight == FlightMethod::kRk4 || events == EventMethod::kTolerance) ? s.numerics.rk4_step_s : 0;
   row.tolerance_m = events == EventMethod::kTolerance ? s.numerics.penetration_tolerance_m : 0;
-  row.wall_s = 1e300;
-  for (int k = 0; k < std::max(1, repeats); ++k) {
-    const SimulationResult r = Simulate(s, o);
-    row.wall_s = std::min(row.wall_s, r.summary.wall_s);
-    row.impacts = r.summary.impacts;
-    row.period_s = r.summary.impact_period_s;
-    row.xdot_E_m_s = r.summary.xdot_E_m_s;
-    row.max_penetration_m = r.summary.max_penetration_m;
-    row.regime = RegimeName(r.summary.regime);
+  row.wall_s = 0;
+  const bool saw = s.surface.kind == SurfaceKind::kSawtooth;
+  const int n = saw ? std::max(1, phases) : 1;
+  const double lambda = saw ? s.surface.tooth_height_m / std::tan(s.surface.xi_rad) : 0;
+  const double phase0 = s.surface.phase_m;
+  std::vector<double> periods, xdots;
+  for (int k = 0; k < n; ++k) {
+    s.surface.phase_m = phase0 + lambda * k / n;
+    double best = 1e300;
+    SimulationResult r;
+    for (int rep = 0; rep < std::max(1, repeats); ++rep) {
+      r = Simulate(s, o);
+      best = std::min(best, r.summary.wall_s);
+    }
+    row.wall_s += best;  // wall time of the whole setting: all phases
+    row.impacts += r.summary.impacts;
+    if (r.summary.impact_period_s) periods.push_back(*r.summary.impact_period_s);
+    if (r.summary.xdot_E_m_s) xdots.push_back(*r.summary.xdot_E_m_s);
+    row.max_penetration_m = std::max(row.max_penetration_m, r.summary.max_penetration_m);
+    if (k == 0 || r.summary.regime != Regime::kBouncing) row.regime = RegimeName(r.summary.regime);
   }
+  row.runs = n;
+  auto mean_sem = [](const std::vector<double>& v, double* sem) -> std::optional<double> {
+    if (v.empty()) return std::nullopt;
+    double m = 0;
+    for (double x : v) m += x;
+    m /= static_cast<double>(v.size());
+    double ss = 0;
+    for (double x : v) ss += (x - m) * (x - m);
+    *sem = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size())) / std::fabs(m) : 0;
+    return m;
+  };
+  row.period_s = mean_sem(periods, &row.period_rel_sem);
+  row.xdot_E_m_s = mean_sem(xdots, &row.xdot_rel_sem);
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s flight, %s", flight == FlightMethod::kExact ? "exact" : "RK4",
                 events == EventMethod::kExact ? "exact events" : "events to tolerance");
@@ -45,15 +70,15 @@ ConvergenceRow RunOne(Scene s, FlightMethod flight, EventMethod events, double s
 
 ConvergenceResult RunConvergence(const Scene& scene, const ConvergenceOptions& opt) {
   ConvergenceResult out;
-  const int R = opt.repeats;
+  const int R = opt.repeats, P = opt.phases;
   // Settings, cheapest-to-describe first.
-  out.rows.push_back(RunOne(scene, FlightMethod::kExact, EventMethod::kExact, 0, 0, R));
+  out.rows.push_back(RunOne(scene, FlightMethod::kExact, EventMethod::kExact, 0, 0, R, P));
   for (double tol : opt.tolerances_m)
-    out.rows.push_back(RunOne(scene, FlightMethod::kExact, EventMethod::kTolerance, 0, tol, R));
+    out.rows.push_back(RunOne(scene, FlightMethod::kExact, EventMethod::kTolerance, 0, tol, R, P));
   for (double h : opt.rk4_steps_s)
     out.rows.push_back(RunOne(scene, FlightMethod::kRk4, EventMethod::kTolerance, h,
-                              scene.numerics.penetration_tolerance_m, R));
-  out.rows.push_back(RunOne(scene, FlightMethod::kRk4, EventMethod::kExact, 1e-7, 0, R));
+                              scene.numerics.penetration_tolerance_m, R, P));
+  out.rows.push_back(RunOne(scene, FlightMethod::kRk4, EventMethod::kExact, 1e-7, 0, R, P));
 
   const bool closed_form =
       scene.body.kind == BodyKind::kPoint && scene.surface.kind == SurfaceKind::kIdeal;
@@ -74,7 +99,8 @@ ConvergenceResult RunConvergence(const Scene& scene, const ConvergenceOptions& o
   } else {
     out.reference_period_s = out.rows.front().period_s;
     out.reference_xdot_E_m_s = out.rows.front().xdot_E_m_s;
-    out.reference = "the exact-flight, exact-event run (no closed form for this scene)";
+    out.reference = "the exact-flight, exact-event setting (no closed form for this scene), " +
+                    std::to_string(out.rows.front().runs) + " sawtooth phases";
   }
   for (auto& r : out.rows) {
     if (r.period_s && out.reference_period_s)

@@ -17,6 +17,11 @@ struct ConvergenceOptions {
   std::vector<double> rk4_steps_s = {1e-6, 1e-7, 1e-8};
   // Wall-time repeats per setting (the minimum is reported: the machine is shared and noisy).
   int repeats = 3;
+  // Sawtooth scenes are chaotic (round-off grows tenfold every ten impacts, physics notes): a
+  // single trajectory's mean period carries a statistical spread of a few percent, so each
+  // setting is run at this many sawtooth phases spread over one tooth, and the mean and its
+  // standard error are compared. The idealised surface is deterministic: one run.
+  int phases = 8;
 };
 
 struct ConvergenceRow {
@@ -28,6 +33,10 @@ struct ConvergenceRow {
   long impacts = 0;
   std::optional<double> period_s, xdot_E_m_s;
   std::optional<double> period_rel_error, xdot_rel_error;  // against the reference
+  // Standard error of the mean over phases, relative (0 for a single deterministic run): an
+  // error below about 2 x the combined standard errors is statistically indistinguishable.
+  double period_rel_sem = 0, xdot_rel_sem = 0;
+  int runs = 1;
   double wall_s = 0;               // minimum over repeats
   double max_penetration_m = 0;
   std::string regime;
@@ -40,7 +49,8 @@ struct ConvergenceResult {
 };
 
 // Runs `scene` at every setting. The reference is the closed form for a single contact on the
-// idealised surface (where Eq. 8 is exact), else the exact-flight, exact-event run.
+// idealised surface (where Eq. 8 is exact), else the exact-flight, exact-event setting (averaged
+// over the same phases).
 ConvergenceResult RunConvergence(const Scene& scene, const ConvergenceOptions& options = {});
 
 }  // namespace roughvib::sim

@@ -72,3 +72,6 @@ cli_expect(simulate.human 0 "impact period \\(2nd half\\): 8.39121743.e-05 s" si
            ${SCENES}/ball-ideal-corrected.json)
 cli_expect(simulate.persistent 0 "regime: zeno" simulate ${SCENES}/ball-sawtooth-corrected.json
            --set load_N=1e3 --set duration_s=1e-4)
+add_test(NAME cli.convergence.ball_ideal COMMAND ${CLITEST} convergence ${SCENES}/ball-ideal-corrected.json)
+cli_expect(convergence.human 0 "exact flight, exact events" convergence ${SCENES}/ball-sawtooth.json
+           --repeats 1 --phases 2)

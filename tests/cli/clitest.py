@@ -128,6 +128,23 @@ elif check == "simulate-built":
     if j["max_penetration_m"] > 1e-12:
         fail(f"max_penetration_m = {j['max_penetration_m']}")
     print("ok", scene, j["built"], j["lcp_sizes"])
+elif check == "convergence":
+    # convergence SCENE: the exact setting meets Eq. (8) to rounding; the paper's method's error
+    # shrinks with its penetration tolerance (first order in delta: the impact time is off by
+    # up to delta / |gdot|).
+    j = run_json(["convergence", args[0], "--json", "--repeats", "1"])
+    rows = j["rows"]
+    exact = rows[0]
+    if not (exact["period_rel_error"] < 1e-12 and exact["xdot_rel_error"] < 1e-12):
+        fail(f"exact setting errors {exact['period_rel_error']}, {exact['xdot_rel_error']}")
+    tol_rows = [r for r in rows if r["setting"].startswith("exact flight, events to tol")]
+    errs = [r["period_rel_error"] for r in sorted(tol_rows, key=lambda r: -r["tolerance_m"])]
+    if not errs[0] > errs[-1] * 10:
+        fail(f"period error did not fall with the tolerance: {errs}")
+    for r in rows:
+        if r["max_penetration_m"] > max(r["tolerance_m"], 1e-12) * (1 + 1e-9):
+            fail(f"{r['setting']} penetrated {r['max_penetration_m']} > tolerance {r['tolerance_m']}")
+    print("ok", [(r["setting"], r["tolerance_m"], r["period_rel_error"], r["wall_s"]) for r in rows])
 elif check == "validate-scenes":
     import jsonschema
     with open(args[0]) as f:
