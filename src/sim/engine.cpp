@@ -216,25 +216,28 @@ std::optional<double> Engine::FirstContact(const ContactPoint& c, const State& s
       const double lam = saw_->period_m();
       const double u = U(c, s, t0 + tau);
       const double u_hi = (tooth + 1) * lam, u_lo = tooth * lam;
-      if (monotone) {  // u strictly increasing: bracket the crossing of u_hi
+      if (monotone) {  // u strictly increasing: bracket the crossing of u_hi, then Newton
         const double lo = tau + (u_hi - u) / (vs + B), hi = tau + (u_hi - u) / (vs - B);
         if (lo < tau_to) {
           auto f = [&](double tt) { return U(c, Flight(s0, tt), t0 + tt) - u_hi; };
-          double a = lo, b = std::min(hi, tau_to), fa = f(a), fb = f(b);
+          double a = lo, b = std::min(hi, tau_to);
+          const double fa = f(a), fb = f(b);
           if (fa >= 0) {
             tau_piece = a;
           } else if (fb < 0) {
-            tau_piece = b;  // hi beyond tau_to: piece ends at tau_to
+            tau_piece = b;  // the crossing lies beyond tau_to
           } else {
-            for (int it = 0; it < 200 && b - a > 1e-15 * (std::fabs(b) + 1e-30); ++it) {
-              const double m = a + (b - a) * (-fa) / (fb - fa);  // regula falsi, safeguarded
-              const double mid = (m > a && m < b) ? m : 0.5 * (a + b);
-              const double fm = f(mid);
-              if (fm < 0) { a = mid; fa = fm; } else { b = mid; fb = fm; }
-              if (it % 3 == 2) {  // bisection every third step keeps it linear at worst
-                const double m2 = 0.5 * (a + b), f2 = f(m2);
-                if (f2 < 0) { a = m2; fa = f2; } else { b = m2; fb = f2; }
-              }
+            // Safeguarded Newton on u(tau) = u_hi with u' = dP_Y/dt + v_s > 0: quadratic
+            // convergence in 3-4 steps; the bracket [a, b] keeps it safe.
+            double x = a, fx = fa;
+            for (int it = 0; it < 30 && b - a > 4e-16 * b; ++it) {
+              const State sx = Flight(s0, x);
+              double nx = x - fx / (PYd(c, sx) + vs);
+              if (!(nx > a && nx < b)) nx = 0.5 * (a + b);
+              x = nx;
+              fx = f(x);
+              if (fx < 0) a = x; else b = x;
+              if (std::fabs(fx) <= 1e-15 * std::fabs(u_hi)) break;
             }
             tau_piece = b;
           }
