@@ -1,0 +1,25 @@
+# Spectral analysis: windows, amplitude spectra, Welch PSD, spectrograms, peaks, spindle orders.
+# FFTW3 ships no CMake config on Debian 12, so it is found through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_library(FFTW3_THREADS_LIBRARY NAMES fftw3_threads HINTS ${FFTW3_LIBRARY_DIRS} REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Boost 1.71 REQUIRED)  # header-only Boost.Math: chi-square quantiles for Welch bounds
+
+add_library(roughvib_signal
+  window.cpp
+  fft_plan.cpp
+  checks.cpp
+  spectrum.cpp
+  welch.cpp
+  spectrogram.cpp
+  average.cpp
+  peaks.cpp
+  spectral_peaks.cpp
+  orders.cpp
+  leakage.cpp
+)
+target_include_directories(roughvib_signal PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(roughvib_signal
+  PUBLIC roughvib_model
+  PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3 Threads::Threads Boost::headers)

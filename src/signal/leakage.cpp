@@ -1,0 +1,72 @@
+#include <array>
+#include <cmath>
+#include <complex>
+#include <map>
+#include <mutex>
+#include <numbers>
+
+#include "signal/internal/leakage.h"
+
+namespace roughvib::signal::internal {
+namespace {
+
+constexpr int kPerBin = 8;      // table resolution: 1/8 window bin
+constexpr int kMaxBins = 256;
+
+std::vector<double> BuildTable(WindowType window) {
+  const std::size_t n = 1024;
+  const std::vector<double> w = MakeWindow(window, n);
+  auto resp = [&](double d) {
+    std::complex<double> s = 0.0;
+    for (std::size_t k = 0; k < n; ++k) s += w[k] * std::polar(1.0, -2 * std::numbers::pi * d * k / n);
+    return std::abs(s);
+  };
+  const double w0 = resp(0.0);
+  std::vector<double> r(kPerBin * kMaxBins + kPerBin + 1);
+  for (std::size_t i = 0; i < r.size(); ++i) r[i] = resp(static_cast<double>(i) / kPerBin) / w0;
+  std::vector<double> env(kPerBin * kMaxBins + 1);
+  for (std::size_t i = 0; i < env.size(); ++i) {
+    double m = 0.0;
+    const long lo = static_cast<long>(i) - kPerBin / 2, hi = static_cast<long>(i) + kPerBin / 2;
+    for (long j = lo; j <= hi; ++j) m = std::max(m, r[static_cast<std::size_t>(std::abs(j))]);
+    env[i] = m;
+  }
+  return env;
+}
+
+}  // namespace
+
+double LeakageEnvelope(WindowType window, double d_bins) {
+  static std::mutex mutex;
+  static std::map<WindowType, std::vector<double>> tables;
+  const std::vector<double>* t;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = tables.find(window);
+    if (it == tables.end()) it = tables.emplace(window, BuildTable(window)).first;
+    t = &it->second;
+  }
+  const double u = std::abs(d_bins) * kPerBin;
+  const std::size_t i = std::min(static_cast<std::size_t>(std::lround(u)), t->size() - 1);
+  return (*t)[i];
+}
+
+std::vector<char> LeakageMask(const std::vector<double>& pos, const std::vector<double>& amp,
+                              WindowType window, double bins_per_window_bin, double margin_dB) {
+  const double margin = std::pow(10.0, margin_dB / 20.0);
+  std::vector<char> mask(pos.size(), 0);
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    for (std::size_t j = 0; j < pos.size(); ++j) {
+      if (j == i || amp[j] <= amp[i]) continue;
+      const double d = std::abs(pos[i] - pos[j]) / bins_per_window_bin;
+      if (d > kMaxBins && window != WindowType::kRectangular) continue;
+      if (amp[i] <= margin * amp[j] * LeakageEnvelope(window, d)) {
+        mask[i] = 1;
+        break;
+      }
+    }
+  }
+  return mask;
+}
+
+}  // namespace roughvib::signal::internal

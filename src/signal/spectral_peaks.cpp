@@ -1,0 +1,404 @@
+#include "signal/spectral_peaks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "model/errors.h"
+#include "signal/internal/checks.h"
+#include "signal/internal/leakage.h"
+
+namespace roughvib::signal {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+struct DtftSums {
+  std::complex<double> y0, y1, y2;  // sum v e^{-j w t}, sum t v e^{..}, sum t^2 v e^{..}
+};
+
+// Sums over n of v_n t_n^p e^{-j omega t_n}, t_n = n - c, for p = 0, 1, 2. The phasor advances
+// by a complex rotation and is re-seeded exactly every 1024 samples (drift < 1e-13).
+DtftSums Sums(std::span<const double> x, std::span<const double> w, double omega, double c,
+              bool derivatives) {
+  DtftSums s{};
+  const std::complex<double> rot = std::polar(1.0, -omega);
+  const std::size_t n = x.size();
+  std::complex<double> ph;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) - c;
+    if (k % 1024 == 0) ph = std::polar(1.0, -omega * t); else ph *= rot;
+    const double v = w.empty() ? x[k] : x[k] * w[k];
+    const std::complex<double> z = v * ph;
+    s.y0 += z;
+    if (derivatives) {
+      s.y1 += t * z;
+      s.y2 += (t * t) * z;
+    }
+  }
+  return s;
+}
+
+// Three-point interpolation of the maximum at bin k (offset in bins, |offset| <= 0.5).
+double Interpolate(std::span<const double> a, std::size_t k, WindowType window) {
+  if (k == 0 || k + 1 >= a.size()) return 0.0;
+  double l = a[k - 1], m = a[k], r = a[k + 1];
+  const bool log_domain = window == WindowType::kHann || window == WindowType::kHamming ||
+                          window == WindowType::kBlackmanHarris;
+  if (log_domain) {
+    if (l <= 0 || m <= 0 || r <= 0) return 0.0;
+    l = std::log(l);
+    m = std::log(m);
+    r = std::log(r);
+  }
+  const double den = l - 2.0 * m + r;
+  if (!(den < 0)) return 0.0;
+  return std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+}
+
+int WindowTerms(WindowType w) {
+  switch (w) {
+    case WindowType::kRectangular: return 1;
+    case WindowType::kHann: case WindowType::kHamming: return 2;
+    case WindowType::kBlackmanHarris: return 4;
+    case WindowType::kFlatTop: return 5;
+  }
+  return 2;
+}
+
+// -3 dB full width in bins around bin k: where the amplitude falls below peak / sqrt(2), with
+// linear interpolation between bins.
+double Width3dB(std::span<const double> amp, std::size_t k, double peak) {
+  const double level = peak / std::sqrt(2.0);
+  const std::size_t nb = amp.size();
+  std::size_t l = k;
+  while (l > 0 && amp[l] > level) --l;
+  double left = static_cast<double>(l);
+  if (amp[l] <= level && l < k) left += (level - amp[l]) / (amp[l + 1] - amp[l]);
+  std::size_t r = k;
+  while (r + 1 < nb && amp[r] > level) ++r;
+  double right = static_cast<double>(r);
+  if (amp[r] <= level && r > k) right -= (level - amp[r]) / (amp[r - 1] - amp[r]);
+  return right - left;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  double m = v[mid];
+  if (v.size() % 2 == 0) {
+    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
+  }
+  return m;
+}
+
+// Dirichlet-kernel sums over the centred times: D = sum cos(theta t), D1 = dD/dtheta,
+// D2 = d2D/dtheta2.
+struct Kernel {
+  double d0 = 0, d1 = 0, d2 = 0;
+};
+Kernel KernelSums(std::size_t n, double theta, double c) {
+  Kernel k;
+  const std::complex<double> rot = std::polar(1.0, theta);
+  std::complex<double> ph;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) - c;
+    if (i % 1024 == 0) ph = std::polar(1.0, theta * t); else ph *= rot;
+    k.d0 += ph.real();
+    k.d1 -= t * ph.imag();
+    k.d2 -= t * t * ph.real();
+  }
+  return k;
+}
+
+// Exact maximum likelihood for one real sinusoid a cos(w t) + b sin(w t) in white noise: maximise
+// the energy of the least-squares fit Q(w) = C^2 / cc + S^2 / ss, C = sum x cos(w t),
+// S = sum x sin(w t), cc = sum cos^2 = N/2 + D(2w)/2, ss = N/2 - D(2w)/2 (sum cos sin = 0 for
+// centred t). Unlike the periodogram it accounts for the negative-frequency image, whose
+// leakage otherwise moves the estimate by up to 2e-4 bin (N = 4096, rectangular window):
+// comparable to the Cramer-Rao bound at 30 dB. Newton from `omega`, kept within 0.5 bin.
+std::optional<double> RefineRealSinusoidMl(std::span<const double> x, double omega) {
+  const std::size_t n = x.size();
+  const double N = static_cast<double>(n), c = 0.5 * (N - 1.0);
+  const double bin = 2.0 * std::numbers::pi / N;
+  const double omega0 = omega;
+  for (int it = 0; it < 20; ++it) {
+    const DtftSums s = Sums(x, {}, omega, c, true);
+    const double C = s.y0.real(), S = -s.y0.imag();
+    const double Cp = s.y1.imag(), Sp = s.y1.real();    // C' = -sum t x sin, S' = sum t x cos
+    const double Cpp = -s.y2.real(), Spp = s.y2.imag();  // C'' = -sum t^2 x cos, S'' = -sum t^2 x sin
+    const Kernel k = KernelSums(n, 2.0 * omega, c);
+    const double cc = 0.5 * (N + k.d0), ss = 0.5 * (N - k.d0);
+    if (cc < N / 8 || ss < N / 8) return std::nullopt;  // too close to 0 or Nyquist
+    const double ccp = k.d1, ccpp = 2.0 * k.d2, ssp = -k.d1, sspp = -2.0 * k.d2;
+    auto part = [](double F, double Fp, double Fpp, double g, double gp, double gpp, double& d1, double& d2) {
+      d1 += 2 * F * Fp / g - F * F * gp / (g * g);
+      d2 += 2 * (Fp * Fp + F * Fpp) / g - 4 * F * Fp * gp / (g * g) - F * F * gpp / (g * g) +
+            2 * F * F * gp * gp / (g * g * g);
+    };
+    double q1 = 0, q2 = 0;
+    part(C, Cp, Cpp, cc, ccp, ccpp, q1, q2);
+    part(S, Sp, Spp, ss, ssp, sspp, q1, q2);
+    double step = q2 < 0 ? -q1 / q2 : (q1 > 0 ? 0.05 : -0.05) * bin;
+    step = std::clamp(step, -0.1 * bin, 0.1 * bin);
+    omega += step;
+    if (std::abs(omega - omega0) > 0.5 * bin) return std::nullopt;
+    if (std::abs(step) < 1e-10 * bin) return omega;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string EstimatorName(FrequencyEstimator e) {
+  switch (e) {
+    case FrequencyEstimator::kBin: return "bin";
+    case FrequencyEstimator::kInterpolated: return "interpolated";
+    case FrequencyEstimator::kWindowedDtft: return "windowed-dtft";
+    case FrequencyEstimator::kMaximumLikelihood: return "maximum-likelihood";
+  }
+  return "bin";
+}
+
+void Band::Validate(double nyquist_Hz) const {
+  auto fmt = [](double v) { return std::to_string(v); };
+  const std::string band = "band = " + (lo_Hz ? fmt(*lo_Hz) : std::string("0")) + ":" +
+                           (hi_Hz ? fmt(*hi_Hz) : std::string("Nyquist")) + " Hz";
+  if (lo_Hz && !(std::isfinite(*lo_Hz) && *lo_Hz >= 0.0)) {
+    throw Error(band + ": lower edge must be >= 0 Hz");
+  }
+  if (lo_Hz && *lo_Hz >= nyquist_Hz) {
+    throw Error(band + ": lower edge is at or above the Nyquist frequency " + fmt(nyquist_Hz) + " Hz");
+  }
+  if (hi_Hz && !(std::isfinite(*hi_Hz) && *hi_Hz <= nyquist_Hz * (1.0 + 1e-12))) {
+    throw Error(band + ": upper edge is above the Nyquist frequency " + fmt(nyquist_Hz) + " Hz");
+  }
+  if (lo_Hz && hi_Hz && !(*lo_Hz < *hi_Hz)) throw Error(band + ": expected lower < upper edge");
+}
+
+void SpectralPeakOptions::Validate() const {
+  spectrum.Validate();
+  find.Validate();
+  if (!std::isfinite(min_peak_to_noise_dB)) {
+    throw ParameterError("min_peak_to_noise_dB", min_peak_to_noise_dB, "dB", "finite");
+  }
+  if (!(isolation_bins >= 0)) throw ParameterError("isolation_bins", isolation_bins, "bins", ">= 0");
+  if (max_peaks == 0) throw ParameterError("max_peaks", 0, "", ">= 1");
+  if (noise_half_width_bins < 8) {
+    throw ParameterError("noise_half_width_bins", static_cast<double>(noise_half_width_bins), "bins", ">= 8");
+  }
+}
+
+double FrequencyCrbSigma_Hz(double snr, std::size_t n, double sample_rate_Hz) {
+  const double N = static_cast<double>(n);
+  // Kay, Fundamentals of Statistical Signal Processing I (1993), Example 3.14 (real sinusoid).
+  return sample_rate_Hz / kTwoPi * std::sqrt(12.0 / (snr * N * (N * N - 1.0)));
+}
+
+std::optional<double> RefineDtftPeak(std::span<const double> x, std::span<const double> window,
+                                     double sample_rate_Hz, double f_start_Hz) {
+  const std::size_t n = x.size();
+  const double c = 0.5 * static_cast<double>(n - 1);
+  const double bin_omega = kTwoPi / static_cast<double>(n);
+  const double omega0 = kTwoPi * f_start_Hz / sample_rate_Hz;
+  double omega = omega0;
+  for (int it = 0; it < 30; ++it) {
+    const DtftSums s = Sums(x, window, omega, c, true);
+    // J = |Y|^2, Y' = -j Y1, Y'' = -Y2: J' = 2 Im(conj(Y0) Y1), J'' = 2 (|Y1|^2 - Re(conj(Y0) Y2)).
+    const double d1 = 2.0 * std::imag(std::conj(s.y0) * s.y1);
+    const double d2 = 2.0 * (std::norm(s.y1) - std::real(std::conj(s.y0) * s.y2));
+    double step;
+    if (d2 < 0) {
+      step = -d1 / d2;
+    } else {
+      step = (d1 > 0 ? 1.0 : -1.0) * 0.1 * bin_omega;  // not concave here: climb
+    }
+    step = std::clamp(step, -0.25 * bin_omega, 0.25 * bin_omega);
+    omega += step;
+    if (std::abs(omega - omega0) > bin_omega) return std::nullopt;
+    if (std::abs(step) < 1e-9 * bin_omega) return omega * sample_rate_Hz / kTwoPi;
+  }
+  return std::nullopt;
+}
+
+SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_rate_Hz,
+                                      const SpectralPeakOptions& options) {
+  options.Validate();
+  internal::CheckSampleRate(sample_rate_Hz);
+  options.band.Validate(0.5 * sample_rate_Hz);
+  SpectralPeaksResult result;
+  result.spectrum = ComputeAmplitudeSpectrum(x, sample_rate_Hz, options.spectrum);
+  const AmplitudeSpectrum& sp = result.spectrum;
+  const std::span<const double> amp(sp.amplitude);
+  const std::size_t nb = amp.size();
+  const double df = sp.df_Hz;
+  const double bins_per_sample = static_cast<double>(sp.nfft) / static_cast<double>(sp.samples);
+  const bool velocity = options.spectrum.quantity == SpectrumQuantity::kVelocityFromDisplacement;
+
+  // The band as bin indices (find_peaks never reports the first or last sample of its input).
+  std::size_t k_lo = 0, k_hi = nb - 1;
+  if (options.band.lo_Hz) k_lo = static_cast<std::size_t>(std::ceil(*options.band.lo_Hz / df));
+  if (options.band.hi_Hz) k_hi = std::min(nb - 1, static_cast<std::size_t>(std::floor(*options.band.hi_Hz / df)));
+  if (k_hi < k_lo + 2) {
+    result.message = "band holds fewer than 3 bins (df = " + std::to_string(df) + " Hz): no peak";
+    return result;
+  }
+  const std::span<const double> sub = amp.subspan(k_lo, k_hi - k_lo + 1);
+  std::vector<FoundPeak> found = FindPeaks(sub, options.find);
+
+  // Detrended copy of the record and the analysis window for the DTFT refinements.
+  std::vector<double> xd(x.begin(), x.end());
+  RemoveTrend(xd, options.spectrum.detrend);
+  const std::vector<double> w = MakeWindow(options.spectrum.window, x.size());
+  const std::size_t lobe = static_cast<std::size_t>(std::ceil(
+      sp.window.mainlobe_3dB_bins * bins_per_sample)) + 2 * static_cast<std::size_t>(std::ceil(bins_per_sample)) + 4;
+  const std::size_t half = std::max<std::size_t>(options.noise_half_width_bins, 4 * lobe);
+  const double ln2 = std::log(2.0);
+  const double N = static_cast<double>(sp.samples);
+  // Main-lobe half width of a K-term cosine window: K bins (rectangular 1, Hann 2, flat-top 5).
+  const std::size_t edge = static_cast<std::size_t>(std::ceil(
+      static_cast<double>(WindowTerms(options.spectrum.window)) * bins_per_sample));
+
+  struct Candidate {
+    FoundPeak fp;
+    std::size_t bin;
+    double noise_power;  // mean A_k^2 of the noise around the peak
+  };
+  std::vector<Candidate> cands;
+  for (const FoundPeak& fp : found) {
+    const std::size_t k = fp.index + k_lo;
+    if (k < edge || k + edge >= nb) continue;  // inside the main lobe of 0 Hz or Nyquist
+    std::vector<double> pw;
+    // Broad peaks (resonances wider than the window's lobe) need a wider neighbourhood.
+    const std::size_t excl = std::max(lobe, static_cast<std::size_t>(std::ceil(2.0 * fp.width)));
+    const std::size_t h = std::max(half, 2 * excl);
+    const std::size_t a = k > h ? k - h : 1, b = std::min(nb - 1, k + h);
+    for (std::size_t j = a; j <= b; ++j) {
+      if (j + excl >= k && j <= k + excl) continue;
+      pw.push_back(amp[j] * amp[j]);
+    }
+    const double noise_power = Median(pw) / ln2;
+    if (!(noise_power > 0)) continue;
+    const double ratio_dB = 10.0 * std::log10(amp[k] * amp[k] / noise_power);
+    if (ratio_dB < options.min_peak_to_noise_dB) continue;
+    cands.push_back({fp, k, noise_power});
+  }
+  if (options.reject_leakage && cands.size() > 1) {
+    std::vector<double> pos, a;
+    for (const Candidate& c : cands) {
+      pos.push_back(static_cast<double>(c.bin) + Interpolate(amp, c.bin, options.spectrum.window));
+      a.push_back(amp[c.bin]);
+    }
+    // 0 Hz and Nyquist leak too (e.g. the window-weighted mean left after detrending); their
+    // bins carry half the one-sided scale, hence the factor 2.
+    pos.push_back(0.0);
+    a.push_back(2.0 * amp[0]);
+    pos.push_back(static_cast<double>(nb - 1));
+    a.push_back(2.0 * amp[nb - 1]);
+    const auto mask = internal::LeakageMask(pos, a, options.spectrum.window, bins_per_sample,
+                                            options.leakage_margin_dB);
+    std::vector<Candidate> kept;
+    for (std::size_t i = 0; i < cands.size(); ++i) if (!mask[i]) kept.push_back(cands[i]);
+    cands.swap(kept);
+  }
+  if (cands.size() > options.max_peaks) {
+    std::stable_sort(cands.begin(), cands.end(), [](const Candidate& p, const Candidate& q) {
+      return p.fp.prominence > q.fp.prominence;
+    });
+    cands.resize(options.max_peaks);
+    std::stable_sort(cands.begin(), cands.end(),
+                     [](const Candidate& p, const Candidate& q) { return p.bin < q.bin; });
+  }
+  if (cands.empty()) {
+    result.message = "no peak above the thresholds (peak-to-noise >= " +
+                     std::to_string(options.min_peak_to_noise_dB) + " dB" +
+                     (options.find.prominence.min ? ", prominence >= " + std::to_string(*options.find.prominence.min) : "") +
+                     (options.find.height.min ? ", height >= " + std::to_string(*options.find.height.min) : "") +
+                     ") in " + std::to_string(sp.frequency_Hz[k_lo]) + ".." +
+                     std::to_string(sp.frequency_Hz[k_hi]) + " Hz";
+    return result;
+  }
+
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    const Candidate& cd = cands[i];
+    const std::size_t k = cd.bin;
+    SpectralPeak p;
+    p.bin = k;
+    p.prominence = cd.fp.prominence;
+    const double f_bin = static_cast<double>(k) * df;
+    const double f_interp = f_bin + Interpolate(amp, k, options.spectrum.window) * df;
+    double f = f_bin;
+    FrequencyEstimator used = FrequencyEstimator::kBin;
+    if (options.estimator != FrequencyEstimator::kBin && k > 0 && k + 1 < nb) {
+      f = f_interp;
+      used = FrequencyEstimator::kInterpolated;
+    }
+    // -3 dB width from the bins (relative to the peak bin); refined below once the amplitude is.
+    const double window_width_bins = sp.window.mainlobe_3dB_bins * bins_per_sample;
+    const bool tone_like = Width3dB(amp, k, amp[k]) <= 1.5 * window_width_bins;
+    // The tone estimators model one sinusoid: broad peaks (resonances, wider than 1.5 times the
+    // window's own -3 dB width) keep the interpolated maximum.
+    if (tone_like && (options.estimator == FrequencyEstimator::kMaximumLikelihood ||
+                      options.estimator == FrequencyEstimator::kWindowedDtft)) {
+      bool isolated = true;
+      for (std::size_t j = 0; j < cands.size(); ++j) {
+        if (j != i && std::abs(static_cast<double>(cands[j].bin) - static_cast<double>(k)) <=
+                          options.isolation_bins * bins_per_sample) isolated = false;
+      }
+      std::optional<double> refined;
+      if (options.estimator == FrequencyEstimator::kMaximumLikelihood && isolated) {
+        refined = RefineDtftPeak(xd, {}, sample_rate_Hz, f_interp);
+        if (refined) {
+          used = FrequencyEstimator::kMaximumLikelihood;
+          if (auto ml = RefineRealSinusoidMl(xd, kTwoPi * *refined / sample_rate_Hz)) {
+            refined = *ml * sample_rate_Hz / kTwoPi;
+          }
+        }
+      }
+      if (!refined) {
+        refined = RefineDtftPeak(xd, w, sample_rate_Hz, f_interp);
+        if (refined) used = FrequencyEstimator::kWindowedDtft;
+      }
+      if (refined) f = *refined;
+    }
+    p.frequency_Hz = f;
+    p.estimator = used;
+    // Amplitude from the windowed DTFT at f (no scalloping loss).
+    const DtftSums s = Sums(xd, w, kTwoPi * f / sample_rate_Hz, 0.0, false);
+    p.amplitude = 2.0 * std::abs(s.y0) / sp.window.sum;
+    if (k == 0) p.amplitude *= 0.5;
+    if (velocity) p.amplitude *= kTwoPi * f;
+    // Noise: mean A_k^2 = 4 sigma^2 ENBW_bins / N (one-sided amplitude scaling) -> sigma^2.
+    const double sigma2 = cd.noise_power * N / (4.0 * sp.window.enbw_bins);
+    p.noise_amplitude = std::sqrt(cd.noise_power);
+    const double snr = p.amplitude * p.amplitude / (2.0 * sigma2);
+    p.snr_dB = 10.0 * std::log10(snr);
+    double eta = 1.0;
+    if (used == FrequencyEstimator::kWindowedDtft || used == FrequencyEstimator::kInterpolated) {
+      eta = sp.window.frequency_variance_factor;
+    }
+    double sigma_f = std::sqrt(eta) * FrequencyCrbSigma_Hz(snr, sp.samples, sample_rate_Hz);
+    if (used == FrequencyEstimator::kBin) sigma_f = std::hypot(sigma_f, df / std::sqrt(12.0));
+    p.frequency_sigma_Hz = sigma_f;
+    // -3 dB width on the amplitude spectrum around the peak, relative to the larger of the
+    // peak bin and the refined amplitude.
+    const double width_bins = Width3dB(amp, k, std::max(amp[k], p.amplitude));
+    p.width_Hz = width_bins * df;
+    if (!tone_like) {
+      // A broad peak's centre from ~width_bins bins each at the peak-to-noise ratio rho: the
+      // standard error of a centroid, (width / 2) / sqrt(rho * width_bins). An estimate, not
+      // a bound.
+      const double rho = amp[k] * amp[k] / cd.noise_power;
+      p.frequency_sigma_Hz = 0.5 * p.width_Hz / std::sqrt(rho * std::max(1.0, width_bins));
+    }
+    p.q_factor = p.width_Hz > 0 ? p.frequency_Hz / p.width_Hz : 0.0;
+    const double window_width_Hz = sp.window.mainlobe_3dB_bins * sample_rate_Hz / N;
+    p.resolution_limited = p.width_Hz < 1.2 * window_width_Hz;
+    result.peaks.push_back(p);
+  }
+  return result;
+}
+
+}  // namespace roughvib::signal

@@ -1,0 +1,102 @@
+#include "signal/spectrum.h"
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "model/errors.h"
+#include "signal/fft_plan.h"
+#include "signal/internal/checks.h"
+
+namespace roughvib::signal {
+
+void RemoveTrend(std::span<double> x, Detrend detrend) {
+  const std::size_t n = x.size();
+  if (detrend == Detrend::kNone || n == 0) return;
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(n);
+  if (detrend == Detrend::kConstant || n < 2) {
+    for (double& v : x) v -= mean;
+    return;
+  }
+  // Least squares line through (k, x_k): slope = sum (k - kbar)(x_k - xbar) / sum (k - kbar)^2.
+  const double kbar = 0.5 * static_cast<double>(n - 1);
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dk = static_cast<double>(k) - kbar;
+    sxy += dk * (x[k] - mean);
+    sxx += dk * dk;
+  }
+  const double slope = sxy / sxx;
+  for (std::size_t k = 0; k < n; ++k) x[k] -= mean + slope * (static_cast<double>(k) - kbar);
+}
+
+std::string DetrendName(Detrend d) {
+  switch (d) {
+    case Detrend::kNone: return "none";
+    case Detrend::kConstant: return "constant";
+    case Detrend::kLinear: return "linear";
+  }
+  return "none";
+}
+
+Detrend ParseDetrend(const std::string& name) {
+  if (name == "none") return Detrend::kNone;
+  if (name == "constant" || name == "mean") return Detrend::kConstant;
+  if (name == "linear") return Detrend::kLinear;
+  throw Error("detrend = \"" + name + "\" is not known; expected none, constant or linear");
+}
+
+void AmplitudeSpectrumOptions::Validate() const {
+  if (threads < 0) throw ParameterError("threads", threads, "", ">= 0 (0 = all cores)");
+}
+
+AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sample_rate_Hz,
+                                           const AmplitudeSpectrumOptions& options) {
+  options.Validate();
+  internal::CheckSampleRate(sample_rate_Hz);
+  internal::CheckRecord(x, 4, "record");
+  const std::size_t n = x.size();
+  const std::size_t nfft = options.nfft == 0 ? n : options.nfft;
+  if (nfft < n) {
+    throw Error("nfft = " + std::to_string(nfft) + " is shorter than the record (" +
+                std::to_string(n) + " samples); expected nfft = 0 or nfft >= record length");
+  }
+  const std::vector<double> w = MakeWindow(options.window, n);
+  AmplitudeSpectrum r;
+  r.window = ComputeWindowProperties(options.window, w);
+  r.sample_rate_Hz = sample_rate_Hz;
+  r.samples = n;
+  r.nfft = nfft;
+  r.df_Hz = sample_rate_Hz / static_cast<double>(nfft);
+  r.enbw_Hz = r.window.enbw_bins * sample_rate_Hz / static_cast<double>(n);
+  r.quantity = options.quantity;
+
+  const int threads = n >= options.threaded_min_samples ? ResolveThreads(options.threads) : 1;
+  auto plan = FftPlanCache::Instance().Get(nfft, FftPlacement::kInPlace, threads);
+  const std::size_t nbins = nfft / 2 + 1;
+  AlignedBuffer<double> buf(2 * nbins);
+  for (std::size_t k = 0; k < n; ++k) buf[k] = x[k];
+  RemoveTrend(std::span<double>(buf.data(), n), options.detrend);
+  for (std::size_t k = 0; k < n; ++k) buf[k] *= w[k];
+  for (std::size_t k = n; k < 2 * nbins; ++k) buf[k] = 0.0;
+  plan->ExecuteInPlace(buf.data());
+  const auto* X = reinterpret_cast<const std::complex<double>*>(buf.data());
+
+  r.amplitude.resize(nbins);
+  r.frequency_Hz.resize(nbins);
+  const double scale = 2.0 / r.window.sum;
+  const double two_pi = 2.0 * std::numbers::pi;
+  for (std::size_t k = 0; k < nbins; ++k) {
+    const bool single = k == 0 || (nfft % 2 == 0 && k == nfft / 2);
+    double a = std::abs(X[k]) * (single ? 0.5 * scale : scale);
+    const double f = static_cast<double>(k) * r.df_Hz;
+    if (options.quantity == SpectrumQuantity::kVelocityFromDisplacement) a *= two_pi * f;
+    r.amplitude[k] = a;
+    r.frequency_Hz[k] = f;
+  }
+  return r;
+}
+
+}  // namespace roughvib::signal

@@ -1,0 +1,126 @@
+#include "signal/window.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <numbers>
+#include <span>
+
+#include "model/errors.h"
+
+namespace roughvib::signal {
+namespace {
+
+std::vector<double> Coefficients(WindowType type) {
+  switch (type) {
+    case WindowType::kRectangular: return {1.0};
+    case WindowType::kHann: return {0.5, 0.5};
+    case WindowType::kHamming: return {0.54, 0.46};
+    case WindowType::kBlackmanHarris: return {0.35875, 0.48829, 0.14128, 0.01168};
+    case WindowType::kFlatTop:
+      return {0.21557895, 0.41663158, 0.277263158, 0.083578947, 0.006947368};
+  }
+  return {1.0};
+}
+
+// |W(delta)| for a frequency offset delta in bins, by direct summation.
+double WindowResponse(std::span<const double> w, double delta_bins) {
+  const double n = static_cast<double>(w.size());
+  double re = 0.0, im = 0.0;
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const double ph = 2.0 * std::numbers::pi * delta_bins * static_cast<double>(k) / n;
+    re += w[k] * std::cos(ph);
+    im -= w[k] * std::sin(ph);
+  }
+  return std::hypot(re, im);
+}
+
+}  // namespace
+
+WindowType ParseWindow(std::string_view name) {
+  std::string s(name);
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (s == "rectangular" || s == "boxcar" || s == "rect" || s == "none") return WindowType::kRectangular;
+  if (s == "hann" || s == "hanning") return WindowType::kHann;
+  if (s == "hamming") return WindowType::kHamming;
+  if (s == "blackmanharris" || s == "blackman-harris") return WindowType::kBlackmanHarris;
+  if (s == "flattop" || s == "flat-top") return WindowType::kFlatTop;
+  throw Error("window = \"" + std::string(name) +
+              "\" is not a known window; expected one of rectangular, hann, hamming, "
+              "blackmanharris, flattop");
+}
+
+std::string WindowName(WindowType type) {
+  switch (type) {
+    case WindowType::kRectangular: return "rectangular";
+    case WindowType::kHann: return "hann";
+    case WindowType::kHamming: return "hamming";
+    case WindowType::kBlackmanHarris: return "blackmanharris";
+    case WindowType::kFlatTop: return "flattop";
+  }
+  return "unknown";
+}
+
+std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry symmetry) {
+  if (n == 0) throw Error("window length = 0 samples; expected at least 1");
+  const std::vector<double> a = Coefficients(type);
+  std::vector<double> w(n);
+  if (n == 1) {
+    w[0] = 1.0;
+    return w;
+  }
+  // Periodic: denominator N (the N+1-point symmetric window, truncated); symmetric: N - 1.
+  const double denom = symmetry == WindowSymmetry::kPeriodic ? static_cast<double>(n)
+                                                              : static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double fac = 2.0 * std::numbers::pi * static_cast<double>(i) / denom;
+    double v = 0.0;
+    double sign = 1.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      v += sign * a[k] * std::cos(static_cast<double>(k) * fac);
+      sign = -sign;
+    }
+    w[i] = v;
+  }
+  return w;
+}
+
+WindowProperties ComputeWindowProperties(WindowType type, std::size_t n) {
+  return ComputeWindowProperties(type, MakeWindow(type, n));
+}
+
+WindowProperties ComputeWindowProperties(WindowType type, const std::vector<double>& w) {
+  WindowProperties p;
+  p.type = type;
+  p.length = w.size();
+  const double n = static_cast<double>(w.size());
+  double s1 = 0, s2 = 0, swt2 = 0, sw2t2 = 0, st2 = 0;
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const double t = static_cast<double>(k) - (type == WindowType::kRectangular ? (n - 1) / 2 : n / 2);
+    s1 += w[k];
+    s2 += w[k] * w[k];
+    swt2 += w[k] * t * t;
+    sw2t2 += w[k] * w[k] * t * t;
+    st2 += t * t;
+  }
+  p.sum = s1;
+  p.sum_squares = s2;
+  p.coherent_gain = s1 / n;
+  p.enbw_bins = n * s2 / (s1 * s1);
+  p.frequency_variance_factor = (swt2 > 0 && st2 > 0) ? sw2t2 * st2 / (swt2 * swt2) : 1.0;
+  // -3 dB half width by bisection on |W(delta)| / |W(0)| = 1/sqrt(2) within the main lobe; in
+  // bins it hardly depends on N, so long windows use a 1024-point copy (cost O(1024) per step).
+  const std::vector<double> short_w =
+      w.size() > 1024 ? MakeWindow(type, 1024) : std::vector<double>(w.begin(), w.end());
+  const std::span<const double> ws(short_w);
+  const double w0 = WindowResponse(ws, 0.0);
+  double lo = 0.0, hi = 3.0;
+  for (int it = 0; it < 50; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (WindowResponse(ws, mid) > w0 / std::sqrt(2.0)) lo = mid; else hi = mid;
+  }
+  p.mainlobe_3dB_bins = lo + hi;  // full width = 2 * half width
+  return p;
+}
+
+}  // namespace roughvib::signal

@@ -1,0 +1,11 @@
+roughvib_gtest(signal_tests
+  window_test.cpp
+  spectrum_test.cpp
+  welch_test.cpp
+  spectrogram_test.cpp
+  average_test.cpp
+  peaks_test.cpp
+  spectral_peaks_test.cpp
+  orders_test.cpp
+)
+target_link_libraries(signal_tests PRIVATE roughvib_signal)
