@@ -7,6 +7,7 @@
 #include "model/errors.h"
 #include "signal/fft_plan.h"
 #include "signal/internal/checks.h"
+#include "signal/internal/parallel.h"
 
 namespace roughvib::signal {
 
@@ -63,9 +64,8 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
     throw Error("nfft = " + std::to_string(nfft) + " is shorter than the record (" +
                 std::to_string(n) + " samples); expected nfft = 0 or nfft >= record length");
   }
-  const std::vector<double> w = MakeWindow(options.window, n);
   AmplitudeSpectrum r;
-  r.window = ComputeWindowProperties(options.window, w);
+  r.window = ComputeWindowProperties(options.window, n);
   r.sample_rate_Hz = sample_rate_Hz;
   r.samples = n;
   r.nfft = nfft;
@@ -77,10 +77,42 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   auto plan = FftPlanCache::Instance().Get(nfft, FftPlacement::kInPlace, threads);
   const std::size_t nbins = nfft / 2 + 1;
   AlignedBuffer<double> buf(2 * nbins);
-  for (std::size_t k = 0; k < n; ++k) buf[k] = x[k];
-  RemoveTrend(std::span<double>(buf.data(), n), options.detrend);
-  for (std::size_t k = 0; k < n; ++k) buf[k] *= w[k];
-  for (std::size_t k = n; k < 2 * nbins; ++k) buf[k] = 0.0;
+
+  // Trend: mean (and least-squares slope about the centre) from per-block partial sums.
+  double mean = 0.0, slope = 0.0;
+  const double kbar = 0.5 * static_cast<double>(n - 1);
+  if (options.detrend != Detrend::kNone) {
+    std::vector<double> s0(threads, 0.0), s1(threads, 0.0);
+    internal::ParallelBlocks(n, threads, [&](std::size_t b, std::size_t e, int t) {
+      double a0 = 0.0, a1 = 0.0;
+      for (std::size_t k = b; k < e; ++k) {
+        a0 += x[k];
+        a1 += (static_cast<double>(k) - kbar) * x[k];
+      }
+      s0[t] = a0;
+      s1[t] = a1;
+    });
+    for (int t = 0; t < threads; ++t) mean += s0[t];
+    mean /= static_cast<double>(n);
+    if (options.detrend == Detrend::kLinear) {
+      double sxy = 0.0;
+      for (int t = 0; t < threads; ++t) sxy += s1[t];
+      const double N = static_cast<double>(n);
+      slope = sxy / (N * (N * N - 1.0) / 12.0);  // sum (k - kbar)^2 = N (N^2 - 1) / 12
+    }
+  }
+  // One fused pass: detrend, window (computed on the fly: no N-sample window array), zero pad.
+  const WindowType wt = options.window;
+  internal::ParallelBlocks(2 * nbins, threads, [&](std::size_t b, std::size_t e, int) {
+    for (std::size_t k = b; k < e; ++k) {
+      if (k < n) {
+        const double v = x[k] - mean - slope * (static_cast<double>(k) - kbar);
+        buf[k] = wt == WindowType::kRectangular ? v : v * WindowSample(wt, k, n);
+      } else {
+        buf[k] = 0.0;
+      }
+    }
+  });
   plan->ExecuteInPlace(buf.data());
   const auto* X = reinterpret_cast<const std::complex<double>*>(buf.data());
 
@@ -88,14 +120,17 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   r.frequency_Hz.resize(nbins);
   const double scale = 2.0 / r.window.sum;
   const double two_pi = 2.0 * std::numbers::pi;
-  for (std::size_t k = 0; k < nbins; ++k) {
-    const bool single = k == 0 || (nfft % 2 == 0 && k == nfft / 2);
-    double a = std::abs(X[k]) * (single ? 0.5 * scale : scale);
-    const double f = static_cast<double>(k) * r.df_Hz;
-    if (options.quantity == SpectrumQuantity::kVelocityFromDisplacement) a *= two_pi * f;
-    r.amplitude[k] = a;
-    r.frequency_Hz[k] = f;
-  }
+  const bool velocity = options.quantity == SpectrumQuantity::kVelocityFromDisplacement;
+  internal::ParallelBlocks(nbins, threads, [&](std::size_t b, std::size_t e, int) {
+    for (std::size_t k = b; k < e; ++k) {
+      const bool single = k == 0 || (nfft % 2 == 0 && k == nfft / 2);
+      double a = std::abs(X[k]) * (single ? 0.5 * scale : scale);
+      const double f = static_cast<double>(k) * r.df_Hz;
+      if (velocity) a *= two_pi * f;
+      r.amplitude[k] = a;
+      r.frequency_Hz[k] = f;
+    }
+  });
   return r;
 }
 

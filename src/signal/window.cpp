@@ -74,9 +74,8 @@ std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry sy
                                                               : static_cast<double>(n - 1);
   for (std::size_t i = 0; i < n; ++i) {
     const double fac = 2.0 * std::numbers::pi * static_cast<double>(i) / denom;
-    double v = 0.0;
-    double sign = 1.0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
+    double v = a[0], sign = -1.0;  // as WindowSample: cos(0 * fac) = 1 exactly
+    for (std::size_t k = 1; k < a.size(); ++k) {
       v += sign * a[k] * std::cos(static_cast<double>(k) * fac);
       sign = -sign;
     }
@@ -86,7 +85,36 @@ std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry sy
 }
 
 WindowProperties ComputeWindowProperties(WindowType type, std::size_t n) {
-  return ComputeWindowProperties(type, MakeWindow(type, n));
+  if (n <= 65536) return ComputeWindowProperties(type, MakeWindow(type, n));
+  WindowProperties p = ComputeWindowProperties(type, MakeWindow(type, 65536));
+  const std::vector<double> a = Coefficients(type);
+  const double N = static_cast<double>(n);
+  double q = a[0] * a[0];
+  for (std::size_t k = 1; k < a.size(); ++k) q += 0.5 * a[k] * a[k];
+  p.length = n;
+  p.sum = N * a[0];
+  p.sum_squares = N * q;
+  p.coherent_gain = a[0];
+  p.enbw_bins = q / (a[0] * a[0]);
+  return p;
+}
+
+double WindowSample(WindowType type, std::size_t i, std::size_t n) {
+  if (n == 1) return 1.0;
+  static const std::vector<double> coeff[] = {Coefficients(WindowType::kRectangular),
+                                              Coefficients(WindowType::kHann),
+                                              Coefficients(WindowType::kHamming),
+                                              Coefficients(WindowType::kBlackmanHarris),
+                                              Coefficients(WindowType::kFlatTop)};
+  const std::vector<double>& a = coeff[static_cast<int>(type)];
+  // The same expression, evaluated in the same order, as MakeWindow: identical samples.
+  const double fac = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+  double v = a[0], sign = -1.0;  // cos(0 * fac) = 1 exactly
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    v += sign * a[k] * std::cos(static_cast<double>(k) * fac);
+    sign = -sign;
+  }
+  return v;
 }
 
 WindowProperties ComputeWindowProperties(WindowType type, const std::vector<double>& w) {
