@@ -4,6 +4,10 @@ add_library(roughvib_cli
   predict.cpp
   reproduce.cpp
   schema.cpp
+  info.cpp
+  import.cpp
+  validate.cpp
+  export.cpp
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -20,6 +20,10 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupPredict(app, io);
   SetupReproduce(app, io);
   SetupSchema(app, io);
+  SetupInfo(app, io);
+  SetupImport(app, io);
+  SetupValidate(app, io);
+  SetupExport(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -15,5 +15,9 @@ struct Streams {
 void SetupPredict(CLI::App& app, const Streams& io);
 void SetupReproduce(CLI::App& app, const Streams& io);
 void SetupSchema(CLI::App& app, const Streams& io);
+void SetupInfo(CLI::App& app, const Streams& io);
+void SetupImport(CLI::App& app, const Streams& io);
+void SetupValidate(CLI::App& app, const Streams& io);
+void SetupExport(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli

@@ -1,6 +1,29 @@
+# FindHDF5 probes the C compiler wrapper, so C must be enabled for it.
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+# The record layout description is compiled in, so `roughvib validate` needs no data files.
+set(RECORD_LAYOUT ${PROJECT_SOURCE_DIR}/data_schema/record.layout.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RECORD_LAYOUT})
+file(READ ${RECORD_LAYOUT} RECORD_LAYOUT_JSON)
+configure_file(record_layout.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/io/record_layout.h @ONLY)
+
 add_library(roughvib_io
   atomic_file.cpp
   record.cpp
+  format.cpp
+  metadata.cpp
+  units.cpp
+  hdf5_record.cpp
+  import.cpp
+  internal/text.cpp
+  internal/timebase.cpp
+  formats/registry.cpp
+  formats/csv.cpp
+  formats/lvm.cpp
+  formats/uff58.cpp
 )
-target_include_directories(roughvib_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(roughvib_io PUBLIC roughvib_model nlohmann_json::nlohmann_json)
+target_include_directories(roughvib_io PUBLIC ${PROJECT_SOURCE_DIR}/src
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(roughvib_io PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(roughvib_io PUBLIC roughvib_model nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES})

@@ -26,6 +26,8 @@ struct ImportOptions {
   std::string calibration_unit;            // SI unit after calibration, e.g. "m"
   // Force a format instead of detecting it ("csv", "tdms", ...); empty = detect.
   std::string format;
+  // CSV without a time column and without a `# rate_Hz:` / `# dt_s:` line: the sample rate [Hz].
+  std::optional<double> rate_Hz;
 };
 
 struct FormatReader {
@@ -37,6 +39,10 @@ struct FormatReader {
   // Reads the whole file. Throws roughvib::Error naming the file, byte offset or line, field
   // and value on any malformed input; never returns a half-read record silently.
   Record (*read)(const std::string& path, const ImportOptions& options);
+  // Optional in-memory entry point (text readers; used by the fuzz targets): parses `data` as
+  // the content of a file named `source`. nullptr when the reader only works on files.
+  Record (*parse)(std::string_view data, const std::string& source,
+                  const ImportOptions& options) = nullptr;
 };
 
 // Every reader, in the order they are tried.
@@ -50,9 +56,12 @@ Record ReadRecord(const std::string& path, const ImportOptions& options = {});
 // Name of the detected format, or throws roughvib::Error listing the supported formats.
 std::string DetectFormat(const std::string& path);
 
-// Checks shared by all importers: every channel has dt_s > 0 and finite samples (NaN/Inf is an
-// error naming channel and sample index), and gauge clipping (>= 8 consecutive samples at
-// +-range) becomes a warning naming channel, sample index and value.
+// Checks shared by all importers: at least one channel, every channel has samples, finite
+// t0_s, dt_s > 0 and finite samples (NaN/Inf is an error naming file, channel and sample index),
+// and gauge clipping (>= kClipRun consecutive samples of a length channel at or beyond
+// +-gauge.range_m) becomes a warning in record.warnings naming file, channel, sample index and
+// value.
 void CheckRecord(Record& record);
+inline constexpr std::size_t kClipRun = 8;
 
 }  // namespace roughvib::io

@@ -1,0 +1,75 @@
+// `roughvib info FILE`: format, channels (length, rate, unit, start) and metadata of any file
+// roughvib reads; `--json` gives {"format", "channels": [...], "metadata": {...}}.
+#include <memory>
+#include <ostream>
+
+#include "cli/commands.h"
+#include "cli/output.h"
+#include "io/io.h"
+#include "io/metadata.h"
+
+namespace roughvib::cli {
+
+namespace {
+
+struct InfoOptions {
+  std::string file;
+  bool json = false;
+  io::ImportOptions read;
+  double rate_Hz = 0;
+};
+
+nlohmann::json ChannelsJson(const io::Record& r) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& c : r.channels)
+    a.push_back({{"name", c.name}, {"samples", c.samples.size()}, {"rate_Hz", c.rate_Hz()}, {"unit", c.unit},
+                 {"original_unit", c.original_unit}, {"t0_s", c.t0_s}, {"dt_s", c.dt_s}});
+  return a;
+}
+
+void RunInfo(const InfoOptions& o, const Streams& io) {
+  io::ImportOptions read = o.read;
+  if (o.rate_Hz > 0) read.rate_Hz = o.rate_Hz;
+  const io::Record r = io::ReadRecord(o.file, read);
+  if (o.json) {
+    *io.out << nlohmann::json{{"format", r.source_format}, {"channels", ChannelsJson(r)},
+                              {"metadata", io::MetadataJson(r)}}.dump(2)
+            << "\n";
+    return;
+  }
+  *io.out << o.file << ": " << r.source_format << ", " << r.channels.size() << " channel(s)\n\n";
+  Table t({"channel", "samples", "rate [Hz]", "unit", "file unit", "t0 [s]", "duration [s]"},
+          {Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft,
+           Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight});
+  for (const auto& c : r.channels)
+    t.AddRow({c.name, std::to_string(c.samples.size()), Num(c.rate_Hz(), 8), c.unit, c.original_unit,
+              Num(c.t0_s), Num(c.dt_s * static_cast<double>(c.samples.size()))});
+  t.Print(*io.out);
+  nlohmann::json m = io::MetadataJson(r);
+  *io.out << "\nmetadata:\n";
+  for (const char* group : {"operating_point", "slider", "gauge"})
+    for (const auto& [k, v] : m[group].items()) *io.out << "  " << group << "." << k << " = " << v.dump() << "\n";
+  if (m.contains("surface")) *io.out << "  surface = " << m["surface"].dump() << "\n";
+  for (const auto& [k, v] : r.attributes.items()) {
+    std::string s = v.dump();
+    if (s.size() > 100) s = s.substr(0, 97) + "...";
+    *io.out << "  " << k << " = " << s << "\n";
+  }
+  for (const auto& w : r.warnings) *io.out << "warning: " << w << "\n";
+}
+
+}  // namespace
+
+void SetupInfo(CLI::App& app, const Streams& io) {
+  auto opt = std::make_shared<InfoOptions>();
+  CLI::App* sub = app.add_subcommand("info", "List the channels, lengths, rates, units and metadata of a file");
+  sub->add_option("file", opt->file, "Any file roughvib reads (csv, lvm, uff58, h5, ...)")->required()->check(CLI::ExistingFile);
+  sub->add_flag("--json", opt->json, "JSON output: {format, channels, metadata}");
+  sub->add_flag("--decimal-comma", opt->read.decimal_comma, "Text files use ',' as the decimal mark");
+  sub->add_flag("--resample", opt->read.resample, "Interpolate a non-uniform time column onto a uniform grid");
+  sub->add_option("--format", opt->read.format, "Force a format instead of detecting it");
+  sub->add_option("--rate-Hz", opt->rate_Hz, "Sample rate of a CSV without a time column [Hz]")->check(CLI::PositiveNumber);
+  sub->callback([opt, io] { RunInfo(*opt, io); });
+}
+
+}  // namespace roughvib::cli

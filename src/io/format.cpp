@@ -1,0 +1,143 @@
+#include "io/format.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "io/internal/checks.h"
+#include "io/internal/text.h"
+#include "model/errors.h"
+
+namespace roughvib::io {
+
+namespace {
+
+std::string Extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+std::string Supported() {
+  std::string s;
+  for (const auto& f : Formats()) s += (s.empty() ? "" : ", ") + f.name;
+  return s;
+}
+
+}  // namespace
+
+std::string DetectFormat(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(path + ": cannot open for reading");
+  std::vector<std::uint8_t> head(4096);
+  f.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.gcount()));
+  if (head.empty()) throw Error(path + ": empty file (0 bytes); nothing to import");
+  const std::string ext = Extension(path);
+  const FormatReader* best = nullptr;
+  int best_score = 0;
+  bool best_ext = false;
+  for (const auto& r : Formats()) {
+    const int score = r.sniff(head, ext);
+    const bool ext_match = std::find(r.extensions.begin(), r.extensions.end(), ext) != r.extensions.end();
+    if (score > best_score || (score == best_score && score > 0 && ext_match && !best_ext)) {
+      best = &r;
+      best_score = score;
+      best_ext = ext_match;
+    }
+  }
+  if (!best)
+    throw Error(path + ": unsupported or unrecognised file format (content matches none of: " +
+                Supported() + ")");
+  return best->name;
+}
+
+Record ReadRecord(const std::string& path, const ImportOptions& options) {
+  const std::string name = options.format.empty() ? DetectFormat(path) : options.format;
+  const auto& all = Formats();
+  const auto it = std::find_if(all.begin(), all.end(), [&](const FormatReader& r) { return r.name == name; });
+  if (it == all.end())
+    throw Error(path + ": format \"" + name + "\" is not supported (supported: " + Supported() + ")");
+  Record record = it->read(path, options);
+  if (record.source_file.empty()) record.source_file = path;
+  if (record.source_format.empty()) record.source_format = it->name;
+  CheckRecord(record);
+  return record;
+}
+
+void CheckRecord(Record& record) {
+  const std::string& file = record.source_file;
+  if (record.channels.empty()) throw Error(file + ": no channels with data");
+  for (const Channel& c : record.channels) {
+    const std::string where = file + ": channel \"" + c.name + "\"";
+    if (c.samples.empty()) throw Error(where + ": no samples");
+    if (!(c.dt_s > 0) || !std::isfinite(c.dt_s))
+      throw Error(where + ": sample interval dt_s = " + internal::Exact(c.dt_s) +
+                  " s; expected a finite value > 0");
+    if (!std::isfinite(c.t0_s))
+      throw Error(where + ": start time t0_s = " + internal::Exact(c.t0_s) + " is not finite");
+    for (std::size_t k = 0; k < c.samples.size(); ++k)
+      if (!std::isfinite(c.samples[k]))
+        throw Error(where + ": sample " + std::to_string(k) + " is " +
+                    (std::isnan(c.samples[k]) ? "NaN" : c.samples[k] > 0 ? "+Inf" : "-Inf") +
+                    " (t = " + internal::Exact(c.t0_s + static_cast<double>(k) * c.dt_s) +
+                    " s); expected finite samples");
+  }
+  if (record.gauge.range_m && *record.gauge.range_m > 0) {
+    for (const Channel& c : record.channels) {
+      if (c.unit != "m") continue;
+      internal::ClipScanner scan(file, c.name, *record.gauge.range_m, kClipRun);
+      scan.Feed(c.samples.data(), c.samples.size());
+      for (auto& w : scan.Finish()) record.warnings.push_back(std::move(w));
+    }
+  }
+}
+
+namespace internal {
+
+ClipScanner::ClipScanner(std::string file, std::string channel, double range_m, std::size_t min_run)
+    : file_(std::move(file)), channel_(std::move(channel)), limit_(range_m * (1 - 1e-9)),
+      range_(range_m), min_run_(min_run) {}
+
+void ClipScanner::Feed(const double* x, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i, ++index_) {
+    const double v = x[i];
+    const bool pinned = std::fabs(v) >= limit_;
+    if (pinned && run_ > 0 && (v > 0) == (run_value_ > 0)) {
+      ++run_;
+      continue;
+    }
+    Close();
+    if (pinned) {
+      run_ = 1;
+      run_start_ = index_;
+      run_value_ = v;
+    }
+  }
+}
+
+void ClipScanner::Close() {
+  if (run_ >= min_run_) {
+    ++runs_;
+    if (warnings_.size() < 10)
+      warnings_.push_back(file_ + ": channel \"" + channel_ + "\": gauge clipping: " +
+                          std::to_string(run_) + " samples from sample " +
+                          std::to_string(run_start_) + " pinned at value " + Exact(run_value_) +
+                          " m (gauge range +-" + Exact(range_) + " m)");
+  }
+  run_ = 0;
+}
+
+std::vector<std::string> ClipScanner::Finish() {
+  Close();
+  if (runs_ > warnings_.size())
+    warnings_.push_back(file_ + ": channel \"" + channel_ + "\": gauge clipping: " +
+                        std::to_string(runs_ - warnings_.size()) + " more clipped runs");
+  return std::move(warnings_);
+}
+
+}  // namespace internal
+
+}  // namespace roughvib::io

@@ -1,0 +1,619 @@
+#include "io/hdf5_record.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <optional>
+
+#include "io/atomic_file.h"
+#include "io/format.h"
+#include "io/formats/readers.h"
+#include "io/internal/text.h"
+#include "io/record_layout.h"  // generated: kRecordLayoutJson
+#include "model/errors.h"
+#include "model/provenance.h"
+
+namespace roughvib::io {
+
+namespace {
+
+using internal::Exact;
+
+// RAII for HDF5 identifiers.
+class Id {
+ public:
+  Id() = default;
+  Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Id(Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Id& operator=(Id&& o) noexcept {
+    if (this != &o) {
+      Reset();
+      id_ = o.id_;
+      close_ = o.close_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
+  ~Id() { Reset(); }
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  operator hid_t() const { return id_; }
+
+ private:
+  void Reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+void Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+[[noreturn]] void Fail(const std::string& file, const std::string& what) {
+  throw Error(file + ": " + what);
+}
+
+Id Check(hid_t id, herr_t (*close)(hid_t), const std::string& file, const std::string& what) {
+  if (id < 0) Fail(file, what);
+  return Id(id, close);
+}
+
+void CheckErr(herr_t e, const std::string& file, const std::string& what) {
+  if (e < 0) Fail(file, what);
+}
+
+Id StrType() {
+  Id t(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+void AttrStr(hid_t obj, const char* name, const std::string& value, const std::string& file) {
+  Id type = StrType();
+  Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  Id a = Check(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, file,
+               std::string("cannot create attribute ") + name);
+  const char* p = value.c_str();
+  CheckErr(H5Awrite(a, type, &p), file, std::string("cannot write attribute ") + name);
+}
+
+void AttrDouble(hid_t obj, const char* name, double v, const std::string& file) {
+  Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  Id a = Check(H5Acreate2(obj, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, file,
+               std::string("cannot create attribute ") + name);
+  CheckErr(H5Awrite(a, H5T_NATIVE_DOUBLE, &v), file, std::string("cannot write attribute ") + name);
+}
+
+void ScalarDouble(hid_t group, const char* name, double v, const char* units, const std::string& file) {
+  Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  Id d = Check(H5Dcreate2(group, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+               H5Dclose, file, std::string("cannot create dataset ") + name);
+  CheckErr(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v), file,
+           std::string("cannot write dataset ") + name);
+  AttrStr(d, "units", units, file);
+}
+
+void ScalarString(hid_t group, const char* name, const std::string& v, const std::string& file) {
+  Id type = StrType();
+  Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  Id d = Check(H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+               file, std::string("cannot create dataset ") + name);
+  const char* p = v.c_str();
+  CheckErr(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), file, std::string("cannot write ") + name);
+}
+
+Id Group(hid_t parent, const char* name, const std::string& file) {
+  return Check(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, file,
+               std::string("cannot create group ") + name);
+}
+
+// Reads a string from an attribute or dataset of any string type (variable or fixed length).
+std::optional<std::string> ReadString(hid_t obj, bool is_attr) {
+  Id type(is_attr ? H5Aget_type(obj) : H5Dget_type(obj), H5Tclose);
+  if (!type.valid() || H5Tget_class(type) != H5T_STRING) return std::nullopt;
+  if (H5Tis_variable_str(type) > 0) {
+    Id mem = StrType();
+    char* p = nullptr;
+    const herr_t e = is_attr ? H5Aread(obj, mem, &p) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
+    if (e < 0) return std::nullopt;
+    std::string s = p ? p : "";
+    if (p) H5free_memory(p);
+    return s;
+  }
+  const std::size_t n = H5Tget_size(type);
+  std::string s(n, '\0');
+  Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mem, n);
+  const herr_t e = is_attr ? H5Aread(obj, mem, s.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
+  if (e < 0) return std::nullopt;
+  s.resize(std::strlen(s.c_str()));
+  return s;
+}
+
+std::optional<std::string> AttrString(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return std::nullopt;
+  Id a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  if (!a.valid()) return std::nullopt;
+  return ReadString(a, true);
+}
+
+std::optional<double> AttrNumber(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return std::nullopt;
+  Id a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  Id type(H5Aget_type(a), H5Tclose);
+  const H5T_class_t c = H5Tget_class(type);
+  if (c != H5T_FLOAT && c != H5T_INTEGER) return std::nullopt;
+  Id space(H5Aget_space(a), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space) != 1) return std::nullopt;
+  double v = 0;
+  if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0) return std::nullopt;
+  return v;
+}
+
+bool Exists(hid_t loc, const std::string& path) {
+  // Checks each component: H5Lexists fails on a path whose parent is missing.
+  std::size_t pos = 0;
+  while (true) {
+    pos = path.find('/', pos + 1);
+    const std::string prefix = path.substr(0, pos);
+    if (!prefix.empty() && prefix != "/" && H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (pos == std::string::npos) return true;
+  }
+}
+
+std::optional<double> DatasetNumber(hid_t loc, const std::string& path) {
+  if (!Exists(loc, path)) return std::nullopt;
+  Id d(H5Dopen2(loc, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) return std::nullopt;
+  double v = 0;
+  Id space(H5Dget_space(d), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space) != 1) return std::nullopt;
+  if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0) return std::nullopt;
+  return v;
+}
+
+std::string DatasetString(hid_t loc, const std::string& path) {
+  if (!Exists(loc, path)) return {};
+  Id d(H5Dopen2(loc, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) return {};
+  return ReadString(d, false).value_or("");
+}
+
+std::vector<std::string> Members(hid_t group) {
+  std::vector<std::string> names;
+  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+             [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+               static_cast<std::vector<std::string>*>(data)->push_back(name);
+               return 0;
+             },
+             &names);
+  return names;
+}
+
+nlohmann::json ParseJsonAttr(hid_t obj, const char* name, const std::string& where) {
+  const auto s = AttrString(obj, name);
+  if (!s) return nlohmann::json::object();
+  try {
+    return nlohmann::json::parse(*s);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(where + ": attribute " + name + " is not valid JSON: " + e.what());
+  }
+}
+
+std::string ChannelGroupName(std::size_t k) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "ch%04zu", k);
+  return buf;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- streaming writer
+
+struct Hdf5RecordWriter::Impl {
+  std::string path;
+  Hdf5WriteOptions options;
+  Id file, channels;
+  struct Chan {
+    Id group, data;
+    hsize_t size = 0;
+  };
+  std::vector<Chan> chans;
+};
+
+Hdf5RecordWriter::Hdf5RecordWriter(const std::string& path, const Hdf5WriteOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Quiet();
+  impl_->path = path;
+  impl_->options = options;
+  impl_->file = Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, path,
+                      "cannot create HDF5 file");
+  impl_->channels = Group(impl_->file, "channels", path);
+}
+
+Hdf5RecordWriter::~Hdf5RecordWriter() = default;
+
+std::size_t Hdf5RecordWriter::AddChannel(const Channel& channel) {
+  (void)channel;
+  Impl& m = *impl_;
+  const std::string gname = ChannelGroupName(m.chans.size());
+  Impl::Chan c;
+  c.group = Group(m.channels, gname.c_str(), m.path);
+  hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED};
+  Id space(H5Screate_simple(1, dims, maxdims), H5Sclose);
+  Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  hsize_t chunk[1] = {std::max<hsize_t>(1, m.options.chunk_samples)};
+  H5Pset_chunk(dcpl, 1, chunk);
+  if (m.options.shuffle) H5Pset_shuffle(dcpl);
+  if (m.options.deflate_level > 0) H5Pset_deflate(dcpl, static_cast<unsigned>(std::min(m.options.deflate_level, 9)));
+  c.data = Check(H5Dcreate2(c.group, "data", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
+                 m.path, "cannot create dataset /channels/" + gname + "/data");
+  m.chans.push_back(std::move(c));
+  return m.chans.size() - 1;
+}
+
+void Hdf5RecordWriter::Append(std::size_t channel, const double* samples, std::size_t n) {
+  if (n == 0) return;
+  Impl& m = *impl_;
+  Impl::Chan& c = m.chans.at(channel);
+  hsize_t newsize[1] = {c.size + n};
+  CheckErr(H5Dset_extent(c.data, newsize), m.path, "cannot extend dataset");
+  Id fspace(H5Dget_space(c.data), H5Sclose);
+  hsize_t start[1] = {c.size}, count[1] = {n};
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  Id mspace(H5Screate_simple(1, count, nullptr), H5Sclose);
+  CheckErr(H5Dwrite(c.data, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, samples), m.path,
+           "cannot write samples (disk full?)");
+  c.size += n;
+}
+
+void Hdf5RecordWriter::Finish(const Record& r) {
+  Impl& m = *impl_;
+  const std::string& f = m.path;
+  if (r.channels.size() != m.chans.size()) Fail(f, "internal: channel count changed while writing");
+  for (std::size_t k = 0; k < m.chans.size(); ++k) {
+    const Channel& ch = r.channels[k];
+    Impl::Chan& c = m.chans[k];
+    AttrStr(c.group, "name", ch.name, f);
+    AttrStr(c.group, "unit", ch.unit, f);
+    AttrStr(c.group, "original_unit", ch.original_unit, f);
+    AttrDouble(c.group, "si_scale", ch.si_scale, f);
+    AttrDouble(c.group, "si_offset", ch.si_offset, f);
+    AttrStr(c.group, "attributes", ch.attributes.dump(), f);
+    // NWB TimeSeries data attributes; NeXus @units.
+    AttrStr(c.data, "unit", ch.unit, f);
+    AttrStr(c.data, "units", ch.unit, f);
+    AttrDouble(c.data, "conversion", 1.0, f);
+    AttrDouble(c.data, "offset", 0.0, f);
+    AttrDouble(c.data, "resolution", -1.0, f);
+    Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    Id st = Check(H5Dcreate2(c.group, "starting_time", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                  H5Dclose, f, "cannot create starting_time");
+    CheckErr(H5Dwrite(st, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &ch.t0_s), f, "cannot write starting_time");
+    AttrDouble(st, "rate", ch.rate_Hz(), f);
+    AttrDouble(st, "dt_s", ch.dt_s, f);
+    AttrStr(st, "unit", "seconds", f);
+    AttrStr(st, "units", "s", f);
+  }
+  AttrStr(m.file, "schema", kRecordSchema, f);
+  AttrStr(m.file, "schema_version", kRecordSchemaVersion, f);
+  AttrStr(m.file, "source_file", r.source_file, f);
+  AttrStr(m.file, "source_format", r.source_format, f);
+  AttrStr(m.file, "provenance", model::Provenance(m.options.command).dump(), f);
+  AttrStr(m.file, "attributes", r.attributes.dump(), f);
+  AttrStr(m.file, "warnings", nlohmann::json(r.warnings).dump(), f);
+  Id meta = Group(m.file, "metadata", f);
+  Id op = Group(meta, "operating_point", f);
+  if (r.operating_point.load_N) ScalarDouble(op, "load_N", *r.operating_point.load_N, "N", f);
+  if (r.operating_point.speed_m_s) ScalarDouble(op, "speed_m_s", *r.operating_point.speed_m_s, "m/s", f);
+  if (r.operating_point.spindle_rpm) ScalarDouble(op, "spindle_rpm", *r.operating_point.spindle_rpm, "rpm", f);
+  if (!r.operating_point.rpm_channel.empty()) ScalarString(op, "rpm_channel", r.operating_point.rpm_channel, f);
+  if (!r.surface.empty()) ScalarString(meta, "surface", r.surface, f);
+  Id slider = Group(meta, "slider", f);
+  if (r.slider.mass_kg) ScalarDouble(slider, "mass_kg", *r.slider.mass_kg, "kg", f);
+  if (r.slider.width_m) ScalarDouble(slider, "width_m", *r.slider.width_m, "m", f);
+  if (r.slider.height_m) ScalarDouble(slider, "height_m", *r.slider.height_m, "m", f);
+  Id gauge = Group(meta, "gauge", f);
+  if (!r.gauge.model.empty()) ScalarString(gauge, "model", r.gauge.model, f);
+  if (r.gauge.range_m) ScalarDouble(gauge, "range_m", *r.gauge.range_m, "m", f);
+  if (r.gauge.resolution_m) ScalarDouble(gauge, "resolution_m", *r.gauge.resolution_m, "m", f);
+  if (r.gauge.bandwidth_Hz) ScalarDouble(gauge, "bandwidth_Hz", *r.gauge.bandwidth_Hz, "Hz", f);
+  if (r.gauge.sensitivity_V_per_m) ScalarDouble(gauge, "sensitivity_V_per_m", *r.gauge.sensitivity_V_per_m, "V/m", f);
+  gauge = Id();
+  slider = Id();
+  op = Id();
+  meta = Id();
+  m.chans.clear();
+  m.channels = Id();
+  CheckErr(H5Fflush(m.file, H5F_SCOPE_GLOBAL), f, "cannot flush");
+  m.file = Id();
+}
+
+void WriteHdf5Record(const Record& record, const std::string& path, const Hdf5WriteOptions& options) {
+  WriteFileAtomicWith(path, [&](const std::string& tmp) {
+    Hdf5RecordWriter w(tmp, options);
+    for (const Channel& c : record.channels) {
+      const std::size_t k = w.AddChannel(c);
+      w.Append(k, c.samples.data(), c.samples.size());
+    }
+    w.Finish(record);
+  });
+}
+
+// ---------------------------------------------------------------- reader
+
+Record ReadHdf5Record(const std::string& path) {
+  Quiet();
+  if (H5Fis_hdf5(path.c_str()) <= 0) Fail(path, "not an HDF5 file (or unreadable)");
+  Id file = Check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path, "cannot open HDF5 file");
+  const auto schema = AttrString(file, "schema");
+  if (!schema || *schema != kRecordSchema)
+    Fail(path, "not a roughvib record: root attribute schema = " + (schema ? "\"" + *schema + "\"" : std::string("(absent)")) +
+                   ", expected \"" + kRecordSchema + "\"");
+  const auto version = AttrString(file, "schema_version").value_or("");
+  if (version.substr(0, 2) != "1.")
+    Fail(path, "record schema_version \"" + version + "\" is not supported (this roughvib reads 1.x)");
+  Record r;
+  r.source_file = AttrString(file, "source_file").value_or(path);
+  r.source_format = AttrString(file, "source_format").value_or("hdf5");
+  r.attributes = ParseJsonAttr(file, "attributes", path + ": /");
+  const nlohmann::json warnings = ParseJsonAttr(file, "warnings", path + ": /");
+  if (warnings.is_array())
+    for (const auto& w : warnings) r.warnings.push_back(w.get<std::string>());
+  if (!Exists(file, "/channels")) Fail(path, "/channels: group missing");
+  Id chans = Check(H5Gopen2(file, "/channels", H5P_DEFAULT), H5Gclose, path, "/channels: cannot open");
+  for (const std::string& g : Members(chans)) {
+    const std::string where = path + ": /channels/" + g;
+    Id grp = Check(H5Gopen2(chans, g.c_str(), H5P_DEFAULT), H5Gclose, path, "/channels/" + g + ": not a group");
+    Channel c;
+    c.name = AttrString(grp, "name").value_or(g);
+    c.unit = AttrString(grp, "unit").value_or("");
+    c.original_unit = AttrString(grp, "original_unit").value_or(c.unit);
+    c.si_scale = AttrNumber(grp, "si_scale").value_or(1.0);
+    c.si_offset = AttrNumber(grp, "si_offset").value_or(0.0);
+    c.attributes = ParseJsonAttr(grp, "attributes", where);
+    if (H5Lexists(grp, "data", H5P_DEFAULT) <= 0) Fail(where, "dataset data missing");
+    Id d = Check(H5Dopen2(grp, "data", H5P_DEFAULT), H5Dclose, path, "/channels/" + g + "/data: cannot open");
+    Id space(H5Dget_space(d), H5Sclose);
+    if (H5Sget_simple_extent_ndims(space) != 1) Fail(where, "data: expected a 1-D dataset");
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    Id type(H5Dget_type(d), H5Tclose);
+    const H5T_class_t cls = H5Tget_class(type);
+    c.samples.resize(static_cast<std::size_t>(n));
+    const double conversion = AttrNumber(d, "conversion").value_or(1.0);
+    const double offset = AttrNumber(d, "offset").value_or(0.0);
+    if (cls == H5T_FLOAT) {
+      if (n > 0) CheckErr(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, c.samples.data()), path,
+                          "/channels/" + g + "/data: read failed (corrupt or truncated file?)");
+      if (conversion != 1.0 || offset != 0.0)
+        for (double& v : c.samples) v = v * conversion + offset;
+    } else if (cls == H5T_INTEGER) {
+      // Raw ADC counts (NWB): physical = data * conversion + offset.
+      std::vector<long long> raw(static_cast<std::size_t>(n));
+      if (n > 0) CheckErr(H5Dread(d, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), path,
+                          "/channels/" + g + "/data: read failed (corrupt or truncated file?)");
+      for (std::size_t k = 0; k < raw.size(); ++k) c.samples[k] = static_cast<double>(raw[k]) * conversion + offset;
+      c.attributes["raw_integer_data"] = {{"conversion", conversion}, {"offset", offset}};
+    } else {
+      Fail(where, "data: expected a float or integer dataset");
+    }
+    if (H5Lexists(grp, "starting_time", H5P_DEFAULT) <= 0) Fail(where, "dataset starting_time missing");
+    Id st = Check(H5Dopen2(grp, "starting_time", H5P_DEFAULT), H5Dclose, path, "/channels/" + g + "/starting_time");
+    CheckErr(H5Dread(st, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &c.t0_s), path, "starting_time: read failed");
+    if (const auto dt = AttrNumber(st, "dt_s")) {
+      c.dt_s = *dt;
+    } else if (const auto rate = AttrNumber(st, "rate"); rate && *rate > 0) {
+      c.dt_s = 1.0 / *rate;
+    } else {
+      Fail(where, "starting_time: attribute rate (Hz) missing or not > 0");
+    }
+    r.channels.push_back(std::move(c));
+  }
+  r.operating_point.load_N = DatasetNumber(file, "/metadata/operating_point/load_N");
+  r.operating_point.speed_m_s = DatasetNumber(file, "/metadata/operating_point/speed_m_s");
+  r.operating_point.spindle_rpm = DatasetNumber(file, "/metadata/operating_point/spindle_rpm");
+  r.operating_point.rpm_channel = DatasetString(file, "/metadata/operating_point/rpm_channel");
+  r.surface = DatasetString(file, "/metadata/surface");
+  r.slider.mass_kg = DatasetNumber(file, "/metadata/slider/mass_kg");
+  r.slider.width_m = DatasetNumber(file, "/metadata/slider/width_m");
+  r.slider.height_m = DatasetNumber(file, "/metadata/slider/height_m");
+  r.gauge.model = DatasetString(file, "/metadata/gauge/model");
+  r.gauge.range_m = DatasetNumber(file, "/metadata/gauge/range_m");
+  r.gauge.resolution_m = DatasetNumber(file, "/metadata/gauge/resolution_m");
+  r.gauge.bandwidth_Hz = DatasetNumber(file, "/metadata/gauge/bandwidth_Hz");
+  r.gauge.sensitivity_V_per_m = DatasetNumber(file, "/metadata/gauge/sensitivity_V_per_m");
+  return r;
+}
+
+// ---------------------------------------------------------------- validation
+
+namespace {
+
+bool Match(const std::string& pattern, const std::string& path) {
+  std::vector<std::string_view> a, b;
+  internal::Split(pattern, '/', &a);
+  internal::Split(path, '/', &b);
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != "*" && a[i] != b[i]) return false;
+  return true;
+}
+
+std::string Parent(const std::string& path) {
+  const std::size_t at = path.rfind('/');
+  return at == 0 ? "/" : path.substr(0, at);
+}
+
+const char* TypeClass(hid_t type) {
+  switch (H5Tget_class(type)) {
+    case H5T_FLOAT: return "float";
+    case H5T_INTEGER: return "integer";
+    case H5T_STRING: return "string";
+    default: return "other";
+  }
+}
+
+bool TypeOk(const std::string& want, const std::string& got) {
+  return want == got || (want == "number" && (got == "float" || got == "integer"));
+}
+
+}  // namespace
+
+std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohmann::json& layout) {
+  Quiet();
+  std::vector<std::string> problems;
+  auto problem = [&](const std::string& obj, const std::string& what) { problems.push_back(path + ": " + obj + ": " + what); };
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    problems.push_back(path + ": not an HDF5 file (or unreadable)");
+    return problems;
+  }
+  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) {
+    problems.push_back(path + ": cannot open HDF5 file (corrupt or truncated?)");
+    return problems;
+  }
+  // Every object, by path, with its kind.
+  std::map<std::string, std::string> objects{{"/", "group"}};
+  std::function<void(const std::string&)> walk = [&](const std::string& g) {
+    Id grp(H5Gopen2(file, g.c_str(), H5P_DEFAULT), H5Gclose);
+    if (!grp.valid()) return;
+    for (const std::string& m : Members(grp)) {
+      const std::string p = (g == "/" ? "" : g) + "/" + m;
+      Id o(H5Oopen(file, p.c_str(), H5P_DEFAULT), H5Oclose);
+      const H5I_type_t t = o.valid() ? H5Iget_type(o) : H5I_BADID;
+      objects[p] = t == H5I_GROUP ? "group" : t == H5I_DATASET ? "dataset" : "other";
+      if (t == H5I_GROUP) walk(p);
+    }
+  };
+  walk("/");
+  const auto& specs = layout.at("objects");
+  for (const auto& spec : specs) {
+    const std::string pattern = spec.at("path");
+    std::vector<std::string> hits;
+    for (const auto& [p, kind] : objects)
+      if (Match(pattern, p)) hits.push_back(p);
+    const bool required = spec.value("required", false);
+    if (required && hits.empty()) problem(pattern, "required " + spec.value("kind", std::string("object")) + " missing");
+    if (spec.contains("min_count") && hits.size() < spec["min_count"].get<std::size_t>())
+      problem(pattern, "expected at least " + spec["min_count"].dump() + " of these, found " + std::to_string(hits.size()));
+    for (const std::string& p : hits) {
+      const std::string kind = objects[p];
+      if (spec.contains("kind") && spec["kind"] != kind) {
+        problem(p, "is a " + kind + ", expected a " + spec["kind"].get<std::string>());
+        continue;
+      }
+      Id obj(H5Oopen(file, p.c_str(), H5P_DEFAULT), H5Oclose);
+      if (!obj.valid()) {
+        problem(p, "cannot open");
+        continue;
+      }
+      if (kind == "dataset") {
+        Id type(H5Dget_type(obj), H5Tclose);
+        Id space(H5Dget_space(obj), H5Sclose);
+        const std::string cls = TypeClass(type);
+        if (spec.contains("type") && !TypeOk(spec["type"], cls))
+          problem(p, "dataset type " + cls + ", expected " + spec["type"].get<std::string>());
+        const int rank = H5Sget_simple_extent_ndims(space);
+        if (spec.contains("rank") && spec["rank"].get<int>() != rank)
+          problem(p, "rank " + std::to_string(rank) + ", expected " + spec["rank"].dump());
+        if (spec.value("chunked", false) || spec.contains("filters")) {
+          Id dcpl(H5Dget_create_plist(obj), H5Pclose);
+          if (spec.value("chunked", false) && H5Pget_layout(dcpl) != H5D_CHUNKED) problem(p, "dataset is not chunked");
+          for (const auto& fname : spec.value("filters", nlohmann::json::array())) {
+            const H5Z_filter_t want = fname == "deflate" ? H5Z_FILTER_DEFLATE : fname == "shuffle" ? H5Z_FILTER_SHUFFLE : -1;
+            bool found = false;
+            for (int i = 0; i < H5Pget_nfilters(dcpl); ++i) {
+              unsigned flags = 0;
+              std::size_t nelem = 0;
+              unsigned cd[8];
+              char name[64];
+              unsigned config = 0;
+              if (H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &nelem, cd, sizeof name, name, &config) == want) found = true;
+            }
+            if (!found) problem(p, "dataset lacks the " + fname.get<std::string>() + " filter");
+          }
+        }
+      }
+      for (const auto& [aname, aspec] : spec.value("attributes", nlohmann::json::object()).items()) {
+        if (H5Aexists(obj, aname.c_str()) <= 0) {
+          if (aspec.value("required", false)) problem(p, "attribute " + aname + " missing");
+          continue;
+        }
+        Id a(H5Aopen(obj, aname.c_str(), H5P_DEFAULT), H5Aclose);
+        Id type(H5Aget_type(a), H5Tclose);
+        const std::string cls = TypeClass(type);
+        if (aspec.contains("type") && !TypeOk(aspec["type"], cls)) {
+          problem(p, "attribute " + aname + " has type " + cls + ", expected " + aspec["type"].get<std::string>());
+          continue;
+        }
+        if (cls == "string") {
+          const std::string v = ReadString(a, true).value_or("");
+          if (aspec.contains("const") && aspec["const"] != v)
+            problem(p, "attribute " + aname + " = \"" + v + "\", expected " + aspec["const"].dump());
+          if (aspec.contains("enum") && std::find(aspec["enum"].begin(), aspec["enum"].end(), v) == aspec["enum"].end())
+            problem(p, "attribute " + aname + " = \"" + v + "\", expected one of " + aspec["enum"].dump());
+          if (aspec.value("json", false)) {
+            try {
+              if (nlohmann::json::parse(v).is_discarded()) problem(p, "attribute " + aname + " is not valid JSON");
+            } catch (const nlohmann::json::exception&) {
+              problem(p, "attribute " + aname + " is not valid JSON");
+            }
+          }
+        } else {
+          const auto v = AttrNumber(obj, aname.c_str());
+          if (v && aspec.contains("const") && aspec["const"].get<double>() != *v)
+            problem(p, "attribute " + aname + " = " + Exact(*v) + ", expected " + aspec["const"].dump());
+          if (v && aspec.value("positive", false) && !(*v > 0))
+            problem(p, "attribute " + aname + " = " + Exact(*v) + ", expected > 0");
+        }
+      }
+    }
+  }
+  // Closed groups: every member must be described.
+  for (const auto& [p, kind] : objects) {
+    if (p == "/") continue;
+    bool parent_closed = false;
+    for (const auto& c : layout.value("closed", nlohmann::json::array()))
+      if (Match(c.get<std::string>(), Parent(p))) parent_closed = true;
+    if (!parent_closed) continue;
+    bool described = false;
+    for (const auto& spec : specs)
+      if (Match(spec.at("path").get<std::string>(), p)) described = true;
+    if (!described) problem(p, "unexpected " + kind + " (not in the record layout " + layout.value("schema_version", std::string()) + ")");
+  }
+  if (problems.empty()) {
+    try {
+      Record r = ReadHdf5Record(path);
+      r.source_file = path;
+      CheckRecord(r);
+    } catch (const Error& e) {
+      problems.push_back(e.what());
+    }
+  }
+  return problems;
+}
+
+const nlohmann::json& RecordLayout() {
+  static const nlohmann::json layout = nlohmann::json::parse(kRecordLayoutJson);
+  return layout;
+}
+
+// ---------------------------------------------------------------- registry entry
+
+namespace {
+int SniffHdf5(std::span<const std::uint8_t> head, std::string_view) {
+  static const std::uint8_t magic[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  return head.size() >= 8 && std::memcmp(head.data(), magic, 8) == 0 ? 95 : 0;
+}
+Record ReadHdf5(const std::string& path, const ImportOptions&) { return ReadHdf5Record(path); }
+}  // namespace
+
+FormatReader Hdf5Format() { return {"hdf5", {".h5", ".hdf5"}, SniffHdf5, ReadHdf5, nullptr}; }
+
+}  // namespace roughvib::io

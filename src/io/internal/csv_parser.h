@@ -1,0 +1,64 @@
+// Incremental CSV/TSV parser: fed whole lines in pieces of any size, so the same code reads a
+// small file into a Record and streams a 1 GiB file into HDF5 chunk by chunk.
+#pragma once
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "io/format.h"
+#include "io/record.h"
+
+namespace roughvib::io::internal {
+
+class CsvParser {
+ public:
+  CsvParser(std::string source, ImportOptions options);
+
+  // Feeds text that ends at a line boundary (or is the last piece of the file). Throws
+  // roughvib::Error naming source:line, column and value on malformed input.
+  void Feed(std::string_view text);
+  // Ends the input: fixes the time base (t0_s, dt_s of every channel), resamples when asked
+  // and needed. Throws when there are no data rows or no way to know the sample rate.
+  void Finish();
+
+  // Known once the first data row has been parsed.
+  bool started() const { return started_; }
+  // Channels (time column excluded) with name/unit/scale set; `samples` hold what was parsed
+  // since the last TakeSamples (all of it if never called).
+  Record& record() { return record_; }
+  // Moves the parsed samples out (streaming); channel k's samples go to out[k].
+  void TakeSamples(std::vector<std::vector<double>>* out);
+  std::size_t rows() const { return rows_; }
+
+ private:
+  void HeaderLine(std::string_view line);
+  void Comment(std::string_view line);
+  void DataLine(std::string_view line, const std::vector<std::string_view>& fields);
+  void SetupColumns(const std::vector<std::string_view>& names, bool have_names);
+  void Fields(std::string_view line);
+  [[noreturn]] void Fail(const std::string& what) const;
+
+  std::string source_;
+  ImportOptions options_;
+  Record record_;
+  std::size_t line_ = 0;
+  bool started_ = false;
+  bool columns_known_ = false;
+  bool pending_units_row_ = false;
+  char sep_ = ',';
+  bool blank_sep_ = false;
+  std::vector<std::string_view> fields_;
+  std::size_t ncols_ = 0;
+  int time_col_ = -1;
+  std::vector<int> channel_of_col_;  // data column -> channel index, -1 for time/ignored
+  double time_scale_ = 1.0;
+  // time checks
+  std::size_t rows_ = 0;
+  double t_first_ = 0, t_prev_ = 0, half_ulp_ = 0;
+  std::size_t first_bad_line_ = 0;
+  std::string first_bad_;
+  std::vector<double> times_;  // only when resampling may be needed
+};
+
+}  // namespace roughvib::io::internal

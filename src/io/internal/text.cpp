@@ -1,0 +1,142 @@
+#include "io/internal/text.h"
+
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+#include "model/errors.h"
+
+namespace roughvib::io::internal {
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+bool ParseDouble(std::string_view field, bool decimal_comma, double* out) {
+  field = Trim(field);
+  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  if (field.empty()) return false;
+  if (decimal_comma) {
+    char buf[64];
+    if (field.size() >= sizeof buf) return false;
+    for (std::size_t i = 0; i < field.size(); ++i) {
+      if (field[i] == '.') return false;  // a point is not a decimal mark here
+      buf[i] = field[i] == ',' ? '.' : field[i];
+    }
+    const auto r = std::from_chars(buf, buf + field.size(), *out);
+    return r.ec == std::errc() && r.ptr == buf + field.size();
+  }
+  const auto r = std::from_chars(field.data(), field.data() + field.size(), *out);
+  return r.ec == std::errc() && r.ptr == field.data() + field.size();
+}
+
+double PrintedHalfUlp(std::string_view field) {
+  field = Trim(field);
+  int exponent = 0;
+  std::size_t e = field.find_first_of("eE");
+  if (e != std::string_view::npos) {
+    std::string_view ex = field.substr(e + 1);
+    if (!ex.empty() && ex.front() == '+') ex.remove_prefix(1);
+    std::from_chars(ex.data(), ex.data() + ex.size(), exponent);
+    field = field.substr(0, e);
+  }
+  const std::size_t dot = field.find_first_of(".,");
+  const int decimals = dot == std::string_view::npos ? 0 : static_cast<int>(field.size() - dot - 1);
+  return 0.5 * std::pow(10.0, exponent - decimals);
+}
+
+void Split(std::string_view line, char sep, std::vector<std::string_view>* out) {
+  out->clear();
+  std::size_t start = 0;
+  while (true) {
+    const void* hit = std::memchr(line.data() + start, sep, line.size() - start);
+    if (!hit) {
+      out->push_back(line.substr(start));
+      return;
+    }
+    const std::size_t at = static_cast<const char*>(hit) - line.data();
+    out->push_back(line.substr(start, at - start));
+    start = at + 1;
+  }
+}
+
+void SplitBlanks(std::string_view line, std::vector<std::string_view>* out) {
+  out->clear();
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && !(line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    if (i > start) out->push_back(line.substr(start, i - start));
+  }
+}
+
+namespace {
+bool ValidUtf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const std::size_t len = c < 0x80 ? 1 : (c & 0xE0) == 0xC0 && c >= 0xC2 ? 2
+                            : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 && c <= 0xF4 ? 4 : 0;
+    if (len == 0 || i + len > s.size()) return false;
+    for (std::size_t k = 1; k < len; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return false;
+    i += len;
+  }
+  return true;
+}
+}  // namespace
+
+std::string ToUtf8(std::string_view s) {
+  if (ValidUtf8(s)) return std::string(s);
+  std::string out;
+  out.reserve(s.size() + 8);
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x80) {
+      out.push_back(ch);
+    } else {
+      out.push_back(static_cast<char>(0xC0 | (c >> 6)));
+      out.push_back(static_cast<char>(0x80 | (c & 0x3F)));
+    }
+  }
+  return out;
+}
+
+bool LineReader::Next(std::string_view* line) {
+  if (pos_ >= text_.size()) return false;
+  const void* hit = std::memchr(text_.data() + pos_, '\n', text_.size() - pos_);
+  const std::size_t end = hit ? static_cast<const char*>(hit) - text_.data() : text_.size();
+  std::string_view l = text_.substr(pos_, end - pos_);
+  if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+  *line = l;
+  pos_ = hit ? end + 1 : text_.size();
+  ++line_;
+  return true;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+  f.seekg(0, std::ios::end);
+  const std::streamoff size = f.tellg();
+  f.seekg(0);
+  std::string data(static_cast<std::size_t>(size < 0 ? 0 : size), '\0');
+  if (size > 0 && !f.read(data.data(), size)) throw Error(path + ": read failed");
+  return data;
+}
+
+std::string Exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace roughvib::io::internal
