@@ -525,7 +525,8 @@ std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohm
         if (spec.value("chunked", false) || spec.contains("filters")) {
           Id dcpl(H5Dget_create_plist(obj), H5Pclose);
           if (spec.value("chunked", false) && H5Pget_layout(dcpl) != H5D_CHUNKED) problem(p, "dataset is not chunked");
-          for (const auto& fname : spec.value("filters", nlohmann::json::array())) {
+          const nlohmann::json filters = spec.value("filters", nlohmann::json::array());
+          for (const auto& fname : filters) {
             const H5Z_filter_t want = fname == "deflate" ? H5Z_FILTER_DEFLATE : fname == "shuffle" ? H5Z_FILTER_SHUFFLE : -1;
             bool found = false;
             for (int i = 0; i < H5Pget_nfilters(dcpl); ++i) {
@@ -540,7 +541,8 @@ std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohm
           }
         }
       }
-      for (const auto& [aname, aspec] : spec.value("attributes", nlohmann::json::object()).items()) {
+      const nlohmann::json attr_specs = spec.value("attributes", nlohmann::json::object());
+      for (const auto& [aname, aspec] : attr_specs.items()) {
         if (H5Aexists(obj, aname.c_str()) <= 0) {
           if (aspec.value("required", false)) problem(p, "attribute " + aname + " missing");
           continue;
@@ -579,7 +581,8 @@ std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohm
   for (const auto& [p, kind] : objects) {
     if (p == "/") continue;
     bool parent_closed = false;
-    for (const auto& c : layout.value("closed", nlohmann::json::array()))
+    const nlohmann::json closed = layout.value("closed", nlohmann::json::array());
+    for (const auto& c : closed)
       if (Match(c.get<std::string>(), Parent(p))) parent_closed = true;
     if (!parent_closed) continue;
     bool described = false;

@@ -1,6 +1,7 @@
 #include "io/units.h"
 
 #include <cctype>
+#include <cmath>
 #include <utility>
 
 namespace roughvib::io {
@@ -51,6 +52,11 @@ std::string_view Trim(std::string_view s) {
 }
 
 }  // namespace
+
+SiScaler::SiScaler(double scale, double offset) : mul_(scale), offset_(offset) {
+  const double inv = std::round(1.0 / scale);
+  if (scale != 1.0 && inv > 1.0 && inv < 9007199254740992.0 && 1.0 / inv == scale) div_ = inv;
+}
 
 std::optional<SiConversion> ToSi(std::string_view unit) {
   unit = Trim(unit);

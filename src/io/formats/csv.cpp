@@ -203,6 +203,10 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
 
 void CsvParser::DataLine(std::string_view line, const std::vector<std::string_view>& fields) {
   (void)line;
+  if (!started_) {
+    for (const Channel& ch : record_.channels) scalers_.emplace_back(ch.si_scale, ch.si_offset);
+    time_scaler_ = SiScaler(time_scale_, 0.0);
+  }
   if (fields.size() != ncols_)
     Fail("expected " + std::to_string(ncols_) + " fields, found " + std::to_string(fields.size()));
   started_ = true;
@@ -226,7 +230,7 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
            std::string(Trim(fields[c])) + "\" is not finite (NaN/Inf samples are rejected)");
     }
     if (static_cast<int>(c) == time_col_) {
-      const double t = v * time_scale_;
+      const double t = time_scaler_(v);
       const double q = PrintedHalfUlp(fields[c]) * time_scale_;
       half_ulp_ = std::max(half_ulp_, q);
       if (rows_ == 0) {
@@ -255,8 +259,9 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
       if (options_.resample) times_.push_back(t);
       continue;
     }
-    Channel& ch = record_.channels[channel_of_col_[c]];
-    ch.samples.push_back(ch.si_scale == 1.0 && ch.si_offset == 0.0 ? v : v * ch.si_scale + ch.si_offset);
+    const int k = channel_of_col_[c];
+    Channel& ch = record_.channels[k];
+    ch.samples.push_back(scalers_[k].identity() ? v : scalers_[k](v));
   }
   ++rows_;
 }

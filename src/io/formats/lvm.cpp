@@ -263,8 +263,9 @@ class LvmParser {
         ch.unit = c.unit_label;
       }
       ch.samples = std::move(c.values);
-      if (ch.si_scale != 1.0 || ch.si_offset != 0.0)
-        for (double& v : ch.samples) v = v * ch.si_scale + ch.si_offset;
+      const SiScaler to_si(ch.si_scale, ch.si_offset);
+      if (!to_si.identity())
+        for (double& v : ch.samples) v = to_si(v);
       ch.attributes["lvm_segment"] = segment;
       ch.attributes["lvm_Delta_X"] = c.delta_x;
       ch.attributes["lvm_X0"] = c.x0;

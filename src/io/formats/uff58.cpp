@@ -280,7 +280,7 @@ class UffParser {
     const Axis& ax = h.axis[0];
     const auto ax_si = ToSi(ax.units);
     const bool is_time = ax_si && ax_si->si_unit == "s";
-    const double ax_scale = is_time ? ax_si->scale : 1.0;
+    const SiScaler ax_scale(is_time ? ax_si->scale : 1.0, 0.0);
     double t0 = h.xmin, dt = h.dx;
     if (h.spacing == 0) {
       if (n < 2) throw Error(source_ + ": dataset 58 #" + std::to_string(index) + ": uneven abscissa needs 2 points");
@@ -326,14 +326,15 @@ class UffParser {
         c.unit = si->si_unit;
         c.si_scale = si->scale;
         c.si_offset = si->offset;
-        if (c.si_scale != 1.0 || c.si_offset != 0.0)
-          for (double& v : s) v = v * c.si_scale + c.si_offset;
+        const SiScaler to_si(c.si_scale, c.si_offset);
+        if (!to_si.identity())
+          for (double& v : s) v = to_si(v);
       } else {
         c.unit = c.original_unit;
       }
       c.samples = std::move(s);
-      c.t0_s = t0 * ax_scale;
-      c.dt_s = dt * ax_scale;
+      c.t0_s = ax_scale(t0);
+      c.dt_s = ax_scale(dt);
       c.attributes = attrs;
       record_.channels.push_back(std::move(c));
     };

@@ -8,6 +8,7 @@
 
 #include "io/format.h"
 #include "io/record.h"
+#include "io/units.h"
 
 namespace roughvib::io::internal {
 
@@ -53,6 +54,8 @@ class CsvParser {
   int time_col_ = -1;
   std::vector<int> channel_of_col_;  // data column -> channel index, -1 for time/ignored
   double time_scale_ = 1.0;
+  SiScaler time_scaler_{1.0, 0.0};
+  std::vector<SiScaler> scalers_;  // per channel, fixed when the first data row arrives
   // time checks
   std::size_t rows_ = 0;
   double t_first_ = 0, t_prev_ = 0, half_ulp_ = 0;

@@ -135,8 +135,8 @@ std::string ReadFile(const std::string& path) {
 
 std::string Exact(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest form that round-trips
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace roughvib::io::internal

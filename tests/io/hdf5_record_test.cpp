@@ -1,0 +1,137 @@
+// Native HDF5 record: round trip of every reader's output (bit-identical samples), metadata,
+// validation against the compiled-in layout.
+#include <cstring>
+
+#include "io/format.h"
+#include "io/formats/readers.h"
+#include "io/hdf5_record.h"
+#include "io/import.h"
+#include "test_util.h"
+
+namespace roughvib::io {
+namespace {
+
+using test::ExpectError;
+using test::Peer;
+
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+void ExpectRoundTrip(const Record& r, const std::string& out) {
+  WriteHdf5Record(r, out);
+  EXPECT_TRUE(ValidateHdf5Record(out, RecordLayout()).empty());
+  const Record b = ReadHdf5Record(out);
+  ASSERT_EQ(b.channels.size(), r.channels.size());
+  for (std::size_t k = 0; k < r.channels.size(); ++k) {
+    const Channel &x = r.channels[k], &y = b.channels[k];
+    EXPECT_EQ(y.name, x.name);
+    EXPECT_EQ(y.unit, x.unit);
+    EXPECT_EQ(y.original_unit, x.original_unit);
+    EXPECT_EQ(y.si_scale, x.si_scale);
+    EXPECT_EQ(y.t0_s, x.t0_s);
+    EXPECT_EQ(y.dt_s, x.dt_s);
+    EXPECT_EQ(y.attributes, x.attributes);
+    EXPECT_TRUE(SameBits(y.samples, x.samples)) << x.name;
+  }
+  EXPECT_EQ(b.attributes, r.attributes);
+  EXPECT_EQ(b.warnings, r.warnings);
+  EXPECT_EQ(b.source_file, r.source_file);
+  EXPECT_EQ(b.source_format, r.source_format);
+}
+
+TEST(Hdf5Record, RoundTripEveryPeerTextFile) {
+  const std::vector<std::string> files = {
+      "ladisk-lvm_read/short.lvm", "ladisk-lvm_read/with_empty_fields.lvm", "ladisk-lvm_read/multi_time_column.lvm",
+      "ladisk-lvm_read/long_single_header_multi_ch.lvm", "ladisk-pyuff/Sample_UFF58b_bin.uff",
+      "ladisk-pyuff/binary8byte.uff", "ladisk-pyuff/non_ascii_header.uff", "ladisk-pyuff/dataset_milestone_in_header.uff"};
+  REQUIRE_PEER(Peer(files[0]));
+  test::TempDir d;
+  for (const auto& f : files) {
+    SCOPED_TRACE(f);
+    ExpectRoundTrip(ReadRecord(Peer(f)), d.Path("r.h5"));
+  }
+}
+
+TEST(Hdf5Record, MetadataAndSpecialValuesSurvive) {
+  Record r;
+  r.source_file = "rig/run 7.csv";
+  r.source_format = "csv";
+  r.operating_point = {0.45, 16.0, 3600.0, ""};
+  r.surface = "SP400";
+  r.slider = {4e-5, 1e-2, 2e-3};
+  r.gauge = {"ADE 3046", 50e-6, 1e-6, 40e3, 2e5};
+  r.attributes = {{"operator", "JS"}, {"nested", {{"a", 1}}}};
+  r.warnings = {"a warning"};
+  Channel c;
+  c.name = "Dev0/Ai0 \u00b0";  // '/' and non-ASCII in a channel name
+  c.unit = "m";
+  c.original_unit = "um";
+  c.si_scale = 1e-6;
+  c.dt_s = 1.0 / 3.0e4;
+  c.t0_s = -0.125;
+  c.samples = {0.0, -0.0, 5e-324, 1.7976931348623157e308, -1e-300, 0.1};
+  r.channels.push_back(c);
+  test::TempDir d;
+  ExpectRoundTrip(r, d.Path("m.h5"));
+  const Record b = ReadHdf5Record(d.Path("m.h5"));
+  EXPECT_EQ(b.operating_point.load_N, 0.45);
+  EXPECT_EQ(b.operating_point.spindle_rpm, 3600.0);
+  EXPECT_EQ(b.surface, "SP400");
+  EXPECT_EQ(b.slider.mass_kg, 4e-5);
+  EXPECT_EQ(b.gauge.model, "ADE 3046");
+  EXPECT_EQ(b.gauge.bandwidth_Hz, 40e3);
+  EXPECT_EQ(std::signbit(b.channels[0].samples[1]), true);  // -0.0 kept
+  EXPECT_EQ(DetectFormat(d.Path("m.h5")), "hdf5");
+  EXPECT_EQ(ReadRecord(d.Path("m.h5")).surface, "SP400");
+}
+
+TEST(Hdf5Record, ImportCsvThenReadBackBitIdentical) {
+  test::TempDir d;
+  const std::string in = d.File("r.csv", "time_s,gap [um]\n0,0.1\n1e-5,0.30000000000000004\n2e-5,-7.25\n");
+  const Record direct = ReadRecord(in);
+  ImportToHdf5(in, d.Path("r.h5"), {});
+  const Record back = ReadRecord(d.Path("r.h5"));
+  EXPECT_TRUE(SameBits(back.channels[0].samples, direct.channels[0].samples));
+}
+
+TEST(Hdf5Record, ReadErrorsNameTheFile) {
+  test::TempDir d;
+  ExpectError([&] { ReadHdf5Record(d.File("t.h5", "not hdf5")); }, "t.h5: not an HDF5 file");
+  Record r;
+  Channel c;
+  c.name = "x";
+  c.dt_s = 1;
+  c.samples = {1, 2, 3};
+  r.channels.push_back(c);
+  WriteHdf5Record(r, d.Path("ok.h5"));
+  // Truncated file: HDF5 cannot open it, or the data read fails; either way named.
+  std::string bytes;
+  {
+    std::ifstream f(d.Path("ok.h5"), std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  const std::string cut = d.File("cut.h5", bytes.substr(0, bytes.size() / 2));
+  ExpectError([&] { ReadHdf5Record(cut); }, "cut.h5: ");
+  EXPECT_FALSE(ValidateHdf5Record(cut, RecordLayout()).empty());
+}
+
+TEST(Hdf5Record, ValidateReportsLayoutViolations) {
+  test::TempDir d;
+  Record r;
+  Channel c;
+  c.name = "x";
+  c.dt_s = 1;
+  c.samples = {1, 2, 3};
+  r.channels.push_back(c);
+  WriteHdf5Record(r, d.Path("ok.h5"));
+  EXPECT_TRUE(ValidateHdf5Record(d.Path("ok.h5"), RecordLayout()).empty());
+  nlohmann::json strict = RecordLayout();
+  strict["objects"][0]["attributes"]["extra"] = {{"type", "string"}, {"required", true}};
+  const auto p = ValidateHdf5Record(d.Path("ok.h5"), strict);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_THAT(p[0], ::testing::HasSubstr("ok.h5: /: attribute extra missing"));
+}
+
+}  // namespace
+}  // namespace roughvib::io
