@@ -17,6 +17,9 @@ packages=(
   libbenchmark-dev   # benchmarks under bench/
   # test oracles
   python3 python3-numpy python3-scipy python3-jsonschema
+  python3-h5py hdf5-tools  # record files read without roughvib (tests/io/cli_io_test.py)
+  # fuzzing the text importers (libFuzzer ships with clang's runtime)
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -41,3 +41,38 @@ cli_expect(predict.no_steady_state 0 "regime: large-rocking" predict --preset pa
 cli_expect(unknown_subcommand 2 "error" frobnicate)
 cli_expect(version 0 "roughvib 0\\.1\\.0" --version)
 cli_expect(reproduce.human 0 "Sec. 6, Eq. \\(40\\), experiment +142 +141.771278" reproduce)
+
+# io: info/import/validate/export (issue 3). h5py/h5dump checks in tests/io/cli_io_test.py.
+set(IO_DATA ${PROJECT_SOURCE_DIR}/tests/io/data)
+set(IO_CLITEST ${ROUGHVIB_PYTHON} ${PROJECT_SOURCE_DIR}/tests/io/cli_io_test.py $<TARGET_FILE:roughvib>)
+foreach(check info-json round-trip raw-integers validate-broken atomic)
+  add_test(NAME cli.io.${check} COMMAND ${IO_CLITEST} ${check} ${IO_DATA} ${ROUGHVIB_SHARED_DIR})
+endforeach()
+cli_expect(io.info_human 0 "gap +6 +25000 +m +um" info ${IO_DATA}/run.csv)
+cli_expect(io.info_missing_file 2 "does not exist" info ${IO_DATA}/absent.csv)
+cli_expect(io.info_unsupported 2 "junk.bin: unsupported or unrecognised file format" info ${IO_DATA}/junk.bin)
+cli_expect(io.import_missing_channel 2 "run.csv: no channel \"depth\" \\(channels: \"gap\", \"force\"\\)"
+           import ${IO_DATA}/run.csv --channel depth -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(io.import_flag_conflict 2 "--load-N: contradicting metadata: load_N = 0.5, but the record already has load_N = 0.45"
+           import ${IO_DATA}/run.csv --load-N 0.5 -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(io.import_flag_override 0 "2 channel\\(s\\) x 6 samples"
+           import ${IO_DATA}/run.csv --load-N 0.5 --override -o ${CMAKE_CURRENT_BINARY_DIR}/io-override.h5)
+cli_expect(io.import_file_conflict 2 "contradict.csv:2: contradicting metadata: load_N = 0.9"
+           import ${IO_DATA}/contradict.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(io.import_units_conflict 2 "file gives unit \"um\" but --units says \"mm\""
+           import ${IO_DATA}/run.csv --channel gap --units mm -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(io.import_nonmonotonic 2 "nonmono.csv:4: time column is not increasing: t = 0.5 s follows t = 1 s"
+           import ${IO_DATA}/nonmono.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(io.import_nonuniform 2 "gap.csv:5: time column is not uniform.*--resample"
+           import ${IO_DATA}/gap.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(io.import_resample 0 "1 channel\\(s\\) x 4 samples"
+           import ${IO_DATA}/gap.csv --resample -o ${CMAKE_CURRENT_BINARY_DIR}/io-resampled.h5)
+cli_expect(io.import_clipping_warning 0 "warning: .*clip.csv: channel \"gap\": gauge clipping: 12 samples from sample 10 pinned at value -5e-05 m"
+           import ${IO_DATA}/clip.csv -o ${CMAKE_CURRENT_BINARY_DIR}/io-clip.h5)
+cli_expect(io.import_bad_set 2 "--set load: expected KEY=VALUE"
+           import ${IO_DATA}/run.csv --set load -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(io.import_bad_metadata_value 2 "--set gauge_range_m: gauge_range_m = \"wide\" is not a finite number"
+           import ${IO_DATA}/run.csv --set gauge_range_m=wide -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(io.validate_not_hdf5 2 "run.csv: not an HDF5 file" validate ${IO_DATA}/run.csv)
+cli_expect(io.export_missing_channel 2 "no channel \"depth\"" export ${IO_DATA}/run.csv --channel depth
+           -o ${CMAKE_CURRENT_BINARY_DIR}/never.csv)
