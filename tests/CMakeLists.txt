@@ -12,5 +12,6 @@ function(roughvib_gtest name)
 endfunction()
 
 add_subdirectory(model)
+add_subdirectory(io)
 add_subdirectory(cli)
 add_subdirectory(signal)
