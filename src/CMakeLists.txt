@@ -3,4 +3,5 @@
 add_subdirectory(model)
 add_subdirectory(io)
 add_subdirectory(sim)
+add_subdirectory(signal)
 add_subdirectory(cli)

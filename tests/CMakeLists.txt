@@ -13,4 +13,6 @@ endfunction()
 
 add_subdirectory(model)
 add_subdirectory(sim)
+add_subdirectory(io)
 add_subdirectory(cli)
+add_subdirectory(signal)

@@ -6,6 +6,10 @@ add_library(roughvib_cli
   schema.cpp
   simulate.cpp
   convergence.cpp
+  info.cpp
+  import.cpp
+  validate.cpp
+  export.cpp
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

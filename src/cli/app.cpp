@@ -22,6 +22,10 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupSchema(app, io);
   SetupSimulate(app, io);
   SetupConvergence(app, io);
+  SetupInfo(app, io);
+  SetupImport(app, io);
+  SetupValidate(app, io);
+  SetupExport(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -17,5 +17,9 @@ void SetupReproduce(CLI::App& app, const Streams& io);
 void SetupSchema(CLI::App& app, const Streams& io);
 void SetupSimulate(CLI::App& app, const Streams& io);
 void SetupConvergence(CLI::App& app, const Streams& io);
+void SetupInfo(CLI::App& app, const Streams& io);
+void SetupImport(CLI::App& app, const Streams& io);
+void SetupValidate(CLI::App& app, const Streams& io);
+void SetupExport(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli
