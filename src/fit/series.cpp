@@ -1,0 +1,424 @@
+#include "fit/series.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "model/config.h"
+#include "model/errors.h"
+
+namespace roughvib::fit {
+
+namespace {
+
+std::string Fmt(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+config::Field Num(const char* key, const char* unit, const char* description, bool required,
+                  std::optional<double> min = std::nullopt, bool exclusive_min = false,
+                  std::optional<double> max = std::nullopt) {
+  config::Field f;
+  f.key = key;
+  f.type = config::Type::kNumber;
+  f.unit = unit;
+  f.description = description;
+  f.required = required;
+  f.minimum = min;
+  f.exclusive_minimum = exclusive_min;
+  f.maximum = max;
+  return f;
+}
+
+config::Field Str(const char* key, const char* description) {
+  config::Field f;
+  f.key = key;
+  f.type = config::Type::kString;
+  f.description = description;
+  f.required = false;
+  return f;
+}
+
+std::shared_ptr<const config::ObjectSpec> SliderSpecPtr() {
+  static const auto spec = [] {
+    auto s = std::make_shared<config::ObjectSpec>();
+    s->title = "slider";
+    s->description = "The slider the series was measured on (paper Sections 3 and 6).";
+    s->fields = {
+        Num("mass_kg", "kg", "Slider mass m.", false, 0.0, true),
+        Num("width_m", "m", "Slider width w (does not enter the frequencies, Eq. 28).", false, 0.0,
+            true),
+        Num("kl", "", "Height over width k_l = l/w, Eq. (22).", false, 0.0),
+        Num("kr", "", "Contact offset over width k_r = r/w, Eq. (22).", false, 0.0, false, 0.5),
+    };
+    return std::shared_ptr<const config::ObjectSpec>(s);
+  }();
+  return spec;
+}
+
+std::shared_ptr<const config::ObjectSpec> PointSpecPtr() {
+  static const auto spec = [] {
+    auto s = std::make_shared<config::ObjectSpec>();
+    s->title = "operating point";
+    s->fields = {
+        Num("load_N", "N", "Load F on the slider.", true, 0.0, true),
+        Num("speed_m_s", "m/s", "Sliding speed v_s.", true, 0.0, true),
+        Num("frequency_Hz", "Hz", "Measured roughness-induced frequency.", true, 0.0, true),
+        Num("frequency_sigma_Hz", "Hz", "Standard uncertainty of the frequency.", true, 0.0, true),
+        Num("load_sigma_N", "N",
+            "Standard uncertainty of the load; when given, the true load is fitted too (errors in "
+            "variables).",
+            false, 0.0, true),
+        Num("speed_sigma_m_s", "m/s",
+            "Standard uncertainty of the speed; when given, the true speed is fitted too.", false,
+            0.0, true),
+        Str("record", "Record id or file the point was measured in."),
+    };
+    return std::shared_ptr<const config::ObjectSpec>(s);
+  }();
+  return spec;
+}
+
+void CheckPositive(const std::string& where, const char* field, double v, const char* unit) {
+  if (!std::isfinite(v) || !(v > 0))
+    throw Error(where + ": " + field + " = " + Fmt(v) + (unit[0] ? std::string(" ") + unit : "") +
+                " must be finite and > 0");
+}
+
+std::string Trim(const std::string& s) {
+  size_t a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return "";
+  size_t b = s.find_last_not_of(" \t\r\n");
+  return s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(Trim(cell));
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+// Strict number parse: the whole cell must be a number ("nan" and "inf" parse and are rejected by
+// ValidatePoints with the field named).
+double ParseNumber(const std::string& cell, const std::string& where, const std::string& column) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(cell, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (cell.empty() || used != cell.size())
+    throw Error(where + ": column " + column + ": \"" + cell + "\" is not a number");
+  return v;
+}
+
+std::string BaseName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
+
+}  // namespace
+
+const config::ObjectSpec& SeriesSpec() {
+  static const config::ObjectSpec spec = [] {
+    config::ObjectSpec s;
+    s.title = "roughvib frequency series";
+    s.description =
+        "Operating points (load, speed) with the measured roughness-induced frequency, for "
+        "`roughvib fit`. SI units.";
+    config::Field schema = Str("$schema", "Optional schema reference; ignored.");
+    s.fields.push_back(schema);
+    s.fields.push_back(Str("comment", "Free text, e.g. how the data were made."));
+    s.fields.push_back(Str("name", "Label of the series in reports (default: the file name)."));
+    s.fields.push_back(Str("surface", "Counter surface, e.g. SP400."));
+    config::Field slider;
+    slider.key = "slider";
+    slider.type = config::Type::kObject;
+    slider.required = false;
+    slider.description = "Slider mass and geometry; may instead be given by the fit spec or flags.";
+    slider.object = SliderSpecPtr();
+    s.fields.push_back(slider);
+    config::Field points;
+    points.key = "points";
+    points.type = config::Type::kArray;
+    points.description = "One object per operating point.";
+    points.object = PointSpecPtr();
+    s.fields.push_back(points);
+    return s;
+  }();
+  return spec;
+}
+
+void CompleteSlider(Series& s, const Slider& d) {
+  if (!s.slider.mass_kg) s.slider.mass_kg = d.mass_kg;
+  if (!s.slider.width_m) s.slider.width_m = d.width_m;
+  if (!s.slider.kl) s.slider.kl = d.kl;
+  if (!s.slider.kr) s.slider.kr = d.kr;
+  std::string missing;
+  if (!s.slider.mass_kg) missing += " mass_kg (--mass-kg)";
+  if (!s.slider.kl) missing += " kl (--kl)";
+  if (!s.slider.kr) missing += " kr (--kr)";
+  if (!missing.empty())
+    throw Error(s.source + ": the slider is incomplete; missing:" + missing +
+                " (give them in the series, the fit spec's \"slider\", or as flags)");
+  const std::string where = s.source + ": slider";
+  CheckPositive(where, "mass_kg", *s.slider.mass_kg, "kg");
+  if (s.slider.width_m) CheckPositive(where, "width_m", *s.slider.width_m, "m");
+  if (!std::isfinite(*s.slider.kl) || *s.slider.kl < 0)
+    throw Error(where + ": kl = " + Fmt(*s.slider.kl) + " is outside the allowed range 0 <= kl");
+  if (!std::isfinite(*s.slider.kr) || *s.slider.kr < 0 || *s.slider.kr > 0.5)
+    throw Error(where + ": kr = " + Fmt(*s.slider.kr) +
+                " is outside the allowed range 0 <= kr <= 0.5");
+}
+
+void ValidatePoints(const Series& s) {
+  if (s.points.empty()) throw Error(s.source + ": the series has no points");
+  for (const auto& p : s.points) {
+    CheckPositive(p.location, "load_N", p.load_N, "N");
+    CheckPositive(p.location, "speed_m_s", p.speed_m_s, "m/s");
+    CheckPositive(p.location, "frequency_Hz", p.frequency_Hz, "Hz");
+    CheckPositive(p.location, "frequency_sigma_Hz", p.frequency_sigma_Hz, "Hz");
+    if (p.load_sigma_N) CheckPositive(p.location, "load_sigma_N", *p.load_sigma_N, "N");
+    if (p.speed_sigma_m_s) CheckPositive(p.location, "speed_sigma_m_s", *p.speed_sigma_m_s, "m/s");
+  }
+}
+
+Series SeriesFromJson(const nlohmann::json& j, const std::string& source) {
+  SeriesSpec().Check(j, source);
+  Series s;
+  s.source = source;
+  s.name = j.value("name", BaseName(source));
+  s.surface = j.value("surface", "");
+  s.comment = j.value("comment", "");
+  if (j.contains("slider")) {
+    const auto& sl = j["slider"];
+    if (sl.contains("mass_kg")) s.slider.mass_kg = sl["mass_kg"].get<double>();
+    if (sl.contains("width_m")) s.slider.width_m = sl["width_m"].get<double>();
+    if (sl.contains("kl")) s.slider.kl = sl["kl"].get<double>();
+    if (sl.contains("kr")) s.slider.kr = sl["kr"].get<double>();
+  }
+  const auto& pts = j["points"];
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const auto& q = pts[i];
+    SeriesPoint p;
+    p.load_N = q["load_N"].get<double>();
+    p.speed_m_s = q["speed_m_s"].get<double>();
+    p.frequency_Hz = q["frequency_Hz"].get<double>();
+    p.frequency_sigma_Hz = q["frequency_sigma_Hz"].get<double>();
+    if (q.contains("load_sigma_N")) p.load_sigma_N = q["load_sigma_N"].get<double>();
+    if (q.contains("speed_sigma_m_s")) p.speed_sigma_m_s = q["speed_sigma_m_s"].get<double>();
+    p.record = q.value("record", "");
+    p.location = source + ": points[" + std::to_string(i) + "]";
+    s.points.push_back(p);
+  }
+  ValidatePoints(s);
+  return s;
+}
+
+nlohmann::json SeriesToJson(const Series& s) {
+  nlohmann::json j;
+  j["$schema"] = "../../data_schema/series.schema.json";
+  if (!s.comment.empty()) j["comment"] = s.comment;
+  j["name"] = s.name;
+  if (!s.surface.empty()) j["surface"] = s.surface;
+  nlohmann::json sl = nlohmann::json::object();
+  if (s.slider.mass_kg) sl["mass_kg"] = *s.slider.mass_kg;
+  if (s.slider.width_m) sl["width_m"] = *s.slider.width_m;
+  if (s.slider.kl) sl["kl"] = *s.slider.kl;
+  if (s.slider.kr) sl["kr"] = *s.slider.kr;
+  j["slider"] = sl;
+  j["points"] = nlohmann::json::array();
+  for (const auto& p : s.points) {
+    nlohmann::json q = {{"load_N", p.load_N},
+                        {"speed_m_s", p.speed_m_s},
+                        {"frequency_Hz", p.frequency_Hz},
+                        {"frequency_sigma_Hz", p.frequency_sigma_Hz}};
+    if (p.load_sigma_N) q["load_sigma_N"] = *p.load_sigma_N;
+    if (p.speed_sigma_m_s) q["speed_sigma_m_s"] = *p.speed_sigma_m_s;
+    if (!p.record.empty()) q["record"] = p.record;
+    j["points"].push_back(q);
+  }
+  return j;
+}
+
+Series SeriesFromCsv(const std::string& text, const std::string& source) {
+  Series s;
+  s.source = source;
+  s.name = BaseName(source);
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  std::map<std::string, size_t> col;
+  bool have_header = false;
+  size_t n_cols = 0;
+  const char* kRequired[] = {"load_N", "speed_m_s", "frequency_Hz", "frequency_sigma_Hz"};
+  const char* kKnown[] = {"load_N",       "speed_m_s",       "frequency_Hz", "frequency_sigma_Hz",
+                          "load_sigma_N", "speed_sigma_m_s", "record"};
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string where = source + ":" + std::to_string(line_no);
+    std::string t = Trim(line);
+    if (t.empty()) continue;
+    if (t[0] == '#') {
+      if (have_header) continue;  // comments after the header row are just comments
+      std::string body = Trim(t.substr(1));
+      auto colon = body.find(':');
+      if (colon == std::string::npos) continue;
+      std::string key = Trim(body.substr(0, colon)), value = Trim(body.substr(colon + 1));
+      auto number = [&] { return ParseNumber(value, where, "# " + key); };
+      if (key == "mass_kg") s.slider.mass_kg = number();
+      else if (key == "width_m") s.slider.width_m = number();
+      else if (key == "kl") s.slider.kl = number();
+      else if (key == "kr") s.slider.kr = number();
+      else if (key == "name") s.name = value;
+      else if (key == "surface") s.surface = value;
+      else if (key == "comment") s.comment += (s.comment.empty() ? "" : " ") + value;
+      continue;  // any other "# key: value" is a comment
+    }
+    auto cells = SplitCsv(t);
+    if (!have_header) {
+      for (size_t i = 0; i < cells.size(); ++i) {
+        bool known = false;
+        for (const char* k : kKnown) known = known || cells[i] == k;
+        if (!known)
+          throw Error(where + ": unknown column \"" + cells[i] +
+                      "\" (known: load_N, speed_m_s, frequency_Hz, frequency_sigma_Hz, "
+                      "load_sigma_N, speed_sigma_m_s, record)");
+        if (col.count(cells[i])) throw Error(where + ": column \"" + cells[i] + "\" given twice");
+        col[cells[i]] = i;
+      }
+      for (const char* k : kRequired)
+        if (!col.count(k)) throw Error(where + ": header row lacks the column " + k);
+      have_header = true;
+      n_cols = cells.size();
+      continue;
+    }
+    if (cells.size() != n_cols)
+      throw Error(where + ": " + std::to_string(cells.size()) + " cells, expected " +
+                  std::to_string(n_cols) + " (as in the header row)");
+    SeriesPoint p;
+    p.location = where;
+    auto get = [&](const char* k) { return ParseNumber(cells[col.at(k)], where, k); };
+    p.load_N = get("load_N");
+    p.speed_m_s = get("speed_m_s");
+    p.frequency_Hz = get("frequency_Hz");
+    p.frequency_sigma_Hz = get("frequency_sigma_Hz");
+    if (col.count("load_sigma_N") && !cells[col["load_sigma_N"]].empty())
+      p.load_sigma_N = get("load_sigma_N");
+    if (col.count("speed_sigma_m_s") && !cells[col["speed_sigma_m_s"]].empty())
+      p.speed_sigma_m_s = get("speed_sigma_m_s");
+    if (col.count("record")) p.record = cells[col["record"]];
+    s.points.push_back(p);
+  }
+  if (!have_header) throw Error(source + ": no header row (load_N,speed_m_s,frequency_Hz,...)");
+  ValidatePoints(s);
+  return s;
+}
+
+std::string SeriesToCsv(const Series& s) {
+  std::ostringstream o;
+  o.precision(10);
+  if (!s.comment.empty()) o << "# comment: " << s.comment << "\n";
+  o << "# name: " << s.name << "\n";
+  if (!s.surface.empty()) o << "# surface: " << s.surface << "\n";
+  if (s.slider.mass_kg) o << "# mass_kg: " << *s.slider.mass_kg << "\n";
+  if (s.slider.width_m) o << "# width_m: " << *s.slider.width_m << "\n";
+  if (s.slider.kl) o << "# kl: " << *s.slider.kl << "\n";
+  if (s.slider.kr) o << "# kr: " << *s.slider.kr << "\n";
+  bool load_sigma = false, speed_sigma = false, record = false;
+  for (const auto& p : s.points) {
+    load_sigma = load_sigma || p.load_sigma_N;
+    speed_sigma = speed_sigma || p.speed_sigma_m_s;
+    record = record || !p.record.empty();
+  }
+  o << "load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz" << (load_sigma ? ",load_sigma_N" : "")
+    << (speed_sigma ? ",speed_sigma_m_s" : "") << (record ? ",record" : "") << "\n";
+  for (const auto& p : s.points) {
+    o << p.load_N << "," << p.speed_m_s << "," << p.frequency_Hz << "," << p.frequency_sigma_Hz;
+    if (load_sigma) o << "," << (p.load_sigma_N ? Fmt(*p.load_sigma_N) : "");
+    if (speed_sigma) o << "," << (p.speed_sigma_m_s ? Fmt(*p.speed_sigma_m_s) : "");
+    if (record) o << "," << p.record;
+    o << "\n";
+  }
+  return o.str();
+}
+
+Series SeriesFromPeaksJson(const nlohmann::json& j, const std::string& source) {
+  const nlohmann::json* records = &j;
+  if (j.is_object() && j.contains("records")) records = &j["records"];
+  if (!records->is_array())
+    throw ConfigError(source, "", "expected the peaks output: an array of per-record objects");
+  Series s;
+  s.source = source;
+  s.name = BaseName(source);
+  for (size_t i = 0; i < records->size(); ++i) {
+    const auto& r = (*records)[i];
+    const std::string path = "[" + std::to_string(i) + "]";
+    if (!r.is_object()) throw ConfigError(source, path, "expected an object per record");
+    const std::string file = r.contains("file") && r["file"].is_string() ? r["file"].get<std::string>() : "";
+    const std::string who = path + (file.empty() ? "" : " (" + file + ")");
+    auto number = [&](const nlohmann::json& o, const std::string& key, const std::string& p) {
+      if (!o.contains(key) || o[key].is_null())
+        throw ConfigError(source, p + "." + key,
+                          "missing" + std::string(file.empty() ? "" : " for " + file) +
+                              ": the fit needs it (give the record's operating point to peaks)");
+      if (!o[key].is_number()) throw ConfigError(source, p + "." + key, "expected a number");
+      return o[key].get<double>();
+    };
+    if (!r.contains("main_peak") || !r["main_peak"].is_object())
+      throw ConfigError(source, who + ".main_peak",
+                        "record has no main peak (no roughness-induced frequency to fit)");
+    SeriesPoint p;
+    p.load_N = number(r, "load_N", path);
+    p.speed_m_s = number(r, "speed_m_s", path);
+    p.frequency_Hz = number(r["main_peak"], "frequency_Hz", path + ".main_peak");
+    p.frequency_sigma_Hz = number(r["main_peak"], "frequency_sigma_Hz", path + ".main_peak");
+    if (r.contains("load_sigma_N") && r["load_sigma_N"].is_number())
+      p.load_sigma_N = r["load_sigma_N"].get<double>();
+    if (r.contains("speed_sigma_m_s") && r["speed_sigma_m_s"].is_number())
+      p.speed_sigma_m_s = r["speed_sigma_m_s"].get<double>();
+    p.record = file;
+    p.location = source + ": " + who;
+    s.points.push_back(p);
+  }
+  ValidatePoints(s);
+  return s;
+}
+
+SeriesFormat ParseSeriesFormat(const std::string& name) {
+  if (name == "auto") return SeriesFormat::kAuto;
+  if (name == "json") return SeriesFormat::kJson;
+  if (name == "csv") return SeriesFormat::kCsv;
+  if (name == "peaks") return SeriesFormat::kPeaks;
+  throw Error("series format \"" + name + "\" is not one of: auto, json, csv, peaks");
+}
+
+Series ReadSeries(const std::string& path, SeriesFormat format) {
+  if (format == SeriesFormat::kAuto) {
+    format = std::filesystem::path(path).extension() == ".csv" ? SeriesFormat::kCsv
+                                                                : SeriesFormat::kJson;
+  }
+  if (format == SeriesFormat::kCsv) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open file for reading");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return SeriesFromCsv(ss.str(), path);
+  }
+  nlohmann::json j = config::ReadJsonFile(path);
+  if (format == SeriesFormat::kPeaks || j.is_array() || (j.is_object() && j.contains("records")))
+    return SeriesFromPeaksJson(j, path);
+  return SeriesFromJson(j, path);
+}
+
+}  // namespace roughvib::fit
