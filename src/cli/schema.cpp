@@ -4,6 +4,8 @@
 #include <ostream>
 
 #include "cli/commands.h"
+#include "fit/fit.h"
+#include "model/config.h"
 #include "model/model.h"
 
 namespace roughvib::cli {
@@ -11,9 +13,13 @@ namespace roughvib::cli {
 void SetupSchema(CLI::App& app, const Streams& io) {
   auto name = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("schema", "Print the JSON Schema of an input file layout");
-  sub->add_option("name", *name, "Layout: params")->required()->check(CLI::IsMember({"params"}));
+  sub->add_option("name", *name, "Layout: params, series, fitspec")
+      ->required()
+      ->check(CLI::IsMember({"params", "series", "fitspec"}));
   sub->callback([name, io] {
     if (*name == "params") *io.out << model::ParametersJsonSchema().dump(2) << "\n";
+    if (*name == "series") *io.out << fit::SeriesSpec().JsonSchema().dump(2) << "\n";
+    if (*name == "fitspec") *io.out << fit::FitSpecSpec().JsonSchema().dump(2) << "\n";
   });
 }
 

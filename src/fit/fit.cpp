@@ -294,7 +294,7 @@ Interval ProfileInterval(Engine& e, int c, double objective_min, double threshol
         ends[side] = root.root;
         // An end within round-off of the bound (e.g. xi -> 0 reached with eps -> 1 at the
         // margin) is the bound: open.
-        if (std::abs(root.root - bound) < 1e-6 * (cs.hi - cs.lo)) open[side] = true;
+        if (std::abs(root.root - bound) <= 1e-6 * std::abs(x0 - bound)) open[side] = true;
         done = true;
       } else if (at_bound || x == a) {
         ends[side] = bound;
