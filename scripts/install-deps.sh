@@ -17,6 +17,7 @@ packages=(
   libbenchmark-dev   # benchmarks under bench/
   # test oracles
   python3 python3-numpy python3-scipy python3-jsonschema
+  python3-lmfit      # peer of `roughvib fit` in bench/fit_vs_lmfit.py
 )
 
 missing=()

@@ -146,7 +146,9 @@ class Engine {
             nullptr, &theta_[c]));
       }
     }
-    options_.linear_solver_type = ceres::DENSE_QR;
+    // With true loads/speeds as parameters, each appears in its own two residuals only: Schur
+    // elimination of them (Ceres finds the independent set) keeps each step small.
+    options_.linear_solver_type = nuisance_.empty() ? ceres::DENSE_QR : ceres::DENSE_SCHUR;
     options_.minimizer_type = ceres::TRUST_REGION;
     options_.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     options_.function_tolerance = 1e-15;
