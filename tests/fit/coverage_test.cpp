@@ -105,5 +105,42 @@ TEST(Coverage, KappaWithBothFree) {
   EXPECT_LE(cover, 970);
 }
 
+// Errors in variables: loads known to 0.02 N only (a 4-10% error at these loads, which dominates
+// the 3 Hz frequency noise). 1000 replicates, covariance intervals (profiles re-optimise the 10
+// true loads at every step and would take ~20 s here; the profile machinery is covered above).
+// Same binomial tolerance. Ignoring the load errors must undercover clearly: a check that the
+// errors-in-variables residuals matter.
+TEST(Coverage, ErrorsInVariablesCovarianceIntervals) {
+  int cover = 0, cover_naive = 0;
+  for (std::uint64_t seed = 1; seed <= 1000; ++seed) {
+    SyntheticOptions s;
+    s.eps = 0.1;
+    s.xi_deg = 2.0;
+    s.slider = {0.002, 0.0109, 0.2, 0.25};
+    s.loads_N = {0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65};
+    s.speeds_m_s = {16};
+    s.frequency_sigma_Hz = 3.0;
+    s.load_sigma_N = 0.02;
+    s.seed = 9000 + seed;
+    const Series series = MakeSyntheticSeries(s);
+    FitOptions o;
+    o.free = {"xi_deg"};
+    o.fixed = {{"eps", 0.1}};
+    o.profile = false;
+    FitResult r = Fit({series}, o);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const auto& xi = r.parameters[1];
+    cover += xi.ci95.lo <= 2.0 && 2.0 <= xi.ci95.hi;
+    o.errors_in_variables = false;
+    FitResult n = Fit({series}, o);
+    cover_naive += n.parameters[1].ci95.lo <= 2.0 && 2.0 <= n.parameters[1].ci95.hi;
+  }
+  std::printf("errors in variables: coverage %.1f%%, ignoring load errors %.1f%%\n", 0.1 * cover,
+              0.1 * cover_naive);
+  EXPECT_GE(cover, 930);
+  EXPECT_LE(cover, 970);
+  EXPECT_LT(cover_naive, 900);
+}
+
 }  // namespace
 }  // namespace roughvib::fit

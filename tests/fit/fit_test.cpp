@@ -235,6 +235,37 @@ TEST(Fit, KrFreeWithXiIsNotIdentifiable) {
   EXPECT_TRUE(r.pinned[0].value.ci95.valid);
 }
 
+TEST(Fit, EveryModelRecoversItsOwnTruthAndScaleAloneIsIdentifiable) {
+  for (ModelKind m : {ModelKind::kEq8, ModelKind::kEq28, ModelKind::kEq40}) {
+    Series s = Synth(m, 0.2, 3.0, {0.2, 0.4, 0.6}, {10, 20}, 1.0, 21);
+    FitOptions o = XiOnly(0.2);
+    o.model = m;
+    FitResult r = Fit({s}, o);
+    ASSERT_TRUE(r.ok()) << ModelName(m) << ": " << r.message;
+    EXPECT_NEAR(Param(r, "xi_deg").value, 3.0, 4 * *Param(r, "xi_deg").stderr_) << ModelName(m);
+  }
+  // eps and xi fixed, the frequency scale free: identifiable, and 1 for data from the model.
+  Series s = Synth(ModelKind::kEq40, 0.1, 2.0, {0.2, 0.4, 0.6}, {10, 20}, 1.0, 22);
+  FitOptions o;
+  o.fixed = {{"eps", 0.1}, {"xi_deg", 2.0}};
+  o.free = {"scale"};
+  FitResult r = Fit({s}, o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.identifiable);
+  EXPECT_NEAR(Param(r, "scale").value, 1.0, 4 * *Param(r, "scale").stderr_);
+  EXPECT_EQ(r.kappa.ci95.method, "fixed");
+}
+
+TEST(Fit, CauchyLossAlsoResistsAnOutlier) {
+  Series s = Synth(ModelKind::kEq40, 0.1, 2.0, {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}, {16}, 1.0, 9);
+  s.points[3].frequency_Hz += 60;
+  FitOptions sq = XiOnly(), ca = XiOnly();
+  ca.loss = ParseLoss("cauchy:1");
+  const double xi_sq = Param(Fit({s}, sq), "xi_deg").value;
+  const double xi_ca = Param(Fit({s}, ca), "xi_deg").value;
+  EXPECT_LT(std::abs(xi_ca - 2.0), 0.3 * std::abs(xi_sq - 2.0));
+}
+
 // ---- Bad input: clear errors or a failed fit saying why ----
 
 TEST(FitBadInput, FewerPointsThanFreeParameters) {
