@@ -4,6 +4,7 @@ add_library(roughvib_fit
   spec.cpp
   synthetic.cpp
   fit.cpp
+  internal/engine.cpp
   report.cpp
   internal/autodiff_check.cpp
 )
