@@ -302,6 +302,8 @@ FitResult Fit(const std::vector<Series>& series_in, const FitOptions& options) {
     } else {
       p.ci95 = p.ci95_covariance;
     }
+    if (p.at_bound && p.ci95_covariance.valid)
+      p.ci95_covariance.note = "at a bound: the covariance ignores the bound";
     if (!p.identifiable)
       p.ci95.note = "not identifiable on its own" +
                     std::string(p.ci95.note.empty() ? "" : "; profile " + p.ci95.note);

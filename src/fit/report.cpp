@@ -207,6 +207,7 @@ nlohmann::json FitResult::ToJson() const {
     q["ci95_open"] = {p.ci95.lo_open, p.ci95.hi_open};
     q["ci95_method"] = p.ci95.method;
     q["ci95_covariance"] = IntervalJson(p.ci95_covariance);
+    q["ci95_covariance_note"] = p.ci95_covariance.note;
     q["role"] = RoleName(p.role);
     q["unit"] = p.unit;
     q["identifiable"] = p.identifiable;
