@@ -1,8 +1,17 @@
-# Benchmarks (not part of ctest): speed is measured here, never in unit tests.
+# Benchmarks (Google Benchmark and peer-comparison scripts); not part of ctest: speed is measured
+# here, never in unit tests. Each module adds its own executable.
 find_package(benchmark REQUIRED)
+
+# Simulator (issue 5): throughput; bench/sim_vs_siconos.py compares with Siconos.
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE roughvib_sim benchmark::benchmark)
-# Benchmarks (not timed tests). signal_bench: spectra of a raw float64 file, timed and compared
-# with scipy/numpy by bench/signal_bench.py (run it with /usr/bin/python3).
+
+# Spectra (issue 4): signal_bench times a raw float64 file; bench/signal_bench.py runs it beside
+# scipy/numpy (run it with /usr/bin/python3).
 add_executable(signal_bench signal_bench.cpp)
 target_link_libraries(signal_bench PRIVATE roughvib_signal nlohmann_json::nlohmann_json)
+
+# Fits (issue 7): bench/fit_vs_lmfit.py runs fit_bench beside lmfit.
+add_executable(fit_bench fit_bench.cpp)
+target_link_libraries(fit_bench PRIVATE roughvib_fit benchmark::benchmark)
+target_compile_definitions(fit_bench PRIVATE ROUGHVIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -20,6 +20,7 @@ packages=(
   python3-h5py hdf5-tools  # record files read without roughvib (tests/io/cli_io_test.py)
   # fuzzing the text importers (libFuzzer ships with clang's runtime)
   clang libclang-rt-14-dev
+  python3-lmfit      # peer of `roughvib fit` in bench/fit_vs_lmfit.py
 )
 
 missing=()

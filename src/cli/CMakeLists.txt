@@ -10,9 +10,11 @@ add_library(roughvib_cli
   import.cpp
   validate.cpp
   export.cpp
+  fit.cpp
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim roughvib_fit
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(roughvib main.cpp)
 target_link_libraries(roughvib PRIVATE roughvib_cli)

@@ -26,6 +26,7 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupImport(app, io);
   SetupValidate(app, io);
   SetupExport(app, io);
+  SetupFit(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

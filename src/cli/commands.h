@@ -21,5 +21,6 @@ void SetupInfo(CLI::App& app, const Streams& io);
 void SetupImport(CLI::App& app, const Streams& io);
 void SetupValidate(CLI::App& app, const Streams& io);
 void SetupExport(CLI::App& app, const Streams& io);
+void SetupFit(CLI::App& app, const Streams& io);  // fit, synth-series
 
 }  // namespace roughvib::cli
