@@ -3,6 +3,8 @@
 // (m = 4e-5 kg).
 #include <cmath>
 #include <functional>
+#include <map>
+#include <utility>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -10,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "model/model.h"
+#include "report/sim_spectra.h"
 #include "sim/engine.h"
 
 namespace roughvib::cli {
@@ -83,6 +86,33 @@ double PaperHalfUlp(const Row& r) {
   return 0.5 * std::pow(10.0, exp10 - decimals) * r.paper_scale;
 }
 
+// Section 4.3's numerical example: the two-contact slider on a 4 um, 4 deg sawtooth from the
+// closed-form state, 0.01 s, spectra averaged over 8 sawtooth phases (the runs are chaotic).
+// Memoised per (mass, mu): each spectrum pair serves two rows.
+const report::SimulatedSpectra& Section43Spectra(const model::SliderParameters& p, double mu) {
+  static std::map<std::pair<double, double>, report::SimulatedSpectra> memo;
+  const auto key = std::make_pair(p.mass_kg, mu);
+  auto it = memo.find(key);
+  if (it != memo.end()) return it->second;
+  sim::Scene s;
+  s.body.kind = sim::BodyKind::kSlider;
+  s.body.mass_kg = p.mass_kg;
+  s.body.width_m = p.width_m;
+  s.body.kl = p.kl;
+  s.contacts.kind = sim::ContactsKind::kPair;
+  s.contacts.kr = p.kr;
+  s.surface.kind = sim::SurfaceKind::kSawtooth;
+  s.surface.xi_rad = p.xi_rad;
+  s.surface.tooth_height_m = 4e-6;
+  s.load_N = p.load_N;
+  s.speed_m_s = p.speed_m_s;
+  s.restitution = {p.eps, p.eps};
+  s.friction = mu;
+  s.duration_s = 0.01;
+  s.output.sample_rate_Hz = 2e6;
+  return memo.emplace(key, report::SimulateSpectra(s)).first->second;
+}
+
 std::vector<Row> Rows() {
   using R = model::ClosedFormResult;
   auto f_b = Closed([](const R& r) { return r.f_b_Hz; });
@@ -131,6 +161,32 @@ std::vector<Row> Rows() {
   // decimal, 5e-5 relative.
   x_sim.rel_tol = 5e-5;
   rows.push_back(x_sim);
+  // Section 4.3: the |Xdot| and |Phidot| spectral peaks at each mu. The paper reads them by eye
+  // from single broad spectra ("approximately"), and its Table 2 prints 12 kHz where the text
+  // says 11.5 kHz for the same run: a reading spread of 5-10%, hence rel_tol = 0.1. Fig. 6 is
+  // taken as mu = 0, as Table 2's mu = 0 row (10.5 kHz) says.
+  struct Peak43 { double mu; const char* xdot; const char* phidot; const char* where; };
+  for (const Peak43& k : {Peak43{0.0, "10.5", "9.0", "Sec. 4.3, Fig. 6 (mu = 0)"},
+                          Peak43{0.5, "11.5", "6", "Sec. 4.3, mu = 0.5"},
+                          Peak43{1.0, "12.0", "3.5", "Sec. 4.3, mu = 1"}}) {
+    const double mu = k.mu;
+    Row x{"|Xdot| peak (simulated)", k.where, k.xdot, 1e3, "Hz", nullptr,
+          [mu](const model::SliderParameters& p) -> std::optional<double> {
+            const auto& sp = Section43Spectra(p, mu);
+            if (!sp.xdot_peak) return std::nullopt;
+            return sp.xdot_peak->frequency_Hz;
+          }};
+    x.rel_tol = 0.1;
+    rows.push_back(x);
+    Row ph{"|Phidot| peak (simulated)", k.where, k.phidot, 1e3, "Hz", nullptr,
+           [mu](const model::SliderParameters& p) -> std::optional<double> {
+             const auto& sp = Section43Spectra(p, mu);
+             if (!sp.phidot_peak) return std::nullopt;
+             return sp.phidot_peak->frequency_Hz;
+           }};
+    ph.rel_tol = 0.1;
+    rows.push_back(ph);
+  }
   return rows;
 }
 

@@ -1,0 +1,6 @@
+# Reports: reproduction of the paper's numbers, simulated spectra; later the campaign report.
+add_library(roughvib_report
+  sim_spectra.cpp
+)
+target_include_directories(roughvib_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(roughvib_report PUBLIC roughvib_sim roughvib_signal roughvib_model)

@@ -1,0 +1,3 @@
+// Public header of the report library.
+#pragma once
+#include "report/sim_spectra.h"

@@ -1,0 +1,2 @@
+roughvib_gtest(report_tests sim_spectra_test.cpp)
+target_link_libraries(report_tests PRIVATE roughvib_report)
