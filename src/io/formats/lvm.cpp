@@ -130,8 +130,10 @@ class LvmParser {
     }
     if (!hdr.count("Channels")) Fail("segment " + std::to_string(segment) + " header has no Channels line");
     double nch_d = 0;
-    if (hdr["Channels"].size() < 2 || !internal::ParseDouble(hdr["Channels"][1], false, &nch_d) || nch_d < 0)
-      Fail("Channels: expected a channel count");
+    if (hdr["Channels"].size() < 2 || !internal::ParseDouble(hdr["Channels"][1], false, &nch_d) || !(nch_d >= 1) ||
+        nch_d > 1e5 || nch_d != std::floor(nch_d))
+      Fail("Channels \"" + (hdr["Channels"].size() < 2 ? std::string() : hdr["Channels"][1]) +
+           "\": expected a channel count from 1 to 100000");
     const int nch = static_cast<int>(nch_d);
     // Heading line (X_Value ... Comment) when present; otherwise the layout from X_Columns.
     std::vector<std::string> heading;
@@ -147,6 +149,7 @@ class LvmParser {
         heading.push_back("Untitled " + std::to_string(k));
       }
     }
+    if (heading.size() < 2) Fail("segment " + std::to_string(segment) + ": the headings name no channel column");
     std::vector<SegChannel> chans;
     std::vector<Column> cols(heading.size());
     int last_x = -1;

@@ -98,8 +98,8 @@ class UffParser {
     const std::string f = Field(line, a, n);
     if (f.empty()) return 0;
     double v;
-    if (!internal::ParseDouble(f, false, &v) || v != std::floor(v))
-      Fail(std::string(what) + ": \"" + f + "\" is not an integer");
+    if (!internal::ParseDouble(f, false, &v) || v != std::floor(v) || std::fabs(v) > 2e9)
+      Fail(std::string(what) + ": \"" + f + "\" is not an integer in range");
     return static_cast<int>(v);
   }
 
@@ -129,9 +129,12 @@ class UffParser {
       if (k < f.size() && !internal::ParseDouble(f[k], false, &v[k]))
         Fail("record 7 field " + std::to_string(k + 1) + ": \"" + std::string(f[k]) + "\" is not a number");
     }
-    h.ord_type = static_cast<int>(v[0]);
+    for (int k = 0; k < 3; ++k)
+      if (!(std::fabs(v[k]) <= 1e15) || v[k] != std::floor(v[k]))
+        Fail("record 7 field " + std::to_string(k + 1) + ": \"" + std::string(f[k]) + "\" is not an integer in range");
+    h.ord_type = static_cast<int>(std::clamp(v[0], -1e9, 1e9));
     h.num_pts = static_cast<long long>(v[1]);
-    h.spacing = static_cast<int>(v[2]);
+    h.spacing = static_cast<int>(std::clamp(v[2], -1e9, 1e9));
     h.xmin = v[3];
     h.dx = v[4];
     h.zaxis = v[5];
@@ -245,11 +248,11 @@ class UffParser {
       if (id.size() < 5 || !internal::ParseDouble(id[1], false, &bo) || !internal::ParseDouble(id[2], false, &fp) ||
           !internal::ParseDouble(id[3], false, &nlines) || !internal::ParseDouble(id[4], false, &nb))
         Fail("58b id line: expected byte order, floating-point format, header lines, data bytes");
-      byte_order = static_cast<int>(bo);
+      byte_order = bo == 1 ? 1 : bo == 2 ? 2 : 0;
       if (byte_order != 1 && byte_order != 2) Fail("58b byte order " + std::string(id[1]) + ": expected 1 (little) or 2 (big endian)");
       if (fp != 2) Fail("58b floating-point format " + std::string(id[2]) + " is not supported (only 2 = IEEE 754)");
       if (nlines != 11) Fail("58b header lines " + std::string(id[3]) + ": expected 11");
-      if (nb < 0 || nb > 1e15) Fail("58b data bytes " + std::string(id[4]) + " out of range");
+      if (!(nb >= 0 && nb <= 1e15) || nb != std::floor(nb)) Fail("58b data bytes " + std::string(id[4]) + " out of range");
       nbytes = static_cast<std::size_t>(nb);
     }
     const Header58 h = ReadHeader();
