@@ -1,6 +1,8 @@
 # FindHDF5 probes the C compiler wrapper, so C must be enabled for it.
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)     # chunks are deflated on worker threads (hdf5_record.cpp)
+find_package(Threads REQUIRED)
 
 # The record layout description is compiled in, so `roughvib validate` needs no data files.
 set(RECORD_LAYOUT ${PROJECT_SOURCE_DIR}/data_schema/record.layout.json)
@@ -26,4 +28,4 @@ add_library(roughvib_io
 target_include_directories(roughvib_io PUBLIC ${PROJECT_SOURCE_DIR}/src
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(roughvib_io PRIVATE ${HDF5_DEFINITIONS})
-target_link_libraries(roughvib_io PUBLIC roughvib_model nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES})
+target_link_libraries(roughvib_io PUBLIC roughvib_model nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB Threads::Threads)

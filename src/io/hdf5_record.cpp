@@ -1,13 +1,17 @@
 #include "io/hdf5_record.h"
 
 #include <hdf5.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <functional>
+#include <future>
 #include <map>
 #include <optional>
+#include <thread>
 
 #include "io/atomic_file.h"
 #include "io/format.h"
@@ -216,15 +220,91 @@ std::string ChannelGroupName(std::size_t k) {
 
 // ---------------------------------------------------------------- streaming writer
 
+// With compression, full chunks are shuffled and deflated on worker threads (std::async) and
+// written by this thread with H5Dwrite_chunk: the bytes are exactly what HDF5's shuffle and
+// deflate filters produce, so any HDF5 reader decodes them; HDF5 itself is only called from
+// the writing thread. In-flight chunks are bounded (2 per hardware thread), so memory is too.
 struct Hdf5RecordWriter::Impl {
   std::string path;
   Hdf5WriteOptions options;
   Id file, channels;
   struct Chan {
     Id group, data;
-    hsize_t size = 0;
+    hsize_t size = 0;           // samples appended
+    hsize_t chunks_sent = 0;    // chunks handed to the pipeline
+    std::vector<double> pending;  // samples of the chunk being filled
   };
   std::vector<Chan> chans;
+  struct Job {
+    std::size_t channel;
+    hsize_t chunk;
+    std::future<std::vector<unsigned char>> bytes;
+  };
+  std::deque<Job> in_flight;
+  std::size_t max_in_flight = 4;
+
+  bool direct() const { return options.deflate_level > 0; }
+  hsize_t chunk() const { return std::max<hsize_t>(1, options.chunk_samples); }
+
+  static std::vector<unsigned char> Encode(std::vector<double> block, bool shuffle, int level, int strategy) {
+    const std::size_t n = block.size(), bytes = n * sizeof(double);
+    std::vector<unsigned char> raw(bytes);
+    const auto* in = reinterpret_cast<const unsigned char*>(block.data());
+    if (shuffle) {
+      for (std::size_t b = 0; b < sizeof(double); ++b) {
+        unsigned char* out = raw.data() + b * n;
+        for (std::size_t i = 0; i < n; ++i) out[i] = in[i * sizeof(double) + b];
+      }
+    } else {
+      std::memcpy(raw.data(), in, bytes);
+    }
+    // A zlib stream, as HDF5's deflate filter writes; Z_RLE finds the runs that shuffling makes
+    // of sign/exponent bytes at a fraction of the default strategy's cost (mantissa noise does
+    // not compress either way). Any inflate decodes it.
+    z_stream zs{};
+    std::vector<unsigned char> z;
+    if (deflateInit2(&zs, level, Z_DEFLATED, 15, 8, strategy) != Z_OK) return z;
+    z.resize(deflateBound(&zs, static_cast<uLong>(bytes)));
+    zs.next_in = raw.data();
+    zs.avail_in = static_cast<uInt>(bytes);
+    zs.next_out = z.data();
+    zs.avail_out = static_cast<uInt>(z.size());
+    const int rc = deflate(&zs, Z_FINISH);
+    z.resize(rc == Z_STREAM_END ? zs.total_out : 0);
+    deflateEnd(&zs);
+    return z;
+  }
+
+  void Submit(std::size_t k) {
+    Chan& c = chans[k];
+    std::vector<double> block(chunk(), 0.0);  // the last chunk is padded, as HDF5 stores it
+    std::copy(c.pending.begin(), c.pending.end(), block.begin());
+    c.pending.clear();
+    const bool shuffle = options.shuffle;
+    const int level = std::min(options.deflate_level, 9);
+    const int strategy = options.deflate_rle ? Z_RLE : Z_DEFAULT_STRATEGY;
+    in_flight.push_back({k, c.chunks_sent++, std::async(std::launch::async, Encode, std::move(block), shuffle, level, strategy)});
+    while (in_flight.size() > max_in_flight) WriteOldest();
+  }
+
+  void WriteOldest() {
+    Job j = std::move(in_flight.front());
+    in_flight.pop_front();
+    const std::vector<unsigned char> z = j.bytes.get();
+    if (z.empty()) Fail(path, "deflate failed");
+    Chan& c = chans[j.channel];
+    hsize_t dims[1] = {c.size};
+    CheckErr(H5Dset_extent(c.data, dims), path, "cannot extend dataset");
+    hsize_t offset[1] = {j.chunk * chunk()};
+    CheckErr(H5Dwrite_chunk(c.data, H5P_DEFAULT, 0, offset, z.size(), z.data()), path,
+             "cannot write a chunk (disk full?)");
+  }
+
+  void Drain() {
+    for (std::size_t k = 0; k < chans.size(); ++k)
+      if (!chans[k].pending.empty()) Submit(k);
+    while (!in_flight.empty()) WriteOldest();
+  }
 };
 
 Hdf5RecordWriter::Hdf5RecordWriter(const std::string& path, const Hdf5WriteOptions& options)
@@ -235,9 +315,12 @@ Hdf5RecordWriter::Hdf5RecordWriter(const std::string& path, const Hdf5WriteOptio
   impl_->file = Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, path,
                       "cannot create HDF5 file");
   impl_->channels = Group(impl_->file, "channels", path);
+  impl_->max_in_flight = 2 * std::max(1u, std::thread::hardware_concurrency());
 }
 
-Hdf5RecordWriter::~Hdf5RecordWriter() = default;
+Hdf5RecordWriter::~Hdf5RecordWriter() {
+  for (auto& j : impl_->in_flight) j.bytes.wait();  // no worker outlives its buffers
+}
 
 std::size_t Hdf5RecordWriter::AddChannel(const Channel& channel) {
   (void)channel;
@@ -262,6 +345,18 @@ void Hdf5RecordWriter::Append(std::size_t channel, const double* samples, std::s
   if (n == 0) return;
   Impl& m = *impl_;
   Impl::Chan& c = m.chans.at(channel);
+  if (m.direct()) {
+    const std::size_t chunk = m.chunk();
+    while (n > 0) {
+      const std::size_t take = std::min(n, chunk - c.pending.size());
+      c.pending.insert(c.pending.end(), samples, samples + take);
+      c.size += take;
+      samples += take;
+      n -= take;
+      if (c.pending.size() == chunk) m.Submit(channel);
+    }
+    return;
+  }
   hsize_t newsize[1] = {c.size + n};
   CheckErr(H5Dset_extent(c.data, newsize), m.path, "cannot extend dataset");
   Id fspace(H5Dget_space(c.data), H5Sclose);
@@ -277,6 +372,7 @@ void Hdf5RecordWriter::Finish(const Record& r) {
   Impl& m = *impl_;
   const std::string& f = m.path;
   if (r.channels.size() != m.chans.size()) Fail(f, "internal: channel count changed while writing");
+  m.Drain();
   for (std::size_t k = 0; k < m.chans.size(); ++k) {
     const Channel& ch = r.channels[k];
     Impl::Chan& c = m.chans[k];

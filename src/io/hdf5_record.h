@@ -18,6 +18,7 @@ inline constexpr const char* kRecordSchemaVersion = "1.0";
 struct Hdf5WriteOptions {
   int deflate_level = 1;              // 0..9; 1 is the fastest level that still halves rig data
   bool shuffle = true;                // byte shuffle before deflate (doubles compress ~2x better)
+  bool deflate_rle = true;            // zlib's Z_RLE strategy: same format, several times faster
   std::size_t chunk_samples = 1 << 16;  // samples per chunk (512 KiB of doubles)
   std::string command;                // provenance: the command line that made the file
 };

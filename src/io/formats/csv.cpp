@@ -52,6 +52,12 @@ void CsvParser::Feed(std::string_view text) {
   std::string_view line;
   while (lines.Next(&line)) {
     ++line_;
+    const char first = line.empty() ? '\0' : line.front();
+    if (columns_known_ && !pending_units_row_ && ((first >= '0' && first <= '9') || first == '-')) {
+      Fields(line);  // the common case: a data row
+      DataLine(line, fields_);
+      continue;
+    }
     if (Trim(line).empty()) continue;
     if (IsComment(line)) {
       Comment(line);
@@ -231,8 +237,14 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
     }
     if (static_cast<int>(c) == time_col_) {
       const double t = time_scaler_(v);
-      const double q = PrintedHalfUlp(fields[c]) * time_scale_;
-      half_ulp_ = std::max(half_ulp_, q);
+      // The printed resolution only changes with the field's layout: recompute on change.
+      const std::string_view tf = fields[c];
+      const std::size_t dot = tf.find('.');
+      if (tf.size() != ulp_size_ || dot != ulp_dot_ || tf.find_first_of("eE") != std::string_view::npos) {
+        half_ulp_ = std::max(half_ulp_, PrintedHalfUlp(tf) * time_scale_);
+        ulp_size_ = tf.size();
+        ulp_dot_ = dot;
+      }
       if (rows_ == 0) {
         t_first_ = t;
       } else {

@@ -59,6 +59,7 @@ class CsvParser {
   // time checks
   std::size_t rows_ = 0;
   double t_first_ = 0, t_prev_ = 0, half_ulp_ = 0;
+  std::size_t ulp_size_ = 0, ulp_dot_ = 0;  // layout of the last time field measured
   std::size_t first_bad_line_ = 0;
   std::string first_bad_;
   std::vector<double> times_;  // only when resampling may be needed

@@ -20,6 +20,10 @@ std::string_view Trim(std::string_view s) {
 }
 
 bool ParseDouble(std::string_view field, bool decimal_comma, double* out) {
+  if (!decimal_comma && !field.empty()) {  // fast path: a bare number
+    const auto r = std::from_chars(field.data(), field.data() + field.size(), *out);
+    if (r.ec == std::errc() && r.ptr == field.data() + field.size()) return true;
+  }
   field = Trim(field);
   if (!field.empty() && field.front() == '+') field.remove_prefix(1);
   if (field.empty()) return false;
@@ -49,7 +53,12 @@ double PrintedHalfUlp(std::string_view field) {
   }
   const std::size_t dot = field.find_first_of(".,");
   const int decimals = dot == std::string_view::npos ? 0 : static_cast<int>(field.size() - dot - 1);
-  return 0.5 * std::pow(10.0, exponent - decimals);
+  static const double kHalfPow10[] = {0.5e-16, 0.5e-15, 0.5e-14, 0.5e-13, 0.5e-12, 0.5e-11, 0.5e-10, 0.5e-9,
+                                      0.5e-8,  0.5e-7,  0.5e-6,  0.5e-5,  0.5e-4,  0.5e-3,  0.5e-2,  0.5e-1,
+                                      0.5,     5.0,     50.0};
+  const int place = exponent - decimals;
+  if (place >= -16 && place <= 2) return kHalfPow10[place + 16];
+  return 0.5 * std::pow(10.0, place);
 }
 
 void Split(std::string_view line, char sep, std::vector<std::string_view>* out) {
