@@ -19,7 +19,9 @@ struct ImportOptions {
   // Resample a non-uniform explicit time column onto a uniform grid (linear interpolation)
   // instead of rejecting it; recorded in the record's attributes.
   bool resample = false;
-  // Relative tolerance on the spacing of an explicit time column: |dt_k - dt| <= tol * dt.
+  // Relative tolerance on the spacing of an explicit time column: each step t_k - t_k-1 must
+  // be within time_tolerance * dt + 2 * (half the last printed digit of the time values) of
+  // the mean step so far, so times printed to few digits ("0.000039") are not rejected.
   double time_tolerance = 1e-6;
   // WAV and other audio containers: physical units per full-scale (samples are [-1, 1)).
   std::optional<double> calibration;       // e.g. 50e-6 m per full scale

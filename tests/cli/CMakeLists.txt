@@ -76,3 +76,8 @@ cli_expect(io.import_bad_metadata_value 2 "--set gauge_range_m: gauge_range_m = 
 cli_expect(io.validate_not_hdf5 2 "run.csv: not an HDF5 file" validate ${IO_DATA}/run.csv)
 cli_expect(io.export_missing_channel 2 "no channel \"depth\"" export ${IO_DATA}/run.csv --channel depth
            -o ${CMAKE_CURRENT_BINARY_DIR}/never.csv)
+cli_expect(io.import_units_fill 0 "gap +2 +2 +m +um" info ${CMAKE_CURRENT_BINARY_DIR}/io-units.h5)
+add_test(NAME cli.io.import_units_fill_setup COMMAND roughvib import ${IO_DATA}/nounit.csv --units um
+         -o ${CMAKE_CURRENT_BINARY_DIR}/io-units.h5)
+set_tests_properties(cli.io.import_units_fill_setup PROPERTIES FIXTURES_SETUP io_units)
+set_tests_properties(cli.io.import_units_fill PROPERTIES FIXTURES_REQUIRED io_units)

@@ -69,6 +69,15 @@ TEST(Csv, UnitsRowAndNoHeading) {
   EXPECT_EQ(c.channels[0].unit, "m");
 }
 
+TEST(Csv, ExcelBomQuotesAndCrlf) {
+  const Record r = Csv("\xEF\xBB\xBF\"time_s\",\"gap [um]\"\r\n\"0.0\",\"1\"\r\n\"0.5\",\"2\"\r\n");
+  ASSERT_EQ(r.channels.size(), 1u);
+  EXPECT_EQ(r.channels[0].name, "gap");
+  EXPECT_EQ(r.channels[0].unit, "m");
+  EXPECT_EQ(r.channels[0].samples, (std::vector<double>{1e-6, 2e-6}));
+  EXPECT_EQ(r.channels[0].dt_s, 0.5);
+}
+
 TEST(Csv, PrintedTimeResolutionIsTolerated) {
   // 25.6 kHz printed to 6 decimals: steps alternate 0.000039/0.000040, within the printed
   // resolution (half a unit in the last place each).

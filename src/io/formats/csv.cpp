@@ -48,6 +48,7 @@ void CsvParser::Fail(const std::string& what) const {
 }
 
 void CsvParser::Feed(std::string_view text) {
+  if (line_ == 0 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM (Excel)
   LineReader lines(text);
   std::string_view line;
   while (lines.Next(&line)) {
@@ -176,9 +177,9 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
   for (std::size_t c = 0; c < ncols_; ++c) {
     std::string name, unit;
     if (have_names) {
-      SplitNameUnit(ToUtf8(Trim(names[c])), &name, &unit);
-      if (!name.empty() && name.front() == '"' && name.back() == '"' && name.size() >= 2)
-        name = name.substr(1, name.size() - 2);
+      std::string_view h = Trim(names[c]);
+      if (h.size() >= 2 && h.front() == '"' && h.back() == '"') h = h.substr(1, h.size() - 2);
+      SplitNameUnit(ToUtf8(h), &name, &unit);
     }
     if (name.empty()) name = "column " + std::to_string(c + 1);
     if (have_names && time_col_ < 0 && IsTimeName(name)) {

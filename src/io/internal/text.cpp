@@ -25,6 +25,7 @@ bool ParseDouble(std::string_view field, bool decimal_comma, double* out) {
     if (r.ec == std::errc() && r.ptr == field.data() + field.size()) return true;
   }
   field = Trim(field);
+  if (field.size() >= 2 && field.front() == '"' && field.back() == '"') field = Trim(field.substr(1, field.size() - 2));
   if (!field.empty() && field.front() == '+') field.remove_prefix(1);
   if (field.empty()) return false;
   if (decimal_comma) {

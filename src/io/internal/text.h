@@ -10,7 +10,8 @@ namespace roughvib::io::internal {
 
 std::string_view Trim(std::string_view s);
 
-// Parses a whole field as a double (surrounding blanks and a leading '+' allowed). With
+// Parses a whole field as a double (surrounding blanks, double quotes and a leading '+'
+// allowed). With
 // decimal_comma, ',' is the decimal mark. Returns false when the field is not a number;
 // "nan"/"inf" parse (callers reject non-finite values with their location).
 bool ParseDouble(std::string_view field, bool decimal_comma, double* out);
