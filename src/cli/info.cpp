@@ -21,9 +21,13 @@ struct InfoOptions {
 
 nlohmann::json ChannelsJson(const io::Record& r) {
   nlohmann::json a = nlohmann::json::array();
-  for (const auto& c : r.channels)
-    a.push_back({{"name", c.name}, {"samples", c.samples.size()}, {"rate_Hz", c.rate_Hz()}, {"unit", c.unit},
-                 {"original_unit", c.original_unit}, {"t0_s", c.t0_s}, {"dt_s", c.dt_s}});
+  for (const auto& c : r.channels) {
+    nlohmann::json j = {{"name", c.name}, {"samples", c.samples.size()}, {"rate_Hz", c.rate_Hz()}, {"unit", c.unit},
+                        {"original_unit", c.original_unit}, {"t0_s", c.t0_s}, {"dt_s", c.dt_s}};
+    // UFF spectra: the "time base" is a frequency axis; say so rather than let rate_Hz mislead.
+    if (c.attributes.contains("abscissa")) j["abscissa"] = c.attributes["abscissa"];
+    a.push_back(std::move(j));
+  }
   return a;
 }
 

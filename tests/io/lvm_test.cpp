@@ -152,6 +152,22 @@ TEST(Lvm, TwoSegmentsContinueOneChannel) {
   EXPECT_EQ(r.channels[0].dt_s, 0.5);
 }
 
+TEST(Lvm, CommaSeparatorAndDecimalConflict) {
+  const std::string text =
+      "LabVIEW Measurement,\nSeparator,Comma\nDecimal_Separator,.\nX_Columns,One\n***End_of_Header***,\n\n"
+      "Channels,2,\nY_Unit_Label,mm,V\nDelta_X,0.25,0.25\n***End_of_Header***,,\nX_Value,a,b,Comment\n"
+      "0.00,1.5,-2\n0.25,2.5,-3\n0.50,3.5,-4\n";
+  const Record r = ParseLvm(text, "comma.lvm", {});
+  ASSERT_EQ(r.channels.size(), 2u);
+  EXPECT_EQ(r.channel("a").samples, (std::vector<double>{1.5e-3, 2.5e-3, 3.5e-3}));
+  EXPECT_EQ(r.channel("b").samples[2], -4.0);
+  EXPECT_EQ(r.channel("b").dt_s, 0.25);
+  ImportOptions comma;
+  comma.decimal_comma = true;
+  ExpectError([&] { ParseLvm(text, "comma.lvm", comma); },
+              "comma.lvm:[0-9]+: --decimal-comma contradicts the file's Decimal_Separator");
+}
+
 TEST(Lvm, BadNumberNamesLineChannelAndValue) {
   const std::string text =
       "LabVIEW Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***\t\n\n"
