@@ -15,3 +15,7 @@ target_link_libraries(signal_bench PRIVATE roughvib_signal nlohmann_json::nlohma
 add_executable(fit_bench fit_bench.cpp)
 target_link_libraries(fit_bench PRIVATE roughvib_fit benchmark::benchmark)
 target_compile_definitions(fit_bench PRIVATE ROUGHVIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Importers (issue 3): 1 GiB CSV -> HDF5 in bounded memory; run build/bin/bench_io_import.
+add_executable(bench_io_import io_import_bench.cpp)
+target_link_libraries(bench_io_import PRIVATE roughvib_io benchmark::benchmark)

@@ -151,3 +151,8 @@ cli_expect(fit.bad_prior 2 "--prior eps=0.1: \"0.1\" must read A:B"
            fit ${PROJECT_SOURCE_DIR}/fits/paper-sec6-xi.json --prior eps=0.1)
 cli_expect(fit.unknown_parameter 2 "\"mu\" is not a fit parameter"
            fit ${PROJECT_SOURCE_DIR}/fits/paper-sec6-xi.json --free mu)
+cli_expect(io.import_units_fill 0 "gap +2 +2 +m +um" info ${CMAKE_CURRENT_BINARY_DIR}/io-units.h5)
+add_test(NAME cli.io.import_units_fill_setup COMMAND roughvib import ${IO_DATA}/nounit.csv --units um
+         -o ${CMAKE_CURRENT_BINARY_DIR}/io-units.h5)
+set_tests_properties(cli.io.import_units_fill_setup PROPERTIES FIXTURES_SETUP io_units)
+set_tests_properties(cli.io.import_units_fill PROPERTIES FIXTURES_REQUIRED io_units)

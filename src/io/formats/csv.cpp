@@ -48,10 +48,17 @@ void CsvParser::Fail(const std::string& what) const {
 }
 
 void CsvParser::Feed(std::string_view text) {
+  if (line_ == 0 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM (Excel)
   LineReader lines(text);
   std::string_view line;
   while (lines.Next(&line)) {
     ++line_;
+    const char first = line.empty() ? '\0' : line.front();
+    if (columns_known_ && !pending_units_row_ && ((first >= '0' && first <= '9') || first == '-')) {
+      Fields(line);  // the common case: a data row
+      DataLine(line, fields_);
+      continue;
+    }
     if (Trim(line).empty()) continue;
     if (IsComment(line)) {
       Comment(line);
@@ -170,9 +177,9 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
   for (std::size_t c = 0; c < ncols_; ++c) {
     std::string name, unit;
     if (have_names) {
-      SplitNameUnit(ToUtf8(Trim(names[c])), &name, &unit);
-      if (!name.empty() && name.front() == '"' && name.back() == '"' && name.size() >= 2)
-        name = name.substr(1, name.size() - 2);
+      std::string_view h = Trim(names[c]);
+      if (h.size() >= 2 && h.front() == '"' && h.back() == '"') h = h.substr(1, h.size() - 2);
+      SplitNameUnit(ToUtf8(h), &name, &unit);
     }
     if (name.empty()) name = "column " + std::to_string(c + 1);
     if (have_names && time_col_ < 0 && IsTimeName(name)) {
@@ -231,8 +238,14 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
     }
     if (static_cast<int>(c) == time_col_) {
       const double t = time_scaler_(v);
-      const double q = PrintedHalfUlp(fields[c]) * time_scale_;
-      half_ulp_ = std::max(half_ulp_, q);
+      // The printed resolution only changes with the field's layout: recompute on change.
+      const std::string_view tf = fields[c];
+      const std::size_t dot = tf.find('.');
+      if (tf.size() != ulp_size_ || dot != ulp_dot_ || tf.find_first_of("eE") != std::string_view::npos) {
+        half_ulp_ = std::max(half_ulp_, PrintedHalfUlp(tf) * time_scale_);
+        ulp_size_ = tf.size();
+        ulp_dot_ = dot;
+      }
       if (rows_ == 0) {
         t_first_ = t;
       } else {
