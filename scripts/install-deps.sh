@@ -15,6 +15,10 @@ packages=(
   nlohmann-json3-dev # JSON input/output
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev   # benchmarks under bench/
+  libmatio-dev       # MATLAB .mat v4/v5/v7.3 import (io/formats/mat.cpp)
+  libsndfile1-dev    # WAV/RIFX/RF64 and other audio containers (io/formats/wav.cpp)
+  zlib1g-dev         # MDF4 ##DZ deflate blocks (io/formats/mdf.cpp)
+  clang              # libFuzzer targets for the binary parsers (scripts/fuzz-binary.sh)
   # test oracles
   python3 python3-numpy python3-scipy python3-jsonschema
 )

@@ -13,3 +13,4 @@ endfunction()
 
 add_subdirectory(model)
 add_subdirectory(cli)
+add_subdirectory(io)

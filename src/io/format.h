@@ -24,6 +24,10 @@ struct ImportOptions {
   // WAV and other audio containers: physical units per full-scale (samples are [-1, 1)).
   std::optional<double> calibration;       // e.g. 50e-6 m per full scale
   std::string calibration_unit;            // SI unit after calibration, e.g. "m"
+  // Sample rate [Hz] for files that store samples without a time base (MAT files without a time
+  // vector or fs/dt variable, TDMS channels without wf_increment). When set it overrides what the
+  // file says (the record notes the override in its attributes). Must be > 0.
+  std::optional<double> sample_rate_Hz;
   // Force a format instead of detecting it ("csv", "tdms", ...); empty = detect.
   std::string format;
 };

@@ -1,0 +1,229 @@
+#include "io/formats/binary_common.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <optional>
+#include <map>
+
+namespace roughvib::io::binary {
+
+void Fail(const std::string& name, std::uint64_t offset, const std::string& message) {
+  throw Error(name + ": " + message + " at byte offset " + std::to_string(offset));
+}
+
+void Cursor::need(std::size_t n, std::string_view what) const {
+  if (n > data_.size() - pos_)
+    Fail(name_, base_ + pos_,
+         "truncated " + std::string(what) + ": needs " + std::to_string(n) + " bytes, " +
+             std::to_string(data_.size() - pos_) + " left");
+}
+
+namespace {
+
+class FileSource final : public ByteSource {
+ public:
+  explicit FileSource(const std::string& path) : ByteSource(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw Error(path + ": not a regular file");
+    }
+    size_ = static_cast<std::uint64_t>(st.st_size);
+  }
+  ~FileSource() override { ::close(fd_); }
+  FileSource(const FileSource&) = delete;
+  FileSource& operator=(const FileSource&) = delete;
+  std::uint64_t size() const override { return size_; }
+  void read(std::uint64_t offset, std::size_t n, void* dst, std::string_view what) const override {
+    if (offset > size_ || n > size_ - offset)
+      Fail(name(), offset,
+           "truncated " + std::string(what) + ": needs " + std::to_string(n) + " bytes, file has " +
+               std::to_string(offset > size_ ? 0 : size_ - offset));
+    auto* out = static_cast<char*>(dst);
+    std::size_t done = 0;
+    while (done < n) {
+      ssize_t r = ::pread(fd_, out + done, n - done, static_cast<off_t>(offset + done));
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) Fail(name(), offset + done, "read error (" + std::string(std::strerror(errno)) + ")");
+      done += static_cast<std::size_t>(r);
+    }
+  }
+
+ private:
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+};
+
+class MemSource final : public ByteSource {
+ public:
+  MemSource(std::span<const std::uint8_t> b, std::string name) : ByteSource(std::move(name)), b_(b) {}
+  std::uint64_t size() const override { return b_.size(); }
+  void read(std::uint64_t offset, std::size_t n, void* dst, std::string_view what) const override {
+    if (offset > b_.size() || n > b_.size() - offset)
+      Fail(name(), offset,
+           "truncated " + std::string(what) + ": needs " + std::to_string(n) + " bytes, file has " +
+               std::to_string(offset > b_.size() ? 0 : b_.size() - offset));
+    if (n) std::memcpy(dst, b_.data() + offset, n);
+  }
+
+ private:
+  std::span<const std::uint8_t> b_;
+};
+
+}  // namespace
+
+std::unique_ptr<ByteSource> OpenFileSource(const std::string& path) {
+  return std::make_unique<FileSource>(path);
+}
+
+std::unique_ptr<ByteSource> MemorySource(std::span<const std::uint8_t> bytes, std::string name) {
+  return std::make_unique<MemSource>(bytes, std::move(name));
+}
+
+std::vector<std::uint8_t> ReadWholeFile(const std::string& path) {
+  FileSource f(path);
+  std::vector<std::uint8_t> out(f.size());
+  f.read(0, out.size(), out.data(), "file");
+  return out;
+}
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return out;
+}
+
+std::string SanitizeUtf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    auto c = static_cast<unsigned char>(s[i]);
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len > 0 && i + len <= s.size();
+    for (std::size_t k = 1; ok && k < len; ++k)
+      ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
+    if (ok && len == 1 && c == 0) ok = false;  // NUL inside strings: drop it
+    if (ok) {
+      out.append(s.substr(i, len));
+      i += len;
+    } else {
+      if (c != 0) out += "\xEF\xBF\xBD";
+      ++i;
+    }
+  }
+  return out;
+}
+
+SiUnit MapUnit(std::string_view original) {
+  struct U {
+    const char* si;
+    double scale;
+    double offset;
+  };
+  // Keys are compared after trimming; case matters (mV vs MV), so both spellings are listed
+  // where files use them.
+  static const std::map<std::string, U, std::less<>> table = {
+      {"m", {"m", 1, 0}},        {"mm", {"m", 1e-3, 0}},     {"um", {"m", 1e-6, 0}},
+      {"µm", {"m", 1e-6, 0}},    {"μm", {"m", 1e-6, 0}},     {"micron", {"m", 1e-6, 0}},
+      {"nm", {"m", 1e-9, 0}},    {"in", {"m", 0.0254, 0}},   {"mil", {"m", 25.4e-6, 0}},
+      {"uin", {"m", 25.4e-9, 0}}, {"µin", {"m", 25.4e-9, 0}}, {"cm", {"m", 1e-2, 0}},
+      {"V", {"V", 1, 0}},        {"Volts", {"V", 1, 0}},     {"Volt", {"V", 1, 0}},
+      {"volts", {"V", 1, 0}},    {"mV", {"V", 1e-3, 0}},     {"uV", {"V", 1e-6, 0}},
+      {"µV", {"V", 1e-6, 0}},    {"kV", {"V", 1e3, 0}},      {"A", {"A", 1, 0}},
+      {"mA", {"A", 1e-3, 0}},    {"Amps", {"A", 1, 0}},      {"s", {"s", 1, 0}},
+      {"sec", {"s", 1, 0}},      {"ms", {"s", 1e-3, 0}},     {"us", {"s", 1e-6, 0}},
+      {"ns", {"s", 1e-9, 0}},    {"m/s", {"m/s", 1, 0}},     {"mm/s", {"m/s", 1e-3, 0}},
+      {"km/h", {"m/s", 1 / 3.6, 0}}, {"m/s^2", {"m/s^2", 1, 0}}, {"m/s²", {"m/s^2", 1, 0}},
+      {"m/s2", {"m/s^2", 1, 0}}, {"g", {"m/s^2", 9.80665, 0}}, {"N", {"N", 1, 0}},
+      {"Newtons", {"N", 1, 0}},  {"kN", {"N", 1e3, 0}},      {"mN", {"N", 1e-3, 0}},
+      {"Pa", {"Pa", 1, 0}},      {"kPa", {"Pa", 1e3, 0}},    {"MPa", {"Pa", 1e6, 0}},
+      {"bar", {"Pa", 1e5, 0}},   {"mbar", {"Pa", 1e2, 0}},   {"Hz", {"1/s", 1, 0}},
+      {"kHz", {"1/s", 1e3, 0}},  {"1/s", {"1/s", 1, 0}},     {"rpm", {"1/s", 1.0 / 60, 0}},
+      {"1/min", {"1/s", 1.0 / 60, 0}}, {"K", {"K", 1, 0}},   {"degC", {"K", 1, 273.15}},
+      {"°C", {"K", 1, 273.15}},  {"deg C", {"K", 1, 273.15}},
+      {"rad", {"rad", 1, 0}},    {"deg", {"rad", 3.14159265358979323846 / 180, 0}},
+      {"kg", {"kg", 1, 0}},      {"Nm", {"N*m", 1, 0}},      {"N*m", {"N*m", 1, 0}},
+      {"%", {"1", 0.01, 0}},     {"-", {"1", 1, 0}},         {"1", {"1", 1, 0}},
+  };
+  std::string_view u = original;
+  while (!u.empty() && (u.front() == ' ' || u.front() == '\t')) u.remove_prefix(1);
+  while (!u.empty() && (u.back() == ' ' || u.back() == '\t' || u.back() == '\0')) u.remove_suffix(1);
+  if (auto it = table.find(u); it != table.end())
+    return {it->second.si, it->second.scale, it->second.offset, true};
+  return {};
+}
+
+}  // namespace roughvib::io::binary
+
+namespace roughvib::io::binary {
+
+void ApplyRecordMetadata(const nlohmann::json& p, const std::string& where, Record& r) {
+  if (!p.is_object()) return;
+  auto num = [&](const char* key, std::optional<double>& dst) {
+    auto it = p.find(key);
+    if (it == p.end()) return;
+    if (!it->is_number())
+      throw Error(where + ": property " + key + " = " + it->dump() + " is not a number");
+    dst = it->get<double>();
+  };
+  auto str = [&](const char* key, std::string& dst) {
+    auto it = p.find(key);
+    if (it == p.end()) return;
+    if (!it->is_string())
+      throw Error(where + ": property " + key + " = " + it->dump() + " is not a string");
+    dst = it->get<std::string>();
+  };
+  num("load_N", r.operating_point.load_N);
+  num("speed_m_s", r.operating_point.speed_m_s);
+  num("spindle_rpm", r.operating_point.spindle_rpm);
+  str("rpm_channel", r.operating_point.rpm_channel);
+  str("surface", r.surface);
+  num("slider_mass_kg", r.slider.mass_kg);
+  num("slider_width_m", r.slider.width_m);
+  num("slider_height_m", r.slider.height_m);
+  str("gauge_model", r.gauge.model);
+  num("gauge_range_m", r.gauge.range_m);
+  num("gauge_resolution_m", r.gauge.resolution_m);
+  num("gauge_bandwidth_Hz", r.gauge.bandwidth_Hz);
+  num("gauge_sensitivity_V_per_m", r.gauge.sensitivity_V_per_m);
+}
+
+std::string UnixTimeToIso(std::int64_t seconds, double fraction_s) {
+  // Civil-from-days (H. Hinnant's algorithm), valid for the proleptic Gregorian calendar.
+  std::int64_t days = seconds >= 0 ? seconds / 86400 : -((-seconds + 86399) / 86400);
+  std::int64_t sod = seconds - days * 86400;
+  std::int64_t z = days + 719468;
+  std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+  std::int64_t doe = z - era * 146097;
+  std::int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  std::int64_t y = yoe + era * 400;
+  std::int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  std::int64_t mp = (5 * doy + 2) / 153;
+  std::int64_t d = doy - (153 * mp + 2) / 5 + 1;
+  std::int64_t m = mp < 10 ? mp + 3 : mp - 9;
+  if (m <= 2) ++y;
+  auto us = static_cast<long long>(fraction_s * 1e6);
+  if (us > 999999) us = 999999;
+  if (us < 0) us = 0;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%04lld-%02lld-%02lldT%02lld:%02lld:%02lld.%06lldZ",
+                static_cast<long long>(y), static_cast<long long>(m), static_cast<long long>(d),
+                static_cast<long long>(sod / 3600), static_cast<long long>(sod / 60 % 60),
+                static_cast<long long>(sod % 60), us);
+  return buf;
+}
+
+std::string LabViewTimeToIso(std::int64_t seconds, std::uint64_t fraction) {
+  constexpr std::int64_t kLabViewToUnix = 2082844800;  // 1904-01-01 -> 1970-01-01 [s]
+  return UnixTimeToIso(seconds - kLabViewToUnix, static_cast<double>(fraction) / 18446744073709551616.0);
+}
+
+}  // namespace roughvib::io::binary
