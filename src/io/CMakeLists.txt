@@ -14,5 +14,6 @@ find_package(ZLIB REQUIRED)
 target_sources(roughvib_io PRIVATE
   formats/binary_common.cpp
   formats/tdms.cpp
+  formats/wav.cpp
 )
 target_link_libraries(roughvib_io PRIVATE PkgConfig::MATIO PkgConfig::SNDFILE ZLIB::ZLIB)
