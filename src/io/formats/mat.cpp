@@ -1,0 +1,570 @@
+// MATLAB .mat importer (v4, v5 incl. compressed, v7.3/HDF5) through libmatio.
+//
+// Variables become record content as follows (structs flattened as "s.field", struct arrays as
+// "s(k).field", cells as "c{k}", k 1-based):
+//  - numeric / logical arrays with >= 2 elements -> channels. A vector is one channel; an
+//    N x M x ... array has its samples along the first dimension and one channel per column,
+//    named "a(:,j)" / "a(:,j,k)". Complex arrays give "name.re" and "name.im" channels.
+//    Sparse matrices are expanded to dense.
+//  - scalars and strings -> attributes["variables"][name] (scalar names like load_N go to the
+//    record's operating point, see binary::ApplyRecordMetadata).
+//  - objects, function handles, opaque (MCOS) classes -> skipped with a warning.
+// Time base, in this order: ImportOptions::sample_rate_Hz; a scalar sample-rate variable (fs,
+// Fs, sample_rate, ..., *_Sample_Rate) or sample-interval variable (dt, Ts, ...); a strictly
+// increasing time vector (t, time, time_s, Time_*) which must be uniform within
+// ImportOptions::time_tolerance unless ImportOptions::resample. With a time vector only the
+// vectors of its length are channels (others are listed in a warning); without any time base
+// the read fails and asks for the sample rate.
+#include <matio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <cstring>
+#include <optional>
+
+#include "io/formats/binary_common.h"
+#include "io/formats/mat.h"
+#include "io/formats/mat_check.h"
+#include "io/formats/readers.h"
+
+namespace roughvib::io {
+namespace {
+
+// matio reports through a global log function; the default one aborts on errors. Ours records
+// the messages so the importer can throw them.
+thread_local std::vector<std::string>* g_mat_log = nullptr;
+
+void MatLog(int level, char* message) {
+  if (g_mat_log && (level & (MATIO_LOG_LEVEL_ERROR | MATIO_LOG_LEVEL_CRITICAL)))
+    g_mat_log->push_back(message ? binary::SanitizeUtf8(message) : "unknown matio error");
+}
+
+void InstallLogger() {
+  static std::once_flag once;
+  std::call_once(once, [] { Mat_LogInitFunc("roughvib", &MatLog); });
+}
+
+struct Var {
+  std::string name;
+  std::vector<std::size_t> dims;
+  std::vector<double> re, im;  // column-major
+  bool complex = false;
+  bool logical = false;
+  std::string cls;
+};
+
+struct Content {
+  std::vector<Var> arrays;
+  nlohmann::json scalars = nlohmann::json::object();
+  std::vector<std::string> warnings;
+};
+
+std::size_t Numel(const matvar_t* v) {
+  std::size_t n = 1;
+  for (int i = 0; i < v->rank; ++i) n *= v->dims[i];
+  return n;
+}
+
+template <typename T>
+void Append(const void* p, std::size_t n, std::vector<double>& out) {
+  const T* t = static_cast<const T*>(p);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(static_cast<double>(t[i]));
+}
+
+bool ToDoubles(const void* p, matio_classes cls, std::size_t n, std::vector<double>& out) {
+  if (!p) return n == 0;
+  switch (cls) {
+    case MAT_C_DOUBLE: Append<double>(p, n, out); return true;
+    case MAT_C_SINGLE: Append<float>(p, n, out); return true;
+    case MAT_C_INT8: Append<std::int8_t>(p, n, out); return true;
+    case MAT_C_UINT8: Append<std::uint8_t>(p, n, out); return true;
+    case MAT_C_INT16: Append<std::int16_t>(p, n, out); return true;
+    case MAT_C_UINT16: Append<std::uint16_t>(p, n, out); return true;
+    case MAT_C_INT32: Append<std::int32_t>(p, n, out); return true;
+    case MAT_C_UINT32: Append<std::uint32_t>(p, n, out); return true;
+    case MAT_C_INT64: Append<std::int64_t>(p, n, out); return true;
+    case MAT_C_UINT64: Append<std::uint64_t>(p, n, out); return true;
+    default: return false;
+  }
+}
+
+// Sparse storage holds values in the storage type (data_type).
+bool TypedToDoubles(const void* p, matio_types t, std::size_t n, std::vector<double>& out) {
+  switch (t) {
+    case MAT_T_DOUBLE: Append<double>(p, n, out); return true;
+    case MAT_T_SINGLE: Append<float>(p, n, out); return true;
+    case MAT_T_INT8: Append<std::int8_t>(p, n, out); return true;
+    case MAT_T_UINT8: Append<std::uint8_t>(p, n, out); return true;
+    case MAT_T_INT16: Append<std::int16_t>(p, n, out); return true;
+    case MAT_T_UINT16: Append<std::uint16_t>(p, n, out); return true;
+    case MAT_T_INT32: Append<std::int32_t>(p, n, out); return true;
+    case MAT_T_UINT32: Append<std::uint32_t>(p, n, out); return true;
+    case MAT_T_INT64: Append<std::int64_t>(p, n, out); return true;
+    case MAT_T_UINT64: Append<std::uint64_t>(p, n, out); return true;
+    default: return false;
+  }
+}
+
+void AppendUtf8(std::string& s, std::uint32_t cp) {
+  if (cp < 0x80) {
+    s += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    s += static_cast<char>(0xC0 | (cp >> 6));
+    s += static_cast<char>(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    s += static_cast<char>(0xE0 | (cp >> 12));
+    s += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    s += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    s += static_cast<char>(0xF0 | (cp >> 18));
+    s += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+    s += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    s += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+}
+
+// A char array as UTF-8: one string for a row vector, else a JSON array of its rows.
+nlohmann::json CharValue(const matvar_t* v) {
+  const std::size_t rows = v->rank >= 1 ? v->dims[0] : 0;
+  const std::size_t n = Numel(v);
+  const std::size_t cols = rows ? n / rows : 0;
+  if (n == 0 || !v->data) return "";
+  if (v->data_type == MAT_T_UTF8 && rows == 1) {
+    // miUTF8 row: bytes as stored (may be multi-byte); invalid bytes -> U+FFFD.
+    return binary::SanitizeUtf8(std::string_view(static_cast<const char*>(v->data), v->nbytes));
+  }
+  std::vector<std::uint32_t> units(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    switch (v->data_size) {
+      case 1: units[i] = static_cast<const std::uint8_t*>(v->data)[i]; break;
+      case 2: units[i] = static_cast<const std::uint16_t*>(v->data)[i]; break;
+      case 4: units[i] = static_cast<const std::uint32_t*>(v->data)[i]; break;
+      default: units[i] = static_cast<const std::uint8_t*>(v->data)[i];
+    }
+  }
+  const bool utf16 = v->data_size == 2;
+  auto row = [&](std::size_t r) {
+    std::string s;
+    for (std::size_t c = 0; c < cols; ++c) {
+      std::uint32_t u = units[r + c * rows];
+      if (utf16 && u >= 0xD800 && u < 0xDC00 && c + 1 < cols) {
+        std::uint32_t lo = units[r + (c + 1) * rows];
+        if (lo >= 0xDC00 && lo < 0xE000) {
+          AppendUtf8(s, 0x10000 + ((u - 0xD800) << 10) + (lo - 0xDC00));
+          ++c;
+          continue;
+        }
+      }
+      if (u == 0) continue;
+      AppendUtf8(s, u);
+    }
+    return binary::SanitizeUtf8(s);
+  };
+  if (rows == 1) return row(0);
+  nlohmann::json a = nlohmann::json::array();
+  for (std::size_t r = 0; r < rows; ++r) a.push_back(row(r));
+  return a;
+}
+
+void Collect(matvar_t* v, const std::string& name, Content& out, int depth);
+
+void CollectNumeric(matvar_t* v, const std::string& name, Content& out) {
+  Var var;
+  var.name = name;
+  var.dims.assign(v->dims, v->dims + v->rank);
+  var.logical = v->isLogical;
+  const std::size_t n = Numel(v);
+  var.complex = v->isComplex;
+  if (v->class_type == MAT_C_SPARSE) {
+    auto* sp = static_cast<mat_sparse_t*>(v->data);
+    const std::size_t rows = v->dims[0], cols = v->rank > 1 ? v->dims[1] : 1;
+    var.re.assign(rows * cols, 0.0);
+    if (v->isComplex) var.im.assign(rows * cols, 0.0);
+    if (sp && sp->ndata > 0) {
+      std::vector<double> re, im;
+      const void* rp = v->isComplex ? static_cast<mat_complex_split_t*>(sp->data)->Re : sp->data;
+      if (!TypedToDoubles(rp, v->data_type, sp->ndata, re)) {
+        out.warnings.push_back("variable " + name + ": sparse storage type not supported; skipped");
+        return;
+      }
+      if (v->isComplex) TypedToDoubles(static_cast<mat_complex_split_t*>(sp->data)->Im, v->data_type, sp->ndata, im);
+      for (std::size_t c = 0; c + 1 < sp->njc && c < cols; ++c)
+        for (std::uint32_t k = sp->jc[c]; k < sp->jc[c + 1] && k < sp->nir && k < sp->ndata; ++k) {
+          if (sp->ir[k] >= rows) continue;
+          var.re[sp->ir[k] + c * rows] = re[k];
+          if (v->isComplex) var.im[sp->ir[k] + c * rows] = im[k];
+        }
+    }
+  } else if (v->isComplex) {
+    auto* cs = static_cast<mat_complex_split_t*>(v->data);
+    if (!cs || !ToDoubles(cs->Re, v->class_type, n, var.re) || !ToDoubles(cs->Im, v->class_type, n, var.im)) {
+      out.warnings.push_back("variable " + name + ": complex data could not be read; skipped");
+      return;
+    }
+  } else if (!ToDoubles(v->data, v->class_type, n, var.re)) {
+    out.warnings.push_back("variable " + name + ": data could not be read; skipped");
+    return;
+  }
+  const std::size_t numel = var.re.size();
+  if (numel == 0) {
+    out.scalars[name] = nlohmann::json::array();  // [] in MATLAB
+    return;
+  }
+  if (numel == 1) {
+    auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    if (var.logical)
+      out.scalars[name] = var.re[0] != 0;
+    else if (var.complex)
+      out.scalars[name] = nlohmann::json::array({num(var.re[0]), num(var.im[0])});
+    else
+      out.scalars[name] = num(var.re[0]);
+    return;
+  }
+  out.arrays.push_back(std::move(var));
+}
+
+void Collect(matvar_t* v, const std::string& name, Content& out, int depth) {
+  if (!v) return;
+  if (depth > 32) {
+    out.warnings.push_back("variable " + name + ": nesting deeper than 32 levels; skipped");
+    return;
+  }
+  const std::size_t n = Numel(v);
+  switch (v->class_type) {
+    case MAT_C_DOUBLE: case MAT_C_SINGLE: case MAT_C_INT8: case MAT_C_UINT8: case MAT_C_INT16:
+    case MAT_C_UINT16: case MAT_C_INT32: case MAT_C_UINT32: case MAT_C_INT64: case MAT_C_UINT64:
+    case MAT_C_SPARSE:
+      CollectNumeric(v, name, out);
+      return;
+    case MAT_C_CHAR:
+      out.scalars[name] = CharValue(v);
+      return;
+    case MAT_C_STRUCT: {
+      const unsigned nf = Mat_VarGetNumberOfFields(v);
+      char* const* fields = Mat_VarGetStructFieldnames(v);
+      if (nf == 0 || n == 0) {
+        out.scalars[name] = nlohmann::json::object();
+        return;
+      }
+      for (std::size_t k = 0; k < n; ++k)
+        for (unsigned f = 0; f < nf; ++f) {
+          std::string fname = fields && fields[f] ? fields[f] : std::to_string(f);
+          std::string sub = n == 1 ? name + "." + fname : name + "(" + std::to_string(k + 1) + ")." + fname;
+          Collect(Mat_VarGetStructFieldByIndex(v, f, k), sub, out, depth + 1);
+        }
+      return;
+    }
+    case MAT_C_CELL:
+      for (std::size_t k = 0; k < n; ++k) {
+        matvar_t* c = Mat_VarGetCell(v, static_cast<int>(k));
+        std::string sub = name + "{" + std::to_string(k + 1) + "}";
+        if (c) Collect(c, sub, out, depth + 1);
+      }
+      return;
+    case MAT_C_OBJECT:
+    case MAT_C_FUNCTION:
+    case MAT_C_OPAQUE:
+    default:
+      out.warnings.push_back("variable " + name + " is a MATLAB " +
+                             (v->class_type == MAT_C_OBJECT     ? std::string("object")
+                              : v->class_type == MAT_C_FUNCTION ? std::string("function handle")
+                              : v->class_type == MAT_C_OPAQUE   ? std::string("opaque (MCOS) object")
+                                                                : "class " + std::to_string(v->class_type)) +
+                             ": not imported");
+  }
+}
+
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+std::string Leaf(const std::string& name) {
+  auto p = name.find_last_of(".}");
+  return p == std::string::npos ? name : name.substr(p + 1);
+}
+
+bool IsRateName(const std::string& leaf) {
+  std::string l = binary::Lower(leaf);
+  for (const char* k : {"fs", "fs_hz", "sample_rate", "samplerate", "sampling_rate", "samplingrate", "srate",
+                        "rate_hz", "sample_rate_hz", "sampling_frequency"})
+    if (l == k) return true;
+  return l.size() > 12 && (l.ends_with("_sample_rate") || l.ends_with("samplerate"));
+}
+
+bool IsIntervalName(const std::string& leaf) {
+  std::string l = binary::Lower(leaf);
+  for (const char* k : {"dt", "dt_s", "ts", "sample_interval", "sampling_interval", "delta_t"})
+    if (l == k) return true;
+  return false;
+}
+
+bool IsTimeName(const std::string& leaf) {
+  std::string l = binary::Lower(leaf);
+  for (const char* k : {"t", "time", "times", "time_s", "t_s", "timestamp", "timestamps"})
+    if (l == k) return true;
+  return l.starts_with("time_") || l.ends_with("_time");
+}
+
+bool IsVector(const Var& v) {
+  std::size_t big = 0;
+  for (auto d : v.dims) big += d > 1;
+  return big <= 1;
+}
+
+// Opens `path` (after the structure check), reads every variable into `content`; file-level
+// facts go to `rec.attributes`. `names` receives the top-level names in file order.
+void LoadContent(const std::string& path, Content& content, Record& rec, std::vector<std::string>& names) {
+  InstallLogger();
+  std::vector<std::string> log;
+  g_mat_log = &log;
+  struct Reset {
+    ~Reset() { g_mat_log = nullptr; }
+  } reset;
+  auto fail_log = [&](const std::string& what) {
+    std::string m = path + ": " + what;
+    for (const auto& l : log) m += "; matio: " + l;
+    throw Error(m);
+  };
+  std::vector<std::string> top_names;
+  {
+    const std::vector<std::uint8_t> bytes = binary::ReadWholeFile(path);
+    if (bytes.empty()) throw Error(path + ": empty file");
+    mat::CheckMatStructure(bytes, path, &top_names);
+  }
+  std::unique_ptr<mat_t, int (*)(mat_t*)> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY), &Mat_Close);
+  if (!mat) fail_log("not a MATLAB .mat file libmatio can open (v4, v5, v7.3)");
+  const mat_ft ver = Mat_GetVersion(mat.get());
+  rec.attributes["mat_version"] = ver == MAT_FT_MAT73 ? "7.3" : ver == MAT_FT_MAT5 ? "5" : ver == MAT_FT_MAT4 ? "4" : "unknown";
+  if (const char* h = Mat_GetHeader(mat.get()); h && *h) rec.attributes["mat_header"] = binary::SanitizeUtf8(h);
+
+  for (;;) {
+    matvar_t* v = Mat_VarReadNext(mat.get());
+    if (!log.empty()) {
+      if (v) Mat_VarFree(v);
+      fail_log("corrupt or unreadable variable" + (names.empty() ? std::string() : " after '" + names.back() + "'"));
+    }
+    if (!v) break;
+    std::unique_ptr<matvar_t, void (*)(matvar_t*)> guard(v, &Mat_VarFree);
+    // matio drops names stored as miUTF8; the structure check read them.
+    const std::size_t index = names.size();
+    std::string name = v->name && *v->name ? binary::SanitizeUtf8(v->name)
+                       : index < top_names.size() ? top_names[index]
+                                                  : "";
+    names.push_back(name);
+    if (name.empty()) continue;  // unnamed subsystem data (MCOS class definitions)
+    Collect(v, name, content, 0);
+    if (!log.empty()) fail_log("corrupt data in variable '" + name + "'");
+  }
+  if (names.empty()) throw Error(path + ": no variables in this .mat file");
+}
+
+Record ReadMat(const std::string& path, const ImportOptions& options) {
+  Record rec;
+  rec.source_file = path;
+  rec.source_format = "mat";
+  Content content;
+  std::vector<std::string> names;
+  LoadContent(path, content, rec, names);
+  for (auto& w : content.warnings) rec.warnings.push_back(path + ": " + w);
+  rec.attributes["variables"] = content.scalars;
+  binary::ApplyRecordMetadata(content.scalars, path, rec);
+
+  // Time base.
+  std::optional<double> rate;
+  std::string rate_from;
+  if (options.sample_rate_Hz) {
+    if (!(*options.sample_rate_Hz > 0) || !std::isfinite(*options.sample_rate_Hz))
+      throw Error(path + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) + " must be > 0");
+    rate = *options.sample_rate_Hz;
+    rate_from = "ImportOptions::sample_rate_Hz";
+  } else {
+    for (const auto& [k, val] : content.scalars.items()) {
+      if (!val.is_number() || !(val.get<double>() > 0)) continue;
+      if (IsRateName(Leaf(k))) {
+        rate = val.get<double>();
+        rate_from = "variable " + k + " [Hz]";
+        break;
+      }
+      if (IsIntervalName(Leaf(k))) {
+        rate = 1.0 / val.get<double>();
+        rate_from = "variable " + k + " [s]";
+        break;
+      }
+    }
+  }
+  const Var* time = nullptr;
+  for (const Var& v : content.arrays) {
+    if (v.complex || !IsVector(v) || !IsTimeName(Leaf(v.name))) continue;
+    bool inc = true;
+    for (std::size_t k = 1; k < v.re.size() && inc; ++k) inc = v.re[k] > v.re[k - 1];
+    if (inc) {
+      time = &v;
+      break;
+    }
+  }
+  double t0 = 0, dt = 0;
+  bool resampled = false;
+  if (time) {
+    const auto& t = time->re;
+    t0 = t.front();
+    const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+    if (rate) {
+      dt = 1.0 / *rate;
+      if (std::abs(mean - dt) > 1e-3 * dt)
+        rec.warnings.push_back(path + ": time vector " + time->name + " has mean spacing " + std::to_string(mean) +
+                               " s but " + rate_from + " gives " + std::to_string(dt) + " s; using the latter");
+    } else {
+      dt = mean;
+      const double first = t[1] - t[0];
+      for (std::size_t k = 1; k < t.size(); ++k) {
+        double d = t[k] - t[k - 1];
+        if (std::abs(d - first) > options.time_tolerance * first) {
+          if (!options.resample)
+            throw Error(path + ": time vector " + time->name + " is not uniform: t[" + std::to_string(k) + "] - t[" +
+                        std::to_string(k - 1) + "] = " + Num(d) + " s, first spacing " + Num(first) +
+                        " s (relative tolerance " + Num(options.time_tolerance) +
+                        "); resample (ImportOptions::resample, --resample) or give the sample rate");
+          resampled = true;
+          break;
+        }
+      }
+      rate_from = "time vector " + time->name;
+    }
+  } else if (rate) {
+    dt = 1.0 / *rate;
+  } else {
+    std::string vars;
+    for (const auto& n : names) vars += (vars.empty() ? "" : ", ") + n;
+    throw Error(path + ": no time base: no time vector (t, time, time_s, Time_*), no sample-rate variable (fs, Fs, "
+                "sample_rate, *_Sample_Rate) and no sample-interval variable (dt, Ts) among the variables [" +
+                vars + "]; give the sample rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+  }
+  rec.attributes["time_base_from"] = rate_from;
+
+  std::vector<std::string> skipped;
+  auto add = [&](const std::string& name, std::vector<double> samples, const Var& v) {
+    if (resampled) {
+      // Linear interpolation onto the uniform grid t0 + k*dt covering the time vector.
+      const auto& t = time->re;
+      std::vector<double> out(t.size());
+      std::size_t j = 0;
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        double tk = t0 + static_cast<double>(k) * dt;
+        while (j + 2 < t.size() && t[j + 1] < tk) ++j;
+        double w = (tk - t[j]) / (t[j + 1] - t[j]);
+        out[k] = samples[j] + std::clamp(w, 0.0, 1.0) * (samples[j + 1] - samples[j]);
+      }
+      samples = std::move(out);
+    }
+    Channel ch;
+    ch.name = name;
+    ch.samples = std::move(samples);
+    ch.t0_s = t0;
+    ch.dt_s = dt;
+    ch.attributes["mat_variable"] = v.name;
+    ch.attributes["mat_dims"] = v.dims;
+    if (v.logical) ch.attributes["logical"] = true;
+    rec.channels.push_back(std::move(ch));
+  };
+  for (const Var& v : content.arrays) {
+    if (&v == time) continue;
+    const std::size_t rows = IsVector(v) ? v.re.size() : v.dims.at(0);
+    if (time && rows != time->re.size()) {
+      skipped.push_back(v.name + " (" + std::to_string(rows) + " samples)");
+      continue;
+    }
+    const std::size_t cols = v.re.size() / rows;
+    for (int part = 0; part < (v.complex ? 2 : 1); ++part) {
+      const auto& src = part == 0 ? v.re : v.im;
+      const std::string suffix = v.complex ? (part == 0 ? ".re" : ".im") : "";
+      if (cols == 1) {
+        add(v.name + suffix, src, v);
+        continue;
+      }
+      for (std::size_t c = 0; c < cols; ++c) {
+        std::string idx;
+        std::size_t rem = c;
+        for (std::size_t d = 1; d < v.dims.size(); ++d) {
+          idx.append(1, ',').append(std::to_string(rem % v.dims[d] + 1));
+          rem /= v.dims[d];
+        }
+        add(v.name + "(:" + idx + ")" + suffix,
+            std::vector<double>(src.begin() + static_cast<std::ptrdiff_t>(c * rows),
+                                src.begin() + static_cast<std::ptrdiff_t>((c + 1) * rows)),
+            v);
+      }
+    }
+  }
+  if (time) rec.attributes["time_vector"] = time->name;
+  if (resampled) {
+    rec.attributes["resampled"] = {{"from", time->name}, {"method", "linear"}, {"dt_s", dt}};
+    rec.warnings.push_back(path + ": non-uniform time vector " + time->name + " resampled linearly to dt = " +
+                           std::to_string(dt) + " s");
+  }
+  if (!skipped.empty()) {
+    std::string s;
+    for (const auto& k : skipped) s += (s.empty() ? "" : ", ") + k;
+    rec.warnings.push_back(path + ": variables whose length differs from the time vector " + time->name + " (" +
+                           std::to_string(time->re.size()) + ") not imported as channels: " + s);
+  }
+  if (rec.channels.empty())
+    throw Error(path + ": no numeric variable with 2 or more elements to import as a channel");
+  return rec;
+}
+
+int SniffMat(std::span<const std::uint8_t> h, std::string_view ext) {
+  auto starts = [&](const char* m) {
+    std::size_t n = std::strlen(m);
+    return h.size() >= n && std::memcmp(h.data(), m, n) == 0;
+  };
+  if (starts("MATLAB 5.0 MAT-file") || starts("MATLAB 7.3 MAT-file") || starts("MATLAB 7.0 MAT-file")) return 100;
+  if (h.size() >= 128 && (std::memcmp(h.data() + 126, "IM", 2) == 0 || std::memcmp(h.data() + 126, "MI", 2) == 0) &&
+      (h[124] == 0x00 || h[124] == 0x01 || h[124] == 0x02))
+    return 80;  // v5 / v7.3 header with other text
+  if (ext == ".mat") {
+    // v4 has no magic: MOPT word (type) then rows, cols, imagf, namlen (LE or BE int32).
+    if (h.size() >= 20) {
+      for (bool be : {false, true}) {
+        auto mopt = binary::Load<std::int32_t>(h.data(), be);
+        auto rows = binary::Load<std::int32_t>(h.data() + 4, be);
+        auto cols = binary::Load<std::int32_t>(h.data() + 8, be);
+        auto imag = binary::Load<std::int32_t>(h.data() + 12, be);
+        auto nlen = binary::Load<std::int32_t>(h.data() + 16, be);
+        if (mopt >= 0 && mopt < 5000 && mopt % 10 <= 2 && rows >= 0 && cols >= 0 && (imag == 0 || imag == 1) &&
+            nlen > 0 && nlen < 64)
+          return 60;
+      }
+    }
+    return 10;
+  }
+  return 0;
+}
+
+}  // namespace
+
+namespace mat {
+nlohmann::json ReadMatVariables(const std::string& path, std::vector<std::string>* warnings) {
+  Record rec;
+  Content content;
+  std::vector<std::string> names;
+  LoadContent(path, content, rec, names);
+  nlohmann::json out = content.scalars;
+  for (const Var& v : content.arrays) {
+    nlohmann::json a = {{"dims", v.dims}, {"re", v.re}};
+    if (v.complex) a["im"] = v.im;
+    if (v.logical) a["logical"] = true;
+    out[v.name] = a;
+  }
+  if (warnings) *warnings = content.warnings;
+  return out;
+}
+}  // namespace mat
+
+FormatReader MatFormat() { return FormatReader{"mat", {".mat"}, &SniffMat, &ReadMat}; }
+
+}  // namespace roughvib::io
