@@ -17,5 +17,6 @@ target_sources(roughvib_io PRIVATE
   formats/wav.cpp
   formats/mat.cpp
   formats/mat_check.cpp
+  formats/mdf.cpp
 )
 target_link_libraries(roughvib_io PRIVATE PkgConfig::MATIO PkgConfig::SNDFILE ZLIB::ZLIB)

@@ -1,0 +1,812 @@
+// ASAM MDF 3.x / 4.x importer. Block layouts: ASAM MDF 4.1 specification (block header
+// "##XX" + reserved + length + link count, links, data) and the MDF 3.3 format description
+// (two-character ids, u16 block size, u32 links).
+#include "io/formats/mdf.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "io/formats/binary_common.h"
+#include "io/formats/readers.h"
+
+namespace roughvib::io::mdf {
+namespace {
+
+using binary::Fail;
+
+constexpr int kIdentity = 0, kLinear = 1, kRational = 2, kPoly3 = 3, kTableInterp = 4, kTableNearest = 5,
+              kValueToText = 7, kRangeToText = 8, kUnsupported = -1;
+
+std::string Hex(std::uint64_t v) {
+  char b[24];
+  std::snprintf(b, sizeof b, "0x%llX", static_cast<unsigned long long>(v));
+  return b;
+}
+
+std::string CString(const std::uint8_t* p, std::size_t max) {
+  std::size_t n = 0;
+  while (n < max && p[n]) ++n;
+  std::string s(reinterpret_cast<const char*>(p), n);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n')) s.pop_back();
+  return binary::SanitizeUtf8(s);
+}
+
+struct Block4 {
+  std::string id;
+  std::uint64_t offset = 0;
+  std::uint64_t length = 0;
+  std::vector<std::uint64_t> links;
+  std::span<const std::uint8_t> data;  // after the links
+};
+
+}  // namespace
+
+File File::Open(const std::string& path) { return FromBytes(binary::ReadWholeFile(path), path); }
+
+File File::FromBytes(std::vector<std::uint8_t> bytes, const std::string& name) {
+  File f;
+  f.name_ = name;
+  f.bytes_ = std::move(bytes);
+  f.Parse();
+  return f;
+}
+
+void File::Parse() {
+  const auto& b = bytes_;
+  if (b.size() < 64) Fail(name_, 0, "too short for an MDF identification block (" + std::to_string(b.size()) + " of 64 bytes)");
+  if (std::memcmp(b.data(), "MDF     ", 8) != 0 && std::memcmp(b.data(), "UnFinMF ", 8) != 0)
+    Fail(name_, 0, "file identifier is \"" + CString(b.data(), 8) + "\", expected \"MDF     \"");
+  if (std::memcmp(b.data(), "UnFinMF ", 8) == 0)
+    Fail(name_, 0, "file identifier \"UnFinMF\": the writer did not finalise this MDF file (unsupported)");
+  version_ = binary::Load<std::uint16_t>(b.data() + 28, false);
+  header_["program"] = CString(b.data() + 16, 8);
+  header_["version_string"] = CString(b.data() + 8, 8);
+  if (version_ >= 400 && version_ < 500)
+    Parse4();
+  else if (version_ >= 200 && version_ < 400)
+    Parse3();
+  else
+    Fail(name_, 28, "MDF version number " + std::to_string(version_) + " is not 2xx, 3xx or 4xx");
+}
+
+// ---- MDF 4 -----------------------------------------------------------------------------------
+
+namespace {
+
+struct Reader4 {
+  const std::vector<std::uint8_t>& b;
+  const std::string& name;
+
+  Block4 Get(std::uint64_t off, const std::string& what) const {
+    if (off < 64 || off > b.size() || b.size() - off < 24)
+      Fail(name, off, what + ": link " + Hex(off) + " points outside the file (" + std::to_string(b.size()) + " bytes)");
+    Block4 k;
+    k.offset = off;
+    k.id = std::string(reinterpret_cast<const char*>(b.data() + off), 4);
+    if (k.id.substr(0, 2) != "##")
+      Fail(name, off, what + ": block id \"" + binary::SanitizeUtf8(k.id) + "\", expected \"##..\"");
+    k.length = binary::Load<std::uint64_t>(b.data() + off + 8, false);
+    const std::uint64_t nlinks = binary::Load<std::uint64_t>(b.data() + off + 16, false);
+    if (k.length < 24 || k.length > b.size() - off)
+      Fail(name, off, what + ": " + k.id + " block length " + std::to_string(k.length) + " exceeds the file");
+    if (nlinks > (k.length - 24) / 8)
+      Fail(name, off + 16, what + ": " + k.id + " block declares " + std::to_string(nlinks) + " links in " +
+                               std::to_string(k.length) + " bytes");
+    for (std::uint64_t i = 0; i < nlinks; ++i) k.links.push_back(binary::Load<std::uint64_t>(b.data() + off + 24 + 8 * i, false));
+    std::uint64_t d = 24 + 8 * nlinks;
+    k.data = std::span<const std::uint8_t>(b.data() + off + d, k.length - d);
+    return k;
+  }
+  Block4 Expect(std::uint64_t off, const char* id, const std::string& what, std::size_t min_links,
+                std::size_t min_data) const {
+    Block4 k = Get(off, what);
+    if (k.id != id) Fail(name, off, what + ": block is " + k.id + ", expected " + id);
+    if (k.links.size() < min_links || k.data.size() < min_data)
+      Fail(name, off, what + ": " + k.id + " block too small (" + std::to_string(k.links.size()) + " links, " +
+                          std::to_string(k.data.size()) + " data bytes; needs " + std::to_string(min_links) + " and " +
+                          std::to_string(min_data) + ")");
+    return k;
+  }
+  std::uint64_t Link(const Block4& k, std::size_t i) const { return i < k.links.size() ? k.links[i] : 0; }
+  // Text of a ##TX or ##MD block ("" for link 0).
+  std::string Text(std::uint64_t off, const std::string& what) const {
+    if (off == 0) return "";
+    Block4 k = Get(off, what);
+    if (k.id != "##TX" && k.id != "##MD") Fail(name, off, what + ": block is " + k.id + ", expected ##TX or ##MD");
+    return CString(k.data.data(), k.data.size());
+  }
+  template <typename T>
+  T At(const Block4& k, std::size_t pos) const {
+    if (pos + sizeof(T) > k.data.size())
+      Fail(name, k.offset, k.id + " block field at data offset " + std::to_string(pos) + " beyond its " +
+                               std::to_string(k.data.size()) + " data bytes");
+    return binary::Load<T>(k.data.data() + pos, false);
+  }
+};
+
+std::vector<std::uint8_t> InflateTo(std::span<const std::uint8_t> in, std::uint64_t expect, const std::string& name,
+                                    std::uint64_t off) {
+  if (expect > (std::uint64_t{4} << 30)) Fail(name, off, "##DZ block claims " + std::to_string(expect) + " bytes uncompressed (> 4 GiB)");
+  std::vector<std::uint8_t> out(expect);
+  uLongf n = static_cast<uLongf>(expect);
+  int rc = uncompress(out.data(), &n, in.data(), static_cast<uLong>(in.size()));
+  if (rc != Z_OK)
+    Fail(name, off, std::string("##DZ block: zlib error ") + (rc == Z_DATA_ERROR ? "(corrupt data)" : rc == Z_BUF_ERROR ? "(data longer than declared)" : std::to_string(rc)));
+  if (n != expect)
+    Fail(name, off, "##DZ block inflates to " + std::to_string(n) + " bytes, declared " + std::to_string(expect));
+  return out;
+}
+
+// Appends the payload of a data block (DT, SD, DZ, DL chain, HL) to `out`.
+void AppendData(const Reader4& r, std::uint64_t off, std::vector<std::uint8_t>& out, int depth, std::set<std::uint64_t>& seen) {
+  if (off == 0) return;
+  if (depth > 16 || !seen.insert(off).second) Fail(r.name, off, "data block list loops or nests too deeply");
+  Block4 k = r.Get(off, "data block");
+  if (k.id == "##DT" || k.id == "##SD" || k.id == "##RD") {
+    out.insert(out.end(), k.data.begin(), k.data.end());
+  } else if (k.id == "##DZ") {
+    if (k.data.size() < 24) Fail(r.name, off, "##DZ block too small");
+    std::string org(reinterpret_cast<const char*>(k.data.data()), 2);
+    const std::uint8_t zip = k.data[2];
+    const auto param = binary::Load<std::uint32_t>(k.data.data() + 4, false);
+    const auto org_len = binary::Load<std::uint64_t>(k.data.data() + 8, false);
+    const auto zlen = binary::Load<std::uint64_t>(k.data.data() + 16, false);
+    if (zlen > k.data.size() - 24) Fail(r.name, off, "##DZ block: compressed size " + std::to_string(zlen) + " exceeds the block");
+    if (org != "DT" && org != "SD" && org != "RD")
+      Fail(r.name, off, "##DZ block wraps a \"" + binary::SanitizeUtf8(org) + "\" block (supported: DT, SD, RD)");
+    auto raw = InflateTo(k.data.subspan(24, zlen), org_len, r.name, off);
+    if (zip == 0) {
+      out.insert(out.end(), raw.begin(), raw.end());
+    } else if (zip == 1) {
+      // Transposition: the first rows*param bytes were stored column by column.
+      if (param == 0) Fail(r.name, off + 24 + 4, "##DZ transposition parameter 0");
+      const std::uint64_t rows = org_len / param;
+      const std::size_t base = out.size();
+      out.resize(base + org_len);
+      for (std::uint64_t j = 0; j < param; ++j)
+        for (std::uint64_t i = 0; i < rows; ++i) out[base + i * param + j] = raw[j * rows + i];
+      std::copy(raw.begin() + static_cast<std::ptrdiff_t>(rows * param), raw.end(),
+                out.begin() + static_cast<std::ptrdiff_t>(base + rows * param));
+    } else {
+      Fail(r.name, off + 24 + 2, "##DZ zip type " + std::to_string(zip) + " unsupported (0 deflate, 1 transposition + deflate)");
+    }
+  } else if (k.id == "##DL") {
+    for (std::uint64_t dl = off; dl != 0;) {
+      Block4 l = dl == off ? k : r.Expect(dl, "##DL", "data list", 1, 8);
+      if (dl != off && !seen.insert(dl).second) Fail(r.name, dl, "##DL chain loops");
+      for (std::size_t i = 1; i < l.links.size(); ++i) AppendData(r, l.links[i], out, depth + 1, seen);
+      dl = l.links.empty() ? 0 : l.links[0];
+    }
+  } else if (k.id == "##HL") {
+    AppendData(r, r.Link(k, 0), out, depth + 1, seen);
+  } else {
+    Fail(r.name, off, "data block " + k.id + " unsupported (expected ##DT, ##DL, ##DZ or ##HL; column storage ##DV/##DI is MDF 4.2)");
+  }
+}
+
+}  // namespace
+
+void File::Parse4() {
+  Reader4 r{bytes_, name_};
+  Block4 hd = r.Expect(64, "##HD", "header block", 6, 8);
+  const auto start_ns = r.At<std::uint64_t>(hd, 0);
+  header_["start_time"] = binary::UnixTimeToIso(static_cast<std::int64_t>(start_ns / 1000000000ull),
+                                                static_cast<double>(start_ns % 1000000000ull) * 1e-9);
+  header_["start_time_ns"] = start_ns;
+  if (auto c = r.Text(r.Link(hd, 5), "header comment"); !c.empty()) header_["comment"] = c;
+
+  std::set<std::uint64_t> seen_dg;
+  for (std::uint64_t dg_off = r.Link(hd, 0); dg_off != 0;) {
+    if (!seen_dg.insert(dg_off).second) Fail(name_, dg_off, "data group list loops");
+    Block4 dg = r.Expect(dg_off, "##DG", "data group", 4, 1);
+    const std::uint8_t rec_id = dg.data[0];
+    if (rec_id != 0 && rec_id != 1 && rec_id != 2 && rec_id != 4 && rec_id != 8)
+      Fail(name_, dg_off, "##DG record id size " + std::to_string(rec_id) + " (must be 0, 1, 2, 4 or 8)");
+    struct Cg {
+      std::size_t group;
+      std::uint64_t record_id;
+      std::uint32_t length;  // data + invalidation bytes
+      bool vlsd;
+    };
+    std::vector<Cg> cgs;
+    std::set<std::uint64_t> seen_cg;
+    for (std::uint64_t cg_off = r.Link(dg, 1); cg_off != 0;) {
+      if (!seen_cg.insert(cg_off).second) Fail(name_, cg_off, "channel group list loops");
+      Block4 cg = r.Expect(cg_off, "##CG", "channel group", 6, 32);
+      GroupInfo g;
+      const auto record_id = r.At<std::uint64_t>(cg, 0);
+      g.records = r.At<std::uint64_t>(cg, 8);
+      const auto flags = r.At<std::uint16_t>(cg, 16);
+      g.record_bytes = r.At<std::uint32_t>(cg, 24);
+      const auto inval = r.At<std::uint32_t>(cg, 28);
+      g.record_id_bytes = rec_id;
+      g.acquisition_name = r.Text(r.Link(cg, 2), "channel group acquisition name");
+      const std::size_t gi = groups_.size();
+      cgs.push_back({gi, record_id, g.record_bytes + inval, (flags & 1) != 0});
+      std::set<std::uint64_t> seen_cn;
+      for (std::uint64_t cn_off = r.Link(cg, 1); cn_off != 0;) {
+        if (!seen_cn.insert(cn_off).second) Fail(name_, cn_off, "channel list loops");
+        Block4 cn = r.Expect(cn_off, "##CN", "channel", 8, 24);
+        ChannelInfo ci;
+        ci.group = gi;
+        ci.name = r.Text(r.Link(cn, 2), "channel name");
+        const std::uint8_t cn_type = cn.data[0];
+        ci.sync_type = cn.data[1];
+        const std::uint8_t dtype = cn.data[2];
+        Layout L;
+        L.bit_offset = cn.data[3];
+        L.byte_offset = r.At<std::uint32_t>(cn, 4);
+        L.bits = r.At<std::uint32_t>(cn, 8);
+        ci.master = cn_type == 2 || cn_type == 3;
+        ci.attributes["mdf_channel_type"] = cn_type;
+        ci.attributes["mdf_data_type"] = dtype;
+        ci.attributes["block_offset"] = cn_off;
+        if (dtype <= 5) {
+          L.type = dtype / 2;  // 0 uint, 1 int, 2 float
+          L.big_endian = dtype % 2 == 1;
+          ci.numeric = (L.type == 2 ? (L.bits == 32 || L.bits == 64) && L.bit_offset == 0
+                                    : L.bits >= 1 && L.bit_offset + L.bits <= 64) &&
+                       cn_type != 1 && cn_type != 3 && cn_type != 6;
+          if (cn_type == 3) ci.numeric = false;  // virtual master: record index
+          if (ci.numeric && (std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits > std::uint64_t{g.record_bytes} * 8))
+            Fail(name_, cn_off, "channel \"" + ci.name + "\": bits " + std::to_string(L.byte_offset * 8 + L.bit_offset) +
+                                    ".." + std::to_string(L.byte_offset * 8 + L.bit_offset + L.bits) +
+                                    " lie outside the record of " + std::to_string(g.record_bytes) + " bytes");
+        } else {
+          L.type = 3;
+        }
+        ci.unit = r.Text(r.Link(cn, 6), "channel unit");
+        ci.comment = r.Text(r.Link(cn, 7), "channel comment");
+        Conversion conv;
+        conv.kind = kIdentity;
+        ci.conversion = "identity";
+        if (std::uint64_t cc_off = r.Link(cn, 4)) {
+          Block4 cc = r.Expect(cc_off, "##CC", "conversion of channel \"" + ci.name + "\"", 4, 24);
+          const std::uint8_t type = cc.data[0];
+          const auto nref = r.At<std::uint16_t>(cc, 4);
+          const auto nval = r.At<std::uint16_t>(cc, 6);
+          if (std::size_t{24} + 8u * nval > cc.data.size())
+            Fail(name_, cc_off, "##CC of channel \"" + ci.name + "\" declares " + std::to_string(nval) + " values in " +
+                                    std::to_string(cc.data.size()) + " data bytes");
+          for (std::uint16_t i = 0; i < nval; ++i) conv.p.push_back(r.At<double>(cc, 24 + 8u * i));
+          if (ci.unit.empty()) ci.unit = r.Text(r.Link(cc, 1), "conversion unit");
+          auto need = [&](std::size_t n) {
+            if (conv.p.size() < n)
+              Fail(name_, cc_off, "##CC type " + std::to_string(type) + " of channel \"" + ci.name + "\" has " +
+                                      std::to_string(conv.p.size()) + " values, needs " + std::to_string(n));
+          };
+          switch (type) {
+            case 0: break;
+            case 1: need(2); conv.kind = kLinear; ci.conversion = "linear"; break;
+            case 2: need(6); conv.kind = kRational; ci.conversion = "rational"; break;
+            case 4: case 5:
+              if (conv.p.size() < 2 || conv.p.size() % 2) need(conv.p.size() + 1);
+              conv.kind = type == 4 ? kTableInterp : kTableNearest;
+              ci.conversion = type == 4 ? "table (interpolated)" : "table (no interpolation)";
+              break;
+            case 7: case 8: {
+              conv.kind = type == 7 ? kValueToText : kRangeToText;
+              ci.conversion = type == 7 ? "value to text" : "value range to text";
+              nlohmann::json table = nlohmann::json::array();
+              const std::size_t n = type == 7 ? conv.p.size() : conv.p.size() / 2;
+              for (std::size_t i = 0; i < n && 4 + i < cc.links.size(); ++i) {
+                std::uint64_t ref = cc.links[4 + i];
+                std::string text;
+                if (ref) {
+                  Block4 t = r.Get(ref, "conversion text");
+                  text = t.id == "##TX" || t.id == "##MD" ? CString(t.data.data(), t.data.size()) : "(" + t.id + ")";
+                }
+                if (type == 7)
+                  table.push_back({{"value", conv.p[i]}, {"text", text}});
+                else
+                  table.push_back({{"min", conv.p[2 * i]}, {"max", conv.p[2 * i + 1]}, {"text", text}});
+              }
+              if (4 + n < cc.links.size() && cc.links[4 + n]) {
+                Block4 t = r.Get(cc.links[4 + n], "default conversion text");
+                if (t.id == "##TX") ci.attributes["text_default"] = CString(t.data.data(), t.data.size());
+              }
+              ci.attributes["text_table"] = table;
+              (void)nref;
+              break;
+            }
+            default: {
+              static const char* names[] = {"identity", "linear", "rational", "algebraic (text formula)",
+                                            "value to value with interpolation", "value to value without interpolation",
+                                            "value range to value", "value to text", "value range to text",
+                                            "text to value", "text to text", "bitfield text"};
+              conv.kind = kUnsupported;
+              conv.why = std::string("MDF4 conversion type ") + std::to_string(type) + " (" +
+                         (type < 12 ? names[type] : "unknown") + ")";
+              ci.conversion = "unsupported: " + conv.why;
+            }
+          }
+        }
+        channels_.push_back(std::move(ci));
+        layouts_.push_back(L);
+        conversions_.push_back(std::move(conv));
+        if (channels_.back().master && g.master == static_cast<std::size_t>(-1) && channels_.back().numeric)
+          g.master = channels_.size() - 1;
+        cn_off = r.Link(cn, 0);
+      }
+      groups_.push_back(g);
+      data_.emplace_back();
+      cg_off = r.Link(cg, 0);
+    }
+
+    // Records of this data group.
+    std::vector<std::uint8_t> raw;
+    std::set<std::uint64_t> seen;
+    AppendData(r, r.Link(dg, 2), raw, 0, seen);
+    if (cgs.size() == 1 && rec_id == 0) {
+      data_[cgs[0].group] = std::move(raw);
+    } else {
+      if (rec_id == 0)
+        Fail(name_, dg_off, "##DG holds " + std::to_string(cgs.size()) + " channel groups but no record ids");
+      std::map<std::uint64_t, const Cg*> by_id;
+      for (const auto& c : cgs) by_id[c.record_id] = &c;
+      std::uint64_t pos = 0;
+      while (pos < raw.size()) {
+        if (raw.size() - pos < rec_id) break;
+        std::uint64_t id = 0;
+        for (int i = rec_id - 1; i >= 0; --i) id = (id << 8) | raw[pos + static_cast<std::size_t>(i)];
+        auto it = by_id.find(id);
+        if (it == by_id.end())
+          Fail(name_, dg_off, "unsorted data group: record id " + std::to_string(id) + " at data byte " +
+                                  std::to_string(pos) + " matches no channel group");
+        pos += rec_id;
+        std::uint64_t len = it->second->length;
+        if (it->second->vlsd) {
+          if (raw.size() - pos < 4) break;
+          len = binary::Load<std::uint32_t>(raw.data() + pos, false);
+          pos += 4;
+        }
+        if (raw.size() - pos < len) break;
+        if (!it->second->vlsd) {
+          auto& d = data_[it->second->group];
+          d.insert(d.end(), raw.begin() + static_cast<std::ptrdiff_t>(pos), raw.begin() + static_cast<std::ptrdiff_t>(pos + len));
+        }
+        pos += len;
+      }
+      for (const auto& c : cgs) groups_[c.group].record_id_bytes = 0;  // ids stripped
+    }
+    for (const auto& c : cgs) {
+      GroupInfo& g = groups_[c.group];
+      const std::uint64_t stride = std::uint64_t{g.record_id_bytes} + c.length;
+      const std::uint64_t have = stride ? data_[c.group].size() / stride : 0;
+      if (c.vlsd) continue;
+      if (have < g.records) {
+        warnings_.push_back(name_ + ": channel group " + std::to_string(c.group) + " declares " + std::to_string(g.records) +
+                            " records but the data blocks hold " + std::to_string(have) + "; reading " + std::to_string(have));
+        g.records = have;
+      }
+      g.record_bytes = c.length;  // stride includes invalidation bytes
+    }
+    dg_off = r.Link(dg, 0);
+  }
+}
+
+// ---- MDF 3 -----------------------------------------------------------------------------------
+
+void File::Parse3() {
+  const auto& b = bytes_;
+  const bool be = binary::Load<std::uint16_t>(b.data() + 24, false) != 0;
+  auto block = [&](std::uint32_t off, const char* id, std::size_t min, const std::string& what) {
+    if (off < 64 || off > b.size() || b.size() - off < 4)
+      Fail(name_, off, what + ": link " + Hex(off) + " points outside the file");
+    if (std::memcmp(b.data() + off, id, 2) != 0)
+      Fail(name_, off, what + ": block id \"" + CString(b.data() + off, 2) + "\", expected \"" + id + "\"");
+    const std::uint16_t size = binary::Load<std::uint16_t>(b.data() + off + 2, be);
+    if (size < min || size > b.size() - off)
+      Fail(name_, off, what + ": " + id + " block size " + std::to_string(size) + " (needs " + std::to_string(min) +
+                           ", file has " + std::to_string(b.size() - off) + " bytes from here)");
+    return std::span<const std::uint8_t>(b.data() + off, size);
+  };
+  auto u16 = [&](std::span<const std::uint8_t> k, std::size_t p) { return binary::Load<std::uint16_t>(k.data() + p, be); };
+  auto u32 = [&](std::span<const std::uint8_t> k, std::size_t p) { return binary::Load<std::uint32_t>(k.data() + p, be); };
+  auto f64 = [&](std::span<const std::uint8_t> k, std::size_t p) { return binary::Load<double>(k.data() + p, be); };
+  auto text = [&](std::uint32_t off, const std::string& what) -> std::string {
+    if (off == 0) return "";
+    auto k = block(off, "TX", 4, what);
+    return CString(k.data() + 4, k.size() - 4);
+  };
+  auto hd = block(64, "HD", 164, "header block");
+  header_["date"] = CString(hd.data() + 18, 10);
+  header_["time"] = CString(hd.data() + 28, 8);
+  header_["author"] = CString(hd.data() + 36, 32);
+  header_["organisation"] = CString(hd.data() + 68, 32);
+  header_["project"] = CString(hd.data() + 100, 32);
+  header_["subject"] = CString(hd.data() + 132, 32);
+  if (auto c = text(u32(hd, 8), "header comment"); !c.empty()) header_["comment"] = c;
+
+  std::set<std::uint32_t> seen_dg;
+  for (std::uint32_t dg_off = u32(hd, 4); dg_off != 0;) {
+    if (!seen_dg.insert(dg_off).second) Fail(name_, dg_off, "data group list loops");
+    auto dg = block(dg_off, "DG", 24, "data group");
+    const std::uint16_t n_ids = u16(dg, 22);
+    if (n_ids > 2) Fail(name_, dg_off + 22, "DG number of record ids " + std::to_string(n_ids) + " (must be 0, 1 or 2)");
+    const std::uint32_t data_off = u32(dg, 16);
+    struct Cg {
+      std::size_t group;
+      std::uint16_t id;
+      std::uint16_t size;
+    };
+    std::vector<Cg> cgs;
+    std::set<std::uint32_t> seen_cg;
+    for (std::uint32_t cg_off = u32(dg, 8); cg_off != 0;) {
+      if (!seen_cg.insert(cg_off).second) Fail(name_, cg_off, "channel group list loops");
+      auto cg = block(cg_off, "CG", 26, "channel group");
+      GroupInfo g;
+      g.record_bytes = u16(cg, 20);
+      g.records = u32(cg, 22);
+      g.record_id_bytes = n_ids;  // 0, or 1 byte before (and 1 after when 2)
+      g.acquisition_name = text(u32(cg, 12), "channel group comment");
+      const std::size_t gi = groups_.size();
+      cgs.push_back({gi, u16(cg, 16), static_cast<std::uint16_t>(g.record_bytes)});
+      std::set<std::uint32_t> seen_cn;
+      for (std::uint32_t cn_off = u32(cg, 8); cn_off != 0;) {
+        if (!seen_cn.insert(cn_off).second) Fail(name_, cn_off, "channel list loops");
+        auto cn = block(cn_off, "CN", 218, "channel");
+        ChannelInfo ci;
+        ci.group = gi;
+        ci.name = CString(cn.data() + 26, 32);
+        if (cn.size() >= 222)
+          if (auto ln = text(u32(cn, 218), "channel long name"); !ln.empty()) ci.name = ln;
+        ci.comment = CString(cn.data() + 58, 128);
+        const std::uint16_t ctype = u16(cn, 24);
+        ci.master = ctype == 1;
+        ci.sync_type = ctype == 1 ? 1 : 0;
+        Layout L;
+        std::uint32_t bit = u16(cn, 186);
+        if (cn.size() >= 228) bit += 8u * u16(cn, 226);
+        L.byte_offset = bit / 8;
+        L.bit_offset = bit % 8;
+        L.bits = u16(cn, 188);
+        const std::uint16_t dt = u16(cn, 190);
+        ci.attributes["mdf_data_type"] = dt;
+        ci.attributes["block_offset"] = cn_off;
+        switch (dt) {
+          case 0: case 9: case 13: L.type = 0; L.big_endian = dt == 9 || (dt == 0 && be); break;
+          case 1: case 10: case 14: L.type = 1; L.big_endian = dt == 10 || (dt == 1 && be); break;
+          case 2: case 3: case 11: case 12: case 15: case 16:
+            L.type = 2;
+            L.big_endian = dt == 11 || dt == 12 || ((dt == 2 || dt == 3) && be);
+            break;
+          default: L.type = 3;
+        }
+        ci.numeric = L.type < 2 ? L.bits >= 1 && L.bit_offset + L.bits <= 64 : L.type == 2 && (L.bits == 32 || L.bits == 64) && L.bit_offset == 0;
+        if (ci.numeric && std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits > std::uint64_t{g.record_bytes} * 8)
+          Fail(name_, cn_off, "channel \"" + ci.name + "\": bits lie outside the record of " + std::to_string(g.record_bytes) + " bytes");
+        Conversion conv;
+        conv.kind = kIdentity;
+        ci.conversion = "identity";
+        if (std::uint32_t cc_off = u32(cn, 8)) {
+          auto cc = block(cc_off, "CC", 46, "conversion of channel \"" + ci.name + "\"");
+          ci.unit = CString(cc.data() + 22, 20);
+          const std::uint16_t type = u16(cc, 42);
+          const std::uint16_t n = u16(cc, 44);
+          auto params = [&](std::size_t count, std::size_t stride) {
+            if (46 + count * stride > cc.size())
+              Fail(name_, cc_off, "CC type " + std::to_string(type) + " of channel \"" + ci.name + "\" declares " +
+                                      std::to_string(count) + " entries in a " + std::to_string(cc.size()) + "-byte block");
+          };
+          switch (type) {
+            case 65535: break;
+            case 0: params(2, 8); conv.kind = kLinear; conv.p = {f64(cc, 46), f64(cc, 54)}; ci.conversion = "linear"; break;
+            case 9: case 6:
+              params(6, 8);
+              for (int i = 0; i < 6; ++i) conv.p.push_back(f64(cc, 46 + 8 * i));
+              conv.kind = type == 9 ? kRational : kPoly3;
+              ci.conversion = type == 9 ? "rational" : "polynomial";
+              break;
+            case 1: case 2:
+              params(2u * n, 8);
+              for (std::uint16_t i = 0; i < 2 * n; ++i) conv.p.push_back(f64(cc, 46 + 8u * i));
+              conv.kind = type == 1 ? kTableInterp : kTableNearest;
+              ci.conversion = type == 1 ? "table (interpolated)" : "table (no interpolation)";
+              break;
+            case 11: {
+              params(n, 40);
+              nlohmann::json table = nlohmann::json::array();
+              for (std::uint16_t i = 0; i < n; ++i)
+                table.push_back({{"value", f64(cc, 46 + 40u * i)}, {"text", CString(cc.data() + 54 + 40u * i, 32)}});
+              conv.kind = kValueToText;
+              ci.conversion = "value to text";
+              ci.attributes["text_table"] = table;
+              break;
+            }
+            default: {
+              conv.kind = kUnsupported;
+              const char* nm = type == 7 ? "exponential" : type == 8 ? "logarithmic" : type == 10 ? "ASAM-MCD2 text formula"
+                               : type == 12 ? "text range table" : type == 132 ? "date" : type == 133 ? "time" : "unknown";
+              conv.why = "MDF3 conversion type " + std::to_string(type) + " (" + nm + ")";
+              ci.conversion = "unsupported: " + conv.why;
+            }
+          }
+        }
+        channels_.push_back(std::move(ci));
+        layouts_.push_back(L);
+        conversions_.push_back(std::move(conv));
+        if (channels_.back().master && g.master == static_cast<std::size_t>(-1) && channels_.back().numeric)
+          g.master = channels_.size() - 1;
+        cn_off = u32(cn, 4);
+      }
+      groups_.push_back(g);
+      data_.emplace_back();
+      cg_off = u32(cg, 4);
+    }
+    // Records: sorted (one CG) are copied straight; several CGs are split by record id.
+    if (data_off != 0 && !cgs.empty()) {
+      if (data_off > b.size()) Fail(name_, dg_off + 16, "DG data link " + Hex(data_off) + " points outside the file");
+      const std::uint64_t avail = b.size() - data_off;
+      if (cgs.size() == 1) {
+        GroupInfo& g = groups_[cgs[0].group];
+        const std::uint64_t stride = std::uint64_t{g.record_bytes} + n_ids;
+        std::uint64_t want = g.records * stride;
+        if (stride == 0) want = 0;
+        if (want > avail) {
+          const std::uint64_t have = avail / stride;
+          warnings_.push_back(name_ + ": channel group " + std::to_string(cgs[0].group) + " declares " +
+                              std::to_string(g.records) + " records, the file holds " + std::to_string(have));
+          g.records = have;
+          want = have * stride;
+        }
+        data_[cgs[0].group].assign(b.begin() + data_off, b.begin() + static_cast<std::ptrdiff_t>(data_off + want));
+      } else {
+        if (n_ids == 0) Fail(name_, dg_off, "DG holds " + std::to_string(cgs.size()) + " channel groups but no record ids");
+        std::map<std::uint16_t, const Cg*> by_id;
+        for (const auto& c : cgs) by_id[c.id] = &c;
+        std::vector<std::uint64_t> count(groups_.size(), 0);
+        std::uint64_t pos = data_off, total = 0, expect = 0;
+        for (const auto& c : cgs) expect += groups_[c.group].records;
+        while (total < expect && pos < b.size()) {
+          auto it = by_id.find(b[pos]);
+          if (it == by_id.end())
+            Fail(name_, pos, "record id " + std::to_string(b[pos]) + " matches no channel group of this data group");
+          const std::uint64_t len = it->second->size + n_ids;
+          if (b.size() - pos < len) break;
+          auto& d = data_[it->second->group];
+          d.insert(d.end(), b.begin() + static_cast<std::ptrdiff_t>(pos + 1),
+                   b.begin() + static_cast<std::ptrdiff_t>(pos + 1 + it->second->size));
+          ++count[it->second->group];
+          pos += len;
+          ++total;
+        }
+        for (const auto& c : cgs) {
+          groups_[c.group].record_id_bytes = 0;
+          if (count[c.group] < groups_[c.group].records) {
+            warnings_.push_back(name_ + ": channel group " + std::to_string(c.group) + " declares " +
+                                std::to_string(groups_[c.group].records) + " records, the file holds " +
+                                std::to_string(count[c.group]));
+            groups_[c.group].records = count[c.group];
+          }
+        }
+      }
+    }
+    dg_off = u32(dg, 4);
+  }
+}
+
+// ---- samples ---------------------------------------------------------------------------------
+
+std::vector<double> File::ReadRaw(std::size_t idx) const {
+  if (idx >= channels_.size()) throw Error(name_ + ": channel index " + std::to_string(idx) + " out of range");
+  const ChannelInfo& ci = channels_[idx];
+  if (!ci.numeric) throw Error(name_ + ": channel \"" + ci.name + "\" is not numeric (MDF data type " + ci.attributes["mdf_data_type"].dump() + ")");
+  const GroupInfo& g = groups_[ci.group];
+  const Layout& L = layouts_[idx];
+  const auto& d = data_[ci.group];
+  const std::uint64_t stride = std::uint64_t{g.record_id_bytes} + g.record_bytes;
+  const std::uint64_t n = stride ? std::min<std::uint64_t>(g.records, d.size() / stride) : 0;
+  std::vector<double> out(n);
+  const std::uint32_t nbytes = (L.bit_offset + L.bits + 7) / 8;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const std::uint8_t* p = d.data() + k * stride + g.record_id_bytes + L.byte_offset;
+    if (L.type == 2) {
+      out[k] = L.bits == 32 ? static_cast<double>(binary::Load<float>(p, L.big_endian)) : binary::Load<double>(p, L.big_endian);
+      continue;
+    }
+    std::uint64_t v = 0;
+    for (std::uint32_t i = 0; i < nbytes; ++i) {
+      const std::uint8_t byte = L.big_endian ? p[i] : p[nbytes - 1 - i];
+      v = (v << 8) | byte;
+    }
+    v >>= L.bit_offset;
+    if (L.bits < 64) v &= (std::uint64_t{1} << L.bits) - 1;
+    if (L.type == 1) {
+      if (L.bits < 64 && (v >> (L.bits - 1)) & 1) v |= ~((std::uint64_t{1} << L.bits) - 1);
+      out[k] = static_cast<double>(static_cast<std::int64_t>(v));
+    } else {
+      out[k] = static_cast<double>(v);
+    }
+  }
+  return out;
+}
+
+std::vector<double> File::ReadPhysical(std::size_t idx) const {
+  std::vector<double> v = ReadRaw(idx);
+  const Conversion& c = conversions_[idx];
+  const auto& p = c.p;
+  switch (c.kind) {
+    case kIdentity: case kValueToText: case kRangeToText: break;
+    case kLinear:
+      for (double& x : v) x = p[1] * x + p[0];
+      break;
+    case kRational:
+      for (double& x : v) x = (p[0] * x * x + p[1] * x + p[2]) / (p[3] * x * x + p[4] * x + p[5]);
+      break;
+    case kPoly3:
+      for (double& x : v) {
+        double y = x - p[4] - p[5];
+        x = (p[1] - p[3] * y) / (p[2] * y - p[0]);
+      }
+      break;
+    case kTableInterp: case kTableNearest: {
+      const std::size_t n = p.size() / 2;
+      for (double& x : v) {
+        if (x <= p[0]) { x = p[1]; continue; }
+        if (x >= p[2 * (n - 1)]) { x = p[2 * n - 1]; continue; }
+        std::size_t i = 0;
+        while (i + 1 < n && p[2 * (i + 1)] < x) ++i;
+        const double k0 = p[2 * i], k1 = p[2 * i + 2], v0 = p[2 * i + 1], v1 = p[2 * i + 3];
+        if (c.kind == kTableInterp)
+          x = k1 == k0 ? v0 : v0 + (x - k0) * (v1 - v0) / (k1 - k0);
+        else
+          x = (x - k0) <= (k1 - x) ? v0 : v1;
+      }
+      break;
+    }
+    default:
+      throw Error(name_ + ": channel \"" + channels_[idx].name + "\" uses " + c.why +
+                  ", which roughvib does not support (supported: identity, linear, rational, polynomial, value-to-value "
+                  "tables; value-to-text keeps raw values)");
+  }
+  return v;
+}
+
+// ---- record ----------------------------------------------------------------------------------
+
+Record ReadRecordFromFile(const File& f, const ImportOptions& options) {
+  Record rec;
+  rec.source_file = f.name();
+  rec.source_format = "mdf";
+  rec.warnings = f.warnings();
+  rec.attributes["mdf_version"] = f.version();
+  rec.attributes["header"] = f.header();
+  const auto& chans = f.channels();
+  std::map<std::string, int> count;
+  for (const auto& c : chans)
+    if (!c.master) ++count[c.name];
+  if (options.sample_rate_Hz && !(*options.sample_rate_Hz > 0 && std::isfinite(*options.sample_rate_Hz)))
+    throw Error(f.name() + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) + " must be > 0");
+  nlohmann::json groups = nlohmann::json::array();
+  for (std::size_t gi = 0; gi < f.groups().size(); ++gi) {
+    const GroupInfo& g = f.groups()[gi];
+    nlohmann::json gj = {{"index", gi}, {"records", g.records}, {"acquisition_name", g.acquisition_name}};
+    if (g.records == 0) {
+      groups.push_back(gj);
+      continue;
+    }
+    double t0 = 0, dt = 0;
+    std::vector<double> t;
+    bool resample = false;
+    const bool time_master = g.master != static_cast<std::size_t>(-1) && chans[g.master].sync_type == 1;
+    if (options.sample_rate_Hz) {
+      dt = 1.0 / *options.sample_rate_Hz;
+      gj["time_base_from"] = "ImportOptions::sample_rate_Hz";
+    } else if (time_master) {
+      t = f.ReadPhysical(g.master);
+      auto si = binary::MapUnit(chans[g.master].unit.empty() ? "s" : chans[g.master].unit);
+      if (si.unit != "s")
+        throw Error(f.name() + ": master channel \"" + chans[g.master].name + "\" of group " + std::to_string(gi) +
+                    " has unit \"" + chans[g.master].unit + "\", expected a time unit");
+      for (double& x : t) x = si.scale * x + si.offset;
+      t0 = t[0];
+      if (t.size() == 1) {
+        throw Error(f.name() + ": group " + std::to_string(gi) + " has a single record: its sample interval is unknown; "
+                    "give the sample rate (ImportOptions::sample_rate_Hz)");
+      }
+      const double first = t[1] - t[0];
+      dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+      for (std::size_t k = 1; k < t.size(); ++k) {
+        const double d = t[k] - t[k - 1];
+        if (!(d > 0))
+          throw Error(f.name() + ": master channel \"" + chans[g.master].name + "\" of group " + std::to_string(gi) +
+                      " is not increasing: t[" + std::to_string(k) + "] - t[" + std::to_string(k - 1) + "] = " +
+                      std::to_string(d) + " s");
+        if (std::abs(d - first) > options.time_tolerance * first && !resample) {
+          if (!options.resample) {
+            char buf[320];
+            std::snprintf(buf, sizeof buf,
+                          ": master channel \"%s\" of group %zu is not uniform: t[%zu] - t[%zu] = %.9g s, first spacing "
+                          "%.9g s (relative tolerance %.3g); resample (ImportOptions::resample, --resample)",
+                          chans[g.master].name.c_str(), gi, k, k - 1, d, first, options.time_tolerance);
+            throw Error(f.name() + buf);
+          }
+          resample = true;
+        }
+      }
+      gj["time_base_from"] = "master channel " + chans[g.master].name;
+      if (resample) {
+        gj["resampled"] = {{"method", "linear"}, {"dt_s", dt}};
+        rec.warnings.push_back(f.name() + ": group " + std::to_string(gi) + ": non-uniform master channel \"" +
+                               chans[g.master].name + "\" resampled linearly to dt = " + std::to_string(dt) + " s");
+      }
+    } else {
+      throw Error(f.name() + ": channel group " + std::to_string(gi) + " has no time master channel; give the sample "
+                  "rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+    }
+    for (std::size_t i = 0; i < chans.size(); ++i) {
+      const ChannelInfo& ci = chans[i];
+      if (ci.group != gi || i == g.master) continue;
+      if (ci.master) continue;
+      if (!ci.numeric) {
+        rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\" (group " + std::to_string(gi) +
+                               ") is not numeric: not imported");
+        continue;
+      }
+      if (ci.conversion.starts_with("unsupported")) {
+        rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\" (group " + std::to_string(gi) + ") uses " +
+                               ci.conversion.substr(13) + ": not imported");
+        continue;
+      }
+      Channel ch;
+      ch.name = count[ci.name] > 1 ? ci.name + " [group " + std::to_string(gi) + "]" : ci.name;
+      ch.samples = f.ReadPhysical(i);
+      if (resample) {
+        std::vector<double> out(t.size());
+        std::size_t j = 0;
+        for (std::size_t k = 0; k < t.size(); ++k) {
+          const double tk = t0 + static_cast<double>(k) * dt;
+          while (j + 2 < t.size() && t[j + 1] < tk) ++j;
+          const double w = std::clamp((tk - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
+          out[k] = ch.samples[j] + w * (ch.samples[j + 1] - ch.samples[j]);
+        }
+        ch.samples = std::move(out);
+      }
+      ch.t0_s = t0;
+      ch.dt_s = dt;
+      ch.original_unit = ci.unit;
+      auto si = binary::MapUnit(ci.unit);
+      ch.unit = si.unit;
+      ch.si_scale = si.scale;
+      ch.si_offset = si.offset;
+      if (!ci.unit.empty() && !si.known)
+        rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\": unit \"" + ci.unit +
+                               "\" not recognised; samples kept as stored, unit left empty");
+      if (si.scale != 1 || si.offset != 0)
+        for (double& x : ch.samples) x = si.scale * x + si.offset;
+      ch.attributes = ci.attributes;
+      ch.attributes["mdf_group"] = gi;
+      ch.attributes["conversion"] = ci.conversion;
+      if (!ci.comment.empty()) ch.attributes["comment"] = ci.comment;
+      rec.channels.push_back(std::move(ch));
+    }
+    groups.push_back(gj);
+  }
+  rec.attributes["groups"] = groups;
+  if (rec.channels.empty()) throw Error(f.name() + ": no numeric channel with a supported conversion and samples");
+  return rec;
+}
+
+namespace {
+
+int SniffMdf(std::span<const std::uint8_t> h, std::string_view ext) {
+  if (h.size() >= 8 && (std::memcmp(h.data(), "MDF     ", 8) == 0 || std::memcmp(h.data(), "UnFinMF ", 8) == 0)) return 100;
+  return ext == ".mf4" || ext == ".mdf" ? 5 : 0;
+}
+
+Record ReadMdf(const std::string& path, const ImportOptions& options) {
+  return ReadRecordFromFile(File::Open(path), options);
+}
+
+}  // namespace
+}  // namespace roughvib::io::mdf
+
+namespace roughvib::io {
+FormatReader MdfFormat() { return FormatReader{"mdf", {".mf4", ".mdf", ".dat"}, &mdf::SniffMdf, &mdf::ReadMdf}; }
+}  // namespace roughvib::io

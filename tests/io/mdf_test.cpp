@@ -1,0 +1,232 @@
+// MDF importer: asammdf's files to the values the manifest states (computed by an independent
+// python block walker), MDF3 vs MDF4 copies of one measurement, DZ transposition, and corrupt or
+// unsupported input to clear errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "io/formats/binary_common.h"
+#include "io/formats/mdf.h"
+#include "io/formats/readers.h"
+#include "model/errors.h"
+
+namespace roughvib::io {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+std::string Mdf(const std::string& f) { return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/danielhrisca-asammdf/" + f; }
+
+#define REQUIRE_PEER(path) \
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
+
+std::size_t Find(const mdf::File& f, const std::string& name, std::size_t group = static_cast<std::size_t>(-1)) {
+  for (std::size_t i = 0; i < f.channels().size(); ++i)
+    if (f.channels()[i].name == name && (group == static_cast<std::size_t>(-1) || f.channels()[i].group == group)) return i;
+  ADD_FAILURE() << "no channel " << name;
+  return 0;
+}
+
+// Values printed with 6-7 decimals in the manifest.
+constexpr double kPrinted = 5e-7;
+
+TEST(MdfPeers, Meas320And410AreTheSameMeasurement) {
+  auto p3 = Mdf("test_meas_3.20.mdf"), p4 = Mdf("test_meas_4.10.mf4");
+  REQUIRE_PEER(p3);
+  mdf::File f3 = mdf::File::Open(p3), f4 = mdf::File::Open(p4);
+  EXPECT_EQ(f3.version(), 320);
+  EXPECT_EQ(f4.version(), 410);
+  for (const mdf::File* f : {&f3, &f4}) {
+    ASSERT_EQ(f->groups().size(), 1u);
+    EXPECT_EQ(f->groups()[0].records, 1483u);
+    auto t = f->ReadPhysical(Find(*f, "t"));
+    auto clock = f->ReadPhysical(Find(*f, "MAIN_CLOCK"));
+    ASSERT_EQ(t.size(), 1483u);
+    EXPECT_NEAR(t[0], 0.186888, kPrinted);
+    EXPECT_NEAR(t[1], 0.196907, kPrinted);
+    EXPECT_NEAR(t[2], 0.206927, kPrinted);
+    EXPECT_NEAR(t.back(), 15.037571, kPrinted);
+    EXPECT_THAT(std::vector<double>(clock.begin(), clock.begin() + 3), ElementsAre(1123, 1124, 1125));
+    EXPECT_EQ(clock.back(), 2605);
+    EXPECT_TRUE(f->channels()[Find(*f, "t")].master);
+    EXPECT_EQ(f->channels()[Find(*f, "t")].conversion, "linear");  // raw ns, factor 1e-9
+  }
+  EXPECT_EQ(f3.ReadPhysical(Find(f3, "t")), f4.ReadPhysical(Find(f4, "t")));
+  EXPECT_EQ(f3.ReadPhysical(Find(f3, "MAIN_CLOCK")), f4.ReadPhysical(Find(f4, "MAIN_CLOCK")));
+  EXPECT_EQ(f3.header()["date"], "09:12:2015");
+  EXPECT_EQ(f3.header()["time"], "18:40:54");
+  EXPECT_EQ(f3.header()["program"], "MCD12.07");
+  EXPECT_EQ(f4.header()["start_time_ns"], 1449679254000000000ull);
+  EXPECT_EQ(f4.header()["start_time"], "2015-12-09T16:40:54.000000Z");
+}
+
+TEST(MdfPeers, NonUniformMasterIsAnErrorUnlessResampled) {
+  auto p = Mdf("test_meas_4.10.mf4");
+  REQUIRE_PEER(p);
+  EXPECT_THAT([&] { MdfFormat().read(p, {}); },
+              ThrowsMessage<Error>(AllOf(HasSubstr("test_meas_4.10.mf4: master channel \"t\" of group 0 is not uniform: t["),
+                                         HasSubstr("--resample"))));
+  ImportOptions o;
+  o.resample = true;
+  Record r = MdfFormat().read(p, o);
+  ASSERT_EQ(r.channels.size(), 1u);
+  const auto& c = r.channel("MAIN_CLOCK");
+  EXPECT_EQ(c.samples.size(), 1483u);
+  EXPECT_NEAR(c.t0_s, 0.186888, kPrinted);
+  EXPECT_NEAR(c.dt_s, (15.037571 - 0.186888) / 1482, 1e-9);
+  EXPECT_EQ(c.samples.front(), 1123);
+  EXPECT_EQ(c.samples.back(), 2605);
+  EXPECT_EQ(r.attributes["groups"][0]["resampled"]["method"], "linear");
+  EXPECT_THAT(r.warnings, ::testing::Contains(HasSubstr("resampled linearly")));
+  EXPECT_EQ(r.source_format, "mdf");
+  // A user-given rate replaces the master channel.
+  ImportOptions s;
+  s.sample_rate_Hz = 100;
+  EXPECT_DOUBLE_EQ(MdfFormat().read(p, s).channel("MAIN_CLOCK").dt_s, 0.01);
+}
+
+TEST(MdfPeers, Asap2DemoDataListsAndConversions) {
+  auto p = Mdf("ASAP2_Demo_V171.mf4");
+  REQUIRE_PEER(p);
+  mdf::File f = mdf::File::Open(p);
+  ASSERT_EQ(f.groups().size(), 7u);
+  const std::uint64_t recs[] = {124, 1240, 12402, 12402, 12402, 12402, 2};
+  for (int g = 0; g < 7; ++g) EXPECT_EQ(f.groups()[g].records, recs[g]) << g;
+  std::size_t n = 0;
+  for (const auto& c : f.channels()) n += !c.master;
+  EXPECT_EQ(f.channels().size(), 45u);
+  (void)n;
+  auto t0 = f.ReadPhysical(Find(f, "time", 0));
+  EXPECT_NEAR(t0[0], 0.1127576, kPrinted);
+  EXPECT_NEAR(t0[1], 0.2127576, kPrinted);
+  EXPECT_NEAR(t0.back(), 12.412773, kPrinted);
+  auto d = f.ReadPhysical(Find(f, "ASAM.M.SCALAR.SBYTE.IDENTICAL.DISCRETE"));
+  EXPECT_THAT(std::vector<double>(d.begin(), d.begin() + 3), ElementsAre(0, 10, 20));
+  EXPECT_EQ(d.back(), -26);
+  auto t2 = f.ReadPhysical(Find(f, "time", 2));  // DG2: three DT blocks in a DL
+  ASSERT_EQ(t2.size(), 12402u);
+  EXPECT_NEAR(t2[0], 0.0132693, kPrinted);
+  EXPECT_NEAR(t2.back(), 12.4142847, kPrinted);
+  const std::size_t lin = Find(f, "ASAM.M.SCALAR.SBYTE.LINEAR_MUL_2");
+  EXPECT_EQ(f.channels()[lin].conversion, "linear");
+  EXPECT_EQ(f.channels()[lin].unit, "m/s");
+  auto raw = f.ReadRaw(lin), phys = f.ReadPhysical(lin);
+  for (std::size_t k = 0; k < raw.size(); ++k) ASSERT_EQ(phys[k], 2.0 * raw[k]) << k;
+  const std::size_t vt = Find(f, "ASAM.M.SCALAR.UBYTE.TAB_VERB_DEFAULT_VALUE");
+  EXPECT_EQ(f.channels()[vt].conversion, "value to text");
+  EXPECT_FALSE(f.channels()[vt].attributes["text_table"].empty());
+  EXPECT_EQ(f.ReadPhysical(vt), f.ReadRaw(vt));  // raw kept, table in attributes
+  EXPECT_EQ(f.channels()[Find(f, "ASAM.M.SCALAR.UBYTE.FORM_X_PLUS_4")].conversion, "rational");
+  ImportOptions o;
+  o.resample = true;
+  Record r = MdfFormat().read(p, o);
+  EXPECT_THAT(r.warnings, ::testing::Contains(HasSubstr("\"$CalibrationLog\" (group 6) is not numeric")));
+  EXPECT_EQ(r.channel("ASAM.M.SCALAR.SBYTE.LINEAR_MUL_2").unit, "m/s");
+}
+
+TEST(MdfPeers, DzTransposedDeflateBatchCuts) {
+  auto p0 = Mdf("test_batch_cut_0.mf4"), p1 = Mdf("test_batch_cut_1.mf4");
+  REQUIRE_PEER(p0);
+  struct Case {
+    std::string path;
+    std::size_t n;
+    std::vector<double> t3, v3;
+    double t_last, v_last;
+  };
+  const Case cases[] = {{p0, 12, {1.0, 1.0127576, 1.1127576}, {80, 90, 100}, 2.0, -76},
+                        {p1, 32, {6.0, 6.0127576, 6.1127576}, {68, 78, 88}, 9.0, 112}};
+  std::vector<double> concat_t, concat_v;
+  for (const auto& c : cases) {
+    mdf::File f = mdf::File::Open(c.path);
+    auto t = f.ReadPhysical(Find(f, "time"));
+    auto v = f.ReadPhysical(Find(f, "ASAM.M.SCALAR.SBYTE.IDENTICAL.DISCRETE"));
+    ASSERT_EQ(t.size(), c.n);
+    ASSERT_EQ(v.size(), c.n);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(t[k], c.t3[k], kPrinted) << c.path;
+      EXPECT_EQ(v[k], c.v3[k]) << c.path;
+    }
+    EXPECT_DOUBLE_EQ(t.back(), c.t_last);
+    EXPECT_EQ(v.back(), c.v_last);
+    concat_t.insert(concat_t.end(), t.begin(), t.end());
+    concat_v.insert(concat_v.end(), v.begin(), v.end());
+  }
+  EXPECT_EQ(concat_t.size(), 44u);  // asammdf's concatenation test: cut_0 then cut_1
+  EXPECT_EQ(concat_v[12], 68);
+}
+
+std::vector<std::uint8_t> Bytes(const std::string& p) { return binary::ReadWholeFile(p); }
+
+std::string Err(std::vector<std::uint8_t> b) {
+  try {
+    mdf::File f = mdf::File::FromBytes(std::move(b), "mem.mf4");
+    for (std::size_t i = 0; i < f.channels().size(); ++i)
+      if (f.channels()[i].numeric) f.ReadPhysical(i);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(MdfCorrupt, ClearErrors) {
+  auto p = Mdf("test_meas_4.10.mf4");
+  REQUIRE_PEER(p);
+  const auto good = Bytes(p);
+  auto b = good;
+  b[0] = 'X';
+  EXPECT_THAT(Err(b), HasSubstr("mem.mf4: file identifier is \"XDF\", expected \"MDF     \" at byte offset 0"));
+  b = good;
+  b[28] = 0x99;
+  b[29] = 0x09;
+  EXPECT_THAT(Err(b), HasSubstr("MDF version number 2457"));
+  b = good;
+  b.resize(b.size() / 2);  // links point past the end
+  EXPECT_THAT(Err(b), AnyOf(HasSubstr("points outside the file"), HasSubstr("exceeds the file")));
+  b.resize(40);
+  EXPECT_THAT(Err(b), HasSubstr("too short for an MDF identification block"));
+  // First DG's next link pointing at itself: a loop, not a hang.
+  b = good;
+  std::uint64_t dg = binary::Load<std::uint64_t>(b.data() + 64 + 24, false);
+  std::memcpy(b.data() + dg + 24, &dg, 8);
+  EXPECT_THAT(Err(b), HasSubstr("data group list loops"));
+  // Linear CC of the master turned into an algebraic (text formula) conversion.
+  b = good;
+  for (std::size_t at = 64; at + 4 < b.size(); ++at) {
+    if (std::memcmp(b.data() + at, "##CC", 4) != 0) continue;
+    const auto links = binary::Load<std::uint64_t>(b.data() + at + 16, false);
+    const std::size_t data = at + 24 + 8 * links;
+    if (b[data] == 1 && binary::Load<double>(b.data() + data + 32, false) == 1e-9) {
+      b[data] = 3;
+      break;
+    }
+  }
+  EXPECT_THAT(Err(b), HasSubstr("channel \"t\" uses MDF4 conversion type 3 (algebraic (text formula))"));
+}
+
+TEST(MdfCorrupt, DamagedDeflateStream) {
+  auto p = Mdf("test_batch_cut_0.mf4");
+  REQUIRE_PEER(p);
+  auto b = Bytes(p);
+  for (std::size_t at = 64; at + 4 < b.size(); ++at)
+    if (std::memcmp(b.data() + at, "##DZ", 4) == 0) {
+      for (std::size_t k = 0; k < 16; ++k) b[at + 24 + 24 + 2 + k] ^= 0x5A;  // inside the zlib payload
+      break;
+    }
+  EXPECT_THAT(Err(b), HasSubstr("##DZ block"));
+}
+
+TEST(MdfSniff, ByMagic) {
+  auto f = MdfFormat();
+  const std::uint8_t mdf[] = {'M', 'D', 'F', ' ', ' ', ' ', ' ', ' ', '4', '.', '1', '0'};
+  const std::uint8_t tdms[] = {'T', 'D', 'S', 'm'};
+  EXPECT_EQ(f.sniff(std::span<const std::uint8_t>(mdf), ".dat"), 100);
+  EXPECT_EQ(f.sniff(std::span<const std::uint8_t>(tdms), ".mf4"), 5);
+  EXPECT_EQ(f.sniff(std::span<const std::uint8_t>(tdms), ".tdms"), 0);
+}
+
+}  // namespace
+}  // namespace roughvib::io
