@@ -230,3 +230,20 @@ TEST(MdfSniff, ByMagic) {
 
 }  // namespace
 }  // namespace roughvib::io
+
+extern "C" int MdfFuzzOneInput(const std::uint8_t* data, std::size_t size);
+
+namespace roughvib::io {
+namespace {
+// Inputs that once crashed the fuzz target (scripts/fuzz-binary.sh) must now parse or throw.
+TEST(MdfFuzzRegressions, ReplayCommittedInputs) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/mdf")) {
+    auto b = binary::ReadWholeFile(e.path().string());
+    EXPECT_EQ(MdfFuzzOneInput(b.data(), b.size()), 0) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+}
+}  // namespace
+}  // namespace roughvib::io

@@ -700,6 +700,11 @@ Record ReadRecordFromFile(const File& f, const ImportOptions& options) {
       gj["time_base_from"] = "ImportOptions::sample_rate_Hz";
     } else if (time_master) {
       t = f.ReadPhysical(g.master);
+      if (t.empty()) {
+        rec.warnings.push_back(f.name() + ": channel group " + std::to_string(gi) + " holds no complete record: skipped");
+        groups.push_back(gj);
+        continue;
+      }
       auto si = binary::MapUnit(chans[g.master].unit.empty() ? "s" : chans[g.master].unit);
       if (si.unit != "s")
         throw Error(f.name() + ": master channel \"" + chans[g.master].name + "\" of group " + std::to_string(gi) +
