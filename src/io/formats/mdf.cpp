@@ -132,6 +132,10 @@ struct Reader4 {
 std::vector<std::uint8_t> InflateTo(std::span<const std::uint8_t> in, std::uint64_t expect, const std::string& name,
                                     std::uint64_t off) {
   if (expect > (std::uint64_t{4} << 30)) Fail(name, off, "##DZ block claims " + std::to_string(expect) + " bytes uncompressed (> 4 GiB)");
+  // Deflate cannot expand more than 1032:1; a larger claim is corrupt (and would allocate for nothing).
+  if (expect > 1032 * static_cast<std::uint64_t>(in.size()) + 1024)
+    Fail(name, off, "##DZ block claims " + std::to_string(expect) + " bytes from " + std::to_string(in.size()) +
+                        " compressed bytes, beyond deflate's 1032:1 limit");
   std::vector<std::uint8_t> out(expect);
   uLongf n = static_cast<uLongf>(expect);
   int rc = uncompress(out.data(), &n, in.data(), static_cast<uLong>(in.size()));
@@ -555,7 +559,18 @@ void File::Parse3() {
           g.records = have;
           want = have * stride;
         }
-        data_[cgs[0].group].assign(b.begin() + data_off, b.begin() + static_cast<std::ptrdiff_t>(data_off + want));
+        // Record ids (one byte before, and one after when n_ids = 2) are dropped here.
+        auto& d = data_[cgs[0].group];
+        if (n_ids == 0) {
+          d.assign(b.begin() + data_off, b.begin() + static_cast<std::ptrdiff_t>(data_off + want));
+        } else {
+          d.reserve(g.records * g.record_bytes);
+          for (std::uint64_t k = 0; k < g.records; ++k) {
+            const auto at = static_cast<std::ptrdiff_t>(data_off + k * stride + 1);
+            d.insert(d.end(), b.begin() + at, b.begin() + at + g.record_bytes);
+          }
+          g.record_id_bytes = 0;
+        }
       } else {
         if (n_ids == 0) Fail(name_, dg_off, "DG holds " + std::to_string(cgs.size()) + " channel groups but no record ids");
         std::map<std::uint16_t, const Cg*> by_id;

@@ -30,6 +30,11 @@ constexpr std::uint32_t kDaqmxFormatChanging = 0x00001269u;
 constexpr std::uint32_t kDaqmxDigitalLine = 0x0000126Au;
 constexpr std::uint64_t kLeadIn = 28;
 constexpr std::uint64_t kIncompleteSegment = 0xFFFFFFFFFFFFFFFFull;
+constexpr std::uint64_t kMaxBytes = std::uint64_t{1} << 62;  // chunk sizes beyond this are corrupt
+
+[[noreturn]] void TooBig(const std::string& name, std::uint64_t off, const std::string& seg) {
+  Fail(name, off, seg + ": the raw-data indexes declare a chunk larger than 2^62 bytes (corrupt value counts)");
+}
 
 // Size in bytes of one stored value, 0 for variable-size (string) or unknown types.
 std::uint32_t TypeSize(std::uint32_t t) {
@@ -466,7 +471,9 @@ void File::Parse() {
         std::vector<std::uint64_t> buffer_start(widths.size());
         for (std::size_t b = 0; b < widths.size(); ++b) {
           buffer_start[b] = chunk;
+          if (widths[b] && values > kMaxBytes / widths[b]) TooBig(name, seg_pos, seg);
           chunk += std::uint64_t{widths[b]} * values;
+          if (chunk > kMaxBytes) TooBig(name, seg_pos, seg);
         }
         for (auto* o : data) {
           const Index& ix = o->index;
@@ -503,10 +510,12 @@ void File::Parse() {
           stride += ts;
         }
         for (auto& p : places) p.stride = stride;
+        if (!data.empty() && stride && data.front()->index.values > kMaxBytes / stride) TooBig(name, seg_pos, seg);
         chunk = data.empty() ? 0 : stride * data.front()->index.values;
       } else {
         for (auto* o : data) {
           places.push_back({o, chunk, TypeSize(o->index.type), o->index.type, -1});
+          if (o->index.bytes > kMaxBytes - chunk) TooBig(name, seg_pos, seg);
           chunk += o->index.bytes;
         }
       }
