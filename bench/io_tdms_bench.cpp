@@ -1,6 +1,6 @@
 // Chunked TDMS import throughput and peak memory on a generated file (default 1 GiB in /tmp,
-// deleted afterwards): every channel streamed through tdms::File::ReadChannel in blocks, the
-// access pattern of a streaming HDF5 writer. Reference in the same run: a plain pread of the
+// deleted afterwards): every channel streamed in SI through tdms::PlanRecord + StreamChannel in
+// blocks, the access pattern of a streaming HDF5 writer. Reference in the same run: a plain pread of the
 // whole file (the I/O ceiling), so the figure that matters is the ratio.
 //   ROUGHVIB_BENCH_TDMS_MIB=1024 build/bin/io_tdms_bench [--benchmark_format=json]
 #include <benchmark/benchmark.h>
@@ -77,8 +77,9 @@ void BM_TdmsChunkedRead(benchmark::State& state) {
   double checksum = 0;
   for (auto _ : state) {
     tdms::File f = tdms::File::Open(g_path);
-    for (std::size_t c = 0; c < f.channels().size(); ++c)
-      f.ReadChannel(c, block, [&](std::span<const double> b) {
+    tdms::RecordPlan plan = tdms::PlanRecord(f, {});
+    for (std::size_t c = 0; c < plan.header.channels.size(); ++c)
+      tdms::StreamChannel(f, plan, c, block, [&](std::span<const double> b) {
         samples += b.size();
         checksum += b.front();
       });

@@ -428,6 +428,32 @@ TEST(TdmsSynthetic, ChunkedReadMatchesWholeRead) {
   EXPECT_EQ(y[2999], 49);
 }
 
+TEST(TdmsSynthetic, StreamingPlanMatchesWholeRecord) {
+  Segment s;
+  s.objects.push_back(Obj::Channel("g", "a", tdms::DataType::kI16, 5000, {{"wf_increment", 0.5}, {"unit_string", "mV"}}));
+  s.objects.push_back(Obj::Channel("g", "t", tdms::DataType::kSingle, 5000, {{"wf_increment", 0.5}, {"unit_string", "degC"}}));
+  for (int k = 0; k < 5000; ++k) s.raw.put<std::int16_t>(static_cast<std::int16_t>(k - 2500), false);
+  for (int k = 0; k < 5000; ++k) s.raw.put<float>(static_cast<float>(k) * 0.01f, false);
+  auto bytes = s.bytes();
+  tdms::File f = tdms::File::FromBytes(bytes, "plan.tdms");
+  Record whole = tdms::ReadRecordFromFile(f, {});
+  tdms::RecordPlan plan = tdms::PlanRecord(f, {});
+  ASSERT_EQ(plan.header.channels.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_TRUE(plan.header.channels[k].samples.empty());
+    EXPECT_EQ(plan.samples[k], 5000u);
+    EXPECT_EQ(plan.header.channels[k].unit, whole.channels[k].unit);
+    std::vector<double> got;
+    tdms::StreamChannel(f, plan, k, 777, [&](std::span<const double> b) {
+      EXPECT_LE(b.size(), 777u);
+      got.insert(got.end(), b.begin(), b.end());
+    });
+    EXPECT_EQ(got, whole.channels[k].samples) << k;
+  }
+  EXPECT_EQ(whole.channel("a").samples[0], -2.5);             // -2500 mV
+  EXPECT_DOUBLE_EQ(whole.channel("t").samples[100], 274.15);  // 1 degC in K
+}
+
 TEST(TdmsSynthetic, SniffByContent) {
   auto fmt = TdmsFormat();
   const std::uint8_t tdsm[] = {'T', 'D', 'S', 'm', 0, 0};

@@ -784,9 +784,10 @@ std::pair<std::string, double> SampleRateProperty(const ChannelInfo& ci, const n
 }
 }  // namespace
 
-Record ReadRecordFromFile(File& file, const ImportOptions& options) {
+RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
   const auto& chans = file.channels();
-  Record rec;
+  RecordPlan plan;
+  Record& rec = plan.header;
   rec.source_format = "tdms";
   rec.source_file = file.name();
   for (const auto& w : file.warnings()) rec.warnings.push_back(w);
@@ -845,13 +846,37 @@ Record ReadRecordFromFile(File& file, const ImportOptions& options) {
     if (!unit.empty() && !si.known)
       rec.warnings.push_back(file.name() + ": channel " + ci.path + ": unit \"" + unit +
                              "\" not recognised; samples kept as stored, unit left empty");
-    ch.samples = file.ReadChannel(i);
-    if (si.scale != 1.0 || si.offset != 0.0)
-      for (double& v : ch.samples) v = si.scale * v + si.offset;
     rec.channels.push_back(std::move(ch));
+    plan.source_index.push_back(i);
+    plan.samples.push_back(ci.values);
   }
   if (rec.channels.empty()) throw Error(file.name() + ": no numeric channel with samples in this TDMS file");
-  return rec;
+  return plan;
+}
+
+void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k, std::size_t block_values,
+                   const std::function<void(std::span<const double>)>& sink) {
+  const Channel& ch = plan.header.channels.at(k);
+  if (ch.si_scale == 1.0 && ch.si_offset == 0.0) {
+    file.ReadChannel(plan.source_index.at(k), block_values, sink);
+    return;
+  }
+  std::vector<double> si;
+  file.ReadChannel(plan.source_index.at(k), block_values, [&](std::span<const double> b) {
+    si.assign(b.begin(), b.end());
+    for (double& v : si) v = ch.si_scale * v + ch.si_offset;
+    sink(si);
+  });
+}
+
+Record ReadRecordFromFile(const File& file, const ImportOptions& options) {
+  RecordPlan plan = PlanRecord(file, options);
+  for (std::size_t k = 0; k < plan.header.channels.size(); ++k) {
+    auto& samples = plan.header.channels[k].samples;
+    samples.reserve(plan.samples[k]);
+    StreamChannel(file, plan, k, 1 << 16, [&](std::span<const double> b) { samples.insert(samples.end(), b.begin(), b.end()); });
+  }
+  return std::move(plan.header);
 }
 
 namespace {

@@ -110,6 +110,20 @@ class File {
 
 // The importer behind TdmsFormat(): numeric channels on their wf_increment / wf_start_offset
 // time base, units from unit_string mapped to SI, properties into attributes.
-Record ReadRecordFromFile(File& file, const ImportOptions& options);
+Record ReadRecordFromFile(const File& file, const ImportOptions& options);
+
+// Streaming import (bounded memory, for writers that store channel by channel): `header` is the
+// record ReadRecordFromFile would return but with empty `samples`; channel k of it comes from
+// file channel source_index[k] and has samples[k] values.
+struct RecordPlan {
+  Record header;
+  std::vector<std::size_t> source_index;
+  std::vector<std::uint64_t> samples;
+};
+RecordPlan PlanRecord(const File& file, const ImportOptions& options);
+// Streams channel k of `plan` in SI (scaled and unit-converted, exactly the values
+// ReadRecordFromFile stores) in blocks of at most `block_values`.
+void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k, std::size_t block_values,
+                   const std::function<void(std::span<const double>)>& sink);
 
 }  // namespace roughvib::io::tdms
