@@ -237,6 +237,28 @@ TEST(MatPeers, CorruptFilesGiveClearErrors) {
               ThrowsMessage<Error>(HasSubstr("dimensions stored as miUINT32")));
 }
 
+// Truncated copies of peer files (written to /tmp): clear errors for v5 and v7.3.
+TEST(MatPeers, TruncatedFilesGiveClearErrors) {
+  auto v5 = Peer("vibrationtoolbox-vibration_toolbox/case1.mat");
+  auto v73 = Peer("openmeeg-matio_test_data/matio_test_cases_hdf_le.mat");
+  REQUIRE_PEER(v5);
+  auto cut = [](const std::string& from, const std::string& name, std::size_t n) {
+    std::ifstream in(from, std::ios::binary);
+    std::vector<char> b(n);
+    in.read(b.data(), static_cast<std::streamsize>(n));
+    auto p = (std::filesystem::temp_directory_path() / ("roughvib_mat_test_" + name)).string();
+    std::ofstream(p, std::ios::binary).write(b.data(), static_cast<std::streamsize>(n));
+    return p;
+  };
+  auto p5 = cut(v5, "trunc5.mat", 100000);
+  EXPECT_THAT([&] { Read(p5); },
+              ThrowsMessage<Error>(HasSubstr("top-level element 13: element (type 14) declares 12872 bytes but only 4992 remain at byte offset 95000")));
+  auto p73 = cut(v73, "trunc73.mat", 100000);
+  EXPECT_THAT([&] { Read(p73); }, ThrowsMessage<Error>(HasSubstr("trunc73.mat: corrupt or unreadable variable; matio: HDF5 error")));
+  std::filesystem::remove(p5);
+  std::filesystem::remove(p73);
+}
+
 TEST(MatPeers, ObjectsFunctionsAndOpaqueAreSkippedWithWarnings) {
   auto p = Sci("testobject_7.4_GLNX86.mat");
   REQUIRE_PEER(p);

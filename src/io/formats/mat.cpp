@@ -327,7 +327,13 @@ void LoadContent(const std::string& path, Content& content, Record& rec, std::ve
   } reset;
   auto fail_log = [&](const std::string& what) {
     std::string m = path + ": " + what;
-    for (const auto& l : log) m += "; matio: " + l;
+    // matio forwards HDF5's whole error stack; the first two entries say what failed.
+    for (std::size_t i = 0; i < log.size() && i < 2; ++i) {
+      std::string l = log[i];
+      for (char& c : l)
+        if (c == '\n' || c == '\t') c = ' ';
+      m += "; matio: " + l;
+    }
     throw Error(m);
   };
   std::vector<std::string> top_names;
