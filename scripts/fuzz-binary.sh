@@ -2,8 +2,9 @@
 # Fuzzes the binary-format parsers (TDMS, MDF) with libFuzzer (Debian clang), each for a fixed
 # time, seeded with the peers' files and the committed regression inputs.
 #   scripts/fuzz-binary.sh [SECONDS_PER_TARGET=60] [WORKDIR=/tmp/roughvib-fuzz-binary]
-# Exit status 1 when a target crashes; the input is left as WORKDIR/<target>-crash-* : copy it
-# to tests/io/fuzz_regressions/<format>/ so that tdms_test / mdf_test replay it for ever.
+# Exit status 1 when a target crashes; the input is left as WORKDIR/<target>-crash-*. Fix the
+# bug and keep a regression test: a synthetic input in tests/io/fuzz_regressions/<format>/ or a
+# test that builds it (crash inputs grown from the peers' GPL/LGPL files must not be committed).
 set -euo pipefail
 seconds="${1:-60}"
 work="${2:-/tmp/roughvib-fuzz-binary}"

@@ -235,15 +235,134 @@ extern "C" int MdfFuzzOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace roughvib::io {
 namespace {
-// Inputs that once crashed the fuzz target (scripts/fuzz-binary.sh) must now parse or throw.
+
+// Minimal MDF 4.10 writer: ID, HD, one DG / CG with a float64 time master and an int16 channel,
+// data as given (a DT or a DZ block). Offsets are assigned in order of creation.
+struct Mdf4Builder {
+  std::vector<std::uint8_t> b = std::vector<std::uint8_t>(64, 0);
+  Mdf4Builder() {
+    std::memcpy(b.data(), "MDF     4.10    synth   ", 24);
+    const std::uint16_t v = 410;
+    std::memcpy(b.data() + 28, &v, 2);
+  }
+  std::uint64_t Block(const char* id, std::vector<std::uint64_t> links, std::vector<std::uint8_t> data) {
+    const std::uint64_t at = b.size();
+    const std::uint64_t len = 24 + 8 * links.size() + data.size();
+    const std::uint64_t nl = links.size();
+    b.insert(b.end(), id, id + 4);
+    b.insert(b.end(), 4, 0);
+    b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&len), reinterpret_cast<const std::uint8_t*>(&len) + 8);
+    b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&nl), reinterpret_cast<const std::uint8_t*>(&nl) + 8);
+    for (auto l : links) b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&l), reinterpret_cast<const std::uint8_t*>(&l) + 8);
+    b.insert(b.end(), data.begin(), data.end());
+    while (b.size() % 8) b.push_back(0);
+    return at;
+  }
+  void Patch(std::uint64_t at, std::uint64_t value) { std::memcpy(b.data() + at, &value, 8); }
+  template <typename T>
+  static void Put(std::vector<std::uint8_t>& d, std::size_t at, T v) {
+    if (d.size() < at + sizeof(T)) d.resize(at + sizeof(T));
+    std::memcpy(d.data() + at, &v, sizeof(T));
+  }
+  std::uint64_t Text(const std::string& s) {
+    std::vector<std::uint8_t> d(s.begin(), s.end());
+    d.push_back(0);
+    return Block("##TX", {}, d);
+  }
+  std::uint64_t Channel(const std::string& name, std::uint8_t type, std::uint8_t sync, std::uint8_t dtype,
+                        std::uint32_t byte_offset, std::uint32_t bits) {
+    std::vector<std::uint8_t> d(72, 0);
+    d[0] = type, d[1] = sync, d[2] = dtype;
+    Put<std::uint32_t>(d, 4, byte_offset);
+    Put<std::uint32_t>(d, 8, bits);
+    return Block("##CN", {0, 0, Text(name), 0, 0, 0, 0, 0}, d);
+  }
+  // Records: f64 time at byte 0, i16 value at byte 8 (10 bytes). cg_flags bit 0 = VLSD.
+  std::vector<std::uint8_t> Build(std::uint64_t data_block, std::uint64_t cycles, std::uint16_t cg_flags = 0) {
+    std::uint64_t value = Channel("value", 0, 0, 2, 8, 16);
+    std::uint64_t time = Channel("time", 2, 1, 4, 0, 64);
+    Patch(time + 24, value);  // time.next = value
+    std::vector<std::uint8_t> cgd(32, 0);
+    Put<std::uint64_t>(cgd, 8, cycles);
+    Put<std::uint16_t>(cgd, 16, cg_flags);
+    Put<std::uint32_t>(cgd, 24, 10);
+    std::uint64_t cg = Block("##CG", {0, time, 0, 0, 0, 0}, cgd);
+    std::uint64_t dg = Block("##DG", {0, cg, data_block, 0}, std::vector<std::uint8_t>(8, 0));
+    std::vector<std::uint8_t> hd(32, 0);
+    auto hd_at = b.size();
+    (void)hd_at;
+    // HD must sit at 64: move everything written so far behind it.
+    std::vector<std::uint8_t> rest(b.begin() + 64, b.end());
+    b.resize(64);
+    const std::uint64_t shift = 24 + 48 + 32;
+    Block("##HD", {dg + shift, 0, 0, 0, 0, 0}, hd);
+    const std::uint64_t base = b.size();
+    b.insert(b.end(), rest.begin(), rest.end());
+    // Relocate every link in the moved blocks by `shift`.
+    for (std::uint64_t at = base; at + 24 <= b.size();) {
+      std::uint64_t len, nl;
+      std::memcpy(&len, b.data() + at + 8, 8);
+      std::memcpy(&nl, b.data() + at + 16, 8);
+      for (std::uint64_t i = 0; i < nl; ++i) {
+        std::uint64_t l;
+        std::memcpy(&l, b.data() + at + 24 + 8 * i, 8);
+        if (l) Patch(at + 24 + 8 * i, l + shift);
+      }
+      at += (len + 7) / 8 * 8;
+    }
+    return b;
+  }
+  std::uint64_t Dt(std::size_t records) {
+    std::vector<std::uint8_t> d;
+    for (std::size_t k = 0; k < records; ++k) {
+      Put<double>(d, d.size(), 0.5 * static_cast<double>(k));
+      Put<std::int16_t>(d, d.size(), static_cast<std::int16_t>(-3 * static_cast<int>(k)));
+    }
+    return Block("##DT", {}, d);
+  }
+};
+
+TEST(MdfSynthetic, BuilderRoundTripAndShortData) {
+  Mdf4Builder m;
+  auto bytes = m.Build(m.Dt(4), 6);  // 6 records declared, 4 present
+  mdf::File f = mdf::File::FromBytes(bytes, "synth.mf4");
+  EXPECT_EQ(f.groups().at(0).records, 4u);
+  EXPECT_THAT(f.warnings().at(0), HasSubstr("declares 6 records but the data blocks hold 4"));
+  EXPECT_THAT(f.ReadPhysical(Find(f, "value")), ElementsAre(0, -3, -6, -9));
+  Record r = mdf::ReadRecordFromFile(f, {});
+  EXPECT_DOUBLE_EQ(r.channel("value").dt_s, 0.5);  // uniform master
+  EXPECT_EQ(r.attributes["groups"][0]["time_base_from"], "master channel time");
+}
+
+// Fuzz finding 1: a (VLSD-flagged) channel group with a master channel but no records indexed
+// t[0] of an empty vector.
+TEST(MdfFuzzRegressions, MasterWithoutRecords) {
+  Mdf4Builder m;
+  auto bytes = m.Build(m.Dt(0), 3, /*VLSD*/ 1);
+  EXPECT_EQ(MdfFuzzOneInput(bytes.data(), bytes.size()), 0);
+  EXPECT_THAT(Err(bytes), HasSubstr("no error"));  // parses; the group is simply empty
+  EXPECT_THAT([&] { mdf::ReadRecordFromFile(mdf::File::FromBytes(bytes, "v.mf4"), {}); },
+              ThrowsMessage<Error>(HasSubstr("no numeric channel")));
+}
+
+// Fuzz finding 2: a ##DZ block claiming 4 GiB from 16 compressed bytes allocated it first.
+TEST(MdfFuzzRegressions, DzClaimBeyondDeflateRatio) {
+  Mdf4Builder m;
+  std::vector<std::uint8_t> dz(24 + 16, 0);
+  dz[0] = 'D', dz[1] = 'T', dz[2] = 0;
+  Mdf4Builder::Put<std::uint64_t>(dz, 8, std::uint64_t{4} << 30);
+  Mdf4Builder::Put<std::uint64_t>(dz, 16, 16);
+  auto bytes = m.Build(m.Block("##DZ", {}, dz), 3);
+  EXPECT_EQ(MdfFuzzOneInput(bytes.data(), bytes.size()), 0);
+  EXPECT_THAT(Err(bytes), HasSubstr("beyond deflate's 1032:1 limit"));
+}
+
 TEST(MdfFuzzRegressions, ReplayCommittedInputs) {
-  int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/mdf")) {
     auto b = binary::ReadWholeFile(e.path().string());
     EXPECT_EQ(MdfFuzzOneInput(b.data(), b.size()), 0) << e.path();
-    ++n;
   }
-  EXPECT_GE(n, 1);
 }
+
 }  // namespace
 }  // namespace roughvib::io

@@ -382,7 +382,10 @@ void File::Parse4() {
       GroupInfo& g = groups_[c.group];
       const std::uint64_t stride = std::uint64_t{g.record_id_bytes} + c.length;
       const std::uint64_t have = stride ? data_[c.group].size() / stride : 0;
-      if (c.vlsd) continue;
+      if (c.vlsd) {  // variable-length signal data of another group's channel, not records
+        g.records = 0;
+        continue;
+      }
       if (have < g.records) {
         warnings_.push_back(name_ + ": channel group " + std::to_string(c.group) + " declares " + std::to_string(g.records) +
                             " records but the data blocks hold " + std::to_string(have) + "; reading " + std::to_string(have));
