@@ -366,3 +366,129 @@ TEST(MdfFuzzRegressions, ReplayCommittedInputs) {
 
 }  // namespace
 }  // namespace roughvib::io
+
+namespace roughvib::io {
+namespace {
+
+// Minimal MDF 3.30 writer (little-endian): one DG with the given channel groups, each a f64
+// time master at byte 0 and a u16 value at byte 8 with a linear conversion 0.5 * raw + 1 [mm].
+struct Mdf3Builder {
+  std::vector<std::uint8_t> b = std::vector<std::uint8_t>(64, 0);
+  Mdf3Builder() {
+    std::memcpy(b.data(), "MDF     3.30    synth   ", 24);
+    Put<std::uint16_t>(28, 330);
+  }
+  template <typename T>
+  void Put(std::size_t at, T v) {
+    std::memcpy(b.data() + at, &v, sizeof(T));
+  }
+  std::uint32_t Block(const char* id, std::uint16_t size) {
+    const auto at = static_cast<std::uint32_t>(b.size());
+    b.resize(b.size() + size, 0);
+    std::memcpy(b.data() + at, id, 2);
+    Put<std::uint16_t>(at + 2, size);
+    return at;
+  }
+  std::uint32_t Channel(const char* name, std::uint16_t type, std::uint16_t bit, std::uint16_t bits, std::uint16_t dtype,
+                        std::uint32_t next, bool conv) {
+    std::uint32_t cc = 0;
+    if (conv) {
+      cc = Block("CC", 62);
+      std::memcpy(b.data() + cc + 22, "mm", 2);
+      Put<std::uint16_t>(cc + 42, 0);  // parametric linear
+      Put<std::uint16_t>(cc + 44, 2);
+      Put<double>(cc + 46, 1.0);       // P1 offset
+      Put<double>(cc + 54, 0.5);       // P2 factor
+    }
+    std::uint32_t cn = Block("CN", 228);
+    Put<std::uint32_t>(cn + 4, next);
+    Put<std::uint32_t>(cn + 8, cc);
+    Put<std::uint16_t>(cn + 24, type);
+    std::memcpy(b.data() + cn + 26, name, std::strlen(name));
+    Put<std::uint16_t>(cn + 186, bit);
+    Put<std::uint16_t>(cn + 188, bits);
+    Put<std::uint16_t>(cn + 190, dtype);
+    return cn;
+  }
+  // groups: {record id, records}; data: raw bytes of the DG data section.
+  std::vector<std::uint8_t> Build(std::uint16_t n_ids, const std::vector<std::pair<std::uint16_t, std::uint32_t>>& groups,
+                                  const std::vector<std::uint8_t>& data) {
+    std::uint32_t hd = Block("HD", 164);
+    (void)hd;
+    std::uint32_t next_cg = 0;
+    for (auto it = groups.rbegin(); it != groups.rend(); ++it) {
+      std::string vname(1, 'v');
+      vname.append(std::to_string(it->first));
+      std::uint32_t v = Channel(vname.c_str(), 0, 64, 16, 0, 0, true);
+      std::uint32_t t = Channel("t", 1, 0, 64, 3, v, false);
+      std::uint32_t cg = Block("CG", 30);
+      Put<std::uint32_t>(cg + 4, next_cg);
+      Put<std::uint32_t>(cg + 8, t);
+      Put<std::uint16_t>(cg + 16, it->first);
+      Put<std::uint16_t>(cg + 18, 2);
+      Put<std::uint16_t>(cg + 20, 10);
+      Put<std::uint32_t>(cg + 22, it->second);
+      next_cg = cg;
+    }
+    std::uint32_t dg = Block("DG", 28);
+    Put<std::uint32_t>(dg + 8, next_cg);
+    Put<std::uint16_t>(dg + 20, static_cast<std::uint16_t>(groups.size()));
+    Put<std::uint16_t>(dg + 22, n_ids);
+    Put<std::uint32_t>(64 + 4, dg);
+    Put<std::uint16_t>(64 + 16, 1);
+    const auto at = static_cast<std::uint32_t>(b.size());
+    b.insert(b.end(), data.begin(), data.end());
+    Put<std::uint32_t>(dg + 16, at);
+    return b;
+  }
+};
+
+void Record3(std::vector<std::uint8_t>& d, int id_before, int id_after, double t, std::uint16_t v) {
+  if (id_before >= 0) d.push_back(static_cast<std::uint8_t>(id_before));
+  const auto at = d.size();
+  d.resize(at + 10);
+  std::memcpy(d.data() + at, &t, 8);
+  std::memcpy(d.data() + at + 8, &v, 2);
+  if (id_after >= 0) d.push_back(static_cast<std::uint8_t>(id_after));
+}
+
+TEST(MdfSynthetic, Mdf3RecordIdsBeforeAndAfter) {
+  std::vector<std::uint8_t> d;
+  for (int k = 0; k < 4; ++k) Record3(d, 7, 7, 0.25 * k, static_cast<std::uint16_t>(10 * k));
+  Mdf3Builder m;
+  auto bytes = m.Build(2, {{7, 4}}, d);
+  mdf::File f = mdf::File::FromBytes(bytes, "ids.mdf");
+  EXPECT_EQ(f.version(), 330);
+  EXPECT_THAT(f.ReadPhysical(Find(f, "t")), ElementsAre(0, 0.25, 0.5, 0.75));
+  EXPECT_THAT(f.ReadPhysical(Find(f, "v7")), ElementsAre(1, 6, 11, 16));  // 0.5 * raw + 1
+  Record r = mdf::ReadRecordFromFile(f, {});
+  const auto& c = r.channel("v7");
+  EXPECT_EQ(c.unit, "m");
+  EXPECT_EQ(c.original_unit, "mm");
+  EXPECT_DOUBLE_EQ(c.samples[1], 6e-3);
+  EXPECT_DOUBLE_EQ(c.dt_s, 0.25);
+}
+
+TEST(MdfSynthetic, Mdf3UnsortedTwoGroups) {
+  std::vector<std::uint8_t> d;
+  // Interleaved records of group ids 1 and 2.
+  for (int k = 0; k < 3; ++k) {
+    Record3(d, 1, -1, 0.1 * k, static_cast<std::uint16_t>(k));
+    Record3(d, 2, -1, 0.2 * k, static_cast<std::uint16_t>(100 + k));
+  }
+  Mdf3Builder m;
+  auto bytes = m.Build(1, {{1, 3}, {2, 3}}, d);
+  mdf::File f = mdf::File::FromBytes(bytes, "unsorted.mdf");
+  ASSERT_EQ(f.groups().size(), 2u);
+  EXPECT_THAT(f.ReadRaw(Find(f, "v1")), ElementsAre(0, 1, 2));
+  EXPECT_THAT(f.ReadRaw(Find(f, "v2")), ElementsAre(100, 101, 102));
+  EXPECT_THAT(f.ReadPhysical(Find(f, "t", 1)), ElementsAre(0, 0.2, 0.4));
+  // An unknown record id is an error naming the offset.
+  d[11] = 9;
+  Mdf3Builder m2;
+  auto bad = m2.Build(1, {{1, 3}, {2, 3}}, d);
+  EXPECT_THAT(Err(bad), HasSubstr("record id 9 matches no channel group"));
+}
+
+}  // namespace
+}  // namespace roughvib::io
