@@ -19,3 +19,8 @@ target_compile_definitions(fit_bench PRIVATE ROUGHVIB_SOURCE_DIR="${PROJECT_SOUR
 # Importers (issue 3): 1 GiB CSV -> HDF5 in bounded memory; run build/bin/bench_io_import.
 add_executable(bench_io_import io_import_bench.cpp)
 target_link_libraries(bench_io_import PRIVATE roughvib_io benchmark::benchmark)
+
+# TDMS chunked import: 1 GiB generated in /tmp, throughput and peak RSS (io-binary).
+add_executable(io_tdms_bench io_tdms_bench.cpp)
+target_link_libraries(io_tdms_bench PRIVATE roughvib_io benchmark::benchmark)
+target_include_directories(io_tdms_bench PRIVATE ${PROJECT_SOURCE_DIR})

@@ -28,7 +28,8 @@ for t in csv lvm uff; do
     continue
   fi
   work="$(mktemp -d /tmp/roughvib-fuzz-$t.XXXXXX)"
-  seeds=("$here/tests/fuzz/corpus/$t")
+  seeds=()
+  [ -d "$here/tests/fuzz/corpus/$t" ] && seeds+=("$here/tests/fuzz/corpus/$t")  # git keeps no empty dirs
   case "$t" in
     lvm) [ -d "$peers/ladisk-lvm_read" ] && seeds+=("$peers/ladisk-lvm_read") ;;
     uff) [ -d "$peers/ladisk-pyuff" ] && seeds+=("$peers/ladisk-pyuff") ;;

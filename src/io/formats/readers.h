@@ -19,4 +19,10 @@ Record ParseCsv(std::string_view text, const std::string& source, const ImportOp
 Record ParseLvm(std::string_view text, const std::string& source, const ImportOptions& options);
 Record ParseUff58(std::string_view data, const std::string& source, const ImportOptions& options);
 
+// Binary formats (formats/tdms.cpp, mdf.cpp, mat.cpp, wav.cpp).
+FormatReader TdmsFormat();  // NI TDMS (".tdms")
+FormatReader MdfFormat();   // ASAM MDF 3.x / 4.x (".mdf", ".mf4", ".dat")
+FormatReader MatFormat();   // MATLAB v4 / v5 / v7.3 (".mat"), via libmatio
+FormatReader WavFormat();   // WAV / RIFX / RF64 / other libsndfile containers (".wav", ".w64", ...)
+
 }  // namespace roughvib::io
