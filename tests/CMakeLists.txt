@@ -12,4 +12,5 @@ function(roughvib_gtest name)
 endfunction()
 
 add_subdirectory(model)
+add_subdirectory(sim)
 add_subdirectory(cli)

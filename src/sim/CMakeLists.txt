@@ -1,0 +1,8 @@
+# Simulator: LCP solver (Lemke) and its Siconos file reader; the event-driven engine joins later.
+add_library(roughvib_sim
+  lcp.cpp
+  siconos_dat.cpp
+  internal/lexico_ratio.cpp
+)
+target_include_directories(roughvib_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(roughvib_sim PUBLIC roughvib_model Eigen3::Eigen)
