@@ -1,5 +1,6 @@
 add_library(roughvib_cli
   app.cpp
+  lcp.cpp
   output.cpp
   predict.cpp
   reproduce.cpp
@@ -7,6 +8,7 @@ add_library(roughvib_cli
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(roughvib_cli PUBLIC roughvib_sim)
 
 add_executable(roughvib main.cpp)
 target_link_libraries(roughvib PRIVATE roughvib_cli)

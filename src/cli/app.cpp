@@ -20,6 +20,7 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupPredict(app, io);
   SetupReproduce(app, io);
   SetupSchema(app, io);
+  SetupLcp(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -15,5 +15,6 @@ struct Streams {
 void SetupPredict(CLI::App& app, const Streams& io);
 void SetupReproduce(CLI::App& app, const Streams& io);
 void SetupSchema(CLI::App& app, const Streams& io);
+void SetupLcp(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli

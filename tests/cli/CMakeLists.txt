@@ -41,3 +41,23 @@ cli_expect(predict.no_steady_state 0 "regime: large-rocking" predict --preset pa
 cli_expect(unknown_subcommand 2 "error" frobnicate)
 cli_expect(version 0 "roughvib 0\\.1\\.0" --version)
 cli_expect(reproduce.human 0 "Sec. 6, Eq. \\(40\\), experiment +142 +141.771278" reproduce)
+
+# roughvib lcp (Siconos .dat files under tests/sim/data/)
+set(LCP_DATA ${PROJECT_SOURCE_DIR}/tests/sim/data)
+cli_expect(lcp.human 0 "status: solved after [0-9]+ pivots.*0 +3 +0 +-5.*1 +1 +0 +-1"
+           lcp ${LCP_DATA}/lcp-upper2.dat)
+cli_expect(lcp.json 0 "\"pivots\": [0-9]+.*\"residual\": 0\\.0.*\"status\": \"solved\".*\"z\": \\[\n *3\\.0,\n *1\\.0\n *\\]"
+           lcp ${LCP_DATA}/lcp-upper2.dat --json)
+cli_expect(lcp.json_provenance 0 "\"provenance\": \\{.*\"command\": \"lcp\""
+           lcp ${LCP_DATA}/lcp-upper2.dat --json)
+cli_expect(lcp.ray 0 "\"status\": \"ray\"" lcp ${LCP_DATA}/lcp-ray.dat --json)
+cli_expect(lcp.max_pivots 0 "status: max-pivots after 1 pivots" lcp ${LCP_DATA}/lcp-upper2.dat
+           --max-pivots 1)
+cli_expect(lcp.missing_file 2 "no-such\\.dat: cannot open the LCP file" lcp ${LCP_DATA}/no-such.dat)
+cli_expect(lcp.bad_number 2 "lcp-bad-number\\.dat:7: expected a finite number for M\\(1,1\\) \\(entry 4 of 4, column-major\\), found '1\\.5\\.0'"
+           lcp ${LCP_DATA}/lcp-bad-number.dat)
+cli_expect(lcp.bad_dimensions 2 "lcp-bad-dims\\.dat:4: M is 3 x 2, expected n x n = 3 x 3"
+           lcp ${LCP_DATA}/lcp-bad-dims.dat)
+cli_expect(lcp.truncated 2 "lcp-truncated\\.dat: unexpected end of file after line 8: expected q\\(1\\)"
+           lcp ${LCP_DATA}/lcp-truncated.dat)
+cli_expect(lcp.bad_tolerance 2 "tolerance" lcp ${LCP_DATA}/lcp-upper2.dat --tolerance -1)
