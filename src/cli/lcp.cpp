@@ -21,6 +21,7 @@ struct LcpCliOptions {
   std::string output;  // empty = standard output
   int max_pivots = 0;
   double tolerance = sim::LcpOptions{}.tolerance;
+  std::string pivot_rule = std::string(sim::LcpPivotRuleName(sim::LcpOptions{}.pivot_rule));
 };
 
 constexpr int kMaxTableRows = 20;
@@ -31,7 +32,7 @@ void PrintHuman(const LcpCliOptions& o, const sim::SiconosLcp& p, const sim::Lcp
      << " storage)\n"
      << "  status: " << sim::LcpStatusName(r.status) << " after " << r.pivots << " pivots, "
      << "residual " << Num(r.residual, 3) << " (tolerance " << Num(o.tolerance, 3) << ")\n"
-     << "  " << r.message << "\n\n";
+     << "  pivot rule: " << o.pivot_rule << "; " << r.message << "\n\n";
   Table t({"i", "z", "w = Mz + q", "q"},
           {Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kRight});
   const Eigen::Index n = p.q.size();
@@ -47,6 +48,8 @@ void RunLcp(const LcpCliOptions& o, const Streams& io) {
   sim::LcpOptions so;
   so.max_pivots = o.max_pivots;
   so.tolerance = o.tolerance;
+  so.pivot_rule = o.pivot_rule == "lexicographic" ? sim::LcpPivotRule::kLexicographic
+                                                  : sim::LcpPivotRule::kLargestPivotThenLexicographic;
   const auto t0 = std::chrono::steady_clock::now();
   const sim::LcpResult r = sim::SolveLcp(p.M, p.q, so);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -68,7 +71,8 @@ void RunLcp(const LcpCliOptions& o, const Streams& io) {
     j["options"] = {{"max_pivots", so.max_pivots},
                     {"tolerance", so.tolerance},
                     {"covering", "ones"},
-                    {"pivoting", "Lemke, lexicographic minimum ratio"}};
+                    {"pivot_rule", std::string(sim::LcpPivotRuleName(so.pivot_rule))},
+                    {"restarted_lexicographic", r.restarted_lexicographic}};
     j["provenance"] = Provenance("lcp");
     text << j.dump(2) << "\n";
   } else {
@@ -95,6 +99,10 @@ void SetupLcp(CLI::App& app, const Streams& io) {
   sub->add_option("--tolerance", opt->tolerance,
                   "Acceptance tolerance on the relative residual |min(z, w)|_2 / |q|_2")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--pivot-rule", opt->pivot_rule,
+                  "Ties in the ratio test: largest-pivot (default; lexicographic restart if a basis "
+                  "repeats) or lexicographic")
+      ->check(CLI::IsMember({"largest-pivot", "lexicographic"}));
   sub->callback([opt, io] { RunLcp(*opt, io); });
 }
 

@@ -22,9 +22,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <span>
+#include <unordered_set>
 #include <vector>
 
 #include "model/errors.h"
@@ -38,6 +41,22 @@ std::string Str(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
+}
+
+// w = M z + q summed over the non-zero z_j only: O(n nnz(z)) instead of O(n^2) (impacts
+// have few active contacts). The one evaluation used by the solver and by LcpResidual.
+Eigen::VectorXd EvaluateW(const Eigen::MatrixXd& M, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& z) {
+  Eigen::VectorXd w = q;
+  for (Eigen::Index j = 0; j < z.size(); ++j)
+    if (z(j) != 0) w += z(j) * M.col(j);
+  return w;
+}
+
+double ResidualOf(const Eigen::VectorXd& q, const Eigen::VectorXd& z, const Eigen::VectorXd& w) {
+  const double num = z.cwiseMin(w).norm();
+  const double den = q.norm();
+  return den > 0 ? num / den : num;
 }
 
 class Lemke {
@@ -58,7 +77,10 @@ class Lemke {
     ws_.Resize(n_);
   }
 
-  LcpResult Run() {
+  // rule == kLargestPivotThenLexicographic: returns std::nullopt when a basis repeats.
+  // `already` pivots were spent by an earlier run: they count against max_pivots and in pivots.
+  std::optional<LcpResult> Run(LcpPivotRule rule, int already = 0) {
+    const bool largest = rule == LcpPivotRule::kLargestPivotThenLexicographic;
     const int max_pivots = o_.max_pivots > 0 ? o_.max_pivots : 50 * n_ + 100;
     const int interval = o_.refactorization_interval > 0 ? o_.refactorization_interval : 20;
     LcpResult r;
@@ -79,9 +101,16 @@ class Lemke {
         }
       col_ = -d_;
       Pivot(leave, kZ0);
-      r.pivots = 1;
+      r.pivots = already + 1;
     }
     int entering = Complement(basis_left_);
+    // Zobrist hash of the basis (XOR of one random key per basic variable), O(1) per pivot.
+    std::uint64_t hash = 0;
+    std::unordered_set<std::uint64_t> seen;
+    if (largest) {
+      for (int i = 0; i < n_; ++i) hash ^= Key(basis_[i]);
+      seen.insert(hash);
+    }
     int since_check = 1;
     for (;;) {
       if (r.pivots >= max_pivots) {
@@ -110,10 +139,17 @@ class Lemke {
       }
       const int leave = internal::LexicoMinRatio(
           x_, binv_, col_, row_norm_, std::span<const int>(row_of_.data(), n_), candidates_,
-          row_of_[kZ0], o_.tie_tolerance, ws_);
+          row_of_[kZ0], o_.tie_tolerance, ws_, largest);
       const int leaving = basis_[leave];
       Pivot(leave, entering);
       ++r.pivots;
+      if (largest) {
+        hash ^= Key(leaving) ^ Key(entering);
+        if (!seen.insert(hash).second) {  // cycling: the caller restarts
+          pivots_done_ = r.pivots;
+          return std::nullopt;
+        }
+      }
       if (leaving == kZ0) {
         r.status = LcpStatus::kSolved;
         r.message = "z0 left the basis after " + std::to_string(r.pivots) + " pivots";
@@ -149,7 +185,15 @@ class Lemke {
     return r;
   }
 
+  int pivots_done() const { return pivots_done_; }
+
  private:
+  static std::uint64_t Key(int var) {  // splitmix64 of the index
+    std::uint64_t x = static_cast<std::uint64_t>(var) + 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+  }
   int Complement(int var) const { return var < n_ ? var + n_ : var - n_; }
   std::string VarName(int var) const {
     if (var == kZ0) return "z0";
@@ -289,8 +333,8 @@ class Lemke {
     r.z = Eigen::VectorXd::Zero(n_);
     for (int i = 0; i < n_; ++i)
       if (basis_[i] >= n_ && basis_[i] < kZ0) r.z(basis_[i] - n_) = std::max(x_(i), 0.0);
-    r.w = M_ * r.z + q_;
-    r.residual = LcpResidual(M_, q_, r.z);
+    r.w = EvaluateW(M_, q_, r.z);
+    r.residual = ResidualOf(q_, r.z, r.w);
   }
 
   const Eigen::MatrixXd& M_;
@@ -306,6 +350,7 @@ class Lemke {
   Eigen::VectorXd x_, col_, pivot_row_, row_norm_, probe_;
   std::vector<int> candidates_;
   internal::LexicoWorkspace ws_;
+  int pivots_done_ = 0;
 };
 
 }  // namespace
@@ -318,6 +363,10 @@ std::string_view LcpStatusName(LcpStatus status) {
     case LcpStatus::kInaccurate: return "inaccurate";
   }
   return "unknown";
+}
+
+std::string_view LcpPivotRuleName(LcpPivotRule rule) {
+  return rule == LcpPivotRule::kLexicographic ? "lexicographic" : "largest-pivot";
 }
 
 std::string LcpOptions::Validate(Eigen::Index n) const {
@@ -349,10 +398,7 @@ std::string LcpOptions::Validate(Eigen::Index n) const {
 double LcpResidual(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Eigen::VectorXd& z) {
   if (M.rows() != q.size() || M.cols() != z.size() || !z.allFinite())
     return std::numeric_limits<double>::infinity();
-  const Eigen::VectorXd w = M * z + q;
-  const double num = z.cwiseMin(w).norm();
-  const double den = q.norm();
-  return den > 0 ? num / den : num;
+  return ResidualOf(q, z, EvaluateW(M, q, z));
 }
 
 bool IsLcpSolution(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Eigen::VectorXd& z,
@@ -378,7 +424,16 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
   }
   const Eigen::VectorXd d = options.covering.size() == n ? options.covering
                                                          : Eigen::VectorXd::Ones(n).eval();
-  return Lemke(M, q, d, options).Run();
+  if (options.pivot_rule == LcpPivotRule::kLargestPivotThenLexicographic) {
+    Lemke first(M, q, d, options);
+    if (auto r = first.Run(options.pivot_rule)) return *r;
+    // A basis repeated: restart with the lexicographic rule, which cannot cycle.
+    LcpResult r = *Lemke(M, q, d, options).Run(LcpPivotRule::kLexicographic, first.pivots_done());
+    r.restarted_lexicographic = true;
+    r.message += " (restarted with the lexicographic rule after a repeated basis)";
+    return r;
+  }
+  return *Lemke(M, q, d, options).Run(LcpPivotRule::kLexicographic);
 }
 
 }  // namespace roughvib::sim

@@ -12,6 +12,19 @@
 
 namespace roughvib::sim {
 
+// How the leaving row is chosen among rows that tie in the minimum-ratio test (degenerate steps).
+enum class LcpPivotRule {
+  // Lexicographic minimum of the rows of [B^-1 q | B^-1] (CPS Sec. 4.4.7): never cycles, but
+  // can walk through every coplanar contact (n pivots on a flat slider whose contacts approach
+  // at different speeds).
+  kLexicographic,
+  // The tie with the largest pivot element (numerically the most stable choice; on a flat slider
+  // it jumps to the far edge, a handful of pivots). Bases are hashed (Zobrist); if one repeats,
+  // the solve restarts from scratch with kLexicographic, so termination is still guaranteed and
+  // the cost at most the sum of both runs.
+  kLargestPivotThenLexicographic,
+};
+
 struct LcpOptions {
   // Upper bound on basis exchanges (pivots), the first one (z0 entering) included.
   // 0 = automatic: 50 * n + 100. Lemke's worst case is exponential (Murty's example needs
@@ -45,6 +58,12 @@ struct LcpOptions {
   // decide a pivot; well below the acceptance tolerance. Range (0, 1e-3].
   double drift_tolerance = 1e-10;
 
+  // Default: largest pivot with lexicographic fallback. Measured (bench/lcp_bench.cpp): 3 pivots
+  // instead of n + 1 on the rank-2 flat slider (n = 10 .. 400), same path as kLexicographic on
+  // the Siconos set except lcp_tobenna (cycles under the largest-pivot rule: restarted, 257
+  // pivots in all instead of 127).
+  LcpPivotRule pivot_rule = LcpPivotRule::kLargestPivotThenLexicographic;
+
   // Empty if the options are usable; otherwise a message naming field, value and rule broken.
   // `n` is the problem size (checks the covering vector's length).
   std::string Validate(Eigen::Index n) const;
@@ -61,6 +80,8 @@ enum class LcpStatus {
 
 // "solved" | "ray" | "max-pivots" | "inaccurate" (JSON and human output).
 std::string_view LcpStatusName(LcpStatus status);
+// "lexicographic" | "largest-pivot" (then lexicographic).
+std::string_view LcpPivotRuleName(LcpPivotRule rule);
 
 struct LcpResult {
   LcpStatus status = LcpStatus::kSolved;
@@ -69,13 +90,15 @@ struct LcpResult {
   int pivots = 0;      // basis exchanges incl. the first (Siconos's ITER_DONE counts one fewer)
   double residual = 0; // LcpResidual(M, q, z)
   int refactorizations = 0;  // LU recomputations of the basis inverse (incl. a final one)
+  bool restarted_lexicographic = false;  // kLargestPivotThenLexicographic met a repeated basis
   std::string message;       // one line saying how the solve ended
 };
 
 // Solves w = M z + q, z >= 0, w >= 0, z.w = 0 by Lemke's complementary pivoting with covering
-// vector d (default all ones) and a lexicographic minimum-ratio rule on the rows of
-// [B^-1 q | B^-1], which keeps every basis lexico-feasible, so no basis repeats (no cycling)
-// whatever the degeneracy. q >= 0 returns z = 0 with 0 pivots.
+// vector d (default all ones). Ties in the minimum-ratio test go by options.pivot_rule; the
+// lexicographic rule on the rows of [B^-1 q | B^-1] keeps every basis lexico-feasible, so no
+// basis repeats (no cycling) whatever the degeneracy, and the default rule falls back on it.
+// q >= 0 returns z = 0 with 0 pivots.
 // Cost: O(n^2) per pivot (dense explicit basis inverse) plus amortised refactorisations.
 // Throws roughvib::Error if M is not square, sizes differ, entries are not finite, or the options
 // are invalid (message from LcpOptions::Validate).

@@ -61,3 +61,6 @@ cli_expect(lcp.bad_dimensions 2 "lcp-bad-dims\\.dat:4: M is 3 x 2, expected n x 
 cli_expect(lcp.truncated 2 "lcp-truncated\\.dat: unexpected end of file after line 8: expected q\\(1\\)"
            lcp ${LCP_DATA}/lcp-truncated.dat)
 cli_expect(lcp.bad_tolerance 2 "tolerance" lcp ${LCP_DATA}/lcp-upper2.dat --tolerance -1)
+cli_expect(lcp.lexicographic 0 "\"pivot_rule\": \"lexicographic\".*\"status\": \"solved\""
+           lcp ${LCP_DATA}/lcp-upper2.dat --json --pivot-rule lexicographic)
+cli_expect(lcp.bad_rule 2 "pivot-rule" lcp ${LCP_DATA}/lcp-upper2.dat --pivot-rule bland)

@@ -3,6 +3,7 @@
 #include "sim/lcp.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -29,7 +30,11 @@ void ExpectSolution(const MatrixXd& M, const VectorXd& q, const LcpResult& r) {
   EXPECT_GE(r.z.minCoeff(), 0.0);
   EXPECT_TRUE(IsLcpSolution(M, q, r.z, kTol)) << "residual " << r.residual;
   EXPECT_DOUBLE_EQ(r.residual, LcpResidual(M, q, r.z));
-  EXPECT_TRUE((r.w - (M * r.z + q)).isZero(0)) << "w must be M z + q evaluated from z";
+  // w is M z + q evaluated from the returned z (not read off the basis): equal up to the
+  // rounding of that sum, n eps (|M| |z| + |q|).
+  const double scale = (M.cwiseAbs() * r.z.cwiseAbs() + q.cwiseAbs()).maxCoeff();
+  EXPECT_LE((r.w - (M * r.z + q)).lpNorm<Eigen::Infinity>(),
+            (q.size() + 1) * std::numeric_limits<double>::epsilon() * scale);
   EXPECT_GE(r.w.minCoeff(), -kTol * q.norm());
 }
 
@@ -155,6 +160,7 @@ TEST(SolveLcp, MurtyTwoByTwo) {  // Murty (1988) p. 2: z = (4/3, 7/3)
   EXPECT_NEAR(r.z(0), 4.0 / 3, 1e-14);
   EXPECT_NEAR(r.z(1), 7.0 / 3, 1e-14);
   EXPECT_EQ(r.pivots, 3);  // z0 in, z1 in, z0 out via z0 (Siconos: 2 after the first)
+  EXPECT_EQ(LcpPivotRuleName(LcpOptions{}.pivot_rule), "largest-pivot");
 }
 
 TEST(SolveLcp, InfeasibleProblemEndsOnARay) {
@@ -270,15 +276,20 @@ TEST(SolveLcp, RandomFeasibleDegenerateProblemsAreSolved) {
     const double scale = coin(rng) ? 1e-5 : 1.0;
     const VectorXd q = scale * (ws - M * zs);
     SCOPED_TRACE("trial " + std::to_string(trial) + ", n = " + std::to_string(n));
-    const LcpResult r = SolveLcp(M, q);
-    if (q.minCoeff() >= 0) {
-      EXPECT_EQ(r.pivots, 0);
-      continue;
-    }
-    ExpectSolution(M, q, r);
-    // PSD: w = M z + q is the same for every solution (CPS Thm. 3.1.7), hence equals w*.
-    if (trial % 3 != 0) {
-      EXPECT_LT((r.w - scale * ws).norm(), 1e-8 * (q.norm() + (M * r.z).norm()));
+    for (const LcpPivotRule rule :
+         {LcpPivotRule::kLexicographic, LcpPivotRule::kLargestPivotThenLexicographic}) {
+      LcpOptions o;
+      o.pivot_rule = rule;
+      const LcpResult r = SolveLcp(M, q, o);
+      if (q.minCoeff() >= 0) {
+        EXPECT_EQ(r.pivots, 0);
+        continue;
+      }
+      ExpectSolution(M, q, r);
+      // PSD: w = M z + q is the same for every solution (CPS Thm. 3.1.7), hence equals w*.
+      if (trial % 3 != 0) {
+        EXPECT_LT((r.w - scale * ws).norm(), 1e-8 * (q.norm() + (M * r.z).norm()));
+      }
     }
   }
   EXPECT_GT(degenerate, 500);  // the set really is degenerate
@@ -338,8 +349,19 @@ TEST_P(FlatSliderTest, RankTwoDelassusLcpIsSolved) {
   const auto [n, rotation] = GetParam();
   const FlatSlider s = MakeFlatSlider(n, rotation);
   ASSERT_EQ(Eigen::FullPivLU<MatrixXd>(s.G).rank(), std::min(n, 2));
-  const LcpResult r = SolveLcp(s.G, s.q);
+  LcpOptions lexicographic;
+  lexicographic.pivot_rule = LcpPivotRule::kLexicographic;
+  const LcpResult lex = SolveLcp(s.G, s.q, lexicographic);
+  ExpectSolution(s.G, s.q, lex);
+  // Lemke's lexicographic walk goes through the coplanar contacts: up to n + 1 pivots (measured
+  // 11/9/9 for n = 10, 401/357/271 for n = 400; the exact-arithmetic path on the same data
+  // takes n + 1 for omega = 0). More would mean wandering or cycling.
+  EXPECT_LE(lex.pivots, n + 1) << "n = " << n;
+  const LcpResult r = SolveLcp(s.G, s.q);  // default rule: largest pivot among ties
   ExpectSolution(s.G, s.q, r);
+  // It jumps to the far edge: 3 pivots (z0 in, one edge, the other edge / z0 out) for every n.
+  EXPECT_LE(r.pivots, 3) << "n = " << n;
+  EXPECT_FALSE(r.restarted_lexicographic);
   // Post-impact normal velocities: w = G z + q = W^T (qdot + M^-1 W z) >= 0 at every contact.
   const Eigen::Vector2d v = s.qdot + s.Minv * s.W * r.z;
   const VectorXd vn = s.W.transpose() * v;
@@ -348,10 +370,6 @@ TEST_P(FlatSliderTest, RankTwoDelassusLcpIsSolved) {
   const Eigen::Vector2d ref = ReferencePostImpactVelocity(s);
   EXPECT_NEAR(v(0), ref(0), 1e-10 * s.qdot.norm());
   EXPECT_NEAR(v(1), ref(1), 1e-10 * std::abs(s.qdot(0)) / 5e-3);
-  // Lemke walks through the coplanar contacts: up to n + 1 pivots (measured 11/9/9 for n = 10,
-  // 401/357/271 for n = 400; the exact-arithmetic path on the same data takes n + 1 for
-  // omega = 0). More would mean wandering or cycling.
-  EXPECT_LE(r.pivots, n + 1) << "n = " << n;
 }
 
 // rotation 0: every q_i equal, the most degenerate case (all ratios tie at every pivot);

@@ -68,10 +68,25 @@ TEST_P(SiconosCollection, LemkeMatchesExpected) {
   EXPECT_EQ(std::string(StorageName(p.storage)),
             e.at("storage").get<std::string>() == "dense" ? "dense" : "sparse-block");
 
-  const LcpResult r = SolveLcp(p.M, p.q);
+  LcpOptions lexicographic;
+  lexicographic.pivot_rule = LcpPivotRule::kLexicographic;
+  const LcpResult r = SolveLcp(p.M, p.q, lexicographic);
   const double tol = LcpOptions{}.tolerance;
   // The floating-point run follows the exact-arithmetic pivot path (no rounding-decided ties).
   EXPECT_EQ(r.pivots, kExactPivots.at(name));
+  // The default rule (largest pivot, lexicographic fallback) ends the same way.
+  const LcpResult d = SolveLcp(p.M, p.q);
+  EXPECT_EQ(d.status, r.status) << d.message;
+  if (d.status == LcpStatus::kSolved) {
+    EXPECT_TRUE(IsLcpSolution(p.M, p.q, d.z, tol)) << d.residual;
+  }
+  // lcp_tobenna makes the largest-pivot rule cycle: the repeated basis is detected and the
+  // solve restarted lexicographically (pivots of both runs counted).
+  EXPECT_EQ(d.restarted_lexicographic, name == "lcp_tobenna.dat");
+  if (d.restarted_lexicographic) {
+    EXPECT_GT(d.pivots, r.pivots);
+    EXPECT_THAT(d.message, HasSubstr("restarted with the lexicographic rule"));
+  }
   if (e.at("solved").get<bool>()) {
     ASSERT_EQ(r.status, LcpStatus::kSolved) << r.message;
     EXPECT_TRUE(IsLcpSolution(p.M, p.q, r.z, tol)) << "residual " << r.residual;

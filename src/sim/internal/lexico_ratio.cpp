@@ -9,7 +9,7 @@ namespace roughvib::sim::internal {
 int LexicoMinRatio(const Eigen::VectorXd& x, const Eigen::MatrixXd& binv, const Eigen::VectorXd& col,
                    const Eigen::VectorXd& row_norm, std::span<const int> unit_row,
                    std::span<const int> candidates, int preferred_row, double tie_tolerance,
-                   LexicoWorkspace& ws) {
+                   LexicoWorkspace& ws, bool largest_pivot_among_ties) {
   assert(!candidates.empty() && ws.set.size() >= candidates.size());
   // First component: the ordinary minimum ratio. Basic values are >= 0 in exact arithmetic;
   // a rounding-level negative one is read as 0 so that it can never give a negative step.
@@ -31,6 +31,12 @@ int LexicoMinRatio(const Eigen::VectorXd& x, const Eigen::MatrixXd& binv, const 
   ws.num_ties = static_cast<int>(m);
   if (preferred_ties) return preferred_row;
   if (m == 1) return ws.set[0];
+  if (largest_pivot_among_ties) {
+    int best = ws.set[0];
+    for (std::size_t t = 1; t < m; ++t)
+      if (col(ws.set[t]) > col(best)) best = ws.set[t];
+    return best;
+  }
 
   // Degenerate step (several rows reach zero together): compare rows of B^-1 / col column by
   // column until one row is left. Rows of B^-1 are linearly independent, so in exact arithmetic

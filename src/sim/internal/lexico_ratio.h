@@ -37,12 +37,14 @@ struct LexicoWorkspace {
 //   Siconos's lcp_tobenna before this rule).
 // * unit_row[k] = p >= 0 says column k of binv is exactly e_p (Lemke: w_k basic in row p); such
 //   columns are compared in O(1). Empty span: every column is read.
+// largest_pivot_among_ties: skip the comparison of B^-1 rows and return the first-component tie
+// with the largest col(i) (numerically the best pivot; no anti-cycling guarantee by itself).
 // If rows still tie after all n components (numerically singular basis only), the one with the
 // largest col(i) wins. ws.ties[0..ws.num_ties) receives the first-component ties.
 // Precondition: candidates non-empty; ws.Resize(rows) done.
 int LexicoMinRatio(const Eigen::VectorXd& x, const Eigen::MatrixXd& binv, const Eigen::VectorXd& col,
                    const Eigen::VectorXd& row_norm, std::span<const int> unit_row,
                    std::span<const int> candidates, int preferred_row, double tie_tolerance,
-                   LexicoWorkspace& ws);
+                   LexicoWorkspace& ws, bool largest_pivot_among_ties = false);
 
 }  // namespace roughvib::sim::internal
