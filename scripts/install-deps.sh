@@ -17,6 +17,8 @@ packages=(
   libbenchmark-dev   # benchmarks under bench/
   # test oracles
   python3 python3-numpy python3-scipy python3-jsonschema
+  # peer for the LCP benchmark (bench/lcp_bench.cpp, bench/lcp_compare.py)
+  libsiconos-numerics-dev python3-siconos
 )
 
 missing=()

@@ -1,4 +1,5 @@
-// Lemke's complementary pivoting method with a lexicographic ratio test.
+// Lemke's complementary pivoting method; ties in the ratio test by the largest pivot (default,
+// with cycle detection and a lexicographic restart) or by the lexicographic rule.
 //
 // Unknowns: w (indices 0..n-1), z (n..2n-1) and the artificial z0 (2n), tied by
 //   A [w; z; z0] = q   with   A = [I | -M | -d]
@@ -14,6 +15,8 @@
 //  * pivot entries must exceed pivot_tolerance * ||B^-1_i||_inf * ||a||_inf (a = entering column),
 //    the scale of their rounding and drift error; smaller ones are treated as zero (otherwise a
 //    rounding-level entry in a degenerate row, x_i = 0, could be picked and blow B^-1 up).
+// Rows that tie in a ratio test are set to exactly 0 after the pivot, so degeneracy stays exact
+// and later ties are decided by the rule, not by rounding noise.
 // The lexicographic rule (internal/lexico_ratio.h) keeps every row of [x | B^-1] lexico-positive,
 // so the lexico-vector of z0 strictly increases and no basis repeats: termination is guaranteed
 // (Cottle, Pang & Stone 2009, Thm. 4.4.4 and Sec. 4.4.7), and max_pivots bounds the exponential
