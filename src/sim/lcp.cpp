@@ -62,11 +62,27 @@ double ResidualOf(const Eigen::VectorXd& q, const Eigen::VectorXd& z, const Eige
   return den > 0 ? num / den : num;
 }
 
+// Work arrays of one solve, kept per thread and reused, so that the many small LCPs of an
+// impact sequence (n = 2..16) do not pay a dozen allocations each (they cost more than the
+// pivoting there). Resizing to the same n does not reallocate.
+struct LemkeBuffers {
+  std::vector<int> basis, row_of, candidates;
+  Eigen::MatrixXd binv;
+  Eigen::VectorXd x, col, pivot_row, row_norm, probe, tmp;
+  internal::LexicoWorkspace ws;
+};
+
+LemkeBuffers& ThreadBuffers() {
+  thread_local LemkeBuffers buffers;
+  return buffers;
+}
+
+// One solve. Uses the thread's LemkeBuffers: at most one Lemke object per thread at a time.
 class Lemke {
  public:
   Lemke(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Eigen::VectorXd& d,
         const LcpOptions& o)
-      : M_(M), q_(q), d_(d), o_(o), n_(static_cast<int>(q.size())) {
+      : buf_(ThreadBuffers()), M_(M), q_(q), d_(d), o_(o), n_(static_cast<int>(q.size())) {
     basis_.resize(n_);
     row_of_.assign(2 * n_ + 1, -1);
     for (int i = 0; i < n_; ++i) basis_[i] = row_of_[i] = i;  // w = q: all w basic
@@ -76,6 +92,7 @@ class Lemke {
     pivot_row_.resize(n_);
     row_norm_.resize(n_);
     probe_.resize(n_);
+    tmp_.resize(n_);
     candidates_.reserve(n_);
     ws_.Resize(n_);
   }
@@ -108,12 +125,14 @@ class Lemke {
     }
     int entering = Complement(basis_left_);
     // Zobrist hash of the basis (XOR of one random key per basic variable), O(1) per pivot.
+    // Bases are recorded from pivot n + 8 on only: most solves end before (no set is ever
+    // allocated), and a cycle that started earlier still repeats a recorded basis one period
+    // after recording begins.
     std::uint64_t hash = 0;
     std::unordered_set<std::uint64_t> seen;
-    if (largest) {
+    const int record_from = already + n_ + 8;
+    if (largest)
       for (int i = 0; i < n_; ++i) hash ^= Key(basis_[i]);
-      seen.insert(hash);
-    }
     int since_check = 1;
     for (;;) {
       if (r.pivots >= max_pivots) {
@@ -148,7 +167,7 @@ class Lemke {
       ++r.pivots;
       if (largest) {
         hash ^= Key(leaving) ^ Key(entering);
-        if (!seen.insert(hash).second) {  // cycling: the caller restarts
+        if (r.pivots >= record_from && !seen.insert(hash).second) {  // cycling: caller restarts
           pivots_done_ = r.pivots;
           return std::nullopt;
         }
@@ -227,8 +246,8 @@ class Lemke {
   // Drift of the updated inverse, ||B^-1 (B 1) - 1||_inf: O(n^2), probed every
   // refactorization_interval pivots.
   double Drift() {
-    const Eigen::VectorXd u = BasisTimes(Eigen::VectorXd::Ones(n_));
-    ApplyInverse([&](int k) { return u(k); }, probe_);
+    BasisTimes(Eigen::VectorXd::Ones(n_), tmp_);
+    ApplyInverse([&](int k) { return tmp_(k); }, probe_);
     return (probe_.array() - 1).abs().maxCoeff();
   }
 
@@ -303,8 +322,8 @@ class Lemke {
   }
 
   // B x, without forming B.
-  Eigen::VectorXd BasisTimes(const Eigen::VectorXd& v) const {
-    Eigen::VectorXd out = Eigen::VectorXd::Zero(n_);
+  void BasisTimes(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+    out.setZero(n_);
     for (int i = 0; i < n_; ++i) {
       const int var = basis_[i];
       if (v(i) == 0) continue;
@@ -312,7 +331,6 @@ class Lemke {
       else if (var == kZ0) out -= v(i) * d_;
       else out -= v(i) * M_.col(var - n_);
     }
-    return out;
   }
 
   void Refactorize(bool snap_zeros) {
@@ -330,7 +348,11 @@ class Lemke {
   }
 
   // One step of iterative refinement of x = B^-1 q with the current inverse.
-  void Refine() { x_ += binv_ * (q_ - BasisTimes(x_)); }
+  void Refine() {
+    BasisTimes(x_, tmp_);
+    tmp_ = q_ - tmp_;
+    x_.noalias() += binv_ * tmp_;
+  }
 
   void Extract(LcpResult& r) const {
     r.z = Eigen::VectorXd::Zero(n_);
@@ -340,19 +362,21 @@ class Lemke {
     r.residual = ResidualOf(q_, r.z, r.w);
   }
 
+  LemkeBuffers& buf_;
   const Eigen::MatrixXd& M_;
   const Eigen::VectorXd& q_;
   const Eigen::VectorXd& d_;
   const LcpOptions& o_;
   const int n_;
   const int kZ0 = 2 * n_;  // index of the artificial variable z0
-  std::vector<int> basis_;   // variable in each row
-  std::vector<int> row_of_;  // row of each variable, -1 if non-basic
-  int basis_left_ = -1;      // variable that left at the last pivot
-  Eigen::MatrixXd binv_;
-  Eigen::VectorXd x_, col_, pivot_row_, row_norm_, probe_;
-  std::vector<int> candidates_;
-  internal::LexicoWorkspace ws_;
+  std::vector<int>& basis_ = buf_.basis;    // variable in each row
+  std::vector<int>& row_of_ = buf_.row_of;  // row of each variable, -1 if non-basic
+  int basis_left_ = -1;                     // variable that left at the last pivot
+  Eigen::MatrixXd& binv_ = buf_.binv;
+  Eigen::VectorXd &x_ = buf_.x, &col_ = buf_.col, &pivot_row_ = buf_.pivot_row,
+                  &row_norm_ = buf_.row_norm, &probe_ = buf_.probe, &tmp_ = buf_.tmp;
+  std::vector<int>& candidates_ = buf_.candidates;
+  internal::LexicoWorkspace& ws_ = buf_.ws;
   int pivots_done_ = 0;
 };
 
@@ -428,10 +452,14 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
   const Eigen::VectorXd d = options.covering.size() == n ? options.covering
                                                          : Eigen::VectorXd::Ones(n).eval();
   if (options.pivot_rule == LcpPivotRule::kLargestPivotThenLexicographic) {
-    Lemke first(M, q, d, options);
-    if (auto r = first.Run(options.pivot_rule)) return *r;
+    int spent = 0;
+    {
+      Lemke first(M, q, d, options);
+      if (auto r = first.Run(options.pivot_rule)) return *r;
+      spent = first.pivots_done();
+    }
     // A basis repeated: restart with the lexicographic rule, which cannot cycle.
-    LcpResult r = *Lemke(M, q, d, options).Run(LcpPivotRule::kLexicographic, first.pivots_done());
+    LcpResult r = *Lemke(M, q, d, options).Run(LcpPivotRule::kLexicographic, spent);
     r.restarted_lexicographic = true;
     r.message += " (restarted with the lexicographic rule after a repeated basis)";
     return r;
