@@ -19,7 +19,7 @@
 // and later ties are decided by the rule, not by rounding noise.
 // The lexicographic rule (internal/lexico_ratio.h) keeps every row of [x | B^-1] lexico-positive,
 // so the lexico-vector of z0 strictly increases and no basis repeats: termination is guaranteed
-// (Cottle, Pang & Stone 2009, Thm. 4.4.4 and Sec. 4.4.7), and max_pivots bounds the exponential
+// (Cottle, Pang & Stone 2009, Sec. 4.4), and max_pivots bounds the exponential
 // worst case.
 #include "sim/lcp.h"
 

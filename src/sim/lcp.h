@@ -1,8 +1,9 @@
 // Linear complementarity problems (LCP) for the impact laws of Section 4.1 (Pfeiffer & Glocker):
 //   find z such that  w = M z + q,  z >= 0,  w >= 0,  z.w = 0.
-// Solved by Lemke's complementary pivoting (Cottle, Pang & Stone 2009, Sec. 4.4) with a
-// lexicographic minimum-ratio rule, so degenerate problems (hundreds of coplanar contacts, a
-// rank-2 Delassus matrix) neither cycle nor fail. One acceptance check, LcpResidual /
+// Solved by Lemke's complementary pivoting (Cottle, Pang & Stone 2009, Sec. 4.4) with
+// degeneracy handled by exact zeros, a largest-pivot tie rule and a lexicographic fallback, so
+// degenerate problems (hundreds of coplanar contacts, a rank-2 Delassus matrix) neither cycle
+// nor fail. One acceptance check, LcpResidual /
 // IsLcpSolution, is shared by the solver and its tests.
 #pragma once
 #include <string>
@@ -14,7 +15,7 @@ namespace roughvib::sim {
 
 // How the leaving row is chosen among rows that tie in the minimum-ratio test (degenerate steps).
 enum class LcpPivotRule {
-  // Lexicographic minimum of the rows of [B^-1 q | B^-1] (CPS Sec. 4.4.7): never cycles, but
+  // Lexicographic minimum of the rows of [B^-1 q | B^-1] (CPS Sec. 4.4): never cycles, but
   // can walk through every coplanar contact (n pivots on a flat slider whose contacts approach
   // at different speeds).
   kLexicographic,
@@ -38,13 +39,14 @@ struct LcpOptions {
   // Empty = all ones (as Siconos's lcp_lexicolemke), the standard choice.
   Eigen::VectorXd covering;
   // Relative threshold below which an entry of the entering column B^-1 a is treated as zero
-  // in the ratio test: entry_i must exceed pivot_tolerance * sum_k |B^-1_ik| |a_k|, the
-  // bound on its rounding error up to a factor eps * n. 1e-11 is about 5e4 machine epsilons:
-  // room for n <= ~1000 terms and for the drift of the updated inverse between refactorisations.
+  // in the ratio test: entry_i must exceed pivot_tolerance * max_k |B^-1_ik| * max_k |a_k|, the
+  // scale of its rounding error (up to a factor n eps) and of the drift of the updated inverse.
+  // 1e-11 is about 5e4 machine epsilons: room for n <= ~1000 terms plus drift. Range (0, 1e-3].
   double pivot_tolerance = 1e-11;
   // Two rows tie in the ratio test when the step would leave both basic variables within
-  // tie_tolerance * max|x_B| of zero; ties are then broken lexicographically on rows of B^-1.
-  // Same order as pivot_tolerance, for the same reason. Range (0, 1e-3].
+  // tie_tolerance * max|x_B| of zero (they are then set to exactly 0 and pivot_rule picks one);
+  // in the lexicographic comparison, entries of B^-1 rows within tie_tolerance of their row
+  // scale are equal. Same order as pivot_tolerance, for the same reason. Range (0, 1e-3].
   double tie_tolerance = 1e-11;
   // The basis inverse is updated by an elementary (eta) transformation at every pivot; every
   // refactorization_interval pivots its drift ||B^-1 (B 1) - 1||_inf is probed (O(n^2)) and, if
@@ -72,7 +74,7 @@ struct LcpOptions {
 enum class LcpStatus {
   kSolved,      // z0 left the basis and IsLcpSolution holds
   kRay,         // secondary ray: no blocking row for the entering column; Lemke gives up.
-                // For copositive-plus M this proves the LCP infeasible (CPS Thm. 4.4.13).
+                // For copositive-plus M this proves the LCP infeasible (CPS Sec. 4.4).
   kMaxPivots,   // options.max_pivots exceeded (e.g. exponential examples), no solution
   kInaccurate,  // Lemke terminated, but the solution fails the acceptance check even after
                 // refactorising the basis (ill-conditioned basis); z is still returned
@@ -99,7 +101,9 @@ struct LcpResult {
 // lexicographic rule on the rows of [B^-1 q | B^-1] keeps every basis lexico-feasible, so no
 // basis repeats (no cycling) whatever the degeneracy, and the default rule falls back on it.
 // q >= 0 returns z = 0 with 0 pivots.
-// Cost: O(n^2) per pivot (dense explicit basis inverse) plus amortised refactorisations.
+// Cost: O(n^2) per pivot (dense explicit basis inverse; columns of B^-1 that are still unit
+// vectors are skipped) plus rare LU refactorisations. Thread-safe: work arrays are per thread
+// and reused across calls (no allocation per solve beyond the result).
 // Throws roughvib::Error if M is not square, sizes differ, entries are not finite, or the options
 // are invalid (message from LcpOptions::Validate).
 LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const LcpOptions& options = {});

@@ -286,7 +286,8 @@ TEST(SolveLcp, RandomFeasibleDegenerateProblemsAreSolved) {
         continue;
       }
       ExpectSolution(M, q, r);
-      // PSD: w = M z + q is the same for every solution (CPS Thm. 3.1.7), hence equals w*.
+      // Symmetric PSD (no skew part): M z, hence w = M z + q, is the same for every solution,
+      // so w must equal the w* the problem was built from.
       if (trial % 3 != 0) {
         EXPECT_LT((r.w - scale * ws).norm(), 1e-8 * (q.norm() + (M * r.z).norm()));
       }

@@ -1,4 +1,4 @@
-// Lexicographic minimum-ratio test of Lemke's method (Cottle, Pang & Stone 2009, Sec. 4.4.7),
+// Lexicographic minimum-ratio test of Lemke's method (Cottle, Pang & Stone 2009, Sec. 4.4),
 // a free function so that its tie-breaking can be tested on its own.
 #pragma once
 #include <span>
