@@ -351,7 +351,8 @@ class Lemke {
   void Refine() {
     BasisTimes(x_, tmp_);
     tmp_ = q_ - tmp_;
-    x_.noalias() += binv_ * tmp_;
+    ApplyInverse([&](int k) { return tmp_(k); }, probe_);
+    x_ += probe_;
   }
 
   void Extract(LcpResult& r) const {
