@@ -25,6 +25,8 @@ packages=(
   # fuzzing the text importers (libFuzzer ships with clang's runtime)
   clang libclang-rt-14-dev
   python3-lmfit      # peer of `roughvib fit` in bench/fit_vs_lmfit.py
+  # peer for the LCP benchmark (bench/lcp_bench.cpp, bench/lcp_compare.py)
+  libsiconos-numerics-dev python3-siconos
 )
 
 missing=()

@@ -27,6 +27,7 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupValidate(app, io);
   SetupExport(app, io);
   SetupFit(app, io);
+  SetupLcp(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

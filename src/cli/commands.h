@@ -22,5 +22,6 @@ void SetupImport(CLI::App& app, const Streams& io);
 void SetupValidate(CLI::App& app, const Streams& io);
 void SetupExport(CLI::App& app, const Streams& io);
 void SetupFit(CLI::App& app, const Streams& io);  // fit, synth-series
+void SetupLcp(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli

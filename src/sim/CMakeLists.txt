@@ -1,6 +1,7 @@
 # Simulator: LCP solver (Lemke) and its Siconos file reader; the event-driven engine.
 add_library(roughvib_sim
   lcp.cpp
+  siconos_dat.cpp
   internal/lexico_ratio.cpp
   scene.cpp
   engine.cpp
