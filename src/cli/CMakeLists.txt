@@ -14,7 +14,7 @@ add_library(roughvib_cli
   fit.cpp
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim roughvib_fit roughvib_report
+target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim roughvib_fit roughvib_report roughvib_signal
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(roughvib main.cpp)

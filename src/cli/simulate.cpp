@@ -1,7 +1,9 @@
 // `roughvib simulate SCENE.json`: one run of the event-driven impact simulator (Section 4).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <cstdio>
 #include <memory>
 #include <ostream>
@@ -12,6 +14,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "model/model.h"
+#include "signal/spectral_peaks.h"
 #include "sim/engine.h"
 #include "sim/scene.h"
 
@@ -61,7 +64,13 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   sim::SimulateOptions so;
   so.progress = ::isatty(2) && !o.json;
-  so.keep_series = !o.output.empty();
+  auto wants = [&](const char* c) {
+    for (const auto& x : scene.output.channels)
+      if (x == c) return true;
+    return false;
+  };
+  // The series is kept for the file and for the spectral peaks of xdot and phidot.
+  so.keep_series = !o.output.empty() || wants("xdot") || wants("phidot");
   const sim::SimulationResult r = sim::Simulate(scene, so);
   if (!o.output.empty()) {
     const bool csv = o.output.size() >= 4 && o.output.substr(o.output.size() - 4) == ".csv";
@@ -70,6 +79,28 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   }
   const bool failed = r.summary.regime == sim::Regime::kImpactCheckFailed;
   nlohmann::json j = sim::ToJson(r.summary);
+  // Spectral peaks of the velocities (largest first), as the spectral module finds them.
+  std::vector<std::string> peak_notes;
+  for (const auto& [channel, key] : {std::pair<std::string, std::string>{"xdot", "peaks_xdot_Hz"},
+                                     {"phidot", "peaks_phidot_Hz"}}) {
+    nlohmann::json list = nlohmann::json::array();
+    auto it = r.series.channels.find(channel);
+    if (it != r.series.channels.end() && it->second.size() >= 64) {
+      try {
+        signal::SpectralPeakOptions po;
+        auto found = signal::FindSpectralPeaks(it->second, scene.output.sample_rate_Hz, po);
+        std::sort(found.peaks.begin(), found.peaks.end(),
+                  [](const auto& a, const auto& b) { return a.amplitude > b.amplitude; });
+        for (size_t k = 0; k < found.peaks.size() && k < 8; ++k)
+          list.push_back(found.peaks[k].frequency_Hz);
+        if (found.peaks.empty()) peak_notes.push_back(channel + ": " + found.message);
+      } catch (const Error& e) {
+        peak_notes.push_back(channel + ": no spectrum (" + e.what() + ")");
+      }
+    }
+    j[key] = list;
+  }
+  if (!peak_notes.empty()) j["peaks_notes"] = peak_notes;
   if (o.json) {
     j["scene"] = sim::SceneToJson(scene);
     j["scene_file"] = o.scene;
@@ -95,6 +126,12 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
     *io.out << "  LCP sizes used:";
     for (const auto& [k, v] : s.lcp_sizes) *io.out << " " << k << " x" << v;
     *io.out << ", " << s.lcp_pivots << " pivots, worst residual " << Num(s.max_lcp_residual) << "\n";
+  }
+  for (const char* key : {"peaks_xdot_Hz", "peaks_phidot_Hz"}) {
+    if (j[key].empty()) continue;
+    *io.out << "  " << key << " (largest first):";
+    for (const auto& f : j[key]) *io.out << " " << Num(f.get<double>(), 5);
+    *io.out << "\n";
   }
   for (const auto& w : s.warnings) *io.out << "warning: " << w << "\n";
   if (failed) throw RunFailed(o.scene + ": " + s.message);

@@ -112,7 +112,7 @@ elif check == "simulate-built":
     scene, wants = args[0], args[1:]
     j = run_json(["simulate", scene, "--json", "--set", "duration_s=0.002"])
     for k in ["impacts", "max_penetration_m", "regime", "wall_s", "impact_period_s",
-              "xdot_E_m_s", "built"]:
+              "xdot_E_m_s", "built", "peaks_xdot_Hz", "peaks_phidot_Hz"]:
         if k not in j:
             fail(f"summary lacks {k}")
     for w in wants:
