@@ -24,6 +24,8 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupImport(app, io);
   SetupValidate(app, io);
   SetupExport(app, io);
+  SetupSpectrum(app, io);
+  SetupPeaks(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -19,5 +19,7 @@ void SetupInfo(CLI::App& app, const Streams& io);
 void SetupImport(CLI::App& app, const Streams& io);
 void SetupValidate(CLI::App& app, const Streams& io);
 void SetupExport(CLI::App& app, const Streams& io);
+void SetupSpectrum(CLI::App& app, const Streams& io);
+void SetupPeaks(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli

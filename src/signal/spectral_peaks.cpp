@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <sstream>
 
 #include "model/errors.h"
 #include "signal/internal/checks.h"
@@ -163,7 +164,12 @@ std::string EstimatorName(FrequencyEstimator e) {
 }
 
 void Band::Validate(double nyquist_Hz) const {
-  auto fmt = [](double v) { return std::to_string(v); };
+  auto fmt = [](double v) {
+    std::ostringstream os;
+    os.precision(10);
+    os << v;
+    return os.str();
+  };
   const std::string band = "band = " + (lo_Hz ? fmt(*lo_Hz) : std::string("0")) + ":" +
                            (hi_Hz ? fmt(*hi_Hz) : std::string("Nyquist")) + " Hz";
   if (lo_Hz && !(std::isfinite(*lo_Hz) && *lo_Hz >= 0.0)) {
@@ -184,7 +190,7 @@ void SpectralPeakOptions::Validate() const {
   if (!std::isfinite(min_peak_to_noise_dB)) {
     throw ParameterError("min_peak_to_noise_dB", min_peak_to_noise_dB, "dB", "finite");
   }
-  if (!(isolation_bins >= 0)) throw ParameterError("isolation_bins", isolation_bins, "bins", ">= 0");
+  if (ml_max_samples < 16) throw ParameterError("ml_max_samples", static_cast<double>(ml_max_samples), "samples", ">= 16");
   if (max_peaks == 0) throw ParameterError("max_peaks", 0, "", ">= 1");
   if (noise_half_width_bins < 8) {
     throw ParameterError("noise_half_width_bins", static_cast<double>(noise_half_width_bins), "bins", ">= 8");
@@ -321,53 +327,113 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
     return result;
   }
 
-  for (std::size_t i = 0; i < cands.size(); ++i) {
+  // Phase 1: bin, interpolation, and (tone-like peaks) the windowed-DTFT maximum.
+  const std::size_t P = cands.size();
+  const double window_width_bins = sp.window.mainlobe_3dB_bins * bins_per_sample;
+  std::vector<double> freq(P);
+  std::vector<FrequencyEstimator> used_by(P, FrequencyEstimator::kBin);
+  std::vector<char> tone(P, 0);
+  const bool refine = options.estimator == FrequencyEstimator::kMaximumLikelihood ||
+                      options.estimator == FrequencyEstimator::kWindowedDtft;
+  for (std::size_t i = 0; i < P; ++i) {
+    const std::size_t k = cands[i].bin;
+    freq[i] = static_cast<double>(k) * df;
+    if (options.estimator != FrequencyEstimator::kBin && k > 0 && k + 1 < nb) {
+      freq[i] += Interpolate(amp, k, options.spectrum.window) * df;
+      used_by[i] = FrequencyEstimator::kInterpolated;
+    }
+    // The tone estimators model sinusoids: broad peaks (resonances, bin -3 dB width above 1.5
+    // times the window's own) keep the interpolated maximum.
+    tone[i] = Width3dB(amp, k, amp[k]) <= 1.5 * window_width_bins;
+    if (tone[i] && refine) {
+      if (auto r = RefineDtftPeak(xd, w, sample_rate_Hz, freq[i])) {
+        freq[i] = *r;
+        used_by[i] = FrequencyEstimator::kWindowedDtft;
+      }
+    }
+  }
+  // Phase 2 (kMaximumLikelihood): relaxation over the tone-like peaks (Li & Stoica's RELAX,
+  // 1996): each tone is refined by the exact real-sinusoid likelihood on the record minus every
+  // other fitted tone, two sweeps. Subtracting the others is what removes the rectangular
+  // window's leakage from strong neighbours (a 20 dB stronger peak 110 bins away biases a
+  // plain periodogram maximum by ~1e2 sigma).
+  std::vector<double> model;  // sum of the fitted tones
+  std::vector<double> ca(P, 0.0), cb(P, 0.0);  // tone i: ca cos(w t) + cb sin(w t), centred t
+  const double cbar = 0.5 * (N - 1.0);
+  auto synth = [&](std::size_t i, double sign) {
+    const double om = kTwoPi * freq[i] / sample_rate_Hz;
+    const std::complex<double> rot = std::polar(1.0, om);
+    std::complex<double> ph;
+    for (std::size_t n = 0; n < xd.size(); ++n) {
+      const double t = static_cast<double>(n) - cbar;
+      if (n % 1024 == 0) ph = std::polar(1.0, om * t); else ph *= rot;
+      model[n] += sign * (ca[i] * ph.real() + cb[i] * ph.imag());
+    }
+  };
+  auto fit_amplitudes = [&](std::span<const double> y, std::size_t i) {
+    const double om = kTwoPi * freq[i] / sample_rate_Hz;
+    const DtftSums s = Sums(y, {}, om, cbar, false);
+    const Kernel kr = KernelSums(y.size(), 2.0 * om, cbar);
+    ca[i] = s.y0.real() / (0.5 * (N + kr.d0));
+    cb[i] = -s.y0.imag() / (0.5 * (N - kr.d0));
+  };
+  const bool relax = options.estimator == FrequencyEstimator::kMaximumLikelihood &&
+                     sp.samples <= options.ml_max_samples;
+  if (relax) {
+    model.assign(xd.size(), 0.0);
+    for (std::size_t i = 0; i < P; ++i) {
+      if (!tone[i] || used_by[i] != FrequencyEstimator::kWindowedDtft) continue;
+      fit_amplitudes(xd, i);
+      synth(i, +1.0);
+    }
+    std::vector<std::size_t> order(P);
+    for (std::size_t i = 0; i < P; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return amp[cands[a].bin] > amp[cands[b].bin]; });
+    std::vector<double> resid(xd.size());
+    for (int sweep = 0; sweep < 2; ++sweep) {
+      for (std::size_t i : order) {
+        if (!tone[i] || used_by[i] == FrequencyEstimator::kInterpolated || used_by[i] == FrequencyEstimator::kBin) continue;
+        synth(i, -1.0);  // model now holds the other tones
+        for (std::size_t n = 0; n < xd.size(); ++n) resid[n] = xd[n] - model[n];
+        const double start = freq[i];
+        std::optional<double> r = RefineDtftPeak(resid, {}, sample_rate_Hz, start);
+        if (r) {
+          if (auto ml = RefineRealSinusoidMl(resid, kTwoPi * *r / sample_rate_Hz)) r = *ml * sample_rate_Hz / kTwoPi;
+        }
+        if (r && std::abs(*r - start) <= 0.5 * df) {
+          freq[i] = *r;
+          used_by[i] = FrequencyEstimator::kMaximumLikelihood;
+        }
+        fit_amplitudes(resid, i);
+        synth(i, +1.0);
+      }
+    }
+  }
+
+  for (std::size_t i = 0; i < P; ++i) {
     const Candidate& cd = cands[i];
     const std::size_t k = cd.bin;
     SpectralPeak p;
     p.bin = k;
     p.prominence = cd.fp.prominence;
-    const double f_bin = static_cast<double>(k) * df;
-    const double f_interp = f_bin + Interpolate(amp, k, options.spectrum.window) * df;
-    double f = f_bin;
-    FrequencyEstimator used = FrequencyEstimator::kBin;
-    if (options.estimator != FrequencyEstimator::kBin && k > 0 && k + 1 < nb) {
-      f = f_interp;
-      used = FrequencyEstimator::kInterpolated;
-    }
-    // -3 dB width from the bins (relative to the peak bin); refined below once the amplitude is.
-    const double window_width_bins = sp.window.mainlobe_3dB_bins * bins_per_sample;
-    const bool tone_like = Width3dB(amp, k, amp[k]) <= 1.5 * window_width_bins;
-    // The tone estimators model one sinusoid: broad peaks (resonances, wider than 1.5 times the
-    // window's own -3 dB width) keep the interpolated maximum.
-    if (tone_like && (options.estimator == FrequencyEstimator::kMaximumLikelihood ||
-                      options.estimator == FrequencyEstimator::kWindowedDtft)) {
-      bool isolated = true;
-      for (std::size_t j = 0; j < cands.size(); ++j) {
-        if (j != i && std::abs(static_cast<double>(cands[j].bin) - static_cast<double>(k)) <=
-                          options.isolation_bins * bins_per_sample) isolated = false;
-      }
-      std::optional<double> refined;
-      if (options.estimator == FrequencyEstimator::kMaximumLikelihood && isolated) {
-        refined = RefineDtftPeak(xd, {}, sample_rate_Hz, f_interp);
-        if (refined) {
-          used = FrequencyEstimator::kMaximumLikelihood;
-          if (auto ml = RefineRealSinusoidMl(xd, kTwoPi * *refined / sample_rate_Hz)) {
-            refined = *ml * sample_rate_Hz / kTwoPi;
-          }
-        }
-      }
-      if (!refined) {
-        refined = RefineDtftPeak(xd, w, sample_rate_Hz, f_interp);
-        if (refined) used = FrequencyEstimator::kWindowedDtft;
-      }
-      if (refined) f = *refined;
-    }
+    const bool tone_like = tone[i];
+    double f = freq[i];
+    FrequencyEstimator used = used_by[i];
     p.frequency_Hz = f;
     p.estimator = used;
-    // Amplitude from the windowed DTFT at f (no scalloping loss).
-    const DtftSums s = Sums(xd, w, kTwoPi * f / sample_rate_Hz, 0.0, false);
-    p.amplitude = 2.0 * std::abs(s.y0) / sp.window.sum;
+    // Amplitude from the windowed DTFT at f (no scalloping loss), of the record less the other
+    // fitted tones when they were fitted.
+    double a_dtft;
+    if (relax && used == FrequencyEstimator::kMaximumLikelihood) {
+      synth(i, -1.0);
+      std::vector<double> resid(xd.size());
+      for (std::size_t n = 0; n < xd.size(); ++n) resid[n] = xd[n] - model[n];
+      synth(i, +1.0);
+      a_dtft = std::abs(Sums(resid, w, kTwoPi * f / sample_rate_Hz, 0.0, false).y0);
+    } else {
+      a_dtft = std::abs(Sums(xd, w, kTwoPi * f / sample_rate_Hz, 0.0, false).y0);
+    }
+    p.amplitude = 2.0 * a_dtft / sp.window.sum;
     if (k == 0) p.amplitude *= 0.5;
     if (velocity) p.amplitude *= kTwoPi * f;
     // Noise: mean A_k^2 = 4 sigma^2 ENBW_bins / N (one-sided amplitude scaling) -> sigma^2.

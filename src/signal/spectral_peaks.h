@@ -17,9 +17,12 @@
 //         steps on the exact real-sinusoid likelihood (the least-squares fit of a cos + b sin,
 //         which also accounts for the tone's negative-frequency image: that image moves the
 //         periodogram maximum by up to 2e-4 bin at N = 4096, as much as the bound at 30 dB).
-//         Reaches the Cramer-Rao bound (spectral_peaks_test: RMSE 0.95-1.1 sqrt(CRB)). Used only
-//         for peaks with no other detected peak within `isolation_bins` (the rectangular
-//         window's slow sidelobes would bias it), else kWindowedDtft;
+//         Reaches the Cramer-Rao bound (spectral_peaks_test: RMSE 0.95-1.1 sqrt(CRB)). With
+//         several peaks, the rectangular window's slow sidelobes would bias each by its
+//         neighbours, so the tones are fitted jointly by relaxation (RELAX, Li & Stoica 1996):
+//         every tone is refined on the record minus all other fitted tones, two sweeps, started
+//         from kWindowedDtft. Costs ~(2 P + 20) passes over the record for P peaks; records
+//         longer than `ml_max_samples` use kWindowedDtft;
 //       kWindowedDtft: v = w x. Immune to distant strong peaks, but its variance is
 //         WindowProperties::frequency_variance_factor times the bound (Hann 2.34, i.e. RMSE
 //         1.53 sqrt(CRB); flat-top ~1e4: do not estimate frequencies with a flat-top window).
@@ -62,10 +65,11 @@ struct SpectralPeakOptions {
   // find_peaks conditions on the amplitude spectrum (amplitude units; distance, width in bins).
   FindPeaksOptions find;
   // Peak bin power over the local mean noise power (robust median estimate). 12 dB: a bin of
-  // pure Gaussian noise exceeds it with probability exp(-10^1.2) = 1.4e-7.
+  // pure Gaussian noise exceeds the true mean by that with probability exp(-10^1.2) = 1.4e-7;
+  // with the estimated floor's own scatter about 1e-5 per bin was seen (spectral_peaks_test).
   double min_peak_to_noise_dB = 12.0;
   FrequencyEstimator estimator = FrequencyEstimator::kMaximumLikelihood;
-  double isolation_bins = 8.0;         // kMaximumLikelihood only for isolated peaks (see above)
+  std::size_t ml_max_samples = std::size_t{1} << 24;  // longer records: kWindowedDtft
   // Drop local maxima that a larger peak's window sidelobes explain (amplitude within
   // leakage_margin_dB of the window's sidelobe envelope at that distance): with a low noise
   // floor, Hann's -31 dB sidelobes would otherwise come out as peaks.

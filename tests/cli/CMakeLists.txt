@@ -76,3 +76,22 @@ cli_expect(io.import_bad_metadata_value 2 "--set gauge_range_m: gauge_range_m = 
 cli_expect(io.validate_not_hdf5 2 "run.csv: not an HDF5 file" validate ${IO_DATA}/run.csv)
 cli_expect(io.export_missing_channel 2 "no channel \"depth\"" export ${IO_DATA}/run.csv --channel depth
            -o ${CMAKE_CURRENT_BINARY_DIR}/never.csv)
+
+# Spectral CLI (issue 4): JSON contract of `peaks`, `spectrum` numbers against scipy, failures.
+set(SIGNAL_CHECK ${ROUGHVIB_PYTHON} ${PROJECT_SOURCE_DIR}/tests/signal/cli_check.py $<TARGET_FILE:roughvib>)
+add_test(NAME cli.signal.peaks_steady COMMAND ${SIGNAL_CHECK} peaks-steady)
+add_test(NAME cli.signal.peaks_comb COMMAND ${SIGNAL_CHECK} peaks-comb)
+add_test(NAME cli.signal.peaks_none COMMAND ${SIGNAL_CHECK} peaks-none)
+add_test(NAME cli.signal.spectrum_csv COMMAND ${SIGNAL_CHECK} spectrum-csv)
+set(SIGNAL_DATA ${PROJECT_SOURCE_DIR}/tests/signal/data)
+cli_expect(signal.peaks_band_nyquist 2 "band = 100:20000 Hz: upper edge is above the Nyquist frequency 12500 Hz"
+           peaks ${IO_DATA}/run.csv --channel gap --band 100:20000)
+cli_expect(signal.peaks_bad_band 2 "--band \"abc\": expected LO:HI" peaks ${IO_DATA}/run.csv --band abc)
+cli_expect(signal.spectrum_constant 2 "channel \"displacement\": record is constant \\(every one of its 64 samples = 2e-06\\)"
+           spectrum ${SIGNAL_DATA}/constant.csv -o ${CMAKE_CURRENT_BINARY_DIR}/constant_spectrum.csv)
+cli_expect(signal.spectrum_h5_unavailable 2 "only .csv spectrum output is available"
+           spectrum ${SIGNAL_DATA}/constant.csv -o ${CMAKE_CURRENT_BINARY_DIR}/s.h5)
+cli_expect(signal.spectrum_segment_too_long 2 "segment_length = 1000 samples is longer than the record \\(64 samples\\)"
+           spectrum ${SIGNAL_DATA}/constant.csv --welch 1000 -o ${CMAKE_CURRENT_BINARY_DIR}/s.csv)
+cli_expect(signal.spectrum_bad_window 2 "window = \"kaiser\" is not a known window"
+           spectrum ${SIGNAL_DATA}/constant.csv --window kaiser -o ${CMAKE_CURRENT_BINARY_DIR}/s.csv)

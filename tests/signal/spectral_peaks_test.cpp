@@ -81,6 +81,37 @@ TEST(SpectralPeaks, MaximumLikelihoodReachesTheCramerRaoBound) {
   }
 }
 
+TEST(SpectralPeaks, WeakToneNextToAStrongOneStillReachesTheBound) {
+  // A tone 20 dB weaker than a neighbour 110 bins away (SNR of the weak one 20 dB): the
+  // rectangular-window leakage of the strong tone would bias a plain periodogram maximum by
+  // ~0.01 bin; the relaxation fit removes it.
+  const std::size_t n = 4096;
+  const double fs = static_cast<double>(n), sigma = 0.1 / std::sqrt(2.0 * 100.0);
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> g(0.0, sigma);
+  double se = 0, se2 = 0;
+  const int R = 100;
+  std::vector<double> x(n);
+  for (int r = 0; r < R; ++r) {
+    const double fw = 800.37, fstrong = 910.81;
+    for (std::size_t k = 0; k < n; ++k) {
+      x[k] = 0.1 * std::cos(2 * kPi * fw * k / fs + r) + std::cos(2 * kPi * fstrong * k / fs + 2 * r) + g(rng);
+    }
+    const auto res = FindSpectralPeaks(x, fs);
+    ASSERT_GE(res.peaks.size(), 2u);
+    const SpectralPeak* weak = &res.peaks[0];
+    for (const auto& p : res.peaks) if (std::abs(p.frequency_Hz - fw) < std::abs(weak->frequency_Hz - fw)) weak = &p;
+    EXPECT_EQ(weak->estimator, FrequencyEstimator::kMaximumLikelihood);
+    // (Rarely a noise bin passes the 12 dB test elsewhere: realisation 67 has one at 485 Hz.)
+    const double e = weak->frequency_Hz - fw;
+    se += e;
+    se2 += e * e;
+  }
+  const double crb = CrbBins(n, 20.0);
+  EXPECT_LT(std::abs(se / R), 0.01);
+  EXPECT_LT(std::sqrt(se2 / R), 1.5 * crb);
+}
+
 TEST(SpectralPeaks, WindowedDtftRefinementCostsTheWindowsVarianceFactor) {
   // Maximising |DTFT(w x)| is unbiased too but has variance eta * CRB (Hann: eta = 2.34, RMSE
   // 1.53 sqrt(CRB)): the reason the default refines on the rectangular-window periodogram.
@@ -217,7 +248,7 @@ TEST(SpectralPeaks, BandOutsideNyquistIsAnError) {
   opt.band.hi_Hz = 600;
   EXPECT_THAT([&] { FindSpectralPeaks(testing::WhiteNoise(1000, 1), 1000.0, opt); },
               ::testing::ThrowsMessage<Error>(::testing::HasSubstr(
-                  "band = 100.000000:600.000000 Hz: upper edge is above the Nyquist frequency 500")));
+                  "band = 100:600 Hz: upper edge is above the Nyquist frequency 500 Hz")));
   opt.band.lo_Hz = 300;
   opt.band.hi_Hz = 200;
   EXPECT_THAT([&] { FindSpectralPeaks(testing::WhiteNoise(1000, 1), 1000.0, opt); },

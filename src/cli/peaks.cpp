@@ -1,0 +1,255 @@
+// `roughvib peaks RECORD... [--channel NAME] [--rpm N] [--min-prominence A] [--band LO:HI]
+//  [--window hann] [--velocity] [--json]`: spectral peaks of each record with sub-bin frequency
+// and its standard deviation, amplitude, prominence, -3 dB width, Q and a label (order-K,
+// structural, roughness, unknown), plus the main roughness-induced peak.
+//   Constant speed: --rpm, else the record's spindle_rpm, labels orders; without a speed a
+//   harmonic comb is searched and its fundamental reported. A record whose rpm channel varies by
+//   more than 5% is a run-up: ridges are tracked over the spectrogram and classified by
+//   d ln f / d ln(rpm) (+1 order, 0 structural, -1 roughness: Eq. (40)).
+//   Main peak: the largest-amplitude "roughness" peak (or ridge) in the band, else the
+//   largest-amplitude "unknown" one; null (with a message) when there is none.
+// --json writes {"provenance", "records": [{file, channel, load_N, speed_m_s, spindle_rpm, ...,
+// peaks: [{frequency_Hz, frequency_sigma_Hz, amplitude, prominence, width_Hz, label, ...}],
+// main_peak}]}; keys named in issue 4 are a contract (the fits consume them).
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <ostream>
+
+#include "cli/commands.h"
+#include "cli/output.h"
+#include "io/io.h"
+#include "model/errors.h"
+#include "signal/signal.h"
+
+namespace roughvib::cli {
+namespace {
+
+struct PeaksOptions {
+  std::vector<std::string> files;
+  std::string channel, band, window = "hann";
+  std::optional<double> rpm, min_prominence;
+  double min_snr_dB = 12.0;
+  bool velocity = false, json = false;
+};
+
+const io::Channel& PickChannel(const io::Record& r, const std::string& wanted, const std::string& file) {
+  if (!wanted.empty()) return r.channel(wanted);
+  if (r.has_channel("displacement")) return r.channel("displacement");
+  std::vector<const io::Channel*> candidates;
+  for (const auto& c : r.channels) {
+    if (c.name != r.operating_point.rpm_channel && c.unit != "1/s" && c.original_unit != "rpm") candidates.push_back(&c);
+  }
+  if (candidates.size() == 1) return *candidates.front();
+  std::string names;
+  for (const auto& c : r.channels) names += (names.empty() ? "\"" : ", \"") + c.name + "\"";
+  throw Error(file + ": which channel? no \"displacement\" channel and " + std::to_string(candidates.size()) +
+              " candidates (channels: " + names + "); pass --channel NAME");
+}
+
+signal::Band ParseBand(const std::string& s) {
+  signal::Band b;
+  if (s.empty()) return b;
+  const auto colon = s.find(':');
+  auto num = [&](const std::string& t) -> std::optional<double> {
+    if (t.empty()) return std::nullopt;
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != t.size() || !std::isfinite(v)) throw Error("--band \"" + s + "\": \"" + t + "\" is not a number (Hz)");
+    return v;
+  };
+  if (colon == std::string::npos) throw Error("--band \"" + s + "\": expected LO:HI in Hz, e.g. 50:2000 (either may be empty)");
+  b.lo_Hz = num(s.substr(0, colon));
+  b.hi_Hz = num(s.substr(colon + 1));
+  return b;
+}
+
+nlohmann::json Opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+nlohmann::json PeakJson(const signal::SpectralPeak& p) {
+  return {{"frequency_Hz", p.frequency_Hz}, {"frequency_sigma_Hz", p.frequency_sigma_Hz},
+          {"amplitude", p.amplitude}, {"prominence", p.prominence}, {"width_Hz", p.width_Hz},
+          {"q_factor", p.q_factor}, {"snr_dB", p.snr_dB}, {"label", p.label},
+          {"estimator", signal::EstimatorName(p.estimator)}, {"resolution_limited", p.resolution_limited}};
+}
+
+nlohmann::json RidgeJson(const signal::Ridge& r) {
+  const auto [lo, hi] = std::minmax_element(r.frequency_Hz.begin(), r.frequency_Hz.end());
+  return {{"label", r.label}, {"slope", r.slope}, {"slope_sigma", r.slope_sigma},
+          {"mean_frequency_Hz", r.mean_frequency_Hz}, {"min_frequency_Hz", *lo}, {"max_frequency_Hz", *hi},
+          {"mean_amplitude", r.mean_amplitude}, {"frames", r.frequency_Hz.size()},
+          {"t_start_s", r.time_s.front()}, {"t_end_s", r.time_s.back()}};
+}
+
+nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std::vector<std::string>& lines) {
+  const io::Record rec = io::ReadRecord(file);
+  const io::Channel& ch = PickChannel(rec, o.channel, file);
+  const double fs = ch.rate_Hz();
+  nlohmann::json j;
+  j["file"] = file;
+  j["channel"] = ch.name;
+  j["unit"] = o.velocity ? (ch.unit.empty() ? "1/s" : ch.unit + "/s") : ch.unit;
+  j["load_N"] = Opt(rec.operating_point.load_N);
+  j["speed_m_s"] = Opt(rec.operating_point.speed_m_s);
+  j["surface"] = rec.surface.empty() ? nlohmann::json(nullptr) : nlohmann::json(rec.surface);
+  j["sample_rate_Hz"] = fs;
+  j["samples"] = ch.samples.size();
+  const signal::Band band = ParseBand(o.band);
+
+  // Run-up? An rpm channel whose speed varies by more than 5%.
+  const io::Channel* rpm_ch = nullptr;
+  if (!rec.operating_point.rpm_channel.empty() && rec.has_channel(rec.operating_point.rpm_channel)) {
+    rpm_ch = &rec.channel(rec.operating_point.rpm_channel);
+  }
+  bool run_up = false;
+  signal::SpeedProfile profile;
+  if (rpm_ch && !o.rpm && !rpm_ch->samples.empty()) {
+    const auto [lo, hi] = std::minmax_element(rpm_ch->samples.begin(), rpm_ch->samples.end());
+    // The tachometer channel in rpm (SI 1/s if the importer converted it).
+    const double to_rpm = rpm_ch->unit == "1/s" ? 60.0 : 1.0;
+    if (*lo > 0 && *hi / *lo > 1.05) {
+      run_up = true;
+      profile.t0_s = rpm_ch->t0_s;
+      profile.dt_s = rpm_ch->dt_s;
+      for (double v : rpm_ch->samples) profile.rpm.push_back(v * to_rpm);
+    }
+  }
+  std::optional<double> rpm = o.rpm ? o.rpm : rec.operating_point.spindle_rpm;
+  if (!rpm && rpm_ch && !run_up && !rpm_ch->samples.empty()) {
+    double s = 0;
+    for (double v : rpm_ch->samples) s += v;
+    rpm = s / static_cast<double>(rpm_ch->samples.size()) * (rpm_ch->unit == "1/s" ? 60.0 : 1.0);
+  }
+  j["spindle_rpm"] = Opt(rpm);
+  j["mode"] = run_up ? "run-up" : "steady";
+
+  signal::SpectralPeakOptions so;
+  so.spectrum.window = signal::ParseWindow(o.window);
+  if (o.velocity) so.spectrum.quantity = signal::SpectrumQuantity::kVelocityFromDisplacement;
+  so.band = band;
+  so.min_peak_to_noise_dB = o.min_snr_dB;
+  if (o.min_prominence) so.find.prominence.min = *o.min_prominence;
+  signal::SpectralPeaksResult res;
+  try {
+    res = signal::FindSpectralPeaks(ch.samples, fs, so);
+  } catch (const Error& e) {
+    throw Error(file + ": channel \"" + ch.name + "\": " + e.what());
+  }
+  j["window"] = signal::WindowName(so.spectrum.window);
+  j["df_Hz"] = res.spectrum.df_Hz;
+  j["enbw_Hz"] = res.spectrum.enbw_Hz;
+  if (!run_up) {
+    if (rpm) {
+      signal::LabelSpindleOrders(res.peaks, *rpm);
+    } else {
+      const auto comb = signal::DetectHarmonicComb(res.peaks);
+      if (comb.found) {
+        signal::LabelComb(res.peaks, comb);
+        j["comb"] = {{"fundamental_Hz", comb.fundamental_Hz}, {"fundamental_sigma_Hz", comb.fundamental_sigma_Hz},
+                     {"harmonics", comb.matched}, {"spindle_rpm_estimate", 60.0 * comb.fundamental_Hz}};
+      } else {
+        j["comb"] = nullptr;
+      }
+    }
+  }
+  nlohmann::json peaks = nlohmann::json::array();
+  for (const auto& p : res.peaks) peaks.push_back(PeakJson(p));
+  j["peaks"] = peaks;
+  j["main_peak"] = nullptr;
+  std::string message = res.message;
+  if (run_up) {
+    signal::RidgeOptions ro;
+    ro.band = band;
+    ro.spectrogram.window = so.spectrum.window;
+    ro.spectrogram.segment_length = std::min<std::size_t>(4096, std::max<std::size_t>(64, ch.samples.size() / 16));
+    if (o.velocity) ro.spectrogram.quantity = signal::SpectrumQuantity::kVelocityFromDisplacement;
+    const auto ru = signal::TrackRunUpRidges(ch.samples, fs, ch.t0_s, profile, ro);
+    nlohmann::json ridges = nlohmann::json::array();
+    const signal::Ridge* main = nullptr;
+    for (const auto& r : ru.ridges) {
+      ridges.push_back(RidgeJson(r));
+      if (!main && r.label == "roughness") main = &r;
+    }
+    j["ridges"] = ridges;
+    if (main) {
+      j["main_peak"] = RidgeJson(*main);
+      j["main_peak"]["frequency_Hz"] = main->mean_frequency_Hz;
+      j["main_peak"]["amplitude"] = main->mean_amplitude;
+      j["main_peak"]["from"] = "ridge";
+    } else {
+      message = "run-up: no ridge with slope near -1 (roughness)";
+    }
+  } else if (const auto m = signal::MainRoughnessPeak(res.peaks, band)) {
+    j["main_peak"] = PeakJson(res.peaks[*m]);
+    j["main_peak"]["from"] = "spectrum";
+  } else if (message.empty()) {
+    message = "every peak is a spindle order or structural: no roughness-induced peak";
+  }
+  j["message"] = message.empty() ? nlohmann::json(nullptr) : nlohmann::json(message);
+
+  // Human-readable summary.
+  lines.push_back(file + ": channel \"" + ch.name + "\", " + std::to_string(ch.samples.size()) + " samples at " +
+                  Num(fs) + " Hz, " + (rpm ? "spindle " + Num(*rpm) + " rpm" : std::string("no spindle speed")) +
+                  (run_up ? " (run-up)" : ""));
+  Table t({"frequency [Hz]", "sigma [Hz]", "amplitude [" + j["unit"].get<std::string>() + "]", "prominence",
+           "-3 dB width [Hz]", "Q", "label"},
+          {Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kRight,
+           Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft});
+  for (const auto& p : res.peaks) {
+    t.AddRow({Num(p.frequency_Hz, 8), Num(p.frequency_sigma_Hz, 3), Num(p.amplitude, 5), Num(p.prominence, 4),
+              Num(p.width_Hz, 4), Num(p.q_factor, 4), p.label});
+  }
+  std::ostringstream os;
+  t.Print(os);
+  lines.push_back(os.str());
+  if (!j["main_peak"].is_null()) {
+    lines.push_back("main roughness-induced peak: " + Num(j["main_peak"]["frequency_Hz"].get<double>(), 8) + " Hz");
+  }
+  if (!message.empty()) lines.push_back(message);
+  return j;
+}
+
+void RunPeaks(const PeaksOptions& o, const Streams& io) {
+  ParseBand(o.band);  // bad flags fail before any file is read
+  nlohmann::json out;
+  out["provenance"] = Provenance("peaks");
+  out["provenance"]["inputs"] = o.files;
+  out["records"] = nlohmann::json::array();
+  std::vector<std::string> lines;
+  for (const auto& f : o.files) out["records"].push_back(AnalyseRecord(f, o, lines));
+  if (o.json) {
+    *io.out << out.dump(2) << "\n";
+  } else {
+    for (const auto& l : lines) *io.out << l << (l.empty() || l.back() != '\n' ? "\n" : "");
+  }
+}
+
+}  // namespace
+
+void SetupPeaks(CLI::App& app, const Streams& io) {
+  auto opt = std::make_shared<PeaksOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "peaks", "Spectral peaks with frequency uncertainty, width and Q; spindle orders told from roughness peaks");
+  sub->add_option("files", opt->files, "Records (HDF5) or any files roughvib reads")->required()->check(CLI::ExistingFile);
+  sub->add_option("--channel", opt->channel, "Channel to analyse (default: displacement)");
+  sub->add_option("--rpm", opt->rpm, "Spindle speed [rpm] (default: the record's spindle_rpm)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--min-prominence", opt->min_prominence,
+                  "Smallest prominence on the amplitude spectrum, in the channel's unit (m, or m/s with --velocity)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--min-snr-dB", opt->min_snr_dB, "Smallest peak-to-noise power ratio of the peak bin [dB]")
+      ->capture_default_str();
+  sub->add_option("--band", opt->band, "Search band LO:HI [Hz], either side may be empty");
+  sub->add_option("--window", opt->window, "rectangular, hann, hamming, blackmanharris, flattop")->capture_default_str();
+  sub->add_flag("--velocity", opt->velocity, "Peaks of the velocity spectrum (2 pi f times the displacement's)");
+  sub->add_flag("--json", opt->json, "JSON output: {provenance, records: [{file, load_N, speed_m_s, spindle_rpm, peaks, main_peak, ...}]}");
+  sub->callback([opt, io] { RunPeaks(*opt, io); });
+}
+
+}  // namespace roughvib::cli
