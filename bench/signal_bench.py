@@ -17,8 +17,6 @@ import subprocess
 import sys
 import tempfile
 
-import numpy as np
-
 PY = "/usr/bin/python3"
 
 # The references, run in a child process: x from the raw file, result to a raw file.
@@ -55,14 +53,29 @@ def run(cmd):
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def compare(a_path, b_path):
-    a = np.fromfile(a_path, dtype=np.float64)
-    b = np.fromfile(b_path, dtype=np.float64)
-    if a.size != b.size:
-        return dict(bins=int(a.size), ref_bins=int(b.size), max_rel_diff=float("inf"))
+GENERATE = r"""
+import sys, numpy as np
+path, n = sys.argv[1], int(sys.argv[2])
+x = np.random.default_rng(20261212).standard_normal(n)
+x += 0.5 * np.cos(2 * np.pi * 0.1234 * np.arange(n))
+x.tofile(path)
+"""
+
+COMPARE = r"""
+import json, sys, numpy as np
+a = np.fromfile(sys.argv[1], dtype=np.float64)
+b = np.fromfile(sys.argv[2], dtype=np.float64)
+if a.size != b.size:
+    print(json.dumps(dict(bins=int(a.size), ref_bins=int(b.size), max_rel_diff=float("inf"))))
+else:
     rel = np.abs(a - b) / np.maximum(np.abs(b), np.finfo(float).tiny)
-    return dict(bins=int(a.size), max_rel_diff=float(rel.max()),
-                max_abs_diff_over_max=float(np.abs(a - b).max() / np.abs(b).max()))
+    print(json.dumps(dict(bins=int(a.size), max_rel_diff=float(rel.max()),
+                          max_abs_diff_over_max=float(np.abs(a - b).max() / np.abs(b).max()))))
+"""
+
+
+def compare(a_path, b_path):
+    return run([PY, "-c", COMPARE, a_path, b_path])
 
 
 def main():
@@ -87,11 +100,9 @@ def main():
     rows = []
     for n in sizes:
         data = os.path.join(args.tmp, "roughvib_signal_bench_%d.bin" % n)
-        rng = np.random.default_rng(20261212)
-        x = rng.standard_normal(n)
-        x += 0.5 * np.cos(2 * np.pi * 0.1234 * np.arange(n))
-        x.tofile(data)
-        del x
+        # Heavy numpy work runs in child processes: Linux carries a process's peak RSS across
+        # fork+exec into the child's ru_maxrss, so a big runner would inflate every figure.
+        subprocess.run([PY, "-c", GENERATE, data, str(n)], check=True)
         for mode in ("amplitude", "welch"):
             ref_out = data + ".%s.ref" % mode
             ref = run([PY, ref_script, mode, data, ref_out, str(args.segment), str(args.overlap)])

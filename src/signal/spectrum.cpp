@@ -102,15 +102,39 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
     }
   }
   // One fused pass: detrend, window (computed on the fly: no N-sample window array), zero pad.
+  // Short records use the exact window (MakeWindow: scipy's samples to the last bit); long ones
+  // get cos(2 pi k / N) from a phasor rotation re-seeded exactly every 32 samples and cos(j x)
+  // by the Chebyshev recurrence (window error < 1e-14, one sincos per 32 samples).
   const WindowType wt = options.window;
+  const std::vector<double> coeff = WindowCoefficients(wt);
+  const std::vector<double> w_exact = n <= 65536 ? MakeWindow(wt, n) : std::vector<double>{};
   internal::ParallelBlocks(2 * nbins, threads, [&](std::size_t b, std::size_t e, int) {
+    const double step = 2.0 * std::numbers::pi / static_cast<double>(n);
+    const std::complex<double> rot = std::polar(1.0, step);
+    std::complex<double> ph;
     for (std::size_t k = b; k < e; ++k) {
-      if (k < n) {
-        const double v = x[k] - mean - slope * (static_cast<double>(k) - kbar);
-        buf[k] = wt == WindowType::kRectangular ? v : v * WindowSample(wt, k, n);
-      } else {
+      if (k >= n) {
         buf[k] = 0.0;
+        continue;
       }
+      const double v = x[k] - mean - slope * (static_cast<double>(k) - kbar);
+      double wk = 1.0;
+      if (!w_exact.empty()) {
+        wk = w_exact[k];
+      } else if (wt != WindowType::kRectangular) {
+        if ((k - b) % 32 == 0) ph = std::polar(1.0, step * static_cast<double>(k)); else ph *= rot;
+        const double c1 = ph.real();
+        double cm = 1.0, c = c1, sign = -1.0;
+        wk = coeff[0];
+        for (std::size_t j = 1; j < coeff.size(); ++j) {
+          wk += sign * coeff[j] * c;
+          const double next = 2.0 * c1 * c - cm;
+          cm = c;
+          c = next;
+          sign = -sign;
+        }
+      }
+      buf[k] = v * wk;
     }
   });
   plan->ExecuteInPlace(buf.data());
@@ -124,7 +148,8 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   internal::ParallelBlocks(nbins, threads, [&](std::size_t b, std::size_t e, int) {
     for (std::size_t k = b; k < e; ++k) {
       const bool single = k == 0 || (nfft % 2 == 0 && k == nfft / 2);
-      double a = std::abs(X[k]) * (single ? 0.5 * scale : scale);
+      // sqrt(re^2 + im^2): hypot's overflow guard is not needed for finite samples and is 5x slower.
+      double a = std::sqrt(std::norm(X[k])) * (single ? 0.5 * scale : scale);
       const double f = static_cast<double>(k) * r.df_Hz;
       if (velocity) a *= two_pi * f;
       r.amplitude[k] = a;

@@ -37,6 +37,8 @@ double WindowResponse(std::span<const double> w, double delta_bins) {
 
 }  // namespace
 
+std::vector<double> WindowCoefficients(WindowType type) { return Coefficients(type); }
+
 WindowType ParseWindow(std::string_view name) {
   std::string s(name);
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });

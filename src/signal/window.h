@@ -51,6 +51,8 @@ struct WindowProperties {
 // S1 = N a0 and S2 = N (a0^2 + sum_k a_k^2 / 2) exactly for N > 2 (K - 1)); the variance factor
 // from a window of min(n, 65536) samples (it converges like 1/N^2).
 WindowProperties ComputeWindowProperties(WindowType type, std::size_t n);
+// The cosine-sum coefficients a_k listed above.
+std::vector<double> WindowCoefficients(WindowType type);
 // w[i] of the periodic window of length n, computed on its own (for fused loops).
 double WindowSample(WindowType type, std::size_t i, std::size_t n);
 WindowProperties ComputeWindowProperties(WindowType type, const std::vector<double>& w);

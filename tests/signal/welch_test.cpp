@@ -3,12 +3,14 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "model/errors.h"
 #include "oracle.h"
+#include "signal/fft_plan.h"
 
 namespace roughvib::signal {
 namespace {
@@ -141,6 +143,44 @@ TEST(Welch, ThreadCountDoesNotChangeTheResult) {
   b.threaded_min_segments = 2;
   const auto ra = ComputeWelch(x, 1.0, a), rb = ComputeWelch(x, 1.0, b);
   EXPECT_LT(testing::MaxRelDiff(ra.psd, rb.psd), 1e-13);
+}
+
+TEST(Welch, ConcurrentCallsShareThePlanCacheSafely) {
+  // Four threads plan and run sizes they share and sizes of their own at once: the planner
+  // runs under the cache's mutex, execution in parallel; every result equals the serial one.
+  const auto x = WhiteNoise(40000, 13);
+  const std::size_t sizes[] = {512, 1000, 1536, 2000};
+  std::vector<WelchResult> serial;
+  for (std::size_t L : sizes) {
+    WelchOptions o;
+    o.segment_length = L;
+    o.threads = 1;
+    serial.push_back(ComputeWelch(x, 1.0, o));
+  }
+  FftPlanCache::Instance().Clear();
+  std::vector<std::vector<WelchResult>> got(4);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 4; ++t) {
+    pool.emplace_back([&, t] {
+      for (int rep = 0; rep < 3; ++rep) {
+        for (std::size_t i = 0; i < 4; ++i) {
+          WelchOptions o;
+          o.segment_length = sizes[(i + t) % 4];
+          o.threads = 1;
+          got[t].push_back(ComputeWelch(x, 1.0, o));
+        }
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  for (int t = 0; t < 4; ++t) {
+    ASSERT_EQ(got[t].size(), 12u);
+    for (std::size_t j = 0; j < 12; ++j) {
+      const std::size_t i = (j % 4 + t) % 4;
+      EXPECT_LT(testing::MaxRelDiff(got[t][j].psd, serial[i].psd), 1e-12) << "thread " << t << " size " << sizes[i];
+    }
+  }
+  EXPECT_EQ(FftPlanCache::Instance().size(), 4u);  // one plan per size, however many threads asked
 }
 
 TEST(Welch, ConfidenceBoundsAreMatlabsChiSquare) {
