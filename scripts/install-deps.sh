@@ -9,7 +9,6 @@ packages=(
   # libraries found by find_package (see README "Dependencies")
   libeigen3-dev      # dense linear algebra: LCP matrices, covariance
   libfftw3-dev       # spectra
-  libboost-dev       # Boost.Math (header-only): chi-square quantiles for Welch confidence bounds
   libceres-dev       # nonlinear least squares for fits
   libhdf5-dev        # native record / results storage
   libcli11-dev       # command line parsing

@@ -4,7 +4,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_library(FFTW3_THREADS_LIBRARY NAMES fftw3_threads HINTS ${FFTW3_LIBRARY_DIRS} REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Boost 1.71 REQUIRED)  # header-only Boost.Math: chi-square quantiles for Welch bounds
 
 add_library(roughvib_signal
   window.cpp
@@ -22,4 +21,4 @@ add_library(roughvib_signal
 target_include_directories(roughvib_signal PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_signal
   PUBLIC roughvib_model
-  PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3 Threads::Threads Boost::headers)
+  PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3 Threads::Threads Eigen3::Eigen)  # Eigen: igamma (chi-square bounds)

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <thread>
 
-#include <boost/math/distributions/chi_squared.hpp>
+#include <unsupported/Eigen/SpecialFunctions>
 
 #include "model/errors.h"
 #include "signal/fft_plan.h"
@@ -37,6 +37,20 @@ void ProcessSegment(const double* seg, std::size_t len, const std::vector<double
   double* s = wk.sums.data();
   const std::size_t nb = wk.sums.size();
   for (std::size_t k = 0; k < nb; ++k) s[k] += std::norm(X[k]);
+}
+
+// Quantile of the chi-square law with nu degrees of freedom: solves P(nu/2, x/2) = q for x, with
+// P Eigen's regularised lower incomplete gamma; bracketing, then bisection to 1e-15 relative
+// (60-odd CDF evaluations: cheap next to a PSD). Checked against scipy.stats.chi2.ppf.
+double ChiSquareQuantile(double nu, double q) {
+  auto cdf = [&](double x) { return Eigen::numext::igamma(0.5 * nu, 0.5 * x); };
+  double lo = 0.0, hi = std::max(1.0, nu);
+  while (cdf(hi) < q) hi *= 2.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (cdf(mid) < q) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace
@@ -260,9 +274,8 @@ WelchResult WelchAccumulator::Result() const {
     r.confidence_level = p;
     r.dof = WelchDof(s.w, s.step, s.segments, s.opt.confidence_dof);
     // MATLAB pwelch: [P nu / chi2inv((1+p)/2, nu), P nu / chi2inv((1-p)/2, nu)].
-    boost::math::chi_squared chi2(r.dof);
-    const double lo_fac = r.dof / boost::math::quantile(chi2, 0.5 * (1.0 + p));
-    const double hi_fac = r.dof / boost::math::quantile(chi2, 0.5 * (1.0 - p));
+    const double lo_fac = r.dof / ChiSquareQuantile(r.dof, 0.5 * (1.0 + p));
+    const double hi_fac = r.dof / ChiSquareQuantile(r.dof, 0.5 * (1.0 - p));
     r.lower.resize(s.nbins);
     r.upper.resize(s.nbins);
     for (std::size_t k = 0; k < s.nbins; ++k) {
