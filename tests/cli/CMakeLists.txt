@@ -83,6 +83,7 @@ add_test(NAME cli.signal.peaks_steady COMMAND ${SIGNAL_CHECK} peaks-steady)
 add_test(NAME cli.signal.peaks_comb COMMAND ${SIGNAL_CHECK} peaks-comb)
 add_test(NAME cli.signal.peaks_none COMMAND ${SIGNAL_CHECK} peaks-none)
 add_test(NAME cli.signal.spectrum_csv COMMAND ${SIGNAL_CHECK} spectrum-csv)
+add_test(NAME cli.signal.peaks_runup COMMAND ${SIGNAL_CHECK} peaks-runup)
 set(SIGNAL_DATA ${PROJECT_SOURCE_DIR}/tests/signal/data)
 cli_expect(signal.peaks_band_nyquist 2 "band = 100:20000 Hz: upper edge is above the Nyquist frequency 12500 Hz"
            peaks ${IO_DATA}/run.csv --channel gap --band 100:20000)

@@ -6,6 +6,7 @@ usage: cli_check.py ROUGHVIB CHECK
   peaks-comb       same record without a speed: the comb's fundamental is found (90 Hz)
   peaks-none       white noise: no peak, main_peak null, a message saying so
   spectrum-csv     amplitude spectrum reads the sinusoid's amplitude; Welch bounds; velocity
+  peaks-runup      run-up record with an rpm channel: ridges classified, main peak = roughness
 """
 import json
 import os
@@ -148,6 +149,34 @@ elif check == "spectrum-csv":
         fail(f"Welch PSD differs from scipy by {rel}")
     if not np.all(d["lower_m2_Hz"] < d["psd_m2_Hz"]) or not np.all(d["upper_m2_Hz"] > d["psd_m2_Hz"]):
         fail("bounds do not bracket the PSD")
+elif check == "peaks-runup":
+    # Spindle 3000 -> 4500 rpm over 8 s; order 1, order 6, a 700 Hz resonance, and the
+    # roughness-induced vibration f = 145 Hz * 3600 / rpm (Eq. (40): f ~ 1 / v_s).
+    fs, T = 4096.0, 8.0
+    t = np.arange(int(fs * T)) / fs
+    rpm = 3000 + 1500 * t / T
+    f1, fr = rpm / 60, 145.0 * 3600 / rpm
+    ph1, phr = 2 * np.pi * np.cumsum(f1) / fs, 2 * np.pi * np.cumsum(fr) / fs
+    x = 1e-6 * (np.sin(ph1) + 0.7 * np.sin(6 * ph1) + 0.5 * np.sin(2 * np.pi * 700 * t) + 0.9 * np.sin(phr))
+    x += 1e-7 * np.random.default_rng(5).standard_normal(t.size)
+    path = os.path.join(tmp, "runup.csv")
+    with open(path, "w") as fh:
+        fh.write("# load_N: 0.45\n# rpm_channel: speed\ntime_s,displacement [m],speed [rpm]\n")
+        for a, b, c in zip(t, x, rpm):
+            fh.write("%.17g,%.17g,%.17g\n" % (a, b, c))
+    rec = json.loads(run(["peaks", path, "--json"]))["records"][0]
+    check_contract(rec)
+    if rec["mode"] != "run-up":
+        fail(f"mode {rec['mode']}")
+    labels = {r["label"] for r in rec["ridges"][:4]}
+    if labels != {"order-1", "order-6", "structural", "roughness"}:
+        fail(f"strongest ridges {labels}")
+    m = rec["main_peak"]
+    if m is None or m["label"] != "roughness" or abs(m["slope"] + 1) > 0.05:
+        fail(f"main peak {m}")
+    near("main_peak.min_frequency_Hz", m["min_frequency_Hz"], 116.0, 3.0)
+    near("main_peak.max_frequency_Hz", m["max_frequency_Hz"], 174.0, 3.0)
+    print("ridges:", [(r["label"], round(r["slope"], 3), round(r["mean_frequency_Hz"], 1)) for r in rec["ridges"][:4]])
 else:
     fail("unknown check " + check)
 print("PASS", check)
