@@ -28,6 +28,8 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupExport(app, io);
   SetupFit(app, io);
   SetupLcp(app, io);
+  SetupSpectrum(app, io);
+  SetupPeaks(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

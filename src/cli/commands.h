@@ -23,5 +23,7 @@ void SetupValidate(CLI::App& app, const Streams& io);
 void SetupExport(CLI::App& app, const Streams& io);
 void SetupFit(CLI::App& app, const Streams& io);  // fit, synth-series
 void SetupLcp(CLI::App& app, const Streams& io);
+void SetupSpectrum(CLI::App& app, const Streams& io);
+void SetupPeaks(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli
