@@ -27,6 +27,8 @@ packages=(
   python3-lmfit      # peer of `roughvib fit` in bench/fit_vs_lmfit.py
   # peer for the LCP benchmark (bench/lcp_bench.cpp, bench/lcp_compare.py)
   libsiconos-numerics-dev python3-siconos
+  # `roughvib sweep` under mpirun: grid points spread over ranks (src/cli/sweep.cpp)
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -29,6 +29,9 @@ void RunImport(const ImportCliOptions& o, const Streams& io, const std::string& 
   s.read.resample = o.resample;
   s.read.format = o.format;
   s.read.rate_Hz = o.rate_Hz;
+  // The same flag gives the rate of MAT/TDMS/MDF channels without a time base (their errors
+  // name --rate-Hz); for those formats it overrides what the file says (noted in the record).
+  s.read.sample_rate_Hz = o.rate_Hz;
   s.channels = o.channels;
   s.units = o.units;
   s.conflict = o.override_metadata ? io::MetadataConflict::kOverride : io::MetadataConflict::kError;
@@ -76,7 +79,7 @@ void SetupImport(CLI::App& app, const Streams& io) {
   sub->add_flag("--resample", opt->resample, "Interpolate a non-uniform time column onto a uniform grid (recorded)");
   sub->add_flag("--decimal-comma", opt->decimal_comma, "Text files use ',' as the decimal mark");
   sub->add_option("--format", opt->format, "Force a format instead of detecting it");
-  sub->add_option("--rate-Hz", opt->rate_Hz, "Sample rate of a CSV without a time column [Hz]")->check(CLI::PositiveNumber);
+  sub->add_option("--rate-Hz", opt->rate_Hz, "Sample rate [Hz] of a record without a time base: CSV without a time column or rate line; MAT/TDMS/MDF (there it overrides the file's rate)")->check(CLI::PositiveNumber);
   sub->add_flag("--json", opt->json, "JSON summary");
   sub->callback([opt, io, sub] {
     std::string c = "roughvib import";

@@ -14,7 +14,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "model/model.h"
-#include "signal/spectral_peaks.h"
+#include "report/run_output.h"
 #include "sim/engine.h"
 #include "sim/scene.h"
 
@@ -25,7 +25,7 @@ namespace {
 struct SimulateOptions {
   std::string scene;
   std::vector<std::string> set;
-  std::string output;  // .csv: the time series
+  std::string output;  // .h5: the run file (data_schema/run.md); .csv: the time series
   bool json = false;
 };
 
@@ -61,6 +61,13 @@ std::string SeriesCsv(const sim::SimulationResult& r) {
 }
 
 void RunSimulate(const SimulateOptions& o, const Streams& io) {
+  auto ends_with = [&](const char* ext) {
+    const std::string e = ext;
+    return o.output.size() >= e.size() && o.output.compare(o.output.size() - e.size(), e.size(), e) == 0;
+  };
+  const bool csv = ends_with(".csv");
+  if (!o.output.empty() && !csv && !ends_with(".h5") && !ends_with(".hdf5"))
+    throw Error("-o " + o.output + ": unsupported output type (expected RUN.h5, RUN.hdf5 or RUN.csv)");
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   sim::SimulateOptions so;
   so.progress = ::isatty(2) && !o.json;
@@ -72,35 +79,16 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   // The series is kept for the file and for the spectral peaks of xdot and phidot.
   so.keep_series = !o.output.empty() || wants("xdot") || wants("phidot");
   const sim::SimulationResult r = sim::Simulate(scene, so);
-  if (!o.output.empty()) {
-    const bool csv = o.output.size() >= 4 && o.output.substr(o.output.size() - 4) == ".csv";
-    if (!csv) throw Error(o.output + ": unsupported output type (expected a .csv file name)");
-    WriteFileAtomic(o.output, SeriesCsv(r));
-  }
+  if (csv) WriteFileAtomic(o.output, SeriesCsv(r));
   const bool failed = r.summary.regime == sim::Regime::kImpactCheckFailed;
-  nlohmann::json j = sim::ToJson(r.summary);
-  // Spectral peaks of the velocities (largest first), as the spectral module finds them.
-  std::vector<std::string> peak_notes;
-  for (const auto& [channel, key] : {std::pair<std::string, std::string>{"xdot", "peaks_xdot_Hz"},
-                                     {"phidot", "peaks_phidot_Hz"}}) {
-    nlohmann::json list = nlohmann::json::array();
-    auto it = r.series.channels.find(channel);
-    if (it != r.series.channels.end() && it->second.size() >= 64) {
-      try {
-        signal::SpectralPeakOptions po;
-        auto found = signal::FindSpectralPeaks(it->second, scene.output.sample_rate_Hz, po);
-        std::sort(found.peaks.begin(), found.peaks.end(),
-                  [](const auto& a, const auto& b) { return a.amplitude > b.amplitude; });
-        for (size_t k = 0; k < found.peaks.size() && k < 8; ++k)
-          list.push_back(found.peaks[k].frequency_Hz);
-        if (found.peaks.empty()) peak_notes.push_back(channel + ": " + found.message);
-      } catch (const Error& e) {
-        peak_notes.push_back(channel + ": no spectrum (" + e.what() + ")");
-      }
-    }
-    j[key] = list;
+  // Summary with the spectral peaks of the velocities (largest first).
+  nlohmann::json j = report::RunSummaryJson(scene, r);
+  if (!o.output.empty() && !csv) {
+    report::RunFileInfo info;
+    info.scene_file = o.scene;
+    info.overrides = o.set;
+    report::WriteRunHdf5(o.output, scene, r, j, info);
   }
-  if (!peak_notes.empty()) j["peaks_notes"] = peak_notes;
   if (o.json) {
     j["scene"] = sim::SceneToJson(scene);
     j["scene_file"] = o.scene;
@@ -146,7 +134,7 @@ void SetupSimulate(CLI::App& app, const Streams& io) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--set", opt->set, "Override a scene key: --set body.mass_kg=4e-5 (repeatable)");
-  sub->add_option("-o,--output", opt->output, "Write the time series (.csv), atomically");
+  sub->add_option("-o,--output", opt->output, "Write the run (.h5: time series, impact log, summary; data_schema/run.md) or the time series (.csv), atomically");
   sub->add_flag("--json", opt->json, "Print the run summary as JSON");
   sub->callback([opt, io] { RunSimulate(*opt, io); });
 }

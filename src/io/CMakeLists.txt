@@ -44,3 +44,6 @@ target_sources(roughvib_io PRIVATE
   formats/mdf.cpp
 )
 target_link_libraries(roughvib_io PRIVATE PkgConfig::MATIO PkgConfig::SNDFILE ZLIB::ZLIB)
+
+# Result files (runs, spectra, sweeps) and hyperslab streaming of records: data_schema/run.md.
+target_sources(roughvib_io PRIVATE hdf5_tree.cpp)

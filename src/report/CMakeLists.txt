@@ -4,3 +4,7 @@ add_library(roughvib_report
 )
 target_include_directories(roughvib_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_report PUBLIC roughvib_sim roughvib_signal roughvib_model)
+
+# Run files and summaries of `simulate` / `sweep` (data_schema/run.md).
+target_sources(roughvib_report PRIVATE run_output.cpp sweep.cpp)
+target_link_libraries(roughvib_report PUBLIC roughvib_io)

@@ -22,3 +22,7 @@ target_include_directories(roughvib_signal PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_signal
   PUBLIC roughvib_model
   PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3 Threads::Threads Eigen3::Eigen)  # Eigen: igamma (chi-square bounds)
+
+# Welch streamed from HDF5 records by hyperslabs (bounded memory).
+target_sources(roughvib_signal PRIVATE welch_hdf5.cpp)
+target_link_libraries(roughvib_signal PUBLIC roughvib_io)

@@ -198,3 +198,26 @@ cli_expect(signal.spectrum_segment_too_long 2 "segment_length = 1000 samples is 
            spectrum ${SIGNAL_DATA}/constant.csv --welch 1000 -o ${CMAKE_CURRENT_BINARY_DIR}/s.csv)
 cli_expect(signal.spectrum_bad_window 2 "window = \"kaiser\" is not a known window"
            spectrum ${SIGNAL_DATA}/constant.csv --window kaiser -o ${CMAKE_CURRENT_BINARY_DIR}/s.csv)
+
+# HDF5 outputs: run files, spectrum files, streamed Welch, sweeps (hdf5out_test.py, h5py).
+set(H5OUT ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hdf5out_test.py $<TARGET_FILE:roughvib>)
+set(H5OUT_WORK ${CMAKE_CURRENT_BINARY_DIR}/hdf5out)
+add_test(NAME cli.simulate.h5_layout
+         COMMAND ${H5OUT} simulate-h5 ${SCENES}/slider-sawtooth-corrected.json ${H5OUT_WORK}/simulate)
+add_test(NAME cli.simulate.h5_layout_ball
+         COMMAND ${H5OUT} simulate-h5 ${SCENES}/ball-sawtooth-corrected.json ${H5OUT_WORK}/simulate-ball)
+cli_expect(simulate.bad_output_type 2 "unsupported output type \\(expected RUN.h5, RUN.hdf5 or RUN.csv\\)"
+           simulate ${SCENES}/ball-ideal.json -o run.txt)
+add_test(NAME cli.spectrum.h5_equals_csv COMMAND ${H5OUT} spectrum-h5 ${H5OUT_WORK}/spectrum)
+add_test(NAME cli.spectrum.h5_streamed_bounded_memory COMMAND ${H5OUT} spectrum-stream ${H5OUT_WORK}/stream)
+add_test(NAME cli.sweep.mpi_equals_threads
+         COMMAND ${H5OUT} sweep-mpi ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-small.json ${H5OUT_WORK}/sweep)
+add_test(NAME cli.sweep.examples_validate
+         COMMAND ${H5OUT} schema ${PROJECT_SOURCE_DIR}/data_schema/sweep.schema.json
+                 ${PROJECT_SOURCE_DIR}/examples/sweeps/sawtooth-load-speed.json
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-small.json)
+cli_expect(sweep.bad_key 2 "sweep-bad-key.json.*axes\\[0\\]\\.valuess.*unknown key"
+           sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-bad-key.json -o ${H5OUT_WORK}/bad.h5)
+cli_expect(sweep.bad_value 2 "grid point 1.*load_N.*-2.*--set load_N=-2"
+           sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-bad-value.json -o ${H5OUT_WORK}/bad.h5)
+add_test(NAME cli.import.rate_Hz_without_time_base COMMAND ${H5OUT} import-rate ${H5OUT_WORK}/import-rate)

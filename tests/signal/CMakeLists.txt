@@ -9,3 +9,7 @@ roughvib_gtest(signal_tests
   orders_test.cpp
 )
 target_link_libraries(signal_tests PRIVATE roughvib_signal)
+
+# Welch streamed from HDF5 by hyperslabs (bounded memory) against the in-memory Welch.
+roughvib_gtest(signal_hdf5_tests welch_hdf5_test.cpp)
+target_link_libraries(signal_hdf5_tests PRIVATE roughvib_signal roughvib_io)

@@ -1,0 +1,51 @@
+#include "signal/welch_hdf5.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "io/hdf5_tree.h"
+#include "model/errors.h"
+
+namespace roughvib::signal {
+
+WelchResult StreamWelchHdf5(const std::string& path, const std::string& channel, const WelchOptions& options,
+                            const WelchStreamOptions& stream, WelchStreamSummary* summary) {
+  if (stream.chunk_samples == 0) throw Error("chunk_samples = 0; expected >= 1");
+  io::Hdf5ChannelStream in(path, channel);
+  WelchAccumulator acc(1.0 / in.dt_s(), options);
+  const std::size_t hchunk = std::max<std::size_t>(1, in.chunk_samples());
+  const std::size_t n = (stream.chunk_samples + hchunk - 1) / hchunk * hchunk;
+  std::vector<double> buf(static_cast<std::size_t>(std::min<std::uint64_t>(n, std::max<std::uint64_t>(1, in.size()))));
+  WelchStreamSummary s;
+  s.buffer_samples = buf.size();
+  using Clock = std::chrono::steady_clock;
+  int shown = -1;
+  for (std::uint64_t at = 0; at < in.size();) {
+    const std::size_t take = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), in.size() - at));
+    const auto t0 = Clock::now();
+    in.Read(at, take, buf.data());
+    const auto t1 = Clock::now();
+    try {
+      acc.Add(std::span<const double>(buf.data(), take));
+    } catch (const Error& e) {
+      throw Error(path + ": channel \"" + channel + "\": " + e.what());
+    }
+    s.read_s += std::chrono::duration<double>(t1 - t0).count();
+    s.compute_s += std::chrono::duration<double>(Clock::now() - t1).count();
+    at += take;
+    ++s.reads;
+    if (stream.progress) {
+      const int pct = static_cast<int>(100.0 * static_cast<double>(at) / static_cast<double>(in.size()));
+      if (pct != shown) std::fprintf(stderr, "\rWelch: %3d%% of %llu samples", pct, static_cast<unsigned long long>(in.size()));
+      shown = pct;
+    }
+  }
+  if (stream.progress) std::fprintf(stderr, "\n");
+  s.samples = in.size();
+  if (summary) *summary = s;
+  return acc.Result();
+}
+
+}  // namespace roughvib::signal
