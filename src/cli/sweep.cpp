@@ -52,7 +52,12 @@ int EnvInt(const char* name, int fallback) {
 class Mpi {
  public:
   Mpi() {
-#ifdef ROUGHVIB_HAVE_MPI
+#ifndef ROUGHVIB_HAVE_MPI
+    // Each rank would run the whole grid and write the same file: refuse instead.
+    if (LaunchedByMpirun())
+      throw Error("sweep: launched by mpirun, but this roughvib was built without MPI (install libopenmpi-dev "
+                  "and rebuild), or run it without mpirun to use threads");
+#else
     if (!LaunchedByMpirun()) return;
     int provided = 0;
     // Worker threads never call MPI; only the main thread does (gather after the join).

@@ -45,7 +45,8 @@ class Hdf5Tree {
 };
 
 // Reads samples [offset, offset + n) of a record channel's 1-D `data` dataset by hyperslab,
-// applying NWB conversion/offset: lets analyses stream records larger than memory.
+// applying NWB conversion/offset: lets analyses stream records larger than memory. Chunk-aligned
+// reads of float64 chunks (no filter, deflate, shuffle + deflate) are decoded on worker threads.
 class Hdf5ChannelStream {
  public:
   // Opens /channels/* whose @name is `channel` in record `path`. Throws roughvib::Error naming

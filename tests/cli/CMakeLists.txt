@@ -192,8 +192,8 @@ cli_expect(signal.peaks_band_nyquist 2 "band = 100:20000 Hz: upper edge is above
 cli_expect(signal.peaks_bad_band 2 "--band \"abc\": expected LO:HI" peaks ${IO_DATA}/run.csv --band abc)
 cli_expect(signal.spectrum_constant 2 "channel \"displacement\": record is constant \\(every one of its 64 samples = 2e-06\\)"
            spectrum ${SIGNAL_DATA}/constant.csv -o ${CMAKE_CURRENT_BINARY_DIR}/constant_spectrum.csv)
-cli_expect(signal.spectrum_h5_unavailable 2 "only .csv spectrum output is available"
-           spectrum ${SIGNAL_DATA}/constant.csv -o ${CMAKE_CURRENT_BINARY_DIR}/s.h5)
+cli_expect(signal.spectrum_bad_output_type 2 "unsupported output type \\(expected SPECTRUM.h5, .hdf5 or .csv\\)"
+           spectrum ${SIGNAL_DATA}/constant.csv -o ${CMAKE_CURRENT_BINARY_DIR}/s.txt)
 cli_expect(signal.spectrum_segment_too_long 2 "segment_length = 1000 samples is longer than the record \\(64 samples\\)"
            spectrum ${SIGNAL_DATA}/constant.csv --welch 1000 -o ${CMAKE_CURRENT_BINARY_DIR}/s.csv)
 cli_expect(signal.spectrum_bad_window 2 "window = \"kaiser\" is not a known window"

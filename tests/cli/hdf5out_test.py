@@ -199,6 +199,29 @@ elif check == "spectrum-stream":
     if rel > 1e-9:
         fail(f"streamed PSD differs from scipy.signal.welch by {rel} relative")
     print(f"ok streamed 16 Mi samples ({data_kib} KiB) with peak RSS {peak_kib} KiB; max rel diff vs scipy {rel:.2e}")
+    # The other read path: a contiguous dataset of raw int16 ADC counts (NWB conversion/offset),
+    # read by H5Dread hyperslabs instead of raw chunks.
+    small = os.path.join(wd, "adc.h5")
+    counts = np.round(3000 * np.sin(2 * np.pi * 777.0 * np.arange(100000) / fs) + rng.normal(0, 50, 100000)).astype(np.int16)
+    with h5py.File(small, "w") as f:
+        f.attrs.update({"schema": "roughvib.record", "schema_version": "1.0", "source_file": "h5py",
+                        "source_format": "hdf5", "provenance": "{}", "attributes": "{}", "warnings": "[]"})
+        ch = f.create_group("channels/ch0000")
+        ch.attrs.update({"name": "displacement", "unit": "m", "original_unit": "m", "si_scale": 1.0,
+                         "si_offset": 0.0, "attributes": "{}"})
+        d = ch.create_dataset("data", data=counts)
+        d.attrs.update({"unit": "m", "units": "m", "conversion": 1e-9, "offset": 2e-6, "resolution": 1e-9})
+        st = ch.create_dataset("starting_time", data=0.0)
+        st.attrs.update({"rate": fs, "dt_s": 1.0 / fs, "unit": "seconds", "units": "s"})
+        f.create_group("metadata/operating_point")
+    out2 = os.path.join(wd, "adc-psd.h5")
+    run(["spectrum", small, "--welch", "1000,500", "--chunk-samples", "7000", "-o", out2])
+    _, ref2 = scipy.signal.welch(counts * 1e-9 + 2e-6, fs=fs, window="hann", nperseg=1000, noverlap=500)
+    with h5py.File(out2, "r") as f:
+        rel2 = np.max(np.abs(f["psd"][:] - ref2) / np.abs(ref2))
+        if rel2 > 1e-9 or json.loads(attr(f, "streaming"))["reads"] != 15:
+            fail(f"contiguous int16 record: rel diff {rel2}, streaming {attr(f, 'streaming')}")
+    print(f"ok contiguous int16 record streamed in 7000-sample hyperslabs: max rel diff vs scipy {rel2:.2e}")
 elif check == "sweep-mpi":
     sweep = args[0]
     wd = workdir(args[1])
