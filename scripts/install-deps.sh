@@ -27,6 +27,8 @@ packages=(
   python3-lmfit      # peer of `roughvib fit` in bench/fit_vs_lmfit.py
   # peer for the LCP benchmark (bench/lcp_bench.cpp, bench/lcp_compare.py)
   libsiconos-numerics-dev python3-siconos
+  libxxhash-dev      # content hashes of recordings for the analysis cache (report/campaign_analysis.cpp)
+  chromium           # headless rendering test of report.html (tests/report/campaign_test.py)
 )
 
 missing=()

@@ -30,6 +30,8 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupLcp(app, io);
   SetupSpectrum(app, io);
   SetupPeaks(app, io);
+  SetupAnalyze(app, io);
+  SetupSynth(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

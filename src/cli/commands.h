@@ -25,5 +25,7 @@ void SetupFit(CLI::App& app, const Streams& io);  // fit, synth-series
 void SetupLcp(CLI::App& app, const Streams& io);
 void SetupSpectrum(CLI::App& app, const Streams& io);
 void SetupPeaks(CLI::App& app, const Streams& io);
+void SetupAnalyze(CLI::App& app, const Streams& io);
+void SetupSynth(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli

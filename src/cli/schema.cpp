@@ -7,6 +7,7 @@
 #include "fit/fit.h"
 #include "model/config.h"
 #include "model/model.h"
+#include "report/campaign.h"
 #include "sim/scene.h"
 
 namespace roughvib::cli {
@@ -14,14 +15,15 @@ namespace roughvib::cli {
 void SetupSchema(CLI::App& app, const Streams& io) {
   auto name = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("schema", "Print the JSON Schema of an input file layout");
-  sub->add_option("name", *name, "Layout: params, scene, series, fitspec")
+  sub->add_option("name", *name, "Layout: params, scene, series, fitspec, campaign")
       ->required()
-      ->check(CLI::IsMember({"params", "scene", "series", "fitspec"}));
+      ->check(CLI::IsMember({"params", "scene", "series", "fitspec", "campaign"}));
   sub->callback([name, io] {
     if (*name == "params") *io.out << model::ParametersJsonSchema().dump(2) << "\n";
     if (*name == "scene") *io.out << sim::SceneJsonSchema().dump(2) << "\n";
     if (*name == "series") *io.out << fit::SeriesSpec().JsonSchema().dump(2) << "\n";
     if (*name == "fitspec") *io.out << fit::FitSpecSpec().JsonSchema().dump(2) << "\n";
+    if (*name == "campaign") *io.out << report::CampaignSpec().JsonSchema().dump(2) << "\n";
   });
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <deque>
 #include <functional>
@@ -233,6 +234,7 @@ struct Hdf5RecordWriter::Impl {
     hsize_t size = 0;           // samples appended
     hsize_t chunks_sent = 0;    // chunks handed to the pipeline
     std::vector<double> pending;  // samples of the chunk being filled
+    double quantum = 0;         // > 0: stored as int16 (options.integer_quantum)
   };
   std::vector<Chan> chans;
   struct Job {
@@ -243,7 +245,7 @@ struct Hdf5RecordWriter::Impl {
   std::deque<Job> in_flight;
   std::size_t max_in_flight = 4;
 
-  bool direct() const { return options.deflate_level > 0; }
+  bool direct() const { return options.deflate_level > 0 && options.integer_quantum.empty(); }
   hsize_t chunk() const { return std::max<hsize_t>(1, options.chunk_samples); }
 
   static std::vector<unsigned char> Encode(std::vector<double> block, bool shuffle, int level, int strategy) {
@@ -323,7 +325,6 @@ Hdf5RecordWriter::~Hdf5RecordWriter() {
 }
 
 std::size_t Hdf5RecordWriter::AddChannel(const Channel& channel) {
-  (void)channel;
   Impl& m = *impl_;
   const std::string gname = ChannelGroupName(m.chans.size());
   Impl::Chan c;
@@ -335,7 +336,10 @@ std::size_t Hdf5RecordWriter::AddChannel(const Channel& channel) {
   H5Pset_chunk(dcpl, 1, chunk);
   if (m.options.shuffle) H5Pset_shuffle(dcpl);
   if (m.options.deflate_level > 0) H5Pset_deflate(dcpl, static_cast<unsigned>(std::min(m.options.deflate_level, 9)));
-  c.data = Check(H5Dcreate2(c.group, "data", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
+  const auto quantum = m.options.integer_quantum.find(channel.name);
+  c.quantum = quantum == m.options.integer_quantum.end() ? 0.0 : quantum->second;
+  const hid_t type = c.quantum > 0 ? H5T_STD_I16LE : H5T_IEEE_F64LE;
+  c.data = Check(H5Dcreate2(c.group, "data", type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
                  m.path, "cannot create dataset /channels/" + gname + "/data");
   m.chans.push_back(std::move(c));
   return m.chans.size() - 1;
@@ -363,6 +367,20 @@ void Hdf5RecordWriter::Append(std::size_t channel, const double* samples, std::s
   hsize_t start[1] = {c.size}, count[1] = {n};
   H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
   Id mspace(H5Screate_simple(1, count, nullptr), H5Sclose);
+  if (c.quantum > 0) {
+    std::vector<std::int16_t> q(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double v = std::round(samples[k] / c.quantum);
+      if (!(std::abs(v) <= 32767))
+        Fail(m.path, "sample " + std::to_string(c.size + k) + " = " + std::to_string(samples[k]) +
+                         " does not fit 16-bit integers of quantum " + std::to_string(c.quantum));
+      q[k] = static_cast<std::int16_t>(v);
+    }
+    CheckErr(H5Dwrite(c.data, H5T_NATIVE_INT16, mspace, fspace, H5P_DEFAULT, q.data()), m.path,
+             "cannot write samples (disk full?)");
+    c.size += n;
+    return;
+  }
   CheckErr(H5Dwrite(c.data, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, samples), m.path,
            "cannot write samples (disk full?)");
   c.size += n;
@@ -385,9 +403,10 @@ void Hdf5RecordWriter::Finish(const Record& r) {
     // NWB TimeSeries data attributes; NeXus @units.
     AttrStr(c.data, "unit", ch.unit, f);
     AttrStr(c.data, "units", ch.unit, f);
-    AttrDouble(c.data, "conversion", 1.0, f);
+    const bool integer = c.quantum > 0;
+    AttrDouble(c.data, "conversion", integer ? c.quantum : 1.0, f);
     AttrDouble(c.data, "offset", 0.0, f);
-    AttrDouble(c.data, "resolution", -1.0, f);
+    AttrDouble(c.data, "resolution", integer ? c.quantum : -1.0, f);
     Id space(H5Screate(H5S_SCALAR), H5Sclose);
     Id st = Check(H5Dcreate2(c.group, "starting_time", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                   H5Dclose, f, "cannot create starting_time");

@@ -2,6 +2,7 @@
 // description data_schema/record.layout.json drives ValidateHdf5Record.
 #pragma once
 #include <cstddef>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,11 @@ struct Hdf5WriteOptions {
   bool deflate_rle = true;            // zlib's Z_RLE strategy: same format, several times faster
   std::size_t chunk_samples = 1 << 16;  // samples per chunk (512 KiB of doubles)
   std::string command;                // provenance: the command line that made the file
+  // Channels named here are stored as 16-bit integers, data = round(value / quantum), with NWB
+  // @conversion = quantum (a quantised gauge, e.g. 1e-6 m for 1 um resolution, compresses ~4x
+  // better than float64). A value outside +-32767 quanta throws. Others: float64 (default).
+  // Needs the serial write path (deflate through HDF5's filter, not the threaded direct chunks).
+  std::map<std::string, double> integer_quantum;
 };
 
 // Writes `record` to `path` atomically (temporary file renamed into place). Throws

@@ -1,2 +1,26 @@
 roughvib_gtest(report_tests sim_spectra_test.cpp)
 target_link_libraries(report_tests PRIVATE roughvib_report)
+
+# Campaign analysis (issue 8): `roughvib analyze` / `synth` as users run them.
+set(ROUGHVIB_PYTHON /usr/bin/python3)
+set(CLITEST ${ROUGHVIB_PYTHON} ${PROJECT_SOURCE_DIR}/tests/cli/clitest.py $<TARGET_FILE:roughvib>)
+set(CAMPAIGN_TEST ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.py $<TARGET_FILE:roughvib>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/campaign)
+foreach(check kappa cache chromium synth)
+  add_test(NAME cli.campaign.${check} COMMAND ${CAMPAIGN_TEST} ${check})
+endforeach()
+add_test(NAME cli.schema.campaign_up_to_date
+         COMMAND ${CLITEST} schema ${PROJECT_SOURCE_DIR}/data_schema/campaign.schema.json campaign)
+set(CAMPAIGN_BAD ${CMAKE_CURRENT_SOURCE_DIR}/data)
+function(campaign_expect name regex dir)
+  add_test(NAME cli.campaign.${name} COMMAND ${CLITEST} expect 2 ${regex} --
+           analyze ${CAMPAIGN_BAD}/${dir} -o ${CMAKE_CURRENT_BINARY_DIR}/never-${name})
+endfunction()
+campaign_expect(bad_key "bad-key/campaign.json: slider.mass: unknown key" bad-key)
+campaign_expect(bad_value "bad-value/campaign.json: recordings\\[0\\].load_N: value -0.45 .*outside" bad-value)
+campaign_expect(missing_file "missing-file/campaign.json: recordings\\[0\\].file: \"nope.h5\": no such file" missing-file)
+campaign_expect(conflict "recordings\\[0\\] \\(../../../io/data/run.csv\\): load_N = 0.5 N in the manifest contradicts load_N = 0.45 N in the recording's metadata" conflict)
+campaign_expect(no_load "recordings\\[0\\] \\(../../../io/data/nounit.csv\\): load_N \\[N\\] is given neither in the manifest nor in the recording's metadata" no-load)
+campaign_expect(fit_series "fit-series/campaign.json: fit.series: not allowed in a campaign" fit-series)
+campaign_expect(bad_fit "fixed.eps: value 1.5 is outside the allowed range 0 <= eps < 1" bad-fit)
+cli_expect(campaign.not_a_campaign 2 "not a campaign: no campaign.json in this folder" analyze ${CAMPAIGN_BAD})

@@ -1,0 +1,83 @@
+// `roughvib analyze CAMPAIGN [-o OUTDIR] [--json] [--no-cache]`: a rig campaign end to end
+// (report::AnalyzeCampaign): per-file import report, peaks, series, fit, predictions, and
+// OUTDIR/{summary.json, series.csv, peaks.csv, results.h5, report.html}. --json prints
+// summary.json (keys `fit`, `operating_points`, `warnings` are the issue-8 contract).
+#include <unistd.h>
+
+#include <memory>
+#include <ostream>
+
+#include "cli/commands.h"
+#include "cli/output.h"
+#include "model/errors.h"
+#include "report/campaign_analysis.h"
+
+namespace roughvib::cli {
+namespace {
+
+struct AnalyzeCliOptions {
+  std::string campaign, out;
+  bool json = false, no_cache = false;
+};
+
+void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
+  const report::Campaign c = report::ReadCampaign(o.campaign);
+  report::AnalyzeOptions ao;
+  ao.out_dir = o.out;
+  ao.use_cache = !o.no_cache;
+  ao.progress = ::isatty(2) && !o.json;
+  ao.command = "analyze " + o.campaign;
+  const report::CampaignResult r = report::AnalyzeCampaign(c, ao);
+  if (o.json) {
+    *io.out << r.summary.dump(2) << "\n";
+    return;
+  }
+  std::ostream& os = *io.out;
+  os << "campaign " << c.name << ": " << c.recordings.size() << " recording(s) from " << c.manifest << "\n";
+  Table t({"file", "format", "samples", "rate [Hz]", "mode", "load [N]", "speed [m/s]", "main peak [Hz]", "from file", "cache"},
+          {Table::Align::kLeft, Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft,
+           Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft, Table::Align::kLeft});
+  for (const auto& x : r.records) {
+    std::string filled;
+    for (const auto& f : x.filled) filled += (filled.empty() ? "" : "; ") + f;
+    t.AddRow({x.file, x.format, std::to_string(x.samples), Num(x.sample_rate_Hz), x.mode, Num(x.load_N, 4), Num(x.speed_m_s, 4),
+              x.main_peak ? Num(x.main_peak->frequency_Hz, 6) + " +- " + Num(x.main_peak->frequency_sigma_Hz, 2) : "none",
+              filled.empty() ? "-" : filled, x.from_cache ? "reused" : "analysed"});
+  }
+  t.Print(os);
+  os << "cache: " << r.reused << " record(s) reused from " << r.out_dir << "/cache, " << r.analysed << " analysed\n";
+  for (const auto& s : r.no_peak) os << "no clear peak: " << s << "\n";
+  if (r.fit) {
+    os << "\n" << r.fit->BriefReport() << "\n";
+    if (r.fit->kappa.available)
+      os << "kappa = " << Num(r.fit->kappa.value, 6)
+         << (r.fit->kappa.ci95.valid ? "  (95%: " + Num(r.fit->kappa.ci95.lo, 6) + " .. " + Num(r.fit->kappa.ci95.hi, 6) + ")" : "")
+         << "\n";
+    for (const auto& p : r.fit->parameters)
+      if (p.role != fit::ParameterEstimate::Role::kFixed)
+        os << p.name << " = " << Num(p.value, 6) << (p.unit.empty() ? "" : " " + p.unit)
+           << (p.ci95.valid && p.identifiable ? "  (95%: " + Num(p.ci95.lo, 6) + " .. " + Num(p.ci95.hi, 6) + ")" : "") << "\n";
+    os << "identifiability: " << r.fit->identifiability << "\n";
+  } else {
+    os << "no fit: " << r.fit_message << "\n";
+  }
+  for (const auto& w : r.warnings) os << "warning: " << w << "\n";
+  os << "\ntime per stage:\n";
+  for (const auto& s : r.stages) os << "  " << s.stage << ": " << Num(s.seconds, 3) << " s\n";
+  os << "wrote " << r.out_dir << "/{report.html, summary.json, series.csv, peaks.csv, results.h5}\n";
+}
+
+}  // namespace
+
+void SetupAnalyze(CLI::App& app, const Streams& io) {
+  auto opt = std::make_shared<AnalyzeCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "analyze", "Analyse a rig campaign end to end: peaks, series, fit, predictions, report.html");
+  sub->add_option("campaign", opt->campaign, "Campaign folder (with campaign.json) or the manifest itself")->required();
+  sub->add_option("-o,--out", opt->out, "Output folder (default: CAMPAIGN/analysis)");
+  sub->add_flag("--json", opt->json, "Print summary.json (keys fit, operating_points, warnings, ...)");
+  sub->add_flag("--no-cache", opt->no_cache, "Analyse every recording again (ignore and do not write the cache)");
+  sub->callback([opt, io] { RunAnalyze(*opt, io); });
+}
+
+}  // namespace roughvib::cli

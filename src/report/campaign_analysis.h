@@ -1,0 +1,109 @@
+// `roughvib analyze CAMPAIGN`: a rig campaign end to end (issue 8).
+//  1. import every recording (in parallel, `analysis.threads` at once), saying per file what was
+//     read and what its metadata filled in;
+//  2. amplitude spectrum and peaks per recording (signal::FindSpectralPeaks, ML frequencies with
+//     uncertainty), spindle orders labelled (the recording's rpm); run-up recordings (rpm channel
+//     varying > 5%): ridges over the spectrogram classified by d ln f / d ln rpm; the main
+//     roughness-induced peak per recording (signal::MainRoughnessPeak); recordings without one
+//     listed with the reason;
+//  3. frequency-vs-load series (points at the most common speed) and frequency-vs-speed series
+//     (the rest), fitted jointly (fit::Fit, identifiability stated);
+//  4. predictions at every operating point: the closed form (fit's model) at the fitted kappa and
+//     the simulator (two-contact sawtooth, report::SimulateSpectra) at the fitted eps and xi;
+//  5. outputs written atomically to the output folder: summary.json, series.csv, peaks.csv,
+//     results.h5 (data_schema/results.md), report.html.
+// Per-record results are cached in OUT/cache/ keyed by the xxHash3 of the file's bytes and the
+// analysis settings: a re-run reuses them and says so; a changed file is re-analysed.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fit/fit.h"
+#include "report/campaign.h"
+
+namespace roughvib::report {
+
+struct AnalyzeOptions {
+  std::string out_dir;        // "" = CAMPAIGN/analysis
+  bool use_cache = true;
+  bool progress = false;      // per-stage lines on stderr (the CLI sets it when stderr is a tty)
+  std::string command;        // provenance
+};
+
+// What one recording gave (also the cache entry, as JSON).
+struct RecordResult {
+  std::string file, path, hash;
+  bool from_cache = false;
+  std::string format, channel, unit, mode;   // mode: "steady" | "run-up"
+  std::size_t samples = 0;
+  double sample_rate_Hz = 0, duration_s = 0;
+  double load_N = 0, speed_m_s = 0;
+  std::optional<double> spindle_rpm;
+  std::vector<std::string> filled, warnings;
+  bool clipped = false;
+  struct Peak {
+    double frequency_Hz = 0, frequency_sigma_Hz = 0, amplitude = 0, snr_dB = 0, width_Hz = 0;
+    std::string label;
+    int order = 0;
+  };
+  std::vector<Peak> peaks;
+  std::optional<Peak> main_peak;
+  std::string message;                       // why there is no main peak
+  // Plot data, reduced: an excerpt of the displacement and the spectrum up to 2 x band_hi.
+  std::vector<double> excerpt_t_s, excerpt_m, spectrum_Hz, spectrum_amp;
+  // Run-up: spectrogram (frames x bins, amplitude), ridges.
+  std::vector<double> sg_time_s, sg_freq_Hz, sg_amp;
+  struct Ridge {
+    std::vector<double> time_s, frequency_Hz;
+    double slope = 0, slope_sigma = 0, mean_frequency_Hz = 0;
+    std::string label;
+    int order = 0;
+  };
+  std::vector<Ridge> ridges;
+  double seconds = 0;                         // import + analysis wall time
+
+  nlohmann::json ToJson() const;
+  static RecordResult FromJson(const nlohmann::json& j);
+};
+
+struct OperatingPointResult {
+  std::size_t record = 0;                     // index into CampaignResult::records
+  std::string file, series;                   // series "" = not in the fit
+  double load_N = 0, speed_m_s = 0;
+  std::optional<double> main_peak_Hz, main_peak_sigma_Hz;
+  std::optional<double> predicted_closed_form_Hz, predicted_sim_Hz;
+  std::optional<double> residual_Hz;          // measured - closed form
+};
+
+struct StageTime {
+  std::string stage;
+  double seconds = 0;
+};
+
+struct CampaignResult {
+  Campaign campaign;
+  std::vector<RecordResult> records;
+  std::vector<OperatingPointResult> points;
+  std::vector<fit::Series> series;
+  std::optional<fit::FitResult> fit;          // absent when too few peaks to fit
+  std::string fit_message;
+  std::string sim_message;                    // why the simulator did not run, if it did not
+  std::vector<std::string> warnings;
+  std::vector<std::string> no_peak;           // "file: reason"
+  std::size_t reused = 0, analysed = 0;
+  std::vector<StageTime> stages;
+  std::string out_dir;
+  nlohmann::json summary;                     // summary.json
+};
+
+// Runs the pipeline and writes the outputs. Throws roughvib::Error for bad input (manifest,
+// recordings, conflicts), naming the file.
+CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& options);
+
+// The report page (one self-contained HTML file, inline SVG).
+std::string RenderHtmlReport(const CampaignResult& r);
+
+}  // namespace roughvib::report

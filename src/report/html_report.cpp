@@ -1,0 +1,543 @@
+// report.html of `roughvib analyze`: one self-contained file (inline CSS and SVG, no scripts,
+// no network), readable in print. Plain-language summary first, then the plots and tables.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "fit/frequency_model.h"
+#include "report/campaign_analysis.h"
+
+namespace roughvib::report {
+namespace {
+
+std::string Fmt(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream os;
+  os.precision(prec);
+  os << v;
+  return os.str();
+}
+
+std::string Esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+
+// A small SVG plot: linear or log axes with "nice" ticks, lines, points with error bars, bands.
+class Plot {
+ public:
+  Plot(double x0, double x1, double y0, double y1, std::string xlabel, std::string ylabel, bool logy = false,
+       int w = 640, int h = 320)
+      : x0_(x0), x1_(x1), y0_(y0), y1_(y1), logy_(logy), w_(w), h_(h), xl_(std::move(xlabel)), yl_(std::move(ylabel)) {
+    if (!(x1_ > x0_)) x1_ = x0_ + 1;
+    if (logy_) {
+      y0_ = std::max(y0_, 1e-300);
+      if (!(y1_ > y0_)) y1_ = y0_ * 10;
+    } else if (!(y1_ > y0_)) {
+      y1_ = y0_ + 1;
+    }
+  }
+  double X(double x) const { return l_ + (x - x0_) / (x1_ - x0_) * (w_ - l_ - r_); }
+  double Y(double y) const {
+    const double t = logy_ ? (std::log10(std::max(y, y0_)) - std::log10(y0_)) / (std::log10(y1_) - std::log10(y0_))
+                           : (y - y0_) / (y1_ - y0_);
+    return h_ - b_ - t * (h_ - t_ - b_);
+  }
+  void Line(const std::vector<double>& x, const std::vector<double>& y, const char* color, double width = 1.5,
+            const char* dash = nullptr) {
+    std::ostringstream os;
+    os << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"" << width << "\""
+       << (dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) << " points=\"";
+    for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+      if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+      os << Fmt(X(x[i]), 6) << "," << Fmt(Y(Clamp(y[i])), 6) << " ";
+    }
+    os << "\"/>\n";
+    body_ += os.str();
+  }
+  void Band(const std::vector<double>& x, const std::vector<double>& lo, const std::vector<double>& hi, const char* color) {
+    std::ostringstream os;
+    os << "<polygon fill=\"" << color << "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
+    for (std::size_t i = 0; i < x.size(); ++i) os << Fmt(X(x[i]), 6) << "," << Fmt(Y(Clamp(hi[i])), 6) << " ";
+    for (std::size_t i = x.size(); i-- > 0;) os << Fmt(X(x[i]), 6) << "," << Fmt(Y(Clamp(lo[i])), 6) << " ";
+    os << "\"/>\n";
+    body_ += os.str();
+  }
+  void Point(double x, double y, double sigma, const char* color, const char* shape = "circle") {
+    if (!std::isfinite(x) || !std::isfinite(y)) return;
+    std::ostringstream os;
+    if (sigma > 0)
+      os << "<line x1=\"" << Fmt(X(x), 6) << "\" x2=\"" << Fmt(X(x), 6) << "\" y1=\"" << Fmt(Y(Clamp(y - 1.96 * sigma)), 6)
+         << "\" y2=\"" << Fmt(Y(Clamp(y + 1.96 * sigma)), 6) << "\" stroke=\"" << color << "\"/>";
+    if (std::string(shape) == "square")
+      os << "<rect x=\"" << Fmt(X(x) - 4, 6) << "\" y=\"" << Fmt(Y(y) - 4, 6) << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\""
+         << color << "\" stroke-width=\"1.5\"/>\n";
+    else
+      os << "<circle cx=\"" << Fmt(X(x), 6) << "\" cy=\"" << Fmt(Y(Clamp(y)), 6) << "\" r=\"3.5\" fill=\"" << color << "\"/>\n";
+    body_ += os.str();
+  }
+  void VMark(double x, const char* color, const std::string& label) {
+    if (x < x0_ || x > x1_) return;
+    std::ostringstream os;
+    os << "<line x1=\"" << Fmt(X(x), 6) << "\" x2=\"" << Fmt(X(x), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
+       << "\" stroke=\"" << color << "\" stroke-dasharray=\"3,3\"/>";
+    if (!label.empty())
+      os << "<text x=\"" << Fmt(X(x) + 2, 6) << "\" y=\"" << t_ + 10 << "\" font-size=\"10\" fill=\"" << color << "\">"
+         << Esc(label) << "</text>";
+    os << "\n";
+    body_ += os.str();
+  }
+  void Rect(double xa, double xb, double ya, double yb, const std::string& fill) {
+    std::ostringstream os;
+    os << "<rect x=\"" << Fmt(X(xa), 6) << "\" y=\"" << Fmt(Y(yb), 6) << "\" width=\"" << Fmt(X(xb) - X(xa) + 0.3, 4)
+       << "\" height=\"" << Fmt(Y(ya) - Y(yb) + 0.3, 4) << "\" fill=\"" << fill << "\"/>";
+    body_ += os.str();
+  }
+  void Legend(const std::vector<std::pair<std::string, const char*>>& items) {
+    double y = t_ + 14;
+    for (const auto& [text, color] : items) {
+      std::ostringstream os;
+      os << "<rect x=\"" << w_ - r_ - 190 << "\" y=\"" << y - 8 << "\" width=\"10\" height=\"10\" fill=\"" << color
+         << "\"/><text x=\"" << w_ - r_ - 175 << "\" y=\"" << y + 1 << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
+      legend_ += os.str();
+      y += 15;
+    }
+  }
+  std::string Svg() const {
+    std::ostringstream os;
+    os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w_ << "\" height=\"" << h_ << "\" viewBox=\"0 0 " << w_
+       << " " << h_ << "\" font-family=\"sans-serif\">\n";
+    os << "<rect x=\"" << l_ << "\" y=\"" << t_ << "\" width=\"" << w_ - l_ - r_ << "\" height=\"" << h_ - t_ - b_
+       << "\" fill=\"white\" stroke=\"#333\"/>\n";
+    for (double v : Ticks(x0_, x1_, false))
+      os << "<line x1=\"" << Fmt(X(v), 6) << "\" x2=\"" << Fmt(X(v), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
+         << "\" stroke=\"#ddd\"/><text x=\"" << Fmt(X(v), 6) << "\" y=\"" << h_ - b_ + 15
+         << "\" font-size=\"11\" text-anchor=\"middle\">" << Fmt(v, 4) << "</text>\n";
+    for (double v : Ticks(y0_, y1_, logy_))
+      os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\"" << Fmt(Y(v), 6) << "\" y2=\"" << Fmt(Y(v), 6)
+         << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5 << "\" y=\"" << Fmt(Y(v) + 4, 6)
+         << "\" font-size=\"11\" text-anchor=\"end\">" << Fmt(v, 3) << "</text>\n";
+    os << "<text x=\"" << (l_ + w_ - r_) / 2 << "\" y=\"" << h_ - 8 << "\" font-size=\"12\" text-anchor=\"middle\">"
+       << Esc(xl_) << "</text>\n";
+    os << "<text transform=\"translate(14," << (t_ + h_ - b_) / 2 << ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">"
+       << Esc(yl_) << "</text>\n";
+    os << "<g clip-path=\"none\">" << body_ << "</g>" << legend_ << "</svg>";
+    return os.str();
+  }
+
+ private:
+  double Clamp(double y) const { return logy_ ? std::max(y, y0_) : y; }
+  static std::vector<double> Ticks(double lo, double hi, bool log) {
+    std::vector<double> t;
+    if (log) {
+      for (double d = std::pow(10.0, std::ceil(std::log10(lo))); d <= hi * 1.0001; d *= 10) t.push_back(d);
+      return t;
+    }
+    const double raw = (hi - lo) / 6;
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    double step = mag;
+    for (double m : {1.0, 2.0, 5.0, 10.0})
+      if (m * mag >= raw) {
+        step = m * mag;
+        break;
+      }
+    for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0 : v);
+    return t;
+  }
+  double x0_, x1_, y0_, y1_;
+  bool logy_;
+  int w_, h_;
+  int l_ = 70, r_ = 20, t_ = 20, b_ = 45;
+  std::string xl_, yl_, body_, legend_;
+};
+
+std::string Figure(const std::string& kind, const std::string& svg, const std::string& caption) {
+  return "<figure class=\"plot\" data-kind=\"" + kind + "\">" + svg + "<figcaption>" + caption + "</figcaption></figure>\n";
+}
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  void Add(double v) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  void Pad(double frac) {
+    if (!std::isfinite(lo)) lo = 0, hi = 1;
+    const double d = (hi - lo) > 0 ? hi - lo : std::max(1.0, std::abs(hi));
+    lo -= frac * d;
+    hi += frac * d;
+  }
+};
+
+std::string ParamRow(const fit::ParameterEstimate& p) {
+  const char* role = p.role == fit::ParameterEstimate::Role::kFree ? "free"
+                     : p.role == fit::ParameterEstimate::Role::kPrior ? "prior" : "fixed";
+  std::string ci = "&mdash;";
+  if (p.role != fit::ParameterEstimate::Role::kFixed) {
+    if (!p.identifiable) ci = "not identifiable";
+    else if (p.ci95.valid)
+      ci = (p.ci95.lo_open ? "&le; " : "") + Fmt(p.ci95.lo, 5) + " &ndash; " + Fmt(p.ci95.hi, 5) + (p.ci95.hi_open ? " (open)" : "");
+  }
+  return "<tr><td>" + Esc(p.name) + "</td><td>" + role + "</td><td>" + Fmt(p.value, 6) + " " + Esc(p.unit) + "</td><td>" +
+         ci + "</td><td>" + (p.stderr_ ? Fmt(*p.stderr_, 3) : std::string("&mdash;")) + "</td><td>" +
+         Esc(p.conditional_on) + "</td></tr>\n";
+}
+
+}  // namespace
+
+std::string RenderHtmlReport(const CampaignResult& R) {
+  const Campaign& c = R.campaign;
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>roughvib campaign report: " << Esc(c.name)
+    << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1000px;margin:1em auto;padding:0 1em;color:#111;line-height:1.4}"
+       "h1{font-size:1.6em;margin-bottom:0.2em}h2{border-bottom:1px solid #999;margin-top:1.6em}"
+       ".summary{background:#f3f6fa;border:1px solid #bcd;padding:0.6em 1em;border-radius:4px}"
+       ".warn{background:#fff5e6;border:1px solid #e0b070;padding:0.4em 1em;border-radius:4px}"
+       "table{border-collapse:collapse;margin:0.5em 0;font-size:0.92em}td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
+       "th{background:#eee}figure{margin:1em 0;page-break-inside:avoid}figcaption{font-size:0.9em;color:#333}"
+       ".big{font-size:1.25em}.muted{color:#555;font-size:0.9em}"
+       "@media print{body{max-width:none}}\n</style></head><body>\n";
+  h << "<h1>Campaign report: " << Esc(c.name) << "</h1>\n<p class=\"muted\">" << Esc(c.manifest) << " &middot; surface "
+    << Esc(c.surface.empty() ? "(not stated)" : c.surface) << " &middot; " << c.recordings.size() << " recordings &middot; "
+    << Esc(R.summary.at("provenance").value("tool", "roughvib")) << " " << Esc(R.summary.at("provenance").value("version", ""))
+    << " (" << Esc(R.summary.at("provenance").value("git", "")) << "), " << Esc(R.summary.at("provenance").value("date_utc", ""))
+    << "</p>\n";
+
+  // ---- Plain-language summary.
+  std::size_t with_peak = 0, in_fit = 0;
+  for (const auto& p : R.points) {
+    if (p.main_peak_Hz) ++with_peak;
+    if (!p.series.empty()) ++in_fit;
+  }
+  h << "<section class=\"summary\" id=\"summary\"><h2 style=\"border:none;margin-top:0.2em\">Summary</h2>\n";
+  const fit::FitResult* F = R.fit && R.fit->ok() ? &*R.fit : nullptr;
+  if (F) {
+    h << "<p class=\"big\">";
+    std::vector<std::string> parts;
+    for (const auto& p : F->parameters) {
+      if (p.role == fit::ParameterEstimate::Role::kFixed) continue;
+      std::string s = "<b>" + Esc(p.name == "xi_deg" ? "sawtooth angle xi" : p.name == "eps" ? "restitution eps" : p.name) +
+                      " = " + Fmt(p.value, 4) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + "</b>";
+      if (!p.identifiable) s += " (not identifiable on its own)";
+      else if (p.ci95.valid) s += " (95% interval " + Fmt(p.ci95.lo, 4) + " to " + Fmt(p.ci95.hi, 4) + ")";
+      parts.push_back(s);
+    }
+    for (std::size_t i = 0; i < parts.size(); ++i) h << (i ? "; " : "Fitted: ") << parts[i];
+    std::vector<std::string> fixed;
+    for (const auto& p : F->parameters)
+      if (p.role == fit::ParameterEstimate::Role::kFixed && (p.name == "eps" || p.name == "xi_deg"))
+        fixed.push_back(p.name + " = " + Fmt(p.value, 4) + (p.unit.empty() ? "" : " " + p.unit));
+    if (!fixed.empty()) {
+      h << ", with ";
+      for (std::size_t i = 0; i < fixed.size(); ++i) h << (i ? ", " : "") << Esc(fixed[i]);
+      h << " held fixed";
+    }
+    h << ".";
+    if (F->kappa.available) {
+      h << " The launch-velocity ratio <b>kappa = xdot_E / v_s = " << Fmt(F->kappa.value, 4) << "</b>";
+      if (F->kappa.ci95.valid) h << " (95% interval " << Fmt(F->kappa.ci95.lo, 4) << " to " << Fmt(F->kappa.ci95.hi, 4) << ")";
+      h << ".";
+    }
+    h << "</p>\n<p>What it means: the slider leaves each impact at about kappa times the sliding speed "
+         "(Eq. 4), so its bounce frequency rises with load and falls with speed as Eq. ("
+      << (F->model == fit::ModelKind::kEq40 ? "40" : F->model == fit::ModelKind::kEq28 ? "28" : "8")
+      << ") says. The frequencies alone fix only kappa = tan(xi)/K_eps: eps and xi separately need one of them fixed "
+         "or a prior (here: "
+      << Esc(F->identifiability) << ").</p>\n";
+    double rms = 0;
+    int n = 0;
+    for (const auto& p : F->residuals) rms += p.residual_Hz * p.residual_Hz, ++n;
+    rms = n ? std::sqrt(rms / n) : 0;
+    h << "<p>How well the model explains the data: " << in_fit << " operating points fitted, RMS residual " << Fmt(rms, 3)
+      << " Hz, chi-square " << Fmt(F->chi2_data, 4) << " for " << F->dof << " degrees of freedom";
+    if (F->p_value) h << " (p = " << Fmt(*F->p_value, 3) << (*F->p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "") << ")";
+    h << ".</p>\n";
+    if (!c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available) {
+      const double tk = c.truth["kappa"].get<double>();
+      const bool inside = F->kappa.ci95.valid && tk >= F->kappa.ci95.lo && tk <= F->kappa.ci95.hi;
+      h << "<p>Synthetic campaign: the generator's true kappa is " << Fmt(tk, 5) << " (eps = " << Fmt(c.truth.value("eps", 0.0))
+        << ", xi = " << Fmt(c.truth.value("xi_deg", 0.0)) << " deg): " << (inside ? "inside" : "<b>outside</b>")
+        << " the fitted 95% interval (fitted/true = " << Fmt(F->kappa.value / tk, 4) << ").</p>\n";
+    }
+  } else {
+    h << "<p class=\"big\">No fit: " << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
+  }
+  h << "<p>" << R.records.size() << " recordings read, " << with_peak << " with a clear roughness-induced peak"
+    << (R.no_peak.empty() ? "" : ", " + std::to_string(R.no_peak.size()) + " without (listed below)") << ".</p>\n";
+  if (!R.warnings.empty()) {
+    h << "<div class=\"warn\"><b>Warnings</b><ul>\n";
+    for (const auto& w : R.warnings) h << "<li>" << Esc(w) << "</li>\n";
+    h << "</ul></div>\n";
+  }
+  h << "</section>\n";
+
+  // ---- Fit table.
+  if (R.fit) {
+    h << "<h2>Fitted parameters</h2>\n<table id=\"parameters\"><tr><th>parameter</th><th>role</th><th>value</th><th>95% "
+         "interval</th><th>std. error</th><th>conditional on</th></tr>\n";
+    for (const auto& p : R.fit->parameters) h << ParamRow(p);
+    if (R.fit->kappa.available)
+      h << "<tr><td>kappa (derived)</td><td>derived</td><td>" << Fmt(R.fit->kappa.value, 6) << "</td><td>"
+        << (R.fit->kappa.ci95.valid ? Fmt(R.fit->kappa.ci95.lo, 5) + " &ndash; " + Fmt(R.fit->kappa.ci95.hi, 5) : "&mdash;")
+        << "</td><td>" << (R.fit->kappa.stderr_ ? Fmt(*R.fit->kappa.stderr_, 3) : "&mdash;") << "</td><td></td></tr>\n";
+    h << "</table>\n<p class=\"muted\">Model " << fit::ModelName(R.fit->model) << "; " << Esc(R.fit->identifiability)
+      << "; solver: " << Esc(R.fit->solver_termination) << ", " << R.fit->solver_iterations << " iterations.</p>\n";
+  }
+
+  // ---- Frequency vs load / speed with the fit and its band.
+  const double m = *c.slider.mass_kg, kl = *c.slider.kl;
+  double kr = *c.slider.kr, scale = 1;
+  if (F)
+    for (const auto& p : F->parameters) {
+      if (p.name == "kr") kr = p.value;
+      if (p.name == "scale") scale = p.value;
+    }
+  auto model_f = [&](double load, double speed, double kappa) {
+    return fit::FrequencyFromKappa(F->model, load, speed, m, kl, kr, kappa, scale);
+  };
+  for (int which = 0; which < 2; ++which) {
+    const bool vs_load = which == 0;
+    const fit::Series* s = nullptr;
+    for (const auto& x : R.series)
+      if (x.name.rfind(vs_load ? "frequency vs load" : "frequency vs speed", 0) == 0) s = &x;
+    if (!s) continue;
+    Range xr, yr;
+    // Points of this series, plus the shared point (the reference load or speed) of the other.
+    std::vector<const OperatingPointResult*> pts;
+    const double fixed_other = vs_load ? s->points.front().speed_m_s : s->points.front().load_N;
+    for (const auto& p : R.points)
+      if (p.main_peak_Hz && R.records[p.record].mode == "steady" &&
+          (vs_load ? p.speed_m_s == fixed_other : p.load_N == fixed_other))
+        pts.push_back(&p);
+    for (auto* p : pts) xr.Add(vs_load ? p->load_N : p->speed_m_s), yr.Add(*p->main_peak_Hz);
+    xr.Pad(0.08);
+    std::vector<double> gx, gf, glo, ghi;
+    if (F && F->kappa.available) {
+      for (int k = 0; k <= 80; ++k) {
+        const double x = xr.lo + (xr.hi - xr.lo) * k / 80.0;
+        if (x <= 0) continue;
+        const double load = vs_load ? x : fixed_other, speed = vs_load ? fixed_other : x;
+        gx.push_back(x);
+        gf.push_back(model_f(load, speed, F->kappa.value));
+        if (F->kappa.ci95.valid) {
+          glo.push_back(model_f(load, speed, F->kappa.ci95.hi));
+          ghi.push_back(model_f(load, speed, F->kappa.ci95.lo));
+        }
+        yr.Add(gf.back());
+      }
+    }
+    yr.Pad(0.1);
+    yr.lo = std::max(0.0, yr.lo);
+    Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, vs_load ? "load F [N]" : "sliding speed v_s [m/s]", "frequency f [Hz]");
+    if (!glo.empty()) pl.Band(gx, glo, ghi, kColors[0]);
+    if (!gx.empty()) pl.Line(gx, gf, kColors[0], 2);
+    for (auto* p : pts) pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->main_peak_Hz, p->main_peak_sigma_Hz.value_or(0), "#000");
+    for (auto* p : pts)
+      if (p->predicted_sim_Hz) pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->predicted_sim_Hz, 0, kColors[1], "square");
+    pl.Legend({{"measured peak (95% bar)", "#000"}, {"fit, Eq. (40)", kColors[0]}, {"fit 95% band", "#a8c8e8"},
+               {"simulator at fit", kColors[1]}});
+    h << (vs_load ? "<h2>Frequency versus load</h2>\n" : "<h2>Frequency versus speed</h2>\n");
+    h << Figure(vs_load ? "freq-vs-load" : "freq-vs-speed", pl.Svg(),
+                std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " + Fmt(fixed_other) + " m/s (cf. paper Fig. 14)"
+                                    : "Main roughness-induced peak versus sliding speed at F = " + Fmt(fixed_other) + " N (cf. paper Fig. 15)") +
+                    ", with the fitted closed form, its 95% band (from the kappa interval) and the two-contact sawtooth "
+                    "simulator at the fitted parameters.");
+  }
+
+  // ---- Residuals and measured vs predicted.
+  if (F && !F->residuals.empty()) {
+    Range yr;
+    for (const auto& p : F->residuals) yr.Add(p.normalized), yr.Add(0);
+    yr.Add(-2.5), yr.Add(2.5);
+    yr.Pad(0.05);
+    Plot pl(-0.5, F->residuals.size() - 0.5, yr.lo, yr.hi, "operating point (index, see the table)",
+            "normalised residual (f - model) / sigma");
+    pl.Line({-0.5, F->residuals.size() - 0.5}, {0, 0}, "#333", 1);
+    pl.Line({-0.5, F->residuals.size() - 0.5}, {2, 2}, "#999", 1, "4,3");
+    pl.Line({-0.5, F->residuals.size() - 0.5}, {-2, -2}, "#999", 1, "4,3");
+    for (std::size_t i = 0; i < F->residuals.size(); ++i) pl.Point(static_cast<double>(i), F->residuals[i].normalized, 0, kColors[F->residuals[i].series % 6]);
+    h << "<h2>Residuals</h2>\n"
+      << Figure("residuals", pl.Svg(),
+                "Fit residuals in units of each peak's standard uncertainty; dashed: +-2. Colours: series.");
+    Range r;
+    for (const auto& p : R.points) {
+      if (!p.main_peak_Hz) continue;
+      r.Add(*p.main_peak_Hz);
+      if (p.predicted_closed_form_Hz) r.Add(*p.predicted_closed_form_Hz);
+      if (p.predicted_sim_Hz) r.Add(*p.predicted_sim_Hz);
+    }
+    r.Pad(0.08);
+    Plot mp(r.lo, r.hi, r.lo, r.hi, "measured frequency [Hz]", "predicted frequency [Hz]");
+    mp.Line({r.lo, r.hi}, {r.lo, r.hi}, "#333", 1, "4,3");
+    for (const auto& p : R.points) {
+      if (!p.main_peak_Hz) continue;
+      if (p.predicted_closed_form_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_closed_form_Hz, 0, kColors[0]);
+      if (p.predicted_sim_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_sim_Hz, 0, kColors[1], "square");
+    }
+    mp.Legend({{"closed form at fit", kColors[0]}, {"simulator at fit", kColors[1]}});
+    h << "<h2>Measured versus predicted</h2>\n"
+      << Figure("measured-vs-predicted", mp.Svg(),
+                "Every operating point with a peak (run-up: the ridge's mean): the closed form and the simulator at the "
+                "fitted parameters against the measurement; dashed: equality.");
+  }
+
+  // ---- eps-xi curve of equal fit (both free).
+  if (R.fit && !R.fit->eps_xi_curve.empty()) {
+    Range xr, yr;
+    std::vector<double> e, x, lo, hi;
+    for (const auto& p : R.fit->eps_xi_curve) {
+      if (!p.in_range) continue;
+      e.push_back(p.eps), x.push_back(p.xi_deg), lo.push_back(p.xi_lo_deg), hi.push_back(p.xi_hi_deg);
+      xr.Add(p.eps), yr.Add(p.xi_lo_deg), yr.Add(p.xi_hi_deg);
+    }
+    if (!e.empty()) {
+      yr.Pad(0.05);
+      Plot pl(xr.lo, xr.hi, std::max(0.0, yr.lo), yr.hi, "restitution eps", "sawtooth angle xi [deg]");
+      pl.Band(e, lo, hi, kColors[2]);
+      pl.Line(e, x, kColors[2], 2);
+      h << "<h2>eps-xi curve of equal fit</h2>\n"
+        << Figure("eps-xi", pl.Svg(),
+                  "eps and xi both free: every (eps, xi) on this curve fits the frequencies equally well (kappa = "
+                  "tan(xi)/K_eps fixed); the band is kappa's 95% interval.");
+    }
+  }
+
+  // ---- Run-up spectrograms.
+  for (const auto& r : R.records) {
+    if (r.mode != "run-up" || r.sg_time_s.empty() || r.sg_freq_Hz.empty()) continue;
+    const std::size_t nb = r.sg_freq_Hz.size(), nf = r.sg_time_s.size();
+    double amax = 0;
+    for (double v : r.sg_amp) amax = std::max(amax, v);
+    const double dt = nf > 1 ? r.sg_time_s[1] - r.sg_time_s[0] : 1, df = nb > 1 ? r.sg_freq_Hz[1] - r.sg_freq_Hz[0] : 1;
+    Plot pl(r.sg_time_s.front() - dt / 2, r.sg_time_s.back() + dt / 2, r.sg_freq_Hz.front() - df / 2, r.sg_freq_Hz.back() + df / 2,
+            "time [s]", "frequency [Hz]", false, 760, 360);
+    for (std::size_t i = 0; i < nf; ++i)
+      for (std::size_t k = 0; k < nb; ++k) {
+        const double a = r.sg_amp[i * nb + k];
+        const double db = amax > 0 && a > 0 ? std::clamp(20 * std::log10(a / amax), -50.0, 0.0) : -50.0;
+        const int g = static_cast<int>(255 - (db + 50) / 50 * 235);
+        std::ostringstream col;
+        col << "rgb(" << g << "," << g << "," << std::min(255, g + 25) << ")";
+        pl.Rect(r.sg_time_s[i] - dt / 2, r.sg_time_s[i] + dt / 2, r.sg_freq_Hz[k] - df / 2, r.sg_freq_Hz[k] + df / 2, col.str());
+      }
+    std::vector<std::pair<std::string, const char*>> leg;
+    for (const auto& rd : r.ridges) {
+      const char* col = rd.label == "roughness" ? kColors[1] : rd.label.rfind("order", 0) == 0 ? kColors[0] : kColors[4];
+      pl.Line(rd.time_s, rd.frequency_Hz, col, 1.2);
+    }
+    leg.push_back({"roughness ridge (slope ~ -1)", kColors[1]});
+    leg.push_back({"spindle order (slope ~ +1)", kColors[0]});
+    leg.push_back({"other ridge", kColors[4]});
+    pl.Legend(leg);
+    h << "<h2>Run-up: " << Esc(r.file) << "</h2>\n"
+      << Figure("spectrogram", pl.Svg(),
+                "Spectrogram of the displacement (grey: amplitude, 50 dB range) with the tracked ridges, classified by "
+                "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced vibration falls (Eq. 40).");
+    h << "<table class=\"ridges\"><tr><th>ridge</th><th>label</th><th>mean f [Hz]</th><th>slope d ln f / d ln rpm</th></tr>\n";
+    for (std::size_t i = 0; i < r.ridges.size(); ++i)
+      h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>" << Fmt(r.ridges[i].mean_frequency_Hz, 5)
+        << "</td><td>" << Fmt(r.ridges[i].slope, 3) << " &plusmn; " << Fmt(r.ridges[i].slope_sigma, 2) << "</td></tr>\n";
+    h << "</table>\n";
+  }
+
+  // ---- Operating points table.
+  h << "<h2>Operating points</h2>\n<table id=\"operating-points\"><tr><th>#</th><th>file</th><th>load [N]</th><th>speed "
+       "[m/s]</th><th>measured f [Hz]</th><th>sigma [Hz]</th><th>closed form [Hz]</th><th>simulator [Hz]</th><th>residual "
+       "[Hz]</th><th>series</th></tr>\n";
+  for (std::size_t i = 0; i < R.points.size(); ++i) {
+    const auto& p = R.points[i];
+    auto o = [](const std::optional<double>& v, int prec) { return v ? Fmt(*v, prec) : std::string("&mdash;"); };
+    h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>" << Fmt(p.load_N, 4) << "</td><td>" << Fmt(p.speed_m_s, 4)
+      << "</td><td>" << o(p.main_peak_Hz, 6) << "</td><td>" << o(p.main_peak_sigma_Hz, 3) << "</td><td>"
+      << o(p.predicted_closed_form_Hz, 6) << "</td><td>" << o(p.predicted_sim_Hz, 6) << "</td><td>" << o(p.residual_Hz, 3)
+      << "</td><td>" << Esc(p.series.empty() ? (R.records[p.record].mode == "run-up" ? "run-up (not fitted)" : "not fitted") : p.series)
+      << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  if (!R.no_peak.empty()) {
+    h << "<h3>Recordings without a clear roughness-induced peak</h3>\n<ul id=\"no-peak\">\n";
+    for (const auto& s : R.no_peak) h << "<li>" << Esc(s) << "</li>\n";
+    h << "</ul>\n";
+  }
+
+  // ---- Per-file import report.
+  h << "<h2>Recordings read</h2>\n<table id=\"recordings\"><tr><th>file</th><th>format</th><th>channel</th><th>samples</th>"
+       "<th>rate [Hz]</th><th>duration [s]</th><th>spindle [rpm]</th><th>mode</th><th>peaks</th><th>from the file's "
+       "metadata</th><th>cache</th></tr>\n";
+  for (const auto& r : R.records) {
+    std::string filled;
+    for (const auto& f : r.filled) filled += (filled.empty() ? "" : "; ") + f;
+    h << "<tr><td>" << Esc(r.file) << "</td><td>" << Esc(r.format) << "</td><td>" << Esc(r.channel) << "</td><td>" << r.samples
+      << "</td><td>" << Fmt(r.sample_rate_Hz, 6) << "</td><td>" << Fmt(r.duration_s, 4) << "</td><td>"
+      << (r.spindle_rpm ? Fmt(*r.spindle_rpm, 5) : std::string(r.mode == "run-up" ? "channel" : "&mdash;")) << "</td><td>"
+      << r.mode << "</td><td>" << r.peaks.size() << "</td><td>" << Esc(filled) << "</td><td>"
+      << (r.from_cache ? "reused" : "analysed") << "</td></tr>\n";
+  }
+  h << "</table>\n";
+
+  // ---- Per record: displacement excerpt and spectrum.
+  h << "<h2>Records: displacement and amplitude spectrum</h2>\n";
+  for (const auto& r : R.records) {
+    if (r.excerpt_t_s.empty() || r.spectrum_Hz.empty()) continue;
+    Range yr;
+    std::vector<double> t_ms, x_um;
+    for (std::size_t i = 0; i < r.excerpt_t_s.size(); ++i) {
+      t_ms.push_back(1e3 * r.excerpt_t_s[i]);
+      x_um.push_back(1e6 * r.excerpt_m[i]);
+      yr.Add(x_um.back());
+    }
+    yr.Pad(0.05);
+    Plot xp(t_ms.front(), t_ms.back(), yr.lo, yr.hi, "time [ms]", "displacement [um]", false, 640, 220);
+    xp.Line(t_ms, x_um, kColors[0], 1);
+    double amax = 0, amin = std::numeric_limits<double>::infinity();
+    for (double v : r.spectrum_amp)
+      if (v > 0) amax = std::max(amax, v), amin = std::min(amin, v);
+    std::vector<double> amp_um;
+    for (double v : r.spectrum_amp) amp_um.push_back(1e6 * v);
+    Plot sp(0, r.spectrum_Hz.back(), std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]",
+            "amplitude [um]", true, 640, 260);
+    sp.Line(r.spectrum_Hz, amp_um, "#444", 1);
+    for (const auto& p : r.peaks) {
+      const bool main = r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz;
+      const char* col = main ? kColors[1] : p.label.rfind("order", 0) == 0 ? kColors[0] : kColors[4];
+      sp.VMark(p.frequency_Hz, col, main ? "main " + Fmt(p.frequency_Hz, 4) + " Hz" : p.label.rfind("order", 0) == 0 ? "K=" + std::to_string(p.order) : "");
+    }
+    if (r.spindle_rpm)
+      for (int k = 1; k * *r.spindle_rpm / 60 < r.spectrum_Hz.back() && k <= 40; ++k) {
+        bool marked = false;
+        for (const auto& p : r.peaks) marked |= p.order == k;
+        if (!marked) sp.VMark(k * *r.spindle_rpm / 60, "#9cf", "");
+      }
+    sp.Legend({{"main roughness peak", kColors[1]}, {"spindle order", kColors[0]}, {"other peak", kColors[4]}});
+    std::string cap = Esc(r.file) + ": F = " + Fmt(r.load_N, 4) + " N, v_s = " + Fmt(r.speed_m_s, 4) + " m/s" +
+                      (r.spindle_rpm ? ", spindle " + Fmt(*r.spindle_rpm, 5) + " rpm" : "") + ". " +
+                      (r.main_peak ? "Main peak " + Fmt(r.main_peak->frequency_Hz, 6) + " &plusmn; " +
+                                         Fmt(r.main_peak->frequency_sigma_Hz, 2) + " Hz."
+                                   : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
+                      (r.clipped ? " The gauge clipped." : "");
+    h << "<h3>" << Esc(r.file) << "</h3>\n"
+      << Figure("displacement", xp.Svg(), "First 50 ms of the displacement. " + cap)
+      << Figure("spectrum", sp.Svg(),
+                "Amplitude spectrum (" + Esc(c.analysis.window) + " window) with the peaks found; faint blue: spindle "
+                "orders without a peak. " + cap);
+  }
+
+  // ---- Timings.
+  h << "<h2>Run</h2>\n<table id=\"timings\"><tr><th>stage</th><th>wall time [s]</th></tr>\n";
+  for (const auto& s : R.stages) h << "<tr><td>" << Esc(s.stage) << "</td><td>" << Fmt(s.seconds, 3) << "</td></tr>\n";
+  h << "</table>\n<p class=\"muted\">Cache: " << R.reused << " record(s) reused, " << R.analysed
+    << " analysed. Outputs: summary.json, series.csv, peaks.csv, results.h5 (data_schema/results.md), this page.</p>\n";
+  h << "</body></html>\n";
+  return h.str();
+}
+
+}  // namespace roughvib::report

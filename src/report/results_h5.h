@@ -1,0 +1,13 @@
+// results.h5 of `roughvib analyze`: everything numeric of a campaign analysis (layout:
+// data_schema/results.md). Written atomically.
+#pragma once
+#include <string>
+
+namespace roughvib::report {
+
+struct CampaignResult;
+
+// Throws roughvib::Error naming the path on failure; `path` is then untouched.
+void WriteResultsH5(const CampaignResult& r, const std::string& path);
+
+}  // namespace roughvib::report

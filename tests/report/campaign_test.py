@@ -1,0 +1,169 @@
+#!/usr/bin/env python3
+"""Checks of `roughvib analyze` / `roughvib synth` on the shipped campaign (issue 8).
+
+usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
+  kappa     analyze examples/campaign-sp400 --json: summary.json contract keys, the generator's
+            true kappa inside the fitted 95% interval, the lifted record listed without a peak,
+            every output file present
+  cache     a copy of the campaign analysed twice: the second run reuses every record; after one
+            sample of one file is changed (h5py), exactly that file is analysed again
+  chromium  report.html rendered by headless Chromium: every figure has a non-empty SVG, every
+            table has data rows; the screenshot is kept as WORK_DIR/report-screenshot.png
+  synth     `roughvib synth` with a small configuration writes a campaign that validates against
+            data_schema/campaign.schema.json and analyses
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+roughvib, src, work, check = sys.argv[1:5]
+campaign = os.path.join(src, "examples", "campaign-sp400")
+os.makedirs(work, exist_ok=True)
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def run(args, timeout=300):
+    p = subprocess.run([roughvib] + args, capture_output=True, text=True, timeout=timeout)
+    if p.returncode != 0:
+        fail(f"{args} exited {p.returncode}\nstdout: {p.stdout}\nstderr: {p.stderr}")
+    return p.stdout
+
+
+def analysed(out_dir, src_dir=campaign, extra=()):
+    return json.loads(run(["analyze", src_dir, "-o", out_dir, "--json", *extra]))
+
+
+if check == "kappa":
+    out = os.path.join(work, "kappa")
+    s = analysed(out, extra=["--no-cache"])
+    for k in ["fit", "operating_points", "warnings"]:
+        if k not in s:
+            fail(f"summary.json lacks {k}")
+    for op in s["operating_points"]:
+        for k in ["file", "load_N", "speed_m_s", "main_peak_Hz", "main_peak_sigma_Hz",
+                  "predicted_closed_form_Hz", "predicted_sim_Hz"]:
+            if k not in op:
+                fail(f"operating point {op.get('file')} lacks {k}")
+    for name in ["summary.json", "series.csv", "peaks.csv", "results.h5", "report.html"]:
+        if not os.path.getsize(os.path.join(out, name)):
+            fail(f"{name} is empty")
+    with open(os.path.join(out, "summary.json")) as f:
+        if json.load(f)["fit"] != s["fit"]:
+            fail("--json output differs from summary.json")
+    truth = json.load(open(os.path.join(campaign, "campaign.json")))["truth"]
+    kappa = s["fit"]["kappa"]
+    lo, hi = kappa["ci95"]["lo"], kappa["ci95"]["hi"]
+    print(f"kappa = {kappa['value']} (95% {lo} .. {hi}), true {truth['kappa']}")
+    if not (lo <= truth["kappa"] <= hi):
+        fail(f"true kappa {truth['kappa']} outside the fitted 95% interval [{lo}, {hi}]")
+    # A spread-free interval would pass trivially only if it were huge: it must be informative.
+    if (hi - lo) > 0.2 * kappa["value"]:
+        fail(f"kappa interval [{lo}, {hi}] is wider than 20% of kappa: not informative")
+    no_peak = [op["file"] for op in s["operating_points"] if op["main_peak_Hz"] is None]
+    if not any("lifted" in f for f in no_peak):
+        fail(f"the lifted record is not listed without a peak: {no_peak}")
+    if not any("lifted" in w for w in s["warnings"]):
+        fail("no warning names the record without a peak")
+    sims = [op["predicted_sim_Hz"] for op in s["operating_points"] if op["series"]]
+    if not all(v is not None and v > 0 for v in sims):
+        fail(f"simulator predictions missing: {sims}")
+    import h5py
+    with h5py.File(os.path.join(out, "results.h5"), "r") as h:
+        if h.attrs["schema"] != "roughvib.campaign-results":
+            fail("results.h5 schema attribute")
+        n = len(s["operating_points"])
+        if h["operating_points/main_peak_Hz"].shape != (n,):
+            fail("results.h5 operating_points shape")
+        if abs(h["fit/kappa"][0] - kappa["value"]) > 1e-12 * kappa["value"]:
+            fail("results.h5 kappa differs from summary.json")
+    print("ok")
+elif check == "cache":
+    copy = os.path.join(work, "cache-campaign")
+    shutil.rmtree(copy, ignore_errors=True)
+    shutil.copytree(campaign, copy, ignore=shutil.ignore_patterns("analysis", "*.png"))
+    out = os.path.join(work, "cache-out")
+    shutil.rmtree(out, ignore_errors=True)
+    first = run(["analyze", copy, "-o", out])
+    if not re.search(r"cache: 0 record\(s\) reused", first):
+        fail("first run should analyse everything:\n" + first)
+    second = run(["analyze", copy, "-o", out])
+    n = len(json.load(open(os.path.join(copy, "campaign.json")))["recordings"])
+    if not re.search(rf"cache: {n} record\(s\) reused.*, 0 analysed", second):
+        fail("second run should reuse every record:\n" + second)
+    import h5py
+    target = sorted(f for f in os.listdir(copy) if f.endswith(".h5"))[0]
+    with h5py.File(os.path.join(copy, target), "r+") as h:
+        d = h["channels/ch0000/data"]
+        d[10] = d[10] + 1
+    third = run(["analyze", copy, "-o", out])
+    if not re.search(rf"cache: {n - 1} record\(s\) reused.*, 1 analysed", third):
+        fail("after changing one file exactly that file should be analysed again:\n" + third)
+    line = [l for l in third.splitlines() if l.startswith(target)]
+    if not line or "analysed" not in line[0]:
+        fail(f"{target} not reported as analysed:\n{third}")
+    print("ok")
+elif check == "chromium":
+    out = os.path.join(work, "chromium")
+    analysed(out)
+    html = os.path.join(out, "report.html")
+    text = open(html).read()
+    for bad in ["http://", "https://", "<script", "src=\""]:
+        if bad in text.replace('xmlns="http://www.w3.org/2000/svg"', ""):
+            fail(f"report.html is not self-contained: contains {bad!r}")
+    chromium = shutil.which("chromium") or fail("chromium not installed (scripts/install-deps.sh)")
+    flags = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+             f"--user-data-dir={os.path.join(work, 'chromium-profile')}"]
+    dom = subprocess.run(flags + ["--dump-dom", "file://" + html], capture_output=True, text=True,
+                         timeout=120).stdout
+    figures = re.findall(r'<figure class="plot" data-kind="([^"]+)">(.*?)</figure>', dom, re.S)
+    kinds = {k for k, _ in figures}
+    for want in ["freq-vs-load", "freq-vs-speed", "residuals", "measured-vs-predicted", "spectrogram",
+                 "displacement", "spectrum"]:
+        if want not in kinds:
+            fail(f"no {want} figure in the rendered DOM (have {sorted(kinds)})")
+    for kind, body in figures:
+        marks = len(re.findall(r"<(polyline|circle|rect|line|polygon)\b", body))
+        if "<svg" not in body or marks < 5 or "<figcaption>" not in body:
+            fail(f"figure {kind} is empty ({marks} marks)")
+        if not re.search(r"\[(Hz|N|m/s|um|s|ms|deg)\]|sigma", body):
+            fail(f"figure {kind} has no axis label with units")
+    tables = re.findall(r"<table[^>]*>(.*?)</table>", dom, re.S)
+    if len(tables) < 4:
+        fail(f"only {len(tables)} tables")
+    for t in tables:
+        if len(re.findall(r"<tr>", t)) < 2:
+            fail("a table without data rows: " + t[:200])
+    if "Summary" not in dom or "kappa" not in dom:
+        fail("no plain-language summary")
+    shot = os.path.join(work, "report-screenshot.png")
+    if os.path.exists(shot):
+        os.remove(shot)
+    subprocess.run(flags + ["--window-size=1100,1400", f"--screenshot={shot}", "file://" + html],
+                   capture_output=True, timeout=120)
+    if not os.path.exists(shot) or os.path.getsize(shot) < 20000:
+        fail("no screenshot (or a blank one)")
+    print(f"ok: {len(figures)} figures, {len(tables)} tables, screenshot {shot}")
+elif check == "synth":
+    out = os.path.join(work, "synth-small")
+    shutil.rmtree(out, ignore_errors=True)
+    run(["synth", "-o", out, "--seed", "7", "--duration-s", "0.5", "--loads-N", "0.3", "0.5",
+         "--speeds-m-s", "12", "--no-run-up", "--no-lifted", "--sample-rate-Hz", "50000"])
+    import jsonschema
+    schema = json.load(open(os.path.join(src, "data_schema", "campaign.schema.json")))
+    manifest = json.load(open(os.path.join(out, "campaign.json")))
+    jsonschema.validate(manifest, schema)
+    if len(manifest["recordings"]) != 3:
+        fail(f"expected 3 recordings, got {len(manifest['recordings'])}")
+    s = analysed(os.path.join(out, "analysis"), out)
+    if s["fit"] is None or s["fit"]["status"] != "converged":
+        fail("small synthetic campaign did not fit")
+    print("ok")
+else:
+    fail("unknown check " + check)
