@@ -128,12 +128,18 @@ const config::ObjectSpec& CampaignSpec() {
     config::Field th2 = Num("tooth_height_m", "m", "Sawtooth height H (period H / tan xi).", 0.0, true);
     th2.default_value = 20e-6;
     config::Field sr = Num("sample_rate_Hz", "Hz", "Output rate of the simulated runs.", 0.0, true);
-    sr.default_value = 20000.0;
+    sr.default_value = 5000.0;
     config::Field mu = Num("friction", "", "Coulomb friction coefficient at the contacts.", 0.0, false);
     mu.default_value = 0.0;
     config::Field et = Num("restitution_tangential", "", "Tangential restitution eps_T.", 0.0, false, 1.0);
     et.default_value = 0.0;
-    sim->fields = {en, ph, du, th2, sr, mu, et};
+    config::Field ci = F("corrected_iterations", Type::kInteger,
+                         "Rounds of the simulator-corrected fit (closed form refitted to the frequencies divided by "
+                         "the simulator's departure from it); 0 = none.");
+    ci.minimum = 0;
+    ci.maximum = 10;
+    ci.default_value = 3;
+    sim->fields = {en, ph, du, th2, sr, mu, et, ci};
     config::Field simf = F("simulate", Type::kObject, "Simulator prediction (two-contact sawtooth, Sec. 4.3).");
     simf.object = sim;
     s.fields.push_back(simf);
@@ -253,6 +259,11 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
     c.simulate.sample_rate_Hz = s.value("sample_rate_Hz", c.simulate.sample_rate_Hz);
     c.simulate.friction = s.value("friction", c.simulate.friction);
     c.simulate.restitution_tangential = s.value("restitution_tangential", c.simulate.restitution_tangential);
+    c.simulate.corrected_iterations = s.value("corrected_iterations", c.simulate.corrected_iterations);
+    if (!(c.simulate.sample_rate_Hz > 2 * c.analysis.band_hi_Hz))
+      throw ConfigError(manifest, "simulate.sample_rate_Hz",
+                        "value " + Fmt(c.simulate.sample_rate_Hz) + " must be above 2 x analysis.band_hi_Hz = " +
+                            Fmt(2 * c.analysis.band_hi_Hz) + " Hz");
   }
   return c;
 }

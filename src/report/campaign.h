@@ -48,9 +48,10 @@ struct CampaignSimulation {
   int phases = 4;
   double duration_s = 1.0;           // per run
   double tooth_height_m = 20e-6;     // H of the sawtooth
-  double sample_rate_Hz = 20000;     // output rate of the runs
+  double sample_rate_Hz = 5000;      // output rate of the runs (> 2 band_hi_Hz)
   double friction = 0.0;             // Coulomb mu at the contacts
   double restitution_tangential = 0.0;
+  int corrected_iterations = 3;      // rounds of the simulator-corrected fit (0 = none)
 };
 
 struct Campaign {

@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = std::numbers::pi;
 // Bump when the per-record analysis changes, so old cache entries are not reused.
-constexpr const char* kCacheVersion = "campaign-record-1";
+constexpr const char* kCacheVersion = "campaign-record-2";
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -156,6 +156,7 @@ RecordResult AnalyseRecord(const Campaign& c, const CampaignRecording& cr) {
   so.spectrum.window = signal::ParseWindow(a.window);
   so.band = band;
   so.min_peak_to_noise_dB = a.min_snr_dB;
+  so.max_peaks = 24;  // the most prominent; each costs ~2 passes over the record (RELAX)
   signal::SpectralPeaksResult res;
   try {
     res = signal::FindSpectralPeaks(ch.samples, fs, so);
@@ -171,6 +172,35 @@ RecordResult AnalyseRecord(const Campaign& c, const CampaignRecording& cr) {
     }
     if (const auto m = signal::MainRoughnessPeak(res.peaks, band)) {
       out.main_peak = ToPeak(res.peaks[*m]);
+      // The bounce is chaotic (physics notes): its frequency wanders, and the SNR bound of one
+      // long record understates how well the record pins it. The scatter of the peak over
+      // kSegments consecutive segments, std / sqrt(kSegments), is combined in quadrature.
+      constexpr std::size_t kSegments = 8;
+      const std::size_t L = ch.samples.size() / kSegments;
+      const double f0 = out.main_peak->frequency_Hz;
+      if (L >= static_cast<std::size_t>(10.0 * fs / f0)) {  // >= 10 periods per segment
+        signal::SpectralPeakOptions seg = so;
+        seg.band.lo_Hz = std::max(0.0, 0.85 * f0);
+        seg.band.hi_Hz = std::min(0.5 * fs, 1.15 * f0);
+        seg.max_peaks = 4;
+        std::vector<double> fseg;
+        for (std::size_t k = 0; k < kSegments; ++k) {
+          const auto r = signal::FindSpectralPeaks(std::span<const double>(ch.samples).subspan(k * L, L), fs, seg);
+          const signal::SpectralPeak* bestp = nullptr;
+          for (const auto& pk : r.peaks)
+            if (!bestp || pk.amplitude > bestp->amplitude) bestp = &pk;
+          if (bestp) fseg.push_back(bestp->frequency_Hz);
+        }
+        if (fseg.size() >= 3) {
+          double mean = 0, s2 = 0;
+          for (double v : fseg) mean += v;
+          mean /= static_cast<double>(fseg.size());
+          for (double v : fseg) s2 += (v - mean) * (v - mean);
+          const double jitter = std::sqrt(s2 / (fseg.size() - 1.0) / static_cast<double>(fseg.size()));
+          out.main_peak->jitter_sigma_Hz = jitter;
+          out.main_peak->frequency_sigma_Hz = std::hypot(out.main_peak->frequency_sigma_Hz, jitter);
+        }
+      }
     } else {
       out.message = res.message.empty() ? "every peak in the band is a spindle order or structural: no roughness-induced peak"
                                         : res.message;
@@ -274,6 +304,7 @@ nlohmann::json RecordResult::ToJson() const {
   j["clipped"] = clipped;
   auto pj = [](const Peak& p) {
     return nlohmann::json{{"frequency_Hz", p.frequency_Hz}, {"frequency_sigma_Hz", p.frequency_sigma_Hz},
+                          {"jitter_sigma_Hz", p.jitter_sigma_Hz},
                           {"amplitude", p.amplitude}, {"snr_dB", p.snr_dB}, {"width_Hz", p.width_Hz},
                           {"label", p.label}, {"order", p.order}};
   };
@@ -312,7 +343,7 @@ RecordResult RecordResult::FromJson(const nlohmann::json& j) {
   r.clipped = j.at("clipped");
   auto pk = [](const nlohmann::json& p) {
     return Peak{p.at("frequency_Hz"), p.at("frequency_sigma_Hz"), p.at("amplitude"), p.at("snr_dB"),
-                p.at("width_Hz"), p.at("label"), p.at("order")};
+                p.at("width_Hz"), p.at("label"), p.at("order"), p.value("jitter_sigma_Hz", 0.0)};
   };
   for (const auto& p : j.at("peaks")) r.peaks.push_back(pk(p));
   if (!j.at("main_peak").is_null()) r.main_peak = pk(j.at("main_peak"));
@@ -339,6 +370,7 @@ namespace {
 struct SimPrediction {
   std::optional<double> f_Hz, sigma_Hz;
   std::string message;
+  int failed_phases = 0;
 };
 
 SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, double eps, double xi_deg, double kr) {
@@ -373,14 +405,18 @@ SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, doubl
     s.surface.phase_m = lambda * k / S.phases;
     const auto r = sim::Simulate(s);
     if (r.summary.regime != sim::Regime::kBouncing) {
-      out.message = std::string("run ended in regime ") + sim::RegimeName(r.summary.regime) + " (" + r.summary.message + ")";
-      return out;
+      // A chaotic run may leave the bouncing regime (tip over) at one phase: that phase is left
+      // out, and said so; only when every phase fails is there no prediction.
+      out.message = std::string("run at phase ") + std::to_string(k) + " ended in regime " +
+                    sim::RegimeName(r.summary.regime) + " (" + r.summary.message + ")";
+      ++out.failed_phases;
+      continue;
     }
     const auto pk = signal::FindSpectralPeaks(r.series.channels.at("x"), S.sample_rate_Hz, so);
     if (const auto m = signal::MainRoughnessPeak(pk.peaks, so.band)) f.push_back(pk.peaks[*m].frequency_Hz);
   }
   if (f.empty()) {
-    out.message = "no peak in the band in any simulated run";
+    if (out.message.empty()) out.message = "no peak in the band in any simulated run";
     return out;
   }
   double mean = 0;
@@ -581,24 +617,88 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
     R.sim_message = "eps and xi are not separately identifiable from the frequencies (fix or give a prior to one): "
                     "the simulator, which needs both, was not run";
   } else {
-    std::vector<SimPrediction> preds(R.points.size());
-    ParallelFor(R.points.size(), c.analysis.threads, [&](std::size_t i) {
-      try {
-        preds[i] = Simulate(c, R.points[i].load_N, R.points[i].speed_m_s, eps, xi_deg, kr);
-      } catch (const Error& e) {
-        preds[i].message = e.what();
+    auto round = [&](double e, double x) {
+      std::vector<SimPrediction> preds(R.points.size());
+      ParallelFor(R.points.size(), c.analysis.threads, [&](std::size_t i) {
+        try {
+          preds[i] = Simulate(c, R.points[i].load_N, R.points[i].speed_m_s, e, x, kr);
+        } catch (const Error& err) {
+          preds[i].message = err.what();
+        }
+      });
+      return preds;
+    };
+    std::vector<SimPrediction> preds = round(eps, xi_deg);
+    // Simulator-corrected fit: the simulator departs from the closed form (Table 2: up to 20%),
+    // so kappa fitted with Eq. (40) to simulator-like data is biased. Fixed point: with
+    // c_i = f_sim_i / f_closed_i at the current parameters, fit the closed form to f_i / c_i
+    // (sigma_i / c_i, plus the simulator's own phase scatter), re-simulate, until kappa moves
+    // by < 0.1% (at most simulate.corrected_iterations rounds).
+    const fit::FitResult* cur = &*R.fit;
+    double e = eps, x = xi_deg;
+    for (int it = 0; it < c.simulate.corrected_iterations; ++it) {
+      std::vector<fit::Series> cs = R.series;
+      std::size_t dropped = 0;
+      for (auto& se : cs) {
+        std::vector<fit::SeriesPoint> kept;
+        for (auto pt : se.points) {
+          const OperatingPointResult* op = nullptr;
+          for (const auto& q : R.points)
+            if (q.file == pt.record) op = &q;
+          const SimPrediction& sp = preds[op->record];
+          if (!sp.f_Hz) {  // no simulated peak here: the point is left out of the corrected fit
+            ++dropped;
+            continue;
+          }
+          const double fc = fit::FrequencyFromKappa(cur->model, pt.load_N, pt.speed_m_s, *c.slider.mass_kg, *c.slider.kl,
+                                                    kr, cur->kappa.value, scale);
+          const double ci = *sp.f_Hz / fc;
+          const double rel_sim = sp.sigma_Hz.value_or(0) / *sp.f_Hz;
+          pt.frequency_Hz /= ci;
+          pt.frequency_sigma_Hz = std::hypot(pt.frequency_sigma_Hz / ci, rel_sim * pt.frequency_Hz);
+          kept.push_back(pt);
+        }
+        se.points = kept;
       }
-    });
+      std::erase_if(cs, [](const fit::Series& x) { return x.points.empty(); });
+      R.corrected_dropped = dropped;
+      std::size_t left = 0;
+      for (const auto& se : cs) left += se.points.size();
+      if (left < std::max<std::size_t>(2, n_free + 1)) {
+        R.warnings.push_back("simulator-corrected fit not made: the simulator gave a peak at only " + std::to_string(left) +
+                             " fitted point(s)");
+        break;
+      }
+      fit::FitResult fr = fit::Fit(cs, c.fit);
+      if (!fr.ok()) {
+        R.warnings.push_back("simulator-corrected fit failed: " + fr.message);
+        break;
+      }
+      const double k_old = cur->kappa.value;
+      R.fit_corrected = std::move(fr);
+      R.corrected_iterations = it + 1;
+      cur = &*R.fit_corrected;
+      for (const auto& p : cur->parameters) {
+        if (p.name == "eps") e = p.value;
+        if (p.name == "xi_deg") x = p.value;
+      }
+      preds = round(e, x);
+      if (std::abs(cur->kappa.value / k_old - 1) < 1e-3) break;
+    }
     for (std::size_t i = 0; i < preds.size(); ++i) {
       R.points[i].predicted_sim_Hz = preds[i].f_Hz;
       if (!preds[i].f_Hz)
         R.warnings.push_back("simulator at " + R.points[i].file + " (F = " + Fmt(R.points[i].load_N) + " N, v_s = " +
                              Fmt(R.points[i].speed_m_s) + " m/s): " + preds[i].message);
     }
+    if (R.corrected_dropped > 0)
+      R.warnings.push_back("simulator-corrected fit: " + std::to_string(R.corrected_dropped) +
+                           " point(s) left out (no simulated peak there)");
   }
   if (!R.sim_message.empty()) R.warnings.push_back(R.sim_message);
-  R.stages.push_back({"simulator predictions (" + std::to_string(c.simulate.phases) + " phases x " +
-                          Fmt(c.simulate.duration_s) + " s per point)",
+  R.stages.push_back({"simulator predictions + simulator-corrected fit (" + std::to_string(R.corrected_iterations + 1) +
+                          " rounds of " + std::to_string(c.simulate.phases) + " phases x " + Fmt(c.simulate.duration_s) +
+                          " s per point)",
                       Since(t0)});
 
   // Warnings from the records and the fit.
@@ -622,6 +722,8 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   if (!c.truth.is_null()) S["truth"] = c.truth;
   S["fit"] = R.fit ? R.fit->ToJson() : nlohmann::json(nullptr);
   S["fit_message"] = R.fit_message;
+  S["fit_sim_corrected"] = R.fit_corrected ? R.fit_corrected->ToJson() : nlohmann::json(nullptr);
+  S["fit_sim_corrected_iterations"] = R.corrected_iterations;
   S["operating_points"] = nlohmann::json::array();
   for (const auto& op : R.points) {
     S["operating_points"].push_back({{"file", op.file}, {"load_N", op.load_N}, {"speed_m_s", op.speed_m_s},

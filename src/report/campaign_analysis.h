@@ -48,6 +48,7 @@ struct RecordResult {
     double frequency_Hz = 0, frequency_sigma_Hz = 0, amplitude = 0, snr_dB = 0, width_Hz = 0;
     std::string label;
     int order = 0;
+    double jitter_sigma_Hz = 0;   // main peak: scatter over 8 segments / sqrt(8) (in frequency_sigma_Hz)
   };
   std::vector<Peak> peaks;
   std::optional<Peak> main_peak;
@@ -90,6 +91,11 @@ struct CampaignResult {
   std::vector<fit::Series> series;
   std::optional<fit::FitResult> fit;          // absent when too few peaks to fit
   std::string fit_message;
+  // The closed form refitted to the frequencies divided by the simulator's departure from it at
+  // each point (iterated; see campaign_analysis.cpp): kappa as the simulator would have it.
+  std::optional<fit::FitResult> fit_corrected;
+  int corrected_iterations = 0;
+  std::size_t corrected_dropped = 0;         // fitted points without a simulated peak
   std::string sim_message;                    // why the simulator did not run, if it did not
   std::vector<std::string> warnings;
   std::vector<std::string> no_peak;           // "file: reason"

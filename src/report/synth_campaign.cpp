@@ -219,24 +219,32 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
   }
 
   if (o.run_up) {
-    // Run-up 3600 -> 5400 rpm on the track where 3600 rpm gives load_series_speed_m_s.
+    // Run-up 3600 -> 5400 rpm on the track where 3600 rpm gives run_up_start_speed_m_s.
     std::mt19937_64 rng(o.seed + index);
-    const double radius = o.load_series_speed_m_s / (2 * kPi * o.rpm_low / 60.0);
+    const double radius = o.run_up_start_speed_m_s / (2 * kPi * o.rpm_low / 60.0);
     const double seg = 0.1;  // s at constant speed per piece
     const int pieces = std::max(1, static_cast<int>(std::llround(o.run_up_duration_s / seg)));
     std::vector<double> x, rpm;
-    sim::Scene s = RigScene(o, o.run_up_load_N, o.load_series_speed_m_s, seg + dt);
+    sim::Scene s = RigScene(o, o.run_up_load_N, o.run_up_start_speed_m_s, seg + dt);
     const double lambda = o.tooth_height_m / std::tan(s.surface.xi_rad);
     s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
-    long impacts = 0;
+    long impacts = 0, restarts = 0;
     const std::string name = "rec-" + std::to_string(index + 1) + "-runup-3600-5400rpm.h5";
     if (o.progress) std::cerr << "synth: " << name << " ...\n";
     const std::size_t per = static_cast<std::size_t>(std::llround(seg * o.sample_rate_Hz));
     for (int k = 0; k < pieces; ++k) {
       const double rk = o.rpm_low + (o.rpm_high - o.rpm_low) * (k + 0.5) / pieces;
       s.speed_m_s = 2 * kPi * rk / 60.0 * radius;
-      const sim::SimulationResult r = sim::Simulate(s);
-      CheckBouncing(r, name + " (piece " + std::to_string(k) + ")");
+      sim::SimulationResult r = sim::Simulate(s);
+      if (r.summary.regime != sim::Regime::kBouncing) {
+        // The chaotic two-contact run left the bouncing regime (e.g. tipped over): restart this
+        // piece from the closed-form steady state, as a rig slider settles again; counted.
+        ++restarts;
+        s.initial.kind = sim::InitialKind::kSteady;
+        s.surface.phase_m += 0.37 * lambda;
+        r = sim::Simulate(s);
+        CheckBouncing(r, name + " (piece " + std::to_string(k) + ", restarted from the steady state)");
+      }
       impacts += r.summary.impacts;
       const auto& ch = r.series.channels;
       const std::size_t take = std::min(per, ch.at("x").size() - 1);
@@ -265,14 +273,16 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     rec.channels.push_back(std::move(tach));
     rec.operating_point.load_N = o.run_up_load_N;
     rec.operating_point.rpm_channel = "spindle";
-    rec.attributes["run_up"] = {{"rpm_from", o.rpm_low}, {"rpm_to", o.rpm_high}, {"track_radius_m", radius}};
+    rec.attributes["run_up"] = {{"rpm_from", o.rpm_low}, {"rpm_to", o.rpm_high}, {"track_radius_m", radius},
+                                {"pieces", pieces}, {"restarts_from_steady_state", restarts}};
     Write(o, rec, name, g.clipped);
     // Mean speed of the run-up as its nominal speed (the analysis tracks the ridges instead).
     const double v_mean = 2 * kPi * 0.5 * (o.rpm_low + o.rpm_high) / 60.0 * radius;
     recs.push_back({{"file", name}, {"speed_m_s", v_mean}});
     sum.files.push_back(name);
     sum.lines.push_back(name + ": run-up " + Fmt(o.rpm_low) + " -> " + Fmt(o.rpm_high) + " rpm, F = " +
-                        Fmt(o.run_up_load_N) + " N, " + std::to_string(impacts) + " impacts");
+                        Fmt(o.run_up_load_N) + " N, " + std::to_string(impacts) + " impacts, " + std::to_string(restarts) +
+                        " piece(s) restarted from the steady state");
   }
 
   const double kappa = std::tan(o.xi_deg * kPi / 180.0) * (1 + o.eps) / (1 - o.eps);

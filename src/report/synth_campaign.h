@@ -12,7 +12,7 @@
 // report say so.
 // Spindles: the paper's disks turn at 3600 rpm (Conner) and 5400 rpm (Maxtor); a record uses
 // the 3600 rpm disk when the track radius v_s / (2 pi f_rot) fits it (<= max_radius_m), else
-// the 5400 rpm one. One run-up record accelerates 3600 -> 5400 rpm on one track (speed
+// the 5400 rpm one. One run-up record accelerates 3600 -> 5400 rpm on one track (12 -> 18 m/s) (speed
 // proportional to rpm; simulated piecewise at constant speed, state carried over), with an rpm
 // channel; one record has the slider lifted off the disk (no bounce: runout and noise only),
 // the "recording without a clear peak".
@@ -33,9 +33,9 @@ struct SynthCampaignOptions {
   double mass_kg = 2e-3, width_m = 0.0109, kl = 0.2, kr = 0.25;  // Sec. 6 slider
   double tooth_height_m = 20e-6;        // sawtooth height H
   // Operating points (Figs. 14-15): loads at one speed, speeds at one load.
-  std::vector<double> loads_N = {0.25, 0.35, 0.45, 0.55, 0.65};
+  std::vector<double> loads_N = {0.3, 0.4, 0.45, 0.55, 0.65};
   double load_series_speed_m_s = 16;
-  std::vector<double> speeds_m_s = {10, 12, 14, 18, 20};
+  std::vector<double> speeds_m_s = {10, 12, 14, 18};
   double speed_series_load_N = 0.45;
   // Recording.
   double duration_s = 2.0;              // per steady record
@@ -50,6 +50,9 @@ struct SynthCampaignOptions {
   bool run_up = true;                   // add the run-up record
   double run_up_duration_s = 6.0;
   double run_up_load_N = 0.45;
+  // Track of the run-up: 3600 rpm gives this speed (12 m/s: r = 31.8 mm, 18 m/s at 5400 rpm; on
+  // the 16 m/s track, 24 m/s at 5400 rpm, the simulated slider tips over within 0.1 s).
+  double run_up_start_speed_m_s = 12;
   bool lifted = true;                   // add the record without a bounce
   bool manifest_omits_speed_series_points = true;  // their operating point only in the files
   std::uint64_t seed = 400;
