@@ -261,12 +261,32 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       << " Hz, chi-square " << Fmt(F->chi2_data, 4) << " for " << F->dof << " degrees of freedom";
     if (F->p_value) h << " (p = " << Fmt(*F->p_value, 3) << (*F->p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "") << ")";
     h << ".</p>\n";
+    const fit::FitResult* C = R.fit_corrected && R.fit_corrected->ok() ? &*R.fit_corrected : nullptr;
+    if (C) {
+      h << "<p class=\"big\">Corrected for the simulator's departure from the closed form (" << R.corrected_iterations
+        << " rounds of the two-contact sawtooth simulator at the fitted parameters): ";
+      for (const auto& p : C->parameters)
+        if (p.role != fit::ParameterEstimate::Role::kFixed && p.identifiable)
+          h << "<b>" << Esc(p.name) << " = " << Fmt(p.value, 4) << (p.unit.empty() ? "" : " " + Esc(p.unit)) << "</b>"
+            << (p.ci95.valid ? " (95% " + Fmt(p.ci95.lo, 4) + " to " + Fmt(p.ci95.hi, 4) + ")" : "") << ", ";
+      h << "<b>kappa = " << Fmt(C->kappa.value, 5) << "</b>"
+        << (C->kappa.ci95.valid ? " (95% " + Fmt(C->kappa.ci95.lo, 5) + " to " + Fmt(C->kappa.ci95.hi, 5) + ")" : "")
+        << "; chi-square " << Fmt(C->chi2_data, 4) << " for " << C->dof << " degrees of freedom"
+        << (C->p_value ? " (p = " + Fmt(*C->p_value, 3) + ")" : "") << ". Eq. (40) alone is off by "
+        << Fmt(100 * (F->kappa.value / C->kappa.value - 1), 3)
+        << "% in kappa here: the simulated bounce departs from the closed form (paper Table 2: up to 20%).</p>\n";
+    }
     if (!c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available) {
       const double tk = c.truth["kappa"].get<double>();
-      const bool inside = F->kappa.ci95.valid && tk >= F->kappa.ci95.lo && tk <= F->kappa.ci95.hi;
+      auto verdict = [&](const fit::FitResult& f) {
+        const bool inside = f.kappa.ci95.valid && tk >= f.kappa.ci95.lo && tk <= f.kappa.ci95.hi;
+        return std::string(inside ? "inside" : "<b>outside</b>") + " its 95% interval (fitted/true = " +
+               Fmt(f.kappa.value / tk, 5) + ")";
+      };
       h << "<p>Synthetic campaign: the generator's true kappa is " << Fmt(tk, 5) << " (eps = " << Fmt(c.truth.value("eps", 0.0))
-        << ", xi = " << Fmt(c.truth.value("xi_deg", 0.0)) << " deg): " << (inside ? "inside" : "<b>outside</b>")
-        << " the fitted 95% interval (fitted/true = " << Fmt(F->kappa.value / tk, 4) << ").</p>\n";
+        << ", xi = " << Fmt(c.truth.value("xi_deg", 0.0)) << " deg): closed-form fit " << verdict(*F);
+      if (C) h << "; simulator-corrected fit " << verdict(*C);
+      h << ".</p>\n";
     }
   } else {
     h << "<p class=\"big\">No fit: " << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
@@ -275,7 +295,17 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     << (R.no_peak.empty() ? "" : ", " + std::to_string(R.no_peak.size()) + " without (listed below)") << ".</p>\n";
   if (!R.warnings.empty()) {
     h << "<div class=\"warn\"><b>Warnings</b><ul>\n";
-    for (const auto& w : R.warnings) h << "<li>" << Esc(w) << "</li>\n";
+    std::vector<std::string> clipped;
+    for (const auto& w : R.warnings) {
+      if (w.find("the gauge clipped") != std::string::npos) {
+        clipped.push_back(w.substr(0, w.find(':')));
+        continue;
+      }
+      h << "<li>" << Esc(w) << "</li>\n";
+    }
+    if (!clipped.empty())
+      h << "<li>The gauge clipped (samples at its range limit) in " << clipped.size() << " of " << R.records.size()
+        << " recordings: frequencies are still read from the spectrum, amplitudes are not reliable.</li>\n";
     h << "</ul></div>\n";
   }
   h << "</section>\n";
@@ -289,6 +319,17 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       h << "<tr><td>kappa (derived)</td><td>derived</td><td>" << Fmt(R.fit->kappa.value, 6) << "</td><td>"
         << (R.fit->kappa.ci95.valid ? Fmt(R.fit->kappa.ci95.lo, 5) + " &ndash; " + Fmt(R.fit->kappa.ci95.hi, 5) : "&mdash;")
         << "</td><td>" << (R.fit->kappa.stderr_ ? Fmt(*R.fit->kappa.stderr_, 3) : "&mdash;") << "</td><td></td></tr>\n";
+    if (R.fit_corrected)
+      for (const auto& p : R.fit_corrected->parameters)
+        if (p.role != fit::ParameterEstimate::Role::kFixed) {
+          fit::ParameterEstimate q = p;
+          q.name += " (simulator-corrected)";
+          h << ParamRow(q);
+        }
+    if (R.fit_corrected && R.fit_corrected->kappa.available)
+      h << "<tr><td>kappa (simulator-corrected)</td><td>derived</td><td>" << Fmt(R.fit_corrected->kappa.value, 6) << "</td><td>"
+        << (R.fit_corrected->kappa.ci95.valid ? Fmt(R.fit_corrected->kappa.ci95.lo, 5) + " &ndash; " + Fmt(R.fit_corrected->kappa.ci95.hi, 5) : "&mdash;")
+        << "</td><td>&mdash;</td><td></td></tr>\n";
     h << "</table>\n<p class=\"muted\">Model " << fit::ModelName(R.fit->model) << "; " << Esc(R.fit->identifiability)
       << "; solver: " << Esc(R.fit->solver_termination) << ", " << R.fit->solver_iterations << " iterations.</p>\n";
   }

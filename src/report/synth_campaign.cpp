@@ -302,7 +302,7 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
   m["recordings"] = recs;
   m["analysis"] = {{"band_lo_Hz", 50.0}, {"band_hi_Hz", 1000.0}, {"window", "hann"}};
   m["fit"] = {{"model", "eq40"}, {"free", {"xi_deg"}}, {"fixed", {{"eps", o.eps}}}};
-  m["simulate"] = {{"enabled", true}, {"phases", 4}, {"duration_s", 1.0}, {"tooth_height_m", o.tooth_height_m}};
+  m["simulate"] = {{"enabled", true}, {"phases", 8}, {"duration_s", 1.0}, {"tooth_height_m", o.tooth_height_m}};
   m["truth"] = {{"eps", o.eps}, {"xi_deg", o.xi_deg}, {"kappa", kappa}, {"seed", o.seed}};
   io::WriteFileAtomic((fs::path(o.out_dir) / "campaign.json").string(), m.dump(2) + "\n");
   sum.files.push_back("campaign.json");

@@ -58,7 +58,14 @@ if check == "kappa":
         if json.load(f)["fit"] != s["fit"]:
             fail("--json output differs from summary.json")
     truth = json.load(open(os.path.join(campaign, "campaign.json")))["truth"]
-    kappa = s["fit"]["kappa"]
+    # The records come from the simulator, which departs from Eq. (40) by a few percent here:
+    # the closed-form fit's kappa is biased (reported, not tested); the simulator-corrected fit
+    # must recover the truth within its 95% interval.
+    k0 = s["fit"]["kappa"]
+    print(f"closed-form kappa = {k0['value']} (95% {k0['ci95']['lo']} .. {k0['ci95']['hi']})")
+    if s["fit_sim_corrected"] is None:
+        fail("no simulator-corrected fit")
+    kappa = s["fit_sim_corrected"]["kappa"]
     lo, hi = kappa["ci95"]["lo"], kappa["ci95"]["hi"]
     print(f"kappa = {kappa['value']} (95% {lo} .. {hi}), true {truth['kappa']}")
     if not (lo <= truth["kappa"] <= hi):
