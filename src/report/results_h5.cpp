@@ -196,6 +196,13 @@ void Write(const CampaignResult& r, const std::string& path) {
     Doubles(g, "kappa", {ft.kappa.available ? ft.kappa.value : kNaN,
                          ft.kappa.ci95.valid ? ft.kappa.ci95.lo : kNaN,
                          ft.kappa.ci95.valid ? ft.kappa.ci95.hi : kNaN}, "1 (value, ci95_lo, ci95_hi)");
+    if (r.fit_corrected && r.fit_corrected->ok()) {
+      const auto& k = r.fit_corrected->kappa;
+      Doubles(g, "kappa_sim_corrected", {k.available ? k.value : kNaN, k.ci95.valid ? k.ci95.lo : kNaN,
+                                         k.ci95.valid ? k.ci95.hi : kNaN}, "1 (value, ci95_lo, ci95_hi)");
+      AttrStr(g, "sim_corrected_report_json", r.fit_corrected->ToJson().dump());
+      AttrNum(g, "sim_corrected_iterations", r.corrected_iterations);
+    }
     std::vector<double> e, x, xl, xh;
     for (const auto& p : ft.eps_xi_curve) {
       e.push_back(p.eps);

@@ -9,6 +9,8 @@ set(CAMPAIGN_TEST ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.p
 foreach(check kappa cache chromium synth)
   add_test(NAME cli.campaign.${check} COMMAND ${CAMPAIGN_TEST} ${check})
 endforeach()
+set_tests_properties(cli.campaign.kappa PROPERTIES FIXTURES_SETUP campaign_report)
+set_tests_properties(cli.campaign.chromium PROPERTIES FIXTURES_REQUIRED campaign_report)
 add_test(NAME cli.schema.campaign_up_to_date
          COMMAND ${CLITEST} schema ${PROJECT_SOURCE_DIR}/data_schema/campaign.schema.json campaign)
 set(CAMPAIGN_BAD ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -7,7 +7,7 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             every output file present
   cache     a copy of the campaign analysed twice: the second run reuses every record; after one
             sample of one file is changed (h5py), exactly that file is analysed again
-  chromium  report.html rendered by headless Chromium: every figure has a non-empty SVG, every
+  chromium  (after kappa) report.html rendered by headless Chromium: every figure has a non-empty SVG, every
             table has data rows; the screenshot is kept as WORK_DIR/report-screenshot.png
   synth     `roughvib synth` with a small configuration writes a campaign that validates against
             data_schema/campaign.schema.json and analyses
@@ -62,11 +62,11 @@ if check == "kappa":
     # the closed-form fit's kappa is biased (reported, not tested); the simulator-corrected fit
     # must recover the truth within its 95% interval.
     k0 = s["fit"]["kappa"]
-    print(f"closed-form kappa = {k0['value']} (95% {k0['ci95']['lo']} .. {k0['ci95']['hi']})")
+    print(f"closed-form kappa = {k0['value']} (95% {k0['ci95'][0]} .. {k0['ci95'][1]})")
     if s["fit_sim_corrected"] is None:
         fail("no simulator-corrected fit")
     kappa = s["fit_sim_corrected"]["kappa"]
-    lo, hi = kappa["ci95"]["lo"], kappa["ci95"]["hi"]
+    lo, hi = kappa["ci95"]
     print(f"kappa = {kappa['value']} (95% {lo} .. {hi}), true {truth['kappa']}")
     if not (lo <= truth["kappa"] <= hi):
         fail(f"true kappa {truth['kappa']} outside the fitted 95% interval [{lo}, {hi}]")
@@ -88,20 +88,28 @@ if check == "kappa":
         n = len(s["operating_points"])
         if h["operating_points/main_peak_Hz"].shape != (n,):
             fail("results.h5 operating_points shape")
-        if abs(h["fit/kappa"][0] - kappa["value"]) > 1e-12 * kappa["value"]:
+        if abs(h["fit/kappa"][0] - k0["value"]) > 1e-12 * k0["value"]:
             fail("results.h5 kappa differs from summary.json")
+        if abs(h["fit/kappa_sim_corrected"][0] - kappa["value"]) > 1e-12 * kappa["value"]:
+            fail("results.h5 simulator-corrected kappa differs from summary.json")
     print("ok")
 elif check == "cache":
+    # A small synthetic campaign (3 short records, no simulator) keeps this quick.
     copy = os.path.join(work, "cache-campaign")
     shutil.rmtree(copy, ignore_errors=True)
-    shutil.copytree(campaign, copy, ignore=shutil.ignore_patterns("analysis", "*.png"))
+    run(["synth", "-o", copy, "--seed", "11", "--duration-s", "0.5", "--loads-N", "0.4", "0.5",
+         "--speeds-m-s", "12", "--no-run-up", "--no-lifted", "--sample-rate-Hz", "50000"])
+    mpath = os.path.join(copy, "campaign.json")
+    m = json.load(open(mpath))
+    m["simulate"]["enabled"] = False
+    json.dump(m, open(mpath, "w"), indent=1)
     out = os.path.join(work, "cache-out")
     shutil.rmtree(out, ignore_errors=True)
     first = run(["analyze", copy, "-o", out])
     if not re.search(r"cache: 0 record\(s\) reused", first):
         fail("first run should analyse everything:\n" + first)
     second = run(["analyze", copy, "-o", out])
-    n = len(json.load(open(os.path.join(copy, "campaign.json")))["recordings"])
+    n = len(m["recordings"])
     if not re.search(rf"cache: {n} record\(s\) reused.*, 0 analysed", second):
         fail("second run should reuse every record:\n" + second)
     import h5py
@@ -117,9 +125,10 @@ elif check == "cache":
         fail(f"{target} not reported as analysed:\n{third}")
     print("ok")
 elif check == "chromium":
-    out = os.path.join(work, "chromium")
-    analysed(out)
-    html = os.path.join(out, "report.html")
+    # Renders the report the `kappa` check wrote (ctest fixture campaign_report).
+    html = os.path.join(work, "kappa", "report.html")
+    if not os.path.exists(html):
+        fail(f"{html} missing: run the kappa check first")
     text = open(html).read()
     for bad in ["http://", "https://", "<script", "src=\""]:
         if bad in text.replace('xmlns="http://www.w3.org/2000/svg"', ""):
