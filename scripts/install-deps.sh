@@ -29,6 +29,8 @@ packages=(
   libsiconos-numerics-dev python3-siconos
   # `roughvib sweep` under mpirun: grid points spread over ranks (src/cli/sweep.cpp)
   libopenmpi-dev openmpi-bin
+  libxxhash-dev      # content hashes of recordings for the analysis cache (report/campaign_analysis.cpp)
+  chromium           # headless rendering test of report.html (tests/report/campaign_test.py)
 )
 
 missing=()

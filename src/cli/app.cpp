@@ -31,6 +31,8 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupSpectrum(app, io);
   SetupPeaks(app, io);
   SetupSweep(app, io);
+  SetupAnalyze(app, io);
+  SetupSynth(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -26,5 +26,7 @@ void SetupLcp(CLI::App& app, const Streams& io);
 void SetupSpectrum(CLI::App& app, const Streams& io);
 void SetupPeaks(CLI::App& app, const Streams& io);
 void SetupSweep(CLI::App& app, const Streams& io);
+void SetupAnalyze(CLI::App& app, const Streams& io);
+void SetupSynth(CLI::App& app, const Streams& io);
 
 }  // namespace roughvib::cli
