@@ -1,12 +1,9 @@
 #include "io/hdf5_tree.h"
 
 #include <hdf5.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cstring>
-#include <future>
-#include <thread>
 
 #include "model/errors.h"
 
@@ -238,98 +235,6 @@ struct Hdf5ChannelStream::Impl {
   std::uint64_t n = 0;
   double dt = 0, t0 = 0, conversion = 1, offset = 0;
   std::size_t chunk = 1;
-  // Chunks of little-endian float64 with no filter, deflate, or shuffle + deflate (what
-  // roughvib and h5py write) are read raw (H5Dread_chunk) and decoded on worker threads, the
-  // mirror of Hdf5RecordWriter; HDF5 itself inflates on one thread only.
-  bool raw_chunks = false;
-  bool shuffle = false, deflate = false;
-
-  void Inspect() {
-    Id dcpl(H5Dget_create_plist(data), H5Pclose);
-    if (H5Pget_layout(dcpl) != H5D_CHUNKED || chunk < 2) return;
-    Id type(H5Dget_type(data), H5Tclose);
-    if (H5Tequal(type, H5T_IEEE_F64LE) <= 0 || H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) <= 0) return;
-    const int nf = H5Pget_nfilters(dcpl);
-    std::vector<H5Z_filter_t> f;
-    for (int i = 0; i < nf; ++i) {
-      unsigned flags = 0, cd[8], config = 0;
-      std::size_t nelem = 8;
-      char name[64];
-      f.push_back(H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &nelem, cd, sizeof name, name, &config));
-    }
-    if (f.empty()) {
-      raw_chunks = true;
-    } else if (f.size() == 1 && f[0] == H5Z_FILTER_DEFLATE) {
-      raw_chunks = deflate = true;
-    } else if (f.size() == 2 && f[0] == H5Z_FILTER_SHUFFLE && f[1] == H5Z_FILTER_DEFLATE) {
-      raw_chunks = deflate = shuffle = true;
-    }
-  }
-
-  // Decodes one stored chunk into `out` (chunk doubles). False if the bytes do not decode to
-  // exactly one chunk (then the caller falls back to H5Dread).
-  bool Decode(const std::vector<unsigned char>& stored, double* out) const {
-    const std::size_t bytes = chunk * sizeof(double);
-    std::vector<unsigned char> plain;
-    const unsigned char* src = stored.data();
-    if (deflate) {
-      plain.resize(bytes);
-      uLongf got = static_cast<uLongf>(bytes);
-      if (uncompress(plain.data(), &got, stored.data(), static_cast<uLong>(stored.size())) != Z_OK || got != bytes)
-        return false;
-      src = plain.data();
-    } else if (stored.size() != bytes) {
-      return false;
-    }
-    auto* dst = reinterpret_cast<unsigned char*>(out);
-    if (shuffle) {
-      for (std::size_t b = 0; b < sizeof(double); ++b) {
-        const unsigned char* in = src + b * chunk;
-        for (std::size_t i = 0; i < chunk; ++i) dst[i * sizeof(double) + b] = in[i];
-      }
-    } else {
-      std::memcpy(dst, src, bytes);
-    }
-    return true;
-  }
-
-  // Reads the chunk-aligned range [offset, offset + n) through raw chunks; false = not possible.
-  bool ReadRaw(std::uint64_t offset, std::size_t count, double* out) {
-    if (!raw_chunks || offset % chunk != 0) return false;
-    const std::size_t nchunks = (count + chunk - 1) / chunk;
-    std::vector<std::vector<unsigned char>> stored(nchunks);
-    for (std::size_t c = 0; c < nchunks; ++c) {
-      hsize_t at[1] = {offset + c * chunk};
-      hsize_t size = 0;
-      if (H5Dget_chunk_storage_size(data, at, &size) < 0 || size == 0) return false;  // unallocated: fill value
-      stored[c].resize(size);
-      uint32_t mask = 0;
-      if (H5Dread_chunk(data, H5P_DEFAULT, at, &mask, stored[c].data()) < 0 || mask != 0) return false;
-    }
-    // Decode in parallel into chunk-sized buffers (the last chunk may extend past `count`).
-    const unsigned workers = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(),
-                                                             static_cast<unsigned>(nchunks)));
-    std::vector<double> tail;
-    std::vector<std::future<bool>> jobs;
-    auto decode_range = [&](std::size_t lo, std::size_t hi) {
-      for (std::size_t c = lo; c < hi; ++c) {
-        const std::size_t start = c * chunk;
-        if (start + chunk <= count) {
-          if (!Decode(stored[c], out + start)) return false;
-        } else {
-          tail.resize(chunk);
-          if (!Decode(stored[c], tail.data())) return false;
-          std::memcpy(out + start, tail.data(), (count - start) * sizeof(double));
-        }
-      }
-      return true;
-    };
-    for (unsigned w = 1; w < workers; ++w)
-      jobs.push_back(std::async(std::launch::async, decode_range, nchunks * w / workers, nchunks * (w + 1) / workers));
-    bool ok = decode_range(0, nchunks / workers);
-    for (auto& j : jobs) ok = j.get() && ok;
-    return ok;
-  }
 };
 
 std::vector<std::string> Hdf5ChannelStream::ChannelNames(const std::string& path) {
@@ -377,7 +282,6 @@ Hdf5ChannelStream::Hdf5ChannelStream(const std::string& path, const std::string&
       H5Pget_chunk(dcpl, 1, c);
       m.chunk = static_cast<std::size_t>(c[0]);
     }
-    m.Inspect();
     Id st(H5Dopen2(grp, "starting_time", H5P_DEFAULT), H5Dclose);
     if (!st.valid()) throw Error(path + ": " + m.group + ": dataset starting_time missing");
     H5Dread(st, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &m.t0);
@@ -402,11 +306,6 @@ void Hdf5ChannelStream::Read(std::uint64_t offset, std::size_t n, double* out) {
     throw Error(m.path + ": channel \"" + m.channel + "\": samples [" + std::to_string(offset) + ", " +
                 std::to_string(offset + n) + ") beyond its " + std::to_string(m.n) + " samples");
   if (n == 0) return;
-  if (m.ReadRaw(offset, n, out)) {
-    if (m.conversion != 1.0 || m.offset != 0.0)
-      for (std::size_t k = 0; k < n; ++k) out[k] = out[k] * m.conversion + m.offset;
-    return;
-  }
   hsize_t start[1] = {offset}, count[1] = {n};
   H5Sselect_hyperslab(m.space, H5S_SELECT_SET, start, nullptr, count, nullptr);
   Id mem(H5Screate_simple(1, count, nullptr), H5Sclose);

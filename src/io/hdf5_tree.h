@@ -45,8 +45,8 @@ class Hdf5Tree {
 };
 
 // Reads samples [offset, offset + n) of a record channel's 1-D `data` dataset by hyperslab,
-// applying NWB conversion/offset: lets analyses stream records larger than memory. Chunk-aligned
-// reads of float64 chunks (no filter, deflate, shuffle + deflate) are decoded on worker threads.
+// applying NWB conversion/offset: lets analyses stream records larger than memory. (Decoding raw
+// chunks on worker threads, as the writer encodes them, was tried: no faster on 2 shared cores.)
 class Hdf5ChannelStream {
  public:
   // Opens /channels/* whose @name is `channel` in record `path`. Throws roughvib::Error naming

@@ -221,3 +221,5 @@ cli_expect(sweep.bad_key 2 "sweep-bad-key.json.*axes\\[0\\]\\.valuess.*unknown k
 cli_expect(sweep.bad_value 2 "grid point 1.*load_N.*-2.*--set load_N=-2"
            sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-bad-value.json -o ${H5OUT_WORK}/bad.h5)
 add_test(NAME cli.import.rate_Hz_without_time_base COMMAND ${H5OUT} import-rate ${H5OUT_WORK}/import-rate)
+cli_expect(sweep.example 0 "18 grid points of .*slider-sawtooth-corrected.json"
+           sweep ${PROJECT_SOURCE_DIR}/examples/sweeps/sawtooth-load-speed.json -o ${H5OUT_WORK}/example-sweep.h5)

@@ -21,8 +21,8 @@ class WelchHdf5 : public ::testing::Test {
              ("roughvib-welch-hdf5-" + std::to_string(std::random_device{}()) + ".h5")).string();
     io::Record r;
     io::Channel c;
-    c.name = "displacement";
-    c.unit = "m";
+    c.name = std::string("displacement");  // move-assigned: GCC 12 -Wrestrict misfires on = "literal"
+    c.unit = std::string("m");
     c.dt_s = 1.0 / 50000.0;
     std::mt19937_64 gen(3);
     std::normal_distribution<double> noise(0.0, 1.0);
