@@ -15,7 +15,7 @@
 
 namespace roughvib::report {
 
-nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& r) {
+nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& r, int spectrum_threads) {
   nlohmann::json j = sim::ToJson(r.summary);
   std::vector<std::string> notes;
   for (const auto& [channel, key] : {std::pair<std::string, std::string>{"xdot", "peaks_xdot_Hz"},
@@ -25,6 +25,7 @@ nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResu
     if (it != r.series.channels.end() && it->second.size() >= 64) {
       try {
         signal::SpectralPeakOptions po;
+        po.spectrum.threads = spectrum_threads;
         auto found = signal::FindSpectralPeaks(it->second, scene.output.sample_rate_Hz, po);
         std::sort(found.peaks.begin(), found.peaks.end(),
                   [](const auto& a, const auto& b) { return a.amplitude > b.amplitude; });

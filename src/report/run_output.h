@@ -14,8 +14,9 @@ namespace roughvib::report {
 // sim::ToJson(summary) plus `peaks_xdot_Hz` / `peaks_phidot_Hz`: the spectral peaks of the
 // xdot and phidot series (signal::FindSpectralPeaks, default options), largest amplitude first,
 // at most 8, empty when the channel was not kept or is shorter than 64 samples; and
-// `peaks_notes` when a channel has no peak (saying why).
-nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& result);
+// `peaks_notes` when a channel has no peak (saying why). `spectrum_threads`: FFTW threads per
+// spectrum (0 = all cores; sweeps pass 1 and run points in parallel instead).
+nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& result, int spectrum_threads = 0);
 
 // Every key of the scene JSON whose name contains "seed", by its dotted key path
 // ({"surface.seed": 7}): the seeds a run depends on, for provenance. Empty object if none.

@@ -167,7 +167,9 @@ SweepPoint RunPoint(const SweepSpec& spec, const nlohmann::json& base, std::size
   for (const auto& c : scene.output.channels)
     if (c == "xdot" || c == "phidot") so.keep_series = true;
   const sim::SimulationResult r = sim::Simulate(scene, so);
-  nlohmann::json j = RunSummaryJson(scene, r);
+  // One FFTW thread per spectrum: the points themselves run in parallel, and the spectra of a
+  // point do not depend on how many threads the sweep has.
+  nlohmann::json j = RunSummaryJson(scene, r, 1);
   SweepPoint p;
   p.index = i;
   p.overrides = spec.Overrides(i);

@@ -275,8 +275,11 @@ elif check == "sweep-mpi":
         overrides = json.loads(f["points/overrides"][i])
         scene = attr(f, "scene_file")
         sj = json.loads(run(["simulate", scene, "--json"] + sum([["--set", o] for o in overrides], [])))
-        if f["points/impacts"][i] != sj["impacts"] or list(f["points/peaks_xdot_Hz"][i][: f["points/peaks_xdot_count"][i]]) != sj["peaks_xdot_Hz"]:
-            fail(f"grid point {i} differs from simulate {overrides}")
+        got = f["points/peaks_xdot_Hz"][i][: f["points/peaks_xdot_count"][i]]
+        # simulate's spectra use all cores, the sweep's one FFTW thread: rounding may differ.
+        if f["points/impacts"][i] != sj["impacts"] or len(got) != len(sj["peaks_xdot_Hz"]) or \
+                not np.allclose(got, sj["peaks_xdot_Hz"], rtol=1e-9, atol=0):
+            fail(f"grid point {i} differs from simulate {overrides}: {list(got)} vs {sj['peaks_xdot_Hz']}")
         if f["points/regime"][i].decode() != sj["regime"]:
             fail("regime differs")
         print("ok grid point", i, overrides, "equals simulate --json:", sj["impacts"], "impacts, peaks", sj["peaks_xdot_Hz"][:2])
