@@ -215,7 +215,8 @@ add_test(NAME cli.sweep.mpi_equals_threads
 add_test(NAME cli.sweep.examples_validate
          COMMAND ${H5OUT} schema ${PROJECT_SOURCE_DIR}/data_schema/sweep.schema.json
                  ${PROJECT_SOURCE_DIR}/examples/sweeps/sawtooth-load-speed.json
-                 ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-small.json)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-small.json
+                 --invalid ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-bad-key.json)
 cli_expect(sweep.bad_key 2 "sweep-bad-key.json.*axes\\[0\\]\\.valuess.*unknown key"
            sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-bad-key.json -o ${H5OUT_WORK}/bad.h5)
 cli_expect(sweep.bad_value 2 "grid point 1.*load_N.*-2.*--set load_N=-2"

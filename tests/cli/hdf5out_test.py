@@ -8,7 +8,7 @@ usage: hdf5out_test.py ROUGHVIB CHECK [args]
                                record's size, PSD equal to scipy.signal.welch
   sweep-mpi SWEEP WORKDIR      sweep under `mpirun -np 2` equals the threaded runs (data_schema/sweep.md)
   import-rate WORKDIR           `import --rate-Hz` for CSV and MAT records without a time base
-  schema SCHEMA FILE...        FILEs validate against the JSON schema (python3-jsonschema)
+  schema SCHEMA FILE... [--invalid FILE...]  FILEs validate against the JSON schema, the others do not
 """
 import json
 import os
@@ -308,8 +308,20 @@ elif check == "import-rate":
 elif check == "schema":
     import jsonschema
     schema = json.load(open(args[0]))
-    for p in args[1:]:
+    # FILEs after --invalid must be rejected (the parser rejects them too: cli.sweep.bad_key),
+    # so schema and the hand-written parser (report::SweepFromJson) cannot drift apart silently.
+    files = args[1:]
+    bad = files[files.index("--invalid") + 1:] if "--invalid" in files else []
+    good = files[: files.index("--invalid")] if "--invalid" in files else files
+    for p in good:
         jsonschema.validate(json.load(open(p)), schema)
-        print("ok", p)
+        print("ok valid", p)
+    for p in bad:
+        try:
+            jsonschema.validate(json.load(open(p)), schema)
+        except jsonschema.ValidationError as e:
+            print("ok invalid", p, ":", e.message)
+            continue
+        fail(f"{p} passes the schema but the parser rejects it")
 else:
     fail("unknown check " + check)
