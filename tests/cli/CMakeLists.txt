@@ -215,9 +215,12 @@ add_test(NAME cli.sweep.mpi_equals_threads
 add_test(NAME cli.sweep.examples_validate
          COMMAND ${H5OUT} schema ${PROJECT_SOURCE_DIR}/data_schema/sweep.schema.json
                  ${PROJECT_SOURCE_DIR}/examples/sweeps/sawtooth-load-speed.json
-                 ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-small.json)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-small.json
+                 --invalid ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-bad-key.json)
 cli_expect(sweep.bad_key 2 "sweep-bad-key.json.*axes\\[0\\]\\.valuess.*unknown key"
            sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-bad-key.json -o ${H5OUT_WORK}/bad.h5)
 cli_expect(sweep.bad_value 2 "grid point 1.*load_N.*-2.*--set load_N=-2"
            sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep-bad-value.json -o ${H5OUT_WORK}/bad.h5)
 add_test(NAME cli.import.rate_Hz_without_time_base COMMAND ${H5OUT} import-rate ${H5OUT_WORK}/import-rate)
+cli_expect(sweep.example 0 "18 grid points of .*slider-sawtooth-corrected.json"
+           sweep ${PROJECT_SOURCE_DIR}/examples/sweeps/sawtooth-load-speed.json -o ${H5OUT_WORK}/example-sweep.h5)

@@ -8,7 +8,7 @@ usage: hdf5out_test.py ROUGHVIB CHECK [args]
                                record's size, PSD equal to scipy.signal.welch
   sweep-mpi SWEEP WORKDIR      sweep under `mpirun -np 2` equals the threaded runs (data_schema/sweep.md)
   import-rate WORKDIR           `import --rate-Hz` for CSV and MAT records without a time base
-  schema SCHEMA FILE...        FILEs validate against the JSON schema (python3-jsonschema)
+  schema SCHEMA FILE... [--invalid FILE...]  FILEs validate against the JSON schema, the others do not
 """
 import json
 import os
@@ -275,8 +275,11 @@ elif check == "sweep-mpi":
         overrides = json.loads(f["points/overrides"][i])
         scene = attr(f, "scene_file")
         sj = json.loads(run(["simulate", scene, "--json"] + sum([["--set", o] for o in overrides], [])))
-        if f["points/impacts"][i] != sj["impacts"] or list(f["points/peaks_xdot_Hz"][i][: f["points/peaks_xdot_count"][i]]) != sj["peaks_xdot_Hz"]:
-            fail(f"grid point {i} differs from simulate {overrides}")
+        got = f["points/peaks_xdot_Hz"][i][: f["points/peaks_xdot_count"][i]]
+        # simulate's spectra use all cores, the sweep's one FFTW thread: rounding may differ.
+        if f["points/impacts"][i] != sj["impacts"] or len(got) != len(sj["peaks_xdot_Hz"]) or \
+                not np.allclose(got, sj["peaks_xdot_Hz"], rtol=1e-9, atol=0):
+            fail(f"grid point {i} differs from simulate {overrides}: {list(got)} vs {sj['peaks_xdot_Hz']}")
         if f["points/regime"][i].decode() != sj["regime"]:
             fail("regime differs")
         print("ok grid point", i, overrides, "equals simulate --json:", sj["impacts"], "impacts, peaks", sj["peaks_xdot_Hz"][:2])
@@ -305,8 +308,20 @@ elif check == "import-rate":
 elif check == "schema":
     import jsonschema
     schema = json.load(open(args[0]))
-    for p in args[1:]:
+    # FILEs after --invalid must be rejected (the parser rejects them too: cli.sweep.bad_key),
+    # so schema and the hand-written parser (report::SweepFromJson) cannot drift apart silently.
+    files = args[1:]
+    bad = files[files.index("--invalid") + 1:] if "--invalid" in files else []
+    good = files[: files.index("--invalid")] if "--invalid" in files else files
+    for p in good:
         jsonschema.validate(json.load(open(p)), schema)
-        print("ok", p)
+        print("ok valid", p)
+    for p in bad:
+        try:
+            jsonschema.validate(json.load(open(p)), schema)
+        except jsonschema.ValidationError as e:
+            print("ok invalid", p, ":", e.message)
+            continue
+        fail(f"{p} passes the schema but the parser rejects it")
 else:
     fail("unknown check " + check)
