@@ -14,6 +14,7 @@ add_library(roughvib_cli
   fit.cpp
   spectrum.cpp
   peaks.cpp
+  ensemble.cpp
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim roughvib_fit roughvib_report roughvib_signal

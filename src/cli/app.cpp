@@ -30,6 +30,7 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupLcp(app, io);
   SetupSpectrum(app, io);
   SetupPeaks(app, io);
+  SetupEnsemble(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -25,5 +25,6 @@ void SetupFit(CLI::App& app, const Streams& io);  // fit, synth-series
 void SetupLcp(CLI::App& app, const Streams& io);
 void SetupSpectrum(CLI::App& app, const Streams& io);
 void SetupPeaks(CLI::App& app, const Streams& io);
+void SetupEnsemble(CLI::App& app, const Streams& io);  // rough-surface ensembles (Sec. 4.4)
 
 }  // namespace roughvib::cli

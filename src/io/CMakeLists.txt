@@ -17,6 +17,7 @@ add_library(roughvib_io
   metadata.cpp
   units.cpp
   hdf5_record.cpp
+  profile.cpp
   import.cpp
   internal/text.cpp
   internal/timebase.cpp

@@ -4,3 +4,8 @@ add_library(roughvib_report
 )
 target_include_directories(roughvib_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_report PUBLIC roughvib_sim roughvib_signal roughvib_model)
+
+# Section 4.4's ensembles: realisations x wear cycles on threads, averaged spectra (Fig. 11).
+find_package(Threads REQUIRED)
+target_sources(roughvib_report PRIVATE rough_ensemble.cpp)
+target_link_libraries(roughvib_report PUBLIC Threads::Threads)

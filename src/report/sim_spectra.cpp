@@ -73,4 +73,9 @@ SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectra
   return out;
 }
 
+std::optional<SpectrumMaximum> MaximumInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
+                                             double hi_Hz, double smooth_Hz) {
+  return MaxInBand(a, lo_Hz, hi_Hz, smooth_Hz);
+}
+
 }  // namespace roughvib::report

@@ -38,4 +38,8 @@ struct SimulatedSpectra {
 // Throws roughvib::Error if a run ends in a regime other than bouncing (naming it).
 SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectraOptions& options = {});
 
+// The maximum of `a.mean` in [lo, hi] after the moving average of width smooth_Hz (as above).
+std::optional<SpectrumMaximum> MaximumInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
+                                             double hi_Hz, double smooth_Hz);
+
 }  // namespace roughvib::report

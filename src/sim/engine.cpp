@@ -14,6 +14,7 @@
 #include "model/closed_form.h"
 #include "model/errors.h"
 #include "sim/internal/impact.h"
+#include "sim/internal/rough_engine.h"
 #include "sim/internal/surface.h"
 
 namespace roughvib::sim {
@@ -665,6 +666,7 @@ SimulationResult Engine::Run() {
 
 SimulationResult Simulate(const Scene& scene, const SimulateOptions& options) {
   scene.Validate();
+  if (scene.rough()) return internal::SimulateRough(scene, options);  // Section 4.4
   Engine e(scene, options);
   return e.Run();
 }
@@ -675,7 +677,7 @@ nlohmann::json ToJson(const SimulationSummary& s) {
   };
   nlohmann::json sizes = nlohmann::json::object();
   for (const auto& [k, v] : s.lcp_sizes) sizes[std::to_string(k)] = v;
-  return {{"regime", RegimeName(s.regime)},
+  nlohmann::json j = {{"regime", RegimeName(s.regime)},
           {"regime_time_s", s.regime_time_s},
           {"message", s.message},
           {"impacts", s.impacts},
@@ -692,6 +694,11 @@ nlohmann::json ToJson(const SimulationSummary& s) {
           {"sticks", s.sticks},
           {"cliff_crossings", s.cliff_crossings},
           {"warnings", s.warnings}};
+  if (!s.profiles.is_null()) {
+    j["profiles"] = s.profiles;
+    j["max_concurrent_contacts"] = s.max_concurrent_contacts;
+  }
+  return j;
 }
 
 }  // namespace roughvib::sim

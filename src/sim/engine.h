@@ -30,6 +30,7 @@ const char* RegimeName(Regime r);  // "bouncing", "no-impacts", "persistent-cont
 struct SimulateOptions {
   bool progress = false;        // progress bar on stderr (the CLI sets it when stderr is a tty)
   bool keep_series = true;      // fill SimulationResult::series (else only the summary)
+  bool point_energy = false;    // rough scenes: book W_i per contact point (also on with wear)
 };
 
 // One impact: compression and expansion phases at one instant.
@@ -66,6 +67,8 @@ struct SimulationSummary {
   long cliff_crossings = 0;         // contact points passing a sawtooth cliff backwards, below
                                     // its top (no vertical-face impact is modelled)
   std::vector<std::string> warnings;
+  nlohmann::json profiles;          // rough scenes: achieved profile statistics (else null)
+  long max_concurrent_contacts = 0; // rough scenes: the largest contact set of one impact
 };
 
 struct TimeSeries {
@@ -77,6 +80,9 @@ struct SimulationResult {
   SimulationSummary summary;
   TimeSeries series;
   std::vector<ImpactRecord> impacts;   // only with output.impacts
+  // Rough scenes with energy bookkeeping: W_i, the mechanical energy dissipated at slider point
+  // i over the run [J] (derivation in sim/rough.h); sums to the energy lost in the impacts.
+  std::vector<double> point_energy_J;
 };
 
 SimulationResult Simulate(const Scene& scene, const SimulateOptions& options = {});

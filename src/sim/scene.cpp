@@ -64,6 +64,51 @@ Field Obj(const char* key, const char* description, std::shared_ptr<ObjectSpec> 
 const Range kPositive{0.0, std::nullopt, true, false};
 const Range kNonNegative{0.0, std::nullopt, false, false};
 
+Field Str(const char* key, const char* description, nlohmann::json def) {
+  Field f;
+  f.key = key;
+  f.type = Type::kString;
+  f.description = description;
+  f.required = false;
+  f.default_value = std::move(def);
+  return f;
+}
+
+Field Int(const char* key, const char* description, double min, nlohmann::json def) {
+  Field f;
+  f.key = key;
+  f.type = Type::kInteger;
+  f.description = description;
+  f.minimum = min;
+  f.required = false;
+  f.default_value = std::move(def);
+  return f;
+}
+
+// A rough profile (Section 4.4), generated or read; defaults differ for slider and counter.
+std::shared_ptr<ObjectSpec> ProfileObjSpec(const char* what, int points, double spacing,
+                                           double range, double max_slope) {
+  auto p = std::make_shared<ObjectSpec>();
+  p->description = std::string("Rough profile of the ") + what +
+                   " (Section 4.4): generated from the scene seed, or read from a file.";
+  p->fields = {
+      Enum("generator",
+           "uniform: independent heights uniform in +-height_range_m; slope-limited: a bounded "
+           "random walk whose neighbour slope stays within +-max_slope_deg; file: read `file`.",
+           {"uniform", "slope-limited", "file"}, "uniform"),
+      Int("points", "Number of profile points (generated).", 3, points),
+      Num("spacing_m", "m", "Distance between neighbouring points (generated).", kPositive, spacing),
+      Num("height_range_m", "m", "Heights within [-height_range_m, height_range_m] (generated).",
+          kPositive, range),
+      Num("max_slope_deg", "deg", "Largest neighbour slope (slope-limited).", {0.0, 90.0, true, true},
+          max_slope),
+      Str("file", "Profilometer trace (generator file): CSV position_m,height_m or HDF5 "
+                  "/position_m, /height_m (data_schema/profile.md); relative to the scene file.",
+          ""),
+  };
+  return p;
+}
+
 const ObjectSpec& Spec() {
   static const ObjectSpec spec = [] {
     auto body = std::make_shared<ObjectSpec>();
@@ -77,21 +122,29 @@ const ObjectSpec& Spec() {
     auto contacts = std::make_shared<ObjectSpec>();
     contacts->description = "Contact points of the body.";
     contacts->fields = {
-        Enum("kind", "single: the body's point; pair: two points at +-r, l/2 below the CoM.",
-             {"single", "pair"}),
+        Enum("kind", "single: the body's point; pair: two points at +-r, l/2 below the CoM; "
+                     "profile: a rough contact shape of many points l/2 below the CoM (Sec. 4.4).",
+             {"single", "pair", "profile"}),
         Num("kr", "", "Contact offset over width k_r = r/w (pair only).", {0.0, 0.5}, 0.25),
     };
+    contacts->fields.push_back(Obj("profile", "The slider's rough contact shape (profile only).",
+                                   ProfileObjSpec("slider", 400, 25e-6, 1e-6, 1.56), false));
     auto surface = std::make_shared<ObjectSpec>();
     surface->description = "The counter surface, moving horizontally at speed_m_s.";
     surface->fields = {
         Enum("kind",
              "ideal: Fig. 1c, every impact at the same height with the surface moving up at "
              "v_v = v_s tan(xi); sawtooth: ramps of angle xi and height tooth_height_m (Fig. 3).",
-             {"ideal", "sawtooth"}),
-        Num("xi_deg", "deg", "Sawtooth angle xi.", {0.0, 90.0, true, true}),
+             {"ideal", "sawtooth", "rough", "profile"}),
+        Num("xi_deg", "deg", "Sawtooth angle xi (rough/profile: the closed-form initial state only).",
+            {0.0, 90.0, true, true}),
         Num("tooth_height_m", "m", "Sawtooth height (sawtooth only).", kPositive, 1e-6),
         Num("phase_m", "m", "Sawtooth offset along the surface at t = 0.", {}, 0.0),
     };
+    surface->fields.push_back(Obj("profile",
+                                  "rough: the generated periodic counter surface; profile: its "
+                                  "measured trace (generator file), closed periodically.",
+                                  ProfileObjSpec("counter surface", 10000, 22e-6, 2e-6, 2.25), false));
     auto restitution = std::make_shared<ObjectSpec>();
     restitution->description = "Poisson coefficients of restitution (Section 4.1).";
     restitution->fields = {
@@ -177,6 +230,29 @@ const ObjectSpec& Spec() {
         Obj("numerics", "Accuracy knobs.", numerics, false),
         Obj("output", "Outputs.", output, false),
     };
+    {
+      Field seed;
+      seed.key = "seed";
+      seed.type = Type::kInteger;
+      seed.description = "Seed of the rough profiles (and of an ensemble's realisations).";
+      seed.minimum = 0;
+      seed.maximum = 9007199254740992.0;  // 2^53: exact in JSON numbers
+      seed.required = false;
+      seed.default_value = 1;
+      s.fields.push_back(seed);
+      auto wear = std::make_shared<ObjectSpec>();
+      wear->description = "Run-in wear, Eq. (39), after each cycle of duration_s (Section 4.4.1).";
+      wear->fields = {
+          Int("cycles", "Wear cycles after the initial run (the paper: about 20).", 0, 0),
+          Num("u_max_m", "m", "Eq. (39)'s u_Max: recession of the most loaded point per cycle.",
+              kPositive, 2e-6),
+          Num("steady_tolerance", "",
+              "Steady shape when the rms of a cycle's recession minus its least-squares line, "
+              "over the worn points, is below this fraction of u_max_m.",
+              kPositive, 0.1),
+      };
+      s.fields.push_back(Obj("wear", "Run-in wear (rough scenes).", wear, false));
+    }
     return s;
   }();
   return spec;
@@ -207,6 +283,30 @@ void Scene::Validate() const {
     if (c != "x" && c != "phi" && c != "xdot" && c != "phidot")
       throw ConfigError(src, "output.channels", "unknown channel \"" + c + "\" (x, phi, xdot, phidot)");
   }
+  const bool rough_surface =
+      surface.kind == SurfaceKind::kRough || surface.kind == SurfaceKind::kProfile;
+  if (contacts.kind == ContactsKind::kProfile) {
+    if (body.kind != BodyKind::kSlider)
+      throw ConfigError(src, "contacts.kind", "\"profile\" needs body.kind \"slider\"");
+    if (!rough_surface)
+      throw ConfigError(src, "surface.kind",
+                        "a profile contact shape runs on a \"rough\" or \"profile\" counter surface");
+    if (numerics.flight != FlightMethod::kExact)
+      throw ConfigError(src, "numerics.flight",
+                        "rough scenes build only the exact ballistic flight (RK4 is exact for it)");
+    if (contacts.profile.generator == "file" && contacts.profile.file.empty())
+      throw ConfigError(src, "contacts.profile.file", "generator \"file\" needs a file name");
+  } else if (rough_surface) {
+    throw ConfigError(src, "contacts.kind",
+                      "a rough counter surface needs contacts.kind \"profile\" (Section 4.4)");
+  }
+  if (surface.kind == SurfaceKind::kProfile && surface.profile.generator != "file")
+    throw ConfigError(src, "surface.profile.generator",
+                      "surface.kind \"profile\" is a measured trace: use generator \"file\"");
+  if (surface.kind == SurfaceKind::kRough && surface.profile.generator == "file")
+    throw ConfigError(src, "surface.kind", "a profile read from a file is surface.kind \"profile\"");
+  if (surface.kind == SurfaceKind::kProfile && surface.profile.file.empty())
+    throw ConfigError(src, "surface.profile.file", "surface.kind \"profile\" needs a file name");
   if (numerics.flight == FlightMethod::kRk4 && numerics.rk4_step_s > duration_s)
     throw ConfigError(src, "numerics.rk4_step_s", "step longer than duration_s");
 }
@@ -223,10 +323,15 @@ Scene SceneFromJson(nlohmann::json j, const std::string& source,
   s.body.width_m = Get(jb, Sub("body"), "width_m");
   s.body.kl = Get(jb, Sub("body"), "kl");
   const auto& jc = j["contacts"];
-  s.contacts.kind = jc["kind"] == "single" ? ContactsKind::kSingle : ContactsKind::kPair;
+  s.contacts.kind = jc["kind"] == "single" ? ContactsKind::kSingle
+                    : jc["kind"] == "pair"   ? ContactsKind::kPair
+                                             : ContactsKind::kProfile;
   s.contacts.kr = Get(jc, Sub("contacts"), "kr");
   const auto& js = j["surface"];
-  s.surface.kind = js["kind"] == "ideal" ? SurfaceKind::kIdeal : SurfaceKind::kSawtooth;
+  s.surface.kind = js["kind"] == "ideal"      ? SurfaceKind::kIdeal
+                   : js["kind"] == "sawtooth" ? SurfaceKind::kSawtooth
+                   : js["kind"] == "rough"    ? SurfaceKind::kRough
+                                              : SurfaceKind::kProfile;
   s.surface.xi_rad = model::DegToRad(Get(js, Sub("surface"), "xi_deg"));
   s.surface.tooth_height_m = Get(js, Sub("surface"), "tooth_height_m");
   s.surface.phase_m = Get(js, Sub("surface"), "phase_m");
@@ -256,6 +361,29 @@ Scene SceneFromJson(nlohmann::json j, const std::string& source,
   s.numerics.max_impacts = jn.contains("max_impacts") ? jn["max_impacts"].get<long>() : 50'000'000;
   const auto& jo = j.contains("output") ? j["output"] : empty;
   s.output.sample_rate_Hz = Get(jo, Sub("output"), "sample_rate_Hz");
+  {
+    // Rough profiles; file names relative to the scene file's folder.
+    std::string dir;
+    if (const auto slash = source.rfind('/'); slash != std::string::npos) dir = source.substr(0, slash + 1);
+    auto profile = [&](const nlohmann::json& parent, const ObjectSpec& parent_spec, ProfileSpec& p) {
+      const ObjectSpec& ps = *parent_spec.Find("profile")->object;
+      const auto& jp = parent.contains("profile") ? parent["profile"] : empty;
+      p.generator = GetS(jp, ps, "generator");
+      p.points = jp.contains("points") ? jp["points"].get<int>() : ps.Find("points")->default_value.get<int>();
+      p.spacing_m = Get(jp, ps, "spacing_m");
+      p.height_range_m = Get(jp, ps, "height_range_m");
+      p.max_slope_deg = Get(jp, ps, "max_slope_deg");
+      p.file = GetS(jp, ps, "file");
+      if (!p.file.empty() && p.file[0] != '/') p.file = dir + p.file;
+    };
+    profile(jc, Sub("contacts"), s.contacts.profile);
+    profile(js, Sub("surface"), s.surface.profile);
+    s.seed = j.contains("seed") ? j["seed"].get<std::uint64_t>() : 1;
+    const auto& jw = j.contains("wear") ? j["wear"] : empty;
+    s.wear.cycles = jw.contains("cycles") ? jw["cycles"].get<int>() : 0;
+    s.wear.u_max_m = Get(jw, Sub("wear"), "u_max_m");
+    s.wear.steady_tolerance = Get(jw, Sub("wear"), "steady_tolerance");
+  }
   if (jo.contains("channels")) s.output.channels = jo["channels"].get<std::vector<std::string>>();
   if (jo.contains("impacts")) s.output.impacts = jo["impacts"].get<bool>();
   s.Validate();
@@ -272,9 +400,14 @@ nlohmann::json SceneToJson(const Scene& s) {
                {"mass_kg", s.body.mass_kg},
                {"width_m", s.body.width_m},
                {"kl", s.body.kl}};
-  j["contacts"] = {{"kind", s.contacts.kind == ContactsKind::kSingle ? "single" : "pair"},
+  j["contacts"] = {{"kind", s.contacts.kind == ContactsKind::kSingle ? "single"
+                            : s.contacts.kind == ContactsKind::kPair ? "pair"
+                                                                     : "profile"},
                    {"kr", s.contacts.kr}};
-  j["surface"] = {{"kind", s.surface.kind == SurfaceKind::kIdeal ? "ideal" : "sawtooth"},
+  j["surface"] = {{"kind", s.surface.kind == SurfaceKind::kIdeal      ? "ideal"
+                           : s.surface.kind == SurfaceKind::kSawtooth ? "sawtooth"
+                           : s.surface.kind == SurfaceKind::kRough    ? "rough"
+                                                                      : "profile"},
                   {"xi_deg", model::RadToDeg(s.surface.xi_rad)},
                   {"tooth_height_m", s.surface.tooth_height_m},
                   {"phase_m", s.surface.phase_m}};
@@ -294,6 +427,21 @@ nlohmann::json SceneToJson(const Scene& s) {
                    {"penetration_tolerance_m", s.numerics.penetration_tolerance_m},
                    {"contact_tolerance_m", s.numerics.contact_tolerance_m},
                    {"max_impacts", s.numerics.max_impacts}};
+  if (s.rough()) {
+    auto pj = [](const ProfileSpec& p) {
+      nlohmann::json o = {{"generator", p.generator}, {"points", p.points},
+                          {"spacing_m", p.spacing_m}, {"height_range_m", p.height_range_m},
+                          {"max_slope_deg", p.max_slope_deg}};
+      if (!p.file.empty()) o["file"] = p.file;
+      return o;
+    };
+    j["contacts"]["profile"] = pj(s.contacts.profile);
+    j["surface"]["profile"] = pj(s.surface.profile);
+    j["seed"] = s.seed;
+    j["wear"] = {{"cycles", s.wear.cycles},
+                 {"u_max_m", s.wear.u_max_m},
+                 {"steady_tolerance", s.wear.steady_tolerance}};
+  }
   j["output"] = {{"sample_rate_Hz", s.output.sample_rate_Hz},
                  {"channels", s.output.channels},
                  {"impacts", s.output.impacts}};

@@ -2,6 +2,8 @@
 // outputs of one simulation (paper Section 4). Read from JSON (data_schema/scene.schema.json),
 // strictly: unknown keys and out-of-range values are errors naming the key path.
 #pragma once
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,12 +13,34 @@
 namespace roughvib::sim {
 
 enum class BodyKind { kPoint, kSlider };           // 1-dof x, or 2-dof (x, phi)
-enum class ContactsKind { kSingle, kPair };        // one point; two at +-r, l/2 below the CoM
-enum class SurfaceKind { kIdeal, kSawtooth };      // Fig. 1c's imposed v_v; a sawtooth (Fig. 3)
+enum class ContactsKind { kSingle, kPair, kProfile };  // one point; two at +-r, l/2 below the
+                                                      // CoM; a rough contact shape (Sec. 4.4)
+enum class SurfaceKind { kIdeal, kSawtooth, kRough, kProfile };  // Fig. 1c's imposed v_v; a
+                        // sawtooth (Fig. 3); a generated rough or a measured periodic profile
 enum class FlightMethod { kExact, kRk4 };          // closed-form ballistic, or RK4 (the paper's)
 enum class EventMethod { kExact, kTolerance };     // root to machine precision, or the paper's
                                                    // step halving to a penetration tolerance
 enum class InitialKind { kSteady, kExplicit };     // closed-form steady state, or given
+
+struct Profile;
+
+// A rough profile of Section 4.4: generated (seeded) or read from a file (io/profile.h).
+struct ProfileSpec {
+  std::string generator = "uniform";  // uniform | slope-limited | file
+  int points = 400;                   // generated profiles
+  double spacing_m = 25e-6;
+  double height_range_m = 1e-6;       // heights within [-height_range_m, height_range_m]
+  double max_slope_deg = 1.56;        // slope-limited only
+  std::string file;                   // generator "file": CSV position_m,height_m or HDF5
+};
+
+// Section 4.4.1's run-in wear, Eq. (39), applied after each cycle of duration_s (used by
+// `roughvib ensemble`; a single `simulate` run only books the per-point energy when cycles > 0).
+struct WearSpec {
+  int cycles = 0;                     // wear cycles after the initial run (0 = no wear block)
+  double u_max_m = 2e-6;              // Eq. (39): the most loaded point recedes by u_max
+  double steady_tolerance = 0.1;      // steady shape: see report/rough_ensemble.h
+};
 
 struct Scene {
   struct Body {
@@ -28,13 +52,21 @@ struct Scene {
   struct Contacts {
     ContactsKind kind = ContactsKind::kSingle;
     double kr = 0;        // r / w in [0, 0.5] (pair only)
+    ProfileSpec profile;  // profile only: the slider's contact shape (heights below l/2)
   } contacts;
   struct Surface {
     SurfaceKind kind = SurfaceKind::kIdeal;
     double xi_rad = 0;            // sawtooth angle, 0 < xi < pi/2; ideal: v_v = v_s tan(xi)
     double tooth_height_m = 0;    // sawtooth height H > 0 (period H / tan(xi))
-    double phase_m = 0;           // sawtooth offset along the surface at t = 0 [m]
+    double phase_m = 0;           // sawtooth (rough) offset along the surface at t = 0 [m]
+    ProfileSpec profile;          // rough / profile only: the periodic counter surface
   } surface;
+  std::uint64_t seed = 1;   // rough profiles: the slider uses DeriveSeed(seed, 0, 0), the counter
+                            // surface DeriveSeed(seed, 0, 1) (sim/profile.h)
+  WearSpec wear;
+  // Profiles fixed in code (a worn slider, an ensemble's realisation); null = generate or read
+  // from contacts.profile / surface.profile.
+  std::shared_ptr<const Profile> slider_profile, counter_profile;
   double load_N = 0;        // F > 0, downward on the centre of mass
   double speed_m_s = 0;     // v_s > 0, the counter surface moves under the body
   struct Restitution {
@@ -67,6 +99,7 @@ struct Scene {
   // (e.g. a point body with a pair of contacts).
   void Validate() const;
   int dof() const { return body.kind == BodyKind::kPoint ? 1 : 2; }
+  bool rough() const { return contacts.kind == ContactsKind::kProfile; }
 };
 
 // Parses and validates a scene. `overrides` are "--set key.path=value" assignments applied

@@ -1,0 +1,108 @@
+// `roughvib ensemble SCENE.json`: Section 4.4's Fig. 11 study on a rough scene: realisations x
+// (initial run + wear cycles), averaged |Xdot| and |Phidot| spectra for the initial and the worn
+// shapes, peak statistics, the wear history of realisation 0 (Figs. 9, 10).
+#include <unistd.h>
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/output.h"
+#include "model/errors.h"
+#include "report/rough_ensemble.h"
+#include "sim/scene.h"
+
+namespace roughvib::cli {
+
+namespace {
+
+struct EnsembleOptions {
+  std::string scene;
+  std::vector<std::string> set;
+  int realisations = 30;
+  int wear_cycles = -1;
+  int threads = 0;
+  bool json = false;
+  std::string output;  // .json: the full result (spectra per bin, wear history)
+};
+
+void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
+  const sim::Scene scene = sim::ReadScene(o.scene, o.set);
+  if (!scene.rough())
+    throw ConfigError(o.scene, "contacts.kind", "ensemble runs rough scenes (contacts.kind \"profile\")");
+  report::RoughEnsembleOptions eo;
+  eo.realisations = o.realisations;
+  eo.wear_cycles = o.wear_cycles;
+  eo.threads = o.threads;
+  eo.progress = ::isatty(2) != 0;
+  const report::RoughEnsembleResult r = report::RunRoughEnsemble(scene, eo);
+  auto decorate = [&](nlohmann::json j) {
+    j["scene"] = sim::SceneToJson(scene);
+    j["scene_file"] = o.scene;
+    j["overrides"] = o.set;
+    j["seed"] = scene.seed;
+    j["provenance"] = Provenance("ensemble");
+    return j;
+  };
+  if (!o.output.empty()) {
+    if (o.output.size() < 5 || o.output.substr(o.output.size() - 5) != ".json")
+      throw Error(o.output + ": unsupported output type (expected a .json file name)");
+    WriteFileAtomic(o.output, decorate(report::ToJson(r, true)).dump(1) + "\n");
+  }
+  if (o.json) {
+    *io.out << decorate(report::ToJson(r, false)).dump(2) << "\n";
+    return;
+  }
+  *io.out << "Rough-surface ensemble of " << o.scene << " (seed " << scene.seed << ")\n"
+          << "  " << r.realisations.size() << " realisations x (1 initial + " << r.wear_cycles
+          << " wear cycles) x " << Num(scene.duration_s) << " s = " << r.runs << " runs, "
+          << r.impacts << " impacts, " << Num(r.wall_s, 3) << " s wall on " << r.threads
+          << " threads\n";
+  using A = Table::Align;
+  Table t({"shape", "|Xdot| peak [Hz]", "[m/s]", "FWHM [Hz]", "|Phidot| peak [Hz]", "[rad/s]",
+           "FWHM [Hz]"},
+          {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight});
+  for (const auto* sp : {&r.initial, &r.worn}) {
+    auto f = [](const std::optional<report::SpectrumMaximum>& m, bool freq) {
+      return m ? Num(freq ? m->frequency_Hz : m->amplitude, 4) : std::string("-");
+    };
+    t.AddRow({sp == &r.initial ? "initial" : "worn", f(sp->xdot_peak, true), f(sp->xdot_peak, false),
+              Num(sp->xdot_halfwidth_Hz, 4), f(sp->phidot_peak, true), f(sp->phidot_peak, false),
+              Num(sp->phidot_halfwidth_Hz, 4)});
+  }
+  t.Print(*io.out);
+  *io.out << "  steady shape reached in " << r.steady << " of " << r.realisations.size()
+          << " realisations within " << r.wear_cycles << " cycles (criterion: scene wear.steady_tolerance)\n";
+  if (!r.realisations.empty())
+    *io.out << "  realisation 0: fitted radius " << Num(r.realisations[0].radius_initial_m, 3) << " m -> "
+            << Num(r.realisations[0].radius_worn_m, 3) << " m, edge/middle wear "
+            << Num(r.realisations[0].edge_to_middle_wear, 3) << "\n";
+  if (r.profiles.contains("slider"))
+    *io.out << "  profiles (realisation 0): slider slope std " << Num(r.profiles["slider"]["slope_std_deg"].get<double>(), 3)
+            << " deg, counter " << Num(r.profiles["counter"]["slope_std_deg"].get<double>(), 3) << " deg\n";
+}
+
+}  // namespace
+
+void SetupEnsemble(CLI::App& app, const Streams& io) {
+  auto opt = std::make_shared<EnsembleOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "ensemble", "Rough-surface realisations with run-in wear: averaged spectra (Section 4.4, Fig. 11)");
+  sub->add_option("scene", opt->scene, "Rough scene file (contacts.kind profile)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--set", opt->set, "Override a scene key (repeatable)");
+  sub->add_option("--realisations", opt->realisations, "Independent realisations (default 30)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--wear-cycles", opt->wear_cycles, "Wear cycles (default: the scene's wear.cycles)")
+      ->check(CLI::Range(0, 100000));
+  sub->add_option("--threads", opt->threads, "Threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  sub->add_flag("--json", opt->json, "Print the summary as JSON");
+  sub->add_option("-o,--output", opt->output, "Write the full result (.json: spectra, wear history)");
+  sub->callback([opt, io] { RunEnsemble(*opt, io); });
+}
+
+}  // namespace roughvib::cli
