@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "model/model.h"
+#include "report/rough_ensemble.h"
 #include "report/sim_spectra.h"
 #include "sim/engine.h"
 
@@ -113,6 +114,52 @@ const report::SimulatedSpectra& Section43Spectra(const model::SliderParameters& 
   return memo.emplace(key, report::SimulateSpectra(s)).first->second;
 }
 
+// Section 4.4: the rough-surface ensemble (Fig. 11, Table 2's random-surface column) on a
+// REDUCED ensemble so that `reproduce` stays quick: kReproRealisations realisations x (1 initial
+// + kReproWearCycles wear cycles) of 0.01 s instead of the paper's 30 x (1 + 20). The full study
+// is `roughvib ensemble examples/scenes/rough-fig11[-corrected].json` and bench/rough_bench.cpp.
+constexpr int kReproRealisations = 4;
+constexpr int kReproWearCycles = 5;
+struct RoughKey {
+  double mass, load, speed, eps, kl, mu, roughness;
+  auto operator<=>(const RoughKey&) const = default;
+};
+const report::RoughEnsembleResult& Section44Ensemble(const model::SliderParameters& p, double mu,
+                                                     double roughness_scale = 1.0) {
+  static std::map<RoughKey, report::RoughEnsembleResult> memo;
+  const RoughKey key{p.mass_kg, p.load_N, p.speed_m_s, p.eps, p.kl, mu, roughness_scale};
+  auto it = memo.find(key);
+  if (it != memo.end()) return it->second;
+  sim::Scene s;
+  s.body.kind = sim::BodyKind::kSlider;
+  s.body.mass_kg = p.mass_kg;
+  s.body.width_m = p.width_m;
+  s.body.kl = p.kl;
+  s.contacts.kind = sim::ContactsKind::kProfile;
+  s.contacts.kr = p.kr;
+  s.contacts.profile.points = 400;
+  s.contacts.profile.spacing_m = 25e-6;
+  s.contacts.profile.height_range_m = 1e-6 * roughness_scale;
+  s.surface.kind = sim::SurfaceKind::kRough;
+  s.surface.xi_rad = p.xi_rad;
+  s.surface.profile.points = 10000;
+  s.surface.profile.spacing_m = 22e-6;
+  s.surface.profile.height_range_m = 2e-6 * roughness_scale;
+  s.load_N = p.load_N;
+  s.speed_m_s = p.speed_m_s;
+  s.restitution = {p.eps, p.eps};
+  s.friction = mu;
+  s.duration_s = 0.01;
+  s.output.sample_rate_Hz = 2e6;
+  s.output.impacts = false;
+  s.seed = 20111;  // as examples/scenes/rough-fig11*.json
+  s.wear.cycles = kReproWearCycles;
+  report::RoughEnsembleOptions o;
+  o.realisations = kReproRealisations;
+  o.history = false;
+  return memo.emplace(key, report::RunRoughEnsemble(s, o)).first->second;
+}
+
 std::vector<Row> Rows() {
   using R = model::ClosedFormResult;
   auto f_b = Closed([](const R& r) { return r.f_b_Hz; });
@@ -187,7 +234,84 @@ std::vector<Row> Rows() {
     ph.rel_tol = 0.1;
     rows.push_back(ph);
   }
+  // Section 4.4, Fig. 11 (Table 1, mu = 0.5): the mean spectra's maxima, initial and worn. Read
+  // by eye from averaged broad humps like Section 4.3's: rel_tol 0.1 on frequencies, 0.2 on
+  // heights (the +-1 sigma bands of Fig. 11 are about that wide).
+  const std::string red = " [reduced ensemble " + std::to_string(kReproRealisations) + " x (1 + " +
+                          std::to_string(kReproWearCycles) + " wear cycles)]";
+  struct Peak44 { bool worn; bool phidot; bool height; const char* paper; const char* unit; double scale; };
+  for (const Peak44& k : {Peak44{false, false, false, "10.3", "Hz", 1e3}, Peak44{false, false, true, "0.052", "m/s", 1},
+                          Peak44{true, false, false, "9.6", "Hz", 1e3}, Peak44{true, false, true, "0.065", "m/s", 1},
+                          Peak44{false, true, false, "6.9", "Hz", 1e3}, Peak44{false, true, true, "10.5", "rad/s", 1},
+                          Peak44{true, true, false, "6.4", "Hz", 1e3}, Peak44{true, true, true, "17.3", "rad/s", 1}}) {
+    const std::string q = std::string(k.phidot ? "|Phidot|" : "|Xdot|") + " peak " +
+                          (k.height ? "height" : "frequency") + (k.worn ? ", worn" : ", initial") +
+                          " (ensemble)";
+    Row r{q, "Sec. 4.4.2, Fig. 11" + red, k.paper, k.scale, k.unit, nullptr,
+          [k](const model::SliderParameters& p) -> std::optional<double> {
+            const auto& e = Section44Ensemble(p, 0.5);
+            const auto& sh = k.worn ? e.worn : e.initial;
+            const auto& m = k.phidot ? sh.phidot_peak : sh.xdot_peak;
+            if (!m) return std::nullopt;
+            return k.height ? m->amplitude : m->frequency_Hz;
+          }};
+    r.rel_tol = k.height ? 0.2 : 0.1;
+    rows.push_back(r);
+  }
+  // Table 2, random-surface column (steady-state = worn shape): ranges printed as "20-22" are
+  // compared with their midpoint and rel_tol covering the range plus the 10% reading spread.
+  struct T2 { double mu; const char* what; const char* paper; double tol;
+              std::function<void(model::SliderParameters&)> vary; double rough; };
+  const std::vector<T2> table2_rough = {
+      {0.0, "Table 1 parameters", "10.3", 0.1, nullptr, 1},
+      {0.0, "m/2", "21", 0.15, [](model::SliderParameters& p) { p.mass_kg /= 2; }, 1},
+      {0.0, "2m", "5.5", 0.2, [](model::SliderParameters& p) { p.mass_kg *= 2; }, 1},
+      {0.0, "k_l = 0.5", "8", 0.1, [](model::SliderParameters& p) { p.kl = 0.5; }, 1},
+      {0.0, "eps = 0.20", "20", 0.15, [](model::SliderParameters& p) { p.eps = 0.20; }, 1},
+      {0.0, "eps = 0.25", "14", 0.1, [](model::SliderParameters& p) { p.eps = 0.25; }, 1},
+      {0.0, "S [-0.5, 0.5] um, CS [-1, 1] um", "20", 0.1, nullptr, 0.5},
+      {0.5, "Table 1 parameters", "10.5", 0.1, nullptr, 1},
+      {0.5, "m/2", "22.5", 0.2, [](model::SliderParameters& p) { p.mass_kg /= 2; }, 1},
+      {0.5, "2m", "5.5", 0.2, [](model::SliderParameters& p) { p.mass_kg *= 2; }, 1},
+      {0.5, "k_l = 0.5", "7", 0.1, [](model::SliderParameters& p) { p.kl = 0.5; }, 1},
+      {0.5, "eps = 0.25", "13", 0.1, [](model::SliderParameters& p) { p.eps = 0.25; }, 1},
+  };
+  for (const T2& k : table2_rough) {
+    const double mu = k.mu, rough = k.rough;
+    Row r{"|Xdot| peak, worn (ensemble)",
+          std::string("Table 2, random surface, mu = ") + (mu > 0 ? "0.5" : "0") + ": " + k.what + red,
+          k.paper, 1e3, "Hz", k.vary,
+          [mu, rough](const model::SliderParameters& p) -> std::optional<double> {
+            const auto& e = Section44Ensemble(p, mu, rough);
+            if (!e.worn.xdot_peak) return std::nullopt;
+            return e.worn.xdot_peak->frequency_Hz;
+          }};
+    r.rel_tol = k.tol;
+    rows.push_back(r);
+  }
   return rows;
+}
+
+// Section 4.4's qualitative claims on the (reduced) Fig. 11 ensemble under one reading.
+nlohmann::json Section44Claims(const char* preset) {
+  const model::SliderParameters p = model::Preset(preset);
+  const auto& e = Section44Ensemble(p, 0.5);
+  auto amp = [](const std::optional<report::SpectrumMaximum>& m) { return m ? m->amplitude : 0.0; };
+  double edge = 0;
+  for (const auto& r : e.realisations) edge += r.edge_to_middle_wear;
+  edge /= static_cast<double>(std::max<size_t>(1, e.realisations.size()));
+  return {
+      {"xdot_peak_grows", amp(e.worn.xdot_peak) > amp(e.initial.xdot_peak)},
+      {"phidot_peak_grows", amp(e.worn.phidot_peak) > amp(e.initial.phidot_peak)},
+      {"xdot_peak_narrows", e.worn.xdot_halfwidth_Hz < e.initial.xdot_halfwidth_Hz},
+      {"phidot_peak_narrows", e.worn.phidot_halfwidth_Hz < e.initial.phidot_halfwidth_Hz},
+      {"edges_wear_most", edge > 1},
+      {"edge_to_middle_wear", edge},
+      {"xdot_halfwidth_Hz", {e.initial.xdot_halfwidth_Hz, e.worn.xdot_halfwidth_Hz}},
+      {"phidot_halfwidth_Hz", {e.initial.phidot_halfwidth_Hz, e.worn.phidot_halfwidth_Hz}},
+      {"steady_realisations", e.steady},
+      {"realisations", e.realisations.size()},
+      {"wear_cycles", e.wear_cycles}};
 }
 
 struct Evaluated {
@@ -264,6 +388,8 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
          "agrees when |ours - paper| <= half a unit in the last digit the paper prints (simulation "
          "rows: or within rel_tol)"},
         {"provenance", Provenance("reproduce")}};
+    j["section_4_4_claims"] = {{"printed", Section44Claims("paper-table1")},
+                               {"corrected", Section44Claims("paper-table1-corrected")}};
     text << j.dump(2) << "\n";
   } else {
     text << "Closed-form numbers of the paper beside ours.\n"
@@ -282,6 +408,16 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
     t.Print(text);
     text << "\nTable 2 prints 23.8 kHz for eps = 0.20 and xi = 2 deg; Eq. (40) gives about 20.5 kHz "
             "for both\n(a misprint in the table, see shared/docs/physics-notes.md).\n";
+    text << "\nSection 4.4's qualitative claims (reduced ensemble, Table 1, mu = 0.5):\n";
+    for (const char* reading : {"paper-table1", "paper-table1-corrected"}) {
+      const nlohmann::json c = Section44Claims(reading);
+      text << "  " << reading << ": peaks grow with wear |Xdot| " << (c["xdot_peak_grows"].get<bool>() ? "yes" : "NO")
+           << ", |Phidot| " << (c["phidot_peak_grows"].get<bool>() ? "yes" : "NO") << "; narrow |Xdot| "
+           << (c["xdot_peak_narrows"].get<bool>() ? "yes" : "NO") << ", |Phidot| "
+           << (c["phidot_peak_narrows"].get<bool>() ? "yes" : "NO") << "; edges wear most "
+           << (c["edges_wear_most"].get<bool>() ? "yes" : "NO") << " (edge/middle "
+           << Num(c["edge_to_middle_wear"].get<double>(), 3) << ")\n";
+    }
   }
   if (o.output.empty()) *io.out << text.str();
   else WriteFileAtomic(o.output, text.str());

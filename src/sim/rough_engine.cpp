@@ -225,6 +225,11 @@ class RoughEngine {
   double next_sample_t_ = 0;
   long next_sample_k_ = 0;
   long candidate_searches_ = 0;
+  // Sustained contact (Zeno accumulation resolved Moreau-like): the points of the last impact
+  // search for their next contact only after t_min = numerics.rk4_step_s, and impact plastically.
+  std::vector<char> sustained_;
+  bool sustained_on_ = false;
+  double t_min_ = 0;
 };
 
 // Earliest tau in [ta, tb] at which point i closes (gap <= 0 while approaching), flying from s0
@@ -339,7 +344,9 @@ std::optional<double> RoughEngine::NextContact(const State& s0, double t0, doubl
       const long j0 = Seg(u - B_ * hh), j1 = Seg(u + (vs + B_) * hh) + 1;
       if (lb > RangeMax(j0, j1)) continue;
       const double end = best ? *best : tau1;
-      if (auto r = PointContact(i, s0, t0, tau, end)) {
+      const double start = sustained_on_ && sustained_[static_cast<size_t>(i)] ? std::max(tau, t_min_) : tau;
+      if (start > end) continue;
+      if (auto r = PointContact(i, s0, t0, start, end)) {
         if (!best || *r < *best) {
           best = r;
           best_i = i;
@@ -472,6 +479,11 @@ SimulationResult RoughEngine::Run() {
   const double ctol = scene_.numerics.contact_tolerance_m;
   int last_pct = -1;
   std::vector<int> active;
+  sustained_.assign(static_cast<size_t>(n_), 0);
+  t_min_ = scene_.numerics.rk4_step_s;
+  int shrinking = 0, last_point = -1;
+  double last_tau = kInf;
+  long sustained_phases = 0, sustained_impacts = 0;
   while (t < T) {
     double pen = 0;
     int who = -1;
@@ -543,7 +555,34 @@ SimulationResult RoughEngine::Run() {
     }
     const Eigen::VectorXd qd = Eigen::Vector2d(pre.xd, pre.phid);
     const Eigen::VectorXd Minv = Minv_;
-    const internal::ImpactOutcome out = internal::ResolveImpact(qd, Minv, cs, law_);
+    // Zeno accumulation -> sustained contact: flights shrinking geometrically at the same point
+    // (a corner settling on a facet under the load) would need infinitely many impacts. From the
+    // 5th shrinking flight below 10 t_min the points of the impact are held Moreau-like: plastic
+    // impacts (eps = 0) and no new contact search for them before t_min (the paper's 0.1 us
+    // step), so sustained sliding costs one impact per t_min and penetrates at most
+    // Kz t_min^2 / 2 (2.5e-10 m at Table 1's F/m), which the projection below removes.
+    {
+      const bool same = !active.empty() && active[0] == last_point;
+      if (same && tau < 10 * t_min_ && tau < 0.75 * last_tau) {
+        ++shrinking;
+      } else if (!(sustained_on_ && tau <= 1.5 * t_min_ && same)) {
+        shrinking = 0;
+        sustained_on_ = false;
+      }
+      if (shrinking >= 5 && !sustained_on_) {
+        sustained_on_ = true;
+        ++sustained_phases;
+      }
+      last_tau = tau;
+      last_point = active.empty() ? -1 : active[0];
+    }
+    internal::ImpactLaw law = law_;
+    if (sustained_on_) {
+      law.eps_N = 0;
+      law.eps_T = 0;
+      ++sustained_impacts;
+    }
+    const internal::ImpactOutcome out = internal::ResolveImpact(qd, Minv, cs, law);
     if (!out.failure.empty()) {
       std::ostringstream m;
       m.precision(17);
@@ -584,6 +623,10 @@ SimulationResult RoughEngine::Run() {
     s = pre;
     s.xd = out.qdot_E(0);
     s.phid = out.qdot_E(1);
+    if (deepest > 0) s.x += deepest;  // project out the (tolerated) interpenetration
+    std::fill(sustained_.begin(), sustained_.end(), 0);
+    if (sustained_on_)
+      for (int i : active) sustained_[static_cast<size_t>(i)] = 1;
     if (scene_.output.impacts) {
       ImpactRecord rec;
       rec.t_s = t_hit;
@@ -657,6 +700,13 @@ SimulationResult RoughEngine::Run() {
   if (tolerance_events && sum.max_penetration_m > scene_.numerics.penetration_tolerance_m * (1 + 1e-9))
     sum.warnings.push_back("penetration exceeded the tolerance (step halving stopped at 1e-18 s)");
   sum.profiles["candidate_searches"] = candidate_searches_;
+  sum.profiles["sustained_contact_phases"] = sustained_phases;
+  sum.profiles["sustained_contact_impacts"] = sustained_impacts;
+  if (sustained_phases > 0)
+    sum.warnings.push_back(std::to_string(sustained_phases) +
+                           " Zeno accumulations held as sustained contact (" +
+                           std::to_string(sustained_impacts) +
+                           " plastic impacts, one per numerics.rk4_step_s)");
   sum.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   return std::move(result_);
 }
