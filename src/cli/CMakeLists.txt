@@ -15,6 +15,7 @@ add_library(roughvib_cli
   spectrum.cpp
   peaks.cpp
   ensemble.cpp
+  rough_convergence.cpp
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim roughvib_fit roughvib_report roughvib_signal

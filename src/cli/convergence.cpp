@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "cli/rough_convergence.h"
 #include "model/model.h"
 #include "sim/convergence.h"
 
@@ -44,6 +45,10 @@ std::string Csv(const sim::ConvergenceResult& r) {
 
 void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
+  if (scene.rough()) {  // Section 4.4: the Fig. 11 peaks' error; --phases = realisations
+    RunRoughConvergence(scene, o.scene, o.json, o.csv, o.phases == 8 ? 4 : o.phases, io);
+    return;
+  }
   sim::ConvergenceOptions co;
   co.repeats = o.repeats;
   co.phases = o.phases;

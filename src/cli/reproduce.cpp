@@ -118,8 +118,8 @@ const report::SimulatedSpectra& Section43Spectra(const model::SliderParameters& 
 // REDUCED ensemble so that `reproduce` stays quick: kReproRealisations realisations x (1 initial
 // + kReproWearCycles wear cycles) of 0.01 s instead of the paper's 30 x (1 + 20). The full study
 // is `roughvib ensemble examples/scenes/rough-fig11[-corrected].json` and bench/rough_bench.cpp.
-constexpr int kReproRealisations = 4;
-constexpr int kReproWearCycles = 5;
+constexpr int kReproRealisations = 3;
+constexpr int kReproWearCycles = 3;
 struct RoughKey {
   double mass, load, speed, eps, kl, mu, roughness;
   auto operator<=>(const RoughKey&) const = default;

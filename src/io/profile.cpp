@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -12,11 +13,11 @@ namespace roughvib::io {
 
 namespace {
 
+// Shortest representation that reads back to the same double (what the file most likely said).
 std::string Num(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 // `row` names a CSV line ("line 7") or an HDF5 index ("index 6").

@@ -483,7 +483,7 @@ SimulationResult RoughEngine::Run() {
   t_min_ = scene_.numerics.rk4_step_s;
   int shrinking = 0, last_point = -1;
   double last_tau = kInf;
-  long sustained_phases = 0, sustained_impacts = 0;
+  long sustained_phases = 0, sustained_impacts = 0, friction_fallbacks = 0;
   while (t < T) {
     double pen = 0;
     int who = -1;
@@ -582,7 +582,19 @@ SimulationResult RoughEngine::Run() {
       law.eps_T = 0;
       ++sustained_impacts;
     }
-    const internal::ImpactOutcome out = internal::ResolveImpact(qd, Minv, cs, law);
+    internal::ImpactOutcome out = internal::ResolveImpact(qd, Minv, cs, law);
+    if (!out.failure.empty() && law.mu > 0 && p > 1) {
+      // Glocker's frictional impact LCP can be infeasible for some multi-contact geometries
+      // (Lemke ends on a secondary ray: no solution exists, not a solver failure). Such an
+      // impact is resolved without friction and counted; the run reports how many.
+      internal::ImpactLaw frictionless = law;
+      frictionless.mu = 0;
+      internal::ImpactOutcome retry = internal::ResolveImpact(qd, Minv, cs, frictionless);
+      if (retry.failure.empty()) {
+        out = std::move(retry);
+        ++friction_fallbacks;
+      }
+    }
     if (!out.failure.empty()) {
       std::ostringstream m;
       m.precision(17);
@@ -702,6 +714,11 @@ SimulationResult RoughEngine::Run() {
   sum.profiles["candidate_searches"] = candidate_searches_;
   sum.profiles["sustained_contact_phases"] = sustained_phases;
   sum.profiles["sustained_contact_impacts"] = sustained_impacts;
+  sum.profiles["frictionless_fallbacks"] = friction_fallbacks;
+  if (friction_fallbacks > 0)
+    sum.warnings.push_back(std::to_string(friction_fallbacks) +
+                           " multi-contact impacts whose frictional LCP has no solution (Lemke: "
+                           "secondary ray) resolved without friction");
   if (sustained_phases > 0)
     sum.warnings.push_back(std::to_string(sustained_phases) +
                            " Zeno accumulations held as sustained contact (" +

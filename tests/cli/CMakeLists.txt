@@ -198,3 +198,11 @@ cli_expect(signal.spectrum_segment_too_long 2 "segment_length = 1000 samples is 
            spectrum ${SIGNAL_DATA}/constant.csv --welch 1000 -o ${CMAKE_CURRENT_BINARY_DIR}/s.csv)
 cli_expect(signal.spectrum_bad_window 2 "window = \"kaiser\" is not a known window"
            spectrum ${SIGNAL_DATA}/constant.csv --window kaiser -o ${CMAKE_CURRENT_BINARY_DIR}/s.csv)
+
+# Section 4.4 (issue 6): rough scenes, ensembles, measured profiles.
+add_test(NAME cli.ensemble.rough_small COMMAND ${CLITEST} rough-ensemble ${SCENES}/rough-fig11-corrected.json)
+add_test(NAME cli.simulate.rough_profiles
+         COMMAND ${CLITEST} rough-profile-errors ${SCENES}/rough-fig11-corrected.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/rough-profiles)
+cli_expect(simulate.rough_needs_profile 2 "a rough counter surface needs contacts.kind \\\"profile\\\""
+           simulate ${SCENES}/rough-fig11.json --set contacts.kind=pair)

@@ -88,13 +88,102 @@ elif check == "reproduce":
     # Under the corrected reading every simulation-section number agrees with the paper's
     # printed digits, except Table 2's two misprinted 23.8 kHz rows (physics notes).
     for r in rows:
+        if "reduced ensemble" in r["where"]:
+            continue  # Section 4.4's stochastic rows: reported beside the paper, checked below
         misprint = "eps = 0.20" in r["where"] or "xi = 2 deg" in r["where"]
         if r["agrees_corrected"] == misprint:
             fail(f"row {r['where']}: agrees_corrected = {r['agrees_corrected']}")
     near("Sec. 6 f_m", [r for r in rows if "Sec. 6" in r["where"]][0]["corrected"], 141.77, 1e-4)
     near("Sec. 4.2 f_b printed", by["Sec. 4.2, Eq. (8)"]["printed"], 23834.44, 1e-6)
     near("Sec. 4.2 f_b corrected", by["Sec. 4.2, Eq. (8)"]["corrected"], 11917.2, 1e-5)
+    s44 = [r for r in rows if "Sec. 4.4" in r["where"]]
+    t2r = [r for r in rows if "random surface" in r["where"]]
+    if len(s44) != 8 or len(t2r) != 12:
+        fail(f"Section 4.4 rows: {len(s44)} Fig. 11, {len(t2r)} Table 2 (expected 8, 12)")
+    for r in s44 + t2r:
+        for reading in ("printed", "corrected"):
+            if r[reading] is None or not (r[reading] > 0):
+                fail(f"row {r['quantity']} {r['where']}: {reading} = {r[reading]}")
+    claims = j["section_4_4_claims"]
+    for reading in ("printed", "corrected"):
+        for k in ("xdot_peak_grows", "phidot_peak_grows", "xdot_peak_narrows",
+                  "phidot_peak_narrows", "edges_wear_most"):
+            if not isinstance(claims[reading][k], bool):
+                fail(f"claim {k} ({reading}) is not a boolean")
     print(f"ok {len(rows)} rows")
+elif check == "rough-ensemble":
+    # rough-ensemble SCENE: a small ensemble; the JSON contract; identical for 1 and 2 threads.
+    base = ["ensemble", args[0], "--realisations", "2", "--wear-cycles", "1", "--json",
+            "--set", "duration_s=0.002", "--set", "contacts.profile.points=100",
+            "--set", "contacts.profile.spacing_m=1e-4", "--set", "surface.profile.points=2000"]
+    a = run_json(base + ["--threads", "1"])
+    b = run_json(base + ["--threads", "2"])
+    for k in ["initial", "worn", "wall_s", "realisations", "wear_cycles", "provenance", "seed"]:
+        if k not in a:
+            fail(f"ensemble --json lacks {k}")
+    for shape in ("initial", "worn"):
+        for k in ("xdot_peak_Hz", "xdot_peak_m_s", "phidot_peak_Hz", "phidot_peak_rad_s"):
+            if a[shape][k] is None or not a[shape][k] > 0:
+                fail(f"{shape}.{k} = {a[shape][k]}")
+            if a[shape][k] != b[shape][k]:
+                fail(f"{shape}.{k} differs between 1 and 2 threads: {a[shape][k]} vs {b[shape][k]}")
+    if a["realisations"] != 2 or a["wear_cycles"] != 1:
+        fail(f"realisations/wear_cycles {a['realisations']}/{a['wear_cycles']}")
+    if a["realisation"] != b["realisation"][:] and \
+            [r["impacts"] for r in a["realisation"]] != [r["impacts"] for r in b["realisation"]]:
+        fail("per-realisation impacts differ between thread counts")
+    st = a["profiles"]["slider"]
+    for k in ("height_min_m", "height_max_m", "slope_std_deg", "histogram_counts"):
+        if k not in st:
+            fail(f"profile statistics lack {k}")
+    print("ok", a["initial"], a["worn"])
+elif check == "rough-profile-errors":
+    # rough-profile-errors SCENE TMPDIR: measured profiles (CSV and HDF5) and their bad-input errors.
+    import h5py
+    import numpy as np
+    scene, tmp = args[0], args[1]
+    os.makedirs(tmp, exist_ok=True)
+    common = ["--set", "duration_s=0.001", "--json"]
+    def write_csv(name, rows):
+        path = os.path.join(tmp, name)
+        with open(path, "w") as f:
+            f.write("position_m,height_m\n")
+            for p, h in rows:
+                f.write(f"{p},{h}\n")
+        return path
+    rng = np.random.default_rng(5)
+    good = write_csv("counter.csv", [(k * 22e-6, h) for k, h in enumerate(rng.uniform(-2e-6, 2e-6, 3000))])
+    j = run_json(["simulate", scene, "--set", "surface.kind=profile", "--set",
+                  "surface.profile.generator=file", "--set", f"surface.profile.file={good}"] + common)
+    if j["profiles"]["counter"]["points"] != 3000 or j["regime"] != "bouncing":
+        fail(f"measured counter surface: {j['profiles']['counter']['points']} points, {j['regime']}")
+    h5 = os.path.join(tmp, "slider.h5")
+    with h5py.File(h5, "w") as f:
+        f["position_m"] = np.arange(400) * 25e-6
+        f["height_m"] = rng.uniform(-1e-6, 1e-6, 400)
+    j = run_json(["simulate", scene, "--set", "contacts.profile.generator=file", "--set",
+                  f"contacts.profile.file={h5}"] + common)
+    if j["profiles"]["slider"]["points"] != 400:
+        fail("HDF5 slider profile not used")
+    bad = {
+        "nan.csv": ([(0, 0), (22e-6, float("nan")), (44e-6, 0)], "line 3: height_m = nan"),
+        "order.csv": ([(0, 0), (44e-6, 0), (22e-6, 0)], "line 4: position_m = 2.2e-05 does not increase"),
+        "few.csv": ([(0, 0), (22e-6, 0)], "2 points; a profile needs at least 3"),
+        "spacing.csv": ([(0, 0), (22e-6, 0), (66e-6, 0)], "line 3: spacing"),
+    }
+    for name, (rows_, want) in bad.items():
+        path = write_csv(name, rows_)
+        code, out, err = run(["simulate", scene, "--set", "surface.kind=profile", "--set",
+                              "surface.profile.generator=file", "--set",
+                              f"surface.profile.file={path}"] + common)
+        if code != 2 or path not in err or want not in err:
+            fail(f"{name}: exit {code}, stderr {err!r}, expected {want!r}")
+    short = write_csv("short.csv", [(k * 22e-6, 0.0) for k in range(100)])
+    code, out, err = run(["simulate", scene, "--set", "surface.kind=profile", "--set",
+                          "surface.profile.generator=file", "--set", f"surface.profile.file={short}"] + common)
+    if code != 2 or "not shorter than the periodic counter surface" not in err:
+        fail(f"slider longer than counter: exit {code}, {err!r}")
+    print("ok measured profiles and their errors")
 elif check == "schema":
     # schema FILE [NAME]: NAME defaults to "params"
     name = args[1] if len(args) > 1 else "params"

@@ -106,9 +106,9 @@ TEST(RoughProfile, CsvErrorsNameFileRowValue) {
     }
   };
   expect("position_m,height_m\n0,0\n1e-5,nan\n2e-5,0\n", "line 3: height_m = nan");
-  expect("position_m,height_m\n0,0\n2e-5,0\n1e-5,0\n", "line 4: position_m = 1.0000000000000001e-05 does not increase");
+  expect("position_m,height_m\n0,0\n2e-5,0\n1e-5,0\n", "line 4: position_m = 1e-05 does not increase");
   expect("position_m,height_m\n0,0\n1e-5,0\n", "2 points; a profile needs at least 3");
-  expect("position_m,height_m\n0,0\n1e-5,0\n3e-5,1e-7\n", "line 3: spacing 1.0000000000000001e-05 m differs from the mean 1.5e-05 m");
+  expect("position_m,height_m\n0,0\n1e-5,0\n3e-5,1e-7\n", "line 3: spacing 1e-05 m differs from the mean 1.5e-05 m");
   expect("x,y\n0,0\n", "line 1: header \"x,y\"");
   expect("position_m,height_m\n0,abc\n", "line 2: height_m \"abc\" is not a number");
   const std::string ok = WriteTemp("ok.csv", "# comment\nposition_m,height_m\n0,1e-7\n1e-5,-1e-7\n2e-5,0\n");
