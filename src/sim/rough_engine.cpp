@@ -481,8 +481,7 @@ SimulationResult RoughEngine::Run() {
   std::vector<int> active;
   sustained_.assign(static_cast<size_t>(n_), 0);
   t_min_ = scene_.numerics.rk4_step_s;
-  int shrinking = 0, last_point = -1;
-  double last_tau = kInf;
+  int shrinking = 0;
   long sustained_phases = 0, sustained_impacts = 0, friction_fallbacks = 0;
   while (t < T) {
     double pen = 0;
@@ -555,26 +554,25 @@ SimulationResult RoughEngine::Run() {
     }
     const Eigen::VectorXd qd = Eigen::Vector2d(pre.xd, pre.phid);
     const Eigen::VectorXd Minv = Minv_;
-    // Zeno accumulation -> sustained contact: flights shrinking geometrically at the same point
-    // (a corner settling on a facet under the load) would need infinitely many impacts. From the
-    // 5th shrinking flight below 10 t_min the points of the impact are held Moreau-like: plastic
+    // Zeno accumulation -> sustained contact: flights shrinking geometrically (a corner settling
+    // on a facet under the load) would need infinitely many impacts. From the 5th consecutive
+    // flight below t_min / 10 the points of the impacts are held Moreau-like: plastic
     // impacts (eps = 0) and no new contact search for them before t_min (the paper's 0.1 us
     // step), so sustained sliding costs one impact per t_min and penetrates at most
     // Kz t_min^2 / 2 (2.5e-10 m at Table 1's F/m), which the projection below removes.
     {
-      const bool same = !active.empty() && active[0] == last_point;
-      if (same && tau < 10 * t_min_ && tau < 0.75 * last_tau) {
+      // Any points: a corner settling, or two points rocking alternately with vanishing flights.
+      if (tau < 0.1 * t_min_) {
         ++shrinking;
-      } else if (!(sustained_on_ && tau <= 1.5 * t_min_ && same)) {
+      } else if (!(sustained_on_ && tau <= 1.5 * t_min_)) {
         shrinking = 0;
         sustained_on_ = false;
+        std::fill(sustained_.begin(), sustained_.end(), 0);
       }
       if (shrinking >= 5 && !sustained_on_) {
         sustained_on_ = true;
         ++sustained_phases;
       }
-      last_tau = tau;
-      last_point = active.empty() ? -1 : active[0];
     }
     internal::ImpactLaw law = law_;
     if (sustained_on_) {
@@ -636,8 +634,7 @@ SimulationResult RoughEngine::Run() {
     s.xd = out.qdot_E(0);
     s.phid = out.qdot_E(1);
     if (deepest > 0) s.x += deepest;  // project out the (tolerated) interpenetration
-    std::fill(sustained_.begin(), sustained_.end(), 0);
-    if (sustained_on_)
+    if (sustained_on_)  // the cluster held in sustained contact grows with each impact
       for (int i : active) sustained_[static_cast<size_t>(i)] = 1;
     if (scene_.output.impacts) {
       ImpactRecord rec;
