@@ -69,8 +69,8 @@ int main(int argc, char** argv) {
   std::cerr << out.dump(2) << "\n";
   // 2. Scaling: a reduced ensemble on 1 and on 2 threads (identical results required).
   report::RoughEnsembleOptions s = o;
-  s.realisations = quick ? 2 : 4;
-  s.wear_cycles = quick ? 1 : 5;
+  s.realisations = quick ? 2 : 8;
+  s.wear_cycles = quick ? 1 : 3;
   s.threads = 1;
   const report::RoughEnsembleResult r1 = report::RunRoughEnsemble(scene, s);
   s.threads = 2;
