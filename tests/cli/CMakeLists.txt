@@ -206,3 +206,7 @@ add_test(NAME cli.simulate.rough_profiles
                  ${CMAKE_CURRENT_BINARY_DIR}/rough-profiles)
 cli_expect(simulate.rough_needs_profile 2 "a rough counter surface needs contacts.kind \\\"profile\\\""
            simulate ${SCENES}/rough-fig11.json --set contacts.kind=pair)
+cli_expect(convergence.rough 0 "fixed step, paper \\(0.1 us, 0.01 um\\)" convergence
+           ${SCENES}/rough-fig11-corrected.json --phases 2 --set duration_s=0.002
+           --set contacts.profile.points=100 --set contacts.profile.spacing_m=1e-4
+           --set surface.profile.points=2000)
