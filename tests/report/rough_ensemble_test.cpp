@@ -1,0 +1,93 @@
+// Section 4.4's ensemble: Eq. (39) applied after each cycle, the fitted radius, determinism
+// across thread counts. Small surfaces and 2 ms cycles keep it quick.
+#include "report/rough_ensemble.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sim/rough.h"
+
+namespace roughvib::report {
+namespace {
+
+sim::Scene Small() {
+  sim::Scene s;
+  s.body.kind = sim::BodyKind::kSlider;
+  s.body.mass_kg = 4e-5;
+  s.body.width_m = 0.01;
+  s.body.kl = 0.2;
+  s.contacts.kind = sim::ContactsKind::kProfile;
+  s.contacts.kr = 0.25;
+  s.contacts.profile.points = 80;
+  s.contacts.profile.spacing_m = 0.01 / 80;
+  s.surface.kind = sim::SurfaceKind::kRough;
+  s.surface.xi_rad = 4 * M_PI / 180;
+  s.surface.profile.points = 3000;
+  s.surface.profile.spacing_m = 22e-6;
+  s.surface.profile.height_range_m = 2e-6;
+  s.load_N = 2;
+  s.speed_m_s = 10;
+  s.restitution = {0.5, 0.5};
+  s.friction = 0.5;
+  s.duration_s = 2e-3;
+  s.output.impacts = false;
+  s.seed = 3;
+  s.wear.cycles = 2;
+  return s;
+}
+
+TEST(RoughEnsemble, Eq39RecedesTheMostLoadedPointByUmax) {
+  RoughEnsembleOptions o;
+  o.realisations = 1;
+  o.threads = 1;
+  const RoughEnsembleResult r = RunRoughEnsemble(Small(), o);
+  ASSERT_EQ(r.history.size(), 3u);  // initial run + 2 wear cycles
+  std::vector<double> before = sim::GenerateFromSpec(Small().contacts.profile,
+                                                     sim::DeriveSeed(3, 0, 0)).height_m;
+  for (int c = 0; c < 2; ++c) {
+    const auto& W = r.history[static_cast<size_t>(c)].energy_J;
+    const auto& after = r.history[static_cast<size_t>(c)].shape_m;
+    const size_t imax = static_cast<size_t>(std::max_element(W.begin(), W.end()) - W.begin());
+    const double wmax = W[imax];
+    ASSERT_GT(wmax, 0);
+    for (size_t i = 0; i < W.size(); ++i) {
+      // u_i = u_max W_i / W_max exactly (Eq. 39); rounding of the subtraction only.
+      EXPECT_NEAR(before[i] - after[i], 2e-6 * std::max(W[i], 0.0) / wmax, 1e-18) << "cycle " << c;
+    }
+    EXPECT_NEAR(before[imax] - after[imax], 2e-6, 1e-18);
+    before = after;
+  }
+  // A budget this short cannot reach a steady shape: reported, not hidden.
+  EXPECT_EQ(r.realisations[0].steady_cycle, -1);
+  EXPECT_EQ(r.steady, 0);
+}
+
+TEST(RoughEnsemble, IdenticalForAnyThreadCount) {
+  RoughEnsembleOptions o;
+  o.realisations = 3;
+  o.wear_cycles = 1;
+  o.threads = 1;
+  const RoughEnsembleResult a = RunRoughEnsemble(Small(), o);
+  o.threads = 3;
+  const RoughEnsembleResult b = RunRoughEnsemble(Small(), o);
+  EXPECT_EQ(a.initial.xdot.mean, b.initial.xdot.mean);
+  EXPECT_EQ(a.worn.phidot.std_dev, b.worn.phidot.std_dev);
+  for (size_t k = 0; k < a.realisations.size(); ++k)
+    EXPECT_EQ(a.realisations[k].impacts, b.realisations[k].impacts);
+}
+
+TEST(RoughEnsemble, FittedRadiusOfAnArc) {
+  // h = -y^2 / (2 R) with R = 2.5 m (Fig. 9's 2-3 m) over the slider's 10 mm: recovered to
+  // rounding (the fit is exact for a parabola).
+  std::vector<double> h(400);
+  for (size_t i = 0; i < h.size(); ++i) {
+    const double y = (static_cast<double>(i) - 199.5) * 25e-6;
+    h[i] = 1e-6 - y * y / (2 * 2.5);
+  }
+  EXPECT_NEAR(FittedRadius(h, 25e-6), 2.5, 1e-6);
+}
+
+}  // namespace
+}  // namespace roughvib::report
