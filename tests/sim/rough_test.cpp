@@ -240,5 +240,37 @@ TEST(RoughEngine, ToleranceEventsAgreeInImpactCount) {
   EXPECT_LE(f.summary.max_penetration_m, 1e-8 * (1 + 1e-9));
 }
 
+TEST(RoughEngine, CoplanarPatchIsOneDegenerateImpact) {
+  // A flat 40-point slider dropped flat on a flat counter surface: all 40 points close at once,
+  // a rank-2 Delassus matrix (40 contacts, 2 dof). The lexicographic Lemke must resolve it as
+  // one impact with and without friction; afterwards the slider settles (Zeno accumulation is
+  // held as sustained contact, never a failure).
+  for (double mu : {0.0, 0.5}) {
+    Scene s = RoughScene(40, 3000, 3e-5);
+    s.friction = mu;
+    auto flat_slider = std::make_shared<Profile>();
+    flat_slider->spacing_m = 0.01 / 40;
+    flat_slider->height_m.assign(40, 0.0);
+    auto flat_counter = std::make_shared<Profile>();
+    flat_counter->spacing_m = 22e-6;
+    flat_counter->height_m.assign(3000, 0.0);
+    s.slider_profile = flat_slider;
+    s.counter_profile = flat_counter;
+    s.initial.kind = InitialKind::kExplicit;
+    s.initial.x_m = 1e-7;       // 0.1 um above the surface
+    s.initial.xdot_m_s = -0.5;  // falling flat
+    const SimulationResult r = Simulate(s);
+    EXPECT_NE(r.summary.regime, Regime::kImpactCheckFailed) << r.summary.message;
+    ASSERT_FALSE(r.impacts.empty());
+    EXPECT_EQ(r.impacts[0].contacts.size(), 40u) << "mu = " << mu;
+    EXPECT_EQ(r.summary.max_concurrent_contacts, 40);
+    EXPECT_TRUE(r.summary.lcp_sizes.count(mu > 0 ? 120 : 40));
+    // Poisson: the flat slider leaves with eps_N times its approach speed (no rotation), which
+    // after falling 0.1 um under F/m = 5e4 m/s^2 is sqrt(0.5^2 + 2 g h).
+    EXPECT_NEAR(r.impacts[0].xdot_after_m_s, 0.5 * std::sqrt(0.25 + 2 * 5e4 * 1e-7), 1e-9);
+    EXPECT_NEAR(r.impacts[0].phidot_after_rad_s, 0.0, 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace roughvib::sim
