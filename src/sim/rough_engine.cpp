@@ -483,6 +483,7 @@ SimulationResult RoughEngine::Run() {
   t_min_ = scene_.numerics.rk4_step_s;
   int shrinking = 0;
   long sustained_phases = 0, sustained_impacts = 0, friction_fallbacks = 0;
+  double projected_m = 0;  // total upward position projection (adds F * projected_m of energy)
   while (t < T) {
     double pen = 0;
     int who = -1;
@@ -633,7 +634,10 @@ SimulationResult RoughEngine::Run() {
     s = pre;
     s.xd = out.qdot_E(0);
     s.phid = out.qdot_E(1);
-    if (deepest > 0) s.x += deepest;  // project out the (tolerated) interpenetration
+    if (deepest > 0) {  // project out the (tolerated) interpenetration
+      s.x += deepest;
+      projected_m += deepest;
+    }
     if (sustained_on_)  // the cluster held in sustained contact grows with each impact
       for (int i : active) sustained_[static_cast<size_t>(i)] = 1;
     if (scene_.output.impacts) {
@@ -712,6 +716,7 @@ SimulationResult RoughEngine::Run() {
   sum.profiles["sustained_contact_phases"] = sustained_phases;
   sum.profiles["sustained_contact_impacts"] = sustained_impacts;
   sum.profiles["frictionless_fallbacks"] = friction_fallbacks;
+  sum.profiles["projected_m"] = projected_m;
   if (friction_fallbacks > 0)
     sum.warnings.push_back(std::to_string(friction_fallbacks) +
                            " multi-contact impacts whose frictional LCP has no solution (Lemke: "

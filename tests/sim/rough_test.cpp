@@ -240,6 +240,44 @@ TEST(RoughEngine, ToleranceEventsAgreeInImpactCount) {
   EXPECT_LE(f.summary.max_penetration_m, 1e-8 * (1 + 1e-9));
 }
 
+TEST(RoughEngine, PointEnergiesSumToTheEnergyLostOnAFixedSurface) {
+  // A rough slider on a flat counter surface without friction: the surface's motion does no
+  // work (it moves along its own plane), so the mechanical energy E = T + F x lost over the run
+  // is exactly what the impacts dissipated: sum_i W_i = E(0) - E(T_sim), plus the work F d of
+  // the engine's position projections d after sustained-contact steps (reported as projected_m).
+  Scene s = RoughScene(100, 3000, 4e-4);
+  s.friction = 0;
+  auto flat = std::make_shared<Profile>();
+  flat->spacing_m = 22e-6;
+  flat->height_m.assign(3000, 0.0);
+  s.counter_profile = flat;
+  s.initial.kind = InitialKind::kExplicit;
+  s.initial.x_m = 1e-6;
+  s.initial.xdot_m_s = -0.5;
+  s.initial.phidot_rad_s = 20;
+  s.output.channels = {"x", "phi", "xdot", "phidot"};
+  s.output.sample_rate_Hz = 1e7;
+  SimulateOptions o;
+  o.point_energy = true;
+  const SimulationResult r = Simulate(s, o);
+  ASSERT_EQ(r.summary.regime, Regime::kBouncing) << r.summary.message;
+  ASSERT_GT(r.summary.impacts, 3);
+  const auto& ch = r.series.channels;
+  const double m = 4e-5, J = m * (1e-4 + 4e-6) / 12, F = 2;
+  auto E = [&](size_t k) {
+    return 0.5 * m * ch.at("xdot")[k] * ch.at("xdot")[k] +
+           0.5 * J * ch.at("phidot")[k] * ch.at("phidot")[k] + F * ch.at("x")[k];
+  };
+  const size_t last = ch.at("x").size() - 1;
+  double W = 0;
+  for (double w : r.point_energy_J) W += w;
+  // E is ~1e-5 J; rounding of x (1e-3 m x 1e-16) times F and of the sums: 1e-12 relative of E
+  // would do, 1e-9 leaves room for the ballistic evaluation at the sample times.
+  EXPECT_GT(W, 0);
+  const double proj = r.summary.profiles["projected_m"].get<double>();
+  EXPECT_NEAR(W, E(0) - E(last) + F * proj, 1e-9 * std::fabs(E(0)) + 1e-15);
+}
+
 TEST(RoughEngine, CoplanarPatchIsOneDegenerateImpact) {
   // A flat 40-point slider dropped flat on a flat counter surface: all 40 points close at once,
   // a rank-2 Delassus matrix (40 contacts, 2 dof). The lexicographic Lemke must resolve it as
