@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
                   {"impacts", full.impacts},
                   {"impacts_per_s", static_cast<double>(full.impacts) / full.wall_s},
                   {"run_wall_s_mean", full.run_wall_s / static_cast<double>(full.runs)},
+                  {"cpu_s", full.cpu_s},
+                  {"cpu_s_per_run", full.cpu_s / static_cast<double>(full.runs)},
+                  // CPU time per wall second: 2 = both threads busy, whatever the machine load.
+                  {"parallelism", full.cpu_s / full.wall_s},
                   {"cycle_wall_s", full.wall_s / static_cast<double>(full.runs) * 2},
                   {"peak_rss_MiB", PeakRssMiB()}, {"peaks", Peaks(full)},
                   {"steady_realisations", full.steady}};
@@ -78,7 +82,10 @@ int main(int argc, char** argv) {
   const bool identical = r1.worn.xdot.mean == r2.worn.xdot.mean && r1.initial.phidot.mean == r2.initial.phidot.mean;
   out["scaling"] = {{"realisations", s.realisations}, {"wear_cycles", s.wear_cycles},
                     {"wall_1_thread_s", r1.wall_s}, {"wall_2_threads_s", r2.wall_s},
-                    {"speedup", r1.wall_s / r2.wall_s}, {"identical_results", identical}};
+                    {"speedup", r1.wall_s / r2.wall_s}, {"identical_results", identical},
+                    {"cpu_1_thread_s", r1.cpu_s}, {"cpu_2_threads_s", r2.cpu_s},
+                    // Wall speed-up the CPU times allow: a loaded machine can hide it in wall time.
+                    {"parallelism_2_threads", r2.cpu_s / r2.wall_s}};
   std::cerr << out["scaling"].dump(2) << "\n";
   // 3. Exact event search vs the paper's fixed step on the same realisations (initial shapes,
   // 0.01 s each). Accuracy: the first impact time against the exact one (the runs are chaotic,

@@ -1,5 +1,6 @@
 #include "report/rough_ensemble.h"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -126,8 +127,15 @@ ShapeSpectra Combine(const std::vector<RealisationOut>& outs, bool worn,
   return s;
 }
 
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
   RealisationOut out;
+  const double cpu0 = ThreadCpuSeconds();
   const auto t0 = std::chrono::steady_clock::now();
   sim::Scene s = base;
   s.output.impacts = false;
@@ -251,6 +259,7 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
         (ne > 0 && nm > 0 && mid > 0) ? (edge / static_cast<double>(ne)) / (mid / static_cast<double>(nm)) : 0.0;
   }
   out.summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.summary.cpu_s = ThreadCpuSeconds() - cpu0;
   return out;
 }
 
@@ -313,6 +322,7 @@ RoughEnsembleResult RunRoughEnsemble(const sim::Scene& scene, const RoughEnsembl
     res.realisations.push_back(r.summary);
     res.impacts += r.summary.impacts;
     res.run_wall_s += r.summary.wall_s;
+    res.cpu_s += r.summary.cpu_s;
     if (r.summary.steady_cycle >= 0) ++res.steady;
   }
   res.runs = static_cast<long>(o.realisations) * (cycles + 1);
@@ -353,6 +363,7 @@ nlohmann::json ToJson(const RoughEnsembleResult& r, bool full) {
   j["worn"] = shape(r.worn);
   j["wall_s"] = r.wall_s;
   j["run_wall_s"] = r.run_wall_s;
+  j["cpu_s"] = r.cpu_s;
   j["realisations"] = static_cast<long>(r.realisations.size());
   j["wear_cycles"] = r.wear_cycles;
   j["threads"] = r.threads;

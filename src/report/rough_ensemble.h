@@ -73,6 +73,7 @@ struct RealisationSummary {
   double radius_initial_m = 0, radius_worn_m = 0;
   double edge_to_middle_wear = 0;    // mean total recession at i < N/4 or i >= 3N/4 over the middle's
   double wall_s = 0;
+  double cpu_s = 0;                  // CPU time of the thread that ran it
 };
 
 struct RoughEnsembleResult {
@@ -85,6 +86,7 @@ struct RoughEnsembleResult {
   int threads = 0;
   double wall_s = 0;                 // elapsed
   double run_wall_s = 0;             // sum of the simulations' wall times
+  double cpu_s = 0;                  // sum of the realisations' thread CPU times
   long impacts = 0;
   long runs = 0;                     // simulations of duration_s
 };

@@ -210,3 +210,7 @@ cli_expect(convergence.rough 0 "fixed step, paper \\(0.1 us, 0.01 um\\)" converg
            ${SCENES}/rough-fig11-corrected.json --phases 2 --set duration_s=0.002
            --set contacts.profile.points=100 --set contacts.profile.spacing_m=1e-4
            --set surface.profile.points=2000)
+foreach(reading "" "-corrected")
+  add_test(NAME cli.simulate.built.rough-fig11${reading}
+           COMMAND ${CLITEST} rough-built ${SCENES}/rough-fig11${reading}.json)
+endforeach()

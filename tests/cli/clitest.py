@@ -137,6 +137,30 @@ elif check == "rough-ensemble":
         if k not in st:
             fail(f"profile statistics lack {k}")
     print("ok", a["initial"], a["worn"])
+elif check == "rough-built":
+    # rough-built SCENE: a rough scene builds only what it uses and reports its profiles.
+    short = ["--set", "duration_s=0.001", "--json"]
+    j = run_json(["simulate", args[0]] + short)
+    for part in ("contacts:profile-400", "surface:rough-10000-periodic", "events:exact-envelope-pruned",
+                 "impact:lcp-lemke-normal+friction", "tangential-unknowns", "energy:per-point"):
+        if part not in j["built"]:
+            fail(f"built {j['built']} lacks {part}")
+    if j["regime"] != "bouncing":
+        fail(f"regime {j['regime']}: {j['message']}")
+    # Sustained contact may penetrate by at most K t_min^2 / 2 (~2.5e-10 m at F/m = 5e4).
+    if j["max_penetration_m"] > 1e-9:
+        fail(f"max_penetration_m = {j['max_penetration_m']}")
+    p = j["profiles"]
+    if not (-1e-6 <= p["slider"]["height_min_m"] and p["slider"]["height_max_m"] <= 1e-6
+            and -2e-6 <= p["counter"]["height_min_m"] and p["counter"]["height_max_m"] <= 2e-6):
+        fail(f"profile ranges {p['slider']}, {p['counter']}")
+    j = run_json(["simulate", args[0], "--set", "wear.cycles=0", "--set", "friction=0"] + short)
+    for part in ("energy:per-point", "tangential-unknowns", "impact:lcp-lemke-normal+friction"):
+        if part in j["built"]:
+            fail(f"without wear and friction, built {j['built']} should not contain {part}")
+    if "impact:lcp-lemke-normal" not in j["built"]:
+        fail(f"built {j['built']} lacks impact:lcp-lemke-normal")
+    print("ok", j["built"])
 elif check == "rough-profile-errors":
     # rough-profile-errors SCENE TMPDIR: measured profiles (CSV and HDF5) and their bad-input errors.
     import h5py
