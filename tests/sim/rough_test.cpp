@@ -191,6 +191,9 @@ TEST(RoughEngine, RunsBouncesAndStaysOutOfTheSurface) {
   EXPECT_GT(total, 0);
   for (double v : r.series.channels.at("xdot")) ASSERT_TRUE(std::isfinite(v));
   EXPECT_TRUE(r.summary.profiles.contains("slider"));
+  // No all-pairs search: exact location runs only for the few points the envelope bounds leave
+  // (about a dozen per impact at Section 4.4's sizes); all 100 points per impact would be 100.
+  EXPECT_LT(r.summary.profiles["candidate_searches"].get<long>(), 40 * r.summary.impacts);
   // Reproducible: same seed, same run.
   const SimulationResult r2 = Simulate(s, o);
   EXPECT_EQ(r2.summary.impacts, r.summary.impacts);
