@@ -33,6 +33,7 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   SetupSweep(app, io);
   SetupAnalyze(app, io);
   SetupSynth(app, io);
+  SetupEnsemble(app, io);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -28,5 +28,6 @@ void SetupPeaks(CLI::App& app, const Streams& io);
 void SetupSweep(CLI::App& app, const Streams& io);
 void SetupAnalyze(CLI::App& app, const Streams& io);
 void SetupSynth(CLI::App& app, const Streams& io);
+void SetupEnsemble(CLI::App& app, const Streams& io);  // rough-surface ensembles (Sec. 4.4)
 
 }  // namespace roughvib::cli

@@ -17,3 +17,7 @@ target_sources(roughvib_report PRIVATE campaign.cpp synth_campaign.cpp campaign_
 target_include_directories(roughvib_report PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(roughvib_report PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(roughvib_report PUBLIC roughvib_fit roughvib_io PRIVATE PkgConfig::XXHASH ${HDF5_C_LIBRARIES})
+# Section 4.4's ensembles: realisations x wear cycles on threads, averaged spectra (Fig. 11).
+find_package(Threads REQUIRED)
+target_sources(roughvib_report PRIVATE rough_ensemble.cpp)
+target_link_libraries(roughvib_report PUBLIC Threads::Threads)

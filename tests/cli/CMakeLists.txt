@@ -224,3 +224,18 @@ cli_expect(sweep.bad_value 2 "grid point 1.*load_N.*-2.*--set load_N=-2"
 add_test(NAME cli.import.rate_Hz_without_time_base COMMAND ${H5OUT} import-rate ${H5OUT_WORK}/import-rate)
 cli_expect(sweep.example 0 "18 grid points of .*slider-sawtooth-corrected.json"
            sweep ${PROJECT_SOURCE_DIR}/examples/sweeps/sawtooth-load-speed.json -o ${H5OUT_WORK}/example-sweep.h5)
+# Section 4.4 (issue 6): rough scenes, ensembles, measured profiles.
+add_test(NAME cli.ensemble.rough_small COMMAND ${CLITEST} rough-ensemble ${SCENES}/rough-fig11-corrected.json)
+add_test(NAME cli.simulate.rough_profiles
+         COMMAND ${CLITEST} rough-profile-errors ${SCENES}/rough-fig11-corrected.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/rough-profiles)
+cli_expect(simulate.rough_needs_profile 2 "a rough counter surface needs contacts.kind \\\"profile\\\""
+           simulate ${SCENES}/rough-fig11.json --set contacts.kind=pair)
+cli_expect(convergence.rough 0 "fixed step, paper \\(0.1 us, 0.01 um\\)" convergence
+           ${SCENES}/rough-fig11-corrected.json --phases 2 --set duration_s=0.002
+           --set contacts.profile.points=100 --set contacts.profile.spacing_m=1e-4
+           --set surface.profile.points=2000)
+foreach(reading "" "-corrected")
+  add_test(NAME cli.simulate.built.rough-fig11${reading}
+           COMMAND ${CLITEST} rough-built ${SCENES}/rough-fig11${reading}.json)
+endforeach()

@@ -26,3 +26,6 @@ campaign_expect(no_load "recordings\\[0\\] \\(../../../io/data/nounit.csv\\): lo
 campaign_expect(fit_series "fit-series/campaign.json: fit.series: not allowed in a campaign" fit-series)
 campaign_expect(bad_fit "fixed.eps: value 1.5 is outside the allowed range 0 <= eps < 1" bad-fit)
 cli_expect(campaign.not_a_campaign 2 "not a campaign: no campaign.json in this folder" analyze ${CAMPAIGN_BAD})
+# Section 4.4's ensembles and Eq. (39)'s wear.
+roughvib_gtest(report_rough_tests rough_ensemble_test.cpp)
+target_link_libraries(report_rough_tests PRIVATE roughvib_report)
