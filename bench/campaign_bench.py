@@ -109,5 +109,5 @@ for n in sorted({max(1, a.big // 10), a.big}):
           f"peak RSS {mib:.0f} MiB")
     for st in summ["timings"]:
         print(f"  {st['stage']:<70s} {st['seconds']:8.2f} s")
-    k = summ["fit"]["kappa"]
-    print(f"  kappa = {k['value']:.6f} (95% {k['ci95']['lo']:.6f} .. {k['ci95']['hi']:.6f}), true {base['truth']['kappa']:.6f}")
+    k = (summ["fit_sim_corrected"] or summ["fit"])["kappa"]
+    print(f"  kappa = {k['value']:.6f} (95% {k['ci95'][0]:.6f} .. {k['ci95'][1]:.6f}), true {base['truth']['kappa']:.6f}")

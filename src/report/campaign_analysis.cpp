@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = std::numbers::pi;
 // Bump when the per-record analysis changes, so old cache entries are not reused.
-constexpr const char* kCacheVersion = "campaign-record-2";
+constexpr const char* kCacheVersion = "campaign-record-3";
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -157,6 +157,10 @@ RecordResult AnalyseRecord(const Campaign& c, const CampaignRecording& cr) {
   so.band = band;
   so.min_peak_to_noise_dB = a.min_snr_dB;
   so.max_peaks = 24;  // the most prominent; each costs ~2 passes over the record (RELAX)
+  // Longer records (> 2^21 samples, 21 s at 100 kHz): the windowed-DTFT Newton refinement (a few
+  // passes) instead of RELAX's ~(2P + 20); its variance is 2.34x the bound (Hann), immaterial
+  // beside the bounce's own jitter, and a one-minute 100 kHz record costs ~10x less.
+  so.ml_max_samples = std::size_t{1} << 21;
   signal::SpectralPeaksResult res;
   try {
     res = signal::FindSpectralPeaks(ch.samples, fs, so);
@@ -183,6 +187,7 @@ RecordResult AnalyseRecord(const Campaign& c, const CampaignRecording& cr) {
         seg.band.lo_Hz = std::max(0.0, 0.85 * f0);
         seg.band.hi_Hz = std::min(0.5 * fs, 1.15 * f0);
         seg.max_peaks = 4;
+        seg.estimator = signal::FrequencyEstimator::kWindowedDtft;  // a scatter, not a bound
         std::vector<double> fseg;
         for (std::size_t k = 0; k < kSegments; ++k) {
           const auto r = signal::FindSpectralPeaks(std::span<const double>(ch.samples).subspan(k * L, L), fs, seg);
@@ -609,6 +614,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   }
   R.stages.push_back({"closed-form predictions", Since(t0)});
   t0 = Clock::now();
+  std::atomic<std::size_t> sim_reused{0};
   if (!c.simulate.enabled) {
     R.sim_message = "simulator prediction disabled in the manifest (simulate.enabled = false)";
   } else if (!(R.fit && R.fit->ok())) {
@@ -617,13 +623,37 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
     R.sim_message = "eps and xi are not separately identifiable from the frequencies (fix or give a prior to one): "
                     "the simulator, which needs both, was not run";
   } else {
+    // Simulator runs are cached too, keyed by everything they depend on (exact doubles).
     auto round = [&](double e, double x) {
       std::vector<SimPrediction> preds(R.points.size());
       ParallelFor(R.points.size(), c.analysis.threads, [&](std::size_t i) {
+        const nlohmann::json key = {{"version", kCacheVersion}, {"F", R.points[i].load_N}, {"v", R.points[i].speed_m_s},
+                                    {"eps", e}, {"xi", x}, {"kr", kr}, {"slider", c.json["slider"]},
+                                    {"simulate", c.json.value("simulate", nlohmann::json::object())},
+                                    {"analysis", c.json.value("analysis", nlohmann::json::object())}};
+        const std::string ks = key.dump();
+        const fs::path entry = cache_dir / ("sim-" + Hex(XXH3_64bits(ks.data(), ks.size())) + ".json");
+        if (options.use_cache && fs::is_regular_file(entry)) {
+          try {
+            std::ifstream in(entry);
+            const auto j = nlohmann::json::parse(in);
+            preds[i] = {OptGet(j, "f_Hz"), OptGet(j, "sigma_Hz"), j.at("message"), j.at("failed_phases")};
+            ++sim_reused;
+            return;
+          } catch (const std::exception&) {
+            // damaged entry: simulate again
+          }
+        }
         try {
           preds[i] = Simulate(c, R.points[i].load_N, R.points[i].speed_m_s, e, x, kr);
         } catch (const Error& err) {
           preds[i].message = err.what();
+        }
+        if (options.use_cache) {
+          fs::create_directories(cache_dir);
+          io::WriteFileAtomic(entry.string(), nlohmann::json{{"f_Hz", Opt(preds[i].f_Hz)}, {"sigma_Hz", Opt(preds[i].sigma_Hz)},
+                                                             {"message", preds[i].message},
+                                                             {"failed_phases", preds[i].failed_phases}}.dump());
         }
       });
       return preds;
@@ -698,7 +728,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   if (!R.sim_message.empty()) R.warnings.push_back(R.sim_message);
   R.stages.push_back({"simulator predictions + simulator-corrected fit (" + std::to_string(R.corrected_iterations + 1) +
                           " rounds of " + std::to_string(c.simulate.phases) + " phases x " + Fmt(c.simulate.duration_s) +
-                          " s per point)",
+                          " s per point; " + std::to_string(sim_reused.load()) + " point runs from cache)",
                       Since(t0)});
 
   // Warnings from the records and the fit.
