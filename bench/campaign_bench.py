@@ -59,7 +59,8 @@ def rss(args):
 
 camp = "examples/campaign-sp400"
 out = os.path.join(a.workdir, "shipped")
-dt, js = timed([rv, "analyze", camp, "-o", out, "--no-cache", "--json"])
+shutil.rmtree(out, ignore_errors=True)  # a fresh run that fills the cache
+dt, js = timed([rv, "analyze", camp, "-o", out, "--json"])
 s = json.loads(js)
 print(f"shipped campaign ({len(s['operating_points'])} recordings): analyze {dt:.2f} s wall (limit 30 s)")
 for st in s["timings"]:
