@@ -740,7 +740,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   for (const auto& s : R.no_peak) R.warnings.push_back("no clear roughness-induced peak: " + s);
   if (R.fit) {
     if (!R.fit->identifiable) R.warnings.push_back("not identifiable: " + R.fit->identifiability);
-    for (const auto& w : R.fit->warnings) R.warnings.push_back("fit: " + w);
+    for (const auto& w : R.fit->warnings) R.warnings.push_back("closed-form fit (Eq. " + std::string(fit::ModelName(R.fit->model)).substr(2) + "): " + w);
   }
 
   // ---- 5. Outputs.
