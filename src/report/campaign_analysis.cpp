@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = std::numbers::pi;
 // Bump when the per-record analysis changes, so old cache entries are not reused.
-constexpr const char* kCacheVersion = "campaign-record-3";
+constexpr const char* kCacheVersion = "campaign-record-4";
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -113,6 +113,7 @@ RecordResult AnalyseRecord(const Campaign& c, const CampaignRecording& cr) {
   out.filled = p.filled;
   out.format = rec.source_format;
   out.warnings = rec.warnings;
+  out.gauge_range_m = rec.gauge.range_m;
   for (const auto& w : rec.warnings)
     if (w.find("clipping") != std::string::npos) out.clipped = true;
   const io::Channel& ch = PickChannel(rec, cr.channel, cr.location + " (" + cr.file + ")");
@@ -307,6 +308,7 @@ nlohmann::json RecordResult::ToJson() const {
   j["filled_from_file"] = filled;
   j["warnings"] = warnings;
   j["clipped"] = clipped;
+  j["gauge_range_m"] = Opt(gauge_range_m);
   auto pj = [](const Peak& p) {
     return nlohmann::json{{"frequency_Hz", p.frequency_Hz}, {"frequency_sigma_Hz", p.frequency_sigma_Hz},
                           {"jitter_sigma_Hz", p.jitter_sigma_Hz},
@@ -346,6 +348,7 @@ RecordResult RecordResult::FromJson(const nlohmann::json& j) {
   r.filled = j.at("filled_from_file").get<std::vector<std::string>>();
   r.warnings = j.at("warnings").get<std::vector<std::string>>();
   r.clipped = j.at("clipped");
+  r.gauge_range_m = OptGet(j, "gauge_range_m");
   auto pk = [](const nlohmann::json& p) {
     return Peak{p.at("frequency_Hz"), p.at("frequency_sigma_Hz"), p.at("amplitude"), p.at("snr_dB"),
                 p.at("width_Hz"), p.at("label"), p.at("order"), p.value("jitter_sigma_Hz", 0.0)};
@@ -378,7 +381,10 @@ struct SimPrediction {
   int failed_phases = 0;
 };
 
-SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, double eps, double xi_deg, double kr) {
+// `clip_m`: the recording's gauge range; the simulated x is measured like the record (zero at
+// its mean, clipped to +-clip_m), so that clipping shifts both spectra alike.
+SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, double eps, double xi_deg, double kr,
+                       std::optional<double> clip_m) {
   SimPrediction out;
   const auto& S = c.simulate;
   sim::Scene s;
@@ -417,7 +423,14 @@ SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, doubl
       ++out.failed_phases;
       continue;
     }
-    const auto pk = signal::FindSpectralPeaks(r.series.channels.at("x"), S.sample_rate_Hz, so);
+    std::vector<double> x = r.series.channels.at("x");
+    if (clip_m && !x.empty()) {
+      double mean = 0;
+      for (double v : x) mean += v;
+      mean /= static_cast<double>(x.size());
+      for (double& v : x) v = std::clamp(v - mean, -*clip_m, *clip_m);
+    }
+    const auto pk = signal::FindSpectralPeaks(x, S.sample_rate_Hz, so);
     if (const auto m = signal::MainRoughnessPeak(pk.peaks, so.band)) f.push_back(pk.peaks[*m].frequency_Hz);
   }
   if (f.empty()) {
@@ -629,6 +642,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
       ParallelFor(R.points.size(), c.analysis.threads, [&](std::size_t i) {
         const nlohmann::json key = {{"version", kCacheVersion}, {"F", R.points[i].load_N}, {"v", R.points[i].speed_m_s},
                                     {"eps", e}, {"xi", x}, {"kr", kr}, {"slider", c.json["slider"]},
+                                    {"clip_m", Opt(R.records[R.points[i].record].gauge_range_m)},
                                     {"simulate", c.json.value("simulate", nlohmann::json::object())},
                                     {"analysis", c.json.value("analysis", nlohmann::json::object())}};
         const std::string ks = key.dump();
@@ -645,7 +659,8 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
           }
         }
         try {
-          preds[i] = Simulate(c, R.points[i].load_N, R.points[i].speed_m_s, e, x, kr);
+          preds[i] = Simulate(c, R.points[i].load_N, R.points[i].speed_m_s, e, x, kr,
+                              R.records[R.points[i].record].gauge_range_m);
         } catch (const Error& err) {
           preds[i].message = err.what();
         }

@@ -44,6 +44,7 @@ struct RecordResult {
   std::optional<double> spindle_rpm;
   std::vector<std::string> filled, warnings;
   bool clipped = false;
+  std::optional<double> gauge_range_m;       // from the record's metadata (the simulator clips to it)
   struct Peak {
     double frequency_Hz = 0, frequency_sigma_Hz = 0, amplitude = 0, snr_dB = 0, width_Hz = 0;
     std::string label;
