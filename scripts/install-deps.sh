@@ -17,7 +17,7 @@ packages=(
   libbenchmark-dev   # benchmarks under bench/
   libmatio-dev       # MATLAB .mat v4/v5/v7.3 import (io/formats/mat.cpp)
   libsndfile1-dev    # WAV/RIFX/RF64 and other audio containers (io/formats/wav.cpp)
-  zlib1g-dev         # MDF4 ##DZ deflate blocks (io/formats/mdf.cpp)
+  zlib1g-dev         # MDF4 ##DZ deflate blocks, record chunk deflate, analyze cache keys
   clang              # libFuzzer targets for the binary parsers (scripts/fuzz-binary.sh)
   # test oracles
   python3 python3-numpy python3-scipy python3-jsonschema
@@ -29,7 +29,6 @@ packages=(
   libsiconos-numerics-dev python3-siconos
   # `roughvib sweep` under mpirun: grid points spread over ranks (src/cli/sweep.cpp)
   libopenmpi-dev openmpi-bin
-  libxxhash-dev      # content hashes of recordings for the analysis cache (report/campaign_analysis.cpp)
   chromium           # headless rendering test of report.html (tests/report/campaign_test.py)
 )
 

@@ -1,6 +1,6 @@
 #include "report/campaign_analysis.h"
 
-#include <xxhash.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <atomic>
@@ -52,21 +52,41 @@ std::optional<double> OptGet(const nlohmann::json& j, const char* k) {
   return j[k].get<double>();
 }
 
-// xxHash3 (64 bit) of the file's bytes, streamed in 4 MiB pieces.
+// A 64-bit content key: CRC-32 in the high word, Adler-32 in the low word (zlib, already a
+// dependency for deflate). The cache only needs to notice a changed file, not to resist an
+// adversary; two independent 32-bit checksums of the same bytes make an accidental match of a
+// changed recording (~2^-64 for random changes) negligible.
+struct ContentKey {
+  uLong crc = crc32_z(0L, Z_NULL, 0);
+  uLong adler = adler32_z(0L, Z_NULL, 0);
+  void Update(const void* data, std::size_t n) {
+    const auto* b = static_cast<const Bytef*>(data);
+    crc = crc32_z(crc, b, n);
+    adler = adler32_z(adler, b, n);
+  }
+  std::uint64_t Digest() const {
+    return (static_cast<std::uint64_t>(crc & 0xffffffffu) << 32) | (adler & 0xffffffffu);
+  }
+};
+
+std::uint64_t HashBytes(const void* data, std::size_t n) {
+  ContentKey k;
+  k.Update(data, n);
+  return k.Digest();
+}
+
+// The content key of the file's bytes, streamed in 4 MiB pieces.
 std::uint64_t HashFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open for reading");
-  XXH3_state_t* st = XXH3_createState();
-  XXH3_64bits_reset(st);
+  ContentKey k;
   std::vector<char> buf(4u << 20);
   while (in) {
     in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
     const auto got = in.gcount();
-    if (got > 0) XXH3_64bits_update(st, buf.data(), static_cast<std::size_t>(got));
+    if (got > 0) k.Update(buf.data(), static_cast<std::size_t>(got));
   }
-  const std::uint64_t h = XXH3_64bits_digest(st);
-  XXH3_freeState(st);
-  return h;
+  return k.Digest();
 }
 
 std::string Hex(std::uint64_t h) {
@@ -503,7 +523,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
     nlohmann::json key = settings;
     key["entry"] = c.json["recordings"][i];
     const std::string ks = key.dump();
-    const std::uint64_t h = HashFile(cr.path) ^ (XXH3_64bits(ks.data(), ks.size()) * 0x9E3779B97F4A7C15ull);
+    const std::uint64_t h = HashFile(cr.path) ^ (HashBytes(ks.data(), ks.size()) * 0x9E3779B97F4A7C15ull);
     const std::string hash = Hex(h);
     const fs::path entry = cache_dir / (hash + ".json");
     if (options.use_cache && fs::is_regular_file(entry)) {
@@ -646,7 +666,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
                                     {"simulate", c.json.value("simulate", nlohmann::json::object())},
                                     {"analysis", c.json.value("analysis", nlohmann::json::object())}};
         const std::string ks = key.dump();
-        const fs::path entry = cache_dir / ("sim-" + Hex(XXH3_64bits(ks.data(), ks.size())) + ".json");
+        const fs::path entry = cache_dir / ("sim-" + Hex(HashBytes(ks.data(), ks.size())) + ".json");
         if (options.use_cache && fs::is_regular_file(entry)) {
           try {
             std::ifstream in(entry);

@@ -12,7 +12,7 @@
 //     the simulator (two-contact sawtooth, report::SimulateSpectra) at the fitted eps and xi;
 //  5. outputs written atomically to the output folder: summary.json, series.csv, peaks.csv,
 //     results.h5 (data_schema/results.md), report.html.
-// Per-record results are cached in OUT/cache/ keyed by the xxHash3 of the file's bytes and the
+// Per-record results are cached in OUT/cache/ keyed by a 64-bit checksum (CRC-32 + Adler-32) of the file's bytes and the
 // analysis settings: a re-run reuses them and says so; a changed file is re-analysed.
 #pragma once
 #include <optional>
