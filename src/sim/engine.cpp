@@ -550,22 +550,8 @@ SimulationResult Engine::Run() {
     s = pre;
     s.xd = out.qdot_E(0);
     if (slider_) s.phid = out.qdot_E(1);
-    if (scene_.output.impacts) {
-      ImpactRecord rec;
-      rec.t_s = t_hit;
-      rec.contacts = active;
-      for (Eigen::Index k = 0; k < out.LN_C.size(); ++k) {
-        rec.normal_N_s.push_back(out.LN_C(k) + out.LN_E(k));
-        rec.tangential_N_s.push_back(out.LT_C(k) + out.LT_E(k));
-      }
-      rec.lcp_size = out.lcp_size;
-      rec.pivots = out.pivots;
-      rec.penetration_m = deepest;
-      rec.xdot_after_m_s = s.xd;
-      rec.phidot_after_rad_s = s.phid;
-      rec.sticks = out.sticks;
-      result_.impacts.push_back(std::move(rec));
-    }
+    if (scene_.output.impacts)
+      result_.impacts.push_back(internal::MakeImpactRecord(t_hit, active, out, deepest, s.xd, s.phid));
     if (t_hit >= half) {
       impact_times.push_back(t_hit);
       xdot_after.push_back(s.xd);

@@ -207,4 +207,22 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
   return out;
 }
 
+ImpactRecord MakeImpactRecord(double t_s, const std::vector<int>& active, const ImpactOutcome& out,
+                              double penetration_m, double xdot_after_m_s, double phidot_after_rad_s) {
+  ImpactRecord rec;
+  rec.t_s = t_s;
+  rec.contacts = active;
+  for (Eigen::Index k = 0; k < out.LN_C.size(); ++k) {
+    rec.normal_N_s.push_back(out.LN_C(k) + out.LN_E(k));
+    rec.tangential_N_s.push_back(out.LT_C(k) + out.LT_E(k));
+  }
+  rec.lcp_size = out.lcp_size;
+  rec.pivots = out.pivots;
+  rec.penetration_m = penetration_m;
+  rec.xdot_after_m_s = xdot_after_m_s;
+  rec.phidot_after_rad_s = phidot_after_rad_s;
+  rec.sticks = out.sticks;
+  return rec;
+}
+
 }  // namespace roughvib::sim::internal

@@ -5,8 +5,11 @@
 // with one contact both reduce to a scalar law solved in closed form.
 #pragma once
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
+
+#include "sim/engine.h"
 
 namespace roughvib::sim::internal {
 
@@ -38,5 +41,12 @@ struct ImpactOutcome {
 // impulses >= 0, friction inside the cone) fill `failure` instead of throwing.
 ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd& Minv,
                             const ContactSet& c, const ImpactLaw& law);
+
+// The impact log's entry for one resolved impact at t_s of the contacts `active` (indices into
+// the scene's contact points): total normal / tangential impulses per contact (compression +
+// expansion, N s), LCP size and pivots, the deepest interpenetration at detection [m] and the
+// velocities after the impact.
+ImpactRecord MakeImpactRecord(double t_s, const std::vector<int>& active, const ImpactOutcome& out,
+                              double penetration_m, double xdot_after_m_s, double phidot_after_rad_s);
 
 }  // namespace roughvib::sim::internal
