@@ -34,20 +34,6 @@ struct PeaksOptions {
   bool velocity = false, json = false;
 };
 
-const io::Channel& PickChannel(const io::Record& r, const std::string& wanted, const std::string& file) {
-  if (!wanted.empty()) return r.channel(wanted);
-  if (r.has_channel("displacement")) return r.channel("displacement");
-  std::vector<const io::Channel*> candidates;
-  for (const auto& c : r.channels) {
-    if (c.name != r.operating_point.rpm_channel && c.unit != "1/s" && c.original_unit != "rpm") candidates.push_back(&c);
-  }
-  if (candidates.size() == 1) return *candidates.front();
-  std::string names;
-  for (const auto& c : r.channels) names += (names.empty() ? "\"" : ", \"") + c.name + "\"";
-  throw Error(file + ": which channel? no \"displacement\" channel and " + std::to_string(candidates.size()) +
-              " candidates (channels: " + names + "); pass --channel NAME");
-}
-
 signal::Band ParseBand(const std::string& s) {
   signal::Band b;
   if (s.empty()) return b;
@@ -89,7 +75,7 @@ nlohmann::json RidgeJson(const signal::Ridge& r) {
 
 nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std::vector<std::string>& lines) {
   const io::Record rec = io::ReadRecord(file);
-  const io::Channel& ch = PickChannel(rec, o.channel, file);
+  const io::Channel& ch = io::PickAnalysisChannel(rec, o.channel, file, "pass --channel NAME");
   const double fs = ch.rate_Hz();
   nlohmann::json j;
   j["file"] = file;

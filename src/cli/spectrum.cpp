@@ -30,21 +30,6 @@ struct SpectrumOptions {
   std::size_t chunk_samples = std::size_t{1} << 20;  // hyperslab length when streaming
 };
 
-// The channel to analyse: --channel, else "displacement", else the only non-tachometer channel.
-const io::Channel& PickChannel(const io::Record& r, const std::string& wanted, const std::string& file) {
-  if (!wanted.empty()) return r.channel(wanted);
-  if (r.has_channel("displacement")) return r.channel("displacement");
-  std::vector<const io::Channel*> candidates;
-  for (const auto& c : r.channels) {
-    if (c.name != r.operating_point.rpm_channel && c.unit != "1/s" && c.original_unit != "rpm") candidates.push_back(&c);
-  }
-  if (candidates.size() == 1) return *candidates.front();
-  std::string names;
-  for (const auto& c : r.channels) names += (names.empty() ? "\"" : ", \"") + c.name + "\"";
-  throw Error(file + ": which channel? no \"displacement\" channel and " + std::to_string(candidates.size()) +
-              " candidates (channels: " + names + "); pass --channel NAME");
-}
-
 std::pair<std::size_t, std::size_t> ParseWelch(const std::string& s) {
   const auto comma = s.find(',');
   try {
@@ -150,7 +135,7 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
   } else {
     rec = io::ReadRecord(o.file);
   }
-  const io::Channel& ch = PickChannel(rec, o.channel, o.file);
+  const io::Channel& ch = io::PickAnalysisChannel(rec, o.channel, o.file, "pass --channel NAME");
   std::string unit = ch.unit;
   if (o.velocity) unit = unit.empty() ? "1/s" : unit + "/s";
   std::ostringstream out;

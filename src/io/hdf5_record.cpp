@@ -17,6 +17,7 @@
 #include "io/atomic_file.h"
 #include "io/format.h"
 #include "io/formats/readers.h"
+#include "io/internal/hdf5_id.h"
 #include "io/internal/text.h"
 #include "io/record_layout.h"  // generated: kRecordLayoutJson
 #include "model/errors.h"
@@ -28,34 +29,7 @@ namespace {
 
 using internal::Exact;
 
-// RAII for HDF5 identifiers.
-class Id {
- public:
-  Id() = default;
-  Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Id(Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  Id& operator=(Id&& o) noexcept {
-    if (this != &o) {
-      Reset();
-      id_ = o.id_;
-      close_ = o.close_;
-      o.id_ = -1;
-    }
-    return *this;
-  }
-  ~Id() { Reset(); }
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-  operator hid_t() const { return id_; }
-
- private:
-  void Reset() {
-    if (id_ >= 0 && close_) close_(id_);
-    id_ = -1;
-  }
-  hid_t id_ = -1;
-  herr_t (*close_)(hid_t) = nullptr;
-};
+using Id = internal::Hdf5Id;
 
 void Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 

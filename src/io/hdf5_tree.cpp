@@ -5,41 +5,14 @@
 #include <algorithm>
 #include <cstring>
 
+#include "io/internal/hdf5_id.h"
 #include "model/errors.h"
 
 namespace roughvib::io {
 
 namespace {
 
-// RAII for an HDF5 identifier (closed with the matching H5?close).
-class Id {
- public:
-  Id() = default;
-  Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Id(Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  Id& operator=(Id&& o) noexcept {
-    if (this != &o) {
-      Reset();
-      id_ = o.id_;
-      close_ = o.close_;
-      o.id_ = -1;
-    }
-    return *this;
-  }
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  ~Id() { Reset(); }
-  operator hid_t() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-  void Reset() {
-    if (id_ >= 0 && close_) close_(id_);
-    id_ = -1;
-  }
-
- private:
-  hid_t id_ = -1;
-  herr_t (*close_)(hid_t) = nullptr;
-};
+using Id = internal::Hdf5Id;
 
 Id StrType() {
   Id t(H5Tcopy(H5T_C_S1), H5Tclose);

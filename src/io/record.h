@@ -65,4 +65,11 @@ struct Record {
   bool has_channel(const std::string& name) const;
 };
 
+// The channel a spectral analysis reads: `wanted` if given, else "displacement", else the only
+// channel that is not a tachometer (the operating point's rpm_channel, unit 1/s or file unit rpm).
+// Throws roughvib::Error starting with `where`, listing the channels, and ending with `hint`
+// (how the caller's user names a channel, e.g. "pass --channel NAME").
+const Channel& PickAnalysisChannel(const Record& r, const std::string& wanted, const std::string& where,
+                                   const std::string& hint);
+
 }  // namespace roughvib::io

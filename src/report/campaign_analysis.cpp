@@ -95,22 +95,6 @@ std::string Hex(std::uint64_t h) {
   return s;
 }
 
-const io::Channel& PickChannel(const io::Record& r, const std::string& wanted, const std::string& where) {
-  if (!wanted.empty()) {
-    if (!r.has_channel(wanted)) throw Error(where + ": no channel \"" + wanted + "\"");
-    return r.channel(wanted);
-  }
-  if (r.has_channel("displacement")) return r.channel("displacement");
-  std::vector<const io::Channel*> candidates;
-  for (const auto& c : r.channels)
-    if (c.name != r.operating_point.rpm_channel && c.unit != "1/s" && c.original_unit != "rpm") candidates.push_back(&c);
-  if (candidates.size() == 1) return *candidates.front();
-  std::string names;
-  for (const auto& c : r.channels) names += (names.empty() ? "\"" : ", \"") + c.name + "\"";
-  throw Error(where + ": which channel? no \"displacement\" channel and " + std::to_string(candidates.size()) +
-              " candidates (channels: " + names + "); add \"channel\" to this recording");
-}
-
 RecordResult::Peak ToPeak(const signal::SpectralPeak& p) {
   return {p.frequency_Hz, p.frequency_sigma_Hz, p.amplitude, p.snr_dB, p.width_Hz, p.label, p.order};
 }
@@ -136,7 +120,7 @@ RecordResult AnalyseRecord(const Campaign& c, const CampaignRecording& cr) {
   out.gauge_range_m = rec.gauge.range_m;
   for (const auto& w : rec.warnings)
     if (w.find("clipping") != std::string::npos) out.clipped = true;
-  const io::Channel& ch = PickChannel(rec, cr.channel, cr.location + " (" + cr.file + ")");
+  const io::Channel& ch = io::PickAnalysisChannel(rec, cr.channel, cr.location + " (" + cr.file + ")", "add \"channel\" to this recording");
   out.channel = ch.name;
   out.unit = ch.unit;
   const double fs = ch.rate_Hz();
