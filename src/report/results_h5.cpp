@@ -1,12 +1,12 @@
 #include "report/results_h5.h"
 
-#include <hdf5.h>
-
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/hdf5_tree.h"
 #include "model/errors.h"
 #include "model/provenance.h"
 #include "report/campaign_analysis.h"
@@ -16,78 +16,19 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct H {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  H(hid_t i, herr_t (*c)(hid_t), const std::string& what) : id(i), close(c) {
-    if (id < 0) throw Error("results.h5: " + what);
-  }
-  ~H() {
-    if (id >= 0) close(id);
-  }
-  H(const H&) = delete;
-  H& operator=(const H&) = delete;
-  operator hid_t() const { return id; }
-};
-
-void AttrStr(hid_t obj, const char* name, const std::string& v) {
-  H type(H5Tcopy(H5T_C_S1), H5Tclose, "type");
-  H5Tset_size(type, H5T_VARIABLE);
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  H space(H5Screate(H5S_SCALAR), H5Sclose, "space");
-  H a(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, std::string("attribute ") + name);
-  const char* p = v.c_str();
-  H5Awrite(a, type, &p);
-}
-
-void AttrNum(hid_t obj, const char* name, double v) {
-  H space(H5Screate(H5S_SCALAR), H5Sclose, "space");
-  H a(H5Acreate2(obj, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, std::string("attribute ") + name);
-  H5Awrite(a, H5T_NATIVE_DOUBLE, &v);
-}
-
-void Doubles(hid_t g, const char* name, const std::vector<double>& v, const char* unit) {
-  hsize_t dims[1] = {v.size()};
-  H space(H5Screate_simple(1, dims, nullptr), H5Sclose, "space");
-  H d(H5Dcreate2(g, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
-      std::string("dataset ") + name);
-  if (!v.empty()) H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  AttrStr(d, "units", unit);
-}
-
-void Strings(hid_t g, const char* name, const std::vector<std::string>& v) {
-  H type(H5Tcopy(H5T_C_S1), H5Tclose, "type");
-  H5Tset_size(type, H5T_VARIABLE);
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  hsize_t dims[1] = {v.size()};
-  H space(H5Screate_simple(1, dims, nullptr), H5Sclose, "space");
-  H d(H5Dcreate2(g, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, std::string("dataset ") + name);
-  std::vector<const char*> p;
-  for (const auto& s : v) p.push_back(s.c_str());
-  if (!p.empty()) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
-}
-
-void Ints(hid_t g, const char* name, const std::vector<long long>& v) {
-  hsize_t dims[1] = {v.size()};
-  H space(H5Screate_simple(1, dims, nullptr), H5Sclose, "space");
-  H d(H5Dcreate2(g, name, H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
-      std::string("dataset ") + name);
-  if (!v.empty()) H5Dwrite(d, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-}
-
 double Or(const std::optional<double>& v) { return v ? *v : kNaN; }
 
 void Write(const CampaignResult& r, const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  H f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "cannot create " + path);
-  AttrStr(f, "schema", "roughvib.campaign-results");
-  AttrStr(f, "schema_version", "1.0");
-  AttrStr(f, "provenance", r.summary.at("provenance").dump());
-  AttrStr(f, "campaign", r.campaign.manifest);
-  AttrStr(f, "summary_json", r.summary.dump());
+  io::Hdf5Tree t(path);
+  t.Attr("/", "schema", "roughvib.campaign-results");
+  t.Attr("/", "schema_version", "1.0");
+  t.Attr("/", "provenance", r.summary.at("provenance").dump());
+  t.Attr("/", "campaign", r.campaign.manifest);
+  t.Attr("/", "summary_json", r.summary.dump());
 
   {
-    H g(H5Gcreate2(f, "operating_points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group");
+    const std::string g = "/operating_points";
+    t.Group(g);
     std::vector<std::string> file, series;
     std::vector<double> F, v, fm, sm, fc, fsim, res;
     for (const auto& p : r.points) {
@@ -101,24 +42,25 @@ void Write(const CampaignResult& r, const std::string& path) {
       fsim.push_back(Or(p.predicted_sim_Hz));
       res.push_back(Or(p.residual_Hz));
     }
-    Strings(g, "file", file);
-    Strings(g, "series", series);
-    Doubles(g, "load_N", F, "N");
-    Doubles(g, "speed_m_s", v, "m/s");
-    Doubles(g, "main_peak_Hz", fm, "Hz");
-    Doubles(g, "main_peak_sigma_Hz", sm, "Hz");
-    Doubles(g, "predicted_closed_form_Hz", fc, "Hz");
-    Doubles(g, "predicted_sim_Hz", fsim, "Hz");
-    Doubles(g, "residual_Hz", res, "Hz");
+    t.Strings(g + "/file", file);
+    t.Strings(g + "/series", series);
+    t.Doubles(g + "/load_N", F, "N");
+    t.Doubles(g + "/speed_m_s", v, "m/s");
+    t.Doubles(g + "/main_peak_Hz", fm, "Hz");
+    t.Doubles(g + "/main_peak_sigma_Hz", sm, "Hz");
+    t.Doubles(g + "/predicted_closed_form_Hz", fc, "Hz");
+    t.Doubles(g + "/predicted_sim_Hz", fsim, "Hz");
+    t.Doubles(g + "/residual_Hz", res, "Hz");
   }
   {
-    H g(H5Gcreate2(f, "peaks", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group");
-    std::vector<long long> rec, order, main;
+    const std::string g = "/peaks";
+    t.Group(g);
+    std::vector<std::int64_t> rec, order, main;
     std::vector<double> fr, sg, amp, snr, w;
     std::vector<std::string> label;
     for (std::size_t i = 0; i < r.records.size(); ++i)
       for (const auto& p : r.records[i].peaks) {
-        rec.push_back(static_cast<long long>(i));
+        rec.push_back(static_cast<std::int64_t>(i));
         fr.push_back(p.frequency_Hz);
         sg.push_back(p.frequency_sigma_Hz);
         amp.push_back(p.amplitude);
@@ -128,21 +70,22 @@ void Write(const CampaignResult& r, const std::string& path) {
         order.push_back(p.order);
         main.push_back(r.records[i].main_peak && r.records[i].main_peak->frequency_Hz == p.frequency_Hz);
       }
-    Ints(g, "record", rec);
-    Doubles(g, "frequency_Hz", fr, "Hz");
-    Doubles(g, "frequency_sigma_Hz", sg, "Hz");
-    Doubles(g, "amplitude", amp, "m");
-    Doubles(g, "snr_dB", snr, "dB");
-    Doubles(g, "width_Hz", w, "Hz");
-    Strings(g, "label", label);
-    Ints(g, "order", order);
-    Ints(g, "main", main);
+    t.Ints(g + "/record", rec);
+    t.Doubles(g + "/frequency_Hz", fr, "Hz");
+    t.Doubles(g + "/frequency_sigma_Hz", sg, "Hz");
+    t.Doubles(g + "/amplitude", amp, "m");
+    t.Doubles(g + "/snr_dB", snr, "dB");
+    t.Doubles(g + "/width_Hz", w, "Hz");
+    t.Strings(g + "/label", label);
+    t.Ints(g + "/order", order);
+    t.Ints(g + "/main", main);
   }
   {
-    H g(H5Gcreate2(f, "records", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group");
+    const std::string g = "/records";
+    t.Group(g);
     std::vector<std::string> file, mode, hash;
     std::vector<double> fs, dur, rpm;
-    std::vector<long long> n;
+    std::vector<std::int64_t> n;
     for (const auto& x : r.records) {
       file.push_back(x.file);
       mode.push_back(x.mode);
@@ -150,32 +93,34 @@ void Write(const CampaignResult& r, const std::string& path) {
       fs.push_back(x.sample_rate_Hz);
       dur.push_back(x.duration_s);
       rpm.push_back(Or(x.spindle_rpm));
-      n.push_back(static_cast<long long>(x.samples));
+      n.push_back(static_cast<std::int64_t>(x.samples));
     }
-    Strings(g, "file", file);
-    Strings(g, "mode", mode);
-    Strings(g, "hash", hash);
-    Doubles(g, "sample_rate_Hz", fs, "Hz");
-    Doubles(g, "duration_s", dur, "s");
-    Doubles(g, "spindle_rpm", rpm, "rpm");
-    Ints(g, "samples", n);
+    t.Strings(g + "/file", file);
+    t.Strings(g + "/mode", mode);
+    t.Strings(g + "/hash", hash);
+    t.Doubles(g + "/sample_rate_Hz", fs, "Hz");
+    t.Doubles(g + "/duration_s", dur, "s");
+    t.Doubles(g + "/spindle_rpm", rpm, "rpm");
+    t.Ints(g + "/samples", n);
     // Per record: the reduced spectrum the report plots.
     for (std::size_t i = 0; i < r.records.size(); ++i) {
       std::string name = std::to_string(i);
       name.insert(0, 1, 'r');  // (not "r" + ...: GCC 12 -Wrestrict false positive)
-      H rg(H5Gcreate2(g, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group");
-      AttrStr(rg, "file", r.records[i].file);
-      Doubles(rg, "spectrum_Hz", r.records[i].spectrum_Hz, "Hz");
-      Doubles(rg, "spectrum_amplitude", r.records[i].spectrum_amp, "m");
+      const std::string rg = g + "/" + name;
+      t.Group(rg);
+      t.Attr(rg, "file", r.records[i].file);
+      t.Doubles(rg + "/spectrum_Hz", r.records[i].spectrum_Hz, "Hz");
+      t.Doubles(rg + "/spectrum_amplitude", r.records[i].spectrum_amp, "m");
     }
   }
   if (r.fit) {
     const auto& ft = *r.fit;
-    H g(H5Gcreate2(f, "fit", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group");
-    AttrStr(g, "report_json", ft.ToJson().dump());
-    AttrStr(g, "identifiability", ft.identifiability);
-    AttrNum(g, "chi2", ft.chi2);
-    AttrNum(g, "dof", ft.dof);
+    const std::string g = "/fit";
+    t.Group(g);
+    t.Attr(g, "report_json", ft.ToJson().dump());
+    t.Attr(g, "identifiability", ft.identifiability);
+    t.Attr(g, "chi2", static_cast<double>(ft.chi2));
+    t.Attr(g, "dof", static_cast<double>(ft.dof));
     std::vector<std::string> name, role;
     std::vector<double> val, lo, hi, se;
     for (const auto& p : ft.parameters) {
@@ -187,21 +132,21 @@ void Write(const CampaignResult& r, const std::string& path) {
       hi.push_back(p.ci95.valid ? p.ci95.hi : kNaN);
       se.push_back(p.stderr_ ? *p.stderr_ : kNaN);
     }
-    Strings(g, "parameter", name);
-    Strings(g, "role", role);
-    Doubles(g, "value", val, "parameter unit (xi_deg: deg)");
-    Doubles(g, "ci95_lo", lo, "parameter unit");
-    Doubles(g, "ci95_hi", hi, "parameter unit");
-    Doubles(g, "stderr", se, "parameter unit");
-    Doubles(g, "kappa", {ft.kappa.available ? ft.kappa.value : kNaN,
+    t.Strings(g + "/parameter", name);
+    t.Strings(g + "/role", role);
+    t.Doubles(g + "/value", val, "parameter unit (xi_deg: deg)");
+    t.Doubles(g + "/ci95_lo", lo, "parameter unit");
+    t.Doubles(g + "/ci95_hi", hi, "parameter unit");
+    t.Doubles(g + "/stderr", se, "parameter unit");
+    t.Doubles(g + "/kappa", {ft.kappa.available ? ft.kappa.value : kNaN,
                          ft.kappa.ci95.valid ? ft.kappa.ci95.lo : kNaN,
                          ft.kappa.ci95.valid ? ft.kappa.ci95.hi : kNaN}, "1 (value, ci95_lo, ci95_hi)");
     if (r.fit_corrected && r.fit_corrected->ok()) {
       const auto& k = r.fit_corrected->kappa;
-      Doubles(g, "kappa_sim_corrected", {k.available ? k.value : kNaN, k.ci95.valid ? k.ci95.lo : kNaN,
+      t.Doubles(g + "/kappa_sim_corrected", {k.available ? k.value : kNaN, k.ci95.valid ? k.ci95.lo : kNaN,
                                          k.ci95.valid ? k.ci95.hi : kNaN}, "1 (value, ci95_lo, ci95_hi)");
-      AttrStr(g, "sim_corrected_report_json", r.fit_corrected->ToJson().dump());
-      AttrNum(g, "sim_corrected_iterations", r.corrected_iterations);
+      t.Attr(g, "sim_corrected_report_json", r.fit_corrected->ToJson().dump());
+      t.Attr(g, "sim_corrected_iterations", static_cast<double>(r.corrected_iterations));
     }
     std::vector<double> e, x, xl, xh;
     for (const auto& p : ft.eps_xi_curve) {
@@ -210,12 +155,14 @@ void Write(const CampaignResult& r, const std::string& path) {
       xl.push_back(p.xi_lo_deg);
       xh.push_back(p.xi_hi_deg);
     }
-    H cg(H5Gcreate2(g, "eps_xi_curve", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group");
-    Doubles(cg, "eps", e, "1");
-    Doubles(cg, "xi_deg", x, "deg");
-    Doubles(cg, "xi_lo_deg", xl, "deg");
-    Doubles(cg, "xi_hi_deg", xh, "deg");
+    const std::string cg = g + "/eps_xi_curve";
+    t.Group(cg);
+    t.Doubles(cg + "/eps", e, "1");
+    t.Doubles(cg + "/xi_deg", x, "deg");
+    t.Doubles(cg + "/xi_lo_deg", xl, "deg");
+    t.Doubles(cg + "/xi_hi_deg", xh, "deg");
   }
+  t.Close();
 }
 
 }  // namespace
