@@ -61,6 +61,28 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   } else {
     os << "no fit: " << r.fit_message << "\n";
   }
+  {
+    const bool rough = r.campaign.simulate.rough.has_value();
+    auto o = [](const std::optional<double>& v, const std::optional<double>& s = {}) {
+      return v ? Num(*v, 5) + (s ? " +- " + Num(*s, 2) : "") : std::string("-");
+    };
+    std::vector<std::string> head = {"file", "F [N]", "v_s [m/s]", "measured [Hz]", "closed form [Hz]", "sawtooth sim [Hz]"};
+    if (rough) head.push_back("rough ensemble [Hz]");
+    if (rough && r.campaign.simulate.rough->wear_cycles > 0) head.push_back("rough, worn [Hz]");
+    std::vector<Table::Align> align(head.size(), Table::Align::kRight);
+    align[0] = Table::Align::kLeft;
+    Table pt(head, align);
+    for (const auto& p : r.points) {
+      std::vector<std::string> row = {p.file, Num(p.load_N, 4), Num(p.speed_m_s, 4), o(p.main_peak_Hz),
+                                      o(p.predicted_closed_form_Hz), o(p.predicted_sim_Hz)};
+      if (rough) row.push_back(o(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz));
+      if (rough && r.campaign.simulate.rough->wear_cycles > 0)
+        row.push_back(o(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz));
+      pt.AddRow(row);
+    }
+    os << "\npredictions at the fitted parameters:\n";
+    pt.Print(os);
+  }
   for (const auto& w : r.warnings) os << "warning: " << w << "\n";
   os << "\ntime per stage:\n";
   for (const auto& s : r.stages) os << "  " << s.stage << ": " << Num(s.seconds, 3) << " s\n";

@@ -24,6 +24,7 @@ struct EnsembleOptions {
   int realisations = 30;
   int wear_cycles = -1;
   int threads = 0;
+  double band_lo_Hz = 1000, band_hi_Hz = 50000, smooth_Hz = 1500;  // RoughEnsembleOptions' defaults
   bool json = false;
   std::string output;  // .json: the full result (spectra per bin, wear history)
 };
@@ -36,6 +37,11 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   eo.realisations = o.realisations;
   eo.wear_cycles = o.wear_cycles;
   eo.threads = o.threads;
+  eo.band_lo_Hz = o.band_lo_Hz;
+  eo.band_hi_Hz = o.band_hi_Hz;
+  eo.smooth_Hz = o.smooth_Hz;
+  if (!(eo.band_lo_Hz < eo.band_hi_Hz))
+    throw Error("--band-hi-Hz " + Num(eo.band_hi_Hz) + " must be above --band-lo-Hz " + Num(eo.band_lo_Hz));
   eo.progress = ::isatty(2) != 0;
   const report::RoughEnsembleResult r = report::RunRoughEnsemble(scene, eo);
   auto decorate = [&](nlohmann::json j) {
@@ -100,6 +106,13 @@ void SetupEnsemble(CLI::App& app, const Streams& io) {
       ->check(CLI::Range(0, 100000));
   sub->add_option("--threads", opt->threads, "Threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));
+  sub->add_option("--band-lo-Hz", opt->band_lo_Hz, "Peak search band, lower end [Hz] (default 1000: Fig. 11)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--band-hi-Hz", opt->band_hi_Hz, "Peak search band, upper end [Hz] (default 50000)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--smooth-Hz", opt->smooth_Hz,
+                  "Moving-average width over the mean spectrum before its maximum is read [Hz] (default 1500; 0 = none)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
   sub->add_option("-o,--output", opt->output, "Write the full result (.json: spectra, wear history)");
   sub->callback([opt, io] { RunEnsemble(*opt, io); });

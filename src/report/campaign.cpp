@@ -7,6 +7,7 @@
 
 #include "model/config.h"
 #include "model/errors.h"
+#include "sim/scene.h"
 
 namespace roughvib::report {
 namespace {
@@ -139,7 +140,31 @@ const config::ObjectSpec& CampaignSpec() {
     ci.minimum = 0;
     ci.maximum = 10;
     ci.default_value = 3;
-    sim->fields = {en, ph, du, th2, sr, mu, et, ci};
+    auto rough = std::make_shared<config::ObjectSpec>();
+    rough->title = "rough-surface ensembles";
+    config::Field rs = F("scene", Type::kString,
+                         "Rough scene file (contacts.kind \"profile\", data_schema/scene.schema.json), relative to the "
+                         "campaign folder: its profiles, seed, numerics and wear are used; slider, operating point, "
+                         "eps, xi, friction, duration and output rate come from the campaign.");
+    rs.required = true;
+    config::Field rn = F("realisations", Type::kInteger, "Independent surface realisations per operating point.");
+    rn.minimum = 1;
+    rn.maximum = 1000;
+    rn.default_value = 8;
+    config::Field rw = F("wear_cycles", Type::kInteger,
+                         "Run-in wear cycles (Eq. 39) after the initial run; > 0 adds the worn shape's peak.");
+    rw.minimum = 0;
+    rw.maximum = 1000;
+    rw.default_value = 0;
+    config::Field rd = Num("duration_s", "s", "Simulated time per run; default simulate.duration_s.", 0.0, true, 60.0);
+    config::Field rsm = Num("smooth_Hz", "Hz", "Moving-average width over the mean |Xdot| spectrum before its maximum is read.", 0.0, false);
+    rsm.default_value = 10.0;
+    rough->fields = {rs, rn, rw, rd, rsm};
+    config::Field rf = F("rough", Type::kObject,
+                         "Also predict with rough-surface ensembles (Sec. 4.4) at every operating point: the maximum "
+                         "of the realisation-mean |Xdot| spectrum in the analysis band.");
+    rf.object = rough;
+    sim->fields = {en, ph, du, th2, sr, mu, et, ci, rf};
     config::Field simf = F("simulate", Type::kObject, "Simulator prediction (two-contact sawtooth, Sec. 4.3).");
     simf.object = sim;
     s.fields.push_back(simf);
@@ -260,6 +285,27 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
     c.simulate.friction = s.value("friction", c.simulate.friction);
     c.simulate.restitution_tangential = s.value("restitution_tangential", c.simulate.restitution_tangential);
     c.simulate.corrected_iterations = s.value("corrected_iterations", c.simulate.corrected_iterations);
+    if (s.contains("rough")) {
+      const auto& r = s["rough"];
+      CampaignRoughEnsemble re;
+      re.scene_file = r["scene"].get<std::string>();
+      fs::path p = re.scene_file;
+      if (p.is_relative()) p = fs::path(c.dir) / p;
+      re.scene = p.lexically_normal().string();
+      re.realisations = r.value("realisations", re.realisations);
+      re.wear_cycles = r.value("wear_cycles", re.wear_cycles);
+      re.duration_s = r.value("duration_s", re.duration_s);
+      re.smooth_Hz = r.value("smooth_Hz", re.smooth_Hz);
+      if (!fs::is_regular_file(re.scene))
+        throw ConfigError(manifest, "simulate.rough.scene",
+                          "\"" + re.scene_file + "\": no such file (looked for " + re.scene + ")");
+      // Read now, so that a bad scene is reported before any recording is analysed.
+      const sim::Scene scene = sim::ReadScene(re.scene);
+      if (!scene.rough())
+        throw ConfigError(manifest, "simulate.rough.scene",
+                          "\"" + re.scene_file + "\" is not a rough scene (contacts.kind must be \"profile\")");
+      c.simulate.rough = re;
+    }
     if (!(c.simulate.sample_rate_Hz > 2 * c.analysis.band_hi_Hz))
       throw ConfigError(manifest, "simulate.sample_rate_Hz",
                         "value " + Fmt(c.simulate.sample_rate_Hz) + " must be above 2 x analysis.band_hi_Hz = " +

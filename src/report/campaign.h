@@ -43,6 +43,23 @@ struct CampaignAnalysis {
 // the slider of the campaign, tooth height `tooth_height_m` and the sawtooth angle and
 // restitution of the fit (eps and xi must then both be known: fixed, or fitted with the other
 // fixed), averaged over `phases` sawtooth phases (the runs are chaotic, physics notes).
+// Rough-surface ensembles at the fitted parameters (Sec. 4.4, report::RunRoughEnsemble), run
+// only when the manifest asks (`simulate.rough`). The scene file gives what the campaign cannot:
+// the slider's contact profile and the counter surface (generated statistics or measured traces),
+// seed, numerics and wear; the campaign sets the rest at each operating point (slider mass,
+// width, k_l, k_r, load, speed, the fitted eps and xi, simulate.friction and
+// simulate.restitution_tangential, duration, output rate). A generated slider profile is
+// stretched to span the campaign's slider width. The prediction is the maximum of the
+// realisation-mean |Xdot| spectrum in the analysis band (Fig. 11's reading).
+struct CampaignRoughEnsemble {
+  std::string scene_file;            // as written in the manifest
+  std::string scene;                 // resolved against the campaign folder
+  int realisations = 8;
+  int wear_cycles = 0;               // > 0: also the worn shape's peak (Eq. 39 run-in)
+  double duration_s = 0;             // per run; 0 = simulate.duration_s
+  double smooth_Hz = 10;             // moving average over the mean spectrum before its maximum
+};
+
 struct CampaignSimulation {
   bool enabled = true;
   int phases = 4;
@@ -52,6 +69,7 @@ struct CampaignSimulation {
   double friction = 0.0;             // Coulomb mu at the contacts
   double restitution_tangential = 0.0;
   int corrected_iterations = 3;      // rounds of the simulator-corrected fit (0 = none)
+  std::optional<CampaignRoughEnsemble> rough;  // absent: no rough-surface ensembles
 };
 
 struct Campaign {

@@ -26,6 +26,7 @@
 #include "signal/spectral_peaks.h"
 #include "signal/spectrogram.h"
 #include "signal/window.h"
+#include "report/rough_ensemble.h"
 #include "sim/engine.h"
 
 namespace roughvib::report {
@@ -451,6 +452,73 @@ SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, doubl
   return out;
 }
 
+// Rough-surface ensemble at one operating point (Campaign::simulate.rough, campaign.h): the
+// scene's profiles and numerics with the campaign's slider, operating point and fitted eps, xi.
+struct RoughPrediction {
+  std::optional<double> f_Hz, sigma_Hz, worn_Hz, worn_sigma_Hz;
+  std::string message;          // why there is no prediction
+  long impacts = 0;
+  double wall_s = 0;
+};
+
+std::string Exact(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+// The `--set` overrides the campaign applies to the rough scene at (F, v_s) with eps, xi: kept as
+// text so that the summary can show them and the scene parser validates them like the CLI's.
+std::vector<std::string> RoughOverrides(const Campaign& c, const sim::Scene& base, double load_N, double speed_m_s,
+                                        double eps, double xi_deg) {
+  const auto& S = c.simulate;
+  std::vector<std::string> o = {
+      "body.kind=\"slider\"", "body.mass_kg=" + Exact(*c.slider.mass_kg), "body.kl=" + Exact(*c.slider.kl),
+      "contacts.kr=" + Exact(*c.slider.kr), "load_N=" + Exact(load_N), "speed_m_s=" + Exact(speed_m_s),
+      "restitution.normal=" + Exact(eps), "restitution.tangential=" + Exact(S.restitution_tangential),
+      "friction=" + Exact(S.friction), "surface.xi_deg=" + Exact(xi_deg),
+      "duration_s=" + Exact(S.rough->duration_s > 0 ? S.rough->duration_s : S.duration_s),
+      "output.sample_rate_Hz=" + Exact(S.sample_rate_Hz), "output.channels=[\"xdot\",\"phidot\"]",
+      "output.impacts=false"};
+  if (c.slider.width_m) {
+    o.push_back("body.width_m=" + Exact(*c.slider.width_m));
+    // The contact face spans the slider's width: a generated profile is laid over it.
+    const auto& cp = base.contacts.profile;
+    if (cp.generator != "file" && cp.points > 1)
+      o.push_back("contacts.profile.spacing_m=" + Exact(*c.slider.width_m / (cp.points - 1)));
+  }
+  return o;
+}
+
+RoughPrediction SimulateRough(const Campaign& c, const sim::Scene& scene, int threads) {
+  const auto& R = *c.simulate.rough;
+  RoughPrediction out;
+  RoughEnsembleOptions eo;
+  eo.realisations = R.realisations;
+  eo.wear_cycles = R.wear_cycles;
+  eo.threads = threads;
+  eo.band_lo_Hz = c.analysis.band_lo_Hz;
+  eo.band_hi_Hz = std::min(c.analysis.band_hi_Hz, 0.5 * c.simulate.sample_rate_Hz);
+  eo.smooth_Hz = R.smooth_Hz;
+  eo.history = false;
+  const RoughEnsembleResult r = RunRoughEnsemble(scene, eo);
+  out.impacts = r.impacts;
+  out.wall_s = r.wall_s;
+  // sigma: the spread of the per-realisation maxima over sqrt(realisations), the standard error
+  // of their mean; with one realisation there is no spread to read (0, said in the schema).
+  const double n = static_cast<double>(r.realisations.size());
+  auto take = [&](const ShapeSpectra& sp, std::optional<double>& f, std::optional<double>& sg) {
+    if (!sp.xdot_peak) return;
+    f = sp.xdot_peak->frequency_Hz;
+    sg = n > 1 ? sp.xdot_stats.std_Hz / std::sqrt(n) : 0.0;
+  };
+  take(r.initial, out.f_Hz, out.sigma_Hz);
+  if (R.wear_cycles > 0) take(r.worn, out.worn_Hz, out.worn_sigma_Hz);
+  if (!out.f_Hz) out.message = "no |Xdot| maximum in the analysis band";
+  return out;
+}
+
 template <typename Fn>
 void ParallelFor(std::size_t n, int threads, Fn fn) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
@@ -632,6 +700,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   R.stages.push_back({"closed-form predictions", Since(t0)});
   t0 = Clock::now();
   std::atomic<std::size_t> sim_reused{0};
+  double sim_eps = eps, sim_xi = xi_deg;  // the simulators' eps and xi: the corrected fit's, once made
   if (!c.simulate.enabled) {
     R.sim_message = "simulator prediction disabled in the manifest (simulate.enabled = false)";
   } else if (!(R.fit && R.fit->ok())) {
@@ -732,6 +801,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
         if (p.name == "xi_deg") x = p.value;
       }
       preds = round(e, x);
+      sim_eps = e, sim_xi = x;
       if (std::abs(cur->kappa.value / k_old - 1) < 1e-3) break;
     }
     for (std::size_t i = 0; i < preds.size(); ++i) {
@@ -749,6 +819,86 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
                           " rounds of " + std::to_string(c.simulate.phases) + " phases x " + Fmt(c.simulate.duration_s) +
                           " s per point; " + std::to_string(sim_reused.load()) + " point runs from cache)",
                       Since(t0)});
+
+  // ---- 4b. Rough-surface ensembles, when the manifest asks (simulate.rough). Points one after
+  // the other: each ensemble runs its realisations on the analysis threads.
+  if (c.simulate.rough) {
+    t0 = Clock::now();
+    const auto& RE = *c.simulate.rough;
+    if (!(R.fit && R.fit->ok())) {
+      R.rough_message = "no fitted parameters: no rough-surface ensembles";
+    } else if (!eps_known || !xi_known) {
+      R.rough_message = "eps and xi are not separately identifiable from the frequencies: the rough-surface "
+                        "ensembles, which need eps (and xi for their initial state), were not run";
+    } else {
+      const sim::Scene base = sim::ReadScene(RE.scene);
+      for (std::size_t i = 0; i < R.points.size(); ++i) {
+        auto& op = R.points[i];
+        RoughPrediction rp;
+        const std::vector<std::string> ov = RoughOverrides(c, base, op.load_N, op.speed_m_s, sim_eps, sim_xi);
+        bool reused = false;
+        try {
+          const sim::Scene scene = sim::ReadScene(RE.scene, ov);
+          // Cached by everything the runs depend on: the resolved scene, the bytes of any profile
+          // files it reads, the ensemble and band settings.
+          nlohmann::json key = {{"version", kCacheVersion}, {"scene", sim::SceneToJson(scene)},
+                                {"realisations", RE.realisations}, {"wear_cycles", RE.wear_cycles},
+                                {"smooth_Hz", RE.smooth_Hz}, {"band", {c.analysis.band_lo_Hz, c.analysis.band_hi_Hz}}};
+          for (const auto* ps : {&scene.contacts.profile, &scene.surface.profile})
+            if (!ps->file.empty() && fs::is_regular_file(ps->file)) key["files"].push_back(Hex(HashFile(ps->file)));
+          const std::string ks = key.dump();
+          const fs::path entry = cache_dir / ("rough-" + Hex(HashBytes(ks.data(), ks.size())) + ".json");
+          if (options.use_cache && fs::is_regular_file(entry)) {
+            try {
+              std::ifstream in(entry);
+              const auto j = nlohmann::json::parse(in);
+              rp = {OptGet(j, "f_Hz"), OptGet(j, "sigma_Hz"), OptGet(j, "worn_Hz"), OptGet(j, "worn_sigma_Hz"),
+                    j.at("message"), j.at("impacts"), j.at("wall_s")};
+              reused = true;
+            } catch (const std::exception&) {
+              // damaged entry: run again
+            }
+          }
+          if (!reused) {
+            try {
+              rp = SimulateRough(c, scene, c.analysis.threads);
+            } catch (const RunFailed& err) {  // a regime other than bouncing: reported, cached
+              rp.message = err.what();
+            }
+            if (options.use_cache) {
+              fs::create_directories(cache_dir);
+              io::WriteFileAtomic(entry.string(),
+                                  nlohmann::json{{"f_Hz", Opt(rp.f_Hz)}, {"sigma_Hz", Opt(rp.sigma_Hz)},
+                                                 {"worn_Hz", Opt(rp.worn_Hz)}, {"worn_sigma_Hz", Opt(rp.worn_sigma_Hz)},
+                                                 {"message", rp.message}, {"impacts", rp.impacts}, {"wall_s", rp.wall_s}}
+                                      .dump());
+            }
+          }
+        } catch (const ConfigError& err) {  // the campaign's values do not fit the scene
+          rp.message = err.what();
+        }
+        ++R.rough_run;
+        if (reused) ++R.rough_reused;
+        R.rough_impacts += rp.impacts;
+        op.predicted_rough_Hz = rp.f_Hz;
+        op.predicted_rough_sigma_Hz = rp.sigma_Hz;
+        op.predicted_rough_worn_Hz = rp.worn_Hz;
+        op.predicted_rough_worn_sigma_Hz = rp.worn_sigma_Hz;
+        if (!rp.f_Hz) {
+          ++R.rough_failed;
+          R.warnings.push_back("rough-surface ensemble at " + op.file + " (F = " + Fmt(op.load_N) + " N, v_s = " +
+                               Fmt(op.speed_m_s) + " m/s): " + rp.message);
+        }
+        say("rough-surface ensemble " + std::to_string(i + 1) + "/" + std::to_string(R.points.size()) + " (" + op.file +
+            "): " + (rp.f_Hz ? Fmt(*rp.f_Hz, 5) + " Hz" : std::string("no prediction")) + (reused ? " (cache)" : ""));
+      }
+    }
+    if (!R.rough_message.empty()) R.warnings.push_back(R.rough_message);
+    R.stages.push_back({"rough-surface ensembles (" + std::to_string(RE.realisations) + " realisations x (1 + " +
+                            std::to_string(RE.wear_cycles) + " wear cycles) per point; " +
+                            std::to_string(R.rough_reused) + " point(s) from cache)",
+                        Since(t0)});
+  }
 
   // Warnings from the records and the fit.
   for (const auto& r : R.records) {
@@ -779,7 +929,11 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
                                      {"mode", R.records[op.record].mode}, {"series", op.series},
                                      {"main_peak_Hz", Opt(op.main_peak_Hz)}, {"main_peak_sigma_Hz", Opt(op.main_peak_sigma_Hz)},
                                      {"predicted_closed_form_Hz", Opt(op.predicted_closed_form_Hz)},
-                                     {"predicted_sim_Hz", Opt(op.predicted_sim_Hz)}, {"residual_Hz", Opt(op.residual_Hz)}});
+                                     {"predicted_sim_Hz", Opt(op.predicted_sim_Hz)}, {"residual_Hz", Opt(op.residual_Hz)},
+                                     {"predicted_rough_Hz", Opt(op.predicted_rough_Hz)},
+                                     {"predicted_rough_sigma_Hz", Opt(op.predicted_rough_sigma_Hz)},
+                                     {"predicted_rough_worn_Hz", Opt(op.predicted_rough_worn_Hz)},
+                                     {"predicted_rough_worn_sigma_Hz", Opt(op.predicted_rough_worn_sigma_Hz)}});
   }
   S["records"] = nlohmann::json::array();
   for (const auto& r : R.records)
@@ -792,6 +946,18 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   S["simulator"] = {{"message", R.sim_message}, {"scene", "two-contact sawtooth (Sec. 4.3)"},
                     {"phases", c.simulate.phases}, {"duration_s", c.simulate.duration_s},
                     {"tooth_height_m", c.simulate.tooth_height_m}};
+  if (c.simulate.rough) {
+    const auto& RE = *c.simulate.rough;
+    S["rough_ensemble"] = {{"scene", RE.scene_file}, {"scene_path", RE.scene}, {"realisations", RE.realisations},
+                           {"wear_cycles", RE.wear_cycles},
+                           {"duration_s", RE.duration_s > 0 ? RE.duration_s : c.simulate.duration_s},
+                           {"smooth_Hz", RE.smooth_Hz}, {"eps", sim_eps}, {"xi_deg", sim_xi},
+                           {"quantity", "maximum of the realisation-mean |Xdot| spectrum in the analysis band (Fig. 11)"},
+                           {"message", R.rough_message}, {"points", R.rough_run}, {"failed", R.rough_failed},
+                           {"reused", R.rough_reused}, {"impacts", R.rough_impacts}};
+  } else {
+    S["rough_ensemble"] = nullptr;
+  }
   S["cache"] = {{"reused", R.reused}, {"analysed", R.analysed}};
   R.summary = S;
 

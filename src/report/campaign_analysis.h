@@ -10,6 +10,8 @@
 //     (the rest), fitted jointly (fit::Fit, identifiability stated);
 //  4. predictions at every operating point: the closed form (fit's model) at the fitted kappa and
 //     the simulator (two-contact sawtooth, report::SimulateSpectra) at the fitted eps and xi;
+//     when the manifest asks (simulate.rough), rough-surface ensembles (report::RunRoughEnsemble)
+//     at the same eps and xi; a point whose runs fail keeps no prediction and gets a warning;
 //  5. outputs written atomically to the output folder: summary.json, series.csv, peaks.csv,
 //     results.h5 (data_schema/results.md), report.html.
 // Per-record results are cached in OUT/cache/ keyed by a 64-bit checksum (CRC-32 + Adler-32) of the file's bytes and the
@@ -78,6 +80,10 @@ struct OperatingPointResult {
   std::optional<double> main_peak_Hz, main_peak_sigma_Hz;
   std::optional<double> predicted_closed_form_Hz, predicted_sim_Hz;
   std::optional<double> residual_Hz;          // measured - closed form
+  // Rough-surface ensembles (simulate.rough): the realisation-mean |Xdot| maximum, initial and
+  // after the run-in wear cycles, each with the standard error of the per-realisation maxima.
+  std::optional<double> predicted_rough_Hz, predicted_rough_sigma_Hz;
+  std::optional<double> predicted_rough_worn_Hz, predicted_rough_worn_sigma_Hz;
 };
 
 struct StageTime {
@@ -98,6 +104,9 @@ struct CampaignResult {
   int corrected_iterations = 0;
   std::size_t corrected_dropped = 0;         // fitted points without a simulated peak
   std::string sim_message;                    // why the simulator did not run, if it did not
+  std::string rough_message;                  // why the rough ensembles did not run (asked but not run)
+  std::size_t rough_run = 0, rough_reused = 0, rough_failed = 0;  // operating points
+  long rough_impacts = 0;
   std::vector<std::string> warnings;
   std::vector<std::string> no_peak;           // "file: reason"
   std::size_t reused = 0, analysed = 0;

@@ -79,7 +79,11 @@ class Plot {
     if (sigma > 0)
       os << "<line x1=\"" << Fmt(X(x), 6) << "\" x2=\"" << Fmt(X(x), 6) << "\" y1=\"" << Fmt(Y(Clamp(y - 1.96 * sigma)), 6)
          << "\" y2=\"" << Fmt(Y(Clamp(y + 1.96 * sigma)), 6) << "\" stroke=\"" << color << "\"/>";
-    if (std::string(shape) == "square")
+    if (std::string(shape) == "triangle")
+      os << "<polygon points=\"" << Fmt(X(x), 6) << "," << Fmt(Y(Clamp(y)) - 5, 6) << " " << Fmt(X(x) - 4.5, 6) << ","
+         << Fmt(Y(Clamp(y)) + 3.5, 6) << " " << Fmt(X(x) + 4.5, 6) << "," << Fmt(Y(Clamp(y)) + 3.5, 6)
+         << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n";
+    else if (std::string(shape) == "square")
       os << "<rect x=\"" << Fmt(X(x) - 4, 6) << "\" y=\"" << Fmt(Y(y) - 4, 6) << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\""
          << color << "\" stroke-width=\"1.5\"/>\n";
     else
@@ -291,6 +295,27 @@ std::string RenderHtmlReport(const CampaignResult& R) {
   } else {
     h << "<p class=\"big\">No fit: " << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
   }
+  if (c.simulate.rough) {
+    // Plain language: how the random-surface prediction compares with the measured peaks.
+    const auto& RE = *c.simulate.rough;
+    double lo = 0, hi = 0, sum = 0;
+    int n = 0;
+    for (const auto& p : R.points) {
+      if (!p.main_peak_Hz || !p.predicted_rough_Hz) continue;
+      const double q = *p.predicted_rough_Hz / *p.main_peak_Hz;
+      lo = n ? std::min(lo, q) : q, hi = n ? std::max(hi, q) : q, sum += q, ++n;
+    }
+    h << "<p>Rough-surface ensembles (scene " << Esc(RE.scene_file) << ", " << RE.realisations << " realisations"
+      << (RE.wear_cycles > 0 ? " x (1 + " + std::to_string(RE.wear_cycles) + " wear cycles)" : std::string()) << " per point): ";
+    if (!R.rough_message.empty())
+      h << Esc(R.rough_message) << ".</p>\n";
+    else
+      h << R.rough_run - R.rough_failed << " of " << R.rough_run << " points predicted"
+        << (n ? "; the maximum of the mean |Xdot| spectrum is " + Fmt(sum / n, 3) + " times the measured peak on average (" +
+                    Fmt(lo, 3) + " to " + Fmt(hi, 3) + ")"
+              : std::string())
+        << (R.rough_failed ? "; the others ended outside the bouncing regime (see the warnings)" : "") << ".</p>\n";
+  }
   h << "<p>" << R.records.size() << " recordings read, " << with_peak << " with a clear roughness-induced peak"
     << (R.no_peak.empty() ? "" : ", " + std::to_string(R.no_peak.size()) + " without (listed below)") << ".</p>\n";
   if (!R.warnings.empty()) {
@@ -359,7 +384,10 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       if (p.main_peak_Hz && R.records[p.record].mode == "steady" &&
           (vs_load ? p.speed_m_s == fixed_other : p.load_N == fixed_other))
         pts.push_back(&p);
-    for (auto* p : pts) xr.Add(vs_load ? p->load_N : p->speed_m_s), yr.Add(*p->main_peak_Hz);
+    for (auto* p : pts) {
+      xr.Add(vs_load ? p->load_N : p->speed_m_s), yr.Add(*p->main_peak_Hz);
+      if (p->predicted_rough_Hz) yr.Add(*p->predicted_rough_Hz);
+    }
     xr.Pad(0.08);
     std::vector<double> gx, gf, glo, ghi;
     if (F && F->kappa.available) {
@@ -384,8 +412,14 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     for (auto* p : pts) pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->main_peak_Hz, p->main_peak_sigma_Hz.value_or(0), "#000");
     for (auto* p : pts)
       if (p->predicted_sim_Hz) pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->predicted_sim_Hz, 0, kColors[1], "square");
-    pl.Legend({{"measured peak (95% bar)", "#000"}, {"fit, Eq. (40)", kColors[0]}, {"fit 95% band", "#a8c8e8"},
-               {"simulator at fit", kColors[1]}});
+    for (auto* p : pts)
+      if (p->predicted_rough_Hz)
+        pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->predicted_rough_Hz, p->predicted_rough_sigma_Hz.value_or(0),
+                 kColors[2], "triangle");
+    std::vector<std::pair<std::string, const char*>> legend = {{"measured peak (95% bar)", "#000"}, {"fit, Eq. (40)", kColors[0]},
+                                                               {"fit 95% band", "#a8c8e8"}, {"simulator at fit", kColors[1]}};
+    if (c.simulate.rough) legend.push_back({"rough-surface ensemble (95% bar)", kColors[2]});
+    pl.Legend(legend);
     h << (vs_load ? "<h2>Frequency versus load</h2>\n" : "<h2>Frequency versus speed</h2>\n");
     h << Figure(vs_load ? "freq-vs-load" : "freq-vs-speed", pl.Svg(),
                 std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " + Fmt(fixed_other) + " m/s (cf. paper Fig. 14)"
@@ -415,6 +449,7 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       r.Add(*p.main_peak_Hz);
       if (p.predicted_closed_form_Hz) r.Add(*p.predicted_closed_form_Hz);
       if (p.predicted_sim_Hz) r.Add(*p.predicted_sim_Hz);
+      if (p.predicted_rough_Hz) r.Add(*p.predicted_rough_Hz);
     }
     r.Pad(0.08);
     Plot mp(r.lo, r.hi, r.lo, r.hi, "measured frequency [Hz]", "predicted frequency [Hz]");
@@ -423,8 +458,12 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       if (!p.main_peak_Hz) continue;
       if (p.predicted_closed_form_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_closed_form_Hz, 0, kColors[0]);
       if (p.predicted_sim_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_sim_Hz, 0, kColors[1], "square");
+      if (p.predicted_rough_Hz)
+        mp.Point(*p.main_peak_Hz, *p.predicted_rough_Hz, p.predicted_rough_sigma_Hz.value_or(0), kColors[2], "triangle");
     }
-    mp.Legend({{"closed form at fit", kColors[0]}, {"simulator at fit", kColors[1]}});
+    std::vector<std::pair<std::string, const char*>> legend = {{"closed form at fit", kColors[0]}, {"simulator at fit", kColors[1]}};
+    if (c.simulate.rough) legend.push_back({"rough-surface ensemble at fit", kColors[2]});
+    mp.Legend(legend);
     h << "<h2>Measured versus predicted</h2>\n"
       << Figure("measured-vs-predicted", mp.Svg(),
                 "Every operating point with a peak (run-up: the ridge's mean): the closed form and the simulator at the "
@@ -492,14 +531,23 @@ std::string RenderHtmlReport(const CampaignResult& R) {
 
   // ---- Operating points table.
   h << "<h2>Operating points</h2>\n<table id=\"operating-points\"><tr><th>#</th><th>file</th><th>load [N]</th><th>speed "
-       "[m/s]</th><th>measured f [Hz]</th><th>sigma [Hz]</th><th>closed form [Hz]</th><th>simulator [Hz]</th><th>residual "
-       "[Hz]</th><th>series</th></tr>\n";
+       "[m/s]</th><th>measured f [Hz]</th><th>sigma [Hz]</th><th>closed form [Hz]</th><th>simulator [Hz]</th>"
+    << (c.simulate.rough ? "<th>rough ensemble [Hz]</th>" : "")
+    << (c.simulate.rough && c.simulate.rough->wear_cycles > 0 ? "<th>rough, worn [Hz]</th>" : "")
+    << "<th>residual [Hz]</th><th>series</th></tr>\n";
   for (std::size_t i = 0; i < R.points.size(); ++i) {
     const auto& p = R.points[i];
     auto o = [](const std::optional<double>& v, int prec) { return v ? Fmt(*v, prec) : std::string("&mdash;"); };
     h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>" << Fmt(p.load_N, 4) << "</td><td>" << Fmt(p.speed_m_s, 4)
       << "</td><td>" << o(p.main_peak_Hz, 6) << "</td><td>" << o(p.main_peak_sigma_Hz, 3) << "</td><td>"
-      << o(p.predicted_closed_form_Hz, 6) << "</td><td>" << o(p.predicted_sim_Hz, 6) << "</td><td>" << o(p.residual_Hz, 3)
+      << o(p.predicted_closed_form_Hz, 6) << "</td><td>" << o(p.predicted_sim_Hz, 6) << "</td><td>";
+    auto pm = [&](const std::optional<double>& v, const std::optional<double>& sg) {
+      return v ? Fmt(*v, 5) + (sg ? " &plusmn; " + Fmt(*sg, 2) : "") : std::string("&mdash;");
+    };
+    if (c.simulate.rough) h << pm(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz) << "</td><td>";
+    if (c.simulate.rough && c.simulate.rough->wear_cycles > 0)
+      h << pm(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz) << "</td><td>";
+    h << o(p.residual_Hz, 3)
       << "</td><td>" << Esc(p.series.empty() ? (R.records[p.record].mode == "run-up" ? "run-up (not fitted)" : "not fitted") : p.series)
       << "</td></tr>\n";
   }

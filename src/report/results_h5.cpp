@@ -21,7 +21,7 @@ double Or(const std::optional<double>& v) { return v ? *v : kNaN; }
 void Write(const CampaignResult& r, const std::string& path) {
   io::Hdf5Tree t(path);
   t.Attr("/", "schema", "roughvib.campaign-results");
-  t.Attr("/", "schema_version", "1.0");
+  t.Attr("/", "schema_version", "1.1");
   t.Attr("/", "provenance", r.summary.at("provenance").dump());
   t.Attr("/", "campaign", r.campaign.manifest);
   t.Attr("/", "summary_json", r.summary.dump());
@@ -30,7 +30,7 @@ void Write(const CampaignResult& r, const std::string& path) {
     const std::string g = "/operating_points";
     t.Group(g);
     std::vector<std::string> file, series;
-    std::vector<double> F, v, fm, sm, fc, fsim, res;
+    std::vector<double> F, v, fm, sm, fc, fsim, res, fr, frs, fw, fws;
     for (const auto& p : r.points) {
       file.push_back(p.file);
       series.push_back(p.series);
@@ -41,6 +41,10 @@ void Write(const CampaignResult& r, const std::string& path) {
       fc.push_back(Or(p.predicted_closed_form_Hz));
       fsim.push_back(Or(p.predicted_sim_Hz));
       res.push_back(Or(p.residual_Hz));
+      fr.push_back(Or(p.predicted_rough_Hz));
+      frs.push_back(Or(p.predicted_rough_sigma_Hz));
+      fw.push_back(Or(p.predicted_rough_worn_Hz));
+      fws.push_back(Or(p.predicted_rough_worn_sigma_Hz));
     }
     t.Strings(g + "/file", file);
     t.Strings(g + "/series", series);
@@ -51,6 +55,13 @@ void Write(const CampaignResult& r, const std::string& path) {
     t.Doubles(g + "/predicted_closed_form_Hz", fc, "Hz");
     t.Doubles(g + "/predicted_sim_Hz", fsim, "Hz");
     t.Doubles(g + "/residual_Hz", res, "Hz");
+    if (r.campaign.simulate.rough) {  // only when the manifest asked for rough-surface ensembles
+      t.Doubles(g + "/predicted_rough_Hz", fr, "Hz");
+      t.Doubles(g + "/predicted_rough_sigma_Hz", frs, "Hz");
+      t.Doubles(g + "/predicted_rough_worn_Hz", fw, "Hz");
+      t.Doubles(g + "/predicted_rough_worn_sigma_Hz", fws, "Hz");
+      t.Attr(g, "rough_ensemble_json", r.summary.at("rough_ensemble").dump());
+    }
   }
   {
     const std::string g = "/peaks";
