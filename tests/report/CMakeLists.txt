@@ -6,7 +6,7 @@ set(ROUGHVIB_PYTHON /usr/bin/python3)
 set(CLITEST ${ROUGHVIB_PYTHON} ${PROJECT_SOURCE_DIR}/tests/cli/clitest.py $<TARGET_FILE:roughvib>)
 set(CAMPAIGN_TEST ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.py $<TARGET_FILE:roughvib>
     ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/campaign)
-foreach(check kappa cache chromium synth)
+foreach(check kappa cache chromium synth rough rough_failure)
   add_test(NAME cli.campaign.${check} COMMAND ${CAMPAIGN_TEST} ${check})
 endforeach()
 set_tests_properties(cli.campaign.kappa PROPERTIES FIXTURES_SETUP campaign_report)
@@ -24,6 +24,8 @@ campaign_expect(missing_file "missing-file/campaign.json: recordings\\[0\\].file
 campaign_expect(conflict "recordings\\[0\\] \\(../../../io/data/run.csv\\): load_N = 0.5 N in the manifest contradicts load_N = 0.45 N in the recording's metadata" conflict)
 campaign_expect(no_load "recordings\\[0\\] \\(../../../io/data/nounit.csv\\): load_N \\[N\\] is given neither in the manifest nor in the recording's metadata" no-load)
 campaign_expect(fit_series "fit-series/campaign.json: fit.series: not allowed in a campaign" fit-series)
+campaign_expect(rough_not_rough "rough-not-rough/campaign.json: simulate.rough.scene: .*slider-sawtooth-corrected.json\" is not a rough scene" rough-not-rough)
+campaign_expect(rough_missing_scene "rough-missing-scene/campaign.json: simulate.rough.scene: \"no-such-scene.json\": no such file" rough-missing-scene)
 campaign_expect(bad_fit "fixed.eps: value 1.5 is outside the allowed range 0 <= eps < 1" bad-fit)
 cli_expect(campaign.not_a_campaign 2 "not a campaign: no campaign.json in this folder" analyze ${CAMPAIGN_BAD})
 # Section 4.4's ensembles and Eq. (39)'s wear.

@@ -11,6 +11,12 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             table has data rows; the screenshot is kept as WORK_DIR/report-screenshot.png
   synth     `roughvib synth` with a small configuration writes a campaign that validates against
             data_schema/campaign.schema.json and analyses
+  rough     analyze examples/campaign-sp400-rough (simulate.rough): a rough-surface prediction at
+            every point, equal to `roughvib ensemble` run by hand with the campaign's values, the
+            closed form's trends (up with load, down with speed), results.h5 and report.html carry
+            it, and a re-run takes every ensemble from the cache
+  rough_failure  a rough scene steep enough that the slider tips over at some points: the
+            analysis still completes; exactly the failed points have no prediction and a warning
 """
 import json
 import os
@@ -181,5 +187,101 @@ elif check == "synth":
     if s["fit"] is None or s["fit"]["status"] != "converged":
         fail("small synthetic campaign did not fit")
     print("ok")
+elif check == "rough":
+    rough = os.path.join(src, "examples", "campaign-sp400-rough")
+    out = os.path.join(work, "rough")
+    shutil.rmtree(out, ignore_errors=True)
+    s = analysed(out, rough)
+    re_ = s["rough_ensemble"]
+    if re_ is None or re_["failed"] != 0 or re_["message"]:
+        fail(f"rough ensembles did not run everywhere: {re_}")
+    manifest = json.load(open(os.path.join(rough, "campaign.json")))
+    lo, hi = manifest["analysis"]["band_lo_Hz"], manifest["analysis"]["band_hi_Hz"]
+    pts = {op["file"]: op for op in s["operating_points"]}
+    for op in s["operating_points"]:
+        f, sg = op["predicted_rough_Hz"], op["predicted_rough_sigma_Hz"]
+        if f is None or not (lo <= f <= hi) or not (sg is not None and sg > 0):
+            fail(f"{op['file']}: rough prediction {f} +- {sg} not in the band [{lo}, {hi}] Hz")
+        if op["predicted_rough_worn_Hz"] is not None:
+            fail("wear_cycles = 0 but a worn prediction is given")
+    # Independent path: the same ensemble through `roughvib ensemble` with the campaign's values
+    # set by hand must give the same maximum to the bin (same seeds, same code path underneath,
+    # so any difference is a wiring error, not noise).
+    sl, sim = manifest["slider"], manifest["simulate"]
+    op = next(o for o in s["operating_points"] if o["file"].endswith("rec-04-F0.55N-v16ms.h5"))
+    sets = [f"body.mass_kg={sl['mass_kg']!r}", f"body.width_m={sl['width_m']!r}", f"body.kl={sl['kl']!r}",
+            f"contacts.kr={sl['kr']!r}", f"contacts.profile.spacing_m={sl['width_m'] / 399!r}",
+            f"load_N={op['load_N']!r}", f"speed_m_s={op['speed_m_s']!r}", f"restitution.normal={re_['eps']!r}",
+            "restitution.tangential=0", "friction=0", f"surface.xi_deg={re_['xi_deg']!r}",
+            f"duration_s={sim['duration_s']!r}", "output.sample_rate_Hz=5000"]
+    args = ["ensemble", os.path.join(src, "examples", "scenes", "rough-sp400.json"), "--json",
+            "--realisations", str(sim["rough"]["realisations"]), "--wear-cycles", "0",
+            "--band-lo-Hz", str(lo), "--band-hi-Hz", str(hi), "--smooth-Hz", str(sim["rough"]["smooth_Hz"])]
+    for kv in sets:
+        args += ["--set", kv]
+    e = json.loads(run(args))
+    if e["initial"]["xdot_peak_Hz"] != op["predicted_rough_Hz"]:
+        fail(f"campaign rough prediction {op['predicted_rough_Hz']} Hz differs from `roughvib ensemble` "
+             f"{e['initial']['xdot_peak_Hz']} Hz at the same values")
+    # Eq. (40)'s trends hold for the random surface too (the bounce is driven the same way): the
+    # prediction at the highest load exceeds the lowest's, and the slowest speed's the fastest's,
+    # each by more than twice their combined standard errors.
+    def differs(a, b):
+        A, B = pts[a], pts[b]
+        gap = B["predicted_rough_Hz"] - A["predicted_rough_Hz"]
+        return gap > 2 * (A["predicted_rough_sigma_Hz"] ** 2 + B["predicted_rough_sigma_Hz"] ** 2) ** 0.5
+    files = sorted(pts)
+    f03 = next(f for f in files if "F0.3N" in f)
+    f065 = next(f for f in files if "F0.65N" in f)
+    v18 = next(f for f in files if "v18ms" in f)
+    v10 = next(f for f in files if "v10ms" in f)
+    if not differs(f03, f065):
+        fail(f"rough prediction does not rise with load: {pts[f03]['predicted_rough_Hz']} -> {pts[f065]['predicted_rough_Hz']}")
+    if not differs(v18, v10):
+        fail(f"rough prediction does not fall with speed: {pts[v10]['predicted_rough_Hz']} -> {pts[v18]['predicted_rough_Hz']}")
+    import h5py
+    with h5py.File(os.path.join(out, "results.h5"), "r") as h:
+        if h.attrs["schema_version"] != "1.1":
+            fail("results.h5 schema_version")
+        col = list(h["operating_points/predicted_rough_Hz"][:])
+        if col != [o["predicted_rough_Hz"] for o in s["operating_points"]]:
+            fail("results.h5 predicted_rough_Hz differs from summary.json")
+    html = open(os.path.join(out, "report.html")).read()
+    if "rough ensemble [Hz]" not in html or "rough-surface ensemble" not in html:
+        fail("report.html does not show the rough-surface predictions")
+    again = run(["analyze", rough, "-o", out])
+    n = len(s["operating_points"])
+    if not re.search(rf"rough-surface ensembles .*; {n} point\(s\) from cache\)", again):
+        fail("a re-run should take every rough ensemble from the cache:\n" + again)
+    print("ok: " + ", ".join(f"{o['predicted_rough_Hz']:.0f}" for o in s["operating_points"]) + " Hz")
+elif check == "rough_failure":
+    # Three recordings of the shipped campaign, the sawtooth simulator off (only the rough path
+    # runs), and a counter surface with steeper neighbour slopes than rough-sp400.json's.
+    base = os.path.join(src, "examples", "campaign-sp400")
+    d = os.path.join(work, "rough-failure")
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    m = json.load(open(os.path.join(base, "campaign.json")))
+    keep = ["rec-01-F0.3N-v16ms.h5", "rec-03-F0.45N-v16ms.h5", "rec-05-F0.65N-v16ms.h5"]
+    m["recordings"] = [dict(r, file=os.path.join(base, r["file"])) for r in m["recordings"] if r["file"] in keep]
+    scene = json.load(open(os.path.join(src, "examples", "scenes", "rough-sp400.json")))
+    scene["surface"]["profile"]["spacing_m"] = 2e-4   # 2.5x steeper: tips at the lower loads,
+    scene["surface"]["profile"]["height_range_m"] = 1e-5  # the highest load holds the slider down
+    json.dump(scene, open(os.path.join(d, "steep.json"), "w"))
+    m["simulate"] = {"enabled": False, "duration_s": 0.5,
+                     "rough": {"scene": "steep.json", "realisations": 4}}
+    json.dump(m, open(os.path.join(d, "campaign.json"), "w"))
+    s = analysed(os.path.join(d, "analysis"), d, extra=["--no-cache"])
+    re_ = s["rough_ensemble"]
+    missing = [o["file"] for o in s["operating_points"] if o["predicted_rough_Hz"] is None]
+    if re_["failed"] != len(missing) or not missing or len(missing) == len(s["operating_points"]):
+        fail(f"expected some (not all) points to fail without a prediction: failed = {re_['failed']}, "
+             f"missing = {missing}")
+    for f in missing:
+        if not any(w.startswith("rough-surface ensemble at " + f) and "unstable-rotation" in w for w in s["warnings"]):
+            fail(f"no warning names {f}'s failed ensemble: {s['warnings']}")
+    if s["fit"] is None or s["fit"]["status"] != "converged":
+        fail("the fit should not depend on the rough ensembles")
+    print(f"ok: {len(missing)} of {len(s['operating_points'])} points failed, each with a warning")
 else:
     fail("unknown check " + check)
