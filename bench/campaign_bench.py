@@ -13,6 +13,9 @@ usage: bench/campaign_bench.py [--roughvib build/bin/roughvib] [--big N] [--work
    analysed: the work is the real N-record work, only the disk use is 11 records'). Peak RSS of
    the analysis (getrusage of the child) is reported for N/10 and N entries: bounded memory
    means it does not grow with N (per record, the analysis holds one record per worker thread).
+3. Rough-surface ensembles (examples/campaign-sp400-rough, `simulate.rough`): error against run
+   time of one point's prediction for R = 2 .. 32 realisations (the spread of 10 independent
+   ensembles beside the bootstrap sigma they report), then the campaign's rough stage.
 """
 import argparse
 import json
@@ -28,6 +31,7 @@ ap.add_argument("--roughvib", default="build/bin/roughvib")
 ap.add_argument("--big", type=int, default=200)
 ap.add_argument("--workdir", default="/tmp/roughvib-campaign-bench")
 ap.add_argument("--skip-big", action="store_true")
+ap.add_argument("--rough-only", action="store_true", help="only part 3 (rough-surface ensembles)")
 a = ap.parse_args()
 rv = os.path.abspath(a.roughvib)
 os.makedirs(a.workdir, exist_ok=True)
@@ -57,6 +61,59 @@ def rss(args):
     return int(out[0]) / 1024.0, dt
 
 
+
+
+def rough_study():
+    """Error against run time of the rough-surface prediction at one operating point (the scene's
+    F = 0.45 N, v_s = 16 m/s; the campaign's smoothing): K independent ensembles (seeds 1..K) of R
+    realisations each; their spread is the prediction's actual standard error, set beside the
+    bootstrap sigma each ensemble reports and the wall time of one ensemble. Then the campaign's
+    rough stage as `analyze` runs it (records and sawtooth runs from the cache)."""
+    src = "examples/campaign-sp400-rough"
+    m = json.load(open(os.path.join(src, "campaign.json")))
+    ro = m["simulate"]["rough"]
+    scene = os.path.join(src, ro["scene"])
+    band = [str(m["analysis"]["band_lo_Hz"]), str(m["analysis"]["band_hi_Hz"])]
+    K = 10
+    print(f"rough-surface prediction at F = 0.45 N, v_s = 16 m/s ({scene}, smooth {ro['smooth_Hz']} Hz): "
+          f"{K} independent ensembles per row")
+    print(f"  {'R':>3s} {'wall per ensemble [s]':>22s} {'mean f [Hz]':>12s} {'actual sigma [Hz]':>18s} "
+          f"{'bootstrap sigma [Hz]':>21s}")
+    for R in [2, 4, 8, 16, 32]:
+        f, sg, wall = [], [], 0.0
+        for seed in range(1, K + 1):
+            dt, js = timed([rv, "ensemble", scene, "--set", f"seed={seed}", "--realisations", str(R),
+                            "--wear-cycles", "0", "--band-lo-Hz", band[0], "--band-hi-Hz", band[1],
+                            "--smooth-Hz", str(ro["smooth_Hz"]), "--json"])
+            j = json.loads(js)["initial"]
+            f.append(j["xdot_peak_Hz"])
+            sg.append(j["xdot_peak_sigma_Hz"])
+            wall += dt
+        mean = sum(f) / K
+        sd = (sum((x - mean) ** 2 for x in f) / (K - 1)) ** 0.5
+        print(f"  {R:3d} {wall / K:22.2f} {mean:12.1f} {sd:18.1f} {sum(sg) / K:21.1f}")
+    for r in m["recordings"]:
+        r["file"] = os.path.abspath(os.path.join(src, r["file"]))
+    ro["scene"] = os.path.abspath(scene)
+    d = os.path.join(a.workdir, "rough")
+    os.makedirs(d, exist_ok=True)
+    json.dump(m, open(os.path.join(d, "campaign.json"), "w"), indent=1)
+    out = os.path.join(d, "analysis")
+    timed([rv, "analyze", d, "-o", out, "--json"])  # fills the record and sawtooth caches
+    for f in os.listdir(os.path.join(out, "cache")):
+        if f.startswith("rough-"):
+            os.remove(os.path.join(out, "cache", f))
+    dt, js = timed([rv, "analyze", d, "-o", out, "--json"])
+    s = json.loads(js)
+    stage = next(t["seconds"] for t in s["timings"] if t["stage"].startswith("rough-surface"))
+    print(f"campaign-sp400-rough: rough stage {stage:.2f} s for {len(s['operating_points'])} points x "
+          f"{ro['realisations']} realisations ({s['rough_ensemble']['impacts']} impacts); analyze {dt:.2f} s wall")
+
+
+if a.rough_only:
+    rough_study()
+    sys.exit(0)
+
 camp = "examples/campaign-sp400"
 out = os.path.join(a.workdir, "shipped")
 shutil.rmtree(out, ignore_errors=True)  # a fresh run that fills the cache
@@ -70,6 +127,7 @@ pdt, _ = timed([rv, "peaks", *files, "--band", "50:1000", "--json"])
 print(f"peer: roughvib peaks over the same {len(files)} files (serial): {pdt:.2f} s; analyze / peaks = {dt / pdt:.2f}")
 cdt, _ = timed([rv, "analyze", camp, "-o", out, "--json"])
 print(f"re-run with the cache: {cdt:.2f} s ({dt / cdt:.1f}x faster)")
+rough_study()
 if a.skip_big:
     sys.exit(0)
 

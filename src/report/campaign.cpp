@@ -157,8 +157,14 @@ const config::ObjectSpec& CampaignSpec() {
     rw.maximum = 1000;
     rw.default_value = 0;
     config::Field rd = Num("duration_s", "s", "Simulated time per run; default simulate.duration_s.", 0.0, true, 60.0);
-    config::Field rsm = Num("smooth_Hz", "Hz", "Moving-average width over the mean |Xdot| spectrum before its maximum is read.", 0.0, false);
-    rsm.default_value = 10.0;
+    // 60 Hz: a quarter of the hump's width at rig scale (FWHM ~260 Hz with rough-sp400.json);
+    // narrower smoothing lets the maximum jump between ripples (at 10 Hz the spread of
+    // independent 8-realisation ensembles was 34 Hz against a bootstrap sigma of 21 Hz; at 60 Hz
+    // 17 Hz against 16 Hz, 10 seeds each).
+    config::Field rsm = Num("smooth_Hz", "Hz",
+                            "Moving-average width over the mean |Xdot| spectrum before its maximum is read; a "
+                            "fraction of the hump's width.", 0.0, false);
+    rsm.default_value = 60.0;
     rough->fields = {rs, rn, rw, rd, rsm};
     config::Field rf = F("rough", Type::kObject,
                          "Also predict with rough-surface ensembles (Sec. 4.4) at every operating point: the maximum "

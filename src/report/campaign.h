@@ -57,7 +57,7 @@ struct CampaignRoughEnsemble {
   int realisations = 8;
   int wear_cycles = 0;               // > 0: also the worn shape's peak (Eq. 39 run-in)
   double duration_s = 0;             // per run; 0 = simulate.duration_s
-  double smooth_Hz = 10;             // moving average over the mean spectrum before its maximum
+  double smooth_Hz = 60;             // moving average over the mean spectrum before its maximum (see campaign.cpp)
 };
 
 struct CampaignSimulation {

@@ -505,13 +505,12 @@ RoughPrediction SimulateRough(const Campaign& c, const sim::Scene& scene, int th
   const RoughEnsembleResult r = RunRoughEnsemble(scene, eo);
   out.impacts = r.impacts;
   out.wall_s = r.wall_s;
-  // sigma: the spread of the per-realisation maxima over sqrt(realisations), the standard error
-  // of their mean; with one realisation there is no spread to read (0, said in the schema).
-  const double n = static_cast<double>(r.realisations.size());
+  // sigma: the bootstrap standard error of the mean spectrum's maximum (RoughEnsembleOptions::
+  // bootstrap); with one realisation there is no spread to read (0, said in the schema).
   auto take = [&](const ShapeSpectra& sp, std::optional<double>& f, std::optional<double>& sg) {
     if (!sp.xdot_peak) return;
     f = sp.xdot_peak->frequency_Hz;
-    sg = n > 1 ? sp.xdot_stats.std_Hz / std::sqrt(n) : 0.0;
+    sg = sp.xdot_peak_sigma_Hz;
   };
   take(r.initial, out.f_Hz, out.sigma_Hz);
   if (R.wear_cycles > 0) take(r.worn, out.worn_Hz, out.worn_sigma_Hz);
@@ -709,14 +708,17 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
     R.sim_message = "eps and xi are not separately identifiable from the frequencies (fix or give a prior to one): "
                     "the simulator, which needs both, was not run";
   } else {
-    // Simulator runs are cached too, keyed by everything they depend on (exact doubles).
+    // Simulator runs are cached too, keyed by everything they depend on (exact doubles); the
+    // rough-ensemble settings do not change the sawtooth runs.
+    nlohmann::json sim_settings = c.json.value("simulate", nlohmann::json::object());
+    sim_settings.erase("rough");
     auto round = [&](double e, double x) {
       std::vector<SimPrediction> preds(R.points.size());
       ParallelFor(R.points.size(), c.analysis.threads, [&](std::size_t i) {
         const nlohmann::json key = {{"version", kCacheVersion}, {"F", R.points[i].load_N}, {"v", R.points[i].speed_m_s},
                                     {"eps", e}, {"xi", x}, {"kr", kr}, {"slider", c.json["slider"]},
                                     {"clip_m", Opt(R.records[R.points[i].record].gauge_range_m)},
-                                    {"simulate", c.json.value("simulate", nlohmann::json::object())},
+                                    {"simulate", sim_settings},
                                     {"analysis", c.json.value("analysis", nlohmann::json::object())}};
         const std::string ks = key.dump();
         const fs::path entry = cache_dir / ("sim-" + Hex(HashBytes(ks.data(), ks.size())) + ".json");
@@ -841,7 +843,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
           const sim::Scene scene = sim::ReadScene(RE.scene, ov);
           // Cached by everything the runs depend on: the resolved scene, the bytes of any profile
           // files it reads, the ensemble and band settings.
-          nlohmann::json key = {{"version", kCacheVersion}, {"scene", sim::SceneToJson(scene)},
+          nlohmann::json key = {{"version", kCacheVersion}, {"rough_version", 2}, {"scene", sim::SceneToJson(scene)},
                                 {"realisations", RE.realisations}, {"wear_cycles", RE.wear_cycles},
                                 {"smooth_Hz", RE.smooth_Hz}, {"band", {c.analysis.band_lo_Hz, c.analysis.band_hi_Hz}}};
           for (const auto* ps : {&scene.contacts.profile, &scene.surface.profile})

@@ -40,6 +40,9 @@ struct RoughEnsembleOptions {
   double band_hi_Hz = 50000;
   double smooth_Hz = 1500;
   bool history = true;         // keep realisation 0's shape and W_i per cycle (Figs. 9, 10)
+  // Bootstrap resamples (of the realisations, with replacement) for the standard errors of the
+  // mean spectra's maxima; 0 = none. Deterministic (fixed generator seed).
+  int bootstrap = 200;
 };
 
 struct PeakStatistics {        // of the per-realisation maxima (smoothed like the mean's)
@@ -50,6 +53,11 @@ struct ShapeSpectra {
   signal::SpectrumAverageResult xdot, phidot;          // mean and +-1 sigma per bin
   std::optional<SpectrumMaximum> xdot_peak, phidot_peak;  // maxima of the smoothed means
   double xdot_halfwidth_Hz = 0, phidot_halfwidth_Hz = 0;  // full width at half maximum there
+  // Bootstrap standard errors of xdot_peak / phidot_peak's frequencies: the std of the maximum of
+  // the mean over resampled realisation sets (0 with one realisation or bootstrap = 0). The
+  // maximum of a broad hump moves much more between realisation sets than the spread of the
+  // per-realisation maxima / sqrt(n) suggests (bench/campaign_bench.py part 3).
+  double xdot_peak_sigma_Hz = 0, phidot_peak_sigma_Hz = 0;
   PeakStatistics xdot_stats, phidot_stats;
   long impacts = 0;
   long max_concurrent_contacts = 0;

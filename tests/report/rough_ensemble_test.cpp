@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -74,8 +75,51 @@ TEST(RoughEnsemble, IdenticalForAnyThreadCount) {
   const RoughEnsembleResult b = RunRoughEnsemble(Small(), o);
   EXPECT_EQ(a.initial.xdot.mean, b.initial.xdot.mean);
   EXPECT_EQ(a.worn.phidot.std_dev, b.worn.phidot.std_dev);
+  EXPECT_EQ(a.initial.xdot_peak_sigma_Hz, b.initial.xdot_peak_sigma_Hz);  // the bootstrap too
+  EXPECT_EQ(a.worn.phidot_peak_sigma_Hz, b.worn.phidot_peak_sigma_Hz);
   for (size_t k = 0; k < a.realisations.size(); ++k)
     EXPECT_EQ(a.realisations[k].impacts, b.realisations[k].impacts);
+}
+
+TEST(RoughEnsemble, BootstrapSigmaIsTheSpreadOfIndependentEnsembles) {
+  // K ensembles of R realisations on independent seeds: the spread of their |Xdot| maxima is the
+  // actual standard error of one ensemble's maximum; the bootstrap sigma each reports must match
+  // it. With K = 12 the sample std itself is uncertain by 1/sqrt(2 (K - 1)) = 21% (1 sigma), and
+  // the bootstrap of a maximum runs somewhat low (0.6-0.9x measured at rig scale,
+  // bench/campaign_bench.py part 3), so the bound is a factor 2 either way.
+  constexpr int K = 12;
+  RoughEnsembleOptions o;
+  o.realisations = 6;
+  o.wear_cycles = 0;
+  o.threads = 2;
+  o.history = false;
+  double mean = 0, m2 = 0, boot = 0;
+  std::vector<double> f;
+  for (int k = 0; k < K; ++k) {
+    sim::Scene s = Small();
+    s.wear.cycles = 0;
+    s.seed = 100 + static_cast<std::uint64_t>(k);
+    const RoughEnsembleResult r = RunRoughEnsemble(s, o);
+    ASSERT_TRUE(r.initial.xdot_peak);
+    f.push_back(r.initial.xdot_peak->frequency_Hz);
+    boot += r.initial.xdot_peak_sigma_Hz / K;
+    EXPECT_GT(r.initial.xdot_peak_sigma_Hz, 0);
+  }
+  for (double v : f) mean += v / K;
+  for (double v : f) m2 += (v - mean) * (v - mean);
+  const double spread = std::sqrt(m2 / (K - 1));
+  std::printf("spread of %d independent ensembles %.0f Hz, mean bootstrap sigma %.0f Hz\n", K, spread, boot);
+  EXPECT_GT(boot, 0.5 * spread) << "spread " << spread << " Hz, bootstrap " << boot << " Hz";
+  EXPECT_LT(boot, 2.0 * spread) << "spread " << spread << " Hz, bootstrap " << boot << " Hz";
+}
+
+TEST(RoughEnsemble, NoBootstrapSigmaFromOneRealisation) {
+  RoughEnsembleOptions o;
+  o.realisations = 1;
+  o.wear_cycles = 0;
+  const RoughEnsembleResult r = RunRoughEnsemble(Small(), o);
+  EXPECT_EQ(r.initial.xdot_peak_sigma_Hz, 0.0);
+  EXPECT_EQ(r.initial.phidot_peak_sigma_Hz, 0.0);
 }
 
 TEST(RoughEnsemble, FittedRadiusOfAnArc) {
