@@ -108,11 +108,19 @@ class Plot {
     body_ += os.str();
   }
   void Legend(const std::vector<std::pair<std::string, const char*>>& items) {
+    // Top right, on a light box that keeps it readable over data in the corner; the box is as
+    // wide as the longest entry (11 px sans-serif: about 6.3 px a character).
+    std::size_t longest = 0;
+    for (const auto& it : items) longest = std::max(longest, it.first.size());
+    const double W = std::max(150.0, 6.3 * static_cast<double>(longest) + 30), x = w_ - r_ - W - 4;
+    legend_ += "<rect x=\"" + Fmt(x, 6) + "\" y=\"" + Fmt(t_ + 2, 6) + "\" width=\"" + Fmt(W, 6) + "\" height=\"" +
+               Fmt(15.0 * static_cast<double>(items.size()) + 6, 6) +
+               "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
     double y = t_ + 14;
     for (const auto& [text, color] : items) {
       std::ostringstream os;
-      os << "<rect x=\"" << w_ - r_ - 190 << "\" y=\"" << y - 8 << "\" width=\"10\" height=\"10\" fill=\"" << color
-         << "\"/><text x=\"" << w_ - r_ - 175 << "\" y=\"" << y + 1 << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
+      os << "<rect x=\"" << Fmt(x + 6, 6) << "\" y=\"" << y - 8 << "\" width=\"10\" height=\"10\" fill=\"" << color
+         << "\"/><text x=\"" << Fmt(x + 21, 6) << "\" y=\"" << y + 1 << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
       legend_ += os.str();
       y += 15;
     }
@@ -386,7 +394,10 @@ std::string RenderHtmlReport(const CampaignResult& R) {
         pts.push_back(&p);
     for (auto* p : pts) {
       xr.Add(vs_load ? p->load_N : p->speed_m_s), yr.Add(*p->main_peak_Hz);
-      if (p->predicted_rough_Hz) yr.Add(*p->predicted_rough_Hz);
+      if (p->predicted_rough_Hz) {  // with its 95% bar
+        yr.Add(*p->predicted_rough_Hz + 1.96 * p->predicted_rough_sigma_Hz.value_or(0));
+        yr.Add(*p->predicted_rough_Hz - 1.96 * p->predicted_rough_sigma_Hz.value_or(0));
+      }
     }
     xr.Pad(0.08);
     std::vector<double> gx, gf, glo, ghi;
@@ -405,6 +416,7 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       }
     }
     yr.Pad(0.1);
+    if (c.simulate.rough) yr.hi += 0.3 * (yr.hi - yr.lo);  // room above the data for the five-entry legend
     yr.lo = std::max(0.0, yr.lo);
     Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, vs_load ? "load F [N]" : "sliding speed v_s [m/s]", "frequency f [Hz]");
     if (!glo.empty()) pl.Band(gx, glo, ghi, kColors[0]);
@@ -425,7 +437,9 @@ std::string RenderHtmlReport(const CampaignResult& R) {
                 std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " + Fmt(fixed_other) + " m/s (cf. paper Fig. 14)"
                                     : "Main roughness-induced peak versus sliding speed at F = " + Fmt(fixed_other) + " N (cf. paper Fig. 15)") +
                     ", with the fitted closed form, its 95% band (from the kappa interval) and the two-contact sawtooth "
-                    "simulator at the fitted parameters.");
+                    "simulator at the fitted parameters" +
+                    (c.simulate.rough ? "; triangles: rough-surface ensembles (maximum of the mean |Xdot| spectrum, 95% bar)."
+                                      : "."));
   }
 
   // ---- Residuals and measured vs predicted.
@@ -449,7 +463,7 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       r.Add(*p.main_peak_Hz);
       if (p.predicted_closed_form_Hz) r.Add(*p.predicted_closed_form_Hz);
       if (p.predicted_sim_Hz) r.Add(*p.predicted_sim_Hz);
-      if (p.predicted_rough_Hz) r.Add(*p.predicted_rough_Hz);
+      if (p.predicted_rough_Hz) r.Add(*p.predicted_rough_Hz + 1.96 * p.predicted_rough_sigma_Hz.value_or(0));
     }
     r.Pad(0.08);
     Plot mp(r.lo, r.hi, r.lo, r.hi, "measured frequency [Hz]", "predicted frequency [Hz]");
@@ -466,8 +480,9 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     mp.Legend(legend);
     h << "<h2>Measured versus predicted</h2>\n"
       << Figure("measured-vs-predicted", mp.Svg(),
-                "Every operating point with a peak (run-up: the ridge's mean): the closed form and the simulator at the "
-                "fitted parameters against the measurement; dashed: equality.");
+                std::string("Every operating point with a peak (run-up: the ridge's mean): the closed form and the simulator "
+                            "at the fitted parameters against the measurement") +
+                    (c.simulate.rough ? ", and the rough-surface ensembles (95% bars)" : "") + "; dashed: equality.");
   }
 
   // ---- eps-xi curve of equal fit (both free).

@@ -9,6 +9,8 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             sample of one file is changed (h5py), exactly that file is analysed again
   chromium  (after kappa) report.html rendered by headless Chromium: every figure has a non-empty SVG, every
             table has data rows; the screenshot is kept as WORK_DIR/report-screenshot.png
+  chromium_rough  (after rough) the same for the rough campaign's report, plus its rough column,
+            triangles and summary sentence (WORK_DIR/report-screenshot-rough.png)
   synth     `roughvib synth` with a small configuration writes a campaign that validates against
             data_schema/campaign.schema.json and analyses
   rough     analyze examples/campaign-sp400-rough (simulate.rough): a rough-surface prediction at
@@ -130,18 +132,20 @@ elif check == "cache":
     if not line or "analysed" not in line[0]:
         fail(f"{target} not reported as analysed:\n{third}")
     print("ok")
-elif check == "chromium":
-    # Renders the report the `kappa` check wrote (ctest fixture campaign_report).
-    html = os.path.join(work, "kappa", "report.html")
+elif check in ("chromium", "chromium_rough"):
+    # Renders the report the `kappa` (or `rough`) check wrote (ctest fixtures campaign_report,
+    # campaign_rough_report).
+    name = "kappa" if check == "chromium" else "rough"
+    html = os.path.join(work, name, "report.html")
     if not os.path.exists(html):
-        fail(f"{html} missing: run the kappa check first")
+        fail(f"{html} missing: run the {name} check first")
     text = open(html).read()
     for bad in ["http://", "https://", "<script", "src=\""]:
         if bad in text.replace('xmlns="http://www.w3.org/2000/svg"', ""):
             fail(f"report.html is not self-contained: contains {bad!r}")
     chromium = shutil.which("chromium") or fail("chromium not installed (scripts/install-deps.sh)")
     flags = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-             f"--user-data-dir={os.path.join(work, 'chromium-profile')}"]
+             f"--user-data-dir={os.path.join(work, 'chromium-profile-' + name)}"]
     dom = subprocess.run(flags + ["--dump-dom", "file://" + html], capture_output=True, text=True,
                          timeout=120).stdout
     figures = re.findall(r'<figure class="plot" data-kind="([^"]+)">(.*?)</figure>', dom, re.S)
@@ -164,7 +168,25 @@ elif check == "chromium":
             fail("a table without data rows: " + t[:200])
     if "Summary" not in dom or "kappa" not in dom:
         fail("no plain-language summary")
-    shot = os.path.join(work, "report-screenshot.png")
+    if check == "chromium_rough":
+        # The rough predictions: a table column with a value in every row, a triangle per point
+        # with a peak in measured-vs-predicted, a sentence in the summary.
+        ops = re.search(r'<table id="operating-points">(.*?)</table>', dom, re.S).group(1)
+        head = re.findall(r"<th>(.*?)</th>", ops)
+        if "rough ensemble [Hz]" not in head:
+            fail(f"no rough column in the operating-points table: {head}")
+        col = head.index("rough ensemble [Hz]")
+        for row in re.findall(r"<tr>(.*?)</tr>", ops)[1:]:
+            cells = re.findall(r"<td>(.*?)</td>", row)
+            if not re.match(r"\d", cells[col]):
+                fail(f"operating-points row without a rough prediction: {cells}")
+        mvp = dict(figures)["measured-vs-predicted"]
+        n_peaks = len(re.findall(r"<tr>", ops)) - 2   # header and the lifted record
+        if len(re.findall(r"<polygon points=", mvp)) < n_peaks:
+            fail("measured-vs-predicted lacks rough-surface triangles")
+        if "Rough-surface ensembles (scene" not in dom:
+            fail("no rough-surface sentence in the summary")
+    shot = os.path.join(work, f"report-screenshot{'' if name == 'kappa' else '-rough'}.png")
     if os.path.exists(shot):
         os.remove(shot)
     subprocess.run(flags + ["--window-size=1100,1400", f"--screenshot={shot}", "file://" + html],
