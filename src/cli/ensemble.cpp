@@ -3,6 +3,7 @@
 // shapes, peak statistics, the wear history of realisation 0 (Figs. 9, 10).
 #include <unistd.h>
 
+#include <cmath>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -74,9 +75,16 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
     auto f = [](const std::optional<report::SpectrumMaximum>& m, bool freq) {
       return m ? Num(freq ? m->frequency_Hz : m->amplitude, 4) : std::string("-");
     };
-    t.AddRow({sp == &r.initial ? "initial" : "worn", f(sp->xdot_peak, true), f(sp->xdot_peak, false),
-              Num(sp->xdot_halfwidth_Hz, 4), f(sp->phidot_peak, true), f(sp->phidot_peak, false),
-              Num(sp->phidot_halfwidth_Hz, 4)});
+    // Frequencies with their bootstrap standard errors (none from one realisation).
+    // Whole hertz: the bins are 1 / duration_s wide (>= 1 Hz for runs up to 1 s).
+    auto hz = [](double v) { return std::to_string(std::lround(v)); };
+    auto fs = [&](const std::optional<report::SpectrumMaximum>& m, double sigma) {
+      if (!m) return std::string("-");
+      return hz(m->frequency_Hz) + (sigma > 0 ? " +- " + hz(sigma) : std::string());
+    };
+    t.AddRow({sp == &r.initial ? "initial" : "worn", fs(sp->xdot_peak, sp->xdot_peak_sigma_Hz), f(sp->xdot_peak, false),
+              hz(sp->xdot_halfwidth_Hz), fs(sp->phidot_peak, sp->phidot_peak_sigma_Hz), f(sp->phidot_peak, false),
+              hz(sp->phidot_halfwidth_Hz)});
   }
   t.Print(*io.out);
   *io.out << "  steady shape reached in " << r.steady << " of " << r.realisations.size()
