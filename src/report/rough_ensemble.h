@@ -104,8 +104,9 @@ struct RoughEnsembleResult {
 RoughEnsembleResult RunRoughEnsemble(const sim::Scene& scene, const RoughEnsembleOptions& options);
 
 // Summary (the `ensemble --json` contract: initial/worn with xdot_peak_Hz, xdot_peak_m_s,
-// phidot_peak_Hz, phidot_peak_rad_s; wall_s, realisations, wear_cycles); `full` adds the spectra
-// per bin and the wear history.
+// phidot_peak_Hz, phidot_peak_rad_s; wall_s, realisations, wear_cycles; beside them
+// xdot_peak_sigma_Hz and phidot_peak_sigma_Hz, the bootstrap standard errors); `full` adds the
+// spectra per bin and the wear history.
 nlohmann::json ToJson(const RoughEnsembleResult& r, bool full);
 
 // Local radius of curvature of a profile on spacing d (the parabola fit above).
