@@ -18,7 +18,8 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             closed form's trends (up with load, down with speed), results.h5 and report.html carry
             it, and a re-run takes every ensemble from the cache
   rough_failure  a rough scene steep enough that the slider tips over at some points: the
-            analysis still completes; exactly the failed points have no prediction and a warning
+            analysis still completes; exactly the failed points have no prediction and a warning;
+            with one wear cycle the others also give the worn shape's prediction
 """
 import json
 import os
@@ -291,7 +292,7 @@ elif check == "rough_failure":
     scene["surface"]["profile"]["height_range_m"] = 1e-5  # the highest load holds the slider down
     json.dump(scene, open(os.path.join(d, "steep.json"), "w"))
     m["simulate"] = {"enabled": False, "duration_s": 0.5,
-                     "rough": {"scene": "steep.json", "realisations": 4}}
+                     "rough": {"scene": "steep.json", "realisations": 4, "wear_cycles": 1}}
     json.dump(m, open(os.path.join(d, "campaign.json"), "w"))
     s = analysed(os.path.join(d, "analysis"), d, extra=["--no-cache"])
     re_ = s["rough_ensemble"]
@@ -304,6 +305,19 @@ elif check == "rough_failure":
             fail(f"no warning names {f}'s failed ensemble: {s['warnings']}")
     if s["fit"] is None or s["fit"]["status"] != "converged":
         fail("the fit should not depend on the rough ensembles")
+    # wear_cycles = 1: the points that ran also give the worn shape's prediction, in the band.
+    for o in s["operating_points"]:
+        if o["file"] in missing:
+            if o["predicted_rough_worn_Hz"] is not None:
+                fail(f"{o['file']}: a worn prediction without an initial one")
+        elif not (o["predicted_rough_worn_Hz"] and 50 <= o["predicted_rough_worn_Hz"] <= 1000
+                  and o["predicted_rough_worn_sigma_Hz"] > 0):
+            fail(f"{o['file']}: no worn prediction in the band: {o}")
+    if re_["wear_cycles"] != 1:
+        fail("rough_ensemble.wear_cycles")
+    html = open(os.path.join(d, "analysis", "report.html")).read()
+    if "rough, worn [Hz]" not in html:
+        fail("report.html lacks the worn column")
     print(f"ok: {len(missing)} of {len(s['operating_points'])} points failed, each with a warning")
 else:
     fail("unknown check " + check)
