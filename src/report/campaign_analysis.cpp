@@ -468,8 +468,8 @@ std::string Exact(double v) {
   return os.str();
 }
 
-// The `--set` overrides the campaign applies to the rough scene at (F, v_s) with eps, xi: kept as
-// text so that the summary can show them and the scene parser validates them like the CLI's.
+// The `--set` overrides the campaign applies to the rough scene at (F, v_s) with eps, xi: given
+// as text so that the scene parser validates them exactly as it does the CLI's `--set`.
 std::vector<std::string> RoughOverrides(const Campaign& c, const sim::Scene& base, double load_N, double speed_m_s,
                                         double eps, double xi_deg) {
   const auto& S = c.simulate;
