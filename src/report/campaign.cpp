@@ -40,6 +40,19 @@ std::string Fmt(double v) {
   return os.str();
 }
 
+// A file named in the manifest: relative names are relative to the campaign folder.
+std::string InCampaign(const std::string& dir, const std::string& file) {
+  fs::path p = file;
+  if (p.is_relative()) p = fs::path(dir) / p;
+  return p.lexically_normal().string();
+}
+
+// Throws ConfigError naming the manifest, the key, the name as written and where it was looked for.
+void RequireFile(const std::string& manifest, const std::string& key, const std::string& file, const std::string& path) {
+  if (!fs::is_regular_file(path))
+    throw ConfigError(manifest, key, "\"" + file + "\": no such file (looked for " + path + ")");
+}
+
 std::optional<double> OptNum(const nlohmann::json& j, const char* key) {
   if (!j.contains(key)) return std::nullopt;
   return j[key].get<double>();
@@ -215,9 +228,7 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
     CampaignRecording cr;
     cr.location = manifest + ": recordings[" + std::to_string(i) + "]";
     cr.file = r["file"].get<std::string>();
-    fs::path p = cr.file;
-    if (p.is_relative()) p = fs::path(c.dir) / p;
-    cr.path = p.lexically_normal().string();
+    cr.path = InCampaign(c.dir, cr.file);
     cr.load_N = OptNum(r, "load_N");
     cr.speed_m_s = OptNum(r, "speed_m_s");
     cr.spindle_rpm = OptNum(r, "spindle_rpm");
@@ -226,9 +237,7 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
       if (prev.path == cr.path)
         throw ConfigError(manifest, "recordings[" + std::to_string(i) + "].file",
                           "\"" + cr.file + "\" is listed twice (also at " + prev.location + ")");
-    if (!fs::is_regular_file(cr.path))
-      throw ConfigError(manifest, "recordings[" + std::to_string(i) + "].file",
-                        "\"" + cr.file + "\": no such file (looked for " + cr.path + ")");
+    RequireFile(manifest, "recordings[" + std::to_string(i) + "].file", cr.file, cr.path);
     c.recordings.push_back(cr);
   }
 
@@ -250,11 +259,9 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
   nlohmann::json fj = nlohmann::json::object();
   std::string fit_source = manifest + ": fit";
   if (j.contains("fit_spec")) {
-    fs::path p = j["fit_spec"].get<std::string>();
-    if (p.is_relative()) p = fs::path(c.dir) / p;
-    c.fit_spec = p.lexically_normal().string();
-    if (!fs::is_regular_file(c.fit_spec))
-      throw ConfigError(manifest, "fit_spec", "\"" + j["fit_spec"].get<std::string>() + "\": no such file (looked for " + c.fit_spec + ")");
+    const std::string name = j["fit_spec"].get<std::string>();
+    c.fit_spec = InCampaign(c.dir, name);
+    RequireFile(manifest, "fit_spec", name, c.fit_spec);
     fj = config::ReadJsonFile(c.fit_spec);
     fit_source = c.fit_spec;
     if (fj.is_object()) fj.erase("series");
@@ -295,18 +302,16 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
       const auto& r = s["rough"];
       CampaignRoughEnsemble re;
       re.scene_file = r["scene"].get<std::string>();
-      fs::path p = re.scene_file;
-      if (p.is_relative()) p = fs::path(c.dir) / p;
-      re.scene = p.lexically_normal().string();
+      re.scene = InCampaign(c.dir, re.scene_file);
       re.realisations = r.value("realisations", re.realisations);
       re.wear_cycles = r.value("wear_cycles", re.wear_cycles);
       re.duration_s = r.value("duration_s", re.duration_s);
       re.smooth_Hz = r.value("smooth_Hz", re.smooth_Hz);
-      if (!fs::is_regular_file(re.scene))
-        throw ConfigError(manifest, "simulate.rough.scene",
-                          "\"" + re.scene_file + "\": no such file (looked for " + re.scene + ")");
-      // Read now, so that a bad scene is reported before any recording is analysed.
-      const sim::Scene scene = sim::ReadScene(re.scene);
+      RequireFile(manifest, "simulate.rough.scene", re.scene_file, re.scene);
+      // Read once, now, so that a bad scene is reported before any recording is analysed; the
+      // analysis parses this JSON again with each operating point's overrides.
+      re.scene_json = config::ReadJsonFile(re.scene);
+      const sim::Scene scene = sim::SceneFromJson(re.scene_json, re.scene);
       if (!scene.rough())
         throw ConfigError(manifest, "simulate.rough.scene",
                           "\"" + re.scene_file + "\" is not a rough scene (contacts.kind must be \"profile\")");

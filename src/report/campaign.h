@@ -54,6 +54,7 @@ struct CampaignAnalysis {
 struct CampaignRoughEnsemble {
   std::string scene_file;            // as written in the manifest
   std::string scene;                 // resolved against the campaign folder
+  nlohmann::json scene_json;         // its contents, read once with the manifest
   int realisations = 8;
   int wear_cycles = 0;               // > 0: also the worn shape's peak (Eq. 39 run-in)
   double duration_s = 0;             // per run; 0 = simulate.duration_s

@@ -833,14 +833,14 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
       R.rough_message = "eps and xi are not separately identifiable from the frequencies: the rough-surface "
                         "ensembles, which need eps (and xi for their initial state), were not run";
     } else {
-      const sim::Scene base = sim::ReadScene(RE.scene);
+      const sim::Scene base = sim::SceneFromJson(RE.scene_json, RE.scene);
       for (std::size_t i = 0; i < R.points.size(); ++i) {
         auto& op = R.points[i];
         RoughPrediction rp;
         const std::vector<std::string> ov = RoughOverrides(c, base, op.load_N, op.speed_m_s, sim_eps, sim_xi);
         bool reused = false;
         try {
-          const sim::Scene scene = sim::ReadScene(RE.scene, ov);
+          const sim::Scene scene = sim::SceneFromJson(RE.scene_json, RE.scene, ov);
           // Cached by everything the runs depend on: the resolved scene, the bytes of any profile
           // files it reads, the ensemble and band settings.
           nlohmann::json key = {{"version", kCacheVersion}, {"rough_version", 2}, {"scene", sim::SceneToJson(scene)},

@@ -105,43 +105,6 @@ ShapeSpectra Combine(const std::vector<RealisationOut>& outs, bool worn,
   s.phidot_peak = MaximumInBand(s.phidot, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz);
   if (s.xdot_peak) s.xdot_halfwidth_Hz = HalfWidth(s.xdot, s.xdot_peak->frequency_Hz, o.smooth_Hz);
   if (s.phidot_peak) s.phidot_halfwidth_Hz = HalfWidth(s.phidot, s.phidot_peak->frequency_Hz, o.smooth_Hz);
-  // Bootstrap: B resamples of the n realisations with replacement; each resample's mean spectrum
-  // gives a maximum; their std is the standard error. A splitmix64 stream with a fixed seed keeps
-  // it deterministic and independent of the standard library's distributions.
-  if (outs.size() > 1 && o.bootstrap > 0) {
-    std::uint64_t state = 0x243F6A8885A308D3ull;
-    auto next = [&state] {
-      std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      return z ^ (z >> 31);
-    };
-    const std::size_t n = outs.size();
-    signal::SpectrumAverageResult mx, mp;
-    mx.frequency_Hz = s.xdot.frequency_Hz;
-    mp.frequency_Hz = s.phidot.frequency_Hz;
-    double sx = 0, sx2 = 0, sp2 = 0, sp = 0;
-    int cx = 0, cp = 0;
-    for (int b = 0; b < o.bootstrap; ++b) {
-      // Sums, not means: the maximum's location does not depend on the factor 1/n.
-      mx.mean.assign(mx.frequency_Hz.size(), 0.0);
-      mp.mean.assign(mp.frequency_Hz.size(), 0.0);
-      for (std::size_t k = 0; k < n; ++k) {
-        const RunSpectra& r = worn ? outs[next() % n].worn : outs[next() % n].initial;  // one draw
-        for (std::size_t i = 0; i < mx.mean.size() && i < r.xdot.size(); ++i) mx.mean[i] += r.xdot[i];
-        for (std::size_t i = 0; i < mp.mean.size() && i < r.phidot.size(); ++i) mp.mean[i] += r.phidot[i];
-      }
-      if (auto m = MaximumInBand(mx, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz)) sx += m->frequency_Hz, sx2 += m->frequency_Hz * m->frequency_Hz, ++cx;
-      if (auto m = MaximumInBand(mp, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz)) sp += m->frequency_Hz, sp2 += m->frequency_Hz * m->frequency_Hz, ++cp;
-    }
-    auto sd = [](double s1, double s2, int c) {
-      if (c < 2) return 0.0;
-      const double m = s1 / c;
-      return std::sqrt(std::max(0.0, (s2 - c * m * m) / (c - 1)));
-    };
-    s.xdot_peak_sigma_Hz = sd(sx, sx2, cx);
-    s.phidot_peak_sigma_Hz = sd(sp, sp2, cp);
-  }
   auto stats = [](const std::vector<SpectrumMaximum>& v) {
     PeakStatistics p;
     if (v.empty()) return p;
@@ -159,6 +122,37 @@ ShapeSpectra Combine(const std::vector<RealisationOut>& outs, bool worn,
     }
     return p;
   };
+  // Bootstrap: B resamples of the n realisations with replacement; each resample's mean spectrum
+  // gives a maximum; their std is the standard error. A splitmix64 stream with a fixed seed keeps
+  // it deterministic and independent of the standard library's distributions.
+  if (outs.size() > 1 && o.bootstrap > 0) {
+    std::uint64_t state = 0x243F6A8885A308D3ull;
+    auto next = [&state] {
+      std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      return z ^ (z >> 31);
+    };
+    const std::size_t n = outs.size();
+    signal::SpectrumAverageResult mx, mp;
+    mx.frequency_Hz = s.xdot.frequency_Hz;
+    mp.frequency_Hz = s.phidot.frequency_Hz;
+    std::vector<SpectrumMaximum> bx, bp;
+    for (int b = 0; b < o.bootstrap; ++b) {
+      // Sums, not means: the maximum's location does not depend on the factor 1/n.
+      mx.mean.assign(mx.frequency_Hz.size(), 0.0);
+      mp.mean.assign(mp.frequency_Hz.size(), 0.0);
+      for (std::size_t k = 0; k < n; ++k) {
+        const RunSpectra& r = worn ? outs[next() % n].worn : outs[next() % n].initial;  // one draw
+        for (std::size_t i = 0; i < mx.mean.size() && i < r.xdot.size(); ++i) mx.mean[i] += r.xdot[i];
+        for (std::size_t i = 0; i < mp.mean.size() && i < r.phidot.size(); ++i) mp.mean[i] += r.phidot[i];
+      }
+      if (auto m = MaximumInBand(mx, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz)) bx.push_back(*m);
+      if (auto m = MaximumInBand(mp, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz)) bp.push_back(*m);
+    }
+    s.xdot_peak_sigma_Hz = stats(bx).std_Hz;
+    s.phidot_peak_sigma_Hz = stats(bp).std_Hz;
+  }
   s.xdot_stats = stats(px);
   s.phidot_stats = stats(pp);
   return s;
