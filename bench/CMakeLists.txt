@@ -49,5 +49,5 @@ endif()
 # Section 4.4 (issue 6): the whole Fig. 11 study timed, thread scaling, ratio against the
 # paper's fixed-step method; run build/bin/rough_bench (JSON on stdout).
 add_executable(rough_bench rough_bench.cpp)
-target_link_libraries(rough_bench PRIVATE roughvib_report nlohmann_json::nlohmann_json)
+target_link_libraries(rough_bench PRIVATE roughvib_study nlohmann_json::nlohmann_json)
 target_compile_definitions(rough_bench PRIVATE ROUGHVIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

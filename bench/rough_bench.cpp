@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "report/rough_ensemble.h"
+#include "study/rough_ensemble.h"
 #include "sim/engine.h"
 #include "sim/rough.h"
 #include "sim/scene.h"
@@ -32,8 +32,8 @@ double PeakRssMiB() {
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-nlohmann::json Peaks(const report::RoughEnsembleResult& r) {
-  auto j = report::ToJson(r, false);
+nlohmann::json Peaks(const study::RoughEnsembleResult& r) {
+  auto j = study::ToJson(r, false);
   return {{"initial", {{"xdot_peak_Hz", j["initial"]["xdot_peak_Hz"]}, {"xdot_peak_m_s", j["initial"]["xdot_peak_m_s"]},
                        {"phidot_peak_Hz", j["initial"]["phidot_peak_Hz"]}, {"phidot_peak_rad_s", j["initial"]["phidot_peak_rad_s"]}}},
           {"worn", {{"xdot_peak_Hz", j["worn"]["xdot_peak_Hz"]}, {"xdot_peak_m_s", j["worn"]["xdot_peak_m_s"]},
@@ -52,12 +52,12 @@ int main(int argc, char** argv) {
   nlohmann::json out;
   out["scene"] = path;
   // 1. The whole study on 2 threads.
-  report::RoughEnsembleOptions o;
+  study::RoughEnsembleOptions o;
   o.realisations = quick ? 4 : 30;
   o.wear_cycles = quick ? 3 : scene.wear.cycles;
   o.threads = 2;
   o.history = false;
-  const report::RoughEnsembleResult full = report::RunRoughEnsemble(scene, o);
+  const study::RoughEnsembleResult full = study::RunRoughEnsemble(scene, o);
   out["study"] = {{"realisations", o.realisations}, {"wear_cycles", o.wear_cycles},
                   {"runs", full.runs}, {"wall_s", full.wall_s}, {"threads", 2},
                   {"impacts", full.impacts},
@@ -72,13 +72,13 @@ int main(int argc, char** argv) {
                   {"steady_realisations", full.steady}};
   std::cerr << out.dump(2) << "\n";
   // 2. Scaling: a reduced ensemble on 1 and on 2 threads (identical results required).
-  report::RoughEnsembleOptions s = o;
+  study::RoughEnsembleOptions s = o;
   s.realisations = quick ? 2 : 8;
   s.wear_cycles = quick ? 1 : 3;
   s.threads = 1;
-  const report::RoughEnsembleResult r1 = report::RunRoughEnsemble(scene, s);
+  const study::RoughEnsembleResult r1 = study::RunRoughEnsemble(scene, s);
   s.threads = 2;
-  const report::RoughEnsembleResult r2 = report::RunRoughEnsemble(scene, s);
+  const study::RoughEnsembleResult r2 = study::RunRoughEnsemble(scene, s);
   const bool identical = r1.worn.xdot.mean == r2.worn.xdot.mean && r1.initial.phidot.mean == r2.initial.phidot.mean;
   out["scaling"] = {{"realisations", s.realisations}, {"wear_cycles", s.wear_cycles},
                     {"wall_1_thread_s", r1.wall_s}, {"wall_2_threads_s", r2.wall_s},
@@ -93,19 +93,19 @@ int main(int argc, char** argv) {
   const int nreal = quick ? 1 : 3;
   double t_exact = 0, t_fixed = 0, err_first = 0;
   long imp_exact = 0, imp_fixed = 0;
-  report::RoughEnsembleOptions e1;
+  study::RoughEnsembleOptions e1;
   e1.realisations = nreal;
   e1.wear_cycles = 0;
   e1.threads = 1;
   e1.history = false;
   double t0 = Now();
-  const report::RoughEnsembleResult ex = report::RunRoughEnsemble(scene, e1);
+  const study::RoughEnsembleResult ex = study::RunRoughEnsemble(scene, e1);
   t_exact = Now() - t0;
   imp_exact = ex.impacts;
   sim::Scene fixed = scene;
   fixed.numerics.events = sim::EventMethod::kTolerance;  // 0.1 us steps, 0.01 um (scene defaults)
   t0 = Now();
-  const report::RoughEnsembleResult fx = report::RunRoughEnsemble(fixed, e1);
+  const study::RoughEnsembleResult fx = study::RunRoughEnsemble(fixed, e1);
   t_fixed = Now() - t0;
   imp_fixed = fx.impacts;
   {

@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/signal.h"
 
 namespace rs = roughvib::signal;

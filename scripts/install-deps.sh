@@ -29,7 +29,7 @@ packages=(
   libsiconos-numerics-dev python3-siconos
   # `roughvib sweep` under mpirun: grid points spread over ranks (src/cli/sweep.cpp)
   libopenmpi-dev openmpi-bin
-  chromium           # headless rendering test of report.html (tests/report/campaign_test.py)
+  chromium           # headless rendering test of report.html (tests/campaign/campaign_test.py)
 )
 
 missing=()

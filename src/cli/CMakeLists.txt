@@ -17,10 +17,9 @@ add_library(roughvib_cli
   analyze.cpp
   synth.cpp
   ensemble.cpp
-  rough_convergence.cpp
 )
 target_include_directories(roughvib_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(roughvib_cli PUBLIC roughvib_model roughvib_io roughvib_sim roughvib_fit roughvib_report roughvib_signal
+target_link_libraries(roughvib_cli PUBLIC roughvib_report roughvib_campaign roughvib_study roughvib_fit roughvib_sim roughvib_signal roughvib_io roughvib_model roughvib_common
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(roughvib main.cpp)

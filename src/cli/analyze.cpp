@@ -1,5 +1,5 @@
 // `roughvib analyze CAMPAIGN [-o OUTDIR] [--json] [--no-cache]`: a rig campaign end to end
-// (report::AnalyzeCampaign): per-file import report, peaks, series, fit, predictions, and
+// (campaign::AnalyzeCampaign, report::WriteCampaignOutputs): per-file import report, peaks, series, fit, predictions, and
 // OUTDIR/{summary.json, series.csv, peaks.csv, results.h5, report.html}. --json prints
 // summary.json (keys `fit`, `operating_points`, `warnings` are the issue-8 contract).
 #include <unistd.h>
@@ -9,8 +9,9 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "model/errors.h"
-#include "report/campaign_analysis.h"
+#include "common/errors.h"
+#include "campaign/analysis.h"
+#include "report/campaign_outputs.h"
 
 namespace roughvib::cli {
 namespace {
@@ -21,13 +22,14 @@ struct AnalyzeCliOptions {
 };
 
 void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
-  const report::Campaign c = report::ReadCampaign(o.campaign);
-  report::AnalyzeOptions ao;
+  const campaign::Campaign c = campaign::ReadCampaign(o.campaign);
+  campaign::AnalyzeOptions ao;
   ao.out_dir = o.out;
   ao.use_cache = !o.no_cache;
   ao.progress = ::isatty(2) && !o.json;
   ao.command = "analyze " + o.campaign;
-  const report::CampaignResult r = report::AnalyzeCampaign(c, ao);
+  campaign::CampaignResult r = campaign::AnalyzeCampaign(c, ao);
+  report::WriteCampaignOutputs(r);
   if (o.json) {
     *io.out << r.summary.dump(2) << "\n";
     return;

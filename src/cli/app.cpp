@@ -3,8 +3,8 @@
 
 #include "cli/cli.h"
 #include "cli/commands.h"
-#include "model/errors.h"
-#include "model/version.h"
+#include "common/errors.h"
+#include "common/version.h"
 
 namespace roughvib::cli {
 

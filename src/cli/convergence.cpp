@@ -1,6 +1,7 @@
 // `roughvib convergence SCENE.json`: error of the period and xdot_E against wall time for each
 // accuracy setting, so a user can pick the cheapest setting that meets an accuracy.
 #include <cstdio>
+#include <optional>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -9,9 +10,11 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "cli/rough_convergence.h"
+#include "study/rough_convergence.h"
+#include "common/errors.h"
+#include "common/config.h"
 #include "model/model.h"
-#include "sim/convergence.h"
+#include "study/convergence.h"
 
 namespace roughvib::cli {
 
@@ -23,10 +26,10 @@ struct ConvergenceCliOptions {
   std::string csv;
   bool json = false;
   int repeats = 3;
-  int phases = 8;
+  std::optional<int> phases;  // sawtooth phases (default 8), or realisations on a rough scene (default 4)
 };
 
-std::string Csv(const sim::ConvergenceResult& r) {
+std::string Csv(const study::ConvergenceResult& r) {
   std::ostringstream os;
   os << "# roughvib convergence; reference: " << r.reference << "\n";
   os << "setting,step_s,tolerance_m,runs,impacts,period_s,period_rel_error,period_rel_sem,"
@@ -43,16 +46,67 @@ std::string Csv(const sim::ConvergenceResult& r) {
   return os.str();
 }
 
+// Section 4.4: the error of the Fig. 11 peaks (study/rough_convergence.h).
+void PrintRoughConvergence(const study::RoughConvergenceResult& r, const ConvergenceCliOptions& o, const Streams& io) {
+  nlohmann::json jr = nlohmann::json::array();
+  std::ostringstream c;
+  c << "# roughvib convergence (rough scene); reference: exact events, " << r.realisations
+    << " realisations\nsetting,step_s,tolerance_m,wall_s,impacts,xdot_peak_Hz,xdot_peak_Hz_rel_error,"
+       "xdot_peak_m_s,xdot_peak_m_s_rel_error,phidot_peak_Hz,phidot_peak_Hz_rel_error,"
+       "phidot_peak_rad_s,phidot_peak_rad_s_rel_error\n";
+  for (const auto& x : r.rows) {
+    jr.push_back({{"setting", x.setting}, {"step_s", x.step_s}, {"tolerance_m", x.tolerance_m}, {"wall_s", x.wall_s},
+                  {"impacts", x.impacts},
+                  {"xdot_peak_Hz", x.xdot_peak_Hz}, {"xdot_peak_Hz_rel_error", x.xdot_peak_Hz_rel_error},
+                  {"xdot_peak_m_s", x.xdot_peak_m_s}, {"xdot_peak_m_s_rel_error", x.xdot_peak_m_s_rel_error},
+                  {"phidot_peak_Hz", x.phidot_peak_Hz}, {"phidot_peak_Hz_rel_error", x.phidot_peak_Hz_rel_error},
+                  {"phidot_peak_rad_s", x.phidot_peak_rad_s},
+                  {"phidot_peak_rad_s_rel_error", x.phidot_peak_rad_s_rel_error}});
+    c << '"' << x.setting << "\"," << Num(x.step_s, 6) << "," << Num(x.tolerance_m, 6) << "," << Num(x.wall_s, 6) << ","
+      << x.impacts << "," << Num(x.xdot_peak_Hz, 8) << "," << Num(x.xdot_peak_Hz_rel_error, 4) << ","
+      << Num(x.xdot_peak_m_s, 8) << "," << Num(x.xdot_peak_m_s_rel_error, 4) << "," << Num(x.phidot_peak_Hz, 8) << ","
+      << Num(x.phidot_peak_Hz_rel_error, 4) << "," << Num(x.phidot_peak_rad_s, 8) << ","
+      << Num(x.phidot_peak_rad_s_rel_error, 4) << "\n";
+  }
+  if (!o.csv.empty()) WriteFileAtomic(o.csv, c.str());
+  const nlohmann::json sem = {{"xdot_peak_Hz_rel", r.xdot_peak_Hz_rel_sem}, {"xdot_peak_m_s_rel", r.xdot_peak_m_s_rel_sem},
+                              {"phidot_peak_Hz_rel", r.phidot_peak_Hz_rel_sem},
+                              {"phidot_peak_rad_s_rel", r.phidot_peak_rad_s_rel_sem}};
+  if (o.json) {
+    *io.out << nlohmann::json{{"reference", "exact events"}, {"realisations", r.realisations},
+                              {"rows", jr}, {"reference_statistical_error", sem},
+                              {"scene_file", o.scene}, {"provenance", Provenance("convergence")}}
+                   .dump(2)
+            << "\n";
+    return;
+  }
+  *io.out << "Error of the Fig. 11 peaks (initial shapes, " << r.realisations
+          << " realisations) against run time for " << o.scene << "\n"
+          << "statistical error of the reference (sem/peak): |Xdot| f " << Num(r.xdot_peak_Hz_rel_sem, 2)
+          << ", height " << Num(r.xdot_peak_m_s_rel_sem, 2) << "; |Phidot| f " << Num(r.phidot_peak_Hz_rel_sem, 2)
+          << ", height " << Num(r.phidot_peak_rad_s_rel_sem, 2) << "\n\n";
+  using A = Table::Align;
+  Table t({"setting", "wall [s]", "impacts", "|Xdot| f err", "height err", "|Phidot| f err", "height err"},
+          {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight});
+  for (const auto& x : r.rows)
+    t.AddRow({x.setting, Num(x.wall_s, 3), std::to_string(x.impacts), Num(x.xdot_peak_Hz_rel_error, 2),
+              Num(x.xdot_peak_m_s_rel_error, 2), Num(x.phidot_peak_Hz_rel_error, 2),
+              Num(x.phidot_peak_rad_s_rel_error, 2)});
+  t.Print(*io.out);
+}
+
 void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   if (scene.rough()) {  // Section 4.4: the Fig. 11 peaks' error; --phases = realisations
-    RunRoughConvergence(scene, o.scene, o.json, o.csv, o.phases == 8 ? 4 : o.phases, io);
+    study::RoughConvergenceOptions ro;
+    ro.realisations = o.phases.value_or(ro.realisations);
+    PrintRoughConvergence(study::RunRoughConvergence(scene, ro), o, io);
     return;
   }
-  sim::ConvergenceOptions co;
+  study::ConvergenceOptions co;
   co.repeats = o.repeats;
-  co.phases = o.phases;
-  const sim::ConvergenceResult r = sim::RunConvergence(scene, co);
+  co.phases = o.phases.value_or(co.phases);
+  const study::ConvergenceResult r = study::RunConvergence(scene, co);
   if (!o.csv.empty()) WriteFileAtomic(o.csv, Csv(r));
   if (o.json) {
     nlohmann::json rows = nlohmann::json::array();
@@ -105,7 +159,9 @@ void SetupConvergence(CLI::App& app, const Streams& io) {
   sub->add_option("-o,--csv", opt->csv, "Also write the table as CSV (atomically)");
   sub->add_option("--repeats", opt->repeats, "Timing repeats per setting (minimum reported)")
       ->check(CLI::Range(1, 100));
-  sub->add_option("--phases", opt->phases, "Sawtooth phases averaged per setting (chaotic scenes)")
+  sub->add_option("--phases", opt->phases,
+                  "Sawtooth phases averaged per setting (chaotic scenes; default 8), or realisations on a rough "
+                  "scene (default 4)")
       ->check(CLI::Range(1, 1000));
   sub->add_flag("--json", opt->json, "Print the table as JSON");
   sub->callback([opt, io] { RunConvergenceCli(*opt, io); });

@@ -11,8 +11,8 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "model/errors.h"
-#include "report/rough_ensemble.h"
+#include "common/errors.h"
+#include "study/rough_ensemble.h"
 #include "sim/scene.h"
 
 namespace roughvib::cli {
@@ -34,7 +34,7 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   if (!scene.rough())
     throw ConfigError(o.scene, "contacts.kind", "ensemble runs rough scenes (contacts.kind \"profile\")");
-  report::RoughEnsembleOptions eo;
+  study::RoughEnsembleOptions eo;
   eo.realisations = o.realisations;
   eo.wear_cycles = o.wear_cycles;
   eo.threads = o.threads;
@@ -44,7 +44,7 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   if (!(eo.band_lo_Hz < eo.band_hi_Hz))
     throw Error("--band-hi-Hz " + Num(eo.band_hi_Hz) + " must be above --band-lo-Hz " + Num(eo.band_lo_Hz));
   eo.progress = ::isatty(2) != 0;
-  const report::RoughEnsembleResult r = report::RunRoughEnsemble(scene, eo);
+  const study::RoughEnsembleResult r = study::RunRoughEnsemble(scene, eo);
   auto decorate = [&](nlohmann::json j) {
     j["scene"] = sim::SceneToJson(scene);
     j["scene_file"] = o.scene;
@@ -56,10 +56,10 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   if (!o.output.empty()) {
     if (o.output.size() < 5 || o.output.substr(o.output.size() - 5) != ".json")
       throw Error(o.output + ": unsupported output type (expected a .json file name)");
-    WriteFileAtomic(o.output, decorate(report::ToJson(r, true)).dump(1) + "\n");
+    WriteFileAtomic(o.output, decorate(study::ToJson(r, true)).dump(1) + "\n");
   }
   if (o.json) {
-    *io.out << decorate(report::ToJson(r, false)).dump(2) << "\n";
+    *io.out << decorate(study::ToJson(r, false)).dump(2) << "\n";
     return;
   }
   *io.out << "Rough-surface ensemble of " << o.scene << " (seed " << scene.seed << ")\n"
@@ -72,13 +72,13 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
            "FWHM [Hz]"},
           {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight});
   for (const auto* sp : {&r.initial, &r.worn}) {
-    auto f = [](const std::optional<report::SpectrumMaximum>& m, bool freq) {
+    auto f = [](const std::optional<study::SpectrumMaximum>& m, bool freq) {
       return m ? Num(freq ? m->frequency_Hz : m->amplitude, 4) : std::string("-");
     };
     // Frequencies with their bootstrap standard errors (none from one realisation).
     // Whole hertz: the bins are 1 / duration_s wide (>= 1 Hz for runs up to 1 s).
     auto hz = [](double v) { return std::to_string(std::lround(v)); };
-    auto fs = [&](const std::optional<report::SpectrumMaximum>& m, double sigma) {
+    auto fs = [&](const std::optional<study::SpectrumMaximum>& m, double sigma) {
       if (!m) return std::string("-");
       return hz(m->frequency_Hz) + (sigma > 0 ? " +- " + hz(sigma) : std::string());
     };

@@ -8,7 +8,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "io/io.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::cli {
 

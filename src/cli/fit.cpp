@@ -13,6 +13,9 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "fit/fit.h"
+#include "common/errors.h"
+#include "common/config.h"
+#include "common/version.h"
 #include "model/model.h"
 
 namespace roughvib::cli {

@@ -9,7 +9,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "io/import.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::cli {
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
-#include "model/provenance.h"
+#include "common/provenance.h"
 
 namespace roughvib::cli {
 
@@ -33,6 +33,5 @@ std::string Num(const std::optional<double>& v, int significant = 6);
 std::string Percent(double ours, double ref);
 
 using io::WriteFileAtomic;
-using model::Provenance;
 
 }  // namespace roughvib::cli

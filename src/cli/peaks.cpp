@@ -20,7 +20,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "io/io.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/signal.h"
 
 namespace roughvib::cli {

@@ -6,6 +6,8 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "common/errors.h"
+#include "common/config.h"
 #include "model/model.h"
 
 namespace roughvib::cli {

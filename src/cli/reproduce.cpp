@@ -11,9 +11,11 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "common/errors.h"
+#include "common/config.h"
 #include "model/model.h"
-#include "report/rough_ensemble.h"
-#include "report/sim_spectra.h"
+#include "study/rough_ensemble.h"
+#include "study/sim_spectra.h"
 #include "sim/engine.h"
 
 namespace roughvib::cli {
@@ -90,8 +92,8 @@ double PaperHalfUlp(const Row& r) {
 // Section 4.3's numerical example: the two-contact slider on a 4 um, 4 deg sawtooth from the
 // closed-form state, 0.01 s, spectra averaged over 8 sawtooth phases (the runs are chaotic).
 // Memoised per (mass, mu): each spectrum pair serves two rows.
-const report::SimulatedSpectra& Section43Spectra(const model::SliderParameters& p, double mu) {
-  static std::map<std::pair<double, double>, report::SimulatedSpectra> memo;
+const study::SimulatedSpectra& Section43Spectra(const model::SliderParameters& p, double mu) {
+  static std::map<std::pair<double, double>, study::SimulatedSpectra> memo;
   const auto key = std::make_pair(p.mass_kg, mu);
   auto it = memo.find(key);
   if (it != memo.end()) return it->second;
@@ -111,7 +113,7 @@ const report::SimulatedSpectra& Section43Spectra(const model::SliderParameters& 
   s.friction = mu;
   s.duration_s = 0.01;
   s.output.sample_rate_Hz = 2e6;
-  return memo.emplace(key, report::SimulateSpectra(s)).first->second;
+  return memo.emplace(key, study::SimulateSpectra(s)).first->second;
 }
 
 // Section 4.4: the rough-surface ensemble (Fig. 11, Table 2's random-surface column) on a
@@ -124,9 +126,9 @@ struct RoughKey {
   double mass, load, speed, eps, kl, mu, roughness;
   auto operator<=>(const RoughKey&) const = default;
 };
-const report::RoughEnsembleResult& Section44Ensemble(const model::SliderParameters& p, double mu,
+const study::RoughEnsembleResult& Section44Ensemble(const model::SliderParameters& p, double mu,
                                                      double roughness_scale = 1.0) {
-  static std::map<RoughKey, report::RoughEnsembleResult> memo;
+  static std::map<RoughKey, study::RoughEnsembleResult> memo;
   const RoughKey key{p.mass_kg, p.load_N, p.speed_m_s, p.eps, p.kl, mu, roughness_scale};
   auto it = memo.find(key);
   if (it != memo.end()) return it->second;
@@ -154,10 +156,10 @@ const report::RoughEnsembleResult& Section44Ensemble(const model::SliderParamete
   s.output.impacts = false;
   s.seed = 20111;  // as examples/scenes/rough-fig11*.json
   s.wear.cycles = kReproWearCycles;
-  report::RoughEnsembleOptions o;
+  study::RoughEnsembleOptions o;
   o.realisations = kReproRealisations;
   o.history = false;
-  return memo.emplace(key, report::RunRoughEnsemble(s, o)).first->second;
+  return memo.emplace(key, study::RunRoughEnsemble(s, o)).first->second;
 }
 
 std::vector<Row> Rows() {
@@ -296,7 +298,7 @@ std::vector<Row> Rows() {
 nlohmann::json Section44Claims(const char* preset) {
   const model::SliderParameters p = model::Preset(preset);
   const auto& e = Section44Ensemble(p, 0.5);
-  auto amp = [](const std::optional<report::SpectrumMaximum>& m) { return m ? m->amplitude : 0.0; };
+  auto amp = [](const std::optional<study::SpectrumMaximum>& m) { return m ? m->amplitude : 0.0; };
   double edge = 0;
   for (const auto& r : e.realisations) edge += r.edge_to_middle_wear;
   edge /= static_cast<double>(std::max<size_t>(1, e.realisations.size()));

@@ -5,9 +5,11 @@
 
 #include "cli/commands.h"
 #include "fit/fit.h"
-#include "model/config.h"
+#include "common/config.h"
+#include "common/errors.h"
+#include "common/config.h"
 #include "model/model.h"
-#include "report/campaign.h"
+#include "campaign/manifest.h"
 #include "sim/scene.h"
 
 namespace roughvib::cli {
@@ -23,7 +25,7 @@ void SetupSchema(CLI::App& app, const Streams& io) {
     if (*name == "scene") *io.out << sim::SceneJsonSchema().dump(2) << "\n";
     if (*name == "series") *io.out << fit::SeriesSpec().JsonSchema().dump(2) << "\n";
     if (*name == "fitspec") *io.out << fit::FitSpecSpec().JsonSchema().dump(2) << "\n";
-    if (*name == "campaign") *io.out << report::CampaignSpec().JsonSchema().dump(2) << "\n";
+    if (*name == "campaign") *io.out << campaign::CampaignSpec().JsonSchema().dump(2) << "\n";
   });
 }
 

@@ -13,8 +13,11 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "common/errors.h"
+#include "common/config.h"
 #include "model/model.h"
-#include "report/run_output.h"
+#include "report/run_file.h"
+#include "study/run_summary.h"
 #include "sim/engine.h"
 #include "sim/scene.h"
 
@@ -82,7 +85,7 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   if (csv) WriteFileAtomic(o.output, SeriesCsv(r));
   const bool failed = r.summary.regime == sim::Regime::kImpactCheckFailed;
   // Summary with the spectral peaks of the velocities (largest first).
-  nlohmann::json j = report::RunSummaryJson(scene, r);
+  nlohmann::json j = study::RunSummaryJson(scene, r);
   if (!o.output.empty() && !csv) {
     report::RunFileInfo info;
     info.scene_file = o.scene;

@@ -16,7 +16,7 @@
 #include "cli/output.h"
 #include "io/io.h"
 #include "io/hdf5_tree.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/signal.h"
 #include "signal/welch_hdf5.h"
 

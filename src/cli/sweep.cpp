@@ -22,10 +22,11 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "model/config.h"
-#include "model/errors.h"
-#include "report/run_output.h"
-#include "report/sweep.h"
+#include "common/config.h"
+#include "common/errors.h"
+#include "report/sweep_file.h"
+#include "study/run_summary.h"
+#include "study/sweep.h"
 
 namespace roughvib::cli {
 namespace {
@@ -110,14 +111,14 @@ class Mpi {
 void RunSweep(const SweepOptions& o, const Streams& io) {
   const auto t0 = std::chrono::steady_clock::now();
   Mpi mpi;
-  const report::SweepSpec spec = report::ReadSweep(o.sweep);
+  const study::SweepSpec spec = study::ReadSweep(o.sweep);
   // Every rank checks every point's scene: bad input fails everywhere alike, before any run.
-  report::CheckSweepScenes(spec);
+  study::CheckSweepScenes(spec);
   const std::size_t n = spec.points();
   std::vector<std::size_t> mine;
   for (std::size_t i = static_cast<std::size_t>(mpi.rank()); i < n; i += static_cast<std::size_t>(mpi.size()))
     mine.push_back(i);
-  report::SweepRunOptions ro;
+  study::SweepRunOptions ro;
   ro.rank = mpi.rank();
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // Under mpirun the cores of a node are shared by its ranks.
@@ -138,7 +139,7 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
   nlohmann::json mine_json;
   try {
     nlohmann::json pts = nlohmann::json::array();
-    for (const auto& p : report::RunSweepPoints(spec, mine, ro)) pts.push_back(p.ToJson());
+    for (const auto& p : study::RunSweepPoints(spec, mine, ro)) pts.push_back(p.ToJson());
     mine_json = {{"rank", mpi.rank()}, {"threads", ro.threads}, {"points", pts}};
   } catch (const std::exception& e) {
     if (!mpi.active()) throw;
@@ -146,14 +147,14 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
   }
   const std::vector<std::string> gathered = mpi.Gather(mine_json.dump());
   if (mpi.rank() != 0) return;
-  std::vector<report::SweepPoint> points(n);
+  std::vector<study::SweepPoint> points(n);
   nlohmann::json threads = nlohmann::json::array();
   for (const auto& s : gathered) {
     const nlohmann::json j = nlohmann::json::parse(s);
     if (j.contains("error")) throw RunFailed(o.sweep + ": rank " + j["rank"].dump() + ": " + j["error"].get<std::string>());
     threads.push_back(j["threads"]);
     for (const auto& p : j["points"]) {
-      report::SweepPoint sp = report::SweepPoint::FromJson(p);
+      study::SweepPoint sp = study::SweepPoint::FromJson(p);
       points.at(sp.index) = std::move(sp);
     }
   }
@@ -167,7 +168,7 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
   info.provenance["threads_per_rank"] = threads;
   info.provenance["wall_s"] = wall;
   // Seeds of the base scene; swept seeds are in /axes.
-  info.provenance["seeds"] = report::SceneSeeds(config::ReadJsonFile(spec.scene_file));
+  info.provenance["seeds"] = study::SceneSeeds(config::ReadJsonFile(spec.scene_file));
   report::WriteSweepHdf5(o.output, spec, points, info);
   nlohmann::json regimes = nlohmann::json::object();
   long impacts = 0;

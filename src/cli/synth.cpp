@@ -1,5 +1,5 @@
 // `roughvib synth -o DIR [--seed N] [--duration-s T] [--eps E] [--xi-deg X] ...`: a synthetic rig
-// campaign from the simulator with stated true parameters (report::SynthesizeCampaign; the
+// campaign from the simulator with stated true parameters (study::SynthesizeCampaign; the
 // header says what the gauge model does). The shipped examples/campaign-sp400/ is
 //   roughvib synth -o examples/campaign-sp400
 #include <unistd.h>
@@ -8,12 +8,12 @@
 #include <ostream>
 
 #include "cli/commands.h"
-#include "report/synth_campaign.h"
+#include "study/synth_campaign.h"
 
 namespace roughvib::cli {
 
 void SetupSynth(CLI::App& app, const Streams& io) {
-  auto o = std::make_shared<report::SynthCampaignOptions>();
+  auto o = std::make_shared<study::SynthCampaignOptions>();
   CLI::App* sub = app.add_subcommand(
       "synth", "Generate a synthetic rig campaign (recordings + campaign.json) from the simulator with known parameters");
   sub->add_option("-o,--out", o->out_dir, "Output folder")->required();
@@ -36,7 +36,7 @@ void SetupSynth(CLI::App& app, const Streams& io) {
   sub->callback([o, io] {
     o->progress = ::isatty(2);
     o->command = "roughvib synth -o " + o->out_dir + " --seed " + std::to_string(o->seed);
-    const auto s = report::SynthesizeCampaign(*o);
+    const auto s = study::SynthesizeCampaign(*o);
     for (const auto& l : s.lines) *io.out << l << "\n";
     *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in " << s.wall_s << " s\n";
   });

@@ -5,7 +5,7 @@
 
 #include "cli/commands.h"
 #include "io/hdf5_record.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::cli {
 

@@ -13,7 +13,7 @@
 #include <unsupported/Eigen/SpecialFunctions>
 
 #include "fit/internal/engine.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::fit {
 

@@ -5,7 +5,7 @@
 #include <random>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::fit {
 

@@ -29,7 +29,7 @@ add_library(roughvib_io
 target_include_directories(roughvib_io PUBLIC ${PROJECT_SOURCE_DIR}/src
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(roughvib_io PRIVATE ${HDF5_DEFINITIONS})
-target_link_libraries(roughvib_io PUBLIC roughvib_model nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB Threads::Threads)
+target_link_libraries(roughvib_io PUBLIC roughvib_common nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB Threads::Threads)
 
 # Binary formats (TDMS, MDF, MAT, WAV): libmatio and libsndfile through pkg-config, zlib for
 # MDF ##DZ blocks.

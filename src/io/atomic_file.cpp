@@ -8,7 +8,7 @@
 #include <fstream>
 #include <random>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

@@ -7,7 +7,7 @@
 
 #include "io/internal/checks.h"
 #include "io/internal/text.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

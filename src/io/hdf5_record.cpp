@@ -20,8 +20,8 @@
 #include "io/internal/hdf5_id.h"
 #include "io/internal/text.h"
 #include "io/record_layout.h"  // generated: kRecordLayoutJson
-#include "model/errors.h"
-#include "model/provenance.h"
+#include "common/errors.h"
+#include "common/provenance.h"
 
 namespace roughvib::io {
 
@@ -394,7 +394,7 @@ void Hdf5RecordWriter::Finish(const Record& r) {
   AttrStr(m.file, "schema_version", kRecordSchemaVersion, f);
   AttrStr(m.file, "source_file", r.source_file, f);
   AttrStr(m.file, "source_format", r.source_format, f);
-  AttrStr(m.file, "provenance", model::Provenance(m.options.command).dump(), f);
+  AttrStr(m.file, "provenance", Provenance(m.options.command).dump(), f);
   AttrStr(m.file, "attributes", r.attributes.dump(), f);
   AttrStr(m.file, "warnings", nlohmann::json(r.warnings).dump(), f);
   Id meta = Group(m.file, "metadata", f);

@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "io/internal/hdf5_id.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

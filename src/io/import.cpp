@@ -9,7 +9,7 @@
 #include "io/internal/checks.h"
 #include "io/internal/csv_parser.h"
 #include "io/units.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

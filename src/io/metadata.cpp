@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "io/internal/text.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

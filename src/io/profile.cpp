@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

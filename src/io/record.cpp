@@ -1,6 +1,6 @@
 #include "io/record.h"
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

@@ -1,9 +1,5 @@
-// Public header of the model library: closed-form models of the paper, their validated
-// parameters, the strict configuration-file machinery and the error types.
+// Public header of the model library: the closed-form models of the paper (Sections 2, 3, 6) and
+// their validated parameters. The error types and the configuration machinery are in common/.
 #pragma once
 #include "model/closed_form.h"
-#include "model/config.h"
-#include "model/errors.h"
 #include "model/parameters.h"
-#include "model/provenance.h"
-#include "model/version.h"

@@ -6,10 +6,14 @@
 #include <sstream>
 
 #include "fit/frequency_model.h"
-#include "report/campaign_analysis.h"
+#include "report/html_report.h"
 
 namespace roughvib::report {
 namespace {
+
+using campaign::Campaign;
+using campaign::CampaignResult;
+using campaign::OperatingPointResult;
 
 std::string Fmt(double v, int prec = 4) {
   if (!std::isfinite(v)) return "n/a";

@@ -7,12 +7,14 @@
 
 #include "io/atomic_file.h"
 #include "io/hdf5_tree.h"
-#include "model/errors.h"
-#include "model/provenance.h"
-#include "report/campaign_analysis.h"
+#include "common/errors.h"
+#include "common/provenance.h"
+#include "campaign/analysis.h"
 
 namespace roughvib::report {
 namespace {
+
+using campaign::CampaignResult;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 

@@ -3,11 +3,13 @@
 #pragma once
 #include <string>
 
+namespace roughvib::campaign {
+struct CampaignResult;
+}
+
 namespace roughvib::report {
 
-struct CampaignResult;
-
 // Throws roughvib::Error naming the path on failure; `path` is then untouched.
-void WriteResultsH5(const CampaignResult& r, const std::string& path);
+void WriteResultsH5(const campaign::CampaignResult& r, const std::string& path);
 
 }  // namespace roughvib::report

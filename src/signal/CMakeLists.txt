@@ -20,7 +20,7 @@ add_library(roughvib_signal
 )
 target_include_directories(roughvib_signal PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_signal
-  PUBLIC roughvib_model
+  PUBLIC roughvib_common
   PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3 Threads::Threads Eigen3::Eigen)  # Eigen: igamma (chi-square bounds)
 
 # Welch streamed from HDF5 records by hyperslabs (bounded memory).

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::signal {
 

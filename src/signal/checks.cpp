@@ -1,7 +1,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/internal/checks.h"
 
 namespace roughvib::signal::internal {

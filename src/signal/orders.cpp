@@ -5,7 +5,7 @@
 #include <numeric>
 #include <set>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/internal/checks.h"
 #include "signal/internal/leakage.h"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::signal {
 namespace {

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/internal/checks.h"
 #include "signal/internal/leakage.h"
 

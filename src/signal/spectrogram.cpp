@@ -4,7 +4,7 @@
 #include <complex>
 #include <numbers>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/fft_plan.h"
 #include "signal/internal/checks.h"
 

@@ -8,7 +8,7 @@
 
 #include <unsupported/Eigen/SpecialFunctions>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/fft_plan.h"
 #include "signal/internal/checks.h"
 

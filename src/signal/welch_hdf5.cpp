@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "io/hdf5_tree.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::signal {
 

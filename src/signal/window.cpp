@@ -6,7 +6,7 @@
 #include <numbers>
 #include <span>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::signal {
 namespace {

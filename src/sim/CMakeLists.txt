@@ -5,7 +5,6 @@ add_library(roughvib_sim
   internal/lexico_ratio.cpp
   scene.cpp
   engine.cpp
-  convergence.cpp
   internal/impact.cpp
 )
 target_include_directories(roughvib_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "model/closed_form.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "sim/internal/impact.h"
 #include "sim/internal/rough_engine.h"
 #include "sim/internal/surface.h"

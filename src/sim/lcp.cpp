@@ -33,7 +33,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "sim/internal/lexico_ratio.h"
 
 namespace roughvib::sim {

@@ -22,7 +22,7 @@
 
 #include "io/profile.h"
 #include "model/closed_form.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "sim/internal/impact.h"
 #include "sim/internal/rough_engine.h"
 #include "sim/rough.h"

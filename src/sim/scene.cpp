@@ -5,8 +5,8 @@
 #include <memory>
 #include <numbers>
 
-#include "model/config.h"
-#include "model/errors.h"
+#include "common/config.h"
+#include "common/errors.h"
 #include "model/parameters.h"
 
 namespace roughvib::sim {

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <vector>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::sim {
 

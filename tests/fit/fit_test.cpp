@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/errors.h"
+#include "common/config.h"
 #include "model/model.h"
 
 namespace roughvib::fit {

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "fit/internal/autodiff_check.h"
+#include "common/errors.h"
+#include "common/config.h"
 #include "model/model.h"
 
 namespace roughvib::fit {

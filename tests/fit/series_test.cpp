@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "model/config.h"
-#include "model/errors.h"
+#include "common/config.h"
+#include "common/errors.h"
 
 namespace roughvib::fit {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "io/formats/mat.h"
 #include "io/formats/readers.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 namespace {

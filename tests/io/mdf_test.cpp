@@ -10,7 +10,7 @@
 #include "io/formats/binary_common.h"
 #include "io/formats/mdf.h"
 #include "io/formats/readers.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 namespace {

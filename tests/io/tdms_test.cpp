@@ -11,7 +11,7 @@
 
 #include "io/formats/readers.h"
 #include "io/formats/tdms.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "tests/io/tdms_writer.h"
 
 namespace roughvib::io {

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io::test {
 

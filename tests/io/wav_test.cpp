@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "io/formats/readers.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 namespace {

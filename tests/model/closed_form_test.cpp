@@ -9,7 +9,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::model {
 namespace {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::model {
 namespace {

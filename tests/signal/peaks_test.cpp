@@ -6,7 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "oracle.h"
 
 namespace roughvib::signal {

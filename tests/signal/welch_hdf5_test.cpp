@@ -7,7 +7,7 @@
 #include <random>
 
 #include "io/hdf5_record.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "signal/welch.h"
 #include "signal/welch_hdf5.h"
 

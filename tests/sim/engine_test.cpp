@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "model/closed_form.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::sim {
 namespace {

@@ -10,7 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "sim/internal/lexico_ratio.h"
 
 namespace roughvib::sim {

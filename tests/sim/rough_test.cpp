@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "io/profile.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "sim/engine.h"
 #include "sim/internal/impact.h"
 

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "sim/lcp.h"
 #include "sim/siconos_dat.h"
 

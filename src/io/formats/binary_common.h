@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/record.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io::binary {
 

@@ -9,7 +9,7 @@
 #include "io/internal/text.h"
 #include "io/metadata.h"
 #include "io/units.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

@@ -10,7 +10,7 @@
 #include "io/internal/text.h"
 #include "io/internal/timebase.h"
 #include "io/units.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io {
 

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace roughvib::io::internal {
 

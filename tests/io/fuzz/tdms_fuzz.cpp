@@ -4,7 +4,7 @@
 #include <span>
 
 #include "io/formats/tdms.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace roughvib::io;

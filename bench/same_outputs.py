@@ -1,0 +1,233 @@
+#!/usr/bin/env python3
+"""Do two roughvib builds give the same answers? Run with /usr/bin/python3 from the repository root.
+
+usage: bench/same_outputs.py --old OLD_ROUGHVIB [--new build/bin/roughvib] [--suite campaign|all]
+       bench/same_outputs.py --old-rev GIT_REV ...   (builds that revision's `roughvib` in /tmp first)
+
+A refactoring must not change results. This runs both binaries on the same inputs and compares
+what they write, apart from provenance and timings:
+
+  campaign   `analyze examples/campaign-sp400 --no-cache`: summary.json (every key but
+             `provenance`, `timings` and the fits' `solver.time_s`), series.csv and peaks.csv
+             byte for byte, results.h5's datasets (h5py; attributes but provenance and timings).
+  all        campaign, plus `analyze examples/campaign-sp400-rough --no-cache` (rough ensembles),
+             `simulate --json` on every shipped scene (short runs), `peaks --json` and
+             `info --json` on the shipped records and on ../shared/data/real/ (where present),
+             `predict`, `reproduce`, `fit` on the shipped fit specs, `ensemble` (2 realisations).
+
+Both runs are timed; the figure printed is new / old wall time for each command (the machine is
+shared, so treat ratios within ~20% as noise). Exit status 1 when any output differs.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--old", help="the reference roughvib binary")
+ap.add_argument("--old-rev", help="build this git revision's roughvib (Release, no tests) as the reference")
+ap.add_argument("--new", default="build/bin/roughvib")
+ap.add_argument("--suite", choices=["campaign", "all"], default="campaign")
+ap.add_argument("--workdir", default=None)
+a = ap.parse_args()
+root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+work = a.workdir or tempfile.mkdtemp(prefix="roughvib-same-")
+os.makedirs(work, exist_ok=True)
+
+if a.old_rev:
+    src = os.path.join(work, "old-src")
+    if not os.path.isdir(src):
+        subprocess.run(["git", "-C", root, "worktree", "add", "--detach", src, a.old_rev], check=True)
+    bld = os.path.join(work, "old-build")
+    subprocess.run(["cmake", "-S", src, "-B", bld, "-DCMAKE_BUILD_TYPE=Release", "-DROUGHVIB_BUILD_TESTS=OFF",
+                    "-DROUGHVIB_BUILD_BENCH=OFF"], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(["cmake", "--build", bld, "-j2", "--target", "roughvib"], check=True, stdout=subprocess.DEVNULL)
+    a.old = os.path.join(bld, "bin", "roughvib")
+if not a.old:
+    ap.error("give --old BINARY or --old-rev REV")
+old, new = os.path.abspath(a.old), os.path.abspath(a.new)
+
+# Keys that are timings or provenance by name, wherever they stand.
+TIMING_KEYS = {"provenance", "timings", "time_s", "wall_s", "run_wall_s", "cpu_s", "seconds", "impacts_per_s"}
+differences = []
+timings = []
+
+
+def strip(x):
+    if isinstance(x, dict):
+        return {k: strip(v) for k, v in x.items() if k not in TIMING_KEYS}
+    if isinstance(x, list):
+        return [strip(v) for v in x]
+    return x
+
+
+def diff(x, y, path, out):
+    if type(x) != type(y):
+        out.append(f"{path}: {json.dumps(x)[:80]} != {json.dumps(y)[:80]}")
+    elif isinstance(x, dict):
+        for k in sorted(set(x) | set(y)):
+            if k not in x or k not in y:
+                out.append(f"{path}.{k}: only in {'old' if k in x else 'new'}")
+            else:
+                diff(x[k], y[k], f"{path}.{k}", out)
+    elif isinstance(x, list):
+        if len(x) != len(y):
+            out.append(f"{path}: {len(x)} items != {len(y)}")
+        for i, (u, v) in enumerate(zip(x, y)):
+            diff(u, v, f"{path}[{i}]", out)
+    elif x != y:
+        out.append(f"{path}: {x!r} != {y!r}")
+
+
+def run(exe, args, cwd):
+    t0 = time.perf_counter()
+    p = subprocess.run([exe] + args, cwd=cwd, capture_output=True, text=True)
+    return p, time.perf_counter() - t0
+
+
+def compare_command(name, args, json_out=True):
+    p_old, t_old = run(old, args, root)
+    p_new, t_new = run(new, args, root)
+    timings.append((name, t_old, t_new))
+    d = []
+    if p_old.returncode != p_new.returncode:
+        d.append(f"exit status {p_old.returncode} != {p_new.returncode} ({p_new.stderr.strip()[:200]})")
+    if json_out and p_old.returncode == 0 and p_new.returncode == 0:
+        diff(strip(json.loads(p_old.stdout)), strip(json.loads(p_new.stdout)), "", d)
+    elif not json_out and p_old.stdout != p_new.stdout:
+        d.append("stdout differs")
+    if p_old.returncode != 0 and p_old.stderr != p_new.stderr:
+        d.append(f"error message: {p_old.stderr.strip()[:160]!r} != {p_new.stderr.strip()[:160]!r}")
+    differences.extend(f"{name}: {x}" for x in d)
+    print(f"{'same' if not d else 'DIFFERS'}  {name}  ({t_old:.2f} s -> {t_new:.2f} s)", flush=True)
+
+
+def compare_h5(f_old, f_new, name):
+    try:
+        import h5py
+        import numpy as np
+    except ImportError:
+        print(f"skip    {name}/results.h5 (no h5py)")
+        return
+    d = []
+    with h5py.File(f_old, "r") as A, h5py.File(f_new, "r") as B:
+        names = ["/"]
+        A.visit(names.append)
+        names_b = ["/"]
+        B.visit(names_b.append)
+        if sorted(names) != sorted(names_b):
+            d.append(f"objects differ: {sorted(set(names) ^ set(names_b))[:6]}")
+        for n in names:
+            if n not in B:
+                continue
+            oa, ob = A[n], B[n]
+            for k in oa.attrs:
+                if k in TIMING_KEYS or "provenance" in k or "timing" in k:
+                    continue
+                va, vb = oa.attrs[k], ob.attrs.get(k)
+                if vb is None:
+                    d.append(f"{n}@{k}: only in old")
+                    continue
+                if isinstance(va, (bytes, str)) and isinstance(vb, (bytes, str)):
+                    ta = va.decode() if isinstance(va, bytes) else va
+                    tb = vb.decode() if isinstance(vb, bytes) else vb
+                    try:  # JSON attributes (reports, summaries): compared without their timings
+                        ja, jb = json.loads(ta), json.loads(tb)
+                    except ValueError:
+                        if ta != tb:
+                            d.append(f"{n}@{k} differs")
+                        continue
+                    sub = []
+                    diff(strip(ja), strip(jb), f"{n}@{k}", sub)
+                    d.extend(sub)
+                elif not np.array_equal(np.asarray(va), np.asarray(vb)):
+                    d.append(f"{n}@{k} differs")
+            if isinstance(oa, h5py.Dataset) and "timing" not in n:
+                va, vb = oa[()], ob[()]
+                numeric = getattr(va, "dtype", None) is not None and va.dtype.kind == "f"
+                if oa.shape != ob.shape or not np.array_equal(va, vb, equal_nan=numeric):
+                    d.append(f"{n}: data differs")
+    differences.extend(f"{name}/results.h5: {x}" for x in d)
+    print(f"{'same' if not d else 'DIFFERS'}  {name}/results.h5")
+
+
+def compare_campaign(campaign):
+    name = os.path.basename(campaign)
+    outs = {}
+    for tag, exe in (("old", old), ("new", new)):
+        o = os.path.join(work, f"{name}-{tag}")
+        shutil.rmtree(o, ignore_errors=True)
+        p, t = run(exe, ["analyze", campaign, "--no-cache", "-o", o], root)
+        if p.returncode != 0:
+            differences.append(f"{name}: {tag} failed: {p.stderr.strip()[:300]}")
+            print(f"FAILED  analyze {name} ({tag})")
+            return
+        outs[tag] = (o, t)
+    timings.append((f"analyze {name}", outs["old"][1], outs["new"][1]))
+    (o_old, t_old), (o_new, t_new) = outs["old"], outs["new"]
+    d = []
+    with open(os.path.join(o_old, "summary.json")) as f:
+        s_old = json.load(f)
+    with open(os.path.join(o_new, "summary.json")) as f:
+        s_new = json.load(f)
+    diff(strip(s_old), strip(s_new), "summary.json", d)
+    for csv in ("series.csv", "peaks.csv"):
+        with open(os.path.join(o_old, csv), "rb") as f1, open(os.path.join(o_new, csv), "rb") as f2:
+            if f1.read() != f2.read():
+                d.append(f"{csv} differs")
+    differences.extend(f"analyze {name}: {x}" for x in d)
+    print(f"{'same' if not d else 'DIFFERS'}  analyze {name}: summary.json, series.csv, peaks.csv "
+          f"({t_old:.2f} s -> {t_new:.2f} s)", flush=True)
+    compare_h5(os.path.join(o_old, "results.h5"), os.path.join(o_new, "results.h5"), f"analyze {name}")
+
+
+print(f"old: {old}\nnew: {new}\nwork: {work}")
+compare_campaign("examples/campaign-sp400")
+if a.suite == "all":
+    compare_campaign("examples/campaign-sp400-rough")
+    scenes = sorted(f for f in os.listdir(os.path.join(root, "examples/scenes")) if f.endswith(".json"))
+    for s in scenes:
+        path = f"examples/scenes/{s}"
+        short = ["--set", "duration_s=0.002"] if "rough" in s else ["--set", "duration_s=0.02"]
+        compare_command(f"simulate {s}", ["simulate", path, "--json"] + short)
+    compare_command("simulate slider-sawtooth rk4+tolerance",
+                    ["simulate", "examples/scenes/slider-sawtooth-corrected.json", "--json", "--set", "duration_s=0.005",
+                     "--set", "numerics.flight=rk4", "--set", "numerics.events=tolerance"])
+    compare_command("simulate rough tolerance",
+                    ["simulate", "examples/scenes/rough-fig11-corrected.json", "--json", "--set", "duration_s=0.001",
+                     "--set", "numerics.events=tolerance"])
+    compare_command("ensemble rough-fig11 (2 x (1 + 1))",
+                    ["ensemble", "examples/scenes/rough-fig11-corrected.json", "--json", "--realisations", "2",
+                     "--wear-cycles", "1", "--set", "duration_s=0.002"])
+    compare_command("predict paper-table1", ["predict", "--preset", "paper-table1", "--json"])
+    compare_command("reproduce", ["reproduce", "--json"])
+    for f in sorted(os.listdir(os.path.join(root, "fits"))):
+        if f.endswith(".json"):
+            compare_command(f"fit {f}", ["fit", f"fits/{f}", "--json"])
+    recs = [f"examples/campaign-sp400/{f}" for f in sorted(os.listdir(os.path.join(root, "examples/campaign-sp400")))
+            if f.endswith(".h5")]
+    real = os.path.join(root, "..", "shared", "data", "real")
+    if os.path.isdir(real):
+        for dp, _, fs in os.walk(real):
+            for f in sorted(fs):
+                if not f.endswith((".md", ".txt", ".py", ".json")):
+                    recs.append(os.path.relpath(os.path.join(dp, f), root))
+    else:
+        print(f"skip    real recordings ({real} absent)")
+    for r in recs:
+        compare_command(f"info {r}", ["info", r, "--json"])
+        compare_command(f"peaks {r}", ["peaks", r, "--json", "--band", "20:2000"])
+
+print("\ncommand: old wall [s], new wall [s], new / old")
+for n, t1, t2 in timings:
+    print(f"  {n}: {t1:.2f}, {t2:.2f}, {t2 / t1 if t1 > 0 else float('nan'):.2f}")
+if differences:
+    print(f"\n{len(differences)} difference(s):")
+    for d in differences[:200]:
+        print("  " + d)
+    sys.exit(1)
+print("\nno differences (provenance and timings aside)")

@@ -1,0 +1,10 @@
+# `roughvib analyze`: the campaign manifest, the per-record analysis with its cache, the
+# frequency series and their fit, the closed-form and simulator predictions.
+find_package(ZLIB REQUIRED)   # content keys of the cache (CRC-32 + Adler-32)
+add_library(roughvib_campaign
+  manifest.cpp
+  analysis.cpp
+)
+target_include_directories(roughvib_campaign PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(roughvib_campaign PUBLIC roughvib_study roughvib_fit roughvib_sim roughvib_signal roughvib_io
+                      PRIVATE ZLIB::ZLIB)

@@ -1,0 +1,108 @@
+// A rig campaign: a folder with a manifest `campaign.json` (data_schema/campaign.schema.json)
+// naming each recording with its operating point, the slider, the surface, the analysis settings,
+// the fit (fit-spec fields, data_schema/fitspec.schema.json) and the simulator prediction.
+// Strict: unknown keys, wrong types and out-of-range values are errors naming the manifest, the
+// key path, the value and what was expected. Values a recording's own metadata gives fill what
+// the manifest omits; a value given by both that differs is an error (ResolveOperatingPoint).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fit/fit.h"
+#include "io/record.h"
+
+namespace roughvib::config {
+struct ObjectSpec;
+}
+
+namespace roughvib::campaign {
+
+struct CampaignRecording {
+  std::string file;                      // as written in the manifest
+  std::string path;                      // resolved against the campaign folder
+  std::optional<double> load_N;          // F [N]; else the recording's metadata
+  std::optional<double> speed_m_s;       // v_s [m/s]; else the recording's metadata
+  std::optional<double> spindle_rpm;     // spindle speed [rpm]; else metadata or rpm channel
+  std::string channel;                   // displacement channel; "" = "displacement" or the only one
+  std::string location;                  // "campaign.json: recordings[3]" for messages
+};
+
+struct CampaignAnalysis {
+  double band_lo_Hz = 20;      // roughness peaks are searched in [band_lo_Hz, band_hi_Hz]: below,
+  double band_hi_Hz = 2000;    // the suspension (~40 Hz, Sec. 6); above, nothing in Figs. 14-15
+  std::string window = "hann";
+  double min_snr_dB = 12;      // as `roughvib peaks --min-snr-dB`
+  int threads = 0;             // records imported/analysed at once; 0 = hardware threads
+  double runup_segment_s = 0.16;  // spectrogram frame of run-up records (6 Hz bins at 0.16 s)
+};
+
+// The simulator's prediction at the fitted parameters: the two-contact sawtooth of Sec. 4.3 with
+// the slider of the campaign, tooth height `tooth_height_m` and the sawtooth angle and
+// restitution of the fit (eps and xi must then both be known: fixed, or fitted with the other
+// fixed), averaged over `phases` sawtooth phases (the runs are chaotic, physics notes).
+// Rough-surface ensembles at the fitted parameters (Sec. 4.4, report::RunRoughEnsemble), run
+// only when the manifest asks (`simulate.rough`). The scene file gives what the campaign cannot:
+// the slider's contact profile and the counter surface (generated statistics or measured traces),
+// seed, numerics and wear; the campaign sets the rest at each operating point (slider mass,
+// width, k_l, k_r, load, speed, the fitted eps and xi, simulate.friction and
+// simulate.restitution_tangential, duration, output rate). A generated slider profile is
+// stretched to span the campaign's slider width. The prediction is the maximum of the
+// realisation-mean |Xdot| spectrum in the analysis band (Fig. 11's reading).
+struct CampaignRoughEnsemble {
+  std::string scene_file;            // as written in the manifest
+  std::string scene;                 // resolved against the campaign folder
+  nlohmann::json scene_json;         // its contents, read once with the manifest
+  int realisations = 8;
+  int wear_cycles = 0;               // > 0: also the worn shape's peak (Eq. 39 run-in)
+  double duration_s = 0;             // per run; 0 = simulate.duration_s
+  double smooth_Hz = 60;             // moving average over the mean spectrum before its maximum (see campaign.cpp)
+};
+
+struct CampaignSimulation {
+  bool enabled = true;
+  int phases = 4;
+  double duration_s = 1.0;           // per run
+  double tooth_height_m = 20e-6;     // H of the sawtooth
+  double sample_rate_Hz = 5000;      // output rate of the runs (> 2 band_hi_Hz)
+  double friction = 0.0;             // Coulomb mu at the contacts
+  double restitution_tangential = 0.0;
+  int corrected_iterations = 3;      // rounds of the simulator-corrected fit (0 = none)
+  std::optional<CampaignRoughEnsemble> rough;  // absent: no rough-surface ensembles
+};
+
+struct Campaign {
+  std::string name, comment, surface;
+  std::string manifest;                  // path of campaign.json
+  std::string dir;                       // the campaign folder
+  fit::Slider slider;
+  std::vector<CampaignRecording> recordings;
+  CampaignAnalysis analysis;
+  fit::FitOptions fit;                   // series empty: the campaign makes them
+  std::string fit_spec;                  // the fit spec file used, if any
+  CampaignSimulation simulate;
+  nlohmann::json truth;                  // synthetic campaigns: the generator's true parameters
+  nlohmann::json json;                   // the manifest as read
+};
+
+// `path` is the campaign folder (reads path/campaign.json) or the manifest itself. Throws
+// roughvib::Error / ConfigError naming the manifest, key path, value and rule; a recording file
+// that does not exist is an error naming its recordings[i] entry.
+Campaign ReadCampaign(const std::string& path);
+Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest);
+const config::ObjectSpec& CampaignSpec();  // drives the parser and data_schema/campaign.schema.json
+
+// The operating point of a recording: the manifest's value where it gives one, else the record's
+// metadata. Both given and different (beyond 1e-9 relative) is an error naming the file, the key
+// and both values; neither given is an error for load and speed (the fit needs them). The slider
+// mass and width and the surface are checked the same way against the campaign's.
+struct ResolvedPoint {
+  double load_N = 0, speed_m_s = 0;
+  std::optional<double> spindle_rpm;
+  std::vector<std::string> filled;       // "load_N from the file", ... (what metadata supplied)
+};
+ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& r, const io::Record& rec);
+
+}  // namespace roughvib::campaign

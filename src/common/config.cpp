@@ -1,0 +1,234 @@
+#include "common/config.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "common/errors.h"
+
+
+namespace roughvib::config {
+
+namespace {
+
+const char* TypeName(Type t) {
+  switch (t) {
+    case Type::kNumber: return "number";
+    case Type::kInteger: return "integer";
+    case Type::kString: return "string";
+    case Type::kBoolean: return "boolean";
+    case Type::kObject: return "object";
+    case Type::kArray: return "array";
+  }
+  return "?";
+}
+
+bool HasType(const nlohmann::json& v, Type t) {
+  switch (t) {
+    case Type::kNumber: return v.is_number();
+    case Type::kInteger:
+      return v.is_number_integer() ||
+             (v.is_number_float() && std::isfinite(v.get<double>()) &&
+              v.get<double>() == std::floor(v.get<double>()));
+    case Type::kString: return v.is_string();
+    case Type::kBoolean: return v.is_boolean();
+    case Type::kObject: return v.is_object();
+    case Type::kArray: return v.is_array();
+  }
+  return false;
+}
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string ShortDump(const nlohmann::json& v) {
+  std::string s = v.dump();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+void CheckValue(const Field& f, const nlohmann::json& v, const std::string& source,
+                const std::string& path) {
+  if (!HasType(v, f.type)) {
+    throw ConfigError(source, path,
+                      "expected " + std::string(TypeName(f.type)) + ", got " + ShortDump(v));
+  }
+  if (f.type == Type::kNumber || f.type == Type::kInteger) {
+    double x = v.get<double>();
+    bool ok = std::isfinite(x);
+    if (f.minimum) ok = ok && (f.exclusive_minimum ? x > *f.minimum : x >= *f.minimum);
+    if (f.maximum) ok = ok && (f.exclusive_maximum ? x < *f.maximum : x <= *f.maximum);
+    if (!ok) {
+      std::ostringstream m;
+      m.precision(12);
+      m << "value " << x << (f.unit.empty() ? "" : " " + f.unit) << " is outside the allowed range "
+        << RangeRule(f);
+      throw ConfigError(source, path, m.str());
+    }
+  }
+  if (f.type == Type::kString && !f.enum_values.empty()) {
+    const auto& s = v.get_ref<const std::string&>();
+    bool found = false;
+    std::string allowed;
+    for (const auto& e : f.enum_values) {
+      found = found || e == s;
+      allowed += (allowed.empty() ? "" : ", ") + e;
+    }
+    if (!found) throw ConfigError(source, path, "\"" + s + "\" is not one of: " + allowed);
+  }
+  if (f.type == Type::kObject && f.object) f.object->Check(v, source, path);
+  if (f.type == Type::kArray) {
+    for (size_t i = 0; i < v.size(); ++i) {
+      std::string p = path + "[" + std::to_string(i) + "]";
+      if (f.object) {
+        f.object->Check(v[i], source, p);
+      } else if (f.item_type && !HasType(v[i], *f.item_type)) {
+        throw ConfigError(source, p,
+                          "expected " + std::string(TypeName(*f.item_type)) + ", got " +
+                              ShortDump(v[i]));
+      }
+    }
+  }
+}
+
+nlohmann::json FieldSchema(const Field& f) {
+  nlohmann::json s;
+  if (f.type == Type::kObject && f.object) {
+    s = f.object->JsonSchema();
+  } else {
+    s["type"] = TypeName(f.type);
+  }
+  std::string desc = f.description;
+  if (!f.unit.empty()) desc += " Unit: " + f.unit + ".";
+  if (!desc.empty()) s["description"] = desc;
+  if (f.minimum) s[f.exclusive_minimum ? "exclusiveMinimum" : "minimum"] = *f.minimum;
+  if (f.maximum) s[f.exclusive_maximum ? "exclusiveMaximum" : "maximum"] = *f.maximum;
+  if (!f.enum_values.empty()) s["enum"] = f.enum_values;
+  if (f.type == Type::kArray) {
+    if (f.object) s["items"] = f.object->JsonSchema();
+    else if (f.item_type) s["items"] = {{"type", TypeName(*f.item_type)}};
+  }
+  if (!f.default_value.is_null()) s["default"] = f.default_value;
+  return s;
+}
+
+}  // namespace
+
+std::string RangeRule(const Field& f) {
+  std::ostringstream r;
+  r.precision(12);
+  if (f.minimum) r << *f.minimum << (f.exclusive_minimum ? " < " : " <= ");
+  r << f.key;
+  if (f.maximum) r << (f.exclusive_maximum ? " < " : " <= ") << *f.maximum;
+  if (!f.unit.empty()) r << " " << f.unit;
+  if (!f.minimum && !f.maximum) r << " finite";
+  return r.str();
+}
+
+const Field* ObjectSpec::Find(const std::string& key) const {
+  for (const auto& f : fields)
+    if (f.key == key) return &f;
+  return nullptr;
+}
+
+nlohmann::json ObjectSpec::JsonSchema() const {
+  nlohmann::json s = {{"type", "object"}};
+  if (!title.empty()) s["title"] = title;
+  if (!description.empty()) s["description"] = description;
+  nlohmann::json props = nlohmann::json::object();
+  nlohmann::json required = nlohmann::json::array();
+  for (const auto& f : fields) {
+    props[f.key] = FieldSchema(f);
+    if (f.required) required.push_back(f.key);
+  }
+  s["properties"] = props;
+  if (!required.empty()) s["required"] = required;
+  s["additionalProperties"] = allow_additional;
+  return s;
+}
+
+void ObjectSpec::Check(const nlohmann::json& j, const std::string& source,
+                       const std::string& path) const {
+  if (!j.is_object()) throw ConfigError(source, path, "expected an object, got " + ShortDump(j));
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const Field* f = Find(it.key());
+    if (!f) {
+      if (allow_additional) continue;
+      std::string known;
+      for (const auto& g : fields) known += (known.empty() ? "" : ", ") + g.key;
+      throw ConfigError(source, Join(path, it.key()), "unknown key (known keys: " + known + ")");
+    }
+    CheckValue(*f, it.value(), source, Join(path, it.key()));
+  }
+  for (const auto& f : fields) {
+    if (f.required && !j.contains(f.key))
+      throw ConfigError(source, Join(path, f.key),
+                        "required key is missing" + (f.unit.empty() ? "" : " (unit " + f.unit + ")"));
+  }
+}
+
+nlohmann::json ParseJson(const std::string& text, const std::string& source) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is 1-based; report line and column too.
+    size_t byte = e.byte > 0 ? e.byte - 1 : 0;
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::string what = e.what();
+    auto pos = what.find("parse error");
+    throw Error(source + ":" + std::to_string(line) + ":" + std::to_string(col) + " (byte " +
+                std::to_string(byte) + "): invalid JSON: " +
+                (pos == std::string::npos ? what : what.substr(pos)));
+  }
+}
+
+nlohmann::json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw Error(path + ": read error");
+  return ParseJson(ss.str(), path);
+}
+
+void ApplyOverride(nlohmann::json& j, const std::string& assignment, const std::string& source) {
+  auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(source, assignment, "override must read key.path=value");
+  std::string path = assignment.substr(0, eq);
+  std::string text = assignment.substr(eq + 1);
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    value = text;  // bare words are strings: --set surface.kind=sawtooth
+  }
+  nlohmann::json* node = &j;
+  std::string done;
+  size_t start = 0;
+  while (true) {
+    size_t dot = path.find('.', start);
+    std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw ConfigError(source, path, "empty key in override");
+    done = Join(done, key);
+    if (!node->is_object()) throw ConfigError(source, done, "cannot set a key inside a non-object");
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      return;
+    }
+    node = &(*node)[key];
+    if (node->is_null()) *node = nlohmann::json::object();
+    start = dot + 1;
+  }
+}
+
+}  // namespace roughvib::config

@@ -1,0 +1,121 @@
+#include "report/campaign_outputs.h"
+
+#include <filesystem>
+
+#include "common/format.h"
+#include "common/provenance.h"
+#include "io/atomic_file.h"
+#include "report/html_report.h"
+#include "report/results_h5.h"
+
+namespace roughvib::report {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using campaign::CampaignResult;
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+std::string Fmt(double v, int prec = 6) { return FormatNumber(v, prec); }
+nlohmann::json Opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char ch : s) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return o + "\"";
+}
+
+std::string CsvNum(const std::optional<double>& v) { return v ? Fmt(*v, 10) : std::string(); }
+
+}  // namespace
+
+void WriteCampaignOutputs(CampaignResult& R) {
+  const campaign::Campaign& c = R.campaign;
+  auto t0 = Clock::now();
+  nlohmann::json S;
+  S["provenance"] = Provenance(R.command);
+  S["provenance"]["inputs"] = {c.manifest};
+  S["campaign"] = {{"name", c.name}, {"manifest", c.manifest}, {"surface", c.surface}, {"recordings", c.recordings.size()}};
+  if (!c.truth.is_null()) S["truth"] = c.truth;
+  S["fit"] = R.fit ? R.fit->ToJson() : nlohmann::json(nullptr);
+  S["fit_message"] = R.fit_message;
+  S["fit_sim_corrected"] = R.fit_corrected ? R.fit_corrected->ToJson() : nlohmann::json(nullptr);
+  S["fit_sim_corrected_iterations"] = R.corrected_iterations;
+  S["operating_points"] = nlohmann::json::array();
+  for (const auto& op : R.points) {
+    S["operating_points"].push_back({{"file", op.file}, {"load_N", op.load_N}, {"speed_m_s", op.speed_m_s},
+                                     {"mode", R.records[op.record].mode}, {"series", op.series},
+                                     {"main_peak_Hz", Opt(op.main_peak_Hz)}, {"main_peak_sigma_Hz", Opt(op.main_peak_sigma_Hz)},
+                                     {"predicted_closed_form_Hz", Opt(op.predicted_closed_form_Hz)},
+                                     {"predicted_sim_Hz", Opt(op.predicted_sim_Hz)}, {"residual_Hz", Opt(op.residual_Hz)},
+                                     {"predicted_rough_Hz", Opt(op.predicted_rough_Hz)},
+                                     {"predicted_rough_sigma_Hz", Opt(op.predicted_rough_sigma_Hz)},
+                                     {"predicted_rough_worn_Hz", Opt(op.predicted_rough_worn_Hz)},
+                                     {"predicted_rough_worn_sigma_Hz", Opt(op.predicted_rough_worn_sigma_Hz)}});
+  }
+  S["records"] = nlohmann::json::array();
+  for (const auto& r : R.records)
+    S["records"].push_back({{"file", r.file}, {"format", r.format}, {"channel", r.channel}, {"samples", r.samples},
+                            {"sample_rate_Hz", r.sample_rate_Hz}, {"duration_s", r.duration_s}, {"mode", r.mode},
+                            {"spindle_rpm", Opt(r.spindle_rpm)}, {"filled_from_file", r.filled}, {"warnings", r.warnings},
+                            {"peaks", r.peaks.size()}, {"from_cache", r.from_cache}, {"hash", r.hash}});
+  S["no_peak"] = R.no_peak;
+  S["warnings"] = R.warnings;
+  S["simulator"] = {{"message", R.sim_message}, {"scene", "two-contact sawtooth (Sec. 4.3)"},
+                    {"phases", c.simulate.phases}, {"duration_s", c.simulate.duration_s},
+                    {"tooth_height_m", c.simulate.tooth_height_m}};
+  if (c.simulate.rough) {
+    const auto& RE = *c.simulate.rough;
+    S["rough_ensemble"] = {{"scene", RE.scene_file}, {"scene_path", RE.scene}, {"realisations", RE.realisations},
+                           {"wear_cycles", RE.wear_cycles},
+                           {"duration_s", RE.duration_s > 0 ? RE.duration_s : c.simulate.duration_s},
+                           {"smooth_Hz", RE.smooth_Hz}, {"eps", R.sim_eps}, {"xi_deg", R.sim_xi_deg},
+                           {"quantity", "maximum of the realisation-mean |Xdot| spectrum in the analysis band (Fig. 11)"},
+                           {"message", R.rough_message}, {"points", R.rough_run}, {"failed", R.rough_failed},
+                           {"reused", R.rough_reused}, {"impacts", R.rough_impacts}};
+  } else {
+    S["rough_ensemble"] = nullptr;
+  }
+  S["cache"] = {{"reused", R.reused}, {"analysed", R.analysed}};
+  R.summary = S;
+
+  fs::create_directories(R.out_dir);
+  auto out = [&](const char* name) { return (fs::path(R.out_dir) / name).string(); };
+  {
+    std::string csv = "series,file,load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz,model_Hz,residual_Hz,normalized_residual\n";
+    if (R.fit)
+      for (const auto& p : R.fit->residuals)
+        csv += CsvField(R.fit->series_names.at(p.series)) + "," + CsvField(p.record) + "," + Fmt(p.load_N, 10) + "," +
+               Fmt(p.speed_m_s, 10) + "," + Fmt(p.frequency_Hz, 10) + "," + Fmt(p.frequency_sigma_Hz, 10) + "," +
+               Fmt(p.model_Hz, 10) + "," + Fmt(p.residual_Hz, 10) + "," + Fmt(p.normalized, 10) + "\n";
+    else
+      for (const auto& s : R.series)
+        for (const auto& p : s.points)
+          csv += CsvField(s.name) + "," + CsvField(p.record) + "," + Fmt(p.load_N, 10) + "," + Fmt(p.speed_m_s, 10) + "," +
+                 Fmt(p.frequency_Hz, 10) + "," + Fmt(p.frequency_sigma_Hz, 10) + ",,,\n";
+    io::WriteFileAtomic(out("series.csv"), csv);
+  }
+  {
+    std::string csv = "file,load_N,speed_m_s,spindle_rpm,frequency_Hz,frequency_sigma_Hz,amplitude,snr_dB,width_Hz,label,order,main\n";
+    for (const auto& r : R.records)
+      for (const auto& p : r.peaks)
+        csv += CsvField(r.file) + "," + Fmt(r.load_N, 10) + "," + Fmt(r.speed_m_s, 10) + "," + CsvNum(r.spindle_rpm) + "," +
+               Fmt(p.frequency_Hz, 10) + "," + Fmt(p.frequency_sigma_Hz, 6) + "," + Fmt(p.amplitude, 6) + "," +
+               Fmt(p.snr_dB, 4) + "," + Fmt(p.width_Hz, 6) + "," + p.label + "," + std::to_string(p.order) + "," +
+               (r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz ? "1" : "0") + "\n";
+    io::WriteFileAtomic(out("peaks.csv"), csv);
+  }
+  WriteResultsH5(R, out("results.h5"));
+  R.stages.push_back({"outputs (json, csv, h5)", Since(t0)});
+  t0 = Clock::now();
+  R.summary["timings"] = nlohmann::json::array();
+  const std::string html = RenderHtmlReport(R);
+  R.stages.push_back({"report.html", Since(t0)});
+  R.stages.push_back({"total", Since(R.started)});
+  for (const auto& st : R.stages) R.summary["timings"].push_back({{"stage", st.stage}, {"seconds", st.seconds}});
+  io::WriteFileAtomic(out("report.html"), html);
+  io::WriteFileAtomic(out("summary.json"), R.summary.dump(2) + "\n");
+}
+
+}  // namespace roughvib::report

@@ -1,0 +1,56 @@
+#include "study/run_summary.h"
+
+#include <algorithm>
+#include <functional>
+#include <utility>
+
+#include "common/errors.h"
+#include "signal/spectral_peaks.h"
+
+namespace roughvib::study {
+
+nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& r, int spectrum_threads) {
+  nlohmann::json j = sim::ToJson(r.summary);
+  std::vector<std::string> notes;
+  for (const auto& [channel, key] : {std::pair<std::string, std::string>{"xdot", "peaks_xdot_Hz"},
+                                     {"phidot", "peaks_phidot_Hz"}}) {
+    nlohmann::json list = nlohmann::json::array();
+    auto it = r.series.channels.find(channel);
+    if (it != r.series.channels.end() && it->second.size() >= 64) {
+      try {
+        signal::SpectralPeakOptions po;
+        po.spectrum.threads = spectrum_threads;
+        auto found = signal::FindSpectralPeaks(it->second, scene.output.sample_rate_Hz, po);
+        std::sort(found.peaks.begin(), found.peaks.end(),
+                  [](const auto& a, const auto& b) { return a.amplitude > b.amplitude; });
+        for (std::size_t k = 0; k < found.peaks.size() && k < kRunSummaryPeaks; ++k) list.push_back(found.peaks[k].frequency_Hz);
+        if (found.peaks.empty()) notes.push_back(channel + ": " + found.message);
+      } catch (const Error& e) {
+        notes.push_back(channel + ": no spectrum (" + e.what() + ")");
+      }
+    }
+    j[key] = list;
+  }
+  if (!notes.empty()) j["peaks_notes"] = notes;
+  return j;
+}
+
+nlohmann::json SceneSeeds(const nlohmann::json& scene_json) {
+  nlohmann::json seeds = nlohmann::json::object();
+  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& j,
+                                                                             const std::string& prefix) {
+    if (!j.is_object()) return;
+    for (const auto& [k, v] : j.items()) {
+      const std::string p = prefix.empty() ? k : prefix + "." + k;
+      if (v.is_object()) {
+        walk(v, p);
+      } else if (k.find("seed") != std::string::npos) {
+        seeds[p] = v;
+      }
+    }
+  };
+  walk(scene_json, "");
+  return seeds;
+}
+
+}  // namespace roughvib::study

@@ -1,0 +1,81 @@
+#include "study/sim_spectra.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "common/errors.h"
+#include "signal/spectrum.h"
+#include "sim/engine.h"
+
+namespace roughvib::study {
+
+namespace {
+std::optional<SpectrumMaximum> MaxInBand(const signal::SpectrumAverageResult& a, double lo,
+                                         double hi, double smooth_Hz) {
+  const size_t n = a.frequency_Hz.size();
+  if (n < 2) return std::nullopt;
+  const double df = a.frequency_Hz[1] - a.frequency_Hz[0];
+  const long half = static_cast<long>(std::floor(0.5 * smooth_Hz / df));
+  // Moving average over [k - half, k + half] with a running sum.
+  std::vector<double> prefix(n + 1, 0.0);
+  for (size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a.mean[k];
+  std::optional<SpectrumMaximum> best;
+  for (size_t k = 0; k < n; ++k) {
+    const double f = a.frequency_Hz[k];
+    if (f < lo || f > hi) continue;
+    const long i0 = std::max(0L, static_cast<long>(k) - half);
+    const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
+    const double v = (prefix[i1 + 1] - prefix[i0]) / static_cast<double>(i1 - i0 + 1);
+    if (!best || v > best->amplitude) best = SpectrumMaximum{f, v};
+  }
+  return best;
+}
+}  // namespace
+
+SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectraOptions& options) {
+  SimulatedSpectra out;
+  sim::Scene s = scene;
+  s.output.impacts = false;
+  const bool slider = s.body.kind == sim::BodyKind::kSlider;
+  s.output.channels = slider ? std::vector<std::string>{"xdot", "phidot"}
+                             : std::vector<std::string>{"xdot"};
+  const bool saw = s.surface.kind == sim::SurfaceKind::kSawtooth;
+  const int runs = saw ? std::max(1, options.phases) : 1;
+  const double lambda = saw ? s.surface.tooth_height_m / std::tan(s.surface.xi_rad) : 0.0;
+  const double phase0 = s.surface.phase_m;
+  signal::SpectrumAverager ax, ap;
+  const double fs = s.output.sample_rate_Hz;
+  for (int k = 0; k < runs; ++k) {
+    s.surface.phase_m = phase0 + lambda * k / runs;
+    const sim::SimulationResult r = sim::Simulate(s);
+    if (r.summary.regime != sim::Regime::kBouncing)
+      throw Error((scene.source.empty() ? std::string("scene") : scene.source) +
+                  ": run at sawtooth phase " + std::to_string(s.surface.phase_m) +
+                  " m ended in regime " + sim::RegimeName(r.summary.regime) + " (" +
+                  r.summary.message + "); no spectrum");
+    out.impacts += r.summary.impacts;
+    out.wall_s += r.summary.wall_s;
+    const auto sx = signal::ComputeAmplitudeSpectrum(r.series.channels.at("xdot"), fs);
+    ax.Add(sx.frequency_Hz, sx.amplitude);
+    if (slider) {
+      const auto sp = signal::ComputeAmplitudeSpectrum(r.series.channels.at("phidot"), fs);
+      ap.Add(sp.frequency_Hz, sp.amplitude);
+    }
+  }
+  out.runs = runs;
+  out.xdot = ax.Result();
+  out.xdot_peak = MaxInBand(out.xdot, options.band_lo_Hz, options.band_hi_Hz, options.smooth_Hz);
+  if (slider) {
+    out.phidot = ap.Result();
+    out.phidot_peak = MaxInBand(out.phidot, options.band_lo_Hz, options.band_hi_Hz, options.smooth_Hz);
+  }
+  return out;
+}
+
+std::optional<SpectrumMaximum> MaximumInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
+                                             double hi_Hz, double smooth_Hz) {
+  return MaxInBand(a, lo_Hz, hi_Hz, smooth_Hz);
+}
+
+}  // namespace roughvib::study
