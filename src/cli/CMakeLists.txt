@@ -1,5 +1,6 @@
 add_library(roughvib_cli
   app.cpp
+  progress.cpp
   lcp.cpp
   output.cpp
   predict.cpp

@@ -1,6 +1,4 @@
 // `roughvib simulate SCENE.json`: one run of the event-driven impact simulator (Section 4).
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -13,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "cli/progress.h"
 #include "common/errors.h"
 #include "common/config.h"
 #include "model/model.h"
@@ -33,17 +32,16 @@ struct SimulateOptions {
 };
 
 std::string SeriesCsv(const sim::SimulationResult& r) {
-  static const std::vector<std::pair<std::string, std::string>> kUnits = {
-      {"x", "m"}, {"phi", "rad"}, {"xdot", "m/s"}, {"phidot", "rad/s"}};
+  static const std::vector<std::string> kChannels = {"x", "phi", "xdot", "phidot"};
   std::ostringstream os;
   os << "# roughvib simulate: time series, uniform dt = " << r.series.dt_s << " s\n";
   os << "time_s";
   std::vector<const std::vector<double>*> cols;
   size_t n = 0;
-  for (const auto& [name, unit] : kUnits) {
+  for (const auto& name : kChannels) {
     auto it = r.series.channels.find(name);
     if (it == r.series.channels.end()) continue;
-    std::string u = unit;
+    std::string u = sim::ChannelUnit(name);
     for (auto& ch : u) if (ch == '/') ch = '_';
     os << "," << name << "_" << u;
     cols.push_back(&it->second);
@@ -73,7 +71,7 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
     throw Error("-o " + o.output + ": unsupported output type (expected RUN.h5, RUN.hdf5 or RUN.csv)");
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   sim::SimulateOptions so;
-  so.progress = ::isatty(2) && !o.json;
+  so.progress = ProgressFor(io, !o.json);
   auto wants = [&](const char* c) {
     for (const auto& x : scene.output.channels)
       if (x == c) return true;

@@ -19,14 +19,6 @@ namespace roughvib::report {
 
 namespace {
 
-// Channel units of the time series (engine.h: x [m], phi [rad], xdot [m/s], phidot [rad/s]).
-std::string ChannelUnit(const std::string& name) {
-  static const std::map<std::string, std::string> kUnits = {
-      {"x", "m"}, {"phi", "rad"}, {"xdot", "m/s"}, {"phidot", "rad/s"}};
-  auto it = kUnits.find(name);
-  return it == kUnits.end() ? "" : it->second;
-}
-
 void WriteSimulationGroup(io::Hdf5Tree& h, const sim::Scene& scene, const sim::SimulationResult& r,
                           const nlohmann::json& summary, const RunFileInfo& info) {
   const nlohmann::json scene_json = sim::SceneToJson(scene);
@@ -118,7 +110,7 @@ void WriteRunHdf5(const std::string& path, const sim::Scene& scene, const sim::S
     if (it == r.series.channels.end()) continue;
     io::Channel c;
     c.name = name;
-    c.unit = ChannelUnit(name);
+    c.unit = sim::ChannelUnit(name);
     c.original_unit = c.unit;
     c.dt_s = r.series.dt_s;
     rec.channels.push_back(std::move(c));

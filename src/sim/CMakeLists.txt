@@ -1,15 +1,19 @@
-# Simulator: LCP solver (Lemke) and its Siconos file reader; the event-driven engine.
+# Section 4's simulator: scenes, the event loop with its two contact models (points on the
+# idealised surface or a sawtooth; a rough profile on a rough counter surface), Poisson-Coulomb
+# impacts with the Lemke LCP solver, rough profiles (generated, or read through io) and Eq. (39)
+# run-in wear.
 add_library(roughvib_sim
   lcp.cpp
   siconos_dat.cpp
   internal/lexico_ratio.cpp
   scene.cpp
   engine.cpp
+  internal/event_loop.cpp
+  internal/point_contacts.cpp
+  internal/profile_contacts.cpp
   internal/impact.cpp
+  profile.cpp
+  rough_profiles.cpp
 )
 target_include_directories(roughvib_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(roughvib_sim PUBLIC roughvib_model Eigen3::Eigen)
-
-# Section 4.4: rough profiles (generated or measured, via io) and the many-contact engine.
-target_sources(roughvib_sim PRIVATE profile.cpp rough_engine.cpp)
-target_link_libraries(roughvib_sim PUBLIC roughvib_io)
+target_link_libraries(roughvib_sim PUBLIC roughvib_model roughvib_io Eigen3::Eigen)

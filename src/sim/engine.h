@@ -3,11 +3,14 @@
 // Coulomb friction (scalar for one contact, LCPs solved by Lemke for several).
 #pragma once
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "common/progress.h"
 #include "sim/scene.h"
 
 namespace roughvib::sim {
@@ -27,10 +30,29 @@ const char* RegimeName(Regime r);  // "bouncing", "no-impacts", "persistent-cont
                                    // "unstable-rotation", "impact-budget",
                                    // "impact-check-failed"
 
+// Zeno accumulation (impacts with flights shrinking geometrically towards zero, e.g. a corner
+// settling on a facet under the load):
+//   kStop     end the run in regime zeno (or persistent-contact when the contacts leave with no
+//             separation velocity): the honest answer for Sections 2-4.3's validation scenes;
+//   kSustain  hold the points in sustained contact, Moreau-like: plastic impacts and no new
+//             contact search for them before numerics.rk4_step_s, the penetration projected out;
+//             the run goes on (what Section 4.4's rough ensembles need). The run reports how
+//             many phases were held.
+enum class ZenoRule { kStop, kSustain };
+// A multi-contact impact whose frictional LCP has no solution (Lemke ends on a secondary ray:
+// Glocker's frictional impact LCP can be infeasible for some contact geometries):
+//   kStop          end the run in regime impact-check-failed, the state dumped;
+//   kFrictionless  resolve that impact without friction, count it and warn.
+enum class InfeasibleFrictionRule { kStop, kFrictionless };
+
 struct SimulateOptions {
-  bool progress = false;        // progress bar on stderr (the CLI sets it when stderr is a tty)
-  bool keep_series = true;      // fill SimulationResult::series (else only the summary)
-  bool point_energy = false;    // rough scenes: book W_i per contact point (also on with wear)
+  Progress* progress = nullptr;  // progress of the run (null: silent; the CLI draws it on a tty)
+  bool keep_series = true;       // fill SimulationResult::series (else only the summary)
+  bool point_energy = false;     // rough scenes: book W_i per contact point (also on with wear)
+  // Absent: the scene kind's default, kStop for single and pair contacts, kSustain for a rough
+  // contact profile (and, for infeasible friction, kFrictionless there).
+  std::optional<ZenoRule> zeno;
+  std::optional<InfeasibleFrictionRule> infeasible_friction;
 };
 
 // One impact: compression and expansion phases at one instant.
@@ -66,10 +88,17 @@ struct SimulationSummary {
   long sticks = 0;
   long cliff_crossings = 0;         // contact points passing a sawtooth cliff backwards, below
                                     // its top (no vertical-face impact is modelled)
+  long sustained_contact_phases = 0;   // ZenoRule::kSustain: Zeno accumulations held
+  long sustained_contact_impacts = 0;  // and the plastic impacts they took
+  long frictionless_fallbacks = 0;     // InfeasibleFrictionRule::kFrictionless: impacts resolved so
+  double projected_m = 0;              // total upward position projection (rough scenes) [m]
   std::vector<std::string> warnings;
   nlohmann::json profiles;          // rough scenes: achieved profile statistics (else null)
   long max_concurrent_contacts = 0; // rough scenes: the largest contact set of one impact
 };
+
+// Unit of a time-series channel: x [m], phi [rad], xdot [m/s], phidot [rad/s]; "" otherwise.
+const char* ChannelUnit(std::string_view channel);
 
 struct TimeSeries {
   double dt_s = 0;                  // uniform sampling, t_k = k dt_s

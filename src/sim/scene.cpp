@@ -390,6 +390,19 @@ Scene SceneFromJson(nlohmann::json j, const std::string& source,
   return s;
 }
 
+model::SliderParameters ClosedFormParameters(const Scene& scene) {
+  model::SliderParameters p;
+  p.mass_kg = scene.body.mass_kg;
+  p.load_N = scene.load_N;
+  p.speed_m_s = scene.speed_m_s;
+  p.xi_rad = scene.surface.xi_rad;
+  p.eps = scene.restitution.normal;
+  p.kl = scene.body.kl;
+  p.kr = scene.body.kind == BodyKind::kSlider ? scene.contacts.kr : 0.0;
+  p.width_m = scene.body.width_m;
+  return p;
+}
+
 Scene ReadScene(const std::string& path, const std::vector<std::string>& overrides) {
   return SceneFromJson(config::ReadJsonFile(path), path, overrides);
 }

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/parameters.h"
+
 namespace roughvib::sim {
 
 enum class BodyKind { kPoint, kSlider };           // 1-dof x, or 2-dof (x, phi)
@@ -101,6 +103,11 @@ struct Scene {
   int dof() const { return body.kind == BodyKind::kPoint ? 1 : 2; }
   bool rough() const { return contacts.kind == ContactsKind::kProfile; }
 };
+
+// The closed forms' parameter set of a scene (mass, load, speed, xi, eps, k_l, k_r, width; k_r = 0
+// for a point body): the input of the steady initial state, Eqs. (4), (21)-(25), and of the
+// closed-form references the studies compare with.
+model::SliderParameters ClosedFormParameters(const Scene& scene);
 
 // Parses and validates a scene. `overrides` are "--set key.path=value" assignments applied
 // before validation. Throws ConfigError / roughvib::Error naming `source` and the key path.

@@ -83,16 +83,7 @@ ConvergenceResult RunConvergence(const sim::Scene& scene, const ConvergenceOptio
   const bool closed_form =
       scene.body.kind == sim::BodyKind::kPoint && scene.surface.kind == sim::SurfaceKind::kIdeal;
   if (closed_form) {
-    model::SliderParameters p;
-    p.mass_kg = scene.body.mass_kg;
-    p.load_N = scene.load_N;
-    p.speed_m_s = scene.speed_m_s;
-    p.xi_rad = scene.surface.xi_rad;
-    p.eps = scene.restitution.normal;
-    p.kl = scene.body.kl;
-    p.kr = 0;
-    p.width_m = scene.body.width_m;
-    const auto cf = model::SolveClosedForm(p);
+    const auto cf = model::SolveClosedForm(sim::ClosedFormParameters(scene));
     if (cf.f_b_Hz) out.reference_period_s = 1.0 / *cf.f_b_Hz;
     out.reference_xdot_E_m_s = cf.xdot_E_m_s;
     out.reference = "closed form: period 1/f_b of Eq. (8), xdot_E of Eq. (4)";

@@ -159,7 +159,7 @@ SweepPoint RunPoint(const SweepSpec& spec, const nlohmann::json& base, std::size
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Scene scene = PointScene(spec, base, i);
   sim::SimulateOptions so;
-  so.progress = false;
+  so.progress = nullptr;
   // Series only when the scene asks for a velocity (for the spectral peaks); never the impact
   // log's memory beyond what Simulate keeps for the summary.
   so.keep_series = false;

@@ -42,18 +42,7 @@ Scene SliderScene(double mass_kg, SurfaceKind surface, double mu) {
   return s;
 }
 
-model::ClosedFormResult ClosedForm(const Scene& s) {
-  model::SliderParameters p;
-  p.mass_kg = s.body.mass_kg;
-  p.load_N = s.load_N;
-  p.speed_m_s = s.speed_m_s;
-  p.xi_rad = s.surface.xi_rad;
-  p.eps = s.restitution.normal;
-  p.kl = s.body.kl;
-  p.kr = s.contacts.kr;
-  p.width_m = s.body.width_m;
-  return model::SolveClosedForm(p);
-}
+model::ClosedFormResult ClosedForm(const Scene& s) { return model::SolveClosedForm(ClosedFormParameters(s)); }
 
 TEST(Engine, BallIdealPeriodMatchesEq8To1e9) {
   // Section 4.2 / issue 5: exact flight and exact event location reproduce Eq. (8)'s period.

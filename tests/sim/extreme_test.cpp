@@ -42,16 +42,7 @@ Scene Base(bool slider) {
 }
 
 std::optional<double> ClosedFormFb(const Scene& s) {
-  model::SliderParameters p;
-  p.mass_kg = s.body.mass_kg;
-  p.load_N = s.load_N;
-  p.speed_m_s = s.speed_m_s;
-  p.xi_rad = s.surface.xi_rad;
-  p.eps = s.restitution.normal;
-  p.kl = s.body.kl;
-  p.kr = s.contacts.kr;
-  p.width_m = s.body.width_m;
-  return model::SolveClosedForm(p).f_b_Hz;
+  return model::SolveClosedForm(ClosedFormParameters(s)).f_b_Hz;
 }
 
 const Case kCases[] = {

@@ -1,0 +1,404 @@
+#include "sim/internal/event_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "common/format.h"
+#include "common/progress.h"
+
+namespace roughvib::sim::internal {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Uniform sampling of the flights: t_k = k dt up to duration_s, the channels the scene asks for.
+class Sampler {
+ public:
+  Sampler(const Scene& scene, const SimulateOptions& options, const Flight& flight, TimeSeries* series)
+      : T_(scene.duration_s), flight_(flight), series_(series) {
+    series_->dt_s = 1.0 / scene.output.sample_rate_Hz;
+    for (const auto& c : scene.output.channels) want_[c] = true;
+    on_ = options.keep_series && !want_.empty();
+  }
+  // The samples in [t0, t1) of the flight from s0 at t0.
+  void Flight(const State& s0, double t0, double t1) {
+    if (!on_) return;
+    const double dt = series_->dt_s;
+    auto& ch = series_->channels;
+    while (next_t_ < t1 && next_t_ <= T_) {
+      const State s = flight_(s0, next_t_ - t0);
+      if (want_.count("x")) ch["x"].push_back(s.x);
+      if (want_.count("phi")) ch["phi"].push_back(s.phi);
+      if (want_.count("xdot")) ch["xdot"].push_back(s.xd);
+      if (want_.count("phidot")) ch["phidot"].push_back(s.phid);
+      ++next_k_;
+      next_t_ = static_cast<double>(next_k_) * dt;
+    }
+  }
+
+ private:
+  double T_;
+  const internal::Flight& flight_;
+  TimeSeries* series_;
+  std::map<std::string, bool> want_;
+  bool on_ = false;
+  double next_t_ = 0;
+  long next_k_ = 0;
+};
+
+// A stop: the regime, when it began and why.
+struct Stop {
+  Regime regime;
+  double time_s;
+  std::string message;
+};
+
+// Zeno accumulation and persistent contact (ZenoRule, engine.h).
+class ZenoHandling {
+ public:
+  ZenoHandling(ZenoRule rule, int points, double t_min_s) : rule_(rule), held_(static_cast<std::size_t>(points), 0) {
+    held_view_.t_min_s = t_min_s;
+  }
+
+  const HeldContacts& held() const { return held_view_; }
+
+  // Before resolving an impact after a flight of tau: the impact law to use. kSustain: from the
+  // 5th consecutive flight below t_min / 10 the points of the impacts are held Moreau-like:
+  // plastic impacts (eps = 0) and no new contact search for them before t_min (the paper's
+  // 0.1 us step), so sustained sliding costs one impact per t_min and penetrates at most
+  // Kz t_min^2 / 2 (2.5e-10 m at Table 1's F/m), which the position projection removes.
+  ImpactLaw Law(const ImpactLaw& base, double tau) {
+    if (rule_ != ZenoRule::kSustain) return base;
+    const double t_min = held_view_.t_min_s;
+    // Any points: a corner settling, or two points rocking alternately with vanishing flights.
+    if (tau < 0.1 * t_min) {
+      ++sustain_shrinking_;
+    } else if (!(sustained_on_ && tau <= 1.5 * t_min)) {
+      sustain_shrinking_ = 0;
+      sustained_on_ = false;
+      std::fill(held_.begin(), held_.end(), 0);
+      held_view_.held = nullptr;
+    }
+    if (sustain_shrinking_ >= 5 && !sustained_on_) {
+      sustained_on_ = true;
+      held_view_.held = &held_;
+      ++sustained_phases_;
+    }
+    ImpactLaw law = base;
+    if (sustained_on_) {
+      law.eps_N = 0;
+      law.eps_T = 0;
+      ++sustained_impacts_;
+    }
+    return law;
+  }
+
+  // After an impact at t_hit that ended a flight of tau starting at t_prev: the cluster held in
+  // sustained contact grows by the impact's contacts; a stop rule may end the run.
+  std::optional<Stop> After(double tau, double t_prev, double t_hit, const std::vector<int>& active,
+                            const ImpactOutcome& out, double vref, long impacts) {
+    if (rule_ == ZenoRule::kSustain) {
+      if (sustained_on_)
+        for (int i : active) held_[static_cast<std::size_t>(i)] = 1;
+      // Persistent contact: a long run of vanishing flights (contacts that never open).
+      if (tau < 1e-12) ++short_flights_;
+      else short_flights_ = 0;
+      if (short_flights_ >= 200) {
+        std::ostringstream m;
+        m << "contacts stay closed from t = " << t_hit << " s: 200 impacts in a row with flights "
+          << "below 1e-12 s";
+        return Stop{Regime::kPersistentContact, t_hit, m.str()};
+      }
+      return std::nullopt;
+    }
+    // kStop. A flight much shorter than the ones before it, repeatedly, is persistent contact
+    // when the contacts leave with (almost) no separation velocity, and Zeno accumulation when
+    // the flights shrink geometrically.
+    const double flight = tau;
+    const double sep = out.gN_E.minCoeff();
+    if (impacts > 1 && flight < 1e-9 * std::max(t_hit, 1e-300)) ++short_flights_;
+    else short_flights_ = 0;
+    if (flight < 0.999 * last_flight_) {
+      if (shrinking_++ == 0) shrink_start_t_ = t_prev;  // the previous impact
+    } else {
+      shrinking_ = 0;
+    }
+    last_flight_ = flight;
+    const bool stuck = short_flights_ >= 3 || (sep < 1e-12 * vref && impacts > 1 && flight < 1e-6 * t_hit);
+    if (!(stuck || (shrinking_ >= 60 && flight < 1e-6 * t_hit))) return std::nullopt;
+    // Flights that shrank impact after impact are Zeno accumulation (a ball settling on a ramp:
+    // in the ramp's frame a bouncing ball with restitution eps); otherwise the contact simply
+    // stayed closed.
+    const bool zeno = shrinking_ >= 10;
+    std::ostringstream msg;
+    msg.precision(6);
+    if (zeno) {
+      msg << "impacts accumulate from t = " << shrink_start_t_ << " s: " << shrinking_
+          << " flights in a row shrinking towards zero, then the contact persists (t = " << t_hit << " s)";
+    } else {
+      msg << "a contact stays closed from t = " << t_hit << " s: it leaves each impact with no separation velocity";
+    }
+    return Stop{zeno ? Regime::kZeno : Regime::kPersistentContact, zeno ? shrink_start_t_ : t_hit, msg.str()};
+  }
+
+  void Count(SimulationSummary& sum) const {
+    sum.sustained_contact_phases = sustained_phases_;
+    sum.sustained_contact_impacts = sustained_impacts_;
+  }
+  void Finish(SimulationSummary& sum) const {
+    if (sustained_phases_ > 0)
+      sum.warnings.push_back(std::to_string(sustained_phases_) + " Zeno accumulations held as sustained contact (" +
+                             std::to_string(sustained_impacts_) + " plastic impacts, one per numerics.rk4_step_s)");
+  }
+
+ private:
+  ZenoRule rule_;
+  // kStop
+  int short_flights_ = 0, shrinking_ = 0;
+  double last_flight_ = kInf, shrink_start_t_ = 0;
+  // kSustain
+  int sustain_shrinking_ = 0;
+  bool sustained_on_ = false;
+  std::vector<char> held_;
+  HeldContacts held_view_;
+  long sustained_phases_ = 0, sustained_impacts_ = 0;
+};
+
+std::string FailureMessage(const std::string& what, const State& s, double t, std::size_t contacts) {
+  std::ostringstream m;
+  m.precision(17);
+  m << "post-impact check failed at t = " << t << " s (" << contacts << (contacts == 1 ? " contact" : " contacts")
+    << "): " << what << " state before the impact: x = " << s.x << " m, phi = " << s.phi << " rad, xdot = " << s.xd
+    << " m/s, phidot = " << s.phid << " rad/s";
+  return m.str();
+}
+
+// Means over the impacts in the second half of the run (SimulationSummary).
+void SecondHalfStatistics(const std::vector<double>& impact_times, const std::vector<double>& xdot_after,
+                          SimulationSummary& sum) {
+  if (impact_times.size() >= 2) {
+    const double n = static_cast<double>(impact_times.size() - 1);
+    sum.impact_period_s = (impact_times.back() - impact_times.front()) / n;
+    double lo = kInf, hi = 0;
+    for (std::size_t i = 1; i < impact_times.size(); ++i) {
+      const double d = impact_times[i] - impact_times[i - 1];
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    sum.periodic = (hi - lo) <= 1e-6 * *sum.impact_period_s;
+  }
+  if (!xdot_after.empty()) {
+    double acc = 0;
+    for (double v : xdot_after) acc += v;
+    sum.xdot_E_m_s = acc / static_cast<double>(xdot_after.size());
+  }
+}
+
+// Poisson's law with Coulomb friction at the closed contacts; `rule` says what a multi-contact
+// impact whose frictional LCP has no solution becomes (InfeasibleFrictionRule).
+ImpactOutcome Resolve(const Eigen::VectorXd& qd, const Eigen::VectorXd& Minv, const ContactSet& cs, const ImpactLaw& law,
+                      InfeasibleFrictionRule rule, long* fallbacks) {
+  ImpactOutcome out = ResolveImpact(qd, Minv, cs, law);
+  if (!out.failure.empty() && law.mu > 0 && cs.W_N.cols() > 1 && rule == InfeasibleFrictionRule::kFrictionless) {
+    // Glocker's frictional impact LCP can be infeasible for some multi-contact geometries
+    // (Lemke ends on a secondary ray: no solution exists, not a solver failure). Such an
+    // impact is resolved without friction and counted; the run reports how many.
+    ImpactLaw frictionless = law;
+    frictionless.mu = 0;
+    ImpactOutcome retry = ResolveImpact(qd, Minv, cs, frictionless);
+    if (retry.failure.empty()) {
+      out = std::move(retry);
+      ++*fallbacks;
+    }
+  }
+  return out;
+}
+
+// A resolved impact in the run's statistics.
+void Book(const ImpactOutcome& out, SimulationSummary& sum) {
+  ++sum.impacts;
+  if (out.lcp_size > 0) {
+    sum.lcp_sizes[out.lcp_size] += 2;  // compression and expansion
+    sum.lcp_pivots += out.pivots;
+    sum.max_lcp_residual = std::max(sum.max_lcp_residual, out.residual);
+  }
+  sum.sticks += out.sticks;
+}
+
+// The run's warnings about its numerics (after the model's own, SimulationSummary::warnings).
+void Warn(const Scene& scene, const ZenoHandling& zeno, SimulationSummary& sum) {
+  if (scene.numerics.events == EventMethod::kTolerance &&
+      sum.max_penetration_m > scene.numerics.penetration_tolerance_m * (1 + 1e-9))
+    sum.warnings.push_back("penetration exceeded the tolerance (step halving stopped at 1e-18 s)");
+  if (sum.frictionless_fallbacks > 0)
+    sum.warnings.push_back(std::to_string(sum.frictionless_fallbacks) +
+                           " multi-contact impacts whose frictional LCP has no solution (Lemke: "
+                           "secondary ray) resolved without friction");
+  zeno.Finish(sum);
+}
+
+}  // namespace
+
+std::optional<Hit> ToleranceEventSearch(const ContactModel& model, const Flight& flight, const State& s0, double t0,
+                                        double horizon, double step_s, double tolerance_m) {
+  auto worst = [&](double tau, bool* approaching) { return model.WorstGap(flight(s0, tau), t0 + tau, approaching); };
+  double tau = 0;
+  bool appr = false;
+  while (tau < horizon) {
+    const double next = std::min(tau + step_s, horizon);
+    const double w = worst(next, &appr);
+    if (w <= 0 && appr) {
+      double lo = tau, hi = next, whi = w;
+      while (whi < -tolerance_m) {  // halve the step until the interpenetration is within tolerance
+        const double mid = 0.5 * (lo + hi);
+        const double wm = worst(mid, &appr);
+        if (wm > 0 || !appr) lo = mid;
+        else { hi = mid; whi = wm; }
+        if (hi - lo < 1e-18) break;
+      }
+      return Hit{hi, -1, -whi};
+    }
+    tau = next;
+  }
+  return std::nullopt;
+}
+
+SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options, ContactModel& model,
+                              const Flight& flight, const LoopPolicy& policy) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall0 = Clock::now();
+  SimulationResult result;
+  auto& sum = result.summary;
+  sum.built = model.Built();
+  const double T = scene.duration_s;
+  const bool slider = model.dof() == 2;
+  const bool tolerance_events = scene.numerics.events == EventMethod::kTolerance;
+  const double ctol = scene.numerics.contact_tolerance_m;
+  Sampler sample(scene, options, flight, &result.series);
+  ImpactLaw base_law;
+  base_law.eps_N = scene.restitution.normal;
+  base_law.eps_T = scene.restitution.tangential;
+  base_law.mu = scene.friction;
+  Eigen::VectorXd Minv(model.dof());
+  Minv(0) = 1.0 / scene.body.mass_kg;
+  if (slider) {
+    const double l = scene.body.kl * scene.body.width_m;
+    Minv(1) = 1.0 / (scene.body.mass_kg * (scene.body.width_m * scene.body.width_m + l * l) / 12.0);  // J = m (w^2 + l^2) / 12
+  }
+  // Reference speed of the stop rule's "no separation velocity": the surface's v_v = v_s tan(xi).
+  const double v_v = scene.speed_m_s * std::tan(scene.surface.xi_rad);
+  ZenoHandling zeno(policy.zeno, model.points(), scene.numerics.rk4_step_s);
+  const ProgressReporter progress(options.progress, "simulate");
+
+  State s = model.Initial();
+  const double half = 0.5 * T;
+  std::vector<double> impact_times, xdot_after;
+  std::vector<int> active;
+  long friction_fallbacks = 0;
+  double projected_m = 0;  // total upward position projection (adds F * projected_m of energy)
+  double t = 0;
+  int last_pct = -1;
+  auto stop = [&](Regime regime, double when, std::string message) {
+    sum.regime = regime;
+    sum.regime_time_s = when;
+    sum.message = std::move(message);
+  };
+  while (t < T) {
+    const std::optional<Hit> hit =
+        tolerance_events ? ToleranceEventSearch(model, flight, s, t, T - t, scene.numerics.rk4_step_s,
+                                                scene.numerics.penetration_tolerance_m)
+                         : model.NextContact(s, t, T - t, zeno.held());
+    const double tau = hit ? hit->tau : T - t;
+    sample.Flight(s, t, t + tau);
+    const State pre = flight(s, tau);
+    const double t_hit = t + tau;
+    if (!hit) {
+      t = T;
+      s = pre;
+      break;
+    }
+    if (slider && std::fabs(pre.phi) > std::numbers::pi / 4) {
+      stop(Regime::kUnstableRotation, t_hit, "the slider tipped over (|phi| > pi/4)");
+      t = t_hit;
+      s = pre;
+      break;
+    }
+    double deepest = 0;
+    active = model.Closed(pre, t_hit, *hit, ctol, &deepest);
+    deepest = std::max(deepest, hit->penetration_m);
+    sum.max_penetration_m = std::max(sum.max_penetration_m, deepest);
+    sum.max_concurrent_contacts = std::max<long>(sum.max_concurrent_contacts, static_cast<long>(active.size()));
+    const ContactSet cs = model.Kinematics(pre, active, t_hit);
+    Eigen::VectorXd qd(model.dof());
+    qd(0) = pre.xd;
+    if (slider) qd(1) = pre.phid;
+    const ImpactOutcome out =
+        Resolve(qd, Minv, cs, zeno.Law(base_law, tau), policy.infeasible_friction, &friction_fallbacks);
+    if (!out.failure.empty()) {
+      stop(Regime::kImpactCheckFailed, t_hit, FailureMessage(out.failure, pre, t_hit, active.size()));
+      t = t_hit;
+      s = pre;
+      break;
+    }
+    Book(out, sum);
+    model.Impacted(qd, Minv, cs, out, active, result);
+    s = pre;
+    s.xd = out.qdot_E(0);
+    if (slider) s.phid = out.qdot_E(1);
+    if (policy.project_penetration && deepest > 0) {  // project out the (tolerated) interpenetration
+      s.x += deepest;
+      projected_m += deepest;
+    }
+    if (scene.output.impacts) result.impacts.push_back(MakeImpactRecord(t_hit, active, out, deepest, s.xd, s.phid));
+    if (t_hit >= half) {
+      impact_times.push_back(t_hit);
+      xdot_after.push_back(s.xd);
+    }
+    const double vref = std::fabs(v_v) + std::fabs(qd(0)) + 1e-300;
+    if (auto st = zeno.After(tau, t, t_hit, active, out, vref, sum.impacts)) {
+      stop(st->regime, st->time_s, st->message);
+      t = t_hit;
+      break;
+    }
+    if (sum.impacts >= scene.numerics.max_impacts) {
+      stop(Regime::kImpactBudget, t_hit, "numerics.max_impacts reached at t = " + std::to_string(t_hit) + " s");
+      t = t_hit;
+      break;
+    }
+    t = t_hit;
+    if (progress.active()) {
+      const int pct = static_cast<int>(100 * t / T);
+      if (pct != last_pct) {
+        progress.Update(t, T, std::to_string(sum.impacts) + " impacts");
+        last_pct = pct;
+      }
+    }
+  }
+  progress.Update(T, T, std::to_string(sum.impacts) + " impacts");
+  sample.Flight(s, t, t + 1e-300);  // a final sample exactly at T if the grid lands on it
+  sum.simulated_s = t;
+  if (sum.regime == Regime::kBouncing) {
+    sum.regime_time_s = T;
+    if (sum.impacts == 0) {
+      sum.regime = Regime::kNoImpacts;
+      sum.message = "no impact within duration_s (the flight is longer)";
+    } else {
+      sum.message = "ran to duration_s";
+    }
+  }
+  SecondHalfStatistics(impact_times, xdot_after, sum);
+  sum.frictionless_fallbacks = friction_fallbacks;
+  sum.projected_m = projected_m;
+  zeno.Count(sum);
+  model.Finish(result);
+  Warn(scene, zeno, sum);
+  sum.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  return result;
+}
+
+}  // namespace roughvib::sim::internal
