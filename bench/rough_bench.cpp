@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   o.threads = 2;
   o.history = false;
   const study::RoughEnsembleResult full = study::RunRoughEnsemble(scene, o);
-  out["study"] = {{"realisations", o.realisations}, {"wear_cycles", o.wear_cycles},
+  out["study"] = {{"realisations", o.realisations}, {"wear_cycles", *o.wear_cycles},
                   {"runs", full.runs}, {"wall_s", full.wall_s}, {"threads", 2},
                   {"impacts", full.impacts},
                   {"impacts_per_s", static_cast<double>(full.impacts) / full.wall_s},
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   s.threads = 2;
   const study::RoughEnsembleResult r2 = study::RunRoughEnsemble(scene, s);
   const bool identical = r1.worn.xdot.mean == r2.worn.xdot.mean && r1.initial.phidot.mean == r2.initial.phidot.mean;
-  out["scaling"] = {{"realisations", s.realisations}, {"wear_cycles", s.wear_cycles},
+  out["scaling"] = {{"realisations", s.realisations}, {"wear_cycles", *s.wear_cycles},
                     {"wall_1_thread_s", r1.wall_s}, {"wall_2_threads_s", r2.wall_s},
                     {"speedup", r1.wall_s / r2.wall_s}, {"identical_results", identical},
                     {"cpu_1_thread_s", r1.cpu_s}, {"cpu_2_threads_s", r2.cpu_s},

@@ -15,7 +15,8 @@ what they write, apart from provenance and timings:
              `info --json` on the shipped records and on ../shared/data/real/ (where present),
              `predict`, `reproduce`, `fit` on the shipped fit specs, `ensemble` (2 realisations).
 
-Both runs are timed; the figure printed is new / old wall time for each command (the machine is
+--changed-on-purpose COMMAND lists a command whose output the change alters deliberately (reported
+apart, not counted as a failure). Both runs are timed; the figure printed is new / old wall time for each command (the machine is
 shared, so treat ratios within ~20% as noise). Exit status 1 when any output differs.
 """
 import argparse
@@ -33,6 +34,9 @@ ap.add_argument("--old-rev", help="build this git revision's roughvib (Release, 
 ap.add_argument("--new", default="build/bin/roughvib")
 ap.add_argument("--suite", choices=["campaign", "all"], default="campaign")
 ap.add_argument("--workdir", default=None)
+ap.add_argument("--changed-on-purpose", action="append", default=[], metavar="COMMAND",
+                help="differences in commands starting with COMMAND (e.g. 'peaks') are reported, not failed: "
+                     "a change the refactoring makes on purpose")
 a = ap.parse_args()
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 work = a.workdir or tempfile.mkdtemp(prefix="roughvib-same-")
@@ -225,9 +229,18 @@ if a.suite == "all":
 print("\ncommand: old wall [s], new wall [s], new / old")
 for n, t1, t2 in timings:
     print(f"  {n}: {t1:.2f}, {t2:.2f}, {t2 / t1 if t1 > 0 else float('nan'):.2f}")
+intended = [d for d in differences if any(d.startswith(c) for c in a.changed_on_purpose)]
+differences = [d for d in differences if d not in intended]
+if intended:
+    commands = sorted({d.split(":")[0] for d in intended})
+    print(f"\n{len(intended)} difference(s) in {len(commands)} command(s) changed on purpose "
+          f"({', '.join(a.changed_on_purpose)}), e.g.:")
+    for d in intended[:10]:
+        print("  " + d)
 if differences:
     print(f"\n{len(differences)} difference(s):")
     for d in differences[:200]:
         print("  " + d)
     sys.exit(1)
-print("\nno differences (provenance and timings aside)")
+print("\nno other differences (provenance and timings aside)" if intended else
+      "\nno differences (provenance and timings aside)")

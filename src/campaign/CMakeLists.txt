@@ -3,6 +3,10 @@
 find_package(ZLIB REQUIRED)   # content keys of the cache (CRC-32 + Adler-32)
 add_library(roughvib_campaign
   manifest.cpp
+  record.cpp
+  cache.cpp
+  series.cpp
+  predictions.cpp
   analysis.cpp
 )
 target_include_directories(roughvib_campaign PUBLIC ${PROJECT_SOURCE_DIR}/src)

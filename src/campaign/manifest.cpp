@@ -109,9 +109,8 @@ const config::ObjectSpec& CampaignSpec() {
     win.default_value = "hann";
     config::Field snr = Num("min_snr_dB", "dB", "Smallest peak-to-noise power ratio of a peak bin.", 0.0, false);
     snr.default_value = 12.0;
-    config::Field th = F("threads", Type::kInteger, "Recordings analysed at once; 0 = hardware threads.");
-    th.minimum = 0;
-    th.default_value = 0;
+    config::Field th = F("threads", Type::kInteger, "Recordings analysed at once; default: all cores.");
+    th.minimum = 1;
     config::Field seg = Num("runup_segment_s", "s", "Spectrogram frame length for run-up records.", 0.0, true);
     seg.default_value = 0.16;
     an->fields = {lo, hi, win, snr, th, seg};
@@ -247,7 +246,7 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
     c.analysis.band_hi_Hz = a.value("band_hi_Hz", c.analysis.band_hi_Hz);
     c.analysis.window = a.value("window", c.analysis.window);
     c.analysis.min_snr_dB = a.value("min_snr_dB", c.analysis.min_snr_dB);
-    c.analysis.threads = a.value("threads", c.analysis.threads);
+    if (a.contains("threads")) c.analysis.threads = a["threads"].get<int>();
     c.analysis.runup_segment_s = a.value("runup_segment_s", c.analysis.runup_segment_s);
     if (!(c.analysis.band_lo_Hz < c.analysis.band_hi_Hz))
       throw ConfigError(manifest, "analysis.band_hi_Hz",
@@ -305,7 +304,7 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
       re.scene = InCampaign(c.dir, re.scene_file);
       re.realisations = r.value("realisations", re.realisations);
       re.wear_cycles = r.value("wear_cycles", re.wear_cycles);
-      re.duration_s = r.value("duration_s", re.duration_s);
+      if (r.contains("duration_s")) re.duration_s = r["duration_s"].get<double>();
       re.smooth_Hz = r.value("smooth_Hz", re.smooth_Hz);
       RequireFile(manifest, "simulate.rough.scene", re.scene_file, re.scene);
       // Read once, now, so that a bad scene is reported before any recording is analysed; the

@@ -35,7 +35,7 @@ struct CampaignAnalysis {
   double band_hi_Hz = 2000;    // the suspension (~40 Hz, Sec. 6); above, nothing in Figs. 14-15
   std::string window = "hann";
   double min_snr_dB = 12;      // as `roughvib peaks --min-snr-dB`
-  int threads = 0;             // records imported/analysed at once; 0 = hardware threads
+  std::optional<int> threads;  // records imported/analysed at once; absent: all cores
   double runup_segment_s = 0.16;  // spectrogram frame of run-up records (6 Hz bins at 0.16 s)
 };
 
@@ -57,7 +57,7 @@ struct CampaignRoughEnsemble {
   nlohmann::json scene_json;         // its contents, read once with the manifest
   int realisations = 8;
   int wear_cycles = 0;               // > 0: also the worn shape's peak (Eq. 39 run-in)
-  double duration_s = 0;             // per run; 0 = simulate.duration_s
+  std::optional<double> duration_s;  // per run; absent: simulate.duration_s
   double smooth_Hz = 60;             // moving average over the mean spectrum before its maximum (see campaign.cpp)
 };
 

@@ -2,13 +2,12 @@
 // (campaign::AnalyzeCampaign, report::WriteCampaignOutputs): per-file import report, peaks, series, fit, predictions, and
 // OUTDIR/{summary.json, series.csv, peaks.csv, results.h5, report.html}. --json prints
 // summary.json (keys `fit`, `operating_points`, `warnings` are the issue-8 contract).
-#include <unistd.h>
-
 #include <memory>
 #include <ostream>
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "cli/progress.h"
 #include "common/errors.h"
 #include "campaign/analysis.h"
 #include "report/campaign_outputs.h"
@@ -26,7 +25,7 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   campaign::AnalyzeOptions ao;
   ao.out_dir = o.out;
   ao.use_cache = !o.no_cache;
-  ao.progress = ::isatty(2) && !o.json;
+  ao.progress = ProgressFor(io, !o.json);
   ao.command = "analyze " + o.campaign;
   campaign::CampaignResult r = campaign::AnalyzeCampaign(c, ao);
   report::WriteCampaignOutputs(r);

@@ -1,9 +1,8 @@
 // `roughvib ensemble SCENE.json`: Section 4.4's Fig. 11 study on a rough scene: realisations x
 // (initial run + wear cycles), averaged |Xdot| and |Phidot| spectra for the initial and the worn
 // shapes, peak statistics, the wear history of realisation 0 (Figs. 9, 10).
-#include <unistd.h>
-
 #include <cmath>
+#include <optional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -11,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "cli/progress.h"
 #include "common/errors.h"
 #include "study/rough_ensemble.h"
 #include "sim/scene.h"
@@ -23,8 +23,8 @@ struct EnsembleOptions {
   std::string scene;
   std::vector<std::string> set;
   int realisations = 30;
-  int wear_cycles = -1;
-  int threads = 0;
+  std::optional<int> wear_cycles;  // default: the scene's wear.cycles
+  std::optional<int> threads;      // default: all cores
   double band_lo_Hz = 1000, band_hi_Hz = 50000, smooth_Hz = 1500;  // RoughEnsembleOptions' defaults
   bool json = false;
   std::string output;  // .json: the full result (spectra per bin, wear history)
@@ -43,7 +43,7 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   eo.smooth_Hz = o.smooth_Hz;
   if (!(eo.band_lo_Hz < eo.band_hi_Hz))
     throw Error("--band-hi-Hz " + Num(eo.band_hi_Hz) + " must be above --band-lo-Hz " + Num(eo.band_lo_Hz));
-  eo.progress = ::isatty(2) != 0;
+  eo.progress = ProgressFor(io);
   const study::RoughEnsembleResult r = study::RunRoughEnsemble(scene, eo);
   auto decorate = [&](nlohmann::json j) {
     j["scene"] = sim::SceneToJson(scene);
@@ -113,7 +113,7 @@ void SetupEnsemble(CLI::App& app, const Streams& io) {
   sub->add_option("--wear-cycles", opt->wear_cycles, "Wear cycles (default: the scene's wear.cycles)")
       ->check(CLI::Range(0, 100000));
   sub->add_option("--threads", opt->threads, "Threads (default: all cores); results do not depend on it")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(1, 1024));
   sub->add_option("--band-lo-Hz", opt->band_lo_Hz, "Peak search band, lower end [Hz] (default 1000: Fig. 11)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--band-hi-Hz", opt->band_hi_Hz, "Peak search band, upper end [Hz] (default 50000)")

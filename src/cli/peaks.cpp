@@ -1,4 +1,4 @@
-// `roughvib peaks RECORD... [--channel NAME] [--rpm N] [--min-prominence A] [--band LO:HI]
+// `roughvib peaks RECORD... [--channel NAME] [--rpm N] [--min-prominence A] [--band LO:HI] [--max-peaks N]
 //  [--window hann] [--velocity] [--json]`: spectral peaks of each record with sub-bin frequency
 // and its standard deviation, amplitude, prominence, -3 dB width, Q and a label (order-K,
 // structural, roughness, unknown), plus the main roughness-induced peak.
@@ -7,7 +7,10 @@
 //   more than 5% is a run-up: ridges are tracked over the spectrogram and classified by
 //   d ln f / d ln(rpm) (+1 order, 0 structural, -1 roughness: Eq. (40)).
 //   Main peak: the largest-amplitude "roughness" peak (or ridge) in the band, else the
-//   largest-amplitude "unknown" one; null (with a message) when there is none.
+//   largest-amplitude "unknown" one; null (with a message) when there is none. Its
+//   frequency_sigma_Hz combines the bound with the peak's scatter over 8 segments
+//   (bound_sigma_Hz, jitter_sigma_Hz). All of it is signal::AnalysePeaks, the analysis `analyze`
+//   runs per recording: the same file with the same settings gives the same numbers.
 // --json writes {"provenance", "records": [{file, channel, load_N, speed_m_s, spindle_rpm, ...,
 // peaks: [{frequency_Hz, frequency_sigma_Hz, amplitude, prominence, width_Hz, label, ...}],
 // main_peak}]}; keys named in issue 4 are a contract (the fits consume them).
@@ -21,6 +24,7 @@
 #include "cli/output.h"
 #include "io/io.h"
 #include "common/errors.h"
+#include "signal/record_peaks.h"
 #include "signal/signal.h"
 
 namespace roughvib::cli {
@@ -30,7 +34,9 @@ struct PeaksOptions {
   std::vector<std::string> files;
   std::string channel, band, window = "hann";
   std::optional<double> rpm, min_prominence;
-  double min_snr_dB = 12.0;
+  double min_snr_dB = signal::RecordPeakOptions{}.peaks.min_peak_to_noise_dB;
+  std::size_t max_peaks = signal::RecordPeakOptions{}.peaks.max_peaks;
+  double runup_segment_s = signal::RecordPeakOptions{}.runup_segment_s;
   bool velocity = false, json = false;
 };
 
@@ -86,118 +92,84 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std
   j["surface"] = rec.surface.empty() ? nlohmann::json(nullptr) : nlohmann::json(rec.surface);
   j["sample_rate_Hz"] = fs;
   j["samples"] = ch.samples.size();
-  const signal::Band band = ParseBand(o.band);
 
-  // Run-up? An rpm channel whose speed varies by more than 5%.
-  const io::Channel* rpm_ch = nullptr;
-  if (!rec.operating_point.rpm_channel.empty() && rec.has_channel(rec.operating_point.rpm_channel)) {
-    rpm_ch = &rec.channel(rec.operating_point.rpm_channel);
-  }
-  bool run_up = false;
-  signal::SpeedProfile profile;
-  if (rpm_ch && !o.rpm && !rpm_ch->samples.empty()) {
-    const auto [lo, hi] = std::minmax_element(rpm_ch->samples.begin(), rpm_ch->samples.end());
-    // The tachometer channel in rpm (SI 1/s if the importer converted it).
-    const double to_rpm = rpm_ch->unit == "1/s" ? 60.0 : 1.0;
-    if (*lo > 0 && *hi / *lo > 1.05) {
-      run_up = true;
-      profile.t0_s = rpm_ch->t0_s;
-      profile.dt_s = rpm_ch->dt_s;
-      for (double v : rpm_ch->samples) profile.rpm.push_back(v * to_rpm);
-    }
-  }
-  std::optional<double> rpm = o.rpm ? o.rpm : rec.operating_point.spindle_rpm;
-  if (!rpm && rpm_ch && !run_up && !rpm_ch->samples.empty()) {
-    double s = 0;
-    for (double v : rpm_ch->samples) s += v;
-    rpm = s / static_cast<double>(rpm_ch->samples.size()) * (rpm_ch->unit == "1/s" ? 60.0 : 1.0);
-  }
-  j["spindle_rpm"] = Opt(rpm);
-  j["mode"] = run_up ? "run-up" : "steady";
-
-  signal::SpectralPeakOptions so;
-  so.spectrum.window = signal::ParseWindow(o.window);
-  if (o.velocity) so.spectrum.quantity = signal::SpectrumQuantity::kVelocityFromDisplacement;
-  so.band = band;
-  so.min_peak_to_noise_dB = o.min_snr_dB;
-  if (o.min_prominence) so.find.prominence.min = *o.min_prominence;
-  signal::SpectralPeaksResult res;
+  // The one record analysis (signal/record_peaks.h), as `analyze` runs it per recording.
+  signal::RecordPeakOptions ro;
+  ro.peaks.spectrum.window = signal::ParseWindow(o.window);
+  if (o.velocity) ro.peaks.spectrum.quantity = signal::SpectrumQuantity::kVelocityFromDisplacement;
+  ro.peaks.band = ParseBand(o.band);
+  ro.peaks.min_peak_to_noise_dB = o.min_snr_dB;
+  ro.peaks.max_peaks = o.max_peaks;
+  if (o.min_prominence) ro.peaks.find.prominence.min = *o.min_prominence;
+  ro.runup_segment_s = o.runup_segment_s;
+  const signal::RecordSpeed speed =
+      signal::RecordSpindleSpeed(rec, o.rpm ? o.rpm : rec.operating_point.spindle_rpm);
+  signal::RecordPeaks res;
   try {
-    res = signal::FindSpectralPeaks(ch.samples, fs, so);
+    res = signal::AnalysePeaks(ch.samples, fs, ch.t0_s, speed, ro);
   } catch (const Error& e) {
     throw Error(file + ": channel \"" + ch.name + "\": " + e.what());
   }
-  j["window"] = signal::WindowName(so.spectrum.window);
-  j["df_Hz"] = res.spectrum.df_Hz;
-  j["enbw_Hz"] = res.spectrum.enbw_Hz;
-  if (!run_up) {
-    if (rpm) {
-      signal::LabelSpindleOrders(res.peaks, *rpm);
-    } else {
-      const auto comb = signal::DetectHarmonicComb(res.peaks);
-      if (comb.found) {
-        signal::LabelComb(res.peaks, comb);
-        j["comb"] = {{"fundamental_Hz", comb.fundamental_Hz}, {"fundamental_sigma_Hz", comb.fundamental_sigma_Hz},
-                     {"harmonics", comb.matched}, {"spindle_rpm_estimate", 60.0 * comb.fundamental_Hz}};
-      } else {
-        j["comb"] = nullptr;
-      }
-    }
+  j["spindle_rpm"] = Opt(res.spindle_rpm);
+  j["mode"] = res.run_up ? "run-up" : "steady";
+  j["window"] = signal::WindowName(ro.peaks.spectrum.window);
+  j["df_Hz"] = res.peaks.spectrum.df_Hz;
+  j["enbw_Hz"] = res.peaks.spectrum.enbw_Hz;
+  if (res.comb) {
+    const auto& comb = *res.comb;
+    j["comb"] = comb.found ? nlohmann::json{{"fundamental_Hz", comb.fundamental_Hz},
+                                            {"fundamental_sigma_Hz", comb.fundamental_sigma_Hz},
+                                            {"harmonics", comb.matched},
+                                            {"spindle_rpm_estimate", 60.0 * comb.fundamental_Hz}}
+                           : nlohmann::json(nullptr);
   }
   nlohmann::json peaks = nlohmann::json::array();
-  for (const auto& p : res.peaks) peaks.push_back(PeakJson(p));
+  for (const auto& p : res.peaks.peaks) peaks.push_back(PeakJson(p));
   j["peaks"] = peaks;
-  j["main_peak"] = nullptr;
-  std::string message = res.message;
-  if (run_up) {
-    signal::RidgeOptions ro;
-    ro.band = band;
-    ro.spectrogram.window = so.spectrum.window;
-    ro.spectrogram.segment_length = std::min<std::size_t>(4096, std::max<std::size_t>(64, ch.samples.size() / 16));
-    if (o.velocity) ro.spectrogram.quantity = signal::SpectrumQuantity::kVelocityFromDisplacement;
-    const auto ru = signal::TrackRunUpRidges(ch.samples, fs, ch.t0_s, profile, ro);
+  if (res.run_up) {
     nlohmann::json ridges = nlohmann::json::array();
-    const signal::Ridge* main = nullptr;
-    for (const auto& r : ru.ridges) {
-      ridges.push_back(RidgeJson(r));
-      if (!main && r.label == "roughness") main = &r;
-    }
+    for (const auto& r : res.ridges) ridges.push_back(RidgeJson(r));
     j["ridges"] = ridges;
-    if (main) {
-      j["main_peak"] = RidgeJson(*main);
-      j["main_peak"]["frequency_Hz"] = main->mean_frequency_Hz;
-      j["main_peak"]["amplitude"] = main->mean_amplitude;
+  }
+  j["main_peak"] = nullptr;
+  if (const auto& m = res.main_peak) {
+    if (m->ridge) {
+      const signal::Ridge& r = res.ridges[*m->ridge];
+      j["main_peak"] = RidgeJson(r);
+      j["main_peak"]["amplitude"] = r.mean_amplitude;
       j["main_peak"]["from"] = "ridge";
     } else {
-      message = "run-up: no ridge with slope near -1 (roughness)";
+      j["main_peak"] = PeakJson(res.peaks.peaks[*m->peak]);
+      j["main_peak"]["from"] = "spectrum";
     }
-  } else if (const auto m = signal::MainRoughnessPeak(res.peaks, band)) {
-    j["main_peak"] = PeakJson(res.peaks[*m]);
-    j["main_peak"]["from"] = "spectrum";
-  } else if (message.empty()) {
-    message = "every peak is a spindle order or structural: no roughness-induced peak";
+    // The main peak's uncertainty holds its scatter over segments (or the ridge's over frames).
+    j["main_peak"]["frequency_Hz"] = m->frequency_Hz;
+    j["main_peak"]["frequency_sigma_Hz"] = m->frequency_sigma_Hz;
+    j["main_peak"]["bound_sigma_Hz"] = m->peak ? res.peaks.peaks[*m->peak].frequency_sigma_Hz : 0.0;
+    j["main_peak"]["jitter_sigma_Hz"] = m->jitter_sigma_Hz;
   }
-  j["message"] = message.empty() ? nlohmann::json(nullptr) : nlohmann::json(message);
+  j["message"] = res.message.empty() ? nlohmann::json(nullptr) : nlohmann::json(res.message);
 
   // Human-readable summary.
   lines.push_back(file + ": channel \"" + ch.name + "\", " + std::to_string(ch.samples.size()) + " samples at " +
-                  Num(fs) + " Hz, " + (rpm ? "spindle " + Num(*rpm) + " rpm" : std::string("no spindle speed")) +
-                  (run_up ? " (run-up)" : ""));
+                  Num(fs) + " Hz, " +
+                  (res.spindle_rpm ? "spindle " + Num(*res.spindle_rpm) + " rpm" : std::string("no spindle speed")) +
+                  (res.run_up ? " (run-up)" : ""));
   Table t({"frequency [Hz]", "sigma [Hz]", "amplitude [" + j["unit"].get<std::string>() + "]", "prominence",
            "-3 dB width [Hz]", "Q", "label"},
           {Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kRight,
            Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft});
-  for (const auto& p : res.peaks) {
+  for (const auto& p : res.peaks.peaks) {
     t.AddRow({Num(p.frequency_Hz, 8), Num(p.frequency_sigma_Hz, 3), Num(p.amplitude, 5), Num(p.prominence, 4),
               Num(p.width_Hz, 4), Num(p.q_factor, 4), p.label});
   }
   std::ostringstream os;
   t.Print(os);
   lines.push_back(os.str());
-  if (!j["main_peak"].is_null()) {
-    lines.push_back("main roughness-induced peak: " + Num(j["main_peak"]["frequency_Hz"].get<double>(), 8) + " Hz");
-  }
-  if (!message.empty()) lines.push_back(message);
+  if (res.main_peak)
+    lines.push_back("main roughness-induced peak: " + Num(res.main_peak->frequency_Hz, 8) + " +- " +
+                    Num(res.main_peak->frequency_sigma_Hz, 3) + " Hz");
+  if (!res.message.empty()) lines.push_back(res.message);
   return j;
 }
 
@@ -224,7 +196,9 @@ void SetupPeaks(CLI::App& app, const Streams& io) {
       "peaks", "Spectral peaks with frequency uncertainty, width and Q; spindle orders told from roughness peaks");
   sub->add_option("files", opt->files, "Records (HDF5) or any files roughvib reads")->required()->check(CLI::ExistingFile);
   sub->add_option("--channel", opt->channel, "Channel to analyse (default: displacement)");
-  sub->add_option("--rpm", opt->rpm, "Spindle speed [rpm] (default: the record's spindle_rpm)")
+  sub->add_option("--rpm", opt->rpm,
+                  "Spindle speed [rpm] (default: the record's spindle_rpm, else its rpm channel's mean; a record "
+                  "whose rpm channel varies by > 5% is a run-up whatever is given)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--min-prominence", opt->min_prominence,
                   "Smallest prominence on the amplitude spectrum, in the channel's unit (m, or m/s with --velocity)")
@@ -232,6 +206,12 @@ void SetupPeaks(CLI::App& app, const Streams& io) {
   sub->add_option("--min-snr-dB", opt->min_snr_dB, "Smallest peak-to-noise power ratio of the peak bin [dB]")
       ->capture_default_str();
   sub->add_option("--band", opt->band, "Search band LO:HI [Hz], either side may be empty");
+  sub->add_option("--max-peaks", opt->max_peaks, "The most prominent peaks kept and refined")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  sub->add_option("--runup-segment-s", opt->runup_segment_s, "Spectrogram frame of run-up records [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub->add_option("--window", opt->window, "rectangular, hann, hamming, blackmanharris, flattop")->capture_default_str();
   sub->add_flag("--velocity", opt->velocity, "Peaks of the velocity spectrum (2 pi f times the displacement's)");
   sub->add_flag("--json", opt->json, "JSON output: {provenance, records: [{file, load_N, speed_m_s, spindle_rpm, peaks, main_peak, ...}]}");

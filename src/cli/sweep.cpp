@@ -4,16 +4,13 @@
 // 0 gathers every point and alone writes the one result file, atomically. The result is the same
 // file whatever the thread or rank count, apart from timings and provenance (/timing, @provenance).
 // Without mpirun the binary never initialises MPI.
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <mutex>
+#include <optional>
 #include <ostream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #ifdef ROUGHVIB_HAVE_MPI
@@ -22,8 +19,10 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "cli/progress.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "report/sweep_file.h"
 #include "study/run_summary.h"
 #include "study/sweep.h"
@@ -33,7 +32,7 @@ namespace {
 
 struct SweepOptions {
   std::string sweep, output;
-  int threads = 0;
+  std::optional<int> threads;  // default: all cores (under mpirun: cores / ranks per node)
   bool json = false;
 };
 
@@ -120,27 +119,17 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
     mine.push_back(i);
   study::SweepRunOptions ro;
   ro.rank = mpi.rank();
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // Under mpirun the cores of a node are shared by its ranks.
-  ro.threads = o.threads > 0 ? o.threads
-                             : (mpi.active() ? std::max(1, hw / EnvInt("OMPI_COMM_WORLD_LOCAL_SIZE", 1)) : hw);
-  const bool tty = ::isatty(2) && !o.json && mpi.rank() == 0;
-  std::mutex progress_mutex;
-  if (tty) {
-    ro.progress = [&, start = std::chrono::steady_clock::now()](std::size_t done, std::size_t total) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double eta = el / static_cast<double>(done) * static_cast<double>(total - done);
-      std::fprintf(stderr, "\rsweep: %zu/%zu points on rank 0, ETA %.0f s   ", done, total, eta);
-      if (done == total) std::fprintf(stderr, "\n");
-    };
-  }
+  ro.threads = o.threads ? *o.threads
+                         : (mpi.active() ? std::max(1, ThreadCount(std::nullopt) / EnvInt("OMPI_COMM_WORLD_LOCAL_SIZE", 1))
+                                         : ThreadCount(std::nullopt));
+  ro.progress = ProgressFor(io, !o.json && mpi.rank() == 0);
   // A rank that fails reports its error through the gather, so no rank waits forever.
   nlohmann::json mine_json;
   try {
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& p : study::RunSweepPoints(spec, mine, ro)) pts.push_back(p.ToJson());
-    mine_json = {{"rank", mpi.rank()}, {"threads", ro.threads}, {"points", pts}};
+    mine_json = {{"rank", mpi.rank()}, {"threads", *ro.threads}, {"points", pts}};
   } catch (const std::exception& e) {
     if (!mpi.active()) throw;
     mine_json = {{"rank", mpi.rank()}, {"error", e.what()}};
@@ -183,7 +172,7 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
     return;
   }
   *io.out << "Sweep " << o.sweep << ": " << n << " grid points of " << spec.scene_file << " on " << mpi.size()
-          << (mpi.size() == 1 ? " process" : " MPI ranks") << " x " << ro.threads << " threads, " << Num(wall, 3)
+          << (mpi.size() == 1 ? " process" : " MPI ranks") << " x " << *ro.threads << " threads, " << Num(wall, 3)
           << " s wall -> " << o.output << "\n";
   std::vector<std::string> heads;
   for (const auto& a : spec.axes) heads.push_back(a.key);
@@ -217,7 +206,7 @@ void SetupSweep(CLI::App& app, const Streams& io) {
       ->required();
   sub->add_option("--threads", opt->threads,
                   "Worker threads per process (default: all cores; under mpirun, cores / ranks per node)")
-      ->check(CLI::Range(0, 4096));
+      ->check(CLI::Range(1, 4096));
   sub->add_flag("--json", opt->json, "Print a JSON summary");
   sub->callback([opt, io] { RunSweep(*opt, io); });
 }

@@ -2,12 +2,12 @@
 // campaign from the simulator with stated true parameters (study::SynthesizeCampaign; the
 // header says what the gauge model does). The shipped examples/campaign-sp400/ is
 //   roughvib synth -o examples/campaign-sp400
-#include <unistd.h>
 
 #include <memory>
 #include <ostream>
 
 #include "cli/commands.h"
+#include "cli/progress.h"
 #include "study/synth_campaign.h"
 
 namespace roughvib::cli {
@@ -34,7 +34,7 @@ void SetupSynth(CLI::App& app, const Streams& io) {
   sub->add_flag("!--no-run-up", o->run_up, "Leave out the run-up record");
   sub->add_flag("!--no-lifted", o->lifted, "Leave out the record without a bounce");
   sub->callback([o, io] {
-    o->progress = ::isatty(2);
+    o->progress = ProgressFor(io);
     o->command = "roughvib synth -o " + o->out_dir + " --seed " + std::to_string(o->seed);
     const auto s = study::SynthesizeCampaign(*o);
     for (const auto& l : s.lines) *io.out << l << "\n";

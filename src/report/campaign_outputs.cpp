@@ -69,7 +69,7 @@ void WriteCampaignOutputs(CampaignResult& R) {
     const auto& RE = *c.simulate.rough;
     S["rough_ensemble"] = {{"scene", RE.scene_file}, {"scene_path", RE.scene}, {"realisations", RE.realisations},
                            {"wear_cycles", RE.wear_cycles},
-                           {"duration_s", RE.duration_s > 0 ? RE.duration_s : c.simulate.duration_s},
+                           {"duration_s", RE.duration_s.value_or(c.simulate.duration_s)},
                            {"smooth_Hz", RE.smooth_Hz}, {"eps", R.sim_eps}, {"xi_deg", R.sim_xi_deg},
                            {"quantity", "maximum of the realisation-mean |Xdot| spectrum in the analysis band (Fig. 11)"},
                            {"message", R.rough_message}, {"points", R.rough_run}, {"failed", R.rough_failed},

@@ -26,3 +26,6 @@ target_link_libraries(roughvib_signal
 # Welch streamed from HDF5 records by hyperslabs (bounded memory).
 target_sources(roughvib_signal PRIVATE welch_hdf5.cpp)
 target_link_libraries(roughvib_signal PUBLIC roughvib_io)
+
+# The one per-record peak analysis (`peaks`, `analyze`, `simulate`): speed, peaks, labels, main peak.
+target_sources(roughvib_signal PRIVATE record_peaks.cpp)

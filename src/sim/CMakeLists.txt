@@ -14,6 +14,7 @@ add_library(roughvib_sim
   internal/impact.cpp
   profile.cpp
   rough_profiles.cpp
+  wear.cpp
 )
 target_include_directories(roughvib_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_sim PUBLIC roughvib_model roughvib_io Eigen3::Eigen)

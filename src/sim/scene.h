@@ -109,6 +109,11 @@ struct Scene {
 // closed-form references the studies compare with.
 model::SliderParameters ClosedFormParameters(const Scene& scene);
 
+// The inverse for a slider: a scene with body, contact kind (k_r), surface kind (xi), load,
+// speed and eps_N from the parameter set; every other field keeps Scene's defaults (the caller
+// sets tooth height, friction, duration, outputs).
+Scene SliderScene(const model::SliderParameters& p, ContactsKind contacts, SurfaceKind surface);
+
 // Parses and validates a scene. `overrides` are "--set key.path=value" assignments applied
 // before validation. Throws ConfigError / roughvib::Error naming `source` and the key path.
 Scene SceneFromJson(nlohmann::json j, const std::string& source,

@@ -1,23 +1,17 @@
 #include "study/rough_ensemble.h"
 
 #include <time.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <exception>
-#include <mutex>
-#include <thread>
-
-#include <Eigen/Dense>
 
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "signal/spectrum.h"
 #include "sim/engine.h"
 #include "sim/rough.h"
+#include "sim/wear.h"
 
 namespace roughvib::study {
 
@@ -34,30 +28,7 @@ struct RealisationOut {
   long contacts_initial = 0, contacts_worn = 0;
   std::vector<WearCycle> history;
   nlohmann::json profiles;
-  std::exception_ptr error;
 };
-
-// Least-squares polynomial of degree `deg` in y through (y_k, v_k) for the given indices.
-Eigen::VectorXd PolyFit(const std::vector<double>& y, const std::vector<double>& v,
-                        const std::vector<size_t>& idx, int deg) {
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(idx.size()), deg + 1);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(idx.size()));
-  for (size_t r = 0; r < idx.size(); ++r) {
-    double p = 1;
-    for (int c = 0; c <= deg; ++c) {
-      A(static_cast<Eigen::Index>(r), c) = p;
-      p *= y[idx[r]];
-    }
-    b(static_cast<Eigen::Index>(r)) = v[idx[r]];
-  }
-  return A.colPivHouseholderQr().solve(b);
-}
-
-std::vector<double> Positions(size_t n, double d) {
-  std::vector<double> y(n);
-  for (size_t i = 0; i < n; ++i) y[i] = (static_cast<double>(i) - 0.5 * static_cast<double>(n - 1)) * d;
-  return y;
-}
 
 // Full width at half maximum of the smoothed mean around frequency f0.
 double HalfWidth(const signal::SpectrumAverageResult& a, double f0, double smooth_Hz) {
@@ -197,9 +168,8 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
   out.summary.phase_m = phase;
   std::vector<double> h = s.slider_profile->height_m;
   const double d = s.slider_profile->spacing_m;
-  const std::vector<double> y = Positions(h.size(), d);
   const std::vector<double> h0 = h;
-  out.summary.radius_initial_m = FittedRadius(h, d);
+  out.summary.radius_initial_m = sim::FittedRadius(h, d);
   const double fs = s.output.sample_rate_Hz;
   bool steady_now = false;
   int steady_from = -1;
@@ -243,41 +213,22 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
     wc.impacts = res.summary.impacts;
     wc.energy_J = res.point_energy_J;
     if (c < cycles) {
-      // Eq. (39).
-      const std::vector<double>& W = res.point_energy_J;
-      const double wmax = *std::max_element(W.begin(), W.end());
-      if (!(wmax > 0))
-        throw RunFailed("realisation " + std::to_string(r) + ", cycle " + std::to_string(c) +
-                        ": no energy dissipated, Eq. (39) has no W_max");
-      std::vector<double> u(W.size());
-      std::vector<size_t> worn_idx;
-      for (size_t i = 0; i < W.size(); ++i) {
-        u[i] = base.wear.u_max_m * std::max(W[i], 0.0) / wmax;
-        h[i] -= u[i];
-        if (W[i] > 0) worn_idx.push_back(i);
+      try {
+        const sim::WearStep step = sim::ApplyRunInWear(h, res.point_energy_J, d, base.wear);  // Eq. (39)
+        wc.detrended_rms_m = step.detrended_rms_m;
+        steady_now = step.steady;
+      } catch (const RunFailed& e) {
+        throw RunFailed("realisation " + std::to_string(r) + ", cycle " + std::to_string(c) + ": " + e.what());
       }
-      double rms = 0;
-      if (worn_idx.size() >= 3) {
-        const Eigen::VectorXd line = PolyFit(y, u, worn_idx, 1);
-        for (size_t i : worn_idx) {
-          const double e = u[i] - (line(0) + line(1) * y[i]);
-          rms += e * e;
-        }
-        rms = std::sqrt(rms / static_cast<double>(worn_idx.size()));
-      } else {
-        rms = base.wear.u_max_m;  // one or two worn points: far from a conforming shape
-      }
-      wc.detrended_rms_m = rms;
-      steady_now = rms < base.wear.steady_tolerance * base.wear.u_max_m;
       if (steady_now && steady_from < 0) steady_from = c + 1;
       if (!steady_now) steady_from = -1;
     }
     wc.shape_m = h;
-    wc.radius_m = FittedRadius(h, d);
+    wc.radius_m = sim::FittedRadius(h, d);
     if (history) out.history.push_back(std::move(wc));
   }
-  out.summary.steady_cycle = cycles > 0 && steady_now ? steady_from : -1;
-  out.summary.radius_worn_m = FittedRadius(h, d);
+  if (cycles > 0 && steady_now) out.summary.steady_cycle = steady_from;
+  out.summary.radius_worn_m = sim::FittedRadius(h, d);
   {
     const size_t n = h.size();
     double edge = 0, mid = 0;
@@ -296,15 +247,6 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
 
 }  // namespace
 
-double FittedRadius(const std::vector<double>& height_m, double spacing_m) {
-  if (height_m.size() < 3) return 0;
-  const std::vector<double> y = Positions(height_m.size(), spacing_m);
-  std::vector<size_t> idx(height_m.size());
-  for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  const Eigen::VectorXd c = PolyFit(y, height_m, idx, 2);
-  return c(2) != 0 ? -1.0 / (2 * c(2)) : std::numeric_limits<double>::infinity();
-}
-
 RoughEnsembleResult RunRoughEnsemble(const sim::Scene& scene, const RoughEnsembleOptions& o) {
   if (!scene.rough())
     throw Error((scene.source.empty() ? std::string("scene") : scene.source) +
@@ -312,38 +254,17 @@ RoughEnsembleResult RunRoughEnsemble(const sim::Scene& scene, const RoughEnsembl
   if (o.realisations < 1) throw Error("--realisations must be at least 1");
   scene.Validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const int cycles = o.wear_cycles >= 0 ? o.wear_cycles : scene.wear.cycles;
-  int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min(threads, o.realisations);
+  const int cycles = o.wear_cycles.value_or(scene.wear.cycles);
+  const int threads = std::min(ThreadCount(o.threads), o.realisations);
   std::vector<RealisationOut> outs(static_cast<size_t>(o.realisations));
-  std::atomic<int> next{0}, done{0};
-  std::mutex mu;
-  auto worker = [&] {
-    while (true) {
-      const int r = next.fetch_add(1);
-      if (r >= o.realisations) return;
-      try {
-        outs[static_cast<size_t>(r)] = RunOne(scene, r, cycles, o.history && r == 0);
-      } catch (...) {
-        outs[static_cast<size_t>(r)].error = std::current_exception();
-      }
-      const int k = ++done;
-      if (o.progress) {
-        std::lock_guard<std::mutex> lock(mu);
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double eta = el / k * (o.realisations - k);
-        std::fprintf(stderr, "\rensemble: %d/%d realisations, %.1f s elapsed, ETA %.1f s   ", k,
-                     o.realisations, el, eta);
-        if (k == o.realisations) std::fprintf(stderr, "\n");
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (const auto& r : outs)
-    if (r.error) std::rethrow_exception(r.error);
+  const ProgressReporter progress(o.progress, "ensemble");
+  const std::string total = std::to_string(o.realisations);
+  ParallelFor(
+      outs.size(), threads,
+      [&](std::size_t r) { outs[r] = RunOne(scene, static_cast<int>(r), cycles, o.history && r == 0); },
+      [&](std::size_t k) {
+        progress.Update(static_cast<double>(k), o.realisations, std::to_string(k) + "/" + total + " realisations");
+      });
   RoughEnsembleResult res;
   res.wear_cycles = cycles;
   res.threads = threads;
@@ -354,7 +275,7 @@ RoughEnsembleResult RunRoughEnsemble(const sim::Scene& scene, const RoughEnsembl
     res.impacts += r.summary.impacts;
     res.run_wall_s += r.summary.wall_s;
     res.cpu_s += r.summary.cpu_s;
-    if (r.summary.steady_cycle >= 0) ++res.steady;
+    if (r.summary.steady_cycle) ++res.steady;
   }
   res.runs = static_cast<long>(o.realisations) * (cycles + 1);
   res.history = std::move(outs[0].history);
@@ -409,7 +330,7 @@ nlohmann::json ToJson(const RoughEnsembleResult& r, bool full) {
   for (const auto& x : r.realisations)
     rs.push_back({{"index", x.index}, {"slider_seed", x.slider_seed}, {"counter_seed", x.counter_seed},
                   {"phase_m", x.phase_m}, {"impacts", x.impacts},
-                  {"steady_cycle", x.steady_cycle >= 0 ? nlohmann::json(x.steady_cycle) : nlohmann::json("not steady")},
+                  {"steady_cycle", x.steady_cycle ? nlohmann::json(*x.steady_cycle) : nlohmann::json("not steady")},
                   {"radius_initial_m", x.radius_initial_m}, {"radius_worn_m", x.radius_worn_m},
                   {"edge_to_middle_wear", x.edge_to_middle_wear}, {"wall_s", x.wall_s}});
   j["realisation"] = rs;

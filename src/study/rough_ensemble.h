@@ -8,15 +8,10 @@
 // r, 2); results are stored by r and averaged in r order, so they are identical for any number
 // of threads.
 //
-// Wear (Eq. 39): after cycle c the slider point i recedes by u_i = u_max W_i / W_max, W_i the
-// energy it dissipated during the cycle (sim/rough.h). Cycle c + 1 runs the next stretch of the
-// same counter surface (phase advanced by v_s T_sim) from the same initial state.
-// Steady shape: a cycle's recession u, over the points that dissipated energy, minus its
-// least-squares line (a uniform recession or a tilt keeps the contact shape), has an rms below
-// wear.steady_tolerance x u_max. The first cycle from which this holds for every later cycle is
+// Wear: after cycle c, Eq. (39) (sim/wear.h) wears the slider; cycle c + 1 runs the next stretch
+// of the same counter surface (phase advanced by v_s T_sim) from the same initial state. The
+// first cycle from which the shape is steady (sim/wear.h's criterion) for every later cycle is
 // the steady cycle; if the last cycle fails it, the run is "not steady" within the budget.
-// Local radius of curvature: the least-squares parabola h(y) = c0 + c1 y + c2 y^2 through the
-// shape; R = -1 / (2 c2) (positive: crowned, as Fig. 9 after wear; the paper: about 2-3 m).
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -24,6 +19,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "common/progress.h"
 
 #include "study/sim_spectra.h"
 #include "signal/average.h"
@@ -33,9 +30,9 @@ namespace roughvib::study {
 
 struct RoughEnsembleOptions {
   int realisations = 30;
-  int wear_cycles = -1;        // -1: the scene's wear.cycles
-  int threads = 0;             // 0: std::thread::hardware_concurrency()
-  bool progress = false;       // progress with ETA on stderr (the CLI: only on a tty)
+  std::optional<int> wear_cycles;  // absent: the scene's wear.cycles
+  std::optional<int> threads;      // absent: the hardware's
+  Progress* progress = nullptr;    // realisations done (null: silent)
   double band_lo_Hz = 1000;    // peak search band and smoothing as SimulatedSpectraOptions
   double band_hi_Hz = 50000;
   double smooth_Hz = 1500;
@@ -77,7 +74,7 @@ struct RealisationSummary {
   std::uint64_t slider_seed = 0, counter_seed = 0;
   double phase_m = 0;
   long impacts = 0;                  // all cycles
-  int steady_cycle = -1;             // -1: not steady within the cycle budget
+  std::optional<int> steady_cycle;   // absent: not steady within the cycle budget
   double radius_initial_m = 0, radius_worn_m = 0;
   double edge_to_middle_wear = 0;    // mean total recession at i < N/4 or i >= 3N/4 over the middle's
   double wall_s = 0;
@@ -108,8 +105,5 @@ RoughEnsembleResult RunRoughEnsemble(const sim::Scene& scene, const RoughEnsembl
 // xdot_peak_sigma_Hz and phidot_peak_sigma_Hz, the bootstrap standard errors); `full` adds the
 // spectra per bin and the wear history.
 nlohmann::json ToJson(const RoughEnsembleResult& r, bool full);
-
-// Local radius of curvature of a profile on spacing d (the parabola fit above).
-double FittedRadius(const std::vector<double>& height_m, double spacing_m);
 
 }  // namespace roughvib::study

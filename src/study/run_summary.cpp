@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "common/errors.h"
-#include "signal/spectral_peaks.h"
+#include "signal/record_peaks.h"
 
 namespace roughvib::study {
 
@@ -18,9 +18,14 @@ nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResu
     auto it = r.series.channels.find(channel);
     if (it != r.series.channels.end() && it->second.size() >= 64) {
       try {
-        signal::SpectralPeakOptions po;
-        po.spectrum.threads = spectrum_threads;
-        auto found = signal::FindSpectralPeaks(it->second, scene.output.sample_rate_Hz, po);
+        // The record analysis on a simulated run: no spindle, no main-peak scatter, and the
+        // spectral module's own defaults (every peak up to 64, RELAX up to 2^24 samples).
+        signal::RecordPeakOptions po;
+        po.peaks = signal::SpectralPeakOptions{};
+        po.peaks.spectrum.threads = spectrum_threads;
+        po.label_spindle = false;
+        po.main_peak_scatter = false;
+        auto found = signal::AnalysePeaks(it->second, scene.output.sample_rate_Hz, 0.0, {}, po).peaks;
         std::sort(found.peaks.begin(), found.peaks.end(),
                   [](const auto& a, const auto& b) { return a.amplitude > b.amplitude; });
         for (std::size_t k = 0; k < found.peaks.size() && k < kRunSummaryPeaks; ++k) list.push_back(found.peaks[k].frequency_Hz);

@@ -1,20 +1,18 @@
 #include "study/sweep.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <mutex>
 #include <set>
-#include <thread>
 
 #include "io/atomic_file.h"
 #include "io/hdf5_tree.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "study/run_summary.h"
 #include "sim/engine.h"
 #include "sim/scene.h"
@@ -197,37 +195,17 @@ std::vector<SweepPoint> RunSweepPoints(const SweepSpec& spec, const std::vector<
                                        const SweepRunOptions& options) {
   const nlohmann::json base = config::ReadJsonFile(spec.scene_file);
   std::vector<SweepPoint> out(indices.size());
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(indices.size())));
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
+  const int threads = std::max(1, std::min<int>(ThreadCount(options.threads), static_cast<int>(indices.size())));
+  const ProgressReporter progress(options.progress, "sweep");
+  const std::string total = std::to_string(indices.size());
   // Each worker takes the next unclaimed point; results land at the point's slot, so the output
   // does not depend on the thread count or the scheduling.
-  auto work = [&] {
-    while (true) {
-      const std::size_t k = next++;
-      if (k >= indices.size()) return;
-      {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (error) return;
-      }
-      try {
-        out[k] = RunPoint(spec, base, indices[k], options.rank);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        return;
-      }
-      const std::size_t d = ++done;
-      if (options.progress) options.progress(d, indices.size());
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  ParallelFor(
+      indices.size(), threads, [&](std::size_t k) { out[k] = RunPoint(spec, base, indices[k], options.rank); },
+      [&](std::size_t done) {
+        progress.Update(static_cast<double>(done), static_cast<double>(indices.size()),
+                        std::to_string(done) + "/" + total + " points on this rank");
+      });
   return out;
 }
 

@@ -4,12 +4,13 @@
 // Results depend only on the grid point, never on which thread or MPI rank ran it.
 #pragma once
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "common/progress.h"
 
 namespace roughvib::study {
 
@@ -56,9 +57,9 @@ struct SweepPoint {
 };
 
 struct SweepRunOptions {
-  int threads = 0;                    // worker threads; 0 = all cores
+  std::optional<int> threads;         // worker threads; absent: all cores
   int rank = 0;                       // recorded in SweepPoint::rank
-  std::function<void(std::size_t done, std::size_t total)> progress;  // after each point (any thread)
+  Progress* progress = nullptr;       // points done (null: silent)
 };
 
 // Reads and validates the scene of every grid point in `indices` (throws ConfigError naming the

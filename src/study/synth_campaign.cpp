@@ -153,6 +153,7 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     throw Error("synth: range / resolution = " + Fmt(o.gauge_range_m / o.gauge_resolution_m) +
                 " does not fit the 16-bit integer storage");
   const auto t0 = std::chrono::steady_clock::now();
+  const ProgressReporter progress(o.progress, "synth");
   fs::create_directories(o.out_dir);
   SynthCampaignSummary sum;
   nlohmann::json recs = nlohmann::json::array();
@@ -178,7 +179,7 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     s.output.channels = {"x"};
     const std::string name = "rec-" + std::string(index < 9 ? "0" : "") + std::to_string(index + 1) + "-F" +
                              Fmt(p.load_N, 3) + "N-v" + Fmt(p.speed_m_s, 3) + "ms.h5";
-    if (o.progress) std::cerr << "synth: " << name << " ...\n";
+    progress.Note(name + " ...");
     const sim::SimulationResult r = sim::Simulate(s);
     CheckBouncing(r, name);
     std::vector<double> x = r.series.channels.at("x");
@@ -230,7 +231,7 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
     long impacts = 0, restarts = 0;
     const std::string name = "rec-" + std::to_string(index + 1) + "-runup-3600-5400rpm.h5";
-    if (o.progress) std::cerr << "synth: " << name << " ...\n";
+    progress.Note(name + " ...");
     const std::size_t per = static_cast<std::size_t>(std::llround(seg * o.sample_rate_Hz));
     for (int k = 0; k < pieces; ++k) {
       const double rk = o.rpm_low + (o.rpm_high - o.rpm_low) * (k + 0.5) / pieces;

@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "common/progress.h"
+
 namespace roughvib::study {
 
 struct SynthCampaignOptions {
@@ -57,7 +59,7 @@ struct SynthCampaignOptions {
   bool manifest_omits_speed_series_points = true;  // their operating point only in the files
   std::uint64_t seed = 400;
   std::string command;                  // provenance of the files
-  bool progress = false;
+  Progress* progress = nullptr;         // a line per record (null: silent)
 };
 
 struct SynthCampaignSummary {

@@ -17,6 +17,9 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             every point, equal to `roughvib ensemble` run by hand with the campaign's values, the
             closed form's trends (up with load, down with speed), results.h5 and report.html carry
             it, and a re-run takes every ensemble from the cache
+  peaks_agree  `roughvib peaks FILE --json` with the manifest's settings gives exactly (every
+            double) the campaign's per-record result for every shipped recording, steady and
+            run-up: both run the one record analysis (signal/record_peaks.h)
   rough_failure  a rough scene steep enough that the slider tips over at some points: the
             analysis still completes; exactly the failed points have no prediction and a warning;
             with one wear cycle the others also give the worn shape's prediction
@@ -319,5 +322,59 @@ elif check == "rough_failure":
     if "rough, worn [Hz]" not in html:
         fail("report.html lacks the worn column")
     print(f"ok: {len(missing)} of {len(s['operating_points'])} points failed, each with a warning")
+elif check == "peaks_agree":
+    # The campaign's per-record results are its cache entries (OUT/cache/HASH.json, HASH from
+    # summary.json); the simulator is switched off in a copy of the manifest (the records' analysis
+    # does not depend on it).
+    d = os.path.join(work, "peaks-agree")
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    manifest = json.load(open(os.path.join(campaign, "campaign.json")))
+    manifest["simulate"] = {"enabled": False}
+    for r in manifest["recordings"]:
+        r["file"] = os.path.join(campaign, r["file"])
+    with open(os.path.join(d, "campaign.json"), "w") as f:
+        json.dump(manifest, f)
+    s = analysed(os.path.join(d, "analysis"), src_dir=d)
+    a = manifest["analysis"]
+    # One `peaks` run per spindle speed the manifest gives (records without one: their metadata).
+    by_rpm = {}
+    for entry in manifest["recordings"]:
+        by_rpm.setdefault(entry.get("spindle_rpm"), []).append(entry["file"])
+    peaks_of = {}
+    for rpm, files in by_rpm.items():
+        args = ["peaks", *files, "--json", "--band", f"{a['band_lo_Hz']}:{a['band_hi_Hz']}",
+                "--window", a.get("window", "hann")] + ([] if rpm is None else ["--rpm", repr(rpm)])
+        for r in json.loads(run(args))["records"]:
+            peaks_of[r["file"]] = r
+    compared = 0
+    for entry, rec in zip(manifest["recordings"], s["records"]):
+        with open(os.path.join(d, "analysis", "cache", rec["hash"] + ".json")) as f:
+            camp = json.load(f)
+        pk = peaks_of[entry["file"]]
+        name = os.path.basename(entry["file"])
+        for key in ["mode", "spindle_rpm", "channel", "samples", "sample_rate_Hz"]:
+            if pk[key] != camp[key]:
+                fail(f"{name}: {key} {pk[key]!r} (peaks) != {camp[key]!r} (analyze)")
+        if len(pk["peaks"]) != len(camp["peaks"]):
+            fail(f"{name}: {len(pk['peaks'])} peaks (peaks) != {len(camp['peaks'])} (analyze)")
+        for i, (p, c) in enumerate(zip(pk["peaks"], camp["peaks"])):
+            for key in ["frequency_Hz", "frequency_sigma_Hz", "amplitude", "snr_dB", "width_Hz", "label"]:
+                if p[key] != c[key]:
+                    fail(f"{name}: peaks[{i}].{key} {p[key]!r} (peaks) != {c[key]!r} (analyze)")
+        if (pk["main_peak"] is None) != (camp["main_peak"] is None):
+            fail(f"{name}: main peak {pk['main_peak']} (peaks) vs {camp['main_peak']} (analyze)")
+        if pk["main_peak"] is not None:
+            for key in ["frequency_Hz", "frequency_sigma_Hz", "jitter_sigma_Hz"]:
+                if pk["main_peak"][key] != camp["main_peak"][key]:
+                    fail(f"{name}: main_peak.{key} {pk['main_peak'][key]!r} (peaks) != "
+                         f"{camp['main_peak'][key]!r} (analyze)")
+        elif (pk["message"] or "") != camp["message"]:
+            fail(f"{name}: message {pk['message']!r} (peaks) != {camp['message']!r} (analyze)")
+        compared += 1
+    modes = sorted({r["mode"] for r in s["records"]})
+    if compared != 11 or modes != ["run-up", "steady"]:
+        fail(f"compared {compared} recordings of modes {modes}")
+    print(f"ok: {compared} recordings ({', '.join(modes)}): peaks == analyze to the last bit")
 else:
     fail("unknown check " + check)

@@ -7,5 +7,5 @@ roughvib_gtest(sim_lcp_tests
 target_link_libraries(sim_lcp_tests PRIVATE roughvib_sim nlohmann_json::nlohmann_json)
 
 # Section 4.4: rough profiles, the many-contact engine, Eq. (39)'s energy per point.
-roughvib_gtest(sim_rough_tests rough_test.cpp)
+roughvib_gtest(sim_rough_tests rough_test.cpp wear_test.cpp)
 target_link_libraries(sim_rough_tests PRIVATE roughvib_sim roughvib_io)

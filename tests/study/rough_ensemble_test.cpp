@@ -1,4 +1,4 @@
-// Section 4.4's ensemble: Eq. (39) applied after each cycle, the fitted radius, determinism
+// Section 4.4's ensemble: Eq. (39) applied after each cycle (sim/wear.h), determinism
 // across thread counts. Small surfaces and 2 ms cycles keep it quick.
 #include "study/rough_ensemble.h"
 
@@ -61,7 +61,7 @@ TEST(RoughEnsemble, Eq39RecedesTheMostLoadedPointByUmax) {
     before = after;
   }
   // A budget this short cannot reach a steady shape: reported, not hidden.
-  EXPECT_EQ(r.realisations[0].steady_cycle, -1);
+  EXPECT_FALSE(r.realisations[0].steady_cycle);
   EXPECT_EQ(r.steady, 0);
 }
 
@@ -122,16 +122,6 @@ TEST(RoughEnsemble, NoBootstrapSigmaFromOneRealisation) {
   EXPECT_EQ(r.initial.phidot_peak_sigma_Hz, 0.0);
 }
 
-TEST(RoughEnsemble, FittedRadiusOfAnArc) {
-  // h = -y^2 / (2 R) with R = 2.5 m (Fig. 9's 2-3 m) over the slider's 10 mm: recovered to
-  // rounding (the fit is exact for a parabola).
-  std::vector<double> h(400);
-  for (size_t i = 0; i < h.size(); ++i) {
-    const double y = (static_cast<double>(i) - 199.5) * 25e-6;
-    h[i] = 1e-6 - y * y / (2 * 2.5);
-  }
-  EXPECT_NEAR(FittedRadius(h, 25e-6), 2.5, 1e-6);
-}
 
 }  // namespace
 }  // namespace roughvib::study

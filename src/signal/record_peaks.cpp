@@ -1,0 +1,145 @@
+#include "signal/record_peaks.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/errors.h"
+#include "common/format.h"
+
+namespace roughvib::signal {
+
+namespace {
+
+// Step 4's scatter: the strongest peak near f0 (0.85 to 1.15 f0) in each of kScatterSegments
+// consecutive segments, by the windowed DTFT (a scatter, not a bound); std / sqrt(n) of those
+// frequencies when at least 3 segments have one, else nothing. Segments of fewer than 10 periods
+// are not used.
+std::optional<double> SegmentScatter(std::span<const double> x, double fs, double f0, const SpectralPeakOptions& o) {
+  const std::size_t L = x.size() / kScatterSegments;
+  if (L < static_cast<std::size_t>(10.0 * fs / f0)) return std::nullopt;
+  SpectralPeakOptions seg = o;
+  seg.band.lo_Hz = std::max(0.0, 0.85 * f0);
+  seg.band.hi_Hz = std::min(0.5 * fs, 1.15 * f0);
+  seg.max_peaks = 4;
+  seg.estimator = FrequencyEstimator::kWindowedDtft;
+  std::vector<double> fseg;
+  for (std::size_t k = 0; k < kScatterSegments; ++k) {
+    const auto r = FindSpectralPeaks(x.subspan(k * L, L), fs, seg);
+    const SpectralPeak* best = nullptr;
+    for (const auto& pk : r.peaks)
+      if (!best || pk.amplitude > best->amplitude) best = &pk;
+    if (best) fseg.push_back(best->frequency_Hz);
+  }
+  if (fseg.size() < 3) return std::nullopt;
+  double mean = 0, s2 = 0;
+  for (double v : fseg) mean += v;
+  mean /= static_cast<double>(fseg.size());
+  for (double v : fseg) s2 += (v - mean) * (v - mean);
+  return std::sqrt(s2 / (fseg.size() - 1.0) / static_cast<double>(fseg.size()));
+}
+
+void SteadyMainPeak(std::span<const double> x, double fs, const RecordPeakOptions& o, RecordPeaks& out) {
+  auto& peaks = out.peaks.peaks;
+  if (o.label_spindle) {
+    if (out.spindle_rpm) {
+      LabelSpindleOrders(peaks, *out.spindle_rpm);
+    } else {
+      out.comb = DetectHarmonicComb(peaks);
+      if (out.comb->found) LabelComb(peaks, *out.comb);
+    }
+  }
+  const auto m = MainRoughnessPeak(peaks, o.peaks.band);
+  if (!m) {
+    out.message = out.peaks.message.empty()
+                      ? "every peak in the band is a spindle order or structural: no roughness-induced peak"
+                      : out.peaks.message;
+    return;
+  }
+  MainPeak mp;
+  mp.peak = *m;
+  mp.frequency_Hz = peaks[*m].frequency_Hz;
+  mp.frequency_sigma_Hz = peaks[*m].frequency_sigma_Hz;
+  if (o.main_peak_scatter) {
+    if (const auto jitter = SegmentScatter(x, fs, mp.frequency_Hz, o.peaks)) {
+      mp.jitter_sigma_Hz = *jitter;
+      mp.frequency_sigma_Hz = std::hypot(mp.frequency_sigma_Hz, *jitter);
+    }
+  }
+  out.main_peak = mp;
+}
+
+void RunUpMainPeak(std::span<const double> x, double fs, double t0_s, const SpeedProfile& profile,
+                   const RecordPeakOptions& o, RecordPeaks& out) {
+  RidgeOptions ro;
+  ro.band = o.peaks.band;
+  ro.spectrogram.window = o.peaks.spectrum.window;
+  ro.spectrogram.quantity = o.peaks.spectrum.quantity;
+  ro.spectrogram.segment_length = std::max<std::size_t>(
+      64, std::min<std::size_t>(x.size() / 8, static_cast<std::size_t>(o.runup_segment_s * fs)));
+  ro.min_peak_to_noise_dB = o.peaks.min_peak_to_noise_dB;
+  out.runup_spectrogram = ro.spectrogram;
+  out.ridges = TrackRunUpRidges(x, fs, t0_s, profile, ro).ridges;
+  for (std::size_t i = 0; i < out.ridges.size(); ++i) {
+    const Ridge& r = out.ridges[i];
+    if (r.label != "roughness") continue;
+    MainPeak mp;
+    mp.ridge = i;
+    mp.frequency_Hz = r.mean_frequency_Hz;
+    // Scatter of the ridge about its mean, over the frames (a run-up has no single frequency).
+    double s2 = 0;
+    for (double f : r.frequency_Hz) s2 += (f - r.mean_frequency_Hz) * (f - r.mean_frequency_Hz);
+    mp.frequency_sigma_Hz = std::sqrt(s2 / std::max<double>(1.0, r.frequency_Hz.size() - 1.0));
+    out.main_peak = mp;
+    return;
+  }
+  out.message = "run-up: no ridge with slope near -1 (roughness) in the band";
+}
+
+}  // namespace
+
+void RecordPeakOptions::Validate() const {
+  peaks.Validate();
+  if (!(runup_segment_s > 0) || !std::isfinite(runup_segment_s))
+    throw Error("runup_segment_s = " + FormatNumber(runup_segment_s) + " s must be > 0");
+}
+
+RecordSpeed RecordSpindleSpeed(const io::Record& rec, std::optional<double> given_rpm) {
+  RecordSpeed out;
+  out.rpm = given_rpm;
+  const auto& name = rec.operating_point.rpm_channel;
+  if (name.empty() || !rec.has_channel(name)) return out;
+  const io::Channel& ch = rec.channel(name);
+  if (ch.samples.empty()) return out;
+  const double to_rpm = ch.unit == "1/s" ? 60.0 : 1.0;  // SI 1/s if the importer converted it
+  const auto [lo, hi] = std::minmax_element(ch.samples.begin(), ch.samples.end());
+  if (*lo > 0 && *hi / *lo > kRunUpSpeedRatio) {
+    SpeedProfile p;
+    p.t0_s = ch.t0_s;
+    p.dt_s = ch.dt_s;
+    for (double v : ch.samples) p.rpm.push_back(v * to_rpm);
+    out.run_up = std::move(p);
+  } else if (!out.rpm) {
+    double s = 0;
+    for (double v : ch.samples) s += v;
+    out.rpm = s / static_cast<double>(ch.samples.size()) * to_rpm;
+    out.filled = "spindle_rpm = " + FormatNumber(*out.rpm) + " rpm from channel \"" + ch.name + "\"";
+  }
+  return out;
+}
+
+RecordPeaks AnalysePeaks(std::span<const double> x, double fs, double t0_s, const RecordSpeed& speed,
+                         const RecordPeakOptions& o) {
+  o.Validate();
+  RecordPeaks out;
+  out.run_up = speed.run_up.has_value();
+  out.spindle_rpm = speed.rpm;
+  out.peaks = FindSpectralPeaks(x, fs, o.peaks);
+  if (out.run_up) {
+    RunUpMainPeak(x, fs, t0_s, *speed.run_up, o, out);
+  } else {
+    SteadyMainPeak(x, fs, o, out);
+  }
+  return out;
+}
+
+}  // namespace roughvib::signal

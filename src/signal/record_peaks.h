@@ -1,0 +1,86 @@
+// The one peak analysis of a recording: what `roughvib peaks`, `analyze` (every recording, and
+// the simulator's runs it predicts with) and `simulate` (the peaks of the simulated velocities)
+// all call, so that they give the same answer for the same samples and settings.
+//
+//  1. The spindle speed (RecordSpindleSpeed): a record whose rpm channel varies by more than 5%
+//     is a run-up; otherwise the speed given (a flag, the manifest, the record's metadata), else
+//     the rpm channel's mean, else none.
+//  2. Spectrum and peaks (FindSpectralPeaks: ML frequencies with their Cramer-Rao sigma).
+//  3. Labels: at constant speed the spindle orders; without a speed, a harmonic comb's orders
+//     (a simulated run has no spindle: no labels). Run-up: ridges over the spectrogram, classified
+//     by d ln f / d ln rpm (+1 order, 0 structural, -1 roughness: Eq. (40)).
+//  4. The main roughness-induced peak (MainRoughnessPeak; run-up: the first roughness ridge) with
+//     its uncertainty: the bounce is chaotic and wanders (physics notes), so the SNR bound of one
+//     long record understates how well the record pins it; the scatter of the peak over
+//     kScatterSegments consecutive segments, std / sqrt(segments), is combined in quadrature.
+//     A ridge's sigma is its scatter about its mean over the frames.
+#pragma once
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "io/record.h"
+#include "signal/orders.h"
+#include "signal/spectral_peaks.h"
+
+namespace roughvib::signal {
+
+struct RecordPeakOptions {
+  // Window, band, thresholds. The record analysis keeps the 24 most prominent peaks (each costs
+  // ~2 passes over the record in RELAX) and refines records longer than 2^21 samples (21 s at
+  // 100 kHz) by the windowed-DTFT Newton steps (a few passes) instead of RELAX's ~(2P + 20): its
+  // variance is 2.34x the bound (Hann), immaterial beside the bounce's own jitter, and a
+  // one-minute 100 kHz record costs ~10x less.
+  SpectralPeakOptions peaks = [] {
+    SpectralPeakOptions o;
+    o.max_peaks = 24;
+    o.ml_max_samples = std::size_t{1} << 21;
+    return o;
+  }();
+  // false: no spindle (a simulated run): peaks keep the label "unknown", no comb is searched.
+  bool label_spindle = true;
+  // Combine the main peak's sigma with its scatter over segments (step 4 above).
+  bool main_peak_scatter = true;
+  double runup_segment_s = 0.16;   // spectrogram frame of run-up records (6 Hz bins at 0.16 s)
+  void Validate() const;           // throws roughvib::Error naming the field
+};
+
+inline constexpr std::size_t kScatterSegments = 8;
+inline constexpr double kRunUpSpeedRatio = 1.05;  // max / min rpm above which a record is a run-up
+
+// The spindle speed of a record (step 1).
+struct RecordSpeed {
+  std::optional<double> rpm;                  // constant speed (run-up: as given, unused)
+  std::optional<SpeedProfile> run_up;         // the rpm channel, when it varies
+  std::string filled;                         // "spindle_rpm = 3600 rpm from channel \"rpm\"" when
+                                              // the rpm channel's mean supplied the speed
+};
+// `given_rpm`: what the caller knows (a flag, the manifest, the record's spindle_rpm).
+RecordSpeed RecordSpindleSpeed(const io::Record& record, std::optional<double> given_rpm);
+
+struct MainPeak {
+  double frequency_Hz = 0, frequency_sigma_Hz = 0;  // sigma: the bound combined with the scatter
+  double jitter_sigma_Hz = 0;                       // the scatter part (0 when not measured)
+  std::optional<std::size_t> peak;                  // index into RecordPeaks::peaks.peaks, or
+  std::optional<std::size_t> ridge;                 // into RecordPeaks::ridges (run-up)
+};
+
+struct RecordPeaks {
+  bool run_up = false;
+  std::optional<double> spindle_rpm;       // RecordSpeed::rpm: the order labels' speed (steady)
+  SpectralPeaksResult peaks;               // spectrum and its peaks (labelled)
+  std::optional<HarmonicComb> comb;        // searched when there is no speed (found or not)
+  std::vector<Ridge> ridges;               // run-up
+  SpectrogramOptions runup_spectrogram;    // the frames the ridges were tracked on
+  std::optional<MainPeak> main_peak;
+  std::string message;                     // why there is no main peak ("" when there is one)
+};
+
+// Steps 2-4 on one channel. Throws roughvib::Error for a bad channel (see FindSpectralPeaks) or
+// invalid options.
+RecordPeaks AnalysePeaks(std::span<const double> samples, double sample_rate_Hz, double t0_s,
+                         const RecordSpeed& speed, const RecordPeakOptions& options);
+
+}  // namespace roughvib::signal
