@@ -1,4 +1,5 @@
-roughvib_gtest(io_tests format_test.cpp csv_test.cpp lvm_test.cpp uff58_test.cpp hdf5_record_test.cpp fuzz_regression_test.cpp)
+roughvib_gtest(io_tests format_test.cpp csv_test.cpp lvm_test.cpp uff58_test.cpp units_test.cpp hdf5_record_test.cpp
+  fuzz_regression_test.cpp)
 target_link_libraries(io_tests PRIVATE roughvib_io)
 
 # Binary importers (TDMS, MDF, MAT, WAV): tests call each FormatReader's read/sniff directly.

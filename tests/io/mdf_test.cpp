@@ -371,9 +371,10 @@ namespace roughvib::io {
 namespace {
 
 // Minimal MDF 3.30 writer (little-endian): one DG with the given channel groups, each a f64
-// time master at byte 0 and a u16 value at byte 8 with a linear conversion 0.5 * raw + 1 [mm].
+// time master at byte 0 and a u16 value at byte 8 with a linear conversion 0.5 * raw + 1 [unit].
 struct Mdf3Builder {
   std::vector<std::uint8_t> b = std::vector<std::uint8_t>(64, 0);
+  std::string unit = "mm";  // of the value channels' conversion, at most 19 characters
   Mdf3Builder() {
     std::memcpy(b.data(), "MDF     3.30    synth   ", 24);
     Put<std::uint16_t>(28, 330);
@@ -394,7 +395,7 @@ struct Mdf3Builder {
     std::uint32_t cc = 0;
     if (conv) {
       cc = Block("CC", 62);
-      std::memcpy(b.data() + cc + 22, "mm", 2);
+      std::memcpy(b.data() + cc + 22, unit.data(), unit.size());
       Put<std::uint16_t>(cc + 42, 0);  // parametric linear
       Put<std::uint16_t>(cc + 44, 2);
       Put<double>(cc + 46, 1.0);       // P1 offset
@@ -467,6 +468,20 @@ TEST(MdfSynthetic, Mdf3RecordIdsBeforeAndAfter) {
   EXPECT_EQ(c.original_unit, "mm");
   EXPECT_DOUBLE_EQ(c.samples[1], 6e-3);
   EXPECT_DOUBLE_EQ(c.dt_s, 0.25);
+}
+
+// "in/s" was known to the text importers only before every importer shared one unit table.
+TEST(MdfSynthetic, UnitFormerlyKnownToTextImportersOnly) {
+  std::vector<std::uint8_t> d;
+  for (int k = 0; k < 3; ++k) Record3(d, -1, -1, 0.25 * k, static_cast<std::uint16_t>(2 * k));
+  Mdf3Builder m;
+  m.unit = "in/s";
+  Record r = mdf::ReadRecordFromFile(mdf::File::FromBytes(m.Build(0, {{0, 3}}, d), "ips.mdf"), {});
+  const Channel& c = r.channel("v0");
+  EXPECT_EQ(c.unit, "m/s");
+  EXPECT_EQ(c.original_unit, "in/s");
+  EXPECT_DOUBLE_EQ(c.samples[2], (0.5 * 4 + 1) * 0.0254);
+  EXPECT_TRUE(r.warnings.empty());
 }
 
 TEST(MdfSynthetic, Mdf3UnsortedTwoGroups) {

@@ -17,6 +17,7 @@
 namespace roughvib::io {
 namespace {
 
+using ::testing::DoubleEq;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
@@ -452,6 +453,26 @@ TEST(TdmsSynthetic, StreamingPlanMatchesWholeRecord) {
   }
   EXPECT_EQ(whole.channel("a").samples[0], -2.5);             // -2500 mV
   EXPECT_DOUBLE_EQ(whole.channel("t").samples[100], 274.15);  // 1 degC in K
+}
+
+// Spellings the text importers knew before every importer shared one unit table (io/units.h).
+TEST(TdmsSynthetic, UnitsFormerlyKnownToTextImportersOnly) {
+  Segment s;
+  s.objects.push_back(Obj::Channel("g", "tach", tdms::DataType::kDouble, 2, {{"wf_increment", 0.5}, {"unit_string", "RPM"}}));
+  s.objects.push_back(Obj::Channel("g", "gap", tdms::DataType::kDouble, 2, {{"wf_increment", 0.5}, {"unit_string", "mil\r\n"}}));
+  s.objects.push_back(Obj::Channel("g", "x", tdms::DataType::kDouble, 2, {{"wf_increment", 0.5}, {"unit_string", "furlong"}}));
+  for (double v : {3000.0, 3600.0, 2.0, 4.0, 1.0, 2.0}) s.raw.put<double>(v, false);
+  auto bytes = s.bytes();
+  Record r = tdms::ReadRecordFromFile(tdms::File::FromBytes(bytes, "units.tdms"), {});
+  EXPECT_EQ(r.channel("tach").unit, "1/s");
+  EXPECT_EQ(r.channel("tach").original_unit, "RPM");
+  // rpm -> rev/s as scale * value with scale = 1/60 (TDMS multiplies): a few ulp off the quotient.
+  EXPECT_THAT(r.channel("tach").samples, ElementsAre(DoubleEq(50), DoubleEq(60)));
+  EXPECT_EQ(r.channel("gap").unit, "m");  // a line end after the unit is trimmed
+  EXPECT_DOUBLE_EQ(r.channel("gap").samples[1], 4 * 25.4e-6);
+  EXPECT_EQ(r.channel("x").unit, "");     // unknown: kept as stored, with a warning
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0], "units.tdms: channel /'g'/'x': unit \"furlong\" not recognised; samples kept as stored, unit left empty");
 }
 
 TEST(TdmsSynthetic, SniffByContent) {

@@ -200,6 +200,19 @@ TEST(Uff58, BinaryEveryByteOrderAndPrecision) {
   }
 }
 
+// "kV" was known to the binary importers only before every importer shared one unit table.
+TEST(Uff58, OrdinateUnitFormerlyKnownToBinaryImportersOnly) {
+  std::string s = Make58b(1, 4, {1.5, -2});
+  const std::string um = "gap                  um  ";
+  ASSERT_NE(s.find(um), std::string::npos);
+  s.replace(s.find(um), um.size(), "gap                  kV  ");
+  const Record r = ParseUff58(s, "kv.uff", {});
+  const Channel& c = r.channels.at(0);
+  EXPECT_EQ(c.unit, "V");
+  EXPECT_EQ(c.original_unit, "kV");
+  EXPECT_EQ(c.samples, (std::vector<double>{1500, -2000}));
+}
+
 TEST(Uff58, TruncatedBinaryNamesByteOffset) {
   std::string s = Make58b(1, 4, {1, 2, 3, 4});
   s.resize(s.size() - 7 - 9);  // cut the delimiter and part of the last value

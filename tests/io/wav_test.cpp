@@ -250,8 +250,12 @@ TEST(WavCalibration, FullScaleTimesCalibrationInSi) {
   EXPECT_DOUBLE_EQ(r.channels[0].si_scale, 50e-6);
   EXPECT_DOUBLE_EQ(r.channels[0].samples[0], -50e-6);
   EXPECT_EQ(r.attributes["calibration"]["per_full_scale"], 50.0);
+  o.calibration_unit = "inch";  // known to the text importers only, before one unit table
+  r = Read(p, o);
+  EXPECT_EQ(r.channels[0].unit, "m");
+  EXPECT_DOUBLE_EQ(r.channels[0].si_scale, 50 * 0.0254);
   o.calibration_unit = "furlong";
-  EXPECT_THAT([&] { Read(p, o); }, ThrowsMessage<Error>(HasSubstr("calibration unit \"furlong\"")));
+  EXPECT_THAT([&] { Read(p, o); }, ThrowsMessage<Error>(HasSubstr("calibration unit \"furlong\" is not a unit roughvib knows")));
   o.calibration = 0;
   o.calibration_unit = "m";
   EXPECT_THROW(Read(p, o), Error);

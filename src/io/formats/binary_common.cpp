@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <optional>
-#include <map>
 
 namespace roughvib::io::binary {
 
@@ -121,49 +120,6 @@ std::string SanitizeUtf8(std::string_view s) {
   }
   return out;
 }
-
-SiUnit MapUnit(std::string_view original) {
-  struct U {
-    const char* si;
-    double scale;
-    double offset;
-  };
-  // Keys are compared after trimming; case matters (mV vs MV), so both spellings are listed
-  // where files use them.
-  static const std::map<std::string, U, std::less<>> table = {
-      {"m", {"m", 1, 0}},        {"mm", {"m", 1e-3, 0}},     {"um", {"m", 1e-6, 0}},
-      {"µm", {"m", 1e-6, 0}},    {"μm", {"m", 1e-6, 0}},     {"micron", {"m", 1e-6, 0}},
-      {"nm", {"m", 1e-9, 0}},    {"in", {"m", 0.0254, 0}},   {"mil", {"m", 25.4e-6, 0}},
-      {"uin", {"m", 25.4e-9, 0}}, {"µin", {"m", 25.4e-9, 0}}, {"cm", {"m", 1e-2, 0}},
-      {"V", {"V", 1, 0}},        {"Volts", {"V", 1, 0}},     {"Volt", {"V", 1, 0}},
-      {"volts", {"V", 1, 0}},    {"mV", {"V", 1e-3, 0}},     {"uV", {"V", 1e-6, 0}},
-      {"µV", {"V", 1e-6, 0}},    {"kV", {"V", 1e3, 0}},      {"A", {"A", 1, 0}},
-      {"mA", {"A", 1e-3, 0}},    {"Amps", {"A", 1, 0}},      {"s", {"s", 1, 0}},
-      {"sec", {"s", 1, 0}},      {"ms", {"s", 1e-3, 0}},     {"us", {"s", 1e-6, 0}},
-      {"ns", {"s", 1e-9, 0}},    {"m/s", {"m/s", 1, 0}},     {"mm/s", {"m/s", 1e-3, 0}},
-      {"km/h", {"m/s", 1 / 3.6, 0}}, {"m/s^2", {"m/s^2", 1, 0}}, {"m/s²", {"m/s^2", 1, 0}},
-      {"m/s2", {"m/s^2", 1, 0}}, {"g", {"m/s^2", 9.80665, 0}}, {"N", {"N", 1, 0}},
-      {"Newtons", {"N", 1, 0}},  {"kN", {"N", 1e3, 0}},      {"mN", {"N", 1e-3, 0}},
-      {"Pa", {"Pa", 1, 0}},      {"kPa", {"Pa", 1e3, 0}},    {"MPa", {"Pa", 1e6, 0}},
-      {"bar", {"Pa", 1e5, 0}},   {"mbar", {"Pa", 1e2, 0}},   {"Hz", {"1/s", 1, 0}},
-      {"kHz", {"1/s", 1e3, 0}},  {"1/s", {"1/s", 1, 0}},     {"rpm", {"1/s", 1.0 / 60, 0}},
-      {"1/min", {"1/s", 1.0 / 60, 0}}, {"K", {"K", 1, 0}},   {"degC", {"K", 1, 273.15}},
-      {"°C", {"K", 1, 273.15}},  {"deg C", {"K", 1, 273.15}},
-      {"rad", {"rad", 1, 0}},    {"deg", {"rad", 3.14159265358979323846 / 180, 0}},
-      {"kg", {"kg", 1, 0}},      {"Nm", {"N*m", 1, 0}},      {"N*m", {"N*m", 1, 0}},
-      {"%", {"1", 0.01, 0}},     {"-", {"1", 1, 0}},         {"1", {"1", 1, 0}},
-  };
-  std::string_view u = original;
-  while (!u.empty() && (u.front() == ' ' || u.front() == '\t')) u.remove_prefix(1);
-  while (!u.empty() && (u.back() == ' ' || u.back() == '\t' || u.back() == '\0')) u.remove_suffix(1);
-  if (auto it = table.find(u); it != table.end())
-    return {it->second.si, it->second.scale, it->second.offset, true};
-  return {};
-}
-
-}  // namespace roughvib::io::binary
-
-namespace roughvib::io::binary {
 
 void ApplyRecordMetadata(const nlohmann::json& p, const std::string& where, Record& r) {
   if (!p.is_object()) return;

@@ -1,6 +1,6 @@
 // Internal helpers shared by the binary importers (TDMS, MDF, MAT, WAV): bounds-checked byte
-// access with a file name and byte offset in every error, endian conversion, and the mapping of
-// unit strings found in files to SI.
+// access with a file name and byte offset in every error, endian conversion, text repair,
+// record metadata from file properties and timestamps. Units: io/units.h.
 #pragma once
 #include <bit>
 #include <cstdint>
@@ -103,17 +103,6 @@ class Cursor {
   std::string name_;
   bool big_endian_;
 };
-
-// A unit as written in a file mapped to SI: si_value = scale * value + offset.
-struct SiUnit {
-  std::string unit;   // SI unit, "" when the source unit is not recognised
-  double scale = 1.0;
-  double offset = 0.0;
-  bool known = false;
-};
-// Recognises the units rig files use ("V", "Volts", "mV", "um", "µm", "g", "m/s^2", "rpm",
-// "degC", "N", "Pa", ...). Unknown units give {"", 1, 0, false}.
-SiUnit MapUnit(std::string_view original);
 
 // Lower-case ASCII copy.
 std::string Lower(std::string_view s);

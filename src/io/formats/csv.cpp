@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "io/formats/readers.h"
+#include "io/internal/channel_unit.h"
 #include "io/internal/csv_parser.h"
 #include "io/internal/text.h"
 #include "io/metadata.h"
@@ -127,15 +128,10 @@ void CsvParser::HeaderLine(std::string_view line) {
         if (u.empty()) continue;
         if (static_cast<int>(c) == time_col_) {
           const auto si = ToSi(u);
-          if (si->si_unit != "s") Fail("time column unit \"" + u + "\" is not a unit of time");
+          if (si->quantity != Quantity::kTime) Fail("time column unit \"" + u + "\" is not a unit of time");
           time_scale_ = si->scale;
         } else if (ch >= 0) {
-          Channel& chan = record_.channels[ch];
-          const auto si = ToSi(u);
-          chan.original_unit = u;
-          chan.unit = si->si_unit;
-          chan.si_scale = si->scale;
-          chan.si_offset = si->offset;
+          SetChannelUnit(record_.channels[ch], u, UnknownUnit::kKeepAsWritten);  // known: all_units
         }
       }
       return;
@@ -184,7 +180,7 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
     if (name.empty()) name = "column " + std::to_string(c + 1);
     if (have_names && time_col_ < 0 && IsTimeName(name)) {
       const auto si = unit.empty() ? ToSi("s") : ToSi(unit);
-      if (si && si->si_unit == "s") {
+      if (si && si->quantity == Quantity::kTime) {
         time_col_ = static_cast<int>(c);
         time_scale_ = si->scale;
         record_.attributes["time_column"] = {{"name", name}, {"unit", unit.empty() ? "s (assumed)" : unit}};
@@ -193,14 +189,7 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
     }
     Channel ch;
     ch.name = name;
-    ch.original_unit = unit;
-    if (const auto si = ToSi(unit)) {
-      ch.unit = si->si_unit;
-      ch.si_scale = si->scale;
-      ch.si_offset = si->offset;
-    } else {
-      ch.unit = unit;  // unknown unit: kept as written, values unscaled
-    }
+    SetChannelUnit(ch, unit, UnknownUnit::kKeepAsWritten);  // unknown: values unscaled
     for (const auto& other : record_.channels)
       if (other.name == ch.name) Fail("two columns are named \"" + ch.name + "\"");
     channel_of_col_[c] = static_cast<int>(record_.channels.size());

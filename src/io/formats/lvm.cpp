@@ -6,6 +6,7 @@
 #include <map>
 
 #include "io/formats/readers.h"
+#include "io/internal/channel_unit.h"
 #include "io/internal/text.h"
 #include "io/internal/timebase.h"
 #include "io/units.h"
@@ -257,14 +258,7 @@ class LvmParser {
                     "\" has an empty cell (" + std::to_string(c.empty) + " of " + std::to_string(rows) + " rows)");
       Channel ch;
       ch.name = c.name;
-      ch.original_unit = c.unit_label;
-      if (const auto si = ToSi(c.unit_label)) {
-        ch.unit = si->si_unit;
-        ch.si_scale = si->scale;
-        ch.si_offset = si->offset;
-      } else {
-        ch.unit = c.unit_label;
-      }
+      SetChannelUnit(ch, c.unit_label, internal::UnknownUnit::kKeepAsWritten);
       ch.samples = std::move(c.values);
       const SiScaler to_si(ch.si_scale, ch.si_offset);
       if (!to_si.identity())

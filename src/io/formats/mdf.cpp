@@ -13,6 +13,8 @@
 
 #include "io/formats/binary_common.h"
 #include "io/formats/readers.h"
+#include "io/internal/channel_unit.h"
+#include "io/units.h"
 
 namespace roughvib::io::mdf {
 namespace {
@@ -723,11 +725,11 @@ Record ReadRecordFromFile(const File& f, const ImportOptions& options) {
         groups.push_back(gj);
         continue;
       }
-      auto si = binary::MapUnit(chans[g.master].unit.empty() ? "s" : chans[g.master].unit);
-      if (si.unit != "s")
+      const auto si = ToSi(chans[g.master].unit.empty() ? "s" : chans[g.master].unit);
+      if (!si || si->quantity != Quantity::kTime)
         throw Error(f.name() + ": master channel \"" + chans[g.master].name + "\" of group " + std::to_string(gi) +
                     " has unit \"" + chans[g.master].unit + "\", expected a time unit");
-      for (double& x : t) x = si.scale * x + si.offset;
+      for (double& x : t) x = si->scale * x + si->offset;
       t0 = t[0];
       if (t.size() == 1) {
         throw Error(f.name() + ": group " + std::to_string(gi) + " has a single record: its sample interval is unknown; "
@@ -793,16 +795,11 @@ Record ReadRecordFromFile(const File& f, const ImportOptions& options) {
       }
       ch.t0_s = t0;
       ch.dt_s = dt;
-      ch.original_unit = ci.unit;
-      auto si = binary::MapUnit(ci.unit);
-      ch.unit = si.unit;
-      ch.si_scale = si.scale;
-      ch.si_offset = si.offset;
-      if (!ci.unit.empty() && !si.known)
+      if (!internal::SetChannelUnit(ch, ci.unit, internal::UnknownUnit::kLeaveEmpty) && !ci.unit.empty())
         rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\": unit \"" + ci.unit +
                                "\" not recognised; samples kept as stored, unit left empty");
-      if (si.scale != 1 || si.offset != 0)
-        for (double& x : ch.samples) x = si.scale * x + si.offset;
+      if (ch.si_scale != 1 || ch.si_offset != 0)
+        for (double& x : ch.samples) x = ch.si_scale * x + ch.si_offset;
       ch.attributes = ci.attributes;
       ch.attributes["mdf_group"] = gi;
       ch.attributes["conversion"] = ci.conversion;

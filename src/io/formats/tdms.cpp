@@ -10,6 +10,7 @@
 
 #include "io/formats/binary_common.h"
 #include "io/formats/readers.h"
+#include "io/internal/channel_unit.h"
 
 namespace roughvib::io::tdms {
 
@@ -838,12 +839,7 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     if (auto it = p.find("wf_start_offset"); it != p.end() && it->is_number()) ch.t0_s = it->get<double>();
     std::string unit;
     if (auto it = p.find("unit_string"); it != p.end() && it->is_string()) unit = it->get<std::string>();
-    ch.original_unit = unit;
-    auto si = binary::MapUnit(unit);
-    ch.unit = si.unit;
-    ch.si_scale = si.scale;
-    ch.si_offset = si.offset;
-    if (!unit.empty() && !si.known)
+    if (!internal::SetChannelUnit(ch, unit, internal::UnknownUnit::kLeaveEmpty) && !unit.empty())
       rec.warnings.push_back(file.name() + ": channel " + ci.path + ": unit \"" + unit +
                              "\" not recognised; samples kept as stored, unit left empty");
     rec.channels.push_back(std::move(ch));

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "io/formats/readers.h"
+#include "io/internal/channel_unit.h"
 #include "io/internal/text.h"
 #include "io/internal/timebase.h"
 #include "io/units.h"
@@ -282,7 +283,7 @@ class UffParser {
     // (frequency for FRFs and PSDs) is kept in its own unit and said so in the attributes.
     const Axis& ax = h.axis[0];
     const auto ax_si = ToSi(ax.units);
-    const bool is_time = ax_si && ax_si->si_unit == "s";
+    const bool is_time = ax_si && ax_si->quantity == Quantity::kTime;
     const SiScaler ax_scale(is_time ? ax_si->scale : 1.0, 0.0);
     double t0 = h.xmin, dt = h.dx;
     if (h.spacing == 0) {
@@ -324,16 +325,11 @@ class UffParser {
     auto make = [&](std::string cname, std::vector<double> s) {
       Channel c;
       c.name = std::move(cname);
-      c.original_unit = h.axis[1].units == "NONE" ? "" : h.axis[1].units;
-      if (const auto si = ToSi(c.original_unit)) {
-        c.unit = si->si_unit;
-        c.si_scale = si->scale;
-        c.si_offset = si->offset;
+      if (internal::SetChannelUnit(c, h.axis[1].units == "NONE" ? "" : h.axis[1].units,
+                                   internal::UnknownUnit::kKeepAsWritten)) {
         const SiScaler to_si(c.si_scale, c.si_offset);
         if (!to_si.identity())
           for (double& v : s) v = to_si(v);
-      } else {
-        c.unit = c.original_unit;
       }
       c.samples = std::move(s);
       c.t0_s = ax_scale(t0);

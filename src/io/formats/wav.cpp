@@ -16,6 +16,7 @@
 
 #include "io/formats/binary_common.h"
 #include "io/formats/readers.h"
+#include "io/units.h"
 
 namespace roughvib::io {
 namespace {
@@ -258,12 +259,13 @@ Record ReadWav(const std::string& path, const ImportOptions& options) {
   if (options.calibration) {
     if (!std::isfinite(*options.calibration) || *options.calibration == 0)
       throw Error(path + ": calibration = " + std::to_string(*options.calibration) + " must be finite and non-zero");
-    auto si = binary::MapUnit(options.calibration_unit);
-    if (!options.calibration_unit.empty() && !si.known)
+    const auto known = ToSi(options.calibration_unit);
+    if (!options.calibration_unit.empty() && !known)
       throw Error(path + ": calibration unit \"" + options.calibration_unit + "\" is not a unit roughvib knows");
+    const SiConversion si = known.value_or(SiConversion{});  // no unit: SI unit "", scale 1
     if (si.offset != 0)
       throw Error(path + ": calibration unit \"" + options.calibration_unit + "\" has an offset; give it in an absolute unit");
-    unit = si.unit;
+    unit = si.si_unit;
     scale = *options.calibration * si.scale;
     a["calibration"] = {{"per_full_scale", *options.calibration}, {"unit", options.calibration_unit}};
   } else {
