@@ -9,12 +9,15 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "io/formats/binary_common.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
+#include "io/internal/timebase.h"
 #include "io/units.h"
+#include "common/format.h"
 
 namespace roughvib::io::mdf {
 namespace {
@@ -56,24 +59,6 @@ File File::FromBytes(std::vector<std::uint8_t> bytes, const std::string& name) {
   f.bytes_ = std::move(bytes);
   f.Parse();
   return f;
-}
-
-void File::Parse() {
-  const auto& b = bytes_;
-  if (b.size() < 64) Fail(name_, 0, "too short for an MDF identification block (" + std::to_string(b.size()) + " of 64 bytes)");
-  if (std::memcmp(b.data(), "MDF     ", 8) != 0 && std::memcmp(b.data(), "UnFinMF ", 8) != 0)
-    Fail(name_, 0, "file identifier is \"" + CString(b.data(), 8) + "\", expected \"MDF     \"");
-  if (std::memcmp(b.data(), "UnFinMF ", 8) == 0)
-    Fail(name_, 0, "file identifier \"UnFinMF\": the writer did not finalise this MDF file (unsupported)");
-  version_ = binary::Load<std::uint16_t>(b.data() + 28, false);
-  header_["program"] = CString(b.data() + 16, 8);
-  header_["version_string"] = CString(b.data() + 8, 8);
-  if (version_ >= 400 && version_ < 500)
-    Parse4();
-  else if (version_ >= 200 && version_ < 400)
-    Parse3();
-  else
-    Fail(name_, 28, "MDF version number " + std::to_string(version_) + " is not 2xx, 3xx or 4xx");
 }
 
 // ---- MDF 4 -----------------------------------------------------------------------------------
@@ -197,162 +182,215 @@ void AppendData(const Reader4& r, std::uint64_t off, std::vector<std::uint8_t>& 
 
 }  // namespace
 
-void File::Parse4() {
-  Reader4 r{bytes_, name_};
-  Block4 hd = r.Expect(64, "##HD", "header block", 6, 8);
-  const auto start_ns = r.At<std::uint64_t>(hd, 0);
-  header_["start_time"] = binary::UnixTimeToIso(static_cast<std::int64_t>(start_ns / 1000000000ull),
-                                                static_cast<double>(start_ns % 1000000000ull) * 1e-9);
-  header_["start_time_ns"] = start_ns;
-  if (auto c = r.Text(r.Link(hd, 5), "header comment"); !c.empty()) header_["comment"] = c;
+void File::AddChannel(ChannelInfo ci, const Layout& layout, Conversion conv, GroupInfo& group) {
+  channels_.push_back(std::move(ci));
+  layouts_.push_back(layout);
+  conversions_.push_back(std::move(conv));
+  if (channels_.back().master && group.master == static_cast<std::size_t>(-1) && channels_.back().numeric)
+    group.master = channels_.size() - 1;
+}
 
-  std::set<std::uint64_t> seen_dg;
-  for (std::uint64_t dg_off = r.Link(hd, 0); dg_off != 0;) {
-    if (!seen_dg.insert(dg_off).second) Fail(name_, dg_off, "data group list loops");
+// The block-by-block reading of an MDF 4 file behind File::Parse: the header, then per data
+// group its channel groups, their channels with conversions, and the records. Errors are
+// roughvib::Error naming the file, the block's byte offset, the field and the value.
+struct File::Parser4 {
+  File& f;
+  Reader4 r;
+  const std::string& name;
+
+  // A channel group as the records of its data group need it.
+  struct Cg {
+    std::size_t group;
+    std::uint64_t record_id;
+    std::uint32_t length;  // data + invalidation bytes
+    bool vlsd;
+  };
+
+  // ##HD at byte 64 (start time, comment), then the data group list. Throws for a missing
+  // header block and a looping list.
+  void Read() {
+    Block4 hd = r.Expect(64, "##HD", "header block", 6, 8);
+    const auto start_ns = r.At<std::uint64_t>(hd, 0);
+    f.header_["start_time"] = binary::UnixTimeToIso(static_cast<std::int64_t>(start_ns / 1000000000ull),
+                                                    static_cast<double>(start_ns % 1000000000ull) * 1e-9);
+    f.header_["start_time_ns"] = start_ns;
+    if (auto c = r.Text(r.Link(hd, 5), "header comment"); !c.empty()) f.header_["comment"] = c;
+    std::set<std::uint64_t> seen_dg;
+    for (std::uint64_t dg_off = r.Link(hd, 0); dg_off != 0;) {
+      if (!seen_dg.insert(dg_off).second) Fail(name, dg_off, "data group list loops");
+      dg_off = DataGroup(dg_off);
+    }
+  }
+
+  // The ##DG at `dg_off`: its channel groups, then its records. Returns the next data group's
+  // link. Throws for a record id size other than 0, 1, 2, 4, 8 and a looping group list.
+  std::uint64_t DataGroup(std::uint64_t dg_off) {
     Block4 dg = r.Expect(dg_off, "##DG", "data group", 4, 1);
     const std::uint8_t rec_id = dg.data[0];
     if (rec_id != 0 && rec_id != 1 && rec_id != 2 && rec_id != 4 && rec_id != 8)
-      Fail(name_, dg_off, "##DG record id size " + std::to_string(rec_id) + " (must be 0, 1, 2, 4 or 8)");
-    struct Cg {
-      std::size_t group;
-      std::uint64_t record_id;
-      std::uint32_t length;  // data + invalidation bytes
-      bool vlsd;
-    };
+      Fail(name, dg_off, "##DG record id size " + std::to_string(rec_id) + " (must be 0, 1, 2, 4 or 8)");
     std::vector<Cg> cgs;
     std::set<std::uint64_t> seen_cg;
     for (std::uint64_t cg_off = r.Link(dg, 1); cg_off != 0;) {
-      if (!seen_cg.insert(cg_off).second) Fail(name_, cg_off, "channel group list loops");
-      Block4 cg = r.Expect(cg_off, "##CG", "channel group", 6, 32);
-      GroupInfo g;
-      const auto record_id = r.At<std::uint64_t>(cg, 0);
-      g.records = r.At<std::uint64_t>(cg, 8);
-      const auto flags = r.At<std::uint16_t>(cg, 16);
-      g.record_bytes = r.At<std::uint32_t>(cg, 24);
-      const auto inval = r.At<std::uint32_t>(cg, 28);
-      g.record_id_bytes = rec_id;
-      g.acquisition_name = r.Text(r.Link(cg, 2), "channel group acquisition name");
-      const std::size_t gi = groups_.size();
-      cgs.push_back({gi, record_id, g.record_bytes + inval, (flags & 1) != 0});
-      std::set<std::uint64_t> seen_cn;
-      for (std::uint64_t cn_off = r.Link(cg, 1); cn_off != 0;) {
-        if (!seen_cn.insert(cn_off).second) Fail(name_, cn_off, "channel list loops");
-        Block4 cn = r.Expect(cn_off, "##CN", "channel", 8, 24);
-        ChannelInfo ci;
-        ci.group = gi;
-        ci.name = r.Text(r.Link(cn, 2), "channel name");
-        const std::uint8_t cn_type = cn.data[0];
-        ci.sync_type = cn.data[1];
-        const std::uint8_t dtype = cn.data[2];
-        Layout L;
-        L.bit_offset = cn.data[3];
-        L.byte_offset = r.At<std::uint32_t>(cn, 4);
-        L.bits = r.At<std::uint32_t>(cn, 8);
-        ci.master = cn_type == 2 || cn_type == 3;
-        ci.attributes["mdf_channel_type"] = cn_type;
-        ci.attributes["mdf_data_type"] = dtype;
-        ci.attributes["block_offset"] = cn_off;
-        if (dtype <= 5) {
-          L.type = dtype / 2;  // 0 uint, 1 int, 2 float
-          L.big_endian = dtype % 2 == 1;
-          ci.numeric = (L.type == 2 ? (L.bits == 32 || L.bits == 64) && L.bit_offset == 0
-                                    : L.bits >= 1 && L.bit_offset + L.bits <= 64) &&
-                       cn_type != 1 && cn_type != 3 && cn_type != 6;
-          if (cn_type == 3) ci.numeric = false;  // virtual master: record index
-          if (ci.numeric && (std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits > std::uint64_t{g.record_bytes} * 8))
-            Fail(name_, cn_off, "channel \"" + ci.name + "\": bits " + std::to_string(L.byte_offset * 8 + L.bit_offset) +
-                                    ".." + std::to_string(L.byte_offset * 8 + L.bit_offset + L.bits) +
-                                    " lie outside the record of " + std::to_string(g.record_bytes) + " bytes");
-        } else {
-          L.type = 3;
-        }
-        ci.unit = r.Text(r.Link(cn, 6), "channel unit");
-        ci.comment = r.Text(r.Link(cn, 7), "channel comment");
-        Conversion conv;
-        conv.kind = kIdentity;
-        ci.conversion = "identity";
-        if (std::uint64_t cc_off = r.Link(cn, 4)) {
-          Block4 cc = r.Expect(cc_off, "##CC", "conversion of channel \"" + ci.name + "\"", 4, 24);
-          const std::uint8_t type = cc.data[0];
-          const auto nref = r.At<std::uint16_t>(cc, 4);
-          const auto nval = r.At<std::uint16_t>(cc, 6);
-          if (std::size_t{24} + 8u * nval > cc.data.size())
-            Fail(name_, cc_off, "##CC of channel \"" + ci.name + "\" declares " + std::to_string(nval) + " values in " +
-                                    std::to_string(cc.data.size()) + " data bytes");
-          for (std::uint16_t i = 0; i < nval; ++i) conv.p.push_back(r.At<double>(cc, 24 + 8u * i));
-          if (ci.unit.empty()) ci.unit = r.Text(r.Link(cc, 1), "conversion unit");
-          auto need = [&](std::size_t n) {
-            if (conv.p.size() < n)
-              Fail(name_, cc_off, "##CC type " + std::to_string(type) + " of channel \"" + ci.name + "\" has " +
-                                      std::to_string(conv.p.size()) + " values, needs " + std::to_string(n));
-          };
-          switch (type) {
-            case 0: break;
-            case 1: need(2); conv.kind = kLinear; ci.conversion = "linear"; break;
-            case 2: need(6); conv.kind = kRational; ci.conversion = "rational"; break;
-            case 4: case 5:
-              if (conv.p.size() < 2 || conv.p.size() % 2) need(conv.p.size() + 1);
-              conv.kind = type == 4 ? kTableInterp : kTableNearest;
-              ci.conversion = type == 4 ? "table (interpolated)" : "table (no interpolation)";
-              break;
-            case 7: case 8: {
-              conv.kind = type == 7 ? kValueToText : kRangeToText;
-              ci.conversion = type == 7 ? "value to text" : "value range to text";
-              nlohmann::json table = nlohmann::json::array();
-              const std::size_t n = type == 7 ? conv.p.size() : conv.p.size() / 2;
-              for (std::size_t i = 0; i < n && 4 + i < cc.links.size(); ++i) {
-                std::uint64_t ref = cc.links[4 + i];
-                std::string text;
-                if (ref) {
-                  Block4 t = r.Get(ref, "conversion text");
-                  text = t.id == "##TX" || t.id == "##MD" ? CString(t.data.data(), t.data.size()) : "(" + t.id + ")";
-                }
-                if (type == 7)
-                  table.push_back({{"value", conv.p[i]}, {"text", text}});
-                else
-                  table.push_back({{"min", conv.p[2 * i]}, {"max", conv.p[2 * i + 1]}, {"text", text}});
-              }
-              if (4 + n < cc.links.size() && cc.links[4 + n]) {
-                Block4 t = r.Get(cc.links[4 + n], "default conversion text");
-                if (t.id == "##TX") ci.attributes["text_default"] = CString(t.data.data(), t.data.size());
-              }
-              ci.attributes["text_table"] = table;
-              (void)nref;
-              break;
-            }
-            default: {
-              static const char* names[] = {"identity", "linear", "rational", "algebraic (text formula)",
-                                            "value to value with interpolation", "value to value without interpolation",
-                                            "value range to value", "value to text", "value range to text",
-                                            "text to value", "text to text", "bitfield text"};
-              conv.kind = kUnsupported;
-              conv.why = std::string("MDF4 conversion type ") + std::to_string(type) + " (" +
-                         (type < 12 ? names[type] : "unknown") + ")";
-              ci.conversion = "unsupported: " + conv.why;
-            }
-          }
-        }
-        channels_.push_back(std::move(ci));
-        layouts_.push_back(L);
-        conversions_.push_back(std::move(conv));
-        if (channels_.back().master && g.master == static_cast<std::size_t>(-1) && channels_.back().numeric)
-          g.master = channels_.size() - 1;
-        cn_off = r.Link(cn, 0);
-      }
-      groups_.push_back(g);
-      data_.emplace_back();
-      cg_off = r.Link(cg, 0);
+      if (!seen_cg.insert(cg_off).second) Fail(name, cg_off, "channel group list loops");
+      cg_off = ChannelGroup(cg_off, rec_id, cgs);
     }
+    Records(dg, dg_off, rec_id, cgs);
+    return r.Link(dg, 0);
+  }
 
-    // Records of this data group.
+  // The ##CG at `cg_off` and its channels, appended to the file (and to `cgs`). Returns the
+  // next channel group's link. Throws for a looping channel list.
+  std::uint64_t ChannelGroup(std::uint64_t cg_off, std::uint8_t rec_id, std::vector<Cg>& cgs) {
+    Block4 cg = r.Expect(cg_off, "##CG", "channel group", 6, 32);
+    GroupInfo g;
+    const auto record_id = r.At<std::uint64_t>(cg, 0);
+    g.records = r.At<std::uint64_t>(cg, 8);
+    const auto flags = r.At<std::uint16_t>(cg, 16);
+    g.record_bytes = r.At<std::uint32_t>(cg, 24);
+    const auto inval = r.At<std::uint32_t>(cg, 28);
+    g.record_id_bytes = rec_id;
+    g.acquisition_name = r.Text(r.Link(cg, 2), "channel group acquisition name");
+    const std::size_t gi = f.groups_.size();
+    cgs.push_back({gi, record_id, g.record_bytes + inval, (flags & 1) != 0});
+    std::set<std::uint64_t> seen_cn;
+    for (std::uint64_t cn_off = r.Link(cg, 1); cn_off != 0;) {
+      if (!seen_cn.insert(cn_off).second) Fail(name, cn_off, "channel list loops");
+      cn_off = Channel(cn_off, gi, g);
+    }
+    f.groups_.push_back(g);
+    f.data_.emplace_back();
+    return r.Link(cg, 0);
+  }
+
+  // The ##CN at `cn_off` of group `gi`: name, type, bit layout, unit, comment and conversion,
+  // appended to the file. Returns the next channel's link. Throws for bits outside the record.
+  std::uint64_t Channel(std::uint64_t cn_off, std::size_t gi, GroupInfo& g) {
+    Block4 cn = r.Expect(cn_off, "##CN", "channel", 8, 24);
+    ChannelInfo ci;
+    ci.group = gi;
+    ci.name = r.Text(r.Link(cn, 2), "channel name");
+    const std::uint8_t cn_type = cn.data[0];
+    ci.sync_type = cn.data[1];
+    const std::uint8_t dtype = cn.data[2];
+    Layout L;
+    L.bit_offset = cn.data[3];
+    L.byte_offset = r.At<std::uint32_t>(cn, 4);
+    L.bits = r.At<std::uint32_t>(cn, 8);
+    ci.master = cn_type == 2 || cn_type == 3;
+    ci.attributes["mdf_channel_type"] = cn_type;
+    ci.attributes["mdf_data_type"] = dtype;
+    ci.attributes["block_offset"] = cn_off;
+    if (dtype <= 5) {
+      L.type = dtype / 2;  // 0 uint, 1 int, 2 float
+      L.big_endian = dtype % 2 == 1;
+      ci.numeric = (L.type == 2 ? (L.bits == 32 || L.bits == 64) && L.bit_offset == 0
+                                : L.bits >= 1 && L.bit_offset + L.bits <= 64) &&
+                   cn_type != 1 && cn_type != 3 && cn_type != 6;
+      if (cn_type == 3) ci.numeric = false;  // virtual master: record index
+      if (ci.numeric && (std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits > std::uint64_t{g.record_bytes} * 8))
+        Fail(name, cn_off, "channel \"" + ci.name + "\": bits " + std::to_string(L.byte_offset * 8 + L.bit_offset) +
+                               ".." + std::to_string(L.byte_offset * 8 + L.bit_offset + L.bits) +
+                               " lie outside the record of " + std::to_string(g.record_bytes) + " bytes");
+    } else {
+      L.type = 3;
+    }
+    ci.unit = r.Text(r.Link(cn, 6), "channel unit");
+    ci.comment = r.Text(r.Link(cn, 7), "channel comment");
+    Conversion conv;
+    conv.kind = kIdentity;
+    ci.conversion = "identity";
+    if (std::uint64_t cc_off = r.Link(cn, 4)) conv = ReadConversion(cc_off, ci);
+    f.AddChannel(std::move(ci), L, std::move(conv), g);
+    return r.Link(cn, 0);
+  }
+
+  // The ##CC at `cc_off` of channel `ci`: its values, text tables (into ci.attributes), the
+  // unit when the channel has none, and ci.conversion. Unsupported types are marked, not
+  // thrown; throws for values beyond the block and too few values for the type.
+  Conversion ReadConversion(std::uint64_t cc_off, ChannelInfo& ci) {
+    Conversion conv;
+    conv.kind = kIdentity;
+    Block4 cc = r.Expect(cc_off, "##CC", "conversion of channel \"" + ci.name + "\"", 4, 24);
+    const std::uint8_t type = cc.data[0];
+    const auto nref = r.At<std::uint16_t>(cc, 4);
+    const auto nval = r.At<std::uint16_t>(cc, 6);
+    if (std::size_t{24} + 8u * nval > cc.data.size())
+      Fail(name, cc_off, "##CC of channel \"" + ci.name + "\" declares " + std::to_string(nval) + " values in " +
+                             std::to_string(cc.data.size()) + " data bytes");
+    for (std::uint16_t i = 0; i < nval; ++i) conv.p.push_back(r.At<double>(cc, 24 + 8u * i));
+    if (ci.unit.empty()) ci.unit = r.Text(r.Link(cc, 1), "conversion unit");
+    auto need = [&](std::size_t n) {
+      if (conv.p.size() < n)
+        Fail(name, cc_off, "##CC type " + std::to_string(type) + " of channel \"" + ci.name + "\" has " +
+                               std::to_string(conv.p.size()) + " values, needs " + std::to_string(n));
+    };
+    switch (type) {
+      case 0: break;
+      case 1: need(2); conv.kind = kLinear; ci.conversion = "linear"; break;
+      case 2: need(6); conv.kind = kRational; ci.conversion = "rational"; break;
+      case 4: case 5:
+        if (conv.p.size() < 2 || conv.p.size() % 2) need(conv.p.size() + 1);
+        conv.kind = type == 4 ? kTableInterp : kTableNearest;
+        ci.conversion = type == 4 ? "table (interpolated)" : "table (no interpolation)";
+        break;
+      case 7: case 8:
+        conv.kind = type == 7 ? kValueToText : kRangeToText;
+        ci.conversion = type == 7 ? "value to text" : "value range to text";
+        TextTable(cc, type, conv, ci);
+        (void)nref;
+        break;
+      default: {
+        static const char* names[] = {"identity", "linear", "rational", "algebraic (text formula)",
+                                      "value to value with interpolation", "value to value without interpolation",
+                                      "value range to value", "value to text", "value range to text",
+                                      "text to value", "text to text", "bitfield text"};
+        conv.kind = kUnsupported;
+        conv.why = std::string("MDF4 conversion type ") + std::to_string(type) + " (" +
+                   (type < 12 ? names[type] : "unknown") + ")";
+        ci.conversion = "unsupported: " + conv.why;
+      }
+    }
+    return conv;
+  }
+
+  // The texts of a value-to-text (type 7) or range-to-text (8) ##CC into ci.attributes
+  // ("text_table", "text_default"); the raw values stay the samples.
+  void TextTable(const Block4& cc, std::uint8_t type, const Conversion& conv, ChannelInfo& ci) {
+    nlohmann::json table = nlohmann::json::array();
+    const std::size_t n = type == 7 ? conv.p.size() : conv.p.size() / 2;
+    for (std::size_t i = 0; i < n && 4 + i < cc.links.size(); ++i) {
+      std::uint64_t ref = cc.links[4 + i];
+      std::string text;
+      if (ref) {
+        Block4 t = r.Get(ref, "conversion text");
+        text = t.id == "##TX" || t.id == "##MD" ? CString(t.data.data(), t.data.size()) : "(" + t.id + ")";
+      }
+      if (type == 7)
+        table.push_back({{"value", conv.p[i]}, {"text", text}});
+      else
+        table.push_back({{"min", conv.p[2 * i]}, {"max", conv.p[2 * i + 1]}, {"text", text}});
+    }
+    if (4 + n < cc.links.size() && cc.links[4 + n]) {
+      Block4 t = r.Get(cc.links[4 + n], "default conversion text");
+      if (t.id == "##TX") ci.attributes["text_default"] = CString(t.data.data(), t.data.size());
+    }
+    ci.attributes["text_table"] = table;
+  }
+
+  // The records of data group `dg` (DT, DL, DZ, HL blocks) into each channel group's data:
+  // kept whole for one group without record ids, else split by record id (VLSD records
+  // skipped). A group holding fewer records than it declares is read as far as it goes, with a
+  // warning. Throws for several groups without record ids and for an unknown record id.
+  void Records(const Block4& dg, std::uint64_t dg_off, std::uint8_t rec_id, const std::vector<Cg>& cgs) {
     std::vector<std::uint8_t> raw;
     std::set<std::uint64_t> seen;
     AppendData(r, r.Link(dg, 2), raw, 0, seen);
     if (cgs.size() == 1 && rec_id == 0) {
-      data_[cgs[0].group] = std::move(raw);
+      f.data_[cgs[0].group] = std::move(raw);
     } else {
       if (rec_id == 0)
-        Fail(name_, dg_off, "##DG holds " + std::to_string(cgs.size()) + " channel groups but no record ids");
+        Fail(name, dg_off, "##DG holds " + std::to_string(cgs.size()) + " channel groups but no record ids");
       std::map<std::uint64_t, const Cg*> by_id;
       for (const auto& c : cgs) by_id[c.record_id] = &c;
       std::uint64_t pos = 0;
@@ -362,8 +400,8 @@ void File::Parse4() {
         for (int i = rec_id - 1; i >= 0; --i) id = (id << 8) | raw[pos + static_cast<std::size_t>(i)];
         auto it = by_id.find(id);
         if (it == by_id.end())
-          Fail(name_, dg_off, "unsorted data group: record id " + std::to_string(id) + " at data byte " +
-                                  std::to_string(pos) + " matches no channel group");
+          Fail(name, dg_off, "unsorted data group: record id " + std::to_string(id) + " at data byte " +
+                                 std::to_string(pos) + " matches no channel group");
         pos += rec_id;
         std::uint64_t len = it->second->length;
         if (it->second->vlsd) {
@@ -373,242 +411,323 @@ void File::Parse4() {
         }
         if (raw.size() - pos < len) break;
         if (!it->second->vlsd) {
-          auto& d = data_[it->second->group];
+          auto& d = f.data_[it->second->group];
           d.insert(d.end(), raw.begin() + static_cast<std::ptrdiff_t>(pos), raw.begin() + static_cast<std::ptrdiff_t>(pos + len));
         }
         pos += len;
       }
-      for (const auto& c : cgs) groups_[c.group].record_id_bytes = 0;  // ids stripped
+      for (const auto& c : cgs) f.groups_[c.group].record_id_bytes = 0;  // ids stripped
     }
     for (const auto& c : cgs) {
-      GroupInfo& g = groups_[c.group];
+      GroupInfo& g = f.groups_[c.group];
       const std::uint64_t stride = std::uint64_t{g.record_id_bytes} + c.length;
-      const std::uint64_t have = stride ? data_[c.group].size() / stride : 0;
+      const std::uint64_t have = stride ? f.data_[c.group].size() / stride : 0;
       if (c.vlsd) {  // variable-length signal data of another group's channel, not records
         g.records = 0;
         continue;
       }
       if (have < g.records) {
-        warnings_.push_back(name_ + ": channel group " + std::to_string(c.group) + " declares " + std::to_string(g.records) +
-                            " records but the data blocks hold " + std::to_string(have) + "; reading " + std::to_string(have));
+        f.warnings_.push_back(name + ": channel group " + std::to_string(c.group) + " declares " + std::to_string(g.records) +
+                              " records but the data blocks hold " + std::to_string(have) + "; reading " + std::to_string(have));
         g.records = have;
       }
       g.record_bytes = c.length;  // stride includes invalidation bytes
     }
-    dg_off = r.Link(dg, 0);
   }
-}
+};
 
 // ---- MDF 3 -----------------------------------------------------------------------------------
 
-void File::Parse3() {
-  const auto& b = bytes_;
-  const bool be = binary::Load<std::uint16_t>(b.data() + 24, false) != 0;
-  auto block = [&](std::uint32_t off, const char* id, std::size_t min, const std::string& what) {
+namespace {
+
+// Bounds-checked access to the blocks of an MDF 3 file (16-bit sizes, 32-bit links, the byte
+// order of the ID block).
+struct Reader3 {
+  const std::vector<std::uint8_t>& b;
+  const std::string& name;
+  bool be;
+
+  // The block at `off`: id `id` (two characters), at least `min` bytes. Throws naming `what`,
+  // the offset and the size for a link outside the file, a wrong id and a bad size.
+  std::span<const std::uint8_t> Block(std::uint32_t off, const char* id, std::size_t min, const std::string& what) const {
     if (off < 64 || off > b.size() || b.size() - off < 4)
-      Fail(name_, off, what + ": link " + Hex(off) + " points outside the file");
+      Fail(name, off, what + ": link " + Hex(off) + " points outside the file");
     if (std::memcmp(b.data() + off, id, 2) != 0)
-      Fail(name_, off, what + ": block id \"" + CString(b.data() + off, 2) + "\", expected \"" + id + "\"");
+      Fail(name, off, what + ": block id \"" + CString(b.data() + off, 2) + "\", expected \"" + id + "\"");
     const std::uint16_t size = binary::Load<std::uint16_t>(b.data() + off + 2, be);
     if (size < min || size > b.size() - off)
-      Fail(name_, off, what + ": " + id + " block size " + std::to_string(size) + " (needs " + std::to_string(min) +
-                           ", file has " + std::to_string(b.size() - off) + " bytes from here)");
+      Fail(name, off, what + ": " + id + " block size " + std::to_string(size) + " (needs " + std::to_string(min) +
+                          ", file has " + std::to_string(b.size() - off) + " bytes from here)");
     return std::span<const std::uint8_t>(b.data() + off, size);
-  };
-  auto u16 = [&](std::span<const std::uint8_t> k, std::size_t p) { return binary::Load<std::uint16_t>(k.data() + p, be); };
-  auto u32 = [&](std::span<const std::uint8_t> k, std::size_t p) { return binary::Load<std::uint32_t>(k.data() + p, be); };
-  auto f64 = [&](std::span<const std::uint8_t> k, std::size_t p) { return binary::Load<double>(k.data() + p, be); };
-  auto text = [&](std::uint32_t off, const std::string& what) -> std::string {
+  }
+  // Fields at byte `p` of a block (callers stay within the block's minimum size).
+  std::uint16_t U16(std::span<const std::uint8_t> k, std::size_t p) const { return binary::Load<std::uint16_t>(k.data() + p, be); }
+  std::uint32_t U32(std::span<const std::uint8_t> k, std::size_t p) const { return binary::Load<std::uint32_t>(k.data() + p, be); }
+  double F64(std::span<const std::uint8_t> k, std::size_t p) const { return binary::Load<double>(k.data() + p, be); }
+  // Text of the TX block at `off` ("" for link 0).
+  std::string Text(std::uint32_t off, const std::string& what) const {
     if (off == 0) return "";
-    auto k = block(off, "TX", 4, what);
+    auto k = Block(off, "TX", 4, what);
     return CString(k.data() + 4, k.size() - 4);
-  };
-  auto hd = block(64, "HD", 164, "header block");
-  header_["date"] = CString(hd.data() + 18, 10);
-  header_["time"] = CString(hd.data() + 28, 8);
-  header_["author"] = CString(hd.data() + 36, 32);
-  header_["organisation"] = CString(hd.data() + 68, 32);
-  header_["project"] = CString(hd.data() + 100, 32);
-  header_["subject"] = CString(hd.data() + 132, 32);
-  if (auto c = text(u32(hd, 8), "header comment"); !c.empty()) header_["comment"] = c;
+  }
+};
 
-  std::set<std::uint32_t> seen_dg;
-  for (std::uint32_t dg_off = u32(hd, 4); dg_off != 0;) {
-    if (!seen_dg.insert(dg_off).second) Fail(name_, dg_off, "data group list loops");
-    auto dg = block(dg_off, "DG", 24, "data group");
-    const std::uint16_t n_ids = u16(dg, 22);
-    if (n_ids > 2) Fail(name_, dg_off + 22, "DG number of record ids " + std::to_string(n_ids) + " (must be 0, 1 or 2)");
-    const std::uint32_t data_off = u32(dg, 16);
-    struct Cg {
-      std::size_t group;
-      std::uint16_t id;
-      std::uint16_t size;
-    };
+}  // namespace
+
+// The block-by-block reading of an MDF 3 file behind File::Parse: the header, then per data
+// group its channel groups, their channels with conversions, and the records. Errors are
+// roughvib::Error naming the file, the block's byte offset, the field and the value.
+struct File::Parser3 {
+  File& f;
+  Reader3 r;
+  const std::string& name;
+
+  // A channel group as the records of its data group need it.
+  struct Cg {
+    std::size_t group;
+    std::uint16_t id;
+    std::uint16_t size;
+  };
+
+  // HD at byte 64 (date, time, author, ..., comment), then the data group list. Throws for a
+  // missing header block and a looping list.
+  void Read() {
+    auto hd = r.Block(64, "HD", 164, "header block");
+    f.header_["date"] = CString(hd.data() + 18, 10);
+    f.header_["time"] = CString(hd.data() + 28, 8);
+    f.header_["author"] = CString(hd.data() + 36, 32);
+    f.header_["organisation"] = CString(hd.data() + 68, 32);
+    f.header_["project"] = CString(hd.data() + 100, 32);
+    f.header_["subject"] = CString(hd.data() + 132, 32);
+    if (auto c = r.Text(r.U32(hd, 8), "header comment"); !c.empty()) f.header_["comment"] = c;
+    std::set<std::uint32_t> seen_dg;
+    for (std::uint32_t dg_off = r.U32(hd, 4); dg_off != 0;) {
+      if (!seen_dg.insert(dg_off).second) Fail(name, dg_off, "data group list loops");
+      dg_off = DataGroup(dg_off);
+    }
+  }
+
+  // The DG at `dg_off`: its channel groups, then its records. Returns the next data group's
+  // link. Throws for more than 2 record ids and a looping group list.
+  std::uint32_t DataGroup(std::uint32_t dg_off) {
+    auto dg = r.Block(dg_off, "DG", 24, "data group");
+    const std::uint16_t n_ids = r.U16(dg, 22);
+    if (n_ids > 2) Fail(name, dg_off + 22, "DG number of record ids " + std::to_string(n_ids) + " (must be 0, 1 or 2)");
+    const std::uint32_t data_off = r.U32(dg, 16);
     std::vector<Cg> cgs;
     std::set<std::uint32_t> seen_cg;
-    for (std::uint32_t cg_off = u32(dg, 8); cg_off != 0;) {
-      if (!seen_cg.insert(cg_off).second) Fail(name_, cg_off, "channel group list loops");
-      auto cg = block(cg_off, "CG", 26, "channel group");
-      GroupInfo g;
-      g.record_bytes = u16(cg, 20);
-      g.records = u32(cg, 22);
-      g.record_id_bytes = n_ids;  // 0, or 1 byte before (and 1 after when 2)
-      g.acquisition_name = text(u32(cg, 12), "channel group comment");
-      const std::size_t gi = groups_.size();
-      cgs.push_back({gi, u16(cg, 16), static_cast<std::uint16_t>(g.record_bytes)});
-      std::set<std::uint32_t> seen_cn;
-      for (std::uint32_t cn_off = u32(cg, 8); cn_off != 0;) {
-        if (!seen_cn.insert(cn_off).second) Fail(name_, cn_off, "channel list loops");
-        auto cn = block(cn_off, "CN", 218, "channel");
-        ChannelInfo ci;
-        ci.group = gi;
-        ci.name = CString(cn.data() + 26, 32);
-        if (cn.size() >= 222)
-          if (auto ln = text(u32(cn, 218), "channel long name"); !ln.empty()) ci.name = ln;
-        ci.comment = CString(cn.data() + 58, 128);
-        const std::uint16_t ctype = u16(cn, 24);
-        ci.master = ctype == 1;
-        ci.sync_type = ctype == 1 ? 1 : 0;
-        Layout L;
-        std::uint32_t bit = u16(cn, 186);
-        if (cn.size() >= 228) bit += 8u * u16(cn, 226);
-        L.byte_offset = bit / 8;
-        L.bit_offset = bit % 8;
-        L.bits = u16(cn, 188);
-        const std::uint16_t dt = u16(cn, 190);
-        ci.attributes["mdf_data_type"] = dt;
-        ci.attributes["block_offset"] = cn_off;
-        switch (dt) {
-          case 0: case 9: case 13: L.type = 0; L.big_endian = dt == 9 || (dt == 0 && be); break;
-          case 1: case 10: case 14: L.type = 1; L.big_endian = dt == 10 || (dt == 1 && be); break;
-          case 2: case 3: case 11: case 12: case 15: case 16:
-            L.type = 2;
-            L.big_endian = dt == 11 || dt == 12 || ((dt == 2 || dt == 3) && be);
-            break;
-          default: L.type = 3;
-        }
-        ci.numeric = L.type < 2 ? L.bits >= 1 && L.bit_offset + L.bits <= 64 : L.type == 2 && (L.bits == 32 || L.bits == 64) && L.bit_offset == 0;
-        if (ci.numeric && std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits > std::uint64_t{g.record_bytes} * 8)
-          Fail(name_, cn_off, "channel \"" + ci.name + "\": bits lie outside the record of " + std::to_string(g.record_bytes) + " bytes");
-        Conversion conv;
-        conv.kind = kIdentity;
-        ci.conversion = "identity";
-        if (std::uint32_t cc_off = u32(cn, 8)) {
-          auto cc = block(cc_off, "CC", 46, "conversion of channel \"" + ci.name + "\"");
-          ci.unit = CString(cc.data() + 22, 20);
-          const std::uint16_t type = u16(cc, 42);
-          const std::uint16_t n = u16(cc, 44);
-          auto params = [&](std::size_t count, std::size_t stride) {
-            if (46 + count * stride > cc.size())
-              Fail(name_, cc_off, "CC type " + std::to_string(type) + " of channel \"" + ci.name + "\" declares " +
-                                      std::to_string(count) + " entries in a " + std::to_string(cc.size()) + "-byte block");
-          };
-          switch (type) {
-            case 65535: break;
-            case 0: params(2, 8); conv.kind = kLinear; conv.p = {f64(cc, 46), f64(cc, 54)}; ci.conversion = "linear"; break;
-            case 9: case 6:
-              params(6, 8);
-              for (int i = 0; i < 6; ++i) conv.p.push_back(f64(cc, 46 + 8 * i));
-              conv.kind = type == 9 ? kRational : kPoly3;
-              ci.conversion = type == 9 ? "rational" : "polynomial";
-              break;
-            case 1: case 2:
-              params(2u * n, 8);
-              for (std::uint16_t i = 0; i < 2 * n; ++i) conv.p.push_back(f64(cc, 46 + 8u * i));
-              conv.kind = type == 1 ? kTableInterp : kTableNearest;
-              ci.conversion = type == 1 ? "table (interpolated)" : "table (no interpolation)";
-              break;
-            case 11: {
-              params(n, 40);
-              nlohmann::json table = nlohmann::json::array();
-              for (std::uint16_t i = 0; i < n; ++i)
-                table.push_back({{"value", f64(cc, 46 + 40u * i)}, {"text", CString(cc.data() + 54 + 40u * i, 32)}});
-              conv.kind = kValueToText;
-              ci.conversion = "value to text";
-              ci.attributes["text_table"] = table;
-              break;
-            }
-            default: {
-              conv.kind = kUnsupported;
-              const char* nm = type == 7 ? "exponential" : type == 8 ? "logarithmic" : type == 10 ? "ASAM-MCD2 text formula"
-                               : type == 12 ? "text range table" : type == 132 ? "date" : type == 133 ? "time" : "unknown";
-              conv.why = "MDF3 conversion type " + std::to_string(type) + " (" + nm + ")";
-              ci.conversion = "unsupported: " + conv.why;
-            }
-          }
-        }
-        channels_.push_back(std::move(ci));
-        layouts_.push_back(L);
-        conversions_.push_back(std::move(conv));
-        if (channels_.back().master && g.master == static_cast<std::size_t>(-1) && channels_.back().numeric)
-          g.master = channels_.size() - 1;
-        cn_off = u32(cn, 4);
-      }
-      groups_.push_back(g);
-      data_.emplace_back();
-      cg_off = u32(cg, 4);
+    for (std::uint32_t cg_off = r.U32(dg, 8); cg_off != 0;) {
+      if (!seen_cg.insert(cg_off).second) Fail(name, cg_off, "channel group list loops");
+      cg_off = ChannelGroup(cg_off, n_ids, cgs);
     }
     // Records: sorted (one CG) are copied straight; several CGs are split by record id.
     if (data_off != 0 && !cgs.empty()) {
-      if (data_off > b.size()) Fail(name_, dg_off + 16, "DG data link " + Hex(data_off) + " points outside the file");
-      const std::uint64_t avail = b.size() - data_off;
-      if (cgs.size() == 1) {
-        GroupInfo& g = groups_[cgs[0].group];
-        const std::uint64_t stride = std::uint64_t{g.record_bytes} + n_ids;
-        std::uint64_t want = g.records * stride;
-        if (stride == 0) want = 0;
-        if (want > avail) {
-          const std::uint64_t have = avail / stride;
-          warnings_.push_back(name_ + ": channel group " + std::to_string(cgs[0].group) + " declares " +
-                              std::to_string(g.records) + " records, the file holds " + std::to_string(have));
-          g.records = have;
-          want = have * stride;
-        }
-        // Record ids (one byte before, and one after when n_ids = 2) are dropped here.
-        auto& d = data_[cgs[0].group];
-        if (n_ids == 0) {
-          d.assign(b.begin() + data_off, b.begin() + static_cast<std::ptrdiff_t>(data_off + want));
-        } else {
-          d.reserve(g.records * g.record_bytes);
-          for (std::uint64_t k = 0; k < g.records; ++k) {
-            const auto at = static_cast<std::ptrdiff_t>(data_off + k * stride + 1);
-            d.insert(d.end(), b.begin() + at, b.begin() + at + g.record_bytes);
-          }
-          g.record_id_bytes = 0;
-        }
-      } else {
-        if (n_ids == 0) Fail(name_, dg_off, "DG holds " + std::to_string(cgs.size()) + " channel groups but no record ids");
-        std::map<std::uint16_t, const Cg*> by_id;
-        for (const auto& c : cgs) by_id[c.id] = &c;
-        std::vector<std::uint64_t> count(groups_.size(), 0);
-        std::uint64_t pos = data_off, total = 0, expect = 0;
-        for (const auto& c : cgs) expect += groups_[c.group].records;
-        while (total < expect && pos < b.size()) {
-          auto it = by_id.find(b[pos]);
-          if (it == by_id.end())
-            Fail(name_, pos, "record id " + std::to_string(b[pos]) + " matches no channel group of this data group");
-          const std::uint64_t len = it->second->size + n_ids;
-          if (b.size() - pos < len) break;
-          auto& d = data_[it->second->group];
-          d.insert(d.end(), b.begin() + static_cast<std::ptrdiff_t>(pos + 1),
-                   b.begin() + static_cast<std::ptrdiff_t>(pos + 1 + it->second->size));
-          ++count[it->second->group];
-          pos += len;
-          ++total;
-        }
-        for (const auto& c : cgs) {
-          groups_[c.group].record_id_bytes = 0;
-          if (count[c.group] < groups_[c.group].records) {
-            warnings_.push_back(name_ + ": channel group " + std::to_string(c.group) + " declares " +
-                                std::to_string(groups_[c.group].records) + " records, the file holds " +
-                                std::to_string(count[c.group]));
-            groups_[c.group].records = count[c.group];
-          }
-        }
+      if (data_off > r.b.size()) Fail(name, dg_off + 16, "DG data link " + Hex(data_off) + " points outside the file");
+      if (cgs.size() == 1)
+        SortedRecords(data_off, n_ids, cgs[0]);
+      else
+        UnsortedRecords(dg_off, data_off, n_ids, cgs);
+    }
+    return r.U32(dg, 4);
+  }
+
+  // The CG at `cg_off` and its channels, appended to the file (and to `cgs`). Returns the next
+  // channel group's link. Throws for a looping channel list.
+  std::uint32_t ChannelGroup(std::uint32_t cg_off, std::uint16_t n_ids, std::vector<Cg>& cgs) {
+    auto cg = r.Block(cg_off, "CG", 26, "channel group");
+    GroupInfo g;
+    g.record_bytes = r.U16(cg, 20);
+    g.records = r.U32(cg, 22);
+    g.record_id_bytes = n_ids;  // 0, or 1 byte before (and 1 after when 2)
+    g.acquisition_name = r.Text(r.U32(cg, 12), "channel group comment");
+    const std::size_t gi = f.groups_.size();
+    cgs.push_back({gi, r.U16(cg, 16), static_cast<std::uint16_t>(g.record_bytes)});
+    std::set<std::uint32_t> seen_cn;
+    for (std::uint32_t cn_off = r.U32(cg, 8); cn_off != 0;) {
+      if (!seen_cn.insert(cn_off).second) Fail(name, cn_off, "channel list loops");
+      cn_off = Channel(cn_off, gi, g);
+    }
+    f.groups_.push_back(g);
+    f.data_.emplace_back();
+    return r.U32(cg, 4);
+  }
+
+  // The CN at `cn_off` of group `gi`: name (long name if any), comment, type, bit layout and
+  // conversion, appended to the file. Returns the next channel's link. Throws for bits outside
+  // the record.
+  std::uint32_t Channel(std::uint32_t cn_off, std::size_t gi, GroupInfo& g) {
+    auto cn = r.Block(cn_off, "CN", 218, "channel");
+    ChannelInfo ci;
+    ci.group = gi;
+    ci.name = CString(cn.data() + 26, 32);
+    if (cn.size() >= 222)
+      if (auto ln = r.Text(r.U32(cn, 218), "channel long name"); !ln.empty()) ci.name = ln;
+    ci.comment = CString(cn.data() + 58, 128);
+    const std::uint16_t ctype = r.U16(cn, 24);
+    ci.master = ctype == 1;
+    ci.sync_type = ctype == 1 ? 1 : 0;
+    Layout L;
+    std::uint32_t bit = r.U16(cn, 186);
+    if (cn.size() >= 228) bit += 8u * r.U16(cn, 226);
+    L.byte_offset = bit / 8;
+    L.bit_offset = bit % 8;
+    L.bits = r.U16(cn, 188);
+    const std::uint16_t dt = r.U16(cn, 190);
+    ci.attributes["mdf_data_type"] = dt;
+    ci.attributes["block_offset"] = cn_off;
+    switch (dt) {
+      case 0: case 9: case 13: L.type = 0; L.big_endian = dt == 9 || (dt == 0 && r.be); break;
+      case 1: case 10: case 14: L.type = 1; L.big_endian = dt == 10 || (dt == 1 && r.be); break;
+      case 2: case 3: case 11: case 12: case 15: case 16:
+        L.type = 2;
+        L.big_endian = dt == 11 || dt == 12 || ((dt == 2 || dt == 3) && r.be);
+        break;
+      default: L.type = 3;
+    }
+    ci.numeric = L.type < 2 ? L.bits >= 1 && L.bit_offset + L.bits <= 64 : L.type == 2 && (L.bits == 32 || L.bits == 64) && L.bit_offset == 0;
+    if (ci.numeric && std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits > std::uint64_t{g.record_bytes} * 8)
+      Fail(name, cn_off, "channel \"" + ci.name + "\": bits lie outside the record of " + std::to_string(g.record_bytes) + " bytes");
+    Conversion conv;
+    conv.kind = kIdentity;
+    ci.conversion = "identity";
+    if (std::uint32_t cc_off = r.U32(cn, 8)) conv = ReadConversion(cc_off, ci);
+    f.AddChannel(std::move(ci), L, std::move(conv), g);
+    return r.U32(cn, 4);
+  }
+
+  // The CC at `cc_off` of channel `ci`: unit, parameters, text table (into ci.attributes) and
+  // ci.conversion. Unsupported types are marked, not thrown; throws for parameters beyond the
+  // block.
+  Conversion ReadConversion(std::uint32_t cc_off, ChannelInfo& ci) {
+    Conversion conv;
+    conv.kind = kIdentity;
+    auto cc = r.Block(cc_off, "CC", 46, "conversion of channel \"" + ci.name + "\"");
+    ci.unit = CString(cc.data() + 22, 20);
+    const std::uint16_t type = r.U16(cc, 42);
+    const std::uint16_t n = r.U16(cc, 44);
+    auto params = [&](std::size_t count, std::size_t stride) {
+      if (46 + count * stride > cc.size())
+        Fail(name, cc_off, "CC type " + std::to_string(type) + " of channel \"" + ci.name + "\" declares " +
+                               std::to_string(count) + " entries in a " + std::to_string(cc.size()) + "-byte block");
+    };
+    switch (type) {
+      case 65535: break;
+      case 0: params(2, 8); conv.kind = kLinear; conv.p = {r.F64(cc, 46), r.F64(cc, 54)}; ci.conversion = "linear"; break;
+      case 9: case 6:
+        params(6, 8);
+        for (int i = 0; i < 6; ++i) conv.p.push_back(r.F64(cc, 46 + 8 * i));
+        conv.kind = type == 9 ? kRational : kPoly3;
+        ci.conversion = type == 9 ? "rational" : "polynomial";
+        break;
+      case 1: case 2:
+        params(2u * n, 8);
+        for (std::uint16_t i = 0; i < 2 * n; ++i) conv.p.push_back(r.F64(cc, 46 + 8u * i));
+        conv.kind = type == 1 ? kTableInterp : kTableNearest;
+        ci.conversion = type == 1 ? "table (interpolated)" : "table (no interpolation)";
+        break;
+      case 11: {
+        params(n, 40);
+        nlohmann::json table = nlohmann::json::array();
+        for (std::uint16_t i = 0; i < n; ++i)
+          table.push_back({{"value", r.F64(cc, 46 + 40u * i)}, {"text", CString(cc.data() + 54 + 40u * i, 32)}});
+        conv.kind = kValueToText;
+        ci.conversion = "value to text";
+        ci.attributes["text_table"] = table;
+        break;
+      }
+      default: {
+        conv.kind = kUnsupported;
+        const char* nm = type == 7 ? "exponential" : type == 8 ? "logarithmic" : type == 10 ? "ASAM-MCD2 text formula"
+                         : type == 12 ? "text range table" : type == 132 ? "date" : type == 133 ? "time" : "unknown";
+        conv.why = "MDF3 conversion type " + std::to_string(type) + " (" + nm + ")";
+        ci.conversion = "unsupported: " + conv.why;
       }
     }
-    dg_off = u32(dg, 4);
+    return conv;
   }
+
+  // One channel group's records from `data_off`, record ids (one byte before, and one after
+  // when n_ids = 2) dropped. Fewer records than declared are read with a warning.
+  void SortedRecords(std::uint32_t data_off, std::uint16_t n_ids, const Cg& c) {
+    const auto& b = r.b;
+    const std::uint64_t avail = b.size() - data_off;
+    GroupInfo& g = f.groups_[c.group];
+    const std::uint64_t stride = std::uint64_t{g.record_bytes} + n_ids;
+    std::uint64_t want = g.records * stride;
+    if (stride == 0) want = 0;
+    if (want > avail) {
+      const std::uint64_t have = avail / stride;
+      f.warnings_.push_back(name + ": channel group " + std::to_string(c.group) + " declares " +
+                            std::to_string(g.records) + " records, the file holds " + std::to_string(have));
+      g.records = have;
+      want = have * stride;
+    }
+    auto& d = f.data_[c.group];
+    if (n_ids == 0) {
+      d.assign(b.begin() + data_off, b.begin() + static_cast<std::ptrdiff_t>(data_off + want));
+    } else {
+      d.reserve(g.records * g.record_bytes);
+      for (std::uint64_t k = 0; k < g.records; ++k) {
+        const auto at = static_cast<std::ptrdiff_t>(data_off + k * stride + 1);
+        d.insert(d.end(), b.begin() + at, b.begin() + at + g.record_bytes);
+      }
+      g.record_id_bytes = 0;
+    }
+  }
+
+  // Records of several channel groups from `data_off`, told apart by their leading record id
+  // (ids dropped). Groups holding fewer records than declared are read with a warning. Throws
+  // without record ids and for an unknown id.
+  void UnsortedRecords(std::uint32_t dg_off, std::uint32_t data_off, std::uint16_t n_ids, const std::vector<Cg>& cgs) {
+    const auto& b = r.b;
+    if (n_ids == 0) Fail(name, dg_off, "DG holds " + std::to_string(cgs.size()) + " channel groups but no record ids");
+    std::map<std::uint16_t, const Cg*> by_id;
+    for (const auto& c : cgs) by_id[c.id] = &c;
+    std::vector<std::uint64_t> count(f.groups_.size(), 0);
+    std::uint64_t pos = data_off, total = 0, expect = 0;
+    for (const auto& c : cgs) expect += f.groups_[c.group].records;
+    while (total < expect && pos < b.size()) {
+      auto it = by_id.find(b[pos]);
+      if (it == by_id.end())
+        Fail(name, pos, "record id " + std::to_string(b[pos]) + " matches no channel group of this data group");
+      const std::uint64_t len = it->second->size + n_ids;
+      if (b.size() - pos < len) break;
+      auto& d = f.data_[it->second->group];
+      d.insert(d.end(), b.begin() + static_cast<std::ptrdiff_t>(pos + 1),
+               b.begin() + static_cast<std::ptrdiff_t>(pos + 1 + it->second->size));
+      ++count[it->second->group];
+      pos += len;
+      ++total;
+    }
+    for (const auto& c : cgs) {
+      f.groups_[c.group].record_id_bytes = 0;
+      if (count[c.group] < f.groups_[c.group].records) {
+        f.warnings_.push_back(name + ": channel group " + std::to_string(c.group) + " declares " +
+                              std::to_string(f.groups_[c.group].records) + " records, the file holds " +
+                              std::to_string(count[c.group]));
+        f.groups_[c.group].records = count[c.group];
+      }
+    }
+  }
+};
+
+// Checks the identification block, then reads the MDF 3 or 4 block tree.
+void File::Parse() {
+  const auto& b = bytes_;
+  if (b.size() < 64) Fail(name_, 0, "too short for an MDF identification block (" + std::to_string(b.size()) + " of 64 bytes)");
+  if (std::memcmp(b.data(), "MDF     ", 8) != 0 && std::memcmp(b.data(), "UnFinMF ", 8) != 0)
+    Fail(name_, 0, "file identifier is \"" + CString(b.data(), 8) + "\", expected \"MDF     \"");
+  if (std::memcmp(b.data(), "UnFinMF ", 8) == 0)
+    Fail(name_, 0, "file identifier \"UnFinMF\": the writer did not finalise this MDF file (unsupported)");
+  version_ = binary::Load<std::uint16_t>(b.data() + 28, false);
+  header_["program"] = CString(b.data() + 16, 8);
+  header_["version_string"] = CString(b.data() + 8, 8);
+  if (version_ >= 400 && version_ < 500)
+    Parser4{*this, Reader4{b, name_}, name_}.Read();
+  else if (version_ >= 200 && version_ < 400)
+    Parser3{*this, Reader3{b, name_, binary::Load<std::uint16_t>(b.data() + 24, false) != 0}, name_}.Read();
+  else
+    Fail(name_, 28, "MDF version number " + std::to_string(version_) + " is not 2xx, 3xx or 4xx");
 }
 
 // ---- samples ---------------------------------------------------------------------------------
@@ -690,6 +809,115 @@ std::vector<double> File::ReadPhysical(std::size_t idx) const {
 
 // ---- record ----------------------------------------------------------------------------------
 
+namespace {
+
+// The time base of one channel group (GroupTimeBase).
+struct GroupTime {
+  double t0 = 0, dt = 0;
+  std::vector<double> t;  // master channel values [s]; empty when the sample rate is given
+  bool resample = false;  // the master is not uniform: channels go onto t0 + k dt
+};
+
+// The time base of group `gi`: options.sample_rate_Hz, else the group's time master channel
+// in s, increasing and uniform within options.time_tolerance (or marked for resampling when
+// options.resample). Says where it came from in `gj`. Returns nullopt, with a warning in
+// `rec`, when the master holds no complete record. Throws for a group without a time master,
+// a master whose unit is not a time, a single record, and times that do not increase or
+// (without resampling) are not uniform.
+std::optional<GroupTime> GroupTimeBase(const File& f, std::size_t gi, const ImportOptions& options,
+                                       nlohmann::json& gj, Record& rec) {
+  const auto& chans = f.channels();
+  const GroupInfo& g = f.groups()[gi];
+  GroupTime tb;
+  const bool time_master = g.master != static_cast<std::size_t>(-1) && chans[g.master].sync_type == 1;
+  if (options.sample_rate_Hz) {
+    tb.dt = 1.0 / *options.sample_rate_Hz;
+    gj["time_base_from"] = "ImportOptions::sample_rate_Hz";
+    return tb;
+  }
+  if (!time_master)
+    throw Error(f.name() + ": channel group " + std::to_string(gi) + " has no time master channel; give the sample "
+                "rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+  const ChannelInfo& master = chans[g.master];
+  std::vector<double>& t = tb.t;
+  t = f.ReadPhysical(g.master);
+  if (t.empty()) {
+    rec.warnings.push_back(f.name() + ": channel group " + std::to_string(gi) + " holds no complete record: skipped");
+    return std::nullopt;
+  }
+  const auto si = ToSi(master.unit.empty() ? "s" : master.unit);
+  if (!si || si->quantity != Quantity::kTime)
+    throw Error(f.name() + ": master channel \"" + master.name + "\" of group " + std::to_string(gi) +
+                " has unit \"" + master.unit + "\", expected a time unit");
+  for (double& x : t) x = si->scale * x + si->offset;
+  tb.t0 = t[0];
+  if (t.size() == 1) {
+    throw Error(f.name() + ": group " + std::to_string(gi) + " has a single record: its sample interval is unknown; "
+                "give the sample rate (ImportOptions::sample_rate_Hz)");
+  }
+  const double first = t[1] - t[0];
+  tb.dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    const double d = t[k] - t[k - 1];
+    if (!(d > 0))
+      throw Error(f.name() + ": master channel \"" + master.name + "\" of group " + std::to_string(gi) +
+                  " is not increasing: t[" + std::to_string(k) + "] - t[" + std::to_string(k - 1) + "] = " +
+                  std::to_string(d) + " s");
+    if (std::abs(d - first) > options.time_tolerance * first && !tb.resample) {
+      if (!options.resample)
+        throw Error(f.name() + ": master channel \"" + master.name + "\" of group " + std::to_string(gi) +
+                    " is not uniform: t[" + std::to_string(k) + "] - t[" + std::to_string(k - 1) + "] = " +
+                    FormatNumber(d, 9) + " s, first spacing " + FormatNumber(first, 9) + " s (relative tolerance " +
+                    FormatNumber(options.time_tolerance, 3) + "); resample (ImportOptions::resample, --resample)");
+      tb.resample = true;
+    }
+  }
+  gj["time_base_from"] = "master channel " + master.name;
+  if (tb.resample) {
+    gj["resampled"] = {{"method", "linear"}, {"dt_s", tb.dt}};
+    rec.warnings.push_back(f.name() + ": group " + std::to_string(gi) + ": non-uniform master channel \"" +
+                           master.name + "\" resampled linearly to dt = " + std::to_string(tb.dt) + " s");
+  }
+  return tb;
+}
+
+// File channel `i` of group `gi` as a record channel on the group's time base: physical values
+// (resampled when tb.resample) converted to SI, named with its group when `count` says the name
+// recurs. Returns nullopt, with a warning in `rec`, for non-numeric channels and unsupported
+// conversions; an unknown unit is a warning too (values kept as stored).
+std::optional<Channel> GroupChannel(const File& f, std::size_t i, std::size_t gi, const GroupTime& tb,
+                                    const std::map<std::string, int>& count, Record& rec) {
+  const ChannelInfo& ci = f.channels()[i];
+  if (!ci.numeric) {
+    rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\" (group " + std::to_string(gi) +
+                           ") is not numeric: not imported");
+    return std::nullopt;
+  }
+  if (ci.conversion.starts_with("unsupported")) {
+    rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\" (group " + std::to_string(gi) + ") uses " +
+                           ci.conversion.substr(13) + ": not imported");
+    return std::nullopt;
+  }
+  Channel ch;
+  ch.name = count.at(ci.name) > 1 ? ci.name + " [group " + std::to_string(gi) + "]" : ci.name;
+  ch.samples = f.ReadPhysical(i);
+  if (tb.resample) ch.samples = internal::ResampleLinear(tb.t, ch.samples, tb.t0, tb.dt, internal::GridEnd::kUniform);
+  ch.t0_s = tb.t0;
+  ch.dt_s = tb.dt;
+  if (!internal::SetChannelUnit(ch, ci.unit, internal::UnknownUnit::kLeaveEmpty) && !ci.unit.empty())
+    rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\": unit \"" + ci.unit +
+                           "\" not recognised; samples kept as stored, unit left empty");
+  if (ch.si_scale != 1 || ch.si_offset != 0)
+    for (double& x : ch.samples) x = ch.si_scale * x + ch.si_offset;
+  ch.attributes = ci.attributes;
+  ch.attributes["mdf_group"] = gi;
+  ch.attributes["conversion"] = ci.conversion;
+  if (!ci.comment.empty()) ch.attributes["comment"] = ci.comment;
+  return ch;
+}
+
+}  // namespace
+
 Record ReadRecordFromFile(const File& f, const ImportOptions& options) {
   Record rec;
   rec.source_file = f.name();
@@ -707,105 +935,11 @@ Record ReadRecordFromFile(const File& f, const ImportOptions& options) {
   for (std::size_t gi = 0; gi < f.groups().size(); ++gi) {
     const GroupInfo& g = f.groups()[gi];
     nlohmann::json gj = {{"index", gi}, {"records", g.records}, {"acquisition_name", g.acquisition_name}};
-    if (g.records == 0) {
-      groups.push_back(gj);
-      continue;
-    }
-    double t0 = 0, dt = 0;
-    std::vector<double> t;
-    bool resample = false;
-    const bool time_master = g.master != static_cast<std::size_t>(-1) && chans[g.master].sync_type == 1;
-    if (options.sample_rate_Hz) {
-      dt = 1.0 / *options.sample_rate_Hz;
-      gj["time_base_from"] = "ImportOptions::sample_rate_Hz";
-    } else if (time_master) {
-      t = f.ReadPhysical(g.master);
-      if (t.empty()) {
-        rec.warnings.push_back(f.name() + ": channel group " + std::to_string(gi) + " holds no complete record: skipped");
-        groups.push_back(gj);
-        continue;
-      }
-      const auto si = ToSi(chans[g.master].unit.empty() ? "s" : chans[g.master].unit);
-      if (!si || si->quantity != Quantity::kTime)
-        throw Error(f.name() + ": master channel \"" + chans[g.master].name + "\" of group " + std::to_string(gi) +
-                    " has unit \"" + chans[g.master].unit + "\", expected a time unit");
-      for (double& x : t) x = si->scale * x + si->offset;
-      t0 = t[0];
-      if (t.size() == 1) {
-        throw Error(f.name() + ": group " + std::to_string(gi) + " has a single record: its sample interval is unknown; "
-                    "give the sample rate (ImportOptions::sample_rate_Hz)");
-      }
-      const double first = t[1] - t[0];
-      dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-      for (std::size_t k = 1; k < t.size(); ++k) {
-        const double d = t[k] - t[k - 1];
-        if (!(d > 0))
-          throw Error(f.name() + ": master channel \"" + chans[g.master].name + "\" of group " + std::to_string(gi) +
-                      " is not increasing: t[" + std::to_string(k) + "] - t[" + std::to_string(k - 1) + "] = " +
-                      std::to_string(d) + " s");
-        if (std::abs(d - first) > options.time_tolerance * first && !resample) {
-          if (!options.resample) {
-            char buf[320];
-            std::snprintf(buf, sizeof buf,
-                          ": master channel \"%s\" of group %zu is not uniform: t[%zu] - t[%zu] = %.9g s, first spacing "
-                          "%.9g s (relative tolerance %.3g); resample (ImportOptions::resample, --resample)",
-                          chans[g.master].name.c_str(), gi, k, k - 1, d, first, options.time_tolerance);
-            throw Error(f.name() + buf);
-          }
-          resample = true;
-        }
-      }
-      gj["time_base_from"] = "master channel " + chans[g.master].name;
-      if (resample) {
-        gj["resampled"] = {{"method", "linear"}, {"dt_s", dt}};
-        rec.warnings.push_back(f.name() + ": group " + std::to_string(gi) + ": non-uniform master channel \"" +
-                               chans[g.master].name + "\" resampled linearly to dt = " + std::to_string(dt) + " s");
-      }
-    } else {
-      throw Error(f.name() + ": channel group " + std::to_string(gi) + " has no time master channel; give the sample "
-                  "rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
-    }
-    for (std::size_t i = 0; i < chans.size(); ++i) {
-      const ChannelInfo& ci = chans[i];
-      if (ci.group != gi || i == g.master) continue;
-      if (ci.master) continue;
-      if (!ci.numeric) {
-        rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\" (group " + std::to_string(gi) +
-                               ") is not numeric: not imported");
-        continue;
-      }
-      if (ci.conversion.starts_with("unsupported")) {
-        rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\" (group " + std::to_string(gi) + ") uses " +
-                               ci.conversion.substr(13) + ": not imported");
-        continue;
-      }
-      Channel ch;
-      ch.name = count[ci.name] > 1 ? ci.name + " [group " + std::to_string(gi) + "]" : ci.name;
-      ch.samples = f.ReadPhysical(i);
-      if (resample) {
-        std::vector<double> out(t.size());
-        std::size_t j = 0;
-        for (std::size_t k = 0; k < t.size(); ++k) {
-          const double tk = t0 + static_cast<double>(k) * dt;
-          while (j + 2 < t.size() && t[j + 1] < tk) ++j;
-          const double w = std::clamp((tk - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
-          out[k] = ch.samples[j] + w * (ch.samples[j + 1] - ch.samples[j]);
-        }
-        ch.samples = std::move(out);
-      }
-      ch.t0_s = t0;
-      ch.dt_s = dt;
-      if (!internal::SetChannelUnit(ch, ci.unit, internal::UnknownUnit::kLeaveEmpty) && !ci.unit.empty())
-        rec.warnings.push_back(f.name() + ": channel \"" + ci.name + "\": unit \"" + ci.unit +
-                               "\" not recognised; samples kept as stored, unit left empty");
-      if (ch.si_scale != 1 || ch.si_offset != 0)
-        for (double& x : ch.samples) x = ch.si_scale * x + ch.si_offset;
-      ch.attributes = ci.attributes;
-      ch.attributes["mdf_group"] = gi;
-      ch.attributes["conversion"] = ci.conversion;
-      if (!ci.comment.empty()) ch.attributes["comment"] = ci.comment;
-      rec.channels.push_back(std::move(ch));
-    }
+    const std::optional<GroupTime> tb = g.records == 0 ? std::nullopt : GroupTimeBase(f, gi, options, gj, rec);
+    if (tb)
+      for (std::size_t i = 0; i < chans.size(); ++i)
+        if (chans[i].group == gi && i != g.master && !chans[i].master)
+          if (auto ch = GroupChannel(f, i, gi, *tb, count, rec)) rec.channels.push_back(std::move(*ch));
     groups.push_back(gj);
   }
   rec.attributes["groups"] = groups;

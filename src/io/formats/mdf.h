@@ -75,10 +75,12 @@ class File {
   };
 
  private:
+  struct Parser3;  // mdf.cpp: the block-by-block reading behind Parse
+  struct Parser4;
   File() = default;
   void Parse();
-  void Parse3();
-  void Parse4();
+  // Appends a channel of `group`; the group's first numeric master channel becomes its master.
+  void AddChannel(ChannelInfo ci, const Layout& layout, Conversion conv, GroupInfo& group);
 
   std::string name_;
   std::vector<std::uint8_t> bytes_;

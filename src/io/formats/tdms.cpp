@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "io/formats/binary_common.h"
@@ -242,357 +243,442 @@ File File::FromBytes(std::span<const std::uint8_t> bytes, const std::string& nam
   return f;
 }
 
-void File::Parse() {
-  const std::string& name = src_->name();
-  const std::uint64_t size = src_->size();
+namespace {
+
+// One segment's lead-in, checked (File::Parser::LeadIn).
+struct SegmentLayout {
+  std::uint64_t pos = 0;         // byte offset of the lead-in
+  std::string seg;               // "segment N (lead-in at byte P)", for messages
+  std::uint32_t toc = 0;         // ToC flags
+  bool be = false;               // big-endian segment
+  std::uint64_t raw_offset = 0;  // metadata bytes after the lead-in
+  std::uint64_t body = 0;        // first byte after the lead-in
+  std::uint64_t end = 0;         // first byte after the segment
+  bool incomplete = false;       // the writer stopped inside this segment
+};
+
+// Where one object's values sit in each chunk of a segment's raw data.
+struct Place {
+  const SegObject* obj;
+  std::uint64_t start;   // byte offset of the first value within the chunk
+  std::uint32_t stride;  // bytes between consecutive values
+  std::uint32_t type;    // tdsDataType of the stored values
+  std::int8_t bit;       // digital-line scaler: bit within the byte, else -1
+};
+
+}  // namespace
+
+// The segment-by-segment reading behind File::Parse, with what carries over from one segment
+// to the next. Errors are roughvib::Error naming the file, byte offset, segment or object and
+// field (binary::Fail).
+struct File::Parser {
+  explicit Parser(File& file) : f(file), name(file.src_->name()), size(file.src_->size()) {}
+
+  File& f;
+  const std::string& name;
+  const std::uint64_t size;
   std::map<std::string, std::size_t> channel_by_path;
   std::map<std::string, Index> last_index;  // per object path, for raw-data index 0
   std::vector<SegObject> list;              // object list of the previous segment
-  std::uint64_t pos = 0;
-  std::uint64_t data_pos = 0;  // where this segment sits in the data file (index files)
+  std::uint64_t data_pos = 0;               // where this segment sits in the data file (index files)
 
-  while (pos < size) {
-    const std::uint64_t seg_pos = pos;
-    const std::string seg = "segment " + std::to_string(segments_) + " (lead-in at byte " +
-                            std::to_string(seg_pos) + ")";
+  // Reads the lead-in at `pos`, records the segment's offsets (and the file's tag and version
+  // from the first one) and works out where the segment ends. Returns nullopt, with a warning,
+  // when fewer than 28 bytes are left. Throws for a wrong tag or version and for offsets beyond
+  // the file or the segment; an unfinished last segment is a warning (read to the end).
+  std::optional<SegmentLayout> LeadIn(std::uint64_t pos) {
+    SegmentLayout s;
+    s.pos = pos;
+    s.seg = "segment " + std::to_string(f.segments_) + " (lead-in at byte " + std::to_string(pos) + ")";
     if (size - pos < kLeadIn) {
-      warnings_.push_back(name + ": " + std::to_string(size - pos) +
-                          " trailing bytes after the last complete segment ignored (byte offset " +
-                          std::to_string(pos) + ")");
-      break;
+      f.warnings_.push_back(name + ": " + std::to_string(size - pos) +
+                            " trailing bytes after the last complete segment ignored (byte offset " +
+                            std::to_string(pos) + ")");
+      return std::nullopt;
     }
     std::uint8_t lead[kLeadIn];
-    src_->read(pos, kLeadIn, lead, "lead-in");
+    f.src_->read(pos, kLeadIn, lead, "lead-in");
     std::string tag(reinterpret_cast<char*>(lead), 4);
-    if (segments_ == 0) index_file_ = tag == "TDSh";
-    const char* want = index_file_ ? "TDSh" : "TDSm";
+    if (f.segments_ == 0) f.index_file_ = tag == "TDSh";
+    const char* want = f.index_file_ ? "TDSh" : "TDSm";
     if (tag != want)
-      Fail(name, pos, seg + ": lead-in tag is \"" + binary::SanitizeUtf8(tag) + "\", expected \"" + want + "\"");
-    const auto toc = binary::Load<std::uint32_t>(lead + 4, false);  // always little-endian
-    const bool be = toc & kTocBigEndian;
-    const auto version = binary::Load<std::uint32_t>(lead + 8, be);
+      Fail(name, pos, s.seg + ": lead-in tag is \"" + binary::SanitizeUtf8(tag) + "\", expected \"" + want + "\"");
+    s.toc = binary::Load<std::uint32_t>(lead + 4, false);  // always little-endian
+    s.be = s.toc & kTocBigEndian;
+    const auto version = binary::Load<std::uint32_t>(lead + 8, s.be);
     if (version != 4712 && version != 4713)
-      Fail(name, pos + 8, seg + ": version " + std::to_string(version) + ", expected 4712 or 4713");
-    if (version_ == 0) version_ = version;
-    const auto next = binary::Load<std::uint64_t>(lead + 12, be);
-    const auto raw_offset = binary::Load<std::uint64_t>(lead + 20, be);
-    const std::uint64_t body = pos + kLeadIn;
-    std::uint64_t seg_end;
-    bool incomplete = false;
-    segment_offsets_.push_back(seg_pos);
-    data_segment_offsets_.push_back(data_pos);
+      Fail(name, pos + 8, s.seg + ": version " + std::to_string(version) + ", expected 4712 or 4713");
+    if (f.version_ == 0) f.version_ = version;
+    const auto next = binary::Load<std::uint64_t>(lead + 12, s.be);
+    s.raw_offset = binary::Load<std::uint64_t>(lead + 20, s.be);
+    s.body = pos + kLeadIn;
+    f.segment_offsets_.push_back(pos);
+    f.data_segment_offsets_.push_back(data_pos);
     data_pos += kLeadIn + next;
-    if (index_file_) {
+    if (f.index_file_) {
       // Index file: lead-in and metadata only; each segment is 28 + raw-data offset bytes.
-      if (raw_offset > size - body)
-        Fail(name, pos + 20, seg + ": raw-data offset " + std::to_string(raw_offset) +
+      if (s.raw_offset > size - s.body)
+        Fail(name, pos + 20, s.seg + ": raw-data offset " + std::to_string(s.raw_offset) +
                                  " runs past the end of the index file");
-      seg_end = body + raw_offset;
-    } else if (next == kIncompleteSegment || next > size - body) {
+      s.end = s.body + s.raw_offset;
+    } else if (next == kIncompleteSegment || next > size - s.body) {
       // The writer stopped before finishing this segment (NI: next-segment offset left at
       // 0xFFFFFFFFFFFFFFFF, or the file ends early). Only legal for the last segment.
-      seg_end = size;
-      incomplete = true;
-      warnings_.push_back(name + ": " + seg + " is incomplete (next-segment offset " +
-                          (next == kIncompleteSegment ? std::string("0xFFFFFFFFFFFFFFFF")
-                                                      : std::to_string(next)) +
-                          ", " + std::to_string(size - body) +
-                          " bytes present); values up to the end of the file are read");
+      s.end = size;
+      s.incomplete = true;
+      f.warnings_.push_back(name + ": " + s.seg + " is incomplete (next-segment offset " +
+                            (next == kIncompleteSegment ? std::string("0xFFFFFFFFFFFFFFFF")
+                                                        : std::to_string(next)) +
+                            ", " + std::to_string(size - s.body) +
+                            " bytes present); values up to the end of the file are read");
     } else {
-      seg_end = body + next;
+      s.end = s.body + next;
     }
-    if (!index_file_ && raw_offset > seg_end - body)
-      Fail(name, pos + 20, seg + ": raw-data offset " + std::to_string(raw_offset) +
-                               " lies beyond the segment end (" + std::to_string(seg_end - body) +
+    if (!f.index_file_ && s.raw_offset > s.end - s.body)
+      Fail(name, pos + 20, s.seg + ": raw-data offset " + std::to_string(s.raw_offset) +
+                               " lies beyond the segment end (" + std::to_string(s.end - s.body) +
                                " bytes after the lead-in)");
+    return s;
+  }
 
-    if (toc & kTocMetaData) {
-      std::vector<std::uint8_t> meta(raw_offset);
-      src_->read(body, meta.size(), meta.data(), "metadata");
-      Cursor c(meta, body, name, be);
-      if (toc & kTocNewObjList) list.clear();
-      const auto n_objects = c.get<std::uint32_t>("number of objects");
-      for (std::uint32_t k = 0; k < n_objects; ++k) {
-        const std::uint64_t obj_off = c.file_offset();
-        std::string path = ReadString(c, "object path");
-        auto parts = SplitPath(path, name, obj_off);
-        const auto idx_word = c.get<std::uint32_t>("raw-data index of " + path);
-        SegObject so;
-        bool is_channel = parts.size() == 2;
-        std::string clean_path = binary::SanitizeUtf8(path);
-        if (idx_word == kNoRawData) {
-          so.has_data = false;
-        } else if (idx_word == kSameAsPrevious) {
-          auto it = last_index.find(path);
-          if (it == last_index.end())
-            Fail(name, obj_off, seg + ": object " + clean_path +
-                                    " has raw-data index 0 (same as previous) but no earlier index");
-          so.has_data = true;
-          so.index = it->second;
-        } else if (idx_word == kDaqmxFormatChanging || idx_word == kDaqmxDigitalLine) {
-          Index& ix = so.index;
-          ix.daqmx = true;
-          ix.type = c.get<std::uint32_t>("DAQmx data type");
-          if (ix.type != static_cast<std::uint32_t>(DataType::kDaqmxRaw))
-            Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx index data type 0x" +
-                                                std::to_string(ix.type) + ", expected 0xFFFFFFFF");
-          auto dim = c.get<std::uint32_t>("array dimension");
-          if (dim != 1)
-            Fail(name, c.file_offset() - 4, "object " + clean_path + ": array dimension " +
-                                                std::to_string(dim) + ", expected 1");
-          ix.values = c.get<std::uint64_t>("number of values");
-          auto n_scalers = c.get<std::uint32_t>("DAQmx scaler count");
-          if (std::uint64_t{n_scalers} * 17 > c.remaining())
-            Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx scaler count " +
-                                                std::to_string(n_scalers) + " exceeds the metadata left (" +
-                                                std::to_string(c.remaining()) + " bytes)");
-          for (std::uint32_t s = 0; s < n_scalers; ++s) {
-            Scaler sc;
-            const std::uint64_t sc_off = c.file_offset();
-            auto dtype = c.get<std::uint32_t>("DAQmx scaler data type");
-            sc.type = DaqmxType(dtype, name, sc_off, clean_path);
-            sc.buffer = c.get<std::uint32_t>("DAQmx raw buffer index");
-            if (idx_word == kDaqmxFormatChanging) {
-              sc.byte_offset = c.get<std::uint32_t>("DAQmx raw byte offset");
-              c.get<std::uint32_t>("DAQmx sample format bitmap");
-            } else {
-              auto bit_offset = c.get<std::uint32_t>("DAQmx raw bit offset");
-              sc.byte_offset = bit_offset / 8;
-              sc.bit = static_cast<std::int8_t>(bit_offset % 8);
-              c.get<std::uint8_t>("DAQmx sample format bitmap");
-            }
-            c.get<std::uint32_t>("DAQmx scale id");
-            ix.scalers.push_back(sc);
-          }
-          auto n_widths = c.get<std::uint32_t>("DAQmx raw data width count");
-          if (std::uint64_t{n_widths} * 4 > c.remaining())
-            Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx raw data width count " +
-                                                std::to_string(n_widths) + " exceeds the metadata left (" +
-                                                std::to_string(c.remaining()) + " bytes)");
-          for (std::uint32_t w = 0; w < n_widths; ++w)
-            ix.widths.push_back(c.get<std::uint32_t>("DAQmx raw data width"));
-          so.has_data = true;
-        } else {
-          const std::size_t start = c.pos() - 4;
-          Index& ix = so.index;
-          ix.type = c.get<std::uint32_t>("data type");
-          auto dim = c.get<std::uint32_t>("array dimension");
-          if (dim != 1)
-            Fail(name, c.file_offset() - 4, "object " + clean_path + ": array dimension " +
-                                                std::to_string(dim) + ", expected 1");
-          ix.values = c.get<std::uint64_t>("number of values");
-          if (ix.type == static_cast<std::uint32_t>(DataType::kString)) {
-            ix.bytes = c.get<std::uint64_t>("total size of string data");
-          } else {
-            std::uint32_t ts = TypeSize(ix.type);
-            if (ts == 0)
-              Fail(name, c.file_offset() - 16, "object " + clean_path + ": unsupported data type 0x" +
-                                                   std::to_string(ix.type) + " (" + DataTypeName(ix.type) + ")");
-            if (ix.values > (std::uint64_t{1} << 62) / ts)
-              Fail(name, c.file_offset() - 8, "object " + clean_path + ": number of values " +
-                                                  std::to_string(ix.values) + " is implausible");
-            ix.bytes = ix.values * ts;
-          }
-          const std::size_t used = c.pos() - start;
-          if (idx_word < used)
-            Fail(name, c.file_offset() - used, "object " + clean_path + ": raw-data index length " +
-                                                   std::to_string(idx_word) + " shorter than its fields (" +
-                                                   std::to_string(used) + " bytes)");
-          c.skip(idx_word - used, "raw-data index");
-          so.has_data = true;
-        }
-        if (so.has_data) last_index[path] = so.index;
+  // Reads segment `s`'s metadata: each object's raw-data index and properties, into the
+  // object list (cleared first when the segment starts a new list). Throws for malformed object
+  // paths, indexes and properties.
+  void Metadata(const SegmentLayout& s) {
+    std::vector<std::uint8_t> meta(s.raw_offset);
+    f.src_->read(s.body, meta.size(), meta.data(), "metadata");
+    Cursor c(meta, s.body, name, s.be);
+    if (s.toc & kTocNewObjList) list.clear();
+    const auto n_objects = c.get<std::uint32_t>("number of objects");
+    for (std::uint32_t k = 0; k < n_objects; ++k) Object(c, s);
+  }
 
-        // Properties: root, group or channel.
-        nlohmann::json* props;
-        if (parts.empty()) {
-          props = &root_properties_;
-        } else if (parts.size() == 1) {
-          if (!group_properties_.contains(parts[0])) group_properties_[parts[0]] = nlohmann::json::object();
-          props = &group_properties_[parts[0]];
-        } else {
-          auto it = channel_by_path.find(path);
-          if (it == channel_by_path.end()) {
-            ChannelInfo ci;
-            ci.group = parts[0];
-            ci.name = parts[1];
-            ci.path = clean_path;
-            it = channel_by_path.emplace(path, channels_.size()).first;
-            channels_.push_back(std::move(ci));
-            runs_.emplace_back();
-          }
-          so.channel = it->second;
-          props = &channels_[it->second].properties;
-        }
-        const auto n_props = c.get<std::uint32_t>("number of properties of " + path);
-        for (std::uint32_t p = 0; p < n_props; ++p) {
-          std::string pname = binary::SanitizeUtf8(ReadString(c, "property name"));
-          auto ptype = c.get<std::uint32_t>("property data type");
-          (*props)[pname] = ReadValue(c, ptype, pname);
-        }
-        if (is_channel) {
-          auto same = std::find_if(list.begin(), list.end(),
-                                   [&](const SegObject& o) { return o.channel == so.channel; });
-          if (same != list.end())
-            *same = so;
-          else
-            list.push_back(so);
-        }
-      }
+  // One object of the metadata at `c`: path, raw-data index (none, same as before, DAQmx or
+  // plain), properties. A channel with an index joins (or replaces its entry in) the list.
+  void Object(Cursor& c, const SegmentLayout& s) {
+    const std::uint64_t obj_off = c.file_offset();
+    std::string path = ReadString(c, "object path");
+    auto parts = SplitPath(path, name, obj_off);
+    const auto idx_word = c.get<std::uint32_t>("raw-data index of " + path);
+    SegObject so;
+    bool is_channel = parts.size() == 2;
+    std::string clean_path = binary::SanitizeUtf8(path);
+    if (idx_word == kNoRawData) {
+      so.has_data = false;
+    } else if (idx_word == kSameAsPrevious) {
+      auto it = last_index.find(path);
+      if (it == last_index.end())
+        Fail(name, obj_off, s.seg + ": object " + clean_path +
+                                " has raw-data index 0 (same as previous) but no earlier index");
+      so.has_data = true;
+      so.index = it->second;
+    } else if (idx_word == kDaqmxFormatChanging || idx_word == kDaqmxDigitalLine) {
+      so.index = DaqmxIndex(c, idx_word, clean_path);
+      so.has_data = true;
+    } else {
+      so.index = ValueIndex(c, idx_word, clean_path);
+      so.has_data = true;
     }
+    if (so.has_data) last_index[path] = so.index;
 
-    // Raw data of this segment.
-    if ((toc & kTocRawData) && !list.empty() && !index_file_) {
-      const std::uint64_t raw_start = body + raw_offset;
-      const std::uint64_t raw_size = seg_end - raw_start;
-      std::vector<const SegObject*> data;
-      for (const auto& o : list)
-        if (o.has_data) data.push_back(&o);
-      bool any_daqmx = std::any_of(data.begin(), data.end(), [](auto* o) { return o->index.daqmx; });
-      bool all_daqmx = std::all_of(data.begin(), data.end(), [](auto* o) { return o->index.daqmx; });
-      if (any_daqmx && !all_daqmx)
-        Fail(name, seg_pos, seg + ": mixes DAQmx raw data and standard channels (unsupported)");
-      if (any_daqmx && !(toc & kTocDAQmxRawData))
-        warnings_.push_back(name + ": " + seg + " has DAQmx indexes but no kTocDAQmxRawData flag");
+    nlohmann::json& props = Properties(parts, path, clean_path, so);
+    const auto n_props = c.get<std::uint32_t>("number of properties of " + path);
+    for (std::uint32_t p = 0; p < n_props; ++p) {
+      std::string pname = binary::SanitizeUtf8(ReadString(c, "property name"));
+      auto ptype = c.get<std::uint32_t>("property data type");
+      props[pname] = ReadValue(c, ptype, pname);
+    }
+    if (is_channel) {
+      auto same = std::find_if(list.begin(), list.end(),
+                               [&](const SegObject& o) { return o.channel == so.channel; });
+      if (same != list.end())
+        *same = so;
+      else
+        list.push_back(so);
+    }
+  }
 
-      // Per object: offset within the chunk, stride, values, stored type.
-      struct Place {
-        const SegObject* obj;
-        std::uint64_t start;
-        std::uint32_t stride;
-        std::uint32_t type;
-        std::int8_t bit;
-      };
-      std::vector<Place> places;
-      std::uint64_t chunk = 0;
-      if (any_daqmx) {
-        // Raw buffers follow each other; each is `values` rows of `width` bytes.
-        const auto& widths = data.front()->index.widths;
-        std::uint64_t values = data.front()->index.values;
-        std::vector<std::uint64_t> buffer_start(widths.size());
-        for (std::size_t b = 0; b < widths.size(); ++b) {
-          buffer_start[b] = chunk;
-          if (widths[b] && values > kMaxBytes / widths[b]) TooBig(name, seg_pos, seg);
-          chunk += std::uint64_t{widths[b]} * values;
-          if (chunk > kMaxBytes) TooBig(name, seg_pos, seg);
-        }
-        for (auto* o : data) {
-          const Index& ix = o->index;
-          const std::string& cp = channels_[o->channel].path;
-          if (ix.values != values)
-            Fail(name, seg_pos, seg + ": DAQmx channel " + cp + " has " + std::to_string(ix.values) +
-                                    " values per chunk, others " + std::to_string(values));
-          if (ix.scalers.size() != 1)
-            Fail(name, seg_pos, seg + ": DAQmx channel " + cp + " has " + std::to_string(ix.scalers.size()) +
-                                    " scalers; only one scaler per channel is supported");
-          const Scaler& sc = ix.scalers[0];
-          if (sc.buffer >= widths.size() || ix.widths != widths)
-            Fail(name, seg_pos, seg + ": DAQmx channel " + cp + " raw buffer index " +
-                                    std::to_string(sc.buffer) + " does not match the raw data widths");
-          std::uint32_t w = widths[sc.buffer];
-          if (sc.byte_offset + TypeSize(sc.type) > w)
-            Fail(name, seg_pos, seg + ": DAQmx channel " + cp + " byte offset " + std::to_string(sc.byte_offset) +
-                                    " + " + DataTypeName(sc.type) + " exceeds the raw width " + std::to_string(w));
-          places.push_back({o, buffer_start[sc.buffer] + sc.byte_offset, w, sc.type, sc.bit});
-        }
-      } else if (toc & kTocInterleavedData) {
-        std::uint32_t stride = 0;
-        for (auto* o : data) {
-          std::uint32_t ts = TypeSize(o->index.type);
-          if (o->index.type == static_cast<std::uint32_t>(DataType::kString) || ts == 0)
-            Fail(name, seg_pos, seg + ": interleaved channel " + channels_[o->channel].path + " has type " +
-                                    DataTypeName(o->index.type) + ", which cannot be interleaved");
-          if (o->index.values != data.front()->index.values)
-            Fail(name, seg_pos, seg + ": interleaved channels have different value counts (" +
-                                    channels_[o->channel].path + ": " + std::to_string(o->index.values) + ", " +
-                                    channels_[data.front()->channel].path + ": " +
-                                    std::to_string(data.front()->index.values) + ")");
-          places.push_back({o, stride, 0, o->index.type, -1});
-          stride += ts;
-        }
-        for (auto& p : places) p.stride = stride;
-        if (!data.empty() && stride && data.front()->index.values > kMaxBytes / stride) TooBig(name, seg_pos, seg);
-        chunk = data.empty() ? 0 : stride * data.front()->index.values;
+  // A DAQmx raw-data index (format-changing or digital-line scaler, `idx_word`) at `c`. Throws
+  // for a wrong data type or dimension, an unknown scaler type and counts beyond the metadata.
+  Index DaqmxIndex(Cursor& c, std::uint32_t idx_word, const std::string& clean_path) const {
+    Index ix;
+    ix.daqmx = true;
+    ix.type = c.get<std::uint32_t>("DAQmx data type");
+    if (ix.type != static_cast<std::uint32_t>(DataType::kDaqmxRaw))
+      Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx index data type 0x" +
+                                          std::to_string(ix.type) + ", expected 0xFFFFFFFF");
+    auto dim = c.get<std::uint32_t>("array dimension");
+    if (dim != 1)
+      Fail(name, c.file_offset() - 4, "object " + clean_path + ": array dimension " +
+                                          std::to_string(dim) + ", expected 1");
+    ix.values = c.get<std::uint64_t>("number of values");
+    auto n_scalers = c.get<std::uint32_t>("DAQmx scaler count");
+    if (std::uint64_t{n_scalers} * 17 > c.remaining())
+      Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx scaler count " +
+                                          std::to_string(n_scalers) + " exceeds the metadata left (" +
+                                          std::to_string(c.remaining()) + " bytes)");
+    for (std::uint32_t s = 0; s < n_scalers; ++s) {
+      Scaler sc;
+      const std::uint64_t sc_off = c.file_offset();
+      auto dtype = c.get<std::uint32_t>("DAQmx scaler data type");
+      sc.type = DaqmxType(dtype, name, sc_off, clean_path);
+      sc.buffer = c.get<std::uint32_t>("DAQmx raw buffer index");
+      if (idx_word == kDaqmxFormatChanging) {
+        sc.byte_offset = c.get<std::uint32_t>("DAQmx raw byte offset");
+        c.get<std::uint32_t>("DAQmx sample format bitmap");
       } else {
-        for (auto* o : data) {
-          places.push_back({o, chunk, TypeSize(o->index.type), o->index.type, -1});
-          if (o->index.bytes > kMaxBytes - chunk) TooBig(name, seg_pos, seg);
-          chunk += o->index.bytes;
-        }
+        auto bit_offset = c.get<std::uint32_t>("DAQmx raw bit offset");
+        sc.byte_offset = bit_offset / 8;
+        sc.bit = static_cast<std::int8_t>(bit_offset % 8);
+        c.get<std::uint8_t>("DAQmx sample format bitmap");
       }
+      c.get<std::uint32_t>("DAQmx scale id");
+      ix.scalers.push_back(sc);
+    }
+    auto n_widths = c.get<std::uint32_t>("DAQmx raw data width count");
+    if (std::uint64_t{n_widths} * 4 > c.remaining())
+      Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx raw data width count " +
+                                          std::to_string(n_widths) + " exceeds the metadata left (" +
+                                          std::to_string(c.remaining()) + " bytes)");
+    for (std::uint32_t w = 0; w < n_widths; ++w) ix.widths.push_back(c.get<std::uint32_t>("DAQmx raw data width"));
+    return ix;
+  }
 
-      if (chunk == 0) {
-        if (raw_size > 0)
-          warnings_.push_back(name + ": " + seg + ": " + std::to_string(raw_size) +
+  // A plain raw-data index of `idx_word` bytes at `c` (type, dimension, value count, string
+  // bytes); the rest of its length is skipped. Throws for a dimension other than 1, an
+  // unsupported type, an implausible count and a length shorter than the fields.
+  Index ValueIndex(Cursor& c, std::uint32_t idx_word, const std::string& clean_path) const {
+    const std::size_t start = c.pos() - 4;
+    Index ix;
+    ix.type = c.get<std::uint32_t>("data type");
+    auto dim = c.get<std::uint32_t>("array dimension");
+    if (dim != 1)
+      Fail(name, c.file_offset() - 4, "object " + clean_path + ": array dimension " +
+                                          std::to_string(dim) + ", expected 1");
+    ix.values = c.get<std::uint64_t>("number of values");
+    if (ix.type == static_cast<std::uint32_t>(DataType::kString)) {
+      ix.bytes = c.get<std::uint64_t>("total size of string data");
+    } else {
+      std::uint32_t ts = TypeSize(ix.type);
+      if (ts == 0)
+        Fail(name, c.file_offset() - 16, "object " + clean_path + ": unsupported data type 0x" +
+                                             std::to_string(ix.type) + " (" + DataTypeName(ix.type) + ")");
+      if (ix.values > (std::uint64_t{1} << 62) / ts)
+        Fail(name, c.file_offset() - 8, "object " + clean_path + ": number of values " +
+                                            std::to_string(ix.values) + " is implausible");
+      ix.bytes = ix.values * ts;
+    }
+    const std::size_t used = c.pos() - start;
+    if (idx_word < used)
+      Fail(name, c.file_offset() - used, "object " + clean_path + ": raw-data index length " +
+                                             std::to_string(idx_word) + " shorter than its fields (" +
+                                             std::to_string(used) + " bytes)");
+    c.skip(idx_word - used, "raw-data index");
+    return ix;
+  }
+
+  // The properties of the object `parts` names: the root's, a group's (created empty) or a
+  // channel's. A channel seen for the first time is added to the file; so.channel is set.
+  nlohmann::json& Properties(const std::vector<std::string>& parts, const std::string& path,
+                             const std::string& clean_path, SegObject& so) {
+    if (parts.empty()) return f.root_properties_;
+    if (parts.size() == 1) {
+      if (!f.group_properties_.contains(parts[0])) f.group_properties_[parts[0]] = nlohmann::json::object();
+      return f.group_properties_[parts[0]];
+    }
+    auto it = channel_by_path.find(path);
+    if (it == channel_by_path.end()) {
+      ChannelInfo ci;
+      ci.group = parts[0];
+      ci.name = parts[1];
+      ci.path = clean_path;
+      it = channel_by_path.emplace(path, f.channels_.size()).first;
+      f.channels_.push_back(std::move(ci));
+      f.runs_.emplace_back();
+    }
+    so.channel = it->second;
+    return f.channels_[it->second].properties;
+  }
+
+  // Segment `s`'s raw data: where each listed object's values lie in a chunk, then the runs
+  // of every channel over the whole chunks and the complete values of a partial last chunk.
+  // Throws for DAQmx data mixed with plain channels, inconsistent layouts and chunks beyond
+  // 2^62 bytes.
+  void RawData(const SegmentLayout& s) {
+    const std::uint64_t raw_start = s.body + s.raw_offset;
+    const std::uint64_t raw_size = s.end - raw_start;
+    std::vector<const SegObject*> data;
+    for (const auto& o : list)
+      if (o.has_data) data.push_back(&o);
+    bool any_daqmx = std::any_of(data.begin(), data.end(), [](auto* o) { return o->index.daqmx; });
+    bool all_daqmx = std::all_of(data.begin(), data.end(), [](auto* o) { return o->index.daqmx; });
+    if (any_daqmx && !all_daqmx)
+      Fail(name, s.pos, s.seg + ": mixes DAQmx raw data and standard channels (unsupported)");
+    if (any_daqmx && !(s.toc & kTocDAQmxRawData))
+      f.warnings_.push_back(name + ": " + s.seg + " has DAQmx indexes but no kTocDAQmxRawData flag");
+
+    std::vector<Place> places;
+    const std::uint64_t chunk = any_daqmx                         ? DaqmxPlaces(data, s, places)
+                                : (s.toc & kTocInterleavedData) ? InterleavedPlaces(data, s, places)
+                                                                  : ContiguousPlaces(data, s, places);
+    if (chunk == 0) {
+      if (raw_size > 0)
+        f.warnings_.push_back(name + ": " + s.seg + ": " + std::to_string(raw_size) +
                               " raw bytes but the objects declare no values; bytes ignored");
-      } else {
-        const std::uint64_t n_chunks = raw_size / chunk;
-        const std::uint64_t rest = raw_size % chunk;
-        if (rest != 0 && !incomplete)
-          warnings_.push_back(name + ": " + seg + ": raw data size " + std::to_string(raw_size) +
-                              " is not a multiple of the chunk size " + std::to_string(chunk) +
-                              "; the last partial chunk is read as far as it goes");
-        for (const Place& p : places) {
-          const Index& ix = p.obj->index;
-          ChannelInfo& ci = channels_[p.obj->channel];
-          std::uint32_t vsize = TypeSize(p.type);
-          // Channel type: keep the first seen; a change is an error (npTDMS does the same).
-          if (ci.values == 0 && runs_[p.obj->channel].empty()) {
-            ci.data_type = p.type;
-            ci.daqmx = ix.daqmx;
-            ci.numeric = IsNumeric(p.type);
-          } else if (ci.data_type != p.type) {
-            Fail(name, seg_pos, seg + ": channel " + ci.path + " changes data type from " +
-                                    DataTypeName(ci.data_type) + " to " + DataTypeName(p.type));
-          }
-          if (ix.values == 0) continue;
-          std::uint64_t per_chunk = ix.values;
-          if (p.type == static_cast<std::uint32_t>(DataType::kString)) {
-            // Strings are not read as samples; only count them.
-            ci.values += per_chunk * n_chunks;
-            continue;
-          }
-          Run r{raw_start + p.start, n_chunks, chunk, per_chunk, p.stride, p.type, be, p.bit};
-          if (n_chunks > 0) {
-            auto& runs = runs_[p.obj->channel];
-            bool merged = false;
-            // Merge with the previous run when this one continues it seamlessly.
-            if (!runs.empty()) {
-              Run& q = runs.back();
-              if (q.chunks == 1 && r.chunks == 1 && q.stride == r.stride && q.type == r.type &&
-                  q.big_endian == r.big_endian && q.bit == r.bit &&
-                  q.offset + q.per_chunk * q.stride == r.offset) {
-                q.per_chunk += r.per_chunk;
-                q.chunk_step = q.per_chunk * q.stride;
-                merged = true;
-              }
-            }
-            if (!merged) {
-              if (r.chunks > 1 && r.chunk_step == r.per_chunk * r.stride) {
-                r.per_chunk *= r.chunks;  // contiguous chunks of a single channel: one run
-                r.chunks = 1;
-                r.chunk_step = r.per_chunk * r.stride;
-              }
-              runs.push_back(r);
-            }
-            ci.values += per_chunk * n_chunks;
-          }
-          if (rest > 0) {
-            // Values of this object that are complete within the partial chunk.
-            std::uint64_t have = 0;
-            if (rest > p.start && rest - p.start >= vsize)
-              have = std::min<std::uint64_t>(per_chunk, (rest - p.start - vsize) / p.stride + 1);
-            if (have > 0) {
-              runs_[p.obj->channel].push_back(
-                  Run{raw_start + n_chunks * chunk + p.start, 1, chunk, have, p.stride, p.type, be, p.bit});
-              ci.values += have;
-            }
-          }
+      return;
+    }
+    const std::uint64_t n_chunks = raw_size / chunk;
+    const std::uint64_t rest = raw_size % chunk;
+    if (rest != 0 && !s.incomplete)
+      f.warnings_.push_back(name + ": " + s.seg + ": raw data size " + std::to_string(raw_size) +
+                            " is not a multiple of the chunk size " + std::to_string(chunk) +
+                            "; the last partial chunk is read as far as it goes");
+    for (const Place& p : places) AddRuns(p, s, raw_start, chunk, n_chunks, rest);
+  }
+
+  // DAQmx raw data: the raw buffers follow each other, each `values` rows of `width` bytes; a
+  // channel's values are at its scaler's byte offset in its buffer. Returns the chunk size.
+  std::uint64_t DaqmxPlaces(const std::vector<const SegObject*>& data, const SegmentLayout& s,
+                            std::vector<Place>& places) const {
+    std::uint64_t chunk = 0;
+    const auto& widths = data.front()->index.widths;
+    std::uint64_t values = data.front()->index.values;
+    std::vector<std::uint64_t> buffer_start(widths.size());
+    for (std::size_t b = 0; b < widths.size(); ++b) {
+      buffer_start[b] = chunk;
+      if (widths[b] && values > kMaxBytes / widths[b]) TooBig(name, s.pos, s.seg);
+      chunk += std::uint64_t{widths[b]} * values;
+      if (chunk > kMaxBytes) TooBig(name, s.pos, s.seg);
+    }
+    for (auto* o : data) {
+      const Index& ix = o->index;
+      const std::string& cp = f.channels_[o->channel].path;
+      if (ix.values != values)
+        Fail(name, s.pos, s.seg + ": DAQmx channel " + cp + " has " + std::to_string(ix.values) +
+                              " values per chunk, others " + std::to_string(values));
+      if (ix.scalers.size() != 1)
+        Fail(name, s.pos, s.seg + ": DAQmx channel " + cp + " has " + std::to_string(ix.scalers.size()) +
+                              " scalers; only one scaler per channel is supported");
+      const Scaler& sc = ix.scalers[0];
+      if (sc.buffer >= widths.size() || ix.widths != widths)
+        Fail(name, s.pos, s.seg + ": DAQmx channel " + cp + " raw buffer index " +
+                              std::to_string(sc.buffer) + " does not match the raw data widths");
+      std::uint32_t w = widths[sc.buffer];
+      if (sc.byte_offset + TypeSize(sc.type) > w)
+        Fail(name, s.pos, s.seg + ": DAQmx channel " + cp + " byte offset " + std::to_string(sc.byte_offset) +
+                              " + " + DataTypeName(sc.type) + " exceeds the raw width " + std::to_string(w));
+      places.push_back({o, buffer_start[sc.buffer] + sc.byte_offset, w, sc.type, sc.bit});
+    }
+    return chunk;
+  }
+
+  // Interleaved data: one value of each channel after the other, row by row; every channel
+  // has the same count of fixed-size values. Returns the chunk size.
+  std::uint64_t InterleavedPlaces(const std::vector<const SegObject*>& data, const SegmentLayout& s,
+                                  std::vector<Place>& places) const {
+    std::uint32_t stride = 0;
+    for (auto* o : data) {
+      std::uint32_t ts = TypeSize(o->index.type);
+      if (o->index.type == static_cast<std::uint32_t>(DataType::kString) || ts == 0)
+        Fail(name, s.pos, s.seg + ": interleaved channel " + f.channels_[o->channel].path + " has type " +
+                              DataTypeName(o->index.type) + ", which cannot be interleaved");
+      if (o->index.values != data.front()->index.values)
+        Fail(name, s.pos, s.seg + ": interleaved channels have different value counts (" +
+                              f.channels_[o->channel].path + ": " + std::to_string(o->index.values) + ", " +
+                              f.channels_[data.front()->channel].path + ": " +
+                              std::to_string(data.front()->index.values) + ")");
+      places.push_back({o, stride, 0, o->index.type, -1});
+      stride += ts;
+    }
+    for (auto& p : places) p.stride = stride;
+    if (!data.empty() && stride && data.front()->index.values > kMaxBytes / stride) TooBig(name, s.pos, s.seg);
+    return data.empty() ? 0 : stride * data.front()->index.values;
+  }
+
+  // Contiguous data: each channel's values as one block, in list order. Returns the chunk size.
+  std::uint64_t ContiguousPlaces(const std::vector<const SegObject*>& data, const SegmentLayout& s,
+                                 std::vector<Place>& places) const {
+    std::uint64_t chunk = 0;
+    for (auto* o : data) {
+      places.push_back({o, chunk, TypeSize(o->index.type), o->index.type, -1});
+      if (o->index.bytes > kMaxBytes - chunk) TooBig(name, s.pos, s.seg);
+      chunk += o->index.bytes;
+    }
+    return chunk;
+  }
+
+  // Adds the runs of place `p` over `n_chunks` whole chunks from `raw_start` (merged with the
+  // channel's previous run when it continues it) and the complete values in a partial chunk of
+  // `rest` bytes. Throws when the channel's stored type changes.
+  void AddRuns(const Place& p, const SegmentLayout& s, std::uint64_t raw_start, std::uint64_t chunk,
+               std::uint64_t n_chunks, std::uint64_t rest) {
+    const Index& ix = p.obj->index;
+    ChannelInfo& ci = f.channels_[p.obj->channel];
+    std::uint32_t vsize = TypeSize(p.type);
+    // Channel type: keep the first seen; a change is an error (npTDMS does the same).
+    if (ci.values == 0 && f.runs_[p.obj->channel].empty()) {
+      ci.data_type = p.type;
+      ci.daqmx = ix.daqmx;
+      ci.numeric = IsNumeric(p.type);
+    } else if (ci.data_type != p.type) {
+      Fail(name, s.pos, s.seg + ": channel " + ci.path + " changes data type from " +
+                            DataTypeName(ci.data_type) + " to " + DataTypeName(p.type));
+    }
+    if (ix.values == 0) return;
+    std::uint64_t per_chunk = ix.values;
+    if (p.type == static_cast<std::uint32_t>(DataType::kString)) {
+      // Strings are not read as samples; only count them.
+      ci.values += per_chunk * n_chunks;
+      return;
+    }
+    Run r{raw_start + p.start, n_chunks, chunk, per_chunk, p.stride, p.type, s.be, p.bit};
+    if (n_chunks > 0) {
+      auto& runs = f.runs_[p.obj->channel];
+      bool merged = false;
+      // Merge with the previous run when this one continues it seamlessly.
+      if (!runs.empty()) {
+        Run& q = runs.back();
+        if (q.chunks == 1 && r.chunks == 1 && q.stride == r.stride && q.type == r.type &&
+            q.big_endian == r.big_endian && q.bit == r.bit && q.offset + q.per_chunk * q.stride == r.offset) {
+          q.per_chunk += r.per_chunk;
+          q.chunk_step = q.per_chunk * q.stride;
+          merged = true;
         }
       }
+      if (!merged) {
+        if (r.chunks > 1 && r.chunk_step == r.per_chunk * r.stride) {
+          r.per_chunk *= r.chunks;  // contiguous chunks of a single channel: one run
+          r.chunks = 1;
+          r.chunk_step = r.per_chunk * r.stride;
+        }
+        runs.push_back(r);
+      }
+      ci.values += per_chunk * n_chunks;
     }
+    if (rest > 0) {
+      // Values of this object that are complete within the partial chunk.
+      std::uint64_t have = 0;
+      if (rest > p.start && rest - p.start >= vsize)
+        have = std::min<std::uint64_t>(per_chunk, (rest - p.start - vsize) / p.stride + 1);
+      if (have > 0) {
+        f.runs_[p.obj->channel].push_back(
+            Run{raw_start + n_chunks * chunk + p.start, 1, chunk, have, p.stride, p.type, s.be, p.bit});
+        ci.values += have;
+      }
+    }
+  }
+};
+
+void File::Parse() {
+  Parser p(*this);
+  std::uint64_t pos = 0;
+  while (pos < p.size) {
+    const std::optional<SegmentLayout> s = p.LeadIn(pos);
+    if (!s) break;
+    if (s->toc & kTocMetaData) p.Metadata(*s);
+    if ((s->toc & kTocRawData) && !p.list.empty() && !index_file_) p.RawData(*s);
     ++segments_;
-    pos = seg_end;
+    pos = s->end;
   }
 }
 

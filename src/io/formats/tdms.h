@@ -93,6 +93,7 @@ class File {
   std::vector<double> ReadChannel(std::size_t index, bool scaled = true) const;
 
  private:
+  struct Parser;  // tdms.cpp: the segment-by-segment reading behind Parse
   File() = default;
   void Parse();
 

@@ -34,12 +34,12 @@ TimeBase CheckTimeBase(const std::vector<double>& t, double tol, double half_ulp
 }
 
 std::vector<double> ResampleLinear(const std::vector<double>& t, const std::vector<double>& y,
-                                   double t0, double dt) {
+                                   double t0, double dt, GridEnd end) {
   const std::size_t n = t.size();
   std::vector<double> out(n);
   std::size_t j = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double tk = k + 1 == n ? t.back() : t0 + static_cast<double>(k) * dt;
+    const double tk = end == GridEnd::kLastTime && k + 1 == n ? t.back() : t0 + static_cast<double>(k) * dt;
     while (j + 2 < n && t[j + 1] < tk) ++j;
     const double w = std::clamp((tk - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
     out[k] = y[j] + w * (y[j + 1] - y[j]);

@@ -17,8 +17,13 @@ struct TimeBase {
 // step (half_ulp: the printed resolution of the values, PrintedHalfUlp). Needs t.size() >= 2.
 TimeBase CheckTimeBase(const std::vector<double>& t, double tol, double half_ulp);
 
-// y sampled at increasing t, linearly interpolated onto t0 + k dt, k < t.size().
+// Where the last resampled point lies: at the last time given (CSV, LVM, UFF58), or on the
+// grid t0 + (n-1) dt like the others (MAT, MDF).
+enum class GridEnd { kLastTime, kUniform };
+
+// y sampled at increasing t (t.size() >= 2), linearly interpolated onto t0 + k dt,
+// k < t.size(), the last point as `end` says.
 std::vector<double> ResampleLinear(const std::vector<double>& t, const std::vector<double>& y,
-                                   double t0, double dt);
+                                   double t0, double dt, GridEnd end = GridEnd::kLastTime);
 
 }  // namespace roughvib::io::internal
