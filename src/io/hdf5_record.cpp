@@ -18,6 +18,7 @@
 #include "io/format.h"
 #include "io/formats/readers.h"
 #include "io/internal/hdf5_id.h"
+#include "io/internal/hdf5_util.h"
 #include "io/internal/text.h"
 #include "io/record_layout.h"  // generated: kRecordLayoutJson
 #include "common/errors.h"
@@ -46,15 +47,12 @@ void CheckErr(herr_t e, const std::string& file, const std::string& what) {
   if (e < 0) Fail(file, what);
 }
 
-Id StrType() {
-  Id t(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
+using internal::AttrString;
+using internal::Members;
+using internal::ReadString;
 
 void AttrStr(hid_t obj, const char* name, const std::string& value, const std::string& file) {
-  Id type = StrType();
+  Id type = internal::Utf8StringType();
   Id space(H5Screate(H5S_SCALAR), H5Sclose);
   Id a = Check(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, file,
                std::string("cannot create attribute ") + name);
@@ -79,7 +77,7 @@ void ScalarDouble(hid_t group, const char* name, double v, const char* units, co
 }
 
 void ScalarString(hid_t group, const char* name, const std::string& v, const std::string& file) {
-  Id type = StrType();
+  Id type = internal::Utf8StringType();
   Id space(H5Screate(H5S_SCALAR), H5Sclose);
   Id d = Check(H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
                file, std::string("cannot create dataset ") + name);
@@ -90,36 +88,6 @@ void ScalarString(hid_t group, const char* name, const std::string& v, const std
 Id Group(hid_t parent, const char* name, const std::string& file) {
   return Check(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, file,
                std::string("cannot create group ") + name);
-}
-
-// Reads a string from an attribute or dataset of any string type (variable or fixed length).
-std::optional<std::string> ReadString(hid_t obj, bool is_attr) {
-  Id type(is_attr ? H5Aget_type(obj) : H5Dget_type(obj), H5Tclose);
-  if (!type.valid() || H5Tget_class(type) != H5T_STRING) return std::nullopt;
-  if (H5Tis_variable_str(type) > 0) {
-    Id mem = StrType();
-    char* p = nullptr;
-    const herr_t e = is_attr ? H5Aread(obj, mem, &p) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
-    if (e < 0) return std::nullopt;
-    std::string s = p ? p : "";
-    if (p) H5free_memory(p);
-    return s;
-  }
-  const std::size_t n = H5Tget_size(type);
-  std::string s(n, '\0');
-  Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mem, n);
-  const herr_t e = is_attr ? H5Aread(obj, mem, s.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
-  if (e < 0) return std::nullopt;
-  s.resize(std::strlen(s.c_str()));
-  return s;
-}
-
-std::optional<std::string> AttrString(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return std::nullopt;
-  Id a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
-  if (!a.valid()) return std::nullopt;
-  return ReadString(a, true);
 }
 
 std::optional<double> AttrNumber(hid_t obj, const char* name) {
@@ -162,17 +130,6 @@ std::string DatasetString(hid_t loc, const std::string& path) {
   Id d(H5Dopen2(loc, path.c_str(), H5P_DEFAULT), H5Dclose);
   if (!d.valid()) return {};
   return ReadString(d, false).value_or("");
-}
-
-std::vector<std::string> Members(hid_t group) {
-  std::vector<std::string> names;
-  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-             [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-               static_cast<std::vector<std::string>*>(data)->push_back(name);
-               return 0;
-             },
-             &names);
-  return names;
 }
 
 nlohmann::json ParseJsonAttr(hid_t obj, const char* name, const std::string& where) {
@@ -552,22 +509,16 @@ bool TypeOk(const std::string& want, const std::string& got) {
   return want == got || (want == "number" && (got == "float" || got == "integer"));
 }
 
-}  // namespace
+// Problems found by ValidateHdf5Record, each "<file>: <object>: <what>".
+struct Problems {
+  const std::string& path;
+  std::vector<std::string> list;
+  void Add(const std::string& obj, const std::string& what) { list.push_back(path + ": " + obj + ": " + what); }
+};
 
-std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohmann::json& layout) {
-  Quiet();
-  std::vector<std::string> problems;
-  auto problem = [&](const std::string& obj, const std::string& what) { problems.push_back(path + ": " + obj + ": " + what); };
-  if (H5Fis_hdf5(path.c_str()) <= 0) {
-    problems.push_back(path + ": not an HDF5 file (or unreadable)");
-    return problems;
-  }
-  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!file.valid()) {
-    problems.push_back(path + ": cannot open HDF5 file (corrupt or truncated?)");
-    return problems;
-  }
-  // Every object, by path, with its kind.
+// Every object below the root of `file`, by absolute path, with its kind ("group", "dataset",
+// "other"); the root itself as "/".
+std::map<std::string, std::string> Objects(hid_t file) {
   std::map<std::string, std::string> objects{{"/", "group"}};
   std::function<void(const std::string&)> walk = [&](const std::string& g) {
     Id grp(H5Gopen2(file, g.c_str(), H5P_DEFAULT), H5Gclose);
@@ -581,92 +532,109 @@ std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohm
     }
   };
   walk("/");
-  const auto& specs = layout.at("objects");
-  for (const auto& spec : specs) {
-    const std::string pattern = spec.at("path");
-    std::vector<std::string> hits;
-    for (const auto& [p, kind] : objects)
-      if (Match(pattern, p)) hits.push_back(p);
-    const bool required = spec.value("required", false);
-    if (required && hits.empty()) problem(pattern, "required " + spec.value("kind", std::string("object")) + " missing");
-    if (spec.contains("min_count") && hits.size() < spec["min_count"].get<std::size_t>())
-      problem(pattern, "expected at least " + spec["min_count"].dump() + " of these, found " + std::to_string(hits.size()));
-    for (const std::string& p : hits) {
-      const std::string kind = objects[p];
-      if (spec.contains("kind") && spec["kind"] != kind) {
-        problem(p, "is a " + kind + ", expected a " + spec["kind"].get<std::string>());
-        continue;
-      }
-      Id obj(H5Oopen(file, p.c_str(), H5P_DEFAULT), H5Oclose);
-      if (!obj.valid()) {
-        problem(p, "cannot open");
-        continue;
-      }
-      if (kind == "dataset") {
-        Id type(H5Dget_type(obj), H5Tclose);
-        Id space(H5Dget_space(obj), H5Sclose);
-        const std::string cls = TypeClass(type);
-        if (spec.contains("type") && !TypeOk(spec["type"], cls))
-          problem(p, "dataset type " + cls + ", expected " + spec["type"].get<std::string>());
-        const int rank = H5Sget_simple_extent_ndims(space);
-        if (spec.contains("rank") && spec["rank"].get<int>() != rank)
-          problem(p, "rank " + std::to_string(rank) + ", expected " + spec["rank"].dump());
-        if (spec.value("chunked", false) || spec.contains("filters")) {
-          Id dcpl(H5Dget_create_plist(obj), H5Pclose);
-          if (spec.value("chunked", false) && H5Pget_layout(dcpl) != H5D_CHUNKED) problem(p, "dataset is not chunked");
-          const nlohmann::json filters = spec.value("filters", nlohmann::json::array());
-          for (const auto& fname : filters) {
-            const H5Z_filter_t want = fname == "deflate" ? H5Z_FILTER_DEFLATE : fname == "shuffle" ? H5Z_FILTER_SHUFFLE : -1;
-            bool found = false;
-            for (int i = 0; i < H5Pget_nfilters(dcpl); ++i) {
-              unsigned flags = 0;
-              std::size_t nelem = 0;
-              unsigned cd[8];
-              char name[64];
-              unsigned config = 0;
-              if (H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &nelem, cd, sizeof name, name, &config) == want) found = true;
-            }
-            if (!found) problem(p, "dataset lacks the " + fname.get<std::string>() + " filter");
-          }
+  return objects;
+}
+
+// Dataset `obj` at `p` against its layout entry: "type", "rank", "chunked", "filters".
+void CheckDataset(hid_t obj, const std::string& p, const nlohmann::json& spec, Problems& problems) {
+  Id type(H5Dget_type(obj), H5Tclose);
+  Id space(H5Dget_space(obj), H5Sclose);
+  const std::string cls = TypeClass(type);
+  if (spec.contains("type") && !TypeOk(spec["type"], cls))
+    problems.Add(p, "dataset type " + cls + ", expected " + spec["type"].get<std::string>());
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (spec.contains("rank") && spec["rank"].get<int>() != rank)
+    problems.Add(p, "rank " + std::to_string(rank) + ", expected " + spec["rank"].dump());
+  if (!spec.value("chunked", false) && !spec.contains("filters")) return;
+  Id dcpl(H5Dget_create_plist(obj), H5Pclose);
+  if (spec.value("chunked", false) && H5Pget_layout(dcpl) != H5D_CHUNKED) problems.Add(p, "dataset is not chunked");
+  const nlohmann::json filters = spec.value("filters", nlohmann::json::array());
+  for (const auto& fname : filters) {
+    const H5Z_filter_t want = fname == "deflate" ? H5Z_FILTER_DEFLATE : fname == "shuffle" ? H5Z_FILTER_SHUFFLE : -1;
+    bool found = false;
+    for (int i = 0; i < H5Pget_nfilters(dcpl); ++i) {
+      unsigned flags = 0;
+      std::size_t nelem = 0;
+      unsigned cd[8];
+      char name[64];
+      unsigned config = 0;
+      if (H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &nelem, cd, sizeof name, name, &config) == want) found = true;
+    }
+    if (!found) problems.Add(p, "dataset lacks the " + fname.get<std::string>() + " filter");
+  }
+}
+
+// The attributes of `obj` at `p` against the layout entry's "attributes": presence when
+// required, type, and for strings "const", "enum", "json", for numbers "const", "positive".
+void CheckAttributes(hid_t obj, const std::string& p, const nlohmann::json& spec, Problems& problems) {
+  const nlohmann::json attr_specs = spec.value("attributes", nlohmann::json::object());
+  for (const auto& [aname, aspec] : attr_specs.items()) {
+    if (H5Aexists(obj, aname.c_str()) <= 0) {
+      if (aspec.value("required", false)) problems.Add(p, "attribute " + aname + " missing");
+      continue;
+    }
+    Id a(H5Aopen(obj, aname.c_str(), H5P_DEFAULT), H5Aclose);
+    Id type(H5Aget_type(a), H5Tclose);
+    const std::string cls = TypeClass(type);
+    if (aspec.contains("type") && !TypeOk(aspec["type"], cls)) {
+      problems.Add(p, "attribute " + aname + " has type " + cls + ", expected " + aspec["type"].get<std::string>());
+      continue;
+    }
+    if (cls == "string") {
+      const std::string v = ReadString(a, true).value_or("");
+      if (aspec.contains("const") && aspec["const"] != v)
+        problems.Add(p, "attribute " + aname + " = \"" + v + "\", expected " + aspec["const"].dump());
+      if (aspec.contains("enum") && std::find(aspec["enum"].begin(), aspec["enum"].end(), v) == aspec["enum"].end())
+        problems.Add(p, "attribute " + aname + " = \"" + v + "\", expected one of " + aspec["enum"].dump());
+      if (aspec.value("json", false)) {
+        try {
+          if (nlohmann::json::parse(v).is_discarded()) problems.Add(p, "attribute " + aname + " is not valid JSON");
+        } catch (const nlohmann::json::exception&) {
+          problems.Add(p, "attribute " + aname + " is not valid JSON");
         }
       }
-      const nlohmann::json attr_specs = spec.value("attributes", nlohmann::json::object());
-      for (const auto& [aname, aspec] : attr_specs.items()) {
-        if (H5Aexists(obj, aname.c_str()) <= 0) {
-          if (aspec.value("required", false)) problem(p, "attribute " + aname + " missing");
-          continue;
-        }
-        Id a(H5Aopen(obj, aname.c_str(), H5P_DEFAULT), H5Aclose);
-        Id type(H5Aget_type(a), H5Tclose);
-        const std::string cls = TypeClass(type);
-        if (aspec.contains("type") && !TypeOk(aspec["type"], cls)) {
-          problem(p, "attribute " + aname + " has type " + cls + ", expected " + aspec["type"].get<std::string>());
-          continue;
-        }
-        if (cls == "string") {
-          const std::string v = ReadString(a, true).value_or("");
-          if (aspec.contains("const") && aspec["const"] != v)
-            problem(p, "attribute " + aname + " = \"" + v + "\", expected " + aspec["const"].dump());
-          if (aspec.contains("enum") && std::find(aspec["enum"].begin(), aspec["enum"].end(), v) == aspec["enum"].end())
-            problem(p, "attribute " + aname + " = \"" + v + "\", expected one of " + aspec["enum"].dump());
-          if (aspec.value("json", false)) {
-            try {
-              if (nlohmann::json::parse(v).is_discarded()) problem(p, "attribute " + aname + " is not valid JSON");
-            } catch (const nlohmann::json::exception&) {
-              problem(p, "attribute " + aname + " is not valid JSON");
-            }
-          }
-        } else {
-          const auto v = AttrNumber(obj, aname.c_str());
-          if (v && aspec.contains("const") && aspec["const"].get<double>() != *v)
-            problem(p, "attribute " + aname + " = " + Exact(*v) + ", expected " + aspec["const"].dump());
-          if (v && aspec.value("positive", false) && !(*v > 0))
-            problem(p, "attribute " + aname + " = " + Exact(*v) + ", expected > 0");
-        }
-      }
+    } else {
+      const auto v = AttrNumber(obj, aname.c_str());
+      if (v && aspec.contains("const") && aspec["const"].get<double>() != *v)
+        problems.Add(p, "attribute " + aname + " = " + Exact(*v) + ", expected " + aspec["const"].dump());
+      if (v && aspec.value("positive", false) && !(*v > 0))
+        problems.Add(p, "attribute " + aname + " = " + Exact(*v) + ", expected > 0");
     }
   }
-  // Closed groups: every member must be described.
+}
+
+// One layout entry: its objects present when required (and at least "min_count"), each of
+// the "kind" it names, its datasets and attributes as described.
+void CheckSpec(hid_t file, const nlohmann::json& spec, const std::map<std::string, std::string>& objects,
+               Problems& problems) {
+  const std::string pattern = spec.at("path");
+  std::vector<std::string> hits;
+  for (const auto& [p, kind] : objects)
+    if (Match(pattern, p)) hits.push_back(p);
+  const bool required = spec.value("required", false);
+  if (required && hits.empty()) problems.Add(pattern, "required " + spec.value("kind", std::string("object")) + " missing");
+  if (spec.contains("min_count") && hits.size() < spec["min_count"].get<std::size_t>())
+    problems.Add(pattern, "expected at least " + spec["min_count"].dump() + " of these, found " + std::to_string(hits.size()));
+  for (const std::string& p : hits) {
+    const std::string kind = objects.at(p);
+    if (spec.contains("kind") && spec["kind"] != kind) {
+      problems.Add(p, "is a " + kind + ", expected a " + spec["kind"].get<std::string>());
+      continue;
+    }
+    Id obj(H5Oopen(file, p.c_str(), H5P_DEFAULT), H5Oclose);
+    if (!obj.valid()) {
+      problems.Add(p, "cannot open");
+      continue;
+    }
+    if (kind == "dataset") CheckDataset(obj, p, spec, problems);
+    CheckAttributes(obj, p, spec, problems);
+  }
+}
+
+// Closed groups: every member of a group the layout lists as "closed" must be described.
+void CheckClosedGroups(const std::map<std::string, std::string>& objects, const nlohmann::json& layout,
+                       Problems& problems) {
+  const auto& specs = layout.at("objects");
   for (const auto& [p, kind] : objects) {
     if (p == "/") continue;
     bool parent_closed = false;
@@ -677,18 +645,37 @@ std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohm
     bool described = false;
     for (const auto& spec : specs)
       if (Match(spec.at("path").get<std::string>(), p)) described = true;
-    if (!described) problem(p, "unexpected " + kind + " (not in the record layout " + layout.value("schema_version", std::string()) + ")");
+    if (!described) problems.Add(p, "unexpected " + kind + " (not in the record layout " + layout.value("schema_version", std::string()) + ")");
   }
-  if (problems.empty()) {
+}
+
+}  // namespace
+
+std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohmann::json& layout) {
+  Quiet();
+  Problems problems{path, {}};
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    problems.list.push_back(path + ": not an HDF5 file (or unreadable)");
+    return problems.list;
+  }
+  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) {
+    problems.list.push_back(path + ": cannot open HDF5 file (corrupt or truncated?)");
+    return problems.list;
+  }
+  const std::map<std::string, std::string> objects = Objects(file);
+  for (const auto& spec : layout.at("objects")) CheckSpec(file, spec, objects, problems);
+  CheckClosedGroups(objects, layout, problems);
+  if (problems.list.empty()) {
     try {
       Record r = ReadHdf5Record(path);
       r.source_file = path;
       CheckRecord(r);
     } catch (const Error& e) {
-      problems.push_back(e.what());
+      problems.list.push_back(e.what());
     }
   }
-  return problems;
+  return problems.list;
 }
 
 const nlohmann::json& RecordLayout() {

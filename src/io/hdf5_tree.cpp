@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "io/internal/hdf5_id.h"
+#include "io/internal/hdf5_util.h"
 #include "common/errors.h"
 
 namespace roughvib::io {
@@ -13,13 +14,6 @@ namespace roughvib::io {
 namespace {
 
 using Id = internal::Hdf5Id;
-
-Id StrType() {
-  Id t(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
 
 }  // namespace
 
@@ -43,8 +37,8 @@ struct Hdf5Tree::Impl {
   }
   void Dataset(const std::string& where, hid_t file_type, hid_t mem_type, const void* data, std::uint64_t count,
                const std::vector<std::uint64_t>& dims_in, const std::string& units) {
-    std::vector<hsize_t> dims(dims_in.begin(), dims_in.end());
-    if (dims.empty()) dims.push_back(count);
+    std::vector<hsize_t> dims(dims_in.empty() ? 1 : dims_in.size(), count);
+    std::copy(dims_in.begin(), dims_in.end(), dims.begin());
     std::uint64_t product = 1;
     for (auto d : dims) product *= d;
     if (product != count) Fail(where + ": internal: shape does not match the data");
@@ -66,10 +60,16 @@ struct Hdf5Tree::Impl {
       Fail(where + ": cannot write dataset (disk full?)");
     d.Reset();
     if (!units.empty()) {
-      Id t = StrType();
+      Id t = internal::Utf8StringType();
       const char* p = units.c_str();
       WriteAttr(where, "units", t, t, &p);
     }
+  }
+  // A scalar dataset `where` of `file_type` holding *value (of `mem_type`). Throws naming it.
+  void Scalar(const std::string& where, hid_t file_type, hid_t mem_type, const void* value) {
+    Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    Id d(H5Dcreate2(file, where.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    if (!d.valid() || H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value) < 0) Fail(where + ": cannot write dataset");
   }
 };
 
@@ -96,7 +96,7 @@ void Hdf5Tree::Group(const std::string& path) {
 }
 
 void Hdf5Tree::Attr(const std::string& object, const std::string& name, const std::string& value) {
-  Id t = StrType();
+  Id t = internal::Utf8StringType();
   const char* p = value.c_str();
   impl_->WriteAttr(object, name, t, t, &p);
 }
@@ -121,27 +121,19 @@ void Hdf5Tree::Ints(const std::string& path, const std::vector<std::int64_t>& da
 void Hdf5Tree::Strings(const std::string& path, const std::vector<std::string>& data) {
   std::vector<const char*> p;
   for (const auto& s : data) p.push_back(s.c_str());
-  Id t = StrType();
+  Id t = internal::Utf8StringType();
   impl_->Dataset(path, t, t, p.data(), p.size(), {}, "");
 }
 void Hdf5Tree::ScalarDouble(const std::string& path, double v, const std::string& units) {
-  Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  Id d(H5Dcreate2(impl_->file, path.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  if (!d.valid() || H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
-    impl_->Fail(path + ": cannot write dataset");
-  d.Reset();
+  impl_->Scalar(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v);
   if (!units.empty()) Attr(path, "units", units);
 }
 void Hdf5Tree::ScalarInt(const std::string& path, std::int64_t v, const std::string& units) {
-  Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  Id d(H5Dcreate2(impl_->file, path.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  if (!d.valid() || H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
-    impl_->Fail(path + ": cannot write dataset");
-  d.Reset();
+  impl_->Scalar(path, H5T_STD_I64LE, H5T_NATIVE_INT64, &v);
   if (!units.empty()) Attr(path, "units", units);
 }
 void Hdf5Tree::ScalarString(const std::string& path, const std::string& v) {
-  Id t = StrType();
+  Id t = internal::Utf8StringType();
   Id space(H5Screate(H5S_SCALAR), H5Sclose);
   Id d(H5Dcreate2(impl_->file, path.c_str(), t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
   const char* p = v.c_str();
@@ -152,43 +144,12 @@ void Hdf5Tree::ScalarString(const std::string& path, const std::string& v) {
 
 namespace {
 
-std::string ReadStringAttr(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return {};
-  Id a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
-  Id type(H5Aget_type(a), H5Tclose);
-  if (H5Tget_class(type) != H5T_STRING) return {};
-  if (H5Tis_variable_str(type) > 0) {
-    Id mem = StrType();
-    char* p = nullptr;
-    if (H5Aread(a, mem, &p) < 0) return {};
-    std::string s = p ? p : "";
-    if (p) H5free_memory(p);
-    return s;
-  }
-  const std::size_t n = H5Tget_size(type);
-  std::string s(n, '\0');
-  Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mem, n);
-  if (H5Aread(a, mem, s.data()) < 0) return {};
-  s.resize(std::strlen(s.c_str()));
-  return s;
-}
+std::string ReadStringAttr(hid_t obj, const char* name) { return internal::AttrString(obj, name).value_or(""); }
 
 bool ReadNumberAttr(hid_t obj, const char* name, double* v) {
   if (H5Aexists(obj, name) <= 0) return false;
   Id a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
   return H5Aread(a, H5T_NATIVE_DOUBLE, v) >= 0;
-}
-
-std::vector<std::string> GroupMembers(hid_t group) {
-  std::vector<std::string> names;
-  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-             [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-               static_cast<std::vector<std::string>*>(data)->push_back(name);
-               return 0;
-             },
-             &names);
-  return names;
 }
 
 Id OpenRecord(const std::string& path) {
@@ -214,7 +175,7 @@ std::vector<std::string> Hdf5ChannelStream::ChannelNames(const std::string& path
   Id f = OpenRecord(path);
   Id chans(H5Gopen2(f, "/channels", H5P_DEFAULT), H5Gclose);
   std::vector<std::string> names;
-  for (const auto& g : GroupMembers(chans)) {
+  for (const auto& g : internal::Members(chans)) {
     Id grp(H5Gopen2(chans, g.c_str(), H5P_DEFAULT), H5Gclose);
     if (!grp.valid()) continue;
     const std::string name = ReadStringAttr(grp, "name");
@@ -231,7 +192,7 @@ Hdf5ChannelStream::Hdf5ChannelStream(const std::string& path, const std::string&
   m.file = OpenRecord(path);
   Id chans(H5Gopen2(m.file, "/channels", H5P_DEFAULT), H5Gclose);
   std::string names;
-  for (const auto& g : GroupMembers(chans)) {
+  for (const auto& g : internal::Members(chans)) {
     Id grp(H5Gopen2(chans, g.c_str(), H5P_DEFAULT), H5Gclose);
     if (!grp.valid()) continue;
     std::string name = ReadStringAttr(grp, "name");

@@ -8,6 +8,7 @@
 #include "io/internal/channel_unit.h"
 #include "io/internal/csv_parser.h"
 #include "io/internal/text.h"
+#include "io/internal/timebase.h"
 #include "io/metadata.h"
 #include "io/units.h"
 #include "common/errors.h"
@@ -293,18 +294,7 @@ void CsvParser::Finish() {
     }
     if (first_bad_line_ != 0) {
       // options_.resample: linear interpolation onto t0 + k dt, same number of samples.
-      for (Channel& ch : record_.channels) {
-        std::vector<double> out(rows_);
-        std::size_t j = 0;
-        for (std::size_t k = 0; k < rows_; ++k) {
-          const double t = k + 1 == rows_ ? t_prev_ : t0 + static_cast<double>(k) * dt;
-          while (j + 2 < rows_ && times_[j + 1] < t) ++j;
-          const double a = times_[j], b = times_[j + 1];
-          const double w = std::clamp((t - a) / (b - a), 0.0, 1.0);
-          out[k] = ch.samples[j] + w * (ch.samples[j + 1] - ch.samples[j]);
-        }
-        ch.samples = std::move(out);
-      }
+      for (Channel& ch : record_.channels) ch.samples = ResampleLinear(times_, ch.samples, t0, dt);
       record_.attributes["resampled"] = {
           {"method", "linear interpolation onto t0_s + k*dt_s"},
           {"reason", "non-uniform time column: line " + std::to_string(first_bad_line_) + ": " + first_bad_},

@@ -8,6 +8,7 @@
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
 #include "io/internal/text.h"
+#include "io/internal/text_reader.h"
 #include "io/internal/timebase.h"
 #include "io/units.h"
 #include "common/errors.h"
@@ -27,11 +28,6 @@ bool Blank(std::string_view line) {
   return true;
 }
 
-struct Column {
-  int channel = -1;       // index into the segment's channels, -1 for X/comment/empty
-  bool is_x = false;
-};
-
 struct SegChannel {
   std::string name, unit_label;
   int col = 0, x_col = -1;
@@ -42,13 +38,10 @@ struct SegChannel {
   std::size_t first_empty_line = 0;
 };
 
-class LvmParser {
+class LvmParser : internal::TextReader {
  public:
   LvmParser(std::string_view text, std::string source, const ImportOptions& options)
-      : text_(text), lines_(text), source_(std::move(source)), options_(options) {
-    record_.source_file = source_;
-    record_.source_format = "lvm";
-  }
+      : TextReader(text, std::move(source), options, "lvm") {}
 
   Record Parse() {
     std::string_view line;
@@ -65,9 +58,6 @@ class LvmParser {
   }
 
  private:
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw Error(source_ + ":" + std::to_string(lines_.line_number()) + ": " + what);
-  }
   bool Next(std::string_view* line) { return lines_.Next(line); }
   // Skips blank lines; returns the first non-blank one.
   bool SkipBlank(std::string_view* line) {
@@ -117,9 +107,26 @@ class LvmParser {
     for (const auto& [k, v] : header_) record_.attributes["lvm"][k] = v;
   }
 
+  // Channel header: key -> cells; cell j lines up with data column j.
+  using ChannelHeader = std::map<std::string, std::vector<std::string>>;
+
+  // One segment from its first header line `line`: channel header, headings, data rows; its
+  // channels join the record (Finish). Throws for a malformed header, headings that disagree
+  // with the channel count, and data rows that do not parse.
   void Segment(std::string_view line, int segment) {
-    // Channel header: key<sep>cell1<sep>cell2..., cell j lines up with data column j.
-    std::map<std::string, std::vector<std::string>> hdr;
+    const ChannelHeader hdr = ReadChannelHeader(line);
+    const int nch = ChannelCount(hdr, segment);
+    bool have_row = Next(&line);
+    const std::vector<std::string> heading = Headings(nch, segment, &line, &have_row);
+    std::vector<SegChannel> chans = Channels(heading, hdr, nch, segment);
+    const std::size_t rows = DataRows(line, have_row, heading, chans, segment);
+    Finish(chans, rows, segment, hdr);
+  }
+
+  // The channel header from `line` up to its ***End_of_Header***. Throws when the file ends
+  // first.
+  ChannelHeader ReadChannelHeader(std::string_view line) {
+    ChannelHeader hdr;
     std::vector<std::string_view> f;
     const std::size_t header_line = lines_.line_number();
     while (line.substr(0, kEndOfHeader.size()) != kEndOfHeader) {
@@ -129,20 +136,31 @@ class LvmParser {
       hdr[cells[0]] = cells;
       if (!Next(&line)) Fail("channel header (line " + std::to_string(header_line) + ") not closed by " + std::string(kEndOfHeader));
     }
-    if (!hdr.count("Channels")) Fail("segment " + std::to_string(segment) + " header has no Channels line");
+    return hdr;
+  }
+
+  // The header's Channels count. Throws when it is missing or not a whole number 1..100000.
+  int ChannelCount(const ChannelHeader& hdr, int segment) const {
+    const auto it = hdr.find("Channels");
+    if (it == hdr.end()) Fail("segment " + std::to_string(segment) + " header has no Channels line");
+    const std::vector<std::string>& cells = it->second;
     double nch_d = 0;
-    if (hdr["Channels"].size() < 2 || !internal::ParseDouble(hdr["Channels"][1], false, &nch_d) || !(nch_d >= 1) ||
-        nch_d > 1e5 || nch_d != std::floor(nch_d))
-      Fail("Channels \"" + (hdr["Channels"].size() < 2 ? std::string() : hdr["Channels"][1]) +
-           "\": expected a channel count from 1 to 100000");
-    const int nch = static_cast<int>(nch_d);
-    // Heading line (X_Value ... Comment) when present; otherwise the layout from X_Columns.
+    if (cells.size() < 2 || !internal::ParseDouble(cells[1], false, &nch_d) || !(nch_d >= 1) || nch_d > 1e5 ||
+        nch_d != std::floor(nch_d))
+      Fail("Channels \"" + (cells.size() < 2 ? std::string() : cells[1]) + "\": expected a channel count from 1 to 100000");
+    return static_cast<int>(nch_d);
+  }
+
+  // The heading line (X_Value ... Comment) when `*line` is one (then the next line is read
+  // into `*line`, `*have_row` saying whether there is one); otherwise the headings X_Columns
+  // implies for `nch` channels. Throws when they name no channel column.
+  std::vector<std::string> Headings(int nch, int segment, std::string_view* line, bool* have_row) {
     std::vector<std::string> heading;
-    bool have_row = Next(&line);
-    if (have_row && line.substr(0, 7) == "X_Value") {
-      SplitLine(line, &f);
+    if (*have_row && line->substr(0, 7) == "X_Value") {
+      std::vector<std::string_view> f;
+      SplitLine(*line, &f);
       for (auto c : f) heading.push_back(internal::ToUtf8(Trim(c)));
-      have_row = Next(&line);
+      *have_row = Next(line);
     } else {
       if (x_columns_ != "Multi") heading.push_back("X_Value");
       for (int k = 0; k < nch; ++k) {
@@ -151,12 +169,18 @@ class LvmParser {
       }
     }
     if (heading.size() < 2) Fail("segment " + std::to_string(segment) + ": the headings name no channel column");
+    return heading;
+  }
+
+  // A channel per heading column that is not an X column, the first column or a final
+  // Comment, with its X column, unit label, X0 and Delta_X. Throws for X0/Delta_X that are not
+  // numbers and a channel count other than the header's.
+  std::vector<SegChannel> Channels(const std::vector<std::string>& heading, const ChannelHeader& hdr, int nch,
+                                   int segment) const {
     std::vector<SegChannel> chans;
-    std::vector<Column> cols(heading.size());
     int last_x = -1;
     for (std::size_t j = 0; j < heading.size(); ++j) {
       if (heading[j] == "X_Value") {
-        cols[j].is_x = true;
         last_x = static_cast<int>(j);
         continue;
       }
@@ -175,14 +199,22 @@ class LvmParser {
       const std::string x0 = cell("X0"), dx = cell("Delta_X");
       if (!x0.empty() && !Number(x0, &c.x0)) Fail("X0 of \"" + c.name + "\": \"" + x0 + "\" is not a number");
       if (!dx.empty() && !Number(dx, &c.delta_x)) Fail("Delta_X of \"" + c.name + "\": \"" + dx + "\" is not a number");
-      cols[j].channel = static_cast<int>(chans.size());
       chans.push_back(std::move(c));
     }
     if (static_cast<int>(chans.size()) != nch)
       Fail("segment " + std::to_string(segment) + ": header says Channels " + std::to_string(nch) +
            " but the headings name " + std::to_string(chans.size()));
+    return chans;
+  }
+
+  // Data rows from `line` (when `have_row`) until a blank line followed by a new channel
+  // header, or the end of the file: each channel's values and X values; changes of the Comment
+  // column go to the record's attributes. Returns the number of rows. Throws for too many
+  // fields, cells that are not finite numbers.
+  std::size_t DataRows(std::string_view line, bool have_row, const std::vector<std::string>& heading,
+                       std::vector<SegChannel>& chans, int segment) {
     const std::size_t comment_col = heading.back() == "Comment" ? heading.size() - 1 : heading.size() + 1;
-    // Data rows until a blank line followed by a new channel header, or the end of the file.
+    std::vector<std::string_view> f;
     std::size_t rows = 0;
     std::string last_comment;
     nlohmann::json comments = nlohmann::json::array();
@@ -203,30 +235,7 @@ class LvmParser {
       SplitLine(line, &f);
       if (f.size() > heading.size() + 1 && !(f.size() == heading.size() + 1 && Trim(f.back()).empty()))
         Fail("data row has " + std::to_string(f.size()) + " fields; the headings name " + std::to_string(heading.size()));
-      for (SegChannel& c : chans) {
-        const std::string_view cell = c.col < static_cast<int>(f.size()) ? Trim(f[c.col]) : std::string_view();
-        if (cell.empty()) {
-          if (c.empty++ == 0) c.first_empty_line = lines_.line_number();
-          c.values.push_back(0);
-        } else {
-          double v;
-          if (!Number(cell, &v))
-            Fail("channel \"" + c.name + "\" (column " + std::to_string(c.col + 1) + "): \"" +
-                 std::string(cell) + "\" is not a number (decimal separator \"" + (comma_ ? "," : ".") + "\")");
-          if (!std::isfinite(v))
-            Fail("channel \"" + c.name + "\": value \"" + std::string(cell) + "\" is not finite");
-          c.values.push_back(v);
-        }
-        if (c.x_col >= 0) {
-          const std::string_view xc = c.x_col < static_cast<int>(f.size()) ? Trim(f[c.x_col]) : std::string_view();
-          double x;
-          if (!Number(xc, &x) || !std::isfinite(x))
-            Fail("X column " + std::to_string(c.x_col + 1) + " of \"" + c.name + "\": \"" + std::string(xc) +
-                 "\" is not a finite number");
-          c.x.push_back(x);
-          c.x_half_ulp = std::max(c.x_half_ulp, internal::PrintedHalfUlp(xc));
-        }
-      }
+      for (SegChannel& c : chans) Cells(f, c);
       if (comment_col < f.size()) {
         const std::string cm = internal::ToUtf8(Trim(f[comment_col]));
         if (cm != last_comment) comments.push_back({{"row", rows}, {"comment", cm}});
@@ -236,7 +245,33 @@ class LvmParser {
       have_row = Next(&line);
     }
     if (!comments.empty()) record_.attributes["lvm_comments_segment_" + std::to_string(segment)] = comments;
-    Finish(chans, rows, segment, hdr);
+    return rows;
+  }
+
+  // Channel c's value (0 for an empty cell, counted) and X value in the row's fields `f`.
+  // Throws for a value or X value that is not a finite number.
+  void Cells(const std::vector<std::string_view>& f, SegChannel& c) {
+    const std::string_view cell = c.col < static_cast<int>(f.size()) ? Trim(f[c.col]) : std::string_view();
+    if (cell.empty()) {
+      if (c.empty++ == 0) c.first_empty_line = lines_.line_number();
+      c.values.push_back(0);
+    } else {
+      double v;
+      if (!Number(cell, &v))
+        Fail("channel \"" + c.name + "\" (column " + std::to_string(c.col + 1) + "): \"" + std::string(cell) +
+             "\" is not a number (decimal separator \"" + (comma_ ? "," : ".") + "\")");
+      if (!std::isfinite(v)) Fail("channel \"" + c.name + "\": value \"" + std::string(cell) + "\" is not finite");
+      c.values.push_back(v);
+    }
+    if (c.x_col >= 0) {
+      const std::string_view xc = c.x_col < static_cast<int>(f.size()) ? Trim(f[c.x_col]) : std::string_view();
+      double x;
+      if (!Number(xc, &x) || !std::isfinite(x))
+        Fail("X column " + std::to_string(c.x_col + 1) + " of \"" + c.name + "\": \"" + std::string(xc) +
+             "\" is not a finite number");
+      c.x.push_back(x);
+      c.x_half_ulp = std::max(c.x_half_ulp, internal::PrintedHalfUlp(xc));
+    }
   }
 
   void RewindTo(std::size_t offset, std::size_t line_no) {
@@ -245,8 +280,7 @@ class LvmParser {
     lines_.SetLine(line_no);
   }
 
-  void Finish(std::vector<SegChannel>& chans, std::size_t rows, int segment,
-              const std::map<std::string, std::vector<std::string>>& hdr) {
+  void Finish(std::vector<SegChannel>& chans, std::size_t rows, int segment, const ChannelHeader& hdr) {
     (void)hdr;
     for (SegChannel& c : chans) {
       if (c.empty == rows) {  // Samples 0: a declared channel without data
@@ -305,11 +339,6 @@ class LvmParser {
     }
   }
 
-  std::string_view text_;
-  internal::LineReader lines_;
-  std::string source_;
-  const ImportOptions& options_;
-  Record record_;
   std::map<std::string, std::string> header_;
   char sep_ = '\t';
   bool comma_ = false;

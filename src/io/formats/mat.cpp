@@ -29,6 +29,8 @@
 #include "io/formats/mat.h"
 #include "io/formats/mat_check.h"
 #include "io/formats/readers.h"
+#include "io/internal/timebase.h"
+#include "common/format.h"
 
 namespace roughvib::io {
 namespace {
@@ -74,38 +76,36 @@ void Append(const void* p, std::size_t n, std::vector<double>& out) {
   for (std::size_t i = 0; i < n; ++i) out.push_back(static_cast<double>(t[i]));
 }
 
-bool ToDoubles(const void* p, matio_classes cls, std::size_t n, std::vector<double>& out) {
-  if (!p) return n == 0;
-  switch (cls) {
-    case MAT_C_DOUBLE: Append<double>(p, n, out); return true;
-    case MAT_C_SINGLE: Append<float>(p, n, out); return true;
-    case MAT_C_INT8: Append<std::int8_t>(p, n, out); return true;
-    case MAT_C_UINT8: Append<std::uint8_t>(p, n, out); return true;
-    case MAT_C_INT16: Append<std::int16_t>(p, n, out); return true;
-    case MAT_C_UINT16: Append<std::uint16_t>(p, n, out); return true;
-    case MAT_C_INT32: Append<std::int32_t>(p, n, out); return true;
-    case MAT_C_UINT32: Append<std::uint32_t>(p, n, out); return true;
-    case MAT_C_INT64: Append<std::int64_t>(p, n, out); return true;
-    case MAT_C_UINT64: Append<std::uint64_t>(p, n, out); return true;
-    default: return false;
-  }
+// Each numeric MATLAB class, the matio storage type of the same values, and their conversion.
+struct NumericKind {
+  matio_classes cls;
+  matio_types type;
+  void (*append)(const void*, std::size_t, std::vector<double>&);
+};
+constexpr NumericKind kNumericKinds[] = {
+    {MAT_C_DOUBLE, MAT_T_DOUBLE, Append<double>},        {MAT_C_SINGLE, MAT_T_SINGLE, Append<float>},
+    {MAT_C_INT8, MAT_T_INT8, Append<std::int8_t>},       {MAT_C_UINT8, MAT_T_UINT8, Append<std::uint8_t>},
+    {MAT_C_INT16, MAT_T_INT16, Append<std::int16_t>},    {MAT_C_UINT16, MAT_T_UINT16, Append<std::uint16_t>},
+    {MAT_C_INT32, MAT_T_INT32, Append<std::int32_t>},    {MAT_C_UINT32, MAT_T_UINT32, Append<std::uint32_t>},
+    {MAT_C_INT64, MAT_T_INT64, Append<std::int64_t>},    {MAT_C_UINT64, MAT_T_UINT64, Append<std::uint64_t>},
+};
+
+// Appends `n` values of matio storage type `t` at `p` as doubles; false for a type that is not
+// numeric. Sparse storage holds values in the storage type (data_type).
+bool TypedToDoubles(const void* p, matio_types t, std::size_t n, std::vector<double>& out) {
+  const auto* k = std::find_if(std::begin(kNumericKinds), std::end(kNumericKinds),
+                               [&](const NumericKind& x) { return x.type == t; });
+  if (k == std::end(kNumericKinds)) return false;
+  k->append(p, n, out);
+  return true;
 }
 
-// Sparse storage holds values in the storage type (data_type).
-bool TypedToDoubles(const void* p, matio_types t, std::size_t n, std::vector<double>& out) {
-  switch (t) {
-    case MAT_T_DOUBLE: Append<double>(p, n, out); return true;
-    case MAT_T_SINGLE: Append<float>(p, n, out); return true;
-    case MAT_T_INT8: Append<std::int8_t>(p, n, out); return true;
-    case MAT_T_UINT8: Append<std::uint8_t>(p, n, out); return true;
-    case MAT_T_INT16: Append<std::int16_t>(p, n, out); return true;
-    case MAT_T_UINT16: Append<std::uint16_t>(p, n, out); return true;
-    case MAT_T_INT32: Append<std::int32_t>(p, n, out); return true;
-    case MAT_T_UINT32: Append<std::uint32_t>(p, n, out); return true;
-    case MAT_T_INT64: Append<std::int64_t>(p, n, out); return true;
-    case MAT_T_UINT64: Append<std::uint64_t>(p, n, out); return true;
-    default: return false;
-  }
+// The same for `n` values of numeric class `cls` (matio converts data to its class).
+bool ToDoubles(const void* p, matio_classes cls, std::size_t n, std::vector<double>& out) {
+  if (!p) return n == 0;
+  for (const NumericKind& k : kNumericKinds)
+    if (k.cls == cls) return TypedToDoubles(p, k.type, n, out);
+  return false;
 }
 
 void AppendUtf8(std::string& s, std::uint32_t cp) {
@@ -277,12 +277,6 @@ void Collect(matvar_t* v, const std::string& name, Content& out, int depth) {
   }
 }
 
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
 std::string Leaf(const std::string& name) {
   auto p = name.find_last_of(".}");
   return p == std::string::npos ? name : name.substr(p + 1);
@@ -369,118 +363,131 @@ void LoadContent(const std::string& path, Content& content, Record& rec, std::ve
   if (names.empty()) throw Error(path + ": no variables in this .mat file");
 }
 
-Record ReadMat(const std::string& path, const ImportOptions& options) {
-  Record rec;
-  rec.source_file = path;
-  rec.source_format = "mat";
-  Content content;
-  std::vector<std::string> names;
-  LoadContent(path, content, rec, names);
-  for (auto& w : content.warnings) rec.warnings.push_back(path + ": " + w);
-  rec.attributes["variables"] = content.scalars;
-  binary::ApplyRecordMetadata(content.scalars, path, rec);
+// The sample rate the caller or the file gives (ReadMat), and where it came from.
+struct Rate {
+  std::optional<double> Hz;
+  std::string from;
+};
 
-  // Time base.
-  std::optional<double> rate;
-  std::string rate_from;
+// options.sample_rate_Hz, else the first positive scalar named like a sample rate [Hz] or a
+// sample interval [s] (IsRateName, IsIntervalName); none is an empty Rate. Throws for a rate
+// option that is not > 0.
+Rate GivenRate(const std::string& path, const ImportOptions& options, const nlohmann::json& scalars) {
+  Rate rate;
   if (options.sample_rate_Hz) {
     if (!(*options.sample_rate_Hz > 0) || !std::isfinite(*options.sample_rate_Hz))
       throw Error(path + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) + " must be > 0");
-    rate = *options.sample_rate_Hz;
-    rate_from = "ImportOptions::sample_rate_Hz";
-  } else {
-    for (const auto& [k, val] : content.scalars.items()) {
-      if (!val.is_number() || !(val.get<double>() > 0)) continue;
-      if (IsRateName(Leaf(k))) {
-        rate = val.get<double>();
-        rate_from = "variable " + k + " [Hz]";
-        break;
-      }
-      if (IsIntervalName(Leaf(k))) {
-        rate = 1.0 / val.get<double>();
-        rate_from = "variable " + k + " [s]";
-        break;
-      }
+    rate.Hz = *options.sample_rate_Hz;
+    rate.from = "ImportOptions::sample_rate_Hz";
+    return rate;
+  }
+  for (const auto& [k, val] : scalars.items()) {
+    if (!val.is_number() || !(val.get<double>() > 0)) continue;
+    if (IsRateName(Leaf(k))) {
+      rate.Hz = val.get<double>();
+      rate.from = "variable " + k + " [Hz]";
+      break;
+    }
+    if (IsIntervalName(Leaf(k))) {
+      rate.Hz = 1.0 / val.get<double>();
+      rate.from = "variable " + k + " [s]";
+      break;
     }
   }
-  const Var* time = nullptr;
+  return rate;
+}
+
+// The first real vector named like a time vector (IsTimeName) whose values strictly increase,
+// or nullptr.
+const Var* TimeVector(const Content& content) {
   for (const Var& v : content.arrays) {
     if (v.complex || !IsVector(v) || !IsTimeName(Leaf(v.name))) continue;
     bool inc = true;
     for (std::size_t k = 1; k < v.re.size() && inc; ++k) inc = v.re[k] > v.re[k - 1];
-    if (inc) {
-      time = &v;
-      break;
-    }
+    if (inc) return &v;
   }
+  return nullptr;
+}
+
+// Where the channels' samples lie in time: t0 + k dt, or resampled onto it from `time`.
+struct MatTime {
+  const Var* time = nullptr;  // the time vector, if any
   double t0 = 0, dt = 0;
   bool resampled = false;
+  std::string from;           // attributes["time_base_from"]
+};
+
+// The time base from the time vector and the given rate: a rate wins over the vector's
+// spacing (a warning when they differ by more than 0.1 %); without a rate the vector must be
+// uniform within options.time_tolerance, or is resampled when options.resample. Throws for a
+// non-uniform vector (without resampling) and when neither exists, listing the variables
+// `names`.
+MatTime TimeBaseOf(const std::string& path, const ImportOptions& options, const Rate& rate, const Var* time,
+                   const std::vector<std::string>& names, Record& rec) {
+  MatTime tb;
+  tb.time = time;
+  tb.from = rate.from;
   if (time) {
     const auto& t = time->re;
-    t0 = t.front();
+    tb.t0 = t.front();
     const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-    if (rate) {
-      dt = 1.0 / *rate;
-      if (std::abs(mean - dt) > 1e-3 * dt)
+    if (rate.Hz) {
+      tb.dt = 1.0 / *rate.Hz;
+      if (std::abs(mean - tb.dt) > 1e-3 * tb.dt)
         rec.warnings.push_back(path + ": time vector " + time->name + " has mean spacing " + std::to_string(mean) +
-                               " s but " + rate_from + " gives " + std::to_string(dt) + " s; using the latter");
-    } else {
-      dt = mean;
-      const double first = t[1] - t[0];
-      for (std::size_t k = 1; k < t.size(); ++k) {
-        double d = t[k] - t[k - 1];
-        if (std::abs(d - first) > options.time_tolerance * first) {
-          if (!options.resample)
-            throw Error(path + ": time vector " + time->name + " is not uniform: t[" + std::to_string(k) + "] - t[" +
-                        std::to_string(k - 1) + "] = " + Num(d) + " s, first spacing " + Num(first) +
-                        " s (relative tolerance " + Num(options.time_tolerance) +
-                        "); resample (ImportOptions::resample, --resample) or give the sample rate");
-          resampled = true;
-          break;
-        }
-      }
-      rate_from = "time vector " + time->name;
+                               " s but " + rate.from + " gives " + std::to_string(tb.dt) + " s; using the latter");
+      return tb;
     }
-  } else if (rate) {
-    dt = 1.0 / *rate;
-  } else {
-    std::string vars;
-    for (const auto& n : names) vars += (vars.empty() ? "" : ", ") + n;
-    throw Error(path + ": no time base: no time vector (t, time, time_s, Time_*), no sample-rate variable (fs, Fs, "
-                "sample_rate, *_Sample_Rate) and no sample-interval variable (dt, Ts) among the variables [" +
-                vars + "]; give the sample rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+    tb.dt = mean;
+    const double first = t[1] - t[0];
+    for (std::size_t k = 1; k < t.size(); ++k) {
+      double d = t[k] - t[k - 1];
+      if (std::abs(d - first) > options.time_tolerance * first) {
+        if (!options.resample)
+          throw Error(path + ": time vector " + time->name + " is not uniform: t[" + std::to_string(k) + "] - t[" +
+                      std::to_string(k - 1) + "] = " + FormatNumber(d, 9) + " s, first spacing " +
+                      FormatNumber(first, 9) + " s (relative tolerance " + FormatNumber(options.time_tolerance, 9) +
+                      "); resample (ImportOptions::resample, --resample) or give the sample rate");
+        tb.resampled = true;
+        break;
+      }
+    }
+    tb.from = "time vector " + time->name;
+    return tb;
   }
-  rec.attributes["time_base_from"] = rate_from;
+  if (rate.Hz) {
+    tb.dt = 1.0 / *rate.Hz;
+    return tb;
+  }
+  std::string vars;
+  for (const auto& n : names) vars += (vars.empty() ? "" : ", ") + n;
+  throw Error(path + ": no time base: no time vector (t, time, time_s, Time_*), no sample-rate variable (fs, Fs, "
+              "sample_rate, *_Sample_Rate) and no sample-interval variable (dt, Ts) among the variables [" +
+              vars + "]; give the sample rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+}
 
+// Channels of every array but the time vector on the time base `tb`: a vector is one channel,
+// an N x M x ... array one per column ("a(:,j,k)"), complex arrays ".re" and ".im". With a time
+// vector, arrays of another length are left out and returned ("name (N samples)").
+std::vector<std::string> AddChannels(const Content& content, const MatTime& tb, Record& rec) {
   std::vector<std::string> skipped;
   auto add = [&](const std::string& name, std::vector<double> samples, const Var& v) {
-    if (resampled) {
-      // Linear interpolation onto the uniform grid t0 + k*dt covering the time vector.
-      const auto& t = time->re;
-      std::vector<double> out(t.size());
-      std::size_t j = 0;
-      for (std::size_t k = 0; k < t.size(); ++k) {
-        double tk = t0 + static_cast<double>(k) * dt;
-        while (j + 2 < t.size() && t[j + 1] < tk) ++j;
-        double w = (tk - t[j]) / (t[j + 1] - t[j]);
-        out[k] = samples[j] + std::clamp(w, 0.0, 1.0) * (samples[j + 1] - samples[j]);
-      }
-      samples = std::move(out);
-    }
     Channel ch;
     ch.name = name;
-    ch.samples = std::move(samples);
-    ch.t0_s = t0;
-    ch.dt_s = dt;
+    // Linear interpolation onto the uniform grid t0 + k*dt covering the time vector.
+    ch.samples = tb.resampled ? internal::ResampleLinear(tb.time->re, samples, tb.t0, tb.dt, internal::GridEnd::kUniform)
+                              : std::move(samples);
+    ch.t0_s = tb.t0;
+    ch.dt_s = tb.dt;
     ch.attributes["mat_variable"] = v.name;
     ch.attributes["mat_dims"] = v.dims;
     if (v.logical) ch.attributes["logical"] = true;
     rec.channels.push_back(std::move(ch));
   };
   for (const Var& v : content.arrays) {
-    if (&v == time) continue;
+    if (&v == tb.time) continue;
     const std::size_t rows = IsVector(v) ? v.re.size() : v.dims.at(0);
-    if (time && rows != time->re.size()) {
+    if (tb.time && rows != tb.time->re.size()) {
       skipped.push_back(v.name + " (" + std::to_string(rows) + " samples)");
       continue;
     }
@@ -506,22 +513,41 @@ Record ReadMat(const std::string& path, const ImportOptions& options) {
       }
     }
   }
-  if (time) rec.attributes["time_vector"] = time->name;
-  if (resampled) {
-    rec.attributes["resampled"] = {{"from", time->name}, {"method", "linear"}, {"dt_s", dt}};
-    rec.warnings.push_back(path + ": non-uniform time vector " + time->name + " resampled linearly to dt = " +
-                           std::to_string(dt) + " s");
+  return skipped;
+}
+
+Record ReadMat(const std::string& path, const ImportOptions& options) {
+  Record rec;
+  rec.source_file = path;
+  rec.source_format = "mat";
+  Content content;
+  std::vector<std::string> names;
+  LoadContent(path, content, rec, names);
+  for (auto& w : content.warnings) rec.warnings.push_back(path + ": " + w);
+  rec.attributes["variables"] = content.scalars;
+  binary::ApplyRecordMetadata(content.scalars, path, rec);
+
+  const Rate rate = GivenRate(path, options, content.scalars);
+  const MatTime tb = TimeBaseOf(path, options, rate, TimeVector(content), names, rec);
+  rec.attributes["time_base_from"] = tb.from;
+  const std::vector<std::string> skipped = AddChannels(content, tb, rec);
+  if (tb.time) rec.attributes["time_vector"] = tb.time->name;
+  if (tb.resampled) {
+    rec.attributes["resampled"] = {{"from", tb.time->name}, {"method", "linear"}, {"dt_s", tb.dt}};
+    rec.warnings.push_back(path + ": non-uniform time vector " + tb.time->name + " resampled linearly to dt = " +
+                           std::to_string(tb.dt) + " s");
   }
   if (!skipped.empty()) {
     std::string s;
     for (const auto& k : skipped) s += (s.empty() ? "" : ", ") + k;
-    rec.warnings.push_back(path + ": variables whose length differs from the time vector " + time->name + " (" +
-                           std::to_string(time->re.size()) + ") not imported as channels: " + s);
+    rec.warnings.push_back(path + ": variables whose length differs from the time vector " + tb.time->name + " (" +
+                           std::to_string(tb.time->re.size()) + ") not imported as channels: " + s);
   }
   if (rec.channels.empty())
     throw Error(path + ": no numeric variable with 2 or more elements to import as a channel");
   return rec;
 }
+
 
 int SniffMat(std::span<const std::uint8_t> h, std::string_view ext) {
   auto starts = [&](const char* m) {

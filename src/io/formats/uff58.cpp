@@ -9,6 +9,7 @@
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
 #include "io/internal/text.h"
+#include "io/internal/text_reader.h"
 #include "io/internal/timebase.h"
 #include "io/units.h"
 #include "common/errors.h"
@@ -42,13 +43,10 @@ struct Header58 {
   Axis axis[4];  // abscissa, ordinate numerator, ordinate denominator, z
 };
 
-class UffParser {
+class UffParser : internal::TextReader {
  public:
   UffParser(std::string_view data, std::string source, const ImportOptions& options)
-      : data_(data), lines_(data), source_(std::move(source)), options_(options) {
-    record_.source_file = source_;
-    record_.source_format = "uff58";
-  }
+      : TextReader(data, std::move(source), options, "uff58") {}
 
   Record Parse() {
     std::string_view line;
@@ -76,9 +74,6 @@ class UffParser {
   }
 
  private:
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw Error(source_ + ":" + std::to_string(lines_.line_number()) + ": " + what);
-  }
   static std::string Clip(std::string_view s) { return internal::ToUtf8(Trim(s.substr(0, 40))); }
 
   void SkipDataset(const std::string& id) {
@@ -207,12 +202,12 @@ class UffParser {
     if (nbytes % size != 0)
       throw Error(source_ + ": byte offset " + std::to_string(start) + ": 58b data size " + std::to_string(nbytes) +
                   " is not a multiple of the value size " + std::to_string(size));
-    if (start + nbytes > data_.size())
+    if (start + nbytes > text_.size())
       throw Error(source_ + ": byte offset " + std::to_string(start) + ": truncated 58b data: header says " +
-                  std::to_string(nbytes) + " bytes, file holds " + std::to_string(data_.size() - start));
+                  std::to_string(nbytes) + " bytes, file holds " + std::to_string(text_.size() - start));
     const bool swap = (byte_order == 2) != (std::endian::native == std::endian::big);
     values->resize(nbytes / size);
-    const char* p = data_.data() + start;
+    const char* p = text_.data() + start;
     for (std::size_t k = 0; k < values->size(); ++k, p += size) {
       unsigned char b[8];
       std::memcpy(b, p, size);
@@ -345,11 +340,6 @@ class UffParser {
     }
   }
 
-  std::string_view data_;
-  internal::LineReader lines_;
-  std::string source_;
-  const ImportOptions& options_;
-  Record record_;
 };
 
 int SniffUff(std::span<const std::uint8_t> head, std::string_view ext) {

@@ -1,0 +1,28 @@
+// HDF5 helpers shared by the record reader/validator (hdf5_record.cpp) and the result-file tree
+// and channel stream (hdf5_tree.cpp). Internal to roughvib_io; callers silence HDF5's error
+// printing (H5Eset_auto2) before using them.
+#pragma once
+#include <hdf5.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/internal/hdf5_id.h"
+
+namespace roughvib::io::internal {
+
+// Variable-length UTF-8 string type (what roughvib writes for every string).
+Hdf5Id Utf8StringType();
+
+// The string in attribute (`is_attr`) or dataset `obj`, of any string type (variable or fixed
+// length); nullopt when it is not a string or cannot be read.
+std::optional<std::string> ReadString(hid_t obj, bool is_attr);
+
+// The string attribute `name` of `obj`; nullopt when absent, not a string or unreadable.
+std::optional<std::string> AttrString(hid_t obj, const char* name);
+
+// Names of the links in `group`, in name order.
+std::vector<std::string> Members(hid_t group);
+
+}  // namespace roughvib::io::internal
