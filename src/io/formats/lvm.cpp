@@ -352,8 +352,7 @@ int SniffLvm(std::span<const std::uint8_t> head, std::string_view ext) {
 }
 
 Record ReadLvm(const std::string& path, const ImportOptions& options) {
-  const std::string text = internal::ReadFile(path);
-  return ParseLvm(text, path, options);
+  return ParseLvm(internal::ReadFile(path), path, options);
 }
 
 }  // namespace

@@ -41,6 +41,17 @@ std::string CString(const std::uint8_t* p, std::size_t max) {
   return binary::SanitizeUtf8(s);
 }
 
+// Follows a linked list of blocks from `first` to link 0: `step` reads the block at an offset
+// and returns the next link. Throws "<what> loops" at the offset of a block met twice.
+template <typename Offset, typename Step>
+void WalkList(const std::string& name, Offset first, const char* what, Step step) {
+  std::set<Offset> seen;
+  for (Offset off = first; off != 0;) {
+    if (!seen.insert(off).second) Fail(name, off, std::string(what) + " loops");
+    off = step(off);
+  }
+}
+
 struct Block4 {
   std::string id;
   std::uint64_t offset = 0;
@@ -215,11 +226,7 @@ struct File::Parser4 {
                                                     static_cast<double>(start_ns % 1000000000ull) * 1e-9);
     f.header_["start_time_ns"] = start_ns;
     if (auto c = r.Text(r.Link(hd, 5), "header comment"); !c.empty()) f.header_["comment"] = c;
-    std::set<std::uint64_t> seen_dg;
-    for (std::uint64_t dg_off = r.Link(hd, 0); dg_off != 0;) {
-      if (!seen_dg.insert(dg_off).second) Fail(name, dg_off, "data group list loops");
-      dg_off = DataGroup(dg_off);
-    }
+    WalkList(name, r.Link(hd, 0), "data group list", [&](std::uint64_t dg_off) { return DataGroup(dg_off); });
   }
 
   // The ##DG at `dg_off`: its channel groups, then its records. Returns the next data group's
@@ -230,11 +237,8 @@ struct File::Parser4 {
     if (rec_id != 0 && rec_id != 1 && rec_id != 2 && rec_id != 4 && rec_id != 8)
       Fail(name, dg_off, "##DG record id size " + std::to_string(rec_id) + " (must be 0, 1, 2, 4 or 8)");
     std::vector<Cg> cgs;
-    std::set<std::uint64_t> seen_cg;
-    for (std::uint64_t cg_off = r.Link(dg, 1); cg_off != 0;) {
-      if (!seen_cg.insert(cg_off).second) Fail(name, cg_off, "channel group list loops");
-      cg_off = ChannelGroup(cg_off, rec_id, cgs);
-    }
+    WalkList(name, r.Link(dg, 1), "channel group list",
+             [&](std::uint64_t cg_off) { return ChannelGroup(cg_off, rec_id, cgs); });
     Records(dg, dg_off, rec_id, cgs);
     return r.Link(dg, 0);
   }
@@ -253,11 +257,7 @@ struct File::Parser4 {
     g.acquisition_name = r.Text(r.Link(cg, 2), "channel group acquisition name");
     const std::size_t gi = f.groups_.size();
     cgs.push_back({gi, record_id, g.record_bytes + inval, (flags & 1) != 0});
-    std::set<std::uint64_t> seen_cn;
-    for (std::uint64_t cn_off = r.Link(cg, 1); cn_off != 0;) {
-      if (!seen_cn.insert(cn_off).second) Fail(name, cn_off, "channel list loops");
-      cn_off = Channel(cn_off, gi, g);
-    }
+    WalkList(name, r.Link(cg, 1), "channel list", [&](std::uint64_t cn_off) { return Channel(cn_off, gi, g); });
     f.groups_.push_back(g);
     f.data_.emplace_back();
     return r.Link(cg, 0);
@@ -297,20 +297,17 @@ struct File::Parser4 {
     }
     ci.unit = r.Text(r.Link(cn, 6), "channel unit");
     ci.comment = r.Text(r.Link(cn, 7), "channel comment");
-    Conversion conv;
-    conv.kind = kIdentity;
-    ci.conversion = "identity";
-    if (std::uint64_t cc_off = r.Link(cn, 4)) conv = ReadConversion(cc_off, ci);
+    Conversion conv = ReadConversion(r.Link(cn, 4), ci);
     f.AddChannel(std::move(ci), L, std::move(conv), g);
     return r.Link(cn, 0);
   }
 
-  // The ##CC at `cc_off` of channel `ci`: its values, text tables (into ci.attributes), the
-  // unit when the channel has none, and ci.conversion. Unsupported types are marked, not
-  // thrown; throws for values beyond the block and too few values for the type.
+  // The ##CC at `cc_off` of channel `ci` (identity for link 0): its values, text tables (into
+  // ci.attributes), the unit when the channel has none, and ci.conversion. Unsupported types
+  // are marked, not thrown; throws for values beyond the block and too few values for the type.
   Conversion ReadConversion(std::uint64_t cc_off, ChannelInfo& ci) {
-    Conversion conv;
-    conv.kind = kIdentity;
+    Conversion conv;  // identity
+    if (cc_off == 0) return conv;
     Block4 cc = r.Expect(cc_off, "##CC", "conversion of channel \"" + ci.name + "\"", 4, 24);
     const std::uint8_t type = cc.data[0];
     const auto nref = r.At<std::uint16_t>(cc, 4);
@@ -500,11 +497,7 @@ struct File::Parser3 {
     f.header_["project"] = CString(hd.data() + 100, 32);
     f.header_["subject"] = CString(hd.data() + 132, 32);
     if (auto c = r.Text(r.U32(hd, 8), "header comment"); !c.empty()) f.header_["comment"] = c;
-    std::set<std::uint32_t> seen_dg;
-    for (std::uint32_t dg_off = r.U32(hd, 4); dg_off != 0;) {
-      if (!seen_dg.insert(dg_off).second) Fail(name, dg_off, "data group list loops");
-      dg_off = DataGroup(dg_off);
-    }
+    WalkList(name, r.U32(hd, 4), "data group list", [&](std::uint32_t dg_off) { return DataGroup(dg_off); });
   }
 
   // The DG at `dg_off`: its channel groups, then its records. Returns the next data group's
@@ -515,11 +508,8 @@ struct File::Parser3 {
     if (n_ids > 2) Fail(name, dg_off + 22, "DG number of record ids " + std::to_string(n_ids) + " (must be 0, 1 or 2)");
     const std::uint32_t data_off = r.U32(dg, 16);
     std::vector<Cg> cgs;
-    std::set<std::uint32_t> seen_cg;
-    for (std::uint32_t cg_off = r.U32(dg, 8); cg_off != 0;) {
-      if (!seen_cg.insert(cg_off).second) Fail(name, cg_off, "channel group list loops");
-      cg_off = ChannelGroup(cg_off, n_ids, cgs);
-    }
+    WalkList(name, r.U32(dg, 8), "channel group list",
+             [&](std::uint32_t cg_off) { return ChannelGroup(cg_off, n_ids, cgs); });
     // Records: sorted (one CG) are copied straight; several CGs are split by record id.
     if (data_off != 0 && !cgs.empty()) {
       if (data_off > r.b.size()) Fail(name, dg_off + 16, "DG data link " + Hex(data_off) + " points outside the file");
@@ -542,11 +532,7 @@ struct File::Parser3 {
     g.acquisition_name = r.Text(r.U32(cg, 12), "channel group comment");
     const std::size_t gi = f.groups_.size();
     cgs.push_back({gi, r.U16(cg, 16), static_cast<std::uint16_t>(g.record_bytes)});
-    std::set<std::uint32_t> seen_cn;
-    for (std::uint32_t cn_off = r.U32(cg, 8); cn_off != 0;) {
-      if (!seen_cn.insert(cn_off).second) Fail(name, cn_off, "channel list loops");
-      cn_off = Channel(cn_off, gi, g);
-    }
+    WalkList(name, r.U32(cg, 8), "channel list", [&](std::uint32_t cn_off) { return Channel(cn_off, gi, g); });
     f.groups_.push_back(g);
     f.data_.emplace_back();
     return r.U32(cg, 4);
@@ -587,20 +573,17 @@ struct File::Parser3 {
     ci.numeric = L.type < 2 ? L.bits >= 1 && L.bit_offset + L.bits <= 64 : L.type == 2 && (L.bits == 32 || L.bits == 64) && L.bit_offset == 0;
     if (ci.numeric && std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits > std::uint64_t{g.record_bytes} * 8)
       Fail(name, cn_off, "channel \"" + ci.name + "\": bits lie outside the record of " + std::to_string(g.record_bytes) + " bytes");
-    Conversion conv;
-    conv.kind = kIdentity;
-    ci.conversion = "identity";
-    if (std::uint32_t cc_off = r.U32(cn, 8)) conv = ReadConversion(cc_off, ci);
+    Conversion conv = ReadConversion(r.U32(cn, 8), ci);
     f.AddChannel(std::move(ci), L, std::move(conv), g);
     return r.U32(cn, 4);
   }
 
-  // The CC at `cc_off` of channel `ci`: unit, parameters, text table (into ci.attributes) and
-  // ci.conversion. Unsupported types are marked, not thrown; throws for parameters beyond the
-  // block.
+  // The CC at `cc_off` of channel `ci` (identity for link 0): unit, parameters, text table
+  // (into ci.attributes) and ci.conversion. Unsupported types are marked, not thrown; throws for
+  // parameters beyond the block.
   Conversion ReadConversion(std::uint32_t cc_off, ChannelInfo& ci) {
-    Conversion conv;
-    conv.kind = kIdentity;
+    Conversion conv;  // identity
+    if (cc_off == 0) return conv;
     auto cc = r.Block(cc_off, "CC", 46, "conversion of channel \"" + ci.name + "\"");
     ci.unit = CString(cc.data() + 22, 20);
     const std::uint16_t type = r.U16(cc, 42);

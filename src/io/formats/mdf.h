@@ -28,7 +28,7 @@ struct ChannelInfo {
   bool master = false;              // master channel of its group (time / angle / ...)
   int sync_type = 0;                // MDF4 sync type (1 time, 2 angle, 3 distance, 4 index); MDF3 time = 1
   bool numeric = false;
-  std::string conversion;           // "identity", "linear", "rational", ... or "unsupported: <why>"
+  std::string conversion = "identity";  // "linear", "rational", ... or "unsupported: <why>"
   nlohmann::json attributes = nlohmann::json::object();
 };
 
@@ -61,7 +61,7 @@ class File {
   std::vector<double> ReadPhysical(std::size_t channel) const;
 
   struct Conversion {
-    int kind = 0;  // internal code
+    int kind = 0;  // internal code; 0: identity
     std::vector<double> p;
     nlohmann::json table;  // text tables
     std::string why;       // unsupported: reason

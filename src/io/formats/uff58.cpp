@@ -358,8 +358,7 @@ int SniffUff(std::span<const std::uint8_t> head, std::string_view ext) {
 }
 
 Record ReadUff(const std::string& path, const ImportOptions& options) {
-  const std::string data = internal::ReadFile(path);
-  return ParseUff58(data, path, options);
+  return ParseUff58(internal::ReadFile(path), path, options);
 }
 
 }  // namespace
