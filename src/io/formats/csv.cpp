@@ -5,8 +5,10 @@
 #include <cstring>
 
 #include "io/formats/readers.h"
+#include "io/internal/channel_unit.h"
 #include "io/internal/csv_parser.h"
 #include "io/internal/text.h"
+#include "io/internal/timebase.h"
 #include "io/metadata.h"
 #include "io/units.h"
 #include "common/errors.h"
@@ -127,15 +129,10 @@ void CsvParser::HeaderLine(std::string_view line) {
         if (u.empty()) continue;
         if (static_cast<int>(c) == time_col_) {
           const auto si = ToSi(u);
-          if (si->si_unit != "s") Fail("time column unit \"" + u + "\" is not a unit of time");
+          if (si->quantity != Quantity::kTime) Fail("time column unit \"" + u + "\" is not a unit of time");
           time_scale_ = si->scale;
         } else if (ch >= 0) {
-          Channel& chan = record_.channels[ch];
-          const auto si = ToSi(u);
-          chan.original_unit = u;
-          chan.unit = si->si_unit;
-          chan.si_scale = si->scale;
-          chan.si_offset = si->offset;
+          SetChannelUnit(record_.channels[ch], u, UnknownUnit::kKeepAsWritten);  // known: all_units
         }
       }
       return;
@@ -184,7 +181,7 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
     if (name.empty()) name = "column " + std::to_string(c + 1);
     if (have_names && time_col_ < 0 && IsTimeName(name)) {
       const auto si = unit.empty() ? ToSi("s") : ToSi(unit);
-      if (si && si->si_unit == "s") {
+      if (si && si->quantity == Quantity::kTime) {
         time_col_ = static_cast<int>(c);
         time_scale_ = si->scale;
         record_.attributes["time_column"] = {{"name", name}, {"unit", unit.empty() ? "s (assumed)" : unit}};
@@ -193,14 +190,7 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
     }
     Channel ch;
     ch.name = name;
-    ch.original_unit = unit;
-    if (const auto si = ToSi(unit)) {
-      ch.unit = si->si_unit;
-      ch.si_scale = si->scale;
-      ch.si_offset = si->offset;
-    } else {
-      ch.unit = unit;  // unknown unit: kept as written, values unscaled
-    }
+    SetChannelUnit(ch, unit, UnknownUnit::kKeepAsWritten);  // unknown: values unscaled
     for (const auto& other : record_.channels)
       if (other.name == ch.name) Fail("two columns are named \"" + ch.name + "\"");
     channel_of_col_[c] = static_cast<int>(record_.channels.size());
@@ -304,18 +294,7 @@ void CsvParser::Finish() {
     }
     if (first_bad_line_ != 0) {
       // options_.resample: linear interpolation onto t0 + k dt, same number of samples.
-      for (Channel& ch : record_.channels) {
-        std::vector<double> out(rows_);
-        std::size_t j = 0;
-        for (std::size_t k = 0; k < rows_; ++k) {
-          const double t = k + 1 == rows_ ? t_prev_ : t0 + static_cast<double>(k) * dt;
-          while (j + 2 < rows_ && times_[j + 1] < t) ++j;
-          const double a = times_[j], b = times_[j + 1];
-          const double w = std::clamp((t - a) / (b - a), 0.0, 1.0);
-          out[k] = ch.samples[j] + w * (ch.samples[j + 1] - ch.samples[j]);
-        }
-        ch.samples = std::move(out);
-      }
+      for (Channel& ch : record_.channels) ch.samples = ResampleLinear(times_, ch.samples, t0, dt);
       record_.attributes["resampled"] = {
           {"method", "linear interpolation onto t0_s + k*dt_s"},
           {"reason", "non-uniform time column: line " + std::to_string(first_bad_line_) + ": " + first_bad_},
