@@ -6,6 +6,8 @@ add_library(roughvib_report
   results_h5.cpp
   run_file.cpp
   sweep_file.cpp
+  internal/html_text.cpp
+  internal/svg_plot.cpp
 )
 target_include_directories(roughvib_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_report PUBLIC roughvib_campaign roughvib_study roughvib_io)

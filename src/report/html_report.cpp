@@ -7,6 +7,8 @@
 
 #include "fit/frequency_model.h"
 #include "report/html_report.h"
+#include "report/internal/html_text.h"
+#include "report/internal/svg_plot.h"
 
 namespace roughvib::report {
 namespace {
@@ -14,185 +16,13 @@ namespace {
 using campaign::Campaign;
 using campaign::CampaignResult;
 using campaign::OperatingPointResult;
-
-std::string Fmt(double v, int prec = 4) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream os;
-  os.precision(prec);
-  os << v;
-  return os.str();
-}
-
-std::string Esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
-
-const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
-
-// A small SVG plot: linear or log axes with "nice" ticks, lines, points with error bars, bands.
-class Plot {
- public:
-  Plot(double x0, double x1, double y0, double y1, std::string xlabel, std::string ylabel, bool logy = false,
-       int w = 640, int h = 320)
-      : x0_(x0), x1_(x1), y0_(y0), y1_(y1), logy_(logy), w_(w), h_(h), xl_(std::move(xlabel)), yl_(std::move(ylabel)) {
-    if (!(x1_ > x0_)) x1_ = x0_ + 1;
-    if (logy_) {
-      y0_ = std::max(y0_, 1e-300);
-      if (!(y1_ > y0_)) y1_ = y0_ * 10;
-    } else if (!(y1_ > y0_)) {
-      y1_ = y0_ + 1;
-    }
-  }
-  double X(double x) const { return l_ + (x - x0_) / (x1_ - x0_) * (w_ - l_ - r_); }
-  double Y(double y) const {
-    const double t = logy_ ? (std::log10(std::max(y, y0_)) - std::log10(y0_)) / (std::log10(y1_) - std::log10(y0_))
-                           : (y - y0_) / (y1_ - y0_);
-    return h_ - b_ - t * (h_ - t_ - b_);
-  }
-  void Line(const std::vector<double>& x, const std::vector<double>& y, const char* color, double width = 1.5,
-            const char* dash = nullptr) {
-    std::ostringstream os;
-    os << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"" << width << "\""
-       << (dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) << " points=\"";
-    for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
-      if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
-      os << Fmt(X(x[i]), 6) << "," << Fmt(Y(Clamp(y[i])), 6) << " ";
-    }
-    os << "\"/>\n";
-    body_ += os.str();
-  }
-  void Band(const std::vector<double>& x, const std::vector<double>& lo, const std::vector<double>& hi, const char* color) {
-    std::ostringstream os;
-    os << "<polygon fill=\"" << color << "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
-    for (std::size_t i = 0; i < x.size(); ++i) os << Fmt(X(x[i]), 6) << "," << Fmt(Y(Clamp(hi[i])), 6) << " ";
-    for (std::size_t i = x.size(); i-- > 0;) os << Fmt(X(x[i]), 6) << "," << Fmt(Y(Clamp(lo[i])), 6) << " ";
-    os << "\"/>\n";
-    body_ += os.str();
-  }
-  void Point(double x, double y, double sigma, const char* color, const char* shape = "circle") {
-    if (!std::isfinite(x) || !std::isfinite(y)) return;
-    std::ostringstream os;
-    if (sigma > 0)
-      os << "<line x1=\"" << Fmt(X(x), 6) << "\" x2=\"" << Fmt(X(x), 6) << "\" y1=\"" << Fmt(Y(Clamp(y - 1.96 * sigma)), 6)
-         << "\" y2=\"" << Fmt(Y(Clamp(y + 1.96 * sigma)), 6) << "\" stroke=\"" << color << "\"/>";
-    if (std::string(shape) == "triangle")
-      os << "<polygon points=\"" << Fmt(X(x), 6) << "," << Fmt(Y(Clamp(y)) - 5, 6) << " " << Fmt(X(x) - 4.5, 6) << ","
-         << Fmt(Y(Clamp(y)) + 3.5, 6) << " " << Fmt(X(x) + 4.5, 6) << "," << Fmt(Y(Clamp(y)) + 3.5, 6)
-         << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n";
-    else if (std::string(shape) == "square")
-      os << "<rect x=\"" << Fmt(X(x) - 4, 6) << "\" y=\"" << Fmt(Y(y) - 4, 6) << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\""
-         << color << "\" stroke-width=\"1.5\"/>\n";
-    else
-      os << "<circle cx=\"" << Fmt(X(x), 6) << "\" cy=\"" << Fmt(Y(Clamp(y)), 6) << "\" r=\"3.5\" fill=\"" << color << "\"/>\n";
-    body_ += os.str();
-  }
-  void VMark(double x, const char* color, const std::string& label) {
-    if (x < x0_ || x > x1_) return;
-    std::ostringstream os;
-    os << "<line x1=\"" << Fmt(X(x), 6) << "\" x2=\"" << Fmt(X(x), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
-       << "\" stroke=\"" << color << "\" stroke-dasharray=\"3,3\"/>";
-    if (!label.empty())
-      os << "<text x=\"" << Fmt(X(x) + 2, 6) << "\" y=\"" << t_ + 10 << "\" font-size=\"10\" fill=\"" << color << "\">"
-         << Esc(label) << "</text>";
-    os << "\n";
-    body_ += os.str();
-  }
-  void Rect(double xa, double xb, double ya, double yb, const std::string& fill) {
-    std::ostringstream os;
-    os << "<rect x=\"" << Fmt(X(xa), 6) << "\" y=\"" << Fmt(Y(yb), 6) << "\" width=\"" << Fmt(X(xb) - X(xa) + 0.3, 4)
-       << "\" height=\"" << Fmt(Y(ya) - Y(yb) + 0.3, 4) << "\" fill=\"" << fill << "\"/>";
-    body_ += os.str();
-  }
-  void Legend(const std::vector<std::pair<std::string, const char*>>& items) {
-    // Top right, on a light box that keeps it readable over data in the corner; the box is as
-    // wide as the longest entry (11 px sans-serif: about 6.3 px a character).
-    std::size_t longest = 0;
-    for (const auto& it : items) longest = std::max(longest, it.first.size());
-    const double W = std::max(150.0, 6.3 * static_cast<double>(longest) + 30), x = w_ - r_ - W - 4;
-    legend_ += "<rect x=\"" + Fmt(x, 6) + "\" y=\"" + Fmt(t_ + 2, 6) + "\" width=\"" + Fmt(W, 6) + "\" height=\"" +
-               Fmt(15.0 * static_cast<double>(items.size()) + 6, 6) +
-               "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
-    double y = t_ + 14;
-    for (const auto& [text, color] : items) {
-      std::ostringstream os;
-      os << "<rect x=\"" << Fmt(x + 6, 6) << "\" y=\"" << y - 8 << "\" width=\"10\" height=\"10\" fill=\"" << color
-         << "\"/><text x=\"" << Fmt(x + 21, 6) << "\" y=\"" << y + 1 << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
-      legend_ += os.str();
-      y += 15;
-    }
-  }
-  std::string Svg() const {
-    std::ostringstream os;
-    os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w_ << "\" height=\"" << h_ << "\" viewBox=\"0 0 " << w_
-       << " " << h_ << "\" font-family=\"sans-serif\">\n";
-    os << "<rect x=\"" << l_ << "\" y=\"" << t_ << "\" width=\"" << w_ - l_ - r_ << "\" height=\"" << h_ - t_ - b_
-       << "\" fill=\"white\" stroke=\"#333\"/>\n";
-    for (double v : Ticks(x0_, x1_, false))
-      os << "<line x1=\"" << Fmt(X(v), 6) << "\" x2=\"" << Fmt(X(v), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
-         << "\" stroke=\"#ddd\"/><text x=\"" << Fmt(X(v), 6) << "\" y=\"" << h_ - b_ + 15
-         << "\" font-size=\"11\" text-anchor=\"middle\">" << Fmt(v, 4) << "</text>\n";
-    for (double v : Ticks(y0_, y1_, logy_))
-      os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\"" << Fmt(Y(v), 6) << "\" y2=\"" << Fmt(Y(v), 6)
-         << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5 << "\" y=\"" << Fmt(Y(v) + 4, 6)
-         << "\" font-size=\"11\" text-anchor=\"end\">" << Fmt(v, 3) << "</text>\n";
-    os << "<text x=\"" << (l_ + w_ - r_) / 2 << "\" y=\"" << h_ - 8 << "\" font-size=\"12\" text-anchor=\"middle\">"
-       << Esc(xl_) << "</text>\n";
-    os << "<text transform=\"translate(14," << (t_ + h_ - b_) / 2 << ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">"
-       << Esc(yl_) << "</text>\n";
-    os << "<g clip-path=\"none\">" << body_ << "</g>" << legend_ << "</svg>";
-    return os.str();
-  }
-
- private:
-  double Clamp(double y) const { return logy_ ? std::max(y, y0_) : y; }
-  static std::vector<double> Ticks(double lo, double hi, bool log) {
-    std::vector<double> t;
-    if (log) {
-      for (double d = std::pow(10.0, std::ceil(std::log10(lo))); d <= hi * 1.0001; d *= 10) t.push_back(d);
-      return t;
-    }
-    const double raw = (hi - lo) / 6;
-    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-    double step = mag;
-    for (double m : {1.0, 2.0, 5.0, 10.0})
-      if (m * mag >= raw) {
-        step = m * mag;
-        break;
-      }
-    for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0 : v);
-    return t;
-  }
-  double x0_, x1_, y0_, y1_;
-  bool logy_;
-  int w_, h_;
-  int l_ = 70, r_ = 20, t_ = 20, b_ = 45;
-  std::string xl_, yl_, body_, legend_;
-};
-
-std::string Figure(const std::string& kind, const std::string& svg, const std::string& caption) {
-  return "<figure class=\"plot\" data-kind=\"" + kind + "\">" + svg + "<figcaption>" + caption + "</figcaption></figure>\n";
-}
-
-struct Range {
-  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
-  void Add(double v) {
-    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  }
-  void Pad(double frac) {
-    if (!std::isfinite(lo)) lo = 0, hi = 1;
-    const double d = (hi - lo) > 0 ? hi - lo : std::max(1.0, std::abs(hi));
-    lo -= frac * d;
-    hi += frac * d;
-  }
-};
+using internal::Esc;
+using internal::Figure;
+using internal::kColors;
+using internal::LegendEntry;
+using internal::Num;
+using internal::Plot;
+using internal::Range;
 
 std::string ParamRow(const fit::ParameterEstimate& p) {
   const char* role = p.role == fit::ParameterEstimate::Role::kFree ? "free"
@@ -201,10 +31,10 @@ std::string ParamRow(const fit::ParameterEstimate& p) {
   if (p.role != fit::ParameterEstimate::Role::kFixed) {
     if (!p.identifiable) ci = "not identifiable";
     else if (p.ci95.valid)
-      ci = (p.ci95.lo_open ? "&le; " : "") + Fmt(p.ci95.lo, 5) + " &ndash; " + Fmt(p.ci95.hi, 5) + (p.ci95.hi_open ? " (open)" : "");
+      ci = (p.ci95.lo_open ? "&le; " : "") + Num(p.ci95.lo, 5) + " &ndash; " + Num(p.ci95.hi, 5) + (p.ci95.hi_open ? " (open)" : "");
   }
-  return "<tr><td>" + Esc(p.name) + "</td><td>" + role + "</td><td>" + Fmt(p.value, 6) + " " + Esc(p.unit) + "</td><td>" +
-         ci + "</td><td>" + (p.stderr_ ? Fmt(*p.stderr_, 3) : std::string("&mdash;")) + "</td><td>" +
+  return "<tr><td>" + Esc(p.name) + "</td><td>" + role + "</td><td>" + Num(p.value, 6) + " " + Esc(p.unit) + "</td><td>" +
+         ci + "</td><td>" + (p.stderr_ ? Num(*p.stderr_, 3) : std::string("&mdash;")) + "</td><td>" +
          Esc(p.conditional_on) + "</td></tr>\n";
 }
 
@@ -242,16 +72,16 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     for (const auto& p : F->parameters) {
       if (p.role == fit::ParameterEstimate::Role::kFixed) continue;
       std::string s = "<b>" + Esc(p.name == "xi_deg" ? "sawtooth angle xi" : p.name == "eps" ? "restitution eps" : p.name) +
-                      " = " + Fmt(p.value, 4) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + "</b>";
+                      " = " + Num(p.value, 4) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + "</b>";
       if (!p.identifiable) s += " (not identifiable on its own)";
-      else if (p.ci95.valid) s += " (95% interval " + Fmt(p.ci95.lo, 4) + " to " + Fmt(p.ci95.hi, 4) + ")";
+      else if (p.ci95.valid) s += " (95% interval " + Num(p.ci95.lo, 4) + " to " + Num(p.ci95.hi, 4) + ")";
       parts.push_back(s);
     }
     for (std::size_t i = 0; i < parts.size(); ++i) h << (i ? "; " : "Fitted: ") << parts[i];
     std::vector<std::string> fixed;
     for (const auto& p : F->parameters)
       if (p.role == fit::ParameterEstimate::Role::kFixed && (p.name == "eps" || p.name == "xi_deg"))
-        fixed.push_back(p.name + " = " + Fmt(p.value, 4) + (p.unit.empty() ? "" : " " + p.unit));
+        fixed.push_back(p.name + " = " + Num(p.value, 4) + (p.unit.empty() ? "" : " " + p.unit));
     if (!fixed.empty()) {
       h << ", with ";
       for (std::size_t i = 0; i < fixed.size(); ++i) h << (i ? ", " : "") << Esc(fixed[i]);
@@ -259,8 +89,8 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     }
     h << ".";
     if (F->kappa.available) {
-      h << " The launch-velocity ratio <b>kappa = xdot_E / v_s = " << Fmt(F->kappa.value, 4) << "</b>";
-      if (F->kappa.ci95.valid) h << " (95% interval " << Fmt(F->kappa.ci95.lo, 4) << " to " << Fmt(F->kappa.ci95.hi, 4) << ")";
+      h << " The launch-velocity ratio <b>kappa = xdot_E / v_s = " << Num(F->kappa.value, 4) << "</b>";
+      if (F->kappa.ci95.valid) h << " (95% interval " << Num(F->kappa.ci95.lo, 4) << " to " << Num(F->kappa.ci95.hi, 4) << ")";
       h << ".";
     }
     h << "</p>\n<p>What it means: the slider leaves each impact at about kappa times the sliding speed "
@@ -273,9 +103,9 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     int n = 0;
     for (const auto& p : F->residuals) rms += p.residual_Hz * p.residual_Hz, ++n;
     rms = n ? std::sqrt(rms / n) : 0;
-    h << "<p>How well the model explains the data: " << in_fit << " operating points fitted, RMS residual " << Fmt(rms, 3)
-      << " Hz, chi-square " << Fmt(F->chi2_data, 4) << " for " << F->dof << " degrees of freedom";
-    if (F->p_value) h << " (p = " << Fmt(*F->p_value, 3) << (*F->p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "") << ")";
+    h << "<p>How well the model explains the data: " << in_fit << " operating points fitted, RMS residual " << Num(rms, 3)
+      << " Hz, chi-square " << Num(F->chi2_data, 4) << " for " << F->dof << " degrees of freedom";
+    if (F->p_value) h << " (p = " << Num(*F->p_value, 3) << (*F->p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "") << ")";
     h << ".</p>\n";
     const fit::FitResult* C = R.fit_corrected && R.fit_corrected->ok() ? &*R.fit_corrected : nullptr;
     if (C) {
@@ -283,13 +113,13 @@ std::string RenderHtmlReport(const CampaignResult& R) {
         << " rounds of the two-contact sawtooth simulator at the fitted parameters): ";
       for (const auto& p : C->parameters)
         if (p.role != fit::ParameterEstimate::Role::kFixed && p.identifiable)
-          h << "<b>" << Esc(p.name) << " = " << Fmt(p.value, 4) << (p.unit.empty() ? "" : " " + Esc(p.unit)) << "</b>"
-            << (p.ci95.valid ? " (95% " + Fmt(p.ci95.lo, 4) + " to " + Fmt(p.ci95.hi, 4) + ")" : "") << ", ";
-      h << "<b>kappa = " << Fmt(C->kappa.value, 5) << "</b>"
-        << (C->kappa.ci95.valid ? " (95% " + Fmt(C->kappa.ci95.lo, 5) + " to " + Fmt(C->kappa.ci95.hi, 5) + ")" : "")
-        << "; chi-square " << Fmt(C->chi2_data, 4) << " for " << C->dof << " degrees of freedom"
-        << (C->p_value ? " (p = " + Fmt(*C->p_value, 3) + ")" : "") << ". Eq. (40) alone is off by "
-        << Fmt(100 * (F->kappa.value / C->kappa.value - 1), 3)
+          h << "<b>" << Esc(p.name) << " = " << Num(p.value, 4) << (p.unit.empty() ? "" : " " + Esc(p.unit)) << "</b>"
+            << (p.ci95.valid ? " (95% " + Num(p.ci95.lo, 4) + " to " + Num(p.ci95.hi, 4) + ")" : "") << ", ";
+      h << "<b>kappa = " << Num(C->kappa.value, 5) << "</b>"
+        << (C->kappa.ci95.valid ? " (95% " + Num(C->kappa.ci95.lo, 5) + " to " + Num(C->kappa.ci95.hi, 5) + ")" : "")
+        << "; chi-square " << Num(C->chi2_data, 4) << " for " << C->dof << " degrees of freedom"
+        << (C->p_value ? " (p = " + Num(*C->p_value, 3) + ")" : "") << ". Eq. (40) alone is off by "
+        << Num(100 * (F->kappa.value / C->kappa.value - 1), 3)
         << "% in kappa here: the simulated bounce departs from the closed form (paper Table 2: up to 20%).</p>\n";
     }
     if (!c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available) {
@@ -297,10 +127,10 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       auto verdict = [&](const fit::FitResult& f) {
         const bool inside = f.kappa.ci95.valid && tk >= f.kappa.ci95.lo && tk <= f.kappa.ci95.hi;
         return std::string(inside ? "inside" : "<b>outside</b>") + " its 95% interval (fitted/true = " +
-               Fmt(f.kappa.value / tk, 5) + ")";
+               Num(f.kappa.value / tk, 5) + ")";
       };
-      h << "<p>Synthetic campaign: the generator's true kappa is " << Fmt(tk, 5) << " (eps = " << Fmt(c.truth.value("eps", 0.0))
-        << ", xi = " << Fmt(c.truth.value("xi_deg", 0.0)) << " deg): closed-form fit " << verdict(*F);
+      h << "<p>Synthetic campaign: the generator's true kappa is " << Num(tk, 5) << " (eps = " << Num(c.truth.value("eps", 0.0), 4)
+        << ", xi = " << Num(c.truth.value("xi_deg", 0.0), 4) << " deg): closed-form fit " << verdict(*F);
       if (C) h << "; simulator-corrected fit " << verdict(*C);
       h << ".</p>\n";
     }
@@ -323,8 +153,8 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       h << Esc(R.rough_message) << ".</p>\n";
     else
       h << R.rough_run - R.rough_failed << " of " << R.rough_run << " points predicted"
-        << (n ? "; the maximum of the mean |Xdot| spectrum is " + Fmt(sum / n, 3) + " times the measured peak on average (" +
-                    Fmt(lo, 3) + " to " + Fmt(hi, 3) + ")"
+        << (n ? "; the maximum of the mean |Xdot| spectrum is " + Num(sum / n, 3) + " times the measured peak on average (" +
+                    Num(lo, 3) + " to " + Num(hi, 3) + ")"
               : std::string())
         << (R.rough_failed ? "; the others ended outside the bouncing regime (see the warnings)" : "") << ".</p>\n";
   }
@@ -353,9 +183,9 @@ std::string RenderHtmlReport(const CampaignResult& R) {
          "interval</th><th>std. error</th><th>conditional on</th></tr>\n";
     for (const auto& p : R.fit->parameters) h << ParamRow(p);
     if (R.fit->kappa.available)
-      h << "<tr><td>kappa (derived)</td><td>derived</td><td>" << Fmt(R.fit->kappa.value, 6) << "</td><td>"
-        << (R.fit->kappa.ci95.valid ? Fmt(R.fit->kappa.ci95.lo, 5) + " &ndash; " + Fmt(R.fit->kappa.ci95.hi, 5) : "&mdash;")
-        << "</td><td>" << (R.fit->kappa.stderr_ ? Fmt(*R.fit->kappa.stderr_, 3) : "&mdash;") << "</td><td></td></tr>\n";
+      h << "<tr><td>kappa (derived)</td><td>derived</td><td>" << Num(R.fit->kappa.value, 6) << "</td><td>"
+        << (R.fit->kappa.ci95.valid ? Num(R.fit->kappa.ci95.lo, 5) + " &ndash; " + Num(R.fit->kappa.ci95.hi, 5) : "&mdash;")
+        << "</td><td>" << (R.fit->kappa.stderr_ ? Num(*R.fit->kappa.stderr_, 3) : "&mdash;") << "</td><td></td></tr>\n";
     if (R.fit_corrected)
       for (const auto& p : R.fit_corrected->parameters)
         if (p.role != fit::ParameterEstimate::Role::kFixed) {
@@ -364,8 +194,8 @@ std::string RenderHtmlReport(const CampaignResult& R) {
           h << ParamRow(q);
         }
     if (R.fit_corrected && R.fit_corrected->kappa.available)
-      h << "<tr><td>kappa (simulator-corrected)</td><td>derived</td><td>" << Fmt(R.fit_corrected->kappa.value, 6) << "</td><td>"
-        << (R.fit_corrected->kappa.ci95.valid ? Fmt(R.fit_corrected->kappa.ci95.lo, 5) + " &ndash; " + Fmt(R.fit_corrected->kappa.ci95.hi, 5) : "&mdash;")
+      h << "<tr><td>kappa (simulator-corrected)</td><td>derived</td><td>" << Num(R.fit_corrected->kappa.value, 6) << "</td><td>"
+        << (R.fit_corrected->kappa.ci95.valid ? Num(R.fit_corrected->kappa.ci95.lo, 5) + " &ndash; " + Num(R.fit_corrected->kappa.ci95.hi, 5) : "&mdash;")
         << "</td><td>&mdash;</td><td></td></tr>\n";
     h << "</table>\n<p class=\"muted\">Model " << fit::ModelName(R.fit->model) << "; " << Esc(R.fit->identifiability)
       << "; solver: " << Esc(R.fit->solver_termination) << ", " << R.fit->solver_iterations << " iterations.</p>\n";
@@ -432,14 +262,14 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       if (p->predicted_rough_Hz)
         pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->predicted_rough_Hz, p->predicted_rough_sigma_Hz.value_or(0),
                  kColors[2], "triangle");
-    std::vector<std::pair<std::string, const char*>> legend = {{"measured peak (95% bar)", "#000"}, {"fit, Eq. (40)", kColors[0]},
+    std::vector<LegendEntry> legend = {{"measured peak (95% bar)", "#000"}, {"fit, Eq. (40)", kColors[0]},
                                                                {"fit 95% band", "#a8c8e8"}, {"simulator at fit", kColors[1]}};
     if (c.simulate.rough) legend.push_back({"rough-surface ensemble (95% bar)", kColors[2]});
     pl.Legend(legend);
     h << (vs_load ? "<h2>Frequency versus load</h2>\n" : "<h2>Frequency versus speed</h2>\n");
     h << Figure(vs_load ? "freq-vs-load" : "freq-vs-speed", pl.Svg(),
-                std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " + Fmt(fixed_other) + " m/s (cf. paper Fig. 14)"
-                                    : "Main roughness-induced peak versus sliding speed at F = " + Fmt(fixed_other) + " N (cf. paper Fig. 15)") +
+                std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " + Num(fixed_other, 4) + " m/s (cf. paper Fig. 14)"
+                                    : "Main roughness-induced peak versus sliding speed at F = " + Num(fixed_other, 4) + " N (cf. paper Fig. 15)") +
                     ", with the fitted closed form, its 95% band (from the kappa interval) and the two-contact sawtooth "
                     "simulator at the fitted parameters" +
                     (c.simulate.rough ? "; triangles: rough-surface ensembles (maximum of the mean |Xdot| spectrum, 95% bar)."
@@ -479,7 +309,7 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       if (p.predicted_rough_Hz)
         mp.Point(*p.main_peak_Hz, *p.predicted_rough_Hz, p.predicted_rough_sigma_Hz.value_or(0), kColors[2], "triangle");
     }
-    std::vector<std::pair<std::string, const char*>> legend = {{"closed form at fit", kColors[0]}, {"simulator at fit", kColors[1]}};
+    std::vector<LegendEntry> legend = {{"closed form at fit", kColors[0]}, {"simulator at fit", kColors[1]}};
     if (c.simulate.rough) legend.push_back({"rough-surface ensemble at fit", kColors[2]});
     mp.Legend(legend);
     h << "<h2>Measured versus predicted</h2>\n"
@@ -528,7 +358,7 @@ std::string RenderHtmlReport(const CampaignResult& R) {
         col << "rgb(" << g << "," << g << "," << std::min(255, g + 25) << ")";
         pl.Rect(r.sg_time_s[i] - dt / 2, r.sg_time_s[i] + dt / 2, r.sg_freq_Hz[k] - df / 2, r.sg_freq_Hz[k] + df / 2, col.str());
       }
-    std::vector<std::pair<std::string, const char*>> leg;
+    std::vector<LegendEntry> leg;
     for (const auto& rd : r.ridges) {
       const char* col = rd.label == "roughness" ? kColors[1] : rd.label.rfind("order", 0) == 0 ? kColors[0] : kColors[4];
       pl.Line(rd.time_s, rd.frequency_Hz, col, 1.2);
@@ -543,8 +373,8 @@ std::string RenderHtmlReport(const CampaignResult& R) {
                 "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced vibration falls (Eq. 40).");
     h << "<table class=\"ridges\"><tr><th>ridge</th><th>label</th><th>mean f [Hz]</th><th>slope d ln f / d ln rpm</th></tr>\n";
     for (std::size_t i = 0; i < r.ridges.size(); ++i)
-      h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>" << Fmt(r.ridges[i].mean_frequency_Hz, 5)
-        << "</td><td>" << Fmt(r.ridges[i].slope, 3) << " &plusmn; " << Fmt(r.ridges[i].slope_sigma, 2) << "</td></tr>\n";
+      h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>" << Num(r.ridges[i].mean_frequency_Hz, 5)
+        << "</td><td>" << Num(r.ridges[i].slope, 3) << " &plusmn; " << Num(r.ridges[i].slope_sigma, 2) << "</td></tr>\n";
     h << "</table>\n";
   }
 
@@ -556,12 +386,12 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     << "<th>residual [Hz]</th><th>series</th></tr>\n";
   for (std::size_t i = 0; i < R.points.size(); ++i) {
     const auto& p = R.points[i];
-    auto o = [](const std::optional<double>& v, int prec) { return v ? Fmt(*v, prec) : std::string("&mdash;"); };
-    h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>" << Fmt(p.load_N, 4) << "</td><td>" << Fmt(p.speed_m_s, 4)
+    auto o = [](const std::optional<double>& v, int prec) { return v ? Num(*v, prec) : std::string("&mdash;"); };
+    h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>" << Num(p.load_N, 4) << "</td><td>" << Num(p.speed_m_s, 4)
       << "</td><td>" << o(p.main_peak_Hz, 6) << "</td><td>" << o(p.main_peak_sigma_Hz, 3) << "</td><td>"
       << o(p.predicted_closed_form_Hz, 6) << "</td><td>" << o(p.predicted_sim_Hz, 6) << "</td><td>";
     auto pm = [&](const std::optional<double>& v, const std::optional<double>& sg) {
-      return v ? Fmt(*v, 5) + (sg ? " &plusmn; " + Fmt(*sg, 2) : "") : std::string("&mdash;");
+      return v ? Num(*v, 5) + (sg ? " &plusmn; " + Num(*sg, 2) : "") : std::string("&mdash;");
     };
     if (c.simulate.rough) h << pm(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz) << "</td><td>";
     if (c.simulate.rough && c.simulate.rough->wear_cycles > 0)
@@ -585,8 +415,8 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     std::string filled;
     for (const auto& f : r.filled) filled += (filled.empty() ? "" : "; ") + f;
     h << "<tr><td>" << Esc(r.file) << "</td><td>" << Esc(r.format) << "</td><td>" << Esc(r.channel) << "</td><td>" << r.samples
-      << "</td><td>" << Fmt(r.sample_rate_Hz, 6) << "</td><td>" << Fmt(r.duration_s, 4) << "</td><td>"
-      << (r.spindle_rpm ? Fmt(*r.spindle_rpm, 5) : std::string(r.mode == "run-up" ? "channel" : "&mdash;")) << "</td><td>"
+      << "</td><td>" << Num(r.sample_rate_Hz, 6) << "</td><td>" << Num(r.duration_s, 4) << "</td><td>"
+      << (r.spindle_rpm ? Num(*r.spindle_rpm, 5) : std::string(r.mode == "run-up" ? "channel" : "&mdash;")) << "</td><td>"
       << r.mode << "</td><td>" << r.peaks.size() << "</td><td>" << Esc(filled) << "</td><td>"
       << (r.from_cache ? "reused" : "analysed") << "</td></tr>\n";
   }
@@ -617,7 +447,7 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     for (const auto& p : r.peaks) {
       const bool main = r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz;
       const char* col = main ? kColors[1] : p.label.rfind("order", 0) == 0 ? kColors[0] : kColors[4];
-      sp.VMark(p.frequency_Hz, col, main ? "main " + Fmt(p.frequency_Hz, 4) + " Hz" : p.label.rfind("order", 0) == 0 ? "K=" + std::to_string(p.order) : "");
+      sp.VMark(p.frequency_Hz, col, main ? "main " + Num(p.frequency_Hz, 4) + " Hz" : p.label.rfind("order", 0) == 0 ? "K=" + std::to_string(p.order) : "");
     }
     if (r.spindle_rpm)
       for (int k = 1; k * *r.spindle_rpm / 60 < r.spectrum_Hz.back() && k <= 40; ++k) {
@@ -626,10 +456,10 @@ std::string RenderHtmlReport(const CampaignResult& R) {
         if (!marked) sp.VMark(k * *r.spindle_rpm / 60, "#9cf", "");
       }
     sp.Legend({{"main roughness peak", kColors[1]}, {"spindle order", kColors[0]}, {"other peak", kColors[4]}});
-    std::string cap = Esc(r.file) + ": F = " + Fmt(r.load_N, 4) + " N, v_s = " + Fmt(r.speed_m_s, 4) + " m/s" +
-                      (r.spindle_rpm ? ", spindle " + Fmt(*r.spindle_rpm, 5) + " rpm" : "") + ". " +
-                      (r.main_peak ? "Main peak " + Fmt(r.main_peak->frequency_Hz, 6) + " &plusmn; " +
-                                         Fmt(r.main_peak->frequency_sigma_Hz, 2) + " Hz."
+    std::string cap = Esc(r.file) + ": F = " + Num(r.load_N, 4) + " N, v_s = " + Num(r.speed_m_s, 4) + " m/s" +
+                      (r.spindle_rpm ? ", spindle " + Num(*r.spindle_rpm, 5) + " rpm" : "") + ". " +
+                      (r.main_peak ? "Main peak " + Num(r.main_peak->frequency_Hz, 6) + " &plusmn; " +
+                                         Num(r.main_peak->frequency_sigma_Hz, 2) + " Hz."
                                    : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
                       (r.clipped ? " The gauge clipped." : "");
     h << "<h3>" << Esc(r.file) << "</h3>\n"
@@ -641,7 +471,7 @@ std::string RenderHtmlReport(const CampaignResult& R) {
 
   // ---- Timings.
   h << "<h2>Run</h2>\n<table id=\"timings\"><tr><th>stage</th><th>wall time [s]</th></tr>\n";
-  for (const auto& s : R.stages) h << "<tr><td>" << Esc(s.stage) << "</td><td>" << Fmt(s.seconds, 3) << "</td></tr>\n";
+  for (const auto& s : R.stages) h << "<tr><td>" << Esc(s.stage) << "</td><td>" << Num(s.seconds, 3) << "</td></tr>\n";
   h << "</table>\n<p class=\"muted\">Cache: " << R.reused << " record(s) reused, " << R.analysed
     << " analysed. Outputs: summary.json, series.csv, peaks.csv, results.h5 (data_schema/results.md), this page.</p>\n";
   h << "</body></html>\n";

@@ -1,0 +1,168 @@
+#include "report/internal/svg_plot.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "report/internal/html_text.h"
+
+namespace roughvib::report::internal {
+namespace {
+
+// Tick positions: the decades inside [lo, hi] on a log axis; else multiples of a 1-2-5 step
+// that gives about six ticks (a tick within rounding of 0 is written as 0).
+std::vector<double> Ticks(double lo, double hi, bool log) {
+  std::vector<double> t;
+  if (log) {
+    for (double d = std::pow(10.0, std::ceil(std::log10(lo))); d <= hi * 1.0001; d *= 10) t.push_back(d);
+    return t;
+  }
+  const double raw = (hi - lo) / 6;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * mag >= raw) {
+      step = m * mag;
+      break;
+    }
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0 : v);
+  return t;
+}
+
+}  // namespace
+
+void Range::Add(double v) {
+  if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+}
+
+void Range::Pad(double frac) {
+  if (!std::isfinite(lo)) lo = 0, hi = 1;
+  const double d = (hi - lo) > 0 ? hi - lo : std::max(1.0, std::abs(hi));
+  lo -= frac * d;
+  hi += frac * d;
+}
+
+Plot::Plot(double x0, double x1, double y0, double y1, std::string xlabel, std::string ylabel, bool logy, int w, int h)
+    : x0_(x0), x1_(x1), y0_(y0), y1_(y1), logy_(logy), w_(w), h_(h), xl_(std::move(xlabel)), yl_(std::move(ylabel)) {
+  if (!(x1_ > x0_)) x1_ = x0_ + 1;
+  if (logy_) {
+    y0_ = std::max(y0_, 1e-300);
+    if (!(y1_ > y0_)) y1_ = y0_ * 10;
+  } else if (!(y1_ > y0_)) {
+    y1_ = y0_ + 1;
+  }
+}
+
+double Plot::X(double x) const { return l_ + (x - x0_) / (x1_ - x0_) * (w_ - l_ - r_); }
+
+double Plot::Y(double y) const {
+  const double t = logy_ ? (std::log10(std::max(y, y0_)) - std::log10(y0_)) / (std::log10(y1_) - std::log10(y0_))
+                         : (y - y0_) / (y1_ - y0_);
+  return h_ - b_ - t * (h_ - t_ - b_);
+}
+
+void Plot::Line(const std::vector<double>& x, const std::vector<double>& y, const char* color, double width,
+                const char* dash) {
+  std::ostringstream os;
+  os << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"" << width << "\""
+     << (dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) << " points=\"";
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+    os << Num(X(x[i]), 6) << "," << Num(Y(Clamp(y[i])), 6) << " ";
+  }
+  os << "\"/>\n";
+  body_ += os.str();
+}
+
+void Plot::Band(const std::vector<double>& x, const std::vector<double>& lo, const std::vector<double>& hi,
+                const char* color) {
+  std::ostringstream os;
+  os << "<polygon fill=\"" << color << "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
+  for (std::size_t i = 0; i < x.size(); ++i) os << Num(X(x[i]), 6) << "," << Num(Y(Clamp(hi[i])), 6) << " ";
+  for (std::size_t i = x.size(); i-- > 0;) os << Num(X(x[i]), 6) << "," << Num(Y(Clamp(lo[i])), 6) << " ";
+  os << "\"/>\n";
+  body_ += os.str();
+}
+
+void Plot::Point(double x, double y, double sigma, const char* color, const char* shape) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return;
+  std::ostringstream os;
+  if (sigma > 0)
+    os << "<line x1=\"" << Num(X(x), 6) << "\" x2=\"" << Num(X(x), 6) << "\" y1=\"" << Num(Y(Clamp(y - 1.96 * sigma)), 6)
+       << "\" y2=\"" << Num(Y(Clamp(y + 1.96 * sigma)), 6) << "\" stroke=\"" << color << "\"/>";
+  if (std::string(shape) == "triangle")
+    os << "<polygon points=\"" << Num(X(x), 6) << "," << Num(Y(Clamp(y)) - 5, 6) << " " << Num(X(x) - 4.5, 6) << ","
+       << Num(Y(Clamp(y)) + 3.5, 6) << " " << Num(X(x) + 4.5, 6) << "," << Num(Y(Clamp(y)) + 3.5, 6)
+       << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n";
+  else if (std::string(shape) == "square")
+    os << "<rect x=\"" << Num(X(x) - 4, 6) << "\" y=\"" << Num(Y(y) - 4, 6) << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\""
+       << color << "\" stroke-width=\"1.5\"/>\n";
+  else
+    os << "<circle cx=\"" << Num(X(x), 6) << "\" cy=\"" << Num(Y(Clamp(y)), 6) << "\" r=\"3.5\" fill=\"" << color << "\"/>\n";
+  body_ += os.str();
+}
+
+void Plot::VMark(double x, const char* color, const std::string& label) {
+  if (x < x0_ || x > x1_) return;
+  std::ostringstream os;
+  os << "<line x1=\"" << Num(X(x), 6) << "\" x2=\"" << Num(X(x), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
+     << "\" stroke=\"" << color << "\" stroke-dasharray=\"3,3\"/>";
+  if (!label.empty())
+    os << "<text x=\"" << Num(X(x) + 2, 6) << "\" y=\"" << t_ + 10 << "\" font-size=\"10\" fill=\"" << color << "\">"
+       << Esc(label) << "</text>";
+  os << "\n";
+  body_ += os.str();
+}
+
+void Plot::Rect(double xa, double xb, double ya, double yb, const std::string& fill) {
+  std::ostringstream os;
+  // +0.3 px: neighbouring cells overlap, so no hairline gaps show between them.
+  os << "<rect x=\"" << Num(X(xa), 6) << "\" y=\"" << Num(Y(yb), 6) << "\" width=\"" << Num(X(xb) - X(xa) + 0.3, 4)
+     << "\" height=\"" << Num(Y(ya) - Y(yb) + 0.3, 4) << "\" fill=\"" << fill << "\"/>";
+  body_ += os.str();
+}
+
+void Plot::Legend(const std::vector<LegendEntry>& items) {
+  // The box is as wide as the longest entry (11 px sans-serif: about 6.3 px a character).
+  std::size_t longest = 0;
+  for (const auto& it : items) longest = std::max(longest, it.first.size());
+  const double W = std::max(150.0, 6.3 * static_cast<double>(longest) + 30), x = w_ - r_ - W - 4;
+  legend_ += "<rect x=\"" + Num(x, 6) + "\" y=\"" + Num(t_ + 2, 6) + "\" width=\"" + Num(W, 6) + "\" height=\"" +
+             Num(15.0 * static_cast<double>(items.size()) + 6, 6) +
+             "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
+  double y = t_ + 14;
+  for (const auto& [text, color] : items) {
+    std::ostringstream os;
+    os << "<rect x=\"" << Num(x + 6, 6) << "\" y=\"" << y - 8 << "\" width=\"10\" height=\"10\" fill=\"" << color
+       << "\"/><text x=\"" << Num(x + 21, 6) << "\" y=\"" << y + 1 << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
+    legend_ += os.str();
+    y += 15;
+  }
+}
+
+std::string Plot::Svg() const {
+  std::ostringstream os;
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w_ << "\" height=\"" << h_ << "\" viewBox=\"0 0 " << w_
+     << " " << h_ << "\" font-family=\"sans-serif\">\n";
+  os << "<rect x=\"" << l_ << "\" y=\"" << t_ << "\" width=\"" << w_ - l_ - r_ << "\" height=\"" << h_ - t_ - b_
+     << "\" fill=\"white\" stroke=\"#333\"/>\n";
+  for (double v : Ticks(x0_, x1_, false))
+    os << "<line x1=\"" << Num(X(v), 6) << "\" x2=\"" << Num(X(v), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
+       << "\" stroke=\"#ddd\"/><text x=\"" << Num(X(v), 6) << "\" y=\"" << h_ - b_ + 15
+       << "\" font-size=\"11\" text-anchor=\"middle\">" << Num(v, 4) << "</text>\n";
+  for (double v : Ticks(y0_, y1_, logy_))
+    os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\"" << Num(Y(v), 6) << "\" y2=\"" << Num(Y(v), 6)
+       << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5 << "\" y=\"" << Num(Y(v) + 4, 6)
+       << "\" font-size=\"11\" text-anchor=\"end\">" << Num(v, 3) << "</text>\n";
+  os << "<text x=\"" << (l_ + w_ - r_) / 2 << "\" y=\"" << h_ - 8 << "\" font-size=\"12\" text-anchor=\"middle\">"
+     << Esc(xl_) << "</text>\n";
+  os << "<text transform=\"translate(14," << (t_ + h_ - b_) / 2 << ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">"
+     << Esc(yl_) << "</text>\n";
+  os << "<g clip-path=\"none\">" << body_ << "</g>" << legend_ << "</svg>";
+  return os.str();
+}
+
+std::string Figure(const std::string& kind, const std::string& svg, const std::string& caption) {
+  return "<figure class=\"plot\" data-kind=\"" + kind + "\">" + svg + "<figcaption>" + caption + "</figcaption></figure>\n";
+}
+
+}  // namespace roughvib::report::internal
