@@ -1,12 +1,13 @@
 // report.html of `roughvib analyze`: one self-contained file (inline CSS and SVG, no scripts,
 // no network), readable in print. Plain-language summary first, then the plots and tables.
+#include "report/html_report.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "fit/frequency_model.h"
-#include "report/html_report.h"
 #include "report/internal/html_text.h"
 #include "report/internal/svg_plot.h"
 
@@ -16,6 +17,7 @@ namespace {
 using campaign::Campaign;
 using campaign::CampaignResult;
 using campaign::OperatingPointResult;
+using campaign::RecordResult;
 using internal::Esc;
 using internal::Figure;
 using internal::kColors;
@@ -23,6 +25,224 @@ using internal::LegendEntry;
 using internal::Num;
 using internal::Plot;
 using internal::Range;
+
+// The page, top to bottom (RenderHtmlReport below calls them in this order).
+void HeadAndTitle(std::ostringstream& h, const CampaignResult& R);
+void Summary(std::ostringstream& h, const CampaignResult& R);
+void ParametersTable(std::ostringstream& h, const CampaignResult& R);
+void FrequencyPlot(std::ostringstream& h, const CampaignResult& R, bool vs_load);
+void ResidualPlots(std::ostringstream& h, const CampaignResult& R);
+void EpsXiCurve(std::ostringstream& h, const CampaignResult& R);
+void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r);
+void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R);
+void RecordingsTable(std::ostringstream& h, const CampaignResult& R);
+void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r);
+void RunAndTimings(std::ostringstream& h, const CampaignResult& R);
+
+}  // namespace
+
+std::string RenderHtmlReport(const CampaignResult& R) {
+  std::ostringstream h;
+  HeadAndTitle(h, R);
+  Summary(h, R);
+  ParametersTable(h, R);
+  FrequencyPlot(h, R, true);
+  FrequencyPlot(h, R, false);
+  ResidualPlots(h, R);
+  EpsXiCurve(h, R);
+  for (const auto& r : R.records) RunUpSpectrogram(h, r);
+  OperatingPointsTable(h, R);
+  RecordingsTable(h, R);
+  h << "<h2>Records: displacement and amplitude spectrum</h2>\n";
+  for (const auto& r : R.records) RecordPlots(h, R.campaign, r);
+  RunAndTimings(h, R);
+  h << "</body></html>\n";
+  return h.str();
+}
+
+namespace {
+
+// The fit when it converged (what the summary and the plots show), else nullptr.
+const fit::FitResult* Converged(const std::optional<fit::FitResult>& f) { return f && f->ok() ? &*f : nullptr; }
+
+// A table cell's number, or a dash when there is none.
+std::string OrDash(const std::optional<double>& v, int significant) {
+  return v ? Num(*v, significant) : std::string("&mdash;");
+}
+
+// "value &plusmn; sigma" (sigma when known), or a dash when there is no value.
+std::string WithSigma(const std::optional<double>& v, const std::optional<double>& sigma) {
+  return v ? Num(*v, 5) + (sigma ? " &plusmn; " + Num(*sigma, 2) : "") : std::string("&mdash;");
+}
+
+// Peaks and ridges at a spindle order are labelled "order-K" (signal/orders.cpp).
+bool IsOrderLabel(const std::string& label) { return label.rfind("order", 0) == 0; }
+
+// ---- Head, style and title.
+
+void HeadAndTitle(std::ostringstream& h, const CampaignResult& R) {
+  const Campaign& c = R.campaign;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>roughvib campaign report: " << Esc(c.name)
+    << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1000px;margin:1em auto;padding:0 1em;color:#111;line-height:1.4}"
+       "h1{font-size:1.6em;margin-bottom:0.2em}h2{border-bottom:1px solid #999;margin-top:1.6em}"
+       ".summary{background:#f3f6fa;border:1px solid #bcd;padding:0.6em 1em;border-radius:4px}"
+       ".warn{background:#fff5e6;border:1px solid #e0b070;padding:0.4em 1em;border-radius:4px}"
+       "table{border-collapse:collapse;margin:0.5em 0;font-size:0.92em}td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
+       "th{background:#eee}figure{margin:1em 0;page-break-inside:avoid}figcaption{font-size:0.9em;color:#333}"
+       ".big{font-size:1.25em}.muted{color:#555;font-size:0.9em}"
+       "@media print{body{max-width:none}}\n</style></head><body>\n";
+  const auto& prov = R.summary.at("provenance");
+  h << "<h1>Campaign report: " << Esc(c.name) << "</h1>\n<p class=\"muted\">" << Esc(c.manifest) << " &middot; surface "
+    << Esc(c.surface.empty() ? "(not stated)" : c.surface) << " &middot; " << c.recordings.size() << " recordings &middot; "
+    << Esc(prov.value("tool", "roughvib")) << " " << Esc(prov.value("version", "")) << " (" << Esc(prov.value("git", ""))
+    << "), " << Esc(prov.value("date_utc", "")) << "</p>\n";
+}
+
+// ---- Plain-language summary.
+
+// The fitted values in words: the free ones with their intervals, those held fixed, and kappa.
+void FittedValues(std::ostringstream& h, const fit::FitResult& F) {
+  h << "<p class=\"big\">";
+  std::vector<std::string> parts;
+  for (const auto& p : F.parameters) {
+    if (p.role == fit::ParameterEstimate::Role::kFixed) continue;
+    std::string s = "<b>" + Esc(p.name == "xi_deg" ? "sawtooth angle xi" : p.name == "eps" ? "restitution eps" : p.name) +
+                    " = " + Num(p.value, 4) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + "</b>";
+    if (!p.identifiable) s += " (not identifiable on its own)";
+    else if (p.ci95.valid) s += " (95% interval " + Num(p.ci95.lo, 4) + " to " + Num(p.ci95.hi, 4) + ")";
+    parts.push_back(s);
+  }
+  for (std::size_t i = 0; i < parts.size(); ++i) h << (i ? "; " : "Fitted: ") << parts[i];
+  std::vector<std::string> fixed;
+  for (const auto& p : F.parameters)
+    if (p.role == fit::ParameterEstimate::Role::kFixed && (p.name == "eps" || p.name == "xi_deg"))
+      fixed.push_back(p.name + " = " + Num(p.value, 4) + (p.unit.empty() ? "" : " " + p.unit));
+  if (!fixed.empty()) {
+    h << ", with ";
+    for (std::size_t i = 0; i < fixed.size(); ++i) h << (i ? ", " : "") << Esc(fixed[i]);
+    h << " held fixed";
+  }
+  h << ".";
+  if (F.kappa.available) {
+    h << " The launch-velocity ratio <b>kappa = xdot_E / v_s = " << Num(F.kappa.value, 4) << "</b>";
+    if (F.kappa.ci95.valid) h << " (95% interval " << Num(F.kappa.ci95.lo, 4) << " to " << Num(F.kappa.ci95.hi, 4) << ")";
+    h << ".";
+  }
+  h << "</p>\n";
+}
+
+// What kappa means, and how well the model explains the `in_fit` fitted points.
+void MeaningAndGoodness(std::ostringstream& h, const fit::FitResult& F, std::size_t in_fit) {
+  h << "<p>What it means: the slider leaves each impact at about kappa times the sliding speed "
+       "(Eq. 4), so its bounce frequency rises with load and falls with speed as Eq. ("
+    << (F.model == fit::ModelKind::kEq40 ? "40" : F.model == fit::ModelKind::kEq28 ? "28" : "8")
+    << ") says. The frequencies alone fix only kappa = tan(xi)/K_eps: eps and xi separately need one of them fixed "
+       "or a prior (here: "
+    << Esc(F.identifiability) << ").</p>\n";
+  double rms = 0;
+  int n = 0;
+  for (const auto& p : F.residuals) rms += p.residual_Hz * p.residual_Hz, ++n;
+  rms = n ? std::sqrt(rms / n) : 0;
+  h << "<p>How well the model explains the data: " << in_fit << " operating points fitted, RMS residual " << Num(rms, 3)
+    << " Hz, chi-square " << Num(F.chi2_data, 4) << " for " << F.dof << " degrees of freedom";
+  if (F.p_value) h << " (p = " << Num(*F.p_value, 3) << (*F.p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "") << ")";
+  h << ".</p>\n";
+}
+
+// The simulator-corrected fit C against the closed-form fit F.
+void CorrectedFit(std::ostringstream& h, const CampaignResult& R, const fit::FitResult& F, const fit::FitResult& C) {
+  h << "<p class=\"big\">Corrected for the simulator's departure from the closed form (" << R.corrected_iterations
+    << " rounds of the two-contact sawtooth simulator at the fitted parameters): ";
+  for (const auto& p : C.parameters)
+    if (p.role != fit::ParameterEstimate::Role::kFixed && p.identifiable)
+      h << "<b>" << Esc(p.name) << " = " << Num(p.value, 4) << (p.unit.empty() ? "" : " " + Esc(p.unit)) << "</b>"
+        << (p.ci95.valid ? " (95% " + Num(p.ci95.lo, 4) + " to " + Num(p.ci95.hi, 4) + ")" : "") << ", ";
+  h << "<b>kappa = " << Num(C.kappa.value, 5) << "</b>"
+    << (C.kappa.ci95.valid ? " (95% " + Num(C.kappa.ci95.lo, 5) + " to " + Num(C.kappa.ci95.hi, 5) + ")" : "")
+    << "; chi-square " << Num(C.chi2_data, 4) << " for " << C.dof << " degrees of freedom"
+    << (C.p_value ? " (p = " + Num(*C.p_value, 3) + ")" : "") << ". Eq. (40) alone is off by "
+    << Num(100 * (F.kappa.value / C.kappa.value - 1), 3)
+    << "% in kappa here: the simulated bounce departs from the closed form (paper Table 2: up to 20%).</p>\n";
+}
+
+// A synthetic campaign's true kappa against the fits' intervals (C: the corrected fit, if any).
+void TruthCheck(std::ostringstream& h, const Campaign& c, const fit::FitResult& F, const fit::FitResult* C) {
+  const double tk = c.truth["kappa"].get<double>();
+  auto verdict = [&](const fit::FitResult& f) {
+    const bool inside = f.kappa.ci95.valid && tk >= f.kappa.ci95.lo && tk <= f.kappa.ci95.hi;
+    return std::string(inside ? "inside" : "<b>outside</b>") + " its 95% interval (fitted/true = " +
+           Num(f.kappa.value / tk, 5) + ")";
+  };
+  h << "<p>Synthetic campaign: the generator's true kappa is " << Num(tk, 5) << " (eps = " << Num(c.truth.value("eps", 0.0), 4)
+    << ", xi = " << Num(c.truth.value("xi_deg", 0.0), 4) << " deg): closed-form fit " << verdict(F);
+  if (C) h << "; simulator-corrected fit " << verdict(*C);
+  h << ".</p>\n";
+}
+
+// How the random-surface prediction compares with the measured peaks.
+void RoughSummary(std::ostringstream& h, const CampaignResult& R) {
+  const auto& RE = *R.campaign.simulate.rough;
+  double lo = 0, hi = 0, sum = 0;
+  int n = 0;
+  for (const auto& p : R.points) {
+    if (!p.main_peak_Hz || !p.predicted_rough_Hz) continue;
+    const double q = *p.predicted_rough_Hz / *p.main_peak_Hz;
+    lo = n ? std::min(lo, q) : q, hi = n ? std::max(hi, q) : q, sum += q, ++n;
+  }
+  h << "<p>Rough-surface ensembles (scene " << Esc(RE.scene_file) << ", " << RE.realisations << " realisations"
+    << (RE.wear_cycles > 0 ? " x (1 + " + std::to_string(RE.wear_cycles) + " wear cycles)" : std::string()) << " per point): ";
+  if (!R.rough_message.empty())
+    h << Esc(R.rough_message) << ".</p>\n";
+  else
+    h << R.rough_run - R.rough_failed << " of " << R.rough_run << " points predicted"
+      << (n ? "; the maximum of the mean |Xdot| spectrum is " + Num(sum / n, 3) + " times the measured peak on average (" +
+                  Num(lo, 3) + " to " + Num(hi, 3) + ")"
+            : std::string())
+      << (R.rough_failed ? "; the others ended outside the bouncing regime (see the warnings)" : "") << ".</p>\n";
+}
+
+// The warnings, the gauge's clipping ones counted in one line.
+void Warnings(std::ostringstream& h, const CampaignResult& R) {
+  h << "<div class=\"warn\"><b>Warnings</b><ul>\n";
+  std::vector<std::string> clipped;
+  for (const auto& w : R.warnings) {
+    if (w.find("the gauge clipped") != std::string::npos) {
+      clipped.push_back(w.substr(0, w.find(':')));
+      continue;
+    }
+    h << "<li>" << Esc(w) << "</li>\n";
+  }
+  if (!clipped.empty())
+    h << "<li>The gauge clipped (samples at its range limit) in " << clipped.size() << " of " << R.records.size()
+      << " recordings: frequencies are still read from the spectrum, amplitudes are not reliable.</li>\n";
+  h << "</ul></div>\n";
+}
+
+void Summary(std::ostringstream& h, const CampaignResult& R) {
+  const Campaign& c = R.campaign;
+  std::size_t with_peak = 0, in_fit = 0;
+  for (const auto& p : R.points) {
+    if (p.main_peak_Hz) ++with_peak;
+    if (!p.series.empty()) ++in_fit;
+  }
+  h << "<section class=\"summary\" id=\"summary\"><h2 style=\"border:none;margin-top:0.2em\">Summary</h2>\n";
+  if (const fit::FitResult* F = Converged(R.fit)) {
+    FittedValues(h, *F);
+    MeaningAndGoodness(h, *F, in_fit);
+    const fit::FitResult* C = Converged(R.fit_corrected);
+    if (C) CorrectedFit(h, R, *F, *C);
+    if (!c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available) TruthCheck(h, c, *F, C);
+  } else {
+    h << "<p class=\"big\">No fit: " << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
+  }
+  if (c.simulate.rough) RoughSummary(h, R);
+  h << "<p>" << R.records.size() << " recordings read, " << with_peak << " with a clear roughness-induced peak"
+    << (R.no_peak.empty() ? "" : ", " + std::to_string(R.no_peak.size()) + " without (listed below)") << ".</p>\n";
+  if (!R.warnings.empty()) Warnings(h, R);
+  h << "</section>\n";
+}
+
+// ---- Fitted parameters table.
 
 std::string ParamRow(const fit::ParameterEstimate& p) {
   const char* role = p.role == fit::ParameterEstimate::Role::kFree ? "free"
@@ -34,370 +254,271 @@ std::string ParamRow(const fit::ParameterEstimate& p) {
       ci = (p.ci95.lo_open ? "&le; " : "") + Num(p.ci95.lo, 5) + " &ndash; " + Num(p.ci95.hi, 5) + (p.ci95.hi_open ? " (open)" : "");
   }
   return "<tr><td>" + Esc(p.name) + "</td><td>" + role + "</td><td>" + Num(p.value, 6) + " " + Esc(p.unit) + "</td><td>" +
-         ci + "</td><td>" + (p.stderr_ ? Num(*p.stderr_, 3) : std::string("&mdash;")) + "</td><td>" +
-         Esc(p.conditional_on) + "</td></tr>\n";
+         ci + "</td><td>" + OrDash(p.stderr_, 3) + "</td><td>" + Esc(p.conditional_on) + "</td></tr>\n";
 }
 
-}  // namespace
+// kappa's row; its standard error only when `with_stderr` (the corrected fit's row leaves it out).
+std::string KappaRow(const std::string& name, const fit::DerivedEstimate& k, bool with_stderr) {
+  return "<tr><td>" + name + "</td><td>derived</td><td>" + Num(k.value, 6) + "</td><td>" +
+         (k.ci95.valid ? Num(k.ci95.lo, 5) + " &ndash; " + Num(k.ci95.hi, 5) : "&mdash;") + "</td><td>" +
+         (with_stderr ? OrDash(k.stderr_, 3) : "&mdash;") + "</td><td></td></tr>\n";
+}
 
-std::string RenderHtmlReport(const CampaignResult& R) {
-  const Campaign& c = R.campaign;
-  std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>roughvib campaign report: " << Esc(c.name)
-    << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1000px;margin:1em auto;padding:0 1em;color:#111;line-height:1.4}"
-       "h1{font-size:1.6em;margin-bottom:0.2em}h2{border-bottom:1px solid #999;margin-top:1.6em}"
-       ".summary{background:#f3f6fa;border:1px solid #bcd;padding:0.6em 1em;border-radius:4px}"
-       ".warn{background:#fff5e6;border:1px solid #e0b070;padding:0.4em 1em;border-radius:4px}"
-       "table{border-collapse:collapse;margin:0.5em 0;font-size:0.92em}td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
-       "th{background:#eee}figure{margin:1em 0;page-break-inside:avoid}figcaption{font-size:0.9em;color:#333}"
-       ".big{font-size:1.25em}.muted{color:#555;font-size:0.9em}"
-       "@media print{body{max-width:none}}\n</style></head><body>\n";
-  h << "<h1>Campaign report: " << Esc(c.name) << "</h1>\n<p class=\"muted\">" << Esc(c.manifest) << " &middot; surface "
-    << Esc(c.surface.empty() ? "(not stated)" : c.surface) << " &middot; " << c.recordings.size() << " recordings &middot; "
-    << Esc(R.summary.at("provenance").value("tool", "roughvib")) << " " << Esc(R.summary.at("provenance").value("version", ""))
-    << " (" << Esc(R.summary.at("provenance").value("git", "")) << "), " << Esc(R.summary.at("provenance").value("date_utc", ""))
-    << "</p>\n";
-
-  // ---- Plain-language summary.
-  std::size_t with_peak = 0, in_fit = 0;
-  for (const auto& p : R.points) {
-    if (p.main_peak_Hz) ++with_peak;
-    if (!p.series.empty()) ++in_fit;
-  }
-  h << "<section class=\"summary\" id=\"summary\"><h2 style=\"border:none;margin-top:0.2em\">Summary</h2>\n";
-  const fit::FitResult* F = R.fit && R.fit->ok() ? &*R.fit : nullptr;
-  if (F) {
-    h << "<p class=\"big\">";
-    std::vector<std::string> parts;
-    for (const auto& p : F->parameters) {
-      if (p.role == fit::ParameterEstimate::Role::kFixed) continue;
-      std::string s = "<b>" + Esc(p.name == "xi_deg" ? "sawtooth angle xi" : p.name == "eps" ? "restitution eps" : p.name) +
-                      " = " + Num(p.value, 4) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + "</b>";
-      if (!p.identifiable) s += " (not identifiable on its own)";
-      else if (p.ci95.valid) s += " (95% interval " + Num(p.ci95.lo, 4) + " to " + Num(p.ci95.hi, 4) + ")";
-      parts.push_back(s);
-    }
-    for (std::size_t i = 0; i < parts.size(); ++i) h << (i ? "; " : "Fitted: ") << parts[i];
-    std::vector<std::string> fixed;
-    for (const auto& p : F->parameters)
-      if (p.role == fit::ParameterEstimate::Role::kFixed && (p.name == "eps" || p.name == "xi_deg"))
-        fixed.push_back(p.name + " = " + Num(p.value, 4) + (p.unit.empty() ? "" : " " + p.unit));
-    if (!fixed.empty()) {
-      h << ", with ";
-      for (std::size_t i = 0; i < fixed.size(); ++i) h << (i ? ", " : "") << Esc(fixed[i]);
-      h << " held fixed";
-    }
-    h << ".";
-    if (F->kappa.available) {
-      h << " The launch-velocity ratio <b>kappa = xdot_E / v_s = " << Num(F->kappa.value, 4) << "</b>";
-      if (F->kappa.ci95.valid) h << " (95% interval " << Num(F->kappa.ci95.lo, 4) << " to " << Num(F->kappa.ci95.hi, 4) << ")";
-      h << ".";
-    }
-    h << "</p>\n<p>What it means: the slider leaves each impact at about kappa times the sliding speed "
-         "(Eq. 4), so its bounce frequency rises with load and falls with speed as Eq. ("
-      << (F->model == fit::ModelKind::kEq40 ? "40" : F->model == fit::ModelKind::kEq28 ? "28" : "8")
-      << ") says. The frequencies alone fix only kappa = tan(xi)/K_eps: eps and xi separately need one of them fixed "
-         "or a prior (here: "
-      << Esc(F->identifiability) << ").</p>\n";
-    double rms = 0;
-    int n = 0;
-    for (const auto& p : F->residuals) rms += p.residual_Hz * p.residual_Hz, ++n;
-    rms = n ? std::sqrt(rms / n) : 0;
-    h << "<p>How well the model explains the data: " << in_fit << " operating points fitted, RMS residual " << Num(rms, 3)
-      << " Hz, chi-square " << Num(F->chi2_data, 4) << " for " << F->dof << " degrees of freedom";
-    if (F->p_value) h << " (p = " << Num(*F->p_value, 3) << (*F->p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "") << ")";
-    h << ".</p>\n";
-    const fit::FitResult* C = R.fit_corrected && R.fit_corrected->ok() ? &*R.fit_corrected : nullptr;
-    if (C) {
-      h << "<p class=\"big\">Corrected for the simulator's departure from the closed form (" << R.corrected_iterations
-        << " rounds of the two-contact sawtooth simulator at the fitted parameters): ";
-      for (const auto& p : C->parameters)
-        if (p.role != fit::ParameterEstimate::Role::kFixed && p.identifiable)
-          h << "<b>" << Esc(p.name) << " = " << Num(p.value, 4) << (p.unit.empty() ? "" : " " + Esc(p.unit)) << "</b>"
-            << (p.ci95.valid ? " (95% " + Num(p.ci95.lo, 4) + " to " + Num(p.ci95.hi, 4) + ")" : "") << ", ";
-      h << "<b>kappa = " << Num(C->kappa.value, 5) << "</b>"
-        << (C->kappa.ci95.valid ? " (95% " + Num(C->kappa.ci95.lo, 5) + " to " + Num(C->kappa.ci95.hi, 5) + ")" : "")
-        << "; chi-square " << Num(C->chi2_data, 4) << " for " << C->dof << " degrees of freedom"
-        << (C->p_value ? " (p = " + Num(*C->p_value, 3) + ")" : "") << ". Eq. (40) alone is off by "
-        << Num(100 * (F->kappa.value / C->kappa.value - 1), 3)
-        << "% in kappa here: the simulated bounce departs from the closed form (paper Table 2: up to 20%).</p>\n";
-    }
-    if (!c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available) {
-      const double tk = c.truth["kappa"].get<double>();
-      auto verdict = [&](const fit::FitResult& f) {
-        const bool inside = f.kappa.ci95.valid && tk >= f.kappa.ci95.lo && tk <= f.kappa.ci95.hi;
-        return std::string(inside ? "inside" : "<b>outside</b>") + " its 95% interval (fitted/true = " +
-               Num(f.kappa.value / tk, 5) + ")";
-      };
-      h << "<p>Synthetic campaign: the generator's true kappa is " << Num(tk, 5) << " (eps = " << Num(c.truth.value("eps", 0.0), 4)
-        << ", xi = " << Num(c.truth.value("xi_deg", 0.0), 4) << " deg): closed-form fit " << verdict(*F);
-      if (C) h << "; simulator-corrected fit " << verdict(*C);
-      h << ".</p>\n";
-    }
-  } else {
-    h << "<p class=\"big\">No fit: " << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
-  }
-  if (c.simulate.rough) {
-    // Plain language: how the random-surface prediction compares with the measured peaks.
-    const auto& RE = *c.simulate.rough;
-    double lo = 0, hi = 0, sum = 0;
-    int n = 0;
-    for (const auto& p : R.points) {
-      if (!p.main_peak_Hz || !p.predicted_rough_Hz) continue;
-      const double q = *p.predicted_rough_Hz / *p.main_peak_Hz;
-      lo = n ? std::min(lo, q) : q, hi = n ? std::max(hi, q) : q, sum += q, ++n;
-    }
-    h << "<p>Rough-surface ensembles (scene " << Esc(RE.scene_file) << ", " << RE.realisations << " realisations"
-      << (RE.wear_cycles > 0 ? " x (1 + " + std::to_string(RE.wear_cycles) + " wear cycles)" : std::string()) << " per point): ";
-    if (!R.rough_message.empty())
-      h << Esc(R.rough_message) << ".</p>\n";
-    else
-      h << R.rough_run - R.rough_failed << " of " << R.rough_run << " points predicted"
-        << (n ? "; the maximum of the mean |Xdot| spectrum is " + Num(sum / n, 3) + " times the measured peak on average (" +
-                    Num(lo, 3) + " to " + Num(hi, 3) + ")"
-              : std::string())
-        << (R.rough_failed ? "; the others ended outside the bouncing regime (see the warnings)" : "") << ".</p>\n";
-  }
-  h << "<p>" << R.records.size() << " recordings read, " << with_peak << " with a clear roughness-induced peak"
-    << (R.no_peak.empty() ? "" : ", " + std::to_string(R.no_peak.size()) + " without (listed below)") << ".</p>\n";
-  if (!R.warnings.empty()) {
-    h << "<div class=\"warn\"><b>Warnings</b><ul>\n";
-    std::vector<std::string> clipped;
-    for (const auto& w : R.warnings) {
-      if (w.find("the gauge clipped") != std::string::npos) {
-        clipped.push_back(w.substr(0, w.find(':')));
-        continue;
+void ParametersTable(std::ostringstream& h, const CampaignResult& R) {
+  if (!R.fit) return;
+  h << "<h2>Fitted parameters</h2>\n<table id=\"parameters\"><tr><th>parameter</th><th>role</th><th>value</th><th>95% "
+       "interval</th><th>std. error</th><th>conditional on</th></tr>\n";
+  for (const auto& p : R.fit->parameters) h << ParamRow(p);
+  if (R.fit->kappa.available) h << KappaRow("kappa (derived)", R.fit->kappa, true);
+  if (R.fit_corrected)
+    for (const auto& p : R.fit_corrected->parameters)
+      if (p.role != fit::ParameterEstimate::Role::kFixed) {
+        fit::ParameterEstimate q = p;
+        q.name += " (simulator-corrected)";
+        h << ParamRow(q);
       }
-      h << "<li>" << Esc(w) << "</li>\n";
-    }
-    if (!clipped.empty())
-      h << "<li>The gauge clipped (samples at its range limit) in " << clipped.size() << " of " << R.records.size()
-        << " recordings: frequencies are still read from the spectrum, amplitudes are not reliable.</li>\n";
-    h << "</ul></div>\n";
-  }
-  h << "</section>\n";
+  if (R.fit_corrected && R.fit_corrected->kappa.available)
+    h << KappaRow("kappa (simulator-corrected)", R.fit_corrected->kappa, false);
+  h << "</table>\n<p class=\"muted\">Model " << fit::ModelName(R.fit->model) << "; " << Esc(R.fit->identifiability)
+    << "; solver: " << Esc(R.fit->solver_termination) << ", " << R.fit->solver_iterations << " iterations.</p>\n";
+}
 
-  // ---- Fit table.
-  if (R.fit) {
-    h << "<h2>Fitted parameters</h2>\n<table id=\"parameters\"><tr><th>parameter</th><th>role</th><th>value</th><th>95% "
-         "interval</th><th>std. error</th><th>conditional on</th></tr>\n";
-    for (const auto& p : R.fit->parameters) h << ParamRow(p);
-    if (R.fit->kappa.available)
-      h << "<tr><td>kappa (derived)</td><td>derived</td><td>" << Num(R.fit->kappa.value, 6) << "</td><td>"
-        << (R.fit->kappa.ci95.valid ? Num(R.fit->kappa.ci95.lo, 5) + " &ndash; " + Num(R.fit->kappa.ci95.hi, 5) : "&mdash;")
-        << "</td><td>" << (R.fit->kappa.stderr_ ? Num(*R.fit->kappa.stderr_, 3) : "&mdash;") << "</td><td></td></tr>\n";
-    if (R.fit_corrected)
-      for (const auto& p : R.fit_corrected->parameters)
-        if (p.role != fit::ParameterEstimate::Role::kFixed) {
-          fit::ParameterEstimate q = p;
-          q.name += " (simulator-corrected)";
-          h << ParamRow(q);
-        }
-    if (R.fit_corrected && R.fit_corrected->kappa.available)
-      h << "<tr><td>kappa (simulator-corrected)</td><td>derived</td><td>" << Num(R.fit_corrected->kappa.value, 6) << "</td><td>"
-        << (R.fit_corrected->kappa.ci95.valid ? Num(R.fit_corrected->kappa.ci95.lo, 5) + " &ndash; " + Num(R.fit_corrected->kappa.ci95.hi, 5) : "&mdash;")
-        << "</td><td>&mdash;</td><td></td></tr>\n";
-    h << "</table>\n<p class=\"muted\">Model " << fit::ModelName(R.fit->model) << "; " << Esc(R.fit->identifiability)
-      << "; solver: " << Esc(R.fit->solver_termination) << ", " << R.fit->solver_iterations << " iterations.</p>\n";
-  }
+// ---- Frequency versus load / speed with the fit and its band.
 
-  // ---- Frequency vs load / speed with the fit and its band.
+// The fit along a plot's x axis: f(x), and the band lo(x)..hi(x) of kappa's 95% interval.
+struct FittedCurve {
+  std::vector<double> x, f, lo, hi;
+};
+
+// F's closed form (the slider's values, F's kr and scale where fitted) at 81 points across
+// [xr.lo, xr.hi], load if vs_load else speed, the other held at fixed_other; no band without
+// kappa's interval.
+FittedCurve SampleFit(const Campaign& c, const fit::FitResult& F, bool vs_load, double fixed_other, const Range& xr) {
   const double m = *c.slider.mass_kg, kl = *c.slider.kl;
   double kr = *c.slider.kr, scale = 1;
-  if (F)
-    for (const auto& p : F->parameters) {
-      if (p.name == "kr") kr = p.value;
-      if (p.name == "scale") scale = p.value;
-    }
+  for (const auto& p : F.parameters) {
+    if (p.name == "kr") kr = p.value;
+    if (p.name == "scale") scale = p.value;
+  }
   auto model_f = [&](double load, double speed, double kappa) {
-    return fit::FrequencyFromKappa(F->model, load, speed, m, kl, kr, kappa, scale);
+    return fit::FrequencyFromKappa(F.model, load, speed, m, kl, kr, kappa, scale);
   };
-  for (int which = 0; which < 2; ++which) {
-    const bool vs_load = which == 0;
-    const fit::Series* s = nullptr;
-    for (const auto& x : R.series)
-      if (x.name.rfind(vs_load ? "frequency vs load" : "frequency vs speed", 0) == 0) s = &x;
-    if (!s) continue;
-    Range xr, yr;
-    // Points of this series, plus the shared point (the reference load or speed) of the other.
-    std::vector<const OperatingPointResult*> pts;
-    const double fixed_other = vs_load ? s->points.front().speed_m_s : s->points.front().load_N;
-    for (const auto& p : R.points)
-      if (p.main_peak_Hz && R.records[p.record].mode == "steady" &&
-          (vs_load ? p.speed_m_s == fixed_other : p.load_N == fixed_other))
-        pts.push_back(&p);
-    for (auto* p : pts) {
-      xr.Add(vs_load ? p->load_N : p->speed_m_s), yr.Add(*p->main_peak_Hz);
-      if (p->predicted_rough_Hz) {  // with its 95% bar
-        yr.Add(*p->predicted_rough_Hz + 1.96 * p->predicted_rough_sigma_Hz.value_or(0));
-        yr.Add(*p->predicted_rough_Hz - 1.96 * p->predicted_rough_sigma_Hz.value_or(0));
-      }
-    }
-    xr.Pad(0.08);
-    std::vector<double> gx, gf, glo, ghi;
-    if (F && F->kappa.available) {
-      for (int k = 0; k <= 80; ++k) {
-        const double x = xr.lo + (xr.hi - xr.lo) * k / 80.0;
-        if (x <= 0) continue;
-        const double load = vs_load ? x : fixed_other, speed = vs_load ? fixed_other : x;
-        gx.push_back(x);
-        gf.push_back(model_f(load, speed, F->kappa.value));
-        if (F->kappa.ci95.valid) {
-          glo.push_back(model_f(load, speed, F->kappa.ci95.hi));
-          ghi.push_back(model_f(load, speed, F->kappa.ci95.lo));
-        }
-        yr.Add(gf.back());
-      }
-    }
-    yr.Pad(0.1);
-    if (c.simulate.rough) yr.hi += 0.3 * (yr.hi - yr.lo);  // room above the data for the five-entry legend
-    yr.lo = std::max(0.0, yr.lo);
-    Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, vs_load ? "load F [N]" : "sliding speed v_s [m/s]", "frequency f [Hz]");
-    if (!glo.empty()) pl.Band(gx, glo, ghi, kColors[0]);
-    if (!gx.empty()) pl.Line(gx, gf, kColors[0], 2);
-    for (auto* p : pts) pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->main_peak_Hz, p->main_peak_sigma_Hz.value_or(0), "#000");
-    for (auto* p : pts)
-      if (p->predicted_sim_Hz) pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->predicted_sim_Hz, 0, kColors[1], "square");
-    for (auto* p : pts)
-      if (p->predicted_rough_Hz)
-        pl.Point(vs_load ? p->load_N : p->speed_m_s, *p->predicted_rough_Hz, p->predicted_rough_sigma_Hz.value_or(0),
-                 kColors[2], "triangle");
-    std::vector<LegendEntry> legend = {{"measured peak (95% bar)", "#000"}, {"fit, Eq. (40)", kColors[0]},
-                                                               {"fit 95% band", "#a8c8e8"}, {"simulator at fit", kColors[1]}};
-    if (c.simulate.rough) legend.push_back({"rough-surface ensemble (95% bar)", kColors[2]});
-    pl.Legend(legend);
-    h << (vs_load ? "<h2>Frequency versus load</h2>\n" : "<h2>Frequency versus speed</h2>\n");
-    h << Figure(vs_load ? "freq-vs-load" : "freq-vs-speed", pl.Svg(),
-                std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " + Num(fixed_other, 4) + " m/s (cf. paper Fig. 14)"
-                                    : "Main roughness-induced peak versus sliding speed at F = " + Num(fixed_other, 4) + " N (cf. paper Fig. 15)") +
-                    ", with the fitted closed form, its 95% band (from the kappa interval) and the two-contact sawtooth "
-                    "simulator at the fitted parameters" +
-                    (c.simulate.rough ? "; triangles: rough-surface ensembles (maximum of the mean |Xdot| spectrum, 95% bar)."
-                                      : "."));
-  }
-
-  // ---- Residuals and measured vs predicted.
-  if (F && !F->residuals.empty()) {
-    Range yr;
-    for (const auto& p : F->residuals) yr.Add(p.normalized), yr.Add(0);
-    yr.Add(-2.5), yr.Add(2.5);
-    yr.Pad(0.05);
-    Plot pl(-0.5, F->residuals.size() - 0.5, yr.lo, yr.hi, "operating point (index, see the table)",
-            "normalised residual (f - model) / sigma");
-    pl.Line({-0.5, F->residuals.size() - 0.5}, {0, 0}, "#333", 1);
-    pl.Line({-0.5, F->residuals.size() - 0.5}, {2, 2}, "#999", 1, "4,3");
-    pl.Line({-0.5, F->residuals.size() - 0.5}, {-2, -2}, "#999", 1, "4,3");
-    for (std::size_t i = 0; i < F->residuals.size(); ++i) pl.Point(static_cast<double>(i), F->residuals[i].normalized, 0, kColors[F->residuals[i].series % 6]);
-    h << "<h2>Residuals</h2>\n"
-      << Figure("residuals", pl.Svg(),
-                "Fit residuals in units of each peak's standard uncertainty; dashed: +-2. Colours: series.");
-    Range r;
-    for (const auto& p : R.points) {
-      if (!p.main_peak_Hz) continue;
-      r.Add(*p.main_peak_Hz);
-      if (p.predicted_closed_form_Hz) r.Add(*p.predicted_closed_form_Hz);
-      if (p.predicted_sim_Hz) r.Add(*p.predicted_sim_Hz);
-      if (p.predicted_rough_Hz) r.Add(*p.predicted_rough_Hz + 1.96 * p.predicted_rough_sigma_Hz.value_or(0));
-    }
-    r.Pad(0.08);
-    Plot mp(r.lo, r.hi, r.lo, r.hi, "measured frequency [Hz]", "predicted frequency [Hz]");
-    mp.Line({r.lo, r.hi}, {r.lo, r.hi}, "#333", 1, "4,3");
-    for (const auto& p : R.points) {
-      if (!p.main_peak_Hz) continue;
-      if (p.predicted_closed_form_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_closed_form_Hz, 0, kColors[0]);
-      if (p.predicted_sim_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_sim_Hz, 0, kColors[1], "square");
-      if (p.predicted_rough_Hz)
-        mp.Point(*p.main_peak_Hz, *p.predicted_rough_Hz, p.predicted_rough_sigma_Hz.value_or(0), kColors[2], "triangle");
-    }
-    std::vector<LegendEntry> legend = {{"closed form at fit", kColors[0]}, {"simulator at fit", kColors[1]}};
-    if (c.simulate.rough) legend.push_back({"rough-surface ensemble at fit", kColors[2]});
-    mp.Legend(legend);
-    h << "<h2>Measured versus predicted</h2>\n"
-      << Figure("measured-vs-predicted", mp.Svg(),
-                std::string("Every operating point with a peak (run-up: the ridge's mean): the closed form and the simulator "
-                            "at the fitted parameters against the measurement") +
-                    (c.simulate.rough ? ", and the rough-surface ensembles (95% bars)" : "") + "; dashed: equality.");
-  }
-
-  // ---- eps-xi curve of equal fit (both free).
-  if (R.fit && !R.fit->eps_xi_curve.empty()) {
-    Range xr, yr;
-    std::vector<double> e, x, lo, hi;
-    for (const auto& p : R.fit->eps_xi_curve) {
-      if (!p.in_range) continue;
-      e.push_back(p.eps), x.push_back(p.xi_deg), lo.push_back(p.xi_lo_deg), hi.push_back(p.xi_hi_deg);
-      xr.Add(p.eps), yr.Add(p.xi_lo_deg), yr.Add(p.xi_hi_deg);
-    }
-    if (!e.empty()) {
-      yr.Pad(0.05);
-      Plot pl(xr.lo, xr.hi, std::max(0.0, yr.lo), yr.hi, "restitution eps", "sawtooth angle xi [deg]");
-      pl.Band(e, lo, hi, kColors[2]);
-      pl.Line(e, x, kColors[2], 2);
-      h << "<h2>eps-xi curve of equal fit</h2>\n"
-        << Figure("eps-xi", pl.Svg(),
-                  "eps and xi both free: every (eps, xi) on this curve fits the frequencies equally well (kappa = "
-                  "tan(xi)/K_eps fixed); the band is kappa's 95% interval.");
+  FittedCurve g;
+  for (int k = 0; k <= 80; ++k) {
+    const double x = xr.lo + (xr.hi - xr.lo) * k / 80.0;
+    if (x <= 0) continue;
+    const double load = vs_load ? x : fixed_other, speed = vs_load ? fixed_other : x;
+    g.x.push_back(x);
+    g.f.push_back(model_f(load, speed, F.kappa.value));
+    if (F.kappa.ci95.valid) {  // the larger kappa gives the lower frequency
+      g.lo.push_back(model_f(load, speed, F.kappa.ci95.hi));
+      g.hi.push_back(model_f(load, speed, F.kappa.ci95.lo));
     }
   }
+  return g;
+}
 
-  // ---- Run-up spectrograms.
-  for (const auto& r : R.records) {
-    if (r.mode != "run-up" || r.sg_time_s.empty() || r.sg_freq_Hz.empty()) continue;
-    const std::size_t nb = r.sg_freq_Hz.size(), nf = r.sg_time_s.size();
-    double amax = 0;
-    for (double v : r.sg_amp) amax = std::max(amax, v);
-    const double dt = nf > 1 ? r.sg_time_s[1] - r.sg_time_s[0] : 1, df = nb > 1 ? r.sg_freq_Hz[1] - r.sg_freq_Hz[0] : 1;
-    Plot pl(r.sg_time_s.front() - dt / 2, r.sg_time_s.back() + dt / 2, r.sg_freq_Hz.front() - df / 2, r.sg_freq_Hz.back() + df / 2,
-            "time [s]", "frequency [Hz]", false, 760, 360);
-    for (std::size_t i = 0; i < nf; ++i)
-      for (std::size_t k = 0; k < nb; ++k) {
-        const double a = r.sg_amp[i * nb + k];
-        const double db = amax > 0 && a > 0 ? std::clamp(20 * std::log10(a / amax), -50.0, 0.0) : -50.0;
-        const int g = static_cast<int>(255 - (db + 50) / 50 * 235);
-        std::ostringstream col;
-        col << "rgb(" << g << "," << g << "," << std::min(255, g + 25) << ")";
-        pl.Rect(r.sg_time_s[i] - dt / 2, r.sg_time_s[i] + dt / 2, r.sg_freq_Hz[k] - df / 2, r.sg_freq_Hz[k] + df / 2, col.str());
-      }
-    std::vector<LegendEntry> leg;
-    for (const auto& rd : r.ridges) {
-      const char* col = rd.label == "roughness" ? kColors[1] : rd.label.rfind("order", 0) == 0 ? kColors[0] : kColors[4];
-      pl.Line(rd.time_s, rd.frequency_Hz, col, 1.2);
+// The "frequency vs load" (or "... vs speed") series, if the campaign has one.
+const fit::Series* FindSeries(const CampaignResult& R, bool vs_load) {
+  const fit::Series* s = nullptr;
+  for (const auto& x : R.series)
+    if (x.name.rfind(vs_load ? "frequency vs load" : "frequency vs speed", 0) == 0) s = &x;
+  return s;
+}
+
+// The steady points with a peak at the series' speed (vs_load) or load: the series' own, plus the
+// shared point (the reference load or speed) of the other series.
+std::vector<const OperatingPointResult*> PointsAt(const CampaignResult& R, bool vs_load, double fixed_other) {
+  std::vector<const OperatingPointResult*> pts;
+  for (const auto& p : R.points)
+    if (p.main_peak_Hz && R.records[p.record].mode == "steady" &&
+        (vs_load ? p.speed_m_s == fixed_other : p.load_N == fixed_other))
+      pts.push_back(&p);
+  return pts;
+}
+
+void FrequencyPlot(std::ostringstream& h, const CampaignResult& R, bool vs_load) {
+  const Campaign& c = R.campaign;
+  const fit::FitResult* F = Converged(R.fit);
+  const fit::Series* s = FindSeries(R, vs_load);
+  if (!s) return;
+  const double fixed_other = vs_load ? s->points.front().speed_m_s : s->points.front().load_N;
+  const std::vector<const OperatingPointResult*> pts = PointsAt(R, vs_load, fixed_other);
+  auto X = [&](const OperatingPointResult* p) { return vs_load ? p->load_N : p->speed_m_s; };
+  Range xr, yr;
+  for (auto* p : pts) {
+    xr.Add(X(p)), yr.Add(*p->main_peak_Hz);
+    if (p->predicted_rough_Hz) {  // with its 95% bar
+      yr.Add(*p->predicted_rough_Hz + 1.96 * p->predicted_rough_sigma_Hz.value_or(0));
+      yr.Add(*p->predicted_rough_Hz - 1.96 * p->predicted_rough_sigma_Hz.value_or(0));
     }
-    leg.push_back({"roughness ridge (slope ~ -1)", kColors[1]});
-    leg.push_back({"spindle order (slope ~ +1)", kColors[0]});
-    leg.push_back({"other ridge", kColors[4]});
-    pl.Legend(leg);
-    h << "<h2>Run-up: " << Esc(r.file) << "</h2>\n"
-      << Figure("spectrogram", pl.Svg(),
-                "Spectrogram of the displacement (grey: amplitude, 50 dB range) with the tracked ridges, classified by "
-                "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced vibration falls (Eq. 40).");
-    h << "<table class=\"ridges\"><tr><th>ridge</th><th>label</th><th>mean f [Hz]</th><th>slope d ln f / d ln rpm</th></tr>\n";
-    for (std::size_t i = 0; i < r.ridges.size(); ++i)
-      h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>" << Num(r.ridges[i].mean_frequency_Hz, 5)
-        << "</td><td>" << Num(r.ridges[i].slope, 3) << " &plusmn; " << Num(r.ridges[i].slope_sigma, 2) << "</td></tr>\n";
-    h << "</table>\n";
   }
+  xr.Pad(0.08);
+  FittedCurve g;
+  if (F && F->kappa.available) g = SampleFit(c, *F, vs_load, fixed_other, xr);
+  for (double f : g.f) yr.Add(f);
+  yr.Pad(0.1);
+  if (c.simulate.rough) yr.hi += 0.3 * (yr.hi - yr.lo);  // room above the data for the five-entry legend
+  yr.lo = std::max(0.0, yr.lo);
+  Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, vs_load ? "load F [N]" : "sliding speed v_s [m/s]", "frequency f [Hz]");
+  if (!g.lo.empty()) pl.Band(g.x, g.lo, g.hi, kColors[0]);
+  if (!g.x.empty()) pl.Line(g.x, g.f, kColors[0], 2);
+  for (auto* p : pts) pl.Point(X(p), *p->main_peak_Hz, p->main_peak_sigma_Hz.value_or(0), "#000");
+  for (auto* p : pts)
+    if (p->predicted_sim_Hz) pl.Point(X(p), *p->predicted_sim_Hz, 0, kColors[1], "square");
+  for (auto* p : pts)
+    if (p->predicted_rough_Hz)
+      pl.Point(X(p), *p->predicted_rough_Hz, p->predicted_rough_sigma_Hz.value_or(0), kColors[2], "triangle");
+  std::vector<LegendEntry> legend = {{"measured peak (95% bar)", "#000"}, {"fit, Eq. (40)", kColors[0]},
+                                     {"fit 95% band", "#a8c8e8"}, {"simulator at fit", kColors[1]}};
+  if (c.simulate.rough) legend.push_back({"rough-surface ensemble (95% bar)", kColors[2]});
+  pl.Legend(legend);
+  h << (vs_load ? "<h2>Frequency versus load</h2>\n" : "<h2>Frequency versus speed</h2>\n");
+  h << Figure(vs_load ? "freq-vs-load" : "freq-vs-speed", pl.Svg(),
+              std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " + Num(fixed_other, 4) + " m/s (cf. paper Fig. 14)"
+                                  : "Main roughness-induced peak versus sliding speed at F = " + Num(fixed_other, 4) + " N (cf. paper Fig. 15)") +
+                  ", with the fitted closed form, its 95% band (from the kappa interval) and the two-contact sawtooth "
+                  "simulator at the fitted parameters" +
+                  (c.simulate.rough ? "; triangles: rough-surface ensembles (maximum of the mean |Xdot| spectrum, 95% bar)."
+                                    : "."));
+}
 
-  // ---- Operating points table.
+// ---- Residuals and measured versus predicted.
+
+void ResidualsPlot(std::ostringstream& h, const fit::FitResult& F) {
+  Range yr;
+  for (const auto& p : F.residuals) yr.Add(p.normalized), yr.Add(0);
+  yr.Add(-2.5), yr.Add(2.5);
+  yr.Pad(0.05);
+  const double x1 = F.residuals.size() - 0.5;  // point i at x = i, in a slot of width 1
+  Plot pl(-0.5, x1, yr.lo, yr.hi, "operating point (index, see the table)", "normalised residual (f - model) / sigma");
+  pl.Line({-0.5, x1}, {0, 0}, "#333", 1);
+  pl.Line({-0.5, x1}, {2, 2}, "#999", 1, "4,3");
+  pl.Line({-0.5, x1}, {-2, -2}, "#999", 1, "4,3");
+  for (std::size_t i = 0; i < F.residuals.size(); ++i)
+    pl.Point(static_cast<double>(i), F.residuals[i].normalized, 0, kColors[F.residuals[i].series % 6]);
+  h << "<h2>Residuals</h2>\n"
+    << Figure("residuals", pl.Svg(),
+              "Fit residuals in units of each peak's standard uncertainty; dashed: +-2. Colours: series.");
+}
+
+void MeasuredVsPredicted(std::ostringstream& h, const CampaignResult& R) {
+  const bool rough = R.campaign.simulate.rough.has_value();
+  Range r;
+  for (const auto& p : R.points) {
+    if (!p.main_peak_Hz) continue;
+    r.Add(*p.main_peak_Hz);
+    if (p.predicted_closed_form_Hz) r.Add(*p.predicted_closed_form_Hz);
+    if (p.predicted_sim_Hz) r.Add(*p.predicted_sim_Hz);
+    if (p.predicted_rough_Hz) r.Add(*p.predicted_rough_Hz + 1.96 * p.predicted_rough_sigma_Hz.value_or(0));
+  }
+  r.Pad(0.08);
+  Plot mp(r.lo, r.hi, r.lo, r.hi, "measured frequency [Hz]", "predicted frequency [Hz]");
+  mp.Line({r.lo, r.hi}, {r.lo, r.hi}, "#333", 1, "4,3");
+  for (const auto& p : R.points) {
+    if (!p.main_peak_Hz) continue;
+    if (p.predicted_closed_form_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_closed_form_Hz, 0, kColors[0]);
+    if (p.predicted_sim_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_sim_Hz, 0, kColors[1], "square");
+    if (p.predicted_rough_Hz)
+      mp.Point(*p.main_peak_Hz, *p.predicted_rough_Hz, p.predicted_rough_sigma_Hz.value_or(0), kColors[2], "triangle");
+  }
+  std::vector<LegendEntry> legend = {{"closed form at fit", kColors[0]}, {"simulator at fit", kColors[1]}};
+  if (rough) legend.push_back({"rough-surface ensemble at fit", kColors[2]});
+  mp.Legend(legend);
+  h << "<h2>Measured versus predicted</h2>\n"
+    << Figure("measured-vs-predicted", mp.Svg(),
+              std::string("Every operating point with a peak (run-up: the ridge's mean): the closed form and the simulator "
+                          "at the fitted parameters against the measurement") +
+                  (rough ? ", and the rough-surface ensembles (95% bars)" : "") + "; dashed: equality.");
+}
+
+void ResidualPlots(std::ostringstream& h, const CampaignResult& R) {
+  const fit::FitResult* F = Converged(R.fit);
+  if (!F || F->residuals.empty()) return;
+  ResidualsPlot(h, *F);
+  MeasuredVsPredicted(h, R);
+}
+
+// ---- eps-xi curve of equal fit (both free).
+
+void EpsXiCurve(std::ostringstream& h, const CampaignResult& R) {
+  if (!R.fit || R.fit->eps_xi_curve.empty()) return;
+  Range xr, yr;
+  std::vector<double> e, x, lo, hi;
+  for (const auto& p : R.fit->eps_xi_curve) {
+    if (!p.in_range) continue;
+    e.push_back(p.eps), x.push_back(p.xi_deg), lo.push_back(p.xi_lo_deg), hi.push_back(p.xi_hi_deg);
+    xr.Add(p.eps), yr.Add(p.xi_lo_deg), yr.Add(p.xi_hi_deg);
+  }
+  if (e.empty()) return;
+  yr.Pad(0.05);
+  Plot pl(xr.lo, xr.hi, std::max(0.0, yr.lo), yr.hi, "restitution eps", "sawtooth angle xi [deg]");
+  pl.Band(e, lo, hi, kColors[2]);
+  pl.Line(e, x, kColors[2], 2);
+  h << "<h2>eps-xi curve of equal fit</h2>\n"
+    << Figure("eps-xi", pl.Svg(),
+              "eps and xi both free: every (eps, xi) on this curve fits the frequencies equally well (kappa = "
+              "tan(xi)/K_eps fixed); the band is kappa's 95% interval.");
+}
+
+// ---- Run-up spectrograms.
+
+// A spectrogram cell's grey for amplitude a: 50 dB below amax (or less) is near white.
+std::string SpectrogramGrey(double a, double amax) {
+  const double db = amax > 0 && a > 0 ? std::clamp(20 * std::log10(a / amax), -50.0, 0.0) : -50.0;
+  const int g = static_cast<int>(255 - (db + 50) / 50 * 235);
+  std::ostringstream col;
+  col << "rgb(" << g << "," << g << "," << std::min(255, g + 25) << ")";
+  return col.str();
+}
+
+void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
+  if (r.mode != "run-up" || r.sg_time_s.empty() || r.sg_freq_Hz.empty()) return;
+  const std::size_t nb = r.sg_freq_Hz.size(), nf = r.sg_time_s.size();
+  double amax = 0;
+  for (double v : r.sg_amp) amax = std::max(amax, v);
+  const double dt = nf > 1 ? r.sg_time_s[1] - r.sg_time_s[0] : 1, df = nb > 1 ? r.sg_freq_Hz[1] - r.sg_freq_Hz[0] : 1;
+  Plot pl(r.sg_time_s.front() - dt / 2, r.sg_time_s.back() + dt / 2, r.sg_freq_Hz.front() - df / 2, r.sg_freq_Hz.back() + df / 2,
+          "time [s]", "frequency [Hz]", false, 760, 360);
+  for (std::size_t i = 0; i < nf; ++i)
+    for (std::size_t k = 0; k < nb; ++k)
+      pl.Rect(r.sg_time_s[i] - dt / 2, r.sg_time_s[i] + dt / 2, r.sg_freq_Hz[k] - df / 2, r.sg_freq_Hz[k] + df / 2,
+              SpectrogramGrey(r.sg_amp[i * nb + k], amax));
+  for (const auto& rd : r.ridges) {
+    const char* col = rd.label == "roughness" ? kColors[1] : IsOrderLabel(rd.label) ? kColors[0] : kColors[4];
+    pl.Line(rd.time_s, rd.frequency_Hz, col, 1.2);
+  }
+  pl.Legend({{"roughness ridge (slope ~ -1)", kColors[1]}, {"spindle order (slope ~ +1)", kColors[0]},
+             {"other ridge", kColors[4]}});
+  h << "<h2>Run-up: " << Esc(r.file) << "</h2>\n"
+    << Figure("spectrogram", pl.Svg(),
+              "Spectrogram of the displacement (grey: amplitude, 50 dB range) with the tracked ridges, classified by "
+              "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced vibration falls (Eq. 40).");
+  h << "<table class=\"ridges\"><tr><th>ridge</th><th>label</th><th>mean f [Hz]</th><th>slope d ln f / d ln rpm</th></tr>\n";
+  for (std::size_t i = 0; i < r.ridges.size(); ++i)
+    h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>" << Num(r.ridges[i].mean_frequency_Hz, 5)
+      << "</td><td>" << Num(r.ridges[i].slope, 3) << " &plusmn; " << Num(r.ridges[i].slope_sigma, 2) << "</td></tr>\n";
+  h << "</table>\n";
+}
+
+// ---- Operating points table.
+
+void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R) {
+  const Campaign& c = R.campaign;
+  const bool rough = c.simulate.rough.has_value(), worn = rough && c.simulate.rough->wear_cycles > 0;
   h << "<h2>Operating points</h2>\n<table id=\"operating-points\"><tr><th>#</th><th>file</th><th>load [N]</th><th>speed "
        "[m/s]</th><th>measured f [Hz]</th><th>sigma [Hz]</th><th>closed form [Hz]</th><th>simulator [Hz]</th>"
-    << (c.simulate.rough ? "<th>rough ensemble [Hz]</th>" : "")
-    << (c.simulate.rough && c.simulate.rough->wear_cycles > 0 ? "<th>rough, worn [Hz]</th>" : "")
+    << (rough ? "<th>rough ensemble [Hz]</th>" : "") << (worn ? "<th>rough, worn [Hz]</th>" : "")
     << "<th>residual [Hz]</th><th>series</th></tr>\n";
   for (std::size_t i = 0; i < R.points.size(); ++i) {
     const auto& p = R.points[i];
-    auto o = [](const std::optional<double>& v, int prec) { return v ? Num(*v, prec) : std::string("&mdash;"); };
     h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>" << Num(p.load_N, 4) << "</td><td>" << Num(p.speed_m_s, 4)
-      << "</td><td>" << o(p.main_peak_Hz, 6) << "</td><td>" << o(p.main_peak_sigma_Hz, 3) << "</td><td>"
-      << o(p.predicted_closed_form_Hz, 6) << "</td><td>" << o(p.predicted_sim_Hz, 6) << "</td><td>";
-    auto pm = [&](const std::optional<double>& v, const std::optional<double>& sg) {
-      return v ? Num(*v, 5) + (sg ? " &plusmn; " + Num(*sg, 2) : "") : std::string("&mdash;");
-    };
-    if (c.simulate.rough) h << pm(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz) << "</td><td>";
-    if (c.simulate.rough && c.simulate.rough->wear_cycles > 0)
-      h << pm(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz) << "</td><td>";
-    h << o(p.residual_Hz, 3)
-      << "</td><td>" << Esc(p.series.empty() ? (R.records[p.record].mode == "run-up" ? "run-up (not fitted)" : "not fitted") : p.series)
+      << "</td><td>" << OrDash(p.main_peak_Hz, 6) << "</td><td>" << OrDash(p.main_peak_sigma_Hz, 3) << "</td><td>"
+      << OrDash(p.predicted_closed_form_Hz, 6) << "</td><td>" << OrDash(p.predicted_sim_Hz, 6) << "</td><td>";
+    if (rough) h << WithSigma(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz) << "</td><td>";
+    if (worn) h << WithSigma(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz) << "</td><td>";
+    h << OrDash(p.residual_Hz, 3) << "</td><td>"
+      << Esc(p.series.empty() ? (R.records[p.record].mode == "run-up" ? "run-up (not fitted)" : "not fitted") : p.series)
       << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -406,8 +527,11 @@ std::string RenderHtmlReport(const CampaignResult& R) {
     for (const auto& s : R.no_peak) h << "<li>" << Esc(s) << "</li>\n";
     h << "</ul>\n";
   }
+}
 
-  // ---- Per-file import report.
+// ---- Recordings read (the per-file import report).
+
+void RecordingsTable(std::ostringstream& h, const CampaignResult& R) {
   h << "<h2>Recordings read</h2>\n<table id=\"recordings\"><tr><th>file</th><th>format</th><th>channel</th><th>samples</th>"
        "<th>rate [Hz]</th><th>duration [s]</th><th>spindle [rpm]</th><th>mode</th><th>peaks</th><th>from the file's "
        "metadata</th><th>cache</th></tr>\n";
@@ -421,61 +545,73 @@ std::string RenderHtmlReport(const CampaignResult& R) {
       << (r.from_cache ? "reused" : "analysed") << "</td></tr>\n";
   }
   h << "</table>\n";
+}
 
-  // ---- Per record: displacement excerpt and spectrum.
-  h << "<h2>Records: displacement and amplitude spectrum</h2>\n";
-  for (const auto& r : R.records) {
-    if (r.excerpt_t_s.empty() || r.spectrum_Hz.empty()) continue;
-    Range yr;
-    std::vector<double> t_ms, x_um;
-    for (std::size_t i = 0; i < r.excerpt_t_s.size(); ++i) {
-      t_ms.push_back(1e3 * r.excerpt_t_s[i]);
-      x_um.push_back(1e6 * r.excerpt_m[i]);
-      yr.Add(x_um.back());
-    }
-    yr.Pad(0.05);
-    Plot xp(t_ms.front(), t_ms.back(), yr.lo, yr.hi, "time [ms]", "displacement [um]", false, 640, 220);
-    xp.Line(t_ms, x_um, kColors[0], 1);
-    double amax = 0, amin = std::numeric_limits<double>::infinity();
-    for (double v : r.spectrum_amp)
-      if (v > 0) amax = std::max(amax, v), amin = std::min(amin, v);
-    std::vector<double> amp_um;
-    for (double v : r.spectrum_amp) amp_um.push_back(1e6 * v);
-    Plot sp(0, r.spectrum_Hz.back(), std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]",
-            "amplitude [um]", true, 640, 260);
-    sp.Line(r.spectrum_Hz, amp_um, "#444", 1);
-    for (const auto& p : r.peaks) {
-      const bool main = r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz;
-      const char* col = main ? kColors[1] : p.label.rfind("order", 0) == 0 ? kColors[0] : kColors[4];
-      sp.VMark(p.frequency_Hz, col, main ? "main " + Num(p.frequency_Hz, 4) + " Hz" : p.label.rfind("order", 0) == 0 ? "K=" + std::to_string(p.order) : "");
-    }
-    if (r.spindle_rpm)
-      for (int k = 1; k * *r.spindle_rpm / 60 < r.spectrum_Hz.back() && k <= 40; ++k) {
-        bool marked = false;
-        for (const auto& p : r.peaks) marked |= p.order == k;
-        if (!marked) sp.VMark(k * *r.spindle_rpm / 60, "#9cf", "");
-      }
-    sp.Legend({{"main roughness peak", kColors[1]}, {"spindle order", kColors[0]}, {"other peak", kColors[4]}});
-    std::string cap = Esc(r.file) + ": F = " + Num(r.load_N, 4) + " N, v_s = " + Num(r.speed_m_s, 4) + " m/s" +
-                      (r.spindle_rpm ? ", spindle " + Num(*r.spindle_rpm, 5) + " rpm" : "") + ". " +
-                      (r.main_peak ? "Main peak " + Num(r.main_peak->frequency_Hz, 6) + " &plusmn; " +
-                                         Num(r.main_peak->frequency_sigma_Hz, 2) + " Hz."
-                                   : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
-                      (r.clipped ? " The gauge clipped." : "");
-    h << "<h3>" << Esc(r.file) << "</h3>\n"
-      << Figure("displacement", xp.Svg(), "First 50 ms of the displacement. " + cap)
-      << Figure("spectrum", sp.Svg(),
-                "Amplitude spectrum (" + Esc(c.analysis.window) + " window) with the peaks found; faint blue: spindle "
-                "orders without a peak. " + cap);
+// ---- Per record: displacement excerpt and spectrum.
+
+std::string DisplacementSvg(const RecordResult& r) {
+  Range yr;
+  std::vector<double> t_ms, x_um;
+  for (std::size_t i = 0; i < r.excerpt_t_s.size(); ++i) {
+    t_ms.push_back(1e3 * r.excerpt_t_s[i]);
+    x_um.push_back(1e6 * r.excerpt_m[i]);
+    yr.Add(x_um.back());
   }
+  yr.Pad(0.05);
+  Plot xp(t_ms.front(), t_ms.back(), yr.lo, yr.hi, "time [ms]", "displacement [um]", false, 640, 220);
+  xp.Line(t_ms, x_um, kColors[0], 1);
+  return xp.Svg();
+}
 
-  // ---- Timings.
+// The amplitude spectrum on a log axis with its peaks marked, and the spindle orders (up to the
+// 40th) that have no peak.
+std::string SpectrumSvg(const RecordResult& r) {
+  double amax = 0, amin = std::numeric_limits<double>::infinity();
+  for (double v : r.spectrum_amp)
+    if (v > 0) amax = std::max(amax, v), amin = std::min(amin, v);
+  std::vector<double> amp_um;
+  for (double v : r.spectrum_amp) amp_um.push_back(1e6 * v);
+  Plot sp(0, r.spectrum_Hz.back(), std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]",
+          "amplitude [um]", true, 640, 260);
+  sp.Line(r.spectrum_Hz, amp_um, "#444", 1);
+  for (const auto& p : r.peaks) {
+    const bool main = r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz;
+    const char* col = main ? kColors[1] : IsOrderLabel(p.label) ? kColors[0] : kColors[4];
+    sp.VMark(p.frequency_Hz, col, main ? "main " + Num(p.frequency_Hz, 4) + " Hz" : IsOrderLabel(p.label) ? "K=" + std::to_string(p.order) : "");
+  }
+  if (r.spindle_rpm)
+    for (int k = 1; k * *r.spindle_rpm / 60 < r.spectrum_Hz.back() && k <= 40; ++k) {
+      bool marked = false;
+      for (const auto& p : r.peaks) marked |= p.order == k;
+      if (!marked) sp.VMark(k * *r.spindle_rpm / 60, "#9cf", "");
+    }
+  sp.Legend({{"main roughness peak", kColors[1]}, {"spindle order", kColors[0]}, {"other peak", kColors[4]}});
+  return sp.Svg();
+}
+
+void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r) {
+  if (r.excerpt_t_s.empty() || r.spectrum_Hz.empty()) return;
+  const std::string cap = Esc(r.file) + ": F = " + Num(r.load_N, 4) + " N, v_s = " + Num(r.speed_m_s, 4) + " m/s" +
+                          (r.spindle_rpm ? ", spindle " + Num(*r.spindle_rpm, 5) + " rpm" : "") + ". " +
+                          (r.main_peak ? "Main peak " + Num(r.main_peak->frequency_Hz, 6) + " &plusmn; " +
+                                             Num(r.main_peak->frequency_sigma_Hz, 2) + " Hz."
+                                       : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
+                          (r.clipped ? " The gauge clipped." : "");
+  h << "<h3>" << Esc(r.file) << "</h3>\n"
+    << Figure("displacement", DisplacementSvg(r), "First 50 ms of the displacement. " + cap)
+    << Figure("spectrum", SpectrumSvg(r),
+              "Amplitude spectrum (" + Esc(c.analysis.window) + " window) with the peaks found; faint blue: spindle "
+              "orders without a peak. " + cap);
+}
+
+// ---- Run: stage timings and the cache.
+
+void RunAndTimings(std::ostringstream& h, const CampaignResult& R) {
   h << "<h2>Run</h2>\n<table id=\"timings\"><tr><th>stage</th><th>wall time [s]</th></tr>\n";
   for (const auto& s : R.stages) h << "<tr><td>" << Esc(s.stage) << "</td><td>" << Num(s.seconds, 3) << "</td></tr>\n";
   h << "</table>\n<p class=\"muted\">Cache: " << R.reused << " record(s) reused, " << R.analysed
     << " analysed. Outputs: summary.json, series.csv, peaks.csv, results.h5 (data_schema/results.md), this page.</p>\n";
-  h << "</body></html>\n";
-  return h.str();
 }
 
+}  // namespace
 }  // namespace roughvib::report
