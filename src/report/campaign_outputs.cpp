@@ -16,7 +16,6 @@ using Clock = std::chrono::steady_clock;
 using campaign::CampaignResult;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-std::string Fmt(double v, int prec = 6) { return FormatNumber(v, prec); }
 nlohmann::json Opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
 std::string CsvField(const std::string& s) {
@@ -26,7 +25,42 @@ std::string CsvField(const std::string& s) {
   return o + "\"";
 }
 
-std::string CsvNum(const std::optional<double>& v) { return v ? Fmt(*v, 10) : std::string(); }
+std::string CsvNum(const std::optional<double>& v) { return v ? FormatNumber(*v, 10) : std::string(); }
+
+// series.csv: the fit's points with model and residuals, or (no fit) the series' points alone.
+std::string SeriesCsv(const CampaignResult& R) {
+  std::string csv =
+      "series,file,load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz,model_Hz,residual_Hz,normalized_residual\n";
+  if (R.fit)
+    for (const auto& p : R.fit->residuals)
+      csv += CsvField(R.fit->series_names.at(p.series)) + "," + CsvField(p.record) + "," +
+             FormatNumber(p.load_N, 10) + "," + FormatNumber(p.speed_m_s, 10) + "," +
+             FormatNumber(p.frequency_Hz, 10) + "," + FormatNumber(p.frequency_sigma_Hz, 10) + "," +
+             FormatNumber(p.model_Hz, 10) + "," + FormatNumber(p.residual_Hz, 10) + "," +
+             FormatNumber(p.normalized, 10) + "\n";
+  else
+    for (const auto& s : R.series)
+      for (const auto& p : s.points)
+        csv += CsvField(s.name) + "," + CsvField(p.record) + "," + FormatNumber(p.load_N, 10) + "," +
+               FormatNumber(p.speed_m_s, 10) + "," + FormatNumber(p.frequency_Hz, 10) + "," +
+               FormatNumber(p.frequency_sigma_Hz, 10) + ",,,\n";
+  return csv;
+}
+
+// peaks.csv: every peak of every record.
+std::string PeaksCsv(const CampaignResult& R) {
+  std::string csv =
+      "file,load_N,speed_m_s,spindle_rpm,frequency_Hz,frequency_sigma_Hz,amplitude,snr_dB,width_Hz,label,order,main\n";
+  for (const auto& r : R.records)
+    for (const auto& p : r.peaks)
+      csv += CsvField(r.file) + "," + FormatNumber(r.load_N, 10) + "," + FormatNumber(r.speed_m_s, 10) + "," +
+             CsvNum(r.spindle_rpm) + "," + FormatNumber(p.frequency_Hz, 10) + "," +
+             FormatNumber(p.frequency_sigma_Hz, 6) + "," + FormatNumber(p.amplitude, 6) + "," +
+             FormatNumber(p.snr_dB, 4) + "," + FormatNumber(p.width_Hz, 6) + "," + p.label + "," +
+             std::to_string(p.order) + "," + (r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz ? "1" : "0") +
+             "\n";
+  return csv;
+}
 
 }  // namespace
 
@@ -82,30 +116,8 @@ void WriteCampaignOutputs(CampaignResult& R) {
 
   fs::create_directories(R.out_dir);
   auto out = [&](const char* name) { return (fs::path(R.out_dir) / name).string(); };
-  {
-    std::string csv = "series,file,load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz,model_Hz,residual_Hz,normalized_residual\n";
-    if (R.fit)
-      for (const auto& p : R.fit->residuals)
-        csv += CsvField(R.fit->series_names.at(p.series)) + "," + CsvField(p.record) + "," + Fmt(p.load_N, 10) + "," +
-               Fmt(p.speed_m_s, 10) + "," + Fmt(p.frequency_Hz, 10) + "," + Fmt(p.frequency_sigma_Hz, 10) + "," +
-               Fmt(p.model_Hz, 10) + "," + Fmt(p.residual_Hz, 10) + "," + Fmt(p.normalized, 10) + "\n";
-    else
-      for (const auto& s : R.series)
-        for (const auto& p : s.points)
-          csv += CsvField(s.name) + "," + CsvField(p.record) + "," + Fmt(p.load_N, 10) + "," + Fmt(p.speed_m_s, 10) + "," +
-                 Fmt(p.frequency_Hz, 10) + "," + Fmt(p.frequency_sigma_Hz, 10) + ",,,\n";
-    io::WriteFileAtomic(out("series.csv"), csv);
-  }
-  {
-    std::string csv = "file,load_N,speed_m_s,spindle_rpm,frequency_Hz,frequency_sigma_Hz,amplitude,snr_dB,width_Hz,label,order,main\n";
-    for (const auto& r : R.records)
-      for (const auto& p : r.peaks)
-        csv += CsvField(r.file) + "," + Fmt(r.load_N, 10) + "," + Fmt(r.speed_m_s, 10) + "," + CsvNum(r.spindle_rpm) + "," +
-               Fmt(p.frequency_Hz, 10) + "," + Fmt(p.frequency_sigma_Hz, 6) + "," + Fmt(p.amplitude, 6) + "," +
-               Fmt(p.snr_dB, 4) + "," + Fmt(p.width_Hz, 6) + "," + p.label + "," + std::to_string(p.order) + "," +
-               (r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz ? "1" : "0") + "\n";
-    io::WriteFileAtomic(out("peaks.csv"), csv);
-  }
+  io::WriteFileAtomic(out("series.csv"), SeriesCsv(R));
+  io::WriteFileAtomic(out("peaks.csv"), PeaksCsv(R));
   WriteResultsH5(R, out("results.h5"));
   R.stages.push_back({"outputs (json, csv, h5)", Since(t0)});
   t0 = Clock::now();
