@@ -6,6 +6,7 @@
 #include "common/provenance.h"
 #include "io/atomic_file.h"
 #include "report/html_report.h"
+#include "report/internal/result_fields.h"
 #include "report/results_h5.h"
 
 namespace roughvib::report {
@@ -57,7 +58,7 @@ std::string PeaksCsv(const CampaignResult& R) {
              CsvNum(r.spindle_rpm) + "," + FormatNumber(p.frequency_Hz, 10) + "," +
              FormatNumber(p.frequency_sigma_Hz, 6) + "," + FormatNumber(p.amplitude, 6) + "," +
              FormatNumber(p.snr_dB, 4) + "," + FormatNumber(p.width_Hz, 6) + "," + p.label + "," +
-             std::to_string(p.order) + "," + (r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz ? "1" : "0") +
+             std::to_string(p.order) + "," + (internal::IsMainPeak(r, p) ? "1" : "0") +
              "\n";
   return csv;
 }

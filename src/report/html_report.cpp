@@ -9,6 +9,7 @@
 
 #include "fit/frequency_model.h"
 #include "report/internal/html_text.h"
+#include "report/internal/result_fields.h"
 #include "report/internal/svg_plot.h"
 
 namespace roughvib::report {
@@ -20,11 +21,13 @@ using campaign::OperatingPointResult;
 using campaign::RecordResult;
 using internal::Esc;
 using internal::Figure;
+using internal::IsMainPeak;
 using internal::kColors;
 using internal::LegendEntry;
 using internal::Num;
 using internal::Plot;
 using internal::Range;
+using internal::RoleName;
 
 // The page, top to bottom (RenderHtmlReport below calls them in this order).
 void HeadAndTitle(std::ostringstream& h, const CampaignResult& R);
@@ -245,16 +248,15 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
 // ---- Fitted parameters table.
 
 std::string ParamRow(const fit::ParameterEstimate& p) {
-  const char* role = p.role == fit::ParameterEstimate::Role::kFree ? "free"
-                     : p.role == fit::ParameterEstimate::Role::kPrior ? "prior" : "fixed";
   std::string ci = "&mdash;";
   if (p.role != fit::ParameterEstimate::Role::kFixed) {
     if (!p.identifiable) ci = "not identifiable";
     else if (p.ci95.valid)
       ci = (p.ci95.lo_open ? "&le; " : "") + Num(p.ci95.lo, 5) + " &ndash; " + Num(p.ci95.hi, 5) + (p.ci95.hi_open ? " (open)" : "");
   }
-  return "<tr><td>" + Esc(p.name) + "</td><td>" + role + "</td><td>" + Num(p.value, 6) + " " + Esc(p.unit) + "</td><td>" +
-         ci + "</td><td>" + OrDash(p.stderr_, 3) + "</td><td>" + Esc(p.conditional_on) + "</td></tr>\n";
+  return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" + Num(p.value, 6) + " " +
+         Esc(p.unit) + "</td><td>" + ci + "</td><td>" + OrDash(p.stderr_, 3) + "</td><td>" + Esc(p.conditional_on) +
+         "</td></tr>\n";
 }
 
 // kappa's row; its standard error only when `with_stderr` (the corrected fit's row leaves it out).
@@ -575,7 +577,7 @@ std::string SpectrumSvg(const RecordResult& r) {
           "amplitude [um]", true, 640, 260);
   sp.Line(r.spectrum_Hz, amp_um, "#444", 1);
   for (const auto& p : r.peaks) {
-    const bool main = r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz;
+    const bool main = IsMainPeak(r, p);
     const char* col = main ? kColors[1] : IsOrderLabel(p.label) ? kColors[0] : kColors[4];
     sp.VMark(p.frequency_Hz, col, main ? "main " + Num(p.frequency_Hz, 4) + " Hz" : IsOrderLabel(p.label) ? "K=" + std::to_string(p.order) : "");
   }

@@ -10,6 +10,7 @@
 #include "common/errors.h"
 #include "common/provenance.h"
 #include "campaign/analysis.h"
+#include "report/internal/result_fields.h"
 
 namespace roughvib::report {
 namespace {
@@ -81,7 +82,7 @@ void Write(const CampaignResult& r, const std::string& path) {
         w.push_back(p.width_Hz);
         label.push_back(p.label);
         order.push_back(p.order);
-        main.push_back(r.records[i].main_peak && r.records[i].main_peak->frequency_Hz == p.frequency_Hz);
+        main.push_back(internal::IsMainPeak(r.records[i], p));
       }
     t.Ints(g + "/record", rec);
     t.Doubles(g + "/frequency_Hz", fr, "Hz");
@@ -138,8 +139,7 @@ void Write(const CampaignResult& r, const std::string& path) {
     std::vector<double> val, lo, hi, se;
     for (const auto& p : ft.parameters) {
       name.push_back(p.name);
-      role.push_back(p.role == fit::ParameterEstimate::Role::kFree ? "free"
-                     : p.role == fit::ParameterEstimate::Role::kPrior ? "prior" : "fixed");
+      role.push_back(internal::RoleName(p.role));
       val.push_back(p.value);
       lo.push_back(p.ci95.valid ? p.ci95.lo : kNaN);
       hi.push_back(p.ci95.valid ? p.ci95.hi : kNaN);
