@@ -11,6 +11,7 @@
 #include "io/atomic_file.h"
 #include "io/hdf5_record.h"
 #include "io/hdf5_tree.h"
+#include "report/internal/h5_columns.h"
 #include "common/errors.h"
 #include "common/provenance.h"
 #include "signal/spectral_peaks.h"
@@ -63,21 +64,21 @@ void WriteSimulationGroup(io::Hdf5Tree& h, const sim::Scene& scene, const sim::S
 
   // Impact log: one row per impact; the per-contact values of impact i are rows
   // contact_offset[i] .. contact_offset[i+1]-1 of the contact arrays (CSR layout).
-  const std::string g = "/simulation/impacts";
-  h.Group(g);
+  using I = sim::ImpactRecord;
+  internal::H5Columns<I> c(h, "/simulation/impacts", r.impacts);
+  const std::string& g = c.group();
   h.AttrInt(g, "recorded", scene.output.impacts ? 1 : 0);
   h.AttrInt(g, "count", static_cast<std::int64_t>(r.impacts.size()));
-  std::vector<double> t, pen, xd, pd;
-  std::vector<std::int64_t> lcp, piv, sticks, off{0}, contact;
+  c.Doubles("t_s", &I::t_s, "s");
+  c.Ints("lcp_size", &I::lcp_size);
+  c.Ints("pivots", &I::pivots);
+  c.Doubles("penetration_m", &I::penetration_m, "m");
+  c.Doubles("xdot_after_m_s", &I::xdot_after_m_s, "m/s");
+  c.Doubles("phidot_after_rad_s", &I::phidot_after_rad_s, "rad/s");
+  c.Ints("sticks", &I::sticks);
+  std::vector<std::int64_t> off{0}, contact;
   std::vector<double> pn, pt;
   for (const auto& im : r.impacts) {
-    t.push_back(im.t_s);
-    pen.push_back(im.penetration_m);
-    xd.push_back(im.xdot_after_m_s);
-    pd.push_back(im.phidot_after_rad_s);
-    lcp.push_back(im.lcp_size);
-    piv.push_back(im.pivots);
-    sticks.push_back(im.sticks);
     for (std::size_t k = 0; k < im.contacts.size(); ++k) {
       contact.push_back(im.contacts[k]);
       pn.push_back(k < im.normal_N_s.size() ? im.normal_N_s[k] : 0.0);
@@ -85,13 +86,6 @@ void WriteSimulationGroup(io::Hdf5Tree& h, const sim::Scene& scene, const sim::S
     }
     off.push_back(static_cast<std::int64_t>(contact.size()));
   }
-  h.Doubles(g + "/t_s", t, "s");
-  h.Ints(g + "/lcp_size", lcp);
-  h.Ints(g + "/pivots", piv);
-  h.Doubles(g + "/penetration_m", pen, "m");
-  h.Doubles(g + "/xdot_after_m_s", xd, "m/s");
-  h.Doubles(g + "/phidot_after_rad_s", pd, "rad/s");
-  h.Ints(g + "/sticks", sticks);
   h.Ints(g + "/contact_offset", off);
   h.Ints(g + "/contact", contact);
   h.Doubles(g + "/normal_N_s", pn, "N s");
