@@ -210,7 +210,7 @@ std::vector<std::string> RoughOverrides(const Campaign& c, const sim::Scene& bas
     o.push_back("body.width_m=" + FormatExact(*c.slider.width_m));
     // The contact face spans the slider's width: a generated profile is laid over it.
     const auto& cp = base.contacts.profile;
-    if (cp.generator != "file" && cp.points > 1)
+    if (cp.generator != sim::ProfileSource::kFile && cp.points > 1)
       o.push_back("contacts.profile.spacing_m=" + FormatExact(*c.slider.width_m / (cp.points - 1)));
   }
   return o;
@@ -256,7 +256,7 @@ RoughPrediction RoughAt(const Campaign& c, const sim::Scene& base, const Operati
                           {"realisations", RE.realisations}, {"wear_cycles", RE.wear_cycles},
                           {"smooth_Hz", RE.smooth_Hz}, {"band", {c.analysis.band_lo_Hz, c.analysis.band_hi_Hz}}};
     for (const auto* ps : {&scene.contacts.profile, &scene.surface.profile})
-      if (!ps->file.empty() && fs::is_regular_file(ps->file)) key["files"].push_back(Hex(HashFile(ps->file)));
+      if (ps->file && fs::is_regular_file(*ps->file)) key["files"].push_back(Hex(HashFile(*ps->file)));
     return cache.Get<RoughPrediction>(
         ResultCache::SettingsEntry("rough-", key),
         [&] {

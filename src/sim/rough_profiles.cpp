@@ -10,8 +10,7 @@ namespace roughvib::sim {
 
 Profile GenerateFromSpec(const ProfileSpec& spec, std::uint64_t seed) {
   ProfileGeneratorOptions o;
-  o.kind = spec.generator == "slope-limited" ? ProfileGenerator::kSlopeLimited
-                                             : ProfileGenerator::kUniform;
+  o.kind = spec.generator == ProfileSource::kSlopeLimited ? ProfileGenerator::kSlopeLimited : ProfileGenerator::kUniform;
   o.points = spec.points;
   o.spacing_m = spec.spacing_m;
   o.half_range_m = spec.height_range_m;
@@ -21,12 +20,12 @@ Profile GenerateFromSpec(const ProfileSpec& spec, std::uint64_t seed) {
 
 namespace {
 std::shared_ptr<const Profile> Realise(const ProfileSpec& spec, std::uint64_t seed) {
-  if (spec.generator != "file") return std::make_shared<const Profile>(GenerateFromSpec(spec, seed));
-  const io::ProfileTrace t = io::ReadProfile(spec.file);
+  if (spec.generator != ProfileSource::kFile) return std::make_shared<const Profile>(GenerateFromSpec(spec, seed));
+  const io::ProfileTrace t = io::ReadProfile(spec.file.value_or(""));
   auto p = std::make_shared<Profile>();
   p->spacing_m = t.spacing_m;
   p->height_m = t.height_m;
-  p->origin = spec.file;
+  p->origin = spec.file.value_or("");
   return p;
 }
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/binding.h"
 #include "model/parameters.h"
 
 namespace roughvib::sim {
@@ -26,14 +27,21 @@ enum class InitialKind { kSteady, kExplicit };     // closed-form steady state, 
 
 struct Profile;
 
-// A rough profile of Section 4.4: generated (seeded) or read from a file (io/profile.h).
+// Where a rough profile comes from: generated (independent uniform heights, or a slope-limited
+// walk; sim/profile.h) from the scene seed, or read from a profilometer trace.
+enum class ProfileSource { kUniform, kSlopeLimited, kFile };
+
+// A rough profile of Section 4.4: generated (seeded) or read from a file (io/profile.h). The
+// defaults are the slider's (400 points at 25 um within +-1 um); the counter surface has its own
+// (Scene::Surface::profile).
 struct ProfileSpec {
-  std::string generator = "uniform";  // uniform | slope-limited | file
+  ProfileSource generator = ProfileSource::kUniform;
   int points = 400;                   // generated profiles
   double spacing_m = 25e-6;
   double height_range_m = 1e-6;       // heights within [-height_range_m, height_range_m]
   double max_slope_deg = 1.56;        // slope-limited only
-  std::string file;                   // generator "file": CSV position_m,height_m or HDF5
+  std::optional<std::string> file;    // kFile: CSV position_m,height_m or HDF5 (relative paths:
+                                      // to the scene file's folder once read)
 };
 
 // Section 4.4.1's run-in wear, Eq. (39), applied after each cycle of duration_s (used by
@@ -47,21 +55,22 @@ struct WearSpec {
 struct Scene {
   struct Body {
     BodyKind kind = BodyKind::kPoint;
-    double mass_kg = 0;   // m > 0
-    double width_m = 0;   // w > 0 (slider only; J = m (w^2 + l^2) / 12)
-    double kl = 0;        // l / w >= 0 (slider only)
+    double mass_kg = 0;     // m > 0
+    double width_m = 0.01;  // w > 0 (slider only; J = m (w^2 + l^2) / 12)
+    double kl = 0.2;        // l / w >= 0 (slider only)
   } body;
   struct Contacts {
     ContactsKind kind = ContactsKind::kSingle;
-    double kr = 0;        // r / w in [0, 0.5] (pair only)
+    double kr = 0.25;     // r / w in [0, 0.5] (pair only)
     ProfileSpec profile;  // profile only: the slider's contact shape (heights below l/2)
   } contacts;
   struct Surface {
     SurfaceKind kind = SurfaceKind::kIdeal;
     double xi_rad = 0;            // sawtooth angle, 0 < xi < pi/2; ideal: v_v = v_s tan(xi)
-    double tooth_height_m = 0;    // sawtooth height H > 0 (period H / tan(xi))
-    double phase_m = 0;           // sawtooth (rough) offset along the surface at t = 0 [m]
-    ProfileSpec profile;          // rough / profile only: the periodic counter surface
+    double tooth_height_m = 1e-6;  // sawtooth height H > 0 (period H / tan(xi))
+    double phase_m = 0;            // sawtooth (rough) offset along the surface at t = 0 [m]
+    // rough / profile only: the periodic counter surface, 10 000 points at 22 um within +-2 um.
+    ProfileSpec profile{.points = 10000, .spacing_m = 22e-6, .height_range_m = 2e-6, .max_slope_deg = 2.25};
   } surface;
   std::uint64_t seed = 1;   // rough profiles: the slider uses DeriveSeed(seed, 0, 0), the counter
                             // surface DeriveSeed(seed, 0, 1) (sim/profile.h)
@@ -114,11 +123,25 @@ model::SliderParameters ClosedFormParameters(const Scene& scene);
 // sets tooth height, friction, duration, outputs).
 Scene SliderScene(const model::SliderParameters& p, ContactsKind contacts, SurfaceKind surface);
 
+// The names of the scene's enums, as in the scene file (one table each: parsing, writing, schema).
+const config::EnumNames<BodyKind>& BodyKindNames();            // point, slider
+const config::EnumNames<ContactsKind>& ContactsKindNames();    // single, pair, profile
+const config::EnumNames<SurfaceKind>& SurfaceKindNames();      // ideal, sawtooth, rough, profile
+const config::EnumNames<FlightMethod>& FlightMethodNames();    // exact, rk4
+const config::EnumNames<EventMethod>& EventMethodNames();      // exact, tolerance
+const config::EnumNames<ProfileSource>& ProfileSourceNames();  // uniform, slope-limited, file
+
+// The scene file's layout (data_schema/scene.schema.json): one description that parses, writes
+// and documents a Scene.
+const config::Binding<Scene>& SceneBinding();
+
 // Parses and validates a scene. `overrides` are "--set key.path=value" assignments applied
-// before validation. Throws ConfigError / roughvib::Error naming `source` and the key path.
+// before validation. Profile files are resolved against the scene file's folder. Throws
+// ConfigError / roughvib::Error naming `source` and the key path.
 Scene SceneFromJson(nlohmann::json j, const std::string& source,
                     const std::vector<std::string>& overrides = {});
 Scene ReadScene(const std::string& path, const std::vector<std::string>& overrides = {});
+// Every key of the scene (the rough-only profile, seed and wear blocks for rough scenes only).
 nlohmann::json SceneToJson(const Scene& s);
 nlohmann::json SceneJsonSchema();
 

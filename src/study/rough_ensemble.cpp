@@ -151,9 +151,9 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
     sim::Scene probe = s;
     probe.seed = base.seed;
     sim::ProfileSpec ps = s.contacts.profile, pc = s.surface.profile;
-    s.slider_profile = ps.generator == "file" ? sim::RealiseProfiles(probe).slider
+    s.slider_profile = ps.generator == sim::ProfileSource::kFile ? sim::RealiseProfiles(probe).slider
                                               : std::make_shared<const sim::Profile>(sim::GenerateFromSpec(ps, seed_s));
-    s.counter_profile = pc.generator == "file" ? sim::RealiseProfiles(probe).counter
+    s.counter_profile = pc.generator == sim::ProfileSource::kFile ? sim::RealiseProfiles(probe).counter
                                                : std::make_shared<const sim::Profile>(sim::GenerateFromSpec(pc, seed_c));
   }
   const double L = s.counter_profile->spacing_m * static_cast<double>(s.counter_profile->height_m.size());

@@ -80,12 +80,14 @@ class ProfileContacts final : public ContactModel {
     return built;
   }
 
-  State Initial() override;
+  // The event search: candidates pruned by the envelope bound, then exact per point (above).
   std::optional<Hit> NextContact(const State& s0, double t0, double horizon, const HeldContacts& held) override;
   double WorstGap(const State& s, double t, bool* approaching) const override;
+  // The impact: every point within the contact tolerance, on its segment's facet.
   std::vector<int> Closed(const State& pre, double t, const Hit& hit, double contact_tolerance_m,
                           double* deepest_m) const override;
   ContactSet Kinematics(const State& pre, const std::vector<int>& active, double t) const override;
+  State Initial() override;
 
   void Impacted(const Eigen::VectorXd& qd, const Eigen::VectorXd& Minv, const ContactSet& cs, const ImpactOutcome& out,
                 const std::vector<int>& active, SimulationResult& result) override {
