@@ -151,6 +151,258 @@ std::optional<double> RefineRealSinusoidMl(std::span<const double> x, double ome
   return std::nullopt;
 }
 
+
+// The bins of an amplitude spectrum, with what the stages of FindSpectralPeaks share.
+struct PeakContext {
+  const SpectralPeakOptions& options;
+  double sample_rate_Hz;
+  const AmplitudeSpectrum& sp;
+  std::span<const double> amp;  // sp.amplitude
+  std::size_t nb;               // bins
+  double df;                    // bin width [Hz]
+  double bins_per_sample;       // nfft / samples (zero padding)
+  double N;                     // samples
+};
+
+// A local maximum that passed the noise-floor test.
+struct Candidate {
+  FoundPeak fp;
+  std::size_t bin;
+  double noise_power;  // mean A_k^2 of the noise around the peak
+};
+
+// The local maxima `found` (indices from bin k_lo) that stand min_peak_to_noise_dB above the
+// local noise floor, the median bin power around the peak (its own lobe excluded) over ln 2.
+// Peaks within the main-lobe half width of 0 Hz or Nyquist are dropped.
+std::vector<Candidate> ScreenByNoise(const PeakContext& pc, const std::vector<FoundPeak>& found,
+                                     std::size_t k_lo) {
+  const SpectralPeakOptions& options = pc.options;
+  const std::span<const double> amp = pc.amp;
+  const std::size_t nb = pc.nb;
+  const std::size_t lobe = static_cast<std::size_t>(std::ceil(
+      pc.sp.window.mainlobe_3dB_bins * pc.bins_per_sample)) + 2 * static_cast<std::size_t>(std::ceil(pc.bins_per_sample)) + 4;
+  const std::size_t half = std::max<std::size_t>(options.noise_half_width_bins, 4 * lobe);
+  const double ln2 = std::log(2.0);
+  // Main-lobe half width of a K-term cosine window: K bins (rectangular 1, Hann 2, flat-top 5).
+  const std::size_t edge = static_cast<std::size_t>(std::ceil(
+      static_cast<double>(WindowTerms(options.spectrum.window)) * pc.bins_per_sample));
+  std::vector<Candidate> cands;
+  for (const FoundPeak& fp : found) {
+    const std::size_t k = fp.index + k_lo;
+    if (k < edge || k + edge >= nb) continue;  // inside the main lobe of 0 Hz or Nyquist
+    std::vector<double> pw;
+    // Broad peaks (resonances wider than the window's lobe) need a wider neighbourhood.
+    const std::size_t excl = std::max(lobe, static_cast<std::size_t>(std::ceil(2.0 * fp.width)));
+    const std::size_t h = std::max(half, 2 * excl);
+    const std::size_t a = k > h ? k - h : 1, b = std::min(nb - 1, k + h);
+    for (std::size_t j = a; j <= b; ++j) {
+      if (j + excl >= k && j <= k + excl) continue;
+      pw.push_back(amp[j] * amp[j]);
+    }
+    const double noise_power = Median(pw) / ln2;
+    if (!(noise_power > 0)) continue;
+    const double ratio_dB = 10.0 * std::log10(amp[k] * amp[k] / noise_power);
+    if (ratio_dB < options.min_peak_to_noise_dB) continue;
+    cands.push_back({fp, k, noise_power});
+  }
+  return cands;
+}
+
+// Drops the candidates that a larger one's window sidelobes explain (internal::LeakageMask), the
+// 0 Hz and Nyquist bins counting as leaking peaks too.
+void RejectLeakage(const PeakContext& pc, std::vector<Candidate>& cands) {
+  const std::span<const double> amp = pc.amp;
+  std::vector<double> pos, a;
+  for (const Candidate& c : cands) {
+    pos.push_back(static_cast<double>(c.bin) + Interpolate(amp, c.bin, pc.options.spectrum.window));
+    a.push_back(amp[c.bin]);
+  }
+  // 0 Hz and Nyquist leak too (e.g. the window-weighted mean left after detrending); their
+  // bins carry half the one-sided scale, hence the factor 2.
+  pos.push_back(0.0);
+  a.push_back(2.0 * amp[0]);
+  pos.push_back(static_cast<double>(pc.nb - 1));
+  a.push_back(2.0 * amp[pc.nb - 1]);
+  const auto mask = internal::LeakageMask(pos, a, pc.options.spectrum.window, pc.bins_per_sample,
+                                          pc.options.leakage_margin_dB);
+  std::vector<Candidate> kept;
+  for (std::size_t i = 0; i < cands.size(); ++i) if (!mask[i]) kept.push_back(cands[i]);
+  cands.swap(kept);
+}
+
+// Keeps the `max_peaks` most prominent candidates (ties: the lower bin), in bin order.
+void KeepMostProminent(std::vector<Candidate>& cands, std::size_t max_peaks) {
+  if (cands.size() <= max_peaks) return;
+  std::stable_sort(cands.begin(), cands.end(), [](const Candidate& p, const Candidate& q) {
+    return p.fp.prominence > q.fp.prominence;
+  });
+  cands.resize(max_peaks);
+  std::stable_sort(cands.begin(), cands.end(),
+                   [](const Candidate& p, const Candidate& q) { return p.bin < q.bin; });
+}
+
+// The frequency of each candidate and the estimator that gave it.
+struct Estimates {
+  std::vector<double> freq;                 // [Hz]
+  std::vector<FrequencyEstimator> used_by;
+  std::vector<char> tone;                   // tone-like (narrow) peak
+};
+
+// Phase 1 (estimator steps 1-3 of spectral_peaks.h): the bin, its three-point interpolation
+// and, for tone-like peaks, the windowed-DTFT maximum of the detrended record xd (window w).
+Estimates FirstEstimates(const PeakContext& pc, const std::vector<Candidate>& cands,
+                         const std::vector<double>& xd, const std::vector<double>& w) {
+  const SpectralPeakOptions& options = pc.options;
+  const std::span<const double> amp = pc.amp;
+  const std::size_t P = cands.size();
+  const double window_width_bins = pc.sp.window.mainlobe_3dB_bins * pc.bins_per_sample;
+  Estimates est{std::vector<double>(P), std::vector<FrequencyEstimator>(P, FrequencyEstimator::kBin),
+                std::vector<char>(P, 0)};
+  const bool refine = options.estimator == FrequencyEstimator::kMaximumLikelihood ||
+                      options.estimator == FrequencyEstimator::kWindowedDtft;
+  for (std::size_t i = 0; i < P; ++i) {
+    const std::size_t k = cands[i].bin;
+    est.freq[i] = static_cast<double>(k) * pc.df;
+    if (options.estimator != FrequencyEstimator::kBin && k > 0 && k + 1 < pc.nb) {
+      est.freq[i] += Interpolate(amp, k, options.spectrum.window) * pc.df;
+      est.used_by[i] = FrequencyEstimator::kInterpolated;
+    }
+    // The tone estimators model sinusoids: broad peaks (resonances, bin -3 dB width above 1.5
+    // times the window's own) keep the interpolated maximum.
+    est.tone[i] = Width3dB(amp, k, amp[k]) <= 1.5 * window_width_bins;
+    if (est.tone[i] && refine) {
+      if (auto r = RefineDtftPeak(xd, w, pc.sample_rate_Hz, est.freq[i])) {
+        est.freq[i] = *r;
+        est.used_by[i] = FrequencyEstimator::kWindowedDtft;
+      }
+    }
+  }
+  return est;
+}
+
+// The sum of fitted tones over the record (RELAX): tone i is ca_i cos(w t) + cb_i sin(w t) at
+// its current frequency, t centred on the record.
+class ToneModel {
+ public:
+  ToneModel(std::size_t tones, double N, double sample_rate_Hz)
+      : ca_(tones, 0.0), cb_(tones, 0.0), N_(N), cbar_(0.5 * (N - 1.0)), fs_(sample_rate_Hz) {}
+  // Starts the sum: zero over `samples`.
+  void Clear(std::size_t samples) { model_.assign(samples, 0.0); }
+  // Adds (sign +1) or subtracts (-1) tone i at frequency f_Hz.
+  void Add(std::size_t i, double f_Hz, double sign) {
+    const double om = kTwoPi * f_Hz / fs_;
+    const std::complex<double> rot = std::polar(1.0, om);
+    std::complex<double> ph;
+    for (std::size_t n = 0; n < model_.size(); ++n) {
+      const double t = static_cast<double>(n) - cbar_;
+      if (n % 1024 == 0) ph = std::polar(1.0, om * t); else ph *= rot;
+      model_[n] += sign * (ca_[i] * ph.real() + cb_[i] * ph.imag());
+    }
+  }
+  // Least-squares amplitudes of tone i at f_Hz in y: C / cc and -S / ss (RefineRealSinusoidMl).
+  void FitAmplitudes(std::span<const double> y, std::size_t i, double f_Hz) {
+    const double om = kTwoPi * f_Hz / fs_;
+    const DtftSums s = Sums(y, {}, om, cbar_, false);
+    const Kernel kr = KernelSums(y.size(), 2.0 * om, cbar_);
+    ca_[i] = s.y0.real() / (0.5 * (N_ + kr.d0));
+    cb_[i] = -s.y0.imag() / (0.5 * (N_ - kr.d0));
+  }
+  // resid = x - the sum.
+  void Residual(const std::vector<double>& x, std::vector<double>& resid) const {
+    for (std::size_t n = 0; n < x.size(); ++n) resid[n] = x[n] - model_[n];
+  }
+
+ private:
+  std::vector<double> model_;
+  std::vector<double> ca_, cb_;
+  double N_, cbar_, fs_;
+};
+
+// Phase 2 (kMaximumLikelihood): relaxation over the tone-like peaks (Li & Stoica's RELAX,
+// 1996): each tone is refined by the exact real-sinusoid likelihood on the record minus every
+// other fitted tone, two sweeps, strongest first. Subtracting the others is what removes the
+// rectangular window's leakage from strong neighbours (a 20 dB stronger peak 110 bins away
+// biases a plain periodogram maximum by ~1e2 sigma). Leaves every tone in `model`.
+void Relax(const PeakContext& pc, const std::vector<Candidate>& cands, const std::vector<double>& xd,
+           Estimates& est, ToneModel& model) {
+  const std::span<const double> amp = pc.amp;
+  const std::size_t P = cands.size();
+  model.Clear(xd.size());
+  for (std::size_t i = 0; i < P; ++i) {
+    if (!est.tone[i] || est.used_by[i] != FrequencyEstimator::kWindowedDtft) continue;
+    model.FitAmplitudes(xd, i, est.freq[i]);
+    model.Add(i, est.freq[i], +1.0);
+  }
+  std::vector<std::size_t> order(P);
+  for (std::size_t i = 0; i < P; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return amp[cands[a].bin] > amp[cands[b].bin]; });
+  std::vector<double> resid(xd.size());
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    for (std::size_t i : order) {
+      if (!est.tone[i] || est.used_by[i] == FrequencyEstimator::kInterpolated || est.used_by[i] == FrequencyEstimator::kBin) continue;
+      model.Add(i, est.freq[i], -1.0);  // model now holds the other tones
+      model.Residual(xd, resid);
+      const double start = est.freq[i];
+      std::optional<double> r = RefineDtftPeak(resid, {}, pc.sample_rate_Hz, start);
+      if (r) {
+        if (auto ml = RefineRealSinusoidMl(resid, kTwoPi * *r / pc.sample_rate_Hz)) r = *ml * pc.sample_rate_Hz / kTwoPi;
+      }
+      if (r && std::abs(*r - start) <= 0.5 * pc.df) {
+        est.freq[i] = *r;
+        est.used_by[i] = FrequencyEstimator::kMaximumLikelihood;
+      }
+      model.FitAmplitudes(resid, i, est.freq[i]);
+      model.Add(i, est.freq[i], +1.0);
+    }
+  }
+}
+
+// The reported peak of candidate cd at frequency f (estimator `used`) whose windowed-DTFT
+// magnitude there is a_dtft: amplitude, SNR, frequency sigma (sqrt(eta CRB), or a centroid
+// estimate for broad peaks), -3 dB width, Q (see spectral_peaks.h).
+SpectralPeak MakePeak(const PeakContext& pc, const Candidate& cd, double f, FrequencyEstimator used,
+                      bool tone_like, double a_dtft) {
+  const AmplitudeSpectrum& sp = pc.sp;
+  const std::span<const double> amp = pc.amp;
+  const double N = pc.N, df = pc.df;
+  const std::size_t k = cd.bin;
+  SpectralPeak p;
+  p.bin = k;
+  p.prominence = cd.fp.prominence;
+  p.frequency_Hz = f;
+  p.estimator = used;
+  p.amplitude = 2.0 * a_dtft / sp.window.sum;
+  if (k == 0) p.amplitude *= 0.5;
+  if (pc.options.spectrum.quantity == SpectrumQuantity::kVelocityFromDisplacement) p.amplitude *= kTwoPi * f;
+  // Noise: mean A_k^2 = 4 sigma^2 ENBW_bins / N (one-sided amplitude scaling) -> sigma^2.
+  const double sigma2 = cd.noise_power * N / (4.0 * sp.window.enbw_bins);
+  p.noise_amplitude = std::sqrt(cd.noise_power);
+  const double snr = p.amplitude * p.amplitude / (2.0 * sigma2);
+  p.snr_dB = 10.0 * std::log10(snr);
+  double eta = 1.0;
+  if (used == FrequencyEstimator::kWindowedDtft || used == FrequencyEstimator::kInterpolated) {
+    eta = sp.window.frequency_variance_factor;
+  }
+  double sigma_f = std::sqrt(eta) * FrequencyCrbSigma_Hz(snr, sp.samples, pc.sample_rate_Hz);
+  if (used == FrequencyEstimator::kBin) sigma_f = std::hypot(sigma_f, df / std::sqrt(12.0));
+  p.frequency_sigma_Hz = sigma_f;
+  // -3 dB width on the amplitude spectrum around the peak, relative to the larger of the
+  // peak bin and the refined amplitude.
+  const double width_bins = Width3dB(amp, k, std::max(amp[k], p.amplitude));
+  p.width_Hz = width_bins * df;
+  if (!tone_like) {
+    // A broad peak's centre from ~width_bins bins each at the peak-to-noise ratio rho: the
+    // standard error of a centroid, (width / 2) / sqrt(rho * width_bins). An estimate, not
+    // a bound.
+    const double rho = amp[k] * amp[k] / cd.noise_power;
+    p.frequency_sigma_Hz = 0.5 * p.width_Hz / std::sqrt(rho * std::max(1.0, width_bins));
+  }
+  p.q_factor = p.width_Hz > 0 ? p.frequency_Hz / p.width_Hz : 0.0;
+  const double window_width_Hz = sp.window.mainlobe_3dB_bins * pc.sample_rate_Hz / N;
+  p.resolution_limited = p.width_Hz < 1.2 * window_width_Hz;
+  return p;
+}
+
 }  // namespace
 
 std::string EstimatorName(FrequencyEstimator e) {
@@ -237,11 +489,12 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   SpectralPeaksResult result;
   result.spectrum = ComputeAmplitudeSpectrum(x, sample_rate_Hz, options.spectrum);
   const AmplitudeSpectrum& sp = result.spectrum;
-  const std::span<const double> amp(sp.amplitude);
-  const std::size_t nb = amp.size();
-  const double df = sp.df_Hz;
-  const double bins_per_sample = static_cast<double>(sp.nfft) / static_cast<double>(sp.samples);
-  const bool velocity = options.spectrum.quantity == SpectrumQuantity::kVelocityFromDisplacement;
+  const PeakContext pc{options, sample_rate_Hz, sp, std::span<const double>(sp.amplitude),
+                       sp.amplitude.size(), sp.df_Hz,
+                       static_cast<double>(sp.nfft) / static_cast<double>(sp.samples),
+                       static_cast<double>(sp.samples)};
+  const std::size_t nb = pc.nb;
+  const double df = pc.df;
 
   // The band as bin indices (find_peaks never reports the first or last sample of its input).
   std::size_t k_lo = 0, k_hi = nb - 1;
@@ -251,72 +504,16 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
     result.message = "band holds fewer than 3 bins (df = " + std::to_string(df) + " Hz): no peak";
     return result;
   }
-  const std::span<const double> sub = amp.subspan(k_lo, k_hi - k_lo + 1);
-  std::vector<FoundPeak> found = FindPeaks(sub, options.find);
+  const std::vector<FoundPeak> found = FindPeaks(pc.amp.subspan(k_lo, k_hi - k_lo + 1), options.find);
 
   // Detrended copy of the record and the analysis window for the DTFT refinements.
   std::vector<double> xd(x.begin(), x.end());
   RemoveTrend(xd, options.spectrum.detrend);
   const std::vector<double> w = MakeWindow(options.spectrum.window, x.size());
-  const std::size_t lobe = static_cast<std::size_t>(std::ceil(
-      sp.window.mainlobe_3dB_bins * bins_per_sample)) + 2 * static_cast<std::size_t>(std::ceil(bins_per_sample)) + 4;
-  const std::size_t half = std::max<std::size_t>(options.noise_half_width_bins, 4 * lobe);
-  const double ln2 = std::log(2.0);
-  const double N = static_cast<double>(sp.samples);
-  // Main-lobe half width of a K-term cosine window: K bins (rectangular 1, Hann 2, flat-top 5).
-  const std::size_t edge = static_cast<std::size_t>(std::ceil(
-      static_cast<double>(WindowTerms(options.spectrum.window)) * bins_per_sample));
 
-  struct Candidate {
-    FoundPeak fp;
-    std::size_t bin;
-    double noise_power;  // mean A_k^2 of the noise around the peak
-  };
-  std::vector<Candidate> cands;
-  for (const FoundPeak& fp : found) {
-    const std::size_t k = fp.index + k_lo;
-    if (k < edge || k + edge >= nb) continue;  // inside the main lobe of 0 Hz or Nyquist
-    std::vector<double> pw;
-    // Broad peaks (resonances wider than the window's lobe) need a wider neighbourhood.
-    const std::size_t excl = std::max(lobe, static_cast<std::size_t>(std::ceil(2.0 * fp.width)));
-    const std::size_t h = std::max(half, 2 * excl);
-    const std::size_t a = k > h ? k - h : 1, b = std::min(nb - 1, k + h);
-    for (std::size_t j = a; j <= b; ++j) {
-      if (j + excl >= k && j <= k + excl) continue;
-      pw.push_back(amp[j] * amp[j]);
-    }
-    const double noise_power = Median(pw) / ln2;
-    if (!(noise_power > 0)) continue;
-    const double ratio_dB = 10.0 * std::log10(amp[k] * amp[k] / noise_power);
-    if (ratio_dB < options.min_peak_to_noise_dB) continue;
-    cands.push_back({fp, k, noise_power});
-  }
-  if (options.reject_leakage && cands.size() > 1) {
-    std::vector<double> pos, a;
-    for (const Candidate& c : cands) {
-      pos.push_back(static_cast<double>(c.bin) + Interpolate(amp, c.bin, options.spectrum.window));
-      a.push_back(amp[c.bin]);
-    }
-    // 0 Hz and Nyquist leak too (e.g. the window-weighted mean left after detrending); their
-    // bins carry half the one-sided scale, hence the factor 2.
-    pos.push_back(0.0);
-    a.push_back(2.0 * amp[0]);
-    pos.push_back(static_cast<double>(nb - 1));
-    a.push_back(2.0 * amp[nb - 1]);
-    const auto mask = internal::LeakageMask(pos, a, options.spectrum.window, bins_per_sample,
-                                            options.leakage_margin_dB);
-    std::vector<Candidate> kept;
-    for (std::size_t i = 0; i < cands.size(); ++i) if (!mask[i]) kept.push_back(cands[i]);
-    cands.swap(kept);
-  }
-  if (cands.size() > options.max_peaks) {
-    std::stable_sort(cands.begin(), cands.end(), [](const Candidate& p, const Candidate& q) {
-      return p.fp.prominence > q.fp.prominence;
-    });
-    cands.resize(options.max_peaks);
-    std::stable_sort(cands.begin(), cands.end(),
-                     [](const Candidate& p, const Candidate& q) { return p.bin < q.bin; });
-  }
+  std::vector<Candidate> cands = ScreenByNoise(pc, found, k_lo);
+  if (options.reject_leakage && cands.size() > 1) RejectLeakage(pc, cands);
+  KeepMostProminent(cands, options.max_peaks);
   if (cands.empty()) {
     result.message = "no peak above the thresholds (peak-to-noise >= " +
                      std::to_string(options.min_peak_to_noise_dB) + " dB" +
@@ -327,142 +524,29 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
     return result;
   }
 
-  // Phase 1: bin, interpolation, and (tone-like peaks) the windowed-DTFT maximum.
   const std::size_t P = cands.size();
-  const double window_width_bins = sp.window.mainlobe_3dB_bins * bins_per_sample;
-  std::vector<double> freq(P);
-  std::vector<FrequencyEstimator> used_by(P, FrequencyEstimator::kBin);
-  std::vector<char> tone(P, 0);
-  const bool refine = options.estimator == FrequencyEstimator::kMaximumLikelihood ||
-                      options.estimator == FrequencyEstimator::kWindowedDtft;
-  for (std::size_t i = 0; i < P; ++i) {
-    const std::size_t k = cands[i].bin;
-    freq[i] = static_cast<double>(k) * df;
-    if (options.estimator != FrequencyEstimator::kBin && k > 0 && k + 1 < nb) {
-      freq[i] += Interpolate(amp, k, options.spectrum.window) * df;
-      used_by[i] = FrequencyEstimator::kInterpolated;
-    }
-    // The tone estimators model sinusoids: broad peaks (resonances, bin -3 dB width above 1.5
-    // times the window's own) keep the interpolated maximum.
-    tone[i] = Width3dB(amp, k, amp[k]) <= 1.5 * window_width_bins;
-    if (tone[i] && refine) {
-      if (auto r = RefineDtftPeak(xd, w, sample_rate_Hz, freq[i])) {
-        freq[i] = *r;
-        used_by[i] = FrequencyEstimator::kWindowedDtft;
-      }
-    }
-  }
-  // Phase 2 (kMaximumLikelihood): relaxation over the tone-like peaks (Li & Stoica's RELAX,
-  // 1996): each tone is refined by the exact real-sinusoid likelihood on the record minus every
-  // other fitted tone, two sweeps. Subtracting the others is what removes the rectangular
-  // window's leakage from strong neighbours (a 20 dB stronger peak 110 bins away biases a
-  // plain periodogram maximum by ~1e2 sigma).
-  std::vector<double> model;  // sum of the fitted tones
-  std::vector<double> ca(P, 0.0), cb(P, 0.0);  // tone i: ca cos(w t) + cb sin(w t), centred t
-  const double cbar = 0.5 * (N - 1.0);
-  auto synth = [&](std::size_t i, double sign) {
-    const double om = kTwoPi * freq[i] / sample_rate_Hz;
-    const std::complex<double> rot = std::polar(1.0, om);
-    std::complex<double> ph;
-    for (std::size_t n = 0; n < xd.size(); ++n) {
-      const double t = static_cast<double>(n) - cbar;
-      if (n % 1024 == 0) ph = std::polar(1.0, om * t); else ph *= rot;
-      model[n] += sign * (ca[i] * ph.real() + cb[i] * ph.imag());
-    }
-  };
-  auto fit_amplitudes = [&](std::span<const double> y, std::size_t i) {
-    const double om = kTwoPi * freq[i] / sample_rate_Hz;
-    const DtftSums s = Sums(y, {}, om, cbar, false);
-    const Kernel kr = KernelSums(y.size(), 2.0 * om, cbar);
-    ca[i] = s.y0.real() / (0.5 * (N + kr.d0));
-    cb[i] = -s.y0.imag() / (0.5 * (N - kr.d0));
-  };
+  Estimates est = FirstEstimates(pc, cands, xd, w);
+  ToneModel model(P, pc.N, sample_rate_Hz);
   const bool relax = options.estimator == FrequencyEstimator::kMaximumLikelihood &&
                      sp.samples <= options.ml_max_samples;
-  if (relax) {
-    model.assign(xd.size(), 0.0);
-    for (std::size_t i = 0; i < P; ++i) {
-      if (!tone[i] || used_by[i] != FrequencyEstimator::kWindowedDtft) continue;
-      fit_amplitudes(xd, i);
-      synth(i, +1.0);
-    }
-    std::vector<std::size_t> order(P);
-    for (std::size_t i = 0; i < P; ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return amp[cands[a].bin] > amp[cands[b].bin]; });
-    std::vector<double> resid(xd.size());
-    for (int sweep = 0; sweep < 2; ++sweep) {
-      for (std::size_t i : order) {
-        if (!tone[i] || used_by[i] == FrequencyEstimator::kInterpolated || used_by[i] == FrequencyEstimator::kBin) continue;
-        synth(i, -1.0);  // model now holds the other tones
-        for (std::size_t n = 0; n < xd.size(); ++n) resid[n] = xd[n] - model[n];
-        const double start = freq[i];
-        std::optional<double> r = RefineDtftPeak(resid, {}, sample_rate_Hz, start);
-        if (r) {
-          if (auto ml = RefineRealSinusoidMl(resid, kTwoPi * *r / sample_rate_Hz)) r = *ml * sample_rate_Hz / kTwoPi;
-        }
-        if (r && std::abs(*r - start) <= 0.5 * df) {
-          freq[i] = *r;
-          used_by[i] = FrequencyEstimator::kMaximumLikelihood;
-        }
-        fit_amplitudes(resid, i);
-        synth(i, +1.0);
-      }
-    }
-  }
+  if (relax) Relax(pc, cands, xd, est, model);
 
   for (std::size_t i = 0; i < P; ++i) {
-    const Candidate& cd = cands[i];
-    const std::size_t k = cd.bin;
-    SpectralPeak p;
-    p.bin = k;
-    p.prominence = cd.fp.prominence;
-    const bool tone_like = tone[i];
-    double f = freq[i];
-    FrequencyEstimator used = used_by[i];
-    p.frequency_Hz = f;
-    p.estimator = used;
+    const double f = est.freq[i];
+    const FrequencyEstimator used = est.used_by[i];
     // Amplitude from the windowed DTFT at f (no scalloping loss), of the record less the other
     // fitted tones when they were fitted.
     double a_dtft;
     if (relax && used == FrequencyEstimator::kMaximumLikelihood) {
-      synth(i, -1.0);
+      model.Add(i, f, -1.0);
       std::vector<double> resid(xd.size());
-      for (std::size_t n = 0; n < xd.size(); ++n) resid[n] = xd[n] - model[n];
-      synth(i, +1.0);
+      model.Residual(xd, resid);
+      model.Add(i, f, +1.0);
       a_dtft = std::abs(Sums(resid, w, kTwoPi * f / sample_rate_Hz, 0.0, false).y0);
     } else {
       a_dtft = std::abs(Sums(xd, w, kTwoPi * f / sample_rate_Hz, 0.0, false).y0);
     }
-    p.amplitude = 2.0 * a_dtft / sp.window.sum;
-    if (k == 0) p.amplitude *= 0.5;
-    if (velocity) p.amplitude *= kTwoPi * f;
-    // Noise: mean A_k^2 = 4 sigma^2 ENBW_bins / N (one-sided amplitude scaling) -> sigma^2.
-    const double sigma2 = cd.noise_power * N / (4.0 * sp.window.enbw_bins);
-    p.noise_amplitude = std::sqrt(cd.noise_power);
-    const double snr = p.amplitude * p.amplitude / (2.0 * sigma2);
-    p.snr_dB = 10.0 * std::log10(snr);
-    double eta = 1.0;
-    if (used == FrequencyEstimator::kWindowedDtft || used == FrequencyEstimator::kInterpolated) {
-      eta = sp.window.frequency_variance_factor;
-    }
-    double sigma_f = std::sqrt(eta) * FrequencyCrbSigma_Hz(snr, sp.samples, sample_rate_Hz);
-    if (used == FrequencyEstimator::kBin) sigma_f = std::hypot(sigma_f, df / std::sqrt(12.0));
-    p.frequency_sigma_Hz = sigma_f;
-    // -3 dB width on the amplitude spectrum around the peak, relative to the larger of the
-    // peak bin and the refined amplitude.
-    const double width_bins = Width3dB(amp, k, std::max(amp[k], p.amplitude));
-    p.width_Hz = width_bins * df;
-    if (!tone_like) {
-      // A broad peak's centre from ~width_bins bins each at the peak-to-noise ratio rho: the
-      // standard error of a centroid, (width / 2) / sqrt(rho * width_bins). An estimate, not
-      // a bound.
-      const double rho = amp[k] * amp[k] / cd.noise_power;
-      p.frequency_sigma_Hz = 0.5 * p.width_Hz / std::sqrt(rho * std::max(1.0, width_bins));
-    }
-    p.q_factor = p.width_Hz > 0 ? p.frequency_Hz / p.width_Hz : 0.0;
-    const double window_width_Hz = sp.window.mainlobe_3dB_bins * sample_rate_Hz / N;
-    p.resolution_limited = p.width_Hz < 1.2 * window_width_Hz;
-    result.peaks.push_back(p);
+    result.peaks.push_back(MakePeak(pc, cands[i], f, used, est.tone[i], a_dtft));
   }
   return result;
 }
