@@ -54,6 +54,144 @@ CombFit FitComb(const std::vector<SpectralPeak>& peaks, double f1, double tol) {
   return fit;
 }
 
+
+// A peak of one spectrogram frame.
+struct FramePeak {
+  double f, amp;  // [Hz], frame amplitude
+};
+
+// A ridge being tracked, with the frame it was last seen in.
+struct Track {
+  Ridge r;
+  std::size_t last_frame;
+};
+
+// The peaks of frame `a` within bins [k_lo, k_hi] that stand min_peak_to_noise_dB above the
+// frame's noise floor (median bin power over ln 2), at the Gaussian-interpolated maximum,
+// leakage rejected (options.reject_leakage), strongest first.
+std::vector<FramePeak> FramePeaks(std::span<const double> a, std::size_t k_lo, std::size_t k_hi,
+                                  double df, double bins_per_window_bin, const RidgeOptions& options) {
+  const double ln2 = std::log(2.0);
+  std::vector<double> pw;
+  for (std::size_t k = k_lo; k <= k_hi; ++k) pw.push_back(a[k] * a[k]);
+  const double noise = MedianOf(pw) / ln2;
+  std::vector<FramePeak> pks;
+  const std::vector<FoundPeak> fp = FindPeaks(a.subspan(k_lo - 1, k_hi - k_lo + 3));
+  for (const FoundPeak& q : fp) {
+    const std::size_t k = q.index + k_lo - 1;
+    if (!(noise > 0) || 10 * std::log10(a[k] * a[k] / noise) < options.min_peak_to_noise_dB) continue;
+    double off = 0.0;
+    if (a[k - 1] > 0 && a[k + 1] > 0) {
+      const double l = std::log(a[k - 1]), m = std::log(a[k]), r = std::log(a[k + 1]);
+      const double den = l - 2 * m + r;
+      if (den < 0) off = std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+    }
+    pks.push_back({(static_cast<double>(k) + off) * df, a[k]});
+  }
+  if (options.reject_leakage && pks.size() > 1) {
+    std::vector<double> pos, am;
+    for (const FramePeak& p : pks) {
+      pos.push_back(p.f / df);
+      am.push_back(p.amp);
+    }
+    const auto mask = internal::LeakageMask(pos, am, options.spectrogram.window, bins_per_window_bin);
+    std::vector<FramePeak> kept;
+    for (std::size_t j = 0; j < pks.size(); ++j) if (!mask[j]) kept.push_back(pks[j]);
+    pks.swap(kept);
+  }
+  std::sort(pks.begin(), pks.end(), [](const FramePeak& p, const FramePeak& q) { return p.amp > q.amp; });
+  return pks;
+}
+
+// Links the peaks of frame i (strongest first) to the open ridges: each to the nearest untaken
+// ridge within max(max_step_relative f, 1.5 df) per frame since it was last seen, else a new
+// ridge. Then moves the ridges that missed more than max_gap_frames frames to `closed`.
+void LinkFrame(const std::vector<FramePeak>& pks, std::size_t i, double t_mid, double rpm, double df,
+               const RidgeOptions& options, std::vector<Track>& open, std::vector<Track>& closed) {
+  std::vector<char> taken(open.size(), 0);
+  for (const FramePeak& p : pks) {
+    std::optional<std::size_t> best;
+    double best_d = 0.0;
+    for (std::size_t j = 0; j < open.size(); ++j) {
+      if (taken[j]) continue;
+      const double gap = static_cast<double>(i - open[j].last_frame);
+      const double lim = std::max(options.max_step_relative * p.f, 1.5 * df) * gap;
+      const double d = std::abs(p.f - open[j].r.frequency_Hz.back());
+      if (d <= lim && (!best || d < best_d)) {
+        best = j;
+        best_d = d;
+      }
+    }
+    if (!best) {
+      open.push_back({Ridge{}, i});
+      taken.push_back(0);
+      best = open.size() - 1;
+    }
+    Track& tr = open[*best];
+    taken[*best] = 1;
+    tr.last_frame = i;
+    tr.r.time_s.push_back(t_mid);
+    tr.r.frequency_Hz.push_back(p.f);
+    tr.r.amplitude.push_back(p.amp);
+    tr.r.rpm.push_back(rpm);
+  }
+  // Close ridges that missed too many frames.
+  for (std::size_t j = open.size(); j-- > 0;) {
+    if (i - open[j].last_frame > options.max_gap_frames) {
+      closed.push_back(std::move(open[j]));
+      open.erase(open.begin() + static_cast<std::ptrdiff_t>(j));
+    }
+  }
+}
+
+// Means, slope s = d ln f / d ln(speed) (least squares, with its standard error) and label of a
+// ridge of n >= 1 frames: s ~ +1 "order-K" (K the median f / f_rot), s ~ 0 "structural", s ~ -1
+// "roughness" (Eq. (40): f proportional to 1 / v_s); "unknown" over too small a speed range.
+void ClassifyRidge(Ridge& r, const RidgeOptions& options) {
+  const std::size_t n = r.frequency_Hz.size();
+  double sx = 0, sy = 0;
+  std::vector<double> lx(n), ly(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    lx[k] = std::log(r.rpm[k]);
+    ly[k] = std::log(r.frequency_Hz[k]);
+    sx += lx[k];
+    sy += ly[k];
+  }
+  const double mx = sx / n, my = sy / n;
+  double sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    sxx += (lx[k] - mx) * (lx[k] - mx);
+    sxy += (lx[k] - mx) * (ly[k] - my);
+  }
+  r.mean_frequency_Hz = std::accumulate(r.frequency_Hz.begin(), r.frequency_Hz.end(), 0.0) / n;
+  r.mean_amplitude = std::accumulate(r.amplitude.begin(), r.amplitude.end(), 0.0) / n;
+  const double span = *std::max_element(lx.begin(), lx.end()) - *std::min_element(lx.begin(), lx.end());
+  if (span < options.min_log_speed_span || sxx <= 0) return;
+  r.slope = sxy / sxx;
+  double rss = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double e = ly[k] - my - r.slope * (lx[k] - mx);
+    rss += e * e;
+  }
+  r.slope_sigma = n > 2 ? std::sqrt(rss / (n - 2) / sxx) : 0.0;
+  if (std::abs(r.slope - 1.0) <= options.slope_tolerance) {
+    std::vector<double> ratio(n);
+    for (std::size_t k = 0; k < n; ++k) ratio[k] = r.frequency_Hz[k] / (r.rpm[k] / 60.0);
+    const double med = MedianOf(ratio);
+    const int K = static_cast<int>(std::lround(med));
+    // Frame-level frequencies are coarse (Gaussian interpolation on a short frame), so the
+    // order test allows 5 times the steady-state tolerance.
+    if (K >= 1 && std::abs(med - K) <= 5 * options.orders.tolerance_orders * std::max(1, K)) {
+      r.label = "order-" + std::to_string(K);
+      r.order = K;
+    }
+  } else if (std::abs(r.slope) <= options.slope_tolerance) {
+    r.label = "structural";
+  } else if (std::abs(r.slope + 1.0) <= options.slope_tolerance) {
+    r.label = "roughness";
+  }
+}
+
 }  // namespace
 
 void OrderOptions::Validate() const {
@@ -217,131 +355,19 @@ RunUpResult TrackRunUpRidges(std::span<const double> x, double sample_rate_Hz, d
     res.message = "band holds fewer than 3 spectrogram bins (df = " + std::to_string(df) + " Hz)";
     return res;
   }
-  struct Track {
-    Ridge r;
-    std::size_t last_frame;
-  };
+  const double bins_per_window_bin = static_cast<double>(sg.nfft) / static_cast<double>(sg.segment_length);
   std::vector<Track> open, closed;
-  const double ln2 = std::log(2.0);
   for (std::size_t i = 0; i < sg.frames(); ++i) {
-    const std::span<const double> a = sg.frame(i);
-    std::vector<double> pw;
-    for (std::size_t k = k_lo; k <= k_hi; ++k) pw.push_back(a[k] * a[k]);
-    const double noise = MedianOf(pw) / ln2;
-    struct Pk { double f, amp; };
-    std::vector<Pk> pks;
-    const std::vector<FoundPeak> fp = FindPeaks(a.subspan(k_lo - 1, k_hi - k_lo + 3));
-    for (const FoundPeak& q : fp) {
-      const std::size_t k = q.index + k_lo - 1;
-      if (!(noise > 0) || 10 * std::log10(a[k] * a[k] / noise) < options.min_peak_to_noise_dB) continue;
-      double off = 0.0;
-      if (a[k - 1] > 0 && a[k + 1] > 0) {
-        const double l = std::log(a[k - 1]), m = std::log(a[k]), r = std::log(a[k + 1]);
-        const double den = l - 2 * m + r;
-        if (den < 0) off = std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
-      }
-      pks.push_back({(static_cast<double>(k) + off) * df, a[k]});
-    }
-    if (options.reject_leakage && pks.size() > 1) {
-      std::vector<double> pos, am;
-      for (const Pk& p : pks) {
-        pos.push_back(p.f / df);
-        am.push_back(p.amp);
-      }
-      const auto mask = internal::LeakageMask(pos, am, options.spectrogram.window,
-                                              static_cast<double>(sg.nfft) / static_cast<double>(sg.segment_length));
-      std::vector<Pk> kept;
-      for (std::size_t j = 0; j < pks.size(); ++j) if (!mask[j]) kept.push_back(pks[j]);
-      pks.swap(kept);
-    }
-    std::sort(pks.begin(), pks.end(), [](const Pk& p, const Pk& q) { return p.amp > q.amp; });
+    const std::vector<FramePeak> pks = FramePeaks(sg.frame(i), k_lo, k_hi, df, bins_per_window_bin, options);
     const double t_mid = sg.time_s[i];
     const double rpm = speed.MeanOver(t_mid - 0.5 * res.frame_length_s, t_mid + 0.5 * res.frame_length_s);
-    std::vector<char> taken(open.size(), 0);
-    for (const Pk& p : pks) {
-      std::optional<std::size_t> best;
-      double best_d = 0.0;
-      for (std::size_t j = 0; j < open.size(); ++j) {
-        if (taken[j]) continue;
-        const double gap = static_cast<double>(i - open[j].last_frame);
-        const double lim = std::max(options.max_step_relative * p.f, 1.5 * df) * gap;
-        const double d = std::abs(p.f - open[j].r.frequency_Hz.back());
-        if (d <= lim && (!best || d < best_d)) {
-          best = j;
-          best_d = d;
-        }
-      }
-      if (!best) {
-        open.push_back({Ridge{}, i});
-        taken.push_back(0);
-        best = open.size() - 1;
-      }
-      Track& tr = open[*best];
-      taken[*best] = 1;
-      tr.last_frame = i;
-      tr.r.time_s.push_back(t_mid);
-      tr.r.frequency_Hz.push_back(p.f);
-      tr.r.amplitude.push_back(p.amp);
-      tr.r.rpm.push_back(rpm);
-    }
-    // Close ridges that missed too many frames.
-    for (std::size_t j = open.size(); j-- > 0;) {
-      if (i - open[j].last_frame > options.max_gap_frames) {
-        closed.push_back(std::move(open[j]));
-        open.erase(open.begin() + static_cast<std::ptrdiff_t>(j));
-      }
-    }
+    LinkFrame(pks, i, t_mid, rpm, df, options, open, closed);
   }
   for (Track& t : open) closed.push_back(std::move(t));
   for (Track& t : closed) {
-    Ridge& r = t.r;
-    const std::size_t n = r.frequency_Hz.size();
-    if (n < options.min_frames) continue;
-    double sx = 0, sy = 0;
-    std::vector<double> lx(n), ly(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      lx[k] = std::log(r.rpm[k]);
-      ly[k] = std::log(r.frequency_Hz[k]);
-      sx += lx[k];
-      sy += ly[k];
-    }
-    const double mx = sx / n, my = sy / n;
-    double sxx = 0, sxy = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      sxx += (lx[k] - mx) * (lx[k] - mx);
-      sxy += (lx[k] - mx) * (ly[k] - my);
-    }
-    r.mean_frequency_Hz = std::accumulate(r.frequency_Hz.begin(), r.frequency_Hz.end(), 0.0) / n;
-    r.mean_amplitude = std::accumulate(r.amplitude.begin(), r.amplitude.end(), 0.0) / n;
-    const double span = *std::max_element(lx.begin(), lx.end()) - *std::min_element(lx.begin(), lx.end());
-    if (span < options.min_log_speed_span || sxx <= 0) {
-      res.ridges.push_back(std::move(r));
-      continue;
-    }
-    r.slope = sxy / sxx;
-    double rss = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double e = ly[k] - my - r.slope * (lx[k] - mx);
-      rss += e * e;
-    }
-    r.slope_sigma = n > 2 ? std::sqrt(rss / (n - 2) / sxx) : 0.0;
-    if (std::abs(r.slope - 1.0) <= options.slope_tolerance) {
-      std::vector<double> ratio(n);
-      for (std::size_t k = 0; k < n; ++k) ratio[k] = r.frequency_Hz[k] / (r.rpm[k] / 60.0);
-      const double med = MedianOf(ratio);
-      const int K = static_cast<int>(std::lround(med));
-      // Frame-level frequencies are coarse (Gaussian interpolation on a short frame), so the
-      // order test allows 5 times the steady-state tolerance.
-      if (K >= 1 && std::abs(med - K) <= 5 * options.orders.tolerance_orders * std::max(1, K)) {
-        r.label = "order-" + std::to_string(K);
-        r.order = K;
-      }
-    } else if (std::abs(r.slope) <= options.slope_tolerance) {
-      r.label = "structural";
-    } else if (std::abs(r.slope + 1.0) <= options.slope_tolerance) {
-      r.label = "roughness";
-    }
-    res.ridges.push_back(std::move(r));
+    if (t.r.frequency_Hz.size() < options.min_frames) continue;
+    ClassifyRidge(t.r, options);
+    res.ridges.push_back(std::move(t.r));
   }
   std::sort(res.ridges.begin(), res.ridges.end(),
             [](const Ridge& a, const Ridge& b) { return a.mean_amplitude > b.mean_amplitude; });
