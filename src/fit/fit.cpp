@@ -14,6 +14,7 @@
 
 #include "fit/internal/engine.h"
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace roughvib::fit {
 
@@ -227,10 +228,10 @@ std::string ConditionalOn(const Settings& cs, const FitOptions& options) {
     if (c == kScale && !cs[c].free && !options.fixed.count("scale")) continue;
     if (!cs[c].free)
       conditional += (conditional.empty() ? "" : "; ") + n + " fixed at " +
-                     Fmt(ToUser(c, cs[c].value), 10) + (UnitOf(n).empty() ? "" : " " + UnitOf(n));
+                     FormatNumber(ToUser(c, cs[c].value), 10) + (UnitOf(n).empty() ? "" : " " + UnitOf(n));
     else if (cs[c].prior)
-      conditional += (conditional.empty() ? "" : "; ") + n + " prior " + Fmt(cs[c].prior->mean) +
-                     " +- " + Fmt(cs[c].prior->sigma);
+      conditional += (conditional.empty() ? "" : "; ") + n + " prior " + FormatNumber(cs[c].prior->mean) +
+                     " +- " + FormatNumber(cs[c].prior->sigma);
   }
   return conditional;
 }
@@ -512,8 +513,8 @@ void ReportKappa(const FitContext& ctx, const Engine& eng, const DerivedEstimate
     R.kappa.note += "; conditional on k_r and scale at their fitted values";
   if (std::abs(R.kappa.value - kappa_hat) > 1e-5 * kappa_hat && R.identifiable &&
       !eps_xi_fixed && !eps_xi_prior)
-    warnings->push_back("the kappa fit (" + Fmt(R.kappa.value, 10) +
-                        ") and tan(xi)/K_eps of the main fit (" + Fmt(kappa_hat, 10) +
+    warnings->push_back("the kappa fit (" + FormatNumber(R.kappa.value, 10) +
+                        ") and tan(xi)/K_eps of the main fit (" + FormatNumber(kappa_hat, 10) +
                         ") disagree: one of the fits did not reach the minimum");
 }
 
@@ -546,20 +547,20 @@ void CheckBoundsAndFit(FitResult& R, std::vector<std::string>* warnings) {
     if (poor && R.ok()) {
       R.status = FitResult::Status::kFailed;
       std::ostringstream m;
-      m << "the model cannot reach the data: " << p.name << " = " << Fmt(p.value, 8)
+      m << "the model cannot reach the data: " << p.name << " = " << FormatNumber(p.value, 8)
         << (p.unit.empty() ? "" : " " + p.unit) << " is pressed against its bound ["
-        << Fmt(p.lower) << ", " << Fmt(p.upper) << "] and the fit is poor (chi2 = "
-        << Fmt(R.chi2) << ", dof = " << R.dof << ", largest |residual| = "
-        << Fmt(max_norm, 3) << " sigma)";
+        << FormatNumber(p.lower) << ", " << FormatNumber(p.upper) << "] and the fit is poor (chi2 = "
+        << FormatNumber(R.chi2) << ", dof = " << R.dof << ", largest |residual| = "
+        << FormatNumber(max_norm, 3) << " sigma)";
       R.message = m.str();
     } else {
-      warnings->push_back(p.name + " = " + Fmt(p.value, 8) + " is at its bound");
+      warnings->push_back(p.name + " = " + FormatNumber(p.value, 8) + " is at its bound");
     }
   }
   if (R.ok() && poor)
     warnings->push_back("poor fit: " +
-                        (R.p_value ? "chi-square p-value " + Fmt(*R.p_value, 3)
-                                   : "largest |residual| " + Fmt(max_norm, 3) + " sigma") +
+                        (R.p_value ? "chi-square p-value " + FormatNumber(*R.p_value, 3)
+                                   : "largest |residual| " + FormatNumber(max_norm, 3) + " sigma") +
                         ": the model does not describe the data within the stated sigmas");
 }
 

@@ -7,18 +7,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/format.h"
 #include "fit/fit.h"
 
 namespace roughvib::fit {
 
 namespace {
 
+// A number for the report's tables; "-" when not finite.
 std::string G(double v, int digits = 6) {
   if (!std::isfinite(v)) return "-";
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
+  return FormatNumber(v, digits);
 }
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }

@@ -6,15 +6,13 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace roughvib::fit {
 
 void SyntheticOptions::Validate() const {
   auto bad = [](const std::string& field, double v, const std::string& rule) {
-    std::ostringstream s;
-    s.precision(12);
-    s << "synthetic series: " << field << " = " << v << " " << rule;
-    throw Error(s.str());
+    throw Error("synthetic series: " + field + " = " + FormatNumber(v, 12) + " " + rule);
   };
   if (!(eps >= 0 && eps < 1)) bad("eps", eps, "is outside 0 <= eps < 1");
   if (!(xi_deg > 0 && xi_deg < 45)) bad("xi_deg", xi_deg, "is outside 0 < xi < 45 deg");
@@ -42,15 +40,15 @@ Series MakeSyntheticSeries(const SyntheticOptions& o) {
   s.surface = o.surface;
   s.source = o.name;
   s.slider = o.slider;
+  auto num = [](double v) { return FormatNumber(v, 10); };
   std::ostringstream c;
-  c.precision(10);
-  c << "SYNTHETIC, not measured: model " << ModelName(o.model) << " with eps = " << o.eps
-    << ", xi = " << o.xi_deg << " deg, scale = " << o.scale << ", m = " << *o.slider.mass_kg
-    << " kg, k_l = " << *o.slider.kl << ", k_r = " << *o.slider.kr
-    << "; Gaussian noise sigma_f = " << o.frequency_sigma_Hz << " Hz";
-  if (o.relative_sigma > 0) c << " (+) " << o.relative_sigma << " f";
-  if (o.load_sigma_N > 0) c << ", sigma_F = " << o.load_sigma_N << " N";
-  if (o.speed_sigma_m_s > 0) c << ", sigma_v = " << o.speed_sigma_m_s << " m/s";
+  c << "SYNTHETIC, not measured: model " << ModelName(o.model) << " with eps = " << num(o.eps)
+    << ", xi = " << num(o.xi_deg) << " deg, scale = " << num(o.scale) << ", m = " << num(*o.slider.mass_kg)
+    << " kg, k_l = " << num(*o.slider.kl) << ", k_r = " << num(*o.slider.kr)
+    << "; Gaussian noise sigma_f = " << num(o.frequency_sigma_Hz) << " Hz";
+  if (o.relative_sigma > 0) c << " (+) " << num(o.relative_sigma) << " f";
+  if (o.load_sigma_N > 0) c << ", sigma_F = " << num(o.load_sigma_N) << " N";
+  if (o.speed_sigma_m_s > 0) c << ", sigma_v = " << num(o.speed_sigma_m_s) << " m/s";
   c << "; std::mt19937_64 seed " << o.seed;
   s.comment = c.str();
   const double xi = o.xi_deg * std::numbers::pi / 180.0;

@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include "common/format.h"
 #include "model/internal/root_finding.h"
 
 namespace roughvib::fit::internal {
@@ -65,8 +66,8 @@ Interval ProfileInterval(Engine& e, int c, double objective_min, double threshol
   e.problem().SetParameterBlockVariable(e.block(c));
   if (lower_seen < objective_min - 1e-8 * std::max(1.0, objective_min))
     warnings->push_back(std::string("profile of ") + kCoordNames[c] +
-                        " found a lower objective than the fit (" + Fmt(lower_seen, 10) + " < " +
-                        Fmt(objective_min, 10) + "): the fit was not at the global minimum");
+                        " found a lower objective than the fit (" + FormatNumber(lower_seen, 10) + " < " +
+                        FormatNumber(objective_min, 10) + "): the fit was not at the global minimum");
   if (!solver_ok)
     warnings->push_back(std::string("profile of ") + kCoordNames[c] +
                         ": the solver failed at some profile points");

@@ -7,7 +7,6 @@
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,13 +26,6 @@ constexpr double kBoundMargin = 1e-9;
 
 inline double ToUser(int c, double v) { return c == kXi ? v / kDeg : v; }
 inline double ToInternal(int c, double v) { return c == kXi ? v * kDeg : v; }
-
-inline std::string Fmt(double v, int digits = 6) {
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
 
 struct CoordSetting {
   bool free = false;
