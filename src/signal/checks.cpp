@@ -1,23 +1,15 @@
 #include <cmath>
-#include <sstream>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "signal/internal/checks.h"
 
 namespace roughvib::signal::internal {
-namespace {
-std::string Fmt(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-}  // namespace
 
 void CheckFinite(std::span<const double> x, const std::string& what, std::size_t index_offset) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
-      throw Error(what + ": sample " + std::to_string(i + index_offset) + " = " + Fmt(x[i]) +
+      throw Error(what + ": sample " + std::to_string(i + index_offset) + " = " + FormatNumber(x[i], 10) +
                   "; expected finite samples (no NaN or Inf)");
     }
   }
@@ -40,7 +32,7 @@ void CheckRecord(std::span<const double> x, std::size_t min_length, const std::s
   CheckFinite(x, what);
   if (IsConstant(x)) {
     throw Error(what + " is constant (every one of its " + std::to_string(x.size()) +
-                " samples = " + Fmt(x[0]) + "); its spectrum is zero except at 0 Hz");
+                " samples = " + FormatNumber(x[0], 10) + "); its spectrum is zero except at 0 Hz");
   }
 }
 

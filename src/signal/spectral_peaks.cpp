@@ -4,9 +4,9 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
-#include <sstream>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "signal/internal/checks.h"
 #include "signal/internal/leakage.h"
 
@@ -416,12 +416,7 @@ std::string EstimatorName(FrequencyEstimator e) {
 }
 
 void Band::Validate(double nyquist_Hz) const {
-  auto fmt = [](double v) {
-    std::ostringstream os;
-    os.precision(10);
-    os << v;
-    return os.str();
-  };
+  auto fmt = [](double v) { return FormatNumber(v, 10); };
   const std::string band = "band = " + (lo_Hz ? fmt(*lo_Hz) : std::string("0")) + ":" +
                            (hi_Hz ? fmt(*hi_Hz) : std::string("Nyquist")) + " Hz";
   if (lo_Hz && !(std::isfinite(*lo_Hz) && *lo_Hz >= 0.0)) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "oracle.h"
 #include "signal/fft_plan.h"
 
@@ -111,6 +112,13 @@ TEST(AmplitudeSpectrum, ThreadedLongRecordEqualsSingleThreaded) {
   EXPECT_LT(testing::MaxRelDiff(a.amplitude, b.amplitude), 1e-9);
 }
 
+TEST(ResolveThreads, PositiveAsGivenOtherwiseAllCores) {
+  EXPECT_EQ(ResolveThreads(3), 3);
+  EXPECT_EQ(ResolveThreads(0), ThreadCount(std::nullopt));
+  EXPECT_EQ(ResolveThreads(-2), ThreadCount(std::nullopt));  // never throws, unlike ThreadCount(-2)
+  EXPECT_GE(ResolveThreads(0), 1);
+}
+
 TEST(AmplitudeSpectrum, PlansAreReusedPerSize) {
   const auto x = testing::WhiteNoise(1234, 1);
   ComputeAmplitudeSpectrum(x, 1.0);
@@ -135,8 +143,12 @@ TEST(AmplitudeSpectrum, BadInputErrorsNameTheValue) {
   auto x = testing::WhiteNoise(100, 1);
   x[42] = std::numeric_limits<double>::quiet_NaN();
   ExpectError(x, 1.0, "sample 42 = nan");
+  x[42] = -std::numeric_limits<double>::quiet_NaN();  // e.g. 0.0 / 0.0 on x86: no sign shown
+  ExpectError(x, 1.0, "sample 42 = nan;");
   x[42] = std::numeric_limits<double>::infinity();
   ExpectError(x, 1.0, "sample 42 = inf");
+  x[42] = -std::numeric_limits<double>::infinity();
+  ExpectError(x, 1.0, "sample 42 = -inf;");
   ExpectError(std::vector<double>(100, 2.5), 1.0, "record is constant (every one of its 100 samples = 2.5)");
   ExpectError(testing::WhiteNoise(100, 1), 0.0, "sample_rate_Hz = 0 Hz is outside the allowed range");
   AmplitudeSpectrumOptions o;
