@@ -5,8 +5,9 @@
 #include <map>
 #include <mutex>
 #include <new>
-#include <thread>
 #include <tuple>
+
+#include "common/parallel.h"
 
 namespace roughvib::signal {
 
@@ -125,9 +126,7 @@ void FftPlanCache::Clear() {
 }
 
 int ResolveThreads(int requested) {
-  if (requested > 0) return requested;
-  const unsigned hc = std::thread::hardware_concurrency();
-  return hc == 0 ? 1 : static_cast<int>(hc);
+  return ThreadCount(requested > 0 ? std::optional<int>(requested) : std::nullopt);
 }
 
 }  // namespace roughvib::signal

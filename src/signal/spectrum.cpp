@@ -5,9 +5,9 @@
 #include <numbers>
 
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "signal/fft_plan.h"
 #include "signal/internal/checks.h"
-#include "signal/internal/parallel.h"
 
 namespace roughvib::signal {
 
@@ -83,7 +83,7 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   const double kbar = 0.5 * static_cast<double>(n - 1);
   if (options.detrend != Detrend::kNone) {
     std::vector<double> s0(threads, 0.0), s1(threads, 0.0);
-    internal::ParallelBlocks(n, threads, [&](std::size_t b, std::size_t e, int t) {
+    ParallelBlocks(n, threads, [&](std::size_t b, std::size_t e, int t) {
       double a0 = 0.0, a1 = 0.0;
       for (std::size_t k = b; k < e; ++k) {
         a0 += x[k];
@@ -108,7 +108,7 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   const WindowType wt = options.window;
   const std::vector<double> coeff = WindowCoefficients(wt);
   const std::vector<double> w_exact = n <= 65536 ? MakeWindow(wt, n) : std::vector<double>{};
-  internal::ParallelBlocks(2 * nbins, threads, [&](std::size_t b, std::size_t e, int) {
+  ParallelBlocks(2 * nbins, threads, [&](std::size_t b, std::size_t e, int) {
     const double step = 2.0 * std::numbers::pi / static_cast<double>(n);
     const std::complex<double> rot = std::polar(1.0, step);
     std::complex<double> ph;
@@ -145,7 +145,7 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   const double scale = 2.0 / r.window.sum;
   const double two_pi = 2.0 * std::numbers::pi;
   const bool velocity = options.quantity == SpectrumQuantity::kVelocityFromDisplacement;
-  internal::ParallelBlocks(nbins, threads, [&](std::size_t b, std::size_t e, int) {
+  ParallelBlocks(nbins, threads, [&](std::size_t b, std::size_t e, int) {
     for (std::size_t k = b; k < e; ++k) {
       const bool single = k == 0 || (nfft % 2 == 0 && k == nfft / 2);
       // sqrt(re^2 + im^2): hypot's overflow guard is not needed for finite samples and is 5x slower.
