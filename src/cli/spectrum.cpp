@@ -175,7 +175,7 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
       if (stream) {
         signal::WelchStreamOptions st;
         st.chunk_samples = o.chunk_samples;
-        st.progress = ::isatty(2) != 0;
+        st.progress = nullptr;  // silent until the terminal Progress of src/cli is wired here
         signal::WelchStreamSummary sum;
         welch = signal::StreamWelchHdf5(o.file, ch.name, wo, st, &sum);
         streaming = {{"reads", sum.reads}, {"buffer_samples", sum.buffer_samples}, {"read_s", sum.read_s},

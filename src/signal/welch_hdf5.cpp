@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <vector>
 
 #include "io/hdf5_tree.h"
@@ -21,7 +20,7 @@ WelchResult StreamWelchHdf5(const std::string& path, const std::string& channel,
   WelchStreamSummary s;
   s.buffer_samples = buf.size();
   using Clock = std::chrono::steady_clock;
-  int shown = -1;
+  const ProgressReporter progress(stream.progress, "welch");
   for (std::uint64_t at = 0; at < in.size();) {
     const std::size_t take = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), in.size() - at));
     const auto t0 = Clock::now();
@@ -36,13 +35,8 @@ WelchResult StreamWelchHdf5(const std::string& path, const std::string& channel,
     s.compute_s += std::chrono::duration<double>(Clock::now() - t1).count();
     at += take;
     ++s.reads;
-    if (stream.progress) {
-      const int pct = static_cast<int>(100.0 * static_cast<double>(at) / static_cast<double>(in.size()));
-      if (pct != shown) std::fprintf(stderr, "\rWelch: %3d%% of %llu samples", pct, static_cast<unsigned long long>(in.size()));
-      shown = pct;
-    }
+    progress.Update(static_cast<double>(at), static_cast<double>(in.size()), "samples");
   }
-  if (stream.progress) std::fprintf(stderr, "\n");
   s.samples = in.size();
   if (summary) *summary = s;
   return acc.Result();

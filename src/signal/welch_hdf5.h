@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/progress.h"
 #include "signal/welch.h"
 
 namespace roughvib::signal {
@@ -14,7 +15,8 @@ struct WelchStreamOptions {
                                                      // rounded up to a whole number of the
                                                      // dataset's HDF5 chunks (no chunk is
                                                      // decompressed twice)
-  bool progress = false;                             // percentage on stderr (CLI: when a tty)
+  Progress* progress = nullptr;                      // task "welch": samples streamed of the
+                                                     // record's, after each read (null: silent)
 };
 
 struct WelchStreamSummary {

@@ -8,6 +8,7 @@
 
 #include "io/hdf5_record.h"
 #include "common/errors.h"
+#include "common/progress.h"
 #include "signal/welch.h"
 #include "signal/welch_hdf5.h"
 
@@ -69,6 +70,55 @@ TEST_F(WelchHdf5, StreamedEqualsInMemoryWithBoundedBuffer) {
   EXPECT_EQ(frequency_mismatches, 0u);
   EXPECT_LT(worst, 1e-12);
   EXPECT_NEAR(got.upper[100] / ref.upper[100], 1.0, 1e-12);
+}
+
+// Remembers what the stream reported.
+class RecordingProgress : public Progress {
+ public:
+  void Update(std::string_view task, double done, double total, std::string_view detail) override {
+    updates.push_back({std::string(task), done, total, std::string(detail)});
+  }
+  void Note(std::string_view, std::string_view) override { ++notes; }
+  void Done(std::string_view task) override { done.push_back(std::string(task)); }
+  struct U {
+    std::string task;
+    double done, total;
+    std::string detail;
+  };
+  std::vector<U> updates;
+  std::vector<std::string> done;
+  int notes = 0;
+};
+
+TEST_F(WelchHdf5, ReportsSamplesStreamedAfterEachRead) {
+  RecordingProgress p;
+  WelchOptions o;
+  o.segment_length = 2048;
+  WelchStreamOptions so;
+  so.chunk_samples = 200000;  // 49 HDF5 chunks: 200704 samples a read, 5 reads
+  so.progress = &p;
+  WelchStreamSummary sum;
+  StreamWelchHdf5(path_, "displacement", o, so, &sum);
+  ASSERT_EQ(p.updates.size(), sum.reads);
+  EXPECT_EQ(sum.reads, 5u);
+  for (std::size_t i = 0; i < p.updates.size(); ++i) {
+    EXPECT_EQ(p.updates[i].task, "welch");
+    EXPECT_EQ(p.updates[i].detail, "samples");
+    EXPECT_EQ(p.updates[i].total, static_cast<double>(samples_.size()));
+    EXPECT_EQ(p.updates[i].done, std::min<double>(200704.0 * (i + 1), samples_.size()));
+  }
+  EXPECT_EQ(p.done, std::vector<std::string>{"welch"});
+  EXPECT_EQ(p.notes, 0);
+}
+
+TEST_F(WelchHdf5, ProgressIsDoneOnFailureToo) {
+  RecordingProgress p;
+  WelchOptions o;
+  o.segment_length = 2'000'000;  // longer than the record: the accumulator throws at the end
+  WelchStreamOptions so;
+  so.progress = &p;
+  EXPECT_THROW(StreamWelchHdf5(path_, "displacement", o, so), Error);
+  EXPECT_EQ(p.done, std::vector<std::string>{"welch"});
 }
 
 TEST_F(WelchHdf5, ErrorsNameFileAndChannel) {
