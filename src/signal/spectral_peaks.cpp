@@ -299,7 +299,7 @@ class ToneModel {
       model_[n] += sign * (ca_[i] * ph.real() + cb_[i] * ph.imag());
     }
   }
-  // Least-squares amplitudes of tone i at f_Hz in y: C / cc and -S / ss (RefineRealSinusoidMl).
+  // Least-squares amplitudes of tone i at f_Hz in y: C / cc and S / ss (see RefineRealSinusoidMl).
   void FitAmplitudes(std::span<const double> y, std::size_t i, double f_Hz) {
     const double om = kTwoPi * f_Hz / fs_;
     const DtftSums s = Sums(y, {}, om, cbar_, false);
