@@ -120,6 +120,7 @@ add_test(NAME cli.fit.both_free_json COMMAND ${FITCLITEST} both-free)
 add_test(NAME cli.fit.scipy_oracle COMMAND ${FITCLITEST} scipy)
 add_test(NAME cli.fit.synth_reproducible COMMAND ${FITCLITEST} synth-reproducible)
 add_test(NAME cli.fit.output_file COMMAND ${FITCLITEST} output-file)
+add_test(NAME cli.fit.deterministic COMMAND ${FITCLITEST} deterministic)
 set(FITDATA ${PROJECT_SOURCE_DIR}/tests/fit/data)
 set(SEC6_SLIDER --mass-kg 0.002 --width-m 0.0109 --kl 0.2 --kr 0.25)
 cli_expect(fit.human 0 "Identifiability: identifiable, conditional on: eps fixed at 0.1.*xi_deg +free +1.9555009"

@@ -10,6 +10,9 @@ usage: fit_cli_test.py ROUGHVIB SOURCE_DIR CHECK
   scipy                    the 50-point example fitted by scipy.optimize.least_squares agrees
   synth-reproducible       generate.sh's commands reproduce the committed synthetic series
   output-file              -o writes the JSON report atomically
+  deterministic            every shipped fit spec, run 12 times, gives the same doubles each time
+                           (with address-space randomisation: Ceres orders parameter blocks by
+                           address, so their layout must not depend on the heap)
 """
 import json
 import math
@@ -167,5 +170,17 @@ elif check == "output-file":
         if [f for f in os.listdir(d) if f != "report.json"]:
             fail("temporary files left behind")
     print("ok -o report.json")
+elif check == "deterministic":
+    specs = sorted(f for f in os.listdir(os.path.join(src, "fits")) if f.endswith(".json"))
+    for spec in specs:
+        outs = set()
+        for _ in range(12):
+            j = json.loads(run(["fit", os.path.join("fits", spec), "--json"]))
+            j.pop("provenance", None)
+            j.get("solver", {}).pop("time_s", None)
+            outs.add(json.dumps(j, sort_keys=True))
+        if len(outs) != 1:
+            fail(f"{spec}: {len(outs)} different results in 12 runs")
+    print(f"ok: {len(specs)} specs x 12 runs, one result each")
 else:
     fail("unknown check " + check)

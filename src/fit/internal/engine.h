@@ -78,26 +78,34 @@ class Engine {
       case LossKind::kHuber: loss_ = std::make_unique<ceres::HuberLoss>(loss.scale); break;
       case LossKind::kCauchy: loss_ = std::make_unique<ceres::CauchyLoss>(loss.scale); break;
     }
-    for (int c = 0; c < kNumCoords; ++c) theta_[c] = coords[c].value;
     size_t n = 0;
     for (const auto& s : series) n += s.points.size();
-    load_.reserve(n);
-    speed_.reserve(n);
-    kr_series_.reserve(series.size());
+    // Every parameter block in one allocation, in a fixed order: the coordinates, each series'
+    // k_r, the true loads, the true speeds. ceres::Covariance orders the blocks by address, so
+    // with separate allocations the heap's layout (randomised per run) decided the order in which
+    // the covariance sums, and its last bits changed from run to run.
+    blocks_.assign(kNumCoords + series.size() + 2 * n, 0.0);
+    theta_ = blocks_.data();
+    kr_series_ = theta_ + kNumCoords;
+    load_ = kr_series_ + series.size();
+    speed_ = load_ + n;
+    for (int c = 0; c < kNumCoords; ++c) theta_[c] = coords[c].value;
     for (int c = 0; c < kNumCoords; ++c) problem_->AddParameterBlock(&theta_[c], 1);
+    size_t k = 0;  // the point's index over all series
     for (size_t si = 0; si < series.size(); ++si) {
       const auto& s = series[si];
-      kr_series_.push_back(*s.slider.kr);
-      double* kr = kr_shared ? &theta_[kKr] : &kr_series_.back();
+      kr_series_[si] = *s.slider.kr;
+      double* kr = kr_shared ? &theta_[kKr] : &kr_series_[si];
       if (!kr_shared) {
         problem_->AddParameterBlock(kr, 1);
         problem_->SetParameterBlockConstant(kr);
       }
       for (const auto& p : s.points) {
-        load_.push_back(p.load_N);
-        speed_.push_back(p.speed_m_s);
-        double* F = &load_.back();
-        double* v = &speed_.back();
+        load_[k] = p.load_N;
+        speed_[k] = p.speed_m_s;
+        double* F = &load_[k];
+        double* v = &speed_[k];
+        ++k;
         auto* cost = new ceres::AutoDiffCostFunction<FrequencyResidual, 1, 1, 1, 1, 1, 1, 1, 1>(
             new FrequencyResidual{model, use_kappa, *s.slider.mass_kg, *s.slider.kl,
                                   p.frequency_Hz, p.frequency_sigma_Hz});
@@ -209,11 +217,17 @@ class Engine {
     std::array<double, kNumCoords> theta;
     std::vector<double> load, speed;
   };
-  State Save() const { return {theta_, load_, speed_}; }
+  State Save() const {
+    State s;
+    std::copy(theta_, theta_ + kNumCoords, s.theta.begin());
+    s.load.assign(static_cast<const double*>(load_), static_cast<const double*>(speed_));
+    s.speed.assign(static_cast<const double*>(speed_), blocks_.data() + blocks_.size());
+    return s;
+  }
   void Restore(const State& s) {
-    theta_ = s.theta;
-    std::copy(s.load.begin(), s.load.end(), load_.begin());
-    std::copy(s.speed.begin(), s.speed.end(), speed_.begin());
+    std::copy(s.theta.begin(), s.theta.end(), theta_);
+    std::copy(s.load.begin(), s.load.end(), load_);
+    std::copy(s.speed.begin(), s.speed.end(), speed_);
   }
 
   // Objective with coordinate c held at x and everything else re-optimised.
@@ -238,8 +252,11 @@ class Engine {
   }
 
   std::array<CoordSetting, kNumCoords> coords_;
-  std::array<double, kNumCoords> theta_{};
-  std::vector<double> load_, speed_, kr_series_;
+  std::vector<double> blocks_;  // every parameter block (above); the pointers below point into it
+  double* theta_ = nullptr;     // kNumCoords coordinates
+  double* kr_series_ = nullptr; // per series (held constant)
+  double* load_ = nullptr;      // true load per point
+  double* speed_ = nullptr;     // true speed per point
   std::vector<double*> nuisance_;
   std::vector<int> free_;
   std::vector<ceres::ResidualBlockId> data_ids_, other_ids_;
