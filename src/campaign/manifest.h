@@ -13,9 +13,11 @@
 
 #include "fit/fit.h"
 #include "io/record.h"
+#include "signal/window.h"
 
 namespace roughvib::config {
-struct ObjectSpec;
+template <typename T>
+class Binding;
 }
 
 namespace roughvib::campaign {
@@ -33,7 +35,7 @@ struct CampaignRecording {
 struct CampaignAnalysis {
   double band_lo_Hz = 20;      // roughness peaks are searched in [band_lo_Hz, band_hi_Hz]: below,
   double band_hi_Hz = 2000;    // the suspension (~40 Hz, Sec. 6); above, nothing in Figs. 14-15
-  std::string window = "hann";
+  signal::WindowType window = signal::WindowType::kHann;
   double min_snr_dB = 12;      // as `roughvib peaks --min-snr-dB`
   std::optional<int> threads;  // records imported/analysed at once; absent: all cores
   double runup_segment_s = 0.16;  // spectrogram frame of run-up records (6 Hz bins at 0.16 s)
@@ -92,7 +94,8 @@ struct Campaign {
 // that does not exist is an error naming its recordings[i] entry.
 Campaign ReadCampaign(const std::string& path);
 Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest);
-const config::ObjectSpec& CampaignSpec();  // drives the parser and data_schema/campaign.schema.json
+// The manifest's layout (data_schema/campaign.schema.json): parses and documents a Campaign.
+const config::Binding<Campaign>& CampaignBinding();
 
 // The operating point of a recording: the manifest's value where it gives one, else the record's
 // metadata. Both given and different (beyond 1e-9 relative) is an error naming the file, the key

@@ -72,7 +72,7 @@ void ReduceSpectrogram(const io::Channel& ch, double fs, const signal::Spectrogr
 
 signal::RecordPeakOptions PeakOptions(const CampaignAnalysis& a, double fs) {
   signal::RecordPeakOptions o;
-  o.peaks.spectrum.window = signal::ParseWindow(a.window);
+  o.peaks.spectrum.window = a.window;
   o.peaks.band.lo_Hz = a.band_lo_Hz;
   o.peaks.band.hi_Hz = std::min(a.band_hi_Hz, 0.5 * fs);
   o.peaks.min_peak_to_noise_dB = a.min_snr_dB;

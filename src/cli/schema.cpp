@@ -5,9 +5,9 @@
 
 #include "cli/commands.h"
 #include "fit/fit.h"
-#include "common/config.h"
+#include "common/binding.h"
 #include "common/errors.h"
-#include "common/config.h"
+#include "common/binding.h"
 #include "model/model.h"
 #include "campaign/manifest.h"
 #include "sim/scene.h"
@@ -23,9 +23,9 @@ void SetupSchema(CLI::App& app, const Streams& io) {
   sub->callback([name, io] {
     if (*name == "params") *io.out << model::ParametersJsonSchema().dump(2) << "\n";
     if (*name == "scene") *io.out << sim::SceneJsonSchema().dump(2) << "\n";
-    if (*name == "series") *io.out << fit::SeriesSpec().JsonSchema().dump(2) << "\n";
-    if (*name == "fitspec") *io.out << fit::FitSpecSpec().JsonSchema().dump(2) << "\n";
-    if (*name == "campaign") *io.out << campaign::CampaignSpec().JsonSchema().dump(2) << "\n";
+    if (*name == "series") *io.out << fit::SeriesBinding().Spec().JsonSchema().dump(2) << "\n";
+    if (*name == "fitspec") *io.out << fit::FitSpecBinding().Spec().JsonSchema().dump(2) << "\n";
+    if (*name == "campaign") *io.out << campaign::CampaignBinding().Spec().JsonSchema().dump(2) << "\n";
   });
 }
 

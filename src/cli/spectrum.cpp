@@ -3,7 +3,6 @@
 // sinusoid of amplitude A reads A) or, with --welch, the Welch PSD (density) with optional
 // chi-square bounds. CSV: '#' provenance line, then a header row and one row per bin; HDF5:
 // data_schema/spectrum.md. Welch of an HDF5 record streams it by hyperslabs (bounded memory).
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -14,6 +13,7 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "cli/progress.h"
 #include "io/io.h"
 #include "io/hdf5_tree.h"
 #include "common/errors.h"
@@ -175,7 +175,7 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
       if (stream) {
         signal::WelchStreamOptions st;
         st.chunk_samples = o.chunk_samples;
-        st.progress = nullptr;  // silent until the terminal Progress of src/cli is wired here
+        st.progress = ProgressFor(io);
         signal::WelchStreamSummary sum;
         welch = signal::StreamWelchHdf5(o.file, ch.name, wo, st, &sum);
         streaming = {{"reads", sum.reads}, {"buffer_samples", sum.buffer_samples}, {"read_s", sum.read_s},

@@ -78,7 +78,9 @@ struct Doc {
   Doc& Required() { return field.required = true, *this; }
   // No "default" in the schema (the default is computed, e.g. a name from the file name).
   Doc& NoDefault() { return no_default = true, *this; }
-  bool no_default = false;
+  // A string written only when not empty (and no default in the schema).
+  Doc& OmitEmpty() { return omit_empty = no_default = true, *this; }
+  bool no_default = false, omit_empty = false;
 };
 
 // Where a file's values are read: its name (for messages and relative paths) and the key path of
@@ -137,10 +139,13 @@ class Binding {
                    else
                      out.*member = v.get<V>();
                  },
-                 [member, key = std::string(key)](const T& in, nlohmann::json& j) {
+                 [member, key = std::string(key), omit_empty = doc.omit_empty](const T& in, nlohmann::json& j) {
                    if constexpr (detail::IsOptional<V>::value) {
                      if (in.*member) j[key] = *(in.*member);
+                   } else if constexpr (std::is_same_v<V, std::string>) {
+                     if (!omit_empty || !(in.*member).empty()) j[key] = in.*member;
                    } else {
+                     (void)omit_empty;
                      j[key] = in.*member;
                    }
                  });

@@ -8,82 +8,43 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/config.h"
+#include "common/binding.h"
+#include "common/format.h"
 #include "common/errors.h"
 
 namespace roughvib::fit {
 
 namespace {
 
-std::string Fmt(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
+std::string Fmt(double v) { return FormatNumber(v, 12); }
 
-config::Field Num(const char* key, const char* unit, const char* description, bool required,
-                  std::optional<double> min = std::nullopt, bool exclusive_min = false,
-                  std::optional<double> max = std::nullopt) {
+config::Field Untyped(const char* key, config::Type type, const char* description) {
   config::Field f;
   f.key = key;
-  f.type = config::Type::kNumber;
-  f.unit = unit;
-  f.description = description;
-  f.required = required;
-  f.minimum = min;
-  f.exclusive_minimum = exclusive_min;
-  f.maximum = max;
-  return f;
-}
-
-config::Field Str(const char* key, const char* description) {
-  config::Field f;
-  f.key = key;
-  f.type = config::Type::kString;
+  f.type = type;
   f.description = description;
   f.required = false;
   return f;
 }
 
-std::shared_ptr<const config::ObjectSpec> SliderSpecPtr() {
-  static const auto spec = [] {
-    auto s = std::make_shared<config::ObjectSpec>();
-    s->title = "slider";
-    s->description = "The slider the series was measured on (paper Sections 3 and 6).";
-    s->fields = {
-        Num("mass_kg", "kg", "Slider mass m.", false, 0.0, true),
-        Num("width_m", "m", "Slider width w (does not enter the frequencies, Eq. 28).", false, 0.0,
-            true),
-        Num("kl", "", "Height over width k_l = l/w, Eq. (22).", false, 0.0),
-        Num("kr", "", "Contact offset over width k_r = r/w, Eq. (22).", false, 0.0, false, 0.5),
-    };
-    return std::shared_ptr<const config::ObjectSpec>(s);
-  }();
-  return spec;
-}
-
-std::shared_ptr<const config::ObjectSpec> PointSpecPtr() {
-  static const auto spec = [] {
-    auto s = std::make_shared<config::ObjectSpec>();
-    s->title = "operating point";
-    s->fields = {
-        Num("load_N", "N", "Load F on the slider.", true, 0.0, true),
-        Num("speed_m_s", "m/s", "Sliding speed v_s.", true, 0.0, true),
-        Num("frequency_Hz", "Hz", "Measured roughness-induced frequency.", true, 0.0, true),
-        Num("frequency_sigma_Hz", "Hz", "Standard uncertainty of the frequency.", true, 0.0, true),
-        Num("load_sigma_N", "N",
-            "Standard uncertainty of the load; when given, the true load is fitted too (errors in "
-            "variables).",
-            false, 0.0, true),
-        Num("speed_sigma_m_s", "m/s",
-            "Standard uncertainty of the speed; when given, the true speed is fitted too.", false,
-            0.0, true),
-        Str("record", "Record id or file the point was measured in."),
-    };
-    return std::shared_ptr<const config::ObjectSpec>(s);
-  }();
-  return spec;
+const config::Binding<SeriesPoint>& PointBinding() {
+  using config::Doc;
+  static const auto b =
+      config::Binding<SeriesPoint>("operating point", "")
+          .Add("load_N", &SeriesPoint::load_N, Doc("Load F on the slider.").Unit("N").Above(0).Required())
+          .Add("speed_m_s", &SeriesPoint::speed_m_s, Doc("Sliding speed v_s.").Unit("m/s").Above(0).Required())
+          .Add("frequency_Hz", &SeriesPoint::frequency_Hz,
+               Doc("Measured roughness-induced frequency.").Unit("Hz").Above(0).Required())
+          .Add("frequency_sigma_Hz", &SeriesPoint::frequency_sigma_Hz,
+               Doc("Standard uncertainty of the frequency.").Unit("Hz").Above(0).Required())
+          .Add("load_sigma_N", &SeriesPoint::load_sigma_N,
+               Doc("Standard uncertainty of the load; when given, the true load is fitted too (errors in variables).")
+                   .Unit("N")
+                   .Above(0))
+          .Add("speed_sigma_m_s", &SeriesPoint::speed_sigma_m_s,
+               Doc("Standard uncertainty of the speed; when given, the true speed is fitted too.").Unit("m/s").Above(0))
+          .Add("record", &SeriesPoint::record, Doc("Record id or file the point was measured in.").OmitEmpty());
+  return b;
 }
 
 void CheckPositive(const std::string& where, const char* field, double v, const char* unit) {
@@ -129,34 +90,35 @@ std::string BaseName(const std::string& path) {
 
 }  // namespace
 
-const config::ObjectSpec& SeriesSpec() {
-  static const config::ObjectSpec spec = [] {
-    config::ObjectSpec s;
-    s.title = "roughvib frequency series";
-    s.description =
-        "Operating points (load, speed) with the measured roughness-induced frequency, for "
-        "`roughvib fit`. SI units.";
-    config::Field schema = Str("$schema", "Optional schema reference; ignored.");
-    s.fields.push_back(schema);
-    s.fields.push_back(Str("comment", "Free text, e.g. how the data were made."));
-    s.fields.push_back(Str("name", "Label of the series in reports (default: the file name)."));
-    s.fields.push_back(Str("surface", "Counter surface, e.g. SP400."));
-    config::Field slider;
-    slider.key = "slider";
-    slider.type = config::Type::kObject;
-    slider.required = false;
-    slider.description = "Slider mass and geometry; may instead be given by the fit spec or flags.";
-    slider.object = SliderSpecPtr();
-    s.fields.push_back(slider);
-    config::Field points;
-    points.key = "points";
-    points.type = config::Type::kArray;
-    points.description = "One object per operating point.";
-    points.object = PointSpecPtr();
-    s.fields.push_back(points);
-    return s;
-  }();
-  return spec;
+const config::Binding<Slider>& SliderBinding(bool required) {
+  using config::Doc;
+  auto make = [](bool req) {
+    auto need = [req](Doc d) { return req ? d.Required() : d; };
+    return config::Binding<Slider>("slider", "The slider (paper Sections 3 and 6).")
+        .Add("mass_kg", &Slider::mass_kg, need(Doc("Slider mass m (Eq. (40)).").Unit("kg").Above(0)))
+        .Add("width_m", &Slider::width_m,
+             Doc("Slider width w (does not enter the frequencies, Eq. (28)).").Unit("m").Above(0))
+        .Add("kl", &Slider::kl, need(Doc("Height over width k_l = l/w, Eq. (22).").Min(0)))
+        .Add("kr", &Slider::kr, need(Doc("Contact offset over width k_r = r/w, Eq. (22).").Min(0).Max(0.5)));
+  };
+  static const auto optional = make(false), required_ = make(true);
+  return required ? required_ : optional;
+}
+
+const config::Binding<Series>& SeriesBinding() {
+  using config::Doc;
+  static const auto b =
+      config::Binding<Series>("roughvib frequency series",
+                              "Operating points (load, speed) with the measured roughness-induced frequency, for "
+                              "`roughvib fit`. SI units.")
+          .Ignore(Untyped("$schema", config::Type::kString, "Optional schema reference; ignored."))
+          .Add("comment", &Series::comment, Doc("Free text, e.g. how the data were made.").OmitEmpty())
+          .Add("name", &Series::name, Doc("Label of the series in reports (default: the file name).").NoDefault())
+          .Add("surface", &Series::surface, Doc("Counter surface, e.g. SP400.").OmitEmpty())
+          .Add("slider", &Series::slider, SliderBinding(false),
+               Doc("Slider mass and geometry; may instead be given by the fit spec or flags."))
+          .Add("points", &Series::points, PointBinding(), Doc("One object per operating point.").Required());
+  return b;
 }
 
 void CompleteSlider(Series& s, const Slider& d) {
@@ -194,60 +156,17 @@ void ValidatePoints(const Series& s) {
 }
 
 Series SeriesFromJson(const nlohmann::json& j, const std::string& source) {
-  SeriesSpec().Check(j, source);
-  Series s;
+  Series s = SeriesBinding().Read(j, {source, ""});
   s.source = source;
-  s.name = j.value("name", BaseName(source));
-  s.surface = j.value("surface", "");
-  s.comment = j.value("comment", "");
-  if (j.contains("slider")) {
-    const auto& sl = j["slider"];
-    if (sl.contains("mass_kg")) s.slider.mass_kg = sl["mass_kg"].get<double>();
-    if (sl.contains("width_m")) s.slider.width_m = sl["width_m"].get<double>();
-    if (sl.contains("kl")) s.slider.kl = sl["kl"].get<double>();
-    if (sl.contains("kr")) s.slider.kr = sl["kr"].get<double>();
-  }
-  const auto& pts = j["points"];
-  for (size_t i = 0; i < pts.size(); ++i) {
-    const auto& q = pts[i];
-    SeriesPoint p;
-    p.load_N = q["load_N"].get<double>();
-    p.speed_m_s = q["speed_m_s"].get<double>();
-    p.frequency_Hz = q["frequency_Hz"].get<double>();
-    p.frequency_sigma_Hz = q["frequency_sigma_Hz"].get<double>();
-    if (q.contains("load_sigma_N")) p.load_sigma_N = q["load_sigma_N"].get<double>();
-    if (q.contains("speed_sigma_m_s")) p.speed_sigma_m_s = q["speed_sigma_m_s"].get<double>();
-    p.record = q.value("record", "");
-    p.location = source + ": points[" + std::to_string(i) + "]";
-    s.points.push_back(p);
-  }
+  if (!j.contains("name")) s.name = BaseName(source);
+  for (size_t i = 0; i < s.points.size(); ++i) s.points[i].location = source + ": points[" + std::to_string(i) + "]";
   ValidatePoints(s);
   return s;
 }
 
 nlohmann::json SeriesToJson(const Series& s) {
-  nlohmann::json j;
+  nlohmann::json j = SeriesBinding().Write(s);
   j["$schema"] = "../../data_schema/series.schema.json";
-  if (!s.comment.empty()) j["comment"] = s.comment;
-  j["name"] = s.name;
-  if (!s.surface.empty()) j["surface"] = s.surface;
-  nlohmann::json sl = nlohmann::json::object();
-  if (s.slider.mass_kg) sl["mass_kg"] = *s.slider.mass_kg;
-  if (s.slider.width_m) sl["width_m"] = *s.slider.width_m;
-  if (s.slider.kl) sl["kl"] = *s.slider.kl;
-  if (s.slider.kr) sl["kr"] = *s.slider.kr;
-  j["slider"] = sl;
-  j["points"] = nlohmann::json::array();
-  for (const auto& p : s.points) {
-    nlohmann::json q = {{"load_N", p.load_N},
-                        {"speed_m_s", p.speed_m_s},
-                        {"frequency_Hz", p.frequency_Hz},
-                        {"frequency_sigma_Hz", p.frequency_sigma_Hz}};
-    if (p.load_sigma_N) q["load_sigma_N"] = *p.load_sigma_N;
-    if (p.speed_sigma_m_s) q["speed_sigma_m_s"] = *p.speed_sigma_m_s;
-    if (!p.record.empty()) q["record"] = p.record;
-    j["points"].push_back(q);
-  }
   return j;
 }
 
@@ -395,13 +314,15 @@ Series SeriesFromPeaksJson(const nlohmann::json& j, const std::string& source) {
   return s;
 }
 
-SeriesFormat ParseSeriesFormat(const std::string& name) {
-  if (name == "auto") return SeriesFormat::kAuto;
-  if (name == "json") return SeriesFormat::kJson;
-  if (name == "csv") return SeriesFormat::kCsv;
-  if (name == "peaks") return SeriesFormat::kPeaks;
-  throw Error("series format \"" + name + "\" is not one of: auto, json, csv, peaks");
+const config::EnumNames<SeriesFormat>& SeriesFormatNames() {
+  static const config::EnumNames<SeriesFormat> n{{SeriesFormat::kAuto, "auto"},
+                                                 {SeriesFormat::kJson, "json"},
+                                                 {SeriesFormat::kCsv, "csv"},
+                                                 {SeriesFormat::kPeaks, "peaks"}};
+  return n;
 }
+
+SeriesFormat ParseSeriesFormat(const std::string& name) { return SeriesFormatNames().Parse(name, "series format"); }
 
 Series ReadSeries(const std::string& path, SeriesFormat format) {
   if (format == SeriesFormat::kAuto) {

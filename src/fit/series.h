@@ -9,7 +9,10 @@
 #include <nlohmann/json_fwd.hpp>
 
 namespace roughvib::config {
-struct ObjectSpec;
+template <typename T>
+class Binding;
+template <typename E>
+class EnumNames;
 }
 
 namespace roughvib::fit {
@@ -55,7 +58,11 @@ void ValidatePoints(const Series& s);
 // speed_sigma_m_s?, record?}]}. Strict: unknown keys and bad values throw ConfigError.
 Series SeriesFromJson(const nlohmann::json& j, const std::string& source);
 nlohmann::json SeriesToJson(const Series& s);
-const config::ObjectSpec& SeriesSpec();  // drives the parser and data_schema/series.schema.json
+// The series file's layout (data_schema/series.schema.json): parses, writes and documents.
+const config::Binding<Series>& SeriesBinding();
+// The slider object of series, fit specs (required = false) and campaign manifests (required =
+// true: mass_kg, kl, kr must be given).
+const config::Binding<Slider>& SliderBinding(bool required);
 
 // CSV: optional "# key: value" header lines (name, surface, mass_kg, width_m, kl, kr; other
 // '#' lines are comments), then a header row naming the columns (load_N, speed_m_s, frequency_Hz,
@@ -76,5 +83,6 @@ enum class SeriesFormat { kAuto, kJson, kCsv, kPeaks };
 Series ReadSeries(const std::string& path, SeriesFormat format = SeriesFormat::kAuto);
 // "auto" | "json" | "csv" | "peaks"; throws on anything else.
 SeriesFormat ParseSeriesFormat(const std::string& name);
+const config::EnumNames<SeriesFormat>& SeriesFormatNames();
 
 }  // namespace roughvib::fit

@@ -2,23 +2,20 @@
 
 #include <cmath>
 #include <filesystem>
-#include <sstream>
+#include <functional>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
-#include "common/config.h"
+#include "common/binding.h"
+#include "common/format.h"
 #include "common/errors.h"
 
 namespace roughvib::fit {
 
 namespace {
 
-std::string Fmt(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
+std::string Fmt(double v) { return FormatNumber(v, 12); }
 
 bool InRange(const Range& r, double v) {
   if (!std::isfinite(v)) return false;
@@ -69,13 +66,45 @@ std::shared_ptr<const config::ObjectSpec> ParamObject(const std::string& title,
   return s;
 }
 
-config::Field Simple(const char* key, config::Type type, const char* desc) {
+config::Field Untyped(const char* key, config::Type type, const char* desc) {
   config::Field f;
   f.key = key;
   f.type = type;
   f.description = desc;
   f.required = false;
   return f;
+}
+
+const config::EnumNames<LossKind>& LossKindNames() {
+  static const config::EnumNames<LossKind> n{
+      {LossKind::kSquared, "squared"}, {LossKind::kHuber, "huber"}, {LossKind::kCauchy, "cauchy"}};
+  return n;
+}
+
+const config::EnumNames<SigmaMode>& SigmaModeNames() {
+  static const config::EnumNames<SigmaMode> n{{SigmaMode::kAbsolute, "absolute"}, {SigmaMode::kScaled, "scaled"}};
+  return n;
+}
+
+// A map keyed by parameter name (fixed, initial, priors, bounds): read with `item`, written with
+// `write`, described by `spec`.
+template <typename V>
+config::Binding<FitOptions>& AddParameterMap(config::Binding<FitOptions>& b, const char* key, const char* desc,
+                                            std::map<std::string, V> FitOptions::*member,
+                                            std::shared_ptr<const config::ObjectSpec> spec,
+                                            std::function<V(const nlohmann::json&, const config::ReadContext&)> item,
+                                            std::function<nlohmann::json(const V&)> write) {
+  return b.CustomObject(
+      Untyped(key, config::Type::kObject, desc), std::move(spec),
+      [member, item, key = std::string(key)](const nlohmann::json& v, FitOptions& o, const config::ReadContext& at) {
+        for (auto it = v.begin(); it != v.end(); ++it)
+          (o.*member)[it.key()] = item(it.value(), config::ReadContext{at.source, at.Key(key) + "." + it.key()});
+      },
+      [member, write, key = std::string(key)](const FitOptions& o, nlohmann::json& j) {
+        nlohmann::json m = nlohmann::json::object();
+        for (const auto& [n, v] : o.*member) m[n] = write(v);
+        j[key] = m;
+      });
 }
 
 }  // namespace
@@ -105,11 +134,11 @@ Loss ParseLoss(const std::string& text) {
     kind = text.substr(0, colon);
     scale = text.substr(colon + 1);
   }
-  if (kind == "squared") l.kind = LossKind::kSquared;
-  else if (kind == "huber") l.kind = LossKind::kHuber;
-  else if (kind == "cauchy") l.kind = LossKind::kCauchy;
-  else
+  try {
+    l.kind = LossKindNames().Parse(kind, "loss");
+  } catch (const Error&) {
     throw Error("loss \"" + text + "\" is not one of: squared, huber:SCALE, cauchy:SCALE");
+  }
   if (!scale.empty()) {
     size_t used = 0;
     double v = NAN;
@@ -126,12 +155,8 @@ Loss ParseLoss(const std::string& text) {
 }
 
 std::string LossName(const Loss& l) {
-  switch (l.kind) {
-    case LossKind::kSquared: return "squared";
-    case LossKind::kHuber: return "huber:" + Fmt(l.scale);
-    case LossKind::kCauchy: return "cauchy:" + Fmt(l.scale);
-  }
-  return "?";
+  const std::string kind = LossKindNames().Name(l.kind);
+  return l.kind == LossKind::kSquared ? kind : kind + ":" + Fmt(l.scale);
 }
 
 void FitOptions::Validate() const {
@@ -192,142 +217,118 @@ void FitOptions::Validate() const {
   if (!(confidence_threshold > 0)) throw Error("confidence_threshold must be > 0");
 }
 
-const config::ObjectSpec& FitSpecSpec() {
-  static const config::ObjectSpec spec = [] {
-    config::ObjectSpec s;
-    s.title = "roughvib fit spec";
-    s.description =
-        "What `roughvib fit` fits: series, model (Eq. 8, 28 or 40), free, fixed and prior "
-        "parameters among eps, xi_deg, kr, scale, bounds, loss. Every key is also a CLI flag.";
-    s.fields.push_back(Simple("$schema", config::Type::kString, "Optional schema reference; ignored."));
-    s.fields.push_back(Simple("comment", config::Type::kString, "Free text; ignored."));
-    s.fields.push_back(Simple("name", config::Type::kString, "Label of the fit in reports."));
-    config::Field series = Simple("series", config::Type::kArray,
-                                  "Series files (data_schema/series.schema.json, CSV, or the "
-                                  "peaks command's JSON), relative to this file; fitted jointly.");
-    series.item_type = config::Type::kString;
-    s.fields.push_back(series);
-    config::Field format = Simple("series_format", config::Type::kString,
-                                  "How to read the series files (auto: by extension and content).");
-    format.enum_values = {"auto", "json", "csv", "peaks"};
+const config::Binding<FitOptions>& FitSpecBinding() {
+  using config::Doc;
+  static const auto b = [] {
+    config::Binding<FitOptions> f(
+        "roughvib fit spec",
+        "What `roughvib fit` fits: series, model (Eq. (8), (28) or (40)), free, fixed and prior parameters among eps, "
+        "xi_deg, kr, scale, bounds, loss. Every key is also a CLI flag.");
+    f.Ignore(Untyped("$schema", config::Type::kString, "Optional schema reference; ignored."))
+        .Add("comment", &FitOptions::comment, Doc("Free text; ignored.").OmitEmpty())
+        .Add("name", &FitOptions::name, Doc("Label of the fit in reports (default: the spec's file name).").NoDefault())
+        .Add("series", &FitOptions::series,
+             Doc("Series files (data_schema/series.schema.json, CSV, or the peaks command's JSON), relative to this "
+                 "file; fitted jointly.")
+                 .NoDefault());
+    // How the series files are read: a setting of the reading, not part of the spec a fit
+    // reports (so read, never written).
+    config::Field format = Untyped("series_format", config::Type::kString,
+                                   "How to read the series files (auto: by extension and content).");
+    format.enum_values = SeriesFormatNames().List();
     format.default_value = "auto";
-    s.fields.push_back(format);
-    config::Field slider = Simple("slider", config::Type::kObject,
-                                  "Slider values for series that do not state them.");
-    slider.object = SeriesSpec().Find("slider")->object;
-    s.fields.push_back(slider);
-    config::Field model = Simple("model", config::Type::kString,
-                                 "eq8: pure bouncing; eq28: bouncing with rocking; eq40: Eq. (28)/2 "
-                                 "as the paper compares with measurements.");
-    model.enum_values = {"eq8", "eq28", "eq40"};
-    model.default_value = "eq40";
-    s.fields.push_back(model);
-    config::Field free = Simple("free", config::Type::kArray, "Parameters to fit.");
-    free.item_type = config::Type::kString;
-    s.fields.push_back(free);
-    config::Field fixed = Simple("fixed", config::Type::kObject, "Parameters held at a value.");
-    fixed.object = ParamObject("fixed values", "Fixed value", true, nullptr);
-    s.fields.push_back(fixed);
+    f.Custom(
+        format,
+        [](const nlohmann::json& v, FitOptions& o, const config::ReadContext& at) {
+          o.series_format = SeriesFormatNames().Parse(v.get<std::string>(), at.source + ": series_format");
+        },
+        nullptr);
+    f.Add("slider", &FitOptions::slider, SliderBinding(false), Doc("Slider values for series that do not state them."))
+        .Add("model", &FitOptions::model, ModelKindNames(),
+             Doc("eq8: pure bouncing; eq28: bouncing with rocking; eq40: Eq. (28)/2 as the paper compares with "
+                 "measurements."))
+        .Custom(
+            [] {
+              config::Field f = Untyped("free", config::Type::kArray, "Parameters to fit.");
+              f.item_type = config::Type::kString;
+              return f;
+            }(),
+            [](const nlohmann::json& v, FitOptions& o, const config::ReadContext& at) {
+              for (const auto& n : v) {
+                try {
+                  o.free.push_back(CanonicalParameterName(n.get<std::string>()));
+                } catch (const Error& e) {
+                  throw ConfigError(at.source, at.Key("free"), e.what());
+                }
+              }
+            },
+            [](const FitOptions& o, nlohmann::json& j) { j["free"] = o.free; }, true);
+    AddParameterMap<double>(
+        f, "fixed", "Parameters held at a value.", &FitOptions::fixed,
+        ParamObject("fixed values", "Fixed value", true, nullptr),
+        [](const nlohmann::json& v, const config::ReadContext&) { return v.get<double>(); },
+        [](const double& v) { return nlohmann::json(v); });
     auto prior_obj = std::make_shared<config::ObjectSpec>();
     prior_obj->title = "Gaussian prior";
-    config::Field mean = Simple("mean", config::Type::kNumber, "Prior mean (parameter's unit).");
+    config::Field mean = Untyped("mean", config::Type::kNumber, "Prior mean (parameter's unit).");
     mean.required = true;
-    config::Field sigma = Simple("sigma", config::Type::kNumber, "Prior standard deviation.");
+    config::Field sigma = Untyped("sigma", config::Type::kNumber, "Prior standard deviation.");
     sigma.required = true;
     sigma.minimum = 0;
     sigma.exclusive_minimum = true;
     prior_obj->fields = {mean, sigma};
-    config::Field priors = Simple("priors", config::Type::kObject,
-                                  "Gaussian priors; a parameter with a prior is free.");
-    priors.object = ParamObject("priors", "Prior", false, prior_obj, config::Type::kObject);
-    s.fields.push_back(priors);
-    config::Field initial = Simple("initial", config::Type::kObject,
-                                   "Starting values of free parameters (default: from the data).");
-    initial.object = ParamObject("initial values", "Starting value", true, nullptr);
-    s.fields.push_back(initial);
-    config::Field bounds = Simple("bounds", config::Type::kObject,
-                                  "[lower, upper] narrower than the physical range.");
-    bounds.object = ParamObject("bounds", "Bounds", false, nullptr, config::Type::kArray);
-    s.fields.push_back(bounds);
-    config::Field loss = Simple("loss", config::Type::kString,
-                                "squared, huber:SCALE or cauchy:SCALE (SCALE in units of the "
-                                "normalised residual).");
-    loss.default_value = "squared";
-    s.fields.push_back(loss);
-    config::Field sm = Simple("sigma_mode", config::Type::kString,
-                              "absolute: sigmas are standard uncertainties (default); scaled: "
-                              "covariance and profile threshold scaled by the reduced chi-square.");
-    sm.enum_values = {"absolute", "scaled"};
-    sm.default_value = "absolute";
-    s.fields.push_back(sm);
-    config::Field eiv = Simple("errors_in_variables", config::Type::kBoolean,
-                               "Fit the true load and speed of points that give load_sigma_N / "
-                               "speed_sigma_m_s (weighted orthogonal distance regression).");
-    eiv.default_value = true;
-    s.fields.push_back(eiv);
-    config::Field profile = Simple("profile", config::Type::kBoolean,
-                                   "Profile-likelihood 95% intervals (else covariance only).");
-    profile.default_value = true;
-    s.fields.push_back(profile);
-    return s;
+    AddParameterMap<Prior>(
+        f, "priors", "Gaussian priors; a parameter with a prior is free.", &FitOptions::priors,
+        ParamObject("priors", "Prior", false, prior_obj, config::Type::kObject),
+        [](const nlohmann::json& v, const config::ReadContext&) {
+          return Prior{v["mean"].get<double>(), v["sigma"].get<double>()};
+        },
+        [](const Prior& p) { return nlohmann::json{{"mean", p.mean}, {"sigma", p.sigma}}; });
+    AddParameterMap<double>(
+        f, "initial", "Starting values of free parameters (default: from the data).", &FitOptions::initial,
+        ParamObject("initial values", "Starting value", true, nullptr),
+        [](const nlohmann::json& v, const config::ReadContext&) { return v.get<double>(); },
+        [](const double& v) { return nlohmann::json(v); });
+    AddParameterMap<std::pair<double, double>>(
+        f, "bounds", "[lower, upper] narrower than the physical range.", &FitOptions::bounds,
+        ParamObject("bounds", "Bounds", false, nullptr, config::Type::kArray),
+        [](const nlohmann::json& v, const config::ReadContext& at) {
+          if (v.size() != 2) throw ConfigError(at.source, at.path, "expected [lower, upper]");
+          return std::pair<double, double>{v[0].get<double>(), v[1].get<double>()};
+        },
+        [](const std::pair<double, double>& v) { return nlohmann::json{v.first, v.second}; });
+    config::Field loss = Untyped("loss", config::Type::kString,
+                                 "squared, huber:SCALE or cauchy:SCALE (SCALE in units of the normalised residual).");
+    f.Custom(
+        loss,
+        [](const nlohmann::json& v, FitOptions& o, const config::ReadContext& at) {
+          try {
+            o.loss = ParseLoss(v.get<std::string>());
+          } catch (const Error& e) {
+            throw ConfigError(at.source, at.Key("loss"), e.what());
+          }
+        },
+        [](const FitOptions& o, nlohmann::json& j) { j["loss"] = LossName(o.loss); });
+    f.Add("sigma_mode", &FitOptions::sigma_mode, SigmaModeNames(),
+          Doc("absolute: sigmas are standard uncertainties (default); scaled: covariance and profile threshold "
+              "scaled by the reduced chi-square."))
+        .Add("errors_in_variables", &FitOptions::errors_in_variables,
+             Doc("Fit the true load and speed of points that give load_sigma_N / speed_sigma_m_s (weighted "
+                 "orthogonal distance regression)."))
+        .Add("profile", &FitOptions::profile, Doc("Profile-likelihood 95% intervals (else covariance only)."));
+    return f;
   }();
-  return spec;
+  return b;
 }
 
-FitOptions FitOptionsFromJson(const nlohmann::json& j, const std::string& source,
-                              const std::string& base_dir) {
-  FitSpecSpec().Check(j, source);
-  FitOptions o;
-  o.name = j.value("name", std::filesystem::path(source).stem().string());
-  o.comment = j.value("comment", "");
-  if (j.contains("series")) {
-    for (const auto& s : j["series"]) {
-      std::filesystem::path p = s.get<std::string>();
-      if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
-      o.series.push_back(p.lexically_normal().string());
-    }
+FitOptions FitOptionsFromJson(const nlohmann::json& j, const std::string& source, const std::string& base_dir) {
+  FitOptions o = FitSpecBinding().Read(j, {source, ""});
+  if (!j.contains("name")) o.name = std::filesystem::path(source).stem().string();
+  for (auto& s : o.series) {  // relative to the spec's folder
+    std::filesystem::path p = s;
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    s = p.lexically_normal().string();
   }
-  o.series_format = ParseSeriesFormat(j.value("series_format", "auto"));
-  if (j.contains("slider")) {
-    const auto& sl = j["slider"];
-    if (sl.contains("mass_kg")) o.slider.mass_kg = sl["mass_kg"].get<double>();
-    if (sl.contains("width_m")) o.slider.width_m = sl["width_m"].get<double>();
-    if (sl.contains("kl")) o.slider.kl = sl["kl"].get<double>();
-    if (sl.contains("kr")) o.slider.kr = sl["kr"].get<double>();
-  }
-  o.model = ParseModelName(j.value("model", "eq40"));
-  if (j.contains("free"))
-    for (const auto& f : j["free"]) {
-      try {
-        o.free.push_back(CanonicalParameterName(f.get<std::string>()));
-      } catch (const Error& e) {
-        throw ConfigError(source, "free", e.what());
-      }
-    }
-  if (j.contains("fixed"))
-    for (auto it = j["fixed"].begin(); it != j["fixed"].end(); ++it)
-      o.fixed[it.key()] = it.value().get<double>();
-  if (j.contains("priors"))
-    for (auto it = j["priors"].begin(); it != j["priors"].end(); ++it)
-      o.priors[it.key()] = {it.value()["mean"].get<double>(), it.value()["sigma"].get<double>()};
-  if (j.contains("initial"))
-    for (auto it = j["initial"].begin(); it != j["initial"].end(); ++it)
-      o.initial[it.key()] = it.value().get<double>();
-  if (j.contains("bounds"))
-    for (auto it = j["bounds"].begin(); it != j["bounds"].end(); ++it) {
-      if (it.value().size() != 2)
-        throw ConfigError(source, "bounds." + it.key(), "expected [lower, upper]");
-      o.bounds[it.key()] = {it.value()[0].get<double>(), it.value()[1].get<double>()};
-    }
-  try {
-    o.loss = ParseLoss(j.value("loss", "squared"));
-  } catch (const Error& e) {
-    throw ConfigError(source, "loss", e.what());
-  }
-  o.sigma_mode = j.value("sigma_mode", "absolute") == "scaled" ? SigmaMode::kScaled
-                                                                 : SigmaMode::kAbsolute;
-  o.errors_in_variables = j.value("errors_in_variables", true);
-  o.profile = j.value("profile", true);
   try {
     o.Validate();
   } catch (const ConfigError&) {
@@ -338,51 +339,17 @@ FitOptions FitOptionsFromJson(const nlohmann::json& j, const std::string& source
   return o;
 }
 
-nlohmann::json FitOptionsToJson(const FitOptions& o) {
-  nlohmann::json j;
-  j["name"] = o.name;
-  if (!o.comment.empty()) j["comment"] = o.comment;
-  j["series"] = o.series;
-  j["model"] = ModelName(o.model);
-  j["free"] = o.free;
-  j["fixed"] = o.fixed.empty() ? nlohmann::json::object() : nlohmann::json(o.fixed);
-  nlohmann::json pr = nlohmann::json::object();
-  for (const auto& [n, p] : o.priors) pr[n] = {{"mean", p.mean}, {"sigma", p.sigma}};
-  j["priors"] = pr;
-  nlohmann::json in = nlohmann::json::object();
-  for (const auto& [n, v] : o.initial) in[n] = v;
-  j["initial"] = in;
-  nlohmann::json b = nlohmann::json::object();
-  for (const auto& [n, v] : o.bounds) b[n] = {v.first, v.second};
-  j["bounds"] = b;
-  nlohmann::json sl = nlohmann::json::object();
-  if (o.slider.mass_kg) sl["mass_kg"] = *o.slider.mass_kg;
-  if (o.slider.width_m) sl["width_m"] = *o.slider.width_m;
-  if (o.slider.kl) sl["kl"] = *o.slider.kl;
-  if (o.slider.kr) sl["kr"] = *o.slider.kr;
-  j["slider"] = sl;
-  j["loss"] = LossName(o.loss);
-  j["sigma_mode"] = o.sigma_mode == SigmaMode::kScaled ? "scaled" : "absolute";
-  j["errors_in_variables"] = o.errors_in_variables;
-  j["profile"] = o.profile;
-  return j;
+nlohmann::json FitOptionsToJson(const FitOptions& o) { return FitSpecBinding().Write(o); }
+
+const config::EnumNames<ModelKind>& ModelKindNames() {
+  static const config::EnumNames<ModelKind> n{
+      {ModelKind::kEq8, "eq8"}, {ModelKind::kEq28, "eq28"}, {ModelKind::kEq40, "eq40"}};
+  return n;
 }
 
-const char* ModelName(ModelKind m) {
-  switch (m) {
-    case ModelKind::kEq8: return "eq8";
-    case ModelKind::kEq28: return "eq28";
-    case ModelKind::kEq40: return "eq40";
-  }
-  return "?";
-}
+const char* ModelName(ModelKind m) { return ModelKindNames().Name(m); }
 
-ModelKind ParseModelName(std::string_view name) {
-  if (name == "eq8") return ModelKind::kEq8;
-  if (name == "eq28") return ModelKind::kEq28;
-  if (name == "eq40") return ModelKind::kEq40;
-  throw Error("model \"" + std::string(name) + "\" is not one of: eq8, eq28, eq40");
-}
+ModelKind ParseModelName(std::string_view name) { return ModelKindNames().Parse(name, "model"); }
 
 double PinnedFactor(ModelKind m, double K_lr) {
   switch (m) {

@@ -14,7 +14,10 @@
 #include "fit/series.h"
 
 namespace roughvib::config {
-struct ObjectSpec;
+template <typename T>
+class Binding;
+template <typename E>
+class EnumNames;
 }
 
 namespace roughvib::fit {
@@ -84,7 +87,10 @@ std::string UnitOf(const std::string& canonical_name);  // "deg" for xi_deg, "" 
 // throw ConfigError naming `source` and the key path; then Validate().
 FitOptions FitOptionsFromJson(const nlohmann::json& j, const std::string& source,
                               const std::string& base_dir);
+// Every key of the spec but series_format (how the series files were read).
 nlohmann::json FitOptionsToJson(const FitOptions& o);
-const config::ObjectSpec& FitSpecSpec();  // drives the parser and data_schema/fitspec.schema.json
+// The fit spec's layout (data_schema/fitspec.schema.json): parses, writes and documents.
+const config::Binding<FitOptions>& FitSpecBinding();
+const config::EnumNames<ModelKind>& ModelKindNames();  // eq8, eq28, eq40
 
 }  // namespace roughvib::fit

@@ -602,7 +602,7 @@ void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r
   h << "<h3>" << Esc(r.file) << "</h3>\n"
     << Figure("displacement", DisplacementSvg(r), "First 50 ms of the displacement. " + cap)
     << Figure("spectrum", SpectrumSvg(r),
-              "Amplitude spectrum (" + Esc(c.analysis.window) + " window) with the peaks found; faint blue: spindle "
+              "Amplitude spectrum (" + Esc(signal::WindowName(c.analysis.window)) + " window) with the peaks found; faint blue: spindle "
               "orders without a peak. " + cap);
 }
 

@@ -1,5 +1,7 @@
 #include "signal/window.h"
 
+#include "common/binding.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -39,29 +41,32 @@ double WindowResponse(std::span<const double> w, double delta_bins) {
 
 std::vector<double> WindowCoefficients(WindowType type) { return Coefficients(type); }
 
+const config::EnumNames<WindowType>& WindowTypeNames() {
+  static const config::EnumNames<WindowType> n{{WindowType::kRectangular, "rectangular"},
+                                               {WindowType::kHann, "hann"},
+                                               {WindowType::kHamming, "hamming"},
+                                               {WindowType::kBlackmanHarris, "blackmanharris"},
+                                               {WindowType::kFlatTop, "flattop"}};
+  return n;
+}
+
 WindowType ParseWindow(std::string_view name) {
   std::string s(name);
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (s == "rectangular" || s == "boxcar" || s == "rect" || s == "none") return WindowType::kRectangular;
-  if (s == "hann" || s == "hanning") return WindowType::kHann;
-  if (s == "hamming") return WindowType::kHamming;
-  if (s == "blackmanharris" || s == "blackman-harris") return WindowType::kBlackmanHarris;
-  if (s == "flattop" || s == "flat-top") return WindowType::kFlatTop;
-  throw Error("window = \"" + std::string(name) +
-              "\" is not a known window; expected one of rectangular, hann, hamming, "
-              "blackmanharris, flattop");
+  // The spellings other tools use for the same windows.
+  if (s == "boxcar" || s == "rect" || s == "none") s = "rectangular";
+  if (s == "hanning") s = "hann";
+  if (s == "blackman-harris") s = "blackmanharris";
+  if (s == "flat-top") s = "flattop";
+  try {
+    return WindowTypeNames().Parse(s, "window");
+  } catch (const Error&) {
+    throw Error("window = \"" + std::string(name) + "\" is not a known window; expected one of " +
+                WindowTypeNames().Joined());
+  }
 }
 
-std::string WindowName(WindowType type) {
-  switch (type) {
-    case WindowType::kRectangular: return "rectangular";
-    case WindowType::kHann: return "hann";
-    case WindowType::kHamming: return "hamming";
-    case WindowType::kBlackmanHarris: return "blackmanharris";
-    case WindowType::kFlatTop: return "flattop";
-  }
-  return "unknown";
-}
+std::string WindowName(WindowType type) { return WindowTypeNames().Name(type); }
 
 std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry symmetry) {
   if (n == 0) throw Error("window length = 0 samples; expected at least 1");

@@ -6,6 +6,11 @@
 #include <string_view>
 #include <vector>
 
+namespace roughvib::config {
+template <typename E>
+class EnumNames;
+}
+
 namespace roughvib::signal {
 
 // Cosine-sum windows w[n] = sum_k (-1)^k a_k cos(2 pi k n / N), n = 0..N-1 (periodic). The
@@ -22,6 +27,8 @@ enum class WindowType { kRectangular, kHann, kHamming, kBlackmanHarris, kFlatTop
 // accepted names.
 WindowType ParseWindow(std::string_view name);
 std::string WindowName(WindowType type);
+// The canonical names (what config files accept and outputs write).
+const config::EnumNames<WindowType>& WindowTypeNames();
 
 enum class WindowSymmetry {
   kPeriodic,   // DFT-even: the N+1-point symmetric window without its last sample (spectral use)
