@@ -76,6 +76,7 @@ struct Doc {
   Doc& Max(double v) { return field.maximum = v, field.exclusive_maximum = false, *this; }      // <= v
   Doc& Below(double v) { return field.maximum = v, field.exclusive_maximum = true, *this; }     // < v
   Doc& Required() { return field.required = true, *this; }
+  Doc& MinItems(std::size_t n) { return field.min_items = n, *this; }                       // arrays
   // No "default" in the schema (the default is computed, e.g. a name from the file name).
   Doc& NoDefault() { return no_default = true, *this; }
   // A string written only when not empty (and no default in the schema).
@@ -305,9 +306,5 @@ class Binding {
   std::vector<EntryT> entries_;
   std::shared_ptr<Once> check_once_ = std::make_shared<Once>();
 };
-
-// The key reference of a layout as Markdown: one row per key path with its type, unit, range,
-// default and description (the docs' half of "one description").
-std::string MarkdownReference(const ObjectSpec& spec, const std::string& path = "");
 
 }  // namespace roughvib::config

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "common/errors.h"
@@ -48,6 +49,15 @@ std::string ShortDump(const nlohmann::json& v) {
   return s;
 }
 
+// min_length and pattern of a string (or of an array's string items).
+void CheckString(const Field& f, const std::string& s, const std::string& source, const std::string& path) {
+  if (f.min_length && s.size() < *f.min_length)
+    throw ConfigError(source, path,
+                      "\"" + s + "\" is too short (at least " + std::to_string(*f.min_length) + " characters)");
+  if (!f.pattern.empty() && !std::regex_search(s, std::regex(f.pattern)))
+    throw ConfigError(source, path, "\"" + s + "\" does not match " + f.pattern);
+}
+
 void CheckValue(const Field& f, const nlohmann::json& v, const std::string& source,
                 const std::string& path) {
   if (!HasType(v, f.type)) {
@@ -67,6 +77,11 @@ void CheckValue(const Field& f, const nlohmann::json& v, const std::string& sour
       throw ConfigError(source, path, m.str());
     }
   }
+  if (f.type == Type::kString) CheckString(f, v.get_ref<const std::string&>(), source, path);
+  if (f.type == Type::kArray && f.min_items && v.size() < *f.min_items)
+    throw ConfigError(source, path,
+                      "expected at least " + std::to_string(*f.min_items) + (*f.min_items == 1 ? " item" : " items") +
+                          ", got " + std::to_string(v.size()));
   if (f.type == Type::kString && !f.enum_values.empty()) {
     const auto& s = v.get_ref<const std::string&>();
     bool found = false;
@@ -87,7 +102,16 @@ void CheckValue(const Field& f, const nlohmann::json& v, const std::string& sour
         throw ConfigError(source, p,
                           "expected " + std::string(TypeName(*f.item_type)) + ", got " +
                               ShortDump(v[i]));
+      } else if (!f.item_types.empty()) {
+        bool any = false;
+        std::string names;
+        for (Type t : f.item_types) {
+          any = any || HasType(v[i], t);
+          names += (names.empty() ? "" : " or ") + std::string(TypeName(t));
+        }
+        if (!any) throw ConfigError(source, p, "expected " + names + ", got " + ShortDump(v[i]));
       }
+      if (v[i].is_string()) CheckString(f, v[i].get_ref<const std::string&>(), source, p);
     }
   }
 }
@@ -106,8 +130,24 @@ nlohmann::json FieldSchema(const Field& f) {
   if (f.maximum) s[f.exclusive_maximum ? "exclusiveMaximum" : "maximum"] = *f.maximum;
   if (!f.enum_values.empty()) s["enum"] = f.enum_values;
   if (f.type == Type::kArray) {
-    if (f.object) s["items"] = f.object->JsonSchema();
-    else if (f.item_type) s["items"] = {{"type", TypeName(*f.item_type)}};
+    if (f.object) {
+      s["items"] = f.object->JsonSchema();
+    } else if (f.item_type) {
+      s["items"] = {{"type", TypeName(*f.item_type)}};
+    } else if (!f.item_types.empty()) {
+      nlohmann::json types = nlohmann::json::array();
+      for (Type t : f.item_types) types.push_back(TypeName(t));
+      s["items"] = {{"type", types}};
+    }
+    if (s.contains("items") && s["items"].contains("type") && s["items"]["type"] == "string") {
+      if (f.min_length) s["items"]["minLength"] = *f.min_length;
+      if (!f.pattern.empty()) s["items"]["pattern"] = f.pattern;
+    }
+    if (f.min_items) s["minItems"] = *f.min_items;
+  }
+  if (f.type == Type::kString) {
+    if (f.min_length) s["minLength"] = *f.min_length;
+    if (!f.pattern.empty()) s["pattern"] = f.pattern;
   }
   if (!f.default_value.is_null()) s["default"] = f.default_value;
   return s;
@@ -166,6 +206,13 @@ void ObjectSpec::Check(const nlohmann::json& j, const std::string& source,
       throw ConfigError(source, Join(path, f.key),
                         "required key is missing" + (f.unit.empty() ? "" : " (unit " + f.unit + ")"));
   }
+}
+
+nlohmann::json SchemaDocument(const ObjectSpec& spec, const std::string& name) {
+  nlohmann::json s = spec.JsonSchema();
+  s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
+  s["$id"] = "https://roughvib.invalid/schema/" + name + ".schema.json";
+  return s;
 }
 
 nlohmann::json ParseJson(const std::string& text, const std::string& source) {
@@ -229,6 +276,65 @@ void ApplyOverride(nlohmann::json& j, const std::string& assignment, const std::
     if (node->is_null()) *node = nlohmann::json::object();
     start = dot + 1;
   }
+}
+
+namespace {
+
+std::string RangeText(const Field& f) {
+  if (!f.minimum && !f.maximum) return "";
+  auto num = [](double v) {
+    std::ostringstream o;
+    o.precision(12);
+    o << v;
+    return o.str();
+  };
+  std::string r;
+  if (f.minimum) r += num(*f.minimum) + (f.exclusive_minimum ? " < " : " <= ");
+  r += "x";
+  if (f.maximum) r += (f.exclusive_maximum ? " < " : " <= ") + num(*f.maximum);
+  return r;
+}
+
+std::string TypeText(const Field& f) {
+  std::string t = TypeName(f.type);
+  if (f.type == Type::kArray) {
+    if (f.object) t = "array of objects";
+    else if (f.item_type) t = std::string("array of ") + TypeName(*f.item_type);
+    else if (!f.item_types.empty()) t = "array of scalars";
+  }
+  if (!f.enum_values.empty()) {
+    std::string e;
+    for (const auto& v : f.enum_values) e += (e.empty() ? "" : " \\| ") + v;
+    t += ": " + e;
+  }
+  return t;
+}
+
+std::string Cell(std::string s) {
+  for (std::size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2)
+    if (i == 0 || s[i - 1] != '\\') s.insert(i, "\\");
+  return s;
+}
+
+void Rows(const ObjectSpec& spec, const std::string& path, std::string& out) {
+  for (const auto& f : spec.fields) {
+    const std::string key = path.empty() ? f.key : path + "." + f.key;
+    const std::string item = f.type == Type::kArray && f.object ? key + "[]" : key;
+    out += "| `" + item + "` | " + Cell(TypeText(f)) + " | " + f.unit + " | " + RangeText(f) + " | " +
+           (f.required ? "required" : f.default_value.is_null() ? "" : "`" + Cell(f.default_value.dump()) + "`") + " | " +
+           Cell(f.description) + " |\n";
+    if (f.object) Rows(*f.object, item, out);
+  }
+}
+
+}  // namespace
+
+std::string MarkdownReference(const ObjectSpec& spec, const std::string& path) {
+  std::string out;
+  if (!spec.description.empty()) out += spec.description + "\n\n";
+  out += "| key | type | unit | range | default | description |\n| --- | --- | --- | --- | --- | --- |\n";
+  Rows(spec, path, out);
+  return out + "\n";
 }
 
 }  // namespace roughvib::config

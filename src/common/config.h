@@ -2,6 +2,7 @@
 // data_schema/ and the docs (docs/style.md, practice 10). Later modules (scenes, fit specs,
 // campaigns) describe their files with the same ObjectSpec.
 #pragma once
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <optional>
@@ -28,6 +29,11 @@ struct Field {
   std::vector<std::string> enum_values;       // strings only; empty = any string
   std::shared_ptr<const ObjectSpec> object;   // kObject, or the items of a kArray of objects
   std::optional<Type> item_type;              // kArray of scalars
+  std::vector<Type> item_types;               // kArray of scalars of several types (any of them)
+  std::optional<std::size_t> min_items;       // arrays
+  std::optional<std::size_t> min_length;      // strings (and the string items of an array)
+  std::string pattern;                        // strings (and string items): ECMAScript regex,
+                                              // matched in full, e.g. "^[^=]+=.*$"
   nlohmann::json default_value;               // null = no default; documented in the schema
 };
 
@@ -44,6 +50,14 @@ struct ObjectSpec {
   void Check(const nlohmann::json& j, const std::string& source, const std::string& path = "") const;
   const Field* Find(const std::string& key) const;
 };
+
+// The JSON Schema document of a file layout: spec.JsonSchema() with "$schema" (draft 2020-12)
+// and "$id" (https://roughvib.invalid/schema/NAME.schema.json), as committed in data_schema/.
+nlohmann::json SchemaDocument(const ObjectSpec& spec, const std::string& name);
+
+// The key reference of a layout as Markdown: one row per key path with its type, unit, range,
+// default and description (the docs' half of "one description").
+std::string MarkdownReference(const ObjectSpec& spec, const std::string& path = "");
 
 // Reads and parses a JSON file. Throws roughvib::Error naming the file, line, column and byte
 // offset of a syntax error, or the reason the file cannot be read.

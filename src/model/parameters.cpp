@@ -187,10 +187,10 @@ SliderParameters Preset(std::string_view name) {
   throw Error("unknown preset \"" + std::string(name) + "\" (known presets: " + known + ")");
 }
 
+config::ObjectSpec ParametersSpec() { return Spec(); }
+
 nlohmann::json ParametersJsonSchema() {
-  nlohmann::json s = Spec().JsonSchema();
-  s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
-  s["$id"] = "https://roughvib.invalid/schema/params.schema.json";
+  nlohmann::json s = config::SchemaDocument(Spec(), "params");
   nlohmann::json all = nlohmann::json::array();
   for (const auto& r : kRules) all.push_back(r.key);
   s["anyOf"] = {{{"required", {"preset"}}}, {{"required", all}}};

@@ -6,6 +6,10 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+namespace roughvib::config {
+struct ObjectSpec;
+}
+
 namespace roughvib::model {
 
 // Slider, load and counter-surface parameters, SI units. No defaults: every value is physics the
@@ -51,5 +55,7 @@ std::vector<std::string> PresetNames();
 SliderParameters ParametersFromJson(const nlohmann::json& j, const std::string& source);
 nlohmann::json ParametersToJson(const SliderParameters& p);  // same layout, xi in degrees
 nlohmann::json ParametersJsonSchema();
+// The description ParametersFromJson checks against (the schema without its anyOf).
+config::ObjectSpec ParametersSpec();
 
 }  // namespace roughvib::model

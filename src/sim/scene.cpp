@@ -325,11 +325,6 @@ nlohmann::json SceneToJson(const Scene& s) {
   return j;
 }
 
-nlohmann::json SceneJsonSchema() {
-  nlohmann::json s = SceneBinding().Spec().JsonSchema();
-  s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
-  s["$id"] = "https://roughvib.invalid/schema/scene.schema.json";
-  return s;
-}
+nlohmann::json SceneJsonSchema() { return config::SchemaDocument(SceneBinding().Spec(), "scene"); }
 
 }  // namespace roughvib::sim

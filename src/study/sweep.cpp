@@ -10,7 +10,7 @@
 
 #include "io/atomic_file.h"
 #include "io/hdf5_tree.h"
-#include "common/config.h"
+#include "common/binding.h"
 #include "common/errors.h"
 #include "common/parallel.h"
 #include "study/run_summary.h"
@@ -18,16 +18,6 @@
 #include "sim/scene.h"
 
 namespace roughvib::study {
-
-namespace {
-
-
-std::string TypeName(const nlohmann::json& j) {
-  return j.is_number() ? "a number" : j.is_string() ? "a string" : j.is_boolean() ? "a boolean"
-       : j.is_array() ? "an array" : j.is_object() ? "an object" : "null";
-}
-
-}  // namespace
 
 std::size_t SweepSpec::points() const {
   std::size_t n = 1;
@@ -54,61 +44,78 @@ std::vector<std::string> SweepSpec::Overrides(std::size_t i) const {
   return o;
 }
 
+const config::Binding<SweepAxis>& AxisBinding() {
+  config::Field key;
+  key.key = "key";
+  key.type = config::Type::kString;
+  key.description = "Scene key path, e.g. load_N, speed_m_s, surface.seed.";
+  key.min_length = 1;
+  config::Field values;
+  values.key = "values";
+  values.type = config::Type::kArray;
+  values.item_types = {config::Type::kNumber, config::Type::kString, config::Type::kBoolean};
+  values.min_items = 1;
+  static const auto b =
+      config::Binding<SweepAxis>("", "")
+          .Custom(key, [](const nlohmann::json& v, SweepAxis& a, const config::ReadContext&) { a.key = v; },
+                  [](const SweepAxis& a, nlohmann::json& j) { j["key"] = a.key; })
+          .Custom(values,
+                  [](const nlohmann::json& v, SweepAxis& a, const config::ReadContext&) {
+                    a.values.assign(v.begin(), v.end());
+                  },
+                  [](const SweepAxis& a, nlohmann::json& j) { j["values"] = a.values; });
+  return b;
+}
+
+const config::Binding<SweepSpec>& SweepBinding() {
+  config::Field schema;
+  schema.key = "$schema";
+  schema.type = config::Type::kString;
+  config::Field scene;
+  scene.key = "scene";
+  scene.type = config::Type::kString;
+  scene.description = "Base scene file (data_schema/scene.schema.json), relative to the sweep file's folder.";
+  scene.min_length = 1;
+  config::Field set;
+  set.key = "set";
+  set.type = config::Type::kArray;
+  set.item_type = config::Type::kString;
+  set.pattern = "^[^=]+=.*$";
+  set.description = "Overrides applied to every grid point before the axes', as `--set key.path=value`.";
+  set.required = false;
+  set.default_value = nlohmann::json::array();
+  static const auto b =
+      config::Binding<SweepSpec>(
+          "roughvib sweep file",
+          "A grid of scenes for `roughvib sweep SWEEP.json -o SWEEP.h5`: a base scene plus axes of --set style key "
+          "overrides; the grid is the Cartesian product of the axes (last axis fastest). Parsed strictly (unknown keys "
+          "are errors naming the key path). Result layout: sweep.md.")
+          .Ignore(schema)
+          .Add("description", &SweepSpec::description,
+               config::Doc("Free text, copied into the result's @sweep.").OmitEmpty())
+          .Custom(scene, [](const nlohmann::json& v, SweepSpec& s, const config::ReadContext&) { s.scene_file = v; },
+                  [](const SweepSpec& s, nlohmann::json& j) { j["scene"] = s.scene_file; })
+          .Custom(set, [](const nlohmann::json& v, SweepSpec& s, const config::ReadContext&) { s.set.assign(v.begin(), v.end()); },
+                  [](const SweepSpec& s, nlohmann::json& j) { j["set"] = s.set; }, true)
+          .Add("axes", &SweepSpec::axes, AxisBinding(),
+               config::Doc("Sweep axes. Each value becomes `--set KEY=VALUE` (VALUE as JSON; strings bare). Any scene key "
+                           "works, including seeds of random scenes (realisations).")
+                   .Required()
+                   .MinItems(1));
+  return b;
+}
+
 SweepSpec SweepFromJson(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) throw ConfigError(source, "(root)", "expected an object, found " + TypeName(j));
-  static const std::set<std::string> kKeys = {"scene", "set", "axes", "description", "$schema"};
-  for (const auto& [k, v] : j.items())
-    if (!kKeys.count(k))
-      throw ConfigError(source, k, "unknown key (expected scene, set, axes, description)");
-  SweepSpec s;
+  SweepSpec s = SweepBinding().Read(j, {source, ""});
   s.file = source;
   s.source = j;
-  if (!j.contains("scene") || !j["scene"].is_string() || j["scene"].get<std::string>().empty())
-    throw ConfigError(source, "scene", "required: the base scene file (path, relative to the sweep file)");
-  std::filesystem::path scene = j["scene"].get<std::string>();
+  std::filesystem::path scene = s.scene_file;
   if (scene.is_relative() && !source.empty()) scene = std::filesystem::path(source).parent_path() / scene;
   s.scene_file = scene.lexically_normal().string();
-  if (j.contains("description")) {
-    if (!j["description"].is_string()) throw ConfigError(source, "description", "expected a string, found " + TypeName(j["description"]));
-    s.description = j["description"];
-  }
-  if (j.contains("set")) {
-    if (!j["set"].is_array()) throw ConfigError(source, "set", "expected an array of \"key.path=value\" strings");
-    for (std::size_t k = 0; k < j["set"].size(); ++k) {
-      const auto& v = j["set"][k];
-      const std::string where = "set[" + std::to_string(k) + "]";
-      if (!v.is_string() || v.get<std::string>().find('=') == std::string::npos || v.get<std::string>()[0] == '=')
-        throw ConfigError(source, where, "expected a \"key.path=value\" string, found " + v.dump());
-      s.set.push_back(v);
-    }
-  }
-  if (!j.contains("axes") || !j["axes"].is_array() || j["axes"].empty())
-    throw ConfigError(source, "axes", "required: a non-empty array of {\"key\": ..., \"values\": [...]}");
   std::set<std::string> seen;
-  for (std::size_t k = 0; k < j["axes"].size(); ++k) {
-    const auto& a = j["axes"][k];
-    const std::string where = "axes[" + std::to_string(k) + "]";
-    if (!a.is_object()) throw ConfigError(source, where, "expected an object {\"key\", \"values\"}, found " + TypeName(a));
-    for (const auto& [key, v] : a.items())
-      if (key != "key" && key != "values") throw ConfigError(source, where + "." + key, "unknown key (expected key, values)");
-    if (!a.contains("key") || !a["key"].is_string() || a["key"].get<std::string>().empty())
-      throw ConfigError(source, where + ".key", "required: a scene key path such as \"load_N\"");
-    SweepAxis axis;
-    axis.key = a["key"];
-    if (!seen.insert(axis.key).second) throw ConfigError(source, where + ".key", "\"" + axis.key + "\" is swept twice");
-    if (!a.contains("values") || !a["values"].is_array() || a["values"].empty())
-      throw ConfigError(source, where + ".values", "required: a non-empty array of values");
-    for (std::size_t m = 0; m < a["values"].size(); ++m) {
-      const auto& v = a["values"][m];
-      if (!(v.is_number() || v.is_string() || v.is_boolean()))
-        throw ConfigError(source, where + ".values[" + std::to_string(m) + "]",
-                          "expected a number, string or boolean, found " + TypeName(v));
-      if (v.is_number_float() && !std::isfinite(v.get<double>()))
-        throw ConfigError(source, where + ".values[" + std::to_string(m) + "]", "not a finite number");
-      axis.values.push_back(v);
-    }
-    s.axes.push_back(std::move(axis));
-  }
+  for (std::size_t k = 0; k < s.axes.size(); ++k)
+    if (!seen.insert(s.axes[k].key).second)
+      throw ConfigError(source, "axes[" + std::to_string(k) + "].key", "\"" + s.axes[k].key + "\" is swept twice");
   return s;
 }
 

@@ -12,6 +12,11 @@
 
 #include "common/progress.h"
 
+namespace roughvib::config {
+template <typename T>
+class Binding;
+}
+
 namespace roughvib::study {
 
 struct SweepAxis {
@@ -38,6 +43,8 @@ struct SweepSpec {
 // are errors naming the file and key path (ConfigError). Does not read the scene.
 SweepSpec ReadSweep(const std::string& path);
 SweepSpec SweepFromJson(const nlohmann::json& j, const std::string& source);
+// The sweep file's layout (data_schema/sweep.schema.json): parses and documents a SweepSpec.
+const config::Binding<SweepSpec>& SweepBinding();
 
 // One grid point's outcome.
 struct SweepPoint {

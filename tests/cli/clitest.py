@@ -7,6 +7,7 @@ usage: clitest.py ROUGHVIB CHECK [args]
   predict-experiment               f_m for --preset paper-experiment
   reproduce                        every required row of `reproduce --json`
   schema SCHEMA_FILE               `schema params` equals the committed schema
+  reference FILE                   `schema all --markdown` equals the committed key reference
   validate-examples SCHEMA DIR     every DIR/*.json validates (python3-jsonschema) and predicts
 """
 import glob
@@ -220,6 +221,18 @@ elif check == "schema":
         fail(f"{args[0]} differs from `roughvib schema {name}`; regenerate it with "
              f"`build/bin/roughvib schema {name} > {args[0]}`")
     print("ok schema up to date")
+elif check == "reference":
+    # reference FILE: the committed key reference equals `roughvib schema all --markdown`
+    code, out, err = run(["schema", "all", "--markdown"])
+    if code != 0:
+        fail(err)
+    with open(args[0]) as f:
+        if f.read() != out:
+            fail(f"{args[0]} differs from `roughvib schema all --markdown`; regenerate it with "
+                 f"`build/bin/roughvib schema all --markdown > {args[0]}`")
+    if out.count("\n### `") != 6:
+        fail("the reference should hold the six file layouts")
+    print("ok key reference up to date")
 elif check == "simulate-built":
     # simulate-built SCENE +part -part ...: what the run summary says was built and used
     scene, wants = args[0], args[1:]
