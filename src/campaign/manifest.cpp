@@ -18,15 +18,6 @@ namespace fs = std::filesystem;
 
 std::string Fmt(double v) { return FormatNumber(v, 10); }
 
-config::Field Untyped(const char* key, config::Type type, const char* desc) {
-  config::Field f;
-  f.key = key;
-  f.type = type;
-  f.description = desc;
-  f.required = false;
-  return f;
-}
-
 using config::Binding;
 using config::Doc;
 
@@ -117,7 +108,7 @@ std::shared_ptr<const config::ObjectSpec> TruthSpec() {
   auto truth = std::make_shared<config::ObjectSpec>();
   truth->title = "generator truth";
   auto num = [](const char* key, const char* unit, const char* desc) {
-    config::Field f = Untyped(key, config::Type::kNumber, desc);
+    config::Field f = config::PlainField(key, config::Type::kNumber, desc);
     f.unit = unit;
     return f;
   };
@@ -126,7 +117,7 @@ std::shared_ptr<const config::ObjectSpec> TruthSpec() {
   eps.minimum = 0.0, eps.maximum = 1.0;
   xi.minimum = 0.0, xi.exclusive_minimum = true, xi.maximum = 45.0;
   kappa.minimum = 0.0, kappa.exclusive_minimum = true;
-  truth->fields = {eps, xi, kappa, Untyped("seed", config::Type::kInteger, "Seed of the generator.")};
+  truth->fields = {eps, xi, kappa, config::PlainField("seed", config::Type::kInteger, "Seed of the generator.")};
   return truth;
 }
 
@@ -154,7 +145,7 @@ const config::Binding<Campaign>& CampaignBinding() {
                         "surface, analysis settings, the fit and the simulator prediction (`roughvib analyze`). Values "
                         "a recording's metadata gives fill what this file omits; a value both give that differs is an "
                         "error.");
-    c.Ignore(Untyped("$schema", config::Type::kString, "Optional schema reference; ignored."))
+    c.Ignore(config::PlainField("$schema", config::Type::kString, "Optional schema reference; ignored."))
         .Add("comment", &Campaign::comment, Doc("Free text, e.g. how the campaign was made.").OmitEmpty())
         .Add("name", &Campaign::name, Doc("Label of the campaign in reports (default: folder name).").NoDefault())
         .Add("surface", &Campaign::surface,
@@ -165,7 +156,7 @@ const config::Binding<Campaign>& CampaignBinding() {
         .Add("analysis", &Campaign::analysis, AnalysisBinding(), Doc("Spectral analysis settings."));
     // The fit spec fields are read by fit::FitOptionsFromJson with the campaign's own rules
     // (CampaignFromJson): here they are only described and checked.
-    c.CustomObject(Untyped("fit", config::Type::kObject,
+    c.CustomObject(config::PlainField("fit", config::Type::kObject,
                            "Fit-spec fields (data_schema/fitspec.schema.json) without `series`: the campaign makes the "
                            "frequency-vs-load and -vs-speed series. Default: Eq. (40), eps fixed at 0.1, xi_deg free "
                            "(the paper's Section 6 choice)."),
@@ -176,7 +167,7 @@ const config::Binding<Campaign>& CampaignBinding() {
               .OmitEmpty())
         .Add("simulate", &Campaign::simulate, SimulationBinding(),
              Doc("Simulator prediction (two-contact sawtooth, Sec. 4.3)."));
-    c.CustomObject(Untyped("truth", config::Type::kObject,
+    c.CustomObject(config::PlainField("truth", config::Type::kObject,
                            "Synthetic campaigns only (`roughvib synth`): the true parameters, shown beside the fitted "
                            "ones."),
                    TruthSpec(), [](const nlohmann::json& v, Campaign& out, const config::ReadContext&) { out.truth = v; },

@@ -15,10 +15,7 @@
 #include "io/record.h"
 #include "signal/window.h"
 
-namespace roughvib::config {
-template <typename T>
-class Binding;
-}
+#include "common/config_fwd.h"
 
 namespace roughvib::campaign {
 

@@ -84,6 +84,16 @@ struct Doc {
   bool no_default = false, omit_empty = false;
 };
 
+// A key documented by hand (for Custom and Ignore): not required unless the caller says so.
+inline Field PlainField(const char* key, Type type, std::string description = "") {
+  Field f;
+  f.key = key;
+  f.type = type;
+  f.description = std::move(description);
+  f.required = false;
+  return f;
+}
+
 // Where a file's values are read: its name (for messages and relative paths) and the key path of
 // the object being read.
 struct ReadContext {

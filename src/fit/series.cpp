@@ -18,15 +18,6 @@ namespace {
 
 std::string Fmt(double v) { return FormatNumber(v, 12); }
 
-config::Field Untyped(const char* key, config::Type type, const char* description) {
-  config::Field f;
-  f.key = key;
-  f.type = type;
-  f.description = description;
-  f.required = false;
-  return f;
-}
-
 const config::Binding<SeriesPoint>& PointBinding() {
   using config::Doc;
   static const auto b =
@@ -111,7 +102,7 @@ const config::Binding<Series>& SeriesBinding() {
       config::Binding<Series>("roughvib frequency series",
                               "Operating points (load, speed) with the measured roughness-induced frequency, for "
                               "`roughvib fit`. SI units.")
-          .Ignore(Untyped("$schema", config::Type::kString, "Optional schema reference; ignored."))
+          .Ignore(config::PlainField("$schema", config::Type::kString, "Optional schema reference; ignored."))
           .Add("comment", &Series::comment, Doc("Free text, e.g. how the data were made.").OmitEmpty())
           .Add("name", &Series::name, Doc("Label of the series in reports (default: the file name).").NoDefault())
           .Add("surface", &Series::surface, Doc("Counter surface, e.g. SP400.").OmitEmpty())

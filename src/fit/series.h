@@ -8,12 +8,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-namespace roughvib::config {
-template <typename T>
-class Binding;
-template <typename E>
-class EnumNames;
-}
+#include "common/config_fwd.h"
 
 namespace roughvib::fit {
 

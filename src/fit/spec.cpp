@@ -66,15 +66,6 @@ std::shared_ptr<const config::ObjectSpec> ParamObject(const std::string& title,
   return s;
 }
 
-config::Field Untyped(const char* key, config::Type type, const char* desc) {
-  config::Field f;
-  f.key = key;
-  f.type = type;
-  f.description = desc;
-  f.required = false;
-  return f;
-}
-
 const config::EnumNames<LossKind>& LossKindNames() {
   static const config::EnumNames<LossKind> n{
       {LossKind::kSquared, "squared"}, {LossKind::kHuber, "huber"}, {LossKind::kCauchy, "cauchy"}};
@@ -95,7 +86,7 @@ config::Binding<FitOptions>& AddParameterMap(config::Binding<FitOptions>& b, con
                                             std::function<V(const nlohmann::json&, const config::ReadContext&)> item,
                                             std::function<nlohmann::json(const V&)> write) {
   return b.CustomObject(
-      Untyped(key, config::Type::kObject, desc), std::move(spec),
+      config::PlainField(key, config::Type::kObject, desc), std::move(spec),
       [member, item, key = std::string(key)](const nlohmann::json& v, FitOptions& o, const config::ReadContext& at) {
         for (auto it = v.begin(); it != v.end(); ++it)
           (o.*member)[it.key()] = item(it.value(), config::ReadContext{at.source, at.Key(key) + "." + it.key()});
@@ -224,7 +215,7 @@ const config::Binding<FitOptions>& FitSpecBinding() {
         "roughvib fit spec",
         "What `roughvib fit` fits: series, model (Eq. (8), (28) or (40)), free, fixed and prior parameters among eps, "
         "xi_deg, kr, scale, bounds, loss. Every key is also a CLI flag.");
-    f.Ignore(Untyped("$schema", config::Type::kString, "Optional schema reference; ignored."))
+    f.Ignore(config::PlainField("$schema", config::Type::kString, "Optional schema reference; ignored."))
         .Add("comment", &FitOptions::comment, Doc("Free text; ignored.").OmitEmpty())
         .Add("name", &FitOptions::name, Doc("Label of the fit in reports (default: the spec's file name).").NoDefault())
         .Add("series", &FitOptions::series,
@@ -233,7 +224,7 @@ const config::Binding<FitOptions>& FitSpecBinding() {
                  .NoDefault());
     // How the series files are read: a setting of the reading, not part of the spec a fit
     // reports (so read, never written).
-    config::Field format = Untyped("series_format", config::Type::kString,
+    config::Field format = config::PlainField("series_format", config::Type::kString,
                                    "How to read the series files (auto: by extension and content).");
     format.enum_values = SeriesFormatNames().List();
     format.default_value = "auto";
@@ -249,7 +240,7 @@ const config::Binding<FitOptions>& FitSpecBinding() {
                  "measurements."))
         .Custom(
             [] {
-              config::Field f = Untyped("free", config::Type::kArray, "Parameters to fit.");
+              config::Field f = config::PlainField("free", config::Type::kArray, "Parameters to fit.");
               f.item_type = config::Type::kString;
               return f;
             }(),
@@ -270,9 +261,9 @@ const config::Binding<FitOptions>& FitSpecBinding() {
         [](const double& v) { return nlohmann::json(v); });
     auto prior_obj = std::make_shared<config::ObjectSpec>();
     prior_obj->title = "Gaussian prior";
-    config::Field mean = Untyped("mean", config::Type::kNumber, "Prior mean (parameter's unit).");
+    config::Field mean = config::PlainField("mean", config::Type::kNumber, "Prior mean (parameter's unit).");
     mean.required = true;
-    config::Field sigma = Untyped("sigma", config::Type::kNumber, "Prior standard deviation.");
+    config::Field sigma = config::PlainField("sigma", config::Type::kNumber, "Prior standard deviation.");
     sigma.required = true;
     sigma.minimum = 0;
     sigma.exclusive_minimum = true;
@@ -297,7 +288,7 @@ const config::Binding<FitOptions>& FitSpecBinding() {
           return std::pair<double, double>{v[0].get<double>(), v[1].get<double>()};
         },
         [](const std::pair<double, double>& v) { return nlohmann::json{v.first, v.second}; });
-    config::Field loss = Untyped("loss", config::Type::kString,
+    config::Field loss = config::PlainField("loss", config::Type::kString,
                                  "squared, huber:SCALE or cauchy:SCALE (SCALE in units of the normalised residual).");
     f.Custom(
         loss,

@@ -13,12 +13,7 @@
 #include "fit/frequency_model.h"
 #include "fit/series.h"
 
-namespace roughvib::config {
-template <typename T>
-class Binding;
-template <typename E>
-class EnumNames;
-}
+#include "common/config_fwd.h"
 
 namespace roughvib::fit {
 

@@ -6,9 +6,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-namespace roughvib::config {
-struct ObjectSpec;
-}
+#include "common/config_fwd.h"
 
 namespace roughvib::model {
 

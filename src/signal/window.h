@@ -6,10 +6,7 @@
 #include <string_view>
 #include <vector>
 
-namespace roughvib::config {
-template <typename E>
-class EnumNames;
-}
+#include "common/config_fwd.h"
 
 namespace roughvib::signal {
 

@@ -42,14 +42,6 @@ const Binding<ProfileSpec>& ProfileBinding(const char* what) {
   return std::string(what) == "slider" ? slider : counter;
 }
 
-Field Untyped(const char* key, Type type, const char* description = "") {
-  Field f;
-  f.key = key;
-  f.type = type;
-  f.description = description;
-  return f;
-}
-
 const Binding<Scene::Body>& BodyBinding() {
   static const auto b =
       Binding<Scene::Body>("", "The rigid body: a 1-dof point mass or a 2-dof slider (x, phi).")
@@ -75,7 +67,7 @@ const Binding<Scene::Contacts>& ContactsBinding() {
 }
 
 const Binding<Scene::Surface>& SurfaceBinding() {
-  Field xi = Untyped("xi_deg", Type::kNumber, "Sawtooth angle xi (rough/profile: the closed-form initial state only).");
+  Field xi = config::PlainField("xi_deg", Type::kNumber, "Sawtooth angle xi (rough/profile: the closed-form initial state only).");
   xi.unit = "deg";
   xi.minimum = 0.0, xi.exclusive_minimum = true;
   xi.maximum = 90.0, xi.exclusive_maximum = true;
@@ -199,7 +191,7 @@ const config::EnumNames<ProfileSource>& ProfileSourceNames() {
 }
 
 const Binding<Scene>& SceneBinding() {
-  Field seed = Untyped("seed", Type::kInteger, "Seed of the rough profiles (and of an ensemble's realisations).");
+  Field seed = config::PlainField("seed", Type::kInteger, "Seed of the rough profiles (and of an ensemble's realisations).");
   seed.minimum = 0;
   seed.maximum = 9007199254740992.0;  // 2^53: exact in JSON numbers
   seed.required = false;
@@ -207,8 +199,8 @@ const Binding<Scene>& SceneBinding() {
       Binding<Scene>("roughvib scene",
                      "One simulation of Section 4 of the paper: body, contacts, counter surface, loads, impact laws, "
                      "numerics and outputs.")
-          .Ignore(Untyped("$schema", Type::kString))
-          .Ignore(Untyped("comment", Type::kString))
+          .Ignore(config::PlainField("$schema", Type::kString))
+          .Ignore(config::PlainField("comment", Type::kString))
           .Add("body", &Scene::body, BodyBinding(), Doc("The rigid body.").Required())
           .Add("contacts", &Scene::contacts, ContactsBinding(), Doc("Its contact points.").Required())
           .Add("surface", &Scene::surface, SurfaceBinding(), Doc("The counter surface.").Required())

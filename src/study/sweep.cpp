@@ -45,16 +45,13 @@ std::vector<std::string> SweepSpec::Overrides(std::size_t i) const {
 }
 
 const config::Binding<SweepAxis>& AxisBinding() {
-  config::Field key;
-  key.key = "key";
-  key.type = config::Type::kString;
-  key.description = "Scene key path, e.g. load_N, speed_m_s, surface.seed.";
+  config::Field key = config::PlainField("key", config::Type::kString, "Scene key path, e.g. load_N, speed_m_s, surface.seed.");
   key.min_length = 1;
-  config::Field values;
-  values.key = "values";
-  values.type = config::Type::kArray;
+  key.required = true;
+  config::Field values = config::PlainField("values", config::Type::kArray);
   values.item_types = {config::Type::kNumber, config::Type::kString, config::Type::kBoolean};
   values.min_items = 1;
+  values.required = true;
   static const auto b =
       config::Binding<SweepAxis>("", "")
           .Custom(key, [](const nlohmann::json& v, SweepAxis& a, const config::ReadContext&) { a.key = v; },
@@ -68,21 +65,14 @@ const config::Binding<SweepAxis>& AxisBinding() {
 }
 
 const config::Binding<SweepSpec>& SweepBinding() {
-  config::Field schema;
-  schema.key = "$schema";
-  schema.type = config::Type::kString;
-  config::Field scene;
-  scene.key = "scene";
-  scene.type = config::Type::kString;
-  scene.description = "Base scene file (data_schema/scene.schema.json), relative to the sweep file's folder.";
+  config::Field scene = config::PlainField(
+      "scene", config::Type::kString, "Base scene file (data_schema/scene.schema.json), relative to the sweep file's folder.");
   scene.min_length = 1;
-  config::Field set;
-  set.key = "set";
-  set.type = config::Type::kArray;
+  scene.required = true;
+  config::Field set = config::PlainField(
+      "set", config::Type::kArray, "Overrides applied to every grid point before the axes', as `--set key.path=value`.");
   set.item_type = config::Type::kString;
   set.pattern = "^[^=]+=.*$";
-  set.description = "Overrides applied to every grid point before the axes', as `--set key.path=value`.";
-  set.required = false;
   set.default_value = nlohmann::json::array();
   static const auto b =
       config::Binding<SweepSpec>(
@@ -90,7 +80,7 @@ const config::Binding<SweepSpec>& SweepBinding() {
           "A grid of scenes for `roughvib sweep SWEEP.json -o SWEEP.h5`: a base scene plus axes of --set style key "
           "overrides; the grid is the Cartesian product of the axes (last axis fastest). Parsed strictly (unknown keys "
           "are errors naming the key path). Result layout: sweep.md.")
-          .Ignore(schema)
+          .Ignore(config::PlainField("$schema", config::Type::kString))
           .Add("description", &SweepSpec::description,
                config::Doc("Free text, copied into the result's @sweep.").OmitEmpty())
           .Custom(scene, [](const nlohmann::json& v, SweepSpec& s, const config::ReadContext&) { s.scene_file = v; },

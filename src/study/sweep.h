@@ -12,10 +12,7 @@
 
 #include "common/progress.h"
 
-namespace roughvib::config {
-template <typename T>
-class Binding;
-}
+#include "common/config_fwd.h"
 
 namespace roughvib::study {
 

@@ -31,19 +31,17 @@ std::string Fmt(double v, int prec = 6) {
 }
 
 sim::Scene RigScene(const SynthCampaignOptions& o, double load_N, double speed_m_s, double duration_s) {
-  sim::Scene s;
-  s.body.kind = sim::BodyKind::kSlider;
-  s.body.mass_kg = o.mass_kg;
-  s.body.width_m = o.width_m;
-  s.body.kl = o.kl;
-  s.contacts.kind = sim::ContactsKind::kPair;
-  s.contacts.kr = o.kr;
-  s.surface.kind = sim::SurfaceKind::kSawtooth;
-  s.surface.xi_rad = o.xi_deg * kPi / 180.0;
+  model::SliderParameters p;
+  p.mass_kg = o.mass_kg;
+  p.width_m = o.width_m;
+  p.kl = o.kl;
+  p.kr = o.kr;
+  p.xi_rad = model::DegToRad(o.xi_deg);
+  p.load_N = load_N;
+  p.speed_m_s = speed_m_s;
+  p.eps = o.eps;
+  sim::Scene s = sim::SliderScene(p, sim::ContactsKind::kPair, sim::SurfaceKind::kSawtooth);
   s.surface.tooth_height_m = o.tooth_height_m;
-  s.load_N = load_N;
-  s.speed_m_s = speed_m_s;
-  s.restitution.normal = o.eps;
   s.restitution.tangential = 0.0;
   s.friction = 0.0;  // Eq. (40) has no friction (Sec. 6)
   s.duration_s = duration_s;
