@@ -96,7 +96,7 @@ print(f"roughvib {rv['provenance']['version']} ({rv['provenance']['git']}, "
 if bj["context"].get("library_build_type") == "debug":
     print("note: Google Benchmark reports its own library as a debug build (Debian's package "
           "does); roughvib itself is built as shown above")
-print("\n50-point joint fit (Eq. 40, xi free, prior on eps), covariance + 95% profile intervals")
+print("\n50-point joint fit (Eq. (40), xi free, prior on eps), covariance + 95% profile intervals")
 print(f"  roughvib (Ceres)       {t_rv * 1e3:9.3f} ms")
 print(f"  lmfit (MINPACK)        {t_lmfit * 1e3:9.3f} ms")
 print(f"  ratio lmfit/roughvib   {t_lmfit / t_rv:9.1f}x")

@@ -15,6 +15,9 @@ what they write, apart from provenance and timings:
              `info --json` on the shipped records and on ../shared/data/real/ (where present),
              `predict`, `reproduce`, `fit` on the shipped fit specs, `ensemble` (2 realisations).
 
+Text is compared with equation citations in one style (the old style `Eq. 40` read as `Eq. (40)`):
+messages now cite equations as `Eq. (N)` only, a change of spelling, not of content.
+
 --changed-on-purpose COMMAND lists a command whose output the change alters deliberately (reported
 apart, not counted as a failure). Both runs are timed; the figure printed is new / old wall time for each command (the machine is
 shared, so treat ratios within ~20% as noise). Exit status 1 when any output differs.
@@ -22,6 +25,7 @@ shared, so treat ratios within ~20% as noise). Exit status 1 when any output dif
 import argparse
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -61,7 +65,17 @@ differences = []
 timings = []
 
 
+CITATION = re.compile(r"\b(Eqs?\.) (\d+(?:(?:\s*[-,]\s*|\s+and\s+)\d+)*)(?![\d(])")
+
+
+def cite(text):
+    """One citation style, old style to new: 'Eq. 40' -> 'Eq. (40)', 'Eqs. 21-28' -> 'Eqs. (21)-(28)'."""
+    return CITATION.sub(lambda m: m.group(1) + " " + re.sub(r"\d+", r"(\g<0>)", m.group(2)), text)
+
+
 def strip(x):
+    if isinstance(x, str):
+        return cite(x)
     if isinstance(x, dict):
         return {k: strip(v) for k, v in x.items() if k not in TIMING_KEYS}
     if isinstance(x, list):
@@ -102,9 +116,9 @@ def compare_command(name, args, json_out=True):
         d.append(f"exit status {p_old.returncode} != {p_new.returncode} ({p_new.stderr.strip()[:200]})")
     if json_out and p_old.returncode == 0 and p_new.returncode == 0:
         diff(strip(json.loads(p_old.stdout)), strip(json.loads(p_new.stdout)), "", d)
-    elif not json_out and p_old.stdout != p_new.stdout:
+    elif not json_out and cite(p_old.stdout) != cite(p_new.stdout):
         d.append("stdout differs")
-    if p_old.returncode != 0 and p_old.stderr != p_new.stderr:
+    if p_old.returncode != 0 and cite(p_old.stderr) != cite(p_new.stderr):
         d.append(f"error message: {p_old.stderr.strip()[:160]!r} != {p_new.stderr.strip()[:160]!r}")
     differences.extend(f"{name}: {x}" for x in d)
     print(f"{'same' if not d else 'DIFFERS'}  {name}  ({t_old:.2f} s -> {t_new:.2f} s)", flush=True)
@@ -142,7 +156,7 @@ def compare_h5(f_old, f_new, name):
                     try:  # JSON attributes (reports, summaries): compared without their timings
                         ja, jb = json.loads(ta), json.loads(tb)
                     except ValueError:
-                        if ta != tb:
+                        if cite(ta) != cite(tb):
                             d.append(f"{n}@{k} differs")
                         continue
                     sub = []
@@ -152,6 +166,8 @@ def compare_h5(f_old, f_new, name):
                     d.append(f"{n}@{k} differs")
             if isinstance(oa, h5py.Dataset) and "timing" not in n:
                 va, vb = oa[()], ob[()]
+                if isinstance(va, bytes) and isinstance(vb, bytes):
+                    va, vb = cite(va.decode()), cite(vb.decode())
                 numeric = getattr(va, "dtype", None) is not None and va.dtype.kind == "f"
                 if oa.shape != ob.shape or not np.array_equal(va, vb, equal_nan=numeric):
                     d.append(f"{n}: data differs")
@@ -181,7 +197,7 @@ def compare_campaign(campaign):
     diff(strip(s_old), strip(s_new), "summary.json", d)
     for csv in ("series.csv", "peaks.csv"):
         with open(os.path.join(o_old, csv), "rb") as f1, open(os.path.join(o_new, csv), "rb") as f2:
-            if f1.read() != f2.read():
+            if cite(f1.read().decode()) != cite(f2.read().decode()):
                 d.append(f"{csv} differs")
     differences.extend(f"analyze {name}: {x}" for x in d)
     print(f"{'same' if not d else 'DIFFERS'}  analyze {name}: summary.json, series.csv, peaks.csv "

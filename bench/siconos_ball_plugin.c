@@ -5,7 +5,7 @@
  *   Jacobian   dh/dq = [1]
  *   hDot       dh/dt = -v_v                (the surface imposes v_v = v_s tan xi),
  * so the relative normal velocity at level 1 is ydot = xdot - v_v and
- * NewtonImpactNSL(e) gives xdot_E = -e xdot_S + v_v (1 + e) (paper Eq. 3).
+ * NewtonImpactNSL(e) gives xdot_E = -e xdot_S + v_v (1 + e) (paper Eq. (3)).
  *
  * Signature FPtr4 (siconos/kernel/PluginTypes.hpp):
  *   void f(unsigned int sizeQ, double* q, double time,

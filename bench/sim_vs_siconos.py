@@ -20,8 +20,8 @@ file, m = 4e-5 kg in the corrected reading of Table 1): a point mass under a
 constant downward load F hits the idealised surface always at height x = 0;
 the surface imposes the vertical velocity v_v = v_s tan(xi), and Poisson /
 Newton restitution eps acts on the relative normal velocity xdot - v_v, so
-xdot_E = -eps xdot_S + v_v (1 + eps) (Eq. 3). Steady state xdot_E =
-v_v (1 + eps)/(1 - eps) (Eq. 4), period T = 2 m xdot_E / F = 1/f_b (Eq. 8).
+xdot_E = -eps xdot_S + v_v (1 + eps) (Eq. (3)). Steady state xdot_E =
+v_v (1 + eps)/(1 - eps) (Eq. (4)), period T = 2 m xdot_E / F = 1/f_b (Eq. (8)).
 Both tools start at x = 0 with xdot = xdot_E and simulate the scene's
 duration; the period is the mean impact-to-impact time over the second half
 of the run and xdot_E the mean post-impact velocity there, each compared
@@ -171,7 +171,7 @@ def siconos_recorded(sk, np, p, h, plugin):
     steps = []        # (t_{k+1}, post velocity, impulse) of steps with an impulse
     jumps = 0         # steps whose velocity change departs from h F/m
     vmax_jump = 0.0
-    law_err = 0.0     # max |v_{k+1} - (-eps v_k + v_v (1 + eps))| over impulse steps (Eq. 3)
+    law_err = 0.0     # max |v_{k+1} - (-eps v_k + v_v (1 + eps))| over impulse steps (Eq. (3))
     v_old = p["xdot_E"]
     n = 0
     min_gap = 0.0
@@ -287,7 +287,7 @@ def run_siconos(p, steps, repeats, budget_s, cc, log):
             })
             log(f"siconos h={h:.0e}: period err {perr:.3e} (period - 1/f_b = "
                 f"{(period - p['T']) / h:+.4f} h), xdot err {xerr:.3e}, {len(rec['impacts'])} impacts, "
-                f"Eq. 3 residual {rec['max_eq3_residual_m_s']:.1e} m/s, "
+                f"Eq. (3) residual {rec['max_eq3_residual_m_s']:.1e} m/s, "
                 f"wall {min(walls):.3f} s (recorded pass {rec['wall_recorded_s']:.2f} s)")
             if rec["max_eq3_residual_m_s"] > 1e-9 * p["xdot_E"]:
                 notes.append(f"h = {h:.0e}: impulse steps do not satisfy Eq. (3): residual "

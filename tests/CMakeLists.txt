@@ -22,3 +22,23 @@ add_subdirectory(study)
 add_subdirectory(campaign)
 add_subdirectory(report)
 add_subdirectory(fuzz)
+
+# Repository rules a compiler does not check: includes point one way (src/CMakeLists.txt's order),
+# no module reaches into another's internal/ headers, and equations are cited as Eq. (N).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME repo.layout COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layout.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
+# Every module's public header compiles on its own (what a user of one library includes).
+set(_umbrella common/common.h model/model.h io/io.h signal/signal.h sim/sim.h fit/fit.h study/study.h
+    campaign/campaign.h report/report.h cli/cli.h)
+set(_umbrella_sources)
+foreach(h ${_umbrella})
+  string(REPLACE "/" "_" stem ${h})
+  set(f ${CMAKE_CURRENT_BINARY_DIR}/public_headers/${stem}.cpp)
+  file(CONFIGURE OUTPUT ${f} CONTENT "#include \"${h}\"\n")
+  list(APPEND _umbrella_sources ${f})
+endforeach()
+add_library(public_headers_compile OBJECT ${_umbrella_sources})
+target_link_libraries(public_headers_compile PRIVATE roughvib_cli)

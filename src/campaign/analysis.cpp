@@ -133,7 +133,7 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
   if (R.fit) {
     if (!R.fit->identifiable) R.warnings.push_back("not identifiable: " + R.fit->identifiability);
     for (const auto& w : R.fit->warnings)
-      R.warnings.push_back("closed-form fit (Eq. " + std::string(fit::ModelName(R.fit->model)).substr(2) + "): " + w);
+      R.warnings.push_back("closed-form fit (" + std::string(fit::ModelEquation(R.fit->model)) + "): " + w);
   }
 }
 

@@ -55,7 +55,7 @@ struct CampaignRoughEnsemble {
   std::string scene;                 // resolved against the campaign folder
   nlohmann::json scene_json;         // its contents, read once with the manifest
   int realisations = 8;
-  int wear_cycles = 0;               // > 0: also the worn shape's peak (Eq. 39 run-in)
+  int wear_cycles = 0;               // > 0: also the worn shape's peak (Eq. (39) run-in)
   std::optional<double> duration_s;  // per run; absent: simulate.duration_s
   double smooth_Hz = 60;             // moving average over the mean spectrum before its maximum (see campaign.cpp)
 };

@@ -11,7 +11,7 @@ namespace roughvib::cli {
 int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   CLI::App app{
       "roughvib: roughness-induced slider vibration, from rig measurements to the physical "
-      "model (closed forms of the paper, Sections 2-3 and Eq. 40)",
+      "model (closed forms of the paper, Sections 2-3 and Eq. (40))",
       "roughvib"};
   app.set_version_flag("--version", std::string("roughvib ") + kVersion + " (" + kGitDescribe +
                                         ", " + kBuildType + ")");

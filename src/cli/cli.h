@@ -1,4 +1,7 @@
-// Public header of the command-line layer: builds the `roughvib` application and runs it.
+// Public header of the command-line layer: builds the `roughvib` application and runs it. The top
+// of the dependency order (cli -> report -> campaign -> study -> fit, sim, signal -> io -> model ->
+// common): it parses flags, calls the libraries and formats what they return; no analysis lives
+// here. One file per subcommand; progress.cpp draws library progress on a terminal.
 #pragma once
 #include <iosfwd>
 

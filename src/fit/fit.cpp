@@ -135,7 +135,7 @@ double SetStartingValues(const std::vector<Series>& series, const FitOptions& op
     for (const auto& p : s.points)
       log_g += std::log(p.frequency_Hz * *s.slider.mass_kg * p.speed_m_s /
                         (p.load_N * PinnedFactor(options.model,
-                                                 KLrT(*s.slider.kl, GivenValue(options, kKr).value_or(*s.slider.kr)))));
+                                                 model::KLr(*s.slider.kl, GivenValue(options, kKr).value_or(*s.slider.kr)))));
   const double scale0 = GivenValue(options, kScale).value_or(1.0);
   const double kappa0 = scale0 / std::exp(log_g / n_points);
   cs[kScale].value = Clamp(scale0, cs[kScale]);
@@ -143,12 +143,12 @@ double SetStartingValues(const std::vector<Series>& series, const FitOptions& op
   if (GivenValue(options, kEps)) {
     cs[kEps].value = Clamp(*GivenValue(options, kEps), cs[kEps]);
   } else if (GivenValue(options, kXi)) {
-    const double K = std::tan(*GivenValue(options, kXi)) / kappa0;
-    cs[kEps].value = Clamp((1 - K) / (1 + K), cs[kEps]);
+    const double K = std::tan(*GivenValue(options, kXi)) / kappa0;  // K_eps = tan(xi) / kappa
+    cs[kEps].value = Clamp(model::KEps(K), cs[kEps]);  // Eq. (5) inverted: K_eps is its own inverse
   } else {
     cs[kEps].value = Clamp(0.5, cs[kEps]);
   }
-  cs[kXi].value = Clamp(GivenValue(options, kXi).value_or(std::atan(kappa0 * KEpsT(cs[kEps].value))), cs[kXi]);
+  cs[kXi].value = Clamp(GivenValue(options, kXi).value_or(std::atan(kappa0 * model::KEps(cs[kEps].value))), cs[kXi]);
   cs[kKappa].value = kappa0;
   cs[kKappa].free = false;
   return kappa0;
@@ -253,7 +253,7 @@ std::string IdentifiabilityStatement(const FitResult& R, size_t n_unpinned,
         " are free together, but in Eqs. (8), (28), (40) eps and xi enter only through kappa = "
         "tan(xi)/K_eps (and k_r, scale only through K_lr * scale): the Jacobian is rank-deficient "
         "(rank " + std::to_string(R.jacobian_rank) + " of " + std::to_string(R.jacobian_columns) +
-        "). A frequency series pins one number, f m v_s / F = scale K_lr^a / (c kappa) (Eq. 40: "
+        "). A frequency series pins one number, f m v_s / F = scale K_lr^a / (c kappa) (Eq. (40): "
         "K_lr / (4 kappa)). Reported: kappa with its interval and the eps-xi curve of equal fit; "
         "no standard errors for the confounded parameters. Fix one of them or give it a prior to "
         "report the other conditional on that choice.";
@@ -402,8 +402,8 @@ Settings KappaSettings(const FitContext& ctx, const Engine& eng, bool eps_xi_fix
     const double eps_hi = cs[kEps].free ? cs[kEps].hi : eng.value(kEps);
     const double xi_lo = cs[kXi].free ? cs[kXi].lo : eng.value(kXi);
     const double xi_hi = cs[kXi].free ? cs[kXi].hi : eng.value(kXi);
-    ks[kKappa].lo = std::tan(xi_lo) / KEpsT(eps_lo);
-    ks[kKappa].hi = std::tan(xi_hi) / KEpsT(eps_hi);
+    ks[kKappa].lo = KappaT(eps_lo, xi_lo);  // kappa = tan(xi) / K_eps grows with both
+    ks[kKappa].hi = KappaT(eps_hi, xi_hi);
   }
   ks[kKappa].lo_user = ks[kKappa].lo;
   ks[kKappa].hi_user = ks[kKappa].hi;
@@ -445,7 +445,7 @@ void PinnedNumbers(const FitContext& ctx, const Engine& eng, const DerivedEstima
     FitResult::Pinned pin;
     pin.series = series[si].name;
     const double klr =
-        KLrT(*series[si].slider.kl, ctx.kr_shared ? eng.value(kKr) : *series[si].slider.kr);
+        model::KLr(*series[si].slider.kl, ctx.kr_shared ? eng.value(kKr) : *series[si].slider.kr);
     const double num = eng.value(kScale) * PinnedFactor(ctx.options.model, klr);
     pin.value.available = kap.available;
     pin.value.value = num / kap.value;
@@ -470,7 +470,7 @@ void KappaByDeltaMethod(const Engine& eng, double kappa_hat, FitResult& R) {
   std::vector<double> grad(fr.size(), 0.0);
   for (size_t i = 0; i < fr.size(); ++i) {
     if (fr[i] == kEps) grad[i] = std::tan(x) * 2.0 / ((1 - e) * (1 - e));
-    if (fr[i] == kXi) grad[i] = 1.0 / (std::cos(x) * std::cos(x) * KEpsT(e)) * kDeg;
+    if (fr[i] == kXi) grad[i] = 1.0 / (std::cos(x) * std::cos(x) * model::KEps(e)) * kDeg;
   }
   double var = 0;
   for (size_t i = 0; i < fr.size(); ++i)
@@ -525,7 +525,7 @@ void EpsXiCurve(FitResult& R) {
   for (int k = 0; k <= 19; ++k) {
     EpsXiPoint q;
     q.eps = 0.05 * k;
-    const double K = KEpsT(q.eps);
+    const double K = model::KEps(q.eps);
     q.xi_deg = std::atan(R.kappa.value * K) / kDeg;
     q.xi_lo_deg = std::atan(R.kappa.ci95.lo * K) / kDeg;
     q.xi_hi_deg = std::atan(R.kappa.ci95.hi * K) / kDeg;

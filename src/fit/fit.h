@@ -1,7 +1,9 @@
 // Public header of the fit library: identify restitution eps and roughness angle xi (and k_r, a
 // frequency scale) from frequency-vs-load and frequency-vs-speed series with Ceres, and say how
 // well the data pin them down (paper Section 6; shared/docs/physics-notes.md, "What the
-// frequencies can and cannot tell").
+// frequencies can and cannot tell"). It uses model and common (order: cli -> report -> campaign
+// -> study -> fit, sim, signal -> io -> model -> common) and is a peer of sim and signal. Also
+// public: frequency_model.h (the models, from model/laws.h), series.h, spec.h, synthetic.h.
 //
 // Identifiability, structurally: in Eqs. (8), (28), (40) eps and xi enter only through
 // kappa = tan(xi) / K_eps = xdot_E / v_s, and k_r and the scale only through K_lr * scale, so a
@@ -86,7 +88,7 @@ struct FitResult {
   std::vector<double> singular_values;    // of the column-scaled Jacobian, descending
   std::vector<std::pair<std::string, double>> null_direction;  // when rank-deficient
 
-  DerivedEstimate kappa;                  // tan(xi) / K_eps = xdot_E / v_s (Eq. 4)
+  DerivedEstimate kappa;                  // tan(xi) / K_eps = xdot_E / v_s (Eq. (4))
   struct Pinned {
     std::string series;
     DerivedEstimate value;                // f m v_s / F [dimensionless]

@@ -5,11 +5,13 @@
 //   Eq. (28) f_c = f_b K_lr                                              (bouncing with rocking)
 //   Eq. (40) f_m = f_c / 2                                               (as measured, Sec. 6)
 // eps and xi enter only through kappa = tan(xi) / K_eps = xdot_E / v_s, so every model is
-//   f = scale * K_lr^a * F / (c m v_s kappa),  (a, c) = (0, 2), (1, 2), (1, 4) for Eqs. 8, 28, 40.
+//   f = scale * K_lr^a * F / (c m v_s kappa),  (a, c) = (0, 2), (1, 2), (1, 4) for Eqs. (8), (28), (40).
 #pragma once
 #include <cmath>
 #include <string>
 #include <string_view>
+
+#include "model/laws.h"
 
 namespace roughvib::fit {
 
@@ -19,27 +21,28 @@ enum class ModelKind { kEq8, kEq28, kEq40 };
 const char* ModelName(ModelKind m);
 // Throws roughvib::Error listing the known names.
 ModelKind ParseModelName(std::string_view name);
+// The paper's equation the model is: "Eq. (8)" | "Eq. (28)" | "Eq. (40)".
+const char* ModelEquation(ModelKind m);
 // f m v_s / F = scale K_lr^a / (c kappa): the one number a frequency series pins (physics notes).
 // Returns K_lr^a / c for the model, i.e. f m v_s kappa / (F scale).
 double PinnedFactor(ModelKind m, double K_lr);
-
-// Eq. (5).
-template <typename T>
-T KEpsT(const T& eps) {
-  return (1.0 - eps) / (1.0 + eps);
-}
-
-// Eq. (23), inverted: K_lr = (1 + k_l^2 + 12 k_r^2) / (1 + k_l^2).
-template <typename T>
-T KLrT(double kl, const T& kr) {
-  return (1.0 + kl * kl + 12.0 * kr * kr) / (1.0 + kl * kl);
-}
 
 // kappa = tan(xi) / K_eps (xi in rad).
 template <typename T>
 T KappaT(const T& eps, const T& xi_rad) {
   using std::tan;
-  return tan(xi_rad) / KEpsT(eps);
+  return tan(xi_rad) / model::KEps(eps);
+}
+
+// Model frequency [Hz] at the launch velocity xdot_E [m/s]: Eq. (8), times K_lr for Eq. (28), over
+// two for Eq. (40), times the dimensionless frequency scale (1 = the paper's model).
+template <typename T>
+T FrequencyFromLaunch(ModelKind model, const T& load_N, const T& xdot_E_m_s, double mass_kg, double kl,
+                      const T& kr, const T& scale) {
+  T f = model::BounceFrequency(load_N, mass_kg, xdot_E_m_s);                    // Eq. (8)
+  if (model != ModelKind::kEq8) f = model::RockingFrequency(f, model::KLr(kl, kr));  // Eq. (28)
+  if (model == ModelKind::kEq40) f = model::MeasuredFrequency(f);                 // Eq. (40)
+  return scale * f;
 }
 
 // Model frequency [Hz] from load F [N], speed v_s [m/s], mass m [kg], k_l, k_r, the launch-velocity
@@ -47,23 +50,15 @@ T KappaT(const T& eps, const T& xi_rad) {
 template <typename T>
 T FrequencyFromKappa(ModelKind model, const T& load_N, const T& speed_m_s, double mass_kg,
                      double kl, const T& kr, const T& kappa, const T& scale) {
-  const T xdot_E = speed_m_s * kappa;           // Eq. (4): v_v / K_eps
-  T f = load_N / (2.0 * mass_kg * xdot_E);      // Eq. (8), as F / (2 m xdot_E)
-  if (model != ModelKind::kEq8) f = f * KLrT(kl, kr);  // Eq. (28)
-  if (model == ModelKind::kEq40) f = f / 2.0;          // Eq. (40) = Eq. (38)
-  return scale * f;
+  return FrequencyFromLaunch(model, load_N, T(speed_m_s * kappa), mass_kg, kl, kr, scale);  // Eq. (4)
 }
 
-// The same with eps and xi [rad]: xdot_E = v_s tan(xi) / K_eps as in SolveClosedForm.
+// The same with eps and xi [rad]: xdot_E = v_v / K_eps, v_v = v_s tan(xi), as in SolveClosedForm.
 template <typename T>
 T Frequency(ModelKind model, const T& load_N, const T& speed_m_s, double mass_kg, double kl,
             const T& kr, const T& eps, const T& xi_rad, const T& scale) {
-  using std::tan;
-  const T xdot_E = speed_m_s * tan(xi_rad) / KEpsT(eps);  // Eqs. (1), (4)
-  T f = load_N / (2.0 * mass_kg * xdot_E);
-  if (model != ModelKind::kEq8) f = f * KLrT(kl, kr);
-  if (model == ModelKind::kEq40) f = f / 2.0;
-  return scale * f;
+  const T xdot_E = model::SteadyLaunchVelocity(model::VerticalVelocity(speed_m_s, xi_rad), eps);  // Eqs. (1), (4)
+  return FrequencyFromLaunch(model, load_N, xdot_E, mass_kg, kl, kr, scale);
 }
 
 }  // namespace roughvib::fit

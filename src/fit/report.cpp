@@ -118,7 +118,7 @@ std::string FitResult::FullReport() const {
   }
   o << "\n";
   if (kappa.available) {
-    o << "kappa = tan(xi)/K_eps = xdot_E/v_s (Eq. 4): " << G(kappa.value, 8) << ", stderr "
+    o << "kappa = tan(xi)/K_eps = xdot_E/v_s (Eq. (4)): " << G(kappa.value, 8) << ", stderr "
       << (kappa.stderr_ && kappa.identifiable ? G(*kappa.stderr_, 4) : "n/a") << ", 95% "
       << IntervalText(kappa.ci95, 8) << " (" << kappa.ci95.method << ")\n  " << kappa.note << "\n";
   }
@@ -221,7 +221,7 @@ nlohmann::json FitResult::ToJson() const {
   j["xdot_E_over_v_s"] = DerivedJson(kappa);
   j["xdot_E_over_v_s"]["note"] =
       "Eq. (4): one-contact launch velocity over sliding speed, equal to kappa (with rocking, "
-      "Eq. 24, divide by K_lr)";
+      "Eq. (24), divide by K_lr)";
   j["pinned"] = nlohmann::json::array();
   for (const auto& p : pinned) {
     nlohmann::json q = DerivedJson(p.value);

@@ -12,7 +12,7 @@
 
 namespace roughvib::fit {
 
-// The slider's geometry and mass. Width does not enter the frequencies (Eq. 28) and is optional.
+// The slider's geometry and mass. Width does not enter the frequencies (Eq. (28)) and is optional.
 struct Slider {
   std::optional<double> mass_kg;  // m > 0
   std::optional<double> width_m;  // w > 0

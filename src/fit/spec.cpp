@@ -342,6 +342,15 @@ const char* ModelName(ModelKind m) { return ModelKindNames().Name(m); }
 
 ModelKind ParseModelName(std::string_view name) { return ModelKindNames().Parse(name, "model"); }
 
+const char* ModelEquation(ModelKind m) {
+  switch (m) {
+    case ModelKind::kEq8: return "Eq. (8)";
+    case ModelKind::kEq28: return "Eq. (28)";
+    case ModelKind::kEq40: return "Eq. (40)";
+  }
+  return "?";
+}
+
 double PinnedFactor(ModelKind m, double K_lr) {
   switch (m) {
     case ModelKind::kEq8: return 0.5;

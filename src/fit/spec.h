@@ -18,9 +18,9 @@
 namespace roughvib::fit {
 
 // The fit parameters, in user units at the edges:
-//   eps     Poisson coefficient of restitution, 0 <= eps < 1 (Eq. 5)
-//   xi_deg  sawtooth angle in degrees, 0 < xi < 45 (Eq. 1); "xi" is accepted as an alias
-//   kr      contact offset over width, 0 <= kr <= 0.5 (Eq. 23); default: each series' slider value
+//   eps     Poisson coefficient of restitution, 0 <= eps < 1 (Eq. (5))
+//   xi_deg  sawtooth angle in degrees, 0 < xi < 45 (Eq. (1)); "xi" is accepted as an alias
+//   kr      contact offset over width, 0 <= kr <= 0.5 (Eq. (23)); default: each series' slider value
 //   scale   dimensionless frequency scale (> 0) multiplying the model; default fixed at 1
 inline constexpr const char* kParameterNames[] = {"eps", "xi_deg", "kr", "scale"};
 // Maps "xi" to "xi_deg"; throws roughvib::Error for a name that is not a parameter.

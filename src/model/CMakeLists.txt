@@ -2,7 +2,6 @@
 add_library(roughvib_model
   closed_form.cpp
   parameters.cpp
-  internal/root_finding.cpp
 )
 target_include_directories(roughvib_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_model PUBLIC roughvib_common nlohmann_json::nlohmann_json)

@@ -6,31 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/internal/root_finding.h"
+#include "common/root_finding.h"
 
 namespace roughvib::model {
-
-double VerticalVelocity(double speed_m_s, double xi_rad) { return speed_m_s * std::tan(xi_rad); }
-
-double KEps(double eps) { return (1.0 - eps) / (1.0 + eps); }
-
-double PostImpactVelocity(double xdot_S_m_s, double v_v_m_s, double eps) {
-  return -eps * xdot_S_m_s + v_v_m_s * (1.0 + eps);
-}
-
-double SteadyLaunchVelocity(double v_v_m_s, double eps) { return v_v_m_s / KEps(eps); }
-
-double ImpactImpulse(double mass_kg, double xdot_E_m_s) { return 2.0 * xdot_E_m_s * mass_kg; }
-
-double BounceHeight(double mass_kg, double xdot_E_m_s, double load_N) {
-  return mass_kg * xdot_E_m_s * xdot_E_m_s / (2.0 * load_N);
-}
-
-double BounceFrequency(double load_N, double mass_kg, double v_v_m_s, double eps) {
-  return load_N / (2.0 * mass_kg * v_v_m_s) * KEps(eps);
-}
-
-double KLr(double kl, double kr) { return (1.0 + kl * kl + 12.0 * kr * kr) / (1.0 + kl * kl); }
 
 double RelativeNormalVelocity(const ImpactStart& s, double r_m, double v_v_m_s) {
   const double c = std::cos(s.phi_rad);
@@ -91,7 +69,7 @@ RockingAngleSolution SolveRockingAngle(const SliderParameters& p) {
     if (g0 == 0) {
       out.roots_rad.push_back(x0);
     } else if ((g0 < 0) != (g1 < 0) && g1 != 0) {
-      auto r = internal::BrentRoot(g, x0, x1, g0, g1, 1e-300);
+      auto r = BrentRoot(g, x0, x1, g0, g1, 1e-300);
       out.roots_rad.push_back(r.root);
     }
     x0 = x1;
@@ -125,9 +103,9 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
   ClosedFormResult r;
   r.inputs = p;
   const double m = p.mass_kg, F = p.load_N, w = p.width_m;
-  r.v_v_m_s = VerticalVelocity(p.speed_m_s, p.xi_rad);
-  r.K_eps = KEps(p.eps);
-  r.K_lr = KLr(p.kl, p.kr);
+  r.v_v_m_s = VerticalVelocity(p.speed_m_s, p.xi_rad);  // Eq. (1)
+  r.K_eps = KEps(p.eps);                                // Eq. (5)
+  r.K_lr = KLr(p.kl, p.kr);                             // Eq. (23)
 
   auto no_steady = [&](const std::string& why) {
     if (r.regime == Regime::kSteadyBouncing) {
@@ -138,14 +116,13 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
   if (!std::isfinite(r.v_v_m_s)) no_steady("v_v = v_s tan(xi) overflows");
 
   // Section 2.
-  r.xdot_E_m_s = Finite(r.v_v_m_s / r.K_eps);
+  r.xdot_E_m_s = Finite(r.v_v_m_s / r.K_eps);  // Eq. (4)
   if (!r.xdot_E_m_s) {
     no_steady("xdot_E = v_v / K_eps overflows (eps -> 1: K_eps = " + std::to_string(r.K_eps) + ")");
   } else {
-    r.impulse_N_s = Finite(ImpactImpulse(m, *r.xdot_E_m_s));
-    r.bounce_height_m = Finite(BounceHeight(m, *r.xdot_E_m_s, F));
-    // Eq. (8) written as F / (2 m xdot_E), identical to F K_eps / (2 m v_v).
-    const double f_b = F / (2.0 * m * *r.xdot_E_m_s);
+    r.impulse_N_s = Finite(ImpactImpulse(m, *r.xdot_E_m_s));        // Eq. (6)
+    r.bounce_height_m = Finite(BounceHeight(m, *r.xdot_E_m_s, F));  // Eq. (7)
+    const double f_b = BounceFrequency(F, m, *r.xdot_E_m_s);         // Eq. (8)
     if (std::isfinite(f_b) && f_b > 0) {
       r.f_b_Hz = f_b;
     } else {
@@ -158,11 +135,11 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
   const double K = 1.0 / (r.K_lr * r.K_eps);  // |K| of Eq. (22)
   if (r.xdot_E_m_s) {
     r.phi_E_small_angle_rad =
-        Finite(12.0 * m * r.v_v_m_s * r.v_v_m_s / (F * w) * p.kr / (1 + p.kl * p.kl) * K * K);
-    r.xdot_E_rocking_m_s = Finite(r.v_v_m_s * K);
-    r.phidot_E_rad_s = Finite(-12.0 * r.v_v_m_s / w * p.kr / (1 + p.kl * p.kl) * K);
-    if (r.f_b_Hz) r.f_c_Hz = Finite(*r.f_b_Hz * r.K_lr);
-    if (r.f_c_Hz) r.f_m_Hz = *r.f_c_Hz / 2.0;
+        Finite(12.0 * m * r.v_v_m_s * r.v_v_m_s / (F * w) * p.kr / (1 + p.kl * p.kl) * K * K);  // Eq. (22)
+    r.xdot_E_rocking_m_s = Finite(r.v_v_m_s * K);                                          // Eq. (24)
+    r.phidot_E_rad_s = Finite(-12.0 * r.v_v_m_s / w * p.kr / (1 + p.kl * p.kl) * K);       // Eq. (25)
+    if (r.f_b_Hz) r.f_c_Hz = Finite(RockingFrequency(*r.f_b_Hz, r.K_lr));  // Eq. (28)
+    if (r.f_c_Hz) r.f_m_Hz = MeasuredFrequency(*r.f_c_Hz);                  // Eq. (40)
     if (r.phi_E_small_angle_rad)
       r.x0_m = Finite(p.contact_offset_m() * std::sin(*r.phi_E_small_angle_rad));
   }
@@ -181,7 +158,7 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
       const double xdot = *r.xdot_E_m_s * a * c * c / (p.kr * p.kr + a * c * c);
       r.xdot_E_rocking_exact_m_s = Finite(xdot);
       r.phidot_E_exact_rad_s = Finite(-p.kr * xdot / (a * w * c));
-      const double f = F / (2.0 * m * xdot);
+      const double f = BounceFrequency(F, m, xdot);  // Eq. (8) at the exact Eq. (24) velocity
       if (std::isfinite(f) && f > 0) r.f_c_exact_Hz = f;
     }
     // The small-angle forms are off by about phi^2/2 relative; say so when that exceeds 1%.

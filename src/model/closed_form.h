@@ -1,6 +1,6 @@
-// Closed-form steady states of the paper: single-contact bouncing (Section 2, Eqs. 1-8), the
-// compression impulse of a rocking slider (Eqs. 15-16), bouncing with rocking (Section 3,
-// Eqs. 21-28) and the measured-frequency reading (Eqs. 38, 40). SI units throughout.
+// Closed-form steady states of the paper: single-contact bouncing (Section 2, Eqs. (1)-(8)), the
+// compression impulse of a rocking slider (Eqs. (15)-(16)), bouncing with rocking (Section 3,
+// Eqs. (21)-(28)) and the measured-frequency reading (Eqs. (38), (40)). SI units throughout.
 #pragma once
 #include <optional>
 #include <string>
@@ -8,32 +8,15 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "model/laws.h"
 #include "model/parameters.h"
 
 namespace roughvib::model {
 
-// ---- Section 2: one contact, one degree of freedom ----
-
-// Eq. (1): vertical velocity v_v [m/s] the sawtooth imposes at the contact.
-double VerticalVelocity(double speed_m_s, double xi_rad);
-// Eq. (5): K_eps = (1 - eps) / (1 + eps), from 1 (plastic) to 0 (elastic).
-double KEps(double eps);
-// Eq. (3): post-impact velocity [m/s] from the pre-impact velocity xdot_S [m/s] (negative =
-// approaching) against a contact moving up at v_v [m/s].
-double PostImpactVelocity(double xdot_S_m_s, double v_v_m_s, double eps);
-// Eq. (4): steady launch velocity xdot_E = v_v / K_eps [m/s] (precondition eps < 1).
-double SteadyLaunchVelocity(double v_v_m_s, double eps);
-// Eq. (6): impulse per impact I = 2 m xdot_E [N s].
-double ImpactImpulse(double mass_kg, double xdot_E_m_s);
-// Eq. (7): bounce height h = m xdot_E^2 / (2 F) [m].
-double BounceHeight(double mass_kg, double xdot_E_m_s, double load_N);
-// Eq. (8): bouncing frequency f_b = F K_eps / (2 m v_v) [Hz].
-double BounceFrequency(double load_N, double mass_kg, double v_v_m_s, double eps);
+// Eqs. (1), (3)-(8) (v_v, K_eps, post-impact and launch velocity, impulse, height, frequency)
+// and Eq. (23) (K_lr) are in model/laws.h, shared with the fits.
 
 // ---- Section 3: two contacts, bouncing with rocking ----
-
-// Eq. (23), inverted: K_lr = (1 + k_l^2 + 12 k_r^2) / (1 + k_l^2), from 1 to 4.
-double KLr(double kl, double kr);
 
 // Slider velocities at the start of an impact at the left contact (Fig. 2).
 struct ImpactStart {
@@ -51,7 +34,7 @@ double CompressionImpulse(const ImpactStart& s, double mass_kg, double inertia_k
 
 // Eq. (21) solved for phi_E without the small-angle approximation.
 // Dividing Eq. (21) by m^2 w^4 F (1 - eps)^2 gives, with c = cos(phi), a = (1 + k_l^2)/12 and the
-// dimensionless launch height Lambda = m xdot_E^2 / (F w) (= 2 h / w, xdot_E from Eq. 4),
+// dimensionless launch height Lambda = m xdot_E^2 / (F w) (= 2 h / w, xdot_E from Eq. (4)),
 //     g(phi) = phi (k_r^2 + a c^2)^2 - a k_r Lambda c^3 = 0,    0 <= phi < pi/2.
 // g(0) = -a k_r Lambda < 0 and g(pi/2) = (pi/2) k_r^4 > 0, so a root exists whenever k_r > 0 and
 // Lambda is finite. g can have three roots when 36 k_r^2 < 1 + k_l^2 (the right side is then not
@@ -68,7 +51,7 @@ RockingAngleSolution SolveRockingAngle(const SliderParameters& p);
 // ---- Everything at once ----
 
 enum class Regime {
-  kSteadyBouncing,    // a finite steady orbit exists (Eqs. 4-8 and 21-28 all finite)
+  kSteadyBouncing,    // a finite steady orbit exists (Eqs. (4)-(8) and (21)-(28) all finite)
   kLargeRocking,      // one-contact bouncing exists, but Eq. (21)'s orbit needs phi_E > pi/4:
                       // the small-angle Eqs. (22)-(28) are meaningless there and are left empty
   kNoSteadyBouncing,  // eps -> 1 or overflowing inputs: no finite steady orbit
@@ -110,7 +93,7 @@ struct ClosedFormResult {
   std::optional<double> phidot_E_exact_rad_s;
   std::optional<double> f_c_exact_Hz;
   // Section 4.3's initial state on the symmetric orbit: x(0) = r sin(phi_E), phi(0) = phi_E
-  // (small-angle Eq. 22, as the paper uses), xdot(0) = Eq. (24), phidot(0) = Eq. (25).
+  // (small-angle Eq. (22), as the paper uses), xdot(0) = Eq. (24), phidot(0) = Eq. (25).
   std::optional<double> x0_m;
 };
 

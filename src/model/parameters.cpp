@@ -53,7 +53,7 @@ const Rule kRules[] = {
      [](const SliderParameters& p) { return p.kr; },
      [](SliderParameters& p, double v) { p.kr = v; }},
     {"width_m", "w", "m", 0, 0, true, false, false,
-     "Slider width w (no influence on the frequencies, Eq. 28).",
+     "Slider width w (no influence on the frequencies, Eq. (28)).",
      [](const SliderParameters& p) { return p.width_m; },
      [](SliderParameters& p, double v) { p.width_m = v; }},
 };

@@ -20,7 +20,7 @@ struct SliderParameters {
   double eps = 0;        // 0 <= eps < 1, Poisson coefficient of restitution; Eq. (5)
   double kl = 0;         // k_l = l/w >= 0, slider height over width; Eq. (22)
   double kr = 0;         // 0 <= k_r = r/w <= 0.5, contact offset over width; Eq. (22)
-  double width_m = 0;    // w > 0, slider width (no influence on frequencies, Eq. 28)
+  double width_m = 0;    // w > 0, slider width (no influence on frequencies, Eq. (28))
 
   // Throws ParameterError naming the first parameter outside its range (value, unit, rule).
   void Validate() const;

@@ -137,9 +137,8 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F) {
 // What kappa means, and how well the model explains the `in_fit` fitted points.
 void MeaningAndGoodness(std::ostringstream& h, const fit::FitResult& F, std::size_t in_fit) {
   h << "<p>What it means: the slider leaves each impact at about kappa times the sliding speed "
-       "(Eq. 4), so its bounce frequency rises with load and falls with speed as Eq. ("
-    << (F.model == fit::ModelKind::kEq40 ? "40" : F.model == fit::ModelKind::kEq28 ? "28" : "8")
-    << ") says. The frequencies alone fix only kappa = tan(xi)/K_eps: eps and xi separately need one of them fixed "
+       "(Eq. (4)), so its bounce frequency rises with load and falls with speed as "
+    << fit::ModelEquation(F.model) << " says. The frequencies alone fix only kappa = tan(xi)/K_eps: eps and xi separately need one of them fixed "
        "or a prior (here: "
     << Esc(F.identifiability) << ").</p>\n";
   double rms = 0;
@@ -495,7 +494,7 @@ void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
   h << "<h2>Run-up: " << Esc(r.file) << "</h2>\n"
     << Figure("spectrogram", pl.Svg(),
               "Spectrogram of the displacement (grey: amplitude, 50 dB range) with the tracked ridges, classified by "
-              "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced vibration falls (Eq. 40).");
+              "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced vibration falls (Eq. (40)).");
   h << "<table class=\"ridges\"><tr><th>ridge</th><th>label</th><th>mean f [Hz]</th><th>slope d ln f / d ln rpm</th></tr>\n";
   for (std::size_t i = 0; i < r.ridges.size(); ++i)
     h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>" << Num(r.ridges[i].mean_frequency_Hz, 5)

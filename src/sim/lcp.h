@@ -1,4 +1,5 @@
-// Linear complementarity problems (LCP) for the impact laws of Section 4.1 (Pfeiffer & Glocker):
+// Linear complementarity problems (LCP) for the impact laws of Section 4.1, Eqs. (35), (36)
+// (Pfeiffer & Glocker):
 //   find z such that  w = M z + q,  z >= 0,  w >= 0,  z.w = 0.
 // Solved by Lemke's complementary pivoting (Cottle, Pang & Stone 2009, Sec. 4.4) with
 // degeneracy handled by exact zeros, a largest-pivot tie rule and a lexicographic fallback, so

@@ -2,7 +2,7 @@
 // profiles (generated from the scene seed or read from files), and the energy each slider point
 // dissipates, which drives Eq. (39)'s wear.
 //
-// Energy per contact point (W_i of Eq. 39). In an impact the body's generalised velocity jumps
+// Energy per contact point (W_i of Eq. (39)). In an impact the body's generalised velocity jumps
 // by M^-1 W Lambda. Within one phase (compression S -> C, expansion C -> E) the LCP applies the
 // phase's impulses together, so along the phase the relative velocities g_dot = W^T q_dot + w_hat
 // vary linearly with the impulse; the work of contact i over the phase is therefore exactly

@@ -70,7 +70,7 @@ struct Scene {
     double tooth_height_m = 1e-6;  // sawtooth height H > 0 (period H / tan(xi))
     double phase_m = 0;            // sawtooth (rough) offset along the surface at t = 0 [m]
     // rough / profile only: the periodic counter surface, 10 000 points at 22 um within +-2 um.
-    ProfileSpec profile{.points = 10000, .spacing_m = 22e-6, .height_range_m = 2e-6, .max_slope_deg = 2.25};
+    ProfileSpec profile{.points = 10000, .spacing_m = 22e-6, .height_range_m = 2e-6, .max_slope_deg = 2.25, .file = {}};
   } surface;
   std::uint64_t seed = 1;   // rough profiles: the slider uses DeriveSeed(seed, 0, 0), the counter
                             // surface DeriveSeed(seed, 0, 1) (sim/profile.h)

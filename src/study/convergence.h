@@ -49,7 +49,7 @@ struct ConvergenceResult {
 };
 
 // Runs `scene` at every setting. The reference is the closed form for a single contact on the
-// idealised surface (where Eq. 8 is exact), else the exact-flight, exact-event setting (averaged
+// idealised surface (where Eq. (8) is exact), else the exact-flight, exact-event setting (averaged
 // over the same phases).
 ConvergenceResult RunConvergence(const sim::Scene& scene, const ConvergenceOptions& options = {});
 

@@ -18,8 +18,9 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             closed form's trends (up with load, down with speed), results.h5 and report.html carry
             it, and a re-run takes every ensemble from the cache
   peaks_agree  `roughvib peaks FILE --json` with the manifest's settings gives exactly (every
-            double) the campaign's per-record result for every shipped recording, steady and
-            run-up: both run the one record analysis (signal/record_peaks.h)
+            double) the campaign's per-record result, on one recording of each kind the shipped
+            campaign has (rpm from the manifest, from the record's metadata, no bounce, run-up):
+            both run the one record analysis (signal/record_peaks.h)
   rough_failure  a rough scene steep enough that the slider tips over at some points: the
             analysis still completes; exactly the failed points have no prediction and a warning;
             with one wear cycle the others also give the worn shape's prediction
@@ -331,6 +332,11 @@ elif check == "peaks_agree":
     os.makedirs(d)
     manifest = json.load(open(os.path.join(campaign, "campaign.json")))
     manifest["simulate"] = {"enabled": False}
+    # One recording of each kind (the others take the same code paths; 5 of 11 keeps the test short).
+    kinds = ("rec-01-", "rec-05-", "rec-06-", "rec-10-", "rec-11-")
+    manifest["recordings"] = [r for r in manifest["recordings"] if r["file"].startswith(kinds)]
+    if len(manifest["recordings"]) != len(kinds):
+        fail(f"the shipped campaign no longer has the recordings {kinds}")
     for r in manifest["recordings"]:
         r["file"] = os.path.join(campaign, r["file"])
     with open(os.path.join(d, "campaign.json"), "w") as f:
@@ -373,7 +379,7 @@ elif check == "peaks_agree":
             fail(f"{name}: message {pk['message']!r} (peaks) != {camp['message']!r} (analyze)")
         compared += 1
     modes = sorted({r["mode"] for r in s["records"]})
-    if compared != 11 or modes != ["run-up", "steady"]:
+    if compared != len(kinds) or modes != ["run-up", "steady"]:
         fail(f"compared {compared} recordings of modes {modes}")
     print(f"ok: {compared} recordings ({', '.join(modes)}): peaks == analyze to the last bit")
 else:

@@ -1,2 +1,2 @@
-roughvib_gtest(model_tests closed_form_test.cpp parameters_test.cpp root_finding_test.cpp)
+roughvib_gtest(model_tests closed_form_test.cpp parameters_test.cpp)
 target_link_libraries(model_tests PRIVATE roughvib_model Eigen3::Eigen)

@@ -86,7 +86,7 @@ TEST(ClosedForm, ImpulseHeightAndPeriodAreConsistent) {
 }
 
 TEST(ClosedForm, Eq27LimitsRecoverPureBouncing) {
-  // f_c -> f_b as k_r -> 0 and as k_l -> infinity (Eq. 27). K_lr - 1 = 12 k_r^2 / (1 + k_l^2),
+  // f_c -> f_b as k_r -> 0 and as k_l -> infinity (Eq. (27)). K_lr - 1 = 12 k_r^2 / (1 + k_l^2),
   // so the relative gap shrinks like k_r^2 and like 1 / k_l^2.
   SliderParameters p = Corrected();
   const double f_b = *SolveClosedForm(p).f_b_Hz;

@@ -54,7 +54,7 @@ TEST(RoughEnsemble, Eq39RecedesTheMostLoadedPointByUmax) {
     const double wmax = W[imax];
     ASSERT_GT(wmax, 0);
     for (size_t i = 0; i < W.size(); ++i) {
-      // u_i = u_max W_i / W_max exactly (Eq. 39); rounding of the subtraction only.
+      // u_i = u_max W_i / W_max exactly (Eq. (39)); rounding of the subtraction only.
       EXPECT_NEAR(before[i] - after[i], 2e-6 * std::max(W[i], 0.0) / wmax, 1e-18) << "cycle " << c;
     }
     EXPECT_NEAR(before[imax] - after[imax], 2e-6, 1e-18);

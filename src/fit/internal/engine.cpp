@@ -3,7 +3,7 @@
 #include <glog/logging.h>
 
 #include "common/format.h"
-#include "model/internal/root_finding.h"
+#include "common/root_finding.h"
 
 namespace roughvib::fit::internal {
 
@@ -41,7 +41,7 @@ Interval ProfileInterval(Engine& e, int c, double objective_min, double threshol
       const double g = S - objective_min - threshold;
       if (g >= 0) {
         auto f = [&](double xx) { return e.ProfileAt(c, xx, &solver_ok) - objective_min - threshold; };
-        auto root = model::internal::BrentRoot(f, a, x, fa, g, 1e-10 * (std::abs(x0) + step));
+        auto root = BrentRoot(f, a, x, fa, g, 1e-10 * (std::abs(x0) + step));
         ends[side] = root.root;
         // An end within round-off of the bound (e.g. xi -> 0 reached with eps -> 1 at the
         // margin) is the bound: open.

@@ -9,6 +9,7 @@
 
 #include "common/format.h"
 #include "common/progress.h"
+#include "model/laws.h"
 
 namespace roughvib::sim::internal {
 
@@ -291,7 +292,7 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
     Minv(1) = 1.0 / (scene.body.mass_kg * (scene.body.width_m * scene.body.width_m + l * l) / 12.0);  // J = m (w^2 + l^2) / 12
   }
   // Reference speed of the stop rule's "no separation velocity": the surface's v_v = v_s tan(xi).
-  const double v_v = scene.speed_m_s * std::tan(scene.surface.xi_rad);
+  const double v_v = model::VerticalVelocity(scene.speed_m_s, scene.surface.xi_rad);  // Eq. (1)
   ZenoHandling zeno(policy.zeno, model.points(), scene.numerics.rk4_step_s);
   const ProgressReporter progress(options.progress, "simulate");
 

@@ -1,5 +1,5 @@
-// Free flight between impacts (Section 4): M qddot = (-F, 0), so x is quadratic in time and phi
-// linear. Closed form (exact) or the paper's RK4, which is exact for this right-hand side up to
+// Free flight between impacts (Section 4, Eqs. (29), (30)): M qddot = (-F, 0), so x is quadratic
+// in time and phi linear. Closed form (exact) or the paper's RK4, which is exact for this right-hand side up to
 // rounding: its cost shows in run time, not in accuracy.
 #pragma once
 #include <cmath>

@@ -144,7 +144,8 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
                   : LcpPhase(gN, gT, G, law.mu, friction, law.lcp_tolerance);
   };
 
-  // Compression.
+  // Compression, Eqs. (31)-(36): gdot_S = W^T qdot_S + w_hat (Eq. (34) at the start), then the
+  // LCP y = A x + b, y, x >= 0, y^T x = 0 (Eqs. (35), (36)) for the compression impulses.
   const Eigen::VectorXd gN_S = c.W_N.transpose() * qdot_S + c.wN_hat;
   const Eigen::VectorXd gT_S =
       friction ? Eigen::VectorXd(c.W_T.transpose() * qdot_S + c.wT_hat) : Eigen::VectorXd::Zero(p);
@@ -153,14 +154,14 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
   out.LT_C = comp.LT;
   Eigen::VectorXd dq = c.W_N * comp.LN;
   if (friction) dq += c.W_T * comp.LT;
-  const Eigen::VectorXd qdot_C = qdot_S + Minv.asDiagonal() * dq;
+  const Eigen::VectorXd qdot_C = qdot_S + Minv.asDiagonal() * dq;  // Eq. (31): M (qdot_C - qdot_S) = W I_C
   const Eigen::VectorXd gN_C = c.W_N.transpose() * qdot_C + c.wN_hat;
   if (friction) {
     for (Eigen::Index i = 0; i < p; ++i)
       if (comp.LN(i) > 0 && std::fabs(comp.LT(i)) < law.mu * comp.LN(i) * (1 - 1e-9)) ++out.sticks;
   }
 
-  // Expansion: LN_E = eps_N LN_C + LN_A, LT_E = eps_T LT_C + LT_A, with (LN_A, LT_A) obeying the
+  // Expansion, Eq. (37) solved as an LCP (Section 4.1.2): LN_E = eps_N LN_C + LN_A, LT_E = eps_T LT_C + LT_A, with (LN_A, LT_A) obeying the
   // compression phase's complementarity at the velocities the restitution impulses produce.
   Eigen::VectorXd dq_R = c.W_N * (law.eps_N * comp.LN);
   if (friction) dq_R += c.W_T * (law.eps_T * comp.LT);
@@ -173,7 +174,7 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
   out.LT_E = law.eps_T * comp.LT + exp.LT;
   Eigen::VectorXd dq_A = c.W_N * exp.LN;
   if (friction) dq_A += c.W_T * exp.LT;
-  out.qdot_E = qdot_R + Minv.asDiagonal() * dq_A;
+  out.qdot_E = qdot_R + Minv.asDiagonal() * dq_A;  // Eq. (37): M (qdot_E - qdot_C) = W I_E
   out.gN_E = c.W_N.transpose() * out.qdot_E + c.wN_hat;
   out.pivots = comp.pivots + exp.pivots;
   out.residual = std::max(comp.residual, exp.residual);

@@ -13,7 +13,8 @@
 
 namespace roughvib::sim::internal {
 
-// Kinematics of p closed contacts: gdot_N = W_N^T qdot + wN_hat, gdot_T = W_T^T qdot + wT_hat.
+// Kinematics of p closed contacts (Eqs. (32)-(34)): gdot_N = W_N^T qdot + wN_hat,
+// gdot_T = W_T^T qdot + wT_hat.
 struct ContactSet {
   Eigen::MatrixXd W_N, W_T;          // dof x p
   Eigen::VectorXd wN_hat, wT_hat;    // p: the surface's own motion seen along n and t

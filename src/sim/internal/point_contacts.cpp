@@ -37,7 +37,7 @@ class PointContacts final : public ContactModel {
     }
     sawtooth_ = s.surface.kind == SurfaceKind::kSawtooth;
     if (sawtooth_) saw_.emplace(s.surface.xi_rad, s.surface.tooth_height_m);
-    v_v_ = s.speed_m_s * std::tan(s.surface.xi_rad);
+    v_v_ = model::VerticalVelocity(s.speed_m_s, s.surface.xi_rad);  // Eq. (1)
   }
 
   int dof() const override { return slider_ ? 2 : 1; }

@@ -1,11 +1,11 @@
-#include "model/internal/root_finding.h"
+#include "common/root_finding.h"
 
 #include <cassert>
 #include <cmath>
 #include <limits>
 #include <utility>
 
-namespace roughvib::model::internal {
+namespace roughvib {
 
 // Brent (1973), "Algorithms for Minimization without Derivatives", ch. 4 (zeroin).
 RootResult BrentRoot(const std::function<double(double)>& f, double a, double b, double fa,
@@ -65,4 +65,4 @@ RootResult BrentRoot(const std::function<double(double)>& f, double a, double b,
   return r;
 }
 
-}  // namespace roughvib::model::internal
+}  // namespace roughvib

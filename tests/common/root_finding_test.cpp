@@ -1,10 +1,10 @@
-#include "model/internal/root_finding.h"
+#include "common/root_finding.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-namespace roughvib::model::internal {
+namespace roughvib {
 namespace {
 
 TEST(BrentRoot, FindsCubicRootToTolerance) {
@@ -38,4 +38,4 @@ TEST(BrentRoot, TinyRootNearZero) {
 }
 
 }  // namespace
-}  // namespace roughvib::model::internal
+}  // namespace roughvib

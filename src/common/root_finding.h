@@ -1,9 +1,9 @@
-// Bracketed scalar root finding (Brent-Dekker). Internal to roughvib; tested in
-// tests/model/root_finding_test.cpp.
+// Bracketed scalar root finding (Brent-Dekker), used by the closed forms (Eq. (21)) and the
+// fits' profile intervals. Tested in tests/common/root_finding_test.cpp.
 #pragma once
 #include <functional>
 
-namespace roughvib::model::internal {
+namespace roughvib {
 
 struct RootResult {
   double root = 0;
@@ -19,4 +19,4 @@ struct RootResult {
 RootResult BrentRoot(const std::function<double(double)>& f, double a, double b, double fa,
                      double fb, double x_tol, int max_iterations = 200);
 
-}  // namespace roughvib::model::internal
+}  // namespace roughvib

@@ -1,0 +1,18 @@
+// Public header of roughvib_campaign: `roughvib analyze`, a rig campaign end to end. It uses
+// study, fit, sim, signal, io and common (order: cli -> report -> campaign -> study -> fit, sim,
+// signal -> io -> model -> common); the files it produces are written by report/.
+//   manifest.h     campaign.json: slider, surface, recordings, analysis, fit and simulate blocks
+//   record.h       one recording analysed: imported, its operating point resolved against the
+//                  manifest, its peaks (signal/record_peaks.h, the analysis `peaks` also runs)
+//   cache.h        per-record results cached by content and settings
+//   series.h       frequency-vs-load and -vs-speed series and their closed-form fit
+//   predictions.h  closed-form and simulator predictions at every operating point, the
+//                  simulator-corrected fit, rough-surface ensembles on request
+//   analysis.h     AnalyzeCampaign(): the steps above in order, with progress
+#pragma once
+#include "campaign/analysis.h"
+#include "campaign/cache.h"
+#include "campaign/manifest.h"
+#include "campaign/predictions.h"
+#include "campaign/record.h"
+#include "campaign/series.h"

@@ -1,0 +1,21 @@
+// Public header of roughvib_sim, the nonsmooth multibody model of the paper's Section 4. It uses
+// io, model and common only (order: cli -> report -> campaign -> study -> fit, sim, signal -> io
+// -> model -> common) and is a peer of fit and signal, including neither.
+//   scene.h        a scene: body, contacts, counter surface, loads, impact laws, numerics; built
+//                  into only the machinery it uses (SliderScene for closed-form-based scenes)
+//   engine.h       Simulate(): one event loop for every scene (flight, events, Poisson impacts
+//                  with Coulomb friction, stop rules); the contact search is what differs
+//                  (sim/internal/point_contacts.cpp, sim/internal/profile_contacts.cpp)
+//   lcp.h          Lemke's algorithm for the impact LCPs, Eqs. (35), (36)
+//   profile.h      rough profiles: generated (uniform, slope-limited) or read from a file
+//   rough.h        Section 4.4's rough scenes and the per-point energy W_i
+//   wear.h         Section 4.4.1's run-in wear, Eq. (39)
+//   siconos_dat.h  LCPs in Siconos's text layout (tests and `roughvib lcp`)
+#pragma once
+#include "sim/engine.h"
+#include "sim/lcp.h"
+#include "sim/profile.h"
+#include "sim/rough.h"
+#include "sim/scene.h"
+#include "sim/siconos_dat.h"
+#include "sim/wear.h"
