@@ -112,7 +112,7 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr) {
   const signal::RecordSpeed speed = signal::RecordSpindleSpeed(rec, p.spindle_rpm);
   if (!speed.filled.empty()) out.filled.push_back(speed.filled);
   out.spindle_rpm = speed.rpm;
-  out.mode = speed.run_up ? "run-up" : "steady";
+  out.mode = speed.run_up ? signal::kModeRunUp : signal::kModeSteady;
   signal::RecordPeaks res;
   try {
     res = signal::AnalysePeaks(ch.samples, fs, ch.t0_s, speed, PeakOptions(c.analysis, fs));

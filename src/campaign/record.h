@@ -17,7 +17,7 @@ namespace roughvib::campaign {
 struct RecordResult {
   std::string file, path, hash;
   bool from_cache = false;
-  std::string format, channel, unit, mode;   // mode: "steady" | "run-up"
+  std::string format, channel, unit, mode;   // mode: signal::kModeSteady | kModeRunUp
   std::size_t samples = 0;
   double sample_rate_Hz = 0, duration_s = 0;
   double load_N = 0, speed_m_s = 0;

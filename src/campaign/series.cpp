@@ -14,7 +14,7 @@ template <typename Key, typename Use>
 double MostCommon(const std::vector<RecordResult>& records, Key key, Use use) {
   std::map<double, int> count;
   for (const auto& r : records)
-    if (r.mode == "steady" && r.main_peak && use(r)) count[key(r)]++;
+    if (r.mode == signal::kModeSteady && r.main_peak && use(r)) count[key(r)]++;
   double value = 0;
   int best = 0;
   for (const auto& [v, n] : count)
@@ -53,7 +53,7 @@ CampaignSeries BuildSeries(const Campaign& c, const std::vector<RecordResult>& r
     } else {
       out.no_peak.push_back(r.file + ": " + r.message);
     }
-    if (r.mode == "steady" && r.main_peak) {
+    if (r.mode == signal::kModeSteady && r.main_peak) {
       fit::SeriesPoint sp;
       sp.load_N = r.load_N;
       sp.speed_m_s = r.speed_m_s;

@@ -111,7 +111,7 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std
     throw Error(file + ": channel \"" + ch.name + "\": " + e.what());
   }
   j["spindle_rpm"] = Opt(res.spindle_rpm);
-  j["mode"] = res.run_up ? "run-up" : "steady";
+  j["mode"] = res.run_up ? signal::kModeRunUp : signal::kModeSteady;
   j["window"] = signal::WindowName(ro.peaks.spectrum.window);
   j["df_Hz"] = res.peaks.spectrum.df_Hz;
   j["enbw_Hz"] = res.peaks.spectrum.enbw_Hz;

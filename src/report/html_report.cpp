@@ -332,7 +332,7 @@ const fit::Series* FindSeries(const CampaignResult& R, bool vs_load) {
 std::vector<const OperatingPointResult*> PointsAt(const CampaignResult& R, bool vs_load, double fixed_other) {
   std::vector<const OperatingPointResult*> pts;
   for (const auto& p : R.points)
-    if (p.main_peak_Hz && R.records[p.record].mode == "steady" &&
+    if (p.main_peak_Hz && R.records[p.record].mode == signal::kModeSteady &&
         (vs_load ? p.speed_m_s == fixed_other : p.load_N == fixed_other))
       pts.push_back(&p);
   return pts;
@@ -474,7 +474,7 @@ std::string SpectrogramGrey(double a, double amax) {
 }
 
 void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
-  if (r.mode != "run-up" || r.sg_time_s.empty() || r.sg_freq_Hz.empty()) return;
+  if (r.mode != signal::kModeRunUp || r.sg_time_s.empty() || r.sg_freq_Hz.empty()) return;
   const std::size_t nb = r.sg_freq_Hz.size(), nf = r.sg_time_s.size();
   double amax = 0;
   for (double v : r.sg_amp) amax = std::max(amax, v);
@@ -519,7 +519,7 @@ void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R) {
     if (rough) h << WithSigma(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz) << "</td><td>";
     if (worn) h << WithSigma(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz) << "</td><td>";
     h << OrDash(p.residual_Hz, 3) << "</td><td>"
-      << Esc(p.series.empty() ? (R.records[p.record].mode == "run-up" ? "run-up (not fitted)" : "not fitted") : p.series)
+      << Esc(p.series.empty() ? (R.records[p.record].mode == signal::kModeRunUp ? "run-up (not fitted)" : "not fitted") : p.series)
       << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -541,7 +541,7 @@ void RecordingsTable(std::ostringstream& h, const CampaignResult& R) {
     for (const auto& f : r.filled) filled += (filled.empty() ? "" : "; ") + f;
     h << "<tr><td>" << Esc(r.file) << "</td><td>" << Esc(r.format) << "</td><td>" << Esc(r.channel) << "</td><td>" << r.samples
       << "</td><td>" << Num(r.sample_rate_Hz, 6) << "</td><td>" << Num(r.duration_s, 4) << "</td><td>"
-      << (r.spindle_rpm ? Num(*r.spindle_rpm, 5) : std::string(r.mode == "run-up" ? "channel" : "&mdash;")) << "</td><td>"
+      << (r.spindle_rpm ? Num(*r.spindle_rpm, 5) : std::string(r.mode == signal::kModeRunUp ? "channel" : "&mdash;")) << "</td><td>"
       << r.mode << "</td><td>" << r.peaks.size() << "</td><td>" << Esc(filled) << "</td><td>"
       << (r.from_cache ? "reused" : "analysed") << "</td></tr>\n";
   }

@@ -67,8 +67,12 @@ struct MainPeak {
   std::optional<std::size_t> ridge;                 // into RecordPeaks::ridges (run-up)
 };
 
+// The record's mode as every output names it: "steady" | "run-up".
+inline constexpr const char* kModeSteady = "steady";
+inline constexpr const char* kModeRunUp = "run-up";
+
 struct RecordPeaks {
-  bool run_up = false;
+  bool run_up = false;                     // the mode: kModeRunUp, else kModeSteady
   std::optional<double> spindle_rpm;       // RecordSpeed::rpm: the order labels' speed (steady)
   SpectralPeaksResult peaks;               // spectrum and its peaks (labelled)
   std::optional<HarmonicComb> comb;        // searched when there is no speed (found or not)
