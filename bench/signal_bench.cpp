@@ -11,12 +11,14 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "signal/signal.h"
 
 namespace rs = roughvib::signal;
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
     double fs = 1.0;
     std::size_t segment = 4096, overlap = 2048;
     std::string window = "hann", detrend = "constant";
-    int threads = 0;
+    std::optional<int> threads;  // absent: all cores
     for (int i = 4; i + 1 < argc; i += 2) {
       const std::string k = argv[i], v = argv[i + 1];
       if (k == "--fs") fs = std::stod(v);
@@ -110,7 +112,7 @@ int main(int argc, char** argv) {
     j["tool"] = "roughvib";
     j["mode"] = mode;
     j["samples"] = x.size();
-    j["threads"] = rs::ResolveThreads(threads);
+    j["threads"] = roughvib::ThreadCount(threads);
     j["cold_s"] = times[0];
     j["compute_s"] = times[1];
     j["max_rss_MiB"] = static_cast<double>(MaxRssKiB()) / 1024.0;

@@ -2,12 +2,14 @@
 // contact set, and for tests). JSON keys status | z | w | pivots | residual are a contract.
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "common/binding.h"
 #include "sim/lcp.h"
 #include "sim/siconos_dat.h"
 
@@ -19,7 +21,7 @@ struct LcpCliOptions {
   std::string file;
   bool json = false;
   std::string output;  // empty = standard output
-  int max_pivots = 0;
+  std::optional<int> max_pivots;  // absent: LcpOptions' budget, 50 n + 100
   double tolerance = sim::LcpOptions{}.tolerance;
   std::string pivot_rule = std::string(sim::LcpPivotRuleName(sim::LcpOptions{}.pivot_rule));
 };
@@ -48,8 +50,7 @@ void RunLcp(const LcpCliOptions& o, const Streams& io) {
   sim::LcpOptions so;
   so.max_pivots = o.max_pivots;
   so.tolerance = o.tolerance;
-  so.pivot_rule = o.pivot_rule == "lexicographic" ? sim::LcpPivotRule::kLexicographic
-                                                  : sim::LcpPivotRule::kLargestPivotThenLexicographic;
+  so.pivot_rule = sim::LcpPivotRuleNames().Parse(o.pivot_rule, "--pivot-rule");
   const auto t0 = std::chrono::steady_clock::now();
   const sim::LcpResult r = sim::SolveLcp(p.M, p.q, so);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -68,7 +69,7 @@ void RunLcp(const LcpCliOptions& o, const Streams& io) {
     j["input"] = {{"file", o.file},
                   {"storage", std::string(sim::StorageName(p.storage))},
                   {"comment", p.comment}};
-    j["options"] = {{"max_pivots", so.max_pivots},
+    j["options"] = {{"max_pivots", so.PivotBudget(p.q.size())},
                     {"tolerance", so.tolerance},
                     {"covering", "ones"},
                     {"pivot_rule", std::string(sim::LcpPivotRuleName(so.pivot_rule))},
@@ -94,15 +95,15 @@ void SetupLcp(CLI::App& app, const Streams& io) {
       ->required();
   sub->add_flag("--json", opt->json, "Print one JSON object (status, z, w, pivots, residual, ...)");
   sub->add_option("-o,--output", opt->output, "Write to this file (atomically) instead of stdout");
-  sub->add_option("--max-pivots", opt->max_pivots, "Pivot budget, 0 = automatic (50 n + 100)")
-      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--max-pivots", opt->max_pivots, "Pivot budget (default: 50 n + 100)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--tolerance", opt->tolerance,
                   "Acceptance tolerance on the relative residual |min(z, w)|_2 / |q|_2")
       ->check(CLI::PositiveNumber);
   sub->add_option("--pivot-rule", opt->pivot_rule,
                   "Ties in the ratio test: largest-pivot (default; lexicographic restart if a basis "
                   "repeats) or lexicographic")
-      ->check(CLI::IsMember({"largest-pivot", "lexicographic"}));
+      ->check(CLI::IsMember(sim::LcpPivotRuleNames().List()));
   sub->callback([opt, io] { RunLcp(*opt, io); });
 }
 

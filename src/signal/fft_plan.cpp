@@ -7,7 +7,6 @@
 #include <new>
 #include <tuple>
 
-#include "common/parallel.h"
 
 namespace roughvib::signal {
 
@@ -123,10 +122,6 @@ void FftPlanCache::Clear() {
     doomed.swap(impl_->plans);
   }
   // `doomed` is released here, outside the lock (each deleter takes it).
-}
-
-int ResolveThreads(int requested) {
-  return ThreadCount(requested > 0 ? std::optional<int>(requested) : std::nullopt);
 }
 
 }  // namespace roughvib::signal

@@ -90,7 +90,4 @@ class FftPlanCache {
   std::unique_ptr<Impl> impl_;
 };
 
-// Number of worker threads for `requested`: itself when > 0, else all cores (roughvib::ThreadCount).
-int ResolveThreads(int requested);
-
 }  // namespace roughvib::signal

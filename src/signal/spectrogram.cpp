@@ -18,8 +18,8 @@ void SpectrogramOptions::Validate() const {
     throw Error("overlap = " + std::to_string(overlap_samples()) +
                 " samples must be smaller than segment_length = " + std::to_string(segment_length));
   }
-  if (nfft != 0 && nfft < segment_length) {
-    throw Error("nfft = " + std::to_string(nfft) + " is shorter than segment_length = " +
+  if (nfft && *nfft < segment_length) {
+    throw Error("nfft = " + std::to_string(*nfft) + " is shorter than segment_length = " +
                 std::to_string(segment_length));
   }
 }
@@ -37,7 +37,7 @@ Spectrogram ComputeSpectrogram(std::span<const double> x, double sample_rate_Hz,
   Spectrogram s;
   s.segment_length = L;
   s.overlap = options.overlap_samples();
-  s.nfft = options.nfft == 0 ? L : options.nfft;
+  s.nfft = options.nfft.value_or(L);
   s.sample_rate_Hz = sample_rate_Hz;
   const std::size_t step = L - s.overlap, nb = s.nfft / 2 + 1;
   const std::vector<double> w = MakeWindow(options.window, L);

@@ -16,7 +16,7 @@ struct SpectrogramOptions {
   std::optional<std::size_t> overlap;    // default 3/4 of segment_length (smooth ridges)
   WindowType window = WindowType::kHann;
   Detrend detrend = Detrend::kConstant;
-  std::size_t nfft = 0;                  // 0 = segment_length; else >= segment_length
+  std::optional<std::size_t> nfft;       // >= segment_length; absent: segment_length
   SpectrumQuantity quantity = SpectrumQuantity::kAsRecorded;
   std::size_t overlap_samples() const { return overlap.value_or(3 * segment_length / 4); }
   void Validate() const;  // throws roughvib::Error naming the field

@@ -50,7 +50,7 @@ Detrend ParseDetrend(const std::string& name) {
 }
 
 void AmplitudeSpectrumOptions::Validate() const {
-  if (threads < 0) throw ParameterError("threads", threads, "", ">= 0 (0 = all cores)");
+  if (threads && *threads < 1) throw ParameterError("threads", *threads, "", ">= 1 (absent: all cores)");
 }
 
 AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sample_rate_Hz,
@@ -59,10 +59,10 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   internal::CheckSampleRate(sample_rate_Hz);
   internal::CheckRecord(x, 4, "record");
   const std::size_t n = x.size();
-  const std::size_t nfft = options.nfft == 0 ? n : options.nfft;
+  const std::size_t nfft = options.nfft.value_or(n);
   if (nfft < n) {
     throw Error("nfft = " + std::to_string(nfft) + " is shorter than the record (" +
-                std::to_string(n) + " samples); expected nfft = 0 or nfft >= record length");
+                std::to_string(n) + " samples); expected nfft >= the record length (or no nfft)");
   }
   AmplitudeSpectrum r;
   r.window = ComputeWindowProperties(options.window, n);
@@ -73,7 +73,7 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   r.enbw_Hz = r.window.enbw_bins * sample_rate_Hz / static_cast<double>(n);
   r.quantity = options.quantity;
 
-  const int threads = n >= options.threaded_min_samples ? ResolveThreads(options.threads) : 1;
+  const int threads = n >= options.threaded_min_samples ? ThreadCount(options.threads) : 1;
   auto plan = FftPlanCache::Instance().Get(nfft, FftPlacement::kInPlace, threads);
   const std::size_t nbins = nfft / 2 + 1;
   AlignedBuffer<double> buf(2 * nbins);

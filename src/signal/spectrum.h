@@ -2,6 +2,7 @@
 // coherent gain corrected), and velocity spectra from a displacement record.
 #pragma once
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -31,11 +32,12 @@ enum class SpectrumQuantity {
 struct AmplitudeSpectrumOptions {
   WindowType window = WindowType::kHann;
   Detrend detrend = Detrend::kConstant;  // the mean would leak into the lowest bins
-  // FFT length; 0 = the record length. Larger values zero-pad (finer bins, same resolution).
-  std::size_t nfft = 0;
+  // FFT length >= the record length; absent: the record length. Larger values zero-pad (finer
+  // bins, same resolution).
+  std::optional<std::size_t> nfft;
   SpectrumQuantity quantity = SpectrumQuantity::kAsRecorded;
-  // FFTW threads for records of at least `threaded_min_samples` samples (0 = all cores).
-  int threads = 0;
+  // FFTW threads for records of at least `threaded_min_samples` samples (>= 1; absent: all cores).
+  std::optional<int> threads;
   std::size_t threaded_min_samples = std::size_t{1} << 18;
   // Throws roughvib::Error naming the field and value.
   void Validate() const;

@@ -9,6 +9,7 @@
 #include <unsupported/Eigen/SpecialFunctions>
 
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "signal/fft_plan.h"
 #include "signal/internal/checks.h"
 
@@ -64,14 +65,14 @@ void WelchOptions::Validate() const {
     throw Error("overlap = " + std::to_string(ov) + " samples must be smaller than segment_length = " +
                 std::to_string(segment_length) + " samples");
   }
-  if (nfft != 0 && nfft < segment_length) {
-    throw Error("nfft = " + std::to_string(nfft) + " is shorter than segment_length = " +
-                std::to_string(segment_length) + "; expected nfft = 0 or nfft >= segment_length");
+  if (nfft && *nfft < segment_length) {
+    throw Error("nfft = " + std::to_string(*nfft) + " is shorter than segment_length = " +
+                std::to_string(segment_length) + "; expected nfft >= segment_length (or no nfft)");
   }
   if (confidence_level && !(*confidence_level > 0.0 && *confidence_level < 1.0)) {
     throw ParameterError("confidence_level", *confidence_level, "", "0 < confidence_level < 1");
   }
-  if (threads < 0) throw ParameterError("threads", threads, "", ">= 0 (0 = all cores)");
+  if (threads && *threads < 1) throw ParameterError("threads", *threads, "", ">= 1 (absent: all cores)");
 }
 
 std::string ScalingName(PsdScaling s) { return s == PsdScaling::kDensity ? "density" : "spectrum"; }
@@ -149,13 +150,13 @@ WelchAccumulator::WelchAccumulator(double sample_rate_Hz, WelchOptions options)
   s.opt = options;
   s.L = options.segment_length;
   s.step = s.L - options.overlap_samples();
-  s.nfft = options.nfft == 0 ? s.L : options.nfft;
+  s.nfft = options.nfft.value_or(s.L);
   s.nbins = s.nfft / 2 + 1;
   s.w = MakeWindow(options.window, s.L);
   s.props = ComputeWindowProperties(options.window, s.w);
   s.plan = FftPlanCache::Instance().Get(s.nfft, FftPlacement::kOutOfPlace, 1, FftRigor::kMeasure);
   s.sums.assign(s.nbins, 0.0);
-  s.threads = ResolveThreads(options.threads);
+  s.threads = ThreadCount(options.threads);
 }
 
 WelchAccumulator::~WelchAccumulator() = default;

@@ -34,11 +34,11 @@ struct WelchOptions {
   WindowType window = WindowType::kHann;   // periodic, as scipy's get_window
   Detrend detrend = Detrend::kConstant;    // per segment, as scipy's default
   PsdScaling scaling = PsdScaling::kDensity;
-  std::size_t nfft = 0;                    // 0 = segment_length; else >= segment_length
+  std::optional<std::size_t> nfft;         // >= segment_length; absent: segment_length
   SpectrumQuantity quantity = SpectrumQuantity::kAsRecorded;
   std::optional<double> confidence_level;  // e.g. 0.95: fill lower/upper; must be in (0, 1)
   ConfidenceDof confidence_dof = ConfidenceDof::kSegments;
-  int threads = 0;                         // worker threads over segments; 0 = all cores
+  std::optional<int> threads;              // worker threads over segments (>= 1); absent: all cores
   std::size_t threaded_min_segments = 64;  // fewer segments than this: one thread
 
   std::size_t overlap_samples() const { return overlap.value_or(segment_length / 2); }

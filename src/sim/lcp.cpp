@@ -33,6 +33,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "common/binding.h"
 #include "common/errors.h"
 #include "sim/internal/lexico_ratio.h"
 
@@ -101,8 +102,8 @@ class Lemke {
   // `already` pivots were spent by an earlier run: they count against max_pivots and in pivots.
   std::optional<LcpResult> Run(LcpPivotRule rule, int already = 0) {
     const bool largest = rule == LcpPivotRule::kLargestPivotThenLexicographic;
-    const int max_pivots = o_.max_pivots > 0 ? o_.max_pivots : 50 * n_ + 100;
-    const int interval = o_.refactorization_interval > 0 ? o_.refactorization_interval : 20;
+    const int max_pivots = o_.PivotBudget(n_);
+    const int interval = o_.refactorization_interval.value_or(20);
     LcpResult r;
     // First pivot: z0 enters with column -d. z0 = max_i(-q_i / d_i) makes w = q + d z0 >= 0;
     // the leaving row is the lexico-minimum of (q_i, e_i) / d_i, which after the pivot makes
@@ -393,13 +394,21 @@ std::string_view LcpStatusName(LcpStatus status) {
   return "unknown";
 }
 
-std::string_view LcpPivotRuleName(LcpPivotRule rule) {
-  return rule == LcpPivotRule::kLexicographic ? "lexicographic" : "largest-pivot";
+const config::EnumNames<LcpPivotRule>& LcpPivotRuleNames() {
+  static const config::EnumNames<LcpPivotRule> n{{LcpPivotRule::kLargestPivotThenLexicographic, "largest-pivot"},
+                                                 {LcpPivotRule::kLexicographic, "lexicographic"}};
+  return n;
+}
+
+std::string_view LcpPivotRuleName(LcpPivotRule rule) { return LcpPivotRuleNames().Name(rule); }
+
+int LcpOptions::PivotBudget(Eigen::Index n) const {
+  return max_pivots.value_or(50 * static_cast<int>(n) + 100);
 }
 
 std::string LcpOptions::Validate(Eigen::Index n) const {
-  if (max_pivots < 0)
-    return "LcpOptions.max_pivots = " + std::to_string(max_pivots) + " must be >= 0 (0 = automatic)";
+  if (max_pivots && *max_pivots < 1)
+    return "LcpOptions.max_pivots = " + std::to_string(*max_pivots) + " must be >= 1 (absent: 50 n + 100)";
   if (!(tolerance > 0) || !std::isfinite(tolerance))
     return "LcpOptions.tolerance = " + Str(tolerance) + " must be finite and > 0";
   if (!(pivot_tolerance > 0 && pivot_tolerance <= 1e-3))
@@ -408,9 +417,9 @@ std::string LcpOptions::Validate(Eigen::Index n) const {
     return "LcpOptions.tie_tolerance = " + Str(tie_tolerance) + " must lie in (0, 1e-3]";
   if (!(drift_tolerance > 0 && drift_tolerance <= 1e-3))
     return "LcpOptions.drift_tolerance = " + Str(drift_tolerance) + " must lie in (0, 1e-3]";
-  if (refactorization_interval < 0)
-    return "LcpOptions.refactorization_interval = " + std::to_string(refactorization_interval) +
-           " must be >= 0 (0 = automatic)";
+  if (refactorization_interval && *refactorization_interval < 1)
+    return "LcpOptions.refactorization_interval = " + std::to_string(*refactorization_interval) +
+           " must be >= 1 (absent: 20)";
   if (covering.size() != 0) {
     if (covering.size() != n)
       return "LcpOptions.covering has " + std::to_string(covering.size()) +

@@ -7,10 +7,13 @@
 // nor fail. One acceptance check, LcpResidual /
 // IsLcpSolution, is shared by the solver and its tests.
 #pragma once
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include <Eigen/Dense>
+
+#include "common/config_fwd.h"
 
 namespace roughvib::sim {
 
@@ -29,9 +32,9 @@ enum class LcpPivotRule {
 
 struct LcpOptions {
   // Upper bound on basis exchanges (pivots), the first one (z0 entering) included.
-  // 0 = automatic: 50 * n + 100. Lemke's worst case is exponential (Murty's example needs
-  // 2^n - 1 pivots), so the bound is what guarantees termination on such problems.
-  int max_pivots = 0;
+  // Absent: 50 * n + 100 (PivotBudget). Lemke's worst case is exponential (Murty's example needs
+  // 2^n - 1 pivots), so the bound is what guarantees termination on such problems. >= 1.
+  std::optional<int> max_pivots;
   // Acceptance tolerance on LcpResidual (relative, dimensionless, > 0): the result is kSolved only
   // if IsLcpSolution(M, q, z, tolerance) holds. 1e-10 leaves room for the rounding of
   // w = M z + q (about n * eps * |M| |z|) on the Siconos set, whose worst residual is 3.5e-12.
@@ -55,8 +58,8 @@ struct LcpOptions {
   // scratch by LU (O(n^3)). The second bound: a fresh inverse of an ill-conditioned basis
   // (rank-2 Delassus matrices give many) already shows drift ~ eps cond(B), which
   // refactorising cannot lower, so it would only cost time.
-  // 0 = automatic: 20 pivots.
-  int refactorization_interval = 0;
+  // >= 1; absent: 20 pivots.
+  std::optional<int> refactorization_interval;
   // 1e-10: an order above the pivot and tie tolerances, so drift is repaired before it can
   // decide a pivot; well below the acceptance tolerance. Range (0, 1e-3].
   double drift_tolerance = 1e-10;
@@ -70,6 +73,8 @@ struct LcpOptions {
   // Empty if the options are usable; otherwise a message naming field, value and rule broken.
   // `n` is the problem size (checks the covering vector's length).
   std::string Validate(Eigen::Index n) const;
+  // The pivot budget for a problem of size n: max_pivots, else 50 n + 100.
+  int PivotBudget(Eigen::Index n) const;
 };
 
 enum class LcpStatus {
@@ -85,6 +90,9 @@ enum class LcpStatus {
 std::string_view LcpStatusName(LcpStatus status);
 // "lexicographic" | "largest-pivot" (then lexicographic).
 std::string_view LcpPivotRuleName(LcpPivotRule rule);
+// "largest-pivot" | "lexicographic": the one name table (parsing throws roughvib::Error naming
+// the choices).
+const config::EnumNames<LcpPivotRule>& LcpPivotRuleNames();
 
 struct LcpResult {
   LcpStatus status = LcpStatus::kSolved;

@@ -9,7 +9,7 @@
 
 namespace roughvib::study {
 
-nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& r, int spectrum_threads) {
+nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& r, std::optional<int> spectrum_threads) {
   nlohmann::json j = sim::ToJson(r.summary);
   std::vector<std::string> notes;
   for (const auto& [channel, key] : {std::pair<std::string, std::string>{"xdot", "peaks_xdot_Hz"},

@@ -2,6 +2,7 @@
 // the `simulate --json` contract, with the spectral peaks of the simulated velocities.
 #pragma once
 #include <cstddef>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -17,8 +18,9 @@ inline constexpr std::size_t kRunSummaryPeaks = 8;
 // xdot and phidot series (signal::FindSpectralPeaks, default options), largest amplitude first,
 // at most 8, empty when the channel was not kept or is shorter than 64 samples; and
 // `peaks_notes` when a channel has no peak (saying why). `spectrum_threads`: FFTW threads per
-// spectrum (0 = all cores; sweeps pass 1 and run points in parallel instead).
-nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& result, int spectrum_threads = 0);
+// spectrum (absent: all cores; sweeps pass 1 and run points in parallel instead).
+nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& result,
+                              std::optional<int> spectrum_threads = std::nullopt);
 
 // Every key of the scene JSON whose name contains "seed", by its dotted key path
 // ({"surface.seed": 7}): the seeds a run depends on, for provenance. Empty object if none.

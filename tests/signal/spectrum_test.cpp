@@ -112,11 +112,13 @@ TEST(AmplitudeSpectrum, ThreadedLongRecordEqualsSingleThreaded) {
   EXPECT_LT(testing::MaxRelDiff(a.amplitude, b.amplitude), 1e-9);
 }
 
-TEST(ResolveThreads, PositiveAsGivenOtherwiseAllCores) {
-  EXPECT_EQ(ResolveThreads(3), 3);
-  EXPECT_EQ(ResolveThreads(0), ThreadCount(std::nullopt));
-  EXPECT_EQ(ResolveThreads(-2), ThreadCount(std::nullopt));  // never throws, unlike ThreadCount(-2)
-  EXPECT_GE(ResolveThreads(0), 1);
+TEST(ThreadCount, AsGivenOtherwiseAllCores) {
+  EXPECT_EQ(ThreadCount(3), 3);
+  EXPECT_GE(ThreadCount(std::nullopt), 1);
+  EXPECT_THROW(ThreadCount(0), Error);  // a count below 1 is bad input, not "automatic"
+  AmplitudeSpectrumOptions o;
+  o.threads = 0;
+  EXPECT_THROW(o.Validate(), Error);
 }
 
 TEST(AmplitudeSpectrum, PlansAreReusedPerSize) {

@@ -57,7 +57,7 @@ TEST(Welch, MatchesScipyWelch) {
     o.scaling = c.scaling;
     o.segment_length = c.seg;
     o.overlap = c.overlap;
-    o.nfft = c.nfft;
+    if (c.nfft) o.nfft = c.nfft;  // 0 in the table: scipy's nfft=None
     ours.push_back(ComputeWelch(x, fs, o));
     std::string det = "False";  // built piecewise: g++ 12 -Wrestrict misfires on "'" + s + "'"
     if (c.detrend != Detrend::kNone) det.assign(1, '\'').append(DetrendName(c.detrend)).append(1, '\'');

@@ -86,8 +86,8 @@ TEST(LcpOptions, EveryRuleNamesFieldAndValue) {
     set(o);
     return o.Validate(2);
   };
-  EXPECT_EQ(msg([](LcpOptions& o) { o.max_pivots = -1; }),
-            "LcpOptions.max_pivots = -1 must be >= 0 (0 = automatic)");
+  EXPECT_EQ(msg([](LcpOptions& o) { o.max_pivots = 0; }),
+            "LcpOptions.max_pivots = 0 must be >= 1 (absent: 50 n + 100)");
   EXPECT_EQ(msg([](LcpOptions& o) { o.tolerance = 0; }),
             "LcpOptions.tolerance = 0 must be finite and > 0");
   EXPECT_EQ(msg([](LcpOptions& o) { o.tolerance = INFINITY; }),
@@ -98,8 +98,8 @@ TEST(LcpOptions, EveryRuleNamesFieldAndValue) {
             "LcpOptions.tie_tolerance = -1 must lie in (0, 1e-3]");
   EXPECT_EQ(msg([](LcpOptions& o) { o.drift_tolerance = 0; }),
             "LcpOptions.drift_tolerance = 0 must lie in (0, 1e-3]");
-  EXPECT_EQ(msg([](LcpOptions& o) { o.refactorization_interval = -2; }),
-            "LcpOptions.refactorization_interval = -2 must be >= 0 (0 = automatic)");
+  EXPECT_EQ(msg([](LcpOptions& o) { o.refactorization_interval = 0; }),
+            "LcpOptions.refactorization_interval = 0 must be >= 1 (absent: 20)");
   EXPECT_EQ(msg([](LcpOptions& o) { o.covering = VectorXd::Ones(3); }),
             "LcpOptions.covering has 3 entries, the problem has n = 2");
   EXPECT_EQ(msg([](LcpOptions& o) { o.covering = (VectorXd(2) << 1, 0).finished(); }),
