@@ -19,10 +19,12 @@ struct ImportOptions {
   // Resample a non-uniform explicit time column onto a uniform grid (linear interpolation)
   // instead of rejecting it; recorded in the record's attributes.
   bool resample = false;
-  // Relative tolerance on the spacing of an explicit time column: each step t_k - t_k-1 must
-  // be within time_tolerance * dt + 2 * (half the last printed digit of the time values) of
-  // the mean step so far, so times printed to few digits ("0.000039") are not rejected.
-  double time_tolerance = 1e-6;
+  // An explicit time column (CSV/LVM/UFF abscissa, MDF master, MAT time vector, TDMS timestamp
+  // channel) is a uniform time base when it increases and no time lies further than
+  // max_time_jitter * dt (plus half its printed resolution) from the least-squares grid
+  // t0 + i dt; the largest deviation is kept as `time_jitter_max_s`. 0.25: half the signature of
+  // one missing sample (io/internal/timebase.h). Beyond it: an error, or --resample.
+  double max_time_jitter = 0.25;
   // WAV and other audio containers: physical units per full-scale (samples are [-1, 1)).
   std::optional<double> calibration;       // e.g. 50e-6 m per full scale
   std::string calibration_unit;            // SI unit after calibration, e.g. "m"

@@ -101,7 +101,7 @@ cli_expect(io.import_units_conflict 2 "file gives unit \"um\" but --units says \
            import ${IO_DATA}/run.csv --channel gap --units mm -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
 cli_expect(io.import_nonmonotonic 2 "nonmono.csv:4: time column is not increasing: t = 0.5 s follows t = 1 s"
            import ${IO_DATA}/nonmono.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
-cli_expect(io.import_nonuniform 2 "gap.csv:5: time column is not uniform.*--resample"
+cli_expect(io.import_nonuniform 2 "gap.csv: time column, data row 3: time is not uniform.*--resample"
            import ${IO_DATA}/gap.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
 cli_expect(io.import_resample 0 "1 channel\\(s\\) x 4 samples"
            import ${IO_DATA}/gap.csv --resample -o ${CMAKE_CURRENT_BINARY_DIR}/io-resampled.h5)

@@ -91,9 +91,28 @@ TEST(Csv, PrintedTimeResolutionIsTolerated) {
   EXPECT_NEAR(r.channels[0].dt_s, 1 / 25600.0, 1e-8);
 }
 
-TEST(Csv, NonUniformTimeNamesTheLine) {
+TEST(Csv, NonUniformTimeNamesTheRow) {
+  // One sample missing (t = 3): the least-squares grid has dt = 1.3 s and t = 2 s lies 0.4 s off
+  // it, more than 0.25 dt + 0.05 s (half the printed resolution).
   ExpectError([&] { Csv("time,x\n0.0,1\n1.0,2\n2.0,3\n4.0,4\n5.0,5\n"); },
-              "run.csv:5: time column is not uniform: step 2 s at t = 4 s differs from the mean step 1 s by more than 0.100001 s.*--resample");
+              "run.csv: time column, data row 3: time is not uniform: t = 2 s lies 0.4 s from the least-squares grid "
+              "t0 \\+ i dt \\(dt = 1.3 s\\), more than 0.25 dt.*--resample");
+}
+
+TEST(Csv, JitteredTimeIsUniformAndItsJitterRecorded) {
+  // A DAQ's stamps: dt = 0.01 s with +-2 ms latency (0.2 dt, below the 0.25 dt rule).
+  std::string text = "time,x\n";
+  for (int k = 0; k < 200; ++k) {
+    char line[64];
+    std::snprintf(line, sizeof line, "%.6f,%d\n", 0.01 * k + (k % 3 == 1 ? 0.002 : k % 3 == 2 ? -0.002 : 0.0), k);
+    text += line;
+  }
+  const Record r = Csv(text);
+  EXPECT_NEAR(r.channels[0].dt_s, 0.01, 1e-6);
+  const double j = r.channels[0].attributes.at("time_jitter_max_s").get<double>();
+  EXPECT_GT(j, 0.0019);
+  EXPECT_LT(j, 0.0021);  // +-2 ms about a grid the fit recovers to ~1e-5 s
+  EXPECT_FALSE(r.attributes.contains("resampled"));
 }
 
 TEST(Csv, NonMonotonicTimeNamesTheLine) {
@@ -110,7 +129,7 @@ TEST(Csv, ResampleWhenAskedAndRecorded) {
   ASSERT_EQ(c.samples.size(), 6u);
   for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(c.samples[k], 1.2 * k, 1e-12);  // x = t: linear is exact
   ASSERT_TRUE(r.attributes.contains("resampled"));
-  EXPECT_THAT(r.attributes["resampled"]["reason"].get<std::string>(), ::testing::HasSubstr("line 5"));
+  EXPECT_THAT(r.attributes["resampled"]["reason"].get<std::string>(), ::testing::HasSubstr("data row"));
 }
 
 TEST(Csv, NanAndInfRejectedWithLocation) {

@@ -91,7 +91,7 @@ TEST(Lvm, CommentsLatin1AndIrregularXNeedResample) {
   const std::string f = Peer("ladisk-lvm_read/with_comments.lvm");
   REQUIRE_PEER(f);
   // X = 0.0, 0.328878, 1.208397, ...: not a uniform time base -> error naming the row ...
-  ExpectError([&] { ReadRecord(f); }, "with_comments.lvm: segment 1, channel \"Pressão ABS. \\(MPa\\)\", data row 3: "
+  ExpectError([&] { ReadRecord(f); }, "with_comments.lvm: segment 1, channel \"Pressão ABS. \\(MPa\\)\", data row [0-9]+: "
                                        "X column time is not uniform.*--resample");
   // ... or, when asked, resampled (first sample kept exactly at t0) and recorded.
   ImportOptions o;

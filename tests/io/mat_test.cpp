@@ -379,7 +379,8 @@ TEST(MatTimeVector, UniformGivesTimeBaseNonUniformErrorsOrResamples) {
   EXPECT_FALSE(r.has_channel("t"));
   auto bad = WriteTimeSeries("nonuniform.mat", {0, 1, 2, 4}, {0, 10, 20, 40});
   EXPECT_THAT([&] { Read(bad, std::nullopt); },
-              ThrowsMessage<Error>(AllOf(HasSubstr("time vector t is not uniform: t[3] - t[2] = 2"), HasSubstr("--resample"))));
+              ThrowsMessage<Error>(AllOf(HasSubstr("time vector t, sample 2: time is not uniform: t = 2 s lies 0.4"),
+                                         HasSubstr("--resample"))));
   ImportOptions o;
   o.resample = true;
   Record rs = MatFormat().read(bad, o);

@@ -64,13 +64,27 @@ TEST(MdfPeers, Meas320And410AreTheSameMeasurement) {
   EXPECT_EQ(f4.header()["start_time"], "2015-12-09T16:40:54.000000Z");
 }
 
-TEST(MdfPeers, NonUniformMasterIsAnErrorUnlessResampled) {
+TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
+  // asammdf's test_meas_4.10.mf4: a ~0.01 s master printed with rounding jitter (0.010019 vs
+  // 0.01002 s steps): uniform by the 0.25 dt rule, its largest deviation recorded.
   auto p = Mdf("test_meas_4.10.mf4");
   REQUIRE_PEER(p);
-  EXPECT_THAT([&] { MdfFormat().read(p, {}); },
-              ThrowsMessage<Error>(AllOf(HasSubstr("test_meas_4.10.mf4: master channel \"t\" of group 0 is not uniform: t["),
-                                         HasSubstr("--resample"))));
-  ImportOptions o;
+  Record u = MdfFormat().read(p, {});
+  const auto& cu = u.channel("MAIN_CLOCK");
+  EXPECT_EQ(cu.samples.size(), 1483u);
+  EXPECT_NEAR(cu.dt_s, (15.037571 - 0.186888) / 1482, 1e-6);  // the least-squares step, ~ the span's
+  const double j = cu.attributes.at("time_jitter_max_s").get<double>();
+  EXPECT_GT(j, 0);
+  EXPECT_LT(j, 0.25 * cu.dt_s);
+  EXPECT_FALSE(u.attributes["groups"][0].contains("resampled"));
+  // Stricter than the file's jitter: an error naming the group and --resample ...
+  ImportOptions strict;
+  strict.max_time_jitter = j / cu.dt_s / 2;
+  EXPECT_THAT([&] { MdfFormat().read(p, strict); },
+              ThrowsMessage<Error>(AllOf(HasSubstr("test_meas_4.10.mf4: master channel \"t\" of group 0, sample "),
+                                         HasSubstr("time is not uniform"), HasSubstr("--resample"))));
+  // ... which then resamples onto the span's grid.
+  ImportOptions o = strict;
   o.resample = true;
   Record r = MdfFormat().read(p, o);
   ASSERT_EQ(r.channels.size(), 1u);

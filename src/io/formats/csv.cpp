@@ -238,28 +238,12 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
       }
       if (rows_ == 0) {
         t_first_ = t;
-      } else {
-        const double step = t - t_prev_;
-        if (!(step > 0))
-          Fail("time column is not increasing: t = " + Exact(t) + " s follows t = " + Exact(t_prev_) +
-               " s on the line before");
-        if (rows_ >= 2) {
-          const double mean = (t_prev_ - t_first_) / static_cast<double>(rows_ - 1);
-          const double tol = options_.time_tolerance * mean + 2 * half_ulp_;
-          if (std::fabs(step - mean) > tol && first_bad_line_ == 0) {
-            first_bad_line_ = line_;
-            first_bad_ = "step " + Exact(step) + " s at t = " + Exact(t) +
-                         " s differs from the mean step " + Exact(mean) + " s by more than " +
-                         Exact(tol) + " s";
-            if (!options_.resample)
-              Fail("time column is not uniform: " + first_bad_ +
-                   " (tolerance: time_tolerance * dt + printed resolution); pass --resample to "
-                   "interpolate onto a uniform grid");
-          }
-        }
+      } else if (!(t > t_prev_)) {
+        Fail("time column is not increasing: t = " + Exact(t) + " s follows t = " + Exact(t_prev_) +
+             " s on the line before");
       }
       t_prev_ = t;
-      if (options_.resample) times_.push_back(t);
+      times_.push_back(t);  // uniformity is judged on the whole column in Finish (CheckTimeBase)
       continue;
     }
     const int k = channel_of_col_[c];
@@ -282,8 +266,13 @@ void CsvParser::Finish() {
   double t0 = 0, dt = 0;
   if (time_col_ >= 0) {
     if (rows_ < 2) throw Error(source_ + ": one data row: a time column needs two rows to give dt");
-    t0 = t_first_;
-    dt = (t_prev_ - t_first_) / static_cast<double>(rows_ - 1);
+    const TimeBase tb = CheckTimeBase(times_, options_.max_time_jitter, half_ulp_);
+    if (tb.bad != 0 && !options_.resample)
+      throw Error(source_ + ": time column, data row " + std::to_string(tb.bad + 1) + ": " + tb.why +
+                  "; pass --resample (campaign key \"resample\") to interpolate onto a uniform grid");
+    t0 = tb.t0;
+    dt = tb.dt;
+    for (Channel& ch : record_.channels) ch.attributes["time_jitter_max_s"] = tb.jitter_max_s;
     if (record_.attributes.contains("rate_Hz") || record_.attributes.contains("dt_s")) {
       const double declared = record_.attributes.contains("dt_s")
                                   ? record_.attributes["dt_s"].get<double>()
@@ -292,12 +281,12 @@ void CsvParser::Finish() {
         throw Error(source_ + ": contradicting metadata: the time column gives dt = " + Exact(dt) +
                     " s but the header declares dt = " + Exact(declared) + " s");
     }
-    if (first_bad_line_ != 0) {
+    if (tb.bad != 0) {
       // options_.resample: linear interpolation onto t0 + k dt, same number of samples.
       for (Channel& ch : record_.channels) ch.samples = ResampleLinear(times_, ch.samples, t0, dt);
       record_.attributes["resampled"] = {
           {"method", "linear interpolation onto t0_s + k*dt_s"},
-          {"reason", "non-uniform time column: line " + std::to_string(first_bad_line_) + ": " + first_bad_},
+          {"reason", "non-uniform time column: data row " + std::to_string(tb.bad + 1) + ": " + tb.why},
           {"t0_s", t0}, {"dt_s", dt}, {"samples", rows_}};
     }
   } else {
@@ -314,8 +303,8 @@ void CsvParser::Finish() {
     if (record_.attributes.contains("t0_s")) t0 = record_.attributes["t0_s"].get<double>();
   }
   if (time_col_ >= 0 && record_.attributes.contains("t0_s") &&
-      std::fabs(record_.attributes["t0_s"].get<double>() - t0) > half_ulp_ + 1e-12)
-    throw Error(source_ + ": contradicting metadata: the time column starts at " + Exact(t0) +
+      std::fabs(record_.attributes["t0_s"].get<double>() - t_first_) > half_ulp_ + 1e-12)
+    throw Error(source_ + ": contradicting metadata: the time column starts at " + Exact(t_first_) +
                 " s but the header declares t0_s = " + Exact(record_.attributes["t0_s"].get<double>()));
   for (Channel& ch : record_.channels) {
     ch.t0_s = t0;

@@ -301,13 +301,12 @@ class LvmParser : internal::TextReader {
       ch.attributes["lvm_Delta_X"] = c.delta_x;
       ch.attributes["lvm_X0"] = c.x0;
       if (c.x_col >= 0 && rows >= 2) {
-        const auto tb = internal::CheckTimeBase(c.x, options_.time_tolerance, c.x_half_ulp);
+        const auto tb = internal::CheckTimeBase(c.x, options_.max_time_jitter, c.x_half_ulp);
         if (tb.bad != 0 && (tb.non_increasing || !options_.resample))
           throw Error(source_ + ": segment " + std::to_string(segment) + ", channel \"" + c.name +
                       "\", data row " + std::to_string(tb.bad + 1) + ": X column " + tb.why +
                       (tb.non_increasing ? "" : "; pass --resample to interpolate onto a uniform grid"));
-        ch.t0_s = tb.t0;
-        ch.dt_s = tb.dt;
+        internal::ApplyTimeBase(tb, ch);
         if (tb.bad != 0) {
           ch.samples = internal::ResampleLinear(c.x, ch.samples, tb.t0, tb.dt);
           ch.attributes["resampled"] = {{"method", "linear interpolation onto t0_s + k*dt_s"},

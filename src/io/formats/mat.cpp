@@ -12,7 +12,7 @@
 // Time base, in this order: ImportOptions::sample_rate_Hz; a scalar sample-rate variable (fs,
 // Fs, sample_rate, ..., *_Sample_Rate) or sample-interval variable (dt, Ts, ...); a strictly
 // increasing time vector (t, time, time_s, Time_*) which must be uniform within
-// ImportOptions::time_tolerance unless ImportOptions::resample. With a time vector only the
+// ImportOptions::max_time_jitter unless ImportOptions::resample. With a time vector only the
 // vectors of its length are channels (others are listed in a warning); without any time base
 // the read fails and asks for the sample rate.
 #include <matio.h>
@@ -419,7 +419,8 @@ struct MatTime {
 
 // The time base from the time vector and the given rate: a rate wins over the vector's
 // spacing (a warning when they differ by more than 0.1 %); without a rate the vector must be
-// uniform within options.time_tolerance, or is resampled when options.resample. Throws for a
+// a uniform grid within options.max_time_jitter (CheckTimeBase), or is resampled when
+// options.resample. Throws for a
 // non-uniform vector (without resampling) and when neither exists, listing the variables
 // `names`.
 MatTime TimeBaseOf(const std::string& path, const ImportOptions& options, const Rate& rate, const Var* time,
@@ -438,20 +439,12 @@ MatTime TimeBaseOf(const std::string& path, const ImportOptions& options, const 
                                " s but " + rate.from + " gives " + std::to_string(tb.dt) + " s; using the latter");
       return tb;
     }
-    tb.dt = mean;
-    const double first = t[1] - t[0];
-    for (std::size_t k = 1; k < t.size(); ++k) {
-      double d = t[k] - t[k - 1];
-      if (std::abs(d - first) > options.time_tolerance * first) {
-        if (!options.resample)
-          throw Error(path + ": time vector " + time->name + " is not uniform: t[" + std::to_string(k) + "] - t[" +
-                      std::to_string(k - 1) + "] = " + FormatNumber(d, 9) + " s, first spacing " +
-                      FormatNumber(first, 9) + " s (relative tolerance " + FormatNumber(options.time_tolerance, 9) +
-                      "); resample (ImportOptions::resample, --resample) or give the sample rate");
-        tb.resampled = true;
-        break;
-      }
-    }
+    const internal::TimeBase grid = internal::CheckTimeBase(t, options.max_time_jitter);
+    if (grid.bad != 0 && (grid.non_increasing || !options.resample))
+      throw Error(path + ": time vector " + time->name + ", sample " + std::to_string(grid.bad) + ": " + grid.why +
+                  (grid.non_increasing ? "" : "; pass --resample (campaign key \"resample\") or give the sample rate"));
+    tb.dt = grid.dt;
+    tb.resampled = grid.bad != 0;
     tb.from = "time vector " + time->name;
     return tb;
   }

@@ -799,10 +799,11 @@ struct GroupTime {
   double t0 = 0, dt = 0;
   std::vector<double> t;  // master channel values [s]; empty when the sample rate is given
   bool resample = false;  // the master is not uniform: channels go onto t0 + k dt
+  std::optional<double> jitter_max_s;  // from the master: its largest deviation from the grid [s]
 };
 
 // The time base of group `gi`: options.sample_rate_Hz, else the group's time master channel
-// in s, increasing and uniform within options.time_tolerance (or marked for resampling when
+// in s, increasing and on a uniform grid within options.max_time_jitter (or marked for resampling when
 // options.resample). Says where it came from in `gj`. Returns nullopt, with a warning in
 // `rec`, when the master holds no complete record. Throws for a group without a time master,
 // a master whose unit is not a time, a single record, and times that do not increase or
@@ -815,12 +816,12 @@ std::optional<GroupTime> GroupTimeBase(const File& f, std::size_t gi, const Impo
   const bool time_master = g.master != static_cast<std::size_t>(-1) && chans[g.master].sync_type == 1;
   if (options.sample_rate_Hz) {
     tb.dt = 1.0 / *options.sample_rate_Hz;
-    gj["time_base_from"] = "ImportOptions::sample_rate_Hz";
+    gj["time_base_from"] = "--rate-Hz (campaign key \"rate_Hz\")";
     return tb;
   }
   if (!time_master)
     throw Error(f.name() + ": channel group " + std::to_string(gi) + " has no time master channel; give the sample "
-                "rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+                "rate (--rate-Hz, campaign key \"rate_Hz\")");
   const ChannelInfo& master = chans[g.master];
   std::vector<double>& t = tb.t;
   t = f.ReadPhysical(g.master);
@@ -836,26 +837,19 @@ std::optional<GroupTime> GroupTimeBase(const File& f, std::size_t gi, const Impo
   tb.t0 = t[0];
   if (t.size() == 1) {
     throw Error(f.name() + ": group " + std::to_string(gi) + " has a single record: its sample interval is unknown; "
-                "give the sample rate (ImportOptions::sample_rate_Hz)");
+                "give the sample rate (--rate-Hz, campaign key \"rate_Hz\")");
   }
-  const double first = t[1] - t[0];
-  tb.dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    const double d = t[k] - t[k - 1];
-    if (!(d > 0))
-      throw Error(f.name() + ": master channel \"" + master.name + "\" of group " + std::to_string(gi) +
-                  " is not increasing: t[" + std::to_string(k) + "] - t[" + std::to_string(k - 1) + "] = " +
-                  std::to_string(d) + " s");
-    if (std::abs(d - first) > options.time_tolerance * first && !tb.resample) {
-      if (!options.resample)
-        throw Error(f.name() + ": master channel \"" + master.name + "\" of group " + std::to_string(gi) +
-                    " is not uniform: t[" + std::to_string(k) + "] - t[" + std::to_string(k - 1) + "] = " +
-                    FormatNumber(d, 9) + " s, first spacing " + FormatNumber(first, 9) + " s (relative tolerance " +
-                    FormatNumber(options.time_tolerance, 3) + "); resample (ImportOptions::resample, --resample)");
-      tb.resample = true;
-    }
-  }
+  const internal::TimeBase grid = internal::CheckTimeBase(t, options.max_time_jitter);
+  if (grid.bad != 0 && (grid.non_increasing || !options.resample))
+    throw Error(f.name() + ": master channel \"" + master.name + "\" of group " + std::to_string(gi) + ", sample " +
+                std::to_string(grid.bad) + ": " + grid.why +
+                (grid.non_increasing ? "" : "; pass --resample (campaign key \"resample\") to interpolate onto a uniform grid"));
+  tb.t0 = grid.t0;
+  tb.dt = grid.dt;
+  tb.jitter_max_s = grid.jitter_max_s;
+  tb.resample = grid.bad != 0;
   gj["time_base_from"] = "master channel " + master.name;
+  gj["time_jitter_max_s"] = grid.jitter_max_s;
   if (tb.resample) {
     gj["resampled"] = {{"method", "linear"}, {"dt_s", tb.dt}};
     rec.warnings.push_back(f.name() + ": group " + std::to_string(gi) + ": non-uniform master channel \"" +
@@ -896,6 +890,7 @@ std::optional<Channel> GroupChannel(const File& f, std::size_t i, std::size_t gi
   ch.attributes["mdf_group"] = gi;
   ch.attributes["conversion"] = ci.conversion;
   if (!ci.comment.empty()) ch.attributes["comment"] = ci.comment;
+  if (tb.jitter_max_s) ch.attributes["time_jitter_max_s"] = *tb.jitter_max_s;
   return ch;
 }
 

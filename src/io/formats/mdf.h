@@ -95,7 +95,7 @@ class File {
 };
 
 // Record from an MDF file: per channel group, the master time channel must be uniform within
-// ImportOptions::time_tolerance (else an error naming the group, the sample index and the
+// ImportOptions::max_time_jitter (else an error naming the group, the sample index and the
 // spacing, or linear resampling when ImportOptions::resample). Groups without a time master
 // need ImportOptions::sample_rate_Hz.
 Record ReadRecordFromFile(const File& file, const ImportOptions& options);

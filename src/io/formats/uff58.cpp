@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
@@ -281,12 +282,13 @@ class UffParser : internal::TextReader {
     const bool is_time = ax_si && ax_si->quantity == Quantity::kTime;
     const SiScaler ax_scale(is_time ? ax_si->scale : 1.0, 0.0);
     double t0 = h.xmin, dt = h.dx;
+    std::optional<double> jitter;  // uneven abscissa: the largest deviation from its grid
     if (h.spacing == 0) {
       if (n < 2) throw Error(source_ + ": dataset 58 #" + std::to_string(index) + ": uneven abscissa needs 2 points");
       const double rel = binary ? (h.ord_type == 4 || h.ord_type == 6 ? 1e-16 : 6e-8) : (h.ord_type == 4 || h.ord_type == 6 ? 5e-13 : 5e-6);
       double xmax = 0;
       for (double v : x) xmax = std::max(xmax, std::fabs(v));
-      const auto tb = internal::CheckTimeBase(x, options_.time_tolerance, rel * xmax);
+      const auto tb = internal::CheckTimeBase(x, options_.max_time_jitter, rel * xmax);
       if (tb.bad && (tb.non_increasing || !options_.resample))
         throw Error(source_ + ":" + std::to_string(id_line) + ": dataset 58 #" + std::to_string(index) +
                     ", point " + std::to_string(tb.bad) + ": abscissa " + tb.why +
@@ -298,6 +300,7 @@ class UffParser : internal::TextReader {
       }
       t0 = tb.t0;
       dt = tb.dt;
+      jitter = tb.jitter_max_s;
     }
     std::string name = h.id[0];
     if (name.empty() || name == "NONE") name = h.rsp_entity.empty() || h.rsp_entity == "NONE" ? "dataset " + std::to_string(index) : h.rsp_entity;
@@ -330,6 +333,7 @@ class UffParser : internal::TextReader {
       c.t0_s = ax_scale(t0);
       c.dt_s = ax_scale(dt);
       c.attributes = attrs;
+      if (jitter) c.attributes["time_jitter_max_s"] = ax_scale(*jitter);
       record_.channels.push_back(std::move(c));
     };
     if (complex) {

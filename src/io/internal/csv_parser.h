@@ -60,9 +60,9 @@ class CsvParser {
   std::size_t rows_ = 0;
   double t_first_ = 0, t_prev_ = 0, half_ulp_ = 0;
   std::size_t ulp_size_ = 0, ulp_dot_ = 0;  // layout of the last time field measured
-  std::size_t first_bad_line_ = 0;
-  std::string first_bad_;
-  std::vector<double> times_;  // only when resampling may be needed
+  // The time column, kept whole (8 bytes per row, also when the samples are streamed out) to fit
+  // its grid at the end.
+  std::vector<double> times_;
 };
 
 }  // namespace roughvib::io::internal
