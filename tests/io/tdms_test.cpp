@@ -159,7 +159,7 @@ TEST(TdmsPeers, NoTimeBaseNeedsSampleRate) {
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("step6.tdms: channel /'group'/'channel1' has no positive wf_increment"));
-    EXPECT_THAT(e.what(), HasSubstr("sample_rate_Hz"));
+    EXPECT_THAT(e.what(), HasSubstr("--rate-Hz, campaign key \"rate_Hz\""));
   }
   ImportOptions o;
   o.sample_rate_Hz = 100;
@@ -485,6 +485,68 @@ TEST(TdmsSynthetic, SniffByContent) {
   EXPECT_EQ(fmt.name, "tdms");
 }
 
+// A DAQ's clock written beside the data: a timestamp channel (i64 s since 1904 + u64 2^-64 s
+// fractions) with latency jitter, no wf_increment. The stamps are the time base.
+std::vector<std::uint8_t> StampedFile(const std::vector<double>& t_rel, bool be) {
+  Segment s;
+  s.big_endian = be;
+  const std::size_t n = t_rel.size();
+  s.objects.push_back(Obj::Group("Wagon"));
+  s.objects.push_back(Obj::Channel("Wagon", "Time", tdms::DataType::kTimeStamp, n));
+  s.objects.push_back(Obj::Channel("Wagon", "x", tdms::DataType::kDouble, n));
+  const std::int64_t sec0 = 3660296982;  // 2019-12-27T13:09:42Z in s since 1904-01-01
+  for (double t : t_rel) {
+    const double whole = std::floor(t);
+    const auto frac = static_cast<std::uint64_t>((t - whole) * 0x1p64);
+    if (be) {
+      s.raw.put<std::int64_t>(sec0 + static_cast<std::int64_t>(whole), true);
+      s.raw.put<std::uint64_t>(frac, true);
+    } else {
+      s.raw.put<std::uint64_t>(frac, false);
+      s.raw.put<std::int64_t>(sec0 + static_cast<std::int64_t>(whole), false);
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) s.raw.put<double>(t_rel[k], be);  // x = t: resampling is exact
+  return s.bytes();
+}
+
+TEST(TdmsSynthetic, TimeStampChannelIsTheTimeBase) {
+  for (bool be : {false, true}) {
+    std::vector<double> t;
+    for (int k = 0; k < 400; ++k) t.push_back(0.5 + 0.01 * k + (k % 4 == 1 ? 0.002 : k % 4 == 3 ? -0.002 : 0.0));
+    auto path = WriteTemp(StampedFile(t, be), be ? "stamps_be.tdms" : "stamps_le.tdms");
+    Record r = Read(path);
+    ASSERT_EQ(r.channels.size(), 1u) << "the timestamp channel is the time base, not a channel";
+    const Channel& x = r.channel("x");
+    // The +-2 ms pattern (0, +a, 0, -a, ...) correlates with i: it tilts the least-squares line by
+    // 2a (n/4) / (n (n^2 - 1)/12) = 7.5e-8 s per step and shifts t0 by ~1.5e-5 s; bounds twice that.
+    EXPECT_NEAR(x.dt_s, 0.01, 1.5e-7);
+    EXPECT_NEAR(x.t0_s, 0.0, 3e-5);   // counted from the first stamp (0.5 s after 13:09:42)
+    EXPECT_EQ(x.attributes.at("start_time"), "2019-12-27T13:09:42.500000Z");
+    EXPECT_NEAR(x.attributes.at("time_jitter_max_s").get<double>(), 0.002, 3e-5);  // a, plus the tilt
+    EXPECT_EQ(x.attributes.at("time_base_from"), "timestamp channel /'Wagon'/'Time'");
+    std::filesystem::remove(path);
+  }
+}
+
+TEST(TdmsSynthetic, IrregularTimeStampsNeedResample) {
+  std::vector<double> t;
+  for (int k = 0; k < 100; ++k) t.push_back(0.01 * (k < 50 ? k : k + 1));  // one sample lost at k = 50
+  auto path = WriteTemp(StampedFile(t, false), "stamps_gap.tdms");
+  EXPECT_THAT([&] { Read(path); },
+              ::testing::ThrowsMessage<Error>(::testing::AllOf(HasSubstr("stamps_gap.tdms: timestamp channel /'Wagon'/'Time', value "),
+                                         HasSubstr("time is not uniform"), HasSubstr("--resample"))));
+  ImportOptions o;
+  o.resample = true;
+  Record r = Read(path, o);
+  const Channel& x = r.channel("x");
+  EXPECT_NEAR(x.dt_s, 1.0 / 99, 1e-12);  // the span's grid
+  ASSERT_EQ(x.samples.size(), 100u);
+  for (std::size_t k = 0; k < 100; ++k) EXPECT_NEAR(x.samples[k], k / 99.0, 1e-9);  // x = t
+  EXPECT_TRUE(r.attributes.contains("resampled"));
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace roughvib::io
 
@@ -508,3 +570,4 @@ TEST(TdmsFuzzRegressions, ReplayCommittedInputsAndPeers) {
 }
 }  // namespace
 }  // namespace roughvib::io
+

@@ -5,13 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <map>
 #include <optional>
 #include <set>
+#include <string>
 
 #include "io/formats/binary_common.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
+#include "io/internal/timebase.h"
 
 namespace roughvib::io::tdms {
 
@@ -620,6 +624,7 @@ struct File::Parser {
       ci.data_type = p.type;
       ci.daqmx = ix.daqmx;
       ci.numeric = IsNumeric(p.type);
+      ci.timestamp = p.type == static_cast<std::uint32_t>(DataType::kTimeStamp);
     } else if (ci.data_type != p.type) {
       Fail(name, s.pos, s.seg + ": channel " + ci.path + " changes data type from " +
                             DataTypeName(ci.data_type) + " to " + DataTypeName(p.type));
@@ -848,6 +853,54 @@ void File::ReadChannel(std::size_t index, std::size_t block_values,
   if (filled > 0) sink(std::span<const double>(out.data(), filled));
 }
 
+std::vector<double> File::ReadTimeStamps(std::size_t index, std::string* start) const {
+  if (index >= channels_.size() || !channels_[index].timestamp)
+    throw Error(src_->name() + ": channel index " + std::to_string(index) + " is not a timestamp channel");
+  const ChannelInfo& ci = channels_[index];
+  // tdsTypeTimeStamp: i64 seconds since 1904-01-01 00:00 UTC and u64 fractions of 2^-64 s;
+  // little-endian files store the fraction first, big-endian ones the seconds first.
+  std::vector<double> out;
+  out.reserve(ci.values);
+  bool first = true;
+  std::int64_t s0 = 0;
+  std::uint64_t f0 = 0;
+  std::vector<std::uint8_t> buf;
+  for (const Run& r : runs_[index]) {
+    for (std::uint64_t c = 0; c < r.chunks; ++c) {
+      const std::uint64_t off = r.offset + c * r.chunk_step;
+      if (r.per_chunk == 0) continue;
+      const std::uint64_t bytes = (r.per_chunk - 1) * r.stride + 16;
+      buf.resize(bytes);
+      src_->read(off, bytes, buf.data(), "timestamps of channel " + ci.path);
+      for (std::uint64_t i = 0; i < r.per_chunk; ++i) {
+        const std::uint8_t* v = buf.data() + i * r.stride;
+        const auto sec = binary::Load<std::int64_t>(v + (r.big_endian ? 0 : 8), r.big_endian);
+        const auto frac = binary::Load<std::uint64_t>(v + (r.big_endian ? 8 : 0), r.big_endian);
+        if (first) {
+          s0 = sec, f0 = frac, first = false;
+          if (start) {
+            // 1904-01-01 is 2082844800 s before the Unix epoch.
+            const std::int64_t unix_s = sec - 2082844800;
+            const std::time_t tt = static_cast<std::time_t>(unix_s);
+            std::tm tm{};
+            gmtime_r(&tt, &tm);
+            char text[64];
+            std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &tm);
+            char micro[16];
+            std::snprintf(micro, sizeof micro, ".%06lldZ",
+                          static_cast<long long>(static_cast<double>(frac) * 0x1p-64 * 1e6));
+            *start = std::string(text) + micro;
+          }
+        }
+        // Each fraction in [0, 1) s to double precision (2^-53 s); their difference in (-1, 1) s.
+        const double dfrac = static_cast<double>(frac) * 0x1p-64 - static_cast<double>(f0) * 0x1p-64;
+        out.push_back(static_cast<double>(sec - s0) + dfrac);
+      }
+    }
+  }
+  return out;
+}
+
 std::vector<double> File::ReadChannel(std::size_t index, bool scaled) const {
   std::vector<double> v;
   if (index < channels_.size()) v.reserve(channels_[index].values);
@@ -857,6 +910,20 @@ std::vector<double> File::ReadChannel(std::size_t index, bool scaled) const {
 }
 
 namespace {
+// The timestamp channel a channel without wf_increment is sampled against: the one timestamp
+// channel of its group with as many values (a DAQ writes the clock beside the data). nullopt
+// when there is none or several.
+std::optional<std::size_t> TimeStampChannelFor(const File& file, const ChannelInfo& ci) {
+  std::optional<std::size_t> found;
+  const auto& chans = file.channels();
+  for (std::size_t j = 0; j < chans.size(); ++j) {
+    if (!chans[j].timestamp || chans[j].group != ci.group || chans[j].values != ci.values) continue;
+    if (found) return std::nullopt;
+    found = j;
+  }
+  return found;
+}
+
 // A rate property named plainly ("Sample Rate", as npTDMS-written files carry) on the channel
 // or its group; {name, rate_Hz} or {"", 0}.
 std::pair<std::string, double> SampleRateProperty(const ChannelInfo& ci, const nlohmann::json& groups) {
@@ -888,11 +955,35 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
 
   std::map<std::string, int> name_count;
   for (const auto& c : chans) ++name_count[c.name];
+  // Timestamp channels used as a time base: their grid, read once each.
+  struct StampGrid {
+    internal::TimeBase tb;
+    std::vector<double> t;  // kept only when the channels are resampled onto the grid
+    std::string start;
+  };
+  std::map<std::size_t, StampGrid> grids;
+  for (std::size_t i = 0; i < chans.size(); ++i) {
+    const ChannelInfo& ci = chans[i];
+    if (!ci.numeric || ci.values < 2 || options.sample_rate_Hz || ci.properties.contains("wf_increment")) continue;
+    const auto ts = TimeStampChannelFor(file, ci);
+    if (!ts || grids.contains(*ts)) continue;
+    StampGrid g;
+    std::vector<double> t = file.ReadTimeStamps(*ts, &g.start);
+    g.tb = internal::CheckTimeBase(t, options.max_time_jitter);
+    if (g.tb.bad != 0 && (g.tb.non_increasing || !options.resample))
+      throw Error(file.name() + ": timestamp channel " + chans[*ts].path + ", value " + std::to_string(g.tb.bad) +
+                  ": " + g.tb.why +
+                  (g.tb.non_increasing ? "" : "; pass --resample (campaign key \"resample\") to interpolate onto a "
+                                              "uniform grid, or give the sample rate (--rate-Hz)"));
+    if (g.tb.bad != 0) g.t = std::move(t);
+    grids.emplace(*ts, std::move(g));
+  }
   if (options.sample_rate_Hz && !(*options.sample_rate_Hz > 0 && std::isfinite(*options.sample_rate_Hz)))
     throw Error(file.name() + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) + " must be > 0");
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const ChannelInfo& ci = chans[i];
     if (!ci.numeric) {
+      if (grids.contains(i)) continue;  // a time base, noted on the channels it times
       if (ci.values > 0)
         rec.warnings.push_back(file.name() + ": channel " + ci.path + " (" + DataTypeName(ci.data_type) +
                                ", " + std::to_string(ci.values) + " values) is not numeric: not imported");
@@ -917,10 +1008,21 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     } else if (auto rate = SampleRateProperty(ci, file.group_properties()); rate.second > 0) {
       ch.dt_s = 1.0 / rate.second;
       ch.attributes["time_base_from"] = "property '" + rate.first + "' [Hz]";
+    } else if (const auto ts = TimeStampChannelFor(file, ci); ts && grids.contains(*ts)) {
+      const StampGrid& g = grids.at(*ts);
+      internal::ApplyTimeBase(g.tb, ch);
+      ch.attributes["time_base_from"] = "timestamp channel " + chans[*ts].path;
+      ch.attributes["start_time"] = g.start;  // the first stamp; t0_s counts from it
+      if (!g.t.empty()) {
+        ch.attributes["resampled"] = {{"method", "linear interpolation onto t0_s + k*dt_s"}, {"reason", g.tb.why}};
+        rec.attributes["resampled"] = true;
+      }
+      plan.resample_times.resize(rec.channels.size() + 1);
+      plan.resample_times.back() = g.t;
     } else {
       throw Error(file.name() + ": channel " + ci.path +
-                  " has no positive wf_increment property, so its sample interval is unknown; give the "
-                  "sample rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+                  " has no positive wf_increment property and no timestamp channel beside it, so its sample "
+                  "interval is unknown; give the sample rate (--rate-Hz, campaign key \"rate_Hz\")");
     }
     if (auto it = p.find("wf_start_offset"); it != p.end() && it->is_number()) ch.t0_s = it->get<double>();
     std::string unit;
@@ -939,6 +1041,14 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
 void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k, std::size_t block_values,
                    const std::function<void(std::span<const double>)>& sink) {
   const Channel& ch = plan.header.channels.at(k);
+  if (k < plan.resample_times.size() && !plan.resample_times[k].empty()) {
+    // Irregular stamps, --resample: the whole channel, interpolated onto its grid.
+    std::vector<double> y = file.ReadChannel(plan.source_index.at(k));
+    for (double& v : y) v = ch.si_scale * v + ch.si_offset;
+    y = internal::ResampleLinear(plan.resample_times[k], y, ch.t0_s, ch.dt_s, internal::GridEnd::kUniform);
+    sink(y);
+    return;
+  }
   if (ch.si_scale == 1.0 && ch.si_offset == 0.0) {
     file.ReadChannel(plan.source_index.at(k), block_values, sink);
     return;

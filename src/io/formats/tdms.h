@@ -42,6 +42,7 @@ struct ChannelInfo {
   std::uint32_t data_type = 0;       // tdsDataType of the stored values
   bool daqmx = false;                // DAQmx raw data (scaled through NI_Scale properties)
   bool numeric = false;              // readable as double by ReadChannel
+  bool timestamp = false;            // tdsTypeTimeStamp values: readable by ReadTimeStamps
   std::uint64_t values = 0;          // samples stored in the file (all segments)
   nlohmann::json properties = nlohmann::json::object();
 };
@@ -91,6 +92,10 @@ class File {
   void ReadChannel(std::size_t index, std::size_t block_values,
                    const std::function<void(std::span<const double>)>& sink, bool scaled = true) const;
   std::vector<double> ReadChannel(std::size_t index, bool scaled = true) const;
+  // A timestamp channel's values as seconds after its first value (exact to ~1e-16 s: the
+  // difference is taken in the stored integer seconds and 2^-64 s fractions), and that first
+  // value as ISO 8601 UTC in `start` (when not null). Throws for other channel types.
+  std::vector<double> ReadTimeStamps(std::size_t index, std::string* start = nullptr) const;
 
  private:
   struct Parser;  // tdms.cpp: the segment-by-segment reading behind Parse
@@ -120,6 +125,9 @@ struct RecordPlan {
   Record header;
   std::vector<std::size_t> source_index;
   std::vector<std::uint64_t> samples;
+  // Channel k is resampled onto its uniform grid from these times (s after the first stamp)
+  // when resample_times[k] is not empty (--resample with an irregular timestamp channel).
+  std::vector<std::vector<double>> resample_times;
 };
 RecordPlan PlanRecord(const File& file, const ImportOptions& options);
 // Streams channel k of `plan` in SI (scaled and unit-converted, exactly the values
