@@ -24,12 +24,15 @@
 #include <mutex>
 #include <cstring>
 #include <optional>
+#include <set>
 
 #include "io/formats/binary_common.h"
 #include "io/formats/mat.h"
 #include "io/formats/mat_check.h"
 #include "io/formats/readers.h"
+#include "io/internal/text.h"
 #include "io/internal/timebase.h"
+#include "io/metadata.h"
 #include "common/format.h"
 
 namespace roughvib::io {
@@ -282,14 +285,24 @@ std::string Leaf(const std::string& name) {
   return p == std::string::npos ? name : name.substr(p + 1);
 }
 
+// The struct (or cell) a flattened name lies in: "s(2).fs" -> "s(2)", "a.b.c" -> "a.b",
+// "c{3}" -> "c"; a top-level name -> "" (the file's top level).
+std::string Parent(const std::string& name) {
+  auto p = name.find_last_of(".{");
+  return p == std::string::npos ? std::string() : name.substr(0, p);
+}
+
+// Sample-rate names [Hz], compared in lower case ("Fs", "SampleRate", "SR" too). "rate" alone is
+// not one: MFPT files use it for the shaft rate (ShaftRateHz).
 bool IsRateName(const std::string& leaf) {
   std::string l = binary::Lower(leaf);
-  for (const char* k : {"fs", "fs_hz", "sample_rate", "samplerate", "sampling_rate", "samplingrate", "srate",
-                        "rate_hz", "sample_rate_hz", "sampling_frequency"})
+  for (const char* k : {"fs", "fs_hz", "sr", "sr_hz", "sample_rate", "samplerate", "sampling_rate", "samplingrate",
+                        "srate", "rate_hz", "sample_rate_hz", "sampling_frequency", "sample_frequency", "fsamp"})
     if (l == k) return true;
   return l.size() > 12 && (l.ends_with("_sample_rate") || l.ends_with("samplerate"));
 }
 
+// Sample-interval names [s].
 bool IsIntervalName(const std::string& leaf) {
   std::string l = binary::Lower(leaf);
   for (const char* k : {"dt", "dt_s", "ts", "sample_interval", "sampling_interval", "delta_t"})
@@ -302,6 +315,18 @@ bool IsTimeName(const std::string& leaf) {
   for (const char* k : {"t", "time", "times", "time_s", "t_s", "timestamp", "timestamps"})
     if (l == k) return true;
   return l.starts_with("time_") || l.ends_with("_time");
+}
+
+// Speed scalars [rpm]: "rpm" or any name ending in it (CWRU "X105RPM", "spindle_rpm").
+bool IsRpmName(const std::string& leaf) { return binary::Lower(leaf).ends_with("rpm"); }
+
+// Shaft-rate scalars [Hz]. `beside_sample_rate`: the struct also holds a sample-rate variable,
+// so a plain "rate" cannot be the sample rate (MFPT's bearing.rate beside bearing.sr).
+bool IsShaftRateName(const std::string& leaf, bool beside_sample_rate) {
+  std::string l = binary::Lower(leaf);
+  for (const char* k : {"shaft_rate", "shaft_rate_hz", "shaft_hz", "shaft_speed_hz", "shaftratehz"})
+    if (l == k) return true;
+  return beside_sample_rate && l == "rate";
 }
 
 bool IsVector(const Var& v) {
@@ -363,50 +388,47 @@ void LoadContent(const std::string& path, Content& content, Record& rec, std::ve
   if (names.empty()) throw Error(path + ": no variables in this .mat file");
 }
 
-// The sample rate the caller or the file gives (ReadMat), and where it came from.
+// A sample rate and where it came from ("variable bearing.sr [Hz]").
 struct Rate {
   std::optional<double> Hz;
   std::string from;
 };
 
-// options.sample_rate_Hz, else the first positive scalar named like a sample rate [Hz] or a
-// sample interval [s] (IsRateName, IsIntervalName); none is an empty Rate. Throws for a rate
-// option that is not > 0.
-Rate GivenRate(const std::string& path, const ImportOptions& options, const nlohmann::json& scalars) {
+// What one struct (or the top level, scope "") holds for the time base: its sample-rate or
+// sample-interval scalar and its time vector.
+struct Scope {
   Rate rate;
-  if (options.sample_rate_Hz) {
-    if (!(*options.sample_rate_Hz > 0) || !std::isfinite(*options.sample_rate_Hz))
-      throw Error(path + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) + " must be > 0");
-    rate.Hz = *options.sample_rate_Hz;
-    rate.from = "ImportOptions::sample_rate_Hz";
-    return rate;
-  }
-  for (const auto& [k, val] : scalars.items()) {
-    if (!val.is_number() || !(val.get<double>() > 0)) continue;
-    if (IsRateName(Leaf(k))) {
-      rate.Hz = val.get<double>();
-      rate.from = "variable " + k + " [Hz]";
-      break;
-    }
-    if (IsIntervalName(Leaf(k))) {
-      rate.Hz = 1.0 / val.get<double>();
-      rate.from = "variable " + k + " [s]";
-      break;
-    }
-  }
-  return rate;
-}
+  const Var* time = nullptr;
+};
 
-// The first real vector named like a time vector (IsTimeName) whose values strictly increase,
-// or nullptr.
-const Var* TimeVector(const Content& content) {
+// The scopes of `content` that hold a time base. Per scope a sample-rate name (IsRateName) wins
+// over a sample-interval name (IsIntervalName), then the first name in sorted order; another one
+// giving a different rate is a warning. The time vector is the first real vector named like one
+// (IsTimeName) whose values strictly increase.
+std::map<std::string, Scope> TimeScopes(const std::string& path, const Content& content, Record& rec) {
+  std::map<std::string, Scope> scopes;
+  for (bool interval : {false, true})
+    for (const auto& [k, val] : content.scalars.items()) {
+      if (!val.is_number() || !(val.get<double>() > 0) || !std::isfinite(val.get<double>())) continue;
+      if (!(interval ? IsIntervalName(Leaf(k)) : IsRateName(Leaf(k)))) continue;
+      const double Hz = interval ? 1.0 / val.get<double>() : val.get<double>();
+      Rate& r = scopes[Parent(k)].rate;
+      if (!r.Hz) {
+        r.Hz = Hz;
+        r.from = "variable " + k + (interval ? " [s]" : " [Hz]");
+      } else if (std::abs(Hz - *r.Hz) > 1e-9 * *r.Hz) {  // beyond rounding of a printed rate
+        rec.warnings.push_back(path + ": variable " + k + " gives a sample rate of " + FormatNumber(Hz, 9) +
+                               " Hz but " + r.from + " gives " + FormatNumber(*r.Hz, 9) + " Hz; using the latter");
+      }
+    }
   for (const Var& v : content.arrays) {
-    if (v.complex || !IsVector(v) || !IsTimeName(Leaf(v.name))) continue;
+    if (v.complex || !IsVector(v) || v.re.size() < 2 || !IsTimeName(Leaf(v.name))) continue;
     bool inc = true;
     for (std::size_t k = 1; k < v.re.size() && inc; ++k) inc = v.re[k] > v.re[k - 1];
-    if (inc) return &v;
+    Scope& s = scopes[Parent(v.name)];
+    if (inc && !s.time) s.time = &v;
   }
-  return nullptr;
+  return scopes;
 }
 
 // Where the channels' samples lie in time: t0 + k dt, or resampled onto it from `time`.
@@ -417,61 +439,52 @@ struct MatTime {
   std::string from;           // attributes["time_base_from"]
 };
 
-// The time base from the time vector and the given rate: a rate wins over the vector's
-// spacing (a warning when they differ by more than 0.1 %); without a rate the vector must be
-// uniform within options.time_tolerance, or is resampled when options.resample. Throws for a
-// non-uniform vector (without resampling) and when neither exists, listing the variables
-// `names`.
+// The time base from a time vector and/or a rate (at least one given): a rate wins over the
+// vector's spacing (a warning when they differ by more than 0.1 %); without a rate the vector
+// must be uniform within options.time_tolerance, or is resampled when options.resample. Throws
+// for a non-uniform vector without resampling.
 MatTime TimeBaseOf(const std::string& path, const ImportOptions& options, const Rate& rate, const Var* time,
-                   const std::vector<std::string>& names, Record& rec) {
+                   Record& rec) {
   MatTime tb;
   tb.time = time;
   tb.from = rate.from;
-  if (time) {
-    const auto& t = time->re;
-    tb.t0 = t.front();
-    const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-    if (rate.Hz) {
-      tb.dt = 1.0 / *rate.Hz;
-      if (std::abs(mean - tb.dt) > 1e-3 * tb.dt)
-        rec.warnings.push_back(path + ": time vector " + time->name + " has mean spacing " + std::to_string(mean) +
-                               " s but " + rate.from + " gives " + std::to_string(tb.dt) + " s; using the latter");
-      return tb;
-    }
-    tb.dt = mean;
-    const double first = t[1] - t[0];
-    for (std::size_t k = 1; k < t.size(); ++k) {
-      double d = t[k] - t[k - 1];
-      if (std::abs(d - first) > options.time_tolerance * first) {
-        if (!options.resample)
-          throw Error(path + ": time vector " + time->name + " is not uniform: t[" + std::to_string(k) + "] - t[" +
-                      std::to_string(k - 1) + "] = " + FormatNumber(d, 9) + " s, first spacing " +
-                      FormatNumber(first, 9) + " s (relative tolerance " + FormatNumber(options.time_tolerance, 9) +
-                      "); resample (ImportOptions::resample, --resample) or give the sample rate");
-        tb.resampled = true;
-        break;
-      }
-    }
-    tb.from = "time vector " + time->name;
-    return tb;
-  }
-  if (rate.Hz) {
+  if (!time) {
     tb.dt = 1.0 / *rate.Hz;
     return tb;
   }
-  std::string vars;
-  for (const auto& n : names) vars += (vars.empty() ? "" : ", ") + n;
-  throw Error(path + ": no time base: no time vector (t, time, time_s, Time_*), no sample-rate variable (fs, Fs, "
-              "sample_rate, *_Sample_Rate) and no sample-interval variable (dt, Ts) among the variables [" +
-              vars + "]; give the sample rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+  const auto& t = time->re;
+  tb.t0 = t.front();
+  const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  if (rate.Hz) {
+    tb.dt = 1.0 / *rate.Hz;
+    if (std::abs(mean - tb.dt) > 1e-3 * tb.dt)
+      rec.warnings.push_back(path + ": time vector " + time->name + " has mean spacing " + std::to_string(mean) +
+                             " s but " + rate.from + " gives " + std::to_string(tb.dt) + " s; using the latter");
+    return tb;
+  }
+  tb.dt = mean;
+  const double first = t[1] - t[0];
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    double d = t[k] - t[k - 1];
+    if (std::abs(d - first) > options.time_tolerance * first) {
+      if (!options.resample)
+        throw Error(path + ": time vector " + time->name + " is not uniform: t[" + std::to_string(k) + "] - t[" +
+                    std::to_string(k - 1) + "] = " + FormatNumber(d, 9) + " s, first spacing " +
+                    FormatNumber(first, 9) + " s (relative tolerance " + FormatNumber(options.time_tolerance, 9) +
+                    "); resample (ImportOptions::resample, --resample) or give the sample rate");
+      tb.resampled = true;
+      break;
+    }
+  }
+  tb.from = "time vector " + time->name;
+  return tb;
 }
 
-// Channels of every array but the time vector on the time base `tb`: a vector is one channel,
-// an N x M x ... array one per column ("a(:,j,k)"), complex arrays ".re" and ".im". With a time
-// vector, arrays of another length are left out and returned ("name (N samples)").
-std::vector<std::string> AddChannels(const Content& content, const MatTime& tb, Record& rec) {
-  std::vector<std::string> skipped;
-  auto add = [&](const std::string& name, std::vector<double> samples, const Var& v) {
+// The channels of array `v` on the time base `tb`: a vector is one channel, an N x M x ...
+// array one per column ("a(:,j,k)"), complex arrays ".re" and ".im". False (nothing added) when
+// `tb` has a time vector of another length.
+bool AddChannels(const Var& v, const MatTime& tb, Record& rec) {
+  auto add = [&](const std::string& name, std::vector<double> samples) {
     Channel ch;
     ch.name = name;
     // Linear interpolation onto the uniform grid t0 + k*dt covering the time vector.
@@ -481,39 +494,162 @@ std::vector<std::string> AddChannels(const Content& content, const MatTime& tb, 
     ch.dt_s = tb.dt;
     ch.attributes["mat_variable"] = v.name;
     ch.attributes["mat_dims"] = v.dims;
+    ch.attributes["time_base_from"] = tb.from;
     if (v.logical) ch.attributes["logical"] = true;
     rec.channels.push_back(std::move(ch));
   };
-  for (const Var& v : content.arrays) {
-    if (&v == tb.time) continue;
-    const std::size_t rows = IsVector(v) ? v.re.size() : v.dims.at(0);
-    if (tb.time && rows != tb.time->re.size()) {
-      skipped.push_back(v.name + " (" + std::to_string(rows) + " samples)");
+  const std::size_t rows = IsVector(v) ? v.re.size() : v.dims.at(0);
+  if (tb.time && rows != tb.time->re.size()) return false;
+  const std::size_t cols = v.re.size() / rows;
+  for (int part = 0; part < (v.complex ? 2 : 1); ++part) {
+    const auto& src = part == 0 ? v.re : v.im;
+    const std::string suffix = v.complex ? (part == 0 ? ".re" : ".im") : "";
+    if (cols == 1) {
+      add(v.name + suffix, src);
       continue;
     }
-    const std::size_t cols = v.re.size() / rows;
-    for (int part = 0; part < (v.complex ? 2 : 1); ++part) {
-      const auto& src = part == 0 ? v.re : v.im;
-      const std::string suffix = v.complex ? (part == 0 ? ".re" : ".im") : "";
-      if (cols == 1) {
-        add(v.name + suffix, src, v);
-        continue;
+    for (std::size_t c = 0; c < cols; ++c) {
+      std::string idx;
+      std::size_t rem = c;
+      for (std::size_t d = 1; d < v.dims.size(); ++d) {
+        idx.append(1, ',').append(std::to_string(rem % v.dims[d] + 1));
+        rem /= v.dims[d];
       }
-      for (std::size_t c = 0; c < cols; ++c) {
-        std::string idx;
-        std::size_t rem = c;
-        for (std::size_t d = 1; d < v.dims.size(); ++d) {
-          idx.append(1, ',').append(std::to_string(rem % v.dims[d] + 1));
-          rem /= v.dims[d];
-        }
-        add(v.name + "(:" + idx + ")" + suffix,
-            std::vector<double>(src.begin() + static_cast<std::ptrdiff_t>(c * rows),
-                                src.begin() + static_cast<std::ptrdiff_t>((c + 1) * rows)),
-            v);
-      }
+      add(v.name + "(:" + idx + ")" + suffix,
+          std::vector<double>(src.begin() + static_cast<std::ptrdiff_t>(c * rows),
+                              src.begin() + static_cast<std::ptrdiff_t>((c + 1) * rows)));
     }
   }
-  return skipped;
+  return true;
+}
+
+// Comma-separated, at most 24 items (a struct array can hold thousands).
+std::string List(const std::vector<std::string>& items) {
+  std::string s;
+  for (std::size_t k = 0; k < items.size() && k < 24; ++k) s += (s.empty() ? "" : ", ") + items[k];
+  if (items.size() > 24) s += ", ... (" + std::to_string(items.size()) + " in all)";
+  return s;
+}
+
+// Adds the channels of every array to `rec`, each on the time base of the nearest scope that has
+// one: its own struct, then each enclosing struct, the top level last; the rate and the time
+// vector are looked up separately that way. options.sample_rate_Hz replaces every rate found.
+// Time vectors are not channels. Throws, naming the arrays, when some have no time base.
+void AddAllChannels(const std::string& path, const ImportOptions& options, const Content& content, Record& rec) {
+  std::optional<Rate> given;
+  if (options.sample_rate_Hz) {
+    if (!(*options.sample_rate_Hz > 0) || !std::isfinite(*options.sample_rate_Hz))
+      throw Error(path + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) + " must be > 0");
+    given = Rate{*options.sample_rate_Hz, "ImportOptions::sample_rate_Hz"};
+  }
+  const std::map<std::string, Scope> scopes = TimeScopes(path, content, rec);
+  std::map<std::pair<const Var*, std::string>, MatTime> bases;  // (time vector, rate source) -> base
+  std::map<const Var*, std::vector<std::string>> skipped;        // time vector -> arrays of other length
+  std::vector<std::string> missing;
+  std::vector<std::string> rate_differs;
+  nlohmann::json from = nlohmann::json::object(), vectors = nlohmann::json::object();
+  for (const Var& v : content.arrays) {
+    const Rate* rate = nullptr;
+    const Var* time = nullptr;
+    for (std::string s = Parent(v.name);; s = Parent(s)) {
+      if (auto it = scopes.find(s); it != scopes.end()) {
+        if (!rate && it->second.rate.Hz) rate = &it->second.rate;
+        if (!time) time = it->second.time;
+      }
+      if (s.empty()) break;
+    }
+    bool is_time = false;
+    for (const auto& [name, sc] : scopes) is_time |= sc.time == &v;
+    if (is_time) continue;
+    if (given && rate && std::abs(*rate->Hz - *given->Hz) > 1e-9 * *given->Hz)
+      rate_differs.push_back(rate->from + " = " + FormatNumber(*rate->Hz, 9) + " Hz");
+    if (given) rate = &*given;
+    if (!rate && !time) {
+      missing.push_back(v.name);
+      continue;
+    }
+    const Rate none;
+    const auto key = std::make_pair(time, rate ? rate->from : std::string());
+    auto it = bases.find(key);
+    if (it == bases.end()) it = bases.emplace(key, TimeBaseOf(path, options, rate ? *rate : none, time, rec)).first;
+    const MatTime& tb = it->second;
+    if (!AddChannels(v, tb, rec)) {
+      skipped[time].push_back(v.name + " (" + std::to_string(IsVector(v) ? v.re.size() : v.dims.at(0)) + " samples)");
+      continue;
+    }
+    from[v.name] = tb.from;
+    if (time) vectors[v.name] = time->name;
+    if (tb.resampled && !rec.attributes.contains("resampled"))
+      rec.attributes["resampled"] = {{"from", time->name}, {"method", "linear"}, {"dt_s", tb.dt}};
+  }
+  if (!missing.empty()) {
+    std::vector<std::string> all;
+    for (const Var& v : content.arrays) all.push_back(v.name);
+    for (const auto& [k, val] : content.scalars.items()) all.push_back(k);
+    throw Error(path + ": no time base for " + List(missing) +
+                ": no time vector (t, time, time_s, Time_*), no sample-rate variable (fs, Fs, sr, sample_rate, "
+                "*_Sample_Rate) and no sample-interval variable (dt, Ts) in its struct, an enclosing struct or at the "
+                "top level, among the variables [" + List(all) +
+                "]; give the sample rate (ImportOptions::sample_rate_Hz, --rate-Hz)");
+  }
+  if (!rate_differs.empty())
+    rec.warnings.push_back(path + ": the given sample rate " + FormatNumber(*given->Hz, 9) +
+                           " Hz replaces what the file states: " + List(rate_differs));
+  for (const auto& [time, names] : skipped)
+    rec.warnings.push_back(path + ": variables whose length differs from the time vector " + time->name + " (" +
+                           std::to_string(time->re.size()) + ") not imported as channels: " + List(names));
+  for (const auto& [key, tb] : bases)
+    if (tb.resampled)
+      rec.warnings.push_back(path + ": non-uniform time vector " + tb.time->name + " resampled linearly to dt = " +
+                             std::to_string(tb.dt) + " s");
+  // One time base for all channels (the usual case) is one string, else per variable.
+  std::set<std::string> distinct;
+  for (const auto& [k, f] : from.items()) distinct.insert(f.get<std::string>());
+  std::set<std::string> distinct_vectors;
+  for (const auto& [k, f] : vectors.items()) distinct_vectors.insert(f.get<std::string>());
+  if (!from.empty()) rec.attributes["time_base_from"] = distinct.size() == 1 ? nlohmann::json(*distinct.begin()) : from;
+  if (!vectors.empty())
+    rec.attributes["time_vector"] =
+        distinct_vectors.size() == 1 && vectors.size() == from.size() ? nlohmann::json(*distinct_vectors.begin()) : vectors;
+}
+
+// spindle_rpm from the file's scalars: a number named like a speed in rpm (IsRpmName), or a
+// shaft rate in Hz (IsShaftRateName) times 60. Several that disagree set nothing and warn. The
+// source goes to attributes["spindle_rpm_from"]; the scalars stay in attributes["variables"].
+void ApplySpeed(const std::string& path, const Content& content, Record& rec) {
+  std::set<std::string> rate_scopes;
+  for (const auto& [k, val] : content.scalars.items())
+    if (val.is_number() && IsRateName(Leaf(k))) rate_scopes.insert(Parent(k));
+  struct Speed {
+    std::string var;
+    double rpm;
+    std::string from;
+  };
+  std::vector<Speed> found;
+  for (const auto& [k, val] : content.scalars.items()) {
+    if (!val.is_number() || !std::isfinite(val.get<double>()) || val.get<double>() < 0) continue;
+    const double x = val.get<double>();
+    if (IsRpmName(Leaf(k)))
+      found.push_back({k, x, "variable " + k + " [rpm]"});
+    else if (IsShaftRateName(Leaf(k), rate_scopes.contains(Parent(k))))
+      found.push_back({k, 60 * x, "variable " + k + " = " + internal::Exact(x) + " Hz (shaft rate) x 60"});
+  }
+  if (found.empty()) return;
+  std::vector<std::string> all;
+  bool agree = true;
+  for (const Speed& s : found) {
+    all.push_back(s.var + " -> " + internal::Exact(s.rpm) + " rpm");
+    agree &= std::abs(s.rpm - found.front().rpm) <= 1e-9 * found.front().rpm;  // rounding only
+  }
+  if (!agree) {
+    rec.warnings.push_back(path + ": speed variables disagree (" + List(all) +
+                           "); spindle_rpm not set (give it with --rpm)");
+    return;
+  }
+  SetMetadata(rec, "spindle_rpm", internal::Exact(found.front().rpm), path + ": variable " + found.front().var);
+  std::string src;
+  for (const Speed& s : found) src += (src.empty() ? "" : "; ") + s.from;
+  rec.attributes["spindle_rpm_from"] = src;
 }
 
 Record ReadMat(const std::string& path, const ImportOptions& options) {
@@ -526,23 +662,8 @@ Record ReadMat(const std::string& path, const ImportOptions& options) {
   for (auto& w : content.warnings) rec.warnings.push_back(path + ": " + w);
   rec.attributes["variables"] = content.scalars;
   binary::ApplyRecordMetadata(content.scalars, path, rec);
-
-  const Rate rate = GivenRate(path, options, content.scalars);
-  const MatTime tb = TimeBaseOf(path, options, rate, TimeVector(content), names, rec);
-  rec.attributes["time_base_from"] = tb.from;
-  const std::vector<std::string> skipped = AddChannels(content, tb, rec);
-  if (tb.time) rec.attributes["time_vector"] = tb.time->name;
-  if (tb.resampled) {
-    rec.attributes["resampled"] = {{"from", tb.time->name}, {"method", "linear"}, {"dt_s", tb.dt}};
-    rec.warnings.push_back(path + ": non-uniform time vector " + tb.time->name + " resampled linearly to dt = " +
-                           std::to_string(tb.dt) + " s");
-  }
-  if (!skipped.empty()) {
-    std::string s;
-    for (const auto& k : skipped) s += (s.empty() ? "" : ", ") + k;
-    rec.warnings.push_back(path + ": variables whose length differs from the time vector " + tb.time->name + " (" +
-                           std::to_string(tb.time->re.size()) + ") not imported as channels: " + s);
-  }
+  ApplySpeed(path, content, rec);
+  AddAllChannels(path, options, content, rec);
   if (rec.channels.empty())
     throw Error(path + ": no numeric variable with 2 or more elements to import as a channel");
   return rec;
