@@ -15,3 +15,18 @@ set_source_files_properties(fuzz/tdms_fuzz.cpp PROPERTIES COMPILE_DEFINITIONS LL
 set_source_files_properties(fuzz/mdf_fuzz.cpp PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=MdfFuzzOneInput)
 target_compile_definitions(io_binary_tests PRIVATE
   ROUGHVIB_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions")
+
+# The six real MAT recordings (shared/data/real, MANIFEST.md #1-#6) against scipy.io.loadmat and
+# a numpy spectrum; each skips with a message when the files are absent. Needs numpy, scipy and
+# h5py: Debian's python3 as tests/cli picks it (that choice is made there, later in the tree).
+if(EXISTS /usr/bin/python3)
+  set(_real_mat_python /usr/bin/python3)
+else()
+  set(_real_mat_python ${Python3_EXECUTABLE})
+endif()
+foreach(key cwru-97 cwru-105 cwru-130 cwru-109 mfpt-outer mfpt-isb)
+  add_test(NAME io.real_mat.${key}
+           COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/real_mat_test.py $<TARGET_FILE:roughvib>
+                   ${ROUGHVIB_SHARED_DIR} ${key})
+  set_tests_properties(io.real_mat.${key} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
