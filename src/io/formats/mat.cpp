@@ -6,15 +6,16 @@
 //    N x M x ... array has its samples along the first dimension and one channel per column,
 //    named "a(:,j)" / "a(:,j,k)". Complex arrays give "name.re" and "name.im" channels.
 //    Sparse matrices are expanded to dense.
-//  - scalars and strings -> attributes["variables"][name] (scalar names like load_N go to the
-//    record's operating point, see binary::ApplyRecordMetadata).
+//  - scalars and strings -> attributes["variables"][name] (top-level record keys like load_N also
+//    fill the record, see binary::ApplyRecordMetadata; speeds give spindle_rpm, ApplySpeed).
 //  - objects, function handles, opaque (MCOS) classes -> skipped with a warning.
-// Time base, in this order: ImportOptions::sample_rate_Hz; a scalar sample-rate variable (fs,
-// Fs, sample_rate, ..., *_Sample_Rate) or sample-interval variable (dt, Ts, ...); a strictly
-// increasing time vector (t, time, time_s, Time_*) which must be uniform within
-// ImportOptions::time_tolerance unless ImportOptions::resample. With a time vector only the
-// vectors of its length are channels (others are listed in a warning); without any time base
-// the read fails and asks for the sample rate.
+// Time base per array from the nearest scope (its struct, enclosing structs, the top level):
+// ImportOptions::sample_rate_Hz; a scalar sample-rate variable (fs, Fs, sr, sample_rate, ...,
+// *_Sample_Rate) or sample-interval variable (dt, Ts, ...); a strictly increasing time vector
+// (t, time, time_s, Time_*) which must be uniform within ImportOptions::time_tolerance unless
+// ImportOptions::resample. With a time vector only the vectors of its length are channels
+// (others are listed in a warning); an array without any time base fails the read, which asks
+// for the sample rate. The rules in user terms: data_schema/record.md, "MATLAB .mat".
 #include <matio.h>
 
 #include <algorithm>
