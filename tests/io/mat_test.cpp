@@ -390,6 +390,57 @@ TEST(MatTimeVector, UniformGivesTimeBaseNonUniformErrorsOrResamples) {
   std::filesystem::remove(bad);
 }
 
+// A v5 file with struct s {gs: 4 doubles, sr: class double stored as uint16, rate: shaft Hz,
+// load: '25'}, and, if `stray`, a top-level vector y outside the struct.
+std::string WriteStruct(const std::string& name, bool stray) {
+  auto path = (std::filesystem::temp_directory_path() / ("roughvib_mat_test_" + name)).string();
+  mat_t* m = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+  std::vector<double> gs = {0.5, -0.25, 0.125, 1};
+  std::uint16_t sr = 48828;
+  double rate = 25;
+  char load[] = "25";
+  std::size_t vec[2] = {4, 1}, one[2] = {1, 1}, str[2] = {1, 2};
+  const char* fields[] = {"gs", "sr", "rate", "load"};
+  matvar_t* s = Mat_VarCreateStruct("s", 2, one, fields, 4);
+  Mat_VarSetStructFieldByName(s, "gs", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, vec, gs.data(), MAT_F_DONT_COPY_DATA));
+  Mat_VarSetStructFieldByName(s, "sr", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_UINT16, 2, one, &sr, MAT_F_DONT_COPY_DATA));
+  Mat_VarSetStructFieldByName(s, "rate", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, &rate, MAT_F_DONT_COPY_DATA));
+  Mat_VarSetStructFieldByName(s, "load", 0, Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, str, load, MAT_F_DONT_COPY_DATA));
+  Mat_VarWrite(m, s, MAT_COMPRESSION_ZLIB);
+  Mat_VarFree(s);
+  if (stray) {
+    matvar_t* y = Mat_VarCreate("y", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, vec, gs.data(), MAT_F_DONT_COPY_DATA);
+    Mat_VarWrite(m, y, MAT_COMPRESSION_NONE);
+    Mat_VarFree(y);
+  }
+  Mat_Close(m);
+  return path;
+}
+
+TEST(MatStructs, RateBelongsToItsStructAndScalarsBecomeMetadata) {
+  auto p = WriteStruct("struct.mat", false);
+  Record r = Read(p, std::nullopt);
+  ASSERT_EQ(r.channels.size(), 1u);
+  EXPECT_EQ(r.channels[0].name, "s.gs");
+  EXPECT_DOUBLE_EQ(r.channels[0].dt_s, 1.0 / 48828);  // uint16 storage read as the double class
+  EXPECT_THAT(r.channels[0].samples, ElementsAre(0.5, -0.25, 0.125, 1));
+  EXPECT_EQ(r.attributes["time_base_from"], "variable s.sr [Hz]");
+  EXPECT_EQ(r.operating_point.spindle_rpm, 1500.0);  // s.rate [Hz] beside s.sr, x 60
+  EXPECT_EQ(r.attributes["spindle_rpm_from"], "variable s.rate = 25 Hz (shaft rate) x 60");
+  EXPECT_FALSE(r.operating_point.load_N);  // '25' states no unit
+  EXPECT_EQ(r.attributes["variables"]["s.load"], "25");
+  EXPECT_EQ(r.attributes["variables"]["s.sr"], 48828.0);
+  auto stray = WriteStruct("struct_stray.mat", true);
+  EXPECT_THAT([&] { Read(stray, std::nullopt); },
+              ThrowsMessage<Error>(AllOf(HasSubstr(stray + ": no time base for y:"), HasSubstr("s.gs, y, s.load"),
+                                         HasSubstr("--rate-Hz"))));
+  Record given = Read(stray, 1000.0);
+  EXPECT_EQ(given.channels.size(), 2u);
+  EXPECT_THAT(given.warnings.back(), HasSubstr("replaces what the file states: variable s.sr [Hz] = 48828 Hz"));
+  std::filesystem::remove(p);
+  std::filesystem::remove(stray);
+}
+
 TEST(MatSniff, HeaderAndV4) {
   auto f = MatFormat();
   std::string v5 = "MATLAB 5.0 MAT-file, Platform: GLNX86";
