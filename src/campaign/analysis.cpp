@@ -19,7 +19,8 @@ using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Steps 1-2: every recording read and analysed (or taken from the cache), in parallel.
-void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const ProgressReporter& progress) {
+void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const CampaignImport& flags,
+                       const ProgressReporter& progress) {
   const Campaign& c = R.campaign;
   const auto t0 = Clock::now();
   const nlohmann::json settings = {{"version", kCacheVersion},
@@ -31,12 +32,15 @@ void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const Progre
     const auto& cr = c.recordings[i];
     nlohmann::json key = settings;
     key["entry"] = c.json["recordings"][i];
+    // How the file is read is part of what its result depends on (absent when nothing is set,
+    // so caches of manifests without `import` stay valid).
+    if (const nlohmann::json im = ImportJson(EffectiveImport(c, cr, flags)); !im.empty()) key["import"] = im;
     const std::string hash = ResultCache::RecordEntry(cr.path, key);
     bool reused = false;
     RecordResult r = cache.Get<RecordResult>(
         hash,
         [&] {
-          RecordResult a = AnalyseRecording(c, cr);
+          RecordResult a = AnalyseRecording(c, cr, flags);
           a.hash = hash;
           return a;
         },
@@ -147,7 +151,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   R.out_dir = options.out_dir.empty() ? (fs::path(campaign.dir) / "analysis").string() : options.out_dir;
   const ResultCache cache((fs::path(R.out_dir) / "cache").string(), options.use_cache);
   const ProgressReporter progress(options.progress, "analyze");
-  AnalyseRecordings(R, cache, progress);
+  AnalyseRecordings(R, cache, options.read_flags, progress);
   FitFrequencySeries(R);
   Predict(R, cache, progress);
   WarnAboutRecordsAndFit(R);

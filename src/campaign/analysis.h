@@ -30,6 +30,7 @@ struct AnalyzeOptions {
   bool use_cache = true;
   Progress* progress = nullptr;  // a line per recording and ensemble (null: silent)
   std::string command;        // provenance
+  CampaignImport read_flags;  // `roughvib analyze` reading flags, over the manifest's (every recording)
 };
 
 struct StageTime {

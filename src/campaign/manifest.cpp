@@ -21,6 +21,25 @@ std::string Fmt(double v) { return FormatNumber(v, 10); }
 using config::Binding;
 using config::Doc;
 
+const Binding<CampaignImport>& ImportBinding() {
+  static const auto b =
+      Binding<CampaignImport>("how recordings are read", "")
+          .Add("rate_Hz", &CampaignImport::rate_Hz,
+               Doc("Sample rate of files that store no time base (CSV without a time column or rate line, "
+                   "headerless tables, MAT/TDMS/MDF without one), as `--rate-Hz`; for MAT/TDMS/MDF it overrides "
+                   "the file's rate.")
+                   .Unit("Hz")
+                   .Above(0))
+          .Add("decimal_comma", &CampaignImport::decimal_comma, Doc("Text files use ',' as the decimal mark."))
+          .Add("resample", &CampaignImport::resample,
+               Doc("Interpolate an irregular time column or timestamp channel onto a uniform grid."))
+          .Add("format", &CampaignImport::format, Doc("Force a reader (csv, lvm, uff58, tdms, mat, mdf, wav, hdf5)."))
+          .Add("units", &CampaignImport::units, Doc("Unit of channels whose file states none, e.g. \"um\" or \"g\"."))
+          .Add("channel", &CampaignImport::channel,
+               Doc("Channel to analyse (default: \"displacement\", else the first vibration channel by quantity)."));
+  return b;
+}
+
 const Binding<CampaignRecording>& RecordingBinding() {
   static const auto b =
       Binding<CampaignRecording>("recording", "")
@@ -32,7 +51,11 @@ const Binding<CampaignRecording>& RecordingBinding() {
           .Add("spindle_rpm", &CampaignRecording::spindle_rpm,
                Doc("Spindle speed; default: the recording's metadata or rpm channel.").Unit("rpm").Above(0))
           .Add("channel", &CampaignRecording::channel,
-               Doc("Displacement channel (default: \"displacement\", or the only non-tachometer channel).").OmitEmpty());
+               Doc("Channel to analyse (default: the campaign's import.channel, else \"displacement\", else the "
+                   "first vibration channel by quantity).")
+                   .OmitEmpty())
+          .Add("import", &CampaignRecording::import, ImportBinding(),
+               Doc("How this recording is read, over the campaign's `import`."));
   return b;
 }
 
@@ -153,6 +176,8 @@ const config::Binding<Campaign>& CampaignBinding() {
         .Add("slider", &Campaign::slider, fit::SliderBinding(true), Doc("The slider the campaign ran.").Required())
         .Add("recordings", &Campaign::recordings, RecordingBinding(),
              Doc("The recordings, one per operating point (or run-up).").Required())
+        .Add("import", &Campaign::import, ImportBinding(),
+             Doc("How the recordings are read (as `roughvib import`'s flags); a recording's `import` overrides it."))
         .Add("analysis", &Campaign::analysis, AnalysisBinding(), Doc("Spectral analysis settings."));
     // The fit spec fields are read by fit::FitOptionsFromJson with the campaign's own rules
     // (CampaignFromJson): here they are only described and checked.
@@ -247,6 +272,25 @@ void ReadRoughScene(Campaign& c) {
 }
 
 }  // namespace
+
+CampaignImport MergeImport(const CampaignImport& base, const CampaignImport& over) {
+  CampaignImport m = base;
+  if (over.rate_Hz) m.rate_Hz = over.rate_Hz;
+  if (over.decimal_comma) m.decimal_comma = over.decimal_comma;
+  if (over.resample) m.resample = over.resample;
+  if (over.format) m.format = over.format;
+  if (over.units) m.units = over.units;
+  if (over.channel) m.channel = over.channel;
+  return m;
+}
+
+nlohmann::json ImportJson(const CampaignImport& im) { return ImportBinding().Write(im); }
+
+CampaignImport EffectiveImport(const Campaign& c, const CampaignRecording& cr, const CampaignImport& flags) {
+  CampaignImport own = cr.import.value_or(CampaignImport{});
+  if (!cr.channel.empty()) own.channel = cr.channel;
+  return MergeImport(MergeImport(c.import.value_or(CampaignImport{}), own), flags);
+}
 
 Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) {
   Campaign c = CampaignBinding().Read(j, {manifest, ""});

@@ -19,13 +19,28 @@
 
 namespace roughvib::campaign {
 
+// How recordings are read, as `roughvib import`'s flags say it: the `import` object of
+// campaign.json applies to every recording, a recording's own `import` object over it, and
+// `roughvib analyze` flags over both. Absent = the reader's default.
+struct CampaignImport {
+  std::optional<double> rate_Hz;        // --rate-Hz: files that store no time base
+  std::optional<bool> decimal_comma;    // --decimal-comma
+  std::optional<bool> resample;         // --resample
+  std::optional<std::string> format;    // --format
+  std::optional<std::string> units;     // --units: unit of channels whose file states none
+  std::optional<std::string> channel;   // the channel to analyse (a recording's `channel` too)
+};
+// Every field `over` gives, over `base`.
+CampaignImport MergeImport(const CampaignImport& base, const CampaignImport& over);
+
 struct CampaignRecording {
   std::string file;                      // as written in the manifest
   std::string path;                      // resolved against the campaign folder
   std::optional<double> load_N;          // F [N]; else the recording's metadata
   std::optional<double> speed_m_s;       // v_s [m/s]; else the recording's metadata
   std::optional<double> spindle_rpm;     // spindle speed [rpm]; else metadata or rpm channel
-  std::string channel;                   // displacement channel; "" = "displacement" or the only one
+  std::string channel;                   // channel to analyse; "" = io::ChooseAnalysisChannel's choice
+  std::optional<CampaignImport> import;  // this recording's `import` object, as written
   std::string location;                  // "campaign.json: recordings[3]" for messages
 };
 
@@ -78,6 +93,7 @@ struct Campaign {
   std::string dir;                       // the campaign folder
   fit::Slider slider;
   std::vector<CampaignRecording> recordings;
+  std::optional<CampaignImport> import;  // the campaign's `import` object (every recording)
   CampaignAnalysis analysis;
   fit::FitOptions fit;                   // series empty: the campaign makes them
   std::string fit_spec;                  // the fit spec file used, if any
@@ -85,6 +101,12 @@ struct Campaign {
   nlohmann::json truth;                  // synthetic campaigns: the generator's true parameters
   nlohmann::json json;                   // the manifest as read
 };
+
+// How recording `cr` of `c` is read: the campaign's import settings, the recording's over them,
+// the recording's `channel` over both, then `flags` (roughvib analyze's) over all.
+CampaignImport EffectiveImport(const Campaign& c, const CampaignRecording& cr, const CampaignImport& flags = {});
+// As campaign.json writes it ({} when nothing is set).
+nlohmann::json ImportJson(const CampaignImport& im);
 
 // `path` is the campaign folder (reads path/campaign.json) or the manifest itself. Throws
 // roughvib::Error / ConfigError naming the manifest, key path, value and rule; a recording file

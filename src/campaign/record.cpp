@@ -7,6 +7,7 @@
 #include "common/errors.h"
 #include "common/format.h"
 #include "io/format.h"
+#include "io/import.h"
 #include "signal/spectrogram.h"
 #include "signal/window.h"
 
@@ -80,14 +81,30 @@ signal::RecordPeakOptions PeakOptions(const CampaignAnalysis& a, double fs) {
   return o;
 }
 
-RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr) {
+namespace {
+io::ImportSettings ToImportSettings(const CampaignImport& im) {
+  io::ImportSettings s;
+  if (im.rate_Hz) {
+    s.read.rate_Hz = im.rate_Hz;         // CSV and headerless tables: the rate they lack
+    s.read.sample_rate_Hz = im.rate_Hz;  // MAT/TDMS/MDF: as `--rate-Hz`, over the file's
+  }
+  s.read.decimal_comma = im.decimal_comma.value_or(false);
+  s.read.resample = im.resample.value_or(false);
+  s.read.format = im.format.value_or("");
+  s.units = im.units.value_or("");
+  return s;
+}
+}  // namespace
+
+RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr, const CampaignImport& flags) {
   const auto t0 = Clock::now();
   RecordResult out;
   out.file = cr.file;
   out.path = cr.path;
+  const CampaignImport im = EffectiveImport(c, cr, flags);
   io::Record rec;
   try {
-    rec = io::ReadRecord(cr.path);
+    rec = io::ReadRecord(cr.path, ToImportSettings(im));
   } catch (const Error& e) {
     throw Error(cr.location + ": " + e.what());
   }
@@ -101,8 +118,12 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr) {
   for (const auto& w : rec.warnings)
     if (w.find("clipping") != std::string::npos) out.clipped = true;
   const std::string where = cr.location + " (" + cr.file + ")";
-  const io::Channel& ch = io::PickAnalysisChannel(rec, cr.channel, where, "add \"channel\" to this recording");
+  const io::ChannelChoice choice =
+      io::ChooseAnalysisChannel(rec, im.channel.value_or(""), where, "add \"channel\" to this recording");
+  const io::Channel& ch = *choice.channel;
   out.channel = ch.name;
+  if (!im.channel && choice.reason != "the channel named displacement")
+    out.warnings.push_back(cr.file + ": analysed channel \"" + ch.name + "\": " + choice.reason);
   out.unit = ch.unit;
   const double fs = ch.rate_Hz();
   out.sample_rate_Hz = fs;

@@ -58,6 +58,8 @@ signal::RecordPeakOptions PeakOptions(const CampaignAnalysis& analysis, double s
 
 // Reads and analyses one recording. Throws roughvib::Error naming the manifest entry (the file, a
 // conflicting operating point, a channel that cannot be analysed).
-RecordResult AnalyseRecording(const Campaign& campaign, const CampaignRecording& recording);
+// `flags`: roughvib analyze's reading flags, over the manifest's (EffectiveImport).
+RecordResult AnalyseRecording(const Campaign& campaign, const CampaignRecording& recording,
+                              const CampaignImport& flags = {});
 
 }  // namespace roughvib::campaign

@@ -3,6 +3,7 @@ add_library(roughvib_cli
   progress.cpp
   lcp.cpp
   output.cpp
+  read_flags.cpp
   predict.cpp
   reproduce.cpp
   schema.cpp

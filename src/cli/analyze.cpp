@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "cli/progress.h"
+#include "cli/read_flags.h"
 #include "common/errors.h"
 #include "campaign/analysis.h"
 #include "report/campaign_outputs.h"
@@ -16,9 +17,22 @@ namespace roughvib::cli {
 namespace {
 
 struct AnalyzeCliOptions {
-  std::string campaign, out;
+  std::string campaign, out, channel;
   bool json = false, no_cache = false;
+  ReadFlags read;
 };
+
+// The reading flags as campaign import settings (a flag not given sets nothing).
+campaign::CampaignImport FlagsAsImport(const AnalyzeCliOptions& o) {
+  campaign::CampaignImport im;
+  im.rate_Hz = o.read.rate_Hz;
+  if (o.read.decimal_comma) im.decimal_comma = true;
+  if (o.read.resample) im.resample = true;
+  if (!o.read.format.empty()) im.format = o.read.format;
+  if (!o.read.units.empty()) im.units = o.read.units;
+  if (!o.channel.empty()) im.channel = o.channel;
+  return im;
+}
 
 void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   const campaign::Campaign c = campaign::ReadCampaign(o.campaign);
@@ -27,6 +41,7 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   ao.use_cache = !o.no_cache;
   ao.progress = ProgressFor(io, !o.json);
   ao.command = "analyze " + o.campaign;
+  ao.read_flags = FlagsAsImport(o);
   campaign::CampaignResult r = campaign::AnalyzeCampaign(c, ao);
   report::WriteCampaignOutputs(r);
   if (o.json) {
@@ -100,6 +115,8 @@ void SetupAnalyze(CLI::App& app, const Streams& io) {
   sub->add_option("-o,--out", opt->out, "Output folder (default: CAMPAIGN/analysis)");
   sub->add_flag("--json", opt->json, "Print summary.json (keys fit, operating_points, warnings, ...)");
   sub->add_flag("--no-cache", opt->no_cache, "Analyse every recording again (ignore and do not write the cache)");
+  sub->add_option("--channel", opt->channel, "Channel to analyse in every recording (over the manifest's)");
+  AddReadFlags(sub, opt->read);  // over the manifest's `import` settings, for every recording
   sub->callback([opt, io] { RunAnalyze(*opt, io); });
 }
 

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "cli/commands.h"
+#include "cli/read_flags.h"
 #include "cli/output.h"
 #include "io/import.h"
 #include "common/errors.h"
@@ -18,22 +19,16 @@ namespace {
 struct ImportCliOptions {
   std::string file, output;
   std::vector<std::string> channels, set;
-  std::string units, surface, format;
-  std::optional<double> load_N, speed_m_s, rpm, rate_Hz;
-  bool resample = false, decimal_comma = false, override_metadata = false, json = false;
+  std::string surface;
+  std::optional<double> load_N, speed_m_s, rpm;
+  ReadFlags read;
+  bool override_metadata = false, json = false;
 };
 
 void RunImport(const ImportCliOptions& o, const Streams& io, const std::string& command) {
   io::ImportSettings s;
-  s.read.decimal_comma = o.decimal_comma;
-  s.read.resample = o.resample;
-  s.read.format = o.format;
-  s.read.rate_Hz = o.rate_Hz;
-  // The same flag gives the rate of MAT/TDMS/MDF channels without a time base (their errors
-  // name --rate-Hz); for those formats it overrides what the file says (noted in the record).
-  s.read.sample_rate_Hz = o.rate_Hz;
+  ApplyReadFlags(o.read, s);
   s.channels = o.channels;
-  s.units = o.units;
   s.conflict = o.override_metadata ? io::MetadataConflict::kOverride : io::MetadataConflict::kError;
   auto num = [&](const char* key, const std::optional<double>& v, const char* flag) {
     if (v) s.metadata.push_back({key, Num(*v, 17), flag});
@@ -68,7 +63,6 @@ void SetupImport(CLI::App& app, const Streams& io) {
   sub->add_option("file", opt->file, "Recording: csv, tsv, lvm, uff (58/58b), h5, ...")->required()->check(CLI::ExistingFile);
   sub->add_option("-o,--output", opt->output, "Record file to write (HDF5), written atomically")->required();
   sub->add_option("--channel", opt->channels, "Keep only this channel (repeatable)");
-  sub->add_option("--units", opt->units, "Unit of channels whose file states none, e.g. um");
   sub->add_option("--load-N", opt->load_N, "Normal load [N]")->check(CLI::NonNegativeNumber);
   sub->add_option("--speed-m-s", opt->speed_m_s, "Sliding speed [m/s]")->check(CLI::NonNegativeNumber);
   sub->add_option("--rpm", opt->rpm, "Spindle speed [rpm]")->check(CLI::NonNegativeNumber);
@@ -76,10 +70,7 @@ void SetupImport(CLI::App& app, const Streams& io) {
   sub->add_option("--set", opt->set, "Any metadata KEY=VALUE (gauge_range_m=50e-6, slider_mass_kg=4e-5, ...)");
   sub->add_flag("--override", opt->override_metadata,
                 "Flags win over contradicting file metadata (the file's value is kept in attributes.overridden)");
-  sub->add_flag("--resample", opt->resample, "Interpolate a non-uniform time column onto a uniform grid (recorded)");
-  sub->add_flag("--decimal-comma", opt->decimal_comma, "Text files use ',' as the decimal mark");
-  sub->add_option("--format", opt->format, "Force a format instead of detecting it");
-  sub->add_option("--rate-Hz", opt->rate_Hz, "Sample rate [Hz] of a record without a time base: CSV without a time column or rate line; MAT/TDMS/MDF (there it overrides the file's rate)")->check(CLI::PositiveNumber);
+  AddReadFlags(sub, opt->read);
   sub->add_flag("--json", opt->json, "JSON summary");
   sub->callback([opt, io, sub] {
     std::string c = "roughvib import";

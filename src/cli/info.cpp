@@ -5,6 +5,8 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "cli/read_flags.h"
+#include "io/import.h"
 #include "io/io.h"
 #include "io/metadata.h"
 
@@ -15,8 +17,7 @@ namespace {
 struct InfoOptions {
   std::string file;
   bool json = false;
-  io::ImportOptions read;
-  double rate_Hz = 0;
+  ReadFlags read;
 };
 
 nlohmann::json ChannelsJson(const io::Record& r) {
@@ -26,15 +27,18 @@ nlohmann::json ChannelsJson(const io::Record& r) {
                         {"original_unit", c.original_unit}, {"t0_s", c.t0_s}, {"dt_s", c.dt_s}};
     // UFF spectra: the "time base" is a frequency axis; say so rather than let rate_Hz mislead.
     if (c.attributes.contains("abscissa")) j["abscissa"] = c.attributes["abscissa"];
+    // Where the time base came from and how far the file's stamps scatter about it.
+    for (const char* k : {"time_base_from", "time_jitter_max_s", "start_time"})
+      if (c.attributes.contains(k)) j[k] = c.attributes[k];
     a.push_back(std::move(j));
   }
   return a;
 }
 
 void RunInfo(const InfoOptions& o, const Streams& io) {
-  io::ImportOptions read = o.read;
-  if (o.rate_Hz > 0) read.rate_Hz = o.rate_Hz;
-  const io::Record r = io::ReadRecord(o.file, read);
+  io::ImportSettings s;
+  ApplyReadFlags(o.read, s);
+  const io::Record r = io::ReadRecord(o.file, s);
   if (o.json) {
     *io.out << nlohmann::json{{"format", r.source_format}, {"channels", ChannelsJson(r)},
                               {"metadata", io::MetadataJson(r)}}.dump(2)
@@ -69,10 +73,7 @@ void SetupInfo(CLI::App& app, const Streams& io) {
   CLI::App* sub = app.add_subcommand("info", "List the channels, lengths, rates, units and metadata of a file");
   sub->add_option("file", opt->file, "Any file roughvib reads (csv, lvm, uff58, h5, ...)")->required()->check(CLI::ExistingFile);
   sub->add_flag("--json", opt->json, "JSON output: {format, channels, metadata}");
-  sub->add_flag("--decimal-comma", opt->read.decimal_comma, "Text files use ',' as the decimal mark");
-  sub->add_flag("--resample", opt->read.resample, "Interpolate a non-uniform time column onto a uniform grid");
-  sub->add_option("--format", opt->read.format, "Force a format instead of detecting it");
-  sub->add_option("--rate-Hz", opt->rate_Hz, "Sample rate of a CSV without a time column [Hz]")->check(CLI::PositiveNumber);
+  AddReadFlags(sub, opt->read);
   sub->callback([opt, io] { RunInfo(*opt, io); });
 }
 

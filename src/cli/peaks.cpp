@@ -22,6 +22,8 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "cli/read_flags.h"
+#include "io/import.h"
 #include "io/io.h"
 #include "common/errors.h"
 #include "signal/record_peaks.h"
@@ -38,6 +40,7 @@ struct PeaksOptions {
   std::size_t max_peaks = signal::RecordPeakOptions{}.peaks.max_peaks;
   double runup_segment_s = signal::RecordPeakOptions{}.runup_segment_s;
   bool velocity = false, json = false;
+  ReadFlags read;
 };
 
 signal::Band ParseBand(const std::string& s) {
@@ -80,12 +83,16 @@ nlohmann::json RidgeJson(const signal::Ridge& r) {
 }
 
 nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std::vector<std::string>& lines) {
-  const io::Record rec = io::ReadRecord(file);
-  const io::Channel& ch = io::PickAnalysisChannel(rec, o.channel, file, "pass --channel NAME");
+  io::ImportSettings settings;
+  ApplyReadFlags(o.read, settings);
+  const io::Record rec = io::ReadRecord(file, settings);
+  const io::ChannelChoice choice = io::ChooseAnalysisChannel(rec, o.channel, file, "pass --channel NAME");
+  const io::Channel& ch = *choice.channel;
   const double fs = ch.rate_Hz();
   nlohmann::json j;
   j["file"] = file;
   j["channel"] = ch.name;
+  j["channel_choice"] = choice.reason;
   j["unit"] = o.velocity ? (ch.unit.empty() ? "1/s" : ch.unit + "/s") : ch.unit;
   j["load_N"] = Opt(rec.operating_point.load_N);
   j["speed_m_s"] = Opt(rec.operating_point.speed_m_s);
@@ -151,6 +158,8 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std
   j["message"] = res.message.empty() ? nlohmann::json(nullptr) : nlohmann::json(res.message);
 
   // Human-readable summary.
+  if (o.channel.empty() && choice.reason != "the channel named displacement")
+    lines.push_back(file + ": analysing channel \"" + ch.name + "\": " + choice.reason);
   lines.push_back(file + ": channel \"" + ch.name + "\", " + std::to_string(ch.samples.size()) + " samples at " +
                   Num(fs) + " Hz, " +
                   (res.spindle_rpm ? "spindle " + Num(*res.spindle_rpm) + " rpm" : std::string("no spindle speed")) +
@@ -195,7 +204,10 @@ void SetupPeaks(CLI::App& app, const Streams& io) {
   CLI::App* sub = app.add_subcommand(
       "peaks", "Spectral peaks with frequency uncertainty, width and Q; spindle orders told from roughness peaks");
   sub->add_option("files", opt->files, "Records (HDF5) or any files roughvib reads")->required()->check(CLI::ExistingFile);
-  sub->add_option("--channel", opt->channel, "Channel to analyse (default: displacement)");
+  sub->add_option("--channel", opt->channel,
+                  "Channel to analyse (default: displacement, else the first vibration channel by quantity: "
+                  "displacement, velocity, acceleration, unitless; the output says which)");
+  AddReadFlags(sub, opt->read);
   sub->add_option("--rpm", opt->rpm,
                   "Spindle speed [rpm] (default: the record's spindle_rpm, else its rpm channel's mean; a record "
                   "whose rpm channel varies by > 5% is a run-up whatever is given)")

@@ -14,6 +14,8 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "cli/progress.h"
+#include "cli/read_flags.h"
+#include "io/import.h"
 #include "io/io.h"
 #include "io/hdf5_tree.h"
 #include "common/errors.h"
@@ -27,6 +29,7 @@ struct SpectrumOptions {
   std::string file, output, channel, window = "hann", welch, detrend = "constant";
   bool velocity = false;
   double confidence = 0.0;
+  ReadFlags read;
   std::size_t chunk_samples = std::size_t{1} << 20;  // hyperslab length when streaming
 };
 
@@ -133,9 +136,12 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
       rec.channels.push_back(std::move(c));
     }
   } else {
-    rec = io::ReadRecord(o.file);
+    io::ImportSettings settings;
+    ApplyReadFlags(o.read, settings);
+    rec = io::ReadRecord(o.file, settings);
   }
-  const io::Channel& ch = io::PickAnalysisChannel(rec, o.channel, o.file, "pass --channel NAME");
+  const io::ChannelChoice choice = io::ChooseAnalysisChannel(rec, o.channel, o.file, "pass --channel NAME");
+  const io::Channel& ch = *choice.channel;
   std::string unit = ch.unit;
   if (o.velocity) unit = unit.empty() ? "1/s" : unit + "/s";
   std::ostringstream out;
@@ -223,7 +229,9 @@ void SetupSpectrum(CLI::App& app, const Streams& io) {
   sub->add_option("file", opt->file, "Record (HDF5) or any file roughvib reads (CSV time_s,displacement_m, ...)")
       ->required()->check(CLI::ExistingFile);
   sub->add_option("-o,--output", opt->output, "Spectrum file to write (.h5: data_schema/spectrum.md; or .csv), atomically")->required();
-  sub->add_option("--channel", opt->channel, "Channel to analyse (default: displacement)");
+  sub->add_option("--channel", opt->channel,
+                  "Channel to analyse (default: displacement, else the first vibration channel by quantity)");
+  AddReadFlags(sub, opt->read);
   sub->add_option("--window", opt->window, "rectangular, hann, hamming, blackmanharris, flattop")->capture_default_str();
   sub->add_option("--welch", opt->welch, "Welch PSD with SEGMENT[,OVERLAP] samples (default overlap: half)");
   sub->add_option("--detrend", opt->detrend, "none, constant, linear (per segment for --welch)")->capture_default_str();

@@ -72,6 +72,13 @@ void ApplySettings(Record& r, const ImportSettings& s) {
   ApplyMetadata(r, s);
 }
 
+Record ReadRecord(const std::string& path, const ImportSettings& s) {
+  Record r = ReadRecord(path, s.read);
+  ApplySettings(r, s);
+  CheckRecord(r);  // again: metadata from flags (gauge range) may add clipping warnings
+  return r;
+}
+
 ImportSummary ImportToHdf5(const std::string& path, const std::string& out, const ImportSettings& s) {
   ImportSummary sum;
   sum.format = s.read.format.empty() ? DetectFormat(path) : s.read.format;

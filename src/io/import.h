@@ -40,6 +40,9 @@ struct ImportSummary {
 
 // Applies channel selection, --units and user metadata to a record read whole.
 void ApplySettings(Record& record, const ImportSettings& settings);
+// Reads `path` whole with `settings` (reader options, then ApplySettings and the record checks):
+// the record `roughvib import` would write, for commands that analyse a file directly.
+Record ReadRecord(const std::string& path, const ImportSettings& settings);
 
 // Reads `path` and writes the canonical record to `out` atomically. Throws roughvib::Error
 // (naming file, line/offset, field, value) and leaves `out` untouched on failure.

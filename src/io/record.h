@@ -65,11 +65,21 @@ struct Record {
   bool has_channel(const std::string& name) const;
 };
 
-// The channel a spectral analysis reads: `wanted` if given, else "displacement", else the only
-// channel that is not a tachometer (the operating point's rpm_channel, unit 1/s or file unit rpm).
-// Throws roughvib::Error starting with `where`, listing the channels, and ending with `hint`
-// (how the caller's user names a channel, e.g. "pass --channel NAME").
-const Channel& PickAnalysisChannel(const Record& r, const std::string& wanted, const std::string& where,
-                                   const std::string& hint);
+// The channel a spectral analysis reads, and why that one (for the user: commands print it).
+struct ChannelChoice {
+  const Channel* channel = nullptr;
+  std::string reason;  // e.g. "the first of 3 acceleration channels (a, b, c); --channel picks another"
+};
+// `wanted` if given; else a channel named "displacement"; else the vibration channels, best
+// quantity first: displacement (unit m), velocity (m/s), acceleration (m/s^2), then channels
+// whose unit states no quantity (none, V), then other physical quantities (force, pressure,
+// ...). Never a tachometer (the operating point's rpm_channel, unit 1/s or file unit rpm), a
+// time, angle or temperature channel, or a constant one. Among several of the best quantity the
+// first in file order, saying which others there are. Peak frequencies do not depend on the
+// derivative; amplitudes keep their channel's unit. Throws roughvib::Error starting with `where`,
+// listing the channels, and ending with `hint` (how the user names a channel, e.g. "pass
+// --channel NAME") when `wanted` is absent or no channel qualifies.
+ChannelChoice ChooseAnalysisChannel(const Record& r, const std::string& wanted, const std::string& where,
+                                    const std::string& hint);
 
 }  // namespace roughvib::io

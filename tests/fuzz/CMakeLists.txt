@@ -22,7 +22,8 @@ set(FUZZ_FLAGS -std=c++20 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fn
     -I${PROJECT_SOURCE_DIR}/src)
 set(IO ${PROJECT_SOURCE_DIR}/src/io)
 set(FUZZ_SOURCES ${IO}/internal/text.cpp ${IO}/internal/timebase.cpp ${IO}/units.cpp ${IO}/metadata.cpp
-    ${IO}/record.cpp ${IO}/formats/csv.cpp ${IO}/formats/lvm.cpp ${IO}/formats/uff58.cpp)
+    ${IO}/record.cpp ${IO}/formats/csv.cpp ${IO}/formats/lvm.cpp ${IO}/formats/uff58.cpp
+    ${PROJECT_SOURCE_DIR}/src/common/format.cpp)
 set(FUZZ_OBJECTS)
 foreach(src ${FUZZ_SOURCES})
   get_filename_component(stem ${src} NAME_WE)

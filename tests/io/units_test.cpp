@@ -128,7 +128,7 @@ TEST(Units, CsvTachometerInHz) {
   EXPECT_EQ(tach.unit, "1/s");
   EXPECT_EQ(tach.original_unit, "Hz");
   EXPECT_EQ(tach.samples, (std::vector<double>{60, 61}));
-  EXPECT_EQ(PickAnalysisChannel(r, "", "run.csv", "").name, "gap");
+  EXPECT_EQ(ChooseAnalysisChannel(r, "", "run.csv", "").channel->name, "gap");
 }
 
 TEST(Units, CsvFormerlyBinaryOnlySpellings) {

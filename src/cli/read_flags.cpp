@@ -1,0 +1,29 @@
+#include "cli/read_flags.h"
+
+namespace roughvib::cli {
+
+void AddReadFlags(CLI::App* sub, ReadFlags& f) {
+  sub->add_option("--rate-Hz", f.rate_Hz,
+                  "Sample rate [Hz] of a recording that stores no time base (CSV without a time column or rate "
+                  "line, headerless tables, MAT/TDMS/MDF without one); for MAT/TDMS/MDF it overrides the file's rate")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--decimal-comma", f.decimal_comma, "Text files use ',' as the decimal mark");
+  sub->add_flag("--resample", f.resample,
+                "Interpolate an irregular time column or timestamp channel onto a uniform grid (recorded)");
+  sub->add_option("--format", f.format, "Force a format instead of detecting it (csv, lvm, uff58, tdms, mat, mdf, wav, hdf5)");
+  sub->add_option("--units", f.units, "Unit of channels whose file states none, e.g. um or g");
+}
+
+void ApplyReadFlags(const ReadFlags& f, io::ImportSettings& s) {
+  if (f.rate_Hz) {
+    // One flag for both readers' notions: CSV's fallback rate and the binary formats' override.
+    s.read.rate_Hz = f.rate_Hz;
+    s.read.sample_rate_Hz = f.rate_Hz;
+  }
+  if (f.decimal_comma) s.read.decimal_comma = true;
+  if (f.resample) s.read.resample = true;
+  if (!f.format.empty()) s.read.format = f.format;
+  if (!f.units.empty()) s.units = f.units;
+}
+
+}  // namespace roughvib::cli
