@@ -30,3 +30,9 @@ foreach(key cwru-97 cwru-105 cwru-130 cwru-109 mfpt-outer mfpt-isb)
                    ${ROUGHVIB_SHARED_DIR} ${key})
   set_tests_properties(io.real_mat.${key} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+foreach(key uff lvm tdms)
+  add_test(NAME io.real_files.${key}
+           COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/real_files_test.py $<TARGET_FILE:roughvib>
+                   ${ROUGHVIB_SHARED_DIR} ${key})
+  set_tests_properties(io.real_files.${key} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

@@ -8,15 +8,15 @@ Skips (exit 77 with a message) when SHARED_DIR/data/real is absent.
 """
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
 import h5py
 import numpy as np
 import scipy.io
-import scipy.optimize
-import scipy.signal
+
+import real_common
+from real_common import fail, need
 
 CWRU = "AaronCosmos-wdcnn_bearning_fault_diagnosis"
 MFPT = "Tan-Qiyu-Mechanical_Fault_Diagnosis_Dataset"
@@ -52,21 +52,7 @@ if not os.path.exists(path):
 
 
 def run(args):
-    p = subprocess.run([roughvib] + args, capture_output=True, text=True, timeout=300)
-    if p.returncode != 0:
-        fail(f"{args}: exit {p.returncode}\nstdout: {p.stdout}\nstderr: {p.stderr}")
-    return p.stdout
-
-
-def fail(msg):
-    print("FAIL:", msg)
-    sys.exit(1)
-
-
-def need(cond, msg):
-    if not cond:
-        fail(msg)
-    print("ok", msg)
+    return real_common.run(roughvib, args).stdout
 
 
 def oracle():
@@ -93,31 +79,6 @@ def oracle():
             else:
                 chans[k] = v.ravel(order="F")
     return chans, scalars
-
-
-def lines(x, fs):
-    """The three largest spectral lines in BAND_HZ, computed independently of roughvib: the
-    amplitude spectrum of the mean-free signal under a periodic Hann window over the whole record;
-    its local maxima (find_peaks); the eight highest bins each refined to the frequency where the
-    windowed DTFT |sum_k w_k x_k exp(-2 pi i f k / fs)| peaks within +-1 bin (the maximum-
-    likelihood frequency of one tone in white noise), ranked by that peak magnitude."""
-    x = np.asarray(x, float) - np.mean(x)
-    n = len(x)
-    xw = x * scipy.signal.get_window("hann", n, fftbins=True)
-    a = np.abs(np.fft.rfft(xw))
-    df = fs / n
-    lo, hi = int(np.ceil(BAND_HZ[0] / df)), int(np.floor(BAND_HZ[1] / df))
-    idx, _ = scipy.signal.find_peaks(a[lo:hi + 1])
-    idx = idx + lo
-    k = np.arange(n)
-    refined = []
-    for b in idx[np.argsort(a[idx])[::-1][:8]]:
-        def neg(f):
-            return -abs(np.dot(xw, np.exp(-2j * np.pi * f / fs * k)))
-        r = scipy.optimize.minimize_scalar(neg, bounds=((b - 1) * df, (b + 1) * df), method="bounded",
-                                           options={"xatol": 1e-5})
-        refined.append((-r.fun, r.x))
-    return [f for _, f in sorted(refined, reverse=True)[:3]]
 
 
 chans, scalars = oracle()
@@ -157,14 +118,17 @@ with h5py.File(h5, "r") as f:
     need(op["spindle_rpm"][()] == want_rpm and op["spindle_rpm"].attrs["units"] == "rpm",
          f"{key}: spindle_rpm = {want_rpm}")
 
-# peaks reads MAT files directly but has no --rate-Hz, so the CWRU files go through the record.
-src = h5 if rate else path
-for name, x in chans.items():
-    if not (name.endswith("_DE_time") or name == "bearing.gs"):
-        continue
-    want = lines(x, fs)
-    j = json.loads(run(["peaks", src, "--json", "--channel", name, "--band", f"{BAND_HZ[0]}:{BAND_HZ[1]}"]))
-    peaks = sorted(j["records"][0]["peaks"], key=lambda p: -p["amplitude"])[:3]
-    got = [p["frequency_Hz"] for p in peaks]
-    need(len(got) == 3 and all(abs(g - w) <= FREQ_TOL_HZ for g, w in zip(got, want)),
-         f"{key}: {name} three largest lines {np.round(got, 4).tolist()} Hz vs numpy {np.round(want, 4).tolist()} Hz")
+# peaks reads the MAT file itself, with the one flag a user can know (the rate the file lacks),
+# and picks the channel: the first vibration channel (CWRU: drive end; MFPT: bearing.gs).
+want_channel = next(n for n in chans if n.endswith("_DE_time") or n == "bearing.gs")
+j = json.loads(run(["peaks", path, "--json", "--band", f"{BAND_HZ[0]}:{BAND_HZ[1]}"] +
+                   (["--rate-Hz", str(rate)] if rate else [])))
+rec = j["records"][0]
+need(rec["channel"] == want_channel, f"{key}: peaks analyses {want_channel} without --channel")
+need(("first of" in rec["channel_choice"] or "only" in rec["channel_choice"]) and "channel" in rec["channel_choice"],
+     f"{key}: and says why: {rec['channel_choice']!r}")
+want = real_common.lines(chans[want_channel], fs, BAND_HZ)
+peaks = sorted(rec["peaks"], key=lambda p: -p["amplitude"])[:3]
+got = [p["frequency_Hz"] for p in peaks]
+need(len(got) == 3 and all(abs(g - w) <= FREQ_TOL_HZ for g, w in zip(got, want)),
+     f"{key}: {want_channel} three largest lines {np.round(got, 4).tolist()} Hz vs numpy {np.round(want, 4).tolist()} Hz")
