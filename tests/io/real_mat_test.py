@@ -82,6 +82,11 @@ def oracle():
 
 
 chans, scalars = oracle()
+if rate:
+    # Without the one flag it needs, the import says which file, what is missing and how to give it.
+    err = real_common.run(roughvib, ["import", path, "-o", os.path.join(tempfile.mkdtemp(), "x.h5")], code=2).stderr
+    need(os.path.basename(path) in err and "no time base" in err and "--rate-Hz" in err and '"rate_Hz"' in err,
+         f"{key}: without --rate-Hz: {err.strip()[:160]}...")
 tmp = tempfile.mkdtemp(prefix="roughvib-real-mat-")
 h5 = os.path.join(tmp, key + ".h5")
 run(["import", path, "-o", h5] + (["--rate-Hz", str(rate)] if rate else []))
