@@ -36,6 +36,9 @@ struct ImportOptions {
   std::string format;
   // CSV without a time column and without a `# rate_Hz:` / `# dt_s:` line: the sample rate [Hz].
   std::optional<double> rate_Hz;
+  // CSV without a heading row: the column names (--names, campaign key "names"), one per column,
+  // read like headings ("gap [um]" gives the unit). Empty = col1..colN.
+  std::vector<std::string> column_names;
 };
 
 struct FormatReader {

@@ -61,7 +61,7 @@ TEST(Csv, UnitsRowAndNoHeading) {
   o.rate_Hz = 1000;
   const Record b = Csv("1 2\n3 4\n", o);  // blank separated, no heading, rate from the caller
   ASSERT_EQ(b.channels.size(), 2u);
-  EXPECT_EQ(b.channels[1].name, "column 2");
+  EXPECT_EQ(b.channels[1].name, "col2");
   EXPECT_EQ(b.channels[1].samples, (std::vector<double>{2, 4}));
   EXPECT_EQ(b.channels[0].dt_s, 1e-3);
   const Record c = Csv("# rate_Hz: 25600\ngap_um\n1\n2\n");

@@ -2,6 +2,7 @@
 // request, explicit time column checked for uniformity. Layout: data_schema/record.md#csv.
 #include <algorithm>
 #include <cmath>
+#include <charconv>
 #include <cstring>
 
 #include "io/formats/readers.h"
@@ -36,6 +37,97 @@ bool IsTimeName(const std::string& name) {
   return n == "time" || n == "t" || n == "x_value" || n == "zeit" || n == "timestamp" ||
          n == "time_s" || n == "seconds";
 }
+
+bool IsKeyChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-';
+}
+
+}  // namespace
+
+// "load_N" / "Load [N]" / "rpm": one word (letters, digits, _ . -), optionally a bracketed unit.
+// "Test date" / "Recorded by" (a few words): metadata-shaped but not a key. Anything else
+// ("see http", "12:06:24" read as "12") is prose.
+CsvParser::KeyShape CsvParser::ShapeOfKey(std::string_view key) {
+  std::string name, unit;
+  SplitNameUnit(key, &name, &unit);
+  if (name.empty() || !std::isalpha(static_cast<unsigned char>(name.front()))) return KeyShape::kProse;
+  int words = 1;
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    if (name[i] == ' ') {
+      if (name[i - 1] != ' ') ++words;
+    } else if (!IsKeyChar(name[i])) {
+      return KeyShape::kProse;
+    }
+  }
+  return words == 1 ? KeyShape::kWord : words <= 4 ? KeyShape::kWords : KeyShape::kProse;
+}
+
+namespace {
+
+std::string KeyForm(std::string_view s) {  // lower case, blanks as '_'
+  std::string out = Lower(Trim(s));
+  for (char& c : out)
+    if (c == ' ') c = '_';
+  return out;
+}
+
+using Q = Quantity;
+// Header keys with a quantity: the record's key and unit, the spellings it is found under
+// (compared in KeyForm), and the unit a bare number takes (only where the key implies one).
+const CsvParser::HeaderKey kSpindle{"spindle_rpm", "rpm", {Q::kRotationSpeed}, 1, "rpm", "--rpm",
+                                    {"rpm", "spindle_speed", "shaft_speed"}};
+const CsvParser::HeaderKey kHeaderKeys[] = {
+    {"load_N", "N", {Q::kForce}, 1, "", "--load-N", {"load", "normal_load"}},
+    // a speed in a per-time unit (rpm, Hz) is the spindle's
+    {"speed_m_s", "m/s", {Q::kVelocity, Q::kRotationSpeed}, 2, "", "--speed-m-s", {"speed", "sliding_speed"},
+     false, &kSpindle},
+    kSpindle,
+    {"slider_mass_kg", "kg", {Q::kMass}, 1, "", "--set slider_mass_kg=", {"slider_mass"}},
+    {"slider_width_m", "m", {Q::kDisplacement}, 1, "", "--set slider_width_m=", {"slider_width"}},
+    {"slider_height_m", "m", {Q::kDisplacement}, 1, "", "--set slider_height_m=", {"slider_height"}},
+    {"gauge_range_m", "m", {Q::kDisplacement}, 1, "", "--set gauge_range_m=", {"gauge_range"}},
+    {"gauge_resolution_m", "m", {Q::kDisplacement}, 1, "", "--set gauge_resolution_m=", {"gauge_resolution"}},
+    {"gauge_bandwidth_Hz", "Hz", {Q::kRotationSpeed}, 1, "", "--set gauge_bandwidth_Hz=", {"gauge_bandwidth"}},
+    {"rate_Hz", "Hz", {Q::kRotationSpeed}, 1, "Hz", "--rate-Hz (campaign key \"rate_Hz\")",
+     {"sample_rate_hz", "sample_rate", "sampling_rate", "sampling_frequency", "fs"}, true},
+    {"dt_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {"dt", "sample_interval"}, true},
+    {"t0_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {"t0", "start_time"}, true},
+    // text keys
+    {"surface", "", {}, 0, "", "--surface", {}},
+    {"rpm_channel", "", {}, 0, "", "--set rpm_channel=", {}},
+    {"gauge_model", "", {}, 0, "", "--set gauge_model=", {}},
+};
+
+}  // namespace
+
+// Finds the header key `key` names: the record's own spelling in any case ("LOAD_N": *exact),
+// else a name among a key's spellings, with a unit in brackets or as a suffix ("Load [N]",
+// "sample_rate_kHz") returned in *unit.
+bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std::string* unit) {
+  *found = nullptr;
+  unit->clear();
+  const std::string form = KeyForm(key);
+  for (const HeaderKey& k : kHeaderKeys)
+    if (form == KeyForm(k.key)) {
+      *found = &k;
+      *unit = k.unit;
+      return true;
+    }
+  std::string name;
+  SplitNameUnit(key, &name, unit);
+  const std::string name_form = KeyForm(name);
+  for (const HeaderKey& k : kHeaderKeys)
+    for (const char* alias : k.aliases)
+      if (alias && (name_form == alias || (unit->empty() && form == alias))) {
+        *found = &k;
+        if (form == alias) unit->clear();
+        return false;
+      }
+  unit->clear();
+  return false;
+}
+
+namespace {
 
 }  // namespace
 
@@ -86,29 +178,88 @@ void CsvParser::Fields(std::string_view line) {
 }
 
 void CsvParser::Comment(std::string_view line) {
-  line = Trim(line);
+  const std::string_view text = Trim(line);
+  line = text;
   line.remove_prefix(line.front() == '/' ? 2 : 1);
   line = Trim(line);
   const std::size_t colon = line.find_first_of(":=");
   if (colon == std::string_view::npos || colon == 0) return;  // prose
   const std::string_view key = Trim(line.substr(0, colon));
   const std::string_view value = Trim(line.substr(colon + 1));
-  for (char c : key)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-')) return;
+  const KeyShape shape = ShapeOfKey(key);
+  if (shape == KeyShape::kProse) return;
   const std::string where = source_ + ":" + std::to_string(line_);
-  if (key == "rate_Hz" || key == "sample_rate_Hz" || key == "dt_s" || key == "t0_s") {
-    double v = 0;
-    if (!ParseDouble(value, false, &v) || !std::isfinite(v) || (key != "t0_s" && !(v > 0)))
-      throw Error(where + ": " + std::string(key) + " = \"" + std::string(value) +
-                  "\": expected a finite number" + (key == "t0_s" ? "" : " > 0"));
-    std::string k(key == "sample_rate_Hz" ? "rate_Hz" : std::string(key));
-    if (record_.attributes.contains(k) && record_.attributes[k].get<double>() != v)
-      throw Error(where + ": contradicting metadata: " + k + " = " + Exact(v) +
-                  ", but an earlier line gave " + Exact(record_.attributes[k].get<double>()));
-    record_.attributes[k] = v;
+  auto not_understood = [&](const std::string& why) {
+    record_.warnings.push_back(where + ": header line \"" + ToUtf8(text) +
+                               "\" looks like metadata but is not understood (" + why + "); not used");
+  };
+  const HeaderKey* hk = nullptr;
+  std::string key_unit;
+  const bool exact = FindHeaderKey(key, &hk, &key_unit);
+  if (!hk) {
+    if (shape == KeyShape::kWords) {
+      not_understood("\"" + ToUtf8(key) + "\" is not a key: keys are one word (load_N, speed_m_s, spindle_rpm, " +
+                     "surface, rate_Hz, ...; any other word is kept in attributes)");
+      return;
+    }
+    SetMetadata(record_, key, value, where);  // a record key or a free-form attribute
     return;
   }
-  SetMetadata(record_, key, value, where);
+  if (hk->quantity_count == 0) {  // a text key ("Surface: SP400")
+    SetMetadata(record_, hk->key, value, where);
+    return;
+  }
+  // A number, then optionally its unit: "0.5 N", "16 m/s", "20 kHz".
+  double v = 0;
+  const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
+  const std::string unit_text(r.ec == std::errc() ? Trim(value.substr(r.ptr - value.data())) : "");
+  std::string why;
+  if (r.ec != std::errc() || !std::isfinite(v)) {
+    if (exact && !hk->time_base) SetMetadata(record_, hk->key, value, where);  // throws, naming the value
+    why = "\"" + ToUtf8(value) + "\" is not a finite number";
+  } else {
+    const std::string unit = !unit_text.empty() ? unit_text : !key_unit.empty() ? key_unit : hk->default_unit;
+    const auto si = unit.empty() ? std::nullopt : ToSi(unit);
+    const HeaderKey* target = nullptr;
+    if (si)
+      for (int q = 0; q < hk->quantity_count; ++q)
+        if (si->quantity == hk->quantity[q]) target = q == 0 ? hk : hk->other;
+    if (unit.empty()) {
+      why = "no unit: write it after the number, e.g. \"" + ToUtf8(value) + " " + hk->unit + "\"";
+    } else if (!si) {
+      why = "unit \"" + ToUtf8(unit) + "\" is not in the unit table";
+    } else if (!target) {
+      why = "\"" + ToUtf8(unit) + "\" is a unit of " + std::string(QuantityName(si->quantity)) + ", not of " +
+            std::string(QuantityName(hk->quantity[0]));
+    } else {
+      // In the key's own unit (load_N in N, spindle_rpm in rpm): the value as written when the
+      // units agree, else through SI (one rounding each way).
+      const auto ku = ToSi(target->unit);
+      const double in_key_unit = si->scale == ku->scale && si->offset == ku->offset
+                                     ? v
+                                     : SiScaler(1.0 / ku->scale, -ku->offset / ku->scale)(SiScaler(si->scale, si->offset)(v));
+      SetHeaderValue(*target, in_key_unit, where);
+      return;
+    }
+  }
+  // A key spelled as the record's (load_N, rate_Hz) with a bad value is an error, as it always
+  // was; a looser spelling ("Load: heavy") may be prose and only warns.
+  if (exact || hk->time_base) throw Error(where + ": " + std::string(key) + " = \"" + ToUtf8(value) + "\": " + why);
+  not_understood(why + "; for the record write '# " + hk->key + ": VALUE' or pass " + hk->flag);
+}
+
+void CsvParser::SetHeaderValue(const HeaderKey& k, double v, const std::string& where) {
+  if (!k.time_base) {
+    SetMetadata(record_, k.key, Exact(v), where);
+    return;
+  }
+  const std::string key(k.key);
+  if (!(key == "t0_s" || v > 0))
+    throw Error(where + ": " + key + " = " + Exact(v) + ": expected a finite number > 0");
+  if (record_.attributes.contains(key) && record_.attributes[key].get<double>() != v)
+    throw Error(where + ": contradicting metadata: " + key + " = " + Exact(v) + ", but an earlier line gave " +
+                Exact(record_.attributes[key].get<double>()));
+  record_.attributes[key] = v;
 }
 
 void CsvParser::HeaderLine(std::string_view line) {
@@ -158,15 +309,54 @@ void CsvParser::HeaderLine(std::string_view line) {
     double v;
     if (!ParseDouble(f, options_.decimal_comma, &v)) numeric = false;
   }
+  const std::vector<std::string>& given = options_.column_names;
+  if (!numeric && !given.empty())
+    Fail("the file has a heading row (\"" + ToUtf8(Trim(line)) + "\"); --names (campaign key \"names\") is "
+         "for files without one");
+  if (numeric && !given.empty() && given.size() != names.size())
+    Fail(std::to_string(given.size()) + " column name(s) given (--names, campaign key \"names\"), but the "
+         "first data row has " + std::to_string(names.size()) + " columns; give exactly " +
+         std::to_string(names.size()));
   ncols_ = names.size();
-  SetupColumns(names, !numeric);
-  columns_known_ = true;
   if (numeric) {
     fields_ = names;
+    std::vector<std::string_view> heading(given.begin(), given.end());
+    SetupColumns(heading, !given.empty());
+  } else {
+    heading_.assign(Trim(line));
+    // Blank-separated headings hold blanks themselves ("gap (um)", "time [s] gap [um]"): a
+    // bracketed unit belongs to the word before it.
+    if (blank_sep_) {
+      std::vector<std::string_view> merged;
+      for (std::string_view w : names) {
+        if (!merged.empty() && (w.front() == '(' || w.front() == '['))
+          merged.back() = std::string_view(merged.back().data(), w.data() + w.size() - merged.back().data());
+        else
+          merged.push_back(w);
+      }
+      names = std::move(merged);
+      ncols_ = names.size();
+    }
+    SetupColumns(names, true);
+  }
+  columns_known_ = true;
+  if (numeric) {
     DataLine(line, fields_);
   } else {
     pending_units_row_ = true;
   }
+}
+
+void CsvParser::OneColumnHeading() {
+  // The heading split at blanks into more names than the data have fields, and the data have one:
+  // the whole heading names the one column ("displacement of slider (um)").
+  record_.channels.clear();
+  record_.attributes.erase("time_column");
+  time_col_ = -1;
+  time_scale_ = 1.0;
+  ncols_ = 1;
+  const std::vector<std::string_view> one{heading_};
+  SetupColumns(one, true);
 }
 
 void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool have_names) {
@@ -178,7 +368,7 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
       if (h.size() >= 2 && h.front() == '"' && h.back() == '"') h = h.substr(1, h.size() - 2);
       SplitNameUnit(ToUtf8(h), &name, &unit);
     }
-    if (name.empty()) name = "column " + std::to_string(c + 1);
+    if (name.empty()) name = "col" + std::to_string(c + 1);
     if (have_names && time_col_ < 0 && IsTimeName(name)) {
       const auto si = unit.empty() ? ToSi("s") : ToSi(unit);
       if (si && si->quantity == Quantity::kTime) {
@@ -201,6 +391,7 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
 void CsvParser::DataLine(std::string_view line, const std::vector<std::string_view>& fields) {
   (void)line;
   if (!started_) {
+    if (blank_sep_ && !heading_.empty() && fields.size() == 1 && ncols_ > 1) OneColumnHeading();
     for (const Channel& ch : record_.channels) scalers_.emplace_back(ch.si_scale, ch.si_offset);
     time_scaler_ = SiScaler(time_scale_, 0.0);
   }
@@ -294,11 +485,11 @@ void CsvParser::Finish() {
       dt = record_.attributes["dt_s"].get<double>();
     } else if (record_.attributes.contains("rate_Hz")) {
       dt = 1.0 / record_.attributes["rate_Hz"].get<double>();
-    } else if (options_.rate_Hz) {
-      dt = 1.0 / *options_.rate_Hz;
+    } else if (options_.rate_Hz || options_.sample_rate_Hz) {
+      dt = 1.0 / (options_.rate_Hz ? *options_.rate_Hz : *options_.sample_rate_Hz);
     } else {
       throw Error(source_ + ": no time column (named time, t or time_s) and no sample rate: add a "
-                  "'# rate_Hz: N' line or pass the rate");
+                  "'# rate_Hz: N' line or pass --rate-Hz (campaign key \"rate_Hz\")");
     }
     if (record_.attributes.contains("t0_s")) t0 = record_.attributes["t0_s"].get<double>();
   }

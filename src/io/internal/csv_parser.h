@@ -32,12 +32,33 @@ class CsvParser {
   void TakeSamples(std::vector<std::vector<double>>* out);
   std::size_t rows() const { return rows_; }
 
+  // A `# key: value` header key that holds a quantity (or text, quantity_count 0): the record
+  // key and its unit, the quantities a value's unit may measure (the second one, when given,
+  // redirects to `other`: a speed in rpm is the spindle's), the unit a bare number takes ("" =
+  // a bare number is ambiguous), the flag that gives it, and its looser spellings (KeyForm).
+  struct HeaderKey {
+    const char* key;
+    const char* unit;
+    Quantity quantity[2];
+    int quantity_count;
+    const char* default_unit;
+    const char* flag;
+    const char* aliases[5];
+    bool time_base = false;  // rate_Hz, dt_s, t0_s: kept in record.attributes for Finish
+    const HeaderKey* other = nullptr;
+  };
+
  private:
+  enum class KeyShape { kWord, kWords, kProse };
+  static KeyShape ShapeOfKey(std::string_view key);
+  static bool FindHeaderKey(std::string_view key, const HeaderKey** found, std::string* unit);
+  void SetHeaderValue(const HeaderKey& k, double v, const std::string& where);
   void HeaderLine(std::string_view line);
   void Comment(std::string_view line);
   void DataLine(std::string_view line, const std::vector<std::string_view>& fields);
   void SetupColumns(const std::vector<std::string_view>& names, bool have_names);
   void Fields(std::string_view line);
+  void OneColumnHeading();
   [[noreturn]] void Fail(const std::string& what) const;
 
   std::string source_;
@@ -50,6 +71,7 @@ class CsvParser {
   char sep_ = ',';
   bool blank_sep_ = false;
   std::vector<std::string_view> fields_;
+  std::string heading_;  // the heading row as written, trimmed ("" when the file has none)
   std::size_t ncols_ = 0;
   int time_col_ = -1;
   std::vector<int> channel_of_col_;  // data column -> channel index, -1 for time/ignored
