@@ -645,7 +645,8 @@ FitResult Fit(const std::vector<Series>& series_in, const FitOptions& options) {
 
 FitResult FitFiles(const FitOptions& options) {
   std::vector<Series> series;
-  for (const auto& f : options.series) series.push_back(ReadSeries(f, options.series_format));
+  for (const auto& f : options.series)
+    for (Series& s : ReadSeriesList(f, options.series_format)) series.push_back(std::move(s));
   return Fit(series, options);
 }
 

@@ -128,7 +128,7 @@ struct FitResult {
 // or the model cannot reach the data (a parameter pressed against its bound with a poor fit).
 FitResult Fit(const std::vector<Series>& series, const FitOptions& options);
 
-// Reads options.series (ReadSeries), completes their sliders from options.slider and fits.
+// Reads options.series (ReadSeriesList: a CSV may hold several), completes their sliders from options.slider and fits.
 FitResult FitFiles(const FitOptions& options);
 
 // Upper tail of the chi-square distribution, P(X > x) for `dof` degrees of freedom.

@@ -1,5 +1,6 @@
 #include "fit/series.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -51,12 +52,34 @@ std::string Trim(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
+// Cells split at commas; a cell in double quotes may hold commas and "" for a quote (as
+// `roughvib analyze` writes series names, report/campaign_outputs.cpp CsvField).
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> out;
   std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) out.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"' && Trim(cell).empty()) {
+      quoted = true;
+      cell.clear();
+    } else if (c == ',') {
+      out.push_back(Trim(cell));
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  out.push_back(Trim(cell));
   return out;
 }
 
@@ -161,10 +184,11 @@ nlohmann::json SeriesToJson(const Series& s) {
   return j;
 }
 
-Series SeriesFromCsv(const std::string& text, const std::string& source) {
+std::vector<Series> SeriesListFromCsv(const std::string& text, const std::string& source) {
   Series s;
   s.source = source;
   s.name = BaseName(source);
+  std::vector<Series> list;  // with a "series" column: one per name, in order of appearance
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
@@ -173,7 +197,8 @@ Series SeriesFromCsv(const std::string& text, const std::string& source) {
   size_t n_cols = 0;
   const char* kRequired[] = {"load_N", "speed_m_s", "frequency_Hz", "frequency_sigma_Hz"};
   const char* kKnown[] = {"load_N",       "speed_m_s",       "frequency_Hz", "frequency_sigma_Hz",
-                          "load_sigma_N", "speed_sigma_m_s", "record"};
+                          "load_sigma_N", "speed_sigma_m_s", "record",       "series",
+                          "file",         "model_Hz",        "residual_Hz",  "normalized_residual"};
   while (std::getline(in, line)) {
     ++line_no;
     const std::string where = source + ":" + std::to_string(line_no);
@@ -203,12 +228,15 @@ Series SeriesFromCsv(const std::string& text, const std::string& source) {
         if (!known)
           throw Error(where + ": unknown column \"" + cells[i] +
                       "\" (known: load_N, speed_m_s, frequency_Hz, frequency_sigma_Hz, "
-                      "load_sigma_N, speed_sigma_m_s, record)");
+                      "load_sigma_N, speed_sigma_m_s, record; and as `roughvib analyze` writes "
+                      "series.csv: series, file, model_Hz, residual_Hz, normalized_residual)");
         if (col.count(cells[i])) throw Error(where + ": column \"" + cells[i] + "\" given twice");
         col[cells[i]] = i;
       }
       for (const char* k : kRequired)
         if (!col.count(k)) throw Error(where + ": header row lacks the column " + k);
+      if (col.count("record") && col.count("file"))
+        throw Error(where + ": columns \"record\" and \"file\" both name the record; give one");
       have_header = true;
       n_cols = cells.size();
       continue;
@@ -228,11 +256,35 @@ Series SeriesFromCsv(const std::string& text, const std::string& source) {
     if (col.count("speed_sigma_m_s") && !cells[col["speed_sigma_m_s"]].empty())
       p.speed_sigma_m_s = get("speed_sigma_m_s");
     if (col.count("record")) p.record = cells[col["record"]];
-    s.points.push_back(p);
+    if (col.count("file")) p.record = cells[col["file"]];
+    // model_Hz, residual_Hz, normalized_residual: a previous fit's output, not data; not read.
+    if (!col.count("series")) {
+      s.points.push_back(p);
+      continue;
+    }
+    const std::string& name = cells[col["series"]];
+    if (name.empty()) throw Error(where + ": column series is empty (each row names its series)");
+    auto it = std::find_if(list.begin(), list.end(), [&](const Series& x) { return x.name == name; });
+    if (it == list.end()) {
+      list.push_back(s);  // header lines (surface, slider) hold for every series of the file
+      list.back().name = name;
+      it = list.end() - 1;
+    }
+    it->points.push_back(p);
   }
   if (!have_header) throw Error(source + ": no header row (load_N,speed_m_s,frequency_Hz,...)");
-  ValidatePoints(s);
-  return s;
+  if (!col.count("series")) list.push_back(std::move(s));
+  if (list.empty()) throw Error(source + ": the series has no points");
+  for (const Series& x : list) ValidatePoints(x);
+  return list;
+}
+
+Series SeriesFromCsv(const std::string& text, const std::string& source) {
+  std::vector<Series> list = SeriesListFromCsv(text, source);
+  if (list.size() != 1)
+    throw Error(source + ": the file holds " + std::to_string(list.size()) + " series (column series: \"" +
+                list[0].name + "\", \"" + list[1].name + "\", ...); read it with ReadSeriesList");
+  return std::move(list[0]);
 }
 
 std::string SeriesToCsv(const Series& s) {
@@ -315,7 +367,7 @@ const config::EnumNames<SeriesFormat>& SeriesFormatNames() {
 
 SeriesFormat ParseSeriesFormat(const std::string& name) { return SeriesFormatNames().Parse(name, "series format"); }
 
-Series ReadSeries(const std::string& path, SeriesFormat format) {
+std::vector<Series> ReadSeriesList(const std::string& path, SeriesFormat format) {
   if (format == SeriesFormat::kAuto) {
     format = std::filesystem::path(path).extension() == ".csv" ? SeriesFormat::kCsv
                                                                 : SeriesFormat::kJson;
@@ -325,12 +377,20 @@ Series ReadSeries(const std::string& path, SeriesFormat format) {
     if (!in) throw Error(path + ": cannot open file for reading");
     std::ostringstream ss;
     ss << in.rdbuf();
-    return SeriesFromCsv(ss.str(), path);
+    return SeriesListFromCsv(ss.str(), path);
   }
   nlohmann::json j = config::ReadJsonFile(path);
   if (format == SeriesFormat::kPeaks || j.is_array() || (j.is_object() && j.contains("records")))
-    return SeriesFromPeaksJson(j, path);
-  return SeriesFromJson(j, path);
+    return {SeriesFromPeaksJson(j, path)};
+  return {SeriesFromJson(j, path)};
+}
+
+Series ReadSeries(const std::string& path, SeriesFormat format) {
+  std::vector<Series> list = ReadSeriesList(path, format);
+  if (list.size() != 1)
+    throw Error(path + ": the file holds " + std::to_string(list.size()) + " series (column series: \"" +
+                list[0].name + "\", \"" + list[1].name + "\", ...); read it with ReadSeriesList");
+  return std::move(list[0]);
 }
 
 }  // namespace roughvib::fit

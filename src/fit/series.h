@@ -63,6 +63,12 @@ const config::Binding<Slider>& SliderBinding(bool required);
 // '#' lines are comments), then a header row naming the columns (load_N, speed_m_s, frequency_Hz,
 // frequency_sigma_Hz required; load_sigma_N, speed_sigma_m_s, record optional, any order),
 // then one row per point. Throws roughvib::Error with file:line for every malformed line.
+// The series.csv that `roughvib analyze` writes is read too: its column "series" splits the rows
+// into one series per name (in order of appearance, each with the header lines' slider and
+// surface), "file" is the record, and model_Hz, residual_Hz, normalized_residual (a previous
+// fit's output) are accepted and not read. Any other column is an error.
+std::vector<Series> SeriesListFromCsv(const std::string& text, const std::string& source);
+// The same for a file holding one series; several are an error naming them.
 Series SeriesFromCsv(const std::string& text, const std::string& source);
 std::string SeriesToCsv(const Series& s);
 
@@ -76,6 +82,8 @@ enum class SeriesFormat { kAuto, kJson, kCsv, kPeaks };
 // Reads a series file: kAuto picks CSV for *.csv, else JSON, and peaks output when the JSON is an
 // array or has "records". Validates the points (not the slider: call CompleteSlider).
 Series ReadSeries(const std::string& path, SeriesFormat format = SeriesFormat::kAuto);
+// Every series of the file: one for JSON and peaks output, one per name of a CSV "series" column.
+std::vector<Series> ReadSeriesList(const std::string& path, SeriesFormat format = SeriesFormat::kAuto);
 // "auto" | "json" | "csv" | "peaks"; throws on anything else.
 SeriesFormat ParseSeriesFormat(const std::string& name);
 const config::EnumNames<SeriesFormat>& SeriesFormatNames();

@@ -1,5 +1,8 @@
 #include "fit/series.h"
 
+#include <cstdio>
+#include <fstream>
+
 #include <cmath>
 
 #include <gmock/gmock.h>
@@ -8,6 +11,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "fit/fit.h"
 
 namespace roughvib::fit {
 namespace {
@@ -123,6 +127,69 @@ TEST(Series, FromPeaksJson) {
               HasSubstr("peaks-no-load.json: [0].load_N: missing for c.csv"));
   nlohmann::json wrapped = {{"records", config::ReadJsonFile(ROUGHVIB_FIT_TEST_DATA "/peaks-small.json")}};
   EXPECT_EQ(SeriesFromPeaksJson(wrapped, "w.json").points.size(), 3u);
+}
+
+// series.csv exactly as `roughvib analyze examples/campaign-sp400 -o DIR` writes it
+// (report/campaign_outputs.cpp SeriesCsv; the second series name quoted as CsvField quotes a
+// name with a comma).
+const char* kAnalyzeCsv =
+    "series,file,load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz,model_Hz,residual_Hz,normalized_residual\n"
+    "frequency vs load at 16 m/s,rec-01-F0.3N-v16ms.h5,0.3,16,84.49645463,0.4416727183,92.0914792,-7.595024568,-17.19604642\n"
+    "frequency vs load at 16 m/s,rec-02-F0.4N-v16ms.h5,0.4,16,118.7521723,0.2087433074,122.7886389,-4.036466604,-19.33698692\n"
+    "frequency vs load at 16 m/s,rec-03-F0.45N-v16ms.h5,0.45,16,135.0424054,0.1740801903,138.1372188,-3.094813379,-17.77809051\n"
+    "frequency vs load at 16 m/s,rec-04-F0.55N-v16ms.h5,0.55,16,167.3258526,0.1043951047,168.8343785,-1.508525909,-14.45015945\n"
+    "frequency vs load at 16 m/s,rec-05-F0.65N-v16ms.h5,0.65,16,199.1756827,0.1195118494,199.5315383,-0.3558555835,-2.97757574\n"
+    "\"frequency vs speed, 0.45 N\",rec-06-F0.45N-v10ms.h5,0.45,10,224.2098215,0.113710603,221.0195501,3.190271437,28.05605945\n"
+    "\"frequency vs speed, 0.45 N\",rec-07-F0.45N-v12ms.h5,0.45,12,185.2735007,0.09983985982,184.1829584,1.090542348,10.92291546\n"
+    "\"frequency vs speed, 0.45 N\",rec-08-F0.45N-v14ms.h5,0.45,14,156.9294066,0.1413404854,157.8711072,-0.9417005841,-6.662638671\n"
+    "\"frequency vs speed, 0.45 N\",rec-09-F0.45N-v18ms.h5,0.45,18,117.145351,0.2654644595,122.7886389,-5.643287969,-21.25816759\n";
+
+TEST(Series, AnalyzeSeriesCsvSplitsBySeriesColumn) {
+  const std::vector<Series> list = SeriesListFromCsv(kAnalyzeCsv, "series.csv");
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0].name, "frequency vs load at 16 m/s");
+  EXPECT_EQ(list[1].name, "frequency vs speed, 0.45 N");
+  ASSERT_EQ(list[0].points.size(), 5u);
+  ASSERT_EQ(list[1].points.size(), 4u);
+  EXPECT_EQ(list[0].points[0].record, "rec-01-F0.3N-v16ms.h5");  // the "file" column
+  EXPECT_EQ(list[0].points[0].load_N, 0.3);
+  EXPECT_EQ(list[1].points[3].speed_m_s, 18.0);
+  EXPECT_EQ(list[1].points[3].frequency_Hz, 117.145351);
+  EXPECT_EQ(list[1].points[3].frequency_sigma_Hz, 0.2654644595);
+  EXPECT_EQ(list[1].points[0].location, "series.csv:7");
+  // One series expected, several found: named.
+  EXPECT_THAT(ErrorOf([] { SeriesFromCsv(kAnalyzeCsv, "series.csv"); }),
+              HasSubstr("series.csv: the file holds 2 series"));
+  // Still strict: a column analyze does not write is rejected, an empty series name too.
+  EXPECT_THAT(ErrorOf([] { SeriesListFromCsv("series,load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz,peak_amp\n", "s.csv"); }),
+              HasSubstr("s.csv:1: unknown column \"peak_amp\""));
+  EXPECT_THAT(ErrorOf([] { SeriesListFromCsv("series,load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz\n,0.3,16,96,1\n", "s.csv"); }),
+              HasSubstr("s.csv:2: column series is empty"));
+  EXPECT_THAT(ErrorOf([] { SeriesListFromCsv("series,load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz\n", "s.csv"); }),
+              HasSubstr("s.csv: the series has no points"));
+}
+
+// Fitting analyze's series.csv with the campaign's own fit (examples/campaign-sp400/campaign.json:
+// eq40, eps = 0.1 fixed, xi free, its slider) gives back the model_Hz column analyze wrote
+// (printed to 10 digits): the file round-trips through `roughvib fit --series`.
+TEST(Series, AnalyzeSeriesCsvFitsToAnalyzesModel) {
+  const std::string path = ::testing::TempDir() + "/roughvib-analyze-series.csv";
+  { std::ofstream(path) << kAnalyzeCsv; }
+  FitOptions o;
+  o.series = {path};
+  o.free = {"xi_deg"};
+  o.fixed = {{"eps", 0.1}};
+  o.slider.mass_kg = 0.002;
+  o.slider.kl = 0.2;
+  o.slider.kr = 0.25;
+  const FitResult r = FitFiles(o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.residuals.size(), 9u);
+  const std::vector<Series> list = SeriesListFromCsv(kAnalyzeCsv, "series.csv");
+  const double model[] = {92.0914792, 122.7886389, 138.1372188, 168.8343785, 199.5315383,
+                          221.0195501, 184.1829584, 157.8711072, 122.7886389};
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(r.residuals[i].model_Hz, model[i], 1e-6) << i;
+  std::remove(path.c_str());
 }
 
 TEST(Series, ReadSeriesNamesAMissingFile) {
