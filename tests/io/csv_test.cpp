@@ -69,6 +69,159 @@ TEST(Csv, UnitsRowAndNoHeading) {
   EXPECT_EQ(c.channels[0].unit, "m");
 }
 
+TEST(Csv, HeaderlessTablesAnyDelimiter) {
+  ImportOptions o;
+  o.rate_Hz = 20480;
+  for (const std::string text : {"-0.022\t-0.039\t1\n-0.105\t-0.017\t2\n", "-0.022,-0.039,1\n-0.105,-0.017,2\n",
+                                 "-0.022;-0.039;1\n-0.105;-0.017;2\n", "  -0.022   -0.039  1\n -0.105 -0.017 2\n"}) {
+    const Record r = Csv(text, o);
+    ASSERT_EQ(r.channels.size(), 3u) << text;
+    EXPECT_EQ(r.channels[0].name, "col1");
+    EXPECT_EQ(r.channels[2].name, "col3");
+    EXPECT_EQ(r.channels[0].samples, (std::vector<double>{-0.022, -0.105}));
+    EXPECT_EQ(r.channels[2].samples, (std::vector<double>{1, 2}));
+    EXPECT_EQ(r.channels[1].unit, "");
+    EXPECT_EQ(r.channels[1].dt_s, 1.0 / 20480);
+  }
+  // The binary readers' option gives the rate as well (import sets both from --rate-Hz).
+  ImportOptions s;
+  s.sample_rate_Hz = 100;
+  EXPECT_EQ(Csv("1\t2\n3\t4\n", s).channels[0].dt_s, 0.01);
+  ExpectError([&] { Csv("1\t2\n3\t4\n"); },
+              "run.csv: no time column .* and no sample rate: add a '# rate_Hz: N' line or pass --rate-Hz "
+              "\\(campaign key \"rate_Hz\"\\)");
+}
+
+TEST(Csv, ColumnNamesForHeaderlessTables) {
+  ImportOptions o;
+  o.rate_Hz = 10;
+  o.column_names = {"gap [um]", "force (N)", "spare"};
+  const Record r = Csv("1\t2\t3\n4\t5\t6\n", o);
+  ASSERT_EQ(r.channels.size(), 3u);
+  EXPECT_EQ(r.channels[0].name, "gap");
+  EXPECT_EQ(r.channels[0].unit, "m");
+  EXPECT_EQ(r.channels[0].samples, (std::vector<double>{1e-6, 4e-6}));
+  EXPECT_EQ(r.channels[1].name, "force");
+  EXPECT_EQ(r.channels[1].unit, "N");
+  EXPECT_EQ(r.channels[2].name, "spare");
+  // Names read as a heading: a time name makes the time column.
+  ImportOptions t;
+  t.column_names = {"time [ms]", "x"};
+  const Record tr = Csv("0\t1\n2\t3\n4\t5\n", t);
+  ASSERT_EQ(tr.channels.size(), 1u);
+  EXPECT_EQ(tr.channels[0].dt_s, 2e-3);
+  o.column_names = {"a", "b"};
+  ExpectError([&] { Csv("1\t2\t3\n4\t5\t6\n", o); },
+              "run.csv:1: 2 column name\\(s\\) given \\(--names, campaign key \"names\"\\), but the first data row has "
+              "3 columns; give exactly 3");
+  ExpectError([&] { Csv("a\tb\n1\t2\n", o); },
+              "run.csv:1: the file has a heading row \\(\"a\tb\"\\); --names \\(campaign key \"names\"\\) is for files "
+              "without one");
+}
+
+TEST(Csv, SingleColumnWithBlanksInTheHeading) {
+  const Record r = Csv("# rate_Hz: 25600\ngap (um)\n1.5\n-2\n");
+  ASSERT_EQ(r.channels.size(), 1u);
+  EXPECT_EQ(r.channels[0].name, "gap");
+  EXPECT_EQ(r.channels[0].unit, "m");
+  EXPECT_EQ(r.channels[0].original_unit, "um");
+  EXPECT_EQ(r.channels[0].samples, (std::vector<double>{1.5e-6, -2e-6}));
+  EXPECT_EQ(r.channels[0].dt_s, 1.0 / 25600);
+  ImportOptions o;
+  o.rate_Hz = 1000;
+  const Record w = Csv("displacement of slider [mm]\n1\n2\n", o);  // several words: one name
+  ASSERT_EQ(w.channels.size(), 1u);
+  EXPECT_EQ(w.channels[0].name, "displacement of slider");
+  EXPECT_EQ(w.channels[0].samples, (std::vector<double>{1e-3, 2e-3}));
+  const Record two = Csv("time [ms]   gap [um]\n0 1\n1 2\n");  // blank separated, units kept with their word
+  ASSERT_EQ(two.channels.size(), 1u);
+  EXPECT_EQ(two.channels[0].name, "gap");
+  EXPECT_EQ(two.channels[0].dt_s, 1e-3);
+}
+
+TEST(Csv, DecimalCommaSingleColumnAndHeaderless) {
+  ImportOptions o;
+  o.decimal_comma = true;
+  const Record a = Csv("# rate_Hz: 100\ngap (um)\n1,5\n-2,25\n", o);
+  ASSERT_EQ(a.channels.size(), 1u);
+  EXPECT_EQ(a.channels[0].samples, (std::vector<double>{1.5e-6, -2.25e-6}));
+  o.rate_Hz = 50;
+  for (const std::string text : {"0,5\t-1,25\n1,5\t2\n", "0,5;-1,25\n1,5;2\n", "0,5 -1,25\n1,5 2\n"}) {
+    const Record b = Csv(text, o);
+    ASSERT_EQ(b.channels.size(), 2u) << text;
+    EXPECT_EQ(b.channels[0].samples, (std::vector<double>{0.5, 1.5}));
+    EXPECT_EQ(b.channels[1].samples, (std::vector<double>{-1.25, 2}));
+    EXPECT_EQ(b.channels[1].dt_s, 0.02);
+  }
+  const Record c = Csv("1,5\n2,5\n", o);  // one headerless column
+  ASSERT_EQ(c.channels.size(), 1u);
+  EXPECT_EQ(c.channels[0].samples, (std::vector<double>{1.5, 2.5}));
+  ExpectError([&] { Csv("0,5;1,5\n0,5;1.5\n", o); }, "run.csv:2: column 2 \\(\"col2\"\\): \"1.5\" is not a number \\(a point");
+}
+
+TEST(Csv, HeaderMetadataAnyCaseWithUnits) {
+  const Record r = Csv(
+      "# recorded by JS on rig 2\n# Load: 500 mN\n# speed = 16 m/s\n# rpm: 3600\n# SURFACE: SP400\n"
+      "# Slider mass [mg]: 2000\n# Fs: 20 kHz\ngap\n1\n2\n");
+  EXPECT_EQ(r.operating_point.load_N, 0.5);
+  EXPECT_EQ(r.operating_point.speed_m_s, 16.0);
+  EXPECT_EQ(r.operating_point.spindle_rpm, 3600.0);
+  EXPECT_EQ(r.surface, "SP400");
+  EXPECT_EQ(r.slider.mass_kg, 2e-3);
+  EXPECT_EQ(r.channels[0].dt_s, 1 / 20e3);
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+  const Record k = Csv("# LOAD_N: 0.5\n# load_N = 0.5 N\n# Speed: 5400 rpm\n# Spindle speed [rpm]: 5400\ntime,x\n0,1\n1,2\n");
+  EXPECT_EQ(k.operating_point.load_N, 0.5);
+  EXPECT_EQ(k.operating_point.spindle_rpm, 5400.0);  // a speed in rpm is the spindle's
+  EXPECT_FALSE(k.operating_point.speed_m_s);
+  EXPECT_TRUE(k.warnings.empty());
+  ExpectError([&] { Csv("# load_N: 0.5 furlong\ntime,x\n0,1\n1,2\n"); },
+              "run.csv:1: load_N = \"0.5 furlong\": unit \"furlong\" is not in the unit table");
+  ExpectError([&] { Csv("# Fs: 20 m\ntime,x\n0,1\n1,2\n"); },
+              "run.csv:1: Fs = \"20 m\": \"m\" is a unit of displacement, not of rotation speed");
+}
+
+TEST(Csv, MetadataShapedLinesNotUnderstoodWarn) {
+  const Record r = Csv(
+      "# Test date: 2003-10-22\n# load: 7\n# Speed: fast\n# Load: 3 bar\n# operator: JS\n# see the log book\n"
+      "time,x\n0,1\n1,2\n");
+  ASSERT_EQ(r.warnings.size(), 4u);
+  EXPECT_THAT(r.warnings[0], ::testing::HasSubstr(
+      "run.csv:1: header line \"# Test date: 2003-10-22\" looks like metadata but is not understood (\"Test date\" is "
+      "not a key"));
+  EXPECT_THAT(r.warnings[1], ::testing::HasSubstr(
+      "run.csv:2: header line \"# load: 7\" looks like metadata but is not understood (no unit"));
+  EXPECT_THAT(r.warnings[1], ::testing::HasSubstr("--load-N"));
+  EXPECT_THAT(r.warnings[2], ::testing::HasSubstr("run.csv:3: header line \"# Speed: fast\""));
+  EXPECT_THAT(r.warnings[2], ::testing::HasSubstr("\"fast\" is not a finite number"));
+  EXPECT_THAT(r.warnings[3], ::testing::HasSubstr("\"bar\" is a unit of pressure, not of force"));
+  EXPECT_FALSE(r.operating_point.load_N);
+  EXPECT_FALSE(r.operating_point.speed_m_s);
+  EXPECT_EQ(r.attributes["operator"], "JS");  // one word: a free-form attribute, as before
+}
+
+TEST(Csv, HeaderlessStreamedAndDetectedWithoutExtension) {
+  test::TempDir d;
+  std::string text;
+  for (int k = 0; k < 3000; ++k) text += std::to_string(k * 1e-3) + "\t" + std::to_string(-k) + "\n";
+  const std::string in = d.File("2003.10.22.12.06.24", text);
+  EXPECT_EQ(DetectFormat(in), "csv");
+  ImportSettings s;
+  s.chunk_bytes = 700;
+  s.read.rate_Hz = 20480;
+  const ImportSummary sum = ImportToHdf5(in, d.Path("x.h5"), s);
+  EXPECT_TRUE(sum.streamed);
+  const Record back = ReadRecord(d.Path("x.h5"));
+  ASSERT_EQ(back.channels.size(), 2u);
+  EXPECT_EQ(back.channels[1].name, "col2");
+  EXPECT_EQ(back.channels[1].samples.size(), 3000u);
+  EXPECT_EQ(back.channels[1].samples[2999], -2999.0);
+  EXPECT_EQ(back.channels[0].dt_s, 1.0 / 20480);
+  // The text formats with their own readers keep them.
+  EXPECT_EQ(DetectFormat(d.File("u", "    -1\n    58\nID\n")), "uff58");
+  EXPECT_EQ(DetectFormat(d.File("l", "LabVIEW Measurement\t\n***End_of_Header***\n1\t2\n")), "lvm");
+}
+
 TEST(Csv, ExcelBomQuotesAndCrlf) {
   const Record r = Csv("\xEF\xBB\xBF\"time_s\",\"gap [um]\"\r\n\"0.0\",\"1\"\r\n\"0.5\",\"2\"\r\n");
   ASSERT_EQ(r.channels.size(), 1u);
