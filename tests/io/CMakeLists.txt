@@ -30,3 +30,10 @@ foreach(key cwru-97 cwru-105 cwru-130 cwru-109 mfpt-outer mfpt-isb)
                    ${ROUGHVIB_SHARED_DIR} ${key})
   set_tests_properties(io.real_mat.${key} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+
+# The real headerless table (shared/data/real, MANIFEST.md #7, IMS) against numpy.loadtxt; skips
+# with a message when the file is absent.
+add_test(NAME io.real_csv.ims
+         COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/real_csv_test.py $<TARGET_FILE:roughvib>
+                 ${ROUGHVIB_SHARED_DIR})
+set_tests_properties(io.real_csv.ims PROPERTIES SKIP_RETURN_CODE 77)
