@@ -36,7 +36,11 @@ const Binding<CampaignImport>& ImportBinding() {
           .Add("format", &CampaignImport::format, Doc("Force a reader (csv, lvm, uff58, tdms, mat, mdf, wav, hdf5)."))
           .Add("units", &CampaignImport::units, Doc("Unit of channels whose file states none, e.g. \"um\" or \"g\"."))
           .Add("channel", &CampaignImport::channel,
-               Doc("Channel to analyse (default: \"displacement\", else the first vibration channel by quantity)."));
+               Doc("Channel to analyse (default: \"displacement\", else the first vibration channel by quantity)."))
+          .Add("names", &CampaignImport::names,
+               Doc("Column names of a headerless table, one per column (units in brackets: \"gap [um]\"); "
+                   "default col1..colN.")
+                   .OmitEmpty());
   return b;
 }
 
@@ -281,6 +285,7 @@ CampaignImport MergeImport(const CampaignImport& base, const CampaignImport& ove
   if (over.format) m.format = over.format;
   if (over.units) m.units = over.units;
   if (over.channel) m.channel = over.channel;
+  if (!over.names.empty()) m.names = over.names;
   return m;
 }
 

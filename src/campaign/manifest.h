@@ -29,6 +29,7 @@ struct CampaignImport {
   std::optional<std::string> format;    // --format
   std::optional<std::string> units;     // --units: unit of channels whose file states none
   std::optional<std::string> channel;   // the channel to analyse (a recording's `channel` too)
+  std::vector<std::string> names;       // --names: columns of a headerless table (empty: none)
 };
 // Every field `over` gives, over `base`.
 CampaignImport MergeImport(const CampaignImport& base, const CampaignImport& over);

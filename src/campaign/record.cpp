@@ -92,6 +92,7 @@ io::ImportSettings ToImportSettings(const CampaignImport& im) {
   s.read.resample = im.resample.value_or(false);
   s.read.format = im.format.value_or("");
   s.units = im.units.value_or("");
+  s.read.column_names = im.names;
   return s;
 }
 }  // namespace

@@ -31,6 +31,7 @@ campaign::CampaignImport FlagsAsImport(const AnalyzeCliOptions& o) {
   if (!o.read.format.empty()) im.format = o.read.format;
   if (!o.read.units.empty()) im.units = o.read.units;
   if (!o.channel.empty()) im.channel = o.channel;
+  if (!o.read.names.empty()) im.names = o.read.names;
   return im;
 }
 

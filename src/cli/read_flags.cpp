@@ -12,6 +12,10 @@ void AddReadFlags(CLI::App* sub, ReadFlags& f) {
                 "Interpolate an irregular time column or timestamp channel onto a uniform grid (recorded)");
   sub->add_option("--format", f.format, "Force a format instead of detecting it (csv, lvm, uff58, tdms, mat, mdf, wav, hdf5)");
   sub->add_option("--units", f.units, "Unit of channels whose file states none, e.g. um or g");
+  sub->add_option("--names", f.names,
+                  "Column names of a headerless table, one per column (units in brackets: 'gap [um]'); "
+                  "default col1..colN")
+      ->delimiter(',');
 }
 
 void ApplyReadFlags(const ReadFlags& f, io::ImportSettings& s) {
@@ -24,6 +28,7 @@ void ApplyReadFlags(const ReadFlags& f, io::ImportSettings& s) {
   if (f.resample) s.read.resample = true;
   if (!f.format.empty()) s.read.format = f.format;
   if (!f.units.empty()) s.units = f.units;
+  if (!f.names.empty()) s.read.column_names = f.names;
 }
 
 }  // namespace roughvib::cli

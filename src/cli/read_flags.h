@@ -4,6 +4,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -17,9 +18,10 @@ struct ReadFlags {
   bool resample = false;          // --resample
   std::string format;             // --format: force a reader
   std::string units;              // --units: unit of channels whose file states none
+  std::vector<std::string> names; // --names: column names of a headerless table
 };
 
-// Registers --rate-Hz, --decimal-comma, --resample, --format and --units on `sub`.
+// Registers --rate-Hz, --decimal-comma, --resample, --format, --units and --names on `sub`.
 void AddReadFlags(CLI::App* sub, ReadFlags& flags);
 
 // The flags given, over what `s` holds (a flag not given leaves `s` as it is).

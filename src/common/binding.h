@@ -153,7 +153,7 @@ class Binding {
                  [member, key = std::string(key), omit_empty = doc.omit_empty](const T& in, nlohmann::json& j) {
                    if constexpr (detail::IsOptional<V>::value) {
                      if (in.*member) j[key] = *(in.*member);
-                   } else if constexpr (std::is_same_v<V, std::string>) {
+                   } else if constexpr (std::is_same_v<V, std::string> || detail::IsVector<V>::value) {
                      if (!omit_empty || !(in.*member).empty()) j[key] = in.*member;
                    } else {
                      (void)omit_empty;

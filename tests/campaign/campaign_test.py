@@ -21,6 +21,11 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             double) the campaign's per-record result, on one recording of each kind the shipped
             campaign has (rpm from the manifest, from the record's metadata, no bounce, run-up):
             both run the one record analysis (signal/record_peaks.h)
+  user_csv  a user's own CSV campaign as a lab writes it: decimal commas, single-column files
+            headed `gap (um)` with a `# rate_Hz` line, the load and speed in header lines with
+            units (`# Load: 0,45 N`, `# speed = 16 m/s`): analyses with the options in campaign.json
+            only (`import.decimal_comma`), every operating point read from the headers, and the
+            main peak at the tone each file carries
   rough_failure  a rough scene steep enough that the slider tips over at some points: the
             analysis still completes; exactly the failed points have no prediction and a warning;
             with one wear cycle the others also give the worn shape's prediction
@@ -382,5 +387,43 @@ elif check == "peaks_agree":
     if compared != len(kinds) or modes != ["run-up", "steady"]:
         fail(f"compared {compared} recordings of modes {modes}")
     print(f"ok: {compared} recordings ({', '.join(modes)}): peaks == analyze to the last bit")
+elif check == "user_csv":
+    import numpy as np
+    d = os.path.join(work, "user-csv")
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    # Eq. (40)'s law f = C F / v_s with the shipped slider: tones at C F / v (C = 800 Hz m/s / N),
+    # 10 um amplitude, 0.3 um noise, 10 kHz for 2 s; the values written with decimal commas.
+    rng = np.random.default_rng(7)
+    fs, n, C = 10000.0, 20000, 800.0
+    points = [(0.3, 16.0), (0.45, 16.0), (0.6, 16.0), (0.45, 12.0), (0.45, 20.0)]
+    recordings = []
+    for i, (F, v) in enumerate(points):
+        f0 = C * F / v
+        t = np.arange(n) / fs
+        x = 10 * np.sin(2 * np.pi * f0 * t) + 0.3 * rng.standard_normal(n)
+        name = f"run{i + 1}.csv"
+        with open(os.path.join(d, name), "w") as fh:
+            fh.write(f"# Load: {str(F).replace('.', ',')} N\n# speed = {str(v).replace('.', ',')} m/s\n")
+            fh.write("# rate_Hz: 10000\n# operator: J. Doe\ngap (um)\n")
+            fh.writelines(f"{val:.4f}".replace(".", ",") + "\n" for val in x)
+        recordings.append({"file": name})
+    manifest = {"slider": {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25},
+                "recordings": recordings, "import": {"decimal_comma": True},
+                "analysis": {"band_lo_Hz": 5, "band_hi_Hz": 100}, "simulate": {"enabled": False}}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    s = analysed(os.path.join(d, "analysis"), src_dir=d)
+    ops = s["operating_points"]
+    if len(ops) != len(points):
+        fail(f"{len(ops)} operating points, expected {len(points)}")
+    for op, (F, v) in zip(ops, points):
+        if op["load_N"] != F or op["speed_m_s"] != v:
+            fail(f"{op['file']}: load {op['load_N']} N, speed {op['speed_m_s']} m/s from the headers, expected {F}, {v}")
+        f0 = C * F / v
+        # A clean 10 um tone over 2 s: the peak within a tenth of a 0.5 Hz bin.
+        if op["main_peak_Hz"] is None or abs(op["main_peak_Hz"] - f0) > 0.05:
+            fail(f"{op['file']}: main peak {op['main_peak_Hz']} Hz, expected {f0} Hz")
+    print(f"ok: {len(ops)} CSV recordings with decimal commas and header metadata analysed from campaign.json alone")
 else:
     fail("unknown check " + check)

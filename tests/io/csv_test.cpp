@@ -349,5 +349,16 @@ TEST(Csv, ClippingWarningStreamed) {
       "clip.csv: channel \"gap\": gauge clipping: 10 samples from sample 10 pinned at value 5e-05 m \\(gauge range \\+-5e-05 m\\)"));
 }
 
+TEST(Csv, HeaderValuesReadWithTheDecimalComma) {
+  // A lab writing decimal commas writes them in its header lines too.
+  ImportOptions o;
+  o.decimal_comma = true;
+  const Record r = Csv("# Load: 0,45 N\n# speed = 16,5 m/s\n# rate_Hz: 1000\ngap (um)\n1,5\n2,5\n", o);
+  EXPECT_EQ(r.operating_point.load_N, 0.45);
+  EXPECT_EQ(r.operating_point.speed_m_s, 16.5);
+  EXPECT_TRUE(r.warnings.empty());
+  EXPECT_EQ(r.channels[0].samples, (std::vector<double>{1.5e-6, 2.5e-6}));
+}
+
 }  // namespace
 }  // namespace roughvib::io

@@ -2,7 +2,7 @@
 // request, explicit time column checked for uniformity. Layout: data_schema/record.md#csv.
 #include <algorithm>
 #include <cmath>
-#include <charconv>
+#include <cctype>
 #include <cstring>
 
 #include "io/formats/readers.h"
@@ -209,12 +209,18 @@ void CsvParser::Comment(std::string_view line) {
     SetMetadata(record_, hk->key, value, where);
     return;
   }
-  // A number, then optionally its unit: "0.5 N", "16 m/s", "20 kHz".
+  // A number, then optionally its unit: "0.5 N", "16 m/s", "20 kHz" ("0,5 N" with a decimal comma,
+  // as the data rows are read).
   double v = 0;
-  const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
-  const std::string unit_text(r.ec == std::errc() ? Trim(value.substr(r.ptr - value.data())) : "");
+  std::size_t end = 0;
+  while (end < value.size() && (std::isdigit(static_cast<unsigned char>(value[end])) ||
+                                std::string_view("+-.eE").find(value[end]) != std::string_view::npos ||
+                                (options_.decimal_comma && value[end] == ',')))
+    ++end;
+  const bool number = end > 0 && ParseDouble(value.substr(0, end), options_.decimal_comma, &v);
+  const std::string unit_text(number ? Trim(value.substr(end)) : "");
   std::string why;
-  if (r.ec != std::errc() || !std::isfinite(v)) {
+  if (!number || !std::isfinite(v)) {
     if (exact && !hk->time_base) SetMetadata(record_, hk->key, value, where);  // throws, naming the value
     why = "\"" + ToUtf8(value) + "\" is not a finite number";
   } else {
