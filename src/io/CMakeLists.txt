@@ -21,6 +21,7 @@ add_library(roughvib_io
   import.cpp
   internal/text.cpp
   internal/timebase.cpp
+  internal/time_names.cpp
   internal/hdf5_util.cpp
   formats/registry.cpp
   formats/csv.cpp

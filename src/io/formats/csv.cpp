@@ -9,6 +9,7 @@
 #include "io/internal/channel_unit.h"
 #include "io/internal/csv_parser.h"
 #include "io/internal/text.h"
+#include "io/internal/time_names.h"
 #include "io/internal/timebase.h"
 #include "io/metadata.h"
 #include "io/units.h"
@@ -89,8 +90,8 @@ const CsvParser::HeaderKey kHeaderKeys[] = {
     {"gauge_resolution_m", "m", {Q::kDisplacement}, 1, "", "--set gauge_resolution_m=", {"gauge_resolution"}},
     {"gauge_bandwidth_Hz", "Hz", {Q::kRotationSpeed}, 1, "", "--set gauge_bandwidth_Hz=", {"gauge_bandwidth"}},
     {"rate_Hz", "Hz", {Q::kRotationSpeed}, 1, "Hz", "--rate-Hz (campaign key \"rate_Hz\")",
-     {"sample_rate_hz", "sample_rate", "sampling_rate", "sampling_frequency", "fs"}, true},
-    {"dt_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {"dt", "sample_interval"}, true},
+     {}, true},  // spelled as io/internal/time_names.h lists (FindHeaderKey)
+    {"dt_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {}, true},
     {"t0_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {"t0", "start_time"}, true},
     // text keys
     {"surface", "", {}, 0, "", "--surface", {}},
@@ -116,13 +117,25 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
   std::string name;
   SplitNameUnit(key, &name, unit);
   const std::string name_form = KeyForm(name);
-  for (const HeaderKey& k : kHeaderKeys)
+  for (const HeaderKey& k : kHeaderKeys) {
+    // The time-base keys go by the one list of sample-rate and interval names.
+    const bool rate = std::string_view(k.key) == "rate_Hz", interval = std::string_view(k.key) == "dt_s";
+    if (rate || interval) {
+      auto named = [&](std::string_view n) { return rate ? IsSampleRateName(n) : IsSampleIntervalName(n); };
+      if (named(name) || (unit->empty() && named(key))) {
+        *found = &k;
+        if (named(key)) unit->clear();
+        return false;
+      }
+      continue;
+    }
     for (const char* alias : k.aliases)
       if (alias && (name_form == alias || (unit->empty() && form == alias))) {
         *found = &k;
         if (form == alias) unit->clear();
         return false;
       }
+  }
   unit->clear();
   return false;
 }

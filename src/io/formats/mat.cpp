@@ -32,6 +32,7 @@
 #include "io/formats/mat_check.h"
 #include "io/formats/readers.h"
 #include "io/internal/text.h"
+#include "io/internal/time_names.h"
 #include "io/internal/timebase.h"
 #include "io/metadata.h"
 #include "common/format.h"
@@ -293,23 +294,9 @@ std::string Parent(const std::string& name) {
   return p == std::string::npos ? std::string() : name.substr(0, p);
 }
 
-// Sample-rate names [Hz], compared in lower case ("Fs", "SampleRate", "SR" too). "rate" alone is
-// not one: MFPT files use it for the shaft rate (ShaftRateHz).
-bool IsRateName(const std::string& leaf) {
-  std::string l = binary::Lower(leaf);
-  for (const char* k : {"fs", "fs_hz", "sr", "sr_hz", "sample_rate", "samplerate", "sampling_rate", "samplingrate",
-                        "srate", "rate_hz", "sample_rate_hz", "sampling_frequency", "sample_frequency", "fsamp"})
-    if (l == k) return true;
-  return l.size() > 12 && (l.ends_with("_sample_rate") || l.ends_with("samplerate"));
-}
-
-// Sample-interval names [s].
-bool IsIntervalName(const std::string& leaf) {
-  std::string l = binary::Lower(leaf);
-  for (const char* k : {"dt", "dt_s", "ts", "sample_interval", "sampling_interval", "delta_t"})
-    if (l == k) return true;
-  return false;
-}
+// Sample-rate and sample-interval names: the one list of io/internal/time_names.h.
+bool IsRateName(const std::string& leaf) { return internal::IsSampleRateName(leaf); }
+bool IsIntervalName(const std::string& leaf) { return internal::IsSampleIntervalName(leaf); }
 
 bool IsTimeName(const std::string& leaf) {
   std::string l = binary::Lower(leaf);

@@ -15,6 +15,7 @@
 #include "io/formats/binary_common.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
+#include "io/internal/time_names.h"
 #include "io/internal/timebase.h"
 
 namespace roughvib::io::tdms {
@@ -924,15 +925,13 @@ std::optional<std::size_t> TimeStampChannelFor(const File& file, const ChannelIn
   return found;
 }
 
-// A rate property named plainly ("Sample Rate", as npTDMS-written files carry) on the channel
-// or its group; {name, rate_Hz} or {"", 0}.
+// A rate property named plainly ("Sample Rate", as npTDMS-written files carry; any name of
+// io/internal/time_names.h) on the channel, else on its group; {name, rate_Hz} or {"", 0}.
 std::pair<std::string, double> SampleRateProperty(const ChannelInfo& ci, const nlohmann::json& groups) {
-  for (const char* key : {"Sample Rate", "sample_rate", "SampleRate", "sample_rate_Hz", "Sampling Rate"}) {
-    for (const nlohmann::json* p : {&ci.properties, groups.contains(ci.group) ? &groups[ci.group] : nullptr}) {
-      if (!p) continue;
-      auto it = p->find(key);
-      if (it != p->end() && it->is_number() && it->get<double>() > 0) return {key, it->get<double>()};
-    }
+  for (const nlohmann::json* p : {&ci.properties, groups.contains(ci.group) ? &groups[ci.group] : nullptr}) {
+    if (!p) continue;
+    for (const auto& [key, v] : p->items())
+      if (internal::IsSampleRateName(key) && v.is_number() && v.get<double>() > 0) return {key, v.get<double>()};
   }
   return {"", 0};
 }
