@@ -90,7 +90,10 @@ void CheckRecord(Record& record) {
       if (c.unit != "m") continue;
       internal::ClipScanner scan(file, c.name, *record.gauge.range_m, kClipRun);
       scan.Feed(c.samples.data(), c.samples.size());
-      for (auto& w : scan.Finish()) record.warnings.push_back(std::move(w));
+      // Checking again (after flags added a gauge range) must not repeat what was already said.
+      for (auto& w : scan.Finish())
+        if (std::find(record.warnings.begin(), record.warnings.end(), w) == record.warnings.end())
+          record.warnings.push_back(std::move(w));
     }
   }
 }

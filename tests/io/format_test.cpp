@@ -66,6 +66,17 @@ TEST(CheckRecord, ClippingIsAWarningWithIndexAndValue) {
       "rig.tdms: channel \"gap\": gauge clipping: 15 samples from sample 30 pinned at value -5e-05 m"));
 }
 
+TEST(CheckRecord, CheckingAgainSaysNothingTwice) {
+  // Commands check a record after reading it and again after flags (a gauge range) were applied.
+  std::vector<double> s(100, 1e-6);
+  for (int k = 30; k < 45; ++k) s[k] = -50e-6;
+  Record r = OneChannel(s);
+  r.gauge.range_m = 50e-6;
+  CheckRecord(r);
+  CheckRecord(r);
+  EXPECT_EQ(r.warnings.size(), 1u);
+}
+
 TEST(Metadata, FlagsAgainstFileMetadata) {
   Record r;
   SetMetadata(r, "load_N", "0.45", "run.csv:2");
