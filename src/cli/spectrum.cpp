@@ -149,6 +149,7 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
   nlohmann::json prov = Provenance("spectrum");
   prov["input"] = o.file;
   prov["channel"] = ch.name;
+  prov["channel_choice"] = choice.reason;  // why this channel (peaks --json says the same)
   out << "# " << prov.dump() << "\n";
   std::size_t bins = 0;
   std::string what;
