@@ -23,9 +23,6 @@ const char* ModelName(ModelKind m);
 ModelKind ParseModelName(std::string_view name);
 // The paper's equation the model is: "Eq. (8)" | "Eq. (28)" | "Eq. (40)".
 const char* ModelEquation(ModelKind m);
-// f m v_s / F = scale K_lr^a / (c kappa): the one number a frequency series pins (physics notes).
-// Returns K_lr^a / c for the model, i.e. f m v_s kappa / (F scale).
-double PinnedFactor(ModelKind m, double K_lr);
 
 // kappa = tan(xi) / K_eps (xi in rad).
 template <typename T>
@@ -34,15 +31,23 @@ T KappaT(const T& eps, const T& xi_rad) {
   return tan(xi_rad) / model::KEps(eps);
 }
 
-// Model frequency [Hz] at the launch velocity xdot_E [m/s]: Eq. (8), times K_lr for Eq. (28), over
-// two for Eq. (40), times the dimensionless frequency scale (1 = the paper's model).
+// The model's frequency from the one-contact bounce frequency f_b [Hz]: itself (Eq. (8)), times
+// K_lr (Eq. (28)), then over two (Eq. (40)). The one place the three models differ.
+template <typename T>
+T ModelFromBounce(ModelKind model, const T& f_b_Hz, const T& K_lr) {
+  T f = f_b_Hz;
+  if (model != ModelKind::kEq8) f = model::RockingFrequency(f, K_lr);  // Eq. (28)
+  if (model == ModelKind::kEq40) f = model::MeasuredFrequency(f);      // Eq. (40)
+  return f;
+}
+
+// Model frequency [Hz] at the launch velocity xdot_E [m/s]: Eq. (8) through ModelFromBounce,
+// times the dimensionless frequency scale (1 = the paper's model).
 template <typename T>
 T FrequencyFromLaunch(ModelKind model, const T& load_N, const T& xdot_E_m_s, double mass_kg, double kl,
                       const T& kr, const T& scale) {
-  T f = model::BounceFrequency(load_N, mass_kg, xdot_E_m_s);                    // Eq. (8)
-  if (model != ModelKind::kEq8) f = model::RockingFrequency(f, model::KLr(kl, kr));  // Eq. (28)
-  if (model == ModelKind::kEq40) f = model::MeasuredFrequency(f);                 // Eq. (40)
-  return scale * f;
+  const T f_b = model::BounceFrequency(load_N, mass_kg, xdot_E_m_s);  // Eq. (8)
+  return scale * ModelFromBounce(model, f_b, model::KLr(kl, kr));
 }
 
 // Model frequency [Hz] from load F [N], speed v_s [m/s], mass m [kg], k_l, k_r, the launch-velocity
@@ -60,5 +65,10 @@ T Frequency(ModelKind model, const T& load_N, const T& speed_m_s, double mass_kg
   const T xdot_E = model::SteadyLaunchVelocity(model::VerticalVelocity(speed_m_s, xi_rad), eps);  // Eqs. (1), (4)
   return FrequencyFromLaunch(model, load_N, xdot_E, mass_kg, kl, kr, scale);
 }
+
+// f m v_s / F = scale K_lr^a / (c kappa): the one number a frequency series pins (physics notes).
+// Returns K_lr^a / c for the model, i.e. f m v_s kappa / (F scale): the model at f_b = 1/2
+// (F = m = xdot_E = 1 in Eq. (8)).
+inline double PinnedFactor(ModelKind m, double K_lr) { return ModelFromBounce(m, 0.5, K_lr); }
 
 }  // namespace roughvib::fit

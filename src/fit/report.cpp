@@ -58,13 +58,11 @@ const char* RoleName(ParameterEstimate::Role r) {
   return "?";
 }
 
-const char* ModelFormula(ModelKind m) {
-  switch (m) {
-    case ModelKind::kEq8: return "Eq. (8): f = F K_eps / (2 m v_s tan xi)";
-    case ModelKind::kEq28: return "Eq. (28): f = F K_eps K_lr / (2 m v_s tan xi)";
-    case ModelKind::kEq40: return "Eq. (40): f = F K_eps K_lr / (4 m v_s tan xi)";
-  }
-  return "?";
+std::string ModelFormula(ModelKind m) {
+  const char* f = m == ModelKind::kEq8    ? "f = F K_eps / (2 m v_s tan xi)"
+                  : m == ModelKind::kEq28 ? "f = F K_eps K_lr / (2 m v_s tan xi)"
+                                          : "f = F K_eps K_lr / (4 m v_s tan xi)";
+  return std::string(ModelEquation(m)) + ": " + f;
 }
 
 }  // namespace

@@ -351,13 +351,4 @@ const char* ModelEquation(ModelKind m) {
   return "?";
 }
 
-double PinnedFactor(ModelKind m, double K_lr) {
-  switch (m) {
-    case ModelKind::kEq8: return 0.5;
-    case ModelKind::kEq28: return K_lr / 2.0;
-    case ModelKind::kEq40: return K_lr / 4.0;
-  }
-  return 0;
-}
-
 }  // namespace roughvib::fit

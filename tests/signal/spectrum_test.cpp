@@ -112,10 +112,8 @@ TEST(AmplitudeSpectrum, ThreadedLongRecordEqualsSingleThreaded) {
   EXPECT_LT(testing::MaxRelDiff(a.amplitude, b.amplitude), 1e-9);
 }
 
-TEST(ThreadCount, AsGivenOtherwiseAllCores) {
-  EXPECT_EQ(ThreadCount(3), 3);
-  EXPECT_GE(ThreadCount(std::nullopt), 1);
-  EXPECT_THROW(ThreadCount(0), Error);  // a count below 1 is bad input, not "automatic"
+TEST(AmplitudeSpectrum, ThreadsBelowOneAreBadInput) {
+  // Absent means all cores (roughvib::ThreadCount, tests/common/parallel_test.cpp); 0 is not "automatic".
   AmplitudeSpectrumOptions o;
   o.threads = 0;
   EXPECT_THROW(o.Validate(), Error);
