@@ -218,7 +218,7 @@ void SetupPeaks(CLI::App& app, const Streams& io) {
   sub->add_option("--min-snr-dB", opt->min_snr_dB, "Smallest peak-to-noise power ratio of the peak bin [dB]")
       ->capture_default_str();
   sub->add_option("--band", opt->band, "Search band LO:HI [Hz], either side may be empty");
-  sub->add_option("--max-peaks", opt->max_peaks, "The most prominent peaks kept and refined")
+  sub->add_option("--max-peaks", opt->max_peaks, "The most prominent peaks kept and refined (at a known spindle speed, orders 1-10 above the noise floor are kept besides)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   sub->add_option("--runup-segment-s", opt->runup_segment_s, "Spectrogram frame of run-up records [s]")

@@ -133,7 +133,14 @@ RecordPeaks AnalysePeaks(std::span<const double> x, double fs, double t0_s, cons
   RecordPeaks out;
   out.run_up = speed.run_up.has_value();
   out.spindle_rpm = speed.rpm;
-  out.peaks = FindSpectralPeaks(x, fs, o.peaks);
+  SpectralPeakOptions po = o.peaks;
+  if (o.label_spindle && speed.rpm && !out.run_up) {
+    // Step 2's kept orders: orders 1..kKeptOrders within the order tolerance.
+    const double f_rot = *speed.rpm / 60.0;
+    for (int k = 1; k <= kKeptOrders; ++k) po.keep_near_Hz.push_back(k * f_rot);
+    po.keep_tolerance_Hz = OrderOptions{}.tolerance_orders * f_rot;
+  }
+  out.peaks = FindSpectralPeaks(x, fs, po);
   if (out.run_up) {
     RunUpMainPeak(x, fs, t0_s, *speed.run_up, o, out);
   } else {

@@ -5,7 +5,10 @@
 //  1. The spindle speed (RecordSpindleSpeed): a record whose rpm channel varies by more than 5%
 //     is a run-up; otherwise the speed given (a flag, the manifest, the record's metadata), else
 //     the rpm channel's mean, else none.
-//  2. Spectrum and peaks (FindSpectralPeaks: ML frequencies with their Cramer-Rao sigma).
+//  2. Spectrum and peaks (FindSpectralPeaks: ML frequencies with their Cramer-Rao sigma). At a
+//     known constant speed the first kKeptOrders spindle orders that stand above the noise floor
+//     are kept whatever their prominence: they are what tells a roughness line from a rotation
+//     harmonic, and on a real machine they are often 100x weaker than lines kHz away.
 //  3. Labels: at constant speed the spindle orders; without a speed, a harmonic comb's orders
 //     (a simulated run has no spindle: no labels). Run-up: ridges over the spectrogram, classified
 //     by d ln f / d ln rpm (+1 order, 0 structural, -1 roughness: Eq. (40)).
@@ -48,6 +51,8 @@ struct RecordPeakOptions {
 };
 
 inline constexpr std::size_t kScatterSegments = 8;
+// Orders 1..10: 1x-3x carry unbalance and misalignment; looseness shows harmonics up to ~10x.
+inline constexpr int kKeptOrders = 10;
 inline constexpr double kRunUpSpeedRatio = 1.05;  // max / min rpm above which a record is a run-up
 
 // The spindle speed of a record (step 1).

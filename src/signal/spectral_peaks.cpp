@@ -230,15 +230,30 @@ void RejectLeakage(const PeakContext& pc, std::vector<Candidate>& cands) {
   cands.swap(kept);
 }
 
-// Keeps the `max_peaks` most prominent candidates (ties: the lower bin), in bin order.
-void KeepMostProminent(std::vector<Candidate>& cands, std::size_t max_peaks) {
-  if (cands.size() <= max_peaks) return;
+// Keeps the `max_peaks` most prominent candidates (ties: the lower bin) and, for each frequency
+// in keep_near_Hz, the most prominent candidate whose bin is within keep_tolerance_Hz plus one bin
+// of it; in bin order.
+void KeepMostProminent(const PeakContext& pc, std::vector<Candidate>& cands) {
+  const SpectralPeakOptions& o = pc.options;
+  if (cands.size() <= o.max_peaks) return;
   std::stable_sort(cands.begin(), cands.end(), [](const Candidate& p, const Candidate& q) {
     return p.fp.prominence > q.fp.prominence;
   });
-  cands.resize(max_peaks);
-  std::stable_sort(cands.begin(), cands.end(),
+  std::vector<char> keep(cands.size(), 0);
+  for (std::size_t i = 0; i < o.max_peaks; ++i) keep[i] = 1;
+  for (const double f : o.keep_near_Hz) {
+    for (std::size_t i = 0; i < cands.size(); ++i) {  // the first match is the most prominent
+      if (std::abs(static_cast<double>(cands[i].bin) * pc.df - f) <= o.keep_tolerance_Hz + pc.df) {
+        keep[i] = 1;
+        break;
+      }
+    }
+  }
+  std::vector<Candidate> kept;
+  for (std::size_t i = 0; i < cands.size(); ++i) if (keep[i]) kept.push_back(cands[i]);
+  std::stable_sort(kept.begin(), kept.end(),
                    [](const Candidate& p, const Candidate& q) { return p.bin < q.bin; });
+  cands.swap(kept);
 }
 
 // The frequency of each candidate and the estimator that gave it.
@@ -439,6 +454,12 @@ void SpectralPeakOptions::Validate() const {
   }
   if (ml_max_samples < 16) throw ParameterError("ml_max_samples", static_cast<double>(ml_max_samples), "samples", ">= 16");
   if (max_peaks == 0) throw ParameterError("max_peaks", 0, "", ">= 1");
+  for (const double f : keep_near_Hz) {
+    if (!(std::isfinite(f) && f >= 0)) throw ParameterError("keep_near_Hz", f, "Hz", ">= 0 and finite");
+  }
+  if (!(std::isfinite(keep_tolerance_Hz) && keep_tolerance_Hz >= 0)) {
+    throw ParameterError("keep_tolerance_Hz", keep_tolerance_Hz, "Hz", ">= 0 and finite");
+  }
   if (noise_half_width_bins < 8) {
     throw ParameterError("noise_half_width_bins", static_cast<double>(noise_half_width_bins), "bins", ">= 8");
   }
@@ -508,7 +529,7 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
 
   std::vector<Candidate> cands = ScreenByNoise(pc, found, k_lo);
   if (options.reject_leakage && cands.size() > 1) RejectLeakage(pc, cands);
-  KeepMostProminent(cands, options.max_peaks);
+  KeepMostProminent(pc, cands);
   if (cands.empty()) {
     result.message = "no peak above the thresholds (peak-to-noise >= " +
                      std::to_string(options.min_peak_to_noise_dB) + " dB" +

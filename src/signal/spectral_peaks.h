@@ -76,6 +76,11 @@ struct SpectralPeakOptions {
   bool reject_leakage = true;
   double leakage_margin_dB = 6.0;
   std::size_t max_peaks = 64;          // the most prominent ones are kept (and refined)
+  // Lines kept beyond max_peaks: for each frequency here [Hz], the most prominent candidate
+  // within keep_tolerance_Hz (plus one bin) of it. The record analysis passes the first spindle orders, so that
+  // a 40 dB line at 30 Hz is not crowded out by lines a hundred times stronger at kHz.
+  std::vector<double> keep_near_Hz;
+  double keep_tolerance_Hz = 0.0;
   std::size_t noise_half_width_bins = 64;  // neighbourhood of the noise-floor median
   void Validate() const;
 };

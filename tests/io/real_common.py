@@ -56,3 +56,24 @@ def lines(x, fs, band_Hz):
         if all(abs(f - g) > 2 * df for _, g in kept):
             kept.append((mag, f))
     return [f for _, f in kept[:3]]
+
+
+def order_line(x, fs, f_Hz, tol_Hz):
+    """The largest line within f_Hz +- tol_Hz (e.g. a shaft order), independently of roughvib:
+    frequency where the Hann-windowed DTFT peaks (as in lines()) and how far it stands above the
+    local floor [dB]: the peak bin's power over the median bin power within +-64 bins, the line's
+    own +-8 bins excluded, over ln 2 (the median of an exponential variable is ln 2 times its
+    mean). Returns (frequency_Hz, floor_dB)."""
+    x = np.asarray(x, float) - np.mean(x)
+    n = len(x)
+    xw = x * scipy.signal.get_window("hann", n, fftbins=True)
+    p = np.abs(np.fft.rfft(xw)) ** 2
+    df = fs / n
+    lo, hi = int(np.ceil((f_Hz - tol_Hz) / df)), int(np.floor((f_Hz + tol_Hz) / df))
+    b = lo + int(np.argmax(p[lo:hi + 1]))
+    k = np.arange(n)
+    r = scipy.optimize.minimize_scalar(lambda f: -abs(np.dot(xw, np.exp(-2j * np.pi * f / fs * k))),
+                                       bounds=((b - 1) * df, (b + 1) * df), method="bounded",
+                                       options={"xatol": 1e-5})
+    near = np.r_[p[max(1, b - 64):b - 8], p[b + 9:b + 65]]
+    return r.x, 10 * np.log10(p[b] / (np.median(near) / np.log(2)))

@@ -137,3 +137,24 @@ peaks = sorted(rec["peaks"], key=lambda p: -p["amplitude"])[:3]
 got = [p["frequency_Hz"] for p in peaks]
 need(len(got) == 3 and all(abs(g - w) <= FREQ_TOL_HZ for g, w in zip(got, want)),
      f"{key}: {want_channel} three largest lines {np.round(got, 4).tolist()} Hz vs numpy {np.round(want, 4).tolist()} Hz")
+
+# The shaft orders over the whole spectrum, with the file's own RPM (no --rpm, no --band): every
+# order 1x-3x that stands 30 dB above its local floor (numpy, real_common.order_line) is reported
+# and labelled, at numpy's frequency within FREQ_TOL_HZ. The record keeps these orders beside
+# kHz lines ~100x stronger (signal/record_peaks.h, step 2). In cwru-105 all three stand 38-52 dB
+# up; 30 dB leaves room for floor estimates that differ from ours by a few dB.
+if not mfpt:
+    j = json.loads(run(["peaks", path, "--json", "--rate-Hz", str(rate)]))
+    rec = j["records"][0]
+    f_rot = want_rpm / 60.0
+    standing = 0
+    for K in (1, 2, 3):
+        f_np, up_dB = real_common.order_line(chans[want_channel], fs, K * f_rot, 0.02 * f_rot)
+        if up_dB < 30:
+            print(f"note {key}: order {K} stands only {up_dB:.1f} dB above its floor; not required")
+            continue
+        standing += 1
+        got = [p for p in rec["peaks"] if p["label"] == f"order-{K}" and abs(p["frequency_Hz"] - f_np) <= FREQ_TOL_HZ]
+        need(len(got) == 1, f"{key}: order {K} ({up_dB:.0f} dB up) reported at numpy's {f_np:.4f} Hz, labelled order-{K}")
+    if key == "cwru-105":
+        need(standing == 3, f"{key}: 1x, 2x and 3x all stand 30 dB above the floor (issue 13)")

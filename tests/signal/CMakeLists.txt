@@ -7,6 +7,7 @@ roughvib_gtest(signal_tests
   peaks_test.cpp
   spectral_peaks_test.cpp
   orders_test.cpp
+  record_peaks_test.cpp
 )
 target_link_libraries(signal_tests PRIVATE roughvib_signal)
 
