@@ -15,6 +15,8 @@ import subprocess
 import sys
 import tempfile
 
+from real_common import fail, need
+
 roughvib, check, data = sys.argv[1], sys.argv[2], sys.argv[3]
 shared = sys.argv[4] if len(sys.argv) > 4 else ""
 
@@ -24,17 +26,6 @@ def run(args, code=0):
     if p.returncode != code:
         fail(f"{args}: exit {p.returncode}, expected {code}\nstdout: {p.stdout}\nstderr: {p.stderr}")
     return p.stdout + p.stderr
-
-
-def fail(msg):
-    print("FAIL:", msg)
-    sys.exit(1)
-
-
-def need(cond, msg):
-    if not cond:
-        fail(msg)
-    print("ok", msg)
 
 
 tmp = tempfile.mkdtemp(prefix="roughvib-cli-io-")

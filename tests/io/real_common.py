@@ -1,5 +1,5 @@
-"""What the real-recording tests (real_mat_test.py, real_files_test.py) share: running roughvib,
-failing with a message, and the independent numpy/scipy reading of a record's largest lines."""
+"""What the Python tests under tests/io share: running roughvib, failing with a message, and the
+independent numpy/scipy reading of a record's largest lines and shaft orders."""
 import subprocess
 import sys
 
