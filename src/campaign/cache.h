@@ -16,7 +16,7 @@
 namespace roughvib::campaign {
 
 // Bump when an analysis changes, so old cache entries are not reused.
-inline constexpr const char* kCacheVersion = "campaign-record-4";
+inline constexpr const char* kCacheVersion = "campaign-record-5";
 
 std::uint64_t HashBytes(const void* data, std::size_t n);
 std::uint64_t HashFile(const std::string& path);  // streamed; throws roughvib::Error naming the file

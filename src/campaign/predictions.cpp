@@ -71,7 +71,7 @@ SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, doubl
   po.peaks.band.lo_Hz = c.analysis.band_lo_Hz;
   po.peaks.band.hi_Hz = std::min(c.analysis.band_hi_Hz, 0.5 * S.sample_rate_Hz);
   po.label_spindle = false;
-  po.main_peak_scatter = false;
+  po.peaks.scatter_segments = 0;  // the spread over runs is the sigma
   std::vector<double> f;
   for (int k = 0; k < S.phases; ++k) {
     s.surface.phase_m = lambda * k / S.phases;

@@ -29,7 +29,7 @@ struct RecordResult {
     double frequency_Hz = 0, frequency_sigma_Hz = 0, amplitude = 0, snr_dB = 0, width_Hz = 0;
     std::string label;
     int order = 0;
-    double jitter_sigma_Hz = 0;   // main peak: scatter over 8 segments / sqrt(8) (in frequency_sigma_Hz)
+    double jitter_sigma_Hz = 0;   // main peak: its scatter over segments when that is its sigma, else 0
   };
   std::vector<Peak> peaks;
   std::optional<Peak> main_peak;

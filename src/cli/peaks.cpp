@@ -6,10 +6,11 @@
 //   harmonic comb is searched and its fundamental reported. A record whose rpm channel varies by
 //   more than 5% is a run-up: ridges are tracked over the spectrogram and classified by
 //   d ln f / d ln(rpm) (+1 order, 0 structural, -1 roughness: Eq. (40)).
+//   Every peak's frequency_sigma_Hz is the bound (bound_sigma_Hz), or for a line that is not
+//   phase-coherent over the record the larger of the bound and its scatter over 8 segments
+//   (scatter_sigma_Hz); drifting lines carry drift_Hz_per_s (signal/spectral_peaks.h, step 4).
 //   Main peak: the largest-amplitude "roughness" peak (or ridge) in the band, else the
-//   largest-amplitude "unknown" one; null (with a message) when there is none. Its
-//   frequency_sigma_Hz combines the bound with the peak's scatter over 8 segments
-//   (bound_sigma_Hz, jitter_sigma_Hz). All of it is signal::AnalysePeaks, the analysis `analyze`
+//   largest-amplitude "unknown" one; null (with a message) when there is none. All of it is signal::AnalysePeaks, the analysis `analyze`
 //   runs per recording: the same file with the same settings gives the same numbers.
 // --json writes {"provenance", "records": [{file, channel, load_N, speed_m_s, spindle_rpm, ...,
 // peaks: [{frequency_Hz, frequency_sigma_Hz, amplitude, prominence, width_Hz, label, ...}],
@@ -71,7 +72,19 @@ nlohmann::json PeakJson(const signal::SpectralPeak& p) {
   return {{"frequency_Hz", p.frequency_Hz}, {"frequency_sigma_Hz", p.frequency_sigma_Hz},
           {"amplitude", p.amplitude}, {"prominence", p.prominence}, {"width_Hz", p.width_Hz},
           {"q_factor", p.q_factor}, {"snr_dB", p.snr_dB}, {"label", p.label},
-          {"estimator", signal::EstimatorName(p.estimator)}, {"resolution_limited", p.resolution_limited}};
+          {"estimator", signal::EstimatorName(p.estimator)}, {"resolution_limited", p.resolution_limited},
+          {"bound_sigma_Hz", p.bound_sigma_Hz}, {"scatter_sigma_Hz", Opt(p.scatter_sigma_Hz)},
+          {"coherence_p", Opt(p.coherence_p)},
+          {"scatter_note", p.scatter_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.scatter_note)},
+          {"drifting", p.drifting}, {"drift_Hz_per_s", p.scatter_sigma_Hz ? nlohmann::json(p.drift_Hz_per_s) : nlohmann::json(nullptr)}};
+}
+
+// The stability column: "drifting -0.012 Hz/s", "wanders" (not coherent, within drift_factor
+// of the bound), "steady" (coherent), or "-" when not measured.
+std::string StabilityText(const signal::SpectralPeak& p) {
+  if (!p.coherence_p) return "-";
+  if (p.drifting) return "drifting " + Num(p.drift_Hz_per_s, 2) + " Hz/s";
+  return p.frequency_sigma_Hz > p.bound_sigma_Hz ? "wanders" : "steady";
 }
 
 nlohmann::json RidgeJson(const signal::Ridge& r) {
@@ -149,10 +162,10 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std
       j["main_peak"] = PeakJson(res.peaks.peaks[*m->peak]);
       j["main_peak"]["from"] = "spectrum";
     }
-    // The main peak's uncertainty holds its scatter over segments (or the ridge's over frames).
+    // A ridge's uncertainty is its scatter over frames.
     j["main_peak"]["frequency_Hz"] = m->frequency_Hz;
     j["main_peak"]["frequency_sigma_Hz"] = m->frequency_sigma_Hz;
-    j["main_peak"]["bound_sigma_Hz"] = m->peak ? res.peaks.peaks[*m->peak].frequency_sigma_Hz : 0.0;
+    j["main_peak"]["bound_sigma_Hz"] = m->peak ? res.peaks.peaks[*m->peak].bound_sigma_Hz : 0.0;
     j["main_peak"]["jitter_sigma_Hz"] = m->jitter_sigma_Hz;
   }
   j["message"] = res.message.empty() ? nlohmann::json(nullptr) : nlohmann::json(res.message);
@@ -165,12 +178,12 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std
                   (res.spindle_rpm ? "spindle " + Num(*res.spindle_rpm) + " rpm" : std::string("no spindle speed")) +
                   (res.run_up ? " (run-up)" : ""));
   Table t({"frequency [Hz]", "sigma [Hz]", "amplitude [" + j["unit"].get<std::string>() + "]", "prominence",
-           "-3 dB width [Hz]", "Q", "label"},
+           "-3 dB width [Hz]", "Q", "SNR [dB]", "label", "stability"},
           {Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kRight,
-           Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft});
+           Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft, Table::Align::kLeft});
   for (const auto& p : res.peaks.peaks) {
     t.AddRow({Num(p.frequency_Hz, 8), Num(p.frequency_sigma_Hz, 3), Num(p.amplitude, 5), Num(p.prominence, 4),
-              Num(p.width_Hz, 4), Num(p.q_factor, 4), p.label});
+              Num(p.width_Hz, 4), Num(p.q_factor, 4), Num(p.snr_dB, 3), p.label, StabilityText(p)});
   }
   std::ostringstream os;
   t.Print(os);
@@ -218,7 +231,7 @@ void SetupPeaks(CLI::App& app, const Streams& io) {
   sub->add_option("--min-snr-dB", opt->min_snr_dB, "Smallest peak-to-noise power ratio of the peak bin [dB]")
       ->capture_default_str();
   sub->add_option("--band", opt->band, "Search band LO:HI [Hz], either side may be empty");
-  sub->add_option("--max-peaks", opt->max_peaks, "The most prominent peaks kept and refined (at a known spindle speed, orders 1-10 above the noise floor are kept besides)")
+  sub->add_option("--max-peaks", opt->max_peaks, "Peaks kept and refined, alternately the most prominent and the most significant (highest SNR over their local floor); at a known spindle speed, orders 1-10 above the floor are kept besides")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   sub->add_option("--runup-segment-s", opt->runup_segment_s, "Spectrogram frame of run-up records [s]")

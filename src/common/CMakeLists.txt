@@ -10,6 +10,8 @@ add_library(roughvib_common
   parallel.cpp
   provenance.cpp
   root_finding.cpp
+  statistics.cpp
 )
 target_include_directories(roughvib_common PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(roughvib_common PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(roughvib_common PUBLIC nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE Eigen3::Eigen)

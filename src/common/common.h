@@ -11,6 +11,7 @@
 //   progress.h      the progress interface libraries report through (the CLI draws it)
 //   provenance.h    what made a result (version, command, inputs), carried by every output
 //   root_finding.h  bracketed scalar root finding (Brent-Dekker)
+//   statistics.h    distribution functions (chi-square survival)
 #pragma once
 #include "common/binding.h"
 #include "common/config.h"
@@ -20,3 +21,4 @@
 #include "common/progress.h"
 #include "common/provenance.h"
 #include "common/root_finding.h"
+#include "common/statistics.h"

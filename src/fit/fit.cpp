@@ -10,11 +10,11 @@
 
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
-#include <unsupported/Eigen/SpecialFunctions>
 
 #include "fit/internal/engine.h"
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/statistics.h"
 
 namespace roughvib::fit {
 
@@ -565,15 +565,6 @@ void CheckBoundsAndFit(FitResult& R, std::vector<std::string>* warnings) {
 }
 
 }  // namespace
-
-double ChiSquareSurvival(double x, int dof) {
-  if (dof <= 0) return NAN;
-  if (!(x > 0)) return 1.0;
-  Eigen::ArrayXd a(1), xx(1);
-  a << dof / 2.0;
-  xx << x / 2.0;
-  return Eigen::igammac(a, xx)(0);
-}
 
 // The stages run in this order, each leaving the main engine at the optimum. Every object
 // below is created and destroyed where it was when Fit() was one function (summary, cov,

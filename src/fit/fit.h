@@ -131,7 +131,4 @@ FitResult Fit(const std::vector<Series>& series, const FitOptions& options);
 // Reads options.series (ReadSeriesList: a CSV may hold several), completes their sliders from options.slider and fits.
 FitResult FitFiles(const FitOptions& options);
 
-// Upper tail of the chi-square distribution, P(X > x) for `dof` degrees of freedom.
-double ChiSquareSurvival(double x, int dof);
-
 }  // namespace roughvib::fit

@@ -15,6 +15,7 @@ add_library(roughvib_signal
   average.cpp
   peaks.cpp
   spectral_peaks.cpp
+  line_scatter.cpp
   orders.cpp
   leakage.cpp
 )

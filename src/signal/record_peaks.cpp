@@ -10,35 +10,7 @@ namespace roughvib::signal {
 
 namespace {
 
-// Step 4's scatter: the strongest peak near f0 (0.85 to 1.15 f0) in each of kScatterSegments
-// consecutive segments, by the windowed DTFT (a scatter, not a bound); std / sqrt(n) of those
-// frequencies when at least 3 segments have one, else nothing. Segments of fewer than 10 periods
-// are not used.
-std::optional<double> SegmentScatter(std::span<const double> x, double fs, double f0, const SpectralPeakOptions& o) {
-  const std::size_t L = x.size() / kScatterSegments;
-  if (L < static_cast<std::size_t>(10.0 * fs / f0)) return std::nullopt;
-  SpectralPeakOptions seg = o;
-  seg.band.lo_Hz = std::max(0.0, 0.85 * f0);
-  seg.band.hi_Hz = std::min(0.5 * fs, 1.15 * f0);
-  seg.max_peaks = 4;
-  seg.estimator = FrequencyEstimator::kWindowedDtft;
-  std::vector<double> fseg;
-  for (std::size_t k = 0; k < kScatterSegments; ++k) {
-    const auto r = FindSpectralPeaks(x.subspan(k * L, L), fs, seg);
-    const SpectralPeak* best = nullptr;
-    for (const auto& pk : r.peaks)
-      if (!best || pk.amplitude > best->amplitude) best = &pk;
-    if (best) fseg.push_back(best->frequency_Hz);
-  }
-  if (fseg.size() < 3) return std::nullopt;
-  double mean = 0, s2 = 0;
-  for (double v : fseg) mean += v;
-  mean /= static_cast<double>(fseg.size());
-  for (double v : fseg) s2 += (v - mean) * (v - mean);
-  return std::sqrt(s2 / (fseg.size() - 1.0) / static_cast<double>(fseg.size()));
-}
-
-void SteadyMainPeak(std::span<const double> x, double fs, const RecordPeakOptions& o, RecordPeaks& out) {
+void SteadyMainPeak(const RecordPeakOptions& o, RecordPeaks& out) {
   auto& peaks = out.peaks.peaks;
   if (o.label_spindle) {
     if (out.spindle_rpm) {
@@ -59,12 +31,8 @@ void SteadyMainPeak(std::span<const double> x, double fs, const RecordPeakOption
   mp.peak = *m;
   mp.frequency_Hz = peaks[*m].frequency_Hz;
   mp.frequency_sigma_Hz = peaks[*m].frequency_sigma_Hz;
-  if (o.main_peak_scatter) {
-    if (const auto jitter = SegmentScatter(x, fs, mp.frequency_Hz, o.peaks)) {
-      mp.jitter_sigma_Hz = *jitter;
-      mp.frequency_sigma_Hz = std::hypot(mp.frequency_sigma_Hz, *jitter);
-    }
-  }
+  // The scatter part, when it is what the sigma is (the line is not phase-coherent).
+  if (peaks[*m].frequency_sigma_Hz > peaks[*m].bound_sigma_Hz) mp.jitter_sigma_Hz = *peaks[*m].scatter_sigma_Hz;
   out.main_peak = mp;
 }
 
@@ -144,7 +112,7 @@ RecordPeaks AnalysePeaks(std::span<const double> x, double fs, double t0_s, cons
   if (out.run_up) {
     RunUpMainPeak(x, fs, t0_s, *speed.run_up, o, out);
   } else {
-    SteadyMainPeak(x, fs, o, out);
+    SteadyMainPeak(o, out);
   }
   return out;
 }

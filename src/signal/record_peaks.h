@@ -13,10 +13,10 @@
 //     (a simulated run has no spindle: no labels). Run-up: ridges over the spectrogram, classified
 //     by d ln f / d ln rpm (+1 order, 0 structural, -1 roughness: Eq. (40)).
 //  4. The main roughness-induced peak (MainRoughnessPeak; run-up: the first roughness ridge) with
-//     its uncertainty: the bounce is chaotic and wanders (physics notes), so the SNR bound of one
-//     long record understates how well the record pins it; the scatter of the peak over
-//     kScatterSegments consecutive segments, std / sqrt(segments), is combined in quadrature.
-//     A ridge's sigma is its scatter about its mean over the frames.
+//     its uncertainty, the peak's own (FindSpectralPeaks step 4): the bound, or for a line that
+//     is not phase-coherent over the record (the chaotic bounce wanders: physics notes; a real
+//     shaft's speed drifts) the larger of the bound and its scatter over segments. A ridge's
+//     sigma is its scatter about its mean over the frames.
 #pragma once
 #include <cstddef>
 #include <optional>
@@ -31,7 +31,7 @@
 namespace roughvib::signal {
 
 struct RecordPeakOptions {
-  // Window, band, thresholds. The record analysis keeps the 24 most prominent peaks (each costs
+  // Window, band, thresholds. The record analysis keeps 24 peaks (most prominent and most significant, alternately) (each costs
   // ~2 passes over the record in RELAX) and refines records longer than 2^21 samples (21 s at
   // 100 kHz) by the windowed-DTFT Newton steps (a few passes) instead of RELAX's ~(2P + 20): its
   // variance is 2.34x the bound (Hann), immaterial beside the bounce's own jitter, and a
@@ -44,13 +44,10 @@ struct RecordPeakOptions {
   }();
   // false: no spindle (a simulated run): peaks keep the label "unknown", no comb is searched.
   bool label_spindle = true;
-  // Combine the main peak's sigma with its scatter over segments (step 4 above).
-  bool main_peak_scatter = true;
   double runup_segment_s = 0.16;   // spectrogram frame of run-up records (6 Hz bins at 0.16 s)
   void Validate() const;           // throws roughvib::Error naming the field
 };
 
-inline constexpr std::size_t kScatterSegments = 8;
 // Orders 1..10: 1x-3x carry unbalance and misalignment; looseness shows harmonics up to ~10x.
 inline constexpr int kKeptOrders = 10;
 inline constexpr double kRunUpSpeedRatio = 1.05;  // max / min rpm above which a record is a run-up
@@ -67,7 +64,7 @@ RecordSpeed RecordSpindleSpeed(const io::Record& record, std::optional<double> g
 
 struct MainPeak {
   double frequency_Hz = 0, frequency_sigma_Hz = 0;  // sigma: the bound combined with the scatter
-  double jitter_sigma_Hz = 0;                       // the scatter part (0 when not measured)
+  double jitter_sigma_Hz = 0;                       // the scatter, when it is the sigma (else 0)
   std::optional<std::size_t> peak;                  // index into RecordPeaks::peaks.peaks, or
   std::optional<std::size_t> ridge;                 // into RecordPeaks::ridges (run-up)
 };

@@ -9,6 +9,7 @@
 #include "common/format.h"
 #include "signal/internal/checks.h"
 #include "signal/internal/leakage.h"
+#include "signal/internal/line_scatter.h"
 
 namespace roughvib::signal {
 namespace {
@@ -39,23 +40,6 @@ DtftSums Sums(std::span<const double> x, std::span<const double> w, double omega
     }
   }
   return s;
-}
-
-// Three-point interpolation of the maximum at bin k (offset in bins, |offset| <= 0.5).
-double Interpolate(std::span<const double> a, std::size_t k, WindowType window) {
-  if (k == 0 || k + 1 >= a.size()) return 0.0;
-  double l = a[k - 1], m = a[k], r = a[k + 1];
-  const bool log_domain = window == WindowType::kHann || window == WindowType::kHamming ||
-                          window == WindowType::kBlackmanHarris;
-  if (log_domain) {
-    if (l <= 0 || m <= 0 || r <= 0) return 0.0;
-    l = std::log(l);
-    m = std::log(m);
-    r = std::log(r);
-  }
-  const double den = l - 2.0 * m + r;
-  if (!(den < 0)) return 0.0;
-  return std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
 }
 
 int WindowTerms(WindowType w) {
@@ -169,6 +153,7 @@ struct Candidate {
   FoundPeak fp;
   std::size_t bin;
   double noise_power;  // mean A_k^2 of the noise around the peak
+  double snr_dB;       // 10 log10(A_k^2 / noise_power): SpectralPeak::snr_dB
 };
 
 // The local maxima `found` (indices from bin k_lo) that stand min_peak_to_noise_dB above the
@@ -203,7 +188,7 @@ std::vector<Candidate> ScreenByNoise(const PeakContext& pc, const std::vector<Fo
     if (!(noise_power > 0)) continue;
     const double ratio_dB = 10.0 * std::log10(amp[k] * amp[k] / noise_power);
     if (ratio_dB < options.min_peak_to_noise_dB) continue;
-    cands.push_back({fp, k, noise_power});
+    cands.push_back({fp, k, noise_power, ratio_dB});
   }
   return cands;
 }
@@ -214,7 +199,7 @@ void RejectLeakage(const PeakContext& pc, std::vector<Candidate>& cands) {
   const std::span<const double> amp = pc.amp;
   std::vector<double> pos, a;
   for (const Candidate& c : cands) {
-    pos.push_back(static_cast<double>(c.bin) + Interpolate(amp, c.bin, pc.options.spectrum.window));
+    pos.push_back(static_cast<double>(c.bin) + internal::InterpolatePeakOffset(amp, c.bin, pc.options.spectrum.window));
     a.push_back(amp[c.bin]);
   }
   // 0 Hz and Nyquist leak too (e.g. the window-weighted mean left after detrending); their
@@ -230,19 +215,41 @@ void RejectLeakage(const PeakContext& pc, std::vector<Candidate>& cands) {
   cands.swap(kept);
 }
 
-// Keeps the `max_peaks` most prominent candidates (ties: the lower bin) and, for each frequency
-// in keep_near_Hz, the most prominent candidate whose bin is within keep_tolerance_Hz plus one bin
-// of it; in bin order.
-void KeepMostProminent(const PeakContext& pc, std::vector<Candidate>& cands) {
+// Keeps `max_peaks` candidates taken alternately from two rankings, the largest prominence and
+// the highest SNR over the local floor (a candidate's rank is the better of its two; ties: the
+// higher SNR), so that both the strongest lines and the most significant ones are reported: a
+// 40 dB line at 30 Hz beside lines 100x stronger at kHz, judged against its own floor. Then,
+// for each frequency in keep_near_Hz, the best-ranked candidate whose bin is within
+// keep_tolerance_Hz plus one bin of it. In bin order.
+void KeepBest(const PeakContext& pc, std::vector<Candidate>& cands) {
   const SpectralPeakOptions& o = pc.options;
   if (cands.size() <= o.max_peaks) return;
-  std::stable_sort(cands.begin(), cands.end(), [](const Candidate& p, const Candidate& q) {
-    return p.fp.prominence > q.fp.prominence;
+  const std::size_t P = cands.size();
+  std::vector<std::size_t> by_prom(P), by_snr(P), rank(P, P);
+  for (std::size_t i = 0; i < P; ++i) by_prom[i] = by_snr[i] = i;
+  std::stable_sort(by_prom.begin(), by_prom.end(), [&](std::size_t a, std::size_t b) {
+    return cands[a].fp.prominence > cands[b].fp.prominence;
   });
+  std::stable_sort(by_snr.begin(), by_snr.end(), [&](std::size_t a, std::size_t b) {
+    return cands[a].snr_dB > cands[b].snr_dB;
+  });
+  for (std::size_t r = 0; r < P; ++r) {
+    rank[by_prom[r]] = std::min(rank[by_prom[r]], r);
+    rank[by_snr[r]] = std::min(rank[by_snr[r]], r);
+  }
+  std::vector<std::size_t> order(P);
+  for (std::size_t i = 0; i < P; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (rank[a] != rank[b]) return rank[a] < rank[b];
+    return cands[a].snr_dB > cands[b].snr_dB;
+  });
+  std::vector<Candidate> sorted;
+  for (std::size_t i : order) sorted.push_back(cands[i]);
+  cands.swap(sorted);
   std::vector<char> keep(cands.size(), 0);
   for (std::size_t i = 0; i < o.max_peaks; ++i) keep[i] = 1;
   for (const double f : o.keep_near_Hz) {
-    for (std::size_t i = 0; i < cands.size(); ++i) {  // the first match is the most prominent
+    for (std::size_t i = 0; i < cands.size(); ++i) {  // the first match is the best ranked
       if (std::abs(static_cast<double>(cands[i].bin) * pc.df - f) <= o.keep_tolerance_Hz + pc.df) {
         keep[i] = 1;
         break;
@@ -279,7 +286,7 @@ Estimates FirstEstimates(const PeakContext& pc, const std::vector<Candidate>& ca
     const std::size_t k = cands[i].bin;
     est.freq[i] = static_cast<double>(k) * pc.df;
     if (options.estimator != FrequencyEstimator::kBin && k > 0 && k + 1 < pc.nb) {
-      est.freq[i] += Interpolate(amp, k, options.spectrum.window) * pc.df;
+      est.freq[i] += internal::InterpolatePeakOffset(amp, k, options.spectrum.window) * pc.df;
       est.used_by[i] = FrequencyEstimator::kInterpolated;
     }
     // The tone estimators model sinusoids: broad peaks (resonances, bin -3 dB width above 1.5
@@ -392,8 +399,9 @@ SpectralPeak MakePeak(const PeakContext& pc, const Candidate& cd, double f, Freq
   // Noise: mean A_k^2 = 4 sigma^2 ENBW_bins / N (one-sided amplitude scaling) -> sigma^2.
   const double sigma2 = cd.noise_power * N / (4.0 * sp.window.enbw_bins);
   p.noise_amplitude = std::sqrt(cd.noise_power);
+  // The bound's SNR is per sample (A^2 / (2 sigma^2)); the one reported is the screening's.
   const double snr = p.amplitude * p.amplitude / (2.0 * sigma2);
-  p.snr_dB = 10.0 * std::log10(snr);
+  p.snr_dB = cd.snr_dB;
   double eta = 1.0;
   if (used == FrequencyEstimator::kWindowedDtft || used == FrequencyEstimator::kInterpolated) {
     eta = sp.window.frequency_variance_factor;
@@ -412,13 +420,69 @@ SpectralPeak MakePeak(const PeakContext& pc, const Candidate& cd, double f, Freq
     const double rho = amp[k] * amp[k] / cd.noise_power;
     p.frequency_sigma_Hz = 0.5 * p.width_Hz / std::sqrt(rho * std::max(1.0, width_bins));
   }
+  p.bound_sigma_Hz = p.frequency_sigma_Hz;
   p.q_factor = p.width_Hz > 0 ? p.frequency_Hz / p.width_Hz : 0.0;
   const double window_width_Hz = sp.window.mainlobe_3dB_bins * pc.sample_rate_Hz / N;
   p.resolution_limited = p.width_Hz < 1.2 * window_width_Hz;
   return p;
 }
 
+// Step 4 (internal/line_scatter.h): each peak's coherence and scatter over the segments, and
+// its final sigma. A peak with a neighbour of at least a tenth of its amplitude within 3
+// segment bins is not measured: the segments cannot resolve the two.
+void MeasureStability(const PeakContext& pc, const std::vector<Candidate>& cands, const std::vector<double>& xd,
+                      std::vector<SpectralPeak>& peaks) {
+  const SpectralPeakOptions& o = pc.options;
+  const internal::SegmentSpectra seg =
+      internal::MakeSegmentSpectra(xd, pc.sample_rate_Hz, o.scatter_segments, o.spectrum.window);
+  const double seg_bin_Hz = pc.sample_rate_Hz / static_cast<double>(seg.length);
+  for (std::size_t i = 0; i < peaks.size(); ++i) {
+    SpectralPeak& p = peaks[i];
+    for (std::size_t j = 0; j < peaks.size() && p.scatter_note.empty(); ++j) {
+      if (j != i && peaks[j].amplitude >= 0.1 * p.amplitude &&
+          std::abs(peaks[j].frequency_Hz - p.frequency_Hz) < 3 * seg_bin_Hz) {
+        p.scatter_note = "a line at " + FormatNumber(peaks[j].frequency_Hz, 8) + " Hz is within 3 segment bins";
+      }
+    }
+    if (!p.scatter_note.empty()) continue;
+    const double noise_variance = cands[i].noise_power * pc.N / (4.0 * pc.sp.window.enbw_bins);
+    const internal::LineScatter ls =
+        internal::MeasureLineScatter(xd, pc.sample_rate_Hz, seg, p.frequency_Hz, noise_variance);
+    if (!ls.measured) {
+      p.scatter_note = ls.why_not;
+      continue;
+    }
+    p.scatter_sigma_Hz = ls.scatter_sigma_Hz;
+    p.coherence_p = ls.coherence_p;
+    p.drift_Hz_per_s = ls.drift_Hz_per_s;
+    if (ls.coherence_p < o.coherence_p) {
+      p.frequency_sigma_Hz = std::max(p.bound_sigma_Hz, ls.scatter_sigma_Hz);
+      p.drifting = ls.scatter_sigma_Hz > o.drift_factor * p.bound_sigma_Hz;
+    }
+  }
+}
+
 }  // namespace
+
+namespace internal {
+
+double InterpolatePeakOffset(std::span<const double> a, std::size_t k, WindowType window) {
+  if (k == 0 || k + 1 >= a.size()) return 0.0;
+  double l = a[k - 1], m = a[k], r = a[k + 1];
+  const bool log_domain = window == WindowType::kHann || window == WindowType::kHamming ||
+                          window == WindowType::kBlackmanHarris;
+  if (log_domain) {
+    if (l <= 0 || m <= 0 || r <= 0) return 0.0;
+    l = std::log(l);
+    m = std::log(m);
+    r = std::log(r);
+  }
+  const double den = l - 2.0 * m + r;
+  if (!(den < 0)) return 0.0;
+  return std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+}
+
+}  // namespace internal
 
 std::string EstimatorName(FrequencyEstimator e) {
   switch (e) {
@@ -459,6 +523,13 @@ void SpectralPeakOptions::Validate() const {
   }
   if (!(std::isfinite(keep_tolerance_Hz) && keep_tolerance_Hz >= 0)) {
     throw ParameterError("keep_tolerance_Hz", keep_tolerance_Hz, "Hz", ">= 0 and finite");
+  }
+  if (scatter_segments != 0 && (scatter_segments < 4 || scatter_segments > 64)) {
+    throw ParameterError("scatter_segments", static_cast<double>(scatter_segments), "", "0 (off) or 4..64");
+  }
+  if (!(coherence_p > 0 && coherence_p < 1)) throw ParameterError("coherence_p", coherence_p, "", "0 < p < 1");
+  if (!(drift_factor >= 1 && std::isfinite(drift_factor))) {
+    throw ParameterError("drift_factor", drift_factor, "", ">= 1 and finite");
   }
   if (noise_half_width_bins < 8) {
     throw ParameterError("noise_half_width_bins", static_cast<double>(noise_half_width_bins), "bins", ">= 8");
@@ -529,7 +600,7 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
 
   std::vector<Candidate> cands = ScreenByNoise(pc, found, k_lo);
   if (options.reject_leakage && cands.size() > 1) RejectLeakage(pc, cands);
-  KeepMostProminent(pc, cands);
+  KeepBest(pc, cands);
   if (cands.empty()) {
     result.message = "no peak above the thresholds (peak-to-noise >= " +
                      std::to_string(options.min_peak_to_noise_dB) + " dB" +
@@ -563,6 +634,9 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
       a_dtft = std::abs(Sums(xd, w, kTwoPi * f / sample_rate_Hz, 0.0, false).y0);
     }
     result.peaks.push_back(MakePeak(pc, cands[i], f, used, est.tone[i], a_dtft));
+  }
+  if (options.scatter_segments > 0 && sp.samples >= 16 * options.scatter_segments) {
+    MeasureStability(pc, cands, xd, result.peaks);
   }
   return result;
 }

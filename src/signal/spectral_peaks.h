@@ -31,11 +31,15 @@
 //  with rho the peak-to-noise power ratio (an estimate, not a bound).
 // Amplitude: 2 |sum w v e^{...}| / sum w at the estimated frequency (the windowed DTFT, free of
 // scalloping loss for any window); times 2 pi f for velocity spectra.
-// Frequency sigma: sqrt(eta * CRB), CRB = 12 fs^2 / ((2 pi)^2 SNR N (N^2 - 1)) (Kay 1993,
-// Example 3.14) with
-// SNR = A^2 / (2 sigma^2), sigma^2 the white-noise variance estimated from the median of the
-// amplitude spectrum around the peak (median |X_k|^2 = ln 2 * mean for Gaussian noise), eta = 1
-// for kMaximumLikelihood and the window's factor otherwise (for kInterpolated a lower bound).
+// Frequency sigma, the bound: sqrt(eta * CRB), CRB = 12 fs^2 / ((2 pi)^2 SNR N (N^2 - 1)) (Kay
+// 1993, Example 3.14) with the per-sample SNR = A^2 / (2 sigma^2) (not SpectralPeak::snr_dB),
+// sigma^2 the white-noise variance estimated from the median of the amplitude spectrum around
+// the peak (median |X_k|^2 = ln 2 * mean for Gaussian noise), eta = 1 for kMaximumLikelihood and
+// the window's factor otherwise (for kInterpolated a lower bound).
+// Step 4, line stability (internal/line_scatter.h): the bound is the uncertainty of a stationary
+// tone. Each peak is tested for phase coherence over scatter_segments segments; a line that is
+// not coherent gets sigma = max(bound, its frequency scatter across the segments / sqrt(S)), and
+// is drifting when that scatter exceeds drift_factor times the bound.
 #pragma once
 #include <cstddef>
 #include <optional>
@@ -75,26 +79,51 @@ struct SpectralPeakOptions {
   // floor, Hann's -31 dB sidelobes would otherwise come out as peaks.
   bool reject_leakage = true;
   double leakage_margin_dB = 6.0;
-  std::size_t max_peaks = 64;          // the most prominent ones are kept (and refined)
-  // Lines kept beyond max_peaks: for each frequency here [Hz], the most prominent candidate
+  // The peaks kept and refined: alternately the most prominent and the most significant (highest
+  // snr_dB), so that both the strongest lines and those standing highest over their floor appear.
+  std::size_t max_peaks = 64;
+  // Lines kept beyond max_peaks: for each frequency here [Hz], the best-ranked candidate
   // within keep_tolerance_Hz (plus one bin) of it. The record analysis passes the first spindle orders, so that
   // a 40 dB line at 30 Hz is not crowded out by lines a hundred times stronger at kHz.
   std::vector<double> keep_near_Hz;
   double keep_tolerance_Hz = 0.0;
   std::size_t noise_half_width_bins = 64;  // neighbourhood of the noise-floor median
+  // Step 4, line stability (internal/line_scatter.h): S segments (0 = off: the bound alone;
+  // else 4..64). 8 leaves each segment an eighth of the resolution and the test 6 degrees of
+  // freedom; records shorter than 16 S samples are not tested.
+  std::size_t scatter_segments = 8;
+  // False-alarm probability of the phase-coherence test: a stationary tone is called drifting
+  // once in 1000 records.
+  double coherence_p = 1e-3;
+  // A line that is not coherent and whose scatter exceeds the bound by this factor is drifting.
+  double drift_factor = 3.0;
   void Validate() const;
 };
 
 struct SpectralPeak {
   double frequency_Hz = 0.0;
-  double frequency_sigma_Hz = 0.0;  // from the SNR (see above)
+  // The uncertainty (step 4): the bound, or for a line that is not phase-coherent over the
+  // record the larger of the bound and the scatter across segments.
+  double frequency_sigma_Hz = 0.0;
+  double bound_sigma_Hz = 0.0;      // from the SNR (Cramer-Rao; centroid estimate for broad peaks)
+  std::optional<double> scatter_sigma_Hz;  // std(f_s) / sqrt(S), when measured
+  std::optional<double> coherence_p;       // of the phase-coherence test, when measured
+  std::string scatter_note;                // why the scatter was not measured ("" when it was)
+  bool drifting = false;            // not coherent, scatter > drift_factor * bound
+  double drift_Hz_per_s = 0.0;      // slope of the segment frequencies (when measured)
   double amplitude = 0.0;           // record unit (or its unit / s for velocity spectra)
   double prominence = 0.0;          // find_peaks prominence on the amplitude spectrum
   double width_Hz = 0.0;            // -3 dB full width on the amplitude spectrum (>= the
                                     // window's main lobe: Hann 1.44 bins)
   double q_factor = 0.0;            // frequency_Hz / width_Hz
   bool resolution_limited = false;  // width within 20% of the window's own -3 dB width
-  double snr_dB = 0.0;              // 10 log10(A^2 / (2 sigma^2)) per sample
+  // The one SNR, the quantity min_peak_to_noise_dB thresholds (so snr_dB >= it always): the
+  // peak bin's power over the local noise floor, 10 log10(|X_k|^2 / floor), floor = the median
+  // bin power within noise_half_width_bins (at least 4 main lobes) of the peak, its own lobe and
+  // leakage skirt excluded, over ln 2 (the median of an exponential variable is ln 2 times its
+  // mean). Not the per-sample SNR A^2 / (2 sigma^2) of the bound, which is lower by
+  // 10 log10(N / (2 ENBW)) (N samples; 47 dB for a 10 s record at 12 kHz, Hann).
+  double snr_dB = 0.0;
   double noise_amplitude = 0.0;     // RMS noise amplitude per bin around the peak
   std::size_t bin = 0;
   FrequencyEstimator estimator = FrequencyEstimator::kBin;  // the one actually used

@@ -24,7 +24,7 @@ nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResu
         po.peaks = signal::SpectralPeakOptions{};
         po.peaks.spectrum.threads = spectrum_threads;
         po.label_spindle = false;
-        po.main_peak_scatter = false;
+        po.peaks.scatter_segments = 0;  // only the frequencies are kept
         auto found = signal::AnalysePeaks(it->second, scene.output.sample_rate_Hz, 0.0, {}, po).peaks;
         std::sort(found.peaks.begin(), found.peaks.end(),
                   [](const auto& a, const auto& b) { return a.amplitude > b.amplitude; });

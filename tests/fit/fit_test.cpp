@@ -386,10 +386,5 @@ TEST(FitBadInput, IncompleteSlider) {
   }
 }
 
-TEST(ChiSquare, SurvivalMatchesTables) {
-  EXPECT_NEAR(ChiSquareSurvival(3.841458820694124, 1), 0.05, 1e-12);  // 95% quantile, 1 dof
-  EXPECT_NEAR(ChiSquareSurvival(18.307038053275146, 10), 0.05, 1e-12);
-}
-
 }  // namespace
 }  // namespace roughvib::fit

@@ -14,3 +14,11 @@ target_link_libraries(signal_tests PRIVATE roughvib_signal)
 # Welch streamed from HDF5 by hyperslabs (bounded memory) against the in-memory Welch.
 roughvib_gtest(signal_hdf5_tests welch_hdf5_test.cpp)
 target_link_libraries(signal_hdf5_tests PRIVATE roughvib_signal roughvib_io)
+
+# Peak uncertainty calibrated on the real recordings (split halves; needs numpy/scipy).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME signal.real_split_half
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/real_split_half_test.py $<TARGET_FILE:roughvib>
+                   ${ROUGHVIB_SHARED_DIR})
+  set_tests_properties(signal.real_split_half PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -1,8 +1,11 @@
 #include "signal/record_peaks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
@@ -60,10 +63,82 @@ TEST(SpectralPeaks, KeepNearKeepsTheLineNearestEachFrequencyBeyondMaxPeaks) {
   o.keep_tolerance_Hz = 0.6;
   const auto r = FindSpectralPeaks(x, fs, o);
   ASSERT_EQ(r.peaks.size(), 6u);
-  EXPECT_NEAR(r.peaks[0].frequency_Hz, 60.0, 1e-3);
+  // 30 and 90 Hz (as strong, 200 bins away) are not kept, so not fitted: their rectangular-window
+  // leakage moves the ML estimate by ~0.01 bin (0.15 Hz bins; 1.2e-3 Hz measured).
+  EXPECT_NEAR(r.peaks[0].frequency_Hz, 60.0, 3e-3);
   for (std::size_t i = 1; i < r.peaks.size(); ++i) EXPECT_GT(r.peaks[i].frequency_Hz, 900.0);
   o.keep_tolerance_Hz = -1;
   EXPECT_THROW(FindSpectralPeaks(x, fs, o), Error);
+}
+
+}  // namespace
+}  // namespace roughvib::signal
+
+namespace roughvib::signal {
+namespace {
+
+// Step 4 on stationary tones: the phase-coherence test passes (false-alarm probability 1e-3 by
+// construction), so the sigma stays the bound. 200 records at 20 dB per-sample SNR; the count of
+// false alarms is Binomial(200, 1e-3): P(>= 3) = 1e-3, so at most 2.
+TEST(LineStability, StationaryTonesKeepTheBound) {
+  const double fs = 10000;
+  const std::size_t n = 1 << 15;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 0.1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int not_coherent = 0;
+  std::vector<double> x(n);
+  for (int r = 0; r < 200; ++r) {
+    const double f0 = 1234.5 + u(rng), ph = 6.28 * u(rng);
+    for (std::size_t k = 0; k < n; ++k) x[k] = std::cos(2 * kPi * f0 * k / fs + ph) + g(rng);
+    const auto res = FindSpectralPeaks(x, fs, {});
+    ASSERT_FALSE(res.peaks.empty());
+    const SpectralPeak& p = *std::max_element(res.peaks.begin(), res.peaks.end(),
+        [](const SpectralPeak& a, const SpectralPeak& b) { return a.amplitude < b.amplitude; });
+    ASSERT_TRUE(p.coherence_p.has_value()) << p.scatter_note;
+    if (*p.coherence_p < 1e-3) ++not_coherent;
+    else EXPECT_EQ(p.frequency_sigma_Hz, p.bound_sigma_Hz);
+    EXPECT_FALSE(p.drifting && *p.coherence_p >= 1e-3);
+  }
+  EXPECT_LE(not_coherent, 2);
+}
+
+// A line whose frequency rises linearly by 0.2 Hz over 3.3 s (a shaft speeding up by 0.02%):
+// not coherent, drifting, at the rate put in (the segment frequencies are the instantaneous
+// frequency at the segment centres, up to noise: 3% of the rate here), and its sigma the scatter.
+TEST(LineStability, ALinearDriftIsDriftingAtItsRate) {
+  const double fs = 10000, rate_Hz_s = 0.2 / 3.2768, f0 = 1000.3;
+  const std::size_t n = 1 << 15;
+  std::vector<double> x = testing::WhiteNoise(n, 11, 0.01);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = k / fs;
+    x[k] += std::cos(2 * kPi * (f0 * t + 0.5 * rate_Hz_s * t * t));
+  }
+  const auto res = FindSpectralPeaks(x, fs, {});
+  ASSERT_EQ(res.peaks.size(), 1u);
+  const SpectralPeak& p = res.peaks[0];
+  ASSERT_TRUE(p.coherence_p.has_value()) << p.scatter_note;
+  EXPECT_LT(*p.coherence_p, 1e-6);
+  EXPECT_TRUE(p.drifting);
+  EXPECT_NEAR(p.drift_Hz_per_s, rate_Hz_s, 0.03 * rate_Hz_s);
+  EXPECT_EQ(p.frequency_sigma_Hz, *p.scatter_sigma_Hz);
+  EXPECT_GT(p.frequency_sigma_Hz, 3 * p.bound_sigma_Hz);
+}
+
+// Two lines closer than 3 segment bins (8 segments of 4096 samples at 10 kHz: 2.44 Hz bins)
+// cannot be told apart in the segments: not measured, and said why; the bound stays.
+TEST(LineStability, UnresolvedNeighboursAreNotMeasured) {
+  const double fs = 10000;
+  const std::size_t n = 1 << 15;
+  std::vector<double> x = testing::WhiteNoise(n, 12, 0.01);
+  for (std::size_t k = 0; k < n; ++k) x[k] += std::cos(2 * kPi * 1000.0 * k / fs) + 0.5 * std::cos(2 * kPi * 1005.0 * k / fs);
+  const auto res = FindSpectralPeaks(x, fs, {});
+  ASSERT_EQ(res.peaks.size(), 2u);
+  for (const SpectralPeak& p : res.peaks) {
+    EXPECT_FALSE(p.coherence_p.has_value());
+    EXPECT_THAT(p.scatter_note, ::testing::HasSubstr("within 3 segment bins"));
+    EXPECT_EQ(p.frequency_sigma_Hz, p.bound_sigma_Hz);
+  }
 }
 
 }  // namespace
