@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/statistics.h"
 
 namespace roughvib::signal::internal {
@@ -67,7 +68,7 @@ double WeightedLineRss(const std::vector<double>& y, const std::vector<double>& 
 }  // namespace
 
 LineScatter MeasureLineScatter(std::span<const double> x, double fs, const SegmentSpectra& seg, double f_Hz,
-                               double noise_variance) {
+                               double noise_variance, double search_bins) {
   LineScatter out;
   if (!seg.unusable.empty()) {
     out.why_not = seg.unusable;
@@ -101,14 +102,14 @@ LineScatter MeasureLineScatter(std::span<const double> x, double fs, const Segme
     const AmplitudeSpectrum& sp = seg.spectra[s];
     const std::span<const double> a(sp.amplitude);
     const double kf = f_Hz / sp.df_Hz;
-    const double half = 1.5 * static_cast<double>(sp.nfft) / static_cast<double>(L);  // 1.5 segment bins
+    const double half = search_bins * static_cast<double>(sp.nfft) / static_cast<double>(L);
     std::size_t best = 0;
     for (std::size_t k = static_cast<std::size_t>(std::max(1.0, std::ceil(kf - half)));
          k <= static_cast<std::size_t>(std::floor(kf + half)) && k + 1 < a.size(); ++k) {
       if (a[k] >= a[k - 1] && a[k] >= a[k + 1] && (best == 0 || a[k] > a[best])) best = k;
     }
     if (best == 0) {
-      out.why_not = "no local maximum near the line in segment " + std::to_string(s + 1) + " of " + std::to_string(S);
+      out.why_not = "no local maximum within " + FormatNumber(search_bins, 3) + " segment bins of the line in segment " + std::to_string(s + 1) + " of " + std::to_string(S);
       return out;
     }
     f_seg[s] = (static_cast<double>(best) + InterpolatePeakOffset(a, best, sp.window.type)) * sp.df_Hz;

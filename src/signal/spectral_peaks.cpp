@@ -428,8 +428,10 @@ SpectralPeak MakePeak(const PeakContext& pc, const Candidate& cd, double f, Freq
 }
 
 // Step 4 (internal/line_scatter.h): each peak's coherence and scatter over the segments, and
-// its final sigma. A peak with a neighbour of at least a tenth of its amplitude within 3
-// segment bins is not measured: the segments cannot resolve the two.
+// its final sigma. A neighbour of at least a tenth of the peak's amplitude within 3 segment bins
+// is not resolved in the segments: their beat makes the line look incoherent and wandering. The
+// sigma then still takes the scatter (never smaller than what the record shows), but the line
+// is not called drifting, and scatter_note says why.
 void MeasureStability(const PeakContext& pc, const std::vector<Candidate>& cands, const std::vector<double>& xd,
                       std::vector<SpectralPeak>& peaks) {
   const SpectralPeakOptions& o = pc.options;
@@ -438,26 +440,29 @@ void MeasureStability(const PeakContext& pc, const std::vector<Candidate>& cands
   const double seg_bin_Hz = pc.sample_rate_Hz / static_cast<double>(seg.length);
   for (std::size_t i = 0; i < peaks.size(); ++i) {
     SpectralPeak& p = peaks[i];
-    for (std::size_t j = 0; j < peaks.size() && p.scatter_note.empty(); ++j) {
+    std::string unresolved;
+    for (std::size_t j = 0; j < peaks.size() && unresolved.empty(); ++j) {
       if (j != i && peaks[j].amplitude >= 0.1 * p.amplitude &&
           std::abs(peaks[j].frequency_Hz - p.frequency_Hz) < 3 * seg_bin_Hz) {
-        p.scatter_note = "a line at " + FormatNumber(peaks[j].frequency_Hz, 8) + " Hz is within 3 segment bins";
+        unresolved = "a line at " + FormatNumber(peaks[j].frequency_Hz, 8) +
+                     " Hz is within 3 segment bins: the scatter includes their beat; not called drifting";
       }
     }
-    if (!p.scatter_note.empty()) continue;
     const double noise_variance = cands[i].noise_power * pc.N / (4.0 * pc.sp.window.enbw_bins);
     const internal::LineScatter ls =
-        internal::MeasureLineScatter(xd, pc.sample_rate_Hz, seg, p.frequency_Hz, noise_variance);
+        internal::MeasureLineScatter(xd, pc.sample_rate_Hz, seg, p.frequency_Hz, noise_variance,
+                                     unresolved.empty() ? 1.5 : 3.0);
     if (!ls.measured) {
       p.scatter_note = ls.why_not;
       continue;
     }
+    p.scatter_note = unresolved;
     p.scatter_sigma_Hz = ls.scatter_sigma_Hz;
     p.coherence_p = ls.coherence_p;
     p.drift_Hz_per_s = ls.drift_Hz_per_s;
     if (ls.coherence_p < o.coherence_p) {
       p.frequency_sigma_Hz = std::max(p.bound_sigma_Hz, ls.scatter_sigma_Hz);
-      p.drifting = ls.scatter_sigma_Hz > o.drift_factor * p.bound_sigma_Hz;
+      p.drifting = unresolved.empty() && ls.scatter_sigma_Hz > o.drift_factor * p.bound_sigma_Hz;
     }
   }
 }

@@ -126,8 +126,9 @@ TEST(LineStability, ALinearDriftIsDriftingAtItsRate) {
 }
 
 // Two lines closer than 3 segment bins (8 segments of 4096 samples at 10 kHz: 2.44 Hz bins)
-// cannot be told apart in the segments: not measured, and said why; the bound stays.
-TEST(LineStability, UnresolvedNeighboursAreNotMeasured) {
+// cannot be told apart in the segments: their beat looks like wander. The sigma takes it (never
+// below what the record shows), the lines are not called drifting, and the note says why.
+TEST(LineStability, UnresolvedNeighboursAreNotCalledDrifting) {
   const double fs = 10000;
   const std::size_t n = 1 << 15;
   std::vector<double> x = testing::WhiteNoise(n, 12, 0.01);
@@ -135,9 +136,10 @@ TEST(LineStability, UnresolvedNeighboursAreNotMeasured) {
   const auto res = FindSpectralPeaks(x, fs, {});
   ASSERT_EQ(res.peaks.size(), 2u);
   for (const SpectralPeak& p : res.peaks) {
-    EXPECT_FALSE(p.coherence_p.has_value());
+    EXPECT_FALSE(p.drifting);
     EXPECT_THAT(p.scatter_note, ::testing::HasSubstr("within 3 segment bins"));
-    EXPECT_EQ(p.frequency_sigma_Hz, p.bound_sigma_Hz);
+    EXPECT_GE(p.frequency_sigma_Hz, p.bound_sigma_Hz);
+    EXPECT_NEAR(p.frequency_Hz, p.frequency_Hz < 1002 ? 1000.0 : 1005.0, 1e-3);
   }
 }
 

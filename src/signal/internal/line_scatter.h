@@ -53,10 +53,11 @@ struct LineScatter {
 
 // The line at f_Hz of the detrended record x (white-noise variance noise_variance per sample).
 // Not measured (and said why) when a segment holds fewer than 4 periods, when f lies within 3
-// segment bins of 0 Hz or Nyquist, or when a segment spectrum has no local maximum within 1.5
-// segment bins of f.
+// segment bins of 0 Hz or Nyquist, or when a segment spectrum has no local maximum within
+// search_bins segment bins of f (1.5: the Hann main lobe's half width less a margin; wider for a
+// line whose neighbour merges with it in the segments).
 LineScatter MeasureLineScatter(std::span<const double> x, double sample_rate_Hz, const SegmentSpectra& seg,
-                               double f_Hz, double noise_variance);
+                               double f_Hz, double noise_variance, double search_bins = 1.5);
 
 // Three-point interpolation of a spectrum's maximum at bin k (offset in bins, |offset| <= 0.5):
 // a parabola through the log-amplitudes for Hann, Hamming and Blackman-Harris, through the
