@@ -340,13 +340,13 @@ class ToneModel {
   double N_, cbar_, fs_;
 };
 
-// Phase 2 (kMaximumLikelihood): relaxation over the tone-like peaks (Li & Stoica's RELAX,
-// 1996): each tone is refined by the exact real-sinusoid likelihood on the record minus every
+// Phase 2 (kMaximumLikelihood): relaxation over the tone-like peaks marked `refine` (Li &
+// Stoica's RELAX, 1996; every windowed-refined tone is in the model): each marked tone is refined by the exact real-sinusoid likelihood on the record minus every
 // other fitted tone, two sweeps, strongest first. Subtracting the others is what removes the
 // rectangular window's leakage from strong neighbours (a 20 dB stronger peak 110 bins away
 // biases a plain periodogram maximum by ~1e2 sigma). Leaves every tone in `model`.
 void Relax(const PeakContext& pc, const std::vector<Candidate>& cands, const std::vector<double>& xd,
-           Estimates& est, ToneModel& model) {
+           const std::vector<char>& refine, Estimates& est, ToneModel& model) {
   const std::span<const double> amp = pc.amp;
   const std::size_t P = cands.size();
   model.Clear(xd.size());
@@ -361,7 +361,7 @@ void Relax(const PeakContext& pc, const std::vector<Candidate>& cands, const std
   std::vector<double> resid(xd.size());
   for (int sweep = 0; sweep < 2; ++sweep) {
     for (std::size_t i : order) {
-      if (!est.tone[i] || est.used_by[i] == FrequencyEstimator::kInterpolated || est.used_by[i] == FrequencyEstimator::kBin) continue;
+      if (!refine[i]) continue;
       model.Add(i, est.freq[i], -1.0);  // model now holds the other tones
       model.Residual(xd, resid);
       const double start = est.freq[i];
@@ -618,30 +618,50 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
 
   const std::size_t P = cands.size();
   Estimates est = FirstEstimates(pc, cands, xd, w);
-  ToneModel model(P, pc.N, sample_rate_Hz);
-  const bool relax = options.estimator == FrequencyEstimator::kMaximumLikelihood &&
-                     sp.samples <= options.ml_max_samples;
-  if (relax) Relax(pc, cands, xd, est, model);
-
   for (std::size_t i = 0; i < P; ++i) {
-    const double f = est.freq[i];
-    const FrequencyEstimator used = est.used_by[i];
-    // Amplitude from the windowed DTFT at f (no scalloping loss), of the record less the other
-    // fitted tones when they were fitted.
-    double a_dtft;
-    if (relax && used == FrequencyEstimator::kMaximumLikelihood) {
-      model.Add(i, f, -1.0);
-      std::vector<double> resid(xd.size());
-      model.Residual(xd, resid);
-      model.Add(i, f, +1.0);
-      a_dtft = std::abs(Sums(resid, w, kTwoPi * f / sample_rate_Hz, 0.0, false).y0);
-    } else {
-      a_dtft = std::abs(Sums(xd, w, kTwoPi * f / sample_rate_Hz, 0.0, false).y0);
-    }
-    result.peaks.push_back(MakePeak(pc, cands[i], f, used, est.tone[i], a_dtft));
+    // Amplitude from the windowed DTFT at f (no scalloping loss).
+    const double a_dtft = std::abs(Sums(xd, w, kTwoPi * est.freq[i] / sample_rate_Hz, 0.0, false).y0);
+    result.peaks.push_back(MakePeak(pc, cands[i], est.freq[i], est.used_by[i], est.tone[i], a_dtft));
   }
   if (options.scatter_segments > 0 && sp.samples >= 16 * options.scatter_segments) {
     MeasureStability(pc, cands, xd, result.peaks);
+  }
+  // Step 3's maximum likelihood, for the tone-like lines whose bound is their uncertainty: those
+  // coherent over the record, or not tested. A line that wanders keeps the windowed-DTFT
+  // estimate: its scatter is its sigma, beside which the ML's smaller variance is immaterial
+  // (LineStability.MaximumLikelihoodChangesNothingOnAWanderingLine: the two differ by 0.3
+  // sigma), and RELAX costs ~35 passes
+  // over the record per line refined.
+  if (options.estimator != FrequencyEstimator::kMaximumLikelihood || sp.samples > options.ml_max_samples) {
+    return result;
+  }
+  std::vector<char> refine(P, 0);
+  bool any = false;
+  for (std::size_t i = 0; i < P; ++i) {
+    const SpectralPeak& p = result.peaks[i];
+    refine[i] = est.tone[i] && est.used_by[i] == FrequencyEstimator::kWindowedDtft &&
+                !(p.coherence_p && *p.coherence_p < options.coherence_p);
+    any = any || refine[i];
+  }
+  if (!any) return result;
+  ToneModel model(P, pc.N, sample_rate_Hz);
+  Relax(pc, cands, xd, refine, est, model);
+  std::vector<double> resid(xd.size());
+  for (std::size_t i = 0; i < P; ++i) {
+    if (!refine[i] || est.used_by[i] != FrequencyEstimator::kMaximumLikelihood) continue;
+    // The amplitude of the record less the other fitted tones.
+    const double f = est.freq[i];
+    model.Add(i, f, -1.0);
+    model.Residual(xd, resid);
+    model.Add(i, f, +1.0);
+    const double a_dtft = std::abs(Sums(resid, w, kTwoPi * f / sample_rate_Hz, 0.0, false).y0);
+    SpectralPeak p = MakePeak(pc, cands[i], f, est.used_by[i], est.tone[i], a_dtft);
+    const SpectralPeak& old = result.peaks[i];
+    p.scatter_sigma_Hz = old.scatter_sigma_Hz;
+    p.coherence_p = old.coherence_p;
+    p.scatter_note = old.scatter_note;
+    p.drift_Hz_per_s = old.drift_Hz_per_s;
+    result.peaks[i] = std::move(p);  // coherent (or untested): its sigma is the bound
   }
   return result;
 }

@@ -22,3 +22,6 @@ if(EXISTS /usr/bin/python3)
                    ${ROUGHVIB_SHARED_DIR})
   set_tests_properties(signal.real_split_half PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+add_test(NAME signal.snr_threshold
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/snr_threshold_test.py $<TARGET_FILE:roughvib>
+                 ${PROJECT_SOURCE_DIR} ${ROUGHVIB_SHARED_DIR})

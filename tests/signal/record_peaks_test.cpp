@@ -145,3 +145,51 @@ TEST(LineStability, UnresolvedNeighboursAreNotCalledDrifting) {
 
 }  // namespace
 }  // namespace roughvib::signal
+
+namespace roughvib::signal {
+namespace {
+
+// Where the exact maximum likelihood changes the answer and where it does not. On a stationary
+// tone it reaches the bound, 1.53x below the windowed DTFT's RMSE (SpectralPeaks.
+// MaximumLikelihoodReachesTheCramerRaoBound, WindowedDtftRefinementCostsTheWindowsVarianceFactor).
+// On a wandering line (frequency modulated by a slow random walk) the two are estimates of a
+// moving frequency's mean that differ by a fraction of the line's sigma, the scatter (0.31 sigma
+// here): FindSpectralPeaks then keeps the windowed estimate and spends no RELAX passes on it.
+TEST(LineStability, MaximumLikelihoodChangesNothingOnAWanderingLine) {
+  const double fs = 10000;
+  const std::size_t n = 1 << 16;
+  std::vector<double> x = testing::WhiteNoise(n, 21, 0.05);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double f = 1500.0, phase = 0.0, walk = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k % 512 == 0) walk += 0.004 * g(rng);
+    phase += 2 * kPi * (f + walk) / fs;
+    x[k] += std::cos(phase);
+  }
+  SpectralPeakOptions ml;
+  SpectralPeakOptions windowed;
+  windowed.estimator = FrequencyEstimator::kWindowedDtft;
+  auto strongest = [](const SpectralPeaksResult& r) {
+    return *std::max_element(r.peaks.begin(), r.peaks.end(),
+                             [](const SpectralPeak& u, const SpectralPeak& v) { return u.amplitude < v.amplitude; });
+  };
+  const auto a = FindSpectralPeaks(x, fs, ml), b = FindSpectralPeaks(x, fs, windowed);
+  ASSERT_FALSE(a.peaks.empty());
+  ASSERT_FALSE(b.peaks.empty());
+  const SpectralPeak p = strongest(a);
+  ASSERT_TRUE(p.coherence_p.has_value());
+  EXPECT_LT(*p.coherence_p, 1e-3);
+  EXPECT_EQ(p.estimator, FrequencyEstimator::kWindowedDtft);  // not refined further
+  EXPECT_EQ(p.frequency_Hz, strongest(b).frequency_Hz);
+  // What RELAX gives (forced on by switching the stability test off) is within half a sigma.
+  SpectralPeakOptions forced;
+  forced.scatter_segments = 0;
+  const SpectralPeak q = strongest(FindSpectralPeaks(x, fs, forced));
+  EXPECT_EQ(q.estimator, FrequencyEstimator::kMaximumLikelihood);
+  EXPECT_LT(std::abs(q.frequency_Hz - p.frequency_Hz), 0.5 * p.frequency_sigma_Hz)
+      << q.frequency_Hz << " vs " << p.frequency_Hz << " +- " << p.frequency_sigma_Hz;
+}
+
+}  // namespace
+}  // namespace roughvib::signal

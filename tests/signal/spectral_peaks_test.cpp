@@ -91,6 +91,7 @@ TEST(SpectralPeaks, WeakToneNextToAStrongOneStillReachesTheBound) {
   std::normal_distribution<double> g(0.0, sigma);
   double se = 0, se2 = 0;
   const int R = 100;
+  int false_alarms = 0;
   std::vector<double> x(n);
   for (int r = 0; r < R; ++r) {
     const double fw = 800.37, fstrong = 910.81;
@@ -101,7 +102,14 @@ TEST(SpectralPeaks, WeakToneNextToAStrongOneStillReachesTheBound) {
     ASSERT_GE(res.peaks.size(), 2u);
     const SpectralPeak* weak = &res.peaks[0];
     for (const auto& p : res.peaks) if (std::abs(p.frequency_Hz - fw) < std::abs(weak->frequency_Hz - fw)) weak = &p;
-    EXPECT_EQ(weak->estimator, FrequencyEstimator::kMaximumLikelihood);
+    // ML unless the phase-coherence test raised a false alarm (probability 1e-3 per record:
+    // realisation 2 has p = 2.4e-4), which keeps the windowed estimate.
+    if (weak->coherence_p && *weak->coherence_p < 1e-3) {
+      ++false_alarms;
+      EXPECT_EQ(weak->estimator, FrequencyEstimator::kWindowedDtft);
+    } else {
+      EXPECT_EQ(weak->estimator, FrequencyEstimator::kMaximumLikelihood) << r;
+    }
     // (Rarely a noise bin passes the 12 dB test elsewhere: realisation 67 has one at 485 Hz.)
     const double e = weak->frequency_Hz - fw;
     se += e;
@@ -110,6 +118,7 @@ TEST(SpectralPeaks, WeakToneNextToAStrongOneStillReachesTheBound) {
   const double crb = CrbBins(n, 20.0);
   EXPECT_LT(std::abs(se / R), 0.01);
   EXPECT_LT(std::sqrt(se2 / R), 1.5 * crb);
+  EXPECT_LE(false_alarms, 2);  // Binomial(100, 1e-3): P(>= 3) = 1.6e-4
 }
 
 TEST(SpectralPeaks, WindowedDtftRefinementCostsTheWindowsVarianceFactor) {
