@@ -6,6 +6,7 @@ add_library(roughvib_campaign
   record.cpp
   cache.cpp
   series.cpp
+  lines.cpp
   predictions.cpp
   analysis.cpp
 )

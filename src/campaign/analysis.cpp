@@ -63,13 +63,35 @@ void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const Campai
                 " reused from the cache");
 }
 
-// Step 3: the series and their closed-form fit.
+// Step 3: campaign-level labels, the series and their closed-form fit.
 void FitFrequencySeries(CampaignResult& R) {
   const auto t0 = Clock::now();
+  R.structural_lines = LabelStructuralLines(R.campaign, R.records, R.warnings);
   CampaignSeries s = BuildSeries(R.campaign, R.records);
   R.points = std::move(s.points);
   R.series = std::move(s.series);
   R.no_peak = std::move(s.no_peak);
+  R.law_checks = CheckRoughnessLaw(R.series);
+  std::size_t judged = 0, follow = 0;
+  for (const LawCheck& lc : R.law_checks) {
+    if (!lc.judged) continue;
+    ++judged;
+    if (lc.follows) {
+      ++follow;
+    } else {
+      R.warnings.push_back(lc.series + ": the main peaks " + (lc.variable == "load" ? "fall with load" : "rise with speed") +
+                           " (d ln f / d ln " + (lc.variable == "load" ? "F" : "v_s") + " = " +
+                           FormatNumber(lc.slope, 3) + "; Eq. (40): " + (lc.variable == "load" ? "+1" : "-1") +
+                           "): they do not follow the roughness law");
+    }
+  }
+  if (judged > 0 && follow == 0) {
+    R.fit_message = "no line follows the roughness law (frequency rising with load, falling with speed) in any "
+                    "series: not fitted";
+    R.warnings.push_back(R.fit_message);
+    R.stages.push_back({"series + fit", Since(t0)});
+    return;
+  }
   R.fit = FitSeries(R.campaign, R.series, &R.fit_message);
   if (!R.fit_message.empty()) R.warnings.push_back(R.fit_message);
   R.stages.push_back({"series + fit", Since(t0)});

@@ -4,7 +4,10 @@
 //  2. its peaks by the one record analysis (signal/record_peaks.h, as `roughvib peaks`): spindle
 //     orders, run-up ridges, the main roughness-induced peak with its uncertainty; recordings
 //     without one listed with the reason;
-//  3. frequency-vs-load and frequency-vs-speed series, fitted jointly (series.h);
+//  3. campaign-level labels (lines.h): lines constant across loads and speeds are structural and
+//     never the main peak; the main peaks checked against the roughness law's signs;
+//     frequency-vs-load and frequency-vs-speed series, fitted jointly (series.h) unless no series
+//     follows the law;
 //  4. predictions at every operating point: closed form, simulator and simulator-corrected fit,
 //     rough-surface ensembles on request (predictions.h).
 // Results of steps 1-2 and 4 are cached in OUT/cache/ (cache.h): a re-run reuses them and says
@@ -18,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fit/fit.h"
+#include "campaign/lines.h"
 #include "campaign/manifest.h"
 #include "campaign/record.h"
 #include "campaign/series.h"
@@ -42,6 +46,8 @@ struct CampaignResult {
   Campaign campaign;
   std::vector<RecordResult> records;
   std::vector<OperatingPointResult> points;
+  std::vector<StructuralLine> structural_lines;  // lines.h: constant across loads and speeds
+  std::vector<LawCheck> law_checks;           // lines.h: the main peaks against the law's signs
   std::vector<fit::Series> series;
   std::optional<fit::FitResult> fit;          // absent when too few peaks to fit
   std::string fit_message;

@@ -96,6 +96,12 @@ void WriteCampaignOutputs(CampaignResult& R) {
                             {"spindle_rpm", Opt(r.spindle_rpm)}, {"filled_from_file", r.filled}, {"warnings", r.warnings},
                             {"peaks", r.peaks.size()}, {"from_cache", r.from_cache}, {"hash", r.hash}});
   S["no_peak"] = R.no_peak;
+  S["structural_lines"] = campaign::StructuralLinesJson(R.structural_lines);
+  S["law_checks"] = nlohmann::json::array();
+  for (const auto& lc : R.law_checks)
+    S["law_checks"].push_back({{"series", lc.series}, {"variable", lc.variable}, {"judged", lc.judged},
+                               {"dlnf_dlnx", lc.judged ? nlohmann::json(lc.slope) : nlohmann::json(nullptr)},
+                               {"follows_law", lc.follows}});
   S["warnings"] = R.warnings;
   S["simulator"] = {{"message", R.sim_message}, {"scene", "two-contact sawtooth (Sec. 4.3)"},
                     {"phases", c.simulate.phases}, {"duration_s", c.simulate.duration_s},

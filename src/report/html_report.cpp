@@ -240,6 +240,15 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
   if (c.simulate.rough) RoughSummary(h, R);
   h << "<p>" << R.records.size() << " recordings read, " << with_peak << " with a clear roughness-induced peak"
     << (R.no_peak.empty() ? "" : ", " + std::to_string(R.no_peak.size()) + " without (listed below)") << ".</p>\n";
+  if (!R.structural_lines.empty()) {
+    h << "<p id=\"structural\">Structural lines (the same frequency at every load and speed, so not "
+         "roughness-induced; never taken as the main peak): ";
+    for (std::size_t i = 0; i < R.structural_lines.size(); ++i) {
+      const auto& l = R.structural_lines[i];
+      h << (i ? ", " : "") << Num(l.frequency_Hz, 6) << " Hz (" << l.files.size() << " recordings)";
+    }
+    h << ".</p>\n";
+  }
   if (!R.warnings.empty()) Warnings(h, R);
   h << "</section>\n";
 }

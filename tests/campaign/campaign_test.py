@@ -26,6 +26,9 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             units (`# Load: 0,45 N`, `# speed = 16 m/s`): analyses with the options in campaign.json
             only (`import.decimal_comma`), every operating point read from the headers, and the
             main peak at the tone each file carries
+  structural  six CSV recordings with a 600 Hz structural mode stronger than the roughness
+            line: 600 Hz named structural, the roughness lines the main peaks, xi's interval
+            holding the truth; with modes only, no fit and a warning saying why
   rough_failure  a rough scene steep enough that the slider tips over at some points: the
             analysis still completes; exactly the failed points have no prediction and a warning;
             with one wear cycle the others also give the worn shape's prediction
@@ -425,5 +428,85 @@ elif check == "user_csv":
         if op["main_peak_Hz"] is None or abs(op["main_peak_Hz"] - f0) > 0.05:
             fail(f"{op['file']}: main peak {op['main_peak_Hz']} Hz, expected {f0} Hz")
     print(f"ok: {len(ops)} CSV recordings with decimal commas and header metadata analysed from campaign.json alone")
+elif check == "structural":
+    # Issue 14: a user's campaign of six CSV recordings whose roughness line follows Eq. (40) for a
+    # true xi = 1.68 deg (eps fixed at 0.1; frequencies from `roughvib predict`, the closed form),
+    # wandering a little as a bounce does, plus a stationary 600 Hz structural mode three times
+    # stronger. The mode must not become the main peak anywhere: it is named structural, the
+    # roughness lines are the main peaks and the fitted xi's interval holds the truth.
+    import numpy as np
+    d = os.path.join(work, "structural")
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    rng = np.random.default_rng(14)
+    fs, n, xi_true = 10000.0, 20000, 1.68
+    slider = {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25}
+    points = [(0.3, 16.0), (0.45, 16.0), (0.6, 16.0), (0.45, 12.0), (0.45, 20.0), (0.6, 20.0)]
+    recordings, truth = [], []
+    for i, (F, v) in enumerate(points):
+        pred = json.loads(run(["predict", "--mass-kg", "0.002", "--width-m", "0.0109", "--kl", "0.2", "--kr", "0.25",
+                               "--eps", "0.1", "--xi-deg", str(xi_true), "--load-N", str(F), "--speed-m-s", str(v),
+                               "--json"]))
+        f0 = pred["f_m_Hz"]  # Eq. (40), the measured-frequency reading f_m = f_c / 2
+        truth.append(f0)
+        t = np.arange(n) / fs
+        # The bounce's wander about its steady state (stationary: the law holds on average): the
+        # frequency low-pass filtered noise, 0.3 Hz rms, correlation time 20 ms (an AR(1) process).
+        a = np.exp(-1.0 / (0.02 * fs))
+        e = rng.standard_normal(n) * 0.3 * np.sqrt(1 - a * a)
+        wander = np.zeros(n)
+        for k in range(1, n):
+            wander[k] = a * wander[k - 1] + e[k]
+        phase = 2 * np.pi * np.cumsum(f0 + wander) / fs
+        x = 10 * np.sin(phase) + 30 * np.sin(2 * np.pi * 600.0 * t + i) + 0.3 * rng.standard_normal(n)
+        name = f"point{i + 1}.csv"
+        with open(os.path.join(d, name), "w") as fh:
+            fh.write(f"# load_N: {F}\n# speed_m_s: {v}\n# rate_Hz: 10000\ngap (um)\n")
+            fh.writelines(f"{val:.4f}\n" for val in x)
+        recordings.append({"file": name})
+    manifest = {"slider": slider, "recordings": recordings,
+                "analysis": {"band_lo_Hz": 50, "band_hi_Hz": 1000},
+                "fit": {"model": "eq40", "free": ["xi_deg"], "fixed": {"eps": 0.1}},
+                "simulate": {"enabled": False}}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    out = os.path.join(d, "analysis")
+    s = analysed(out, src_dir=d)
+    lines = s["structural_lines"]
+    if not any(abs(l["frequency_Hz"] - 600.0) < 0.1 and l["recordings"] == len(points) for l in lines):
+        fail(f"600 Hz not named structural in every recording: {lines}")
+    for op, f0 in zip(s["operating_points"], truth):
+        if op["main_peak_Hz"] is None or abs(op["main_peak_Hz"] - f0) > 1.0:
+            fail(f"{op['file']}: main peak {op['main_peak_Hz']} Hz, the roughness line is at {f0:.3f} Hz")
+    xi = s["fit"]["parameters"]["xi_deg"]
+    if not xi["ci95"][0] <= xi_true <= xi["ci95"][1]:
+        fail(f"xi = {xi['value']} deg, 95% interval {xi['ci95']} misses the truth {xi_true}")
+    if not all(c["follows_law"] for c in s["law_checks"]):
+        fail(f"law checks: {s['law_checks']}")
+    html = open(os.path.join(out, "report.html")).read()
+    if not re.search(r'id="structural"[^<]*600(\.0+)? Hz', html):
+        fail("report.html does not name 600 Hz as structural")
+    print(f"ok: 600 Hz named structural in {len(points)} recordings; main peaks at the roughness lines; "
+          f"xi = {xi['value']:.4f} deg, 95% {xi['ci95'][0]:.4f} .. {xi['ci95'][1]:.4f} holds {xi_true}")
+
+    # Without any roughness line (the mode alone), the campaign says so instead of fitting it.
+    d2 = os.path.join(work, "structural-only")
+    shutil.rmtree(d2, ignore_errors=True)
+    os.makedirs(d2)
+    for i, (F, v) in enumerate(points):
+        t = np.arange(n) / fs
+        x = 30 * np.sin(2 * np.pi * 600.0 * t + i) + 0.3 * rng.standard_normal(n)
+        x += 5 * np.sin(2 * np.pi * 900.0 * t)  # a second mode
+        with open(os.path.join(d2, f"point{i + 1}.csv"), "w") as fh:
+            fh.write(f"# load_N: {F}\n# speed_m_s: {v}\n# rate_Hz: 10000\ngap (um)\n")
+            fh.writelines(f"{val:.4f}\n" for val in x)
+    with open(os.path.join(d2, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    s2 = analysed(os.path.join(d2, "analysis"), src_dir=d2)
+    if s2["fit"] is not None:
+        fail(f"a campaign of structural modes only was fitted: {s2['fit']['parameters']['xi_deg']}")
+    if not any("no roughness-induced peak" in w or "no line follows the roughness law" in w for w in s2["warnings"]):
+        fail(f"structural-only campaign: no warning says why: {s2['warnings']}")
+    print("ok: a campaign of structural modes only is not fitted, and says why")
 else:
     fail("unknown check " + check)
