@@ -1,7 +1,9 @@
 // Times one spectrum of a raw little-endian float64 file and reports JSON on stdout:
 //   signal_bench MODE INPUT OUTPUT [--fs HZ] [--segment N] [--overlap N] [--window NAME]
 //                [--threads T] [--detrend none|constant|linear]
-// MODE: amplitude (single-sided amplitude spectrum of the whole record) or welch (PSD, density).
+// MODE: amplitude (single-sided amplitude spectrum of the whole record), welch (PSD, density) or
+// peaks (the record analysis of `roughvib peaks`, signal::AnalysePeaks with its defaults; --rpm
+// for order labels; OUTPUT gets the peak frequencies).
 // OUTPUT receives the result as raw float64 (for the comparison in signal_bench.py). Timing
 // covers the computation only (not reading or writing): cold_s is the first call (with FFTW
 // planning), compute_s the second; peak memory is the process's maximum RSS.
@@ -65,6 +67,7 @@ int main(int argc, char** argv) {
     std::size_t segment = 4096, overlap = 2048;
     std::string window = "hann", detrend = "constant";
     std::optional<int> threads;  // absent: all cores
+    std::optional<double> rpm;
     for (int i = 4; i + 1 < argc; i += 2) {
       const std::string k = argv[i], v = argv[i + 1];
       if (k == "--fs") fs = std::stod(v);
@@ -73,6 +76,7 @@ int main(int argc, char** argv) {
       else if (k == "--window") window = v;
       else if (k == "--threads") threads = std::stoi(v);
       else if (k == "--detrend") detrend = v;
+      else if (k == "--rpm") rpm = std::stod(v);
       else throw roughvib::Error("unknown option " + k);
     }
     const auto t_read = std::chrono::steady_clock::now();
@@ -101,8 +105,18 @@ int main(int argc, char** argv) {
       auto r = rs::ComputeWelch(x, fs, o);
       j["segments"] = r.segments;
       out = std::move(r.psd);
+    } else if (mode == "peaks") {
+      rs::RecordPeakOptions o;
+      o.peaks.spectrum.window = rs::ParseWindow(window);
+      o.peaks.spectrum.threads = threads;
+      rs::RecordSpeed speed;
+      speed.rpm = rpm;
+      const auto r = rs::AnalysePeaks(x, fs, 0.0, speed, o);
+      out.clear();
+      for (const auto& p : r.peaks.peaks) out.push_back(p.frequency_Hz);
+      j["peaks"] = out.size();
     } else {
-      throw roughvib::Error("mode = \"" + mode + "\"; expected amplitude or welch");
+      throw roughvib::Error("mode = \"" + mode + "\"; expected amplitude, welch or peaks");
     }
     const auto t1 = std::chrono::steady_clock::now();
     times.push_back(std::chrono::duration<double>(t1 - t0).count());

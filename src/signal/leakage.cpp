@@ -16,9 +16,12 @@ constexpr int kMaxBins = 256;
 std::vector<double> BuildTable(WindowType window) {
   const std::size_t n = 1024;
   const std::vector<double> w = MakeWindow(window, n);
+  // |sum_k w_k e^{-2 pi j d k / n}|, the phasor advanced by a rotation (one sincos per call, not
+  // per term: the table's 2e6 terms cost ~5 ms instead of ~40 ms of sincos, paid by every process).
   auto resp = [&](double d) {
-    std::complex<double> s = 0.0;
-    for (std::size_t k = 0; k < n; ++k) s += w[k] * std::polar(1.0, -2 * std::numbers::pi * d * k / n);
+    std::complex<double> s = 0.0, ph = 1.0;
+    const std::complex<double> rot = std::polar(1.0, -2 * std::numbers::pi * d / static_cast<double>(n));
+    for (std::size_t k = 0; k < n; ++k, ph *= rot) s += w[k] * ph;
     return std::abs(s);
   };
   const double w0 = resp(0.0);

@@ -79,22 +79,22 @@ double Median(std::vector<double> v) {
   return m;
 }
 
-// Dirichlet-kernel sums over the centred times: D = sum cos(theta t), D1 = dD/dtheta,
-// D2 = d2D/dtheta2.
+// Dirichlet-kernel sums over the centred times t = i - c, i = 0..n-1, c = (n - 1) / 2:
+// D = sum cos(theta t) = sin(n theta / 2) / sin(theta / 2), D1 = dD/dtheta, D2 = d2D/dtheta2, in
+// closed form (O(1), not a pass over the record). Precondition: sin(theta / 2) away from 0, i.e.
+// theta not within a few bins of a multiple of 2 pi (callers reject those: cc, ss < n / 8).
 struct Kernel {
   double d0 = 0, d1 = 0, d2 = 0;
 };
-Kernel KernelSums(std::size_t n, double theta, double c) {
+Kernel KernelSums(std::size_t n, double theta, [[maybe_unused]] double c) {
+  // D = S / V with S = sin(a theta), V = sin(theta / 2), a = n / 2.
+  const double a = 0.5 * static_cast<double>(n);
+  const double S = std::sin(a * theta), S1 = a * std::cos(a * theta), S2 = -a * a * S;
+  const double V = std::sin(0.5 * theta), V1 = 0.5 * std::cos(0.5 * theta), V2 = -0.25 * V;
   Kernel k;
-  const std::complex<double> rot = std::polar(1.0, theta);
-  std::complex<double> ph;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = static_cast<double>(i) - c;
-    if (i % 1024 == 0) ph = std::polar(1.0, theta * t); else ph *= rot;
-    k.d0 += ph.real();
-    k.d1 -= t * ph.imag();
-    k.d2 -= t * t * ph.real();
-  }
+  k.d0 = S / V;
+  k.d1 = (S1 * V - S * V1) / (V * V);
+  k.d2 = (S2 * V - S * V2) / (V * V) - 2.0 * V1 * (S1 * V - S * V1) / (V * V * V);
   return k;
 }
 
@@ -293,7 +293,13 @@ Estimates FirstEstimates(const PeakContext& pc, const std::vector<Candidate>& ca
     // times the window's own) keep the interpolated maximum.
     est.tone[i] = Width3dB(amp, k, amp[k]) <= 1.5 * window_width_bins;
     if (est.tone[i] && refine) {
-      if (auto r = RefineDtftPeak(xd, w, pc.sample_rate_Hz, est.freq[i])) {
+      // Newton stops once its step is below 1% of the peak's own bound (in bins, from its SNR:
+      // per-sample SNR = peak-to-floor ratio * 2 ENBW / N), at least 1e-9 bin: what is left is
+      // immaterial, and each iteration is a pass over the record.
+      const double snr = std::pow(10.0, cands[i].snr_dB / 10.0) * 2.0 * pc.sp.window.enbw_bins / pc.N;
+      const double bound_bins = FrequencyCrbSigma_Hz(snr, pc.sp.samples, pc.sample_rate_Hz) / (pc.sample_rate_Hz / pc.N);
+      const double tol = std::clamp(0.01 * bound_bins, 1e-9, 1e-3);
+      if (auto r = RefineDtftPeak(xd, w, pc.sample_rate_Hz, est.freq[i], tol)) {
         est.freq[i] = *r;
         est.used_by[i] = FrequencyEstimator::kWindowedDtft;
       }
@@ -548,7 +554,7 @@ double FrequencyCrbSigma_Hz(double snr, std::size_t n, double sample_rate_Hz) {
 }
 
 std::optional<double> RefineDtftPeak(std::span<const double> x, std::span<const double> window,
-                                     double sample_rate_Hz, double f_start_Hz) {
+                                     double sample_rate_Hz, double f_start_Hz, double tolerance_bins) {
   const std::size_t n = x.size();
   const double c = 0.5 * static_cast<double>(n - 1);
   const double bin_omega = kTwoPi / static_cast<double>(n);
@@ -568,7 +574,7 @@ std::optional<double> RefineDtftPeak(std::span<const double> x, std::span<const 
     step = std::clamp(step, -0.25 * bin_omega, 0.25 * bin_omega);
     omega += step;
     if (std::abs(omega - omega0) > bin_omega) return std::nullopt;
-    if (std::abs(step) < 1e-9 * bin_omega) return omega * sample_rate_Hz / kTwoPi;
+    if (std::abs(step) < tolerance_bins * bin_omega) return omega * sample_rate_Hz / kTwoPi;
   }
   return std::nullopt;
 }
