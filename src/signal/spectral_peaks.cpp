@@ -68,7 +68,7 @@ double Width3dB(std::span<const double> amp, std::size_t k, double peak) {
   return right - left;
 }
 
-double Median(std::vector<double> v) {
+double Median(std::vector<double>& v) {  // reorders v
   if (v.empty()) return 0.0;
   const std::size_t mid = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
@@ -172,18 +172,28 @@ std::vector<Candidate> ScreenByNoise(const PeakContext& pc, const std::vector<Fo
   const std::size_t edge = static_cast<std::size_t>(std::ceil(
       static_cast<double>(WindowTerms(options.spectrum.window)) * pc.bins_per_sample));
   std::vector<Candidate> cands;
+  std::vector<double> pw;
   for (const FoundPeak& fp : found) {
     const std::size_t k = fp.index + k_lo;
     if (k < edge || k + edge >= nb) continue;  // inside the main lobe of 0 Hz or Nyquist
-    std::vector<double> pw;
     // Broad peaks (resonances wider than the window's lobe) need a wider neighbourhood.
     const std::size_t excl = std::max(lobe, static_cast<std::size_t>(std::ceil(2.0 * fp.width)));
     const std::size_t h = std::max(half, 2 * excl);
     const std::size_t a = k > h ? k - h : 1, b = std::min(nb - 1, k + h);
+    // Most local maxima are noise: when more than half the neighbourhood lies above the power at
+    // which the peak would just pass, the median does too and the peak fails; counting is cheaper
+    // than the median (the same decision, exactly).
+    const double pass_limit = amp[k] * amp[k] * ln2 / std::pow(10.0, options.min_peak_to_noise_dB / 10.0);
+    std::size_t above = 0, total = 0;
+    pw.clear();
     for (std::size_t j = a; j <= b; ++j) {
       if (j + excl >= k && j <= k + excl) continue;
-      pw.push_back(amp[j] * amp[j]);
+      const double q = amp[j] * amp[j];
+      pw.push_back(q);
+      ++total;
+      if (q > pass_limit) ++above;
     }
+    if (2 * above > total + 1) continue;
     const double noise_power = Median(pw) / ln2;
     if (!(noise_power > 0)) continue;
     const double ratio_dB = 10.0 * std::log10(amp[k] * amp[k] / noise_power);
@@ -268,6 +278,7 @@ struct Estimates {
   std::vector<double> freq;                 // [Hz]
   std::vector<FrequencyEstimator> used_by;
   std::vector<char> tone;                   // tone-like (narrow) peak
+  std::vector<double> magnitude;            // |windowed DTFT| at freq when Newton gave it, else 0
 };
 
 // Phase 1 (estimator steps 1-3 of spectral_peaks.h): the bin, its three-point interpolation
@@ -279,7 +290,7 @@ Estimates FirstEstimates(const PeakContext& pc, const std::vector<Candidate>& ca
   const std::size_t P = cands.size();
   const double window_width_bins = pc.sp.window.mainlobe_3dB_bins * pc.bins_per_sample;
   Estimates est{std::vector<double>(P), std::vector<FrequencyEstimator>(P, FrequencyEstimator::kBin),
-                std::vector<char>(P, 0)};
+                std::vector<char>(P, 0), std::vector<double>(P, 0.0)};
   const bool refine = options.estimator == FrequencyEstimator::kMaximumLikelihood ||
                       options.estimator == FrequencyEstimator::kWindowedDtft;
   for (std::size_t i = 0; i < P; ++i) {
@@ -299,7 +310,7 @@ Estimates FirstEstimates(const PeakContext& pc, const std::vector<Candidate>& ca
       const double snr = std::pow(10.0, cands[i].snr_dB / 10.0) * 2.0 * pc.sp.window.enbw_bins / pc.N;
       const double bound_bins = FrequencyCrbSigma_Hz(snr, pc.sp.samples, pc.sample_rate_Hz) / (pc.sample_rate_Hz / pc.N);
       const double tol = std::clamp(0.01 * bound_bins, 1e-9, 1e-3);
-      if (auto r = RefineDtftPeak(xd, w, pc.sample_rate_Hz, est.freq[i], tol)) {
+      if (auto r = RefineDtftPeak(xd, w, pc.sample_rate_Hz, est.freq[i], tol, &est.magnitude[i])) {
         est.freq[i] = *r;
         est.used_by[i] = FrequencyEstimator::kWindowedDtft;
       }
@@ -554,7 +565,8 @@ double FrequencyCrbSigma_Hz(double snr, std::size_t n, double sample_rate_Hz) {
 }
 
 std::optional<double> RefineDtftPeak(std::span<const double> x, std::span<const double> window,
-                                     double sample_rate_Hz, double f_start_Hz, double tolerance_bins) {
+                                     double sample_rate_Hz, double f_start_Hz, double tolerance_bins,
+                                     double* magnitude) {
   const std::size_t n = x.size();
   const double c = 0.5 * static_cast<double>(n - 1);
   const double bin_omega = kTwoPi / static_cast<double>(n);
@@ -574,7 +586,12 @@ std::optional<double> RefineDtftPeak(std::span<const double> x, std::span<const 
     step = std::clamp(step, -0.25 * bin_omega, 0.25 * bin_omega);
     omega += step;
     if (std::abs(omega - omega0) > bin_omega) return std::nullopt;
-    if (std::abs(step) < tolerance_bins * bin_omega) return omega * sample_rate_Hz / kTwoPi;
+    if (std::abs(step) < tolerance_bins * bin_omega) {
+      // |Y| where the last sums were taken, a step below tolerance away: its change over that
+      // step is second order in it.
+      if (magnitude) *magnitude = std::abs(s.y0);
+      return omega * sample_rate_Hz / kTwoPi;
+    }
   }
   return std::nullopt;
 }
@@ -625,8 +642,9 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   const std::size_t P = cands.size();
   Estimates est = FirstEstimates(pc, cands, xd, w);
   for (std::size_t i = 0; i < P; ++i) {
-    // Amplitude from the windowed DTFT at f (no scalloping loss).
-    const double a_dtft = std::abs(Sums(xd, w, kTwoPi * est.freq[i] / sample_rate_Hz, 0.0, false).y0);
+    // Amplitude from the windowed DTFT at f (no scalloping loss): Newton's last sums, else a pass.
+    const double a_dtft = est.magnitude[i] > 0 ? est.magnitude[i]
+                                               : std::abs(Sums(xd, w, kTwoPi * est.freq[i] / sample_rate_Hz, 0.0, false).y0);
     result.peaks.push_back(MakePeak(pc, cands[i], est.freq[i], est.used_by[i], est.tone[i], a_dtft));
   }
   if (options.scatter_segments > 0 && sp.samples >= 16 * options.scatter_segments) {

@@ -151,9 +151,11 @@ double FrequencyCrbSigma_Hz(double snr, std::size_t n, double sample_rate_Hz);
 
 // Newton refinement of a periodogram maximum (step 3 above): returns the frequency [Hz] that
 // maximises |sum_n v_n e^{-2 pi j f n / fs}| within +-1 bin of f_start_Hz, where v = x
-// (window empty) or w x; converged when a step is below tolerance_bins (bins of fs / N).
-// Returns nullopt if it left that range or did not converge.
+// (window empty) or w x; converged when a step is below tolerance_bins (bins of fs / N), with
+// *magnitude (when given) set to that maximum |sum ...|. Returns nullopt if it left that range or
+// did not converge.
 std::optional<double> RefineDtftPeak(std::span<const double> x, std::span<const double> window,
-                                     double sample_rate_Hz, double f_start_Hz, double tolerance_bins = 1e-9);
+                                     double sample_rate_Hz, double f_start_Hz, double tolerance_bins = 1e-9,
+                                     double* magnitude = nullptr);
 
 }  // namespace roughvib::signal
