@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -57,17 +58,33 @@ double LeakageEnvelope(WindowType window, double d_bins) {
 std::vector<char> LeakageMask(const std::vector<double>& pos, const std::vector<double>& amp,
                               WindowType window, double bins_per_window_bin, double margin_dB) {
   const double margin = std::pow(10.0, margin_dB / 20.0);
-  std::vector<char> mask(pos.size(), 0);
-  for (std::size_t i = 0; i < pos.size(); ++i) {
-    for (std::size_t j = 0; j < pos.size(); ++j) {
-      if (j == i || amp[j] <= amp[i]) continue;
-      const double d = std::abs(pos[i] - pos[j]) / bins_per_window_bin;
-      if (d > kMaxBins && window != WindowType::kRectangular) continue;
-      if (amp[i] <= margin * amp[j] * LeakageEnvelope(window, d)) {
-        mask[i] = 1;
-        break;
-      }
-    }
+  const std::size_t n = pos.size();
+  std::vector<char> mask(n, 0);
+  auto leaks_into = [&](std::size_t i, std::size_t j) {
+    if (j == i || amp[j] <= amp[i]) return false;
+    const double d = std::abs(pos[i] - pos[j]) / bins_per_window_bin;
+    if (d > kMaxBins && window != WindowType::kRectangular) return false;
+    return amp[i] <= margin * amp[j] * LeakageEnvelope(window, d);
+  };
+  if (window == WindowType::kRectangular) {  // its sidelobes reach everywhere: every pair
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n && !mask[i]; ++j) mask[i] = leaks_into(i, j);
+    return mask;
+  }
+  // Other windows: only peaks within kMaxBins window bins can leak into each other, so each peak
+  // is compared with those in that range of the position-sorted order (O(n log n + n k), not
+  // O(n^2): a periodic simulated run has thousands of candidates).
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pos[a] < pos[b]; });
+  std::vector<double> sorted(n);
+  for (std::size_t r = 0; r < n; ++r) sorted[r] = pos[order[r]];
+  const double reach = kMaxBins * bins_per_window_bin;
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::size_t i = order[r];
+    const auto lo = std::lower_bound(sorted.begin(), sorted.end(), pos[i] - reach) - sorted.begin();
+    const auto hi = std::upper_bound(sorted.begin(), sorted.end(), pos[i] + reach) - sorted.begin();
+    for (auto q = lo; q < hi && !mask[i]; ++q) mask[i] = leaks_into(i, order[static_cast<std::size_t>(q)]);
   }
   return mask;
 }

@@ -18,10 +18,16 @@ nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResu
     auto it = r.series.channels.find(channel);
     if (it != r.series.channels.end() && it->second.size() >= 64) {
       try {
-        // The record analysis on a simulated run: no spindle, no main-peak scatter, and the
-        // spectral module's own defaults (every peak up to 64, RELAX up to 2^24 samples).
+        // The record analysis on a simulated run: no spindle, no stability test, the spectral
+        // module's defaults but the windowed-DTFT estimator and 2 x kRunSummaryPeaks peaks (half
+        // of them the most prominent, which hold the largest listed here): only the largest
+        // frequencies are listed, a simulated run's lines stand thousands of bins apart (Hann's
+        // leakage there is below 1e-9 of a bin), and RELAX over a periodic run's 64 harmonics
+        // cost ~15x the engine's own time (a 2 s ball run at 400 kHz: 0.22 s engine, 3.7 s).
         signal::RecordPeakOptions po;
         po.peaks = signal::SpectralPeakOptions{};
+        po.peaks.estimator = signal::FrequencyEstimator::kWindowedDtft;
+        po.peaks.max_peaks = 2 * kRunSummaryPeaks;
         po.peaks.spectrum.threads = spectrum_threads;
         po.label_spindle = false;
         po.peaks.scatter_segments = 0;  // only the frequencies are kept
