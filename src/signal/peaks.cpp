@@ -57,12 +57,51 @@ void FindPeaksOptions::Validate() const {
   if (!(rel_height >= 0.0)) throw ParameterError("rel_height", rel_height, "", ">= 0");
 }
 
+namespace {
+
+// For every i, the position of the minimum of x over (j, i] where j is the nearest index before i
+// with x[j] > x[i] (or -1): the base of a peak at i found by walking down to the left until a
+// higher sample, as ComputeProminences' loop does (ties: the position nearest i). One monotonic-
+// stack sweep, O(n): each stack entry carries the minimum of the stretch it covers. `step` = -1
+// sweeps from the right (then ties go to the position nearest i on that side too).
+std::vector<std::size_t> BasesToHigher(std::span<const double> x, int step) {
+  const std::size_t n = x.size();
+  std::vector<std::size_t> base(n);
+  struct Entry { std::size_t i, min_i; };
+  std::vector<Entry> stack;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = step > 0 ? k : n - 1 - k;
+    std::size_t m = i;
+    while (!stack.empty() && x[stack.back().i] <= x[i]) {
+      // Strictly smaller wins; on a tie the earlier-swept position (farther from i) loses.
+      if (x[stack.back().min_i] < x[m]) m = stack.back().min_i;
+      stack.pop_back();
+    }
+    base[i] = m;
+    stack.push_back({i, m});
+  }
+  return base;
+}
+
+}  // namespace
+
 void ComputeProminences(std::span<const double> x, std::vector<FoundPeak>& peaks,
                         std::optional<double> wlen) {
   const std::size_t n = x.size();
   // scipy _arg_wlen_as_expected: ceil to an integer; -1 = whole sequence.
   long wl = -1;
   if (wlen && *wlen > 1.0) wl = static_cast<long>(std::ceil(*wlen));
+  if (wl < 2 && !peaks.empty()) {
+    // Whole sequence: the walks below cost O(n) per peak on a falling spectrum (no higher sample
+    // to the right), O(n^2) in all; the stack sweeps give the same bases in O(n).
+    const std::vector<std::size_t> left = BasesToHigher(x, +1), right = BasesToHigher(x, -1);
+    for (FoundPeak& p : peaks) {
+      p.left_base = left[p.index];
+      p.right_base = right[p.index];
+      p.prominence = x[p.index] - std::max(x[p.left_base], x[p.right_base]);
+    }
+    return;
+  }
   for (FoundPeak& p : peaks) {
     const std::size_t peak = p.index;
     std::size_t i_min = 0, i_max = n - 1;

@@ -31,11 +31,11 @@
 namespace roughvib::signal {
 
 struct RecordPeakOptions {
-  // Window, band, thresholds. The record analysis keeps 24 peaks (most prominent and most significant, alternately) (each costs
-  // ~2 passes over the record in RELAX) and refines records longer than 2^21 samples (21 s at
-  // 100 kHz) by the windowed-DTFT Newton steps (a few passes) instead of RELAX's ~(2P + 20): its
-  // variance is 2.34x the bound (Hann), immaterial beside the bounce's own jitter, and a
-  // one-minute 100 kHz record costs ~10x less.
+  // Window, band, thresholds. The record analysis keeps 24 peaks (alternately the most
+  // prominent and the most significant) and refines records longer than 2^21 samples (21 s at
+  // 100 kHz) by the windowed-DTFT Newton steps (a few passes per line) instead of RELAX's ~35
+  // per coherent line: its variance is 2.34x the bound (Hann), immaterial beside a real line's
+  // own wander.
   SpectralPeakOptions peaks = [] {
     SpectralPeakOptions o;
     o.max_peaks = 24;

@@ -10,8 +10,9 @@
 //     Blackman-Harris 0.0032, flat-top 0.14, rectangular 0.23; this is the start of step 3,
 //     never the final answer unless asked for (kInterpolated);
 //  3. Newton iterations on the periodogram J(f) = |sum_n v_n e^{-2 pi j f t_n / fs}|^2 with its
-//     analytic first and second derivatives (one O(N) pass per iteration, 3-6 iterations),
-//     started from step 2 and kept within 1 bin of it:
+//     analytic first and second derivatives (one O(N) pass per iteration, 2-4 iterations: they
+//     stop at a step below 1% of the peak's own bound), started from step 2 and kept within 1
+//     bin of it:
 //       kMaximumLikelihood (default): v = detrended x, i.e. the rectangular window (the
 //         maximum-likelihood estimator of a complex tone, Rife & Boorstyn 1974), then Newton
 //         steps on the exact real-sinusoid likelihood (the least-squares fit of a cos + b sin,
@@ -21,8 +22,10 @@
 //         several peaks, the rectangular window's slow sidelobes would bias each by its
 //         neighbours, so the tones are fitted jointly by relaxation (RELAX, Li & Stoica 1996):
 //         every tone is refined on the record minus all other fitted tones, two sweeps, started
-//         from kWindowedDtft. Costs ~(2 P + 20) passes over the record for P peaks; records
-//         longer than `ml_max_samples` use kWindowedDtft;
+//         from kWindowedDtft. Applied only to the lines whose bound is their uncertainty:
+//         those phase-coherent over the record, or not tested (step 4); a wandering line keeps
+//         kWindowedDtft, its scatter being its sigma. Costs ~35 passes over the record per line
+//         refined; records longer than `ml_max_samples` use kWindowedDtft;
 //       kWindowedDtft: v = w x. Immune to distant strong peaks, but its variance is
 //         WindowProperties::frequency_variance_factor times the bound (Hann 2.34, i.e. RMSE
 //         1.53 sqrt(CRB); flat-top ~1e4: do not estimate frequencies with a flat-top window).

@@ -1,6 +1,7 @@
 #include "signal/peaks.h"
 
 #include <cmath>
+#include <random>
 #include <numbers>
 
 #include <gmock/gmock.h>
@@ -114,6 +115,35 @@ TEST(FindPeaks, InvalidConditionsAreNamed) {
   o.prominence.max = 1;
   EXPECT_THAT([&] { FindPeaks(std::vector<double>{1, 2, 1}, o); },
               ::testing::ThrowsMessage<Error>(::testing::HasSubstr("prominence: min = 2")));
+}
+
+}  // namespace
+}  // namespace roughvib::signal
+
+namespace roughvib::signal {
+namespace {
+
+// Prominences over the whole sequence are found by monotonic-stack sweeps, not by walking from
+// every peak: the same bases as scipy's walk, ties included. A falling spectrum-like sequence
+// (the walks' worst case) quantised to 0.1 so that equal minima are common.
+TEST(FindPeaks, ProminenceBasesMatchScipyWithTiesOnAFallingSequence) {
+  if (!testing::HaveScipy()) GTEST_SKIP() << "no /usr/bin/python3 with scipy";
+  std::vector<double> x(3000);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::round(10.0 * (30.0 / (1.0 + 0.01 * i) + 3.0 * u(rng))) / 10.0;
+  const auto peaks = FindPeaks(x, {});
+  const auto ref = testing::RunScipy(x, "p, d = ss.find_peaks(x)\npr, lb, rb = ss.peak_prominences(x, p)\n"
+                                        "out(len(p), p, pr, lb, rb)\n");
+  const std::size_t n = static_cast<std::size_t>(ref[0]);
+  ASSERT_EQ(peaks.size(), n);
+  ASSERT_GT(n, 500u);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(peaks[i].index, static_cast<std::size_t>(ref[1 + i]));
+    EXPECT_EQ(peaks[i].prominence, ref[1 + n + i]);  // the same two samples subtracted
+    EXPECT_EQ(peaks[i].left_base, static_cast<std::size_t>(ref[1 + 2 * n + i])) << i;
+    EXPECT_EQ(peaks[i].right_base, static_cast<std::size_t>(ref[1 + 3 * n + i])) << i;
+  }
 }
 
 }  // namespace
