@@ -21,22 +21,14 @@ import tempfile
 import numpy as np
 import scipy.io
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "io"))
+from real_common import fail, need  # noqa: E402 (the real-recording tests' shared helpers)
+
 roughvib, shared = sys.argv[1], sys.argv[2]
 real = os.path.join(shared, "data", "real")
 if not os.path.isdir(real):
     print(f"SKIP: {real} absent (shared/data/real not available)")
     sys.exit(77)
-
-
-def fail(msg):
-    print("FAIL:", msg)
-    sys.exit(1)
-
-
-def need(cond, msg):
-    if not cond:
-        fail(msg)
-    print("ok", msg)
 
 
 def records():
