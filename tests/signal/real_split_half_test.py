@@ -4,7 +4,7 @@ record is cut in halves, `roughvib peaks` analyses each half on its own, and for
 lines the two estimates must differ by amounts their sigmas explain. The spread (standard
 deviation) of z = (f1 - f2) / hypot(sigma1, sigma2) over all lines must lie in [0.5, 2] (1 for
 an honest sigma; below 0.5 the sigma would be inflated, above 2 too small). The sigmas that a
-Cramer-Rao bound alone gives are printed beside: on these records their spread is ~30.
+Cramer-Rao bound alone gives are printed beside: on these records their spread is ~24.
 
 Also: CWRU 105's 161.69 Hz line has a sigma covering its half-to-half difference (|z| <= 2) and
 the UFF record's main line (181.70 Hz) is reported drifting (issue 14).

@@ -15,8 +15,8 @@
 // Scatter. For a line that is not coherent, the Cramer-Rao bound (a stationary tone's) does not
 // say how well the record pins it; the frequency scatter across segments does: std(f_s) / sqrt(S).
 // Calibrated on the real records (tests/signal/real_split_half_test.py): the first-half and
-// second-half estimates of 40 top lines differ by z-scores whose spread is 1.5 with this sigma
-// and 33 with the bound alone. A slow drift that a half does not show (MFPT's 3 s record: each
+// second-half estimates of 47 top lines differ by z-scores whose spread is 1.5 with this sigma
+// and 24 with the bound alone. A slow drift that a half does not show (MFPT's 3 s record: each
 // half coherent, the halves 4e-5 apart in relative frequency) is not caught: z to -5.4 there.
 #pragma once
 #include <cstddef>
