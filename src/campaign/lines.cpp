@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "common/format.h"
+#include "common/statistics.h"
 
 #include "signal/orders.h"
 
@@ -117,13 +117,9 @@ std::vector<LawCheck> CheckRoughnessLaw(const std::vector<fit::Series>& series) 
       x.push_back(std::log(one_speed ? p.load_N : p.speed_m_s));
       y.push_back(std::log(p.frequency_Hz));
     }
-    const double xm = x.empty() ? 0 : std::accumulate(x.begin(), x.end(), 0.0) / x.size();
-    const double ym = y.empty() ? 0 : std::accumulate(y.begin(), y.end(), 0.0) / y.size();
-    double sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) sxx += (x[i] - xm) * (x[i] - xm), sxy += (x[i] - xm) * (y[i] - ym);
-    if (sxx > 0) {
+    if (const LineFit f = FitLine(x, y); f.ok) {
       lc.judged = true;
-      lc.slope = sxy / sxx;
+      lc.slope = f.slope;
       lc.follows = one_speed ? lc.slope > 0 : lc.slope < 0;
     }
     out.push_back(lc);

@@ -46,25 +46,6 @@ std::complex<double> SegmentDtft(std::span<const double> x, const SegmentSpectra
   return z;
 }
 
-// Weighted least squares of y against s = 0..S-1 (weights wt): the weighted residual sum of squares.
-double WeightedLineRss(const std::vector<double>& y, const std::vector<double>& wt) {
-  double sw = 0, ss = 0, sy = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) sw += wt[i], ss += wt[i] * i, sy += wt[i] * y[i];
-  const double sbar = ss / sw, ybar = sy / sw;
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    sxx += wt[i] * (i - sbar) * (i - sbar);
-    sxy += wt[i] * (i - sbar) * (y[i] - ybar);
-  }
-  const double b = sxy / sxx;
-  double rss = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    const double r = y[i] - ybar - b * (i - sbar);
-    rss += wt[i] * r * r;
-  }
-  return rss;
-}
-
 }  // namespace
 
 LineScatter MeasureLineScatter(std::span<const double> x, double fs, const SegmentSpectra& seg, double f_Hz,
@@ -116,20 +97,15 @@ LineScatter MeasureLineScatter(std::span<const double> x, double fs, const Segme
   }
   out.measured = true;
   out.dof = static_cast<int>(S) - 2;
-  out.coherence_chi2 = WeightedLineRss(phase, weight);
+  std::vector<double> index(S);
+  for (std::size_t s = 0; s < S; ++s) index[s] = static_cast<double>(s);
+  out.coherence_chi2 = FitLine(index, phase, weight).rss;
   out.coherence_p = ChiSquareSurvival(out.coherence_chi2, out.dof);
-  double mean = 0;
-  for (double f : f_seg) mean += f;
-  mean /= static_cast<double>(S);
-  double s2 = 0, sxy = 0, sxx = 0;
-  const double sbar = 0.5 * (static_cast<double>(S) - 1.0);
-  for (std::size_t s = 0; s < S; ++s) {
-    s2 += (f_seg[s] - mean) * (f_seg[s] - mean);
-    sxy += (s - sbar) * (f_seg[s] - mean);
-    sxx += (s - sbar) * (s - sbar);
-  }
+  const LineFit trend = FitLine(index, f_seg);
+  double s2 = 0;
+  for (double f : f_seg) s2 += (f - trend.mean_y) * (f - trend.mean_y);
   out.scatter_sigma_Hz = std::sqrt(s2 / (static_cast<double>(S) - 1.0) / static_cast<double>(S));
-  out.drift_Hz_per_s = sxy / sxx / (static_cast<double>(L) / fs);  // per segment -> per second
+  out.drift_Hz_per_s = trend.slope / (static_cast<double>(L) / fs);  // per segment -> per second
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "common/errors.h"
+#include "common/statistics.h"
 #include "signal/internal/checks.h"
 #include "signal/internal/leakage.h"
 
@@ -149,31 +150,18 @@ void LinkFrame(const std::vector<FramePeak>& pks, std::size_t i, double t_mid, d
 // "roughness" (Eq. (40): f proportional to 1 / v_s); "unknown" over too small a speed range.
 void ClassifyRidge(Ridge& r, const RidgeOptions& options) {
   const std::size_t n = r.frequency_Hz.size();
-  double sx = 0, sy = 0;
   std::vector<double> lx(n), ly(n);
   for (std::size_t k = 0; k < n; ++k) {
     lx[k] = std::log(r.rpm[k]);
     ly[k] = std::log(r.frequency_Hz[k]);
-    sx += lx[k];
-    sy += ly[k];
-  }
-  const double mx = sx / n, my = sy / n;
-  double sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    sxx += (lx[k] - mx) * (lx[k] - mx);
-    sxy += (lx[k] - mx) * (ly[k] - my);
   }
   r.mean_frequency_Hz = std::accumulate(r.frequency_Hz.begin(), r.frequency_Hz.end(), 0.0) / n;
   r.mean_amplitude = std::accumulate(r.amplitude.begin(), r.amplitude.end(), 0.0) / n;
   const double span = *std::max_element(lx.begin(), lx.end()) - *std::min_element(lx.begin(), lx.end());
-  if (span < options.min_log_speed_span || sxx <= 0) return;
-  r.slope = sxy / sxx;
-  double rss = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double e = ly[k] - my - r.slope * (lx[k] - mx);
-    rss += e * e;
-  }
-  r.slope_sigma = n > 2 ? std::sqrt(rss / (n - 2) / sxx) : 0.0;
+  const LineFit fit = FitLine(lx, ly);
+  if (span < options.min_log_speed_span || !fit.ok) return;
+  r.slope = fit.slope;
+  r.slope_sigma = n > 2 ? std::sqrt(fit.rss / (n - 2) / fit.sxx) : 0.0;
   if (std::abs(r.slope - 1.0) <= options.slope_tolerance) {
     std::vector<double> ratio(n);
     for (std::size_t k = 0; k < n; ++k) ratio[k] = r.frequency_Hz[k] / (r.rpm[k] / 60.0);

@@ -86,7 +86,7 @@ double Median(std::vector<double>& v) {  // reorders v
 struct Kernel {
   double d0 = 0, d1 = 0, d2 = 0;
 };
-Kernel KernelSums(std::size_t n, double theta, [[maybe_unused]] double c) {
+Kernel KernelSums(std::size_t n, double theta) {
   // D = S / V with S = sin(a theta), V = sin(theta / 2), a = n / 2.
   const double a = 0.5 * static_cast<double>(n);
   const double S = std::sin(a * theta), S1 = a * std::cos(a * theta), S2 = -a * a * S;
@@ -114,7 +114,7 @@ std::optional<double> RefineRealSinusoidMl(std::span<const double> x, double ome
     const double C = s.y0.real(), S = -s.y0.imag();
     const double Cp = s.y1.imag(), Sp = s.y1.real();    // C' = -sum t x sin, S' = sum t x cos
     const double Cpp = -s.y2.real(), Spp = s.y2.imag();  // C'' = -sum t^2 x cos, S'' = -sum t^2 x sin
-    const Kernel k = KernelSums(n, 2.0 * omega, c);
+    const Kernel k = KernelSums(n, 2.0 * omega);
     const double cc = 0.5 * (N + k.d0), ss = 0.5 * (N - k.d0);
     if (cc < N / 8 || ss < N / 8) return std::nullopt;  // too close to 0 or Nyquist
     const double ccp = k.d1, ccpp = 2.0 * k.d2, ssp = -k.d1, sspp = -2.0 * k.d2;
@@ -155,6 +155,12 @@ struct Candidate {
   double noise_power;  // mean A_k^2 of the noise around the peak
   double snr_dB;       // 10 log10(A_k^2 / noise_power): SpectralPeak::snr_dB
 };
+
+// The white-noise variance per sample under a candidate: mean A_k^2 = 4 sigma^2 ENBW_bins / N
+// (one-sided amplitude scaling) -> sigma^2.
+double NoiseVariance(const PeakContext& pc, const Candidate& cd) {
+  return cd.noise_power * pc.N / (4.0 * pc.sp.window.enbw_bins);
+}
 
 // The local maxima `found` (indices from bin k_lo) that stand min_peak_to_noise_dB above the
 // local noise floor, the median bin power around the peak (its own lobe excluded) over ln 2.
@@ -304,10 +310,10 @@ Estimates FirstEstimates(const PeakContext& pc, const std::vector<Candidate>& ca
     // times the window's own) keep the interpolated maximum.
     est.tone[i] = Width3dB(amp, k, amp[k]) <= 1.5 * window_width_bins;
     if (est.tone[i] && refine) {
-      // Newton stops once its step is below 1% of the peak's own bound (in bins, from its SNR:
-      // per-sample SNR = peak-to-floor ratio * 2 ENBW / N), at least 1e-9 bin: what is left is
-      // immaterial, and each iteration is a pass over the record.
-      const double snr = std::pow(10.0, cands[i].snr_dB / 10.0) * 2.0 * pc.sp.window.enbw_bins / pc.N;
+      // Newton stops once its step is below 1% of the peak's own bound (in bins, from the peak
+      // bin's per-sample SNR), at least 1e-9 bin: what is left is immaterial, and each iteration
+      // is a pass over the record.
+      const double snr = amp[k] * amp[k] / (2.0 * NoiseVariance(pc, cands[i]));
       const double bound_bins = FrequencyCrbSigma_Hz(snr, pc.sp.samples, pc.sample_rate_Hz) / (pc.sample_rate_Hz / pc.N);
       const double tol = std::clamp(0.01 * bound_bins, 1e-9, 1e-3);
       if (auto r = RefineDtftPeak(xd, w, pc.sample_rate_Hz, est.freq[i], tol, &est.magnitude[i])) {
@@ -342,7 +348,7 @@ class ToneModel {
   void FitAmplitudes(std::span<const double> y, std::size_t i, double f_Hz) {
     const double om = kTwoPi * f_Hz / fs_;
     const DtftSums s = Sums(y, {}, om, cbar_, false);
-    const Kernel kr = KernelSums(y.size(), 2.0 * om, cbar_);
+    const Kernel kr = KernelSums(y.size(), 2.0 * om);
     ca_[i] = s.y0.real() / (0.5 * (N_ + kr.d0));
     cb_[i] = -s.y0.imag() / (0.5 * (N_ - kr.d0));
   }
@@ -358,8 +364,9 @@ class ToneModel {
 };
 
 // Phase 2 (kMaximumLikelihood): relaxation over the tone-like peaks marked `refine` (Li &
-// Stoica's RELAX, 1996; every windowed-refined tone is in the model): each marked tone is refined by the exact real-sinusoid likelihood on the record minus every
-// other fitted tone, two sweeps, strongest first. Subtracting the others is what removes the
+// Stoica's RELAX, 1996; every windowed-refined tone is in the model): each marked tone is
+// refined by the exact real-sinusoid likelihood on the record minus every other fitted tone, two
+// sweeps, strongest first. Subtracting the others is what removes the
 // rectangular window's leakage from strong neighbours (a 20 dB stronger peak 110 bins away
 // biases a plain periodogram maximum by ~1e2 sigma). Leaves every tone in `model`.
 void Relax(const PeakContext& pc, const std::vector<Candidate>& cands, const std::vector<double>& xd,
@@ -413,8 +420,7 @@ SpectralPeak MakePeak(const PeakContext& pc, const Candidate& cd, double f, Freq
   p.amplitude = 2.0 * a_dtft / sp.window.sum;
   if (k == 0) p.amplitude *= 0.5;
   if (pc.options.spectrum.quantity == SpectrumQuantity::kVelocityFromDisplacement) p.amplitude *= kTwoPi * f;
-  // Noise: mean A_k^2 = 4 sigma^2 ENBW_bins / N (one-sided amplitude scaling) -> sigma^2.
-  const double sigma2 = cd.noise_power * N / (4.0 * sp.window.enbw_bins);
+  const double sigma2 = NoiseVariance(pc, cd);
   p.noise_amplitude = std::sqrt(cd.noise_power);
   // The bound's SNR is per sample (A^2 / (2 sigma^2)); the one reported is the screening's.
   const double snr = p.amplitude * p.amplitude / (2.0 * sigma2);
@@ -465,9 +471,8 @@ void MeasureStability(const PeakContext& pc, const std::vector<Candidate>& cands
                      " Hz is within 3 segment bins: the scatter includes their beat; not called drifting";
       }
     }
-    const double noise_variance = cands[i].noise_power * pc.N / (4.0 * pc.sp.window.enbw_bins);
     const internal::LineScatter ls =
-        internal::MeasureLineScatter(xd, pc.sample_rate_Hz, seg, p.frequency_Hz, noise_variance,
+        internal::MeasureLineScatter(xd, pc.sample_rate_Hz, seg, p.frequency_Hz, NoiseVariance(pc, cands[i]),
                                      unresolved.empty() ? 1.5 : 3.0);
     if (!ls.measured) {
       p.scatter_note = ls.why_not;
@@ -616,7 +621,7 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   if (options.band.lo_Hz) k_lo = static_cast<std::size_t>(std::ceil(*options.band.lo_Hz / df));
   if (options.band.hi_Hz) k_hi = std::min(nb - 1, static_cast<std::size_t>(std::floor(*options.band.hi_Hz / df)));
   if (k_hi < k_lo + 2) {
-    result.message = "band holds fewer than 3 bins (df = " + std::to_string(df) + " Hz): no peak";
+    result.message = "band holds fewer than 3 bins (df = " + FormatNumber(df) + " Hz): no peak";
     return result;
   }
   const std::vector<FoundPeak> found = FindPeaks(pc.amp.subspan(k_lo, k_hi - k_lo + 1), options.find);
@@ -631,11 +636,10 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   KeepBest(pc, cands);
   if (cands.empty()) {
     result.message = "no peak above the thresholds (peak-to-noise >= " +
-                     std::to_string(options.min_peak_to_noise_dB) + " dB" +
-                     (options.find.prominence.min ? ", prominence >= " + std::to_string(*options.find.prominence.min) : "") +
-                     (options.find.height.min ? ", height >= " + std::to_string(*options.find.height.min) : "") +
-                     ") in " + std::to_string(sp.frequency_Hz[k_lo]) + ".." +
-                     std::to_string(sp.frequency_Hz[k_hi]) + " Hz";
+                     FormatNumber(options.min_peak_to_noise_dB) + " dB" +
+                     (options.find.prominence.min ? ", prominence >= " + FormatNumber(*options.find.prominence.min) : "") +
+                     (options.find.height.min ? ", height >= " + FormatNumber(*options.find.height.min) : "") +
+                     ") in " + FormatNumber(sp.frequency_Hz[k_lo]) + ".." + FormatNumber(sp.frequency_Hz[k_hi]) + " Hz";
     return result;
   }
 
@@ -654,8 +658,7 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   // coherent over the record, or not tested. A line that wanders keeps the windowed-DTFT
   // estimate: its scatter is its sigma, beside which the ML's smaller variance is immaterial
   // (LineStability.MaximumLikelihoodChangesNothingOnAWanderingLine: the two differ by 0.3
-  // sigma), and RELAX costs ~35 passes
-  // over the record per line refined.
+  // sigma), and RELAX costs ~35 passes over the record per line refined.
   if (options.estimator != FrequencyEstimator::kMaximumLikelihood || sp.samples > options.ml_max_samples) {
     return result;
   }
