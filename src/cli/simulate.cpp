@@ -1,8 +1,10 @@
 // `roughvib simulate SCENE.json`: one run of the event-driven impact simulator (Section 4).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <utility>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -79,11 +81,18 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   };
   // The series is kept for the file and for the spectral peaks of xdot and phidot.
   so.keep_series = !o.output.empty() || wants("xdot") || wants("phidot");
+  // The summary's FFT planning runs beside the engine (which uses one thread).
+  std::future<void> planned;
+  if (wants("xdot") || wants("phidot")) planned = std::async(std::launch::async, [&scene] { study::PrepareRunSummary(scene); });
   const sim::SimulationResult r = sim::Simulate(scene, so);
+  // Summary with the spectral peaks of the velocities (largest first), and its wall time from
+  // the engine's end (waiting for the planning included) beside the engine's wall_s.
+  const auto t_peaks = std::chrono::steady_clock::now();
+  if (planned.valid()) planned.get();
+  nlohmann::json j = study::RunSummaryJson(scene, r);
+  j["peaks_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_peaks).count();
   if (csv) WriteFileAtomic(o.output, SeriesCsv(r));
   const bool failed = r.summary.regime == sim::Regime::kImpactCheckFailed;
-  // Summary with the spectral peaks of the velocities (largest first).
-  nlohmann::json j = study::RunSummaryJson(scene, r);
   if (!o.output.empty() && !csv) {
     report::RunFileInfo info;
     info.scene_file = o.scene;

@@ -14,6 +14,7 @@ add_library(roughvib_signal
   spectrogram.cpp
   average.cpp
   peaks.cpp
+  dtft.cpp
   spectral_peaks.cpp
   line_scatter.cpp
   orders.cpp

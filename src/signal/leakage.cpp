@@ -16,13 +16,24 @@ constexpr int kMaxBins = 256;
 
 std::vector<double> BuildTable(WindowType window) {
   const std::size_t n = 1024;
-  const std::vector<double> w = MakeWindow(window, n);
-  // |sum_k w_k e^{-2 pi j d k / n}|, the phasor advanced by a rotation (one sincos per call, not
-  // per term: the table's 2e6 terms cost ~5 ms instead of ~40 ms of sincos, paid by every process).
+  const double N = static_cast<double>(n), pi = std::numbers::pi;
+  const std::vector<double> a = WindowCoefficients(window);
+  // |sum_k w_k e^{-2 pi j d k / n}| of the n-point periodic window in closed form: w is a sum of
+  // cosines (-1)^k a_k cos(2 pi k m / n), so its DTFT is a sum of shifted Dirichlet kernels,
+  // sum_k (-1)^k a_k / 2 [G(d - k) + G(d + k)], G(u) = sum_m e^{-2 pi j u m / n} =
+  // e^{-j pi u (n - 1) / n} sin(pi u) / sin(pi u / n) (n at u = 0). O(K) per entry instead of
+  // an n-term sum: the table cost every process ~5 ms before, more than a short simulated run.
+  auto G = [&](double u) {
+    const double s = std::sin(pi * u / N);
+    const double mag = std::abs(s) < 1e-300 ? N : std::sin(pi * u) / s;
+    return std::polar(mag, -pi * u * (N - 1.0) / N);
+  };
   auto resp = [&](double d) {
-    std::complex<double> s = 0.0, ph = 1.0;
-    const std::complex<double> rot = std::polar(1.0, -2 * std::numbers::pi * d / static_cast<double>(n));
-    for (std::size_t k = 0; k < n; ++k, ph *= rot) s += w[k] * ph;
+    std::complex<double> s = a[0] * G(d);
+    for (std::size_t k = 1; k < a.size(); ++k) {
+      const double c = (k % 2 ? -0.5 : 0.5) * a[k];
+      s += c * (G(d - static_cast<double>(k)) + G(d + static_cast<double>(k)));
+    }
     return std::abs(s);
   };
   const double w0 = resp(0.0);
@@ -38,33 +49,38 @@ std::vector<double> BuildTable(WindowType window) {
   return env;
 }
 
-}  // namespace
-
-double LeakageEnvelope(WindowType window, double d_bins) {
+// The window's table, built on first use (thread-safe; one lock per call, so callers in loops
+// fetch it once).
+const std::vector<double>& Table(WindowType window) {
   static std::mutex mutex;
   static std::map<WindowType, std::vector<double>> tables;
-  const std::vector<double>* t;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto it = tables.find(window);
-    if (it == tables.end()) it = tables.emplace(window, BuildTable(window)).first;
-    t = &it->second;
-  }
-  const double u = std::abs(d_bins) * kPerBin;
-  const std::size_t i = std::min(static_cast<std::size_t>(std::lround(u)), t->size() - 1);
-  return (*t)[i];
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = tables.find(window);
+  if (it == tables.end()) it = tables.emplace(window, BuildTable(window)).first;
+  return it->second;  // map nodes are stable: the reference outlives the lock
 }
+
+double Lookup(const std::vector<double>& t, double d_bins) {
+  const double u = std::abs(d_bins) * kPerBin;
+  const std::size_t i = std::min(static_cast<std::size_t>(std::lround(u)), t.size() - 1);
+  return t[i];
+}
+
+}  // namespace
+
+double LeakageEnvelope(WindowType window, double d_bins) { return Lookup(Table(window), d_bins); }
 
 std::vector<char> LeakageMask(const std::vector<double>& pos, const std::vector<double>& amp,
                               WindowType window, double bins_per_window_bin, double margin_dB) {
   const double margin = std::pow(10.0, margin_dB / 20.0);
   const std::size_t n = pos.size();
   std::vector<char> mask(n, 0);
+  const std::vector<double>& table = Table(window);
   auto leaks_into = [&](std::size_t i, std::size_t j) {
     if (j == i || amp[j] <= amp[i]) return false;
     const double d = std::abs(pos[i] - pos[j]) / bins_per_window_bin;
     if (d > kMaxBins && window != WindowType::kRectangular) return false;
-    return amp[i] <= margin * amp[j] * LeakageEnvelope(window, d);
+    return amp[i] <= margin * amp[j] * Lookup(table, d);
   };
   if (window == WindowType::kRectangular) {  // its sidelobes reach everywhere: every pair
     for (std::size_t i = 0; i < n; ++i)

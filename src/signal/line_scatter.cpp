@@ -7,6 +7,7 @@
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/statistics.h"
+#include "signal/internal/dtft.h"
 
 namespace roughvib::signal::internal {
 
@@ -33,17 +34,10 @@ SegmentSpectra MakeSegmentSpectra(std::span<const double> x, double fs, std::siz
 namespace {
 
 // Windowed DTFT of segment s at omega [rad/sample], phase referred to the record's sample 0 (so
-// that a stationary tone has the same phase in every segment).
+// that a stationary tone has the same phase in every segment): times t = i + n0.
 std::complex<double> SegmentDtft(std::span<const double> x, const SegmentSpectra& seg, std::size_t s, double omega) {
   const std::size_t n0 = s * seg.length;
-  const std::complex<double> rot = std::polar(1.0, -omega);
-  std::complex<double> z = 0, ph;
-  for (std::size_t i = 0; i < seg.length; ++i) {
-    // The phasor advances by a rotation and is re-seeded exactly every 1024 samples.
-    if (i % 1024 == 0) ph = std::polar(1.0, -omega * static_cast<double>(n0 + i)); else ph *= rot;
-    z += seg.window[i] * x[n0 + i] * ph;
-  }
-  return z;
+  return Sums(x.subspan(n0, seg.length), seg.window, omega, -static_cast<double>(n0), false).y0;
 }
 
 }  // namespace

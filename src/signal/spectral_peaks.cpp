@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "common/format.h"
 #include "signal/internal/checks.h"
+#include "signal/internal/dtft.h"
 #include "signal/internal/leakage.h"
 #include "signal/internal/line_scatter.h"
 
@@ -16,31 +17,8 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-struct DtftSums {
-  std::complex<double> y0, y1, y2;  // sum v e^{-j w t}, sum t v e^{..}, sum t^2 v e^{..}
-};
-
-// Sums over n of v_n t_n^p e^{-j omega t_n}, t_n = n - c, for p = 0, 1, 2. The phasor advances
-// by a complex rotation and is re-seeded exactly every 1024 samples (drift < 1e-13).
-DtftSums Sums(std::span<const double> x, std::span<const double> w, double omega, double c,
-              bool derivatives) {
-  DtftSums s{};
-  const std::complex<double> rot = std::polar(1.0, -omega);
-  const std::size_t n = x.size();
-  std::complex<double> ph;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) - c;
-    if (k % 1024 == 0) ph = std::polar(1.0, -omega * t); else ph *= rot;
-    const double v = w.empty() ? x[k] : x[k] * w[k];
-    const std::complex<double> z = v * ph;
-    s.y0 += z;
-    if (derivatives) {
-      s.y1 += t * z;
-      s.y2 += (t * t) * z;
-    }
-  }
-  return s;
-}
+using internal::DtftSums;
+using internal::Sums;
 
 int WindowTerms(WindowType w) {
   switch (w) {
@@ -190,16 +168,16 @@ std::vector<Candidate> ScreenByNoise(const PeakContext& pc, const std::vector<Fo
     // which the peak would just pass, the median does too and the peak fails; counting is cheaper
     // than the median (the same decision, exactly).
     const double pass_limit = amp[k] * amp[k] * ln2 / std::pow(10.0, options.min_peak_to_noise_dB / 10.0);
-    std::size_t above = 0, total = 0;
-    pw.clear();
-    for (std::size_t j = a; j <= b; ++j) {
-      if (j + excl >= k && j <= k + excl) continue;
-      const double q = amp[j] * amp[j];
-      pw.push_back(q);
-      ++total;
-      if (q > pass_limit) ++above;
-    }
+    // The neighbourhood less the peak's lobe: bins [a, l_end) and [r_begin, b].
+    const std::size_t l_end = k > excl ? std::max(a, k - excl) : a, r_begin = std::max(k + excl + 1, a);
+    std::size_t above = 0;
+    for (std::size_t j = a; j < l_end; ++j) above += amp[j] * amp[j] > pass_limit;
+    for (std::size_t j = r_begin; j <= b; ++j) above += amp[j] * amp[j] > pass_limit;
+    const std::size_t total = (l_end - a) + (r_begin <= b ? b - r_begin + 1 : 0);
     if (2 * above > total + 1) continue;
+    pw.clear();
+    for (std::size_t j = a; j < l_end; ++j) pw.push_back(amp[j] * amp[j]);
+    for (std::size_t j = r_begin; j <= b; ++j) pw.push_back(amp[j] * amp[j]);
     const double noise_power = Median(pw) / ln2;
     if (!(noise_power > 0)) continue;
     const double ratio_dB = 10.0 * std::log10(amp[k] * amp[k] / noise_power);

@@ -1,5 +1,6 @@
 #include "signal/spectrum.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -53,6 +54,19 @@ void AmplitudeSpectrumOptions::Validate() const {
   if (threads && *threads < 1) throw ParameterError("threads", *threads, "", ">= 1 (absent: all cores)");
 }
 
+namespace {
+
+int SpectrumThreads(std::size_t n, const AmplitudeSpectrumOptions& options) {
+  return n >= options.threaded_min_samples ? ThreadCount(options.threads) : 1;
+}
+
+}  // namespace
+
+void PrepareAmplitudeSpectrum(std::size_t n, const AmplitudeSpectrumOptions& options) {
+  options.Validate();
+  FftPlanCache::Instance().Get(std::max(n, options.nfft.value_or(n)), FftPlacement::kInPlace, SpectrumThreads(n, options));
+}
+
 AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sample_rate_Hz,
                                            const AmplitudeSpectrumOptions& options) {
   options.Validate();
@@ -73,7 +87,7 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   r.enbw_Hz = r.window.enbw_bins * sample_rate_Hz / static_cast<double>(n);
   r.quantity = options.quantity;
 
-  const int threads = n >= options.threaded_min_samples ? ThreadCount(options.threads) : 1;
+  const int threads = SpectrumThreads(n, options);
   auto plan = FftPlanCache::Instance().Get(nfft, FftPlacement::kInPlace, threads);
   const std::size_t nbins = nfft / 2 + 1;
   AlignedBuffer<double> buf(2 * nbins);
@@ -101,40 +115,18 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
       slope = sxy / (N * (N * N - 1.0) / 12.0);  // sum (k - kbar)^2 = N (N^2 - 1) / 12
     }
   }
-  // One fused pass: detrend, window (computed on the fly: no N-sample window array), zero pad.
-  // Short records use the exact window (MakeWindow: scipy's samples to the last bit); long ones
-  // get cos(2 pi k / N) from a phasor rotation re-seeded exactly every 32 samples and cos(j x)
-  // by the Chebyshev recurrence (window error < 1e-14, one sincos per 32 samples).
+  // One fused pass: detrend, window (WindowSamples, a chunk at a time: no N-sample window
+  // array), zero pad.
   const WindowType wt = options.window;
-  const std::vector<double> coeff = WindowCoefficients(wt);
-  const std::vector<double> w_exact = n <= 65536 ? MakeWindow(wt, n) : std::vector<double>{};
   ParallelBlocks(2 * nbins, threads, [&](std::size_t b, std::size_t e, int) {
-    const double step = 2.0 * std::numbers::pi / static_cast<double>(n);
-    const std::complex<double> rot = std::polar(1.0, step);
-    std::complex<double> ph;
-    for (std::size_t k = b; k < e; ++k) {
-      if (k >= n) {
-        buf[k] = 0.0;
-        continue;
+    constexpr std::size_t kChunk = 4096;
+    double wk[kChunk];
+    for (std::size_t c0 = b; c0 < e; c0 += kChunk) {
+      const std::size_t c1 = std::min(e, c0 + kChunk), w1 = std::min(c1, n);
+      if (c0 < w1) WindowSamples(wt, n, c0, w1, wk);
+      for (std::size_t k = c0; k < c1; ++k) {
+        buf[k] = k < n ? (x[k] - mean - slope * (static_cast<double>(k) - kbar)) * wk[k - c0] : 0.0;
       }
-      const double v = x[k] - mean - slope * (static_cast<double>(k) - kbar);
-      double wk = 1.0;
-      if (!w_exact.empty()) {
-        wk = w_exact[k];
-      } else if (wt != WindowType::kRectangular) {
-        if ((k - b) % 32 == 0) ph = std::polar(1.0, step * static_cast<double>(k)); else ph *= rot;
-        const double c1 = ph.real();
-        double cm = 1.0, c = c1, sign = -1.0;
-        wk = coeff[0];
-        for (std::size_t j = 1; j < coeff.size(); ++j) {
-          wk += sign * coeff[j] * c;
-          const double next = 2.0 * c1 * c - cm;
-          cm = c;
-          c = next;
-          sign = -sign;
-        }
-      }
-      buf[k] = v * wk;
     }
   });
   plan->ExecuteInPlace(buf.data());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <span>
 
@@ -76,12 +77,15 @@ std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry sy
     w[0] = 1.0;
     return w;
   }
-  // Periodic: denominator N (the N+1-point symmetric window, truncated); symmetric: N - 1.
-  const double denom = symmetry == WindowSymmetry::kPeriodic ? static_cast<double>(n)
-                                                              : static_cast<double>(n - 1);
+  if (symmetry == WindowSymmetry::kPeriodic) {
+    WindowSamples(type, n, 0, n, w.data());
+    return w;
+  }
+  // Symmetric: denominator N - 1 (periodic: N, the N+1-point symmetric window truncated).
+  const double denom = static_cast<double>(n - 1);
   for (std::size_t i = 0; i < n; ++i) {
     const double fac = 2.0 * std::numbers::pi * static_cast<double>(i) / denom;
-    double v = a[0], sign = -1.0;  // as WindowSample: cos(0 * fac) = 1 exactly
+    double v = a[0], sign = -1.0;  // cos(0 * fac) = 1 exactly
     for (std::size_t k = 1; k < a.size(); ++k) {
       v += sign * a[k] * std::cos(static_cast<double>(k) * fac);
       sign = -sign;
@@ -92,8 +96,8 @@ std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry sy
 }
 
 WindowProperties ComputeWindowProperties(WindowType type, std::size_t n) {
-  if (n <= 65536) return ComputeWindowProperties(type, MakeWindow(type, n));
-  WindowProperties p = ComputeWindowProperties(type, MakeWindow(type, 65536));
+  if (n <= kExactWindowMax) return ComputeWindowProperties(type, MakeWindow(type, n));
+  WindowProperties p = ComputeWindowProperties(type, MakeWindow(type, kExactWindowMax));
   const std::vector<double> a = Coefficients(type);
   const double N = static_cast<double>(n);
   double q = a[0] * a[0];
@@ -106,22 +110,46 @@ WindowProperties ComputeWindowProperties(WindowType type, std::size_t n) {
   return p;
 }
 
-double WindowSample(WindowType type, std::size_t i, std::size_t n) {
-  if (n == 1) return 1.0;
+void WindowSamples(WindowType type, std::size_t n, std::size_t b, std::size_t e, double* out) {
   static const std::vector<double> coeff[] = {Coefficients(WindowType::kRectangular),
                                               Coefficients(WindowType::kHann),
                                               Coefficients(WindowType::kHamming),
                                               Coefficients(WindowType::kBlackmanHarris),
                                               Coefficients(WindowType::kFlatTop)};
   const std::vector<double>& a = coeff[static_cast<int>(type)];
-  // The same expression, evaluated in the same order, as MakeWindow: identical samples.
-  const double fac = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
-  double v = a[0], sign = -1.0;  // cos(0 * fac) = 1 exactly
-  for (std::size_t k = 1; k < a.size(); ++k) {
-    v += sign * a[k] * std::cos(static_cast<double>(k) * fac);
-    sign = -sign;
+  if (n == 1 || type == WindowType::kRectangular) {
+    std::fill(out, out + (e - b), 1.0);
+    return;
   }
-  return v;
+  const double step = 2.0 * std::numbers::pi / static_cast<double>(n);
+  if (n <= kExactWindowMax) {
+    for (std::size_t i = b; i < e; ++i) {
+      // The expression of MakeWindow's symmetric branch (denominator N), in the same order.
+      const double fac = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+      double v = a[0], sign = -1.0;  // cos(0 * fac) = 1 exactly
+      for (std::size_t k = 1; k < a.size(); ++k) {
+        v += sign * a[k] * std::cos(static_cast<double>(k) * fac);
+        sign = -sign;
+      }
+      out[i - b] = v;
+    }
+    return;
+  }
+  const std::complex<double> rot = std::polar(1.0, step);
+  std::complex<double> ph;
+  for (std::size_t i = b; i < e; ++i) {
+    if ((i - b) % 32 == 0) ph = std::polar(1.0, step * static_cast<double>(i)); else ph *= rot;
+    const double c1 = ph.real();
+    double cm = 1.0, c = c1, sign = -1.0, v = a[0];
+    for (std::size_t k = 1; k < a.size(); ++k) {
+      v += sign * a[k] * c;
+      const double next = 2.0 * c1 * c - cm;  // cos((k+1) x) = 2 cos x cos(k x) - cos((k-1) x)
+      cm = c;
+      c = next;
+      sign = -sign;
+    }
+    out[i - b] = v;
+  }
 }
 
 WindowProperties ComputeWindowProperties(WindowType type, const std::vector<double>& w) {

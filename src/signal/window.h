@@ -57,8 +57,14 @@ struct WindowProperties {
 WindowProperties ComputeWindowProperties(WindowType type, std::size_t n);
 // The cosine-sum coefficients a_k listed above.
 std::vector<double> WindowCoefficients(WindowType type);
-// w[i] of the periodic window of length n, computed on its own (for fused loops).
-double WindowSample(WindowType type, std::size_t i, std::size_t n);
+// w[b..e) of the periodic window of length n, written to out[0..e-b) (for fused loops that
+// never hold the whole window). Up to n = kExactWindowMax MakeWindow's samples to the last bit
+// (scipy's); beyond it, cos(2 pi i / n) from a phasor rotation re-seeded exactly every 32 samples
+// and cos(k x) by the Chebyshev recurrence: error < 1e-14, one sincos per 32 samples instead of
+// K - 1 cos per sample (the difference is 10x in time on a 6e6-sample record).
+// Precondition: b <= e <= n.
+inline constexpr std::size_t kExactWindowMax = 65536;
+void WindowSamples(WindowType type, std::size_t n, std::size_t b, std::size_t e, double* out);
 WindowProperties ComputeWindowProperties(WindowType type, const std::vector<double>& w);
 
 }  // namespace roughvib::signal

@@ -22,6 +22,11 @@ inline constexpr std::size_t kRunSummaryPeaks = 8;
 nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& result,
                               std::optional<int> spectrum_threads = std::nullopt);
 
+// Plans the spectra RunSummaryJson(scene, ...) computes for a run that reaches duration_s
+// (signal::PrepareAmplitudeSpectrum): called on another thread while the engine runs, it takes
+// FFTW's planning (9-11 ms at a process's first plan) off the path after the run.
+void PrepareRunSummary(const sim::Scene& scene, std::optional<int> spectrum_threads = std::nullopt);
+
 // Every key of the scene JSON whose name contains "seed", by its dotted key path
 // ({"surface.seed": 7}): the seeds a run depends on, for provenance. Empty object if none.
 nlohmann::json SceneSeeds(const nlohmann::json& scene_json);

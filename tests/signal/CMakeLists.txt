@@ -1,5 +1,6 @@
 roughvib_gtest(signal_tests
   window_test.cpp
+  dtft_test.cpp
   spectrum_test.cpp
   welch_test.cpp
   spectrogram_test.cpp
