@@ -238,9 +238,11 @@ elif check == "simulate-built":
     scene, wants = args[0], args[1:]
     j = run_json(["simulate", scene, "--json", "--set", "duration_s=0.002"])
     for k in ["impacts", "max_penetration_m", "regime", "wall_s", "impact_period_s",
-              "xdot_E_m_s", "built", "peaks_xdot_Hz", "peaks_phidot_Hz"]:
+              "xdot_E_m_s", "built", "peaks_xdot_Hz", "peaks_phidot_Hz", "peaks_wall_s"]:
         if k not in j:
             fail(f"summary lacks {k}")
+    if not (j["peaks_wall_s"] >= 0):
+        fail(f"peaks_wall_s = {j['peaks_wall_s']}, expected a wall time >= 0")
     for w in wants:
         sign, part = w[0], w[1:]
         if part.startswith("lcp:"):
