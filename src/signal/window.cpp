@@ -71,7 +71,6 @@ std::string WindowName(WindowType type) { return WindowTypeNames().Name(type); }
 
 std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry symmetry) {
   if (n == 0) throw Error("window length = 0 samples; expected at least 1");
-  const std::vector<double> a = Coefficients(type);
   std::vector<double> w(n);
   if (n == 1) {
     w[0] = 1.0;
@@ -82,6 +81,7 @@ std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry sy
     return w;
   }
   // Symmetric: denominator N - 1 (periodic: N, the N+1-point symmetric window truncated).
+  const std::vector<double> a = Coefficients(type);
   const double denom = static_cast<double>(n - 1);
   for (std::size_t i = 0; i < n; ++i) {
     const double fac = 2.0 * std::numbers::pi * static_cast<double>(i) / denom;

@@ -61,7 +61,7 @@ std::vector<double> WindowCoefficients(WindowType type);
 // never hold the whole window). Up to n = kExactWindowMax MakeWindow's samples to the last bit
 // (scipy's); beyond it, cos(2 pi i / n) from a phasor rotation re-seeded exactly every 32 samples
 // and cos(k x) by the Chebyshev recurrence: error < 1e-14, one sincos per 32 samples instead of
-// K - 1 cos per sample (the difference is 10x in time on a 6e6-sample record).
+// K - 1 cos per sample.
 // Precondition: b <= e <= n.
 inline constexpr std::size_t kExactWindowMax = 65536;
 void WindowSamples(WindowType type, std::size_t n, std::size_t b, std::size_t e, double* out);

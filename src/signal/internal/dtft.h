@@ -14,7 +14,7 @@ struct DtftSums {
 // w; else w.size() == x.size()), for p = 0 and, when `derivatives`, p = 1, 2 (else y1 = y2 = 0).
 // Four interleaved phasors, each advanced by a rotation of 4 omega and re-seeded exactly every
 // 1024 samples (drift < 1e-13): four independent chains, not one serial complex product per
-// sample (4x the throughput of one phasor).
+// sample (measured: the refinement stage of a 2 s, 400 kHz simulated run 0.107 s -> 0.088 s).
 DtftSums Sums(std::span<const double> x, std::span<const double> w, double omega, double c, bool derivatives);
 
 }  // namespace roughvib::signal::internal
