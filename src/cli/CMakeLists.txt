@@ -1,5 +1,6 @@
 add_library(roughvib_cli
   app.cpp
+  fft_wisdom.cpp
   progress.cpp
   lcp.cpp
   output.cpp

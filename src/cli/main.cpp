@@ -15,5 +15,10 @@ int main(int argc, char** argv) {
   // its top for the next record; the process exits after one job.
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  return roughvib::cli::Run(argc, argv, std::cout, std::cerr);
+  // FFTW's planner remembered between runs (cli.h): 6-12 ms per process otherwise, more than a
+  // short simulation's engine time.
+  const roughvib::cli::FftWisdom wisdom = roughvib::cli::LoadFftWisdom();
+  const int code = roughvib::cli::Run(argc, argv, std::cout, std::cerr);
+  roughvib::cli::SaveFftWisdom(wisdom);
+  return code;
 }

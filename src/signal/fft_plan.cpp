@@ -3,6 +3,7 @@
 #include <fftw3.h>
 
 #include <map>
+#include <string>
 #include <mutex>
 #include <new>
 #include <tuple>
@@ -56,6 +57,15 @@ struct FftPlanCache::Impl {
   std::map<std::tuple<std::size_t, int, int>, std::shared_ptr<RealFftPlan>> plans;
   std::size_t created = 0;
   bool threads_ready = false;
+  std::string pending_wisdom;  // imported before the next planner call
+  bool wisdom_accepted = false;
+
+  // Under `mutex`.
+  void ImportPendingWisdom() {
+    if (pending_wisdom.empty()) return;
+    wisdom_accepted = fftw_import_wisdom_from_string(pending_wisdom.c_str()) != 0;
+    pending_wisdom.clear();
+  }
 };
 
 FftPlanCache::FftPlanCache() : impl_(std::make_unique<Impl>()) {}
@@ -76,6 +86,7 @@ std::shared_ptr<const RealFftPlan> FftPlanCache::Get(std::size_t n, FftPlacement
     fftw_init_threads();
     impl_->threads_ready = true;
   }
+  impl_->ImportPendingWisdom();
   fftw_plan_with_nthreads(threads);
   const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
   const int ni = static_cast<int>(n);
@@ -113,6 +124,26 @@ std::size_t FftPlanCache::size() const {
 std::size_t FftPlanCache::plans_created() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->created;
+}
+
+void FftPlanCache::SetWisdom(std::string wisdom) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->pending_wisdom = std::move(wisdom);
+}
+
+std::string FftPlanCache::ExportWisdom() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (impl_->created == 0) return {};
+  char* text = fftw_export_wisdom_to_string();
+  if (!text) return {};
+  std::string out(text);
+  fftw_free(text);  // fftw_export_wisdom_to_string's array is fftw_malloc'd
+  return out;
+}
+
+bool FftPlanCache::wisdom_accepted() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->wisdom_accepted;
 }
 
 void FftPlanCache::Clear() {

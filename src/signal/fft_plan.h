@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <memory>
 #include <span>
+#include <string>
 
 namespace roughvib::signal {
 
@@ -83,6 +84,19 @@ class FftPlanCache {
   std::size_t size() const;         // number of cached plans
   std::size_t plans_created() const;  // total planner calls so far (tests check reuse)
   void Clear();
+
+  // FFTW wisdom: plans remembered between processes. Creating FFTW's planner and its first
+  // plan costs 6-12 ms on this 2-core VM whatever n (64 points: 8.5 ms; 20,000: 11 ms), mostly
+  // first touches of the library's codelet pages; from wisdom the same plan costs 3 ms. The
+  // plan from ESTIMATE wisdom is the one ESTIMATE makes (the same bits out).
+  // SetWisdom() keeps `wisdom` (FFTW's text format) to import before the first planner call,
+  // so a process that plans nothing pays nothing; text FFTW does not accept (another version,
+  // damaged) is dropped and planning goes on as without. ExportWisdom() gives everything the
+  // planner knows (empty when nothing was planned), to store for the next process.
+  void SetWisdom(std::string wisdom);
+  std::string ExportWisdom() const;
+  // Whether FFTW accepted the last imported wisdom (false before any import).
+  bool wisdom_accepted() const;
 
  private:
   FftPlanCache();

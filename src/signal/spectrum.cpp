@@ -65,6 +65,7 @@ int SpectrumThreads(std::size_t n, const AmplitudeSpectrumOptions& options) {
 void PrepareAmplitudeSpectrum(std::size_t n, const AmplitudeSpectrumOptions& options) {
   options.Validate();
   FftPlanCache::Instance().Get(std::max(n, options.nfft.value_or(n)), FftPlacement::kInPlace, SpectrumThreads(n, options));
+  (void)ComputeWindowProperties(options.window, n);  // remembered per (window, n)
 }
 
 AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sample_rate_Hz,

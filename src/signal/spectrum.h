@@ -63,9 +63,10 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
                                            const AmplitudeSpectrumOptions& options = {});
 
 // Plans the transform that ComputeAmplitudeSpectrum uses for a record of n samples with these
-// options (FFTW plans are cached per process), so that a caller can pay for planning ahead,
-// e.g. on another thread while the samples are being made. A process's first plan also sets up
-// FFTW's planner: 9-11 ms on the 2-core test machine, more than a short simulated run takes.
+// options (FFTW plans are cached per process) and works out the window's properties (also
+// remembered), so that a caller can pay for both ahead, e.g. on another thread while the samples
+// are being made. A process's first plan also sets up FFTW's planner: 6-12 ms on the 2-core test
+// machine without wisdom (FftPlanCache::SetWisdom), more than a short simulated run takes.
 void PrepareAmplitudeSpectrum(std::size_t n, const AmplitudeSpectrumOptions& options = {});
 
 // Removes the trend in place (Detrend::kNone: nothing).

@@ -6,7 +6,10 @@
 #include <cctype>
 #include <cmath>
 #include <complex>
+#include <map>
+#include <mutex>
 #include <numbers>
+#include <utility>
 #include <span>
 
 #include "common/errors.h"
@@ -95,7 +98,9 @@ std::vector<double> MakeWindow(WindowType type, std::size_t n, WindowSymmetry sy
   return w;
 }
 
-WindowProperties ComputeWindowProperties(WindowType type, std::size_t n) {
+namespace {
+
+WindowProperties ComputeWindowPropertiesUncached(WindowType type, std::size_t n) {
   if (n <= kExactWindowMax) return ComputeWindowProperties(type, MakeWindow(type, n));
   WindowProperties p = ComputeWindowProperties(type, MakeWindow(type, kExactWindowMax));
   const std::vector<double> a = Coefficients(type);
@@ -107,6 +112,26 @@ WindowProperties ComputeWindowProperties(WindowType type, std::size_t n) {
   p.sum_squares = N * q;
   p.coherent_gain = a[0];
   p.enbw_bins = q / (a[0] * a[0]);
+  return p;
+}
+
+}  // namespace
+
+WindowProperties ComputeWindowProperties(WindowType type, std::size_t n) {
+  // Remembered per (type, n): a record's spectrum asks once per call, and the answer (a window
+  // of n samples, a -3 dB bisection of 50 DTFT evaluations) costs ~0.8 ms at n = 20,000, a
+  // tenth of a short simulated run's whole peak analysis. Records of a campaign share a few sizes.
+  static std::mutex mutex;
+  static std::map<std::pair<WindowType, std::size_t>, WindowProperties> known;
+  const auto key = std::make_pair(type, n);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = known.find(key); it != known.end()) return it->second;
+  }
+  const WindowProperties p = ComputeWindowPropertiesUncached(type, n);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (known.size() >= 256) known.clear();  // bounded: a sweep over many lengths
+  known.emplace(key, p);
   return p;
 }
 

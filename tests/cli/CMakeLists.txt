@@ -7,6 +7,9 @@ endif()
 set(CLITEST ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/clitest.py $<TARGET_FILE:roughvib>)
 
 add_test(NAME cli.predict.table1_json COMMAND ${CLITEST} predict-table1)
+add_test(NAME cli.simulate.fftw_wisdom
+         COMMAND ${CLITEST} fftw-wisdom ${PROJECT_SOURCE_DIR}/examples/scenes/slider-ideal.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/fftw-wisdom-test)
 add_test(NAME cli.predict.experiment_json COMMAND ${CLITEST} predict-experiment)
 add_test(NAME cli.reproduce.json COMMAND ${CLITEST} reproduce)
 add_test(NAME cli.schema.params_up_to_date

@@ -256,6 +256,47 @@ elif check == "simulate-built":
     if j["max_penetration_m"] > 1e-12:
         fail(f"max_penetration_m = {j['max_penetration_m']}")
     print("ok", scene, j["built"], j["lcp_sizes"])
+elif check == "fftw-wisdom":
+    # fftw-wisdom SCENE TMPDIR: the wisdom file is written where cli.h says (ROUGHVIB_FFTW_WISDOM,
+    # else $HOME/.cache/roughvib), changes no output, survives a damaged copy (rejected and
+    # replaced), and "off" writes none.
+    import shutil
+    scene, tmp = args[0], args[1]
+    shutil.rmtree(tmp, ignore_errors=True)
+    home = os.path.join(tmp, "home")
+    os.makedirs(home)
+    path = os.path.join(tmp, "sub", "fftw-wisdom")
+    default = os.path.join(home, ".cache", "roughvib", "fftw-wisdom")
+
+    def peaks(**env_over):
+        env = {k: v for k, v in os.environ.items() if k not in ("ROUGHVIB_FFTW_WISDOM", "XDG_CACHE_HOME")}
+        env["HOME"] = home
+        env.update(env_over)
+        p = subprocess.run([roughvib, "simulate", scene, "--json"], capture_output=True, text=True,
+                           timeout=120, env=env)
+        if p.returncode != 0:
+            fail(f"simulate exited {p.returncode}: {p.stderr}")
+        j = json.loads(p.stdout)
+        return j["peaks_xdot_Hz"], j["peaks_phidot_Hz"]
+
+    first = peaks(ROUGHVIB_FFTW_WISDOM="off")
+    if os.listdir(home) or os.path.exists(path):
+        fail(f"ROUGHVIB_FFTW_WISDOM=off wrote {os.listdir(home)}")
+    for label, env_over, f in [("first", {"ROUGHVIB_FFTW_WISDOM": path}, path),
+                               ("from wisdom", {"ROUGHVIB_FFTW_WISDOM": path}, path),
+                               ("default place", {}, default)]:
+        got = peaks(**env_over)
+        if got != first:
+            fail(f"peaks ({label}) {got} differ from {first}")
+        if not os.path.exists(f) or "fftw_wisdom" not in open(f).read():
+            fail(f"{f} was not written as FFTW wisdom ({label})")
+    with open(path, "w") as f:
+        f.write("(fftw-3.3.10 fftw_wisdom #x0 damaged")
+    if peaks(ROUGHVIB_FFTW_WISDOM=path) != first:
+        fail("peaks after a damaged wisdom file differ")
+    if "damaged" in open(path).read():
+        fail("the damaged wisdom file was not replaced")
+    print("ok", path, default, first)
 elif check == "convergence":
     # convergence SCENE: the exact setting meets Eq. (8) to rounding; the paper's method's error
     # shrinks with its penetration tolerance (first order in delta: the impact time is off by

@@ -127,6 +127,26 @@ TEST(AmplitudeSpectrum, PlansAreReusedPerSize) {
   EXPECT_EQ(FftPlanCache::Instance().plans_created(), made);
 }
 
+// Wisdom only changes how a plan is found, never the transform (the CLI keeps it between runs,
+// src/cli/fft_wisdom.cpp): the same bits before, after importing it, and after FFTW rejects text.
+TEST(FftPlanCache, WisdomIsAcceptedOrDroppedAndNeverChangesTheTransform) {
+  const auto x = testing::WhiteNoise(30000, 7);
+  const auto before = ComputeAmplitudeSpectrum(x, 1.0);
+  const std::string wisdom = FftPlanCache::Instance().ExportWisdom();
+  ASSERT_NE(wisdom.find("fftw_wisdom"), std::string::npos) << wisdom;
+
+  FftPlanCache::Instance().SetWisdom("(not wisdom");
+  ComputeAmplitudeSpectrum(testing::WhiteNoise(30001, 7), 1.0);  // a new size: a planner call
+  EXPECT_FALSE(FftPlanCache::Instance().wisdom_accepted());
+
+  FftPlanCache::Instance().Clear();
+  FftPlanCache::Instance().SetWisdom(wisdom);
+  const auto after = ComputeAmplitudeSpectrum(x, 1.0);
+  EXPECT_TRUE(FftPlanCache::Instance().wisdom_accepted());
+  ASSERT_EQ(after.amplitude.size(), before.amplitude.size());
+  for (std::size_t k = 0; k < after.amplitude.size(); ++k) ASSERT_EQ(after.amplitude[k], before.amplitude[k]) << k;
+}
+
 void ExpectError(const std::vector<double>& x, double fs, const std::string& text,
                  AmplitudeSpectrumOptions o = {}) {
   try {
