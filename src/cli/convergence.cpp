@@ -1,5 +1,6 @@
 // `roughvib convergence SCENE.json`: error of the period and xdot_E against wall time for each
 // accuracy setting, so a user can pick the cheapest setting that meets an accuracy.
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 #include <memory>
@@ -33,7 +34,8 @@ std::string Csv(const study::ConvergenceResult& r) {
   std::ostringstream os;
   os << "# roughvib convergence; reference: " << r.reference << "\n";
   os << "setting,step_s,tolerance_m,runs,impacts,period_s,period_rel_error,period_rel_sem,"
-        "xdot_E_m_s,xdot_rel_error,xdot_rel_sem,wall_s,max_penetration_m,regime\n";
+        "xdot_E_m_s,xdot_rel_error,xdot_rel_sem,wall_s,max_penetration_m,regime,early_time_error_s,"
+        "xdot_peak_Hz,xdot_peak_sem_Hz,note\n";
   auto o = [](const std::optional<double>& v) { return v ? Num(*v, 17) : std::string(""); };
   for (const auto& row : r.rows) {
     os << '"' << row.setting << "\"," << Num(row.step_s, 17) << "," << Num(row.tolerance_m, 17)
@@ -41,7 +43,8 @@ std::string Csv(const study::ConvergenceResult& r) {
        << o(row.period_rel_error) << "," << Num(row.period_rel_sem, 6) << "," << o(row.xdot_E_m_s)
        << "," << o(row.xdot_rel_error) << "," << Num(row.xdot_rel_sem, 6) << ","
        << Num(row.wall_s, 6) << ","
-       << Num(row.max_penetration_m, 6) << "," << row.regime << "\n";
+       << Num(row.max_penetration_m, 6) << "," << row.regime << "," << o(row.early_time_error_s) << ","
+       << o(row.xdot_peak_Hz) << "," << Num(row.xdot_peak_sem_Hz, 6) << ",\"" << row.note << "\"\n";
   }
   return os.str();
 }
@@ -121,31 +124,47 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
                       {"period_rel_sem", row.period_rel_sem}, {"xdot_rel_sem", row.xdot_rel_sem},
                       {"runs", row.runs},
                       {"wall_s", row.wall_s}, {"max_penetration_m", row.max_penetration_m},
-                      {"regime", row.regime}});
+                      {"regime", row.regime}, {"early_time_error_s", opt(row.early_time_error_s)},
+                      {"xdot_peak_Hz", opt(row.xdot_peak_Hz)}, {"xdot_peak_sem_Hz", row.xdot_peak_sem_Hz},
+                      {"note", row.note}});
     *io.out << nlohmann::json{{"reference", r.reference},
                               {"reference_period_s", opt(r.reference_period_s)},
                               {"reference_xdot_E_m_s", opt(r.reference_xdot_E_m_s)},
                               {"rows", rows},
+                              {"early_impacts", co.early_impacts},
                               {"scene_file", o.scene},
                               {"provenance", Provenance("convergence")}}
                    .dump(2)
             << "\n";
     return;
   }
-  *io.out << "Error against run time for " << o.scene << "\nreference: " << r.reference << "\n\n";
+  *io.out << "Error against run time for " << o.scene << "\nreference: " << r.reference
+          << "\nearly t err: largest error of the first " << co.early_impacts
+          << " impact times against the exact run at the same phase (before chaotic runs part)\n"
+          << "|Xdot| peak: the smoothed spectrum's maximum per run, mean +- sem over the runs\n\n";
   using A = Table::Align;
   Table t({"setting", "step [s]", "tol [m]", "runs", "impacts", "period err", "+-sem", "xdot_E err",
-           "+-sem", "wall [s]", "max pen. [m]", "regime"},
+           "+-sem", "early t err [s]", "|Xdot| peak [Hz]", "+-sem", "wall [s]", "max pen. [m]", "regime", ""},
           {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight,
-           A::kRight, A::kRight, A::kRight, A::kLeft});
-  for (const auto& row : r.rows)
+           A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kLeft, A::kLeft});
+  std::vector<std::string> notes;
+  for (const auto& row : r.rows) {
+    std::string mark;
+    if (!row.note.empty()) {
+      auto it = std::find(notes.begin(), notes.end(), row.note);
+      if (it == notes.end()) it = notes.insert(notes.end(), row.note);
+      mark = "[" + std::to_string(it - notes.begin() + 1) + "]";
+    }
     t.AddRow({row.setting, row.step_s > 0 ? Num(row.step_s, 2) : "-",
               row.tolerance_m > 0 ? Num(row.tolerance_m, 2) : "-", std::to_string(row.runs),
               std::to_string(row.impacts), Num(row.period_rel_error, 2),
               Num(row.period_rel_sem, 2), Num(row.xdot_rel_error, 2), Num(row.xdot_rel_sem, 2),
-              Num(row.wall_s, 3),
-              Num(row.max_penetration_m, 2), row.regime});
+              row.early_time_error_s ? Num(*row.early_time_error_s, 2) : "-",
+              row.xdot_peak_Hz ? Num(*row.xdot_peak_Hz, 5) : "-", Num(row.xdot_peak_sem_Hz, 2),
+              Num(row.wall_s, 3), Num(row.max_penetration_m, 2), row.regime, mark});
+  }
   t.Print(*io.out);
+  for (std::size_t i = 0; i < notes.size(); ++i) *io.out << "[" << i + 1 << "] " << notes[i] << "\n";
 }
 
 }  // namespace

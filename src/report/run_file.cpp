@@ -65,16 +65,19 @@ void WriteSimulationGroup(io::Hdf5Tree& h, const sim::Scene& scene, const sim::S
   c.Ints("lcp_size", &I::lcp_size);
   c.Ints("pivots", &I::pivots);
   c.Doubles("penetration_m", &I::penetration_m, "m");
+  c.Doubles("x_m", &I::x_m, "m");
+  c.Doubles("phi_rad", &I::phi_rad, "rad");
   c.Doubles("xdot_after_m_s", &I::xdot_after_m_s, "m/s");
   c.Doubles("phidot_after_rad_s", &I::phidot_after_rad_s, "rad/s");
   c.Ints("sticks", &I::sticks);
   std::vector<std::int64_t> off{0}, contact;
-  std::vector<double> pn, pt;
+  std::vector<double> pn, pt, gap;
   for (const auto& im : r.impacts) {
     for (std::size_t k = 0; k < im.contacts.size(); ++k) {
       contact.push_back(im.contacts[k]);
       pn.push_back(k < im.normal_N_s.size() ? im.normal_N_s[k] : 0.0);
       pt.push_back(k < im.tangential_N_s.size() ? im.tangential_N_s[k] : 0.0);
+      gap.push_back(k < im.gap_m.size() ? im.gap_m[k] : 0.0);
     }
     off.push_back(static_cast<std::int64_t>(contact.size()));
   }
@@ -82,6 +85,7 @@ void WriteSimulationGroup(io::Hdf5Tree& h, const sim::Scene& scene, const sim::S
   h.Ints(g + "/contact", contact);
   h.Doubles(g + "/normal_N_s", pn, "N s");
   h.Doubles(g + "/tangential_N_s", pt, "N s");
+  h.Doubles(g + "/gap_m", gap, "m");
 }
 
 }  // namespace

@@ -95,6 +95,8 @@ nlohmann::json ToJson(const SimulationSummary& s) {
           {"message", s.message},
           {"impacts", s.impacts},
           {"max_penetration_m", s.max_penetration_m},
+          {"penetration_exceedances", s.penetration_exceedances},
+          {"max_contact_gap_m", s.max_contact_gap_m},
           {"wall_s", s.wall_s},
           {"simulated_s", s.simulated_s},
           {"impact_period_s", opt(s.impact_period_s)},

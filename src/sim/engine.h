@@ -64,6 +64,9 @@ struct ImpactRecord {
   int lcp_size = 0;                 // 0 = scalar Poisson law
   int pivots = 0;                   // Lemke pivots, both phases
   double penetration_m = 0;         // deepest interpenetration at the impact
+  double x_m = 0, phi_rad = 0;      // the body's position at the impact (it does not jump)
+  std::vector<double> gap_m;        // per contact: its gap on the true counter surface at the
+                                    // impact (negative: interpenetration), the post-check's value
   double xdot_after_m_s = 0;
   double phidot_after_rad_s = 0;
   int sticks = 0;                   // contacts sticking at the end of compression
@@ -74,7 +77,9 @@ struct SimulationSummary {
   double regime_time_s = 0;         // when a stopping regime began (else duration)
   std::string message;              // what happened, in words
   long impacts = 0;
-  double max_penetration_m = 0;
+  double max_penetration_m = 0;     // deepest interpenetration at any impact, every event mode
+  long penetration_exceedances = 0; // impacts deeper than numerics.penetration_tolerance_m
+  double max_contact_gap_m = 0;     // largest gap of a closed contact above the true surface
   double wall_s = 0;
   double simulated_s = 0;
   // Means over the impacts in the second half of the run (empty if there were none).

@@ -7,6 +7,7 @@
 
 #include "sim/engine.h"
 #include "sim/scene.h"
+#include "study/sim_spectra.h"
 
 namespace roughvib::study {
 
@@ -22,6 +23,12 @@ struct ConvergenceOptions {
   // setting is run at this many sawtooth phases spread over one tooth, and the mean and its
   // standard error are compared. The idealised surface is deterministic: one run.
   int phases = 8;
+  // Quantities that converge on chaotic scenes, where a long run's mean period does not (every
+  // setting's trajectory leaves the reference's after some tens of impacts): the times of the
+  // first `early_impacts` impacts against the reference run's at the same phase, and the
+  // smoothed |Xdot| spectrum's peak (Figs. 6 and 11) of each phase with its standard error.
+  int early_impacts = 10;
+  SimulatedSpectraOptions spectrum;  // band and smoothing of the |Xdot| peak
 };
 
 struct ConvergenceRow {
@@ -40,6 +47,14 @@ struct ConvergenceRow {
   double wall_s = 0;               // minimum over repeats
   double max_penetration_m = 0;
   std::string regime;
+  // Largest |t_k - t_k(reference)| over the first early_impacts impacts and the phases [s]
+  // (absent for the reference itself or when a run has fewer impacts).
+  std::optional<double> early_time_error_s;
+  // Mean over phases of each run's smoothed |Xdot| peak [Hz], and its standard error.
+  std::optional<double> xdot_peak_Hz;
+  double xdot_peak_sem_Hz = 0;
+  bool periodic = true;            // every run's impact intervals constant (SimulationSummary)
+  std::string note;                // why a column does not fall with the setting, when it does not
 };
 
 struct ConvergenceResult {
@@ -50,7 +65,8 @@ struct ConvergenceResult {
 
 // Runs `scene` at every setting. The reference is the closed form for a single contact on the
 // idealised surface (where Eq. (8) is exact), else the exact-flight, exact-event setting (averaged
-// over the same phases).
+// over the same phases); early impact times are always compared with the exact-flight,
+// exact-event run at the same phase.
 ConvergenceResult RunConvergence(const sim::Scene& scene, const ConvergenceOptions& options = {});
 
 }  // namespace roughvib::study

@@ -34,6 +34,7 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             with one wear cycle the others also give the worn shape's prediction
 """
 import json
+import math
 import os
 import re
 import shutil
@@ -258,22 +259,33 @@ elif check == "rough":
     if e["initial"]["xdot_peak_Hz"] != op["predicted_rough_Hz"]:
         fail(f"campaign rough prediction {op['predicted_rough_Hz']} Hz differs from `roughvib ensemble` "
              f"{e['initial']['xdot_peak_Hz']} Hz at the same values")
-    # Eq. (40)'s trends hold for the random surface too (the bounce is driven the same way): the
-    # prediction at the highest load exceeds the lowest's, and the slowest speed's the fastest's,
-    # each by more than twice their combined standard errors.
-    def differs(a, b):
-        A, B = pts[a], pts[b]
-        gap = B["predicted_rough_Hz"] - A["predicted_rough_Hz"]
-        return gap > 2 * (A["predicted_rough_sigma_Hz"] ** 2 + B["predicted_rough_sigma_Hz"] ** 2) ** 0.5
-    files = sorted(pts)
-    f03 = next(f for f in files if "F0.3N" in f)
-    f065 = next(f for f in files if "F0.65N" in f)
-    v18 = next(f for f in files if "v18ms" in f)
-    v10 = next(f for f in files if "v10ms" in f)
-    if not differs(f03, f065):
-        fail(f"rough prediction does not rise with load: {pts[f03]['predicted_rough_Hz']} -> {pts[f065]['predicted_rough_Hz']}")
-    if not differs(v18, v10):
-        fail(f"rough prediction does not fall with speed: {pts[v10]['predicted_rough_Hz']} -> {pts[v18]['predicted_rough_Hz']}")
+    # Eq. (40)'s trends hold for the random surface too (the bounce is driven the same way): over
+    # the load series (v = 16 m/s) d ln f / d ln F > 0 and over the speed series (F = 0.45 N)
+    # d ln f / d ln v < 0, each by more than twice its standard error (weighted least squares on
+    # the logs with each point's sigma). The whole series, not its two end points: one chaotic
+    # ensemble point carries a 10-20% sigma, and two of them alone decide by chance (the speed
+    # ends, 287 +- 37 and 210 +- 17 Hz, were 1.9 sigma apart while the series slope is 2.4 sigma).
+    def log_slope(pattern):
+        xs, ys, ws = [], [], []
+        for f, op in pts.items():
+            m = re.search(pattern, f)
+            if m and op["predicted_rough_Hz"]:
+                xs.append(math.log(float(m.group(1))))
+                ys.append(math.log(op["predicted_rough_Hz"]))
+                ws.append((op["predicted_rough_Hz"] / op["predicted_rough_sigma_Hz"]) ** 2)
+        if len(xs) < 4:
+            fail(f"series {pattern}: {len(xs)} points")
+        sw = sum(ws)
+        xb = sum(w * x for w, x in zip(ws, xs)) / sw
+        yb = sum(w * y for w, y in zip(ws, ys)) / sw
+        sxx = sum(w * (x - xb) ** 2 for w, x in zip(ws, xs))
+        slope = sum(w * (x - xb) * (y - yb) for w, x, y in zip(ws, xs, ys)) / sxx
+        return slope, sxx ** -0.5, [(round(math.exp(x), 3), round(math.exp(y))) for x, y in zip(xs, ys)]
+    for name, pattern, sign in [("load", r"F([\d.]+)N-v16ms", +1), ("speed", r"F0\.45N-v(\d+)ms", -1)]:
+        slope, se, series = log_slope(pattern)
+        if not sign * slope > 2 * se:
+            fail(f"rough prediction against {name}: d ln f / d ln {name} = {slope:.3f} +- {se:.3f}, {series}")
+        print(f"ok rough d ln f / d ln {name} = {slope:.3f} +- {se:.3f}")
     import h5py
     with h5py.File(os.path.join(out, "results.h5"), "r") as h:
         if h.attrs["schema_version"] != "1.1":

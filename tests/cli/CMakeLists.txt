@@ -7,6 +7,16 @@ endif()
 set(CLITEST ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/clitest.py $<TARGET_FILE:roughvib>)
 
 add_test(NAME cli.predict.table1_json COMMAND ${CLITEST} predict-table1)
+# Issue 15: a body the load holds on the rough surface (1e-9 kg: F/m t_min^2 / 2 = 10 um per
+# sustained-contact step) ends in persistent contact within seconds (it took 74 s per 4e-5 s
+# of simulated time, all 400 points closed); a 1000 N load runs on, its penetration flagged.
+add_test(NAME cli.simulate.light_rough_slider_ends
+         COMMAND ${CLITEST} simulate-ends ${PROJECT_SOURCE_DIR}/examples/scenes/rough-fig11-corrected.json 10
+                 persistent-contact -- body.mass_kg=1e-9)
+add_test(NAME cli.simulate.heavy_load_penetration_flagged
+         COMMAND ${CLITEST} simulate-ends ${PROJECT_SOURCE_DIR}/examples/scenes/rough-fig11-corrected.json 60
+                 bouncing penetration_exceedances=1 max_penetration_m=1e-7
+                 "warning~penetrated deeper than numerics.penetration_tolerance_m" -- load_N=1000)
 add_test(NAME cli.simulate.fftw_wisdom
          COMMAND ${CLITEST} fftw-wisdom ${PROJECT_SOURCE_DIR}/examples/scenes/slider-ideal.json
                  ${CMAKE_CURRENT_BINARY_DIR}/fftw-wisdom-test)

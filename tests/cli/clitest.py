@@ -87,10 +87,20 @@ elif check == "reproduce":
             fail(f"no row for {req}")
     by = {r["where"]: r for r in rows}
     # Under the corrected reading every simulation-section number agrees with the paper's
-    # printed digits, except Table 2's two misprinted 23.8 kHz rows (physics notes).
+    # printed digits, except Table 2's two misprinted 23.8 kHz rows (physics notes) and one
+    # chaotic Section 4.3 reading: at mu = 0.5 the |Phidot| hump of the 8-phase mean spectrum
+    # sits at 6.8 kHz (6.6 +- 0.1 kHz over 32 phases, numpy on the simulated series) against the
+    # paper's "6 kHz". It agreed (6.5 kHz) only while 3% of the impacts were phantom ramp
+    # impacts 4 um above the sawtooth (issue 15); it is reported as disagreeing, and must stay
+    # within 20%.
+    known = ("Sec. 4.3, mu = 0.5", "|Phidot| peak (simulated)")
     for r in rows:
         if "reduced ensemble" in r["where"]:
             continue  # Section 4.4's stochastic rows: reported beside the paper, checked below
+        if (r["where"], r["quantity"]) == known:
+            if not abs(r["corrected_rel_diff"]) <= 0.2:
+                fail(f"row {known}: {r['corrected']} Hz is {r['corrected_rel_diff']:.0%} from the paper")
+            continue
         misprint = "eps = 0.20" in r["where"] or "xi = 2 deg" in r["where"]
         if r["agrees_corrected"] == misprint:
             fail(f"row {r['where']}: agrees_corrected = {r['agrees_corrected']}")
@@ -256,6 +266,30 @@ elif check == "simulate-built":
     if j["max_penetration_m"] > 1e-12:
         fail(f"max_penetration_m = {j['max_penetration_m']}")
     print("ok", scene, j["built"], j["lcp_sizes"])
+elif check == "simulate-ends":
+    # simulate-ends SCENE SECONDS REGIME KEY=MIN... -- SETS...: the run ends within SECONDS of
+    # wall time (a hang guard, not a speed measurement) in REGIME, with each summary KEY >= MIN
+    # (a warning's text: warning~TEXT).
+    scene, seconds, regime = args[0], float(args[1]), args[2]
+    split = args.index("--")
+    wants, sets = args[3:split], args[split + 1:]
+    cmd = [roughvib, "simulate", scene, "--json"] + [x for kv in sets for x in ("--set", kv)]
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=seconds)
+    except subprocess.TimeoutExpired:
+        fail(f"{cmd} ran past {seconds} s")
+    j = json.loads(p.stdout)
+    if j["regime"] != regime:
+        fail(f"regime {j['regime']} ({j['message']}), expected {regime}")
+    for w in wants:
+        if w.startswith("warning~"):
+            if not any(w[8:] in x for x in j["warnings"]):
+                fail(f"no warning containing {w[8:]!r}: {j['warnings']}")
+        else:
+            k, lo = w.split("=")
+            if not (j[k] >= float(lo)):
+                fail(f"{k} = {j[k]}, expected >= {lo}")
+    print("ok", sets, j["regime"], j["message"], j["max_penetration_m"])
 elif check == "fftw-wisdom":
     # fftw-wisdom SCENE TMPDIR: the wisdom file is written where cli.h says (ROUGHVIB_FFTW_WISDOM,
     # else $HOME/.cache/roughvib), changes no output, survives a damaged copy (rejected and
@@ -313,6 +347,20 @@ elif check == "convergence":
     for r in rows:
         if r["max_penetration_m"] > max(r["tolerance_m"], 1e-12) * (1 + 1e-9):
             fail(f"{r['setting']} penetrated {r['max_penetration_m']} > tolerance {r['tolerance_m']}")
+    # The early impact times fall with the tolerance at the paper's step (first order in tol:
+    # an impact accepted up to tol deep is off by up to tol / |gap rate|).
+    step0 = [r for r in tol_rows if r["step_s"] == 1e-7 and r["note"] == ""]
+    early = [r["early_time_error_s"] for r in sorted(step0, key=lambda r: -r["tolerance_m"])]
+    if len(early) < 4 or any(b >= a for a, b in zip(early, early[1:])):
+        fail(f"early impact-time errors do not fall with the tolerance: {early}")
+    # RK4 is exact on these flights: its rows give the exact flight's impacts at the same step
+    # and tolerance (the table's note [2] says so; here it is checked).
+    for r in rows:
+        if r["setting"].startswith("RK4 flight, events to"):
+            twin = [x for x in rows if x["setting"].startswith("exact flight, events to")
+                    and x["step_s"] == r["step_s"] and x["tolerance_m"] == r["tolerance_m"]]
+            if not twin or abs(r["period_s"] / twin[0]["period_s"] - 1) > 1e-12 or not r["note"]:
+                fail(f"RK4 row at step {r['step_s']} differs from the exact flight's: {r}, {twin}")
     print("ok", [(r["setting"], r["tolerance_m"], r["period_rel_error"], r["wall_s"]) for r in rows])
 elif check == "validate-scenes":
     import jsonschema

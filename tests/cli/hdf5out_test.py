@@ -112,6 +112,11 @@ if check == "simulate-h5":
             fail("impact times not increasing")
         if np.any(im["normal_N_s"][:] < 0) or attr(im["normal_N_s"], "units") != "N s":
             fail("normal impulses negative or unit missing")
+        gap = im["gap_m"][:]
+        if len(gap) != len(im["contact"]) or attr(im["gap_m"], "units") != "m" or (n and np.max(gap) > 1e-12):
+            fail(f"gap_m: one per contact, in m, none above the 1e-12 m contact tolerance (max {np.max(gap) if n else None})")
+        if len(im["x_m"][:]) != n or len(im["phi_rad"][:]) != n:
+            fail("x_m / phi_rad: one per impact")
         lcp = im["lcp_size"][:]
         sizes = {int(k): v for k, v in j["lcp_sizes"].items()}
         print("ok impacts", n, "lcp sizes used", sizes, "in log", sorted(set(lcp.tolist())))

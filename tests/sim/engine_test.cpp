@@ -44,6 +44,49 @@ Scene SliderScene(double mass_kg, SurfaceKind surface, double mu) {
 
 model::ClosedFormResult ClosedForm(const Scene& s) { return model::SolveClosedForm(ClosedFormParameters(s)); }
 
+// Issue 15's replay: slider-sawtooth-corrected.json (Table 1 corrected, 4 um / 4 deg sawtooth)
+// at every friction value of the report and 8 sawtooth phases, 0.01 s each. Each logged
+// impact's contacts are placed on the sawtooth here, from the logged position and this file's
+// own geometry (Fig. 2's corners at (+-r, -l/2), Fig. 3's teeth): before the fix 2.7-3.2% of the
+// impacts had a contact 4.00 um (one tooth height) above the surface. Exact events locate a
+// contact to rounding of coordinates ~1e-3 m (~1e-19 m); 1e-12 m is numerics.contact_tolerance_m.
+TEST(Engine, NoPhantomImpactsOnTheSawtooth) {
+  const double xi = 4 * M_PI / 180, H = 4e-6, lambda = H / std::tan(xi);
+  auto height = [&](double u) { return std::tan(xi) * (u - std::floor(u / lambda) * lambda) - 0.5 * H; };
+  long impacts = 0;
+  for (const double mu : {0.0, 0.25, 0.5, 1.0}) {
+    for (int k = 0; k < 8; ++k) {
+      Scene s = SliderScene(4e-5, SurfaceKind::kSawtooth, mu);
+      s.surface.phase_m = k * lambda / 8;
+      s.output.impacts = true;
+      s.output.channels = {"x"};
+      const SimulationResult r = Simulate(s);
+      ASSERT_EQ(r.summary.regime, Regime::kBouncing) << "mu " << mu << " phase " << k << ": " << r.summary.message;
+      const double w = s.body.width_m, l = s.body.kl * w, rr = s.contacts.kr * w;
+      long phantoms = 0;
+      double worst = 0;
+      for (const ImpactRecord& im : r.impacts) {
+        ASSERT_EQ(im.gap_m.size(), im.contacts.size());
+        for (std::size_t j = 0; j < im.contacts.size(); ++j) {
+          const double a = im.contacts[j] == 0 ? -rr : rr, b = -l / 2;
+          const double Y = a * std::cos(im.phi_rad) - b * std::sin(im.phi_rad);
+          const double Z = im.x_m + a * std::sin(im.phi_rad) + b * std::cos(im.phi_rad);
+          const double gap = Z - height(Y + s.speed_m_s * im.t_s + s.surface.phase_m);
+          worst = std::max(worst, std::fabs(gap));
+          if (std::fabs(gap) > 0.5 * H) ++phantoms;
+          // The engine's own post-check value agrees with this independent one.
+          EXPECT_NEAR(im.gap_m[j], gap, 1e-15);
+        }
+      }
+      impacts += static_cast<long>(r.impacts.size());
+      EXPECT_EQ(phantoms, 0) << "mu " << mu << " phase " << k << " of " << r.impacts.size() << " impacts";
+      EXPECT_LE(worst, s.numerics.contact_tolerance_m) << "mu " << mu << " phase " << k;
+      EXPECT_LE(r.summary.max_contact_gap_m, s.numerics.contact_tolerance_m);
+    }
+  }
+  EXPECT_GT(impacts, 32 * 150);  // ~195 impacts per 0.01 s run
+}
+
 TEST(Engine, BallIdealPeriodMatchesEq8To1e9) {
   // Section 4.2 / issue 5: exact flight and exact event location reproduce Eq. (8)'s period.
   // Each flight is solved to rounding (~1e-16 relative); 1e-9 leaves room for the accumulated

@@ -101,7 +101,10 @@ Scene SettlingPatch() {
 TEST(EventLoop, RoughScenesSustainByDefaultAndCanStop) {
   const Scene s = SettlingPatch();
   const SimulationResult held = Simulate(s);  // default for a contact profile: kSustain
-  EXPECT_EQ(held.summary.regime, Regime::kBouncing) << held.summary.message;
+  // Held until every one of its 40 points is: then it rests on the surface (persistent contact,
+  // the regime the sustained-contact rule ends in rather than an LCP of all points per step).
+  EXPECT_EQ(held.summary.regime, Regime::kPersistentContact) << held.summary.message;
+  EXPECT_THAT(held.summary.message, HasSubstr("all 40 contact points held in sustained contact"));
   EXPECT_GE(held.summary.sustained_contact_phases, 1);
   SimulateOptions o;
   o.zeno = ZenoRule::kStop;
@@ -116,8 +119,9 @@ TEST(EventLoop, RoughScenesSustainByDefaultAndCanStop) {
 // each flight, with fixed kinematics. Whatever the flight, the surface meets the body then.
 class FixedContacts final : public ContactModel {
  public:
-  FixedContacts(State initial, double tau_s, ContactSet cs, int max_impacts)
-      : initial_(initial), tau_(tau_s), cs_(std::move(cs)), left_(max_impacts) {}
+  // gap_m: what the true surface says of each closed contact (0: on it, as the search claims).
+  FixedContacts(State initial, double tau_s, ContactSet cs, int max_impacts, double gap_m = 0.0)
+      : initial_(initial), tau_(tau_s), cs_(std::move(cs)), left_(max_impacts), gap_(gap_m) {}
   int dof() const override { return static_cast<int>(cs_.W_N.rows()); }
   int points() const override { return static_cast<int>(cs_.W_N.cols()); }
   std::vector<std::string> Built() const override { return {"test:fixed-contacts"}; }
@@ -136,6 +140,7 @@ class FixedContacts final : public ContactModel {
     for (int i = 0; i < points(); ++i) all[static_cast<std::size_t>(i)] = i;
     return all;
   }
+  double TrueGap(const State&, double, int) const override { return gap_; }
   ContactSet Kinematics(const State&, const std::vector<int>&, double) const override { return cs_; }
 
  private:
@@ -143,7 +148,45 @@ class FixedContacts final : public ContactModel {
   double tau_;
   ContactSet cs_;
   int left_;
+  double gap_;
 };
+
+ContactSet RisingSurface() {  // one contact, the surface rising at 0.7 m/s (Fig. 1c)
+  ContactSet cs;
+  cs.W_N = Eigen::MatrixXd::Ones(1, 1);
+  cs.W_T = Eigen::MatrixXd::Zero(1, 1);
+  cs.wN_hat = Eigen::VectorXd::Constant(1, -0.7);
+  cs.wT_hat = Eigen::VectorXd::Zero(1);
+  return cs;
+}
+
+// The post-impact surface check fires on a contact the search placed off the true surface: a
+// search that says "closed" where the profile is one 4 um tooth lower (issue 15's phantom ramp
+// impacts) ends the run impact-check-failed with the state, before the impact is applied.
+TEST(EventLoop, SurfaceCheckEndsARunWhoseContactIsAboveTheTrueSurface) {
+  Scene s = SettlingBall();
+  s.surface.kind = SurfaceKind::kIdeal;
+  s.output.impacts = true;
+  const Flight flight(s.load_N / s.body.mass_kg, false, s.numerics.rk4_step_s);
+  for (const double gap : {4e-6, 2 * s.numerics.contact_tolerance_m}) {
+    FixedContacts model(State{0, 0, 0.25, 0}, 1e-5, RisingSurface(), 1000, gap);
+    const SimulationResult r = RunEventLoop(s, {}, model, flight, LoopPolicy{});
+    EXPECT_EQ(r.summary.regime, Regime::kImpactCheckFailed) << gap;
+    EXPECT_THAT(r.summary.message, HasSubstr("post-impact check failed at t = 1.0000000000000001e-05 s (1 contact)"));
+    EXPECT_THAT(r.summary.message, HasSubstr("above the counter surface"));
+    EXPECT_THAT(r.summary.message, HasSubstr("xdot = -0.2499999"));  // the state before the impact
+    EXPECT_EQ(r.summary.impacts, 0);
+  }
+  // On the surface, or below it within the tolerance: the run goes on.
+  for (const double gap : {0.0, s.numerics.contact_tolerance_m, -0.5 * s.numerics.penetration_tolerance_m}) {
+    FixedContacts model(State{0, 0, 0.25, 0}, 1e-5, RisingSurface(), 5, gap);
+    const SimulationResult r = RunEventLoop(s, {}, model, flight, LoopPolicy{});
+    EXPECT_NE(r.summary.regime, Regime::kImpactCheckFailed) << gap << ": " << r.summary.message;
+    EXPECT_EQ(r.summary.impacts, 5);
+    ASSERT_EQ(r.impacts.size(), 5u);
+    EXPECT_EQ(r.impacts[0].gap_m, std::vector<double>{gap});
+  }
+}
 
 // A two-contact geometry (2 dof, facets of slope ~ -0.29 and -0.24 under a 10 m/s surface)
 // whose frictional impact LCP at mu = 3.277, eps_T = 0.874 has no solution (Lemke ends on a

@@ -104,8 +104,18 @@ class ZenoHandling {
   std::optional<Stop> After(double tau, double t_prev, double t_hit, const std::vector<int>& active,
                             const ImpactOutcome& out, double vref, long impacts) {
     if (rule_ == ZenoRule::kSustain) {
-      if (sustained_on_)
+      if (sustained_on_) {
         for (int i : active) held_[static_cast<std::size_t>(i)] = 1;
+        // Every point of a contact set (3 or more points: a ball or a slider's pair slides held,
+        // which is what the rule is for) held: the body rests on the surface, and each further
+        // step is an impact of all its points (an LCP of 3 x points; 400 points: seconds each).
+        if (held_.size() >= 3 && std::all_of(held_.begin(), held_.end(), [](char h) { return h != 0; })) {
+          std::ostringstream m;
+          m << "contacts stay closed from t = " << t_hit << " s: all " << held_.size()
+            << " contact points held in sustained contact (the body rests on the surface)";
+          return Stop{Regime::kPersistentContact, t_hit, m.str()};
+        }
+      }
       // Persistent contact: a long run of vanishing flights (contacts that never open).
       if (tau < 1e-12) ++short_flights_;
       else short_flights_ = 0;
@@ -151,6 +161,8 @@ class ZenoHandling {
     sum.sustained_contact_phases = sustained_phases_;
     sum.sustained_contact_impacts = sustained_impacts_;
   }
+  // Whether impacts are being held as sustained contact now.
+  bool sustaining() const { return sustained_on_; }
   void Finish(SimulationSummary& sum) const {
     if (sustained_phases_ > 0)
       sum.warnings.push_back(std::to_string(sustained_phases_) + " Zeno accumulations held as sustained contact (" +
@@ -169,6 +181,12 @@ class ZenoHandling {
   HeldContacts held_view_;
   long sustained_phases_ = 0, sustained_impacts_ = 0;
 };
+
+// The interpenetration beyond which a run ends: 100 tolerances (1 um by default, a quarter of
+// the 4 um sawtooth's tooth, the height of the rough profiles' asperities). The contact model no
+// longer describes such a body: it has sunk into the surface (a load the sustained-contact step
+// cannot hold, Kz t_min^2 / 2 past the tolerance) or the event search lost the contact.
+constexpr double kPenetrationStopFactor = 100.0;
 
 std::string FailureMessage(const std::string& what, const State& s, double t, std::size_t contacts) {
   std::ostringstream m;
@@ -232,10 +250,21 @@ void Book(const ImpactOutcome& out, SimulationSummary& sum) {
 }
 
 // The run's warnings about its numerics (after the model's own, SimulationSummary::warnings).
-void Warn(const Scene& scene, const ZenoHandling& zeno, SimulationSummary& sum) {
-  if (scene.numerics.events == EventMethod::kTolerance &&
-      sum.max_penetration_m > scene.numerics.penetration_tolerance_m * (1 + 1e-9))
-    sum.warnings.push_back("penetration exceeded the tolerance (step halving stopped at 1e-18 s)");
+void Warn(const Scene& scene, const ZenoHandling& zeno, double first_exceedance_s, SimulationSummary& sum) {
+  if (sum.penetration_exceedances > 0) {
+    std::ostringstream m;
+    m.precision(3);
+    m << sum.penetration_exceedances << " impacts penetrated deeper than numerics.penetration_tolerance_m ("
+      << scene.numerics.penetration_tolerance_m << " m), the first at t = " << first_exceedance_s
+      << " s, the deepest " << sum.max_penetration_m << " m"
+      << (scene.numerics.events == EventMethod::kTolerance
+              ? " (step halving stopped at 1e-18 s)"
+              : sum.sustained_contact_phases > 0
+                    ? " (contacts held in sustained contact sink up to (F/m) numerics.rk4_step_s^2 / 2 between "
+                      "their impacts: a smaller rk4_step_s holds them closer)"
+                    : "");
+    sum.warnings.push_back(m.str());
+  }
   if (sum.frictionless_fallbacks > 0)
     sum.warnings.push_back(std::to_string(sum.frictionless_fallbacks) +
                            " multi-contact impacts whose frictional LCP has no solution (Lemke: "
@@ -280,6 +309,12 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
   const bool slider = model.dof() == 2;
   const bool tolerance_events = scene.numerics.events == EventMethod::kTolerance;
   const double ctol = scene.numerics.contact_tolerance_m;
+  const double pen_tol = scene.numerics.penetration_tolerance_m;
+  // The post-check's limit on a closed contact's gap above the true surface: the contact
+  // tolerance (exact events locate contacts to rounding), and with tolerance events the
+  // tolerance they step to.
+  const double gap_limit = tolerance_events ? std::max(ctol, pen_tol) : ctol;
+  double first_exceedance_s = 0;
   Sampler sample(scene, options, flight, &result.series);
   ImpactLaw base_law;
   base_law.eps_N = scene.restitution.normal;
@@ -333,6 +368,52 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
     active = model.Closed(pre, t_hit, *hit, ctol, &deepest);
     deepest = std::max(deepest, hit->penetration_m);
     sum.max_penetration_m = std::max(sum.max_penetration_m, deepest);
+    // Post-check of every impact, independent of the search that found it: each closed contact
+    // lies on the true counter surface at its own abscissa (ContactModel::TrueGap), within the
+    // contact tolerance above it. A contact found on a surface piece it is not over (a sawtooth
+    // ramp extended past its cliff) would be H above the surface.
+    std::vector<double> gaps(active.size());
+    for (std::size_t k = 0; k < active.size(); ++k) {
+      gaps[k] = model.TrueGap(pre, t_hit, active[k]);
+      sum.max_contact_gap_m = std::max(sum.max_contact_gap_m, gaps[k]);
+      if (gaps[k] > gap_limit) {
+        std::ostringstream m;
+        m.precision(6);
+        m << "contact " << active[k] << " closed " << gaps[k] << " m above the counter surface (allowed "
+          << gap_limit << " m: numerics.contact_tolerance_m, or the penetration tolerance of tolerance events).";
+        stop(Regime::kImpactCheckFailed, t_hit, FailureMessage(m.str(), pre, t_hit, active.size()));
+        break;
+      }
+    }
+    if (sum.regime == Regime::kImpactCheckFailed) {
+      t = t_hit;
+      s = pre;
+      break;
+    }
+    // Interpenetration, every event mode: counted past the tolerance, the end of the run past
+    // kPenetrationStopFactor tolerances.
+    if (deepest > pen_tol * (1 + 1e-9)) {
+      if (sum.penetration_exceedances++ == 0) first_exceedance_s = t_hit;
+      if (deepest > kPenetrationStopFactor * pen_tol) {
+        std::ostringstream m;
+        m.precision(6);
+        m << "interpenetration " << deepest << " m at t = " << t_hit << " s, more than "
+          << kPenetrationStopFactor << " x numerics.penetration_tolerance_m (" << pen_tol << " m)";
+        if (zeno.sustaining()) {
+          const double step = scene.numerics.rk4_step_s;
+          m << ": contacts held in sustained contact sink up to (F/m) t_min^2 / 2 = "
+            << 0.5 * flight.g() * step * step << " m per numerics.rk4_step_s (" << step
+            << " s); the load holds the body on the surface";
+          stop(Regime::kPersistentContact, t_hit, m.str());
+        } else {
+          m << ": the event search lost the contact";
+          stop(Regime::kImpactCheckFailed, t_hit, FailureMessage(m.str(), pre, t_hit, active.size()));
+        }
+        t = t_hit;
+        s = pre;
+        break;
+      }
+    }
     sum.max_concurrent_contacts = std::max<long>(sum.max_concurrent_contacts, static_cast<long>(active.size()));
     const ContactSet cs = model.Kinematics(pre, active, t_hit);
     Eigen::VectorXd qd(model.dof());
@@ -355,7 +436,8 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
       s.x += deepest;
       projected_m += deepest;
     }
-    if (scene.output.impacts) result.impacts.push_back(MakeImpactRecord(t_hit, active, out, deepest, s.xd, s.phid));
+    if (scene.output.impacts)
+      result.impacts.push_back(MakeImpactRecord(t_hit, active, out, deepest, pre, std::move(gaps), s.xd, s.phid));
     if (t_hit >= half) {
       impact_times.push_back(t_hit);
       xdot_after.push_back(s.xd);
@@ -397,7 +479,7 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
   sum.projected_m = projected_m;
   zeno.Count(sum);
   model.Finish(result);
-  Warn(scene, zeno, sum);
+  Warn(scene, zeno, first_exceedance_s, sum);
   sum.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   return result;
 }

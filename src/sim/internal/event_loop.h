@@ -52,6 +52,11 @@ class ContactModel {
   // interpenetration [m] among them.
   virtual std::vector<int> Closed(const State& pre, double t, const Hit& hit, double contact_tolerance_m,
                                   double* deepest_m) const = 0;
+  // Signed gap [m] of contact point `point` at `s` and time t on the true counter surface: its
+  // height above the surface at its own abscissa (negative: interpenetration). Evaluated from
+  // the profile itself, not from the piece an event search extended, so the loop can check
+  // every impact with it (RunEventLoop's post-check).
+  virtual double TrueGap(const State& s, double t, int point) const = 0;
   // Jacobians and the surface's own velocity at the closed contacts `active` (Section 4.1).
   virtual ContactSet Kinematics(const State& pre, const std::vector<int>& active, double t) const = 0;
   // After a resolved impact (e.g. booking each point's dissipated energy, sim/rough.h).

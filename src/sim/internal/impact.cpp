@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "sim/lcp.h"
 
@@ -209,7 +210,8 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
 }
 
 ImpactRecord MakeImpactRecord(double t_s, const std::vector<int>& active, const ImpactOutcome& out,
-                              double penetration_m, double xdot_after_m_s, double phidot_after_rad_s) {
+                              double penetration_m, const State& pre, std::vector<double> gap_m,
+                              double xdot_after_m_s, double phidot_after_rad_s) {
   ImpactRecord rec;
   rec.t_s = t_s;
   rec.contacts = active;
@@ -220,6 +222,9 @@ ImpactRecord MakeImpactRecord(double t_s, const std::vector<int>& active, const 
   rec.lcp_size = out.lcp_size;
   rec.pivots = out.pivots;
   rec.penetration_m = penetration_m;
+  rec.x_m = pre.x;
+  rec.phi_rad = pre.phi;
+  rec.gap_m = std::move(gap_m);
   rec.xdot_after_m_s = xdot_after_m_s;
   rec.phidot_after_rad_s = phidot_after_rad_s;
   rec.sticks = out.sticks;

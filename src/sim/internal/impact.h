@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "sim/engine.h"
+#include "sim/internal/flight.h"
 
 namespace roughvib::sim::internal {
 
@@ -46,8 +47,10 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
 // The impact log's entry for one resolved impact at t_s of the contacts `active` (indices into
 // the scene's contact points): total normal / tangential impulses per contact (compression +
 // expansion, N s), LCP size and pivots, the deepest interpenetration at detection [m] and the
-// velocities after the impact.
+// velocities after the impact; `pre` is the state at the impact and gap_m each contact's gap on
+// the true profile.
 ImpactRecord MakeImpactRecord(double t_s, const std::vector<int>& active, const ImpactOutcome& out,
-                              double penetration_m, double xdot_after_m_s, double phidot_after_rad_s);
+                              double penetration_m, const State& pre, std::vector<double> gap_m,
+                              double xdot_after_m_s, double phidot_after_rad_s);
 
 }  // namespace roughvib::sim::internal

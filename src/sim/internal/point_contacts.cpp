@@ -58,6 +58,9 @@ class PointContacts final : public ContactModel {
   State Initial() override;
   std::optional<Hit> NextContact(const State& s0, double t0, double horizon, const HeldContacts& held) override;
   double WorstGap(const State& s, double t, bool* approaching) const override;
+  double TrueGap(const State& s, double t, int point) const override {
+    return Gap(points_[static_cast<std::size_t>(point)], s, t);
+  }
   std::vector<int> Closed(const State& pre, double t, const Hit& hit, double contact_tolerance_m,
                           double* deepest_m) const override;
   ContactSet Kinematics(const State& pre, const std::vector<int>& active, double t) const override;
@@ -216,7 +219,17 @@ std::optional<double> PointContacts::FirstContact(const ContactPoint& c, const S
               if (fx < 0) a = x; else b = x;
               if (std::fabs(fx) <= 1e-15 * std::fabs(u_hi)) break;
             }
-            tau_piece = b;
+            // The piece ends at the crossing, not at the bracket's loose end: Newton from below
+            // leaves b where the bracket started, up to ~3 us past the cliff, and over that
+            // interval the point would be tested against this tooth's ramp extended past the
+            // cliff, one tooth height H above the true surface (issue 15's phantom impacts). From
+            // x the crossing is one more Newton step away, to second order in fx.
+            if (fx >= 0) {
+              tau_piece = x;
+            } else {
+              const State sx = flight_(s0, x);
+              tau_piece = std::clamp(x - fx / (PYd(c, sx) + vs), a, b);
+            }
           }
         }
       } else {  // u may move both ways: conservative step to the nearer boundary

@@ -83,6 +83,10 @@ class ProfileContacts final : public ContactModel {
   // The event search: candidates pruned by the envelope bound, then exact per point (above).
   std::optional<Hit> NextContact(const State& s0, double t0, double horizon, const HeldContacts& held) override;
   double WorstGap(const State& s, double t, bool* approaching) const override;
+  double TrueGap(const State& s, double t, int point) const override {
+    const double sp = std::sin(s.phi), cp = std::cos(s.phi);
+    return PZ(point, s, sp, cp) - SurfaceHeight(U(point, sp, cp, t));
+  }
   // The impact: every point within the contact tolerance, on its segment's facet.
   std::vector<int> Closed(const State& pre, double t, const Hit& hit, double contact_tolerance_m,
                           double* deepest_m) const override;
