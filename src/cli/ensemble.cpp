@@ -69,8 +69,8 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
           << " threads\n";
   using A = Table::Align;
   Table t({"shape", "|Xdot| peak [Hz]", "[m/s]", "FWHM [Hz]", "|Phidot| peak [Hz]", "[rad/s]",
-           "FWHM [Hz]"},
-          {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight});
+           "FWHM [Hz]", "|Phidot| local peak < 0.9 f_X [Hz]"},
+          {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight});
   for (const auto* sp : {&r.initial, &r.worn}) {
     auto f = [](const std::optional<study::SpectrumMaximum>& m, bool freq) {
       return m ? Num(freq ? m->frequency_Hz : m->amplitude, 4) : std::string("-");
@@ -84,9 +84,12 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
     };
     t.AddRow({sp == &r.initial ? "initial" : "worn", fs(sp->xdot_peak, sp->xdot_peak_sigma_Hz), f(sp->xdot_peak, false),
               hz(sp->xdot_halfwidth_Hz), fs(sp->phidot_peak, sp->phidot_peak_sigma_Hz), f(sp->phidot_peak, false),
-              hz(sp->phidot_halfwidth_Hz)});
+              hz(sp->phidot_halfwidth_Hz),
+              sp->phidot_local_peak_below_xdot ? hz(sp->phidot_local_peak_below_xdot->frequency_Hz) : "none"});
   }
   t.Print(*io.out);
+  *io.out << "  |Phidot| peak: the global maximum of the smoothed mean; local peak: the largest local peak below\n"
+             "  0.9 x the |Xdot| peak (the rocking hump, as the paper reads its 6.9 kHz)\n";
   *io.out << "  steady shape reached in " << r.steady << " of " << r.realisations.size()
           << " realisations within " << r.wear_cycles << " cycles (criterion: scene wear.steady_tolerance)\n";
   if (!r.realisations.empty())

@@ -240,6 +240,22 @@ std::vector<Row> Rows() {
     r.rel_tol = k.height ? 0.2 : 0.1;
     rows.push_back(r);
   }
+  // The paper's |Phidot| numbers read as the rocking hump below the |Xdot| peak (as in Section
+  // 4.3), beside the global maxima above: the largest local peak of the smoothed mean |Phidot|
+  // below 0.9 x the |Xdot| peak (none when the spectrum has no local peak there).
+  for (const bool worn : {false, true}) {
+    Row r{std::string("|Phidot| largest local peak below 0.9 x the |Xdot| peak") + (worn ? ", worn" : ", initial") +
+              " (ensemble)",
+          "Sec. 4.4.2, Fig. 11" + red, worn ? "6.4" : "6.9", 1e3, "Hz", nullptr,
+          [worn](const model::SliderParameters& p) -> std::optional<double> {
+            const auto& e = Section44Ensemble(p, 0.5);
+            const auto& m = (worn ? e.worn : e.initial).phidot_local_peak_below_xdot;
+            if (!m) return std::nullopt;
+            return m->frequency_Hz;
+          }};
+    r.rel_tol = 0.1;
+    rows.push_back(r);
+  }
   // Table 2, random-surface column (steady-state = worn shape): ranges printed as "20-22" are
   // compared with their midpoint and rel_tol covering the range plus the 10% reading spread.
   struct T2 { double mu; const char* what; const char* paper; double tol;

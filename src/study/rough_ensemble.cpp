@@ -74,6 +74,9 @@ ShapeSpectra Combine(const std::vector<RealisationOut>& outs, bool worn,
   s.phidot = ap.Result();
   s.xdot_peak = MaximumInBand(s.xdot, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz);
   s.phidot_peak = MaximumInBand(s.phidot, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz);
+  if (s.xdot_peak)
+    s.phidot_local_peak_below_xdot =
+        LargestLocalPeakInBand(s.phidot, o.band_lo_Hz, 0.9 * s.xdot_peak->frequency_Hz, o.smooth_Hz);
   if (s.xdot_peak) s.xdot_halfwidth_Hz = HalfWidth(s.xdot, s.xdot_peak->frequency_Hz, o.smooth_Hz);
   if (s.phidot_peak) s.phidot_halfwidth_Hz = HalfWidth(s.phidot, s.phidot_peak->frequency_Hz, o.smooth_Hz);
   auto stats = [](const std::vector<SpectrumMaximum>& v) {
@@ -291,6 +294,15 @@ nlohmann::json ToJson(const RoughEnsembleResult& r, bool full) {
     j["xdot_peak_m_s"] = s.xdot_peak ? nlohmann::json(s.xdot_peak->amplitude) : nlohmann::json(nullptr);
     j["phidot_peak_Hz"] = s.phidot_peak ? nlohmann::json(s.phidot_peak->frequency_Hz) : nlohmann::json(nullptr);
     j["phidot_peak_rad_s"] = s.phidot_peak ? nlohmann::json(s.phidot_peak->amplitude) : nlohmann::json(nullptr);
+    // The two |Phidot| statistics (issue 15): phidot_peak_* is the global maximum of the smoothed
+    // mean; phidot_local_peak_below_xdot_* the largest local peak below 0.9 x the |Xdot| peak.
+    j["phidot_peak_statistic"] = "global maximum of the smoothed mean |Phidot| in the band";
+    j["phidot_local_peak_below_xdot_Hz"] = s.phidot_local_peak_below_xdot
+                                               ? nlohmann::json(s.phidot_local_peak_below_xdot->frequency_Hz)
+                                               : nlohmann::json(nullptr);
+    j["phidot_local_peak_below_xdot_rad_s"] = s.phidot_local_peak_below_xdot
+                                                  ? nlohmann::json(s.phidot_local_peak_below_xdot->amplitude)
+                                                  : nlohmann::json(nullptr);
     j["xdot_peak_sigma_Hz"] = s.xdot_peak_sigma_Hz;
     j["phidot_peak_sigma_Hz"] = s.phidot_peak_sigma_Hz;
     j["xdot_halfwidth_Hz"] = s.xdot_halfwidth_Hz;

@@ -48,7 +48,11 @@ struct PeakStatistics {        // of the per-realisation maxima (smoothed like t
 
 struct ShapeSpectra {
   signal::SpectrumAverageResult xdot, phidot;          // mean and +-1 sigma per bin
-  std::optional<SpectrumMaximum> xdot_peak, phidot_peak;  // maxima of the smoothed means
+  std::optional<SpectrumMaximum> xdot_peak, phidot_peak;  // global maxima of the smoothed means
+  // The largest local peak of the smoothed mean |Phidot| below 0.9 x the |Xdot| peak's frequency
+  // (LargestLocalPeakInBand): the rocking hump, as the paper reads its 6.9 kHz (none when that
+  // range holds no local peak).
+  std::optional<SpectrumMaximum> phidot_local_peak_below_xdot;
   double xdot_halfwidth_Hz = 0, phidot_halfwidth_Hz = 0;  // full width at half maximum there
   // Bootstrap standard errors of xdot_peak / phidot_peak's frequencies: the std of the maximum of
   // the mean over resampled realisation sets (0 with one realisation or bootstrap = 0). The

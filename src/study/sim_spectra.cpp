@@ -11,27 +11,57 @@
 namespace roughvib::study {
 
 namespace {
+
+// `a.mean` smoothed by a moving average over [k - half, k + half] bins, half = floor(smooth / 2 df)
+// (a running sum; the window shrinks at the ends).
+std::vector<double> Smoothed(const signal::SpectrumAverageResult& a, double smooth_Hz) {
+  const size_t n = a.frequency_Hz.size();
+  const double df = a.frequency_Hz[1] - a.frequency_Hz[0];
+  const long half = static_cast<long>(std::floor(0.5 * smooth_Hz / df));
+  std::vector<double> prefix(n + 1, 0.0), out(n);
+  for (size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a.mean[k];
+  for (size_t k = 0; k < n; ++k) {
+    const long i0 = std::max(0L, static_cast<long>(k) - half);
+    const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
+    out[k] = (prefix[i1 + 1] - prefix[i0]) / static_cast<double>(i1 - i0 + 1);
+  }
+  return out;
+}
+
 std::optional<SpectrumMaximum> MaxInBand(const signal::SpectrumAverageResult& a, double lo,
                                          double hi, double smooth_Hz) {
   const size_t n = a.frequency_Hz.size();
   if (n < 2) return std::nullopt;
-  const double df = a.frequency_Hz[1] - a.frequency_Hz[0];
-  const long half = static_cast<long>(std::floor(0.5 * smooth_Hz / df));
-  // Moving average over [k - half, k + half] with a running sum.
-  std::vector<double> prefix(n + 1, 0.0);
-  for (size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a.mean[k];
+  const std::vector<double> v = Smoothed(a, smooth_Hz);
   std::optional<SpectrumMaximum> best;
   for (size_t k = 0; k < n; ++k) {
     const double f = a.frequency_Hz[k];
     if (f < lo || f > hi) continue;
-    const long i0 = std::max(0L, static_cast<long>(k) - half);
-    const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
-    const double v = (prefix[i1 + 1] - prefix[i0]) / static_cast<double>(i1 - i0 + 1);
-    if (!best || v > best->amplitude) best = SpectrumMaximum{f, v};
+    if (!best || v[k] > best->amplitude) best = SpectrumMaximum{f, v[k]};
   }
   return best;
 }
+
 }  // namespace
+
+std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
+                                                      double hi_Hz, double smooth_Hz) {
+  const size_t n = a.frequency_Hz.size();
+  if (n < 3) return std::nullopt;
+  const std::vector<double> v = Smoothed(a, smooth_Hz);
+  std::optional<SpectrumMaximum> best;
+  for (size_t k = 1; k + 1 < n; ++k) {
+    const double f = a.frequency_Hz[k];
+    if (f < lo_Hz || f > hi_Hz) continue;
+    // A strict peak, or the first bin of a flat top that falls on its right.
+    if (!(v[k] > v[k - 1] && v[k] >= v[k + 1])) continue;
+    size_t j = k;
+    while (j + 1 < n && v[j + 1] == v[k]) ++j;
+    if (j + 1 >= n || v[j + 1] > v[k]) continue;
+    if (!best || v[k] > best->amplitude) best = SpectrumMaximum{f, v[k]};
+  }
+  return best;
+}
 
 SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectraOptions& options) {
   SimulatedSpectra out;

@@ -42,4 +42,12 @@ SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectra
 std::optional<SpectrumMaximum> MaximumInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
                                              double hi_Hz, double smooth_Hz);
 
+// The largest local peak of the smoothed `a.mean` (a bin above both neighbours, not the band's
+// edge) in [lo, hi]: the paper's Sections 4.3-4.4 read the |Phidot| peak as the rocking hump
+// below the |Xdot| peak (e.g. 6.9 kHz under 10.3 kHz in Fig. 11), which is not the spectrum's
+// global maximum when a higher hump is larger. None when the smoothed mean has no local peak
+// there (a plateau or a monotone flank).
+std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
+                                                      double hi_Hz, double smooth_Hz);
+
 }  // namespace roughvib::study

@@ -258,3 +258,12 @@ foreach(reading "" "-corrected")
   add_test(NAME cli.simulate.built.rough-fig11${reading}
            COMMAND ${CLITEST} rough-built ${SCENES}/rough-fig11${reading}.json)
 endforeach()
+
+# The Section 4.4 readings study (README) on a tiny ensemble: every reading runs and prints its row
+# and its command (the full study: scripts/section44_readings.py build/bin/roughvib).
+add_test(NAME scripts.section44_readings
+         COMMAND ${ROUGHVIB_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/section44_readings.py $<TARGET_FILE:roughvib>
+                 --realisations 2 --wear-cycles 1)
+set_tests_properties(scripts.section44_readings PROPERTIES
+                     PASS_REGULAR_EXPRESSION "dropped from rest: `roughvib ensemble"
+                     FAIL_REGULAR_EXPRESSION "failed:")

@@ -109,10 +109,12 @@ elif check == "reproduce":
     near("Sec. 4.2 f_b corrected", by["Sec. 4.2, Eq. (8)"]["corrected"], 11917.2, 1e-5)
     s44 = [r for r in rows if "Sec. 4.4" in r["where"]]
     t2r = [r for r in rows if "random surface" in r["where"]]
-    if len(s44) != 8 or len(t2r) != 12:
-        fail(f"Section 4.4 rows: {len(s44)} Fig. 11, {len(t2r)} Table 2 (expected 8, 12)")
+    if len(s44) != 10 or len(t2r) != 12:
+        fail(f"Section 4.4 rows: {len(s44)} Fig. 11, {len(t2r)} Table 2 (expected 10, 12)")
     for r in s44 + t2r:
         for reading in ("printed", "corrected"):
+            if "local peak" in r["quantity"] and r[reading] is None:
+                continue  # no local peak below the |Xdot| peak: a finding, reported as null
             if r[reading] is None or not (r[reading] > 0):
                 fail(f"row {r['quantity']} {r['where']}: {reading} = {r[reading]}")
     claims = j["section_4_4_claims"]
@@ -138,6 +140,12 @@ elif check == "rough-ensemble":
                 fail(f"{shape}.{k} = {a[shape][k]}")
             if a[shape][k] != b[shape][k]:
                 fail(f"{shape}.{k} differs between 1 and 2 threads: {a[shape][k]} vs {b[shape][k]}")
+        # The second |Phidot| statistic (issue 15): present, below 0.9 x the |Xdot| peak when found.
+        loc = a[shape]["phidot_local_peak_below_xdot_Hz"]
+        if "phidot_local_peak_below_xdot_rad_s" not in a[shape] or "phidot_peak_statistic" not in a[shape]:
+            fail(f"{shape} lacks the local |Phidot| peak keys")
+        if loc is not None and not (0 < loc <= 0.9 * a[shape]["xdot_peak_Hz"]):
+            fail(f"{shape}.phidot_local_peak_below_xdot_Hz = {loc}, |Xdot| peak {a[shape]['xdot_peak_Hz']}")
     if a["realisations"] != 2 or a["wear_cycles"] != 1:
         fail(f"realisations/wear_cycles {a['realisations']}/{a['wear_cycles']}")
     if a["realisation"] != b["realisation"][:] and \

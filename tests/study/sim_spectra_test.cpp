@@ -2,6 +2,8 @@
 // reading, the |Phidot| peak moves down with friction while the |Xdot| peak moves up.
 #include "study/sim_spectra.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace roughvib::study {
@@ -51,6 +53,33 @@ TEST(SimulatedSpectra, Section43PeaksMoveWithFriction) {
   EXPECT_LT(a.phidot_peak->frequency_Hz, a.xdot_peak->frequency_Hz);
   // The mu = 0 |Xdot| peak is Table 2's numeric 10.5 kHz within 10%.
   EXPECT_NEAR(a.xdot_peak->frequency_Hz, 10.5e3, 1.05e3);
+}
+
+// The two |Phidot| statistics of Sec. 4.4 (issue 15): on a spectrum with a small hump at 7 kHz
+// under a large one at 16 kHz, the global maximum is 16 kHz and the largest local peak below
+// 9 kHz is 7 kHz; a monotone flank there has no local peak (none, not its edge); a flat top is
+// one peak, at its first bin.
+TEST(SimulatedSpectra, LargestLocalPeakIsTheHumpNotTheEdgeOrTheGlobalMaximum) {
+  signal::SpectrumAverageResult a;
+  for (int k = 0; k <= 500; ++k) {
+    const double f = 100.0 * k;
+    a.frequency_Hz.push_back(f);
+    a.mean.push_back(1.0 * std::exp(-std::pow((f - 7000) / 800, 2)) + 5.0 * std::exp(-std::pow((f - 16000) / 2000, 2)));
+  }
+  const auto global = MaximumInBand(a, 1000, 50000, 300);
+  ASSERT_TRUE(global);
+  EXPECT_EQ(global->frequency_Hz, 16000);
+  const auto local = LargestLocalPeakInBand(a, 1000, 9000, 300);
+  ASSERT_TRUE(local);
+  EXPECT_EQ(local->frequency_Hz, 7000);
+  // Between the humps the spectrum only rises towards 16 kHz: no local peak in [10, 15] kHz.
+  EXPECT_FALSE(LargestLocalPeakInBand(a, 10000, 15000, 300));
+  signal::SpectrumAverageResult flat;
+  flat.frequency_Hz = {0, 100, 200, 300, 400, 500};
+  flat.mean = {0, 1, 2, 2, 1, 0};
+  const auto top = LargestLocalPeakInBand(flat, 0, 500, 0);
+  ASSERT_TRUE(top);
+  EXPECT_EQ(top->frequency_Hz, 200);
 }
 
 }  // namespace
