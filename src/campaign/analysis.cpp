@@ -165,12 +165,16 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
 
 }  // namespace
 
+std::string OutputFolder(const Campaign& campaign, const AnalyzeOptions& options) {
+  return options.out_dir.empty() ? (fs::path(campaign.dir) / "analysis").string() : options.out_dir;
+}
+
 CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& options) {
   CampaignResult R;
   R.started = Clock::now();
   R.campaign = campaign;
   R.command = options.command;
-  R.out_dir = options.out_dir.empty() ? (fs::path(campaign.dir) / "analysis").string() : options.out_dir;
+  R.out_dir = OutputFolder(campaign, options);
   const ResultCache cache((fs::path(R.out_dir) / "cache").string(), options.use_cache);
   const ProgressReporter progress(options.progress, "analyze");
   AnalyseRecordings(R, cache, options.read_flags, progress);

@@ -37,6 +37,9 @@ struct AnalyzeOptions {
   CampaignImport read_flags;  // `roughvib analyze` reading flags, over the manifest's (every recording)
 };
 
+// Where `analyze` writes: options.out_dir, else CAMPAIGN/analysis.
+std::string OutputFolder(const Campaign& campaign, const AnalyzeOptions& options);
+
 struct StageTime {
   std::string stage;
   double seconds = 0;

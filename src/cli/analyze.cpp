@@ -43,6 +43,7 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   ao.progress = ProgressFor(io, !o.json);
   ao.command = "analyze " + o.campaign;
   ao.read_flags = FlagsAsImport(o);
+  report::CheckOutputFolder(campaign::OutputFolder(c, ao), c);  // before minutes of work
   campaign::CampaignResult r = campaign::AnalyzeCampaign(c, ao);
   report::WriteCampaignOutputs(r);
   if (o.json) {

@@ -118,12 +118,12 @@ void SetupEnsemble(CLI::App& app, const Streams& io) {
   sub->add_option("--threads", opt->threads, "Threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
   sub->add_option("--band-lo-Hz", opt->band_lo_Hz, "Peak search band, lower end [Hz] (default 1000: Fig. 11)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_option("--band-hi-Hz", opt->band_hi_Hz, "Peak search band, upper end [Hz] (default 50000)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_option("--smooth-Hz", opt->smooth_Hz,
                   "Moving-average width over the mean spectrum before its maximum is read [Hz] (default 1500; 0 = none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(MustBeNonNegative, ">= 0"));
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
   sub->add_option("-o,--output", opt->output, "Write the full result (.json: spectra, wear history)");
   sub->callback([opt, io] { RunEnsemble(*opt, io); });

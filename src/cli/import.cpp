@@ -63,9 +63,9 @@ void SetupImport(CLI::App& app, const Streams& io) {
   sub->add_option("file", opt->file, "Recording: csv, tsv, lvm, uff (58/58b), h5, ...")->required()->check(CLI::ExistingFile);
   sub->add_option("-o,--output", opt->output, "Record file to write (HDF5), written atomically")->required();
   sub->add_option("--channel", opt->channels, "Keep only this channel (repeatable)");
-  sub->add_option("--load-N", opt->load_N, "Normal load [N]")->check(CLI::NonNegativeNumber);
-  sub->add_option("--speed-m-s", opt->speed_m_s, "Sliding speed [m/s]")->check(CLI::NonNegativeNumber);
-  sub->add_option("--rpm", opt->rpm, "Spindle speed [rpm]")->check(CLI::NonNegativeNumber);
+  sub->add_option("--load-N", opt->load_N, "Normal load [N]")->check(CLI::Validator(MustBePositive, "> 0"));
+  sub->add_option("--speed-m-s", opt->speed_m_s, "Sliding speed [m/s]")->check(CLI::Validator(MustBePositive, "> 0"));
+  sub->add_option("--rpm", opt->rpm, "Spindle speed [rpm]")->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_option("--surface", opt->surface, "Surface label, e.g. SP400");
   sub->add_option("--set", opt->set, "Any metadata KEY=VALUE (gauge_range_m=50e-6, slider_mass_kg=4e-5, ...)");
   sub->add_flag("--override", opt->override_metadata,

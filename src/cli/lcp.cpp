@@ -96,10 +96,10 @@ void SetupLcp(CLI::App& app, const Streams& io) {
   sub->add_flag("--json", opt->json, "Print one JSON object (status, z, w, pivots, residual, ...)");
   sub->add_option("-o,--output", opt->output, "Write to this file (atomically) instead of stdout");
   sub->add_option("--max-pivots", opt->max_pivots, "Pivot budget (default: 50 n + 100)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_option("--tolerance", opt->tolerance,
                   "Acceptance tolerance on the relative residual |min(z, w)|_2 / |q|_2")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_option("--pivot-rule", opt->pivot_rule,
                   "Ties in the ratio test: largest-pivot (default; lexicographic restart if a basis "
                   "repeats) or lexicographic")

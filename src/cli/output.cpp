@@ -4,9 +4,41 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 
 namespace roughvib::cli {
+
+double CheckedNumber(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument("must be a finite number, got " + text);
+  return v;
+}
+
+// CLI11 validators: return "" when the value is accepted, else the message (CLI11 prefixes the
+// option's name).
+std::string MustBePositive(std::string& text) {
+  try {
+    return CheckedNumber(text) > 0 ? std::string() : "must be > 0, got " + text;
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
+
+std::string MustBeNonNegative(std::string& text) {
+  try {
+    return CheckedNumber(text) >= 0 ? std::string() : "must be >= 0, got " + text;
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
 
 Table::Table(std::vector<std::string> headers, std::vector<Align> align)
     : headers_(std::move(headers)), align_(std::move(align)) {

@@ -224,10 +224,10 @@ void SetupPeaks(CLI::App& app, const Streams& io) {
   sub->add_option("--rpm", opt->rpm,
                   "Spindle speed [rpm] (default: the record's spindle_rpm, else its rpm channel's mean; a record "
                   "whose rpm channel varies by > 5% is a run-up whatever is given)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_option("--min-prominence", opt->min_prominence,
                   "Smallest prominence on the amplitude spectrum, in the channel's unit (m, or m/s with --velocity)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(MustBeNonNegative, ">= 0"));
   sub->add_option("--min-snr-dB", opt->min_snr_dB, "Smallest peak-to-noise power ratio of the peak bin [dB]")
       ->capture_default_str();
   sub->add_option("--band", opt->band, "Search band LO:HI [Hz], either side may be empty");
@@ -235,7 +235,7 @@ void SetupPeaks(CLI::App& app, const Streams& io) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   sub->add_option("--runup-segment-s", opt->runup_segment_s, "Spectrogram frame of run-up records [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Validator(MustBePositive, "> 0"))
       ->capture_default_str();
   sub->add_option("--window", opt->window, "rectangular, hann, hamming, blackmanharris, flattop")->capture_default_str();
   sub->add_flag("--velocity", opt->velocity, "Peaks of the velocity spectrum (2 pi f times the displacement's)");

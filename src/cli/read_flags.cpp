@@ -1,12 +1,14 @@
 #include "cli/read_flags.h"
 
+#include "cli/output.h"
+
 namespace roughvib::cli {
 
 void AddReadFlags(CLI::App* sub, ReadFlags& f) {
   sub->add_option("--rate-Hz", f.rate_Hz,
                   "Sample rate [Hz] of a recording that stores no time base (CSV without a time column or rate "
                   "line, headerless tables, MAT/TDMS/MDF without one); for MAT/TDMS/MDF it overrides the file's rate")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_flag("--decimal-comma", f.decimal_comma, "Text files use ',' as the decimal mark");
   sub->add_flag("--resample", f.resample,
                 "Interpolate an irregular time column or timestamp channel onto a uniform grid (recorded)");

@@ -7,6 +7,7 @@
 
 #include "io/internal/checks.h"
 #include "io/internal/text.h"
+#include "io/units.h"
 #include "common/errors.h"
 
 namespace roughvib::io {
@@ -73,9 +74,7 @@ void CheckRecord(Record& record) {
   for (const Channel& c : record.channels) {
     const std::string where = file + ": channel \"" + c.name + "\"";
     if (c.samples.empty()) throw Error(where + ": no samples");
-    if (!(c.dt_s > 0) || !std::isfinite(c.dt_s))
-      throw Error(where + ": sample interval dt_s = " + internal::Exact(c.dt_s) +
-                  " s; expected a finite value > 0");
+    internal::CheckTimeBase(file, c);
     if (!std::isfinite(c.t0_s))
       throw Error(where + ": start time t0_s = " + internal::Exact(c.t0_s) + " is not finite");
     for (std::size_t k = 0; k < c.samples.size(); ++k)
@@ -85,6 +84,11 @@ void CheckRecord(Record& record) {
                     " (t = " + internal::Exact(c.t0_s + static_cast<double>(k) * c.dt_s) +
                     " s); expected finite samples");
   }
+  // A unit roughvib does not know stays as written, its samples unconverted: say so once.
+  for (const Channel& c : record.channels)
+    if (auto w = internal::UnknownUnitWarning(file, c);
+        w && std::find(record.warnings.begin(), record.warnings.end(), *w) == record.warnings.end())
+      record.warnings.push_back(std::move(*w));
   if (record.gauge.range_m && *record.gauge.range_m > 0) {
     for (const Channel& c : record.channels) {
       if (c.unit != "m") continue;
@@ -99,6 +103,28 @@ void CheckRecord(Record& record) {
 }
 
 namespace internal {
+
+std::optional<std::string> UnknownUnitWarning(const std::string& file, const Channel& c) {
+  if (c.unit.empty() || ToSi(c.unit)) return std::nullopt;
+  return file + ": channel \"" + c.name + "\": unit \"" + c.unit +
+         "\" is not one roughvib knows; its samples are kept as written (not SI)";
+}
+
+void CheckTimeBase(const std::string& file, const Channel& c) {
+  const std::string where = file + ": channel \"" + c.name + "\"";
+  // The rate a record can hold: 1e-6 Hz (one sample in 11 days) to 1e12 Hz. Outside it the
+  // interval is a damaged or misread field (a denormal increment gives an infinite rate).
+  constexpr double kMinRate_Hz = 1e-6, kMaxRate_Hz = 1e12;
+  const double rate = 1.0 / c.dt_s;
+  if (!(c.dt_s > 0) || !std::isfinite(c.dt_s) || !std::isfinite(rate) || rate < kMinRate_Hz || rate > kMaxRate_Hz) {
+    std::string from;
+    if (auto it = c.attributes.find("time_base_from"); it != c.attributes.end() && it->is_string())
+      from = " (from the file's " + it->get<std::string>() + ")";
+    throw Error(where + ": sample interval dt_s = " + internal::Exact(c.dt_s) + " s" + from + ", a rate of " +
+                internal::Exact(rate) + " Hz; expected a rate between 1e-06 and 1e+12 Hz (give the rate with --rate-Hz)");
+  }
+}
+
 
 ClipScanner::ClipScanner(std::string file, std::string channel, double range_m, std::size_t min_run)
     : file_(std::move(file)), channel_(std::move(channel)), limit_(range_m * (1 - 1e-9)),

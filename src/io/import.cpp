@@ -61,6 +61,14 @@ std::vector<std::size_t> Selection(const Record& r, const ImportSettings& s) {
 
 void ApplySettings(Record& r, const ImportSettings& s) {
   const std::vector<std::size_t> keep = Selection(r, s);
+  // Bounded work: a record's channels become one dataset each, and a file of thousands of
+  // variables (matio's test cases: 31,641 from 1.6 MB) would take minutes and a GB to write.
+  if (keep.size() > kMaxRecordChannels) {
+    std::string some;
+    for (std::size_t i = 0; i < 5 && i < keep.size(); ++i) some += (i ? ", " : "") + ("\"" + r.channels[keep[i]].name + "\"");
+    throw Error(r.source_file + ": " + std::to_string(keep.size()) + " channels (" + some + ", ...); a record holds at most " +
+                std::to_string(kMaxRecordChannels) + ": name the ones to keep with --channel NAME (repeatable)");
+  }
   std::vector<Channel> kept;
   for (std::size_t k : keep) kept.push_back(std::move(r.channels[k]));
   r.channels = std::move(kept);
@@ -175,14 +183,16 @@ ImportSummary ImportToHdf5(const std::string& path, const std::string& out, cons
     meta.source_file = r.source_file;
     meta.source_format = r.source_format;
     meta.attributes = r.attributes;
-    meta.warnings = r.warnings;
     for (std::size_t k : keep) {
+      internal::CheckTimeBase(path, r.channels[k]);  // fixed by Finish(), as CheckRecord would
       Channel c = r.channels[k];
       c.samples.clear();
       double scale, offset;
       UnitChange(c, s, path, &scale, &offset);
+      if (auto w = internal::UnknownUnitWarning(path, c)) r.warnings.push_back(std::move(*w));
       meta.channels.push_back(std::move(c));
     }
+    meta.warnings = r.warnings;
     writer->Finish(meta);
     sum.channels = keep.size();
     sum.samples = parser.rows();

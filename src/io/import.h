@@ -38,6 +38,9 @@ struct ImportSummary {
   std::vector<std::string> warnings;
 };
 
+// The most channels a record holds (after --channel selection); more is an error naming them.
+inline constexpr std::size_t kMaxRecordChannels = 1024;
+
 // Applies channel selection, --units and user metadata to a record read whole.
 void ApplySettings(Record& record, const ImportSettings& settings);
 // Reads `path` whole with `settings` (reader options, then ApplySettings and the record checks):

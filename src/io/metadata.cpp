@@ -72,6 +72,11 @@ void SetMetadata(Record& record, std::string_view key, std::string_view value,
     if (!internal::ParseDouble(value, false, &v) || !std::isfinite(v))
       throw Error(where + ": " + std::string(key) + " = \"" + std::string(value) +
                   "\" is not a finite number");
+    // Every numeric operating-point, slider and gauge value is a positive quantity (the
+    // campaign manifest's rule, Above(0)), except a sensitivity, which carries a polarity.
+    const bool signed_ok = key == "gauge_sensitivity_V_per_m";
+    if (signed_ok ? v == 0 : !(v > 0))
+      throw Error(where + ": " + std::string(key) + " = " + Exact(v) + ": must be " + (signed_ok ? "nonzero" : "> 0"));
     std::optional<double>& f = n.field(record);
     if (f && *f != v) {
       if (conflict == MetadataConflict::kError) Conflict(where, key, Exact(*f), Exact(v));

@@ -16,10 +16,18 @@ auto* FindChannel(R& record, const std::string& name) {
   return static_cast<decltype(&record.channels[0])>(nullptr);
 }
 
-[[noreturn]] void Missing(const Record& r, const std::string& name) {
+// The channel names for a message: all of them up to 20, else the first 20 and the count (a MAT
+// file can hold tens of thousands).
+std::string ChannelList(const Record& r) {
   std::string known;
-  for (const auto& c : r.channels) known += (known.empty() ? "" : ", ") + ("\"" + c.name + "\"");
-  throw Error(r.source_file + ": no channel \"" + name + "\" (channels: " + known + ")");
+  for (std::size_t i = 0; i < r.channels.size() && i < 20; ++i)
+    known += (known.empty() ? "\"" : ", \"") + r.channels[i].name + "\"";
+  if (r.channels.size() > 20) known += ", ... (" + std::to_string(r.channels.size()) + " in all)";
+  return known;
+}
+
+[[noreturn]] void Missing(const Record& r, const std::string& name) {
+  throw Error(r.source_file + ": no channel \"" + name + "\" (channels: " + ChannelList(r) + ")");
 }
 }  // namespace
 
@@ -72,8 +80,7 @@ const char* RankName(int rank) {
 
 ChannelChoice ChooseAnalysisChannel(const Record& r, const std::string& wanted, const std::string& where,
                                     const std::string& hint) {
-  std::string names;
-  for (const auto& c : r.channels) names += (names.empty() ? "\"" : ", \"") + c.name + "\"";
+  const std::string names = ChannelList(r);
   if (!wanted.empty()) {
     if (!r.has_channel(wanted))
       throw Error(where + ": no channel \"" + wanted + "\" (channels: " + names + ")");

@@ -1,7 +1,11 @@
 #include "report/campaign_outputs.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
+#include "common/errors.h"
 #include "common/format.h"
 #include "common/provenance.h"
 #include "io/atomic_file.h"
@@ -123,9 +127,10 @@ void WriteCampaignOutputs(CampaignResult& R) {
 
   fs::create_directories(R.out_dir);
   auto out = [&](const char* name) { return (fs::path(R.out_dir) / name).string(); };
-  io::WriteFileAtomic(out("series.csv"), SeriesCsv(R));
-  io::WriteFileAtomic(out("peaks.csv"), PeaksCsv(R));
-  WriteResultsH5(R, out("results.h5"));
+  io::StagedFiles set;
+  set.Stage(out("series.csv"), SeriesCsv(R));
+  set.Stage(out("peaks.csv"), PeaksCsv(R));
+  set.StageWith(out("results.h5"), [&](const std::string& tmp) { WriteResultsH5File(R, tmp); });
   R.stages.push_back({"outputs (json, csv, h5)", Since(t0)});
   t0 = Clock::now();
   R.summary["timings"] = nlohmann::json::array();
@@ -133,8 +138,46 @@ void WriteCampaignOutputs(CampaignResult& R) {
   R.stages.push_back({"report.html", Since(t0)});
   R.stages.push_back({"total", Since(R.started)});
   for (const auto& st : R.stages) R.summary["timings"].push_back({{"stage", st.stage}, {"seconds", st.seconds}});
-  io::WriteFileAtomic(out("report.html"), html);
-  io::WriteFileAtomic(out("summary.json"), R.summary.dump(2) + "\n");
+  set.Stage(out("report.html"), html);
+  set.Stage(out("summary.json"), R.summary.dump(2) + "\n");
+  set.Commit();
+}
+
+namespace {
+constexpr const char* kOutputNames[] = {"report.html", "summary.json", "series.csv", "peaks.csv", "results.h5"};
+}  // namespace
+
+void CheckOutputFolder(const std::string& out_dir, const campaign::Campaign& campaign) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(out_dir, ec);
+  if (ec || !fs::exists(st)) return;  // a new folder
+  if (!fs::is_directory(st))
+    throw Error("-o " + out_dir + ": exists and is not a folder; analyze writes a folder (report.html, summary.json, "
+                "series.csv, peaks.csv, results.h5, cache/): give a folder name");
+  // Inputs first: the one loss that cannot be undone.
+  for (const auto& rec : campaign.recordings) {
+    const fs::path p = fs::weakly_canonical(rec.path, ec);
+    for (const char* name : kOutputNames)
+      if (!ec && p == fs::weakly_canonical(fs::path(out_dir) / name, ec))
+        throw Error("-o " + out_dir + ": the campaign's recording " + rec.file + " (" + rec.location +
+                    ") is named like an output and would be replaced; write the analysis into another folder");
+  }
+  std::vector<std::string> foreign;
+  for (fs::directory_iterator it(out_dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    bool ours = name == "cache" && it->is_directory();
+    for (const char* o : kOutputNames)
+      ours = ours || name == o || name.rfind("." + std::string(o) + ".tmp", 0) == 0;
+    if (!ours) foreign.push_back(name);
+  }
+  if (foreign.empty()) return;
+  std::sort(foreign.begin(), foreign.end());
+  std::string some;
+  for (std::size_t i = 0; i < foreign.size() && i < 5; ++i) some += (i ? ", " : "") + foreign[i];
+  if (foreign.size() > 5) some += ", ... (" + std::to_string(foreign.size()) + " in all)";
+  throw Error("-o " + out_dir + ": holds files analyze did not write (" + some +
+              "); it writes report.html, summary.json, series.csv, peaks.csv, results.h5 and cache/ there and "
+              "replaces files of those names: give a new or empty folder");
 }
 
 }  // namespace roughvib::report

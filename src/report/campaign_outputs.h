@@ -9,6 +9,14 @@ namespace roughvib::report {
 
 // Writes the five files and sets r.summary (summary.json as written); appends the output stages
 // to r.stages (their timings go into summary.json). Throws roughvib::Error naming the file.
+// The five files are written as one set (io::StagedFiles): all to temporaries first, then
+// renamed into place, so a failure (a full disk) leaves the previous set as it was.
 void WriteCampaignOutputs(campaign::CampaignResult& r);
+
+// Refuses an output folder `analyze` must not write into, before any work: a path that exists
+// and is not a folder, or a folder holding anything but the outputs, their temporaries and
+// cache/ (the campaign folder itself, a folder of recordings: an input named like an output
+// would be replaced). Throws roughvib::Error naming the folder and what is in the way.
+void CheckOutputFolder(const std::string& out_dir, const campaign::Campaign& campaign);
 
 }  // namespace roughvib::report

@@ -142,6 +142,8 @@ void Write(const CampaignResult& r, const std::string& path) {
 
 }  // namespace
 
+void WriteResultsH5File(const CampaignResult& r, const std::string& path) { Write(r, path); }
+
 void WriteResultsH5(const CampaignResult& r, const std::string& path) {
   io::WriteFileAtomicWith(path, [&](const std::string& tmp) { Write(r, tmp); });
 }

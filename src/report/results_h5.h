@@ -11,5 +11,7 @@ namespace roughvib::report {
 
 // Throws roughvib::Error naming the path on failure; `path` is then untouched.
 void WriteResultsH5(const campaign::CampaignResult& r, const std::string& path);
+// The same file written directly at `path` (no temporary: for io::StagedFiles, which has one).
+void WriteResultsH5File(const campaign::CampaignResult& r, const std::string& path);
 
 }  // namespace roughvib::report

@@ -267,3 +267,15 @@ add_test(NAME scripts.section44_readings
 set_tests_properties(scripts.section44_readings PROPERTIES
                      PASS_REGULAR_EXPRESSION "dropped from rest: `roughvib ensemble"
                      FAIL_REGULAR_EXPRESSION "failed:")
+
+# Issue 17: values a record cannot hold, said as a person would.
+cli_expect(import.rate_zero 2 "--rate-Hz: must be > 0, got 0\n" import ${CMAKE_CURRENT_SOURCE_DIR}/data/negative-load.csv
+           -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5 --rate-Hz 0)
+cli_expect(import.rate_absurd 2 "a rate of 1e-300 Hz. expected a rate between 1e-06 and 1e.12 Hz" import
+           ${PROJECT_SOURCE_DIR}/tests/cli/data/no-rate.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5 --rate-Hz 1e-300)
+cli_expect(import.load_flag_negative 2 "--load-N: must be > 0, got -1" import
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/negative-load.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5 --load-N -1)
+cli_expect(import.load_in_file_negative 2 "negative-load.csv:2: load_N = -0.5: must be > 0" import
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/negative-load.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
+cli_expect(import.unknown_unit_warned 0 "unit .furlongs. is not one roughvib knows. its samples are kept as written"
+           import ${CMAKE_CURRENT_SOURCE_DIR}/data/furlongs.csv -o ${CMAKE_CURRENT_BINARY_DIR}/furlongs.h5)

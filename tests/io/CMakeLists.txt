@@ -43,3 +43,16 @@ add_test(NAME io.real_csv.ims
          COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/real_csv_test.py $<TARGET_FILE:roughvib>
                  ${ROUGHVIB_SHARED_DIR})
 set_tests_properties(io.real_csv.ims PROPERTIES SKIP_RETURN_CODE 77)
+
+# Issue 17's reproducers (shared/data/repro): each damaged file ends in under 5 s with exit 2 and
+# one line naming it; skips with a message when the folder is absent.
+add_test(NAME io.repro_damaged_files
+         COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/repro_test.py $<TARGET_FILE:roughvib>
+                 ${ROUGHVIB_SHARED_DIR} ${CMAKE_CURRENT_BINARY_DIR}/repro)
+set_tests_properties(io.repro_damaged_files PROPERTIES SKIP_RETURN_CODE 77)
+
+# Issue 17: SIGTERM / SIGINT during `import` leave no temporary and the previous output; a
+# SIGKILL's temporary is removed by the next run.
+add_test(NAME io.kill_import
+         COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py $<TARGET_FILE:roughvib>
+                 ${CMAKE_CURRENT_BINARY_DIR}/kill)

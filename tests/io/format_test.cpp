@@ -51,7 +51,7 @@ TEST(CheckRecord, NanNamesFileChannelAndSample) {
   ExpectError([&] { CheckRecord(i); }, "rig.tdms: channel \"gap\": sample 1 is -Inf");
   Record z = OneChannel({1});
   z.channels[0].dt_s = 0;
-  ExpectError([&] { CheckRecord(z); }, "sample interval dt_s = 0 s; expected a finite value > 0");
+  ExpectError([&] { CheckRecord(z); }, "sample interval dt_s = 0 s, a rate of inf Hz; expected a rate between 1e-06 and 1e.12 Hz");
 }
 
 TEST(CheckRecord, ClippingIsAWarningWithIndexAndValue) {

@@ -2,3 +2,10 @@
 # themselves are checked end to end by tests/campaign (report.html in Chromium, results.h5).
 roughvib_gtest(report_tests html_text_test.cpp svg_plot_test.cpp)
 target_link_libraries(report_tests PRIVATE roughvib_report)
+
+# Issue 17: analyze's outputs replaced as one set; its output folder never holds an input.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME report.output_set_atomic
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_set_test.py $<TARGET_FILE:roughvib>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output-set)
+endif()

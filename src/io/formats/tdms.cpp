@@ -1004,6 +1004,7 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
       ch.attributes["sample_rate_override_Hz"] = *options.sample_rate_Hz;
     } else if (auto it = p.find("wf_increment"); it != p.end() && it->is_number() && it->get<double>() > 0) {
       ch.dt_s = it->get<double>();
+      ch.attributes["time_base_from"] = "property 'wf_increment' [s]";
     } else if (auto rate = SampleRateProperty(ci, file.group_properties()); rate.second > 0) {
       ch.dt_s = 1.0 / rate.second;
       ch.attributes["time_base_from"] = "property '" + rate.first + "' [Hz]";

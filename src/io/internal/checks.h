@@ -1,10 +1,23 @@
 // Gauge clipping detection, shared by CheckRecord and the streaming importer.
 #pragma once
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "io/record.h"
+
 namespace roughvib::io::internal {
+
+// A channel's time base as a record can hold it: a finite interval whose rate lies in
+// [1e-6, 1e12] Hz. Throws roughvib::Error naming the file, the channel, the interval and the
+// file property it came from (attribute "time_base_from"). CheckRecord and the streaming
+// importer both call it.
+void CheckTimeBase(const std::string& file, const Channel& c);
+
+// The warning for a channel whose unit roughvib does not know (kept as written, samples not
+// converted to SI); none for a known or empty unit.
+std::optional<std::string> UnknownUnitWarning(const std::string& file, const Channel& c);
 
 // Finds runs of >= min_run consecutive samples with |x| >= range (within 1e-9 relative: the
 // gauge's output pinned at its limit). Feed the samples in order, in any number of pieces.
