@@ -30,6 +30,7 @@ std::string Supported() {
 }  // namespace
 
 std::string DetectFormat(const std::string& path) {
+  internal::CheckRegularFile(path);
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(path + ": cannot open for reading");
   std::vector<std::uint8_t> head(4096);
@@ -56,6 +57,7 @@ std::string DetectFormat(const std::string& path) {
 }
 
 Record ReadRecord(const std::string& path, const ImportOptions& options) {
+  internal::CheckRegularFile(path);
   const std::string name = options.format.empty() ? DetectFormat(path) : options.format;
   const auto& all = Formats();
   const auto it = std::find_if(all.begin(), all.end(), [&](const FormatReader& r) { return r.name == name; });
@@ -64,12 +66,14 @@ Record ReadRecord(const std::string& path, const ImportOptions& options) {
   Record record = it->read(path, options);
   if (record.source_file.empty()) record.source_file = path;
   if (record.source_format.empty()) record.source_format = it->name;
-  CheckRecord(record);
+  CheckRecord(record, path);
   return record;
 }
 
-void CheckRecord(Record& record) {
-  const std::string& file = record.source_file;
+void CheckRecord(Record& record) { CheckRecord(record, record.source_file); }
+
+void CheckRecord(Record& record, const std::string& shown_as) {
+  const std::string& file = shown_as;
   if (record.channels.empty()) throw Error(file + ": no channels with data");
   for (const Channel& c : record.channels) {
     const std::string where = file + ": channel \"" + c.name + "\"";
@@ -77,12 +81,29 @@ void CheckRecord(Record& record) {
     internal::CheckTimeBase(file, c);
     if (!std::isfinite(c.t0_s))
       throw Error(where + ": start time t0_s = " + internal::Exact(c.t0_s) + " is not finite");
+  }
+  // A non-finite sample: the record's only channels with them are an error; beside good
+  // channels they are left out with a warning (asammdf's ASAP2 demo: one -Inf in a channel
+  // nobody analyses blocked the file), and recorded so that asking for one says why.
+  std::vector<std::string> bad;
+  for (std::size_t i = 0; i < record.channels.size(); ++i) {
+    const Channel& c = record.channels[i];
     for (std::size_t k = 0; k < c.samples.size(); ++k)
-      if (!std::isfinite(c.samples[k]))
-        throw Error(where + ": sample " + std::to_string(k) + " is " +
-                    (std::isnan(c.samples[k]) ? "NaN" : c.samples[k] > 0 ? "+Inf" : "-Inf") +
-                    " (t = " + internal::Exact(c.t0_s + static_cast<double>(k) * c.dt_s) +
-                    " s); expected finite samples");
+      if (!std::isfinite(c.samples[k])) {
+        bad.push_back(file + ": channel \"" + c.name + "\": sample " + std::to_string(k) + " is " +
+                      (std::isnan(c.samples[k]) ? "NaN" : c.samples[k] > 0 ? "+Inf" : "-Inf") + " (t = " +
+                      internal::Exact(c.t0_s + static_cast<double>(k) * c.dt_s) + " s); expected finite samples");
+        record.attributes["dropped_channels"][c.name] = bad.back();
+        break;
+      }
+  }
+  if (!bad.empty() && bad.size() == record.channels.size()) throw Error(bad.front());
+  if (!bad.empty()) {
+    std::vector<Channel> kept;
+    for (Channel& c : record.channels)
+      if (!record.attributes["dropped_channels"].contains(c.name)) kept.push_back(std::move(c));
+    record.channels = std::move(kept);
+    for (const std::string& b : bad) record.warnings.push_back(b + "; that channel is left out, the others are read");
   }
   // A unit roughvib does not know stays as written, its samples unconverted: say so once.
   for (const Channel& c : record.channels)
@@ -103,6 +124,19 @@ void CheckRecord(Record& record) {
 }
 
 namespace internal {
+
+void CheckRegularFile(const std::string& path) {
+  // A FIFO, device or socket would block the read (or never end): roughvib reads files.
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw Error(path + ": not a regular file (" +
+                (std::filesystem::is_fifo(st) ? std::string("a FIFO")
+                 : std::filesystem::is_directory(st) ? std::string("a folder")
+                 : std::filesystem::is_socket(st) ? std::string("a socket")
+                                                   : std::string("a device")) +
+                "); roughvib reads recordings from files");
+}
 
 std::optional<std::string> UnknownUnitWarning(const std::string& file, const Channel& c) {
   if (c.unit.empty() || ToSi(c.unit)) return std::nullopt;

@@ -73,6 +73,9 @@ std::string DetectFormat(const std::string& path);
 // +-gauge.range_m) becomes a warning in record.warnings naming file, channel, sample index and
 // value.
 void CheckRecord(Record& record);
+// The same, naming the file `shown_as` in messages: the path the user gave, where a roughvib
+// record's source_file names the file it was once imported from.
+void CheckRecord(Record& record, const std::string& shown_as);
 inline constexpr std::size_t kClipRun = 8;
 
 }  // namespace roughvib::io

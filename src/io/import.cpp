@@ -50,6 +50,8 @@ std::vector<std::size_t> Selection(const Record& r, const ImportSettings& s) {
     return keep;
   }
   for (const std::string& name : s.channels) {
+    if (auto d = r.attributes.find("dropped_channels"); d != r.attributes.end() && d->contains(name))
+      throw Error((*d)[name].get<std::string>());  // left out by CheckRecord: say why
     (void)r.channel(name);  // throws "no channel NAME (channels: ...)"
     for (std::size_t k = 0; k < r.channels.size(); ++k)
       if (r.channels[k].name == name) keep.push_back(k);
@@ -88,6 +90,7 @@ Record ReadRecord(const std::string& path, const ImportSettings& s) {
 }
 
 ImportSummary ImportToHdf5(const std::string& path, const std::string& out, const ImportSettings& s) {
+  internal::CheckRegularFile(path);
   ImportSummary sum;
   sum.format = s.read.format.empty() ? DetectFormat(path) : s.read.format;
   if (sum.format != "csv" || s.read.resample) {

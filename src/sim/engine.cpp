@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "model/closed_form.h"
 #include "sim/internal/contact_models.h"
 #include "sim/rough.h"
@@ -64,6 +65,19 @@ std::string OutputsBuilt(const Scene& scene) {
 
 SimulationResult Simulate(const Scene& scene, const SimulateOptions& options) {
   scene.Validate();
+  if (options.keep_series && !scene.output.channels.empty()) {
+    const double samples = scene.duration_s * scene.output.sample_rate_Hz;
+    const double bytes = samples * static_cast<double>(scene.output.channels.size()) * 8.0;
+    if (bytes > options.max_series_bytes)
+      throw ConfigError(scene.source, "duration_s",
+                        "duration_s = " + FormatNumber(scene.duration_s) + " s at output.sample_rate_Hz = " +
+                            FormatNumber(scene.output.sample_rate_Hz) + " Hz is " + FormatNumber(samples, 3) +
+                            " samples per channel, " + FormatNumber(bytes / (1u << 30), 3) + " GiB for " +
+                            std::to_string(scene.output.channels.size()) + " channel(s), beyond the " +
+                            FormatNumber(options.max_series_bytes / (1u << 30), 3) +
+                            " GiB a run may hold: shorten duration_s, lower output.sample_rate_Hz or request fewer "
+                            "output.channels");
+  }
   const internal::Flight flight(scene.load_N / scene.body.mass_kg, scene.numerics.flight == FlightMethod::kRk4,
                                 scene.numerics.rk4_step_s);
   internal::LoopPolicy policy;

@@ -48,6 +48,9 @@ enum class InfeasibleFrictionRule { kStop, kFrictionless };
 struct SimulateOptions {
   Progress* progress = nullptr;  // progress of the run (null: silent; the CLI draws it on a tty)
   bool keep_series = true;       // fill SimulationResult::series (else only the summary)
+  // Bounded work: a run whose time series would exceed this many bytes (duration_s x
+  // output.sample_rate_Hz x channels x 8) is refused before it starts, naming the three.
+  double max_series_bytes = 8.0 * (1u << 30);  // 8 GiB: a third of the test machine's memory
   bool point_energy = false;     // rough scenes: book W_i per contact point (also on with wear)
   // Absent: the scene kind's default, kStop for single and pair contacts, kSustain for a rough
   // contact profile (and, for infeasible friction, kFrictionless there).

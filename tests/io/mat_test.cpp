@@ -3,6 +3,8 @@
 // the corrupt files to clear errors instead of libmatio's silent garbage.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <matio.h>
 
 #include <cmath>
@@ -254,7 +256,13 @@ TEST(MatPeers, TruncatedFilesGiveClearErrors) {
   EXPECT_THAT([&] { Read(p5); },
               ThrowsMessage<Error>(HasSubstr("top-level element 13: element (type 14) declares 12872 bytes but only 4992 remain at byte offset 95000")));
   auto p73 = cut(v73, "trunc73.mat", 100000);
+  // Our words, not libmatio's forwarded HDF5 error stack (issue 17); that with ROUGHVIB_VERBOSE=1.
+  EXPECT_THAT([&] { Read(p73); },
+              ThrowsMessage<Error>(AllOf(HasSubstr("trunc73.mat: corrupt or unreadable variable (the file is damaged"),
+                                         Not(HasSubstr("HDF5 error")))));
+  ::setenv("ROUGHVIB_VERBOSE", "1", 1);
   EXPECT_THAT([&] { Read(p73); }, ThrowsMessage<Error>(HasSubstr("trunc73.mat: corrupt or unreadable variable; matio: HDF5 error")));
+  ::unsetenv("ROUGHVIB_VERBOSE");
   std::filesystem::remove(p5);
   std::filesystem::remove(p73);
 }

@@ -66,6 +66,30 @@ subprocess.run([sys.executable, os.path.join(repro, "apply_patches.py"), os.path
                check=True, capture_output=True)
 for name in sorted(os.listdir(mats)):
     check(os.path.join(mats, name), ["import", "--rate-Hz", "1000"], "a record holds at most 1024")
+# asammdf's ASAP2 demo: one -Inf in a channel nobody asked for no longer blocks the file; asked
+# for, that channel says why it cannot be read.
+asap = os.path.join(shared, "data", "peers", "danielhrisca-asammdf", "ASAP2_Demo_V171.mf4")
+if os.path.exists(asap):
+    out = os.path.join(work, "asap.h5")
+    p = subprocess.run([roughvib, "import", asap, "-o", out], capture_output=True, text=True, timeout=30)
+    if p.returncode != 0 or "ASAM.M.SCALAR.UBYTE.HYPERBOLIC\": sample 2120 is -Inf" not in p.stderr \
+            or "that channel is left out, the others are read" not in p.stderr:
+        failures.append(f"import {asap}: exit {p.returncode}: {p.stderr[-400:]!r}")
+    p = subprocess.run([roughvib, "import", asap, "-o", out, "--channel", "ASAM.M.SCALAR.UBYTE.HYPERBOLIC"],
+                       capture_output=True, text=True, timeout=30)
+    if p.returncode != 2 or "sample 2120 is -Inf" not in p.stderr:
+        failures.append(f"import {asap} --channel HYPERBOLIC: exit {p.returncode}: {p.stderr[-300:]!r}")
+    print("ok", asap)
+# A FIFO is refused at once (it blocked the import forever).
+fifo = os.path.join(work, "fifo.csv")
+os.mkfifo(fifo)
+for args in (["info", fifo], ["import", fifo, "-o", os.path.join(work, "f.h5"), "--format", "csv"]):
+    try:
+        p = subprocess.run([roughvib] + args, capture_output=True, text=True, timeout=5)
+        if p.returncode != 2 or "not a regular file (a FIFO)" not in p.stderr:
+            failures.append(f"{args}: exit {p.returncode}: {p.stderr!r}")
+    except subprocess.TimeoutExpired:
+        failures.append(f"{args}: blocked on the FIFO")
 if failures:
     print("FAIL:\n  " + "\n  ".join(failures))
     sys.exit(1)

@@ -19,6 +19,7 @@
 #include <matio.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -335,8 +336,12 @@ void LoadContent(const std::string& path, Content& content, Record& rec, std::ve
   } reset;
   auto fail_log = [&](const std::string& what) {
     std::string m = path + ": " + what;
-    // matio forwards HDF5's whole error stack; the first two entries say what failed.
-    for (std::size_t i = 0; i < log.size() && i < 2; ++i) {
+    // matio forwards HDF5's whole error stack ("HDF5 error #000 in H5Fopen() file : ../src/H5F.c:
+    // 413 major: ..."): our words only, the library's with ROUGHVIB_VERBOSE=1 (first two entries).
+    const char* verbose = std::getenv("ROUGHVIB_VERBOSE");
+    const bool show = verbose && *verbose && std::string(verbose) != "0";
+    if (!show && !log.empty()) m += " (the file is damaged or not a MATLAB file; ROUGHVIB_VERBOSE=1 shows libmatio's messages)";
+    for (std::size_t i = 0; show && i < log.size() && i < 2; ++i) {
       std::string l = log[i];
       for (char& c : l)
         if (c == '\n' || c == '\t') c = ' ';

@@ -15,6 +15,10 @@ namespace roughvib::io::internal {
 // importer both call it.
 void CheckTimeBase(const std::string& file, const Channel& c);
 
+// Throws roughvib::Error when `path` exists and is not a regular file (a FIFO would block the
+// read forever, a device never end). DetectFormat, ReadRecord and the streaming import call it.
+void CheckRegularFile(const std::string& path);
+
 // The warning for a channel whose unit roughvib does not know (kept as written, samples not
 // converted to SI); none for a known or empty unit.
 std::optional<std::string> UnknownUnitWarning(const std::string& file, const Channel& c);
