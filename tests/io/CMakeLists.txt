@@ -56,3 +56,12 @@ set_tests_properties(io.repro_damaged_files PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME io.kill_import
          COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py $<TARGET_FILE:roughvib>
                  ${CMAKE_CURRENT_BINARY_DIR}/kill)
+
+# Issue 17's mutation run, short form: 2 deterministic mutants of every peer file and shipped
+# record (about 300), read by `info --json` under a 10 s limit; any crash, hang, implausible
+# import or unclear message fails (scripts/mutation_run.py; the long form is in the README).
+add_test(NAME io.mutation_run_short
+         COMMAND ${_real_mat_python} ${PROJECT_SOURCE_DIR}/scripts/mutation_run.py $<TARGET_FILE:roughvib>
+                 --peers ${ROUGHVIB_SHARED_DIR}/data/peers --records ${PROJECT_SOURCE_DIR}/examples/campaign-sp400
+                 --per-file 2 --timeout-s 10 --workdir ${CMAKE_CURRENT_BINARY_DIR}/mutants)
+set_tests_properties(io.mutation_run_short PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

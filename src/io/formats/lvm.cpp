@@ -104,7 +104,7 @@ class LvmParser : internal::TextReader {
     x_columns_ = header_.count("X_Columns") ? header_["X_Columns"] : "One";
     if (x_columns_ != "No" && x_columns_ != "One" && x_columns_ != "Multi")
       Fail("X_Columns \"" + x_columns_ + "\": expected No, One or Multi");
-    for (const auto& [k, v] : header_) record_.attributes["lvm"][k] = v;
+    for (const auto& [k, v] : header_) record_.attributes["lvm"][internal::ToUtf8(k)] = internal::ToUtf8(v);
   }
 
   // Channel header: key -> cells; cell j lines up with data column j.

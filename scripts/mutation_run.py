@@ -1,0 +1,158 @@
+#!/usr/bin/env python3
+"""Mutation run over every file roughvib imports (issue 17): damaged copies of the peer files and
+the shipped records, each read by `roughvib info --json` under a time limit, classified.
+
+usage: mutation_run.py ROUGHVIB [--peers DIR] [--records DIR ...] [--per-file N] [--seed S]
+                       [--timeout-s T] [--workdir DIR] [--max-file-bytes B] [--keep]
+
+Mutations (deterministic: file k, mutant j uses random.Random(f"{seed}:{name}:{j}")): truncation,
+byte and bit flips, "interesting" 1/2/4/8-byte values (0, -1, 0x7f.., 0x80.., 1), zeroed and
+duplicated blocks, all at random offsets. Each mutant is one of:
+  clean-error      exit 2 with one line on stderr naming the file
+  import           exit 0 and a plausible record: channels, finite positive rates
+  implausible      exit 0 but a channel without a finite positive rate, or no channels
+  crash            killed by a signal (SIGSEGV, SIGABRT, ...)
+  hang             still running at the time limit
+  unclear          any other exit code, or an error of several lines / a library stack
+The run prints the counts and every crash, hang, implausible or unclear mutant with the command
+that reproduces it, and exits 1 if there is any. The short form runs in ctest
+(`io.mutation_run_short`); the long form (5,000 mutants) is in the README.
+"""
+import argparse
+import json
+import os
+import random
+import shutil
+import subprocess
+import sys
+
+INTERESTING = [b"\x00", b"\xff", b"\x7f", b"\x80", b"\x01",
+               b"\x00\x00", b"\xff\xff", b"\xff\x7f", b"\x00\x80",
+               b"\x00\x00\x00\x00", b"\xff\xff\xff\xff", b"\xff\xff\xff\x7f", b"\x00\x00\x00\x80",
+               b"\x01\x00\x00\x00", b"\xfe\xff\xff\xff",
+               b"\x00" * 8, b"\xff" * 8, b"\xff\xff\xff\xff\xff\xff\xef\x7f", b"\x00\x00\x00\x00\x00\x00\xf0\x7f"]
+EXTENSIONS = (".csv", ".txt", ".lvm", ".uff", ".unv", ".tdms", ".mat", ".wav", ".mf4", ".mdf", ".dat", ".h5",
+              ".hdf5", ".w64", ".rf64", ".aiff", ".flac")
+
+
+def mutate(data: bytes, rng: random.Random):
+    b = bytearray(data)
+    n = len(b)
+    kind = rng.choice(["truncate", "flip-bytes", "flip-bits", "interesting", "zero-block", "dup-block"])
+    if kind == "truncate":
+        cut = rng.randrange(0, max(1, n))
+        return bytes(b[:cut]), f"truncate to {cut} bytes"
+    if kind == "flip-bytes":
+        offs = sorted(rng.randrange(n) for _ in range(rng.randint(1, 8)))
+        for o in offs:
+            b[o] = rng.randrange(256)
+        return bytes(b), f"random bytes at {offs}"
+    if kind == "flip-bits":
+        offs = sorted(rng.randrange(n) for _ in range(rng.randint(1, 8)))
+        for o in offs:
+            b[o] ^= 1 << rng.randrange(8)
+        return bytes(b), f"bit flips at {offs}"
+    if kind == "interesting":
+        v = rng.choice(INTERESTING)
+        o = rng.randrange(max(1, n - len(v)))
+        b[o:o + len(v)] = v
+        return bytes(b), f"value {v.hex()} at {o}"
+    size = rng.choice([4, 16, 64, 512, 4096])
+    o = rng.randrange(max(1, n - size))
+    if kind == "zero-block":
+        b[o:o + size] = bytes(min(size, n - o))
+        return bytes(b), f"zero block {o}+{size}"
+    blk = bytes(b[o:o + size])
+    return bytes(b[:o] + blk + b[o:]), f"duplicate block {o}+{size}"
+
+
+def classify(roughvib, path, timeout_s):
+    cmd = [roughvib, "info", path, "--json"]
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s, errors="replace")
+    except subprocess.TimeoutExpired:
+        return "hang", f"still running after {timeout_s} s"
+    if p.returncode < 0:
+        return "crash", f"signal {-p.returncode}"
+    lines = p.stderr.strip().splitlines()
+    if p.returncode == 2:
+        if len(lines) == 1 and lines[0].startswith("roughvib: error: ") and "HDF5-DIAG" not in p.stderr \
+                and "#000" not in p.stderr:
+            return "clean-error", lines[0][:200]
+        return "unclear", p.stderr[:300]
+    if p.returncode != 0:
+        return "unclear", f"exit {p.returncode}: {p.stderr[:300]}"
+    try:
+        j = json.loads(p.stdout)
+    except json.JSONDecodeError as e:
+        return "implausible", f"exit 0 but the JSON does not parse: {e}"
+    chans = j.get("channels") or []
+    if not chans:
+        return "implausible", "exit 0 with no channels"
+    for c in chans:
+        r = c.get("rate_Hz")
+        if not isinstance(r, (int, float)) or not (r > 0) or r != r or r == float("inf"):
+            return "implausible", f"channel {c.get('name')!r}: rate_Hz = {r}"
+    return "import", f"{len(chans)} channel(s)"
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("roughvib")
+    ap.add_argument("--peers", default=os.path.join(here, "..", "..", "shared", "data", "peers"))
+    ap.add_argument("--records", nargs="*", default=[os.path.join(here, "..", "examples", "campaign-sp400")])
+    ap.add_argument("--per-file", type=int, default=40)
+    ap.add_argument("--seed", type=int, default=17)
+    ap.add_argument("--timeout-s", type=float, default=20)
+    ap.add_argument("--max-file-bytes", type=int, default=4 << 20)
+    ap.add_argument("--max-files", type=int, default=0, help="0: all; else the first N in name order")
+    ap.add_argument("--workdir", default="/tmp/roughvib-mutants")
+    ap.add_argument("--keep", action="store_true", help="keep every mutant, not only the findings")
+    a = ap.parse_args()
+    files = []
+    for root in [a.peers] + list(a.records):
+        for dp, _, names in os.walk(root):
+            for n in names:
+                p = os.path.join(dp, n)
+                if n.lower().endswith(EXTENSIONS) and 0 < os.path.getsize(p) <= a.max_file_bytes:
+                    files.append(p)
+    files.sort()
+    if a.max_files:
+        files = files[:a.max_files]
+    if not files:
+        print(f"skip: no input files under {a.peers} {a.records}")
+        return 77
+    shutil.rmtree(a.workdir, ignore_errors=True)
+    os.makedirs(a.workdir)
+    counts, findings = {}, []
+    for k, src in enumerate(files):
+        data = open(src, "rb").read()
+        base, ext = os.path.splitext(os.path.basename(src))
+        for j in range(a.per_file):
+            rng = random.Random(f"{a.seed}:{os.path.basename(src)}:{j}")
+            mutant, how = mutate(data, rng)
+            path = os.path.join(a.workdir, f"{base}-m{j}{ext}")
+            with open(path, "wb") as f:
+                f.write(mutant)
+            cls, detail = classify(a.roughvib, path, a.timeout_s)
+            counts[cls] = counts.get(cls, 0) + 1
+            if cls in ("crash", "hang", "implausible", "unclear"):
+                findings.append(f"{cls}: {path} ({os.path.relpath(src)}: {how}): {detail}")
+            elif not a.keep:
+                os.remove(path)
+        if sys.stderr.isatty():
+            print(f"\r{k + 1}/{len(files)} files, {sum(counts.values())} mutants", end="", file=sys.stderr)
+    if sys.stderr.isatty():
+        print(file=sys.stderr)
+    total = sum(counts.values())
+    print(f"{total} mutants of {len(files)} files (seed {a.seed}, {a.per_file} each): " +
+          ", ".join(f"{counts.get(c, 0)} {c}" for c in ("clean-error", "import", "implausible", "crash", "hang",
+                                                      "unclear")))
+    for f in findings:
+        print("  " + f)
+    return 1 if findings else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
