@@ -23,6 +23,12 @@ std::string OneLine(std::string_view m) {
     int len = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
     for (int k = 1; k < len; ++k)
       if (i + k >= m.size() || (static_cast<unsigned char>(m[i + k]) >> 6) != 2) len = 0;
+    // C1 controls (U+0080-U+009F, NEL among them) and the Unicode line and paragraph
+    // separators (U+2028, U+2029) break lines too: escaped like C0 controls.
+    if (len == 2 && c == 0xc2 && static_cast<unsigned char>(m[i + 1]) < 0xa0) len = 0;
+    if (len == 3 && c == 0xe2 && static_cast<unsigned char>(m[i + 1]) == 0x80 &&
+        (static_cast<unsigned char>(m[i + 2]) == 0xa8 || static_cast<unsigned char>(m[i + 2]) == 0xa9))
+      len = 0;
     if (len > 1) {
       out.append(m.substr(i, static_cast<std::size_t>(len)));
       i += static_cast<std::size_t>(len) - 1;

@@ -281,3 +281,5 @@ cli_expect(import.unknown_unit_warned 0 "unit .furlongs. is not one roughvib kno
            import ${CMAKE_CURRENT_SOURCE_DIR}/data/furlongs.csv -o ${CMAKE_CURRENT_BINARY_DIR}/furlongs.h5)
 cli_expect(simulate.unbounded_duration_refused 2 "is 2e.15 samples per channel, 2.98e.07 GiB for 2 channel.s., beyond the 8 GiB a run may hold"
            simulate ${SCENES}/ball-ideal.json --set duration_s=1e9 --json)
+# A damaged value's bytes in a message are escaped: the message stays one line (issue 17).
+cli_expect(info.control_bytes_escaped 2 "control-char.csv:4: .*\\\\xc2\\\\x85x" info ${CMAKE_CURRENT_SOURCE_DIR}/data/control-char.csv)
