@@ -1,4 +1,5 @@
 // The FFTW wisdom file between runs (cli.h): where it lives, reading it and storing it.
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

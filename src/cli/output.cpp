@@ -4,40 +4,35 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 
 
 namespace roughvib::cli {
 
-double CheckedNumber(const std::string& text) {
+std::optional<double> ParseFinite(const std::string& text) {
   std::size_t used = 0;
   double v = 0;
   try {
     v = std::stod(text, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return std::nullopt;
   }
-  if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument("must be a finite number, got " + text);
+  if (used != text.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
 // CLI11 validators: return "" when the value is accepted, else the message (CLI11 prefixes the
 // option's name).
 std::string MustBePositive(std::string& text) {
-  try {
-    return CheckedNumber(text) > 0 ? std::string() : "must be > 0, got " + text;
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
+  const auto v = ParseFinite(text);
+  if (!v) return "must be a finite number, got " + text;
+  return *v > 0 ? std::string() : "must be > 0, got " + text;
 }
 
 std::string MustBeNonNegative(std::string& text) {
-  try {
-    return CheckedNumber(text) >= 0 ? std::string() : "must be >= 0, got " + text;
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
+  const auto v = ParseFinite(text);
+  if (!v) return "must be a finite number, got " + text;
+  return *v >= 0 ? std::string() : "must be >= 0, got " + text;
 }
 
 Table::Table(std::vector<std::string> headers, std::vector<Align> align)

@@ -36,7 +36,8 @@ using io::WriteFileAtomic;
 
 // Number checks for flags that say the rule as a person would ("--rate-Hz: must be > 0, got 0"),
 // where CLI11's PositiveNumber prints a 310-digit range that includes the value refused.
-double CheckedNumber(const std::string& text);  // throws CLI::ValidationError-style text on non-numbers
+// The whole of `text` as a finite number (std::stod, nothing left over), else nullopt.
+std::optional<double> ParseFinite(const std::string& text);
 std::string MustBePositive(std::string& text);
 std::string MustBeNonNegative(std::string& text);
 

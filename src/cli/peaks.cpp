@@ -50,14 +50,8 @@ signal::Band ParseBand(const std::string& s) {
   const auto colon = s.find(':');
   auto num = [&](const std::string& t) -> std::optional<double> {
     if (t.empty()) return std::nullopt;
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != t.size() || !std::isfinite(v)) throw Error("--band \"" + s + "\": \"" + t + "\" is not a number (Hz)");
+    const auto v = ParseFinite(t);
+    if (!v) throw Error("--band \"" + s + "\": \"" + t + "\" is not a number (Hz)");
     return v;
   };
   if (colon == std::string::npos) throw Error("--band \"" + s + "\": expected LO:HI in Hz, e.g. 50:2000 (either may be empty)");

@@ -28,39 +28,39 @@ std::vector<double> Smoothed(const signal::SpectrumAverageResult& a, double smoo
   return out;
 }
 
-std::optional<SpectrumMaximum> MaxInBand(const signal::SpectrumAverageResult& a, double lo,
-                                         double hi, double smooth_Hz) {
+// The largest bin of the smoothed mean in [lo, hi]; with `local`, among local peaks only (a bin
+// above its left neighbour and not below its right one, whose flat top then falls: never the
+// band's edge or a monotone flank).
+std::optional<SpectrumMaximum> BestInBand(const signal::SpectrumAverageResult& a, double lo, double hi,
+                                          double smooth_Hz, bool local) {
   const size_t n = a.frequency_Hz.size();
-  if (n < 2) return std::nullopt;
+  if (n < (local ? 3u : 2u)) return std::nullopt;
   const std::vector<double> v = Smoothed(a, smooth_Hz);
   std::optional<SpectrumMaximum> best;
-  for (size_t k = 0; k < n; ++k) {
+  for (size_t k = local ? 1 : 0; k < (local ? n - 1 : n); ++k) {
     const double f = a.frequency_Hz[k];
     if (f < lo || f > hi) continue;
+    if (local) {
+      if (!(v[k] > v[k - 1] && v[k] >= v[k + 1])) continue;
+      size_t j = k;
+      while (j + 1 < n && v[j + 1] == v[k]) ++j;
+      if (j + 1 >= n || v[j + 1] > v[k]) continue;
+    }
     if (!best || v[k] > best->amplitude) best = SpectrumMaximum{f, v[k]};
   }
   return best;
+}
+
+std::optional<SpectrumMaximum> MaxInBand(const signal::SpectrumAverageResult& a, double lo, double hi,
+                                         double smooth_Hz) {
+  return BestInBand(a, lo, hi, smooth_Hz, false);
 }
 
 }  // namespace
 
 std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
                                                       double hi_Hz, double smooth_Hz) {
-  const size_t n = a.frequency_Hz.size();
-  if (n < 3) return std::nullopt;
-  const std::vector<double> v = Smoothed(a, smooth_Hz);
-  std::optional<SpectrumMaximum> best;
-  for (size_t k = 1; k + 1 < n; ++k) {
-    const double f = a.frequency_Hz[k];
-    if (f < lo_Hz || f > hi_Hz) continue;
-    // A strict peak, or the first bin of a flat top that falls on its right.
-    if (!(v[k] > v[k - 1] && v[k] >= v[k + 1])) continue;
-    size_t j = k;
-    while (j + 1 < n && v[j + 1] == v[k]) ++j;
-    if (j + 1 >= n || v[j + 1] > v[k]) continue;
-    if (!best || v[k] > best->amplitude) best = SpectrumMaximum{f, v[k]};
-  }
-  return best;
+  return BestInBand(a, lo_Hz, hi_Hz, smooth_Hz, true);
 }
 
 SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectraOptions& options) {

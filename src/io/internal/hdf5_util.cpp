@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
+#include <set>
+#include <tuple>
 #include <vector>
 
 #include "common/errors.h"
@@ -122,11 +125,24 @@ void CheckHdf5GlobalHeaps(const std::string& path) {
   } close_fd{fd};
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0) return;
+  // A file found sound once is not read again while it is unchanged: a streamed record is
+  // opened twice (its channel names, then the stream), and the scan reads all of it.
+  using Key = std::tuple<dev_t, ino_t, off_t, std::int64_t, std::int64_t>;
+  const Key key{st.st_dev, st.st_ino, st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec};
+  static std::mutex mutex;
+  static std::set<Key> sound;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (sound.count(key)) return;
+  }
   ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
   Bytes b;
   b.fd = fd;
   b.n = static_cast<std::size_t>(st.st_size);
   CheckGlobalHeaps(b, path);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (sound.size() >= 4096) sound.clear();  // bounded: a campaign of thousands of records
+  sound.insert(key);
 }
 
 Hdf5Id Utf8StringType() {
