@@ -13,6 +13,13 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 option(ROUGHVIB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROUGHVIB_BUILD_BENCH "Build the benchmarks under bench/" ON)
+# Sanitizers for every target, e.g. -DROUGHVIB_SANITIZE=address,undefined (the mutation run's
+# sanitizer form, README "Damaged and hostile input"). Empty: none.
+set(ROUGHVIB_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
+if(ROUGHVIB_SANITIZE)
+  add_compile_options(-fsanitize=${ROUGHVIB_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ROUGHVIB_SANITIZE})
+endif()
 
 # Dependencies: Debian 12 packages only (scripts/install-deps.sh); README says why each is here.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -7,11 +7,17 @@ usage: mutation_run.py ROUGHVIB [--peers DIR] [--records DIR ...] [--per-file N]
 
 Mutations (deterministic: file k, mutant j uses random.Random(f"{seed}:{name}:{j}")): truncation,
 byte and bit flips, "interesting" 1/2/4/8-byte values (0, -1, 0x7f.., 0x80.., 1), zeroed and
-duplicated blocks, all at random offsets. Each mutant is one of:
+duplicated blocks, all at random offsets; and format-aware ones: the same damage confined to the
+file's header (its first 1 KiB: TDMS lead-in, RIFF fmt, MAT header, MDF ID/HD, HDF5 superblock,
+text headers) or to the 64 bytes after a structure's signature (HDF5 OHDR/TREE/HEAP/GCOL/SNOD/
+BTHD/FRHP..., TDMS "TDSm" lead-ins, MDF4 "##XX" blocks, RIFF chunk ids), and damage inside a zlib
+stream (MAT v5 compressed elements, MDF ##DZ, deflated HDF5 chunks), which is inflated, damaged
+and deflated again, the MAT element's size updated so the damage reaches the inflated bytes.
+Each mutant is one of:
   clean-error      exit 2 with one line on stderr naming the file
   import           exit 0 and a plausible record: channels, finite positive rates
   implausible      exit 0 but a channel without a finite positive rate, or no channels
-  crash            killed by a signal (SIGSEGV, SIGABRT, ...)
+  crash            killed by a signal (SIGSEGV, SIGABRT, ...), or a sanitizer report
   hang             still running at the time limit
   unclear          any other exit code, or an error of several lines / a library stack
 The run prints the counts and every crash, hang, implausible or unclear mutant with the command
@@ -22,9 +28,11 @@ import argparse
 import json
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
+import zlib
 
 INTERESTING = [b"\x00", b"\xff", b"\x7f", b"\x80", b"\x01",
                b"\x00\x00", b"\xff\xff", b"\xff\x7f", b"\x00\x80",
@@ -35,10 +43,91 @@ EXTENSIONS = (".csv", ".txt", ".lvm", ".uff", ".unv", ".tdms", ".mat", ".wav", "
               ".hdf5", ".w64", ".rf64", ".aiff", ".flac")
 
 
+SIGNATURES = [b"OHDR", b"OCHK", b"TREE", b"HEAP", b"GCOL", b"SNOD", b"BTHD", b"BTIN", b"BTLF", b"FRHP", b"FHDB",
+              b"FHIB", b"FSHD", b"FSSE", b"SMTB", b"SMLI", b"TDSm", b"TDSh", b"fmt ", b"data", b"LIST", b"ds64"]
+
+
+def damage(b: bytearray, lo: int, hi: int, rng: random.Random):
+    """One random damage inside b[lo:hi] (in place): bytes, bits or an interesting value."""
+    if hi <= lo:
+        return "nothing"
+    kind = rng.choice(["flip-bytes", "flip-bits", "interesting"])
+    if kind == "flip-bytes":
+        offs = sorted(rng.randrange(lo, hi) for _ in range(rng.randint(1, 4)))
+        for o in offs:
+            b[o] = rng.randrange(256)
+        return f"random bytes at {offs}"
+    if kind == "flip-bits":
+        offs = sorted(rng.randrange(lo, hi) for _ in range(rng.randint(1, 4)))
+        for o in offs:
+            b[o] ^= 1 << rng.randrange(8)
+        return f"bit flips at {offs}"
+    v = rng.choice(INTERESTING)
+    o = rng.randrange(lo, max(lo + 1, hi - len(v)))
+    b[o:o + len(v)] = v[:len(b) - o]
+    return f"value {v.hex()} at {o}"
+
+
+_STREAMS = {}
+
+
+def zlib_streams(data: bytes):
+    """(offset, compressed length, inflated bytes) of the first 64 zlib streams that inflate
+    cleanly to 16 bytes or more (memoized per file content)."""
+    key = hash(data)
+    if key in _STREAMS:
+        return _STREAMS[key]
+    out = []
+    for m in re.finditer(rb"\x78[\x01\x5e\x9c\xda]", data):
+        o = m.start()
+        d = zlib.decompressobj()
+        try:
+            raw = d.decompress(data[o:])
+        except zlib.error:
+            continue
+        if d.eof and len(raw) >= 16:
+            out.append((o, len(data) - o - len(d.unused_data), raw))
+        if len(out) >= 64:
+            break
+    _STREAMS.clear()
+    _STREAMS[key] = out
+    return out
+
+
 def mutate(data: bytes, rng: random.Random):
     b = bytearray(data)
     n = len(b)
-    kind = rng.choice(["truncate", "flip-bytes", "flip-bits", "interesting", "zero-block", "dup-block"])
+    kind = rng.choice(["truncate", "flip-bytes", "flip-bits", "interesting", "zero-block", "dup-block",
+                       "header", "structure", "zlib"])
+    if kind == "header":
+        return bytes(b), "in the header: " + damage(b, 0, min(n, 1024), rng)
+    if kind == "structure":
+        sites = [m.start() for sig in SIGNATURES for m in re.finditer(re.escape(sig), data)]
+        sites += [m.start() for m in re.finditer(rb"##[A-Z][A-Z]", data)]  # MDF4 blocks
+        if sites:
+            at = rng.choice(sorted(sites))
+            return bytes(b), f"after the signature {bytes(data[at:at + 4])!r} at {at}: " + \
+                damage(b, at, min(n, at + 64), rng)
+        kind = "interesting"
+    if kind == "zlib":
+        streams = zlib_streams(data)
+        if streams:
+            o, clen, raw = rng.choice(streams)
+            r = bytearray(raw)
+            how = damage(r, 0, len(r), rng)
+            packed = zlib.compress(bytes(r), 9)
+            mat = o >= 8 and int.from_bytes(data[o - 8:o - 4], "little") == 15 and \
+                int.from_bytes(data[o - 4:o], "little") == clen
+            if mat:  # MAT v5: the compressed element's tag (type 15, size) sits before the stream
+                b[o:o + clen] = packed
+                b[o - 4:o] = len(packed).to_bytes(4, "little")
+                return bytes(b), f"inside the zlib stream at {o} ({clen} bytes): " + how
+            if len(packed) <= clen:  # elsewhere offsets must hold: padded with zeros to its length
+                b[o:o + clen] = packed + bytes(clen - len(packed))
+                if o >= 48 and data[o - 48:o - 44] == b"##DZ":  # MDF4 DZ: dz_data_length
+                    b[o - 8:o] = len(packed).to_bytes(8, "little")
+                return bytes(b), f"inside the zlib stream at {o} ({clen} bytes): " + how
+        kind = "flip-bits"
     if kind == "truncate":
         cut = rng.randrange(0, max(1, n))
         return bytes(b[:cut]), f"truncate to {cut} bytes"
@@ -68,12 +157,19 @@ def mutate(data: bytes, rng: random.Random):
 
 def classify(roughvib, path, timeout_s):
     cmd = [roughvib, "info", path, "--json"]
+    # Leaks are not this run's subject (libmatio and libhdf5 keep memory on error paths).
+    env = dict(os.environ, ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "detect_leaks=0"))
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s, errors="replace")
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s, errors="replace", env=env)
     except subprocess.TimeoutExpired:
         return "hang", f"still running after {timeout_s} s"
     if p.returncode < 0:
         return "crash", f"signal {-p.returncode}"
+    # A sanitizer build (cmake -DROUGHVIB_SANITIZE=address,undefined) reports and exits 1.
+    for marker in ("ERROR: AddressSanitizer", "runtime error:", "ERROR: LeakSanitizer"):
+        if marker in p.stderr:
+            at = p.stderr.index(marker)
+            return "crash", "sanitizer: " + " ".join(p.stderr[at:at + 300].split())
     lines = p.stderr.strip().splitlines()
     if p.returncode == 2:
         if len(lines) == 1 and lines[0].startswith("roughvib: error: ") and "HDF5-DIAG" not in p.stderr \

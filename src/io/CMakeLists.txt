@@ -22,6 +22,7 @@ add_library(roughvib_io
   internal/text.cpp
   internal/timebase.cpp
   internal/time_names.cpp
+  internal/hdf5_precheck.cpp
   internal/hdf5_util.cpp
   formats/registry.cpp
   formats/csv.cpp
@@ -42,6 +43,7 @@ target_sources(roughvib_io PRIVATE
   formats/binary_common.cpp
   formats/tdms.cpp
   formats/wav.cpp
+  formats/wav_check.cpp
   formats/mat.cpp
   formats/mat_check.cpp
   formats/mdf.cpp

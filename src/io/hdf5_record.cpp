@@ -431,6 +431,8 @@ Record ReadHdf5Record(const std::string& path) {
     Id space(H5Dget_space(d), H5Sclose);
     if (H5Sget_simple_extent_ndims(space) != 1) Fail(where, "data: expected a 1-D dataset");
     const hssize_t n = H5Sget_simple_extent_npoints(space);
+    if (n < 0) Fail(where, "data: unreadable dataspace");
+    internal::CheckDeclaredExtent(d, static_cast<std::uint64_t>(n), where + "/data");
     Id type(H5Dget_type(d), H5Tclose);
     const H5T_class_t cls = H5Tget_class(type);
     c.samples.resize(static_cast<std::size_t>(n));

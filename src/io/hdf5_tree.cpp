@@ -209,6 +209,7 @@ Hdf5ChannelStream::Hdf5ChannelStream(const std::string& path, const std::string&
     hsize_t dims[1] = {0};
     H5Sget_simple_extent_dims(m.space, dims, nullptr);
     m.n = dims[0];
+    internal::CheckDeclaredExtent(m.data, m.n, path + ": " + m.group + "/data");
     ReadNumberAttr(m.data, "conversion", &m.conversion);
     ReadNumberAttr(m.data, "offset", &m.offset);
     Id dcpl(H5Dget_create_plist(m.data), H5Pclose);

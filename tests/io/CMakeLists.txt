@@ -10,9 +10,14 @@ target_include_directories(io_binary_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # The libFuzzer entry points (tests/io/fuzz/, built with clang by scripts/fuzz-binary.sh) are
 # also compiled into the unit tests under other names, which replay every committed crash
 # input in tests/io/fuzz_regressions/<format>/.
-target_sources(io_binary_tests PRIVATE fuzz/tdms_fuzz.cpp fuzz/mdf_fuzz.cpp)
-set_source_files_properties(fuzz/tdms_fuzz.cpp PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=TdmsFuzzOneInput)
-set_source_files_properties(fuzz/mdf_fuzz.cpp PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=MdfFuzzOneInput)
+target_sources(io_binary_tests PRIVATE fuzz/tdms_fuzz.cpp fuzz/mdf_fuzz.cpp fuzz/wav_fuzz.cpp fuzz/mat_fuzz.cpp
+  fuzz/hdf5_fuzz.cpp fuzz_replay_test.cpp)
+foreach(pair tdms:Tdms mdf:Mdf wav:Wav mat:Mat hdf5:Hdf5)
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 file)
+  list(GET pair 1 symbol)
+  set_source_files_properties(fuzz/${file}_fuzz.cpp PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=${symbol}FuzzOneInput)
+endforeach()
 target_compile_definitions(io_binary_tests PRIVATE
   ROUGHVIB_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions")
 
@@ -50,6 +55,12 @@ add_test(NAME io.repro_damaged_files
          COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/repro_test.py $<TARGET_FILE:roughvib>
                  ${ROUGHVIB_SHARED_DIR} ${CMAKE_CURRENT_BINARY_DIR}/repro)
 set_tests_properties(io.repro_damaged_files PROPERTIES SKIP_RETURN_CODE 77)
+
+# Issue 17: HDF5 records damaged where libhdf5 does not notice (an extent far beyond the stored
+# bytes, non-UTF-8 string bytes), written with h5py.
+add_test(NAME io.hdf5_damage
+         COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/hdf5_damage_test.py $<TARGET_FILE:roughvib>
+                 ${CMAKE_CURRENT_BINARY_DIR}/hdf5-damage)
 
 # Issue 17: SIGTERM / SIGINT during `import` leave no temporary and the previous output; a
 # SIGKILL's temporary is removed by the next run.

@@ -6,6 +6,7 @@
 #include "io/formats/readers.h"
 #include "io/hdf5_record.h"
 #include "io/import.h"
+#include "io/internal/hdf5_precheck.h"
 #include "test_util.h"
 
 namespace roughvib::io {
@@ -114,6 +115,53 @@ TEST(Hdf5Record, ReadErrorsNameTheFile) {
   const std::string cut = d.File("cut.h5", bytes.substr(0, bytes.size() / 2));
   ExpectError([&] { ReadHdf5Record(cut); }, "cut.h5: ");
   EXPECT_FALSE(ValidateHdf5Record(cut, RecordLayout()).empty());
+}
+
+// Issue 17: libhdf5 1.10 dies with SIGSEGV on a string whose global heap reference names an
+// object its collection does not hold (H5HG_read does not check the index); the pre-check
+// refuses it with the byte offset, and does not take other bytes for references.
+TEST(Hdf5Record, GlobalHeapReferenceToAMissingObjectIsRefused) {
+  test::TempDir d;
+  Record r;
+  r.surface = "SP400";  // variable-length string attributes: one global heap collection
+  r.gauge = {"ADE 3046", 50e-6, 1e-6, 40e3, 2e5};
+  Channel c;
+  c.name = "gap";
+  c.dt_s = 1e-5;
+  c.samples = {1, 2, 3};
+  r.channels.push_back(c);
+  WriteHdf5Record(r, d.Path("ok.h5"));
+  std::string bytes;
+  {
+    std::ifstream f(d.Path("ok.h5"), std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
+  EXPECT_NO_THROW(internal::CheckHdf5GlobalHeaps(u, bytes.size(), "ok.h5"));
+  // The collection, and the reference to the object holding "SP400" (length 5, then the
+  // collection's 8-byte address, then the 4-byte index), found as the spec lays them out.
+  const std::size_t gcol = bytes.find(std::string("GCOL\x01\0\0\0", 8));
+  ASSERT_NE(gcol, std::string::npos);
+  std::string ref("\x05\0\0\0", 4);
+  for (int i = 0; i < 8; ++i) ref.push_back(static_cast<char>((gcol >> (8 * i)) & 0xff));
+  const std::size_t at = bytes.find(ref);
+  ASSERT_NE(at, std::string::npos);
+  std::string bad = bytes;
+  bad[at + 12 + 1] = static_cast<char>(106);  // index n -> n + 106 * 256, as in the mutant
+  ExpectError([&] { internal::CheckHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(bad.data()), bad.size(), "bad.h5"); },
+              "bad.h5: damaged HDF5 file: global heap reference at byte " + std::to_string(at) +
+                  ": object [0-9]+ of the collection at byte " + std::to_string(gcol) + ", which holds no such object");
+  const std::string path = d.File("bad.h5", bad);
+  ExpectError([&] { ReadHdf5Record(path); }, "bad.h5: damaged HDF5 file: global heap reference");
+  // The same address after a length no object has (an object header's small field followed
+  // by zero padding looks like this) is not a reference: a sound file is not refused.
+  std::string lookalike = bytes;
+  std::string fake("\x00\x01\0\0", 4);
+  fake += ref.substr(4);
+  fake += std::string("\x00\x10\x00\x10", 4);
+  lookalike += fake;
+  EXPECT_NO_THROW(internal::CheckHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(lookalike.data()),
+                                                 lookalike.size(), "lookalike.h5"));
 }
 
 TEST(Hdf5Record, ValidateReportsLayoutViolations) {

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "io/internal/text.h"
+
 #include <nlohmann/json.hpp>
 
 #include "io/record.h"
@@ -106,8 +108,7 @@ class Cursor {
 
 // Lower-case ASCII copy.
 std::string Lower(std::string_view s);
-// Replaces invalid UTF-8 sequences by U+FFFD so that JSON attributes never throw.
-std::string SanitizeUtf8(std::string_view s);
+using internal::SanitizeUtf8;  // io/internal/text.h
 
 // Copies metadata that a file names with the record's own field names (load_N, speed_m_s,
 // spindle_rpm, rpm_channel, surface, slider_mass_kg, slider_width_m, slider_height_m, gauge_model,

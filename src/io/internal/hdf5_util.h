@@ -4,6 +4,10 @@
 #pragma once
 #include <hdf5.h>
 
+#include <cstdint>
+
+#include "io/internal/hdf5_precheck.h"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,18 +26,14 @@ std::optional<std::string> ReadString(hid_t obj, bool is_attr);
 // The string attribute `name` of `obj`; nullopt when absent, not a string or unreadable.
 std::optional<std::string> AttrString(hid_t obj, const char* name);
 
+// Refuses a dataset whose dataspace declares more elements than the file can hold for it
+// (a damaged extent once asked for 1.6e14 samples: std::bad_alloc): `n` elements of the
+// dataset's type must fit in its stored bytes (H5Dget_storage_size) times deflate's largest
+// ratio, 1032:1, plus a chunk's slack. Throws roughvib::Error naming `where`, both sizes.
+void CheckDeclaredExtent(hid_t dataset, std::uint64_t n, const std::string& where);
+
 // Names of the links in `group`, in name order.
 std::vector<std::string> Members(hid_t group);
 
-// Structural pre-check of the HDF5 file at `path` before the library reads it: every global
-// heap collection (the "GCOL" blocks that hold variable-length strings, HDF5 file format spec
-// III.E) lies inside the file and each object in it inside its collection. libhdf5 1.10 trusts
-// these sizes and dies with SIGSEGV on a damaged one (issue 17's repro
-// hdf5-record-gcol-segv.h5: one object size's upper bytes set to 0xff). Throws roughvib::Error
-// naming the file, the byte offset, the field and its value. Reads the file a megabyte at a
-// time (pread), so it never holds the file.
-void CheckHdf5GlobalHeaps(const std::string& path);
-// The same on bytes already in memory (MAT v7.3 files; `name` is used in messages).
-void CheckHdf5GlobalHeaps(const unsigned char* data, std::size_t size, const std::string& name);
 
 }  // namespace roughvib::io::internal

@@ -120,6 +120,28 @@ std::string ToUtf8(std::string_view s) {
   return out;
 }
 
+std::string SanitizeUtf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    auto c = static_cast<unsigned char>(s[i]);
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len > 0 && i + len <= s.size();
+    for (std::size_t k = 1; ok && k < len; ++k)
+      ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
+    if (ok && len == 1 && c == 0) ok = false;  // NUL inside strings: drop it
+    if (ok) {
+      out.append(s.substr(i, len));
+      i += len;
+    } else {
+      if (c != 0) out += "\xEF\xBF\xBD";
+      ++i;
+    }
+  }
+  return out;
+}
+
 bool LineReader::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   const void* hit = std::memchr(text_.data() + pos_, '\n', text_.size() - pos_);

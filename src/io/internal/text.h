@@ -29,6 +29,10 @@ void SplitBlanks(std::string_view line, std::vector<std::string_view>* out);
 // printable ASCII/Latin-1 range) into UTF-8. Rig files written on Windows carry "°" as 0xB0.
 std::string ToUtf8(std::string_view s);
 
+// Replaces invalid UTF-8 sequences by U+FFFD and drops NUL bytes, so that strings from binary
+// files (TDMS, MDF, MAT, WAV, HDF5 attributes) never make a JSON output throw.
+std::string SanitizeUtf8(std::string_view s);
+
 // Iterates over lines of a buffer: strips "\n" and a preceding "\r"; tracks 1-based numbers.
 class LineReader {
  public:
