@@ -9,6 +9,7 @@
 
 #include "io/formats/readers.h"
 #include "common/errors.h"
+#include "test_util.h"
 
 namespace roughvib::io {
 namespace {
@@ -84,6 +85,17 @@ TEST(WavPeers, CorruptFilesGiveClearErrors) {
               ThrowsMessage<Error>(HasSubstr("header is invalid: blockAlign 4 but 3 channels x 3 bytes")));
   EXPECT_THAT([&] { Read(Wav("test-8000Hz-le-1ch-1byte-ulaw.wav")); },
               ThrowsMessage<Error>(HasSubstr("unsupported wave format MULAW")));
+}
+
+// Issue 17: a damaged RIFF magic left libsndfile guessing; it tried MPEG audio and libmpg123
+// printed its own warning to stderr. Without a container header the file is refused in one line.
+TEST(WavDamage, NoContainerHeaderIsRefusedBeforeLibsndfile) {
+  test::TempDir d;
+  std::string bytes("\xff\xff" "FX\0\0\0R" "WAVEfmt ", 16);
+  bytes += std::string(64, '\x40');
+  const std::string p = d.File("m30.wav", bytes);
+  EXPECT_THAT([&] { Read(p); }, ThrowsMessage<Error>(HasSubstr(
+      "m30.wav: no audio container header: the file starts with '\\xff\\xffFX' (expected RIFF")));
 }
 
 TEST(WavPeers, Unsigned8Bit) {

@@ -25,6 +25,7 @@ namespace {
 using binary::Fail;
 
 using wav::DecodeWidePcm;
+using wav::Printable;
 using wav::RiffInfo;
 using wav::ScanRiff;
 
@@ -40,9 +41,18 @@ std::string FormatName(int format, int which) {
   return "unknown";
 }
 
+int SniffWav(std::span<const std::uint8_t> h, std::string_view ext);
+
 Record ReadWav(const std::string& path, const ImportOptions& options) {
   const std::vector<std::uint8_t> bytes = binary::ReadWholeFile(path);
   RiffInfo riff = ScanRiff(bytes, path);
+  // Without a container header libsndfile guesses: it tries MPEG audio (libmpg123 then prints
+  // its own warnings to stderr) and raw streams. Measurements come in a container; the rest is
+  // refused here, in one line.
+  if (!riff.riff_family && SniffWav(bytes, "") < 60)
+    Fail(path, 0, "no audio container header: the file starts with '" +
+                      Printable({reinterpret_cast<const char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 4)}) +
+                      "' (expected RIFF/RIFX/RF64/BW64 ... WAVE, FORM ... AIFF/AIFC, fLaC, caff, a Wave64 GUID or .snd)");
 
   Record rec;
   rec.source_file = path;

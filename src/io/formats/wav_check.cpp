@@ -12,8 +12,6 @@ namespace roughvib::io::wav {
 
 using binary::Fail;
 
-namespace {
-
 std::string Printable(std::string_view s) {
   std::string out;
   for (char c : s) {
@@ -27,8 +25,6 @@ std::string Printable(std::string_view s) {
   }
   return out;
 }
-
-}  // namespace
 
 RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name) {
   RiffInfo info;

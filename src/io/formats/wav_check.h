@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace roughvib::io::wav {
@@ -31,6 +32,9 @@ struct RiffInfo {
 // data, an incomplete chunk id, companded mu-law / A-law, an unknown format tag). A file that
 // is not RIFF-family returns riff_family = false.
 RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name);
+
+// `s` with every byte outside printable ASCII written as \xNN (chunk ids in messages).
+std::string Printable(std::string_view s);
 
 // 36..64-bit integer PCM in 5..8-byte containers, one vector per channel, normalised to
 // [-1, 1). Precondition: `info` came from ScanRiff(f, ...) on the same bytes.
