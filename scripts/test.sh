@@ -3,6 +3,6 @@
 # summary; the exit code is ctest's.
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$top/scripts/build.sh"
+bash "$top/scripts/build.sh" test
 cd "$top"
 exec ctest --test-dir build --output-on-failure -j"$(nproc 2>/dev/null || echo 2)" --timeout 900

@@ -155,6 +155,17 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
       R.warnings.push_back(r.file + ": the gauge clipped (samples at the range limit); frequencies are still "
                                     "read from the spectrum, amplitudes are not reliable");
   }
+  // A band reaching past a recording's Nyquist frequency was searched up to it only (record.cpp).
+  const double band_hi = R.campaign.analysis.band_hi_Hz;
+  std::string short_of;
+  int n_short = 0;
+  for (const auto& r : R.records)
+    if (r.sample_rate_Hz > 0 && band_hi > 0.5 * r.sample_rate_Hz && n_short++ < 10)
+      short_of += (short_of.empty() ? "" : ", ") + r.file + " " + FormatNumber(0.5 * r.sample_rate_Hz) + " Hz";
+  if (n_short > 0)
+    R.warnings.push_back("analysis.band_hi_Hz = " + FormatNumber(band_hi) + " Hz is above the Nyquist frequency of " +
+                         std::to_string(n_short) + " recording(s) (" + short_of + (n_short > 10 ? ", ..." : "") +
+                         "): each was searched up to its Nyquist frequency only");
   for (const auto& s : R.no_peak) R.warnings.push_back("no clear roughness-induced peak: " + s);
   if (R.fit) {
     if (!R.fit->identifiable) R.warnings.push_back("not identifiable: " + R.fit->identifiability);

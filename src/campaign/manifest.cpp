@@ -311,7 +311,8 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
                       "value " + Fmt(c.analysis.band_hi_Hz) + " must be above band_lo_Hz = " + Fmt(c.analysis.band_lo_Hz));
   ReadFit(j, c);
   if (c.simulate.rough) ReadRoughScene(c);
-  if (j.contains("simulate") && !(c.simulate.sample_rate_Hz > 2 * c.analysis.band_hi_Hz))
+  // Only a simulation that runs samples anything (`"enabled": false` runs none).
+  if (j.contains("simulate") && c.simulate.enabled && !(c.simulate.sample_rate_Hz > 2 * c.analysis.band_hi_Hz))
     throw ConfigError(manifest, "simulate.sample_rate_Hz",
                       "value " + Fmt(c.simulate.sample_rate_Hz) + " must be above 2 x analysis.band_hi_Hz = " +
                           Fmt(2 * c.analysis.band_hi_Hz) + " Hz");

@@ -130,6 +130,12 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr, co
   out.sample_rate_Hz = fs;
   out.samples = ch.samples.size();
   out.duration_s = static_cast<double>(ch.samples.size()) / fs;
+  // The band is searched up to the Nyquist frequency only (PeakOptions): a band wholly above it
+  // cannot hold a peak (one reaching past it is warned about for the campaign: analysis.cpp).
+  if (!(c.analysis.band_lo_Hz < 0.5 * fs))
+    throw Error(where + ": analysis band " + FormatNumber(c.analysis.band_lo_Hz) + "-" + FormatNumber(c.analysis.band_hi_Hz) +
+                " Hz lies above this recording's Nyquist frequency " + FormatNumber(0.5 * fs) + " Hz (sampled at " + FormatNumber(fs) +
+                " Hz): lower analysis.band_lo_Hz or record faster");
 
   const signal::RecordSpeed speed = signal::RecordSpindleSpeed(rec, p.spindle_rpm);
   if (!speed.filled.empty()) out.filled.push_back(speed.filled);

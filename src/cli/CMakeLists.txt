@@ -28,13 +28,26 @@ target_link_libraries(roughvib_cli PUBLIC roughvib_report roughvib_campaign roug
 add_executable(roughvib main.cpp)
 target_link_libraries(roughvib PRIVATE roughvib_cli)
 
-# `roughvib sweep`: threads on one machine; OpenMPI ranks under mpirun (optional at build time:
-# without MPI the sweep runs on threads only).
+# `roughvib sweep`: threads on one machine; OpenMPI ranks under mpirun when built with
+# -DROUGHVIB_WITH_MPI=ON (scripts/test.sh sets it; the main job's build does not, so `roughvib`
+# links libmpi only when asked). Only sweep.cpp sees mpi.h: switching MPI on recompiles one file.
+option(ROUGHVIB_WITH_MPI "Link OpenMPI for `roughvib sweep` under mpirun" OFF)
 target_sources(roughvib_cli PRIVATE sweep.cpp)
-enable_language(C)  # FindMPI probes the C wrapper (mpicc)
-find_package(MPI COMPONENTS C)
-if(MPI_C_FOUND)
-  # The C API only: OpenMPI's mpi.h would pull in the deprecated C++ bindings (libmpi_cxx).
-  target_compile_definitions(roughvib_cli PRIVATE ROUGHVIB_HAVE_MPI OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
-  target_link_libraries(roughvib_cli PRIVATE MPI::MPI_C)
+if(ROUGHVIB_WITH_MPI)
+  enable_language(C)  # FindMPI probes the C wrapper (mpicc)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    # The C API only: OpenMPI's mpi.h would pull in the deprecated C++ bindings (libmpi_cxx).
+    set_source_files_properties(sweep.cpp PROPERTIES
+      COMPILE_DEFINITIONS "ROUGHVIB_HAVE_MPI;OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1"
+      INCLUDE_DIRECTORIES "${MPI_C_INCLUDE_DIRS}")
+    # The libraries, not the MPI::MPI_C target: its include directories would reach every
+    # source of roughvib_cli and recompile them all.
+    target_link_libraries(roughvib_cli PRIVATE ${MPI_C_LIBRARIES})
+    if(MPI_C_LINK_FLAGS)
+      target_link_options(roughvib_cli PRIVATE ${MPI_C_LINK_FLAGS})
+    endif()
+  else()
+    message(WARNING "ROUGHVIB_WITH_MPI=ON but no MPI found (Debian: libopenmpi-dev): sweep runs on threads only")
+  endif()
 endif()

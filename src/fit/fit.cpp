@@ -172,8 +172,14 @@ void RecordSolution(const ceres::Solver::Summary& summary, Engine& eng, FitResul
     R.reduced_chi2 = R.chi2 / R.dof;
     R.p_value = ChiSquareSurvival(R.chi2, R.dof);
   }
-  R.aic = R.chi2 + 2.0 * R.n_parameters;
-  R.bic = R.chi2 + R.n_parameters * std::log(static_cast<double>(R.n_residuals));
+  {  // fit.h: ours with known sigmas, and lmfit's with one estimated sigma
+    const double n = static_cast<double>(R.n_residuals), k = static_cast<double>(R.n_parameters);
+    R.aic = R.chi2 + 2.0 * k;
+    R.bic = R.chi2 + k * std::log(n);
+    const double fit_term = n * std::log(std::max(R.chi2, 1e-300) / n);
+    R.aic_lmfit = fit_term + 2.0 * k;
+    R.bic_lmfit = fit_term + k * std::log(n);
+  }
   R.status = FitResult::Status::kConverged;
   R.message = "converged";
   if (summary.termination_type != ceres::CONVERGENCE &&

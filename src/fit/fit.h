@@ -101,7 +101,12 @@ struct FitResult {
   double objective = 0;   // 2 * Ceres cost (robust loss applied)
   int dof = 0;
   std::optional<double> reduced_chi2, p_value;
+  // Information criteria with the sigmas as known (the likelihood's own form, up to a constant):
+  // AIC = chi2 + 2 k, BIC = chi2 + k ln n, k = n_parameters, n = n_residuals. lmfit's, which
+  // estimate one common sigma from the residuals: n ln(chi2 / n) + 2 k and n ln(chi2 / n) + k ln n
+  // (aic_lmfit, bic_lmfit; comparable with lmfit's MinimizerResult.aic / .bic).
   double aic = 0, bic = 0;
+  double aic_lmfit = 0, bic_lmfit = 0;
 
   bool covariance_computed = false;
   std::string covariance_message;

@@ -87,8 +87,11 @@ std::string FitResult::FullReport() const {
   for (size_t i = 0; i < series_names.size(); ++i) o << (i ? ", " : "") << series_names[i];
   o << " (" << n_points << " points)\n"
     << "  loss         " << LossName(options.loss) << ", sigmas "
-    << (options.sigma_mode == SigmaMode::kScaled ? "scaled by the reduced chi-square"
-                                                 : "absolute (as given)")
+    << (options.sigma_mode == SigmaMode::kScaled
+            ? "scaled by the reduced chi-square (lmfit's default, scale_covar=True)"
+            : "absolute (as given; lmfit's scale_covar=False: lmfit's default would multiply the "
+              "standard errors by sqrt(reduced chi2)" +
+                  (reduced_chi2 ? " = " + G(std::sqrt(*reduced_chi2), 4) : std::string()) + ")")
     << "\n  status       " << (ok() ? "CONVERGED" : "FAILED") << (ok() ? "" : ": " + message)
     << "\n\n";
   o << "Identifiability: " << identifiability << "\n\n";
@@ -137,7 +140,8 @@ std::string FitResult::FullReport() const {
     << "  chi2 " << G(chi2, 8) << " (data " << G(chi2_data, 8) << "), dof " << dof
     << ", reduced chi2 " << (reduced_chi2 ? G(*reduced_chi2, 5) : "-") << ", p-value "
     << (p_value ? G(*p_value, 4) : "-") << "\n  AIC " << G(aic, 8) << ", BIC " << G(bic, 8)
-    << ", objective (2 cost, loss applied) " << G(objective, 8) << "\n"
+    << " (chi2 + 2k, chi2 + k ln n: sigmas as known; lmfit's n ln(chi2/n) + 2k, + k ln n: " << G(aic_lmfit, 8)
+    << ", " << G(bic_lmfit, 8) << ")\n  objective (2 cost, loss applied) " << G(objective, 8) << "\n"
     << "  residuals " << n_residuals << ", parameters " << n_parameters
     << " (incl. fitted true loads/speeds)\n\n";
   o << "Covariance: " << covariance_message << "\n";
@@ -242,6 +246,9 @@ nlohmann::json FitResult::ToJson() const {
   j["p_value"] = Opt(p_value);
   j["aic"] = Num(aic);
   j["bic"] = Num(bic);
+  j["aic_lmfit"] = Num(aic_lmfit);
+  j["bic_lmfit"] = Num(bic_lmfit);
+  j["information_criteria"] = "aic = chi2 + 2k, bic = chi2 + k ln(n) (sigmas known); aic_lmfit, bic_lmfit: n ln(chi2/n) + 2k, + k ln(n) (lmfit)";
   j["n_points"] = n_points;
   j["n_residuals"] = n_residuals;
   j["n_parameters"] = n_parameters;

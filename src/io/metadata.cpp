@@ -63,9 +63,13 @@ const std::vector<std::string>& MetadataKeys() {
   return keys;
 }
 
-void SetMetadata(Record& record, std::string_view key, std::string_view value,
+void SetMetadata(Record& record, std::string_view raw_key, std::string_view raw_value,
                  const std::string& where, MetadataConflict conflict) {
-  value = internal::Trim(value);
+  // A file's bytes become JSON keys and values (record attributes, messages): valid UTF-8 first
+  // (the CSV fuzzer: a "# key: value" line whose key held 0xED 0xA5 made nlohmann::json throw).
+  const std::string key_text = internal::ToUtf8(raw_key), value_text = internal::ToUtf8(raw_value);
+  const std::string_view key = key_text;
+  std::string_view value = internal::Trim(value_text);
   for (const auto& n : kNumeric) {
     if (key != n.key) continue;
     double v = 0;

@@ -27,3 +27,9 @@ campaign_expect(rough_not_rough "rough-not-rough/campaign.json: simulate.rough.s
 campaign_expect(rough_missing_scene "rough-missing-scene/campaign.json: simulate.rough.scene: \"no-such-scene.json\": no such file" rough-missing-scene)
 campaign_expect(bad_fit "fixed.eps: value 1.5 is outside the allowed range 0 <= eps < 1" bad-fit)
 cli_expect(campaign.not_a_campaign 2 "not a campaign: no campaign.json in this folder" analyze ${CAMPAIGN_BAD})
+
+# The README's "Analyse your own recordings" section run as written (its campaign.json, header
+# keys, command and h5py snippet) on CSV recordings made with numpy.
+add_test(NAME readme.own_data
+         COMMAND ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readme_own_data_test.py $<TARGET_FILE:roughvib>
+                 ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme-own-data)

@@ -440,6 +440,24 @@ elif check == "user_csv":
         if op["main_peak_Hz"] is None or abs(op["main_peak_Hz"] - f0) > 0.05:
             fail(f"{op['file']}: main peak {op['main_peak_Hz']} Hz, expected {f0} Hz")
     print(f"ok: {len(ops)} CSV recordings with decimal commas and header metadata analysed from campaign.json alone")
+    # Issue 16: a band reaching past the Nyquist frequency (5 kHz here) is said, not silently
+    # narrowed; a band wholly above it is an error naming the recording.
+    manifest["analysis"] = {"band_lo_Hz": 5, "band_hi_Hz": 8000}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    s = analysed(os.path.join(d, "analysis-wide"), src_dir=d)
+    said = [w for w in s["warnings"] if w.startswith("analysis.band_hi_Hz = 8000 Hz is above the Nyquist frequency of 5 "
+                                                     "recording(s) (run1.csv 5000 Hz, run2.csv 5000 Hz")]
+    if len(said) != 1:
+        fail(f"band_hi_Hz = 8000 Hz over a 10 kHz rate: {len(said)} warnings, expected 1: {s['warnings']}")
+    manifest["analysis"] = {"band_lo_Hz": 6000, "band_hi_Hz": 7000}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    p = subprocess.run([roughvib, "analyze", d, "-o", os.path.join(d, "analysis-above")], capture_output=True, text=True)
+    if p.returncode != 2 or "run1.csv): analysis band 6000-7000 Hz lies above this recording's Nyquist frequency 5000 Hz" \
+            not in p.stderr:
+        fail(f"band 6-7 kHz over a 10 kHz rate: exit {p.returncode}: {p.stderr[:400]}")
+    print("ok: a band past the Nyquist frequency is warned about, one above it refused")
 elif check == "structural":
     # Issue 14: a user's campaign of six CSV recordings whose roughness line follows Eq. (40) for a
     # true xi = 1.68 deg (eps fixed at 0.1; frequencies from `roughvib predict`, the closed form),

@@ -1,6 +1,9 @@
 roughvib_gtest(io_tests format_test.cpp csv_test.cpp lvm_test.cpp uff58_test.cpp units_test.cpp hdf5_record_test.cpp
   fuzz_regression_test.cpp)
 target_link_libraries(io_tests PRIVATE roughvib_io)
+# hdf5_record_test.cpp calls io/internal/hdf5_util.h (libhdf5 types in its declarations).
+find_package(HDF5 REQUIRED COMPONENTS C)
+target_include_directories(io_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 
 # Binary importers (TDMS, MDF, MAT, WAV): tests call each FormatReader's read/sniff directly.
 roughvib_gtest(io_binary_tests tdms_test.cpp wav_test.cpp mat_test.cpp mdf_test.cpp)

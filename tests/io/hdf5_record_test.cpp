@@ -7,6 +7,7 @@
 #include "io/hdf5_record.h"
 #include "io/import.h"
 #include "io/internal/hdf5_precheck.h"
+#include "io/internal/hdf5_util.h"
 #include "test_util.h"
 
 namespace roughvib::io {
@@ -137,7 +138,8 @@ TEST(Hdf5Record, GlobalHeapReferenceToAMissingObjectIsRefused) {
     bytes.assign(std::istreambuf_iterator<char>(f), {});
   }
   const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
-  EXPECT_NO_THROW(internal::CheckHdf5GlobalHeaps(u, bytes.size(), "ok.h5"));
+  EXPECT_TRUE(internal::ScanHdf5GlobalHeaps(u, bytes.size(), "ok.h5").empty());
+  EXPECT_NO_THROW(internal::CheckHdf5GlobalHeaps(d.Path("ok.h5")));
   // The collection, and the reference to the object holding "SP400" (length 5, then the
   // collection's 8-byte address, then the 4-byte index), found as the spec lays them out.
   const std::size_t gcol = bytes.find(std::string("GCOL\x01\0\0\0", 8));
@@ -148,20 +150,25 @@ TEST(Hdf5Record, GlobalHeapReferenceToAMissingObjectIsRefused) {
   ASSERT_NE(at, std::string::npos);
   std::string bad = bytes;
   bad[at + 12 + 1] = static_cast<char>(106);  // index n -> n + 106 * 256, as in the mutant
-  ExpectError([&] { internal::CheckHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(bad.data()), bad.size(), "bad.h5"); },
+  const auto suspects =
+      internal::ScanHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(bad.data()), bad.size(), "bad.h5");
+  ASSERT_EQ(suspects.size(), 1u);
+  EXPECT_EQ(suspects[0].offset, at);
+  const std::string path = d.File("bad.h5", bad);
+  // Not inside any dataset's raw data: a damaged reference, refused before a string is read.
+  ExpectError([&] { internal::CheckHdf5GlobalHeaps(path); },
               "bad.h5: damaged HDF5 file: global heap reference at byte " + std::to_string(at) +
                   ": object [0-9]+ of the collection at byte " + std::to_string(gcol) + ", which holds no such object");
-  const std::string path = d.File("bad.h5", bad);
   ExpectError([&] { ReadHdf5Record(path); }, "bad.h5: damaged HDF5 file: global heap reference");
   // The same address after a length no object has (an object header's small field followed
-  // by zero padding looks like this) is not a reference: a sound file is not refused.
+  // by zero padding looks like this) is not even a suspect.
   std::string lookalike = bytes;
   std::string fake("\x00\x01\0\0", 4);
   fake += ref.substr(4);
   fake += std::string("\x00\x10\x00\x10", 4);
   lookalike += fake;
-  EXPECT_NO_THROW(internal::CheckHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(lookalike.data()),
-                                                 lookalike.size(), "lookalike.h5"));
+  EXPECT_TRUE(internal::ScanHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(lookalike.data()),
+                                            lookalike.size(), "lookalike.h5").empty());
 }
 
 TEST(Hdf5Record, ValidateReportsLayoutViolations) {

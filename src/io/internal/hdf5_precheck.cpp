@@ -89,7 +89,7 @@ void FindAll(const Bytes& b, const std::vector<std::vector<unsigned char>>& patt
   }
 }
 
-void CheckGlobalHeaps(const Bytes& b, const std::string& name) {
+void CheckGlobalHeaps(const Bytes& b, const std::string& name, std::vector<Hdf5HeapSuspect>* suspects) {
   const Sizes sizes = SuperblockSizes(b);
   const int L = sizes.lengths, O = sizes.offsets;
   static const unsigned char kGcol[8] = {'G', 'C', 'O', 'L', 1, 0, 0, 0};  // signature, version 1, reserved
@@ -133,12 +133,13 @@ void CheckGlobalHeaps(const Bytes& b, const std::string& name) {
   // (4 bytes), the collection's address (O bytes) and the object's index (4 bytes) (spec III.E,
   // IV.A.2.k). libhdf5 1.10 indexes its object table with that index unchecked (H5HG_read), so
   // one naming an object the collection does not hold is a SIGSEGV (issue 17: mutant 28 of
-  // rec-10-lifted.h5, index 11 turned into 27147). The file is searched for each collection's
-  // address; an occurrence counts as a reference only when the 4 bytes before it are a length
-  // that some object of the collection has (elements of 1, 2, 4 or 8 bytes). Without that test
-  // an object header's small fields followed by zero padding pass for a reference (results.h5:
-  // 17 such occurrences, none with a matching length), and so could an integer dataset holding
-  // the address's value.
+  // rec-10-lifted.h5, index 11 turned into 27147; index 0, the free space, reads harmlessly).
+  // The file is searched for each collection's address; an occurrence whose 4 bytes before it
+  // are a length some object has (elements of 1, 2, 4 or 8 bytes) and whose index names no
+  // object is a suspect. Without the length test an object header's small fields followed by
+  // zero padding pass for references (results.h5: 17 such occurrences); with it, integer data
+  // near zero still can (an int16 record: "2048, 0, 0, 0" after a small sample), so suspects are
+  // returned, not thrown: hdf5_util.h's check clears those inside datasets' raw data.
   std::vector<std::set<std::uint64_t>> lengths(collections.size());
   std::vector<std::vector<unsigned char>> patterns(collections.size());
   for (std::size_t c = 0; c < collections.size(); ++c) {
@@ -154,30 +155,36 @@ void CheckGlobalHeaps(const Bytes& b, const std::string& name) {
     const auto index = static_cast<std::uint32_t>(LittleEndian(r + 4 + O, 4));
     bool is_length = false;  // some object holds `length` elements of 1, 2, 4 or 8 bytes
     for (const std::uint64_t k : {1, 2, 4, 8}) is_length = is_length || lengths[c].count(length * k) > 0;
-    if (length == 0 || !is_length || objects.count(index)) return;
-    fail(at - 4, "reference", "object " + std::to_string(index) + " of the collection at byte " +
-                                  std::to_string(address) + ", which holds no such object");
+    if (length == 0 || index == 0 || !is_length || objects.count(index)) return;
+    if (suspects->size() < 64)
+      suspects->push_back({at - 4, name + ": damaged HDF5 file: global heap reference at byte " + std::to_string(at - 4) +
+                                       ": object " + std::to_string(index) + " of the collection at byte " +
+                                       std::to_string(address) +
+                                       ", which holds no such object (the file is corrupt; it was not read)"});
   });
 }
 
 }  // namespace
 
-void CheckHdf5GlobalHeaps(const unsigned char* d, std::size_t n, const std::string& name) {
+std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const unsigned char* d, std::size_t n, const std::string& name) {
   Bytes b;
   b.mem = d;
   b.n = n;
-  CheckGlobalHeaps(b, name);
+  std::vector<Hdf5HeapSuspect> suspects;
+  CheckGlobalHeaps(b, name, &suspects);
+  return suspects;
 }
 
-void CheckHdf5GlobalHeaps(const std::string& path) {
+std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const std::string& path) {
+  std::vector<Hdf5HeapSuspect> suspects;
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return;  // the library's open reports it
+  if (fd < 0) return suspects;  // the library's open reports it
   struct Close {
     int fd;
     ~Close() { ::close(fd); }
   } close_fd{fd};
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0) return;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0) return suspects;
   // A file found sound once is not read again while it is unchanged: a streamed record is
   // opened twice (its channel names, then the stream), and the scan reads all of it.
   using Key = std::tuple<dev_t, ino_t, off_t, std::int64_t, std::int64_t>;
@@ -186,16 +193,18 @@ void CheckHdf5GlobalHeaps(const std::string& path) {
   static std::set<Key> sound;
   {
     std::lock_guard<std::mutex> lock(mutex);
-    if (sound.count(key)) return;
+    if (sound.count(key)) return suspects;
   }
   ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
   Bytes b;
   b.fd = fd;
   b.n = static_cast<std::size_t>(st.st_size);
-  CheckGlobalHeaps(b, path);
+  CheckGlobalHeaps(b, path, &suspects);
+  if (!suspects.empty()) return suspects;  // looked at again each time: rare
   std::lock_guard<std::mutex> lock(mutex);
   if (sound.size() >= 4096) sound.clear();  // bounded: a campaign of thousands of records
   sound.insert(key);
+  return suspects;
 }
 
 }  // namespace roughvib::io::internal

@@ -47,6 +47,65 @@ std::optional<std::string> AttrString(hid_t obj, const char* name) {
   return ReadString(a, true);
 }
 
+namespace {
+
+// [offset, offset + size) of every allocated piece of raw data of a dataset whose type holds
+// no variable-length part (those hold references, which must not be excused).
+std::vector<std::pair<std::uint64_t, std::uint64_t>> FixedSizeRawData(hid_t file) {
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> out;
+  H5Ovisit2(
+      file, H5_INDEX_NAME, H5_ITER_NATIVE,
+      [](hid_t obj, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+        if (info->type != H5O_TYPE_DATASET) return 0;
+        auto& v = *static_cast<std::vector<std::pair<std::uint64_t, std::uint64_t>>*>(data);
+        Hdf5Id d(H5Dopen2(obj, name, H5P_DEFAULT), H5Dclose);
+        if (!d.valid()) return 0;
+        Hdf5Id type(H5Dget_type(d), H5Tclose);
+        if (!type.valid() || H5Tdetect_class(type, H5T_VLEN) != 0 || H5Tis_variable_str(type) != 0) return 0;
+        Hdf5Id dcpl(H5Dget_create_plist(d), H5Pclose);
+        const H5D_layout_t layout = dcpl.valid() ? H5Pget_layout(dcpl) : H5D_LAYOUT_ERROR;
+        if (layout == H5D_CONTIGUOUS) {
+          const haddr_t at = H5Dget_offset(d);
+          if (at != HADDR_UNDEF) v.emplace_back(at, H5Dget_storage_size(d));
+        } else if (layout == H5D_CHUNKED) {
+          hsize_t n = 0;
+          if (H5Dget_num_chunks(d, H5S_ALL, &n) < 0) return 0;
+          for (hsize_t k = 0; k < n; ++k) {
+            hsize_t offset[H5S_MAX_RANK];
+            unsigned mask = 0;
+            haddr_t at = HADDR_UNDEF;
+            hsize_t size = 0;
+            if (H5Dget_chunk_info(d, H5S_ALL, k, offset, &mask, &at, &size) >= 0 && at != HADDR_UNDEF)
+              v.emplace_back(at, size);
+          }
+        }
+        return 0;
+      },
+      &out, H5O_INFO_BASIC);
+  return out;
+}
+
+void SettleSuspects(const std::vector<Hdf5HeapSuspect>& suspects, const std::string& path) {
+  if (suspects.empty()) return;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Hdf5Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) throw Error(suspects.front().message);
+  const auto raw = FixedSizeRawData(file);
+  for (const auto& s : suspects) {
+    bool in_data = false;
+    for (const auto& [at, size] : raw) in_data = in_data || (s.offset >= at && s.offset - at < size);
+    if (!in_data) throw Error(s.message);
+  }
+}
+
+}  // namespace
+
+void CheckHdf5GlobalHeaps(const std::string& path) { SettleSuspects(ScanHdf5GlobalHeaps(path), path); }
+
+void CheckHdf5GlobalHeaps(const unsigned char* data, std::size_t size, const std::string& path) {
+  SettleSuspects(ScanHdf5GlobalHeaps(data, size, path), path);
+}
+
 void CheckDeclaredExtent(hid_t dataset, std::uint64_t n, const std::string& where) {
   if (n == 0) return;
   Hdf5Id type(H5Dget_type(dataset), H5Tclose);

@@ -26,6 +26,15 @@ std::optional<std::string> ReadString(hid_t obj, bool is_attr);
 // The string attribute `name` of `obj`; nullopt when absent, not a string or unreadable.
 std::optional<std::string> AttrString(hid_t obj, const char* name);
 
+// The global heap pre-check (hdf5_precheck.h) with its suspects settled by the library: a
+// suspect inside a dataset's raw data (contiguous storage or a chunk, of a type without
+// variable-length parts) is that dataset's data, not a reference; any other is a damaged
+// reference, and roughvib::Error is thrown with its offset before any string is read. Opening
+// the file and listing its datasets' storage reads no global heap. `data` (optional) is the
+// file's bytes already in memory (MAT v7.3); `path` is the file, named in messages.
+void CheckHdf5GlobalHeaps(const std::string& path);
+void CheckHdf5GlobalHeaps(const unsigned char* data, std::size_t size, const std::string& path);
+
 // Refuses a dataset whose dataspace declares more elements than the file can hold for it
 // (a damaged extent once asked for 1.6e14 samples: std::bad_alloc): `n` elements of the
 // dataset's type must fit in its stored bytes (H5Dget_storage_size) times deflate's largest

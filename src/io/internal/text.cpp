@@ -89,15 +89,27 @@ void SplitBlanks(std::string_view line, std::vector<std::string_view>* out) {
 }
 
 namespace {
+// Length of the well-formed UTF-8 sequence at s[i] (RFC 3629, the rule nlohmann::json applies:
+// no overlong forms, no surrogates U+D800..DFFF, nothing above U+10FFFF); 0 if there is none.
+std::size_t Utf8Sequence(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
+  const unsigned char c = b(0);
+  if (c < 0x80) return 1;
+  const std::size_t len = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+  if (len == 0 || i + len > s.size()) return 0;
+  for (std::size_t k = 1; k < len; ++k)
+    if ((b(k) & 0xC0) != 0x80) return 0;
+  if (c == 0xE0 && b(1) < 0xA0) return 0;   // overlong
+  if (c == 0xED && b(1) >= 0xA0) return 0;  // surrogate
+  if (c == 0xF0 && b(1) < 0x90) return 0;   // overlong
+  if (c == 0xF4 && b(1) >= 0x90) return 0;  // above U+10FFFF
+  return len;
+}
+
 bool ValidUtf8(std::string_view s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    const std::size_t len = c < 0x80 ? 1 : (c & 0xE0) == 0xC0 && c >= 0xC2 ? 2
-                            : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 && c <= 0xF4 ? 4 : 0;
-    if (len == 0 || i + len > s.size()) return false;
-    for (std::size_t k = 1; k < len; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return false;
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t len = Utf8Sequence(s, i);
+    if (len == 0) return false;
     i += len;
   }
   return true;
@@ -123,19 +135,13 @@ std::string ToUtf8(std::string_view s) {
 std::string SanitizeUtf8(std::string_view s) {
   std::string out;
   out.reserve(s.size());
-  std::size_t i = 0;
-  while (i < s.size()) {
-    auto c = static_cast<unsigned char>(s[i]);
-    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-    bool ok = len > 0 && i + len <= s.size();
-    for (std::size_t k = 1; ok && k < len; ++k)
-      ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
-    if (ok && len == 1 && c == 0) ok = false;  // NUL inside strings: drop it
-    if (ok) {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t len = Utf8Sequence(s, i);
+    if (len > 0 && s[i] != '\0') {
       out.append(s.substr(i, len));
       i += len;
     } else {
-      if (c != 0) out += "\xEF\xBF\xBD";
+      if (s[i] != '\0') out += "\xEF\xBF\xBD";  // U+FFFD; NUL bytes are dropped
       ++i;
     }
   }

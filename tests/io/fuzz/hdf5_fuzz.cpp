@@ -10,7 +10,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    roughvib::io::internal::CheckHdf5GlobalHeaps(data, size, "fuzz.h5");
+    (void)roughvib::io::internal::ScanHdf5GlobalHeaps(data, size, "fuzz.h5");
   } catch (const roughvib::Error&) {
   }
   return 0;

@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     std::vector<std::string> names;
     if (mat::CheckMatStructure(std::span<const std::uint8_t>(data, size), "fuzz.mat", &names) == mat::MatKind::kV73)
-      internal::CheckHdf5GlobalHeaps(data, size, "fuzz.mat");
+      (void)internal::ScanHdf5GlobalHeaps(data, size, "fuzz.mat");
   } catch (const roughvib::Error&) {
   }
   return 0;
