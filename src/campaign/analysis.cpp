@@ -172,9 +172,51 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
     for (const auto& w : R.fit->warnings)
       R.warnings.push_back("closed-form fit (" + std::string(fit::ModelEquation(R.fit->model)) + "): " + w);
   }
+  if (R.fit_corrected)
+    for (const auto& w : R.fit_corrected->warnings) R.warnings.push_back("simulator-corrected fit: " + w);
+  const LeadingFit L = ChooseLeadingFit(R);
+  if (L.fit && !L.passes) R.warnings.push_back("no fit passes its goodness-of-fit test: the " + FitTitle(L.which) +
+                                               " is shown first as the closest (" + L.why + ")");
+  if (L.fit && L.other && L.passes && !(L.other->p_value && *L.other->p_value >= kFitPassP))
+    R.warnings.push_back("the " + FitTitle(L.other_which) + " is not used: " + L.why_not);
 }
 
 }  // namespace
+
+std::string FitTitle(const std::string& which) {
+  return which == "sim_corrected" ? "simulator-corrected fit" : "closed-form fit (Eq. (40))";
+}
+
+LeadingFit ChooseLeadingFit(const CampaignResult& R) {
+  const fit::FitResult* F = R.fit && R.fit->ok() ? &*R.fit : nullptr;
+  const fit::FitResult* C = R.fit_corrected && R.fit_corrected->ok() ? &*R.fit_corrected : nullptr;
+  auto p = [](const fit::FitResult* f) { return f && f->p_value ? *f->p_value : -1.0; };
+  auto passes = [&](const fit::FitResult* f) { return f && p(f) >= kFitPassP; };
+  auto p_text = [&](const fit::FitResult* f) {
+    return f->p_value ? "p = " + FormatNumber(*f->p_value, 3) : std::string("no p-value (no degrees of freedom)");
+  };
+  LeadingFit L;
+  auto set = [&](const fit::FitResult* lead, const char* which, const fit::FitResult* other, const char* other_which) {
+    L.fit = lead, L.which = which, L.passes = passes(lead);
+    L.other = other, L.other_which = other ? other_which : "";
+  };
+  if (passes(C)) {
+    set(C, "sim_corrected", F, "closed_form");
+    L.why = "it passes its goodness-of-fit test (" + p_text(C) + ") and removes the closed form's departure from the simulated bounce";
+    if (F) L.why_not = passes(F) ? "it passes too (" + p_text(F) + "), but Eq. (40) alone is biased against the simulated bounce"
+                                  : "it fails its goodness-of-fit test (" + p_text(F) + ")";
+  } else if (passes(F)) {
+    set(F, "closed_form", C, "sim_corrected");
+    L.why = "it passes its goodness-of-fit test (" + p_text(F) + ")";
+    if (C) L.why_not = "it fails its goodness-of-fit test (" + p_text(C) + "): it does not fit, so it is no correction of the closed-form fit";
+  } else if (F || C) {
+    const bool c_first = p(C) > p(F);
+    set(c_first ? C : F, c_first ? "sim_corrected" : "closed_form", c_first ? F : C, c_first ? "closed_form" : "sim_corrected");
+    L.why = "no fit passes its goodness-of-fit test; this one comes closest (" + p_text(L.fit) + ")";
+    if (L.other) L.why_not = "it fails its goodness-of-fit test too (" + p_text(L.other) + ")";
+  }
+  return L;
+}
 
 std::string OutputFolder(const Campaign& campaign, const AnalyzeOptions& options) {
   return options.out_dir.empty() ? (fs::path(campaign.dir) / "analysis").string() : options.out_dir;

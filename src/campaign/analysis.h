@@ -78,4 +78,26 @@ struct CampaignResult {
 // input (manifest, recordings, conflicts), naming the file.
 CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& options);
 
+// The fit a campaign leads with: the report's first answer, the terminal's, summary.json's
+// "leading_fit". One rule, stated in `kLeadingFitRule`: a fit passes when it converged and its
+// chi-square p-value is at least kFitPassP. The simulator-corrected fit leads when it passes (it
+// removes the closed form's bias against the simulated bounce, paper Table 2); else the
+// closed-form fit when it passes; when neither passes, the one with the larger p-value, said to
+// fail its test. A corrected fit that fails while the closed form passes is never presented as
+// a correction of it.
+constexpr double kFitPassP = 0.01;
+inline constexpr const char* kLeadingFitRule =
+    "a fit passes when it converged with chi-square p >= 0.01; the simulator-corrected fit leads when it passes, "
+    "else the closed-form fit when it passes, else the one with the larger p (marked as failing)";
+struct LeadingFit {
+  const fit::FitResult* fit = nullptr;    // nullptr: no converged fit
+  const fit::FitResult* other = nullptr;  // the other converged fit, if any
+  std::string which, other_which;         // "closed_form" or "sim_corrected"
+  bool passes = false;                    // `fit` passes its goodness-of-fit test
+  std::string why, why_not;               // why `fit` leads; why `other` does not
+};
+LeadingFit ChooseLeadingFit(const CampaignResult& R);
+// "closed-form fit (Eq. (40))" or "simulator-corrected fit" for `which`.
+std::string FitTitle(const std::string& which);
+
 }  // namespace roughvib::campaign

@@ -65,18 +65,29 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   t.Print(os);
   os << "cache: " << r.reused << " record(s) reused from " << r.out_dir << "/cache, " << r.analysed << " analysed\n";
   for (const auto& s : r.no_peak) os << "no clear peak: " << s << "\n";
-  if (r.fit) {
-    os << "\n" << r.fit->BriefReport() << "\n";
-    if (r.fit->kappa.available)
-      os << "kappa = " << Num(r.fit->kappa.value, 6)
-         << (r.fit->kappa.ci95.valid ? "  (95%: " + Num(r.fit->kappa.ci95.lo, 6) + " .. " + Num(r.fit->kappa.ci95.hi, 6) + ")" : "")
-         << "\n";
-    for (const auto& p : r.fit->parameters)
+  // The fit's brief report, then the answer: the leading fit (campaign::ChooseLeadingFit's rule,
+  // as in report.html) and the other one with why it was not chosen.
+  auto values = [&os](const fit::FitResult& f) {
+    if (f.kappa.available)
+      os << "  kappa = " << Num(f.kappa.value, 6)
+         << (f.kappa.ci95.valid ? "  (95%: " + Num(f.kappa.ci95.lo, 6) + " .. " + Num(f.kappa.ci95.hi, 6) + ")" : "") << "\n";
+    for (const auto& p : f.parameters)
       if (p.role != fit::ParameterEstimate::Role::kFixed)
-        os << p.name << " = " << Num(p.value, 6) << (p.unit.empty() ? "" : " " + p.unit)
+        os << "  " << p.name << " = " << Num(p.value, 6) << (p.unit.empty() ? "" : " " + p.unit)
            << (p.ci95.valid && p.identifiable ? "  (95%: " + Num(p.ci95.lo, 6) + " .. " + Num(p.ci95.hi, 6) + ")" : "") << "\n";
-    os << "identifiability: " << r.fit->identifiability << "\n";
-  } else {
+  };
+  if (r.fit) os << "\n" << r.fit->BriefReport() << "\n";
+  const campaign::LeadingFit L = campaign::ChooseLeadingFit(r);
+  if (L.fit) {
+    os << "\nleading fit: " << campaign::FitTitle(L.which) << (L.passes ? "" : " (NO fit passes its test)") << ", because "
+       << L.why << "\n";
+    values(*L.fit);
+    os << "  identifiability: " << L.fit->identifiability << "\n";
+    if (L.other) {
+      os << "other fit: " << campaign::FitTitle(L.other_which) << ", not chosen: " << L.why_not << "\n";
+      values(*L.other);
+    }
+  } else if (!r.fit) {
     os << "no fit: " << r.fit_message << "\n";
   }
   {

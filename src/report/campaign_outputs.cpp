@@ -81,6 +81,13 @@ void WriteCampaignOutputs(CampaignResult& R) {
   S["fit_message"] = R.fit_message;
   S["fit_sim_corrected"] = R.fit_corrected ? R.fit_corrected->ToJson() : nlohmann::json(nullptr);
   S["fit_sim_corrected_iterations"] = R.corrected_iterations;
+  {  // which of the two leads, by campaign::ChooseLeadingFit's rule
+    const campaign::LeadingFit L = campaign::ChooseLeadingFit(R);
+    S["leading_fit"] = L.fit ? nlohmann::json{{"which", L.which}, {"passes", L.passes}, {"why", L.why},
+                                              {"other", L.other ? nlohmann::json(L.other_which) : nlohmann::json(nullptr)},
+                                              {"why_not", L.why_not}, {"rule", campaign::kLeadingFitRule}}
+                             : nlohmann::json(nullptr);
+  }
   S["operating_points"] = nlohmann::json::array();
   for (const auto& op : R.points) {
     S["operating_points"].push_back({{"file", op.file}, {"load_N", op.load_N}, {"speed_m_s", op.speed_m_s},

@@ -3,6 +3,7 @@
 #include "report/html_report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -25,6 +26,7 @@ using internal::IsMainPeak;
 using internal::kColors;
 using internal::LegendEntry;
 using internal::Num;
+using internal::NumInterval;
 using internal::Plot;
 using internal::Range;
 using internal::RoleName;
@@ -104,18 +106,22 @@ void HeadAndTitle(std::ostringstream& h, const CampaignResult& R) {
 // ---- Plain-language summary.
 
 // The fitted values in words: the free ones with their intervals, those held fixed, and kappa.
-void FittedValues(std::ostringstream& h, const fit::FitResult& F) {
-  h << "<p class=\"big\">";
+// `lead`: the campaign's leading fit, in large type and bold; else plain, after `title`.
+void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = true, const std::string& title = "Fitted") {
+  h << (lead ? "<p class=\"big\">" : "<p>");
   std::vector<std::string> parts;
   for (const auto& p : F.parameters) {
     if (p.role == fit::ParameterEstimate::Role::kFixed) continue;
-    std::string s = "<b>" + Esc(p.name == "xi_deg" ? "sawtooth angle xi" : p.name == "eps" ? "restitution eps" : p.name) +
-                    " = " + Num(p.value, 4) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + "</b>";
+    const bool interval = p.identifiable && p.ci95.valid;
+    const auto e = NumInterval(p.ci95.lo, p.ci95.hi, 4);  // the value with its interval's digits
+    std::string s = std::string(lead ? "<b>" : "") +
+                    Esc(p.name == "xi_deg" ? "sawtooth angle xi" : p.name == "eps" ? "restitution eps" : p.name) + " = " +
+                    Num(p.value, interval ? e.digits : 4) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + (lead ? "</b>" : "");
     if (!p.identifiable) s += " (not identifiable on its own)";
-    else if (p.ci95.valid) s += " (95% interval " + Num(p.ci95.lo, 4) + " to " + Num(p.ci95.hi, 4) + ")";
+    else if (interval) s += " (95% interval " + e.lo + " to " + e.hi + ")";
     parts.push_back(s);
   }
-  for (std::size_t i = 0; i < parts.size(); ++i) h << (i ? "; " : "Fitted: ") << parts[i];
+  for (std::size_t i = 0; i < parts.size(); ++i) h << (i ? "; " : Esc(title) + ": ") << parts[i];
   std::vector<std::string> fixed;
   for (const auto& p : F.parameters)
     if (p.role == fit::ParameterEstimate::Role::kFixed && (p.name == "eps" || p.name == "xi_deg"))
@@ -127,8 +133,10 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F) {
   }
   h << ".";
   if (F.kappa.available) {
-    h << " The launch-velocity ratio <b>kappa = xdot_E / v_s = " << Num(F.kappa.value, 4) << "</b>";
-    if (F.kappa.ci95.valid) h << " (95% interval " << Num(F.kappa.ci95.lo, 4) << " to " << Num(F.kappa.ci95.hi, 4) << ")";
+    const auto e = NumInterval(F.kappa.ci95.lo, F.kappa.ci95.hi, 4);
+    h << " The launch-velocity ratio " << (lead ? "<b>" : "") << "kappa = xdot_E / v_s = "
+      << Num(F.kappa.value, F.kappa.ci95.valid ? e.digits : 4) << (lead ? "</b>" : "");
+    if (F.kappa.ci95.valid) h << " (95% interval " << e.lo << " to " << e.hi << ")";
     h << ".";
   }
   h << "</p>\n";
@@ -152,17 +160,11 @@ void MeaningAndGoodness(std::ostringstream& h, const fit::FitResult& F, std::siz
 }
 
 // The simulator-corrected fit C against the closed-form fit F.
+// How the simulator-corrected fit C (leading) was made, and how far the closed-form fit F is off.
 void CorrectedFit(std::ostringstream& h, const CampaignResult& R, const fit::FitResult& F, const fit::FitResult& C) {
-  h << "<p class=\"big\">Corrected for the simulator's departure from the closed form (" << R.corrected_iterations
-    << " rounds of the two-contact sawtooth simulator at the fitted parameters): ";
-  for (const auto& p : C.parameters)
-    if (p.role != fit::ParameterEstimate::Role::kFixed && p.identifiable)
-      h << "<b>" << Esc(p.name) << " = " << Num(p.value, 4) << (p.unit.empty() ? "" : " " + Esc(p.unit)) << "</b>"
-        << (p.ci95.valid ? " (95% " + Num(p.ci95.lo, 4) + " to " + Num(p.ci95.hi, 4) + ")" : "") << ", ";
-  h << "<b>kappa = " << Num(C.kappa.value, 5) << "</b>"
-    << (C.kappa.ci95.valid ? " (95% " + Num(C.kappa.ci95.lo, 5) + " to " + Num(C.kappa.ci95.hi, 5) + ")" : "")
-    << "; chi-square " << Num(C.chi2_data, 4) << " for " << C.dof << " degrees of freedom"
-    << (C.p_value ? " (p = " + Num(*C.p_value, 3) + ")" : "") << ". Eq. (40) alone is off by "
+  h << "<p>The simulator-corrected fit refits Eq. (40) to the frequencies divided by the simulator's departure from "
+       "the closed form (" << R.corrected_iterations
+    << " rounds of the two-contact sawtooth simulator at the fitted parameters). Eq. (40) alone is off by "
     << Num(100 * (F.kappa.value / C.kappa.value - 1), 3)
     << "% in kappa here: the simulated bounce departs from the closed form (paper Table 2: up to 20%).</p>\n";
 }
@@ -228,12 +230,21 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
     if (!p.series.empty()) ++in_fit;
   }
   h << "<section class=\"summary\" id=\"summary\"><h2 style=\"border:none;margin-top:0.2em\">Summary</h2>\n";
-  if (const fit::FitResult* F = Converged(R.fit)) {
-    FittedValues(h, *F);
-    MeaningAndGoodness(h, *F, in_fit);
+  const campaign::LeadingFit L = campaign::ChooseLeadingFit(R);
+  if (L.fit) {
+    // The leading fit first (campaign::ChooseLeadingFit: the one passing its own test), then the other.
+    const std::string title = campaign::FitTitle(L.which);
+    FittedValues(h, *L.fit, true, std::string(1, static_cast<char>(std::toupper(title[0]))) + title.substr(1));
+    h << "<p id=\"leading-fit\">" << (L.passes ? "Shown first because " : "<b>No fit passes its test:</b> shown first because ")
+      << Esc(L.why) << ". Rule: " << Esc(campaign::kLeadingFitRule) << ".</p>\n";
+    MeaningAndGoodness(h, *L.fit, in_fit);
+    if (L.which == "sim_corrected" && L.other) CorrectedFit(h, R, *L.other, *L.fit);
+    if (L.other) {
+      FittedValues(h, *L.other, false, "The " + campaign::FitTitle(L.other_which) + ", not chosen (" + L.why_not + ")");
+    }
+    const fit::FitResult* F = Converged(R.fit);
     const fit::FitResult* C = Converged(R.fit_corrected);
-    if (C) CorrectedFit(h, R, *F, *C);
-    if (!c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available) TruthCheck(h, c, *F, C);
+    if (F && !c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available) TruthCheck(h, c, *F, C);
   } else {
     h << "<p class=\"big\">No fit: " << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
   }
@@ -260,7 +271,8 @@ std::string ParamRow(const fit::ParameterEstimate& p) {
   if (p.role != fit::ParameterEstimate::Role::kFixed) {
     if (!p.identifiable) ci = "not identifiable";
     else if (p.ci95.valid)
-      ci = (p.ci95.lo_open ? "&le; " : "") + Num(p.ci95.lo, 5) + " &ndash; " + Num(p.ci95.hi, 5) + (p.ci95.hi_open ? " (open)" : "");
+      ci = (p.ci95.lo_open ? "&le; " : "") + NumInterval(p.ci95.lo, p.ci95.hi, 5).lo + " &ndash; " +
+           NumInterval(p.ci95.lo, p.ci95.hi, 5).hi + (p.ci95.hi_open ? " (open)" : "");
   }
   return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" + Num(p.value, 6) + " " +
          Esc(p.unit) + "</td><td>" + ci + "</td><td>" + OrDash(p.stderr_, 3) + "</td><td>" + Esc(p.conditional_on) +
@@ -270,7 +282,8 @@ std::string ParamRow(const fit::ParameterEstimate& p) {
 // kappa's row; its standard error only when `with_stderr` (the corrected fit's row leaves it out).
 std::string KappaRow(const std::string& name, const fit::DerivedEstimate& k, bool with_stderr) {
   return "<tr><td>" + name + "</td><td>derived</td><td>" + Num(k.value, 6) + "</td><td>" +
-         (k.ci95.valid ? Num(k.ci95.lo, 5) + " &ndash; " + Num(k.ci95.hi, 5) : "&mdash;") + "</td><td>" +
+         (k.ci95.valid ? NumInterval(k.ci95.lo, k.ci95.hi, 5).lo + " &ndash; " + NumInterval(k.ci95.lo, k.ci95.hi, 5).hi
+                       : "&mdash;") + "</td><td>" +
          (with_stderr ? OrDash(k.stderr_, 3) : "&mdash;") + "</td><td></td></tr>\n";
 }
 

@@ -62,7 +62,60 @@ def analysed(out_dir, src_dir=campaign, extra=()):
     return json.loads(run(["analyze", src_dir, "-o", out_dir, "--json", *extra]))
 
 
-if check == "kappa":
+if check == "leading_fit":
+    # Issue 16: a campaign where the closed form is exact (frequencies from `roughvib predict`,
+    # Eq. (40), true xi = 1.68 deg, 0.1 Hz of wander) with the simulator running: the corrected
+    # fit divides by the simulated bounce's departure from Eq. (40), which these data do not
+    # have, so it must not lead; the closed-form fit leads and the corrected fit's failure is
+    # said in report.html's warnings box and on the terminal.
+    import numpy as np
+    d = os.path.join(work, "closed-form-exact")
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    rng = np.random.default_rng(16)
+    fs, n, xi_true = 10000.0, 20000, 1.68
+    points = [(0.3, 16.0), (0.45, 16.0), (0.6, 16.0), (0.45, 12.0), (0.45, 20.0)]
+    recordings = []
+    for i, (F, v) in enumerate(points):
+        pred = json.loads(run(["predict", "--mass-kg", "0.002", "--width-m", "0.0109", "--kl", "0.2", "--kr", "0.25",
+                               "--eps", "0.1", "--xi-deg", str(xi_true), "--load-N", str(F), "--speed-m-s", str(v),
+                               "--json"]))
+        t = np.arange(n) / fs
+        x = 10 * np.sin(2 * np.pi * pred["f_m_Hz"] * t) + 0.3 * rng.standard_normal(n)
+        with open(os.path.join(d, f"point{i + 1}.csv"), "w") as fh:
+            fh.write(f"# load_N: {F}\n# speed_m_s: {v}\n# rate_Hz: 10000\ngap (um)\n")
+            fh.writelines(f"{val:.4f}\n" for val in x)
+        recordings.append({"file": f"point{i + 1}.csv"})
+    manifest = {"slider": {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25}, "recordings": recordings,
+                "analysis": {"band_lo_Hz": 50, "band_hi_Hz": 1000},
+                "fit": {"model": "eq40", "free": ["xi_deg"], "fixed": {"eps": 0.1}},
+                "simulate": {"phases": 4, "duration_s": 0.5}}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    out = os.path.join(d, "analysis")
+    s = analysed(out, src_dir=d)
+    lead, C = s["leading_fit"], s["fit_sim_corrected"]
+    print(f"closed-form p = {s['fit']['p_value']}, corrected p = {C and C['p_value']}: leading {lead['which']}")
+    if lead["which"] != "closed_form" or not lead["passes"]:
+        fail(f"leading_fit on a closed-form-exact campaign: {lead}")
+    xi = s["fit"]["parameters"]["xi_deg"]
+    if not xi["ci95"][0] <= xi_true <= xi["ci95"][1]:
+        fail(f"the leading fit's xi interval {xi['ci95']} misses the truth {xi_true}")
+    if C is not None and C["p_value"] is not None and C["p_value"] < 0.01:
+        said = "simulator-corrected fit is not used: it fails its goodness-of-fit test"
+        if not any(said in w for w in s["warnings"]):
+            fail(f"summary.json warnings do not say the corrected fit fails: {s['warnings']}")
+        html = open(os.path.join(out, "report.html")).read()
+        box = re.search(r'<div class="warn">(.*?)</div>', html, re.S)
+        if not box or said not in box.group(1):
+            fail("report.html's warnings box does not say the corrected fit fails")
+        if "Correct" in re.search(r'<p class="big">(.*?)</p>', html, re.S).group(1):
+            fail("report.html's first answer calls the corrected fit a correction")
+        terminal = subprocess.run([roughvib, "analyze", d, "-o", out], capture_output=True, text=True).stdout
+        if "leading fit: closed-form fit (Eq. (40)), because it passes" not in terminal or "warning: the " + said not in terminal:
+            fail("the terminal does not lead with the closed form and warn about the corrected fit:\n" + terminal[-3000:])
+    print("ok: the closed-form fit leads where it is exact; the corrected fit's failure is said")
+elif check == "kappa":
     out = os.path.join(work, "kappa")
     s = analysed(out, extra=["--no-cache"])
     for k in ["fit", "operating_points", "warnings"]:
@@ -95,6 +148,15 @@ if check == "kappa":
     # A spread-free interval would pass trivially only if it were huge: it must be informative.
     if (hi - lo) > 0.2 * kappa["value"]:
         fail(f"kappa interval [{lo}, {hi}] is wider than 20% of kappa: not informative")
+    # Issue 16: one rule picks the leading fit; here (records from the simulator) the corrected one.
+    lead = s["leading_fit"]
+    if lead["which"] != "sim_corrected" or not lead["passes"] or lead["other"] != "closed_form":
+        fail(f"leading_fit: {lead}")
+    terminal = subprocess.run([roughvib, "analyze", campaign, "-o", out], capture_output=True, text=True).stdout
+    if "leading fit: simulator-corrected fit, because it passes" not in terminal or \
+            "other fit: closed-form fit (Eq. (40)), not chosen: it fails its goodness-of-fit test" not in terminal or \
+            "warning: closed-form fit (Eq. (40)): poor fit" not in terminal:
+        fail("the terminal does not lead with the corrected fit and give the closed form's warnings:\n" + terminal[-3000:])
     no_peak = [op["file"] for op in s["operating_points"] if op["main_peak_Hz"] is None]
     if not any("lifted" in f for f in no_peak):
         fail(f"the lifted record is not listed without a peak: {no_peak}")
@@ -182,6 +244,17 @@ elif check in ("chromium", "chromium_rough"):
             fail("a table without data rows: " + t[:200])
     if "Summary" not in dom or "kappa" not in dom:
         fail("no plain-language summary")
+    if check == "chromium":
+        # Issue 16: the first screen leads with the fit that passes its own test. On the shipped
+        # (simulator-made) campaign that is the simulator-corrected one; the closed form's poor
+        # fit is said in the warnings box.
+        summary = re.search(r'<section class="summary".*?</section>', dom, re.S).group(0)
+        first = re.search(r'<p class="big">(.*?)</p>', summary, re.S)
+        if not first or not first.group(1).startswith("Simulator-corrected fit: <b>"):
+            fail(f"the first bold answer is not the simulator-corrected fit: {first.group(1)[:200] if first else None}")
+        box = re.search(r'<div class="warn">(.*?)</div>', summary, re.S)
+        if not box or "closed-form fit (Eq. (40)) is not used: it fails its goodness-of-fit test" not in box.group(1):
+            fail("the warnings box does not say why the closed-form fit is not used")
     if check == "chromium_rough":
         # The rough predictions: a table column with a value in every row, a triangle per point
         # with a peak in measured-vs-predicted, a sentence in the summary.

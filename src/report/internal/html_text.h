@@ -11,4 +11,13 @@ std::string Esc(const std::string& s);
 // "n/a": the page is for people, where summary.json and the CSVs keep nan/inf for programs.
 std::string Num(double v, int significant);
 
+// An interval's two ends with at least `significant` digits and as many more as it takes to show
+// its width to two digits ("2.0005 to 2.0025", not "2 to 2.002"; "1.6801 to 1.6823", not
+// "1.68 to 1.68"); at most 12.
+struct IntervalEnds {
+  std::string lo, hi;
+  int digits = 0;  // the significant digits used (for the value they bracket)
+};
+IntervalEnds NumInterval(double lo, double hi, int significant);
+
 }  // namespace roughvib::report::internal
