@@ -3,7 +3,7 @@
 the shipped records, each read by `roughvib info --json` under a time limit, classified.
 
 usage: mutation_run.py ROUGHVIB [--peers DIR] [--records DIR ...] [--per-file N] [--seed S]
-                       [--timeout-s T] [--workdir DIR] [--max-file-bytes B] [--keep]
+                       [--timeout-s T] [--workdir DIR] [--max-file-bytes B] [--keep] [--jobs N]
 
 Mutations (deterministic: file k, mutant j uses random.Random(f"{seed}:{name}:{j}")): truncation,
 byte and bit flips, "interesting" 1/2/4/8-byte values (0, -1, 0x7f.., 0x80.., 1), zeroed and
@@ -25,6 +25,7 @@ that reproduces it, and exits 1 if there is any. The short form runs in ctest
 (`io.mutation_run_short`); the long form (5,000 mutants) is in the README.
 """
 import argparse
+import concurrent.futures
 import json
 import os
 import random
@@ -205,6 +206,7 @@ def main():
     ap.add_argument("--max-files", type=int, default=0, help="0: all; else the first N in name order")
     ap.add_argument("--workdir", default="/tmp/roughvib-mutants")
     ap.add_argument("--keep", action="store_true", help="keep every mutant, not only the findings")
+    ap.add_argument("--jobs", type=int, default=1, help="mutants read at once (processes)")
     a = ap.parse_args()
     files = []
     for root in [a.peers] + list(a.records):
@@ -222,23 +224,29 @@ def main():
     shutil.rmtree(a.workdir, ignore_errors=True)
     os.makedirs(a.workdir)
     counts, findings = {}, []
-    for k, src in enumerate(files):
-        data = open(src, "rb").read()
-        base, ext = os.path.splitext(os.path.basename(src))
-        for j in range(a.per_file):
-            rng = random.Random(f"{a.seed}:{os.path.basename(src)}:{j}")
-            mutant, how = mutate(data, rng)
-            path = os.path.join(a.workdir, f"{base}-m{j}{ext}")
-            with open(path, "wb") as f:
-                f.write(mutant)
-            cls, detail = classify(a.roughvib, path, a.timeout_s)
-            counts[cls] = counts.get(cls, 0) + 1
-            if cls in ("crash", "hang", "implausible", "unclear"):
-                findings.append(f"{cls}: {path} ({os.path.relpath(src)}: {how}): {detail}")
-            elif not a.keep:
-                os.remove(path)
-        if sys.stderr.isatty():
-            print(f"\r{k + 1}/{len(files)} files, {sum(counts.values())} mutants", end="", file=sys.stderr)
+    # Mutants of one file are read `--jobs` at a time (each is its own process); which mutant a
+    # (file, j) is does not depend on the order, so the counts do not depend on --jobs.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        for k, src in enumerate(files):
+            data = open(src, "rb").read()
+            base, ext = os.path.splitext(os.path.basename(src))
+            jobs = []
+            for j in range(a.per_file):
+                rng = random.Random(f"{a.seed}:{os.path.basename(src)}:{j}")
+                mutant, how = mutate(data, rng)
+                path = os.path.join(a.workdir, f"{base}-m{j}{ext}")
+                with open(path, "wb") as f:
+                    f.write(mutant)
+                jobs.append((path, how, pool.submit(classify, a.roughvib, path, a.timeout_s)))
+            for path, how, job in jobs:
+                cls, detail = job.result()
+                counts[cls] = counts.get(cls, 0) + 1
+                if cls in ("crash", "hang", "implausible", "unclear"):
+                    findings.append(f"{cls}: {path} ({os.path.relpath(src)}: {how}): {detail}")
+                elif not a.keep:
+                    os.remove(path)
+            if sys.stderr.isatty():
+                print(f"\r{k + 1}/{len(files)} files, {sum(counts.values())} mutants", end="", file=sys.stderr)
     if sys.stderr.isatty():
         print(file=sys.stderr)
     total = sum(counts.values())

@@ -389,6 +389,7 @@ namespace {
 struct Mdf3Builder {
   std::vector<std::uint8_t> b = std::vector<std::uint8_t>(64, 0);
   std::string unit = "mm";  // of the value channels' conversion, at most 19 characters
+  std::uint16_t cc_type = 0, cc_count = 2;  // the conversion: parametric linear, 2 parameters
   Mdf3Builder() {
     std::memcpy(b.data(), "MDF     3.30    synth   ", 24);
     Put<std::uint16_t>(28, 330);
@@ -410,8 +411,8 @@ struct Mdf3Builder {
     if (conv) {
       cc = Block("CC", 62);
       std::memcpy(b.data() + cc + 22, unit.data(), unit.size());
-      Put<std::uint16_t>(cc + 42, 0);  // parametric linear
-      Put<std::uint16_t>(cc + 44, 2);
+      Put<std::uint16_t>(cc + 42, cc_type);
+      Put<std::uint16_t>(cc + 44, cc_count);
       Put<double>(cc + 46, 1.0);       // P1 offset
       Put<double>(cc + 54, 0.5);       // P2 factor
     }
@@ -482,6 +483,20 @@ TEST(MdfSynthetic, Mdf3RecordIdsBeforeAndAfter) {
   EXPECT_EQ(c.original_unit, "mm");
   EXPECT_DOUBLE_EQ(c.samples[1], 6e-3);
   EXPECT_DOUBLE_EQ(c.dt_s, 0.25);
+}
+
+// Fuzz finding 3 (issue 17's 10-minute run, an MDF 3.20 mutant): a table conversion declaring
+// 0 entries was read at p[0] (UBSan: reference binding to a null pointer).
+TEST(MdfFuzzRegressions, Mdf3TableConversionWithoutEntries) {
+  std::vector<std::uint8_t> d;
+  for (int k = 0; k < 3; ++k) Record3(d, -1, -1, 0.25 * k, static_cast<std::uint16_t>(2 * k));
+  Mdf3Builder m;
+  m.cc_type = 1, m.cc_count = 0;  // table with interpolation, no (key, value) pair
+  auto bytes = m.Build(0, {{0, 3}}, d);
+  EXPECT_EQ(MdfFuzzOneInput(bytes.data(), bytes.size()), 0);
+  mdf::File f = mdf::File::FromBytes(bytes, "cc.mdf");
+  EXPECT_THAT([&] { (void)f.ReadPhysical(Find(f, "v0")); },
+              ThrowsMessage<Error>(HasSubstr("channel \"v0\": its conversion holds 0 parameter(s), needs 2")));
 }
 
 // "in/s" was known to the text importers only before every importer shared one unit table.

@@ -753,6 +753,13 @@ std::vector<double> File::ReadPhysical(std::size_t idx) const {
   std::vector<double> v = ReadRaw(idx);
   const Conversion& c = conversions_[idx];
   const auto& p = c.p;
+  // A damaged conversion block can hold fewer parameters than its kind uses (the MDF fuzzer:
+  // a table with none, read at p[0]).
+  const std::size_t needs = c.kind == kLinear ? 2 : c.kind == kRational || c.kind == kPoly3 ? 6
+                            : c.kind == kTableInterp || c.kind == kTableNearest ? 2 : 0;
+  if (p.size() < needs)
+    throw Error(name_ + ": channel \"" + channels_[idx].name + "\": its conversion holds " +
+                std::to_string(p.size()) + " parameter(s), needs " + std::to_string(needs) + " (damaged conversion block)");
   switch (c.kind) {
     case kIdentity: case kValueToText: case kRangeToText: break;
     case kLinear:
