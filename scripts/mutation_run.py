@@ -158,8 +158,10 @@ def mutate(data: bytes, rng: random.Random):
 
 def classify(roughvib, path, timeout_s):
     cmd = [roughvib, "info", path, "--json"]
-    # Leaks are not this run's subject (libmatio and libhdf5 keep memory on error paths).
-    env = dict(os.environ, ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "detect_leaks=0"))
+    # Leaks are not this run's subject (libmatio and libhdf5 keep memory on error paths); and an
+    # allocation no machine can serve returns null as glibc's malloc does, instead of ASan's
+    # abort (libhdf5 asks for 128 GiB from a damaged size and handles the null).
+    env = dict(os.environ, ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "detect_leaks=0:allocator_may_return_null=1"))
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s, errors="replace", env=env)
     except subprocess.TimeoutExpired:

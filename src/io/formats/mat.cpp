@@ -133,7 +133,21 @@ void AppendUtf8(std::string& s, std::uint32_t cp) {
   }
 }
 
+// Whether v's data holds the n elements its dimensions say. libmatio hands over a damaged
+// element's data as stored, whatever the dimensions (issue 17's sanitizer run: a char array
+// inflated from a damaged zlib stream held fewer bytes than its dimensions, read past its end).
+bool HoldsElements(const matvar_t* v, std::size_t n) {
+  const std::size_t size = v->data_size > 0 ? static_cast<std::size_t>(v->data_size) : 1;
+  return v->data && n <= v->nbytes / size;
+}
+
+std::string ShortDataWarning(const matvar_t* v, const std::string& name, std::size_t n) {
+  return "variable " + name + ": its data holds " + std::to_string(v->nbytes) + " bytes, its dimensions need " +
+         std::to_string(n) + " elements of " + std::to_string(v->data_size) + " bytes; skipped (damaged file)";
+}
+
 // A char array as UTF-8: one string for a row vector, else a JSON array of its rows.
+// Precondition: HoldsElements(v, Numel(v)).
 nlohmann::json CharValue(const matvar_t* v) {
   const std::size_t rows = v->rank >= 1 ? v->dims[0] : 0;
   const std::size_t n = Numel(v);
@@ -205,6 +219,9 @@ void CollectNumeric(matvar_t* v, const std::string& name, Content& out) {
           if (v->isComplex) var.im[sp->ir[k] + c * rows] = im[k];
         }
     }
+  } else if (n > 0 && v->data && !HoldsElements(v, n)) {
+    out.warnings.push_back(ShortDataWarning(v, name, n));
+    return;
   } else if (v->isComplex) {
     auto* cs = static_cast<mat_complex_split_t*>(v->data);
     if (!cs || !ToDoubles(cs->Re, v->class_type, n, var.re) || !ToDoubles(cs->Im, v->class_type, n, var.im)) {
@@ -247,6 +264,10 @@ void Collect(matvar_t* v, const std::string& name, Content& out, int depth) {
       CollectNumeric(v, name, out);
       return;
     case MAT_C_CHAR:
+      if (n > 0 && v->data && !HoldsElements(v, n)) {
+        out.warnings.push_back(ShortDataWarning(v, name, n));
+        return;
+      }
       out.scalars[name] = CharValue(v);
       return;
     case MAT_C_STRUCT: {
