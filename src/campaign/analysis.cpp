@@ -177,7 +177,7 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
   const LeadingFit L = ChooseLeadingFit(R);
   if (L.fit && !L.passes) R.warnings.push_back("no fit passes its goodness-of-fit test: the " + FitTitle(L.which) +
                                                " is shown first as the closest (" + L.why + ")");
-  if (L.fit && L.other && L.passes && !(L.other->p_value && *L.other->p_value >= kFitPassP))
+  if (L.fit && L.other && L.passes && !L.other_passes)
     R.warnings.push_back("the " + FitTitle(L.other_which) + " is not used: " + L.why_not);
 }
 
@@ -198,7 +198,7 @@ LeadingFit ChooseLeadingFit(const CampaignResult& R) {
   LeadingFit L;
   auto set = [&](const fit::FitResult* lead, const char* which, const fit::FitResult* other, const char* other_which) {
     L.fit = lead, L.which = which, L.passes = passes(lead);
-    L.other = other, L.other_which = other ? other_which : "";
+    L.other = other, L.other_which = other ? other_which : "", L.other_passes = passes(other);
   };
   if (passes(C)) {
     set(C, "sim_corrected", F, "closed_form");

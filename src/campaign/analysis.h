@@ -93,7 +93,7 @@ struct LeadingFit {
   const fit::FitResult* fit = nullptr;    // nullptr: no converged fit
   const fit::FitResult* other = nullptr;  // the other converged fit, if any
   std::string which, other_which;         // "closed_form" or "sim_corrected"
-  bool passes = false;                    // `fit` passes its goodness-of-fit test
+  bool passes = false, other_passes = false;  // `fit`, `other` pass their goodness-of-fit tests
   std::string why, why_not;               // why `fit` leads; why `other` does not
 };
 LeadingFit ChooseLeadingFit(const CampaignResult& R);

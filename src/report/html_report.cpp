@@ -270,9 +270,10 @@ std::string ParamRow(const fit::ParameterEstimate& p) {
   std::string ci = "&mdash;";
   if (p.role != fit::ParameterEstimate::Role::kFixed) {
     if (!p.identifiable) ci = "not identifiable";
-    else if (p.ci95.valid)
-      ci = (p.ci95.lo_open ? "&le; " : "") + NumInterval(p.ci95.lo, p.ci95.hi, 5).lo + " &ndash; " +
-           NumInterval(p.ci95.lo, p.ci95.hi, 5).hi + (p.ci95.hi_open ? " (open)" : "");
+    else if (p.ci95.valid) {
+      const auto e = NumInterval(p.ci95.lo, p.ci95.hi, 5);
+      ci = (p.ci95.lo_open ? "&le; " : "") + e.lo + " &ndash; " + e.hi + (p.ci95.hi_open ? " (open)" : "");
+    }
   }
   return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" + Num(p.value, 6) + " " +
          Esc(p.unit) + "</td><td>" + ci + "</td><td>" + OrDash(p.stderr_, 3) + "</td><td>" + Esc(p.conditional_on) +
@@ -281,9 +282,9 @@ std::string ParamRow(const fit::ParameterEstimate& p) {
 
 // kappa's row; its standard error only when `with_stderr` (the corrected fit's row leaves it out).
 std::string KappaRow(const std::string& name, const fit::DerivedEstimate& k, bool with_stderr) {
+  const auto e = NumInterval(k.ci95.lo, k.ci95.hi, 5);
   return "<tr><td>" + name + "</td><td>derived</td><td>" + Num(k.value, 6) + "</td><td>" +
-         (k.ci95.valid ? NumInterval(k.ci95.lo, k.ci95.hi, 5).lo + " &ndash; " + NumInterval(k.ci95.lo, k.ci95.hi, 5).hi
-                       : "&mdash;") + "</td><td>" +
+         (k.ci95.valid ? e.lo + " &ndash; " + e.hi : "&mdash;") + "</td><td>" +
          (with_stderr ? OrDash(k.stderr_, 3) : "&mdash;") + "</td><td></td></tr>\n";
 }
 

@@ -58,6 +58,21 @@ def run(args, timeout=300):
     return p.stdout
 
 
+def predicted(F, v, xi_deg):
+    """Eq. (40)'s measured-frequency reading f_m = f_c / 2 from `roughvib predict`, for the
+    shipped slider (m = 2 g, w = 10.9 mm, k_l = 0.2, k_r = 0.25) and eps = 0.1."""
+    return json.loads(run(["predict", "--mass-kg", "0.002", "--width-m", "0.0109", "--kl", "0.2", "--kr", "0.25",
+                           "--eps", "0.1", "--xi-deg", str(xi_deg), "--load-N", str(F), "--speed-m-s", str(v),
+                           "--json"]))
+
+
+def write_gap_csv(path, F, v, x):
+    """A 10 kHz CSV recording of `x` in um with its load and speed in the header."""
+    with open(path, "w") as fh:
+        fh.write(f"# load_N: {F}\n# speed_m_s: {v}\n# rate_Hz: 10000\ngap (um)\n")
+        fh.writelines(f"{val:.4f}\n" for val in x)
+
+
 def analysed(out_dir, src_dir=campaign, extra=()):
     return json.loads(run(["analyze", src_dir, "-o", out_dir, "--json", *extra]))
 
@@ -77,14 +92,10 @@ if check == "leading_fit":
     points = [(0.3, 16.0), (0.45, 16.0), (0.6, 16.0), (0.45, 12.0), (0.45, 20.0)]
     recordings = []
     for i, (F, v) in enumerate(points):
-        pred = json.loads(run(["predict", "--mass-kg", "0.002", "--width-m", "0.0109", "--kl", "0.2", "--kr", "0.25",
-                               "--eps", "0.1", "--xi-deg", str(xi_true), "--load-N", str(F), "--speed-m-s", str(v),
-                               "--json"]))
+        pred = predicted(F, v, xi_true)
         t = np.arange(n) / fs
         x = 10 * np.sin(2 * np.pi * pred["f_m_Hz"] * t) + 0.3 * rng.standard_normal(n)
-        with open(os.path.join(d, f"point{i + 1}.csv"), "w") as fh:
-            fh.write(f"# load_N: {F}\n# speed_m_s: {v}\n# rate_Hz: 10000\ngap (um)\n")
-            fh.writelines(f"{val:.4f}\n" for val in x)
+        write_gap_csv(os.path.join(d, f"point{i + 1}.csv"), F, v, x)
         recordings.append({"file": f"point{i + 1}.csv"})
     manifest = {"slider": {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25}, "recordings": recordings,
                 "analysis": {"band_lo_Hz": 50, "band_hi_Hz": 1000},
@@ -547,9 +558,7 @@ elif check == "structural":
     points = [(0.3, 16.0), (0.45, 16.0), (0.6, 16.0), (0.45, 12.0), (0.45, 20.0), (0.6, 20.0)]
     recordings, truth = [], []
     for i, (F, v) in enumerate(points):
-        pred = json.loads(run(["predict", "--mass-kg", "0.002", "--width-m", "0.0109", "--kl", "0.2", "--kr", "0.25",
-                               "--eps", "0.1", "--xi-deg", str(xi_true), "--load-N", str(F), "--speed-m-s", str(v),
-                               "--json"]))
+        pred = predicted(F, v, xi_true)
         f0 = pred["f_m_Hz"]  # Eq. (40), the measured-frequency reading f_m = f_c / 2
         truth.append(f0)
         t = np.arange(n) / fs
@@ -563,9 +572,7 @@ elif check == "structural":
         phase = 2 * np.pi * np.cumsum(f0 + wander) / fs
         x = 10 * np.sin(phase) + 30 * np.sin(2 * np.pi * 600.0 * t + i) + 0.3 * rng.standard_normal(n)
         name = f"point{i + 1}.csv"
-        with open(os.path.join(d, name), "w") as fh:
-            fh.write(f"# load_N: {F}\n# speed_m_s: {v}\n# rate_Hz: 10000\ngap (um)\n")
-            fh.writelines(f"{val:.4f}\n" for val in x)
+        write_gap_csv(os.path.join(d, name), F, v, x)
         recordings.append({"file": name})
     manifest = {"slider": slider, "recordings": recordings,
                 "analysis": {"band_lo_Hz": 50, "band_hi_Hz": 1000},
@@ -600,9 +607,7 @@ elif check == "structural":
         t = np.arange(n) / fs
         x = 30 * np.sin(2 * np.pi * 600.0 * t + i) + 0.3 * rng.standard_normal(n)
         x += 5 * np.sin(2 * np.pi * 900.0 * t)  # a second mode
-        with open(os.path.join(d2, f"point{i + 1}.csv"), "w") as fh:
-            fh.write(f"# load_N: {F}\n# speed_m_s: {v}\n# rate_Hz: 10000\ngap (um)\n")
-            fh.writelines(f"{val:.4f}\n" for val in x)
+        write_gap_csv(os.path.join(d2, f"point{i + 1}.csv"), F, v, x)
     with open(os.path.join(d2, "campaign.json"), "w") as fh:
         json.dump(manifest, fh)
     s2 = analysed(os.path.join(d2, "analysis"), src_dir=d2)

@@ -97,22 +97,29 @@ TEST(Hdf5Record, ImportCsvThenReadBackBitIdentical) {
   EXPECT_TRUE(SameBits(back.channels[0].samples, direct.channels[0].samples));
 }
 
+// A record of one channel of three samples.
+Record OneChannel(const std::string& name, double dt_s) {
+  Record r;
+  Channel c;
+  c.name = name;
+  c.dt_s = dt_s;
+  c.samples = {1, 2, 3};
+  r.channels.push_back(c);
+  return r;
+}
+
+// The bytes of the file at `path`.
+std::string Bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
 TEST(Hdf5Record, ReadErrorsNameTheFile) {
   test::TempDir d;
   ExpectError([&] { ReadHdf5Record(d.File("t.h5", "not hdf5")); }, "t.h5: not an HDF5 file");
-  Record r;
-  Channel c;
-  c.name = "x";
-  c.dt_s = 1;
-  c.samples = {1, 2, 3};
-  r.channels.push_back(c);
-  WriteHdf5Record(r, d.Path("ok.h5"));
+  WriteHdf5Record(OneChannel("x", 1), d.Path("ok.h5"));
   // Truncated file: HDF5 cannot open it, or the data read fails; either way named.
-  std::string bytes;
-  {
-    std::ifstream f(d.Path("ok.h5"), std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(f), {});
-  }
+  const std::string bytes = Bytes(d.Path("ok.h5"));
   const std::string cut = d.File("cut.h5", bytes.substr(0, bytes.size() / 2));
   ExpectError([&] { ReadHdf5Record(cut); }, "cut.h5: ");
   EXPECT_FALSE(ValidateHdf5Record(cut, RecordLayout()).empty());
@@ -123,20 +130,11 @@ TEST(Hdf5Record, ReadErrorsNameTheFile) {
 // refuses it with the byte offset, and does not take other bytes for references.
 TEST(Hdf5Record, GlobalHeapReferenceToAMissingObjectIsRefused) {
   test::TempDir d;
-  Record r;
+  Record r = OneChannel("gap", 1e-5);
   r.surface = "SP400";  // variable-length string attributes: one global heap collection
   r.gauge = {"ADE 3046", 50e-6, 1e-6, 40e3, 2e5};
-  Channel c;
-  c.name = "gap";
-  c.dt_s = 1e-5;
-  c.samples = {1, 2, 3};
-  r.channels.push_back(c);
   WriteHdf5Record(r, d.Path("ok.h5"));
-  std::string bytes;
-  {
-    std::ifstream f(d.Path("ok.h5"), std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(f), {});
-  }
+  const std::string bytes = Bytes(d.Path("ok.h5"));
   const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
   EXPECT_TRUE(internal::ScanHdf5GlobalHeaps(u, bytes.size(), "ok.h5").empty());
   EXPECT_NO_THROW(internal::CheckHdf5GlobalHeaps(d.Path("ok.h5")));
