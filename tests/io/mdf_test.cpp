@@ -371,6 +371,44 @@ TEST(MdfFuzzRegressions, DzClaimBeyondDeflateRatio) {
   EXPECT_THAT(Err(bytes), HasSubstr("beyond deflate's 1032:1 limit"));
 }
 
+// A zlib stream holding `d` in one stored (uncompressed) deflate block (RFC 1950/1951), so the
+// test needs no zlib of its own.
+std::vector<std::uint8_t> ZlibStored(const std::vector<std::uint8_t>& d) {
+  std::vector<std::uint8_t> z = {0x78, 0x01, 0x01};
+  const auto n = static_cast<std::uint16_t>(d.size());
+  const auto nn = static_cast<std::uint16_t>(~n);
+  z.insert(z.end(), {static_cast<std::uint8_t>(n), static_cast<std::uint8_t>(n >> 8),
+                     static_cast<std::uint8_t>(nn), static_cast<std::uint8_t>(nn >> 8)});
+  z.insert(z.end(), d.begin(), d.end());
+  std::uint32_t a = 1, b = 0;  // Adler-32, stored big-endian
+  for (auto c : d) a = (a + c) % 65521, b = (b + a) % 65521;
+  const std::uint32_t adler = (b << 16) | a;
+  for (int k = 3; k >= 0; --k) z.push_back(static_cast<std::uint8_t>(adler >> (8 * k)));
+  return z;
+}
+
+// Fuzz finding 3: a ##DZ transposition parameter of 4,177,526,793 columns on 288 bytes ran the
+// column loop 4e9 times with no row to move (2 s in release on a 3.5 KB file). A parameter wider
+// than the data transposes nothing: the records read as stored. (The old loop gave the same
+// values, only late; scripts/fuzz-binary.sh's 10 s per-input limit is what catches a relapse.)
+TEST(MdfFuzzRegressions, DzTranspositionWiderThanTheData) {
+  Mdf4Builder plain;
+  const std::uint64_t dt = plain.Dt(3);
+  const std::vector<std::uint8_t> records(plain.b.begin() + static_cast<std::ptrdiff_t>(dt + 24), plain.b.begin() + static_cast<std::ptrdiff_t>(dt + 24 + 30));
+  Mdf4Builder m;
+  std::vector<std::uint8_t> dz(24, 0);
+  dz[0] = 'D', dz[1] = 'T', dz[2] = 1;  // transposition + deflate
+  Mdf4Builder::Put<std::uint32_t>(dz, 4, 0xFFFFFFFFu);
+  Mdf4Builder::Put<std::uint64_t>(dz, 8, records.size());
+  const auto z = ZlibStored(records);
+  Mdf4Builder::Put<std::uint64_t>(dz, 16, z.size());
+  dz.insert(dz.end(), z.begin(), z.end());
+  auto bytes = m.Build(m.Block("##DZ", {}, dz), 3);
+  EXPECT_EQ(MdfFuzzOneInput(bytes.data(), bytes.size()), 0);
+  mdf::File f = mdf::File::FromBytes(bytes, "wide.mf4");
+  EXPECT_THAT(f.ReadPhysical(Find(f, "value")), ElementsAre(0, -3, -6));
+}
+
 TEST(MdfFuzzRegressions, ReplayCommittedInputs) {
   for (const auto& e : std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/mdf")) {
     auto b = binary::ReadWholeFile(e.path().string());

@@ -165,12 +165,14 @@ void AppendData(const Reader4& r, std::uint64_t off, std::vector<std::uint8_t>& 
     if (zip == 0) {
       out.insert(out.end(), raw.begin(), raw.end());
     } else if (zip == 1) {
-      // Transposition: the first rows*param bytes were stored column by column.
+      // Transposition: the first rows*param bytes were stored column by column. A parameter
+      // wider than the data leaves no whole row, so nothing was transposed (rows = 0); the
+      // loop is skipped then, not run 2^32 times for nothing (a fuzzed 3.5 KB file took 2 s).
       if (param == 0) Fail(r.name, off + 24 + 4, "##DZ transposition parameter 0");
       const std::uint64_t rows = org_len / param;
       const std::size_t base = out.size();
       out.resize(base + org_len);
-      for (std::uint64_t j = 0; j < param; ++j)
+      for (std::uint64_t j = 0; rows > 0 && j < param; ++j)
         for (std::uint64_t i = 0; i < rows; ++i) out[base + i * param + j] = raw[j * rows + i];
       std::copy(raw.begin() + static_cast<std::ptrdiff_t>(rows * param), raw.end(),
                 out.begin() + static_cast<std::ptrdiff_t>(base + rows * param));
