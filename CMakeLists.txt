@@ -26,13 +26,6 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 
-# Provenance: version and git hash compiled into every output.
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12
-                OUTPUT_VARIABLE ROUGHVIB_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ROUGHVIB_GIT)
-  set(ROUGHVIB_GIT "unknown")
-endif()
-
 add_subdirectory(src)
 
 if(ROUGHVIB_BUILD_TESTS)
