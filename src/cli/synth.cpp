@@ -29,13 +29,23 @@ void SetupSynth(CLI::App& app, const Streams& io) {
   sub->add_option("--speed-series-load-N", o->speed_series_load_N, "Load of the speed series [N]")->capture_default_str();
   sub->add_option("--duration-s", o->duration_s, "Duration of each steady recording [s]")->capture_default_str();
   sub->add_option("--sample-rate-Hz", o->sample_rate_Hz, "DAQ sample rate [Hz]")->capture_default_str();
+  sub->add_option("--gauge-range-m", o->gauge_range_m, "Gauge range +-R [m] (the paper's ADE 3046: 5e-05, which these bounces exceed)")->capture_default_str();
+  sub->add_option("--gauge-resolution-m", o->gauge_resolution_m, "Gauge resolution [m]")->capture_default_str();
+  sub->add_option("--gauge-model", o->gauge_model, "Gauge description stored in each record")->capture_default_str();
   sub->add_option("--gauge-noise-m", o->gauge_noise_m, "RMS gauge noise [m]")->capture_default_str();
   sub->add_option("--run-up-duration-s", o->run_up_duration_s, "Duration of the run-up record [s]")->capture_default_str();
   sub->add_flag("!--no-run-up", o->run_up, "Leave out the run-up record");
   sub->add_flag("!--no-lifted", o->lifted, "Leave out the record without a bounce");
-  sub->callback([o, io] {
+  sub->callback([o, io, sub] {
     o->progress = ProgressFor(io);
-    o->command = "roughvib synth -o " + o->out_dir + " --seed " + std::to_string(o->seed);
+    // The command as given (every option set on the line), for the files' provenance.
+    o->command = "roughvib synth";
+    for (const CLI::Option* opt : sub->get_options()) {
+      if (opt->count() == 0 || opt->get_name() == "--help") continue;
+      o->command += " " + opt->get_name();
+      if (opt->get_expected_min() > 0)
+        for (const auto& v : opt->results()) o->command += " " + v;
+    }
     const auto s = study::SynthesizeCampaign(*o);
     for (const auto& l : s.lines) *io.out << l << "\n";
     *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in " << s.wall_s << " s\n";

@@ -119,7 +119,7 @@ io::Record MakeRecord(const SynthCampaignOptions& o, std::vector<double> gauge_m
   r.surface = o.surface;
   r.slider.mass_kg = o.mass_kg;
   r.slider.width_m = o.width_m;
-  r.gauge.model = "ADE MicroSense 3046 (simulated)";
+  r.gauge.model = o.gauge_model;
   r.gauge.range_m = o.gauge_range_m;
   r.gauge.resolution_m = o.gauge_resolution_m;
   r.gauge.bandwidth_Hz = o.gauge_bandwidth_Hz;
@@ -147,6 +147,9 @@ void Write(const SynthCampaignOptions& o, io::Record& r, const std::string& name
 SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
   if (o.out_dir.empty()) throw Error("synth: no output folder (-o DIR)");
   if (!(o.sample_rate_Hz > 0) || !(o.duration_s > 0)) throw Error("synth: sample rate and duration must be > 0");
+  if (!(o.gauge_range_m > 0) || !(o.gauge_resolution_m > 0))
+    throw Error("synth: --gauge-range-m and --gauge-resolution-m must be > 0 (got " + Fmt(o.gauge_range_m) + " and " +
+                Fmt(o.gauge_resolution_m) + ")");
   if (o.gauge_range_m / o.gauge_resolution_m > 32767)
     throw Error("synth: range / resolution = " + Fmt(o.gauge_range_m / o.gauge_resolution_m) +
                 " does not fit the 16-bit integer storage");

@@ -6,10 +6,11 @@
 // at its load and speed, its vertical displacement x(t) measured by a model of the ADE 3046
 // capacitance gauge (Sec. 6): zero at the record's mean stand-off, plus spindle runout at the
 // harmonics of the spindle rotation, through a 2nd-order Butterworth low-pass at the gauge
-// bandwidth (40 kHz), plus white electronic noise, clipped to the range (+-50 um) and quantised
-// to the resolution (1 um). With the paper's mass and loads Eq. (40)'s bounce is ~0.3 mm high,
-// far above the +-50 um range, so these records clip, as that gauge would; the importer and the
-// report say so.
+// bandwidth (40 kHz), plus white electronic noise, clipped to the range and quantised to the
+// resolution (1 um). With the paper's mass, loads and speeds the simulated bounce is 0.5-2.3 mm
+// peak to peak (h ~ v_s^2 m / F), 10-46 times the paper's +-50 um gauge range, so the default
+// gauge here has +-2.5 mm (below); with the paper's range the records clip, as that gauge would,
+// and the importer and the report say so.
 // Spindles: the paper's disks turn at 3600 rpm (Conner) and 5400 rpm (Maxtor); a record uses
 // the 3600 rpm disk when the track radius v_s / (2 pi f_rot) fits it (<= max_radius_m), else
 // the 5400 rpm one. One run-up record accelerates 3600 -> 5400 rpm on one track (12 -> 18 m/s) (speed
@@ -42,8 +43,12 @@ struct SynthCampaignOptions {
   // Recording.
   double duration_s = 2.0;              // per steady record
   double sample_rate_Hz = 100e3;        // DAQ rate (above twice the gauge bandwidth)
-  // Gauge (ADE MicroSense 3046, Sec. 6).
-  double gauge_range_m = 50e-6, gauge_resolution_m = 1e-6, gauge_bandwidth_Hz = 40e3;
+  // Gauge: Sec. 6's ADE MicroSense 3046 (1 um resolution, 40 kHz) but with a +-2.5 mm range.
+  // The bounce is up to 2.3 mm peak to peak (see above), so the 3046's +-50 um range pins
+  // 83-96% of the samples at its limits; a rig engineer would choose a longer-range probe.
+  // --gauge-range-m 5e-5 gives the paper's gauge, clipped records and all.
+  double gauge_range_m = 2.5e-3, gauge_resolution_m = 1e-6, gauge_bandwidth_Hz = 40e3;
+  std::string gauge_model = "capacitance gauge, +-2.5 mm range (simulated)";
   double gauge_noise_m = 0.4e-6;        // RMS white electronic noise before quantisation
   // Spindle runout amplitudes of harmonics 1, 2, ... [m].
   std::vector<double> runout_m = {3e-6, 1.5e-6, 1e-6, 0.7e-6, 0.5e-6};

@@ -4,7 +4,7 @@
 usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
   kappa     analyze examples/campaign-sp400 --json: summary.json contract keys, the generator's
             true kappa inside the fitted 95% interval, the lifted record listed without a peak,
-            every output file present
+            every output file present, the records inside the gauge range (under 1% at its limits)
   cache     a copy of the campaign analysed twice: the second run reuses every record; after one
             sample of one file is changed (h5py), exactly that file is analysed again
   chromium  (after kappa) report.html rendered by headless Chromium: every figure has a non-empty SVG, every
@@ -12,7 +12,8 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
   chromium_rough  (after rough) the same for the rough campaign's report, plus its rough column,
             triangles and summary sentence (WORK_DIR/report-screenshot-rough.png)
   synth     `roughvib synth` with a small configuration writes a campaign that validates against
-            data_schema/campaign.schema.json and analyses
+            data_schema/campaign.schema.json and analyses; with the paper's +-50 um gauge range
+            every record is warned of as clipped
   rough     analyze examples/campaign-sp400-rough (simulate.rough): a rough-surface prediction at
             every point, equal to `roughvib ensemble` run by hand with the campaign's values, the
             closed form's trends (up with load, down with speed), results.h5 and report.html carry
@@ -132,6 +133,20 @@ elif check == "kappa":
     for k in ["fit", "operating_points", "warnings"]:
         if k not in s:
             fail(f"summary.json lacks {k}")
+    # Issue 16: the shipped records stay inside the gauge range (read with h5py, not roughvib):
+    # under 1% of samples at the limits, and no clipping warning anywhere.
+    import h5py
+    import numpy as np
+    for f in sorted(os.listdir(campaign)):
+        if f.endswith(".h5"):
+            with h5py.File(os.path.join(campaign, f), "r") as h:
+                d = h["channels/ch0000/data"]
+                x, R = d[()] * d.attrs["conversion"], h["metadata/gauge/range_m"][()]
+                at = float(np.mean(np.abs(x) >= R - 0.5 * d.attrs["resolution"]))
+                if at >= 0.01:
+                    fail(f"{f}: {100 * at:.1f}% of the samples at the gauge limits +-{R} m")
+    if any("clipp" in w for w in s["warnings"]):
+        fail(f"a clipping warning on the shipped example: {s['warnings']}")
     for op in s["operating_points"]:
         for k in ["file", "load_N", "speed_m_s", "main_peak_Hz", "main_peak_sigma_Hz",
                   "predicted_closed_form_Hz", "predicted_sim_Hz"]:
@@ -176,7 +191,6 @@ elif check == "kappa":
     sims = [op["predicted_sim_Hz"] for op in s["operating_points"] if op["series"]]
     if not all(v is not None and v > 0 for v in sims):
         fail(f"simulator predictions missing: {sims}")
-    import h5py
     with h5py.File(os.path.join(out, "results.h5"), "r") as h:
         if h.attrs["schema"] != "roughvib.campaign-results":
             fail("results.h5 schema attribute")
@@ -306,6 +320,18 @@ elif check == "synth":
     s = analysed(os.path.join(out, "analysis"), out)
     if s["fit"] is None or s["fit"]["status"] != "converged":
         fail("small synthetic campaign did not fit")
+    # The paper's own gauge range (+-50 um) is far below these bounces: the records clip, and
+    # the analysis says so for each of them.
+    clipped = os.path.join(work, "synth-small-clipped")
+    shutil.rmtree(clipped, ignore_errors=True)
+    run(["synth", "-o", clipped, "--seed", "7", "--duration-s", "0.5", "--loads-N", "0.3", "0.5",
+         "--speeds-m-s", "12", "--no-run-up", "--no-lifted", "--sample-rate-Hz", "50000", "--gauge-range-m", "5e-5"])
+    c = analysed(os.path.join(clipped, "analysis"), clipped, extra=["--no-cache"])
+    warned = {m["file"] for m in manifest["recordings"] if any(m["file"] in w and "the gauge clipped" in w for w in c["warnings"])}
+    if len(warned) != 3:
+        fail(f"clipping warned for {sorted(warned)} of 3 records: {c['warnings']}")
+    if "gauge-range-m 5e-5" not in json.load(open(os.path.join(clipped, "campaign.json")))["comment"]:
+        fail("campaign.json's comment does not give the command with its gauge range")
     print("ok")
 elif check == "rough":
     rough = os.path.join(src, "examples", "campaign-sp400-rough")

@@ -129,33 +129,33 @@ TEST(Series, FromPeaksJson) {
   EXPECT_EQ(SeriesFromPeaksJson(wrapped, "w.json").points.size(), 3u);
 }
 
-// series.csv exactly as `roughvib analyze examples/campaign-sp400 -o DIR` writes it
-// (report/campaign_outputs.cpp SeriesCsv; the second series name quoted as CsvField quotes a
-// name with a comma).
+// series.csv as `roughvib analyze examples/campaign-sp400 -o DIR` writes it (report/
+// campaign_outputs.cpp SeriesCsv), with the second series name quoted as CsvField quotes a name
+// with a comma (CSV allows quotes around any field).
 const char* kAnalyzeCsv =
     "series,file,load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz,model_Hz,residual_Hz,normalized_residual\n"
-    "frequency vs load at 16 m/s,rec-01-F0.3N-v16ms.h5,0.3,16,84.49645463,0.4416727183,92.0914792,-7.595024568,-17.19604642\n"
-    "frequency vs load at 16 m/s,rec-02-F0.4N-v16ms.h5,0.4,16,118.7521723,0.2087433074,122.7886389,-4.036466604,-19.33698692\n"
-    "frequency vs load at 16 m/s,rec-03-F0.45N-v16ms.h5,0.45,16,135.0424054,0.1740801903,138.1372188,-3.094813379,-17.77809051\n"
-    "frequency vs load at 16 m/s,rec-04-F0.55N-v16ms.h5,0.55,16,167.3258526,0.1043951047,168.8343785,-1.508525909,-14.45015945\n"
-    "frequency vs load at 16 m/s,rec-05-F0.65N-v16ms.h5,0.65,16,199.1756827,0.1195118494,199.5315383,-0.3558555835,-2.97757574\n"
-    "\"frequency vs speed, 0.45 N\",rec-06-F0.45N-v10ms.h5,0.45,10,224.2098215,0.113710603,221.0195501,3.190271437,28.05605945\n"
-    "\"frequency vs speed, 0.45 N\",rec-07-F0.45N-v12ms.h5,0.45,12,185.2735007,0.09983985982,184.1829584,1.090542348,10.92291546\n"
-    "\"frequency vs speed, 0.45 N\",rec-08-F0.45N-v14ms.h5,0.45,14,156.9294066,0.1413404854,157.8711072,-0.9417005841,-6.662638671\n"
-    "\"frequency vs speed, 0.45 N\",rec-09-F0.45N-v18ms.h5,0.45,18,117.145351,0.2654644595,122.7886389,-5.643287969,-21.25816759\n";
+    "frequency vs load at 16 m/s,rec-01-F0.3N-v16ms.h5,0.3,16,84.6379612,0.382716973,92.10553876,-7.467577558,-19.5120104\n"
+    "frequency vs load at 16 m/s,rec-02-F0.4N-v16ms.h5,0.4,16,118.2954964,0.207040055,122.807385,-4.511888565,-21.79234624\n"
+    "frequency vs load at 16 m/s,rec-03-F0.45N-v16ms.h5,0.45,16,135.0381507,0.1701517198,138.1583081,-3.120157486,-18.33750191\n"
+    "frequency vs load at 16 m/s,rec-04-F0.55N-v16ms.h5,0.55,16,167.3642357,0.1405655014,168.8601544,-1.495918659,-10.6421465\n"
+    "frequency vs load at 16 m/s,rec-05-F0.65N-v16ms.h5,0.65,16,199.0573653,0.1266755648,199.5620006,-0.5046353395,-3.983683358\n"
+    "\"frequency vs speed at 0.45 N\",rec-06-F0.45N-v10ms.h5,0.45,10,224.2822896,0.1204451637,221.053293,3.228996585,26.80885214\n"
+    "\"frequency vs speed at 0.45 N\",rec-07-F0.45N-v12ms.h5,0.45,12,185.4181066,0.1115379748,184.2110775,1.207029044,10.82168693\n"
+    "\"frequency vs speed at 0.45 N\",rec-08-F0.45N-v14ms.h5,0.45,14,156.8509109,0.1684182725,157.8952093,-1.044298371,-6.200623935\n"
+    "\"frequency vs speed at 0.45 N\",rec-09-F0.45N-v18ms.h5,0.45,18,116.6753927,0.2787732413,122.807385,-6.131992353,-21.99634485\n";
 
 TEST(Series, AnalyzeSeriesCsvSplitsBySeriesColumn) {
   const std::vector<Series> list = SeriesListFromCsv(kAnalyzeCsv, "series.csv");
   ASSERT_EQ(list.size(), 2u);
   EXPECT_EQ(list[0].name, "frequency vs load at 16 m/s");
-  EXPECT_EQ(list[1].name, "frequency vs speed, 0.45 N");
+  EXPECT_EQ(list[1].name, "frequency vs speed at 0.45 N");
   ASSERT_EQ(list[0].points.size(), 5u);
   ASSERT_EQ(list[1].points.size(), 4u);
   EXPECT_EQ(list[0].points[0].record, "rec-01-F0.3N-v16ms.h5");  // the "file" column
   EXPECT_EQ(list[0].points[0].load_N, 0.3);
   EXPECT_EQ(list[1].points[3].speed_m_s, 18.0);
-  EXPECT_EQ(list[1].points[3].frequency_Hz, 117.145351);
-  EXPECT_EQ(list[1].points[3].frequency_sigma_Hz, 0.2654644595);
+  EXPECT_EQ(list[1].points[3].frequency_Hz, 116.6753927);
+  EXPECT_EQ(list[1].points[3].frequency_sigma_Hz, 0.2787732413);
   EXPECT_EQ(list[1].points[0].location, "series.csv:7");
   // One series expected, several found: named.
   EXPECT_THAT(ErrorOf([] { SeriesFromCsv(kAnalyzeCsv, "series.csv"); }),
@@ -186,8 +186,8 @@ TEST(Series, AnalyzeSeriesCsvFitsToAnalyzesModel) {
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.residuals.size(), 9u);
   const std::vector<Series> list = SeriesListFromCsv(kAnalyzeCsv, "series.csv");
-  const double model[] = {92.0914792, 122.7886389, 138.1372188, 168.8343785, 199.5315383,
-                          221.0195501, 184.1829584, 157.8711072, 122.7886389};
+  const double model[] = {92.10553876, 122.807385, 138.1583081, 168.8601544, 199.5620006,
+                          221.053293, 184.2110775, 157.8952093, 122.807385};
   for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(r.residuals[i].model_Hz, model[i], 1e-6) << i;
   std::remove(path.c_str());
 }
