@@ -4,8 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "io/formats/binary_common.h"
 #include "io/formats/mdf.h"
@@ -428,6 +430,7 @@ struct Mdf3Builder {
   std::vector<std::uint8_t> b = std::vector<std::uint8_t>(64, 0);
   std::string unit = "mm";  // of the value channels' conversion, at most 19 characters
   std::uint16_t cc_type = 0, cc_count = 2;  // the conversion: parametric linear, 2 parameters
+  std::uint16_t value_bits = 16, value_dtype = 0, record_bytes = 10;  // u16 values after the f64 time
   Mdf3Builder() {
     std::memcpy(b.data(), "MDF     3.30    synth   ", 24);
     Put<std::uint16_t>(28, 330);
@@ -473,14 +476,14 @@ struct Mdf3Builder {
     for (auto it = groups.rbegin(); it != groups.rend(); ++it) {
       std::string vname(1, 'v');
       vname.append(std::to_string(it->first));
-      std::uint32_t v = Channel(vname.c_str(), 0, 64, 16, 0, 0, true);
+      std::uint32_t v = Channel(vname.c_str(), 0, 64, value_bits, value_dtype, 0, true);
       std::uint32_t t = Channel("t", 1, 0, 64, 3, v, false);
       std::uint32_t cg = Block("CG", 30);
       Put<std::uint32_t>(cg + 4, next_cg);
       Put<std::uint32_t>(cg + 8, t);
       Put<std::uint16_t>(cg + 16, it->first);
       Put<std::uint16_t>(cg + 18, 2);
-      Put<std::uint16_t>(cg + 20, 10);
+      Put<std::uint16_t>(cg + 20, record_bytes);
       Put<std::uint32_t>(cg + 22, it->second);
       next_cg = cg;
     }
@@ -535,6 +538,31 @@ TEST(MdfFuzzRegressions, Mdf3TableConversionWithoutEntries) {
   mdf::File f = mdf::File::FromBytes(bytes, "cc.mdf");
   EXPECT_THAT([&] { (void)f.ReadPhysical(Find(f, "v0")); },
               ThrowsMessage<Error>(HasSubstr("channel \"v0\": its conversion holds 0 parameter(s), needs 2")));
+}
+
+// Fuzz finding: a NaN sample through a one-entry table (key 1, value 0.5) passed both end tests
+// and read the table past its end. NaN stays NaN; other samples take the one value. (The read past
+// the end shows only under AddressSanitizer, as in scripts/fuzz-binary.sh; here the values.)
+TEST(MdfFuzzRegressions, Mdf3NanThroughAOneEntryTable) {
+  std::vector<std::uint8_t> d;
+  for (float v : {std::numeric_limits<float>::quiet_NaN(), 3.0f, -2.0f}) {
+    const double t = 0.25 * static_cast<double>(d.size() / 12);
+    const auto at = d.size();
+    d.resize(at + 12);
+    std::memcpy(d.data() + at, &t, 8);
+    std::memcpy(d.data() + at + 8, &v, 4);
+  }
+  Mdf3Builder m;
+  m.cc_type = 1, m.cc_count = 1;  // table with interpolation, one (key, value) pair
+  m.value_bits = 32, m.value_dtype = 2, m.record_bytes = 12;  // IEEE float32
+  auto bytes = m.Build(0, {{0, 3}}, d);
+  EXPECT_EQ(MdfFuzzOneInput(bytes.data(), bytes.size()), 0);
+  const mdf::File f = mdf::File::FromBytes(bytes, "nan.mdf");
+  const auto v = f.ReadPhysical(Find(f, "v0"));
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_TRUE(std::isnan(v[0]));
+  EXPECT_EQ(v[1], 0.5);
+  EXPECT_EQ(v[2], 0.5);
 }
 
 // "in/s" was known to the text importers only before every importer shared one unit table.

@@ -779,7 +779,10 @@ std::vector<double> File::ReadPhysical(std::size_t idx) const {
     case kTableInterp: case kTableNearest: {
       const std::size_t n = p.size() / 2;
       for (double& x : v) {
-        if (x <= p[0]) { x = p[1]; continue; }
+        // NaN fails both end tests below and would index past a one-entry table (the MDF
+        // fuzzer); it stays NaN, and a one-entry table is a constant.
+        if (std::isnan(x)) continue;
+        if (x <= p[0] || n == 1) { x = p[1]; continue; }
         if (x >= p[2 * (n - 1)]) { x = p[2 * n - 1]; continue; }
         std::size_t i = 0;
         while (i + 1 < n && p[2 * (i + 1)] < x) ++i;
