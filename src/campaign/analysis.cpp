@@ -1,6 +1,7 @@
 #include "campaign/analysis.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "campaign/cache.h"
@@ -185,6 +186,17 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
 
 std::string FitTitle(const std::string& which) {
   return which == "sim_corrected" ? "simulator-corrected fit" : "closed-form fit (Eq. (40))";
+}
+
+FrequencyLaw LawOf(const fit::FitResult& f, std::optional<double> mass_kg) {
+  FrequencyLaw law;
+  if (f.pinned.empty() || !mass_kg || !(*mass_kg > 0)) return law;
+  const fit::DerivedEstimate& C = f.pinned.front().value;
+  if (!C.available || !C.ci95.valid || !std::isfinite(C.value)) return law;
+  law.available = true;
+  law.c = C.value, law.c_lo = C.ci95.lo, law.c_hi = C.ci95.hi;
+  law.c_prime = C.value / *mass_kg, law.c_prime_lo = C.ci95.lo / *mass_kg, law.c_prime_hi = C.ci95.hi / *mass_kg;
+  return law;
 }
 
 LeadingFit ChooseLeadingFit(const CampaignResult& R) {

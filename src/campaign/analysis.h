@@ -97,6 +97,18 @@ struct LeadingFit {
   std::string why, why_not;               // why `fit` leads; why `other` does not
 };
 LeadingFit ChooseLeadingFit(const CampaignResult& R);
+// A fit's frequency law, f = C' F / v_s (Eq. (40) at the fitted kappa: C' = K_lr / (4 m kappa)),
+// from the number its series pin, C = f m v_s / F (fit::FitResult::pinned, the first series'),
+// divided by the slider's mass: C' in Hz (m/s) / N (= 1/kg), with its 95% interval. Not available
+// without a pinned number with an interval, or without the mass. For the simulator-corrected fit
+// the law holds for the frequencies divided by the simulator's departure from Eq. (40).
+struct FrequencyLaw {
+  bool available = false;
+  double c = 0, c_lo = 0, c_hi = 0;                    // C = f m v_s / F [-]
+  double c_prime = 0, c_prime_lo = 0, c_prime_hi = 0;  // C' = C / m [Hz (m/s) / N]
+};
+FrequencyLaw LawOf(const fit::FitResult& f, std::optional<double> mass_kg);
+
 // "closed-form fit (Eq. (40))" or "simulator-corrected fit" for `which`.
 std::string FitTitle(const std::string& which);
 

@@ -67,7 +67,11 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   for (const auto& s : r.no_peak) os << "no clear peak: " << s << "\n";
   // The fit's brief report, then the answer: the leading fit (campaign::ChooseLeadingFit's rule,
   // as in report.html) and the other one with why it was not chosen.
-  auto values = [&os](const fit::FitResult& f) {
+  auto values = [&os, &c](const fit::FitResult& f) {
+    const campaign::FrequencyLaw law = campaign::LawOf(f, c.slider.mass_kg);
+    if (law.available)
+      os << "  law: f = C' F / v_s, C' = " << Num(law.c_prime, 6) << " Hz (m/s)/N  (95%: " << Num(law.c_prime_lo, 6) << " .. "
+         << Num(law.c_prime_hi, 6) << ")\n";
     if (f.kappa.available)
       os << "  kappa = " << Num(f.kappa.value, 6)
          << (f.kappa.ci95.valid ? "  (95%: " + Num(f.kappa.ci95.lo, 6) + " .. " + Num(f.kappa.ci95.hi, 6) + ")" : "") << "\n";

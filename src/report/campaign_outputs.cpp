@@ -87,6 +87,19 @@ void WriteCampaignOutputs(CampaignResult& R) {
                                               {"other", L.other ? nlohmann::json(L.other_which) : nlohmann::json(nullptr)},
                                               {"why_not", L.why_not}, {"rule", campaign::kLeadingFitRule}}
                              : nlohmann::json(nullptr);
+    // Its frequency law f = C' F / v_s (campaign::LawOf), null when not available.
+    const campaign::FrequencyLaw law = L.fit ? campaign::LawOf(*L.fit, R.campaign.slider.mass_kg) : campaign::FrequencyLaw{};
+    if (L.fit) {
+      nlohmann::json j(nullptr);
+      if (law.available) {
+        j["law"] = std::string("f = C' F / v_s");
+        j["c_prime_Hz_m_per_s_per_N"] = law.c_prime;
+        j["c_prime_ci95"] = {law.c_prime_lo, law.c_prime_hi};
+        j["f_m_v_s_per_F"] = law.c;
+        j["f_m_v_s_per_F_ci95"] = {law.c_lo, law.c_hi};
+      }
+      S["leading_fit"]["frequency_law"] = j;
+    }
   }
   S["operating_points"] = nlohmann::json::array();
   for (const auto& op : R.points) {

@@ -116,7 +116,7 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
     const auto e = NumInterval(p.ci95.lo, p.ci95.hi, 4);  // the value with its interval's digits
     std::string s = std::string(lead ? "<b>" : "") +
                     Esc(p.name == "xi_deg" ? "sawtooth angle xi" : p.name == "eps" ? "restitution eps" : p.name) + " = " +
-                    Num(p.value, interval ? e.digits : 4) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + (lead ? "</b>" : "");
+                    (interval ? e.Value(p.value) : Num(p.value, 4)) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + (lead ? "</b>" : "");
     if (!p.identifiable) s += " (not identifiable on its own)";
     else if (interval) s += " (95% interval " + e.lo + " to " + e.hi + ")";
     parts.push_back(s);
@@ -135,11 +135,25 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
   if (F.kappa.available) {
     const auto e = NumInterval(F.kappa.ci95.lo, F.kappa.ci95.hi, 4);
     h << " The launch-velocity ratio " << (lead ? "<b>" : "") << "kappa = xdot_E / v_s = "
-      << Num(F.kappa.value, F.kappa.ci95.valid ? e.digits : 4) << (lead ? "</b>" : "");
+      << (F.kappa.ci95.valid ? e.Value(F.kappa.value) : Num(F.kappa.value, 4)) << (lead ? "</b>" : "");
     if (F.kappa.ci95.valid) h << " (95% interval " << e.lo << " to " << e.hi << ")";
     h << ".";
   }
   h << "</p>\n";
+}
+
+// The leading fit's frequency law, f = C' F / v_s with C''s interval (campaign::LawOf).
+void FrequencyLawText(std::ostringstream& h, const Campaign& c, const fit::FitResult& F, bool corrected) {
+  const campaign::FrequencyLaw law = campaign::LawOf(F, c.slider.mass_kg);
+  if (!law.available) return;
+  const auto e = NumInterval(law.c_prime_lo, law.c_prime_hi, 4), k = NumInterval(law.c_lo, law.c_hi, 4);
+  h << "<p id=\"frequency-law\">Frequency law: <b>f = C' F / v_s with C' = " << e.Value(law.c_prime)
+    << " Hz&middot;(m/s)/N</b> (95% interval " << e.lo << " to " << e.hi << "), i.e. f m v_s / F = " << k.Value(law.c) << " ("
+    << k.lo << " to " << k.hi << ") for this slider (m = " << Num(*c.slider.mass_kg, 4) << " kg; Eq. (40): f m v_s / F = K_lr / (4 kappa))"
+    << (corrected ? ". It holds for the measured frequencies divided by the simulator's departure from Eq. (40) at each "
+                    "operating point (table below: simulator against closed form)"
+                  : "")
+    << ".</p>\n";
 }
 
 // What kappa means, and how well the model explains the `in_fit` fitted points.
@@ -235,6 +249,7 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
     // The leading fit first (campaign::ChooseLeadingFit: the one passing its own test), then the other.
     const std::string title = campaign::FitTitle(L.which);
     FittedValues(h, *L.fit, true, std::string(1, static_cast<char>(std::toupper(title[0]))) + title.substr(1));
+    FrequencyLawText(h, c, *L.fit, L.which == "sim_corrected");
     h << "<p id=\"leading-fit\">" << (L.passes ? "Shown first because " : "<b>No fit passes its test:</b> shown first because ")
       << Esc(L.why) << ". Rule: " << Esc(campaign::kLeadingFitRule) << ".</p>\n";
     MeaningAndGoodness(h, *L.fit, in_fit);
@@ -275,15 +290,19 @@ std::string ParamRow(const fit::ParameterEstimate& p) {
       ci = (p.ci95.lo_open ? "&le; " : "") + e.lo + " &ndash; " + e.hi + (p.ci95.hi_open ? " (open)" : "");
     }
   }
-  return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" + Num(p.value, 6) + " " +
-         Esc(p.unit) + "</td><td>" + ci + "</td><td>" + OrDash(p.stderr_, 3) + "</td><td>" + Esc(p.conditional_on) +
+  // A fixed parameter has no standard error (it was not estimated): a dash, not "0".
+  const bool fixed = p.role == fit::ParameterEstimate::Role::kFixed;
+  const bool interval = !fixed && p.identifiable && p.ci95.valid;
+  return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" +
+         (interval ? NumInterval(p.ci95.lo, p.ci95.hi, 5).Value(p.value) : Num(p.value, 6)) + " " + Esc(p.unit) + "</td><td>" +
+         ci + "</td><td>" + (fixed ? std::string("&mdash;") : OrDash(p.stderr_, 3)) + "</td><td>" + Esc(p.conditional_on) +
          "</td></tr>\n";
 }
 
 // kappa's row; its standard error only when `with_stderr` (the corrected fit's row leaves it out).
 std::string KappaRow(const std::string& name, const fit::DerivedEstimate& k, bool with_stderr) {
   const auto e = NumInterval(k.ci95.lo, k.ci95.hi, 5);
-  return "<tr><td>" + name + "</td><td>derived</td><td>" + Num(k.value, 6) + "</td><td>" +
+  return "<tr><td>" + name + "</td><td>derived</td><td>" + (k.ci95.valid ? e.Value(k.value) : Num(k.value, 6)) + "</td><td>" +
          (k.ci95.valid ? e.lo + " &ndash; " + e.hi : "&mdash;") + "</td><td>" +
          (with_stderr ? OrDash(k.stderr_, 3) : "&mdash;") + "</td><td></td></tr>\n";
 }
@@ -409,21 +428,45 @@ void FrequencyPlot(std::ostringstream& h, const CampaignResult& R, bool vs_load)
 
 // ---- Residuals and measured versus predicted.
 
-void ResidualsPlot(std::ostringstream& h, const fit::FitResult& F) {
+// Normalised residuals of fit F, one panel per series, against what the series varies (load or
+// speed): a trend across a panel is a dependence the model misses, which an index axis hid.
+void ResidualsPlot(std::ostringstream& h, const fit::FitResult& F, const std::string& title) {
   Range yr;
   for (const auto& p : F.residuals) yr.Add(p.normalized), yr.Add(0);
   yr.Add(-2.5), yr.Add(2.5);
   yr.Pad(0.05);
-  const double x1 = F.residuals.size() - 0.5;  // point i at x = i, in a slot of width 1
-  Plot pl(-0.5, x1, yr.lo, yr.hi, "operating point (index, see the table)", "normalised residual (f - model) / sigma");
-  pl.Line({-0.5, x1}, {0, 0}, "#333", 1);
-  pl.Line({-0.5, x1}, {2, 2}, "#999", 1, "4,3");
-  pl.Line({-0.5, x1}, {-2, -2}, "#999", 1, "4,3");
-  for (std::size_t i = 0; i < F.residuals.size(); ++i)
-    pl.Point(static_cast<double>(i), F.residuals[i].normalized, 0, kColors[F.residuals[i].series % 6]);
+  std::string svgs;
+  std::vector<std::string> names;
+  std::size_t series = 0;
+  for (const auto& p : F.residuals) series = std::max(series, p.series + 1);
+  for (std::size_t si = 0; si < series; ++si) {
+    Range loads, speeds;
+    for (const auto& p : F.residuals)
+      if (p.series == si) loads.Add(p.load_N), speeds.Add(p.speed_m_s);
+    if (!std::isfinite(loads.lo)) continue;
+    const bool by_load = loads.hi > loads.lo || !(speeds.hi > speeds.lo);
+    Range xr = by_load ? loads : speeds;
+    xr.Pad(0.1);
+    Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, by_load ? "load F [N]" : "sliding speed v_s [m/s]", "(f - model) / sigma", false, 420, 260);
+    pl.Line({xr.lo, xr.hi}, {0, 0}, "#333", 1);
+    pl.Line({xr.lo, xr.hi}, {2, 2}, "#999", 1, "4,3");
+    pl.Line({xr.lo, xr.hi}, {-2, -2}, "#999", 1, "4,3");
+    for (const auto& p : F.residuals)
+      if (p.series == si) pl.Point(by_load ? p.load_N : p.speed_m_s, p.normalized, 0, kColors[si % 6]);
+    svgs += pl.Svg();
+    names.push_back(Esc(si < F.series_names.size() ? F.series_names[si] : "series " + std::to_string(si)));
+  }
+  const std::string panels = names.size() == 1 ? names[0]
+                             : names.size() == 2 ? "left: " + names[0] + "; right: " + names[1]
+                                                 : "from the left: " + [&] {
+                                                     std::string t;
+                                                     for (const auto& n : names) t += (t.empty() ? "" : "; ") + n;
+                                                     return t;
+                                                   }();
   h << "<h2>Residuals</h2>\n"
-    << Figure("residuals", pl.Svg(),
-              "Fit residuals in units of each peak's standard uncertainty; dashed: +-2. Colours: series.");
+    << Figure("residuals", svgs,
+              "Residuals of the " + Esc(title) + " in units of each peak's standard uncertainty, against the load or "
+              "speed each series varies (" + panels + "); dashed: +-2. A trend across a panel is a dependence the model misses.");
 }
 
 void MeasuredVsPredicted(std::ostringstream& h, const CampaignResult& R) {
@@ -457,19 +500,21 @@ void MeasuredVsPredicted(std::ostringstream& h, const CampaignResult& R) {
 }
 
 void ResidualPlots(std::ostringstream& h, const CampaignResult& R) {
-  const fit::FitResult* F = Converged(R.fit);
-  if (!F || F->residuals.empty()) return;
-  ResidualsPlot(h, *F);
+  const campaign::LeadingFit L = campaign::ChooseLeadingFit(R);  // the residuals of the fit the page leads with
+  if (!L.fit || L.fit->residuals.empty()) return;
+  ResidualsPlot(h, *L.fit, campaign::FitTitle(L.which));
   MeasuredVsPredicted(h, R);
 }
 
-// ---- eps-xi curve of equal fit (both free).
+// ---- eps-xi curve of equal fit, with the leading fit's point.
 
 void EpsXiCurve(std::ostringstream& h, const CampaignResult& R) {
-  if (!R.fit || R.fit->eps_xi_curve.empty()) return;
+  const campaign::LeadingFit L = campaign::ChooseLeadingFit(R);
+  const fit::FitResult* F = L.fit && !L.fit->eps_xi_curve.empty() ? L.fit : R.fit ? &*R.fit : nullptr;
+  if (!F || F->eps_xi_curve.empty()) return;
   Range xr, yr;
   std::vector<double> e, x, lo, hi;
-  for (const auto& p : R.fit->eps_xi_curve) {
+  for (const auto& p : F->eps_xi_curve) {
     if (!p.in_range) continue;
     e.push_back(p.eps), x.push_back(p.xi_deg), lo.push_back(p.xi_lo_deg), hi.push_back(p.xi_hi_deg);
     xr.Add(p.eps), yr.Add(p.xi_lo_deg), yr.Add(p.xi_hi_deg);
@@ -479,10 +524,28 @@ void EpsXiCurve(std::ostringstream& h, const CampaignResult& R) {
   Plot pl(xr.lo, xr.hi, std::max(0.0, yr.lo), yr.hi, "restitution eps", "sawtooth angle xi [deg]");
   pl.Band(e, lo, hi, kColors[2]);
   pl.Line(e, x, kColors[2], 2);
+  const fit::ParameterEstimate *eps = nullptr, *xi = nullptr;
+  for (const auto& p : F->parameters) {
+    if (p.name == "eps") eps = &p;
+    if (p.name == "xi_deg") xi = &p;
+  }
+  using Role = fit::ParameterEstimate::Role;
+  const bool eps_fixed = eps && eps->role == Role::kFixed, xi_fixed = xi && xi->role == Role::kFixed;
+  std::string held = eps_fixed ? "eps held fixed at " + Num(eps->value, 4) : xi_fixed ? "xi held fixed at " + Num(xi->value, 4) + " deg" : "";
+  if (eps && xi) {
+    pl.Point(eps->value, xi->value, 0, kColors[1]);
+    pl.Legend({{"curve of equal fit (band: kappa 95%)", kColors[2]},
+               {held.empty() ? "the fit's end point" : "the fit (" + held + ")", kColors[1]}});
+  }
+  const std::string which = F == L.fit ? campaign::FitTitle(L.which) : campaign::FitTitle("closed_form");
   h << "<h2>eps-xi curve of equal fit</h2>\n"
     << Figure("eps-xi", pl.Svg(),
-              "eps and xi both free: every (eps, xi) on this curve fits the frequencies equally well (kappa = "
-              "tan(xi)/K_eps fixed); the band is kappa's 95% interval.");
+              "Every (eps, xi) on this curve fits the frequencies equally well: they fix only kappa = tan(xi)/K_eps (" +
+                  Esc(which) + "; band: kappa's 95% interval). " +
+                  (held.empty() ? std::string("eps and xi were both free: the marked point is where the optimizer stopped, "
+                                              "not a measurement of either (a prior or a fixed value is needed).")
+                                : "The marked point is the fit, with " + Esc(held) +
+                                      ": a different fixed value moves it along the curve, and the frequencies cannot tell which is right."));
 }
 
 // ---- Run-up spectrograms.
@@ -587,24 +650,34 @@ std::string DisplacementSvg(const RecordResult& r) {
   return xp.Svg();
 }
 
-// The amplitude spectrum on a log axis with its peaks marked, and the spindle orders (up to the
-// 40th) that have no peak.
-std::string SpectrumSvg(const RecordResult& r) {
+// The amplitude spectrum on a log axis up to 1.25 times the analysis band's top, with the band
+// shaded, its peaks marked (the main one first, so that its label takes the top row), and the
+// spindle orders (up to the 40th) that have no peak.
+std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
+  const double x1 = std::min(r.spectrum_Hz.back(), 1.25 * c.analysis.band_hi_Hz);
   double amax = 0, amin = std::numeric_limits<double>::infinity();
-  for (double v : r.spectrum_amp)
+  std::vector<double> f, amp_um;
+  for (std::size_t i = 0; i < r.spectrum_Hz.size() && r.spectrum_Hz[i] <= x1; ++i) {
+    const double v = r.spectrum_amp[i];
     if (v > 0) amax = std::max(amax, v), amin = std::min(amin, v);
-  std::vector<double> amp_um;
-  for (double v : r.spectrum_amp) amp_um.push_back(1e6 * v);
-  Plot sp(0, r.spectrum_Hz.back(), std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]",
-          "amplitude [um]", true, 640, 260);
-  sp.Line(r.spectrum_Hz, amp_um, "#444", 1);
-  for (const auto& p : r.peaks) {
-    const bool main = IsMainPeak(r, p);
-    const char* col = main ? kColors[1] : IsOrderLabel(p.label) ? kColors[0] : kColors[4];
-    sp.VMark(p.frequency_Hz, col, main ? "main " + Num(p.frequency_Hz, 4) + " Hz" : IsOrderLabel(p.label) ? "K=" + std::to_string(p.order) : "");
+    f.push_back(r.spectrum_Hz[i]);
+    amp_um.push_back(1e6 * v);
+  }
+  Plot sp(0, x1, std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]", "amplitude [um]", true, 640, 260);
+  sp.VBand(c.analysis.band_lo_Hz, c.analysis.band_hi_Hz, kColors[2], "analysis band");
+  sp.Line(f, amp_um, "#444", 1);
+  std::vector<const RecordResult::Peak*> order;
+  for (const auto& p : r.peaks)
+    if (IsMainPeak(r, p)) order.insert(order.begin(), &p);
+    else order.push_back(&p);
+  for (const RecordResult::Peak* p : order) {
+    const bool main = IsMainPeak(r, *p);
+    const char* col = main ? kColors[1] : IsOrderLabel(p->label) ? kColors[0] : kColors[4];
+    sp.VMark(p->frequency_Hz, col,
+             main ? "main " + Num(p->frequency_Hz, 4) + " Hz" : IsOrderLabel(p->label) ? "K=" + std::to_string(p->order) : "");
   }
   if (r.spindle_rpm)
-    for (int k = 1; k * *r.spindle_rpm / 60 < r.spectrum_Hz.back() && k <= 40; ++k) {
+    for (int k = 1; k * *r.spindle_rpm / 60 < x1 && k <= 40; ++k) {
       bool marked = false;
       for (const auto& p : r.peaks) marked |= p.order == k;
       if (!marked) sp.VMark(k * *r.spindle_rpm / 60, "#9cf", "");
@@ -623,9 +696,10 @@ void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r
                           (r.clipped ? " The gauge clipped." : "");
   h << "<h3>" << Esc(r.file) << "</h3>\n"
     << Figure("displacement", DisplacementSvg(r), "First 50 ms of the displacement. " + cap)
-    << Figure("spectrum", SpectrumSvg(r),
-              "Amplitude spectrum (" + Esc(signal::WindowName(c.analysis.window)) + " window) with the peaks found; faint blue: spindle "
-              "orders without a peak. " + cap);
+    << Figure("spectrum", SpectrumSvg(c, r),
+              "Amplitude spectrum (" + Esc(signal::WindowName(c.analysis.window)) + " window) with the peaks found; shaded: the "
+              "analysis band " + Num(c.analysis.band_lo_Hz, 4) + "-" + Num(c.analysis.band_hi_Hz, 4) +
+              " Hz, where the roughness-induced peak is sought; faint blue: spindle orders without a peak. " + cap);
 }
 
 // ---- Run: stage timings and the cache.

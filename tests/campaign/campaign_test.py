@@ -183,6 +183,41 @@ elif check == "kappa":
             "other fit: closed-form fit (Eq. (40)), not chosen: it fails its goodness-of-fit test" not in terminal or \
             "warning: closed-form fit (Eq. (40)): poor fit" not in terminal:
         fail("the terminal does not lead with the corrected fit and give the closed form's warnings:\n" + terminal[-3000:])
+    if "law: f = C' F / v_s, C' = " not in terminal:
+        fail("the terminal does not give the leading fit's frequency law")
+    # Issue 16's presentation items, read from report.html.
+    html = open(os.path.join(out, "report.html")).read()
+    law = s["leading_fit"]["frequency_law"]
+    m = re.search(r'<p id="frequency-law">Frequency law: <b>f = C\' F / v_s with C\' = ([0-9.]+) Hz&middot;\(m/s\)/N</b> '
+                  r'\(95% interval ([0-9.]+) to ([0-9.]+)\)', html)
+    if not m:
+        fail("report.html does not state the leading fit's frequency law with its interval")
+    c, lo, hi = map(float, m.groups())
+    # Printed with the interval's decimals: within half a unit of the last printed digit.
+    half = 0.5 * 10 ** -len(m.group(1).split(".")[1]) if "." in m.group(1) else 0.5
+    if abs(c - law["c_prime_Hz_m_per_s_per_N"]) > half or not lo < c < hi:
+        fail(f"frequency law in report.html {m.groups()} against summary.json {law}")
+    # The law itself: C' F / v_s is Eq. (40)'s closed form at the leading fit's kappa, i.e. what
+    # `roughvib predict` gives at xi = atan(kappa K_eps) with eps = 0.1 (1e-6: both are double
+    # arithmetic on the same kappa, through different code).
+    kappa_lead = s["fit_sim_corrected" if s["leading_fit"]["which"] == "sim_corrected" else "fit"]["kappa"]["value"]
+    f_law = law["c_prime_Hz_m_per_s_per_N"] * 0.45 / 16
+    f_pred = predicted(0.45, 16, math.degrees(math.atan(kappa_lead * (1 - 0.1) / (1 + 0.1))))["f_m_Hz"]
+    if abs(f_law / f_pred - 1) > 1e-6:
+        fail(f"C' F / v_s = {f_law} Hz at 0.45 N, 16 m/s; roughvib predict at the leading kappa: {f_pred} Hz")
+    cap = re.search(r'data-kind="eps-xi">.*?<figcaption>(.*?)</figcaption>', html, re.S).group(1)
+    if "both free" in cap or "eps held fixed at 0.1" not in cap:
+        fail(f"eps-xi caption with eps fixed: {cap}")
+    res = re.search(r'data-kind="residuals">(.*?)</figure>', html, re.S).group(1)
+    if ">load F [N]</text>" not in res or ">sliding speed v_s [m/s]</text>" not in res or "index" in res:
+        fail("the residuals are not plotted against load and speed")
+    if "analysis band" not in re.search(r'data-kind="spectrum">(.*?)</figure>', html, re.S).group(1):
+        fail("the per-record spectrum does not shade the analysis band")
+    if re.search(r'>-?[0-9.]+e[+-]0[0-9]</text>', html):
+        fail("a tick label in exponent form: " + re.search(r'>-?[0-9.]+e[+-]0[0-9]</text>', html).group(0))
+    eps_row = re.search(r'<tr><td>eps</td><td>fixed</td>.*?</tr>', html).group(0)
+    if "<td>0</td>" in eps_row:
+        fail(f"a fixed parameter shows a standard error of 0: {eps_row}")
     no_peak = [op["file"] for op in s["operating_points"] if op["main_peak_Hz"] is None]
     if not any("lifted" in f for f in no_peak):
         fail(f"the lifted record is not listed without a peak: {no_peak}")

@@ -63,6 +63,75 @@ TEST(SvgPlot, LineSkipsNonFinitePointsPointDrawsErrorBar) {
   EXPECT_EQ(Count(svg, "<circle"), 0);
 }
 
+// The x of the legend's box (its first <rect> with fill="white" after the frame), and the width.
+double LegendX(const std::string& svg) {
+  const auto at = svg.find("fill=\"white\" fill-opacity=\"0.85\"");
+  const auto x = svg.rfind("<rect x=\"", at);
+  return std::stod(svg.substr(x + 9));
+}
+int SvgWidth(const std::string& svg) { return std::stoi(svg.substr(svg.find("width=\"") + 7)); }
+
+// Issue 16: the legend covered the highest-load point. It now takes a clear corner, and goes
+// outside the frame when no corner is clear.
+TEST(SvgPlot, LegendTakesAClearCornerElseGoesOutside) {
+  Plot clear(0, 10, 0, 10, "x", "y");
+  clear.Point(9.5, 9.5, 0, "#000");  // the top right corner is taken
+  clear.Legend({{"measured", "#000"}});
+  const std::string a = clear.Svg();
+  EXPECT_LT(LegendX(a), 100);  // top left (the frame starts at 70 px)
+  EXPECT_EQ(SvgWidth(a), 640);
+  Plot full(0, 10, 0, 10, "x", "y");
+  for (double x : {0.3, 9.7})
+    for (double y : {0.3, 9.7}) full.Point(x, y, 0, "#000");
+  full.Legend({{"measured", "#000"}});
+  const std::string b = full.Svg();
+  EXPECT_GT(LegendX(b), 620);  // right of the frame (which ends at 620 px)
+  EXPECT_GT(SvgWidth(b), 640);
+  Plot line(0, 10, 0, 10, "x", "y");  // a line through the top right corner counts as data
+  line.Line({0, 10}, {0, 10}, "#000");
+  line.Legend({{"fit", "#000"}});
+  EXPECT_LT(LegendX(line.Svg()), 100);
+}
+
+TEST(SvgPlot, TickLabelsArePlainNumbers) {
+  const std::string svg = Plot(0, 5, 0, 1500, "t", "f").Svg();  // "1e+03" before
+  EXPECT_NE(svg.find(">1000</text>"), std::string::npos);
+  EXPECT_EQ(svg.find("e+03"), std::string::npos);
+  const std::string frac = Plot(0, 1.2, 0, 1, "t", "f").Svg();  // step 0.2: one decimal
+  EXPECT_NE(frac.find(">0.4</text>"), std::string::npos);
+  const std::string logy = Plot(0, 1, 1e-6, 20, "f", "a", true).Svg();
+  EXPECT_NE(logy.find(">1e-05</text>"), std::string::npos);  // far below 1: %g form
+  EXPECT_NE(logy.find(">10</text>"), std::string::npos);
+}
+
+// Issue 16: peak labels overprinted each other on the per-record spectrum.
+TEST(SvgPlot, MarkLabelsThatWouldOverprintGoToTheNextRow) {
+  Plot p(0, 100, 0, 1, "f", "a");
+  p.VMark(10, "#000", "main 10 Hz");
+  p.VMark(11, "#000", "K=2");  // 5.5 px to the right: second row
+  p.VMark(12, "#000", "K=3");  // third row
+  p.VMark(13, "#000", "K=4");  // no row left: the line without a label
+  p.VMark(60, "#000", "K=9");  // far away: first row again
+  const std::string svg = p.Svg();
+  EXPECT_EQ(Count(svg, "font-size=\"10\" fill=\"#000\">"), 4);  // the four labels that fit
+  EXPECT_EQ(svg.find(">K=4</text>"), std::string::npos);
+  EXPECT_NE(svg.find("y=\"30\" font-size=\"10\" fill=\"#000\">main 10 Hz"), std::string::npos);
+  EXPECT_NE(svg.find("y=\"41\" font-size=\"10\" fill=\"#000\">K=2"), std::string::npos);
+  EXPECT_NE(svg.find("y=\"52\" font-size=\"10\" fill=\"#000\">K=3"), std::string::npos);
+  EXPECT_NE(svg.find("y=\"30\" font-size=\"10\" fill=\"#000\">K=9"), std::string::npos);
+}
+
+TEST(SvgPlot, VBandShadesTheClippedRange) {
+  Plot p(0, 100, 0, 1, "f", "a");
+  p.VBand(50, 1000, "#2ca02c", "analysis band");  // clipped to 50..100
+  p.VBand(200, 300, "#2ca02c", "outside");         // not drawn
+  const std::string svg = p.Svg();
+  EXPECT_EQ(Count(svg, "fill-opacity=\"0.10\""), 1);
+  EXPECT_NE(svg.find("width=\"275\" height=\"255\" fill=\"#2ca02c\""), std::string::npos);  // (100-50)/100 * 550 px
+  EXPECT_NE(svg.find(">analysis band</text>"), std::string::npos);
+  EXPECT_EQ(svg.find(">outside</text>"), std::string::npos);
+}
+
 TEST(SvgFigure, WrapsSvgWithKindAndCaption) {
   EXPECT_EQ(Figure("spectrum", "<svg/>", "cap"),
             "<figure class=\"plot\" data-kind=\"spectrum\"><svg/><figcaption>cap</figcaption></figure>\n");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "common/format.h"
 
@@ -25,12 +26,24 @@ std::string Num(double v, int significant) {
 }
 
 IntervalEnds NumInterval(double lo, double hi, int significant) {
+  IntervalEnds e;
   int d = significant;
   const double width = std::abs(hi - lo), scale = std::max(std::abs(lo), std::abs(hi));
   if (std::isfinite(width) && width > 0 && scale > 0)
     d = std::max(d, static_cast<int>(std::ceil(std::log10(scale / width))) + 2);
-  d = std::min(d, 12);
-  return {Num(lo, d), Num(hi, d), d};
+  e.digits = std::min(d, 12);
+  if (std::isfinite(scale) && scale >= 1e-4 && scale < 1e7)
+    e.decimals = std::max(0, e.digits - 1 - static_cast<int>(std::floor(std::log10(scale))));
+  e.lo = e.Value(lo);
+  e.hi = e.Value(hi);
+  return e;
+}
+
+std::string IntervalEnds::Value(double v) const {
+  if (decimals < 0 || !std::isfinite(v)) return Num(v, digits);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
 }
 
 }  // namespace roughvib::report::internal

@@ -1,6 +1,7 @@
 #include "report/internal/svg_plot.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "report/internal/html_text.h"
@@ -27,6 +28,26 @@ std::vector<double> Ticks(double lo, double hi, bool log) {
   for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0 : v);
   return t;
 }
+
+// A tick's label with the decimals its axis's step needs ("1000", "0.25"), so that ticks read as
+// plain numbers ("1e+03" was a spectrogram's 1000 Hz); %g form far from 1 (|v| >= 1e6 or a step
+// below 1e-4), where plain digits would run long.
+std::string TickLabel(double v, double step) {
+  if (v == 0) return "0";
+  if (std::abs(v) >= 1e6 || step < 1e-4) return Num(v, 4);
+  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// Legend geometry (11 px sans-serif: about 6.3 px a character).
+double LegendWidth(const std::vector<LegendEntry>& items) {
+  std::size_t longest = 0;
+  for (const auto& it : items) longest = std::max(longest, it.first.size());
+  return std::max(150.0, 6.3 * static_cast<double>(longest) + 30);
+}
+double LegendHeight(const std::vector<LegendEntry>& items) { return 15.0 * static_cast<double>(items.size()) + 6; }
 
 }  // namespace
 
@@ -65,9 +86,17 @@ void Plot::Line(const std::vector<double>& x, const std::vector<double>& y, cons
   std::ostringstream os;
   os << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"" << width << "\""
      << (dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) << " points=\"";
+  double px0 = 0, py0 = 0;
+  bool have = false;
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
-    os << Num(X(x[i]), 6) << "," << Num(Y(Clamp(y[i])), 6) << " ";
+    const double px = X(x[i]), py = Y(Clamp(y[i]));
+    os << Num(px, 6) << "," << Num(py, 6) << " ";
+    // The segment's pixels, every 4 px, for the legend to avoid.
+    const int steps = have ? std::min(1000, static_cast<int>(std::hypot(px - px0, py - py0) / 4) + 1) : 1;
+    for (int k = 1; k <= steps; ++k) Mark(px0 + (px - px0) * k / steps, py0 + (py - py0) * k / steps);
+    if (!have) Mark(px, py);
+    px0 = px, py0 = py, have = true;
   }
   os << "\"/>\n";
   body_ += os.str();
@@ -85,6 +114,8 @@ void Plot::Band(const std::vector<double>& x, const std::vector<double>& lo, con
 
 void Plot::Point(double x, double y, double sigma, const char* color, const char* shape) {
   if (!std::isfinite(x) || !std::isfinite(y)) return;
+  Mark(X(x), Y(Clamp(y)));
+  if (sigma > 0) Mark(X(x), Y(Clamp(y - 1.96 * sigma))), Mark(X(x), Y(Clamp(y + 1.96 * sigma)));
   std::ostringstream os;
   if (sigma > 0)
     os << "<line x1=\"" << Num(X(x), 6) << "\" x2=\"" << Num(X(x), 6) << "\" y1=\"" << Num(Y(Clamp(y - 1.96 * sigma)), 6)
@@ -106,9 +137,34 @@ void Plot::VMark(double x, const char* color, const std::string& label) {
   std::ostringstream os;
   os << "<line x1=\"" << Num(X(x), 6) << "\" x2=\"" << Num(X(x), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
      << "\" stroke=\"" << color << "\" stroke-dasharray=\"3,3\"/>";
+  if (!label.empty()) {
+    // 10 px text: about 5.8 px a character, 4 px apart from its neighbours.
+    const double a = X(x) + 2, b = a + 5.8 * static_cast<double>(label.size()) + 4;
+    for (std::size_t row = 0; row < label_rows_.size(); ++row) {
+      bool free = b <= w_ - r_ + 16;
+      for (const auto& [ua, ub] : label_rows_[row]) free = free && (b <= ua || a >= ub);
+      if (!free) continue;
+      label_rows_[row].emplace_back(a, b);
+      const double y = t_ + 10 + 11 * static_cast<double>(row);
+      os << "<text x=\"" << Num(a, 6) << "\" y=\"" << y << "\" font-size=\"10\" fill=\"" << color << "\">" << Esc(label)
+         << "</text>";
+      for (double px = a; px <= b; px += 4) Mark(px, y - 4);
+      break;
+    }
+  }
+  os << "\n";
+  body_ += os.str();
+}
+
+void Plot::VBand(double xa, double xb, const char* color, const std::string& label) {
+  xa = std::max(xa, x0_), xb = std::min(xb, x1_);
+  if (!(xb > xa)) return;
+  std::ostringstream os;
+  os << "<rect x=\"" << Num(X(xa), 6) << "\" y=\"" << t_ << "\" width=\"" << Num(X(xb) - X(xa), 6) << "\" height=\""
+     << h_ - t_ - b_ << "\" fill=\"" << color << "\" fill-opacity=\"0.10\" stroke=\"none\"/>";
   if (!label.empty())
-    os << "<text x=\"" << Num(X(x) + 2, 6) << "\" y=\"" << t_ + 10 << "\" font-size=\"10\" fill=\"" << color << "\">"
-       << Esc(label) << "</text>";
+    os << "<text x=\"" << Num(X(xa) + 3, 6) << "\" y=\"" << h_ - b_ - 5 << "\" font-size=\"10\" fill=\"#555\">" << Esc(label)
+       << "</text>";
   os << "\n";
   body_ += os.str();
 }
@@ -121,43 +177,68 @@ void Plot::Rect(double xa, double xb, double ya, double yb, const std::string& f
   body_ += os.str();
 }
 
-void Plot::Legend(const std::vector<LegendEntry>& items) {
-  // The box is as wide as the longest entry (11 px sans-serif: about 6.3 px a character).
-  std::size_t longest = 0;
-  for (const auto& it : items) longest = std::max(longest, it.first.size());
-  const double W = std::max(150.0, 6.3 * static_cast<double>(longest) + 30), x = w_ - r_ - W - 4;
-  legend_ += "<rect x=\"" + Num(x, 6) + "\" y=\"" + Num(t_ + 2, 6) + "\" width=\"" + Num(W, 6) + "\" height=\"" +
-             Num(15.0 * static_cast<double>(items.size()) + 6, 6) +
-             "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
-  double y = t_ + 14;
-  for (const auto& [text, color] : items) {
+void Plot::Legend(const std::vector<LegendEntry>& items) { legend_ = items; }
+
+std::string Plot::LegendSvg(double x, double y) const {
+  std::string s = "<rect x=\"" + Num(x, 6) + "\" y=\"" + Num(y, 6) + "\" width=\"" + Num(LegendWidth(legend_), 6) +
+                  "\" height=\"" + Num(LegendHeight(legend_), 6) + "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
+  double row = y + 12;
+  for (const auto& [text, color] : legend_) {
     std::ostringstream os;
-    os << "<rect x=\"" << Num(x + 6, 6) << "\" y=\"" << y - 8 << "\" width=\"10\" height=\"10\" fill=\"" << color
-       << "\"/><text x=\"" << Num(x + 21, 6) << "\" y=\"" << y + 1 << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
-    legend_ += os.str();
-    y += 15;
+    os << "<rect x=\"" << Num(x + 6, 6) << "\" y=\"" << Num(row - 8, 6) << "\" width=\"10\" height=\"10\" fill=\"" << color
+       << "\"/><text x=\"" << Num(x + 21, 6) << "\" y=\"" << Num(row + 1, 6) << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
+    s += os.str();
+    row += 15;
   }
+  return s;
 }
 
 std::string Plot::Svg() const {
+  // The legend's place: the frame corner covering the fewest data marks (6 px around the box),
+  // top right first among equals; to the right of the frame, widening the picture, when none is clear.
+  int width = w_;
+  std::string legend;
+  if (!legend_.empty()) {
+    const double W = LegendWidth(legend_), H = LegendHeight(legend_);
+    const std::pair<double, double> corners[] = {{w_ - r_ - W - 4, t_ + 2.0}, {l_ + 4.0, t_ + 2.0},
+                                                  {w_ - r_ - W - 4, h_ - b_ - H - 2}, {l_ + 4.0, h_ - b_ - H - 2}};
+    std::size_t best = 0, best_count = std::numeric_limits<std::size_t>::max();
+    for (std::size_t c = 0; c < 4; ++c) {
+      const auto [x, y] = corners[c];
+      std::size_t n = 0;
+      for (const auto& [px, py] : marks_) n += px >= x - 6 && px <= x + W + 6 && py >= y - 6 && py <= y + H + 6;
+      if (n < best_count) best = c, best_count = n;
+    }
+    if (best_count == 0) {
+      legend = LegendSvg(corners[best].first, corners[best].second);
+    } else {
+      legend = LegendSvg(w_ - r_ + 10, t_);
+      width = static_cast<int>(std::ceil(w_ - r_ + 10 + W + 6));
+    }
+  }
   std::ostringstream os;
-  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w_ << "\" height=\"" << h_ << "\" viewBox=\"0 0 " << w_
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << h_ << "\" viewBox=\"0 0 " << width
      << " " << h_ << "\" font-family=\"sans-serif\">\n";
   os << "<rect x=\"" << l_ << "\" y=\"" << t_ << "\" width=\"" << w_ - l_ - r_ << "\" height=\"" << h_ - t_ - b_
      << "\" fill=\"white\" stroke=\"#333\"/>\n";
-  for (double v : Ticks(x0_, x1_, false))
-    os << "<line x1=\"" << Num(X(v), 6) << "\" x2=\"" << Num(X(v), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
-       << "\" stroke=\"#ddd\"/><text x=\"" << Num(X(v), 6) << "\" y=\"" << h_ - b_ + 15
-       << "\" font-size=\"11\" text-anchor=\"middle\">" << Num(v, 4) << "</text>\n";
-  for (double v : Ticks(y0_, y1_, logy_))
-    os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\"" << Num(Y(v), 6) << "\" y2=\"" << Num(Y(v), 6)
-       << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5 << "\" y=\"" << Num(Y(v) + 4, 6)
-       << "\" font-size=\"11\" text-anchor=\"end\">" << Num(v, 3) << "</text>\n";
+  // A tick's step (the gap to its neighbour) sets its label's decimals; decades on a log axis.
+  auto step_of = [](const std::vector<double>& t, std::size_t i) {
+    return t.size() > 1 ? std::abs(t[i + 1 < t.size() ? i + 1 : i] - t[i + 1 < t.size() ? i : i - 1]) : std::max(1.0, std::abs(t[i]));
+  };
+  const std::vector<double> xt = Ticks(x0_, x1_, false), yt = Ticks(y0_, y1_, logy_);
+  for (std::size_t i = 0; i < xt.size(); ++i)
+    os << "<line x1=\"" << Num(X(xt[i]), 6) << "\" x2=\"" << Num(X(xt[i]), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
+       << "\" stroke=\"#ddd\"/><text x=\"" << Num(X(xt[i]), 6) << "\" y=\"" << h_ - b_ + 15
+       << "\" font-size=\"11\" text-anchor=\"middle\">" << TickLabel(xt[i], step_of(xt, i)) << "</text>\n";
+  for (std::size_t i = 0; i < yt.size(); ++i)
+    os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\"" << Num(Y(yt[i]), 6) << "\" y2=\"" << Num(Y(yt[i]), 6)
+       << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5 << "\" y=\"" << Num(Y(yt[i]) + 4, 6)
+       << "\" font-size=\"11\" text-anchor=\"end\">" << TickLabel(yt[i], logy_ ? yt[i] : step_of(yt, i)) << "</text>\n";
   os << "<text x=\"" << (l_ + w_ - r_) / 2 << "\" y=\"" << h_ - 8 << "\" font-size=\"12\" text-anchor=\"middle\">"
      << Esc(xl_) << "</text>\n";
   os << "<text transform=\"translate(14," << (t_ + h_ - b_) / 2 << ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">"
      << Esc(yl_) << "</text>\n";
-  os << "<g clip-path=\"none\">" << body_ << "</g>" << legend_ << "</svg>";
+  os << "<g clip-path=\"none\">" << body_ << "</g>" << legend << "</svg>";
   return os.str();
 }
 

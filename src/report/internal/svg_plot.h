@@ -37,11 +37,17 @@ class Plot {
   void Band(const std::vector<double>& x, const std::vector<double>& lo, const std::vector<double>& hi, const char* color);
   // A marker ("circle", "triangle" or "square") with a bar of +-1.96 sigma when sigma > 0.
   void Point(double x, double y, double sigma, const char* color, const char* shape = "circle");
-  // A dashed vertical line at x (if inside the x range), labelled at the top.
+  // A dashed vertical line at x (if inside the x range), labelled at the top: a label that would
+  // overprint an earlier one goes one row lower (three rows), else it is left out.
   void VMark(double x, const char* color, const std::string& label);
+  // A shaded vertical band [xa, xb] (clipped to the x range) over the whole height, under what is
+  // drawn after it, with `label` at its top left (e.g. the analysis band).
+  void VBand(double xa, double xb, const char* color, const std::string& label);
   // A filled cell [xa, xb] x [ya, yb] (spectrogram pixels).
   void Rect(double xa, double xb, double ya, double yb, const std::string& fill);
-  // Top right, on a light box that keeps it readable over data in the corner.
+  // On a light box in the corner of the frame that covers the fewest drawn points and lines
+  // (top right first when several are clear); outside the frame, to its right, when every corner
+  // would cover data.
   void Legend(const std::vector<LegendEntry>& items);
   // The whole <svg> element: frame, ticks, axis labels, then what was drawn, then the legend.
   std::string Svg() const;
@@ -54,8 +60,16 @@ class Plot {
   double x0_, x1_, y0_, y1_;
   bool logy_;
   int w_, h_;
+  // Records the pixel positions of a drawn point or polyline (sampled every few pixels), which
+  // the legend avoids.
+  void Mark(double px, double py) { marks_.emplace_back(px, py); }
+  std::string LegendSvg(double x, double y) const;
+
   int l_ = 70, r_ = 20, t_ = 20, b_ = 45;  // margins
-  std::string xl_, yl_, body_, legend_;
+  std::string xl_, yl_, body_;
+  std::vector<LegendEntry> legend_;
+  std::vector<std::pair<double, double>> marks_;                      // data positions [px]
+  std::vector<std::vector<std::pair<double, double>>> label_rows_{3};  // VMark labels' x spans [px]
 };
 
 // <figure class="plot" data-kind="kind"> with the SVG and its caption (HTML, already escaped).
