@@ -52,3 +52,23 @@ target_link_libraries(roughvib_io PRIVATE PkgConfig::MATIO PkgConfig::SNDFILE ZL
 
 # Result files (runs, spectra, sweeps) and hyperslab streaming of records: data_schema/run.md.
 target_sources(roughvib_io PRIVATE hdf5_tree.cpp)
+
+# The child of internal::ProbeHdf5Structure (hdf5_util.h): libhdf5 reads a file's whole structure
+# in a process of its own, so that the library's crash or loop on damaged metadata cannot take
+# roughvib with it. Links only libhdf5; built with roughvib_io, into bin/ beside roughvib.
+# libhdf5.a (libhdf5-dev ships it) where found: the probe starts in 3 ms instead of 12 ms, as
+# the shared library's 38 dependencies (libcurl, libcrypto, gnutls, krb5, ...) are not loaded
+# (measured on a 2-core machine, best of 30; it runs once per HDF5 file read).
+add_executable(roughvib-hdf5-probe probe/hdf5_probe.cpp)
+target_include_directories(roughvib-hdf5-probe PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(roughvib-hdf5-probe PRIVATE ${HDF5_DEFINITIONS})
+get_filename_component(ROUGHVIB_HDF5_LIBDIR "${HDF5_C_LIBRARY_hdf5}" DIRECTORY)
+find_library(ROUGHVIB_HDF5_STATIC NAMES libhdf5.a libhdf5_serial.a HINTS ${ROUGHVIB_HDF5_LIBDIR} NO_DEFAULT_PATH)
+if(ROUGHVIB_HDF5_STATIC)
+  find_library(ROUGHVIB_SZ NAMES sz)
+  target_link_libraries(roughvib-hdf5-probe PRIVATE ${ROUGHVIB_HDF5_STATIC} $<$<BOOL:${ROUGHVIB_SZ}>:${ROUGHVIB_SZ}>
+                        ZLIB::ZLIB ${CMAKE_DL_LIBS} m)
+else()
+  target_link_libraries(roughvib-hdf5-probe PRIVATE ${HDF5_C_LIBRARIES})
+endif()
+add_dependencies(roughvib_io roughvib-hdf5-probe)

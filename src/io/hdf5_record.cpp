@@ -48,7 +48,7 @@ void CheckErr(herr_t e, const std::string& file, const std::string& what) {
 }
 
 using internal::AttrString;
-using internal::CheckHdf5GlobalHeaps;
+using internal::CheckHdf5BeforeReading;
 using internal::Members;
 using internal::ReadString;
 
@@ -398,7 +398,7 @@ void WriteHdf5Record(const Record& record, const std::string& path, const Hdf5Wr
 Record ReadHdf5Record(const std::string& path) {
   Quiet();
   if (H5Fis_hdf5(path.c_str()) <= 0) Fail(path, "not an HDF5 file (or unreadable)");
-  CheckHdf5GlobalHeaps(path);  // before libhdf5 trusts them
+  CheckHdf5BeforeReading(path);  // before libhdf5 trusts them
   Id file = Check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path, "cannot open HDF5 file");
   const auto schema = AttrString(file, "schema");
   if (!schema || *schema != kRecordSchema)
@@ -663,7 +663,7 @@ std::vector<std::string> ValidateHdf5Record(const std::string& path, const nlohm
     return problems.list;
   }
   try {
-    CheckHdf5GlobalHeaps(path);  // before libhdf5 trusts them
+    CheckHdf5BeforeReading(path);  // before libhdf5 trusts them
   } catch (const Error& e) {
     problems.list.push_back(e.what());
     return problems.list;

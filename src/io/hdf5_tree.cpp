@@ -155,7 +155,7 @@ bool ReadNumberAttr(hid_t obj, const char* name, double* v) {
 Id OpenRecord(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(path + ": not an HDF5 file (or unreadable)");
-  internal::CheckHdf5GlobalHeaps(path);  // before libhdf5 trusts them
+  internal::CheckHdf5BeforeReading(path);  // before libhdf5 trusts them
   Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!f.valid()) throw Error(path + ": cannot open HDF5 file");
   if (H5Lexists(f, "/channels", H5P_DEFAULT) <= 0) throw Error(path + ": /channels: group missing (not a roughvib record)");

@@ -79,3 +79,8 @@ add_test(NAME io.mutation_run_short
                  --peers ${ROUGHVIB_SHARED_DIR}/data/peers --records ${PROJECT_SOURCE_DIR}/examples/campaign-sp400
                  --per-file 2 --timeout-s 10 --workdir ${CMAKE_CURRENT_BINARY_DIR}/mutants)
 set_tests_properties(io.mutation_run_short PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The mutants the sanitizer form of that run found, rebuilt and read as a user would.
+add_test(NAME io.mutant_regressions
+         COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/mutant_regression_test.py $<TARGET_FILE:roughvib>
+                 ${ROUGHVIB_SHARED_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mutant-regressions)
+set_tests_properties(io.mutant_regressions PROPERTIES SKIP_RETURN_CODE 77)

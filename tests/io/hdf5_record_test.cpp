@@ -137,7 +137,7 @@ TEST(Hdf5Record, GlobalHeapReferenceToAMissingObjectIsRefused) {
   const std::string bytes = Bytes(d.Path("ok.h5"));
   const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
   EXPECT_TRUE(internal::ScanHdf5GlobalHeaps(u, bytes.size(), "ok.h5").empty());
-  EXPECT_NO_THROW(internal::CheckHdf5GlobalHeaps(d.Path("ok.h5")));
+  EXPECT_NO_THROW(internal::CheckHdf5BeforeReading(d.Path("ok.h5")));
   // The collection, and the reference to the object holding "SP400" (length 5, then the
   // collection's 8-byte address, then the 4-byte index), found as the spec lays them out.
   const std::size_t gcol = bytes.find(std::string("GCOL\x01\0\0\0", 8));
@@ -154,7 +154,7 @@ TEST(Hdf5Record, GlobalHeapReferenceToAMissingObjectIsRefused) {
   EXPECT_EQ(suspects[0].offset, at);
   const std::string path = d.File("bad.h5", bad);
   // Not inside any dataset's raw data: a damaged reference, refused before a string is read.
-  ExpectError([&] { internal::CheckHdf5GlobalHeaps(path); },
+  ExpectError([&] { internal::CheckHdf5BeforeReading(path); },
               "bad.h5: damaged HDF5 file: global heap reference at byte " + std::to_string(at) +
                   ": object [0-9]+ of the collection at byte " + std::to_string(gcol) + ", which holds no such object");
   ExpectError([&] { ReadHdf5Record(path); }, "bad.h5: damaged HDF5 file: global heap reference");
@@ -184,6 +184,49 @@ TEST(Hdf5Record, ValidateReportsLayoutViolations) {
   const auto p = ValidateHdf5Record(d.Path("ok.h5"), strict);
   ASSERT_EQ(p.size(), 1u);
   EXPECT_THAT(p[0], ::testing::HasSubstr("ok.h5: /: attribute extra missing"));
+}
+
+}  // namespace
+}  // namespace roughvib::io
+
+namespace roughvib::io {
+namespace {
+
+// Issue 17: libhdf5 read an attribute message whose dataspace size was damaged (0xfffe, beyond
+// its 72-byte message) past its buffer: SIGSEGV under AddressSanitizer, and in release wherever
+// the read reaches unmapped memory. The library now reads a file's structure first in a child
+// process (roughvib-hdf5-probe); a crash or hang there is an error naming the file. Stand-in
+// probes make both happen on demand; the real one passes a sound record.
+TEST(Hdf5Probe, ACrashOrAHangOfTheLibraryIsAnErrorNamingTheFile) {
+  test::TempDir d;
+  const std::string rec = d.Path("sound.h5");
+  Record r;
+  Channel c;
+  c.name = "x";
+  c.unit = "m";
+  c.original_unit = "m";
+  c.dt_s = 1e-3;
+  c.samples = {1e-6, 2e-6, 3e-6};
+  r.channels.push_back(c);
+  WriteHdf5Record(r, rec, {});
+  auto script = [&](const std::string& name, const std::string& body) {
+    const std::string p = d.File(name, "#!/bin/sh\n" + body + "\n");
+    std::filesystem::permissions(p, std::filesystem::perms::owner_all);
+    return p;
+  };
+  test::ExpectError([&] { internal::ProbeHdf5Structure(rec, script("segv.sh", "kill -SEGV $$"), 10); },
+                    "sound\\.h5: the HDF5 library crashed \\(signal 11\\) reading this file's structure: the file is damaged");
+  test::ExpectError([&] { internal::ProbeHdf5Structure(rec, script("asan.sh", "exit 1"), 10); },
+                    "sound\\.h5: the HDF5 library failed \\(probe exit status 1\\)");  // a sanitizer's report ends so
+  test::ExpectError([&] { internal::ProbeHdf5Structure(rec, script("hang.sh", "exec sleep 30"), 0.3); },
+                    "sound\\.h5: the HDF5 library did not finish reading this file's structure within 0\\.3 s");
+  // The library's own error (exit 3) is left to the reader, which names it; exit 0 passes.
+  EXPECT_NO_THROW(internal::ProbeHdf5Structure(rec, script("err.sh", "exit 3"), 10));
+  // The real probe, beside this test binary in bin/, reads the record through.
+  const auto probe = std::filesystem::read_symlink("/proc/self/exe").parent_path() / "roughvib-hdf5-probe";
+  ASSERT_TRUE(std::filesystem::exists(probe)) << probe;
+  EXPECT_NO_THROW(internal::ProbeHdf5Structure(rec, probe.string(), 10));
+  EXPECT_EQ(ReadHdf5Record(rec).channels.at(0).samples, c.samples);
 }
 
 }  // namespace

@@ -6,6 +6,11 @@ usage: mutant_regression_test.py ROUGHVIB SHARED_DIR WORKDIR      (exit 77 when 
 - scipy's little_endian.mat, mutant 25 (a bit flip inside a zlib stream): a char array whose data
   holds fewer bytes than its dimensions need was read past its end (AddressSanitizer); now that
   variable is skipped with a warning and the rest imports.
+- the shipped examples/campaign-sp400/rec-03-F0.45N-v16ms.h5 with 0xfffffffe written at byte
+  10966 (its mutant 0): the dataspace size of the "schema_version" attribute message becomes
+  65534 in a 72-byte message, and libhdf5 read past its buffer (SIGSEGV under AddressSanitizer;
+  in release where the read meets unmapped memory). Now an error in one line naming the file
+  (exit 2), whether the library's probe crashes or the reader finds the damage.
 """
 import os
 import subprocess
@@ -31,3 +36,21 @@ if p.returncode != 0 or want not in p.stdout + p.stderr:
     print(f"FAIL: exit {p.returncode}: {p.stderr[:400]!r}; expected exit 0 and {want!r}")
     sys.exit(1)
 print("ok:", want)
+
+rec = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "campaign-sp400",
+                   "rec-03-F0.45N-v16ms.h5")
+b = bytearray(open(rec, "rb").read())
+if b[10960:10968] != bytes([1, 0, 15, 0, 20, 0, 8, 0]):  # attribute message v1: name 15, type 20, space 8 bytes
+    print("FAIL: the shipped rec-03 changed: byte 10966 is no longer schema_version's dataspace size; "
+          "find the new offset (h5dump -p, or this test's history) and update the patch")
+    sys.exit(1)
+b[10966:10970] = b"\xfe\xff\xff\xff"
+path = os.path.join(work, "rec-03-attribute-dataspace-size.h5")
+open(path, "wb").write(b)
+for command in (["info", path], ["import", path, "-o", os.path.join(work, "never.h5")]):
+    p = subprocess.run([roughvib] + command, capture_output=True, text=True, timeout=30)
+    lines = p.stderr.strip().splitlines()
+    if p.returncode != 2 or len(lines) != 1 or path not in lines[0]:
+        print(f"FAIL: {command[0]}: exit {p.returncode}, stderr {p.stderr[:600]!r}; expected exit 2 and one line naming {path}")
+        sys.exit(1)
+    print(f"ok: {command[0]}: {lines[0]}")

@@ -375,7 +375,7 @@ void LoadContent(const std::string& path, Content& content, Record& rec, std::ve
     const std::vector<std::uint8_t> bytes = binary::ReadWholeFile(path);
     if (bytes.empty()) throw Error(path + ": empty file");
     if (mat::CheckMatStructure(bytes, path, &top_names) == mat::MatKind::kV73)
-      internal::CheckHdf5GlobalHeaps(bytes.data(), bytes.size(), path);  // v7.3 is HDF5: before libhdf5 trusts them
+      internal::CheckHdf5BeforeReading(bytes.data(), bytes.size(), path);  // v7.3 is HDF5: before libhdf5 trusts them
   }
   std::unique_ptr<mat_t, int (*)(mat_t*)> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY), &Mat_Close);
   if (!mat) fail_log("not a MATLAB .mat file libmatio can open (v4, v5, v7.3)");

@@ -23,7 +23,7 @@ struct Hdf5HeapSuspect {
 // hdf5-record-gcol-segv.h5: one object size's upper bytes set to 0xff): throws roughvib::Error
 // naming the file, the byte offset, the field and its value. Returns the places that look like
 // references to an object no collection holds (H5HG_read indexes its table unchecked); the
-// caller decides with the library whether they are (internal::CheckHdf5GlobalHeaps in
+// caller decides with the library whether they are (internal::CheckHdf5BeforeReading in
 // hdf5_util.h). Reads the file a megabyte at a time (pread), twice, so it never holds the
 // file; a file found sound is not read again while unchanged (device, inode, size, mtime).
 std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const std::string& path);

@@ -1,10 +1,26 @@
 #include "io/internal/hdf5_util.h"
 
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <tuple>
 #include <vector>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "io/internal/text.h"
 
 namespace roughvib::io::internal {
@@ -98,12 +114,84 @@ void SettleSuspects(const std::vector<Hdf5HeapSuspect>& suspects, const std::str
   }
 }
 
+// The probe beside the running executable (build/bin/, or wherever roughvib is installed).
+std::string DefaultProbe() {
+  if (const char* env = std::getenv("ROUGHVIB_HDF5_PROBE"); env && *env) return env;
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  const auto probe = self.parent_path() / "roughvib-hdf5-probe";
+  return std::filesystem::exists(probe, ec) ? probe.string() : "";
+}
+
+// Files the probe read through, by device, inode, size and mtime (a streamed record is opened
+// twice: its channel names, then the stream).
+bool ProbedSound(const std::string& path, bool add) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  using Key = std::tuple<dev_t, ino_t, off_t, std::int64_t, std::int64_t>;
+  const Key key{st.st_dev, st.st_ino, st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec};
+  static std::mutex mutex;
+  static std::set<Key> sound;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!add) return sound.count(key) > 0;
+  if (sound.size() >= 4096) sound.clear();  // bounded: a campaign of thousands of records
+  sound.insert(key);
+  return true;
+}
+
+void ProbeOnce(const std::string& path) {
+  if (ProbedSound(path, false)) return;
+  ProbeHdf5Structure(path);
+  ProbedSound(path, true);
+}
+
 }  // namespace
 
-void CheckHdf5GlobalHeaps(const std::string& path) { SettleSuspects(ScanHdf5GlobalHeaps(path), path); }
+void ProbeHdf5Structure(const std::string& path, std::string probe, double timeout_s) {
+  if (probe.empty()) probe = DefaultProbe();
+  if (probe.empty()) return;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  std::vector<char*> argv = {probe.data(), const_cast<char*>(path.c_str()), nullptr};
+  pid_t pid = -1;
+  const int rc = ::posix_spawn(&pid, probe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return;  // no probe to run: the library reads the file unprobed, as before
+  // Poll for its end: 0.1 ms at first, growing to 1 ms (a sound record takes 3-8 ms; a longer
+  // step would add its own length to every file read).
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  for (std::chrono::microseconds wait{100};; wait = std::min(wait * 2, std::chrono::microseconds{1000})) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) return;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      throw Error(path + ": the HDF5 library did not finish reading this file's structure within " + FormatNumber(timeout_s, 3) +
+                  " s (a loop in damaged metadata): the file is damaged; nothing was read from it");
+    }
+    std::this_thread::sleep_for(wait);
+  }
+  if (WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 3)) return;
+  const std::string how = WIFSIGNALED(status) ? "crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
+                                              : "failed (probe exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+  throw Error(path + ": the HDF5 library " + how + " reading this file's structure: the file is damaged; nothing was read from it");
+}
 
-void CheckHdf5GlobalHeaps(const unsigned char* data, std::size_t size, const std::string& path) {
-  SettleSuspects(ScanHdf5GlobalHeaps(data, size, path), path);
+void CheckHdf5BeforeReading(const std::string& path) {
+  const auto suspects = ScanHdf5GlobalHeaps(path);
+  ProbeOnce(path);
+  SettleSuspects(suspects, path);
+}
+
+void CheckHdf5BeforeReading(const unsigned char* data, std::size_t size, const std::string& path) {
+  const auto suspects = ScanHdf5GlobalHeaps(data, size, path);
+  ProbeOnce(path);
+  SettleSuspects(suspects, path);
 }
 
 void CheckDeclaredExtent(hid_t dataset, std::uint64_t n, const std::string& where) {
