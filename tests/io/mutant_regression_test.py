@@ -11,6 +11,10 @@ usage: mutant_regression_test.py ROUGHVIB SHARED_DIR WORKDIR      (exit 77 when 
   65534 in a 72-byte message, and libhdf5 read past its buffer (SIGSEGV under AddressSanitizer;
   in release where the read meets unmapped memory). Now an error in one line naming the file
   (exit 2), whether the library's probe crashes or the reader finds the damage.
+- the shipped rec-06-F0.45N-v10ms.h5, mutant 26 (five bit flips): libhdf5's walk of its structure
+  in the probe never ended (roughvib's own reading gives an error), and the probe outlived a
+  roughvib killed by the run's time limit. Now the probe's 5 s limit ends it with exit 2 and one
+  line, and no probe is left running after roughvib is killed.
 """
 import os
 import subprocess
@@ -54,3 +58,39 @@ for command in (["info", path], ["import", path, "-o", os.path.join(work, "never
         print(f"FAIL: {command[0]}: exit {p.returncode}, stderr {p.stderr[:600]!r}; expected exit 2 and one line naming {path}")
         sys.exit(1)
     print(f"ok: {command[0]}: {lines[0]}")
+
+import time  # noqa: E402
+rec6 = os.path.join(os.path.dirname(rec), "rec-06-F0.45N-v10ms.h5")
+mutant, how = mutation_run.mutate(open(rec6, "rb").read(), random.Random("17:rec-06-F0.45N-v10ms.h5:26"))
+path = os.path.join(work, "rec-06-m26.h5")
+open(path, "wb").write(mutant)
+t0 = time.monotonic()
+p = subprocess.run([roughvib, "info", "--json", path], capture_output=True, text=True, timeout=60)
+took = time.monotonic() - t0
+lines = p.stderr.strip().splitlines()
+print(how)
+# 5 s is the probe's own limit: the bound checked here, with room for a busy machine.
+if p.returncode != 2 or len(lines) != 1 or path not in lines[0] or took > 20:
+    print(f"FAIL: info: exit {p.returncode} after {took:.1f} s, stderr {p.stderr[:600]!r}; expected exit 2 and one line")
+    sys.exit(1)
+print(f"ok: info in {took:.1f} s: {lines[0]}")
+# Killed while its probe runs, roughvib leaves no probe behind (PR_SET_PDEATHSIG).
+q = subprocess.Popen([roughvib, "info", path], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+time.sleep(1.0)
+q.kill()
+q.wait()
+time.sleep(0.5)
+left = []
+for pid in filter(str.isdigit, os.listdir("/proc")):  # no pgrep: procps is not in every Debian
+    try:
+        argv = open(f"/proc/{pid}/cmdline", "rb").read().split(b"\0")
+    except OSError:
+        continue
+    if argv[0].endswith(b"roughvib-hdf5-probe") and path.encode() in argv:
+        left.append(int(pid))
+if left:
+    for pid in left:
+        os.kill(pid, 9)
+    print(f"FAIL: a probe outlived the killed roughvib: pids {left}")
+    sys.exit(1)
+print("ok: no probe left after roughvib was killed")

@@ -46,7 +46,9 @@ void CheckHdf5BeforeReading(const unsigned char* data, std::size_t size, const s
 // reading will name) return; a signal, a sanitizer's exit or no end within the time throws
 // roughvib::Error: "PATH: the HDF5 library crashed (signal 11) reading this file's structure:
 // the file is damaged". Without a probe executable it returns (the check is skipped).
-void ProbeHdf5Structure(const std::string& path, std::string probe = "", double timeout_s = 20);
+// The default time: 5 s, 70 times the longest sound file among the peers' (matio's v7.3 test
+// cases, 31,641 variables: 68 ms); a mutant of a shipped record looped the probe's walk for ever.
+void ProbeHdf5Structure(const std::string& path, std::string probe = "", double timeout_s = 5);
 
 // Refuses a dataset whose dataspace declares more elements than the file can hold for it
 // (a damaged extent once asked for 1.6e14 samples: std::bad_alloc): `n` elements of the

@@ -6,6 +6,11 @@
 // read. Exit status: 0 read through; 3 the library reported an error (roughvib's own reading
 // then names what is wrong); 2 usage. Links only libhdf5.
 #include <hdf5.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <cstdint>
 #include <vector>
@@ -75,6 +80,13 @@ herr_t VisitObject(hid_t root, const char* name, const H5O_info_t* info, void* d
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
+  // Never outlive roughvib (killed by a time limit, a user's ^C or SIGKILL, it cannot kill us):
+  // the kernel sends SIGKILL when the parent ends; if it ended before this line, stop now. And
+  // a CPU limit of 60 s as a backstop (the caller waits 5 s).
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() == 1) return 2;
+  const rlimit cpu{60, 60};
+  ::setrlimit(RLIMIT_CPU, &cpu);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t f = H5Fopen(argv[1], H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) return 3;
