@@ -31,7 +31,12 @@ fi
 if [ "$need_configure" = 1 ]; then
   args=()
   if [ ! -f build/CMakeCache.txt ]; then
-    args=(-DCMAKE_BUILD_TYPE=Release "${options[@]}")
+    # Ninja where installed (the run set installs it): it compiles a module's sources while the
+    # modules below it are still being built, where make waits for each library. `roughvib` on
+    # 2 cores: 198 s with Ninja; with make 287-345 s in runs that had other load (README).
+    generator=()
+    command -v ninja >/dev/null && generator=(-G Ninja)
+    args=("${generator[@]}" -DCMAKE_BUILD_TYPE=Release "${options[@]}")
   elif [ "$set_name" = test ]; then
     args=("${options[@]}")
   fi  # `run` on an existing build keeps its options: roughvib is a target of either

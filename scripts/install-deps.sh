@@ -11,7 +11,7 @@ set_name="${1:-test}"
 
 run_packages=(
   # toolchain
-  cmake g++ make pkg-config
+  cmake g++ make ninja-build pkg-config  # ninja: the faster build (scripts/build.sh)
   # libraries found by find_package / pkg-config (see README "Dependencies")
   libeigen3-dev      # dense linear algebra: LCP matrices, covariance
   libfftw3-dev       # spectra

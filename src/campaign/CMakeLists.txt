@@ -13,3 +13,4 @@ add_library(roughvib_campaign
 target_include_directories(roughvib_campaign PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_campaign PUBLIC roughvib_study roughvib_fit roughvib_sim roughvib_signal roughvib_io
                       PRIVATE ZLIB::ZLIB)
+roughvib_unity(roughvib_campaign 4)  # top-level CMakeLists.txt says why

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "common/errors.h"
+#include "common/json_optional.h"
 #include "common/format.h"
 #include "common/parallel.h"
 #include "fit/frequency_model.h"
@@ -19,11 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json Opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
-std::optional<double> OptGet(const nlohmann::json& j, const char* k) {
-  if (!j.contains(k) || j[k].is_null()) return std::nullopt;
-  return j[k].get<double>();
-}
 
 // Mean of the main x-peak frequency over sawtooth phases: the simulator's counterpart of a
 // measured record (chaotic runs: averaged over phases, physics notes).
@@ -34,10 +30,10 @@ struct SimPrediction {
 };
 
 nlohmann::json SimToJson(const SimPrediction& p) {
-  return {{"f_Hz", Opt(p.f_Hz)}, {"sigma_Hz", Opt(p.sigma_Hz)}, {"message", p.message}, {"failed_phases", p.failed_phases}};
+  return {{"f_Hz", JsonOrNull(p.f_Hz)}, {"sigma_Hz", JsonOrNull(p.sigma_Hz)}, {"message", p.message}, {"failed_phases", p.failed_phases}};
 }
 SimPrediction SimPredictionFromJson(const nlohmann::json& j) {
-  return {OptGet(j, "f_Hz"), OptGet(j, "sigma_Hz"), j.at("message"), j.at("failed_phases")};
+  return {OptionalNumber(j, "f_Hz"), OptionalNumber(j, "sigma_Hz"), j.at("message"), j.at("failed_phases")};
 }
 
 // `clip_m`: the recording's gauge range; the simulated x is measured like the record (zero at
@@ -121,7 +117,7 @@ std::vector<SimPrediction> SimulatorRound(const CampaignResult& R, double eps, d
     const auto clip = R.records[op.record].gauge_range_m;
     const nlohmann::json key = {{"version", kCacheVersion}, {"F", op.load_N}, {"v", op.speed_m_s},
                                 {"eps", eps}, {"xi", xi_deg}, {"kr", kr}, {"slider", c.json["slider"]},
-                                {"clip_m", Opt(clip)}, {"simulate", sim_settings},
+                                {"clip_m", JsonOrNull(clip)}, {"simulate", sim_settings},
                                 {"analysis", c.json.value("analysis", nlohmann::json::object())}};
     bool hit = false;
     preds[i] = cache.Get<SimPrediction>(
@@ -184,12 +180,12 @@ struct RoughPrediction {
 };
 
 nlohmann::json RoughToJson(const RoughPrediction& rp) {
-  return {{"f_Hz", Opt(rp.f_Hz)}, {"sigma_Hz", Opt(rp.sigma_Hz)}, {"worn_Hz", Opt(rp.worn_Hz)},
-          {"worn_sigma_Hz", Opt(rp.worn_sigma_Hz)}, {"message", rp.message}, {"impacts", rp.impacts},
+  return {{"f_Hz", JsonOrNull(rp.f_Hz)}, {"sigma_Hz", JsonOrNull(rp.sigma_Hz)}, {"worn_Hz", JsonOrNull(rp.worn_Hz)},
+          {"worn_sigma_Hz", JsonOrNull(rp.worn_sigma_Hz)}, {"message", rp.message}, {"impacts", rp.impacts},
           {"wall_s", rp.wall_s}};
 }
 RoughPrediction RoughPredictionFromJson(const nlohmann::json& j) {
-  return {OptGet(j, "f_Hz"), OptGet(j, "sigma_Hz"), OptGet(j, "worn_Hz"), OptGet(j, "worn_sigma_Hz"),
+  return {OptionalNumber(j, "f_Hz"), OptionalNumber(j, "sigma_Hz"), OptionalNumber(j, "worn_Hz"), OptionalNumber(j, "worn_sigma_Hz"),
           j.at("message"),   j.at("impacts"),       j.at("wall_s")};
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/errors.h"
+#include "common/json_optional.h"
 #include "common/format.h"
 #include "io/format.h"
 #include "io/import.h"
@@ -16,11 +17,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-nlohmann::json Opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
-std::optional<double> OptGet(const nlohmann::json& j, const char* k) {
-  if (!j.contains(k) || j[k].is_null()) return std::nullopt;
-  return j[k].get<double>();
-}
 
 RecordResult::Peak ToPeak(const signal::SpectralPeak& p) {
   return {p.frequency_Hz, p.frequency_sigma_Hz, p.amplitude, p.snr_dB, p.width_Hz, p.label, p.order};
@@ -182,11 +178,11 @@ nlohmann::json RecordResult::ToJson() const {
   j["duration_s"] = duration_s;
   j["load_N"] = load_N;
   j["speed_m_s"] = speed_m_s;
-  j["spindle_rpm"] = Opt(spindle_rpm);
+  j["spindle_rpm"] = JsonOrNull(spindle_rpm);
   j["filled_from_file"] = filled;
   j["warnings"] = warnings;
   j["clipped"] = clipped;
-  j["gauge_range_m"] = Opt(gauge_range_m);
+  j["gauge_range_m"] = JsonOrNull(gauge_range_m);
   auto pj = [](const Peak& p) {
     return nlohmann::json{{"frequency_Hz", p.frequency_Hz}, {"frequency_sigma_Hz", p.frequency_sigma_Hz},
                           {"jitter_sigma_Hz", p.jitter_sigma_Hz},
@@ -222,11 +218,11 @@ RecordResult RecordResult::FromJson(const nlohmann::json& j) {
   r.duration_s = j.at("duration_s");
   r.load_N = j.at("load_N");
   r.speed_m_s = j.at("speed_m_s");
-  r.spindle_rpm = OptGet(j, "spindle_rpm");
+  r.spindle_rpm = OptionalNumber(j, "spindle_rpm");
   r.filled = j.at("filled_from_file").get<std::vector<std::string>>();
   r.warnings = j.at("warnings").get<std::vector<std::string>>();
   r.clipped = j.at("clipped");
-  r.gauge_range_m = OptGet(j, "gauge_range_m");
+  r.gauge_range_m = OptionalNumber(j, "gauge_range_m");
   auto pk = [](const nlohmann::json& p) {
     return Peak{p.at("frequency_Hz"), p.at("frequency_sigma_Hz"), p.at("amplitude"), p.at("snr_dB"),
                 p.at("width_Hz"), p.at("label"), p.at("order"), p.value("jitter_sigma_Hz", 0.0)};

@@ -51,3 +51,4 @@ if(ROUGHVIB_WITH_MPI)
     message(WARNING "ROUGHVIB_WITH_MPI=ON but no MPI found (Debian: libopenmpi-dev): sweep runs on threads only")
   endif()
 endif()
+roughvib_unity(roughvib_cli 11 sweep.cpp)  # top-level CMakeLists.txt says why

@@ -6,7 +6,7 @@
 #include "cli/cli.h"
 #include "cli/commands.h"
 #include "common/errors.h"
-#include "common/version.h"
+#include "common/provenance.h"
 
 namespace roughvib::cli {
 
@@ -52,8 +52,7 @@ int Run(int argc, char** argv, std::ostream& out, std::ostream& err) {
       "roughvib: roughness-induced slider vibration, from rig measurements to the physical "
       "model (closed forms of the paper, Sections 2-3 and Eq. (40))",
       "roughvib"};
-  app.set_version_flag("--version", std::string("roughvib ") + kVersion + " (" + kGitDescribe +
-                                        ", " + kBuildType + ")");
+  app.set_version_flag("--version", VersionLine());
   app.require_subcommand(1);
   const Streams io{&out, &err};
   SetupPredict(app, io);

@@ -14,8 +14,8 @@
 #include "cli/output.h"
 #include "fit/fit.h"
 #include "common/errors.h"
+#include "common/provenance.h"
 #include "common/config.h"
-#include "common/version.h"
 #include "model/model.h"
 
 namespace roughvib::cli {
@@ -162,7 +162,7 @@ void RunSynth(SynthCliOptions o, const Streams& io) {
   o.s.model = fit::ParseModelName(o.model);
   o.s.slider = {o.mass_kg, o.width_m, o.kl, o.kr};
   fit::Series s = fit::MakeSyntheticSeries(o.s);
-  s.comment += "; made by: roughvib synth-series (roughvib " + std::string(kVersion) + ")";
+  s.comment += "; made by: roughvib synth-series (roughvib " + VersionNumber() + ")";
   const bool csv = std::filesystem::path(o.output).extension() == ".csv";
   const std::string text = csv ? fit::SeriesToCsv(s) : fit::SeriesToJson(s).dump(2) + "\n";
   if (o.output.empty() || o.output == "-") *io.out << text;

@@ -27,6 +27,7 @@
 #include "io/import.h"
 #include "io/io.h"
 #include "common/errors.h"
+#include "common/json_optional.h"
 #include "signal/record_peaks.h"
 #include "signal/signal.h"
 
@@ -60,15 +61,14 @@ signal::Band ParseBand(const std::string& s) {
   return b;
 }
 
-nlohmann::json Opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
 nlohmann::json PeakJson(const signal::SpectralPeak& p) {
   return {{"frequency_Hz", p.frequency_Hz}, {"frequency_sigma_Hz", p.frequency_sigma_Hz},
           {"amplitude", p.amplitude}, {"prominence", p.prominence}, {"width_Hz", p.width_Hz},
           {"q_factor", p.q_factor}, {"snr_dB", p.snr_dB}, {"label", p.label},
           {"estimator", signal::EstimatorName(p.estimator)}, {"resolution_limited", p.resolution_limited},
-          {"bound_sigma_Hz", p.bound_sigma_Hz}, {"scatter_sigma_Hz", Opt(p.scatter_sigma_Hz)},
-          {"coherence_p", Opt(p.coherence_p)},
+          {"bound_sigma_Hz", p.bound_sigma_Hz}, {"scatter_sigma_Hz", JsonOrNull(p.scatter_sigma_Hz)},
+          {"coherence_p", JsonOrNull(p.coherence_p)},
           {"scatter_note", p.scatter_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.scatter_note)},
           {"drifting", p.drifting}, {"drift_Hz_per_s", p.scatter_sigma_Hz ? nlohmann::json(p.drift_Hz_per_s) : nlohmann::json(nullptr)}};
 }
@@ -101,8 +101,8 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std
   j["channel"] = ch.name;
   j["channel_choice"] = choice.reason;
   j["unit"] = o.velocity ? (ch.unit.empty() ? "1/s" : ch.unit + "/s") : ch.unit;
-  j["load_N"] = Opt(rec.operating_point.load_N);
-  j["speed_m_s"] = Opt(rec.operating_point.speed_m_s);
+  j["load_N"] = JsonOrNull(rec.operating_point.load_N);
+  j["speed_m_s"] = JsonOrNull(rec.operating_point.speed_m_s);
   j["surface"] = rec.surface.empty() ? nlohmann::json(nullptr) : nlohmann::json(rec.surface);
   j["sample_rate_Hz"] = fs;
   j["samples"] = ch.samples.size();
@@ -124,7 +124,7 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std
   } catch (const Error& e) {
     throw Error(file + ": channel \"" + ch.name + "\": " + e.what());
   }
-  j["spindle_rpm"] = Opt(res.spindle_rpm);
+  j["spindle_rpm"] = JsonOrNull(res.spindle_rpm);
   j["mode"] = res.run_up ? signal::kModeRunUp : signal::kModeSteady;
   j["window"] = signal::WindowName(ro.peaks.spectrum.window);
   j["df_Hz"] = res.peaks.spectrum.df_Hz;

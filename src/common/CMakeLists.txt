@@ -23,3 +23,4 @@ target_include_directories(roughvib_common PUBLIC ${PROJECT_SOURCE_DIR}/src ${CM
 add_dependencies(roughvib_common roughvib_version)
 target_link_libraries(roughvib_common PUBLIC nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE Eigen3::Eigen)
+roughvib_unity(roughvib_common 3 provenance.cpp)  # top-level CMakeLists.txt says why

@@ -15,4 +15,10 @@ nlohmann::json Provenance(const std::string& command) {
           {"build_type", kBuildType}, {"command", command}, {"date_utc", stamp}};
 }
 
+std::string VersionLine() {
+  return std::string("roughvib ") + kVersion + " (" + kGitDescribe + ", " + kBuildType + ")";
+}
+
+std::string VersionNumber() { return kVersion; }
+
 }  // namespace roughvib

@@ -11,3 +11,4 @@ add_library(roughvib_fit
 target_include_directories(roughvib_fit PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_fit PUBLIC roughvib_model nlohmann_json::nlohmann_json
                       PRIVATE Ceres::ceres Eigen3::Eigen)
+roughvib_unity(roughvib_fit 4)  # top-level CMakeLists.txt says why

@@ -17,7 +17,6 @@ namespace roughvib::fit {
 
 namespace {
 
-std::string Fmt(double v) { return FormatNumber(v, 12); }
 
 const config::Binding<SeriesPoint>& PointBinding() {
   using config::Doc;
@@ -41,7 +40,7 @@ const config::Binding<SeriesPoint>& PointBinding() {
 
 void CheckPositive(const std::string& where, const char* field, double v, const char* unit) {
   if (!std::isfinite(v) || !(v > 0))
-    throw Error(where + ": " + field + " = " + Fmt(v) + (unit[0] ? std::string(" ") + unit : "") +
+    throw Error(where + ": " + field + " = " + FormatNumber(v, 12) + (unit[0] ? std::string(" ") + unit : "") +
                 " must be finite and > 0");
 }
 
@@ -151,9 +150,9 @@ void CompleteSlider(Series& s, const Slider& d) {
   CheckPositive(where, "mass_kg", *s.slider.mass_kg, "kg");
   if (s.slider.width_m) CheckPositive(where, "width_m", *s.slider.width_m, "m");
   if (!std::isfinite(*s.slider.kl) || *s.slider.kl < 0)
-    throw Error(where + ": kl = " + Fmt(*s.slider.kl) + " is outside the allowed range 0 <= kl");
+    throw Error(where + ": kl = " + FormatNumber(*s.slider.kl, 12) + " is outside the allowed range 0 <= kl");
   if (!std::isfinite(*s.slider.kr) || *s.slider.kr < 0 || *s.slider.kr > 0.5)
-    throw Error(where + ": kr = " + Fmt(*s.slider.kr) +
+    throw Error(where + ": kr = " + FormatNumber(*s.slider.kr, 12) +
                 " is outside the allowed range 0 <= kr <= 0.5");
 }
 
@@ -307,8 +306,8 @@ std::string SeriesToCsv(const Series& s) {
     << (speed_sigma ? ",speed_sigma_m_s" : "") << (record ? ",record" : "") << "\n";
   for (const auto& p : s.points) {
     o << p.load_N << "," << p.speed_m_s << "," << p.frequency_Hz << "," << p.frequency_sigma_Hz;
-    if (load_sigma) o << "," << (p.load_sigma_N ? Fmt(*p.load_sigma_N) : "");
-    if (speed_sigma) o << "," << (p.speed_sigma_m_s ? Fmt(*p.speed_sigma_m_s) : "");
+    if (load_sigma) o << "," << (p.load_sigma_N ? FormatNumber(*p.load_sigma_N, 12) : "");
+    if (speed_sigma) o << "," << (p.speed_sigma_m_s ? FormatNumber(*p.speed_sigma_m_s, 12) : "");
     if (record) o << "," << p.record;
     o << "\n";
   }

@@ -15,7 +15,6 @@ namespace roughvib::fit {
 
 namespace {
 
-std::string Fmt(double v) { return FormatNumber(v, 12); }
 
 bool InRange(const Range& r, double v) {
   if (!std::isfinite(v)) return false;
@@ -26,8 +25,8 @@ bool InRange(const Range& r, double v) {
 
 std::string RuleText(const std::string& name, const Range& r) {
   std::string u = UnitOf(name);
-  std::string s = Fmt(r.lower) + (r.lower_exclusive ? " < " : " <= ") + name;
-  if (std::isfinite(r.upper)) s += (r.upper_exclusive ? " < " : " <= ") + Fmt(r.upper);
+  std::string s = FormatNumber(r.lower, 12) + (r.lower_exclusive ? " < " : " <= ") + name;
+  if (std::isfinite(r.upper)) s += (r.upper_exclusive ? " < " : " <= ") + FormatNumber(r.upper, 12);
   return s + (u.empty() ? "" : " " + u);
 }
 
@@ -147,7 +146,7 @@ Loss ParseLoss(const std::string& text) {
 
 std::string LossName(const Loss& l) {
   const std::string kind = LossKindNames().Name(l.kind);
-  return l.kind == LossKind::kSquared ? kind : kind + ":" + Fmt(l.scale);
+  return l.kind == LossKind::kSquared ? kind : kind + ":" + FormatNumber(l.scale, 12);
 }
 
 void FitOptions::Validate() const {
@@ -177,13 +176,13 @@ void FitOptions::Validate() const {
   for (const auto& [n, b] : bounds) {
     Range r = PhysicalRange(n);
     if (!(b.first < b.second))
-      throw Error("bounds." + n + " = [" + Fmt(b.first) + ", " + Fmt(b.second) +
+      throw Error("bounds." + n + " = [" + FormatNumber(b.first, 12) + ", " + FormatNumber(b.second, 12) +
                   "] is empty: the lower bound must be below the upper");
     if (!InRange(r, b.first) && !(b.first == r.lower))
-      throw Error("bounds." + n + ": lower bound " + Fmt(b.first) +
+      throw Error("bounds." + n + ": lower bound " + FormatNumber(b.first, 12) +
                   " is outside the physical range " + RuleText(n, r));
     if (!InRange(r, b.second) && !(b.second == r.upper))
-      throw Error("bounds." + n + ": upper bound " + Fmt(b.second) +
+      throw Error("bounds." + n + ": upper bound " + FormatNumber(b.second, 12) +
                   " is outside the physical range " + RuleText(n, r));
   }
   auto within = [&](const std::string& what, const std::string& n, double v) {
@@ -193,18 +192,18 @@ void FitOptions::Validate() const {
       if (it->second.second < r.upper) r = {r.lower, it->second.second, r.lower_exclusive, false};
     }
     if (!InRange(r, v))
-      throw Error(what + " " + n + " = " + Fmt(v) + (UnitOf(n).empty() ? "" : " " + UnitOf(n)) +
+      throw Error(what + " " + n + " = " + FormatNumber(v, 12) + (UnitOf(n).empty() ? "" : " " + UnitOf(n)) +
                   " is outside its bounds " + RuleText(n, r));
   };
   for (const auto& [n, v] : fixed) within("fixed", n, v);
   for (const auto& [n, v] : initial) within("initial", n, v);
   for (const auto& [n, p] : priors) {
     if (!std::isfinite(p.mean) || !std::isfinite(p.sigma) || !(p.sigma > 0))
-      throw Error("prior on " + n + ": mean " + Fmt(p.mean) + ", sigma " + Fmt(p.sigma) +
+      throw Error("prior on " + n + ": mean " + FormatNumber(p.mean, 12) + ", sigma " + FormatNumber(p.sigma, 12) +
                   ": both must be finite and sigma > 0");
   }
   if (!(loss.scale > 0) || !std::isfinite(loss.scale))
-    throw Error("loss scale = " + Fmt(loss.scale) + " must be finite and > 0");
+    throw Error("loss scale = " + FormatNumber(loss.scale, 12) + " must be finite and > 0");
   if (!(confidence_threshold > 0)) throw Error("confidence_threshold must be > 0");
 }
 

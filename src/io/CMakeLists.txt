@@ -53,6 +53,8 @@ target_link_libraries(roughvib_io PRIVATE PkgConfig::MATIO PkgConfig::SNDFILE ZL
 # Result files (runs, spectra, sweeps) and hyperslab streaming of records: data_schema/run.md.
 target_sources(roughvib_io PRIVATE hdf5_tree.cpp)
 
+roughvib_unity(roughvib_io 14)  # top-level CMakeLists.txt says why
+
 # The child of internal::ProbeHdf5Structure (hdf5_util.h): libhdf5 reads a file's whole structure
 # in a process of its own, so that the library's crash or loop on damaged metadata cannot take
 # roughvib with it. Links only libhdf5; built with roughvib_io, into bin/ beside roughvib.

@@ -495,7 +495,7 @@ bool Match(const std::string& pattern, const std::string& path) {
   return true;
 }
 
-std::string Parent(const std::string& path) {
+std::string ParentGroup(const std::string& path) {
   const std::size_t at = path.rfind('/');
   return at == 0 ? "/" : path.substr(0, at);
 }
@@ -644,7 +644,7 @@ void CheckClosedGroups(const std::map<std::string, std::string>& objects, const 
     bool parent_closed = false;
     const nlohmann::json closed = layout.value("closed", nlohmann::json::array());
     for (const auto& c : closed)
-      if (Match(c.get<std::string>(), Parent(p))) parent_closed = true;
+      if (Match(c.get<std::string>(), ParentGroup(p))) parent_closed = true;
     if (!parent_closed) continue;
     bool described = false;
     for (const auto& spec : specs)

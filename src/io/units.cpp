@@ -72,7 +72,7 @@ bool Space(char c) { return std::isspace(static_cast<unsigned char>(c)); }
 // Binary formats pad unit strings with NULs (MDF, TDMS); text formats never hold them.
 bool SpaceOrNul(char c) { return c == '\0' || Space(c); }
 
-std::string_view Trim(std::string_view s, bool (*blank)(char) = Space) {
+std::string_view TrimBlank(std::string_view s, bool (*blank)(char) = Space) {
   while (!s.empty() && blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && blank(s.back())) s.remove_suffix(1);
   return s;
@@ -117,14 +117,14 @@ SiScaler::SiScaler(double scale, double offset) : mul_(scale), offset_(offset) {
 }
 
 std::optional<SiConversion> ToSi(std::string_view unit) {
-  unit = Trim(unit, SpaceOrNul);
+  unit = TrimBlank(unit, SpaceOrNul);
   for (const UnitSpelling& k : kUnits)
     if (k.name == unit) return SiConversion{std::string(k.si_unit), k.scale, k.offset, k.quantity};
   return std::nullopt;
 }
 
 void SplitNameUnit(std::string_view heading, std::string* name, std::string* unit) {
-  heading = Trim(heading);
+  heading = TrimBlank(heading);
   name->assign(heading);
   unit->clear();
   if (heading.size() >= 3) {
@@ -133,8 +133,8 @@ void SplitNameUnit(std::string_view heading, std::string* name, std::string* uni
     if (open) {
       const std::size_t at = heading.rfind(open);
       if (at != std::string_view::npos && at > 0) {
-        name->assign(Trim(heading.substr(0, at)));
-        unit->assign(Trim(heading.substr(at + 1, heading.size() - at - 2)));
+        name->assign(TrimBlank(heading.substr(0, at)));
+        unit->assign(TrimBlank(heading.substr(at + 1, heading.size() - at - 2)));
         return;
       }
     }

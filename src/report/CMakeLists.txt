@@ -11,3 +11,4 @@ add_library(roughvib_report
 )
 target_include_directories(roughvib_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_report PUBLIC roughvib_campaign roughvib_study roughvib_io)
+roughvib_unity(roughvib_report 4)  # top-level CMakeLists.txt says why

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "common/json_optional.h"
 #include "common/format.h"
 #include "common/provenance.h"
 #include "io/atomic_file.h"
@@ -21,7 +22,6 @@ using Clock = std::chrono::steady_clock;
 using campaign::CampaignResult;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-nlohmann::json Opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -105,19 +105,19 @@ void WriteCampaignOutputs(CampaignResult& R) {
   for (const auto& op : R.points) {
     S["operating_points"].push_back({{"file", op.file}, {"load_N", op.load_N}, {"speed_m_s", op.speed_m_s},
                                      {"mode", R.records[op.record].mode}, {"series", op.series},
-                                     {"main_peak_Hz", Opt(op.main_peak_Hz)}, {"main_peak_sigma_Hz", Opt(op.main_peak_sigma_Hz)},
-                                     {"predicted_closed_form_Hz", Opt(op.predicted_closed_form_Hz)},
-                                     {"predicted_sim_Hz", Opt(op.predicted_sim_Hz)}, {"residual_Hz", Opt(op.residual_Hz)},
-                                     {"predicted_rough_Hz", Opt(op.predicted_rough_Hz)},
-                                     {"predicted_rough_sigma_Hz", Opt(op.predicted_rough_sigma_Hz)},
-                                     {"predicted_rough_worn_Hz", Opt(op.predicted_rough_worn_Hz)},
-                                     {"predicted_rough_worn_sigma_Hz", Opt(op.predicted_rough_worn_sigma_Hz)}});
+                                     {"main_peak_Hz", JsonOrNull(op.main_peak_Hz)}, {"main_peak_sigma_Hz", JsonOrNull(op.main_peak_sigma_Hz)},
+                                     {"predicted_closed_form_Hz", JsonOrNull(op.predicted_closed_form_Hz)},
+                                     {"predicted_sim_Hz", JsonOrNull(op.predicted_sim_Hz)}, {"residual_Hz", JsonOrNull(op.residual_Hz)},
+                                     {"predicted_rough_Hz", JsonOrNull(op.predicted_rough_Hz)},
+                                     {"predicted_rough_sigma_Hz", JsonOrNull(op.predicted_rough_sigma_Hz)},
+                                     {"predicted_rough_worn_Hz", JsonOrNull(op.predicted_rough_worn_Hz)},
+                                     {"predicted_rough_worn_sigma_Hz", JsonOrNull(op.predicted_rough_worn_sigma_Hz)}});
   }
   S["records"] = nlohmann::json::array();
   for (const auto& r : R.records)
     S["records"].push_back({{"file", r.file}, {"format", r.format}, {"channel", r.channel}, {"samples", r.samples},
                             {"sample_rate_Hz", r.sample_rate_Hz}, {"duration_s", r.duration_s}, {"mode", r.mode},
-                            {"spindle_rpm", Opt(r.spindle_rpm)}, {"filled_from_file", r.filled}, {"warnings", r.warnings},
+                            {"spindle_rpm", JsonOrNull(r.spindle_rpm)}, {"filled_from_file", r.filled}, {"warnings", r.warnings},
                             {"peaks", r.peaks.size()}, {"from_cache", r.from_cache}, {"hash", r.hash}});
   S["no_peak"] = R.no_peak;
   S["structural_lines"] = campaign::StructuralLinesJson(R.structural_lines);

@@ -31,3 +31,4 @@ target_link_libraries(roughvib_signal PUBLIC roughvib_io)
 
 # The one per-record peak analysis (`peaks`, `analyze`, `simulate`): speed, peaks, labels, main peak.
 target_sources(roughvib_signal PRIVATE record_peaks.cpp)
+roughvib_unity(roughvib_signal 8)  # top-level CMakeLists.txt says why

@@ -18,3 +18,4 @@ add_library(roughvib_sim
 )
 target_include_directories(roughvib_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_sim PUBLIC roughvib_model roughvib_io Eigen3::Eigen)
+roughvib_unity(roughvib_sim 6)  # top-level CMakeLists.txt says why

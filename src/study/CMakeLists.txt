@@ -13,3 +13,4 @@ add_library(roughvib_study
 target_include_directories(roughvib_study PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_study PUBLIC roughvib_sim roughvib_signal roughvib_io roughvib_common
                       PRIVATE Eigen3::Eigen)
+roughvib_unity(roughvib_study 4)  # top-level CMakeLists.txt says why

@@ -15,7 +15,6 @@ namespace roughvib::sim::internal {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Uniform sampling of the flights: t_k = k dt up to duration_s, the channels the scene asks for.
 class Sampler {

@@ -4,6 +4,7 @@
 // between scenes is a ContactModel: where the contact points are, how the next contact is found
 // on the counter surface, and the kinematics of the closed contacts.
 #pragma once
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,9 @@
 #include "sim/internal/impact.h"
 
 namespace roughvib::sim::internal {
+
+// "Never" for times and distances (one definition for the event loop and both contact models).
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The next contact found by a search: after `tau` seconds of flight, point `who` (-1 when the
 // search does not say) closes; `penetration_m` is the interpenetration there (tolerance events).

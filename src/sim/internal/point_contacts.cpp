@@ -14,7 +14,6 @@ namespace roughvib::sim::internal {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Body-frame offset of a contact point from the centre of mass: a along the slider's width,
 // b vertical (b = -l/2 for the slider's bottom corners). Eq. (13), physics notes.

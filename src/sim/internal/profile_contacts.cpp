@@ -22,7 +22,6 @@ namespace roughvib::sim::internal {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 class ProfileContacts final : public ContactModel {
  public:
