@@ -36,6 +36,9 @@ option(ROUGHVIB_UNITY_BUILD "Compile each module of src/ as a few unity units" O
 function(roughvib_unity target batch)
   if(ROUGHVIB_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+    # In a unity unit every source is an #included file, and g++ warns when a class there holds
+    # a type from an anonymous namespace (-Wsubobject-linkage), which it does not for a .cpp.
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
     if(ARGN)
       set_source_files_properties(${ARGN} TARGET_DIRECTORY ${target} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
     endif()

@@ -282,21 +282,17 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
 // ---- Fitted parameters table.
 
 std::string ParamRow(const fit::ParameterEstimate& p) {
-  std::string ci = "&mdash;";
-  if (p.role != fit::ParameterEstimate::Role::kFixed) {
-    if (!p.identifiable) ci = "not identifiable";
-    else if (p.ci95.valid) {
-      const auto e = NumInterval(p.ci95.lo, p.ci95.hi, 5);
-      ci = (p.ci95.lo_open ? "&le; " : "") + e.lo + " &ndash; " + e.hi + (p.ci95.hi_open ? " (open)" : "");
-    }
-  }
-  // A fixed parameter has no standard error (it was not estimated): a dash, not "0".
+  // A fixed parameter has no interval and no standard error (it was not estimated): dashes, not "0".
   const bool fixed = p.role == fit::ParameterEstimate::Role::kFixed;
   const bool interval = !fixed && p.identifiable && p.ci95.valid;
-  return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" +
-         (interval ? NumInterval(p.ci95.lo, p.ci95.hi, 5).Value(p.value) : Num(p.value, 6)) + " " + Esc(p.unit) + "</td><td>" +
-         ci + "</td><td>" + (fixed ? std::string("&mdash;") : OrDash(p.stderr_, 3)) + "</td><td>" + Esc(p.conditional_on) +
-         "</td></tr>\n";
+  const auto e = NumInterval(p.ci95.lo, p.ci95.hi, 5);
+  const std::string ci = fixed ? "&mdash;"
+                         : !p.identifiable ? "not identifiable"
+                         : interval ? (p.ci95.lo_open ? "&le; " : "") + e.lo + " &ndash; " + e.hi + (p.ci95.hi_open ? " (open)" : "")
+                                    : "&mdash;";
+  return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" + (interval ? e.Value(p.value) : Num(p.value, 6)) +
+         " " + Esc(p.unit) + "</td><td>" + ci + "</td><td>" + (fixed ? std::string("&mdash;") : OrDash(p.stderr_, 3)) + "</td><td>" +
+         Esc(p.conditional_on) + "</td></tr>\n";
 }
 
 // kappa's row; its standard error only when `with_stderr` (the corrected fit's row leaves it out).
@@ -456,13 +452,8 @@ void ResidualsPlot(std::ostringstream& h, const fit::FitResult& F, const std::st
     svgs += pl.Svg();
     names.push_back(Esc(si < F.series_names.size() ? F.series_names[si] : "series " + std::to_string(si)));
   }
-  const std::string panels = names.size() == 1 ? names[0]
-                             : names.size() == 2 ? "left: " + names[0] + "; right: " + names[1]
-                                                 : "from the left: " + [&] {
-                                                     std::string t;
-                                                     for (const auto& n : names) t += (t.empty() ? "" : "; ") + n;
-                                                     return t;
-                                                   }();
+  std::string panels = names.size() > 1 ? "from the left: " : "";
+  for (std::size_t i = 0; i < names.size(); ++i) panels += (i ? "; " : "") + names[i];
   h << "<h2>Residuals</h2>\n"
     << Figure("residuals", svgs,
               "Residuals of the " + Esc(title) + " in units of each peak's standard uncertainty, against the load or "

@@ -101,7 +101,6 @@ ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod e
 
 ConvergenceResult RunConvergence(const sim::Scene& scene, const ConvergenceOptions& opt) {
   ConvergenceResult out;
-  const int R = opt.repeats, P = opt.phases;
   // Settings, cheapest-to-describe first.
   EarlyTimes ref;
   out.rows.push_back(RunOne(scene, sim::FlightMethod::kExact, sim::EventMethod::kExact, 0, 0, opt, nullptr, &ref));

@@ -74,6 +74,20 @@ def write_gap_csv(path, F, v, x):
         fh.writelines(f"{val:.4f}\n" for val in x)
 
 
+def fresh_dir(name):
+    """WORK_DIR/name, emptied."""
+    d = os.path.join(work, name)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    return d
+
+
+def tone(f0, rng, fs=10000.0, n=20000):
+    """A recording of a steady bounce: 10 um at f0 Hz plus 0.3 um RMS noise, n samples at fs."""
+    import numpy as np
+    return 10 * np.sin(2 * np.pi * f0 * np.arange(n) / fs) + 0.3 * rng.standard_normal(n)
+
+
 def analysed(out_dir, src_dir=campaign, extra=()):
     return json.loads(run(["analyze", src_dir, "-o", out_dir, "--json", *extra]))
 
@@ -85,17 +99,13 @@ if check == "leading_fit":
     # have, so it must not lead; the closed-form fit leads and the corrected fit's failure is
     # said in report.html's warnings box and on the terminal.
     import numpy as np
-    d = os.path.join(work, "closed-form-exact")
-    shutil.rmtree(d, ignore_errors=True)
-    os.makedirs(d)
+    d = fresh_dir("closed-form-exact")
     rng = np.random.default_rng(16)
-    fs, n, xi_true = 10000.0, 20000, 1.68
+    xi_true = 1.68
     points = [(0.3, 16.0), (0.45, 16.0), (0.6, 16.0), (0.45, 12.0), (0.45, 20.0)]
     recordings = []
     for i, (F, v) in enumerate(points):
-        pred = predicted(F, v, xi_true)
-        t = np.arange(n) / fs
-        x = 10 * np.sin(2 * np.pi * pred["f_m_Hz"] * t) + 0.3 * rng.standard_normal(n)
+        x = tone(predicted(F, v, xi_true)["f_m_Hz"], rng)
         write_gap_csv(os.path.join(d, f"point{i + 1}.csv"), F, v, x)
         recordings.append({"file": f"point{i + 1}.csv"})
     manifest = {"slider": {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25}, "recordings": recordings,
@@ -549,19 +559,15 @@ elif check == "peaks_agree":
     print(f"ok: {compared} recordings ({', '.join(modes)}): peaks == analyze to the last bit")
 elif check == "user_csv":
     import numpy as np
-    d = os.path.join(work, "user-csv")
-    shutil.rmtree(d, ignore_errors=True)
-    os.makedirs(d)
+    d = fresh_dir("user-csv")
     # Eq. (40)'s law f = C F / v_s with the shipped slider: tones at C F / v (C = 800 Hz m/s / N),
     # 10 um amplitude, 0.3 um noise, 10 kHz for 2 s; the values written with decimal commas.
     rng = np.random.default_rng(7)
-    fs, n, C = 10000.0, 20000, 800.0
+    C = 800.0
     points = [(0.3, 16.0), (0.45, 16.0), (0.6, 16.0), (0.45, 12.0), (0.45, 20.0)]
     recordings = []
     for i, (F, v) in enumerate(points):
-        f0 = C * F / v
-        t = np.arange(n) / fs
-        x = 10 * np.sin(2 * np.pi * f0 * t) + 0.3 * rng.standard_normal(n)
+        x = tone(C * F / v, rng)
         name = f"run{i + 1}.csv"
         with open(os.path.join(d, name), "w") as fh:
             fh.write(f"# Load: {str(F).replace('.', ',')} N\n# speed = {str(v).replace('.', ',')} m/s\n")
@@ -610,9 +616,7 @@ elif check == "structural":
     # stronger. The mode must not become the main peak anywhere: it is named structural, the
     # roughness lines are the main peaks and the fitted xi's interval holds the truth.
     import numpy as np
-    d = os.path.join(work, "structural")
-    shutil.rmtree(d, ignore_errors=True)
-    os.makedirs(d)
+    d = fresh_dir("structural")
     rng = np.random.default_rng(14)
     fs, n, xi_true = 10000.0, 20000, 1.68
     slider = {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25}

@@ -185,26 +185,32 @@ std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const std::string& path) {
   } close_fd{fd};
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0) return suspects;
-  // A file found sound once is not read again while it is unchanged: a streamed record is
-  // opened twice (its channel names, then the stream), and the scan reads all of it.
-  using Key = std::tuple<dev_t, ino_t, off_t, std::int64_t, std::int64_t>;
-  const Key key{st.st_dev, st.st_ino, st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec};
-  static std::mutex mutex;
-  static std::set<Key> sound;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (sound.count(key)) return suspects;
-  }
+  // A file found sound once is not read again while it is unchanged (the scan reads all of it).
+  static SoundFiles sound;
+  if (sound.Contains(st)) return suspects;
   ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
   Bytes b;
   b.fd = fd;
   b.n = static_cast<std::size_t>(st.st_size);
   CheckGlobalHeaps(b, path, &suspects);
   if (!suspects.empty()) return suspects;  // looked at again each time: rare
-  std::lock_guard<std::mutex> lock(mutex);
-  if (sound.size() >= 4096) sound.clear();  // bounded: a campaign of thousands of records
-  sound.insert(key);
+  sound.Add(st);
   return suspects;
+}
+
+SoundFiles::Key SoundFiles::KeyOf(const struct stat& st) {
+  return {st.st_dev, st.st_ino, st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec};
+}
+
+bool SoundFiles::Contains(const struct stat& st) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sound_.count(KeyOf(st)) > 0;
+}
+
+void SoundFiles::Add(const struct stat& st) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (sound_.size() >= 4096) sound_.clear();  // bounded: a campaign of thousands of records
+  sound_.insert(KeyOf(st));
 }
 
 }  // namespace roughvib::io::internal

@@ -2,12 +2,32 @@
 // Byte-level structure checks of HDF5 files made before libhdf5 reads them (issue 17): the
 // library trusts sizes and indices in a file and can die on a damaged one. No libhdf5 here.
 
+#include <sys/stat.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <mutex>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace roughvib::io::internal {
+
+// Files a check found sound, remembered while unchanged (device, inode, size and mtime of the
+// stat given), so that a file opened twice (a streamed record: its channel names, then the
+// stream) is checked once. Thread-safe; bounded (forgets all at 4,096 files).
+class SoundFiles {
+ public:
+  bool Contains(const struct stat& st) const;
+  void Add(const struct stat& st);
+
+ private:
+  using Key = std::tuple<dev_t, ino_t, off_t, std::int64_t, std::int64_t>;
+  static Key KeyOf(const struct stat& st);
+  mutable std::mutex mutex_;
+  std::set<Key> sound_;
+};
 
 // A place that looks like a damaged global heap reference (hdf5_precheck.cpp says why it may
 // be data instead): its byte offset and the error to give if it is one.

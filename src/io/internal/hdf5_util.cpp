@@ -13,10 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <mutex>
-#include <set>
 #include <thread>
-#include <tuple>
 #include <vector>
 
 #include "common/errors.h"
@@ -124,26 +121,14 @@ std::string DefaultProbe() {
   return std::filesystem::exists(probe, ec) ? probe.string() : "";
 }
 
-// Files the probe read through, by device, inode, size and mtime (a streamed record is opened
-// twice: its channel names, then the stream).
-bool ProbedSound(const std::string& path, bool add) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return false;
-  using Key = std::tuple<dev_t, ino_t, off_t, std::int64_t, std::int64_t>;
-  const Key key{st.st_dev, st.st_ino, st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec};
-  static std::mutex mutex;
-  static std::set<Key> sound;
-  std::lock_guard<std::mutex> lock(mutex);
-  if (!add) return sound.count(key) > 0;
-  if (sound.size() >= 4096) sound.clear();  // bounded: a campaign of thousands of records
-  sound.insert(key);
-  return true;
-}
-
+// The probe once per file while it is unchanged.
 void ProbeOnce(const std::string& path) {
-  if (ProbedSound(path, false)) return;
+  static SoundFiles sound;
+  struct stat st {};
+  const bool known = ::stat(path.c_str(), &st) == 0;
+  if (known && sound.Contains(st)) return;
   ProbeHdf5Structure(path);
-  ProbedSound(path, true);
+  if (known) sound.Add(st);
 }
 
 }  // namespace

@@ -9,25 +9,29 @@
 namespace roughvib::report::internal {
 namespace {
 
-// Tick positions: the decades inside [lo, hi] on a log axis; else multiples of a 1-2-5 step
-// that gives about six ticks (a tick within rounding of 0 is written as 0).
-std::vector<double> Ticks(double lo, double hi, bool log) {
-  std::vector<double> t;
-  if (log) {
-    for (double d = std::pow(10.0, std::ceil(std::log10(lo))); d <= hi * 1.0001; d *= 10) t.push_back(d);
-    return t;
-  }
-  const double raw = (hi - lo) / 6;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
+// Tick positions: the decades inside [lo, hi] on a log axis (step 0: each label takes its own
+// decade's decimals); else multiples of a 1-2-5 step that gives about six ticks (a tick within
+// rounding of 0 is written as 0).
+struct Ticks {
+  std::vector<double> at;
+  double step = 0;
+  Ticks(double lo, double hi, bool log) {
+    if (log) {
+      for (double d = std::pow(10.0, std::ceil(std::log10(lo))); d <= hi * 1.0001; d *= 10) at.push_back(d);
+      return;
     }
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0 : v);
-  return t;
-}
+    const double raw = (hi - lo) / 6;
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    step = mag;
+    for (double m : {1.0, 2.0, 5.0, 10.0})
+      if (m * mag >= raw) {
+        step = m * mag;
+        break;
+      }
+    for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) at.push_back(std::abs(v) < 1e-12 * step ? 0 : v);
+  }
+  double StepAt(std::size_t i) const { return step > 0 ? step : at[i]; }
+};
 
 // A tick's label with the decimals its axis's step needs ("1000", "0.25"), so that ticks read as
 // plain numbers ("1e+03" was a spectrogram's 1000 Hz); %g form far from 1 (|v| >= 1e6 or a step
@@ -92,10 +96,9 @@ void Plot::Line(const std::vector<double>& x, const std::vector<double>& y, cons
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
     const double px = X(x[i]), py = Y(Clamp(y[i]));
     os << Num(px, 6) << "," << Num(py, 6) << " ";
-    // The segment's pixels, every 4 px, for the legend to avoid.
+    // The point, and the segment to it every 4 px, for the legend to avoid.
     const int steps = have ? std::min(1000, static_cast<int>(std::hypot(px - px0, py - py0) / 4) + 1) : 1;
-    for (int k = 1; k <= steps; ++k) Mark(px0 + (px - px0) * k / steps, py0 + (py - py0) * k / steps);
-    if (!have) Mark(px, py);
+    for (int k = 1; k <= steps; ++k) Mark(px - (px - px0) * (steps - k) / steps, py - (py - py0) * (steps - k) / steps);
     px0 = px, py0 = py, have = true;
   }
   os << "\"/>\n";
@@ -221,19 +224,15 @@ std::string Plot::Svg() const {
      << " " << h_ << "\" font-family=\"sans-serif\">\n";
   os << "<rect x=\"" << l_ << "\" y=\"" << t_ << "\" width=\"" << w_ - l_ - r_ << "\" height=\"" << h_ - t_ - b_
      << "\" fill=\"white\" stroke=\"#333\"/>\n";
-  // A tick's step (the gap to its neighbour) sets its label's decimals; decades on a log axis.
-  auto step_of = [](const std::vector<double>& t, std::size_t i) {
-    return t.size() > 1 ? std::abs(t[i + 1 < t.size() ? i + 1 : i] - t[i + 1 < t.size() ? i : i - 1]) : std::max(1.0, std::abs(t[i]));
-  };
-  const std::vector<double> xt = Ticks(x0_, x1_, false), yt = Ticks(y0_, y1_, logy_);
-  for (std::size_t i = 0; i < xt.size(); ++i)
-    os << "<line x1=\"" << Num(X(xt[i]), 6) << "\" x2=\"" << Num(X(xt[i]), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
-       << "\" stroke=\"#ddd\"/><text x=\"" << Num(X(xt[i]), 6) << "\" y=\"" << h_ - b_ + 15
-       << "\" font-size=\"11\" text-anchor=\"middle\">" << TickLabel(xt[i], step_of(xt, i)) << "</text>\n";
-  for (std::size_t i = 0; i < yt.size(); ++i)
-    os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\"" << Num(Y(yt[i]), 6) << "\" y2=\"" << Num(Y(yt[i]), 6)
-       << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5 << "\" y=\"" << Num(Y(yt[i]) + 4, 6)
-       << "\" font-size=\"11\" text-anchor=\"end\">" << TickLabel(yt[i], logy_ ? yt[i] : step_of(yt, i)) << "</text>\n";
+  const Ticks xt(x0_, x1_, false), yt(y0_, y1_, logy_);
+  for (std::size_t i = 0; i < xt.at.size(); ++i)
+    os << "<line x1=\"" << Num(X(xt.at[i]), 6) << "\" x2=\"" << Num(X(xt.at[i]), 6) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
+       << "\" stroke=\"#ddd\"/><text x=\"" << Num(X(xt.at[i]), 6) << "\" y=\"" << h_ - b_ + 15
+       << "\" font-size=\"11\" text-anchor=\"middle\">" << TickLabel(xt.at[i], xt.StepAt(i)) << "</text>\n";
+  for (std::size_t i = 0; i < yt.at.size(); ++i)
+    os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\"" << Num(Y(yt.at[i]), 6) << "\" y2=\"" << Num(Y(yt.at[i]), 6)
+       << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5 << "\" y=\"" << Num(Y(yt.at[i]) + 4, 6)
+       << "\" font-size=\"11\" text-anchor=\"end\">" << TickLabel(yt.at[i], yt.StepAt(i)) << "</text>\n";
   os << "<text x=\"" << (l_ + w_ - r_) / 2 << "\" y=\"" << h_ - 8 << "\" font-size=\"12\" text-anchor=\"middle\">"
      << Esc(xl_) << "</text>\n";
   os << "<text transform=\"translate(14," << (t_ + h_ - b_) / 2 << ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">"
