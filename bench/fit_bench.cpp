@@ -12,7 +12,8 @@ namespace {
 using namespace roughvib::fit;
 
 const Series& Data() {
-  static const Series s = ReadSeries(ROUGHVIB_SOURCE_DIR "/examples/series/synthetic-50-points.json");
+  static const Series s =
+      ReadSeries(ROUGHVIB_SOURCE_DIR "/examples/series/synthetic-50-points.json");
   return s;
 }
 

@@ -47,8 +47,9 @@ struct Files {
   void Generate() {
     std::FILE* f = std::fopen(csv.c_str(), "wb");
     if (!f) throw std::runtime_error("cannot create " + csv);
-    std::string buf = "# load_N: 0.45\n# speed_m_s: 16\n# surface: SP400\n# gauge_range_m: 50e-6\n"
-                      "time_s,gap [um],force (mN)\n";
+    std::string buf =
+        "# load_N: 0.45\n# speed_m_s: 16\n# surface: SP400\n# gauge_range_m: 50e-6\n"
+        "time_s,gap [um],force (mN)\n";
     const std::size_t target = TargetBytes();
     std::uint64_t lcg = 12345;
     char num[64];
@@ -124,17 +125,21 @@ void BM_ReadOnly(benchmark::State& state) {
   Files& d = Data();
   for (auto _ : state) {
     double rss = 0, cpu = 0;
-    const double s = InChild([&] {
-      std::ifstream in(d.csv, std::ios::binary);
-      std::string buf(8u << 20, '\0');
-      std::size_t lines = 0;
-      while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
-        const char* p = buf.data();
-        const char* end = p + in.gcount();
-        while ((p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p))))) ++lines, ++p;
-      }
-      benchmark::DoNotOptimize(lines);
-    }, &rss, &cpu);
+    const double s = InChild(
+        [&] {
+          std::ifstream in(d.csv, std::ios::binary);
+          std::string buf(8u << 20, '\0');
+          std::size_t lines = 0;
+          while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
+            const char* p = buf.data();
+            const char* end = p + in.gcount();
+            while ((p = static_cast<const char*>(
+                        std::memchr(p, '\n', static_cast<std::size_t>(end - p)))))
+              ++lines, ++p;
+          }
+          benchmark::DoNotOptimize(lines);
+        },
+        &rss, &cpu);
     Report(state, s, rss, cpu);
   }
 }
@@ -144,22 +149,24 @@ void BM_ParseOnly(benchmark::State& state) {
   Files& d = Data();
   for (auto _ : state) {
     double rss = 0, cpu = 0;
-    const double s = InChild([&] {
-      roughvib::io::internal::CsvParser p(d.csv, {});
-      std::ifstream in(d.csv, std::ios::binary);
-      std::string buf(8u << 20, '\0'), carry;
-      std::vector<std::vector<double>> pieces;
-      while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
-        std::string_view v(buf.data(), static_cast<std::size_t>(in.gcount()));
-        const std::size_t nl = v.rfind('\n');
-        carry.append(v.substr(0, nl + 1));
-        p.Feed(carry);
-        carry.assign(v.substr(nl + 1));
-        p.TakeSamples(&pieces);
-      }
-      p.Feed(carry);
-      p.Finish();
-    }, &rss, &cpu);
+    const double s = InChild(
+        [&] {
+          roughvib::io::internal::CsvParser p(d.csv, {});
+          std::ifstream in(d.csv, std::ios::binary);
+          std::string buf(8u << 20, '\0'), carry;
+          std::vector<std::vector<double>> pieces;
+          while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
+            std::string_view v(buf.data(), static_cast<std::size_t>(in.gcount()));
+            const std::size_t nl = v.rfind('\n');
+            carry.append(v.substr(0, nl + 1));
+            p.Feed(carry);
+            carry.assign(v.substr(nl + 1));
+            p.TakeSamples(&pieces);
+          }
+          p.Feed(carry);
+          p.Finish();
+        },
+        &rss, &cpu);
     Report(state, s, rss, cpu);
   }
 }
@@ -169,14 +176,19 @@ void BM_ImportCsvToHdf5(benchmark::State& state) {
   Files& d = Data();
   for (auto _ : state) {
     double rss = 0, cpu = 0;
-    const double s = InChild([&] {
-      roughvib::io::ImportSettings settings;
-      if (const char* e = std::getenv("ROUGHVIB_BENCH_DEFLATE")) settings.write.deflate_level = std::atoi(e);
-      if (const char* e = std::getenv("ROUGHVIB_BENCH_SHUFFLE")) settings.write.shuffle = std::atoi(e) != 0;
-      if (const char* e = std::getenv("ROUGHVIB_BENCH_RLE")) settings.write.deflate_rle = std::atoi(e) != 0;
-      const auto sum = roughvib::io::ImportToHdf5(d.csv, d.h5, settings);
-      if (!sum.streamed) throw std::runtime_error("not streamed");
-    }, &rss, &cpu);
+    const double s = InChild(
+        [&] {
+          roughvib::io::ImportSettings settings;
+          if (const char* e = std::getenv("ROUGHVIB_BENCH_DEFLATE"))
+            settings.write.deflate_level = std::atoi(e);
+          if (const char* e = std::getenv("ROUGHVIB_BENCH_SHUFFLE"))
+            settings.write.shuffle = std::atoi(e) != 0;
+          if (const char* e = std::getenv("ROUGHVIB_BENCH_RLE"))
+            settings.write.deflate_rle = std::atoi(e) != 0;
+          const auto sum = roughvib::io::ImportToHdf5(d.csv, d.h5, settings);
+          if (!sum.streamed) throw std::runtime_error("not streamed");
+        },
+        &rss, &cpu);
     Report(state, s, rss, cpu);
     state.counters["HDF5_MiB"] = static_cast<double>(std::filesystem::file_size(d.h5)) / (1 << 20);
     if (rss >= 256) state.SkipWithError("peak RSS >= 256 MiB");

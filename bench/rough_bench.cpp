@@ -16,10 +16,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "study/rough_ensemble.h"
 #include "sim/engine.h"
 #include "sim/rough.h"
 #include "sim/scene.h"
+#include "study/rough_ensemble.h"
 
 using namespace roughvib;
 
@@ -34,19 +34,28 @@ double Now() {
 }
 nlohmann::json Peaks(const study::RoughEnsembleResult& r) {
   auto j = study::ToJson(r, false);
-  return {{"initial", {{"xdot_peak_Hz", j["initial"]["xdot_peak_Hz"]}, {"xdot_peak_m_s", j["initial"]["xdot_peak_m_s"]},
-                       {"phidot_peak_Hz", j["initial"]["phidot_peak_Hz"]}, {"phidot_peak_rad_s", j["initial"]["phidot_peak_rad_s"]}}},
-          {"worn", {{"xdot_peak_Hz", j["worn"]["xdot_peak_Hz"]}, {"xdot_peak_m_s", j["worn"]["xdot_peak_m_s"]},
-                    {"phidot_peak_Hz", j["worn"]["phidot_peak_Hz"]}, {"phidot_peak_rad_s", j["worn"]["phidot_peak_rad_s"]}}}};
+  return {{"initial",
+           {{"xdot_peak_Hz", j["initial"]["xdot_peak_Hz"]},
+            {"xdot_peak_m_s", j["initial"]["xdot_peak_m_s"]},
+            {"phidot_peak_Hz", j["initial"]["phidot_peak_Hz"]},
+            {"phidot_peak_rad_s", j["initial"]["phidot_peak_rad_s"]}}},
+          {"worn",
+           {{"xdot_peak_Hz", j["worn"]["xdot_peak_Hz"]},
+            {"xdot_peak_m_s", j["worn"]["xdot_peak_m_s"]},
+            {"phidot_peak_Hz", j["worn"]["phidot_peak_Hz"]},
+            {"phidot_peak_rad_s", j["worn"]["phidot_peak_rad_s"]}}}};
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string path = std::string(ROUGHVIB_SOURCE_DIR) + "/examples/scenes/rough-fig11-corrected.json";
+  std::string path =
+      std::string(ROUGHVIB_SOURCE_DIR) + "/examples/scenes/rough-fig11-corrected.json";
   bool quick = false;
   for (int k = 1; k < argc; ++k) {
-    if (std::strcmp(argv[k], "--quick") == 0) quick = true;
-    else path = argv[k];
+    if (std::strcmp(argv[k], "--quick") == 0)
+      quick = true;
+    else
+      path = argv[k];
   }
   const sim::Scene scene = sim::ReadScene(path);
   nlohmann::json out;
@@ -58,8 +67,11 @@ int main(int argc, char** argv) {
   o.threads = 2;
   o.history = false;
   const study::RoughEnsembleResult full = study::RunRoughEnsemble(scene, o);
-  out["study"] = {{"realisations", o.realisations}, {"wear_cycles", *o.wear_cycles},
-                  {"runs", full.runs}, {"wall_s", full.wall_s}, {"threads", 2},
+  out["study"] = {{"realisations", o.realisations},
+                  {"wear_cycles", *o.wear_cycles},
+                  {"runs", full.runs},
+                  {"wall_s", full.wall_s},
+                  {"threads", 2},
                   {"impacts", full.impacts},
                   {"impacts_per_s", static_cast<double>(full.impacts) / full.wall_s},
                   {"run_wall_s_mean", full.run_wall_s / static_cast<double>(full.runs)},
@@ -68,7 +80,8 @@ int main(int argc, char** argv) {
                   // CPU time per wall second: 2 = both threads busy, whatever the machine load.
                   {"parallelism", full.cpu_s / full.wall_s},
                   {"cycle_wall_s", full.wall_s / static_cast<double>(full.runs) * 2},
-                  {"peak_rss_MiB", PeakRssMiB()}, {"peaks", Peaks(full)},
+                  {"peak_rss_MiB", PeakRssMiB()},
+                  {"peaks", Peaks(full)},
                   {"steady_realisations", full.steady}};
   std::cerr << out.dump(2) << "\n";
   // 2. Scaling: a reduced ensemble on 1 and on 2 threads (identical results required).
@@ -79,11 +92,16 @@ int main(int argc, char** argv) {
   const study::RoughEnsembleResult r1 = study::RunRoughEnsemble(scene, s);
   s.threads = 2;
   const study::RoughEnsembleResult r2 = study::RunRoughEnsemble(scene, s);
-  const bool identical = r1.worn.xdot.mean == r2.worn.xdot.mean && r1.initial.phidot.mean == r2.initial.phidot.mean;
-  out["scaling"] = {{"realisations", s.realisations}, {"wear_cycles", *s.wear_cycles},
-                    {"wall_1_thread_s", r1.wall_s}, {"wall_2_threads_s", r2.wall_s},
-                    {"speedup", r1.wall_s / r2.wall_s}, {"identical_results", identical},
-                    {"cpu_1_thread_s", r1.cpu_s}, {"cpu_2_threads_s", r2.cpu_s},
+  const bool identical =
+      r1.worn.xdot.mean == r2.worn.xdot.mean && r1.initial.phidot.mean == r2.initial.phidot.mean;
+  out["scaling"] = {{"realisations", s.realisations},
+                    {"wear_cycles", *s.wear_cycles},
+                    {"wall_1_thread_s", r1.wall_s},
+                    {"wall_2_threads_s", r2.wall_s},
+                    {"speedup", r1.wall_s / r2.wall_s},
+                    {"identical_results", identical},
+                    {"cpu_1_thread_s", r1.cpu_s},
+                    {"cpu_2_threads_s", r2.cpu_s},
                     // Wall speed-up the CPU times allow: a loaded machine can hide it in wall time.
                     {"parallelism_2_threads", r2.cpu_s / r2.wall_s}};
   std::cerr << out["scaling"].dump(2) << "\n";
@@ -115,14 +133,18 @@ int main(int argc, char** argv) {
     sim::Scene b = a;
     b.numerics.events = sim::EventMethod::kTolerance;
     const auto ra = sim::Simulate(a), rb = sim::Simulate(b);
-    if (!ra.impacts.empty() && !rb.impacts.empty()) err_first = std::fabs(ra.impacts[0].t_s - rb.impacts[0].t_s);
+    if (!ra.impacts.empty() && !rb.impacts.empty())
+      err_first = std::fabs(ra.impacts[0].t_s - rb.impacts[0].t_s);
   }
   out["fixed_step"] = {{"realisations", nreal},
-                       {"exact_wall_s", t_exact}, {"fixed_step_wall_s", t_fixed},
+                       {"exact_wall_s", t_exact},
+                       {"fixed_step_wall_s", t_fixed},
                        {"ratio_fixed_over_exact", t_fixed / t_exact},
-                       {"exact_impacts", imp_exact}, {"fixed_step_impacts", imp_fixed},
+                       {"exact_impacts", imp_exact},
+                       {"fixed_step_impacts", imp_fixed},
                        {"first_impact_time_difference_s", err_first},
-                       {"exact_peaks", Peaks(ex)["initial"]}, {"fixed_step_peaks", Peaks(fx)["initial"]},
+                       {"exact_peaks", Peaks(ex)["initial"]},
+                       {"fixed_step_peaks", Peaks(fx)["initial"]},
                        {"rk4_step_s", fixed.numerics.rk4_step_s},
                        {"penetration_tolerance_m", fixed.numerics.penetration_tolerance_m}};
   out["peak_rss_MiB"] = PeakRssMiB();

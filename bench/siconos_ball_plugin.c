@@ -19,23 +19,34 @@
 #error "compile with -DBALL_VV=<imposed vertical velocity v_v in m/s>"
 #endif
 
-void ball_h(unsigned int sizeQ, double* q, double time,
-            unsigned int sizeY, double* y, unsigned int sizeZ, double* z)
-{
-  (void)sizeQ; (void)time; (void)sizeY; (void)sizeZ; (void)z;
+void ball_h(unsigned int sizeQ, double* q, double time, unsigned int sizeY, double* y,
+            unsigned int sizeZ, double* z) {
+  (void)sizeQ;
+  (void)time;
+  (void)sizeY;
+  (void)sizeZ;
+  (void)z;
   y[0] = q[0];
 }
 
-void ball_jachq(unsigned int sizeQ, double* q, double time,
-                unsigned int sizeY, double* jac, unsigned int sizeZ, double* z)
-{
-  (void)sizeQ; (void)q; (void)time; (void)sizeY; (void)sizeZ; (void)z;
+void ball_jachq(unsigned int sizeQ, double* q, double time, unsigned int sizeY, double* jac,
+                unsigned int sizeZ, double* z) {
+  (void)sizeQ;
+  (void)q;
+  (void)time;
+  (void)sizeY;
+  (void)sizeZ;
+  (void)z;
   jac[0] = 1.0;
 }
 
-void ball_hdot(unsigned int sizeQ, double* q, double time,
-               unsigned int sizeY, double* hdot, unsigned int sizeZ, double* z)
-{
-  (void)sizeQ; (void)q; (void)time; (void)sizeY; (void)sizeZ; (void)z;
+void ball_hdot(unsigned int sizeQ, double* q, double time, unsigned int sizeY, double* hdot,
+               unsigned int sizeZ, double* z) {
+  (void)sizeQ;
+  (void)q;
+  (void)time;
+  (void)sizeY;
+  (void)sizeZ;
+  (void)z;
   hdot[0] = -(BALL_VV);
 }

@@ -70,14 +70,22 @@ int main(int argc, char** argv) {
     std::optional<double> rpm;
     for (int i = 4; i + 1 < argc; i += 2) {
       const std::string k = argv[i], v = argv[i + 1];
-      if (k == "--fs") fs = std::stod(v);
-      else if (k == "--segment") segment = std::stoul(v);
-      else if (k == "--overlap") overlap = std::stoul(v);
-      else if (k == "--window") window = v;
-      else if (k == "--threads") threads = std::stoi(v);
-      else if (k == "--detrend") detrend = v;
-      else if (k == "--rpm") rpm = std::stod(v);
-      else throw roughvib::Error("unknown option " + k);
+      if (k == "--fs")
+        fs = std::stod(v);
+      else if (k == "--segment")
+        segment = std::stoul(v);
+      else if (k == "--overlap")
+        overlap = std::stoul(v);
+      else if (k == "--window")
+        window = v;
+      else if (k == "--threads")
+        threads = std::stoi(v);
+      else if (k == "--detrend")
+        detrend = v;
+      else if (k == "--rpm")
+        rpm = std::stod(v);
+      else
+        throw roughvib::Error("unknown option " + k);
     }
     const auto t_read = std::chrono::steady_clock::now();
     const std::vector<double> x = ReadRaw(input);
@@ -87,40 +95,40 @@ int main(int argc, char** argv) {
     // the second (warm) is what every further record of that size costs.
     std::vector<double> times;
     for (int rep = 0; rep < 2; ++rep) {
-    const auto t0 = std::chrono::steady_clock::now();
-    if (mode == "amplitude") {
-      rs::AmplitudeSpectrumOptions o;
-      o.window = rs::ParseWindow(window);
-      o.detrend = rs::ParseDetrend(detrend);
-      o.threads = threads;
-      auto r = rs::ComputeAmplitudeSpectrum(x, fs, o);
-      out = std::move(r.amplitude);
-    } else if (mode == "welch") {
-      rs::WelchOptions o;
-      o.segment_length = segment;
-      o.overlap = overlap;
-      o.window = rs::ParseWindow(window);
-      o.detrend = rs::ParseDetrend(detrend);
-      o.threads = threads;
-      auto r = rs::ComputeWelch(x, fs, o);
-      j["segments"] = r.segments;
-      out = std::move(r.psd);
-    } else if (mode == "peaks") {
-      rs::RecordPeakOptions o;
-      o.peaks.spectrum.window = rs::ParseWindow(window);
-      o.peaks.spectrum.threads = threads;
-      rs::RecordSpeed speed;
-      speed.rpm = rpm;
-      const auto r = rs::AnalysePeaks(x, fs, 0.0, speed, o);
-      out.clear();
-      for (const auto& p : r.peaks.peaks) out.push_back(p.frequency_Hz);
-      j["peaks"] = out.size();
-    } else {
-      throw roughvib::Error("mode = \"" + mode + "\"; expected amplitude, welch or peaks");
-    }
-    const auto t1 = std::chrono::steady_clock::now();
-    times.push_back(std::chrono::duration<double>(t1 - t0).count());
-    if (rep == 0) j["read_s"] = std::chrono::duration<double>(t0 - t_read).count();
+      const auto t0 = std::chrono::steady_clock::now();
+      if (mode == "amplitude") {
+        rs::AmplitudeSpectrumOptions o;
+        o.window = rs::ParseWindow(window);
+        o.detrend = rs::ParseDetrend(detrend);
+        o.threads = threads;
+        auto r = rs::ComputeAmplitudeSpectrum(x, fs, o);
+        out = std::move(r.amplitude);
+      } else if (mode == "welch") {
+        rs::WelchOptions o;
+        o.segment_length = segment;
+        o.overlap = overlap;
+        o.window = rs::ParseWindow(window);
+        o.detrend = rs::ParseDetrend(detrend);
+        o.threads = threads;
+        auto r = rs::ComputeWelch(x, fs, o);
+        j["segments"] = r.segments;
+        out = std::move(r.psd);
+      } else if (mode == "peaks") {
+        rs::RecordPeakOptions o;
+        o.peaks.spectrum.window = rs::ParseWindow(window);
+        o.peaks.spectrum.threads = threads;
+        rs::RecordSpeed speed;
+        speed.rpm = rpm;
+        const auto r = rs::AnalysePeaks(x, fs, 0.0, speed, o);
+        out.clear();
+        for (const auto& p : r.peaks.peaks) out.push_back(p.frequency_Hz);
+        j["peaks"] = out.size();
+      } else {
+        throw roughvib::Error("mode = \"" + mode + "\"; expected amplitude, welch or peaks");
+      }
+      const auto t1 = std::chrono::steady_clock::now();
+      times.push_back(std::chrono::duration<double>(t1 - t0).count());
+      if (rep == 0) j["read_s"] = std::chrono::duration<double>(t0 - t_read).count();
     }
     WriteRaw(output, out);
     j["tool"] = "roughvib";

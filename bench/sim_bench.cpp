@@ -50,8 +50,8 @@ void Run(benchmark::State& state, const Scene& scene, bool series) {
     benchmark::DoNotOptimize(r);
   }
   state.counters["impacts"] = static_cast<double>(impacts);
-  state.counters["impacts_per_s"] =
-      benchmark::Counter(static_cast<double>(impacts) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["impacts_per_s"] = benchmark::Counter(
+      static_cast<double>(impacts) * state.iterations(), benchmark::Counter::kIsRate);
 }
 
 void BM_Section43_mu05(benchmark::State& st) { Run(st, Section43(0.5, false), false); }

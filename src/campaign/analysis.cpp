@@ -17,7 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // Steps 1-2: every recording read and analysed (or taken from the cache), in parallel.
 void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const CampaignImport& flags,
@@ -35,7 +37,8 @@ void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const Campai
     key["entry"] = c.json["recordings"][i];
     // How the file is read is part of what its result depends on (absent when nothing is set,
     // so caches of manifests without `import` stay valid).
-    if (const nlohmann::json im = ImportJson(EffectiveImport(c, cr, flags)); !im.empty()) key["import"] = im;
+    if (const nlohmann::json im = ImportJson(EffectiveImport(c, cr, flags)); !im.empty())
+      key["import"] = im;
     const std::string hash = ResultCache::RecordEntry(cr.path, key);
     bool reused = false;
     RecordResult r = cache.Get<RecordResult>(
@@ -51,8 +54,10 @@ void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const Campai
       r.path = cr.path;
       r.file = cr.file;
     } else {
-      progress.Note(cr.file + ": " + std::to_string(r.samples) + " samples at " + FormatNumber(r.sample_rate_Hz) + " Hz" +
-                    (r.main_peak ? ", main peak " + FormatNumber(r.main_peak->frequency_Hz) + " Hz" : ", no main peak"));
+      progress.Note(cr.file + ": " + std::to_string(r.samples) + " samples at " +
+                    FormatNumber(r.sample_rate_Hz) + " Hz" +
+                    (r.main_peak ? ", main peak " + FormatNumber(r.main_peak->frequency_Hz) + " Hz"
+                                 : ", no main peak"));
     }
     R.records[i] = std::move(r);
   });
@@ -80,15 +85,18 @@ void FitFrequencySeries(CampaignResult& R) {
     if (lc.follows) {
       ++follow;
     } else {
-      R.warnings.push_back(lc.series + ": the main peaks " + (lc.variable == "load" ? "fall with load" : "rise with speed") +
+      R.warnings.push_back(lc.series + ": the main peaks " +
+                           (lc.variable == "load" ? "fall with load" : "rise with speed") +
                            " (d ln f / d ln " + (lc.variable == "load" ? "F" : "v_s") + " = " +
-                           FormatNumber(lc.slope, 3) + "; Eq. (40): " + (lc.variable == "load" ? "+1" : "-1") +
+                           FormatNumber(lc.slope, 3) +
+                           "; Eq. (40): " + (lc.variable == "load" ? "+1" : "-1") +
                            "): they do not follow the roughness law");
     }
   }
   if (judged > 0 && follow == 0) {
-    R.fit_message = "no line follows the roughness law (frequency rising with load, falling with speed) in any "
-                    "series: not fitted";
+    R.fit_message =
+        "no line follows the roughness law (frequency rising with load, falling with speed) in any "
+        "series: not fitted";
     R.warnings.push_back(R.fit_message);
     R.stages.push_back({"series + fit", Since(t0)});
     return;
@@ -119,16 +127,19 @@ void Predict(CampaignResult& R, const ResultCache& cache, const ProgressReporter
   } else if (!fitted) {
     R.sim_message = "no fitted parameters: no simulator prediction";
   } else if (!p.eps_known || !p.xi_known) {
-    R.sim_message = "eps and xi are not separately identifiable from the frequencies (fix or give a prior to one): "
-                    "the simulator, which needs both, was not run";
+    R.sim_message =
+        "eps and xi are not separately identifiable from the frequencies (fix or give a prior to "
+        "one): "
+        "the simulator, which needs both, was not run";
   } else {
     PredictWithSimulator(R, p, cache, &sim_reused);
   }
   if (!R.sim_message.empty()) R.warnings.push_back(R.sim_message);
-  R.stages.push_back({"simulator predictions + simulator-corrected fit (" + std::to_string(R.corrected_iterations + 1) +
-                          " rounds of " + std::to_string(c.simulate.phases) + " phases x " +
-                          FormatNumber(c.simulate.duration_s) + " s per point; " + std::to_string(sim_reused) +
-                          " point runs from cache)",
+  R.stages.push_back({"simulator predictions + simulator-corrected fit (" +
+                          std::to_string(R.corrected_iterations + 1) + " rounds of " +
+                          std::to_string(c.simulate.phases) + " phases x " +
+                          FormatNumber(c.simulate.duration_s) + " s per point; " +
+                          std::to_string(sim_reused) + " point runs from cache)",
                       Since(t0)});
 
   if (!c.simulate.rough) return;
@@ -137,15 +148,17 @@ void Predict(CampaignResult& R, const ResultCache& cache, const ProgressReporter
   if (!fitted) {
     R.rough_message = "no fitted parameters: no rough-surface ensembles";
   } else if (!p.eps_known || !p.xi_known) {
-    R.rough_message = "eps and xi are not separately identifiable from the frequencies: the rough-surface "
-                      "ensembles, which need eps (and xi for their initial state), were not run";
+    R.rough_message =
+        "eps and xi are not separately identifiable from the frequencies: the rough-surface "
+        "ensembles, which need eps (and xi for their initial state), were not run";
   } else {
     PredictWithRoughEnsembles(R, cache, progress);
   }
   if (!R.rough_message.empty()) R.warnings.push_back(R.rough_message);
-  R.stages.push_back({"rough-surface ensembles (" + std::to_string(RE.realisations) + " realisations x (1 + " +
-                          std::to_string(RE.wear_cycles) + " wear cycles) per point; " +
-                          std::to_string(R.rough_reused) + " point(s) from cache)",
+  R.stages.push_back({"rough-surface ensembles (" + std::to_string(RE.realisations) +
+                          " realisations x (1 + " + std::to_string(RE.wear_cycles) +
+                          " wear cycles) per point; " + std::to_string(R.rough_reused) +
+                          " point(s) from cache)",
                       Since(t0)});
 }
 
@@ -153,8 +166,10 @@ void Predict(CampaignResult& R, const ResultCache& cache, const ProgressReporter
 void WarnAboutRecordsAndFit(CampaignResult& R) {
   for (const auto& r : R.records) {
     if (r.clipped)
-      R.warnings.push_back(r.file + ": the gauge clipped (samples at the range limit); frequencies are still "
-                                    "read from the spectrum, amplitudes are not reliable");
+      R.warnings.push_back(
+          r.file +
+          ": the gauge clipped (samples at the range limit); frequencies are still "
+          "read from the spectrum, amplitudes are not reliable");
   }
   // A band reaching past a recording's Nyquist frequency was searched up to it only (record.cpp).
   const double band_hi = R.campaign.analysis.band_hi_Hz;
@@ -162,22 +177,27 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
   int n_short = 0;
   for (const auto& r : R.records)
     if (r.sample_rate_Hz > 0 && band_hi > 0.5 * r.sample_rate_Hz && n_short++ < 10)
-      short_of += (short_of.empty() ? "" : ", ") + r.file + " " + FormatNumber(0.5 * r.sample_rate_Hz) + " Hz";
+      short_of += (short_of.empty() ? "" : ", ") + r.file + " " +
+                  FormatNumber(0.5 * r.sample_rate_Hz) + " Hz";
   if (n_short > 0)
-    R.warnings.push_back("analysis.band_hi_Hz = " + FormatNumber(band_hi) + " Hz is above the Nyquist frequency of " +
-                         std::to_string(n_short) + " recording(s) (" + short_of + (n_short > 10 ? ", ..." : "") +
+    R.warnings.push_back("analysis.band_hi_Hz = " + FormatNumber(band_hi) +
+                         " Hz is above the Nyquist frequency of " + std::to_string(n_short) +
+                         " recording(s) (" + short_of + (n_short > 10 ? ", ..." : "") +
                          "): each was searched up to its Nyquist frequency only");
   for (const auto& s : R.no_peak) R.warnings.push_back("no clear roughness-induced peak: " + s);
   if (R.fit) {
     if (!R.fit->identifiable) R.warnings.push_back("not identifiable: " + R.fit->identifiability);
     for (const auto& w : R.fit->warnings)
-      R.warnings.push_back("closed-form fit (" + std::string(fit::ModelEquation(R.fit->model)) + "): " + w);
+      R.warnings.push_back("closed-form fit (" + std::string(fit::ModelEquation(R.fit->model)) +
+                           "): " + w);
   }
   if (R.fit_corrected)
-    for (const auto& w : R.fit_corrected->warnings) R.warnings.push_back("simulator-corrected fit: " + w);
+    for (const auto& w : R.fit_corrected->warnings)
+      R.warnings.push_back("simulator-corrected fit: " + w);
   const LeadingFit L = ChooseLeadingFit(R);
-  if (L.fit && !L.passes) R.warnings.push_back("no fit passes its goodness-of-fit test: the " + FitTitle(L.which) +
-                                               " is shown first as the closest (" + L.why + ")");
+  if (L.fit && !L.passes)
+    R.warnings.push_back("no fit passes its goodness-of-fit test: the " + FitTitle(L.which) +
+                         " is shown first as the closest (" + L.why + ")");
   if (L.fit && L.other && L.passes && !L.other_passes)
     R.warnings.push_back("the " + FitTitle(L.other_which) + " is not used: " + L.why_not);
 }
@@ -195,7 +215,8 @@ FrequencyLaw LawOf(const fit::FitResult& f, std::optional<double> mass_kg) {
   if (!C.available || !C.ci95.valid || !std::isfinite(C.value)) return law;
   law.available = true;
   law.c = C.value, law.c_lo = C.ci95.lo, law.c_hi = C.ci95.hi;
-  law.c_prime = C.value / *mass_kg, law.c_prime_lo = C.ci95.lo / *mass_kg, law.c_prime_hi = C.ci95.hi / *mass_kg;
+  law.c_prime = C.value / *mass_kg, law.c_prime_lo = C.ci95.lo / *mass_kg,
+  law.c_prime_hi = C.ci95.hi / *mass_kg;
   return law;
 }
 
@@ -205,26 +226,35 @@ LeadingFit ChooseLeadingFit(const CampaignResult& R) {
   auto p = [](const fit::FitResult* f) { return f && f->p_value ? *f->p_value : -1.0; };
   auto passes = [&](const fit::FitResult* f) { return f && p(f) >= kFitPassP; };
   auto p_text = [&](const fit::FitResult* f) {
-    return f->p_value ? "p = " + FormatNumber(*f->p_value, 3) : std::string("no p-value (no degrees of freedom)");
+    return f->p_value ? "p = " + FormatNumber(*f->p_value, 3)
+                      : std::string("no p-value (no degrees of freedom)");
   };
   LeadingFit L;
-  auto set = [&](const fit::FitResult* lead, const char* which, const fit::FitResult* other, const char* other_which) {
+  auto set = [&](const fit::FitResult* lead, const char* which, const fit::FitResult* other,
+                 const char* other_which) {
     L.fit = lead, L.which = which, L.passes = passes(lead);
     L.other = other, L.other_which = other ? other_which : "", L.other_passes = passes(other);
   };
   if (passes(C)) {
     set(C, "sim_corrected", F, "closed_form");
-    L.why = "it passes its goodness-of-fit test (" + p_text(C) + ") and removes the closed form's departure from the simulated bounce";
-    if (F) L.why_not = passes(F) ? "it passes too (" + p_text(F) + "), but Eq. (40) alone is biased against the simulated bounce"
-                                  : "it fails its goodness-of-fit test (" + p_text(F) + ")";
+    L.why = "it passes its goodness-of-fit test (" + p_text(C) +
+            ") and removes the closed form's departure from the simulated bounce";
+    if (F)
+      L.why_not = passes(F) ? "it passes too (" + p_text(F) +
+                                  "), but Eq. (40) alone is biased against the simulated bounce"
+                            : "it fails its goodness-of-fit test (" + p_text(F) + ")";
   } else if (passes(F)) {
     set(F, "closed_form", C, "sim_corrected");
     L.why = "it passes its goodness-of-fit test (" + p_text(F) + ")";
-    if (C) L.why_not = "it fails its goodness-of-fit test (" + p_text(C) + "): it does not fit, so it is no correction of the closed-form fit";
+    if (C)
+      L.why_not = "it fails its goodness-of-fit test (" + p_text(C) +
+                  "): it does not fit, so it is no correction of the closed-form fit";
   } else if (F || C) {
     const bool c_first = p(C) > p(F);
-    set(c_first ? C : F, c_first ? "sim_corrected" : "closed_form", c_first ? F : C, c_first ? "closed_form" : "sim_corrected");
-    L.why = "no fit passes its goodness-of-fit test; this one comes closest (" + p_text(L.fit) + ")";
+    set(c_first ? C : F, c_first ? "sim_corrected" : "closed_form", c_first ? F : C,
+        c_first ? "closed_form" : "sim_corrected");
+    L.why =
+        "no fit passes its goodness-of-fit test; this one comes closest (" + p_text(L.fit) + ")";
     if (L.other) L.why_not = "it fails its goodness-of-fit test too (" + p_text(L.other) + ")";
   }
   return L;

@@ -20,21 +20,22 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fit/fit.h"
 #include "campaign/lines.h"
 #include "campaign/manifest.h"
 #include "campaign/record.h"
 #include "campaign/series.h"
 #include "common/progress.h"
+#include "fit/fit.h"
 
 namespace roughvib::campaign {
 
 struct AnalyzeOptions {
-  std::string out_dir;        // "" = CAMPAIGN/analysis
+  std::string out_dir;  // "" = CAMPAIGN/analysis
   bool use_cache = true;
   Progress* progress = nullptr;  // a line per recording and ensemble (null: silent)
-  std::string command;        // provenance
-  CampaignImport read_flags;  // `roughvib analyze` reading flags, over the manifest's (every recording)
+  std::string command;           // provenance
+  CampaignImport
+      read_flags;  // `roughvib analyze` reading flags, over the manifest's (every recording)
 };
 
 // Where `analyze` writes: options.out_dir, else CAMPAIGN/analysis.
@@ -50,28 +51,29 @@ struct CampaignResult {
   std::vector<RecordResult> records;
   std::vector<OperatingPointResult> points;
   std::vector<StructuralLine> structural_lines;  // lines.h: constant across loads and speeds
-  std::vector<LawCheck> law_checks;           // lines.h: the main peaks against the law's signs
+  std::vector<LawCheck> law_checks;              // lines.h: the main peaks against the law's signs
   std::vector<fit::Series> series;
-  std::optional<fit::FitResult> fit;          // absent when too few peaks to fit
+  std::optional<fit::FitResult> fit;  // absent when too few peaks to fit
   std::string fit_message;
   // The closed form refitted to the frequencies divided by the simulator's departure from it at
   // each point (iterated; predictions.h): kappa as the simulator would have it.
   std::optional<fit::FitResult> fit_corrected;
   int corrected_iterations = 0;
-  std::size_t corrected_dropped = 0;         // fitted points without a simulated peak
-  std::string sim_message;                    // why the simulator did not run, if it did not
-  std::string rough_message;                  // why the rough ensembles did not run (asked but not run)
-  double sim_eps = 0, sim_xi_deg = 0;         // what the simulators ran with (the corrected fit's, once made)
+  std::size_t corrected_dropped = 0;  // fitted points without a simulated peak
+  std::string sim_message;            // why the simulator did not run, if it did not
+  std::string rough_message;          // why the rough ensembles did not run (asked but not run)
+  double sim_eps = 0,
+         sim_xi_deg = 0;  // what the simulators ran with (the corrected fit's, once made)
   std::size_t rough_run = 0, rough_reused = 0, rough_failed = 0;  // operating points
   long rough_impacts = 0;
   std::vector<std::string> warnings;
-  std::vector<std::string> no_peak;           // "file: reason"
+  std::vector<std::string> no_peak;  // "file: reason"
   std::size_t reused = 0, analysed = 0;
   std::vector<StageTime> stages;
-  std::string out_dir;                        // outputs and cache/ go here
-  std::string command;                        // provenance (AnalyzeOptions::command)
+  std::string out_dir;                            // outputs and cache/ go here
+  std::string command;                            // provenance (AnalyzeOptions::command)
   std::chrono::steady_clock::time_point started;  // for the "total" stage
-  nlohmann::json summary;                     // summary.json, once report::WriteCampaignOutputs wrote it
+  nlohmann::json summary;  // summary.json, once report::WriteCampaignOutputs wrote it
 };
 
 // Runs steps 1-4 (report::WriteCampaignOutputs writes the outputs). Throws roughvib::Error for bad
@@ -87,14 +89,15 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
 // a correction of it.
 constexpr double kFitPassP = 0.01;
 inline constexpr const char* kLeadingFitRule =
-    "a fit passes when it converged with chi-square p >= 0.01; the simulator-corrected fit leads when it passes, "
+    "a fit passes when it converged with chi-square p >= 0.01; the simulator-corrected fit leads "
+    "when it passes, "
     "else the closed-form fit when it passes, else the one with the larger p (marked as failing)";
 struct LeadingFit {
-  const fit::FitResult* fit = nullptr;    // nullptr: no converged fit
-  const fit::FitResult* other = nullptr;  // the other converged fit, if any
-  std::string which, other_which;         // "closed_form" or "sim_corrected"
+  const fit::FitResult* fit = nullptr;        // nullptr: no converged fit
+  const fit::FitResult* other = nullptr;      // the other converged fit, if any
+  std::string which, other_which;             // "closed_form" or "sim_corrected"
   bool passes = false, other_passes = false;  // `fit`, `other` pass their goodness-of-fit tests
-  std::string why, why_not;               // why `fit` leads; why `other` does not
+  std::string why, why_not;                   // why `fit` leads; why `other` does not
 };
 LeadingFit ChooseLeadingFit(const CampaignResult& R);
 // A fit's frequency law, f = C' F / v_s (Eq. (40) at the fitted kappa: C' = K_lr / (4 m kappa)),

@@ -24,7 +24,9 @@ struct ContentKey {
     crc = crc32_z(crc, b, n);
     adler = adler32_z(adler, b, n);
   }
-  std::uint64_t Digest() const { return (static_cast<std::uint64_t>(crc & 0xffffffffu) << 32) | (adler & 0xffffffffu); }
+  std::uint64_t Digest() const {
+    return (static_cast<std::uint64_t>(crc & 0xffffffffu) << 32) | (adler & 0xffffffffu);
+  }
 };
 
 }  // namespace
@@ -82,10 +84,12 @@ void ResultCache::Store(const std::string& name, const nlohmann::json& j) const 
   io::WriteFileAtomic((fs::path(dir_) / (name + ".json")).string(), j.dump() + "\n");
 }
 
-nlohmann::json ResultCache::Get(const std::string& name, const std::function<nlohmann::json()>& compute,
+nlohmann::json ResultCache::Get(const std::string& name,
+                                const std::function<nlohmann::json()>& compute,
                                 bool* reused) const {
   return Get<nlohmann::json>(
-      name, compute, [](const nlohmann::json& j) { return j; }, [](const nlohmann::json& j) { return j; }, reused);
+      name, compute, [](const nlohmann::json& j) { return j; },
+      [](const nlohmann::json& j) { return j; }, reused);
 }
 
 }  // namespace roughvib::campaign

@@ -19,8 +19,9 @@ namespace roughvib::campaign {
 inline constexpr const char* kCacheVersion = "campaign-record-5";
 
 std::uint64_t HashBytes(const void* data, std::size_t n);
-std::uint64_t HashFile(const std::string& path);  // streamed; throws roughvib::Error naming the file
-std::string Hex(std::uint64_t h);                 // 16 lowercase hex digits
+std::uint64_t HashFile(
+    const std::string& path);      // streamed; throws roughvib::Error naming the file
+std::string Hex(std::uint64_t h);  // 16 lowercase hex digits
 
 class ResultCache {
  public:
@@ -34,11 +35,13 @@ class ResultCache {
 
   // The entry, if the cache is on and holds a readable one (a damaged entry is not an error:
   // it is recomputed and overwritten); else compute() stored and returned. *reused says which.
-  nlohmann::json Get(const std::string& name, const std::function<nlohmann::json()>& compute, bool* reused) const;
+  nlohmann::json Get(const std::string& name, const std::function<nlohmann::json()>& compute,
+                     bool* reused) const;
   // The same, for results stored by to_json and restored by from_json (which may throw on a
   // damaged entry: the result is then computed again).
   template <typename T>
-  T Get(const std::string& name, const std::function<T()>& compute, const std::function<nlohmann::json(const T&)>& to_json,
+  T Get(const std::string& name, const std::function<T()>& compute,
+        const std::function<nlohmann::json(const T&)>& to_json,
         const std::function<T(const nlohmann::json&)>& from_json, bool* reused) const {
     if (auto j = Load(name)) {
       try {

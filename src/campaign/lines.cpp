@@ -26,11 +26,14 @@ std::optional<std::size_t> MainPeakOf(const RecordResult& r, const signal::Band&
 
 }  // namespace
 
-std::vector<StructuralLine> LabelStructuralLines(const Campaign& c, std::vector<RecordResult>& records,
+std::vector<StructuralLine> LabelStructuralLines(const Campaign& c,
+                                                 std::vector<RecordResult>& records,
                                                  std::vector<std::string>& warnings) {
   std::vector<StructuralLine> lines;
   // Seeds in order of amplitude, largest first, over every steady recording's unknown peaks.
-  struct Ref { std::size_t r, p; };
+  struct Ref {
+    std::size_t r, p;
+  };
   std::vector<Ref> seeds;
   std::size_t steady = 0;
   for (std::size_t r = 0; r < records.size(); ++r) {
@@ -53,7 +56,9 @@ std::vector<StructuralLine> LabelStructuralLines(const Campaign& c, std::vector<
       for (std::size_t p = 0; p < records[r].peaks.size(); ++p) {
         const auto& q = records[r].peaks[p];
         if (q.label != "unknown" || std::abs(q.frequency_Hz - f0) > tol) continue;
-        if (!best || std::abs(q.frequency_Hz - f0) < std::abs(records[r].peaks[*best].frequency_Hz - f0)) best = p;
+        if (!best ||
+            std::abs(q.frequency_Hz - f0) < std::abs(records[r].peaks[*best].frequency_Hz - f0))
+          best = p;
       }
       if (best) match.push_back({r, *best});
     }
@@ -79,21 +84,24 @@ std::vector<StructuralLine> LabelStructuralLines(const Campaign& c, std::vector<
     line.sigma_Hz = std::max(std::sqrt(s2 / (n - 1.0) / n), max_sigma);
     lines.push_back(line);
   }
-  std::sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.frequency_Hz < b.frequency_Hz; });
+  std::sort(lines.begin(), lines.end(),
+            [](const auto& a, const auto& b) { return a.frequency_Hz < b.frequency_Hz; });
   // Main peaks that turned out structural: the next by the record rule.
   const signal::Band band{c.analysis.band_lo_Hz, c.analysis.band_hi_Hz};
   for (RecordResult& r : records) {
     if (!r.main_peak || r.mode != signal::kModeSteady) continue;
     bool was_structural = false;
     for (const auto& q : r.peaks)
-      if (q.label == kStructural && q.frequency_Hz == r.main_peak->frequency_Hz) was_structural = true;
+      if (q.label == kStructural && q.frequency_Hz == r.main_peak->frequency_Hz)
+        was_structural = true;
     if (!was_structural) continue;
     const std::string old = FormatNumber(r.main_peak->frequency_Hz, 6);
     if (const auto m = MainPeakOf(r, band)) {
       r.main_peak = r.peaks[*m];
-      warnings.push_back(r.file + ": the strongest line, " + old + " Hz, is structural (constant across the "
-                           "campaign's loads and speeds); the main peak is the next, " +
-                           FormatNumber(r.main_peak->frequency_Hz, 6) + " Hz");
+      warnings.push_back(r.file + ": the strongest line, " + old +
+                         " Hz, is structural (constant across the "
+                         "campaign's loads and speeds); the main peak is the next, " +
+                         FormatNumber(r.main_peak->frequency_Hz, 6) + " Hz");
     } else {
       r.main_peak.reset();
       r.message = "every peak in the band is a spindle order or structural (" + old +
@@ -110,7 +118,8 @@ std::vector<LawCheck> CheckRoughnessLaw(const std::vector<fit::Series>& series) 
     lc.series = s.name;
     // A series at one speed varies the load, else the speed (campaign/series.h).
     bool one_speed = true;
-    for (const auto& p : s.points) one_speed = one_speed && p.speed_m_s == s.points.front().speed_m_s;
+    for (const auto& p : s.points)
+      one_speed = one_speed && p.speed_m_s == s.points.front().speed_m_s;
     lc.variable = one_speed ? "load" : "speed";
     std::vector<double> x, y;
     for (const auto& p : s.points) {
@@ -130,7 +139,9 @@ std::vector<LawCheck> CheckRoughnessLaw(const std::vector<fit::Series>& series) 
 nlohmann::json StructuralLinesJson(const std::vector<StructuralLine>& lines) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& l : lines)
-    j.push_back({{"frequency_Hz", l.frequency_Hz}, {"frequency_sigma_Hz", l.sigma_Hz}, {"recordings", l.files.size()},
+    j.push_back({{"frequency_Hz", l.frequency_Hz},
+                 {"frequency_sigma_Hz", l.sigma_Hz},
+                 {"recordings", l.files.size()},
                  {"files", l.files}});
   return j;
 }

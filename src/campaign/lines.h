@@ -28,7 +28,7 @@ inline constexpr double kStructuralTolerance = 0.005;  // relative: a mode shift
 // in a bounce's dense forest of lines (the shipped campaign: ~20 lines in 50-1000 Hz per record)
 // chance coincidences within 0.5% were seen in 3 of 9 recordings.
 inline constexpr std::size_t kStructuralMinRecords = 3;
-inline constexpr double kStructuralMinSpan = 1.2;      // max / min of F / v_s among them
+inline constexpr double kStructuralMinSpan = 1.2;  // max / min of F / v_s among them
 
 struct StructuralLine {
   double frequency_Hz = 0, sigma_Hz = 0;  // mean over the recordings, std / sqrt(n) (or the
@@ -39,7 +39,8 @@ struct StructuralLine {
 // Labels the structural lines in `records` (steady ones; "unknown" peaks only) and re-selects
 // main peaks that were one of them, within the campaign's band, saying so in `warnings`.
 // Returns the lines found.
-std::vector<StructuralLine> LabelStructuralLines(const Campaign& campaign, std::vector<RecordResult>& records,
+std::vector<StructuralLine> LabelStructuralLines(const Campaign& campaign,
+                                                 std::vector<RecordResult>& records,
                                                  std::vector<std::string>& warnings);
 
 // d ln f / d ln x of a series (x the load for a series at one speed, else the speed) and whether

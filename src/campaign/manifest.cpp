@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "common/binding.h"
+#include "common/errors.h"
 #include "common/format.h"
 #include "signal/window.h"
-#include "common/errors.h"
 #include "sim/scene.h"
 
 namespace roughvib::campaign {
@@ -25,20 +25,28 @@ const Binding<CampaignImport>& ImportBinding() {
   static const auto b =
       Binding<CampaignImport>("how recordings are read", "")
           .Add("rate_Hz", &CampaignImport::rate_Hz,
-               Doc("Sample rate of files that store no time base (CSV without a time column or rate line, "
-                   "headerless tables, MAT/TDMS/MDF without one), as `--rate-Hz`; for MAT/TDMS/MDF it overrides "
+               Doc("Sample rate of files that store no time base (CSV without a time column or "
+                   "rate line, "
+                   "headerless tables, MAT/TDMS/MDF without one), as `--rate-Hz`; for MAT/TDMS/MDF "
+                   "it overrides "
                    "the file's rate.")
                    .Unit("Hz")
                    .Above(0))
-          .Add("decimal_comma", &CampaignImport::decimal_comma, Doc("Text files use ',' as the decimal mark."))
-          .Add("resample", &CampaignImport::resample,
-               Doc("Interpolate an irregular time column or timestamp channel onto a uniform grid."))
-          .Add("format", &CampaignImport::format, Doc("Force a reader (csv, lvm, uff58, tdms, mat, mdf, wav, hdf5)."))
-          .Add("units", &CampaignImport::units, Doc("Unit of channels whose file states none, e.g. \"um\" or \"g\"."))
+          .Add("decimal_comma", &CampaignImport::decimal_comma,
+               Doc("Text files use ',' as the decimal mark."))
+          .Add(
+              "resample", &CampaignImport::resample,
+              Doc("Interpolate an irregular time column or timestamp channel onto a uniform grid."))
+          .Add("format", &CampaignImport::format,
+               Doc("Force a reader (csv, lvm, uff58, tdms, mat, mdf, wav, hdf5)."))
+          .Add("units", &CampaignImport::units,
+               Doc("Unit of channels whose file states none, e.g. \"um\" or \"g\"."))
           .Add("channel", &CampaignImport::channel,
-               Doc("Channel to analyse (default: \"displacement\", else the first vibration channel by quantity)."))
+               Doc("Channel to analyse (default: \"displacement\", else the first vibration "
+                   "channel by quantity)."))
           .Add("names", &CampaignImport::names,
-               Doc("Column names of a headerless table, one per column (units in brackets: \"gap [um]\"); "
+               Doc("Column names of a headerless table, one per column (units in brackets: \"gap "
+                   "[um]\"); "
                    "default col1..colN.")
                    .OmitEmpty());
   return b;
@@ -48,14 +56,19 @@ const Binding<CampaignRecording>& RecordingBinding() {
   static const auto b =
       Binding<CampaignRecording>("recording", "")
           .Add("file", &CampaignRecording::file,
-               Doc("Recording file relative to the campaign folder, any format roughvib imports.").Required())
-          .Add("load_N", &CampaignRecording::load_N, Doc("Slider load F; default: the recording's metadata.").Unit("N").Above(0))
+               Doc("Recording file relative to the campaign folder, any format roughvib imports.")
+                   .Required())
+          .Add("load_N", &CampaignRecording::load_N,
+               Doc("Slider load F; default: the recording's metadata.").Unit("N").Above(0))
           .Add("speed_m_s", &CampaignRecording::speed_m_s,
                Doc("Sliding speed v_s; default: the recording's metadata.").Unit("m/s").Above(0))
           .Add("spindle_rpm", &CampaignRecording::spindle_rpm,
-               Doc("Spindle speed; default: the recording's metadata or rpm channel.").Unit("rpm").Above(0))
+               Doc("Spindle speed; default: the recording's metadata or rpm channel.")
+                   .Unit("rpm")
+                   .Above(0))
           .Add("channel", &CampaignRecording::channel,
-               Doc("Channel to analyse (default: the campaign's import.channel, else \"displacement\", else the "
+               Doc("Channel to analyse (default: the campaign's import.channel, else "
+                   "\"displacement\", else the "
                    "first vibration channel by quantity).")
                    .OmitEmpty())
           .Add("import", &CampaignRecording::import, ImportBinding(),
@@ -70,10 +83,12 @@ const Binding<CampaignAnalysis>& AnalysisBinding() {
                Doc("Lower edge of the roughness-peak search band.").Unit("Hz").Min(0))
           .Add("band_hi_Hz", &CampaignAnalysis::band_hi_Hz,
                Doc("Upper edge of the roughness-peak search band.").Unit("Hz").Above(0))
-          .Add("window", &CampaignAnalysis::window, signal::WindowTypeNames(), Doc("Spectral window."))
+          .Add("window", &CampaignAnalysis::window, signal::WindowTypeNames(),
+               Doc("Spectral window."))
           .Add("min_snr_dB", &CampaignAnalysis::min_snr_dB,
                Doc("Smallest peak-to-noise power ratio of a peak bin.").Unit("dB").Min(0))
-          .Add("threads", &CampaignAnalysis::threads, Doc("Recordings analysed at once; default: all cores.").Min(1))
+          .Add("threads", &CampaignAnalysis::threads,
+               Doc("Recordings analysed at once; default: all cores.").Min(1))
           .Add("runup_segment_s", &CampaignAnalysis::runup_segment_s,
                Doc("Spectrogram frame length for run-up records.").Unit("s").Above(0));
   return b;
@@ -83,22 +98,31 @@ const Binding<CampaignRoughEnsemble>& RoughBinding() {
   static const auto b =
       Binding<CampaignRoughEnsemble>("rough-surface ensembles", "")
           .Add("scene", &CampaignRoughEnsemble::scene_file,
-               Doc("Rough scene file (contacts.kind \"profile\", data_schema/scene.schema.json), relative to the "
-                   "campaign folder: its profiles, seed, numerics and wear are used; slider, operating point, eps, xi, "
+               Doc("Rough scene file (contacts.kind \"profile\", data_schema/scene.schema.json), "
+                   "relative to the "
+                   "campaign folder: its profiles, seed, numerics and wear are used; slider, "
+                   "operating point, eps, xi, "
                    "friction, duration and output rate come from the campaign.")
                    .Required())
           .Add("realisations", &CampaignRoughEnsemble::realisations,
                Doc("Independent surface realisations per operating point.").Min(1).Max(1000))
           .Add("wear_cycles", &CampaignRoughEnsemble::wear_cycles,
-               Doc("Run-in wear cycles (Eq. (39)) after the initial run; > 0 adds the worn shape's peak.").Min(0).Max(1000))
+               Doc("Run-in wear cycles (Eq. (39)) after the initial run; > 0 adds the worn shape's "
+                   "peak.")
+                   .Min(0)
+                   .Max(1000))
           .Add("duration_s", &CampaignRoughEnsemble::duration_s,
-               Doc("Simulated time per run; default simulate.duration_s.").Unit("s").Above(0).Max(60))
+               Doc("Simulated time per run; default simulate.duration_s.")
+                   .Unit("s")
+                   .Above(0)
+                   .Max(60))
           // 60 Hz: a quarter of the hump's width at rig scale (FWHM ~260 Hz with rough-sp400.json);
           // narrower smoothing lets the maximum jump between ripples (at 10 Hz the spread of
-          // independent 8-realisation ensembles was 34 Hz against a bootstrap sigma of 21 Hz; at 60 Hz
-          // 17 Hz against 16 Hz, 10 seeds each).
+          // independent 8-realisation ensembles was 34 Hz against a bootstrap sigma of 21 Hz; at 60
+          // Hz 17 Hz against 16 Hz, 10 seeds each).
           .Add("smooth_Hz", &CampaignRoughEnsemble::smooth_Hz,
-               Doc("Moving-average width over the mean |Xdot| spectrum before its maximum is read; a fraction of the "
+               Doc("Moving-average width over the mean |Xdot| spectrum before its maximum is read; "
+                   "a fraction of the "
                    "hump's width.")
                    .Unit("Hz")
                    .Min(0));
@@ -110,22 +134,27 @@ const Binding<CampaignSimulation>& SimulationBinding() {
       Binding<CampaignSimulation>("simulator prediction", "")
           .Add("enabled", &CampaignSimulation::enabled,
                Doc("Run the two-contact sawtooth simulator at the fitted parameters."))
-          .Add("phases", &CampaignSimulation::phases, Doc("Sawtooth phases averaged per operating point.").Min(1).Max(64))
-          .Add("duration_s", &CampaignSimulation::duration_s, Doc("Simulated time per run.").Unit("s").Above(0).Max(60))
+          .Add("phases", &CampaignSimulation::phases,
+               Doc("Sawtooth phases averaged per operating point.").Min(1).Max(64))
+          .Add("duration_s", &CampaignSimulation::duration_s,
+               Doc("Simulated time per run.").Unit("s").Above(0).Max(60))
           .Add("tooth_height_m", &CampaignSimulation::tooth_height_m,
                Doc("Sawtooth height H (period H / tan xi).").Unit("m").Above(0))
           .Add("sample_rate_Hz", &CampaignSimulation::sample_rate_Hz,
                Doc("Output rate of the simulated runs.").Unit("Hz").Above(0))
-          .Add("friction", &CampaignSimulation::friction, Doc("Coulomb friction coefficient at the contacts.").Min(0))
+          .Add("friction", &CampaignSimulation::friction,
+               Doc("Coulomb friction coefficient at the contacts.").Min(0))
           .Add("restitution_tangential", &CampaignSimulation::restitution_tangential,
                Doc("Tangential restitution eps_T.").Min(0).Max(1))
           .Add("corrected_iterations", &CampaignSimulation::corrected_iterations,
-               Doc("Rounds of the simulator-corrected fit (closed form refitted to the frequencies divided by the "
+               Doc("Rounds of the simulator-corrected fit (closed form refitted to the frequencies "
+                   "divided by the "
                    "simulator's departure from it); 0 = none.")
                    .Min(0)
                    .Max(10))
           .Add("rough", &CampaignSimulation::rough, RoughBinding(),
-               Doc("Also predict with rough-surface ensembles (Sec. 4.4) at every operating point: the maximum of the "
+               Doc("Also predict with rough-surface ensembles (Sec. 4.4) at every operating point: "
+                   "the maximum of the "
                    "realisation-mean |Xdot| spectrum in the analysis band."));
   return b;
 }
@@ -139,15 +168,16 @@ std::shared_ptr<const config::ObjectSpec> TruthSpec() {
     f.unit = unit;
     return f;
   };
-  config::Field eps = num("eps", "", "True restitution."), xi = num("xi_deg", "deg", "True sawtooth angle."),
+  config::Field eps = num("eps", "", "True restitution."),
+                xi = num("xi_deg", "deg", "True sawtooth angle."),
                 kappa = num("kappa", "", "True kappa = tan(xi) / K_eps.");
   eps.minimum = 0.0, eps.maximum = 1.0;
   xi.minimum = 0.0, xi.exclusive_minimum = true, xi.maximum = 45.0;
   kappa.minimum = 0.0, kappa.exclusive_minimum = true;
-  truth->fields = {eps, xi, kappa, config::PlainField("seed", config::Type::kInteger, "Seed of the generator.")};
+  truth->fields = {eps, xi, kappa,
+                   config::PlainField("seed", config::Type::kInteger, "Seed of the generator.")};
   return truth;
 }
-
 
 // A file named in the manifest: relative names are relative to the campaign folder.
 std::string InCampaign(const std::string& dir, const std::string& file) {
@@ -157,50 +187,67 @@ std::string InCampaign(const std::string& dir, const std::string& file) {
 }
 
 // Throws ConfigError naming the manifest, the key, the name as written and where it was looked for.
-void RequireFile(const std::string& manifest, const std::string& key, const std::string& file, const std::string& path) {
+void RequireFile(const std::string& manifest, const std::string& key, const std::string& file,
+                 const std::string& path) {
   if (!fs::is_regular_file(path))
     throw ConfigError(manifest, key, "\"" + file + "\": no such file (looked for " + path + ")");
 }
-
 
 }  // namespace
 
 const config::Binding<Campaign>& CampaignBinding() {
   static const auto b = [] {
     Binding<Campaign> c("roughvib campaign manifest",
-                        "campaign.json: the recordings of a rig campaign with their operating points, the slider, the "
-                        "surface, analysis settings, the fit and the simulator prediction (`roughvib analyze`). Values "
-                        "a recording's metadata gives fill what this file omits; a value both give that differs is an "
+                        "campaign.json: the recordings of a rig campaign with their operating "
+                        "points, the slider, the "
+                        "surface, analysis settings, the fit and the simulator prediction "
+                        "(`roughvib analyze`). Values "
+                        "a recording's metadata gives fill what this file omits; a value both give "
+                        "that differs is an "
                         "error.");
-    c.Ignore(config::PlainField("$schema", config::Type::kString, "Optional schema reference; ignored."))
-        .Add("comment", &Campaign::comment, Doc("Free text, e.g. how the campaign was made.").OmitEmpty())
-        .Add("name", &Campaign::name, Doc("Label of the campaign in reports (default: folder name).").NoDefault())
+    c.Ignore(config::PlainField("$schema", config::Type::kString,
+                                "Optional schema reference; ignored."))
+        .Add("comment", &Campaign::comment,
+             Doc("Free text, e.g. how the campaign was made.").OmitEmpty())
+        .Add("name", &Campaign::name,
+             Doc("Label of the campaign in reports (default: folder name).").NoDefault())
         .Add("surface", &Campaign::surface,
-             Doc("Counter surface, e.g. \"SP400\"; must match recordings that state one.").OmitEmpty())
-        .Add("slider", &Campaign::slider, fit::SliderBinding(true), Doc("The slider the campaign ran.").Required())
+             Doc("Counter surface, e.g. \"SP400\"; must match recordings that state one.")
+                 .OmitEmpty())
+        .Add("slider", &Campaign::slider, fit::SliderBinding(true),
+             Doc("The slider the campaign ran.").Required())
         .Add("recordings", &Campaign::recordings, RecordingBinding(),
              Doc("The recordings, one per operating point (or run-up).").Required())
         .Add("import", &Campaign::import, ImportBinding(),
-             Doc("How the recordings are read (as `roughvib import`'s flags); a recording's `import` overrides it."))
-        .Add("analysis", &Campaign::analysis, AnalysisBinding(), Doc("Spectral analysis settings."));
+             Doc("How the recordings are read (as `roughvib import`'s flags); a recording's "
+                 "`import` overrides it."))
+        .Add("analysis", &Campaign::analysis, AnalysisBinding(),
+             Doc("Spectral analysis settings."));
     // The fit spec fields are read by fit::FitOptionsFromJson with the campaign's own rules
     // (CampaignFromJson): here they are only described and checked.
     c.CustomObject(config::PlainField("fit", config::Type::kObject,
-                           "Fit-spec fields (data_schema/fitspec.schema.json) without `series`: the campaign makes the "
-                           "frequency-vs-load and -vs-speed series. Default: Eq. (40), eps fixed at 0.1, xi_deg free "
-                           "(the paper's Section 6 choice)."),
-                   std::make_shared<const config::ObjectSpec>(fit::FitSpecBinding().Spec()), nullptr, nullptr);
+                                      "Fit-spec fields (data_schema/fitspec.schema.json) without "
+                                      "`series`: the campaign makes the "
+                                      "frequency-vs-load and -vs-speed series. Default: Eq. (40), "
+                                      "eps fixed at 0.1, xi_deg free "
+                                      "(the paper's Section 6 choice)."),
+                   std::make_shared<const config::ObjectSpec>(fit::FitSpecBinding().Spec()),
+                   nullptr, nullptr);
     c.Add("fit_spec", &Campaign::fit_spec,
-          Doc("Instead of `fit`: a fit spec file (e.g. ../../fits/paper-sec6-xi.json), relative to the campaign "
+          Doc("Instead of `fit`: a fit spec file (e.g. ../../fits/paper-sec6-xi.json), relative to "
+              "the campaign "
               "folder; its `series` are ignored.")
               .OmitEmpty())
         .Add("simulate", &Campaign::simulate, SimulationBinding(),
              Doc("Simulator prediction (two-contact sawtooth, Sec. 4.3)."));
-    c.CustomObject(config::PlainField("truth", config::Type::kObject,
-                           "Synthetic campaigns only (`roughvib synth`): the true parameters, shown beside the fitted "
+    c.CustomObject(
+        config::PlainField("truth", config::Type::kObject,
+                           "Synthetic campaigns only (`roughvib synth`): the true parameters, "
+                           "shown beside the fitted "
                            "ones."),
-                   TruthSpec(), [](const nlohmann::json& v, Campaign& out, const config::ReadContext&) { out.truth = v; },
-                   nullptr);
+        TruthSpec(),
+        [](const nlohmann::json& v, Campaign& out, const config::ReadContext&) { out.truth = v; },
+        nullptr);
     return c;
   }();
   return b;
@@ -219,8 +266,9 @@ void ResolveRecordings(Campaign& c) {
     cr.path = InCampaign(c.dir, cr.file);
     for (std::size_t k = 0; k < i; ++k)
       if (c.recordings[k].path == cr.path)
-        throw ConfigError(c.manifest, "recordings[" + std::to_string(i) + "].file",
-                          "\"" + cr.file + "\" is listed twice (also at " + c.recordings[k].location + ")");
+        throw ConfigError(
+            c.manifest, "recordings[" + std::to_string(i) + "].file",
+            "\"" + cr.file + "\" is listed twice (also at " + c.recordings[k].location + ")");
     RequireFile(c.manifest, "recordings[" + std::to_string(i) + "].file", cr.file, cr.path);
   }
 }
@@ -243,7 +291,8 @@ void ReadFit(const nlohmann::json& j, Campaign& c) {
   } else if (j.contains("fit")) {
     fj = j["fit"];
     if (fj.contains("series"))
-      throw ConfigError(manifest, "fit.series", "not allowed in a campaign: the series are made from the recordings");
+      throw ConfigError(manifest, "fit.series",
+                        "not allowed in a campaign: the series are made from the recordings");
   } else {
     fj = {{"model", "eq40"}, {"free", {"xi_deg"}}, {"fixed", {{"eps", 0.1}}}};
   }
@@ -252,7 +301,8 @@ void ReadFit(const nlohmann::json& j, Campaign& c) {
   auto agree = [&](const char* key, std::optional<double> spec, std::optional<double> campaign) {
     if (spec && campaign && std::abs(*spec - *campaign) > 1e-12 * std::abs(*campaign))
       throw ConfigError(fit_source, std::string("slider.") + key,
-                        "value " + Fmt(*spec) + " contradicts the campaign's slider." + key + " = " + Fmt(*campaign));
+                        "value " + Fmt(*spec) + " contradicts the campaign's slider." + key +
+                            " = " + Fmt(*campaign));
   };
   agree("mass_kg", c.fit.slider.mass_kg, c.slider.mass_kg);
   agree("width_m", c.fit.slider.width_m, c.slider.width_m);
@@ -271,8 +321,9 @@ void ReadRoughScene(Campaign& c) {
   re.scene_json = config::ReadJsonFile(re.scene);
   const sim::Scene scene = sim::SceneFromJson(re.scene_json, re.scene);
   if (!scene.rough())
-    throw ConfigError(c.manifest, "simulate.rough.scene",
-                      "\"" + re.scene_file + "\" is not a rough scene (contacts.kind must be \"profile\")");
+    throw ConfigError(
+        c.manifest, "simulate.rough.scene",
+        "\"" + re.scene_file + "\" is not a rough scene (contacts.kind must be \"profile\")");
 }
 
 }  // namespace
@@ -291,7 +342,8 @@ CampaignImport MergeImport(const CampaignImport& base, const CampaignImport& ove
 
 nlohmann::json ImportJson(const CampaignImport& im) { return ImportBinding().Write(im); }
 
-CampaignImport EffectiveImport(const Campaign& c, const CampaignRecording& cr, const CampaignImport& flags) {
+CampaignImport EffectiveImport(const Campaign& c, const CampaignRecording& cr,
+                               const CampaignImport& flags) {
   CampaignImport own = cr.import.value_or(CampaignImport{});
   if (!cr.channel.empty()) own.channel = cr.channel;
   return MergeImport(MergeImport(c.import.value_or(CampaignImport{}), own), flags);
@@ -303,19 +355,23 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
   c.dir = fs::path(manifest).parent_path().string();
   if (c.dir.empty()) c.dir = ".";
   c.json = j;
-  if (!j.contains("name")) c.name = fs::path(fs::absolute(c.dir)).lexically_normal().filename().string();
+  if (!j.contains("name"))
+    c.name = fs::path(fs::absolute(c.dir)).lexically_normal().filename().string();
   if (c.name.empty()) c.name = "campaign";
   ResolveRecordings(c);
   if (!(c.analysis.band_lo_Hz < c.analysis.band_hi_Hz))
     throw ConfigError(manifest, "analysis.band_hi_Hz",
-                      "value " + Fmt(c.analysis.band_hi_Hz) + " must be above band_lo_Hz = " + Fmt(c.analysis.band_lo_Hz));
+                      "value " + Fmt(c.analysis.band_hi_Hz) +
+                          " must be above band_lo_Hz = " + Fmt(c.analysis.band_lo_Hz));
   ReadFit(j, c);
   if (c.simulate.rough) ReadRoughScene(c);
   // Only a simulation that runs samples anything (`"enabled": false` runs none).
-  if (j.contains("simulate") && c.simulate.enabled && !(c.simulate.sample_rate_Hz > 2 * c.analysis.band_hi_Hz))
-    throw ConfigError(manifest, "simulate.sample_rate_Hz",
-                      "value " + Fmt(c.simulate.sample_rate_Hz) + " must be above 2 x analysis.band_hi_Hz = " +
-                          Fmt(2 * c.analysis.band_hi_Hz) + " Hz");
+  if (j.contains("simulate") && c.simulate.enabled &&
+      !(c.simulate.sample_rate_Hz > 2 * c.analysis.band_hi_Hz))
+    throw ConfigError(
+        manifest, "simulate.sample_rate_Hz",
+        "value " + Fmt(c.simulate.sample_rate_Hz) +
+            " must be above 2 x analysis.band_hi_Hz = " + Fmt(2 * c.analysis.band_hi_Hz) + " Hz");
   return c;
 }
 
@@ -331,7 +387,8 @@ Campaign ReadCampaign(const std::string& path) {
   return CampaignFromJson(config::ReadJsonFile(manifest), manifest);
 }
 
-ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& r, const io::Record& rec) {
+ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& r,
+                                    const io::Record& rec) {
   ResolvedPoint p;
   auto pick = [&](const char* key, const char* unit, std::optional<double> manifest,
                   std::optional<double> file, bool required) -> std::optional<double> {
@@ -349,24 +406,27 @@ ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& 
     }
     if (required)
       throw Error(r.location + " (" + r.file + "): " + key + " [" + unit +
-                  "] is given neither in the manifest nor in the recording's metadata; add \"" + key +
-                  "\" to this recording");
+                  "] is given neither in the manifest nor in the recording's metadata; add \"" +
+                  key + "\" to this recording");
     return std::nullopt;
   };
   p.load_N = *pick("load_N", "N", r.load_N, rec.operating_point.load_N, true);
   p.speed_m_s = *pick("speed_m_s", "m/s", r.speed_m_s, rec.operating_point.speed_m_s, true);
   p.spindle_rpm = pick("spindle_rpm", "rpm", r.spindle_rpm, rec.operating_point.spindle_rpm, false);
   // Slider and surface: the campaign's, checked against what the recording says.
-  auto check = [&](const char* key, const char* unit, std::optional<double> campaign, std::optional<double> file) {
+  auto check = [&](const char* key, const char* unit, std::optional<double> campaign,
+                   std::optional<double> file) {
     if (campaign && file && std::abs(*campaign - *file) > 1e-9 * std::abs(*campaign))
-      throw Error(r.location + " (" + r.file + "): slider." + key + " = " + Fmt(*campaign) + " " + unit +
-                  " in the manifest contradicts " + Fmt(*file) + " " + unit + " in the recording's metadata");
+      throw Error(r.location + " (" + r.file + "): slider." + key + " = " + Fmt(*campaign) + " " +
+                  unit + " in the manifest contradicts " + Fmt(*file) + " " + unit +
+                  " in the recording's metadata");
   };
   check("mass_kg", "kg", c.slider.mass_kg, rec.slider.mass_kg);
   check("width_m", "m", c.slider.width_m, rec.slider.width_m);
   if (!c.surface.empty() && !rec.surface.empty() && c.surface != rec.surface)
-    throw Error(r.location + " (" + r.file + "): surface \"" + c.surface + "\" in the manifest contradicts \"" +
-                rec.surface + "\" in the recording's metadata");
+    throw Error(r.location + " (" + r.file + "): surface \"" + c.surface +
+                "\" in the manifest contradicts \"" + rec.surface +
+                "\" in the recording's metadata");
   return p;
 }
 

@@ -23,34 +23,34 @@ namespace roughvib::campaign {
 // campaign.json applies to every recording, a recording's own `import` object over it, and
 // `roughvib analyze` flags over both. Absent = the reader's default.
 struct CampaignImport {
-  std::optional<double> rate_Hz;        // --rate-Hz: files that store no time base
-  std::optional<bool> decimal_comma;    // --decimal-comma
-  std::optional<bool> resample;         // --resample
-  std::optional<std::string> format;    // --format
-  std::optional<std::string> units;     // --units: unit of channels whose file states none
-  std::optional<std::string> channel;   // the channel to analyse (a recording's `channel` too)
-  std::vector<std::string> names;       // --names: columns of a headerless table (empty: none)
+  std::optional<double> rate_Hz;       // --rate-Hz: files that store no time base
+  std::optional<bool> decimal_comma;   // --decimal-comma
+  std::optional<bool> resample;        // --resample
+  std::optional<std::string> format;   // --format
+  std::optional<std::string> units;    // --units: unit of channels whose file states none
+  std::optional<std::string> channel;  // the channel to analyse (a recording's `channel` too)
+  std::vector<std::string> names;      // --names: columns of a headerless table (empty: none)
 };
 // Every field `over` gives, over `base`.
 CampaignImport MergeImport(const CampaignImport& base, const CampaignImport& over);
 
 struct CampaignRecording {
-  std::string file;                      // as written in the manifest
-  std::string path;                      // resolved against the campaign folder
-  std::optional<double> load_N;          // F [N]; else the recording's metadata
-  std::optional<double> speed_m_s;       // v_s [m/s]; else the recording's metadata
-  std::optional<double> spindle_rpm;     // spindle speed [rpm]; else metadata or rpm channel
-  std::string channel;                   // channel to analyse; "" = io::ChooseAnalysisChannel's choice
+  std::string file;                   // as written in the manifest
+  std::string path;                   // resolved against the campaign folder
+  std::optional<double> load_N;       // F [N]; else the recording's metadata
+  std::optional<double> speed_m_s;    // v_s [m/s]; else the recording's metadata
+  std::optional<double> spindle_rpm;  // spindle speed [rpm]; else metadata or rpm channel
+  std::string channel;                // channel to analyse; "" = io::ChooseAnalysisChannel's choice
   std::optional<CampaignImport> import;  // this recording's `import` object, as written
   std::string location;                  // "campaign.json: recordings[3]" for messages
 };
 
 struct CampaignAnalysis {
-  double band_lo_Hz = 20;      // roughness peaks are searched in [band_lo_Hz, band_hi_Hz]: below,
-  double band_hi_Hz = 2000;    // the suspension (~40 Hz, Sec. 6); above, nothing in Figs. 14-15
+  double band_lo_Hz = 20;    // roughness peaks are searched in [band_lo_Hz, band_hi_Hz]: below,
+  double band_hi_Hz = 2000;  // the suspension (~40 Hz, Sec. 6); above, nothing in Figs. 14-15
   signal::WindowType window = signal::WindowType::kHann;
-  double min_snr_dB = 12;      // as `roughvib peaks --min-snr-dB`
-  std::optional<int> threads;  // records imported/analysed at once; absent: all cores
+  double min_snr_dB = 12;         // as `roughvib peaks --min-snr-dB`
+  std::optional<int> threads;     // records imported/analysed at once; absent: all cores
   double runup_segment_s = 0.16;  // spectrogram frame of run-up records (6 Hz bins at 0.16 s)
 };
 
@@ -67,45 +67,47 @@ struct CampaignAnalysis {
 // stretched to span the campaign's slider width. The prediction is the maximum of the
 // realisation-mean |Xdot| spectrum in the analysis band (Fig. 11's reading).
 struct CampaignRoughEnsemble {
-  std::string scene_file;            // as written in the manifest
-  std::string scene;                 // resolved against the campaign folder
-  nlohmann::json scene_json;         // its contents, read once with the manifest
+  std::string scene_file;     // as written in the manifest
+  std::string scene;          // resolved against the campaign folder
+  nlohmann::json scene_json;  // its contents, read once with the manifest
   int realisations = 8;
   int wear_cycles = 0;               // > 0: also the worn shape's peak (Eq. (39) run-in)
   std::optional<double> duration_s;  // per run; absent: simulate.duration_s
-  double smooth_Hz = 60;             // moving average over the mean spectrum before its maximum (see campaign.cpp)
+  double smooth_Hz =
+      60;  // moving average over the mean spectrum before its maximum (see campaign.cpp)
 };
 
 struct CampaignSimulation {
   bool enabled = true;
   int phases = 4;
-  double duration_s = 1.0;           // per run
-  double tooth_height_m = 20e-6;     // H of the sawtooth
-  double sample_rate_Hz = 5000;      // output rate of the runs (> 2 band_hi_Hz)
-  double friction = 0.0;             // Coulomb mu at the contacts
+  double duration_s = 1.0;        // per run
+  double tooth_height_m = 20e-6;  // H of the sawtooth
+  double sample_rate_Hz = 5000;   // output rate of the runs (> 2 band_hi_Hz)
+  double friction = 0.0;          // Coulomb mu at the contacts
   double restitution_tangential = 0.0;
-  int corrected_iterations = 3;      // rounds of the simulator-corrected fit (0 = none)
+  int corrected_iterations = 3;                // rounds of the simulator-corrected fit (0 = none)
   std::optional<CampaignRoughEnsemble> rough;  // absent: no rough-surface ensembles
 };
 
 struct Campaign {
   std::string name, comment, surface;
-  std::string manifest;                  // path of campaign.json
-  std::string dir;                       // the campaign folder
+  std::string manifest;  // path of campaign.json
+  std::string dir;       // the campaign folder
   fit::Slider slider;
   std::vector<CampaignRecording> recordings;
   std::optional<CampaignImport> import;  // the campaign's `import` object (every recording)
   CampaignAnalysis analysis;
-  fit::FitOptions fit;                   // series empty: the campaign makes them
-  std::string fit_spec;                  // the fit spec file used, if any
+  fit::FitOptions fit;   // series empty: the campaign makes them
+  std::string fit_spec;  // the fit spec file used, if any
   CampaignSimulation simulate;
-  nlohmann::json truth;                  // synthetic campaigns: the generator's true parameters
-  nlohmann::json json;                   // the manifest as read
+  nlohmann::json truth;  // synthetic campaigns: the generator's true parameters
+  nlohmann::json json;   // the manifest as read
 };
 
 // How recording `cr` of `c` is read: the campaign's import settings, the recording's over them,
 // the recording's `channel` over both, then `flags` (roughvib analyze's) over all.
-CampaignImport EffectiveImport(const Campaign& c, const CampaignRecording& cr, const CampaignImport& flags = {});
+CampaignImport EffectiveImport(const Campaign& c, const CampaignRecording& cr,
+                               const CampaignImport& flags = {});
 // As campaign.json writes it ({} when nothing is set).
 nlohmann::json ImportJson(const CampaignImport& im);
 
@@ -124,8 +126,9 @@ const config::Binding<Campaign>& CampaignBinding();
 struct ResolvedPoint {
   double load_N = 0, speed_m_s = 0;
   std::optional<double> spindle_rpm;
-  std::vector<std::string> filled;       // "load_N from the file", ... (what metadata supplied)
+  std::vector<std::string> filled;  // "load_N from the file", ... (what metadata supplied)
 };
-ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& r, const io::Record& rec);
+ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& r,
+                                    const io::Record& rec);
 
 }  // namespace roughvib::campaign

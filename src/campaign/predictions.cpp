@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "common/errors.h"
-#include "common/json_optional.h"
 #include "common/format.h"
+#include "common/json_optional.h"
 #include "common/parallel.h"
 #include "fit/frequency_model.h"
 #include "signal/record_peaks.h"
@@ -20,7 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 // Mean of the main x-peak frequency over sawtooth phases: the simulator's counterpart of a
 // measured record (chaotic runs: averaged over phases, physics notes).
 struct SimPrediction {
@@ -30,16 +29,20 @@ struct SimPrediction {
 };
 
 nlohmann::json SimToJson(const SimPrediction& p) {
-  return {{"f_Hz", JsonOrNull(p.f_Hz)}, {"sigma_Hz", JsonOrNull(p.sigma_Hz)}, {"message", p.message}, {"failed_phases", p.failed_phases}};
+  return {{"f_Hz", JsonOrNull(p.f_Hz)},
+          {"sigma_Hz", JsonOrNull(p.sigma_Hz)},
+          {"message", p.message},
+          {"failed_phases", p.failed_phases}};
 }
 SimPrediction SimPredictionFromJson(const nlohmann::json& j) {
-  return {OptionalNumber(j, "f_Hz"), OptionalNumber(j, "sigma_Hz"), j.at("message"), j.at("failed_phases")};
+  return {OptionalNumber(j, "f_Hz"), OptionalNumber(j, "sigma_Hz"), j.at("message"),
+          j.at("failed_phases")};
 }
 
 // `clip_m`: the recording's gauge range; the simulated x is measured like the record (zero at
 // its mean, clipped to +-clip_m), so that clipping shifts both spectra alike.
-SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, double eps, double xi_deg, double kr,
-                       std::optional<double> clip_m) {
+SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, double eps,
+                       double xi_deg, double kr, std::optional<double> clip_m) {
   SimPrediction out;
   const auto& S = c.simulate;
   model::SliderParameters p;
@@ -100,14 +103,16 @@ SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, doubl
   double s2 = 0;
   for (double v : f) s2 += (v - mean) * (v - mean);
   out.f_Hz = mean;
-  out.sigma_Hz = f.size() > 1 ? std::sqrt(s2 / (f.size() - 1.0) / static_cast<double>(f.size())) : 0.0;
+  out.sigma_Hz =
+      f.size() > 1 ? std::sqrt(s2 / (f.size() - 1.0) / static_cast<double>(f.size())) : 0.0;
   return out;
 }
 
 // One round of simulator predictions at every point with (eps, xi), cached by everything the
 // runs depend on (exact doubles); the rough-ensemble settings do not change the sawtooth runs.
-std::vector<SimPrediction> SimulatorRound(const CampaignResult& R, double eps, double xi_deg, double kr,
-                                          const ResultCache& cache, std::atomic<std::size_t>& reused) {
+std::vector<SimPrediction> SimulatorRound(const CampaignResult& R, double eps, double xi_deg,
+                                          double kr, const ResultCache& cache,
+                                          std::atomic<std::size_t>& reused) {
   const Campaign& c = R.campaign;
   nlohmann::json sim_settings = c.json.value("simulate", nlohmann::json::object());
   sim_settings.erase("rough");
@@ -115,9 +120,15 @@ std::vector<SimPrediction> SimulatorRound(const CampaignResult& R, double eps, d
   ParallelFor(R.points.size(), ThreadCount(c.analysis.threads), [&](std::size_t i) {
     const auto& op = R.points[i];
     const auto clip = R.records[op.record].gauge_range_m;
-    const nlohmann::json key = {{"version", kCacheVersion}, {"F", op.load_N}, {"v", op.speed_m_s},
-                                {"eps", eps}, {"xi", xi_deg}, {"kr", kr}, {"slider", c.json["slider"]},
-                                {"clip_m", JsonOrNull(clip)}, {"simulate", sim_settings},
+    const nlohmann::json key = {{"version", kCacheVersion},
+                                {"F", op.load_N},
+                                {"v", op.speed_m_s},
+                                {"eps", eps},
+                                {"xi", xi_deg},
+                                {"kr", kr},
+                                {"slider", c.json["slider"]},
+                                {"clip_m", JsonOrNull(clip)},
+                                {"simulate", sim_settings},
                                 {"analysis", c.json.value("analysis", nlohmann::json::object())}};
     bool hit = false;
     preds[i] = cache.Get<SimPrediction>(
@@ -140,8 +151,10 @@ std::vector<SimPrediction> SimulatorRound(const CampaignResult& R, double eps, d
 // The series divided by the simulator's departure from the closed form at the current fit
 // (c_i = f_sim_i / f_closed_i; sigma_i / c_i plus the simulator's own phase scatter); points
 // without a simulated peak are left out and counted in *dropped.
-std::vector<fit::Series> CorrectedSeries(const CampaignResult& R, const std::vector<SimPrediction>& preds,
-                                         const fit::FitResult& cur, const FittedParameters& p, std::size_t* dropped) {
+std::vector<fit::Series> CorrectedSeries(const CampaignResult& R,
+                                         const std::vector<SimPrediction>& preds,
+                                         const fit::FitResult& cur, const FittedParameters& p,
+                                         std::size_t* dropped) {
   const Campaign& c = R.campaign;
   std::vector<fit::Series> cs = R.series;
   *dropped = 0;
@@ -156,8 +169,9 @@ std::vector<fit::Series> CorrectedSeries(const CampaignResult& R, const std::vec
         ++*dropped;
         continue;
       }
-      const double fc = fit::FrequencyFromKappa(cur.model, pt.load_N, pt.speed_m_s, *c.slider.mass_kg, *c.slider.kl,
-                                                p.kr, cur.kappa.value, p.scale);
+      const double fc =
+          fit::FrequencyFromKappa(cur.model, pt.load_N, pt.speed_m_s, *c.slider.mass_kg,
+                                  *c.slider.kl, p.kr, cur.kappa.value, p.scale);
       const double ci = *sp.f_Hz / fc;
       const double rel_sim = sp.sigma_Hz.value_or(0) / *sp.f_Hz;
       pt.frequency_Hz /= ci;
@@ -174,33 +188,49 @@ std::vector<fit::Series> CorrectedSeries(const CampaignResult& R, const std::vec
 // scene's profiles and numerics with the campaign's slider, operating point and fitted eps, xi.
 struct RoughPrediction {
   std::optional<double> f_Hz, sigma_Hz, worn_Hz, worn_sigma_Hz;
-  std::string message;          // why there is no prediction
+  std::string message;  // why there is no prediction
   long impacts = 0;
   double wall_s = 0;
 };
 
 nlohmann::json RoughToJson(const RoughPrediction& rp) {
-  return {{"f_Hz", JsonOrNull(rp.f_Hz)}, {"sigma_Hz", JsonOrNull(rp.sigma_Hz)}, {"worn_Hz", JsonOrNull(rp.worn_Hz)},
-          {"worn_sigma_Hz", JsonOrNull(rp.worn_sigma_Hz)}, {"message", rp.message}, {"impacts", rp.impacts},
+  return {{"f_Hz", JsonOrNull(rp.f_Hz)},
+          {"sigma_Hz", JsonOrNull(rp.sigma_Hz)},
+          {"worn_Hz", JsonOrNull(rp.worn_Hz)},
+          {"worn_sigma_Hz", JsonOrNull(rp.worn_sigma_Hz)},
+          {"message", rp.message},
+          {"impacts", rp.impacts},
           {"wall_s", rp.wall_s}};
 }
 RoughPrediction RoughPredictionFromJson(const nlohmann::json& j) {
-  return {OptionalNumber(j, "f_Hz"), OptionalNumber(j, "sigma_Hz"), OptionalNumber(j, "worn_Hz"), OptionalNumber(j, "worn_sigma_Hz"),
-          j.at("message"),   j.at("impacts"),       j.at("wall_s")};
+  return {OptionalNumber(j, "f_Hz"),
+          OptionalNumber(j, "sigma_Hz"),
+          OptionalNumber(j, "worn_Hz"),
+          OptionalNumber(j, "worn_sigma_Hz"),
+          j.at("message"),
+          j.at("impacts"),
+          j.at("wall_s")};
 }
 
 // The `--set` overrides the campaign applies to the rough scene at (F, v_s) with eps, xi: given
 // as text so that the scene parser validates them exactly as it does the CLI's `--set`.
-std::vector<std::string> RoughOverrides(const Campaign& c, const sim::Scene& base, double load_N, double speed_m_s,
-                                        double eps, double xi_deg) {
+std::vector<std::string> RoughOverrides(const Campaign& c, const sim::Scene& base, double load_N,
+                                        double speed_m_s, double eps, double xi_deg) {
   const auto& S = c.simulate;
   std::vector<std::string> o = {
-      "body.kind=\"slider\"", "body.mass_kg=" + FormatExact(*c.slider.mass_kg), "body.kl=" + FormatExact(*c.slider.kl),
-      "contacts.kr=" + FormatExact(*c.slider.kr), "load_N=" + FormatExact(load_N),
-      "speed_m_s=" + FormatExact(speed_m_s), "restitution.normal=" + FormatExact(eps),
-      "restitution.tangential=" + FormatExact(S.restitution_tangential), "friction=" + FormatExact(S.friction),
-      "surface.xi_deg=" + FormatExact(xi_deg), "duration_s=" + FormatExact(S.rough->duration_s.value_or(S.duration_s)),
-      "output.sample_rate_Hz=" + FormatExact(S.sample_rate_Hz), "output.channels=[\"xdot\",\"phidot\"]",
+      "body.kind=\"slider\"",
+      "body.mass_kg=" + FormatExact(*c.slider.mass_kg),
+      "body.kl=" + FormatExact(*c.slider.kl),
+      "contacts.kr=" + FormatExact(*c.slider.kr),
+      "load_N=" + FormatExact(load_N),
+      "speed_m_s=" + FormatExact(speed_m_s),
+      "restitution.normal=" + FormatExact(eps),
+      "restitution.tangential=" + FormatExact(S.restitution_tangential),
+      "friction=" + FormatExact(S.friction),
+      "surface.xi_deg=" + FormatExact(xi_deg),
+      "duration_s=" + FormatExact(S.rough->duration_s.value_or(S.duration_s)),
+      "output.sample_rate_Hz=" + FormatExact(S.sample_rate_Hz),
+      "output.channels=[\"xdot\",\"phidot\"]",
       "output.impacts=false"};
   if (c.slider.width_m) {
     o.push_back("body.width_m=" + FormatExact(*c.slider.width_m));
@@ -228,7 +258,8 @@ RoughPrediction SimulateRough(const Campaign& c, const sim::Scene& scene) {
   out.wall_s = r.wall_s;
   // sigma: the bootstrap standard error of the mean spectrum's maximum (RoughEnsembleOptions::
   // bootstrap); with one realisation there is no spread to read (0, said in the schema).
-  auto take = [&](const study::ShapeSpectra& sp, std::optional<double>& f, std::optional<double>& sg) {
+  auto take = [&](const study::ShapeSpectra& sp, std::optional<double>& f,
+                  std::optional<double>& sg) {
     if (!sp.xdot_peak) return;
     f = sp.xdot_peak->frequency_Hz;
     sg = sp.xdot_peak_sigma_Hz;
@@ -241,18 +272,23 @@ RoughPrediction SimulateRough(const Campaign& c, const sim::Scene& scene) {
 
 // One point's ensemble, cached by everything the runs depend on: the resolved scene, the bytes
 // of any profile files it reads, the ensemble and band settings. *reused: from the cache.
-RoughPrediction RoughAt(const Campaign& c, const sim::Scene& base, const OperatingPointResult& op, double eps,
-                        double xi_deg, const ResultCache& cache, bool* reused) {
+RoughPrediction RoughAt(const Campaign& c, const sim::Scene& base, const OperatingPointResult& op,
+                        double eps, double xi_deg, const ResultCache& cache, bool* reused) {
   const auto& RE = *c.simulate.rough;
   *reused = false;
   try {
-    const sim::Scene scene =
-        sim::SceneFromJson(RE.scene_json, RE.scene, RoughOverrides(c, base, op.load_N, op.speed_m_s, eps, xi_deg));
-    nlohmann::json key = {{"version", kCacheVersion}, {"rough_version", 2}, {"scene", sim::SceneToJson(scene)},
-                          {"realisations", RE.realisations}, {"wear_cycles", RE.wear_cycles},
-                          {"smooth_Hz", RE.smooth_Hz}, {"band", {c.analysis.band_lo_Hz, c.analysis.band_hi_Hz}}};
+    const sim::Scene scene = sim::SceneFromJson(
+        RE.scene_json, RE.scene, RoughOverrides(c, base, op.load_N, op.speed_m_s, eps, xi_deg));
+    nlohmann::json key = {{"version", kCacheVersion},
+                          {"rough_version", 2},
+                          {"scene", sim::SceneToJson(scene)},
+                          {"realisations", RE.realisations},
+                          {"wear_cycles", RE.wear_cycles},
+                          {"smooth_Hz", RE.smooth_Hz},
+                          {"band", {c.analysis.band_lo_Hz, c.analysis.band_hi_Hz}}};
     for (const auto* ps : {&scene.contacts.profile, &scene.surface.profile})
-      if (ps->file && fs::is_regular_file(*ps->file)) key["files"].push_back(Hex(HashFile(*ps->file)));
+      if (ps->file && fs::is_regular_file(*ps->file))
+        key["files"].push_back(Hex(HashFile(*ps->file)));
     return cache.Get<RoughPrediction>(
         ResultCache::SettingsEntry("rough-", key),
         [&] {
@@ -291,13 +327,16 @@ void PredictClosedForm(const Campaign& c, const fit::FitResult& fit, const Fitte
                        std::vector<OperatingPointResult>& points) {
   for (auto& op : points) {
     if (fit.kappa.available)
-      op.predicted_closed_form_Hz = fit::FrequencyFromKappa(fit.model, op.load_N, op.speed_m_s, *c.slider.mass_kg,
-                                                            *c.slider.kl, p.kr, fit.kappa.value, p.scale);
-    if (op.main_peak_Hz && op.predicted_closed_form_Hz) op.residual_Hz = *op.main_peak_Hz - *op.predicted_closed_form_Hz;
+      op.predicted_closed_form_Hz =
+          fit::FrequencyFromKappa(fit.model, op.load_N, op.speed_m_s, *c.slider.mass_kg,
+                                  *c.slider.kl, p.kr, fit.kappa.value, p.scale);
+    if (op.main_peak_Hz && op.predicted_closed_form_Hz)
+      op.residual_Hz = *op.main_peak_Hz - *op.predicted_closed_form_Hz;
   }
 }
 
-void PredictWithSimulator(CampaignResult& R, const FittedParameters& p, const ResultCache& cache, std::size_t* reused) {
+void PredictWithSimulator(CampaignResult& R, const FittedParameters& p, const ResultCache& cache,
+                          std::size_t* reused) {
   const Campaign& c = R.campaign;
   std::atomic<std::size_t> hits{0};
   std::vector<SimPrediction> preds = SimulatorRound(R, p.eps, p.xi_deg, p.kr, cache, hits);
@@ -310,8 +349,8 @@ void PredictWithSimulator(CampaignResult& R, const FittedParameters& p, const Re
     std::size_t left = 0;
     for (const auto& se : cs) left += se.points.size();
     if (left < std::max<std::size_t>(2, n_free + 1)) {
-      R.warnings.push_back("simulator-corrected fit not made: the simulator gave a peak at only " + std::to_string(left) +
-                           " fitted point(s)");
+      R.warnings.push_back("simulator-corrected fit not made: the simulator gave a peak at only " +
+                           std::to_string(left) + " fitted point(s)");
       break;
     }
     fit::FitResult fr = fit::Fit(cs, c.fit);
@@ -335,8 +374,9 @@ void PredictWithSimulator(CampaignResult& R, const FittedParameters& p, const Re
   for (std::size_t i = 0; i < preds.size(); ++i) {
     R.points[i].predicted_sim_Hz = preds[i].f_Hz;
     if (!preds[i].f_Hz)
-      R.warnings.push_back("simulator at " + R.points[i].file + " (F = " + FormatNumber(R.points[i].load_N) +
-                           " N, v_s = " + FormatNumber(R.points[i].speed_m_s) + " m/s): " + preds[i].message);
+      R.warnings.push_back(
+          "simulator at " + R.points[i].file + " (F = " + FormatNumber(R.points[i].load_N) +
+          " N, v_s = " + FormatNumber(R.points[i].speed_m_s) + " m/s): " + preds[i].message);
   }
   if (R.corrected_dropped > 0)
     R.warnings.push_back("simulator-corrected fit: " + std::to_string(R.corrected_dropped) +
@@ -344,7 +384,8 @@ void PredictWithSimulator(CampaignResult& R, const FittedParameters& p, const Re
   *reused = hits.load();
 }
 
-void PredictWithRoughEnsembles(CampaignResult& R, const ResultCache& cache, const ProgressReporter& progress) {
+void PredictWithRoughEnsembles(CampaignResult& R, const ResultCache& cache,
+                               const ProgressReporter& progress) {
   const Campaign& c = R.campaign;
   const auto& RE = *c.simulate.rough;
   // Points one after the other: each ensemble runs its realisations on the analysis threads.
@@ -362,11 +403,13 @@ void PredictWithRoughEnsembles(CampaignResult& R, const ResultCache& cache, cons
     op.predicted_rough_worn_sigma_Hz = rp.worn_sigma_Hz;
     if (!rp.f_Hz) {
       ++R.rough_failed;
-      R.warnings.push_back("rough-surface ensemble at " + op.file + " (F = " + FormatNumber(op.load_N) + " N, v_s = " +
-                           FormatNumber(op.speed_m_s) + " m/s): " + rp.message);
+      R.warnings.push_back("rough-surface ensemble at " + op.file +
+                           " (F = " + FormatNumber(op.load_N) +
+                           " N, v_s = " + FormatNumber(op.speed_m_s) + " m/s): " + rp.message);
     }
-    progress.Note("rough-surface ensemble " + std::to_string(i + 1) + "/" + std::to_string(R.points.size()) + " (" +
-                  op.file + "): " + (rp.f_Hz ? FormatNumber(*rp.f_Hz, 5) + " Hz" : std::string("no prediction")) +
+    progress.Note("rough-surface ensemble " + std::to_string(i + 1) + "/" +
+                  std::to_string(R.points.size()) + " (" + op.file + "): " +
+                  (rp.f_Hz ? FormatNumber(*rp.f_Hz, 5) + " Hz" : std::string("no prediction")) +
                   (reused ? " (cache)" : ""));
   }
 }

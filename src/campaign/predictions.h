@@ -29,16 +29,18 @@ struct FittedParameters {
 FittedParameters ReadFit(const Campaign& campaign, const fit::FitResult& fit);
 
 // Closed-form frequencies and residuals at every point (needs the fit's kappa).
-void PredictClosedForm(const Campaign& campaign, const fit::FitResult& fit, const FittedParameters& p,
-                       std::vector<OperatingPointResult>& points);
+void PredictClosedForm(const Campaign& campaign, const fit::FitResult& fit,
+                       const FittedParameters& p, std::vector<OperatingPointResult>& points);
 
 // The simulator's predictions and the simulator-corrected fit, into r (predicted_sim_Hz,
 // fit_corrected, corrected_iterations, sim_eps / sim_xi_deg, warnings). `reused`: point runs
 // taken from the cache.
-void PredictWithSimulator(CampaignResult& r, const FittedParameters& p, const ResultCache& cache, std::size_t* reused);
+void PredictWithSimulator(CampaignResult& r, const FittedParameters& p, const ResultCache& cache,
+                          std::size_t* reused);
 
 // The rough-surface ensembles' predictions at every point, into r (predicted_rough_*, the
 // rough_* counters, warnings).
-void PredictWithRoughEnsembles(CampaignResult& r, const ResultCache& cache, const ProgressReporter& progress);
+void PredictWithRoughEnsembles(CampaignResult& r, const ResultCache& cache,
+                               const ProgressReporter& progress);
 
 }  // namespace roughvib::campaign

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "common/errors.h"
-#include "common/json_optional.h"
 #include "common/format.h"
+#include "common/json_optional.h"
 #include "io/format.h"
 #include "io/import.h"
 #include "signal/spectrogram.h"
@@ -17,16 +17,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-
 RecordResult::Peak ToPeak(const signal::SpectralPeak& p) {
-  return {p.frequency_Hz, p.frequency_sigma_Hz, p.amplitude, p.snr_dB, p.width_Hz, p.label, p.order};
+  return {p.frequency_Hz, p.frequency_sigma_Hz, p.amplitude, p.snr_dB, p.width_Hz, p.label,
+          p.order};
 }
 
 // Plot data: 50 ms of displacement (<= 2000 points), the spectrum up to 2 band_hi (<= 1200
 // points, the maximum of each group so that peaks survive).
-void ReducePlotData(const io::Channel& ch, double fs, const signal::AmplitudeSpectrum& sp, const CampaignAnalysis& a,
-                    RecordResult& out) {
-  const std::size_t n = std::min<std::size_t>(ch.samples.size(), static_cast<std::size_t>(0.05 * fs) + 1);
+void ReducePlotData(const io::Channel& ch, double fs, const signal::AmplitudeSpectrum& sp,
+                    const CampaignAnalysis& a, RecordResult& out) {
+  const std::size_t n =
+      std::min<std::size_t>(ch.samples.size(), static_cast<std::size_t>(0.05 * fs) + 1);
   const std::size_t stride = std::max<std::size_t>(1, n / 2000);
   for (std::size_t k = 0; k < n; k += stride) {
     out.excerpt_t_s.push_back(ch.t0_s + static_cast<double>(k) / fs);
@@ -46,20 +47,24 @@ void ReducePlotData(const io::Channel& ch, double fs, const signal::AmplitudeSpe
 }
 
 // Run-up: the spectrogram for the plot, <= 160 frames x the band's bins (<= 120), amplitude.
-void ReduceSpectrogram(const io::Channel& ch, double fs, const signal::SpectrogramOptions& so2, const CampaignAnalysis& a,
-                       RecordResult& out) {
+void ReduceSpectrogram(const io::Channel& ch, double fs, const signal::SpectrogramOptions& so2,
+                       const CampaignAnalysis& a, RecordResult& out) {
   const auto sg = signal::ComputeSpectrogram(ch.samples, fs, so2, ch.t0_s);
   const std::size_t fstep = std::max<std::size_t>(1, sg.frames() / 160);
   std::vector<std::size_t> bins;
   for (std::size_t k = 0; k < sg.bins(); ++k)
-    if (sg.frequency_Hz[k] >= a.band_lo_Hz * 0.5 && sg.frequency_Hz[k] <= std::min(2.0 * a.band_hi_Hz, 0.5 * fs)) bins.push_back(k);
+    if (sg.frequency_Hz[k] >= a.band_lo_Hz * 0.5 &&
+        sg.frequency_Hz[k] <= std::min(2.0 * a.band_hi_Hz, 0.5 * fs))
+      bins.push_back(k);
   const std::size_t bstep = std::max<std::size_t>(1, bins.size() / 120);
-  for (std::size_t k = 0; k < bins.size(); k += bstep) out.sg_freq_Hz.push_back(sg.frequency_Hz[bins[k]]);
+  for (std::size_t k = 0; k < bins.size(); k += bstep)
+    out.sg_freq_Hz.push_back(sg.frequency_Hz[bins[k]]);
   for (std::size_t i = 0; i < sg.frames(); i += fstep) {
     out.sg_time_s.push_back(sg.time_s[i]);
     for (std::size_t k = 0; k < bins.size(); k += bstep) {
       double m = 0;
-      for (std::size_t q = k; q < std::min(bins.size(), k + bstep); ++q) m = std::max(m, sg.at(i, bins[q]));
+      for (std::size_t q = k; q < std::min(bins.size(), k + bstep); ++q)
+        m = std::max(m, sg.at(i, bins[q]));
       out.sg_amp.push_back(m);
     }
   }
@@ -93,7 +98,8 @@ io::ImportSettings ToImportSettings(const CampaignImport& im) {
 }
 }  // namespace
 
-RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr, const CampaignImport& flags) {
+RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr,
+                              const CampaignImport& flags) {
   const auto t0 = Clock::now();
   RecordResult out;
   out.file = cr.file;
@@ -115,8 +121,8 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr, co
   for (const auto& w : rec.warnings)
     if (w.find("clipping") != std::string::npos) out.clipped = true;
   const std::string where = cr.location + " (" + cr.file + ")";
-  const io::ChannelChoice choice =
-      io::ChooseAnalysisChannel(rec, im.channel.value_or(""), where, "add \"channel\" to this recording");
+  const io::ChannelChoice choice = io::ChooseAnalysisChannel(rec, im.channel.value_or(""), where,
+                                                             "add \"channel\" to this recording");
   const io::Channel& ch = *choice.channel;
   out.channel = ch.name;
   if (!im.channel && choice.reason != "the channel named displacement")
@@ -129,8 +135,10 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr, co
   // The band is searched up to the Nyquist frequency only (PeakOptions): a band wholly above it
   // cannot hold a peak (one reaching past it is warned about for the campaign: analysis.cpp).
   if (!(c.analysis.band_lo_Hz < 0.5 * fs))
-    throw Error(where + ": analysis band " + FormatNumber(c.analysis.band_lo_Hz) + "-" + FormatNumber(c.analysis.band_hi_Hz) +
-                " Hz lies above this recording's Nyquist frequency " + FormatNumber(0.5 * fs) + " Hz (sampled at " + FormatNumber(fs) +
+    throw Error(where + ": analysis band " + FormatNumber(c.analysis.band_lo_Hz) + "-" +
+                FormatNumber(c.analysis.band_hi_Hz) +
+                " Hz lies above this recording's Nyquist frequency " + FormatNumber(0.5 * fs) +
+                " Hz (sampled at " + FormatNumber(fs) +
                 " Hz): lower analysis.band_lo_Hz or record faster");
 
   const signal::RecordSpeed speed = signal::RecordSpindleSpeed(rec, p.spindle_rpm);
@@ -145,7 +153,8 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr, co
   }
   for (const auto& pk : res.peaks.peaks) out.peaks.push_back(ToPeak(pk));
   for (const auto& r : res.ridges)
-    out.ridges.push_back({r.time_s, r.frequency_Hz, r.slope, r.slope_sigma, r.mean_frequency_Hz, r.label, r.order});
+    out.ridges.push_back(
+        {r.time_s, r.frequency_Hz, r.slope, r.slope_sigma, r.mean_frequency_Hz, r.label, r.order});
   if (const auto& m = res.main_peak) {
     RecordResult::Peak mp;
     if (m->peak) {
@@ -184,23 +193,35 @@ nlohmann::json RecordResult::ToJson() const {
   j["clipped"] = clipped;
   j["gauge_range_m"] = JsonOrNull(gauge_range_m);
   auto pj = [](const Peak& p) {
-    return nlohmann::json{{"frequency_Hz", p.frequency_Hz}, {"frequency_sigma_Hz", p.frequency_sigma_Hz},
+    return nlohmann::json{{"frequency_Hz", p.frequency_Hz},
+                          {"frequency_sigma_Hz", p.frequency_sigma_Hz},
                           {"jitter_sigma_Hz", p.jitter_sigma_Hz},
-                          {"amplitude", p.amplitude}, {"snr_dB", p.snr_dB}, {"width_Hz", p.width_Hz},
-                          {"label", p.label}, {"order", p.order}};
+                          {"amplitude", p.amplitude},
+                          {"snr_dB", p.snr_dB},
+                          {"width_Hz", p.width_Hz},
+                          {"label", p.label},
+                          {"order", p.order}};
   };
   j["peaks"] = nlohmann::json::array();
   for (const auto& p : peaks) j["peaks"].push_back(pj(p));
   j["main_peak"] = main_peak ? pj(*main_peak) : nlohmann::json(nullptr);
   j["message"] = message;
-  j["plot"] = {{"excerpt_t_s", excerpt_t_s}, {"excerpt_m", excerpt_m}, {"spectrum_Hz", spectrum_Hz},
-               {"spectrum_amp", spectrum_amp}, {"sg_time_s", sg_time_s}, {"sg_freq_Hz", sg_freq_Hz},
+  j["plot"] = {{"excerpt_t_s", excerpt_t_s},
+               {"excerpt_m", excerpt_m},
+               {"spectrum_Hz", spectrum_Hz},
+               {"spectrum_amp", spectrum_amp},
+               {"sg_time_s", sg_time_s},
+               {"sg_freq_Hz", sg_freq_Hz},
                {"sg_amp", sg_amp}};
   j["ridges"] = nlohmann::json::array();
   for (const auto& r : ridges)
-    j["ridges"].push_back({{"time_s", r.time_s}, {"frequency_Hz", r.frequency_Hz}, {"slope", r.slope},
-                           {"slope_sigma", r.slope_sigma}, {"mean_frequency_Hz", r.mean_frequency_Hz},
-                           {"label", r.label}, {"order", r.order}});
+    j["ridges"].push_back({{"time_s", r.time_s},
+                           {"frequency_Hz", r.frequency_Hz},
+                           {"slope", r.slope},
+                           {"slope_sigma", r.slope_sigma},
+                           {"mean_frequency_Hz", r.mean_frequency_Hz},
+                           {"label", r.label},
+                           {"order", r.order}});
   j["seconds"] = seconds;
   return j;
 }
@@ -224,8 +245,10 @@ RecordResult RecordResult::FromJson(const nlohmann::json& j) {
   r.clipped = j.at("clipped");
   r.gauge_range_m = OptionalNumber(j, "gauge_range_m");
   auto pk = [](const nlohmann::json& p) {
-    return Peak{p.at("frequency_Hz"), p.at("frequency_sigma_Hz"), p.at("amplitude"), p.at("snr_dB"),
-                p.at("width_Hz"), p.at("label"), p.at("order"), p.value("jitter_sigma_Hz", 0.0)};
+    return Peak{p.at("frequency_Hz"), p.at("frequency_sigma_Hz"),
+                p.at("amplitude"),    p.at("snr_dB"),
+                p.at("width_Hz"),     p.at("label"),
+                p.at("order"),        p.value("jitter_sigma_Hz", 0.0)};
   };
   for (const auto& p : j.at("peaks")) r.peaks.push_back(pk(p));
   if (!j.at("main_peak").is_null()) r.main_peak = pk(j.at("main_peak"));
@@ -239,8 +262,10 @@ RecordResult RecordResult::FromJson(const nlohmann::json& j) {
   r.sg_freq_Hz = pl.at("sg_freq_Hz").get<std::vector<double>>();
   r.sg_amp = pl.at("sg_amp").get<std::vector<double>>();
   for (const auto& x : j.at("ridges"))
-    r.ridges.push_back({x.at("time_s").get<std::vector<double>>(), x.at("frequency_Hz").get<std::vector<double>>(),
-                        x.at("slope"), x.at("slope_sigma"), x.at("mean_frequency_Hz"), x.at("label"), x.at("order")});
+    r.ridges.push_back({x.at("time_s").get<std::vector<double>>(),
+                        x.at("frequency_Hz").get<std::vector<double>>(), x.at("slope"),
+                        x.at("slope_sigma"), x.at("mean_frequency_Hz"), x.at("label"),
+                        x.at("order")});
   r.seconds = j.at("seconds");
   return r;
 }

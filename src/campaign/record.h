@@ -17,23 +17,24 @@ namespace roughvib::campaign {
 struct RecordResult {
   std::string file, path, hash;
   bool from_cache = false;
-  std::string format, channel, unit, mode;   // mode: signal::kModeSteady | kModeRunUp
+  std::string format, channel, unit, mode;  // mode: signal::kModeSteady | kModeRunUp
   std::size_t samples = 0;
   double sample_rate_Hz = 0, duration_s = 0;
   double load_N = 0, speed_m_s = 0;
   std::optional<double> spindle_rpm;
   std::vector<std::string> filled, warnings;
   bool clipped = false;
-  std::optional<double> gauge_range_m;       // from the record's metadata (the simulator clips to it)
+  std::optional<double> gauge_range_m;  // from the record's metadata (the simulator clips to it)
   struct Peak {
     double frequency_Hz = 0, frequency_sigma_Hz = 0, amplitude = 0, snr_dB = 0, width_Hz = 0;
     std::string label;
     int order = 0;
-    double jitter_sigma_Hz = 0;   // main peak: its scatter over segments when that is its sigma, else 0
+    double jitter_sigma_Hz =
+        0;  // main peak: its scatter over segments when that is its sigma, else 0
   };
   std::vector<Peak> peaks;
   std::optional<Peak> main_peak;
-  std::string message;                       // why there is no main peak
+  std::string message;  // why there is no main peak
   // Plot data, reduced: an excerpt of the displacement and the spectrum up to 2 x band_hi.
   std::vector<double> excerpt_t_s, excerpt_m, spectrum_Hz, spectrum_amp;
   // Run-up: spectrogram (frames x bins, amplitude), ridges.
@@ -45,7 +46,7 @@ struct RecordResult {
     int order = 0;
   };
   std::vector<Ridge> ridges;
-  double seconds = 0;                         // import + analysis wall time
+  double seconds = 0;  // import + analysis wall time
 
   nlohmann::json ToJson() const;
   static RecordResult FromJson(const nlohmann::json& j);

@@ -24,14 +24,18 @@ double MostCommon(const std::vector<RecordResult>& records, Key key, Use use) {
 
 }  // namespace
 
-std::size_t FreeParameters(const fit::FitOptions& fit) { return fit.free.size() + fit.priors.size(); }
+std::size_t FreeParameters(const fit::FitOptions& fit) {
+  return fit.free.size() + fit.priors.size();
+}
 
 CampaignSeries BuildSeries(const Campaign& c, const std::vector<RecordResult>& records) {
   CampaignSeries out;
-  const double v_ref = MostCommon(records, [](const RecordResult& r) { return r.speed_m_s; },
-                                  [](const RecordResult&) { return true; });
-  const double F_ref = MostCommon(records, [](const RecordResult& r) { return r.load_N; },
-                                  [&](const RecordResult& r) { return r.speed_m_s != v_ref; });
+  const double v_ref = MostCommon(
+      records, [](const RecordResult& r) { return r.speed_m_s; },
+      [](const RecordResult&) { return true; });
+  const double F_ref = MostCommon(
+      records, [](const RecordResult& r) { return r.load_N; },
+      [&](const RecordResult& r) { return r.speed_m_s != v_ref; });
   fit::Series by_load, by_speed;
   by_load.name = "frequency vs load at " + FormatNumber(v_ref) + " m/s";
   by_speed.name = "frequency vs speed at " + FormatNumber(F_ref) + " N";
@@ -73,7 +77,8 @@ CampaignSeries BuildSeries(const Campaign& c, const std::vector<RecordResult>& r
   return out;
 }
 
-std::optional<fit::FitResult> FitSeries(const Campaign& c, const std::vector<fit::Series>& series, std::string* message) {
+std::optional<fit::FitResult> FitSeries(const Campaign& c, const std::vector<fit::Series>& series,
+                                        std::string* message) {
   std::size_t n_points = 0;
   for (const auto& s : series) n_points += s.points.size();
   const std::size_t n_free = FreeParameters(c.fit);
@@ -82,7 +87,8 @@ std::optional<fit::FitResult> FitSeries(const Campaign& c, const std::vector<fit
     return std::nullopt;
   }
   if (n_points < std::max<std::size_t>(1, n_free)) {
-    *message = std::to_string(n_points) + " point(s) cannot determine " + std::to_string(n_free) + " free parameters";
+    *message = std::to_string(n_points) + " point(s) cannot determine " + std::to_string(n_free) +
+               " free parameters";
     return std::nullopt;
   }
   fit::FitResult r = fit::Fit(series, c.fit);

@@ -1,16 +1,16 @@
 // `roughvib analyze CAMPAIGN [-o OUTDIR] [--json] [--no-cache]`: a rig campaign end to end
-// (campaign::AnalyzeCampaign, report::WriteCampaignOutputs): per-file import report, peaks, series, fit, predictions, and
-// OUTDIR/{summary.json, series.csv, peaks.csv, results.h5, report.html}. --json prints
-// summary.json (keys `fit`, `operating_points`, `warnings` are the issue-8 contract).
+// (campaign::AnalyzeCampaign, report::WriteCampaignOutputs): per-file import report, peaks, series,
+// fit, predictions, and OUTDIR/{summary.json, series.csv, peaks.csv, results.h5, report.html}.
+// --json prints summary.json (keys `fit`, `operating_points`, `warnings` are the issue-8 contract).
 #include <memory>
 #include <ostream>
 
+#include "campaign/analysis.h"
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "cli/progress.h"
 #include "cli/read_flags.h"
 #include "common/errors.h"
-#include "campaign/analysis.h"
 #include "report/campaign_outputs.h"
 
 namespace roughvib::cli {
@@ -51,44 +51,59 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
     return;
   }
   std::ostream& os = *io.out;
-  os << "campaign " << c.name << ": " << c.recordings.size() << " recording(s) from " << c.manifest << "\n";
-  Table t({"file", "format", "samples", "rate [Hz]", "mode", "load [N]", "speed [m/s]", "main peak [Hz]", "from file", "cache"},
-          {Table::Align::kLeft, Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft,
-           Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft, Table::Align::kLeft});
+  os << "campaign " << c.name << ": " << c.recordings.size() << " recording(s) from " << c.manifest
+     << "\n";
+  Table t({"file", "format", "samples", "rate [Hz]", "mode", "load [N]", "speed [m/s]",
+           "main peak [Hz]", "from file", "cache"},
+          {Table::Align::kLeft, Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight,
+           Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight, Table::Align::kRight,
+           Table::Align::kLeft, Table::Align::kLeft});
   for (const auto& x : r.records) {
     std::string filled;
     for (const auto& f : x.filled) filled += (filled.empty() ? "" : "; ") + f;
-    t.AddRow({x.file, x.format, std::to_string(x.samples), Num(x.sample_rate_Hz), x.mode, Num(x.load_N, 4), Num(x.speed_m_s, 4),
-              x.main_peak ? Num(x.main_peak->frequency_Hz, 6) + " +- " + Num(x.main_peak->frequency_sigma_Hz, 2) : "none",
+    t.AddRow({x.file, x.format, std::to_string(x.samples), Num(x.sample_rate_Hz), x.mode,
+              Num(x.load_N, 4), Num(x.speed_m_s, 4),
+              x.main_peak ? Num(x.main_peak->frequency_Hz, 6) + " +- " +
+                                Num(x.main_peak->frequency_sigma_Hz, 2)
+                          : "none",
               filled.empty() ? "-" : filled, x.from_cache ? "reused" : "analysed"});
   }
   t.Print(os);
-  os << "cache: " << r.reused << " record(s) reused from " << r.out_dir << "/cache, " << r.analysed << " analysed\n";
+  os << "cache: " << r.reused << " record(s) reused from " << r.out_dir << "/cache, " << r.analysed
+     << " analysed\n";
   for (const auto& s : r.no_peak) os << "no clear peak: " << s << "\n";
   // The fit's brief report, then the answer: the leading fit (campaign::ChooseLeadingFit's rule,
   // as in report.html) and the other one with why it was not chosen.
   auto values = [&os, &c](const fit::FitResult& f) {
     const campaign::FrequencyLaw law = campaign::LawOf(f, c.slider.mass_kg);
     if (law.available)
-      os << "  law: f = C' F / v_s, C' = " << Num(law.c_prime, 6) << " Hz (m/s)/N  (95%: " << Num(law.c_prime_lo, 6) << " .. "
-         << Num(law.c_prime_hi, 6) << ")\n";
+      os << "  law: f = C' F / v_s, C' = " << Num(law.c_prime, 6)
+         << " Hz (m/s)/N  (95%: " << Num(law.c_prime_lo, 6) << " .. " << Num(law.c_prime_hi, 6)
+         << ")\n";
     if (f.kappa.available)
       os << "  kappa = " << Num(f.kappa.value, 6)
-         << (f.kappa.ci95.valid ? "  (95%: " + Num(f.kappa.ci95.lo, 6) + " .. " + Num(f.kappa.ci95.hi, 6) + ")" : "") << "\n";
+         << (f.kappa.ci95.valid
+                 ? "  (95%: " + Num(f.kappa.ci95.lo, 6) + " .. " + Num(f.kappa.ci95.hi, 6) + ")"
+                 : "")
+         << "\n";
     for (const auto& p : f.parameters)
       if (p.role != fit::ParameterEstimate::Role::kFixed)
         os << "  " << p.name << " = " << Num(p.value, 6) << (p.unit.empty() ? "" : " " + p.unit)
-           << (p.ci95.valid && p.identifiable ? "  (95%: " + Num(p.ci95.lo, 6) + " .. " + Num(p.ci95.hi, 6) + ")" : "") << "\n";
+           << (p.ci95.valid && p.identifiable
+                   ? "  (95%: " + Num(p.ci95.lo, 6) + " .. " + Num(p.ci95.hi, 6) + ")"
+                   : "")
+           << "\n";
   };
   if (r.fit) os << "\n" << r.fit->BriefReport() << "\n";
   const campaign::LeadingFit L = campaign::ChooseLeadingFit(r);
   if (L.fit) {
-    os << "\nleading fit: " << campaign::FitTitle(L.which) << (L.passes ? "" : " (NO fit passes its test)") << ", because "
-       << L.why << "\n";
+    os << "\nleading fit: " << campaign::FitTitle(L.which)
+       << (L.passes ? "" : " (NO fit passes its test)") << ", because " << L.why << "\n";
     values(*L.fit);
     os << "  identifiability: " << L.fit->identifiability << "\n";
     if (L.other) {
-      os << "other fit: " << campaign::FitTitle(L.other_which) << ", not chosen: " << L.why_not << "\n";
+      os << "other fit: " << campaign::FitTitle(L.other_which) << ", not chosen: " << L.why_not
+         << "\n";
       values(*L.other);
     }
   } else if (!r.fit) {
@@ -99,15 +114,20 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
     auto o = [](const std::optional<double>& v, const std::optional<double>& s = {}) {
       return v ? Num(*v, 5) + (s ? " +- " + Num(*s, 2) : "") : std::string("-");
     };
-    std::vector<std::string> head = {"file", "F [N]", "v_s [m/s]", "measured [Hz]", "closed form [Hz]", "sawtooth sim [Hz]"};
+    std::vector<std::string> head = {
+        "file", "F [N]", "v_s [m/s]", "measured [Hz]", "closed form [Hz]", "sawtooth sim [Hz]"};
     if (rough) head.push_back("rough ensemble [Hz]");
     if (rough && r.campaign.simulate.rough->wear_cycles > 0) head.push_back("rough, worn [Hz]");
     std::vector<Table::Align> align(head.size(), Table::Align::kRight);
     align[0] = Table::Align::kLeft;
     Table pt(head, align);
     for (const auto& p : r.points) {
-      std::vector<std::string> row = {p.file, Num(p.load_N, 4), Num(p.speed_m_s, 4), o(p.main_peak_Hz),
-                                      o(p.predicted_closed_form_Hz), o(p.predicted_sim_Hz)};
+      std::vector<std::string> row = {p.file,
+                                      Num(p.load_N, 4),
+                                      Num(p.speed_m_s, 4),
+                                      o(p.main_peak_Hz),
+                                      o(p.predicted_closed_form_Hz),
+                                      o(p.predicted_sim_Hz)};
       if (rough) row.push_back(o(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz));
       if (rough && r.campaign.simulate.rough->wear_cycles > 0)
         row.push_back(o(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz));
@@ -119,7 +139,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   for (const auto& w : r.warnings) os << "warning: " << w << "\n";
   os << "\ntime per stage:\n";
   for (const auto& s : r.stages) os << "  " << s.stage << ": " << Num(s.seconds, 3) << " s\n";
-  os << "wrote " << r.out_dir << "/{report.html, summary.json, series.csv, peaks.csv, results.h5}\n";
+  os << "wrote " << r.out_dir
+     << "/{report.html, summary.json, series.csv, peaks.csv, results.h5}\n";
 }
 
 }  // namespace
@@ -128,11 +149,16 @@ void SetupAnalyze(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<AnalyzeCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "analyze", "Analyse a rig campaign end to end: peaks, series, fit, predictions, report.html");
-  sub->add_option("campaign", opt->campaign, "Campaign folder (with campaign.json) or the manifest itself")->required();
+  sub->add_option("campaign", opt->campaign,
+                  "Campaign folder (with campaign.json) or the manifest itself")
+      ->required();
   sub->add_option("-o,--out", opt->out, "Output folder (default: CAMPAIGN/analysis)");
-  sub->add_flag("--json", opt->json, "Print summary.json (keys fit, operating_points, warnings, ...)");
-  sub->add_flag("--no-cache", opt->no_cache, "Analyse every recording again (ignore and do not write the cache)");
-  sub->add_option("--channel", opt->channel, "Channel to analyse in every recording (over the manifest's)");
+  sub->add_flag("--json", opt->json,
+                "Print summary.json (keys fit, operating_points, warnings, ...)");
+  sub->add_flag("--no-cache", opt->no_cache,
+                "Analyse every recording again (ignore and do not write the cache)");
+  sub->add_option("--channel", opt->channel,
+                  "Channel to analyse in every recording (over the manifest's)");
   AddReadFlags(sub, opt->read);  // over the manifest's `import` settings, for every recording
   sub->callback([opt, io] { RunAnalyze(*opt, io); });
 }

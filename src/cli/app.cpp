@@ -27,7 +27,8 @@ std::string OneLine(std::string_view m) {
     // separators (U+2028, U+2029) break lines too: escaped like C0 controls.
     if (len == 2 && c == 0xc2 && static_cast<unsigned char>(m[i + 1]) < 0xa0) len = 0;
     if (len == 3 && c == 0xe2 && static_cast<unsigned char>(m[i + 1]) == 0x80 &&
-        (static_cast<unsigned char>(m[i + 2]) == 0xa8 || static_cast<unsigned char>(m[i + 2]) == 0xa9))
+        (static_cast<unsigned char>(m[i + 2]) == 0xa8 ||
+         static_cast<unsigned char>(m[i + 2]) == 0xa9))
       len = 0;
     if (len > 1) {
       out.append(m.substr(i, static_cast<std::size_t>(len)));
@@ -38,8 +39,10 @@ std::string OneLine(std::string_view m) {
       // a trailing newline is dropped
     } else {
       static const char* hex = "0123456789abcdef";
-      out += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : c == '\t' ? std::string("\\t")
-             : std::string("\\x") + hex[c >> 4] + hex[c & 15];
+      out += c == '\n'   ? std::string("\\n")
+             : c == '\r' ? std::string("\\r")
+             : c == '\t' ? std::string("\\t")
+                         : std::string("\\x") + hex[c >> 4] + hex[c & 15];
     }
   }
   return out;

@@ -2,8 +2,8 @@
 // accuracy setting, so a user can pick the cheapest setting that meets an accuracy.
 #include <algorithm>
 #include <cstdio>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -11,11 +11,11 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "study/rough_convergence.h"
-#include "common/errors.h"
 #include "common/config.h"
+#include "common/errors.h"
 #include "model/model.h"
 #include "study/convergence.h"
+#include "study/rough_convergence.h"
 
 namespace roughvib::cli {
 
@@ -27,7 +27,8 @@ struct ConvergenceCliOptions {
   std::string csv;
   bool json = false;
   int repeats = 3;
-  std::optional<int> phases;  // sawtooth phases (default 8), or realisations on a rough scene (default 4)
+  std::optional<int>
+      phases;  // sawtooth phases (default 8), or realisations on a rough scene (default 4)
 };
 
 std::string Csv(const study::ConvergenceResult& r) {
@@ -42,59 +43,74 @@ std::string Csv(const study::ConvergenceResult& r) {
        << "," << row.runs << "," << row.impacts << "," << o(row.period_s) << ","
        << o(row.period_rel_error) << "," << Num(row.period_rel_sem, 6) << "," << o(row.xdot_E_m_s)
        << "," << o(row.xdot_rel_error) << "," << Num(row.xdot_rel_sem, 6) << ","
-       << Num(row.wall_s, 6) << ","
-       << Num(row.max_penetration_m, 6) << "," << row.regime << "," << o(row.early_time_error_s) << ","
-       << o(row.xdot_peak_Hz) << "," << Num(row.xdot_peak_sem_Hz, 6) << ",\"" << row.note << "\"\n";
+       << Num(row.wall_s, 6) << "," << Num(row.max_penetration_m, 6) << "," << row.regime << ","
+       << o(row.early_time_error_s) << "," << o(row.xdot_peak_Hz) << ","
+       << Num(row.xdot_peak_sem_Hz, 6) << ",\"" << row.note << "\"\n";
   }
   return os.str();
 }
 
 // Section 4.4: the error of the Fig. 11 peaks (study/rough_convergence.h).
-void PrintRoughConvergence(const study::RoughConvergenceResult& r, const ConvergenceCliOptions& o, const Streams& io) {
+void PrintRoughConvergence(const study::RoughConvergenceResult& r, const ConvergenceCliOptions& o,
+                           const Streams& io) {
   nlohmann::json jr = nlohmann::json::array();
   std::ostringstream c;
   c << "# roughvib convergence (rough scene); reference: exact events, " << r.realisations
-    << " realisations\nsetting,step_s,tolerance_m,wall_s,impacts,xdot_peak_Hz,xdot_peak_Hz_rel_error,"
+    << " realisations\nsetting,step_s,tolerance_m,wall_s,impacts,xdot_peak_Hz,xdot_peak_Hz_rel_"
+       "error,"
        "xdot_peak_m_s,xdot_peak_m_s_rel_error,phidot_peak_Hz,phidot_peak_Hz_rel_error,"
        "phidot_peak_rad_s,phidot_peak_rad_s_rel_error\n";
   for (const auto& x : r.rows) {
-    jr.push_back({{"setting", x.setting}, {"step_s", x.step_s}, {"tolerance_m", x.tolerance_m}, {"wall_s", x.wall_s},
+    jr.push_back({{"setting", x.setting},
+                  {"step_s", x.step_s},
+                  {"tolerance_m", x.tolerance_m},
+                  {"wall_s", x.wall_s},
                   {"impacts", x.impacts},
-                  {"xdot_peak_Hz", x.xdot_peak_Hz}, {"xdot_peak_Hz_rel_error", x.xdot_peak_Hz_rel_error},
-                  {"xdot_peak_m_s", x.xdot_peak_m_s}, {"xdot_peak_m_s_rel_error", x.xdot_peak_m_s_rel_error},
-                  {"phidot_peak_Hz", x.phidot_peak_Hz}, {"phidot_peak_Hz_rel_error", x.phidot_peak_Hz_rel_error},
+                  {"xdot_peak_Hz", x.xdot_peak_Hz},
+                  {"xdot_peak_Hz_rel_error", x.xdot_peak_Hz_rel_error},
+                  {"xdot_peak_m_s", x.xdot_peak_m_s},
+                  {"xdot_peak_m_s_rel_error", x.xdot_peak_m_s_rel_error},
+                  {"phidot_peak_Hz", x.phidot_peak_Hz},
+                  {"phidot_peak_Hz_rel_error", x.phidot_peak_Hz_rel_error},
                   {"phidot_peak_rad_s", x.phidot_peak_rad_s},
                   {"phidot_peak_rad_s_rel_error", x.phidot_peak_rad_s_rel_error}});
-    c << '"' << x.setting << "\"," << Num(x.step_s, 6) << "," << Num(x.tolerance_m, 6) << "," << Num(x.wall_s, 6) << ","
-      << x.impacts << "," << Num(x.xdot_peak_Hz, 8) << "," << Num(x.xdot_peak_Hz_rel_error, 4) << ","
-      << Num(x.xdot_peak_m_s, 8) << "," << Num(x.xdot_peak_m_s_rel_error, 4) << "," << Num(x.phidot_peak_Hz, 8) << ","
+    c << '"' << x.setting << "\"," << Num(x.step_s, 6) << "," << Num(x.tolerance_m, 6) << ","
+      << Num(x.wall_s, 6) << "," << x.impacts << "," << Num(x.xdot_peak_Hz, 8) << ","
+      << Num(x.xdot_peak_Hz_rel_error, 4) << "," << Num(x.xdot_peak_m_s, 8) << ","
+      << Num(x.xdot_peak_m_s_rel_error, 4) << "," << Num(x.phidot_peak_Hz, 8) << ","
       << Num(x.phidot_peak_Hz_rel_error, 4) << "," << Num(x.phidot_peak_rad_s, 8) << ","
       << Num(x.phidot_peak_rad_s_rel_error, 4) << "\n";
   }
   if (!o.csv.empty()) WriteFileAtomic(o.csv, c.str());
-  const nlohmann::json sem = {{"xdot_peak_Hz_rel", r.xdot_peak_Hz_rel_sem}, {"xdot_peak_m_s_rel", r.xdot_peak_m_s_rel_sem},
+  const nlohmann::json sem = {{"xdot_peak_Hz_rel", r.xdot_peak_Hz_rel_sem},
+                              {"xdot_peak_m_s_rel", r.xdot_peak_m_s_rel_sem},
                               {"phidot_peak_Hz_rel", r.phidot_peak_Hz_rel_sem},
                               {"phidot_peak_rad_s_rel", r.phidot_peak_rad_s_rel_sem}};
   if (o.json) {
-    *io.out << nlohmann::json{{"reference", "exact events"}, {"realisations", r.realisations},
-                              {"rows", jr}, {"reference_statistical_error", sem},
-                              {"scene_file", o.scene}, {"provenance", Provenance("convergence")}}
+    *io.out << nlohmann::json{{"reference", "exact events"},
+                              {"realisations", r.realisations},
+                              {"rows", jr},
+                              {"reference_statistical_error", sem},
+                              {"scene_file", o.scene},
+                              {"provenance", Provenance("convergence")}}
                    .dump(2)
             << "\n";
     return;
   }
   *io.out << "Error of the Fig. 11 peaks (initial shapes, " << r.realisations
           << " realisations) against run time for " << o.scene << "\n"
-          << "statistical error of the reference (sem/peak): |Xdot| f " << Num(r.xdot_peak_Hz_rel_sem, 2)
-          << ", height " << Num(r.xdot_peak_m_s_rel_sem, 2) << "; |Phidot| f " << Num(r.phidot_peak_Hz_rel_sem, 2)
-          << ", height " << Num(r.phidot_peak_rad_s_rel_sem, 2) << "\n\n";
+          << "statistical error of the reference (sem/peak): |Xdot| f "
+          << Num(r.xdot_peak_Hz_rel_sem, 2) << ", height " << Num(r.xdot_peak_m_s_rel_sem, 2)
+          << "; |Phidot| f " << Num(r.phidot_peak_Hz_rel_sem, 2) << ", height "
+          << Num(r.phidot_peak_rad_s_rel_sem, 2) << "\n\n";
   using A = Table::Align;
-  Table t({"setting", "wall [s]", "impacts", "|Xdot| f err", "height err", "|Phidot| f err", "height err"},
+  Table t({"setting", "wall [s]", "impacts", "|Xdot| f err", "height err", "|Phidot| f err",
+           "height err"},
           {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight});
   for (const auto& x : r.rows)
-    t.AddRow({x.setting, Num(x.wall_s, 3), std::to_string(x.impacts), Num(x.xdot_peak_Hz_rel_error, 2),
-              Num(x.xdot_peak_m_s_rel_error, 2), Num(x.phidot_peak_Hz_rel_error, 2),
-              Num(x.phidot_peak_rad_s_rel_error, 2)});
+    t.AddRow({x.setting, Num(x.wall_s, 3), std::to_string(x.impacts),
+              Num(x.xdot_peak_Hz_rel_error, 2), Num(x.xdot_peak_m_s_rel_error, 2),
+              Num(x.phidot_peak_Hz_rel_error, 2), Num(x.phidot_peak_rad_s_rel_error, 2)});
   t.Print(*io.out);
 }
 
@@ -117,15 +133,23 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
       return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
     };
     for (const auto& row : r.rows)
-      rows.push_back({{"setting", row.setting}, {"step_s", row.step_s},
-                      {"tolerance_m", row.tolerance_m}, {"impacts", row.impacts},
-                      {"period_s", opt(row.period_s)}, {"period_rel_error", opt(row.period_rel_error)},
-                      {"xdot_E_m_s", opt(row.xdot_E_m_s)}, {"xdot_rel_error", opt(row.xdot_rel_error)},
-                      {"period_rel_sem", row.period_rel_sem}, {"xdot_rel_sem", row.xdot_rel_sem},
+      rows.push_back({{"setting", row.setting},
+                      {"step_s", row.step_s},
+                      {"tolerance_m", row.tolerance_m},
+                      {"impacts", row.impacts},
+                      {"period_s", opt(row.period_s)},
+                      {"period_rel_error", opt(row.period_rel_error)},
+                      {"xdot_E_m_s", opt(row.xdot_E_m_s)},
+                      {"xdot_rel_error", opt(row.xdot_rel_error)},
+                      {"period_rel_sem", row.period_rel_sem},
+                      {"xdot_rel_sem", row.xdot_rel_sem},
                       {"runs", row.runs},
-                      {"wall_s", row.wall_s}, {"max_penetration_m", row.max_penetration_m},
-                      {"regime", row.regime}, {"early_time_error_s", opt(row.early_time_error_s)},
-                      {"xdot_peak_Hz", opt(row.xdot_peak_Hz)}, {"xdot_peak_sem_Hz", row.xdot_peak_sem_Hz},
+                      {"wall_s", row.wall_s},
+                      {"max_penetration_m", row.max_penetration_m},
+                      {"regime", row.regime},
+                      {"early_time_error_s", opt(row.early_time_error_s)},
+                      {"xdot_peak_Hz", opt(row.xdot_peak_Hz)},
+                      {"xdot_peak_sem_Hz", row.xdot_peak_sem_Hz},
                       {"note", row.note}});
     *io.out << nlohmann::json{{"reference", r.reference},
                               {"reference_period_s", opt(r.reference_period_s)},
@@ -144,7 +168,8 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
           << "|Xdot| peak: the smoothed spectrum's maximum per run, mean +- sem over the runs\n\n";
   using A = Table::Align;
   Table t({"setting", "step [s]", "tol [m]", "runs", "impacts", "period err", "+-sem", "xdot_E err",
-           "+-sem", "early t err [s]", "|Xdot| peak [Hz]", "+-sem", "wall [s]", "max pen. [m]", "regime", ""},
+           "+-sem", "early t err [s]", "|Xdot| peak [Hz]", "+-sem", "wall [s]", "max pen. [m]",
+           "regime", ""},
           {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight,
            A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kLeft, A::kLeft});
   std::vector<std::string> notes;
@@ -157,14 +182,15 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
     }
     t.AddRow({row.setting, row.step_s > 0 ? Num(row.step_s, 2) : "-",
               row.tolerance_m > 0 ? Num(row.tolerance_m, 2) : "-", std::to_string(row.runs),
-              std::to_string(row.impacts), Num(row.period_rel_error, 2),
-              Num(row.period_rel_sem, 2), Num(row.xdot_rel_error, 2), Num(row.xdot_rel_sem, 2),
+              std::to_string(row.impacts), Num(row.period_rel_error, 2), Num(row.period_rel_sem, 2),
+              Num(row.xdot_rel_error, 2), Num(row.xdot_rel_sem, 2),
               row.early_time_error_s ? Num(*row.early_time_error_s, 2) : "-",
               row.xdot_peak_Hz ? Num(*row.xdot_peak_Hz, 5) : "-", Num(row.xdot_peak_sem_Hz, 2),
               Num(row.wall_s, 3), Num(row.max_penetration_m, 2), row.regime, mark});
   }
   t.Print(*io.out);
-  for (std::size_t i = 0; i < notes.size(); ++i) *io.out << "[" << i + 1 << "] " << notes[i] << "\n";
+  for (std::size_t i = 0; i < notes.size(); ++i)
+    *io.out << "[" << i + 1 << "] " << notes[i] << "\n";
 }
 
 }  // namespace
@@ -179,7 +205,8 @@ void SetupConvergence(CLI::App& app, const Streams& io) {
   sub->add_option("--repeats", opt->repeats, "Timing repeats per setting (minimum reported)")
       ->check(CLI::Range(1, 100));
   sub->add_option("--phases", opt->phases,
-                  "Sawtooth phases averaged per setting (chaotic scenes; default 8), or realisations on a rough "
+                  "Sawtooth phases averaged per setting (chaotic scenes; default 8), or "
+                  "realisations on a rough "
                   "scene (default 4)")
       ->check(CLI::Range(1, 1000));
   sub->add_flag("--json", opt->json, "Print the table as JSON");

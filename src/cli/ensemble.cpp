@@ -2,8 +2,8 @@
 // (initial run + wear cycles), averaged |Xdot| and |Phidot| spectra for the initial and the worn
 // shapes, peak statistics, the wear history of realisation 0 (Figs. 9, 10).
 #include <cmath>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -12,8 +12,8 @@
 #include "cli/output.h"
 #include "cli/progress.h"
 #include "common/errors.h"
-#include "study/rough_ensemble.h"
 #include "sim/scene.h"
+#include "study/rough_ensemble.h"
 
 namespace roughvib::cli {
 
@@ -33,7 +33,8 @@ struct EnsembleOptions {
 void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   if (!scene.rough())
-    throw ConfigError(o.scene, "contacts.kind", "ensemble runs rough scenes (contacts.kind \"profile\")");
+    throw ConfigError(o.scene, "contacts.kind",
+                      "ensemble runs rough scenes (contacts.kind \"profile\")");
   study::RoughEnsembleOptions eo;
   eo.realisations = o.realisations;
   eo.wear_cycles = o.wear_cycles;
@@ -42,7 +43,8 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   eo.band_hi_Hz = o.band_hi_Hz;
   eo.smooth_Hz = o.smooth_Hz;
   if (!(eo.band_lo_Hz < eo.band_hi_Hz))
-    throw Error("--band-hi-Hz " + Num(eo.band_hi_Hz) + " must be above --band-lo-Hz " + Num(eo.band_lo_Hz));
+    throw Error("--band-hi-Hz " + Num(eo.band_hi_Hz) + " must be above --band-lo-Hz " +
+                Num(eo.band_lo_Hz));
   eo.progress = ProgressFor(io);
   const study::RoughEnsembleResult r = study::RunRoughEnsemble(scene, eo);
   auto decorate = [&](nlohmann::json j) {
@@ -82,23 +84,28 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
       if (!m) return std::string("-");
       return hz(m->frequency_Hz) + (sigma > 0 ? " +- " + hz(sigma) : std::string());
     };
-    t.AddRow({sp == &r.initial ? "initial" : "worn", fs(sp->xdot_peak, sp->xdot_peak_sigma_Hz), f(sp->xdot_peak, false),
-              hz(sp->xdot_halfwidth_Hz), fs(sp->phidot_peak, sp->phidot_peak_sigma_Hz), f(sp->phidot_peak, false),
+    t.AddRow({sp == &r.initial ? "initial" : "worn", fs(sp->xdot_peak, sp->xdot_peak_sigma_Hz),
+              f(sp->xdot_peak, false), hz(sp->xdot_halfwidth_Hz),
+              fs(sp->phidot_peak, sp->phidot_peak_sigma_Hz), f(sp->phidot_peak, false),
               hz(sp->phidot_halfwidth_Hz),
-              sp->phidot_local_peak_below_xdot ? hz(sp->phidot_local_peak_below_xdot->frequency_Hz) : "none"});
+              sp->phidot_local_peak_below_xdot ? hz(sp->phidot_local_peak_below_xdot->frequency_Hz)
+                                               : "none"});
   }
   t.Print(*io.out);
-  *io.out << "  |Phidot| peak: the global maximum of the smoothed mean; local peak: the largest local peak below\n"
+  *io.out << "  |Phidot| peak: the global maximum of the smoothed mean; local peak: the largest "
+             "local peak below\n"
              "  0.9 x the |Xdot| peak (the rocking hump, as the paper reads its 6.9 kHz)\n";
   *io.out << "  steady shape reached in " << r.steady << " of " << r.realisations.size()
-          << " realisations within " << r.wear_cycles << " cycles (criterion: scene wear.steady_tolerance)\n";
+          << " realisations within " << r.wear_cycles
+          << " cycles (criterion: scene wear.steady_tolerance)\n";
   if (!r.realisations.empty())
-    *io.out << "  realisation 0: fitted radius " << Num(r.realisations[0].radius_initial_m, 3) << " m -> "
-            << Num(r.realisations[0].radius_worn_m, 3) << " m, edge/middle wear "
+    *io.out << "  realisation 0: fitted radius " << Num(r.realisations[0].radius_initial_m, 3)
+            << " m -> " << Num(r.realisations[0].radius_worn_m, 3) << " m, edge/middle wear "
             << Num(r.realisations[0].edge_to_middle_wear, 3) << "\n";
   if (r.profiles.contains("slider"))
-    *io.out << "  profiles (realisation 0): slider slope std " << Num(r.profiles["slider"]["slope_std_deg"].get<double>(), 3)
-            << " deg, counter " << Num(r.profiles["counter"]["slope_std_deg"].get<double>(), 3) << " deg\n";
+    *io.out << "  profiles (realisation 0): slider slope std "
+            << Num(r.profiles["slider"]["slope_std_deg"].get<double>(), 3) << " deg, counter "
+            << Num(r.profiles["counter"]["slope_std_deg"].get<double>(), 3) << " deg\n";
 }
 
 }  // namespace
@@ -106,26 +113,33 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
 void SetupEnsemble(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<EnsembleOptions>();
   CLI::App* sub = app.add_subcommand(
-      "ensemble", "Rough-surface realisations with run-in wear: averaged spectra (Section 4.4, Fig. 11)");
+      "ensemble",
+      "Rough-surface realisations with run-in wear: averaged spectra (Section 4.4, Fig. 11)");
   sub->add_option("scene", opt->scene, "Rough scene file (contacts.kind profile)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--set", opt->set, "Override a scene key (repeatable)");
   sub->add_option("--realisations", opt->realisations, "Independent realisations (default 30)")
       ->check(CLI::Range(1, 100000));
-  sub->add_option("--wear-cycles", opt->wear_cycles, "Wear cycles (default: the scene's wear.cycles)")
+  sub->add_option("--wear-cycles", opt->wear_cycles,
+                  "Wear cycles (default: the scene's wear.cycles)")
       ->check(CLI::Range(0, 100000));
-  sub->add_option("--threads", opt->threads, "Threads (default: all cores); results do not depend on it")
+  sub->add_option("--threads", opt->threads,
+                  "Threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
-  sub->add_option("--band-lo-Hz", opt->band_lo_Hz, "Peak search band, lower end [Hz] (default 1000: Fig. 11)")
+  sub->add_option("--band-lo-Hz", opt->band_lo_Hz,
+                  "Peak search band, lower end [Hz] (default 1000: Fig. 11)")
       ->check(CLI::Validator(MustBePositive, "> 0"));
-  sub->add_option("--band-hi-Hz", opt->band_hi_Hz, "Peak search band, upper end [Hz] (default 50000)")
+  sub->add_option("--band-hi-Hz", opt->band_hi_Hz,
+                  "Peak search band, upper end [Hz] (default 50000)")
       ->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_option("--smooth-Hz", opt->smooth_Hz,
-                  "Moving-average width over the mean spectrum before its maximum is read [Hz] (default 1500; 0 = none)")
+                  "Moving-average width over the mean spectrum before its maximum is read [Hz] "
+                  "(default 1500; 0 = none)")
       ->check(CLI::Validator(MustBeNonNegative, ">= 0"));
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
-  sub->add_option("-o,--output", opt->output, "Write the full result (.json: spectra, wear history)");
+  sub->add_option("-o,--output", opt->output,
+                  "Write the full result (.json: spectra, wear history)");
   sub->callback([opt, io] { RunEnsemble(*opt, io); });
 }
 

@@ -7,8 +7,8 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "io/io.h"
 #include "common/errors.h"
+#include "io/io.h"
 
 namespace roughvib::cli {
 
@@ -38,9 +38,10 @@ void RunExport(const ExportOptions& o, const Streams& io) {
   const io::Channel& first = *chans.front();
   for (const io::Channel* c : chans)
     if (c->dt_s != first.dt_s || c->t0_s != first.t0_s || c->samples.size() != first.samples.size())
-      throw Error(o.file + ": channel \"" + c->name + "\" (t0 " + Num(c->t0_s, 17) + " s, dt " + Num(c->dt_s, 17) +
-                  " s, " + std::to_string(c->samples.size()) + " samples) does not share the time base of \"" +
-                  first.name + "\"; export them one at a time with --channel");
+      throw Error(o.file + ": channel \"" + c->name + "\" (t0 " + Num(c->t0_s, 17) + " s, dt " +
+                  Num(c->dt_s, 17) + " s, " + std::to_string(c->samples.size()) +
+                  " samples) does not share the time base of \"" + first.name +
+                  "\"; export them one at a time with --channel");
   std::string out = "time_s";
   for (const io::Channel* c : chans) out += "," + Heading(*c);
   out += "\n";
@@ -55,15 +56,19 @@ void RunExport(const ExportOptions& o, const Streams& io) {
     out += '\n';
   }
   io::WriteFileAtomic(o.output, out);
-  *io.out << o.file << ": " << chans.size() << " channel(s) x " << first.samples.size() << " samples -> " << o.output << "\n";
+  *io.out << o.file << ": " << chans.size() << " channel(s) x " << first.samples.size()
+          << " samples -> " << o.output << "\n";
 }
 
 }  // namespace
 
 void SetupExport(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<ExportOptions>();
-  CLI::App* sub = app.add_subcommand("export", "Write a record's channels as CSV (time_s,<channel>_<unit>, exact %.17g)");
-  sub->add_option("file", opt->file, "Record (HDF5) or any file roughvib reads")->required()->check(CLI::ExistingFile);
+  CLI::App* sub = app.add_subcommand(
+      "export", "Write a record's channels as CSV (time_s,<channel>_<unit>, exact %.17g)");
+  sub->add_option("file", opt->file, "Record (HDF5) or any file roughvib reads")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("-o,--output", opt->output, "CSV file to write (atomically)")->required();
   sub->add_option("--channel", opt->channels, "Export only this channel (repeatable)");
   sub->callback([opt, io] { RunExport(*opt, io); });

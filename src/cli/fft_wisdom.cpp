@@ -41,7 +41,8 @@ FftWisdom LoadFftWisdom() {
   if (w.path.empty()) return w;
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(w.path, ec);
-  if (ec || bytes == 0 || bytes > kMaxWisdomBytes || !std::filesystem::is_regular_file(w.path, ec)) return w;
+  if (ec || bytes == 0 || bytes > kMaxWisdomBytes || !std::filesystem::is_regular_file(w.path, ec))
+    return w;
   std::ifstream in(w.path, std::ios::binary);
   w.loaded.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   if (!in.good() && !in.eof()) w.loaded.clear();

@@ -12,10 +12,10 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "fit/fit.h"
+#include "common/config.h"
 #include "common/errors.h"
 #include "common/provenance.h"
-#include "common/config.h"
+#include "fit/fit.h"
 #include "model/model.h"
 
 namespace roughvib::cli {
@@ -146,8 +146,10 @@ void RunFit(const FitCliOptions& o, const Streams& io) {
   } else {
     text << r.FullReport();
   }
-  if (o.output.empty()) *io.out << text.str();
-  else WriteFileAtomic(o.output, text.str());
+  if (o.output.empty())
+    *io.out << text.str();
+  else
+    WriteFileAtomic(o.output, text.str());
   if (!r.ok()) throw Error("fit failed: " + r.message);
 }
 
@@ -165,8 +167,10 @@ void RunSynth(SynthCliOptions o, const Streams& io) {
   s.comment += "; made by: roughvib synth-series (roughvib " + VersionNumber() + ")";
   const bool csv = std::filesystem::path(o.output).extension() == ".csv";
   const std::string text = csv ? fit::SeriesToCsv(s) : fit::SeriesToJson(s).dump(2) + "\n";
-  if (o.output.empty() || o.output == "-") *io.out << text;
-  else WriteFileAtomic(o.output, text);
+  if (o.output.empty() || o.output == "-")
+    *io.out << text;
+  else
+    WriteFileAtomic(o.output, text);
 }
 
 }  // namespace

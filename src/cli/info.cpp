@@ -23,8 +23,10 @@ struct InfoOptions {
 nlohmann::json ChannelsJson(const io::Record& r) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& c : r.channels) {
-    nlohmann::json j = {{"name", c.name}, {"samples", c.samples.size()}, {"rate_Hz", c.rate_Hz()}, {"unit", c.unit},
-                        {"original_unit", c.original_unit}, {"t0_s", c.t0_s}, {"dt_s", c.dt_s}};
+    nlohmann::json j = {
+        {"name", c.name}, {"samples", c.samples.size()},      {"rate_Hz", c.rate_Hz()},
+        {"unit", c.unit}, {"original_unit", c.original_unit}, {"t0_s", c.t0_s},
+        {"dt_s", c.dt_s}};
     // UFF spectra: the "time base" is a frequency axis; say so rather than let rate_Hz mislead.
     if (c.attributes.contains("abscissa")) j["abscissa"] = c.attributes["abscissa"];
     // Where the time base came from and how far the file's stamps scatter about it.
@@ -40,8 +42,10 @@ void RunInfo(const InfoOptions& o, const Streams& io) {
   ApplyReadFlags(o.read, s);
   const io::Record r = io::ReadRecord(o.file, s);
   if (o.json) {
-    *io.out << nlohmann::json{{"format", r.source_format}, {"channels", ChannelsJson(r)},
-                              {"metadata", io::MetadataJson(r)}}.dump(2)
+    *io.out << nlohmann::json{{"format", r.source_format},
+                              {"channels", ChannelsJson(r)},
+                              {"metadata", io::MetadataJson(r)}}
+                   .dump(2)
             << "\n";
     return;
   }
@@ -50,13 +54,14 @@ void RunInfo(const InfoOptions& o, const Streams& io) {
           {Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft,
            Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight});
   for (const auto& c : r.channels)
-    t.AddRow({c.name, std::to_string(c.samples.size()), Num(c.rate_Hz(), 8), c.unit, c.original_unit,
-              Num(c.t0_s), Num(c.dt_s * static_cast<double>(c.samples.size()))});
+    t.AddRow({c.name, std::to_string(c.samples.size()), Num(c.rate_Hz(), 8), c.unit,
+              c.original_unit, Num(c.t0_s), Num(c.dt_s * static_cast<double>(c.samples.size()))});
   t.Print(*io.out);
   nlohmann::json m = io::MetadataJson(r);
   *io.out << "\nmetadata:\n";
   for (const char* group : {"operating_point", "slider", "gauge"})
-    for (const auto& [k, v] : m[group].items()) *io.out << "  " << group << "." << k << " = " << v.dump() << "\n";
+    for (const auto& [k, v] : m[group].items())
+      *io.out << "  " << group << "." << k << " = " << v.dump() << "\n";
   if (m.contains("surface")) *io.out << "  surface = " << m["surface"].dump() << "\n";
   for (const auto& [k, v] : r.attributes.items()) {
     std::string s = v.dump();
@@ -70,8 +75,11 @@ void RunInfo(const InfoOptions& o, const Streams& io) {
 
 void SetupInfo(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<InfoOptions>();
-  CLI::App* sub = app.add_subcommand("info", "List the channels, lengths, rates, units and metadata of a file");
-  sub->add_option("file", opt->file, "Any file roughvib reads (csv, lvm, uff58, h5, ...)")->required()->check(CLI::ExistingFile);
+  CLI::App* sub =
+      app.add_subcommand("info", "List the channels, lengths, rates, units and metadata of a file");
+  sub->add_option("file", opt->file, "Any file roughvib reads (csv, lvm, uff58, h5, ...)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_flag("--json", opt->json, "JSON output: {format, channels, metadata}");
   AddReadFlags(sub, opt->read);
   sub->callback([opt, io] { RunInfo(*opt, io); });

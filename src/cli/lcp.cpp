@@ -20,7 +20,7 @@ namespace {
 struct LcpCliOptions {
   std::string file;
   bool json = false;
-  std::string output;  // empty = standard output
+  std::string output;             // empty = standard output
   std::optional<int> max_pivots;  // absent: LcpOptions' budget, 50 n + 100
   double tolerance = sim::LcpOptions{}.tolerance;
   std::string pivot_rule = std::string(sim::LcpPivotRuleName(sim::LcpOptions{}.pivot_rule));
@@ -41,8 +41,7 @@ void PrintHuman(const LcpCliOptions& o, const sim::SiconosLcp& p, const sim::Lcp
   for (Eigen::Index i = 0; i < n && i < kMaxTableRows; ++i)
     t.AddRow({std::to_string(i), Num(r.z(i), 10), Num(r.w(i), 10), Num(p.q(i), 10)});
   t.Print(os);
-  if (n > kMaxTableRows)
-    os << "(" << n - kMaxTableRows << " more rows; --json prints all)\n";
+  if (n > kMaxTableRows) os << "(" << n - kMaxTableRows << " more rows; --json prints all)\n";
 }
 
 void RunLcp(const LcpCliOptions& o, const Streams& io) {
@@ -53,7 +52,8 @@ void RunLcp(const LcpCliOptions& o, const Streams& io) {
   so.pivot_rule = sim::LcpPivotRuleNames().Parse(o.pivot_rule, "--pivot-rule");
   const auto t0 = std::chrono::steady_clock::now();
   const sim::LcpResult r = sim::SolveLcp(p.M, p.q, so);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream text;
   if (o.json) {
     nlohmann::json j;
@@ -79,8 +79,10 @@ void RunLcp(const LcpCliOptions& o, const Streams& io) {
   } else {
     PrintHuman(o, p, r, text);
   }
-  if (o.output.empty()) *io.out << text.str();
-  else WriteFileAtomic(o.output, text.str());
+  if (o.output.empty())
+    *io.out << text.str();
+  else
+    WriteFileAtomic(o.output, text.str());
 }
 
 }  // namespace
@@ -88,8 +90,9 @@ void RunLcp(const LcpCliOptions& o, const Streams& io) {
 void SetupLcp(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<LcpCliOptions>();
   CLI::App* sub = app.add_subcommand(
-      "lcp", "Solve one LCP (w = Mz + q, z >= 0, w >= 0, z.w = 0) from a Siconos .dat file by "
-             "Lemke's method; exit code 0 whatever the status (solved | ray | max-pivots)");
+      "lcp",
+      "Solve one LCP (w = Mz + q, z >= 0, w >= 0, z.w = 0) from a Siconos .dat file by "
+      "Lemke's method; exit code 0 whatever the status (solved | ray | max-pivots)");
   sub->add_option("FILE", opt->file,
                   "LCP in Siconos's .dat layout (n, storage, sizes, M column-major, q)")
       ->required();
@@ -100,9 +103,10 @@ void SetupLcp(CLI::App& app, const Streams& io) {
   sub->add_option("--tolerance", opt->tolerance,
                   "Acceptance tolerance on the relative residual |min(z, w)|_2 / |q|_2")
       ->check(CLI::Validator(MustBePositive, "> 0"));
-  sub->add_option("--pivot-rule", opt->pivot_rule,
-                  "Ties in the ratio test: largest-pivot (default; lexicographic restart if a basis "
-                  "repeats) or lexicographic")
+  sub->add_option(
+         "--pivot-rule", opt->pivot_rule,
+         "Ties in the ratio test: largest-pivot (default; lexicographic restart if a basis "
+         "repeats) or lexicographic")
       ->check(CLI::IsMember(sim::LcpPivotRuleNames().List()));
   sub->callback([opt, io] { RunLcp(*opt, io); });
 }

@@ -15,8 +15,10 @@ namespace {
 // shell expects. Async-signal-safe: unlink, write, signal, raise.
 void OnTerminate(int sig) {
   roughvib::io::RemoveLiveTemporaries();
-  const char* msg = sig == SIGINT ? "\nroughvib: interrupted (SIGINT); temporary files removed, outputs unchanged\n"
-                                  : "roughvib: terminated (SIGTERM); temporary files removed, outputs unchanged\n";
+  const char* msg =
+      sig == SIGINT
+          ? "\nroughvib: interrupted (SIGINT); temporary files removed, outputs unchanged\n"
+          : "roughvib: terminated (SIGTERM); temporary files removed, outputs unchanged\n";
   ssize_t ignored = ::write(STDERR_FILENO, msg, std::strlen(msg));
   (void)ignored;
   ::signal(sig, SIG_DFL);

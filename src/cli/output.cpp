@@ -6,7 +6,6 @@
 #include <sstream>
 #include <string>
 
-
 namespace roughvib::cli {
 
 std::optional<double> ParseFinite(const std::string& text) {
@@ -56,8 +55,10 @@ void Table::Print(std::ostream& os) const {
     for (size_t c = 0; c < cells.size(); ++c) {
       const size_t pad = width[c] - cells[c].size();
       if (c) s += "  ";
-      if (align_[c] == Align::kRight) s += std::string(pad, ' ') + cells[c];
-      else s += cells[c] + (c + 1 < cells.size() ? std::string(pad, ' ') : "");
+      if (align_[c] == Align::kRight)
+        s += std::string(pad, ' ') + cells[c];
+      else
+        s += cells[c] + (c + 1 < cells.size() ? std::string(pad, ' ') : "");
     }
     while (!s.empty() && s.back() == ' ') s.pop_back();
     os << s << "\n";

@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/atomic_file.h"
 #include "common/provenance.h"
+#include "io/atomic_file.h"
 
 namespace roughvib::cli {
 

@@ -1,4 +1,5 @@
-// `roughvib peaks RECORD... [--channel NAME] [--rpm N] [--min-prominence A] [--band LO:HI] [--max-peaks N]
+// `roughvib peaks RECORD... [--channel NAME] [--rpm N] [--min-prominence A] [--band LO:HI]
+// [--max-peaks N]
 //  [--window hann] [--velocity] [--json]`: spectral peaks of each record with sub-bin frequency
 // and its standard deviation, amplitude, prominence, -3 dB width, Q and a label (order-K,
 // structural, roughness, unknown), plus the main roughness-induced peak.
@@ -10,8 +11,9 @@
 //   phase-coherent over the record the larger of the bound and its scatter over 8 segments
 //   (scatter_sigma_Hz); drifting lines carry drift_Hz_per_s (signal/spectral_peaks.h, step 4).
 //   Main peak: the largest-amplitude "roughness" peak (or ridge) in the band, else the
-//   largest-amplitude "unknown" one; null (with a message) when there is none. All of it is signal::AnalysePeaks, the analysis `analyze`
-//   runs per recording: the same file with the same settings gives the same numbers.
+//   largest-amplitude "unknown" one; null (with a message) when there is none. All of it is
+//   signal::AnalysePeaks, the analysis `analyze` runs per recording: the same file with the same
+//   settings gives the same numbers.
 // --json writes {"provenance", "records": [{file, channel, load_N, speed_m_s, spindle_rpm, ...,
 // peaks: [{frequency_Hz, frequency_sigma_Hz, amplitude, prominence, width_Hz, label, ...}],
 // main_peak}]}; keys named in issue 4 are a contract (the fits consume them).
@@ -24,10 +26,10 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "cli/read_flags.h"
-#include "io/import.h"
-#include "io/io.h"
 #include "common/errors.h"
 #include "common/json_optional.h"
+#include "io/import.h"
+#include "io/io.h"
 #include "signal/record_peaks.h"
 #include "signal/signal.h"
 
@@ -55,22 +57,32 @@ signal::Band ParseBand(const std::string& s) {
     if (!v) throw Error("--band \"" + s + "\": \"" + t + "\" is not a number (Hz)");
     return v;
   };
-  if (colon == std::string::npos) throw Error("--band \"" + s + "\": expected LO:HI in Hz, e.g. 50:2000 (either may be empty)");
+  if (colon == std::string::npos)
+    throw Error("--band \"" + s + "\": expected LO:HI in Hz, e.g. 50:2000 (either may be empty)");
   b.lo_Hz = num(s.substr(0, colon));
   b.hi_Hz = num(s.substr(colon + 1));
   return b;
 }
 
-
 nlohmann::json PeakJson(const signal::SpectralPeak& p) {
-  return {{"frequency_Hz", p.frequency_Hz}, {"frequency_sigma_Hz", p.frequency_sigma_Hz},
-          {"amplitude", p.amplitude}, {"prominence", p.prominence}, {"width_Hz", p.width_Hz},
-          {"q_factor", p.q_factor}, {"snr_dB", p.snr_dB}, {"label", p.label},
-          {"estimator", signal::EstimatorName(p.estimator)}, {"resolution_limited", p.resolution_limited},
-          {"bound_sigma_Hz", p.bound_sigma_Hz}, {"scatter_sigma_Hz", JsonOrNull(p.scatter_sigma_Hz)},
+  return {{"frequency_Hz", p.frequency_Hz},
+          {"frequency_sigma_Hz", p.frequency_sigma_Hz},
+          {"amplitude", p.amplitude},
+          {"prominence", p.prominence},
+          {"width_Hz", p.width_Hz},
+          {"q_factor", p.q_factor},
+          {"snr_dB", p.snr_dB},
+          {"label", p.label},
+          {"estimator", signal::EstimatorName(p.estimator)},
+          {"resolution_limited", p.resolution_limited},
+          {"bound_sigma_Hz", p.bound_sigma_Hz},
+          {"scatter_sigma_Hz", JsonOrNull(p.scatter_sigma_Hz)},
           {"coherence_p", JsonOrNull(p.coherence_p)},
-          {"scatter_note", p.scatter_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.scatter_note)},
-          {"drifting", p.drifting}, {"drift_Hz_per_s", p.scatter_sigma_Hz ? nlohmann::json(p.drift_Hz_per_s) : nlohmann::json(nullptr)}};
+          {"scatter_note",
+           p.scatter_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.scatter_note)},
+          {"drifting", p.drifting},
+          {"drift_Hz_per_s",
+           p.scatter_sigma_Hz ? nlohmann::json(p.drift_Hz_per_s) : nlohmann::json(nullptr)}};
 }
 
 // The stability column: "drifting -0.012 Hz/s", "wanders" (not coherent, within drift_factor
@@ -83,17 +95,25 @@ std::string StabilityText(const signal::SpectralPeak& p) {
 
 nlohmann::json RidgeJson(const signal::Ridge& r) {
   const auto [lo, hi] = std::minmax_element(r.frequency_Hz.begin(), r.frequency_Hz.end());
-  return {{"label", r.label}, {"slope", r.slope}, {"slope_sigma", r.slope_sigma},
-          {"mean_frequency_Hz", r.mean_frequency_Hz}, {"min_frequency_Hz", *lo}, {"max_frequency_Hz", *hi},
-          {"mean_amplitude", r.mean_amplitude}, {"frames", r.frequency_Hz.size()},
-          {"t_start_s", r.time_s.front()}, {"t_end_s", r.time_s.back()}};
+  return {{"label", r.label},
+          {"slope", r.slope},
+          {"slope_sigma", r.slope_sigma},
+          {"mean_frequency_Hz", r.mean_frequency_Hz},
+          {"min_frequency_Hz", *lo},
+          {"max_frequency_Hz", *hi},
+          {"mean_amplitude", r.mean_amplitude},
+          {"frames", r.frequency_Hz.size()},
+          {"t_start_s", r.time_s.front()},
+          {"t_end_s", r.time_s.back()}};
 }
 
-nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std::vector<std::string>& lines) {
+nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o,
+                             std::vector<std::string>& lines) {
   io::ImportSettings settings;
   ApplyReadFlags(o.read, settings);
   const io::Record rec = io::ReadRecord(file, settings);
-  const io::ChannelChoice choice = io::ChooseAnalysisChannel(rec, o.channel, file, "pass --channel NAME");
+  const io::ChannelChoice choice =
+      io::ChooseAnalysisChannel(rec, o.channel, file, "pass --channel NAME");
   const io::Channel& ch = *choice.channel;
   const double fs = ch.rate_Hz();
   nlohmann::json j;
@@ -167,17 +187,20 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o, std
   // Human-readable summary.
   if (o.channel.empty() && choice.reason != "the channel named displacement")
     lines.push_back(file + ": analysing channel \"" + ch.name + "\": " + choice.reason);
-  lines.push_back(file + ": channel \"" + ch.name + "\", " + std::to_string(ch.samples.size()) + " samples at " +
-                  Num(fs) + " Hz, " +
-                  (res.spindle_rpm ? "spindle " + Num(*res.spindle_rpm) + " rpm" : std::string("no spindle speed")) +
+  lines.push_back(file + ": channel \"" + ch.name + "\", " + std::to_string(ch.samples.size()) +
+                  " samples at " + Num(fs) + " Hz, " +
+                  (res.spindle_rpm ? "spindle " + Num(*res.spindle_rpm) + " rpm"
+                                   : std::string("no spindle speed")) +
                   (res.run_up ? " (run-up)" : ""));
-  Table t({"frequency [Hz]", "sigma [Hz]", "amplitude [" + j["unit"].get<std::string>() + "]", "prominence",
-           "-3 dB width [Hz]", "Q", "SNR [dB]", "label", "stability"},
+  Table t({"frequency [Hz]", "sigma [Hz]", "amplitude [" + j["unit"].get<std::string>() + "]",
+           "prominence", "-3 dB width [Hz]", "Q", "SNR [dB]", "label", "stability"},
           {Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kRight,
-           Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft, Table::Align::kLeft});
+           Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft,
+           Table::Align::kLeft});
   for (const auto& p : res.peaks.peaks) {
-    t.AddRow({Num(p.frequency_Hz, 8), Num(p.frequency_sigma_Hz, 3), Num(p.amplitude, 5), Num(p.prominence, 4),
-              Num(p.width_Hz, 4), Num(p.q_factor, 4), Num(p.snr_dB, 3), p.label, StabilityText(p)});
+    t.AddRow({Num(p.frequency_Hz, 8), Num(p.frequency_sigma_Hz, 3), Num(p.amplitude, 5),
+              Num(p.prominence, 4), Num(p.width_Hz, 4), Num(p.q_factor, 4), Num(p.snr_dB, 3),
+              p.label, StabilityText(p)});
   }
   std::ostringstream os;
   t.Print(os);
@@ -208,32 +231,47 @@ void RunPeaks(const PeaksOptions& o, const Streams& io) {
 
 void SetupPeaks(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<PeaksOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "peaks", "Spectral peaks with frequency uncertainty, width and Q; spindle orders told from roughness peaks");
-  sub->add_option("files", opt->files, "Records (HDF5) or any files roughvib reads")->required()->check(CLI::ExistingFile);
-  sub->add_option("--channel", opt->channel,
-                  "Channel to analyse (default: displacement, else the first vibration channel by quantity: "
-                  "displacement, velocity, acceleration, unitless; the output says which)");
+  CLI::App* sub = app.add_subcommand("peaks",
+                                     "Spectral peaks with frequency uncertainty, width and Q; "
+                                     "spindle orders told from roughness peaks");
+  sub->add_option("files", opt->files, "Records (HDF5) or any files roughvib reads")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option(
+      "--channel", opt->channel,
+      "Channel to analyse (default: displacement, else the first vibration channel by quantity: "
+      "displacement, velocity, acceleration, unitless; the output says which)");
   AddReadFlags(sub, opt->read);
   sub->add_option("--rpm", opt->rpm,
-                  "Spindle speed [rpm] (default: the record's spindle_rpm, else its rpm channel's mean; a record "
+                  "Spindle speed [rpm] (default: the record's spindle_rpm, else its rpm channel's "
+                  "mean; a record "
                   "whose rpm channel varies by > 5% is a run-up whatever is given)")
       ->check(CLI::Validator(MustBePositive, "> 0"));
   sub->add_option("--min-prominence", opt->min_prominence,
-                  "Smallest prominence on the amplitude spectrum, in the channel's unit (m, or m/s with --velocity)")
+                  "Smallest prominence on the amplitude spectrum, in the channel's unit (m, or m/s "
+                  "with --velocity)")
       ->check(CLI::Validator(MustBeNonNegative, ">= 0"));
-  sub->add_option("--min-snr-dB", opt->min_snr_dB, "Smallest peak-to-noise power ratio of the peak bin [dB]")
+  sub->add_option("--min-snr-dB", opt->min_snr_dB,
+                  "Smallest peak-to-noise power ratio of the peak bin [dB]")
       ->capture_default_str();
   sub->add_option("--band", opt->band, "Search band LO:HI [Hz], either side may be empty");
-  sub->add_option("--max-peaks", opt->max_peaks, "Peaks kept and refined, alternately the most prominent and the most significant (highest SNR over their local floor); at a known spindle speed, orders 1-10 above the floor are kept besides")
+  sub->add_option("--max-peaks", opt->max_peaks,
+                  "Peaks kept and refined, alternately the most prominent and the most significant "
+                  "(highest SNR over their local floor); at a known spindle speed, orders 1-10 "
+                  "above the floor are kept besides")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  sub->add_option("--runup-segment-s", opt->runup_segment_s, "Spectrogram frame of run-up records [s]")
+  sub->add_option("--runup-segment-s", opt->runup_segment_s,
+                  "Spectrogram frame of run-up records [s]")
       ->check(CLI::Validator(MustBePositive, "> 0"))
       ->capture_default_str();
-  sub->add_option("--window", opt->window, "rectangular, hann, hamming, blackmanharris, flattop")->capture_default_str();
-  sub->add_flag("--velocity", opt->velocity, "Peaks of the velocity spectrum (2 pi f times the displacement's)");
-  sub->add_flag("--json", opt->json, "JSON output: {provenance, records: [{file, load_N, speed_m_s, spindle_rpm, peaks, main_peak, ...}]}");
+  sub->add_option("--window", opt->window, "rectangular, hann, hamming, blackmanharris, flattop")
+      ->capture_default_str();
+  sub->add_flag("--velocity", opt->velocity,
+                "Peaks of the velocity spectrum (2 pi f times the displacement's)");
+  sub->add_flag("--json", opt->json,
+                "JSON output: {provenance, records: [{file, load_N, speed_m_s, spindle_rpm, peaks, "
+                "main_peak, ...}]}");
   sub->callback([opt, io] { RunPeaks(*opt, io); });
 }
 

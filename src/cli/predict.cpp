@@ -6,8 +6,8 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "common/errors.h"
 #include "common/config.h"
+#include "common/errors.h"
 #include "model/model.h"
 
 namespace roughvib::cli {
@@ -19,7 +19,7 @@ struct PredictOptions {
   std::string preset;       // empty = none
   std::string params_file;  // empty = none
   bool json = false;
-  std::string output;       // empty = standard output
+  std::string output;  // empty = standard output
 };
 
 struct FlagBinding {
@@ -29,14 +29,19 @@ struct FlagBinding {
 };
 
 const FlagBinding kFlags[] = {
-    {"--mass-kg", &PredictOptions::mass_kg, [](model::SliderParameters& p, double v) { p.mass_kg = v; }},
-    {"--load-N", &PredictOptions::load_N, [](model::SliderParameters& p, double v) { p.load_N = v; }},
-    {"--speed-m-s", &PredictOptions::speed_m_s, [](model::SliderParameters& p, double v) { p.speed_m_s = v; }},
-    {"--xi-deg", &PredictOptions::xi_deg, [](model::SliderParameters& p, double v) { p.xi_rad = model::DegToRad(v); }},
+    {"--mass-kg", &PredictOptions::mass_kg,
+     [](model::SliderParameters& p, double v) { p.mass_kg = v; }},
+    {"--load-N", &PredictOptions::load_N,
+     [](model::SliderParameters& p, double v) { p.load_N = v; }},
+    {"--speed-m-s", &PredictOptions::speed_m_s,
+     [](model::SliderParameters& p, double v) { p.speed_m_s = v; }},
+    {"--xi-deg", &PredictOptions::xi_deg,
+     [](model::SliderParameters& p, double v) { p.xi_rad = model::DegToRad(v); }},
     {"--eps", &PredictOptions::eps, [](model::SliderParameters& p, double v) { p.eps = v; }},
     {"--kl", &PredictOptions::kl, [](model::SliderParameters& p, double v) { p.kl = v; }},
     {"--kr", &PredictOptions::kr, [](model::SliderParameters& p, double v) { p.kr = v; }},
-    {"--width-m", &PredictOptions::width_m, [](model::SliderParameters& p, double v) { p.width_m = v; }},
+    {"--width-m", &PredictOptions::width_m,
+     [](model::SliderParameters& p, double v) { p.width_m = v; }},
 };
 
 model::SliderParameters Resolve(const PredictOptions& o, std::string* source) {
@@ -60,24 +65,28 @@ model::SliderParameters Resolve(const PredictOptions& o, std::string* source) {
     }
   }
   if (!missing.empty())
-    throw Error("predict needs --preset NAME, --params FILE.json, or all eight parameters; missing: " +
-                missing);
+    throw Error(
+        "predict needs --preset NAME, --params FILE.json, or all eight parameters; missing: " +
+        missing);
   return p;
 }
 
 void PrintHuman(const model::ClosedFormResult& r, const std::string& source, std::ostream& os) {
   const auto& p = r.inputs;
   os << "Closed-form prediction (" << source << ")\n"
-     << "  m = " << Num(p.mass_kg) << " kg, F = " << Num(p.load_N) << " N, v_s = " << Num(p.speed_m_s)
-     << " m/s, xi = " << Num(p.xi_deg()) << " deg, eps = " << Num(p.eps) << ", k_l = " << Num(p.kl)
-     << ", k_r = " << Num(p.kr) << ", w = " << Num(p.width_m) << " m\n"
+     << "  m = " << Num(p.mass_kg) << " kg, F = " << Num(p.load_N)
+     << " N, v_s = " << Num(p.speed_m_s) << " m/s, xi = " << Num(p.xi_deg())
+     << " deg, eps = " << Num(p.eps) << ", k_l = " << Num(p.kl) << ", k_r = " << Num(p.kr)
+     << ", w = " << Num(p.width_m) << " m\n"
      << "  regime: " << model::RegimeName(r.regime)
      << (r.regime_reason.empty() ? "" : " (" + r.regime_reason + ")") << "\n\n";
   Table t({"quantity", "symbol", "eq.", "value", "unit"},
           {Table::Align::kLeft, Table::Align::kLeft, Table::Align::kLeft, Table::Align::kRight,
            Table::Align::kLeft});
   auto row = [&](const char* q, const char* s, const char* eq, const std::optional<double>& v,
-                 const char* unit) { t.AddRow({q, s, eq, Num(v, 9), unit}); };
+                 const char* unit) {
+    t.AddRow({q, s, eq, Num(v, 9), unit});
+  };
   row("vertical velocity imposed", "v_v", "(1)", r.v_v_m_s, "m/s");
   row("restitution factor", "K_eps", "(5)", r.K_eps, "-");
   row("rocking factor", "K_lr", "(23)", r.K_lr, "-");
@@ -117,8 +126,10 @@ void RunPredict(const PredictOptions& o, const Streams& io) {
   } else {
     PrintHuman(r, source, text);
   }
-  if (o.output.empty()) *io.out << text.str();
-  else WriteFileAtomic(o.output, text.str());
+  if (o.output.empty())
+    *io.out << text.str();
+  else
+    WriteFileAtomic(o.output, text.str());
 }
 
 }  // namespace

@@ -9,7 +9,8 @@
 
 namespace roughvib::cli {
 
-void TerminalProgress::Update(std::string_view task, double done, double total, std::string_view detail) {
+void TerminalProgress::Update(std::string_view task, double done, double total,
+                              std::string_view detail) {
   std::lock_guard<std::mutex> lock(mu_);
   const auto now = Clock::now();
   auto it = started_.find(task);
@@ -19,9 +20,11 @@ void TerminalProgress::Update(std::string_view task, double done, double total, 
   last_draw_ = now;
   const double elapsed = std::chrono::duration<double>(now - it->second).count();
   const double frac = total > 0 ? std::clamp(done / total, 0.0, 1.0) : 0.0;
-  std::string line = "\r" + std::string(task) + ": " + FormatNumber(std::floor(100 * frac), 3) + "%";
+  std::string line =
+      "\r" + std::string(task) + ": " + FormatNumber(std::floor(100 * frac), 3) + "%";
   if (!detail.empty()) line += "  " + std::string(detail);
-  if (frac > 0 && frac < 1 && elapsed > 1) line += ", ETA " + FormatNumber(elapsed / frac * (1 - frac), 2) + " s";
+  if (frac > 0 && frac < 1 && elapsed > 1)
+    line += ", ETA " + FormatNumber(elapsed / frac * (1 - frac), 2) + " s";
   err_ << line << "   " << std::flush;
   line_open_ = true;
 }

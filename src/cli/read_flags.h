@@ -13,12 +13,12 @@
 namespace roughvib::cli {
 
 struct ReadFlags {
-  std::optional<double> rate_Hz;  // --rate-Hz: a record without a time base (or overriding it)
-  bool decimal_comma = false;     // --decimal-comma
-  bool resample = false;          // --resample
-  std::string format;             // --format: force a reader
-  std::string units;              // --units: unit of channels whose file states none
-  std::vector<std::string> names; // --names: column names of a headerless table
+  std::optional<double> rate_Hz;   // --rate-Hz: a record without a time base (or overriding it)
+  bool decimal_comma = false;      // --decimal-comma
+  bool resample = false;           // --resample
+  std::string format;              // --format: force a reader
+  std::string units;               // --units: unit of channels whose file states none
+  std::vector<std::string> names;  // --names: column names of a headerless table
 };
 
 // Registers --rate-Hz, --decimal-comma, --resample, --format, --units and --names on `sub`.

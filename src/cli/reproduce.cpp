@@ -4,19 +4,19 @@
 #include <cmath>
 #include <functional>
 #include <map>
-#include <utility>
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "common/errors.h"
 #include "common/config.h"
+#include "common/errors.h"
 #include "model/model.h"
+#include "sim/engine.h"
 #include "study/rough_ensemble.h"
 #include "study/sim_spectra.h"
-#include "sim/engine.h"
 
 namespace roughvib::cli {
 
@@ -117,7 +117,7 @@ struct RoughKey {
   auto operator<=>(const RoughKey&) const = default;
 };
 const study::RoughEnsembleResult& Section44Ensemble(const model::SliderParameters& p, double mu,
-                                                     double roughness_scale = 1.0) {
+                                                    double roughness_scale = 1.0) {
   static std::map<RoughKey, study::RoughEnsembleResult> memo;
   const RoughKey key{p.mass_kg, p.load_N, p.speed_m_s, p.eps, p.kl, mu, roughness_scale};
   auto it = memo.find(key);
@@ -164,15 +164,19 @@ std::vector<Row> Rows() {
       {"f_m", t2 + "Table 1 parameters", "10.3", 1e3, "Hz", nullptr, f_m},
       {"f_m", t2 + "v_v/2 (v_s/2)", "20.5", 1e3, "Hz",
        [](model::SliderParameters& p) { p.speed_m_s /= 2; }, f_m},
-      {"f_m", t2 + "m/2", "20.5", 1e3, "Hz", [](model::SliderParameters& p) { p.mass_kg /= 2; }, f_m},
+      {"f_m", t2 + "m/2", "20.5", 1e3, "Hz", [](model::SliderParameters& p) { p.mass_kg /= 2; },
+       f_m},
       {"f_m", t2 + "2F", "20.5", 1e3, "Hz", [](model::SliderParameters& p) { p.load_N *= 2; }, f_m},
       {"f_m", t2 + "2v_v (2v_s)", "5.1", 1e3, "Hz",
        [](model::SliderParameters& p) { p.speed_m_s *= 2; }, f_m},
       {"f_m", t2 + "2m", "5.1", 1e3, "Hz", [](model::SliderParameters& p) { p.mass_kg *= 2; }, f_m},
       {"f_m", t2 + "F/2", "5.1", 1e3, "Hz", [](model::SliderParameters& p) { p.load_N /= 2; }, f_m},
-      {"f_m", t2 + "k_l = 0.5", "9.5", 1e3, "Hz", [](model::SliderParameters& p) { p.kl = 0.5; }, f_m},
-      {"f_m", t2 + "eps = 0.20", "23.8", 1e3, "Hz", [](model::SliderParameters& p) { p.eps = 0.20; }, f_m},
-      {"f_m", t2 + "eps = 0.25", "18.5", 1e3, "Hz", [](model::SliderParameters& p) { p.eps = 0.25; }, f_m},
+      {"f_m", t2 + "k_l = 0.5", "9.5", 1e3, "Hz", [](model::SliderParameters& p) { p.kl = 0.5; },
+       f_m},
+      {"f_m", t2 + "eps = 0.20", "23.8", 1e3, "Hz",
+       [](model::SliderParameters& p) { p.eps = 0.20; }, f_m},
+      {"f_m", t2 + "eps = 0.25", "18.5", 1e3, "Hz",
+       [](model::SliderParameters& p) { p.eps = 0.25; }, f_m},
       {"f_m", t2 + "xi = 2 deg", "23.8", 1e3, "Hz",
        [](model::SliderParameters& p) { p.xi_rad = model::DegToRad(2.0); }, f_m},
   };
@@ -180,12 +184,22 @@ std::vector<Row> Rows() {
   exp.experiment = true;
   rows.push_back(exp);
   // Simulation rows (Section 4.2's numerical example).
-  Row f_sim{"f (simulated)", "Sec. 4.2, simulation: ball on 1 um sawtooth", "11917.1756", 1, "Hz",
-            nullptr, [](const model::SliderParameters& p) { return BallSawtooth(p, true); }};
+  Row f_sim{"f (simulated)",
+            "Sec. 4.2, simulation: ball on 1 um sawtooth",
+            "11917.1756",
+            1,
+            "Hz",
+            nullptr,
+            [](const model::SliderParameters& p) { return BallSawtooth(p, true); }};
   f_sim.rel_tol = 1e-6;
   rows.push_back(f_sim);
-  Row x_sim{"xdot_E (simulated)", "Sec. 4.2, simulation: ball on 1 um sawtooth", "2.0978", 1,
-            "m/s", nullptr, [](const model::SliderParameters& p) { return BallSawtooth(p, false); }};
+  Row x_sim{"xdot_E (simulated)",
+            "Sec. 4.2, simulation: ball on 1 um sawtooth",
+            "2.0978",
+            1,
+            "m/s",
+            nullptr,
+            [](const model::SliderParameters& p) { return BallSawtooth(p, false); }};
   // "The final digit for the post-impact velocity alternated between 7 and 8": +-1 in the 4th
   // decimal, 5e-5 relative.
   x_sim.rel_tol = 5e-5;
@@ -194,12 +208,22 @@ std::vector<Row> Rows() {
   // from single broad spectra ("approximately"), and its Table 2 prints 12 kHz where the text
   // says 11.5 kHz for the same run: a reading spread of 5-10%, hence rel_tol = 0.1. Fig. 6 is
   // taken as mu = 0, as Table 2's mu = 0 row (10.5 kHz) says.
-  struct Peak43 { double mu; const char* xdot; const char* phidot; const char* where; };
+  struct Peak43 {
+    double mu;
+    const char* xdot;
+    const char* phidot;
+    const char* where;
+  };
   for (const Peak43& k : {Peak43{0.0, "10.5", "9.0", "Sec. 4.3, Fig. 6 (mu = 0)"},
                           Peak43{0.5, "11.5", "6", "Sec. 4.3, mu = 0.5"},
                           Peak43{1.0, "12.0", "3.5", "Sec. 4.3, mu = 1"}}) {
     const double mu = k.mu;
-    Row x{"|Xdot| peak (simulated)", k.where, k.xdot, 1e3, "Hz", nullptr,
+    Row x{"|Xdot| peak (simulated)",
+          k.where,
+          k.xdot,
+          1e3,
+          "Hz",
+          nullptr,
           [mu](const model::SliderParameters& p) -> std::optional<double> {
             const auto& sp = Section43Spectra(p, mu);
             if (!sp.xdot_peak) return std::nullopt;
@@ -207,7 +231,12 @@ std::vector<Row> Rows() {
           }};
     x.rel_tol = 0.1;
     rows.push_back(x);
-    Row ph{"|Phidot| peak (simulated)", k.where, k.phidot, 1e3, "Hz", nullptr,
+    Row ph{"|Phidot| peak (simulated)",
+           k.where,
+           k.phidot,
+           1e3,
+           "Hz",
+           nullptr,
            [mu](const model::SliderParameters& p) -> std::optional<double> {
              const auto& sp = Section43Spectra(p, mu);
              if (!sp.phidot_peak) return std::nullopt;
@@ -221,15 +250,29 @@ std::vector<Row> Rows() {
   // heights (the +-1 sigma bands of Fig. 11 are about that wide).
   const std::string red = " [reduced ensemble " + std::to_string(kReproRealisations) + " x (1 + " +
                           std::to_string(kReproWearCycles) + " wear cycles)]";
-  struct Peak44 { bool worn; bool phidot; bool height; const char* paper; const char* unit; double scale; };
-  for (const Peak44& k : {Peak44{false, false, false, "10.3", "Hz", 1e3}, Peak44{false, false, true, "0.052", "m/s", 1},
-                          Peak44{true, false, false, "9.6", "Hz", 1e3}, Peak44{true, false, true, "0.065", "m/s", 1},
-                          Peak44{false, true, false, "6.9", "Hz", 1e3}, Peak44{false, true, true, "10.5", "rad/s", 1},
-                          Peak44{true, true, false, "6.4", "Hz", 1e3}, Peak44{true, true, true, "17.3", "rad/s", 1}}) {
+  struct Peak44 {
+    bool worn;
+    bool phidot;
+    bool height;
+    const char* paper;
+    const char* unit;
+    double scale;
+  };
+  for (const Peak44& k :
+       {Peak44{false, false, false, "10.3", "Hz", 1e3},
+        Peak44{false, false, true, "0.052", "m/s", 1}, Peak44{true, false, false, "9.6", "Hz", 1e3},
+        Peak44{true, false, true, "0.065", "m/s", 1}, Peak44{false, true, false, "6.9", "Hz", 1e3},
+        Peak44{false, true, true, "10.5", "rad/s", 1}, Peak44{true, true, false, "6.4", "Hz", 1e3},
+        Peak44{true, true, true, "17.3", "rad/s", 1}}) {
     const std::string q = std::string(k.phidot ? "|Phidot|" : "|Xdot|") + " peak " +
                           (k.height ? "height" : "frequency") + (k.worn ? ", worn" : ", initial") +
                           " (ensemble)";
-    Row r{q, "Sec. 4.4.2, Fig. 11" + red, k.paper, k.scale, k.unit, nullptr,
+    Row r{q,
+          "Sec. 4.4.2, Fig. 11" + red,
+          k.paper,
+          k.scale,
+          k.unit,
+          nullptr,
           [k](const model::SliderParameters& p) -> std::optional<double> {
             const auto& e = Section44Ensemble(p, 0.5);
             const auto& sh = k.worn ? e.worn : e.initial;
@@ -244,9 +287,13 @@ std::vector<Row> Rows() {
   // 4.3), beside the global maxima above: the largest local peak of the smoothed mean |Phidot|
   // below 0.9 x the |Xdot| peak (none when the spectrum has no local peak there).
   for (const bool worn : {false, true}) {
-    Row r{std::string("|Phidot| largest local peak below 0.9 x the |Xdot| peak") + (worn ? ", worn" : ", initial") +
-              " (ensemble)",
-          "Sec. 4.4.2, Fig. 11" + red, worn ? "6.4" : "6.9", 1e3, "Hz", nullptr,
+    Row r{std::string("|Phidot| largest local peak below 0.9 x the |Xdot| peak") +
+              (worn ? ", worn" : ", initial") + " (ensemble)",
+          "Sec. 4.4.2, Fig. 11" + red,
+          worn ? "6.4" : "6.9",
+          1e3,
+          "Hz",
+          nullptr,
           [worn](const model::SliderParameters& p) -> std::optional<double> {
             const auto& e = Section44Ensemble(p, 0.5);
             const auto& m = (worn ? e.worn : e.initial).phidot_local_peak_below_xdot;
@@ -258,8 +305,14 @@ std::vector<Row> Rows() {
   }
   // Table 2, random-surface column (steady-state = worn shape): ranges printed as "20-22" are
   // compared with their midpoint and rel_tol covering the range plus the 10% reading spread.
-  struct T2 { double mu; const char* what; const char* paper; double tol;
-              std::function<void(model::SliderParameters&)> vary; double rough; };
+  struct T2 {
+    double mu;
+    const char* what;
+    const char* paper;
+    double tol;
+    std::function<void(model::SliderParameters&)> vary;
+    double rough;
+  };
   const std::vector<T2> table2_rough = {
       {0.0, "Table 1 parameters", "10.3", 0.1, nullptr, 1},
       {0.0, "m/2", "21", 0.15, [](model::SliderParameters& p) { p.mass_kg /= 2; }, 1},
@@ -277,8 +330,12 @@ std::vector<Row> Rows() {
   for (const T2& k : table2_rough) {
     const double mu = k.mu, rough = k.rough;
     Row r{"|Xdot| peak, worn (ensemble)",
-          std::string("Table 2, random surface, mu = ") + (mu > 0 ? "0.5" : "0") + ": " + k.what + red,
-          k.paper, 1e3, "Hz", k.vary,
+          std::string("Table 2, random surface, mu = ") + (mu > 0 ? "0.5" : "0") + ": " + k.what +
+              red,
+          k.paper,
+          1e3,
+          "Hz",
+          k.vary,
           [mu, rough](const model::SliderParameters& p) -> std::optional<double> {
             const auto& e = Section44Ensemble(p, mu, rough);
             if (!e.worn.xdot_peak) return std::nullopt;
@@ -298,18 +355,17 @@ nlohmann::json Section44Claims(const char* preset) {
   double edge = 0;
   for (const auto& r : e.realisations) edge += r.edge_to_middle_wear;
   edge /= static_cast<double>(std::max<size_t>(1, e.realisations.size()));
-  return {
-      {"xdot_peak_grows", amp(e.worn.xdot_peak) > amp(e.initial.xdot_peak)},
-      {"phidot_peak_grows", amp(e.worn.phidot_peak) > amp(e.initial.phidot_peak)},
-      {"xdot_peak_narrows", e.worn.xdot_halfwidth_Hz < e.initial.xdot_halfwidth_Hz},
-      {"phidot_peak_narrows", e.worn.phidot_halfwidth_Hz < e.initial.phidot_halfwidth_Hz},
-      {"edges_wear_most", edge > 1},
-      {"edge_to_middle_wear", edge},
-      {"xdot_halfwidth_Hz", {e.initial.xdot_halfwidth_Hz, e.worn.xdot_halfwidth_Hz}},
-      {"phidot_halfwidth_Hz", {e.initial.phidot_halfwidth_Hz, e.worn.phidot_halfwidth_Hz}},
-      {"steady_realisations", e.steady},
-      {"realisations", e.realisations.size()},
-      {"wear_cycles", e.wear_cycles}};
+  return {{"xdot_peak_grows", amp(e.worn.xdot_peak) > amp(e.initial.xdot_peak)},
+          {"phidot_peak_grows", amp(e.worn.phidot_peak) > amp(e.initial.phidot_peak)},
+          {"xdot_peak_narrows", e.worn.xdot_halfwidth_Hz < e.initial.xdot_halfwidth_Hz},
+          {"phidot_peak_narrows", e.worn.phidot_halfwidth_Hz < e.initial.phidot_halfwidth_Hz},
+          {"edges_wear_most", edge > 1},
+          {"edge_to_middle_wear", edge},
+          {"xdot_halfwidth_Hz", {e.initial.xdot_halfwidth_Hz, e.worn.xdot_halfwidth_Hz}},
+          {"phidot_halfwidth_Hz", {e.initial.phidot_halfwidth_Hz, e.worn.phidot_halfwidth_Hz}},
+          {"steady_realisations", e.steady},
+          {"realisations", e.realisations.size()},
+          {"wear_cycles", e.wear_cycles}};
 }
 
 struct Evaluated {
@@ -395,30 +451,35 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
             "  corrected = Table 1 with m = 4e-5 kg (the reading the simulation sections used)\n"
             "  agrees    = ours rounds to the paper's printed digits\n\n";
     using A = Table::Align;
-    Table t({"quantity", "where", "paper", "printed", "diff", "corrected", "diff", "unit", "agrees"},
-            {A::kLeft, A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kLeft,
-             A::kLeft});
+    Table t(
+        {"quantity", "where", "paper", "printed", "diff", "corrected", "diff", "unit", "agrees"},
+        {A::kLeft, A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kLeft,
+         A::kLeft});
     for (const auto& e : rows) {
       t.AddRow({e.row.quantity, e.row.where, Num(e.paper, 9), Num(e.printed, 9),
                 e.printed ? Percent(*e.printed, e.paper) : "-", Num(e.corrected, 9),
                 e.corrected ? Percent(*e.corrected, e.paper) : "-", e.row.unit, Reading(e)});
     }
     t.Print(text);
-    text << "\nTable 2 prints 23.8 kHz for eps = 0.20 and xi = 2 deg; Eq. (40) gives about 20.5 kHz "
-            "for both\n(a misprint in the table, see shared/docs/physics-notes.md).\n";
+    text
+        << "\nTable 2 prints 23.8 kHz for eps = 0.20 and xi = 2 deg; Eq. (40) gives about 20.5 kHz "
+           "for both\n(a misprint in the table, see shared/docs/physics-notes.md).\n";
     text << "\nSection 4.4's qualitative claims (reduced ensemble, Table 1, mu = 0.5):\n";
     for (const char* reading : {"paper-table1", "paper-table1-corrected"}) {
       const nlohmann::json c = Section44Claims(reading);
-      text << "  " << reading << ": peaks grow with wear |Xdot| " << (c["xdot_peak_grows"].get<bool>() ? "yes" : "NO")
-           << ", |Phidot| " << (c["phidot_peak_grows"].get<bool>() ? "yes" : "NO") << "; narrow |Xdot| "
+      text << "  " << reading << ": peaks grow with wear |Xdot| "
+           << (c["xdot_peak_grows"].get<bool>() ? "yes" : "NO") << ", |Phidot| "
+           << (c["phidot_peak_grows"].get<bool>() ? "yes" : "NO") << "; narrow |Xdot| "
            << (c["xdot_peak_narrows"].get<bool>() ? "yes" : "NO") << ", |Phidot| "
            << (c["phidot_peak_narrows"].get<bool>() ? "yes" : "NO") << "; edges wear most "
            << (c["edges_wear_most"].get<bool>() ? "yes" : "NO") << " (edge/middle "
            << Num(c["edge_to_middle_wear"].get<double>(), 3) << ")\n";
     }
   }
-  if (o.output.empty()) *io.out << text.str();
-  else WriteFileAtomic(o.output, text.str());
+  if (o.output.empty())
+    *io.out << text.str();
+  else
+    WriteFileAtomic(o.output, text.str());
 }
 
 }  // namespace

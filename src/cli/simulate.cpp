@@ -2,25 +2,25 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <utility>
 #include <cstdio>
 #include <future>
 #include <memory>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "cli/progress.h"
-#include "common/errors.h"
 #include "common/config.h"
+#include "common/errors.h"
 #include "model/model.h"
 #include "report/run_file.h"
-#include "study/run_summary.h"
 #include "sim/engine.h"
 #include "sim/scene.h"
+#include "study/run_summary.h"
 
 namespace roughvib::cli {
 
@@ -44,7 +44,8 @@ std::string SeriesCsv(const sim::SimulationResult& r) {
     auto it = r.series.channels.find(name);
     if (it == r.series.channels.end()) continue;
     std::string u = sim::ChannelUnit(name);
-    for (auto& ch : u) if (ch == '/') ch = '_';
+    for (auto& ch : u)
+      if (ch == '/') ch = '_';
     os << "," << name << "_" << u;
     cols.push_back(&it->second);
     n = it->second.size();
@@ -66,11 +67,13 @@ std::string SeriesCsv(const sim::SimulationResult& r) {
 void RunSimulate(const SimulateOptions& o, const Streams& io) {
   auto ends_with = [&](const char* ext) {
     const std::string e = ext;
-    return o.output.size() >= e.size() && o.output.compare(o.output.size() - e.size(), e.size(), e) == 0;
+    return o.output.size() >= e.size() &&
+           o.output.compare(o.output.size() - e.size(), e.size(), e) == 0;
   };
   const bool csv = ends_with(".csv");
   if (!o.output.empty() && !csv && !ends_with(".h5") && !ends_with(".hdf5"))
-    throw Error("-o " + o.output + ": unsupported output type (expected RUN.h5, RUN.hdf5 or RUN.csv)");
+    throw Error("-o " + o.output +
+                ": unsupported output type (expected RUN.h5, RUN.hdf5 or RUN.csv)");
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   sim::SimulateOptions so;
   so.progress = ProgressFor(io, !o.json);
@@ -83,14 +86,16 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   so.keep_series = !o.output.empty() || wants("xdot") || wants("phidot");
   // The summary's FFT planning runs beside the engine (which uses one thread).
   std::future<void> planned;
-  if (wants("xdot") || wants("phidot")) planned = std::async(std::launch::async, [&scene] { study::PrepareRunSummary(scene); });
+  if (wants("xdot") || wants("phidot"))
+    planned = std::async(std::launch::async, [&scene] { study::PrepareRunSummary(scene); });
   const sim::SimulationResult r = sim::Simulate(scene, so);
   // Summary with the spectral peaks of the velocities (largest first), and its wall time from
   // the engine's end (waiting for the planning included) beside the engine's wall_s.
   const auto t_peaks = std::chrono::steady_clock::now();
   if (planned.valid()) planned.get();
   nlohmann::json j = study::RunSummaryJson(scene, r);
-  j["peaks_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_peaks).count();
+  j["peaks_wall_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_peaks).count();
   if (csv) WriteFileAtomic(o.output, SeriesCsv(r));
   const bool failed = r.summary.regime == sim::Regime::kImpactCheckFailed;
   if (!o.output.empty() && !csv) {
@@ -123,7 +128,8 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   if (!s.lcp_sizes.empty()) {
     *io.out << "  LCP sizes used:";
     for (const auto& [k, v] : s.lcp_sizes) *io.out << " " << k << " x" << v;
-    *io.out << ", " << s.lcp_pivots << " pivots, worst residual " << Num(s.max_lcp_residual) << "\n";
+    *io.out << ", " << s.lcp_pivots << " pivots, worst residual " << Num(s.max_lcp_residual)
+            << "\n";
   }
   for (const char* key : {"peaks_xdot_Hz", "peaks_phidot_Hz"}) {
     if (j[key].empty()) continue;
@@ -139,12 +145,15 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
 
 void SetupSimulate(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<SimulateOptions>();
-  CLI::App* sub = app.add_subcommand("simulate", "Event-driven impact simulation of a scene (Section 4)");
+  CLI::App* sub =
+      app.add_subcommand("simulate", "Event-driven impact simulation of a scene (Section 4)");
   sub->add_option("scene", opt->scene, "Scene file (data_schema/scene.schema.json)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--set", opt->set, "Override a scene key: --set body.mass_kg=4e-5 (repeatable)");
-  sub->add_option("-o,--output", opt->output, "Write the run (.h5: time series, impact log, summary; data_schema/run.md) or the time series (.csv), atomically");
+  sub->add_option("-o,--output", opt->output,
+                  "Write the run (.h5: time series, impact log, summary; data_schema/run.md) or "
+                  "the time series (.csv), atomically");
   sub->add_flag("--json", opt->json, "Print the run summary as JSON");
   sub->callback([opt, io] { RunSimulate(*opt, io); });
 }

@@ -6,8 +6,8 @@
 
 #include <cstdio>
 #include <cstring>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -15,10 +15,10 @@
 #include "cli/output.h"
 #include "cli/progress.h"
 #include "cli/read_flags.h"
+#include "common/errors.h"
+#include "io/hdf5_tree.h"
 #include "io/import.h"
 #include "io/io.h"
-#include "io/hdf5_tree.h"
-#include "common/errors.h"
 #include "signal/signal.h"
 #include "signal/welch_hdf5.h"
 
@@ -70,8 +70,8 @@ bool EndsWith(const std::string& s, const char* ext) {
 
 // Writes SPECTRUM.h5 (layout: data_schema/spectrum.md).
 void WriteSpectrumHdf5(const std::string& path, const nlohmann::json& prov, const std::string& unit,
-                       const signal::AmplitudeSpectrum* a, const signal::WelchResult* w, const std::string& detrend,
-                       const nlohmann::json& streaming) {
+                       const signal::AmplitudeSpectrum* a, const signal::WelchResult* w,
+                       const std::string& detrend, const nlohmann::json& streaming) {
   io::WriteFileAtomicWith(path, [&](const std::string& tmp) {
     io::Hdf5Tree h(tmp);
     h.Attr("/", "schema", "roughvib.spectrum");
@@ -88,7 +88,9 @@ void WriteSpectrumHdf5(const std::string& path, const nlohmann::json& prov, cons
       h.Attr("/", "sample_rate_Hz", a->sample_rate_Hz);
       h.Attr("/", "df_Hz", a->df_Hz);
       h.Attr("/", "enbw_Hz", a->enbw_Hz);
-      h.Attr("/", "quantity", a->quantity == signal::SpectrumQuantity::kAsRecorded ? "as-recorded" : "velocity-from-displacement");
+      h.Attr("/", "quantity",
+             a->quantity == signal::SpectrumQuantity::kAsRecorded ? "as-recorded"
+                                                                  : "velocity-from-displacement");
       h.Doubles("/frequency_Hz", a->frequency_Hz, "Hz");
       h.Doubles("/amplitude", a->amplitude, unit);
     } else {
@@ -104,7 +106,9 @@ void WriteSpectrumHdf5(const std::string& path, const nlohmann::json& prov, cons
       h.AttrInt("/", "segments", static_cast<std::int64_t>(w->segments));
       h.Attr("/", "sample_rate_Hz", w->sample_rate_Hz);
       h.Attr("/", "enbw_Hz", w->enbw_Hz);
-      h.Attr("/", "quantity", w->quantity == signal::SpectrumQuantity::kAsRecorded ? "as-recorded" : "velocity-from-displacement");
+      h.Attr("/", "quantity",
+             w->quantity == signal::SpectrumQuantity::kAsRecorded ? "as-recorded"
+                                                                  : "velocity-from-displacement");
       h.Attr("/", "streaming", streaming.dump());
       h.Doubles("/frequency_Hz", w->frequency_Hz, "Hz");
       h.Doubles("/psd", w->psd, pu);
@@ -122,7 +126,9 @@ void WriteSpectrumHdf5(const std::string& path, const nlohmann::json& prov, cons
 void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
   const bool csv = EndsWith(o.output, ".csv");
   const bool h5 = EndsWith(o.output, ".h5") || EndsWith(o.output, ".hdf5");
-  if (!csv && !h5) throw Error("-o " + o.output + ": unsupported output type (expected SPECTRUM.h5, .hdf5 or .csv)");
+  if (!csv && !h5)
+    throw Error("-o " + o.output +
+                ": unsupported output type (expected SPECTRUM.h5, .hdf5 or .csv)");
   // Welch of an HDF5 record streams hyperslabs (bounded memory); everything else reads the record.
   const bool stream = !o.welch.empty() && IsHdf5File(o.file);
   io::Record rec;
@@ -140,7 +146,8 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
     ApplyReadFlags(o.read, settings);
     rec = io::ReadRecord(o.file, settings);
   }
-  const io::ChannelChoice choice = io::ChooseAnalysisChannel(rec, o.channel, o.file, "pass --channel NAME");
+  const io::ChannelChoice choice =
+      io::ChooseAnalysisChannel(rec, o.channel, o.file, "pass --channel NAME");
   const io::Channel& ch = *choice.channel;
   std::string unit = ch.unit;
   if (o.velocity) unit = unit.empty() ? "1/s" : unit + "/s";
@@ -167,7 +174,8 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
       out << "# amplitude spectrum: window " << signal::WindowName(so.window) << ", N " << s.samples
           << ", df_Hz " << s.df_Hz << ", enbw_Hz " << s.enbw_Hz << "\n";
       out << "frequency_Hz,amplitude" << UnitSuffix(unit) << "\n";
-      for (std::size_t k = 0; k < s.amplitude.size(); ++k) out << s.frequency_Hz[k] << "," << s.amplitude[k] << "\n";
+      for (std::size_t k = 0; k < s.amplitude.size(); ++k)
+        out << s.frequency_Hz[k] << "," << s.amplitude[k] << "\n";
       bins = s.amplitude.size();
       what = "amplitude spectrum";
     } else {
@@ -185,18 +193,23 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
         st.progress = ProgressFor(io);
         signal::WelchStreamSummary sum;
         welch = signal::StreamWelchHdf5(o.file, ch.name, wo, st, &sum);
-        streaming = {{"reads", sum.reads}, {"buffer_samples", sum.buffer_samples}, {"read_s", sum.read_s},
+        streaming = {{"reads", sum.reads},
+                     {"buffer_samples", sum.buffer_samples},
+                     {"read_s", sum.read_s},
                      {"compute_s", sum.compute_s}};
       } else {
         welch = signal::ComputeWelch(ch.samples, ch.rate_Hz(), wo);
       }
       const auto& w = *welch;
-      out << "# Welch PSD (density): window " << signal::WindowName(wo.window) << ", segment " << w.segment_length
-          << ", overlap " << w.overlap << ", segments " << w.segments << ", enbw_Hz " << w.enbw_Hz;
-      if (!w.lower.empty()) out << ", confidence " << w.confidence_level << " (chi-square, nu = " << w.dof << ")";
+      out << "# Welch PSD (density): window " << signal::WindowName(wo.window) << ", segment "
+          << w.segment_length << ", overlap " << w.overlap << ", segments " << w.segments
+          << ", enbw_Hz " << w.enbw_Hz;
+      if (!w.lower.empty())
+        out << ", confidence " << w.confidence_level << " (chi-square, nu = " << w.dof << ")";
       out << "\n";
       const std::string u = unit.empty() ? "_1_Hz" : "_" + UnitSuffix(unit).substr(1) + "^2_Hz";
-      out << "frequency_Hz,psd" << u << (w.lower.empty() ? "" : ",lower" + u + ",upper" + u) << "\n";
+      out << "frequency_Hz,psd" << u << (w.lower.empty() ? "" : ",lower" + u + ",upper" + u)
+          << "\n";
       if (csv) {
         for (std::size_t k = 0; k < w.psd.size(); ++k) {
           out << w.frequency_Hz[k] << "," << w.psd[k];
@@ -215,7 +228,8 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
   if (csv) {
     io::WriteFileAtomic(o.output, out.str());
   } else {
-    WriteSpectrumHdf5(o.output, prov, unit, amp ? &*amp : nullptr, welch ? &*welch : nullptr, o.detrend, streaming);
+    WriteSpectrumHdf5(o.output, prov, unit, amp ? &*amp : nullptr, welch ? &*welch : nullptr,
+                      o.detrend, streaming);
   }
   *io.out << o.file << ": channel \"" << ch.name << "\": " << what << ", " << bins << " bins"
           << (stream ? " (streamed from HDF5)" : "") << " -> " << o.output << "\n";
@@ -226,23 +240,35 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
 void SetupSpectrum(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<SpectrumOptions>();
   CLI::App* sub = app.add_subcommand(
-      "spectrum", "Amplitude spectrum (a sinusoid of amplitude A reads A) or Welch PSD of a record's channel");
-  sub->add_option("file", opt->file, "Record (HDF5) or any file roughvib reads (CSV time_s,displacement_m, ...)")
-      ->required()->check(CLI::ExistingFile);
-  sub->add_option("-o,--output", opt->output, "Spectrum file to write (.h5: data_schema/spectrum.md; or .csv), atomically")->required();
-  sub->add_option("--channel", opt->channel,
-                  "Channel to analyse (default: displacement, else the first vibration channel by quantity)");
+      "spectrum",
+      "Amplitude spectrum (a sinusoid of amplitude A reads A) or Welch PSD of a record's channel");
+  sub->add_option("file", opt->file,
+                  "Record (HDF5) or any file roughvib reads (CSV time_s,displacement_m, ...)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", opt->output,
+                  "Spectrum file to write (.h5: data_schema/spectrum.md; or .csv), atomically")
+      ->required();
+  sub->add_option(
+      "--channel", opt->channel,
+      "Channel to analyse (default: displacement, else the first vibration channel by quantity)");
   AddReadFlags(sub, opt->read);
-  sub->add_option("--window", opt->window, "rectangular, hann, hamming, blackmanharris, flattop")->capture_default_str();
-  sub->add_option("--welch", opt->welch, "Welch PSD with SEGMENT[,OVERLAP] samples (default overlap: half)");
-  sub->add_option("--detrend", opt->detrend, "none, constant, linear (per segment for --welch)")->capture_default_str();
-  sub->add_option("--confidence", opt->confidence, "With --welch: chi-square bounds at this level, e.g. 0.95")
+  sub->add_option("--window", opt->window, "rectangular, hann, hamming, blackmanharris, flattop")
+      ->capture_default_str();
+  sub->add_option("--welch", opt->welch,
+                  "Welch PSD with SEGMENT[,OVERLAP] samples (default overlap: half)");
+  sub->add_option("--detrend", opt->detrend, "none, constant, linear (per segment for --welch)")
+      ->capture_default_str();
+  sub->add_option("--confidence", opt->confidence,
+                  "With --welch: chi-square bounds at this level, e.g. 0.95")
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--chunk-samples", opt->chunk_samples,
                   "With --welch on an HDF5 record: samples per hyperslab read (memory bound)")
-      ->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
-  sub->add_flag("--velocity", opt->velocity,
-                "Spectrum of the velocity: multiply by 2 pi f (frequency domain; exact up to Nyquist)");
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
+  sub->add_flag(
+      "--velocity", opt->velocity,
+      "Spectrum of the velocity: multiply by 2 pi f (frequency domain; exact up to Nyquist)");
   sub->callback([opt, io] { RunSpectrum(*opt, io); });
 }
 

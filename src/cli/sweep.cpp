@@ -55,8 +55,10 @@ class Mpi {
 #ifndef ROUGHVIB_HAVE_MPI
     // Each rank would run the whole grid and write the same file: refuse instead.
     if (LaunchedByMpirun())
-      throw Error("sweep: launched by mpirun, but this roughvib was built without MPI (install libopenmpi-dev "
-                  "and rebuild), or run it without mpirun to use threads");
+      throw Error(
+          "sweep: launched by mpirun, but this roughvib was built without MPI (install "
+          "libopenmpi-dev "
+          "and rebuild), or run it without mpirun to use threads");
 #else
     if (!LaunchedByMpirun()) return;
     int provided = 0;
@@ -93,7 +95,8 @@ class Mpi {
       if (total > 2147483647L) throw Error("sweep: gathered results exceed 2 GiB; split the sweep");
       all.resize(static_cast<std::size_t>(total));
     }
-    MPI_Gatherv(mine.data(), len, MPI_CHAR, all.data(), lens.data(), offs.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+    MPI_Gatherv(mine.data(), len, MPI_CHAR, all.data(), lens.data(), offs.data(), MPI_CHAR, 0,
+                MPI_COMM_WORLD);
     std::vector<std::string> out;
     for (int r = 0; rank_ == 0 && r < size_; ++r) out.push_back(all.substr(offs[r], lens[r]));
     return out;
@@ -115,13 +118,15 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
   study::CheckSweepScenes(spec);
   const std::size_t n = spec.points();
   std::vector<std::size_t> mine;
-  for (std::size_t i = static_cast<std::size_t>(mpi.rank()); i < n; i += static_cast<std::size_t>(mpi.size()))
+  for (std::size_t i = static_cast<std::size_t>(mpi.rank()); i < n;
+       i += static_cast<std::size_t>(mpi.size()))
     mine.push_back(i);
   study::SweepRunOptions ro;
   ro.rank = mpi.rank();
   // Under mpirun the cores of a node are shared by its ranks.
   ro.threads = o.threads ? *o.threads
-                         : (mpi.active() ? std::max(1, ThreadCount(std::nullopt) / EnvInt("OMPI_COMM_WORLD_LOCAL_SIZE", 1))
+                         : (mpi.active() ? std::max(1, ThreadCount(std::nullopt) /
+                                                           EnvInt("OMPI_COMM_WORLD_LOCAL_SIZE", 1))
                                          : ThreadCount(std::nullopt));
   ro.progress = ProgressFor(io, !o.json && mpi.rank() == 0);
   // A rank that fails reports its error through the gather, so no rank waits forever.
@@ -140,7 +145,9 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
   nlohmann::json threads = nlohmann::json::array();
   for (const auto& s : gathered) {
     const nlohmann::json j = nlohmann::json::parse(s);
-    if (j.contains("error")) throw RunFailed(o.sweep + ": rank " + j["rank"].dump() + ": " + j["error"].get<std::string>());
+    if (j.contains("error"))
+      throw RunFailed(o.sweep + ": rank " + j["rank"].dump() + ": " +
+                      j["error"].get<std::string>());
     threads.push_back(j["threads"]);
     for (const auto& p : j["points"]) {
       study::SweepPoint sp = study::SweepPoint::FromJson(p);
@@ -166,17 +173,20 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
     impacts += p.impacts;
   }
   if (o.json) {
-    nlohmann::json j = {{"points", n}, {"output", o.output}, {"ranks", mpi.size()}, {"threads_per_rank", threads},
-                        {"wall_s", wall}, {"regimes", regimes}, {"impacts", impacts}, {"provenance", info.provenance}};
+    nlohmann::json j = {{"points", n},         {"output", o.output},
+                        {"ranks", mpi.size()}, {"threads_per_rank", threads},
+                        {"wall_s", wall},      {"regimes", regimes},
+                        {"impacts", impacts},  {"provenance", info.provenance}};
     *io.out << j.dump(2) << "\n";
     return;
   }
-  *io.out << "Sweep " << o.sweep << ": " << n << " grid points of " << spec.scene_file << " on " << mpi.size()
-          << (mpi.size() == 1 ? " process" : " MPI ranks") << " x " << *ro.threads << " threads, " << Num(wall, 3)
-          << " s wall -> " << o.output << "\n";
+  *io.out << "Sweep " << o.sweep << ": " << n << " grid points of " << spec.scene_file << " on "
+          << mpi.size() << (mpi.size() == 1 ? " process" : " MPI ranks") << " x " << *ro.threads
+          << " threads, " << Num(wall, 3) << " s wall -> " << o.output << "\n";
   std::vector<std::string> heads;
   for (const auto& a : spec.axes) heads.push_back(a.key);
-  for (const char* h : {"regime", "impacts", "peak xdot Hz", "peak phidot Hz", "wall s"}) heads.push_back(h);
+  for (const char* h : {"regime", "impacts", "peak xdot Hz", "peak phidot Hz", "wall s"})
+    heads.push_back(h);
   Table t(heads);
   for (const auto& p : points) {
     std::vector<std::string> row;
@@ -199,13 +209,18 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
 
 void SetupSweep(CLI::App& app, const Streams& io) {
   auto opt = std::make_shared<SweepOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "sweep", "Run a grid of scenes (base scene x axes of key overrides); threads, or MPI ranks under mpirun");
-  sub->add_option("sweep", opt->sweep, "Sweep file (data_schema/sweep.schema.json)")->required()->check(CLI::ExistingFile);
-  sub->add_option("-o,--output", opt->output, "Result file (.h5; data_schema/sweep.md), written atomically by rank 0")
+  CLI::App* sub = app.add_subcommand("sweep",
+                                     "Run a grid of scenes (base scene x axes of key overrides); "
+                                     "threads, or MPI ranks under mpirun");
+  sub->add_option("sweep", opt->sweep, "Sweep file (data_schema/sweep.schema.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", opt->output,
+                  "Result file (.h5; data_schema/sweep.md), written atomically by rank 0")
       ->required();
-  sub->add_option("--threads", opt->threads,
-                  "Worker threads per process (default: all cores; under mpirun, cores / ranks per node)")
+  sub->add_option(
+         "--threads", opt->threads,
+         "Worker threads per process (default: all cores; under mpirun, cores / ranks per node)")
       ->check(CLI::Range(1, 4096));
   sub->add_flag("--json", opt->json, "Print a JSON summary");
   sub->callback([opt, io] { RunSweep(*opt, io); });

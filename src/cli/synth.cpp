@@ -14,26 +14,41 @@ namespace roughvib::cli {
 
 void SetupSynth(CLI::App& app, const Streams& io) {
   auto o = std::make_shared<study::SynthCampaignOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "synth", "Generate a synthetic rig campaign (recordings + campaign.json) from the simulator with known parameters");
+  CLI::App* sub = app.add_subcommand("synth",
+                                     "Generate a synthetic rig campaign (recordings + "
+                                     "campaign.json) from the simulator with known parameters");
   sub->add_option("-o,--out", o->out_dir, "Output folder")->required();
   sub->add_option("--name", o->name, "Campaign name")->capture_default_str();
   sub->add_option("--seed", o->seed, "Random seed (phases, runout, noise)")->capture_default_str();
   sub->add_option("--eps", o->eps, "True restitution eps")->capture_default_str();
   sub->add_option("--xi-deg", o->xi_deg, "True sawtooth angle xi [deg]")->capture_default_str();
-  sub->add_option("--tooth-height-m", o->tooth_height_m, "Sawtooth height H [m]")->capture_default_str();
+  sub->add_option("--tooth-height-m", o->tooth_height_m, "Sawtooth height H [m]")
+      ->capture_default_str();
   sub->add_option("--mass-kg", o->mass_kg, "Slider mass [kg]")->capture_default_str();
-  sub->add_option("--loads-N", o->loads_N, "Loads of the frequency-vs-load series [N]")->capture_default_str();
-  sub->add_option("--load-series-speed-m-s", o->load_series_speed_m_s, "Speed of the load series [m/s]")->capture_default_str();
-  sub->add_option("--speeds-m-s", o->speeds_m_s, "Speeds of the frequency-vs-speed series [m/s]")->capture_default_str();
-  sub->add_option("--speed-series-load-N", o->speed_series_load_N, "Load of the speed series [N]")->capture_default_str();
-  sub->add_option("--duration-s", o->duration_s, "Duration of each steady recording [s]")->capture_default_str();
-  sub->add_option("--sample-rate-Hz", o->sample_rate_Hz, "DAQ sample rate [Hz]")->capture_default_str();
-  sub->add_option("--gauge-range-m", o->gauge_range_m, "Gauge range +-R [m] (the paper's ADE 3046: 5e-05, which these bounces exceed)")->capture_default_str();
-  sub->add_option("--gauge-resolution-m", o->gauge_resolution_m, "Gauge resolution [m]")->capture_default_str();
-  sub->add_option("--gauge-model", o->gauge_model, "Gauge description stored in each record")->capture_default_str();
-  sub->add_option("--gauge-noise-m", o->gauge_noise_m, "RMS gauge noise [m]")->capture_default_str();
-  sub->add_option("--run-up-duration-s", o->run_up_duration_s, "Duration of the run-up record [s]")->capture_default_str();
+  sub->add_option("--loads-N", o->loads_N, "Loads of the frequency-vs-load series [N]")
+      ->capture_default_str();
+  sub->add_option("--load-series-speed-m-s", o->load_series_speed_m_s,
+                  "Speed of the load series [m/s]")
+      ->capture_default_str();
+  sub->add_option("--speeds-m-s", o->speeds_m_s, "Speeds of the frequency-vs-speed series [m/s]")
+      ->capture_default_str();
+  sub->add_option("--speed-series-load-N", o->speed_series_load_N, "Load of the speed series [N]")
+      ->capture_default_str();
+  sub->add_option("--duration-s", o->duration_s, "Duration of each steady recording [s]")
+      ->capture_default_str();
+  sub->add_option("--sample-rate-Hz", o->sample_rate_Hz, "DAQ sample rate [Hz]")
+      ->capture_default_str();
+  sub->add_option("--gauge-range-m", o->gauge_range_m,
+                  "Gauge range +-R [m] (the paper's ADE 3046: 5e-05, which these bounces exceed)")
+      ->capture_default_str();
+  sub->add_option("--gauge-resolution-m", o->gauge_resolution_m, "Gauge resolution [m]")
+      ->capture_default_str();
+  sub->add_option("--gauge-model", o->gauge_model, "Gauge description stored in each record")
+      ->capture_default_str();
+  sub->add_option("--gauge-noise-m", o->gauge_noise_m, "RMS gauge noise [m]")
+      ->capture_default_str();
+  sub->add_option("--run-up-duration-s", o->run_up_duration_s, "Duration of the run-up record [s]")
+      ->capture_default_str();
   sub->add_flag("!--no-run-up", o->run_up, "Leave out the run-up record");
   sub->add_flag("!--no-lifted", o->lifted, "Leave out the record without a bounce");
   sub->callback([o, io, sub] {
@@ -48,7 +63,8 @@ void SetupSynth(CLI::App& app, const Streams& io) {
     }
     const auto s = study::SynthesizeCampaign(*o);
     for (const auto& l : s.lines) *io.out << l << "\n";
-    *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in " << s.wall_s << " s\n";
+    *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in " << s.wall_s
+            << " s\n";
   });
 }
 

@@ -71,12 +71,12 @@ struct Doc {
     field.required = false;
   }
   Doc& Unit(std::string u) { return field.unit = std::move(u), *this; }
-  Doc& Min(double v) { return field.minimum = v, field.exclusive_minimum = false, *this; }      // >= v
-  Doc& Above(double v) { return field.minimum = v, field.exclusive_minimum = true, *this; }     // > v
-  Doc& Max(double v) { return field.maximum = v, field.exclusive_maximum = false, *this; }      // <= v
-  Doc& Below(double v) { return field.maximum = v, field.exclusive_maximum = true, *this; }     // < v
+  Doc& Min(double v) { return field.minimum = v, field.exclusive_minimum = false, *this; }   // >= v
+  Doc& Above(double v) { return field.minimum = v, field.exclusive_minimum = true, *this; }  // > v
+  Doc& Max(double v) { return field.maximum = v, field.exclusive_maximum = false, *this; }   // <= v
+  Doc& Below(double v) { return field.maximum = v, field.exclusive_maximum = true, *this; }  // < v
   Doc& Required() { return field.required = true, *this; }
-  Doc& MinItems(std::size_t n) { return field.min_items = n, *this; }                       // arrays
+  Doc& MinItems(std::size_t n) { return field.min_items = n, *this; }  // arrays
   // No "default" in the schema (the default is computed, e.g. a name from the file name).
   Doc& NoDefault() { return no_default = true, *this; }
   // A string written only when not empty (and no default in the schema).
@@ -97,20 +97,38 @@ inline Field PlainField(const char* key, Type type, std::string description = ""
 // Where a file's values are read: its name (for messages and relative paths) and the key path of
 // the object being read.
 struct ReadContext {
-  std::string source;      // file, or what stands for it ("scene (--set load_N=2)")
-  std::string path;        // key path of the object ("" = top level)
+  std::string source;  // file, or what stands for it ("scene (--set load_N=2)")
+  std::string path;    // key path of the object ("" = top level)
   std::string Key(const std::string& key) const { return path.empty() ? key : path + "." + key; }
 };
 
 namespace detail {
 template <typename V>
 struct Scalar;  // JSON type of a member type
-template <> struct Scalar<double> { static constexpr Type type = Type::kNumber; };
-template <> struct Scalar<int> { static constexpr Type type = Type::kInteger; };
-template <> struct Scalar<long> { static constexpr Type type = Type::kInteger; };
-template <> struct Scalar<std::uint64_t> { static constexpr Type type = Type::kInteger; };
-template <> struct Scalar<bool> { static constexpr Type type = Type::kBoolean; };
-template <> struct Scalar<std::string> { static constexpr Type type = Type::kString; };
+template <>
+struct Scalar<double> {
+  static constexpr Type type = Type::kNumber;
+};
+template <>
+struct Scalar<int> {
+  static constexpr Type type = Type::kInteger;
+};
+template <>
+struct Scalar<long> {
+  static constexpr Type type = Type::kInteger;
+};
+template <>
+struct Scalar<std::uint64_t> {
+  static constexpr Type type = Type::kInteger;
+};
+template <>
+struct Scalar<bool> {
+  static constexpr Type type = Type::kBoolean;
+};
+template <>
+struct Scalar<std::string> {
+  static constexpr Type type = Type::kString;
+};
 template <typename V>
 struct IsOptional : std::false_type {};
 template <typename V>
@@ -127,7 +145,8 @@ class Binding {
   using Reader = std::function<void(const nlohmann::json& value, T& out, const ReadContext& at)>;
   using Writer = std::function<void(const T& in, nlohmann::json& object)>;
 
-  Binding(std::string title, std::string description) : title_(std::move(title)), description_(std::move(description)) {}
+  Binding(std::string title, std::string description)
+      : title_(std::move(title)), description_(std::move(description)) {}
 
   // A scalar (double, int, long, uint64, bool, string), an optional scalar (absent: no value, no
   // default), or a vector of scalars.
@@ -143,23 +162,25 @@ class Binding {
     } else {
       f.type = detail::Scalar<V>::type;
     }
-    return Entry(std::move(f), doc.no_default || detail::IsOptional<V>::value, nullptr,
-                 [member](const nlohmann::json& v, T& out, const ReadContext&) {
-                   if constexpr (detail::IsOptional<V>::value)
-                     out.*member = v.get<typename V::value_type>();
-                   else
-                     out.*member = v.get<V>();
-                 },
-                 [member, key = std::string(key), omit_empty = doc.omit_empty](const T& in, nlohmann::json& j) {
-                   if constexpr (detail::IsOptional<V>::value) {
-                     if (in.*member) j[key] = *(in.*member);
-                   } else if constexpr (std::is_same_v<V, std::string> || detail::IsVector<V>::value) {
-                     if (!omit_empty || !(in.*member).empty()) j[key] = in.*member;
-                   } else {
-                     (void)omit_empty;
-                     j[key] = in.*member;
-                   }
-                 });
+    return Entry(
+        std::move(f), doc.no_default || detail::IsOptional<V>::value, nullptr,
+        [member](const nlohmann::json& v, T& out, const ReadContext&) {
+          if constexpr (detail::IsOptional<V>::value)
+            out.*member = v.get<typename V::value_type>();
+          else
+            out.*member = v.get<V>();
+        },
+        [member, key = std::string(key), omit_empty = doc.omit_empty](const T& in,
+                                                                      nlohmann::json& j) {
+          if constexpr (detail::IsOptional<V>::value) {
+            if (in.*member) j[key] = *(in.*member);
+          } else if constexpr (std::is_same_v<V, std::string> || detail::IsVector<V>::value) {
+            if (!omit_empty || !(in.*member).empty()) j[key] = in.*member;
+          } else {
+            (void)omit_empty;
+            j[key] = in.*member;
+          }
+        });
   }
 
   // An enum member, by its names.
@@ -169,13 +190,15 @@ class Binding {
     f.key = key;
     f.type = Type::kString;
     f.enum_values = names.List();
-    return Entry(std::move(f), doc.no_default, nullptr,
-                 [member, &names, key = std::string(key)](const nlohmann::json& v, T& out, const ReadContext& at) {
-                   out.*member = names.Parse(v.get<std::string>(), at.source + ": " + at.Key(key));
-                 },
-                 [member, &names, key = std::string(key)](const T& in, nlohmann::json& j) {
-                   j[key] = names.Name(in.*member);
-                 });
+    return Entry(
+        std::move(f), doc.no_default, nullptr,
+        [member, &names, key = std::string(key)](const nlohmann::json& v, T& out,
+                                                 const ReadContext& at) {
+          out.*member = names.Parse(v.get<std::string>(), at.source + ": " + at.Key(key));
+        },
+        [member, &names, key = std::string(key)](const T& in, nlohmann::json& j) {
+          j[key] = names.Name(in.*member);
+        });
   }
 
   // A nested object: read into the member (which keeps the parent's defaults for the keys the
@@ -185,12 +208,18 @@ class Binding {
     Field f = std::move(doc.field);
     f.key = key;
     f.type = Type::kObject;
-    return Entry(std::move(f), true,
-                 [member, &sub](const T& defaults) { return std::make_shared<const ObjectSpec>(sub.Spec(defaults.*member)); },
-                 [member, &sub, key = std::string(key)](const nlohmann::json& v, T& out, const ReadContext& at) {
-                   sub.Fill(v, out.*member, ReadContext{at.source, at.Key(key)});
-                 },
-                 [member, &sub, key = std::string(key)](const T& in, nlohmann::json& j) { j[key] = sub.Write(in.*member); });
+    return Entry(
+        std::move(f), true,
+        [member, &sub](const T& defaults) {
+          return std::make_shared<const ObjectSpec>(sub.Spec(defaults.*member));
+        },
+        [member, &sub, key = std::string(key)](const nlohmann::json& v, T& out,
+                                               const ReadContext& at) {
+          sub.Fill(v, out.*member, ReadContext{at.source, at.Key(key)});
+        },
+        [member, &sub, key = std::string(key)](const T& in, nlohmann::json& j) {
+          j[key] = sub.Write(in.*member);
+        });
   }
 
   // An optional nested object: absent in the file, absent in the struct.
@@ -199,15 +228,18 @@ class Binding {
     Field f = std::move(doc.field);
     f.key = key;
     f.type = Type::kObject;
-    return Entry(std::move(f), true, [&sub](const T&) { return std::make_shared<const ObjectSpec>(sub.Spec(U{})); },
-                 [member, &sub, key = std::string(key)](const nlohmann::json& v, T& out, const ReadContext& at) {
-                   U u{};
-                   sub.Fill(v, u, ReadContext{at.source, at.Key(key)});
-                   out.*member = std::move(u);
-                 },
-                 [member, &sub, key = std::string(key)](const T& in, nlohmann::json& j) {
-                   if (in.*member) j[key] = sub.Write(*(in.*member));
-                 });
+    return Entry(
+        std::move(f), true,
+        [&sub](const T&) { return std::make_shared<const ObjectSpec>(sub.Spec(U{})); },
+        [member, &sub, key = std::string(key)](const nlohmann::json& v, T& out,
+                                               const ReadContext& at) {
+          U u{};
+          sub.Fill(v, u, ReadContext{at.source, at.Key(key)});
+          out.*member = std::move(u);
+        },
+        [member, &sub, key = std::string(key)](const T& in, nlohmann::json& j) {
+          if (in.*member) j[key] = sub.Write(*(in.*member));
+        });
   }
 
   // An array of objects.
@@ -216,21 +248,24 @@ class Binding {
     Field f = std::move(doc.field);
     f.key = key;
     f.type = Type::kArray;
-    return Entry(std::move(f), true, [&item](const T&) { return std::make_shared<const ObjectSpec>(item.Spec(U{})); },
-                 [member, &item, key = std::string(key)](const nlohmann::json& v, T& out, const ReadContext& at) {
-                   auto& vec = out.*member;
-                   vec.clear();
-                   for (std::size_t i = 0; i < v.size(); ++i) {
-                     U u{};
-                     item.Fill(v[i], u, ReadContext{at.source, at.Key(key) + "[" + std::to_string(i) + "]"});
-                     vec.push_back(std::move(u));
-                   }
-                 },
-                 [member, &item, key = std::string(key)](const T& in, nlohmann::json& j) {
-                   nlohmann::json a = nlohmann::json::array();
-                   for (const auto& u : in.*member) a.push_back(item.Write(u));
-                   j[key] = a;
-                 });
+    return Entry(
+        std::move(f), true,
+        [&item](const T&) { return std::make_shared<const ObjectSpec>(item.Spec(U{})); },
+        [member, &item, key = std::string(key)](const nlohmann::json& v, T& out,
+                                                const ReadContext& at) {
+          auto& vec = out.*member;
+          vec.clear();
+          for (std::size_t i = 0; i < v.size(); ++i) {
+            U u{};
+            item.Fill(v[i], u, ReadContext{at.source, at.Key(key) + "[" + std::to_string(i) + "]"});
+            vec.push_back(std::move(u));
+          }
+        },
+        [member, &item, key = std::string(key)](const T& in, nlohmann::json& j) {
+          nlohmann::json a = nlohmann::json::array();
+          for (const auto& u : in.*member) a.push_back(item.Write(u));
+          j[key] = a;
+        });
   }
 
   // A key accepted and checked, not stored ("$schema", "comment"). `f.type` gives its type.
@@ -246,9 +281,11 @@ class Binding {
     return Entry(std::move(f), no_default, nullptr, std::move(read), std::move(write));
   }
   // A nested object described by a spec built elsewhere (e.g. another file's layout).
-  Binding& CustomObject(Field f, std::shared_ptr<const ObjectSpec> spec, Reader read, Writer write) {
+  Binding& CustomObject(Field f, std::shared_ptr<const ObjectSpec> spec, Reader read,
+                        Writer write) {
     f.type = Type::kObject;
-    return Entry(std::move(f), true, [spec](const T&) { return spec; }, std::move(read), std::move(write));
+    return Entry(
+        std::move(f), true, [spec](const T&) { return spec; }, std::move(read), std::move(write));
   }
 
   // The JSON Schema description, with the defaults `defaults` holds.
@@ -297,9 +334,11 @@ class Binding {
     Reader read;
     Writer write;
   };
-  Binding& Entry(Field f, bool no_default, std::function<std::shared_ptr<const ObjectSpec>(const T&)> object,
-                 Reader read, Writer write) {
-    entries_.push_back({std::move(f), no_default, std::move(object), std::move(read), std::move(write)});
+  Binding& Entry(Field f, bool no_default,
+                 std::function<std::shared_ptr<const ObjectSpec>(const T&)> object, Reader read,
+                 Writer write) {
+    entries_.push_back(
+        {std::move(f), no_default, std::move(object), std::move(read), std::move(write)});
     return *this;
   }
   // The spec the checks use (types, ranges, enums, keys: defaults do not matter), built once.

@@ -7,34 +7,43 @@
 
 #include "common/errors.h"
 
-
 namespace roughvib::config {
 
 namespace {
 
 const char* TypeName(Type t) {
   switch (t) {
-    case Type::kNumber: return "number";
-    case Type::kInteger: return "integer";
-    case Type::kString: return "string";
-    case Type::kBoolean: return "boolean";
-    case Type::kObject: return "object";
-    case Type::kArray: return "array";
+    case Type::kNumber:
+      return "number";
+    case Type::kInteger:
+      return "integer";
+    case Type::kString:
+      return "string";
+    case Type::kBoolean:
+      return "boolean";
+    case Type::kObject:
+      return "object";
+    case Type::kArray:
+      return "array";
   }
   return "?";
 }
 
 bool HasType(const nlohmann::json& v, Type t) {
   switch (t) {
-    case Type::kNumber: return v.is_number();
+    case Type::kNumber:
+      return v.is_number();
     case Type::kInteger:
-      return v.is_number_integer() ||
-             (v.is_number_float() && std::isfinite(v.get<double>()) &&
-              v.get<double>() == std::floor(v.get<double>()));
-    case Type::kString: return v.is_string();
-    case Type::kBoolean: return v.is_boolean();
-    case Type::kObject: return v.is_object();
-    case Type::kArray: return v.is_array();
+      return v.is_number_integer() || (v.is_number_float() && std::isfinite(v.get<double>()) &&
+                                       v.get<double>() == std::floor(v.get<double>()));
+    case Type::kString:
+      return v.is_string();
+    case Type::kBoolean:
+      return v.is_boolean();
+    case Type::kObject:
+      return v.is_object();
+    case Type::kArray:
+      return v.is_array();
   }
   return false;
 }
@@ -50,10 +59,12 @@ std::string ShortDump(const nlohmann::json& v) {
 }
 
 // min_length and pattern of a string (or of an array's string items).
-void CheckString(const Field& f, const std::string& s, const std::string& source, const std::string& path) {
+void CheckString(const Field& f, const std::string& s, const std::string& source,
+                 const std::string& path) {
   if (f.min_length && s.size() < *f.min_length)
-    throw ConfigError(source, path,
-                      "\"" + s + "\" is too short (at least " + std::to_string(*f.min_length) + " characters)");
+    throw ConfigError(
+        source, path,
+        "\"" + s + "\" is too short (at least " + std::to_string(*f.min_length) + " characters)");
   if (!f.pattern.empty() && !std::regex_search(s, std::regex(f.pattern)))
     throw ConfigError(source, path, "\"" + s + "\" does not match " + f.pattern);
 }
@@ -80,8 +91,9 @@ void CheckValue(const Field& f, const nlohmann::json& v, const std::string& sour
   if (f.type == Type::kString) CheckString(f, v.get_ref<const std::string&>(), source, path);
   if (f.type == Type::kArray && f.min_items && v.size() < *f.min_items)
     throw ConfigError(source, path,
-                      "expected at least " + std::to_string(*f.min_items) + (*f.min_items == 1 ? " item" : " items") +
-                          ", got " + std::to_string(v.size()));
+                      "expected at least " + std::to_string(*f.min_items) +
+                          (*f.min_items == 1 ? " item" : " items") + ", got " +
+                          std::to_string(v.size()));
   if (f.type == Type::kString && !f.enum_values.empty()) {
     const auto& s = v.get_ref<const std::string&>();
     bool found = false;
@@ -99,9 +111,9 @@ void CheckValue(const Field& f, const nlohmann::json& v, const std::string& sour
       if (f.object) {
         f.object->Check(v[i], source, p);
       } else if (f.item_type && !HasType(v[i], *f.item_type)) {
-        throw ConfigError(source, p,
-                          "expected " + std::string(TypeName(*f.item_type)) + ", got " +
-                              ShortDump(v[i]));
+        throw ConfigError(
+            source, p,
+            "expected " + std::string(TypeName(*f.item_type)) + ", got " + ShortDump(v[i]));
       } else if (!f.item_types.empty()) {
         bool any = false;
         std::string names;
@@ -203,8 +215,9 @@ void ObjectSpec::Check(const nlohmann::json& j, const std::string& source,
   }
   for (const auto& f : fields) {
     if (f.required && !j.contains(f.key))
-      throw ConfigError(source, Join(path, f.key),
-                        "required key is missing" + (f.unit.empty() ? "" : " (unit " + f.unit + ")"));
+      throw ConfigError(
+          source, Join(path, f.key),
+          "required key is missing" + (f.unit.empty() ? "" : " (unit " + f.unit + ")"));
   }
 }
 
@@ -233,8 +246,8 @@ nlohmann::json ParseJson(const std::string& text, const std::string& source) {
     std::string what = e.what();
     auto pos = what.find("parse error");
     throw Error(source + ":" + std::to_string(line) + ":" + std::to_string(col) + " (byte " +
-                std::to_string(byte) + "): invalid JSON: " +
-                (pos == std::string::npos ? what : what.substr(pos)));
+                std::to_string(byte) +
+                "): invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
   }
 }
 
@@ -264,7 +277,8 @@ void ApplyOverride(nlohmann::json& j, const std::string& assignment, const std::
   size_t start = 0;
   while (true) {
     size_t dot = path.find('.', start);
-    std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    std::string key =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (key.empty()) throw ConfigError(source, path, "empty key in override");
     done = Join(done, key);
     if (!node->is_object()) throw ConfigError(source, done, "cannot set a key inside a non-object");
@@ -298,9 +312,12 @@ std::string RangeText(const Field& f) {
 std::string TypeText(const Field& f) {
   std::string t = TypeName(f.type);
   if (f.type == Type::kArray) {
-    if (f.object) t = "array of objects";
-    else if (f.item_type) t = std::string("array of ") + TypeName(*f.item_type);
-    else if (!f.item_types.empty()) t = "array of scalars";
+    if (f.object)
+      t = "array of objects";
+    else if (f.item_type)
+      t = std::string("array of ") + TypeName(*f.item_type);
+    else if (!f.item_types.empty())
+      t = "array of scalars";
   }
   if (!f.enum_values.empty()) {
     std::string e;
@@ -320,9 +337,12 @@ void Rows(const ObjectSpec& spec, const std::string& path, std::string& out) {
   for (const auto& f : spec.fields) {
     const std::string key = path.empty() ? f.key : path + "." + f.key;
     const std::string item = f.type == Type::kArray && f.object ? key + "[]" : key;
-    out += "| `" + item + "` | " + Cell(TypeText(f)) + " | " + f.unit + " | " + RangeText(f) + " | " +
-           (f.required ? "required" : f.default_value.is_null() ? "" : "`" + Cell(f.default_value.dump()) + "`") + " | " +
-           Cell(f.description) + " |\n";
+    out += "| `" + item + "` | " + Cell(TypeText(f)) + " | " + f.unit + " | " + RangeText(f) +
+           " | " +
+           (f.required                  ? "required"
+            : f.default_value.is_null() ? ""
+                                        : "`" + Cell(f.default_value.dump()) + "`") +
+           " | " + Cell(f.description) + " |\n";
     if (f.object) Rows(*f.object, item, out);
   }
 }
@@ -332,7 +352,9 @@ void Rows(const ObjectSpec& spec, const std::string& path, std::string& out) {
 std::string MarkdownReference(const ObjectSpec& spec, const std::string& path) {
   std::string out;
   if (!spec.description.empty()) out += spec.description + "\n\n";
-  out += "| key | type | unit | range | default | description |\n| --- | --- | --- | --- | --- | --- |\n";
+  out +=
+      "| key | type | unit | range | default | description |\n| --- | --- | --- | --- | --- | --- "
+      "|\n";
   Rows(spec, path, out);
   return out + "\n";
 }

@@ -26,15 +26,15 @@ struct Field {
   bool required = true;
   std::optional<double> minimum, maximum;  // numbers only
   bool exclusive_minimum = false, exclusive_maximum = false;
-  std::vector<std::string> enum_values;       // strings only; empty = any string
-  std::shared_ptr<const ObjectSpec> object;   // kObject, or the items of a kArray of objects
-  std::optional<Type> item_type;              // kArray of scalars
-  std::vector<Type> item_types;               // kArray of scalars of several types (any of them)
-  std::optional<std::size_t> min_items;       // arrays
-  std::optional<std::size_t> min_length;      // strings (and the string items of an array)
-  std::string pattern;                        // strings (and string items): ECMAScript regex,
-                                              // matched in full, e.g. "^[^=]+=.*$"
-  nlohmann::json default_value;               // null = no default; documented in the schema
+  std::vector<std::string> enum_values;      // strings only; empty = any string
+  std::shared_ptr<const ObjectSpec> object;  // kObject, or the items of a kArray of objects
+  std::optional<Type> item_type;             // kArray of scalars
+  std::vector<Type> item_types;              // kArray of scalars of several types (any of them)
+  std::optional<std::size_t> min_items;      // arrays
+  std::optional<std::size_t> min_length;     // strings (and the string items of an array)
+  std::string pattern;                       // strings (and string items): ECMAScript regex,
+                                             // matched in full, e.g. "^[^=]+=.*$"
+  nlohmann::json default_value;              // null = no default; documented in the schema
 };
 
 struct ObjectSpec {
@@ -47,7 +47,8 @@ struct ObjectSpec {
   nlohmann::json JsonSchema() const;
   // Throws ConfigError(source, key path, ...) for unknown keys, missing required keys, wrong types,
   // out-of-range numbers and values outside an enum. `path` is the key path of `j` itself.
-  void Check(const nlohmann::json& j, const std::string& source, const std::string& path = "") const;
+  void Check(const nlohmann::json& j, const std::string& source,
+             const std::string& path = "") const;
   const Field* Find(const std::string& key) const;
 };
 

@@ -7,7 +7,9 @@
 namespace roughvib {
 
 // The number, or JSON null for an empty optional.
-inline nlohmann::json JsonOrNull(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+inline nlohmann::json JsonOrNull(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 // j[key] as a number; empty when the key is absent or null.
 inline std::optional<double> OptionalNumber(const nlohmann::json& j, const char* key) {

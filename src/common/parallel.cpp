@@ -8,7 +8,8 @@ namespace roughvib {
 
 int ThreadCount(std::optional<int> requested) {
   if (requested) {
-    if (*requested < 1) throw Error("threads = " + std::to_string(*requested) + ": at least 1 thread is needed");
+    if (*requested < 1)
+      throw Error("threads = " + std::to_string(*requested) + ": at least 1 thread is needed");
     return *requested;
   }
   const unsigned hc = std::thread::hardware_concurrency();

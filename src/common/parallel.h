@@ -23,7 +23,8 @@ int ThreadCount(std::optional<int> requested);
 // (from any thread; it must be thread-safe).
 template <typename Fn, typename Done>
 void ParallelFor(std::size_t n, int threads, Fn&& fn, Done&& done) {
-  const std::size_t t = std::min<std::size_t>(n, static_cast<std::size_t>(threads < 1 ? 1 : threads));
+  const std::size_t t =
+      std::min<std::size_t>(n, static_cast<std::size_t>(threads < 1 ? 1 : threads));
   std::atomic<std::size_t> next{0}, finished{0};
   std::atomic<std::size_t> first_error{n};
   std::mutex mu;
@@ -65,7 +66,8 @@ void ParallelBlocks(std::size_t n, int threads, Body&& body) {
   }
   std::vector<std::thread> pool;
   const std::size_t T = static_cast<std::size_t>(threads);
-  for (std::size_t k = 1; k < T; ++k) pool.emplace_back([&, k] { body(n * k / T, n * (k + 1) / T, static_cast<int>(k)); });
+  for (std::size_t k = 1; k < T; ++k)
+    pool.emplace_back([&, k] { body(n * k / T, n * (k + 1) / T, static_cast<int>(k)); });
   body(std::size_t{0}, n / T, 0);
   for (auto& th : pool) th.join();
 }

@@ -11,7 +11,8 @@ class Progress {
   virtual ~Progress() = default;
   // `task` ("simulate", "ensemble", "analyze") has done `done` of `total` units; `detail` says
   // of what ("1234 impacts", "3/8 realisations"). Called often: drawing must be cheap.
-  virtual void Update(std::string_view task, double done, double total, std::string_view detail) = 0;
+  virtual void Update(std::string_view task, double done, double total,
+                      std::string_view detail) = 0;
   // A line worth keeping: a stage finished, a file read.
   virtual void Note(std::string_view task, std::string_view line) = 0;
   // `task` ended (successfully or not): a drawn bar gets its final newline.

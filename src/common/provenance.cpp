@@ -11,8 +11,8 @@ nlohmann::json Provenance(const std::string& command) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return {{"tool", "roughvib"},   {"version", kVersion}, {"git", kGitDescribe},
-          {"build_type", kBuildType}, {"command", command}, {"date_utc", stamp}};
+  return {{"tool", "roughvib"},       {"version", kVersion}, {"git", kGitDescribe},
+          {"build_type", kBuildType}, {"command", command},  {"date_utc", stamp}};
 }
 
 std::string VersionLine() {

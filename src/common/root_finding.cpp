@@ -23,8 +23,12 @@ RootResult BrentRoot(const std::function<double(double)>& f, double a, double b,
       d = e = b - a;
     }
     if (std::fabs(fc) < std::fabs(fb)) {
-      a = b; b = c; c = a;
-      fa = fb; fb = fc; fc = fa;
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
     }
     const double tol = 2 * eps * std::fabs(b) + 0.5 * x_tol;
     const double m = 0.5 * (c - b);
@@ -44,7 +48,10 @@ RootResult BrentRoot(const std::function<double(double)>& f, double a, double b,
         p = s * (2 * m * qa * (qa - rr) - (b - a) * (rr - 1));
         q = (qa - 1) * (rr - 1) * (s - 1);
       }
-      if (p > 0) q = -q; else p = -p;
+      if (p > 0)
+        q = -q;
+      else
+        p = -p;
       if (2 * p < std::min(3 * m * q - std::fabs(tol * q), std::fabs(e * q))) {
         e = d;
         d = p / q;

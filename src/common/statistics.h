@@ -17,6 +17,7 @@ struct LineFit {
   double slope = 0, mean_x = 0, mean_y = 0, rss = 0, sxx = 0;
   bool ok = false;
 };
-LineFit FitLine(std::span<const double> x, std::span<const double> y, std::span<const double> w = {});
+LineFit FitLine(std::span<const double> x, std::span<const double> y,
+                std::span<const double> w = {});
 
 }  // namespace roughvib

@@ -8,13 +8,13 @@
 #include <numbers>
 #include <sstream>
 
-#include <Eigen/Dense>
 #include <ceres/ceres.h>
+#include <Eigen/Dense>
 
-#include "fit/internal/engine.h"
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/statistics.h"
+#include "fit/internal/engine.h"
 
 namespace roughvib::fit {
 
@@ -105,8 +105,10 @@ std::vector<std::string> FreeNames(const Settings& cs, size_t* n_prior, size_t* 
   for (int c = 0; c < 4; ++c)
     if (cs[c].free) {
       free_names.push_back(kCoordNames[c]);
-      if (cs[c].prior) ++*n_prior;
-      else ++*n_unpinned;
+      if (cs[c].prior)
+        ++*n_prior;
+      else
+        ++*n_unpinned;
     }
   return free_names;
 }
@@ -117,9 +119,9 @@ void CheckDetermined(const std::vector<std::string>& free_names, size_t n_points
     std::string names;
     for (const auto& n : free_names) names += (names.empty() ? "" : ", ") + n;
     throw Error("fit: " + std::to_string(n_points) + " point(s)" +
-                (n_prior ? " and " + std::to_string(n_prior) + " prior(s)" : "") + " cannot determine " +
-                std::to_string(free_names.size()) + " free parameters (" + names +
-                "): give more points, fix parameters, or give priors");
+                (n_prior ? " and " + std::to_string(n_prior) + " prior(s)" : "") +
+                " cannot determine " + std::to_string(free_names.size()) + " free parameters (" +
+                names + "): give more points, fix parameters, or give priors");
   }
 }
 
@@ -133,9 +135,11 @@ double SetStartingValues(const std::vector<Series>& series, const FitOptions& op
   double log_g = 0;
   for (const auto& s : series)
     for (const auto& p : s.points)
-      log_g += std::log(p.frequency_Hz * *s.slider.mass_kg * p.speed_m_s /
-                        (p.load_N * PinnedFactor(options.model,
-                                                 model::KLr(*s.slider.kl, GivenValue(options, kKr).value_or(*s.slider.kr)))));
+      log_g += std::log(
+          p.frequency_Hz * *s.slider.mass_kg * p.speed_m_s /
+          (p.load_N * PinnedFactor(options.model,
+                                   model::KLr(*s.slider.kl,
+                                              GivenValue(options, kKr).value_or(*s.slider.kr)))));
   const double scale0 = GivenValue(options, kScale).value_or(1.0);
   const double kappa0 = scale0 / std::exp(log_g / n_points);
   cs[kScale].value = Clamp(scale0, cs[kScale]);
@@ -148,7 +152,8 @@ double SetStartingValues(const std::vector<Series>& series, const FitOptions& op
   } else {
     cs[kEps].value = Clamp(0.5, cs[kEps]);
   }
-  cs[kXi].value = Clamp(GivenValue(options, kXi).value_or(std::atan(kappa0 * model::KEps(cs[kEps].value))), cs[kXi]);
+  cs[kXi].value = Clamp(
+      GivenValue(options, kXi).value_or(std::atan(kappa0 * model::KEps(cs[kEps].value))), cs[kXi]);
   cs[kKappa].value = kappa0;
   cs[kKappa].free = false;
   return kappa0;
@@ -217,8 +222,8 @@ void CheckJacobianRank(Engine& eng, FitResult& R) {
       R.null_direction.emplace_back(kCoordNames[eng.free()[k]], v(k));
     if (R.identifiable)
       R.warnings.push_back("the Jacobian is numerically rank-deficient (rank " +
-                           std::to_string(R.jacobian_rank) + " of " +
-                           std::to_string(J.cols()) + ") although the model is structurally "
+                           std::to_string(R.jacobian_rank) + " of " + std::to_string(J.cols()) +
+                           ") although the model is structurally "
                            "identifiable: the data do not constrain the fit");
     R.identifiable = false;
   }
@@ -234,10 +239,11 @@ std::string ConditionalOn(const Settings& cs, const FitOptions& options) {
     if (c == kScale && !cs[c].free && !options.fixed.count("scale")) continue;
     if (!cs[c].free)
       conditional += (conditional.empty() ? "" : "; ") + n + " fixed at " +
-                     FormatNumber(ToUser(c, cs[c].value), 10) + (UnitOf(n).empty() ? "" : " " + UnitOf(n));
+                     FormatNumber(ToUser(c, cs[c].value), 10) +
+                     (UnitOf(n).empty() ? "" : " " + UnitOf(n));
     else if (cs[c].prior)
-      conditional += (conditional.empty() ? "" : "; ") + n + " prior " + FormatNumber(cs[c].prior->mean) +
-                     " +- " + FormatNumber(cs[c].prior->sigma);
+      conditional += (conditional.empty() ? "" : "; ") + n + " prior " +
+                     FormatNumber(cs[c].prior->mean) + " +- " + FormatNumber(cs[c].prior->sigma);
   }
   return conditional;
 }
@@ -246,26 +252,34 @@ std::string ConditionalOn(const Settings& cs, const FitOptions& options) {
 std::string UnpinnedNames(const Settings& cs) {
   std::string unpinned_names;
   for (int c = 0; c < 4; ++c)
-    if (cs[c].free && !cs[c].prior) unpinned_names += (unpinned_names.empty() ? "" : ", ") + std::string(kCoordNames[c]);
+    if (cs[c].free && !cs[c].prior)
+      unpinned_names += (unpinned_names.empty() ? "" : ", ") + std::string(kCoordNames[c]);
   return unpinned_names;
 }
 
 // The up-front identifiability statement: structural (Eqs. (8), (28), (40) see eps and xi only
 // through kappa, k_r and scale only through K_lr * scale) or numerical (CheckJacobianRank).
 std::string IdentifiabilityStatement(const FitResult& R, size_t n_unpinned,
-                                     const std::string& unpinned_names, const std::string& conditional) {
+                                     const std::string& unpinned_names,
+                                     const std::string& conditional) {
   if (!R.identifiable && n_unpinned > 1) {
     return "NOT IDENTIFIABLE: " + unpinned_names +
-        " are free together, but in Eqs. (8), (28), (40) eps and xi enter only through kappa = "
-        "tan(xi)/K_eps (and k_r, scale only through K_lr * scale): the Jacobian is rank-deficient "
-        "(rank " + std::to_string(R.jacobian_rank) + " of " + std::to_string(R.jacobian_columns) +
-        "). A frequency series pins one number, f m v_s / F = scale K_lr^a / (c kappa) (Eq. (40): "
-        "K_lr / (4 kappa)). Reported: kappa with its interval and the eps-xi curve of equal fit; "
-        "no standard errors for the confounded parameters. Fix one of them or give it a prior to "
-        "report the other conditional on that choice.";
+           " are free together, but in Eqs. (8), (28), (40) eps and xi enter only through kappa = "
+           "tan(xi)/K_eps (and k_r, scale only through K_lr * scale): the Jacobian is "
+           "rank-deficient "
+           "(rank " +
+           std::to_string(R.jacobian_rank) + " of " + std::to_string(R.jacobian_columns) +
+           "). A frequency series pins one number, f m v_s / F = scale K_lr^a / (c kappa) (Eq. "
+           "(40): "
+           "K_lr / (4 kappa)). Reported: kappa with its interval and the eps-xi curve of equal "
+           "fit; "
+           "no standard errors for the confounded parameters. Fix one of them or give it a prior "
+           "to "
+           "report the other conditional on that choice.";
   }
   if (R.identifiable) {
-    return "identifiable" + (conditional.empty() ? std::string() : ", conditional on: " + conditional) +
+    return "identifiable" +
+           (conditional.empty() ? std::string() : ", conditional on: " + conditional) +
            " (eps and xi enter the model only through kappa = tan(xi)/K_eps)";
   }
   return "not identifiable numerically: see warnings";
@@ -303,15 +317,15 @@ void RecordCovariance(const CovarianceOutcome& cov, const std::vector<int>& fr, 
 // error and value +- 1.96 stderr from the covariance, and the 95% interval from the profile
 // likelihood (options.profile) or else the covariance. The profiles leave the engine at the
 // optimum; their warnings go to *warnings.
-void ParameterTable(const FitContext& ctx, Engine& eng, const std::string& conditional, FitResult& R,
-                    std::vector<std::string>* warnings) {
+void ParameterTable(const FitContext& ctx, Engine& eng, const std::string& conditional,
+                    FitResult& R, std::vector<std::string>* warnings) {
   const Settings& cs = ctx.cs;
   const auto& fr = eng.free();
   for (int c = 0; c < 4; ++c) {
     ParameterEstimate p;
     p.name = kCoordNames[c];
     p.unit = UnitOf(p.name);
-    p.role = !cs[c].free ? ParameterEstimate::Role::kFixed
+    p.role = !cs[c].free   ? ParameterEstimate::Role::kFixed
              : cs[c].prior ? ParameterEstimate::Role::kPrior
                            : ParameterEstimate::Role::kFree;
     p.value = ToUser(c, eng.value(c));
@@ -333,8 +347,13 @@ void ParameterTable(const FitContext& ctx, Engine& eng, const std::string& condi
     const auto k = std::find(fr.begin(), fr.end(), c) - fr.begin();
     if (R.covariance_computed) {
       p.stderr_ = std::sqrt(R.covariance[k][k]);
-      p.ci95_covariance = {true, p.value - kZ95 * *p.stderr_,
-                           p.value + kZ95 * *p.stderr_, false, false, "covariance", ""};
+      p.ci95_covariance = {true,
+                           p.value - kZ95 * *p.stderr_,
+                           p.value + kZ95 * *p.stderr_,
+                           false,
+                           false,
+                           "covariance",
+                           ""};
     } else {
       p.ci95_covariance.note = "no covariance: " + R.covariance_message;
     }
@@ -388,7 +407,8 @@ void PointResiduals(const FitContext& ctx, Engine& eng, FitResult& R) {
 // Settings of the kappa fit: kappa = tan(xi) / K_eps (Eq. (4)) replaces eps and xi, k_r and
 // scale are held at the main fit's values (priors dropped). kappa's bounds follow from those of
 // eps and xi (any positive kappa when both are fixed); it starts from the main fit's kappa.
-Settings KappaSettings(const FitContext& ctx, const Engine& eng, bool eps_xi_fixed, double kappa_hat) {
+Settings KappaSettings(const FitContext& ctx, const Engine& eng, bool eps_xi_fixed,
+                       double kappa_hat) {
   const Settings& cs = ctx.cs;
   auto ks = cs;
   ks[kEps].free = ks[kXi].free = false;
@@ -445,7 +465,8 @@ struct KappaFit {
 // The number each series pins, f m v_s / F = scale K_lr^a / (c kappa) (Eqs. (8), (28), (40);
 // Eq. (40): K_lr / (4 kappa)), from the kappa fit: monotone in kappa, so kappa's interval maps
 // to it with its ends swapped.
-void PinnedNumbers(const FitContext& ctx, const Engine& eng, const DerivedEstimate& kap, FitResult& R) {
+void PinnedNumbers(const FitContext& ctx, const Engine& eng, const DerivedEstimate& kap,
+                   FitResult& R) {
   const auto& series = ctx.series;
   for (size_t si = 0; si < series.size(); ++si) {
     FitResult::Pinned pin;
@@ -456,11 +477,13 @@ void PinnedNumbers(const FitContext& ctx, const Engine& eng, const DerivedEstima
     pin.value.available = kap.available;
     pin.value.value = num / kap.value;
     if (kap.stderr_) pin.value.stderr_ = pin.value.value * *kap.stderr_ / kap.value;
-    pin.value.ci95 = {true, num / kap.ci95.hi, num / kap.ci95.lo, kap.ci95.hi_open,
-                      kap.ci95.lo_open, "profile", ""};
+    pin.value.ci95 = {
+        true, num / kap.ci95.hi, num / kap.ci95.lo, kap.ci95.hi_open, kap.ci95.lo_open, "profile",
+        ""};
     pin.value.note = std::string("f m v_s / F = ") +
-                     (ctx.options.model == ModelKind::kEq8 ? "1/(2 kappa)" :
-                      ctx.options.model == ModelKind::kEq28 ? "K_lr/(2 kappa)" : "K_lr/(4 kappa)") +
+                     (ctx.options.model == ModelKind::kEq8    ? "1/(2 kappa)"
+                      : ctx.options.model == ModelKind::kEq28 ? "K_lr/(2 kappa)"
+                                                              : "K_lr/(4 kappa)") +
                      (eng.value(kScale) != 1.0 ? " times scale" : "") +
                      ", the one number the series pins (data alone, priors not used)";
     R.pinned.push_back(pin);
@@ -482,8 +505,12 @@ void KappaByDeltaMethod(const Engine& eng, double kappa_hat, FitResult& R) {
   for (size_t i = 0; i < fr.size(); ++i)
     for (size_t j = 0; j < fr.size(); ++j) var += grad[i] * R.covariance[i][j] * grad[j];
   R.kappa.stderr_ = std::sqrt(var);
-  R.kappa.ci95 = {true, kappa_hat - kZ95 * *R.kappa.stderr_,
-                  kappa_hat + kZ95 * *R.kappa.stderr_, false, false, "delta",
+  R.kappa.ci95 = {true,
+                  kappa_hat - kZ95 * *R.kappa.stderr_,
+                  kappa_hat + kZ95 * *R.kappa.stderr_,
+                  false,
+                  false,
+                  "delta",
                   "delta method from the covariance (a prior on eps or xi is in the fit)"};
 }
 
@@ -495,7 +522,8 @@ void ReportKappa(const FitContext& ctx, const Engine& eng, const DerivedEstimate
   const Settings& cs = ctx.cs;
   const bool eps_xi_prior = cs[kEps].prior || cs[kXi].prior;
   const bool eps_xi_fixed = !cs[kEps].free && !cs[kXi].free;
-  const bool kr_scale_confounded = (cs[kKr].free && !cs[kKr].prior) || (cs[kScale].free && !cs[kScale].prior);
+  const bool kr_scale_confounded =
+      (cs[kKr].free && !cs[kKr].prior) || (cs[kScale].free && !cs[kScale].prior);
   if (eps_xi_fixed) {
     R.kappa.available = true;
     R.kappa.value = kappa_hat;
@@ -513,12 +541,13 @@ void ReportKappa(const FitContext& ctx, const Engine& eng, const DerivedEstimate
   }
   R.kappa.identifiable = !kr_scale_confounded;
   if (kr_scale_confounded)
-    R.kappa.note += "; NOT identifiable: k_r or scale is free as well, so kappa is reported at "
-                    "their fitted values and only f m v_s / F is pinned";
+    R.kappa.note +=
+        "; NOT identifiable: k_r or scale is free as well, so kappa is reported at "
+        "their fitted values and only f m v_s / F is pinned";
   else if (cs[kKr].prior || cs[kScale].prior)
     R.kappa.note += "; conditional on k_r and scale at their fitted values";
-  if (std::abs(R.kappa.value - kappa_hat) > 1e-5 * kappa_hat && R.identifiable &&
-      !eps_xi_fixed && !eps_xi_prior)
+  if (std::abs(R.kappa.value - kappa_hat) > 1e-5 * kappa_hat && R.identifiable && !eps_xi_fixed &&
+      !eps_xi_prior)
     warnings->push_back("the kappa fit (" + FormatNumber(R.kappa.value, 10) +
                         ") and tan(xi)/K_eps of the main fit (" + FormatNumber(kappa_hat, 10) +
                         ") disagree: one of the fits did not reach the minimum");
@@ -555,9 +584,9 @@ void CheckBoundsAndFit(FitResult& R, std::vector<std::string>* warnings) {
       std::ostringstream m;
       m << "the model cannot reach the data: " << p.name << " = " << FormatNumber(p.value, 8)
         << (p.unit.empty() ? "" : " " + p.unit) << " is pressed against its bound ["
-        << FormatNumber(p.lower) << ", " << FormatNumber(p.upper) << "] and the fit is poor (chi2 = "
-        << FormatNumber(R.chi2) << ", dof = " << R.dof << ", largest |residual| = "
-        << FormatNumber(max_norm, 3) << " sigma)";
+        << FormatNumber(p.lower) << ", " << FormatNumber(p.upper)
+        << "] and the fit is poor (chi2 = " << FormatNumber(R.chi2) << ", dof = " << R.dof
+        << ", largest |residual| = " << FormatNumber(max_norm, 3) << " sigma)";
       R.message = m.str();
     } else {
       warnings->push_back(p.name + " = " + FormatNumber(p.value, 8) + " is at its bound");
@@ -581,7 +610,8 @@ void CheckBoundsAndFit(FitResult& R, std::vector<std::string>* warnings) {
 FitResult Fit(const std::vector<Series>& series_in, const FitOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   options.Validate();
-  if (series_in.empty()) throw Error("fit: no series given (--series FILE or \"series\" in the spec)");
+  if (series_in.empty())
+    throw Error("fit: no series given (--series FILE or \"series\" in the spec)");
   size_t n_points = 0;
   const std::vector<Series> series = PrepareSeries(series_in, options, &n_points);
   auto cs = BaseSettings(options);
@@ -598,7 +628,8 @@ FitResult Fit(const std::vector<Series>& series_in, const FitOptions& options) {
   R.n_points = n_points;
   for (const auto& s : series) R.series_names.push_back(s.name);
 
-  Engine eng(series, options.model, false, cs, kr_shared, options.loss, options.errors_in_variables);
+  Engine eng(series, options.model, false, cs, kr_shared, options.loss,
+             options.errors_in_variables);
   const auto summary = eng.Solve();
   RecordSolution(summary, eng, R);
   if (options.sigma_mode == SigmaMode::kScaled && R.dof <= 0)
@@ -606,8 +637,8 @@ FitResult Fit(const std::vector<Series>& series_in, const FitOptions& options) {
                 std::to_string(R.dof) + ")");
   const double var_scale =
       options.sigma_mode == SigmaMode::kScaled ? R.chi2 / R.dof : 1.0;  // reduced chi-square
-  const FitContext ctx{options, series, cs, kr_shared, n_unpinned, kappa0, var_scale,
-                       options.confidence_threshold * var_scale};
+  const FitContext ctx{options,    series, cs,        kr_shared,
+                       n_unpinned, kappa0, var_scale, options.confidence_threshold * var_scale};
 
   // Identifiability: structural (the closed forms see eps, xi, kr, scale only through one
   // combination) and numerical (singular values of the column-scaled Jacobian).

@@ -39,14 +39,14 @@ struct ParameterEstimate {
   std::string name;  // eps, xi_deg, kr, scale
   std::string unit;  // "deg" for xi_deg
   enum class Role { kFree, kPrior, kFixed } role = Role::kFixed;
-  double value = 0;                  // user units; where the optimizer ended for free ones
-  std::optional<double> stderr_;     // empty when not identifiable or not computed
-  Interval ci95;                     // profile likelihood (or covariance when profile is off)
-  Interval ci95_covariance;          // value +- 1.96 stderr
-  bool identifiable = true;          // false: confounded with another free parameter
+  double value = 0;               // user units; where the optimizer ended for free ones
+  std::optional<double> stderr_;  // empty when not identifiable or not computed
+  Interval ci95;                  // profile likelihood (or covariance when profile is off)
+  Interval ci95_covariance;       // value +- 1.96 stderr
+  bool identifiable = true;       // false: confounded with another free parameter
   bool at_bound = false;
-  double lower = 0, upper = 0;       // bounds used
-  std::string conditional_on;        // e.g. "eps fixed at 0.1"
+  double lower = 0, upper = 0;  // bounds used
+  std::string conditional_on;   // e.g. "eps fixed at 0.1"
 };
 
 // A quantity derived from the parameters (kappa, the pinned f m v_s / F).
@@ -83,22 +83,22 @@ struct FitResult {
 
   std::vector<ParameterEstimate> parameters;
   bool identifiable = true;
-  std::string identifiability;            // the up-front statement
+  std::string identifiability;  // the up-front statement
   int jacobian_rank = 0, jacobian_columns = 0;
-  std::vector<double> singular_values;    // of the column-scaled Jacobian, descending
+  std::vector<double> singular_values;  // of the column-scaled Jacobian, descending
   std::vector<std::pair<std::string, double>> null_direction;  // when rank-deficient
 
-  DerivedEstimate kappa;                  // tan(xi) / K_eps = xdot_E / v_s (Eq. (4))
+  DerivedEstimate kappa;  // tan(xi) / K_eps = xdot_E / v_s (Eq. (4))
   struct Pinned {
     std::string series;
-    DerivedEstimate value;                // f m v_s / F [dimensionless]
+    DerivedEstimate value;  // f m v_s / F [dimensionless]
   };
   std::vector<Pinned> pinned;
-  std::vector<EpsXiPoint> eps_xi_curve;   // xi(eps) of equal fit, with the kappa band
+  std::vector<EpsXiPoint> eps_xi_curve;  // xi(eps) of equal fit, with the kappa band
 
-  double chi2 = 0;        // sum of squared normalised residuals, all (data, priors, loads, speeds)
-  double chi2_data = 0;   // frequency residuals only
-  double objective = 0;   // 2 * Ceres cost (robust loss applied)
+  double chi2 = 0;       // sum of squared normalised residuals, all (data, priors, loads, speeds)
+  double chi2_data = 0;  // frequency residuals only
+  double objective = 0;  // 2 * Ceres cost (robust loss applied)
   int dof = 0;
   std::optional<double> reduced_chi2, p_value;
   // Information criteria with the sigmas as known (the likelihood's own form, up to a constant):
@@ -133,7 +133,8 @@ struct FitResult {
 // or the model cannot reach the data (a parameter pressed against its bound with a poor fit).
 FitResult Fit(const std::vector<Series>& series, const FitOptions& options);
 
-// Reads options.series (ReadSeriesList: a CSV may hold several), completes their sliders from options.slider and fits.
+// Reads options.series (ReadSeriesList: a CSV may hold several), completes their sliders from
+// options.slider and fits.
 FitResult FitFiles(const FitOptions& options);
 
 }  // namespace roughvib::fit

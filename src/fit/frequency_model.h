@@ -5,7 +5,8 @@
 //   Eq. (28) f_c = f_b K_lr                                              (bouncing with rocking)
 //   Eq. (40) f_m = f_c / 2                                               (as measured, Sec. 6)
 // eps and xi enter only through kappa = tan(xi) / K_eps = xdot_E / v_s, so every model is
-//   f = scale * K_lr^a * F / (c m v_s kappa),  (a, c) = (0, 2), (1, 2), (1, 4) for Eqs. (8), (28), (40).
+//   f = scale * K_lr^a * F / (c m v_s kappa),  (a, c) = (0, 2), (1, 2), (1, 4) for Eqs. (8), (28),
+//   (40).
 #pragma once
 #include <cmath>
 #include <string>
@@ -44,8 +45,8 @@ T ModelFromBounce(ModelKind model, const T& f_b_Hz, const T& K_lr) {
 // Model frequency [Hz] at the launch velocity xdot_E [m/s]: Eq. (8) through ModelFromBounce,
 // times the dimensionless frequency scale (1 = the paper's model).
 template <typename T>
-T FrequencyFromLaunch(ModelKind model, const T& load_N, const T& xdot_E_m_s, double mass_kg, double kl,
-                      const T& kr, const T& scale) {
+T FrequencyFromLaunch(ModelKind model, const T& load_N, const T& xdot_E_m_s, double mass_kg,
+                      double kl, const T& kr, const T& scale) {
   const T f_b = model::BounceFrequency(load_N, mass_kg, xdot_E_m_s);  // Eq. (8)
   return scale * ModelFromBounce(model, f_b, model::KLr(kl, kr));
 }
@@ -55,14 +56,16 @@ T FrequencyFromLaunch(ModelKind model, const T& load_N, const T& xdot_E_m_s, dou
 template <typename T>
 T FrequencyFromKappa(ModelKind model, const T& load_N, const T& speed_m_s, double mass_kg,
                      double kl, const T& kr, const T& kappa, const T& scale) {
-  return FrequencyFromLaunch(model, load_N, T(speed_m_s * kappa), mass_kg, kl, kr, scale);  // Eq. (4)
+  return FrequencyFromLaunch(model, load_N, T(speed_m_s * kappa), mass_kg, kl, kr,
+                             scale);  // Eq. (4)
 }
 
 // The same with eps and xi [rad]: xdot_E = v_v / K_eps, v_v = v_s tan(xi), as in SolveClosedForm.
 template <typename T>
 T Frequency(ModelKind model, const T& load_N, const T& speed_m_s, double mass_kg, double kl,
             const T& kr, const T& eps, const T& xi_rad, const T& scale) {
-  const T xdot_E = model::SteadyLaunchVelocity(model::VerticalVelocity(speed_m_s, xi_rad), eps);  // Eqs. (1), (4)
+  const T xdot_E = model::SteadyLaunchVelocity(model::VerticalVelocity(speed_m_s, xi_rad),
+                                               eps);  // Eqs. (1), (4)
   return FrequencyFromLaunch(model, load_N, xdot_E, mass_kg, kl, kr, scale);
 }
 

@@ -20,7 +20,9 @@ std::string G(double v, int digits = 6) {
   return FormatNumber(v, digits);
 }
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 nlohmann::json Opt(const std::optional<double>& v) { return v ? Num(*v) : nlohmann::json(nullptr); }
 
 std::string IntervalText(const Interval& i, int digits = 6) {
@@ -51,9 +53,12 @@ nlohmann::json DerivedJson(const DerivedEstimate& d) {
 
 const char* RoleName(ParameterEstimate::Role r) {
   switch (r) {
-    case ParameterEstimate::Role::kFree: return "free";
-    case ParameterEstimate::Role::kPrior: return "prior";
-    case ParameterEstimate::Role::kFixed: return "fixed";
+    case ParameterEstimate::Role::kFree:
+      return "free";
+    case ParameterEstimate::Role::kPrior:
+      return "prior";
+    case ParameterEstimate::Role::kFixed:
+      return "fixed";
   }
   return "?";
 }
@@ -96,15 +101,17 @@ std::string FitResult::FullReport() const {
     << "\n\n";
   o << "Identifiability: " << identifiability << "\n\n";
 
-  o << std::left << std::setw(9) << "param" << std::setw(7) << "role" << std::right
-    << std::setw(14) << "value" << std::setw(13) << "stderr" << "  " << std::left
-    << "95% interval (profile likelihood)\n";
+  o << std::left << std::setw(9) << "param" << std::setw(7) << "role" << std::right << std::setw(14)
+    << "value" << std::setw(13) << "stderr"
+    << "  " << std::left << "95% interval (profile likelihood)\n";
   for (const auto& p : parameters) {
     o << std::left << std::setw(9) << p.name << std::setw(7) << RoleName(p.role) << std::right
       << std::setw(14)
       << (p.identifiable || p.role == ParameterEstimate::Role::kFixed ? G(p.value, 8) : "n/a")
       << std::setw(13)
-      << (p.role == ParameterEstimate::Role::kFixed ? "-" : p.stderr_ ? G(*p.stderr_, 4) : "n/a")
+      << (p.role == ParameterEstimate::Role::kFixed ? "-"
+          : p.stderr_                               ? G(*p.stderr_, 4)
+                                                    : "n/a")
       << "  " << IntervalText(p.ci95) << (p.unit.empty() ? "" : " " + p.unit)
       << (p.at_bound ? "  AT BOUND" : "") << "\n";
     if (!p.ci95.note.empty() && p.role != ParameterEstimate::Role::kFixed)
@@ -127,21 +134,23 @@ std::string FitResult::FullReport() const {
     o << "pinned f m v_s / F [" << p.series << "]: " << G(p.value.value, 8) << ", 95% "
       << IntervalText(p.value.ci95, 8) << "\n";
   if (!identifiable && !eps_xi_curve.empty()) {
-    o << "\neps-xi curve of equal fit: xi(eps) = atan(kappa K_eps(eps)), band from kappa's interval\n"
+    o << "\neps-xi curve of equal fit: xi(eps) = atan(kappa K_eps(eps)), band from kappa's "
+         "interval\n"
       << "     eps      xi [deg]   95% band [deg]\n";
     for (size_t k = 0; k < eps_xi_curve.size(); k += 2) {
       const auto& q = eps_xi_curve[k];
       o << std::right << std::setw(8) << G(q.eps, 3) << std::setw(14) << G(q.xi_deg, 6) << "   ["
-        << G(q.xi_lo_deg, 5) << ", " << G(q.xi_hi_deg, 5) << "]" << (q.in_range ? "" : " (> 45 deg)")
-        << "\n";
+        << G(q.xi_lo_deg, 5) << ", " << G(q.xi_hi_deg, 5) << "]"
+        << (q.in_range ? "" : " (> 45 deg)") << "\n";
     }
   }
   o << "\nGoodness of fit\n"
     << "  chi2 " << G(chi2, 8) << " (data " << G(chi2_data, 8) << "), dof " << dof
     << ", reduced chi2 " << (reduced_chi2 ? G(*reduced_chi2, 5) : "-") << ", p-value "
     << (p_value ? G(*p_value, 4) : "-") << "\n  AIC " << G(aic, 8) << ", BIC " << G(bic, 8)
-    << " (chi2 + 2k, chi2 + k ln n: sigmas as known; lmfit's n ln(chi2/n) + 2k, + k ln n: " << G(aic_lmfit, 8)
-    << ", " << G(bic_lmfit, 8) << ")\n  objective (2 cost, loss applied) " << G(objective, 8) << "\n"
+    << " (chi2 + 2k, chi2 + k ln n: sigmas as known; lmfit's n ln(chi2/n) + 2k, + k ln n: "
+    << G(aic_lmfit, 8) << ", " << G(bic_lmfit, 8) << ")\n  objective (2 cost, loss applied) "
+    << G(objective, 8) << "\n"
     << "  residuals " << n_residuals << ", parameters " << n_parameters
     << " (incl. fitted true loads/speeds)\n\n";
   o << "Covariance: " << covariance_message << "\n";
@@ -170,8 +179,8 @@ std::string FitResult::FullReport() const {
     o << std::right << std::setw(8) << q.series << std::setw(7) << q.index << std::setw(13)
       << G(q.load_true_N.value_or(q.load_N), 6) << std::setw(13)
       << G(q.speed_true_m_s.value_or(q.speed_m_s), 6) << std::setw(13) << G(q.frequency_Hz, 7)
-      << std::setw(13) << G(q.model_Hz, 7) << std::setw(13) << G(q.residual_Hz, 4)
-      << std::setw(14) << G(q.normalized, 3) << "\n";
+      << std::setw(13) << G(q.model_Hz, 7) << std::setw(13) << G(q.residual_Hz, 4) << std::setw(14)
+      << G(q.normalized, 3) << "\n";
   }
   o << "\nSolver (Ceres): " << solver_brief << "\n  termination " << solver_termination
     << ", iterations " << solver_iterations << ", time " << G(time_s, 3)
@@ -248,7 +257,9 @@ nlohmann::json FitResult::ToJson() const {
   j["bic"] = Num(bic);
   j["aic_lmfit"] = Num(aic_lmfit);
   j["bic_lmfit"] = Num(bic_lmfit);
-  j["information_criteria"] = "aic = chi2 + 2k, bic = chi2 + k ln(n) (sigmas known); aic_lmfit, bic_lmfit: n ln(chi2/n) + 2k, + k ln(n) (lmfit)";
+  j["information_criteria"] =
+      "aic = chi2 + 2k, bic = chi2 + k ln(n) (sigmas known); aic_lmfit, bic_lmfit: n ln(chi2/n) + "
+      "2k, + k ln(n) (lmfit)";
   j["n_points"] = n_points;
   j["n_residuals"] = n_residuals;
   j["n_parameters"] = n_parameters;

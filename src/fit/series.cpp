@@ -10,38 +10,43 @@
 #include <nlohmann/json.hpp>
 
 #include "common/binding.h"
-#include "common/format.h"
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace roughvib::fit {
 
 namespace {
 
-
 const config::Binding<SeriesPoint>& PointBinding() {
   using config::Doc;
   static const auto b =
       config::Binding<SeriesPoint>("operating point", "")
-          .Add("load_N", &SeriesPoint::load_N, Doc("Load F on the slider.").Unit("N").Above(0).Required())
-          .Add("speed_m_s", &SeriesPoint::speed_m_s, Doc("Sliding speed v_s.").Unit("m/s").Above(0).Required())
+          .Add("load_N", &SeriesPoint::load_N,
+               Doc("Load F on the slider.").Unit("N").Above(0).Required())
+          .Add("speed_m_s", &SeriesPoint::speed_m_s,
+               Doc("Sliding speed v_s.").Unit("m/s").Above(0).Required())
           .Add("frequency_Hz", &SeriesPoint::frequency_Hz,
                Doc("Measured roughness-induced frequency.").Unit("Hz").Above(0).Required())
           .Add("frequency_sigma_Hz", &SeriesPoint::frequency_sigma_Hz,
                Doc("Standard uncertainty of the frequency.").Unit("Hz").Above(0).Required())
           .Add("load_sigma_N", &SeriesPoint::load_sigma_N,
-               Doc("Standard uncertainty of the load; when given, the true load is fitted too (errors in variables).")
+               Doc("Standard uncertainty of the load; when given, the true load is fitted too "
+                   "(errors in variables).")
                    .Unit("N")
                    .Above(0))
           .Add("speed_sigma_m_s", &SeriesPoint::speed_sigma_m_s,
-               Doc("Standard uncertainty of the speed; when given, the true speed is fitted too.").Unit("m/s").Above(0))
-          .Add("record", &SeriesPoint::record, Doc("Record id or file the point was measured in.").OmitEmpty());
+               Doc("Standard uncertainty of the speed; when given, the true speed is fitted too.")
+                   .Unit("m/s")
+                   .Above(0))
+          .Add("record", &SeriesPoint::record,
+               Doc("Record id or file the point was measured in.").OmitEmpty());
   return b;
 }
 
 void CheckPositive(const std::string& where, const char* field, double v, const char* unit) {
   if (!std::isfinite(v) || !(v > 0))
-    throw Error(where + ": " + field + " = " + FormatNumber(v, 12) + (unit[0] ? std::string(" ") + unit : "") +
-                " must be finite and > 0");
+    throw Error(where + ": " + field + " = " + FormatNumber(v, 12) +
+                (unit[0] ? std::string(" ") + unit : "") + " must be finite and > 0");
 }
 
 std::string Trim(const std::string& s) {
@@ -108,11 +113,13 @@ const config::Binding<Slider>& SliderBinding(bool required) {
   auto make = [](bool req) {
     auto need = [req](Doc d) { return req ? d.Required() : d; };
     return config::Binding<Slider>("slider", "The slider (paper Sections 3 and 6).")
-        .Add("mass_kg", &Slider::mass_kg, need(Doc("Slider mass m (Eq. (40)).").Unit("kg").Above(0)))
+        .Add("mass_kg", &Slider::mass_kg,
+             need(Doc("Slider mass m (Eq. (40)).").Unit("kg").Above(0)))
         .Add("width_m", &Slider::width_m,
              Doc("Slider width w (does not enter the frequencies, Eq. (28)).").Unit("m").Above(0))
         .Add("kl", &Slider::kl, need(Doc("Height over width k_l = l/w, Eq. (22).").Min(0)))
-        .Add("kr", &Slider::kr, need(Doc("Contact offset over width k_r = r/w, Eq. (22).").Min(0).Max(0.5)));
+        .Add("kr", &Slider::kr,
+             need(Doc("Contact offset over width k_r = r/w, Eq. (22).").Min(0).Max(0.5)));
   };
   static const auto optional = make(false), required_ = make(true);
   return required ? required_ : optional;
@@ -121,16 +128,21 @@ const config::Binding<Slider>& SliderBinding(bool required) {
 const config::Binding<Series>& SeriesBinding() {
   using config::Doc;
   static const auto b =
-      config::Binding<Series>("roughvib frequency series",
-                              "Operating points (load, speed) with the measured roughness-induced frequency, for "
-                              "`roughvib fit`. SI units.")
-          .Ignore(config::PlainField("$schema", config::Type::kString, "Optional schema reference; ignored."))
-          .Add("comment", &Series::comment, Doc("Free text, e.g. how the data were made.").OmitEmpty())
-          .Add("name", &Series::name, Doc("Label of the series in reports (default: the file name).").NoDefault())
+      config::Binding<Series>(
+          "roughvib frequency series",
+          "Operating points (load, speed) with the measured roughness-induced frequency, for "
+          "`roughvib fit`. SI units.")
+          .Ignore(config::PlainField("$schema", config::Type::kString,
+                                     "Optional schema reference; ignored."))
+          .Add("comment", &Series::comment,
+               Doc("Free text, e.g. how the data were made.").OmitEmpty())
+          .Add("name", &Series::name,
+               Doc("Label of the series in reports (default: the file name).").NoDefault())
           .Add("surface", &Series::surface, Doc("Counter surface, e.g. SP400.").OmitEmpty())
           .Add("slider", &Series::slider, SliderBinding(false),
                Doc("Slider mass and geometry; may instead be given by the fit spec or flags."))
-          .Add("points", &Series::points, PointBinding(), Doc("One object per operating point.").Required());
+          .Add("points", &Series::points, PointBinding(),
+               Doc("One object per operating point.").Required());
   return b;
 }
 
@@ -150,7 +162,8 @@ void CompleteSlider(Series& s, const Slider& d) {
   CheckPositive(where, "mass_kg", *s.slider.mass_kg, "kg");
   if (s.slider.width_m) CheckPositive(where, "width_m", *s.slider.width_m, "m");
   if (!std::isfinite(*s.slider.kl) || *s.slider.kl < 0)
-    throw Error(where + ": kl = " + FormatNumber(*s.slider.kl, 12) + " is outside the allowed range 0 <= kl");
+    throw Error(where + ": kl = " + FormatNumber(*s.slider.kl, 12) +
+                " is outside the allowed range 0 <= kl");
   if (!std::isfinite(*s.slider.kr) || *s.slider.kr < 0 || *s.slider.kr > 0.5)
     throw Error(where + ": kr = " + FormatNumber(*s.slider.kr, 12) +
                 " is outside the allowed range 0 <= kr <= 0.5");
@@ -172,7 +185,8 @@ Series SeriesFromJson(const nlohmann::json& j, const std::string& source) {
   Series s = SeriesBinding().Read(j, {source, ""});
   s.source = source;
   if (!j.contains("name")) s.name = BaseName(source);
-  for (size_t i = 0; i < s.points.size(); ++i) s.points[i].location = source + ": points[" + std::to_string(i) + "]";
+  for (size_t i = 0; i < s.points.size(); ++i)
+    s.points[i].location = source + ": points[" + std::to_string(i) + "]";
   ValidatePoints(s);
   return s;
 }
@@ -210,13 +224,20 @@ std::vector<Series> SeriesListFromCsv(const std::string& text, const std::string
       if (colon == std::string::npos) continue;
       std::string key = Trim(body.substr(0, colon)), value = Trim(body.substr(colon + 1));
       auto number = [&] { return ParseNumber(value, where, "# " + key); };
-      if (key == "mass_kg") s.slider.mass_kg = number();
-      else if (key == "width_m") s.slider.width_m = number();
-      else if (key == "kl") s.slider.kl = number();
-      else if (key == "kr") s.slider.kr = number();
-      else if (key == "name") s.name = value;
-      else if (key == "surface") s.surface = value;
-      else if (key == "comment") s.comment += (s.comment.empty() ? "" : " ") + value;
+      if (key == "mass_kg")
+        s.slider.mass_kg = number();
+      else if (key == "width_m")
+        s.slider.width_m = number();
+      else if (key == "kl")
+        s.slider.kl = number();
+      else if (key == "kr")
+        s.slider.kr = number();
+      else if (key == "name")
+        s.name = value;
+      else if (key == "surface")
+        s.surface = value;
+      else if (key == "comment")
+        s.comment += (s.comment.empty() ? "" : " ") + value;
       continue;  // any other "# key: value" is a comment
     }
     auto cells = SplitCsv(t);
@@ -263,7 +284,8 @@ std::vector<Series> SeriesListFromCsv(const std::string& text, const std::string
     }
     const std::string& name = cells[col["series"]];
     if (name.empty()) throw Error(where + ": column series is empty (each row names its series)");
-    auto it = std::find_if(list.begin(), list.end(), [&](const Series& x) { return x.name == name; });
+    auto it =
+        std::find_if(list.begin(), list.end(), [&](const Series& x) { return x.name == name; });
     if (it == list.end()) {
       list.push_back(s);  // header lines (surface, slider) hold for every series of the file
       list.back().name = name;
@@ -281,8 +303,9 @@ std::vector<Series> SeriesListFromCsv(const std::string& text, const std::string
 Series SeriesFromCsv(const std::string& text, const std::string& source) {
   std::vector<Series> list = SeriesListFromCsv(text, source);
   if (list.size() != 1)
-    throw Error(source + ": the file holds " + std::to_string(list.size()) + " series (column series: \"" +
-                list[0].name + "\", \"" + list[1].name + "\", ...); read it with ReadSeriesList");
+    throw Error(source + ": the file holds " + std::to_string(list.size()) +
+                " series (column series: \"" + list[0].name + "\", \"" + list[1].name +
+                "\", ...); read it with ReadSeriesList");
   return std::move(list[0]);
 }
 
@@ -326,7 +349,8 @@ Series SeriesFromPeaksJson(const nlohmann::json& j, const std::string& source) {
     const auto& r = (*records)[i];
     const std::string path = "[" + std::to_string(i) + "]";
     if (!r.is_object()) throw ConfigError(source, path, "expected an object per record");
-    const std::string file = r.contains("file") && r["file"].is_string() ? r["file"].get<std::string>() : "";
+    const std::string file =
+        r.contains("file") && r["file"].is_string() ? r["file"].get<std::string>() : "";
     const std::string who = path + (file.empty() ? "" : " (" + file + ")");
     auto number = [&](const nlohmann::json& o, const std::string& key, const std::string& p) {
       if (!o.contains(key) || o[key].is_null())
@@ -364,12 +388,14 @@ const config::EnumNames<SeriesFormat>& SeriesFormatNames() {
   return n;
 }
 
-SeriesFormat ParseSeriesFormat(const std::string& name) { return SeriesFormatNames().Parse(name, "series format"); }
+SeriesFormat ParseSeriesFormat(const std::string& name) {
+  return SeriesFormatNames().Parse(name, "series format");
+}
 
 std::vector<Series> ReadSeriesList(const std::string& path, SeriesFormat format) {
   if (format == SeriesFormat::kAuto) {
     format = std::filesystem::path(path).extension() == ".csv" ? SeriesFormat::kCsv
-                                                                : SeriesFormat::kJson;
+                                                               : SeriesFormat::kJson;
   }
   if (format == SeriesFormat::kCsv) {
     std::ifstream in(path, std::ios::binary);
@@ -387,8 +413,9 @@ std::vector<Series> ReadSeriesList(const std::string& path, SeriesFormat format)
 Series ReadSeries(const std::string& path, SeriesFormat format) {
   std::vector<Series> list = ReadSeriesList(path, format);
   if (list.size() != 1)
-    throw Error(path + ": the file holds " + std::to_string(list.size()) + " series (column series: \"" +
-                list[0].name + "\", \"" + list[1].name + "\", ...); read it with ReadSeriesList");
+    throw Error(path + ": the file holds " + std::to_string(list.size()) +
+                " series (column series: \"" + list[0].name + "\", \"" + list[1].name +
+                "\", ...); read it with ReadSeriesList");
   return std::move(list[0]);
 }
 

@@ -21,14 +21,14 @@ struct Slider {
 };
 
 struct SeriesPoint {
-  double load_N = 0;              // F > 0
-  double speed_m_s = 0;           // v_s > 0
-  double frequency_Hz = 0;        // measured f > 0
-  double frequency_sigma_Hz = 0;  // standard uncertainty of f, > 0
+  double load_N = 0;                      // F > 0
+  double speed_m_s = 0;                   // v_s > 0
+  double frequency_Hz = 0;                // measured f > 0
+  double frequency_sigma_Hz = 0;          // standard uncertainty of f, > 0
   std::optional<double> load_sigma_N;     // > 0: the load is uncertain (errors in variables)
   std::optional<double> speed_sigma_m_s;  // > 0: the speed is uncertain
-  std::string record;             // record id or file, may be empty
-  std::string location;           // where it was read ("file:line" / "file: points[3]")
+  std::string record;                     // record id or file, may be empty
+  std::string location;                   // where it was read ("file:line" / "file: points[3]")
 };
 
 struct Series {
@@ -83,7 +83,8 @@ enum class SeriesFormat { kAuto, kJson, kCsv, kPeaks };
 // array or has "records". Validates the points (not the slider: call CompleteSlider).
 Series ReadSeries(const std::string& path, SeriesFormat format = SeriesFormat::kAuto);
 // Every series of the file: one for JSON and peaks output, one per name of a CSV "series" column.
-std::vector<Series> ReadSeriesList(const std::string& path, SeriesFormat format = SeriesFormat::kAuto);
+std::vector<Series> ReadSeriesList(const std::string& path,
+                                   SeriesFormat format = SeriesFormat::kAuto);
 // "auto" | "json" | "csv" | "peaks"; throws on anything else.
 SeriesFormat ParseSeriesFormat(const std::string& name);
 const config::EnumNames<SeriesFormat>& SeriesFormatNames();

@@ -8,13 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "common/binding.h"
-#include "common/format.h"
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace roughvib::fit {
 
 namespace {
-
 
 bool InRange(const Range& r, double v) {
   if (!std::isfinite(v)) return false;
@@ -50,10 +49,9 @@ config::Field ParamField(const std::string& name, config::Type type, const std::
   return f;
 }
 
-std::shared_ptr<const config::ObjectSpec> ParamObject(const std::string& title,
-                                                      const std::string& what, bool with_range,
-                                                      std::shared_ptr<const config::ObjectSpec> item,
-                                                      config::Type type = config::Type::kNumber) {
+std::shared_ptr<const config::ObjectSpec> ParamObject(
+    const std::string& title, const std::string& what, bool with_range,
+    std::shared_ptr<const config::ObjectSpec> item, config::Type type = config::Type::kNumber) {
   auto s = std::make_shared<config::ObjectSpec>();
   s->title = title;
   for (const char* n : kParameterNames) {
@@ -72,23 +70,26 @@ const config::EnumNames<LossKind>& LossKindNames() {
 }
 
 const config::EnumNames<SigmaMode>& SigmaModeNames() {
-  static const config::EnumNames<SigmaMode> n{{SigmaMode::kAbsolute, "absolute"}, {SigmaMode::kScaled, "scaled"}};
+  static const config::EnumNames<SigmaMode> n{{SigmaMode::kAbsolute, "absolute"},
+                                              {SigmaMode::kScaled, "scaled"}};
   return n;
 }
 
 // A map keyed by parameter name (fixed, initial, priors, bounds): read with `item`, written with
 // `write`, described by `spec`.
 template <typename V>
-config::Binding<FitOptions>& AddParameterMap(config::Binding<FitOptions>& b, const char* key, const char* desc,
-                                            std::map<std::string, V> FitOptions::*member,
-                                            std::shared_ptr<const config::ObjectSpec> spec,
-                                            std::function<V(const nlohmann::json&, const config::ReadContext&)> item,
-                                            std::function<nlohmann::json(const V&)> write) {
+config::Binding<FitOptions>& AddParameterMap(
+    config::Binding<FitOptions>& b, const char* key, const char* desc,
+    std::map<std::string, V> FitOptions::*member, std::shared_ptr<const config::ObjectSpec> spec,
+    std::function<V(const nlohmann::json&, const config::ReadContext&)> item,
+    std::function<nlohmann::json(const V&)> write) {
   return b.CustomObject(
       config::PlainField(key, config::Type::kObject, desc), std::move(spec),
-      [member, item, key = std::string(key)](const nlohmann::json& v, FitOptions& o, const config::ReadContext& at) {
+      [member, item, key = std::string(key)](const nlohmann::json& v, FitOptions& o,
+                                             const config::ReadContext& at) {
         for (auto it = v.begin(); it != v.end(); ++it)
-          (o.*member)[it.key()] = item(it.value(), config::ReadContext{at.source, at.Key(key) + "." + it.key()});
+          (o.*member)[it.key()] =
+              item(it.value(), config::ReadContext{at.source, at.Key(key) + "." + it.key()});
       },
       [member, write, key = std::string(key)](const FitOptions& o, nlohmann::json& j) {
         nlohmann::json m = nlohmann::json::object();
@@ -176,7 +177,8 @@ void FitOptions::Validate() const {
   for (const auto& [n, b] : bounds) {
     Range r = PhysicalRange(n);
     if (!(b.first < b.second))
-      throw Error("bounds." + n + " = [" + FormatNumber(b.first, 12) + ", " + FormatNumber(b.second, 12) +
+      throw Error("bounds." + n + " = [" + FormatNumber(b.first, 12) + ", " +
+                  FormatNumber(b.second, 12) +
                   "] is empty: the lower bound must be below the upper");
     if (!InRange(r, b.first) && !(b.first == r.lower))
       throw Error("bounds." + n + ": lower bound " + FormatNumber(b.first, 12) +
@@ -192,15 +194,16 @@ void FitOptions::Validate() const {
       if (it->second.second < r.upper) r = {r.lower, it->second.second, r.lower_exclusive, false};
     }
     if (!InRange(r, v))
-      throw Error(what + " " + n + " = " + FormatNumber(v, 12) + (UnitOf(n).empty() ? "" : " " + UnitOf(n)) +
-                  " is outside its bounds " + RuleText(n, r));
+      throw Error(what + " " + n + " = " + FormatNumber(v, 12) +
+                  (UnitOf(n).empty() ? "" : " " + UnitOf(n)) + " is outside its bounds " +
+                  RuleText(n, r));
   };
   for (const auto& [n, v] : fixed) within("fixed", n, v);
   for (const auto& [n, v] : initial) within("initial", n, v);
   for (const auto& [n, p] : priors) {
     if (!std::isfinite(p.mean) || !std::isfinite(p.sigma) || !(p.sigma > 0))
-      throw Error("prior on " + n + ": mean " + FormatNumber(p.mean, 12) + ", sigma " + FormatNumber(p.sigma, 12) +
-                  ": both must be finite and sigma > 0");
+      throw Error("prior on " + n + ": mean " + FormatNumber(p.mean, 12) + ", sigma " +
+                  FormatNumber(p.sigma, 12) + ": both must be finite and sigma > 0");
   }
   if (!(loss.scale > 0) || !std::isfinite(loss.scale))
     throw Error("loss scale = " + FormatNumber(loss.scale, 12) + " must be finite and > 0");
@@ -210,36 +213,44 @@ void FitOptions::Validate() const {
 const config::Binding<FitOptions>& FitSpecBinding() {
   using config::Doc;
   static const auto b = [] {
-    config::Binding<FitOptions> f(
-        "roughvib fit spec",
-        "What `roughvib fit` fits: series, model (Eq. (8), (28) or (40)), free, fixed and prior parameters among eps, "
-        "xi_deg, kr, scale, bounds, loss. Every key is also a CLI flag.");
-    f.Ignore(config::PlainField("$schema", config::Type::kString, "Optional schema reference; ignored."))
+    config::Binding<FitOptions> f("roughvib fit spec",
+                                  "What `roughvib fit` fits: series, model (Eq. (8), (28) or "
+                                  "(40)), free, fixed and prior parameters among eps, "
+                                  "xi_deg, kr, scale, bounds, loss. Every key is also a CLI flag.");
+    f.Ignore(config::PlainField("$schema", config::Type::kString,
+                                "Optional schema reference; ignored."))
         .Add("comment", &FitOptions::comment, Doc("Free text; ignored.").OmitEmpty())
-        .Add("name", &FitOptions::name, Doc("Label of the fit in reports (default: the spec's file name).").NoDefault())
+        .Add("name", &FitOptions::name,
+             Doc("Label of the fit in reports (default: the spec's file name).").NoDefault())
         .Add("series", &FitOptions::series,
-             Doc("Series files (data_schema/series.schema.json, CSV, or the peaks command's JSON), relative to this "
+             Doc("Series files (data_schema/series.schema.json, CSV, or the peaks command's JSON), "
+                 "relative to this "
                  "file; fitted jointly.")
                  .NoDefault());
     // How the series files are read: a setting of the reading, not part of the spec a fit
     // reports (so read, never written).
-    config::Field format = config::PlainField("series_format", config::Type::kString,
-                                   "How to read the series files (auto: by extension and content).");
+    config::Field format =
+        config::PlainField("series_format", config::Type::kString,
+                           "How to read the series files (auto: by extension and content).");
     format.enum_values = SeriesFormatNames().List();
     format.default_value = "auto";
     f.Custom(
         format,
         [](const nlohmann::json& v, FitOptions& o, const config::ReadContext& at) {
-          o.series_format = SeriesFormatNames().Parse(v.get<std::string>(), at.source + ": series_format");
+          o.series_format =
+              SeriesFormatNames().Parse(v.get<std::string>(), at.source + ": series_format");
         },
         nullptr);
-    f.Add("slider", &FitOptions::slider, SliderBinding(false), Doc("Slider values for series that do not state them."))
+    f.Add("slider", &FitOptions::slider, SliderBinding(false),
+          Doc("Slider values for series that do not state them."))
         .Add("model", &FitOptions::model, ModelKindNames(),
-             Doc("eq8: pure bouncing; eq28: bouncing with rocking; eq40: Eq. (28)/2 as the paper compares with "
+             Doc("eq8: pure bouncing; eq28: bouncing with rocking; eq40: Eq. (28)/2 as the paper "
+                 "compares with "
                  "measurements."))
         .Custom(
             [] {
-              config::Field f = config::PlainField("free", config::Type::kArray, "Parameters to fit.");
+              config::Field f =
+                  config::PlainField("free", config::Type::kArray, "Parameters to fit.");
               f.item_type = config::Type::kString;
               return f;
             }(),
@@ -260,9 +271,11 @@ const config::Binding<FitOptions>& FitSpecBinding() {
         [](const double& v) { return nlohmann::json(v); });
     auto prior_obj = std::make_shared<config::ObjectSpec>();
     prior_obj->title = "Gaussian prior";
-    config::Field mean = config::PlainField("mean", config::Type::kNumber, "Prior mean (parameter's unit).");
+    config::Field mean =
+        config::PlainField("mean", config::Type::kNumber, "Prior mean (parameter's unit).");
     mean.required = true;
-    config::Field sigma = config::PlainField("sigma", config::Type::kNumber, "Prior standard deviation.");
+    config::Field sigma =
+        config::PlainField("sigma", config::Type::kNumber, "Prior standard deviation.");
     sigma.required = true;
     sigma.minimum = 0;
     sigma.exclusive_minimum = true;
@@ -273,10 +286,12 @@ const config::Binding<FitOptions>& FitSpecBinding() {
         [](const nlohmann::json& v, const config::ReadContext&) {
           return Prior{v["mean"].get<double>(), v["sigma"].get<double>()};
         },
-        [](const Prior& p) { return nlohmann::json{{"mean", p.mean}, {"sigma", p.sigma}}; });
+        [](const Prior& p) {
+          return nlohmann::json{{"mean", p.mean}, {"sigma", p.sigma}};
+        });
     AddParameterMap<double>(
-        f, "initial", "Starting values of free parameters (default: from the data).", &FitOptions::initial,
-        ParamObject("initial values", "Starting value", true, nullptr),
+        f, "initial", "Starting values of free parameters (default: from the data).",
+        &FitOptions::initial, ParamObject("initial values", "Starting value", true, nullptr),
         [](const nlohmann::json& v, const config::ReadContext&) { return v.get<double>(); },
         [](const double& v) { return nlohmann::json(v); });
     AddParameterMap<std::pair<double, double>>(
@@ -286,9 +301,12 @@ const config::Binding<FitOptions>& FitSpecBinding() {
           if (v.size() != 2) throw ConfigError(at.source, at.path, "expected [lower, upper]");
           return std::pair<double, double>{v[0].get<double>(), v[1].get<double>()};
         },
-        [](const std::pair<double, double>& v) { return nlohmann::json{v.first, v.second}; });
-    config::Field loss = config::PlainField("loss", config::Type::kString,
-                                 "squared, huber:SCALE or cauchy:SCALE (SCALE in units of the normalised residual).");
+        [](const std::pair<double, double>& v) {
+          return nlohmann::json{v.first, v.second};
+        });
+    config::Field loss = config::PlainField(
+        "loss", config::Type::kString,
+        "squared, huber:SCALE or cauchy:SCALE (SCALE in units of the normalised residual).");
     f.Custom(
         loss,
         [](const nlohmann::json& v, FitOptions& o, const config::ReadContext& at) {
@@ -300,18 +318,22 @@ const config::Binding<FitOptions>& FitSpecBinding() {
         },
         [](const FitOptions& o, nlohmann::json& j) { j["loss"] = LossName(o.loss); });
     f.Add("sigma_mode", &FitOptions::sigma_mode, SigmaModeNames(),
-          Doc("absolute: sigmas are standard uncertainties (default); scaled: covariance and profile threshold "
+          Doc("absolute: sigmas are standard uncertainties (default); scaled: covariance and "
+              "profile threshold "
               "scaled by the reduced chi-square."))
         .Add("errors_in_variables", &FitOptions::errors_in_variables,
-             Doc("Fit the true load and speed of points that give load_sigma_N / speed_sigma_m_s (weighted "
+             Doc("Fit the true load and speed of points that give load_sigma_N / speed_sigma_m_s "
+                 "(weighted "
                  "orthogonal distance regression)."))
-        .Add("profile", &FitOptions::profile, Doc("Profile-likelihood 95% intervals (else covariance only)."));
+        .Add("profile", &FitOptions::profile,
+             Doc("Profile-likelihood 95% intervals (else covariance only)."));
     return f;
   }();
   return b;
 }
 
-FitOptions FitOptionsFromJson(const nlohmann::json& j, const std::string& source, const std::string& base_dir) {
+FitOptions FitOptionsFromJson(const nlohmann::json& j, const std::string& source,
+                              const std::string& base_dir) {
   FitOptions o = FitSpecBinding().Read(j, {source, ""});
   if (!j.contains("name")) o.name = std::filesystem::path(source).stem().string();
   for (auto& s : o.series) {  // relative to the spec's folder
@@ -343,9 +365,12 @@ ModelKind ParseModelName(std::string_view name) { return ModelKindNames().Parse(
 
 const char* ModelEquation(ModelKind m) {
   switch (m) {
-    case ModelKind::kEq8: return "Eq. (8)";
-    case ModelKind::kEq28: return "Eq. (28)";
-    case ModelKind::kEq40: return "Eq. (40)";
+    case ModelKind::kEq8:
+      return "Eq. (8)";
+    case ModelKind::kEq28:
+      return "Eq. (28)";
+    case ModelKind::kEq40:
+      return "Eq. (40)";
   }
   return "?";
 }

@@ -20,8 +20,8 @@ namespace roughvib::fit {
 // The fit parameters, in user units at the edges:
 //   eps     Poisson coefficient of restitution, 0 <= eps < 1 (Eq. (5))
 //   xi_deg  sawtooth angle in degrees, 0 < xi < 45 (Eq. (1)); "xi" is accepted as an alias
-//   kr      contact offset over width, 0 <= kr <= 0.5 (Eq. (23)); default: each series' slider value
-//   scale   dimensionless frequency scale (> 0) multiplying the model; default fixed at 1
+//   kr      contact offset over width, 0 <= kr <= 0.5 (Eq. (23)); default: each series' slider
+//   value scale   dimensionless frequency scale (> 0) multiplying the model; default fixed at 1
 inline constexpr const char* kParameterNames[] = {"eps", "xi_deg", "kr", "scale"};
 // Maps "xi" to "xi_deg"; throws roughvib::Error for a name that is not a parameter.
 std::string CanonicalParameterName(const std::string& name);
@@ -46,16 +46,16 @@ std::string LossName(const Loss& l);
 enum class SigmaMode { kAbsolute, kScaled };
 
 struct FitOptions {
-  std::string name;                    // label of the fit in reports
+  std::string name;  // label of the fit in reports
   std::string comment;
-  std::vector<std::string> series;     // series files (relative paths: to the spec's folder)
+  std::vector<std::string> series;  // series files (relative paths: to the spec's folder)
   SeriesFormat series_format = SeriesFormat::kAuto;
   Slider slider;                       // fills what the series files lack
   ModelKind model = ModelKind::kEq40;  // the paper compares measurements with Eq. (40)
   std::vector<std::string> free;       // canonical names
   std::map<std::string, double> fixed;
-  std::map<std::string, Prior> priors;            // a prior makes the parameter free
-  std::map<std::string, double> initial;          // starting values of free parameters
+  std::map<std::string, Prior> priors;                      // a prior makes the parameter free
+  std::map<std::string, double> initial;                    // starting values of free parameters
   std::map<std::string, std::pair<double, double>> bounds;  // narrower than the physical range
   Loss loss;
   SigmaMode sigma_mode = SigmaMode::kAbsolute;

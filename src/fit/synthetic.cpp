@@ -43,9 +43,10 @@ Series MakeSyntheticSeries(const SyntheticOptions& o) {
   auto num = [](double v) { return FormatNumber(v, 10); };
   std::ostringstream c;
   c << "SYNTHETIC, not measured: model " << ModelName(o.model) << " with eps = " << num(o.eps)
-    << ", xi = " << num(o.xi_deg) << " deg, scale = " << num(o.scale) << ", m = " << num(*o.slider.mass_kg)
-    << " kg, k_l = " << num(*o.slider.kl) << ", k_r = " << num(*o.slider.kr)
-    << "; Gaussian noise sigma_f = " << num(o.frequency_sigma_Hz) << " Hz";
+    << ", xi = " << num(o.xi_deg) << " deg, scale = " << num(o.scale)
+    << ", m = " << num(*o.slider.mass_kg) << " kg, k_l = " << num(*o.slider.kl)
+    << ", k_r = " << num(*o.slider.kr) << "; Gaussian noise sigma_f = " << num(o.frequency_sigma_Hz)
+    << " Hz";
   if (o.relative_sigma > 0) c << " (+) " << num(o.relative_sigma) << " f";
   if (o.load_sigma_N > 0) c << ", sigma_F = " << num(o.load_sigma_N) << " N";
   if (o.speed_sigma_m_s > 0) c << ", sigma_v = " << num(o.speed_sigma_m_s) << " m/s";

@@ -48,7 +48,9 @@ struct LiveTemporary {
 };
 
 // The temporary-name prefix of `target`: ".NAME.tmp", followed by "PID-RANDOM".
-std::string TemporaryPrefix(const fs::path& target) { return "." + target.filename().string() + ".tmp"; }
+std::string TemporaryPrefix(const fs::path& target) {
+  return "." + target.filename().string() + ".tmp";
+}
 
 fs::path TemporaryBeside(const fs::path& target) {
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -135,7 +137,8 @@ StagedFiles::~StagedFiles() {
   }
 }
 
-void StagedFiles::StageWith(const std::string& path, const std::function<void(const std::string&)>& write) {
+void StagedFiles::StageWith(const std::string& path,
+                            const std::function<void(const std::string&)>& write) {
   RemoveStaleTemporaries(path);
   Entry e{path, TemporaryBeside(fs::path(path)).string(), nullptr};
   e.live = std::make_unique<LiveTemporary>(e.tmp);
@@ -161,8 +164,9 @@ void StagedFiles::Commit() {
       // Renames in one folder do not allocate space; this is a permissions or vanished-folder
       // failure. What was renamed stays; the rest is removed by the destructor.
       entries_.erase(entries_.begin(), entries_.begin() + static_cast<std::ptrdiff_t>(i));
-      throw Error(entries_.front().target + ": cannot rename temporary file into place: " + ec.message() +
-                  " (" + std::to_string(i) + " of the set's files were already replaced)");
+      throw Error(entries_.front().target +
+                  ": cannot rename temporary file into place: " + ec.message() + " (" +
+                  std::to_string(i) + " of the set's files were already replaced)");
     }
   }
   entries_.clear();

@@ -29,7 +29,8 @@ class StagedFiles {
   StagedFiles(const StagedFiles&) = delete;
   StagedFiles& operator=(const StagedFiles&) = delete;
   void Stage(const std::string& path, const std::string& content);
-  void StageWith(const std::string& path, const std::function<void(const std::string& temporary_path)>& write);
+  void StageWith(const std::string& path,
+                 const std::function<void(const std::string& temporary_path)>& write);
   void Commit();
 
  private:

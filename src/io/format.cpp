@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/errors.h"
 #include "io/internal/checks.h"
 #include "io/internal/text.h"
 #include "io/units.h"
-#include "common/errors.h"
 
 namespace roughvib::io {
 
@@ -43,7 +43,8 @@ std::string DetectFormat(const std::string& path) {
   bool best_ext = false;
   for (const auto& r : Formats()) {
     const int score = r.sniff(head, ext);
-    const bool ext_match = std::find(r.extensions.begin(), r.extensions.end(), ext) != r.extensions.end();
+    const bool ext_match =
+        std::find(r.extensions.begin(), r.extensions.end(), ext) != r.extensions.end();
     if (score > best_score || (score == best_score && score > 0 && ext_match && !best_ext)) {
       best = &r;
       best_score = score;
@@ -60,9 +61,11 @@ Record ReadRecord(const std::string& path, const ImportOptions& options) {
   internal::CheckRegularFile(path);
   const std::string name = options.format.empty() ? DetectFormat(path) : options.format;
   const auto& all = Formats();
-  const auto it = std::find_if(all.begin(), all.end(), [&](const FormatReader& r) { return r.name == name; });
+  const auto it =
+      std::find_if(all.begin(), all.end(), [&](const FormatReader& r) { return r.name == name; });
   if (it == all.end())
-    throw Error(path + ": format \"" + name + "\" is not supported (supported: " + Supported() + ")");
+    throw Error(path + ": format \"" + name + "\" is not supported (supported: " + Supported() +
+                ")");
   Record record = it->read(path, options);
   if (record.source_file.empty()) record.source_file = path;
   if (record.source_format.empty()) record.source_format = it->name;
@@ -91,8 +94,11 @@ void CheckRecord(Record& record, const std::string& shown_as) {
     for (std::size_t k = 0; k < c.samples.size(); ++k)
       if (!std::isfinite(c.samples[k])) {
         bad.push_back(file + ": channel \"" + c.name + "\": sample " + std::to_string(k) + " is " +
-                      (std::isnan(c.samples[k]) ? "NaN" : c.samples[k] > 0 ? "+Inf" : "-Inf") + " (t = " +
-                      internal::Exact(c.t0_s + static_cast<double>(k) * c.dt_s) + " s); expected finite samples");
+                      (std::isnan(c.samples[k]) ? "NaN"
+                       : c.samples[k] > 0       ? "+Inf"
+                                                : "-Inf") +
+                      " (t = " + internal::Exact(c.t0_s + static_cast<double>(k) * c.dt_s) +
+                      " s); expected finite samples");
         record.attributes["dropped_channels"][c.name] = bad.back();
         break;
       }
@@ -103,7 +109,8 @@ void CheckRecord(Record& record, const std::string& shown_as) {
     for (Channel& c : record.channels)
       if (!record.attributes["dropped_channels"].contains(c.name)) kept.push_back(std::move(c));
     record.channels = std::move(kept);
-    for (const std::string& b : bad) record.warnings.push_back(b + "; that channel is left out, the others are read");
+    for (const std::string& b : bad)
+      record.warnings.push_back(b + "; that channel is left out, the others are read");
   }
   // A unit roughvib does not know stays as written, its samples unconverted: say so once.
   for (const Channel& c : record.channels)
@@ -131,10 +138,10 @@ void CheckRegularFile(const std::string& path) {
   const auto st = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
     throw Error(path + ": not a regular file (" +
-                (std::filesystem::is_fifo(st) ? std::string("a FIFO")
+                (std::filesystem::is_fifo(st)        ? std::string("a FIFO")
                  : std::filesystem::is_directory(st) ? std::string("a folder")
-                 : std::filesystem::is_socket(st) ? std::string("a socket")
-                                                   : std::string("a device")) +
+                 : std::filesystem::is_socket(st)    ? std::string("a socket")
+                                                     : std::string("a device")) +
                 "); roughvib reads recordings from files");
 }
 
@@ -150,19 +157,23 @@ void CheckTimeBase(const std::string& file, const Channel& c) {
   // interval is a damaged or misread field (a denormal increment gives an infinite rate).
   constexpr double kMinRate_Hz = 1e-6, kMaxRate_Hz = 1e12;
   const double rate = 1.0 / c.dt_s;
-  if (!(c.dt_s > 0) || !std::isfinite(c.dt_s) || !std::isfinite(rate) || rate < kMinRate_Hz || rate > kMaxRate_Hz) {
+  if (!(c.dt_s > 0) || !std::isfinite(c.dt_s) || !std::isfinite(rate) || rate < kMinRate_Hz ||
+      rate > kMaxRate_Hz) {
     std::string from;
     if (auto it = c.attributes.find("time_base_from"); it != c.attributes.end() && it->is_string())
       from = " (from the file's " + it->get<std::string>() + ")";
-    throw Error(where + ": sample interval dt_s = " + internal::Exact(c.dt_s) + " s" + from + ", a rate of " +
-                internal::Exact(rate) + " Hz; expected a rate between 1e-06 and 1e+12 Hz (give the rate with --rate-Hz)");
+    throw Error(where + ": sample interval dt_s = " + internal::Exact(c.dt_s) + " s" + from +
+                ", a rate of " + internal::Exact(rate) +
+                " Hz; expected a rate between 1e-06 and 1e+12 Hz (give the rate with --rate-Hz)");
   }
 }
 
-
 ClipScanner::ClipScanner(std::string file, std::string channel, double range_m, std::size_t min_run)
-    : file_(std::move(file)), channel_(std::move(channel)), limit_(range_m * (1 - 1e-9)),
-      range_(range_m), min_run_(min_run) {}
+    : file_(std::move(file)),
+      channel_(std::move(channel)),
+      limit_(range_m * (1 - 1e-9)),
+      range_(range_m),
+      min_run_(min_run) {}
 
 void ClipScanner::Feed(const double* x, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i, ++index_) {
@@ -185,8 +196,8 @@ void ClipScanner::Close() {
   if (run_ >= min_run_) {
     ++runs_;
     if (warnings_.size() < 10)
-      warnings_.push_back(file_ + ": channel \"" + channel_ + "\": gauge clipping: " +
-                          std::to_string(run_) + " samples from sample " +
+      warnings_.push_back(file_ + ": channel \"" + channel_ +
+                          "\": gauge clipping: " + std::to_string(run_) + " samples from sample " +
                           std::to_string(run_start_) + " pinned at value " + Exact(run_value_) +
                           " m (gauge range +-" + Exact(range_) + " m)");
   }

@@ -26,8 +26,8 @@ struct ImportOptions {
   // one missing sample (io/internal/timebase.h). Beyond it: an error, or --resample.
   double max_time_jitter = 0.25;
   // WAV and other audio containers: physical units per full-scale (samples are [-1, 1)).
-  std::optional<double> calibration;       // e.g. 50e-6 m per full scale
-  std::string calibration_unit;            // SI unit after calibration, e.g. "m"
+  std::optional<double> calibration;  // e.g. 50e-6 m per full scale
+  std::string calibration_unit;       // SI unit after calibration, e.g. "m"
   // Sample rate [Hz] for files that store samples without a time base (MAT files without a time
   // vector or fs/dt variable, TDMS channels without wf_increment). When set it overrides what the
   // file says (the record notes the override in its attributes). Must be > 0.
@@ -42,8 +42,8 @@ struct ImportOptions {
 };
 
 struct FormatReader {
-  std::string name;                           // "csv", "tdms", ...
-  std::vector<std::string> extensions;        // lower case, with dot: ".csv", ".tsv"
+  std::string name;                     // "csv", "tdms", ...
+  std::vector<std::string> extensions;  // lower case, with dot: ".csv", ".tsv"
   // Returns a confidence 0..100 that `head` (the first bytes of the file, up to 4 KiB) is this
   // format; `extension` is lower case with the dot. 0 = certainly not.
   int (*sniff)(std::span<const std::uint8_t> head, std::string_view extension);

@@ -14,6 +14,8 @@
 #include <optional>
 #include <thread>
 
+#include "common/errors.h"
+#include "common/provenance.h"
 #include "io/atomic_file.h"
 #include "io/format.h"
 #include "io/formats/readers.h"
@@ -21,8 +23,6 @@
 #include "io/internal/hdf5_util.h"
 #include "io/internal/text.h"
 #include "io/record_layout.h"  // generated: kRecordLayoutJson
-#include "common/errors.h"
-#include "common/provenance.h"
 
 namespace roughvib::io {
 
@@ -63,15 +63,17 @@ void AttrStr(hid_t obj, const char* name, const std::string& value, const std::s
 
 void AttrDouble(hid_t obj, const char* name, double v, const std::string& file) {
   Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  Id a = Check(H5Acreate2(obj, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, file,
-               std::string("cannot create attribute ") + name);
+  Id a = Check(H5Acreate2(obj, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+               file, std::string("cannot create attribute ") + name);
   CheckErr(H5Awrite(a, H5T_NATIVE_DOUBLE, &v), file, std::string("cannot write attribute ") + name);
 }
 
-void ScalarDouble(hid_t group, const char* name, double v, const char* units, const std::string& file) {
+void ScalarDouble(hid_t group, const char* name, double v, const char* units,
+                  const std::string& file) {
   Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  Id d = Check(H5Dcreate2(group, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-               H5Dclose, file, std::string("cannot create dataset ") + name);
+  Id d =
+      Check(H5Dcreate2(group, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+            H5Dclose, file, std::string("cannot create dataset ") + name);
   CheckErr(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v), file,
            std::string("cannot write dataset ") + name);
   AttrStr(d, "units", units, file);
@@ -80,10 +82,11 @@ void ScalarDouble(hid_t group, const char* name, double v, const char* units, co
 void ScalarString(hid_t group, const char* name, const std::string& v, const std::string& file) {
   Id type = internal::Utf8StringType();
   Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  Id d = Check(H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
-               file, std::string("cannot create dataset ") + name);
+  Id d = Check(H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+               H5Dclose, file, std::string("cannot create dataset ") + name);
   const char* p = v.c_str();
-  CheckErr(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), file, std::string("cannot write ") + name);
+  CheckErr(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), file,
+           std::string("cannot write ") + name);
 }
 
 Id Group(hid_t parent, const char* name, const std::string& file) {
@@ -110,7 +113,8 @@ bool Exists(hid_t loc, const std::string& path) {
   while (true) {
     pos = path.find('/', pos + 1);
     const std::string prefix = path.substr(0, pos);
-    if (!prefix.empty() && prefix != "/" && H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (!prefix.empty() && prefix != "/" && H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0)
+      return false;
     if (pos == std::string::npos) return true;
   }
 }
@@ -163,10 +167,10 @@ struct Hdf5RecordWriter::Impl {
   Id file, channels;
   struct Chan {
     Id group, data;
-    hsize_t size = 0;           // samples appended
-    hsize_t chunks_sent = 0;    // chunks handed to the pipeline
+    hsize_t size = 0;             // samples appended
+    hsize_t chunks_sent = 0;      // chunks handed to the pipeline
     std::vector<double> pending;  // samples of the chunk being filled
-    double quantum = 0;         // > 0: stored as int16 (options.integer_quantum)
+    double quantum = 0;           // > 0: stored as int16 (options.integer_quantum)
   };
   std::vector<Chan> chans;
   struct Job {
@@ -180,7 +184,8 @@ struct Hdf5RecordWriter::Impl {
   bool direct() const { return options.deflate_level > 0 && options.integer_quantum.empty(); }
   hsize_t chunk() const { return std::max<hsize_t>(1, options.chunk_samples); }
 
-  static std::vector<unsigned char> Encode(std::vector<double> block, bool shuffle, int level, int strategy) {
+  static std::vector<unsigned char> Encode(std::vector<double> block, bool shuffle, int level,
+                                           int strategy) {
     const std::size_t n = block.size(), bytes = n * sizeof(double);
     std::vector<unsigned char> raw(bytes);
     const auto* in = reinterpret_cast<const unsigned char*>(block.data());
@@ -217,7 +222,9 @@ struct Hdf5RecordWriter::Impl {
     const bool shuffle = options.shuffle;
     const int level = std::min(options.deflate_level, 9);
     const int strategy = options.deflate_rle ? Z_RLE : Z_DEFAULT_STRATEGY;
-    in_flight.push_back({k, c.chunks_sent++, std::async(std::launch::async, Encode, std::move(block), shuffle, level, strategy)});
+    in_flight.push_back(
+        {k, c.chunks_sent++,
+         std::async(std::launch::async, Encode, std::move(block), shuffle, level, strategy)});
     while (in_flight.size() > max_in_flight) WriteOldest();
   }
 
@@ -246,8 +253,8 @@ Hdf5RecordWriter::Hdf5RecordWriter(const std::string& path, const Hdf5WriteOptio
   Quiet();
   impl_->path = path;
   impl_->options = options;
-  impl_->file = Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, path,
-                      "cannot create HDF5 file");
+  impl_->file = Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                      path, "cannot create HDF5 file");
   impl_->channels = Group(impl_->file, "channels", path);
   impl_->max_in_flight = 2 * std::max(1u, std::thread::hardware_concurrency());
 }
@@ -267,7 +274,8 @@ std::size_t Hdf5RecordWriter::AddChannel(const Channel& channel) {
   hsize_t chunk[1] = {std::max<hsize_t>(1, m.options.chunk_samples)};
   H5Pset_chunk(dcpl, 1, chunk);
   if (m.options.shuffle) H5Pset_shuffle(dcpl);
-  if (m.options.deflate_level > 0) H5Pset_deflate(dcpl, static_cast<unsigned>(std::min(m.options.deflate_level, 9)));
+  if (m.options.deflate_level > 0)
+    H5Pset_deflate(dcpl, static_cast<unsigned>(std::min(m.options.deflate_level, 9)));
   const auto quantum = m.options.integer_quantum.find(channel.name);
   c.quantum = quantum == m.options.integer_quantum.end() ? 0.0 : quantum->second;
   const hid_t type = c.quantum > 0 ? H5T_STD_I16LE : H5T_IEEE_F64LE;
@@ -340,9 +348,11 @@ void Hdf5RecordWriter::Finish(const Record& r) {
     AttrDouble(c.data, "offset", 0.0, f);
     AttrDouble(c.data, "resolution", integer ? c.quantum : -1.0, f);
     Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    Id st = Check(H5Dcreate2(c.group, "starting_time", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    Id st = Check(H5Dcreate2(c.group, "starting_time", H5T_IEEE_F64LE, space, H5P_DEFAULT,
+                             H5P_DEFAULT, H5P_DEFAULT),
                   H5Dclose, f, "cannot create starting_time");
-    CheckErr(H5Dwrite(st, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &ch.t0_s), f, "cannot write starting_time");
+    CheckErr(H5Dwrite(st, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &ch.t0_s), f,
+             "cannot write starting_time");
     AttrDouble(st, "rate", ch.rate_Hz(), f);
     AttrDouble(st, "dt_s", ch.dt_s, f);
     AttrStr(st, "unit", "seconds", f);
@@ -358,9 +368,12 @@ void Hdf5RecordWriter::Finish(const Record& r) {
   Id meta = Group(m.file, "metadata", f);
   Id op = Group(meta, "operating_point", f);
   if (r.operating_point.load_N) ScalarDouble(op, "load_N", *r.operating_point.load_N, "N", f);
-  if (r.operating_point.speed_m_s) ScalarDouble(op, "speed_m_s", *r.operating_point.speed_m_s, "m/s", f);
-  if (r.operating_point.spindle_rpm) ScalarDouble(op, "spindle_rpm", *r.operating_point.spindle_rpm, "rpm", f);
-  if (!r.operating_point.rpm_channel.empty()) ScalarString(op, "rpm_channel", r.operating_point.rpm_channel, f);
+  if (r.operating_point.speed_m_s)
+    ScalarDouble(op, "speed_m_s", *r.operating_point.speed_m_s, "m/s", f);
+  if (r.operating_point.spindle_rpm)
+    ScalarDouble(op, "spindle_rpm", *r.operating_point.spindle_rpm, "rpm", f);
+  if (!r.operating_point.rpm_channel.empty())
+    ScalarString(op, "rpm_channel", r.operating_point.rpm_channel, f);
   if (!r.surface.empty()) ScalarString(meta, "surface", r.surface, f);
   Id slider = Group(meta, "slider", f);
   if (r.slider.mass_kg) ScalarDouble(slider, "mass_kg", *r.slider.mass_kg, "kg", f);
@@ -371,7 +384,8 @@ void Hdf5RecordWriter::Finish(const Record& r) {
   if (r.gauge.range_m) ScalarDouble(gauge, "range_m", *r.gauge.range_m, "m", f);
   if (r.gauge.resolution_m) ScalarDouble(gauge, "resolution_m", *r.gauge.resolution_m, "m", f);
   if (r.gauge.bandwidth_Hz) ScalarDouble(gauge, "bandwidth_Hz", *r.gauge.bandwidth_Hz, "Hz", f);
-  if (r.gauge.sensitivity_V_per_m) ScalarDouble(gauge, "sensitivity_V_per_m", *r.gauge.sensitivity_V_per_m, "V/m", f);
+  if (r.gauge.sensitivity_V_per_m)
+    ScalarDouble(gauge, "sensitivity_V_per_m", *r.gauge.sensitivity_V_per_m, "V/m", f);
   gauge = Id();
   slider = Id();
   op = Id();
@@ -382,7 +396,8 @@ void Hdf5RecordWriter::Finish(const Record& r) {
   m.file = Id();
 }
 
-void WriteHdf5Record(const Record& record, const std::string& path, const Hdf5WriteOptions& options) {
+void WriteHdf5Record(const Record& record, const std::string& path,
+                     const Hdf5WriteOptions& options) {
   WriteFileAtomicWith(path, [&](const std::string& tmp) {
     Hdf5RecordWriter w(tmp, options);
     for (const Channel& c : record.channels) {
@@ -399,14 +414,17 @@ Record ReadHdf5Record(const std::string& path) {
   Quiet();
   if (H5Fis_hdf5(path.c_str()) <= 0) Fail(path, "not an HDF5 file (or unreadable)");
   CheckHdf5BeforeReading(path);  // before libhdf5 trusts them
-  Id file = Check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path, "cannot open HDF5 file");
+  Id file = Check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
+                  "cannot open HDF5 file");
   const auto schema = AttrString(file, "schema");
   if (!schema || *schema != kRecordSchema)
-    Fail(path, "not a roughvib record: root attribute schema = " + (schema ? "\"" + *schema + "\"" : std::string("(absent)")) +
-                   ", expected \"" + kRecordSchema + "\"");
+    Fail(path, "not a roughvib record: root attribute schema = " +
+                   (schema ? "\"" + *schema + "\"" : std::string("(absent)")) + ", expected \"" +
+                   kRecordSchema + "\"");
   const auto version = AttrString(file, "schema_version").value_or("");
   if (version.substr(0, 2) != "1.")
-    Fail(path, "record schema_version \"" + version + "\" is not supported (this roughvib reads 1.x)");
+    Fail(path,
+         "record schema_version \"" + version + "\" is not supported (this roughvib reads 1.x)");
   Record r;
   r.source_file = AttrString(file, "source_file").value_or(path);
   r.source_format = AttrString(file, "source_format").value_or("hdf5");
@@ -415,10 +433,12 @@ Record ReadHdf5Record(const std::string& path) {
   if (warnings.is_array())
     for (const auto& w : warnings) r.warnings.push_back(w.get<std::string>());
   if (!Exists(file, "/channels")) Fail(path, "/channels: group missing");
-  Id chans = Check(H5Gopen2(file, "/channels", H5P_DEFAULT), H5Gclose, path, "/channels: cannot open");
+  Id chans =
+      Check(H5Gopen2(file, "/channels", H5P_DEFAULT), H5Gclose, path, "/channels: cannot open");
   for (const std::string& g : Members(chans)) {
     const std::string where = path + ": /channels/" + g;
-    Id grp = Check(H5Gopen2(chans, g.c_str(), H5P_DEFAULT), H5Gclose, path, "/channels/" + g + ": not a group");
+    Id grp = Check(H5Gopen2(chans, g.c_str(), H5P_DEFAULT), H5Gclose, path,
+                   "/channels/" + g + ": not a group");
     Channel c;
     c.name = AttrString(grp, "name").value_or(g);
     c.unit = AttrString(grp, "unit").value_or("");
@@ -427,7 +447,8 @@ Record ReadHdf5Record(const std::string& path) {
     c.si_offset = AttrNumber(grp, "si_offset").value_or(0.0);
     c.attributes = ParseJsonAttr(grp, "attributes", where);
     if (H5Lexists(grp, "data", H5P_DEFAULT) <= 0) Fail(where, "dataset data missing");
-    Id d = Check(H5Dopen2(grp, "data", H5P_DEFAULT), H5Dclose, path, "/channels/" + g + "/data: cannot open");
+    Id d = Check(H5Dopen2(grp, "data", H5P_DEFAULT), H5Dclose, path,
+                 "/channels/" + g + "/data: cannot open");
     Id space(H5Dget_space(d), H5Sclose);
     if (H5Sget_simple_extent_ndims(space) != 1) Fail(where, "data: expected a 1-D dataset");
     const hssize_t n = H5Sget_simple_extent_npoints(space);
@@ -439,23 +460,29 @@ Record ReadHdf5Record(const std::string& path) {
     const double conversion = AttrNumber(d, "conversion").value_or(1.0);
     const double offset = AttrNumber(d, "offset").value_or(0.0);
     if (cls == H5T_FLOAT) {
-      if (n > 0) CheckErr(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, c.samples.data()), path,
-                          "/channels/" + g + "/data: read failed (corrupt or truncated file?)");
+      if (n > 0)
+        CheckErr(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, c.samples.data()),
+                 path, "/channels/" + g + "/data: read failed (corrupt or truncated file?)");
       if (conversion != 1.0 || offset != 0.0)
         for (double& v : c.samples) v = v * conversion + offset;
     } else if (cls == H5T_INTEGER) {
       // Raw ADC counts (NWB): physical = data * conversion + offset.
       std::vector<long long> raw(static_cast<std::size_t>(n));
-      if (n > 0) CheckErr(H5Dread(d, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), path,
-                          "/channels/" + g + "/data: read failed (corrupt or truncated file?)");
-      for (std::size_t k = 0; k < raw.size(); ++k) c.samples[k] = static_cast<double>(raw[k]) * conversion + offset;
+      if (n > 0)
+        CheckErr(H5Dread(d, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), path,
+                 "/channels/" + g + "/data: read failed (corrupt or truncated file?)");
+      for (std::size_t k = 0; k < raw.size(); ++k)
+        c.samples[k] = static_cast<double>(raw[k]) * conversion + offset;
       c.attributes["raw_integer_data"] = {{"conversion", conversion}, {"offset", offset}};
     } else {
       Fail(where, "data: expected a float or integer dataset");
     }
-    if (H5Lexists(grp, "starting_time", H5P_DEFAULT) <= 0) Fail(where, "dataset starting_time missing");
-    Id st = Check(H5Dopen2(grp, "starting_time", H5P_DEFAULT), H5Dclose, path, "/channels/" + g + "/starting_time");
-    CheckErr(H5Dread(st, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &c.t0_s), path, "starting_time: read failed");
+    if (H5Lexists(grp, "starting_time", H5P_DEFAULT) <= 0)
+      Fail(where, "dataset starting_time missing");
+    Id st = Check(H5Dopen2(grp, "starting_time", H5P_DEFAULT), H5Dclose, path,
+                  "/channels/" + g + "/starting_time");
+    CheckErr(H5Dread(st, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &c.t0_s), path,
+             "starting_time: read failed");
     if (const auto dt = AttrNumber(st, "dt_s")) {
       c.dt_s = *dt;
     } else if (const auto rate = AttrNumber(st, "rate"); rate && *rate > 0) {
@@ -502,10 +529,14 @@ std::string ParentGroup(const std::string& path) {
 
 const char* TypeClass(hid_t type) {
   switch (H5Tget_class(type)) {
-    case H5T_FLOAT: return "float";
-    case H5T_INTEGER: return "integer";
-    case H5T_STRING: return "string";
-    default: return "other";
+    case H5T_FLOAT:
+      return "float";
+    case H5T_INTEGER:
+      return "integer";
+    case H5T_STRING:
+      return "string";
+    default:
+      return "other";
   }
 }
 
@@ -517,7 +548,9 @@ bool TypeOk(const std::string& want, const std::string& got) {
 struct Problems {
   const std::string& path;
   std::vector<std::string> list;
-  void Add(const std::string& obj, const std::string& what) { list.push_back(path + ": " + obj + ": " + what); }
+  void Add(const std::string& obj, const std::string& what) {
+    list.push_back(path + ": " + obj + ": " + what);
+  }
 };
 
 // Every object below the root of `file`, by absolute path, with its kind ("group", "dataset",
@@ -551,10 +584,13 @@ void CheckDataset(hid_t obj, const std::string& p, const nlohmann::json& spec, P
     problems.Add(p, "rank " + std::to_string(rank) + ", expected " + spec["rank"].dump());
   if (!spec.value("chunked", false) && !spec.contains("filters")) return;
   Id dcpl(H5Dget_create_plist(obj), H5Pclose);
-  if (spec.value("chunked", false) && H5Pget_layout(dcpl) != H5D_CHUNKED) problems.Add(p, "dataset is not chunked");
+  if (spec.value("chunked", false) && H5Pget_layout(dcpl) != H5D_CHUNKED)
+    problems.Add(p, "dataset is not chunked");
   const nlohmann::json filters = spec.value("filters", nlohmann::json::array());
   for (const auto& fname : filters) {
-    const H5Z_filter_t want = fname == "deflate" ? H5Z_FILTER_DEFLATE : fname == "shuffle" ? H5Z_FILTER_SHUFFLE : -1;
+    const H5Z_filter_t want = fname == "deflate"   ? H5Z_FILTER_DEFLATE
+                              : fname == "shuffle" ? H5Z_FILTER_SHUFFLE
+                                                   : -1;
     bool found = false;
     for (int i = 0; i < H5Pget_nfilters(dcpl); ++i) {
       unsigned flags = 0;
@@ -562,7 +598,9 @@ void CheckDataset(hid_t obj, const std::string& p, const nlohmann::json& spec, P
       unsigned cd[8];
       char name[64];
       unsigned config = 0;
-      if (H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &nelem, cd, sizeof name, name, &config) == want) found = true;
+      if (H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &nelem, cd, sizeof name, name,
+                         &config) == want)
+        found = true;
     }
     if (!found) problems.Add(p, "dataset lacks the " + fname.get<std::string>() + " filter");
   }
@@ -570,7 +608,8 @@ void CheckDataset(hid_t obj, const std::string& p, const nlohmann::json& spec, P
 
 // The attributes of `obj` at `p` against the layout entry's "attributes": presence when
 // required, type, and for strings "const", "enum", "json", for numbers "const", "positive".
-void CheckAttributes(hid_t obj, const std::string& p, const nlohmann::json& spec, Problems& problems) {
+void CheckAttributes(hid_t obj, const std::string& p, const nlohmann::json& spec,
+                     Problems& problems) {
   const nlohmann::json attr_specs = spec.value("attributes", nlohmann::json::object());
   for (const auto& [aname, aspec] : attr_specs.items()) {
     if (H5Aexists(obj, aname.c_str()) <= 0) {
@@ -581,18 +620,23 @@ void CheckAttributes(hid_t obj, const std::string& p, const nlohmann::json& spec
     Id type(H5Aget_type(a), H5Tclose);
     const std::string cls = TypeClass(type);
     if (aspec.contains("type") && !TypeOk(aspec["type"], cls)) {
-      problems.Add(p, "attribute " + aname + " has type " + cls + ", expected " + aspec["type"].get<std::string>());
+      problems.Add(p, "attribute " + aname + " has type " + cls + ", expected " +
+                          aspec["type"].get<std::string>());
       continue;
     }
     if (cls == "string") {
       const std::string v = ReadString(a, true).value_or("");
       if (aspec.contains("const") && aspec["const"] != v)
-        problems.Add(p, "attribute " + aname + " = \"" + v + "\", expected " + aspec["const"].dump());
-      if (aspec.contains("enum") && std::find(aspec["enum"].begin(), aspec["enum"].end(), v) == aspec["enum"].end())
-        problems.Add(p, "attribute " + aname + " = \"" + v + "\", expected one of " + aspec["enum"].dump());
+        problems.Add(p,
+                     "attribute " + aname + " = \"" + v + "\", expected " + aspec["const"].dump());
+      if (aspec.contains("enum") &&
+          std::find(aspec["enum"].begin(), aspec["enum"].end(), v) == aspec["enum"].end())
+        problems.Add(
+            p, "attribute " + aname + " = \"" + v + "\", expected one of " + aspec["enum"].dump());
       if (aspec.value("json", false)) {
         try {
-          if (nlohmann::json::parse(v).is_discarded()) problems.Add(p, "attribute " + aname + " is not valid JSON");
+          if (nlohmann::json::parse(v).is_discarded())
+            problems.Add(p, "attribute " + aname + " is not valid JSON");
         } catch (const nlohmann::json::exception&) {
           problems.Add(p, "attribute " + aname + " is not valid JSON");
         }
@@ -600,7 +644,8 @@ void CheckAttributes(hid_t obj, const std::string& p, const nlohmann::json& spec
     } else {
       const auto v = AttrNumber(obj, aname.c_str());
       if (v && aspec.contains("const") && aspec["const"].get<double>() != *v)
-        problems.Add(p, "attribute " + aname + " = " + Exact(*v) + ", expected " + aspec["const"].dump());
+        problems.Add(
+            p, "attribute " + aname + " = " + Exact(*v) + ", expected " + aspec["const"].dump());
       if (v && aspec.value("positive", false) && !(*v > 0))
         problems.Add(p, "attribute " + aname + " = " + Exact(*v) + ", expected > 0");
     }
@@ -609,16 +654,18 @@ void CheckAttributes(hid_t obj, const std::string& p, const nlohmann::json& spec
 
 // One layout entry: its objects present when required (and at least "min_count"), each of
 // the "kind" it names, its datasets and attributes as described.
-void CheckSpec(hid_t file, const nlohmann::json& spec, const std::map<std::string, std::string>& objects,
-               Problems& problems) {
+void CheckSpec(hid_t file, const nlohmann::json& spec,
+               const std::map<std::string, std::string>& objects, Problems& problems) {
   const std::string pattern = spec.at("path");
   std::vector<std::string> hits;
   for (const auto& [p, kind] : objects)
     if (Match(pattern, p)) hits.push_back(p);
   const bool required = spec.value("required", false);
-  if (required && hits.empty()) problems.Add(pattern, "required " + spec.value("kind", std::string("object")) + " missing");
+  if (required && hits.empty())
+    problems.Add(pattern, "required " + spec.value("kind", std::string("object")) + " missing");
   if (spec.contains("min_count") && hits.size() < spec["min_count"].get<std::size_t>())
-    problems.Add(pattern, "expected at least " + spec["min_count"].dump() + " of these, found " + std::to_string(hits.size()));
+    problems.Add(pattern, "expected at least " + spec["min_count"].dump() + " of these, found " +
+                              std::to_string(hits.size()));
   for (const std::string& p : hits) {
     const std::string kind = objects.at(p);
     if (spec.contains("kind") && spec["kind"] != kind) {
@@ -636,8 +683,8 @@ void CheckSpec(hid_t file, const nlohmann::json& spec, const std::map<std::strin
 }
 
 // Closed groups: every member of a group the layout lists as "closed" must be described.
-void CheckClosedGroups(const std::map<std::string, std::string>& objects, const nlohmann::json& layout,
-                       Problems& problems) {
+void CheckClosedGroups(const std::map<std::string, std::string>& objects,
+                       const nlohmann::json& layout, Problems& problems) {
   const auto& specs = layout.at("objects");
   for (const auto& [p, kind] : objects) {
     if (p == "/") continue;
@@ -649,7 +696,9 @@ void CheckClosedGroups(const std::map<std::string, std::string>& objects, const 
     bool described = false;
     for (const auto& spec : specs)
       if (Match(spec.at("path").get<std::string>(), p)) described = true;
-    if (!described) problems.Add(p, "unexpected " + kind + " (not in the record layout " + layout.value("schema_version", std::string()) + ")");
+    if (!described)
+      problems.Add(p, "unexpected " + kind + " (not in the record layout " +
+                          layout.value("schema_version", std::string()) + ")");
   }
 }
 

@@ -17,11 +17,11 @@ inline constexpr const char* kRecordSchema = "roughvib.record";
 inline constexpr const char* kRecordSchemaVersion = "1.0";
 
 struct Hdf5WriteOptions {
-  int deflate_level = 1;              // 0..9; 1 is the fastest level that still halves rig data
-  bool shuffle = true;                // byte shuffle before deflate (doubles compress ~2x better)
-  bool deflate_rle = true;            // zlib's Z_RLE strategy: same format, several times faster
+  int deflate_level = 1;                // 0..9; 1 is the fastest level that still halves rig data
+  bool shuffle = true;                  // byte shuffle before deflate (doubles compress ~2x better)
+  bool deflate_rle = true;              // zlib's Z_RLE strategy: same format, several times faster
   std::size_t chunk_samples = 1 << 16;  // samples per chunk (512 KiB of doubles)
-  std::string command;                // provenance: the command line that made the file
+  std::string command;                  // provenance: the command line that made the file
   // Channels named here are stored as 16-bit integers, data = round(value / quantum), with NWB
   // @conversion = quantum (a quantised gauge, e.g. 1e-6 m for 1 um resolution, compresses ~4x
   // better than float64). A value outside +-32767 quanta throws. Others: float64 (default).
@@ -31,7 +31,8 @@ struct Hdf5WriteOptions {
 
 // Writes `record` to `path` atomically (temporary file renamed into place). Throws
 // roughvib::Error naming the path on failure; `path` is then untouched.
-void WriteHdf5Record(const Record& record, const std::string& path, const Hdf5WriteOptions& options = {});
+void WriteHdf5Record(const Record& record, const std::string& path,
+                     const Hdf5WriteOptions& options = {});
 
 // Reads a record written by WriteHdf5Record (or by any tool following the layout, e.g. raw ADC
 // integers with NWB `conversion`/`offset`). Throws roughvib::Error naming file and object.

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cstring>
 
+#include "common/errors.h"
 #include "io/internal/hdf5_id.h"
 #include "io/internal/hdf5_util.h"
-#include "common/errors.h"
 
 namespace roughvib::io {
 
@@ -27,16 +27,18 @@ struct Hdf5Tree::Impl {
     if (!o.valid()) Fail(object + ": cannot open object");
     return o;
   }
-  void WriteAttr(const std::string& object, const std::string& name, hid_t file_type, hid_t mem_type,
-                 const void* value) {
+  void WriteAttr(const std::string& object, const std::string& name, hid_t file_type,
+                 hid_t mem_type, const void* value) {
     Id o = Open(object);
     if (H5Aexists(o, name.c_str()) > 0) H5Adelete(o, name.c_str());
     Id space(H5Screate(H5S_SCALAR), H5Sclose);
     Id a(H5Acreate2(o, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    if (!a.valid() || H5Awrite(a, mem_type, value) < 0) Fail(object + ": cannot write attribute " + name);
+    if (!a.valid() || H5Awrite(a, mem_type, value) < 0)
+      Fail(object + ": cannot write attribute " + name);
   }
-  void Dataset(const std::string& where, hid_t file_type, hid_t mem_type, const void* data, std::uint64_t count,
-               const std::vector<std::uint64_t>& dims_in, const std::string& units) {
+  void Dataset(const std::string& where, hid_t file_type, hid_t mem_type, const void* data,
+               std::uint64_t count, const std::vector<std::uint64_t>& dims_in,
+               const std::string& units) {
     std::vector<hsize_t> dims(dims_in.empty() ? 1 : dims_in.size(), count);
     std::copy(dims_in.begin(), dims_in.end(), dims.begin());
     std::uint64_t product = 1;
@@ -49,12 +51,14 @@ struct Hdf5Tree::Impl {
       std::vector<hsize_t> chunk = dims;
       hsize_t row = 1;
       for (std::size_t k = 1; k < dims.size(); ++k) row *= dims[k];
-      chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], (1u << 16) / std::max<hsize_t>(1, row)));
+      chunk[0] =
+          std::max<hsize_t>(1, std::min<hsize_t>(dims[0], (1u << 16) / std::max<hsize_t>(1, row)));
       H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
       H5Pset_shuffle(dcpl);
       H5Pset_deflate(dcpl, 1);
     }
-    Id d(H5Dcreate2(file, where.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose);
+    Id d(H5Dcreate2(file, where.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+         H5Dclose);
     if (!d.valid()) Fail(where + ": cannot create dataset");
     if (count > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
       Fail(where + ": cannot write dataset (disk full?)");
@@ -68,17 +72,22 @@ struct Hdf5Tree::Impl {
   // A scalar dataset `where` of `file_type` holding *value (of `mem_type`). Throws naming it.
   void Scalar(const std::string& where, hid_t file_type, hid_t mem_type, const void* value) {
     Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    Id d(H5Dcreate2(file, where.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-    if (!d.valid() || H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value) < 0) Fail(where + ": cannot write dataset");
+    Id d(H5Dcreate2(file, where.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+         H5Dclose);
+    if (!d.valid() || H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value) < 0)
+      Fail(where + ": cannot write dataset");
   }
 };
 
 Hdf5Tree::Hdf5Tree(const std::string& path, Mode mode) : impl_(std::make_unique<Impl>()) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   impl_->path = path;
-  const hid_t f = mode == Mode::kCreate ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
-                                        : H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (f < 0) impl_->Fail(mode == Mode::kCreate ? "cannot create HDF5 file" : "cannot open HDF5 file for writing");
+  const hid_t f = mode == Mode::kCreate
+                      ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
+                      : H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0)
+    impl_->Fail(mode == Mode::kCreate ? "cannot create HDF5 file"
+                                      : "cannot open HDF5 file for writing");
   impl_->file = Id(f, H5Fclose);
 }
 
@@ -110,12 +119,12 @@ void Hdf5Tree::AttrInt(const std::string& object, const std::string& name, std::
   impl_->WriteAttr(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
 }
 
-void Hdf5Tree::Doubles(const std::string& path, const std::vector<double>& data, const std::string& units,
-                       const std::vector<std::uint64_t>& dims) {
+void Hdf5Tree::Doubles(const std::string& path, const std::vector<double>& data,
+                       const std::string& units, const std::vector<std::uint64_t>& dims) {
   impl_->Dataset(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data.data(), data.size(), dims, units);
 }
-void Hdf5Tree::Ints(const std::string& path, const std::vector<std::int64_t>& data, const std::string& units,
-                    const std::vector<std::uint64_t>& dims) {
+void Hdf5Tree::Ints(const std::string& path, const std::vector<std::int64_t>& data,
+                    const std::string& units, const std::vector<std::uint64_t>& dims) {
   impl_->Dataset(path, H5T_STD_I64LE, H5T_NATIVE_INT64, data.data(), data.size(), dims, units);
 }
 void Hdf5Tree::Strings(const std::string& path, const std::vector<std::string>& data) {
@@ -135,16 +144,20 @@ void Hdf5Tree::ScalarInt(const std::string& path, std::int64_t v, const std::str
 void Hdf5Tree::ScalarString(const std::string& path, const std::string& v) {
   Id t = internal::Utf8StringType();
   Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  Id d(H5Dcreate2(impl_->file, path.c_str(), t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  Id d(H5Dcreate2(impl_->file, path.c_str(), t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+       H5Dclose);
   const char* p = v.c_str();
-  if (!d.valid() || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) impl_->Fail(path + ": cannot write dataset");
+  if (!d.valid() || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
+    impl_->Fail(path + ": cannot write dataset");
 }
 
 // ---------------------------------------------------------------- channel stream
 
 namespace {
 
-std::string ReadStringAttr(hid_t obj, const char* name) { return internal::AttrString(obj, name).value_or(""); }
+std::string ReadStringAttr(hid_t obj, const char* name) {
+  return internal::AttrString(obj, name).value_or("");
+}
 
 bool ReadNumberAttr(hid_t obj, const char* name, double* v) {
   if (H5Aexists(obj, name) <= 0) return false;
@@ -158,7 +171,8 @@ Id OpenRecord(const std::string& path) {
   internal::CheckHdf5BeforeReading(path);  // before libhdf5 trusts them
   Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!f.valid()) throw Error(path + ": cannot open HDF5 file");
-  if (H5Lexists(f, "/channels", H5P_DEFAULT) <= 0) throw Error(path + ": /channels: group missing (not a roughvib record)");
+  if (H5Lexists(f, "/channels", H5P_DEFAULT) <= 0)
+    throw Error(path + ": /channels: group missing (not a roughvib record)");
   return f;
 }
 
@@ -205,7 +219,8 @@ Hdf5ChannelStream::Hdf5ChannelStream(const std::string& path, const std::string&
     m.data = Id(H5Dopen2(grp, "data", H5P_DEFAULT), H5Dclose);
     if (!m.data.valid()) throw Error(path + ": " + m.group + "/data: cannot open");
     m.space = Id(H5Dget_space(m.data), H5Sclose);
-    if (H5Sget_simple_extent_ndims(m.space) != 1) throw Error(path + ": " + m.group + "/data: expected a 1-D dataset");
+    if (H5Sget_simple_extent_ndims(m.space) != 1)
+      throw Error(path + ": " + m.group + "/data: expected a 1-D dataset");
     hsize_t dims[1] = {0};
     H5Sget_simple_extent_dims(m.space, dims, nullptr);
     m.n = dims[0];
@@ -222,8 +237,11 @@ Hdf5ChannelStream::Hdf5ChannelStream(const std::string& path, const std::string&
     if (!st.valid()) throw Error(path + ": " + m.group + ": dataset starting_time missing");
     H5Dread(st, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &m.t0);
     double rate = 0;
-    if (!ReadNumberAttr(st, "dt_s", &m.dt) && ReadNumberAttr(st, "rate", &rate) && rate > 0) m.dt = 1.0 / rate;
-    if (!(m.dt > 0)) throw Error(path + ": " + m.group + "/starting_time: attribute dt_s (or rate) missing or not > 0");
+    if (!ReadNumberAttr(st, "dt_s", &m.dt) && ReadNumberAttr(st, "rate", &rate) && rate > 0)
+      m.dt = 1.0 / rate;
+    if (!(m.dt > 0))
+      throw Error(path + ": " + m.group +
+                  "/starting_time: attribute dt_s (or rate) missing or not > 0");
     return;
   }
   throw Error(path + ": no channel \"" + channel + "\" (channels: " + names + ")");
@@ -239,16 +257,17 @@ std::size_t Hdf5ChannelStream::chunk_samples() const { return impl_->chunk; }
 void Hdf5ChannelStream::Read(std::uint64_t offset, std::size_t n, double* out) {
   Impl& m = *impl_;
   if (offset + n > m.n)
-    throw Error(m.path + ": channel \"" + m.channel + "\": samples [" + std::to_string(offset) + ", " +
-                std::to_string(offset + n) + ") beyond its " + std::to_string(m.n) + " samples");
+    throw Error(m.path + ": channel \"" + m.channel + "\": samples [" + std::to_string(offset) +
+                ", " + std::to_string(offset + n) + ") beyond its " + std::to_string(m.n) +
+                " samples");
   if (n == 0) return;
   hsize_t start[1] = {offset}, count[1] = {n};
   H5Sselect_hyperslab(m.space, H5S_SELECT_SET, start, nullptr, count, nullptr);
   Id mem(H5Screate_simple(1, count, nullptr), H5Sclose);
   // H5Dread converts integer ADC counts to double; conversion/offset applied below (NWB).
   if (H5Dread(m.data, H5T_NATIVE_DOUBLE, mem, m.space, H5P_DEFAULT, out) < 0)
-    throw Error(m.path + ": " + m.group + "/data: read of samples [" + std::to_string(offset) + ", " +
-                std::to_string(offset + n) + ") failed (corrupt or truncated file?)");
+    throw Error(m.path + ": " + m.group + "/data: read of samples [" + std::to_string(offset) +
+                ", " + std::to_string(offset + n) + ") failed (corrupt or truncated file?)");
   if (m.conversion != 1.0 || m.offset != 0.0)
     for (std::size_t k = 0; k < n; ++k) out[k] = out[k] * m.conversion + m.offset;
 }

@@ -28,10 +28,10 @@ class Hdf5Tree {
   // Datasets. `units` (if not empty) goes into @units (NeXus). `dims` empty = 1-D of data.size();
   // else the row-major shape, whose product must equal data.size(). Datasets above 4096 elements
   // are chunked, shuffled and deflated (level 1).
-  void Doubles(const std::string& path, const std::vector<double>& data, const std::string& units = "",
-               const std::vector<std::uint64_t>& dims = {});
-  void Ints(const std::string& path, const std::vector<std::int64_t>& data, const std::string& units = "",
-            const std::vector<std::uint64_t>& dims = {});
+  void Doubles(const std::string& path, const std::vector<double>& data,
+               const std::string& units = "", const std::vector<std::uint64_t>& dims = {});
+  void Ints(const std::string& path, const std::vector<std::int64_t>& data,
+            const std::string& units = "", const std::vector<std::uint64_t>& dims = {});
   void Strings(const std::string& path, const std::vector<std::string>& data);
   void ScalarDouble(const std::string& path, double v, const std::string& units = "");
   void ScalarInt(const std::string& path, std::int64_t v, const std::string& units = "");
@@ -55,7 +55,7 @@ class Hdf5ChannelStream {
   ~Hdf5ChannelStream();
   Hdf5ChannelStream(const Hdf5ChannelStream&) = delete;
   Hdf5ChannelStream& operator=(const Hdf5ChannelStream&) = delete;
-  std::uint64_t size() const;   // samples in the channel
+  std::uint64_t size() const;  // samples in the channel
   double dt_s() const;
   double t0_s() const;
   const std::string& unit() const;

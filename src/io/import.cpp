@@ -5,27 +5,31 @@
 #include <cstring>
 #include <fstream>
 
+#include "common/errors.h"
 #include "io/atomic_file.h"
 #include "io/internal/checks.h"
 #include "io/internal/csv_parser.h"
 #include "io/units.h"
-#include "common/errors.h"
 
 namespace roughvib::io {
 
 namespace {
 
 // --units for one channel: returns the factor (scale, offset) to apply to the samples read.
-bool UnitChange(Channel& c, const ImportSettings& s, const std::string& file, double* scale, double* offset) {
+bool UnitChange(Channel& c, const ImportSettings& s, const std::string& file, double* scale,
+                double* offset) {
   *scale = 1.0;
   *offset = 0.0;
   if (s.units.empty() || c.original_unit == s.units) return false;
   const auto si = ToSi(s.units);
-  if (!si) throw Error("--units " + s.units + ": unknown unit (known: m, mm, um, nm, uin, V, mV, g, m/s, N, ...)");
+  if (!si)
+    throw Error("--units " + s.units +
+                ": unknown unit (known: m, mm, um, nm, uin, V, mV, g, m/s, N, ...)");
   if (!c.original_unit.empty()) {
     if (s.conflict == MetadataConflict::kError)
-      throw Error(file + ": channel \"" + c.name + "\": contradicting metadata: the file gives unit \"" +
-                  c.original_unit + "\" but --units says \"" + s.units + "\" (use --override to reinterpret)");
+      throw Error(file + ": channel \"" + c.name +
+                  "\": contradicting metadata: the file gives unit \"" + c.original_unit +
+                  "\" but --units says \"" + s.units + "\" (use --override to reinterpret)");
   }
   // raw = (samples - old_offset) / old_scale; new = raw * new_scale + new_offset.
   *scale = si->scale / c.si_scale;
@@ -50,9 +54,10 @@ std::vector<std::size_t> Selection(const Record& r, const ImportSettings& s) {
     return keep;
   }
   for (const std::string& name : s.channels) {
-    if (auto d = r.attributes.find("dropped_channels"); d != r.attributes.end() && d->contains(name))
+    if (auto d = r.attributes.find("dropped_channels");
+        d != r.attributes.end() && d->contains(name))
       throw Error((*d)[name].get<std::string>());  // left out by CheckRecord: say why
-    (void)r.channel(name);  // throws "no channel NAME (channels: ...)"
+    (void)r.channel(name);                         // throws "no channel NAME (channels: ...)"
     for (std::size_t k = 0; k < r.channels.size(); ++k)
       if (r.channels[k].name == name) keep.push_back(k);
   }
@@ -67,9 +72,11 @@ void ApplySettings(Record& r, const ImportSettings& s) {
   // variables (matio's test cases: 31,641 from 1.6 MB) would take minutes and a GB to write.
   if (keep.size() > kMaxRecordChannels) {
     std::string some;
-    for (std::size_t i = 0; i < 5 && i < keep.size(); ++i) some += (i ? ", " : "") + ("\"" + r.channels[keep[i]].name + "\"");
-    throw Error(r.source_file + ": " + std::to_string(keep.size()) + " channels (" + some + ", ...); a record holds at most " +
-                std::to_string(kMaxRecordChannels) + ": name the ones to keep with --channel NAME (repeatable)");
+    for (std::size_t i = 0; i < 5 && i < keep.size(); ++i)
+      some += (i ? ", " : "") + ("\"" + r.channels[keep[i]].name + "\"");
+    throw Error(r.source_file + ": " + std::to_string(keep.size()) + " channels (" + some +
+                ", ...); a record holds at most " + std::to_string(kMaxRecordChannels) +
+                ": name the ones to keep with --channel NAME (repeatable)");
   }
   std::vector<Channel> kept;
   for (std::size_t k : keep) kept.push_back(std::move(r.channels[k]));
@@ -89,7 +96,8 @@ Record ReadRecord(const std::string& path, const ImportSettings& s) {
   return r;
 }
 
-ImportSummary ImportToHdf5(const std::string& path, const std::string& out, const ImportSettings& s) {
+ImportSummary ImportToHdf5(const std::string& path, const std::string& out,
+                           const ImportSettings& s) {
   internal::CheckRegularFile(path);
   ImportSummary sum;
   sum.format = s.read.format.empty() ? DetectFormat(path) : s.read.format;
@@ -128,13 +136,15 @@ ImportSummary ImportToHdf5(const std::string& path, const std::string& out, cons
         Record probe;  // gauge range may come from the file or from the user
         probe.gauge = r.gauge;
         for (const auto& m : s.metadata)
-          if (m.key == "gauge_range_m") SetMetadata(probe, m.key, m.value, m.where, MetadataConflict::kOverride);
+          if (m.key == "gauge_range_m")
+            SetMetadata(probe, m.key, m.value, m.where, MetadataConflict::kOverride);
         for (std::size_t k : keep) {
           double scale, offset;
           UnitChange(r.channels[k], s, path, &scale, &offset);
           change.emplace_back(scale, offset);
           writer->AddChannel(r.channels[k]);
-          const bool on = probe.gauge.range_m && *probe.gauge.range_m > 0 && r.channels[k].unit == "m";
+          const bool on =
+              probe.gauge.range_m && *probe.gauge.range_m > 0 && r.channels[k].unit == "m";
           clips.emplace_back(path, r.channels[k].name, on ? *probe.gauge.range_m : 1.0, kClipRun);
           clip_on.push_back(on);
         }

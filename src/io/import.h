@@ -14,9 +14,9 @@
 namespace roughvib::io {
 
 struct ImportSettings {
-  ImportOptions read;                    // reader options (decimal comma, resample, ...)
-  std::vector<std::string> channels;     // keep only these channels (empty = all)
-  std::string units;                     // unit of channels whose file gives none ("um")
+  ImportOptions read;                 // reader options (decimal comma, resample, ...)
+  std::vector<std::string> channels;  // keep only these channels (empty = all)
+  std::string units;                  // unit of channels whose file gives none ("um")
   // Metadata given by the user: (key, value, where), e.g. ("load_N", "0.45", "--load-N").
   struct Meta {
     std::string key, value, where;
@@ -27,13 +27,13 @@ struct ImportSettings {
   // --units against a unit the file states.
   MetadataConflict conflict = MetadataConflict::kError;
   Hdf5WriteOptions write;
-  std::size_t chunk_bytes = 8u << 20;    // CSV streaming: bytes of text per piece
+  std::size_t chunk_bytes = 8u << 20;  // CSV streaming: bytes of text per piece
 };
 
 struct ImportSummary {
   std::string format;
-  bool streamed = false;                 // true when the CSV streaming path ran
-  std::size_t channels = 0, samples = 0; // samples per channel (first channel)
+  bool streamed = false;                  // true when the CSV streaming path ran
+  std::size_t channels = 0, samples = 0;  // samples per channel (first channel)
   std::size_t bytes_in = 0;
   std::vector<std::string> warnings;
 };
@@ -49,6 +49,7 @@ Record ReadRecord(const std::string& path, const ImportSettings& settings);
 
 // Reads `path` and writes the canonical record to `out` atomically. Throws roughvib::Error
 // (naming file, line/offset, field, value) and leaves `out` untouched on failure.
-ImportSummary ImportToHdf5(const std::string& path, const std::string& out, const ImportSettings& settings);
+ImportSummary ImportToHdf5(const std::string& path, const std::string& out,
+                           const ImportSettings& settings);
 
 }  // namespace roughvib::io

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <optional>
 
-#include "io/internal/text.h"
 #include "common/errors.h"
+#include "io/internal/text.h"
 
 namespace roughvib::io {
 
@@ -24,13 +24,16 @@ struct TextKey {
 const NumericKey kNumeric[] = {
     {"load_N", [](Record& r) -> std::optional<double>& { return r.operating_point.load_N; }},
     {"speed_m_s", [](Record& r) -> std::optional<double>& { return r.operating_point.speed_m_s; }},
-    {"spindle_rpm", [](Record& r) -> std::optional<double>& { return r.operating_point.spindle_rpm; }},
+    {"spindle_rpm",
+     [](Record& r) -> std::optional<double>& { return r.operating_point.spindle_rpm; }},
     {"slider_mass_kg", [](Record& r) -> std::optional<double>& { return r.slider.mass_kg; }},
     {"slider_width_m", [](Record& r) -> std::optional<double>& { return r.slider.width_m; }},
     {"slider_height_m", [](Record& r) -> std::optional<double>& { return r.slider.height_m; }},
     {"gauge_range_m", [](Record& r) -> std::optional<double>& { return r.gauge.range_m; }},
-    {"gauge_resolution_m", [](Record& r) -> std::optional<double>& { return r.gauge.resolution_m; }},
-    {"gauge_bandwidth_Hz", [](Record& r) -> std::optional<double>& { return r.gauge.bandwidth_Hz; }},
+    {"gauge_resolution_m",
+     [](Record& r) -> std::optional<double>& { return r.gauge.resolution_m; }},
+    {"gauge_bandwidth_Hz",
+     [](Record& r) -> std::optional<double>& { return r.gauge.bandwidth_Hz; }},
     {"gauge_sensitivity_V_per_m",
      [](Record& r) -> std::optional<double>& { return r.gauge.sensitivity_V_per_m; }},
 };
@@ -80,7 +83,8 @@ void SetMetadata(Record& record, std::string_view raw_key, std::string_view raw_
     // campaign manifest's rule, Above(0)), except a sensitivity, which carries a polarity.
     const bool signed_ok = key == "gauge_sensitivity_V_per_m";
     if (signed_ok ? v == 0 : !(v > 0))
-      throw Error(where + ": " + std::string(key) + " = " + Exact(v) + ": must be " + (signed_ok ? "nonzero" : "> 0"));
+      throw Error(where + ": " + std::string(key) + " = " + Exact(v) + ": must be " +
+                  (signed_ok ? "nonzero" : "> 0"));
     std::optional<double>& f = n.field(record);
     if (f && *f != v) {
       if (conflict == MetadataConflict::kError) Conflict(where, key, Exact(*f), Exact(v));
@@ -94,7 +98,8 @@ void SetMetadata(Record& record, std::string_view raw_key, std::string_view raw_
     std::string& f = t.field(record);
     const std::string v = internal::ToUtf8(value);
     if (!f.empty() && f != v) {
-      if (conflict == MetadataConflict::kError) Conflict(where, key, "\"" + f + "\"", "\"" + v + "\"");
+      if (conflict == MetadataConflict::kError)
+        Conflict(where, key, "\"" + f + "\"", "\"" + v + "\"");
       NoteOverride(record, key, f, where);
     }
     f = v;

@@ -60,7 +60,8 @@ ProfileTrace ReadCsv(const std::string& path, const ProfileReadOptions& o) {
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (lineno == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+    if (lineno == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0)
+      line.erase(0, 3);
     if (line.empty() || line[0] == '#') continue;
     if (!header) {
       if (line != "position_m,height_m")
@@ -93,7 +94,8 @@ ProfileTrace ReadCsv(const std::string& path, const ProfileReadOptions& o) {
 
 std::vector<double> ReadDataset(hid_t f, const std::string& path, const char* name) {
   if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
-    throw Error(path + ": no dataset /" + std::string(name) + " (expected /position_m and /height_m)");
+    throw Error(path + ": no dataset /" + std::string(name) +
+                " (expected /position_m and /height_m)");
   const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
   if (d < 0) throw Error(path + ": cannot open dataset /" + std::string(name));
   const hid_t sp = H5Dget_space(d);
@@ -107,7 +109,8 @@ std::vector<double> ReadDataset(hid_t f, const std::string& path, const char* na
                 ", expected a 1-D array");
   }
   std::vector<double> v(dims[0]);
-  const herr_t e = v.empty() ? 0 : H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  const herr_t e =
+      v.empty() ? 0 : H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
   H5Dclose(d);
   if (e < 0) throw Error(path + ": dataset /" + std::string(name) + " is not numeric");
   return v;

@@ -8,14 +8,14 @@
 namespace roughvib::io {
 
 struct ProfileTrace {
-  std::vector<double> position_m;   // strictly increasing, uniform spacing
-  std::vector<double> height_m;     // finite
-  double spacing_m = 0;             // mean spacing (last - first) / (n - 1)
-  std::string source;               // the file
+  std::vector<double> position_m;  // strictly increasing, uniform spacing
+  std::vector<double> height_m;    // finite
+  double spacing_m = 0;            // mean spacing (last - first) / (n - 1)
+  std::string source;              // the file
 };
 
 struct ProfileReadOptions {
-  int min_points = 3;               // fewer is an error (a profile needs at least two segments)
+  int min_points = 3;  // fewer is an error (a profile needs at least two segments)
   // Relative deviation of any spacing from the mean spacing above which the trace is rejected:
   // 1e-6 admits positions printed with ~7 significant digits, nothing coarser.
   double spacing_tolerance = 1e-6;

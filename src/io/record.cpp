@@ -46,47 +46,63 @@ bool Record::has_channel(const std::string& name) const { return FindChannel(*th
 namespace {
 // Rank of a channel as the vibration to analyse (lower is better), nullopt when it is none.
 std::optional<int> VibrationRank(const Record& r, const Channel& c) {
-  if (c.name == r.operating_point.rpm_channel || c.unit == "1/s" || c.original_unit == "rpm") return std::nullopt;
+  if (c.name == r.operating_point.rpm_channel || c.unit == "1/s" || c.original_unit == "rpm")
+    return std::nullopt;
   // A constant channel has no spectrum to analyse (a channel listed without its samples, as a
   // streamed HDF5 record's, is not judged by them).
-  if (!c.samples.empty() &&
-      std::all_of(c.samples.begin(), c.samples.end(), [&](double v) { return v == c.samples.front(); }))
+  if (!c.samples.empty() && std::all_of(c.samples.begin(), c.samples.end(),
+                                        [&](double v) { return v == c.samples.front(); }))
     return std::nullopt;
   if (c.unit.empty()) return 3;
   const auto si = ToSi(c.unit);
   if (!si) return 3;
   switch (si->quantity) {
-    case Quantity::kDisplacement: return 0;
-    case Quantity::kVelocity: return 1;
-    case Quantity::kAcceleration: return 2;
-    case Quantity::kVoltage: case Quantity::kRatio: return 3;
-    case Quantity::kTime: case Quantity::kRotationSpeed: case Quantity::kAngularVelocity: case Quantity::kAngle:
+    case Quantity::kDisplacement:
+      return 0;
+    case Quantity::kVelocity:
+      return 1;
+    case Quantity::kAcceleration:
+      return 2;
+    case Quantity::kVoltage:
+    case Quantity::kRatio:
+      return 3;
+    case Quantity::kTime:
+    case Quantity::kRotationSpeed:
+    case Quantity::kAngularVelocity:
+    case Quantity::kAngle:
     case Quantity::kTemperature:
       return std::nullopt;
-    default: return 4;
+    default:
+      return 4;
   }
 }
 
 const char* RankName(int rank) {
   switch (rank) {
-    case 0: return "displacement";
-    case 1: return "velocity";
-    case 2: return "acceleration";
-    case 3: return "vibration (no stated quantity)";
-    default: return "other physical";
+    case 0:
+      return "displacement";
+    case 1:
+      return "velocity";
+    case 2:
+      return "acceleration";
+    case 3:
+      return "vibration (no stated quantity)";
+    default:
+      return "other physical";
   }
 }
 }  // namespace
 
-ChannelChoice ChooseAnalysisChannel(const Record& r, const std::string& wanted, const std::string& where,
-                                    const std::string& hint) {
+ChannelChoice ChooseAnalysisChannel(const Record& r, const std::string& wanted,
+                                    const std::string& where, const std::string& hint) {
   const std::string names = ChannelList(r);
   if (!wanted.empty()) {
     if (!r.has_channel(wanted))
       throw Error(where + ": no channel \"" + wanted + "\" (channels: " + names + ")");
     return {&r.channel(wanted), "as asked"};
   }
-  if (r.has_channel("displacement")) return {&r.channel("displacement"), "the channel named displacement"};
+  if (r.has_channel("displacement"))
+    return {&r.channel("displacement"), "the channel named displacement"};
   int best = 99;
   std::vector<const Channel*> of_best;
   for (const auto& c : r.channels) {
@@ -97,13 +113,15 @@ ChannelChoice ChooseAnalysisChannel(const Record& r, const std::string& wanted, 
   }
   if (of_best.empty())
     throw Error(where + ": which channel? none of the channels (" + names +
-                ") is a vibration signal (all are tachometer, time, angle or constant channels); " + hint);
+                ") is a vibration signal (all are tachometer, time, angle or constant channels); " +
+                hint);
   const std::string kind = RankName(best);
   if (of_best.size() == 1) return {of_best.front(), "the only " + kind + " channel"};
   std::string others;
-  for (std::size_t i = 1; i < of_best.size(); ++i) others += (others.empty() ? "" : ", ") + of_best[i]->name;
-  return {of_best.front(), "the first of " + std::to_string(of_best.size()) + " " + kind + " channels (also " + others +
-                               "); " + hint + " to pick another"};
+  for (std::size_t i = 1; i < of_best.size(); ++i)
+    others += (others.empty() ? "" : ", ") + of_best[i]->name;
+  return {of_best.front(), "the first of " + std::to_string(of_best.size()) + " " + kind +
+                               " channels (also " + others + "); " + hint + " to pick another"};
 }
 
 }  // namespace roughvib::io

@@ -23,49 +23,90 @@ constexpr double kZeroCelsius = 273.15;           // [K]
 // factor it had ("Hz" and "kHz" are rotation speeds in 1/s, as the binary importers had them),
 // and every SI unit of the table as a spelling of its own.
 constexpr UnitSpelling kUnits[] = {
-    {"m", "m", 1.0, 0, Q::kDisplacement}, {"mm", "m", 1e-3, 0, Q::kDisplacement},
-    {"um", "m", 1e-6, 0, Q::kDisplacement}, {"µm", "m", 1e-6, 0, Q::kDisplacement},
-    {"μm", "m", 1e-6, 0, Q::kDisplacement}, {"micron", "m", 1e-6, 0, Q::kDisplacement},
-    {"nm", "m", 1e-9, 0, Q::kDisplacement}, {"cm", "m", 1e-2, 0, Q::kDisplacement},
-    {"in", "m", kInch, 0, Q::kDisplacement}, {"inch", "m", kInch, 0, Q::kDisplacement},
-    {"mil", "m", 25.4e-6, 0, Q::kDisplacement}, {"uin", "m", 25.4e-9, 0, Q::kDisplacement},
-    {"µin", "m", 25.4e-9, 0, Q::kDisplacement}, {"meters", "m", 1.0, 0, Q::kDisplacement},
-    {"m/s", "m/s", 1.0, 0, Q::kVelocity}, {"mm/s", "m/s", 1e-3, 0, Q::kVelocity},
-    {"um/s", "m/s", 1e-6, 0, Q::kVelocity}, {"µm/s", "m/s", 1e-6, 0, Q::kVelocity},
-    {"in/s", "m/s", kInch, 0, Q::kVelocity}, {"ips", "m/s", kInch, 0, Q::kVelocity},
+    {"m", "m", 1.0, 0, Q::kDisplacement},
+    {"mm", "m", 1e-3, 0, Q::kDisplacement},
+    {"um", "m", 1e-6, 0, Q::kDisplacement},
+    {"µm", "m", 1e-6, 0, Q::kDisplacement},
+    {"μm", "m", 1e-6, 0, Q::kDisplacement},
+    {"micron", "m", 1e-6, 0, Q::kDisplacement},
+    {"nm", "m", 1e-9, 0, Q::kDisplacement},
+    {"cm", "m", 1e-2, 0, Q::kDisplacement},
+    {"in", "m", kInch, 0, Q::kDisplacement},
+    {"inch", "m", kInch, 0, Q::kDisplacement},
+    {"mil", "m", 25.4e-6, 0, Q::kDisplacement},
+    {"uin", "m", 25.4e-9, 0, Q::kDisplacement},
+    {"µin", "m", 25.4e-9, 0, Q::kDisplacement},
+    {"meters", "m", 1.0, 0, Q::kDisplacement},
+    {"m/s", "m/s", 1.0, 0, Q::kVelocity},
+    {"mm/s", "m/s", 1e-3, 0, Q::kVelocity},
+    {"um/s", "m/s", 1e-6, 0, Q::kVelocity},
+    {"µm/s", "m/s", 1e-6, 0, Q::kVelocity},
+    {"in/s", "m/s", kInch, 0, Q::kVelocity},
+    {"ips", "m/s", kInch, 0, Q::kVelocity},
     {"km/h", "m/s", 1 / 3.6, 0, Q::kVelocity},
-    {"m/s^2", "m/s^2", 1.0, 0, Q::kAcceleration}, {"m/s²", "m/s^2", 1.0, 0, Q::kAcceleration},
-    {"m/s2", "m/s^2", 1.0, 0, Q::kAcceleration}, {"mm/s^2", "m/s^2", 1e-3, 0, Q::kAcceleration},
-    {"mm/s²", "m/s^2", 1e-3, 0, Q::kAcceleration}, {"g", "m/s^2", kG, 0, Q::kAcceleration},
-    {"N", "N", 1.0, 0, Q::kForce}, {"mN", "N", 1e-3, 0, Q::kForce}, {"kN", "N", 1e3, 0, Q::kForce},
-    {"Newtons", "N", 1.0, 0, Q::kForce}, {"newton", "N", 1.0, 0, Q::kForce},
+    {"m/s^2", "m/s^2", 1.0, 0, Q::kAcceleration},
+    {"m/s²", "m/s^2", 1.0, 0, Q::kAcceleration},
+    {"m/s2", "m/s^2", 1.0, 0, Q::kAcceleration},
+    {"mm/s^2", "m/s^2", 1e-3, 0, Q::kAcceleration},
+    {"mm/s²", "m/s^2", 1e-3, 0, Q::kAcceleration},
+    {"g", "m/s^2", kG, 0, Q::kAcceleration},
+    {"N", "N", 1.0, 0, Q::kForce},
+    {"mN", "N", 1e-3, 0, Q::kForce},
+    {"kN", "N", 1e3, 0, Q::kForce},
+    {"Newtons", "N", 1.0, 0, Q::kForce},
+    {"newton", "N", 1.0, 0, Q::kForce},
     {"lbf", "N", kLbf, 0, Q::kForce},
-    {"Nm", "N*m", 1.0, 0, Q::kTorque}, {"N*m", "N*m", 1.0, 0, Q::kTorque},
-    {"V", "V", 1.0, 0, Q::kVoltage}, {"mV", "V", 1e-3, 0, Q::kVoltage}, {"uV", "V", 1e-6, 0, Q::kVoltage},
-    {"µV", "V", 1e-6, 0, Q::kVoltage}, {"kV", "V", 1e3, 0, Q::kVoltage},
-    {"Volts", "V", 1.0, 0, Q::kVoltage}, {"volts", "V", 1.0, 0, Q::kVoltage},
+    {"Nm", "N*m", 1.0, 0, Q::kTorque},
+    {"N*m", "N*m", 1.0, 0, Q::kTorque},
+    {"V", "V", 1.0, 0, Q::kVoltage},
+    {"mV", "V", 1e-3, 0, Q::kVoltage},
+    {"uV", "V", 1e-6, 0, Q::kVoltage},
+    {"µV", "V", 1e-6, 0, Q::kVoltage},
+    {"kV", "V", 1e3, 0, Q::kVoltage},
+    {"Volts", "V", 1.0, 0, Q::kVoltage},
+    {"volts", "V", 1.0, 0, Q::kVoltage},
     {"Volt", "V", 1.0, 0, Q::kVoltage},
-    {"A", "A", 1.0, 0, Q::kCurrent}, {"mA", "A", 1e-3, 0, Q::kCurrent}, {"Amps", "A", 1.0, 0, Q::kCurrent},
-    {"s", "s", 1.0, 0, Q::kTime}, {"sec", "s", 1.0, 0, Q::kTime}, {"ms", "s", 1e-3, 0, Q::kTime},
-    {"us", "s", 1e-6, 0, Q::kTime}, {"µs", "s", 1e-6, 0, Q::kTime}, {"ns", "s", 1e-9, 0, Q::kTime},
+    {"A", "A", 1.0, 0, Q::kCurrent},
+    {"mA", "A", 1e-3, 0, Q::kCurrent},
+    {"Amps", "A", 1.0, 0, Q::kCurrent},
+    {"s", "s", 1.0, 0, Q::kTime},
+    {"sec", "s", 1.0, 0, Q::kTime},
+    {"ms", "s", 1e-3, 0, Q::kTime},
+    {"us", "s", 1e-6, 0, Q::kTime},
+    {"µs", "s", 1e-6, 0, Q::kTime},
+    {"ns", "s", 1e-9, 0, Q::kTime},
     {"min", "s", 60.0, 0, Q::kTime},
-    {"Hz", "1/s", 1.0, 0, Q::kRotationSpeed}, {"kHz", "1/s", 1e3, 0, Q::kRotationSpeed},
-    {"MHz", "1/s", 1e6, 0, Q::kRotationSpeed}, {"rpm", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed},
-    {"RPM", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed}, {"1/min", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed},
+    {"Hz", "1/s", 1.0, 0, Q::kRotationSpeed},
+    {"kHz", "1/s", 1e3, 0, Q::kRotationSpeed},
+    {"MHz", "1/s", 1e6, 0, Q::kRotationSpeed},
+    {"rpm", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed},
+    {"RPM", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed},
+    {"1/min", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed},
     {"1/s", "1/s", 1.0, 0, Q::kRotationSpeed},
     {"rad/s", "rad/s", 1.0, 0, Q::kAngularVelocity},
-    {"rad", "rad", 1.0, 0, Q::kAngle}, {"deg", "rad", kDegree, 0, Q::kAngle},
-    {"mrad", "rad", 1e-3, 0, Q::kAngle}, {"urad", "rad", 1e-6, 0, Q::kAngle},
+    {"rad", "rad", 1.0, 0, Q::kAngle},
+    {"deg", "rad", kDegree, 0, Q::kAngle},
+    {"mrad", "rad", 1e-3, 0, Q::kAngle},
+    {"urad", "rad", 1e-6, 0, Q::kAngle},
     {"µrad", "rad", 1e-6, 0, Q::kAngle},
-    {"Pa", "Pa", 1.0, 0, Q::kPressure}, {"kPa", "Pa", 1e3, 0, Q::kPressure},
-    {"MPa", "Pa", 1e6, 0, Q::kPressure}, {"bar", "Pa", 1e5, 0, Q::kPressure},
+    {"Pa", "Pa", 1.0, 0, Q::kPressure},
+    {"kPa", "Pa", 1e3, 0, Q::kPressure},
+    {"MPa", "Pa", 1e6, 0, Q::kPressure},
+    {"bar", "Pa", 1e5, 0, Q::kPressure},
     {"mbar", "Pa", 1e2, 0, Q::kPressure},
-    {"K", "K", 1.0, 0, Q::kTemperature}, {"degC", "K", 1.0, kZeroCelsius, Q::kTemperature},
-    {"°C", "K", 1.0, kZeroCelsius, Q::kTemperature}, {"deg C", "K", 1.0, kZeroCelsius, Q::kTemperature},
-    {"kg", "kg", 1.0, 0, Q::kMass}, {"mg", "kg", 1e-6, 0, Q::kMass},
-    {"m^3", "m^3", 1.0, 0, Q::kVolume}, {"ml", "m^3", 1e-6, 0, Q::kVolume}, {"l", "m^3", 1e-3, 0, Q::kVolume},
+    {"K", "K", 1.0, 0, Q::kTemperature},
+    {"degC", "K", 1.0, kZeroCelsius, Q::kTemperature},
+    {"°C", "K", 1.0, kZeroCelsius, Q::kTemperature},
+    {"deg C", "K", 1.0, kZeroCelsius, Q::kTemperature},
+    {"kg", "kg", 1.0, 0, Q::kMass},
+    {"mg", "kg", 1e-6, 0, Q::kMass},
+    {"m^3", "m^3", 1.0, 0, Q::kVolume},
+    {"ml", "m^3", 1e-6, 0, Q::kVolume},
+    {"l", "m^3", 1e-3, 0, Q::kVolume},
     {"W", "W", 1.0, 0, Q::kPower},
-    {"%", "1", 0.01, 0, Q::kRatio}, {"-", "1", 1.0, 0, Q::kRatio}, {"1", "1", 1.0, 0, Q::kRatio},
+    {"%", "1", 0.01, 0, Q::kRatio},
+    {"-", "1", 1.0, 0, Q::kRatio},
+    {"1", "1", 1.0, 0, Q::kRatio},
 };
 
 bool Space(char c) { return std::isspace(static_cast<unsigned char>(c)); }
@@ -88,23 +129,40 @@ bool SuffixUnit(std::string_view s) {
 
 std::string_view QuantityName(Quantity q) {
   switch (q) {
-    case Q::kDisplacement: return "displacement";
-    case Q::kVelocity: return "velocity";
-    case Q::kAcceleration: return "acceleration";
-    case Q::kTime: return "time";
-    case Q::kRotationSpeed: return "rotation speed";
-    case Q::kAngularVelocity: return "angular velocity";
-    case Q::kAngle: return "angle";
-    case Q::kForce: return "force";
-    case Q::kTorque: return "torque";
-    case Q::kVoltage: return "voltage";
-    case Q::kCurrent: return "current";
-    case Q::kPressure: return "pressure";
-    case Q::kTemperature: return "temperature";
-    case Q::kMass: return "mass";
-    case Q::kVolume: return "volume";
-    case Q::kPower: return "power";
-    case Q::kRatio: return "ratio";
+    case Q::kDisplacement:
+      return "displacement";
+    case Q::kVelocity:
+      return "velocity";
+    case Q::kAcceleration:
+      return "acceleration";
+    case Q::kTime:
+      return "time";
+    case Q::kRotationSpeed:
+      return "rotation speed";
+    case Q::kAngularVelocity:
+      return "angular velocity";
+    case Q::kAngle:
+      return "angle";
+    case Q::kForce:
+      return "force";
+    case Q::kTorque:
+      return "torque";
+    case Q::kVoltage:
+      return "voltage";
+    case Q::kCurrent:
+      return "current";
+    case Q::kPressure:
+      return "pressure";
+    case Q::kTemperature:
+      return "temperature";
+    case Q::kMass:
+      return "mass";
+    case Q::kVolume:
+      return "volume";
+    case Q::kPower:
+      return "power";
+    case Q::kRatio:
+      return "ratio";
   }
   return "?";
 }
@@ -168,7 +226,9 @@ namespace roughvib::io::internal {
 bool SetChannelUnit(Channel& ch, std::string_view as_written, UnknownUnit unknown) {
   ch.original_unit.assign(as_written);
   const auto si = ToSi(as_written);
-  ch.unit = si ? si->si_unit : unknown == UnknownUnit::kKeepAsWritten ? ch.original_unit : std::string();
+  ch.unit = si                                       ? si->si_unit
+            : unknown == UnknownUnit::kKeepAsWritten ? ch.original_unit
+                                                     : std::string();
   ch.si_scale = si ? si->scale : 1.0;
   ch.si_offset = si ? si->offset : 0.0;
   return si.has_value();

@@ -91,9 +91,12 @@ RockingAngleSolution SolveRockingAngle(const SliderParameters& p) {
 
 const char* RegimeName(Regime r) {
   switch (r) {
-    case Regime::kSteadyBouncing: return "steady-bouncing";
-    case Regime::kLargeRocking: return "large-rocking";
-    case Regime::kNoSteadyBouncing: return "no-steady-bouncing";
+    case Regime::kSteadyBouncing:
+      return "steady-bouncing";
+    case Regime::kLargeRocking:
+      return "large-rocking";
+    case Regime::kNoSteadyBouncing:
+      return "no-steady-bouncing";
   }
   return "?";
 }
@@ -122,7 +125,7 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
   } else {
     r.impulse_N_s = Finite(ImpactImpulse(m, *r.xdot_E_m_s));        // Eq. (6)
     r.bounce_height_m = Finite(BounceHeight(m, *r.xdot_E_m_s, F));  // Eq. (7)
-    const double f_b = BounceFrequency(F, m, *r.xdot_E_m_s);         // Eq. (8)
+    const double f_b = BounceFrequency(F, m, *r.xdot_E_m_s);        // Eq. (8)
     if (std::isfinite(f_b) && f_b > 0) {
       r.f_b_Hz = f_b;
     } else {
@@ -134,12 +137,12 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
   // Section 3 with the small-angle approximation, Eqs. (22)-(28).
   const double K = 1.0 / (r.K_lr * r.K_eps);  // |K| of Eq. (22)
   if (r.xdot_E_m_s) {
-    r.phi_E_small_angle_rad =
-        Finite(12.0 * m * r.v_v_m_s * r.v_v_m_s / (F * w) * p.kr / (1 + p.kl * p.kl) * K * K);  // Eq. (22)
-    r.xdot_E_rocking_m_s = Finite(r.v_v_m_s * K);                                          // Eq. (24)
-    r.phidot_E_rad_s = Finite(-12.0 * r.v_v_m_s / w * p.kr / (1 + p.kl * p.kl) * K);       // Eq. (25)
-    if (r.f_b_Hz) r.f_c_Hz = Finite(RockingFrequency(*r.f_b_Hz, r.K_lr));  // Eq. (28)
-    if (r.f_c_Hz) r.f_m_Hz = MeasuredFrequency(*r.f_c_Hz);                  // Eq. (40)
+    r.phi_E_small_angle_rad = Finite(12.0 * m * r.v_v_m_s * r.v_v_m_s / (F * w) * p.kr /
+                                     (1 + p.kl * p.kl) * K * K);                      // Eq. (22)
+    r.xdot_E_rocking_m_s = Finite(r.v_v_m_s * K);                                     // Eq. (24)
+    r.phidot_E_rad_s = Finite(-12.0 * r.v_v_m_s / w * p.kr / (1 + p.kl * p.kl) * K);  // Eq. (25)
+    if (r.f_b_Hz) r.f_c_Hz = Finite(RockingFrequency(*r.f_b_Hz, r.K_lr));             // Eq. (28)
+    if (r.f_c_Hz) r.f_m_Hz = MeasuredFrequency(*r.f_c_Hz);                            // Eq. (40)
     if (r.phi_E_small_angle_rad)
       r.x0_m = Finite(p.contact_offset_m() * std::sin(*r.phi_E_small_angle_rad));
   }
@@ -202,10 +205,14 @@ nlohmann::json ToJson(const ClosedFormResult& r) {
     return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
   };
   nlohmann::json j;
-  j["inputs"] = {{"mass_kg", r.inputs.mass_kg},     {"load_N", r.inputs.load_N},
-                 {"speed_m_s", r.inputs.speed_m_s}, {"xi_rad", r.inputs.xi_rad},
-                 {"xi_deg", r.inputs.xi_deg()},     {"eps", r.inputs.eps},
-                 {"kl", r.inputs.kl},               {"kr", r.inputs.kr},
+  j["inputs"] = {{"mass_kg", r.inputs.mass_kg},
+                 {"load_N", r.inputs.load_N},
+                 {"speed_m_s", r.inputs.speed_m_s},
+                 {"xi_rad", r.inputs.xi_rad},
+                 {"xi_deg", r.inputs.xi_deg()},
+                 {"eps", r.inputs.eps},
+                 {"kl", r.inputs.kl},
+                 {"kr", r.inputs.kr},
                  {"width_m", r.inputs.width_m}};
   j["regime"] = RegimeName(r.regime);
   if (!r.regime_reason.empty()) j["regime_reason"] = r.regime_reason;

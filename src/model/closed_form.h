@@ -20,9 +20,9 @@ namespace roughvib::model {
 
 // Slider velocities at the start of an impact at the left contact (Fig. 2).
 struct ImpactStart {
-  double phi_rad = 0;        // phi_S = phi_C (Poisson: positions frozen during the impact)
-  double xdot_m_s = 0;       // xdot_S
-  double phidot_rad_s = 0;   // phidot_S
+  double phi_rad = 0;       // phi_S = phi_C (Poisson: positions frozen during the impact)
+  double xdot_m_s = 0;      // xdot_S
+  double phidot_rad_s = 0;  // phidot_S
 };
 // Eq. (16): relative normal velocity g_nS = -v_v cos(phi) + xdot cos(phi) - r phidot [m/s]
 // at the left contact, offset r [m] from the centre of mass.
@@ -67,25 +67,25 @@ inline constexpr double kLargeRockingAngle_rad = 0.7853981633974483;  // pi/4
 struct ClosedFormResult {
   SliderParameters inputs;
   Regime regime = Regime::kSteadyBouncing;
-  std::string regime_reason;           // empty for steady bouncing
-  std::vector<std::string> warnings;   // e.g. rocking angle too large for Eqs. (22)-(28)
+  std::string regime_reason;          // empty for steady bouncing
+  std::vector<std::string> warnings;  // e.g. rocking angle too large for Eqs. (22)-(28)
 
   double v_v_m_s = 0;  // Eq. (1)
   double K_eps = 0;    // Eq. (5)
   double K_lr = 0;     // Eq. (23)
   // Section 2, single contact
-  std::optional<double> xdot_E_m_s;          // Eq. (4)
-  std::optional<double> impulse_N_s;         // Eq. (6)
-  std::optional<double> bounce_height_m;     // Eq. (7)
-  std::optional<double> f_b_Hz;              // Eq. (8) = Eq. (27)
+  std::optional<double> xdot_E_m_s;       // Eq. (4)
+  std::optional<double> impulse_N_s;      // Eq. (6)
+  std::optional<double> bounce_height_m;  // Eq. (7)
+  std::optional<double> f_b_Hz;           // Eq. (8) = Eq. (27)
   // Section 3, two contacts
-  std::optional<double> phi_E_rad;               // Eq. (21), exact
-  std::vector<double> phi_E_roots_rad;           // every root of Eq. (21)
-  std::optional<double> phi_E_small_angle_rad;   // Eq. (22)
-  std::optional<double> xdot_E_rocking_m_s;      // Eq. (24)
-  std::optional<double> phidot_E_rad_s;          // Eq. (25)
-  std::optional<double> f_c_Hz;                  // Eq. (26) = Eq. (28)
-  std::optional<double> f_m_Hz;                  // Eq. (38) = Eq. (40)
+  std::optional<double> phi_E_rad;              // Eq. (21), exact
+  std::vector<double> phi_E_roots_rad;          // every root of Eq. (21)
+  std::optional<double> phi_E_small_angle_rad;  // Eq. (22)
+  std::optional<double> xdot_E_rocking_m_s;     // Eq. (24)
+  std::optional<double> phidot_E_rad_s;         // Eq. (25)
+  std::optional<double> f_c_Hz;                 // Eq. (26) = Eq. (28)
+  std::optional<double> f_m_Hz;                 // Eq. (38) = Eq. (40)
   // Eqs. (17)-(20) kept exact (cos phi_E not set to 1), at the exact phi_E of Eq. (21):
   // xdot_E = (v_v / K_eps) J c^2 / (m r^2 + J c^2), phidot_E = -r m xdot_E / (J c),
   // f = F / (2 m xdot_E).

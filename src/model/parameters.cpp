@@ -14,9 +14,9 @@ namespace {
 
 // One row per parameter: drives Validate(), the parameter-file parser and its JSON Schema.
 struct Rule {
-  const char* key;          // JSON key and CLI name stem
-  const char* symbol;       // the paper's symbol, used in messages
-  const char* unit;         // unit of the value as the user writes it
+  const char* key;     // JSON key and CLI name stem
+  const char* symbol;  // the paper's symbol, used in messages
+  const char* unit;    // unit of the value as the user writes it
   double min, max;
   bool min_exclusive, max_exclusive;
   bool has_max;

@@ -28,9 +28,9 @@ struct SliderParameters {
   std::vector<std::string> Violations() const;
 
   double xi_deg() const;
-  double height_m() const { return kl * width_m; }            // l
-  double contact_offset_m() const { return kr * width_m; }    // r
-  double inertia_kg_m2() const;                              // J = m (w^2 + l^2) / 12
+  double height_m() const { return kl * width_m; }          // l
+  double contact_offset_m() const { return kr * width_m; }  // r
+  double inertia_kg_m2() const;                             // J = m (w^2 + l^2) / 12
 };
 
 double DegToRad(double deg);

@@ -68,7 +68,9 @@ std::string RenderHtmlReport(const CampaignResult& R) {
 namespace {
 
 // The fit when it converged (what the summary and the plots show), else nullptr.
-const fit::FitResult* Converged(const std::optional<fit::FitResult>& f) { return f && f->ok() ? &*f : nullptr; }
+const fit::FitResult* Converged(const std::optional<fit::FitResult>& f) {
+  return f && f->ok() ? &*f : nullptr;
+}
 
 // A table cell's number, or a dash when there is none.
 std::string OrDash(const std::optional<double>& v, int significant) {
@@ -87,27 +89,34 @@ bool IsOrderLabel(const std::string& label) { return label.rfind("order", 0) == 
 
 void HeadAndTitle(std::ostringstream& h, const CampaignResult& R) {
   const Campaign& c = R.campaign;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>roughvib campaign report: " << Esc(c.name)
-    << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1000px;margin:1em auto;padding:0 1em;color:#111;line-height:1.4}"
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>roughvib campaign "
+       "report: "
+    << Esc(c.name)
+    << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1000px;margin:1em auto;padding:0 "
+       "1em;color:#111;line-height:1.4}"
        "h1{font-size:1.6em;margin-bottom:0.2em}h2{border-bottom:1px solid #999;margin-top:1.6em}"
        ".summary{background:#f3f6fa;border:1px solid #bcd;padding:0.6em 1em;border-radius:4px}"
        ".warn{background:#fff5e6;border:1px solid #e0b070;padding:0.4em 1em;border-radius:4px}"
-       "table{border-collapse:collapse;margin:0.5em 0;font-size:0.92em}td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
-       "th{background:#eee}figure{margin:1em 0;page-break-inside:avoid}figcaption{font-size:0.9em;color:#333}"
+       "table{border-collapse:collapse;margin:0.5em 0;font-size:0.92em}td,th{border:1px solid "
+       "#bbb;padding:2px 6px;text-align:left}"
+       "th{background:#eee}figure{margin:1em "
+       "0;page-break-inside:avoid}figcaption{font-size:0.9em;color:#333}"
        ".big{font-size:1.25em}.muted{color:#555;font-size:0.9em}"
        "@media print{body{max-width:none}}\n</style></head><body>\n";
   const auto& prov = R.summary.at("provenance");
-  h << "<h1>Campaign report: " << Esc(c.name) << "</h1>\n<p class=\"muted\">" << Esc(c.manifest) << " &middot; surface "
-    << Esc(c.surface.empty() ? "(not stated)" : c.surface) << " &middot; " << c.recordings.size() << " recordings &middot; "
-    << Esc(prov.value("tool", "roughvib")) << " " << Esc(prov.value("version", "")) << " (" << Esc(prov.value("git", ""))
-    << "), " << Esc(prov.value("date_utc", "")) << "</p>\n";
+  h << "<h1>Campaign report: " << Esc(c.name) << "</h1>\n<p class=\"muted\">" << Esc(c.manifest)
+    << " &middot; surface " << Esc(c.surface.empty() ? "(not stated)" : c.surface) << " &middot; "
+    << c.recordings.size() << " recordings &middot; " << Esc(prov.value("tool", "roughvib")) << " "
+    << Esc(prov.value("version", "")) << " (" << Esc(prov.value("git", "")) << "), "
+    << Esc(prov.value("date_utc", "")) << "</p>\n";
 }
 
 // ---- Plain-language summary.
 
 // The fitted values in words: the free ones with their intervals, those held fixed, and kappa.
 // `lead`: the campaign's leading fit, in large type and bold; else plain, after `title`.
-void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = true, const std::string& title = "Fitted") {
+void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = true,
+                  const std::string& title = "Fitted") {
   h << (lead ? "<p class=\"big\">" : "<p>");
   std::vector<std::string> parts;
   for (const auto& p : F.parameters) {
@@ -115,10 +124,15 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
     const bool interval = p.identifiable && p.ci95.valid;
     const auto e = NumInterval(p.ci95.lo, p.ci95.hi, 4);  // the value with its interval's digits
     std::string s = std::string(lead ? "<b>" : "") +
-                    Esc(p.name == "xi_deg" ? "sawtooth angle xi" : p.name == "eps" ? "restitution eps" : p.name) + " = " +
-                    (interval ? e.Value(p.value) : Num(p.value, 4)) + (p.unit.empty() ? "" : " " + Esc(p.unit)) + (lead ? "</b>" : "");
-    if (!p.identifiable) s += " (not identifiable on its own)";
-    else if (interval) s += " (95% interval " + e.lo + " to " + e.hi + ")";
+                    Esc(p.name == "xi_deg" ? "sawtooth angle xi"
+                        : p.name == "eps"  ? "restitution eps"
+                                           : p.name) +
+                    " = " + (interval ? e.Value(p.value) : Num(p.value, 4)) +
+                    (p.unit.empty() ? "" : " " + Esc(p.unit)) + (lead ? "</b>" : "");
+    if (!p.identifiable)
+      s += " (not identifiable on its own)";
+    else if (interval)
+      s += " (95% interval " + e.lo + " to " + e.hi + ")";
     parts.push_back(s);
   }
   for (std::size_t i = 0; i < parts.size(); ++i) h << (i ? "; " : Esc(title) + ": ") << parts[i];
@@ -135,7 +149,8 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
   if (F.kappa.available) {
     const auto e = NumInterval(F.kappa.ci95.lo, F.kappa.ci95.hi, 4);
     h << " The launch-velocity ratio " << (lead ? "<b>" : "") << "kappa = xdot_E / v_s = "
-      << (F.kappa.ci95.valid ? e.Value(F.kappa.value) : Num(F.kappa.value, 4)) << (lead ? "</b>" : "");
+      << (F.kappa.ci95.valid ? e.Value(F.kappa.value) : Num(F.kappa.value, 4))
+      << (lead ? "</b>" : "");
     if (F.kappa.ci95.valid) h << " (95% interval " << e.lo << " to " << e.hi << ")";
     h << ".";
   }
@@ -143,14 +158,19 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
 }
 
 // The leading fit's frequency law, f = C' F / v_s with C''s interval (campaign::LawOf).
-void FrequencyLawText(std::ostringstream& h, const Campaign& c, const fit::FitResult& F, bool corrected) {
+void FrequencyLawText(std::ostringstream& h, const Campaign& c, const fit::FitResult& F,
+                      bool corrected) {
   const campaign::FrequencyLaw law = campaign::LawOf(F, c.slider.mass_kg);
   if (!law.available) return;
-  const auto e = NumInterval(law.c_prime_lo, law.c_prime_hi, 4), k = NumInterval(law.c_lo, law.c_hi, 4);
+  const auto e = NumInterval(law.c_prime_lo, law.c_prime_hi, 4),
+             k = NumInterval(law.c_lo, law.c_hi, 4);
   h << "<p id=\"frequency-law\">Frequency law: <b>f = C' F / v_s with C' = " << e.Value(law.c_prime)
-    << " Hz&middot;(m/s)/N</b> (95% interval " << e.lo << " to " << e.hi << "), i.e. f m v_s / F = " << k.Value(law.c) << " ("
-    << k.lo << " to " << k.hi << ") for this slider (m = " << Num(*c.slider.mass_kg, 4) << " kg; Eq. (40): f m v_s / F = K_lr / (4 kappa))"
-    << (corrected ? ". It holds for the measured frequencies divided by the simulator's departure from Eq. (40) at each "
+    << " Hz&middot;(m/s)/N</b> (95% interval " << e.lo << " to " << e.hi
+    << "), i.e. f m v_s / F = " << k.Value(law.c) << " (" << k.lo << " to " << k.hi
+    << ") for this slider (m = " << Num(*c.slider.mass_kg, 4)
+    << " kg; Eq. (40): f m v_s / F = K_lr / (4 kappa))"
+    << (corrected ? ". It holds for the measured frequencies divided by the simulator's departure "
+                    "from Eq. (40) at each "
                     "operating point (table below: simulator against closed form)"
                   : "")
     << ".</p>\n";
@@ -160,38 +180,51 @@ void FrequencyLawText(std::ostringstream& h, const Campaign& c, const fit::FitRe
 void MeaningAndGoodness(std::ostringstream& h, const fit::FitResult& F, std::size_t in_fit) {
   h << "<p>What it means: the slider leaves each impact at about kappa times the sliding speed "
        "(Eq. (4)), so its bounce frequency rises with load and falls with speed as "
-    << fit::ModelEquation(F.model) << " says. The frequencies alone fix only kappa = tan(xi)/K_eps: eps and xi separately need one of them fixed "
+    << fit::ModelEquation(F.model)
+    << " says. The frequencies alone fix only kappa = tan(xi)/K_eps: eps and xi separately need "
+       "one of them fixed "
        "or a prior (here: "
     << Esc(F.identifiability) << ").</p>\n";
   double rms = 0;
   int n = 0;
   for (const auto& p : F.residuals) rms += p.residual_Hz * p.residual_Hz, ++n;
   rms = n ? std::sqrt(rms / n) : 0;
-  h << "<p>How well the model explains the data: " << in_fit << " operating points fitted, RMS residual " << Num(rms, 3)
-    << " Hz, chi-square " << Num(F.chi2_data, 4) << " for " << F.dof << " degrees of freedom";
-  if (F.p_value) h << " (p = " << Num(*F.p_value, 3) << (*F.p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "") << ")";
+  h << "<p>How well the model explains the data: " << in_fit
+    << " operating points fitted, RMS residual " << Num(rms, 3) << " Hz, chi-square "
+    << Num(F.chi2_data, 4) << " for " << F.dof << " degrees of freedom";
+  if (F.p_value)
+    h << " (p = " << Num(*F.p_value, 3)
+      << (*F.p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "")
+      << ")";
   h << ".</p>\n";
 }
 
 // The simulator-corrected fit C against the closed-form fit F.
 // How the simulator-corrected fit C (leading) was made, and how far the closed-form fit F is off.
-void CorrectedFit(std::ostringstream& h, const CampaignResult& R, const fit::FitResult& F, const fit::FitResult& C) {
-  h << "<p>The simulator-corrected fit refits Eq. (40) to the frequencies divided by the simulator's departure from "
-       "the closed form (" << R.corrected_iterations
-    << " rounds of the two-contact sawtooth simulator at the fitted parameters). Eq. (40) alone is off by "
+void CorrectedFit(std::ostringstream& h, const CampaignResult& R, const fit::FitResult& F,
+                  const fit::FitResult& C) {
+  h << "<p>The simulator-corrected fit refits Eq. (40) to the frequencies divided by the "
+       "simulator's departure from "
+       "the closed form ("
+    << R.corrected_iterations
+    << " rounds of the two-contact sawtooth simulator at the fitted parameters). Eq. (40) alone is "
+       "off by "
     << Num(100 * (F.kappa.value / C.kappa.value - 1), 3)
-    << "% in kappa here: the simulated bounce departs from the closed form (paper Table 2: up to 20%).</p>\n";
+    << "% in kappa here: the simulated bounce departs from the closed form (paper Table 2: up to "
+       "20%).</p>\n";
 }
 
 // A synthetic campaign's true kappa against the fits' intervals (C: the corrected fit, if any).
-void TruthCheck(std::ostringstream& h, const Campaign& c, const fit::FitResult& F, const fit::FitResult* C) {
+void TruthCheck(std::ostringstream& h, const Campaign& c, const fit::FitResult& F,
+                const fit::FitResult* C) {
   const double tk = c.truth["kappa"].get<double>();
   auto verdict = [&](const fit::FitResult& f) {
     const bool inside = f.kappa.ci95.valid && tk >= f.kappa.ci95.lo && tk <= f.kappa.ci95.hi;
-    return std::string(inside ? "inside" : "<b>outside</b>") + " its 95% interval (fitted/true = " +
-           Num(f.kappa.value / tk, 5) + ")";
+    return std::string(inside ? "inside" : "<b>outside</b>") +
+           " its 95% interval (fitted/true = " + Num(f.kappa.value / tk, 5) + ")";
   };
-  h << "<p>Synthetic campaign: the generator's true kappa is " << Num(tk, 5) << " (eps = " << Num(c.truth.value("eps", 0.0), 4)
+  h << "<p>Synthetic campaign: the generator's true kappa is " << Num(tk, 5)
+    << " (eps = " << Num(c.truth.value("eps", 0.0), 4)
     << ", xi = " << Num(c.truth.value("xi_deg", 0.0), 4) << " deg): closed-form fit " << verdict(F);
   if (C) h << "; simulator-corrected fit " << verdict(*C);
   h << ".</p>\n";
@@ -207,16 +240,20 @@ void RoughSummary(std::ostringstream& h, const CampaignResult& R) {
     const double q = *p.predicted_rough_Hz / *p.main_peak_Hz;
     lo = n ? std::min(lo, q) : q, hi = n ? std::max(hi, q) : q, sum += q, ++n;
   }
-  h << "<p>Rough-surface ensembles (scene " << Esc(RE.scene_file) << ", " << RE.realisations << " realisations"
-    << (RE.wear_cycles > 0 ? " x (1 + " + std::to_string(RE.wear_cycles) + " wear cycles)" : std::string()) << " per point): ";
+  h << "<p>Rough-surface ensembles (scene " << Esc(RE.scene_file) << ", " << RE.realisations
+    << " realisations"
+    << (RE.wear_cycles > 0 ? " x (1 + " + std::to_string(RE.wear_cycles) + " wear cycles)"
+                           : std::string())
+    << " per point): ";
   if (!R.rough_message.empty())
     h << Esc(R.rough_message) << ".</p>\n";
   else
     h << R.rough_run - R.rough_failed << " of " << R.rough_run << " points predicted"
-      << (n ? "; the maximum of the mean |Xdot| spectrum is " + Num(sum / n, 3) + " times the measured peak on average (" +
-                  Num(lo, 3) + " to " + Num(hi, 3) + ")"
+      << (n ? "; the maximum of the mean |Xdot| spectrum is " + Num(sum / n, 3) +
+                  " times the measured peak on average (" + Num(lo, 3) + " to " + Num(hi, 3) + ")"
             : std::string())
-      << (R.rough_failed ? "; the others ended outside the bouncing regime (see the warnings)" : "") << ".</p>\n";
+      << (R.rough_failed ? "; the others ended outside the bouncing regime (see the warnings)" : "")
+      << ".</p>\n";
 }
 
 // The warnings, the gauge's clipping ones counted in one line.
@@ -231,8 +268,10 @@ void Warnings(std::ostringstream& h, const CampaignResult& R) {
     h << "<li>" << Esc(w) << "</li>\n";
   }
   if (!clipped.empty())
-    h << "<li>The gauge clipped (samples at its range limit) in " << clipped.size() << " of " << R.records.size()
-      << " recordings: frequencies are still read from the spectrum, amplitudes are not reliable.</li>\n";
+    h << "<li>The gauge clipped (samples at its range limit) in " << clipped.size() << " of "
+      << R.records.size()
+      << " recordings: frequencies are still read from the spectrum, amplitudes are not "
+         "reliable.</li>\n";
   h << "</ul></div>\n";
 }
 
@@ -243,31 +282,42 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
     if (p.main_peak_Hz) ++with_peak;
     if (!p.series.empty()) ++in_fit;
   }
-  h << "<section class=\"summary\" id=\"summary\"><h2 style=\"border:none;margin-top:0.2em\">Summary</h2>\n";
+  h << "<section class=\"summary\" id=\"summary\"><h2 "
+       "style=\"border:none;margin-top:0.2em\">Summary</h2>\n";
   const campaign::LeadingFit L = campaign::ChooseLeadingFit(R);
   if (L.fit) {
-    // The leading fit first (campaign::ChooseLeadingFit: the one passing its own test), then the other.
+    // The leading fit first (campaign::ChooseLeadingFit: the one passing its own test), then the
+    // other.
     const std::string title = campaign::FitTitle(L.which);
-    FittedValues(h, *L.fit, true, std::string(1, static_cast<char>(std::toupper(title[0]))) + title.substr(1));
+    FittedValues(h, *L.fit, true,
+                 std::string(1, static_cast<char>(std::toupper(title[0]))) + title.substr(1));
     FrequencyLawText(h, c, *L.fit, L.which == "sim_corrected");
-    h << "<p id=\"leading-fit\">" << (L.passes ? "Shown first because " : "<b>No fit passes its test:</b> shown first because ")
+    h << "<p id=\"leading-fit\">"
+      << (L.passes ? "Shown first because " : "<b>No fit passes its test:</b> shown first because ")
       << Esc(L.why) << ". Rule: " << Esc(campaign::kLeadingFitRule) << ".</p>\n";
     MeaningAndGoodness(h, *L.fit, in_fit);
     if (L.which == "sim_corrected" && L.other) CorrectedFit(h, R, *L.other, *L.fit);
     if (L.other) {
-      FittedValues(h, *L.other, false, "The " + campaign::FitTitle(L.other_which) + ", not chosen (" + L.why_not + ")");
+      FittedValues(h, *L.other, false,
+                   "The " + campaign::FitTitle(L.other_which) + ", not chosen (" + L.why_not + ")");
     }
     const fit::FitResult* F = Converged(R.fit);
     const fit::FitResult* C = Converged(R.fit_corrected);
-    if (F && !c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available) TruthCheck(h, c, *F, C);
+    if (F && !c.truth.is_null() && c.truth.contains("kappa") && F->kappa.available)
+      TruthCheck(h, c, *F, C);
   } else {
-    h << "<p class=\"big\">No fit: " << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
+    h << "<p class=\"big\">No fit: "
+      << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
   }
   if (c.simulate.rough) RoughSummary(h, R);
-  h << "<p>" << R.records.size() << " recordings read, " << with_peak << " with a clear roughness-induced peak"
-    << (R.no_peak.empty() ? "" : ", " + std::to_string(R.no_peak.size()) + " without (listed below)") << ".</p>\n";
+  h << "<p>" << R.records.size() << " recordings read, " << with_peak
+    << " with a clear roughness-induced peak"
+    << (R.no_peak.empty() ? ""
+                          : ", " + std::to_string(R.no_peak.size()) + " without (listed below)")
+    << ".</p>\n";
   if (!R.structural_lines.empty()) {
-    h << "<p id=\"structural\">Structural lines (the same frequency at every load and speed, so not "
+    h << "<p id=\"structural\">Structural lines (the same frequency at every load and speed, so "
+         "not "
          "roughness-induced; never taken as the main peak): ";
     for (std::size_t i = 0; i < R.structural_lines.size(); ++i) {
       const auto& l = R.structural_lines[i];
@@ -282,30 +332,35 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
 // ---- Fitted parameters table.
 
 std::string ParamRow(const fit::ParameterEstimate& p) {
-  // A fixed parameter has no interval and no standard error (it was not estimated): dashes, not "0".
+  // A fixed parameter has no interval and no standard error (it was not estimated): dashes, not
+  // "0".
   const bool fixed = p.role == fit::ParameterEstimate::Role::kFixed;
   const bool interval = !fixed && p.identifiable && p.ci95.valid;
   const auto e = NumInterval(p.ci95.lo, p.ci95.hi, 5);
-  const std::string ci = fixed ? "&mdash;"
+  const std::string ci = fixed             ? "&mdash;"
                          : !p.identifiable ? "not identifiable"
-                         : interval ? (p.ci95.lo_open ? "&le; " : "") + e.lo + " &ndash; " + e.hi + (p.ci95.hi_open ? " (open)" : "")
+                         : interval ? (p.ci95.lo_open ? "&le; " : "") + e.lo + " &ndash; " + e.hi +
+                                          (p.ci95.hi_open ? " (open)" : "")
                                     : "&mdash;";
-  return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" + (interval ? e.Value(p.value) : Num(p.value, 6)) +
-         " " + Esc(p.unit) + "</td><td>" + ci + "</td><td>" + (fixed ? std::string("&mdash;") : OrDash(p.stderr_, 3)) + "</td><td>" +
+  return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" +
+         (interval ? e.Value(p.value) : Num(p.value, 6)) + " " + Esc(p.unit) + "</td><td>" + ci +
+         "</td><td>" + (fixed ? std::string("&mdash;") : OrDash(p.stderr_, 3)) + "</td><td>" +
          Esc(p.conditional_on) + "</td></tr>\n";
 }
 
 // kappa's row; its standard error only when `with_stderr` (the corrected fit's row leaves it out).
 std::string KappaRow(const std::string& name, const fit::DerivedEstimate& k, bool with_stderr) {
   const auto e = NumInterval(k.ci95.lo, k.ci95.hi, 5);
-  return "<tr><td>" + name + "</td><td>derived</td><td>" + (k.ci95.valid ? e.Value(k.value) : Num(k.value, 6)) + "</td><td>" +
+  return "<tr><td>" + name + "</td><td>derived</td><td>" +
+         (k.ci95.valid ? e.Value(k.value) : Num(k.value, 6)) + "</td><td>" +
          (k.ci95.valid ? e.lo + " &ndash; " + e.hi : "&mdash;") + "</td><td>" +
          (with_stderr ? OrDash(k.stderr_, 3) : "&mdash;") + "</td><td></td></tr>\n";
 }
 
 void ParametersTable(std::ostringstream& h, const CampaignResult& R) {
   if (!R.fit) return;
-  h << "<h2>Fitted parameters</h2>\n<table id=\"parameters\"><tr><th>parameter</th><th>role</th><th>value</th><th>95% "
+  h << "<h2>Fitted parameters</h2>\n<table "
+       "id=\"parameters\"><tr><th>parameter</th><th>role</th><th>value</th><th>95% "
        "interval</th><th>std. error</th><th>conditional on</th></tr>\n";
   for (const auto& p : R.fit->parameters) h << ParamRow(p);
   if (R.fit->kappa.available) h << KappaRow("kappa (derived)", R.fit->kappa, true);
@@ -318,8 +373,9 @@ void ParametersTable(std::ostringstream& h, const CampaignResult& R) {
       }
   if (R.fit_corrected && R.fit_corrected->kappa.available)
     h << KappaRow("kappa (simulator-corrected)", R.fit_corrected->kappa, false);
-  h << "</table>\n<p class=\"muted\">Model " << fit::ModelName(R.fit->model) << "; " << Esc(R.fit->identifiability)
-    << "; solver: " << Esc(R.fit->solver_termination) << ", " << R.fit->solver_iterations << " iterations.</p>\n";
+  h << "</table>\n<p class=\"muted\">Model " << fit::ModelName(R.fit->model) << "; "
+    << Esc(R.fit->identifiability) << "; solver: " << Esc(R.fit->solver_termination) << ", "
+    << R.fit->solver_iterations << " iterations.</p>\n";
 }
 
 // ---- Frequency versus load / speed with the fit and its band.
@@ -332,7 +388,8 @@ struct FittedCurve {
 // F's closed form (the slider's values, F's kr and scale where fitted) at 81 points across
 // [xr.lo, xr.hi], load if vs_load else speed, the other held at fixed_other; no band without
 // kappa's interval.
-FittedCurve SampleFit(const Campaign& c, const fit::FitResult& F, bool vs_load, double fixed_other, const Range& xr) {
+FittedCurve SampleFit(const Campaign& c, const fit::FitResult& F, bool vs_load, double fixed_other,
+                      const Range& xr) {
   const double m = *c.slider.mass_kg, kl = *c.slider.kl;
   double kr = *c.slider.kr, scale = 1;
   for (const auto& p : F.parameters) {
@@ -367,7 +424,8 @@ const fit::Series* FindSeries(const CampaignResult& R, bool vs_load) {
 
 // The steady points with a peak at the series' speed (vs_load) or load: the series' own, plus the
 // shared point (the reference load or speed) of the other series.
-std::vector<const OperatingPointResult*> PointsAt(const CampaignResult& R, bool vs_load, double fixed_other) {
+std::vector<const OperatingPointResult*> PointsAt(const CampaignResult& R, bool vs_load,
+                                                  double fixed_other) {
   std::vector<const OperatingPointResult*> pts;
   for (const auto& p : R.points)
     if (p.main_peak_Hz && R.records[p.record].mode == signal::kModeSteady &&
@@ -397,9 +455,11 @@ void FrequencyPlot(std::ostringstream& h, const CampaignResult& R, bool vs_load)
   if (F && F->kappa.available) g = SampleFit(c, *F, vs_load, fixed_other, xr);
   for (double f : g.f) yr.Add(f);
   yr.Pad(0.1);
-  if (c.simulate.rough) yr.hi += 0.3 * (yr.hi - yr.lo);  // room above the data for the five-entry legend
+  if (c.simulate.rough)
+    yr.hi += 0.3 * (yr.hi - yr.lo);  // room above the data for the five-entry legend
   yr.lo = std::max(0.0, yr.lo);
-  Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, vs_load ? "load F [N]" : "sliding speed v_s [m/s]", "frequency f [Hz]");
+  Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, vs_load ? "load F [N]" : "sliding speed v_s [m/s]",
+          "frequency f [Hz]");
   if (!g.lo.empty()) pl.Band(g.x, g.lo, g.hi, kColors[0]);
   if (!g.x.empty()) pl.Line(g.x, g.f, kColors[0], 2);
   for (auto* p : pts) pl.Point(X(p), *p->main_peak_Hz, p->main_peak_sigma_Hz.value_or(0), "#000");
@@ -407,18 +467,25 @@ void FrequencyPlot(std::ostringstream& h, const CampaignResult& R, bool vs_load)
     if (p->predicted_sim_Hz) pl.Point(X(p), *p->predicted_sim_Hz, 0, kColors[1], "square");
   for (auto* p : pts)
     if (p->predicted_rough_Hz)
-      pl.Point(X(p), *p->predicted_rough_Hz, p->predicted_rough_sigma_Hz.value_or(0), kColors[2], "triangle");
-  std::vector<LegendEntry> legend = {{"measured peak (95% bar)", "#000"}, {"fit, Eq. (40)", kColors[0]},
-                                     {"fit 95% band", "#a8c8e8"}, {"simulator at fit", kColors[1]}};
+      pl.Point(X(p), *p->predicted_rough_Hz, p->predicted_rough_sigma_Hz.value_or(0), kColors[2],
+               "triangle");
+  std::vector<LegendEntry> legend = {{"measured peak (95% bar)", "#000"},
+                                     {"fit, Eq. (40)", kColors[0]},
+                                     {"fit 95% band", "#a8c8e8"},
+                                     {"simulator at fit", kColors[1]}};
   if (c.simulate.rough) legend.push_back({"rough-surface ensemble (95% bar)", kColors[2]});
   pl.Legend(legend);
   h << (vs_load ? "<h2>Frequency versus load</h2>\n" : "<h2>Frequency versus speed</h2>\n");
   h << Figure(vs_load ? "freq-vs-load" : "freq-vs-speed", pl.Svg(),
-              std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " + Num(fixed_other, 4) + " m/s (cf. paper Fig. 14)"
-                                  : "Main roughness-induced peak versus sliding speed at F = " + Num(fixed_other, 4) + " N (cf. paper Fig. 15)") +
-                  ", with the fitted closed form, its 95% band (from the kappa interval) and the two-contact sawtooth "
+              std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " +
+                                        Num(fixed_other, 4) + " m/s (cf. paper Fig. 14)"
+                                  : "Main roughness-induced peak versus sliding speed at F = " +
+                                        Num(fixed_other, 4) + " N (cf. paper Fig. 15)") +
+                  ", with the fitted closed form, its 95% band (from the kappa interval) and the "
+                  "two-contact sawtooth "
                   "simulator at the fitted parameters" +
-                  (c.simulate.rough ? "; triangles: rough-surface ensembles (maximum of the mean |Xdot| spectrum, 95% bar)."
+                  (c.simulate.rough ? "; triangles: rough-surface ensembles (maximum of the mean "
+                                      "|Xdot| spectrum, 95% bar)."
                                     : "."));
 }
 
@@ -443,21 +510,27 @@ void ResidualsPlot(std::ostringstream& h, const fit::FitResult& F, const std::st
     const bool by_load = loads.hi > loads.lo || !(speeds.hi > speeds.lo);
     Range xr = by_load ? loads : speeds;
     xr.Pad(0.1);
-    Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, by_load ? "load F [N]" : "sliding speed v_s [m/s]", "(f - model) / sigma", false, 420, 260);
+    Plot pl(xr.lo, xr.hi, yr.lo, yr.hi, by_load ? "load F [N]" : "sliding speed v_s [m/s]",
+            "(f - model) / sigma", false, 420, 260);
     pl.Line({xr.lo, xr.hi}, {0, 0}, "#333", 1);
     pl.Line({xr.lo, xr.hi}, {2, 2}, "#999", 1, "4,3");
     pl.Line({xr.lo, xr.hi}, {-2, -2}, "#999", 1, "4,3");
     for (const auto& p : F.residuals)
-      if (p.series == si) pl.Point(by_load ? p.load_N : p.speed_m_s, p.normalized, 0, kColors[si % 6]);
+      if (p.series == si)
+        pl.Point(by_load ? p.load_N : p.speed_m_s, p.normalized, 0, kColors[si % 6]);
     svgs += pl.Svg();
-    names.push_back(Esc(si < F.series_names.size() ? F.series_names[si] : "series " + std::to_string(si)));
+    names.push_back(
+        Esc(si < F.series_names.size() ? F.series_names[si] : "series " + std::to_string(si)));
   }
   std::string panels = names.size() > 1 ? "from the left: " : "";
   for (std::size_t i = 0; i < names.size(); ++i) panels += (i ? "; " : "") + names[i];
   h << "<h2>Residuals</h2>\n"
     << Figure("residuals", svgs,
-              "Residuals of the " + Esc(title) + " in units of each peak's standard uncertainty, against the load or "
-              "speed each series varies (" + panels + "); dashed: +-2. A trend across a panel is a dependence the model misses.");
+              "Residuals of the " + Esc(title) +
+                  " in units of each peak's standard uncertainty, against the load or "
+                  "speed each series varies (" +
+                  panels +
+                  "); dashed: +-2. A trend across a panel is a dependence the model misses.");
 }
 
 void MeasuredVsPredicted(std::ostringstream& h, const CampaignResult& R) {
@@ -468,30 +541,37 @@ void MeasuredVsPredicted(std::ostringstream& h, const CampaignResult& R) {
     r.Add(*p.main_peak_Hz);
     if (p.predicted_closed_form_Hz) r.Add(*p.predicted_closed_form_Hz);
     if (p.predicted_sim_Hz) r.Add(*p.predicted_sim_Hz);
-    if (p.predicted_rough_Hz) r.Add(*p.predicted_rough_Hz + 1.96 * p.predicted_rough_sigma_Hz.value_or(0));
+    if (p.predicted_rough_Hz)
+      r.Add(*p.predicted_rough_Hz + 1.96 * p.predicted_rough_sigma_Hz.value_or(0));
   }
   r.Pad(0.08);
   Plot mp(r.lo, r.hi, r.lo, r.hi, "measured frequency [Hz]", "predicted frequency [Hz]");
   mp.Line({r.lo, r.hi}, {r.lo, r.hi}, "#333", 1, "4,3");
   for (const auto& p : R.points) {
     if (!p.main_peak_Hz) continue;
-    if (p.predicted_closed_form_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_closed_form_Hz, 0, kColors[0]);
+    if (p.predicted_closed_form_Hz)
+      mp.Point(*p.main_peak_Hz, *p.predicted_closed_form_Hz, 0, kColors[0]);
     if (p.predicted_sim_Hz) mp.Point(*p.main_peak_Hz, *p.predicted_sim_Hz, 0, kColors[1], "square");
     if (p.predicted_rough_Hz)
-      mp.Point(*p.main_peak_Hz, *p.predicted_rough_Hz, p.predicted_rough_sigma_Hz.value_or(0), kColors[2], "triangle");
+      mp.Point(*p.main_peak_Hz, *p.predicted_rough_Hz, p.predicted_rough_sigma_Hz.value_or(0),
+               kColors[2], "triangle");
   }
-  std::vector<LegendEntry> legend = {{"closed form at fit", kColors[0]}, {"simulator at fit", kColors[1]}};
+  std::vector<LegendEntry> legend = {{"closed form at fit", kColors[0]},
+                                     {"simulator at fit", kColors[1]}};
   if (rough) legend.push_back({"rough-surface ensemble at fit", kColors[2]});
   mp.Legend(legend);
   h << "<h2>Measured versus predicted</h2>\n"
     << Figure("measured-vs-predicted", mp.Svg(),
-              std::string("Every operating point with a peak (run-up: the ridge's mean): the closed form and the simulator "
+              std::string("Every operating point with a peak (run-up: the ridge's mean): the "
+                          "closed form and the simulator "
                           "at the fitted parameters against the measurement") +
-                  (rough ? ", and the rough-surface ensembles (95% bars)" : "") + "; dashed: equality.");
+                  (rough ? ", and the rough-surface ensembles (95% bars)" : "") +
+                  "; dashed: equality.");
 }
 
 void ResidualPlots(std::ostringstream& h, const CampaignResult& R) {
-  const campaign::LeadingFit L = campaign::ChooseLeadingFit(R);  // the residuals of the fit the page leads with
+  const campaign::LeadingFit L =
+      campaign::ChooseLeadingFit(R);  // the residuals of the fit the page leads with
   if (!L.fit || L.fit->residuals.empty()) return;
   ResidualsPlot(h, *L.fit, campaign::FitTitle(L.which));
   MeasuredVsPredicted(h, R);
@@ -501,7 +581,9 @@ void ResidualPlots(std::ostringstream& h, const CampaignResult& R) {
 
 void EpsXiCurve(std::ostringstream& h, const CampaignResult& R) {
   const campaign::LeadingFit L = campaign::ChooseLeadingFit(R);
-  const fit::FitResult* F = L.fit && !L.fit->eps_xi_curve.empty() ? L.fit : R.fit ? &*R.fit : nullptr;
+  const fit::FitResult* F = L.fit && !L.fit->eps_xi_curve.empty() ? L.fit
+                            : R.fit                               ? &*R.fit
+                                                                  : nullptr;
   if (!F || F->eps_xi_curve.empty()) return;
   Range xr, yr;
   std::vector<double> e, x, lo, hi;
@@ -521,22 +603,31 @@ void EpsXiCurve(std::ostringstream& h, const CampaignResult& R) {
     if (p.name == "xi_deg") xi = &p;
   }
   using Role = fit::ParameterEstimate::Role;
-  const bool eps_fixed = eps && eps->role == Role::kFixed, xi_fixed = xi && xi->role == Role::kFixed;
-  std::string held = eps_fixed ? "eps held fixed at " + Num(eps->value, 4) : xi_fixed ? "xi held fixed at " + Num(xi->value, 4) + " deg" : "";
+  const bool eps_fixed = eps && eps->role == Role::kFixed,
+             xi_fixed = xi && xi->role == Role::kFixed;
+  std::string held = eps_fixed  ? "eps held fixed at " + Num(eps->value, 4)
+                     : xi_fixed ? "xi held fixed at " + Num(xi->value, 4) + " deg"
+                                : "";
   if (eps && xi) {
     pl.Point(eps->value, xi->value, 0, kColors[1]);
     pl.Legend({{"curve of equal fit (band: kappa 95%)", kColors[2]},
                {held.empty() ? "the fit's end point" : "the fit (" + held + ")", kColors[1]}});
   }
-  const std::string which = F == L.fit ? campaign::FitTitle(L.which) : campaign::FitTitle("closed_form");
+  const std::string which =
+      F == L.fit ? campaign::FitTitle(L.which) : campaign::FitTitle("closed_form");
   h << "<h2>eps-xi curve of equal fit</h2>\n"
     << Figure("eps-xi", pl.Svg(),
-              "Every (eps, xi) on this curve fits the frequencies equally well: they fix only kappa = tan(xi)/K_eps (" +
+              "Every (eps, xi) on this curve fits the frequencies equally well: they fix only "
+              "kappa = tan(xi)/K_eps (" +
                   Esc(which) + "; band: kappa's 95% interval). " +
-                  (held.empty() ? std::string("eps and xi were both free: the marked point is where the optimizer stopped, "
-                                              "not a measurement of either (a prior or a fixed value is needed).")
-                                : "The marked point is the fit, with " + Esc(held) +
-                                      ": a different fixed value moves it along the curve, and the frequencies cannot tell which is right."));
+                  (held.empty()
+                       ? std::string(
+                             "eps and xi were both free: the marked point is where the optimizer "
+                             "stopped, "
+                             "not a measurement of either (a prior or a fixed value is needed).")
+                       : "The marked point is the fit, with " + Esc(held) +
+                             ": a different fixed value moves it along the curve, and the "
+                             "frequencies cannot tell which is right."));
 }
 
 // ---- Run-up spectrograms.
@@ -555,27 +646,35 @@ void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
   const std::size_t nb = r.sg_freq_Hz.size(), nf = r.sg_time_s.size();
   double amax = 0;
   for (double v : r.sg_amp) amax = std::max(amax, v);
-  const double dt = nf > 1 ? r.sg_time_s[1] - r.sg_time_s[0] : 1, df = nb > 1 ? r.sg_freq_Hz[1] - r.sg_freq_Hz[0] : 1;
-  Plot pl(r.sg_time_s.front() - dt / 2, r.sg_time_s.back() + dt / 2, r.sg_freq_Hz.front() - df / 2, r.sg_freq_Hz.back() + df / 2,
-          "time [s]", "frequency [Hz]", false, 760, 360);
+  const double dt = nf > 1 ? r.sg_time_s[1] - r.sg_time_s[0] : 1,
+               df = nb > 1 ? r.sg_freq_Hz[1] - r.sg_freq_Hz[0] : 1;
+  Plot pl(r.sg_time_s.front() - dt / 2, r.sg_time_s.back() + dt / 2, r.sg_freq_Hz.front() - df / 2,
+          r.sg_freq_Hz.back() + df / 2, "time [s]", "frequency [Hz]", false, 760, 360);
   for (std::size_t i = 0; i < nf; ++i)
     for (std::size_t k = 0; k < nb; ++k)
-      pl.Rect(r.sg_time_s[i] - dt / 2, r.sg_time_s[i] + dt / 2, r.sg_freq_Hz[k] - df / 2, r.sg_freq_Hz[k] + df / 2,
-              SpectrogramGrey(r.sg_amp[i * nb + k], amax));
+      pl.Rect(r.sg_time_s[i] - dt / 2, r.sg_time_s[i] + dt / 2, r.sg_freq_Hz[k] - df / 2,
+              r.sg_freq_Hz[k] + df / 2, SpectrogramGrey(r.sg_amp[i * nb + k], amax));
   for (const auto& rd : r.ridges) {
-    const char* col = rd.label == "roughness" ? kColors[1] : IsOrderLabel(rd.label) ? kColors[0] : kColors[4];
+    const char* col = rd.label == "roughness"  ? kColors[1]
+                      : IsOrderLabel(rd.label) ? kColors[0]
+                                               : kColors[4];
     pl.Line(rd.time_s, rd.frequency_Hz, col, 1.2);
   }
-  pl.Legend({{"roughness ridge (slope ~ -1)", kColors[1]}, {"spindle order (slope ~ +1)", kColors[0]},
+  pl.Legend({{"roughness ridge (slope ~ -1)", kColors[1]},
+             {"spindle order (slope ~ +1)", kColors[0]},
              {"other ridge", kColors[4]}});
   h << "<h2>Run-up: " << Esc(r.file) << "</h2>\n"
     << Figure("spectrogram", pl.Svg(),
-              "Spectrogram of the displacement (grey: amplitude, 50 dB range) with the tracked ridges, classified by "
-              "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced vibration falls (Eq. (40)).");
-  h << "<table class=\"ridges\"><tr><th>ridge</th><th>label</th><th>mean f [Hz]</th><th>slope d ln f / d ln rpm</th></tr>\n";
+              "Spectrogram of the displacement (grey: amplitude, 50 dB range) with the tracked "
+              "ridges, classified by "
+              "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced "
+              "vibration falls (Eq. (40)).");
+  h << "<table class=\"ridges\"><tr><th>ridge</th><th>label</th><th>mean f [Hz]</th><th>slope d ln "
+       "f / d ln rpm</th></tr>\n";
   for (std::size_t i = 0; i < r.ridges.size(); ++i)
-    h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>" << Num(r.ridges[i].mean_frequency_Hz, 5)
-      << "</td><td>" << Num(r.ridges[i].slope, 3) << " &plusmn; " << Num(r.ridges[i].slope_sigma, 2) << "</td></tr>\n";
+    h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>"
+      << Num(r.ridges[i].mean_frequency_Hz, 5) << "</td><td>" << Num(r.ridges[i].slope, 3)
+      << " &plusmn; " << Num(r.ridges[i].slope_sigma, 2) << "</td></tr>\n";
   h << "</table>\n";
 }
 
@@ -583,20 +682,29 @@ void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
 
 void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R) {
   const Campaign& c = R.campaign;
-  const bool rough = c.simulate.rough.has_value(), worn = rough && c.simulate.rough->wear_cycles > 0;
-  h << "<h2>Operating points</h2>\n<table id=\"operating-points\"><tr><th>#</th><th>file</th><th>load [N]</th><th>speed "
-       "[m/s]</th><th>measured f [Hz]</th><th>sigma [Hz]</th><th>closed form [Hz]</th><th>simulator [Hz]</th>"
+  const bool rough = c.simulate.rough.has_value(),
+             worn = rough && c.simulate.rough->wear_cycles > 0;
+  h << "<h2>Operating points</h2>\n<table "
+       "id=\"operating-points\"><tr><th>#</th><th>file</th><th>load [N]</th><th>speed "
+       "[m/s]</th><th>measured f [Hz]</th><th>sigma [Hz]</th><th>closed form "
+       "[Hz]</th><th>simulator [Hz]</th>"
     << (rough ? "<th>rough ensemble [Hz]</th>" : "") << (worn ? "<th>rough, worn [Hz]</th>" : "")
     << "<th>residual [Hz]</th><th>series</th></tr>\n";
   for (std::size_t i = 0; i < R.points.size(); ++i) {
     const auto& p = R.points[i];
-    h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>" << Num(p.load_N, 4) << "</td><td>" << Num(p.speed_m_s, 4)
-      << "</td><td>" << OrDash(p.main_peak_Hz, 6) << "</td><td>" << OrDash(p.main_peak_sigma_Hz, 3) << "</td><td>"
-      << OrDash(p.predicted_closed_form_Hz, 6) << "</td><td>" << OrDash(p.predicted_sim_Hz, 6) << "</td><td>";
+    h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>" << Num(p.load_N, 4)
+      << "</td><td>" << Num(p.speed_m_s, 4) << "</td><td>" << OrDash(p.main_peak_Hz, 6)
+      << "</td><td>" << OrDash(p.main_peak_sigma_Hz, 3) << "</td><td>"
+      << OrDash(p.predicted_closed_form_Hz, 6) << "</td><td>" << OrDash(p.predicted_sim_Hz, 6)
+      << "</td><td>";
     if (rough) h << WithSigma(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz) << "</td><td>";
-    if (worn) h << WithSigma(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz) << "</td><td>";
+    if (worn)
+      h << WithSigma(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz) << "</td><td>";
     h << OrDash(p.residual_Hz, 3) << "</td><td>"
-      << Esc(p.series.empty() ? (R.records[p.record].mode == signal::kModeRunUp ? "run-up (not fitted)" : "not fitted") : p.series)
+      << Esc(p.series.empty()
+                 ? (R.records[p.record].mode == signal::kModeRunUp ? "run-up (not fitted)"
+                                                                   : "not fitted")
+                 : p.series)
       << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -610,17 +718,21 @@ void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R) {
 // ---- Recordings read (the per-file import report).
 
 void RecordingsTable(std::ostringstream& h, const CampaignResult& R) {
-  h << "<h2>Recordings read</h2>\n<table id=\"recordings\"><tr><th>file</th><th>format</th><th>channel</th><th>samples</th>"
-       "<th>rate [Hz]</th><th>duration [s]</th><th>spindle [rpm]</th><th>mode</th><th>peaks</th><th>from the file's "
+  h << "<h2>Recordings read</h2>\n<table "
+       "id=\"recordings\"><tr><th>file</th><th>format</th><th>channel</th><th>samples</th>"
+       "<th>rate [Hz]</th><th>duration [s]</th><th>spindle "
+       "[rpm]</th><th>mode</th><th>peaks</th><th>from the file's "
        "metadata</th><th>cache</th></tr>\n";
   for (const auto& r : R.records) {
     std::string filled;
     for (const auto& f : r.filled) filled += (filled.empty() ? "" : "; ") + f;
-    h << "<tr><td>" << Esc(r.file) << "</td><td>" << Esc(r.format) << "</td><td>" << Esc(r.channel) << "</td><td>" << r.samples
-      << "</td><td>" << Num(r.sample_rate_Hz, 6) << "</td><td>" << Num(r.duration_s, 4) << "</td><td>"
-      << (r.spindle_rpm ? Num(*r.spindle_rpm, 5) : std::string(r.mode == signal::kModeRunUp ? "channel" : "&mdash;")) << "</td><td>"
-      << r.mode << "</td><td>" << r.peaks.size() << "</td><td>" << Esc(filled) << "</td><td>"
-      << (r.from_cache ? "reused" : "analysed") << "</td></tr>\n";
+    h << "<tr><td>" << Esc(r.file) << "</td><td>" << Esc(r.format) << "</td><td>" << Esc(r.channel)
+      << "</td><td>" << r.samples << "</td><td>" << Num(r.sample_rate_Hz, 6) << "</td><td>"
+      << Num(r.duration_s, 4) << "</td><td>"
+      << (r.spindle_rpm ? Num(*r.spindle_rpm, 5)
+                        : std::string(r.mode == signal::kModeRunUp ? "channel" : "&mdash;"))
+      << "</td><td>" << r.mode << "</td><td>" << r.peaks.size() << "</td><td>" << Esc(filled)
+      << "</td><td>" << (r.from_cache ? "reused" : "analysed") << "</td></tr>\n";
   }
   h << "</table>\n";
 }
@@ -636,7 +748,8 @@ std::string DisplacementSvg(const RecordResult& r) {
     yr.Add(x_um.back());
   }
   yr.Pad(0.05);
-  Plot xp(t_ms.front(), t_ms.back(), yr.lo, yr.hi, "time [ms]", "displacement [um]", false, 640, 220);
+  Plot xp(t_ms.front(), t_ms.back(), yr.lo, yr.hi, "time [ms]", "displacement [um]", false, 640,
+          220);
   xp.Line(t_ms, x_um, kColors[0], 1);
   return xp.Svg();
 }
@@ -654,18 +767,23 @@ std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
     f.push_back(r.spectrum_Hz[i]);
     amp_um.push_back(1e6 * v);
   }
-  Plot sp(0, x1, std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]", "amplitude [um]", true, 640, 260);
+  Plot sp(0, x1, std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]",
+          "amplitude [um]", true, 640, 260);
   sp.VBand(c.analysis.band_lo_Hz, c.analysis.band_hi_Hz, kColors[2], "analysis band");
   sp.Line(f, amp_um, "#444", 1);
   std::vector<const RecordResult::Peak*> order;
   for (const auto& p : r.peaks)
-    if (IsMainPeak(r, p)) order.insert(order.begin(), &p);
-    else order.push_back(&p);
+    if (IsMainPeak(r, p))
+      order.insert(order.begin(), &p);
+    else
+      order.push_back(&p);
   for (const RecordResult::Peak* p : order) {
     const bool main = IsMainPeak(r, *p);
     const char* col = main ? kColors[1] : IsOrderLabel(p->label) ? kColors[0] : kColors[4];
     sp.VMark(p->frequency_Hz, col,
-             main ? "main " + Num(p->frequency_Hz, 4) + " Hz" : IsOrderLabel(p->label) ? "K=" + std::to_string(p->order) : "");
+             main                     ? "main " + Num(p->frequency_Hz, 4) + " Hz"
+             : IsOrderLabel(p->label) ? "K=" + std::to_string(p->order)
+                                      : "");
   }
   if (r.spindle_rpm)
     for (int k = 1; k * *r.spindle_rpm / 60 < x1 && k <= 40; ++k) {
@@ -673,33 +791,42 @@ std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
       for (const auto& p : r.peaks) marked |= p.order == k;
       if (!marked) sp.VMark(k * *r.spindle_rpm / 60, "#9cf", "");
     }
-  sp.Legend({{"main roughness peak", kColors[1]}, {"spindle order", kColors[0]}, {"other peak", kColors[4]}});
+  sp.Legend({{"main roughness peak", kColors[1]},
+             {"spindle order", kColors[0]},
+             {"other peak", kColors[4]}});
   return sp.Svg();
 }
 
 void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r) {
   if (r.excerpt_t_s.empty() || r.spectrum_Hz.empty()) return;
-  const std::string cap = Esc(r.file) + ": F = " + Num(r.load_N, 4) + " N, v_s = " + Num(r.speed_m_s, 4) + " m/s" +
-                          (r.spindle_rpm ? ", spindle " + Num(*r.spindle_rpm, 5) + " rpm" : "") + ". " +
-                          (r.main_peak ? "Main peak " + Num(r.main_peak->frequency_Hz, 6) + " &plusmn; " +
-                                             Num(r.main_peak->frequency_sigma_Hz, 2) + " Hz."
-                                       : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
-                          (r.clipped ? " The gauge clipped." : "");
+  const std::string cap =
+      Esc(r.file) + ": F = " + Num(r.load_N, 4) + " N, v_s = " + Num(r.speed_m_s, 4) + " m/s" +
+      (r.spindle_rpm ? ", spindle " + Num(*r.spindle_rpm, 5) + " rpm" : "") + ". " +
+      (r.main_peak ? "Main peak " + Num(r.main_peak->frequency_Hz, 6) + " &plusmn; " +
+                         Num(r.main_peak->frequency_sigma_Hz, 2) + " Hz."
+                   : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
+      (r.clipped ? " The gauge clipped." : "");
   h << "<h3>" << Esc(r.file) << "</h3>\n"
     << Figure("displacement", DisplacementSvg(r), "First 50 ms of the displacement. " + cap)
     << Figure("spectrum", SpectrumSvg(c, r),
-              "Amplitude spectrum (" + Esc(signal::WindowName(c.analysis.window)) + " window) with the peaks found; shaded: the "
-              "analysis band " + Num(c.analysis.band_lo_Hz, 4) + "-" + Num(c.analysis.band_hi_Hz, 4) +
-              " Hz, where the roughness-induced peak is sought; faint blue: spindle orders without a peak. " + cap);
+              "Amplitude spectrum (" + Esc(signal::WindowName(c.analysis.window)) +
+                  " window) with the peaks found; shaded: the "
+                  "analysis band " +
+                  Num(c.analysis.band_lo_Hz, 4) + "-" + Num(c.analysis.band_hi_Hz, 4) +
+                  " Hz, where the roughness-induced peak is sought; faint blue: spindle orders "
+                  "without a peak. " +
+                  cap);
 }
 
 // ---- Run: stage timings and the cache.
 
 void RunAndTimings(std::ostringstream& h, const CampaignResult& R) {
   h << "<h2>Run</h2>\n<table id=\"timings\"><tr><th>stage</th><th>wall time [s]</th></tr>\n";
-  for (const auto& s : R.stages) h << "<tr><td>" << Esc(s.stage) << "</td><td>" << Num(s.seconds, 3) << "</td></tr>\n";
+  for (const auto& s : R.stages)
+    h << "<tr><td>" << Esc(s.stage) << "</td><td>" << Num(s.seconds, 3) << "</td></tr>\n";
   h << "</table>\n<p class=\"muted\">Cache: " << R.reused << " record(s) reused, " << R.analysed
-    << " analysed. Outputs: summary.json, series.csv, peaks.csv, results.h5 (data_schema/results.md), this page.</p>\n";
+    << " analysed. Outputs: summary.json, series.csv, peaks.csv, results.h5 "
+       "(data_schema/results.md), this page.</p>\n";
 }
 
 }  // namespace

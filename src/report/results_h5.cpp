@@ -66,7 +66,8 @@ void WritePeaks(io::Hdf5Tree& t, const CampaignResult& r) {
   };
   std::vector<PeakRow> rows;
   for (std::size_t i = 0; i < r.records.size(); ++i)
-    for (const auto& p : r.records[i].peaks) rows.push_back({p, i, internal::IsMainPeak(r.records[i], p)});
+    for (const auto& p : r.records[i].peaks)
+      rows.push_back({p, i, internal::IsMainPeak(r.records[i], p)});
   H5Columns<PeakRow> c(t, "/peaks", rows);
   c.Ints("record", &PeakRow::record);
   c.Doubles("frequency_Hz", &PeakRow::frequency_Hz, "Hz");
@@ -113,12 +114,15 @@ void WriteFit(io::Hdf5Tree& t, const CampaignResult& r) {
   c.Strings("parameter", &E::name);
   c.Strings("role", [](const E& p) { return internal::RoleName(p.role); });
   c.Doubles("value", &E::value, "parameter unit (xi_deg: deg)");
-  c.Doubles("ci95_lo", [](const E& p) { return Lo(p.ci95); }, "parameter unit");
-  c.Doubles("ci95_hi", [](const E& p) { return Hi(p.ci95); }, "parameter unit");
+  c.Doubles(
+      "ci95_lo", [](const E& p) { return Lo(p.ci95); }, "parameter unit");
+  c.Doubles(
+      "ci95_hi", [](const E& p) { return Hi(p.ci95); }, "parameter unit");
   c.Doubles("stderr", &E::stderr_, "parameter unit");
   t.Doubles(g + "/kappa", ValueAndInterval(ft.kappa), "1 (value, ci95_lo, ci95_hi)");
   if (r.fit_corrected && r.fit_corrected->ok()) {
-    t.Doubles(g + "/kappa_sim_corrected", ValueAndInterval(r.fit_corrected->kappa), "1 (value, ci95_lo, ci95_hi)");
+    t.Doubles(g + "/kappa_sim_corrected", ValueAndInterval(r.fit_corrected->kappa),
+              "1 (value, ci95_lo, ci95_hi)");
     t.Attr(g, "sim_corrected_report_json", r.fit_corrected->ToJson().dump());
     t.Attr(g, "sim_corrected_iterations", static_cast<double>(r.corrected_iterations));
   }

@@ -8,12 +8,12 @@
 #include <map>
 #include <utility>
 
+#include "common/errors.h"
+#include "common/provenance.h"
 #include "io/atomic_file.h"
 #include "io/hdf5_record.h"
 #include "io/hdf5_tree.h"
 #include "report/internal/h5_columns.h"
-#include "common/errors.h"
-#include "common/provenance.h"
 #include "signal/spectral_peaks.h"
 
 namespace roughvib::report {
@@ -48,10 +48,14 @@ void WriteSimulationGroup(io::Hdf5Tree& h, const sim::Scene& scene, const sim::S
   h.ScalarDouble("/simulation/summary/max_penetration_m", r.summary.max_penetration_m, "m");
   h.ScalarDouble("/simulation/summary/wall_s", r.summary.wall_s, "s");
   h.ScalarDouble("/simulation/summary/simulated_s", r.summary.simulated_s, "s");
-  if (r.summary.impact_period_s) h.ScalarDouble("/simulation/summary/impact_period_s", *r.summary.impact_period_s, "s");
-  if (r.summary.xdot_E_m_s) h.ScalarDouble("/simulation/summary/xdot_E_m_s", *r.summary.xdot_E_m_s, "m/s");
-  h.Doubles("/simulation/summary/peaks_xdot_Hz", summary.at("peaks_xdot_Hz").get<std::vector<double>>(), "Hz");
-  h.Doubles("/simulation/summary/peaks_phidot_Hz", summary.at("peaks_phidot_Hz").get<std::vector<double>>(), "Hz");
+  if (r.summary.impact_period_s)
+    h.ScalarDouble("/simulation/summary/impact_period_s", *r.summary.impact_period_s, "s");
+  if (r.summary.xdot_E_m_s)
+    h.ScalarDouble("/simulation/summary/xdot_E_m_s", *r.summary.xdot_E_m_s, "m/s");
+  h.Doubles("/simulation/summary/peaks_xdot_Hz",
+            summary.at("peaks_xdot_Hz").get<std::vector<double>>(), "Hz");
+  h.Doubles("/simulation/summary/peaks_phidot_Hz",
+            summary.at("peaks_phidot_Hz").get<std::vector<double>>(), "Hz");
   h.Strings("/simulation/summary/built", r.summary.built);
 
   // Impact log: one row per impact; the per-contact values of impact i are rows

@@ -11,15 +11,16 @@
 namespace roughvib::report {
 
 struct RunFileInfo {
-  std::string scene_file;               // as given on the command line
-  std::vector<std::string> overrides;   // --set assignments
-  std::string command = "simulate";     // provenance command
+  std::string scene_file;              // as given on the command line
+  std::vector<std::string> overrides;  // --set assignments
+  std::string command = "simulate";    // provenance command
 };
 
 // Writes RUN.h5 atomically: a roughvib record (channels x, phi, xdot, phidot as kept; readable by
 // `spectrum`, `peaks`, `export`, `validate`) plus /simulation with the scene, the summary and the
 // impact log. `summary` is study::RunSummaryJson's result. Throws roughvib::Error naming the path.
-void WriteRunHdf5(const std::string& path, const sim::Scene& scene, const sim::SimulationResult& result,
-                  const nlohmann::json& summary, const RunFileInfo& info);
+void WriteRunHdf5(const std::string& path, const sim::Scene& scene,
+                  const sim::SimulationResult& result, const nlohmann::json& summary,
+                  const RunFileInfo& info);
 
 }  // namespace roughvib::report

@@ -14,12 +14,15 @@
 
 namespace roughvib::report {
 
-void WriteSweepHdf5(const std::string& path, const study::SweepSpec& spec, const std::vector<study::SweepPoint>& points,
-                    const SweepFileInfo& info) {
+void WriteSweepHdf5(const std::string& path, const study::SweepSpec& spec,
+                    const std::vector<study::SweepPoint>& points, const SweepFileInfo& info) {
   const std::size_t n = spec.points();
-  if (points.size() != n) throw Error(path + ": internal: " + std::to_string(points.size()) + " results for " + std::to_string(n) + " grid points");
+  if (points.size() != n)
+    throw Error(path + ": internal: " + std::to_string(points.size()) + " results for " +
+                std::to_string(n) + " grid points");
   for (std::size_t i = 0; i < n; ++i)
-    if (points[i].index != i) throw Error(path + ": internal: results out of order at grid point " + std::to_string(i));
+    if (points[i].index != i)
+      throw Error(path + ": internal: results out of order at grid point " + std::to_string(i));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   io::WriteFileAtomicWith(path, [&](const std::string& tmp) {
     io::Hdf5Tree h(tmp);
@@ -41,7 +44,8 @@ void WriteSweepHdf5(const std::string& path, const study::SweepSpec& spec, const
       sizes.push_back(static_cast<std::int64_t>(a.values.size()));
       char name[32];
       std::snprintf(name, sizeof name, "/axes/axis%03zu", k);
-      const bool numeric = std::all_of(a.values.begin(), a.values.end(), [](const auto& v) { return v.is_number(); });
+      const bool numeric = std::all_of(a.values.begin(), a.values.end(),
+                                       [](const auto& v) { return v.is_number(); });
       if (numeric) {
         std::vector<double> v;
         for (const auto& x : a.values) v.push_back(x.get<double>());
@@ -59,7 +63,8 @@ void WriteSweepHdf5(const std::string& path, const study::SweepSpec& spec, const
     const std::uint64_t A = spec.axes.size();
     std::vector<std::int64_t> index, impacts, ranks, nx, np;
     std::vector<std::string> overrides, regime, summary;
-    std::vector<double> pen, period, xdotE, wall, px(n * study::kRunSummaryPeaks, nan), pp(n * study::kRunSummaryPeaks, nan);
+    std::vector<double> pen, period, xdotE, wall, px(n * study::kRunSummaryPeaks, nan),
+        pp(n * study::kRunSummaryPeaks, nan);
     for (std::size_t i = 0; i < n; ++i) {
       const study::SweepPoint& p = points[i];
       for (auto v : spec.Index(i)) index.push_back(static_cast<std::int64_t>(v));
@@ -69,10 +74,14 @@ void WriteSweepHdf5(const std::string& path, const study::SweepSpec& spec, const
       pen.push_back(p.max_penetration_m);
       period.push_back(p.impact_period_s.value_or(nan));
       xdotE.push_back(p.xdot_E_m_s.value_or(nan));
-      nx.push_back(static_cast<std::int64_t>(std::min(p.peaks_xdot_Hz.size(), study::kRunSummaryPeaks)));
-      np.push_back(static_cast<std::int64_t>(std::min(p.peaks_phidot_Hz.size(), study::kRunSummaryPeaks)));
-      for (std::size_t k = 0; k < static_cast<std::size_t>(nx.back()); ++k) px[i * study::kRunSummaryPeaks + k] = p.peaks_xdot_Hz[k];
-      for (std::size_t k = 0; k < static_cast<std::size_t>(np.back()); ++k) pp[i * study::kRunSummaryPeaks + k] = p.peaks_phidot_Hz[k];
+      nx.push_back(
+          static_cast<std::int64_t>(std::min(p.peaks_xdot_Hz.size(), study::kRunSummaryPeaks)));
+      np.push_back(
+          static_cast<std::int64_t>(std::min(p.peaks_phidot_Hz.size(), study::kRunSummaryPeaks)));
+      for (std::size_t k = 0; k < static_cast<std::size_t>(nx.back()); ++k)
+        px[i * study::kRunSummaryPeaks + k] = p.peaks_xdot_Hz[k];
+      for (std::size_t k = 0; k < static_cast<std::size_t>(np.back()); ++k)
+        pp[i * study::kRunSummaryPeaks + k] = p.peaks_phidot_Hz[k];
       wall.push_back(p.wall_s);
       ranks.push_back(p.rank);
       summary.push_back(p.summary.dump());

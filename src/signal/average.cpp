@@ -26,9 +26,9 @@ void SpectrumAverager::Add(std::span<const double> frequency_Hz, std::span<const
     for (std::size_t k = 0; k < frequency_Hz.size(); ++k) {
       const double tol = 1e-9 * std::max(1.0, std::abs(frequency_Hz_[k]));
       if (std::abs(frequency_Hz[k] - frequency_Hz_[k]) > tol) {
-        throw Error("spectrum " + std::to_string(count_) + ": bin " + std::to_string(k) + " is at " +
-                    std::to_string(frequency_Hz[k]) + " Hz; the first spectrum's is at " +
-                    std::to_string(frequency_Hz_[k]) + " Hz");
+        throw Error("spectrum " + std::to_string(count_) + ": bin " + std::to_string(k) +
+                    " is at " + std::to_string(frequency_Hz[k]) +
+                    " Hz; the first spectrum's is at " + std::to_string(frequency_Hz_[k]) + " Hz");
       }
     }
   }

@@ -10,8 +10,8 @@ namespace roughvib::signal {
 struct SpectrumAverageResult {
   std::vector<double> frequency_Hz;
   std::vector<double> mean;
-  std::vector<double> std_dev;   // sample standard deviation (n - 1 in the denominator); 0 if n = 1
-  std::vector<double> std_error; // std_dev / sqrt(n): uncertainty of the mean
+  std::vector<double> std_dev;  // sample standard deviation (n - 1 in the denominator); 0 if n = 1
+  std::vector<double> std_error;  // std_dev / sqrt(n): uncertainty of the mean
   std::size_t count = 0;
 };
 

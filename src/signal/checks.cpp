@@ -9,8 +9,8 @@ namespace roughvib::signal::internal {
 void CheckFinite(std::span<const double> x, const std::string& what, std::size_t index_offset) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
-      throw Error(what + ": sample " + std::to_string(i + index_offset) + " = " + FormatNumber(x[i], 10) +
-                  "; expected finite samples (no NaN or Inf)");
+      throw Error(what + ": sample " + std::to_string(i + index_offset) + " = " +
+                  FormatNumber(x[i], 10) + "; expected finite samples (no NaN or Inf)");
     }
   }
 }
@@ -23,8 +23,9 @@ bool IsConstant(std::span<const double> x) {
 }
 
 void CheckRecord(std::span<const double> x, std::size_t min_length, const std::string& what) {
-  if (x.empty()) throw Error(what + " is empty (0 samples); expected at least " +
-                             std::to_string(min_length) + " samples");
+  if (x.empty())
+    throw Error(what + " is empty (0 samples); expected at least " + std::to_string(min_length) +
+                " samples");
   if (x.size() < min_length) {
     throw Error(what + " has " + std::to_string(x.size()) + " samples; expected at least " +
                 std::to_string(min_length));

@@ -13,8 +13,10 @@ template <bool kWindowed, bool kDerivatives>
 DtftSums SumsImpl(std::span<const double> x, std::span<const double> w, double omega, double c) {
   const std::size_t n = x.size();
   // Lane j holds e^{-j omega t} for the samples k = j (mod 4) of the current block.
-  const double rc = std::cos(omega * static_cast<double>(kLanes)), rs = -std::sin(omega * static_cast<double>(kLanes));
-  double s0r[kLanes] = {}, s0i[kLanes] = {}, s1r[kLanes] = {}, s1i[kLanes] = {}, s2r[kLanes] = {}, s2i[kLanes] = {};
+  const double rc = std::cos(omega * static_cast<double>(kLanes)),
+               rs = -std::sin(omega * static_cast<double>(kLanes));
+  double s0r[kLanes] = {}, s0i[kLanes] = {}, s1r[kLanes] = {}, s1i[kLanes] = {}, s2r[kLanes] = {},
+         s2i[kLanes] = {};
   double pr[kLanes], pi[kLanes];
   for (std::size_t b = 0; b < n; b += kSeedEvery) {
     const std::size_t e = std::min(n, b + kSeedEvery);
@@ -56,8 +58,11 @@ DtftSums SumsImpl(std::span<const double> x, std::span<const double> w, double o
 
 }  // namespace
 
-DtftSums Sums(std::span<const double> x, std::span<const double> w, double omega, double c, bool derivatives) {
-  if (w.empty()) return derivatives ? SumsImpl<false, true>(x, w, omega, c) : SumsImpl<false, false>(x, w, omega, c);
+DtftSums Sums(std::span<const double> x, std::span<const double> w, double omega, double c,
+              bool derivatives) {
+  if (w.empty())
+    return derivatives ? SumsImpl<false, true>(x, w, omega, c)
+                       : SumsImpl<false, false>(x, w, omega, c);
   return derivatives ? SumsImpl<true, true>(x, w, omega, c) : SumsImpl<true, false>(x, w, omega, c);
 }
 

@@ -3,11 +3,10 @@
 #include <fftw3.h>
 
 #include <map>
-#include <string>
 #include <mutex>
 #include <new>
+#include <string>
 #include <tuple>
-
 
 namespace roughvib::signal {
 

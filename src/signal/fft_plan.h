@@ -81,7 +81,7 @@ class FftPlanCache {
   // records; Welch parallelises over segments instead and asks for threads = 1.
   std::shared_ptr<const RealFftPlan> Get(std::size_t n, FftPlacement placement, int threads = 1,
                                          FftRigor rigor = FftRigor::kEstimate);
-  std::size_t size() const;         // number of cached plans
+  std::size_t size() const;           // number of cached plans
   std::size_t plans_created() const;  // total planner calls so far (tests check reuse)
   void Clear();
 

@@ -11,7 +11,7 @@
 namespace roughvib::signal::internal {
 namespace {
 
-constexpr int kPerBin = 8;      // table resolution: 1/8 window bin
+constexpr int kPerBin = 8;  // table resolution: 1/8 window bin
 constexpr int kMaxBins = 256;
 
 std::vector<double> BuildTable(WindowType window) {
@@ -93,7 +93,8 @@ std::vector<char> LeakageMask(const std::vector<double>& pos, const std::vector<
   // O(n^2): a periodic simulated run has thousands of candidates).
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pos[a] < pos[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return pos[a] < pos[b]; });
   std::vector<double> sorted(n);
   for (std::size_t r = 0; r < n; ++r) sorted[r] = pos[order[r]];
   const double reach = kMaxBins * bins_per_window_bin;
@@ -101,7 +102,8 @@ std::vector<char> LeakageMask(const std::vector<double>& pos, const std::vector<
     const std::size_t i = order[r];
     const auto lo = std::lower_bound(sorted.begin(), sorted.end(), pos[i] - reach) - sorted.begin();
     const auto hi = std::upper_bound(sorted.begin(), sorted.end(), pos[i] + reach) - sorted.begin();
-    for (auto q = lo; q < hi && !mask[i]; ++q) mask[i] = leaks_into(i, order[static_cast<std::size_t>(q)]);
+    for (auto q = lo; q < hi && !mask[i]; ++q)
+      mask[i] = leaks_into(i, order[static_cast<std::size_t>(q)]);
   }
   return mask;
 }

@@ -11,7 +11,8 @@
 
 namespace roughvib::signal::internal {
 
-SegmentSpectra MakeSegmentSpectra(std::span<const double> x, double fs, std::size_t segments, WindowType window) {
+SegmentSpectra MakeSegmentSpectra(std::span<const double> x, double fs, std::size_t segments,
+                                  WindowType window) {
   SegmentSpectra seg;
   seg.segments = segments;
   seg.length = x.size() / segments;
@@ -23,7 +24,8 @@ SegmentSpectra MakeSegmentSpectra(std::span<const double> x, double fs, std::siz
     try {
       seg.spectra.push_back(ComputeAmplitudeSpectrum(x.subspan(s * seg.length, seg.length), fs, o));
     } catch (const Error& e) {
-      seg.unusable = "segment " + std::to_string(s + 1) + " of " + std::to_string(segments) + ": " + e.what();
+      seg.unusable =
+          "segment " + std::to_string(s + 1) + " of " + std::to_string(segments) + ": " + e.what();
     }
   }
   seg.window = MakeWindow(window, seg.length);
@@ -35,15 +37,16 @@ namespace {
 
 // Windowed DTFT of segment s at omega [rad/sample], phase referred to the record's sample 0 (so
 // that a stationary tone has the same phase in every segment): times t = i + n0.
-std::complex<double> SegmentDtft(std::span<const double> x, const SegmentSpectra& seg, std::size_t s, double omega) {
+std::complex<double> SegmentDtft(std::span<const double> x, const SegmentSpectra& seg,
+                                 std::size_t s, double omega) {
   const std::size_t n0 = s * seg.length;
   return Sums(x.subspan(n0, seg.length), seg.window, omega, -static_cast<double>(n0), false).y0;
 }
 
 }  // namespace
 
-LineScatter MeasureLineScatter(std::span<const double> x, double fs, const SegmentSpectra& seg, double f_Hz,
-                               double noise_variance, double search_bins) {
+LineScatter MeasureLineScatter(std::span<const double> x, double fs, const SegmentSpectra& seg,
+                               double f_Hz, double noise_variance, double search_bins) {
   LineScatter out;
   if (!seg.unusable.empty()) {
     out.why_not = seg.unusable;
@@ -84,10 +87,13 @@ LineScatter MeasureLineScatter(std::span<const double> x, double fs, const Segme
       if (a[k] >= a[k - 1] && a[k] >= a[k + 1] && (best == 0 || a[k] > a[best])) best = k;
     }
     if (best == 0) {
-      out.why_not = "no local maximum within " + FormatNumber(search_bins, 3) + " segment bins of the line in segment " + std::to_string(s + 1) + " of " + std::to_string(S);
+      out.why_not = "no local maximum within " + FormatNumber(search_bins, 3) +
+                    " segment bins of the line in segment " + std::to_string(s + 1) + " of " +
+                    std::to_string(S);
       return out;
     }
-    f_seg[s] = (static_cast<double>(best) + InterpolatePeakOffset(a, best, sp.window.type)) * sp.df_Hz;
+    f_seg[s] =
+        (static_cast<double>(best) + InterpolatePeakOffset(a, best, sp.window.type)) * sp.df_Hz;
   }
   out.measured = true;
   out.dof = static_cast<int>(S) - 2;

@@ -55,7 +55,6 @@ CombFit FitComb(const std::vector<SpectralPeak>& peaks, double f1, double tol) {
   return fit;
 }
 
-
 // A peak of one spectrogram frame.
 struct FramePeak {
   double f, amp;  // [Hz], frame amplitude
@@ -71,7 +70,8 @@ struct Track {
 // frame's noise floor (median bin power over ln 2), at the Gaussian-interpolated maximum,
 // leakage rejected (options.reject_leakage), strongest first.
 std::vector<FramePeak> FramePeaks(std::span<const double> a, std::size_t k_lo, std::size_t k_hi,
-                                  double df, double bins_per_window_bin, const RidgeOptions& options) {
+                                  double df, double bins_per_window_bin,
+                                  const RidgeOptions& options) {
   const double ln2 = std::log(2.0);
   std::vector<double> pw;
   for (std::size_t k = k_lo; k <= k_hi; ++k) pw.push_back(a[k] * a[k]);
@@ -80,7 +80,8 @@ std::vector<FramePeak> FramePeaks(std::span<const double> a, std::size_t k_lo, s
   const std::vector<FoundPeak> fp = FindPeaks(a.subspan(k_lo - 1, k_hi - k_lo + 3));
   for (const FoundPeak& q : fp) {
     const std::size_t k = q.index + k_lo - 1;
-    if (!(noise > 0) || 10 * std::log10(a[k] * a[k] / noise) < options.min_peak_to_noise_dB) continue;
+    if (!(noise > 0) || 10 * std::log10(a[k] * a[k] / noise) < options.min_peak_to_noise_dB)
+      continue;
     double off = 0.0;
     if (a[k - 1] > 0 && a[k + 1] > 0) {
       const double l = std::log(a[k - 1]), m = std::log(a[k]), r = std::log(a[k + 1]);
@@ -95,20 +96,24 @@ std::vector<FramePeak> FramePeaks(std::span<const double> a, std::size_t k_lo, s
       pos.push_back(p.f / df);
       am.push_back(p.amp);
     }
-    const auto mask = internal::LeakageMask(pos, am, options.spectrogram.window, bins_per_window_bin);
+    const auto mask =
+        internal::LeakageMask(pos, am, options.spectrogram.window, bins_per_window_bin);
     std::vector<FramePeak> kept;
-    for (std::size_t j = 0; j < pks.size(); ++j) if (!mask[j]) kept.push_back(pks[j]);
+    for (std::size_t j = 0; j < pks.size(); ++j)
+      if (!mask[j]) kept.push_back(pks[j]);
     pks.swap(kept);
   }
-  std::sort(pks.begin(), pks.end(), [](const FramePeak& p, const FramePeak& q) { return p.amp > q.amp; });
+  std::sort(pks.begin(), pks.end(),
+            [](const FramePeak& p, const FramePeak& q) { return p.amp > q.amp; });
   return pks;
 }
 
 // Links the peaks of frame i (strongest first) to the open ridges: each to the nearest untaken
 // ridge within max(max_step_relative f, 1.5 df) per frame since it was last seen, else a new
 // ridge. Then moves the ridges that missed more than max_gap_frames frames to `closed`.
-void LinkFrame(const std::vector<FramePeak>& pks, std::size_t i, double t_mid, double rpm, double df,
-               const RidgeOptions& options, std::vector<Track>& open, std::vector<Track>& closed) {
+void LinkFrame(const std::vector<FramePeak>& pks, std::size_t i, double t_mid, double rpm,
+               double df, const RidgeOptions& options, std::vector<Track>& open,
+               std::vector<Track>& closed) {
   std::vector<char> taken(open.size(), 0);
   for (const FramePeak& p : pks) {
     std::optional<std::size_t> best;
@@ -157,7 +162,8 @@ void ClassifyRidge(Ridge& r, const RidgeOptions& options) {
   }
   r.mean_frequency_Hz = std::accumulate(r.frequency_Hz.begin(), r.frequency_Hz.end(), 0.0) / n;
   r.mean_amplitude = std::accumulate(r.amplitude.begin(), r.amplitude.end(), 0.0) / n;
-  const double span = *std::max_element(lx.begin(), lx.end()) - *std::min_element(lx.begin(), lx.end());
+  const double span =
+      *std::max_element(lx.begin(), lx.end()) - *std::min_element(lx.begin(), lx.end());
   const LineFit fit = FitLine(lx, ly);
   if (span < options.min_log_speed_span || !fit.ok) return;
   r.slope = fit.slope;
@@ -184,9 +190,11 @@ void ClassifyRidge(Ridge& r, const RidgeOptions& options) {
 
 void OrderOptions::Validate() const {
   if (!(tolerance_orders > 0 && tolerance_orders < 0.5)) {
-    throw ParameterError("tolerance_orders", tolerance_orders, "orders", "0 < tolerance_orders < 0.5");
+    throw ParameterError("tolerance_orders", tolerance_orders, "orders",
+                         "0 < tolerance_orders < 0.5");
   }
-  if (!(tolerance_sigmas >= 0)) throw ParameterError("tolerance_sigmas", tolerance_sigmas, "", ">= 0");
+  if (!(tolerance_sigmas >= 0))
+    throw ParameterError("tolerance_sigmas", tolerance_sigmas, "", ">= 0");
   if (max_order < 1) throw ParameterError("max_order", max_order, "", ">= 1");
 }
 
@@ -200,7 +208,8 @@ void LabelSpindleOrders(std::vector<SpectralPeak>& peaks, double spindle_rpm,
   for (SpectralPeak& p : peaks) {
     const int K = static_cast<int>(std::lround(p.frequency_Hz / f_rot));
     if (K < 1 || K > options.max_order) continue;
-    const double tol = std::max(options.tolerance_orders * f_rot, options.tolerance_sigmas * p.frequency_sigma_Hz);
+    const double tol =
+        std::max(options.tolerance_orders * f_rot, options.tolerance_sigmas * p.frequency_sigma_Hz);
     if (std::abs(p.frequency_Hz - K * f_rot) <= tol) {
       p.label = "order-" + std::to_string(K);
       p.order = K;
@@ -208,43 +217,50 @@ void LabelSpindleOrders(std::vector<SpectralPeak>& peaks, double spindle_rpm,
   }
 }
 
-HarmonicComb DetectHarmonicComb(const std::vector<SpectralPeak>& peaks, const CombOptions& options) {
+HarmonicComb DetectHarmonicComb(const std::vector<SpectralPeak>& peaks,
+                                const CombOptions& options) {
   HarmonicComb comb;
   comb.orders.assign(peaks.size(), 0);
   if (peaks.size() < options.min_harmonics) {
-    comb.message = "fewer peaks (" + std::to_string(peaks.size()) + ") than min_harmonics = " +
-                   std::to_string(options.min_harmonics);
+    comb.message = "fewer peaks (" + std::to_string(peaks.size()) +
+                   ") than min_harmonics = " + std::to_string(options.min_harmonics);
     return comb;
   }
   // Candidates from the 12 largest peaks: f_i / K (K = 1..6) and |f_i - f_j|.
   std::vector<std::size_t> idx(peaks.size());
   std::iota(idx.begin(), idx.end(), 0);
-  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return peaks[a].amplitude > peaks[b].amplitude; });
+  std::sort(idx.begin(), idx.end(),
+            [&](std::size_t a, std::size_t b) { return peaks[a].amplitude > peaks[b].amplitude; });
   if (idx.size() > 12) idx.resize(12);
   std::vector<double> cand;
   for (std::size_t a : idx) {
     for (int K = 1; K <= 6; ++K) cand.push_back(peaks[a].frequency_Hz / K);
     for (std::size_t b : idx) {
-      if (peaks[b].frequency_Hz > peaks[a].frequency_Hz) cand.push_back(peaks[b].frequency_Hz - peaks[a].frequency_Hz);
+      if (peaks[b].frequency_Hz > peaks[a].frequency_Hz)
+        cand.push_back(peaks[b].frequency_Hz - peaks[a].frequency_Hz);
     }
   }
   CombFit best;
   bool have = false;
   for (double f1 : cand) {
-    if (f1 < options.min_fundamental_Hz || (options.max_fundamental_Hz && f1 > *options.max_fundamental_Hz)) continue;
+    if (f1 < options.min_fundamental_Hz ||
+        (options.max_fundamental_Hz && f1 > *options.max_fundamental_Hz))
+      continue;
     const CombFit fit = FitComb(peaks, f1, options.tolerance_orders);
     if (fit.matched < options.min_harmonics || fit.fill < options.min_fill) continue;
-    const bool better = !have || fit.matched > best.matched ||
-                        (fit.matched == best.matched && fit.f1 > best.f1 * (1 + 1e-6) ) ||
-                        (fit.matched == best.matched && std::abs(fit.f1 - best.f1) <= best.f1 * 1e-6 &&
-                         fit.amplitude > best.amplitude);
+    const bool better =
+        !have || fit.matched > best.matched ||
+        (fit.matched == best.matched && fit.f1 > best.f1 * (1 + 1e-6)) ||
+        (fit.matched == best.matched && std::abs(fit.f1 - best.f1) <= best.f1 * 1e-6 &&
+         fit.amplitude > best.amplitude);
     if (better) {
       best = fit;
       have = true;
     }
   }
   if (!have) {
-    comb.message = "no harmonic comb with >= " + std::to_string(options.min_harmonics) + " harmonics";
+    comb.message =
+        "no harmonic comb with >= " + std::to_string(options.min_harmonics) + " harmonics";
     return comb;
   }
   comb.found = true;
@@ -265,7 +281,8 @@ void LabelComb(std::vector<SpectralPeak>& peaks, const HarmonicComb& comb) {
   }
 }
 
-std::optional<std::size_t> MainRoughnessPeak(const std::vector<SpectralPeak>& peaks, const Band& band) {
+std::optional<std::size_t> MainRoughnessPeak(const std::vector<SpectralPeak>& peaks,
+                                             const Band& band) {
   for (const char* wanted : {"roughness", "unknown"}) {
     std::optional<std::size_t> best;
     for (std::size_t i = 0; i < peaks.size(); ++i) {
@@ -279,7 +296,8 @@ std::optional<std::size_t> MainRoughnessPeak(const std::vector<SpectralPeak>& pe
 
 void SpeedProfile::Validate() const {
   if (rpm.empty()) throw Error("speed profile is empty (0 samples)");
-  if (!(dt_s > 0 && std::isfinite(dt_s))) throw ParameterError("speed dt_s", dt_s, "s", "0 < dt_s < inf");
+  if (!(dt_s > 0 && std::isfinite(dt_s)))
+    throw ParameterError("speed dt_s", dt_s, "s", "0 < dt_s < inf");
   for (std::size_t i = 0; i < rpm.size(); ++i) {
     if (!(std::isfinite(rpm[i]) && rpm[i] > 0)) {
       throw Error("speed profile: sample " + std::to_string(i) + " = " + std::to_string(rpm[i]) +
@@ -310,8 +328,10 @@ double SpeedProfile::MeanOver(double t_a, double t_b) const {
 void RidgeOptions::Validate() const {
   spectrogram.Validate();
   orders.Validate();
-  if (!(max_step_relative > 0)) throw ParameterError("max_step_relative", max_step_relative, "", "> 0");
-  if (min_frames < 3) throw ParameterError("min_frames", static_cast<double>(min_frames), "frames", ">= 3");
+  if (!(max_step_relative > 0))
+    throw ParameterError("max_step_relative", max_step_relative, "", "> 0");
+  if (min_frames < 3)
+    throw ParameterError("min_frames", static_cast<double>(min_frames), "frames", ">= 3");
   if (!(slope_tolerance > 0 && slope_tolerance < 0.5)) {
     throw ParameterError("slope_tolerance", slope_tolerance, "", "0 < slope_tolerance < 0.5");
   }
@@ -327,8 +347,9 @@ RunUpResult TrackRunUpRidges(std::span<const double> x, double sample_rate_Hz, d
   const double s_end = speed.t0_s + static_cast<double>(speed.rpm.size() - 1) * speed.dt_s;
   const double slack = std::max(speed.dt_s, 1.0 / sample_rate_Hz);
   if (speed.t0_s > t0_s + slack || s_end < t_end - 2 * slack) {
-    throw Error("speed profile covers " + std::to_string(speed.t0_s) + ".." + std::to_string(s_end) +
-                " s but the record spans " + std::to_string(t0_s) + ".." + std::to_string(t_end) + " s");
+    throw Error("speed profile covers " + std::to_string(speed.t0_s) + ".." +
+                std::to_string(s_end) + " s but the record spans " + std::to_string(t0_s) + ".." +
+                std::to_string(t_end) + " s");
   }
   const Spectrogram sg = ComputeSpectrogram(x, sample_rate_Hz, options.spectrogram, t0_s);
   RunUpResult res;
@@ -337,18 +358,23 @@ RunUpResult TrackRunUpRidges(std::span<const double> x, double sample_rate_Hz, d
   const double df = sample_rate_Hz / static_cast<double>(sg.nfft);
   const std::size_t nb = sg.bins();
   std::size_t k_lo = 1, k_hi = nb - 2;
-  if (options.band.lo_Hz) k_lo = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(*options.band.lo_Hz / df)));
-  if (options.band.hi_Hz) k_hi = std::min(nb - 2, static_cast<std::size_t>(std::floor(*options.band.hi_Hz / df)));
+  if (options.band.lo_Hz)
+    k_lo = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(*options.band.lo_Hz / df)));
+  if (options.band.hi_Hz)
+    k_hi = std::min(nb - 2, static_cast<std::size_t>(std::floor(*options.band.hi_Hz / df)));
   if (k_hi < k_lo + 2) {
     res.message = "band holds fewer than 3 spectrogram bins (df = " + std::to_string(df) + " Hz)";
     return res;
   }
-  const double bins_per_window_bin = static_cast<double>(sg.nfft) / static_cast<double>(sg.segment_length);
+  const double bins_per_window_bin =
+      static_cast<double>(sg.nfft) / static_cast<double>(sg.segment_length);
   std::vector<Track> open, closed;
   for (std::size_t i = 0; i < sg.frames(); ++i) {
-    const std::vector<FramePeak> pks = FramePeaks(sg.frame(i), k_lo, k_hi, df, bins_per_window_bin, options);
+    const std::vector<FramePeak> pks =
+        FramePeaks(sg.frame(i), k_lo, k_hi, df, bins_per_window_bin, options);
     const double t_mid = sg.time_s[i];
-    const double rpm = speed.MeanOver(t_mid - 0.5 * res.frame_length_s, t_mid + 0.5 * res.frame_length_s);
+    const double rpm =
+        speed.MeanOver(t_mid - 0.5 * res.frame_length_s, t_mid + 0.5 * res.frame_length_s);
     LinkFrame(pks, i, t_mid, rpm, df, options, open, closed);
   }
   for (Track& t : open) closed.push_back(std::move(t));
@@ -359,7 +385,8 @@ RunUpResult TrackRunUpRidges(std::span<const double> x, double sample_rate_Hz, d
   }
   std::sort(res.ridges.begin(), res.ridges.end(),
             [](const Ridge& a, const Ridge& b) { return a.mean_amplitude > b.mean_amplitude; });
-  if (res.ridges.empty()) res.message = "no ridge of >= " + std::to_string(options.min_frames) + " frames";
+  if (res.ridges.empty())
+    res.message = "no ridge of >= " + std::to_string(options.min_frames) + " frames";
   return res;
 }
 

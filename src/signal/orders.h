@@ -35,8 +35,8 @@ void LabelSpindleOrders(std::vector<SpectralPeak>& peaks, double spindle_rpm,
                         const OrderOptions& options = {});
 
 struct CombOptions {
-  std::size_t min_harmonics = 3;        // peaks on the comb needed to call it one
-  double tolerance_orders = 0.02;       // as OrderOptions
+  std::size_t min_harmonics = 3;   // peaks on the comb needed to call it one
+  double tolerance_orders = 0.02;  // as OrderOptions
   double min_fundamental_Hz = 1.0;
   std::optional<double> max_fundamental_Hz;
   // A candidate fundamental must explain at least this fraction of the orders 1..K_max it spans
@@ -47,15 +47,16 @@ struct CombOptions {
 struct HarmonicComb {
   bool found = false;
   double fundamental_Hz = 0.0;
-  double fundamental_sigma_Hz = 0.0;   // weighted least squares over the matched harmonics
-  std::vector<int> orders;             // per peak: K, or 0 when off the comb
+  double fundamental_sigma_Hz = 0.0;  // weighted least squares over the matched harmonics
+  std::vector<int> orders;            // per peak: K, or 0 when off the comb
   std::size_t matched = 0;
   std::string message;
 };
 
 // Searches the peaks for a comb K f1 (candidates f_i / K and differences f_i - f_j), scores by
 // matched harmonics (then summed amplitude), refines f1 = sum K f_i / s_i^2 / sum K^2 / s_i^2.
-HarmonicComb DetectHarmonicComb(const std::vector<SpectralPeak>& peaks, const CombOptions& options = {});
+HarmonicComb DetectHarmonicComb(const std::vector<SpectralPeak>& peaks,
+                                const CombOptions& options = {});
 // Labels the comb's peaks "order-K" relative to its fundamental.
 void LabelComb(std::vector<SpectralPeak>& peaks, const HarmonicComb& comb);
 
@@ -67,32 +68,32 @@ std::optional<std::size_t> MainRoughnessPeak(const std::vector<SpectralPeak>& pe
 
 // Spindle speed over time (rpm): a tachometer channel or a prescribed profile.
 struct SpeedProfile {
-  std::vector<double> rpm;   // samples, > 0
+  std::vector<double> rpm;  // samples, > 0
   double t0_s = 0.0;
-  double dt_s = 0.0;         // > 0
+  double dt_s = 0.0;  // > 0
   // Mean speed over [t_a, t_b] (linear interpolation of the samples, clamped at the ends).
   double MeanOver(double t_a, double t_b) const;
-  void Validate() const;     // throws roughvib::Error naming the bad sample
+  void Validate() const;  // throws roughvib::Error naming the bad sample
 };
 
 struct RidgeOptions {
-  SpectrogramOptions spectrogram;       // frame length, overlap, window
+  SpectrogramOptions spectrogram;  // frame length, overlap, window
   Band band;
-  double min_peak_to_noise_dB = 12.0;   // per frame, as SpectralPeakOptions
-  bool reject_leakage = true;           // per frame, as SpectralPeakOptions
-  double max_step_relative = 0.03;      // largest |ln f_i - ln f_(i-1)| when linking frames
-  std::size_t max_gap_frames = 2;       // frames a ridge may miss and still continue
-  std::size_t min_frames = 8;           // shorter ridges are dropped
-  double slope_tolerance = 0.3;         // |s - {+1, 0, -1}| within this to classify
-  double min_log_speed_span = 0.05;     // ln(max speed / min speed) over the ridge, else unknown
-  OrderOptions orders;                  // for K of an order ridge
+  double min_peak_to_noise_dB = 12.0;  // per frame, as SpectralPeakOptions
+  bool reject_leakage = true;          // per frame, as SpectralPeakOptions
+  double max_step_relative = 0.03;     // largest |ln f_i - ln f_(i-1)| when linking frames
+  std::size_t max_gap_frames = 2;      // frames a ridge may miss and still continue
+  std::size_t min_frames = 8;          // shorter ridges are dropped
+  double slope_tolerance = 0.3;        // |s - {+1, 0, -1}| within this to classify
+  double min_log_speed_span = 0.05;    // ln(max speed / min speed) over the ridge, else unknown
+  OrderOptions orders;                 // for K of an order ridge
   void Validate() const;
 };
 
 struct Ridge {
   std::vector<double> time_s, frequency_Hz, amplitude, rpm;
-  double slope = 0.0;          // d ln f / d ln(speed), least squares
-  double slope_sigma = 0.0;    // its standard error
+  double slope = 0.0;        // d ln f / d ln(speed), least squares
+  double slope_sigma = 0.0;  // its standard error
   double mean_frequency_Hz = 0.0;
   double mean_amplitude = 0.0;
   std::string label = "unknown";
@@ -100,7 +101,7 @@ struct Ridge {
 };
 
 struct RunUpResult {
-  std::vector<Ridge> ridges;   // by descending mean amplitude
+  std::vector<Ridge> ridges;  // by descending mean amplitude
   std::size_t frames = 0;
   double frame_length_s = 0.0;
   std::string message;

@@ -11,8 +11,8 @@ namespace {
 
 void CheckInterval(const Interval& i, const char* name) {
   if (i.min && i.max && *i.min > *i.max) {
-    throw Error(std::string(name) + ": min = " + std::to_string(*i.min) + " is larger than max = " +
-                std::to_string(*i.max));
+    throw Error(std::string(name) + ": min = " + std::to_string(*i.min) +
+                " is larger than max = " + std::to_string(*i.max));
   }
 }
 
@@ -67,7 +67,9 @@ namespace {
 std::vector<std::size_t> BasesToHigher(std::span<const double> x, int step) {
   const std::size_t n = x.size();
   std::vector<std::size_t> base(n);
-  struct Entry { std::size_t i, min_i; };
+  struct Entry {
+    std::size_t i, min_i;
+  };
   std::vector<Entry> stack;
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = step > 0 ? k : n - 1 - k;
@@ -160,14 +162,17 @@ std::vector<FoundPeak> FindPeaks(std::span<const double> x, const FindPeaksOptio
   options.Validate();
   std::vector<FoundPeak> peaks = LocalMaxima(x);
   auto keep_if = [&](auto pred) {
-    peaks.erase(std::remove_if(peaks.begin(), peaks.end(), [&](const FoundPeak& p) { return !pred(p); }),
-                peaks.end());
+    peaks.erase(
+        std::remove_if(peaks.begin(), peaks.end(), [&](const FoundPeak& p) { return !pred(p); }),
+        peaks.end());
   };
-  if (options.height.active()) keep_if([&](const FoundPeak& p) { return options.height.Contains(p.height); });
+  if (options.height.active())
+    keep_if([&](const FoundPeak& p) { return options.height.Contains(p.height); });
   if (options.threshold.active()) {
     keep_if([&](const FoundPeak& p) {
       const double l = x[p.index] - x[p.index - 1], r = x[p.index] - x[p.index + 1];
-      return options.threshold.Contains(std::min(l, r)) && options.threshold.Contains(std::max(l, r));
+      return options.threshold.Contains(std::min(l, r)) &&
+             options.threshold.Contains(std::max(l, r));
     });
   }
   if (options.distance && peaks.size() > 1) {
@@ -177,21 +182,29 @@ std::vector<FoundPeak> FindPeaks(std::span<const double> x, const FindPeaksOptio
     const double dist = std::ceil(*options.distance);
     std::vector<std::size_t> order(peaks.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return peaks[a].height < peaks[b].height; });
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return peaks[a].height < peaks[b].height;
+    });
     std::vector<char> keep(peaks.size(), 1);
     for (std::size_t r = peaks.size(); r-- > 0;) {
       const std::size_t j = order[r];
       if (!keep[j]) continue;
       for (std::size_t k = j; k-- > 0;) {
-        if (static_cast<double>(peaks[j].index - peaks[k].index) < dist) keep[k] = 0; else break;
+        if (static_cast<double>(peaks[j].index - peaks[k].index) < dist)
+          keep[k] = 0;
+        else
+          break;
       }
       for (std::size_t k = j + 1; k < peaks.size(); ++k) {
-        if (static_cast<double>(peaks[k].index - peaks[j].index) < dist) keep[k] = 0; else break;
+        if (static_cast<double>(peaks[k].index - peaks[j].index) < dist)
+          keep[k] = 0;
+        else
+          break;
       }
     }
     std::vector<FoundPeak> kept;
-    for (std::size_t j = 0; j < peaks.size(); ++j) if (keep[j]) kept.push_back(peaks[j]);
+    for (std::size_t j = 0; j < peaks.size(); ++j)
+      if (keep[j]) kept.push_back(peaks[j]);
     peaks.swap(kept);
   }
   ComputeProminences(x, peaks, options.wlen);
@@ -199,7 +212,8 @@ std::vector<FoundPeak> FindPeaks(std::span<const double> x, const FindPeaksOptio
     keep_if([&](const FoundPeak& p) { return options.prominence.Contains(p.prominence); });
   }
   ComputeWidths(x, peaks, options.rel_height);
-  if (options.width.active()) keep_if([&](const FoundPeak& p) { return options.width.Contains(p.width); });
+  if (options.width.active())
+    keep_if([&](const FoundPeak& p) { return options.width.Contains(p.width); });
   return peaks;
 }
 

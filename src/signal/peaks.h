@@ -18,27 +18,27 @@ struct Interval {
 };
 
 struct FindPeaksOptions {
-  Interval height;        // x[peak] within
-  Interval threshold;     // both vertical distances to the direct neighbours within
+  Interval height;                 // x[peak] within
+  Interval threshold;              // both vertical distances to the direct neighbours within
   std::optional<double> distance;  // >= 1: minimal horizontal distance in samples; the higher
                                    // peak wins (scipy's priority by height)
-  Interval prominence;    // topographic prominence within
-  Interval width;         // width at rel_height of the prominence within (samples)
-  std::optional<double> wlen;  // window for prominence, samples (> 1); none = whole sequence
-  double rel_height = 0.5;     // where the width is measured, fraction of the prominence (>= 0)
-  void Validate() const;       // throws roughvib::Error naming the field
+  Interval prominence;             // topographic prominence within
+  Interval width;                  // width at rel_height of the prominence within (samples)
+  std::optional<double> wlen;      // window for prominence, samples (> 1); none = whole sequence
+  double rel_height = 0.5;         // where the width is measured, fraction of the prominence (>= 0)
+  void Validate() const;           // throws roughvib::Error naming the field
 };
 
 struct FoundPeak {
-  std::size_t index = 0;        // sample of the peak (middle of a plateau, rounded down)
-  double height = 0.0;          // x[index]
+  std::size_t index = 0;  // sample of the peak (middle of a plateau, rounded down)
+  double height = 0.0;    // x[index]
   std::size_t plateau_size = 1;
-  std::size_t left_edge = 0, right_edge = 0;   // plateau edges
+  std::size_t left_edge = 0, right_edge = 0;  // plateau edges
   // Filled when prominence or width was asked for (scipy returns them only then; we always do):
   double prominence = 0.0;
   std::size_t left_base = 0, right_base = 0;
-  double width = 0.0;           // samples, at width_height
-  double width_height = 0.0;    // x[index] - prominence * rel_height
+  double width = 0.0;                      // samples, at width_height
+  double width_height = 0.0;               // x[index] - prominence * rel_height
   double left_ips = 0.0, right_ips = 0.0;  // interpolated crossing positions (samples)
 };
 

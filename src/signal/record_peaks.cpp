@@ -22,9 +22,10 @@ void SteadyMainPeak(const RecordPeakOptions& o, RecordPeaks& out) {
   }
   const auto m = MainRoughnessPeak(peaks, o.peaks.band);
   if (!m) {
-    out.message = out.peaks.message.empty()
-                      ? "every peak in the band is a spindle order or structural: no roughness-induced peak"
-                      : out.peaks.message;
+    out.message =
+        out.peaks.message.empty()
+            ? "every peak in the band is a spindle order or structural: no roughness-induced peak"
+            : out.peaks.message;
     return;
   }
   MainPeak mp;
@@ -32,7 +33,8 @@ void SteadyMainPeak(const RecordPeakOptions& o, RecordPeaks& out) {
   mp.frequency_Hz = peaks[*m].frequency_Hz;
   mp.frequency_sigma_Hz = peaks[*m].frequency_sigma_Hz;
   // The scatter part, when it is what the sigma is (the line is not phase-coherent).
-  if (peaks[*m].frequency_sigma_Hz > peaks[*m].bound_sigma_Hz) mp.jitter_sigma_Hz = *peaks[*m].scatter_sigma_Hz;
+  if (peaks[*m].frequency_sigma_Hz > peaks[*m].bound_sigma_Hz)
+    mp.jitter_sigma_Hz = *peaks[*m].scatter_sigma_Hz;
   out.main_peak = mp;
 }
 
@@ -90,13 +92,14 @@ RecordSpeed RecordSpindleSpeed(const io::Record& rec, std::optional<double> give
     double s = 0;
     for (double v : ch.samples) s += v;
     out.rpm = s / static_cast<double>(ch.samples.size()) * to_rpm;
-    out.filled = "spindle_rpm = " + FormatNumber(*out.rpm) + " rpm from channel \"" + ch.name + "\"";
+    out.filled =
+        "spindle_rpm = " + FormatNumber(*out.rpm) + " rpm from channel \"" + ch.name + "\"";
   }
   return out;
 }
 
-RecordPeaks AnalysePeaks(std::span<const double> x, double fs, double t0_s, const RecordSpeed& speed,
-                         const RecordPeakOptions& o) {
+RecordPeaks AnalysePeaks(std::span<const double> x, double fs, double t0_s,
+                         const RecordSpeed& speed, const RecordPeakOptions& o) {
   o.Validate();
   RecordPeaks out;
   out.run_up = speed.run_up.has_value();

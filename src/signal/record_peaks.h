@@ -44,8 +44,8 @@ struct RecordPeakOptions {
   }();
   // false: no spindle (a simulated run): peaks keep the label "unknown", no comb is searched.
   bool label_spindle = true;
-  double runup_segment_s = 0.16;   // spectrogram frame of run-up records (6 Hz bins at 0.16 s)
-  void Validate() const;           // throws roughvib::Error naming the field
+  double runup_segment_s = 0.16;  // spectrogram frame of run-up records (6 Hz bins at 0.16 s)
+  void Validate() const;          // throws roughvib::Error naming the field
 };
 
 // Orders 1..10: 1x-3x carry unbalance and misalignment; looseness shows harmonics up to ~10x.
@@ -54,10 +54,10 @@ inline constexpr double kRunUpSpeedRatio = 1.05;  // max / min rpm above which a
 
 // The spindle speed of a record (step 1).
 struct RecordSpeed {
-  std::optional<double> rpm;                  // constant speed (run-up: as given, unused)
-  std::optional<SpeedProfile> run_up;         // the rpm channel, when it varies
-  std::string filled;                         // "spindle_rpm = 3600 rpm from channel \"rpm\"" when
-                                              // the rpm channel's mean supplied the speed
+  std::optional<double> rpm;           // constant speed (run-up: as given, unused)
+  std::optional<SpeedProfile> run_up;  // the rpm channel, when it varies
+  std::string filled;                  // "spindle_rpm = 3600 rpm from channel \"rpm\"" when
+                                       // the rpm channel's mean supplied the speed
 };
 // `given_rpm`: what the caller knows (a flag, the manifest, the record's spindle_rpm).
 RecordSpeed RecordSpindleSpeed(const io::Record& record, std::optional<double> given_rpm);
@@ -74,14 +74,14 @@ inline constexpr const char* kModeSteady = "steady";
 inline constexpr const char* kModeRunUp = "run-up";
 
 struct RecordPeaks {
-  bool run_up = false;                     // the mode: kModeRunUp, else kModeSteady
-  std::optional<double> spindle_rpm;       // RecordSpeed::rpm: the order labels' speed (steady)
-  SpectralPeaksResult peaks;               // spectrum and its peaks (labelled)
-  std::optional<HarmonicComb> comb;        // searched when there is no speed (found or not)
-  std::vector<Ridge> ridges;               // run-up
-  SpectrogramOptions runup_spectrogram;    // the frames the ridges were tracked on
+  bool run_up = false;                   // the mode: kModeRunUp, else kModeSteady
+  std::optional<double> spindle_rpm;     // RecordSpeed::rpm: the order labels' speed (steady)
+  SpectralPeaksResult peaks;             // spectrum and its peaks (labelled)
+  std::optional<HarmonicComb> comb;      // searched when there is no speed (found or not)
+  std::vector<Ridge> ridges;             // run-up
+  SpectrogramOptions runup_spectrogram;  // the frames the ridges were tracked on
   std::optional<MainPeak> main_peak;
-  std::string message;                     // why there is no main peak ("" when there is one)
+  std::string message;  // why there is no main peak ("" when there is one)
 };
 
 // Steps 2-4 on one channel. Throws roughvib::Error for a bad channel (see FindSpectralPeaks) or

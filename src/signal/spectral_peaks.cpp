@@ -22,10 +22,15 @@ using internal::Sums;
 
 int WindowTerms(WindowType w) {
   switch (w) {
-    case WindowType::kRectangular: return 1;
-    case WindowType::kHann: case WindowType::kHamming: return 2;
-    case WindowType::kBlackmanHarris: return 4;
-    case WindowType::kFlatTop: return 5;
+    case WindowType::kRectangular:
+      return 1;
+    case WindowType::kHann:
+    case WindowType::kHamming:
+      return 2;
+    case WindowType::kBlackmanHarris:
+      return 4;
+    case WindowType::kFlatTop:
+      return 5;
   }
   return 2;
 }
@@ -90,13 +95,15 @@ std::optional<double> RefineRealSinusoidMl(std::span<const double> x, double ome
   for (int it = 0; it < 20; ++it) {
     const DtftSums s = Sums(x, {}, omega, c, true);
     const double C = s.y0.real(), S = -s.y0.imag();
-    const double Cp = s.y1.imag(), Sp = s.y1.real();    // C' = -sum t x sin, S' = sum t x cos
-    const double Cpp = -s.y2.real(), Spp = s.y2.imag();  // C'' = -sum t^2 x cos, S'' = -sum t^2 x sin
+    const double Cp = s.y1.imag(), Sp = s.y1.real();  // C' = -sum t x sin, S' = sum t x cos
+    const double Cpp = -s.y2.real(),
+                 Spp = s.y2.imag();  // C'' = -sum t^2 x cos, S'' = -sum t^2 x sin
     const Kernel k = KernelSums(n, 2.0 * omega);
     const double cc = 0.5 * (N + k.d0), ss = 0.5 * (N - k.d0);
     if (cc < N / 8 || ss < N / 8) return std::nullopt;  // too close to 0 or Nyquist
     const double ccp = k.d1, ccpp = 2.0 * k.d2, ssp = -k.d1, sspp = -2.0 * k.d2;
-    auto part = [](double F, double Fp, double Fpp, double g, double gp, double gpp, double& d1, double& d2) {
+    auto part = [](double F, double Fp, double Fpp, double g, double gp, double gpp, double& d1,
+                   double& d2) {
       d1 += 2 * F * Fp / g - F * F * gp / (g * g);
       d2 += 2 * (Fp * Fp + F * Fpp) / g - 4 * F * Fp * gp / (g * g) - F * F * gpp / (g * g) +
             2 * F * F * gp * gp / (g * g * g);
@@ -112,7 +119,6 @@ std::optional<double> RefineRealSinusoidMl(std::span<const double> x, double ome
   }
   return std::nullopt;
 }
-
 
 // The bins of an amplitude spectrum, with what the stages of FindSpectralPeaks share.
 struct PeakContext {
@@ -148,13 +154,14 @@ std::vector<Candidate> ScreenByNoise(const PeakContext& pc, const std::vector<Fo
   const SpectralPeakOptions& options = pc.options;
   const std::span<const double> amp = pc.amp;
   const std::size_t nb = pc.nb;
-  const std::size_t lobe = static_cast<std::size_t>(std::ceil(
-      pc.sp.window.mainlobe_3dB_bins * pc.bins_per_sample)) + 2 * static_cast<std::size_t>(std::ceil(pc.bins_per_sample)) + 4;
+  const std::size_t lobe =
+      static_cast<std::size_t>(std::ceil(pc.sp.window.mainlobe_3dB_bins * pc.bins_per_sample)) +
+      2 * static_cast<std::size_t>(std::ceil(pc.bins_per_sample)) + 4;
   const std::size_t half = std::max<std::size_t>(options.noise_half_width_bins, 4 * lobe);
   const double ln2 = std::log(2.0);
   // Main-lobe half width of a K-term cosine window: K bins (rectangular 1, Hann 2, flat-top 5).
-  const std::size_t edge = static_cast<std::size_t>(std::ceil(
-      static_cast<double>(WindowTerms(options.spectrum.window)) * pc.bins_per_sample));
+  const std::size_t edge = static_cast<std::size_t>(
+      std::ceil(static_cast<double>(WindowTerms(options.spectrum.window)) * pc.bins_per_sample));
   std::vector<Candidate> cands;
   std::vector<double> pw;
   for (const FoundPeak& fp : found) {
@@ -167,9 +174,11 @@ std::vector<Candidate> ScreenByNoise(const PeakContext& pc, const std::vector<Fo
     // Most local maxima are noise: when more than half the neighbourhood lies above the power at
     // which the peak would just pass, the median does too and the peak fails; counting is cheaper
     // than the median (the same decision, exactly).
-    const double pass_limit = amp[k] * amp[k] * ln2 / std::pow(10.0, options.min_peak_to_noise_dB / 10.0);
+    const double pass_limit =
+        amp[k] * amp[k] * ln2 / std::pow(10.0, options.min_peak_to_noise_dB / 10.0);
     // The neighbourhood less the peak's lobe: bins [a, l_end) and [r_begin, b].
-    const std::size_t l_end = k > excl ? std::max(a, k - excl) : a, r_begin = std::max(k + excl + 1, a);
+    const std::size_t l_end = k > excl ? std::max(a, k - excl) : a,
+                      r_begin = std::max(k + excl + 1, a);
     std::size_t above = 0;
     for (std::size_t j = a; j < l_end; ++j) above += amp[j] * amp[j] > pass_limit;
     for (std::size_t j = r_begin; j <= b; ++j) above += amp[j] * amp[j] > pass_limit;
@@ -193,7 +202,8 @@ void RejectLeakage(const PeakContext& pc, std::vector<Candidate>& cands) {
   const std::span<const double> amp = pc.amp;
   std::vector<double> pos, a;
   for (const Candidate& c : cands) {
-    pos.push_back(static_cast<double>(c.bin) + internal::InterpolatePeakOffset(amp, c.bin, pc.options.spectrum.window));
+    pos.push_back(static_cast<double>(c.bin) +
+                  internal::InterpolatePeakOffset(amp, c.bin, pc.options.spectrum.window));
     a.push_back(amp[c.bin]);
   }
   // 0 Hz and Nyquist leak too (e.g. the window-weighted mean left after detrending); their
@@ -205,7 +215,8 @@ void RejectLeakage(const PeakContext& pc, std::vector<Candidate>& cands) {
   const auto mask = internal::LeakageMask(pos, a, pc.options.spectrum.window, pc.bins_per_sample,
                                           pc.options.leakage_margin_dB);
   std::vector<Candidate> kept;
-  for (std::size_t i = 0; i < cands.size(); ++i) if (!mask[i]) kept.push_back(cands[i]);
+  for (std::size_t i = 0; i < cands.size(); ++i)
+    if (!mask[i]) kept.push_back(cands[i]);
   cands.swap(kept);
 }
 
@@ -224,9 +235,8 @@ void KeepBest(const PeakContext& pc, std::vector<Candidate>& cands) {
   std::stable_sort(by_prom.begin(), by_prom.end(), [&](std::size_t a, std::size_t b) {
     return cands[a].fp.prominence > cands[b].fp.prominence;
   });
-  std::stable_sort(by_snr.begin(), by_snr.end(), [&](std::size_t a, std::size_t b) {
-    return cands[a].snr_dB > cands[b].snr_dB;
-  });
+  std::stable_sort(by_snr.begin(), by_snr.end(),
+                   [&](std::size_t a, std::size_t b) { return cands[a].snr_dB > cands[b].snr_dB; });
   for (std::size_t r = 0; r < P; ++r) {
     rank[by_prom[r]] = std::min(rank[by_prom[r]], r);
     rank[by_snr[r]] = std::min(rank[by_snr[r]], r);
@@ -251,7 +261,8 @@ void KeepBest(const PeakContext& pc, std::vector<Candidate>& cands) {
     }
   }
   std::vector<Candidate> kept;
-  for (std::size_t i = 0; i < cands.size(); ++i) if (keep[i]) kept.push_back(cands[i]);
+  for (std::size_t i = 0; i < cands.size(); ++i)
+    if (keep[i]) kept.push_back(cands[i]);
   std::stable_sort(kept.begin(), kept.end(),
                    [](const Candidate& p, const Candidate& q) { return p.bin < q.bin; });
   cands.swap(kept);
@@ -259,10 +270,10 @@ void KeepBest(const PeakContext& pc, std::vector<Candidate>& cands) {
 
 // The frequency of each candidate and the estimator that gave it.
 struct Estimates {
-  std::vector<double> freq;                 // [Hz]
+  std::vector<double> freq;  // [Hz]
   std::vector<FrequencyEstimator> used_by;
-  std::vector<char> tone;                   // tone-like (narrow) peak
-  std::vector<double> magnitude;            // |windowed DTFT| at freq when Newton gave it, else 0
+  std::vector<char> tone;         // tone-like (narrow) peak
+  std::vector<double> magnitude;  // |windowed DTFT| at freq when Newton gave it, else 0
 };
 
 // Phase 1 (estimator steps 1-3 of spectral_peaks.h): the bin, its three-point interpolation
@@ -273,7 +284,8 @@ Estimates FirstEstimates(const PeakContext& pc, const std::vector<Candidate>& ca
   const std::span<const double> amp = pc.amp;
   const std::size_t P = cands.size();
   const double window_width_bins = pc.sp.window.mainlobe_3dB_bins * pc.bins_per_sample;
-  Estimates est{std::vector<double>(P), std::vector<FrequencyEstimator>(P, FrequencyEstimator::kBin),
+  Estimates est{std::vector<double>(P),
+                std::vector<FrequencyEstimator>(P, FrequencyEstimator::kBin),
                 std::vector<char>(P, 0), std::vector<double>(P, 0.0)};
   const bool refine = options.estimator == FrequencyEstimator::kMaximumLikelihood ||
                       options.estimator == FrequencyEstimator::kWindowedDtft;
@@ -292,7 +304,8 @@ Estimates FirstEstimates(const PeakContext& pc, const std::vector<Candidate>& ca
       // bin's per-sample SNR), at least 1e-9 bin: what is left is immaterial, and each iteration
       // is a pass over the record.
       const double snr = amp[k] * amp[k] / (2.0 * NoiseVariance(pc, cands[i]));
-      const double bound_bins = FrequencyCrbSigma_Hz(snr, pc.sp.samples, pc.sample_rate_Hz) / (pc.sample_rate_Hz / pc.N);
+      const double bound_bins =
+          FrequencyCrbSigma_Hz(snr, pc.sp.samples, pc.sample_rate_Hz) / (pc.sample_rate_Hz / pc.N);
       const double tol = std::clamp(0.01 * bound_bins, 1e-9, 1e-3);
       if (auto r = RefineDtftPeak(xd, w, pc.sample_rate_Hz, est.freq[i], tol, &est.magnitude[i])) {
         est.freq[i] = *r;
@@ -318,7 +331,10 @@ class ToneModel {
     std::complex<double> ph;
     for (std::size_t n = 0; n < model_.size(); ++n) {
       const double t = static_cast<double>(n) - cbar_;
-      if (n % 1024 == 0) ph = std::polar(1.0, om * t); else ph *= rot;
+      if (n % 1024 == 0)
+        ph = std::polar(1.0, om * t);
+      else
+        ph *= rot;
       model_[n] += sign * (ca_[i] * ph.real() + cb_[i] * ph.imag());
     }
   }
@@ -347,8 +363,9 @@ class ToneModel {
 // sweeps, strongest first. Subtracting the others is what removes the
 // rectangular window's leakage from strong neighbours (a 20 dB stronger peak 110 bins away
 // biases a plain periodogram maximum by ~1e2 sigma). Leaves every tone in `model`.
-void Relax(const PeakContext& pc, const std::vector<Candidate>& cands, const std::vector<double>& xd,
-           const std::vector<char>& refine, Estimates& est, ToneModel& model) {
+void Relax(const PeakContext& pc, const std::vector<Candidate>& cands,
+           const std::vector<double>& xd, const std::vector<char>& refine, Estimates& est,
+           ToneModel& model) {
   const std::span<const double> amp = pc.amp;
   const std::size_t P = cands.size();
   model.Clear(xd.size());
@@ -359,7 +376,8 @@ void Relax(const PeakContext& pc, const std::vector<Candidate>& cands, const std
   }
   std::vector<std::size_t> order(P);
   for (std::size_t i = 0; i < P; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return amp[cands[a].bin] > amp[cands[b].bin]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return amp[cands[a].bin] > amp[cands[b].bin]; });
   std::vector<double> resid(xd.size());
   for (int sweep = 0; sweep < 2; ++sweep) {
     for (std::size_t i : order) {
@@ -369,7 +387,8 @@ void Relax(const PeakContext& pc, const std::vector<Candidate>& cands, const std
       const double start = est.freq[i];
       std::optional<double> r = RefineDtftPeak(resid, {}, pc.sample_rate_Hz, start);
       if (r) {
-        if (auto ml = RefineRealSinusoidMl(resid, kTwoPi * *r / pc.sample_rate_Hz)) r = *ml * pc.sample_rate_Hz / kTwoPi;
+        if (auto ml = RefineRealSinusoidMl(resid, kTwoPi * *r / pc.sample_rate_Hz))
+          r = *ml * pc.sample_rate_Hz / kTwoPi;
       }
       if (r && std::abs(*r - start) <= 0.5 * pc.df) {
         est.freq[i] = *r;
@@ -397,7 +416,8 @@ SpectralPeak MakePeak(const PeakContext& pc, const Candidate& cd, double f, Freq
   p.estimator = used;
   p.amplitude = 2.0 * a_dtft / sp.window.sum;
   if (k == 0) p.amplitude *= 0.5;
-  if (pc.options.spectrum.quantity == SpectrumQuantity::kVelocityFromDisplacement) p.amplitude *= kTwoPi * f;
+  if (pc.options.spectrum.quantity == SpectrumQuantity::kVelocityFromDisplacement)
+    p.amplitude *= kTwoPi * f;
   const double sigma2 = NoiseVariance(pc, cd);
   p.noise_amplitude = std::sqrt(cd.noise_power);
   // The bound's SNR is per sample (A^2 / (2 sigma^2)); the one reported is the screening's.
@@ -433,8 +453,8 @@ SpectralPeak MakePeak(const PeakContext& pc, const Candidate& cd, double f, Freq
 // is not resolved in the segments: their beat makes the line look incoherent and wandering. The
 // sigma then still takes the scatter (never smaller than what the record shows), but the line
 // is not called drifting, and scatter_note says why.
-void MeasureStability(const PeakContext& pc, const std::vector<Candidate>& cands, const std::vector<double>& xd,
-                      std::vector<SpectralPeak>& peaks) {
+void MeasureStability(const PeakContext& pc, const std::vector<Candidate>& cands,
+                      const std::vector<double>& xd, std::vector<SpectralPeak>& peaks) {
   const SpectralPeakOptions& o = pc.options;
   const internal::SegmentSpectra seg =
       internal::MakeSegmentSpectra(xd, pc.sample_rate_Hz, o.scatter_segments, o.spectrum.window);
@@ -445,13 +465,14 @@ void MeasureStability(const PeakContext& pc, const std::vector<Candidate>& cands
     for (std::size_t j = 0; j < peaks.size() && unresolved.empty(); ++j) {
       if (j != i && peaks[j].amplitude >= 0.1 * p.amplitude &&
           std::abs(peaks[j].frequency_Hz - p.frequency_Hz) < 3 * seg_bin_Hz) {
-        unresolved = "a line at " + FormatNumber(peaks[j].frequency_Hz, 8) +
-                     " Hz is within 3 segment bins: the scatter includes their beat; not called drifting";
+        unresolved =
+            "a line at " + FormatNumber(peaks[j].frequency_Hz, 8) +
+            " Hz is within 3 segment bins: the scatter includes their beat; not called drifting";
       }
     }
     const internal::LineScatter ls =
-        internal::MeasureLineScatter(xd, pc.sample_rate_Hz, seg, p.frequency_Hz, NoiseVariance(pc, cands[i]),
-                                     unresolved.empty() ? 1.5 : 3.0);
+        internal::MeasureLineScatter(xd, pc.sample_rate_Hz, seg, p.frequency_Hz,
+                                     NoiseVariance(pc, cands[i]), unresolved.empty() ? 1.5 : 3.0);
     if (!ls.measured) {
       p.scatter_note = ls.why_not;
       continue;
@@ -491,10 +512,14 @@ double InterpolatePeakOffset(std::span<const double> a, std::size_t k, WindowTyp
 
 std::string EstimatorName(FrequencyEstimator e) {
   switch (e) {
-    case FrequencyEstimator::kBin: return "bin";
-    case FrequencyEstimator::kInterpolated: return "interpolated";
-    case FrequencyEstimator::kWindowedDtft: return "windowed-dtft";
-    case FrequencyEstimator::kMaximumLikelihood: return "maximum-likelihood";
+    case FrequencyEstimator::kBin:
+      return "bin";
+    case FrequencyEstimator::kInterpolated:
+      return "interpolated";
+    case FrequencyEstimator::kWindowedDtft:
+      return "windowed-dtft";
+    case FrequencyEstimator::kMaximumLikelihood:
+      return "maximum-likelihood";
   }
   return "bin";
 }
@@ -507,7 +532,8 @@ void Band::Validate(double nyquist_Hz) const {
     throw Error(band + ": lower edge must be >= 0 Hz");
   }
   if (lo_Hz && *lo_Hz >= nyquist_Hz) {
-    throw Error(band + ": lower edge is at or above the Nyquist frequency " + fmt(nyquist_Hz) + " Hz");
+    throw Error(band + ": lower edge is at or above the Nyquist frequency " + fmt(nyquist_Hz) +
+                " Hz");
   }
   if (hi_Hz && !(std::isfinite(*hi_Hz) && *hi_Hz <= nyquist_Hz * (1.0 + 1e-12))) {
     throw Error(band + ": upper edge is above the Nyquist frequency " + fmt(nyquist_Hz) + " Hz");
@@ -521,23 +547,28 @@ void SpectralPeakOptions::Validate() const {
   if (!std::isfinite(min_peak_to_noise_dB)) {
     throw ParameterError("min_peak_to_noise_dB", min_peak_to_noise_dB, "dB", "finite");
   }
-  if (ml_max_samples < 16) throw ParameterError("ml_max_samples", static_cast<double>(ml_max_samples), "samples", ">= 16");
+  if (ml_max_samples < 16)
+    throw ParameterError("ml_max_samples", static_cast<double>(ml_max_samples), "samples", ">= 16");
   if (max_peaks == 0) throw ParameterError("max_peaks", 0, "", ">= 1");
   for (const double f : keep_near_Hz) {
-    if (!(std::isfinite(f) && f >= 0)) throw ParameterError("keep_near_Hz", f, "Hz", ">= 0 and finite");
+    if (!(std::isfinite(f) && f >= 0))
+      throw ParameterError("keep_near_Hz", f, "Hz", ">= 0 and finite");
   }
   if (!(std::isfinite(keep_tolerance_Hz) && keep_tolerance_Hz >= 0)) {
     throw ParameterError("keep_tolerance_Hz", keep_tolerance_Hz, "Hz", ">= 0 and finite");
   }
   if (scatter_segments != 0 && (scatter_segments < 4 || scatter_segments > 64)) {
-    throw ParameterError("scatter_segments", static_cast<double>(scatter_segments), "", "0 (off) or 4..64");
+    throw ParameterError("scatter_segments", static_cast<double>(scatter_segments), "",
+                         "0 (off) or 4..64");
   }
-  if (!(coherence_p > 0 && coherence_p < 1)) throw ParameterError("coherence_p", coherence_p, "", "0 < p < 1");
+  if (!(coherence_p > 0 && coherence_p < 1))
+    throw ParameterError("coherence_p", coherence_p, "", "0 < p < 1");
   if (!(drift_factor >= 1 && std::isfinite(drift_factor))) {
     throw ParameterError("drift_factor", drift_factor, "", ">= 1 and finite");
   }
   if (noise_half_width_bins < 8) {
-    throw ParameterError("noise_half_width_bins", static_cast<double>(noise_half_width_bins), "bins", ">= 8");
+    throw ParameterError("noise_half_width_bins", static_cast<double>(noise_half_width_bins),
+                         "bins", ">= 8");
   }
 }
 
@@ -548,8 +579,8 @@ double FrequencyCrbSigma_Hz(double snr, std::size_t n, double sample_rate_Hz) {
 }
 
 std::optional<double> RefineDtftPeak(std::span<const double> x, std::span<const double> window,
-                                     double sample_rate_Hz, double f_start_Hz, double tolerance_bins,
-                                     double* magnitude) {
+                                     double sample_rate_Hz, double f_start_Hz,
+                                     double tolerance_bins, double* magnitude) {
   const std::size_t n = x.size();
   const double c = 0.5 * static_cast<double>(n - 1);
   const double bin_omega = kTwoPi / static_cast<double>(n);
@@ -587,8 +618,12 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   SpectralPeaksResult result;
   result.spectrum = ComputeAmplitudeSpectrum(x, sample_rate_Hz, options.spectrum);
   const AmplitudeSpectrum& sp = result.spectrum;
-  const PeakContext pc{options, sample_rate_Hz, sp, std::span<const double>(sp.amplitude),
-                       sp.amplitude.size(), sp.df_Hz,
+  const PeakContext pc{options,
+                       sample_rate_Hz,
+                       sp,
+                       std::span<const double>(sp.amplitude),
+                       sp.amplitude.size(),
+                       sp.df_Hz,
                        static_cast<double>(sp.nfft) / static_cast<double>(sp.samples),
                        static_cast<double>(sp.samples)};
   const std::size_t nb = pc.nb;
@@ -597,12 +632,14 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   // The band as bin indices (find_peaks never reports the first or last sample of its input).
   std::size_t k_lo = 0, k_hi = nb - 1;
   if (options.band.lo_Hz) k_lo = static_cast<std::size_t>(std::ceil(*options.band.lo_Hz / df));
-  if (options.band.hi_Hz) k_hi = std::min(nb - 1, static_cast<std::size_t>(std::floor(*options.band.hi_Hz / df)));
+  if (options.band.hi_Hz)
+    k_hi = std::min(nb - 1, static_cast<std::size_t>(std::floor(*options.band.hi_Hz / df)));
   if (k_hi < k_lo + 2) {
     result.message = "band holds fewer than 3 bins (df = " + FormatNumber(df) + " Hz): no peak";
     return result;
   }
-  const std::vector<FoundPeak> found = FindPeaks(pc.amp.subspan(k_lo, k_hi - k_lo + 1), options.find);
+  const std::vector<FoundPeak> found =
+      FindPeaks(pc.amp.subspan(k_lo, k_hi - k_lo + 1), options.find);
 
   // Detrended copy of the record and the analysis window for the DTFT refinements.
   std::vector<double> xd(x.begin(), x.end());
@@ -613,11 +650,15 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   if (options.reject_leakage && cands.size() > 1) RejectLeakage(pc, cands);
   KeepBest(pc, cands);
   if (cands.empty()) {
-    result.message = "no peak above the thresholds (peak-to-noise >= " +
-                     FormatNumber(options.min_peak_to_noise_dB) + " dB" +
-                     (options.find.prominence.min ? ", prominence >= " + FormatNumber(*options.find.prominence.min) : "") +
-                     (options.find.height.min ? ", height >= " + FormatNumber(*options.find.height.min) : "") +
-                     ") in " + FormatNumber(sp.frequency_Hz[k_lo]) + ".." + FormatNumber(sp.frequency_Hz[k_hi]) + " Hz";
+    result.message =
+        "no peak above the thresholds (peak-to-noise >= " +
+        FormatNumber(options.min_peak_to_noise_dB) + " dB" +
+        (options.find.prominence.min
+             ? ", prominence >= " + FormatNumber(*options.find.prominence.min)
+             : "") +
+        (options.find.height.min ? ", height >= " + FormatNumber(*options.find.height.min) : "") +
+        ") in " + FormatNumber(sp.frequency_Hz[k_lo]) + ".." + FormatNumber(sp.frequency_Hz[k_hi]) +
+        " Hz";
     return result;
   }
 
@@ -625,9 +666,12 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   Estimates est = FirstEstimates(pc, cands, xd, w);
   for (std::size_t i = 0; i < P; ++i) {
     // Amplitude from the windowed DTFT at f (no scalloping loss): Newton's last sums, else a pass.
-    const double a_dtft = est.magnitude[i] > 0 ? est.magnitude[i]
-                                               : std::abs(Sums(xd, w, kTwoPi * est.freq[i] / sample_rate_Hz, 0.0, false).y0);
-    result.peaks.push_back(MakePeak(pc, cands[i], est.freq[i], est.used_by[i], est.tone[i], a_dtft));
+    const double a_dtft =
+        est.magnitude[i] > 0
+            ? est.magnitude[i]
+            : std::abs(Sums(xd, w, kTwoPi * est.freq[i] / sample_rate_Hz, 0.0, false).y0);
+    result.peaks.push_back(
+        MakePeak(pc, cands[i], est.freq[i], est.used_by[i], est.tone[i], a_dtft));
   }
   if (options.scatter_segments > 0 && sp.samples >= 16 * options.scatter_segments) {
     MeasureStability(pc, cands, xd, result.peaks);
@@ -637,7 +681,8 @@ SpectralPeaksResult FindSpectralPeaks(std::span<const double> x, double sample_r
   // estimate: its scatter is its sigma, beside which the ML's smaller variance is immaterial
   // (LineStability.MaximumLikelihoodChangesNothingOnAWanderingLine: the two differ by 0.3
   // sigma), and RELAX costs ~35 passes over the record per line refined.
-  if (options.estimator != FrequencyEstimator::kMaximumLikelihood || sp.samples > options.ml_max_samples) {
+  if (options.estimator != FrequencyEstimator::kMaximumLikelihood ||
+      sp.samples > options.ml_max_samples) {
     return result;
   }
   std::vector<char> refine(P, 0);

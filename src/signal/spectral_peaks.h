@@ -67,8 +67,8 @@ struct Band {
 };
 
 struct SpectralPeakOptions {
-  AmplitudeSpectrumOptions spectrum;   // window (Hann), detrend (mean), velocity, threads
-  Band band;                           // peaks searched within; default the whole spectrum
+  AmplitudeSpectrumOptions spectrum;  // window (Hann), detrend (mean), velocity, threads
+  Band band;                          // peaks searched within; default the whole spectrum
   // find_peaks conditions on the amplitude spectrum (amplitude units; distance, width in bins).
   FindPeaksOptions find;
   // Peak bin power over the local mean noise power (robust median estimate). 12 dB: a bin of
@@ -86,8 +86,9 @@ struct SpectralPeakOptions {
   // snr_dB), so that both the strongest lines and those standing highest over their floor appear.
   std::size_t max_peaks = 64;
   // Lines kept beyond max_peaks: for each frequency here [Hz], the best-ranked candidate
-  // within keep_tolerance_Hz (plus one bin) of it. The record analysis passes the first spindle orders, so that
-  // a 40 dB line at 30 Hz is not crowded out by lines a hundred times stronger at kHz.
+  // within keep_tolerance_Hz (plus one bin) of it. The record analysis passes the first spindle
+  // orders, so that a 40 dB line at 30 Hz is not crowded out by lines a hundred times stronger at
+  // kHz.
   std::vector<double> keep_near_Hz;
   double keep_tolerance_Hz = 0.0;
   std::size_t noise_half_width_bins = 64;  // neighbourhood of the noise-floor median
@@ -108,18 +109,18 @@ struct SpectralPeak {
   // The uncertainty (step 4): the bound, or for a line that is not phase-coherent over the
   // record the larger of the bound and the scatter across segments.
   double frequency_sigma_Hz = 0.0;
-  double bound_sigma_Hz = 0.0;      // from the SNR (Cramer-Rao; centroid estimate for broad peaks)
+  double bound_sigma_Hz = 0.0;  // from the SNR (Cramer-Rao; centroid estimate for broad peaks)
   std::optional<double> scatter_sigma_Hz;  // std(f_s) / sqrt(S), when measured
   std::optional<double> coherence_p;       // of the phase-coherence test, when measured
   std::string scatter_note;                // why the scatter was not measured ("" when it was)
-  bool drifting = false;            // not coherent, scatter > drift_factor * bound
-  double drift_Hz_per_s = 0.0;      // slope of the segment frequencies (when measured)
-  double amplitude = 0.0;           // record unit (or its unit / s for velocity spectra)
-  double prominence = 0.0;          // find_peaks prominence on the amplitude spectrum
-  double width_Hz = 0.0;            // -3 dB full width on the amplitude spectrum (>= the
-                                    // window's main lobe: Hann 1.44 bins)
-  double q_factor = 0.0;            // frequency_Hz / width_Hz
-  bool resolution_limited = false;  // width within 20% of the window's own -3 dB width
+  bool drifting = false;                   // not coherent, scatter > drift_factor * bound
+  double drift_Hz_per_s = 0.0;             // slope of the segment frequencies (when measured)
+  double amplitude = 0.0;                  // record unit (or its unit / s for velocity spectra)
+  double prominence = 0.0;                 // find_peaks prominence on the amplitude spectrum
+  double width_Hz = 0.0;                   // -3 dB full width on the amplitude spectrum (>= the
+                                           // window's main lobe: Hann 1.44 bins)
+  double q_factor = 0.0;                   // frequency_Hz / width_Hz
+  bool resolution_limited = false;         // width within 20% of the window's own -3 dB width
   // The one SNR, the quantity min_peak_to_noise_dB thresholds (so snr_dB >= it always): the
   // peak bin's power over the local noise floor, 10 log10(|X_k|^2 / floor), floor = the median
   // bin power within noise_half_width_bins (at least 4 main lobes) of the peak, its own lobe and
@@ -127,11 +128,11 @@ struct SpectralPeak {
   // mean). Not the per-sample SNR A^2 / (2 sigma^2) of the bound, which is lower by
   // 10 log10(N / (2 ENBW)) (N samples; 47 dB for a 10 s record at 12 kHz, Hann).
   double snr_dB = 0.0;
-  double noise_amplitude = 0.0;     // RMS noise amplitude per bin around the peak
+  double noise_amplitude = 0.0;  // RMS noise amplitude per bin around the peak
   std::size_t bin = 0;
   FrequencyEstimator estimator = FrequencyEstimator::kBin;  // the one actually used
-  std::string label = "unknown";    // "order-K", "structural", "roughness", "unknown"
-  int order = 0;                    // K for order labels
+  std::string label = "unknown";  // "order-K", "structural", "roughness", "unknown"
+  int order = 0;                  // K for order labels
 };
 
 struct SpectralPeaksResult {
@@ -158,7 +159,7 @@ double FrequencyCrbSigma_Hz(double snr, std::size_t n, double sample_rate_Hz);
 // *magnitude (when given) set to that maximum |sum ...|. Returns nullopt if it left that range or
 // did not converge.
 std::optional<double> RefineDtftPeak(std::span<const double> x, std::span<const double> window,
-                                     double sample_rate_Hz, double f_start_Hz, double tolerance_bins = 1e-9,
-                                     double* magnitude = nullptr);
+                                     double sample_rate_Hz, double f_start_Hz,
+                                     double tolerance_bins = 1e-9, double* magnitude = nullptr);
 
 }  // namespace roughvib::signal

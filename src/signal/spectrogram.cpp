@@ -19,8 +19,8 @@ void SpectrogramOptions::Validate() const {
                 " samples must be smaller than segment_length = " + std::to_string(segment_length));
   }
   if (nfft && *nfft < segment_length) {
-    throw Error("nfft = " + std::to_string(*nfft) + " is shorter than segment_length = " +
-                std::to_string(segment_length));
+    throw Error("nfft = " + std::to_string(*nfft) +
+                " is shorter than segment_length = " + std::to_string(segment_length));
   }
 }
 
@@ -48,7 +48,8 @@ Spectrogram ComputeSpectrogram(std::span<const double> x, double sample_rate_Hz,
   for (std::size_t k = 0; k < nb; ++k) s.frequency_Hz[k] = static_cast<double>(k) * df;
   s.time_s.resize(frames);
   s.amplitude.resize(frames * nb);
-  auto plan = FftPlanCache::Instance().Get(s.nfft, FftPlacement::kOutOfPlace, 1, FftRigor::kMeasure);
+  auto plan =
+      FftPlanCache::Instance().Get(s.nfft, FftPlacement::kOutOfPlace, 1, FftRigor::kMeasure);
   AlignedBuffer<double> in(s.nfft);
   AlignedBuffer<std::complex<double>> out(nb);
   for (std::size_t k = 0; k < s.nfft; ++k) in[k] = 0.0;
@@ -60,11 +61,13 @@ Spectrogram ComputeSpectrogram(std::span<const double> x, double sample_rate_Hz,
     RemoveTrend(std::span<double>(in.data(), L), options.detrend);
     for (std::size_t k = 0; k < L; ++k) in[k] *= w[k];
     plan->Execute(in.data(), out.data());
-    s.time_s[i] = t0_s + (static_cast<double>(start) + 0.5 * static_cast<double>(L)) / sample_rate_Hz;
+    s.time_s[i] =
+        t0_s + (static_cast<double>(start) + 0.5 * static_cast<double>(L)) / sample_rate_Hz;
     for (std::size_t k = 0; k < nb; ++k) {
       const bool single = k == 0 || (s.nfft % 2 == 0 && k == s.nfft / 2);
       double a = std::abs(out[k]) * (single ? 0.5 * scale : scale);
-      if (options.quantity == SpectrumQuantity::kVelocityFromDisplacement) a *= two_pi * s.frequency_Hz[k];
+      if (options.quantity == SpectrumQuantity::kVelocityFromDisplacement)
+        a *= two_pi * s.frequency_Hz[k];
       s.amplitude[i * nb + k] = a;
     }
   }

@@ -12,11 +12,11 @@
 namespace roughvib::signal {
 
 struct SpectrogramOptions {
-  std::size_t segment_length = 1024;     // samples per frame, >= 4
-  std::optional<std::size_t> overlap;    // default 3/4 of segment_length (smooth ridges)
+  std::size_t segment_length = 1024;   // samples per frame, >= 4
+  std::optional<std::size_t> overlap;  // default 3/4 of segment_length (smooth ridges)
   WindowType window = WindowType::kHann;
   Detrend detrend = Detrend::kConstant;
-  std::optional<std::size_t> nfft;       // >= segment_length; absent: segment_length
+  std::optional<std::size_t> nfft;  // >= segment_length; absent: segment_length
   SpectrumQuantity quantity = SpectrumQuantity::kAsRecorded;
   std::size_t overlap_samples() const { return overlap.value_or(3 * segment_length / 4); }
   void Validate() const;  // throws roughvib::Error naming the field

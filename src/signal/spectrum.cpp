@@ -36,9 +36,12 @@ void RemoveTrend(std::span<double> x, Detrend detrend) {
 
 std::string DetrendName(Detrend d) {
   switch (d) {
-    case Detrend::kNone: return "none";
-    case Detrend::kConstant: return "constant";
-    case Detrend::kLinear: return "linear";
+    case Detrend::kNone:
+      return "none";
+    case Detrend::kConstant:
+      return "constant";
+    case Detrend::kLinear:
+      return "linear";
   }
   return "none";
 }
@@ -51,7 +54,8 @@ Detrend ParseDetrend(const std::string& name) {
 }
 
 void AmplitudeSpectrumOptions::Validate() const {
-  if (threads && *threads < 1) throw ParameterError("threads", *threads, "", ">= 1 (absent: all cores)");
+  if (threads && *threads < 1)
+    throw ParameterError("threads", *threads, "", ">= 1 (absent: all cores)");
 }
 
 namespace {
@@ -64,7 +68,8 @@ int SpectrumThreads(std::size_t n, const AmplitudeSpectrumOptions& options) {
 
 void PrepareAmplitudeSpectrum(std::size_t n, const AmplitudeSpectrumOptions& options) {
   options.Validate();
-  FftPlanCache::Instance().Get(std::max(n, options.nfft.value_or(n)), FftPlacement::kInPlace, SpectrumThreads(n, options));
+  FftPlanCache::Instance().Get(std::max(n, options.nfft.value_or(n)), FftPlacement::kInPlace,
+                               SpectrumThreads(n, options));
   (void)ComputeWindowProperties(options.window, n);  // remembered per (window, n)
 }
 
@@ -141,7 +146,8 @@ AmplitudeSpectrum ComputeAmplitudeSpectrum(std::span<const double> x, double sam
   ParallelBlocks(nbins, threads, [&](std::size_t b, std::size_t e, int) {
     for (std::size_t k = b; k < e; ++k) {
       const bool single = k == 0 || (nfft % 2 == 0 && k == nfft / 2);
-      // sqrt(re^2 + im^2): hypot's overflow guard is not needed for finite samples and is 5x slower.
+      // sqrt(re^2 + im^2): hypot's overflow guard is not needed for finite samples and is 5x
+      // slower.
       double a = std::sqrt(std::norm(X[k])) * (single ? 0.5 * scale : scale);
       const double f = static_cast<double>(k) * r.df_Hz;
       if (velocity) a *= two_pi * f;

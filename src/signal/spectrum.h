@@ -48,10 +48,10 @@ struct AmplitudeSpectrum {
   std::vector<double> amplitude;     // unit of the record (or its unit / s for velocity)
   double df_Hz = 0.0;                // sample_rate_Hz / nfft
   double sample_rate_Hz = 0.0;
-  std::size_t samples = 0;           // record length N
+  std::size_t samples = 0;  // record length N
   std::size_t nfft = 0;
-  WindowProperties window;           // of the N-point analysis window
-  double enbw_Hz = 0.0;              // window.enbw_bins * sample_rate_Hz / samples
+  WindowProperties window;  // of the N-point analysis window
+  double enbw_Hz = 0.0;     // window.enbw_bins * sample_rate_Hz / samples
   SpectrumQuantity quantity = SpectrumQuantity::kAsRecorded;
 };
 

@@ -49,7 +49,10 @@ double ChiSquareQuantile(double nu, double q) {
   while (cdf(hi) < q) hi *= 2.0;
   for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (cdf(mid) < q) lo = mid; else hi = mid;
+    if (cdf(mid) < q)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -62,8 +65,9 @@ void WelchOptions::Validate() const {
   }
   const std::size_t ov = overlap_samples();
   if (ov >= segment_length) {
-    throw Error("overlap = " + std::to_string(ov) + " samples must be smaller than segment_length = " +
-                std::to_string(segment_length) + " samples");
+    throw Error("overlap = " + std::to_string(ov) +
+                " samples must be smaller than segment_length = " + std::to_string(segment_length) +
+                " samples");
   }
   if (nfft && *nfft < segment_length) {
     throw Error("nfft = " + std::to_string(*nfft) + " is shorter than segment_length = " +
@@ -72,7 +76,8 @@ void WelchOptions::Validate() const {
   if (confidence_level && !(*confidence_level > 0.0 && *confidence_level < 1.0)) {
     throw ParameterError("confidence_level", *confidence_level, "", "0 < confidence_level < 1");
   }
-  if (threads && *threads < 1) throw ParameterError("threads", *threads, "", ">= 1 (absent: all cores)");
+  if (threads && *threads < 1)
+    throw ParameterError("threads", *threads, "", ">= 1 (absent: all cores)");
 }
 
 std::string ScalingName(PsdScaling s) { return s == PsdScaling::kDensity ? "density" : "spectrum"; }
@@ -113,10 +118,12 @@ struct WelchAccumulator::Impl {
   int threads = 1;
 
   // Processes segments wholly inside `chunk` (global offset `base`) starting at `starts`.
-  void ProcessDirect(const double* chunk, std::size_t base, const std::vector<std::size_t>& starts) {
+  void ProcessDirect(const double* chunk, std::size_t base,
+                     const std::vector<std::size_t>& starts) {
     if (starts.empty()) return;
     const int T = starts.size() >= opt.threaded_min_segments
-                      ? std::min<int>(threads, static_cast<int>(starts.size())) : 1;
+                      ? std::min<int>(threads, static_cast<int>(starts.size()))
+                      : 1;
     std::vector<SegmentWorker> workers;
     workers.reserve(T);
     for (int t = 0; t < T; ++t) workers.emplace_back(nfft, nbins);
@@ -194,7 +201,8 @@ void WelchAccumulator::Add(std::span<const double> chunk) {
       const std::size_t from_carry = base - s.next_start;
       std::copy_n(s.carry.begin() + static_cast<std::ptrdiff_t>(s.next_start - s.carry_start),
                   from_carry, seg.begin());
-      std::copy_n(chunk.begin(), s.L - from_carry, seg.begin() + static_cast<std::ptrdiff_t>(from_carry));
+      std::copy_n(chunk.begin(), s.L - from_carry,
+                  seg.begin() + static_cast<std::ptrdiff_t>(from_carry));
       if (!straddle_worker) {
         owned = std::make_unique<SegmentWorker>(s.nfft, s.nbins);
         straddle_worker = owned.get();
@@ -231,9 +239,8 @@ WelchResult WelchAccumulator::Result() const {
                 std::to_string(s.L) + " samples");
   }
   if (s.segments == 0) {
-    throw Error("segment_length = " + std::to_string(s.L) +
-                " samples is longer than the record (" + std::to_string(s.total) +
-                " samples); expected segment_length <= record length");
+    throw Error("segment_length = " + std::to_string(s.L) + " samples is longer than the record (" +
+                std::to_string(s.total) + " samples); expected segment_length <= record length");
   }
   if (!s.varies) {
     throw Error("record is constant (every one of its " + std::to_string(s.total) +
@@ -252,9 +259,8 @@ WelchResult WelchAccumulator::Result() const {
   r.enbw_Hz = s.props.enbw_bins * s.fs / static_cast<double>(s.L);
   r.scaling = s.opt.scaling;
   r.quantity = s.opt.quantity;
-  const double scale = s.opt.scaling == PsdScaling::kDensity
-                           ? 1.0 / (s.fs * s.props.sum_squares)
-                           : 1.0 / (s.props.sum * s.props.sum);
+  const double scale = s.opt.scaling == PsdScaling::kDensity ? 1.0 / (s.fs * s.props.sum_squares)
+                                                             : 1.0 / (s.props.sum * s.props.sum);
   const double K = static_cast<double>(s.segments);
   r.frequency_Hz.resize(s.nbins);
   r.psd.resize(s.nbins);
@@ -266,7 +272,8 @@ WelchResult WelchAccumulator::Result() const {
     double p = s.sums[k] * scale / K;
     if (!single) p *= 2.0;
     const double f = static_cast<double>(k) * df;
-    if (s.opt.quantity == SpectrumQuantity::kVelocityFromDisplacement) p *= (two_pi * f) * (two_pi * f);
+    if (s.opt.quantity == SpectrumQuantity::kVelocityFromDisplacement)
+      p *= (two_pi * f) * (two_pi * f);
     r.frequency_Hz[k] = f;
     r.psd[k] = p;
   }

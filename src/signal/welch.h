@@ -29,12 +29,12 @@ enum class ConfidenceDof {
 };
 
 struct WelchOptions {
-  std::size_t segment_length = 4096;       // samples per segment (scipy nperseg), >= 4
-  std::optional<std::size_t> overlap;      // samples shared by neighbours; default segment/2
-  WindowType window = WindowType::kHann;   // periodic, as scipy's get_window
-  Detrend detrend = Detrend::kConstant;    // per segment, as scipy's default
+  std::size_t segment_length = 4096;      // samples per segment (scipy nperseg), >= 4
+  std::optional<std::size_t> overlap;     // samples shared by neighbours; default segment/2
+  WindowType window = WindowType::kHann;  // periodic, as scipy's get_window
+  Detrend detrend = Detrend::kConstant;   // per segment, as scipy's default
   PsdScaling scaling = PsdScaling::kDensity;
-  std::optional<std::size_t> nfft;         // >= segment_length; absent: segment_length
+  std::optional<std::size_t> nfft;  // >= segment_length; absent: segment_length
   SpectrumQuantity quantity = SpectrumQuantity::kAsRecorded;
   std::optional<double> confidence_level;  // e.g. 0.95: fill lower/upper; must be in (0, 1)
   ConfidenceDof confidence_dof = ConfidenceDof::kSegments;
@@ -58,8 +58,8 @@ struct WelchResult {
   std::size_t segment_length = 0, overlap = 0, nfft = 0;
   double sample_rate_Hz = 0.0;
   WindowProperties window;
-  double enbw_bins = 0.0;            // of the window
-  double enbw_Hz = 0.0;              // enbw_bins * fs / segment_length: resolution of the PSD
+  double enbw_bins = 0.0;  // of the window
+  double enbw_Hz = 0.0;    // enbw_bins * fs / segment_length: resolution of the PSD
   PsdScaling scaling = PsdScaling::kDensity;
   SpectrumQuantity quantity = SpectrumQuantity::kAsRecorded;
 };

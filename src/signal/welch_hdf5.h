@@ -29,7 +29,8 @@ struct WelchStreamSummary {
 // Streams channel `channel` of record `path` through a WelchAccumulator. Same result as
 // ComputeWelch on the channel in memory, up to summation order (~1e-15 relative).
 // Throws roughvib::Error naming the file, channel and sample range on failure.
-WelchResult StreamWelchHdf5(const std::string& path, const std::string& channel, const WelchOptions& options,
-                            const WelchStreamOptions& stream = {}, WelchStreamSummary* summary = nullptr);
+WelchResult StreamWelchHdf5(const std::string& path, const std::string& channel,
+                            const WelchOptions& options, const WelchStreamOptions& stream = {},
+                            WelchStreamSummary* summary = nullptr);
 
 }  // namespace roughvib::signal

@@ -9,8 +9,8 @@
 #include <map>
 #include <mutex>
 #include <numbers>
-#include <utility>
 #include <span>
+#include <utility>
 
 #include "common/errors.h"
 
@@ -19,10 +19,14 @@ namespace {
 
 std::vector<double> Coefficients(WindowType type) {
   switch (type) {
-    case WindowType::kRectangular: return {1.0};
-    case WindowType::kHann: return {0.5, 0.5};
-    case WindowType::kHamming: return {0.54, 0.46};
-    case WindowType::kBlackmanHarris: return {0.35875, 0.48829, 0.14128, 0.01168};
+    case WindowType::kRectangular:
+      return {1.0};
+    case WindowType::kHann:
+      return {0.5, 0.5};
+    case WindowType::kHamming:
+      return {0.54, 0.46};
+    case WindowType::kBlackmanHarris:
+      return {0.35875, 0.48829, 0.14128, 0.01168};
     case WindowType::kFlatTop:
       return {0.21557895, 0.41663158, 0.277263158, 0.083578947, 0.006947368};
   }
@@ -136,11 +140,10 @@ WindowProperties ComputeWindowProperties(WindowType type, std::size_t n) {
 }
 
 void WindowSamples(WindowType type, std::size_t n, std::size_t b, std::size_t e, double* out) {
-  static const std::vector<double> coeff[] = {Coefficients(WindowType::kRectangular),
-                                              Coefficients(WindowType::kHann),
-                                              Coefficients(WindowType::kHamming),
-                                              Coefficients(WindowType::kBlackmanHarris),
-                                              Coefficients(WindowType::kFlatTop)};
+  static const std::vector<double> coeff[] = {
+      Coefficients(WindowType::kRectangular), Coefficients(WindowType::kHann),
+      Coefficients(WindowType::kHamming), Coefficients(WindowType::kBlackmanHarris),
+      Coefficients(WindowType::kFlatTop)};
   const std::vector<double>& a = coeff[static_cast<int>(type)];
   if (n == 1 || type == WindowType::kRectangular) {
     std::fill(out, out + (e - b), 1.0);
@@ -163,7 +166,10 @@ void WindowSamples(WindowType type, std::size_t n, std::size_t b, std::size_t e,
   const std::complex<double> rot = std::polar(1.0, step);
   std::complex<double> ph;
   for (std::size_t i = b; i < e; ++i) {
-    if ((i - b) % 32 == 0) ph = std::polar(1.0, step * static_cast<double>(i)); else ph *= rot;
+    if ((i - b) % 32 == 0)
+      ph = std::polar(1.0, step * static_cast<double>(i));
+    else
+      ph *= rot;
     const double c1 = ph.real();
     double cm = 1.0, c = c1, sign = -1.0, v = a[0];
     for (std::size_t k = 1; k < a.size(); ++k) {
@@ -184,7 +190,8 @@ WindowProperties ComputeWindowProperties(WindowType type, const std::vector<doub
   const double n = static_cast<double>(w.size());
   double s1 = 0, s2 = 0, swt2 = 0, sw2t2 = 0, st2 = 0;
   for (std::size_t k = 0; k < w.size(); ++k) {
-    const double t = static_cast<double>(k) - (type == WindowType::kRectangular ? (n - 1) / 2 : n / 2);
+    const double t =
+        static_cast<double>(k) - (type == WindowType::kRectangular ? (n - 1) / 2 : n / 2);
     s1 += w[k];
     s2 += w[k] * w[k];
     swt2 += w[k] * t * t;
@@ -205,7 +212,10 @@ WindowProperties ComputeWindowProperties(WindowType type, const std::vector<doub
   double lo = 0.0, hi = 3.0;
   for (int it = 0; it < 50; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (WindowResponse(ws, mid) > w0 / std::sqrt(2.0)) lo = mid; else hi = mid;
+    if (WindowResponse(ws, mid) > w0 / std::sqrt(2.0))
+      lo = mid;
+    else
+      hi = mid;
   }
   p.mainlobe_3dB_bins = lo + hi;  // full width = 2 * half width
   return p;

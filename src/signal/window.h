@@ -40,10 +40,10 @@ std::vector<double> MakeWindow(WindowType type, std::size_t n,
 struct WindowProperties {
   WindowType type = WindowType::kHann;
   std::size_t length = 0;
-  double sum = 0.0;             // S1 = sum w[n]
-  double sum_squares = 0.0;     // S2 = sum w[n]^2
-  double coherent_gain = 0.0;   // S1 / N: amplitude of a bin-centred sinusoid is |X_k| * 2 / S1
-  double enbw_bins = 0.0;       // N S2 / S1^2 (Hann 1.5, rectangular 1, flat-top 3.77)
+  double sum = 0.0;                // S1 = sum w[n]
+  double sum_squares = 0.0;        // S2 = sum w[n]^2
+  double coherent_gain = 0.0;      // S1 / N: amplitude of a bin-centred sinusoid is |X_k| * 2 / S1
+  double enbw_bins = 0.0;          // N S2 / S1^2 (Hann 1.5, rectangular 1, flat-top 3.77)
   double mainlobe_3dB_bins = 0.0;  // -3 dB full width of |W(f)| in bins (Hann 1.44)
   // Variance of the frequency estimate that maximises |DTFT(w x)| relative to the Cramer-Rao
   // bound of a sinusoid in white noise: eta = sum(w^2 t^2) sum(t^2) / sum(w t^2)^2 with t the

@@ -12,13 +12,20 @@ namespace roughvib::sim {
 
 const char* RegimeName(Regime r) {
   switch (r) {
-    case Regime::kBouncing: return "bouncing";
-    case Regime::kNoImpacts: return "no-impacts";
-    case Regime::kPersistentContact: return "persistent-contact";
-    case Regime::kZeno: return "zeno";
-    case Regime::kUnstableRotation: return "unstable-rotation";
-    case Regime::kImpactBudget: return "impact-budget";
-    case Regime::kImpactCheckFailed: return "impact-check-failed";
+    case Regime::kBouncing:
+      return "bouncing";
+    case Regime::kNoImpacts:
+      return "no-impacts";
+    case Regime::kPersistentContact:
+      return "persistent-contact";
+    case Regime::kZeno:
+      return "zeno";
+    case Regime::kUnstableRotation:
+      return "unstable-rotation";
+    case Regime::kImpactBudget:
+      return "impact-budget";
+    case Regime::kImpactCheckFailed:
+      return "impact-check-failed";
   }
   return "?";
 }
@@ -36,8 +43,8 @@ namespace internal {
 State SmallAngleSteadyState(const Scene& scene, const model::ClosedFormResult& cf) {
   if (!cf.phi_E_small_angle_rad || !cf.xdot_E_rocking_m_s)
     throw ConfigError(scene.source, "initial.kind",
-                      std::string("the closed form has no steady rocking orbit (") + model::RegimeName(cf.regime) +
-                          "): give an explicit initial state");
+                      std::string("the closed form has no steady rocking orbit (") +
+                          model::RegimeName(cf.regime) + "): give an explicit initial state");
   State s;
   s.phi = *cf.phi_E_small_angle_rad;
   s.xd = *cf.xdot_E_rocking_m_s;
@@ -49,7 +56,8 @@ void AddImpactBuilt(const Scene& scene, bool several_contacts, std::vector<std::
   const bool friction = scene.friction > 0;
   built.push_back(friction ? "impact:poisson-coulomb" : "impact:poisson-frictionless");
   built.push_back("impact:scalar-law");
-  if (several_contacts) built.push_back(friction ? "impact:lcp-lemke-normal+friction" : "impact:lcp-lemke-normal");
+  if (several_contacts)
+    built.push_back(friction ? "impact:lcp-lemke-normal+friction" : "impact:lcp-lemke-normal");
   if (friction) built.push_back("tangential-unknowns");
 }
 
@@ -69,24 +77,28 @@ SimulationResult Simulate(const Scene& scene, const SimulateOptions& options) {
     const double samples = scene.duration_s * scene.output.sample_rate_Hz;
     const double bytes = samples * static_cast<double>(scene.output.channels.size()) * 8.0;
     if (bytes > options.max_series_bytes)
-      throw ConfigError(scene.source, "duration_s",
-                        "duration_s = " + FormatNumber(scene.duration_s) + " s at output.sample_rate_Hz = " +
-                            FormatNumber(scene.output.sample_rate_Hz) + " Hz is " + FormatNumber(samples, 3) +
-                            " samples per channel, " + FormatNumber(bytes / (1u << 30), 3) + " GiB for " +
-                            std::to_string(scene.output.channels.size()) + " channel(s), beyond the " +
-                            FormatNumber(options.max_series_bytes / (1u << 30), 3) +
-                            " GiB a run may hold: shorten duration_s, lower output.sample_rate_Hz or request fewer "
-                            "output.channels");
+      throw ConfigError(
+          scene.source, "duration_s",
+          "duration_s = " + FormatNumber(scene.duration_s) + " s at output.sample_rate_Hz = " +
+              FormatNumber(scene.output.sample_rate_Hz) + " Hz is " + FormatNumber(samples, 3) +
+              " samples per channel, " + FormatNumber(bytes / (1u << 30), 3) + " GiB for " +
+              std::to_string(scene.output.channels.size()) + " channel(s), beyond the " +
+              FormatNumber(options.max_series_bytes / (1u << 30), 3) +
+              " GiB a run may hold: shorten duration_s, lower output.sample_rate_Hz or request "
+              "fewer "
+              "output.channels");
   }
-  const internal::Flight flight(scene.load_N / scene.body.mass_kg, scene.numerics.flight == FlightMethod::kRk4,
+  const internal::Flight flight(scene.load_N / scene.body.mass_kg,
+                                scene.numerics.flight == FlightMethod::kRk4,
                                 scene.numerics.rk4_step_s);
   internal::LoopPolicy policy;
   std::unique_ptr<internal::ContactModel> model;
   if (scene.rough()) {  // Section 4.4
-    model = internal::MakeProfileContacts(scene, flight, RealiseProfiles(scene), options.point_energy);
+    model =
+        internal::MakeProfileContacts(scene, flight, RealiseProfiles(scene), options.point_energy);
     policy.zeno = ZenoRule::kSustain;
     policy.infeasible_friction = InfeasibleFrictionRule::kFrictionless;
-  } else {              // Sections 2-4.3
+  } else {  // Sections 2-4.3
     model = internal::MakePointContacts(scene, flight);
     policy.zeno = ZenoRule::kStop;
     policy.infeasible_friction = InfeasibleFrictionRule::kStop;
@@ -105,24 +117,24 @@ nlohmann::json ToJson(const SimulationSummary& s) {
   nlohmann::json sizes = nlohmann::json::object();
   for (const auto& [k, v] : s.lcp_sizes) sizes[std::to_string(k)] = v;
   nlohmann::json j = {{"regime", RegimeName(s.regime)},
-          {"regime_time_s", s.regime_time_s},
-          {"message", s.message},
-          {"impacts", s.impacts},
-          {"max_penetration_m", s.max_penetration_m},
-          {"penetration_exceedances", s.penetration_exceedances},
-          {"max_contact_gap_m", s.max_contact_gap_m},
-          {"wall_s", s.wall_s},
-          {"simulated_s", s.simulated_s},
-          {"impact_period_s", opt(s.impact_period_s)},
-          {"xdot_E_m_s", opt(s.xdot_E_m_s)},
-          {"periodic", s.periodic},
-          {"built", s.built},
-          {"lcp_sizes", sizes},
-          {"lcp_pivots", s.lcp_pivots},
-          {"max_lcp_residual", s.max_lcp_residual},
-          {"sticks", s.sticks},
-          {"cliff_crossings", s.cliff_crossings},
-          {"warnings", s.warnings}};
+                      {"regime_time_s", s.regime_time_s},
+                      {"message", s.message},
+                      {"impacts", s.impacts},
+                      {"max_penetration_m", s.max_penetration_m},
+                      {"penetration_exceedances", s.penetration_exceedances},
+                      {"max_contact_gap_m", s.max_contact_gap_m},
+                      {"wall_s", s.wall_s},
+                      {"simulated_s", s.simulated_s},
+                      {"impact_period_s", opt(s.impact_period_s)},
+                      {"xdot_E_m_s", opt(s.xdot_E_m_s)},
+                      {"periodic", s.periodic},
+                      {"built", s.built},
+                      {"lcp_sizes", sizes},
+                      {"lcp_pivots", s.lcp_pivots},
+                      {"max_lcp_residual", s.max_lcp_residual},
+                      {"sticks", s.sticks},
+                      {"cliff_crossings", s.cliff_crossings},
+                      {"warnings", s.warnings}};
   if (!s.profiles.is_null()) {
     j["profiles"] = s.profiles;
     j["max_concurrent_contacts"] = s.max_concurrent_contacts;

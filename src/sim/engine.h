@@ -51,7 +51,7 @@ struct SimulateOptions {
   // Bounded work: a run whose time series would exceed this many bytes (duration_s x
   // output.sample_rate_Hz x channels x 8) is refused before it starts, naming the three.
   double max_series_bytes = 8.0 * (1u << 30);  // 8 GiB: a third of the test machine's memory
-  bool point_energy = false;     // rough scenes: book W_i per contact point (also on with wear)
+  bool point_energy = false;  // rough scenes: book W_i per contact point (also on with wear)
   // Absent: the scene kind's default, kStop for single and pair contacts, kSustain for a rough
   // contact profile (and, for infeasible friction, kFrictionless there).
   std::optional<ZenoRule> zeno;
@@ -61,62 +61,62 @@ struct SimulateOptions {
 // One impact: compression and expansion phases at one instant.
 struct ImpactRecord {
   double t_s = 0;
-  std::vector<int> contacts;        // indices of the closed contacts in the impact
-  std::vector<double> normal_N_s;   // total normal impulse per contact (compression + expansion)
+  std::vector<int> contacts;       // indices of the closed contacts in the impact
+  std::vector<double> normal_N_s;  // total normal impulse per contact (compression + expansion)
   std::vector<double> tangential_N_s;
-  int lcp_size = 0;                 // 0 = scalar Poisson law
-  int pivots = 0;                   // Lemke pivots, both phases
-  double penetration_m = 0;         // deepest interpenetration at the impact
-  double x_m = 0, phi_rad = 0;      // the body's position at the impact (it does not jump)
-  std::vector<double> gap_m;        // per contact: its gap on the true counter surface at the
-                                    // impact (negative: interpenetration), the post-check's value
+  int lcp_size = 0;             // 0 = scalar Poisson law
+  int pivots = 0;               // Lemke pivots, both phases
+  double penetration_m = 0;     // deepest interpenetration at the impact
+  double x_m = 0, phi_rad = 0;  // the body's position at the impact (it does not jump)
+  std::vector<double> gap_m;    // per contact: its gap on the true counter surface at the
+                                // impact (negative: interpenetration), the post-check's value
   double xdot_after_m_s = 0;
   double phidot_after_rad_s = 0;
-  int sticks = 0;                   // contacts sticking at the end of compression
+  int sticks = 0;  // contacts sticking at the end of compression
 };
 
 struct SimulationSummary {
   Regime regime = Regime::kBouncing;
-  double regime_time_s = 0;         // when a stopping regime began (else duration)
-  std::string message;              // what happened, in words
+  double regime_time_s = 0;  // when a stopping regime began (else duration)
+  std::string message;       // what happened, in words
   long impacts = 0;
-  double max_penetration_m = 0;     // deepest interpenetration at any impact, every event mode
-  long penetration_exceedances = 0; // impacts deeper than numerics.penetration_tolerance_m
-  double max_contact_gap_m = 0;     // largest gap of a closed contact above the true surface
+  double max_penetration_m = 0;      // deepest interpenetration at any impact, every event mode
+  long penetration_exceedances = 0;  // impacts deeper than numerics.penetration_tolerance_m
+  double max_contact_gap_m = 0;      // largest gap of a closed contact above the true surface
   double wall_s = 0;
   double simulated_s = 0;
   // Means over the impacts in the second half of the run (empty if there were none).
   std::optional<double> impact_period_s;  // mean interval between consecutive impacts
   std::optional<double> xdot_E_m_s;       // mean xdot just after an impact
-  bool periodic = false;            // impact intervals constant to 1e-6 relative (second half)
-  std::vector<std::string> built;   // the parts compiled into this run
-  std::map<int, long> lcp_sizes;    // LCP size -> how many phases used it
+  bool periodic = false;           // impact intervals constant to 1e-6 relative (second half)
+  std::vector<std::string> built;  // the parts compiled into this run
+  std::map<int, long> lcp_sizes;   // LCP size -> how many phases used it
   long lcp_pivots = 0;
   double max_lcp_residual = 0;
   long sticks = 0;
-  long cliff_crossings = 0;         // contact points passing a sawtooth cliff backwards, below
-                                    // its top (no vertical-face impact is modelled)
+  long cliff_crossings = 0;            // contact points passing a sawtooth cliff backwards, below
+                                       // its top (no vertical-face impact is modelled)
   long sustained_contact_phases = 0;   // ZenoRule::kSustain: Zeno accumulations held
   long sustained_contact_impacts = 0;  // and the plastic impacts they took
   long frictionless_fallbacks = 0;     // InfeasibleFrictionRule::kFrictionless: impacts resolved so
   double projected_m = 0;              // total upward position projection (rough scenes) [m]
   std::vector<std::string> warnings;
-  nlohmann::json profiles;          // rough scenes: achieved profile statistics (else null)
-  long max_concurrent_contacts = 0; // rough scenes: the largest contact set of one impact
+  nlohmann::json profiles;           // rough scenes: achieved profile statistics (else null)
+  long max_concurrent_contacts = 0;  // rough scenes: the largest contact set of one impact
 };
 
 // Unit of a time-series channel: x [m], phi [rad], xdot [m/s], phidot [rad/s]; "" otherwise.
 const char* ChannelUnit(std::string_view channel);
 
 struct TimeSeries {
-  double dt_s = 0;                  // uniform sampling, t_k = k dt_s
+  double dt_s = 0;                                      // uniform sampling, t_k = k dt_s
   std::map<std::string, std::vector<double>> channels;  // only the requested ones
 };
 
 struct SimulationResult {
   SimulationSummary summary;
   TimeSeries series;
-  std::vector<ImpactRecord> impacts;   // only with output.impacts
+  std::vector<ImpactRecord> impacts;  // only with output.impacts
   // Rough scenes with energy bookkeeping: W_i, the mechanical energy dissipated at slider point
   // i over the run [J] (derivation in sim/rough.h); sums to the energy lost in the impacts.
   std::vector<double> point_energy_J;

@@ -28,8 +28,8 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <span>
+#include <sstream>
 #include <unordered_set>
 #include <vector>
 
@@ -143,9 +143,9 @@ class Lemke {
         break;
       }
       EnteringColumn(entering);
-      const double a_norm = entering == kZ0            ? d_.cwiseAbs().maxCoeff()
-                            : entering < n_            ? 1.0
-                                                       : M_.col(entering - n_).cwiseAbs().maxCoeff();
+      const double a_norm = entering == kZ0 ? d_.cwiseAbs().maxCoeff()
+                            : entering < n_ ? 1.0
+                                            : M_.col(entering - n_).cwiseAbs().maxCoeff();
       RowNorms();
       candidates_.clear();
       for (int i = 0; i < n_; ++i) {
@@ -232,16 +232,21 @@ class Lemke {
     for (int k = 0; k < n_; ++k) {
       const double ak = a(k);
       if (ak == 0) continue;
-      if (row_of_[k] >= 0) out(row_of_[k]) += ak;
-      else out += ak * binv_.col(k);
+      if (row_of_[k] >= 0)
+        out(row_of_[k]) += ak;
+      else
+        out += ak * binv_.col(k);
     }
   }
 
   // col_ = B^-1 a for the column a of variable `var` in A = [I | -M | -d].
   void EnteringColumn(int var) {
-    if (var < n_) col_ = binv_.col(var);
-    else if (var == kZ0) ApplyInverse([&](int k) { return -d_(k); }, col_);
-    else ApplyInverse([&](int k) { return -M_(k, var - n_); }, col_);
+    if (var < n_)
+      col_ = binv_.col(var);
+    else if (var == kZ0)
+      ApplyInverse([&](int k) { return -d_(k); }, col_);
+    else
+      ApplyInverse([&](int k) { return -M_(k, var - n_); }, col_);
   }
 
   // Drift of the updated inverse, ||B^-1 (B 1) - 1||_inf: O(n^2), probed every
@@ -257,14 +262,19 @@ class Lemke {
     Eigen::VectorXd b_rows = Eigen::VectorXd::Zero(n_);
     for (int i = 0; i < n_; ++i) {
       const int var = basis_[i];
-      if (var < n_) b_rows(var) += 1;
-      else if (var == kZ0) b_rows += d_.cwiseAbs();
-      else b_rows += M_.col(var - n_).cwiseAbs();
+      if (var < n_)
+        b_rows(var) += 1;
+      else if (var == kZ0)
+        b_rows += d_.cwiseAbs();
+      else
+        b_rows += M_.col(var - n_).cwiseAbs();
     }
     probe_.setZero();
     for (int k = 0; k < n_; ++k) {
-      if (row_of_[k] >= 0) probe_(row_of_[k]) += 1;
-      else probe_ += binv_.col(k).cwiseAbs();
+      if (row_of_[k] >= 0)
+        probe_(row_of_[k]) += 1;
+      else
+        probe_ += binv_.col(k).cwiseAbs();
     }
     return b_rows.maxCoeff() * probe_.maxCoeff();
   }
@@ -273,8 +283,10 @@ class Lemke {
   void RowNorms() {
     row_norm_.setZero();
     for (int k = 0; k < n_; ++k) {
-      if (row_of_[k] >= 0) row_norm_(row_of_[k]) = std::max(row_norm_(row_of_[k]), 1.0);
-      else row_norm_ = row_norm_.cwiseMax(binv_.col(k).cwiseAbs());
+      if (row_of_[k] >= 0)
+        row_norm_(row_of_[k]) = std::max(row_norm_(row_of_[k]), 1.0);
+      else
+        row_norm_ = row_norm_.cwiseMax(binv_.col(k).cwiseAbs());
     }
   }
 
@@ -328,9 +340,12 @@ class Lemke {
     for (int i = 0; i < n_; ++i) {
       const int var = basis_[i];
       if (v(i) == 0) continue;
-      if (var < n_) out(var) += v(i);
-      else if (var == kZ0) out -= v(i) * d_;
-      else out -= v(i) * M_.col(var - n_);
+      if (var < n_)
+        out(var) += v(i);
+      else if (var == kZ0)
+        out -= v(i) * d_;
+      else
+        out -= v(i) * M_.col(var - n_);
     }
   }
 
@@ -370,7 +385,7 @@ class Lemke {
   const Eigen::VectorXd& d_;
   const LcpOptions& o_;
   const int n_;
-  const int kZ0 = 2 * n_;  // index of the artificial variable z0
+  const int kZ0 = 2 * n_;                   // index of the artificial variable z0
   std::vector<int>& basis_ = buf_.basis;    // variable in each row
   std::vector<int>& row_of_ = buf_.row_of;  // row of each variable, -1 if non-basic
   int basis_left_ = -1;                     // variable that left at the last pivot
@@ -386,17 +401,22 @@ class Lemke {
 
 std::string_view LcpStatusName(LcpStatus status) {
   switch (status) {
-    case LcpStatus::kSolved: return "solved";
-    case LcpStatus::kRay: return "ray";
-    case LcpStatus::kMaxPivots: return "max-pivots";
-    case LcpStatus::kInaccurate: return "inaccurate";
+    case LcpStatus::kSolved:
+      return "solved";
+    case LcpStatus::kRay:
+      return "ray";
+    case LcpStatus::kMaxPivots:
+      return "max-pivots";
+    case LcpStatus::kInaccurate:
+      return "inaccurate";
   }
   return "unknown";
 }
 
 const config::EnumNames<LcpPivotRule>& LcpPivotRuleNames() {
-  static const config::EnumNames<LcpPivotRule> n{{LcpPivotRule::kLargestPivotThenLexicographic, "largest-pivot"},
-                                                 {LcpPivotRule::kLexicographic, "lexicographic"}};
+  static const config::EnumNames<LcpPivotRule> n{
+      {LcpPivotRule::kLargestPivotThenLexicographic, "largest-pivot"},
+      {LcpPivotRule::kLexicographic, "lexicographic"}};
   return n;
 }
 
@@ -408,7 +428,8 @@ int LcpOptions::PivotBudget(Eigen::Index n) const {
 
 std::string LcpOptions::Validate(Eigen::Index n) const {
   if (max_pivots && *max_pivots < 1)
-    return "LcpOptions.max_pivots = " + std::to_string(*max_pivots) + " must be >= 1 (absent: 50 n + 100)";
+    return "LcpOptions.max_pivots = " + std::to_string(*max_pivots) +
+           " must be >= 1 (absent: 50 n + 100)";
   if (!(tolerance > 0) || !std::isfinite(tolerance))
     return "LcpOptions.tolerance = " + Str(tolerance) + " must be finite and > 0";
   if (!(pivot_tolerance > 0 && pivot_tolerance <= 1e-3))
@@ -459,8 +480,8 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
     r.message = "q >= 0: z = 0 is a solution, no pivots";
     return r;
   }
-  const Eigen::VectorXd d = options.covering.size() == n ? options.covering
-                                                         : Eigen::VectorXd::Ones(n).eval();
+  const Eigen::VectorXd d =
+      options.covering.size() == n ? options.covering : Eigen::VectorXd::Ones(n).eval();
   if (options.pivot_rule == LcpPivotRule::kLargestPivotThenLexicographic) {
     int spent = 0;
     {

@@ -96,13 +96,13 @@ const config::EnumNames<LcpPivotRule>& LcpPivotRuleNames();
 
 struct LcpResult {
   LcpStatus status = LcpStatus::kSolved;
-  Eigen::VectorXd z;   // >= 0 (basic values clamped at 0 from below); on a ray: the last basis
-  Eigen::VectorXd w;   // M z + q, evaluated explicitly from the returned z (not from the basis)
-  int pivots = 0;      // basis exchanges incl. the first (Siconos's ITER_DONE counts one fewer)
-  double residual = 0; // LcpResidual(M, q, z)
+  Eigen::VectorXd z;    // >= 0 (basic values clamped at 0 from below); on a ray: the last basis
+  Eigen::VectorXd w;    // M z + q, evaluated explicitly from the returned z (not from the basis)
+  int pivots = 0;       // basis exchanges incl. the first (Siconos's ITER_DONE counts one fewer)
+  double residual = 0;  // LcpResidual(M, q, z)
   int refactorizations = 0;  // LU recomputations of the basis inverse (incl. a final one)
   bool restarted_lexicographic = false;  // kLargestPivotThenLexicographic met a repeated basis
-  std::string message;       // one line saying how the solve ended
+  std::string message;                   // one line saying how the solve ended
 };
 
 // Solves w = M z + q, z >= 0, w >= 0, z.w = 0 by Lemke's complementary pivoting with covering
@@ -115,7 +115,8 @@ struct LcpResult {
 // and reused across calls (no allocation per solve beyond the result).
 // Throws roughvib::Error if M is not square, sizes differ, entries are not finite, or the options
 // are invalid (message from LcpOptions::Validate).
-LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const LcpOptions& options = {});
+LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q,
+                   const LcpOptions& options = {});
 
 // The one acceptance measure (Siconos's lcp_compute_error): with w = M z + q,
 //   residual = || z - max(0, z - w) ||_2 / ||q||_2  =  || min(z, w) ||_2 / ||q||_2

@@ -22,7 +22,11 @@ class Xoshiro {
   }
   std::uint64_t Next() {
     const std::uint64_t r = Rotl(s_[1] * 5, 7) * 9, t = s_[1] << 17;
-    s_[2] ^= s_[0]; s_[3] ^= s_[1]; s_[1] ^= s_[2]; s_[0] ^= s_[3]; s_[2] ^= t;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
     s_[3] = Rotl(s_[3], 45);
     return r;
   }
@@ -104,8 +108,9 @@ ProfileStats ComputeProfileStats(const Profile& p, bool periodic, int bins) {
   for (size_t k = 1; k < ang.size(); ++k) dang.push_back(ang[k] - ang[k - 1]);
   s.slope_change_std_deg = stdev(dang);
   if (!ang.empty() && bins > 0) {
-    const double lim = std::max(1e-12, std::max(std::fabs(*std::min_element(ang.begin(), ang.end())),
-                                                 std::fabs(*std::max_element(ang.begin(), ang.end()))));
+    const double lim =
+        std::max(1e-12, std::max(std::fabs(*std::min_element(ang.begin(), ang.end())),
+                                 std::fabs(*std::max_element(ang.begin(), ang.end()))));
     s.histogram_counts.assign(static_cast<size_t>(bins), 0);
     for (int b = 0; b <= bins; ++b) s.histogram_edges_deg.push_back(-lim + 2 * lim * b / bins);
     for (double a : ang) {

@@ -13,7 +13,7 @@ namespace roughvib::sim {
 struct Profile {
   double spacing_m = 0;
   std::vector<double> height_m;
-  std::string origin;           // "uniform seed=...", "slope-limited seed=...", or the file
+  std::string origin;  // "uniform seed=...", "slope-limited seed=...", or the file
 };
 
 enum class ProfileGenerator {
@@ -33,10 +33,10 @@ enum class ProfileGenerator {
 
 struct ProfileGeneratorOptions {
   ProfileGenerator kind = ProfileGenerator::kUniform;
-  int points = 400;                // Section 4.4: slider 400, counter surface 10 000
-  double spacing_m = 25e-6;        // slider 25 um, counter surface 22 um
-  double half_range_m = 1e-6;      // heights in [-1, 1] um (slider), [-2, 2] um (counter)
-  double max_slope_deg = 1.56;     // slope-limited only: 1.56 -> std ~0.9 deg; 2.25 -> ~1.3 deg
+  int points = 400;             // Section 4.4: slider 400, counter surface 10 000
+  double spacing_m = 25e-6;     // slider 25 um, counter surface 22 um
+  double half_range_m = 1e-6;   // heights in [-1, 1] um (slider), [-2, 2] um (counter)
+  double max_slope_deg = 1.56;  // slope-limited only: 1.56 -> std ~0.9 deg; 2.25 -> ~1.3 deg
 };
 
 // Deterministic for a seed on every platform (SplitMix64 + xoshiro256**, own uniform mapping).

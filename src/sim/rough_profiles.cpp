@@ -10,7 +10,8 @@ namespace roughvib::sim {
 
 Profile GenerateFromSpec(const ProfileSpec& spec, std::uint64_t seed) {
   ProfileGeneratorOptions o;
-  o.kind = spec.generator == ProfileSource::kSlopeLimited ? ProfileGenerator::kSlopeLimited : ProfileGenerator::kUniform;
+  o.kind = spec.generator == ProfileSource::kSlopeLimited ? ProfileGenerator::kSlopeLimited
+                                                          : ProfileGenerator::kUniform;
   o.points = spec.points;
   o.spacing_m = spec.spacing_m;
   o.half_range_m = spec.height_range_m;
@@ -20,7 +21,8 @@ Profile GenerateFromSpec(const ProfileSpec& spec, std::uint64_t seed) {
 
 namespace {
 std::shared_ptr<const Profile> Realise(const ProfileSpec& spec, std::uint64_t seed) {
-  if (spec.generator != ProfileSource::kFile) return std::make_shared<const Profile>(GenerateFromSpec(spec, seed));
+  if (spec.generator != ProfileSource::kFile)
+    return std::make_shared<const Profile>(GenerateFromSpec(spec, seed));
   const io::ProfileTrace t = io::ReadProfile(spec.file.value_or(""));
   auto p = std::make_shared<Profile>();
   p->spacing_m = t.spacing_m;
@@ -32,8 +34,10 @@ std::shared_ptr<const Profile> Realise(const ProfileSpec& spec, std::uint64_t se
 
 RoughProfiles RealiseProfiles(const Scene& s) {
   RoughProfiles r;
-  r.slider = s.slider_profile ? s.slider_profile : Realise(s.contacts.profile, DeriveSeed(s.seed, 0, 0));
-  r.counter = s.counter_profile ? s.counter_profile : Realise(s.surface.profile, DeriveSeed(s.seed, 0, 1));
+  r.slider =
+      s.slider_profile ? s.slider_profile : Realise(s.contacts.profile, DeriveSeed(s.seed, 0, 0));
+  r.counter =
+      s.counter_profile ? s.counter_profile : Realise(s.surface.profile, DeriveSeed(s.seed, 0, 1));
   const std::string src = s.source.empty() ? "scene" : s.source;
   if (r.slider->height_m.size() < 2)
     throw ConfigError(src, "contacts.profile", "the slider profile needs at least 2 points");

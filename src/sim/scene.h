@@ -15,15 +15,27 @@
 
 namespace roughvib::sim {
 
-enum class BodyKind { kPoint, kSlider };           // 1-dof x, or 2-dof (x, phi)
-enum class ContactsKind { kSingle, kPair, kProfile };  // one point; two at +-r, l/2 below the
-                                                      // CoM; a rough contact shape (Sec. 4.4)
-enum class SurfaceKind { kIdeal, kSawtooth, kRough, kProfile };  // Fig. 1c's imposed v_v; a
-                        // sawtooth (Fig. 3); a generated rough or a measured periodic profile
-enum class FlightMethod { kExact, kRk4 };          // closed-form ballistic, or RK4 (the paper's)
-enum class EventMethod { kExact, kTolerance };     // root to machine precision, or the paper's
-                                                   // step halving to a penetration tolerance
-enum class InitialKind { kSteady, kExplicit };     // closed-form steady state, or given
+enum class BodyKind { kPoint, kSlider };  // 1-dof x, or 2-dof (x, phi)
+enum class ContactsKind {
+  kSingle,
+  kPair,
+  kProfile
+};  // one point; two at +-r, l/2 below the
+    // CoM; a rough contact shape (Sec. 4.4)
+enum class SurfaceKind {
+  kIdeal,
+  kSawtooth,
+  kRough,
+  kProfile
+};  // Fig. 1c's imposed v_v; a
+    // sawtooth (Fig. 3); a generated rough or a measured periodic profile
+enum class FlightMethod { kExact, kRk4 };  // closed-form ballistic, or RK4 (the paper's)
+enum class EventMethod {
+  kExact,
+  kTolerance
+};                                              // root to machine precision, or the paper's
+                                                // step halving to a penetration tolerance
+enum class InitialKind { kSteady, kExplicit };  // closed-form steady state, or given
 
 struct Profile;
 
@@ -36,20 +48,20 @@ enum class ProfileSource { kUniform, kSlopeLimited, kFile };
 // (Scene::Surface::profile).
 struct ProfileSpec {
   ProfileSource generator = ProfileSource::kUniform;
-  int points = 400;                   // generated profiles
+  int points = 400;  // generated profiles
   double spacing_m = 25e-6;
-  double height_range_m = 1e-6;       // heights within [-height_range_m, height_range_m]
-  double max_slope_deg = 1.56;        // slope-limited only
-  std::optional<std::string> file;    // kFile: CSV position_m,height_m or HDF5 (relative paths:
-                                      // to the scene file's folder once read)
+  double height_range_m = 1e-6;     // heights within [-height_range_m, height_range_m]
+  double max_slope_deg = 1.56;      // slope-limited only
+  std::optional<std::string> file;  // kFile: CSV position_m,height_m or HDF5 (relative paths:
+                                    // to the scene file's folder once read)
 };
 
 // Section 4.4.1's run-in wear, Eq. (39), applied after each cycle of duration_s (used by
 // `roughvib ensemble`; a single `simulate` run only books the per-point energy when cycles > 0).
 struct WearSpec {
-  int cycles = 0;                     // wear cycles after the initial run (0 = no wear block)
-  double u_max_m = 2e-6;              // Eq. (39): the most loaded point recedes by u_max
-  double steady_tolerance = 0.1;      // steady shape: see report/rough_ensemble.h
+  int cycles = 0;                 // wear cycles after the initial run (0 = no wear block)
+  double u_max_m = 2e-6;          // Eq. (39): the most loaded point recedes by u_max
+  double steady_tolerance = 0.1;  // steady shape: see report/rough_ensemble.h
 };
 
 struct Scene {
@@ -66,26 +78,30 @@ struct Scene {
   } contacts;
   struct Surface {
     SurfaceKind kind = SurfaceKind::kIdeal;
-    double xi_rad = 0;            // sawtooth angle, 0 < xi < pi/2; ideal: v_v = v_s tan(xi)
+    double xi_rad = 0;             // sawtooth angle, 0 < xi < pi/2; ideal: v_v = v_s tan(xi)
     double tooth_height_m = 1e-6;  // sawtooth height H > 0 (period H / tan(xi))
     double phase_m = 0;            // sawtooth (rough) offset along the surface at t = 0 [m]
     // rough / profile only: the periodic counter surface, 10 000 points at 22 um within +-2 um.
-    ProfileSpec profile{.points = 10000, .spacing_m = 22e-6, .height_range_m = 2e-6, .max_slope_deg = 2.25, .file = {}};
+    ProfileSpec profile{.points = 10000,
+                        .spacing_m = 22e-6,
+                        .height_range_m = 2e-6,
+                        .max_slope_deg = 2.25,
+                        .file = {}};
   } surface;
-  std::uint64_t seed = 1;   // rough profiles: the slider uses DeriveSeed(seed, 0, 0), the counter
-                            // surface DeriveSeed(seed, 0, 1) (sim/profile.h)
+  std::uint64_t seed = 1;  // rough profiles: the slider uses DeriveSeed(seed, 0, 0), the counter
+                           // surface DeriveSeed(seed, 0, 1) (sim/profile.h)
   WearSpec wear;
   // Profiles fixed in code (a worn slider, an ensemble's realisation); null = generate or read
   // from contacts.profile / surface.profile.
   std::shared_ptr<const Profile> slider_profile, counter_profile;
-  double load_N = 0;        // F > 0, downward on the centre of mass
-  double speed_m_s = 0;     // v_s > 0, the counter surface moves under the body
+  double load_N = 0;     // F > 0, downward on the centre of mass
+  double speed_m_s = 0;  // v_s > 0, the counter surface moves under the body
   struct Restitution {
     double normal = 0;      // eps_N in [0, 1)
     double tangential = 0;  // eps_T in [0, 1]
   } restitution;
-  double friction = 0;      // Coulomb mu >= 0
-  double duration_s = 0;    // T_sim > 0
+  double friction = 0;    // Coulomb mu >= 0
+  double duration_s = 0;  // T_sim > 0
   struct Initial {
     InitialKind kind = InitialKind::kSteady;
     double x_m = 0, phi_rad = 0, xdot_m_s = 0, phidot_rad_s = 0;  // explicit only
@@ -93,15 +109,15 @@ struct Scene {
   struct Numerics {
     FlightMethod flight = FlightMethod::kExact;
     EventMethod events = EventMethod::kExact;
-    double rk4_step_s = 1e-7;                 // the paper's 0.1 us
-    double penetration_tolerance_m = 1e-8;    // the paper's 0.01 um (kTolerance events)
-    double contact_tolerance_m = 1e-12;       // gap below which a point counts as closed
-    long max_impacts = 50'000'000;            // hard budget; reaching it is a reported regime
+    double rk4_step_s = 1e-7;               // the paper's 0.1 us
+    double penetration_tolerance_m = 1e-8;  // the paper's 0.01 um (kTolerance events)
+    double contact_tolerance_m = 1e-12;     // gap below which a point counts as closed
+    long max_impacts = 50'000'000;          // hard budget; reaching it is a reported regime
   } numerics;
   struct Output {
-    double sample_rate_Hz = 2e6;                                 // time-series rate
+    double sample_rate_Hz = 2e6;  // time-series rate
     std::vector<std::string> channels = {"x", "phi", "xdot", "phidot"};
-    bool impacts = true;                                         // write the impact log
+    bool impacts = true;  // write the impact log
   } output;
 
   std::string source;  // file the scene came from ("" if built in code)

@@ -13,8 +13,8 @@ namespace roughvib::sim {
 namespace {
 
 // Least-squares polynomial of degree `deg` in y through (y_k, v_k) for the given indices.
-Eigen::VectorXd PolyFit(const std::vector<double>& y, const std::vector<double>& v, const std::vector<size_t>& idx,
-                        int deg) {
+Eigen::VectorXd PolyFit(const std::vector<double>& y, const std::vector<double>& v,
+                        const std::vector<size_t>& idx, int deg) {
   Eigen::MatrixXd A(static_cast<Eigen::Index>(idx.size()), deg + 1);
   Eigen::VectorXd b(static_cast<Eigen::Index>(idx.size()));
   for (size_t r = 0; r < idx.size(); ++r) {
@@ -31,13 +31,15 @@ Eigen::VectorXd PolyFit(const std::vector<double>& y, const std::vector<double>&
 // Positions of n points on spacing d, centred on the centre of mass.
 std::vector<double> Positions(size_t n, double d) {
   std::vector<double> y(n);
-  for (size_t i = 0; i < n; ++i) y[i] = (static_cast<double>(i) - 0.5 * static_cast<double>(n - 1)) * d;
+  for (size_t i = 0; i < n; ++i)
+    y[i] = (static_cast<double>(i) - 0.5 * static_cast<double>(n - 1)) * d;
   return y;
 }
 
 }  // namespace
 
-WearStep ApplyRunInWear(std::vector<double>& h, const std::vector<double>& W, double spacing_m, const WearSpec& wear) {
+WearStep ApplyRunInWear(std::vector<double>& h, const std::vector<double>& W, double spacing_m,
+                        const WearSpec& wear) {
   const double wmax = *std::max_element(W.begin(), W.end());
   if (!(wmax > 0)) throw RunFailed("no energy dissipated, Eq. (39) has no W_max");
   WearStep step;

@@ -23,8 +23,8 @@ struct WearStep {
 // Applies Eq. (39) to the slider heights `height_m` (spacing `spacing_m`, centred on the centre
 // of mass) for the energies `energy_J` of one cycle. Throws roughvib::RunFailed when no point
 // dissipated energy (Eq. (39) has no W_max then).
-WearStep ApplyRunInWear(std::vector<double>& height_m, const std::vector<double>& energy_J, double spacing_m,
-                        const WearSpec& wear);
+WearStep ApplyRunInWear(std::vector<double>& height_m, const std::vector<double>& energy_J,
+                        double spacing_m, const WearSpec& wear);
 
 // The fitted local radius of curvature [m] of a shape on spacing d (above); 0 for fewer than 3
 // points, infinite for a straight one.

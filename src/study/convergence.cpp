@@ -24,13 +24,16 @@ std::optional<double> MeanSem(const std::vector<double>& v, double* sem, bool re
   m /= static_cast<double>(v.size());
   double ss = 0;
   for (double x : v) ss += (x - m) * (x - m);
-  *sem = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size())) : 0;
+  *sem = v.size() > 1
+             ? std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()))
+             : 0;
   if (relative) *sem /= std::fabs(m);
   return m;
 }
 
 ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod events, double step,
-                      double tol, const ConvergenceOptions& opt, const EarlyTimes* reference, EarlyTimes* early) {
+                      double tol, const ConvergenceOptions& opt, const EarlyTimes* reference,
+                      EarlyTimes* early) {
   const int repeats = opt.repeats, phases = opt.phases;
   s.numerics.flight = flight;
   s.numerics.events = events;
@@ -43,7 +46,9 @@ ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod e
   ConvergenceRow row;
   row.flight = flight;
   row.events = events;
-  row.step_s = (flight == sim::FlightMethod::kRk4 || events == sim::EventMethod::kTolerance) ? s.numerics.rk4_step_s : 0;
+  row.step_s = (flight == sim::FlightMethod::kRk4 || events == sim::EventMethod::kTolerance)
+                   ? s.numerics.rk4_step_s
+                   : 0;
   row.tolerance_m = events == sim::EventMethod::kTolerance ? s.numerics.penetration_tolerance_m : 0;
   row.wall_s = 0;
   const bool saw = s.surface.kind == sim::SurfaceKind::kSawtooth;
@@ -67,14 +72,17 @@ ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod e
     if (reference) {
       const auto& ref = (*reference)[static_cast<std::size_t>(k)];
       if (t.size() < K || ref.size() < K) early_ok = false;
-      for (std::size_t i = 0; i < std::min(t.size(), ref.size()); ++i) early_err = std::max(early_err, std::fabs(t[i] - ref[i]));
+      for (std::size_t i = 0; i < std::min(t.size(), ref.size()); ++i)
+        early_err = std::max(early_err, std::fabs(t[i] - ref[i]));
     }
     if (early) early->push_back(std::move(t));
-    if (auto it = r.series.channels.find("xdot"); it != r.series.channels.end() && it->second.size() >= 64) {
+    if (auto it = r.series.channels.find("xdot");
+        it != r.series.channels.end() && it->second.size() >= 64) {
       const auto sp = signal::ComputeAmplitudeSpectrum(it->second, s.output.sample_rate_Hz);
       signal::SpectrumAverager one;
       one.Add(sp.frequency_Hz, sp.amplitude);
-      if (auto m = MaximumInBand(one.Result(), opt.spectrum.band_lo_Hz, opt.spectrum.band_hi_Hz, opt.spectrum.smooth_Hz))
+      if (auto m = MaximumInBand(one.Result(), opt.spectrum.band_lo_Hz, opt.spectrum.band_hi_Hz,
+                                 opt.spectrum.smooth_Hz))
         peaks.push_back(m->frequency_Hz);
     }
     row.wall_s += best;  // wall time of the whole setting: all phases
@@ -82,7 +90,8 @@ ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod e
     if (r.summary.impact_period_s) periods.push_back(*r.summary.impact_period_s);
     if (r.summary.xdot_E_m_s) xdots.push_back(*r.summary.xdot_E_m_s);
     row.max_penetration_m = std::max(row.max_penetration_m, r.summary.max_penetration_m);
-    if (k == 0 || r.summary.regime != sim::Regime::kBouncing) row.regime = sim::RegimeName(r.summary.regime);
+    if (k == 0 || r.summary.regime != sim::Regime::kBouncing)
+      row.regime = sim::RegimeName(r.summary.regime);
     row.periodic = row.periodic && r.summary.periodic;
   }
   row.runs = n;
@@ -91,7 +100,8 @@ ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod e
   row.xdot_peak_Hz = MeanSem(peaks, &row.xdot_peak_sem_Hz, false);
   if (early_ok) row.early_time_error_s = early_err;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s flight, %s", flight == sim::FlightMethod::kExact ? "exact" : "RK4",
+  std::snprintf(buf, sizeof buf, "%s flight, %s",
+                flight == sim::FlightMethod::kExact ? "exact" : "RK4",
                 events == sim::EventMethod::kExact ? "exact events" : "events to tolerance");
   row.setting = buf;
   return row;
@@ -103,31 +113,41 @@ ConvergenceResult RunConvergence(const sim::Scene& scene, const ConvergenceOptio
   ConvergenceResult out;
   // Settings, cheapest-to-describe first.
   EarlyTimes ref;
-  out.rows.push_back(RunOne(scene, sim::FlightMethod::kExact, sim::EventMethod::kExact, 0, 0, opt, nullptr, &ref));
+  out.rows.push_back(
+      RunOne(scene, sim::FlightMethod::kExact, sim::EventMethod::kExact, 0, 0, opt, nullptr, &ref));
   for (double tol : opt.tolerances_m)
-    out.rows.push_back(RunOne(scene, sim::FlightMethod::kExact, sim::EventMethod::kTolerance, 0, tol, opt, &ref, nullptr));
+    out.rows.push_back(RunOne(scene, sim::FlightMethod::kExact, sim::EventMethod::kTolerance, 0,
+                              tol, opt, &ref, nullptr));
   // The event search's step at the paper's tolerance, first with the exact flight, then with RK4:
   // RK4 integrates these flights exactly (x'' = -F/m and phi'' = 0 between impacts: polynomials
   // of degree 2 and 1 in t, within its order 4), so the two give the same impacts to rounding
   // (EventLoop tests; the table shows it) and what the step changes is the event location alone.
   const double tol0 = scene.numerics.penetration_tolerance_m;
   const char* floor_note =
-      "the error is the event search's, not the step's: an impact is accepted at any penetration up to tol "
-      "(its time off by up to tol / |gap rate|), and where in that range the step grid lands changes "
+      "the error is the event search's, not the step's: an impact is accepted at any penetration "
+      "up to tol "
+      "(its time off by up to tol / |gap rate|), and where in that range the step grid lands "
+      "changes "
       "with the step, not monotonically";
   for (const auto flight : {sim::FlightMethod::kExact, sim::FlightMethod::kRk4})
     for (double h : opt.rk4_steps_s) {
-      out.rows.push_back(RunOne(scene, flight, sim::EventMethod::kTolerance, h, tol0, opt, &ref, nullptr));
-      out.rows.back().note = flight == sim::FlightMethod::kRk4
-                                 ? std::string("RK4 is exact on these flights (polynomials in t): ") + floor_note
-                                 : floor_note;
+      out.rows.push_back(
+          RunOne(scene, flight, sim::EventMethod::kTolerance, h, tol0, opt, &ref, nullptr));
+      out.rows.back().note =
+          flight == sim::FlightMethod::kRk4
+              ? std::string("RK4 is exact on these flights (polynomials in t): ") + floor_note
+              : floor_note;
     }
-  out.rows.push_back(RunOne(scene, sim::FlightMethod::kRk4, sim::EventMethod::kExact, 1e-7, 0, opt, &ref, nullptr));
+  out.rows.push_back(RunOne(scene, sim::FlightMethod::kRk4, sim::EventMethod::kExact, 1e-7, 0, opt,
+                            &ref, nullptr));
   if (!out.rows.front().periodic)
     out.rows.front().note =
-        "this run is not periodic (the Section 3 orbit is unstable, Floquet multiplier ~2.2 per period; the "
-        "sawtooth runs are chaotic): every setting, rounding included, leaves the reference trajectory after "
-        "some tens of impacts, so long-run period and xdot_E differ by where each wanders, not by accuracy; "
+        "this run is not periodic (the Section 3 orbit is unstable, Floquet multiplier ~2.2 per "
+        "period; the "
+        "sawtooth runs are chaotic): every setting, rounding included, leaves the reference "
+        "trajectory after "
+        "some tens of impacts, so long-run period and xdot_E differ by where each wanders, not by "
+        "accuracy; "
         "the early impact times and the |Xdot| peak over phases are what converge";
 
   const bool closed_form =

@@ -32,11 +32,11 @@ struct ConvergenceOptions {
 };
 
 struct ConvergenceRow {
-  std::string setting;             // e.g. "exact flight, events to 1e-8 m"
+  std::string setting;  // e.g. "exact flight, events to 1e-8 m"
   sim::FlightMethod flight = sim::FlightMethod::kExact;
   sim::EventMethod events = sim::EventMethod::kExact;
-  double step_s = 0;               // RK4 / event-stepping step (0 when not used)
-  double tolerance_m = 0;          // penetration tolerance (0 = exact events)
+  double step_s = 0;       // RK4 / event-stepping step (0 when not used)
+  double tolerance_m = 0;  // penetration tolerance (0 = exact events)
   long impacts = 0;
   std::optional<double> period_s, xdot_E_m_s;
   std::optional<double> period_rel_error, xdot_rel_error;  // against the reference
@@ -44,7 +44,7 @@ struct ConvergenceRow {
   // error below about 2 x the combined standard errors is statistically indistinguishable.
   double period_rel_sem = 0, xdot_rel_sem = 0;
   int runs = 1;
-  double wall_s = 0;               // minimum over repeats
+  double wall_s = 0;  // minimum over repeats
   double max_penetration_m = 0;
   std::string regime;
   // Largest |t_k - t_k(reference)| over the first early_impacts impacts and the phases [s]
@@ -53,12 +53,12 @@ struct ConvergenceRow {
   // Mean over phases of each run's smoothed |Xdot| peak [Hz], and its standard error.
   std::optional<double> xdot_peak_Hz;
   double xdot_peak_sem_Hz = 0;
-  bool periodic = true;            // every run's impact intervals constant (SimulationSummary)
-  std::string note;                // why a column does not fall with the setting, when it does not
+  bool periodic = true;  // every run's impact intervals constant (SimulationSummary)
+  std::string note;      // why a column does not fall with the setting, when it does not
 };
 
 struct ConvergenceResult {
-  std::string reference;           // "closed form, Eq. (8) and (4)" or "finest run (...)"
+  std::string reference;  // "closed form, Eq. (8) and (4)" or "finest run (...)"
   std::optional<double> reference_period_s, reference_xdot_E_m_s;
   std::vector<ConvergenceRow> rows;
 };

@@ -7,8 +7,13 @@
 
 namespace roughvib::study {
 
-RoughConvergenceResult RunRoughConvergence(const sim::Scene& scene, const RoughConvergenceOptions& options) {
-  struct Setting { std::string name; sim::EventMethod events; double step, tol; };
+RoughConvergenceResult RunRoughConvergence(const sim::Scene& scene,
+                                           const RoughConvergenceOptions& options) {
+  struct Setting {
+    std::string name;
+    sim::EventMethod events;
+    double step, tol;
+  };
   const std::vector<Setting> settings = {
       {"exact events (reference)", sim::EventMethod::kExact, 0, 0},
       {"fixed step, paper (0.1 us, 0.01 um)", sim::EventMethod::kTolerance, 1e-7, 1e-8},

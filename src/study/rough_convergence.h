@@ -14,11 +14,11 @@
 namespace roughvib::study {
 
 struct RoughConvergenceOptions {
-  int realisations = 4;          // per setting
+  int realisations = 4;  // per setting
 };
 
 struct RoughConvergenceRow {
-  std::string setting;           // e.g. "fixed step, paper (0.1 us, 0.01 um)"
+  std::string setting;                 // e.g. "fixed step, paper (0.1 us, 0.01 um)"
   double step_s = 0, tolerance_m = 0;  // 0: not used (exact events)
   double wall_s = 0;
   long impacts = 0;
@@ -39,6 +39,7 @@ struct RoughConvergenceResult {
 
 // Throws roughvib::Error for a scene that is not rough; roughvib::RunFailed if a run leaves the
 // bouncing regime.
-RoughConvergenceResult RunRoughConvergence(const sim::Scene& scene, const RoughConvergenceOptions& options = {});
+RoughConvergenceResult RunRoughConvergence(const sim::Scene& scene,
+                                           const RoughConvergenceOptions& options = {});
 
 }  // namespace roughvib::study

@@ -41,7 +41,8 @@ double HalfWidth(const signal::SpectrumAverageResult& a, double f0, double smoot
   for (size_t k = 0; k < n; ++k) {
     const long i0 = std::max(0L, static_cast<long>(k) - half);
     const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
-    sm[k] = (prefix[static_cast<size_t>(i1) + 1] - prefix[static_cast<size_t>(i0)]) / static_cast<double>(i1 - i0 + 1);
+    sm[k] = (prefix[static_cast<size_t>(i1) + 1] - prefix[static_cast<size_t>(i0)]) /
+            static_cast<double>(i1 - i0 + 1);
   }
   const size_t k0 = std::min(n - 1, static_cast<size_t>(std::lround(f0 / df)));
   const double h = 0.5 * sm[k0];
@@ -75,15 +76,19 @@ ShapeSpectra Combine(const std::vector<RealisationOut>& outs, bool worn,
   s.xdot_peak = MaximumInBand(s.xdot, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz);
   s.phidot_peak = MaximumInBand(s.phidot, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz);
   if (s.xdot_peak)
-    s.phidot_local_peak_below_xdot =
-        LargestLocalPeakInBand(s.phidot, o.band_lo_Hz, 0.9 * s.xdot_peak->frequency_Hz, o.smooth_Hz);
+    s.phidot_local_peak_below_xdot = LargestLocalPeakInBand(
+        s.phidot, o.band_lo_Hz, 0.9 * s.xdot_peak->frequency_Hz, o.smooth_Hz);
   if (s.xdot_peak) s.xdot_halfwidth_Hz = HalfWidth(s.xdot, s.xdot_peak->frequency_Hz, o.smooth_Hz);
-  if (s.phidot_peak) s.phidot_halfwidth_Hz = HalfWidth(s.phidot, s.phidot_peak->frequency_Hz, o.smooth_Hz);
+  if (s.phidot_peak)
+    s.phidot_halfwidth_Hz = HalfWidth(s.phidot, s.phidot_peak->frequency_Hz, o.smooth_Hz);
   auto stats = [](const std::vector<SpectrumMaximum>& v) {
     PeakStatistics p;
     if (v.empty()) return p;
     const double n = static_cast<double>(v.size());
-    for (const auto& m : v) { p.mean_Hz += m.frequency_Hz; p.mean_amplitude += m.amplitude; }
+    for (const auto& m : v) {
+      p.mean_Hz += m.frequency_Hz;
+      p.mean_amplitude += m.amplitude;
+    }
     p.mean_Hz /= n;
     p.mean_amplitude /= n;
     if (v.size() > 1) {
@@ -118,8 +123,10 @@ ShapeSpectra Combine(const std::vector<RealisationOut>& outs, bool worn,
       mp.mean.assign(mp.frequency_Hz.size(), 0.0);
       for (std::size_t k = 0; k < n; ++k) {
         const RunSpectra& r = worn ? outs[next() % n].worn : outs[next() % n].initial;  // one draw
-        for (std::size_t i = 0; i < mx.mean.size() && i < r.xdot.size(); ++i) mx.mean[i] += r.xdot[i];
-        for (std::size_t i = 0; i < mp.mean.size() && i < r.phidot.size(); ++i) mp.mean[i] += r.phidot[i];
+        for (std::size_t i = 0; i < mx.mean.size() && i < r.xdot.size(); ++i)
+          mx.mean[i] += r.xdot[i];
+        for (std::size_t i = 0; i < mp.mean.size() && i < r.phidot.size(); ++i)
+          mp.mean[i] += r.phidot[i];
       }
       if (auto m = MaximumInBand(mx, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz)) bx.push_back(*m);
       if (auto m = MaximumInBand(mp, o.band_lo_Hz, o.band_hi_Hz, o.smooth_Hz)) bp.push_back(*m);
@@ -154,12 +161,17 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
     sim::Scene probe = s;
     probe.seed = base.seed;
     sim::ProfileSpec ps = s.contacts.profile, pc = s.surface.profile;
-    s.slider_profile = ps.generator == sim::ProfileSource::kFile ? sim::RealiseProfiles(probe).slider
-                                              : std::make_shared<const sim::Profile>(sim::GenerateFromSpec(ps, seed_s));
-    s.counter_profile = pc.generator == sim::ProfileSource::kFile ? sim::RealiseProfiles(probe).counter
-                                               : std::make_shared<const sim::Profile>(sim::GenerateFromSpec(pc, seed_c));
+    s.slider_profile =
+        ps.generator == sim::ProfileSource::kFile
+            ? sim::RealiseProfiles(probe).slider
+            : std::make_shared<const sim::Profile>(sim::GenerateFromSpec(ps, seed_s));
+    s.counter_profile =
+        pc.generator == sim::ProfileSource::kFile
+            ? sim::RealiseProfiles(probe).counter
+            : std::make_shared<const sim::Profile>(sim::GenerateFromSpec(pc, seed_c));
   }
-  const double L = s.counter_profile->spacing_m * static_cast<double>(s.counter_profile->height_m.size());
+  const double L =
+      s.counter_profile->spacing_m * static_cast<double>(s.counter_profile->height_m.size());
   double phase = base.surface.phase_m;
   if (r > 0) {
     const std::uint64_t z = sim::DeriveSeed(base.seed, static_cast<std::uint64_t>(r), 2);
@@ -183,7 +195,8 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
       p->origin = s.slider_profile->origin + " worn " + std::to_string(c);
       s.slider_profile = p;
     }
-    s.surface.phase_m = std::fmod(phase + static_cast<double>(c) * base.speed_m_s * base.duration_s, L);
+    s.surface.phase_m =
+        std::fmod(phase + static_cast<double>(c) * base.speed_m_s * base.duration_s, L);
     const bool spectra = c == 0 || c == cycles;
     sim::SimulateOptions so;
     so.keep_series = spectra;
@@ -217,11 +230,13 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
     wc.energy_J = res.point_energy_J;
     if (c < cycles) {
       try {
-        const sim::WearStep step = sim::ApplyRunInWear(h, res.point_energy_J, d, base.wear);  // Eq. (39)
+        const sim::WearStep step =
+            sim::ApplyRunInWear(h, res.point_energy_J, d, base.wear);  // Eq. (39)
         wc.detrended_rms_m = step.detrended_rms_m;
         steady_now = step.steady;
       } catch (const RunFailed& e) {
-        throw RunFailed("realisation " + std::to_string(r) + ", cycle " + std::to_string(c) + ": " + e.what());
+        throw RunFailed("realisation " + std::to_string(r) + ", cycle " + std::to_string(c) + ": " +
+                        e.what());
       }
       if (steady_now && steady_from < 0) steady_from = c + 1;
       if (!steady_now) steady_from = -1;
@@ -238,10 +253,18 @@ RealisationOut RunOne(const sim::Scene& base, int r, int cycles, bool history) {
     long ne = 0, nm = 0;
     for (size_t i = 0; i < n; ++i) {
       const double rec = h0[i] - h[i];
-      if (i < n / 4 || i >= 3 * n / 4) { edge += rec; ++ne; } else { mid += rec; ++nm; }
+      if (i < n / 4 || i >= 3 * n / 4) {
+        edge += rec;
+        ++ne;
+      } else {
+        mid += rec;
+        ++nm;
+      }
     }
     out.summary.edge_to_middle_wear =
-        (ne > 0 && nm > 0 && mid > 0) ? (edge / static_cast<double>(ne)) / (mid / static_cast<double>(nm)) : 0.0;
+        (ne > 0 && nm > 0 && mid > 0)
+            ? (edge / static_cast<double>(ne)) / (mid / static_cast<double>(nm))
+            : 0.0;
   }
   out.summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.summary.cpu_s = ThreadCpuSeconds() - cpu0;
@@ -264,9 +287,12 @@ RoughEnsembleResult RunRoughEnsemble(const sim::Scene& scene, const RoughEnsembl
   const std::string total = std::to_string(o.realisations);
   ParallelFor(
       outs.size(), threads,
-      [&](std::size_t r) { outs[r] = RunOne(scene, static_cast<int>(r), cycles, o.history && r == 0); },
+      [&](std::size_t r) {
+        outs[r] = RunOne(scene, static_cast<int>(r), cycles, o.history && r == 0);
+      },
       [&](std::size_t k) {
-        progress.Update(static_cast<double>(k), o.realisations, std::to_string(k) + "/" + total + " realisations");
+        progress.Update(static_cast<double>(k), o.realisations,
+                        std::to_string(k) + "/" + total + " realisations");
       });
   RoughEnsembleResult res;
   res.wear_cycles = cycles;
@@ -290,26 +316,33 @@ RoughEnsembleResult RunRoughEnsemble(const sim::Scene& scene, const RoughEnsembl
 nlohmann::json ToJson(const RoughEnsembleResult& r, bool full) {
   auto shape = [&](const ShapeSpectra& s) {
     nlohmann::json j;
-    j["xdot_peak_Hz"] = s.xdot_peak ? nlohmann::json(s.xdot_peak->frequency_Hz) : nlohmann::json(nullptr);
-    j["xdot_peak_m_s"] = s.xdot_peak ? nlohmann::json(s.xdot_peak->amplitude) : nlohmann::json(nullptr);
-    j["phidot_peak_Hz"] = s.phidot_peak ? nlohmann::json(s.phidot_peak->frequency_Hz) : nlohmann::json(nullptr);
-    j["phidot_peak_rad_s"] = s.phidot_peak ? nlohmann::json(s.phidot_peak->amplitude) : nlohmann::json(nullptr);
+    j["xdot_peak_Hz"] =
+        s.xdot_peak ? nlohmann::json(s.xdot_peak->frequency_Hz) : nlohmann::json(nullptr);
+    j["xdot_peak_m_s"] =
+        s.xdot_peak ? nlohmann::json(s.xdot_peak->amplitude) : nlohmann::json(nullptr);
+    j["phidot_peak_Hz"] =
+        s.phidot_peak ? nlohmann::json(s.phidot_peak->frequency_Hz) : nlohmann::json(nullptr);
+    j["phidot_peak_rad_s"] =
+        s.phidot_peak ? nlohmann::json(s.phidot_peak->amplitude) : nlohmann::json(nullptr);
     // The two |Phidot| statistics (issue 15): phidot_peak_* is the global maximum of the smoothed
     // mean; phidot_local_peak_below_xdot_* the largest local peak below 0.9 x the |Xdot| peak.
     j["phidot_peak_statistic"] = "global maximum of the smoothed mean |Phidot| in the band";
-    j["phidot_local_peak_below_xdot_Hz"] = s.phidot_local_peak_below_xdot
-                                               ? nlohmann::json(s.phidot_local_peak_below_xdot->frequency_Hz)
-                                               : nlohmann::json(nullptr);
-    j["phidot_local_peak_below_xdot_rad_s"] = s.phidot_local_peak_below_xdot
-                                                  ? nlohmann::json(s.phidot_local_peak_below_xdot->amplitude)
-                                                  : nlohmann::json(nullptr);
+    j["phidot_local_peak_below_xdot_Hz"] =
+        s.phidot_local_peak_below_xdot
+            ? nlohmann::json(s.phidot_local_peak_below_xdot->frequency_Hz)
+            : nlohmann::json(nullptr);
+    j["phidot_local_peak_below_xdot_rad_s"] =
+        s.phidot_local_peak_below_xdot ? nlohmann::json(s.phidot_local_peak_below_xdot->amplitude)
+                                       : nlohmann::json(nullptr);
     j["xdot_peak_sigma_Hz"] = s.xdot_peak_sigma_Hz;
     j["phidot_peak_sigma_Hz"] = s.phidot_peak_sigma_Hz;
     j["xdot_halfwidth_Hz"] = s.xdot_halfwidth_Hz;
     j["phidot_halfwidth_Hz"] = s.phidot_halfwidth_Hz;
     auto st = [](const PeakStatistics& p) {
-      return nlohmann::json{{"mean_Hz", p.mean_Hz}, {"std_Hz", p.std_Hz},
-                            {"mean_amplitude", p.mean_amplitude}, {"std_amplitude", p.std_amplitude}};
+      return nlohmann::json{{"mean_Hz", p.mean_Hz},
+                            {"std_Hz", p.std_Hz},
+                            {"mean_amplitude", p.mean_amplitude},
+                            {"std_amplitude", p.std_amplitude}};
     };
     j["xdot_realisation_peaks"] = st(s.xdot_stats);
     j["phidot_realisation_peaks"] = st(s.phidot_stats);
@@ -340,17 +373,26 @@ nlohmann::json ToJson(const RoughEnsembleResult& r, bool full) {
   j["profiles"] = r.profiles;
   nlohmann::json rs = nlohmann::json::array();
   for (const auto& x : r.realisations)
-    rs.push_back({{"index", x.index}, {"slider_seed", x.slider_seed}, {"counter_seed", x.counter_seed},
-                  {"phase_m", x.phase_m}, {"impacts", x.impacts},
-                  {"steady_cycle", x.steady_cycle ? nlohmann::json(*x.steady_cycle) : nlohmann::json("not steady")},
-                  {"radius_initial_m", x.radius_initial_m}, {"radius_worn_m", x.radius_worn_m},
-                  {"edge_to_middle_wear", x.edge_to_middle_wear}, {"wall_s", x.wall_s}});
+    rs.push_back({{"index", x.index},
+                  {"slider_seed", x.slider_seed},
+                  {"counter_seed", x.counter_seed},
+                  {"phase_m", x.phase_m},
+                  {"impacts", x.impacts},
+                  {"steady_cycle",
+                   x.steady_cycle ? nlohmann::json(*x.steady_cycle) : nlohmann::json("not steady")},
+                  {"radius_initial_m", x.radius_initial_m},
+                  {"radius_worn_m", x.radius_worn_m},
+                  {"edge_to_middle_wear", x.edge_to_middle_wear},
+                  {"wall_s", x.wall_s}});
   j["realisation"] = rs;
   if (full) {
     nlohmann::json h = nlohmann::json::array();
     for (const auto& c : r.history)
-      h.push_back({{"cycle", c.cycle}, {"impacts", c.impacts}, {"energy_J", c.energy_J},
-                   {"shape_m", c.shape_m}, {"detrended_rms_m", c.detrended_rms_m},
+      h.push_back({{"cycle", c.cycle},
+                   {"impacts", c.impacts},
+                   {"energy_J", c.energy_J},
+                   {"shape_m", c.shape_m},
+                   {"detrended_rms_m", c.detrended_rms_m},
                    {"radius_m", c.radius_m}});
     j["history"] = h;
   }

@@ -22,9 +22,9 @@
 
 #include "common/progress.h"
 
-#include "study/sim_spectra.h"
 #include "signal/average.h"
 #include "sim/scene.h"
+#include "study/sim_spectra.h"
 
 namespace roughvib::study {
 
@@ -33,21 +33,21 @@ struct RoughEnsembleOptions {
   std::optional<int> wear_cycles;  // absent: the scene's wear.cycles
   std::optional<int> threads;      // absent: the hardware's
   Progress* progress = nullptr;    // realisations done (null: silent)
-  double band_lo_Hz = 1000;    // peak search band and smoothing as SimulatedSpectraOptions
+  double band_lo_Hz = 1000;        // peak search band and smoothing as SimulatedSpectraOptions
   double band_hi_Hz = 50000;
   double smooth_Hz = 1500;
-  bool history = true;         // keep realisation 0's shape and W_i per cycle (Figs. 9, 10)
+  bool history = true;  // keep realisation 0's shape and W_i per cycle (Figs. 9, 10)
   // Bootstrap resamples (of the realisations, with replacement) for the standard errors of the
   // mean spectra's maxima; 0 = none. Deterministic (fixed generator seed).
   int bootstrap = 200;
 };
 
-struct PeakStatistics {        // of the per-realisation maxima (smoothed like the mean's)
+struct PeakStatistics {  // of the per-realisation maxima (smoothed like the mean's)
   double mean_Hz = 0, std_Hz = 0, mean_amplitude = 0, std_amplitude = 0;
 };
 
 struct ShapeSpectra {
-  signal::SpectrumAverageResult xdot, phidot;          // mean and +-1 sigma per bin
+  signal::SpectrumAverageResult xdot, phidot;             // mean and +-1 sigma per bin
   std::optional<SpectrumMaximum> xdot_peak, phidot_peak;  // global maxima of the smoothed means
   // The largest local peak of the smoothed mean |Phidot| below 0.9 x the |Xdot| peak's frequency
   // (LargestLocalPeakInBand): the rocking hump, as the paper reads its 6.9 kHz (none when that
@@ -65,39 +65,39 @@ struct ShapeSpectra {
 };
 
 struct WearCycle {
-  int cycle = 0;                     // 0 = the initial run
+  int cycle = 0;  // 0 = the initial run
   long impacts = 0;
-  std::vector<double> energy_J;      // W_i during this cycle
-  std::vector<double> shape_m;       // slider heights after this cycle's wear
-  double detrended_rms_m = 0;        // the steady-shape criterion's value
-  double radius_m = 0;               // fitted local radius after this cycle's wear
+  std::vector<double> energy_J;  // W_i during this cycle
+  std::vector<double> shape_m;   // slider heights after this cycle's wear
+  double detrended_rms_m = 0;    // the steady-shape criterion's value
+  double radius_m = 0;           // fitted local radius after this cycle's wear
 };
 
 struct RealisationSummary {
   int index = 0;
   std::uint64_t slider_seed = 0, counter_seed = 0;
   double phase_m = 0;
-  long impacts = 0;                  // all cycles
-  std::optional<int> steady_cycle;   // absent: not steady within the cycle budget
+  long impacts = 0;                 // all cycles
+  std::optional<int> steady_cycle;  // absent: not steady within the cycle budget
   double radius_initial_m = 0, radius_worn_m = 0;
-  double edge_to_middle_wear = 0;    // mean total recession at i < N/4 or i >= 3N/4 over the middle's
+  double edge_to_middle_wear = 0;  // mean total recession at i < N/4 or i >= 3N/4 over the middle's
   double wall_s = 0;
-  double cpu_s = 0;                  // CPU time of the thread that ran it
+  double cpu_s = 0;  // CPU time of the thread that ran it
 };
 
 struct RoughEnsembleResult {
   ShapeSpectra initial, worn;
   std::vector<RealisationSummary> realisations;
-  std::vector<WearCycle> history;    // realisation 0
-  nlohmann::json profiles;           // realisation 0's achieved profile statistics
+  std::vector<WearCycle> history;  // realisation 0
+  nlohmann::json profiles;         // realisation 0's achieved profile statistics
   int wear_cycles = 0;
-  int steady = 0;                    // realisations that reached a steady shape
+  int steady = 0;  // realisations that reached a steady shape
   int threads = 0;
-  double wall_s = 0;                 // elapsed
-  double run_wall_s = 0;             // sum of the simulations' wall times
-  double cpu_s = 0;                  // sum of the realisations' thread CPU times
+  double wall_s = 0;      // elapsed
+  double run_wall_s = 0;  // sum of the simulations' wall times
+  double cpu_s = 0;       // sum of the realisations' thread CPU times
   long impacts = 0;
-  long runs = 0;                     // simulations of duration_s
+  long runs = 0;  // simulations of duration_s
 };
 
 // Throws roughvib::RunFailed naming the realisation and cycle if a run ends in a regime other

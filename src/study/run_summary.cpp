@@ -42,7 +42,8 @@ void PrepareRunSummary(const sim::Scene& scene, std::optional<int> spectrum_thre
   signal::PrepareAmplitudeSpectrum(n, SummaryPeakOptions(spectrum_threads).peaks.spectrum);
 }
 
-nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& r, std::optional<int> spectrum_threads) {
+nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResult& r,
+                              std::optional<int> spectrum_threads) {
   nlohmann::json j = sim::ToJson(r.summary);
   std::vector<std::string> notes;
   for (const auto& [channel, key] : {std::pair<std::string, std::string>{"xdot", "peaks_xdot_Hz"},
@@ -52,10 +53,12 @@ nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResu
     if (it != r.series.channels.end() && it->second.size() >= 64) {
       try {
         const signal::RecordPeakOptions po = SummaryPeakOptions(spectrum_threads);
-        auto found = signal::AnalysePeaks(it->second, scene.output.sample_rate_Hz, 0.0, {}, po).peaks;
+        auto found =
+            signal::AnalysePeaks(it->second, scene.output.sample_rate_Hz, 0.0, {}, po).peaks;
         std::sort(found.peaks.begin(), found.peaks.end(),
                   [](const auto& a, const auto& b) { return a.amplitude > b.amplitude; });
-        for (std::size_t k = 0; k < found.peaks.size() && k < kRunSummaryPeaks; ++k) list.push_back(found.peaks[k].frequency_Hz);
+        for (std::size_t k = 0; k < found.peaks.size() && k < kRunSummaryPeaks; ++k)
+          list.push_back(found.peaks[k].frequency_Hz);
         if (found.peaks.empty()) notes.push_back(channel + ": " + found.message);
       } catch (const Error& e) {
         notes.push_back(channel + ": no spectrum (" + e.what() + ")");
@@ -69,18 +72,18 @@ nlohmann::json RunSummaryJson(const sim::Scene& scene, const sim::SimulationResu
 
 nlohmann::json SceneSeeds(const nlohmann::json& scene_json) {
   nlohmann::json seeds = nlohmann::json::object();
-  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& j,
-                                                                             const std::string& prefix) {
-    if (!j.is_object()) return;
-    for (const auto& [k, v] : j.items()) {
-      const std::string p = prefix.empty() ? k : prefix + "." + k;
-      if (v.is_object()) {
-        walk(v, p);
-      } else if (k.find("seed") != std::string::npos) {
-        seeds[p] = v;
-      }
-    }
-  };
+  std::function<void(const nlohmann::json&, const std::string&)> walk =
+      [&](const nlohmann::json& j, const std::string& prefix) {
+        if (!j.is_object()) return;
+        for (const auto& [k, v] : j.items()) {
+          const std::string p = prefix.empty() ? k : prefix + "." + k;
+          if (v.is_object()) {
+            walk(v, p);
+          } else if (k.find("seed") != std::string::npos) {
+            seeds[p] = v;
+          }
+        }
+      };
   walk(scene_json, "");
   return seeds;
 }

@@ -31,8 +31,8 @@ std::vector<double> Smoothed(const signal::SpectrumAverageResult& a, double smoo
 // The largest bin of the smoothed mean in [lo, hi]; with `local`, among local peaks only (a bin
 // above its left neighbour and not below its right one, whose flat top then falls: never the
 // band's edge or a monotone flank).
-std::optional<SpectrumMaximum> BestInBand(const signal::SpectrumAverageResult& a, double lo, double hi,
-                                          double smooth_Hz, bool local) {
+std::optional<SpectrumMaximum> BestInBand(const signal::SpectrumAverageResult& a, double lo,
+                                          double hi, double smooth_Hz, bool local) {
   const size_t n = a.frequency_Hz.size();
   if (n < (local ? 3u : 2u)) return std::nullopt;
   const std::vector<double> v = Smoothed(a, smooth_Hz);
@@ -51,15 +51,16 @@ std::optional<SpectrumMaximum> BestInBand(const signal::SpectrumAverageResult& a
   return best;
 }
 
-std::optional<SpectrumMaximum> MaxInBand(const signal::SpectrumAverageResult& a, double lo, double hi,
-                                         double smooth_Hz) {
+std::optional<SpectrumMaximum> MaxInBand(const signal::SpectrumAverageResult& a, double lo,
+                                         double hi, double smooth_Hz) {
   return BestInBand(a, lo, hi, smooth_Hz, false);
 }
 
 }  // namespace
 
-std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
-                                                      double hi_Hz, double smooth_Hz) {
+std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a,
+                                                      double lo_Hz, double hi_Hz,
+                                                      double smooth_Hz) {
   return BestInBand(a, lo_Hz, hi_Hz, smooth_Hz, true);
 }
 
@@ -68,8 +69,8 @@ SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectra
   sim::Scene s = scene;
   s.output.impacts = false;
   const bool slider = s.body.kind == sim::BodyKind::kSlider;
-  s.output.channels = slider ? std::vector<std::string>{"xdot", "phidot"}
-                             : std::vector<std::string>{"xdot"};
+  s.output.channels =
+      slider ? std::vector<std::string>{"xdot", "phidot"} : std::vector<std::string>{"xdot"};
   const bool saw = s.surface.kind == sim::SurfaceKind::kSawtooth;
   const int runs = saw ? std::max(1, options.phases) : 1;
   const double lambda = saw ? s.surface.tooth_height_m / std::tan(s.surface.xi_rad) : 0.0;
@@ -98,7 +99,8 @@ SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectra
   out.xdot_peak = MaxInBand(out.xdot, options.band_lo_Hz, options.band_hi_Hz, options.smooth_Hz);
   if (slider) {
     out.phidot = ap.Result();
-    out.phidot_peak = MaxInBand(out.phidot, options.band_lo_Hz, options.band_hi_Hz, options.smooth_Hz);
+    out.phidot_peak =
+        MaxInBand(out.phidot, options.band_lo_Hz, options.band_hi_Hz, options.smooth_Hz);
   }
   return out;
 }

@@ -10,9 +10,9 @@
 namespace roughvib::study {
 
 struct SimulatedSpectraOptions {
-  int phases = 8;              // runs at sawtooth phases k lambda / phases (ideal surface: 1 run)
-  double band_lo_Hz = 1000;    // the peaks are searched in [band_lo_Hz, band_hi_Hz]: below,
-  double band_hi_Hz = 50000;   // the run's finite length; above, nothing in Figs. 6 and 11
+  int phases = 8;             // runs at sawtooth phases k lambda / phases (ideal surface: 1 run)
+  double band_lo_Hz = 1000;   // the peaks are searched in [band_lo_Hz, band_hi_Hz]: below,
+  double band_hi_Hz = 50000;  // the run's finite length; above, nothing in Figs. 6 and 11
   // The maxima are read on the mean spectrum smoothed by a moving average of this width: the
   // chaotic runs have broad humps (the paper's peaks, read by eye) with narrow lines on top
   // (e.g. the bouncing line in |Phidot| under friction), and an unsmoothed maximum would pick a
@@ -22,11 +22,11 @@ struct SimulatedSpectraOptions {
 
 struct SpectrumMaximum {
   double frequency_Hz = 0;
-  double amplitude = 0;        // of the mean spectrum: m/s for |Xdot|, rad/s for |Phidot|
+  double amplitude = 0;  // of the mean spectrum: m/s for |Xdot|, rad/s for |Phidot|
 };
 
 struct SimulatedSpectra {
-  signal::SpectrumAverageResult xdot, phidot;     // mean and spread per bin over the runs
+  signal::SpectrumAverageResult xdot, phidot;             // mean and spread per bin over the runs
   std::optional<SpectrumMaximum> xdot_peak, phidot_peak;  // maximum of the mean in the band
   int runs = 0;
   long impacts = 0;
@@ -36,7 +36,8 @@ struct SimulatedSpectra {
 // Simulates `scene` (its duration and output rate) at each phase and averages the Hann-windowed
 // amplitude spectra of xdot and phidot (the slider only; a point body leaves phidot empty).
 // Throws roughvib::Error if a run ends in a regime other than bouncing (naming it).
-SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectraOptions& options = {});
+SimulatedSpectra SimulateSpectra(const sim::Scene& scene,
+                                 const SimulatedSpectraOptions& options = {});
 
 // The maximum of `a.mean` in [lo, hi] after the moving average of width smooth_Hz (as above).
 std::optional<SpectrumMaximum> MaximumInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
@@ -47,7 +48,7 @@ std::optional<SpectrumMaximum> MaximumInBand(const signal::SpectrumAverageResult
 // below the |Xdot| peak (e.g. 6.9 kHz under 10.3 kHz in Fig. 11), which is not the spectrum's
 // global maximum when a higher hump is larger. None when the smoothed mean has no local peak
 // there (a plateau or a monotone flank).
-std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a, double lo_Hz,
-                                                      double hi_Hz, double smooth_Hz);
+std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a,
+                                                      double lo_Hz, double hi_Hz, double smooth_Hz);
 
 }  // namespace roughvib::study

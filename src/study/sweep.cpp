@@ -8,14 +8,14 @@
 #include <limits>
 #include <set>
 
-#include "io/atomic_file.h"
-#include "io/hdf5_tree.h"
 #include "common/binding.h"
 #include "common/errors.h"
 #include "common/parallel.h"
-#include "study/run_summary.h"
+#include "io/atomic_file.h"
+#include "io/hdf5_tree.h"
 #include "sim/engine.h"
 #include "sim/scene.h"
+#include "study/run_summary.h"
 
 namespace roughvib::study {
 
@@ -45,7 +45,8 @@ std::vector<std::string> SweepSpec::Overrides(std::size_t i) const {
 }
 
 const config::Binding<SweepAxis>& AxisBinding() {
-  config::Field key = config::PlainField("key", config::Type::kString, "Scene key path, e.g. load_N, speed_m_s, surface.seed.");
+  config::Field key = config::PlainField("key", config::Type::kString,
+                                         "Scene key path, e.g. load_N, speed_m_s, surface.seed.");
   key.min_length = 1;
   key.required = true;
   config::Field values = config::PlainField("values", config::Type::kArray);
@@ -54,41 +55,56 @@ const config::Binding<SweepAxis>& AxisBinding() {
   values.required = true;
   static const auto b =
       config::Binding<SweepAxis>("", "")
-          .Custom(key, [](const nlohmann::json& v, SweepAxis& a, const config::ReadContext&) { a.key = v; },
-                  [](const SweepAxis& a, nlohmann::json& j) { j["key"] = a.key; })
-          .Custom(values,
-                  [](const nlohmann::json& v, SweepAxis& a, const config::ReadContext&) {
-                    a.values.assign(v.begin(), v.end());
-                  },
-                  [](const SweepAxis& a, nlohmann::json& j) { j["values"] = a.values; });
+          .Custom(
+              key,
+              [](const nlohmann::json& v, SweepAxis& a, const config::ReadContext&) { a.key = v; },
+              [](const SweepAxis& a, nlohmann::json& j) { j["key"] = a.key; })
+          .Custom(
+              values,
+              [](const nlohmann::json& v, SweepAxis& a, const config::ReadContext&) {
+                a.values.assign(v.begin(), v.end());
+              },
+              [](const SweepAxis& a, nlohmann::json& j) { j["values"] = a.values; });
   return b;
 }
 
 const config::Binding<SweepSpec>& SweepBinding() {
   config::Field scene = config::PlainField(
-      "scene", config::Type::kString, "Base scene file (data_schema/scene.schema.json), relative to the sweep file's folder.");
+      "scene", config::Type::kString,
+      "Base scene file (data_schema/scene.schema.json), relative to the sweep file's folder.");
   scene.min_length = 1;
   scene.required = true;
   config::Field set = config::PlainField(
-      "set", config::Type::kArray, "Overrides applied to every grid point before the axes', as `--set key.path=value`.");
+      "set", config::Type::kArray,
+      "Overrides applied to every grid point before the axes', as `--set key.path=value`.");
   set.item_type = config::Type::kString;
   set.pattern = "^[^=]+=.*$";
   set.default_value = nlohmann::json::array();
   static const auto b =
-      config::Binding<SweepSpec>(
-          "roughvib sweep file",
-          "A grid of scenes for `roughvib sweep SWEEP.json -o SWEEP.h5`: a base scene plus axes of --set style key "
-          "overrides; the grid is the Cartesian product of the axes (last axis fastest). Parsed strictly (unknown keys "
-          "are errors naming the key path). Result layout: sweep.md.")
+      config::Binding<SweepSpec>("roughvib sweep file",
+                                 "A grid of scenes for `roughvib sweep SWEEP.json -o SWEEP.h5`: a "
+                                 "base scene plus axes of --set style key "
+                                 "overrides; the grid is the Cartesian product of the axes (last "
+                                 "axis fastest). Parsed strictly (unknown keys "
+                                 "are errors naming the key path). Result layout: sweep.md.")
           .Ignore(config::PlainField("$schema", config::Type::kString))
           .Add("description", &SweepSpec::description,
                config::Doc("Free text, copied into the result's @sweep.").OmitEmpty())
-          .Custom(scene, [](const nlohmann::json& v, SweepSpec& s, const config::ReadContext&) { s.scene_file = v; },
-                  [](const SweepSpec& s, nlohmann::json& j) { j["scene"] = s.scene_file; })
-          .Custom(set, [](const nlohmann::json& v, SweepSpec& s, const config::ReadContext&) { s.set.assign(v.begin(), v.end()); },
-                  [](const SweepSpec& s, nlohmann::json& j) { j["set"] = s.set; }, true)
+          .Custom(
+              scene,
+              [](const nlohmann::json& v, SweepSpec& s, const config::ReadContext&) {
+                s.scene_file = v;
+              },
+              [](const SweepSpec& s, nlohmann::json& j) { j["scene"] = s.scene_file; })
+          .Custom(
+              set,
+              [](const nlohmann::json& v, SweepSpec& s, const config::ReadContext&) {
+                s.set.assign(v.begin(), v.end());
+              },
+              [](const SweepSpec& s, nlohmann::json& j) { j["set"] = s.set; }, true)
           .Add("axes", &SweepSpec::axes, AxisBinding(),
-               config::Doc("Sweep axes. Each value becomes `--set KEY=VALUE` (VALUE as JSON; strings bare). Any scene key "
+               config::Doc("Sweep axes. Each value becomes `--set KEY=VALUE` (VALUE as JSON; "
+                           "strings bare). Any scene key "
                            "works, including seeds of random scenes (realisations).")
                    .Required()
                    .MinItems(1));
@@ -100,27 +116,43 @@ SweepSpec SweepFromJson(const nlohmann::json& j, const std::string& source) {
   s.file = source;
   s.source = j;
   std::filesystem::path scene = s.scene_file;
-  if (scene.is_relative() && !source.empty()) scene = std::filesystem::path(source).parent_path() / scene;
+  if (scene.is_relative() && !source.empty())
+    scene = std::filesystem::path(source).parent_path() / scene;
   s.scene_file = scene.lexically_normal().string();
   std::set<std::string> seen;
   for (std::size_t k = 0; k < s.axes.size(); ++k)
     if (!seen.insert(s.axes[k].key).second)
-      throw ConfigError(source, "axes[" + std::to_string(k) + "].key", "\"" + s.axes[k].key + "\" is swept twice");
+      throw ConfigError(source, "axes[" + std::to_string(k) + "].key",
+                        "\"" + s.axes[k].key + "\" is swept twice");
   return s;
 }
 
-SweepSpec ReadSweep(const std::string& path) { return SweepFromJson(config::ReadJsonFile(path), path); }
+SweepSpec ReadSweep(const std::string& path) {
+  return SweepFromJson(config::ReadJsonFile(path), path);
+}
 
 nlohmann::json SweepPoint::ToJson() const {
-  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  return {{"index", index}, {"overrides", overrides}, {"regime", regime}, {"impacts", impacts},
-          {"max_penetration_m", max_penetration_m}, {"impact_period_s", opt(impact_period_s)},
-          {"xdot_E_m_s", opt(xdot_E_m_s)}, {"peaks_xdot_Hz", peaks_xdot_Hz}, {"peaks_phidot_Hz", peaks_phidot_Hz},
-          {"wall_s", wall_s}, {"rank", rank}, {"summary", summary}};
+  auto opt = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  return {{"index", index},
+          {"overrides", overrides},
+          {"regime", regime},
+          {"impacts", impacts},
+          {"max_penetration_m", max_penetration_m},
+          {"impact_period_s", opt(impact_period_s)},
+          {"xdot_E_m_s", opt(xdot_E_m_s)},
+          {"peaks_xdot_Hz", peaks_xdot_Hz},
+          {"peaks_phidot_Hz", peaks_phidot_Hz},
+          {"wall_s", wall_s},
+          {"rank", rank},
+          {"summary", summary}};
 }
 
 SweepPoint SweepPoint::FromJson(const nlohmann::json& j) {
-  auto opt = [](const nlohmann::json& v) { return v.is_null() ? std::optional<double>() : v.get<double>(); };
+  auto opt = [](const nlohmann::json& v) {
+    return v.is_null() ? std::optional<double>() : v.get<double>();
+  };
   SweepPoint p;
   p.index = j.at("index");
   p.overrides = j.at("overrides").get<std::vector<std::string>>();
@@ -146,7 +178,8 @@ sim::Scene PointScene(const SweepSpec& spec, const nlohmann::json& base, std::si
   } catch (const Error& e) {
     std::string set;
     for (const auto& s : o) set += " --set " + s;
-    throw ConfigError(spec.file, "grid point " + std::to_string(i), std::string(e.what()) + " (overrides:" + set + ")");
+    throw ConfigError(spec.file, "grid point " + std::to_string(i),
+                      std::string(e.what()) + " (overrides:" + set + ")");
   }
 }
 
@@ -188,17 +221,20 @@ void CheckSweepScenes(const SweepSpec& spec) {
   for (std::size_t i = 0; i < spec.points(); ++i) PointScene(spec, base, i);
 }
 
-std::vector<SweepPoint> RunSweepPoints(const SweepSpec& spec, const std::vector<std::size_t>& indices,
+std::vector<SweepPoint> RunSweepPoints(const SweepSpec& spec,
+                                       const std::vector<std::size_t>& indices,
                                        const SweepRunOptions& options) {
   const nlohmann::json base = config::ReadJsonFile(spec.scene_file);
   std::vector<SweepPoint> out(indices.size());
-  const int threads = std::max(1, std::min<int>(ThreadCount(options.threads), static_cast<int>(indices.size())));
+  const int threads =
+      std::max(1, std::min<int>(ThreadCount(options.threads), static_cast<int>(indices.size())));
   const ProgressReporter progress(options.progress, "sweep");
   const std::string total = std::to_string(indices.size());
   // Each worker takes the next unclaimed point; results land at the point's slot, so the output
   // does not depend on the thread count or the scheduling.
   ParallelFor(
-      indices.size(), threads, [&](std::size_t k) { out[k] = RunPoint(spec, base, indices[k], options.rank); },
+      indices.size(), threads,
+      [&](std::size_t k) { out[k] = RunPoint(spec, base, indices[k], options.rank); },
       [&](std::size_t done) {
         progress.Update(static_cast<double>(done), static_cast<double>(indices.size()),
                         std::to_string(done) + "/" + total + " points on this rank");

@@ -17,15 +17,15 @@
 namespace roughvib::study {
 
 struct SweepAxis {
-  std::string key;                   // scene key path, e.g. "load_N", "surface.seed"
+  std::string key;                     // scene key path, e.g. "load_N", "surface.seed"
   std::vector<nlohmann::json> values;  // scalars (numbers, strings, booleans), >= 1
 };
 
 struct SweepSpec {
-  std::string file;                  // the sweep file ("" if built in code)
-  std::string scene_file;            // base scene, resolved against the sweep file's folder
-  std::vector<std::string> set;      // overrides applied to every point, before the axes'
-  std::vector<SweepAxis> axes;       // >= 1; the grid is their Cartesian product, last fastest
+  std::string file;              // the sweep file ("" if built in code)
+  std::string scene_file;        // base scene, resolved against the sweep file's folder
+  std::vector<std::string> set;  // overrides applied to every point, before the axes'
+  std::vector<SweepAxis> axes;   // >= 1; the grid is their Cartesian product, last fastest
   std::string description;
   nlohmann::json source = nlohmann::json::object();  // the sweep file as read
 
@@ -52,18 +52,18 @@ struct SweepPoint {
   double max_penetration_m = 0;
   std::optional<double> impact_period_s, xdot_E_m_s;
   std::vector<double> peaks_xdot_Hz, peaks_phidot_Hz;  // largest first (RunSummaryJson)
-  double wall_s = 0;                  // whole point: scene build, simulation, spectra
-  int rank = 0;                       // MPI rank that ran it (0 without MPI)
-  nlohmann::json summary;             // RunSummaryJson without wall_s (timing is kept apart)
+  double wall_s = 0;       // whole point: scene build, simulation, spectra
+  int rank = 0;            // MPI rank that ran it (0 without MPI)
+  nlohmann::json summary;  // RunSummaryJson without wall_s (timing is kept apart)
 
-  nlohmann::json ToJson() const;      // for gathering across MPI ranks
+  nlohmann::json ToJson() const;  // for gathering across MPI ranks
   static SweepPoint FromJson(const nlohmann::json& j);
 };
 
 struct SweepRunOptions {
-  std::optional<int> threads;         // worker threads; absent: all cores
-  int rank = 0;                       // recorded in SweepPoint::rank
-  Progress* progress = nullptr;       // points done (null: silent)
+  std::optional<int> threads;    // worker threads; absent: all cores
+  int rank = 0;                  // recorded in SweepPoint::rank
+  Progress* progress = nullptr;  // points done (null: silent)
 };
 
 // Reads and validates the scene of every grid point in `indices` (throws ConfigError naming the
@@ -71,7 +71,8 @@ struct SweepRunOptions {
 void CheckSweepScenes(const SweepSpec& spec);
 
 // Runs the grid points `indices` on `options.threads` threads; returns them in `indices` order.
-std::vector<SweepPoint> RunSweepPoints(const SweepSpec& spec, const std::vector<std::size_t>& indices,
+std::vector<SweepPoint> RunSweepPoints(const SweepSpec& spec,
+                                       const std::vector<std::size_t>& indices,
                                        const SweepRunOptions& options = {});
 
 }  // namespace roughvib::study

@@ -11,10 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/atomic_file.h"
-#include "io/hdf5_record.h"
 #include "common/errors.h"
 #include "common/provenance.h"
+#include "io/atomic_file.h"
+#include "io/hdf5_record.h"
 #include "sim/engine.h"
 
 namespace roughvib::study {
@@ -30,7 +30,8 @@ std::string Fmt(double v, int prec = 6) {
   return os.str();
 }
 
-sim::Scene RigScene(const SynthCampaignOptions& o, double load_N, double speed_m_s, double duration_s) {
+sim::Scene RigScene(const SynthCampaignOptions& o, double load_N, double speed_m_s,
+                    double duration_s) {
   model::SliderParameters p;
   p.mass_kg = o.mass_kg;
   p.width_m = o.width_m;
@@ -54,8 +55,8 @@ sim::Scene RigScene(const SynthCampaignOptions& o, double load_N, double speed_m
 
 void CheckBouncing(const sim::SimulationResult& r, const std::string& what) {
   if (r.summary.regime != sim::Regime::kBouncing)
-    throw RunFailed(what + ": the simulation ended in regime " + sim::RegimeName(r.summary.regime) + " (" +
-                    r.summary.message + ")");
+    throw RunFailed(what + ": the simulation ended in regime " + sim::RegimeName(r.summary.regime) +
+                    " (" + r.summary.message + ")");
 }
 
 // The gauge chain applied to the true displacement (see the header).
@@ -70,7 +71,8 @@ struct Gauge {
     mean /= static_cast<double>(std::max<std::size_t>(1, n));
     for (std::size_t k = 0; k < n; ++k) x[k] = x[k] - mean + runout[k];
     // 2nd-order Butterworth low-pass (bilinear transform with pre-warping) at the bandwidth.
-    const double K = std::tan(kPi * std::min(o.gauge_bandwidth_Hz, 0.49 * o.sample_rate_Hz) / o.sample_rate_Hz);
+    const double K =
+        std::tan(kPi * std::min(o.gauge_bandwidth_Hz, 0.49 * o.sample_rate_Hz) / o.sample_rate_Hz);
     const double norm = 1.0 / (1.0 + std::sqrt(2.0) * K + K * K);
     const double b0 = K * K * norm, b1 = 2 * b0, b2 = b0;
     const double a1 = 2.0 * (K * K - 1.0) * norm, a2 = (1.0 - std::sqrt(2.0) * K + K * K) * norm;
@@ -92,7 +94,8 @@ struct Gauge {
 };
 
 // Spindle runout at the harmonics of rpm(t) / 60, with random phases.
-std::vector<double> Runout(const SynthCampaignOptions& o, const std::vector<double>& rpm, double dt, std::mt19937_64& rng) {
+std::vector<double> Runout(const SynthCampaignOptions& o, const std::vector<double>& rpm, double dt,
+                           std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 2 * kPi);
   std::vector<double> phase0(o.runout_m.size());
   for (auto& p : phase0) p = u(rng);
@@ -100,7 +103,8 @@ std::vector<double> Runout(const SynthCampaignOptions& o, const std::vector<doub
   double angle = 0;  // spindle angle [rad]
   for (std::size_t k = 0; k < rpm.size(); ++k) {
     double v = 0;
-    for (std::size_t h = 0; h < o.runout_m.size(); ++h) v += o.runout_m[h] * std::sin((h + 1.0) * angle + phase0[h]);
+    for (std::size_t h = 0; h < o.runout_m.size(); ++h)
+      v += o.runout_m[h] * std::sin((h + 1.0) * angle + phase0[h]);
     out[k] = v;
     angle += 2 * kPi * rpm[k] / 60.0 * dt;
   }
@@ -126,13 +130,15 @@ io::Record MakeRecord(const SynthCampaignOptions& o, std::vector<double> gauge_m
   r.source_format = "hdf5";
   r.attributes["synthetic"] = true;
   r.attributes["generator"] = "roughvib synth";
-  r.attributes["true_parameters"] = {{"eps", o.eps}, {"xi_deg", o.xi_deg}, {"tooth_height_m", o.tooth_height_m}};
+  r.attributes["true_parameters"] = {
+      {"eps", o.eps}, {"xi_deg", o.xi_deg}, {"tooth_height_m", o.tooth_height_m}};
   return r;
 }
 
 void Write(const SynthCampaignOptions& o, io::Record& r, const std::string& name, long clipped) {
   if (clipped > 0)
-    r.warnings.push_back(name + ": channel \"displacement\": gauge clipping: " + std::to_string(clipped) +
+    r.warnings.push_back(name +
+                         ": channel \"displacement\": gauge clipping: " + std::to_string(clipped) +
                          " samples beyond the range +-" + Fmt(o.gauge_range_m) + " m");
   io::Hdf5WriteOptions w;
   w.deflate_level = 9;
@@ -146,10 +152,11 @@ void Write(const SynthCampaignOptions& o, io::Record& r, const std::string& name
 
 SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
   if (o.out_dir.empty()) throw Error("synth: no output folder (-o DIR)");
-  if (!(o.sample_rate_Hz > 0) || !(o.duration_s > 0)) throw Error("synth: sample rate and duration must be > 0");
+  if (!(o.sample_rate_Hz > 0) || !(o.duration_s > 0))
+    throw Error("synth: sample rate and duration must be > 0");
   if (!(o.gauge_range_m > 0) || !(o.gauge_resolution_m > 0))
-    throw Error("synth: --gauge-range-m and --gauge-resolution-m must be > 0 (got " + Fmt(o.gauge_range_m) + " and " +
-                Fmt(o.gauge_resolution_m) + ")");
+    throw Error("synth: --gauge-range-m and --gauge-resolution-m must be > 0 (got " +
+                Fmt(o.gauge_range_m) + " and " + Fmt(o.gauge_resolution_m) + ")");
   if (o.gauge_range_m / o.gauge_resolution_m > 32767)
     throw Error("synth: range / resolution = " + Fmt(o.gauge_range_m / o.gauge_resolution_m) +
                 " does not fit the 16-bit integer storage");
@@ -167,7 +174,8 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
   };
   std::vector<Point> points;
   for (double F : o.loads_N) points.push_back({F, o.load_series_speed_m_s, true});
-  for (double v : o.speeds_m_s) points.push_back({o.speed_series_load_N, v, !o.manifest_omits_speed_series_points});
+  for (double v : o.speeds_m_s)
+    points.push_back({o.speed_series_load_N, v, !o.manifest_omits_speed_series_points});
 
   for (const auto& p : points) {
     std::mt19937_64 rng(o.seed + index);
@@ -178,8 +186,9 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     const double lambda = o.tooth_height_m / std::tan(s.surface.xi_rad);
     s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
     s.output.channels = {"x"};
-    const std::string name = "rec-" + std::string(index < 9 ? "0" : "") + std::to_string(index + 1) + "-F" +
-                             Fmt(p.load_N, 3) + "N-v" + Fmt(p.speed_m_s, 3) + "ms.h5";
+    const std::string name = "rec-" + std::string(index < 9 ? "0" : "") +
+                             std::to_string(index + 1) + "-F" + Fmt(p.load_N, 3) + "N-v" +
+                             Fmt(p.speed_m_s, 3) + "ms.h5";
     progress.Note(name + " ...");
     const sim::SimulationResult r = sim::Simulate(s);
     CheckBouncing(r, name);
@@ -192,12 +201,13 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     rec.operating_point.spindle_rpm = rpm;
     Write(o, rec, name, g.clipped);
     nlohmann::json e = {{"file", name}};
-    if (p.in_manifest) e.update({{"load_N", p.load_N}, {"speed_m_s", p.speed_m_s}, {"spindle_rpm", rpm}});
+    if (p.in_manifest)
+      e.update({{"load_N", p.load_N}, {"speed_m_s", p.speed_m_s}, {"spindle_rpm", rpm}});
     recs.push_back(e);
     sum.files.push_back(name);
-    sum.lines.push_back(name + ": F = " + Fmt(p.load_N) + " N, v_s = " + Fmt(p.speed_m_s) + " m/s, spindle " +
-                        Fmt(rpm) + " rpm, " + std::to_string(r.summary.impacts) + " impacts, " +
-                        std::to_string(g.clipped) + " clipped samples");
+    sum.lines.push_back(name + ": F = " + Fmt(p.load_N) + " N, v_s = " + Fmt(p.speed_m_s) +
+                        " m/s, spindle " + Fmt(rpm) + " rpm, " + std::to_string(r.summary.impacts) +
+                        " impacts, " + std::to_string(g.clipped) + " clipped samples");
     ++index;
   }
 
@@ -214,7 +224,9 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     rec.operating_point.spindle_rpm = o.rpm_low;
     rec.attributes["note"] = "slider lifted off the disk: no roughness-induced bounce";
     Write(o, rec, name, g.clipped);
-    recs.push_back({{"file", name}, {"load_N", o.speed_series_load_N}, {"speed_m_s", o.load_series_speed_m_s}});
+    recs.push_back({{"file", name},
+                    {"load_N", o.speed_series_load_N},
+                    {"speed_m_s", o.load_series_speed_m_s}});
     sum.files.push_back(name);
     sum.lines.push_back(name + ": slider lifted (no bounce), spindle " + Fmt(o.rpm_low) + " rpm");
     ++index;
@@ -245,7 +257,8 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
         s.initial.kind = sim::InitialKind::kSteady;
         s.surface.phase_m += 0.37 * lambda;
         r = sim::Simulate(s);
-        CheckBouncing(r, name + " (piece " + std::to_string(k) + ", restarted from the steady state)");
+        CheckBouncing(r,
+                      name + " (piece " + std::to_string(k) + ", restarted from the steady state)");
       }
       impacts += r.summary.impacts;
       const auto& ch = r.series.channels;
@@ -258,7 +271,8 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
       s.initial.phi_rad = ch.at("phi")[take];
       s.initial.xdot_m_s = ch.at("xdot")[take];
       s.initial.phidot_rad_s = ch.at("phidot")[take];
-      s.surface.phase_m += s.speed_m_s * static_cast<double>(take) * dt;  // surface = y + v t + phase
+      s.surface.phase_m +=
+          s.speed_m_s * static_cast<double>(take) * dt;  // surface = y + v t + phase
     }
     const std::vector<double> runout = Runout(o, rpm, dt, rng);
     Gauge g{o, std::mt19937_64(o.seed * 7919 + index), 0};
@@ -275,15 +289,19 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     rec.channels.push_back(std::move(tach));
     rec.operating_point.load_N = o.run_up_load_N;
     rec.operating_point.rpm_channel = "spindle";
-    rec.attributes["run_up"] = {{"rpm_from", o.rpm_low}, {"rpm_to", o.rpm_high}, {"track_radius_m", radius},
-                                {"pieces", pieces}, {"restarts_from_steady_state", restarts}};
+    rec.attributes["run_up"] = {{"rpm_from", o.rpm_low},
+                                {"rpm_to", o.rpm_high},
+                                {"track_radius_m", radius},
+                                {"pieces", pieces},
+                                {"restarts_from_steady_state", restarts}};
     Write(o, rec, name, g.clipped);
     // Mean speed of the run-up as its nominal speed (the analysis tracks the ridges instead).
     const double v_mean = 2 * kPi * 0.5 * (o.rpm_low + o.rpm_high) / 60.0 * radius;
     recs.push_back({{"file", name}, {"speed_m_s", v_mean}});
     sum.files.push_back(name);
-    sum.lines.push_back(name + ": run-up " + Fmt(o.rpm_low) + " -> " + Fmt(o.rpm_high) + " rpm, F = " +
-                        Fmt(o.run_up_load_N) + " N, " + std::to_string(impacts) + " impacts, " + std::to_string(restarts) +
+    sum.lines.push_back(name + ": run-up " + Fmt(o.rpm_low) + " -> " + Fmt(o.rpm_high) +
+                        " rpm, F = " + Fmt(o.run_up_load_N) + " N, " + std::to_string(impacts) +
+                        " impacts, " + std::to_string(restarts) +
                         " piece(s) restarted from the steady state");
   }
 
@@ -292,19 +310,22 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
   m["$schema"] = "../../data_schema/campaign.schema.json";
   m["name"] = o.name;
   m["comment"] =
-      "SYNTHETIC, not measured: made by `" + (o.command.empty() ? std::string("roughvib synth") : o.command) +
-      "` from the two-contact sawtooth simulator with true eps = " + Fmt(o.eps) + ", xi = " + Fmt(o.xi_deg) +
-      " deg (kappa = tan(xi)/K_eps = " + Fmt(kappa, 8) + "), tooth height " + Fmt(o.tooth_height_m) +
-      " m, no friction; gauge +-" + Fmt(o.gauge_range_m) + " m, resolution " + Fmt(o.gauge_resolution_m) +
-      " m, bandwidth " + Fmt(o.gauge_bandwidth_Hz) + " Hz, noise " + Fmt(o.gauge_noise_m) +
-      " m RMS; seed " + std::to_string(o.seed) +
+      "SYNTHETIC, not measured: made by `" +
+      (o.command.empty() ? std::string("roughvib synth") : o.command) +
+      "` from the two-contact sawtooth simulator with true eps = " + Fmt(o.eps) +
+      ", xi = " + Fmt(o.xi_deg) + " deg (kappa = tan(xi)/K_eps = " + Fmt(kappa, 8) +
+      "), tooth height " + Fmt(o.tooth_height_m) + " m, no friction; gauge +-" +
+      Fmt(o.gauge_range_m) + " m, resolution " + Fmt(o.gauge_resolution_m) + " m, bandwidth " +
+      Fmt(o.gauge_bandwidth_Hz) + " Hz, noise " + Fmt(o.gauge_noise_m) + " m RMS; seed " +
+      std::to_string(o.seed) +
       ". The speed-series recordings state their operating point only in their own metadata.";
   m["surface"] = o.surface;
   m["slider"] = {{"mass_kg", o.mass_kg}, {"width_m", o.width_m}, {"kl", o.kl}, {"kr", o.kr}};
   m["recordings"] = recs;
   m["analysis"] = {{"band_lo_Hz", 50.0}, {"band_hi_Hz", 1000.0}, {"window", "hann"}};
   m["fit"] = {{"model", "eq40"}, {"free", {"xi_deg"}}, {"fixed", {{"eps", o.eps}}}};
-  m["simulate"] = {{"enabled", true}, {"phases", 8}, {"duration_s", 1.0}, {"tooth_height_m", o.tooth_height_m}};
+  m["simulate"] = {
+      {"enabled", true}, {"phases", 8}, {"duration_s", 1.0}, {"tooth_height_m", o.tooth_height_m}};
   m["truth"] = {{"eps", o.eps}, {"xi_deg", o.xi_deg}, {"kappa", kappa}, {"seed", o.seed}};
   io::WriteFileAtomic((fs::path(o.out_dir) / "campaign.json").string(), m.dump(2) + "\n");
   sum.files.push_back("campaign.json");

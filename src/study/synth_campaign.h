@@ -13,9 +13,9 @@
 // and the importer and the report say so.
 // Spindles: the paper's disks turn at 3600 rpm (Conner) and 5400 rpm (Maxtor); a record uses
 // the 3600 rpm disk when the track radius v_s / (2 pi f_rot) fits it (<= max_radius_m), else
-// the 5400 rpm one. One run-up record accelerates 3600 -> 5400 rpm on one track (12 -> 18 m/s) (speed
-// proportional to rpm; simulated piecewise at constant speed, state carried over), with an rpm
-// channel; one record has the slider lifted off the disk (no bounce: runout and noise only),
+// the 5400 rpm one. One run-up record accelerates 3600 -> 5400 rpm on one track (12 -> 18 m/s)
+// (speed proportional to rpm; simulated piecewise at constant speed, state carried over), with an
+// rpm channel; one record has the slider lifted off the disk (no bounce: runout and noise only),
 // the "recording without a clear peak".
 // Reproducible: std::mt19937_64 seeded with `seed` per record (seed + index).
 #pragma once
@@ -28,48 +28,48 @@
 namespace roughvib::study {
 
 struct SynthCampaignOptions {
-  std::string out_dir;                  // created if absent; files are written atomically
+  std::string out_dir;  // created if absent; files are written atomically
   std::string name = "campaign-sp400";
   std::string surface = "SP400";
   // True parameters.
-  double eps = 0.1, xi_deg = 2.0;       // restitution, sawtooth angle
+  double eps = 0.1, xi_deg = 2.0;                                // restitution, sawtooth angle
   double mass_kg = 2e-3, width_m = 0.0109, kl = 0.2, kr = 0.25;  // Sec. 6 slider
-  double tooth_height_m = 20e-6;        // sawtooth height H
+  double tooth_height_m = 20e-6;                                 // sawtooth height H
   // Operating points (Figs. 14-15): loads at one speed, speeds at one load.
   std::vector<double> loads_N = {0.3, 0.4, 0.45, 0.55, 0.65};
   double load_series_speed_m_s = 16;
   std::vector<double> speeds_m_s = {10, 12, 14, 18};
   double speed_series_load_N = 0.45;
   // Recording.
-  double duration_s = 2.0;              // per steady record
-  double sample_rate_Hz = 100e3;        // DAQ rate (above twice the gauge bandwidth)
+  double duration_s = 2.0;        // per steady record
+  double sample_rate_Hz = 100e3;  // DAQ rate (above twice the gauge bandwidth)
   // Gauge: Sec. 6's ADE MicroSense 3046 (1 um resolution, 40 kHz) but with a +-2.5 mm range.
   // The bounce is up to 2.3 mm peak to peak (see above), so the 3046's +-50 um range pins
   // 83-96% of the samples at its limits; a rig engineer would choose a longer-range probe.
   // --gauge-range-m 5e-5 gives the paper's gauge, clipped records and all.
   double gauge_range_m = 2.5e-3, gauge_resolution_m = 1e-6, gauge_bandwidth_Hz = 40e3;
   std::string gauge_model = "capacitance gauge, +-2.5 mm range (simulated)";
-  double gauge_noise_m = 0.4e-6;        // RMS white electronic noise before quantisation
+  double gauge_noise_m = 0.4e-6;  // RMS white electronic noise before quantisation
   // Spindle runout amplitudes of harmonics 1, 2, ... [m].
   std::vector<double> runout_m = {3e-6, 1.5e-6, 1e-6, 0.7e-6, 0.5e-6};
   double rpm_low = 3600, rpm_high = 5400;
-  double max_radius_m = 0.045;          // largest usable track radius of the 3600 rpm disk
-  bool run_up = true;                   // add the run-up record
+  double max_radius_m = 0.045;  // largest usable track radius of the 3600 rpm disk
+  bool run_up = true;           // add the run-up record
   double run_up_duration_s = 6.0;
   double run_up_load_N = 0.45;
   // Track of the run-up: 3600 rpm gives this speed (12 m/s: r = 31.8 mm, 18 m/s at 5400 rpm; on
   // the 16 m/s track, 24 m/s at 5400 rpm, the simulated slider tips over within 0.1 s).
   double run_up_start_speed_m_s = 12;
-  bool lifted = true;                   // add the record without a bounce
+  bool lifted = true;                              // add the record without a bounce
   bool manifest_omits_speed_series_points = true;  // their operating point only in the files
   std::uint64_t seed = 400;
-  std::string command;                  // provenance of the files
-  Progress* progress = nullptr;         // a line per record (null: silent)
+  std::string command;           // provenance of the files
+  Progress* progress = nullptr;  // a line per record (null: silent)
 };
 
 struct SynthCampaignSummary {
-  std::vector<std::string> files;       // written, relative to out_dir
-  std::vector<std::string> lines;       // per record: what was simulated
+  std::vector<std::string> files;  // written, relative to out_dir
+  std::vector<std::string> lines;  // per record: what was simulated
   double wall_s = 0;
 };
 

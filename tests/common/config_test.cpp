@@ -49,8 +49,10 @@ TEST(Config, NestedErrorsNameKeyPath) {
   EXPECT_EQ(CheckMessage({{"body", {{"kind", "point"}, {"mass_kg", 1e-5}}}}), "accepted");
   EXPECT_THAT(CheckMessage({{"body", {{"kind", "ball"}, {"mass_kg", 1e-5}}}}),
               HasSubstr("scene.json: body.kind: \"ball\" is not one of: point, slider"));
-  EXPECT_THAT(CheckMessage({{"body", {{"kind", "point"}, {"mass_kg", -1}}}}),
-              HasSubstr("scene.json: body.mass_kg: value -1 kg is outside the allowed range 0 < mass_kg kg"));
+  EXPECT_THAT(
+      CheckMessage({{"body", {{"kind", "point"}, {"mass_kg", -1}}}}),
+      HasSubstr(
+          "scene.json: body.mass_kg: value -1 kg is outside the allowed range 0 < mass_kg kg"));
   EXPECT_THAT(CheckMessage({{"body", {{"kind", "point"}, {"mass_kg", 1}, {"colour", 1}}}}),
               HasSubstr("scene.json: body.colour: unknown key (known keys: kind, mass_kg)"));
   EXPECT_THAT(CheckMessage({{"body", {{"kind", "point"}}}}),

@@ -31,7 +31,8 @@ TEST(FitLine, SlopeAndResidualsAsWorkedByHand) {
   const LineFit g = FitLine(x, y, std::vector<double>{1, 1, 1, 0});
   EXPECT_NEAR(g.slope, 0.5, 1e-12);
   EXPECT_NEAR(g.rss, 1.5, 1e-12);
-  EXPECT_FALSE(FitLine(std::vector<double>{2, 2, 2}, std::vector<double>{1, 2, 3}).ok);  // x does not vary
+  EXPECT_FALSE(
+      FitLine(std::vector<double>{2, 2, 2}, std::vector<double>{1, 2, 3}).ok);  // x does not vary
   EXPECT_FALSE(FitLine(std::vector<double>{1}, std::vector<double>{1}).ok);
 }
 

@@ -62,12 +62,11 @@ TEST(Coverage, ThousandReplicatesOfALoadSeries) {
     ASSERT_FALSE(Xi(r).ci95.lo_open || Xi(r).ci95.hi_open);
     t.Add(Xi(r), truth);
   }
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("1000 fits in %.2f s; coverage profile %.1f%%, covariance %.1f%%; mean %.6f, sd "
-              "%.6f, mean stderr %.6f\n",
-              secs, 0.1 * t.cover_profile, 0.1 * t.cover_cov, t.mean(), t.sd(),
-              t.sum_stderr / t.n);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "1000 fits in %.2f s; coverage profile %.1f%%, covariance %.1f%%; mean %.6f, sd "
+      "%.6f, mean stderr %.6f\n",
+      secs, 0.1 * t.cover_profile, 0.1 * t.cover_cov, t.mean(), t.sd(), t.sum_stderr / t.n);
   EXPECT_GE(t.cover_profile, 930);
   EXPECT_LE(t.cover_profile, 970);
   EXPECT_GE(t.cover_cov, 930);

@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "common/errors.h"
 #include "common/config.h"
+#include "common/errors.h"
 #include "model/model.h"
 
 namespace roughvib::fit {
@@ -54,8 +54,8 @@ const ParameterEstimate& Param(const FitResult& r, const std::string& n) {
 // below the paper's 2 deg (which gives 141.77 Hz).
 TEST(Fit, ShippedSection6SpecFitsXiJustBelowTwoDegrees) {
   const std::string spec_path = ROUGHVIB_SOURCE_DIR "/fits/paper-sec6-xi.json";
-  FitOptions o = FitOptionsFromJson(config::ReadJsonFile(spec_path), spec_path,
-                                    ROUGHVIB_SOURCE_DIR "/fits");
+  FitOptions o =
+      FitOptionsFromJson(config::ReadJsonFile(spec_path), spec_path, ROUGHVIB_SOURCE_DIR "/fits");
   FitResult r = FitFiles(o);
   ASSERT_TRUE(r.ok()) << r.message;
   const double K_eps = 0.9 / 1.1, K_lr = 1.79 / 1.04;
@@ -70,8 +70,10 @@ TEST(Fit, ShippedSection6SpecFitsXiJustBelowTwoDegrees) {
   EXPECT_EQ(r.dof, 0);
   ASSERT_TRUE(xi.stderr_.has_value());
   // With sigma_f = 5 Hz, the profile interval is where Eq. (40) gives 145 -+ 1.96 * 5 Hz.
-  const double xi_lo = std::atan(0.45 * K_eps * K_lr / (4 * 0.002 * 16 * (145.0 + 1.959964 * 5))) / kDeg;
-  const double xi_hi = std::atan(0.45 * K_eps * K_lr / (4 * 0.002 * 16 * (145.0 - 1.959964 * 5))) / kDeg;
+  const double xi_lo =
+      std::atan(0.45 * K_eps * K_lr / (4 * 0.002 * 16 * (145.0 + 1.959964 * 5))) / kDeg;
+  const double xi_hi =
+      std::atan(0.45 * K_eps * K_lr / (4 * 0.002 * 16 * (145.0 - 1.959964 * 5))) / kDeg;
   EXPECT_NEAR(xi.ci95.lo, xi_lo, 1e-6);
   EXPECT_NEAR(xi.ci95.hi, xi_hi, 1e-6);
   EXPECT_THAT(xi.conditional_on, HasSubstr("eps fixed at 0.1"));
@@ -289,9 +291,12 @@ TEST(FitBadInput, ZeroOrNegativeSigmaNanAndNonPositiveLoadOrSpeed) {
     const char* message;
   };
   const Case cases[] = {
-      {[](SeriesPoint& p) { p.frequency_sigma_Hz = 0; }, "frequency_sigma_Hz = 0 Hz must be finite and > 0"},
-      {[](SeriesPoint& p) { p.frequency_sigma_Hz = -1; }, "frequency_sigma_Hz = -1 Hz must be finite and > 0"},
-      {[](SeriesPoint& p) { p.frequency_Hz = NAN; }, "frequency_Hz = nan Hz must be finite and > 0"},
+      {[](SeriesPoint& p) { p.frequency_sigma_Hz = 0; },
+       "frequency_sigma_Hz = 0 Hz must be finite and > 0"},
+      {[](SeriesPoint& p) { p.frequency_sigma_Hz = -1; },
+       "frequency_sigma_Hz = -1 Hz must be finite and > 0"},
+      {[](SeriesPoint& p) { p.frequency_Hz = NAN; },
+       "frequency_Hz = nan Hz must be finite and > 0"},
       {[](SeriesPoint& p) { p.load_N = 0; }, "load_N = 0 N must be finite and > 0"},
       {[](SeriesPoint& p) { p.speed_m_s = -16; }, "speed_m_s = -16 m/s must be finite and > 0"},
       {[](SeriesPoint& p) { p.load_sigma_N = 0.0; }, "load_sigma_N = 0 N must be finite and > 0"},
@@ -327,7 +332,8 @@ TEST(FitBadInput, FixedParameterOutOfBounds) {
         try {
           Fit({s}, o);
         } catch (const Error& e) {
-          EXPECT_THAT(e.what(), HasSubstr("fixed xi_deg = 50 deg is outside its bounds 0 < xi_deg < 45 deg"));
+          EXPECT_THAT(e.what(),
+                      HasSubstr("fixed xi_deg = 50 deg is outside its bounds 0 < xi_deg < 45 deg"));
           throw;
         }
       },
@@ -382,7 +388,8 @@ TEST(FitBadInput, IncompleteSlider) {
     Fit({s}, XiOnly());
     FAIL();
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("s.csv: the slider is incomplete; missing: mass_kg (--mass-kg)"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("s.csv: the slider is incomplete; missing: mass_kg (--mass-kg)"));
   }
 }
 

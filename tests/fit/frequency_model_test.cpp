@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "fit/internal/autodiff_check.h"
-#include "common/errors.h"
 #include "common/config.h"
+#include "common/errors.h"
+#include "fit/internal/autodiff_check.h"
 #include "model/model.h"
 
 namespace roughvib::fit {
@@ -65,8 +65,8 @@ TEST(FrequencyModel, PaperSection6Gives141_77Hz) {
 // d f / d xi = -f / (sin xi cos xi).
 TEST(FrequencyModel, JetDerivativeMatchesAnalytic) {
   const auto p = model::Preset("paper-experiment");
-  const double f = Frequency<double>(ModelKind::kEq40, p.load_N, p.speed_m_s, p.mass_kg, p.kl,
-                                     p.kr, p.eps, p.xi_rad, 1.0);
+  const double f = Frequency<double>(ModelKind::kEq40, p.load_N, p.speed_m_s, p.mass_kg, p.kl, p.kr,
+                                     p.eps, p.xi_rad, 1.0);
   const double jet = internal::JetFrequencyDerivativeXi(ModelKind::kEq40, p.load_N, p.speed_m_s,
                                                         p.mass_kg, p.kl, p.kr, p.eps, p.xi_rad);
   const double analytic = -f / (std::sin(p.xi_rad) * std::cos(p.xi_rad));

@@ -46,16 +46,21 @@ TEST(FitSpec, ParsesEveryField) {
 TEST(FitSpec, ErrorsNameTheKey) {
   EXPECT_THAT(ErrorOf({{"free", {"xi"}}, {"fixed", {{"eps", 1.0}}}}),
               HasSubstr("spec.json: fixed.eps: value 1 is outside the allowed range 0 <= eps < 1"));
-  EXPECT_THAT(ErrorOf({{"free", {"mu"}}}), HasSubstr("spec.json: free: \"mu\" is not a fit parameter"));
+  EXPECT_THAT(ErrorOf({{"free", {"mu"}}}),
+              HasSubstr("spec.json: free: \"mu\" is not a fit parameter"));
   EXPECT_THAT(ErrorOf({{"free", {"xi"}}, {"fixed", {{"eps", 0.1}}}, {"loss", "huber:-1"}}),
               HasSubstr("spec.json: loss: loss \"huber:-1\": scale must be a number > 0"));
   EXPECT_THAT(ErrorOf({{"free", {"xi"}}, {"fixed", {{"eps", 0.1}}}, {"model", "eq41"}}),
               HasSubstr("spec.json: model: \"eq41\" is not one of: eq8, eq28, eq40"));
-  EXPECT_THAT(ErrorOf({{"free", {"xi"}}, {"fixed", {{"eps", 0.1}}}, {"bounds", {{"xi_deg", {3, 1}}}}}),
-              HasSubstr("bounds.xi_deg = [3, 1] is empty"));
-  EXPECT_THAT(ErrorOf({{"free", {"xi"}}, {"fixed", {{"eps", 0.1}}}, {"bounds", {{"xi_deg", {1, 50}}}}}),
-              HasSubstr("bounds.xi_deg: upper bound 50 is outside the physical range 0 < xi_deg < 45 deg"));
-  EXPECT_THAT(ErrorOf({{"free", {"xi"}}, {"fixed", {{"eps", 0.1}}}, {"initial", {{"xi_deg", 5}}},
+  EXPECT_THAT(
+      ErrorOf({{"free", {"xi"}}, {"fixed", {{"eps", 0.1}}}, {"bounds", {{"xi_deg", {3, 1}}}}}),
+      HasSubstr("bounds.xi_deg = [3, 1] is empty"));
+  EXPECT_THAT(
+      ErrorOf({{"free", {"xi"}}, {"fixed", {{"eps", 0.1}}}, {"bounds", {{"xi_deg", {1, 50}}}}}),
+      HasSubstr("bounds.xi_deg: upper bound 50 is outside the physical range 0 < xi_deg < 45 deg"));
+  EXPECT_THAT(ErrorOf({{"free", {"xi"}},
+                       {"fixed", {{"eps", 0.1}}},
+                       {"initial", {{"xi_deg", 5}}},
                        {"bounds", {{"xi_deg", {1, 3}}}}}),
               HasSubstr("initial xi_deg = 5 deg is outside its bounds 1 <= xi_deg <= 3 deg"));
   EXPECT_THAT(ErrorOf({{"free", {"xi"}}, {"priors", {{"eps", {{"mean", 0.1}, {"sigma", 0}}}}}}),

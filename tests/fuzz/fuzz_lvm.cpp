@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "io/formats/readers.h"
 #include "common/errors.h"
+#include "io/formats/readers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -31,9 +31,9 @@ TEST(Csv, UnitsInHeadingsConvertToSi) {
 }
 
 TEST(Csv, MetadataLinesFillTheRecord) {
-  const Record r = Csv(
-      "# rig run 12\n# load_N: 0.45\n# speed_m_s: 16\n# surface: SP400\n# spindle_rpm = 3600\n"
-      "# gauge_range_m: 50e-6\n# operator: JS\ntime [ms]\tgap [um]\n0\t1\n1\t2\n2\t3\n");
+  const Record r =
+      Csv("# rig run 12\n# load_N: 0.45\n# speed_m_s: 16\n# surface: SP400\n# spindle_rpm = 3600\n"
+          "# gauge_range_m: 50e-6\n# operator: JS\ntime [ms]\tgap [um]\n0\t1\n1\t2\n2\t3\n");
   EXPECT_EQ(r.operating_point.load_N, 0.45);
   EXPECT_EQ(r.operating_point.speed_m_s, 16.0);
   EXPECT_EQ(r.operating_point.spindle_rpm, 3600.0);
@@ -50,7 +50,9 @@ TEST(Csv, DecimalCommaOnlyWhenAsked) {
   const Record r = Csv(text, o);
   EXPECT_EQ(r.channels[0].samples, (std::vector<double>{1.5e-3, 2.5e-3}));
   EXPECT_EQ(r.channels[0].dt_s, 0.1);
-  ExpectError([&] { Csv(text); }, "run.csv:2: column 1 \\(\"time\"\\): \"0,0\" is not a number \\(decimal comma\\? pass --decimal-comma\\)");
+  ExpectError([&] { Csv(text); },
+              "run.csv:2: column 1 \\(\"time\"\\): \"0,0\" is not a number \\(decimal comma\\? "
+              "pass --decimal-comma\\)");
 }
 
 TEST(Csv, UnitsRowAndNoHeading) {
@@ -72,8 +74,9 @@ TEST(Csv, UnitsRowAndNoHeading) {
 TEST(Csv, HeaderlessTablesAnyDelimiter) {
   ImportOptions o;
   o.rate_Hz = 20480;
-  for (const std::string text : {"-0.022\t-0.039\t1\n-0.105\t-0.017\t2\n", "-0.022,-0.039,1\n-0.105,-0.017,2\n",
-                                 "-0.022;-0.039;1\n-0.105;-0.017;2\n", "  -0.022   -0.039  1\n -0.105 -0.017 2\n"}) {
+  for (const std::string text :
+       {"-0.022\t-0.039\t1\n-0.105\t-0.017\t2\n", "-0.022,-0.039,1\n-0.105,-0.017,2\n",
+        "-0.022;-0.039;1\n-0.105;-0.017;2\n", "  -0.022   -0.039  1\n -0.105 -0.017 2\n"}) {
     const Record r = Csv(text, o);
     ASSERT_EQ(r.channels.size(), 3u) << text;
     EXPECT_EQ(r.channels[0].name, "col1");
@@ -87,9 +90,10 @@ TEST(Csv, HeaderlessTablesAnyDelimiter) {
   ImportOptions s;
   s.sample_rate_Hz = 100;
   EXPECT_EQ(Csv("1\t2\n3\t4\n", s).channels[0].dt_s, 0.01);
-  ExpectError([&] { Csv("1\t2\n3\t4\n"); },
-              "run.csv: no time column .* and no sample rate: add a '# rate_Hz: N' line or pass --rate-Hz "
-              "\\(campaign key \"rate_Hz\"\\)");
+  ExpectError(
+      [&] { Csv("1\t2\n3\t4\n"); },
+      "run.csv: no time column .* and no sample rate: add a '# rate_Hz: N' line or pass --rate-Hz "
+      "\\(campaign key \"rate_Hz\"\\)");
 }
 
 TEST(Csv, ColumnNamesForHeaderlessTables) {
@@ -112,10 +116,12 @@ TEST(Csv, ColumnNamesForHeaderlessTables) {
   EXPECT_EQ(tr.channels[0].dt_s, 2e-3);
   o.column_names = {"a", "b"};
   ExpectError([&] { Csv("1\t2\t3\n4\t5\t6\n", o); },
-              "run.csv:1: 2 column name\\(s\\) given \\(--names, campaign key \"names\"\\), but the first data row has "
+              "run.csv:1: 2 column name\\(s\\) given \\(--names, campaign key \"names\"\\), but "
+              "the first data row has "
               "3 columns; give exactly 3");
   ExpectError([&] { Csv("a\tb\n1\t2\n", o); },
-              "run.csv:1: the file has a heading row \\(\"a\tb\"\\); --names \\(campaign key \"names\"\\) is for files "
+              "run.csv:1: the file has a heading row \\(\"a\tb\"\\); --names \\(campaign key "
+              "\"names\"\\) is for files "
               "without one");
 }
 
@@ -133,7 +139,8 @@ TEST(Csv, SingleColumnWithBlanksInTheHeading) {
   ASSERT_EQ(w.channels.size(), 1u);
   EXPECT_EQ(w.channels[0].name, "displacement of slider");
   EXPECT_EQ(w.channels[0].samples, (std::vector<double>{1e-3, 2e-3}));
-  const Record two = Csv("time [ms]   gap [um]\n0 1\n1 2\n");  // blank separated, units kept with their word
+  const Record two =
+      Csv("time [ms]   gap [um]\n0 1\n1 2\n");  // blank separated, units kept with their word
   ASSERT_EQ(two.channels.size(), 1u);
   EXPECT_EQ(two.channels[0].name, "gap");
   EXPECT_EQ(two.channels[0].dt_s, 1e-3);
@@ -146,7 +153,8 @@ TEST(Csv, DecimalCommaSingleColumnAndHeaderless) {
   ASSERT_EQ(a.channels.size(), 1u);
   EXPECT_EQ(a.channels[0].samples, (std::vector<double>{1.5e-6, -2.25e-6}));
   o.rate_Hz = 50;
-  for (const std::string text : {"0,5\t-1,25\n1,5\t2\n", "0,5;-1,25\n1,5;2\n", "0,5 -1,25\n1,5 2\n"}) {
+  for (const std::string text :
+       {"0,5\t-1,25\n1,5\t2\n", "0,5;-1,25\n1,5;2\n", "0,5 -1,25\n1,5 2\n"}) {
     const Record b = Csv(text, o);
     ASSERT_EQ(b.channels.size(), 2u) << text;
     EXPECT_EQ(b.channels[0].samples, (std::vector<double>{0.5, 1.5}));
@@ -156,7 +164,8 @@ TEST(Csv, DecimalCommaSingleColumnAndHeaderless) {
   const Record c = Csv("1,5\n2,5\n", o);  // one headerless column
   ASSERT_EQ(c.channels.size(), 1u);
   EXPECT_EQ(c.channels[0].samples, (std::vector<double>{1.5, 2.5}));
-  ExpectError([&] { Csv("0,5;1,5\n0,5;1.5\n", o); }, "run.csv:2: column 2 \\(\"col2\"\\): \"1.5\" is not a number \\(a point");
+  ExpectError([&] { Csv("0,5;1,5\n0,5;1.5\n", o); },
+              "run.csv:2: column 2 \\(\"col2\"\\): \"1.5\" is not a number \\(a point");
 }
 
 TEST(Csv, HeaderMetadataAnyCaseWithUnits) {
@@ -170,7 +179,9 @@ TEST(Csv, HeaderMetadataAnyCaseWithUnits) {
   EXPECT_EQ(r.slider.mass_kg, 2e-3);
   EXPECT_EQ(r.channels[0].dt_s, 1 / 20e3);
   EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
-  const Record k = Csv("# LOAD_N: 0.5\n# load_N = 0.5 N\n# Speed: 5400 rpm\n# Spindle speed [rpm]: 5400\ntime,x\n0,1\n1,2\n");
+  const Record k =
+      Csv("# LOAD_N: 0.5\n# load_N = 0.5 N\n# Speed: 5400 rpm\n# Spindle speed [rpm]: "
+          "5400\ntime,x\n0,1\n1,2\n");
   EXPECT_EQ(k.operating_point.load_N, 0.5);
   EXPECT_EQ(k.operating_point.spindle_rpm, 5400.0);  // a speed in rpm is the spindle's
   EXPECT_FALSE(k.operating_point.speed_m_s);
@@ -182,15 +193,17 @@ TEST(Csv, HeaderMetadataAnyCaseWithUnits) {
 }
 
 TEST(Csv, MetadataShapedLinesNotUnderstoodWarn) {
-  const Record r = Csv(
-      "# Test date: 2003-10-22\n# load: 7\n# Speed: fast\n# Load: 3 bar\n# operator: JS\n# see the log book\n"
-      "time,x\n0,1\n1,2\n");
+  const Record r =
+      Csv("# Test date: 2003-10-22\n# load: 7\n# Speed: fast\n# Load: 3 bar\n# operator: JS\n# see "
+          "the log book\n"
+          "time,x\n0,1\n1,2\n");
   ASSERT_EQ(r.warnings.size(), 4u);
-  EXPECT_THAT(r.warnings[0], ::testing::HasSubstr(
-      "run.csv:1: header line \"# Test date: 2003-10-22\" looks like metadata but is not understood (\"Test date\" is "
-      "not a key"));
-  EXPECT_THAT(r.warnings[1], ::testing::HasSubstr(
-      "run.csv:2: header line \"# load: 7\" looks like metadata but is not understood (no unit"));
+  EXPECT_THAT(r.warnings[0],
+              ::testing::HasSubstr("run.csv:1: header line \"# Test date: 2003-10-22\" looks like "
+                                   "metadata but is not understood (\"Test date\" is "
+                                   "not a key"));
+  EXPECT_THAT(r.warnings[1], ::testing::HasSubstr("run.csv:2: header line \"# load: 7\" looks like "
+                                                  "metadata but is not understood (no unit"));
   EXPECT_THAT(r.warnings[1], ::testing::HasSubstr("--load-N"));
   EXPECT_THAT(r.warnings[2], ::testing::HasSubstr("run.csv:3: header line \"# Speed: fast\""));
   EXPECT_THAT(r.warnings[2], ::testing::HasSubstr("\"fast\" is not a finite number"));
@@ -203,7 +216,8 @@ TEST(Csv, MetadataShapedLinesNotUnderstoodWarn) {
 TEST(Csv, HeaderlessStreamedAndDetectedWithoutExtension) {
   test::TempDir d;
   std::string text;
-  for (int k = 0; k < 3000; ++k) text += std::to_string(k * 1e-3) + "\t" + std::to_string(-k) + "\n";
+  for (int k = 0; k < 3000; ++k)
+    text += std::to_string(k * 1e-3) + "\t" + std::to_string(-k) + "\n";
   const std::string in = d.File("2003.10.22.12.06.24", text);
   EXPECT_EQ(DetectFormat(in), "csv");
   ImportSettings s;
@@ -248,7 +262,8 @@ TEST(Csv, NonUniformTimeNamesTheRow) {
   // One sample missing (t = 3): the least-squares grid has dt = 1.3 s and t = 2 s lies 0.4 s off
   // it, more than 0.25 dt + 0.05 s (half the printed resolution).
   ExpectError([&] { Csv("time,x\n0.0,1\n1.0,2\n2.0,3\n4.0,4\n5.0,5\n"); },
-              "run.csv: time column, data row 3: time is not uniform: t = 2 s lies 0.4 s from the least-squares grid "
+              "run.csv: time column, data row 3: time is not uniform: t = 2 s lies 0.4 s from the "
+              "least-squares grid "
               "t0 \\+ i dt \\(dt = 1.3 s\\), more than 0.25 dt.*--resample");
 }
 
@@ -257,7 +272,11 @@ TEST(Csv, JitteredTimeIsUniformAndItsJitterRecorded) {
   std::string text = "time,x\n";
   for (int k = 0; k < 200; ++k) {
     char line[64];
-    std::snprintf(line, sizeof line, "%.6f,%d\n", 0.01 * k + (k % 3 == 1 ? 0.002 : k % 3 == 2 ? -0.002 : 0.0), k);
+    std::snprintf(line, sizeof line, "%.6f,%d\n",
+                  0.01 * k + (k % 3 == 1   ? 0.002
+                              : k % 3 == 2 ? -0.002
+                                           : 0.0),
+                  k);
     text += line;
   }
   const Record r = Csv(text);
@@ -280,19 +299,23 @@ TEST(Csv, ResampleWhenAskedAndRecorded) {
   const Channel& c = r.channels[0];
   EXPECT_EQ(c.dt_s, 1.2);
   ASSERT_EQ(c.samples.size(), 6u);
-  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(c.samples[k], 1.2 * k, 1e-12);  // x = t: linear is exact
+  for (std::size_t k = 0; k < 6; ++k)
+    EXPECT_NEAR(c.samples[k], 1.2 * k, 1e-12);  // x = t: linear is exact
   ASSERT_TRUE(r.attributes.contains("resampled"));
-  EXPECT_THAT(r.attributes["resampled"]["reason"].get<std::string>(), ::testing::HasSubstr("data row"));
+  EXPECT_THAT(r.attributes["resampled"]["reason"].get<std::string>(),
+              ::testing::HasSubstr("data row"));
 }
 
 TEST(Csv, NanAndInfRejectedWithLocation) {
   ExpectError([&] { Csv("time,gap\n0,1\n1,nan\n"); },
               "run.csv:3: column 2 \\(\"gap\"\\): value \"nan\" is not finite");
-  ExpectError([&] { Csv("time,gap\n0,1\n1,-inf\n"); }, "run.csv:3: column 2 .*\"-inf\" is not finite");
+  ExpectError([&] { Csv("time,gap\n0,1\n1,-inf\n"); },
+              "run.csv:3: column 2 .*\"-inf\" is not finite");
 }
 
 TEST(Csv, MalformedRowsNameLineColumnValue) {
-  ExpectError([&] { Csv("time,gap\n0,1\n1,abc\n"); }, "run.csv:3: column 2 \\(\"gap\"\\): \"abc\" is not a number");
+  ExpectError([&] { Csv("time,gap\n0,1\n1,abc\n"); },
+              "run.csv:3: column 2 \\(\"gap\"\\): \"abc\" is not a number");
   ExpectError([&] { Csv("time,gap\n0,1\n1\n"); }, "run.csv:3: expected 2 fields, found 1");
   ExpectError([&] { Csv("time,gap\n0,1\n1,\n"); }, "run.csv:3: column 2 \\(\"gap\"\\) is empty");
   ExpectError([&] { Csv("gap\n1\n2\n"); }, "run.csv: no time column .* and no sample rate");
@@ -300,17 +323,22 @@ TEST(Csv, MalformedRowsNameLineColumnValue) {
 }
 
 TEST(Csv, ContradictingMetadata) {
-  ExpectError([&] { Csv("# load_N: 0.45\n# load_N: 0.5\ntime,x\n0,1\n1,2\n"); },
-              "run.csv:2: contradicting metadata: load_N = 0.5, but the record already has load_N = 0.45");
-  ExpectError([&] { Csv("# rate_Hz: 1000\ntime,x\n0,1\n1,2\n"); },
-              "contradicting metadata: the time column gives dt = 1 s but the header declares dt = 0.001");
-  ExpectError([&] { Csv("# load_N: heavy\ntime,x\n0,1\n1,2\n"); }, "run.csv:1: load_N = \"heavy\" is not a finite number");
+  ExpectError(
+      [&] { Csv("# load_N: 0.45\n# load_N: 0.5\ntime,x\n0,1\n1,2\n"); },
+      "run.csv:2: contradicting metadata: load_N = 0.5, but the record already has load_N = 0.45");
+  ExpectError(
+      [&] { Csv("# rate_Hz: 1000\ntime,x\n0,1\n1,2\n"); },
+      "contradicting metadata: the time column gives dt = 1 s but the header declares dt = 0.001");
+  ExpectError([&] { Csv("# load_N: heavy\ntime,x\n0,1\n1,2\n"); },
+              "run.csv:1: load_N = \"heavy\" is not a finite number");
 }
 
 TEST(Csv, StreamingImportEqualsWholeRead) {
   test::TempDir d;
   std::string text = "# load_N: 2\ntime_s,gap [um],volt [mV]\n";
-  for (int k = 0; k < 5000; ++k) text += std::to_string(k * 1e-4) + "," + std::to_string(k % 97) + ".25," + std::to_string(-k) + "\n";
+  for (int k = 0; k < 5000; ++k)
+    text += std::to_string(k * 1e-4) + "," + std::to_string(k % 97) + ".25," + std::to_string(-k) +
+            "\n";
   const std::string in = d.File("big.csv", text);
   ImportSettings s;
   s.chunk_bytes = 1000;  // many pieces, lines cut across them
@@ -333,7 +361,8 @@ TEST(Csv, FailedImportLeavesNoOutput) {
   test::TempDir d;
   const std::string in = d.File("bad.csv", "time,x\n0,1\n1,2\n2,oops\n");
   const std::string out = d.Path("out.h5");
-  ExpectError([&] { ImportToHdf5(in, out, {}); }, "bad.csv:4: column 2 \\(\"x\"\\): \"oops\" is not a number");
+  ExpectError([&] { ImportToHdf5(in, out, {}); },
+              "bad.csv:4: column 2 \\(\"x\"\\): \"oops\" is not a number");
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(d.Count(), 1u);  // no temporary left behind
 }
@@ -341,19 +370,23 @@ TEST(Csv, FailedImportLeavesNoOutput) {
 TEST(Csv, ClippingWarningStreamed) {
   test::TempDir d;
   std::string text = "# gauge_range_m: 50e-6\ntime_s,gap [um]\n";
-  for (int k = 0; k < 40; ++k) text += std::to_string(k) + "," + (k >= 10 && k < 20 ? "50" : "1") + "\n";
+  for (int k = 0; k < 40; ++k)
+    text += std::to_string(k) + "," + (k >= 10 && k < 20 ? "50" : "1") + "\n";
   const std::string in = d.File("clip.csv", text);
   const ImportSummary sum = ImportToHdf5(in, d.Path("clip.h5"), {});
   ASSERT_EQ(sum.warnings.size(), 1u);
-  EXPECT_THAT(sum.warnings[0], ::testing::ContainsRegex(
-      "clip.csv: channel \"gap\": gauge clipping: 10 samples from sample 10 pinned at value 5e-05 m \\(gauge range \\+-5e-05 m\\)"));
+  EXPECT_THAT(
+      sum.warnings[0],
+      ::testing::ContainsRegex("clip.csv: channel \"gap\": gauge clipping: 10 samples from sample "
+                               "10 pinned at value 5e-05 m \\(gauge range \\+-5e-05 m\\)"));
 }
 
 TEST(Csv, HeaderValuesReadWithTheDecimalComma) {
   // A lab writing decimal commas writes them in its header lines too.
   ImportOptions o;
   o.decimal_comma = true;
-  const Record r = Csv("# Load: 0,45 N\n# speed = 16,5 m/s\n# rate_Hz: 1000\ngap (um)\n1,5\n2,5\n", o);
+  const Record r =
+      Csv("# Load: 0,45 N\n# speed = 16,5 m/s\n# rate_Hz: 1000\ngap (um)\n1,5\n2,5\n", o);
   EXPECT_EQ(r.operating_point.load_N, 0.45);
   EXPECT_EQ(r.operating_point.speed_m_s, 16.5);
   EXPECT_TRUE(r.warnings.empty());

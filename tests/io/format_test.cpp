@@ -24,7 +24,8 @@ TEST(Format, ContentWinsOverExtension) {
 TEST(Format, UnsupportedAndEmptyFiles) {
   test::TempDir d;
   const std::string bin = d.File("x.bin", std::string("\x01\x02\x00\xff\xfe garbage", 13));
-  ExpectError([&] { ReadRecord(bin); }, "x.bin: unsupported or unrecognised file format \\(content matches none of: .*csv");
+  ExpectError([&] { ReadRecord(bin); },
+              "x.bin: unsupported or unrecognised file format \\(content matches none of: .*csv");
   ExpectError([&] { ReadRecord(d.File("e.csv", "")); }, "e.csv: empty file");
   ExpectError([&] { ReadRecord(d.Path("missing.csv")); }, "missing.csv: cannot open");
   ImportOptions o;
@@ -46,12 +47,15 @@ Record OneChannel(std::vector<double> s) {
 
 TEST(CheckRecord, NanNamesFileChannelAndSample) {
   Record r = OneChannel({0, 1, std::nan(""), 2});
-  ExpectError([&] { CheckRecord(r); }, "rig.tdms: channel \"gap\": sample 2 is NaN \\(t = 2e-05 s\\)");
+  ExpectError([&] { CheckRecord(r); },
+              "rig.tdms: channel \"gap\": sample 2 is NaN \\(t = 2e-05 s\\)");
   Record i = OneChannel({0, -INFINITY});
   ExpectError([&] { CheckRecord(i); }, "rig.tdms: channel \"gap\": sample 1 is -Inf");
   Record z = OneChannel({1});
   z.channels[0].dt_s = 0;
-  ExpectError([&] { CheckRecord(z); }, "sample interval dt_s = 0 s, a rate of inf Hz; expected a rate between 1e-06 and 1e.12 Hz");
+  ExpectError(
+      [&] { CheckRecord(z); },
+      "sample interval dt_s = 0 s, a rate of inf Hz; expected a rate between 1e-06 and 1e.12 Hz");
 }
 
 TEST(CheckRecord, ClippingIsAWarningWithIndexAndValue) {
@@ -62,8 +66,9 @@ TEST(CheckRecord, ClippingIsAWarningWithIndexAndValue) {
   r.gauge.range_m = 50e-6;
   CheckRecord(r);
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_THAT(r.warnings[0], ::testing::ContainsRegex(
-      "rig.tdms: channel \"gap\": gauge clipping: 15 samples from sample 30 pinned at value -5e-05 m"));
+  EXPECT_THAT(r.warnings[0],
+              ::testing::ContainsRegex("rig.tdms: channel \"gap\": gauge clipping: 15 samples from "
+                                       "sample 30 pinned at value -5e-05 m"));
 }
 
 TEST(CheckRecord, CheckingAgainSaysNothingTwice) {
@@ -81,8 +86,9 @@ TEST(Metadata, FlagsAgainstFileMetadata) {
   Record r;
   SetMetadata(r, "load_N", "0.45", "run.csv:2");
   SetMetadata(r, "load_N", "0.45", "--load-N");  // same value: fine
-  ExpectError([&] { SetMetadata(r, "load_N", "0.5", "--load-N"); },
-              "--load-N: contradicting metadata: load_N = 0.5, but the record already has load_N = 0.45");
+  ExpectError(
+      [&] { SetMetadata(r, "load_N", "0.5", "--load-N"); },
+      "--load-N: contradicting metadata: load_N = 0.5, but the record already has load_N = 0.45");
   SetMetadata(r, "load_N", "0.5", "--load-N", MetadataConflict::kOverride);
   EXPECT_EQ(r.operating_point.load_N, 0.5);
   EXPECT_EQ(r.attributes["overridden"]["load_N"]["replaced"], 0.45);

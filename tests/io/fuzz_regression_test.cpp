@@ -9,8 +9,10 @@
 namespace roughvib::io {
 namespace {
 
-void Replay(const std::string& reader, Record (*parse)(std::string_view, const std::string&, const ImportOptions&)) {
-  const std::filesystem::path dir = std::filesystem::path(ROUGHVIB_SOURCE_DIR) / "tests/fuzz/regressions" / reader;
+void Replay(const std::string& reader,
+            Record (*parse)(std::string_view, const std::string&, const ImportOptions&)) {
+  const std::filesystem::path dir =
+      std::filesystem::path(ROUGHVIB_SOURCE_DIR) / "tests/fuzz/regressions" / reader;
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().filename().string().front() == '.') continue;

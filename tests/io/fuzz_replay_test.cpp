@@ -23,7 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // Files under `roots` whose extension is one of `exts` (roots that do not exist are skipped).
-std::vector<std::string> Files(const std::vector<std::string>& roots, const std::vector<std::string>& exts) {
+std::vector<std::string> Files(const std::vector<std::string>& roots,
+                               const std::vector<std::string>& exts) {
   std::vector<std::string> out;
   for (const auto& r : roots) {
     if (!fs::is_directory(r)) continue;
@@ -41,7 +42,8 @@ void Replay(int (*entry)(const std::uint8_t*, std::size_t), const std::vector<st
     std::ifstream in(f, std::ios::binary);
     const std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(entry(b.data(), b.size()), 0) << f;
-    for (int k = 1; k <= 16; ++k) EXPECT_EQ(entry(b.data(), b.size() * k / 17), 0) << f << " cut " << k << "/17";
+    for (int k = 1; k <= 16; ++k)
+      EXPECT_EQ(entry(b.data(), b.size() * k / 17), 0) << f << " cut " << k << "/17";
   }
 }
 

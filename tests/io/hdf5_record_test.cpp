@@ -17,7 +17,8 @@ using test::ExpectError;
 using test::Peer;
 
 bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 void ExpectRoundTrip(const Record& r, const std::string& out) {
@@ -43,10 +44,14 @@ void ExpectRoundTrip(const Record& r, const std::string& out) {
 }
 
 TEST(Hdf5Record, RoundTripEveryPeerTextFile) {
-  const std::vector<std::string> files = {
-      "ladisk-lvm_read/short.lvm", "ladisk-lvm_read/with_empty_fields.lvm", "ladisk-lvm_read/multi_time_column.lvm",
-      "ladisk-lvm_read/long_single_header_multi_ch.lvm", "ladisk-pyuff/Sample_UFF58b_bin.uff",
-      "ladisk-pyuff/binary8byte.uff", "ladisk-pyuff/non_ascii_header.uff", "ladisk-pyuff/dataset_milestone_in_header.uff"};
+  const std::vector<std::string> files = {"ladisk-lvm_read/short.lvm",
+                                          "ladisk-lvm_read/with_empty_fields.lvm",
+                                          "ladisk-lvm_read/multi_time_column.lvm",
+                                          "ladisk-lvm_read/long_single_header_multi_ch.lvm",
+                                          "ladisk-pyuff/Sample_UFF58b_bin.uff",
+                                          "ladisk-pyuff/binary8byte.uff",
+                                          "ladisk-pyuff/non_ascii_header.uff",
+                                          "ladisk-pyuff/dataset_milestone_in_header.uff"};
   REQUIRE_PEER(Peer(files[0]));
   test::TempDir d;
   for (const auto& f : files) {
@@ -90,7 +95,8 @@ TEST(Hdf5Record, MetadataAndSpecialValuesSurvive) {
 
 TEST(Hdf5Record, ImportCsvThenReadBackBitIdentical) {
   test::TempDir d;
-  const std::string in = d.File("r.csv", "time_s,gap [um]\n0,0.1\n1e-5,0.30000000000000004\n2e-5,-7.25\n");
+  const std::string in =
+      d.File("r.csv", "time_s,gap [um]\n0,0.1\n1e-5,0.30000000000000004\n2e-5,-7.25\n");
   const Record direct = ReadRecord(in);
   ImportToHdf5(in, d.Path("r.h5"), {});
   const Record back = ReadRecord(d.Path("r.h5"));
@@ -148,15 +154,16 @@ TEST(Hdf5Record, GlobalHeapReferenceToAMissingObjectIsRefused) {
   ASSERT_NE(at, std::string::npos);
   std::string bad = bytes;
   bad[at + 12 + 1] = static_cast<char>(106);  // index n -> n + 106 * 256, as in the mutant
-  const auto suspects =
-      internal::ScanHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(bad.data()), bad.size(), "bad.h5");
+  const auto suspects = internal::ScanHdf5GlobalHeaps(
+      reinterpret_cast<const unsigned char*>(bad.data()), bad.size(), "bad.h5");
   ASSERT_EQ(suspects.size(), 1u);
   EXPECT_EQ(suspects[0].offset, at);
   const std::string path = d.File("bad.h5", bad);
   // Not inside any dataset's raw data: a damaged reference, refused before a string is read.
   ExpectError([&] { internal::CheckHdf5BeforeReading(path); },
               "bad.h5: damaged HDF5 file: global heap reference at byte " + std::to_string(at) +
-                  ": object [0-9]+ of the collection at byte " + std::to_string(gcol) + ", which holds no such object");
+                  ": object [0-9]+ of the collection at byte " + std::to_string(gcol) +
+                  ", which holds no such object");
   ExpectError([&] { ReadHdf5Record(path); }, "bad.h5: damaged HDF5 file: global heap reference");
   // The same address after a length no object has (an object header's small field followed
   // by zero padding looks like this) is not even a suspect.
@@ -165,8 +172,10 @@ TEST(Hdf5Record, GlobalHeapReferenceToAMissingObjectIsRefused) {
   fake += ref.substr(4);
   fake += std::string("\x00\x10\x00\x10", 4);
   lookalike += fake;
-  EXPECT_TRUE(internal::ScanHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(lookalike.data()),
-                                            lookalike.size(), "lookalike.h5").empty());
+  EXPECT_TRUE(
+      internal::ScanHdf5GlobalHeaps(reinterpret_cast<const unsigned char*>(lookalike.data()),
+                                    lookalike.size(), "lookalike.h5")
+          .empty());
 }
 
 TEST(Hdf5Record, ValidateReportsLayoutViolations) {
@@ -214,16 +223,22 @@ TEST(Hdf5Probe, ACrashOrAHangOfTheLibraryIsAnErrorNamingTheFile) {
     std::filesystem::permissions(p, std::filesystem::perms::owner_all);
     return p;
   };
-  test::ExpectError([&] { internal::ProbeHdf5Structure(rec, script("segv.sh", "kill -SEGV $$"), 10); },
-                    "sound\\.h5: the HDF5 library crashed \\(signal 11\\) reading this file's structure: the file is damaged");
-  test::ExpectError([&] { internal::ProbeHdf5Structure(rec, script("asan.sh", "exit 1"), 10); },
-                    "sound\\.h5: the HDF5 library failed \\(probe exit status 1\\)");  // a sanitizer's report ends so
-  test::ExpectError([&] { internal::ProbeHdf5Structure(rec, script("hang.sh", "exec sleep 30"), 0.3); },
-                    "sound\\.h5: the HDF5 library did not finish reading this file's structure within 0\\.3 s");
+  test::ExpectError(
+      [&] { internal::ProbeHdf5Structure(rec, script("segv.sh", "kill -SEGV $$"), 10); },
+      "sound\\.h5: the HDF5 library crashed \\(signal 11\\) reading this file's structure: the "
+      "file is damaged");
+  test::ExpectError(
+      [&] { internal::ProbeHdf5Structure(rec, script("asan.sh", "exit 1"), 10); },
+      "sound\\.h5: the HDF5 library failed \\(probe exit status 1\\)");  // a sanitizer's report
+                                                                         // ends so
+  test::ExpectError(
+      [&] { internal::ProbeHdf5Structure(rec, script("hang.sh", "exec sleep 30"), 0.3); },
+      "sound\\.h5: the HDF5 library did not finish reading this file's structure within 0\\.3 s");
   // The library's own error (exit 3) is left to the reader, which names it; exit 0 passes.
   EXPECT_NO_THROW(internal::ProbeHdf5Structure(rec, script("err.sh", "exit 3"), 10));
   // The real probe, beside this test binary in bin/, reads the record through.
-  const auto probe = std::filesystem::read_symlink("/proc/self/exe").parent_path() / "roughvib-hdf5-probe";
+  const auto probe =
+      std::filesystem::read_symlink("/proc/self/exe").parent_path() / "roughvib-hdf5-probe";
   ASSERT_TRUE(std::filesystem::exists(probe)) << probe;
   EXPECT_NO_THROW(internal::ProbeHdf5Structure(rec, probe.string(), 10));
   EXPECT_EQ(ReadHdf5Record(rec).channels.at(0).samples, c.samples);

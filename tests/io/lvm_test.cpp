@@ -15,7 +15,8 @@ constexpr double kG = 9.80665;
 // Values printed with 6 decimals; the reader parses them exactly, so after the SI scale the
 // only error is one rounding of the multiplication: compare relative 1e-15.
 void ExpectRaw(const Channel& c, std::size_t k, double printed) {
-  EXPECT_NEAR(c.samples.at(k) / c.si_scale, printed, 1e-15 * std::fabs(printed) + 1e-300) << c.name << "[" << k << "]";
+  EXPECT_NEAR(c.samples.at(k) / c.si_scale, printed, 1e-15 * std::fabs(printed) + 1e-300)
+      << c.name << "[" << k << "]";
 }
 
 TEST(Lvm, ShortDecimalCommaXColumnsNo) {
@@ -33,7 +34,7 @@ TEST(Lvm, ShortDecimalCommaXColumnsNo) {
   EXPECT_EQ(r.channels[0].samples[0], 0.914018);  // lvm_read: data[0]["data"][0,0]
   EXPECT_EQ(r.channels[0].samples[9], 0.680572);  // computed: last row
   EXPECT_EQ(r.channels[1].samples[9], 1.212775);
-  EXPECT_EQ(r.channels[0].dt_s, 3.906250E-5);     // Delta_X with a decimal comma
+  EXPECT_EQ(r.channels[0].dt_s, 3.906250E-5);  // Delta_X with a decimal comma
   EXPECT_EQ(r.channels[0].t0_s, 0.0);
 }
 
@@ -54,7 +55,7 @@ TEST(Lvm, EmptyFieldsAndEmptyChannels) {
   ASSERT_EQ(r.channels.size(), 3u);
   EXPECT_EQ(r.attributes["lvm_empty_channels"].size(), 4u);
   const Channel& last = r.channel("Dev0/Ai0 1");  // lvm_read column 7
-  ASSERT_EQ(last.samples.size(), 7u);              // 7 rows present although Samples says 100
+  ASSERT_EQ(last.samples.size(), 7u);             // 7 rows present although Samples says 100
   EXPECT_EQ(last.samples[0], -0.011923);
   EXPECT_EQ(r.channel("Dev0/Ai2").samples[0], 7.254639);
   EXPECT_EQ(r.channel("Dev0/Ai0").samples, last.samples);  // columns 1 and 7 identical
@@ -91,8 +92,9 @@ TEST(Lvm, CommentsLatin1AndIrregularXNeedResample) {
   const std::string f = Peer("ladisk-lvm_read/with_comments.lvm");
   REQUIRE_PEER(f);
   // X = 0.0, 0.328878, 1.208397, ...: not a uniform time base -> error naming the row ...
-  ExpectError([&] { ReadRecord(f); }, "with_comments.lvm: segment 1, channel \"Pressão ABS. \\(MPa\\)\", data row [0-9]+: "
-                                       "X column time is not uniform.*--resample");
+  ExpectError([&] { ReadRecord(f); },
+              "with_comments.lvm: segment 1, channel \"Pressão ABS. \\(MPa\\)\", data row [0-9]+: "
+              "X column time is not uniform.*--resample");
   // ... or, when asked, resampled (first sample kept exactly at t0) and recorded.
   ImportOptions o;
   o.resample = true;
@@ -144,8 +146,11 @@ TEST(Lvm, TwoSegmentsContinueOneChannel) {
            "\t\nDelta_X\t0.5\t\n***End_of_Header***\t\t\nX_Value\tgap\tComment\n";
   };
   const std::string a = seg("0"), b = seg("1");
-  const std::string text = "LabVIEW Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***\t\n\n" +
-                           a + "\t1\n\t2\n\n" + b + "\t3\n\t4\n";
+  const std::string text =
+      "LabVIEW "
+      "Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***"
+      "\t\n\n" +
+      a + "\t1\n\t2\n\n" + b + "\t3\n\t4\n";
   const Record r = ParseLvm(text, "mem.lvm", {});
   ASSERT_EQ(r.channels.size(), 1u);
   EXPECT_EQ(r.channels[0].samples, (std::vector<double>{1e-6, 2e-6, 3e-6, 4e-6}));
@@ -154,8 +159,10 @@ TEST(Lvm, TwoSegmentsContinueOneChannel) {
 
 TEST(Lvm, CommaSeparatorAndDecimalConflict) {
   const std::string text =
-      "LabVIEW Measurement,\nSeparator,Comma\nDecimal_Separator,.\nX_Columns,One\n***End_of_Header***,\n\n"
-      "Channels,2,\nY_Unit_Label,mm,V\nDelta_X,0.25,0.25\n***End_of_Header***,,\nX_Value,a,b,Comment\n"
+      "LabVIEW "
+      "Measurement,\nSeparator,Comma\nDecimal_Separator,.\nX_Columns,One\n***End_of_Header***,\n\n"
+      "Channels,2,\nY_Unit_Label,mm,V\nDelta_X,0.25,0.25\n***End_of_Header***,,\nX_Value,a,b,"
+      "Comment\n"
       "0.00,1.5,-2\n0.25,2.5,-3\n0.50,3.5,-4\n";
   const Record r = ParseLvm(text, "comma.lvm", {});
   ASSERT_EQ(r.channels.size(), 2u);
@@ -170,9 +177,12 @@ TEST(Lvm, CommaSeparatorAndDecimalConflict) {
 
 TEST(Lvm, BadNumberNamesLineChannelAndValue) {
   const std::string text =
-      "LabVIEW Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***\t\n\n"
+      "LabVIEW "
+      "Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***"
+      "\t\n\n"
       "Channels\t1\t\nDelta_X\t0.5\t\n***End_of_Header***\t\t\nX_Value\tgap\tComment\n\t1\n\t1,5\n";
-  ExpectError([&] { ParseLvm(text, "bad.lvm", {}); }, "bad.lvm:12: channel \"gap\" \\(column 2\\): \"1,5\" is not a number");
+  ExpectError([&] { ParseLvm(text, "bad.lvm", {}); },
+              "bad.lvm:12: channel \"gap\" \\(column 2\\): \"1,5\" is not a number");
 }
 
 TEST(Lvm, TruncatedHeader) {

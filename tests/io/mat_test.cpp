@@ -4,39 +4,44 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <matio.h>
+#include <cstdlib>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "common/errors.h"
 #include "io/formats/mat.h"
 #include "io/formats/readers.h"
-#include "common/errors.h"
 
 namespace roughvib::io {
 namespace {
 
+using nlohmann::json;
 using ::testing::ElementsAre;
 using ::testing::ElementsAreArray;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
-using nlohmann::json;
 
-std::string Peer(const std::string& rel) { return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel; }
+std::string Peer(const std::string& rel) {
+  return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel;
+}
 std::string Sci(const std::string& f) { return Peer("scipy-scipy/" + f); }
 
-#define REQUIRE_PEER(path) \
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
+#define REQUIRE_PEER(path)            \
+  if (!std::filesystem::exists(path)) \
+  GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
 Record Read(const std::string& path, std::optional<double> rate = 1.0) {
   ImportOptions o;
   o.sample_rate_Hz = rate;
   return MatFormat().read(path, o);
 }
-json Vars(const std::string& path, std::vector<std::string>* w = nullptr) { return mat::ReadMatVariables(path, w); }
+json Vars(const std::string& path, std::vector<std::string>* w = nullptr) {
+  return mat::ReadMatVariables(path, w);
+}
 std::vector<double> Re(const json& v) { return v.at("re").get<std::vector<double>>(); }
 
 std::vector<double> Theta() {
@@ -47,16 +52,18 @@ std::vector<double> Theta() {
 // A = [[1,2,3,4,5],[2,0,0,0,0],[3,0,0,0,0]], column-major.
 const std::vector<double> kA = {1, 2, 3, 2, 0, 0, 3, 0, 0, 4, 0, 0, 5, 0, 0};
 
-void ExpectNear(const std::vector<double>& got, const std::vector<double>& want, double tol, const std::string& what) {
+void ExpectNear(const std::vector<double>& got, const std::vector<double>& want, double tol,
+                const std::string& what) {
   ASSERT_EQ(got.size(), want.size()) << what;
-  for (std::size_t k = 0; k < got.size(); ++k) EXPECT_NEAR(got[k], want[k], tol) << what << " [" << k << "]";
+  for (std::size_t k = 0; k < got.size(); ++k)
+    EXPECT_NEAR(got[k], want[k], tol) << what << " [" << k << "]";
 }
 
 TEST(MatPeers, TestDoubleAllVersions) {
   const std::pair<const char*, const char*> files[] = {
-      {"testdouble_4.2c_SOL2.mat", "4"},     {"testdouble_6.1_SOL2.mat", "5"},
-      {"testdouble_6.5.1_GLNX86.mat", "5"},  {"testdouble_7.1_GLNX86.mat", "5"},
-      {"testdouble_7.4_GLNX86.mat", "5"},    {"testhdf5_7.4_GLNX86.mat", "7.3"}};
+      {"testdouble_4.2c_SOL2.mat", "4"},    {"testdouble_6.1_SOL2.mat", "5"},
+      {"testdouble_6.5.1_GLNX86.mat", "5"}, {"testdouble_7.1_GLNX86.mat", "5"},
+      {"testdouble_7.4_GLNX86.mat", "5"},   {"testhdf5_7.4_GLNX86.mat", "7.3"}};
   for (auto [f, ver] : files) {
     auto p = Sci(f);
     REQUIRE_PEER(p);
@@ -70,8 +77,8 @@ TEST(MatPeers, TestDoubleAllVersions) {
 }
 
 TEST(MatPeers, MatrixColumnsAreChannelsIncludingUint8StorageAndSparse) {
-  for (const char* f : {"testmatrix_4.2c_SOL2.mat", "testmatrix_6.1_SOL2.mat", "testmatrix_7.4_GLNX86.mat",
-                        "testsparse_7.4_GLNX86.mat"}) {
+  for (const char* f : {"testmatrix_4.2c_SOL2.mat", "testmatrix_6.1_SOL2.mat",
+                        "testmatrix_7.4_GLNX86.mat", "testsparse_7.4_GLNX86.mat"}) {
     auto p = Sci(f);
     REQUIRE_PEER(p);
     auto v = Vars(p);
@@ -87,7 +94,8 @@ TEST(MatPeers, MatrixColumnsAreChannelsIncludingUint8StorageAndSparse) {
 }
 
 TEST(MatPeers, ComplexGivesReAndIm) {
-  for (const char* f : {"testcomplex_4.2c_SOL2.mat", "testcomplex_6.5.1_GLNX86.mat", "testcomplex_7.4_GLNX86.mat"}) {
+  for (const char* f : {"testcomplex_4.2c_SOL2.mat", "testcomplex_6.5.1_GLNX86.mat",
+                        "testcomplex_7.4_GLNX86.mat"}) {
     auto p = Sci(f);
     REQUIRE_PEER(p);
     Record r = Read(p);
@@ -117,12 +125,14 @@ TEST(MatPeers, ScalarsAndStringsAreAttributes) {
   EXPECT_EQ(Vars(p)["testminus"], -1.0);
   EXPECT_EQ(Vars(Sci("testminus_7.4_GLNX86.mat"))["testminus"], -1.0);
   // A file with nothing to make a channel of is an error, not an empty record.
-  EXPECT_THAT([&] { Read(p); }, ThrowsMessage<Error>(HasSubstr("no numeric variable with 2 or more elements")));
+  EXPECT_THAT([&] { Read(p); },
+              ThrowsMessage<Error>(HasSubstr("no numeric variable with 2 or more elements")));
   EXPECT_EQ(Vars(Sci("testonechar_4.2c_SOL2.mat"))["testonechar"], "r");
   const std::string nine = "\"Do nine men interpret?\" \"Nine men,\" I nod.";
   EXPECT_EQ(Vars(Sci("teststring_4.2c_SOL2.mat"))["teststring"], nine);
   EXPECT_EQ(Vars(Sci("teststring_7.4_GLNX86.mat"))["teststring"], nine);
-  EXPECT_EQ(Vars(Sci("teststringarray_7.4_GLNX86.mat"))["teststringarray"], json({"one  ", "two  ", "three"}));
+  EXPECT_EQ(Vars(Sci("teststringarray_7.4_GLNX86.mat"))["teststringarray"],
+            json({"one  ", "two  ", "three"}));
   std::ifstream jf(Sci("japanese_utf8.txt"), std::ios::binary);
   std::stringstream ss;
   ss << jf.rdbuf();
@@ -132,7 +142,8 @@ TEST(MatPeers, ScalarsAndStringsAreAttributes) {
   EXPECT_EQ(Vars(Sci("one_by_zero_char.mat"))["var"], "");
   // scipy accepts an miUTF8 name (test_miutf8_for_miint8_compromise); libmatio returns garbage
   // for it, so we refuse clearly.
-  EXPECT_THAT([&] { Vars(Sci("miutf8_array_name.mat")); }, ThrowsMessage<Error>(HasSubstr("name stored as miUTF8")));
+  EXPECT_THAT([&] { Vars(Sci("miutf8_array_name.mat")); },
+              ThrowsMessage<Error>(HasSubstr("name stored as miUTF8")));
   EXPECT_EQ(Vars(Sci("test_empty_struct.mat"))["a"], json::object());
 }
 
@@ -144,7 +155,8 @@ TEST(MatPeers, ThreeDimensionalArray) {
     ASSERT_EQ(r.channels.size(), 12u) << f;  // 2 samples x (3 x 4) channels
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 4; ++k) {
-        const auto& c = r.channel("test3dmatrix(:," + std::to_string(j + 1) + "," + std::to_string(k + 1) + ")");
+        const auto& c = r.channel("test3dmatrix(:," + std::to_string(j + 1) + "," +
+                                  std::to_string(k + 1) + ")");
         for (int i = 0; i < 2; ++i) EXPECT_EQ(c.samples[i], 1 + i + 2 * j + 6 * k) << f;
       }
   }
@@ -205,7 +217,8 @@ TEST(MatPeers, LogicalVectorsMat4LittleEndianAndBothEndianV5) {
   EXPECT_THAT(b.channel("testbools").samples, ElementsAre(1, 0));
   EXPECT_EQ(b.channel("testbools").attributes["logical"], true);
   auto v4 = Vars(Sci("testvec_4_GLNX86.mat"));
-  ExpectNear(Re(v4["fit_params"]), {1.27661364e+09, 7.51130256e-03}, 1e-8 * 1.27661364e+09, "fit_params");
+  ExpectNear(Re(v4["fit_params"]), {1.27661364e+09, 7.51130256e-03}, 1e-8 * 1.27661364e+09,
+             "fit_params");
   EXPECT_NEAR(Re(v4["fit_params"])[1], 7.51130256e-03, 1e-11);
   EXPECT_NEAR(Re(v4["xdot_filt"])[0], 8.11154475e-13, 1e-20);
   EXPECT_NEAR(Re(v4["xdot_filt"])[1], 1.28504039e-11, 1e-19);
@@ -224,11 +237,14 @@ TEST(MatPeers, LogicalVectorsMat4LittleEndianAndBothEndianV5) {
 TEST(MatPeers, CorruptFilesGiveClearErrors) {
   auto p = Sci("corrupted_zlib_data.mat");
   REQUIRE_PEER(p);
-  EXPECT_THAT([&] { Read(p); }, ThrowsMessage<Error>(HasSubstr("corrupted_zlib_data.mat: corrupt compressed variable")));
+  EXPECT_THAT(
+      [&] { Read(p); },
+      ThrowsMessage<Error>(HasSubstr("corrupted_zlib_data.mat: corrupt compressed variable")));
   EXPECT_THAT([&] { Read(Sci("corrupted_zlib_checksum.mat")); },
               ThrowsMessage<Error>(HasSubstr("zlib: incorrect data check at byte offset 128")));
   EXPECT_THAT([&] { Read(Sci("malformed1.mat")); },
-              ThrowsMessage<Error>(HasSubstr("declares 658840 bytes but only 2072 remain at byte offset 128")));
+              ThrowsMessage<Error>(
+                  HasSubstr("declares 658840 bytes but only 2072 remain at byte offset 128")));
   EXPECT_THAT([&] { Read(Sci("bad_miuint32.mat")); },
               ThrowsMessage<Error>(HasSubstr("dimensions must be >= 0")));
   EXPECT_THAT([&] { Read(Sci("debigged_m4.mat")); },
@@ -253,15 +269,20 @@ TEST(MatPeers, TruncatedFilesGiveClearErrors) {
     return p;
   };
   auto p5 = cut(v5, "trunc5.mat", 100000);
-  EXPECT_THAT([&] { Read(p5); },
-              ThrowsMessage<Error>(HasSubstr("top-level element 13: element (type 14) declares 12872 bytes but only 4992 remain at byte offset 95000")));
+  EXPECT_THAT(
+      [&] { Read(p5); },
+      ThrowsMessage<Error>(HasSubstr("top-level element 13: element (type 14) declares 12872 bytes "
+                                     "but only 4992 remain at byte offset 95000")));
   auto p73 = cut(v73, "trunc73.mat", 100000);
   // Our words, not libmatio's forwarded HDF5 error stack (issue 17); that with ROUGHVIB_VERBOSE=1.
   EXPECT_THAT([&] { Read(p73); },
-              ThrowsMessage<Error>(AllOf(HasSubstr("trunc73.mat: corrupt or unreadable variable (the file is damaged"),
-                                         Not(HasSubstr("HDF5 error")))));
+              ThrowsMessage<Error>(AllOf(
+                  HasSubstr("trunc73.mat: corrupt or unreadable variable (the file is damaged"),
+                  Not(HasSubstr("HDF5 error")))));
   ::setenv("ROUGHVIB_VERBOSE", "1", 1);
-  EXPECT_THAT([&] { Read(p73); }, ThrowsMessage<Error>(HasSubstr("trunc73.mat: corrupt or unreadable variable; matio: HDF5 error")));
+  EXPECT_THAT([&] { Read(p73); },
+              ThrowsMessage<Error>(
+                  HasSubstr("trunc73.mat: corrupt or unreadable variable; matio: HDF5 error")));
   ::unsetenv("ROUGHVIB_VERBOSE");
   std::filesystem::remove(p5);
   std::filesystem::remove(p73);
@@ -299,7 +320,8 @@ TEST(MatPeers, MatioTestCasesV4V5V73) {
                                 "1234567890!@#$%^&*()-_=+`~", "[{]}\\|;:'\",<.>/?          "}))
         << f;
     if (std::string(f).find("v4") != std::string::npos) continue;
-    for (int k = 2; k <= 10; ++k) EXPECT_EQ(Re(v["var" + std::to_string(k)]), one_to_20) << f << " var" << k;
+    for (int k = 2; k <= 10; ++k)
+      EXPECT_EQ(Re(v["var" + std::to_string(k)]), one_to_20) << f << " var" << k;
     EXPECT_EQ(v["var23"], json::array()) << f;
     EXPECT_EQ(v["var28(1).field1"], 1.0) << f;
     EXPECT_EQ(v["var28(2).field1"], 14.0) << f;
@@ -324,7 +346,8 @@ TEST(MatPeers, VibrationToolboxRecordsTimeBaseFromFile) {
     auto p = Peer("vibrationtoolbox-vibration_toolbox/case" + std::to_string(k) + ".mat");
     REQUIRE_PEER(p);
     Record r = Read(p, std::nullopt);
-    ASSERT_EQ(r.channels.size(), 2u);  // Time_chan_1/2; the 1601/3199-long spectra are listed in a warning
+    ASSERT_EQ(r.channels.size(),
+              2u);  // Time_chan_1/2; the 1601/3199-long spectra are listed in a warning
     const auto& c1 = r.channel("Time_chan_1");
     const auto& c2 = r.channel("Time_chan_2");
     ASSERT_EQ(c1.samples.size(), 4096u);
@@ -332,10 +355,12 @@ TEST(MatPeers, VibrationToolboxRecordsTimeBaseFromFile) {
     EXPECT_EQ(r.attributes["time_vector"], "Time_domain");
     EXPECT_EQ(r.attributes["time_base_from"], "variable Time_Sample_Rate [Hz]");
     // float32 values as printed by scipy (8 significant digits).
-    const std::vector<double> w1 = k == 1 ? std::vector<double>{0.030021405, 0.070477635, 0.069026366}
-                                          : std::vector<double>{-0.012170717, -0.012025360, -0.012071123};
-    const std::vector<double> w2 = k == 1 ? std::vector<double>{-0.74866325, -1.94204402, 3.71657991}
-                                          : std::vector<double>{0.16320477, -1.19322085, -1.31169164};
+    const std::vector<double> w1 =
+        k == 1 ? std::vector<double>{0.030021405, 0.070477635, 0.069026366}
+               : std::vector<double>{-0.012170717, -0.012025360, -0.012071123};
+    const std::vector<double> w2 = k == 1
+                                       ? std::vector<double>{-0.74866325, -1.94204402, 3.71657991}
+                                       : std::vector<double>{0.16320477, -1.19322085, -1.31169164};
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(c1.samples[i], w1[i], 5e-9);
       EXPECT_NEAR(c2.samples[i], w2[i], 5e-8);
@@ -352,8 +377,10 @@ TEST(MatPeers, VibrationToolboxRecordsTimeBaseFromFile) {
   Record r = Read(p, std::nullopt);
   EXPECT_DOUBLE_EQ(r.channel("x").dt_s, 0.1);  // variable dt
   EXPECT_EQ(r.attributes["variables"]["n"], 256.0);
-  ExpectNear({r.channel("x").samples.begin(), r.channel("x").samples.begin() + 3}, {0.1, 0.17359628, 0.33559362}, 5e-9, "x");
-  ExpectNear({r.channel("f").samples.begin(), r.channel("f").samples.begin() + 3}, {0.32272087, 0.79001024, -0.67343685}, 5e-9, "f");
+  ExpectNear({r.channel("x").samples.begin(), r.channel("x").samples.begin() + 3},
+             {0.1, 0.17359628, 0.33559362}, 5e-9, "x");
+  ExpectNear({r.channel("f").samples.begin(), r.channel("f").samples.begin() + 3},
+             {0.32272087, 0.79001024, -0.67343685}, 5e-9, "f");
   EXPECT_NEAR(r.channel("x").samples.back(), -0.43182811, 5e-9);
   EXPECT_NEAR(r.channel("f").samples.back(), 0.56565778, 5e-9);
 }
@@ -362,16 +389,19 @@ TEST(MatPeers, NoTimeBaseAsksForSampleRate) {
   auto p = Sci("testdouble_7.4_GLNX86.mat");
   REQUIRE_PEER(p);
   EXPECT_THAT([&] { Read(p, std::nullopt); },
-              ThrowsMessage<Error>(AllOf(HasSubstr("no time base"), HasSubstr("[testdouble]"), HasSubstr("--rate-Hz"))));
+              ThrowsMessage<Error>(AllOf(HasSubstr("no time base"), HasSubstr("[testdouble]"),
+                                         HasSubstr("--rate-Hz"))));
 }
 
 // Writes a v5 file with a time vector `t` and a signal `x` through matio.
-std::string WriteTimeSeries(const std::string& name, const std::vector<double>& t, const std::vector<double>& x) {
+std::string WriteTimeSeries(const std::string& name, const std::vector<double>& t,
+                            const std::vector<double>& x) {
   auto path = (std::filesystem::temp_directory_path() / ("roughvib_mat_test_" + name)).string();
   mat_t* m = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
   for (auto [n, v] : {std::pair{"t", &t}, std::pair{"x", &x}}) {
     std::size_t dims[2] = {v->size(), 1};
-    matvar_t* var = Mat_VarCreate(n, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(v->data()), 0);
+    matvar_t* var =
+        Mat_VarCreate(n, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(v->data()), 0);
     Mat_VarWrite(m, var, MAT_COMPRESSION_NONE);
     Mat_VarFree(var);
   }
@@ -387,8 +417,9 @@ TEST(MatTimeVector, UniformGivesTimeBaseNonUniformErrorsOrResamples) {
   EXPECT_FALSE(r.has_channel("t"));
   auto bad = WriteTimeSeries("nonuniform.mat", {0, 1, 2, 4}, {0, 10, 20, 40});
   EXPECT_THAT([&] { Read(bad, std::nullopt); },
-              ThrowsMessage<Error>(AllOf(HasSubstr("time vector t, sample 2: time is not uniform: t = 2 s lies 0.4"),
-                                         HasSubstr("--resample"))));
+              ThrowsMessage<Error>(
+                  AllOf(HasSubstr("time vector t, sample 2: time is not uniform: t = 2 s lies 0.4"),
+                        HasSubstr("--resample"))));
   ImportOptions o;
   o.resample = true;
   Record rs = MatFormat().read(bad, o);
@@ -411,14 +442,23 @@ std::string WriteStruct(const std::string& name, bool stray) {
   std::size_t vec[2] = {4, 1}, one[2] = {1, 1}, str[2] = {1, 2};
   const char* fields[] = {"gs", "sr", "rate", "load"};
   matvar_t* s = Mat_VarCreateStruct("s", 2, one, fields, 4);
-  Mat_VarSetStructFieldByName(s, "gs", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, vec, gs.data(), MAT_F_DONT_COPY_DATA));
-  Mat_VarSetStructFieldByName(s, "sr", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_UINT16, 2, one, &sr, MAT_F_DONT_COPY_DATA));
-  Mat_VarSetStructFieldByName(s, "rate", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, &rate, MAT_F_DONT_COPY_DATA));
-  Mat_VarSetStructFieldByName(s, "load", 0, Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, str, load, MAT_F_DONT_COPY_DATA));
+  Mat_VarSetStructFieldByName(
+      s, "gs", 0,
+      Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, vec, gs.data(), MAT_F_DONT_COPY_DATA));
+  Mat_VarSetStructFieldByName(
+      s, "sr", 0,
+      Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_UINT16, 2, one, &sr, MAT_F_DONT_COPY_DATA));
+  Mat_VarSetStructFieldByName(
+      s, "rate", 0,
+      Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, &rate, MAT_F_DONT_COPY_DATA));
+  Mat_VarSetStructFieldByName(
+      s, "load", 0,
+      Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, str, load, MAT_F_DONT_COPY_DATA));
   Mat_VarWrite(m, s, MAT_COMPRESSION_ZLIB);
   Mat_VarFree(s);
   if (stray) {
-    matvar_t* y = Mat_VarCreate("y", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, vec, gs.data(), MAT_F_DONT_COPY_DATA);
+    matvar_t* y =
+        Mat_VarCreate("y", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, vec, gs.data(), MAT_F_DONT_COPY_DATA);
     Mat_VarWrite(m, y, MAT_COMPRESSION_NONE);
     Mat_VarFree(y);
   }
@@ -441,11 +481,12 @@ TEST(MatStructs, RateBelongsToItsStructAndScalarsBecomeMetadata) {
   EXPECT_EQ(r.attributes["variables"]["s.sr"], 48828.0);
   auto stray = WriteStruct("struct_stray.mat", true);
   EXPECT_THAT([&] { Read(stray, std::nullopt); },
-              ThrowsMessage<Error>(AllOf(HasSubstr(stray + ": no time base for y:"), HasSubstr("s.gs, y, s.load"),
-                                         HasSubstr("--rate-Hz"))));
+              ThrowsMessage<Error>(AllOf(HasSubstr(stray + ": no time base for y:"),
+                                         HasSubstr("s.gs, y, s.load"), HasSubstr("--rate-Hz"))));
   Record given = Read(stray, 1000.0);
   EXPECT_EQ(given.channels.size(), 2u);
-  EXPECT_THAT(given.warnings.back(), HasSubstr("replaces what the file states: variable s.sr [Hz] = 48828 Hz"));
+  EXPECT_THAT(given.warnings.back(),
+              HasSubstr("replaces what the file states: variable s.sr [Hz] = 48828 Hz"));
   std::filesystem::remove(p);
   std::filesystem::remove(stray);
 }
@@ -453,7 +494,10 @@ TEST(MatStructs, RateBelongsToItsStructAndScalarsBecomeMetadata) {
 TEST(MatSniff, HeaderAndV4) {
   auto f = MatFormat();
   std::string v5 = "MATLAB 5.0 MAT-file, Platform: GLNX86";
-  EXPECT_EQ(f.sniff(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(v5.data()), v5.size()), ".bin"), 100);
+  EXPECT_EQ(f.sniff(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(v5.data()),
+                                                  v5.size()),
+                    ".bin"),
+            100);
   auto p = Peer("openmeeg-matio_test_data/small_v4_le.mat");
   REQUIRE_PEER(p);
   std::ifstream in(p, std::ios::binary);

@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <limits>
 
+#include "common/errors.h"
 #include "io/formats/binary_common.h"
 #include "io/formats/mdf.h"
 #include "io/formats/readers.h"
-#include "common/errors.h"
 
 namespace roughvib::io {
 namespace {
@@ -21,14 +21,20 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-std::string Mdf(const std::string& f) { return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/danielhrisca-asammdf/" + f; }
+std::string Mdf(const std::string& f) {
+  return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/danielhrisca-asammdf/" + f;
+}
 
-#define REQUIRE_PEER(path) \
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
+#define REQUIRE_PEER(path)            \
+  if (!std::filesystem::exists(path)) \
+  GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
-std::size_t Find(const mdf::File& f, const std::string& name, std::size_t group = static_cast<std::size_t>(-1)) {
+std::size_t Find(const mdf::File& f, const std::string& name,
+                 std::size_t group = static_cast<std::size_t>(-1)) {
   for (std::size_t i = 0; i < f.channels().size(); ++i)
-    if (f.channels()[i].name == name && (group == static_cast<std::size_t>(-1) || f.channels()[i].group == group)) return i;
+    if (f.channels()[i].name == name &&
+        (group == static_cast<std::size_t>(-1) || f.channels()[i].group == group))
+      return i;
   ADD_FAILURE() << "no channel " << name;
   return 0;
 }
@@ -52,7 +58,8 @@ TEST(MdfPeers, Meas320And410AreTheSameMeasurement) {
     EXPECT_NEAR(t[1], 0.196907, kPrinted);
     EXPECT_NEAR(t[2], 0.206927, kPrinted);
     EXPECT_NEAR(t.back(), 15.037571, kPrinted);
-    EXPECT_THAT(std::vector<double>(clock.begin(), clock.begin() + 3), ElementsAre(1123, 1124, 1125));
+    EXPECT_THAT(std::vector<double>(clock.begin(), clock.begin() + 3),
+                ElementsAre(1123, 1124, 1125));
     EXPECT_EQ(clock.back(), 2605);
     EXPECT_TRUE(f->channels()[Find(*f, "t")].master);
     EXPECT_EQ(f->channels()[Find(*f, "t")].conversion, "linear");  // raw ns, factor 1e-9
@@ -74,7 +81,8 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   Record u = MdfFormat().read(p, {});
   const auto& cu = u.channel("MAIN_CLOCK");
   EXPECT_EQ(cu.samples.size(), 1483u);
-  EXPECT_NEAR(cu.dt_s, (15.037571 - 0.186888) / 1482, 1e-6);  // the least-squares step, ~ the span's
+  EXPECT_NEAR(cu.dt_s, (15.037571 - 0.186888) / 1482,
+              1e-6);  // the least-squares step, ~ the span's
   const double j = cu.attributes.at("time_jitter_max_s").get<double>();
   EXPECT_GT(j, 0);
   EXPECT_LT(j, 0.25 * cu.dt_s);
@@ -83,8 +91,9 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   ImportOptions strict;
   strict.max_time_jitter = j / cu.dt_s / 2;
   EXPECT_THAT([&] { MdfFormat().read(p, strict); },
-              ThrowsMessage<Error>(AllOf(HasSubstr("test_meas_4.10.mf4: master channel \"t\" of group 0, sample "),
-                                         HasSubstr("time is not uniform"), HasSubstr("--resample"))));
+              ThrowsMessage<Error>(
+                  AllOf(HasSubstr("test_meas_4.10.mf4: master channel \"t\" of group 0, sample "),
+                        HasSubstr("time is not uniform"), HasSubstr("--resample"))));
   // ... which then resamples onto the span's grid.
   ImportOptions o = strict;
   o.resample = true;
@@ -140,7 +149,8 @@ TEST(MdfPeers, Asap2DemoDataListsAndConversions) {
   ImportOptions o;
   o.resample = true;
   Record r = MdfFormat().read(p, o);
-  EXPECT_THAT(r.warnings, ::testing::Contains(HasSubstr("\"$CalibrationLog\" (group 6) is not numeric")));
+  EXPECT_THAT(r.warnings,
+              ::testing::Contains(HasSubstr("\"$CalibrationLog\" (group 6) is not numeric")));
   EXPECT_EQ(r.channel("ASAM.M.SCALAR.SBYTE.LINEAR_MUL_2").unit, "m/s");
 }
 
@@ -194,7 +204,9 @@ TEST(MdfCorrupt, ClearErrors) {
   const auto good = Bytes(p);
   auto b = good;
   b[0] = 'X';
-  EXPECT_THAT(Err(b), HasSubstr("mem.mf4: file identifier is \"XDF\", expected \"MDF     \" at byte offset 0"));
+  EXPECT_THAT(
+      Err(b),
+      HasSubstr("mem.mf4: file identifier is \"XDF\", expected \"MDF     \" at byte offset 0"));
   b = good;
   b[28] = 0x99;
   b[29] = 0x09;
@@ -220,7 +232,8 @@ TEST(MdfCorrupt, ClearErrors) {
       break;
     }
   }
-  EXPECT_THAT(Err(b), HasSubstr("channel \"t\" uses MDF4 conversion type 3 (algebraic (text formula))"));
+  EXPECT_THAT(Err(b),
+              HasSubstr("channel \"t\" uses MDF4 conversion type 3 (algebraic (text formula))"));
 }
 
 TEST(MdfCorrupt, DamagedDeflateStream) {
@@ -229,7 +242,8 @@ TEST(MdfCorrupt, DamagedDeflateStream) {
   auto b = Bytes(p);
   for (std::size_t at = 64; at + 4 < b.size(); ++at)
     if (std::memcmp(b.data() + at, "##DZ", 4) == 0) {
-      for (std::size_t k = 0; k < 16; ++k) b[at + 24 + 24 + 2 + k] ^= 0x5A;  // inside the zlib payload
+      for (std::size_t k = 0; k < 16; ++k)
+        b[at + 24 + 24 + 2 + k] ^= 0x5A;  // inside the zlib payload
       break;
     }
   EXPECT_THAT(Err(b), HasSubstr("##DZ block"));
@@ -261,15 +275,20 @@ struct Mdf4Builder {
     const std::uint16_t v = 410;
     std::memcpy(b.data() + 28, &v, 2);
   }
-  std::uint64_t Block(const char* id, std::vector<std::uint64_t> links, std::vector<std::uint8_t> data) {
+  std::uint64_t Block(const char* id, std::vector<std::uint64_t> links,
+                      std::vector<std::uint8_t> data) {
     const std::uint64_t at = b.size();
     const std::uint64_t len = 24 + 8 * links.size() + data.size();
     const std::uint64_t nl = links.size();
     b.insert(b.end(), id, id + 4);
     b.insert(b.end(), 4, 0);
-    b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&len), reinterpret_cast<const std::uint8_t*>(&len) + 8);
-    b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&nl), reinterpret_cast<const std::uint8_t*>(&nl) + 8);
-    for (auto l : links) b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&l), reinterpret_cast<const std::uint8_t*>(&l) + 8);
+    b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&len),
+             reinterpret_cast<const std::uint8_t*>(&len) + 8);
+    b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&nl),
+             reinterpret_cast<const std::uint8_t*>(&nl) + 8);
+    for (auto l : links)
+      b.insert(b.end(), reinterpret_cast<const std::uint8_t*>(&l),
+               reinterpret_cast<const std::uint8_t*>(&l) + 8);
     b.insert(b.end(), data.begin(), data.end());
     while (b.size() % 8) b.push_back(0);
     return at;
@@ -285,8 +304,8 @@ struct Mdf4Builder {
     d.push_back(0);
     return Block("##TX", {}, d);
   }
-  std::uint64_t Channel(const std::string& name, std::uint8_t type, std::uint8_t sync, std::uint8_t dtype,
-                        std::uint32_t byte_offset, std::uint32_t bits) {
+  std::uint64_t Channel(const std::string& name, std::uint8_t type, std::uint8_t sync,
+                        std::uint8_t dtype, std::uint32_t byte_offset, std::uint32_t bits) {
     std::vector<std::uint8_t> d(72, 0);
     d[0] = type, d[1] = sync, d[2] = dtype;
     Put<std::uint32_t>(d, 4, byte_offset);
@@ -294,7 +313,8 @@ struct Mdf4Builder {
     return Block("##CN", {0, 0, Text(name), 0, 0, 0, 0, 0}, d);
   }
   // Records: f64 time at byte 0, i16 value at byte 8 (10 bytes). cg_flags bit 0 = VLSD.
-  std::vector<std::uint8_t> Build(std::uint64_t data_block, std::uint64_t cycles, std::uint16_t cg_flags = 0) {
+  std::vector<std::uint8_t> Build(std::uint64_t data_block, std::uint64_t cycles,
+                                  std::uint16_t cg_flags = 0) {
     std::uint64_t value = Channel("value", 0, 0, 2, 8, 16);
     std::uint64_t time = Channel("time", 2, 1, 4, 0, 64);
     Patch(time + 24, value);  // time.next = value
@@ -396,7 +416,9 @@ std::vector<std::uint8_t> ZlibStored(const std::vector<std::uint8_t>& d) {
 TEST(MdfFuzzRegressions, DzTranspositionWiderThanTheData) {
   Mdf4Builder plain;
   const std::uint64_t dt = plain.Dt(3);
-  const std::vector<std::uint8_t> records(plain.b.begin() + static_cast<std::ptrdiff_t>(dt + 24), plain.b.begin() + static_cast<std::ptrdiff_t>(dt + 24 + 30));
+  const std::vector<std::uint8_t> records(
+      plain.b.begin() + static_cast<std::ptrdiff_t>(dt + 24),
+      plain.b.begin() + static_cast<std::ptrdiff_t>(dt + 24 + 30));
   Mdf4Builder m;
   std::vector<std::uint8_t> dz(24, 0);
   dz[0] = 'D', dz[1] = 'T', dz[2] = 1;  // transposition + deflate
@@ -412,7 +434,8 @@ TEST(MdfFuzzRegressions, DzTranspositionWiderThanTheData) {
 }
 
 TEST(MdfFuzzRegressions, ReplayCommittedInputs) {
-  for (const auto& e : std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/mdf")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/mdf")) {
     auto b = binary::ReadWholeFile(e.path().string());
     EXPECT_EQ(MdfFuzzOneInput(b.data(), b.size()), 0) << e.path();
   }
@@ -430,7 +453,8 @@ struct Mdf3Builder {
   std::vector<std::uint8_t> b = std::vector<std::uint8_t>(64, 0);
   std::string unit = "mm";  // of the value channels' conversion, at most 19 characters
   std::uint16_t cc_type = 0, cc_count = 2;  // the conversion: parametric linear, 2 parameters
-  std::uint16_t value_bits = 16, value_dtype = 0, record_bytes = 10;  // u16 values after the f64 time
+  std::uint16_t value_bits = 16, value_dtype = 0,
+                record_bytes = 10;  // u16 values after the f64 time
   Mdf3Builder() {
     std::memcpy(b.data(), "MDF     3.30    synth   ", 24);
     Put<std::uint16_t>(28, 330);
@@ -446,16 +470,16 @@ struct Mdf3Builder {
     Put<std::uint16_t>(at + 2, size);
     return at;
   }
-  std::uint32_t Channel(const char* name, std::uint16_t type, std::uint16_t bit, std::uint16_t bits, std::uint16_t dtype,
-                        std::uint32_t next, bool conv) {
+  std::uint32_t Channel(const char* name, std::uint16_t type, std::uint16_t bit, std::uint16_t bits,
+                        std::uint16_t dtype, std::uint32_t next, bool conv) {
     std::uint32_t cc = 0;
     if (conv) {
       cc = Block("CC", 62);
       std::memcpy(b.data() + cc + 22, unit.data(), unit.size());
       Put<std::uint16_t>(cc + 42, cc_type);
       Put<std::uint16_t>(cc + 44, cc_count);
-      Put<double>(cc + 46, 1.0);       // P1 offset
-      Put<double>(cc + 54, 0.5);       // P2 factor
+      Put<double>(cc + 46, 1.0);  // P1 offset
+      Put<double>(cc + 54, 0.5);  // P2 factor
     }
     std::uint32_t cn = Block("CN", 228);
     Put<std::uint32_t>(cn + 4, next);
@@ -468,8 +492,9 @@ struct Mdf3Builder {
     return cn;
   }
   // groups: {record id, records}; data: raw bytes of the DG data section.
-  std::vector<std::uint8_t> Build(std::uint16_t n_ids, const std::vector<std::pair<std::uint16_t, std::uint32_t>>& groups,
-                                  const std::vector<std::uint8_t>& data) {
+  std::vector<std::uint8_t> Build(
+      std::uint16_t n_ids, const std::vector<std::pair<std::uint16_t, std::uint32_t>>& groups,
+      const std::vector<std::uint8_t>& data) {
     std::uint32_t hd = Block("HD", 164);
     (void)hd;
     std::uint32_t next_cg = 0;
@@ -537,7 +562,8 @@ TEST(MdfFuzzRegressions, Mdf3TableConversionWithoutEntries) {
   EXPECT_EQ(MdfFuzzOneInput(bytes.data(), bytes.size()), 0);
   mdf::File f = mdf::File::FromBytes(bytes, "cc.mdf");
   EXPECT_THAT([&] { (void)f.ReadPhysical(Find(f, "v0")); },
-              ThrowsMessage<Error>(HasSubstr("channel \"v0\": its conversion holds 0 parameter(s), needs 2")));
+              ThrowsMessage<Error>(
+                  HasSubstr("channel \"v0\": its conversion holds 0 parameter(s), needs 2")));
 }
 
 // Fuzz finding: a NaN sample through a one-entry table (key 1, value 0.5) passed both end tests

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/errors.h"
 #include "io/formats/readers.h"
 #include "io/formats/tdms.h"
-#include "common/errors.h"
 #include "tests/io/tdms_writer.h"
 
 namespace roughvib::io {
@@ -22,13 +22,17 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 
-std::string Peer(const std::string& rel) { return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel; }
+std::string Peer(const std::string& rel) {
+  return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel;
+}
 
-#define REQUIRE_PEER(path)                                                          \
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "peer file absent: " << path \
-                                                   << " (set ROUGHVIB_SHARED_DIR)"
+#define REQUIRE_PEER(path)            \
+  if (!std::filesystem::exists(path)) \
+  GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
-Record Read(const std::string& path, const ImportOptions& o = {}) { return TdmsFormat().read(path, o); }
+Record Read(const std::string& path, const ImportOptions& o = {}) {
+  return TdmsFormat().read(path, o);
+}
 
 // Tolerance for values printed by npTDMS tests with 7-8 decimals.
 constexpr double kPrinted = 5e-8;
@@ -140,12 +144,14 @@ TEST(TdmsPeers, IncrementalMetaInformationSteps) {
       {6, {Rep({1, 2, 3}, 6), ch2_5, Rep({7, 8, 9, 10, 11}, 3)}},
   };
   for (const auto& tc : cases) {
-    auto path = Peer("totonga-tdms_tools/IncrementalMetaInformationExample_step" + std::to_string(tc.step) + ".tdms");
+    auto path = Peer("totonga-tdms_tools/IncrementalMetaInformationExample_step" +
+                     std::to_string(tc.step) + ".tdms");
     REQUIRE_PEER(path);
     tdms::File f = tdms::File::Open(path);
     ASSERT_EQ(f.channels().size(), tc.values.size()) << "step " << tc.step;
     for (std::size_t i = 0; i < tc.values.size(); ++i)
-      EXPECT_EQ(f.ReadChannel(i), tc.values[i]) << "step " << tc.step << " " << f.channels()[i].path;
+      EXPECT_EQ(f.ReadChannel(i), tc.values[i])
+          << "step " << tc.step << " " << f.channels()[i].path;
     EXPECT_EQ(f.channels()[0].path, "/'group'/'channel1'");
     EXPECT_EQ(f.channels()[0].properties["prop"], tc.step >= 3 ? "error" : "valid") << tc.step;
   }
@@ -158,7 +164,8 @@ TEST(TdmsPeers, NoTimeBaseNeedsSampleRate) {
     Read(path);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("step6.tdms: channel /'group'/'channel1' has no positive wf_increment"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("step6.tdms: channel /'group'/'channel1' has no positive wf_increment"));
     EXPECT_THAT(e.what(), HasSubstr("--rate-Hz, campaign key \"rate_Hz\""));
   }
   ImportOptions o;
@@ -197,8 +204,9 @@ TEST(TdmsPeers, IndexFileSegmentsAndClearError) {
   EXPECT_THAT(f.data_segment_offsets(), ElementsAre(0u, 4096u, 4257u));
   ASSERT_EQ(f.channels().size(), 1u);
   EXPECT_EQ(f.channels()[0].name, "Dev2/ai0");
-  EXPECT_THAT([&] { Read(path); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("TestData.tdms_index: this is a TDMS index file")));
+  EXPECT_THAT(
+      [&] { Read(path); },
+      ::testing::ThrowsMessage<Error>(HasSubstr("TestData.tdms_index: this is a TDMS index file")));
   // Same layout in data_ai's index.
   auto path2 = Peer("ni-nidaqmx-python/data_ai.tdms_index");
   REQUIRE_PEER(path2);
@@ -257,7 +265,8 @@ using testing_tdms::Segment;
 
 std::string WriteTemp(const std::vector<std::uint8_t>& bytes, const std::string& name) {
   auto p = std::filesystem::temp_directory_path() / ("roughvib_tdms_test_" + name);
-  std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  std::ofstream(p, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   return p.string();
 }
 
@@ -267,8 +276,10 @@ TEST(TdmsSynthetic, InterleavedMixedTypesBothEndians) {
     s.big_endian = be;
     s.interleaved = true;
     s.objects.push_back(Obj::Group("g", {{"load_N", 2.5}}));
-    s.objects.push_back(Obj::Channel("g", "a", tdms::DataType::kI16, 3, {{"wf_increment", 0.5}, {"unit_string", "mV"}}));
-    s.objects.push_back(Obj::Channel("g", "b", tdms::DataType::kDouble, 3, {{"wf_increment", 0.5}, {"wf_start_offset", 2.0}}));
+    s.objects.push_back(Obj::Channel("g", "a", tdms::DataType::kI16, 3,
+                                     {{"wf_increment", 0.5}, {"unit_string", "mV"}}));
+    s.objects.push_back(Obj::Channel("g", "b", tdms::DataType::kDouble, 3,
+                                     {{"wf_increment", 0.5}, {"wf_start_offset", 2.0}}));
     // rows: (a, b)
     for (int k = 0; k < 3; ++k) {
       s.raw.put<std::int16_t>(static_cast<std::int16_t>(-k * 1000), be);
@@ -319,7 +330,8 @@ TEST(TdmsSynthetic, UnsupportedScaleTypeNamesChannel) {
   s.raw.put(1.0, false);
   auto path = WriteTemp(s.bytes(), "thermo.tdms");
   EXPECT_THAT([&] { Read(path); },
-              ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("/'g'/'tc'"), HasSubstr("\"Thermocouple\" is not supported"))));
+              ::testing::ThrowsMessage<Error>(
+                  AllOf(HasSubstr("/'g'/'tc'"), HasSubstr("\"Thermocouple\" is not supported"))));
   std::filesystem::remove(path);
 }
 
@@ -372,7 +384,8 @@ TEST(TdmsSynthetic, CorruptStructureErrorsNameOffsetAndField) {
   };
   auto bad = good;
   bad[0] = 'X';
-  EXPECT_THAT(err(bad), HasSubstr("mem.tdms: segment 0 (lead-in at byte 0): lead-in tag is \"XDSm\", expected \"TDSm\" at byte offset 0"));
+  EXPECT_THAT(err(bad), HasSubstr("mem.tdms: segment 0 (lead-in at byte 0): lead-in tag is "
+                                  "\"XDSm\", expected \"TDSm\" at byte offset 0"));
   bad = good;
   bad[8] = 0x99;  // version
   EXPECT_THAT(err(bad), MatchesRegex(".*version [0-9]+, expected 4712 or 4713 at byte offset 8"));
@@ -394,7 +407,8 @@ TEST(TdmsSynthetic, CorruptStructureErrorsNameOffsetAndField) {
   // Raw-data index 0 without an earlier index.
   Segment r;
   r.objects.push_back(Obj::Reuse("g", "x"));
-  EXPECT_THAT(err(r.bytes()), HasSubstr("raw-data index 0 (same as previous) but no earlier index"));
+  EXPECT_THAT(err(r.bytes()),
+              HasSubstr("raw-data index 0 (same as previous) but no earlier index"));
   // A few trailing bytes (not a lead-in) are reported, not silently dropped.
   auto tail = good;
   tail.insert(tail.end(), {'T', 'D', 'S'});
@@ -404,10 +418,12 @@ TEST(TdmsSynthetic, CorruptStructureErrorsNameOffsetAndField) {
 
 TEST(TdmsSynthetic, ChunkedReadMatchesWholeRead) {
   Segment s;
-  s.objects.push_back(Obj::Channel("g", "x", tdms::DataType::kSingle, 1000, {{"wf_increment", 1.0}}));
+  s.objects.push_back(
+      Obj::Channel("g", "x", tdms::DataType::kSingle, 1000, {{"wf_increment", 1.0}}));
   s.objects.push_back(Obj::Channel("g", "y", tdms::DataType::kI8, 1000, {{"wf_increment", 1.0}}));
   for (int k = 0; k < 1000; ++k) s.raw.put<float>(k * 0.5f, false);
-  for (int k = 0; k < 1000; ++k) s.raw.put<std::int8_t>(static_cast<std::int8_t>(k % 100 - 50), false);
+  for (int k = 0; k < 1000; ++k)
+    s.raw.put<std::int8_t>(static_cast<std::int8_t>(k % 100 - 50), false);
   auto one = s.bytes();
   std::vector<std::uint8_t> file;
   for (int i = 0; i < 3; ++i) file.insert(file.end(), one.begin(), one.end());
@@ -431,9 +447,12 @@ TEST(TdmsSynthetic, ChunkedReadMatchesWholeRead) {
 
 TEST(TdmsSynthetic, StreamingPlanMatchesWholeRecord) {
   Segment s;
-  s.objects.push_back(Obj::Channel("g", "a", tdms::DataType::kI16, 5000, {{"wf_increment", 0.5}, {"unit_string", "mV"}}));
-  s.objects.push_back(Obj::Channel("g", "t", tdms::DataType::kSingle, 5000, {{"wf_increment", 0.5}, {"unit_string", "degC"}}));
-  for (int k = 0; k < 5000; ++k) s.raw.put<std::int16_t>(static_cast<std::int16_t>(k - 2500), false);
+  s.objects.push_back(Obj::Channel("g", "a", tdms::DataType::kI16, 5000,
+                                   {{"wf_increment", 0.5}, {"unit_string", "mV"}}));
+  s.objects.push_back(Obj::Channel("g", "t", tdms::DataType::kSingle, 5000,
+                                   {{"wf_increment", 0.5}, {"unit_string", "degC"}}));
+  for (int k = 0; k < 5000; ++k)
+    s.raw.put<std::int16_t>(static_cast<std::int16_t>(k - 2500), false);
   for (int k = 0; k < 5000; ++k) s.raw.put<float>(static_cast<float>(k) * 0.01f, false);
   auto bytes = s.bytes();
   tdms::File f = tdms::File::FromBytes(bytes, "plan.tdms");
@@ -458,9 +477,12 @@ TEST(TdmsSynthetic, StreamingPlanMatchesWholeRecord) {
 // Spellings the text importers knew before every importer shared one unit table (io/units.h).
 TEST(TdmsSynthetic, UnitsFormerlyKnownToTextImportersOnly) {
   Segment s;
-  s.objects.push_back(Obj::Channel("g", "tach", tdms::DataType::kDouble, 2, {{"wf_increment", 0.5}, {"unit_string", "RPM"}}));
-  s.objects.push_back(Obj::Channel("g", "gap", tdms::DataType::kDouble, 2, {{"wf_increment", 0.5}, {"unit_string", "mil\r\n"}}));
-  s.objects.push_back(Obj::Channel("g", "x", tdms::DataType::kDouble, 2, {{"wf_increment", 0.5}, {"unit_string", "furlong"}}));
+  s.objects.push_back(Obj::Channel("g", "tach", tdms::DataType::kDouble, 2,
+                                   {{"wf_increment", 0.5}, {"unit_string", "RPM"}}));
+  s.objects.push_back(Obj::Channel("g", "gap", tdms::DataType::kDouble, 2,
+                                   {{"wf_increment", 0.5}, {"unit_string", "mil\r\n"}}));
+  s.objects.push_back(Obj::Channel("g", "x", tdms::DataType::kDouble, 2,
+                                   {{"wf_increment", 0.5}, {"unit_string", "furlong"}}));
   for (double v : {3000.0, 3600.0, 2.0, 4.0, 1.0, 2.0}) s.raw.put<double>(v, false);
   auto bytes = s.bytes();
   Record r = tdms::ReadRecordFromFile(tdms::File::FromBytes(bytes, "units.tdms"), {});
@@ -470,9 +492,11 @@ TEST(TdmsSynthetic, UnitsFormerlyKnownToTextImportersOnly) {
   EXPECT_THAT(r.channel("tach").samples, ElementsAre(DoubleEq(50), DoubleEq(60)));
   EXPECT_EQ(r.channel("gap").unit, "m");  // a line end after the unit is trimmed
   EXPECT_DOUBLE_EQ(r.channel("gap").samples[1], 4 * 25.4e-6);
-  EXPECT_EQ(r.channel("x").unit, "");     // unknown: kept as stored, with a warning
+  EXPECT_EQ(r.channel("x").unit, "");  // unknown: kept as stored, with a warning
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_EQ(r.warnings[0], "units.tdms: channel /'g'/'x': unit \"furlong\" not recognised; samples kept as stored, unit left empty");
+  EXPECT_EQ(r.warnings[0],
+            "units.tdms: channel /'g'/'x': unit \"furlong\" not recognised; samples kept as "
+            "stored, unit left empty");
 }
 
 TEST(TdmsSynthetic, SniffByContent) {
@@ -506,24 +530,28 @@ std::vector<std::uint8_t> StampedFile(const std::vector<double>& t_rel, bool be)
       s.raw.put<std::int64_t>(sec0 + static_cast<std::int64_t>(whole), false);
     }
   }
-  for (std::size_t k = 0; k < n; ++k) s.raw.put<double>(t_rel[k], be);  // x = t: resampling is exact
+  for (std::size_t k = 0; k < n; ++k)
+    s.raw.put<double>(t_rel[k], be);  // x = t: resampling is exact
   return s.bytes();
 }
 
 TEST(TdmsSynthetic, TimeStampChannelIsTheTimeBase) {
   for (bool be : {false, true}) {
     std::vector<double> t;
-    for (int k = 0; k < 400; ++k) t.push_back(0.5 + 0.01 * k + (k % 4 == 1 ? 0.002 : k % 4 == 3 ? -0.002 : 0.0));
+    for (int k = 0; k < 400; ++k)
+      t.push_back(0.5 + 0.01 * k + (k % 4 == 1 ? 0.002 : k % 4 == 3 ? -0.002 : 0.0));
     auto path = WriteTemp(StampedFile(t, be), be ? "stamps_be.tdms" : "stamps_le.tdms");
     Record r = Read(path);
     ASSERT_EQ(r.channels.size(), 1u) << "the timestamp channel is the time base, not a channel";
     const Channel& x = r.channel("x");
     // The +-2 ms pattern (0, +a, 0, -a, ...) correlates with i: it tilts the least-squares line by
-    // 2a (n/4) / (n (n^2 - 1)/12) = 7.5e-8 s per step and shifts t0 by ~1.5e-5 s; bounds twice that.
+    // 2a (n/4) / (n (n^2 - 1)/12) = 7.5e-8 s per step and shifts t0 by ~1.5e-5 s; bounds twice
+    // that.
     EXPECT_NEAR(x.dt_s, 0.01, 1.5e-7);
-    EXPECT_NEAR(x.t0_s, 0.0, 3e-5);   // counted from the first stamp (0.5 s after 13:09:42)
+    EXPECT_NEAR(x.t0_s, 0.0, 3e-5);  // counted from the first stamp (0.5 s after 13:09:42)
     EXPECT_EQ(x.attributes.at("start_time"), "2019-12-27T13:09:42.500000Z");
-    EXPECT_NEAR(x.attributes.at("time_jitter_max_s").get<double>(), 0.002, 3e-5);  // a, plus the tilt
+    EXPECT_NEAR(x.attributes.at("time_jitter_max_s").get<double>(), 0.002,
+                3e-5);  // a, plus the tilt
     EXPECT_EQ(x.attributes.at("time_base_from"), "timestamp channel /'Wagon'/'Time'");
     std::filesystem::remove(path);
   }
@@ -531,11 +559,13 @@ TEST(TdmsSynthetic, TimeStampChannelIsTheTimeBase) {
 
 TEST(TdmsSynthetic, IrregularTimeStampsNeedResample) {
   std::vector<double> t;
-  for (int k = 0; k < 100; ++k) t.push_back(0.01 * (k < 50 ? k : k + 1));  // one sample lost at k = 50
+  for (int k = 0; k < 100; ++k)
+    t.push_back(0.01 * (k < 50 ? k : k + 1));  // one sample lost at k = 50
   auto path = WriteTemp(StampedFile(t, false), "stamps_gap.tdms");
   EXPECT_THAT([&] { Read(path); },
-              ::testing::ThrowsMessage<Error>(::testing::AllOf(HasSubstr("stamps_gap.tdms: timestamp channel /'Wagon'/'Time', value "),
-                                         HasSubstr("time is not uniform"), HasSubstr("--resample"))));
+              ::testing::ThrowsMessage<Error>(::testing::AllOf(
+                  HasSubstr("stamps_gap.tdms: timestamp channel /'Wagon'/'Time', value "),
+                  HasSubstr("time is not uniform"), HasSubstr("--resample"))));
   ImportOptions o;
   o.resample = true;
   Record r = Read(path, o);
@@ -558,7 +588,8 @@ namespace {
 // the peers' files go through the same entry point.
 TEST(TdmsFuzzRegressions, ReplayCommittedInputsAndPeers) {
   std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/tdms"))
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/tdms"))
     files.push_back(e.path().string());
   for (const char* p : {"adamreeve-npTDMS/raw1.tdms", "ni-nidaqmx-python/data_ai.tdms"})
     if (std::filesystem::exists(Peer(p))) files.push_back(Peer(p));
@@ -570,4 +601,3 @@ TEST(TdmsFuzzRegressions, ReplayCommittedInputsAndPeers) {
 }
 }  // namespace
 }  // namespace roughvib::io
-

@@ -40,11 +40,16 @@ struct Obj {
   tdms::DataType type = tdms::DataType::kDouble;
   std::uint64_t values = 0;
   Props props;
-  static Obj Group(const std::string& g, Props p = {}) { return {kNoData, "/'" + g + "'", {}, 0, std::move(p)}; }
-  static Obj Channel(const std::string& g, const std::string& c, tdms::DataType t, std::uint64_t n, Props p = {}) {
+  static Obj Group(const std::string& g, Props p = {}) {
+    return {kNoData, "/'" + g + "'", {}, 0, std::move(p)};
+  }
+  static Obj Channel(const std::string& g, const std::string& c, tdms::DataType t, std::uint64_t n,
+                     Props p = {}) {
     return {kIndex, "/'" + g + "'/'" + c + "'", t, n, std::move(p)};
   }
-  static Obj Reuse(const std::string& g, const std::string& c) { return {kReuse, "/'" + g + "'/'" + c + "'", {}, 0, {}}; }
+  static Obj Reuse(const std::string& g, const std::string& c) {
+    return {kReuse, "/'" + g + "'/'" + c + "'", {}, 0, {}};
+  }
 };
 
 struct Segment {

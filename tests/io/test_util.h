@@ -12,17 +12,21 @@
 
 namespace roughvib::io::test {
 
-inline std::string Peer(const std::string& rel) { return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel; }
+inline std::string Peer(const std::string& rel) {
+  return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel;
+}
 
-#define REQUIRE_PEER(path)                                                                  \
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "peer file " << path << " absent (../shared not mounted)"
+#define REQUIRE_PEER(path)            \
+  if (!std::filesystem::exists(path)) \
+  GTEST_SKIP() << "peer file " << path << " absent (../shared not mounted)"
 
 // A fresh temporary directory, removed with the object.
 class TempDir {
  public:
   TempDir() {
     std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("roughvib-io-test-" + std::to_string(rd()) + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("roughvib-io-test-" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() { std::filesystem::remove_all(path_); }

@@ -26,10 +26,10 @@ TEST(Uff58, AsciiMicrophone) {
   EXPECT_EQ(h["id1"], "Mic 01.0Scalar");
   EXPECT_EQ(h["rsp_dir"], 1);
   EXPECT_EQ(h["func_type"], 1);
-  EXPECT_EQ(c.samples.size(), 79292u);     // len(data) == num_pts
+  EXPECT_EQ(c.samples.size(), 79292u);  // len(data) == num_pts
   EXPECT_EQ(c.samples.front(), -1.47553E-02);
   EXPECT_EQ(c.samples.back(), -4.31469E-03);
-  EXPECT_EQ(c.t0_s, 0.0);                  // x == arange(num_pts) * dx
+  EXPECT_EQ(c.t0_s, 0.0);  // x == arange(num_pts) * dx
   EXPECT_EQ(c.dt_s, 1.52588E-05);
   EXPECT_EQ(c.unit, "Pa");
   // Computed (manifest): sum 5.71504 of the values as printed (5 significant digits each).
@@ -95,10 +95,10 @@ TEST(Uff58, ComplexLatin1Header) {
   ASSERT_EQ(re.samples.size(), 6u);
   EXPECT_EQ(re.samples[0], 0.407994);  // pyuff: data[0] == 0.407994+0j
   EXPECT_EQ(im.samples[0], 0.0);
-  EXPECT_EQ(re.samples[5], 3.75037);   // data[-1] == 3.75037+2.93363j
+  EXPECT_EQ(re.samples[5], 3.75037);  // data[-1] == 3.75037+2.93363j
   EXPECT_EQ(im.samples[5], 2.93363);
   EXPECT_EQ(re.t0_s, 0.0);
-  EXPECT_EQ(re.dt_s, 0.195313);        // frequency abscissa, said so in attributes
+  EXPECT_EQ(re.dt_s, 0.195313);  // frequency abscissa, said so in attributes
   EXPECT_TRUE(re.attributes.contains("abscissa"));
 }
 
@@ -151,7 +151,8 @@ TEST(Uff58, Dataset1858AloneIsSkippedCleanly) {
   const std::string f = Peer("ladisk-pyuff/1858.uff");
   REQUIRE_PEER(f);
   EXPECT_EQ(DetectFormat(f), "uff58");
-  ExpectError([&] { ReadRecord(f); }, "1858.uff: no dataset 58/58b found \\(2 other datasets skipped\\)");
+  ExpectError([&] { ReadRecord(f); },
+              "1858.uff: no dataset 58/58b found \\(2 other datasets skipped\\)");
 }
 
 // 58b for both byte orders and both precisions, from the ASCII sample's header and values.
@@ -160,7 +161,8 @@ std::string Make58b(int byte_order, int ord_type, const std::vector<double>& v) 
   std::string bin;
   for (double x : v) {
     unsigned char b[8];
-    if (dbl) std::memcpy(b, &x, 8);
+    if (dbl)
+      std::memcpy(b, &x, 8);
     else {
       const float f = static_cast<float>(x);
       std::memcpy(b, &f, 4);
@@ -170,9 +172,11 @@ std::string Make58b(int byte_order, int ord_type, const std::vector<double>& v) 
     bin.append(reinterpret_cast<char*>(b), n);
   }
   char id[128];
-  std::snprintf(id, sizeof id, "    58b%6d%6d%12d%12zu%6d%6d%12d%12d\n", byte_order, 2, 11, bin.size(), 0, 0, 0, 0);
+  std::snprintf(id, sizeof id, "    58b%6d%6d%12d%12zu%6d%6d%12d%12d\n", byte_order, 2, 11,
+                bin.size(), 0, 0, 0, 0);
   char r7[128];
-  std::snprintf(r7, sizeof r7, "%10d%10zu%10d%13.5E%13.5E%13.5E\n", ord_type, v.size(), 1, 0.0, 1e-3, 0.0);
+  std::snprintf(r7, sizeof r7, "%10d%10zu%10d%13.5E%13.5E%13.5E\n", ord_type, v.size(), 1, 0.0,
+                1e-3, 0.0);
   return std::string("    -1\n") + id + "gap\nNONE\nNONE\nNONE\nNONE\n" +
          "    1         0    0         0 NONE               0   0 NONE               0   0\n" + r7 +
          "        17    0    0    0 Time                 s                   \n"
@@ -192,7 +196,8 @@ TEST(Uff58, BinaryEveryByteOrderAndPrecision) {
       EXPECT_EQ(c.attributes["uff58"]["byte_order"], bo == 1 ? "little" : "big");
       ASSERT_EQ(c.samples.size(), v.size());
       for (std::size_t k = 0; k < v.size(); ++k) {
-        const double want = (ord == 4 ? v[k] : static_cast<double>(static_cast<float>(v[k]))) / 1e6;  // um -> m, one rounding
+        const double want = (ord == 4 ? v[k] : static_cast<double>(static_cast<float>(v[k]))) /
+                            1e6;  // um -> m, one rounding
         EXPECT_EQ(c.samples[k], want) << "byte order " << bo << " ord type " << ord << " k " << k;
       }
       EXPECT_EQ(c.dt_s, 1e-3);
@@ -216,14 +221,16 @@ TEST(Uff58, OrdinateUnitFormerlyKnownToBinaryImportersOnly) {
 TEST(Uff58, TruncatedBinaryNamesByteOffset) {
   std::string s = Make58b(1, 4, {1, 2, 3, 4});
   s.resize(s.size() - 7 - 9);  // cut the delimiter and part of the last value
-  ExpectError([&] { ParseUff58(s, "cut.uff", {}); },
-              "cut.uff: byte offset [0-9]+: truncated 58b data: header says 32 bytes, file holds 23");
+  ExpectError(
+      [&] { ParseUff58(s, "cut.uff", {}); },
+      "cut.uff: byte offset [0-9]+: truncated 58b data: header says 32 bytes, file holds 23");
 }
 
 TEST(Uff58, UnsupportedPrecisionIsAnError) {
   std::string s = Make58b(1, 4, {1, 2});
   s.replace(s.find("    58b     1     2"), 19, "    58b     1     1");
-  ExpectError([&] { ParseUff58(s, "vax.uff", {}); }, "vax.uff:2: 58b floating-point format 1 is not supported");
+  ExpectError([&] { ParseUff58(s, "vax.uff", {}); },
+              "vax.uff:2: 58b floating-point format 1 is not supported");
 }
 
 TEST(Uff58, TruncatedAscii) {
@@ -231,9 +238,11 @@ TEST(Uff58, TruncatedAscii) {
   REQUIRE_PEER(f);
   std::string s = internal::ReadFile(f);
   std::string at_line = s.substr(0, s.rfind('\n', s.size() / 2) + 1);
-  ExpectError([&] { ParseUff58(at_line, "half.uff", {}); }, "half.uff:[0-9]+: dataset 58 data not closed by .*truncated");
+  ExpectError([&] { ParseUff58(at_line, "half.uff", {}); },
+              "half.uff:[0-9]+: dataset 58 data not closed by .*truncated");
   s.resize(s.size() / 2 + 5);  // possibly mid-value
-  ExpectError([&] { ParseUff58(s, "half.uff", {}); }, "half.uff:[0-9]+: (data value [0-9]: .* is not a number|dataset 58 data not closed)");
+  ExpectError([&] { ParseUff58(s, "half.uff", {}); },
+              "half.uff:[0-9]+: (data value [0-9]: .* is not a number|dataset 58 data not closed)");
 }
 
 }  // namespace

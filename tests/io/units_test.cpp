@@ -93,8 +93,8 @@ TEST(Units, SpellingsOfBothFormerTablesWithTheirFactors) {
 
 TEST(Units, TrimsBlanksAndNulsCaseMatters) {
   EXPECT_EQ(ToSi(" mm\t")->scale, 1e-3);
-  EXPECT_EQ(ToSi("mV\r\n")->si_unit, "V");                     // a line end (TDMS strings)
-  EXPECT_EQ(ToSi(std::string("um\0\0", 4))->scale, 1e-6);       // NUL padding (MDF, TDMS)
+  EXPECT_EQ(ToSi("mV\r\n")->si_unit, "V");                 // a line end (TDMS strings)
+  EXPECT_EQ(ToSi(std::string("um\0\0", 4))->scale, 1e-6);  // NUL padding (MDF, TDMS)
   EXPECT_FALSE(ToSi("Mm"));
   EXPECT_FALSE(ToSi("G"));
   EXPECT_FALSE(ToSi(""));
@@ -151,13 +151,17 @@ TEST(Units, CsvUnknownUnitKeptAsWrittenAndTimeColumnChecked) {
   const Record r = Csv("time_s,x [furlong]\n0,1\n1,2\n");
   EXPECT_EQ(r.channels[0].unit, "furlong");
   EXPECT_EQ(r.channels[0].si_scale, 1.0);
-  ExpectError([] { Csv("time,x\nkV,um\n0,1\n1,2\n"); }, "run.csv:2: time column unit \"kV\" is not a unit of time");
+  ExpectError([] { Csv("time,x\nkV,um\n0,1\n1,2\n"); },
+              "run.csv:2: time column unit \"kV\" is not a unit of time");
 }
 
 TEST(Units, LvmFormerlyBinaryOnlySpellings) {
   const std::string text =
-      "LabVIEW Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***\t\n\n"
-      "Channels\t3\t\t\nY_Unit_Label\tVolt\tAmps\tHz\t\nDelta_X\t0.5\t0.5\t0.5\t\n***End_of_Header***\t\t\t\t\n"
+      "LabVIEW "
+      "Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***"
+      "\t\n\n"
+      "Channels\t3\t\t\nY_Unit_Label\tVolt\tAmps\tHz\t\nDelta_X\t0.5\t0.5\t0.5\t\n***End_of_Header*"
+      "**\t\t\t\t\n"
       "X_Value\tu\ti\tf\tComment\n\t1\t2\t3\n\t4\t5\t6\n";
   const Record r = ParseLvm(text, "mem.lvm", {});
   EXPECT_EQ(r.channel("u").unit, "V");

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "io/formats/readers.h"
 #include "common/errors.h"
+#include "io/formats/readers.h"
 #include "test_util.h"
 
 namespace roughvib::io {
@@ -17,12 +17,17 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-std::string Wav(const std::string& f) { return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/scipy-scipy/" + f; }
+std::string Wav(const std::string& f) {
+  return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/scipy-scipy/" + f;
+}
 
-#define REQUIRE_PEER(path) \
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
+#define REQUIRE_PEER(path)            \
+  if (!std::filesystem::exists(path)) \
+  GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
-Record Read(const std::string& path, const ImportOptions& o = {}) { return WavFormat().read(path, o); }
+Record Read(const std::string& path, const ImportOptions& o = {}) {
+  return WavFormat().read(path, o);
+}
 
 // Full-scale value of a raw integer left-justified in a 32- or 64-bit word (scipy's convention).
 double Fs32(double v) { return v / 2147483648.0; }
@@ -78,11 +83,14 @@ TEST(WavPeers, EarlyEofWithDataWarns) {
 TEST(WavPeers, CorruptFilesGiveClearErrors) {
   auto p = Wav("test-44100Hz-le-1ch-4bytes-early-eof-no-data.wav");
   REQUIRE_PEER(p);
-  EXPECT_THAT([&] { Read(p); }, ThrowsMessage<Error>(HasSubstr("unexpected end of file: no data chunk after chunk 'fact' at byte offset 72")));
+  EXPECT_THAT([&] { Read(p); },
+              ThrowsMessage<Error>(HasSubstr(
+                  "unexpected end of file: no data chunk after chunk 'fact' at byte offset 72")));
   EXPECT_THAT([&] { Read(Wav("test-44100Hz-le-1ch-4bytes-incomplete-chunk.wav")); },
               ThrowsMessage<Error>(HasSubstr("incomplete chunk ID 'f'")));
-  EXPECT_THAT([&] { Read(Wav("test-8000Hz-le-3ch-5S-24bit-inconsistent.wav")); },
-              ThrowsMessage<Error>(HasSubstr("header is invalid: blockAlign 4 but 3 channels x 3 bytes")));
+  EXPECT_THAT(
+      [&] { Read(Wav("test-8000Hz-le-3ch-5S-24bit-inconsistent.wav")); },
+      ThrowsMessage<Error>(HasSubstr("header is invalid: blockAlign 4 but 3 channels x 3 bytes")));
   EXPECT_THAT([&] { Read(Wav("test-8000Hz-le-1ch-1byte-ulaw.wav")); },
               ThrowsMessage<Error>(HasSubstr("unsupported wave format MULAW")));
 }
@@ -91,11 +99,16 @@ TEST(WavPeers, CorruptFilesGiveClearErrors) {
 // printed its own warning to stderr. Without a container header the file is refused in one line.
 TEST(WavDamage, NoContainerHeaderIsRefusedBeforeLibsndfile) {
   test::TempDir d;
-  std::string bytes("\xff\xff" "FX\0\0\0R" "WAVEfmt ", 16);
+  std::string bytes(
+      "\xff\xff"
+      "FX\0\0\0R"
+      "WAVEfmt ",
+      16);
   bytes += std::string(64, '\x40');
   const std::string p = d.File("m30.wav", bytes);
-  EXPECT_THAT([&] { Read(p); }, ThrowsMessage<Error>(HasSubstr(
-      "m30.wav: no audio container header: the file starts with '\\xff\\xffFX' (expected RIFF")));
+  EXPECT_THAT([&] { Read(p); },
+              ThrowsMessage<Error>(HasSubstr("m30.wav: no audio container header: the file starts "
+                                             "with '\\xff\\xffFX' (expected RIFF")));
 }
 
 TEST(WavPeers, Unsigned8Bit) {
@@ -134,7 +147,8 @@ TEST(WavPeers, Float32BothEndians) {
   Record be = Read(Wav("test-44100Hz-2ch-32bit-float-be.wav"));
   for (int c = 0; c < 2; ++c) {
     ASSERT_EQ(be.channels[c].samples.size(), 441u);
-    for (std::size_t k = 0; k < 441; ++k) EXPECT_NEAR(be.channels[c].samples[k], r.channels[c].samples[k], 6e-8) << k;
+    for (std::size_t k = 0; k < 441; ++k)
+      EXPECT_NEAR(be.channels[c].samples[k], r.channels[c].samples[k], 6e-8) << k;
   }
 }
 
@@ -199,7 +213,8 @@ TEST(WavPeers, TwentyFourBitAllContainers) {
     Record r = Read(Wav(f));
     ASSERT_EQ(r.channels.size(), 3u) << f;
     for (int k = 0; k < 5; ++k)
-      for (int c = 0; c < 3; ++c) EXPECT_EQ(r.channels[c].samples.at(k), Fs32(want[k][c])) << f << " " << k << "," << c;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(r.channels[c].samples.at(k), Fs32(want[k][c])) << f << " " << k << "," << c;
   }
 }
 
@@ -267,7 +282,9 @@ TEST(WavCalibration, FullScaleTimesCalibrationInSi) {
   EXPECT_EQ(r.channels[0].unit, "m");
   EXPECT_DOUBLE_EQ(r.channels[0].si_scale, 50 * 0.0254);
   o.calibration_unit = "furlong";
-  EXPECT_THAT([&] { Read(p, o); }, ThrowsMessage<Error>(HasSubstr("calibration unit \"furlong\" is not a unit roughvib knows")));
+  EXPECT_THAT(
+      [&] { Read(p, o); },
+      ThrowsMessage<Error>(HasSubstr("calibration unit \"furlong\" is not a unit roughvib knows")));
   o.calibration = 0;
   o.calibration_unit = "m";
   EXPECT_THROW(Read(p, o), Error);

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "common/errors.h"
 
@@ -150,7 +150,7 @@ TEST(ClosedForm, ExactOrbitSatisfiesMomentumBalances) {
   const double phidot = *r.phidot_E_exact_rad_s;
   ImpactStart s{phi, -xdot, -phidot};
   const double I = (1 + p.eps) * CompressionImpulse(s, m, J, rr, r.v_v_m_s);
-  EXPECT_NEAR(I * std::cos(phi), m * (xdot - (-xdot)), 1e-12 * m * xdot);   // Eq. (17)
+  EXPECT_NEAR(I * std::cos(phi), m * (xdot - (-xdot)), 1e-12 * m * xdot);         // Eq. (17)
   EXPECT_NEAR(-rr * I, J * (phidot - (-phidot)), 1e-12 * J * std::fabs(phidot));  // Eq. (18)
   const double T = 1.0 / *r.f_c_exact_Hz;
   EXPECT_NEAR(m * xdot - p.load_N * T, -m * xdot, 1e-12 * m * xdot);  // Eq. (19)
@@ -190,8 +190,8 @@ TEST(ClosedForm, WidthHasNoInfluenceOnFrequencies) {
 
 TEST(ClosedForm, Eq21MultipleRootsTakesSmallest) {
   // With 36 k_r^2 < 1 + k_l^2 the right side of Eq. (21) is not monotone and three roots can
-  // exist. k_r = 0.02, k_l = 0 (three roots for Lambda in about [1.4, 2.3]): scan xi for a three-root case and check the smallest is
-  // taken and every root zeroes the scaled equation.
+  // exist. k_r = 0.02, k_l = 0 (three roots for Lambda in about [1.4, 2.3]): scan xi for a
+  // three-root case and check the smallest is taken and every root zeroes the scaled equation.
   SliderParameters p = Corrected();
   p.kr = 0.02;
   p.kl = 0.0;

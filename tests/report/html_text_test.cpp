@@ -12,7 +12,8 @@ namespace {
 
 TEST(HtmlNum, IsFormatNumberForFiniteValues) {
   for (double v : {0.0, -0.0, 1.0, 1234.5678, -0.000012345, 6.02e23, 1e-300})
-    for (int significant : {2, 3, 4, 6, 10}) EXPECT_EQ(Num(v, significant), FormatNumber(v, significant)) << v;
+    for (int significant : {2, 3, 4, 6, 10})
+      EXPECT_EQ(Num(v, significant), FormatNumber(v, significant)) << v;
   EXPECT_EQ(Num(1234.5678, 4), "1235");
   EXPECT_EQ(Num(0.000012345, 3), "1.23e-05");
 }
@@ -33,7 +34,8 @@ TEST(HtmlNumInterval, ShowsTheWidthAndGivesTheValueTheSameDecimals) {
   e = NumInterval(1.68012, 1.68234, 3);
   EXPECT_EQ(e.lo + " to " + e.hi, "1.6801 to 1.6823");
   e = NumInterval(0.0426774, 0.0427293, 4);  // kappa: width 5.2e-5 shown to two digits
-  EXPECT_EQ(e.lo + " to " + e.hi + " around " + e.Value(0.0427033), "0.042677 to 0.042729 around 0.042703");
+  EXPECT_EQ(e.lo + " to " + e.hi + " around " + e.Value(0.0427033),
+            "0.042677 to 0.042729 around 0.042703");
   e = NumInterval(150.2, 310.7, 3);  // a wide interval keeps the minimum of 3 digits
   EXPECT_EQ(e.lo + " to " + e.hi, "150 to 311");
   e = NumInterval(1.2e-7, 1.3e-7, 3);  // tiny: %g form

@@ -38,7 +38,8 @@ TEST(SvgRange, EmptyBecomesUnitSingleValueWidensByItsSize) {
 TEST(SvgPlot, LinearTicksAreOneTwoFiveSteps) {
   // 0..6: about six ticks of 1; labels at the ticks.
   const std::string svg = Plot(0, 6, 0, 1, "x [s]", "y <m>").Svg();
-  for (const char* label : {">0</text>", ">3</text>", ">6</text>"}) EXPECT_NE(svg.find(label), std::string::npos) << label;
+  for (const char* label : {">0</text>", ">3</text>", ">6</text>"})
+    EXPECT_NE(svg.find(label), std::string::npos) << label;
   EXPECT_NE(svg.find("y &lt;m&gt;"), std::string::npos);  // axis labels escaped
 }
 
@@ -124,17 +125,19 @@ TEST(SvgPlot, MarkLabelsThatWouldOverprintGoToTheNextRow) {
 TEST(SvgPlot, VBandShadesTheClippedRange) {
   Plot p(0, 100, 0, 1, "f", "a");
   p.VBand(50, 1000, "#2ca02c", "analysis band");  // clipped to 50..100
-  p.VBand(200, 300, "#2ca02c", "outside");         // not drawn
+  p.VBand(200, 300, "#2ca02c", "outside");        // not drawn
   const std::string svg = p.Svg();
   EXPECT_EQ(Count(svg, "fill-opacity=\"0.10\""), 1);
-  EXPECT_NE(svg.find("width=\"275\" height=\"255\" fill=\"#2ca02c\""), std::string::npos);  // (100-50)/100 * 550 px
+  EXPECT_NE(svg.find("width=\"275\" height=\"255\" fill=\"#2ca02c\""),
+            std::string::npos);  // (100-50)/100 * 550 px
   EXPECT_NE(svg.find(">analysis band</text>"), std::string::npos);
   EXPECT_EQ(svg.find(">outside</text>"), std::string::npos);
 }
 
 TEST(SvgFigure, WrapsSvgWithKindAndCaption) {
   EXPECT_EQ(Figure("spectrum", "<svg/>", "cap"),
-            "<figure class=\"plot\" data-kind=\"spectrum\"><svg/><figcaption>cap</figcaption></figure>\n");
+            "<figure class=\"plot\" "
+            "data-kind=\"spectrum\"><svg/><figcaption>cap</figcaption></figure>\n");
 }
 
 }  // namespace

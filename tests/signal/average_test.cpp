@@ -22,7 +22,8 @@ TEST(SpectrumAverager, MeanAndStdMatchNumpy) {
   }
   const auto res = avg.Result();
   EXPECT_EQ(res.count, 30u);
-  const auto ref = testing::RunScipy(all, "a = x.reshape(30, -1)\nout(a.mean(0), a.std(0, ddof=1))");
+  const auto ref =
+      testing::RunScipy(all, "a = x.reshape(30, -1)\nout(a.mean(0), a.std(0, ddof=1))");
   const std::size_t nb = res.mean.size();
   ASSERT_EQ(ref.size(), 2 * nb);
   for (std::size_t k = 0; k < nb; ++k) {

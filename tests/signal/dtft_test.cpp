@@ -18,7 +18,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-internal::DtftSums DirectSums(const std::vector<double>& x, const std::vector<double>& w, double omega, double c) {
+internal::DtftSums DirectSums(const std::vector<double>& x, const std::vector<double>& w,
+                              double omega, double c) {
   internal::DtftSums s;
   for (std::size_t k = 0; k < x.size(); ++k) {
     const double t = static_cast<double>(k) - c;
@@ -42,8 +43,11 @@ TEST(DtftSums, MatchDirectEvaluation) {
       for (const double c : {0.0, 0.5 * static_cast<double>(n - 1), -12345.0}) {
         for (const bool windowed : {false, true}) {
           const auto ref = DirectSums(x, windowed ? w : std::vector<double>{}, omega, c);
-          const auto got = internal::Sums(x, windowed ? std::span<const double>(w) : std::span<const double>{}, omega, c, true);
-          const auto y0 = internal::Sums(x, windowed ? std::span<const double>(w) : std::span<const double>{}, omega, c, false);
+          const auto got = internal::Sums(
+              x, windowed ? std::span<const double>(w) : std::span<const double>{}, omega, c, true);
+          const auto y0 =
+              internal::Sums(x, windowed ? std::span<const double>(w) : std::span<const double>{},
+                             omega, c, false);
           // Rounding of n-term sums of O(1) terms with phasor drift < 1e-13 per term: relative
           // to the sum of |terms| (sqrt(n) sigma for the noise), 1e-12 holds with margin.
           double a0 = 0, a1 = 0, a2 = 0;
@@ -72,7 +76,8 @@ TEST(LeakageEnvelope, ClosedFormMatchesTheWindowsDtft) {
     const std::vector<double> w = MakeWindow(type, 1024);
     auto resp = [&](double d) {
       std::complex<double> s;
-      for (std::size_t k = 0; k < w.size(); ++k) s += w[k] * std::polar(1.0, -2 * kPi * d * static_cast<double>(k) / 1024.0);
+      for (std::size_t k = 0; k < w.size(); ++k)
+        s += w[k] * std::polar(1.0, -2 * kPi * d * static_cast<double>(k) / 1024.0);
       return std::abs(s);
     };
     const double w0 = resp(0.0);
@@ -80,7 +85,8 @@ TEST(LeakageEnvelope, ClosedFormMatchesTheWindowsDtft) {
       double ref = 0;
       for (int j = node - 4; j <= node + 4; ++j) ref = std::max(ref, resp(std::abs(j) / 8.0) / w0);
       // 1e-13 absolute: the closed form and the direct sum differ by the rounding of 1024 terms.
-      EXPECT_NEAR(internal::LeakageEnvelope(type, node / 8.0), ref, 1e-13) << WindowName(type) << " d = " << node / 8.0;
+      EXPECT_NEAR(internal::LeakageEnvelope(type, node / 8.0), ref, 1e-13)
+          << WindowName(type) << " d = " << node / 8.0;
     }
   }
 }
@@ -89,13 +95,15 @@ TEST(Window, LongWindowRecurrenceMatchesCosines) {
   // Beyond kExactWindowMax the samples come from a rotation and the Chebyshev recurrence: within
   // 1e-14 of the cosine formula (the header's promise).
   const std::size_t n = 3 * kExactWindowMax + 17;
-  for (const WindowType type : {WindowType::kHann, WindowType::kBlackmanHarris, WindowType::kFlatTop}) {
+  for (const WindowType type :
+       {WindowType::kHann, WindowType::kBlackmanHarris, WindowType::kFlatTop}) {
     const std::vector<double> w = MakeWindow(type, n);
     const std::vector<double> a = WindowCoefficients(type);
     double worst = 0;
     for (std::size_t i = 0; i < n; i += 7) {
       double v = a[0], sign = -1;
-      for (std::size_t k = 1; k < a.size(); ++k, sign = -sign) v += sign * a[k] * std::cos(2 * kPi * static_cast<double>(k * i) / static_cast<double>(n));
+      for (std::size_t k = 1; k < a.size(); ++k, sign = -sign)
+        v += sign * a[k] * std::cos(2 * kPi * static_cast<double>(k * i) / static_cast<double>(n));
       worst = std::max(worst, std::abs(w[i] - v));
     }
     EXPECT_LT(worst, 1e-14) << WindowName(type);

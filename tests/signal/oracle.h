@@ -12,8 +12,9 @@
 namespace roughvib::signal::testing {
 
 inline bool HaveScipy() {
-  static const bool ok = std::filesystem::exists("/usr/bin/python3") &&
-                         std::system("/usr/bin/python3 -c 'import scipy.signal' >/dev/null 2>&1") == 0;
+  static const bool ok =
+      std::filesystem::exists("/usr/bin/python3") &&
+      std::system("/usr/bin/python3 -c 'import scipy.signal' >/dev/null 2>&1") == 0;
   return ok;
 }
 
@@ -21,12 +22,14 @@ inline bool HaveScipy() {
 inline std::vector<double> RunScipy(const std::vector<double>& data, const std::string& script) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path();
-  const std::string stem = "roughvib_signal_oracle_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string stem =
+      "roughvib_signal_oracle_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const auto bin = dir / (stem + ".bin");
   const auto py = dir / (stem + ".py");
   {
     std::ofstream f(bin, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(double)));
+    f.write(reinterpret_cast<const char*>(data.data()),
+            static_cast<std::streamsize>(data.size() * sizeof(double)));
   }
   {
     std::ofstream f(py);
@@ -35,7 +38,8 @@ inline std::vector<double> RunScipy(const std::vector<double>& data, const std::
       << "x = np.fromfile('" << bin.string() << "', dtype=np.float64)\n"
       << "def out(*arrs):\n"
       << "    for a in arrs:\n"
-      << "        for v in np.atleast_1d(np.asarray(a, dtype=float)).ravel(): print(repr(float(v)))\n"
+      << "        for v in np.atleast_1d(np.asarray(a, dtype=float)).ravel(): "
+         "print(repr(float(v)))\n"
       << script << "\n";
   }
   std::vector<double> result;

@@ -25,7 +25,8 @@ SpectralPeak Peak(double f, double amp, double sigma = 0.01) {
 }
 
 TEST(SpindleOrders, PeaksNearIntegerOrdersAreLabelled) {
-  std::vector<SpectralPeak> peaks{Peak(60.3, 1), Peak(120.1, 1), Peak(145.0, 2), Peak(179.0, 1), Peak(240.0, 1)};
+  std::vector<SpectralPeak> peaks{Peak(60.3, 1), Peak(120.1, 1), Peak(145.0, 2), Peak(179.0, 1),
+                                  Peak(240.0, 1)};
   LabelSpindleOrders(peaks, 3600.0);  // 60 Hz; tolerance 0.02 orders = 1.2 Hz
   EXPECT_EQ(peaks[0].label, "order-1");
   EXPECT_EQ(peaks[1].label, "order-2");
@@ -85,7 +86,8 @@ TEST(RunUp, RidgesAreClassifiedBySlope) {
   for (std::size_t k = 0; k < n; ++k) {
     const double t = k / fs, rpm = 3000 + 1500 * t / T;
     const double f1 = rpm / 60, fr = 145.0 * 3600 / rpm;
-    x[k] += std::sin(ph1) + 0.7 * std::sin(ph6) + 0.5 * std::sin(2 * kPi * 700 * t) + 0.9 * std::sin(phr);
+    x[k] += std::sin(ph1) + 0.7 * std::sin(ph6) + 0.5 * std::sin(2 * kPi * 700 * t) +
+            0.9 * std::sin(phr);
     ph1 += 2 * kPi * f1 / fs;
     ph6 += 2 * kPi * 6 * f1 / fs;
     phr += 2 * kPi * fr / fs;
@@ -95,7 +97,8 @@ TEST(RunUp, RidgesAreClassifiedBySlope) {
   const auto res = TrackRunUpRidges(x, fs, 0.0, sp, o);
   ASSERT_GE(res.ridges.size(), 4u) << res.message;
   std::map<std::string, const Ridge*> by_label;
-  for (const auto& r : res.ridges) if (!by_label.count(r.label)) by_label[r.label] = &r;
+  for (const auto& r : res.ridges)
+    if (!by_label.count(r.label)) by_label[r.label] = &r;
   ASSERT_TRUE(by_label.count("order-1"));
   ASSERT_TRUE(by_label.count("order-6"));
   ASSERT_TRUE(by_label.count("structural"));
@@ -116,7 +119,8 @@ TEST(RunUp, SpeedProfileMustCoverTheRecord) {
   sp.dt_s = 0.1;
   sp.rpm = {3000, 3100};
   EXPECT_THAT([&] { TrackRunUpRidges(testing::WhiteNoise(8192, 1), 1024.0, 0.0, sp); },
-              ::testing::ThrowsMessage<Error>(::testing::HasSubstr("speed profile covers 0.000000..0.100000 s")));
+              ::testing::ThrowsMessage<Error>(
+                  ::testing::HasSubstr("speed profile covers 0.000000..0.100000 s")));
   sp.rpm = {3000, -1};
   EXPECT_THAT([&] { TrackRunUpRidges(testing::WhiteNoise(8192, 1), 1024.0, 0.0, sp); },
               ::testing::ThrowsMessage<Error>(::testing::HasSubstr("sample 1 = -1")));

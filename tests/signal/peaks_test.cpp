@@ -1,8 +1,8 @@
 #include "signal/peaks.h"
 
 #include <cmath>
-#include <random>
 #include <numbers>
+#include <random>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,7 +17,8 @@ namespace {
 std::vector<double> FixedData() {
   auto x = testing::WhiteNoise(600, 21, 0.3);
   for (std::size_t k = 0; k < x.size(); ++k) {
-    x[k] += std::sin(2 * std::numbers::pi * k / 50.0) + 0.5 * std::sin(2 * std::numbers::pi * k / 7.0);
+    x[k] +=
+        std::sin(2 * std::numbers::pi * k / 50.0) + 0.5 * std::sin(2 * std::numbers::pi * k / 7.0);
     x[k] = std::round(x[k] * 20) / 20;  // quantised: plateaus and equal heights occur
   }
   return x;
@@ -68,9 +69,11 @@ TEST(FindPeaks, MatchesScipyFindPeaks) {
   }
   std::string script;
   for (const Case& c : cases) {
-    script += "p, d = ss.find_peaks(x, " + c.kwargs + ")\npr, lb, rb = ss.peak_prominences(x, p, wlen=" +
+    script += "p, d = ss.find_peaks(x, " + c.kwargs +
+              ")\npr, lb, rb = ss.peak_prominences(x, p, wlen=" +
               (c.options.wlen ? std::to_string(*c.options.wlen) : "None") +
-              ")\nw, wh, li, ri = ss.peak_widths(x, p, rel_height=" + std::to_string(c.options.rel_height) +
+              ")\nw, wh, li, ri = ss.peak_widths(x, p, rel_height=" +
+              std::to_string(c.options.rel_height) +
               ", prominence_data=(pr, lb, rb))\nout(len(p), p, pr, lb, rb, w, li, ri)\n";
   }
   const auto all = testing::RunScipy(x, script);
@@ -108,13 +111,19 @@ TEST(FindPeaks, PlateauMiddleAndEdgesAreNotPeaks) {
 TEST(FindPeaks, InvalidConditionsAreNamed) {
   FindPeaksOptions o;
   o.distance = 0.5;
-  EXPECT_THAT([&] { FindPeaks(std::vector<double>{1, 2, 1}, o); },
-              ::testing::ThrowsMessage<Error>(::testing::HasSubstr("distance = 0.5 samples")));
+  EXPECT_THAT(
+      [&] {
+        FindPeaks(std::vector<double>{1, 2, 1}, o);
+      },
+      ::testing::ThrowsMessage<Error>(::testing::HasSubstr("distance = 0.5 samples")));
   o.distance.reset();
   o.prominence.min = 2;
   o.prominence.max = 1;
-  EXPECT_THAT([&] { FindPeaks(std::vector<double>{1, 2, 1}, o); },
-              ::testing::ThrowsMessage<Error>(::testing::HasSubstr("prominence: min = 2")));
+  EXPECT_THAT(
+      [&] {
+        FindPeaks(std::vector<double>{1, 2, 1}, o);
+      },
+      ::testing::ThrowsMessage<Error>(::testing::HasSubstr("prominence: min = 2")));
 }
 
 }  // namespace
@@ -131,10 +140,13 @@ TEST(FindPeaks, ProminenceBasesMatchScipyWithTiesOnAFallingSequence) {
   std::vector<double> x(3000);
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::round(10.0 * (30.0 / (1.0 + 0.01 * i) + 3.0 * u(rng))) / 10.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = std::round(10.0 * (30.0 / (1.0 + 0.01 * i) + 3.0 * u(rng))) / 10.0;
   const auto peaks = FindPeaks(x, {});
-  const auto ref = testing::RunScipy(x, "p, d = ss.find_peaks(x)\npr, lb, rb = ss.peak_prominences(x, p)\n"
-                                        "out(len(p), p, pr, lb, rb)\n");
+  const auto ref =
+      testing::RunScipy(x,
+                        "p, d = ss.find_peaks(x)\npr, lb, rb = ss.peak_prominences(x, p)\n"
+                        "out(len(p), p, pr, lb, rb)\n");
   const std::size_t n = static_cast<std::size_t>(ref[0]);
   ASSERT_EQ(peaks.size(), n);
   ASSERT_GT(n, 500u);

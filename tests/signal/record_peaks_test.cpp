@@ -93,11 +93,14 @@ TEST(LineStability, StationaryTonesKeepTheBound) {
     for (std::size_t k = 0; k < n; ++k) x[k] = std::cos(2 * kPi * f0 * k / fs + ph) + g(rng);
     const auto res = FindSpectralPeaks(x, fs, {});
     ASSERT_FALSE(res.peaks.empty());
-    const SpectralPeak& p = *std::max_element(res.peaks.begin(), res.peaks.end(),
+    const SpectralPeak& p = *std::max_element(
+        res.peaks.begin(), res.peaks.end(),
         [](const SpectralPeak& a, const SpectralPeak& b) { return a.amplitude < b.amplitude; });
     ASSERT_TRUE(p.coherence_p.has_value()) << p.scatter_note;
-    if (*p.coherence_p < 1e-3) ++not_coherent;
-    else EXPECT_EQ(p.frequency_sigma_Hz, p.bound_sigma_Hz);
+    if (*p.coherence_p < 1e-3)
+      ++not_coherent;
+    else
+      EXPECT_EQ(p.frequency_sigma_Hz, p.bound_sigma_Hz);
     EXPECT_FALSE(p.drifting && *p.coherence_p >= 1e-3);
   }
   EXPECT_LE(not_coherent, 2);
@@ -132,7 +135,8 @@ TEST(LineStability, UnresolvedNeighboursAreNotCalledDrifting) {
   const double fs = 10000;
   const std::size_t n = 1 << 15;
   std::vector<double> x = testing::WhiteNoise(n, 12, 0.01);
-  for (std::size_t k = 0; k < n; ++k) x[k] += std::cos(2 * kPi * 1000.0 * k / fs) + 0.5 * std::cos(2 * kPi * 1005.0 * k / fs);
+  for (std::size_t k = 0; k < n; ++k)
+    x[k] += std::cos(2 * kPi * 1000.0 * k / fs) + 0.5 * std::cos(2 * kPi * 1005.0 * k / fs);
   const auto res = FindSpectralPeaks(x, fs, {});
   ASSERT_EQ(res.peaks.size(), 2u);
   for (const SpectralPeak& p : res.peaks) {
@@ -171,8 +175,9 @@ TEST(LineStability, MaximumLikelihoodChangesNothingOnAWanderingLine) {
   SpectralPeakOptions windowed;
   windowed.estimator = FrequencyEstimator::kWindowedDtft;
   auto strongest = [](const SpectralPeaksResult& r) {
-    return *std::max_element(r.peaks.begin(), r.peaks.end(),
-                             [](const SpectralPeak& u, const SpectralPeak& v) { return u.amplitude < v.amplitude; });
+    return *std::max_element(
+        r.peaks.begin(), r.peaks.end(),
+        [](const SpectralPeak& u, const SpectralPeak& v) { return u.amplitude < v.amplitude; });
   };
   const auto a = FindSpectralPeaks(x, fs, ml), b = FindSpectralPeaks(x, fs, windowed);
   ASSERT_FALSE(a.peaks.empty());

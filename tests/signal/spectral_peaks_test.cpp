@@ -39,7 +39,8 @@ Stats MonteCarlo(const SpectralPeakOptions& opt, std::size_t n, double snr_dB, d
     const auto res = FindSpectralPeaks(x, fs, opt);
     if (res.peaks.empty()) continue;
     const SpectralPeak* best = &res.peaks[0];
-    for (const auto& q : res.peaks) if (q.amplitude > best->amplitude) best = &q;
+    for (const auto& q : res.peaks)
+      if (q.amplitude > best->amplitude) best = &q;
     ++s.found;
     const double e = best->frequency_Hz - f0;
     se += e;
@@ -67,8 +68,10 @@ TEST(SpectralPeaks, MaximumLikelihoodReachesTheCramerRaoBound) {
   const std::size_t n = 4096;
   SpectralPeakOptions opt;  // Hann, kMaximumLikelihood
   for (double snr : {20.0, 30.0}) {
-    for (double off : snr == 20.0 ? std::vector<double>{0.0, 0.27, 0.5} : std::vector<double>{0.27}) {
-      const Stats s = MonteCarlo(opt, n, snr, off, 200, 1000 + static_cast<unsigned>(off * 100 + snr));
+    for (double off :
+         snr == 20.0 ? std::vector<double>{0.0, 0.27, 0.5} : std::vector<double>{0.27}) {
+      const Stats s =
+          MonteCarlo(opt, n, snr, off, 200, 1000 + static_cast<unsigned>(off * 100 + snr));
       const double crb = CrbBins(n, snr);
       EXPECT_EQ(s.found, 200);
       EXPECT_LT(std::abs(s.bias_bins), 0.01) << "snr " << snr << " offset " << off;
@@ -96,12 +99,14 @@ TEST(SpectralPeaks, WeakToneNextToAStrongOneStillReachesTheBound) {
   for (int r = 0; r < R; ++r) {
     const double fw = 800.37, fstrong = 910.81;
     for (std::size_t k = 0; k < n; ++k) {
-      x[k] = 0.1 * std::cos(2 * kPi * fw * k / fs + r) + std::cos(2 * kPi * fstrong * k / fs + 2 * r) + g(rng);
+      x[k] = 0.1 * std::cos(2 * kPi * fw * k / fs + r) +
+             std::cos(2 * kPi * fstrong * k / fs + 2 * r) + g(rng);
     }
     const auto res = FindSpectralPeaks(x, fs);
     ASSERT_GE(res.peaks.size(), 2u);
     const SpectralPeak* weak = &res.peaks[0];
-    for (const auto& p : res.peaks) if (std::abs(p.frequency_Hz - fw) < std::abs(weak->frequency_Hz - fw)) weak = &p;
+    for (const auto& p : res.peaks)
+      if (std::abs(p.frequency_Hz - fw) < std::abs(weak->frequency_Hz - fw)) weak = &p;
     // ML unless the phase-coherence test raised a false alarm (probability 1e-3 per record:
     // realisation 2 has p = 2.4e-4), which keeps the windowed estimate.
     if (weak->coherence_p && *weak->coherence_p < 1e-3) {
@@ -137,9 +142,11 @@ TEST(SpectralPeaks, WindowedDtftRefinementCostsTheWindowsVarianceFactor) {
 TEST(SpectralPeaks, InterpolationBiasOnANoiselessTone) {
   // The documented worst-case biases of the three-point interpolation (spectral_peaks.h).
   const std::size_t n = 4096;
-  const std::pair<WindowType, double> limits[] = {
-      {WindowType::kHann, 0.02}, {WindowType::kHamming, 0.02}, {WindowType::kBlackmanHarris, 0.005},
-      {WindowType::kFlatTop, 0.15}, {WindowType::kRectangular, 0.25}};
+  const std::pair<WindowType, double> limits[] = {{WindowType::kHann, 0.02},
+                                                  {WindowType::kHamming, 0.02},
+                                                  {WindowType::kBlackmanHarris, 0.005},
+                                                  {WindowType::kFlatTop, 0.15},
+                                                  {WindowType::kRectangular, 0.25}};
   std::vector<double> x(n);
   for (const auto& [w, limit] : limits) {
     SpectralPeakOptions opt;
@@ -152,7 +159,8 @@ TEST(SpectralPeaks, InterpolationBiasOnANoiselessTone) {
       const auto r = FindSpectralPeaks(x, static_cast<double>(n), opt);
       ASSERT_FALSE(r.peaks.empty()) << WindowName(w);
       const SpectralPeak* best = &r.peaks[0];
-      for (const auto& q : r.peaks) if (q.amplitude > best->amplitude) best = &q;
+      for (const auto& q : r.peaks)
+        if (q.amplitude > best->amplitude) best = &q;
       worst = std::max(worst, std::abs(best->frequency_Hz - f0));
     }
     EXPECT_LT(worst, limit) << WindowName(w);
@@ -189,7 +197,8 @@ TEST(SpectralPeaks, DampedResonanceHasLorentzianWidthAndQ) {
   const auto r = FindSpectralPeaks(x, fs, opt);
   ASSERT_FALSE(r.peaks.empty());
   const SpectralPeak* best = &r.peaks[0];
-  for (const auto& p : r.peaks) if (p.amplitude > best->amplitude) best = &p;
+  for (const auto& p : r.peaks)
+    if (p.amplitude > best->amplitude) best = &p;
   // A broad peak is located by interpolation, not by the tone estimators: the maximum of |X| is
   // at sqrt(f0^2 - (a / 2 pi)^2) = 999.9875 Hz (continuous time); the sampled record's
   // periodogram peaks at 999.9894 Hz (computed with numpy on a 1e-4 Hz grid).

@@ -15,7 +15,8 @@ namespace {
 TEST(Spectrogram, SteadySinusoidReadsItsAmplitudeInEveryFrame) {
   const double fs = 1024;
   std::vector<double> x(8192);
-  for (std::size_t k = 0; k < x.size(); ++k) x[k] = 0.8 * std::sin(2 * std::numbers::pi * 100.0 * k / fs);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    x[k] = 0.8 * std::sin(2 * std::numbers::pi * 100.0 * k / fs);
   SpectrogramOptions o;
   o.segment_length = 256;
   const auto s = ComputeSpectrogram(x, fs, o, 1.0);
@@ -34,7 +35,9 @@ TEST(Spectrogram, MatchesScipySpectrogramMagnitude) {
   const auto s = ComputeSpectrogram(x, 10.0, o);
   // scipy 'magnitude' mode scales by 1/sum(w) without the one-sided doubling: ours is twice it
   // (except at DC and Nyquist).
-  const auto ref = testing::RunScipy(x, R"(f, t, S = ss.spectrogram(x, fs=10.0, window='hann', nperseg=500, noverlap=100, mode='magnitude', scaling='spectrum')
+  const auto ref = testing::RunScipy(
+      x,
+      R"(f, t, S = ss.spectrogram(x, fs=10.0, window='hann', nperseg=500, noverlap=100, mode='magnitude', scaling='spectrum')
 out(t, S.T[:, 1:-1] * 2))");
   ASSERT_EQ(ref.size(), s.frames() + s.frames() * (s.bins() - 2));
   for (std::size_t i = 0; i < s.frames(); ++i) {
@@ -53,7 +56,9 @@ TEST(Spectrogram, SegmentLongerThanRecordIsAnError) {
     ComputeSpectrogram(testing::WhiteNoise(1000, 1), 1.0, o);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("segment_length = 2048 samples is longer than the record (1000 samples)"));
+    EXPECT_THAT(e.what(),
+                ::testing::HasSubstr(
+                    "segment_length = 2048 samples is longer than the record (1000 samples)"));
   }
 }
 

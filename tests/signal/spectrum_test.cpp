@@ -21,7 +21,8 @@ using testing::RunScipy;
 
 std::vector<double> Sine(std::size_t n, double fs, double f, double a, double phase = 0.3) {
   std::vector<double> x(n);
-  for (std::size_t k = 0; k < n; ++k) x[k] = a * std::cos(2 * std::numbers::pi * f * k / fs + phase);
+  for (std::size_t k = 0; k < n; ++k)
+    x[k] = a * std::cos(2 * std::numbers::pi * f * k / fs + phase);
   return x;
 }
 
@@ -113,7 +114,8 @@ TEST(AmplitudeSpectrum, ThreadedLongRecordEqualsSingleThreaded) {
 }
 
 TEST(AmplitudeSpectrum, ThreadsBelowOneAreBadInput) {
-  // Absent means all cores (roughvib::ThreadCount, tests/common/parallel_test.cpp); 0 is not "automatic".
+  // Absent means all cores (roughvib::ThreadCount, tests/common/parallel_test.cpp); 0 is not
+  // "automatic".
   AmplitudeSpectrumOptions o;
   o.threads = 0;
   EXPECT_THROW(o.Validate(), Error);
@@ -144,7 +146,8 @@ TEST(FftPlanCache, WisdomIsAcceptedOrDroppedAndNeverChangesTheTransform) {
   const auto after = ComputeAmplitudeSpectrum(x, 1.0);
   EXPECT_TRUE(FftPlanCache::Instance().wisdom_accepted());
   ASSERT_EQ(after.amplitude.size(), before.amplitude.size());
-  for (std::size_t k = 0; k < after.amplitude.size(); ++k) ASSERT_EQ(after.amplitude[k], before.amplitude[k]) << k;
+  for (std::size_t k = 0; k < after.amplitude.size(); ++k)
+    ASSERT_EQ(after.amplitude[k], before.amplitude[k]) << k;
 }
 
 void ExpectError(const std::vector<double>& x, double fs, const std::string& text,
@@ -169,11 +172,14 @@ TEST(AmplitudeSpectrum, BadInputErrorsNameTheValue) {
   ExpectError(x, 1.0, "sample 42 = inf");
   x[42] = -std::numeric_limits<double>::infinity();
   ExpectError(x, 1.0, "sample 42 = -inf;");
-  ExpectError(std::vector<double>(100, 2.5), 1.0, "record is constant (every one of its 100 samples = 2.5)");
-  ExpectError(testing::WhiteNoise(100, 1), 0.0, "sample_rate_Hz = 0 Hz is outside the allowed range");
+  ExpectError(std::vector<double>(100, 2.5), 1.0,
+              "record is constant (every one of its 100 samples = 2.5)");
+  ExpectError(testing::WhiteNoise(100, 1), 0.0,
+              "sample_rate_Hz = 0 Hz is outside the allowed range");
   AmplitudeSpectrumOptions o;
   o.nfft = 50;
-  ExpectError(testing::WhiteNoise(100, 1), 1.0, "nfft = 50 is shorter than the record (100 samples)", o);
+  ExpectError(testing::WhiteNoise(100, 1), 1.0,
+              "nfft = 50 is shorter than the record (100 samples)", o);
 }
 
 }  // namespace

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <random>
 
-#include "io/hdf5_record.h"
 #include "common/errors.h"
 #include "common/progress.h"
+#include "io/hdf5_record.h"
 #include "signal/welch.h"
 #include "signal/welch_hdf5.h"
 
@@ -19,10 +19,12 @@ class WelchHdf5 : public ::testing::Test {
  protected:
   void SetUp() override {
     path_ = (std::filesystem::temp_directory_path() /
-             ("roughvib-welch-hdf5-" + std::to_string(std::random_device{}()) + ".h5")).string();
+             ("roughvib-welch-hdf5-" + std::to_string(std::random_device{}()) + ".h5"))
+                .string();
     io::Record r;
     io::Channel c;
-    c.name = std::string("displacement");  // move-assigned: GCC 12 -Wrestrict misfires on = "literal"
+    c.name =
+        std::string("displacement");  // move-assigned: GCC 12 -Wrestrict misfires on = "literal"
     c.unit = std::string("m");
     c.dt_s = 1.0 / 50000.0;
     std::mt19937_64 gen(3);

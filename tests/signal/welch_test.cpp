@@ -44,7 +44,8 @@ TEST(Welch, MatchesScipyWelch) {
   const ScipyCase cases[] = {
       {WindowType::kHann, "hann", Detrend::kConstant, PsdScaling::kDensity, 1024, 512, 0},
       {WindowType::kHamming, "hamming", Detrend::kLinear, PsdScaling::kSpectrum, 1000, 250, 0},
-      {WindowType::kBlackmanHarris, "blackmanharris", Detrend::kNone, PsdScaling::kDensity, 777, 700, 0},
+      {WindowType::kBlackmanHarris, "blackmanharris", Detrend::kNone, PsdScaling::kDensity, 777,
+       700, 0},
       {WindowType::kFlatTop, "flattop", Detrend::kConstant, PsdScaling::kSpectrum, 512, 0, 2048},
       {WindowType::kRectangular, "boxcar", Detrend::kLinear, PsdScaling::kDensity, 333, 111, 335},
   };
@@ -60,11 +61,12 @@ TEST(Welch, MatchesScipyWelch) {
     if (c.nfft) o.nfft = c.nfft;  // 0 in the table: scipy's nfft=None
     ours.push_back(ComputeWelch(x, fs, o));
     std::string det = "False";  // built piecewise: g++ 12 -Wrestrict misfires on "'" + s + "'"
-    if (c.detrend != Detrend::kNone) det.assign(1, '\'').append(DetrendName(c.detrend)).append(1, '\'');
+    if (c.detrend != Detrend::kNone)
+      det.assign(1, '\'').append(DetrendName(c.detrend)).append(1, '\'');
     script += "f, p = ss.welch(x, fs=" + std::to_string(fs) + ", window='" + c.window_name +
               "', nperseg=" + std::to_string(c.seg) + ", noverlap=" + std::to_string(c.overlap) +
-              ", nfft=" + (c.nfft ? std::to_string(c.nfft) : std::string("None")) + ", detrend=" + det +
-              ", scaling='" + ScalingName(c.scaling) + "')\nout(p)\n";
+              ", nfft=" + (c.nfft ? std::to_string(c.nfft) : std::string("None")) +
+              ", detrend=" + det + ", scaling='" + ScalingName(c.scaling) + "')\nout(p)\n";
   }
   const auto ref = RunScipy(x, script);  // one interpreter for all cases (start-up is slow)
   std::size_t at = 0;
@@ -87,7 +89,8 @@ TEST(Welch, MatchesScipyWelch) {
 TEST(Welch, SinusoidPowerInSpectrumScalingIsHalfTheSquaredAmplitude) {
   const double fs = 1024;
   std::vector<double> x(65536);
-  for (std::size_t k = 0; k < x.size(); ++k) x[k] = 2.0 * std::cos(2 * std::numbers::pi * 64.0 * k / fs);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    x[k] = 2.0 * std::cos(2 * std::numbers::pi * 64.0 * k / fs);
   WelchOptions o;
   o.segment_length = 1024;
   o.scaling = PsdScaling::kSpectrum;
@@ -105,7 +108,8 @@ TEST(Welch, WhiteNoiseDensityIsTwoSigmaSquaredOverFs) {
   for (std::size_t k = 1; k + 1 < r.psd.size(); ++k) mean += r.psd[k];
   mean /= static_cast<double>(r.psd.size() - 2);
   // 2049 bins x 127 segments: relative standard error of the mean ~ 1/sqrt(2049 * 127 / 1.06).
-  EXPECT_NEAR(mean, 2 * sigma * sigma / fs, 4 * 2 * sigma * sigma / fs / std::sqrt(2049.0 * 127 / 1.06));
+  EXPECT_NEAR(mean, 2 * sigma * sigma / fs,
+              4 * 2 * sigma * sigma / fs / std::sqrt(2049.0 * 127 / 1.06));
 }
 
 TEST(Welch, StreamedChunksEqualOneShot) {
@@ -177,7 +181,8 @@ TEST(Welch, ConcurrentCallsShareThePlanCacheSafely) {
     ASSERT_EQ(got[t].size(), 12u);
     for (std::size_t j = 0; j < 12; ++j) {
       const std::size_t i = (j % 4 + t) % 4;
-      EXPECT_LT(testing::MaxRelDiff(got[t][j].psd, serial[i].psd), 1e-12) << "thread " << t << " size " << sizes[i];
+      EXPECT_LT(testing::MaxRelDiff(got[t][j].psd, serial[i].psd), 1e-12)
+          << "thread " << t << " size " << sizes[i];
     }
   }
   EXPECT_EQ(FftPlanCache::Instance().size(), 4u);  // one plan per size, however many threads asked
@@ -193,7 +198,8 @@ TEST(Welch, ConfidenceBoundsAreMatlabsChiSquare) {
   EXPECT_DOUBLE_EQ(r.dof, 2.0 * r.segments);
   // MATLAB pwelch: Pxx * nu ./ chi2inv([(1+p)/2, (1-p)/2], nu), nu = 2K.
   const auto ref = RunScipy({}, "nu = " + std::to_string(r.dof) +
-                                    "\nimport scipy.stats as st\nout(nu / st.chi2.ppf(0.975, nu), nu / st.chi2.ppf(0.025, nu))");
+                                    "\nimport scipy.stats as st\nout(nu / st.chi2.ppf(0.975, nu), "
+                                    "nu / st.chi2.ppf(0.025, nu))");
   ASSERT_EQ(ref.size(), 2u);
   for (std::size_t k : {std::size_t{1}, std::size_t{100}, std::size_t{1000}}) {
     EXPECT_NEAR(r.lower[k] / r.psd[k], ref[0], 1e-10);
@@ -242,7 +248,8 @@ TEST(Welch, VelocityMultipliesByTwoPiFSquared) {
   }
 }
 
-void ExpectWelchError(const std::vector<double>& x, const WelchOptions& o, const std::string& text) {
+void ExpectWelchError(const std::vector<double>& x, const WelchOptions& o,
+                      const std::string& text) {
   try {
     ComputeWelch(x, 1.0, o);
     FAIL() << "no throw, expected: " << text;
@@ -259,7 +266,8 @@ TEST(Welch, BadInputErrorsNameTheValue) {
   ExpectWelchError({}, o, "record is empty (0 samples)");
   o.segment_length = 256;
   o.overlap = 256;
-  ExpectWelchError(WhiteNoise(4096, 1), o, "overlap = 256 samples must be smaller than segment_length = 256");
+  ExpectWelchError(WhiteNoise(4096, 1), o,
+                   "overlap = 256 samples must be smaller than segment_length = 256");
   o.overlap.reset();
   o.confidence_level = 1.5;
   ExpectWelchError(WhiteNoise(4096, 1), o, "confidence_level = 1.5 is outside the allowed range");

@@ -16,8 +16,10 @@ TEST(Window, MatchesScipyPeriodicWindows) {
   if (!HaveScipy()) GTEST_SKIP() << "no /usr/bin/python3 with scipy";
   const std::size_t n = 257;  // odd and even lengths behave alike for periodic windows
   const std::pair<WindowType, const char*> cases[] = {
-      {WindowType::kRectangular, "boxcar"}, {WindowType::kHann, "hann"},
-      {WindowType::kHamming, "hamming"}, {WindowType::kBlackmanHarris, "blackmanharris"},
+      {WindowType::kRectangular, "boxcar"},
+      {WindowType::kHann, "hann"},
+      {WindowType::kHamming, "hamming"},
+      {WindowType::kBlackmanHarris, "blackmanharris"},
       {WindowType::kFlatTop, "flattop"}};
   std::string script;
   for (const auto& [type, name] : cases) {
@@ -28,7 +30,8 @@ TEST(Window, MatchesScipyPeriodicWindows) {
   std::size_t at = 0;
   for (const auto& [type, name] : cases) {
     const auto w = MakeWindow(type, n);
-    for (std::size_t i = 0; i < n; ++i) EXPECT_NEAR(w[i], ref[at + i], 1e-15) << name << " sample " << i;
+    for (std::size_t i = 0; i < n; ++i)
+      EXPECT_NEAR(w[i], ref[at + i], 1e-15) << name << " sample " << i;
     at += n;
   }
 }

@@ -7,8 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "model/closed_form.h"
 #include "common/errors.h"
+#include "model/closed_form.h"
 
 namespace roughvib::sim {
 namespace {
@@ -42,7 +42,9 @@ Scene SliderScene(double mass_kg, SurfaceKind surface, double mu) {
   return s;
 }
 
-model::ClosedFormResult ClosedForm(const Scene& s) { return model::SolveClosedForm(ClosedFormParameters(s)); }
+model::ClosedFormResult ClosedForm(const Scene& s) {
+  return model::SolveClosedForm(ClosedFormParameters(s));
+}
 
 // Issue 15's replay: slider-sawtooth-corrected.json (Table 1 corrected, 4 um / 4 deg sawtooth)
 // at every friction value of the report and 8 sawtooth phases, 0.01 s each. Each logged
@@ -52,7 +54,9 @@ model::ClosedFormResult ClosedForm(const Scene& s) { return model::SolveClosedFo
 // contact to rounding of coordinates ~1e-3 m (~1e-19 m); 1e-12 m is numerics.contact_tolerance_m.
 TEST(Engine, NoPhantomImpactsOnTheSawtooth) {
   const double xi = 4 * M_PI / 180, H = 4e-6, lambda = H / std::tan(xi);
-  auto height = [&](double u) { return std::tan(xi) * (u - std::floor(u / lambda) * lambda) - 0.5 * H; };
+  auto height = [&](double u) {
+    return std::tan(xi) * (u - std::floor(u / lambda) * lambda) - 0.5 * H;
+  };
   long impacts = 0;
   for (const double mu : {0.0, 0.25, 0.5, 1.0}) {
     for (int k = 0; k < 8; ++k) {
@@ -61,7 +65,8 @@ TEST(Engine, NoPhantomImpactsOnTheSawtooth) {
       s.output.impacts = true;
       s.output.channels = {"x"};
       const SimulationResult r = Simulate(s);
-      ASSERT_EQ(r.summary.regime, Regime::kBouncing) << "mu " << mu << " phase " << k << ": " << r.summary.message;
+      ASSERT_EQ(r.summary.regime, Regime::kBouncing)
+          << "mu " << mu << " phase " << k << ": " << r.summary.message;
       const double w = s.body.width_m, l = s.body.kl * w, rr = s.contacts.kr * w;
       long phantoms = 0;
       double worst = 0;
@@ -79,7 +84,8 @@ TEST(Engine, NoPhantomImpactsOnTheSawtooth) {
         }
       }
       impacts += static_cast<long>(r.impacts.size());
-      EXPECT_EQ(phantoms, 0) << "mu " << mu << " phase " << k << " of " << r.impacts.size() << " impacts";
+      EXPECT_EQ(phantoms, 0) << "mu " << mu << " phase " << k << " of " << r.impacts.size()
+                             << " impacts";
       EXPECT_LE(worst, s.numerics.contact_tolerance_m) << "mu " << mu << " phase " << k;
       EXPECT_LE(r.summary.max_contact_gap_m, s.numerics.contact_tolerance_m);
     }

@@ -19,8 +19,8 @@ namespace {
 using ::testing::HasSubstr;
 
 // Section 4.2's ball on the 1 um, 4 deg sawtooth (corrected Table 1) with eps = 0.1 and the
-// surface at 1 m/s instead of 10: the ball settles on a ramp, its flights shrinking geometrically (in the ramp's frame a ball bouncing
-// with restitution eps).
+// surface at 1 m/s instead of 10: the ball settles on a ramp, its flights shrinking geometrically
+// (in the ramp's frame a ball bouncing with restitution eps).
 Scene SettlingBall() {
   Scene s;
   s.body.kind = BodyKind::kPoint;
@@ -58,7 +58,8 @@ TEST(EventLoop, ZenoSustainHoldsTheSettlingBallToTheEnd) {
   EXPECT_GE(r.summary.sustained_contact_phases, 1);
   EXPECT_THAT(r.summary.warnings, testing::Contains(HasSubstr("held as sustained contact")));
   // Held contact costs about one plastic impact per numerics.rk4_step_s (1e-7 s) while it lasts.
-  EXPECT_LE(r.summary.sustained_contact_impacts, static_cast<long>(s.duration_s / s.numerics.rk4_step_s) + 1);
+  EXPECT_LE(r.summary.sustained_contact_impacts,
+            static_cast<long>(s.duration_s / s.numerics.rk4_step_s) + 1);
   EXPECT_GT(r.summary.sustained_contact_impacts, 100);
   // Between held impacts the ball falls at most g t_min^2 / 2 = 5e4 m/s^2 x 1e-14 s^2 / 2 =
   // 2.5e-10 m into the ramp it slides on (it leaves each plastic impact along the facet); the
@@ -109,7 +110,8 @@ TEST(EventLoop, RoughScenesSustainByDefaultAndCanStop) {
   SimulateOptions o;
   o.zeno = ZenoRule::kStop;
   const SimulationResult stopped = Simulate(s, o);
-  EXPECT_TRUE(stopped.summary.regime == Regime::kZeno || stopped.summary.regime == Regime::kPersistentContact)
+  EXPECT_TRUE(stopped.summary.regime == Regime::kZeno ||
+              stopped.summary.regime == Regime::kPersistentContact)
       << RegimeName(stopped.summary.regime) << ": " << stopped.summary.message;
   EXPECT_EQ(stopped.summary.sustained_contact_phases, 0);
   EXPECT_LT(stopped.summary.simulated_s, s.duration_s);
@@ -126,7 +128,8 @@ class FixedContacts final : public ContactModel {
   int points() const override { return static_cast<int>(cs_.W_N.cols()); }
   std::vector<std::string> Built() const override { return {"test:fixed-contacts"}; }
   State Initial() override { return initial_; }
-  std::optional<Hit> NextContact(const State&, double, double horizon, const HeldContacts&) override {
+  std::optional<Hit> NextContact(const State&, double, double horizon,
+                                 const HeldContacts&) override {
     if (left_-- <= 0 || tau_ > horizon) return std::nullopt;
     return Hit{tau_, 0, 0.0};
   }
@@ -134,14 +137,17 @@ class FixedContacts final : public ContactModel {
     *approaching = false;
     return 1;
   }
-  std::vector<int> Closed(const State&, double, const Hit&, double, double* deepest_m) const override {
+  std::vector<int> Closed(const State&, double, const Hit&, double,
+                          double* deepest_m) const override {
     *deepest_m = 0;
     std::vector<int> all(static_cast<std::size_t>(points()));
     for (int i = 0; i < points(); ++i) all[static_cast<std::size_t>(i)] = i;
     return all;
   }
   double TrueGap(const State&, double, int) const override { return gap_; }
-  ContactSet Kinematics(const State&, const std::vector<int>&, double) const override { return cs_; }
+  ContactSet Kinematics(const State&, const std::vector<int>&, double) const override {
+    return cs_;
+  }
 
  private:
   State initial_;
@@ -172,13 +178,15 @@ TEST(EventLoop, SurfaceCheckEndsARunWhoseContactIsAboveTheTrueSurface) {
     FixedContacts model(State{0, 0, 0.25, 0}, 1e-5, RisingSurface(), 1000, gap);
     const SimulationResult r = RunEventLoop(s, {}, model, flight, LoopPolicy{});
     EXPECT_EQ(r.summary.regime, Regime::kImpactCheckFailed) << gap;
-    EXPECT_THAT(r.summary.message, HasSubstr("post-impact check failed at t = 1.0000000000000001e-05 s (1 contact)"));
+    EXPECT_THAT(r.summary.message,
+                HasSubstr("post-impact check failed at t = 1.0000000000000001e-05 s (1 contact)"));
     EXPECT_THAT(r.summary.message, HasSubstr("above the counter surface"));
     EXPECT_THAT(r.summary.message, HasSubstr("xdot = -0.2499999"));  // the state before the impact
     EXPECT_EQ(r.summary.impacts, 0);
   }
   // On the surface, or below it within the tolerance: the run goes on.
-  for (const double gap : {0.0, s.numerics.contact_tolerance_m, -0.5 * s.numerics.penetration_tolerance_m}) {
+  for (const double gap :
+       {0.0, s.numerics.contact_tolerance_m, -0.5 * s.numerics.penetration_tolerance_m}) {
     FixedContacts model(State{0, 0, 0.25, 0}, 1e-5, RisingSurface(), 5, gap);
     const SimulationResult r = RunEventLoop(s, {}, model, flight, LoopPolicy{});
     EXPECT_NE(r.summary.regime, Regime::kImpactCheckFailed) << gap << ": " << r.summary.message;
@@ -216,8 +224,10 @@ struct Infeasible {
     cs.W_T.resize(2, 2);
     cs.wN_hat.resize(2);
     cs.wT_hat.resize(2);
-    cs.W_N << 0.95941882689619895, 0.97313514738867168, -0.0026359474441975564, 0.002562591876439058;
-    cs.W_T << 0.28198495455807809, 0.23023463014244475, 0.0002415864962309576, 0.0018164740411438208;
+    cs.W_N << 0.95941882689619895, 0.97313514738867168, -0.0026359474441975564,
+        0.002562591876439058;
+    cs.W_T << 0.28198495455807809, 0.23023463014244475, 0.0002415864962309576,
+        0.0018164740411438208;
     cs.wN_hat << -2.819849545580781, -2.3023463014244476;
     cs.wT_hat << 9.5941882689619895, 9.7313514738867166;
     qd << -1.2841386599839073, 31.881322778669475;
@@ -242,7 +252,8 @@ TEST(EventLoop, InfeasibleFrictionalImpactStopsOrFallsBackToFrictionless) {
     p.infeasible_friction = InfeasibleFrictionRule::kStop;
     const SimulationResult r = RunEventLoop(f.scene, {}, model, flight, p);
     EXPECT_EQ(r.summary.regime, Regime::kImpactCheckFailed);
-    EXPECT_THAT(r.summary.message, HasSubstr("post-impact check failed at t = 9.9999999999999995e-07 s (2 contacts)"));
+    EXPECT_THAT(r.summary.message,
+                HasSubstr("post-impact check failed at t = 9.9999999999999995e-07 s (2 contacts)"));
     EXPECT_THAT(r.summary.message, HasSubstr("secondary ray"));
     EXPECT_EQ(r.summary.impacts, 0);
   }

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "model/closed_form.h"
 #include "common/errors.h"
+#include "model/closed_form.h"
 #include "sim/engine.h"
 
 namespace roughvib::sim {
@@ -84,7 +84,8 @@ TEST_P(Extreme, EndsWithRegimeNoNanNoPenetration) {
     // No closed-form steady state to start from (e.g. eps -> 1 needs phi_E > pi/4): start at
     // rest 1 um above the surface instead.
     s.initial.kind = InitialKind::kExplicit;
-    s.initial.x_m = (slider ? s.body.kl * s.body.width_m / 2 : 0.0) + 1e-6 + s.surface.tooth_height_m;
+    s.initial.x_m =
+        (slider ? s.body.kl * s.body.width_m / 2 : 0.0) + 1e-6 + s.surface.tooth_height_m;
     r = Simulate(s);
   }
   const auto& m = r.summary;
@@ -109,16 +110,17 @@ TEST_P(Extreme, EndsWithRegimeNoNanNoPenetration) {
   RecordProperty("regime", RegimeName(m.regime));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Matrix, Extreme, ::testing::Combine(::testing::Bool(), ::testing::ValuesIn(kCases)),
-    [](const auto& info) {
-      return std::string(std::get<0>(info.param) ? "slider_sawtooth_" : "ball_ideal_") +
-             [](std::string n) {
-               for (auto& ch : n)
-                 if (ch == '-' || ch == '.') ch = '_';
-               return n;
-             }(std::get<1>(info.param).name);
-    });
+INSTANTIATE_TEST_SUITE_P(Matrix, Extreme,
+                         ::testing::Combine(::testing::Bool(), ::testing::ValuesIn(kCases)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param) ? "slider_sawtooth_"
+                                                                      : "ball_ideal_") +
+                                  [](std::string n) {
+                                    for (auto& ch : n)
+                                      if (ch == '-' || ch == '.') ch = '_';
+                                    return n;
+                                  }(std::get<1>(info.param).name);
+                         });
 
 }  // namespace
 }  // namespace roughvib::sim

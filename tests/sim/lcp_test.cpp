@@ -301,11 +301,11 @@ TEST(SolveLcp, RandomFeasibleDegenerateProblemsAreSolved) {
 // Delassus G = W^T M^-1 W is n x n of rank 2. q = W^T qdot^- < 0 (every contact approaching).
 // The inelastic compression LCP  w = G z + q  gives post-impact normal velocities w >= 0.
 struct FlatSlider {
-  MatrixXd W;       // 2 x n
-  MatrixXd Minv;    // 2 x 2
-  MatrixXd G;       // n x n, rank 2
-  VectorXd q;       // n
-  VectorXd qdot;    // pre-impact generalized velocity
+  MatrixXd W;     // 2 x n
+  MatrixXd Minv;  // 2 x 2
+  MatrixXd G;     // n x n, rank 2
+  VectorXd q;     // n
+  VectorXd qdot;  // pre-impact generalized velocity
 };
 
 FlatSlider MakeFlatSlider(int n, double rotation, double m = 4e-5, double half_width = 5e-3) {
@@ -381,7 +381,8 @@ INSTANTIATE_TEST_SUITE_P(Contacts, FlatSliderTest,
                          [](const auto& info) {
                            const double w = std::get<1>(info.param);
                            return "n" + std::to_string(std::get<0>(info.param)) + "_omega" +
-                                  (w < 0 ? "m" : "") + std::to_string(static_cast<int>(std::abs(w)));
+                                  (w < 0 ? "m" : "") +
+                                  std::to_string(static_cast<int>(std::abs(w)));
                          });
 
 TEST(SolveLcp, ExpansionPhaseWithRestitutionOnFlatSlider) {

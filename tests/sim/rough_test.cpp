@@ -10,8 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "io/profile.h"
 #include "common/errors.h"
+#include "io/profile.h"
 #include "sim/engine.h"
 #include "sim/internal/impact.h"
 
@@ -106,12 +106,15 @@ TEST(RoughProfile, CsvErrorsNameFileRowValue) {
     }
   };
   expect("position_m,height_m\n0,0\n1e-5,nan\n2e-5,0\n", "line 3: height_m = nan");
-  expect("position_m,height_m\n0,0\n2e-5,0\n1e-5,0\n", "line 4: position_m = 1e-05 does not increase");
+  expect("position_m,height_m\n0,0\n2e-5,0\n1e-5,0\n",
+         "line 4: position_m = 1e-05 does not increase");
   expect("position_m,height_m\n0,0\n1e-5,0\n", "2 points; a profile needs at least 3");
-  expect("position_m,height_m\n0,0\n1e-5,0\n3e-5,1e-7\n", "line 3: spacing 1e-05 m differs from the mean 1.5e-05 m");
+  expect("position_m,height_m\n0,0\n1e-5,0\n3e-5,1e-7\n",
+         "line 3: spacing 1e-05 m differs from the mean 1.5e-05 m");
   expect("x,y\n0,0\n", "line 1: header \"x,y\"");
   expect("position_m,height_m\n0,abc\n", "line 2: height_m \"abc\" is not a number");
-  const std::string ok = WriteTemp("ok.csv", "# comment\nposition_m,height_m\n0,1e-7\n1e-5,-1e-7\n2e-5,0\n");
+  const std::string ok =
+      WriteTemp("ok.csv", "# comment\nposition_m,height_m\n0,1e-7\n1e-5,-1e-7\n2e-5,0\n");
   const io::ProfileTrace t = io::ReadProfile(ok);
   EXPECT_EQ(t.height_m.size(), 3u);
   EXPECT_DOUBLE_EQ(t.spacing_m, 1e-5);
@@ -157,16 +160,19 @@ TEST(RoughEnergy, PerContactWorkSumsToKineticEnergyLoss) {
       const Eigen::VectorXd gNS = c.W_N.transpose() * qd, gTS = c.W_T.transpose() * qd;
       const Eigen::VectorXd qC = qd + Minv.asDiagonal() * (c.W_N * out.LN_C + c.W_T * out.LT_C);
       const Eigen::VectorXd gNC = c.W_N.transpose() * qC, gTC = c.W_T.transpose() * qC;
-      const Eigen::VectorXd gNE = c.W_N.transpose() * out.qdot_E, gTE = c.W_T.transpose() * out.qdot_E;
+      const Eigen::VectorXd gNE = c.W_N.transpose() * out.qdot_E,
+                            gTE = c.W_T.transpose() * out.qdot_E;
       double sum = 0;
       for (int k = 0; k < p; ++k) {
         const double w = -(out.LN_C(k) * (gNS(k) + gNC(k)) + out.LT_C(k) * (gTS(k) + gTC(k)) +
-                           out.LN_E(k) * (gNC(k) + gNE(k)) + out.LT_E(k) * (gTC(k) + gTE(k))) / 2;
+                           out.LN_E(k) * (gNC(k) + gNE(k)) + out.LT_E(k) * (gTC(k) + gTE(k))) /
+                         2;
         EXPECT_GE(w, -1e-15);  // dissipation per contact is non-negative
         sum += w;
       }
       const double T0 = 0.5 * (m * qd(0) * qd(0) + J * qd(1) * qd(1));
-      const double T1 = 0.5 * (m * out.qdot_E(0) * out.qdot_E(0) + J * out.qdot_E(1) * out.qdot_E(1));
+      const double T1 =
+          0.5 * (m * out.qdot_E(0) * out.qdot_E(0) + J * out.qdot_E(1) * out.qdot_E(1));
       // Rounding: the sum cancels terms of size T0 to ~1e-16 relative; 1e-10 leaves room.
       EXPECT_NEAR(sum, T0 - T1, 1e-10 * T0) << "p = " << p << ", mu = " << mu;
       EXPECT_GT(T0 - T1, 0);

@@ -24,26 +24,52 @@ const fs::path kDir = fs::path(ROUGHVIB_SHARED_DIR) / "data" / "peers" / "sicono
 // The whole upstream collection (README: "all 20 files"); listed here so that a missing one
 // is noticed rather than silently not tested.
 const char* const kFiles[] = {
-    "lcp_CPS_1.dat",       "lcp_CPS_2.dat",       "lcp_CPS_3.dat",
-    "lcp_CPS_4.dat",       "lcp_CPS_4bis.dat",    "lcp_CPS_5.dat",
-    "lcp_Pang_isolated_sol.dat", "lcp_Pang_isolated_sol_perturbed.dat",
-    "lcp_deudeu.dat",      "lcp_deudeu_block.dat", "lcp_enum_fails.dat",
-    "lcp_exp_murty.dat",   "lcp_exp_murty2.dat",  "lcp_inf_sol_perturbed.dat",
-    "lcp_mmc.dat",         "lcp_ortiz.dat",       "lcp_ortiz_block.dat",
-    "lcp_tobenna.dat",     "lcp_trivial.dat",     "lcp_trivial_block.dat",
+    "lcp_CPS_1.dat",
+    "lcp_CPS_2.dat",
+    "lcp_CPS_3.dat",
+    "lcp_CPS_4.dat",
+    "lcp_CPS_4bis.dat",
+    "lcp_CPS_5.dat",
+    "lcp_Pang_isolated_sol.dat",
+    "lcp_Pang_isolated_sol_perturbed.dat",
+    "lcp_deudeu.dat",
+    "lcp_deudeu_block.dat",
+    "lcp_enum_fails.dat",
+    "lcp_exp_murty.dat",
+    "lcp_exp_murty2.dat",
+    "lcp_inf_sol_perturbed.dat",
+    "lcp_mmc.dat",
+    "lcp_ortiz.dat",
+    "lcp_ortiz_block.dat",
+    "lcp_tobenna.dat",
+    "lcp_trivial.dat",
+    "lcp_trivial_block.dat",
 };
 
 // Pivots (first one included) of Lemke's method in exact rational arithmetic with our rules,
 // from tests/sim/exact_lemke.py. They equal Siconos's ITER_DONE + 1 on every file except
 // CPS_4bis, where Siconos's floating-point lexicographic test takes one exchange more (6).
 const std::map<std::string, int> kExactPivots = {
-    {"lcp_CPS_1.dat", 2},       {"lcp_CPS_2.dat", 5},          {"lcp_CPS_3.dat", 1},
-    {"lcp_CPS_4.dat", 5},       {"lcp_CPS_4bis.dat", 5},       {"lcp_CPS_5.dat", 2},
-    {"lcp_Pang_isolated_sol.dat", 3}, {"lcp_Pang_isolated_sol_perturbed.dat", 4},
-    {"lcp_deudeu.dat", 3},      {"lcp_deudeu_block.dat", 3},   {"lcp_enum_fails.dat", 8},
-    {"lcp_exp_murty.dat", 2},   {"lcp_exp_murty2.dat", 64},    {"lcp_inf_sol_perturbed.dat", 5},
-    {"lcp_mmc.dat", 23},        {"lcp_ortiz.dat", 3},          {"lcp_ortiz_block.dat", 3},
-    {"lcp_tobenna.dat", 127},   {"lcp_trivial.dat", 10},       {"lcp_trivial_block.dat", 10},
+    {"lcp_CPS_1.dat", 2},
+    {"lcp_CPS_2.dat", 5},
+    {"lcp_CPS_3.dat", 1},
+    {"lcp_CPS_4.dat", 5},
+    {"lcp_CPS_4bis.dat", 5},
+    {"lcp_CPS_5.dat", 2},
+    {"lcp_Pang_isolated_sol.dat", 3},
+    {"lcp_Pang_isolated_sol_perturbed.dat", 4},
+    {"lcp_deudeu.dat", 3},
+    {"lcp_deudeu_block.dat", 3},
+    {"lcp_enum_fails.dat", 8},
+    {"lcp_exp_murty.dat", 2},
+    {"lcp_exp_murty2.dat", 64},
+    {"lcp_inf_sol_perturbed.dat", 5},
+    {"lcp_mmc.dat", 23},
+    {"lcp_ortiz.dat", 3},
+    {"lcp_ortiz_block.dat", 3},
+    {"lcp_tobenna.dat", 127},
+    {"lcp_trivial.dat", 10},
+    {"lcp_trivial_block.dat", 10},
 };
 
 const nlohmann::json* Expected() {
@@ -192,17 +218,21 @@ TEST(SiconosDat, ErrorsNameFileLineAndValue) {
                    "bad.dat:7: expected a finite number for M(1,1) (entry 4 of 4, column-major), "
                    "found 'x4'");
   ExpectParseError("2\n0\n2\n3\n", "bad.dat:4: M is 2 x 3, expected n x n = 2 x 2");
-  ExpectParseError("2\n0\n2\n2\n2 3\n", "bad.dat:5: dense matrix header says 2 x 3, expected 2 x 2");
+  ExpectParseError("2\n0\n2\n2\n2 3\n",
+                   "bad.dat:5: dense matrix header says 2 x 3, expected 2 x 2");
   ExpectParseError("2\n0\n2\n2\n2 2\n1 2\n3 4\n-1\n",
                    "bad.dat: unexpected end of file after line 8: expected q(1) (entry 2 of 2)");
   ExpectParseError("two\n", "bad.dat:1: expected an integer for the problem size n, found 'two'");
-  ExpectParseError("0\n", "bad.dat:1: the problem size n = 0 is outside the allowed range 1 .. 10000");
-  ExpectParseError("1\n3\n", "bad.dat:2: the storage type (0 dense, 1 sparse block) = 3 is outside");
+  ExpectParseError("0\n",
+                   "bad.dat:1: the problem size n = 0 is outside the allowed range 1 .. 10000");
+  ExpectParseError("1\n3\n",
+                   "bad.dat:2: the storage type (0 dense, 1 sparse block) = 3 is outside");
   ExpectParseError("1\n0\n1\n1\n1 1\nnan\n1\n", "bad.dat:6: expected a finite number for M(0,0)");
   ExpectParseError("1\n0\n1\n1\n1 1\n1\n1e999\n", "bad.dat:7: expected a finite number for q(0)");
   ExpectParseError("", "bad.dat: unexpected end of file after line 1: expected the problem size n");
   // Sparse block: block row ends must reach n, block numbers must be in order.
-  ExpectParseError("2\n1\n2\n2\n1\n1\n1\n1\n", "bad.dat:8: blocksize0 ends at 1, expected the matrix size 2");
+  ExpectParseError("2\n1\n2\n2\n1\n1\n1\n1\n",
+                   "bad.dat:8: blocksize0 ends at 1, expected the matrix size 2");
   ExpectParseError("2\n1\n2\n2\n1\n1\n1\n2\n2\n2\n1\n0 1\n0\n7\n",
                    "bad.dat:14: the block number 0 = 7 is outside the allowed range 0 .. 0");
 }

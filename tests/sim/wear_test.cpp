@@ -23,15 +23,16 @@ WearSpec Spec() {
 
 TEST(Wear, Eq39RecedesEachPointByUmaxTimesItsShareOfWmax) {
   std::vector<double> h = {0, 1e-7, 2e-7, 3e-7, 4e-7};
-  const std::vector<double> W = {0.5, 2.0, 0.0, -1e-20, 1.0};  // a tiny negative W (rounding) wears nothing
+  const std::vector<double> W = {0.5, 2.0, 0.0, -1e-20,
+                                 1.0};  // a tiny negative W (rounding) wears nothing
   const std::vector<double> before = h;
   const WearStep step = ApplyRunInWear(h, W, 25e-6, Spec());
   for (size_t i = 0; i < h.size(); ++i) {
     const double u = 2e-6 * std::max(W[i], 0.0) / 2.0;
-    EXPECT_EQ(step.recession_m[i], u) << i;        // the formula, to the bit
-    EXPECT_EQ(h[i], before[i] - u) << i;           // applied once, in place
+    EXPECT_EQ(step.recession_m[i], u) << i;  // the formula, to the bit
+    EXPECT_EQ(h[i], before[i] - u) << i;     // applied once, in place
   }
-  EXPECT_EQ(step.recession_m[1], 2e-6);            // the most loaded point recedes by u_max
+  EXPECT_EQ(step.recession_m[1], 2e-6);  // the most loaded point recedes by u_max
 }
 
 TEST(Wear, UniformRecessionOrTiltIsSteadyACrownIsNot) {

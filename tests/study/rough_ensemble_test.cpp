@@ -45,8 +45,8 @@ TEST(RoughEnsemble, Eq39RecedesTheMostLoadedPointByUmax) {
   o.threads = 1;
   const RoughEnsembleResult r = RunRoughEnsemble(Small(), o);
   ASSERT_EQ(r.history.size(), 3u);  // initial run + 2 wear cycles
-  std::vector<double> before = sim::GenerateFromSpec(Small().contacts.profile,
-                                                     sim::DeriveSeed(3, 0, 0)).height_m;
+  std::vector<double> before =
+      sim::GenerateFromSpec(Small().contacts.profile, sim::DeriveSeed(3, 0, 0)).height_m;
   for (int c = 0; c < 2; ++c) {
     const auto& W = r.history[static_cast<size_t>(c)].energy_J;
     const auto& after = r.history[static_cast<size_t>(c)].shape_m;
@@ -108,7 +108,8 @@ TEST(RoughEnsemble, BootstrapSigmaIsTheSpreadOfIndependentEnsembles) {
   for (double v : f) mean += v / K;
   for (double v : f) m2 += (v - mean) * (v - mean);
   const double spread = std::sqrt(m2 / (K - 1));
-  std::printf("spread of %d independent ensembles %.0f Hz, mean bootstrap sigma %.0f Hz\n", K, spread, boot);
+  std::printf("spread of %d independent ensembles %.0f Hz, mean bootstrap sigma %.0f Hz\n", K,
+              spread, boot);
   EXPECT_GT(boot, 0.5 * spread) << "spread " << spread << " Hz, bootstrap " << boot << " Hz";
   EXPECT_LT(boot, 2.0 * spread) << "spread " << spread << " Hz, bootstrap " << boot << " Hz";
 }
@@ -121,7 +122,6 @@ TEST(RoughEnsemble, NoBootstrapSigmaFromOneRealisation) {
   EXPECT_EQ(r.initial.xdot_peak_sigma_Hz, 0.0);
   EXPECT_EQ(r.initial.phidot_peak_sigma_Hz, 0.0);
 }
-
 
 }  // namespace
 }  // namespace roughvib::study

@@ -64,7 +64,8 @@ TEST(SimulatedSpectra, LargestLocalPeakIsTheHumpNotTheEdgeOrTheGlobalMaximum) {
   for (int k = 0; k <= 500; ++k) {
     const double f = 100.0 * k;
     a.frequency_Hz.push_back(f);
-    a.mean.push_back(1.0 * std::exp(-std::pow((f - 7000) / 800, 2)) + 5.0 * std::exp(-std::pow((f - 16000) / 2000, 2)));
+    a.mean.push_back(1.0 * std::exp(-std::pow((f - 7000) / 800, 2)) +
+                     5.0 * std::exp(-std::pow((f - 16000) / 2000, 2)));
   }
   const auto global = MaximumInBand(a, 1000, 50000, 300);
   ASSERT_TRUE(global);

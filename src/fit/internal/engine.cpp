@@ -40,7 +40,9 @@ Interval ProfileInterval(Engine& e, int c, double objective_min, double threshol
       lower_seen = std::min(lower_seen, S);
       const double g = S - objective_min - threshold;
       if (g >= 0) {
-        auto f = [&](double xx) { return e.ProfileAt(c, xx, &solver_ok) - objective_min - threshold; };
+        auto f = [&](double xx) {
+          return e.ProfileAt(c, xx, &solver_ok) - objective_min - threshold;
+        };
         auto root = BrentRoot(f, a, x, fa, g, 1e-10 * (std::abs(x0) + step));
         ends[side] = root.root;
         // An end within round-off of the bound (e.g. xi -> 0 reached with eps -> 1 at the
@@ -66,8 +68,9 @@ Interval ProfileInterval(Engine& e, int c, double objective_min, double threshol
   e.problem().SetParameterBlockVariable(e.block(c));
   if (lower_seen < objective_min - 1e-8 * std::max(1.0, objective_min))
     warnings->push_back(std::string("profile of ") + kCoordNames[c] +
-                        " found a lower objective than the fit (" + FormatNumber(lower_seen, 10) + " < " +
-                        FormatNumber(objective_min, 10) + "): the fit was not at the global minimum");
+                        " found a lower objective than the fit (" + FormatNumber(lower_seen, 10) +
+                        " < " + FormatNumber(objective_min, 10) +
+                        "): the fit was not at the global minimum");
   if (!solver_ok)
     warnings->push_back(std::string("profile of ") + kCoordNames[c] +
                         ": the solver failed at some profile points");
@@ -80,12 +83,12 @@ Interval ProfileInterval(Engine& e, int c, double objective_min, double threshol
   if (open[1]) out.hi = c == kKappa ? out.hi : cs.hi_user;
   if (open[0] || open[1])
     out.note = std::string("open: the data do not bound it ") +
-               (open[0] && open[1] ? "on either side" : open[0] ? "below" : "above") +
+               (open[0] && open[1] ? "on either side"
+                : open[0]          ? "below"
+                                   : "above") +
                " within the parameter bounds";
   return out;
 }
-
-
 
 CovarianceOutcome ComputeCovariance(Engine& e) {
   CovarianceOutcome out;

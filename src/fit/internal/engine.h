@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <ceres/ceres.h>
+#include <Eigen/Dense>
 
 #include "fit/fit.h"
 
@@ -29,10 +29,10 @@ inline double ToInternal(int c, double v) { return c == kXi ? v * kDeg : v; }
 
 struct CoordSetting {
   bool free = false;
-  double value = 0;            // internal units
-  double lo = 0, hi = 0;       // internal units, inclusive (margin applied)
+  double value = 0;                 // internal units
+  double lo = 0, hi = 0;            // internal units, inclusive (margin applied)
   double lo_user = 0, hi_user = 0;  // the bound as stated (for reports)
-  std::optional<Prior> prior;  // user units, as stated
+  std::optional<Prior> prior;       // user units, as stated
 };
 
 // Residual of one frequency: (f_model(F_true, v_true) - f) / sigma_f.
@@ -43,11 +43,10 @@ struct FrequencyResidual {
   template <typename T>
   bool operator()(const T* eps, const T* xi, const T* kr, const T* scale, const T* kappa,
                   const T* load, const T* speed, T* r) const {
-    const T f = use_kappa
-                    ? FrequencyFromKappa(model, load[0], speed[0], mass_kg, kl, kr[0], kappa[0],
-                                         scale[0])
-                    : Frequency(model, load[0], speed[0], mass_kg, kl, kr[0], eps[0], xi[0],
-                                scale[0]);
+    const T f =
+        use_kappa
+            ? FrequencyFromKappa(model, load[0], speed[0], mass_kg, kl, kr[0], kappa[0], scale[0])
+            : Frequency(model, load[0], speed[0], mass_kg, kl, kr[0], eps[0], xi[0], scale[0]);
     r[0] = (f - frequency_Hz) / sigma_Hz;
     return true;
   }
@@ -74,9 +73,14 @@ class Engine {
     po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_ = std::make_unique<ceres::Problem>(po);
     switch (loss.kind) {
-      case LossKind::kSquared: break;
-      case LossKind::kHuber: loss_ = std::make_unique<ceres::HuberLoss>(loss.scale); break;
-      case LossKind::kCauchy: loss_ = std::make_unique<ceres::CauchyLoss>(loss.scale); break;
+      case LossKind::kSquared:
+        break;
+      case LossKind::kHuber:
+        loss_ = std::make_unique<ceres::HuberLoss>(loss.scale);
+        break;
+      case LossKind::kCauchy:
+        loss_ = std::make_unique<ceres::CauchyLoss>(loss.scale);
+        break;
     }
     size_t n = 0;
     for (const auto& s : series) n += s.points.size();
@@ -107,17 +111,17 @@ class Engine {
         double* v = &speed_[k];
         ++k;
         auto* cost = new ceres::AutoDiffCostFunction<FrequencyResidual, 1, 1, 1, 1, 1, 1, 1, 1>(
-            new FrequencyResidual{model, use_kappa, *s.slider.mass_kg, *s.slider.kl,
-                                  p.frequency_Hz, p.frequency_sigma_Hz});
+            new FrequencyResidual{model, use_kappa, *s.slider.mass_kg, *s.slider.kl, p.frequency_Hz,
+                                  p.frequency_sigma_Hz});
         data_ids_.push_back(problem_->AddResidualBlock(cost, loss_.get(), &theta_[kEps],
                                                        &theta_[kXi], kr, &theta_[kScale],
                                                        &theta_[kKappa], F, v));
         auto observe = [&](double* x, const std::optional<double>& sigma, double observed) {
           if (eiv && sigma) {
-            other_ids_.push_back(problem_->AddResidualBlock(
-                new ceres::AutoDiffCostFunction<GaussianResidual, 1, 1>(
-                    new GaussianResidual{observed, *sigma, 1.0}),
-                nullptr, x));
+            other_ids_.push_back(
+                problem_->AddResidualBlock(new ceres::AutoDiffCostFunction<GaussianResidual, 1, 1>(
+                                               new GaussianResidual{observed, *sigma, 1.0}),
+                                           nullptr, x));
             problem_->SetParameterLowerBound(x, 0, observed * 1e-9);  // loads, speeds > 0
             nuisance_.push_back(x);
           } else {
@@ -252,11 +256,11 @@ class Engine {
   }
 
   std::array<CoordSetting, kNumCoords> coords_;
-  std::vector<double> blocks_;  // every parameter block (above); the pointers below point into it
-  double* theta_ = nullptr;     // kNumCoords coordinates
-  double* kr_series_ = nullptr; // per series (held constant)
-  double* load_ = nullptr;      // true load per point
-  double* speed_ = nullptr;     // true speed per point
+  std::vector<double> blocks_;   // every parameter block (above); the pointers below point into it
+  double* theta_ = nullptr;      // kNumCoords coordinates
+  double* kr_series_ = nullptr;  // per series (held constant)
+  double* load_ = nullptr;       // true load per point
+  double* speed_ = nullptr;      // true speed per point
   std::vector<double*> nuisance_;
   std::vector<int> free_;
   std::vector<ceres::ResidualBlockId> data_ids_, other_ids_;

@@ -49,7 +49,8 @@ class FileSource final : public ByteSource {
     while (done < n) {
       ssize_t r = ::pread(fd_, out + done, n - done, static_cast<off_t>(offset + done));
       if (r < 0 && errno == EINTR) continue;
-      if (r <= 0) Fail(name(), offset + done, "read error (" + std::string(std::strerror(errno)) + ")");
+      if (r <= 0)
+        Fail(name(), offset + done, "read error (" + std::string(std::strerror(errno)) + ")");
       done += static_cast<std::size_t>(r);
     }
   }
@@ -61,7 +62,8 @@ class FileSource final : public ByteSource {
 
 class MemSource final : public ByteSource {
  public:
-  MemSource(std::span<const std::uint8_t> b, std::string name) : ByteSource(std::move(name)), b_(b) {}
+  MemSource(std::span<const std::uint8_t> b, std::string name)
+      : ByteSource(std::move(name)), b_(b) {}
   std::uint64_t size() const override { return b_.size(); }
   void read(std::uint64_t offset, std::size_t n, void* dst, std::string_view what) const override {
     if (offset > b_.size() || n > b_.size() - offset)
@@ -157,7 +159,8 @@ std::string UnixTimeToIso(std::int64_t seconds, double fraction_s) {
 
 std::string LabViewTimeToIso(std::int64_t seconds, std::uint64_t fraction) {
   constexpr std::int64_t kLabViewToUnix = 2082844800;  // 1904-01-01 -> 1970-01-01 [s]
-  return UnixTimeToIso(seconds - kLabViewToUnix, static_cast<double>(fraction) / 18446744073709551616.0);
+  return UnixTimeToIso(seconds - kLabViewToUnix,
+                       static_cast<double>(fraction) / 18446744073709551616.0);
 }
 
 }  // namespace roughvib::io::binary

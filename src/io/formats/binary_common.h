@@ -17,8 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/record.h"
 #include "common/errors.h"
+#include "io/record.h"
 
 namespace roughvib::io::binary {
 
@@ -29,7 +29,8 @@ class ByteSource {
   virtual std::uint64_t size() const = 0;
   // Copies `n` bytes at `offset` into `dst`. Throws roughvib::Error naming the source, offset
   // and `what` when fewer than `n` bytes are available.
-  virtual void read(std::uint64_t offset, std::size_t n, void* dst, std::string_view what) const = 0;
+  virtual void read(std::uint64_t offset, std::size_t n, void* dst,
+                    std::string_view what) const = 0;
   const std::string& name() const { return name_; }
 
  protected:
@@ -115,7 +116,8 @@ using internal::SanitizeUtf8;  // io/internal/text.h
 // gauge_range_m, gauge_resolution_m, gauge_bandwidth_Hz, gauge_sensitivity_V_per_m) from a JSON
 // object of properties into `record`. Other keys are left alone; a key with the wrong JSON type
 // is an error naming `where`, the key and the value.
-void ApplyRecordMetadata(const nlohmann::json& properties, const std::string& where, Record& record);
+void ApplyRecordMetadata(const nlohmann::json& properties, const std::string& where,
+                         Record& record);
 
 // Converts a seconds + 2^-64 fraction timestamp counted from 1904-01-01 UTC (LabVIEW, TDMS) to
 // an ISO-8601 UTC string with microseconds.

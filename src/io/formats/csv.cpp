@@ -1,10 +1,11 @@
 // CSV/TSV: header detection, units in headings, `# key: value` metadata, decimal comma on
 // request, explicit time column checked for uniformity. Layout: data_schema/record.md#csv.
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 
+#include "common/errors.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
 #include "io/internal/csv_parser.h"
@@ -13,7 +14,6 @@
 #include "io/internal/timebase.h"
 #include "io/metadata.h"
 #include "io/units.h"
-#include "common/errors.h"
 
 namespace roughvib::io {
 
@@ -51,7 +51,8 @@ bool IsKeyChar(char c) {
 CsvParser::KeyShape CsvParser::ShapeOfKey(std::string_view key) {
   std::string name, unit;
   SplitNameUnit(key, &name, &unit);
-  if (name.empty() || !std::isalpha(static_cast<unsigned char>(name.front()))) return KeyShape::kProse;
+  if (name.empty() || !std::isalpha(static_cast<unsigned char>(name.front())))
+    return KeyShape::kProse;
   int words = 1;
   for (std::size_t i = 0; i < name.size(); ++i) {
     if (name[i] == ' ') {
@@ -75,24 +76,67 @@ std::string KeyForm(std::string_view s) {  // lower case, blanks as '_'
 using Q = Quantity;
 // Header keys with a quantity: the record's key and unit, the spellings it is found under
 // (compared in KeyForm), and the unit a bare number takes (only where the key implies one).
-const CsvParser::HeaderKey kSpindle{"spindle_rpm", "rpm", {Q::kRotationSpeed}, 1, "rpm", "--rpm",
+const CsvParser::HeaderKey kSpindle{"spindle_rpm",
+                                    "rpm",
+                                    {Q::kRotationSpeed},
+                                    1,
+                                    "rpm",
+                                    "--rpm",
                                     {"rpm", "spindle_speed", "shaft_speed"}};
 const CsvParser::HeaderKey kHeaderKeys[] = {
     {"load_N", "N", {Q::kForce}, 1, "", "--load-N", {"load", "normal_load"}},
     // a speed in a per-time unit (rpm, Hz) is the spindle's
-    {"speed_m_s", "m/s", {Q::kVelocity, Q::kRotationSpeed}, 2, "", "--speed-m-s", {"speed", "sliding_speed"},
-     false, &kSpindle},
+    {"speed_m_s",
+     "m/s",
+     {Q::kVelocity, Q::kRotationSpeed},
+     2,
+     "",
+     "--speed-m-s",
+     {"speed", "sliding_speed"},
+     false,
+     &kSpindle},
     kSpindle,
     {"slider_mass_kg", "kg", {Q::kMass}, 1, "", "--set slider_mass_kg=", {"slider_mass"}},
     {"slider_width_m", "m", {Q::kDisplacement}, 1, "", "--set slider_width_m=", {"slider_width"}},
-    {"slider_height_m", "m", {Q::kDisplacement}, 1, "", "--set slider_height_m=", {"slider_height"}},
+    {"slider_height_m",
+     "m",
+     {Q::kDisplacement},
+     1,
+     "",
+     "--set slider_height_m=",
+     {"slider_height"}},
     {"gauge_range_m", "m", {Q::kDisplacement}, 1, "", "--set gauge_range_m=", {"gauge_range"}},
-    {"gauge_resolution_m", "m", {Q::kDisplacement}, 1, "", "--set gauge_resolution_m=", {"gauge_resolution"}},
-    {"gauge_bandwidth_Hz", "Hz", {Q::kRotationSpeed}, 1, "", "--set gauge_bandwidth_Hz=", {"gauge_bandwidth"}},
-    {"rate_Hz", "Hz", {Q::kRotationSpeed}, 1, "Hz", "--rate-Hz (campaign key \"rate_Hz\")",
-     {}, true},  // spelled as io/internal/time_names.h lists (FindHeaderKey)
+    {"gauge_resolution_m",
+     "m",
+     {Q::kDisplacement},
+     1,
+     "",
+     "--set gauge_resolution_m=",
+     {"gauge_resolution"}},
+    {"gauge_bandwidth_Hz",
+     "Hz",
+     {Q::kRotationSpeed},
+     1,
+     "",
+     "--set gauge_bandwidth_Hz=",
+     {"gauge_bandwidth"}},
+    {"rate_Hz",
+     "Hz",
+     {Q::kRotationSpeed},
+     1,
+     "Hz",
+     "--rate-Hz (campaign key \"rate_Hz\")",
+     {},
+     true},  // spelled as io/internal/time_names.h lists (FindHeaderKey)
     {"dt_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {}, true},
-    {"t0_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {"t0", "start_time"}, true},
+    {"t0_s",
+     "s",
+     {Q::kTime},
+     1,
+     "s",
+     "--rate-Hz (campaign key \"rate_Hz\")",
+     {"t0", "start_time"},
+     true},
     // text keys
     {"surface", "", {}, 0, "", "--surface", {}},
     {"rpm_channel", "", {}, 0, "", "--set rpm_channel=", {}},
@@ -119,9 +163,12 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
   const std::string name_form = KeyForm(name);
   for (const HeaderKey& k : kHeaderKeys) {
     // The time-base keys go by the one list of sample-rate and interval names.
-    const bool rate = std::string_view(k.key) == "rate_Hz", interval = std::string_view(k.key) == "dt_s";
+    const bool rate = std::string_view(k.key) == "rate_Hz",
+               interval = std::string_view(k.key) == "dt_s";
     if (rate || interval) {
-      auto named = [&](std::string_view n) { return rate ? IsSampleRateName(n) : IsSampleIntervalName(n); };
+      auto named = [&](std::string_view n) {
+        return rate ? IsSampleRateName(n) : IsSampleIntervalName(n);
+      };
       if (named(name) || (unit->empty() && named(key))) {
         *found = &k;
         if (named(key)) unit->clear();
@@ -140,9 +187,7 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
   return false;
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 CsvParser::CsvParser(std::string source, ImportOptions options)
     : source_(std::move(source)), options_(std::move(options)) {
@@ -155,7 +200,8 @@ void CsvParser::Fail(const std::string& what) const {
 }
 
 void CsvParser::Feed(std::string_view text) {
-  if (line_ == 0 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM (Excel)
+  if (line_ == 0 && text.substr(0, 3) == "\xEF\xBB\xBF")
+    text.remove_prefix(3);  // UTF-8 BOM (Excel)
   LineReader lines(text);
   std::string_view line;
   while (lines.Next(&line)) {
@@ -204,14 +250,16 @@ void CsvParser::Comment(std::string_view line) {
   const std::string where = source_ + ":" + std::to_string(line_);
   auto not_understood = [&](const std::string& why) {
     record_.warnings.push_back(where + ": header line \"" + ToUtf8(text) +
-                               "\" looks like metadata but is not understood (" + why + "); not used");
+                               "\" looks like metadata but is not understood (" + why +
+                               "); not used");
   };
   const HeaderKey* hk = nullptr;
   std::string key_unit;
   const bool exact = FindHeaderKey(key, &hk, &key_unit);
   if (!hk) {
     if (shape == KeyShape::kWords) {
-      not_understood("\"" + ToUtf8(key) + "\" is not a key: keys are one word (load_N, speed_m_s, spindle_rpm, " +
+      not_understood("\"" + ToUtf8(key) +
+                     "\" is not a key: keys are one word (load_N, speed_m_s, spindle_rpm, " +
                      "surface, rate_Hz, ...; any other word is kept in attributes)");
       return;
     }
@@ -226,18 +274,22 @@ void CsvParser::Comment(std::string_view line) {
   // as the data rows are read).
   double v = 0;
   std::size_t end = 0;
-  while (end < value.size() && (std::isdigit(static_cast<unsigned char>(value[end])) ||
-                                std::string_view("+-.eE").find(value[end]) != std::string_view::npos ||
-                                (options_.decimal_comma && value[end] == ',')))
+  while (end < value.size() &&
+         (std::isdigit(static_cast<unsigned char>(value[end])) ||
+          std::string_view("+-.eE").find(value[end]) != std::string_view::npos ||
+          (options_.decimal_comma && value[end] == ',')))
     ++end;
   const bool number = end > 0 && ParseDouble(value.substr(0, end), options_.decimal_comma, &v);
   const std::string unit_text(number ? Trim(value.substr(end)) : "");
   std::string why;
   if (!number || !std::isfinite(v)) {
-    if (exact && !hk->time_base) SetMetadata(record_, hk->key, value, where);  // throws, naming the value
+    if (exact && !hk->time_base)
+      SetMetadata(record_, hk->key, value, where);  // throws, naming the value
     why = "\"" + ToUtf8(value) + "\" is not a finite number";
   } else {
-    const std::string unit = !unit_text.empty() ? unit_text : !key_unit.empty() ? key_unit : hk->default_unit;
+    const std::string unit = !unit_text.empty()  ? unit_text
+                             : !key_unit.empty() ? key_unit
+                                                 : hk->default_unit;
     const auto si = unit.empty() ? std::nullopt : ToSi(unit);
     const HeaderKey* target = nullptr;
     if (si)
@@ -248,22 +300,24 @@ void CsvParser::Comment(std::string_view line) {
     } else if (!si) {
       why = "unit \"" + ToUtf8(unit) + "\" is not in the unit table";
     } else if (!target) {
-      why = "\"" + ToUtf8(unit) + "\" is a unit of " + std::string(QuantityName(si->quantity)) + ", not of " +
-            std::string(QuantityName(hk->quantity[0]));
+      why = "\"" + ToUtf8(unit) + "\" is a unit of " + std::string(QuantityName(si->quantity)) +
+            ", not of " + std::string(QuantityName(hk->quantity[0]));
     } else {
       // In the key's own unit (load_N in N, spindle_rpm in rpm): the value as written when the
       // units agree, else through SI (one rounding each way).
       const auto ku = ToSi(target->unit);
       const double in_key_unit = si->scale == ku->scale && si->offset == ku->offset
                                      ? v
-                                     : SiScaler(1.0 / ku->scale, -ku->offset / ku->scale)(SiScaler(si->scale, si->offset)(v));
+                                     : SiScaler(1.0 / ku->scale, -ku->offset / ku->scale)(
+                                           SiScaler(si->scale, si->offset)(v));
       SetHeaderValue(*target, in_key_unit, where);
       return;
     }
   }
   // A key spelled as the record's (load_N, rate_Hz) with a bad value is an error, as it always
   // was; a looser spelling ("Load: heavy") may be prose and only warns.
-  if (exact || hk->time_base) throw Error(where + ": " + std::string(key) + " = \"" + ToUtf8(value) + "\": " + why);
+  if (exact || hk->time_base)
+    throw Error(where + ": " + std::string(key) + " = \"" + ToUtf8(value) + "\": " + why);
   not_understood(why + "; for the record write '# " + hk->key + ": VALUE' or pass " + hk->flag);
 }
 
@@ -276,8 +330,8 @@ void CsvParser::SetHeaderValue(const HeaderKey& k, double v, const std::string& 
   if (!(key == "t0_s" || v > 0))
     throw Error(where + ": " + key + " = " + Exact(v) + ": expected a finite number > 0");
   if (record_.attributes.contains(key) && record_.attributes[key].get<double>() != v)
-    throw Error(where + ": contradicting metadata: " + key + " = " + Exact(v) + ", but an earlier line gave " +
-                Exact(record_.attributes[key].get<double>()));
+    throw Error(where + ": contradicting metadata: " + key + " = " + Exact(v) +
+                ", but an earlier line gave " + Exact(record_.attributes[key].get<double>()));
   record_.attributes[key] = v;
 }
 
@@ -299,7 +353,8 @@ void CsvParser::HeaderLine(std::string_view line) {
         if (u.empty()) continue;
         if (static_cast<int>(c) == time_col_) {
           const auto si = ToSi(u);
-          if (si->quantity != Quantity::kTime) Fail("time column unit \"" + u + "\" is not a unit of time");
+          if (si->quantity != Quantity::kTime)
+            Fail("time column unit \"" + u + "\" is not a unit of time");
           time_scale_ = si->scale;
         } else if (ch >= 0) {
           SetChannelUnit(record_.channels[ch], u, UnknownUnit::kKeepAsWritten);  // known: all_units
@@ -321,7 +376,10 @@ void CsvParser::HeaderLine(std::string_view line) {
     blank_sep_ = true;
   }
   std::vector<std::string_view> names;
-  if (blank_sep_) SplitBlanks(line, &names); else Split(line, sep_, &names);
+  if (blank_sep_)
+    SplitBlanks(line, &names);
+  else
+    Split(line, sep_, &names);
   if (!blank_sep_ && names.size() > 1 && Trim(names.back()).empty()) names.pop_back();
   bool numeric = true;
   for (auto f : names) {
@@ -330,12 +388,14 @@ void CsvParser::HeaderLine(std::string_view line) {
   }
   const std::vector<std::string>& given = options_.column_names;
   if (!numeric && !given.empty())
-    Fail("the file has a heading row (\"" + ToUtf8(Trim(line)) + "\"); --names (campaign key \"names\") is "
+    Fail("the file has a heading row (\"" + ToUtf8(Trim(line)) +
+         "\"); --names (campaign key \"names\") is "
          "for files without one");
   if (numeric && !given.empty() && given.size() != names.size())
-    Fail(std::to_string(given.size()) + " column name(s) given (--names, campaign key \"names\"), but the "
-         "first data row has " + std::to_string(names.size()) + " columns; give exactly " +
-         std::to_string(names.size()));
+    Fail(std::to_string(given.size()) +
+         " column name(s) given (--names, campaign key \"names\"), but the "
+         "first data row has " +
+         std::to_string(names.size()) + " columns; give exactly " + std::to_string(names.size()));
   ncols_ = names.size();
   if (numeric) {
     fields_ = names;
@@ -349,7 +409,8 @@ void CsvParser::HeaderLine(std::string_view line) {
       std::vector<std::string_view> merged;
       for (std::string_view w : names) {
         if (!merged.empty() && (w.front() == '(' || w.front() == '['))
-          merged.back() = std::string_view(merged.back().data(), w.data() + w.size() - merged.back().data());
+          merged.back() =
+              std::string_view(merged.back().data(), w.data() + w.size() - merged.back().data());
         else
           merged.push_back(w);
       }
@@ -393,7 +454,8 @@ void CsvParser::SetupColumns(const std::vector<std::string_view>& names, bool ha
       if (si && si->quantity == Quantity::kTime) {
         time_col_ = static_cast<int>(c);
         time_scale_ = si->scale;
-        record_.attributes["time_column"] = {{"name", name}, {"unit", unit.empty() ? "s (assumed)" : unit}};
+        record_.attributes["time_column"] = {{"name", name},
+                                             {"unit", unit.empty() ? "s (assumed)" : unit}};
         continue;
       }
     }
@@ -420,7 +482,8 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
   for (std::size_t c = 0; c < ncols_; ++c) {
     double v;
     if (!ParseDouble(fields[c], options_.decimal_comma, &v)) {
-      const std::string name = static_cast<int>(c) == time_col_ ? "time" : record_.channels[channel_of_col_[c]].name;
+      const std::string name =
+          static_cast<int>(c) == time_col_ ? "time" : record_.channels[channel_of_col_[c]].name;
       const std::string text(Trim(fields[c]));
       if (text.empty()) Fail("column " + std::to_string(c + 1) + " (\"" + name + "\") is empty");
       std::string hint;
@@ -432,7 +495,8 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
            "\" is not a number" + hint);
     }
     if (!std::isfinite(v)) {
-      const std::string name = static_cast<int>(c) == time_col_ ? "time" : record_.channels[channel_of_col_[c]].name;
+      const std::string name =
+          static_cast<int>(c) == time_col_ ? "time" : record_.channels[channel_of_col_[c]].name;
       Fail("column " + std::to_string(c + 1) + " (\"" + name + "\"): value \"" +
            std::string(Trim(fields[c])) + "\" is not finite (NaN/Inf samples are rejected)");
     }
@@ -441,7 +505,8 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
       // The printed resolution only changes with the field's layout: recompute on change.
       const std::string_view tf = fields[c];
       const std::size_t dot = tf.find('.');
-      if (tf.size() != ulp_size_ || dot != ulp_dot_ || tf.find_first_of("eE") != std::string_view::npos) {
+      if (tf.size() != ulp_size_ || dot != ulp_dot_ ||
+          tf.find_first_of("eE") != std::string_view::npos) {
         half_ulp_ = std::max(half_ulp_, PrintedHalfUlp(tf) * time_scale_);
         ulp_size_ = tf.size();
         ulp_dot_ = dot;
@@ -472,14 +537,16 @@ void CsvParser::TakeSamples(std::vector<std::vector<double>>* out) {
 }
 
 void CsvParser::Finish() {
-  if (rows_ == 0) throw Error(source_ + ": no data rows (" + std::to_string(line_) + " lines read)");
+  if (rows_ == 0)
+    throw Error(source_ + ": no data rows (" + std::to_string(line_) + " lines read)");
   double t0 = 0, dt = 0;
   if (time_col_ >= 0) {
     if (rows_ < 2) throw Error(source_ + ": one data row: a time column needs two rows to give dt");
     const TimeBase tb = CheckTimeBase(times_, options_.max_time_jitter, half_ulp_);
     if (tb.bad != 0 && !options_.resample)
-      throw Error(source_ + ": time column, data row " + std::to_string(tb.bad + 1) + ": " + tb.why +
-                  "; pass --resample (campaign key \"resample\") to interpolate onto a uniform grid");
+      throw Error(
+          source_ + ": time column, data row " + std::to_string(tb.bad + 1) + ": " + tb.why +
+          "; pass --resample (campaign key \"resample\") to interpolate onto a uniform grid");
     t0 = tb.t0;
     dt = tb.dt;
     for (Channel& ch : record_.channels) ch.attributes["time_jitter_max_s"] = tb.jitter_max_s;
@@ -494,10 +561,12 @@ void CsvParser::Finish() {
     if (tb.bad != 0) {
       // options_.resample: linear interpolation onto t0 + k dt, same number of samples.
       for (Channel& ch : record_.channels) ch.samples = ResampleLinear(times_, ch.samples, t0, dt);
-      record_.attributes["resampled"] = {
-          {"method", "linear interpolation onto t0_s + k*dt_s"},
-          {"reason", "non-uniform time column: data row " + std::to_string(tb.bad + 1) + ": " + tb.why},
-          {"t0_s", t0}, {"dt_s", dt}, {"samples", rows_}};
+      record_.attributes["resampled"] = {{"method", "linear interpolation onto t0_s + k*dt_s"},
+                                         {"reason", "non-uniform time column: data row " +
+                                                        std::to_string(tb.bad + 1) + ": " + tb.why},
+                                         {"t0_s", t0},
+                                         {"dt_s", dt},
+                                         {"samples", rows_}};
     }
   } else {
     if (record_.attributes.contains("dt_s")) {
@@ -507,15 +576,17 @@ void CsvParser::Finish() {
     } else if (options_.rate_Hz || options_.sample_rate_Hz) {
       dt = 1.0 / (options_.rate_Hz ? *options_.rate_Hz : *options_.sample_rate_Hz);
     } else {
-      throw Error(source_ + ": no time column (named time, t or time_s) and no sample rate: add a "
+      throw Error(source_ +
+                  ": no time column (named time, t or time_s) and no sample rate: add a "
                   "'# rate_Hz: N' line or pass --rate-Hz (campaign key \"rate_Hz\")");
     }
     if (record_.attributes.contains("t0_s")) t0 = record_.attributes["t0_s"].get<double>();
   }
   if (time_col_ >= 0 && record_.attributes.contains("t0_s") &&
       std::fabs(record_.attributes["t0_s"].get<double>() - t_first_) > half_ulp_ + 1e-12)
-    throw Error(source_ + ": contradicting metadata: the time column starts at " + Exact(t_first_) +
-                " s but the header declares t0_s = " + Exact(record_.attributes["t0_s"].get<double>()));
+    throw Error(
+        source_ + ": contradicting metadata: the time column starts at " + Exact(t_first_) +
+        " s but the header declares t0_s = " + Exact(record_.attributes["t0_s"].get<double>()));
   for (Channel& ch : record_.channels) {
     ch.t0_s = t0;
     ch.dt_s = dt;
@@ -544,17 +615,20 @@ int SniffCsv(std::span<const std::uint8_t> head, std::string_view ext) {
   int numeric_rows = 0;
   std::size_t n = 0;
   while (lines.Next(&line) && numeric_rows < 3) {
-    if (lines.offset() >= s.size() && s.size() == head.size() && head.size() >= 4096) break;  // cut line
+    if (lines.offset() >= s.size() && s.size() == head.size() && head.size() >= 4096)
+      break;  // cut line
     line = internal::Trim(line);
     if (line.empty() || line.front() == '#' || line.front() == '%') continue;
-    const char sep = line.find('\t') != std::string_view::npos ? '\t'
-                     : line.find(';') != std::string_view::npos ? ';' : ',';
+    const char sep = line.find('\t') != std::string_view::npos  ? '\t'
+                     : line.find(';') != std::string_view::npos ? ';'
+                                                                : ',';
     internal::Split(line, sep, &f);
     if (f.size() == 1) internal::SplitBlanks(line, &f);
     bool numeric = true;
     for (auto x : f) {
       double v;
-      if (!internal::ParseDouble(x, false, &v) && !internal::ParseDouble(x, true, &v)) numeric = false;
+      if (!internal::ParseDouble(x, false, &v) && !internal::ParseDouble(x, true, &v))
+        numeric = false;
     }
     if (!numeric) continue;  // a heading
     if (n && f.size() != n) return 5;
@@ -571,6 +645,8 @@ Record ReadCsv(const std::string& path, const ImportOptions& options) {
 
 }  // namespace
 
-FormatReader CsvFormat() { return {"csv", {".csv", ".tsv", ".txt", ".dat"}, SniffCsv, ReadCsv, ParseCsv}; }
+FormatReader CsvFormat() {
+  return {"csv", {".csv", ".tsv", ".txt", ".dat"}, SniffCsv, ReadCsv, ParseCsv};
+}
 
 }  // namespace roughvib::io

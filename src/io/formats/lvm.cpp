@@ -5,13 +5,13 @@
 #include <cmath>
 #include <map>
 
+#include "common/errors.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
 #include "io/internal/text.h"
 #include "io/internal/text_reader.h"
 #include "io/internal/timebase.h"
 #include "io/units.h"
-#include "common/errors.h"
 
 namespace roughvib::io {
 
@@ -34,7 +34,7 @@ struct SegChannel {
   double x0 = 0, delta_x = 0;
   std::vector<double> values, x;
   double x_half_ulp = 0;
-  std::size_t empty = 0;   // rows where the cell is empty
+  std::size_t empty = 0;  // rows where the cell is empty
   std::size_t first_empty_line = 0;
 };
 
@@ -79,9 +79,12 @@ class LvmParser : internal::TextReader {
       // The separator is declared in the header itself: "Separator<sep>Tab" / "Comma".
       if (line.substr(0, 9) == "Separator" && line.size() > 10) {
         const std::string_view v = Trim(line.substr(10));
-        if (v.substr(0, 3) == "Tab") sep_ = '\t';
-        else if (v.substr(0, 5) == "Comma") sep_ = ',';
-        else Fail("Separator \"" + std::string(v) + "\": expected Tab or Comma");
+        if (v.substr(0, 3) == "Tab")
+          sep_ = '\t';
+        else if (v.substr(0, 5) == "Comma")
+          sep_ = ',';
+        else
+          Fail("Separator \"" + std::string(v) + "\": expected Tab or Comma");
         header_["Separator"] = std::string(v);
         continue;
       }
@@ -93,9 +96,12 @@ class LvmParser : internal::TextReader {
     }
     if (header_.count("Decimal_Separator")) {
       const std::string& d = header_["Decimal_Separator"];
-      if (d == ",") comma_ = true;
-      else if (d == ".") comma_ = false;
-      else Fail("Decimal_Separator \"" + d + "\": expected \".\" or \",\"");
+      if (d == ",")
+        comma_ = true;
+      else if (d == ".")
+        comma_ = false;
+      else
+        Fail("Decimal_Separator \"" + d + "\": expected \".\" or \",\"");
       if (options_.decimal_comma && !comma_)
         Fail("--decimal-comma contradicts the file's Decimal_Separator \".\"");
     } else {
@@ -104,7 +110,8 @@ class LvmParser : internal::TextReader {
     x_columns_ = header_.count("X_Columns") ? header_["X_Columns"] : "One";
     if (x_columns_ != "No" && x_columns_ != "One" && x_columns_ != "Multi")
       Fail("X_Columns \"" + x_columns_ + "\": expected No, One or Multi");
-    for (const auto& [k, v] : header_) record_.attributes["lvm"][internal::ToUtf8(k)] = internal::ToUtf8(v);
+    for (const auto& [k, v] : header_)
+      record_.attributes["lvm"][internal::ToUtf8(k)] = internal::ToUtf8(v);
   }
 
   // Channel header: key -> cells; cell j lines up with data column j.
@@ -134,7 +141,9 @@ class LvmParser : internal::TextReader {
       std::vector<std::string> cells;
       for (auto c : f) cells.push_back(internal::ToUtf8(Trim(c)));
       hdr[cells[0]] = cells;
-      if (!Next(&line)) Fail("channel header (line " + std::to_string(header_line) + ") not closed by " + std::string(kEndOfHeader));
+      if (!Next(&line))
+        Fail("channel header (line " + std::to_string(header_line) + ") not closed by " +
+             std::string(kEndOfHeader));
     }
     return hdr;
   }
@@ -142,12 +151,14 @@ class LvmParser : internal::TextReader {
   // The header's Channels count. Throws when it is missing or not a whole number 1..100000.
   int ChannelCount(const ChannelHeader& hdr, int segment) const {
     const auto it = hdr.find("Channels");
-    if (it == hdr.end()) Fail("segment " + std::to_string(segment) + " header has no Channels line");
+    if (it == hdr.end())
+      Fail("segment " + std::to_string(segment) + " header has no Channels line");
     const std::vector<std::string>& cells = it->second;
     double nch_d = 0;
-    if (cells.size() < 2 || !internal::ParseDouble(cells[1], false, &nch_d) || !(nch_d >= 1) || nch_d > 1e5 ||
-        nch_d != std::floor(nch_d))
-      Fail("Channels \"" + (cells.size() < 2 ? std::string() : cells[1]) + "\": expected a channel count from 1 to 100000");
+    if (cells.size() < 2 || !internal::ParseDouble(cells[1], false, &nch_d) || !(nch_d >= 1) ||
+        nch_d > 1e5 || nch_d != std::floor(nch_d))
+      Fail("Channels \"" + (cells.size() < 2 ? std::string() : cells[1]) +
+           "\": expected a channel count from 1 to 100000");
     return static_cast<int>(nch_d);
   }
 
@@ -168,15 +179,16 @@ class LvmParser : internal::TextReader {
         heading.push_back("Untitled " + std::to_string(k));
       }
     }
-    if (heading.size() < 2) Fail("segment " + std::to_string(segment) + ": the headings name no channel column");
+    if (heading.size() < 2)
+      Fail("segment " + std::to_string(segment) + ": the headings name no channel column");
     return heading;
   }
 
   // A channel per heading column that is not an X column, the first column or a final
   // Comment, with its X column, unit label, X0 and Delta_X. Throws for X0/Delta_X that are not
   // numbers and a channel count other than the header's.
-  std::vector<SegChannel> Channels(const std::vector<std::string>& heading, const ChannelHeader& hdr, int nch,
-                                   int segment) const {
+  std::vector<SegChannel> Channels(const std::vector<std::string>& heading,
+                                   const ChannelHeader& hdr, int nch, int segment) const {
     std::vector<SegChannel> chans;
     int last_x = -1;
     for (std::size_t j = 0; j < heading.size(); ++j) {
@@ -197,8 +209,10 @@ class LvmParser : internal::TextReader {
       };
       c.unit_label = cell("Y_Unit_Label");
       const std::string x0 = cell("X0"), dx = cell("Delta_X");
-      if (!x0.empty() && !Number(x0, &c.x0)) Fail("X0 of \"" + c.name + "\": \"" + x0 + "\" is not a number");
-      if (!dx.empty() && !Number(dx, &c.delta_x)) Fail("Delta_X of \"" + c.name + "\": \"" + dx + "\" is not a number");
+      if (!x0.empty() && !Number(x0, &c.x0))
+        Fail("X0 of \"" + c.name + "\": \"" + x0 + "\" is not a number");
+      if (!dx.empty() && !Number(dx, &c.delta_x))
+        Fail("Delta_X of \"" + c.name + "\": \"" + dx + "\" is not a number");
       chans.push_back(std::move(c));
     }
     if (static_cast<int>(chans.size()) != nch)
@@ -211,9 +225,11 @@ class LvmParser : internal::TextReader {
   // header, or the end of the file: each channel's values and X values; changes of the Comment
   // column go to the record's attributes. Returns the number of rows. Throws for too many
   // fields, cells that are not finite numbers.
-  std::size_t DataRows(std::string_view line, bool have_row, const std::vector<std::string>& heading,
-                       std::vector<SegChannel>& chans, int segment) {
-    const std::size_t comment_col = heading.back() == "Comment" ? heading.size() - 1 : heading.size() + 1;
+  std::size_t DataRows(std::string_view line, bool have_row,
+                       const std::vector<std::string>& heading, std::vector<SegChannel>& chans,
+                       int segment) {
+    const std::size_t comment_col =
+        heading.back() == "Comment" ? heading.size() - 1 : heading.size() + 1;
     std::vector<std::string_view> f;
     std::size_t rows = 0;
     std::string last_comment;
@@ -233,8 +249,10 @@ class LvmParser : internal::TextReader {
         line = next;  // blank line inside the data: same segment
       }
       SplitLine(line, &f);
-      if (f.size() > heading.size() + 1 && !(f.size() == heading.size() + 1 && Trim(f.back()).empty()))
-        Fail("data row has " + std::to_string(f.size()) + " fields; the headings name " + std::to_string(heading.size()));
+      if (f.size() > heading.size() + 1 &&
+          !(f.size() == heading.size() + 1 && Trim(f.back()).empty()))
+        Fail("data row has " + std::to_string(f.size()) + " fields; the headings name " +
+             std::to_string(heading.size()));
       for (SegChannel& c : chans) Cells(f, c);
       if (comment_col < f.size()) {
         const std::string cm = internal::ToUtf8(Trim(f[comment_col]));
@@ -244,31 +262,36 @@ class LvmParser : internal::TextReader {
       ++rows;
       have_row = Next(&line);
     }
-    if (!comments.empty()) record_.attributes["lvm_comments_segment_" + std::to_string(segment)] = comments;
+    if (!comments.empty())
+      record_.attributes["lvm_comments_segment_" + std::to_string(segment)] = comments;
     return rows;
   }
 
   // Channel c's value (0 for an empty cell, counted) and X value in the row's fields `f`.
   // Throws for a value or X value that is not a finite number.
   void Cells(const std::vector<std::string_view>& f, SegChannel& c) {
-    const std::string_view cell = c.col < static_cast<int>(f.size()) ? Trim(f[c.col]) : std::string_view();
+    const std::string_view cell =
+        c.col < static_cast<int>(f.size()) ? Trim(f[c.col]) : std::string_view();
     if (cell.empty()) {
       if (c.empty++ == 0) c.first_empty_line = lines_.line_number();
       c.values.push_back(0);
     } else {
       double v;
       if (!Number(cell, &v))
-        Fail("channel \"" + c.name + "\" (column " + std::to_string(c.col + 1) + "): \"" + std::string(cell) +
-             "\" is not a number (decimal separator \"" + (comma_ ? "," : ".") + "\")");
-      if (!std::isfinite(v)) Fail("channel \"" + c.name + "\": value \"" + std::string(cell) + "\" is not finite");
+        Fail("channel \"" + c.name + "\" (column " + std::to_string(c.col + 1) + "): \"" +
+             std::string(cell) + "\" is not a number (decimal separator \"" + (comma_ ? "," : ".") +
+             "\")");
+      if (!std::isfinite(v))
+        Fail("channel \"" + c.name + "\": value \"" + std::string(cell) + "\" is not finite");
       c.values.push_back(v);
     }
     if (c.x_col >= 0) {
-      const std::string_view xc = c.x_col < static_cast<int>(f.size()) ? Trim(f[c.x_col]) : std::string_view();
+      const std::string_view xc =
+          c.x_col < static_cast<int>(f.size()) ? Trim(f[c.x_col]) : std::string_view();
       double x;
       if (!Number(xc, &x) || !std::isfinite(x))
-        Fail("X column " + std::to_string(c.x_col + 1) + " of \"" + c.name + "\": \"" + std::string(xc) +
-             "\" is not a finite number");
+        Fail("X column " + std::to_string(c.x_col + 1) + " of \"" + c.name + "\": \"" +
+             std::string(xc) + "\" is not a finite number");
       c.x.push_back(x);
       c.x_half_ulp = std::max(c.x_half_ulp, internal::PrintedHalfUlp(xc));
     }
@@ -280,7 +303,8 @@ class LvmParser : internal::TextReader {
     lines_.SetLine(line_no);
   }
 
-  void Finish(std::vector<SegChannel>& chans, std::size_t rows, int segment, const ChannelHeader& hdr) {
+  void Finish(std::vector<SegChannel>& chans, std::size_t rows, int segment,
+              const ChannelHeader& hdr) {
     (void)hdr;
     for (SegChannel& c : chans) {
       if (c.empty == rows) {  // Samples 0: a declared channel without data
@@ -289,7 +313,8 @@ class LvmParser : internal::TextReader {
       }
       if (c.empty > 0)
         throw Error(source_ + ":" + std::to_string(c.first_empty_line) + ": channel \"" + c.name +
-                    "\" has an empty cell (" + std::to_string(c.empty) + " of " + std::to_string(rows) + " rows)");
+                    "\" has an empty cell (" + std::to_string(c.empty) + " of " +
+                    std::to_string(rows) + " rows)");
       Channel ch;
       ch.name = c.name;
       SetChannelUnit(ch, c.unit_label, internal::UnknownUnit::kKeepAsWritten);
@@ -303,9 +328,10 @@ class LvmParser : internal::TextReader {
       if (c.x_col >= 0 && rows >= 2) {
         const auto tb = internal::CheckTimeBase(c.x, options_.max_time_jitter, c.x_half_ulp);
         if (tb.bad != 0 && (tb.non_increasing || !options_.resample))
-          throw Error(source_ + ": segment " + std::to_string(segment) + ", channel \"" + c.name +
-                      "\", data row " + std::to_string(tb.bad + 1) + ": X column " + tb.why +
-                      (tb.non_increasing ? "" : "; pass --resample to interpolate onto a uniform grid"));
+          throw Error(
+              source_ + ": segment " + std::to_string(segment) + ", channel \"" + c.name +
+              "\", data row " + std::to_string(tb.bad + 1) + ": X column " + tb.why +
+              (tb.non_increasing ? "" : "; pass --resample to interpolate onto a uniform grid"));
         internal::ApplyTimeBase(tb, ch);
         if (tb.bad != 0) {
           ch.samples = internal::ResampleLinear(c.x, ch.samples, tb.t0, tb.dt);
@@ -329,7 +355,8 @@ class LvmParser : internal::TextReader {
       for (Channel& p : record_.channels)
         if (p.name == ch.name) prev = &p;
       if (prev && prev->dt_s == ch.dt_s && prev->unit == ch.unit &&
-          std::fabs(prev->t0_s + static_cast<double>(prev->samples.size()) * prev->dt_s - ch.t0_s) <= 0.5 * ch.dt_s) {
+          std::fabs(prev->t0_s + static_cast<double>(prev->samples.size()) * prev->dt_s -
+                    ch.t0_s) <= 0.5 * ch.dt_s) {
         prev->samples.insert(prev->samples.end(), ch.samples.begin(), ch.samples.end());
         continue;
       }

@@ -13,21 +13,23 @@
 // the sample rate given (--rate-Hz); a scalar sample-rate variable (fs, Fs, sr, sample_rate, ...,
 // *_Sample_Rate) or sample-interval variable (dt, Ts, ...); a strictly increasing time vector
 // (t, time, time_s, Time_*) which must be a uniform grid within ImportOptions::max_time_jitter
-// (io/internal/timebase.h) unless ImportOptions::resample. With a time vector only the vectors of its length are channels
-// (others are listed in a warning); an array without any time base fails the read, which asks
-// for the sample rate. The rules in user terms: data_schema/record.md, "MATLAB .mat".
+// (io/internal/timebase.h) unless ImportOptions::resample. With a time vector only the vectors of
+// its length are channels (others are listed in a warning); an array without any time base fails
+// the read, which asks for the sample rate. The rules in user terms: data_schema/record.md, "MATLAB
+// .mat".
 #include <matio.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <cstring>
 #include <optional>
 #include <set>
 
+#include "common/format.h"
 #include "io/formats/binary_common.h"
 #include "io/formats/mat.h"
 #include "io/formats/mat_check.h"
@@ -37,7 +39,6 @@
 #include "io/internal/time_names.h"
 #include "io/internal/timebase.h"
 #include "io/metadata.h"
-#include "common/format.h"
 
 namespace roughvib::io {
 namespace {
@@ -90,11 +91,16 @@ struct NumericKind {
   void (*append)(const void*, std::size_t, std::vector<double>&);
 };
 constexpr NumericKind kNumericKinds[] = {
-    {MAT_C_DOUBLE, MAT_T_DOUBLE, Append<double>},        {MAT_C_SINGLE, MAT_T_SINGLE, Append<float>},
-    {MAT_C_INT8, MAT_T_INT8, Append<std::int8_t>},       {MAT_C_UINT8, MAT_T_UINT8, Append<std::uint8_t>},
-    {MAT_C_INT16, MAT_T_INT16, Append<std::int16_t>},    {MAT_C_UINT16, MAT_T_UINT16, Append<std::uint16_t>},
-    {MAT_C_INT32, MAT_T_INT32, Append<std::int32_t>},    {MAT_C_UINT32, MAT_T_UINT32, Append<std::uint32_t>},
-    {MAT_C_INT64, MAT_T_INT64, Append<std::int64_t>},    {MAT_C_UINT64, MAT_T_UINT64, Append<std::uint64_t>},
+    {MAT_C_DOUBLE, MAT_T_DOUBLE, Append<double>},
+    {MAT_C_SINGLE, MAT_T_SINGLE, Append<float>},
+    {MAT_C_INT8, MAT_T_INT8, Append<std::int8_t>},
+    {MAT_C_UINT8, MAT_T_UINT8, Append<std::uint8_t>},
+    {MAT_C_INT16, MAT_T_INT16, Append<std::int16_t>},
+    {MAT_C_UINT16, MAT_T_UINT16, Append<std::uint16_t>},
+    {MAT_C_INT32, MAT_T_INT32, Append<std::int32_t>},
+    {MAT_C_UINT32, MAT_T_UINT32, Append<std::uint32_t>},
+    {MAT_C_INT64, MAT_T_INT64, Append<std::int64_t>},
+    {MAT_C_UINT64, MAT_T_UINT64, Append<std::uint64_t>},
 };
 
 // Appends `n` values of matio storage type `t` at `p` as doubles; false for a type that is not
@@ -142,8 +148,9 @@ bool HoldsElements(const matvar_t* v, std::size_t n) {
 }
 
 std::string ShortDataWarning(const matvar_t* v, const std::string& name, std::size_t n) {
-  return "variable " + name + ": its data holds " + std::to_string(v->nbytes) + " bytes, its dimensions need " +
-         std::to_string(n) + " elements of " + std::to_string(v->data_size) + " bytes; skipped (damaged file)";
+  return "variable " + name + ": its data holds " + std::to_string(v->nbytes) +
+         " bytes, its dimensions need " + std::to_string(n) + " elements of " +
+         std::to_string(v->data_size) + " bytes; skipped (damaged file)";
 }
 
 // A char array as UTF-8: one string for a row vector, else a JSON array of its rows.
@@ -160,10 +167,17 @@ nlohmann::json CharValue(const matvar_t* v) {
   std::vector<std::uint32_t> units(n);
   for (std::size_t i = 0; i < n; ++i) {
     switch (v->data_size) {
-      case 1: units[i] = static_cast<const std::uint8_t*>(v->data)[i]; break;
-      case 2: units[i] = static_cast<const std::uint16_t*>(v->data)[i]; break;
-      case 4: units[i] = static_cast<const std::uint32_t*>(v->data)[i]; break;
-      default: units[i] = static_cast<const std::uint8_t*>(v->data)[i];
+      case 1:
+        units[i] = static_cast<const std::uint8_t*>(v->data)[i];
+        break;
+      case 2:
+        units[i] = static_cast<const std::uint16_t*>(v->data)[i];
+        break;
+      case 4:
+        units[i] = static_cast<const std::uint32_t*>(v->data)[i];
+        break;
+      default:
+        units[i] = static_cast<const std::uint8_t*>(v->data)[i];
     }
   }
   const bool utf16 = v->data_size == 2;
@@ -211,7 +225,9 @@ void CollectNumeric(matvar_t* v, const std::string& name, Content& out) {
         out.warnings.push_back("variable " + name + ": sparse storage type not supported; skipped");
         return;
       }
-      if (v->isComplex) TypedToDoubles(static_cast<mat_complex_split_t*>(sp->data)->Im, v->data_type, sp->ndata, im);
+      if (v->isComplex)
+        TypedToDoubles(static_cast<mat_complex_split_t*>(sp->data)->Im, v->data_type, sp->ndata,
+                       im);
       for (std::size_t c = 0; c + 1 < sp->njc && c < cols; ++c)
         for (std::uint32_t k = sp->jc[c]; k < sp->jc[c + 1] && k < sp->nir && k < sp->ndata; ++k) {
           if (sp->ir[k] >= rows) continue;
@@ -224,7 +240,8 @@ void CollectNumeric(matvar_t* v, const std::string& name, Content& out) {
     return;
   } else if (v->isComplex) {
     auto* cs = static_cast<mat_complex_split_t*>(v->data);
-    if (!cs || !ToDoubles(cs->Re, v->class_type, n, var.re) || !ToDoubles(cs->Im, v->class_type, n, var.im)) {
+    if (!cs || !ToDoubles(cs->Re, v->class_type, n, var.re) ||
+        !ToDoubles(cs->Im, v->class_type, n, var.im)) {
       out.warnings.push_back("variable " + name + ": complex data could not be read; skipped");
       return;
     }
@@ -238,7 +255,9 @@ void CollectNumeric(matvar_t* v, const std::string& name, Content& out) {
     return;
   }
   if (numel == 1) {
-    auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    auto num = [](double x) {
+      return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+    };
     if (var.logical)
       out.scalars[name] = var.re[0] != 0;
     else if (var.complex)
@@ -258,8 +277,16 @@ void Collect(matvar_t* v, const std::string& name, Content& out, int depth) {
   }
   const std::size_t n = Numel(v);
   switch (v->class_type) {
-    case MAT_C_DOUBLE: case MAT_C_SINGLE: case MAT_C_INT8: case MAT_C_UINT8: case MAT_C_INT16:
-    case MAT_C_UINT16: case MAT_C_INT32: case MAT_C_UINT32: case MAT_C_INT64: case MAT_C_UINT64:
+    case MAT_C_DOUBLE:
+    case MAT_C_SINGLE:
+    case MAT_C_INT8:
+    case MAT_C_UINT8:
+    case MAT_C_INT16:
+    case MAT_C_UINT16:
+    case MAT_C_INT32:
+    case MAT_C_UINT32:
+    case MAT_C_INT64:
+    case MAT_C_UINT64:
     case MAT_C_SPARSE:
       CollectNumeric(v, name, out);
       return;
@@ -280,7 +307,8 @@ void Collect(matvar_t* v, const std::string& name, Content& out, int depth) {
       for (std::size_t k = 0; k < n; ++k)
         for (unsigned f = 0; f < nf; ++f) {
           std::string fname = fields && fields[f] ? fields[f] : std::to_string(f);
-          std::string sub = n == 1 ? name + "." + fname : name + "(" + std::to_string(k + 1) + ")." + fname;
+          std::string sub =
+              n == 1 ? name + "." + fname : name + "(" + std::to_string(k + 1) + ")." + fname;
           Collect(Mat_VarGetStructFieldByIndex(v, f, k), sub, out, depth + 1);
         }
       return;
@@ -299,8 +327,9 @@ void Collect(matvar_t* v, const std::string& name, Content& out, int depth) {
       out.warnings.push_back("variable " + name + " is a MATLAB " +
                              (v->class_type == MAT_C_OBJECT     ? std::string("object")
                               : v->class_type == MAT_C_FUNCTION ? std::string("function handle")
-                              : v->class_type == MAT_C_OPAQUE   ? std::string("opaque (MCOS) object")
-                                                                : "class " + std::to_string(v->class_type)) +
+                              : v->class_type == MAT_C_OPAQUE
+                                  ? std::string("opaque (MCOS) object")
+                                  : "class " + std::to_string(v->class_type)) +
                              ": not imported");
   }
 }
@@ -348,7 +377,8 @@ bool IsVector(const Var& v) {
 
 // Opens `path` (after the structure check), reads every variable into `content`; file-level
 // facts go to `rec.attributes`. `names` receives the top-level names in file order.
-void LoadContent(const std::string& path, Content& content, Record& rec, std::vector<std::string>& names) {
+void LoadContent(const std::string& path, Content& content, Record& rec,
+                 std::vector<std::string>& names) {
   InstallLogger();
   std::vector<std::string> log;
   g_mat_log = &log;
@@ -361,7 +391,9 @@ void LoadContent(const std::string& path, Content& content, Record& rec, std::ve
     // 413 major: ..."): our words only, the library's with ROUGHVIB_VERBOSE=1 (first two entries).
     const char* verbose = std::getenv("ROUGHVIB_VERBOSE");
     const bool show = verbose && *verbose && std::string(verbose) != "0";
-    if (!show && !log.empty()) m += " (the file is damaged or not a MATLAB file; ROUGHVIB_VERBOSE=1 shows libmatio's messages)";
+    if (!show && !log.empty())
+      m += " (the file is damaged or not a MATLAB file; ROUGHVIB_VERBOSE=1 shows libmatio's "
+           "messages)";
     for (std::size_t i = 0; show && i < log.size() && i < 2; ++i) {
       std::string l = log[i];
       for (char& c : l)
@@ -375,25 +407,31 @@ void LoadContent(const std::string& path, Content& content, Record& rec, std::ve
     const std::vector<std::uint8_t> bytes = binary::ReadWholeFile(path);
     if (bytes.empty()) throw Error(path + ": empty file");
     if (mat::CheckMatStructure(bytes, path, &top_names) == mat::MatKind::kV73)
-      internal::CheckHdf5BeforeReading(bytes.data(), bytes.size(), path);  // v7.3 is HDF5: before libhdf5 trusts them
+      internal::CheckHdf5BeforeReading(bytes.data(), bytes.size(),
+                                       path);  // v7.3 is HDF5: before libhdf5 trusts them
   }
   std::unique_ptr<mat_t, int (*)(mat_t*)> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY), &Mat_Close);
   if (!mat) fail_log("not a MATLAB .mat file libmatio can open (v4, v5, v7.3)");
   const mat_ft ver = Mat_GetVersion(mat.get());
-  rec.attributes["mat_version"] = ver == MAT_FT_MAT73 ? "7.3" : ver == MAT_FT_MAT5 ? "5" : ver == MAT_FT_MAT4 ? "4" : "unknown";
-  if (const char* h = Mat_GetHeader(mat.get()); h && *h) rec.attributes["mat_header"] = binary::SanitizeUtf8(h);
+  rec.attributes["mat_version"] = ver == MAT_FT_MAT73  ? "7.3"
+                                  : ver == MAT_FT_MAT5 ? "5"
+                                  : ver == MAT_FT_MAT4 ? "4"
+                                                       : "unknown";
+  if (const char* h = Mat_GetHeader(mat.get()); h && *h)
+    rec.attributes["mat_header"] = binary::SanitizeUtf8(h);
 
   for (;;) {
     matvar_t* v = Mat_VarReadNext(mat.get());
     if (!log.empty()) {
       if (v) Mat_VarFree(v);
-      fail_log("corrupt or unreadable variable" + (names.empty() ? std::string() : " after '" + names.back() + "'"));
+      fail_log("corrupt or unreadable variable" +
+               (names.empty() ? std::string() : " after '" + names.back() + "'"));
     }
     if (!v) break;
     std::unique_ptr<matvar_t, void (*)(matvar_t*)> guard(v, &Mat_VarFree);
     // matio drops names stored as miUTF8; the structure check read them.
     const std::size_t index = names.size();
-    std::string name = v->name && *v->name ? binary::SanitizeUtf8(v->name)
+    std::string name = v->name && *v->name        ? binary::SanitizeUtf8(v->name)
                        : index < top_names.size() ? top_names[index]
                                                   : "";
     names.push_back(name);
@@ -421,11 +459,13 @@ struct Scope {
 // over a sample-interval name (IsIntervalName), then the first name in sorted order; another one
 // giving a different rate is a warning. The time vector is the first real vector named like one
 // (IsTimeName) whose values strictly increase.
-std::map<std::string, Scope> TimeScopes(const std::string& path, const Content& content, Record& rec) {
+std::map<std::string, Scope> TimeScopes(const std::string& path, const Content& content,
+                                        Record& rec) {
   std::map<std::string, Scope> scopes;
   for (bool interval : {false, true})
     for (const auto& [k, val] : content.scalars.items()) {
-      if (!val.is_number() || !(val.get<double>() > 0) || !std::isfinite(val.get<double>())) continue;
+      if (!val.is_number() || !(val.get<double>() > 0) || !std::isfinite(val.get<double>()))
+        continue;
       if (!(interval ? IsIntervalName(Leaf(k)) : IsRateName(Leaf(k)))) continue;
       const double Hz = interval ? 1.0 / val.get<double>() : val.get<double>();
       Rate& r = scopes[Parent(k)].rate;
@@ -433,8 +473,9 @@ std::map<std::string, Scope> TimeScopes(const std::string& path, const Content& 
         r.Hz = Hz;
         r.from = "variable " + k + (interval ? " [s]" : " [Hz]");
       } else if (std::abs(Hz - *r.Hz) > 1e-9 * *r.Hz) {  // beyond rounding of a printed rate
-        rec.warnings.push_back(path + ": variable " + k + " gives a sample rate of " + FormatNumber(Hz, 9) +
-                               " Hz but " + r.from + " gives " + FormatNumber(*r.Hz, 9) + " Hz; using the latter");
+        rec.warnings.push_back(path + ": variable " + k + " gives a sample rate of " +
+                               FormatNumber(Hz, 9) + " Hz but " + r.from + " gives " +
+                               FormatNumber(*r.Hz, 9) + " Hz; using the latter");
       }
     }
   for (const Var& v : content.arrays) {
@@ -452,15 +493,15 @@ struct MatTime {
   const Var* time = nullptr;  // the time vector, if any
   double t0 = 0, dt = 0;
   bool resampled = false;
-  std::string from;           // attributes["time_base_from"]
+  std::string from;  // attributes["time_base_from"]
 };
 
 // The time base from a time vector and/or a rate (at least one given): a rate wins over the
 // vector's spacing (a warning when they differ by more than 0.1 %); without a rate the vector
-// must be a uniform grid within options.max_time_jitter (CheckTimeBase), or is resampled when options.resample. Throws
-// for a non-uniform vector without resampling.
-MatTime TimeBaseOf(const std::string& path, const ImportOptions& options, const Rate& rate, const Var* time,
-                   Record& rec) {
+// must be a uniform grid within options.max_time_jitter (CheckTimeBase), or is resampled when
+// options.resample. Throws for a non-uniform vector without resampling.
+MatTime TimeBaseOf(const std::string& path, const ImportOptions& options, const Rate& rate,
+                   const Var* time, Record& rec) {
   MatTime tb;
   tb.time = time;
   tb.from = rate.from;
@@ -474,14 +515,18 @@ MatTime TimeBaseOf(const std::string& path, const ImportOptions& options, const 
   if (rate.Hz) {
     tb.dt = 1.0 / *rate.Hz;
     if (std::abs(mean - tb.dt) > 1e-3 * tb.dt)
-      rec.warnings.push_back(path + ": time vector " + time->name + " has mean spacing " + std::to_string(mean) +
-                             " s but " + rate.from + " gives " + std::to_string(tb.dt) + " s; using the latter");
+      rec.warnings.push_back(path + ": time vector " + time->name + " has mean spacing " +
+                             std::to_string(mean) + " s but " + rate.from + " gives " +
+                             std::to_string(tb.dt) + " s; using the latter");
     return tb;
   }
   const internal::TimeBase grid = internal::CheckTimeBase(t, options.max_time_jitter);
   if (grid.bad != 0 && (grid.non_increasing || !options.resample))
-    throw Error(path + ": time vector " + time->name + ", sample " + std::to_string(grid.bad) + ": " + grid.why +
-                (grid.non_increasing ? "" : "; pass --resample (campaign key \"resample\") or give the sample rate (--rate-Hz)"));
+    throw Error(path + ": time vector " + time->name + ", sample " + std::to_string(grid.bad) +
+                ": " + grid.why +
+                (grid.non_increasing ? ""
+                                     : "; pass --resample (campaign key \"resample\") or give the "
+                                       "sample rate (--rate-Hz)"));
   tb.t0 = grid.t0;
   tb.dt = grid.dt;
   tb.resampled = grid.bad != 0;
@@ -497,7 +542,8 @@ bool AddChannels(const Var& v, const MatTime& tb, Record& rec) {
     Channel ch;
     ch.name = name;
     // Linear interpolation onto the uniform grid t0 + k*dt covering the time vector.
-    ch.samples = tb.resampled ? internal::ResampleLinear(tb.time->re, samples, tb.t0, tb.dt, internal::GridEnd::kUniform)
+    ch.samples = tb.resampled ? internal::ResampleLinear(tb.time->re, samples, tb.t0, tb.dt,
+                                                         internal::GridEnd::kUniform)
                               : std::move(samples);
     ch.t0_s = tb.t0;
     ch.dt_s = tb.dt;
@@ -544,16 +590,19 @@ std::string List(const std::vector<std::string>& items) {
 // one: its own struct, then each enclosing struct, the top level last; the rate and the time
 // vector are looked up separately that way. options.sample_rate_Hz replaces every rate found.
 // Time vectors are not channels. Throws, naming the arrays, when some have no time base.
-void AddAllChannels(const std::string& path, const ImportOptions& options, const Content& content, Record& rec) {
+void AddAllChannels(const std::string& path, const ImportOptions& options, const Content& content,
+                    Record& rec) {
   std::optional<Rate> given;
   if (options.sample_rate_Hz) {
     if (!(*options.sample_rate_Hz > 0) || !std::isfinite(*options.sample_rate_Hz))
-      throw Error(path + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) + " must be > 0");
+      throw Error(path + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) +
+                  " must be > 0");
     given = Rate{*options.sample_rate_Hz, "--rate-Hz"};
   }
   const std::map<std::string, Scope> scopes = TimeScopes(path, content, rec);
-  std::map<std::pair<const Var*, std::string>, MatTime> bases;  // (time vector, rate source) -> base
-  std::map<const Var*, std::vector<std::string>> skipped;        // time vector -> arrays of other length
+  std::map<std::pair<const Var*, std::string>, MatTime>
+      bases;                                               // (time vector, rate source) -> base
+  std::map<const Var*, std::vector<std::string>> skipped;  // time vector -> arrays of other length
   std::vector<std::string> missing;
   std::vector<std::string> rate_differs;
   nlohmann::json from = nlohmann::json::object(), vectors = nlohmann::json::object();
@@ -580,10 +629,12 @@ void AddAllChannels(const std::string& path, const ImportOptions& options, const
     const Rate none;
     const auto key = std::make_pair(time, rate ? rate->from : std::string());
     auto it = bases.find(key);
-    if (it == bases.end()) it = bases.emplace(key, TimeBaseOf(path, options, rate ? *rate : none, time, rec)).first;
+    if (it == bases.end())
+      it = bases.emplace(key, TimeBaseOf(path, options, rate ? *rate : none, time, rec)).first;
     const MatTime& tb = it->second;
     if (!AddChannels(v, tb, rec)) {
-      skipped[time].push_back(v.name + " (" + std::to_string(IsVector(v) ? v.re.size() : v.dims.at(0)) + " samples)");
+      skipped[time].push_back(
+          v.name + " (" + std::to_string(IsVector(v) ? v.re.size() : v.dims.at(0)) + " samples)");
       continue;
     }
     from[v.name] = tb.from;
@@ -596,30 +647,36 @@ void AddAllChannels(const std::string& path, const ImportOptions& options, const
     for (const Var& v : content.arrays) all.push_back(v.name);
     for (const auto& [k, val] : content.scalars.items()) all.push_back(k);
     throw Error(path + ": no time base for " + List(missing) +
-                ": no time vector (t, time, time_s, Time_*), no sample-rate variable (fs, Fs, sr, sample_rate, "
-                "*_Sample_Rate) and no sample-interval variable (dt, Ts) in its struct, an enclosing struct or at the "
-                "top level, among the variables [" + List(all) +
-                "]; give the sample rate (--rate-Hz, campaign key \"rate_Hz\")");
+                ": no time vector (t, time, time_s, Time_*), no sample-rate variable (fs, Fs, sr, "
+                "sample_rate, "
+                "*_Sample_Rate) and no sample-interval variable (dt, Ts) in its struct, an "
+                "enclosing struct or at the "
+                "top level, among the variables [" +
+                List(all) + "]; give the sample rate (--rate-Hz, campaign key \"rate_Hz\")");
   }
   if (!rate_differs.empty())
     rec.warnings.push_back(path + ": the given sample rate " + FormatNumber(*given->Hz, 9) +
                            " Hz replaces what the file states: " + List(rate_differs));
   for (const auto& [time, names] : skipped)
-    rec.warnings.push_back(path + ": variables whose length differs from the time vector " + time->name + " (" +
-                           std::to_string(time->re.size()) + ") not imported as channels: " + List(names));
+    rec.warnings.push_back(path + ": variables whose length differs from the time vector " +
+                           time->name + " (" + std::to_string(time->re.size()) +
+                           ") not imported as channels: " + List(names));
   for (const auto& [key, tb] : bases)
     if (tb.resampled)
-      rec.warnings.push_back(path + ": non-uniform time vector " + tb.time->name + " resampled linearly to dt = " +
-                             std::to_string(tb.dt) + " s");
+      rec.warnings.push_back(path + ": non-uniform time vector " + tb.time->name +
+                             " resampled linearly to dt = " + std::to_string(tb.dt) + " s");
   // One time base for all channels (the usual case) is one string, else per variable.
   std::set<std::string> distinct;
   for (const auto& [k, f] : from.items()) distinct.insert(f.get<std::string>());
   std::set<std::string> distinct_vectors;
   for (const auto& [k, f] : vectors.items()) distinct_vectors.insert(f.get<std::string>());
-  if (!from.empty()) rec.attributes["time_base_from"] = distinct.size() == 1 ? nlohmann::json(*distinct.begin()) : from;
+  if (!from.empty())
+    rec.attributes["time_base_from"] =
+        distinct.size() == 1 ? nlohmann::json(*distinct.begin()) : from;
   if (!vectors.empty())
-    rec.attributes["time_vector"] =
-        distinct_vectors.size() == 1 && vectors.size() == from.size() ? nlohmann::json(*distinct_vectors.begin()) : vectors;
+    rec.attributes["time_vector"] = distinct_vectors.size() == 1 && vectors.size() == from.size()
+                                        ? nlohmann::json(*distinct_vectors.begin())
+                                        : vectors;
 }
 
 // spindle_rpm from the file's scalars: a number named like a speed in rpm (IsRpmName), or a
@@ -641,7 +698,8 @@ void ApplySpeed(const std::string& path, const Content& content, Record& rec) {
     if (IsRpmName(Leaf(k)))
       found.push_back({k, x, "variable " + k + " [rpm]"});
     else if (IsShaftRateName(Leaf(k), rate_scopes.contains(Parent(k))))
-      found.push_back({k, 60 * x, "variable " + k + " = " + internal::Exact(x) + " Hz (shaft rate) x 60"});
+      found.push_back(
+          {k, 60 * x, "variable " + k + " = " + internal::Exact(x) + " Hz (shaft rate) x 60"});
   }
   if (found.empty()) return;
   std::vector<std::string> all;
@@ -655,7 +713,8 @@ void ApplySpeed(const std::string& path, const Content& content, Record& rec) {
                            "); spindle_rpm not set (give it with --rpm)");
     return;
   }
-  SetMetadata(rec, "spindle_rpm", internal::Exact(found.front().rpm), path + ": variable " + found.front().var);
+  SetMetadata(rec, "spindle_rpm", internal::Exact(found.front().rpm),
+              path + ": variable " + found.front().var);
   std::string src;
   for (const Speed& s : found) src += (src.empty() ? "" : "; ") + s.from;
   rec.attributes["spindle_rpm_from"] = src;
@@ -678,14 +737,16 @@ Record ReadMat(const std::string& path, const ImportOptions& options) {
   return rec;
 }
 
-
 int SniffMat(std::span<const std::uint8_t> h, std::string_view ext) {
   auto starts = [&](const char* m) {
     std::size_t n = std::strlen(m);
     return h.size() >= n && std::memcmp(h.data(), m, n) == 0;
   };
-  if (starts("MATLAB 5.0 MAT-file") || starts("MATLAB 7.3 MAT-file") || starts("MATLAB 7.0 MAT-file")) return 100;
-  if (h.size() >= 128 && (std::memcmp(h.data() + 126, "IM", 2) == 0 || std::memcmp(h.data() + 126, "MI", 2) == 0) &&
+  if (starts("MATLAB 5.0 MAT-file") || starts("MATLAB 7.3 MAT-file") ||
+      starts("MATLAB 7.0 MAT-file"))
+    return 100;
+  if (h.size() >= 128 &&
+      (std::memcmp(h.data() + 126, "IM", 2) == 0 || std::memcmp(h.data() + 126, "MI", 2) == 0) &&
       (h[124] == 0x00 || h[124] == 0x01 || h[124] == 0x02))
     return 80;  // v5 / v7.3 header with other text
   if (ext == ".mat") {
@@ -697,8 +758,8 @@ int SniffMat(std::span<const std::uint8_t> h, std::string_view ext) {
         auto cols = binary::Load<std::int32_t>(h.data() + 8, be);
         auto imag = binary::Load<std::int32_t>(h.data() + 12, be);
         auto nlen = binary::Load<std::int32_t>(h.data() + 16, be);
-        if (mopt >= 0 && mopt < 5000 && mopt % 10 <= 2 && rows >= 0 && cols >= 0 && (imag == 0 || imag == 1) &&
-            nlen > 0 && nlen < 64)
+        if (mopt >= 0 && mopt < 5000 && mopt % 10 <= 2 && rows >= 0 && cols >= 0 &&
+            (imag == 0 || imag == 1) && nlen > 0 && nlen < 64)
           return 60;
       }
     }

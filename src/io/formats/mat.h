@@ -10,6 +10,7 @@
 
 namespace roughvib::io::mat {
 
-nlohmann::json ReadMatVariables(const std::string& path, std::vector<std::string>* warnings = nullptr);
+nlohmann::json ReadMatVariables(const std::string& path,
+                                std::vector<std::string>* warnings = nullptr);
 
 }  // namespace roughvib::io::mat

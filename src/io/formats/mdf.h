@@ -22,11 +22,11 @@ namespace roughvib::io::mdf {
 
 struct ChannelInfo {
   std::string name;
-  std::string unit;                 // as written (CC or CN unit)
+  std::string unit;  // as written (CC or CN unit)
   std::string comment;
-  std::size_t group = 0;            // channel group index (0-based, file order)
-  bool master = false;              // master channel of its group (time / angle / ...)
-  int sync_type = 0;                // MDF4 sync type (1 time, 2 angle, 3 distance, 4 index); MDF3 time = 1
+  std::size_t group = 0;  // channel group index (0-based, file order)
+  bool master = false;    // master channel of its group (time / angle / ...)
+  int sync_type = 0;      // MDF4 sync type (1 time, 2 angle, 3 distance, 4 index); MDF3 time = 1
   bool numeric = false;
   std::string conversion = "identity";  // "linear", "rational", ... or "unsupported: <why>"
   nlohmann::json attributes = nlohmann::json::object();
@@ -34,7 +34,7 @@ struct ChannelInfo {
 
 struct GroupInfo {
   std::uint64_t records = 0;
-  std::uint32_t record_bytes = 0;   // without the record id
+  std::uint32_t record_bytes = 0;  // without the record id
   std::uint32_t record_id_bytes = 0;
   std::string acquisition_name;
   std::size_t master = static_cast<std::size_t>(-1);  // channel index, or -1

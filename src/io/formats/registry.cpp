@@ -6,14 +6,8 @@ namespace roughvib::io {
 
 const std::vector<FormatReader>& Formats() {
   static const std::vector<FormatReader> formats = {
-      Hdf5Format(),
-      TdmsFormat(),
-      MdfFormat(),
-      MatFormat(),
-      WavFormat(),
-      LvmFormat(),
-      Uff58Format(),
-      CsvFormat(),
+      Hdf5Format(), TdmsFormat(), MdfFormat(),   MatFormat(),
+      WavFormat(),  LvmFormat(),  Uff58Format(), CsvFormat(),
   };
   return formats;
 }

@@ -40,31 +40,60 @@ constexpr std::uint64_t kIncompleteSegment = 0xFFFFFFFFFFFFFFFFull;
 constexpr std::uint64_t kMaxBytes = std::uint64_t{1} << 62;  // chunk sizes beyond this are corrupt
 
 [[noreturn]] void TooBig(const std::string& name, std::uint64_t off, const std::string& seg) {
-  Fail(name, off, seg + ": the raw-data indexes declare a chunk larger than 2^62 bytes (corrupt value counts)");
+  Fail(
+      name, off,
+      seg + ": the raw-data indexes declare a chunk larger than 2^62 bytes (corrupt value counts)");
 }
 
 // Size in bytes of one stored value, 0 for variable-size (string) or unknown types.
 std::uint32_t TypeSize(std::uint32_t t) {
   switch (static_cast<DataType>(t)) {
-    case DataType::kI8: case DataType::kU8: case DataType::kBoolean: return 1;
-    case DataType::kI16: case DataType::kU16: return 2;
-    case DataType::kI32: case DataType::kU32: case DataType::kSingle:
-    case DataType::kSingleWithUnit: return 4;
-    case DataType::kI64: case DataType::kU64: case DataType::kDouble:
-    case DataType::kDoubleWithUnit: case DataType::kComplexSingle: return 8;
-    case DataType::kExtended: case DataType::kExtendedWithUnit: case DataType::kTimeStamp:
-    case DataType::kComplexDouble: return 16;
-    default: return 0;
+    case DataType::kI8:
+    case DataType::kU8:
+    case DataType::kBoolean:
+      return 1;
+    case DataType::kI16:
+    case DataType::kU16:
+      return 2;
+    case DataType::kI32:
+    case DataType::kU32:
+    case DataType::kSingle:
+    case DataType::kSingleWithUnit:
+      return 4;
+    case DataType::kI64:
+    case DataType::kU64:
+    case DataType::kDouble:
+    case DataType::kDoubleWithUnit:
+    case DataType::kComplexSingle:
+      return 8;
+    case DataType::kExtended:
+    case DataType::kExtendedWithUnit:
+    case DataType::kTimeStamp:
+    case DataType::kComplexDouble:
+      return 16;
+    default:
+      return 0;
   }
 }
 
 bool IsNumeric(std::uint32_t t) {
   switch (static_cast<DataType>(t)) {
-    case DataType::kI8: case DataType::kU8: case DataType::kBoolean: case DataType::kI16:
-    case DataType::kU16: case DataType::kI32: case DataType::kU32: case DataType::kSingle:
-    case DataType::kSingleWithUnit: case DataType::kI64: case DataType::kU64:
-    case DataType::kDouble: case DataType::kDoubleWithUnit: return true;
-    default: return false;
+    case DataType::kI8:
+    case DataType::kU8:
+    case DataType::kBoolean:
+    case DataType::kI16:
+    case DataType::kU16:
+    case DataType::kI32:
+    case DataType::kU32:
+    case DataType::kSingle:
+    case DataType::kSingleWithUnit:
+    case DataType::kI64:
+    case DataType::kU64:
+    case DataType::kDouble:
+    case DataType::kDoubleWithUnit:
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -72,25 +101,36 @@ bool IsNumeric(std::uint32_t t) {
 std::uint32_t DaqmxType(std::uint32_t t, const std::string& name, std::uint64_t off,
                         const std::string& path) {
   switch (t) {
-    case 0: return static_cast<std::uint32_t>(DataType::kU8);
-    case 1: return static_cast<std::uint32_t>(DataType::kI8);
-    case 2: return static_cast<std::uint32_t>(DataType::kU16);
-    case 3: return static_cast<std::uint32_t>(DataType::kI16);
-    case 4: return static_cast<std::uint32_t>(DataType::kU32);
-    case 5: return static_cast<std::uint32_t>(DataType::kI32);
-    case 6: return static_cast<std::uint32_t>(DataType::kU64);
-    case 7: return static_cast<std::uint32_t>(DataType::kI64);
-    case 8: return static_cast<std::uint32_t>(DataType::kSingle);
-    case 9: return static_cast<std::uint32_t>(DataType::kDouble);
+    case 0:
+      return static_cast<std::uint32_t>(DataType::kU8);
+    case 1:
+      return static_cast<std::uint32_t>(DataType::kI8);
+    case 2:
+      return static_cast<std::uint32_t>(DataType::kU16);
+    case 3:
+      return static_cast<std::uint32_t>(DataType::kI16);
+    case 4:
+      return static_cast<std::uint32_t>(DataType::kU32);
+    case 5:
+      return static_cast<std::uint32_t>(DataType::kI32);
+    case 6:
+      return static_cast<std::uint32_t>(DataType::kU64);
+    case 7:
+      return static_cast<std::uint32_t>(DataType::kI64);
+    case 8:
+      return static_cast<std::uint32_t>(DataType::kSingle);
+    case 9:
+      return static_cast<std::uint32_t>(DataType::kDouble);
     default:
-      Fail(name, off, "object " + path + ": unsupported DAQmx scaler data type " + std::to_string(t) +
-                          " (supported 0..9: U8, I8, U16, I16, U32, I32, U64, I64, SGL, DBL)");
+      Fail(name, off,
+           "object " + path + ": unsupported DAQmx scaler data type " + std::to_string(t) +
+               " (supported 0..9: U8, I8, U16, I16, U32, I32, U64, I64, SGL, DBL)");
   }
 }
 
 struct Scaler {
-  std::uint32_t type = 0;      // tdsDataType
-  std::uint32_t buffer = 0;    // raw buffer index
+  std::uint32_t type = 0;    // tdsDataType
+  std::uint32_t buffer = 0;  // raw buffer index
   std::uint32_t byte_offset = 0;
   std::int8_t bit = -1;
 };
@@ -99,7 +139,7 @@ struct Scaler {
 struct Index {
   std::uint32_t type = 0;
   std::uint64_t values = 0;
-  std::uint64_t bytes = 0;     // total bytes per chunk (strings), else values * size
+  std::uint64_t bytes = 0;  // total bytes per chunk (strings), else values * size
   bool daqmx = false;
   std::vector<Scaler> scalers;
   std::vector<std::uint32_t> widths;
@@ -119,24 +159,36 @@ std::string ReadString(Cursor& c, std::string_view what) {
 nlohmann::json ReadValue(Cursor& c, std::uint32_t type, const std::string& prop) {
   std::string what = "property '" + prop + "'";
   switch (static_cast<DataType>(type)) {
-    case DataType::kI8: return c.get<std::int8_t>(what);
-    case DataType::kI16: return c.get<std::int16_t>(what);
-    case DataType::kI32: return c.get<std::int32_t>(what);
-    case DataType::kI64: return c.get<std::int64_t>(what);
-    case DataType::kU8: return c.get<std::uint8_t>(what);
-    case DataType::kU16: return c.get<std::uint16_t>(what);
-    case DataType::kU32: return c.get<std::uint32_t>(what);
-    case DataType::kU64: return c.get<std::uint64_t>(what);
-    case DataType::kSingle: case DataType::kSingleWithUnit: {
+    case DataType::kI8:
+      return c.get<std::int8_t>(what);
+    case DataType::kI16:
+      return c.get<std::int16_t>(what);
+    case DataType::kI32:
+      return c.get<std::int32_t>(what);
+    case DataType::kI64:
+      return c.get<std::int64_t>(what);
+    case DataType::kU8:
+      return c.get<std::uint8_t>(what);
+    case DataType::kU16:
+      return c.get<std::uint16_t>(what);
+    case DataType::kU32:
+      return c.get<std::uint32_t>(what);
+    case DataType::kU64:
+      return c.get<std::uint64_t>(what);
+    case DataType::kSingle:
+    case DataType::kSingleWithUnit: {
       float v = c.get<float>(what);
       return std::isfinite(v) ? nlohmann::json(static_cast<double>(v)) : nlohmann::json(nullptr);
     }
-    case DataType::kDouble: case DataType::kDoubleWithUnit: {
+    case DataType::kDouble:
+    case DataType::kDoubleWithUnit: {
       double v = c.get<double>(what);
       return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
     }
-    case DataType::kString: return binary::SanitizeUtf8(ReadString(c, what));
-    case DataType::kBoolean: return c.get<std::uint8_t>(what) != 0;
+    case DataType::kString:
+      return binary::SanitizeUtf8(ReadString(c, what));
+    case DataType::kBoolean:
+      return c.get<std::uint8_t>(what) != 0;
     case DataType::kTimeStamp: {
       // Little-endian: u64 fraction (2^-64 s) then i64 seconds since 1904-01-01 UTC; big-endian
       // segments store the seconds first.
@@ -160,12 +212,13 @@ nlohmann::json ReadValue(Cursor& c, std::uint32_t type, const std::string& prop)
       return nlohmann::json::array({re, im});
     }
     default:
-      Fail(c.name(), c.file_offset() - 4,
-           "property '" + prop + "' has unsupported data type 0x" + [&] {
-             char b[16];
-             std::snprintf(b, sizeof b, "%X", type);
-             return std::string(b);
-           }());
+      Fail(
+          c.name(), c.file_offset() - 4,
+          "property '" + prop + "' has unsupported data type 0x" + [&] {
+            char b[16];
+            std::snprintf(b, sizeof b, "%X", type);
+            return std::string(b);
+          }());
   }
 }
 
@@ -181,7 +234,8 @@ std::vector<std::string> SplitPath(const std::string& path, const std::string& f
     i += 2;
     std::string part;
     for (;;) {
-      if (i >= path.size()) Fail(file, off, "unterminated name in object path \"" + binary::SanitizeUtf8(path) + "\"");
+      if (i >= path.size())
+        Fail(file, off, "unterminated name in object path \"" + binary::SanitizeUtf8(path) + "\"");
       if (path[i] == '\'') {
         if (i + 1 < path.size() && path[i + 1] == '\'') {
           part += '\'';
@@ -204,28 +258,50 @@ std::vector<std::string> SplitPath(const std::string& path, const std::string& f
 
 const char* DataTypeName(std::uint32_t type) {
   switch (static_cast<DataType>(type)) {
-    case DataType::kVoid: return "Void";
-    case DataType::kI8: return "I8";
-    case DataType::kI16: return "I16";
-    case DataType::kI32: return "I32";
-    case DataType::kI64: return "I64";
-    case DataType::kU8: return "U8";
-    case DataType::kU16: return "U16";
-    case DataType::kU32: return "U32";
-    case DataType::kU64: return "U64";
-    case DataType::kSingle: return "SGL";
-    case DataType::kDouble: return "DBL";
-    case DataType::kExtended: return "EXT";
-    case DataType::kSingleWithUnit: return "SGL with unit";
-    case DataType::kDoubleWithUnit: return "DBL with unit";
-    case DataType::kExtendedWithUnit: return "EXT with unit";
-    case DataType::kString: return "String";
-    case DataType::kBoolean: return "Boolean";
-    case DataType::kTimeStamp: return "TimeStamp";
-    case DataType::kFixedPoint: return "FixedPoint";
-    case DataType::kComplexSingle: return "ComplexSingle";
-    case DataType::kComplexDouble: return "ComplexDouble";
-    case DataType::kDaqmxRaw: return "DAQmxRawData";
+    case DataType::kVoid:
+      return "Void";
+    case DataType::kI8:
+      return "I8";
+    case DataType::kI16:
+      return "I16";
+    case DataType::kI32:
+      return "I32";
+    case DataType::kI64:
+      return "I64";
+    case DataType::kU8:
+      return "U8";
+    case DataType::kU16:
+      return "U16";
+    case DataType::kU32:
+      return "U32";
+    case DataType::kU64:
+      return "U64";
+    case DataType::kSingle:
+      return "SGL";
+    case DataType::kDouble:
+      return "DBL";
+    case DataType::kExtended:
+      return "EXT";
+    case DataType::kSingleWithUnit:
+      return "SGL with unit";
+    case DataType::kDoubleWithUnit:
+      return "DBL with unit";
+    case DataType::kExtendedWithUnit:
+      return "EXT with unit";
+    case DataType::kString:
+      return "String";
+    case DataType::kBoolean:
+      return "Boolean";
+    case DataType::kTimeStamp:
+      return "TimeStamp";
+    case DataType::kFixedPoint:
+      return "FixedPoint";
+    case DataType::kComplexSingle:
+      return "ComplexSingle";
+    case DataType::kComplexDouble:
+      return "ComplexDouble";
+    case DataType::kDaqmxRaw:
+      return "DAQmxRawData";
   }
   return "unknown";
 }
@@ -285,7 +361,7 @@ struct File::Parser {
   std::map<std::string, std::size_t> channel_by_path;
   std::map<std::string, Index> last_index;  // per object path, for raw-data index 0
   std::vector<SegObject> list;              // object list of the previous segment
-  std::uint64_t data_pos = 0;               // where this segment sits in the data file (index files)
+  std::uint64_t data_pos = 0;  // where this segment sits in the data file (index files)
 
   // Reads the lead-in at `pos`, records the segment's offsets (and the file's tag and version
   // from the first one) and works out where the segment ends. Returns nullopt, with a warning,
@@ -294,11 +370,13 @@ struct File::Parser {
   std::optional<SegmentLayout> LeadIn(std::uint64_t pos) {
     SegmentLayout s;
     s.pos = pos;
-    s.seg = "segment " + std::to_string(f.segments_) + " (lead-in at byte " + std::to_string(pos) + ")";
+    s.seg =
+        "segment " + std::to_string(f.segments_) + " (lead-in at byte " + std::to_string(pos) + ")";
     if (size - pos < kLeadIn) {
-      f.warnings_.push_back(name + ": " + std::to_string(size - pos) +
-                            " trailing bytes after the last complete segment ignored (byte offset " +
-                            std::to_string(pos) + ")");
+      f.warnings_.push_back(
+          name + ": " + std::to_string(size - pos) +
+          " trailing bytes after the last complete segment ignored (byte offset " +
+          std::to_string(pos) + ")");
       return std::nullopt;
     }
     std::uint8_t lead[kLeadIn];
@@ -307,12 +385,15 @@ struct File::Parser {
     if (f.segments_ == 0) f.index_file_ = tag == "TDSh";
     const char* want = f.index_file_ ? "TDSh" : "TDSm";
     if (tag != want)
-      Fail(name, pos, s.seg + ": lead-in tag is \"" + binary::SanitizeUtf8(tag) + "\", expected \"" + want + "\"");
+      Fail(name, pos,
+           s.seg + ": lead-in tag is \"" + binary::SanitizeUtf8(tag) + "\", expected \"" + want +
+               "\"");
     s.toc = binary::Load<std::uint32_t>(lead + 4, false);  // always little-endian
     s.be = s.toc & kTocBigEndian;
     const auto version = binary::Load<std::uint32_t>(lead + 8, s.be);
     if (version != 4712 && version != 4713)
-      Fail(name, pos + 8, s.seg + ": version " + std::to_string(version) + ", expected 4712 or 4713");
+      Fail(name, pos + 8,
+           s.seg + ": version " + std::to_string(version) + ", expected 4712 or 4713");
     if (f.version_ == 0) f.version_ = version;
     const auto next = binary::Load<std::uint64_t>(lead + 12, s.be);
     s.raw_offset = binary::Load<std::uint64_t>(lead + 20, s.be);
@@ -323,26 +404,28 @@ struct File::Parser {
     if (f.index_file_) {
       // Index file: lead-in and metadata only; each segment is 28 + raw-data offset bytes.
       if (s.raw_offset > size - s.body)
-        Fail(name, pos + 20, s.seg + ": raw-data offset " + std::to_string(s.raw_offset) +
-                                 " runs past the end of the index file");
+        Fail(name, pos + 20,
+             s.seg + ": raw-data offset " + std::to_string(s.raw_offset) +
+                 " runs past the end of the index file");
       s.end = s.body + s.raw_offset;
     } else if (next == kIncompleteSegment || next > size - s.body) {
       // The writer stopped before finishing this segment (NI: next-segment offset left at
       // 0xFFFFFFFFFFFFFFFF, or the file ends early). Only legal for the last segment.
       s.end = size;
       s.incomplete = true;
-      f.warnings_.push_back(name + ": " + s.seg + " is incomplete (next-segment offset " +
-                            (next == kIncompleteSegment ? std::string("0xFFFFFFFFFFFFFFFF")
-                                                        : std::to_string(next)) +
-                            ", " + std::to_string(size - s.body) +
-                            " bytes present); values up to the end of the file are read");
+      f.warnings_.push_back(
+          name + ": " + s.seg + " is incomplete (next-segment offset " +
+          (next == kIncompleteSegment ? std::string("0xFFFFFFFFFFFFFFFF") : std::to_string(next)) +
+          ", " + std::to_string(size - s.body) +
+          " bytes present); values up to the end of the file are read");
     } else {
       s.end = s.body + next;
     }
     if (!f.index_file_ && s.raw_offset > s.end - s.body)
-      Fail(name, pos + 20, s.seg + ": raw-data offset " + std::to_string(s.raw_offset) +
-                               " lies beyond the segment end (" + std::to_string(s.end - s.body) +
-                               " bytes after the lead-in)");
+      Fail(name, pos + 20,
+           s.seg + ": raw-data offset " + std::to_string(s.raw_offset) +
+               " lies beyond the segment end (" + std::to_string(s.end - s.body) +
+               " bytes after the lead-in)");
     return s;
   }
 
@@ -373,8 +456,9 @@ struct File::Parser {
     } else if (idx_word == kSameAsPrevious) {
       auto it = last_index.find(path);
       if (it == last_index.end())
-        Fail(name, obj_off, s.seg + ": object " + clean_path +
-                                " has raw-data index 0 (same as previous) but no earlier index");
+        Fail(name, obj_off,
+             s.seg + ": object " + clean_path +
+                 " has raw-data index 0 (same as previous) but no earlier index");
       so.has_data = true;
       so.index = it->second;
     } else if (idx_word == kDaqmxFormatChanging || idx_word == kDaqmxDigitalLine) {
@@ -410,18 +494,19 @@ struct File::Parser {
     ix.daqmx = true;
     ix.type = c.get<std::uint32_t>("DAQmx data type");
     if (ix.type != static_cast<std::uint32_t>(DataType::kDaqmxRaw))
-      Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx index data type 0x" +
-                                          std::to_string(ix.type) + ", expected 0xFFFFFFFF");
+      Fail(name, c.file_offset() - 4,
+           "object " + clean_path + ": DAQmx index data type 0x" + std::to_string(ix.type) +
+               ", expected 0xFFFFFFFF");
     auto dim = c.get<std::uint32_t>("array dimension");
     if (dim != 1)
-      Fail(name, c.file_offset() - 4, "object " + clean_path + ": array dimension " +
-                                          std::to_string(dim) + ", expected 1");
+      Fail(name, c.file_offset() - 4,
+           "object " + clean_path + ": array dimension " + std::to_string(dim) + ", expected 1");
     ix.values = c.get<std::uint64_t>("number of values");
     auto n_scalers = c.get<std::uint32_t>("DAQmx scaler count");
     if (std::uint64_t{n_scalers} * 17 > c.remaining())
-      Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx scaler count " +
-                                          std::to_string(n_scalers) + " exceeds the metadata left (" +
-                                          std::to_string(c.remaining()) + " bytes)");
+      Fail(name, c.file_offset() - 4,
+           "object " + clean_path + ": DAQmx scaler count " + std::to_string(n_scalers) +
+               " exceeds the metadata left (" + std::to_string(c.remaining()) + " bytes)");
     for (std::uint32_t s = 0; s < n_scalers; ++s) {
       Scaler sc;
       const std::uint64_t sc_off = c.file_offset();
@@ -442,10 +527,11 @@ struct File::Parser {
     }
     auto n_widths = c.get<std::uint32_t>("DAQmx raw data width count");
     if (std::uint64_t{n_widths} * 4 > c.remaining())
-      Fail(name, c.file_offset() - 4, "object " + clean_path + ": DAQmx raw data width count " +
-                                          std::to_string(n_widths) + " exceeds the metadata left (" +
-                                          std::to_string(c.remaining()) + " bytes)");
-    for (std::uint32_t w = 0; w < n_widths; ++w) ix.widths.push_back(c.get<std::uint32_t>("DAQmx raw data width"));
+      Fail(name, c.file_offset() - 4,
+           "object " + clean_path + ": DAQmx raw data width count " + std::to_string(n_widths) +
+               " exceeds the metadata left (" + std::to_string(c.remaining()) + " bytes)");
+    for (std::uint32_t w = 0; w < n_widths; ++w)
+      ix.widths.push_back(c.get<std::uint32_t>("DAQmx raw data width"));
     return ix;
   }
 
@@ -458,26 +544,28 @@ struct File::Parser {
     ix.type = c.get<std::uint32_t>("data type");
     auto dim = c.get<std::uint32_t>("array dimension");
     if (dim != 1)
-      Fail(name, c.file_offset() - 4, "object " + clean_path + ": array dimension " +
-                                          std::to_string(dim) + ", expected 1");
+      Fail(name, c.file_offset() - 4,
+           "object " + clean_path + ": array dimension " + std::to_string(dim) + ", expected 1");
     ix.values = c.get<std::uint64_t>("number of values");
     if (ix.type == static_cast<std::uint32_t>(DataType::kString)) {
       ix.bytes = c.get<std::uint64_t>("total size of string data");
     } else {
       std::uint32_t ts = TypeSize(ix.type);
       if (ts == 0)
-        Fail(name, c.file_offset() - 16, "object " + clean_path + ": unsupported data type 0x" +
-                                             std::to_string(ix.type) + " (" + DataTypeName(ix.type) + ")");
+        Fail(name, c.file_offset() - 16,
+             "object " + clean_path + ": unsupported data type 0x" + std::to_string(ix.type) +
+                 " (" + DataTypeName(ix.type) + ")");
       if (ix.values > (std::uint64_t{1} << 62) / ts)
-        Fail(name, c.file_offset() - 8, "object " + clean_path + ": number of values " +
-                                            std::to_string(ix.values) + " is implausible");
+        Fail(name, c.file_offset() - 8,
+             "object " + clean_path + ": number of values " + std::to_string(ix.values) +
+                 " is implausible");
       ix.bytes = ix.values * ts;
     }
     const std::size_t used = c.pos() - start;
     if (idx_word < used)
-      Fail(name, c.file_offset() - used, "object " + clean_path + ": raw-data index length " +
-                                             std::to_string(idx_word) + " shorter than its fields (" +
-                                             std::to_string(used) + " bytes)");
+      Fail(name, c.file_offset() - used,
+           "object " + clean_path + ": raw-data index length " + std::to_string(idx_word) +
+               " shorter than its fields (" + std::to_string(used) + " bytes)");
     c.skip(idx_word - used, "raw-data index");
     return ix;
   }
@@ -488,7 +576,8 @@ struct File::Parser {
                              const std::string& clean_path, SegObject& so) {
     if (parts.empty()) return f.root_properties_;
     if (parts.size() == 1) {
-      if (!f.group_properties_.contains(parts[0])) f.group_properties_[parts[0]] = nlohmann::json::object();
+      if (!f.group_properties_.contains(parts[0]))
+        f.group_properties_[parts[0]] = nlohmann::json::object();
       return f.group_properties_[parts[0]];
     }
     auto it = channel_by_path.find(path);
@@ -520,12 +609,13 @@ struct File::Parser {
     if (any_daqmx && !all_daqmx)
       Fail(name, s.pos, s.seg + ": mixes DAQmx raw data and standard channels (unsupported)");
     if (any_daqmx && !(s.toc & kTocDAQmxRawData))
-      f.warnings_.push_back(name + ": " + s.seg + " has DAQmx indexes but no kTocDAQmxRawData flag");
+      f.warnings_.push_back(name + ": " + s.seg +
+                            " has DAQmx indexes but no kTocDAQmxRawData flag");
 
     std::vector<Place> places;
-    const std::uint64_t chunk = any_daqmx                         ? DaqmxPlaces(data, s, places)
+    const std::uint64_t chunk = any_daqmx                       ? DaqmxPlaces(data, s, places)
                                 : (s.toc & kTocInterleavedData) ? InterleavedPlaces(data, s, places)
-                                                                  : ContiguousPlaces(data, s, places);
+                                                                : ContiguousPlaces(data, s, places);
     if (chunk == 0) {
       if (raw_size > 0)
         f.warnings_.push_back(name + ": " + s.seg + ": " + std::to_string(raw_size) +
@@ -559,19 +649,23 @@ struct File::Parser {
       const Index& ix = o->index;
       const std::string& cp = f.channels_[o->channel].path;
       if (ix.values != values)
-        Fail(name, s.pos, s.seg + ": DAQmx channel " + cp + " has " + std::to_string(ix.values) +
-                              " values per chunk, others " + std::to_string(values));
+        Fail(name, s.pos,
+             s.seg + ": DAQmx channel " + cp + " has " + std::to_string(ix.values) +
+                 " values per chunk, others " + std::to_string(values));
       if (ix.scalers.size() != 1)
-        Fail(name, s.pos, s.seg + ": DAQmx channel " + cp + " has " + std::to_string(ix.scalers.size()) +
-                              " scalers; only one scaler per channel is supported");
+        Fail(name, s.pos,
+             s.seg + ": DAQmx channel " + cp + " has " + std::to_string(ix.scalers.size()) +
+                 " scalers; only one scaler per channel is supported");
       const Scaler& sc = ix.scalers[0];
       if (sc.buffer >= widths.size() || ix.widths != widths)
-        Fail(name, s.pos, s.seg + ": DAQmx channel " + cp + " raw buffer index " +
-                              std::to_string(sc.buffer) + " does not match the raw data widths");
+        Fail(name, s.pos,
+             s.seg + ": DAQmx channel " + cp + " raw buffer index " + std::to_string(sc.buffer) +
+                 " does not match the raw data widths");
       std::uint32_t w = widths[sc.buffer];
       if (sc.byte_offset + TypeSize(sc.type) > w)
-        Fail(name, s.pos, s.seg + ": DAQmx channel " + cp + " byte offset " + std::to_string(sc.byte_offset) +
-                              " + " + DataTypeName(sc.type) + " exceeds the raw width " + std::to_string(w));
+        Fail(name, s.pos,
+             s.seg + ": DAQmx channel " + cp + " byte offset " + std::to_string(sc.byte_offset) +
+                 " + " + DataTypeName(sc.type) + " exceeds the raw width " + std::to_string(w));
       places.push_back({o, buffer_start[sc.buffer] + sc.byte_offset, w, sc.type, sc.bit});
     }
     return chunk;
@@ -585,18 +679,21 @@ struct File::Parser {
     for (auto* o : data) {
       std::uint32_t ts = TypeSize(o->index.type);
       if (o->index.type == static_cast<std::uint32_t>(DataType::kString) || ts == 0)
-        Fail(name, s.pos, s.seg + ": interleaved channel " + f.channels_[o->channel].path + " has type " +
-                              DataTypeName(o->index.type) + ", which cannot be interleaved");
+        Fail(name, s.pos,
+             s.seg + ": interleaved channel " + f.channels_[o->channel].path + " has type " +
+                 DataTypeName(o->index.type) + ", which cannot be interleaved");
       if (o->index.values != data.front()->index.values)
-        Fail(name, s.pos, s.seg + ": interleaved channels have different value counts (" +
-                              f.channels_[o->channel].path + ": " + std::to_string(o->index.values) + ", " +
-                              f.channels_[data.front()->channel].path + ": " +
-                              std::to_string(data.front()->index.values) + ")");
+        Fail(name, s.pos,
+             s.seg + ": interleaved channels have different value counts (" +
+                 f.channels_[o->channel].path + ": " + std::to_string(o->index.values) + ", " +
+                 f.channels_[data.front()->channel].path + ": " +
+                 std::to_string(data.front()->index.values) + ")");
       places.push_back({o, stride, 0, o->index.type, -1});
       stride += ts;
     }
     for (auto& p : places) p.stride = stride;
-    if (!data.empty() && stride && data.front()->index.values > kMaxBytes / stride) TooBig(name, s.pos, s.seg);
+    if (!data.empty() && stride && data.front()->index.values > kMaxBytes / stride)
+      TooBig(name, s.pos, s.seg);
     return data.empty() ? 0 : stride * data.front()->index.values;
   }
 
@@ -627,8 +724,9 @@ struct File::Parser {
       ci.numeric = IsNumeric(p.type);
       ci.timestamp = p.type == static_cast<std::uint32_t>(DataType::kTimeStamp);
     } else if (ci.data_type != p.type) {
-      Fail(name, s.pos, s.seg + ": channel " + ci.path + " changes data type from " +
-                            DataTypeName(ci.data_type) + " to " + DataTypeName(p.type));
+      Fail(name, s.pos,
+           s.seg + ": channel " + ci.path + " changes data type from " +
+               DataTypeName(ci.data_type) + " to " + DataTypeName(p.type));
     }
     if (ix.values == 0) return;
     std::uint64_t per_chunk = ix.values;
@@ -645,7 +743,8 @@ struct File::Parser {
       if (!runs.empty()) {
         Run& q = runs.back();
         if (q.chunks == 1 && r.chunks == 1 && q.stride == r.stride && q.type == r.type &&
-            q.big_endian == r.big_endian && q.bit == r.bit && q.offset + q.per_chunk * q.stride == r.offset) {
+            q.big_endian == r.big_endian && q.bit == r.bit &&
+            q.offset + q.per_chunk * q.stride == r.offset) {
           q.per_chunk += r.per_chunk;
           q.chunk_step = q.per_chunk * q.stride;
           merged = true;
@@ -667,8 +766,8 @@ struct File::Parser {
       if (rest > p.start && rest - p.start >= vsize)
         have = std::min<std::uint64_t>(per_chunk, (rest - p.start - vsize) / p.stride + 1);
       if (have > 0) {
-        f.runs_[p.obj->channel].push_back(
-            Run{raw_start + n_chunks * chunk + p.start, 1, chunk, have, p.stride, p.type, s.be, p.bit});
+        f.runs_[p.obj->channel].push_back(Run{raw_start + n_chunks * chunk + p.start, 1, chunk,
+                                              have, p.stride, p.type, s.be, p.bit});
         ci.values += have;
       }
     }
@@ -724,7 +823,8 @@ std::vector<Scale> ScaleChain(const ChannelInfo& ci) {
   std::set<std::int64_t> seen;
   while (k >= 0) {
     if (!seen.insert(k).second || k >= count)
-      throw Error("channel " + ci.path + ": NI_Scale input sources form a loop or point outside the " +
+      throw Error("channel " + ci.path +
+                  ": NI_Scale input sources form a loop or point outside the " +
                   std::to_string(count) + " scales (scale " + std::to_string(k) + ")");
     std::string pre = "NI_Scale[" + std::to_string(k) + "]_";
     const auto* type = Prop(p, pre + "Scale_Type");
@@ -740,17 +840,19 @@ std::vector<Scale> ScaleChain(const ChannelInfo& ci) {
       s.kind = Scale::kPolynomial;
       auto nc = static_cast<std::int64_t>(NumProp(p, pre + "Polynomial_Coefficients_Size", ci));
       if (nc < 0 || nc > 64)
-        throw Error("channel " + ci.path + ": " + pre + "Polynomial_Coefficients_Size = " +
-                    std::to_string(nc) + " outside 0..64");
+        throw Error("channel " + ci.path + ": " + pre +
+                    "Polynomial_Coefficients_Size = " + std::to_string(nc) + " outside 0..64");
       for (std::int64_t i = 0; i < nc; ++i)
-        s.coeffs.push_back(NumProp(p, pre + "Polynomial_Coefficients[" + std::to_string(i) + "]", ci));
+        s.coeffs.push_back(
+            NumProp(p, pre + "Polynomial_Coefficients[" + std::to_string(i) + "]", ci));
       input_key = pre + "Polynomial_Input_Source";
     } else if (t == "RawData" || t == "Raw Data" || t.empty()) {
       // Identity stage: the raw values (NI writes scale 0 as the raw-data description).
       break;
     } else {
-      throw Error("channel " + ci.path + ": NI_Scale[" + std::to_string(k) + "]_Scale_Type \"" + t +
-                  "\" is not supported (supported: Linear, Polynomial); read the raw values instead");
+      throw Error(
+          "channel " + ci.path + ": NI_Scale[" + std::to_string(k) + "]_Scale_Type \"" + t +
+          "\" is not supported (supported: Linear, Polynomial); read the raw values instead");
     }
     const auto* in = Prop(p, input_key);
     std::int64_t next = -1;
@@ -780,28 +882,41 @@ void Convert(const std::uint8_t* src, std::size_t n, std::uint32_t stride, bool 
 void ConvertValues(std::uint32_t type, const std::uint8_t* src, std::size_t n, std::uint32_t stride,
                    bool be, std::int8_t bit, double* dst) {
   switch (static_cast<DataType>(type)) {
-    case DataType::kI8: return Convert<std::int8_t>(src, n, stride, be, bit, dst);
-    case DataType::kU8: case DataType::kBoolean: return Convert<std::uint8_t>(src, n, stride, be, bit, dst);
-    case DataType::kI16: return Convert<std::int16_t>(src, n, stride, be, bit, dst);
-    case DataType::kU16: return Convert<std::uint16_t>(src, n, stride, be, bit, dst);
-    case DataType::kI32: return Convert<std::int32_t>(src, n, stride, be, bit, dst);
-    case DataType::kU32: return Convert<std::uint32_t>(src, n, stride, be, bit, dst);
-    case DataType::kI64: return Convert<std::int64_t>(src, n, stride, be, bit, dst);
-    case DataType::kU64: return Convert<std::uint64_t>(src, n, stride, be, bit, dst);
-    case DataType::kSingle: case DataType::kSingleWithUnit:
+    case DataType::kI8:
+      return Convert<std::int8_t>(src, n, stride, be, bit, dst);
+    case DataType::kU8:
+    case DataType::kBoolean:
+      return Convert<std::uint8_t>(src, n, stride, be, bit, dst);
+    case DataType::kI16:
+      return Convert<std::int16_t>(src, n, stride, be, bit, dst);
+    case DataType::kU16:
+      return Convert<std::uint16_t>(src, n, stride, be, bit, dst);
+    case DataType::kI32:
+      return Convert<std::int32_t>(src, n, stride, be, bit, dst);
+    case DataType::kU32:
+      return Convert<std::uint32_t>(src, n, stride, be, bit, dst);
+    case DataType::kI64:
+      return Convert<std::int64_t>(src, n, stride, be, bit, dst);
+    case DataType::kU64:
+      return Convert<std::uint64_t>(src, n, stride, be, bit, dst);
+    case DataType::kSingle:
+    case DataType::kSingleWithUnit:
       for (std::size_t i = 0; i < n; ++i) dst[i] = binary::Load<float>(src + i * stride, be);
       return;
-    case DataType::kDouble: case DataType::kDoubleWithUnit:
+    case DataType::kDouble:
+    case DataType::kDoubleWithUnit:
       for (std::size_t i = 0; i < n; ++i) dst[i] = binary::Load<double>(src + i * stride, be);
       return;
-    default: return;  // callers check IsNumeric first
+    default:
+      return;  // callers check IsNumeric first
   }
 }
 
 }  // namespace
 
 void File::ReadChannel(std::size_t index, std::size_t block_values,
-                       const std::function<void(std::span<const double>)>& sink, bool scaled) const {
+                       const std::function<void(std::span<const double>)>& sink,
+                       bool scaled) const {
   if (index >= channels_.size())
     throw Error(src_->name() + ": channel index " + std::to_string(index) + " out of range (" +
                 std::to_string(channels_.size()) + " channels)");
@@ -856,7 +971,8 @@ void File::ReadChannel(std::size_t index, std::size_t block_values,
 
 std::vector<double> File::ReadTimeStamps(std::size_t index, std::string* start) const {
   if (index >= channels_.size() || !channels_[index].timestamp)
-    throw Error(src_->name() + ": channel index " + std::to_string(index) + " is not a timestamp channel");
+    throw Error(src_->name() + ": channel index " + std::to_string(index) +
+                " is not a timestamp channel");
   const ChannelInfo& ci = channels_[index];
   // tdsTypeTimeStamp: i64 seconds since 1904-01-01 00:00 UTC and u64 fractions of 2^-64 s;
   // little-endian files store the fraction first, big-endian ones the seconds first.
@@ -894,7 +1010,8 @@ std::vector<double> File::ReadTimeStamps(std::size_t index, std::string* start) 
           }
         }
         // Each fraction in [0, 1) s to double precision (2^-53 s); their difference in (-1, 1) s.
-        const double dfrac = static_cast<double>(frac) * 0x1p-64 - static_cast<double>(f0) * 0x1p-64;
+        const double dfrac =
+            static_cast<double>(frac) * 0x1p-64 - static_cast<double>(f0) * 0x1p-64;
         out.push_back(static_cast<double>(sec - s0) + dfrac);
       }
     }
@@ -905,8 +1022,9 @@ std::vector<double> File::ReadTimeStamps(std::size_t index, std::string* start) 
 std::vector<double> File::ReadChannel(std::size_t index, bool scaled) const {
   std::vector<double> v;
   if (index < channels_.size()) v.reserve(channels_[index].values);
-  ReadChannel(index, 1 << 16, [&](std::span<const double> b) { v.insert(v.end(), b.begin(), b.end()); },
-              scaled);
+  ReadChannel(
+      index, 1 << 16, [&](std::span<const double> b) { v.insert(v.end(), b.begin(), b.end()); },
+      scaled);
   return v;
 }
 
@@ -927,11 +1045,14 @@ std::optional<std::size_t> TimeStampChannelFor(const File& file, const ChannelIn
 
 // A rate property named plainly ("Sample Rate", as npTDMS-written files carry; any name of
 // io/internal/time_names.h) on the channel, else on its group; {name, rate_Hz} or {"", 0}.
-std::pair<std::string, double> SampleRateProperty(const ChannelInfo& ci, const nlohmann::json& groups) {
-  for (const nlohmann::json* p : {&ci.properties, groups.contains(ci.group) ? &groups[ci.group] : nullptr}) {
+std::pair<std::string, double> SampleRateProperty(const ChannelInfo& ci,
+                                                  const nlohmann::json& groups) {
+  for (const nlohmann::json* p :
+       {&ci.properties, groups.contains(ci.group) ? &groups[ci.group] : nullptr}) {
     if (!p) continue;
     for (const auto& [key, v] : p->items())
-      if (internal::IsSampleRateName(key) && v.is_number() && v.get<double>() > 0) return {key, v.get<double>()};
+      if (internal::IsSampleRateName(key) && v.is_number() && v.get<double>() > 0)
+        return {key, v.get<double>()};
   }
   return {"", 0};
 }
@@ -963,33 +1084,41 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
   std::map<std::size_t, StampGrid> grids;
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const ChannelInfo& ci = chans[i];
-    if (!ci.numeric || ci.values < 2 || options.sample_rate_Hz || ci.properties.contains("wf_increment")) continue;
+    if (!ci.numeric || ci.values < 2 || options.sample_rate_Hz ||
+        ci.properties.contains("wf_increment"))
+      continue;
     const auto ts = TimeStampChannelFor(file, ci);
     if (!ts || grids.contains(*ts)) continue;
     StampGrid g;
     std::vector<double> t = file.ReadTimeStamps(*ts, &g.start);
     g.tb = internal::CheckTimeBase(t, options.max_time_jitter);
     if (g.tb.bad != 0 && (g.tb.non_increasing || !options.resample))
-      throw Error(file.name() + ": timestamp channel " + chans[*ts].path + ", value " + std::to_string(g.tb.bad) +
-                  ": " + g.tb.why +
-                  (g.tb.non_increasing ? "" : "; pass --resample (campaign key \"resample\") to interpolate onto a "
-                                              "uniform grid, or give the sample rate (--rate-Hz)"));
+      throw Error(file.name() + ": timestamp channel " + chans[*ts].path + ", value " +
+                  std::to_string(g.tb.bad) + ": " + g.tb.why +
+                  (g.tb.non_increasing
+                       ? ""
+                       : "; pass --resample (campaign key \"resample\") to interpolate onto a "
+                         "uniform grid, or give the sample rate (--rate-Hz)"));
     if (g.tb.bad != 0) g.t = std::move(t);
     grids.emplace(*ts, std::move(g));
   }
-  if (options.sample_rate_Hz && !(*options.sample_rate_Hz > 0 && std::isfinite(*options.sample_rate_Hz)))
-    throw Error(file.name() + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) + " must be > 0");
+  if (options.sample_rate_Hz &&
+      !(*options.sample_rate_Hz > 0 && std::isfinite(*options.sample_rate_Hz)))
+    throw Error(file.name() + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) +
+                " must be > 0");
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const ChannelInfo& ci = chans[i];
     if (!ci.numeric) {
       if (grids.contains(i)) continue;  // a time base, noted on the channels it times
       if (ci.values > 0)
-        rec.warnings.push_back(file.name() + ": channel " + ci.path + " (" + DataTypeName(ci.data_type) +
-                               ", " + std::to_string(ci.values) + " values) is not numeric: not imported");
+        rec.warnings.push_back(file.name() + ": channel " + ci.path + " (" +
+                               DataTypeName(ci.data_type) + ", " + std::to_string(ci.values) +
+                               " values) is not numeric: not imported");
       continue;
     }
     if (ci.values == 0) {
-      rec.warnings.push_back(file.name() + ": channel " + ci.path + " has no samples: not imported");
+      rec.warnings.push_back(file.name() + ": channel " + ci.path +
+                             " has no samples: not imported");
       continue;
     }
     Channel ch;
@@ -1002,7 +1131,8 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     if (options.sample_rate_Hz) {
       ch.dt_s = 1.0 / *options.sample_rate_Hz;
       ch.attributes["sample_rate_override_Hz"] = *options.sample_rate_Hz;
-    } else if (auto it = p.find("wf_increment"); it != p.end() && it->is_number() && it->get<double>() > 0) {
+    } else if (auto it = p.find("wf_increment");
+               it != p.end() && it->is_number() && it->get<double>() > 0) {
       ch.dt_s = it->get<double>();
       ch.attributes["time_base_from"] = "property 'wf_increment' [s]";
     } else if (auto rate = SampleRateProperty(ci, file.group_properties()); rate.second > 0) {
@@ -1014,19 +1144,24 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
       ch.attributes["time_base_from"] = "timestamp channel " + chans[*ts].path;
       ch.attributes["start_time"] = g.start;  // the first stamp; t0_s counts from it
       if (!g.t.empty()) {
-        ch.attributes["resampled"] = {{"method", "linear interpolation onto t0_s + k*dt_s"}, {"reason", g.tb.why}};
+        ch.attributes["resampled"] = {{"method", "linear interpolation onto t0_s + k*dt_s"},
+                                      {"reason", g.tb.why}};
         rec.attributes["resampled"] = true;
       }
       plan.resample_times.resize(rec.channels.size() + 1);
       plan.resample_times.back() = g.t;
     } else {
-      throw Error(file.name() + ": channel " + ci.path +
-                  " has no positive wf_increment property and no timestamp channel beside it, so its sample "
-                  "interval is unknown; give the sample rate (--rate-Hz, campaign key \"rate_Hz\")");
+      throw Error(
+          file.name() + ": channel " + ci.path +
+          " has no positive wf_increment property and no timestamp channel beside it, so its "
+          "sample "
+          "interval is unknown; give the sample rate (--rate-Hz, campaign key \"rate_Hz\")");
     }
-    if (auto it = p.find("wf_start_offset"); it != p.end() && it->is_number()) ch.t0_s = it->get<double>();
+    if (auto it = p.find("wf_start_offset"); it != p.end() && it->is_number())
+      ch.t0_s = it->get<double>();
     std::string unit;
-    if (auto it = p.find("unit_string"); it != p.end() && it->is_string()) unit = it->get<std::string>();
+    if (auto it = p.find("unit_string"); it != p.end() && it->is_string())
+      unit = it->get<std::string>();
     if (!internal::SetChannelUnit(ch, unit, internal::UnknownUnit::kLeaveEmpty) && !unit.empty())
       rec.warnings.push_back(file.name() + ": channel " + ci.path + ": unit \"" + unit +
                              "\" not recognised; samples kept as stored, unit left empty");
@@ -1034,18 +1169,21 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     plan.source_index.push_back(i);
     plan.samples.push_back(ci.values);
   }
-  if (rec.channels.empty()) throw Error(file.name() + ": no numeric channel with samples in this TDMS file");
+  if (rec.channels.empty())
+    throw Error(file.name() + ": no numeric channel with samples in this TDMS file");
   return plan;
 }
 
-void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k, std::size_t block_values,
+void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k,
+                   std::size_t block_values,
                    const std::function<void(std::span<const double>)>& sink) {
   const Channel& ch = plan.header.channels.at(k);
   if (k < plan.resample_times.size() && !plan.resample_times[k].empty()) {
     // Irregular stamps, --resample: the whole channel, interpolated onto its grid.
     std::vector<double> y = file.ReadChannel(plan.source_index.at(k));
     for (double& v : y) v = ch.si_scale * v + ch.si_offset;
-    y = internal::ResampleLinear(plan.resample_times[k], y, ch.t0_s, ch.dt_s, internal::GridEnd::kUniform);
+    y = internal::ResampleLinear(plan.resample_times[k], y, ch.t0_s, ch.dt_s,
+                                 internal::GridEnd::kUniform);
     sink(y);
     return;
   }
@@ -1066,7 +1204,9 @@ Record ReadRecordFromFile(const File& file, const ImportOptions& options) {
   for (std::size_t k = 0; k < plan.header.channels.size(); ++k) {
     auto& samples = plan.header.channels[k].samples;
     samples.reserve(plan.samples[k]);
-    StreamChannel(file, plan, k, 1 << 16, [&](std::span<const double> b) { samples.insert(samples.end(), b.begin(), b.end()); });
+    StreamChannel(file, plan, k, 1 << 16, [&](std::span<const double> b) {
+      samples.insert(samples.end(), b.begin(), b.end());
+    });
   }
   return std::move(plan.header);
 }
@@ -1082,8 +1222,9 @@ int SniffTdms(std::span<const std::uint8_t> head, std::string_view ext) {
 Record ReadTdmsFile(const std::string& path, const ImportOptions& options) {
   File f = File::Open(path);
   if (f.is_index_file())
-    throw Error(path + ": this is a TDMS index file (tag \"TDSh\", metadata only); read the .tdms data "
-                       "file next to it instead");
+    throw Error(path +
+                ": this is a TDMS index file (tag \"TDSh\", metadata only); read the .tdms data "
+                "file next to it instead");
   return ReadRecordFromFile(f, options);
 }
 

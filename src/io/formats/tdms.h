@@ -26,10 +26,27 @@ namespace roughvib::io::tdms {
 
 // tdsDataType codes (NI). DAQmx raw channels report the scaler's stored type mapped to these.
 enum class DataType : std::uint32_t {
-  kVoid = 0, kI8 = 1, kI16 = 2, kI32 = 3, kI64 = 4, kU8 = 5, kU16 = 6, kU32 = 7, kU64 = 8,
-  kSingle = 9, kDouble = 10, kExtended = 11, kSingleWithUnit = 0x19, kDoubleWithUnit = 0x1A,
-  kExtendedWithUnit = 0x1B, kString = 0x20, kBoolean = 0x21, kTimeStamp = 0x44,
-  kFixedPoint = 0x4F, kComplexSingle = 0x08000c, kComplexDouble = 0x10000d,
+  kVoid = 0,
+  kI8 = 1,
+  kI16 = 2,
+  kI32 = 3,
+  kI64 = 4,
+  kU8 = 5,
+  kU16 = 6,
+  kU32 = 7,
+  kU64 = 8,
+  kSingle = 9,
+  kDouble = 10,
+  kExtended = 11,
+  kSingleWithUnit = 0x19,
+  kDoubleWithUnit = 0x1A,
+  kExtendedWithUnit = 0x1B,
+  kString = 0x20,
+  kBoolean = 0x21,
+  kTimeStamp = 0x44,
+  kFixedPoint = 0x4F,
+  kComplexSingle = 0x08000c,
+  kComplexDouble = 0x10000d,
   kDaqmxRaw = 0xFFFFFFFF,
 };
 // Name for messages ("I16", "DBL", "String", ...).
@@ -38,12 +55,12 @@ const char* DataTypeName(std::uint32_t type);
 struct ChannelInfo {
   std::string group;
   std::string name;
-  std::string path;                  // "/'group'/'name'"
-  std::uint32_t data_type = 0;       // tdsDataType of the stored values
-  bool daqmx = false;                // DAQmx raw data (scaled through NI_Scale properties)
-  bool numeric = false;              // readable as double by ReadChannel
-  bool timestamp = false;            // tdsTypeTimeStamp values: readable by ReadTimeStamps
-  std::uint64_t values = 0;          // samples stored in the file (all segments)
+  std::string path;             // "/'group'/'name'"
+  std::uint32_t data_type = 0;  // tdsDataType of the stored values
+  bool daqmx = false;           // DAQmx raw data (scaled through NI_Scale properties)
+  bool numeric = false;         // readable as double by ReadChannel
+  bool timestamp = false;       // tdsTypeTimeStamp values: readable by ReadTimeStamps
+  std::uint64_t values = 0;     // samples stored in the file (all segments)
   nlohmann::json properties = nlohmann::json::object();
 };
 
@@ -56,7 +73,7 @@ struct Run {
   std::uint32_t stride = 0;      // bytes between consecutive values within a chunk
   std::uint32_t type = 0;        // tdsDataType of the stored value
   bool big_endian = false;
-  std::int8_t bit = -1;          // digital-line scaler: bit within the byte at offset, else -1
+  std::int8_t bit = -1;  // digital-line scaler: bit within the byte at offset, else -1
 };
 
 class File {
@@ -90,7 +107,8 @@ class File {
   // carries an unscaled NI_Scale description. Throws roughvib::Error for non-numeric channels
   // and unsupported scale types (naming the channel and the type).
   void ReadChannel(std::size_t index, std::size_t block_values,
-                   const std::function<void(std::span<const double>)>& sink, bool scaled = true) const;
+                   const std::function<void(std::span<const double>)>& sink,
+                   bool scaled = true) const;
   std::vector<double> ReadChannel(std::size_t index, bool scaled = true) const;
   // A timestamp channel's values as seconds after its first value (exact to ~1e-16 s: the
   // difference is taken in the stored integer seconds and 2^-64 s fractions), and that first
@@ -132,7 +150,8 @@ struct RecordPlan {
 RecordPlan PlanRecord(const File& file, const ImportOptions& options);
 // Streams channel k of `plan` in SI (scaled and unit-converted, exactly the values
 // ReadRecordFromFile stores) in blocks of at most `block_values`.
-void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k, std::size_t block_values,
+void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k,
+                   std::size_t block_values,
                    const std::function<void(std::span<const double>)>& sink);
 
 }  // namespace roughvib::io::tdms

@@ -7,13 +7,13 @@
 #include <cstring>
 #include <optional>
 
+#include "common/errors.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
 #include "io/internal/text.h"
 #include "io/internal/text_reader.h"
 #include "io/internal/timebase.h"
 #include "io/units.h"
-#include "common/errors.h"
 
 namespace roughvib::io {
 
@@ -54,7 +54,8 @@ class UffParser : internal::TextReader {
     int datasets = 0, skipped = 0;
     while (lines_.Next(&line)) {
       if (Trim(line).empty()) continue;
-      if (!IsDelimiter(line)) Fail("expected a dataset delimiter \"    -1\", found \"" + Clip(line) + "\"");
+      if (!IsDelimiter(line))
+        Fail("expected a dataset delimiter \"    -1\", found \"" + Clip(line) + "\"");
       if (!lines_.Next(&line)) break;  // a final lone delimiter
       std::vector<std::string_view> id;
       internal::SplitBlanks(line, &id);
@@ -68,8 +69,9 @@ class UffParser : internal::TextReader {
       }
     }
     if (datasets == 0)
-      throw Error(source_ + ": no dataset 58/58b found" +
-                  (skipped ? " (" + std::to_string(skipped) + " other datasets skipped)" : std::string()));
+      throw Error(
+          source_ + ": no dataset 58/58b found" +
+          (skipped ? " (" + std::to_string(skipped) + " other datasets skipped)" : std::string()));
     if (skipped) record_.attributes["uff_skipped_datasets"] = skipped;
     return std::move(record_);
   }
@@ -124,11 +126,13 @@ class UffParser : internal::TextReader {
     for (std::size_t k = 0; k < 6; ++k) {
       v[k] = 0;
       if (k < f.size() && !internal::ParseDouble(f[k], false, &v[k]))
-        Fail("record 7 field " + std::to_string(k + 1) + ": \"" + std::string(f[k]) + "\" is not a number");
+        Fail("record 7 field " + std::to_string(k + 1) + ": \"" + std::string(f[k]) +
+             "\" is not a number");
     }
     for (int k = 0; k < 3; ++k)
       if (!(std::fabs(v[k]) <= 1e15) || v[k] != std::floor(v[k]))
-        Fail("record 7 field " + std::to_string(k + 1) + ": \"" + std::string(f[k]) + "\" is not an integer in range");
+        Fail("record 7 field " + std::to_string(k + 1) + ": \"" + std::string(f[k]) +
+             "\" is not an integer in range");
     h.ord_type = static_cast<int>(std::clamp(v[0], -1e9, 1e9));
     h.num_pts = static_cast<long long>(v[1]);
     h.spacing = static_cast<int>(std::clamp(v[2], -1e9, 1e9));
@@ -138,7 +142,8 @@ class UffParser : internal::TextReader {
     if (h.ord_type != 2 && h.ord_type != 4 && h.ord_type != 5 && h.ord_type != 6)
       Fail("record 7: ordinate data type " + std::to_string(h.ord_type) +
            " is not supported (2 real single, 4 real double, 5 complex single, 6 complex double)");
-    if (h.spacing != 0 && h.spacing != 1) Fail("record 7: abscissa spacing " + std::to_string(h.spacing) + ": expected 0 or 1");
+    if (h.spacing != 0 && h.spacing != 1)
+      Fail("record 7: abscissa spacing " + std::to_string(h.spacing) + ": expected 0 or 1");
     if (h.num_pts < 0) Fail("record 7: negative number of points");
     for (Axis& a : h.axis) {
       std::string_view l = HeaderLine();  // (I10,3I5,2(1X,20A1))
@@ -154,10 +159,14 @@ class UffParser : internal::TextReader {
   void AsciiData(const Header58& h, std::vector<double>* values) {
     std::vector<int> widths;
     const bool dbl = h.ord_type == 4 || h.ord_type == 6;
-    if (h.spacing == 1) widths = {dbl ? 20 : 13};
-    else if (h.ord_type == 4) widths = {13, 20};
-    else if (h.ord_type == 6) widths = {13, 20, 20};
-    else widths = {13};
+    if (h.spacing == 1)
+      widths = {dbl ? 20 : 13};
+    else if (h.ord_type == 4)
+      widths = {13, 20};
+    else if (h.ord_type == 6)
+      widths = {13, 20, 20};
+    else
+      widths = {13};
     std::string_view line;
     std::vector<std::string_view> f;
     while (true) {
@@ -172,7 +181,10 @@ class UffParser : internal::TextReader {
         pos += width;
         if (Trim(cell).empty()) continue;
         double v;
-        if (!Number(cell, &v)) { ok = false; break; }
+        if (!Number(cell, &v)) {
+          ok = false;
+          break;
+        }
         values->push_back(v);
       }
       if (!ok) {
@@ -181,7 +193,8 @@ class UffParser : internal::TextReader {
         for (std::size_t k = 0; k < f.size(); ++k) {
           double v;
           if (!Number(f[k], &v))
-            Fail("data value " + std::to_string(k + 1) + ": \"" + Clip(f[k]) + "\" is not a number");
+            Fail("data value " + std::to_string(k + 1) + ": \"" + Clip(f[k]) +
+                 "\" is not a number");
           values->push_back(v);
         }
       }
@@ -196,16 +209,19 @@ class UffParser : internal::TextReader {
     return internal::ParseDouble(std::string_view(buf, s.size()), false, v);
   }
 
-  void BinaryData(const Header58& h, int byte_order, std::size_t nbytes, std::vector<double>* values) {
+  void BinaryData(const Header58& h, int byte_order, std::size_t nbytes,
+                  std::vector<double>* values) {
     const std::size_t start = lines_.offset();
     const bool dbl = h.ord_type == 4 || h.ord_type == 6;
     const std::size_t size = dbl ? 8 : 4;
     if (nbytes % size != 0)
-      throw Error(source_ + ": byte offset " + std::to_string(start) + ": 58b data size " + std::to_string(nbytes) +
-                  " is not a multiple of the value size " + std::to_string(size));
+      throw Error(source_ + ": byte offset " + std::to_string(start) + ": 58b data size " +
+                  std::to_string(nbytes) + " is not a multiple of the value size " +
+                  std::to_string(size));
     if (start + nbytes > text_.size())
-      throw Error(source_ + ": byte offset " + std::to_string(start) + ": truncated 58b data: header says " +
-                  std::to_string(nbytes) + " bytes, file holds " + std::to_string(text_.size() - start));
+      throw Error(source_ + ": byte offset " + std::to_string(start) +
+                  ": truncated 58b data: header says " + std::to_string(nbytes) +
+                  " bytes, file holds " + std::to_string(text_.size() - start));
     const bool swap = (byte_order == 2) != (std::endian::native == std::endian::big);
     values->resize(nbytes / size);
     const char* p = text_.data() + start;
@@ -232,7 +248,8 @@ class UffParser : internal::TextReader {
       throw Error(source_ + ": byte offset " + std::to_string(start + nbytes) +
                   ": expected \"    -1\" after the 58b data, found \"" + Clip(line) + "\"");
     }
-    throw Error(source_ + ": byte offset " + std::to_string(start + nbytes) + ": 58b dataset not closed by \"    -1\"");
+    throw Error(source_ + ": byte offset " + std::to_string(start + nbytes) +
+                ": 58b dataset not closed by \"    -1\"");
   }
 
   void Dataset(const std::vector<std::string_view>& id, int index) {
@@ -242,31 +259,43 @@ class UffParser : internal::TextReader {
     std::size_t nbytes = 0;
     if (binary) {
       double bo = 0, fp = 0, nlines = 0, nb = 0;
-      if (id.size() < 5 || !internal::ParseDouble(id[1], false, &bo) || !internal::ParseDouble(id[2], false, &fp) ||
-          !internal::ParseDouble(id[3], false, &nlines) || !internal::ParseDouble(id[4], false, &nb))
+      if (id.size() < 5 || !internal::ParseDouble(id[1], false, &bo) ||
+          !internal::ParseDouble(id[2], false, &fp) ||
+          !internal::ParseDouble(id[3], false, &nlines) ||
+          !internal::ParseDouble(id[4], false, &nb))
         Fail("58b id line: expected byte order, floating-point format, header lines, data bytes");
       byte_order = bo == 1 ? 1 : bo == 2 ? 2 : 0;
-      if (byte_order != 1 && byte_order != 2) Fail("58b byte order " + std::string(id[1]) + ": expected 1 (little) or 2 (big endian)");
-      if (fp != 2) Fail("58b floating-point format " + std::string(id[2]) + " is not supported (only 2 = IEEE 754)");
+      if (byte_order != 1 && byte_order != 2)
+        Fail("58b byte order " + std::string(id[1]) + ": expected 1 (little) or 2 (big endian)");
+      if (fp != 2)
+        Fail("58b floating-point format " + std::string(id[2]) +
+             " is not supported (only 2 = IEEE 754)");
       if (nlines != 11) Fail("58b header lines " + std::string(id[3]) + ": expected 11");
-      if (!(nb >= 0 && nb <= 1e15) || nb != std::floor(nb)) Fail("58b data bytes " + std::string(id[4]) + " out of range");
+      if (!(nb >= 0 && nb <= 1e15) || nb != std::floor(nb))
+        Fail("58b data bytes " + std::string(id[4]) + " out of range");
       nbytes = static_cast<std::size_t>(nb);
     }
     const Header58 h = ReadHeader();
     std::vector<double> values;
-    if (binary) BinaryData(h, byte_order, nbytes, &values);
-    else AsciiData(h, &values);
+    if (binary)
+      BinaryData(h, byte_order, nbytes, &values);
+    else
+      AsciiData(h, &values);
     const bool complex = h.ord_type == 5 || h.ord_type == 6;
     const std::size_t per_point = (complex ? 2 : 1) + (h.spacing == 0 ? 1 : 0);
     if (values.size() % per_point != 0)
-      throw Error(source_ + ":" + std::to_string(id_line) + ": dataset 58 #" + std::to_string(index) + ": " +
-                  std::to_string(values.size()) + " values is not a whole number of points (" +
-                  std::to_string(per_point) + " values per point): truncated?");
+      throw Error(source_ + ":" + std::to_string(id_line) + ": dataset 58 #" +
+                  std::to_string(index) + ": " + std::to_string(values.size()) +
+                  " values is not a whole number of points (" + std::to_string(per_point) +
+                  " values per point): truncated?");
     const std::size_t n = values.size() / per_point;
-    if (n == 0) throw Error(source_ + ":" + std::to_string(id_line) + ": dataset 58 #" + std::to_string(index) + " holds no data");
+    if (n == 0)
+      throw Error(source_ + ":" + std::to_string(id_line) + ": dataset 58 #" +
+                  std::to_string(index) + " holds no data");
     if (static_cast<long long>(n) != h.num_pts)
-      record_.warnings.push_back(source_ + ":" + std::to_string(id_line) + ": dataset 58 #" + std::to_string(index) +
-                                 ": header num_pts " + std::to_string(h.num_pts) + " but " + std::to_string(n) +
+      record_.warnings.push_back(source_ + ":" + std::to_string(id_line) + ": dataset 58 #" +
+                                 std::to_string(index) + ": header num_pts " +
+                                 std::to_string(h.num_pts) + " but " + std::to_string(n) +
                                  " points present; using the points present");
     std::vector<double> x, re(n), im(complex ? n : 0);
     for (std::size_t k = 0; k < n; ++k) {
@@ -284,15 +313,19 @@ class UffParser : internal::TextReader {
     double t0 = h.xmin, dt = h.dx;
     std::optional<double> jitter;  // uneven abscissa: the largest deviation from its grid
     if (h.spacing == 0) {
-      if (n < 2) throw Error(source_ + ": dataset 58 #" + std::to_string(index) + ": uneven abscissa needs 2 points");
-      const double rel = binary ? (h.ord_type == 4 || h.ord_type == 6 ? 1e-16 : 6e-8) : (h.ord_type == 4 || h.ord_type == 6 ? 5e-13 : 5e-6);
+      if (n < 2)
+        throw Error(source_ + ": dataset 58 #" + std::to_string(index) +
+                    ": uneven abscissa needs 2 points");
+      const double rel = binary ? (h.ord_type == 4 || h.ord_type == 6 ? 1e-16 : 6e-8)
+                                : (h.ord_type == 4 || h.ord_type == 6 ? 5e-13 : 5e-6);
       double xmax = 0;
       for (double v : x) xmax = std::max(xmax, std::fabs(v));
       const auto tb = internal::CheckTimeBase(x, options_.max_time_jitter, rel * xmax);
       if (tb.bad && (tb.non_increasing || !options_.resample))
-        throw Error(source_ + ":" + std::to_string(id_line) + ": dataset 58 #" + std::to_string(index) +
-                    ", point " + std::to_string(tb.bad) + ": abscissa " + tb.why +
-                    (tb.non_increasing ? "" : "; pass --resample to interpolate onto a uniform grid"));
+        throw Error(
+            source_ + ":" + std::to_string(id_line) + ": dataset 58 #" + std::to_string(index) +
+            ", point " + std::to_string(tb.bad) + ": abscissa " + tb.why +
+            (tb.non_increasing ? "" : "; pass --resample to interpolate onto a uniform grid"));
       if (tb.bad) {
         re = internal::ResampleLinear(x, re, tb.t0, tb.dt);
         if (complex) im = internal::ResampleLinear(x, im, tb.t0, tb.dt);
@@ -303,23 +336,45 @@ class UffParser : internal::TextReader {
       jitter = tb.jitter_max_s;
     }
     std::string name = h.id[0];
-    if (name.empty() || name == "NONE") name = h.rsp_entity.empty() || h.rsp_entity == "NONE" ? "dataset " + std::to_string(index) : h.rsp_entity;
+    if (name.empty() || name == "NONE")
+      name = h.rsp_entity.empty() || h.rsp_entity == "NONE" ? "dataset " + std::to_string(index)
+                                                            : h.rsp_entity;
     for (const Channel& c : record_.channels)
       if (c.name == name || c.name == name + " (re)") name += " #" + std::to_string(index);
     nlohmann::json attrs = {
-        {"uff58", {{"id1", h.id[0]}, {"id2", h.id[1]}, {"id3", h.id[2]}, {"id4", h.id[3]}, {"id5", h.id[4]},
-                   {"func_type", h.func_type}, {"func_id", h.func_id}, {"rsp_entity", h.rsp_entity},
-                   {"rsp_node", h.rsp_node}, {"rsp_dir", h.rsp_dir}, {"ref_entity", h.ref_entity},
-                   {"ref_node", h.ref_node}, {"ref_dir", h.ref_dir}, {"ord_data_type", h.ord_type},
-                   {"num_pts", h.num_pts}, {"abscissa_spacing", h.spacing}, {"abscissa_min", h.xmin},
-                   {"abscissa_inc", h.dx}, {"z_axis_value", h.zaxis}, {"binary", binary},
-                   {"byte_order", binary ? (byte_order == 1 ? "little" : "big") : "ascii"}}}};
-    const char* axis_names[4] = {"abscissa", "ordinate_numerator", "ordinate_denominator", "z_axis"};
+        {"uff58",
+         {{"id1", h.id[0]},
+          {"id2", h.id[1]},
+          {"id3", h.id[2]},
+          {"id4", h.id[3]},
+          {"id5", h.id[4]},
+          {"func_type", h.func_type},
+          {"func_id", h.func_id},
+          {"rsp_entity", h.rsp_entity},
+          {"rsp_node", h.rsp_node},
+          {"rsp_dir", h.rsp_dir},
+          {"ref_entity", h.ref_entity},
+          {"ref_node", h.ref_node},
+          {"ref_dir", h.ref_dir},
+          {"ord_data_type", h.ord_type},
+          {"num_pts", h.num_pts},
+          {"abscissa_spacing", h.spacing},
+          {"abscissa_min", h.xmin},
+          {"abscissa_inc", h.dx},
+          {"z_axis_value", h.zaxis},
+          {"binary", binary},
+          {"byte_order", binary ? (byte_order == 1 ? "little" : "big") : "ascii"}}}};
+    const char* axis_names[4] = {"abscissa", "ordinate_numerator", "ordinate_denominator",
+                                 "z_axis"};
     for (int a = 0; a < 4; ++a)
-      attrs["uff58"][axis_names[a]] = {{"spec_data_type", h.axis[a].spec}, {"label", h.axis[a].label}, {"units", h.axis[a].units}};
+      attrs["uff58"][axis_names[a]] = {{"spec_data_type", h.axis[a].spec},
+                                       {"label", h.axis[a].label},
+                                       {"units", h.axis[a].units}};
     if (!is_time)
-      attrs["abscissa"] = {{"quantity", ax.label}, {"unit", ax.units},
-                           {"note", "not a time axis: t0_s and dt_s hold the abscissa start and step in this unit"}};
+      attrs["abscissa"] = {
+          {"quantity", ax.label},
+          {"unit", ax.units},
+          {"note", "not a time axis: t0_s and dt_s hold the abscissa start and step in this unit"}};
     auto make = [&](std::string cname, std::vector<double> s) {
       Channel c;
       c.name = std::move(cname);
@@ -343,14 +398,14 @@ class UffParser : internal::TextReader {
       make(name, std::move(re));
     }
   }
-
 };
 
 int SniffUff(std::span<const std::uint8_t> head, std::string_view ext) {
   const std::string_view s(reinterpret_cast<const char*>(head.data()), head.size());
   internal::LineReader lines(s);
   std::string_view line;
-  while (lines.Next(&line) && Trim(line).empty()) {}
+  while (lines.Next(&line) && Trim(line).empty()) {
+  }
   if (!IsDelimiter(line)) return 0;
   if (!lines.Next(&line)) return 0;
   std::vector<std::string_view> f;
@@ -372,6 +427,8 @@ Record ParseUff58(std::string_view data, const std::string& source, const Import
   return p.Parse();
 }
 
-FormatReader Uff58Format() { return {"uff58", {".uff", ".unv", ".uf"}, SniffUff, ReadUff, ParseUff58}; }
+FormatReader Uff58Format() {
+  return {"uff58", {".uff", ".unv", ".uf"}, SniffUff, ReadUff, ParseUff58};
+}
 
 }  // namespace roughvib::io

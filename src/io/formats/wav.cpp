@@ -36,8 +36,7 @@ struct SfCloser {
 std::string FormatName(int format, int which) {
   SF_FORMAT_INFO fi{};
   fi.format = format & which;
-  if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &fi, sizeof fi) == 0 && fi.name)
-    return fi.name;
+  if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &fi, sizeof fi) == 0 && fi.name) return fi.name;
   return "unknown";
 }
 
@@ -50,9 +49,12 @@ Record ReadWav(const std::string& path, const ImportOptions& options) {
   // its own warnings to stderr) and raw streams. Measurements come in a container; the rest is
   // refused here, in one line.
   if (!riff.riff_family && SniffWav(bytes, "") < 60)
-    Fail(path, 0, "no audio container header: the file starts with '" +
-                      Printable({reinterpret_cast<const char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 4)}) +
-                      "' (expected RIFF/RIFX/RF64/BW64 ... WAVE, FORM ... AIFF/AIFC, fLaC, caff, a Wave64 GUID or .snd)");
+    Fail(path, 0,
+         "no audio container header: the file starts with '" +
+             Printable({reinterpret_cast<const char*>(bytes.data()),
+                        std::min<std::size_t>(bytes.size(), 4)}) +
+             "' (expected RIFF/RIFX/RF64/BW64 ... WAVE, FORM ... AIFF/AIFC, fLaC, caff, a Wave64 "
+             "GUID or .snd)");
 
   Record rec;
   rec.source_file = path;
@@ -67,7 +69,8 @@ Record ReadWav(const std::string& path, const ImportOptions& options) {
     data = DecodeWidePcm(bytes, riff);
     rate = riff.rate;
     a["container"] = riff.container;
-    a["encoding"] = "signed " + std::to_string(riff.bits) + "-bit PCM in " + std::to_string(cont) + "-byte containers";
+    a["encoding"] = "signed " + std::to_string(riff.bits) + "-bit PCM in " + std::to_string(cont) +
+                    "-byte containers";
   } else {
     SF_INFO info{};
     std::unique_ptr<SNDFILE, SfCloser> sf(sf_open(path.c_str(), SFM_READ, &info));
@@ -95,12 +98,13 @@ Record ReadWav(const std::string& path, const ImportOptions& options) {
     for (std::size_t k = 0; k < frames; ++k)
       for (int c = 0; c < info.channels; ++c) data[c][k] = inter[k * info.channels + c];
     rate = info.samplerate;
-    a["container"] = riff.riff_family ? riff.container : FormatName(info.format, SF_FORMAT_TYPEMASK);
+    a["container"] =
+        riff.riff_family ? riff.container : FormatName(info.format, SF_FORMAT_TYPEMASK);
     a["encoding"] = FormatName(info.format, SF_FORMAT_SUBMASK);
     nlohmann::json tags = nlohmann::json::object();
-    const std::pair<int, const char*> names[] = {{SF_STR_TITLE, "title"},       {SF_STR_COMMENT, "comment"},
-                                                 {SF_STR_SOFTWARE, "software"}, {SF_STR_DATE, "date"},
-                                                 {SF_STR_ARTIST, "artist"},     {SF_STR_COPYRIGHT, "copyright"}};
+    const std::pair<int, const char*> names[] = {
+        {SF_STR_TITLE, "title"}, {SF_STR_COMMENT, "comment"}, {SF_STR_SOFTWARE, "software"},
+        {SF_STR_DATE, "date"},   {SF_STR_ARTIST, "artist"},   {SF_STR_COPYRIGHT, "copyright"}};
     for (auto [id, key] : names)
       if (const char* s = sf_get_string(sf.get(), id)) tags[key] = binary::SanitizeUtf8(s);
     if (!tags.empty()) a["tags"] = tags;
@@ -111,33 +115,39 @@ Record ReadWav(const std::string& path, const ImportOptions& options) {
     a["valid_bits"] = riff.valid_bits;
     a["chunks"] = riff.chunks;
     if (riff.data_present < riff.data_declared) {
-      rec.warnings.push_back(path + ": data chunk at byte offset " + std::to_string(riff.data_offset - 8) +
-                             " declares " + std::to_string(riff.data_declared) + " bytes but the file ends after " +
-                             std::to_string(riff.data_present) + " (reached EOF): " +
-                             std::to_string(data.empty() ? 0 : data[0].size()) + " complete frames read");
+      rec.warnings.push_back(
+          path + ": data chunk at byte offset " + std::to_string(riff.data_offset - 8) +
+          " declares " + std::to_string(riff.data_declared) + " bytes but the file ends after " +
+          std::to_string(riff.data_present) + " (reached EOF): " +
+          std::to_string(data.empty() ? 0 : data[0].size()) + " complete frames read");
     }
     if (!data.empty() && riff.block_align && data[0].size() != riff.data_present / riff.block_align)
-      throw Error(path + ": libsndfile returned " + std::to_string(data[0].size()) + " frames but the data chunk holds " +
-                  std::to_string(riff.data_present / riff.block_align) + " (refusing a partial read)");
+      throw Error(path + ": libsndfile returned " + std::to_string(data[0].size()) +
+                  " frames but the data chunk holds " +
+                  std::to_string(riff.data_present / riff.block_align) +
+                  " (refusing a partial read)");
   }
-  if (data.empty() || data[0].empty())
-    throw Error(path + ": the audio stream holds no frames");
+  if (data.empty() || data[0].empty()) throw Error(path + ": the audio stream holds no frames");
   a["sample_rate_Hz"] = rate;
 
   std::string unit, original = "full scale";
   double scale = 1.0, offset = 0.0;
   if (options.calibration) {
     if (!std::isfinite(*options.calibration) || *options.calibration == 0)
-      throw Error(path + ": calibration = " + std::to_string(*options.calibration) + " must be finite and non-zero");
+      throw Error(path + ": calibration = " + std::to_string(*options.calibration) +
+                  " must be finite and non-zero");
     const auto known = ToSi(options.calibration_unit);
     if (!options.calibration_unit.empty() && !known)
-      throw Error(path + ": calibration unit \"" + options.calibration_unit + "\" is not a unit roughvib knows");
+      throw Error(path + ": calibration unit \"" + options.calibration_unit +
+                  "\" is not a unit roughvib knows");
     const SiConversion si = known.value_or(SiConversion{});  // no unit: SI unit "", scale 1
     if (si.offset != 0)
-      throw Error(path + ": calibration unit \"" + options.calibration_unit + "\" has an offset; give it in an absolute unit");
+      throw Error(path + ": calibration unit \"" + options.calibration_unit +
+                  "\" has an offset; give it in an absolute unit");
     unit = si.si_unit;
     scale = *options.calibration * si.scale;
-    a["calibration"] = {{"per_full_scale", *options.calibration}, {"unit", options.calibration_unit}};
+    a["calibration"] = {{"per_full_scale", *options.calibration},
+                        {"unit", options.calibration_unit}};
   } else {
     a["calibration"] = "uncalibrated, full scale = 1";
   }
@@ -162,7 +172,8 @@ int SniffWav(std::span<const std::uint8_t> h, std::string_view ext) {
     std::size_t n = std::strlen(m);
     return h.size() >= off + n && std::memcmp(h.data() + off, m, n) == 0;
   };
-  if ((is(0, "RIFF") || is(0, "RIFX") || is(0, "RF64") || is(0, "BW64")) && is(8, "WAVE")) return 100;
+  if ((is(0, "RIFF") || is(0, "RIFX") || is(0, "RF64") || is(0, "BW64")) && is(8, "WAVE"))
+    return 100;
   if (is(0, "FORM") && (is(8, "AIFF") || is(8, "AIFC"))) return 95;
   if (is(0, "fLaC") || is(0, "caff") || is(0, "riff")) return 90;  // FLAC, CAF, W64 (GUID "riff")
   if (is(0, ".snd")) return 60;

@@ -44,15 +44,18 @@ RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name) {
   while (pos < f.size()) {
     const std::uint64_t left = f.size() - pos;
     if (left < 4)
-      Fail(name, pos, "incomplete chunk ID '" + Printable({reinterpret_cast<const char*>(f.data() + pos), left}) +
-                          "' after " + last + " (file ends)");
+      Fail(name, pos,
+           "incomplete chunk ID '" +
+               Printable({reinterpret_cast<const char*>(f.data() + pos), left}) + "' after " +
+               last + " (file ends)");
     std::string id(reinterpret_cast<const char*>(f.data() + pos), 4);
     if (left < 8) Fail(name, pos, "incomplete size of chunk '" + Printable(id) + "' (file ends)");
     std::uint64_t size = binary::Load<std::uint32_t>(f.data() + pos + 4, be);
     const std::uint64_t body = pos + 8;
     info.chunks.push_back(Printable(id));
     if (id == "ds64") {
-      if (size < 24 || f.size() - body < 24) Fail(name, pos, "ds64 chunk too short (" + std::to_string(size) + " bytes)");
+      if (size < 24 || f.size() - body < 24)
+        Fail(name, pos, "ds64 chunk too short (" + std::to_string(size) + " bytes)");
       ds64_data = binary::Load<std::uint64_t>(f.data() + body + 8, be);
     } else if (id == "fmt ") {
       if (size < 16 || f.size() - body < 16)
@@ -66,10 +69,13 @@ RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name) {
       info.valid_bits = info.bits;
       if (info.format_tag == 0xFFFE) {
         if (size < 40 || f.size() - body < 40)
-          Fail(name, pos, "WAVE_FORMAT_EXTENSIBLE fmt chunk too short (" + std::to_string(size) + " bytes, needs 40)");
+          Fail(name, pos,
+               "WAVE_FORMAT_EXTENSIBLE fmt chunk too short (" + std::to_string(size) +
+                   " bytes, needs 40)");
         info.valid_bits = binary::Load<std::uint16_t>(p + 18, be);
         // GUID Data1 (u32, byte order of the file: RIFX stores it big-endian) = format tag.
-        info.sub_format = static_cast<std::uint16_t>(binary::Load<std::uint32_t>(p + 24, be) & 0xFFFFu);
+        info.sub_format =
+            static_cast<std::uint16_t>(binary::Load<std::uint32_t>(p + 24, be) & 0xFFFFu);
       }
       have_fmt = true;
     } else if (id == "data") {
@@ -84,44 +90,53 @@ RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name) {
     last = "chunk '" + Printable(id) + "'";
     if (size > f.size() - body) {
       if (!have_data)
-        Fail(name, pos, "chunk '" + Printable(id) + "' declares " + std::to_string(size) + " bytes, " +
-                            std::to_string(f.size() - body) + " present (file truncated)");
+        Fail(name, pos,
+             "chunk '" + Printable(id) + "' declares " + std::to_string(size) + " bytes, " +
+                 std::to_string(f.size() - body) + " present (file truncated)");
       break;
     }
     pos = body + size + (size & 1);
   }
-  if (!have_fmt) Fail(name, f.size(), "unexpected end of file: no fmt chunk (chunks: " + [&] {
-                   std::string s;
-                   for (auto& c : info.chunks) s += (s.empty() ? "" : ", ") + c;
-                   return s;
-                 }() + ")");
-  if (!have_data)
-    Fail(name, f.size(), "unexpected end of file: no data chunk after " + last);
+  if (!have_fmt)
+    Fail(
+        name, f.size(), "unexpected end of file: no fmt chunk (chunks: " + [&] {
+          std::string s;
+          for (auto& c : info.chunks) s += (s.empty() ? "" : ", ") + c;
+          return s;
+        }() + ")");
+  if (!have_data) Fail(name, f.size(), "unexpected end of file: no data chunk after " + last);
   const std::uint16_t tag = info.format_tag == 0xFFFE ? info.sub_format : info.format_tag;
   if (tag == 7 || tag == 6)
-    Fail(name, 20, std::string("unsupported wave format ") + (tag == 7 ? "MULAW (mu-law, format tag 7)" : "ALAW (A-law, format tag 6)") +
-                       ": companded 8-bit audio is not accepted as measurement data; store linear PCM or float");
+    Fail(name, 20,
+         std::string("unsupported wave format ") +
+             (tag == 7 ? "MULAW (mu-law, format tag 7)" : "ALAW (A-law, format tag 6)") +
+             ": companded 8-bit audio is not accepted as measurement data; store linear PCM or "
+             "float");
   if (tag != 1 && tag != 3)
-    Fail(name, 20, "unknown wave file format tag 0x" + [&] {
-      char b[8];
-      std::snprintf(b, sizeof b, "%04X", tag);
-      return std::string(b);
-    }() + " (supported: PCM 1, IEEE float 3, extensible with either)");
+    Fail(
+        name, 20, "unknown wave file format tag 0x" + [&] {
+          char b[8];
+          std::snprintf(b, sizeof b, "%04X", tag);
+          return std::string(b);
+        }() + " (supported: PCM 1, IEEE float 3, extensible with either)");
   if (info.channels == 0) Fail(name, 22, "fmt chunk declares 0 channels");
   if (info.rate == 0) Fail(name, 24, "fmt chunk declares sample rate 0");
-  if (info.bits == 0 || info.bits > 64) Fail(name, 34, "fmt chunk declares " + std::to_string(info.bits) + " bits per sample");
+  if (info.bits == 0 || info.bits > 64)
+    Fail(name, 34, "fmt chunk declares " + std::to_string(info.bits) + " bits per sample");
   const std::uint32_t container = (info.bits + 7u) / 8u;
   if (info.block_align != info.channels * container)
-    Fail(name, 32, "header is invalid: blockAlign " + std::to_string(info.block_align) + " but " +
-                       std::to_string(info.channels) + " channels x " + std::to_string(container) +
-                       " bytes per sample = " + std::to_string(info.channels * container));
+    Fail(name, 32,
+         "header is invalid: blockAlign " + std::to_string(info.block_align) + " but " +
+             std::to_string(info.channels) + " channels x " + std::to_string(container) +
+             " bytes per sample = " + std::to_string(info.channels * container));
   if (tag == 3 && info.bits != 32 && info.bits != 64)
     Fail(name, 34, "IEEE float with " + std::to_string(info.bits) + " bits (expected 32 or 64)");
   return info;
 }
 
 // 36..64-bit integer PCM in 5..8-byte containers (libsndfile reads up to 32 bits).
-std::vector<std::vector<double>> DecodeWidePcm(const std::vector<std::uint8_t>& f, const RiffInfo& info) {
+std::vector<std::vector<double>> DecodeWidePcm(const std::vector<std::uint8_t>& f,
+                                               const RiffInfo& info) {
   const std::uint32_t cont = info.block_align / info.channels;
   const std::uint64_t frames = info.data_present / info.block_align;
   std::vector<std::vector<double>> out(info.channels, std::vector<double>(frames));

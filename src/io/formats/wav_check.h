@@ -13,9 +13,9 @@ namespace roughvib::io::wav {
 struct RiffInfo {
   bool riff_family = false;
   bool big_endian = false;
-  std::string container;  // "RIFF", "RIFX", "RF64"
-  std::uint16_t format_tag = 0;     // 1 PCM, 3 float, 6 A-law, 7 mu-law, 0xFFFE extensible
-  std::uint16_t sub_format = 0;     // extensible: first two bytes of the GUID
+  std::string container;         // "RIFF", "RIFX", "RF64"
+  std::uint16_t format_tag = 0;  // 1 PCM, 3 float, 6 A-law, 7 mu-law, 0xFFFE extensible
+  std::uint16_t sub_format = 0;  // extensible: first two bytes of the GUID
   std::uint16_t channels = 0;
   std::uint32_t rate = 0;
   std::uint16_t block_align = 0;
@@ -38,6 +38,7 @@ std::string Printable(std::string_view s);
 
 // 36..64-bit integer PCM in 5..8-byte containers, one vector per channel, normalised to
 // [-1, 1). Precondition: `info` came from ScanRiff(f, ...) on the same bytes.
-std::vector<std::vector<double>> DecodeWidePcm(const std::vector<std::uint8_t>& f, const RiffInfo& info);
+std::vector<std::vector<double>> DecodeWidePcm(const std::vector<std::uint8_t>& f,
+                                               const RiffInfo& info);
 
 }  // namespace roughvib::io::wav

@@ -69,7 +69,8 @@ Sizes SuperblockSizes(const Bytes& b) {
 // Calls found(k, offset) for every occurrence of patterns[k] (each m <= 16 bytes) in the file,
 // reading it once, a piece at a time (pieces overlap so that no occurrence is cut).
 template <typename Found>
-void FindAll(const Bytes& b, const std::vector<std::vector<unsigned char>>& patterns, std::size_t m, Found&& found) {
+void FindAll(const Bytes& b, const std::vector<std::vector<unsigned char>>& patterns, std::size_t m,
+             Found&& found) {
   constexpr std::size_t kPiece = 1 << 20;
   std::vector<unsigned char> piece(b.mem ? 0 : kPiece);
   for (std::size_t start = 0; start < b.n;) {
@@ -78,7 +79,8 @@ void FindAll(const Bytes& b, const std::vector<std::vector<unsigned char>>& patt
     if (!b.mem && !b.Read(start, len, piece.data())) return;  // the library's read reports it
     for (std::size_t k = 0; k < patterns.size(); ++k) {
       for (const unsigned char* q = p;
-           const void* hit = memmem(q, static_cast<std::size_t>(p + len - q), patterns[k].data(), m);) {
+           const void* hit =
+               memmem(q, static_cast<std::size_t>(p + len - q), patterns[k].data(), m);) {
         const auto* g = static_cast<const unsigned char*>(hit);
         found(k, start + static_cast<std::size_t>(g - p));
         q = g + 1;
@@ -89,13 +91,16 @@ void FindAll(const Bytes& b, const std::vector<std::vector<unsigned char>>& patt
   }
 }
 
-void CheckGlobalHeaps(const Bytes& b, const std::string& name, std::vector<Hdf5HeapSuspect>* suspects) {
+void CheckGlobalHeaps(const Bytes& b, const std::string& name,
+                      std::vector<Hdf5HeapSuspect>* suspects) {
   const Sizes sizes = SuperblockSizes(b);
   const int L = sizes.lengths, O = sizes.offsets;
-  static const unsigned char kGcol[8] = {'G', 'C', 'O', 'L', 1, 0, 0, 0};  // signature, version 1, reserved
+  static const unsigned char kGcol[8] = {'G', 'C', 'O', 'L',
+                                         1,   0,   0,   0};  // signature, version 1, reserved
   // kind: "collection" or "reference".
   auto fail = [&](std::size_t at, const char* kind, const std::string& what) {
-    throw Error(name + ": damaged HDF5 file: global heap " + kind + " at byte " + std::to_string(at) + ": " + what +
+    throw Error(name + ": damaged HDF5 file: global heap " + kind + " at byte " +
+                std::to_string(at) + ": " + what +
                 " (the file is truncated or corrupt; it was not read)");
   };
   // The live objects of each collection: index -> size in bytes.
@@ -104,11 +109,13 @@ void CheckGlobalHeaps(const Bytes& b, const std::string& name, std::vector<Hdf5H
   auto collection = [&](std::size_t at) {
     unsigned char h[16];
     if (at + 8 + L > b.n || !b.Read(at, 8 + L, h))
-      fail(at, "collection", "header runs past the end of the file (" + std::to_string(b.n) + " bytes)");
+      fail(at, "collection",
+           "header runs past the end of the file (" + std::to_string(b.n) + " bytes)");
     const std::uint64_t size = LittleEndian(h + 8, L);
     if (size < 8 + static_cast<std::uint64_t>(L) || size > b.n - at)
-      fail(at, "collection", "size " + std::to_string(size) + " runs past the end of the file (" + std::to_string(b.n) +
-                   " bytes)");
+      fail(at, "collection",
+           "size " + std::to_string(size) + " runs past the end of the file (" +
+               std::to_string(b.n) + " bytes)");
     // Objects: index (2), reference count (2), reserved (4), size (L), data padded to 8 bytes;
     // index 0 is the free space that ends the collection.
     std::map<std::uint32_t, std::uint64_t> objects;
@@ -120,14 +127,16 @@ void CheckGlobalHeaps(const Bytes& b, const std::string& name, std::vector<Hdf5H
       if (index == 0) break;
       const std::size_t room = end - off - 8 - L;
       if (osize > room)
-        fail(off, "collection", "object " + std::to_string(index) + ": size " + std::to_string(osize) + " exceeds the " +
-                      std::to_string(room) + " bytes left in its collection");
+        fail(off, "collection",
+             "object " + std::to_string(index) + ": size " + std::to_string(osize) +
+                 " exceeds the " + std::to_string(room) + " bytes left in its collection");
       objects[static_cast<std::uint32_t>(index)] = osize;
       off += 8 + L + ((static_cast<std::size_t>(osize) + 7) / 8) * 8;
     }
     collections.emplace_back(at, std::move(objects));
   };
-  FindAll(b, {std::vector<unsigned char>(kGcol, kGcol + 8)}, 8, [&](std::size_t, std::size_t at) { collection(at); });
+  FindAll(b, {std::vector<unsigned char>(kGcol, kGcol + 8)}, 8,
+          [&](std::size_t, std::size_t at) { collection(at); });
 
   // References into each collection: a variable-length datum on disk is its length in elements
   // (4 bytes), the collection's address (O bytes) and the object's index (4 bytes) (spec III.E,
@@ -144,7 +153,8 @@ void CheckGlobalHeaps(const Bytes& b, const std::string& name, std::vector<Hdf5H
   std::vector<std::vector<unsigned char>> patterns(collections.size());
   for (std::size_t c = 0; c < collections.size(); ++c) {
     for (const auto& [index, osize] : collections[c].second) lengths[c].insert(osize);
-    for (int i = 0; i < O; ++i) patterns[c].push_back(static_cast<unsigned char>((collections[c].first >> (8 * i)) & 0xff));
+    for (int i = 0; i < O; ++i)
+      patterns[c].push_back(static_cast<unsigned char>((collections[c].first >> (8 * i)) & 0xff));
   }
   if (collections.empty()) return;
   FindAll(b, patterns, static_cast<std::size_t>(O), [&](std::size_t c, std::size_t at) {
@@ -154,19 +164,22 @@ void CheckGlobalHeaps(const Bytes& b, const std::string& name, std::vector<Hdf5H
     const std::uint64_t length = LittleEndian(r, 4);
     const auto index = static_cast<std::uint32_t>(LittleEndian(r + 4 + O, 4));
     bool is_length = false;  // some object holds `length` elements of 1, 2, 4 or 8 bytes
-    for (const std::uint64_t k : {1, 2, 4, 8}) is_length = is_length || lengths[c].count(length * k) > 0;
+    for (const std::uint64_t k : {1, 2, 4, 8})
+      is_length = is_length || lengths[c].count(length * k) > 0;
     if (length == 0 || index == 0 || !is_length || objects.count(index)) return;
     if (suspects->size() < 64)
-      suspects->push_back({at - 4, name + ": damaged HDF5 file: global heap reference at byte " + std::to_string(at - 4) +
-                                       ": object " + std::to_string(index) + " of the collection at byte " +
-                                       std::to_string(address) +
-                                       ", which holds no such object (the file is corrupt; it was not read)"});
+      suspects->push_back(
+          {at - 4, name + ": damaged HDF5 file: global heap reference at byte " +
+                       std::to_string(at - 4) + ": object " + std::to_string(index) +
+                       " of the collection at byte " + std::to_string(address) +
+                       ", which holds no such object (the file is corrupt; it was not read)"});
   });
 }
 
 }  // namespace
 
-std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const unsigned char* d, std::size_t n, const std::string& name) {
+std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const unsigned char* d, std::size_t n,
+                                                 const std::string& name) {
   Bytes b;
   b.mem = d;
   b.n = n;

@@ -48,6 +48,7 @@ struct Hdf5HeapSuspect {
 // file; a file found sound is not read again while unchanged (device, inode, size, mtime).
 std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const std::string& path);
 // The same on bytes already in memory (MAT v7.3 files; `name` is used in messages).
-std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const unsigned char* data, std::size_t size, const std::string& name);
+std::vector<Hdf5HeapSuspect> ScanHdf5GlobalHeaps(const unsigned char* data, std::size_t size,
+                                                 const std::string& name);
 
 }  // namespace roughvib::io::internal

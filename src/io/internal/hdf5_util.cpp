@@ -1,9 +1,9 @@
 #include "io/internal/hdf5_util.h"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,9 +35,11 @@ std::optional<std::string> ReadString(hid_t obj, bool is_attr) {
   if (H5Tis_variable_str(type) > 0) {
     Hdf5Id mem = Utf8StringType();
     char* p = nullptr;
-    const herr_t e = is_attr ? H5Aread(obj, mem, &p) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
+    const herr_t e =
+        is_attr ? H5Aread(obj, mem, &p) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
     if (e < 0) return std::nullopt;
-    std::string s = SanitizeUtf8(p ? p : "");  // a damaged or foreign file's bytes reach JSON outputs
+    std::string s =
+        SanitizeUtf8(p ? p : "");  // a damaged or foreign file's bytes reach JSON outputs
     if (p) H5free_memory(p);
     return s;
   }
@@ -47,7 +49,8 @@ std::optional<std::string> ReadString(hid_t obj, bool is_attr) {
   std::string s(n + 1, '\0');
   Hdf5Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem, n + 1);
-  const herr_t e = is_attr ? H5Aread(obj, mem, s.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
+  const herr_t e = is_attr ? H5Aread(obj, mem, s.data())
+                           : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
   if (e < 0) return std::nullopt;
   s.resize(std::strlen(s.c_str()));
   return SanitizeUtf8(s);
@@ -74,7 +77,8 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> FixedSizeRawData(hid_t file
         Hdf5Id d(H5Dopen2(obj, name, H5P_DEFAULT), H5Dclose);
         if (!d.valid()) return 0;
         Hdf5Id type(H5Dget_type(d), H5Tclose);
-        if (!type.valid() || H5Tdetect_class(type, H5T_VLEN) != 0 || H5Tis_variable_str(type) != 0) return 0;
+        if (!type.valid() || H5Tdetect_class(type, H5T_VLEN) != 0 || H5Tis_variable_str(type) != 0)
+          return 0;
         Hdf5Id dcpl(H5Dget_create_plist(d), H5Pclose);
         const H5D_layout_t layout = dcpl.valid() ? H5Pget_layout(dcpl) : H5D_LAYOUT_ERROR;
         if (layout == H5D_CONTIGUOUS) {
@@ -88,7 +92,8 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> FixedSizeRawData(hid_t file
             unsigned mask = 0;
             haddr_t at = HADDR_UNDEF;
             hsize_t size = 0;
-            if (H5Dget_chunk_info(d, H5S_ALL, k, offset, &mask, &at, &size) >= 0 && at != HADDR_UNDEF)
+            if (H5Dget_chunk_info(d, H5S_ALL, k, offset, &mask, &at, &size) >= 0 &&
+                at != HADDR_UNDEF)
               v.emplace_back(at, size);
           }
         }
@@ -106,7 +111,8 @@ void SettleSuspects(const std::vector<Hdf5HeapSuspect>& suspects, const std::str
   const auto raw = FixedSizeRawData(file);
   for (const auto& s : suspects) {
     bool in_data = false;
-    for (const auto& [at, size] : raw) in_data = in_data || (s.offset >= at && s.offset - at < size);
+    for (const auto& [at, size] : raw)
+      in_data = in_data || (s.offset >= at && s.offset - at < size);
     if (!in_data) throw Error(s.message);
   }
 }
@@ -149,22 +155,27 @@ void ProbeHdf5Structure(const std::string& path, std::string probe, double timeo
   // step would add its own length to every file read).
   const auto t0 = std::chrono::steady_clock::now();
   int status = 0;
-  for (std::chrono::microseconds wait{100};; wait = std::min(wait * 2, std::chrono::microseconds{1000})) {
+  for (std::chrono::microseconds wait{100};;
+       wait = std::min(wait * 2, std::chrono::microseconds{1000})) {
     const pid_t done = ::waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
     if (done < 0 && errno != EINTR) return;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) {
       ::kill(pid, SIGKILL);
       ::waitpid(pid, &status, 0);
-      throw Error(path + ": the HDF5 library did not finish reading this file's structure within " + FormatNumber(timeout_s, 3) +
+      throw Error(path + ": the HDF5 library did not finish reading this file's structure within " +
+                  FormatNumber(timeout_s, 3) +
                   " s (a loop in damaged metadata): the file is damaged; nothing was read from it");
     }
     std::this_thread::sleep_for(wait);
   }
   if (WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 3)) return;
-  const std::string how = WIFSIGNALED(status) ? "crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
-                                              : "failed (probe exit status " + std::to_string(WEXITSTATUS(status)) + ")";
-  throw Error(path + ": the HDF5 library " + how + " reading this file's structure: the file is damaged; nothing was read from it");
+  const std::string how =
+      WIFSIGNALED(status)
+          ? "crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
+          : "failed (probe exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+  throw Error(path + ": the HDF5 library " + how +
+              " reading this file's structure: the file is damaged; nothing was read from it");
 }
 
 void CheckHdf5BeforeReading(const std::string& path) {
@@ -186,21 +197,23 @@ void CheckDeclaredExtent(hid_t dataset, std::uint64_t n, const std::string& wher
   const std::uint64_t stored = H5Dget_storage_size(dataset);
   // Overflow-safe form of n * element > 1032 * stored + 1 MiB.
   constexpr std::uint64_t kRatio = 1032, kSlack = 1 << 20;
-  const std::uint64_t room = stored > (UINT64_MAX - kSlack) / kRatio ? UINT64_MAX : kRatio * stored + kSlack;
+  const std::uint64_t room =
+      stored > (UINT64_MAX - kSlack) / kRatio ? UINT64_MAX : kRatio * stored + kSlack;
   if (n > room / element)
-    throw Error(where + ": the dataset declares " + std::to_string(n) + " elements of " + std::to_string(element) +
-                " bytes but the file stores " + std::to_string(stored) +
+    throw Error(where + ": the dataset declares " + std::to_string(n) + " elements of " +
+                std::to_string(element) + " bytes but the file stores " + std::to_string(stored) +
                 " bytes for it (damaged dataspace; deflate packs at most 1032:1)");
 }
 
 std::vector<std::string> Members(hid_t group) {
   std::vector<std::string> names;
-  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-             [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-               static_cast<std::vector<std::string>*>(data)->push_back(name);
-               return 0;
-             },
-             &names);
+  H5Literate(
+      group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        static_cast<std::vector<std::string>*>(data)->push_back(name);
+        return 0;
+      },
+      &names);
   return names;
 }
 

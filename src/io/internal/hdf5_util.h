@@ -59,5 +59,4 @@ void CheckDeclaredExtent(hid_t dataset, std::uint64_t n, const std::string& wher
 // Names of the links in `group`, in name order.
 std::vector<std::string> Members(hid_t group);
 
-
 }  // namespace roughvib::io::internal

@@ -15,7 +15,8 @@ namespace roughvib::io::internal {
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
     s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -25,7 +26,8 @@ bool ParseDouble(std::string_view field, bool decimal_comma, double* out) {
     if (r.ec == std::errc() && r.ptr == field.data() + field.size()) return true;
   }
   field = Trim(field);
-  if (field.size() >= 2 && field.front() == '"' && field.back() == '"') field = Trim(field.substr(1, field.size() - 2));
+  if (field.size() >= 2 && field.front() == '"' && field.back() == '"')
+    field = Trim(field.substr(1, field.size() - 2));
   if (!field.empty() && field.front() == '+') field.remove_prefix(1);
   if (field.empty()) return false;
   if (decimal_comma) {
@@ -54,9 +56,9 @@ double PrintedHalfUlp(std::string_view field) {
   }
   const std::size_t dot = field.find_first_of(".,");
   const int decimals = dot == std::string_view::npos ? 0 : static_cast<int>(field.size() - dot - 1);
-  static const double kHalfPow10[] = {0.5e-16, 0.5e-15, 0.5e-14, 0.5e-13, 0.5e-12, 0.5e-11, 0.5e-10, 0.5e-9,
-                                      0.5e-8,  0.5e-7,  0.5e-6,  0.5e-5,  0.5e-4,  0.5e-3,  0.5e-2,  0.5e-1,
-                                      0.5,     5.0,     50.0};
+  static const double kHalfPow10[] = {0.5e-16, 0.5e-15, 0.5e-14, 0.5e-13, 0.5e-12, 0.5e-11, 0.5e-10,
+                                      0.5e-9,  0.5e-8,  0.5e-7,  0.5e-6,  0.5e-5,  0.5e-4,  0.5e-3,
+                                      0.5e-2,  0.5e-1,  0.5,     5.0,     50.0};
   const int place = exponent - decimals;
   if (place >= -16 && place <= 2) return kHalfPow10[place + 16];
   return 0.5 * std::pow(10.0, place);
@@ -95,7 +97,10 @@ std::size_t Utf8Sequence(std::string_view s, std::size_t i) {
   const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
   const unsigned char c = b(0);
   if (c < 0x80) return 1;
-  const std::size_t len = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+  const std::size_t len = c >= 0xC2 && c <= 0xDF   ? 2
+                          : c >= 0xE0 && c <= 0xEF ? 3
+                          : c >= 0xF0 && c <= 0xF4 ? 4
+                                                   : 0;
   if (len == 0 || i + len > s.size()) return 0;
   for (std::size_t k = 1; k < len; ++k)
     if ((b(k) & 0xC0) != 0x80) return 0;

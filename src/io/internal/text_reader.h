@@ -5,16 +5,17 @@
 #include <string_view>
 #include <utility>
 
+#include "common/errors.h"
 #include "io/format.h"
 #include "io/internal/text.h"
-#include "common/errors.h"
 
 namespace roughvib::io::internal {
 
 class TextReader {
  protected:
   // `text` and `options` must outlive the reader; the record names `source` and `format`.
-  TextReader(std::string_view text, std::string source, const ImportOptions& options, const char* format)
+  TextReader(std::string_view text, std::string source, const ImportOptions& options,
+             const char* format)
       : text_(text), lines_(text), source_(std::move(source)), options_(options) {
     record_.source_file = source_;
     record_.source_format = format;

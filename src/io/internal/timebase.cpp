@@ -15,7 +15,8 @@ TimeBase CheckTimeBase(std::span<const double> t, double max_jitter_fraction, do
     if (!(t[k] > t[k - 1])) {
       tb.bad = k;
       tb.non_increasing = true;
-      tb.why = "time is not increasing: t = " + Exact(t[k]) + " s follows t = " + Exact(t[k - 1]) + " s";
+      tb.why =
+          "time is not increasing: t = " + Exact(t[k]) + " s follows t = " + Exact(t[k - 1]) + " s";
       tb.t0 = t.front();
       tb.dt = (t.back() - t.front()) / static_cast<double>(n - 1);
       return tb;
@@ -31,7 +32,8 @@ TimeBase CheckTimeBase(std::span<const double> t, double max_jitter_fraction, do
   for (std::size_t i = 0; i < n; ++i) sxy += (static_cast<double>(i) - ibar) * (t[i] - t[0] - ubar);
   tb.dt = sxy / (nn * (nn * nn - 1) / 12);
   tb.t0 = t[0] + (ubar - tb.dt * ibar);
-  const double limit = max_jitter_fraction * tb.dt + half_ulp;  // a printed stamp is off by <= half_ulp
+  const double limit =
+      max_jitter_fraction * tb.dt + half_ulp;  // a printed stamp is off by <= half_ulp
   std::size_t first_out = n;  // the first stamp off the grid by more than the limit
   for (std::size_t i = 0; i < n; ++i) {
     const double dev = std::fabs(t[i] - t[0] - (ubar + tb.dt * (static_cast<double>(i) - ibar)));
@@ -43,7 +45,8 @@ TimeBase CheckTimeBase(std::span<const double> t, double max_jitter_fraction, do
     tb.bad = first_out == 0 ? 1 : first_out;
     tb.why = "time is not uniform: t = " + Exact(t[first_out]) + " s lies " + FormatNumber(dev, 6) +
              " s from the least-squares grid t0 + i dt (dt = " + Exact(tb.dt) + " s), more than " +
-             Exact(max_jitter_fraction) + " dt (a missing or repeated sample, or an irregular clock)";
+             Exact(max_jitter_fraction) +
+             " dt (a missing or repeated sample, or an irregular clock)";
     tb.t0 = t.front();
     tb.dt = (t.back() - t.front()) / static_cast<double>(n - 1);
   }
@@ -62,7 +65,8 @@ std::vector<double> ResampleLinear(const std::vector<double>& t, const std::vect
   std::vector<double> out(n);
   std::size_t j = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double tk = end == GridEnd::kLastTime && k + 1 == n ? t.back() : t0 + static_cast<double>(k) * dt;
+    const double tk =
+        end == GridEnd::kLastTime && k + 1 == n ? t.back() : t0 + static_cast<double>(k) * dt;
     while (j + 2 < n && t[j + 1] < tk) ++j;
     const double w = std::clamp((tk - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
     out[k] = y[j] + w * (y[j + 1] - y[j]);

@@ -25,11 +25,11 @@ struct TimeBase {
   // the grid from the first to the last time, dt = (t_n-1 - t_0) / (n - 1): what resampling
   // interpolates onto, never extrapolating.
   double t0 = 0, dt = 0;
-  double jitter_max_s = 0;        // max_i |t_i - (t0 + i dt)| [s]
-  std::size_t bad = 0;            // the first non-increasing index, else the worst deviation's
-                                  // index when it breaks the rule; 0 = uniform
-  bool non_increasing = false;    // the break is t_k <= t_k-1
-  std::string why;                // human-readable description of the break
+  double jitter_max_s = 0;      // max_i |t_i - (t0 + i dt)| [s]
+  std::size_t bad = 0;          // the first non-increasing index, else the worst deviation's
+                                // index when it breaks the rule; 0 = uniform
+  bool non_increasing = false;  // the break is t_k <= t_k-1
+  std::string why;              // human-readable description of the break
 };
 
 // Needs t.size() >= 2 and finite values; max_jitter_fraction > 0.

@@ -34,7 +34,8 @@ herr_t ReadAttribute(hid_t loc, const char* name, const H5A_info_t*, void* data)
     st.error = true;
   } else if (static_cast<hsize_t>(n) * size <= kMaxAttributeBytes) {
     std::vector<std::uint8_t> buf(static_cast<std::size_t>(n) * size + 1);
-    if (H5Aread(a, type, buf.data()) < 0) st.error = true;
+    if (H5Aread(a, type, buf.data()) < 0)
+      st.error = true;
     else if (H5Tdetect_class(type, H5T_VLEN) > 0 || H5Tis_variable_str(type) > 0)
       H5Dvlen_reclaim(type, space, H5P_DEFAULT, buf.data());
   }
@@ -52,7 +53,8 @@ herr_t VisitObject(hid_t root, const char* name, const H5O_info_t* info, void* d
   if (H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, &at, ReadAttribute, &st) < 0) st.error = true;
   if (info->type == H5O_TYPE_DATASET) {
     const hid_t type = H5Dget_type(o), space = H5Dget_space(o), dcpl = H5Dget_create_plist(o);
-    if (type < 0 || space < 0 || dcpl < 0 || H5Sget_simple_extent_npoints(space) < 0) st.error = true;
+    if (type < 0 || space < 0 || dcpl < 0 || H5Sget_simple_extent_npoints(space) < 0)
+      st.error = true;
     if (dcpl >= 0) {
       const int filters = H5Pget_nfilters(dcpl);
       for (int k = 0; k < filters; ++k) {
@@ -60,7 +62,8 @@ herr_t VisitObject(hid_t root, const char* name, const H5O_info_t* info, void* d
         std::size_t nvalues = 8;
         unsigned values[8];
         char fname[64];
-        if (H5Pget_filter2(dcpl, static_cast<unsigned>(k), &flags, &nvalues, values, sizeof fname, fname, &config) < 0)
+        if (H5Pget_filter2(dcpl, static_cast<unsigned>(k), &flags, &nvalues, values, sizeof fname,
+                           fname, &config) < 0)
           st.error = true;
       }
       if (H5Pget_layout(dcpl) == H5D_CHUNKED) {
@@ -91,7 +94,8 @@ int main(int argc, char** argv) {
   const hid_t f = H5Fopen(argv[1], H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) return 3;
   State st;
-  if (H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_NATIVE, VisitObject, &st, H5O_INFO_ALL) < 0) st.error = true;
+  if (H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_NATIVE, VisitObject, &st, H5O_INFO_ALL) < 0)
+    st.error = true;
   H5Fclose(f);
   return st.error ? 3 : 0;
 }

@@ -10,11 +10,13 @@
 namespace roughvib::report::internal {
 
 // The report's series colours (matplotlib's first ones), indexed by series or role.
-inline constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+inline constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c",
+                                          "#9467bd", "#ff7f0e", "#8c564b"};
 
 // An axis range: the span of the finite values added, then padded on both sides.
 struct Range {
-  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  double lo = std::numeric_limits<double>::infinity(),
+         hi = -std::numeric_limits<double>::infinity();
   void Add(double v);
   // Widens by `frac` of the span on each side; an empty range becomes [0, 1] first, a single
   // value is widened by `frac` of max(1, |value|).
@@ -28,13 +30,14 @@ using LegendEntry = std::pair<std::string, const char*>;
 // Coordinates are in data units; sizes (w, h, widths) in SVG pixels.
 class Plot {
  public:
-  Plot(double x0, double x1, double y0, double y1, std::string xlabel, std::string ylabel, bool logy = false,
-       int w = 640, int h = 320);
+  Plot(double x0, double x1, double y0, double y1, std::string xlabel, std::string ylabel,
+       bool logy = false, int w = 640, int h = 320);
   // A polyline through the points where both x and y are finite.
-  void Line(const std::vector<double>& x, const std::vector<double>& y, const char* color, double width = 1.5,
-            const char* dash = nullptr);
+  void Line(const std::vector<double>& x, const std::vector<double>& y, const char* color,
+            double width = 1.5, const char* dash = nullptr);
   // The filled area between lo(x) and hi(x).
-  void Band(const std::vector<double>& x, const std::vector<double>& lo, const std::vector<double>& hi, const char* color);
+  void Band(const std::vector<double>& x, const std::vector<double>& lo,
+            const std::vector<double>& hi, const char* color);
   // A marker ("circle", "triangle" or "square") with a bar of +-1.96 sigma when sigma > 0.
   void Point(double x, double y, double sigma, const char* color, const char* shape = "circle");
   // A dashed vertical line at x (if inside the x range), labelled at the top: a label that would
@@ -68,7 +71,7 @@ class Plot {
   int l_ = 70, r_ = 20, t_ = 20, b_ = 45;  // margins
   std::string xl_, yl_, body_;
   std::vector<LegendEntry> legend_;
-  std::vector<std::pair<double, double>> marks_;                      // data positions [px]
+  std::vector<std::pair<double, double>> marks_;                       // data positions [px]
   std::vector<std::vector<std::pair<double, double>>> label_rows_{3};  // VMark labels' x spans [px]
 };
 

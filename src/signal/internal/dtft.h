@@ -15,6 +15,7 @@ struct DtftSums {
 // Four interleaved phasors, each advanced by a rotation of 4 omega and re-seeded exactly every
 // 1024 samples (drift < 1e-13): four independent chains, not one serial complex product per
 // sample (measured: the refinement stage of a 2 s, 400 kHz simulated run 0.107 s -> 0.088 s).
-DtftSums Sums(std::span<const double> x, std::span<const double> w, double omega, double c, bool derivatives);
+DtftSums Sums(std::span<const double> x, std::span<const double> w, double omega, double c,
+              bool derivatives);
 
 }  // namespace roughvib::signal::internal

@@ -16,6 +16,7 @@ double LeakageEnvelope(WindowType window, double d_bins);
 // nfft / N for zero-padded spectra) with amplitudes `amp`: true for each peak that a larger
 // one's leakage explains, i.e. amp <= margin * larger_amp * envelope(distance).
 std::vector<char> LeakageMask(const std::vector<double>& pos, const std::vector<double>& amp,
-                              WindowType window, double bins_per_window_bin, double margin_dB = 6.0);
+                              WindowType window, double bins_per_window_bin,
+                              double margin_dB = 6.0);
 
 }  // namespace roughvib::signal::internal

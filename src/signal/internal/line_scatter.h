@@ -32,23 +32,23 @@ namespace roughvib::signal::internal {
 struct SegmentSpectra {
   std::size_t segments = 0, length = 0;  // S, L = N / S samples
   std::vector<AmplitudeSpectrum> spectra;
-  std::vector<double> window;            // the L-point analysis window
-  double window_sum_sq = 0;              // sum w^2
-  std::string unusable;                  // why no line can be measured (e.g. a constant segment)
+  std::vector<double> window;  // the L-point analysis window
+  double window_sum_sq = 0;    // sum w^2
+  std::string unusable;        // why no line can be measured (e.g. a constant segment)
 };
 // `x`: the detrended record. A segment without a spectrum (constant: a decay that has died out)
 // makes the set `unusable`.
-SegmentSpectra MakeSegmentSpectra(std::span<const double> x, double sample_rate_Hz, std::size_t segments,
-                                  WindowType window);
+SegmentSpectra MakeSegmentSpectra(std::span<const double> x, double sample_rate_Hz,
+                                  std::size_t segments, WindowType window);
 
 struct LineScatter {
   bool measured = false;
-  std::string why_not;             // when not measured
-  double coherence_chi2 = 0;       // T
-  int dof = 0;                     // S - 2
-  double coherence_p = 1;          // P(chi2_dof > T)
-  double scatter_sigma_Hz = 0;     // std(f_s) / sqrt(S)
-  double drift_Hz_per_s = 0;       // least-squares slope of f_s against the segment centre times
+  std::string why_not;          // when not measured
+  double coherence_chi2 = 0;    // T
+  int dof = 0;                  // S - 2
+  double coherence_p = 1;       // P(chi2_dof > T)
+  double scatter_sigma_Hz = 0;  // std(f_s) / sqrt(S)
+  double drift_Hz_per_s = 0;    // least-squares slope of f_s against the segment centre times
 };
 
 // The line at f_Hz of the detrended record x (white-noise variance noise_variance per sample).
@@ -56,8 +56,9 @@ struct LineScatter {
 // segment bins of 0 Hz or Nyquist, or when a segment spectrum has no local maximum within
 // search_bins segment bins of f (1.5: the Hann main lobe's half width less a margin; wider for a
 // line whose neighbour merges with it in the segments).
-LineScatter MeasureLineScatter(std::span<const double> x, double sample_rate_Hz, const SegmentSpectra& seg,
-                               double f_Hz, double noise_variance, double search_bins = 1.5);
+LineScatter MeasureLineScatter(std::span<const double> x, double sample_rate_Hz,
+                               const SegmentSpectra& seg, double f_Hz, double noise_variance,
+                               double search_bins = 1.5);
 
 // Three-point interpolation of a spectrum's maximum at bin k (offset in bins, |offset| <= 0.5):
 // a parabola through the log-amplitudes for Hann, Hamming and Blackman-Harris, through the

@@ -14,8 +14,8 @@ namespace roughvib::sim::internal {
 
 std::unique_ptr<ContactModel> MakePointContacts(const Scene& scene, const Flight& flight);
 // `point_energy`: book W_i per slider point (also on when the scene has wear cycles).
-std::unique_ptr<ContactModel> MakeProfileContacts(const Scene& scene, const Flight& flight, RoughProfiles profiles,
-                                                  bool point_energy);
+std::unique_ptr<ContactModel> MakeProfileContacts(const Scene& scene, const Flight& flight,
+                                                  RoughProfiles profiles, bool point_energy);
 
 // Section 4.3's steady state just after an impact in the small-angle closed forms, Eqs. (22),
 // (24), (25): phi_E, xdot_E, phidot_E (x is placed by the model). Throws ConfigError naming

@@ -15,11 +15,11 @@ namespace roughvib::sim::internal {
 
 namespace {
 
-
 // Uniform sampling of the flights: t_k = k dt up to duration_s, the channels the scene asks for.
 class Sampler {
  public:
-  Sampler(const Scene& scene, const SimulateOptions& options, const Flight& flight, TimeSeries* series)
+  Sampler(const Scene& scene, const SimulateOptions& options, const Flight& flight,
+          TimeSeries* series)
       : T_(scene.duration_s), flight_(flight), series_(series) {
     series_->dt_s = 1.0 / scene.output.sample_rate_Hz;
     for (const auto& c : scene.output.channels) want_[c] = true;
@@ -61,7 +61,8 @@ struct Stop {
 // Zeno accumulation and persistent contact (ZenoRule, engine.h).
 class ZenoHandling {
  public:
-  ZenoHandling(ZenoRule rule, int points, double t_min_s) : rule_(rule), held_(static_cast<std::size_t>(points), 0) {
+  ZenoHandling(ZenoRule rule, int points, double t_min_s)
+      : rule_(rule), held_(static_cast<std::size_t>(points), 0) {
     held_view_.t_min_s = t_min_s;
   }
 
@@ -108,7 +109,8 @@ class ZenoHandling {
         // Every point of a contact set (3 or more points: a ball or a slider's pair slides held,
         // which is what the rule is for) held: the body rests on the surface, and each further
         // step is an impact of all its points (an LCP of 3 x points; 400 points: seconds each).
-        if (held_.size() >= 3 && std::all_of(held_.begin(), held_.end(), [](char h) { return h != 0; })) {
+        if (held_.size() >= 3 &&
+            std::all_of(held_.begin(), held_.end(), [](char h) { return h != 0; })) {
           std::ostringstream m;
           m << "contacts stay closed from t = " << t_hit << " s: all " << held_.size()
             << " contact points held in sustained contact (the body rests on the surface)";
@@ -116,8 +118,10 @@ class ZenoHandling {
         }
       }
       // Persistent contact: a long run of vanishing flights (contacts that never open).
-      if (tau < 1e-12) ++short_flights_;
-      else short_flights_ = 0;
+      if (tau < 1e-12)
+        ++short_flights_;
+      else
+        short_flights_ = 0;
       if (short_flights_ >= 200) {
         std::ostringstream m;
         m << "contacts stay closed from t = " << t_hit << " s: 200 impacts in a row with flights "
@@ -131,15 +135,18 @@ class ZenoHandling {
     // the flights shrink geometrically.
     const double flight = tau;
     const double sep = out.gN_E.minCoeff();
-    if (impacts > 1 && flight < 1e-9 * std::max(t_hit, 1e-300)) ++short_flights_;
-    else short_flights_ = 0;
+    if (impacts > 1 && flight < 1e-9 * std::max(t_hit, 1e-300))
+      ++short_flights_;
+    else
+      short_flights_ = 0;
     if (flight < 0.999 * last_flight_) {
       if (shrinking_++ == 0) shrink_start_t_ = t_prev;  // the previous impact
     } else {
       shrinking_ = 0;
     }
     last_flight_ = flight;
-    const bool stuck = short_flights_ >= 3 || (sep < 1e-12 * vref && impacts > 1 && flight < 1e-6 * t_hit);
+    const bool stuck =
+        short_flights_ >= 3 || (sep < 1e-12 * vref && impacts > 1 && flight < 1e-6 * t_hit);
     if (!(stuck || (shrinking_ >= 60 && flight < 1e-6 * t_hit))) return std::nullopt;
     // Flights that shrank impact after impact are Zeno accumulation (a ball settling on a ramp:
     // in the ramp's frame a bouncing ball with restitution eps); otherwise the contact simply
@@ -149,11 +156,14 @@ class ZenoHandling {
     msg.precision(6);
     if (zeno) {
       msg << "impacts accumulate from t = " << shrink_start_t_ << " s: " << shrinking_
-          << " flights in a row shrinking towards zero, then the contact persists (t = " << t_hit << " s)";
+          << " flights in a row shrinking towards zero, then the contact persists (t = " << t_hit
+          << " s)";
     } else {
-      msg << "a contact stays closed from t = " << t_hit << " s: it leaves each impact with no separation velocity";
+      msg << "a contact stays closed from t = " << t_hit
+          << " s: it leaves each impact with no separation velocity";
     }
-    return Stop{zeno ? Regime::kZeno : Regime::kPersistentContact, zeno ? shrink_start_t_ : t_hit, msg.str()};
+    return Stop{zeno ? Regime::kZeno : Regime::kPersistentContact, zeno ? shrink_start_t_ : t_hit,
+                msg.str()};
   }
 
   void Count(SimulationSummary& sum) const {
@@ -164,8 +174,9 @@ class ZenoHandling {
   bool sustaining() const { return sustained_on_; }
   void Finish(SimulationSummary& sum) const {
     if (sustained_phases_ > 0)
-      sum.warnings.push_back(std::to_string(sustained_phases_) + " Zeno accumulations held as sustained contact (" +
-                             std::to_string(sustained_impacts_) + " plastic impacts, one per numerics.rk4_step_s)");
+      sum.warnings.push_back(
+          std::to_string(sustained_phases_) + " Zeno accumulations held as sustained contact (" +
+          std::to_string(sustained_impacts_) + " plastic impacts, one per numerics.rk4_step_s)");
   }
 
  private:
@@ -187,18 +198,20 @@ class ZenoHandling {
 // cannot hold, Kz t_min^2 / 2 past the tolerance) or the event search lost the contact.
 constexpr double kPenetrationStopFactor = 100.0;
 
-std::string FailureMessage(const std::string& what, const State& s, double t, std::size_t contacts) {
+std::string FailureMessage(const std::string& what, const State& s, double t,
+                           std::size_t contacts) {
   std::ostringstream m;
   m.precision(17);
-  m << "post-impact check failed at t = " << t << " s (" << contacts << (contacts == 1 ? " contact" : " contacts")
-    << "): " << what << " state before the impact: x = " << s.x << " m, phi = " << s.phi << " rad, xdot = " << s.xd
+  m << "post-impact check failed at t = " << t << " s (" << contacts
+    << (contacts == 1 ? " contact" : " contacts") << "): " << what
+    << " state before the impact: x = " << s.x << " m, phi = " << s.phi << " rad, xdot = " << s.xd
     << " m/s, phidot = " << s.phid << " rad/s";
   return m.str();
 }
 
 // Means over the impacts in the second half of the run (SimulationSummary).
-void SecondHalfStatistics(const std::vector<double>& impact_times, const std::vector<double>& xdot_after,
-                          SimulationSummary& sum) {
+void SecondHalfStatistics(const std::vector<double>& impact_times,
+                          const std::vector<double>& xdot_after, SimulationSummary& sum) {
   if (impact_times.size() >= 2) {
     const double n = static_cast<double>(impact_times.size() - 1);
     sum.impact_period_s = (impact_times.back() - impact_times.front()) / n;
@@ -219,10 +232,11 @@ void SecondHalfStatistics(const std::vector<double>& impact_times, const std::ve
 
 // Poisson's law with Coulomb friction at the closed contacts; `rule` says what a multi-contact
 // impact whose frictional LCP has no solution becomes (InfeasibleFrictionRule).
-ImpactOutcome Resolve(const Eigen::VectorXd& qd, const Eigen::VectorXd& Minv, const ContactSet& cs, const ImpactLaw& law,
-                      InfeasibleFrictionRule rule, long* fallbacks) {
+ImpactOutcome Resolve(const Eigen::VectorXd& qd, const Eigen::VectorXd& Minv, const ContactSet& cs,
+                      const ImpactLaw& law, InfeasibleFrictionRule rule, long* fallbacks) {
   ImpactOutcome out = ResolveImpact(qd, Minv, cs, law);
-  if (!out.failure.empty() && law.mu > 0 && cs.W_N.cols() > 1 && rule == InfeasibleFrictionRule::kFrictionless) {
+  if (!out.failure.empty() && law.mu > 0 && cs.W_N.cols() > 1 &&
+      rule == InfeasibleFrictionRule::kFrictionless) {
     // Glocker's frictional impact LCP can be infeasible for some multi-contact geometries
     // (Lemke ends on a secondary ray: no solution exists, not a solver failure). Such an
     // impact is resolved without friction and counted; the run reports how many.
@@ -249,19 +263,21 @@ void Book(const ImpactOutcome& out, SimulationSummary& sum) {
 }
 
 // The run's warnings about its numerics (after the model's own, SimulationSummary::warnings).
-void Warn(const Scene& scene, const ZenoHandling& zeno, double first_exceedance_s, SimulationSummary& sum) {
+void Warn(const Scene& scene, const ZenoHandling& zeno, double first_exceedance_s,
+          SimulationSummary& sum) {
   if (sum.penetration_exceedances > 0) {
     std::ostringstream m;
     m.precision(3);
-    m << sum.penetration_exceedances << " impacts penetrated deeper than numerics.penetration_tolerance_m ("
+    m << sum.penetration_exceedances
+      << " impacts penetrated deeper than numerics.penetration_tolerance_m ("
       << scene.numerics.penetration_tolerance_m << " m), the first at t = " << first_exceedance_s
       << " s, the deepest " << sum.max_penetration_m << " m"
-      << (scene.numerics.events == EventMethod::kTolerance
-              ? " (step halving stopped at 1e-18 s)"
-              : sum.sustained_contact_phases > 0
-                    ? " (contacts held in sustained contact sink up to (F/m) numerics.rk4_step_s^2 / 2 between "
-                      "their impacts: a smaller rk4_step_s holds them closer)"
-                    : "");
+      << (scene.numerics.events == EventMethod::kTolerance ? " (step halving stopped at 1e-18 s)"
+          : sum.sustained_contact_phases > 0
+              ? " (contacts held in sustained contact sink up to (F/m) numerics.rk4_step_s^2 / 2 "
+                "between "
+                "their impacts: a smaller rk4_step_s holds them closer)"
+              : "");
     sum.warnings.push_back(m.str());
   }
   if (sum.frictionless_fallbacks > 0)
@@ -273,9 +289,12 @@ void Warn(const Scene& scene, const ZenoHandling& zeno, double first_exceedance_
 
 }  // namespace
 
-std::optional<Hit> ToleranceEventSearch(const ContactModel& model, const Flight& flight, const State& s0, double t0,
-                                        double horizon, double step_s, double tolerance_m) {
-  auto worst = [&](double tau, bool* approaching) { return model.WorstGap(flight(s0, tau), t0 + tau, approaching); };
+std::optional<Hit> ToleranceEventSearch(const ContactModel& model, const Flight& flight,
+                                        const State& s0, double t0, double horizon, double step_s,
+                                        double tolerance_m) {
+  auto worst = [&](double tau, bool* approaching) {
+    return model.WorstGap(flight(s0, tau), t0 + tau, approaching);
+  };
   double tau = 0;
   bool appr = false;
   while (tau < horizon) {
@@ -286,8 +305,12 @@ std::optional<Hit> ToleranceEventSearch(const ContactModel& model, const Flight&
       while (whi < -tolerance_m) {  // halve the step until the interpenetration is within tolerance
         const double mid = 0.5 * (lo + hi);
         const double wm = worst(mid, &appr);
-        if (wm > 0 || !appr) lo = mid;
-        else { hi = mid; whi = wm; }
+        if (wm > 0 || !appr)
+          lo = mid;
+        else {
+          hi = mid;
+          whi = wm;
+        }
         if (hi - lo < 1e-18) break;
       }
       return Hit{hi, -1, -whi};
@@ -297,8 +320,8 @@ std::optional<Hit> ToleranceEventSearch(const ContactModel& model, const Flight&
   return std::nullopt;
 }
 
-SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options, ContactModel& model,
-                              const Flight& flight, const LoopPolicy& policy) {
+SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options,
+                              ContactModel& model, const Flight& flight, const LoopPolicy& policy) {
   using Clock = std::chrono::steady_clock;
   const auto wall0 = Clock::now();
   SimulationResult result;
@@ -323,7 +346,8 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
   Minv(0) = 1.0 / scene.body.mass_kg;
   if (slider) {
     const double l = scene.body.kl * scene.body.width_m;
-    Minv(1) = 1.0 / (scene.body.mass_kg * (scene.body.width_m * scene.body.width_m + l * l) / 12.0);  // J = m (w^2 + l^2) / 12
+    Minv(1) = 1.0 / (scene.body.mass_kg * (scene.body.width_m * scene.body.width_m + l * l) /
+                     12.0);  // J = m (w^2 + l^2) / 12
   }
   // Reference speed of the stop rule's "no separation velocity": the surface's v_v = v_s tan(xi).
   const double v_v = model::VerticalVelocity(scene.speed_m_s, scene.surface.xi_rad);  // Eq. (1)
@@ -345,9 +369,10 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
   };
   while (t < T) {
     const std::optional<Hit> hit =
-        tolerance_events ? ToleranceEventSearch(model, flight, s, t, T - t, scene.numerics.rk4_step_s,
-                                                scene.numerics.penetration_tolerance_m)
-                         : model.NextContact(s, t, T - t, zeno.held());
+        tolerance_events
+            ? ToleranceEventSearch(model, flight, s, t, T - t, scene.numerics.rk4_step_s,
+                                   scene.numerics.penetration_tolerance_m)
+            : model.NextContact(s, t, T - t, zeno.held());
     const double tau = hit ? hit->tau : T - t;
     sample.Flight(s, t, t + tau);
     const State pre = flight(s, tau);
@@ -378,8 +403,9 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
       if (gaps[k] > gap_limit) {
         std::ostringstream m;
         m.precision(6);
-        m << "contact " << active[k] << " closed " << gaps[k] << " m above the counter surface (allowed "
-          << gap_limit << " m: numerics.contact_tolerance_m, or the penetration tolerance of tolerance events).";
+        m << "contact " << active[k] << " closed " << gaps[k]
+          << " m above the counter surface (allowed " << gap_limit
+          << " m: numerics.contact_tolerance_m, or the penetration tolerance of tolerance events).";
         stop(Regime::kImpactCheckFailed, t_hit, FailureMessage(m.str(), pre, t_hit, active.size()));
         break;
       }
@@ -406,22 +432,25 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
           stop(Regime::kPersistentContact, t_hit, m.str());
         } else {
           m << ": the event search lost the contact";
-          stop(Regime::kImpactCheckFailed, t_hit, FailureMessage(m.str(), pre, t_hit, active.size()));
+          stop(Regime::kImpactCheckFailed, t_hit,
+               FailureMessage(m.str(), pre, t_hit, active.size()));
         }
         t = t_hit;
         s = pre;
         break;
       }
     }
-    sum.max_concurrent_contacts = std::max<long>(sum.max_concurrent_contacts, static_cast<long>(active.size()));
+    sum.max_concurrent_contacts =
+        std::max<long>(sum.max_concurrent_contacts, static_cast<long>(active.size()));
     const ContactSet cs = model.Kinematics(pre, active, t_hit);
     Eigen::VectorXd qd(model.dof());
     qd(0) = pre.xd;
     if (slider) qd(1) = pre.phid;
-    const ImpactOutcome out =
-        Resolve(qd, Minv, cs, zeno.Law(base_law, tau), policy.infeasible_friction, &friction_fallbacks);
+    const ImpactOutcome out = Resolve(qd, Minv, cs, zeno.Law(base_law, tau),
+                                      policy.infeasible_friction, &friction_fallbacks);
     if (!out.failure.empty()) {
-      stop(Regime::kImpactCheckFailed, t_hit, FailureMessage(out.failure, pre, t_hit, active.size()));
+      stop(Regime::kImpactCheckFailed, t_hit,
+           FailureMessage(out.failure, pre, t_hit, active.size()));
       t = t_hit;
       s = pre;
       break;
@@ -431,12 +460,14 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
     s = pre;
     s.xd = out.qdot_E(0);
     if (slider) s.phid = out.qdot_E(1);
-    if (policy.project_penetration && deepest > 0) {  // project out the (tolerated) interpenetration
+    if (policy.project_penetration &&
+        deepest > 0) {  // project out the (tolerated) interpenetration
       s.x += deepest;
       projected_m += deepest;
     }
     if (scene.output.impacts)
-      result.impacts.push_back(MakeImpactRecord(t_hit, active, out, deepest, pre, std::move(gaps), s.xd, s.phid));
+      result.impacts.push_back(
+          MakeImpactRecord(t_hit, active, out, deepest, pre, std::move(gaps), s.xd, s.phid));
     if (t_hit >= half) {
       impact_times.push_back(t_hit);
       xdot_after.push_back(s.xd);
@@ -448,7 +479,8 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
       break;
     }
     if (sum.impacts >= scene.numerics.max_impacts) {
-      stop(Regime::kImpactBudget, t_hit, "numerics.max_impacts reached at t = " + std::to_string(t_hit) + " s");
+      stop(Regime::kImpactBudget, t_hit,
+           "numerics.max_impacts reached at t = " + std::to_string(t_hit) + " s");
       t = t_hit;
       break;
     }

@@ -1,6 +1,6 @@
 // Free flight between impacts (Section 4, Eqs. (29), (30)): M qddot = (-F, 0), so x is quadratic
-// in time and phi linear. Closed form (exact) or the paper's RK4, which is exact for this right-hand side up to
-// rounding: its cost shows in run time, not in accuracy.
+// in time and phi linear. Closed form (exact) or the paper's RK4, which is exact for this
+// right-hand side up to rounding: its cost shows in run time, not in accuracy.
 #pragma once
 #include <cmath>
 
@@ -20,7 +20,9 @@ class Flight {
   double g() const { return g_; }
 
   // The state after flying `tau` seconds from s0.
-  State operator()(const State& s0, double tau) const { return rk4_ ? Rk4(s0, tau) : Exact(s0, tau); }
+  State operator()(const State& s0, double tau) const {
+    return rk4_ ? Rk4(s0, tau) : Exact(s0, tau);
+  }
 
  private:
   State Exact(const State& s0, double tau) const {

@@ -155,15 +155,17 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
   out.LT_C = comp.LT;
   Eigen::VectorXd dq = c.W_N * comp.LN;
   if (friction) dq += c.W_T * comp.LT;
-  const Eigen::VectorXd qdot_C = qdot_S + Minv.asDiagonal() * dq;  // Eq. (31): M (qdot_C - qdot_S) = W I_C
+  const Eigen::VectorXd qdot_C =
+      qdot_S + Minv.asDiagonal() * dq;  // Eq. (31): M (qdot_C - qdot_S) = W I_C
   const Eigen::VectorXd gN_C = c.W_N.transpose() * qdot_C + c.wN_hat;
   if (friction) {
     for (Eigen::Index i = 0; i < p; ++i)
       if (comp.LN(i) > 0 && std::fabs(comp.LT(i)) < law.mu * comp.LN(i) * (1 - 1e-9)) ++out.sticks;
   }
 
-  // Expansion, Eq. (37) solved as an LCP (Section 4.1.2): LN_E = eps_N LN_C + LN_A, LT_E = eps_T LT_C + LT_A, with (LN_A, LT_A) obeying the
-  // compression phase's complementarity at the velocities the restitution impulses produce.
+  // Expansion, Eq. (37) solved as an LCP (Section 4.1.2): LN_E = eps_N LN_C + LN_A, LT_E = eps_T
+  // LT_C + LT_A, with (LN_A, LT_A) obeying the compression phase's complementarity at the
+  // velocities the restitution impulses produce.
   Eigen::VectorXd dq_R = c.W_N * (law.eps_N * comp.LN);
   if (friction) dq_R += c.W_T * (law.eps_T * comp.LT);
   const Eigen::VectorXd qdot_R = qdot_C + Minv.asDiagonal() * dq_R;
@@ -188,15 +190,18 @@ ImpactOutcome ResolveImpact(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd
     // can cancel to ~0 for a grazing contact): scale by |W|^T |qdot| + |w_hat|.
     const Eigen::VectorXd terms =
         c.W_N.cwiseAbs().transpose() * qdot_S.cwiseAbs() + c.wN_hat.cwiseAbs();
-    const double vscale = gN_S.cwiseAbs().maxCoeff() + gT_S.cwiseAbs().maxCoeff() +
-                          terms.maxCoeff();
+    const double vscale =
+        gN_S.cwiseAbs().maxCoeff() + gT_S.cwiseAbs().maxCoeff() + terms.maxCoeff();
     const double vtol = 1e-8 * vscale;
     std::ostringstream why;
     for (Eigen::Index i = 0; i < p; ++i) {
       const double lscale = 1e-8 * (std::fabs(comp.LN(i)) + std::fabs(out.LN_E(i))) + 1e-300;
-      if (gN_C(i) < -vtol) why << "contact " << i << " still approaching after compression (" << gN_C(i) << " m/s); ";
-      if (out.gN_E(i) < -vtol) why << "contact " << i << " approaching after expansion (" << out.gN_E(i) << " m/s); ";
-      if (comp.LN(i) < -lscale || out.LN_E(i) < -lscale) why << "contact " << i << " has a negative normal impulse; ";
+      if (gN_C(i) < -vtol)
+        why << "contact " << i << " still approaching after compression (" << gN_C(i) << " m/s); ";
+      if (out.gN_E(i) < -vtol)
+        why << "contact " << i << " approaching after expansion (" << out.gN_E(i) << " m/s); ";
+      if (comp.LN(i) < -lscale || out.LN_E(i) < -lscale)
+        why << "contact " << i << " has a negative normal impulse; ";
       if (friction) {
         if (std::fabs(comp.LT(i)) > law.mu * comp.LN(i) + lscale)
           why << "contact " << i << " compression friction outside the cone; ";

@@ -17,13 +17,13 @@ namespace roughvib::sim::internal {
 // Kinematics of p closed contacts (Eqs. (32)-(34)): gdot_N = W_N^T qdot + wN_hat,
 // gdot_T = W_T^T qdot + wT_hat.
 struct ContactSet {
-  Eigen::MatrixXd W_N, W_T;          // dof x p
-  Eigen::VectorXd wN_hat, wT_hat;    // p: the surface's own motion seen along n and t
+  Eigen::MatrixXd W_N, W_T;        // dof x p
+  Eigen::VectorXd wN_hat, wT_hat;  // p: the surface's own motion seen along n and t
 };
 
 struct ImpactLaw {
   double eps_N = 0, eps_T = 0, mu = 0;
-  double lcp_tolerance = 1e-10;      // LcpOptions::tolerance
+  double lcp_tolerance = 1e-10;  // LcpOptions::tolerance
 };
 
 struct ImpactOutcome {
@@ -32,9 +32,9 @@ struct ImpactOutcome {
   Eigen::VectorXd gN_E;                    // normal relative velocities after the impact
   int lcp_size = 0;                        // 0 when the scalar law was used
   int pivots = 0;
-  double residual = 0;                     // worst LcpResidual of the two phases
-  int sticks = 0;                          // contacts sticking at the end of compression
-  std::string failure;                     // empty = every post-impact check passed
+  double residual = 0;  // worst LcpResidual of the two phases
+  int sticks = 0;       // contacts sticking at the end of compression
+  std::string failure;  // empty = every post-impact check passed
 };
 
 // qdot_S: generalised velocities before the impact; Minv: diagonal of M^-1.

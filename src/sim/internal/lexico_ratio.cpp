@@ -6,10 +6,11 @@
 
 namespace roughvib::sim::internal {
 
-int LexicoMinRatio(const Eigen::VectorXd& x, const Eigen::MatrixXd& binv, const Eigen::VectorXd& col,
-                   const Eigen::VectorXd& row_norm, std::span<const int> unit_row,
-                   std::span<const int> candidates, int preferred_row, double tie_tolerance,
-                   LexicoWorkspace& ws, bool largest_pivot_among_ties) {
+int LexicoMinRatio(const Eigen::VectorXd& x, const Eigen::MatrixXd& binv,
+                   const Eigen::VectorXd& col, const Eigen::VectorXd& row_norm,
+                   std::span<const int> unit_row, std::span<const int> candidates,
+                   int preferred_row, double tie_tolerance, LexicoWorkspace& ws,
+                   bool largest_pivot_among_ties) {
   assert(!candidates.empty() && ws.set.size() >= candidates.size());
   // First component: the ordinary minimum ratio. Basic values are >= 0 in exact arithmetic;
   // a rounding-level negative one is read as 0 so that it can never give a negative step.

@@ -10,9 +10,9 @@ namespace roughvib::sim::internal {
 
 // Buffers reused across pivots (no allocation per pivot once sized).
 struct LexicoWorkspace {
-  std::vector<int> ties;   // out: rows tying in the first component (become zero together)
-  int num_ties = 0;        // out
-  std::vector<int> set;    // rows still tied while the components of B^-1 are compared
+  std::vector<int> ties;  // out: rows tying in the first component (become zero together)
+  int num_ties = 0;       // out
+  std::vector<int> set;   // rows still tied while the components of B^-1 are compared
   std::vector<double> inv_col, scale;
   std::vector<char> in_set;
   void Resize(int n) {
@@ -42,9 +42,10 @@ struct LexicoWorkspace {
 // If rows still tie after all n components (numerically singular basis only), the one with the
 // largest col(i) wins. ws.ties[0..ws.num_ties) receives the first-component ties.
 // Precondition: candidates non-empty; ws.Resize(rows) done.
-int LexicoMinRatio(const Eigen::VectorXd& x, const Eigen::MatrixXd& binv, const Eigen::VectorXd& col,
-                   const Eigen::VectorXd& row_norm, std::span<const int> unit_row,
-                   std::span<const int> candidates, int preferred_row, double tie_tolerance,
-                   LexicoWorkspace& ws, bool largest_pivot_among_ties = false);
+int LexicoMinRatio(const Eigen::VectorXd& x, const Eigen::MatrixXd& binv,
+                   const Eigen::VectorXd& col, const Eigen::VectorXd& row_norm,
+                   std::span<const int> unit_row, std::span<const int> candidates,
+                   int preferred_row, double tie_tolerance, LexicoWorkspace& ws,
+                   bool largest_pivot_among_ties = false);
 
 }  // namespace roughvib::sim::internal

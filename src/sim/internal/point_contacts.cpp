@@ -14,7 +14,6 @@ namespace roughvib::sim::internal {
 
 namespace {
 
-
 // Body-frame offset of a contact point from the centre of mass: a along the slider's width,
 // b vertical (b = -l/2 for the slider's bottom corners). Eq. (13), physics notes.
 struct ContactPoint {
@@ -48,14 +47,16 @@ class PointContacts final : public ContactModel {
     built.push_back(slider_ ? "body:slider-2dof" : "body:point-1dof");
     built.push_back(sawtooth_ ? "surface:sawtooth" : "surface:ideal");
     built.push_back(s.numerics.flight == FlightMethod::kExact ? "flight:exact" : "flight:rk4");
-    built.push_back(s.numerics.events == EventMethod::kExact ? "events:exact" : "events:penetration-tolerance");
+    built.push_back(s.numerics.events == EventMethod::kExact ? "events:exact"
+                                                             : "events:penetration-tolerance");
     AddImpactBuilt(s, points_.size() > 1, built);
     built.push_back(OutputsBuilt(s));
     return built;
   }
 
   State Initial() override;
-  std::optional<Hit> NextContact(const State& s0, double t0, double horizon, const HeldContacts& held) override;
+  std::optional<Hit> NextContact(const State& s0, double t0, double horizon,
+                                 const HeldContacts& held) override;
   double WorstGap(const State& s, double t, bool* approaching) const override;
   double TrueGap(const State& s, double t, int point) const override {
     return Gap(points_[static_cast<std::size_t>(point)], s, t);
@@ -68,14 +69,17 @@ class PointContacts final : public ContactModel {
     auto& sum = result.summary;
     sum.cliff_crossings = cliff_crossings_;
     if (cliff_crossings_ > 0)
-      sum.warnings.push_back(std::to_string(cliff_crossings_) +
-                             " contact-point passages backwards over a sawtooth cliff below its top "
-                             "(vertical faces are not modelled)");
+      sum.warnings.push_back(
+          std::to_string(cliff_crossings_) +
+          " contact-point passages backwards over a sawtooth cliff below its top "
+          "(vertical faces are not modelled)");
   }
 
  private:
   // ---- contact geometry ----
-  double PY(const ContactPoint& c, double phi) const { return c.a * std::cos(phi) - c.b * std::sin(phi); }
+  double PY(const ContactPoint& c, double phi) const {
+    return c.a * std::cos(phi) - c.b * std::sin(phi);
+  }
   double PZ(const ContactPoint& c, const State& s) const {
     return s.x + c.a * std::sin(s.phi) + c.b * std::cos(s.phi);
   }
@@ -91,14 +95,16 @@ class PointContacts final : public ContactModel {
   }
   double SurfaceHeight(double u) const { return sawtooth_ ? saw_->Height(u) : z0_; }
   // Vertical gap of contact c on the surface's true (discontinuous) profile.
-  double Gap(const ContactPoint& c, const State& s, double t) const { return PZ(c, s) - SurfaceHeight(U(c, s, t)); }
+  double Gap(const ContactPoint& c, const State& s, double t) const {
+    return PZ(c, s) - SurfaceHeight(U(c, s, t));
+  }
 
   // Earliest tau in (tau_from, tau_to] at which contact c closes (gap reaches 0 from above while
   // approaching), flying from s0 at absolute time t0. Conservative advancement: on each smooth
   // piece |gap''| <= K, so gap(tau + d) >= gap + gap' d - K d^2 / 2 and no contact can occur
   // before that bound's first root; steps shrink like Newton's towards a transversal root.
-  std::optional<double> FirstContact(const ContactPoint& c, const State& s0, double t0, double tau_from,
-                                     double tau_to);
+  std::optional<double> FirstContact(const ContactPoint& c, const State& s0, double t0,
+                                     double tau_from, double tau_to);
 
   const Scene& scene_;
   const Flight& flight_;
@@ -112,22 +118,24 @@ class PointContacts final : public ContactModel {
 State PointContacts::Initial() {
   State s;
   if (scene_.initial.kind == InitialKind::kExplicit) {
-    s = {scene_.initial.x_m, scene_.initial.phi_rad, scene_.initial.xdot_m_s, scene_.initial.phidot_rad_s};
+    s = {scene_.initial.x_m, scene_.initial.phi_rad, scene_.initial.xdot_m_s,
+         scene_.initial.phidot_rad_s};
     if (!slider_) s.phi = s.phid = 0;
   } else {
     const model::ClosedFormResult cf = model::SolveClosedForm(ClosedFormParameters(scene_));
     if (!slider_) {
       if (!cf.xdot_E_m_s)
         throw ConfigError(scene_.source, "initial.kind",
-                          std::string("the closed form has no steady state (") + model::RegimeName(cf.regime) +
-                              "): give an explicit initial state");
+                          std::string("the closed form has no steady state (") +
+                              model::RegimeName(cf.regime) + "): give an explicit initial state");
       s.xd = *cf.xdot_E_m_s;  // Eq. (4)
     } else if (!sawtooth_) {
       // On the exact orbit of the idealised model: Eq. (21) without the small-angle step.
-      if (!cf.phi_E_rad || !cf.xdot_E_rocking_exact_m_s || cf.regime != model::Regime::kSteadyBouncing)
+      if (!cf.phi_E_rad || !cf.xdot_E_rocking_exact_m_s ||
+          cf.regime != model::Regime::kSteadyBouncing)
         throw ConfigError(scene_.source, "initial.kind",
-                          std::string("the closed form has no steady rocking orbit (") + model::RegimeName(cf.regime) +
-                              "): give an explicit initial state");
+                          std::string("the closed form has no steady rocking orbit (") +
+                              model::RegimeName(cf.regime) + "): give an explicit initial state");
       s.phi = *cf.phi_E_rad;
       s.xd = *cf.xdot_E_rocking_exact_m_s;
       s.phid = *cf.phidot_E_exact_rad_s;
@@ -143,17 +151,20 @@ State PointContacts::Initial() {
       s.x = slider_ ? -c.a * std::sin(s.phi) : 0.0;  // x(0) = r sin(phi_E), Sec. 4.3
     }
     z0_ = PZ(c, s);
-    if (scene_.initial.kind == InitialKind::kExplicit) z0_ = slider_ ? -scene_.body.kl * scene_.body.width_m / 2 : 0.0;
+    if (scene_.initial.kind == InitialKind::kExplicit)
+      z0_ = slider_ ? -scene_.body.kl * scene_.body.width_m / 2 : 0.0;
   } else if (scene_.initial.kind == InitialKind::kSteady) {
     // The lowest height at which no contact point is below the sawtooth: at least one touches.
     s.x = -kInf;
     for (const auto& p : points_)
-      s.x = std::max(s.x, saw_->Height(U(p, s, 0.0)) - (p.a * std::sin(s.phi) + p.b * std::cos(s.phi)));
+      s.x = std::max(s.x,
+                     saw_->Height(U(p, s, 0.0)) - (p.a * std::sin(s.phi) + p.b * std::cos(s.phi)));
   }
   return s;
 }
 
-std::optional<Hit> PointContacts::NextContact(const State& s0, double t0, double horizon, const HeldContacts& held) {
+std::optional<Hit> PointContacts::NextContact(const State& s0, double t0, double horizon,
+                                              const HeldContacts& held) {
   double best = horizon;
   std::optional<double> hit;
   int who = -1;
@@ -172,8 +183,8 @@ std::optional<Hit> PointContacts::NextContact(const State& s0, double t0, double
   return Hit{*hit, who, 0.0};
 }
 
-std::optional<double> PointContacts::FirstContact(const ContactPoint& c, const State& s0, double t0, double tau_from,
-                                                  double tau_to) {
+std::optional<double> PointContacts::FirstContact(const ContactPoint& c, const State& s0, double t0,
+                                                  double tau_from, double tau_to) {
   const double vs = scene_.speed_m_s;
   const double s_slope = sawtooth_ ? saw_->slope() : 0.0;
   const double g = flight_.g();
@@ -215,7 +226,10 @@ std::optional<double> PointContacts::FirstContact(const ContactPoint& c, const S
               if (!(nx > a && nx < b)) nx = 0.5 * (a + b);
               x = nx;
               fx = f(x);
-              if (fx < 0) a = x; else b = x;
+              if (fx < 0)
+                a = x;
+              else
+                b = x;
               if (std::fabs(fx) <= 1e-15 * std::fabs(u_hi)) break;
             }
             // The piece ends at the crossing, not at the bracket's loose end: Newton from below
@@ -289,8 +303,8 @@ double PointContacts::WorstGap(const State& s, double t, bool* approaching) cons
   return w;
 }
 
-std::vector<int> PointContacts::Closed(const State& pre, double t, const Hit& /*hit*/, double contact_tolerance_m,
-                                       double* deepest_m) const {
+std::vector<int> PointContacts::Closed(const State& pre, double t, const Hit& /*hit*/,
+                                       double contact_tolerance_m, double* deepest_m) const {
   // Closed contacts: within the contact tolerance (or penetrating, tolerance events).
   std::vector<int> active;
   double deepest = 0;
@@ -319,7 +333,8 @@ std::vector<int> PointContacts::Closed(const State& pre, double t, const Hit& /*
   return active;
 }
 
-ContactSet PointContacts::Kinematics(const State& s, const std::vector<int>& active, double /*t*/) const {
+ContactSet PointContacts::Kinematics(const State& s, const std::vector<int>& active,
+                                     double /*t*/) const {
   const int p = static_cast<int>(active.size());
   const int n = dof();
   ContactSet cs;
@@ -334,17 +349,30 @@ ContactSet PointContacts::Kinematics(const State& s, const std::vector<int>& act
     if (sawtooth_) {
       // The facet normal of the counter surface: this is how a ramp passes v_v to the body.
       const double sl = saw_->slope(), h = std::sqrt(1 + sl * sl);
-      nY = -sl / h; nZ = 1 / h; tY = 1 / h; tZ = sl / h;
-      vY = -scene_.speed_m_s; vZ = 0;
+      nY = -sl / h;
+      nZ = 1 / h;
+      tY = 1 / h;
+      tZ = sl / h;
+      vY = -scene_.speed_m_s;
+      vZ = 0;
     } else if (slider_) {
       // Section 3's idealised contact: the slider face's normal, the surface moving up at v_v.
-      nY = -std::sin(s.phi); nZ = std::cos(s.phi); tY = std::cos(s.phi); tZ = std::sin(s.phi);
-      vY = 0; vZ = v_v_;
+      nY = -std::sin(s.phi);
+      nZ = std::cos(s.phi);
+      tY = std::cos(s.phi);
+      tZ = std::sin(s.phi);
+      vY = 0;
+      vZ = v_v_;
     } else {
-      nY = 0; nZ = 1; tY = 1; tZ = 0;  // Fig. 1c
-      vY = 0; vZ = v_v_;
+      nY = 0;
+      nZ = 1;
+      tY = 1;
+      tZ = 0;  // Fig. 1c
+      vY = 0;
+      vZ = v_v_;
     }
-    // Jacobians of the contact point: dP_Y/dqdot = (0, -a sin - b cos), dP_Z/dqdot = (1, a cos - b sin).
+    // Jacobians of the contact point: dP_Y/dqdot = (0, -a sin - b cos), dP_Z/dqdot = (1, a cos - b
+    // sin).
     cs.W_N(0, k) = nZ;
     cs.W_T(0, k) = tZ;
     if (slider_) {

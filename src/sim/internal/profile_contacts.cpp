@@ -22,7 +22,6 @@ namespace roughvib::sim::internal {
 
 namespace {
 
-
 class ProfileContacts final : public ContactModel {
  public:
   ProfileContacts(const Scene& s, const Flight& flight, RoughProfiles pr, bool point_energy)
@@ -43,7 +42,8 @@ class ProfileContacts final : public ContactModel {
     dc_ = prof_.counter->spacing_m;
     slope_.resize(S_.size());
     for (long j = 0; j < M_; ++j)
-      slope_[static_cast<size_t>(j)] = (S_[static_cast<size_t>((j + 1) % M_)] - S_[static_cast<size_t>(j)]) / dc_;
+      slope_[static_cast<size_t>(j)] =
+          (S_[static_cast<size_t>((j + 1) % M_)] - S_[static_cast<size_t>(j)]) / dc_;
     smax_ = *std::max_element(S_.begin(), S_.end());
     // Sparse table of range maxima over the doubled (periodic) vertex array, ranges < 2^kLevels.
     std::vector<double> lvl(2 * S_.size());
@@ -66,10 +66,9 @@ class ProfileContacts final : public ContactModel {
   std::vector<std::string> Built() const override {
     const Scene& s = scene_;
     std::vector<std::string> built = {
-        "body:slider-2dof",
-        "contacts:profile-" + std::to_string(n_),
-        "surface:" + std::string(s.surface.kind == SurfaceKind::kRough ? "rough-" : "profile-") + std::to_string(M_) +
-            "-periodic",
+        "body:slider-2dof", "contacts:profile-" + std::to_string(n_),
+        "surface:" + std::string(s.surface.kind == SurfaceKind::kRough ? "rough-" : "profile-") +
+            std::to_string(M_) + "-periodic",
         "flight:exact",
         s.numerics.events == EventMethod::kExact ? "events:exact-envelope-pruned"
                                                  : "events:penetration-tolerance-fixed-step"};
@@ -80,7 +79,8 @@ class ProfileContacts final : public ContactModel {
   }
 
   // The event search: candidates pruned by the envelope bound, then exact per point (above).
-  std::optional<Hit> NextContact(const State& s0, double t0, double horizon, const HeldContacts& held) override;
+  std::optional<Hit> NextContact(const State& s0, double t0, double horizon,
+                                 const HeldContacts& held) override;
   double WorstGap(const State& s, double t, bool* approaching) const override;
   double TrueGap(const State& s, double t, int point) const override {
     const double sp = std::sin(s.phi), cp = std::cos(s.phi);
@@ -92,8 +92,9 @@ class ProfileContacts final : public ContactModel {
   ContactSet Kinematics(const State& pre, const std::vector<int>& active, double t) const override;
   State Initial() override;
 
-  void Impacted(const Eigen::VectorXd& qd, const Eigen::VectorXd& Minv, const ContactSet& cs, const ImpactOutcome& out,
-                const std::vector<int>& active, SimulationResult& result) override {
+  void Impacted(const Eigen::VectorXd& qd, const Eigen::VectorXd& Minv, const ContactSet& cs,
+                const ImpactOutcome& out, const std::vector<int>& active,
+                SimulationResult& result) override {
     if (!energy_) return;
     if (result.point_energy_J.empty()) result.point_energy_J.assign(static_cast<size_t>(n_), 0.0);
     AddPointEnergies(qd, Minv, cs, out, active, result.point_energy_J);
@@ -111,7 +112,8 @@ class ProfileContacts final : public ContactModel {
     sum.profiles["sustained_contact_impacts"] = sum.sustained_contact_impacts;
     sum.profiles["frictionless_fallbacks"] = sum.frictionless_fallbacks;
     sum.profiles["projected_m"] = sum.projected_m;
-    if (energy_ && result.point_energy_J.empty()) result.point_energy_J.assign(static_cast<size_t>(n_), 0.0);
+    if (energy_ && result.point_energy_J.empty())
+      result.point_energy_J.assign(static_cast<size_t>(n_), 0.0);
   }
 
  private:
@@ -139,11 +141,19 @@ class ProfileContacts final : public ContactModel {
   }
 
   // Point geometry given sin/cos of phi.
-  double PZ(int i, const State& s, double sp, double cp) const { return s.x + a_[i] * sp + b_[i] * cp; }
-  double PZd(int i, const State& s, double sp, double cp) const { return s.xd + (a_[i] * cp - b_[i] * sp) * s.phid; }
+  double PZ(int i, const State& s, double sp, double cp) const {
+    return s.x + a_[i] * sp + b_[i] * cp;
+  }
+  double PZd(int i, const State& s, double sp, double cp) const {
+    return s.xd + (a_[i] * cp - b_[i] * sp) * s.phid;
+  }
   double PY(int i, double sp, double cp) const { return a_[i] * cp - b_[i] * sp; }
-  double PYd(int i, const State& s, double sp, double cp) const { return (-a_[i] * sp - b_[i] * cp) * s.phid; }
-  double U(int i, double sp, double cp, double t) const { return PY(i, sp, cp) + scene_.speed_m_s * t + phase_; }
+  double PYd(int i, const State& s, double sp, double cp) const {
+    return (-a_[i] * sp - b_[i] * cp) * s.phid;
+  }
+  double U(int i, double sp, double cp, double t) const {
+    return PY(i, sp, cp) + scene_.speed_m_s * t + phase_;
+  }
 
   // Earliest tau in [ta, tb] at which point i closes (gap <= 0 while approaching), flying from
   // s0 at absolute time t0. Conservative advancement on the linear piece of each segment the
@@ -177,12 +187,14 @@ State ProfileContacts::Initial() {
   }
   const double sp = std::sin(s.phi), cp = std::cos(s.phi);
   double x = -kInf;
-  for (int i = 0; i < n_; ++i) x = std::max(x, SurfaceHeight(U(i, sp, cp, 0.0)) - (a_[i] * sp + b_[i] * cp));
+  for (int i = 0; i < n_; ++i)
+    x = std::max(x, SurfaceHeight(U(i, sp, cp, 0.0)) - (a_[i] * sp + b_[i] * cp));
   s.x = x + (scene_.initial.kind == InitialKind::kExplicit ? scene_.initial.x_m : 0.0);
   return s;
 }
 
-std::optional<double> ProfileContacts::PointContact(int i, const State& s0, double t0, double ta, double tb) {
+std::optional<double> ProfileContacts::PointContact(int i, const State& s0, double t0, double ta,
+                                                    double tb) {
   ++candidate_searches_;
   const double vs = scene_.speed_m_s;
   double tau = ta;
@@ -214,7 +226,8 @@ std::optional<double> ProfileContacts::PointContact(int i, const State& s0, doub
         tau_end = std::min(x, tb);
       }
     } else {
-      const double d = std::min(static_cast<double>(j + 1) * dc_ - u, u - static_cast<double>(j) * dc_);
+      const double d =
+          std::min(static_cast<double>(j + 1) * dc_ - u, u - static_cast<double>(j) * dc_);
       tau_end = std::min(tb, tau + std::max(d, 0.0) / (vs + B_) + 1e-18);
     }
     const size_t jm = Mod(j);
@@ -225,7 +238,8 @@ std::optional<double> ProfileContacts::PointContact(int i, const State& s0, doub
       const double gd = PZd(i, s, sp, cp) - k * (PYd(i, s, sp, cp) + vs);
       if (gap <= 0 && gd < 0) return tau;
       const double gp = std::max(gap, 0.0);
-      const double step = K > 0 ? (gd + std::sqrt(gd * gd + 2 * K * gp)) / K : (gd < 0 ? gp / -gd : kInf);
+      const double step =
+          K > 0 ? (gd + std::sqrt(gd * gd + 2 * K * gp)) / K : (gd < 0 ? gp / -gd : kInf);
       if (tau + step >= tau_end) break;
       if (step <= 4e-16 * std::max(tau + t0, 1e-300) || (gd < 0 && gp <= 1e-22)) return tau + step;
       tau += step;
@@ -245,7 +259,8 @@ std::optional<double> ProfileContacts::PointContact(int i, const State& s0, doub
   return std::nullopt;
 }
 
-std::optional<Hit> ProfileContacts::NextContact(const State& s0, double t0, double horizon, const HeldContacts& held) {
+std::optional<Hit> ProfileContacts::NextContact(const State& s0, double t0, double horizon,
+                                                const HeldContacts& held) {
   const double vs = scene_.speed_m_s;
   const double g = flight_.g();
   // Bounds over the flight (|sin|, |cos| <= 1; phi is linear in time).
@@ -255,7 +270,7 @@ std::optional<Hit> ProfileContacts::NextContact(const State& s0, double t0, doub
   B_ = (amax_ + bmax_) * std::fabs(s0.phid);
   monotone_ = vs > 1.0001 * B_;
   const double h_seg = 2.0 * dc_ / (vs + B_);  // a fine step passes at most ~2-3 segments
-  const double z_budget = 0.5e-6;               // and drops at most ~0.5 um more than it rises
+  const double z_budget = 0.5e-6;              // and drops at most ~0.5 um more than it rises
   double tau = 0;
   while (tau < horizon) {
     const State s = flight_(s0, tau);
@@ -345,7 +360,8 @@ std::vector<int> ProfileContacts::Closed(const State& pre, double t, const Hit& 
 }
 
 // The facet normal of the counter surface at each contact (physics notes).
-ContactSet ProfileContacts::Kinematics(const State& pre, const std::vector<int>& active, double t) const {
+ContactSet ProfileContacts::Kinematics(const State& pre, const std::vector<int>& active,
+                                       double t) const {
   const double vs = scene_.speed_m_s;
   const int p = static_cast<int>(active.size());
   ContactSet cs;
@@ -371,8 +387,8 @@ ContactSet ProfileContacts::Kinematics(const State& pre, const std::vector<int>&
 
 }  // namespace
 
-std::unique_ptr<ContactModel> MakeProfileContacts(const Scene& scene, const Flight& flight, RoughProfiles profiles,
-                                                  bool point_energy) {
+std::unique_ptr<ContactModel> MakeProfileContacts(const Scene& scene, const Flight& flight,
+                                                  RoughProfiles profiles, bool point_energy) {
   return std::make_unique<ProfileContacts>(scene, flight, std::move(profiles), point_energy);
 }
 

@@ -12,8 +12,9 @@ namespace roughvib::sim::internal {
 // Adds to W[active[k]] the work -sum_phases Lambda_k . (g_dot_start,k + g_dot_end,k) / 2 [J] of
 // contact k over the impact's compression and expansion phases (>= 0 per phase and contact).
 // qdot_S: velocities before the impact; Minv: diagonal of M^-1.
-inline void AddPointEnergies(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd& Minv, const ContactSet& cs,
-                             const ImpactOutcome& out, const std::vector<int>& active, std::vector<double>& W) {
+inline void AddPointEnergies(const Eigen::VectorXd& qdot_S, const Eigen::VectorXd& Minv,
+                             const ContactSet& cs, const ImpactOutcome& out,
+                             const std::vector<int>& active, std::vector<double>& W) {
   const Eigen::VectorXd& qd = qdot_S;
   const Eigen::VectorXd gN_S = cs.W_N.transpose() * qd + cs.wN_hat;
   const Eigen::VectorXd gT_S = cs.W_T.transpose() * qd + cs.wT_hat;

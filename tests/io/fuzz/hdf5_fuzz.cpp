@@ -5,8 +5,8 @@
 // the fuzzer reaches the heap structures.
 #include <cstdint>
 
-#include "io/internal/hdf5_precheck.h"
 #include "common/errors.h"
+#include "io/internal/hdf5_precheck.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

@@ -7,15 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "io/formats/mat_check.h"
 #include "io/internal/hdf5_precheck.h"
-#include "common/errors.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace roughvib::io;
   try {
     std::vector<std::string> names;
-    if (mat::CheckMatStructure(std::span<const std::uint8_t>(data, size), "fuzz.mat", &names) == mat::MatKind::kV73)
+    if (mat::CheckMatStructure(std::span<const std::uint8_t>(data, size), "fuzz.mat", &names) ==
+        mat::MatKind::kV73)
       (void)internal::ScanHdf5GlobalHeaps(data, size, "fuzz.mat");
   } catch (const roughvib::Error&) {
   }

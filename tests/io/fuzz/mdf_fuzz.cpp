@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "io/formats/mdf.h"
 #include "common/errors.h"
+#include "io/formats/mdf.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace roughvib::io;
