@@ -11,8 +11,12 @@ what they write, apart from provenance and timings:
              `provenance`, `timings` and the fits' `solver.time_s`), series.csv and peaks.csv
              byte for byte, results.h5's datasets (h5py; attributes but provenance and timings).
   all        campaign, plus `analyze examples/campaign-sp400-rough --no-cache` (rough ensembles),
+             the campaign analysed twice with its cache (the second run reads every entry back),
              `simulate --json` on every shipped scene (short runs), `peaks --json` and
              `info --json` on the shipped records and on ../shared/data/real/ (where present),
+             `info --json` on every peer file of ../shared/data/peers/ and the damaged files of
+             ../shared/data/repro/ (errors compared), `import` of one file per format (the
+             records compared with h5py), `synth` (campaign.json and its records),
              `predict`, `reproduce`, `fit` on the shipped fit specs, `ensemble` (2 realisations).
 
 Text is compared with equation citations in one style (the old style `Eq. 40` read as `Eq. (40)`):
@@ -60,7 +64,8 @@ if not a.old:
 old, new = os.path.abspath(a.old), os.path.abspath(a.new)
 
 # Keys that are timings or provenance by name, wherever they stand.
-TIMING_KEYS = {"provenance", "timings", "time_s", "wall_s", "run_wall_s", "cpu_s", "seconds", "impacts_per_s"}
+TIMING_KEYS = {"provenance", "timings", "time_s", "wall_s", "run_wall_s", "peaks_wall_s", "cpu_s", "seconds",
+               "impacts_per_s"}
 differences = []
 timings = []
 
@@ -122,6 +127,7 @@ def compare_command(name, args, json_out=True):
         d.append(f"error message: {p_old.stderr.strip()[:160]!r} != {p_new.stderr.strip()[:160]!r}")
     differences.extend(f"{name}: {x}" for x in d)
     print(f"{'same' if not d else 'DIFFERS'}  {name}  ({t_old:.2f} s -> {t_new:.2f} s)", flush=True)
+    return p_old.returncode
 
 
 def compare_h5(f_old, f_new, name):
@@ -129,7 +135,7 @@ def compare_h5(f_old, f_new, name):
         import h5py
         import numpy as np
     except ImportError:
-        print(f"skip    {name}/results.h5 (no h5py)")
+        print(f"skip    {name} (no h5py: run with /usr/bin/python3)")
         return
     d = []
     with h5py.File(f_old, "r") as A, h5py.File(f_new, "r") as B:
@@ -171,17 +177,22 @@ def compare_h5(f_old, f_new, name):
                 numeric = getattr(va, "dtype", None) is not None and va.dtype.kind == "f"
                 if oa.shape != ob.shape or not np.array_equal(va, vb, equal_nan=numeric):
                     d.append(f"{n}: data differs")
-    differences.extend(f"{name}/results.h5: {x}" for x in d)
-    print(f"{'same' if not d else 'DIFFERS'}  {name}/results.h5")
+    differences.extend(f"{name}: {x}" for x in d)
+    print(f"{'same' if not d else 'DIFFERS'}  {name}")
 
 
-def compare_campaign(campaign):
-    name = os.path.basename(campaign)
+def compare_campaign(campaign, cached=False):
+    name = os.path.basename(campaign) + (" (cache written, then read)" if cached else "")
     outs = {}
     for tag, exe in (("old", old), ("new", new)):
-        o = os.path.join(work, f"{name}-{tag}")
+        o = os.path.join(work, f"{os.path.basename(campaign)}{'-cached' if cached else ''}-{tag}")
         shutil.rmtree(o, ignore_errors=True)
-        p, t = run(exe, ["analyze", campaign, "--no-cache", "-o", o], root)
+        if cached:  # the first run fills o/cache, the second reads every entry back
+            p, t = run(exe, ["analyze", campaign, "-o", o], root)
+            if p.returncode == 0:
+                p, t = run(exe, ["analyze", campaign, "-o", o], root)
+        else:
+            p, t = run(exe, ["analyze", campaign, "--no-cache", "-o", o], root)
         if p.returncode != 0:
             differences.append(f"{name}: {tag} failed: {p.stderr.strip()[:300]}")
             print(f"FAILED  analyze {name} ({tag})")
@@ -195,6 +206,10 @@ def compare_campaign(campaign):
     with open(os.path.join(o_new, "summary.json")) as f:
         s_new = json.load(f)
     diff(strip(s_old), strip(s_new), "summary.json", d)
+    if cached:  # every record and prediction came from the cache both times
+        for tag, s in (("old", s_old), ("new", s_new)):
+            if s.get("cache", {}).get("analysed", 1) != 0:
+                d.append(f"{tag}: the second run analysed {s['cache']['analysed']} record(s) again")
     for csv in ("series.csv", "peaks.csv"):
         with open(os.path.join(o_old, csv), "rb") as f1, open(os.path.join(o_new, csv), "rb") as f2:
             if cite(f1.read().decode()) != cite(f2.read().decode()):
@@ -202,13 +217,64 @@ def compare_campaign(campaign):
     differences.extend(f"analyze {name}: {x}" for x in d)
     print(f"{'same' if not d else 'DIFFERS'}  analyze {name}: summary.json, series.csv, peaks.csv "
           f"({t_old:.2f} s -> {t_new:.2f} s)", flush=True)
-    compare_h5(os.path.join(o_old, "results.h5"), os.path.join(o_new, "results.h5"), f"analyze {name}")
+    compare_h5(os.path.join(o_old, "results.h5"), os.path.join(o_new, "results.h5"), f"analyze {name}/results.h5")
+
+
+def compare_import(path, extra=()):
+    """`import FILE -o REC.h5` with both binaries: exit status, message, and the records (h5py)."""
+    name = f"import {path}"
+    files = {}
+    for tag, exe in (("old", old), ("new", new)):
+        o = os.path.join(work, "import-" + re.sub(r"[^A-Za-z0-9]+", "_", path) + f"-{tag}.h5")
+        if os.path.exists(o):
+            os.remove(o)
+        p, t = run(exe, ["import", path, "-o", o] + list(extra), root)
+        files[tag] = (o, p)
+    (fo, po), (fn, pn) = files["old"], files["new"]
+    if po.returncode != pn.returncode or (po.returncode != 0 and cite(po.stderr) != cite(pn.stderr)):
+        differences.append(f"{name}: exit {po.returncode} != {pn.returncode} or message differs "
+                           f"({po.stderr.strip()[:120]!r} / {pn.stderr.strip()[:120]!r})")
+        print(f"DIFFERS  {name}")
+        return
+    if po.returncode != 0:
+        print(f"same  {name} (both refuse it)")
+        return
+    compare_h5(fo, fn, name + " (record)")
+
+
+def compare_synth():
+    outs = {}
+    for tag, exe in (("old", old), ("new", new)):
+        # the same relative -o in a folder of each's: the command is written into campaign.json
+        cwd = os.path.join(work, f"synth-{tag}")
+        shutil.rmtree(cwd, ignore_errors=True)
+        os.makedirs(cwd)
+        p, _ = run(exe, ["synth", "-o", "campaign", "--duration-s", "0.5", "--run-up-duration-s", "0.5"], cwd)
+        outs[tag] = (os.path.join(cwd, "campaign"), p)
+    (oo, po), (on, pn) = outs["old"], outs["new"]
+    if po.returncode != pn.returncode or po.returncode != 0:
+        differences.append(f"synth: exit {po.returncode} != {pn.returncode} ({pn.stderr.strip()[:200]})")
+        print("DIFFERS  synth")
+        return
+    d = []
+    with open(os.path.join(oo, "campaign.json")) as f1, open(os.path.join(on, "campaign.json")) as f2:
+        diff(strip(json.load(f1)), strip(json.load(f2)), "campaign.json", d)
+    names_o, names_n = sorted(os.listdir(oo)), sorted(os.listdir(on))
+    if names_o != names_n:
+        d.append(f"files differ: {sorted(set(names_o) ^ set(names_n))}")
+    differences.extend(f"synth: {x}" for x in d)
+    print(f"{'same' if not d else 'DIFFERS'}  synth: campaign.json, file names")
+    for f in names_o:
+        if f.endswith(".h5") and f in names_n:
+            compare_h5(os.path.join(oo, f), os.path.join(on, f), f"synth {f}")
 
 
 print(f"old: {old}\nnew: {new}\nwork: {work}")
 compare_campaign("examples/campaign-sp400")
 if a.suite == "all":
+    compare_campaign("examples/campaign-sp400", cached=True)
     compare_campaign("examples/campaign-sp400-rough")
+    compare_synth()
     scenes = sorted(f for f in os.listdir(os.path.join(root, "examples/scenes")) if f.endswith(".json"))
     for s in scenes:
         path = f"examples/scenes/{s}"
@@ -238,9 +304,32 @@ if a.suite == "all":
                     recs.append(os.path.relpath(os.path.join(dp, f), root))
     else:
         print(f"skip    real recordings ({real} absent)")
+    readable = []  # files the old build reads: one per format is imported below
     for r in recs:
-        compare_command(f"info {r}", ["info", r, "--json"])
+        if compare_command(f"info {r}", ["info", r, "--json"]) == 0:
+            readable.append(r)
         compare_command(f"peaks {r}", ["peaks", r, "--json", "--band", "20:2000"])
+    shared = os.path.join(root, "..", "shared", "data")
+    others = []  # peer files and damaged files: what every reader makes of them, errors included
+    for sub in ("peers", "repro"):
+        top = os.path.join(shared, sub)
+        if not os.path.isdir(top):
+            print(f"skip    {sub} files ({top} absent)")
+            continue
+        for dp, _, fs in sorted(os.walk(top)):
+            if "siconos-lcp" in dp:
+                continue
+            for f in sorted(fs):
+                if not f.endswith((".md", ".txt", ".py", ".json", "_index")):
+                    others.append(os.path.relpath(os.path.join(dp, f), root))
+    for r in others:
+        if compare_command(f"info {r}", ["info", r, "--json"]) == 0:
+            readable.append(r)
+    by_format = {}
+    for r in readable:
+        by_format.setdefault(os.path.splitext(r)[1].lower(), r)
+    for ext, r in sorted(by_format.items()):
+        compare_import(r)
 
 print("\ncommand: old wall [s], new wall [s], new / old")
 for n, t1, t2 in timings:

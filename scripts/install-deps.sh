@@ -26,6 +26,7 @@ run_packages=(
 test_packages=(
   git                # provenance (git describe) in the test build's outputs
   libgtest-dev libgmock-dev  # unit tests
+  clang-format       # the repository's .clang-format, checked by ctest (repo.format)
   libbenchmark-dev   # benchmarks under bench/
   # test oracles
   python3 python3-numpy python3-scipy python3-jsonschema

@@ -25,6 +25,9 @@ add_subdirectory(fuzz)
 
 # Repository rules a compiler does not check: includes point one way (src/CMakeLists.txt's order),
 # no module reaches into another's internal/ headers, and equations are cited as Eq. (N).
+# The repository's .clang-format holds for src/, tests/ and bench/ (clang-format from the test set).
+add_test(NAME repo.format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 if(Python3_Interpreter_FOUND)
   add_test(NAME repo.layout COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layout.py
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -269,9 +269,8 @@ TEST(MatPeers, TruncatedFilesGiveClearErrors) {
     return p;
   };
   auto p5 = cut(v5, "trunc5.mat", 100000);
-  EXPECT_THAT(
-      [&] { Read(p5); },
-      ThrowsMessage<Error>(HasSubstr("top-level element 13: element (type 14) declares 12872 bytes "
+  EXPECT_THAT([&] { Read(p5); }, ThrowsMessage<Error>(HasSubstr(
+                                     "top-level element 13: element (type 14) declares 12872 bytes "
                                      "but only 4992 remain at byte offset 95000")));
   auto p73 = cut(v73, "trunc73.mat", 100000);
   // Our words, not libmatio's forwarded HDF5 error stack (issue 17); that with ROUGHVIB_VERBOSE=1.
