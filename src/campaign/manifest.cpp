@@ -16,8 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Fmt(double v) { return FormatNumber(v, 10); }
-
 using config::Binding;
 using config::Doc;
 
@@ -301,8 +299,8 @@ void ReadFit(const nlohmann::json& j, Campaign& c) {
   auto agree = [&](const char* key, std::optional<double> spec, std::optional<double> campaign) {
     if (spec && campaign && std::abs(*spec - *campaign) > 1e-12 * std::abs(*campaign))
       throw ConfigError(fit_source, std::string("slider.") + key,
-                        "value " + Fmt(*spec) + " contradicts the campaign's slider." + key +
-                            " = " + Fmt(*campaign));
+                        "value " + FormatNumber(*spec, 10) + " contradicts the campaign's slider." +
+                            key + " = " + FormatNumber(*campaign, 10));
   };
   agree("mass_kg", c.fit.slider.mass_kg, c.slider.mass_kg);
   agree("width_m", c.fit.slider.width_m, c.slider.width_m);
@@ -361,17 +359,17 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
   ResolveRecordings(c);
   if (!(c.analysis.band_lo_Hz < c.analysis.band_hi_Hz))
     throw ConfigError(manifest, "analysis.band_hi_Hz",
-                      "value " + Fmt(c.analysis.band_hi_Hz) +
-                          " must be above band_lo_Hz = " + Fmt(c.analysis.band_lo_Hz));
+                      "value " + FormatNumber(c.analysis.band_hi_Hz, 10) +
+                          " must be above band_lo_Hz = " + FormatNumber(c.analysis.band_lo_Hz, 10));
   ReadFit(j, c);
   if (c.simulate.rough) ReadRoughScene(c);
   // Only a simulation that runs samples anything (`"enabled": false` runs none).
   if (j.contains("simulate") && c.simulate.enabled &&
       !(c.simulate.sample_rate_Hz > 2 * c.analysis.band_hi_Hz))
-    throw ConfigError(
-        manifest, "simulate.sample_rate_Hz",
-        "value " + Fmt(c.simulate.sample_rate_Hz) +
-            " must be above 2 x analysis.band_hi_Hz = " + Fmt(2 * c.analysis.band_hi_Hz) + " Hz");
+    throw ConfigError(manifest, "simulate.sample_rate_Hz",
+                      "value " + FormatNumber(c.simulate.sample_rate_Hz, 10) +
+                          " must be above 2 x analysis.band_hi_Hz = " +
+                          FormatNumber(2 * c.analysis.band_hi_Hz, 10) + " Hz");
   return c;
 }
 
@@ -394,14 +392,16 @@ ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& 
                   std::optional<double> file, bool required) -> std::optional<double> {
     if (manifest && file) {
       if (std::abs(*manifest - *file) > 1e-9 * std::max(std::abs(*manifest), std::abs(*file)))
-        throw Error(r.location + " (" + r.file + "): " + key + " = " + Fmt(*manifest) + " " + unit +
-                    " in the manifest contradicts " + key + " = " + Fmt(*file) + " " + unit +
+        throw Error(r.location + " (" + r.file + "): " + key + " = " + FormatNumber(*manifest, 10) +
+                    " " + unit + " in the manifest contradicts " + key + " = " +
+                    FormatNumber(*file, 10) + " " + unit +
                     " in the recording's metadata; remove one or make them agree");
       return manifest;
     }
     if (manifest) return manifest;
     if (file) {
-      p.filled.push_back(std::string(key) + " = " + Fmt(*file) + " " + unit + " from the file");
+      p.filled.push_back(std::string(key) + " = " + FormatNumber(*file, 10) + " " + unit +
+                         " from the file");
       return file;
     }
     if (required)
@@ -417,9 +417,9 @@ ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& 
   auto check = [&](const char* key, const char* unit, std::optional<double> campaign,
                    std::optional<double> file) {
     if (campaign && file && std::abs(*campaign - *file) > 1e-9 * std::abs(*campaign))
-      throw Error(r.location + " (" + r.file + "): slider." + key + " = " + Fmt(*campaign) + " " +
-                  unit + " in the manifest contradicts " + Fmt(*file) + " " + unit +
-                  " in the recording's metadata");
+      throw Error(r.location + " (" + r.file + "): slider." + key + " = " +
+                  FormatNumber(*campaign, 10) + " " + unit + " in the manifest contradicts " +
+                  FormatNumber(*file, 10) + " " + unit + " in the recording's metadata");
   };
   check("mass_kg", "kg", c.slider.mass_kg, rec.slider.mass_kg);
   check("width_m", "m", c.slider.width_m, rec.slider.width_m);

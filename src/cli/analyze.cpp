@@ -61,10 +61,10 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   for (const auto& x : r.records) {
     std::string filled;
     for (const auto& f : x.filled) filled += (filled.empty() ? "" : "; ") + f;
-    t.AddRow({x.file, x.format, std::to_string(x.samples), Num(x.sample_rate_Hz), x.mode,
-              Num(x.load_N, 4), Num(x.speed_m_s, 4),
-              x.main_peak ? Num(x.main_peak->frequency_Hz, 6) + " +- " +
-                                Num(x.main_peak->frequency_sigma_Hz, 2)
+    t.AddRow({x.file, x.format, std::to_string(x.samples), FormatNumber(x.sample_rate_Hz), x.mode,
+              FormatNumber(x.load_N, 4), FormatNumber(x.speed_m_s, 4),
+              x.main_peak ? FormatNumber(x.main_peak->frequency_Hz, 6) + " +- " +
+                                FormatNumber(x.main_peak->frequency_sigma_Hz, 2)
                           : "none",
               filled.empty() ? "-" : filled, x.from_cache ? "reused" : "analysed"});
   }
@@ -77,21 +77,22 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   auto values = [&os, &c](const fit::FitResult& f) {
     const campaign::FrequencyLaw law = campaign::LawOf(f, c.slider.mass_kg);
     if (law.available)
-      os << "  law: f = C' F / v_s, C' = " << Num(law.c_prime, 6)
-         << " Hz (m/s)/N  (95%: " << Num(law.c_prime_lo, 6) << " .. " << Num(law.c_prime_hi, 6)
-         << ")\n";
+      os << "  law: f = C' F / v_s, C' = " << FormatNumber(law.c_prime, 6)
+         << " Hz (m/s)/N  (95%: " << FormatNumber(law.c_prime_lo, 6) << " .. "
+         << FormatNumber(law.c_prime_hi, 6) << ")\n";
     if (f.kappa.available)
-      os << "  kappa = " << Num(f.kappa.value, 6)
-         << (f.kappa.ci95.valid
-                 ? "  (95%: " + Num(f.kappa.ci95.lo, 6) + " .. " + Num(f.kappa.ci95.hi, 6) + ")"
-                 : "")
+      os << "  kappa = " << FormatNumber(f.kappa.value, 6)
+         << (f.kappa.ci95.valid ? "  (95%: " + FormatNumber(f.kappa.ci95.lo, 6) + " .. " +
+                                      FormatNumber(f.kappa.ci95.hi, 6) + ")"
+                                : "")
          << "\n";
     for (const auto& p : f.parameters)
       if (p.role != fit::ParameterEstimate::Role::kFixed)
-        os << "  " << p.name << " = " << Num(p.value, 6) << (p.unit.empty() ? "" : " " + p.unit)
-           << (p.ci95.valid && p.identifiable
-                   ? "  (95%: " + Num(p.ci95.lo, 6) + " .. " + Num(p.ci95.hi, 6) + ")"
-                   : "")
+        os << "  " << p.name << " = " << FormatNumber(p.value, 6)
+           << (p.unit.empty() ? "" : " " + p.unit)
+           << (p.ci95.valid && p.identifiable ? "  (95%: " + FormatNumber(p.ci95.lo, 6) + " .. " +
+                                                    FormatNumber(p.ci95.hi, 6) + ")"
+                                              : "")
            << "\n";
   };
   if (r.fit) os << "\n" << r.fit->BriefReport() << "\n";
@@ -112,7 +113,7 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   {
     const bool rough = r.campaign.simulate.rough.has_value();
     auto o = [](const std::optional<double>& v, const std::optional<double>& s = {}) {
-      return v ? Num(*v, 5) + (s ? " +- " + Num(*s, 2) : "") : std::string("-");
+      return v ? FormatNumber(*v, 5) + (s ? " +- " + FormatNumber(*s, 2) : "") : std::string("-");
     };
     std::vector<std::string> head = {
         "file", "F [N]", "v_s [m/s]", "measured [Hz]", "closed form [Hz]", "sawtooth sim [Hz]"};
@@ -123,8 +124,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
     Table pt(head, align);
     for (const auto& p : r.points) {
       std::vector<std::string> row = {p.file,
-                                      Num(p.load_N, 4),
-                                      Num(p.speed_m_s, 4),
+                                      FormatNumber(p.load_N, 4),
+                                      FormatNumber(p.speed_m_s, 4),
                                       o(p.main_peak_Hz),
                                       o(p.predicted_closed_form_Hz),
                                       o(p.predicted_sim_Hz)};
@@ -138,7 +139,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   }
   for (const auto& w : r.warnings) os << "warning: " << w << "\n";
   os << "\ntime per stage:\n";
-  for (const auto& s : r.stages) os << "  " << s.stage << ": " << Num(s.seconds, 3) << " s\n";
+  for (const auto& s : r.stages)
+    os << "  " << s.stage << ": " << FormatNumber(s.seconds, 3) << " s\n";
   os << "wrote " << r.out_dir
      << "/{report.html, summary.json, series.csv, peaks.csv, results.h5}\n";
 }

@@ -13,6 +13,7 @@
 #include "cli/output.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/json_optional.h"
 #include "model/model.h"
 #include "study/convergence.h"
 #include "study/rough_convergence.h"
@@ -37,15 +38,18 @@ std::string Csv(const study::ConvergenceResult& r) {
   os << "setting,step_s,tolerance_m,runs,impacts,period_s,period_rel_error,period_rel_sem,"
         "xdot_E_m_s,xdot_rel_error,xdot_rel_sem,wall_s,max_penetration_m,regime,early_time_error_s,"
         "xdot_peak_Hz,xdot_peak_sem_Hz,note\n";
-  auto o = [](const std::optional<double>& v) { return v ? Num(*v, 17) : std::string(""); };
+  auto o = [](const std::optional<double>& v) {
+    return v ? FormatNumber(*v, 17) : std::string("");
+  };
   for (const auto& row : r.rows) {
-    os << '"' << row.setting << "\"," << Num(row.step_s, 17) << "," << Num(row.tolerance_m, 17)
-       << "," << row.runs << "," << row.impacts << "," << o(row.period_s) << ","
-       << o(row.period_rel_error) << "," << Num(row.period_rel_sem, 6) << "," << o(row.xdot_E_m_s)
-       << "," << o(row.xdot_rel_error) << "," << Num(row.xdot_rel_sem, 6) << ","
-       << Num(row.wall_s, 6) << "," << Num(row.max_penetration_m, 6) << "," << row.regime << ","
-       << o(row.early_time_error_s) << "," << o(row.xdot_peak_Hz) << ","
-       << Num(row.xdot_peak_sem_Hz, 6) << ",\"" << row.note << "\"\n";
+    os << '"' << row.setting << "\"," << FormatNumber(row.step_s, 17) << ","
+       << FormatNumber(row.tolerance_m, 17) << "," << row.runs << "," << row.impacts << ","
+       << o(row.period_s) << "," << o(row.period_rel_error) << ","
+       << FormatNumber(row.period_rel_sem, 6) << "," << o(row.xdot_E_m_s) << ","
+       << o(row.xdot_rel_error) << "," << FormatNumber(row.xdot_rel_sem, 6) << ","
+       << FormatNumber(row.wall_s, 6) << "," << FormatNumber(row.max_penetration_m, 6) << ","
+       << row.regime << "," << o(row.early_time_error_s) << "," << o(row.xdot_peak_Hz) << ","
+       << FormatNumber(row.xdot_peak_sem_Hz, 6) << ",\"" << row.note << "\"\n";
   }
   return os.str();
 }
@@ -74,12 +78,14 @@ void PrintRoughConvergence(const study::RoughConvergenceResult& r, const Converg
                   {"phidot_peak_Hz_rel_error", x.phidot_peak_Hz_rel_error},
                   {"phidot_peak_rad_s", x.phidot_peak_rad_s},
                   {"phidot_peak_rad_s_rel_error", x.phidot_peak_rad_s_rel_error}});
-    c << '"' << x.setting << "\"," << Num(x.step_s, 6) << "," << Num(x.tolerance_m, 6) << ","
-      << Num(x.wall_s, 6) << "," << x.impacts << "," << Num(x.xdot_peak_Hz, 8) << ","
-      << Num(x.xdot_peak_Hz_rel_error, 4) << "," << Num(x.xdot_peak_m_s, 8) << ","
-      << Num(x.xdot_peak_m_s_rel_error, 4) << "," << Num(x.phidot_peak_Hz, 8) << ","
-      << Num(x.phidot_peak_Hz_rel_error, 4) << "," << Num(x.phidot_peak_rad_s, 8) << ","
-      << Num(x.phidot_peak_rad_s_rel_error, 4) << "\n";
+    c << '"' << x.setting << "\"," << FormatNumber(x.step_s, 6) << ","
+      << FormatNumber(x.tolerance_m, 6) << "," << FormatNumber(x.wall_s, 6) << "," << x.impacts
+      << "," << FormatNumber(x.xdot_peak_Hz, 8) << "," << FormatNumber(x.xdot_peak_Hz_rel_error, 4)
+      << "," << FormatNumber(x.xdot_peak_m_s, 8) << ","
+      << FormatNumber(x.xdot_peak_m_s_rel_error, 4) << "," << FormatNumber(x.phidot_peak_Hz, 8)
+      << "," << FormatNumber(x.phidot_peak_Hz_rel_error, 4) << ","
+      << FormatNumber(x.phidot_peak_rad_s, 8) << ","
+      << FormatNumber(x.phidot_peak_rad_s_rel_error, 4) << "\n";
   }
   if (!o.csv.empty()) WriteFileAtomic(o.csv, c.str());
   const nlohmann::json sem = {{"xdot_peak_Hz_rel", r.xdot_peak_Hz_rel_sem},
@@ -100,17 +106,19 @@ void PrintRoughConvergence(const study::RoughConvergenceResult& r, const Converg
   *io.out << "Error of the Fig. 11 peaks (initial shapes, " << r.realisations
           << " realisations) against run time for " << o.scene << "\n"
           << "statistical error of the reference (sem/peak): |Xdot| f "
-          << Num(r.xdot_peak_Hz_rel_sem, 2) << ", height " << Num(r.xdot_peak_m_s_rel_sem, 2)
-          << "; |Phidot| f " << Num(r.phidot_peak_Hz_rel_sem, 2) << ", height "
-          << Num(r.phidot_peak_rad_s_rel_sem, 2) << "\n\n";
+          << FormatNumber(r.xdot_peak_Hz_rel_sem, 2) << ", height "
+          << FormatNumber(r.xdot_peak_m_s_rel_sem, 2) << "; |Phidot| f "
+          << FormatNumber(r.phidot_peak_Hz_rel_sem, 2) << ", height "
+          << FormatNumber(r.phidot_peak_rad_s_rel_sem, 2) << "\n\n";
   using A = Table::Align;
   Table t({"setting", "wall [s]", "impacts", "|Xdot| f err", "height err", "|Phidot| f err",
            "height err"},
           {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight});
   for (const auto& x : r.rows)
-    t.AddRow({x.setting, Num(x.wall_s, 3), std::to_string(x.impacts),
-              Num(x.xdot_peak_Hz_rel_error, 2), Num(x.xdot_peak_m_s_rel_error, 2),
-              Num(x.phidot_peak_Hz_rel_error, 2), Num(x.phidot_peak_rad_s_rel_error, 2)});
+    t.AddRow({x.setting, FormatNumber(x.wall_s, 3), std::to_string(x.impacts),
+              FormatNumber(x.xdot_peak_Hz_rel_error, 2), FormatNumber(x.xdot_peak_m_s_rel_error, 2),
+              FormatNumber(x.phidot_peak_Hz_rel_error, 2),
+              FormatNumber(x.phidot_peak_rad_s_rel_error, 2)});
   t.Print(*io.out);
 }
 
@@ -129,31 +137,28 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
   if (!o.csv.empty()) WriteFileAtomic(o.csv, Csv(r));
   if (o.json) {
     nlohmann::json rows = nlohmann::json::array();
-    auto opt = [](const std::optional<double>& v) {
-      return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-    };
     for (const auto& row : r.rows)
       rows.push_back({{"setting", row.setting},
                       {"step_s", row.step_s},
                       {"tolerance_m", row.tolerance_m},
                       {"impacts", row.impacts},
-                      {"period_s", opt(row.period_s)},
-                      {"period_rel_error", opt(row.period_rel_error)},
-                      {"xdot_E_m_s", opt(row.xdot_E_m_s)},
-                      {"xdot_rel_error", opt(row.xdot_rel_error)},
+                      {"period_s", JsonOrNull(row.period_s)},
+                      {"period_rel_error", JsonOrNull(row.period_rel_error)},
+                      {"xdot_E_m_s", JsonOrNull(row.xdot_E_m_s)},
+                      {"xdot_rel_error", JsonOrNull(row.xdot_rel_error)},
                       {"period_rel_sem", row.period_rel_sem},
                       {"xdot_rel_sem", row.xdot_rel_sem},
                       {"runs", row.runs},
                       {"wall_s", row.wall_s},
                       {"max_penetration_m", row.max_penetration_m},
                       {"regime", row.regime},
-                      {"early_time_error_s", opt(row.early_time_error_s)},
-                      {"xdot_peak_Hz", opt(row.xdot_peak_Hz)},
+                      {"early_time_error_s", JsonOrNull(row.early_time_error_s)},
+                      {"xdot_peak_Hz", JsonOrNull(row.xdot_peak_Hz)},
                       {"xdot_peak_sem_Hz", row.xdot_peak_sem_Hz},
                       {"note", row.note}});
     *io.out << nlohmann::json{{"reference", r.reference},
-                              {"reference_period_s", opt(r.reference_period_s)},
-                              {"reference_xdot_E_m_s", opt(r.reference_xdot_E_m_s)},
+                              {"reference_period_s", JsonOrNull(r.reference_period_s)},
+                              {"reference_xdot_E_m_s", JsonOrNull(r.reference_xdot_E_m_s)},
                               {"rows", rows},
                               {"early_impacts", co.early_impacts},
                               {"scene_file", o.scene},
@@ -180,13 +185,15 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
       if (it == notes.end()) it = notes.insert(notes.end(), row.note);
       mark = "[" + std::to_string(it - notes.begin() + 1) + "]";
     }
-    t.AddRow({row.setting, row.step_s > 0 ? Num(row.step_s, 2) : "-",
-              row.tolerance_m > 0 ? Num(row.tolerance_m, 2) : "-", std::to_string(row.runs),
-              std::to_string(row.impacts), Num(row.period_rel_error, 2), Num(row.period_rel_sem, 2),
-              Num(row.xdot_rel_error, 2), Num(row.xdot_rel_sem, 2),
-              row.early_time_error_s ? Num(*row.early_time_error_s, 2) : "-",
-              row.xdot_peak_Hz ? Num(*row.xdot_peak_Hz, 5) : "-", Num(row.xdot_peak_sem_Hz, 2),
-              Num(row.wall_s, 3), Num(row.max_penetration_m, 2), row.regime, mark});
+    t.AddRow({row.setting, row.step_s > 0 ? FormatNumber(row.step_s, 2) : "-",
+              row.tolerance_m > 0 ? FormatNumber(row.tolerance_m, 2) : "-",
+              std::to_string(row.runs), std::to_string(row.impacts),
+              FormatNumber(row.period_rel_error, 2), FormatNumber(row.period_rel_sem, 2),
+              FormatNumber(row.xdot_rel_error, 2), FormatNumber(row.xdot_rel_sem, 2),
+              row.early_time_error_s ? FormatNumber(*row.early_time_error_s, 2) : "-",
+              row.xdot_peak_Hz ? FormatNumber(*row.xdot_peak_Hz, 5) : "-",
+              FormatNumber(row.xdot_peak_sem_Hz, 2), FormatNumber(row.wall_s, 3),
+              FormatNumber(row.max_penetration_m, 2), row.regime, mark});
   }
   t.Print(*io.out);
   for (std::size_t i = 0; i < notes.size(); ++i)

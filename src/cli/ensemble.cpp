@@ -43,8 +43,8 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   eo.band_hi_Hz = o.band_hi_Hz;
   eo.smooth_Hz = o.smooth_Hz;
   if (!(eo.band_lo_Hz < eo.band_hi_Hz))
-    throw Error("--band-hi-Hz " + Num(eo.band_hi_Hz) + " must be above --band-lo-Hz " +
-                Num(eo.band_lo_Hz));
+    throw Error("--band-hi-Hz " + FormatNumber(eo.band_hi_Hz) + " must be above --band-lo-Hz " +
+                FormatNumber(eo.band_lo_Hz));
   eo.progress = ProgressFor(io);
   const study::RoughEnsembleResult r = study::RunRoughEnsemble(scene, eo);
   auto decorate = [&](nlohmann::json j) {
@@ -66,8 +66,8 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   }
   *io.out << "Rough-surface ensemble of " << o.scene << " (seed " << scene.seed << ")\n"
           << "  " << r.realisations.size() << " realisations x (1 initial + " << r.wear_cycles
-          << " wear cycles) x " << Num(scene.duration_s) << " s = " << r.runs << " runs, "
-          << r.impacts << " impacts, " << Num(r.wall_s, 3) << " s wall on " << r.threads
+          << " wear cycles) x " << FormatNumber(scene.duration_s) << " s = " << r.runs << " runs, "
+          << r.impacts << " impacts, " << FormatNumber(r.wall_s, 3) << " s wall on " << r.threads
           << " threads\n";
   using A = Table::Align;
   Table t({"shape", "|Xdot| peak [Hz]", "[m/s]", "FWHM [Hz]", "|Phidot| peak [Hz]", "[rad/s]",
@@ -75,7 +75,7 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
           {A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight});
   for (const auto* sp : {&r.initial, &r.worn}) {
     auto f = [](const std::optional<study::SpectrumMaximum>& m, bool freq) {
-      return m ? Num(freq ? m->frequency_Hz : m->amplitude, 4) : std::string("-");
+      return m ? FormatNumber(freq ? m->frequency_Hz : m->amplitude, 4) : std::string("-");
     };
     // Frequencies with their bootstrap standard errors (none from one realisation).
     // Whole hertz: the bins are 1 / duration_s wide (>= 1 Hz for runs up to 1 s).
@@ -99,13 +99,15 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
           << " realisations within " << r.wear_cycles
           << " cycles (criterion: scene wear.steady_tolerance)\n";
   if (!r.realisations.empty())
-    *io.out << "  realisation 0: fitted radius " << Num(r.realisations[0].radius_initial_m, 3)
-            << " m -> " << Num(r.realisations[0].radius_worn_m, 3) << " m, edge/middle wear "
-            << Num(r.realisations[0].edge_to_middle_wear, 3) << "\n";
+    *io.out << "  realisation 0: fitted radius "
+            << FormatNumber(r.realisations[0].radius_initial_m, 3) << " m -> "
+            << FormatNumber(r.realisations[0].radius_worn_m, 3) << " m, edge/middle wear "
+            << FormatNumber(r.realisations[0].edge_to_middle_wear, 3) << "\n";
   if (r.profiles.contains("slider"))
     *io.out << "  profiles (realisation 0): slider slope std "
-            << Num(r.profiles["slider"]["slope_std_deg"].get<double>(), 3) << " deg, counter "
-            << Num(r.profiles["counter"]["slope_std_deg"].get<double>(), 3) << " deg\n";
+            << FormatNumber(r.profiles["slider"]["slope_std_deg"].get<double>(), 3)
+            << " deg, counter "
+            << FormatNumber(r.profiles["counter"]["slope_std_deg"].get<double>(), 3) << " deg\n";
 }
 
 }  // namespace

@@ -38,8 +38,9 @@ void RunExport(const ExportOptions& o, const Streams& io) {
   const io::Channel& first = *chans.front();
   for (const io::Channel* c : chans)
     if (c->dt_s != first.dt_s || c->t0_s != first.t0_s || c->samples.size() != first.samples.size())
-      throw Error(o.file + ": channel \"" + c->name + "\" (t0 " + Num(c->t0_s, 17) + " s, dt " +
-                  Num(c->dt_s, 17) + " s, " + std::to_string(c->samples.size()) +
+      throw Error(o.file + ": channel \"" + c->name + "\" (t0 " + FormatNumber(c->t0_s, 17) +
+                  " s, dt " + FormatNumber(c->dt_s, 17) + " s, " +
+                  std::to_string(c->samples.size()) +
                   " samples) does not share the time base of \"" + first.name +
                   "\"; export them one at a time with --channel");
   std::string out = "time_s";

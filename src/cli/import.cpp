@@ -31,7 +31,7 @@ void RunImport(const ImportCliOptions& o, const Streams& io, const std::string& 
   s.channels = o.channels;
   s.conflict = o.override_metadata ? io::MetadataConflict::kOverride : io::MetadataConflict::kError;
   auto num = [&](const char* key, const std::optional<double>& v, const char* flag) {
-    if (v) s.metadata.push_back({key, Num(*v, 17), flag});
+    if (v) s.metadata.push_back({key, FormatNumber(*v, 17), flag});
   };
   num("load_N", o.load_N, "--load-N");
   num("speed_m_s", o.speed_m_s, "--speed-m-s");

@@ -54,8 +54,9 @@ void RunInfo(const InfoOptions& o, const Streams& io) {
           {Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft,
            Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight});
   for (const auto& c : r.channels)
-    t.AddRow({c.name, std::to_string(c.samples.size()), Num(c.rate_Hz(), 8), c.unit,
-              c.original_unit, Num(c.t0_s), Num(c.dt_s * static_cast<double>(c.samples.size()))});
+    t.AddRow({c.name, std::to_string(c.samples.size()), FormatNumber(c.rate_Hz(), 8), c.unit,
+              c.original_unit, FormatNumber(c.t0_s),
+              FormatNumber(c.dt_s * static_cast<double>(c.samples.size()))});
   t.Print(*io.out);
   nlohmann::json m = io::MetadataJson(r);
   *io.out << "\nmetadata:\n";

@@ -33,13 +33,15 @@ void PrintHuman(const LcpCliOptions& o, const sim::SiconosLcp& p, const sim::Lcp
   os << "LCP " << o.file << ": n = " << p.q.size() << " (" << sim::StorageName(p.storage)
      << " storage)\n"
      << "  status: " << sim::LcpStatusName(r.status) << " after " << r.pivots << " pivots, "
-     << "residual " << Num(r.residual, 3) << " (tolerance " << Num(o.tolerance, 3) << ")\n"
+     << "residual " << FormatNumber(r.residual, 3) << " (tolerance " << FormatNumber(o.tolerance, 3)
+     << ")\n"
      << "  pivot rule: " << o.pivot_rule << "; " << r.message << "\n\n";
   Table t({"i", "z", "w = Mz + q", "q"},
           {Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kRight});
   const Eigen::Index n = p.q.size();
   for (Eigen::Index i = 0; i < n && i < kMaxTableRows; ++i)
-    t.AddRow({std::to_string(i), Num(r.z(i), 10), Num(r.w(i), 10), Num(p.q(i), 10)});
+    t.AddRow({std::to_string(i), FormatNumber(r.z(i), 10), FormatNumber(r.w(i), 10),
+              FormatNumber(p.q(i), 10)});
   t.Print(os);
   if (n > kMaxTableRows) os << "(" << n - kMaxTableRows << " more rows; --json prints all)\n";
 }

@@ -70,22 +70,10 @@ void Table::Print(std::ostream& os) const {
   for (const auto& r : rows_) line(r);
 }
 
-std::string Num(double v, int significant) {
-  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant, v);
-  return buf;
-}
-
-std::string Num(const std::optional<double>& v, int significant) {
-  return v ? Num(*v, significant) : "-";
-}
-
 std::string Percent(double ours, double ref) {
   if (ref == 0) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%+.2f%%", 100.0 * (ours - ref) / std::fabs(ref));
-  return buf;
+  const double d = 100.0 * (ours - ref) / std::fabs(ref);
+  return (std::signbit(d) ? "" : "+") + FormatFixed(d, 2) + "%";  // printf's %+.2f%%
 }
 
 }  // namespace roughvib::cli

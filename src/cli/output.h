@@ -1,4 +1,5 @@
-// Output helpers shared by the subcommands: aligned text tables and number formatting.
+// Output helpers shared by the subcommands: aligned text tables, percentages (numbers by
+// common/format.h).
 #pragma once
 #include <optional>
 #include <ostream>
@@ -7,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/format.h"
 #include "common/provenance.h"
 #include "io/atomic_file.h"
 
@@ -26,9 +28,6 @@ class Table {
   std::vector<std::vector<std::string>> rows_;
 };
 
-// %.*g formatting; "-" for an empty optional.
-std::string Num(double v, int significant = 6);
-std::string Num(const std::optional<double>& v, int significant = 6);
 // Relative difference (ours - ref) / |ref| as a signed percentage string, "-" if ref == 0.
 std::string Percent(double ours, double ref);
 

@@ -89,7 +89,7 @@ nlohmann::json PeakJson(const signal::SpectralPeak& p) {
 // of the bound), "steady" (coherent), or "-" when not measured.
 std::string StabilityText(const signal::SpectralPeak& p) {
   if (!p.coherence_p) return "-";
-  if (p.drifting) return "drifting " + Num(p.drift_Hz_per_s, 2) + " Hz/s";
+  if (p.drifting) return "drifting " + FormatNumber(p.drift_Hz_per_s, 2) + " Hz/s";
   return p.frequency_sigma_Hz > p.bound_sigma_Hz ? "wanders" : "steady";
 }
 
@@ -188,8 +188,8 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o,
   if (o.channel.empty() && choice.reason != "the channel named displacement")
     lines.push_back(file + ": analysing channel \"" + ch.name + "\": " + choice.reason);
   lines.push_back(file + ": channel \"" + ch.name + "\", " + std::to_string(ch.samples.size()) +
-                  " samples at " + Num(fs) + " Hz, " +
-                  (res.spindle_rpm ? "spindle " + Num(*res.spindle_rpm) + " rpm"
+                  " samples at " + FormatNumber(fs) + " Hz, " +
+                  (res.spindle_rpm ? "spindle " + FormatNumber(*res.spindle_rpm) + " rpm"
                                    : std::string("no spindle speed")) +
                   (res.run_up ? " (run-up)" : ""));
   Table t({"frequency [Hz]", "sigma [Hz]", "amplitude [" + j["unit"].get<std::string>() + "]",
@@ -198,16 +198,17 @@ nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o,
            Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft,
            Table::Align::kLeft});
   for (const auto& p : res.peaks.peaks) {
-    t.AddRow({Num(p.frequency_Hz, 8), Num(p.frequency_sigma_Hz, 3), Num(p.amplitude, 5),
-              Num(p.prominence, 4), Num(p.width_Hz, 4), Num(p.q_factor, 4), Num(p.snr_dB, 3),
+    t.AddRow({FormatNumber(p.frequency_Hz, 8), FormatNumber(p.frequency_sigma_Hz, 3),
+              FormatNumber(p.amplitude, 5), FormatNumber(p.prominence, 4),
+              FormatNumber(p.width_Hz, 4), FormatNumber(p.q_factor, 4), FormatNumber(p.snr_dB, 3),
               p.label, StabilityText(p)});
   }
   std::ostringstream os;
   t.Print(os);
   lines.push_back(os.str());
   if (res.main_peak)
-    lines.push_back("main roughness-induced peak: " + Num(res.main_peak->frequency_Hz, 8) + " +- " +
-                    Num(res.main_peak->frequency_sigma_Hz, 3) + " Hz");
+    lines.push_back("main roughness-induced peak: " + FormatNumber(res.main_peak->frequency_Hz, 8) +
+                    " +- " + FormatNumber(res.main_peak->frequency_sigma_Hz, 3) + " Hz");
   if (!res.message.empty()) lines.push_back(res.message);
   return j;
 }

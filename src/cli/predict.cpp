@@ -74,10 +74,10 @@ model::SliderParameters Resolve(const PredictOptions& o, std::string* source) {
 void PrintHuman(const model::ClosedFormResult& r, const std::string& source, std::ostream& os) {
   const auto& p = r.inputs;
   os << "Closed-form prediction (" << source << ")\n"
-     << "  m = " << Num(p.mass_kg) << " kg, F = " << Num(p.load_N)
-     << " N, v_s = " << Num(p.speed_m_s) << " m/s, xi = " << Num(p.xi_deg())
-     << " deg, eps = " << Num(p.eps) << ", k_l = " << Num(p.kl) << ", k_r = " << Num(p.kr)
-     << ", w = " << Num(p.width_m) << " m\n"
+     << "  m = " << FormatNumber(p.mass_kg) << " kg, F = " << FormatNumber(p.load_N)
+     << " N, v_s = " << FormatNumber(p.speed_m_s) << " m/s, xi = " << FormatNumber(p.xi_deg())
+     << " deg, eps = " << FormatNumber(p.eps) << ", k_l = " << FormatNumber(p.kl)
+     << ", k_r = " << FormatNumber(p.kr) << ", w = " << FormatNumber(p.width_m) << " m\n"
      << "  regime: " << model::RegimeName(r.regime)
      << (r.regime_reason.empty() ? "" : " (" + r.regime_reason + ")") << "\n\n";
   Table t({"quantity", "symbol", "eq.", "value", "unit"},
@@ -85,7 +85,7 @@ void PrintHuman(const model::ClosedFormResult& r, const std::string& source, std
            Table::Align::kLeft});
   auto row = [&](const char* q, const char* s, const char* eq, const std::optional<double>& v,
                  const char* unit) {
-    t.AddRow({q, s, eq, Num(v, 9), unit});
+    t.AddRow({q, s, eq, FormatNumber(v, 9), unit});
   };
   row("vertical velocity imposed", "v_v", "(1)", r.v_v_m_s, "m/s");
   row("restitution factor", "K_eps", "(5)", r.K_eps, "-");

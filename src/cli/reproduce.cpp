@@ -13,6 +13,7 @@
 #include "cli/output.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/json_optional.h"
 #include "model/model.h"
 #include "sim/engine.h"
 #include "study/rough_ensemble.h"
@@ -413,19 +414,17 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
   if (o.json) {
     nlohmann::json arr = nlohmann::json::array();
     for (const auto& e : rows) {
-      auto opt = [](const std::optional<double>& v) {
-        return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-      };
       auto rel = [&](const std::optional<double>& v) {
-        return v ? nlohmann::json((*v - e.paper) / std::fabs(e.paper)) : nlohmann::json(nullptr);
+        return JsonOrNull(v ? std::optional<double>((*v - e.paper) / std::fabs(e.paper))
+                            : std::nullopt);
       };
       arr.push_back({{"quantity", e.row.quantity},
                      {"where", e.row.where},
                      {"paper", e.paper},
                      {"paper_as_printed", e.row.paper_text},
                      {"rel_tol", e.row.rel_tol},
-                     {"printed", opt(e.printed)},
-                     {"corrected", opt(e.corrected)},
+                     {"printed", JsonOrNull(e.printed)},
+                     {"corrected", JsonOrNull(e.corrected)},
                      {"unit", e.row.unit},
                      {"printed_rel_diff", rel(e.printed)},
                      {"corrected_rel_diff", rel(e.corrected)},
@@ -456,8 +455,8 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
         {A::kLeft, A::kLeft, A::kRight, A::kRight, A::kRight, A::kRight, A::kRight, A::kLeft,
          A::kLeft});
     for (const auto& e : rows) {
-      t.AddRow({e.row.quantity, e.row.where, Num(e.paper, 9), Num(e.printed, 9),
-                e.printed ? Percent(*e.printed, e.paper) : "-", Num(e.corrected, 9),
+      t.AddRow({e.row.quantity, e.row.where, FormatNumber(e.paper, 9), FormatNumber(e.printed, 9),
+                e.printed ? Percent(*e.printed, e.paper) : "-", FormatNumber(e.corrected, 9),
                 e.corrected ? Percent(*e.corrected, e.paper) : "-", e.row.unit, Reading(e)});
     }
     t.Print(text);
@@ -473,7 +472,7 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
            << (c["xdot_peak_narrows"].get<bool>() ? "yes" : "NO") << ", |Phidot| "
            << (c["phidot_peak_narrows"].get<bool>() ? "yes" : "NO") << "; edges wear most "
            << (c["edges_wear_most"].get<bool>() ? "yes" : "NO") << " (edge/middle "
-           << Num(c["edge_to_middle_wear"].get<double>(), 3) << ")\n";
+           << FormatNumber(c["edge_to_middle_wear"].get<double>(), 3) << ")\n";
     }
   }
   if (o.output.empty())

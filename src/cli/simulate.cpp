@@ -116,25 +116,26 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   const auto& s = r.summary;
   *io.out << "Simulation of " << o.scene << "\n"
           << "  regime: " << sim::RegimeName(s.regime) << " (" << s.message << ")\n"
-          << "  impacts: " << s.impacts << " in " << Num(s.simulated_s) << " s simulated, "
-          << Num(s.wall_s, 3) << " s wall\n"
-          << "  impact period (2nd half): " << Num(s.impact_period_s, 10) << " s"
-          << (s.impact_period_s ? " (" + Num(1.0 / *s.impact_period_s, 10) + " Hz)" : "") << "\n"
-          << "  xdot after impact (2nd half mean): " << Num(s.xdot_E_m_s, 10) << " m/s\n"
-          << "  max penetration: " << Num(s.max_penetration_m) << " m\n"
+          << "  impacts: " << s.impacts << " in " << FormatNumber(s.simulated_s) << " s simulated, "
+          << FormatNumber(s.wall_s, 3) << " s wall\n"
+          << "  impact period (2nd half): " << FormatNumber(s.impact_period_s, 10) << " s"
+          << (s.impact_period_s ? " (" + FormatNumber(1.0 / *s.impact_period_s, 10) + " Hz)" : "")
+          << "\n"
+          << "  xdot after impact (2nd half mean): " << FormatNumber(s.xdot_E_m_s, 10) << " m/s\n"
+          << "  max penetration: " << FormatNumber(s.max_penetration_m) << " m\n"
           << "  built: ";
   for (const auto& b : s.built) *io.out << b << " ";
   *io.out << "\n";
   if (!s.lcp_sizes.empty()) {
     *io.out << "  LCP sizes used:";
     for (const auto& [k, v] : s.lcp_sizes) *io.out << " " << k << " x" << v;
-    *io.out << ", " << s.lcp_pivots << " pivots, worst residual " << Num(s.max_lcp_residual)
-            << "\n";
+    *io.out << ", " << s.lcp_pivots << " pivots, worst residual "
+            << FormatNumber(s.max_lcp_residual) << "\n";
   }
   for (const char* key : {"peaks_xdot_Hz", "peaks_phidot_Hz"}) {
     if (j[key].empty()) continue;
     *io.out << "  " << key << " (largest first):";
-    for (const auto& f : j[key]) *io.out << " " << Num(f.get<double>(), 5);
+    for (const auto& f : j[key]) *io.out << " " << FormatNumber(f.get<double>(), 5);
     *io.out << "\n";
   }
   for (const auto& w : s.warnings) *io.out << "warning: " << w << "\n";

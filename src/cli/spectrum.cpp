@@ -151,8 +151,7 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
   const io::Channel& ch = *choice.channel;
   std::string unit = ch.unit;
   if (o.velocity) unit = unit.empty() ? "1/s" : unit + "/s";
-  std::ostringstream out;
-  out.precision(17);
+  std::ostringstream out;  // numbers as FormatExact (%.17g): they read back as the same doubles
   nlohmann::json prov = Provenance("spectrum");
   prov["input"] = o.file;
   prov["channel"] = ch.name;
@@ -172,10 +171,10 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
       amp = signal::ComputeAmplitudeSpectrum(ch.samples, ch.rate_Hz(), so);
       const auto& s = *amp;
       out << "# amplitude spectrum: window " << signal::WindowName(so.window) << ", N " << s.samples
-          << ", df_Hz " << s.df_Hz << ", enbw_Hz " << s.enbw_Hz << "\n";
+          << ", df_Hz " << FormatExact(s.df_Hz) << ", enbw_Hz " << FormatExact(s.enbw_Hz) << "\n";
       out << "frequency_Hz,amplitude" << UnitSuffix(unit) << "\n";
       for (std::size_t k = 0; k < s.amplitude.size(); ++k)
-        out << s.frequency_Hz[k] << "," << s.amplitude[k] << "\n";
+        out << FormatExact(s.frequency_Hz[k]) << "," << FormatExact(s.amplitude[k]) << "\n";
       bins = s.amplitude.size();
       what = "amplitude spectrum";
     } else {
@@ -203,17 +202,19 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
       const auto& w = *welch;
       out << "# Welch PSD (density): window " << signal::WindowName(wo.window) << ", segment "
           << w.segment_length << ", overlap " << w.overlap << ", segments " << w.segments
-          << ", enbw_Hz " << w.enbw_Hz;
+          << ", enbw_Hz " << FormatExact(w.enbw_Hz);
       if (!w.lower.empty())
-        out << ", confidence " << w.confidence_level << " (chi-square, nu = " << w.dof << ")";
+        out << ", confidence " << FormatExact(w.confidence_level)
+            << " (chi-square, nu = " << FormatExact(w.dof) << ")";
       out << "\n";
       const std::string u = unit.empty() ? "_1_Hz" : "_" + UnitSuffix(unit).substr(1) + "^2_Hz";
       out << "frequency_Hz,psd" << u << (w.lower.empty() ? "" : ",lower" + u + ",upper" + u)
           << "\n";
       if (csv) {
         for (std::size_t k = 0; k < w.psd.size(); ++k) {
-          out << w.frequency_Hz[k] << "," << w.psd[k];
-          if (!w.lower.empty()) out << "," << w.lower[k] << "," << w.upper[k];
+          out << FormatExact(w.frequency_Hz[k]) << "," << FormatExact(w.psd[k]);
+          if (!w.lower.empty())
+            out << "," << FormatExact(w.lower[k]) << "," << FormatExact(w.upper[k]);
           out << "\n";
         }
       }

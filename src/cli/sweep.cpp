@@ -182,7 +182,7 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
   }
   *io.out << "Sweep " << o.sweep << ": " << n << " grid points of " << spec.scene_file << " on "
           << mpi.size() << (mpi.size() == 1 ? " process" : " MPI ranks") << " x " << *ro.threads
-          << " threads, " << Num(wall, 3) << " s wall -> " << o.output << "\n";
+          << " threads, " << FormatNumber(wall, 3) << " s wall -> " << o.output << "\n";
   std::vector<std::string> heads;
   for (const auto& a : spec.axes) heads.push_back(a.key);
   for (const char* h : {"regime", "impacts", "peak xdot Hz", "peak phidot Hz", "wall s"})
@@ -197,9 +197,9 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
     }
     row.push_back(p.regime);
     row.push_back(std::to_string(p.impacts));
-    row.push_back(p.peaks_xdot_Hz.empty() ? "-" : Num(p.peaks_xdot_Hz[0], 5));
-    row.push_back(p.peaks_phidot_Hz.empty() ? "-" : Num(p.peaks_phidot_Hz[0], 5));
-    row.push_back(Num(p.wall_s, 3));
+    row.push_back(p.peaks_xdot_Hz.empty() ? "-" : FormatNumber(p.peaks_xdot_Hz[0], 5));
+    row.push_back(p.peaks_phidot_Hz.empty() ? "-" : FormatNumber(p.peaks_phidot_Hz[0], 5));
+    row.push_back(FormatNumber(p.wall_s, 3));
     t.AddRow(row);
   }
   t.Print(*io.out);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace roughvib::config {
 
@@ -81,11 +82,9 @@ void CheckValue(const Field& f, const nlohmann::json& v, const std::string& sour
     if (f.minimum) ok = ok && (f.exclusive_minimum ? x > *f.minimum : x >= *f.minimum);
     if (f.maximum) ok = ok && (f.exclusive_maximum ? x < *f.maximum : x <= *f.maximum);
     if (!ok) {
-      std::ostringstream m;
-      m.precision(12);
-      m << "value " << x << (f.unit.empty() ? "" : " " + f.unit) << " is outside the allowed range "
-        << RangeRule(f);
-      throw ConfigError(source, path, m.str());
+      throw ConfigError(source, path,
+                        "value " + FormatNumber(x, 12) + (f.unit.empty() ? "" : " " + f.unit) +
+                            " is outside the allowed range " + RangeRule(f));
     }
   }
   if (f.type == Type::kString) CheckString(f, v.get_ref<const std::string&>(), source, path);
@@ -168,14 +167,13 @@ nlohmann::json FieldSchema(const Field& f) {
 }  // namespace
 
 std::string RangeRule(const Field& f) {
-  std::ostringstream r;
-  r.precision(12);
-  if (f.minimum) r << *f.minimum << (f.exclusive_minimum ? " < " : " <= ");
-  r << f.key;
-  if (f.maximum) r << (f.exclusive_maximum ? " < " : " <= ") << *f.maximum;
-  if (!f.unit.empty()) r << " " << f.unit;
-  if (!f.minimum && !f.maximum) r << " finite";
-  return r.str();
+  std::string r;
+  if (f.minimum) r += FormatNumber(*f.minimum, 12) + (f.exclusive_minimum ? " < " : " <= ");
+  r += f.key;
+  if (f.maximum) r += (f.exclusive_maximum ? " < " : " <= ") + FormatNumber(*f.maximum, 12);
+  if (!f.unit.empty()) r += " " + f.unit;
+  if (!f.minimum && !f.maximum) r += " finite";
+  return r;
 }
 
 const Field* ObjectSpec::Find(const std::string& key) const {
@@ -296,16 +294,10 @@ namespace {
 
 std::string RangeText(const Field& f) {
   if (!f.minimum && !f.maximum) return "";
-  auto num = [](double v) {
-    std::ostringstream o;
-    o.precision(12);
-    o << v;
-    return o.str();
-  };
   std::string r;
-  if (f.minimum) r += num(*f.minimum) + (f.exclusive_minimum ? " < " : " <= ");
+  if (f.minimum) r += FormatNumber(*f.minimum, 12) + (f.exclusive_minimum ? " < " : " <= ");
   r += "x";
-  if (f.maximum) r += (f.exclusive_maximum ? " < " : " <= ") + num(*f.maximum);
+  if (f.maximum) r += (f.exclusive_maximum ? " < " : " <= ") + FormatNumber(*f.maximum, 12);
   return r;
 }
 

@@ -1,21 +1,12 @@
 #include "common/errors.h"
 
-#include <sstream>
+#include "common/format.h"
 
 namespace roughvib {
 
-namespace {
-std::string FormatValue(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
-}  // namespace
-
 ParameterError::ParameterError(std::string parameter, double value, std::string unit,
                                std::string rule)
-    : Error(parameter + " = " + FormatValue(value) + (unit.empty() ? "" : " " + unit) +
+    : Error(parameter + " = " + FormatNumber(value, 12) + (unit.empty() ? "" : " " + unit) +
             " is outside the allowed range " + rule),
       parameter_(std::move(parameter)),
       value_(value) {}

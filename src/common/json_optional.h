@@ -1,14 +1,21 @@
-// An optional number in JSON: null when empty (the summary.json and cache convention).
+// Numbers that may be missing, in JSON: null when there is none (the convention of summary.json,
+// the cache and every --json output). The one copy of this rule in src/.
 #pragma once
+#include <cmath>
 #include <optional>
 
 #include <nlohmann/json.hpp>
 
 namespace roughvib {
 
-// The number, or JSON null for an empty optional.
+// The number, or null when it is not finite (JSON has no NaN or infinity).
+inline nlohmann::json JsonOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+// The number, or null for an empty optional (or a value that is not finite).
 inline nlohmann::json JsonOrNull(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  return v ? JsonOrNull(*v) : nlohmann::json(nullptr);
 }
 
 // j[key] as a number; empty when the key is absent or null.

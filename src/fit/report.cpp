@@ -8,41 +8,31 @@
 #include <nlohmann/json.hpp>
 
 #include "common/format.h"
+#include "common/json_optional.h"
 #include "fit/fit.h"
 
 namespace roughvib::fit {
 
 namespace {
 
-// A number for the report's tables; "-" when not finite.
-std::string G(double v, int digits = 6) {
-  if (!std::isfinite(v)) return "-";
-  return FormatNumber(v, digits);
-}
-
-nlohmann::json Num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-nlohmann::json Opt(const std::optional<double>& v) { return v ? Num(*v) : nlohmann::json(nullptr); }
-
 std::string IntervalText(const Interval& i, int digits = 6) {
   if (!i.valid) return "-";
   if (i.method == "fixed") return "fixed";
-  std::string s = std::string(i.lo_open ? "(" : "[") + G(i.lo, digits) + ", " + G(i.hi, digits) +
-                  (i.hi_open ? ")" : "]");
+  std::string s = std::string(i.lo_open ? "(" : "[") + FormatNumber(i.lo, digits, "-") + ", " +
+                  FormatNumber(i.hi, digits, "-") + (i.hi_open ? ")" : "]");
   if (i.lo_open || i.hi_open) s += " open";
   return s;
 }
 
 nlohmann::json IntervalJson(const Interval& i) {
   if (!i.valid) return nullptr;
-  return {Num(i.lo), Num(i.hi)};
+  return {JsonOrNull(i.lo), JsonOrNull(i.hi)};
 }
 
 nlohmann::json DerivedJson(const DerivedEstimate& d) {
   nlohmann::json j;
-  j["value"] = d.available ? Num(d.value) : nlohmann::json(nullptr);
-  j["stderr"] = d.identifiable ? Opt(d.stderr_) : nlohmann::json(nullptr);
+  j["value"] = d.available ? JsonOrNull(d.value) : nlohmann::json(nullptr);
+  j["stderr"] = d.identifiable ? JsonOrNull(d.stderr_) : nlohmann::json(nullptr);
   j["ci95"] = IntervalJson(d.ci95);
   j["ci95_open"] = {d.ci95.lo_open, d.ci95.hi_open};
   j["ci95_method"] = d.ci95.method;
@@ -75,12 +65,13 @@ std::string ModelFormula(ModelKind m) {
 std::string FitResult::BriefReport() const {
   std::ostringstream o;
   o << "roughvib fit " << name << ": " << (ok() ? "CONVERGED" : "FAILED") << ", "
-    << ModelName(model) << ", " << n_points << " points, chi2 = " << G(chi2) << ", dof = " << dof
-    << (identifiable ? "" : ", NOT IDENTIFIABLE");
+    << ModelName(model) << ", " << n_points << " points, chi2 = " << FormatNumber(chi2, 6, "-")
+    << ", dof = " << dof << (identifiable ? "" : ", NOT IDENTIFIABLE");
   for (const auto& p : parameters)
     if (p.role != ParameterEstimate::Role::kFixed)
-      o << ", " << p.name << " = " << G(p.value) << " " << IntervalText(p.ci95);
-  if (kappa.available) o << ", kappa = " << G(kappa.value) << " " << IntervalText(kappa.ci95);
+      o << ", " << p.name << " = " << FormatNumber(p.value, 6, "-") << " " << IntervalText(p.ci95);
+  if (kappa.available)
+    o << ", kappa = " << FormatNumber(kappa.value, 6, "-") << " " << IntervalText(kappa.ci95);
   return o.str();
 }
 
@@ -96,7 +87,9 @@ std::string FitResult::FullReport() const {
             ? "scaled by the reduced chi-square (lmfit's default, scale_covar=True)"
             : "absolute (as given; lmfit's scale_covar=False: lmfit's default would multiply the "
               "standard errors by sqrt(reduced chi2)" +
-                  (reduced_chi2 ? " = " + G(std::sqrt(*reduced_chi2), 4) : std::string()) + ")")
+                  (reduced_chi2 ? " = " + FormatNumber(std::sqrt(*reduced_chi2), 4, "-")
+                                : std::string()) +
+                  ")")
     << "\n  status       " << (ok() ? "CONVERGED" : "FAILED") << (ok() ? "" : ": " + message)
     << "\n\n";
   o << "Identifiability: " << identifiability << "\n\n";
@@ -107,10 +100,12 @@ std::string FitResult::FullReport() const {
   for (const auto& p : parameters) {
     o << std::left << std::setw(9) << p.name << std::setw(7) << RoleName(p.role) << std::right
       << std::setw(14)
-      << (p.identifiable || p.role == ParameterEstimate::Role::kFixed ? G(p.value, 8) : "n/a")
+      << (p.identifiable || p.role == ParameterEstimate::Role::kFixed
+              ? FormatNumber(p.value, 8, "-")
+              : "n/a")
       << std::setw(13)
       << (p.role == ParameterEstimate::Role::kFixed ? "-"
-          : p.stderr_                               ? G(*p.stderr_, 4)
+          : p.stderr_                               ? FormatNumber(*p.stderr_, 4, "-")
                                                     : "n/a")
       << "  " << IntervalText(p.ci95) << (p.unit.empty() ? "" : " " + p.unit)
       << (p.at_bound ? "  AT BOUND" : "") << "\n";
@@ -126,31 +121,35 @@ std::string FitResult::FullReport() const {
   }
   o << "\n";
   if (kappa.available) {
-    o << "kappa = tan(xi)/K_eps = xdot_E/v_s (Eq. (4)): " << G(kappa.value, 8) << ", stderr "
-      << (kappa.stderr_ && kappa.identifiable ? G(*kappa.stderr_, 4) : "n/a") << ", 95% "
-      << IntervalText(kappa.ci95, 8) << " (" << kappa.ci95.method << ")\n  " << kappa.note << "\n";
+    o << "kappa = tan(xi)/K_eps = xdot_E/v_s (Eq. (4)): " << FormatNumber(kappa.value, 8, "-")
+      << ", stderr "
+      << (kappa.stderr_ && kappa.identifiable ? FormatNumber(*kappa.stderr_, 4, "-") : "n/a")
+      << ", 95% " << IntervalText(kappa.ci95, 8) << " (" << kappa.ci95.method << ")\n  "
+      << kappa.note << "\n";
   }
   for (const auto& p : pinned)
-    o << "pinned f m v_s / F [" << p.series << "]: " << G(p.value.value, 8) << ", 95% "
-      << IntervalText(p.value.ci95, 8) << "\n";
+    o << "pinned f m v_s / F [" << p.series << "]: " << FormatNumber(p.value.value, 8, "-")
+      << ", 95% " << IntervalText(p.value.ci95, 8) << "\n";
   if (!identifiable && !eps_xi_curve.empty()) {
     o << "\neps-xi curve of equal fit: xi(eps) = atan(kappa K_eps(eps)), band from kappa's "
          "interval\n"
       << "     eps      xi [deg]   95% band [deg]\n";
     for (size_t k = 0; k < eps_xi_curve.size(); k += 2) {
       const auto& q = eps_xi_curve[k];
-      o << std::right << std::setw(8) << G(q.eps, 3) << std::setw(14) << G(q.xi_deg, 6) << "   ["
-        << G(q.xi_lo_deg, 5) << ", " << G(q.xi_hi_deg, 5) << "]"
-        << (q.in_range ? "" : " (> 45 deg)") << "\n";
+      o << std::right << std::setw(8) << FormatNumber(q.eps, 3, "-") << std::setw(14)
+        << FormatNumber(q.xi_deg, 6, "-") << "   [" << FormatNumber(q.xi_lo_deg, 5, "-") << ", "
+        << FormatNumber(q.xi_hi_deg, 5, "-") << "]" << (q.in_range ? "" : " (> 45 deg)") << "\n";
     }
   }
   o << "\nGoodness of fit\n"
-    << "  chi2 " << G(chi2, 8) << " (data " << G(chi2_data, 8) << "), dof " << dof
-    << ", reduced chi2 " << (reduced_chi2 ? G(*reduced_chi2, 5) : "-") << ", p-value "
-    << (p_value ? G(*p_value, 4) : "-") << "\n  AIC " << G(aic, 8) << ", BIC " << G(bic, 8)
+    << "  chi2 " << FormatNumber(chi2, 8, "-") << " (data " << FormatNumber(chi2_data, 8, "-")
+    << "), dof " << dof << ", reduced chi2 "
+    << (reduced_chi2 ? FormatNumber(*reduced_chi2, 5, "-") : "-") << ", p-value "
+    << (p_value ? FormatNumber(*p_value, 4, "-") : "-") << "\n  AIC " << FormatNumber(aic, 8, "-")
+    << ", BIC " << FormatNumber(bic, 8, "-")
     << " (chi2 + 2k, chi2 + k ln n: sigmas as known; lmfit's n ln(chi2/n) + 2k, + k ln n: "
-    << G(aic_lmfit, 8) << ", " << G(bic_lmfit, 8) << ")\n  objective (2 cost, loss applied) "
-    << G(objective, 8) << "\n"
+    << FormatNumber(aic_lmfit, 8, "-") << ", " << FormatNumber(bic_lmfit, 8, "-")
+    << ")\n  objective (2 cost, loss applied) " << FormatNumber(objective, 8, "-") << "\n"
     << "  residuals " << n_residuals << ", parameters " << n_parameters
     << " (incl. fitted true loads/speeds)\n\n";
   o << "Covariance: " << covariance_message << "\n";
@@ -158,18 +157,18 @@ std::string FitResult::FullReport() const {
     o << "  correlation\n";
     for (size_t i = 0; i < correlation.size(); ++i) {
       o << "    " << std::left << std::setw(8) << covariance_names[i] << std::right;
-      for (double c : correlation[i]) o << std::setw(10) << G(c, 4);
+      for (double c : correlation[i]) o << std::setw(10) << FormatNumber(c, 4, "-");
       o << "\n";
     }
   }
   o << "  Jacobian (column-scaled): rank " << jacobian_rank << " of " << jacobian_columns;
   if (!singular_values.empty())
-    o << ", singular values " << G(singular_values.front(), 4) << " .. "
-      << G(singular_values.back(), 4);
+    o << ", singular values " << FormatNumber(singular_values.front(), 4, "-") << " .. "
+      << FormatNumber(singular_values.back(), 4, "-");
   o << "\n";
   if (!null_direction.empty()) {
     o << "  null-space direction:";
-    for (const auto& [n, v] : null_direction) o << " " << n << " " << G(v, 3);
+    for (const auto& [n, v] : null_direction) o << " " << n << " " << FormatNumber(v, 3, "-");
     o << "\n";
   }
   o << "\nResiduals\n"
@@ -177,13 +176,14 @@ std::string FitResult::FullReport() const {
        "resid/sigma\n";
   for (const auto& q : residuals) {
     o << std::right << std::setw(8) << q.series << std::setw(7) << q.index << std::setw(13)
-      << G(q.load_true_N.value_or(q.load_N), 6) << std::setw(13)
-      << G(q.speed_true_m_s.value_or(q.speed_m_s), 6) << std::setw(13) << G(q.frequency_Hz, 7)
-      << std::setw(13) << G(q.model_Hz, 7) << std::setw(13) << G(q.residual_Hz, 4) << std::setw(14)
-      << G(q.normalized, 3) << "\n";
+      << FormatNumber(q.load_true_N.value_or(q.load_N), 6, "-") << std::setw(13)
+      << FormatNumber(q.speed_true_m_s.value_or(q.speed_m_s), 6, "-") << std::setw(13)
+      << FormatNumber(q.frequency_Hz, 7, "-") << std::setw(13) << FormatNumber(q.model_Hz, 7, "-")
+      << std::setw(13) << FormatNumber(q.residual_Hz, 4, "-") << std::setw(14)
+      << FormatNumber(q.normalized, 3, "-") << "\n";
   }
   o << "\nSolver (Ceres): " << solver_brief << "\n  termination " << solver_termination
-    << ", iterations " << solver_iterations << ", time " << G(time_s, 3)
+    << ", iterations " << solver_iterations << ", time " << FormatNumber(time_s, 3, "-")
     << " s (fit, covariance and profiles)\n";
   for (const auto& w : warnings) o << "warning: " << w << "\n";
   return o.str();
@@ -210,9 +210,9 @@ nlohmann::json FitResult::ToJson() const {
   for (const auto& p : parameters) {
     const bool fixed = p.role == ParameterEstimate::Role::kFixed;
     nlohmann::json q;
-    q["value"] = fixed || p.identifiable ? Num(p.value) : nlohmann::json(nullptr);
-    q["optimizer_value"] = Num(p.value);
-    q["stderr"] = Opt(p.stderr_);
+    q["value"] = fixed || p.identifiable ? JsonOrNull(p.value) : nlohmann::json(nullptr);
+    q["optimizer_value"] = JsonOrNull(p.value);
+    q["stderr"] = JsonOrNull(p.stderr_);
     q["ci95"] = IntervalJson(p.ci95);
     q["ci95_open"] = {p.ci95.lo_open, p.ci95.hi_open};
     q["ci95_method"] = p.ci95.method;
@@ -222,7 +222,7 @@ nlohmann::json FitResult::ToJson() const {
     q["unit"] = p.unit;
     q["identifiable"] = p.identifiable;
     q["at_bound"] = p.at_bound;
-    q["bounds"] = {Num(p.lower), Num(p.upper)};
+    q["bounds"] = {JsonOrNull(p.lower), JsonOrNull(p.upper)};
     q["conditional_on"] = p.conditional_on;
     q["note"] = p.ci95.note;
     ps[p.name] = q;
@@ -243,20 +243,20 @@ nlohmann::json FitResult::ToJson() const {
   j["eps_xi_curve"] = nlohmann::json::array();
   for (const auto& q : eps_xi_curve)
     j["eps_xi_curve"].push_back({{"eps", q.eps},
-                                 {"xi_deg", Num(q.xi_deg)},
-                                 {"xi_lo_deg", Num(q.xi_lo_deg)},
-                                 {"xi_hi_deg", Num(q.xi_hi_deg)},
+                                 {"xi_deg", JsonOrNull(q.xi_deg)},
+                                 {"xi_lo_deg", JsonOrNull(q.xi_lo_deg)},
+                                 {"xi_hi_deg", JsonOrNull(q.xi_hi_deg)},
                                  {"in_range", q.in_range}});
-  j["chi2"] = Num(chi2);
-  j["chi2_data"] = Num(chi2_data);
-  j["objective"] = Num(objective);
+  j["chi2"] = JsonOrNull(chi2);
+  j["chi2_data"] = JsonOrNull(chi2_data);
+  j["objective"] = JsonOrNull(objective);
   j["dof"] = dof;
-  j["reduced_chi2"] = Opt(reduced_chi2);
-  j["p_value"] = Opt(p_value);
-  j["aic"] = Num(aic);
-  j["bic"] = Num(bic);
-  j["aic_lmfit"] = Num(aic_lmfit);
-  j["bic_lmfit"] = Num(bic_lmfit);
+  j["reduced_chi2"] = JsonOrNull(reduced_chi2);
+  j["p_value"] = JsonOrNull(p_value);
+  j["aic"] = JsonOrNull(aic);
+  j["bic"] = JsonOrNull(bic);
+  j["aic_lmfit"] = JsonOrNull(aic_lmfit);
+  j["bic_lmfit"] = JsonOrNull(bic_lmfit);
   j["information_criteria"] =
       "aic = chi2 + 2k, bic = chi2 + k ln(n) (sigmas known); aic_lmfit, bic_lmfit: n ln(chi2/n) + "
       "2k, + k ln(n) (lmfit)";
@@ -278,18 +278,18 @@ nlohmann::json FitResult::ToJson() const {
                         {"speed_m_s", q.speed_m_s},
                         {"frequency_Hz", q.frequency_Hz},
                         {"frequency_sigma_Hz", q.frequency_sigma_Hz},
-                        {"model_Hz", Num(q.model_Hz)},
-                        {"residual_Hz", Num(q.residual_Hz)},
-                        {"normalized", Num(q.normalized)}};
-    r["load_true_N"] = Opt(q.load_true_N);
-    r["speed_true_m_s"] = Opt(q.speed_true_m_s);
+                        {"model_Hz", JsonOrNull(q.model_Hz)},
+                        {"residual_Hz", JsonOrNull(q.residual_Hz)},
+                        {"normalized", JsonOrNull(q.normalized)}};
+    r["load_true_N"] = JsonOrNull(q.load_true_N);
+    r["speed_true_m_s"] = JsonOrNull(q.speed_true_m_s);
     j["residuals"].push_back(r);
   }
   j["solver"] = {{"library", "Ceres Solver"},
                  {"termination", solver_termination},
                  {"iterations", solver_iterations},
-                 {"initial_cost", Num(initial_cost)},
-                 {"final_cost", Num(final_cost)},
+                 {"initial_cost", JsonOrNull(initial_cost)},
+                 {"final_cost", JsonOrNull(final_cost)},
                  {"brief_report", solver_brief},
                  {"time_s", time_s}};
   j["warnings"] = warnings;

@@ -311,14 +311,14 @@ Series SeriesFromCsv(const std::string& text, const std::string& source) {
 
 std::string SeriesToCsv(const Series& s) {
   std::ostringstream o;
-  o.precision(10);
+  const auto num = [](double v) { return FormatNumber(v, 10); };
   if (!s.comment.empty()) o << "# comment: " << s.comment << "\n";
   o << "# name: " << s.name << "\n";
   if (!s.surface.empty()) o << "# surface: " << s.surface << "\n";
-  if (s.slider.mass_kg) o << "# mass_kg: " << *s.slider.mass_kg << "\n";
-  if (s.slider.width_m) o << "# width_m: " << *s.slider.width_m << "\n";
-  if (s.slider.kl) o << "# kl: " << *s.slider.kl << "\n";
-  if (s.slider.kr) o << "# kr: " << *s.slider.kr << "\n";
+  if (s.slider.mass_kg) o << "# mass_kg: " << num(*s.slider.mass_kg) << "\n";
+  if (s.slider.width_m) o << "# width_m: " << num(*s.slider.width_m) << "\n";
+  if (s.slider.kl) o << "# kl: " << num(*s.slider.kl) << "\n";
+  if (s.slider.kr) o << "# kr: " << num(*s.slider.kr) << "\n";
   bool load_sigma = false, speed_sigma = false, record = false;
   for (const auto& p : s.points) {
     load_sigma = load_sigma || p.load_sigma_N;
@@ -328,7 +328,8 @@ std::string SeriesToCsv(const Series& s) {
   o << "load_N,speed_m_s,frequency_Hz,frequency_sigma_Hz" << (load_sigma ? ",load_sigma_N" : "")
     << (speed_sigma ? ",speed_sigma_m_s" : "") << (record ? ",record" : "") << "\n";
   for (const auto& p : s.points) {
-    o << p.load_N << "," << p.speed_m_s << "," << p.frequency_Hz << "," << p.frequency_sigma_Hz;
+    o << num(p.load_N) << "," << num(p.speed_m_s) << "," << num(p.frequency_Hz) << ","
+      << num(p.frequency_sigma_Hz);
     if (load_sigma) o << "," << (p.load_sigma_N ? FormatNumber(*p.load_sigma_N, 12) : "");
     if (speed_sigma) o << "," << (p.speed_sigma_m_s ? FormatNumber(*p.speed_sigma_m_s, 12) : "");
     if (record) o << "," << p.record;

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "io/internal/checks.h"
 #include "io/internal/text.h"
 #include "io/units.h"
@@ -83,7 +84,7 @@ void CheckRecord(Record& record, const std::string& shown_as) {
     if (c.samples.empty()) throw Error(where + ": no samples");
     internal::CheckTimeBase(file, c);
     if (!std::isfinite(c.t0_s))
-      throw Error(where + ": start time t0_s = " + internal::Exact(c.t0_s) + " is not finite");
+      throw Error(where + ": start time t0_s = " + FormatShortest(c.t0_s) + " is not finite");
   }
   // A non-finite sample: the record's only channels with them are an error; beside good
   // channels they are left out with a warning (asammdf's ASAP2 demo: one -Inf in a channel
@@ -97,7 +98,7 @@ void CheckRecord(Record& record, const std::string& shown_as) {
                       (std::isnan(c.samples[k]) ? "NaN"
                        : c.samples[k] > 0       ? "+Inf"
                                                 : "-Inf") +
-                      " (t = " + internal::Exact(c.t0_s + static_cast<double>(k) * c.dt_s) +
+                      " (t = " + FormatShortest(c.t0_s + static_cast<double>(k) * c.dt_s) +
                       " s); expected finite samples");
         record.attributes["dropped_channels"][c.name] = bad.back();
         break;
@@ -162,8 +163,8 @@ void CheckTimeBase(const std::string& file, const Channel& c) {
     std::string from;
     if (auto it = c.attributes.find("time_base_from"); it != c.attributes.end() && it->is_string())
       from = " (from the file's " + it->get<std::string>() + ")";
-    throw Error(where + ": sample interval dt_s = " + internal::Exact(c.dt_s) + " s" + from +
-                ", a rate of " + internal::Exact(rate) +
+    throw Error(where + ": sample interval dt_s = " + FormatShortest(c.dt_s) + " s" + from +
+                ", a rate of " + FormatShortest(rate) +
                 " Hz; expected a rate between 1e-06 and 1e+12 Hz (give the rate with --rate-Hz)");
   }
 }
@@ -196,10 +197,10 @@ void ClipScanner::Close() {
   if (run_ >= min_run_) {
     ++runs_;
     if (warnings_.size() < 10)
-      warnings_.push_back(file_ + ": channel \"" + channel_ +
-                          "\": gauge clipping: " + std::to_string(run_) + " samples from sample " +
-                          std::to_string(run_start_) + " pinned at value " + Exact(run_value_) +
-                          " m (gauge range +-" + Exact(range_) + " m)");
+      warnings_.push_back(
+          file_ + ": channel \"" + channel_ + "\": gauge clipping: " + std::to_string(run_) +
+          " samples from sample " + std::to_string(run_start_) + " pinned at value " +
+          FormatShortest(run_value_) + " m (gauge range +-" + FormatShortest(range_) + " m)");
   }
   run_ = 0;
 }

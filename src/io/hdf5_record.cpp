@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/provenance.h"
 #include "io/atomic_file.h"
 #include "io/format.h"
@@ -27,8 +28,6 @@
 namespace roughvib::io {
 
 namespace {
-
-using internal::Exact;
 
 using Id = internal::Hdf5Id;
 
@@ -644,10 +643,10 @@ void CheckAttributes(hid_t obj, const std::string& p, const nlohmann::json& spec
     } else {
       const auto v = AttrNumber(obj, aname.c_str());
       if (v && aspec.contains("const") && aspec["const"].get<double>() != *v)
-        problems.Add(
-            p, "attribute " + aname + " = " + Exact(*v) + ", expected " + aspec["const"].dump());
+        problems.Add(p, "attribute " + aname + " = " + FormatShortest(*v) + ", expected " +
+                            aspec["const"].dump());
       if (v && aspec.value("positive", false) && !(*v > 0))
-        problems.Add(p, "attribute " + aname + " = " + Exact(*v) + ", expected > 0");
+        problems.Add(p, "attribute " + aname + " = " + FormatShortest(*v) + ", expected > 0");
     }
   }
 }

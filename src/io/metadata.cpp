@@ -4,13 +4,12 @@
 #include <optional>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "io/internal/text.h"
 
 namespace roughvib::io {
 
 namespace {
-
-using internal::Exact;
 
 struct NumericKey {
   const char* key;
@@ -83,11 +82,12 @@ void SetMetadata(Record& record, std::string_view raw_key, std::string_view raw_
     // campaign manifest's rule, Above(0)), except a sensitivity, which carries a polarity.
     const bool signed_ok = key == "gauge_sensitivity_V_per_m";
     if (signed_ok ? v == 0 : !(v > 0))
-      throw Error(where + ": " + std::string(key) + " = " + Exact(v) + ": must be " +
+      throw Error(where + ": " + std::string(key) + " = " + FormatShortest(v) + ": must be " +
                   (signed_ok ? "nonzero" : "> 0"));
     std::optional<double>& f = n.field(record);
     if (f && *f != v) {
-      if (conflict == MetadataConflict::kError) Conflict(where, key, Exact(*f), Exact(v));
+      if (conflict == MetadataConflict::kError)
+        Conflict(where, key, FormatShortest(*f), FormatShortest(v));
       NoteOverride(record, key, *f, where);
     }
     f = v;

@@ -8,31 +8,25 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace roughvib::io {
 
 namespace {
-
-// Shortest representation that reads back to the same double (what the file most likely said).
-std::string Num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // `row` names a CSV line ("line 7") or an HDF5 index ("index 6").
 void Check(ProfileTrace& p, const std::vector<std::string>& row, const ProfileReadOptions& o) {
   const size_t n = p.position_m.size();
   for (size_t k = 0; k < n; ++k) {
     if (!std::isfinite(p.position_m[k]))
-      throw Error(p.source + ": " + row[k] + ": position_m = " + Num(p.position_m[k]) +
+      throw Error(p.source + ": " + row[k] + ": position_m = " + FormatShortest(p.position_m[k]) +
                   " is not a finite number");
     if (!std::isfinite(p.height_m[k]))
-      throw Error(p.source + ": " + row[k] + ": height_m = " + Num(p.height_m[k]) +
+      throw Error(p.source + ": " + row[k] + ": height_m = " + FormatShortest(p.height_m[k]) +
                   " is not a finite number");
     if (k > 0 && !(p.position_m[k] > p.position_m[k - 1]))
-      throw Error(p.source + ": " + row[k] + ": position_m = " + Num(p.position_m[k]) +
-                  " does not increase (previous " + Num(p.position_m[k - 1]) +
+      throw Error(p.source + ": " + row[k] + ": position_m = " + FormatShortest(p.position_m[k]) +
+                  " does not increase (previous " + FormatShortest(p.position_m[k - 1]) +
                   "); positions must be strictly increasing");
   }
   if (static_cast<int>(n) < o.min_points)
@@ -42,8 +36,9 @@ void Check(ProfileTrace& p, const std::vector<std::string>& row, const ProfileRe
   for (size_t k = 1; k < n; ++k) {
     const double d = p.position_m[k] - p.position_m[k - 1];
     if (std::fabs(d - p.spacing_m) > o.spacing_tolerance * p.spacing_m)
-      throw Error(p.source + ": " + row[k] + ": spacing " + Num(d) + " m differs from the mean " +
-                  Num(p.spacing_m) + " m by more than " + Num(o.spacing_tolerance) +
+      throw Error(p.source + ": " + row[k] + ": spacing " + FormatShortest(d) +
+                  " m differs from the mean " + FormatShortest(p.spacing_m) + " m by more than " +
+                  FormatShortest(o.spacing_tolerance) +
                   " relative; the profile must be sampled uniformly");
   }
 }

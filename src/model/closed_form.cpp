@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/format.h"
+#include "common/json_optional.h"
 #include "common/root_finding.h"
 
 namespace roughvib::model {
@@ -166,22 +168,17 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
     }
     // The small-angle forms are off by about phi^2/2 relative; say so when that exceeds 1%.
     if (*sol.phi_E_rad > 0.1 && r.phi_E_small_angle_rad) {
-      std::ostringstream s;
-      s.precision(4);
-      s << "rocking angle phi_E = " << *sol.phi_E_rad
-        << " rad is not small: Eqs. (22)-(28) (small-angle) differ from the exact Eq. (21) "
-           "solution (phi_E small-angle = "
-        << *r.phi_E_small_angle_rad << " rad)";
-      r.warnings.push_back(s.str());
+      r.warnings.push_back("rocking angle phi_E = " + FormatNumber(*sol.phi_E_rad, 4) +
+                           " rad is not small: Eqs. (22)-(28) (small-angle) differ from the exact "
+                           "Eq. (21) solution (phi_E small-angle = " +
+                           FormatNumber(*r.phi_E_small_angle_rad, 4) + " rad)");
     }
   }
   if (r.regime == Regime::kSteadyBouncing && r.phi_E_rad && *r.phi_E_rad > kLargeRockingAngle_rad) {
     r.regime = Regime::kLargeRocking;
-    std::ostringstream s;
-    s.precision(4);
-    s << "the symmetric rocking orbit of Eq. (21) needs phi_E = " << *r.phi_E_rad
-      << " rad > pi/4; the small-angle results (22)-(28) do not apply";
-    r.regime_reason = s.str();
+    r.regime_reason =
+        "the symmetric rocking orbit of Eq. (21) needs phi_E = " + FormatNumber(*r.phi_E_rad, 4) +
+        " rad > pi/4; the small-angle results (22)-(28) do not apply";
     r.phi_E_small_angle_rad.reset();
     r.xdot_E_rocking_m_s.reset();
     r.phidot_E_rad_s.reset();
@@ -201,9 +198,6 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
 }
 
 nlohmann::json ToJson(const ClosedFormResult& r) {
-  auto opt = [](const std::optional<double>& v) -> nlohmann::json {
-    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  };
   nlohmann::json j;
   j["inputs"] = {{"mass_kg", r.inputs.mass_kg},
                  {"load_N", r.inputs.load_N},
@@ -220,21 +214,21 @@ nlohmann::json ToJson(const ClosedFormResult& r) {
   j["v_v_m_s"] = r.v_v_m_s;
   j["K_eps"] = r.K_eps;
   j["K_lr"] = r.K_lr;
-  j["xdot_E_m_s"] = opt(r.xdot_E_m_s);
-  j["impulse_N_s"] = opt(r.impulse_N_s);
-  j["bounce_height_m"] = opt(r.bounce_height_m);
-  j["f_b_Hz"] = opt(r.f_b_Hz);
-  j["phi_E_rad"] = opt(r.phi_E_rad);
+  j["xdot_E_m_s"] = JsonOrNull(r.xdot_E_m_s);
+  j["impulse_N_s"] = JsonOrNull(r.impulse_N_s);
+  j["bounce_height_m"] = JsonOrNull(r.bounce_height_m);
+  j["f_b_Hz"] = JsonOrNull(r.f_b_Hz);
+  j["phi_E_rad"] = JsonOrNull(r.phi_E_rad);
   j["phi_E_roots_rad"] = r.phi_E_roots_rad;
-  j["phi_E_small_angle_rad"] = opt(r.phi_E_small_angle_rad);
-  j["xdot_E_rocking_m_s"] = opt(r.xdot_E_rocking_m_s);
-  j["phidot_E_rad_s"] = opt(r.phidot_E_rad_s);
-  j["f_c_Hz"] = opt(r.f_c_Hz);
-  j["f_m_Hz"] = opt(r.f_m_Hz);
-  j["xdot_E_rocking_exact_m_s"] = opt(r.xdot_E_rocking_exact_m_s);
-  j["phidot_E_exact_rad_s"] = opt(r.phidot_E_exact_rad_s);
-  j["f_c_exact_Hz"] = opt(r.f_c_exact_Hz);
-  j["x0_m"] = opt(r.x0_m);
+  j["phi_E_small_angle_rad"] = JsonOrNull(r.phi_E_small_angle_rad);
+  j["xdot_E_rocking_m_s"] = JsonOrNull(r.xdot_E_rocking_m_s);
+  j["phidot_E_rad_s"] = JsonOrNull(r.phidot_E_rad_s);
+  j["f_c_Hz"] = JsonOrNull(r.f_c_Hz);
+  j["f_m_Hz"] = JsonOrNull(r.f_m_Hz);
+  j["xdot_E_rocking_exact_m_s"] = JsonOrNull(r.xdot_E_rocking_exact_m_s);
+  j["phidot_E_exact_rad_s"] = JsonOrNull(r.phidot_E_exact_rad_s);
+  j["f_c_exact_Hz"] = JsonOrNull(r.f_c_exact_Hz);
+  j["x0_m"] = JsonOrNull(r.x0_m);
   return j;
 }
 

@@ -24,8 +24,8 @@ using internal::Esc;
 using internal::Figure;
 using internal::IsMainPeak;
 using internal::kColors;
+using internal::kNa;
 using internal::LegendEntry;
-using internal::Num;
 using internal::NumInterval;
 using internal::Plot;
 using internal::Range;
@@ -74,12 +74,13 @@ const fit::FitResult* Converged(const std::optional<fit::FitResult>& f) {
 
 // A table cell's number, or a dash when there is none.
 std::string OrDash(const std::optional<double>& v, int significant) {
-  return v ? Num(*v, significant) : std::string("&mdash;");
+  return v ? FormatNumber(*v, significant, kNa) : std::string("&mdash;");
 }
 
 // "value &plusmn; sigma" (sigma when known), or a dash when there is no value.
 std::string WithSigma(const std::optional<double>& v, const std::optional<double>& sigma) {
-  return v ? Num(*v, 5) + (sigma ? " &plusmn; " + Num(*sigma, 2) : "") : std::string("&mdash;");
+  return v ? FormatNumber(*v, 5, kNa) + (sigma ? " &plusmn; " + FormatNumber(*sigma, 2, kNa) : "")
+           : std::string("&mdash;");
 }
 
 // Peaks and ridges at a spindle order are labelled "order-K" (signal/orders.cpp).
@@ -127,7 +128,7 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
                     Esc(p.name == "xi_deg" ? "sawtooth angle xi"
                         : p.name == "eps"  ? "restitution eps"
                                            : p.name) +
-                    " = " + (interval ? e.Value(p.value) : Num(p.value, 4)) +
+                    " = " + (interval ? e.Value(p.value) : FormatNumber(p.value, 4, kNa)) +
                     (p.unit.empty() ? "" : " " + Esc(p.unit)) + (lead ? "</b>" : "");
     if (!p.identifiable)
       s += " (not identifiable on its own)";
@@ -139,7 +140,8 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
   std::vector<std::string> fixed;
   for (const auto& p : F.parameters)
     if (p.role == fit::ParameterEstimate::Role::kFixed && (p.name == "eps" || p.name == "xi_deg"))
-      fixed.push_back(p.name + " = " + Num(p.value, 4) + (p.unit.empty() ? "" : " " + p.unit));
+      fixed.push_back(p.name + " = " + FormatNumber(p.value, 4, kNa) +
+                      (p.unit.empty() ? "" : " " + p.unit));
   if (!fixed.empty()) {
     h << ", with ";
     for (std::size_t i = 0; i < fixed.size(); ++i) h << (i ? ", " : "") << Esc(fixed[i]);
@@ -149,7 +151,7 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
   if (F.kappa.available) {
     const auto e = NumInterval(F.kappa.ci95.lo, F.kappa.ci95.hi, 4);
     h << " The launch-velocity ratio " << (lead ? "<b>" : "") << "kappa = xdot_E / v_s = "
-      << (F.kappa.ci95.valid ? e.Value(F.kappa.value) : Num(F.kappa.value, 4))
+      << (F.kappa.ci95.valid ? e.Value(F.kappa.value) : FormatNumber(F.kappa.value, 4, kNa))
       << (lead ? "</b>" : "");
     if (F.kappa.ci95.valid) h << " (95% interval " << e.lo << " to " << e.hi << ")";
     h << ".";
@@ -167,7 +169,7 @@ void FrequencyLawText(std::ostringstream& h, const Campaign& c, const fit::FitRe
   h << "<p id=\"frequency-law\">Frequency law: <b>f = C' F / v_s with C' = " << e.Value(law.c_prime)
     << " Hz&middot;(m/s)/N</b> (95% interval " << e.lo << " to " << e.hi
     << "), i.e. f m v_s / F = " << k.Value(law.c) << " (" << k.lo << " to " << k.hi
-    << ") for this slider (m = " << Num(*c.slider.mass_kg, 4)
+    << ") for this slider (m = " << FormatNumber(*c.slider.mass_kg, 4, kNa)
     << " kg; Eq. (40): f m v_s / F = K_lr / (4 kappa))"
     << (corrected ? ". It holds for the measured frequencies divided by the simulator's departure "
                     "from Eq. (40) at each "
@@ -190,10 +192,10 @@ void MeaningAndGoodness(std::ostringstream& h, const fit::FitResult& F, std::siz
   for (const auto& p : F.residuals) rms += p.residual_Hz * p.residual_Hz, ++n;
   rms = n ? std::sqrt(rms / n) : 0;
   h << "<p>How well the model explains the data: " << in_fit
-    << " operating points fitted, RMS residual " << Num(rms, 3) << " Hz, chi-square "
-    << Num(F.chi2_data, 4) << " for " << F.dof << " degrees of freedom";
+    << " operating points fitted, RMS residual " << FormatNumber(rms, 3, kNa) << " Hz, chi-square "
+    << FormatNumber(F.chi2_data, 4, kNa) << " for " << F.dof << " degrees of freedom";
   if (F.p_value)
-    h << " (p = " << Num(*F.p_value, 3)
+    h << " (p = " << FormatNumber(*F.p_value, 3, kNa)
       << (*F.p_value < 0.01 ? ": the scatter is larger than the peak uncertainties explain" : "")
       << ")";
   h << ".</p>\n";
@@ -209,7 +211,7 @@ void CorrectedFit(std::ostringstream& h, const CampaignResult& R, const fit::Fit
     << R.corrected_iterations
     << " rounds of the two-contact sawtooth simulator at the fitted parameters). Eq. (40) alone is "
        "off by "
-    << Num(100 * (F.kappa.value / C.kappa.value - 1), 3)
+    << FormatNumber(100 * (F.kappa.value / C.kappa.value - 1), 3, kNa)
     << "% in kappa here: the simulated bounce departs from the closed form (paper Table 2: up to "
        "20%).</p>\n";
 }
@@ -221,11 +223,12 @@ void TruthCheck(std::ostringstream& h, const Campaign& c, const fit::FitResult& 
   auto verdict = [&](const fit::FitResult& f) {
     const bool inside = f.kappa.ci95.valid && tk >= f.kappa.ci95.lo && tk <= f.kappa.ci95.hi;
     return std::string(inside ? "inside" : "<b>outside</b>") +
-           " its 95% interval (fitted/true = " + Num(f.kappa.value / tk, 5) + ")";
+           " its 95% interval (fitted/true = " + FormatNumber(f.kappa.value / tk, 5, kNa) + ")";
   };
-  h << "<p>Synthetic campaign: the generator's true kappa is " << Num(tk, 5)
-    << " (eps = " << Num(c.truth.value("eps", 0.0), 4)
-    << ", xi = " << Num(c.truth.value("xi_deg", 0.0), 4) << " deg): closed-form fit " << verdict(F);
+  h << "<p>Synthetic campaign: the generator's true kappa is " << FormatNumber(tk, 5, kNa)
+    << " (eps = " << FormatNumber(c.truth.value("eps", 0.0), 4, kNa)
+    << ", xi = " << FormatNumber(c.truth.value("xi_deg", 0.0), 4, kNa) << " deg): closed-form fit "
+    << verdict(F);
   if (C) h << "; simulator-corrected fit " << verdict(*C);
   h << ".</p>\n";
 }
@@ -249,8 +252,9 @@ void RoughSummary(std::ostringstream& h, const CampaignResult& R) {
     h << Esc(R.rough_message) << ".</p>\n";
   else
     h << R.rough_run - R.rough_failed << " of " << R.rough_run << " points predicted"
-      << (n ? "; the maximum of the mean |Xdot| spectrum is " + Num(sum / n, 3) +
-                  " times the measured peak on average (" + Num(lo, 3) + " to " + Num(hi, 3) + ")"
+      << (n ? "; the maximum of the mean |Xdot| spectrum is " + FormatNumber(sum / n, 3, kNa) +
+                  " times the measured peak on average (" + FormatNumber(lo, 3, kNa) + " to " +
+                  FormatNumber(hi, 3, kNa) + ")"
             : std::string())
       << (R.rough_failed ? "; the others ended outside the bouncing regime (see the warnings)" : "")
       << ".</p>\n";
@@ -321,7 +325,8 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
          "roughness-induced; never taken as the main peak): ";
     for (std::size_t i = 0; i < R.structural_lines.size(); ++i) {
       const auto& l = R.structural_lines[i];
-      h << (i ? ", " : "") << Num(l.frequency_Hz, 6) << " Hz (" << l.files.size() << " recordings)";
+      h << (i ? ", " : "") << FormatNumber(l.frequency_Hz, 6, kNa) << " Hz (" << l.files.size()
+        << " recordings)";
     }
     h << ".</p>\n";
   }
@@ -343,16 +348,16 @@ std::string ParamRow(const fit::ParameterEstimate& p) {
                                           (p.ci95.hi_open ? " (open)" : "")
                                     : "&mdash;";
   return "<tr><td>" + Esc(p.name) + "</td><td>" + RoleName(p.role) + "</td><td>" +
-         (interval ? e.Value(p.value) : Num(p.value, 6)) + " " + Esc(p.unit) + "</td><td>" + ci +
-         "</td><td>" + (fixed ? std::string("&mdash;") : OrDash(p.stderr_, 3)) + "</td><td>" +
-         Esc(p.conditional_on) + "</td></tr>\n";
+         (interval ? e.Value(p.value) : FormatNumber(p.value, 6, kNa)) + " " + Esc(p.unit) +
+         "</td><td>" + ci + "</td><td>" + (fixed ? std::string("&mdash;") : OrDash(p.stderr_, 3)) +
+         "</td><td>" + Esc(p.conditional_on) + "</td></tr>\n";
 }
 
 // kappa's row; its standard error only when `with_stderr` (the corrected fit's row leaves it out).
 std::string KappaRow(const std::string& name, const fit::DerivedEstimate& k, bool with_stderr) {
   const auto e = NumInterval(k.ci95.lo, k.ci95.hi, 5);
   return "<tr><td>" + name + "</td><td>derived</td><td>" +
-         (k.ci95.valid ? e.Value(k.value) : Num(k.value, 6)) + "</td><td>" +
+         (k.ci95.valid ? e.Value(k.value) : FormatNumber(k.value, 6, kNa)) + "</td><td>" +
          (k.ci95.valid ? e.lo + " &ndash; " + e.hi : "&mdash;") + "</td><td>" +
          (with_stderr ? OrDash(k.stderr_, 3) : "&mdash;") + "</td><td></td></tr>\n";
 }
@@ -476,17 +481,18 @@ void FrequencyPlot(std::ostringstream& h, const CampaignResult& R, bool vs_load)
   if (c.simulate.rough) legend.push_back({"rough-surface ensemble (95% bar)", kColors[2]});
   pl.Legend(legend);
   h << (vs_load ? "<h2>Frequency versus load</h2>\n" : "<h2>Frequency versus speed</h2>\n");
-  h << Figure(vs_load ? "freq-vs-load" : "freq-vs-speed", pl.Svg(),
-              std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " +
-                                        Num(fixed_other, 4) + " m/s (cf. paper Fig. 14)"
-                                  : "Main roughness-induced peak versus sliding speed at F = " +
-                                        Num(fixed_other, 4) + " N (cf. paper Fig. 15)") +
-                  ", with the fitted closed form, its 95% band (from the kappa interval) and the "
-                  "two-contact sawtooth "
-                  "simulator at the fitted parameters" +
-                  (c.simulate.rough ? "; triangles: rough-surface ensembles (maximum of the mean "
-                                      "|Xdot| spectrum, 95% bar)."
-                                    : "."));
+  h << Figure(
+      vs_load ? "freq-vs-load" : "freq-vs-speed", pl.Svg(),
+      std::string(vs_load ? "Main roughness-induced peak versus load at v_s = " +
+                                FormatNumber(fixed_other, 4, kNa) + " m/s (cf. paper Fig. 14)"
+                          : "Main roughness-induced peak versus sliding speed at F = " +
+                                FormatNumber(fixed_other, 4, kNa) + " N (cf. paper Fig. 15)") +
+          ", with the fitted closed form, its 95% band (from the kappa interval) and the "
+          "two-contact sawtooth "
+          "simulator at the fitted parameters" +
+          (c.simulate.rough ? "; triangles: rough-surface ensembles (maximum of the mean "
+                              "|Xdot| spectrum, 95% bar)."
+                            : "."));
 }
 
 // ---- Residuals and measured versus predicted.
@@ -605,8 +611,8 @@ void EpsXiCurve(std::ostringstream& h, const CampaignResult& R) {
   using Role = fit::ParameterEstimate::Role;
   const bool eps_fixed = eps && eps->role == Role::kFixed,
              xi_fixed = xi && xi->role == Role::kFixed;
-  std::string held = eps_fixed  ? "eps held fixed at " + Num(eps->value, 4)
-                     : xi_fixed ? "xi held fixed at " + Num(xi->value, 4) + " deg"
+  std::string held = eps_fixed  ? "eps held fixed at " + FormatNumber(eps->value, 4, kNa)
+                     : xi_fixed ? "xi held fixed at " + FormatNumber(xi->value, 4, kNa) + " deg"
                                 : "";
   if (eps && xi) {
     pl.Point(eps->value, xi->value, 0, kColors[1]);
@@ -673,8 +679,9 @@ void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
        "f / d ln rpm</th></tr>\n";
   for (std::size_t i = 0; i < r.ridges.size(); ++i)
     h << "<tr><td>" << i << "</td><td>" << Esc(r.ridges[i].label) << "</td><td>"
-      << Num(r.ridges[i].mean_frequency_Hz, 5) << "</td><td>" << Num(r.ridges[i].slope, 3)
-      << " &plusmn; " << Num(r.ridges[i].slope_sigma, 2) << "</td></tr>\n";
+      << FormatNumber(r.ridges[i].mean_frequency_Hz, 5, kNa) << "</td><td>"
+      << FormatNumber(r.ridges[i].slope, 3, kNa) << " &plusmn; "
+      << FormatNumber(r.ridges[i].slope_sigma, 2, kNa) << "</td></tr>\n";
   h << "</table>\n";
 }
 
@@ -692,11 +699,11 @@ void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R) {
     << "<th>residual [Hz]</th><th>series</th></tr>\n";
   for (std::size_t i = 0; i < R.points.size(); ++i) {
     const auto& p = R.points[i];
-    h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>" << Num(p.load_N, 4)
-      << "</td><td>" << Num(p.speed_m_s, 4) << "</td><td>" << OrDash(p.main_peak_Hz, 6)
-      << "</td><td>" << OrDash(p.main_peak_sigma_Hz, 3) << "</td><td>"
-      << OrDash(p.predicted_closed_form_Hz, 6) << "</td><td>" << OrDash(p.predicted_sim_Hz, 6)
-      << "</td><td>";
+    h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>"
+      << FormatNumber(p.load_N, 4, kNa) << "</td><td>" << FormatNumber(p.speed_m_s, 4, kNa)
+      << "</td><td>" << OrDash(p.main_peak_Hz, 6) << "</td><td>" << OrDash(p.main_peak_sigma_Hz, 3)
+      << "</td><td>" << OrDash(p.predicted_closed_form_Hz, 6) << "</td><td>"
+      << OrDash(p.predicted_sim_Hz, 6) << "</td><td>";
     if (rough) h << WithSigma(p.predicted_rough_Hz, p.predicted_rough_sigma_Hz) << "</td><td>";
     if (worn)
       h << WithSigma(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz) << "</td><td>";
@@ -727,9 +734,9 @@ void RecordingsTable(std::ostringstream& h, const CampaignResult& R) {
     std::string filled;
     for (const auto& f : r.filled) filled += (filled.empty() ? "" : "; ") + f;
     h << "<tr><td>" << Esc(r.file) << "</td><td>" << Esc(r.format) << "</td><td>" << Esc(r.channel)
-      << "</td><td>" << r.samples << "</td><td>" << Num(r.sample_rate_Hz, 6) << "</td><td>"
-      << Num(r.duration_s, 4) << "</td><td>"
-      << (r.spindle_rpm ? Num(*r.spindle_rpm, 5)
+      << "</td><td>" << r.samples << "</td><td>" << FormatNumber(r.sample_rate_Hz, 6, kNa)
+      << "</td><td>" << FormatNumber(r.duration_s, 4, kNa) << "</td><td>"
+      << (r.spindle_rpm ? FormatNumber(*r.spindle_rpm, 5, kNa)
                         : std::string(r.mode == signal::kModeRunUp ? "channel" : "&mdash;"))
       << "</td><td>" << r.mode << "</td><td>" << r.peaks.size() << "</td><td>" << Esc(filled)
       << "</td><td>" << (r.from_cache ? "reused" : "analysed") << "</td></tr>\n";
@@ -781,7 +788,7 @@ std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
     const bool main = IsMainPeak(r, *p);
     const char* col = main ? kColors[1] : IsOrderLabel(p->label) ? kColors[0] : kColors[4];
     sp.VMark(p->frequency_Hz, col,
-             main                     ? "main " + Num(p->frequency_Hz, 4) + " Hz"
+             main                     ? "main " + FormatNumber(p->frequency_Hz, 4, kNa) + " Hz"
              : IsOrderLabel(p->label) ? "K=" + std::to_string(p->order)
                                       : "");
   }
@@ -800,10 +807,11 @@ std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
 void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r) {
   if (r.excerpt_t_s.empty() || r.spectrum_Hz.empty()) return;
   const std::string cap =
-      Esc(r.file) + ": F = " + Num(r.load_N, 4) + " N, v_s = " + Num(r.speed_m_s, 4) + " m/s" +
-      (r.spindle_rpm ? ", spindle " + Num(*r.spindle_rpm, 5) + " rpm" : "") + ". " +
-      (r.main_peak ? "Main peak " + Num(r.main_peak->frequency_Hz, 6) + " &plusmn; " +
-                         Num(r.main_peak->frequency_sigma_Hz, 2) + " Hz."
+      Esc(r.file) + ": F = " + FormatNumber(r.load_N, 4, kNa) +
+      " N, v_s = " + FormatNumber(r.speed_m_s, 4, kNa) + " m/s" +
+      (r.spindle_rpm ? ", spindle " + FormatNumber(*r.spindle_rpm, 5, kNa) + " rpm" : "") + ". " +
+      (r.main_peak ? "Main peak " + FormatNumber(r.main_peak->frequency_Hz, 6, kNa) + " &plusmn; " +
+                         FormatNumber(r.main_peak->frequency_sigma_Hz, 2, kNa) + " Hz."
                    : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
       (r.clipped ? " The gauge clipped." : "");
   h << "<h3>" << Esc(r.file) << "</h3>\n"
@@ -812,7 +820,8 @@ void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r
               "Amplitude spectrum (" + Esc(signal::WindowName(c.analysis.window)) +
                   " window) with the peaks found; shaded: the "
                   "analysis band " +
-                  Num(c.analysis.band_lo_Hz, 4) + "-" + Num(c.analysis.band_hi_Hz, 4) +
+                  FormatNumber(c.analysis.band_lo_Hz, 4, kNa) + "-" +
+                  FormatNumber(c.analysis.band_hi_Hz, 4, kNa) +
                   " Hz, where the roughness-induced peak is sought; faint blue: spindle orders "
                   "without a peak. " +
                   cap);
@@ -823,7 +832,8 @@ void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r
 void RunAndTimings(std::ostringstream& h, const CampaignResult& R) {
   h << "<h2>Run</h2>\n<table id=\"timings\"><tr><th>stage</th><th>wall time [s]</th></tr>\n";
   for (const auto& s : R.stages)
-    h << "<tr><td>" << Esc(s.stage) << "</td><td>" << Num(s.seconds, 3) << "</td></tr>\n";
+    h << "<tr><td>" << Esc(s.stage) << "</td><td>" << FormatNumber(s.seconds, 3, kNa)
+      << "</td></tr>\n";
   h << "</table>\n<p class=\"muted\">Cache: " << R.reused << " record(s) reused, " << R.analysed
     << " analysed. Outputs: summary.json, series.csv, peaks.csv, results.h5 "
        "(data_schema/results.md), this page.</p>\n";

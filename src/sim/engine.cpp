@@ -4,6 +4,7 @@
 
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/json_optional.h"
 #include "model/closed_form.h"
 #include "sim/internal/contact_models.h"
 #include "sim/rough.h"
@@ -111,9 +112,6 @@ SimulationResult Simulate(const Scene& scene, const SimulateOptions& options) {
 }
 
 nlohmann::json ToJson(const SimulationSummary& s) {
-  auto opt = [](const std::optional<double>& v) {
-    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  };
   nlohmann::json sizes = nlohmann::json::object();
   for (const auto& [k, v] : s.lcp_sizes) sizes[std::to_string(k)] = v;
   nlohmann::json j = {{"regime", RegimeName(s.regime)},
@@ -125,8 +123,8 @@ nlohmann::json ToJson(const SimulationSummary& s) {
                       {"max_contact_gap_m", s.max_contact_gap_m},
                       {"wall_s", s.wall_s},
                       {"simulated_s", s.simulated_s},
-                      {"impact_period_s", opt(s.impact_period_s)},
-                      {"xdot_E_m_s", opt(s.xdot_E_m_s)},
+                      {"impact_period_s", JsonOrNull(s.impact_period_s)},
+                      {"xdot_E_m_s", JsonOrNull(s.xdot_E_m_s)},
                       {"periodic", s.periodic},
                       {"built", s.built},
                       {"lcp_sizes", sizes},

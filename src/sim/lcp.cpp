@@ -35,17 +35,12 @@
 
 #include "common/binding.h"
 #include "common/errors.h"
+#include "common/format.h"
 #include "sim/internal/lexico_ratio.h"
 
 namespace roughvib::sim {
 
 namespace {
-
-std::string Str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 // w = M z + q summed over the non-zero z_j only: O(n nnz(z)) instead of O(n^2) (impacts
 // have few active contacts). The one evaluation used by the solver and by LcpResidual.
@@ -201,8 +196,9 @@ class Lemke {
       if (!(r.residual <= o_.tolerance)) {
         r.status = LcpStatus::kInaccurate;
         r.message = "Lemke terminated after " + std::to_string(r.pivots) +
-                    " pivots but the residual " + Str(r.residual) + " exceeds the tolerance " +
-                    Str(o_.tolerance) + " even after refactorising the basis (ill-conditioned)";
+                    " pivots but the residual " + FormatNumber(r.residual) +
+                    " exceeds the tolerance " + FormatNumber(o_.tolerance) +
+                    " even after refactorising the basis (ill-conditioned)";
       }
     }
     return r;
@@ -431,13 +427,15 @@ std::string LcpOptions::Validate(Eigen::Index n) const {
     return "LcpOptions.max_pivots = " + std::to_string(*max_pivots) +
            " must be >= 1 (absent: 50 n + 100)";
   if (!(tolerance > 0) || !std::isfinite(tolerance))
-    return "LcpOptions.tolerance = " + Str(tolerance) + " must be finite and > 0";
+    return "LcpOptions.tolerance = " + FormatNumber(tolerance) + " must be finite and > 0";
   if (!(pivot_tolerance > 0 && pivot_tolerance <= 1e-3))
-    return "LcpOptions.pivot_tolerance = " + Str(pivot_tolerance) + " must lie in (0, 1e-3]";
+    return "LcpOptions.pivot_tolerance = " + FormatNumber(pivot_tolerance) +
+           " must lie in (0, 1e-3]";
   if (!(tie_tolerance > 0 && tie_tolerance <= 1e-3))
-    return "LcpOptions.tie_tolerance = " + Str(tie_tolerance) + " must lie in (0, 1e-3]";
+    return "LcpOptions.tie_tolerance = " + FormatNumber(tie_tolerance) + " must lie in (0, 1e-3]";
   if (!(drift_tolerance > 0 && drift_tolerance <= 1e-3))
-    return "LcpOptions.drift_tolerance = " + Str(drift_tolerance) + " must lie in (0, 1e-3]";
+    return "LcpOptions.drift_tolerance = " + FormatNumber(drift_tolerance) +
+           " must lie in (0, 1e-3]";
   if (refactorization_interval && *refactorization_interval < 1)
     return "LcpOptions.refactorization_interval = " + std::to_string(*refactorization_interval) +
            " must be >= 1 (absent: 20)";
@@ -447,7 +445,7 @@ std::string LcpOptions::Validate(Eigen::Index n) const {
              " entries, the problem has n = " + std::to_string(n);
     for (Eigen::Index i = 0; i < n; ++i)
       if (!(covering(i) > 0) || !std::isfinite(covering(i)))
-        return "LcpOptions.covering[" + std::to_string(i) + "] = " + Str(covering(i)) +
+        return "LcpOptions.covering[" + std::to_string(i) + "] = " + FormatNumber(covering(i)) +
                " must be finite and > 0";
   }
   return {};

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace roughvib::sim {
 
@@ -195,13 +196,12 @@ std::string FormatSiconosLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q,
     throw Error("FormatSiconosLcp: M is " + std::to_string(M.rows()) + " x " +
                 std::to_string(M.cols()) + ", q has " + std::to_string(n) + " entries");
   std::ostringstream s;
-  s.precision(17);
   s << n << "\n0\n" << n << "\n" << n << "\n" << n << "\t" << n << "\n";
   for (Eigen::Index j = 0; j < n; ++j) {  // one column of M per line
-    for (Eigen::Index i = 0; i < n; ++i) s << (i ? " " : "") << M(i, j);
+    for (Eigen::Index i = 0; i < n; ++i) s << (i ? " " : "") << FormatExact(M(i, j));
     s << "\n";
   }
-  for (Eigen::Index i = 0; i < n; ++i) s << (i ? " " : "") << q(i);
+  for (Eigen::Index i = 0; i < n; ++i) s << (i ? " " : "") << FormatExact(q(i));
   s << "\n";
   if (!comment.empty()) s << "\n" << comment << "\n";
   return s.str();

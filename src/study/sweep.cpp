@@ -10,6 +10,7 @@
 
 #include "common/binding.h"
 #include "common/errors.h"
+#include "common/json_optional.h"
 #include "common/parallel.h"
 #include "io/atomic_file.h"
 #include "io/hdf5_tree.h"
@@ -132,16 +133,13 @@ SweepSpec ReadSweep(const std::string& path) {
 }
 
 nlohmann::json SweepPoint::ToJson() const {
-  auto opt = [](const std::optional<double>& v) {
-    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  };
   return {{"index", index},
           {"overrides", overrides},
           {"regime", regime},
           {"impacts", impacts},
           {"max_penetration_m", max_penetration_m},
-          {"impact_period_s", opt(impact_period_s)},
-          {"xdot_E_m_s", opt(xdot_E_m_s)},
+          {"impact_period_s", JsonOrNull(impact_period_s)},
+          {"xdot_E_m_s", JsonOrNull(xdot_E_m_s)},
           {"peaks_xdot_Hz", peaks_xdot_Hz},
           {"peaks_phidot_Hz", peaks_phidot_Hz},
           {"wall_s", wall_s},
@@ -150,17 +148,14 @@ nlohmann::json SweepPoint::ToJson() const {
 }
 
 SweepPoint SweepPoint::FromJson(const nlohmann::json& j) {
-  auto opt = [](const nlohmann::json& v) {
-    return v.is_null() ? std::optional<double>() : v.get<double>();
-  };
   SweepPoint p;
   p.index = j.at("index");
   p.overrides = j.at("overrides").get<std::vector<std::string>>();
   p.regime = j.at("regime");
   p.impacts = j.at("impacts");
   p.max_penetration_m = j.at("max_penetration_m");
-  p.impact_period_s = opt(j.at("impact_period_s"));
-  p.xdot_E_m_s = opt(j.at("xdot_E_m_s"));
+  p.impact_period_s = OptionalNumber(j, "impact_period_s");
+  p.xdot_E_m_s = OptionalNumber(j, "xdot_E_m_s");
   p.peaks_xdot_Hz = j.at("peaks_xdot_Hz").get<std::vector<double>>();
   p.peaks_phidot_Hz = j.at("peaks_phidot_Hz").get<std::vector<double>>();
   p.wall_s = j.at("wall_s");

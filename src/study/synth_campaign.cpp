@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/provenance.h"
 #include "io/atomic_file.h"
 #include "io/hdf5_record.h"
@@ -22,13 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
-
-std::string Fmt(double v, int prec = 6) {
-  std::ostringstream os;
-  os.precision(prec);
-  os << v;
-  return os.str();
-}
 
 sim::Scene RigScene(const SynthCampaignOptions& o, double load_N, double speed_m_s,
                     double duration_s) {
@@ -139,7 +133,7 @@ void Write(const SynthCampaignOptions& o, io::Record& r, const std::string& name
   if (clipped > 0)
     r.warnings.push_back(name +
                          ": channel \"displacement\": gauge clipping: " + std::to_string(clipped) +
-                         " samples beyond the range +-" + Fmt(o.gauge_range_m) + " m");
+                         " samples beyond the range +-" + FormatNumber(o.gauge_range_m, 6) + " m");
   io::Hdf5WriteOptions w;
   w.deflate_level = 9;
   w.integer_quantum["displacement"] = o.gauge_resolution_m;
@@ -156,10 +150,12 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     throw Error("synth: sample rate and duration must be > 0");
   if (!(o.gauge_range_m > 0) || !(o.gauge_resolution_m > 0))
     throw Error("synth: --gauge-range-m and --gauge-resolution-m must be > 0 (got " +
-                Fmt(o.gauge_range_m) + " and " + Fmt(o.gauge_resolution_m) + ")");
+                FormatNumber(o.gauge_range_m, 6) + " and " + FormatNumber(o.gauge_resolution_m, 6) +
+                ")");
   if (o.gauge_range_m / o.gauge_resolution_m > 32767)
-    throw Error("synth: range / resolution = " + Fmt(o.gauge_range_m / o.gauge_resolution_m) +
-                " does not fit the 16-bit integer storage");
+    throw Error(
+        "synth: range / resolution = " + FormatNumber(o.gauge_range_m / o.gauge_resolution_m, 6) +
+        " does not fit the 16-bit integer storage");
   const auto t0 = std::chrono::steady_clock::now();
   const ProgressReporter progress(o.progress, "synth");
   fs::create_directories(o.out_dir);
@@ -187,8 +183,8 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
     s.output.channels = {"x"};
     const std::string name = "rec-" + std::string(index < 9 ? "0" : "") +
-                             std::to_string(index + 1) + "-F" + Fmt(p.load_N, 3) + "N-v" +
-                             Fmt(p.speed_m_s, 3) + "ms.h5";
+                             std::to_string(index + 1) + "-F" + FormatNumber(p.load_N, 3) + "N-v" +
+                             FormatNumber(p.speed_m_s, 3) + "ms.h5";
     progress.Note(name + " ...");
     const sim::SimulationResult r = sim::Simulate(s);
     CheckBouncing(r, name);
@@ -205,8 +201,9 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
       e.update({{"load_N", p.load_N}, {"speed_m_s", p.speed_m_s}, {"spindle_rpm", rpm}});
     recs.push_back(e);
     sum.files.push_back(name);
-    sum.lines.push_back(name + ": F = " + Fmt(p.load_N) + " N, v_s = " + Fmt(p.speed_m_s) +
-                        " m/s, spindle " + Fmt(rpm) + " rpm, " + std::to_string(r.summary.impacts) +
+    sum.lines.push_back(name + ": F = " + FormatNumber(p.load_N, 6) +
+                        " N, v_s = " + FormatNumber(p.speed_m_s, 6) + " m/s, spindle " +
+                        FormatNumber(rpm, 6) + " rpm, " + std::to_string(r.summary.impacts) +
                         " impacts, " + std::to_string(g.clipped) + " clipped samples");
     ++index;
   }
@@ -228,7 +225,8 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
                     {"load_N", o.speed_series_load_N},
                     {"speed_m_s", o.load_series_speed_m_s}});
     sum.files.push_back(name);
-    sum.lines.push_back(name + ": slider lifted (no bounce), spindle " + Fmt(o.rpm_low) + " rpm");
+    sum.lines.push_back(name + ": slider lifted (no bounce), spindle " +
+                        FormatNumber(o.rpm_low, 6) + " rpm");
     ++index;
   }
 
@@ -299,10 +297,10 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     const double v_mean = 2 * kPi * 0.5 * (o.rpm_low + o.rpm_high) / 60.0 * radius;
     recs.push_back({{"file", name}, {"speed_m_s", v_mean}});
     sum.files.push_back(name);
-    sum.lines.push_back(name + ": run-up " + Fmt(o.rpm_low) + " -> " + Fmt(o.rpm_high) +
-                        " rpm, F = " + Fmt(o.run_up_load_N) + " N, " + std::to_string(impacts) +
-                        " impacts, " + std::to_string(restarts) +
-                        " piece(s) restarted from the steady state");
+    sum.lines.push_back(
+        name + ": run-up " + FormatNumber(o.rpm_low, 6) + " -> " + FormatNumber(o.rpm_high, 6) +
+        " rpm, F = " + FormatNumber(o.run_up_load_N, 6) + " N, " + std::to_string(impacts) +
+        " impacts, " + std::to_string(restarts) + " piece(s) restarted from the steady state");
   }
 
   const double kappa = std::tan(o.xi_deg * kPi / 180.0) * (1 + o.eps) / (1 - o.eps);
@@ -312,12 +310,13 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
   m["comment"] =
       "SYNTHETIC, not measured: made by `" +
       (o.command.empty() ? std::string("roughvib synth") : o.command) +
-      "` from the two-contact sawtooth simulator with true eps = " + Fmt(o.eps) +
-      ", xi = " + Fmt(o.xi_deg) + " deg (kappa = tan(xi)/K_eps = " + Fmt(kappa, 8) +
-      "), tooth height " + Fmt(o.tooth_height_m) + " m, no friction; gauge +-" +
-      Fmt(o.gauge_range_m) + " m, resolution " + Fmt(o.gauge_resolution_m) + " m, bandwidth " +
-      Fmt(o.gauge_bandwidth_Hz) + " Hz, noise " + Fmt(o.gauge_noise_m) + " m RMS; seed " +
-      std::to_string(o.seed) +
+      "` from the two-contact sawtooth simulator with true eps = " + FormatNumber(o.eps, 6) +
+      ", xi = " + FormatNumber(o.xi_deg, 6) +
+      " deg (kappa = tan(xi)/K_eps = " + FormatNumber(kappa, 8) + "), tooth height " +
+      FormatNumber(o.tooth_height_m, 6) + " m, no friction; gauge +-" +
+      FormatNumber(o.gauge_range_m, 6) + " m, resolution " + FormatNumber(o.gauge_resolution_m, 6) +
+      " m, bandwidth " + FormatNumber(o.gauge_bandwidth_Hz, 6) + " Hz, noise " +
+      FormatNumber(o.gauge_noise_m, 6) + " m RMS; seed " + std::to_string(o.seed) +
       ". The speed-series recordings state their operating point only in their own metadata.";
   m["surface"] = o.surface;
   m["slider"] = {{"mass_kg", o.mass_kg}, {"width_m", o.width_m}, {"kl", o.kl}, {"kr", o.kr}};

@@ -10,18 +10,10 @@
 namespace roughvib::report::internal {
 namespace {
 
-TEST(HtmlNum, IsFormatNumberForFiniteValues) {
-  for (double v : {0.0, -0.0, 1.0, 1234.5678, -0.000012345, 6.02e23, 1e-300})
-    for (int significant : {2, 3, 4, 6, 10})
-      EXPECT_EQ(Num(v, significant), FormatNumber(v, significant)) << v;
-  EXPECT_EQ(Num(1234.5678, 4), "1235");
-  EXPECT_EQ(Num(0.000012345, 3), "1.23e-05");
-}
-
-TEST(HtmlNum, SaysNotAvailableForNonFinite) {
-  EXPECT_EQ(Num(std::numeric_limits<double>::quiet_NaN(), 4), "n/a");
-  EXPECT_EQ(Num(std::numeric_limits<double>::infinity(), 4), "n/a");
-  EXPECT_EQ(Num(-std::numeric_limits<double>::infinity(), 4), "n/a");
+TEST(HtmlNum, PageNumbersSayNotAvailableForNonFinite) {
+  EXPECT_EQ(FormatNumber(std::numeric_limits<double>::quiet_NaN(), 4, kNa), "n/a");
+  EXPECT_EQ(FormatNumber(-std::numeric_limits<double>::infinity(), 4, kNa), "n/a");
+  EXPECT_EQ(FormatNumber(1234.5678, 4, kNa), "1235");
 }
 
 // Issue 16: "1.68 to 1.68" and "2 to 2.002" hid the intervals' widths; the value beside them had

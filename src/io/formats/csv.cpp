@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
 #include "io/internal/csv_parser.h"
@@ -323,15 +324,16 @@ void CsvParser::Comment(std::string_view line) {
 
 void CsvParser::SetHeaderValue(const HeaderKey& k, double v, const std::string& where) {
   if (!k.time_base) {
-    SetMetadata(record_, k.key, Exact(v), where);
+    SetMetadata(record_, k.key, FormatShortest(v), where);
     return;
   }
   const std::string key(k.key);
   if (!(key == "t0_s" || v > 0))
-    throw Error(where + ": " + key + " = " + Exact(v) + ": expected a finite number > 0");
+    throw Error(where + ": " + key + " = " + FormatShortest(v) + ": expected a finite number > 0");
   if (record_.attributes.contains(key) && record_.attributes[key].get<double>() != v)
-    throw Error(where + ": contradicting metadata: " + key + " = " + Exact(v) +
-                ", but an earlier line gave " + Exact(record_.attributes[key].get<double>()));
+    throw Error(where + ": contradicting metadata: " + key + " = " + FormatShortest(v) +
+                ", but an earlier line gave " +
+                FormatShortest(record_.attributes[key].get<double>()));
   record_.attributes[key] = v;
 }
 
@@ -514,8 +516,8 @@ void CsvParser::DataLine(std::string_view line, const std::vector<std::string_vi
       if (rows_ == 0) {
         t_first_ = t;
       } else if (!(t > t_prev_)) {
-        Fail("time column is not increasing: t = " + Exact(t) + " s follows t = " + Exact(t_prev_) +
-             " s on the line before");
+        Fail("time column is not increasing: t = " + FormatShortest(t) +
+             " s follows t = " + FormatShortest(t_prev_) + " s on the line before");
       }
       t_prev_ = t;
       times_.push_back(t);  // uniformity is judged on the whole column in Finish (CheckTimeBase)
@@ -555,8 +557,9 @@ void CsvParser::Finish() {
                                   ? record_.attributes["dt_s"].get<double>()
                                   : 1.0 / record_.attributes["rate_Hz"].get<double>();
       if (std::fabs(declared - dt) > 1e-3 * dt)
-        throw Error(source_ + ": contradicting metadata: the time column gives dt = " + Exact(dt) +
-                    " s but the header declares dt = " + Exact(declared) + " s");
+        throw Error(source_ +
+                    ": contradicting metadata: the time column gives dt = " + FormatShortest(dt) +
+                    " s but the header declares dt = " + FormatShortest(declared) + " s");
     }
     if (tb.bad != 0) {
       // options_.resample: linear interpolation onto t0 + k dt, same number of samples.
@@ -584,9 +587,9 @@ void CsvParser::Finish() {
   }
   if (time_col_ >= 0 && record_.attributes.contains("t0_s") &&
       std::fabs(record_.attributes["t0_s"].get<double>() - t_first_) > half_ulp_ + 1e-12)
-    throw Error(
-        source_ + ": contradicting metadata: the time column starts at " + Exact(t_first_) +
-        " s but the header declares t0_s = " + Exact(record_.attributes["t0_s"].get<double>()));
+    throw Error(source_ + ": contradicting metadata: the time column starts at " +
+                FormatShortest(t_first_) + " s but the header declares t0_s = " +
+                FormatShortest(record_.attributes["t0_s"].get<double>()));
   for (Channel& ch : record_.channels) {
     ch.t0_s = t0;
     ch.dt_s = dt;

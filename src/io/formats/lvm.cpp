@@ -6,6 +6,7 @@
 #include <map>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
 #include "io/internal/text.h"
@@ -17,7 +18,6 @@ namespace roughvib::io {
 
 namespace {
 
-using internal::Exact;
 using internal::Trim;
 
 constexpr std::string_view kEndOfHeader = "***End_of_Header***";
@@ -341,12 +341,14 @@ class LvmParser : internal::TextReader {
         }
         if (c.delta_x > 0 && std::fabs(c.delta_x - tb.dt) > 0.01 * tb.dt && tb.bad == 0)
           record_.warnings.push_back(source_ + ": channel \"" + c.name + "\": header Delta_X " +
-                                     Exact(c.delta_x) + " s differs from the X column's step " +
-                                     Exact(tb.dt) + " s; the X column is used");
+                                     FormatShortest(c.delta_x) +
+                                     " s differs from the X column's step " +
+                                     FormatShortest(tb.dt) + " s; the X column is used");
       } else {
         if (!(c.delta_x > 0))
           throw Error(source_ + ": segment " + std::to_string(segment) + ", channel \"" + c.name +
-                      "\": no X column and Delta_X = " + Exact(c.delta_x) + "; expected > 0");
+                      "\": no X column and Delta_X = " + FormatShortest(c.delta_x) +
+                      "; expected > 0");
         ch.t0_s = c.x0;
         ch.dt_s = c.delta_x;
       }

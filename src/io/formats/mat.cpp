@@ -30,6 +30,7 @@
 #include <set>
 
 #include "common/format.h"
+#include "common/json_optional.h"
 #include "io/formats/binary_common.h"
 #include "io/formats/mat.h"
 #include "io/formats/mat_check.h"
@@ -255,15 +256,12 @@ void CollectNumeric(matvar_t* v, const std::string& name, Content& out) {
     return;
   }
   if (numel == 1) {
-    auto num = [](double x) {
-      return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-    };
     if (var.logical)
       out.scalars[name] = var.re[0] != 0;
     else if (var.complex)
-      out.scalars[name] = nlohmann::json::array({num(var.re[0]), num(var.im[0])});
+      out.scalars[name] = nlohmann::json::array({JsonOrNull(var.re[0]), JsonOrNull(var.im[0])});
     else
-      out.scalars[name] = num(var.re[0]);
+      out.scalars[name] = JsonOrNull(var.re[0]);
     return;
   }
   out.arrays.push_back(std::move(var));
@@ -699,13 +697,13 @@ void ApplySpeed(const std::string& path, const Content& content, Record& rec) {
       found.push_back({k, x, "variable " + k + " [rpm]"});
     else if (IsShaftRateName(Leaf(k), rate_scopes.contains(Parent(k))))
       found.push_back(
-          {k, 60 * x, "variable " + k + " = " + internal::Exact(x) + " Hz (shaft rate) x 60"});
+          {k, 60 * x, "variable " + k + " = " + FormatShortest(x) + " Hz (shaft rate) x 60"});
   }
   if (found.empty()) return;
   std::vector<std::string> all;
   bool agree = true;
   for (const Speed& s : found) {
-    all.push_back(s.var + " -> " + internal::Exact(s.rpm) + " rpm");
+    all.push_back(s.var + " -> " + FormatShortest(s.rpm) + " rpm");
     agree &= std::abs(s.rpm - found.front().rpm) <= 1e-9 * found.front().rpm;  // rounding only
   }
   if (!agree) {
@@ -713,7 +711,7 @@ void ApplySpeed(const std::string& path, const Content& content, Record& rec) {
                            "); spindle_rpm not set (give it with --rpm)");
     return;
   }
-  SetMetadata(rec, "spindle_rpm", internal::Exact(found.front().rpm),
+  SetMetadata(rec, "spindle_rpm", FormatShortest(found.front().rpm),
               path + ": variable " + found.front().var);
   std::string src;
   for (const Speed& s : found) src += (src.empty() ? "" : "; ") + s.from;

@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 
+#include "common/json_optional.h"
 #include "io/formats/binary_common.h"
 #include "io/formats/readers.h"
 #include "io/internal/channel_unit.h"
@@ -178,12 +179,11 @@ nlohmann::json ReadValue(Cursor& c, std::uint32_t type, const std::string& prop)
     case DataType::kSingle:
     case DataType::kSingleWithUnit: {
       float v = c.get<float>(what);
-      return std::isfinite(v) ? nlohmann::json(static_cast<double>(v)) : nlohmann::json(nullptr);
+      return JsonOrNull(static_cast<double>(v));
     }
     case DataType::kDouble:
     case DataType::kDoubleWithUnit: {
-      double v = c.get<double>(what);
-      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+      return JsonOrNull(c.get<double>(what));
     }
     case DataType::kString:
       return binary::SanitizeUtf8(ReadString(c, what));

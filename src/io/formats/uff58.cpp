@@ -19,7 +19,6 @@ namespace roughvib::io {
 
 namespace {
 
-using internal::Exact;
 using internal::Trim;
 
 bool IsDelimiter(std::string_view line) { return Trim(line) == "-1"; }

@@ -176,10 +176,4 @@ std::string ReadFile(const std::string& path) {
   return data;
 }
 
-std::string Exact(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest form that round-trips
-  return std::string(buf, r.ptr);
-}
-
 }  // namespace roughvib::io::internal

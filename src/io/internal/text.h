@@ -52,7 +52,4 @@ class LineReader {
 // Reads a whole file; throws roughvib::Error naming the path when it cannot be read.
 std::string ReadFile(const std::string& path);
 
-// Formats a double in the shortest form that reads back to the same value.
-std::string Exact(double v);
-
 }  // namespace roughvib::io::internal

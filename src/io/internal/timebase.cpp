@@ -15,8 +15,8 @@ TimeBase CheckTimeBase(std::span<const double> t, double max_jitter_fraction, do
     if (!(t[k] > t[k - 1])) {
       tb.bad = k;
       tb.non_increasing = true;
-      tb.why =
-          "time is not increasing: t = " + Exact(t[k]) + " s follows t = " + Exact(t[k - 1]) + " s";
+      tb.why = "time is not increasing: t = " + FormatShortest(t[k]) +
+               " s follows t = " + FormatShortest(t[k - 1]) + " s";
       tb.t0 = t.front();
       tb.dt = (t.back() - t.front()) / static_cast<double>(n - 1);
       return tb;
@@ -43,9 +43,10 @@ TimeBase CheckTimeBase(std::span<const double> t, double max_jitter_fraction, do
   if (first_out < n) {
     const double dev = std::fabs(t[first_out] - tb.t0 - tb.dt * static_cast<double>(first_out));
     tb.bad = first_out == 0 ? 1 : first_out;
-    tb.why = "time is not uniform: t = " + Exact(t[first_out]) + " s lies " + FormatNumber(dev, 6) +
-             " s from the least-squares grid t0 + i dt (dt = " + Exact(tb.dt) + " s), more than " +
-             Exact(max_jitter_fraction) +
+    tb.why = "time is not uniform: t = " + FormatShortest(t[first_out]) + " s lies " +
+             FormatNumber(dev, 6) +
+             " s from the least-squares grid t0 + i dt (dt = " + FormatShortest(tb.dt) +
+             " s), more than " + FormatShortest(max_jitter_fraction) +
              " dt (a missing or repeated sample, or an irregular clock)";
     tb.t0 = t.front();
     tb.dt = (t.back() - t.front()) / static_cast<double>(n - 1);

@@ -25,11 +25,6 @@ std::string Esc(const std::string& s) {
   return o;
 }
 
-std::string Num(double v, int significant) {
-  if (!std::isfinite(v)) return "n/a";
-  return FormatNumber(v, significant);
-}
-
 IntervalEnds NumInterval(double lo, double hi, int significant) {
   IntervalEnds e;
   int d = significant;
@@ -45,10 +40,8 @@ IntervalEnds NumInterval(double lo, double hi, int significant) {
 }
 
 std::string IntervalEnds::Value(double v) const {
-  if (decimals < 0 || !std::isfinite(v)) return Num(v, digits);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  if (decimals < 0 || !std::isfinite(v)) return FormatNumber(v, digits, kNa);
+  return FormatFixed(v, decimals);
 }
 
 }  // namespace roughvib::report::internal

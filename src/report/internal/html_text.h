@@ -1,15 +1,18 @@
 // Text on report.html: escaping, and the page's rule for numbers. Internal to src/report.
 #pragma once
 #include <string>
+#include <string_view>
+
+#include "common/format.h"
 
 namespace roughvib::report::internal {
 
 // `s` with <, >, & and " as entities: safe as element text and inside a double-quoted attribute.
 std::string Esc(const std::string& s);
 
-// FormatNumber(v, significant) (common/format.h), except that a value that is not finite reads
-// "n/a": the page is for people, where summary.json and the CSVs keep nan/inf for programs.
-std::string Num(double v, int significant);
+// Numbers on the page: FormatNumber(v, significant, kNa) (common/format.h), "n/a" for a value
+// that is not finite: the page is for people, where summary.json and the CSVs keep nan/inf.
+inline constexpr std::string_view kNa = "n/a";
 
 // An interval's two ends with at least `significant` digits and as many more as it takes to show
 // its width to two digits ("2.0005 to 2.0025", not "2 to 2.002"; "1.6801 to 1.6823", not

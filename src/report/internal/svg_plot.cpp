@@ -40,11 +40,9 @@ struct Ticks {
 // below 1e-4), where plain digits would run long.
 std::string TickLabel(double v, double step) {
   if (v == 0) return "0";
-  if (std::abs(v) >= 1e6 || step < 1e-4) return Num(v, 4);
+  if (std::abs(v) >= 1e6 || step < 1e-4) return FormatNumber(v, 4, kNa);
   const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  return FormatFixed(v, decimals);
 }
 
 // Legend geometry (11 px sans-serif: about 6.3 px a character).
@@ -109,7 +107,7 @@ void Plot::Line(const std::vector<double>& x, const std::vector<double>& y, cons
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
     const double px = X(x[i]), py = Y(Clamp(y[i]));
-    os << Num(px, 6) << "," << Num(py, 6) << " ";
+    os << FormatNumber(px, 6, kNa) << "," << FormatNumber(py, 6, kNa) << " ";
     // The point, and the segment to it every 4 px, for the legend to avoid.
     const int steps =
         have ? std::min(1000, static_cast<int>(std::hypot(px - px0, py - py0) / 4) + 1) : 1;
@@ -126,9 +124,9 @@ void Plot::Band(const std::vector<double>& x, const std::vector<double>& lo,
   std::ostringstream os;
   os << "<polygon fill=\"" << color << "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
   for (std::size_t i = 0; i < x.size(); ++i)
-    os << Num(X(x[i]), 6) << "," << Num(Y(Clamp(hi[i])), 6) << " ";
+    os << FormatNumber(X(x[i]), 6, kNa) << "," << FormatNumber(Y(Clamp(hi[i])), 6, kNa) << " ";
   for (std::size_t i = x.size(); i-- > 0;)
-    os << Num(X(x[i]), 6) << "," << Num(Y(Clamp(lo[i])), 6) << " ";
+    os << FormatNumber(X(x[i]), 6, kNa) << "," << FormatNumber(Y(Clamp(lo[i])), 6, kNa) << " ";
   os << "\"/>\n";
   body_ += os.str();
 }
@@ -139,29 +137,31 @@ void Plot::Point(double x, double y, double sigma, const char* color, const char
   if (sigma > 0) Mark(X(x), Y(Clamp(y - 1.96 * sigma))), Mark(X(x), Y(Clamp(y + 1.96 * sigma)));
   std::ostringstream os;
   if (sigma > 0)
-    os << "<line x1=\"" << Num(X(x), 6) << "\" x2=\"" << Num(X(x), 6) << "\" y1=\""
-       << Num(Y(Clamp(y - 1.96 * sigma)), 6) << "\" y2=\"" << Num(Y(Clamp(y + 1.96 * sigma)), 6)
-       << "\" stroke=\"" << color << "\"/>";
+    os << "<line x1=\"" << FormatNumber(X(x), 6, kNa) << "\" x2=\"" << FormatNumber(X(x), 6, kNa)
+       << "\" y1=\"" << FormatNumber(Y(Clamp(y - 1.96 * sigma)), 6, kNa) << "\" y2=\""
+       << FormatNumber(Y(Clamp(y + 1.96 * sigma)), 6, kNa) << "\" stroke=\"" << color << "\"/>";
   if (std::string(shape) == "triangle")
-    os << "<polygon points=\"" << Num(X(x), 6) << "," << Num(Y(Clamp(y)) - 5, 6) << " "
-       << Num(X(x) - 4.5, 6) << "," << Num(Y(Clamp(y)) + 3.5, 6) << " " << Num(X(x) + 4.5, 6) << ","
-       << Num(Y(Clamp(y)) + 3.5, 6) << "\" fill=\"none\" stroke=\"" << color
+    os << "<polygon points=\"" << FormatNumber(X(x), 6, kNa) << ","
+       << FormatNumber(Y(Clamp(y)) - 5, 6, kNa) << " " << FormatNumber(X(x) - 4.5, 6, kNa) << ","
+       << FormatNumber(Y(Clamp(y)) + 3.5, 6, kNa) << " " << FormatNumber(X(x) + 4.5, 6, kNa) << ","
+       << FormatNumber(Y(Clamp(y)) + 3.5, 6, kNa) << "\" fill=\"none\" stroke=\"" << color
        << "\" stroke-width=\"1.5\"/>\n";
   else if (std::string(shape) == "square")
-    os << "<rect x=\"" << Num(X(x) - 4, 6) << "\" y=\"" << Num(Y(y) - 4, 6)
-       << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\"" << color
-       << "\" stroke-width=\"1.5\"/>\n";
+    os << "<rect x=\"" << FormatNumber(X(x) - 4, 6, kNa) << "\" y=\""
+       << FormatNumber(Y(y) - 4, 6, kNa) << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\""
+       << color << "\" stroke-width=\"1.5\"/>\n";
   else
-    os << "<circle cx=\"" << Num(X(x), 6) << "\" cy=\"" << Num(Y(Clamp(y)), 6)
-       << "\" r=\"3.5\" fill=\"" << color << "\"/>\n";
+    os << "<circle cx=\"" << FormatNumber(X(x), 6, kNa) << "\" cy=\""
+       << FormatNumber(Y(Clamp(y)), 6, kNa) << "\" r=\"3.5\" fill=\"" << color << "\"/>\n";
   body_ += os.str();
 }
 
 void Plot::VMark(double x, const char* color, const std::string& label) {
   if (x < x0_ || x > x1_) return;
   std::ostringstream os;
-  os << "<line x1=\"" << Num(X(x), 6) << "\" x2=\"" << Num(X(x), 6) << "\" y1=\"" << t_
-     << "\" y2=\"" << h_ - b_ << "\" stroke=\"" << color << "\" stroke-dasharray=\"3,3\"/>";
+  os << "<line x1=\"" << FormatNumber(X(x), 6, kNa) << "\" x2=\"" << FormatNumber(X(x), 6, kNa)
+     << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_ << "\" stroke=\"" << color
+     << "\" stroke-dasharray=\"3,3\"/>";
   if (!label.empty()) {
     // 10 px text: about 5.8 px a character, 4 px apart from its neighbours.
     const double a = X(x) + 2, b = a + 5.8 * static_cast<double>(label.size()) + 4;
@@ -171,8 +171,8 @@ void Plot::VMark(double x, const char* color, const std::string& label) {
       if (!free) continue;
       label_rows_[row].emplace_back(a, b);
       const double y = t_ + 10 + 11 * static_cast<double>(row);
-      os << "<text x=\"" << Num(a, 6) << "\" y=\"" << y << "\" font-size=\"10\" fill=\"" << color
-         << "\">" << Esc(label) << "</text>";
+      os << "<text x=\"" << FormatNumber(a, 6, kNa) << "\" y=\"" << y
+         << "\" font-size=\"10\" fill=\"" << color << "\">" << Esc(label) << "</text>";
       for (double px = a; px <= b; px += 4) Mark(px, y - 4);
       break;
     }
@@ -185,11 +185,11 @@ void Plot::VBand(double xa, double xb, const char* color, const std::string& lab
   xa = std::max(xa, x0_), xb = std::min(xb, x1_);
   if (!(xb > xa)) return;
   std::ostringstream os;
-  os << "<rect x=\"" << Num(X(xa), 6) << "\" y=\"" << t_ << "\" width=\"" << Num(X(xb) - X(xa), 6)
-     << "\" height=\"" << h_ - t_ - b_ << "\" fill=\"" << color
-     << "\" fill-opacity=\"0.10\" stroke=\"none\"/>";
+  os << "<rect x=\"" << FormatNumber(X(xa), 6, kNa) << "\" y=\"" << t_ << "\" width=\""
+     << FormatNumber(X(xb) - X(xa), 6, kNa) << "\" height=\"" << h_ - t_ - b_ << "\" fill=\""
+     << color << "\" fill-opacity=\"0.10\" stroke=\"none\"/>";
   if (!label.empty())
-    os << "<text x=\"" << Num(X(xa) + 3, 6) << "\" y=\"" << h_ - b_ - 5
+    os << "<text x=\"" << FormatNumber(X(xa) + 3, 6, kNa) << "\" y=\"" << h_ - b_ - 5
        << "\" font-size=\"10\" fill=\"#555\">" << Esc(label) << "</text>";
   os << "\n";
   body_ += os.str();
@@ -198,24 +198,26 @@ void Plot::VBand(double xa, double xb, const char* color, const std::string& lab
 void Plot::Rect(double xa, double xb, double ya, double yb, const std::string& fill) {
   std::ostringstream os;
   // +0.3 px: neighbouring cells overlap, so no hairline gaps show between them.
-  os << "<rect x=\"" << Num(X(xa), 6) << "\" y=\"" << Num(Y(yb), 6) << "\" width=\""
-     << Num(X(xb) - X(xa) + 0.3, 4) << "\" height=\"" << Num(Y(ya) - Y(yb) + 0.3, 4) << "\" fill=\""
-     << fill << "\"/>";
+  os << "<rect x=\"" << FormatNumber(X(xa), 6, kNa) << "\" y=\"" << FormatNumber(Y(yb), 6, kNa)
+     << "\" width=\"" << FormatNumber(X(xb) - X(xa) + 0.3, 4, kNa) << "\" height=\""
+     << FormatNumber(Y(ya) - Y(yb) + 0.3, 4, kNa) << "\" fill=\"" << fill << "\"/>";
   body_ += os.str();
 }
 
 void Plot::Legend(const std::vector<LegendEntry>& items) { legend_ = items; }
 
 std::string Plot::LegendSvg(double x, double y) const {
-  std::string s = "<rect x=\"" + Num(x, 6) + "\" y=\"" + Num(y, 6) + "\" width=\"" +
-                  Num(LegendWidth(legend_), 6) + "\" height=\"" + Num(LegendHeight(legend_), 6) +
+  std::string s = "<rect x=\"" + FormatNumber(x, 6, kNa) + "\" y=\"" + FormatNumber(y, 6, kNa) +
+                  "\" width=\"" + FormatNumber(LegendWidth(legend_), 6, kNa) + "\" height=\"" +
+                  FormatNumber(LegendHeight(legend_), 6, kNa) +
                   "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
   double row = y + 12;
   for (const auto& [text, color] : legend_) {
     std::ostringstream os;
-    os << "<rect x=\"" << Num(x + 6, 6) << "\" y=\"" << Num(row - 8, 6)
-       << "\" width=\"10\" height=\"10\" fill=\"" << color << "\"/><text x=\"" << Num(x + 21, 6)
-       << "\" y=\"" << Num(row + 1, 6) << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
+    os << "<rect x=\"" << FormatNumber(x + 6, 6, kNa) << "\" y=\"" << FormatNumber(row - 8, 6, kNa)
+       << "\" width=\"10\" height=\"10\" fill=\"" << color << "\"/><text x=\""
+       << FormatNumber(x + 21, 6, kNa) << "\" y=\"" << FormatNumber(row + 1, 6, kNa)
+       << "\" font-size=\"11\">" << Esc(text) << "</text>\n";
     s += os.str();
     row += 15;
   }
@@ -256,14 +258,16 @@ std::string Plot::Svg() const {
      << h_ - t_ - b_ << "\" fill=\"white\" stroke=\"#333\"/>\n";
   const Ticks xt(x0_, x1_, false), yt(y0_, y1_, logy_);
   for (std::size_t i = 0; i < xt.at.size(); ++i)
-    os << "<line x1=\"" << Num(X(xt.at[i]), 6) << "\" x2=\"" << Num(X(xt.at[i]), 6) << "\" y1=\""
-       << t_ << "\" y2=\"" << h_ - b_ << "\" stroke=\"#ddd\"/><text x=\"" << Num(X(xt.at[i]), 6)
-       << "\" y=\"" << h_ - b_ + 15 << "\" font-size=\"11\" text-anchor=\"middle\">"
+    os << "<line x1=\"" << FormatNumber(X(xt.at[i]), 6, kNa) << "\" x2=\""
+       << FormatNumber(X(xt.at[i]), 6, kNa) << "\" y1=\"" << t_ << "\" y2=\"" << h_ - b_
+       << "\" stroke=\"#ddd\"/><text x=\"" << FormatNumber(X(xt.at[i]), 6, kNa) << "\" y=\""
+       << h_ - b_ + 15 << "\" font-size=\"11\" text-anchor=\"middle\">"
        << TickLabel(xt.at[i], xt.StepAt(i)) << "</text>\n";
   for (std::size_t i = 0; i < yt.at.size(); ++i)
-    os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\"" << Num(Y(yt.at[i]), 6)
-       << "\" y2=\"" << Num(Y(yt.at[i]), 6) << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5
-       << "\" y=\"" << Num(Y(yt.at[i]) + 4, 6) << "\" font-size=\"11\" text-anchor=\"end\">"
+    os << "<line x1=\"" << l_ << "\" x2=\"" << w_ - r_ << "\" y1=\""
+       << FormatNumber(Y(yt.at[i]), 6, kNa) << "\" y2=\"" << FormatNumber(Y(yt.at[i]), 6, kNa)
+       << "\" stroke=\"#ddd\"/><text x=\"" << l_ - 5 << "\" y=\""
+       << FormatNumber(Y(yt.at[i]) + 4, 6, kNa) << "\" font-size=\"11\" text-anchor=\"end\">"
        << TickLabel(yt.at[i], yt.StepAt(i)) << "</text>\n";
   os << "<text x=\"" << (l_ + w_ - r_) / 2 << "\" y=\"" << h_ - 8
      << "\" font-size=\"12\" text-anchor=\"middle\">" << Esc(xl_) << "</text>\n";

@@ -112,7 +112,7 @@ class ZenoHandling {
         if (held_.size() >= 3 &&
             std::all_of(held_.begin(), held_.end(), [](char h) { return h != 0; })) {
           std::ostringstream m;
-          m << "contacts stay closed from t = " << t_hit << " s: all " << held_.size()
+          m << "contacts stay closed from t = " << FormatNumber(t_hit) << " s: all " << held_.size()
             << " contact points held in sustained contact (the body rests on the surface)";
           return Stop{Regime::kPersistentContact, t_hit, m.str()};
         }
@@ -124,7 +124,8 @@ class ZenoHandling {
         short_flights_ = 0;
       if (short_flights_ >= 200) {
         std::ostringstream m;
-        m << "contacts stay closed from t = " << t_hit << " s: 200 impacts in a row with flights "
+        m << "contacts stay closed from t = " << FormatNumber(t_hit)
+          << " s: 200 impacts in a row with flights "
           << "below 1e-12 s";
         return Stop{Regime::kPersistentContact, t_hit, m.str()};
       }
@@ -153,13 +154,12 @@ class ZenoHandling {
     // stayed closed.
     const bool zeno = shrinking_ >= 10;
     std::ostringstream msg;
-    msg.precision(6);
     if (zeno) {
-      msg << "impacts accumulate from t = " << shrink_start_t_ << " s: " << shrinking_
-          << " flights in a row shrinking towards zero, then the contact persists (t = " << t_hit
-          << " s)";
+      msg << "impacts accumulate from t = " << FormatNumber(shrink_start_t_) << " s: " << shrinking_
+          << " flights in a row shrinking towards zero, then the contact persists (t = "
+          << FormatNumber(t_hit) << " s)";
     } else {
-      msg << "a contact stays closed from t = " << t_hit
+      msg << "a contact stays closed from t = " << FormatNumber(t_hit)
           << " s: it leaves each impact with no separation velocity";
     }
     return Stop{zeno ? Regime::kZeno : Regime::kPersistentContact, zeno ? shrink_start_t_ : t_hit,
@@ -201,11 +201,10 @@ constexpr double kPenetrationStopFactor = 100.0;
 std::string FailureMessage(const std::string& what, const State& s, double t,
                            std::size_t contacts) {
   std::ostringstream m;
-  m.precision(17);
-  m << "post-impact check failed at t = " << t << " s (" << contacts
+  m << "post-impact check failed at t = " << FormatExact(t) << " s (" << contacts
     << (contacts == 1 ? " contact" : " contacts") << "): " << what
-    << " state before the impact: x = " << s.x << " m, phi = " << s.phi << " rad, xdot = " << s.xd
-    << " m/s, phidot = " << s.phid << " rad/s";
+    << " state before the impact: x = " << FormatExact(s.x) << " m, phi = " << FormatExact(s.phi)
+    << " rad, xdot = " << FormatExact(s.xd) << " m/s, phidot = " << FormatExact(s.phid) << " rad/s";
   return m.str();
 }
 
@@ -267,11 +266,11 @@ void Warn(const Scene& scene, const ZenoHandling& zeno, double first_exceedance_
           SimulationSummary& sum) {
   if (sum.penetration_exceedances > 0) {
     std::ostringstream m;
-    m.precision(3);
     m << sum.penetration_exceedances
       << " impacts penetrated deeper than numerics.penetration_tolerance_m ("
-      << scene.numerics.penetration_tolerance_m << " m), the first at t = " << first_exceedance_s
-      << " s, the deepest " << sum.max_penetration_m << " m"
+      << FormatNumber(scene.numerics.penetration_tolerance_m, 3)
+      << " m), the first at t = " << FormatNumber(first_exceedance_s, 3) << " s, the deepest "
+      << FormatNumber(sum.max_penetration_m, 3) << " m"
       << (scene.numerics.events == EventMethod::kTolerance ? " (step halving stopped at 1e-18 s)"
           : sum.sustained_contact_phases > 0
               ? " (contacts held in sustained contact sink up to (F/m) numerics.rk4_step_s^2 / 2 "
@@ -402,9 +401,8 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
       sum.max_contact_gap_m = std::max(sum.max_contact_gap_m, gaps[k]);
       if (gaps[k] > gap_limit) {
         std::ostringstream m;
-        m.precision(6);
-        m << "contact " << active[k] << " closed " << gaps[k]
-          << " m above the counter surface (allowed " << gap_limit
+        m << "contact " << active[k] << " closed " << FormatNumber(gaps[k])
+          << " m above the counter surface (allowed " << FormatNumber(gap_limit)
           << " m: numerics.contact_tolerance_m, or the penetration tolerance of tolerance events).";
         stop(Regime::kImpactCheckFailed, t_hit, FailureMessage(m.str(), pre, t_hit, active.size()));
         break;
@@ -421,14 +419,14 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
       if (sum.penetration_exceedances++ == 0) first_exceedance_s = t_hit;
       if (deepest > kPenetrationStopFactor * pen_tol) {
         std::ostringstream m;
-        m.precision(6);
-        m << "interpenetration " << deepest << " m at t = " << t_hit << " s, more than "
-          << kPenetrationStopFactor << " x numerics.penetration_tolerance_m (" << pen_tol << " m)";
+        m << "interpenetration " << FormatNumber(deepest) << " m at t = " << FormatNumber(t_hit)
+          << " s, more than " << FormatNumber(kPenetrationStopFactor)
+          << " x numerics.penetration_tolerance_m (" << FormatNumber(pen_tol) << " m)";
         if (zeno.sustaining()) {
           const double step = scene.numerics.rk4_step_s;
           m << ": contacts held in sustained contact sink up to (F/m) t_min^2 / 2 = "
-            << 0.5 * flight.g() * step * step << " m per numerics.rk4_step_s (" << step
-            << " s); the load holds the body on the surface";
+            << FormatNumber(0.5 * flight.g() * step * step) << " m per numerics.rk4_step_s ("
+            << FormatNumber(step) << " s); the load holds the body on the surface";
           stop(Regime::kPersistentContact, t_hit, m.str());
         } else {
           m << ": the event search lost the contact";
