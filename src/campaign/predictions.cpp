@@ -13,6 +13,7 @@
 #include "fit/frequency_model.h"
 #include "signal/record_peaks.h"
 #include "sim/engine.h"
+#include "sim/scene_values.h"
 #include "study/rough_ensemble.h"
 
 namespace roughvib::campaign {
@@ -39,30 +40,40 @@ SimPrediction SimPredictionFromJson(const nlohmann::json& j) {
           j.at("failed_phases")};
 }
 
+// Sec. 4.3's two-contact sawtooth at (F, v_s) with eps and xi: the campaign's slider and
+// simulate settings (a width the manifest omits keeps the scene's: w does not enter the
+// frequencies, Eq. (28)); only x is written.
+sim::Scene SawtoothScene(const Campaign& c, double load_N, double speed_m_s, double eps,
+                         double xi_deg, double kr) {
+  const auto& S = c.simulate;
+  const sim::SceneValues v{.body_kind = sim::BodyKind::kSlider,
+                           .mass_kg = *c.slider.mass_kg,
+                           .width_m = c.slider.width_m,
+                           .kl = *c.slider.kl,
+                           .contacts_kind = sim::ContactsKind::kPair,
+                           .kr = kr,
+                           .surface_kind = sim::SurfaceKind::kSawtooth,
+                           .xi_rad = model::DegToRad(xi_deg),
+                           .tooth_height_m = S.tooth_height_m,
+                           .load_N = load_N,
+                           .speed_m_s = speed_m_s,
+                           .eps = eps,
+                           .eps_T = S.restitution_tangential,
+                           .friction = S.friction,
+                           .duration_s = S.duration_s,
+                           .sample_rate_Hz = S.sample_rate_Hz,
+                           .channels = std::vector<std::string>{"x"},
+                           .impacts = false};
+  return sim::WithValues(sim::Scene{}, v, "the values of " + c.manifest);
+}
+
 // `clip_m`: the recording's gauge range; the simulated x is measured like the record (zero at
 // its mean, clipped to +-clip_m), so that clipping shifts both spectra alike.
 SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, double eps,
                        double xi_deg, double kr, std::optional<double> clip_m) {
   SimPrediction out;
   const auto& S = c.simulate;
-  model::SliderParameters p;
-  p.mass_kg = *c.slider.mass_kg;
-  p.width_m = c.slider.width_m.value_or(0.01);  // w does not enter the frequencies (Eq. (28))
-  p.kl = *c.slider.kl;
-  p.kr = kr;
-  p.xi_rad = model::DegToRad(xi_deg);
-  p.load_N = load_N;
-  p.speed_m_s = speed_m_s;
-  p.eps = eps;
-  sim::Scene s = sim::SliderScene(p, sim::ContactsKind::kPair, sim::SurfaceKind::kSawtooth);
-  s.surface.tooth_height_m = S.tooth_height_m;
-  s.restitution.tangential = S.restitution_tangential;
-  s.friction = S.friction;
-  s.duration_s = S.duration_s;
-  s.output.sample_rate_Hz = S.sample_rate_Hz;
-  s.output.channels = {"x"};
-  s.output.impacts = false;
-  s.Validate();
+  sim::Scene s = SawtoothScene(c, load_N, speed_m_s, eps, xi_deg, kr);
   const double lambda = S.tooth_height_m / std::tan(s.surface.xi_rad);
   // The record analysis with no spindle and no scatter stage: the main peak of each run.
   signal::RecordPeakOptions po;
@@ -212,34 +223,32 @@ RoughPrediction RoughPredictionFromJson(const nlohmann::json& j) {
           j.at("wall_s")};
 }
 
-// The `--set` overrides the campaign applies to the rough scene at (F, v_s) with eps, xi: given
-// as text so that the scene parser validates them exactly as it does the CLI's `--set`.
-std::vector<std::string> RoughOverrides(const Campaign& c, const sim::Scene& base, double load_N,
-                                        double speed_m_s, double eps, double xi_deg) {
+// The values the campaign sets on the rough scene at (F, v_s) with eps, xi (manifest.h,
+// CampaignRoughEnsemble): its slider, the operating point, simulate's friction, restitution,
+// duration and output rate.
+sim::SceneValues RoughValues(const Campaign& c, const sim::Scene& base, double load_N,
+                             double speed_m_s, double eps, double xi_deg) {
   const auto& S = c.simulate;
-  std::vector<std::string> o = {
-      "body.kind=\"slider\"",
-      "body.mass_kg=" + FormatExact(*c.slider.mass_kg),
-      "body.kl=" + FormatExact(*c.slider.kl),
-      "contacts.kr=" + FormatExact(*c.slider.kr),
-      "load_N=" + FormatExact(load_N),
-      "speed_m_s=" + FormatExact(speed_m_s),
-      "restitution.normal=" + FormatExact(eps),
-      "restitution.tangential=" + FormatExact(S.restitution_tangential),
-      "friction=" + FormatExact(S.friction),
-      "surface.xi_deg=" + FormatExact(xi_deg),
-      "duration_s=" + FormatExact(S.rough->duration_s.value_or(S.duration_s)),
-      "output.sample_rate_Hz=" + FormatExact(S.sample_rate_Hz),
-      "output.channels=[\"xdot\",\"phidot\"]",
-      "output.impacts=false"};
-  if (c.slider.width_m) {
-    o.push_back("body.width_m=" + FormatExact(*c.slider.width_m));
-    // The contact face spans the slider's width: a generated profile is laid over it.
-    const auto& cp = base.contacts.profile;
-    if (cp.generator != sim::ProfileSource::kFile && cp.points > 1)
-      o.push_back("contacts.profile.spacing_m=" + FormatExact(*c.slider.width_m / (cp.points - 1)));
-  }
-  return o;
+  sim::SceneValues v{.body_kind = sim::BodyKind::kSlider,
+                     .mass_kg = *c.slider.mass_kg,
+                     .width_m = c.slider.width_m,
+                     .kl = *c.slider.kl,
+                     .kr = *c.slider.kr,
+                     .xi_rad = model::DegToRad(xi_deg),
+                     .load_N = load_N,
+                     .speed_m_s = speed_m_s,
+                     .eps = eps,
+                     .eps_T = S.restitution_tangential,
+                     .friction = S.friction,
+                     .duration_s = S.rough->duration_s.value_or(S.duration_s),
+                     .sample_rate_Hz = S.sample_rate_Hz,
+                     .channels = std::vector<std::string>{"xdot", "phidot"},
+                     .impacts = false};
+  // The contact face spans the slider's width: a generated profile is laid over it.
+  const auto& cp = base.contacts.profile;
+  if (c.slider.width_m && cp.generator != sim::ProfileSource::kFile && cp.points > 1)
+    v.slider_profile_spacing_m = *c.slider.width_m / (cp.points - 1);
+  return v;
 }
 
 RoughPrediction SimulateRough(const Campaign& c, const sim::Scene& scene) {
@@ -277,8 +286,9 @@ RoughPrediction RoughAt(const Campaign& c, const sim::Scene& base, const Operati
   const auto& RE = *c.simulate.rough;
   *reused = false;
   try {
-    const sim::Scene scene = sim::SceneFromJson(
-        RE.scene_json, RE.scene, RoughOverrides(c, base, op.load_N, op.speed_m_s, eps, xi_deg));
+    const sim::Scene scene =
+        sim::WithValues(base, RoughValues(c, base, op.load_N, op.speed_m_s, eps, xi_deg),
+                        "the values of " + c.manifest + " at " + op.file);
     nlohmann::json key = {{"version", kCacheVersion},
                           {"rough_version", 2},
                           {"scene", sim::SceneToJson(scene)},

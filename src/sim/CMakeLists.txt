@@ -7,6 +7,7 @@ add_library(roughvib_sim
   siconos_dat.cpp
   internal/lexico_ratio.cpp
   scene.cpp
+  scene_values.cpp
   engine.cpp
   internal/event_loop.cpp
   internal/point_contacts.cpp

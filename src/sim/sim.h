@@ -2,7 +2,8 @@
 // io, model and common only (order: cli -> report -> campaign -> study -> fit, sim, signal -> io
 // -> model -> common) and is a peer of fit and signal, including neither.
 //   scene.h        a scene: body, contacts, counter surface, loads, impact laws, numerics; built
-//                  into only the machinery it uses (SliderScene for closed-form-based scenes)
+//                  into only the machinery it uses
+//   scene_values.h a scene at an operating point from typed values, checked by the file's rules
 //   engine.h       Simulate(): one event loop for every scene (flight, events, Poisson impacts
 //                  with Coulomb friction, stop rules); the contact search is what differs
 //                  (sim/internal/point_contacts.cpp, sim/internal/profile_contacts.cpp)
@@ -17,5 +18,6 @@
 #include "sim/profile.h"
 #include "sim/rough.h"
 #include "sim/scene.h"
+#include "sim/scene_values.h"
 #include "sim/siconos_dat.h"
 #include "sim/wear.h"

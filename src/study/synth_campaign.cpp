@@ -17,6 +17,7 @@
 #include "io/atomic_file.h"
 #include "io/hdf5_record.h"
 #include "sim/engine.h"
+#include "sim/scene_values.h"
 
 namespace roughvib::study {
 namespace {
@@ -24,27 +25,29 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
 
+// The rig's scene: Sec. 4.3's two-contact slider on the sawtooth with the true parameters, all
+// four channels written.
 sim::Scene RigScene(const SynthCampaignOptions& o, double load_N, double speed_m_s,
                     double duration_s) {
-  model::SliderParameters p;
-  p.mass_kg = o.mass_kg;
-  p.width_m = o.width_m;
-  p.kl = o.kl;
-  p.kr = o.kr;
-  p.xi_rad = model::DegToRad(o.xi_deg);
-  p.load_N = load_N;
-  p.speed_m_s = speed_m_s;
-  p.eps = o.eps;
-  sim::Scene s = sim::SliderScene(p, sim::ContactsKind::kPair, sim::SurfaceKind::kSawtooth);
-  s.surface.tooth_height_m = o.tooth_height_m;
-  s.restitution.tangential = 0.0;
-  s.friction = 0.0;  // Eq. (40) has no friction (Sec. 6)
-  s.duration_s = duration_s;
-  s.output.sample_rate_Hz = o.sample_rate_Hz;
-  s.output.channels = {"x", "phi", "xdot", "phidot"};
-  s.output.impacts = false;
-  s.Validate();
-  return s;
+  const sim::SceneValues v{.body_kind = sim::BodyKind::kSlider,
+                           .mass_kg = o.mass_kg,
+                           .width_m = o.width_m,
+                           .kl = o.kl,
+                           .contacts_kind = sim::ContactsKind::kPair,
+                           .kr = o.kr,
+                           .surface_kind = sim::SurfaceKind::kSawtooth,
+                           .xi_rad = model::DegToRad(o.xi_deg),
+                           .tooth_height_m = o.tooth_height_m,
+                           .load_N = load_N,
+                           .speed_m_s = speed_m_s,
+                           .eps = o.eps,
+                           .eps_T = 0.0,
+                           .friction = 0.0,  // Eq. (40) has no friction (Sec. 6)
+                           .duration_s = duration_s,
+                           .sample_rate_Hz = o.sample_rate_Hz,
+                           .channels = std::vector<std::string>{"x", "phi", "xdot", "phidot"},
+                           .impacts = false};
+  return sim::WithValues(sim::Scene{}, v, "the synth options");
 }
 
 void CheckBouncing(const sim::SimulationResult& r, const std::string& what) {
