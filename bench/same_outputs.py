@@ -17,7 +17,8 @@ what they write, apart from provenance and timings:
              `info --json` on every peer file of ../shared/data/peers/ and the damaged files of
              ../shared/data/repro/ (errors compared), `import` of one file per format (the
              records compared with h5py), `synth` (campaign.json and its records),
-             `predict`, `reproduce`, `fit` on the shipped fit specs, `ensemble` (2 realisations).
+             `predict`, `reproduce`, `fit` on the shipped fit specs, `ensemble` (2 realisations),
+             `convergence` on two sawtooth scenes and a rough one (short runs).
 
 Text is compared with equation citations in one style (the old style `Eq. 40` read as `Eq. (40)`):
 messages now cite equations as `Eq. (N)` only, a change of spelling, not of content.
@@ -289,6 +290,12 @@ if a.suite == "all":
     compare_command("ensemble rough-fig11 (2 x (1 + 1))",
                     ["ensemble", "examples/scenes/rough-fig11-corrected.json", "--json", "--realisations", "2",
                      "--wear-cycles", "1", "--set", "duration_s=0.002"])
+    for s in ("ball-sawtooth-corrected.json", "slider-sawtooth-corrected.json"):
+        compare_command(f"convergence {s}", ["convergence", f"examples/scenes/{s}", "--json", "--repeats", "1",
+                                             "--phases", "3", "--set", "duration_s=0.002"])
+    compare_command("convergence rough-fig11 (1 realisation)",
+                    ["convergence", "examples/scenes/rough-fig11-corrected.json", "--json", "--phases", "1",
+                     "--set", "duration_s=0.001"])
     compare_command("predict paper-table1", ["predict", "--preset", "paper-table1", "--json"])
     compare_command("reproduce", ["reproduce", "--json"])
     for f in sorted(os.listdir(os.path.join(root, "fits"))):

@@ -13,6 +13,7 @@
 #include "fit/frequency_model.h"
 #include "signal/record_peaks.h"
 #include "sim/engine.h"
+#include "sim/phases.h"
 #include "sim/scene_values.h"
 #include "study/rough_ensemble.h"
 
@@ -73,8 +74,7 @@ SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, doubl
                        double xi_deg, double kr, std::optional<double> clip_m) {
   SimPrediction out;
   const auto& S = c.simulate;
-  sim::Scene s = SawtoothScene(c, load_N, speed_m_s, eps, xi_deg, kr);
-  const double lambda = S.tooth_height_m / std::tan(s.surface.xi_rad);
+  const sim::Scene s = SawtoothScene(c, load_N, speed_m_s, eps, xi_deg, kr);
   // The record analysis with no spindle and no scatter stage: the main peak of each run.
   signal::RecordPeakOptions po;
   po.peaks = signal::SpectralPeakOptions{};
@@ -83,18 +83,13 @@ SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, doubl
   po.label_spindle = false;
   po.peaks.scatter_segments = 0;  // the spread over runs is the sigma
   std::vector<double> f;
-  for (int k = 0; k < S.phases; ++k) {
-    s.surface.phase_m = lambda * k / S.phases;
-    const auto r = sim::Simulate(s);
-    if (r.summary.regime != sim::Regime::kBouncing) {
-      // A chaotic run may leave the bouncing regime (tip over) at one phase: that phase is left
-      // out, and said so; only when every phase fails is there no prediction.
-      out.message = std::string("run at phase ") + std::to_string(k) + " ended in regime " +
-                    sim::RegimeName(r.summary.regime) + " (" + r.summary.message + ")";
-      ++out.failed_phases;
-      continue;
-    }
-    std::vector<double> x = r.series.channels.at("x");
+  // A chaotic run may leave the bouncing regime (tip over) at one phase: that phase is left out,
+  // and said so; only when every phase fails is there no prediction.
+  sim::PhaseOptions phases;
+  phases.phases = S.phases;
+  phases.failed = sim::FailedPhase::kSkip;
+  const sim::PhasesSummary ran = sim::RunPhases(s, phases, [&](const sim::PhaseRun& run) {
+    std::vector<double> x = run.result.series.channels.at("x");
     if (clip_m && !x.empty()) {
       double mean = 0;
       for (double v : x) mean += v;
@@ -103,7 +98,9 @@ SimPrediction Simulate(const Campaign& c, double load_N, double speed_m_s, doubl
     }
     const auto pk = signal::AnalysePeaks(x, S.sample_rate_Hz, 0.0, {}, po);
     if (pk.main_peak) f.push_back(pk.main_peak->frequency_Hz);
-  }
+  });
+  out.message = ran.skip_message;
+  out.failed_phases = ran.skipped;
   if (f.empty()) {
     if (out.message.empty()) out.message = "no peak in the band in any simulated run";
     return out;

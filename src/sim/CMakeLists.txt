@@ -9,6 +9,7 @@ add_library(roughvib_sim
   scene.cpp
   scene_values.cpp
   engine.cpp
+  phases.cpp
   internal/event_loop.cpp
   internal/point_contacts.cpp
   internal/profile_contacts.cpp

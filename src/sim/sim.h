@@ -7,6 +7,7 @@
 //   engine.h       Simulate(): one event loop for every scene (flight, events, Poisson impacts
 //                  with Coulomb friction, stop rules); the contact search is what differs
 //                  (sim/internal/point_contacts.cpp, sim/internal/profile_contacts.cpp)
+//   phases.h       runs of one scene at sawtooth phases, one rule for a failed run
 //   lcp.h          Lemke's algorithm for the impact LCPs, Eqs. (35), (36)
 //   profile.h      rough profiles: generated (uniform, slope-limited) or read from a file
 //   rough.h        Section 4.4's rough scenes and the per-point energy W_i
@@ -15,6 +16,7 @@
 #pragma once
 #include "sim/engine.h"
 #include "sim/lcp.h"
+#include "sim/phases.h"
 #include "sim/profile.h"
 #include "sim/rough.h"
 #include "sim/scene.h"

@@ -8,6 +8,7 @@
 #include "model/closed_form.h"
 #include "signal/average.h"
 #include "signal/spectrum.h"
+#include "sim/phases.h"
 
 namespace roughvib::study {
 
@@ -34,15 +35,12 @@ std::optional<double> MeanSem(const std::vector<double>& v, double* sem, bool re
 ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod events, double step,
                       double tol, const ConvergenceOptions& opt, const EarlyTimes* reference,
                       EarlyTimes* early) {
-  const int repeats = opt.repeats, phases = opt.phases;
   s.numerics.flight = flight;
   s.numerics.events = events;
   if (step > 0) s.numerics.rk4_step_s = step;
   if (tol > 0) s.numerics.penetration_tolerance_m = tol;
   s.output.impacts = true;  // the early impact times
   s.output.channels = {"xdot"};
-  sim::SimulateOptions o;
-  o.keep_series = true;  // the |Xdot| peak
   ConvergenceRow row;
   row.flight = flight;
   row.events = events;
@@ -51,22 +49,20 @@ ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod e
                    : 0;
   row.tolerance_m = events == sim::EventMethod::kTolerance ? s.numerics.penetration_tolerance_m : 0;
   row.wall_s = 0;
-  const bool saw = s.surface.kind == sim::SurfaceKind::kSawtooth;
-  const int n = saw ? std::max(1, phases) : 1;
-  const double lambda = saw ? s.surface.tooth_height_m / std::tan(s.surface.xi_rad) : 0;
-  const double phase0 = s.surface.phase_m;
   std::vector<double> periods, xdots, peaks;
   const std::size_t K = static_cast<std::size_t>(std::max(0, opt.early_impacts));
   bool early_ok = reference != nullptr;
   double early_err = 0;
-  for (int k = 0; k < n; ++k) {
-    s.surface.phase_m = phase0 + lambda * k / n;
-    double best = 1e300;
-    sim::SimulationResult r;
-    for (int rep = 0; rep < std::max(1, repeats); ++rep) {
-      r = sim::Simulate(s, o);
-      best = std::min(best, r.summary.wall_s);
-    }
+  // Every run counts, whatever its regime: the row reports the first run's regime, or the last
+  // one that did not bounce.
+  sim::PhaseOptions phases;
+  phases.phases = opt.phases;
+  phases.failed = sim::FailedPhase::kRecord;
+  phases.repeats = opt.repeats;
+  phases.simulate.keep_series = true;  // the |Xdot| peak
+  const sim::PhasesSummary ran = sim::RunPhases(s, phases, [&](const sim::PhaseRun& run) {
+    const sim::SimulationResult& r = run.result;
+    const int k = run.index;
     std::vector<double> t;
     for (std::size_t i = 0; i < r.impacts.size() && i < K; ++i) t.push_back(r.impacts[i].t_s);
     if (reference) {
@@ -85,16 +81,15 @@ ConvergenceRow RunOne(sim::Scene s, sim::FlightMethod flight, sim::EventMethod e
                                  opt.spectrum.smooth_Hz))
         peaks.push_back(m->frequency_Hz);
     }
-    row.wall_s += best;  // wall time of the whole setting: all phases
+    row.wall_s += run.fastest_wall_s;  // wall time of the whole setting: all phases
     row.impacts += r.summary.impacts;
     if (r.summary.impact_period_s) periods.push_back(*r.summary.impact_period_s);
     if (r.summary.xdot_E_m_s) xdots.push_back(*r.summary.xdot_E_m_s);
     row.max_penetration_m = std::max(row.max_penetration_m, r.summary.max_penetration_m);
-    if (k == 0 || r.summary.regime != sim::Regime::kBouncing)
-      row.regime = sim::RegimeName(r.summary.regime);
+    if (k == 0 || !run.bouncing()) row.regime = sim::RegimeName(r.summary.regime);
     row.periodic = row.periodic && r.summary.periodic;
-  }
-  row.runs = n;
+  });
+  row.runs = ran.runs;
   row.period_s = MeanSem(periods, &row.period_rel_sem, true);
   row.xdot_E_m_s = MeanSem(xdots, &row.xdot_rel_sem, true);
   row.xdot_peak_Hz = MeanSem(peaks, &row.xdot_peak_sem_Hz, false);

@@ -4,9 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "common/errors.h"
 #include "signal/spectrum.h"
-#include "sim/engine.h"
+#include "sim/phases.h"
 
 namespace roughvib::study {
 
@@ -71,20 +70,14 @@ SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectra
   const bool slider = s.body.kind == sim::BodyKind::kSlider;
   s.output.channels =
       slider ? std::vector<std::string>{"xdot", "phidot"} : std::vector<std::string>{"xdot"};
-  const bool saw = s.surface.kind == sim::SurfaceKind::kSawtooth;
-  const int runs = saw ? std::max(1, options.phases) : 1;
-  const double lambda = saw ? s.surface.tooth_height_m / std::tan(s.surface.xi_rad) : 0.0;
-  const double phase0 = s.surface.phase_m;
   signal::SpectrumAverager ax, ap;
   const double fs = s.output.sample_rate_Hz;
-  for (int k = 0; k < runs; ++k) {
-    s.surface.phase_m = phase0 + lambda * k / runs;
-    const sim::SimulationResult r = sim::Simulate(s);
-    if (r.summary.regime != sim::Regime::kBouncing)
-      throw Error((scene.source.empty() ? std::string("scene") : scene.source) +
-                  ": run at sawtooth phase " + std::to_string(s.surface.phase_m) +
-                  " m ended in regime " + sim::RegimeName(r.summary.regime) + " (" +
-                  r.summary.message + "); no spectrum");
+  sim::PhaseOptions phases;
+  phases.phases = options.phases;
+  phases.failed = sim::FailedPhase::kStop;
+  phases.stop_note = "no spectrum";
+  const sim::PhasesSummary ran = sim::RunPhases(s, phases, [&](const sim::PhaseRun& run) {
+    const sim::SimulationResult& r = run.result;
     out.impacts += r.summary.impacts;
     out.wall_s += r.summary.wall_s;
     const auto sx = signal::ComputeAmplitudeSpectrum(r.series.channels.at("xdot"), fs);
@@ -93,8 +86,8 @@ SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectra
       const auto sp = signal::ComputeAmplitudeSpectrum(r.series.channels.at("phidot"), fs);
       ap.Add(sp.frequency_Hz, sp.amplitude);
     }
-  }
-  out.runs = runs;
+  });
+  out.runs = ran.runs;
   out.xdot = ax.Result();
   out.xdot_peak = MaxInBand(out.xdot, options.band_lo_Hz, options.band_hi_Hz, options.smooth_Hz);
   if (slider) {
