@@ -35,44 +35,50 @@ void Put(nlohmann::json& j, const char* pointer, const std::optional<E>& v,
   if (v) j[nlohmann::json::json_pointer(pointer)] = names.Name(*v);
 }
 
+// The scene key (as a JSON pointer) of each number (xi apart: the file states it in degrees).
+struct NumberKey {
+  const char* pointer;
+  std::optional<double> SceneValues::*value;
+};
+constexpr NumberKey kNumberKeys[] = {
+    {"/body/mass_kg", &SceneValues::mass_kg},
+    {"/body/width_m", &SceneValues::width_m},
+    {"/body/kl", &SceneValues::kl},
+    {"/contacts/kr", &SceneValues::kr},
+    {"/contacts/profile/spacing_m", &SceneValues::slider_profile_spacing_m},
+    {"/contacts/profile/height_range_m", &SceneValues::slider_profile_height_range_m},
+    {"/surface/tooth_height_m", &SceneValues::tooth_height_m},
+    {"/surface/profile/height_range_m", &SceneValues::counter_profile_height_range_m},
+    {"/load_N", &SceneValues::load_N},
+    {"/speed_m_s", &SceneValues::speed_m_s},
+    {"/restitution/normal", &SceneValues::eps},
+    {"/restitution/tangential", &SceneValues::eps_T},
+    {"/friction", &SceneValues::friction},
+    {"/duration_s", &SceneValues::duration_s},
+    {"/output/sample_rate_Hz", &SceneValues::sample_rate_Hz}};
+
 }  // namespace
 
 SceneValues SliderValues(const model::SliderParameters& p) {
-  SceneValues v;
-  v.mass_kg = p.mass_kg;
-  v.width_m = p.width_m;
-  v.kl = p.kl;
-  v.kr = p.kr;
-  v.xi_rad = p.xi_rad;
-  v.load_N = p.load_N;
-  v.speed_m_s = p.speed_m_s;
-  v.eps = p.eps;
-  return v;
+  return {.mass_kg = p.mass_kg,
+          .width_m = p.width_m,
+          .kl = p.kl,
+          .kr = p.kr,
+          .xi_rad = p.xi_rad,
+          .load_N = p.load_N,
+          .speed_m_s = p.speed_m_s,
+          .eps = p.eps};
 }
 
 nlohmann::json SceneValuesJson(const SceneValues& v) {
   nlohmann::json j = nlohmann::json::object();
-  Put(j, "/body/kind", v.body_kind, BodyKindNames());
-  Put(j, "/body/mass_kg", v.mass_kg);
-  Put(j, "/body/width_m", v.width_m);
-  Put(j, "/body/kl", v.kl);
-  Put(j, "/contacts/kind", v.contacts_kind, ContactsKindNames());
-  Put(j, "/contacts/kr", v.kr);
-  Put(j, "/contacts/profile/spacing_m", v.slider_profile_spacing_m);
-  Put(j, "/contacts/profile/height_range_m", v.slider_profile_height_range_m);
-  Put(j, "/surface/kind", v.surface_kind, SurfaceKindNames());
+  for (const auto& [pointer, value] : kNumberKeys) Put(j, pointer, v.*value);
   if (v.xi_rad) j["surface"]["xi_deg"] = model::RadToDeg(*v.xi_rad);
-  Put(j, "/surface/tooth_height_m", v.tooth_height_m);
-  Put(j, "/surface/profile/height_range_m", v.counter_profile_height_range_m);
+  Put(j, "/body/kind", v.body_kind, BodyKindNames());
+  Put(j, "/contacts/kind", v.contacts_kind, ContactsKindNames());
+  Put(j, "/surface/kind", v.surface_kind, SurfaceKindNames());
   Put(j, "/seed", v.seed);
   Put(j, "/wear/cycles", v.wear_cycles);
-  Put(j, "/load_N", v.load_N);
-  Put(j, "/speed_m_s", v.speed_m_s);
-  Put(j, "/restitution/normal", v.eps);
-  Put(j, "/restitution/tangential", v.eps_T);
-  Put(j, "/friction", v.friction);
-  Put(j, "/duration_s", v.duration_s);
-  Put(j, "/output/sample_rate_Hz", v.sample_rate_Hz);
   Put(j, "/output/channels", v.channels);
   Put(j, "/output/impacts", v.impacts);
   return j;

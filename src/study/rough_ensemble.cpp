@@ -35,15 +35,7 @@ double HalfWidth(const signal::SpectrumAverageResult& a, double f0, double smoot
   const size_t n = a.frequency_Hz.size();
   if (n < 2) return 0;
   const double df = a.frequency_Hz[1] - a.frequency_Hz[0];
-  const long half = static_cast<long>(std::floor(0.5 * smooth_Hz / df));
-  std::vector<double> prefix(n + 1, 0.0), sm(n);
-  for (size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a.mean[k];
-  for (size_t k = 0; k < n; ++k) {
-    const long i0 = std::max(0L, static_cast<long>(k) - half);
-    const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
-    sm[k] = (prefix[static_cast<size_t>(i1) + 1] - prefix[static_cast<size_t>(i0)]) /
-            static_cast<double>(i1 - i0 + 1);
-  }
+  const std::vector<double> sm = SmoothedMean(a, smooth_Hz);
   const size_t k0 = std::min(n - 1, static_cast<size_t>(std::lround(f0 / df)));
   const double h = 0.5 * sm[k0];
   size_t lo = k0, hi = k0;

@@ -11,22 +11,6 @@ namespace roughvib::study {
 
 namespace {
 
-// `a.mean` smoothed by a moving average over [k - half, k + half] bins, half = floor(smooth / 2 df)
-// (a running sum; the window shrinks at the ends).
-std::vector<double> Smoothed(const signal::SpectrumAverageResult& a, double smooth_Hz) {
-  const size_t n = a.frequency_Hz.size();
-  const double df = a.frequency_Hz[1] - a.frequency_Hz[0];
-  const long half = static_cast<long>(std::floor(0.5 * smooth_Hz / df));
-  std::vector<double> prefix(n + 1, 0.0), out(n);
-  for (size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a.mean[k];
-  for (size_t k = 0; k < n; ++k) {
-    const long i0 = std::max(0L, static_cast<long>(k) - half);
-    const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
-    out[k] = (prefix[i1 + 1] - prefix[i0]) / static_cast<double>(i1 - i0 + 1);
-  }
-  return out;
-}
-
 // The largest bin of the smoothed mean in [lo, hi]; with `local`, among local peaks only (a bin
 // above its left neighbour and not below its right one, whose flat top then falls: never the
 // band's edge or a monotone flank).
@@ -34,7 +18,7 @@ std::optional<SpectrumMaximum> BestInBand(const signal::SpectrumAverageResult& a
                                           double hi, double smooth_Hz, bool local) {
   const size_t n = a.frequency_Hz.size();
   if (n < (local ? 3u : 2u)) return std::nullopt;
-  const std::vector<double> v = Smoothed(a, smooth_Hz);
+  const std::vector<double> v = SmoothedMean(a, smooth_Hz);
   std::optional<SpectrumMaximum> best;
   for (size_t k = local ? 1 : 0; k < (local ? n - 1 : n); ++k) {
     const double f = a.frequency_Hz[k];
@@ -56,6 +40,22 @@ std::optional<SpectrumMaximum> MaxInBand(const signal::SpectrumAverageResult& a,
 }
 
 }  // namespace
+
+std::vector<double> SmoothedMean(const signal::SpectrumAverageResult& a, double smooth_Hz) {
+  const size_t n = a.frequency_Hz.size();
+  if (n < 2) return a.mean;
+  const double df = a.frequency_Hz[1] - a.frequency_Hz[0];
+  const long half = static_cast<long>(std::floor(0.5 * smooth_Hz / df));
+  std::vector<double> prefix(n + 1, 0.0), out(n);
+  for (size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a.mean[k];
+  for (size_t k = 0; k < n; ++k) {
+    const long i0 = std::max(0L, static_cast<long>(k) - half);
+    const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
+    out[k] = (prefix[static_cast<size_t>(i1) + 1] - prefix[static_cast<size_t>(i0)]) /
+             static_cast<double>(i1 - i0 + 1);
+  }
+  return out;
+}
 
 std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a,
                                                       double lo_Hz, double hi_Hz,

@@ -3,6 +3,7 @@
 // over sawtooth phases, never as single trajectories.
 #pragma once
 #include <optional>
+#include <vector>
 
 #include "signal/average.h"
 #include "sim/scene.h"
@@ -38,6 +39,12 @@ struct SimulatedSpectra {
 // Throws roughvib::Error if a run ends in a regime other than bouncing (naming it).
 SimulatedSpectra SimulateSpectra(const sim::Scene& scene,
                                  const SimulatedSpectraOptions& options = {});
+
+// `a.mean` smoothed by the moving average of width smooth_Hz (as above): the mean over bins
+// [k - half, k + half], half = floor(smooth_Hz / (2 df)), the window shrinking at the spectrum's
+// ends (below 2 df: one bin). The maxima below and the ensembles' peak widths are read on it.
+// Fewer than two bins: a.mean.
+std::vector<double> SmoothedMean(const signal::SpectrumAverageResult& a, double smooth_Hz);
 
 // The maximum of `a.mean` in [lo, hi] after the moving average of width smooth_Hz (as above).
 std::optional<SpectrumMaximum> MaximumInBand(const signal::SpectrumAverageResult& a, double lo_Hz,

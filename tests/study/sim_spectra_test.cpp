@@ -83,5 +83,39 @@ TEST(SimulatedSpectra, LargestLocalPeakIsTheHumpNotTheEdgeOrTheGlobalMaximum) {
   EXPECT_EQ(top->frequency_Hz, 200);
 }
 
+// The moving average against its definition, summed bin by bin: the window is 2 half + 1 bins
+// with half = floor(smooth_Hz / (2 df)), shrinking at both ends. The running sum rounds
+// differently from the direct sum: agreement to 1e-12 relative (values of order 1, 2000 bins).
+TEST(SmoothedMean, IsTheMovingAverageOverTheWindowShrinkingAtTheEnds) {
+  signal::SpectrumAverageResult a;
+  for (int k = 0; k < 2000; ++k) {
+    a.frequency_Hz.push_back(10.0 * k);
+    a.mean.push_back(1.0 + std::sin(0.37 * k) + 0.5 * std::cos(0.011 * k * k));
+  }
+  for (const double smooth_Hz : {0.0, 15.0, 45.0, 1500.0}) {
+    const long half = static_cast<long>(std::floor(smooth_Hz / 20.0));  // df = 10 Hz
+    const std::vector<double> got = SmoothedMean(a, smooth_Hz);
+    ASSERT_EQ(got.size(), a.mean.size());
+    for (long k = 0; k < 2000; ++k) {
+      double sum = 0;
+      int n = 0;
+      for (long i = std::max(0L, k - half); i <= std::min(1999L, k + half); ++i, ++n)
+        sum += a.mean[static_cast<std::size_t>(i)];
+      EXPECT_NEAR(got[static_cast<std::size_t>(k)], sum / n, 1e-12)
+          << smooth_Hz << " Hz, bin " << k;
+    }
+  }
+  // 45 Hz over 10 Hz bins: 5 bins in the middle, 3 at the first bin.
+  EXPECT_NEAR(SmoothedMean(a, 45)[0], (a.mean[0] + a.mean[1] + a.mean[2]) / 3, 1e-15);
+}
+
+TEST(SmoothedMean, FewerThanTwoBinsAreLeftAsTheyAre) {
+  signal::SpectrumAverageResult a;
+  a.frequency_Hz = {100};
+  a.mean = {0.3};
+  EXPECT_EQ(SmoothedMean(a, 1500), a.mean);
+  EXPECT_TRUE(SmoothedMean(signal::SpectrumAverageResult{}, 1500).empty());
+}
+
 }  // namespace
 }  // namespace roughvib::study
