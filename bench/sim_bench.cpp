@@ -4,28 +4,16 @@
 #include <benchmark/benchmark.h>
 
 #include "sim/engine.h"
+#include "sim/paper_scenes.h"
 #include "sim/scene.h"
 
 namespace {
 
 using namespace roughvib::sim;
 
+// Section 4.3's scene, corrected reading of Table 1 (as `reproduce` runs it).
 Scene Section43(double mu, bool series) {
-  Scene s;
-  s.body.kind = BodyKind::kSlider;
-  s.body.mass_kg = 4e-5;  // corrected reading of Table 1
-  s.body.width_m = 0.01;
-  s.body.kl = 0.2;
-  s.contacts.kind = ContactsKind::kPair;
-  s.contacts.kr = 0.25;
-  s.surface.kind = SurfaceKind::kSawtooth;
-  s.surface.xi_rad = 4 * M_PI / 180;
-  s.surface.tooth_height_m = 4e-6;
-  s.load_N = 2;
-  s.speed_m_s = 10;
-  s.restitution = {0.5, 0.5};
-  s.friction = mu;
-  s.duration_s = 0.01;
+  Scene s = Section43Slider(roughvib::model::Preset("paper-table1-corrected"), mu);
   s.output.impacts = false;
   if (!series) s.output.channels.clear();
   return s;

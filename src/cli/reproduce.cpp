@@ -16,12 +16,55 @@
 #include "common/json_optional.h"
 #include "model/model.h"
 #include "sim/engine.h"
+#include "sim/paper_scenes.h"
 #include "study/rough_ensemble.h"
 #include "study/sim_spectra.h"
 
 namespace roughvib::cli {
 
 namespace {
+
+// Section 4.4's ensembles on a reduced set (SharedRuns::Ensemble says why).
+constexpr int kReproRealisations = 3;
+constexpr int kReproWearCycles = 3;
+
+// The simulations rows share, run once per `reproduce` run and kept as long as it: a pair of
+// spectra serves two rows, an ensemble up to nine. Keyed by the scene each runs.
+class SharedRuns {
+ public:
+  // Section 4.3's spectra averaged over 8 sawtooth phases (the runs are chaotic).
+  const study::SimulatedSpectra& Spectra(const sim::Scene& scene) {
+    return Memo(spectra_, scene, [](const sim::Scene& s) { return study::SimulateSpectra(s); });
+  }
+  // Section 4.4's ensemble on a REDUCED set so that `reproduce` stays quick:
+  // kReproRealisations realisations x (1 initial + the scene's wear cycles) of 0.01 s instead of
+  // the paper's 30 x (1 + 20). The full study is `roughvib ensemble
+  // examples/scenes/rough-fig11[-corrected].json` and bench/rough_bench.cpp.
+  const study::RoughEnsembleResult& Ensemble(const sim::Scene& scene) {
+    return Memo(ensembles_, scene, [](const sim::Scene& s) {
+      study::RoughEnsembleOptions o;
+      o.realisations = kReproRealisations;
+      o.history = false;
+      return study::RunRoughEnsemble(s, o);
+    });
+  }
+
+ private:
+  template <typename R, typename Run>
+  const R& Memo(std::map<std::string, R>& memo, const sim::Scene& scene, Run run) {
+    const std::string key = sim::SceneToJson(scene).dump();
+    auto it = memo.find(key);
+    if (it == memo.end()) it = memo.emplace(key, run(scene)).first;
+    return it->second;
+  }
+  std::map<std::string, study::SimulatedSpectra> spectra_;
+  std::map<std::string, study::RoughEnsembleResult> ensembles_;
+};
+
+using Parameters = model::SliderParameters;
+// The quantity under a parameter set: a closed form, or a simulation of the scene the paper
+// describes at that row.
+using Quantity = std::function<std::optional<double>(const Parameters&, SharedRuns&)>;
 
 struct Row {
   std::string quantity;
@@ -30,10 +73,8 @@ struct Row {
   double paper_scale;      // paper_text * paper_scale = SI value (Table 2 prints kHz)
   std::string unit;        // SI unit of paper, printed, corrected
   // Modifies the Table 1 parameters for this row (Table 2's variations); null = none.
-  std::function<void(model::SliderParameters&)> vary;
-  // The quantity under a parameter set: a closed form, or a simulation of the scene the paper
-  // describes at that row.
-  std::function<std::optional<double>(const model::SliderParameters&)> evaluate;
+  std::function<void(Parameters&)> vary;
+  Quantity evaluate;
   bool experiment = false;  // Section 6 parameters instead of Table 1
   // Relative tolerance of agreement beyond the paper's rounding (simulation rows: the paper's
   // own method differs from ours by its RK4 step and 0.01 um penetration tolerance, which move
@@ -42,31 +83,16 @@ struct Row {
 };
 
 using ClosedFormQuantity = std::function<std::optional<double>(const model::ClosedFormResult&)>;
-std::function<std::optional<double>(const model::SliderParameters&)> Closed(ClosedFormQuantity q) {
-  return [q](const model::SliderParameters& p) { return q(model::SolveClosedForm(p)); };
+Quantity Closed(ClosedFormQuantity q) {
+  return [q](const Parameters& p, SharedRuns&) { return q(model::SolveClosedForm(p)); };
 }
 
-// Section 4.2's numerical example: the ball on a 1 um, 4 deg sawtooth, 0.01 s from the steady
-// state of Eq. (4). Returns the mean impact frequency or xdot_E of the second half.
-std::optional<double> BallSawtooth(const model::SliderParameters& p, bool frequency) {
-  sim::Scene s;
-  s.body.kind = sim::BodyKind::kPoint;
-  s.body.mass_kg = p.mass_kg;
-  s.body.width_m = p.width_m;  // not used by a point body; keeps the closed form's checks happy
-  s.body.kl = p.kl;
-  s.contacts.kind = sim::ContactsKind::kSingle;
-  s.surface.kind = sim::SurfaceKind::kSawtooth;
-  s.surface.xi_rad = p.xi_rad;
-  s.surface.tooth_height_m = 1e-6;
-  s.load_N = p.load_N;
-  s.speed_m_s = p.speed_m_s;
-  s.restitution.normal = p.eps;
-  s.duration_s = 0.01;
-  s.output.impacts = false;
-  s.output.channels.clear();
+// Section 4.2's numerical example (sim::Section42Ball): the mean impact frequency or xdot_E of
+// the second half.
+std::optional<double> BallSawtooth(const Parameters& p, bool frequency) {
   sim::SimulateOptions o;
   o.keep_series = false;
-  const sim::SimulationResult r = sim::Simulate(s, o);
+  const sim::SimulationResult r = sim::Simulate(sim::Section42Ball(p), o);
   if (frequency) {
     if (!r.summary.impact_period_s) return std::nullopt;
     return 1.0 / *r.summary.impact_period_s;
@@ -90,60 +116,14 @@ double PaperHalfUlp(const Row& r) {
   return 0.5 * std::pow(10.0, exp10 - decimals) * r.paper_scale;
 }
 
-// Section 4.3's numerical example: the two-contact slider on a 4 um, 4 deg sawtooth from the
-// closed-form state, 0.01 s, spectra averaged over 8 sawtooth phases (the runs are chaotic).
-// Memoised per (mass, mu): each spectrum pair serves two rows.
-const study::SimulatedSpectra& Section43Spectra(const model::SliderParameters& p, double mu) {
-  static std::map<std::pair<double, double>, study::SimulatedSpectra> memo;
-  const auto key = std::make_pair(p.mass_kg, mu);
-  auto it = memo.find(key);
-  if (it != memo.end()) return it->second;
-  sim::Scene s = sim::SliderScene(p, sim::ContactsKind::kPair, sim::SurfaceKind::kSawtooth);
-  s.surface.tooth_height_m = 4e-6;
-  s.restitution.tangential = p.eps;
-  s.friction = mu;
-  s.duration_s = 0.01;
-  s.output.sample_rate_Hz = 2e6;
-  return memo.emplace(key, study::SimulateSpectra(s)).first->second;
+// The Section 4.4 ensemble (Fig. 11, Table 2's random-surface column) at p with friction mu.
+const study::RoughEnsembleResult& Ensemble(SharedRuns& runs, const Parameters& p, double mu,
+                                           double roughness_scale = 1.0) {
+  return runs.Ensemble(sim::Section44Rough(p, mu, roughness_scale, kReproWearCycles));
 }
 
-// Section 4.4: the rough-surface ensemble (Fig. 11, Table 2's random-surface column) on a
-// REDUCED ensemble so that `reproduce` stays quick: kReproRealisations realisations x (1 initial
-// + kReproWearCycles wear cycles) of 0.01 s instead of the paper's 30 x (1 + 20). The full study
-// is `roughvib ensemble examples/scenes/rough-fig11[-corrected].json` and bench/rough_bench.cpp.
-constexpr int kReproRealisations = 3;
-constexpr int kReproWearCycles = 3;
-struct RoughKey {
-  double mass, load, speed, eps, kl, mu, roughness;
-  auto operator<=>(const RoughKey&) const = default;
-};
-const study::RoughEnsembleResult& Section44Ensemble(const model::SliderParameters& p, double mu,
-                                                    double roughness_scale = 1.0) {
-  static std::map<RoughKey, study::RoughEnsembleResult> memo;
-  const RoughKey key{p.mass_kg, p.load_N, p.speed_m_s, p.eps, p.kl, mu, roughness_scale};
-  auto it = memo.find(key);
-  if (it != memo.end()) return it->second;
-  sim::Scene s = sim::SliderScene(p, sim::ContactsKind::kProfile, sim::SurfaceKind::kRough);
-  s.contacts.profile.points = 400;
-  s.contacts.profile.spacing_m = 25e-6;
-  s.contacts.profile.height_range_m = 1e-6 * roughness_scale;
-  s.surface.profile.points = 10000;
-  s.surface.profile.spacing_m = 22e-6;
-  s.surface.profile.height_range_m = 2e-6 * roughness_scale;
-  s.restitution.tangential = p.eps;
-  s.friction = mu;
-  s.duration_s = 0.01;
-  s.output.sample_rate_Hz = 2e6;
-  s.output.impacts = false;
-  s.seed = 20111;  // as examples/scenes/rough-fig11*.json
-  s.wear.cycles = kReproWearCycles;
-  study::RoughEnsembleOptions o;
-  o.realisations = kReproRealisations;
-  o.history = false;
-  return memo.emplace(key, study::RunRoughEnsemble(s, o)).first->second;
-}
-
-std::vector<Row> Rows() {
+// The closed forms of Sections 4.2, 4.3, Table 2 and Section 6.
+std::vector<Row> ClosedFormRows() {
   using R = model::ClosedFormResult;
   auto f_b = Closed([](const R& r) { return r.f_b_Hz; });
   auto xdot1 = Closed([](const R& r) { return r.xdot_E_m_s; });
@@ -163,35 +143,35 @@ std::vector<Row> Rows() {
       {"phidot(0)", "Sec. 4.3, Eq. (25)", "-351.6", 1, "rad/s", nullptr,
        Closed([](const R& r) { return r.phidot_E_rad_s; })},
       {"f_m", t2 + "Table 1 parameters", "10.3", 1e3, "Hz", nullptr, f_m},
-      {"f_m", t2 + "v_v/2 (v_s/2)", "20.5", 1e3, "Hz",
-       [](model::SliderParameters& p) { p.speed_m_s /= 2; }, f_m},
-      {"f_m", t2 + "m/2", "20.5", 1e3, "Hz", [](model::SliderParameters& p) { p.mass_kg /= 2; },
+      {"f_m", t2 + "v_v/2 (v_s/2)", "20.5", 1e3, "Hz", [](Parameters& p) { p.speed_m_s /= 2; },
        f_m},
-      {"f_m", t2 + "2F", "20.5", 1e3, "Hz", [](model::SliderParameters& p) { p.load_N *= 2; }, f_m},
-      {"f_m", t2 + "2v_v (2v_s)", "5.1", 1e3, "Hz",
-       [](model::SliderParameters& p) { p.speed_m_s *= 2; }, f_m},
-      {"f_m", t2 + "2m", "5.1", 1e3, "Hz", [](model::SliderParameters& p) { p.mass_kg *= 2; }, f_m},
-      {"f_m", t2 + "F/2", "5.1", 1e3, "Hz", [](model::SliderParameters& p) { p.load_N /= 2; }, f_m},
-      {"f_m", t2 + "k_l = 0.5", "9.5", 1e3, "Hz", [](model::SliderParameters& p) { p.kl = 0.5; },
-       f_m},
-      {"f_m", t2 + "eps = 0.20", "23.8", 1e3, "Hz",
-       [](model::SliderParameters& p) { p.eps = 0.20; }, f_m},
-      {"f_m", t2 + "eps = 0.25", "18.5", 1e3, "Hz",
-       [](model::SliderParameters& p) { p.eps = 0.25; }, f_m},
+      {"f_m", t2 + "m/2", "20.5", 1e3, "Hz", [](Parameters& p) { p.mass_kg /= 2; }, f_m},
+      {"f_m", t2 + "2F", "20.5", 1e3, "Hz", [](Parameters& p) { p.load_N *= 2; }, f_m},
+      {"f_m", t2 + "2v_v (2v_s)", "5.1", 1e3, "Hz", [](Parameters& p) { p.speed_m_s *= 2; }, f_m},
+      {"f_m", t2 + "2m", "5.1", 1e3, "Hz", [](Parameters& p) { p.mass_kg *= 2; }, f_m},
+      {"f_m", t2 + "F/2", "5.1", 1e3, "Hz", [](Parameters& p) { p.load_N /= 2; }, f_m},
+      {"f_m", t2 + "k_l = 0.5", "9.5", 1e3, "Hz", [](Parameters& p) { p.kl = 0.5; }, f_m},
+      {"f_m", t2 + "eps = 0.20", "23.8", 1e3, "Hz", [](Parameters& p) { p.eps = 0.20; }, f_m},
+      {"f_m", t2 + "eps = 0.25", "18.5", 1e3, "Hz", [](Parameters& p) { p.eps = 0.25; }, f_m},
       {"f_m", t2 + "xi = 2 deg", "23.8", 1e3, "Hz",
-       [](model::SliderParameters& p) { p.xi_rad = model::DegToRad(2.0); }, f_m},
+       [](Parameters& p) { p.xi_rad = model::DegToRad(2.0); }, f_m},
   };
   Row exp{"f_m", "Sec. 6, Eq. (40), experiment", "142", 1, "Hz", nullptr, f_m};
   exp.experiment = true;
   rows.push_back(exp);
-  // Simulation rows (Section 4.2's numerical example).
+  return rows;
+}
+
+// Section 4.2's simulation, and Section 4.3's |Xdot| and |Phidot| spectral peaks at each mu.
+std::vector<Row> Section4243Rows() {
+  std::vector<Row> rows;
   Row f_sim{"f (simulated)",
             "Sec. 4.2, simulation: ball on 1 um sawtooth",
             "11917.1756",
             1,
             "Hz",
             nullptr,
-            [](const model::SliderParameters& p) { return BallSawtooth(p, true); }};
+            [](const Parameters& p, SharedRuns&) { return BallSawtooth(p, true); }};
   f_sim.rel_tol = 1e-6;
   rows.push_back(f_sim);
   Row x_sim{"xdot_E (simulated)",
@@ -200,15 +180,15 @@ std::vector<Row> Rows() {
             1,
             "m/s",
             nullptr,
-            [](const model::SliderParameters& p) { return BallSawtooth(p, false); }};
+            [](const Parameters& p, SharedRuns&) { return BallSawtooth(p, false); }};
   // "The final digit for the post-impact velocity alternated between 7 and 8": +-1 in the 4th
   // decimal, 5e-5 relative.
   x_sim.rel_tol = 5e-5;
   rows.push_back(x_sim);
-  // Section 4.3: the |Xdot| and |Phidot| spectral peaks at each mu. The paper reads them by eye
-  // from single broad spectra ("approximately"), and its Table 2 prints 12 kHz where the text
-  // says 11.5 kHz for the same run: a reading spread of 5-10%, hence rel_tol = 0.1. Fig. 6 is
-  // taken as mu = 0, as Table 2's mu = 0 row (10.5 kHz) says.
+  // The paper reads the Section 4.3 peaks by eye from single broad spectra ("approximately"),
+  // and its Table 2 prints 12 kHz where the text says 11.5 kHz for the same run: a reading
+  // spread of 5-10%, hence rel_tol = 0.1. Fig. 6 is taken as mu = 0, as Table 2's mu = 0 row
+  // (10.5 kHz) says.
   struct Peak43 {
     double mu;
     const char* xdot;
@@ -218,39 +198,33 @@ std::vector<Row> Rows() {
   for (const Peak43& k : {Peak43{0.0, "10.5", "9.0", "Sec. 4.3, Fig. 6 (mu = 0)"},
                           Peak43{0.5, "11.5", "6", "Sec. 4.3, mu = 0.5"},
                           Peak43{1.0, "12.0", "3.5", "Sec. 4.3, mu = 1"}}) {
-    const double mu = k.mu;
-    Row x{"|Xdot| peak (simulated)",
-          k.where,
-          k.xdot,
-          1e3,
-          "Hz",
-          nullptr,
-          [mu](const model::SliderParameters& p) -> std::optional<double> {
-            const auto& sp = Section43Spectra(p, mu);
-            if (!sp.xdot_peak) return std::nullopt;
-            return sp.xdot_peak->frequency_Hz;
-          }};
-    x.rel_tol = 0.1;
-    rows.push_back(x);
-    Row ph{"|Phidot| peak (simulated)",
-           k.where,
-           k.phidot,
-           1e3,
-           "Hz",
-           nullptr,
-           [mu](const model::SliderParameters& p) -> std::optional<double> {
-             const auto& sp = Section43Spectra(p, mu);
-             if (!sp.phidot_peak) return std::nullopt;
-             return sp.phidot_peak->frequency_Hz;
-           }};
-    ph.rel_tol = 0.1;
-    rows.push_back(ph);
+    for (const bool phidot : {false, true}) {
+      const double mu = k.mu;
+      Row r{phidot ? "|Phidot| peak (simulated)" : "|Xdot| peak (simulated)",
+            k.where,
+            phidot ? k.phidot : k.xdot,
+            1e3,
+            "Hz",
+            nullptr,
+            [mu, phidot](const Parameters& p, SharedRuns& runs) -> std::optional<double> {
+              const auto& sp = runs.Spectra(sim::Section43Slider(p, mu));
+              const auto& m = phidot ? sp.phidot_peak : sp.xdot_peak;
+              if (!m) return std::nullopt;
+              return m->frequency_Hz;
+            }};
+      r.rel_tol = 0.1;
+      rows.push_back(r);
+    }
   }
-  // Section 4.4, Fig. 11 (Table 1, mu = 0.5): the mean spectra's maxima, initial and worn. Read
-  // by eye from averaged broad humps like Section 4.3's: rel_tol 0.1 on frequencies, 0.2 on
-  // heights (the +-1 sigma bands of Fig. 11 are about that wide).
-  const std::string red = " [reduced ensemble " + std::to_string(kReproRealisations) + " x (1 + " +
-                          std::to_string(kReproWearCycles) + " wear cycles)]";
+  return rows;
+}
+
+// Section 4.4, Fig. 11 (Table 1, mu = 0.5): the mean spectra's maxima, initial and worn, and the
+// |Phidot| rocking hump. `red` names the reduced ensemble.
+std::vector<Row> Fig11Rows(const std::string& red) {
+  std::vector<Row> rows;
+  // Read by eye from averaged broad humps like Section 4.3's: rel_tol 0.1 on frequencies, 0.2
+  // on heights (the +-1 sigma bands of Fig. 11 are about that wide).
   struct Peak44 {
     bool worn;
     bool phidot;
@@ -274,8 +248,8 @@ std::vector<Row> Rows() {
           k.scale,
           k.unit,
           nullptr,
-          [k](const model::SliderParameters& p) -> std::optional<double> {
-            const auto& e = Section44Ensemble(p, 0.5);
+          [k](const Parameters& p, SharedRuns& runs) -> std::optional<double> {
+            const auto& e = Ensemble(runs, p, 0.5);
             const auto& sh = k.worn ? e.worn : e.initial;
             const auto& m = k.phidot ? sh.phidot_peak : sh.xdot_peak;
             if (!m) return std::nullopt;
@@ -295,8 +269,8 @@ std::vector<Row> Rows() {
           1e3,
           "Hz",
           nullptr,
-          [worn](const model::SliderParameters& p) -> std::optional<double> {
-            const auto& e = Section44Ensemble(p, 0.5);
+          [worn](const Parameters& p, SharedRuns& runs) -> std::optional<double> {
+            const auto& e = Ensemble(runs, p, 0.5);
             const auto& m = (worn ? e.worn : e.initial).phidot_local_peak_below_xdot;
             if (!m) return std::nullopt;
             return m->frequency_Hz;
@@ -304,30 +278,35 @@ std::vector<Row> Rows() {
     r.rel_tol = 0.1;
     rows.push_back(r);
   }
-  // Table 2, random-surface column (steady-state = worn shape): ranges printed as "20-22" are
-  // compared with their midpoint and rel_tol covering the range plus the 10% reading spread.
+  return rows;
+}
+
+// Table 2, random-surface column (steady-state = worn shape): ranges printed as "20-22" are
+// compared with their midpoint and rel_tol covering the range plus the 10% reading spread.
+std::vector<Row> Table2RoughRows(const std::string& red) {
   struct T2 {
     double mu;
     const char* what;
     const char* paper;
     double tol;
-    std::function<void(model::SliderParameters&)> vary;
+    std::function<void(Parameters&)> vary;
     double rough;
   };
   const std::vector<T2> table2_rough = {
       {0.0, "Table 1 parameters", "10.3", 0.1, nullptr, 1},
-      {0.0, "m/2", "21", 0.15, [](model::SliderParameters& p) { p.mass_kg /= 2; }, 1},
-      {0.0, "2m", "5.5", 0.2, [](model::SliderParameters& p) { p.mass_kg *= 2; }, 1},
-      {0.0, "k_l = 0.5", "8", 0.1, [](model::SliderParameters& p) { p.kl = 0.5; }, 1},
-      {0.0, "eps = 0.20", "20", 0.15, [](model::SliderParameters& p) { p.eps = 0.20; }, 1},
-      {0.0, "eps = 0.25", "14", 0.1, [](model::SliderParameters& p) { p.eps = 0.25; }, 1},
+      {0.0, "m/2", "21", 0.15, [](Parameters& p) { p.mass_kg /= 2; }, 1},
+      {0.0, "2m", "5.5", 0.2, [](Parameters& p) { p.mass_kg *= 2; }, 1},
+      {0.0, "k_l = 0.5", "8", 0.1, [](Parameters& p) { p.kl = 0.5; }, 1},
+      {0.0, "eps = 0.20", "20", 0.15, [](Parameters& p) { p.eps = 0.20; }, 1},
+      {0.0, "eps = 0.25", "14", 0.1, [](Parameters& p) { p.eps = 0.25; }, 1},
       {0.0, "S [-0.5, 0.5] um, CS [-1, 1] um", "20", 0.1, nullptr, 0.5},
       {0.5, "Table 1 parameters", "10.5", 0.1, nullptr, 1},
-      {0.5, "m/2", "22.5", 0.2, [](model::SliderParameters& p) { p.mass_kg /= 2; }, 1},
-      {0.5, "2m", "5.5", 0.2, [](model::SliderParameters& p) { p.mass_kg *= 2; }, 1},
-      {0.5, "k_l = 0.5", "7", 0.1, [](model::SliderParameters& p) { p.kl = 0.5; }, 1},
-      {0.5, "eps = 0.25", "13", 0.1, [](model::SliderParameters& p) { p.eps = 0.25; }, 1},
+      {0.5, "m/2", "22.5", 0.2, [](Parameters& p) { p.mass_kg /= 2; }, 1},
+      {0.5, "2m", "5.5", 0.2, [](Parameters& p) { p.mass_kg *= 2; }, 1},
+      {0.5, "k_l = 0.5", "7", 0.1, [](Parameters& p) { p.kl = 0.5; }, 1},
+      {0.5, "eps = 0.25", "13", 0.1, [](Parameters& p) { p.eps = 0.25; }, 1},
   };
+  std::vector<Row> rows;
   for (const T2& k : table2_rough) {
     const double mu = k.mu, rough = k.rough;
     Row r{"|Xdot| peak, worn (ensemble)",
@@ -337,8 +316,8 @@ std::vector<Row> Rows() {
           1e3,
           "Hz",
           k.vary,
-          [mu, rough](const model::SliderParameters& p) -> std::optional<double> {
-            const auto& e = Section44Ensemble(p, mu, rough);
+          [mu, rough](const Parameters& p, SharedRuns& runs) -> std::optional<double> {
+            const auto& e = Ensemble(runs, p, mu, rough);
             if (!e.worn.xdot_peak) return std::nullopt;
             return e.worn.xdot_peak->frequency_Hz;
           }};
@@ -348,10 +327,19 @@ std::vector<Row> Rows() {
   return rows;
 }
 
+std::vector<Row> Rows() {
+  const std::string red = " [reduced ensemble " + std::to_string(kReproRealisations) + " x (1 + " +
+                          std::to_string(kReproWearCycles) + " wear cycles)]";
+  std::vector<Row> rows = ClosedFormRows();
+  for (auto part : {Section4243Rows(), Fig11Rows(red), Table2RoughRows(red)})
+    rows.insert(rows.end(), part.begin(), part.end());
+  return rows;
+}
+
 // Section 4.4's qualitative claims on the (reduced) Fig. 11 ensemble under one reading.
-nlohmann::json Section44Claims(const char* preset) {
-  const model::SliderParameters p = model::Preset(preset);
-  const auto& e = Section44Ensemble(p, 0.5);
+nlohmann::json Section44Claims(const char* preset, SharedRuns& runs) {
+  const Parameters p = model::Preset(preset);
+  const auto& e = Ensemble(runs, p, 0.5);
   auto amp = [](const std::optional<study::SpectrumMaximum>& m) { return m ? m->amplitude : 0.0; };
   double edge = 0;
   for (const auto& r : e.realisations) edge += r.edge_to_middle_wear;
@@ -376,17 +364,17 @@ struct Evaluated {
   bool agrees_printed = false, agrees_corrected = false;
 };
 
-std::optional<double> Evaluate(const Row& row, const char* preset) {
-  model::SliderParameters p = model::Preset(row.experiment ? "paper-experiment" : preset);
+std::optional<double> Evaluate(const Row& row, const char* preset, SharedRuns& runs) {
+  Parameters p = model::Preset(row.experiment ? "paper-experiment" : preset);
   if (row.vary) row.vary(p);
-  return row.evaluate(p);
+  return row.evaluate(p, runs);
 }
 
-std::vector<Evaluated> EvaluateAll() {
+std::vector<Evaluated> EvaluateAll(SharedRuns& runs) {
   std::vector<Evaluated> out;
   for (const auto& row : Rows()) {
-    Evaluated e{row, PaperValue(row), Evaluate(row, "paper-table1"),
-                Evaluate(row, "paper-table1-corrected")};
+    Evaluated e{row, PaperValue(row), Evaluate(row, "paper-table1", runs),
+                Evaluate(row, "paper-table1-corrected", runs)};
     const double tol =
         std::max(PaperHalfUlp(row) * (1 + 1e-9), row.rel_tol * std::fabs(PaperValue(row)));
     e.agrees_printed = e.printed && std::fabs(*e.printed - e.paper) <= tol;
@@ -409,7 +397,8 @@ struct ReproduceOptions {
 };
 
 void RunReproduce(const ReproduceOptions& o, const Streams& io) {
-  const auto rows = EvaluateAll();
+  SharedRuns runs;  // every simulation of this run, once
+  const auto rows = EvaluateAll(runs);
   std::ostringstream text;
   if (o.json) {
     nlohmann::json arr = nlohmann::json::array();
@@ -441,8 +430,8 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
          "agrees when |ours - paper| <= half a unit in the last digit the paper prints (simulation "
          "rows: or within rel_tol)"},
         {"provenance", Provenance("reproduce")}};
-    j["section_4_4_claims"] = {{"printed", Section44Claims("paper-table1")},
-                               {"corrected", Section44Claims("paper-table1-corrected")}};
+    j["section_4_4_claims"] = {{"printed", Section44Claims("paper-table1", runs)},
+                               {"corrected", Section44Claims("paper-table1-corrected", runs)}};
     text << j.dump(2) << "\n";
   } else {
     text << "Closed-form numbers of the paper beside ours.\n"
@@ -465,7 +454,7 @@ void RunReproduce(const ReproduceOptions& o, const Streams& io) {
            "for both\n(a misprint in the table, see shared/docs/physics-notes.md).\n";
     text << "\nSection 4.4's qualitative claims (reduced ensemble, Table 1, mu = 0.5):\n";
     for (const char* reading : {"paper-table1", "paper-table1-corrected"}) {
-      const nlohmann::json c = Section44Claims(reading);
+      const nlohmann::json c = Section44Claims(reading, runs);
       text << "  " << reading << ": peaks grow with wear |Xdot| "
            << (c["xdot_peak_grows"].get<bool>() ? "yes" : "NO") << ", |Phidot| "
            << (c["phidot_peak_grows"].get<bool>() ? "yes" : "NO") << "; narrow |Xdot| "

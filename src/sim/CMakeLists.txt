@@ -8,6 +8,7 @@ add_library(roughvib_sim
   internal/lexico_ratio.cpp
   scene.cpp
   scene_values.cpp
+  paper_scenes.cpp
   engine.cpp
   phases.cpp
   internal/event_loop.cpp

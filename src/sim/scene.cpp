@@ -339,22 +339,6 @@ model::SliderParameters ClosedFormParameters(const Scene& scene) {
   return p;
 }
 
-Scene SliderScene(const model::SliderParameters& p, ContactsKind contacts, SurfaceKind surface) {
-  Scene s;
-  s.body.kind = BodyKind::kSlider;
-  s.body.mass_kg = p.mass_kg;
-  s.body.width_m = p.width_m;
-  s.body.kl = p.kl;
-  s.contacts.kind = contacts;
-  s.contacts.kr = p.kr;
-  s.surface.kind = surface;
-  s.surface.xi_rad = p.xi_rad;
-  s.load_N = p.load_N;
-  s.speed_m_s = p.speed_m_s;
-  s.restitution.normal = p.eps;
-  return s;
-}
-
 Scene ReadScene(const std::string& path, const std::vector<std::string>& overrides) {
   return SceneFromJson(config::ReadJsonFile(path), path, overrides);
 }

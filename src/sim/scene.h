@@ -131,13 +131,9 @@ struct Scene {
 
 // The closed forms' parameter set of a scene (mass, load, speed, xi, eps, k_l, k_r, width; k_r = 0
 // for a point body): the input of the steady initial state, Eqs. (4), (21)-(25), and of the
-// closed-form references the studies compare with.
+// closed-form references the studies compare with. The inverse is sim::SliderValues
+// (scene_values.h).
 model::SliderParameters ClosedFormParameters(const Scene& scene);
-
-// The inverse for a slider: a scene with body, contact kind (k_r), surface kind (xi), load,
-// speed and eps_N from the parameter set; every other field keeps Scene's defaults (the caller
-// sets tooth height, friction, duration, outputs).
-Scene SliderScene(const model::SliderParameters& p, ContactsKind contacts, SurfaceKind surface);
 
 // The names of the scene's enums, as in the scene file (one table each: parsing, writing, schema).
 const config::EnumNames<BodyKind>& BodyKindNames();            // point, slider

@@ -4,6 +4,7 @@
 //   scene.h        a scene: body, contacts, counter surface, loads, impact laws, numerics; built
 //                  into only the machinery it uses
 //   scene_values.h a scene at an operating point from typed values, checked by the file's rules
+//   paper_scenes.h the paper's scenes of Sections 4.2, 4.3 and 4.4 at a parameter set
 //   engine.h       Simulate(): one event loop for every scene (flight, events, Poisson impacts
 //                  with Coulomb friction, stop rules); the contact search is what differs
 //                  (sim/internal/point_contacts.cpp, sim/internal/profile_contacts.cpp)
@@ -16,6 +17,7 @@
 #pragma once
 #include "sim/engine.h"
 #include "sim/lcp.h"
+#include "sim/paper_scenes.h"
 #include "sim/phases.h"
 #include "sim/profile.h"
 #include "sim/rough.h"

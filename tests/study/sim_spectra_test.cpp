@@ -6,27 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/paper_scenes.h"
+
 namespace roughvib::study {
 namespace {
 
+// Section 4.3's scene under the corrected reading (sim/paper_scenes.h, as `reproduce` runs it).
 sim::Scene Section43(double mu) {
-  sim::Scene s;
-  s.body.kind = sim::BodyKind::kSlider;
-  s.body.mass_kg = 4e-5;
-  s.body.width_m = 0.01;
-  s.body.kl = 0.2;
-  s.contacts.kind = sim::ContactsKind::kPair;
-  s.contacts.kr = 0.25;
-  s.surface.kind = sim::SurfaceKind::kSawtooth;
-  s.surface.xi_rad = 4 * M_PI / 180;
-  s.surface.tooth_height_m = 4e-6;
-  s.load_N = 2;
-  s.speed_m_s = 10;
-  s.restitution = {0.5, 0.5};
-  s.friction = mu;
-  s.duration_s = 0.01;
-  s.output.sample_rate_Hz = 2e6;
-  return s;
+  return sim::Section43Slider(model::Preset("paper-table1-corrected"), mu);
 }
 
 TEST(SimulatedSpectra, Section43PeaksMoveWithFriction) {
