@@ -1,5 +1,5 @@
 # `roughvib analyze`: the campaign manifest, the per-record analysis with its cache, the
-# frequency series and their fit, the closed-form and simulator predictions.
+# frequency series and their fit, the closed-form and simulator predictions; `roughvib synth`.
 find_package(ZLIB REQUIRED)   # content keys of the cache (CRC-32 + Adler-32)
 add_library(roughvib_campaign
   manifest.cpp
@@ -9,6 +9,7 @@ add_library(roughvib_campaign
   lines.cpp
   predictions.cpp
   analysis.cpp
+  synth.cpp
 )
 target_include_directories(roughvib_campaign PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_campaign PUBLIC roughvib_study roughvib_fit roughvib_sim roughvib_signal roughvib_io

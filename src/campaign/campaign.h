@@ -1,6 +1,7 @@
 // Public header of roughvib_campaign: `roughvib analyze`, a rig campaign end to end. It uses
 // study, fit, sim, signal, io and common (order: cli -> report -> campaign -> study -> fit, sim,
-// signal -> io -> model -> common); the files it produces are written by report/.
+// signal -> io -> model -> common); the files `analyze` produces are written by report/, the
+// synthetic campaign's (records and manifest) by synth.h.
 //   manifest.h     campaign.json: slider, surface, recordings, analysis, fit and simulate blocks
 //   record.h       one recording analysed: imported, its operating point resolved against the
 //                  manifest, its peaks (signal/record_peaks.h, the analysis `peaks` also runs)
@@ -9,6 +10,7 @@
 //   predictions.h  closed-form and simulator predictions at every operating point, the
 //                  simulator-corrected fit, rough-surface ensembles on request
 //   analysis.h     AnalyzeCampaign(): the steps above in order, with progress
+//   synth.h        `roughvib synth`: a synthetic rig campaign with stated true parameters
 #pragma once
 #include "campaign/analysis.h"
 #include "campaign/cache.h"
@@ -16,3 +18,4 @@
 #include "campaign/predictions.h"
 #include "campaign/record.h"
 #include "campaign/series.h"
+#include "campaign/synth.h"

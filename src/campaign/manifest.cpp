@@ -2,12 +2,16 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iterator>
+#include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "common/binding.h"
 #include "common/errors.h"
 #include "common/format.h"
+#include "io/atomic_file.h"
 #include "signal/window.h"
 #include "sim/scene.h"
 
@@ -230,7 +234,10 @@ const config::Binding<Campaign>& CampaignBinding() {
                                       "eps fixed at 0.1, xi_deg free "
                                       "(the paper's Section 6 choice)."),
                    std::make_shared<const config::ObjectSpec>(fit::FitSpecBinding().Spec()),
-                   nullptr, nullptr);
+                   nullptr, [](const Campaign& in, nlohmann::json& j) {
+                     j["fit"] = fit::FitOptionsToJson(in.fit);
+                     j["fit"].erase("series");  // the campaign makes them
+                   });
     c.Add("fit_spec", &Campaign::fit_spec,
           Doc("Instead of `fit`: a fit spec file (e.g. ../../fits/paper-sec6-xi.json), relative to "
               "the campaign "
@@ -245,7 +252,9 @@ const config::Binding<Campaign>& CampaignBinding() {
                            "ones."),
         TruthSpec(),
         [](const nlohmann::json& v, Campaign& out, const config::ReadContext&) { out.truth = v; },
-        nullptr);
+        [](const Campaign& in, nlohmann::json& j) {
+          if (!in.truth.is_null()) j["truth"] = in.truth;
+        });
     return c;
   }();
   return b;
@@ -383,6 +392,31 @@ Campaign ReadCampaign(const std::string& path) {
     throw Error(path + ": no such campaign folder or manifest");
   }
   return CampaignFromJson(config::ReadJsonFile(manifest), manifest);
+}
+
+nlohmann::json ManifestJson(const Campaign& c, const ManifestLayout& layout) {
+  nlohmann::json j = CampaignBinding().Write(c);
+  std::map<std::string, std::set<std::string>> keep;  // object -> its stated keys
+  for (const auto& path : layout.stated) {
+    const auto dot = path.find('.');
+    const std::string object = path.substr(0, dot), key = path.substr(dot + 1);
+    if (dot == std::string::npos || !j.contains(object) || !j[object].contains(key))
+      throw Error("manifest layout: \"" + path + "\" is not a key the campaign writes");
+    keep[object].insert(key);
+  }
+  for (const auto& [object, keys] : keep) {
+    nlohmann::json& o = j[object];
+    for (auto it = o.begin(); it != o.end();)
+      it = keys.count(it.key()) ? std::next(it) : o.erase(it);
+  }
+  if (!layout.schema.empty()) j["$schema"] = layout.schema;
+  return j;
+}
+
+void WriteManifest(const std::string& path, const Campaign& c, const ManifestLayout& layout) {
+  const nlohmann::json j = ManifestJson(c, layout);
+  CampaignFromJson(j, path);
+  io::WriteFileAtomic(path, j.dump(2) + "\n");
 }
 
 ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& r,

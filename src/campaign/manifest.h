@@ -119,6 +119,22 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest);
 // The manifest's layout (data_schema/campaign.schema.json): parses and documents a Campaign.
 const config::Binding<Campaign>& CampaignBinding();
 
+// Writing a manifest (`roughvib synth`): `c` as the campaign binding writes it, so with the key
+// names, enum spellings and numbers CampaignFromJson reads back; `fit` by the fit-spec binding
+// (without series), `truth` as held. A manifest states some settings and leaves the others to
+// the reader's defaults, as a hand-written one does: `stated` lists key paths such as
+// "analysis.band_lo_Hz", and an object some of whose keys are listed is written with those keys
+// only (the others whole). Throws roughvib::Error for a listed key the campaign does not write.
+struct ManifestLayout {
+  std::string schema;               // "$schema" reference ("" = none)
+  std::vector<std::string> stated;  // "object.key" paths
+};
+nlohmann::json ManifestJson(const Campaign& c, const ManifestLayout& layout);
+// ManifestJson(c, layout) written atomically to `path` (a campaign.json), once CampaignFromJson
+// has read it back (the recordings must exist): a generator never writes a manifest that
+// `analyze` refuses. Throws ConfigError / roughvib::Error as CampaignFromJson does.
+void WriteManifest(const std::string& path, const Campaign& c, const ManifestLayout& layout);
+
 // The operating point of a recording: the manifest's value where it gives one, else the record's
 // metadata. Both given and different (beyond 1e-9 relative) is an error naming the file, the key
 // and both values; neither given is an error for load and speed (the fit needs them). The slider

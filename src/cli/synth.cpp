@@ -1,19 +1,19 @@
 // `roughvib synth -o DIR [--seed N] [--duration-s T] [--eps E] [--xi-deg X] ...`: a synthetic rig
-// campaign from the simulator with stated true parameters (study::SynthesizeCampaign; the
+// campaign from the simulator with stated true parameters (campaign::SynthesizeCampaign; the
 // header says what the gauge model does). The shipped examples/campaign-sp400/ is
 //   roughvib synth -o examples/campaign-sp400
 
 #include <memory>
 #include <ostream>
 
+#include "campaign/synth.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "study/synth_campaign.h"
 
 namespace roughvib::cli {
 
 void SetupSynth(CLI::App& app, const Streams& io) {
-  auto o = std::make_shared<study::SynthCampaignOptions>();
+  auto o = std::make_shared<campaign::SynthCampaignOptions>();
   CLI::App* sub = app.add_subcommand("synth",
                                      "Generate a synthetic rig campaign (recordings + "
                                      "campaign.json) from the simulator with known parameters");
@@ -61,7 +61,7 @@ void SetupSynth(CLI::App& app, const Streams& io) {
       if (opt->get_expected_min() > 0)
         for (const auto& v : opt->results()) o->command += " " + v;
     }
-    const auto s = study::SynthesizeCampaign(*o);
+    const auto s = campaign::SynthesizeCampaign(*o);
     for (const auto& l : s.lines) *io.out << l << "\n";
     *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in " << s.wall_s
             << " s\n";

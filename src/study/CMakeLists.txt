@@ -1,12 +1,10 @@
 # Studies that run the simulator many times: simulated spectra over sawtooth phases (Fig. 6),
-# rough-surface ensembles with Eq. (39) wear (Fig. 11), parameter sweeps, synthetic rig
-# campaigns, convergence studies (error against run time), the run summary of `simulate`.
+# rough-surface ensembles with Eq. (39) wear (Fig. 11), parameter sweeps, convergence studies (error against run time), the run summary of `simulate`.
 add_library(roughvib_study
   run_summary.cpp
   sim_spectra.cpp
   rough_ensemble.cpp
   sweep.cpp
-  synth_campaign.cpp
   convergence.cpp
   rough_convergence.cpp
 )

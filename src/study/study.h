@@ -5,7 +5,6 @@
 //   sim_spectra.h        spectra of simulated velocities averaged over phases (Figs. 6, 11)
 //   rough_ensemble.h     Section 4.4's rough-surface ensembles with Eq. (39) wear (Figs. 9-11)
 //   sweep.h              grids of scenes on threads or MPI ranks
-//   synth_campaign.h     `roughvib synth`: a synthetic rig campaign with stated true parameters
 //   convergence.h        error against run time for every accuracy setting (two-contact scenes)
 //   rough_convergence.h  the same on a rough scene
 #pragma once
@@ -15,4 +14,3 @@
 #include "study/run_summary.h"
 #include "study/sim_spectra.h"
 #include "study/sweep.h"
-#include "study/synth_campaign.h"

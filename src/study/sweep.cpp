@@ -12,8 +12,6 @@
 #include "common/errors.h"
 #include "common/json_optional.h"
 #include "common/parallel.h"
-#include "io/atomic_file.h"
-#include "io/hdf5_tree.h"
 #include "sim/engine.h"
 #include "sim/scene.h"
 #include "study/run_summary.h"

@@ -33,3 +33,7 @@ cli_expect(campaign.not_a_campaign 2 "not a campaign: no campaign.json in this f
 add_test(NAME readme.own_data
          COMMAND ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readme_own_data_test.py $<TARGET_FILE:roughvib>
                  ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme-own-data)
+
+# `roughvib synth` and the manifest writer: what synth writes, the campaign parser reads back.
+roughvib_gtest(campaign_synth_tests synth_test.cpp)
+target_link_libraries(campaign_synth_tests PRIVATE roughvib_campaign)

@@ -18,6 +18,8 @@
 // rpm channel; one record has the slider lifted off the disk (no bounce: runout and noise only),
 // the "recording without a clear peak".
 // Reproducible: std::mt19937_64 seeded with `seed` per record (seed + index).
+// The records are written as HDF5 (io/hdf5_record.h), the manifest through the campaign binding
+// (WriteManifest, manifest.h): what `roughvib analyze` reads is what it parses.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -25,7 +27,7 @@
 
 #include "common/progress.h"
 
-namespace roughvib::study {
+namespace roughvib::campaign {
 
 struct SynthCampaignOptions {
   std::string out_dir;  // created if absent; files are written atomically
@@ -76,4 +78,4 @@ struct SynthCampaignSummary {
 // Throws roughvib::Error for invalid options or a simulation that does not bounce (naming it).
 SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o);
 
-}  // namespace roughvib::study
+}  // namespace roughvib::campaign

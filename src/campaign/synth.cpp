@@ -1,0 +1,381 @@
+#include "campaign/synth.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <random>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "campaign/manifest.h"
+#include "common/errors.h"
+#include "common/format.h"
+#include "io/hdf5_record.h"
+#include "sim/engine.h"
+#include "sim/scene_values.h"
+
+namespace roughvib::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = std::numbers::pi;
+
+// The rig's scene: Sec. 4.3's two-contact slider on the sawtooth with the true parameters.
+sim::Scene RigScene(const SynthCampaignOptions& o, double load_N, double speed_m_s,
+                    double duration_s, std::vector<std::string> channels) {
+  const sim::SceneValues v{.body_kind = sim::BodyKind::kSlider,
+                           .mass_kg = o.mass_kg,
+                           .width_m = o.width_m,
+                           .kl = o.kl,
+                           .contacts_kind = sim::ContactsKind::kPair,
+                           .kr = o.kr,
+                           .surface_kind = sim::SurfaceKind::kSawtooth,
+                           .xi_rad = model::DegToRad(o.xi_deg),
+                           .tooth_height_m = o.tooth_height_m,
+                           .load_N = load_N,
+                           .speed_m_s = speed_m_s,
+                           .eps = o.eps,
+                           .eps_T = 0.0,
+                           .friction = 0.0,  // Eq. (40) has no friction (Sec. 6)
+                           .duration_s = duration_s,
+                           .sample_rate_Hz = o.sample_rate_Hz,
+                           .channels = std::move(channels),
+                           .impacts = false};
+  return sim::WithValues(sim::Scene{}, v, "the synth options");
+}
+
+void CheckBouncing(const sim::SimulationResult& r, const std::string& what) {
+  if (r.summary.regime != sim::Regime::kBouncing)
+    throw RunFailed(what + ": the simulation ended in regime " + sim::RegimeName(r.summary.regime) +
+                    " (" + r.summary.message + ")");
+}
+
+// The gauge chain applied to the true displacement (see the header).
+struct Gauge {
+  const SynthCampaignOptions& o;
+  std::mt19937_64 rng;
+  long clipped = 0;
+  std::vector<double> Measure(std::vector<double> x, const std::vector<double>& runout) {
+    const std::size_t n = x.size();
+    double mean = 0;
+    for (double v : x) mean += v;
+    mean /= static_cast<double>(std::max<std::size_t>(1, n));
+    for (std::size_t k = 0; k < n; ++k) x[k] = x[k] - mean + runout[k];
+    // 2nd-order Butterworth low-pass (bilinear transform with pre-warping) at the bandwidth.
+    const double K =
+        std::tan(kPi * std::min(o.gauge_bandwidth_Hz, 0.49 * o.sample_rate_Hz) / o.sample_rate_Hz);
+    const double norm = 1.0 / (1.0 + std::sqrt(2.0) * K + K * K);
+    const double b0 = K * K * norm, b1 = 2 * b0, b2 = b0;
+    const double a1 = 2.0 * (K * K - 1.0) * norm, a2 = (1.0 - std::sqrt(2.0) * K + K * K) * norm;
+    double x1 = x.empty() ? 0 : x[0], x2 = x1, y1 = x1, y2 = x1;  // start in steady state
+    std::normal_distribution<double> noise(0.0, o.gauge_noise_m);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double y = b0 * x[k] + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+      x2 = x1;
+      x1 = x[k];
+      y2 = y1;
+      y1 = y;
+      double v = y + noise(rng);
+      if (v > o.gauge_range_m || v < -o.gauge_range_m) ++clipped;
+      v = std::clamp(v, -o.gauge_range_m, o.gauge_range_m);
+      x[k] = o.gauge_resolution_m * std::round(v / o.gauge_resolution_m);
+    }
+    return x;
+  }
+};
+
+// Spindle runout at the harmonics of rpm(t) / 60, with random phases.
+std::vector<double> Runout(const SynthCampaignOptions& o, const std::vector<double>& rpm, double dt,
+                           std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 2 * kPi);
+  std::vector<double> phase0(o.runout_m.size());
+  for (auto& p : phase0) p = u(rng);
+  std::vector<double> out(rpm.size(), 0.0);
+  double angle = 0;  // spindle angle [rad]
+  for (std::size_t k = 0; k < rpm.size(); ++k) {
+    double v = 0;
+    for (std::size_t h = 0; h < o.runout_m.size(); ++h)
+      v += o.runout_m[h] * std::sin((h + 1.0) * angle + phase0[h]);
+    out[k] = v;
+    angle += 2 * kPi * rpm[k] / 60.0 * dt;
+  }
+  return out;
+}
+
+io::Record MakeRecord(const SynthCampaignOptions& o, std::vector<double> gauge_m) {
+  io::Record r;
+  io::Channel c;
+  c.name = "displacement";
+  c.unit = "m";
+  c.original_unit = "m";
+  c.dt_s = 1.0 / o.sample_rate_Hz;
+  c.samples = std::move(gauge_m);
+  r.channels.push_back(std::move(c));
+  r.surface = o.surface;
+  r.slider.mass_kg = o.mass_kg;
+  r.slider.width_m = o.width_m;
+  r.gauge.model = o.gauge_model;
+  r.gauge.range_m = o.gauge_range_m;
+  r.gauge.resolution_m = o.gauge_resolution_m;
+  r.gauge.bandwidth_Hz = o.gauge_bandwidth_Hz;
+  r.source_format = "hdf5";
+  r.attributes["synthetic"] = true;
+  r.attributes["generator"] = "roughvib synth";
+  r.attributes["true_parameters"] = {
+      {"eps", o.eps}, {"xi_deg", o.xi_deg}, {"tooth_height_m", o.tooth_height_m}};
+  return r;
+}
+
+void Write(const SynthCampaignOptions& o, io::Record& r, const std::string& name, long clipped) {
+  if (clipped > 0)
+    r.warnings.push_back(name +
+                         ": channel \"displacement\": gauge clipping: " + std::to_string(clipped) +
+                         " samples beyond the range +-" + FormatNumber(o.gauge_range_m, 6) + " m");
+  io::Hdf5WriteOptions w;
+  w.deflate_level = 9;
+  w.integer_quantum["displacement"] = o.gauge_resolution_m;
+  w.command = o.command;
+  r.source_file = name;
+  io::WriteHdf5Record(r, (fs::path(o.out_dir) / name).string(), w);
+}
+
+// What the records made so far give: their files, a line each, and the manifest's entries.
+struct Made {
+  const SynthCampaignOptions& o;
+  const ProgressReporter& progress;
+  SynthCampaignSummary summary;
+  std::vector<CampaignRecording> recordings;
+  std::size_t index = 0;  // of the next record (its generators are seeded from it)
+
+  // Writes `rec` as `name`, listed in the manifest as `entry`.
+  void Add(io::Record& rec, const std::string& name, long clipped, CampaignRecording entry,
+           std::string line) {
+    Write(o, rec, name, clipped);
+    entry.file = name;
+    recordings.push_back(std::move(entry));
+    summary.files.push_back(name);
+    summary.lines.push_back(std::move(line));
+    ++index;
+  }
+};
+
+// A steady recording at (F, v_s); `in_manifest`: its operating point stated in campaign.json
+// too.
+void SteadyRecord(Made& m, double load_N, double speed_m_s, bool in_manifest) {
+  const SynthCampaignOptions& o = m.o;
+  const double dt = 1.0 / o.sample_rate_Hz;
+  std::mt19937_64 rng(o.seed + m.index);
+  // Spindle: the 3600 rpm disk if the track fits it, else the 5400 rpm one.
+  double rpm = o.rpm_low;
+  if (speed_m_s / (2 * kPi * o.rpm_low / 60.0) > o.max_radius_m) rpm = o.rpm_high;
+  sim::Scene s = RigScene(o, load_N, speed_m_s, o.duration_s, {"x"});
+  const double lambda = o.tooth_height_m / std::tan(s.surface.xi_rad);
+  s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
+  const std::string name = "rec-" + std::string(m.index < 9 ? "0" : "") +
+                           std::to_string(m.index + 1) + "-F" + FormatNumber(load_N, 3) + "N-v" +
+                           FormatNumber(speed_m_s, 3) + "ms.h5";
+  m.progress.Note(name + " ...");
+  const sim::SimulationResult r = sim::Simulate(s);
+  CheckBouncing(r, name);
+  std::vector<double> x = r.series.channels.at("x");
+  const std::vector<double> runout = Runout(o, std::vector<double>(x.size(), rpm), dt, rng);
+  Gauge g{o, std::mt19937_64(o.seed * 7919 + m.index), 0};
+  io::Record rec = MakeRecord(o, g.Measure(std::move(x), runout));
+  rec.operating_point.load_N = load_N;
+  rec.operating_point.speed_m_s = speed_m_s;
+  rec.operating_point.spindle_rpm = rpm;
+  CampaignRecording entry;
+  if (in_manifest) entry.load_N = load_N, entry.speed_m_s = speed_m_s, entry.spindle_rpm = rpm;
+  m.Add(rec, name, g.clipped, entry,
+        name + ": F = " + FormatNumber(load_N, 6) + " N, v_s = " + FormatNumber(speed_m_s, 6) +
+            " m/s, spindle " + FormatNumber(rpm, 6) + " rpm, " + std::to_string(r.summary.impacts) +
+            " impacts, " + std::to_string(g.clipped) + " clipped samples");
+}
+
+// The slider lifted off the disk: no bounce, runout and noise only.
+void LiftedRecord(Made& m) {
+  const SynthCampaignOptions& o = m.o;
+  const double dt = 1.0 / o.sample_rate_Hz;
+  std::mt19937_64 rng(o.seed + m.index);
+  const std::size_t n = static_cast<std::size_t>(std::llround(o.duration_s * o.sample_rate_Hz));
+  const std::vector<double> runout = Runout(o, std::vector<double>(n, o.rpm_low), dt, rng);
+  Gauge g{o, std::mt19937_64(o.seed * 7919 + m.index), 0};
+  io::Record rec = MakeRecord(o, g.Measure(std::vector<double>(n, 0.0), runout));
+  const std::string name = "rec-" + std::to_string(m.index + 1) + "-lifted.h5";
+  rec.operating_point.load_N = o.speed_series_load_N;
+  rec.operating_point.speed_m_s = o.load_series_speed_m_s;
+  rec.operating_point.spindle_rpm = o.rpm_low;
+  rec.attributes["note"] = "slider lifted off the disk: no roughness-induced bounce";
+  CampaignRecording entry;
+  entry.load_N = o.speed_series_load_N;
+  entry.speed_m_s = o.load_series_speed_m_s;
+  m.Add(rec, name, g.clipped, entry,
+        name + ": slider lifted (no bounce), spindle " + FormatNumber(o.rpm_low, 6) + " rpm");
+}
+
+// The run-up's displacement and rpm profile: pieces of seg seconds at constant speed, the state
+// carried over; a piece that leaves the bouncing regime restarts from the steady state.
+struct RunUp {
+  std::vector<double> x, rpm;
+  double radius_m = 0;
+  int pieces = 0;
+  long impacts = 0, restarts = 0;
+};
+RunUp SimulateRunUp(const SynthCampaignOptions& o, std::mt19937_64& rng, const std::string& name) {
+  const double dt = 1.0 / o.sample_rate_Hz;
+  RunUp u;
+  u.radius_m = o.run_up_start_speed_m_s / (2 * kPi * o.rpm_low / 60.0);
+  const double seg = 0.1;  // s at constant speed per piece
+  u.pieces = std::max(1, static_cast<int>(std::llround(o.run_up_duration_s / seg)));
+  sim::Scene s = RigScene(o, o.run_up_load_N, o.run_up_start_speed_m_s, seg + dt,
+                          {"x", "phi", "xdot", "phidot"});
+  const double lambda = o.tooth_height_m / std::tan(s.surface.xi_rad);
+  s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
+  const std::size_t per = static_cast<std::size_t>(std::llround(seg * o.sample_rate_Hz));
+  for (int k = 0; k < u.pieces; ++k) {
+    const double rk = o.rpm_low + (o.rpm_high - o.rpm_low) * (k + 0.5) / u.pieces;
+    s.speed_m_s = 2 * kPi * rk / 60.0 * u.radius_m;
+    sim::SimulationResult r = sim::Simulate(s);
+    if (r.summary.regime != sim::Regime::kBouncing) {
+      // The chaotic two-contact run left the bouncing regime (e.g. tipped over): restart this
+      // piece from the closed-form steady state, as a rig slider settles again; counted.
+      ++u.restarts;
+      s.initial.kind = sim::InitialKind::kSteady;
+      s.surface.phase_m += 0.37 * lambda;
+      r = sim::Simulate(s);
+      CheckBouncing(r,
+                    name + " (piece " + std::to_string(k) + ", restarted from the steady state)");
+    }
+    u.impacts += r.summary.impacts;
+    const auto& ch = r.series.channels;
+    const std::size_t take = std::min(per, ch.at("x").size() - 1);
+    u.x.insert(u.x.end(), ch.at("x").begin(), ch.at("x").begin() + static_cast<long>(take));
+    u.rpm.insert(u.rpm.end(), take, rk);
+    // Continue from the state at the first sample not kept.
+    s.initial.kind = sim::InitialKind::kExplicit;
+    s.initial.x_m = ch.at("x")[take];
+    s.initial.phi_rad = ch.at("phi")[take];
+    s.initial.xdot_m_s = ch.at("xdot")[take];
+    s.initial.phidot_rad_s = ch.at("phidot")[take];
+    s.surface.phase_m += s.speed_m_s * static_cast<double>(take) * dt;  // surface = y + v t + phase
+  }
+  return u;
+}
+
+// Run-up 3600 -> 5400 rpm on the track where 3600 rpm gives run_up_start_speed_m_s, with a
+// tachometer channel.
+void RunUpRecord(Made& m) {
+  const SynthCampaignOptions& o = m.o;
+  const double dt = 1.0 / o.sample_rate_Hz;
+  std::mt19937_64 rng(o.seed + m.index);
+  const std::string name = "rec-" + std::to_string(m.index + 1) + "-runup-3600-5400rpm.h5";
+  m.progress.Note(name + " ...");
+  RunUp u = SimulateRunUp(o, rng, name);
+  const std::vector<double> runout = Runout(o, u.rpm, dt, rng);
+  Gauge g{o, std::mt19937_64(o.seed * 7919 + m.index), 0};
+  io::Record rec = MakeRecord(o, g.Measure(std::move(u.x), runout));
+  // Tachometer channel at 1 kHz in rev/s (SI 1/s), from the rpm profile.
+  io::Channel tach;
+  tach.name = "spindle";
+  tach.unit = "1/s";
+  tach.original_unit = "rpm";
+  tach.si_scale = 1.0 / 60.0;
+  const std::size_t step = static_cast<std::size_t>(std::llround(o.sample_rate_Hz / 1000.0));
+  tach.dt_s = dt * static_cast<double>(step);
+  for (std::size_t k = 0; k < u.rpm.size(); k += step) tach.samples.push_back(u.rpm[k] / 60.0);
+  rec.channels.push_back(std::move(tach));
+  rec.operating_point.load_N = o.run_up_load_N;
+  rec.operating_point.rpm_channel = "spindle";
+  rec.attributes["run_up"] = {{"rpm_from", o.rpm_low},
+                              {"rpm_to", o.rpm_high},
+                              {"track_radius_m", u.radius_m},
+                              {"pieces", u.pieces},
+                              {"restarts_from_steady_state", u.restarts}};
+  // Mean speed of the run-up as its nominal speed (the analysis tracks the ridges instead).
+  CampaignRecording entry;
+  entry.speed_m_s = 2 * kPi * 0.5 * (o.rpm_low + o.rpm_high) / 60.0 * u.radius_m;
+  m.Add(rec, name, g.clipped, entry,
+        name + ": run-up " + FormatNumber(o.rpm_low, 6) + " -> " + FormatNumber(o.rpm_high, 6) +
+            " rpm, F = " + FormatNumber(o.run_up_load_N, 6) + " N, " + std::to_string(u.impacts) +
+            " impacts, " + std::to_string(u.restarts) +
+            " piece(s) restarted from the steady state");
+}
+
+// campaign.json: what the analysis of the records needs (the slider, the recordings, the band,
+// the fit of xi with eps fixed at its true value, the simulator) and the truth.
+Campaign Manifest(const SynthCampaignOptions& o, std::vector<CampaignRecording> recordings) {
+  const double kappa = std::tan(o.xi_deg * kPi / 180.0) * (1 + o.eps) / (1 - o.eps);
+  Campaign c;
+  c.name = o.name;
+  c.comment =
+      "SYNTHETIC, not measured: made by `" +
+      (o.command.empty() ? std::string("roughvib synth") : o.command) +
+      "` from the two-contact sawtooth simulator with true eps = " + FormatNumber(o.eps, 6) +
+      ", xi = " + FormatNumber(o.xi_deg, 6) +
+      " deg (kappa = tan(xi)/K_eps = " + FormatNumber(kappa, 8) + "), tooth height " +
+      FormatNumber(o.tooth_height_m, 6) + " m, no friction; gauge +-" +
+      FormatNumber(o.gauge_range_m, 6) + " m, resolution " + FormatNumber(o.gauge_resolution_m, 6) +
+      " m, bandwidth " + FormatNumber(o.gauge_bandwidth_Hz, 6) + " Hz, noise " +
+      FormatNumber(o.gauge_noise_m, 6) + " m RMS; seed " + std::to_string(o.seed) +
+      ". The speed-series recordings state their operating point only in their own metadata.";
+  c.surface = o.surface;
+  c.slider = {o.mass_kg, o.width_m, o.kl, o.kr};
+  c.recordings = std::move(recordings);
+  c.analysis.band_lo_Hz = 50.0;
+  c.analysis.band_hi_Hz = 1000.0;
+  c.analysis.window = signal::WindowType::kHann;
+  c.fit.model = fit::ModelKind::kEq40;
+  c.fit.free = {"xi_deg"};
+  c.fit.fixed = {{"eps", o.eps}};
+  c.simulate.enabled = true;
+  c.simulate.phases = 8;
+  c.simulate.duration_s = 1.0;
+  c.simulate.tooth_height_m = o.tooth_height_m;
+  c.truth = {{"eps", o.eps}, {"xi_deg", o.xi_deg}, {"kappa", kappa}, {"seed", o.seed}};
+  return c;
+}
+
+// The settings the manifest states; the rest are the analysis's defaults.
+const ManifestLayout& SynthLayout() {
+  static const ManifestLayout layout{
+      "../../data_schema/campaign.schema.json",
+      {"analysis.band_lo_Hz", "analysis.band_hi_Hz", "analysis.window", "fit.model", "fit.free",
+       "fit.fixed", "simulate.enabled", "simulate.phases", "simulate.duration_s",
+       "simulate.tooth_height_m"}};
+  return layout;
+}
+
+}  // namespace
+
+SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
+  if (o.out_dir.empty()) throw Error("synth: no output folder (-o DIR)");
+  if (!(o.sample_rate_Hz > 0) || !(o.duration_s > 0))
+    throw Error("synth: sample rate and duration must be > 0");
+  if (!(o.gauge_range_m > 0) || !(o.gauge_resolution_m > 0))
+    throw Error("synth: --gauge-range-m and --gauge-resolution-m must be > 0 (got " +
+                FormatNumber(o.gauge_range_m, 6) + " and " + FormatNumber(o.gauge_resolution_m, 6) +
+                ")");
+  if (o.gauge_range_m / o.gauge_resolution_m > 32767)
+    throw Error(
+        "synth: range / resolution = " + FormatNumber(o.gauge_range_m / o.gauge_resolution_m, 6) +
+        " does not fit the 16-bit integer storage");
+  const auto t0 = std::chrono::steady_clock::now();
+  const ProgressReporter progress(o.progress, "synth");
+  fs::create_directories(o.out_dir);
+  Made m{o, progress, {}, {}, 0};
+  for (double F : o.loads_N) SteadyRecord(m, F, o.load_series_speed_m_s, true);
+  for (double v : o.speeds_m_s)
+    SteadyRecord(m, o.speed_series_load_N, v, !o.manifest_omits_speed_series_points);
+  if (o.lifted) LiftedRecord(m);
+  if (o.run_up) RunUpRecord(m);
+  WriteManifest((fs::path(o.out_dir) / "campaign.json").string(),
+                Manifest(o, std::move(m.recordings)), SynthLayout());
+  m.summary.files.push_back("campaign.json");
+  m.summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return m.summary;
+}
+
+}  // namespace roughvib::campaign
