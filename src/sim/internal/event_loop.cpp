@@ -286,6 +286,88 @@ void Warn(const Scene& scene, const ZenoHandling& zeno, double first_exceedance_
   zeno.Finish(sum);
 }
 
+// The inverse generalised mass: 1/m, and 1/J for a slider (J = m (w^2 + l^2) / 12).
+Eigen::VectorXd InverseMass(const Scene& scene, int dof) {
+  Eigen::VectorXd Minv(dof);
+  Minv(0) = 1.0 / scene.body.mass_kg;
+  if (dof == 2) {
+    const double l = scene.body.kl * scene.body.width_m;
+    Minv(1) = 1.0 / (scene.body.mass_kg * (scene.body.width_m * scene.body.width_m + l * l) /
+                     12.0);  // J = m (w^2 + l^2) / 12
+  }
+  return Minv;
+}
+
+// Post-check of every impact, independent of the search that found it: each closed contact
+// lies on the true counter surface at its own abscissa (ContactModel::TrueGap), within
+// `gap_limit` above it. A contact found on a surface piece it is not over (a sawtooth ramp
+// extended past its cliff) would be H above the surface. Fills `gaps` (per closed contact, up to
+// the first that fails).
+std::optional<Stop> CheckClosedGaps(const ContactModel& model, const State& pre, double t_hit,
+                                    const std::vector<int>& active, double gap_limit,
+                                    std::vector<double>& gaps, SimulationSummary& sum) {
+  gaps.assign(active.size(), 0.0);
+  for (std::size_t k = 0; k < active.size(); ++k) {
+    gaps[k] = model.TrueGap(pre, t_hit, active[k]);
+    sum.max_contact_gap_m = std::max(sum.max_contact_gap_m, gaps[k]);
+    if (gaps[k] > gap_limit) {
+      std::ostringstream m;
+      m << "contact " << active[k] << " closed " << FormatNumber(gaps[k])
+        << " m above the counter surface (allowed " << FormatNumber(gap_limit)
+        << " m: numerics.contact_tolerance_m, or the penetration tolerance of tolerance events).";
+      return Stop{Regime::kImpactCheckFailed, t_hit,
+                  FailureMessage(m.str(), pre, t_hit, active.size())};
+    }
+  }
+  return std::nullopt;
+}
+
+// Interpenetration `deepest` at an impact, every event mode: counted past the tolerance (the
+// first at *first_exceedance_s), the end of the run past kPenetrationStopFactor tolerances.
+std::optional<Stop> CheckPenetration(double deepest, double t_hit, const Scene& scene,
+                                     const Flight& flight, const ZenoHandling& zeno,
+                                     const State& pre, std::size_t contacts, SimulationSummary& sum,
+                                     double* first_exceedance_s) {
+  const double pen_tol = scene.numerics.penetration_tolerance_m;
+  if (!(deepest > pen_tol * (1 + 1e-9))) return std::nullopt;
+  if (sum.penetration_exceedances++ == 0) *first_exceedance_s = t_hit;
+  if (!(deepest > kPenetrationStopFactor * pen_tol)) return std::nullopt;
+  std::ostringstream m;
+  m << "interpenetration " << FormatNumber(deepest) << " m at t = " << FormatNumber(t_hit)
+    << " s, more than " << FormatNumber(kPenetrationStopFactor)
+    << " x numerics.penetration_tolerance_m (" << FormatNumber(pen_tol) << " m)";
+  if (zeno.sustaining()) {
+    const double step = scene.numerics.rk4_step_s;
+    m << ": contacts held in sustained contact sink up to (F/m) t_min^2 / 2 = "
+      << FormatNumber(0.5 * flight.g() * step * step) << " m per numerics.rk4_step_s ("
+      << FormatNumber(step) << " s); the load holds the body on the surface";
+    return Stop{Regime::kPersistentContact, t_hit, m.str()};
+  }
+  m << ": the event search lost the contact";
+  return Stop{Regime::kImpactCheckFailed, t_hit, FailureMessage(m.str(), pre, t_hit, contacts)};
+}
+
+// The run's end in the summary: how a run that met no stop rule ended, the second half's means,
+// the counters, the models' and the numerics' warnings, the wall time.
+void FinishSummary(const Scene& scene, ContactModel& model, const ZenoHandling& zeno,
+                   const std::vector<double>& impact_times, const std::vector<double>& xdot_after,
+                   double first_exceedance_s, SimulationResult& result) {
+  auto& sum = result.summary;
+  if (sum.regime == Regime::kBouncing) {
+    sum.regime_time_s = scene.duration_s;
+    if (sum.impacts == 0) {
+      sum.regime = Regime::kNoImpacts;
+      sum.message = "no impact within duration_s (the flight is longer)";
+    } else {
+      sum.message = "ran to duration_s";
+    }
+  }
+  SecondHalfStatistics(impact_times, xdot_after, sum);
+  zeno.Count(sum);
+  model.Finish(result);
+  Warn(scene, zeno, first_exceedance_s, sum);
+}
+
 }  // namespace
 
 std::optional<Hit> ToleranceEventSearch(const ContactModel& model, const Flight& flight,
@@ -330,24 +412,18 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
   const bool slider = model.dof() == 2;
   const bool tolerance_events = scene.numerics.events == EventMethod::kTolerance;
   const double ctol = scene.numerics.contact_tolerance_m;
-  const double pen_tol = scene.numerics.penetration_tolerance_m;
   // The post-check's limit on a closed contact's gap above the true surface: the contact
   // tolerance (exact events locate contacts to rounding), and with tolerance events the
   // tolerance they step to.
-  const double gap_limit = tolerance_events ? std::max(ctol, pen_tol) : ctol;
+  const double gap_limit =
+      tolerance_events ? std::max(ctol, scene.numerics.penetration_tolerance_m) : ctol;
   double first_exceedance_s = 0;
   Sampler sample(scene, options, flight, &result.series);
   ImpactLaw base_law;
   base_law.eps_N = scene.restitution.normal;
   base_law.eps_T = scene.restitution.tangential;
   base_law.mu = scene.friction;
-  Eigen::VectorXd Minv(model.dof());
-  Minv(0) = 1.0 / scene.body.mass_kg;
-  if (slider) {
-    const double l = scene.body.kl * scene.body.width_m;
-    Minv(1) = 1.0 / (scene.body.mass_kg * (scene.body.width_m * scene.body.width_m + l * l) /
-                     12.0);  // J = m (w^2 + l^2) / 12
-  }
+  const Eigen::VectorXd Minv = InverseMass(scene, model.dof());
   // Reference speed of the stop rule's "no separation velocity": the surface's v_v = v_s tan(xi).
   const double v_v = model::VerticalVelocity(scene.speed_m_s, scene.surface.xi_rad);  // Eq. (1)
   ZenoHandling zeno(policy.zeno, model.points(), scene.numerics.rk4_step_s);
@@ -355,16 +431,14 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
 
   State s = model.Initial();
   const double half = 0.5 * T;
-  std::vector<double> impact_times, xdot_after;
+  std::vector<double> impact_times, xdot_after, gaps;
   std::vector<int> active;
-  long friction_fallbacks = 0;
-  double projected_m = 0;  // total upward position projection (adds F * projected_m of energy)
   double t = 0;
   int last_pct = -1;
-  auto stop = [&](Regime regime, double when, std::string message) {
-    sum.regime = regime;
-    sum.regime_time_s = when;
-    sum.message = std::move(message);
+  auto stop = [&](const Stop& st) {
+    sum.regime = st.regime;
+    sum.regime_time_s = st.time_s;
+    sum.message = st.message;
   };
   while (t < T) {
     const std::optional<Hit> hit =
@@ -381,74 +455,37 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
       s = pre;
       break;
     }
-    if (slider && std::fabs(pre.phi) > std::numbers::pi / 4) {
-      stop(Regime::kUnstableRotation, t_hit, "the slider tipped over (|phi| > pi/4)");
-      t = t_hit;
-      s = pre;
-      break;
-    }
+    // Checks before the impact is resolved: a stop leaves the body at its pre-impact state.
+    std::optional<Stop> failed;
     double deepest = 0;
-    active = model.Closed(pre, t_hit, *hit, ctol, &deepest);
-    deepest = std::max(deepest, hit->penetration_m);
-    sum.max_penetration_m = std::max(sum.max_penetration_m, deepest);
-    // Post-check of every impact, independent of the search that found it: each closed contact
-    // lies on the true counter surface at its own abscissa (ContactModel::TrueGap), within the
-    // contact tolerance above it. A contact found on a surface piece it is not over (a sawtooth
-    // ramp extended past its cliff) would be H above the surface.
-    std::vector<double> gaps(active.size());
-    for (std::size_t k = 0; k < active.size(); ++k) {
-      gaps[k] = model.TrueGap(pre, t_hit, active[k]);
-      sum.max_contact_gap_m = std::max(sum.max_contact_gap_m, gaps[k]);
-      if (gaps[k] > gap_limit) {
-        std::ostringstream m;
-        m << "contact " << active[k] << " closed " << FormatNumber(gaps[k])
-          << " m above the counter surface (allowed " << FormatNumber(gap_limit)
-          << " m: numerics.contact_tolerance_m, or the penetration tolerance of tolerance events).";
-        stop(Regime::kImpactCheckFailed, t_hit, FailureMessage(m.str(), pre, t_hit, active.size()));
-        break;
-      }
+    if (slider && std::fabs(pre.phi) > std::numbers::pi / 4) {
+      failed = Stop{Regime::kUnstableRotation, t_hit, "the slider tipped over (|phi| > pi/4)"};
+    } else {
+      active = model.Closed(pre, t_hit, *hit, ctol, &deepest);
+      deepest = std::max(deepest, hit->penetration_m);
+      sum.max_penetration_m = std::max(sum.max_penetration_m, deepest);
+      failed = CheckClosedGaps(model, pre, t_hit, active, gap_limit, gaps, sum);
+      if (!failed)
+        failed = CheckPenetration(deepest, t_hit, scene, flight, zeno, pre, active.size(), sum,
+                                  &first_exceedance_s);
     }
-    if (sum.regime == Regime::kImpactCheckFailed) {
-      t = t_hit;
-      s = pre;
-      break;
-    }
-    // Interpenetration, every event mode: counted past the tolerance, the end of the run past
-    // kPenetrationStopFactor tolerances.
-    if (deepest > pen_tol * (1 + 1e-9)) {
-      if (sum.penetration_exceedances++ == 0) first_exceedance_s = t_hit;
-      if (deepest > kPenetrationStopFactor * pen_tol) {
-        std::ostringstream m;
-        m << "interpenetration " << FormatNumber(deepest) << " m at t = " << FormatNumber(t_hit)
-          << " s, more than " << FormatNumber(kPenetrationStopFactor)
-          << " x numerics.penetration_tolerance_m (" << FormatNumber(pen_tol) << " m)";
-        if (zeno.sustaining()) {
-          const double step = scene.numerics.rk4_step_s;
-          m << ": contacts held in sustained contact sink up to (F/m) t_min^2 / 2 = "
-            << FormatNumber(0.5 * flight.g() * step * step) << " m per numerics.rk4_step_s ("
-            << FormatNumber(step) << " s); the load holds the body on the surface";
-          stop(Regime::kPersistentContact, t_hit, m.str());
-        } else {
-          m << ": the event search lost the contact";
-          stop(Regime::kImpactCheckFailed, t_hit,
-               FailureMessage(m.str(), pre, t_hit, active.size()));
-        }
-        t = t_hit;
-        s = pre;
-        break;
-      }
-    }
-    sum.max_concurrent_contacts =
-        std::max<long>(sum.max_concurrent_contacts, static_cast<long>(active.size()));
-    const ContactSet cs = model.Kinematics(pre, active, t_hit);
+    ImpactOutcome out;
     Eigen::VectorXd qd(model.dof());
-    qd(0) = pre.xd;
-    if (slider) qd(1) = pre.phid;
-    const ImpactOutcome out = Resolve(qd, Minv, cs, zeno.Law(base_law, tau),
-                                      policy.infeasible_friction, &friction_fallbacks);
-    if (!out.failure.empty()) {
-      stop(Regime::kImpactCheckFailed, t_hit,
-           FailureMessage(out.failure, pre, t_hit, active.size()));
+    ContactSet cs;
+    if (!failed) {
+      sum.max_concurrent_contacts =
+          std::max<long>(sum.max_concurrent_contacts, static_cast<long>(active.size()));
+      cs = model.Kinematics(pre, active, t_hit);
+      qd(0) = pre.xd;
+      if (slider) qd(1) = pre.phid;
+      out = Resolve(qd, Minv, cs, zeno.Law(base_law, tau), policy.infeasible_friction,
+                    &sum.frictionless_fallbacks);
+      if (!out.failure.empty())
+        failed = Stop{Regime::kImpactCheckFailed, t_hit,
+                      FailureMessage(out.failure, pre, t_hit, active.size())};
+    }
+    if (failed) {
+      stop(*failed);
       t = t_hit;
       s = pre;
       break;
@@ -461,7 +498,7 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
     if (policy.project_penetration &&
         deepest > 0) {  // project out the (tolerated) interpenetration
       s.x += deepest;
-      projected_m += deepest;
+      sum.projected_m += deepest;  // adds F * projected_m of energy
     }
     if (scene.output.impacts)
       result.impacts.push_back(
@@ -472,13 +509,13 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
     }
     const double vref = std::fabs(v_v) + std::fabs(qd(0)) + 1e-300;
     if (auto st = zeno.After(tau, t, t_hit, active, out, vref, sum.impacts)) {
-      stop(st->regime, st->time_s, st->message);
+      stop(*st);
       t = t_hit;
       break;
     }
     if (sum.impacts >= scene.numerics.max_impacts) {
-      stop(Regime::kImpactBudget, t_hit,
-           "numerics.max_impacts reached at t = " + std::to_string(t_hit) + " s");
+      stop(Stop{Regime::kImpactBudget, t_hit,
+                "numerics.max_impacts reached at t = " + std::to_string(t_hit) + " s"});
       t = t_hit;
       break;
     }
@@ -494,21 +531,7 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
   progress.Update(T, T, std::to_string(sum.impacts) + " impacts");
   sample.Flight(s, t, t + 1e-300);  // a final sample exactly at T if the grid lands on it
   sum.simulated_s = t;
-  if (sum.regime == Regime::kBouncing) {
-    sum.regime_time_s = T;
-    if (sum.impacts == 0) {
-      sum.regime = Regime::kNoImpacts;
-      sum.message = "no impact within duration_s (the flight is longer)";
-    } else {
-      sum.message = "ran to duration_s";
-    }
-  }
-  SecondHalfStatistics(impact_times, xdot_after, sum);
-  sum.frictionless_fallbacks = friction_fallbacks;
-  sum.projected_m = projected_m;
-  zeno.Count(sum);
-  model.Finish(result);
-  Warn(scene, zeno, first_exceedance_s, sum);
+  FinishSummary(scene, model, zeno, impact_times, xdot_after, first_exceedance_s, result);
   sum.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   return result;
 }
