@@ -22,10 +22,9 @@ namespace {
 struct EnsembleOptions {
   std::string scene;
   std::vector<std::string> set;
-  int realisations = 30;
-  std::optional<int> wear_cycles;  // default: the scene's wear.cycles
-  std::optional<int> threads;      // default: all cores
-  double band_lo_Hz = 1000, band_hi_Hz = 50000, smooth_Hz = 1500;  // RoughEnsembleOptions' defaults
+  // The flags set these directly; their defaults are RoughEnsembleOptions' (30 realisations,
+  // the scene's wear cycles, all cores, band 1000-50000 Hz, 1500 Hz smoothing).
+  study::RoughEnsembleOptions ensemble;
   bool json = false;
   std::string output;  // .json: the full result (spectra per bin, wear history)
 };
@@ -35,13 +34,7 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   if (!scene.rough())
     throw ConfigError(o.scene, "contacts.kind",
                       "ensemble runs rough scenes (contacts.kind \"profile\")");
-  study::RoughEnsembleOptions eo;
-  eo.realisations = o.realisations;
-  eo.wear_cycles = o.wear_cycles;
-  eo.threads = o.threads;
-  eo.band_lo_Hz = o.band_lo_Hz;
-  eo.band_hi_Hz = o.band_hi_Hz;
-  eo.smooth_Hz = o.smooth_Hz;
+  study::RoughEnsembleOptions eo = o.ensemble;
   if (!(eo.band_lo_Hz < eo.band_hi_Hz))
     throw Error("--band-hi-Hz " + FormatNumber(eo.band_hi_Hz) + " must be above --band-lo-Hz " +
                 FormatNumber(eo.band_lo_Hz));
@@ -121,21 +114,22 @@ void SetupEnsemble(CLI::App& app, const Streams& io) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--set", opt->set, "Override a scene key (repeatable)");
-  sub->add_option("--realisations", opt->realisations, "Independent realisations (default 30)")
+  sub->add_option("--realisations", opt->ensemble.realisations,
+                  "Independent realisations (default 30)")
       ->check(CLI::Range(1, 100000));
-  sub->add_option("--wear-cycles", opt->wear_cycles,
+  sub->add_option("--wear-cycles", opt->ensemble.wear_cycles,
                   "Wear cycles (default: the scene's wear.cycles)")
       ->check(CLI::Range(0, 100000));
-  sub->add_option("--threads", opt->threads,
+  sub->add_option("--threads", opt->ensemble.threads,
                   "Threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
-  sub->add_option("--band-lo-Hz", opt->band_lo_Hz,
+  sub->add_option("--band-lo-Hz", opt->ensemble.band_lo_Hz,
                   "Peak search band, lower end [Hz] (default 1000: Fig. 11)")
       ->check(CLI::Validator(MustBePositive, "> 0"));
-  sub->add_option("--band-hi-Hz", opt->band_hi_Hz,
+  sub->add_option("--band-hi-Hz", opt->ensemble.band_hi_Hz,
                   "Peak search band, upper end [Hz] (default 50000)")
       ->check(CLI::Validator(MustBePositive, "> 0"));
-  sub->add_option("--smooth-Hz", opt->smooth_Hz,
+  sub->add_option("--smooth-Hz", opt->ensemble.smooth_Hz,
                   "Moving-average width over the mean spectrum before its maximum is read [Hz] "
                   "(default 1500; 0 = none)")
       ->check(CLI::Validator(MustBeNonNegative, ">= 0"));

@@ -37,16 +37,15 @@ RoughConvergenceResult RunRoughConvergence(const sim::Scene& scene,
     if (st.tol > 0) s.numerics.penetration_tolerance_m = st.tol;
     const RoughEnsembleResult r = RunRoughEnsemble(s, o);
     if (out.rows.empty()) ref = r;
-    RoughConvergenceRow row;
-    row.setting = st.name;
-    row.step_s = st.step;
-    row.tolerance_m = st.tol;
-    row.wall_s = r.wall_s;
-    row.impacts = r.impacts;
-    row.xdot_peak_Hz = value(r.initial.xdot_peak, true);
-    row.xdot_peak_m_s = value(r.initial.xdot_peak, false);
-    row.phidot_peak_Hz = value(r.initial.phidot_peak, true);
-    row.phidot_peak_rad_s = value(r.initial.phidot_peak, false);
+    const RoughConvergenceRow row{.setting = st.name,
+                                  .step_s = st.step,
+                                  .tolerance_m = st.tol,
+                                  .wall_s = r.wall_s,
+                                  .impacts = r.impacts,
+                                  .xdot_peak_Hz = value(r.initial.xdot_peak, true),
+                                  .xdot_peak_m_s = value(r.initial.xdot_peak, false),
+                                  .phidot_peak_Hz = value(r.initial.phidot_peak, true),
+                                  .phidot_peak_rad_s = value(r.initial.phidot_peak, false)};
     out.rows.push_back(row);
   }
   const RoughConvergenceRow& r0 = out.rows.front();
