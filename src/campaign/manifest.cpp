@@ -319,8 +319,8 @@ void ReadFit(const nlohmann::json& j, Campaign& c) {
 }
 
 // simulate.rough's scene: resolved, present, read once (so that a bad scene is reported before
-// any recording is analysed; the analysis parses this JSON again with each point's overrides)
-// and rough.
+// any recording is analysed; the analysis parses this JSON again and sets each point's values
+// on it, sim::WithValues) and rough.
 void ReadRoughScene(Campaign& c) {
   auto& re = *c.simulate.rough;
   re.scene = InCampaign(c.dir, re.scene_file);

@@ -16,7 +16,8 @@
 namespace roughvib::sim {
 
 // Values for scene keys; absent = the base scene's. SI units; the key each one sets is named.
-// Every member has an initialiser, so that designated initialisers may name only some.
+// Every member has an initialiser, so that designated initialisers may name only some. A new key:
+// a member here and its line in SceneValuesJson (scene_values.cpp; numbers in kNumberKeys).
 struct SceneValues {
   std::optional<BodyKind> body_kind{};                    // body.kind
   std::optional<double> mass_kg{};                        // body.mass_kg
