@@ -7,7 +7,10 @@ add_library(roughvib_sim
   siconos_dat.cpp
   internal/lexico_ratio.cpp
   scene.cpp
+  scene_values.cpp
+  paper_scenes.cpp
   engine.cpp
+  phases.cpp
   internal/event_loop.cpp
   internal/point_contacts.cpp
   internal/profile_contacts.cpp

@@ -4,29 +4,12 @@
 #include <cmath>
 #include <vector>
 
-#include "common/errors.h"
 #include "signal/spectrum.h"
-#include "sim/engine.h"
+#include "sim/phases.h"
 
 namespace roughvib::study {
 
 namespace {
-
-// `a.mean` smoothed by a moving average over [k - half, k + half] bins, half = floor(smooth / 2 df)
-// (a running sum; the window shrinks at the ends).
-std::vector<double> Smoothed(const signal::SpectrumAverageResult& a, double smooth_Hz) {
-  const size_t n = a.frequency_Hz.size();
-  const double df = a.frequency_Hz[1] - a.frequency_Hz[0];
-  const long half = static_cast<long>(std::floor(0.5 * smooth_Hz / df));
-  std::vector<double> prefix(n + 1, 0.0), out(n);
-  for (size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a.mean[k];
-  for (size_t k = 0; k < n; ++k) {
-    const long i0 = std::max(0L, static_cast<long>(k) - half);
-    const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
-    out[k] = (prefix[i1 + 1] - prefix[i0]) / static_cast<double>(i1 - i0 + 1);
-  }
-  return out;
-}
 
 // The largest bin of the smoothed mean in [lo, hi]; with `local`, among local peaks only (a bin
 // above its left neighbour and not below its right one, whose flat top then falls: never the
@@ -35,7 +18,7 @@ std::optional<SpectrumMaximum> BestInBand(const signal::SpectrumAverageResult& a
                                           double hi, double smooth_Hz, bool local) {
   const size_t n = a.frequency_Hz.size();
   if (n < (local ? 3u : 2u)) return std::nullopt;
-  const std::vector<double> v = Smoothed(a, smooth_Hz);
+  const std::vector<double> v = SmoothedMean(a, smooth_Hz);
   std::optional<SpectrumMaximum> best;
   for (size_t k = local ? 1 : 0; k < (local ? n - 1 : n); ++k) {
     const double f = a.frequency_Hz[k];
@@ -58,6 +41,22 @@ std::optional<SpectrumMaximum> MaxInBand(const signal::SpectrumAverageResult& a,
 
 }  // namespace
 
+std::vector<double> SmoothedMean(const signal::SpectrumAverageResult& a, double smooth_Hz) {
+  const size_t n = a.frequency_Hz.size();
+  if (n < 2) return a.mean;
+  const double df = a.frequency_Hz[1] - a.frequency_Hz[0];
+  const long half = static_cast<long>(std::floor(0.5 * smooth_Hz / df));
+  std::vector<double> prefix(n + 1, 0.0), out(n);
+  for (size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a.mean[k];
+  for (size_t k = 0; k < n; ++k) {
+    const long i0 = std::max(0L, static_cast<long>(k) - half);
+    const long i1 = std::min(static_cast<long>(n) - 1, static_cast<long>(k) + half);
+    out[k] = (prefix[static_cast<size_t>(i1) + 1] - prefix[static_cast<size_t>(i0)]) /
+             static_cast<double>(i1 - i0 + 1);
+  }
+  return out;
+}
+
 std::optional<SpectrumMaximum> LargestLocalPeakInBand(const signal::SpectrumAverageResult& a,
                                                       double lo_Hz, double hi_Hz,
                                                       double smooth_Hz) {
@@ -71,20 +70,14 @@ SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectra
   const bool slider = s.body.kind == sim::BodyKind::kSlider;
   s.output.channels =
       slider ? std::vector<std::string>{"xdot", "phidot"} : std::vector<std::string>{"xdot"};
-  const bool saw = s.surface.kind == sim::SurfaceKind::kSawtooth;
-  const int runs = saw ? std::max(1, options.phases) : 1;
-  const double lambda = saw ? s.surface.tooth_height_m / std::tan(s.surface.xi_rad) : 0.0;
-  const double phase0 = s.surface.phase_m;
   signal::SpectrumAverager ax, ap;
   const double fs = s.output.sample_rate_Hz;
-  for (int k = 0; k < runs; ++k) {
-    s.surface.phase_m = phase0 + lambda * k / runs;
-    const sim::SimulationResult r = sim::Simulate(s);
-    if (r.summary.regime != sim::Regime::kBouncing)
-      throw Error((scene.source.empty() ? std::string("scene") : scene.source) +
-                  ": run at sawtooth phase " + std::to_string(s.surface.phase_m) +
-                  " m ended in regime " + sim::RegimeName(r.summary.regime) + " (" +
-                  r.summary.message + "); no spectrum");
+  sim::PhaseOptions phases;
+  phases.phases = options.phases;
+  phases.failed = sim::FailedPhase::kStop;
+  phases.stop_note = "no spectrum";
+  const sim::PhasesSummary ran = sim::RunPhases(s, phases, [&](const sim::PhaseRun& run) {
+    const sim::SimulationResult& r = run.result;
     out.impacts += r.summary.impacts;
     out.wall_s += r.summary.wall_s;
     const auto sx = signal::ComputeAmplitudeSpectrum(r.series.channels.at("xdot"), fs);
@@ -93,8 +86,8 @@ SimulatedSpectra SimulateSpectra(const sim::Scene& scene, const SimulatedSpectra
       const auto sp = signal::ComputeAmplitudeSpectrum(r.series.channels.at("phidot"), fs);
       ap.Add(sp.frequency_Hz, sp.amplitude);
     }
-  }
-  out.runs = runs;
+  });
+  out.runs = ran.runs;
   out.xdot = ax.Result();
   out.xdot_peak = MaxInBand(out.xdot, options.band_lo_Hz, options.band_hi_Hz, options.smooth_Hz);
   if (slider) {

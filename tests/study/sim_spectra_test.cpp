@@ -6,27 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/paper_scenes.h"
+
 namespace roughvib::study {
 namespace {
 
+// Section 4.3's scene under the corrected reading (sim/paper_scenes.h, as `reproduce` runs it).
 sim::Scene Section43(double mu) {
-  sim::Scene s;
-  s.body.kind = sim::BodyKind::kSlider;
-  s.body.mass_kg = 4e-5;
-  s.body.width_m = 0.01;
-  s.body.kl = 0.2;
-  s.contacts.kind = sim::ContactsKind::kPair;
-  s.contacts.kr = 0.25;
-  s.surface.kind = sim::SurfaceKind::kSawtooth;
-  s.surface.xi_rad = 4 * M_PI / 180;
-  s.surface.tooth_height_m = 4e-6;
-  s.load_N = 2;
-  s.speed_m_s = 10;
-  s.restitution = {0.5, 0.5};
-  s.friction = mu;
-  s.duration_s = 0.01;
-  s.output.sample_rate_Hz = 2e6;
-  return s;
+  return sim::Section43Slider(model::Preset("paper-table1-corrected"), mu);
 }
 
 TEST(SimulatedSpectra, Section43PeaksMoveWithFriction) {
@@ -81,6 +68,40 @@ TEST(SimulatedSpectra, LargestLocalPeakIsTheHumpNotTheEdgeOrTheGlobalMaximum) {
   const auto top = LargestLocalPeakInBand(flat, 0, 500, 0);
   ASSERT_TRUE(top);
   EXPECT_EQ(top->frequency_Hz, 200);
+}
+
+// The moving average against its definition, summed bin by bin: the window is 2 half + 1 bins
+// with half = floor(smooth_Hz / (2 df)), shrinking at both ends. The running sum rounds
+// differently from the direct sum: agreement to 1e-12 relative (values of order 1, 2000 bins).
+TEST(SmoothedMean, IsTheMovingAverageOverTheWindowShrinkingAtTheEnds) {
+  signal::SpectrumAverageResult a;
+  for (int k = 0; k < 2000; ++k) {
+    a.frequency_Hz.push_back(10.0 * k);
+    a.mean.push_back(1.0 + std::sin(0.37 * k) + 0.5 * std::cos(0.011 * k * k));
+  }
+  for (const double smooth_Hz : {0.0, 15.0, 45.0, 1500.0}) {
+    const long half = static_cast<long>(std::floor(smooth_Hz / 20.0));  // df = 10 Hz
+    const std::vector<double> got = SmoothedMean(a, smooth_Hz);
+    ASSERT_EQ(got.size(), a.mean.size());
+    for (long k = 0; k < 2000; ++k) {
+      double sum = 0;
+      int n = 0;
+      for (long i = std::max(0L, k - half); i <= std::min(1999L, k + half); ++i, ++n)
+        sum += a.mean[static_cast<std::size_t>(i)];
+      EXPECT_NEAR(got[static_cast<std::size_t>(k)], sum / n, 1e-12)
+          << smooth_Hz << " Hz, bin " << k;
+    }
+  }
+  // 45 Hz over 10 Hz bins: 5 bins in the middle, 3 at the first bin.
+  EXPECT_NEAR(SmoothedMean(a, 45)[0], (a.mean[0] + a.mean[1] + a.mean[2]) / 3, 1e-15);
+}
+
+TEST(SmoothedMean, FewerThanTwoBinsAreLeftAsTheyAre) {
+  signal::SpectrumAverageResult a;
+  a.frequency_Hz = {100};
+  a.mean = {0.3};
+  EXPECT_EQ(SmoothedMean(a, 1500), a.mean);
+  EXPECT_TRUE(SmoothedMean(signal::SpectrumAverageResult{}, 1500).empty());
 }
 
 }  // namespace
