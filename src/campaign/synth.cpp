@@ -362,6 +362,13 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
     throw Error(
         "synth: range / resolution = " + FormatNumber(o.gauge_range_m / o.gauge_resolution_m, 6) +
         " does not fit the 16-bit integer storage");
+  // What `analyze` would refuse in the manifest (e.g. a true xi above the truth's 45 deg) is
+  // refused before any record is written: the manifest's own values checked by the campaign
+  // binding, with one stand-in recording (the files it names do not exist yet).
+  CampaignRecording stand_in;
+  stand_in.file = "rec.h5";
+  CampaignBinding().Read(ManifestJson(Manifest(o, {stand_in}), SynthLayout()),
+                         {(fs::path(o.out_dir) / "campaign.json").string(), ""});
   const auto t0 = std::chrono::steady_clock::now();
   const ProgressReporter progress(o.progress, "synth");
   fs::create_directories(o.out_dir);

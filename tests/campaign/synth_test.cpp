@@ -95,6 +95,19 @@ TEST(Synth, ManifestReadsBackAsTheCampaignItDescribes) {
   EXPECT_THAT(c.comment, HasSubstr("SYNTHETIC, not measured"));
 }
 
+// A manifest `analyze` would refuse is refused before any record is written (the records of a
+// full campaign take minutes): nothing is left behind, and the message names the key and rule.
+TEST(Synth, RefusesABadManifestBeforeWritingAnyRecord) {
+  TempDir tmp;
+  const std::string dir = tmp.Path("campaign");
+  SynthCampaignOptions o = Small(dir);
+  o.xi_deg = 50;  // the truth's xi_deg is at most 45 deg (campaign.schema.json)
+  EXPECT_THAT([&] { SynthesizeCampaign(o); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr(
+                  "campaign.json: truth.xi_deg: value 50 deg is outside the allowed range")));
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 // The file states what synth sets and leaves the analysis's other settings to their defaults,
 // as the shipped examples/campaign-sp400/campaign.json does.
 TEST(Synth, ManifestStatesTheSettingsSynthSetsOnly) {
