@@ -1,5 +1,6 @@
 # What every module uses and none owns: the error types, strict configuration files (one
-# description per config struct drives parsing, writing, JSON Schema and docs), number
+# description per config struct drives parsing, writing, JSON Schema and docs; one per output
+# struct drives the cache, summary.json, results.h5 and their docs), number
 # formatting, bracketed root finding, threads, progress reporting and provenance.
 find_package(Threads REQUIRED)
 # version.h is written at build time (version.cmake): `git describe` of the tree being built.
@@ -14,6 +15,7 @@ add_library(roughvib_common
   errors.cpp
   config.cpp
   format.cpp
+  output.cpp
   parallel.cpp
   provenance.cpp
   root_finding.cpp

@@ -6,6 +6,8 @@
 //   binding.h       Binding<T>: one description per config struct (parse, write, schema, docs);
 //                   EnumNames<E>: one name table per enum
 //   config_fwd.h    forward declarations of the two above, for headers that only name them
+//   output.h        Description<T>: one description per output struct (cache entry, summary.json,
+//                   results.h5 columns with their units, docs, a binding's walk)
 //   format.h        numbers as text, one rule for every message, table, CSV and report
 //   parallel.h      the thread pool: how many threads, how work is dealt, how errors come back
 //   progress.h      the progress interface libraries report through (the CLI draws it)
@@ -17,6 +19,7 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/output.h"
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "common/provenance.h"
