@@ -321,8 +321,12 @@ void ParameterTable(const FitContext& ctx, Engine& eng, const std::string& condi
                     FitResult& R, std::vector<std::string>* warnings) {
   const Settings& cs = ctx.cs;
   const auto& fr = eng.free();
+  // Coordinates 0-3 are the parameters, in ParameterNames' order (internal/engine.h).
+  constexpr Parameter kParameterOf[] = {Parameter::kEps, Parameter::kXiDeg, Parameter::kKr,
+                                        Parameter::kScale};
   for (int c = 0; c < 4; ++c) {
     ParameterEstimate p;
+    p.parameter = kParameterOf[c];
     p.name = kCoordNames[c];
     p.unit = UnitOf(p.name);
     p.role = !cs[c].free   ? ParameterEstimate::Role::kFixed
@@ -607,6 +611,12 @@ void CheckBoundsAndFit(FitResult& R, std::vector<std::string>* warnings) {
 // same order: ceres::Covariance orders the parameter blocks by address, so with errors in
 // variables whether an engine's true speeds were allocated below its true loads reaches the last
 // bits of the standard errors (of this fit and of later fits in the same process).
+const ParameterEstimate* FitResult::Estimate(Parameter p) const {
+  for (const auto& e : parameters)
+    if (e.parameter == p) return &e;
+  return nullptr;
+}
+
 FitResult Fit(const std::vector<Series>& series_in, const FitOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   options.Validate();

@@ -36,7 +36,8 @@ struct Interval {
 };
 
 struct ParameterEstimate {
-  std::string name;  // eps, xi_deg, kr, scale
+  Parameter parameter = Parameter::kEps;
+  std::string name;  // its name (ParameterNames): eps, xi_deg, kr, scale
   std::string unit;  // "deg" for xi_deg
   enum class Role { kFree, kPrior, kFixed } role = Role::kFixed;
   double value = 0;               // user units; where the optimizer ended for free ones
@@ -122,6 +123,8 @@ struct FitResult {
   std::vector<std::string> warnings;
 
   bool ok() const { return status == Status::kConverged; }
+  // The row of `p` in `parameters`, or nullptr when the table has none (a fit that failed early).
+  const ParameterEstimate* Estimate(Parameter p) const;
   std::string BriefReport() const;
   std::string FullReport() const;  // for people, like ceres::Solver::Summary::FullReport()
   nlohmann::json ToJson() const;   // the `roughvib fit --json` contract

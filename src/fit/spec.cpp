@@ -54,7 +54,7 @@ std::shared_ptr<const config::ObjectSpec> ParamObject(
     std::shared_ptr<const config::ObjectSpec> item, config::Type type = config::Type::kNumber) {
   auto s = std::make_shared<config::ObjectSpec>();
   s->title = title;
-  for (const char* n : kParameterNames) {
+  for (const std::string& n : ParameterNames().List()) {
     config::Field f = ParamField(n, type, what + " of " + n + ".", with_range);
     f.object = item;
     if (type == config::Type::kArray) f.item_type = config::Type::kNumber;
@@ -100,9 +100,17 @@ config::Binding<FitOptions>& AddParameterMap(
 
 }  // namespace
 
+const config::EnumNames<Parameter>& ParameterNames() {
+  static const config::EnumNames<Parameter> n{{Parameter::kEps, "eps"},
+                                              {Parameter::kXiDeg, "xi_deg"},
+                                              {Parameter::kKr, "kr"},
+                                              {Parameter::kScale, "scale"}};
+  return n;
+}
+
 std::string CanonicalParameterName(const std::string& name) {
   if (name == "xi") return "xi_deg";
-  for (const char* n : kParameterNames)
+  for (const std::string& n : ParameterNames().List())
     if (name == n) return name;
   throw Error("\"" + name + "\" is not a fit parameter (known: eps, xi_deg (alias xi), kr, scale)");
 }
@@ -152,7 +160,7 @@ std::string LossName(const Loss& l) {
 
 void FitOptions::Validate() const {
   auto check_name = [](const std::string& field, const std::string& n) {
-    for (const char* k : kParameterNames)
+    for (const std::string& k : ParameterNames().List())
       if (n == k) return;
     throw Error(field + ": \"" + n + "\" is not a fit parameter (known: eps, xi_deg, kr, scale)");
   };

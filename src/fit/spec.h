@@ -22,7 +22,8 @@ namespace roughvib::fit {
 //   xi_deg  sawtooth angle in degrees, 0 < xi < 45 (Eq. (1)); "xi" is accepted as an alias
 //   kr      contact offset over width, 0 <= kr <= 0.5 (Eq. (23)); default: each series' slider
 //   value scale   dimensionless frequency scale (> 0) multiplying the model; default fixed at 1
-inline constexpr const char* kParameterNames[] = {"eps", "xi_deg", "kr", "scale"};
+enum class Parameter { kEps, kXiDeg, kKr, kScale };
+const config::EnumNames<Parameter>& ParameterNames();  // eps, xi_deg, kr, scale: the one list
 // Maps "xi" to "xi_deg"; throws roughvib::Error for a name that is not a parameter.
 std::string CanonicalParameterName(const std::string& name);
 

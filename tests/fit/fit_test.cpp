@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/binding.h"
 #include "common/config.h"
 #include "common/errors.h"
 #include "model/model.h"
@@ -41,10 +42,29 @@ FitOptions XiOnly(double eps = 0.1) {
   return o;
 }
 
+// Through the typed accessor (FitResult::Estimate), by the name's enum.
 const ParameterEstimate& Param(const FitResult& r, const std::string& n) {
-  for (const auto& p : r.parameters)
-    if (p.name == n) return p;
+  if (const ParameterEstimate* p = r.Estimate(ParameterNames().Parse(n, "parameter"))) return *p;
   throw std::runtime_error("no parameter " + n);
+}
+
+// Every parameter of a fit is reached by its enum, its row naming it as ParameterNames does;
+// a result without a parameter table (a fit that failed before it) has none.
+TEST(FitResult, EstimateGivesEachParameterByItsEnum) {
+  const FitResult r =
+      Fit({Synth(ModelKind::kEq40, 0.1, 2.0, {0.3, 0.45, 0.6}, {16}, 0.5, 7)}, XiOnly());
+  ASSERT_TRUE(r.ok()) << r.message;
+  for (Parameter p : {Parameter::kEps, Parameter::kXiDeg, Parameter::kKr, Parameter::kScale}) {
+    const ParameterEstimate* e = r.Estimate(p);
+    ASSERT_NE(e, nullptr) << ParameterNames().Name(p);
+    EXPECT_EQ(e->parameter, p);
+    EXPECT_EQ(e->name, ParameterNames().Name(p));
+  }
+  EXPECT_EQ(r.Estimate(Parameter::kXiDeg)->role, ParameterEstimate::Role::kFree);
+  EXPECT_EQ(r.Estimate(Parameter::kEps)->role, ParameterEstimate::Role::kFixed);
+  EXPECT_EQ(r.Estimate(Parameter::kEps)->value, 0.1);
+  EXPECT_EQ(FitResult{}.Estimate(Parameter::kEps), nullptr);
+  EXPECT_EQ(ParameterNames().Joined(), "eps, xi_deg, kr, scale");
 }
 
 // Section 6: eps = 0.1 fixed, xi fitted to the measured 145 Hz (m = 2 g, F = 0.45 N,
