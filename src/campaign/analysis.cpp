@@ -48,7 +48,11 @@ void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const Campai
           a.hash = hash;
           return a;
         },
-        [](const RecordResult& a) { return a.ToJson(); }, RecordResult::FromJson, &reused);
+        [](const RecordResult& a) { return RecordFields().Write(a, output::kCache); },
+        [&](const nlohmann::json& j) {
+          return RecordFields().Read(j, output::kCache, "cache entry " + hash);
+        },
+        &reused);
     if (reused) {
       r.from_cache = true;
       r.path = cr.path;
@@ -94,15 +98,13 @@ void FitFrequencySeries(CampaignResult& R) {
     }
   }
   if (judged > 0 && follow == 0) {
-    R.fit_message =
-        "no line follows the roughness law (frequency rising with load, falling with speed) in any "
-        "series: not fitted";
-    R.warnings.push_back(R.fit_message);
+    R.fit_status = FitStatus::NoLawFollowed();
+    R.warnings.push_back(R.fit_status.message);
     R.stages.push_back({"series + fit", Since(t0)});
     return;
   }
-  R.fit = FitSeries(R.campaign, R.series, &R.fit_message);
-  if (!R.fit_message.empty()) R.warnings.push_back(R.fit_message);
+  R.fit = FitSeries(R.campaign, R.series, &R.fit_status);
+  if (!R.fit_status.message.empty()) R.warnings.push_back(R.fit_status.message);
   R.stages.push_back({"series + fit", Since(t0)});
 }
 
@@ -122,19 +124,12 @@ void Predict(CampaignResult& R, const ResultCache& cache, const ProgressReporter
 
   t0 = Clock::now();
   std::size_t sim_reused = 0;
-  if (!c.simulate.enabled) {
-    R.sim_message = "simulator prediction disabled in the manifest (simulate.enabled = false)";
-  } else if (!fitted) {
-    R.sim_message = "no fitted parameters: no simulator prediction";
-  } else if (!p.eps_known || !p.xi_known) {
-    R.sim_message =
-        "eps and xi are not separately identifiable from the frequencies (fix or give a prior to "
-        "one): "
-        "the simulator, which needs both, was not run";
-  } else {
-    PredictWithSimulator(R, p, cache, &sim_reused);
-  }
-  if (!R.sim_message.empty()) R.warnings.push_back(R.sim_message);
+  R.sim_status = !c.simulate.enabled           ? SimulatorStatus::kDisabled
+                 : !fitted                     ? SimulatorStatus::kNoFit
+                 : !p.eps_known || !p.xi_known ? SimulatorStatus::kNotIdentifiable
+                                               : SimulatorStatus::kRan;
+  if (R.sim_status == SimulatorStatus::kRan) PredictWithSimulator(R, p, cache, &sim_reused);
+  if (!Message(R.sim_status).empty()) R.warnings.push_back(Message(R.sim_status));
   R.stages.push_back({"simulator predictions + simulator-corrected fit (" +
                           std::to_string(R.corrected_iterations + 1) + " rounds of " +
                           std::to_string(c.simulate.phases) + " phases x " +
@@ -145,16 +140,11 @@ void Predict(CampaignResult& R, const ResultCache& cache, const ProgressReporter
   if (!c.simulate.rough) return;
   t0 = Clock::now();
   const auto& RE = *c.simulate.rough;
-  if (!fitted) {
-    R.rough_message = "no fitted parameters: no rough-surface ensembles";
-  } else if (!p.eps_known || !p.xi_known) {
-    R.rough_message =
-        "eps and xi are not separately identifiable from the frequencies: the rough-surface "
-        "ensembles, which need eps (and xi for their initial state), were not run";
-  } else {
-    PredictWithRoughEnsembles(R, cache, progress);
-  }
-  if (!R.rough_message.empty()) R.warnings.push_back(R.rough_message);
+  R.rough_status = !fitted                       ? RoughStatus::kNoFit
+                   : !p.eps_known || !p.xi_known ? RoughStatus::kNotIdentifiable
+                                                 : RoughStatus::kRan;
+  if (R.rough_status == RoughStatus::kRan) PredictWithRoughEnsembles(R, cache, progress);
+  if (!Message(R.rough_status).empty()) R.warnings.push_back(Message(R.rough_status));
   R.stages.push_back({"rough-surface ensembles (" + std::to_string(RE.realisations) +
                           " realisations x (1 + " + std::to_string(RE.wear_cycles) +
                           " wear cycles) per point; " + std::to_string(R.rough_reused) +
@@ -204,16 +194,11 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
 
 }  // namespace
 
-std::string FitTitle(const std::string& which) {
-  return which == "sim_corrected" ? "simulator-corrected fit" : "closed-form fit (Eq. (40))";
-}
-
-FrequencyLaw LawOf(const fit::FitResult& f, std::optional<double> mass_kg) {
-  FrequencyLaw law;
-  if (f.pinned.empty() || !mass_kg || !(*mass_kg > 0)) return law;
+std::optional<FrequencyLaw> LawOf(const fit::FitResult& f, std::optional<double> mass_kg) {
+  if (f.pinned.empty() || !mass_kg || !(*mass_kg > 0)) return std::nullopt;
   const fit::DerivedEstimate& C = f.pinned.front().value;
-  if (!C.available || !C.ci95.valid || !std::isfinite(C.value)) return law;
-  law.available = true;
+  if (!C.available || !C.ci95.valid || !std::isfinite(C.value)) return std::nullopt;
+  FrequencyLaw law;
   law.c = C.value, law.c_lo = C.ci95.lo, law.c_hi = C.ci95.hi;
   law.c_prime = C.value / *mass_kg, law.c_prime_lo = C.ci95.lo / *mass_kg,
   law.c_prime_hi = C.ci95.hi / *mass_kg;
@@ -230,13 +215,14 @@ LeadingFit ChooseLeadingFit(const CampaignResult& R) {
                       : std::string("no p-value (no degrees of freedom)");
   };
   LeadingFit L;
-  auto set = [&](const fit::FitResult* lead, const char* which, const fit::FitResult* other,
-                 const char* other_which) {
+  auto set = [&](const fit::FitResult* lead, FitKind which, const fit::FitResult* other,
+                 FitKind other_which) {
     L.fit = lead, L.which = which, L.passes = passes(lead);
-    L.other = other, L.other_which = other ? other_which : "", L.other_passes = passes(other);
+    L.other = other, L.other_which = other_which, L.other_passes = passes(other);
   };
+  using enum FitKind;
   if (passes(C)) {
-    set(C, "sim_corrected", F, "closed_form");
+    set(C, kSimCorrected, F, kClosedForm);
     L.why = "it passes its goodness-of-fit test (" + p_text(C) +
             ") and removes the closed form's departure from the simulated bounce";
     if (F)
@@ -244,15 +230,15 @@ LeadingFit ChooseLeadingFit(const CampaignResult& R) {
                                   "), but Eq. (40) alone is biased against the simulated bounce"
                             : "it fails its goodness-of-fit test (" + p_text(F) + ")";
   } else if (passes(F)) {
-    set(F, "closed_form", C, "sim_corrected");
+    set(F, kClosedForm, C, kSimCorrected);
     L.why = "it passes its goodness-of-fit test (" + p_text(F) + ")";
     if (C)
       L.why_not = "it fails its goodness-of-fit test (" + p_text(C) +
                   "): it does not fit, so it is no correction of the closed-form fit";
   } else if (F || C) {
     const bool c_first = p(C) > p(F);
-    set(c_first ? C : F, c_first ? "sim_corrected" : "closed_form", c_first ? F : C,
-        c_first ? "closed_form" : "sim_corrected");
+    set(c_first ? C : F, c_first ? kSimCorrected : kClosedForm, c_first ? F : C,
+        c_first ? kClosedForm : kSimCorrected);
     L.why =
         "no fit passes its goodness-of-fit test; this one comes closest (" + p_text(L.fit) + ")";
     if (L.other) L.why_not = "it fails its goodness-of-fit test too (" + p_text(L.other) + ")";

@@ -23,6 +23,7 @@
 #include "campaign/lines.h"
 #include "campaign/manifest.h"
 #include "campaign/record.h"
+#include "campaign/results.h"
 #include "campaign/series.h"
 #include "common/progress.h"
 #include "fit/fit.h"
@@ -41,11 +42,6 @@ struct AnalyzeOptions {
 // Where `analyze` writes: options.out_dir, else CAMPAIGN/analysis.
 std::string OutputFolder(const Campaign& campaign, const AnalyzeOptions& options);
 
-struct StageTime {
-  std::string stage;
-  double seconds = 0;
-};
-
 struct CampaignResult {
   Campaign campaign;
   std::vector<RecordResult> records;
@@ -54,14 +50,14 @@ struct CampaignResult {
   std::vector<LawCheck> law_checks;              // lines.h: the main peaks against the law's signs
   std::vector<fit::Series> series;
   std::optional<fit::FitResult> fit;  // absent when too few peaks to fit
-  std::string fit_message;
+  FitStatus fit_status;               // how it ended, with summary.json's fit_message
   // The closed form refitted to the frequencies divided by the simulator's departure from it at
   // each point (iterated; predictions.h): kappa as the simulator would have it.
   std::optional<fit::FitResult> fit_corrected;
   int corrected_iterations = 0;
-  std::size_t corrected_dropped = 0;  // fitted points without a simulated peak
-  std::string sim_message;            // why the simulator did not run, if it did not
-  std::string rough_message;          // why the rough ensembles did not run (asked but not run)
+  std::size_t corrected_dropped = 0;                   // fitted points without a simulated peak
+  SimulatorStatus sim_status = SimulatorStatus::kRan;  // Message(): why it did not run
+  RoughStatus rough_status = RoughStatus::kNotAsked;   // Message(): why it did not run (asked)
   double sim_eps = 0,
          sim_xi_deg = 0;  // what the simulators ran with (the corrected fit's, once made)
   std::size_t rough_run = 0, rough_reused = 0, rough_failed = 0;  // operating points
@@ -73,7 +69,6 @@ struct CampaignResult {
   std::string out_dir;                            // outputs and cache/ go here
   std::string command;                            // provenance (AnalyzeOptions::command)
   std::chrono::steady_clock::time_point started;  // for the "total" stage
-  nlohmann::json summary;  // summary.json, once report::WriteCampaignOutputs wrote it
 };
 
 // Runs steps 1-4 (report::WriteCampaignOutputs writes the outputs). Throws roughvib::Error for bad
@@ -93,26 +88,18 @@ inline constexpr const char* kLeadingFitRule =
     "when it passes, "
     "else the closed-form fit when it passes, else the one with the larger p (marked as failing)";
 struct LeadingFit {
-  const fit::FitResult* fit = nullptr;        // nullptr: no converged fit
-  const fit::FitResult* other = nullptr;      // the other converged fit, if any
-  std::string which, other_which;             // "closed_form" or "sim_corrected"
-  bool passes = false, other_passes = false;  // `fit`, `other` pass their goodness-of-fit tests
-  std::string why, why_not;                   // why `fit` leads; why `other` does not
+  const fit::FitResult* fit = nullptr;         // nullptr: no converged fit
+  const fit::FitResult* other = nullptr;       // the other converged fit, if any
+  FitKind which = FitKind::kClosedForm;        // which one `fit` is
+  FitKind other_which = FitKind::kClosedForm;  // which one `other` is (when there is one)
+  bool passes = false, other_passes = false;   // `fit`, `other` pass their goodness-of-fit tests
+  std::string why, why_not;                    // why `fit` leads; why `other` does not
 };
 LeadingFit ChooseLeadingFit(const CampaignResult& R);
-// A fit's frequency law, f = C' F / v_s (Eq. (40) at the fitted kappa: C' = K_lr / (4 m kappa)),
-// from the number its series pin, C = f m v_s / F (fit::FitResult::pinned, the first series'),
-// divided by the slider's mass: C' in Hz (m/s) / N (= 1/kg), with its 95% interval. Not available
-// without a pinned number with an interval, or without the mass. For the simulator-corrected fit
-// the law holds for the frequencies divided by the simulator's departure from Eq. (40).
-struct FrequencyLaw {
-  bool available = false;
-  double c = 0, c_lo = 0, c_hi = 0;                    // C = f m v_s / F [-]
-  double c_prime = 0, c_prime_lo = 0, c_prime_hi = 0;  // C' = C / m [Hz (m/s) / N]
-};
-FrequencyLaw LawOf(const fit::FitResult& f, std::optional<double> mass_kg);
-
-// "closed-form fit (Eq. (40))" or "simulator-corrected fit" for `which`.
-std::string FitTitle(const std::string& which);
+// A fit's frequency law (FrequencyLaw, results.h), from the number its series pin,
+// C = f m v_s / F (fit::FitResult::pinned, the first series'), divided by the slider's mass.
+// None without a pinned number with an interval, or without the mass. For the simulator-corrected
+// fit the law holds for the frequencies divided by the simulator's departure from Eq. (40).
+std::optional<FrequencyLaw> LawOf(const fit::FitResult& f, std::optional<double> mass_kg);
 
 }  // namespace roughvib::campaign

@@ -1,6 +1,6 @@
 // Public header of roughvib_campaign: `roughvib analyze`, a rig campaign end to end. It uses
 // study, fit, sim, signal, io and common (order: cli -> report -> campaign -> study -> fit, sim,
-// signal -> io -> model -> common); the files it produces are written by report/.
+// signal -> io -> model -> common); the files it produces are written by report/ from outputs.h.
 //   manifest.h     campaign.json: slider, surface, recordings, analysis, fit and simulate blocks
 //   record.h       one recording analysed: imported, its operating point resolved against the
 //                  manifest, its peaks (signal/record_peaks.h, the analysis `peaks` also runs)
@@ -9,10 +9,15 @@
 //   predictions.h  closed-form and simulator predictions at every operating point, the
 //                  simulator-corrected fit, rough-surface ensembles on request
 //   analysis.h     AnalyzeCampaign(): the steps above in order, with progress
+//   results.h      the result structs, each with its one description (common/output.h): what
+//                  the cache, summary.json, results.h5 and the docs are written from
+//   outputs.h      BuildOutputs(): summary.json's blocks and results.h5's tables as typed data
 #pragma once
 #include "campaign/analysis.h"
 #include "campaign/cache.h"
 #include "campaign/manifest.h"
+#include "campaign/outputs.h"
 #include "campaign/predictions.h"
 #include "campaign/record.h"
+#include "campaign/results.h"
 #include "campaign/series.h"

@@ -89,15 +89,13 @@ std::vector<StructuralLine> LabelStructuralLines(const Campaign& c,
   // Main peaks that turned out structural: the next by the record rule.
   const signal::Band band{c.analysis.band_lo_Hz, c.analysis.band_hi_Hz};
   for (RecordResult& r : records) {
-    if (!r.main_peak || r.mode != signal::kModeSteady) continue;
-    bool was_structural = false;
-    for (const auto& q : r.peaks)
-      if (q.label == kStructural && q.frequency_Hz == r.main_peak->frequency_Hz)
-        was_structural = true;
-    if (!was_structural) continue;
+    if (!r.main_peak || !r.main_peak->peak || r.mode != signal::kModeSteady) continue;
+    if (r.peaks[*r.main_peak->peak].label != kStructural) continue;
     const std::string old = FormatNumber(r.main_peak->frequency_Hz, 6);
     if (const auto m = MainPeakOf(r, band)) {
-      r.main_peak = r.peaks[*m];
+      // The next peak by the record rule: its own sigma (no scatter stage at campaign level).
+      r.main_peak =
+          MainPeak{*m, std::nullopt, r.peaks[*m].frequency_Hz, r.peaks[*m].frequency_sigma_Hz, 0.0};
       warnings.push_back(r.file + ": the strongest line, " + old +
                          " Hz, is structural (constant across the "
                          "campaign's loads and speeds); the main peak is the next, " +
@@ -134,16 +132,6 @@ std::vector<LawCheck> CheckRoughnessLaw(const std::vector<fit::Series>& series) 
     out.push_back(lc);
   }
   return out;
-}
-
-nlohmann::json StructuralLinesJson(const std::vector<StructuralLine>& lines) {
-  nlohmann::json j = nlohmann::json::array();
-  for (const auto& l : lines)
-    j.push_back({{"frequency_Hz", l.frequency_Hz},
-                 {"frequency_sigma_Hz", l.sigma_Hz},
-                 {"recordings", l.files.size()},
-                 {"files", l.files}});
-  return j;
 }
 
 }  // namespace roughvib::campaign

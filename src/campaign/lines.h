@@ -9,16 +9,15 @@
 //  - The roughness law's signs: across each series the main peaks must rise with load and fall
 //    with speed (d ln f / d ln F > 0, d ln f / d ln v_s < 0; Eq. (40): +1 and -1). A series whose
 //    main peaks do not is named in a warning; when no series does, the campaign has no line that
-//    follows the law and is not fitted (CampaignResult::fit_message says so).
+//    follows the law and is not fitted (CampaignResult::fit_status says so).
 #pragma once
 #include <cstddef>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "campaign/manifest.h"
 #include "campaign/record.h"
+#include "campaign/results.h"
 #include "fit/fit.h"
 
 namespace roughvib::campaign {
@@ -30,12 +29,6 @@ inline constexpr double kStructuralTolerance = 0.005;  // relative: a mode shift
 inline constexpr std::size_t kStructuralMinRecords = 3;
 inline constexpr double kStructuralMinSpan = 1.2;  // max / min of F / v_s among them
 
-struct StructuralLine {
-  double frequency_Hz = 0, sigma_Hz = 0;  // mean over the recordings, std / sqrt(n) (or the
-                                          // largest single sigma when larger)
-  std::vector<std::string> files;
-};
-
 // Labels the structural lines in `records` (steady ones; "unknown" peaks only) and re-selects
 // main peaks that were one of them, within the campaign's band, saying so in `warnings`.
 // Returns the lines found.
@@ -43,16 +36,7 @@ std::vector<StructuralLine> LabelStructuralLines(const Campaign& campaign,
                                                  std::vector<RecordResult>& records,
                                                  std::vector<std::string>& warnings);
 
-// d ln f / d ln x of a series (x the load for a series at one speed, else the speed) and whether
-// its sign is the law's. Fewer than 2 distinct x: not judged (follows = true).
-struct LawCheck {
-  std::string series;
-  double slope = 0;
-  bool judged = false, follows = true;
-  std::string variable;  // "load" | "speed"
-};
+// Each series' d ln f / d ln x against the law's sign (LawCheck, results.h).
 std::vector<LawCheck> CheckRoughnessLaw(const std::vector<fit::Series>& series);
-
-nlohmann::json StructuralLinesJson(const std::vector<StructuralLine>& lines);
 
 }  // namespace roughvib::campaign

@@ -313,13 +313,14 @@ RoughPrediction RoughAt(const Campaign& c, const sim::Scene& base, const Operati
 FittedParameters ReadFit(const Campaign& c, const fit::FitResult& fit) {
   FittedParameters p;
   p.kr = *c.slider.kr;
-  for (const auto& q : fit.parameters) {
-    const bool known = q.role == fit::ParameterEstimate::Role::kFixed || q.identifiable;
-    if (q.name == "eps") p.eps = q.value, p.eps_known = known;
-    if (q.name == "xi_deg") p.xi_deg = q.value, p.xi_known = known;
-    if (q.name == "kr") p.kr = q.value;
-    if (q.name == "scale") p.scale = q.value;
-  }
+  auto known = [](const fit::ParameterEstimate& q) {
+    return q.role == fit::ParameterEstimate::Role::kFixed || q.identifiable;
+  };
+  if (const auto* q = fit.Estimate(fit::Parameter::kEps)) p.eps = q->value, p.eps_known = known(*q);
+  if (const auto* q = fit.Estimate(fit::Parameter::kXiDeg))
+    p.xi_deg = q->value, p.xi_known = known(*q);
+  if (const auto* q = fit.Estimate(fit::Parameter::kKr)) p.kr = q->value;
+  if (const auto* q = fit.Estimate(fit::Parameter::kScale)) p.scale = q->value;
   return p;
 }
 
@@ -363,10 +364,8 @@ void PredictWithSimulator(CampaignResult& R, const FittedParameters& p, const Re
     R.corrected_iterations = it + 1;
     cur = &*R.fit_corrected;
     double e = R.sim_eps, x = R.sim_xi_deg;
-    for (const auto& q : cur->parameters) {
-      if (q.name == "eps") e = q.value;
-      if (q.name == "xi_deg") x = q.value;
-    }
+    if (const auto* q = cur->Estimate(fit::Parameter::kEps)) e = q->value;
+    if (const auto* q = cur->Estimate(fit::Parameter::kXiDeg)) x = q->value;
     preds = SimulatorRound(R, e, x, p.kr, cache, hits);
     R.sim_eps = e, R.sim_xi_deg = x;
     if (std::abs(cur->kappa.value / k_old - 1) < 1e-3) break;

@@ -6,7 +6,6 @@
 
 #include "common/errors.h"
 #include "common/format.h"
-#include "common/json_optional.h"
 #include "io/format.h"
 #include "io/import.h"
 #include "signal/spectrogram.h"
@@ -17,7 +16,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-RecordResult::Peak ToPeak(const signal::SpectralPeak& p) {
+RecordPeak ToPeak(const signal::SpectralPeak& p) {
   return {p.frequency_Hz, p.frequency_sigma_Hz, p.amplitude, p.snr_dB, p.width_Hz, p.label,
           p.order};
 }
@@ -30,8 +29,8 @@ void ReducePlotData(const io::Channel& ch, double fs, const signal::AmplitudeSpe
       std::min<std::size_t>(ch.samples.size(), static_cast<std::size_t>(0.05 * fs) + 1);
   const std::size_t stride = std::max<std::size_t>(1, n / 2000);
   for (std::size_t k = 0; k < n; k += stride) {
-    out.excerpt_t_s.push_back(ch.t0_s + static_cast<double>(k) / fs);
-    out.excerpt_m.push_back(ch.samples[k]);
+    out.plot.excerpt_t_s.push_back(ch.t0_s + static_cast<double>(k) / fs);
+    out.plot.excerpt_m.push_back(ch.samples[k]);
   }
   const double fmax = std::min(0.5 * fs, 2.0 * a.band_hi_Hz);
   std::size_t kmax = 0;
@@ -41,8 +40,8 @@ void ReducePlotData(const io::Channel& ch, double fs, const signal::AmplitudeSpe
     std::size_t best = k;
     for (std::size_t i = k; i < std::min(kmax + 1, k + group); ++i)
       if (sp.amplitude[i] > sp.amplitude[best]) best = i;
-    out.spectrum_Hz.push_back(sp.frequency_Hz[best]);
-    out.spectrum_amp.push_back(sp.amplitude[best]);
+    out.plot.spectrum_Hz.push_back(sp.frequency_Hz[best]);
+    out.plot.spectrum_amp.push_back(sp.amplitude[best]);
   }
 }
 
@@ -58,14 +57,14 @@ void ReduceSpectrogram(const io::Channel& ch, double fs, const signal::Spectrogr
       bins.push_back(k);
   const std::size_t bstep = std::max<std::size_t>(1, bins.size() / 120);
   for (std::size_t k = 0; k < bins.size(); k += bstep)
-    out.sg_freq_Hz.push_back(sg.frequency_Hz[bins[k]]);
+    out.plot.sg_freq_Hz.push_back(sg.frequency_Hz[bins[k]]);
   for (std::size_t i = 0; i < sg.frames(); i += fstep) {
-    out.sg_time_s.push_back(sg.time_s[i]);
+    out.plot.sg_time_s.push_back(sg.time_s[i]);
     for (std::size_t k = 0; k < bins.size(); k += bstep) {
       double m = 0;
       for (std::size_t q = k; q < std::min(bins.size(), k + bstep); ++q)
         m = std::max(m, sg.at(i, bins[q]));
-      out.sg_amp.push_back(m);
+      out.plot.sg_amp.push_back(m);
     }
   }
 }
@@ -155,119 +154,14 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr,
   for (const auto& r : res.ridges)
     out.ridges.push_back(
         {r.time_s, r.frequency_Hz, r.slope, r.slope_sigma, r.mean_frequency_Hz, r.label, r.order});
-  if (const auto& m = res.main_peak) {
-    RecordResult::Peak mp;
-    if (m->peak) {
-      mp = out.peaks[*m->peak];
-    } else {
-      mp.label = "roughness";  // a ridge
-    }
-    mp.frequency_Hz = m->frequency_Hz;
-    mp.frequency_sigma_Hz = m->frequency_sigma_Hz;
-    mp.jitter_sigma_Hz = m->jitter_sigma_Hz;
-    out.main_peak = mp;
-  }
+  if (const auto& m = res.main_peak)
+    out.main_peak =
+        MainPeak{m->peak, m->ridge, m->frequency_Hz, m->frequency_sigma_Hz, m->jitter_sigma_Hz};
   out.message = res.message;
   ReducePlotData(ch, fs, res.peaks.spectrum, c.analysis, out);
   if (res.run_up) ReduceSpectrogram(ch, fs, res.runup_spectrogram, c.analysis, out);
   out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
-}
-
-nlohmann::json RecordResult::ToJson() const {
-  nlohmann::json j;
-  j["file"] = file;
-  j["hash"] = hash;
-  j["format"] = format;
-  j["channel"] = channel;
-  j["unit"] = unit;
-  j["mode"] = mode;
-  j["samples"] = samples;
-  j["sample_rate_Hz"] = sample_rate_Hz;
-  j["duration_s"] = duration_s;
-  j["load_N"] = load_N;
-  j["speed_m_s"] = speed_m_s;
-  j["spindle_rpm"] = JsonOrNull(spindle_rpm);
-  j["filled_from_file"] = filled;
-  j["warnings"] = warnings;
-  j["clipped"] = clipped;
-  j["gauge_range_m"] = JsonOrNull(gauge_range_m);
-  auto pj = [](const Peak& p) {
-    return nlohmann::json{{"frequency_Hz", p.frequency_Hz},
-                          {"frequency_sigma_Hz", p.frequency_sigma_Hz},
-                          {"jitter_sigma_Hz", p.jitter_sigma_Hz},
-                          {"amplitude", p.amplitude},
-                          {"snr_dB", p.snr_dB},
-                          {"width_Hz", p.width_Hz},
-                          {"label", p.label},
-                          {"order", p.order}};
-  };
-  j["peaks"] = nlohmann::json::array();
-  for (const auto& p : peaks) j["peaks"].push_back(pj(p));
-  j["main_peak"] = main_peak ? pj(*main_peak) : nlohmann::json(nullptr);
-  j["message"] = message;
-  j["plot"] = {{"excerpt_t_s", excerpt_t_s},
-               {"excerpt_m", excerpt_m},
-               {"spectrum_Hz", spectrum_Hz},
-               {"spectrum_amp", spectrum_amp},
-               {"sg_time_s", sg_time_s},
-               {"sg_freq_Hz", sg_freq_Hz},
-               {"sg_amp", sg_amp}};
-  j["ridges"] = nlohmann::json::array();
-  for (const auto& r : ridges)
-    j["ridges"].push_back({{"time_s", r.time_s},
-                           {"frequency_Hz", r.frequency_Hz},
-                           {"slope", r.slope},
-                           {"slope_sigma", r.slope_sigma},
-                           {"mean_frequency_Hz", r.mean_frequency_Hz},
-                           {"label", r.label},
-                           {"order", r.order}});
-  j["seconds"] = seconds;
-  return j;
-}
-
-RecordResult RecordResult::FromJson(const nlohmann::json& j) {
-  RecordResult r;
-  r.file = j.at("file");
-  r.hash = j.at("hash");
-  r.format = j.at("format");
-  r.channel = j.at("channel");
-  r.unit = j.at("unit");
-  r.mode = j.at("mode");
-  r.samples = j.at("samples");
-  r.sample_rate_Hz = j.at("sample_rate_Hz");
-  r.duration_s = j.at("duration_s");
-  r.load_N = j.at("load_N");
-  r.speed_m_s = j.at("speed_m_s");
-  r.spindle_rpm = OptionalNumber(j, "spindle_rpm");
-  r.filled = j.at("filled_from_file").get<std::vector<std::string>>();
-  r.warnings = j.at("warnings").get<std::vector<std::string>>();
-  r.clipped = j.at("clipped");
-  r.gauge_range_m = OptionalNumber(j, "gauge_range_m");
-  auto pk = [](const nlohmann::json& p) {
-    return Peak{p.at("frequency_Hz"), p.at("frequency_sigma_Hz"),
-                p.at("amplitude"),    p.at("snr_dB"),
-                p.at("width_Hz"),     p.at("label"),
-                p.at("order"),        p.value("jitter_sigma_Hz", 0.0)};
-  };
-  for (const auto& p : j.at("peaks")) r.peaks.push_back(pk(p));
-  if (!j.at("main_peak").is_null()) r.main_peak = pk(j.at("main_peak"));
-  r.message = j.at("message");
-  const auto& pl = j.at("plot");
-  r.excerpt_t_s = pl.at("excerpt_t_s").get<std::vector<double>>();
-  r.excerpt_m = pl.at("excerpt_m").get<std::vector<double>>();
-  r.spectrum_Hz = pl.at("spectrum_Hz").get<std::vector<double>>();
-  r.spectrum_amp = pl.at("spectrum_amp").get<std::vector<double>>();
-  r.sg_time_s = pl.at("sg_time_s").get<std::vector<double>>();
-  r.sg_freq_Hz = pl.at("sg_freq_Hz").get<std::vector<double>>();
-  r.sg_amp = pl.at("sg_amp").get<std::vector<double>>();
-  for (const auto& x : j.at("ridges"))
-    r.ridges.push_back({x.at("time_s").get<std::vector<double>>(),
-                        x.at("frequency_Hz").get<std::vector<double>>(), x.at("slope"),
-                        x.at("slope_sigma"), x.at("mean_frequency_Hz"), x.at("label"),
-                        x.at("order")});
-  r.seconds = j.at("seconds");
-  return r;
 }
 
 }  // namespace roughvib::campaign

@@ -47,10 +47,8 @@ CampaignSeries BuildSeries(const Campaign& c, const std::vector<RecordResult>& r
   for (std::size_t i = 0; i < records.size(); ++i) {
     const auto& r = records[i];
     OperatingPointResult op;
-    op.record = i;
-    op.file = r.file;
-    op.load_N = r.load_N;
-    op.speed_m_s = r.speed_m_s;
+    op.record = i, op.file = r.file, op.mode = r.mode;
+    op.load_N = r.load_N, op.speed_m_s = r.speed_m_s;
     if (r.main_peak) {
       op.main_peak_Hz = r.main_peak->frequency_Hz;
       op.main_peak_sigma_Hz = r.main_peak->frequency_sigma_Hz;
@@ -78,21 +76,20 @@ CampaignSeries BuildSeries(const Campaign& c, const std::vector<RecordResult>& r
 }
 
 std::optional<fit::FitResult> FitSeries(const Campaign& c, const std::vector<fit::Series>& series,
-                                        std::string* message) {
+                                        FitStatus* status) {
   std::size_t n_points = 0;
   for (const auto& s : series) n_points += s.points.size();
   const std::size_t n_free = FreeParameters(c.fit);
   if (n_points == 0) {
-    *message = "no recording has a roughness-induced peak: nothing to fit";
+    *status = FitStatus::NoPeaks();
     return std::nullopt;
   }
   if (n_points < std::max<std::size_t>(1, n_free)) {
-    *message = std::to_string(n_points) + " point(s) cannot determine " + std::to_string(n_free) +
-               " free parameters";
+    *status = FitStatus::TooFewPoints(n_points, n_free);
     return std::nullopt;
   }
   fit::FitResult r = fit::Fit(series, c.fit);
-  if (!r.ok()) *message = "fit failed: " + r.message;
+  *status = r.ok() ? FitStatus::Fitted() : FitStatus::Failed(r.message);
   return r;
 }
 

@@ -44,10 +44,10 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   ao.command = "analyze " + o.campaign;
   ao.read_flags = FlagsAsImport(o);
   report::CheckOutputFolder(campaign::OutputFolder(c, ao), c);  // before minutes of work
-  campaign::CampaignResult r = campaign::AnalyzeCampaign(c, ao);
-  report::WriteCampaignOutputs(r);
+  const campaign::CampaignResult r = campaign::AnalyzeCampaign(c, ao);
+  const campaign::CampaignOutputs out = report::WriteCampaignOutputs(r);
   if (o.json) {
-    *io.out << r.summary.dump(2) << "\n";
+    *io.out << campaign::SummaryJson(out).dump(2) << "\n";
     return;
   }
   std::ostream& os = *io.out;
@@ -75,11 +75,10 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   // The fit's brief report, then the answer: the leading fit (campaign::ChooseLeadingFit's rule,
   // as in report.html) and the other one with why it was not chosen.
   auto values = [&os, &c](const fit::FitResult& f) {
-    const campaign::FrequencyLaw law = campaign::LawOf(f, c.slider.mass_kg);
-    if (law.available)
-      os << "  law: f = C' F / v_s, C' = " << FormatNumber(law.c_prime, 6)
-         << " Hz (m/s)/N  (95%: " << FormatNumber(law.c_prime_lo, 6) << " .. "
-         << FormatNumber(law.c_prime_hi, 6) << ")\n";
+    if (const auto law = campaign::LawOf(f, c.slider.mass_kg))
+      os << "  law: f = C' F / v_s, C' = " << FormatNumber(law->c_prime, 6)
+         << " Hz (m/s)/N  (95%: " << FormatNumber(law->c_prime_lo, 6) << " .. "
+         << FormatNumber(law->c_prime_hi, 6) << ")\n";
     if (f.kappa.available)
       os << "  kappa = " << FormatNumber(f.kappa.value, 6)
          << (f.kappa.ci95.valid ? "  (95%: " + FormatNumber(f.kappa.ci95.lo, 6) + " .. " +
@@ -108,7 +107,7 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
       values(*L.other);
     }
   } else if (!r.fit) {
-    os << "no fit: " << r.fit_message << "\n";
+    os << "no fit: " << r.fit_status.message << "\n";
   }
   {
     const bool rough = r.campaign.simulate.rough.has_value();
@@ -139,7 +138,7 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   }
   for (const auto& w : r.warnings) os << "warning: " << w << "\n";
   os << "\ntime per stage:\n";
-  for (const auto& s : r.stages)
+  for (const auto& s : out.timings)
     os << "  " << s.stage << ": " << FormatNumber(s.seconds, 3) << " s\n";
   os << "wrote " << r.out_dir
      << "/{report.html, summary.json, series.csv, peaks.csv, results.h5}\n";

@@ -6,6 +6,7 @@ add_library(roughvib_report
   results_h5.cpp
   run_file.cpp
   sweep_file.cpp
+  internal/h5_table.cpp
   internal/html_text.cpp
   internal/svg_plot.cpp
 )

@@ -4,14 +4,16 @@
 // series.csv, peaks.csv, results.h5 (data_schema/results.md) and report.html.
 #pragma once
 #include "campaign/analysis.h"
+#include "campaign/outputs.h"
 
 namespace roughvib::report {
 
-// Writes the five files and sets r.summary (summary.json as written); appends the output stages
-// to r.stages (their timings go into summary.json). Throws roughvib::Error naming the file.
-// The five files are written as one set (io::StagedFiles): all to temporaries first, then
-// renamed into place, so a failure (a full disk) leaves the previous set as it was.
-void WriteCampaignOutputs(campaign::CampaignResult& r);
+// Writes the five files from the output model (campaign::BuildOutputs) and returns it, its
+// timings complete (r.stages, then the outputs', report.html and the total): summary.json is
+// campaign::SummaryJson() of it. Throws roughvib::Error naming the file. The five files are
+// written as one set (io::StagedFiles): all to temporaries first, then renamed into place, so a
+// failure (a full disk) leaves the previous set as it was.
+campaign::CampaignOutputs WriteCampaignOutputs(const campaign::CampaignResult& r);
 
 // Refuses an output folder `analyze` must not write into, before any work: a path that exists
 // and is not a folder, or a folder holding anything but the outputs, their temporaries and

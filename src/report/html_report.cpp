@@ -22,7 +22,6 @@ using campaign::OperatingPointResult;
 using campaign::RecordResult;
 using internal::Esc;
 using internal::Figure;
-using internal::IsMainPeak;
 using internal::kColors;
 using internal::kNa;
 using internal::LegendEntry;
@@ -32,7 +31,7 @@ using internal::Range;
 using internal::RoleName;
 
 // The page, top to bottom (RenderHtmlReport below calls them in this order).
-void HeadAndTitle(std::ostringstream& h, const CampaignResult& R);
+void HeadAndTitle(std::ostringstream& h, const CampaignResult& R, const nlohmann::json& prov);
 void Summary(std::ostringstream& h, const CampaignResult& R);
 void ParametersTable(std::ostringstream& h, const CampaignResult& R);
 void FrequencyPlot(std::ostringstream& h, const CampaignResult& R, bool vs_load);
@@ -42,13 +41,14 @@ void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r);
 void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R);
 void RecordingsTable(std::ostringstream& h, const CampaignResult& R);
 void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r);
-void RunAndTimings(std::ostringstream& h, const CampaignResult& R);
+void RunAndTimings(std::ostringstream& h, const CampaignResult& R,
+                   const std::vector<campaign::StageTime>& timings);
 
 }  // namespace
 
-std::string RenderHtmlReport(const CampaignResult& R) {
+std::string RenderHtmlReport(const CampaignResult& R, const campaign::CampaignOutputs& o) {
   std::ostringstream h;
-  HeadAndTitle(h, R);
+  HeadAndTitle(h, R, o.provenance);
   Summary(h, R);
   ParametersTable(h, R);
   FrequencyPlot(h, R, true);
@@ -60,7 +60,7 @@ std::string RenderHtmlReport(const CampaignResult& R) {
   RecordingsTable(h, R);
   h << "<h2>Records: displacement and amplitude spectrum</h2>\n";
   for (const auto& r : R.records) RecordPlots(h, R.campaign, r);
-  RunAndTimings(h, R);
+  RunAndTimings(h, R, o.timings);
   h << "</body></html>\n";
   return h.str();
 }
@@ -88,7 +88,7 @@ bool IsOrderLabel(const std::string& label) { return label.rfind("order", 0) == 
 
 // ---- Head, style and title.
 
-void HeadAndTitle(std::ostringstream& h, const CampaignResult& R) {
+void HeadAndTitle(std::ostringstream& h, const CampaignResult& R, const nlohmann::json& prov) {
   const Campaign& c = R.campaign;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>roughvib campaign "
        "report: "
@@ -104,7 +104,6 @@ void HeadAndTitle(std::ostringstream& h, const CampaignResult& R) {
        "0;page-break-inside:avoid}figcaption{font-size:0.9em;color:#333}"
        ".big{font-size:1.25em}.muted{color:#555;font-size:0.9em}"
        "@media print{body{max-width:none}}\n</style></head><body>\n";
-  const auto& prov = R.summary.at("provenance");
   h << "<h1>Campaign report: " << Esc(c.name) << "</h1>\n<p class=\"muted\">" << Esc(c.manifest)
     << " &middot; surface " << Esc(c.surface.empty() ? "(not stated)" : c.surface) << " &middot; "
     << c.recordings.size() << " recordings &middot; " << Esc(prov.value("tool", "roughvib")) << " "
@@ -125,9 +124,9 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
     const bool interval = p.identifiable && p.ci95.valid;
     const auto e = NumInterval(p.ci95.lo, p.ci95.hi, 4);  // the value with its interval's digits
     std::string s = std::string(lead ? "<b>" : "") +
-                    Esc(p.name == "xi_deg" ? "sawtooth angle xi"
-                        : p.name == "eps"  ? "restitution eps"
-                                           : p.name) +
+                    Esc(p.parameter == fit::Parameter::kXiDeg ? "sawtooth angle xi"
+                        : p.parameter == fit::Parameter::kEps ? "restitution eps"
+                                                              : p.name) +
                     " = " + (interval ? e.Value(p.value) : FormatNumber(p.value, 4, kNa)) +
                     (p.unit.empty() ? "" : " " + Esc(p.unit)) + (lead ? "</b>" : "");
     if (!p.identifiable)
@@ -139,7 +138,8 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
   for (std::size_t i = 0; i < parts.size(); ++i) h << (i ? "; " : Esc(title) + ": ") << parts[i];
   std::vector<std::string> fixed;
   for (const auto& p : F.parameters)
-    if (p.role == fit::ParameterEstimate::Role::kFixed && (p.name == "eps" || p.name == "xi_deg"))
+    if (p.role == fit::ParameterEstimate::Role::kFixed &&
+        (p.parameter == fit::Parameter::kEps || p.parameter == fit::Parameter::kXiDeg))
       fixed.push_back(p.name + " = " + FormatNumber(p.value, 4, kNa) +
                       (p.unit.empty() ? "" : " " + p.unit));
   if (!fixed.empty()) {
@@ -162,13 +162,13 @@ void FittedValues(std::ostringstream& h, const fit::FitResult& F, bool lead = tr
 // The leading fit's frequency law, f = C' F / v_s with C''s interval (campaign::LawOf).
 void FrequencyLawText(std::ostringstream& h, const Campaign& c, const fit::FitResult& F,
                       bool corrected) {
-  const campaign::FrequencyLaw law = campaign::LawOf(F, c.slider.mass_kg);
-  if (!law.available) return;
-  const auto e = NumInterval(law.c_prime_lo, law.c_prime_hi, 4),
-             k = NumInterval(law.c_lo, law.c_hi, 4);
-  h << "<p id=\"frequency-law\">Frequency law: <b>f = C' F / v_s with C' = " << e.Value(law.c_prime)
-    << " Hz&middot;(m/s)/N</b> (95% interval " << e.lo << " to " << e.hi
-    << "), i.e. f m v_s / F = " << k.Value(law.c) << " (" << k.lo << " to " << k.hi
+  const std::optional<campaign::FrequencyLaw> law = campaign::LawOf(F, c.slider.mass_kg);
+  if (!law) return;
+  const auto e = NumInterval(law->c_prime_lo, law->c_prime_hi, 4),
+             k = NumInterval(law->c_lo, law->c_hi, 4);
+  h << "<p id=\"frequency-law\">Frequency law: <b>f = C' F / v_s with C' = "
+    << e.Value(law->c_prime) << " Hz&middot;(m/s)/N</b> (95% interval " << e.lo << " to " << e.hi
+    << "), i.e. f m v_s / F = " << k.Value(law->c) << " (" << k.lo << " to " << k.hi
     << ") for this slider (m = " << FormatNumber(*c.slider.mass_kg, 4, kNa)
     << " kg; Eq. (40): f m v_s / F = K_lr / (4 kappa))"
     << (corrected ? ". It holds for the measured frequencies divided by the simulator's departure "
@@ -248,8 +248,8 @@ void RoughSummary(std::ostringstream& h, const CampaignResult& R) {
     << (RE.wear_cycles > 0 ? " x (1 + " + std::to_string(RE.wear_cycles) + " wear cycles)"
                            : std::string())
     << " per point): ";
-  if (!R.rough_message.empty())
-    h << Esc(R.rough_message) << ".</p>\n";
+  if (!campaign::Message(R.rough_status).empty())
+    h << Esc(campaign::Message(R.rough_status)) << ".</p>\n";
   else
     h << R.rough_run - R.rough_failed << " of " << R.rough_run << " points predicted"
       << (n ? "; the maximum of the mean |Xdot| spectrum is " + FormatNumber(sum / n, 3, kNa) +
@@ -295,12 +295,13 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
     const std::string title = campaign::FitTitle(L.which);
     FittedValues(h, *L.fit, true,
                  std::string(1, static_cast<char>(std::toupper(title[0]))) + title.substr(1));
-    FrequencyLawText(h, c, *L.fit, L.which == "sim_corrected");
+    FrequencyLawText(h, c, *L.fit, L.which == campaign::FitKind::kSimCorrected);
     h << "<p id=\"leading-fit\">"
       << (L.passes ? "Shown first because " : "<b>No fit passes its test:</b> shown first because ")
       << Esc(L.why) << ". Rule: " << Esc(campaign::kLeadingFitRule) << ".</p>\n";
     MeaningAndGoodness(h, *L.fit, in_fit);
-    if (L.which == "sim_corrected" && L.other) CorrectedFit(h, R, *L.other, *L.fit);
+    if (L.which == campaign::FitKind::kSimCorrected && L.other)
+      CorrectedFit(h, R, *L.other, *L.fit);
     if (L.other) {
       FittedValues(h, *L.other, false,
                    "The " + campaign::FitTitle(L.other_which) + ", not chosen (" + L.why_not + ")");
@@ -311,7 +312,8 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
       TruthCheck(h, c, *F, C);
   } else {
     h << "<p class=\"big\">No fit: "
-      << Esc(R.fit_message.empty() ? (R.fit ? R.fit->message : "") : R.fit_message) << "</p>\n";
+      << Esc(R.fit_status.message.empty() ? (R.fit ? R.fit->message : "") : R.fit_status.message)
+      << "</p>\n";
   }
   if (c.simulate.rough) RoughSummary(h, R);
   h << "<p>" << R.records.size() << " recordings read, " << with_peak
@@ -397,10 +399,8 @@ FittedCurve SampleFit(const Campaign& c, const fit::FitResult& F, bool vs_load, 
                       const Range& xr) {
   const double m = *c.slider.mass_kg, kl = *c.slider.kl;
   double kr = *c.slider.kr, scale = 1;
-  for (const auto& p : F.parameters) {
-    if (p.name == "kr") kr = p.value;
-    if (p.name == "scale") scale = p.value;
-  }
+  if (const auto* p = F.Estimate(fit::Parameter::kKr)) kr = p->value;
+  if (const auto* p = F.Estimate(fit::Parameter::kScale)) scale = p->value;
   auto model_f = [&](double load, double speed, double kappa) {
     return fit::FrequencyFromKappa(F.model, load, speed, m, kl, kr, kappa, scale);
   };
@@ -603,11 +603,8 @@ void EpsXiCurve(std::ostringstream& h, const CampaignResult& R) {
   Plot pl(xr.lo, xr.hi, std::max(0.0, yr.lo), yr.hi, "restitution eps", "sawtooth angle xi [deg]");
   pl.Band(e, lo, hi, kColors[2]);
   pl.Line(e, x, kColors[2], 2);
-  const fit::ParameterEstimate *eps = nullptr, *xi = nullptr;
-  for (const auto& p : F->parameters) {
-    if (p.name == "eps") eps = &p;
-    if (p.name == "xi_deg") xi = &p;
-  }
+  const fit::ParameterEstimate* eps = F->Estimate(fit::Parameter::kEps);
+  const fit::ParameterEstimate* xi = F->Estimate(fit::Parameter::kXiDeg);
   using Role = fit::ParameterEstimate::Role;
   const bool eps_fixed = eps && eps->role == Role::kFixed,
              xi_fixed = xi && xi->role == Role::kFixed;
@@ -620,7 +617,7 @@ void EpsXiCurve(std::ostringstream& h, const CampaignResult& R) {
                {held.empty() ? "the fit's end point" : "the fit (" + held + ")", kColors[1]}});
   }
   const std::string which =
-      F == L.fit ? campaign::FitTitle(L.which) : campaign::FitTitle("closed_form");
+      campaign::FitTitle(F == L.fit ? L.which : campaign::FitKind::kClosedForm);
   h << "<h2>eps-xi curve of equal fit</h2>\n"
     << Figure("eps-xi", pl.Svg(),
               "Every (eps, xi) on this curve fits the frequencies equally well: they fix only "
@@ -648,18 +645,20 @@ std::string SpectrogramGrey(double a, double amax) {
 }
 
 void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
-  if (r.mode != signal::kModeRunUp || r.sg_time_s.empty() || r.sg_freq_Hz.empty()) return;
-  const std::size_t nb = r.sg_freq_Hz.size(), nf = r.sg_time_s.size();
+  if (r.mode != signal::kModeRunUp || r.plot.sg_time_s.empty() || r.plot.sg_freq_Hz.empty()) return;
+  const std::size_t nb = r.plot.sg_freq_Hz.size(), nf = r.plot.sg_time_s.size();
   double amax = 0;
-  for (double v : r.sg_amp) amax = std::max(amax, v);
-  const double dt = nf > 1 ? r.sg_time_s[1] - r.sg_time_s[0] : 1,
-               df = nb > 1 ? r.sg_freq_Hz[1] - r.sg_freq_Hz[0] : 1;
-  Plot pl(r.sg_time_s.front() - dt / 2, r.sg_time_s.back() + dt / 2, r.sg_freq_Hz.front() - df / 2,
-          r.sg_freq_Hz.back() + df / 2, "time [s]", "frequency [Hz]", false, 760, 360);
+  for (double v : r.plot.sg_amp) amax = std::max(amax, v);
+  const double dt = nf > 1 ? r.plot.sg_time_s[1] - r.plot.sg_time_s[0] : 1,
+               df = nb > 1 ? r.plot.sg_freq_Hz[1] - r.plot.sg_freq_Hz[0] : 1;
+  Plot pl(r.plot.sg_time_s.front() - dt / 2, r.plot.sg_time_s.back() + dt / 2,
+          r.plot.sg_freq_Hz.front() - df / 2, r.plot.sg_freq_Hz.back() + df / 2, "time [s]",
+          "frequency [Hz]", false, 760, 360);
   for (std::size_t i = 0; i < nf; ++i)
     for (std::size_t k = 0; k < nb; ++k)
-      pl.Rect(r.sg_time_s[i] - dt / 2, r.sg_time_s[i] + dt / 2, r.sg_freq_Hz[k] - df / 2,
-              r.sg_freq_Hz[k] + df / 2, SpectrogramGrey(r.sg_amp[i * nb + k], amax));
+      pl.Rect(r.plot.sg_time_s[i] - dt / 2, r.plot.sg_time_s[i] + dt / 2,
+              r.plot.sg_freq_Hz[k] - df / 2, r.plot.sg_freq_Hz[k] + df / 2,
+              SpectrogramGrey(r.plot.sg_amp[i * nb + k], amax));
   for (const auto& rd : r.ridges) {
     const char* col = rd.label == "roughness"  ? kColors[1]
                       : IsOrderLabel(rd.label) ? kColors[0]
@@ -749,9 +748,9 @@ void RecordingsTable(std::ostringstream& h, const CampaignResult& R) {
 std::string DisplacementSvg(const RecordResult& r) {
   Range yr;
   std::vector<double> t_ms, x_um;
-  for (std::size_t i = 0; i < r.excerpt_t_s.size(); ++i) {
-    t_ms.push_back(1e3 * r.excerpt_t_s[i]);
-    x_um.push_back(1e6 * r.excerpt_m[i]);
+  for (std::size_t i = 0; i < r.plot.excerpt_t_s.size(); ++i) {
+    t_ms.push_back(1e3 * r.plot.excerpt_t_s[i]);
+    x_um.push_back(1e6 * r.plot.excerpt_m[i]);
     yr.Add(x_um.back());
   }
   yr.Pad(0.05);
@@ -765,27 +764,28 @@ std::string DisplacementSvg(const RecordResult& r) {
 // shaded, its peaks marked (the main one first, so that its label takes the top row), and the
 // spindle orders (up to the 40th) that have no peak.
 std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
-  const double x1 = std::min(r.spectrum_Hz.back(), 1.25 * c.analysis.band_hi_Hz);
+  const double x1 = std::min(r.plot.spectrum_Hz.back(), 1.25 * c.analysis.band_hi_Hz);
   double amax = 0, amin = std::numeric_limits<double>::infinity();
   std::vector<double> f, amp_um;
-  for (std::size_t i = 0; i < r.spectrum_Hz.size() && r.spectrum_Hz[i] <= x1; ++i) {
-    const double v = r.spectrum_amp[i];
+  for (std::size_t i = 0; i < r.plot.spectrum_Hz.size() && r.plot.spectrum_Hz[i] <= x1; ++i) {
+    const double v = r.plot.spectrum_amp[i];
     if (v > 0) amax = std::max(amax, v), amin = std::min(amin, v);
-    f.push_back(r.spectrum_Hz[i]);
+    f.push_back(r.plot.spectrum_Hz[i]);
     amp_um.push_back(1e6 * v);
   }
   Plot sp(0, x1, std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]",
           "amplitude [um]", true, 640, 260);
   sp.VBand(c.analysis.band_lo_Hz, c.analysis.band_hi_Hz, kColors[2], "analysis band");
   sp.Line(f, amp_um, "#444", 1);
-  std::vector<const RecordResult::Peak*> order;
-  for (const auto& p : r.peaks)
-    if (IsMainPeak(r, p))
-      order.insert(order.begin(), &p);
+  std::vector<std::size_t> order;  // the main peak first
+  for (std::size_t i = 0; i < r.peaks.size(); ++i)
+    if (r.IsMainPeak(i))
+      order.insert(order.begin(), i);
     else
-      order.push_back(&p);
-  for (const RecordResult::Peak* p : order) {
-    const bool main = IsMainPeak(r, *p);
+      order.push_back(i);
+  for (std::size_t i : order) {
+    const RecordResult::Peak* p = &r.peaks[i];
+    const bool main = r.IsMainPeak(i);
     const char* col = main ? kColors[1] : IsOrderLabel(p->label) ? kColors[0] : kColors[4];
     sp.VMark(p->frequency_Hz, col,
              main                     ? "main " + FormatNumber(p->frequency_Hz, 4, kNa) + " Hz"
@@ -805,7 +805,7 @@ std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
 }
 
 void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r) {
-  if (r.excerpt_t_s.empty() || r.spectrum_Hz.empty()) return;
+  if (r.plot.excerpt_t_s.empty() || r.plot.spectrum_Hz.empty()) return;
   const std::string cap =
       Esc(r.file) + ": F = " + FormatNumber(r.load_N, 4, kNa) +
       " N, v_s = " + FormatNumber(r.speed_m_s, 4, kNa) + " m/s" +
@@ -829,9 +829,10 @@ void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r
 
 // ---- Run: stage timings and the cache.
 
-void RunAndTimings(std::ostringstream& h, const CampaignResult& R) {
+void RunAndTimings(std::ostringstream& h, const CampaignResult& R,
+                   const std::vector<campaign::StageTime>& timings) {
   h << "<h2>Run</h2>\n<table id=\"timings\"><tr><th>stage</th><th>wall time [s]</th></tr>\n";
-  for (const auto& s : R.stages)
+  for (const auto& s : timings)
     h << "<tr><td>" << Esc(s.stage) << "</td><td>" << FormatNumber(s.seconds, 3, kNa)
       << "</td></tr>\n";
   h << "</table>\n<p class=\"muted\">Cache: " << R.reused << " record(s) reused, " << R.analysed

@@ -4,10 +4,12 @@
 #include <string>
 
 #include "campaign/analysis.h"
+#include "campaign/outputs.h"
 
 namespace roughvib::report {
 
-// The page for an analysed campaign; r.summary must hold summary.json's provenance.
-std::string RenderHtmlReport(const campaign::CampaignResult& r);
+// The page for an analysed campaign: the analysis `r` (its plot data, fits and settings) and its
+// output model `o` (campaign::BuildOutputs: provenance, timings so far).
+std::string RenderHtmlReport(const campaign::CampaignResult& r, const campaign::CampaignOutputs& o);
 
 }  // namespace roughvib::report

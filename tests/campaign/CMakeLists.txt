@@ -33,3 +33,8 @@ cli_expect(campaign.not_a_campaign 2 "not a campaign: no campaign.json in this f
 add_test(NAME readme.own_data
          COMMAND ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readme_own_data_test.py $<TARGET_FILE:roughvib>
                  ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme-own-data)
+
+# The campaign library's own C++ tests: the leading-fit rule, the result descriptions (each
+# output's fields once), the cache entry read back, BuildOutputs on a hand-made campaign.
+roughvib_gtest(campaign_tests analysis_test.cpp results_test.cpp outputs_test.cpp)
+target_link_libraries(campaign_tests PRIVATE roughvib_campaign)

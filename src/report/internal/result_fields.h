@@ -1,7 +1,8 @@
 // What more than one writer in src/report derives from the results, defined once. Internal to
 // src/report.
 #pragma once
-#include "campaign/analysis.h"
+#include "common/output.h"
+#include "fit/fit.h"
 
 namespace roughvib::report::internal {
 
@@ -12,10 +13,9 @@ inline const char* RoleName(fit::ParameterEstimate::Role r) {
   return r == Role::kFree ? "free" : r == Role::kPrior ? "prior" : "fixed";
 }
 
-// Whether `p` is the record's main (roughness-induced) peak: main_peak is kept as a copy (its
-// sigma widened by the jitter), so it is recognised by its frequency.
-inline bool IsMainPeak(const campaign::RecordResult& r, const campaign::RecordResult::Peak& p) {
-  return r.main_peak && r.main_peak->frequency_Hz == p.frequency_Hz;
-}
+// results.h5's /fit table: one row per parameter of the fit (fit::FitResult::parameters).
+const output::Description<fit::ParameterEstimate>& FitParameterColumns();
+// results.h5's /fit/eps_xi_curve: the eps-xi curve of equal fit.
+const output::Description<fit::EpsXiPoint>& EpsXiColumns();
 
 }  // namespace roughvib::report::internal

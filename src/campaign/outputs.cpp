@@ -1,0 +1,76 @@
+#include "campaign/outputs.h"
+
+#include <utility>
+
+namespace roughvib::campaign {
+
+namespace {
+
+std::optional<LeadingFitBlock> LeadingFitOf(const CampaignResult& r) {
+  const LeadingFit L = ChooseLeadingFit(r);
+  if (!L.fit) return std::nullopt;
+  return LeadingFitBlock{.which = L.which,
+                         .passes = L.passes,
+                         .why = L.why,
+                         .other = L.other ? std::optional(L.other_which) : std::nullopt,
+                         .why_not = L.why_not,
+                         .frequency_law = LawOf(*L.fit, r.campaign.slider.mass_kg)};
+}
+
+std::optional<RoughEnsembleBlock> RoughEnsembleOf(const CampaignResult& r) {
+  const Campaign& c = r.campaign;
+  if (!c.simulate.rough) return std::nullopt;
+  const CampaignRoughEnsemble& RE = *c.simulate.rough;
+  // In RoughEnsembleBlock's order: status, scene (as named, resolved), realisations, wear
+  // cycles, duration, smoothing, the eps and xi run with, points (run, failed, reused), impacts.
+  return RoughEnsembleBlock{
+      r.rough_status,  RE.scene_file,  RE.scene,
+      RE.realisations, RE.wear_cycles, RE.duration_s.value_or(c.simulate.duration_s),
+      RE.smooth_Hz,    r.sim_eps,      r.sim_xi_deg,
+      r.rough_run,     r.rough_failed, r.rough_reused,
+      r.rough_impacts};
+}
+
+// Every peak of every record, the main one by its index.
+std::vector<PeakRow> PeakRows(const std::vector<RecordResult>& records) {
+  std::vector<PeakRow> rows;
+  for (std::size_t i = 0; i < records.size(); ++i)
+    for (std::size_t k = 0; k < records[i].peaks.size(); ++k)
+      rows.push_back({i, records[i].peaks[k], records[i].IsMainPeak(k)});
+  return rows;
+}
+
+}  // namespace
+
+CampaignOutputs BuildOutputs(const CampaignResult& r, nlohmann::json provenance) {
+  const Campaign& c = r.campaign;
+  provenance["inputs"] = {c.manifest};
+  const SimulatorBlock simulator{r.sim_status, c.simulate.phases, c.simulate.duration_s,
+                                 c.simulate.tooth_height_m};
+  return CampaignOutputs{.provenance = std::move(provenance),
+                         .campaign = {c.name, c.manifest, c.surface, c.recordings.size()},
+                         .truth = c.truth,
+                         .fit = r.fit,
+                         .fit_sim_corrected = r.fit_corrected,
+                         .fit_status = r.fit_status,
+                         .fit_sim_corrected_iterations = r.corrected_iterations,
+                         .leading_fit = LeadingFitOf(r),
+                         .operating_points = r.points,
+                         .records = r.records,
+                         .no_peak = r.no_peak,
+                         .structural_lines = r.structural_lines,
+                         .law_checks = r.law_checks,
+                         .warnings = r.warnings,
+                         .simulator = simulator,
+                         .rough_ensemble = RoughEnsembleOf(r),
+                         .cache = {r.reused, r.analysed},
+                         .timings = {},
+                         .peaks = PeakRows(r.records),
+                         .series = r.series};
+}
+
+nlohmann::json SummaryJson(const CampaignOutputs& o) {
+  return SummaryFields().Write(o, output::kSummary);
+}
+
+}  // namespace roughvib::campaign
