@@ -13,6 +13,7 @@
 #include "common/errors.h"
 #include "fit/fit.h"
 #include "model/model.h"
+#include "report/results_h5.h"
 #include "sim/scene.h"
 #include "study/sweep.h"
 
@@ -44,17 +45,29 @@ void SetupSchema(CLI::App& app, const Streams& io) {
   auto markdown = std::make_shared<bool>(false);
   std::vector<std::string> names;
   for (const auto& l : Layouts()) names.push_back(l.name);
-  names.push_back("all");  // with --markdown: data_schema/config-reference.md
+  names.push_back("all");      // with --markdown: data_schema/config-reference.md
+  names.push_back("results");  // with --markdown: data_schema/results.md (outputs)
   CLI::App* sub = app.add_subcommand(
-      "schema", "Print the JSON Schema (or the key reference) of an input file layout");
+      "schema",
+      "Print the JSON Schema (or the key reference) of an input file layout, or (results "
+      "--markdown) the layout of analyze's outputs");
   sub->add_option("name", *name,
-                  "Layout: params, scene, series, fitspec, campaign, sweep (all: with --markdown)")
+                  "Layout: params, scene, series, fitspec, campaign, sweep (all, results: with "
+                  "--markdown)")
       ->required()
       ->check(CLI::IsMember(names));
   sub->add_flag(
       "--markdown", *markdown,
       "The key reference as Markdown (key path, type, unit, range, default, description) instead");
   sub->callback([name, markdown, io] {
+    if (*name == "results") {
+      if (!*markdown)
+        throw Error(
+            "schema results: give --markdown (results.h5 and summary.json are described "
+            "in Markdown: data_schema/results.md)");
+      *io.out << report::ResultsReference();
+      return;
+    }
     if (*name == "all") {
       if (!*markdown)
         throw Error("schema all: give --markdown (each layout's JSON Schema is its own file)");

@@ -4,6 +4,7 @@ add_library(roughvib_report
   campaign_outputs.cpp
   html_report.cpp
   results_h5.cpp
+  results_doc.cpp
   run_file.cpp
   sweep_file.cpp
   internal/h5_table.cpp

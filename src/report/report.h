@@ -4,7 +4,7 @@
 //   campaign_outputs.h  the output set of `analyze`: summary.json, series.csv, peaks.csv,
 //                       results.h5, report.html
 //   html_report.h       report.html: one self-contained page (inline CSS and SVG)
-//   results_h5.h        results.h5 (data_schema/results.md)
+//   results_h5.h        results.h5, and data_schema/results.md generated from the descriptions
 //   run_file.h          RUN.h5 / run.csv of `simulate -o` (data_schema/run.md)
 //   sweep_file.h        SWEEP.h5 of `sweep -o` (data_schema/sweep.md)
 #pragma once

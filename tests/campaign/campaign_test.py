@@ -4,7 +4,8 @@
 usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
   kappa     analyze examples/campaign-sp400 --json: summary.json contract keys, the generator's
             true kappa inside the fitted 95% interval, the lifted record listed without a peak,
-            every output file present, the records inside the gauge range (under 1% at its limits)
+            every output file present, the records inside the gauge range (under 1% at its limits),
+            results.h5's datasets and @units exactly as data_schema/results.md lists them
   cache     a copy of the campaign analysed twice: the second run reuses every record; after one
             sample of one file is changed (h5py), exactly that file is analysed again
   chromium  (after kappa) report.html rendered by headless Chromium: every figure has a non-empty SVG, every
@@ -86,6 +87,24 @@ def tone(f0, rng, fs=10000.0, n=20000):
     """A recording of a steady bounce: 10 um at f0 Hz plus 0.3 um RMS noise, n samples at fs."""
     import numpy as np
     return 10 * np.sin(2 * np.pi * f0 * np.arange(n) / fs) + 0.3 * rng.standard_normal(n)
+
+
+def documented_columns(md):
+    """{group: {dataset: (units, conditional)}} of the results.h5 tables data_schema/results.md
+    lists (its "### `/group`" sections and their "| `name` | type | @units | ..." rows)."""
+    out, group = {}, None
+    for line in md.splitlines():
+        m = re.match(r"#{3,4} `(/[^`]*)`", line)
+        if m:
+            group = m.group(1)
+            out.setdefault(group, {})
+        elif line.startswith("## "):
+            group = None
+        elif group:
+            m = re.match(r"\| `([A-Za-z_0-9]+)` \| (?:float64|int64|string)[^|]*\| ([^|]*) \|", line)
+            if m:
+                out[group][m.group(1)] = (m.group(2).strip(), "Only when the manifest has" in line)
+    return out
 
 
 def analysed(out_dir, src_dir=campaign, extra=()):
@@ -246,6 +265,31 @@ elif check == "kappa":
             fail("results.h5 kappa differs from summary.json")
         if abs(h["fit/kappa_sim_corrected"][0] - kappa["value"]) > 1e-12 * kappa["value"]:
             fail("results.h5 simulator-corrected kappa differs from summary.json")
+        # Issue 26: the file has exactly the datasets data_schema/results.md (generated from the
+        # descriptions) lists, with its @units; channel units are the records' ("m" here).
+        with open(os.path.join(src, "data_schema", "results.md")) as f:
+            documented = documented_columns(f.read())
+        checked = 0
+        for group, columns in documented.items():
+            if group not in h:
+                continue
+            present = {k for k, v in h[group].items() if isinstance(v, h5py.Dataset)}
+            for name, (units, conditional) in columns.items():
+                if name not in present:
+                    if not conditional:
+                        fail(f"results.h5 {group} lacks {name}, which results.md lists")
+                    continue
+                want = "m" if units == "channel unit" else units
+                got = h[group][name].attrs.get("units", "")
+                got = got.decode() if isinstance(got, bytes) else got
+                if got != want:
+                    fail(f"results.h5 {group}/{name}: @units {got!r}, results.md says {want!r}")
+                checked += 1
+            if present - set(columns):
+                fail(f"results.h5 {group} has {sorted(present - set(columns))}, not in results.md")
+        if checked < 30:
+            fail(f"only {checked} datasets of results.h5 checked against results.md")
+        print(f"{checked} datasets of results.h5 as results.md describes them")
     print("ok")
 elif check == "cache":
     # A small synthetic campaign (3 short records, no simulator) keeps this quick.

@@ -28,6 +28,10 @@ add_test(NAME cli.schema.sweep_up_to_date
          COMMAND ${CLITEST} schema ${PROJECT_SOURCE_DIR}/data_schema/sweep.schema.json sweep)
 add_test(NAME cli.schema.reference_up_to_date
          COMMAND ${CLITEST} reference ${PROJECT_SOURCE_DIR}/data_schema/config-reference.md)
+# Issue 26: the outputs' layout (results.h5, summary.json, the cache) generated from the one
+# description of each result struct.
+add_test(NAME cli.schema.results_up_to_date
+         COMMAND ${CLITEST} results-reference ${PROJECT_SOURCE_DIR}/data_schema/results.md)
 add_test(NAME cli.predict.example_params
          COMMAND ${CLITEST} validate-examples ${PROJECT_SOURCE_DIR}/data_schema/params.schema.json
                  ${PROJECT_SOURCE_DIR}/examples/params)
@@ -37,6 +41,7 @@ function(cli_expect name code regex)
   add_test(NAME cli.${name} COMMAND ${CLITEST} expect ${code} ${regex} -- ${ARGN})
 endfunction()
 cli_expect(schema.all_needs_markdown 2 "schema all: give --markdown" schema all)
+cli_expect(schema.results_needs_markdown 2 "schema results: give --markdown" schema results)
 cli_expect(predict.human_table 0 "f_m +\\(40\\) +20511.3723 +Hz" predict --preset paper-table1)
 cli_expect(predict.flags 0 "f_b +\\(8\\) +11917.2219" predict --mass-kg 4e-5 --load-N 2
            --speed-m-s 10 --xi-deg 4 --eps 0.5 --kl 0.2 --kr 0.25 --width-m 0.01)

@@ -8,6 +8,7 @@ usage: clitest.py ROUGHVIB CHECK [args]
   reproduce                        every required row of `reproduce --json`
   schema SCHEMA_FILE               `schema params` equals the committed schema
   reference FILE                   `schema all --markdown` equals the committed key reference
+  results-reference FILE           `schema results --markdown` equals data_schema/results.md
   validate-examples SCHEMA DIR     every DIR/*.json validates (python3-jsonschema) and predicts
 """
 import glob
@@ -251,6 +252,20 @@ elif check == "reference":
     if out.count("\n### `") != 6:
         fail("the reference should hold the six file layouts")
     print("ok key reference up to date")
+elif check == "results-reference":
+    # results-reference FILE: the committed layout of analyze's outputs equals the one generated
+    # from the descriptions that write them (src/campaign/results.h, outputs.h)
+    code, out, err = run(["schema", "results", "--markdown"])
+    if code != 0:
+        fail(err)
+    with open(args[0]) as f:
+        if f.read() != out:
+            fail(f"{args[0]} differs from `roughvib schema results --markdown`; regenerate it with "
+                 f"`build/bin/roughvib schema results --markdown > {args[0]}`")
+    for group in ("/operating_points", "/peaks", "/records", "/fit", "summary.json", "cache"):
+        if group not in out:
+            fail(f"the results layout does not describe {group}")
+    print("ok results layout up to date")
 elif check == "simulate-built":
     # simulate-built SCENE +part -part ...: what the run summary says was built and used
     scene, wants = args[0], args[1:]
