@@ -9,7 +9,8 @@ what they write, apart from provenance and timings:
 
   campaign   `analyze examples/campaign-sp400 --no-cache`: summary.json (every key but
              `provenance`, `timings` and the fits' `solver.time_s`), series.csv and peaks.csv
-             byte for byte, results.h5's datasets (h5py; attributes but provenance and timings).
+             byte for byte, results.h5's datasets (h5py; attributes but provenance and timings),
+             report.html byte for byte but its provenance line and its table of timings.
   all        campaign, plus `analyze examples/campaign-sp400-rough --no-cache` (rough ensembles),
              the campaign analysed twice with its cache (the second run reads every entry back),
              `simulate --json` on every shipped scene (short runs), `peaks --json` and
@@ -181,6 +182,17 @@ def compare_h5(f_old, f_new, name):
     print(f"{'same' if not d else 'DIFFERS'}  {name}")
 
 
+def page(path):
+    """report.html without what is provenance or timing: the version, git hash and date after
+    the tool's name, and the table of stage timings."""
+    with open(path) as f:
+        text = f.read()
+    text = re.sub(r"(&middot; roughvib) \S+ \([^)]*\), \S+</p>", r"\1 (provenance)</p>", text, count=1)
+    text = re.sub(r'<table id="timings">.*?</table>', '<table id="timings">(timings)</table>', text,
+                  count=1, flags=re.S)
+    return cite(text)
+
+
 def compare_campaign(campaign, cached=False):
     name = os.path.basename(campaign) + (" (cache written, then read)" if cached else "")
     outs = {}
@@ -214,9 +226,11 @@ def compare_campaign(campaign, cached=False):
         with open(os.path.join(o_old, csv), "rb") as f1, open(os.path.join(o_new, csv), "rb") as f2:
             if cite(f1.read().decode()) != cite(f2.read().decode()):
                 d.append(f"{csv} differs")
+    if page(os.path.join(o_old, "report.html")) != page(os.path.join(o_new, "report.html")):
+        d.append("report.html differs")
     differences.extend(f"analyze {name}: {x}" for x in d)
-    print(f"{'same' if not d else 'DIFFERS'}  analyze {name}: summary.json, series.csv, peaks.csv "
-          f"({t_old:.2f} s -> {t_new:.2f} s)", flush=True)
+    print(f"{'same' if not d else 'DIFFERS'}  analyze {name}: summary.json, series.csv, peaks.csv, "
+          f"report.html ({t_old:.2f} s -> {t_new:.2f} s)", flush=True)
     compare_h5(os.path.join(o_old, "results.h5"), os.path.join(o_new, "results.h5"), f"analyze {name}/results.h5")
 
 
