@@ -103,31 +103,17 @@ struct ReadContext {
 };
 
 namespace detail {
+// JSON type of a member type: double; int, long, std::uint64_t; bool; std::string.
 template <typename V>
-struct Scalar;  // JSON type of a member type
-template <>
-struct Scalar<double> {
-  static constexpr Type type = Type::kNumber;
-};
-template <>
-struct Scalar<int> {
-  static constexpr Type type = Type::kInteger;
-};
-template <>
-struct Scalar<long> {
-  static constexpr Type type = Type::kInteger;
-};
-template <>
-struct Scalar<std::uint64_t> {
-  static constexpr Type type = Type::kInteger;
-};
-template <>
-struct Scalar<bool> {
-  static constexpr Type type = Type::kBoolean;
-};
-template <>
-struct Scalar<std::string> {
-  static constexpr Type type = Type::kString;
+struct Scalar {
+  static_assert(std::is_same_v<V, double> || std::is_same_v<V, int> || std::is_same_v<V, long> ||
+                    std::is_same_v<V, std::uint64_t> || std::is_same_v<V, bool> ||
+                    std::is_same_v<V, std::string>,
+                "a bound member is a double, int, long, uint64_t, bool or string");
+  static constexpr Type type = std::is_same_v<V, bool>       ? Type::kBoolean
+                               : std::is_integral_v<V>       ? Type::kInteger
+                               : std::is_floating_point_v<V> ? Type::kNumber
+                                                             : Type::kString;
 };
 template <typename V>
 struct IsOptional : std::false_type {};
@@ -186,9 +172,7 @@ class Binding {
   // An enum member, by its names.
   template <typename E>
   Binding& Add(const char* key, E T::*member, const EnumNames<E>& names, Doc doc) {
-    Field f = std::move(doc.field);
-    f.key = key;
-    f.type = Type::kString;
+    Field f = Keyed(doc, key, Type::kString);
     f.enum_values = names.List();
     return Entry(
         std::move(f), doc.no_default, nullptr,
@@ -205,11 +189,8 @@ class Binding {
   // file omits), described with the member's defaults.
   template <typename U>
   Binding& Add(const char* key, U T::*member, const Binding<U>& sub, Doc doc) {
-    Field f = std::move(doc.field);
-    f.key = key;
-    f.type = Type::kObject;
     return Entry(
-        std::move(f), true,
+        Keyed(doc, key, Type::kObject), true,
         [member, &sub](const T& defaults) {
           return std::make_shared<const ObjectSpec>(sub.Spec(defaults.*member));
         },
@@ -225,17 +206,11 @@ class Binding {
   // An optional nested object: absent in the file, absent in the struct.
   template <typename U>
   Binding& Add(const char* key, std::optional<U> T::*member, const Binding<U>& sub, Doc doc) {
-    Field f = std::move(doc.field);
-    f.key = key;
-    f.type = Type::kObject;
-    return Entry(
-        std::move(f), true,
-        [&sub](const T&) { return std::make_shared<const ObjectSpec>(sub.Spec(U{})); },
+    return Nested(
+        key, doc, Type::kObject, sub,
         [member, &sub, key = std::string(key)](const nlohmann::json& v, T& out,
                                                const ReadContext& at) {
-          U u{};
-          sub.Fill(v, u, ReadContext{at.source, at.Key(key)});
-          out.*member = std::move(u);
+          out.*member = sub.Fresh(v, ReadContext{at.source, at.Key(key)});
         },
         [member, &sub, key = std::string(key)](const T& in, nlohmann::json& j) {
           if (in.*member) j[key] = sub.Write(*(in.*member));
@@ -245,21 +220,15 @@ class Binding {
   // An array of objects.
   template <typename U>
   Binding& Add(const char* key, std::vector<U> T::*member, const Binding<U>& item, Doc doc) {
-    Field f = std::move(doc.field);
-    f.key = key;
-    f.type = Type::kArray;
-    return Entry(
-        std::move(f), true,
-        [&item](const T&) { return std::make_shared<const ObjectSpec>(item.Spec(U{})); },
+    return Nested(
+        key, doc, Type::kArray, item,
         [member, &item, key = std::string(key)](const nlohmann::json& v, T& out,
                                                 const ReadContext& at) {
           auto& vec = out.*member;
           vec.clear();
-          for (std::size_t i = 0; i < v.size(); ++i) {
-            U u{};
-            item.Fill(v[i], u, ReadContext{at.source, at.Key(key) + "[" + std::to_string(i) + "]"});
-            vec.push_back(std::move(u));
-          }
+          for (std::size_t i = 0; i < v.size(); ++i)
+            vec.push_back(item.Fresh(
+                v[i], ReadContext{at.source, at.Key(key) + "[" + std::to_string(i) + "]"}));
         },
         [member, &item, key = std::string(key)](const T& in, nlohmann::json& j) {
           nlohmann::json a = nlohmann::json::array();
@@ -318,6 +287,13 @@ class Binding {
       if (e.read && j.contains(e.field.key)) e.read(j[e.field.key], out, at);
   }
 
+  // The keys `j` has, read into a default T (no check: for a nested object, which Read checked).
+  T Fresh(const nlohmann::json& j, const ReadContext& at) const {
+    T t{};
+    Fill(j, t, at);
+    return t;
+  }
+
   // Every stored key of `t` (optionals only when they hold a value).
   nlohmann::json Write(const T& t) const {
     nlohmann::json j = nlohmann::json::object();
@@ -334,6 +310,23 @@ class Binding {
     Reader read;
     Writer write;
   };
+  // `doc` as the field `key` of type `type`.
+  static Field Keyed(Doc& doc, const char* key, Type type) {
+    Field f = std::move(doc.field);
+    f.key = key;
+    f.type = type;
+    return f;
+  }
+  // A nested object without defaults in the parent (optional, or the items of an array): its
+  // field, described with the nested struct's own defaults.
+  template <typename U>
+  Binding& Nested(const char* key, Doc& doc, Type type, const Binding<U>& sub, Reader read,
+                  Writer write) {
+    return Entry(
+        Keyed(doc, key, type), true,
+        [&sub](const T&) { return std::make_shared<const ObjectSpec>(sub.Spec(U{})); },
+        std::move(read), std::move(write));
+  }
   Binding& Entry(Field f, bool no_default,
                  std::function<std::shared_ptr<const ObjectSpec>(const T&)> object, Reader read,
                  Writer write) {
