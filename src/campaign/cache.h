@@ -1,5 +1,6 @@
-// The analysis cache of `roughvib analyze`: OUT/cache/NAME.json, one entry per recording,
-// simulator prediction or rough-surface ensemble. An entry's name is a 64-bit content key of what
+// The analysis cache of `roughvib analyze`: OUT/cache/NAME.json, one entry per recording (its
+// RecordResult as RecordFields() writes it: data_schema/results.md), simulator prediction or
+// rough-surface ensemble. An entry's name is a 64-bit content key of what
 // the result depends on: for a recording, the file's bytes and the settings; for the simulator,
 // the settings (exact doubles). The key is CRC-32 in the high word and Adler-32 in the low word
 // (zlib, already a dependency): the cache only needs to notice a changed input, not to resist

@@ -3,7 +3,8 @@ set(ROUGHVIB_PYTHON /usr/bin/python3)
 set(CLITEST ${ROUGHVIB_PYTHON} ${PROJECT_SOURCE_DIR}/tests/cli/clitest.py $<TARGET_FILE:roughvib>)
 set(CAMPAIGN_TEST ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.py $<TARGET_FILE:roughvib>
     ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/campaign)
-foreach(check kappa cache chromium synth rough rough_failure chromium_rough peaks_agree user_csv structural leading_fit)
+foreach(check kappa cache chromium synth rough rough_failure chromium_rough peaks_agree user_csv structural leading_fit
+      mixed_units)
   add_test(NAME cli.campaign.${check} COMMAND ${CAMPAIGN_TEST} ${check})
 endforeach()
 set_tests_properties(cli.campaign.kappa PROPERTIES FIXTURES_SETUP campaign_report)

@@ -31,6 +31,8 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
   structural  six CSV recordings with a 600 Hz structural mode stronger than the roughness
             line: 600 Hz named structural, the roughness lines the main peaks, xi's interval
             holding the truth; with modes only, no fit and a warning saying why
+  mixed_units  recordings in m and in m/s^2 in one campaign: results.h5 gives each /peaks row its
+            unit (amplitude_units) and each record's spectrum its own @units
   rough_failure  a rough scene steep enough that the slider tips over at some points: the
             analysis still completes; exactly the failed points have no prediction and a warning;
             with one wear cycle the others also give the worn shape's prediction
@@ -653,6 +655,50 @@ elif check == "user_csv":
             not in p.stderr:
         fail(f"band 6-7 kHz over a 10 kHz rate: exit {p.returncode}: {p.stderr[:400]}")
     print("ok: a band past the Nyquist frequency is warned about, one above it refused")
+elif check == "mixed_units":
+    # Issue 26: units come from the records, not from the writer. Two displacement recordings
+    # (um, read as m) and an accelerometer's (m/s^2) in one campaign: results.h5's /peaks
+    # amplitudes are in each row's unit, given per row, and each record's spectrum in its own.
+    import h5py
+    import numpy as np
+    d = fresh_dir("mixed-units")
+    rng = np.random.default_rng(26)
+    recordings = []
+    for i, (F, v, heading) in enumerate([(0.3, 16.0, "gap (um)"), (0.45, 16.0, "gap (um)"),
+                                         (0.6, 16.0, "acc (m/s^2)")]):
+        with open(os.path.join(d, f"rec{i}.csv"), "w") as fh:
+            fh.write(f"# load_N: {F}\n# speed_m_s: {v}\n# rate_Hz: 10000\n{heading}\n")
+            fh.writelines(f"{val:.4f}\n" for val in tone(800 * F / v, rng))
+        recordings.append({"file": f"rec{i}.csv"})
+    manifest = {"slider": {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25},
+                "recordings": recordings, "analysis": {"band_lo_Hz": 5, "band_hi_Hz": 100},
+                "simulate": {"enabled": False}}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    out = os.path.join(d, "analysis")
+    analysed(out, src_dir=d)
+    units = {}
+    for name in os.listdir(os.path.join(out, "cache")):
+        with open(os.path.join(out, "cache", name)) as f:
+            entry = json.load(f)
+        units[entry["file"]] = entry["unit"]
+    if units != {"rec0.csv": "m", "rec1.csv": "m", "rec2.csv": "m/s^2"}:
+        fail(f"the records' channel units: {units}")
+    with h5py.File(os.path.join(out, "results.h5"), "r") as h:
+        text = lambda x: x.decode() if isinstance(x, bytes) else x
+        amp = h["peaks/amplitude"]
+        if text(amp.attrs["units"]) != "per row: see amplitude_units":
+            fail(f"/peaks/amplitude @units {amp.attrs['units']!r} for records of two units")
+        rows = [text(u) for u in h["peaks/amplitude_units"][()]]
+        files = [text(f) for f in h["records/file"][()]]
+        want = [units[files[r]] for r in h["peaks/record"][()]]
+        if rows != want or len(set(rows)) != 2:
+            fail(f"/peaks/amplitude_units {rows} against the records' units {want}")
+        for i, f in enumerate(files):
+            got = text(h[f"records/r{i}/spectrum_amplitude"].attrs["units"])
+            if got != units[f]:
+                fail(f"/records/r{i}/spectrum_amplitude @units {got!r}, the record's unit is {units[f]!r}")
+    print(f"ok: {len(rows)} peaks of records in m and m/s^2, each row with its unit")
 elif check == "structural":
     # Issue 14: a user's campaign of six CSV recordings whose roughness line follows Eq. (40) for a
     # true xi = 1.68 deg (eps fixed at 0.1; frequencies from `roughvib predict`, the closed form),
