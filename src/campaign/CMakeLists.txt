@@ -1,14 +1,17 @@
 # `roughvib analyze`: the campaign manifest, the per-record analysis with its cache, the
-# frequency series and their fit, the closed-form and simulator predictions; `roughvib synth`.
+# frequency series and their fit, the closed-form and simulator predictions, the model of
+# the outputs (every result struct described once); `roughvib synth`.
 find_package(ZLIB REQUIRED)   # content keys of the cache (CRC-32 + Adler-32)
 add_library(roughvib_campaign
   manifest.cpp
+  results.cpp
   record.cpp
   cache.cpp
   series.cpp
   lines.cpp
   predictions.cpp
   analysis.cpp
+  outputs.cpp
   synth.cpp
 )
 target_include_directories(roughvib_campaign PUBLIC ${PROJECT_SOURCE_DIR}/src)
