@@ -46,17 +46,19 @@ bool Record::has_channel(const std::string& name) const { return FindChannel(*th
 namespace {
 // Rank of a channel as the vibration to analyse (lower is better), nullopt when it is none.
 std::optional<int> VibrationRank(const Record& r, const Channel& c) {
-  if (c.name == r.operating_point.rpm_channel || c.unit == "1/s" || c.original_unit == "rpm")
+  // A tachometer: the rpm channel, or a rotation speed by its SI unit or the file's (a record
+  // written by another tool may keep "rpm" with no SI unit beside it).
+  if (c.name == r.operating_point.rpm_channel ||
+      QuantityOf(c.original_unit) == Quantity::kRotationSpeed)
     return std::nullopt;
   // A constant channel has no spectrum to analyse (a channel listed without its samples, as a
   // streamed HDF5 record's, is not judged by them).
   if (!c.samples.empty() && std::all_of(c.samples.begin(), c.samples.end(),
                                         [&](double v) { return v == c.samples.front(); }))
     return std::nullopt;
-  if (c.unit.empty()) return 3;
-  const auto si = ToSi(c.unit);
-  if (!si) return 3;
-  switch (si->quantity) {
+  const std::optional<Quantity> q = c.quantity();
+  if (!q) return 3;
+  switch (*q) {
     case Quantity::kDisplacement:
       return 0;
     case Quantity::kVelocity:

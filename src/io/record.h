@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/units.h"
+
 namespace roughvib::io {
 
 // One channel of samples on a uniform time base t_k = t0_s + k * dt_s.
@@ -23,6 +25,9 @@ struct Channel {
   nlohmann::json attributes = nlohmann::json::object();  // per-channel properties from the file
 
   double rate_Hz() const { return dt_s > 0 ? 1.0 / dt_s : 0.0; }
+  // What `unit` measures, from the unit table (io/units.h): a tachometer's 1/s is
+  // Quantity::kRotationSpeed. nullopt for an empty unit or one the table does not know.
+  std::optional<Quantity> quantity() const { return QuantityOf(unit); }
 };
 
 // Capacitance gauge (the paper's ADE 3046: range +-50 um, resolution 1 um, bandwidth 40 kHz).

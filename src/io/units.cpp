@@ -181,6 +181,11 @@ std::optional<SiConversion> ToSi(std::string_view unit) {
   return std::nullopt;
 }
 
+std::optional<Quantity> QuantityOf(std::string_view unit) {
+  const auto si = ToSi(unit);
+  return si ? std::optional<Quantity>(si->quantity) : std::nullopt;
+}
+
 void SplitNameUnit(std::string_view heading, std::string* name, std::string* unit) {
   heading = TrimBlank(heading);
   name->assign(heading);

@@ -9,7 +9,7 @@
 namespace roughvib::io {
 
 // What a unit measures. kRotationSpeed covers every "per time" unit (Hz, rpm, 1/s): a channel in
-// such a unit is taken for a tachometer (record.h, PickAnalysisChannel).
+// such a unit is taken for a tachometer (record.h, ChooseAnalysisChannel).
 enum class Quantity {
   kDisplacement,     // m
   kVelocity,         // m/s
@@ -67,6 +67,9 @@ class SiScaler {
 // sides. Returns nullopt for a unit it does not know; each importer says what it then does
 // (text formats keep the unit as written, binary formats warn and leave it empty).
 std::optional<SiConversion> ToSi(std::string_view unit);
+
+// The quantity `unit` measures (ToSi(unit)->quantity); nullopt for an empty or unknown unit.
+std::optional<Quantity> QuantityOf(std::string_view unit);
 
 // Splits a column heading into name and unit: "displacement [um]", "x (mm)", "time_s",
 // "speed_m_s" (suffixes only when they name a known unit that is not a ratio, so "ch_1" stays a

@@ -80,7 +80,10 @@ RecordSpeed RecordSpindleSpeed(const io::Record& rec, std::optional<double> give
   if (name.empty() || !rec.has_channel(name)) return out;
   const io::Channel& ch = rec.channel(name);
   if (ch.samples.empty()) return out;
-  const double to_rpm = ch.unit == "1/s" ? 60.0 : 1.0;  // SI 1/s if the importer converted it
+  // A rotation speed by the unit table (SI 1/s, or Hz, rpm as a record written elsewhere keeps
+  // them) to rpm: its SI value [1/s] x 60. A unit the table does not know (or none): rpm.
+  const auto si = io::ToSi(ch.unit);
+  const double to_rpm = si && si->quantity == io::Quantity::kRotationSpeed ? 60.0 * si->scale : 1.0;
   const auto [lo, hi] = std::minmax_element(ch.samples.begin(), ch.samples.end());
   if (*lo > 0 && *hi / *lo > kRunUpSpeedRatio) {
     SpeedProfile p;

@@ -196,5 +196,27 @@ TEST(LineStability, MaximumLikelihoodChangesNothingOnAWanderingLine) {
       << q.frequency_Hz << " vs " << p.frequency_Hz << " +- " << p.frequency_sigma_Hz;
 }
 
+// The rpm channel's unit read through the unit table: SI 1/s (what importers store) is x 60; a
+// record written elsewhere in rpm, Hz or kHz is converted by its factor; no unit means rpm.
+TEST(RecordSpindleSpeed, RpmChannelConvertedByItsUnit) {
+  auto speed = [](const std::string& unit, double value) {
+    io::Record r;
+    io::Channel c;
+    c.name = "tach";
+    c.unit = unit;
+    c.samples = {value, value};
+    c.dt_s = 0.01;
+    r.channels.push_back(c);
+    r.operating_point.rpm_channel = "tach";
+    return *RecordSpindleSpeed(r, std::nullopt).rpm;
+  };
+  EXPECT_EQ(speed("1/s", 30), 1800);
+  EXPECT_EQ(speed("rpm", 1800), 1800);  // 60 x (1/60): exactly 1 in binary
+  EXPECT_EQ(speed("Hz", 30), 1800);
+  EXPECT_EQ(speed("kHz", 0.03), 60.0 * 1e3 * 0.03);
+  EXPECT_EQ(speed("", 1800), 1800);
+  EXPECT_EQ(speed("V", 1800), 1800);  // not a rotation speed: taken as rpm, as before
+}
+
 }  // namespace
 }  // namespace roughvib::signal
