@@ -84,17 +84,14 @@ signal::RecordPeakOptions PeakOptions(const CampaignAnalysis& a, double fs) {
 
 namespace {
 io::ImportSettings ToImportSettings(const CampaignImport& im) {
-  io::ImportSettings s;
-  if (im.rate_Hz) {
-    s.read.rate_Hz = im.rate_Hz;         // CSV and headerless tables: the rate they lack
-    s.read.sample_rate_Hz = im.rate_Hz;  // MAT/TDMS/MDF: as `--rate-Hz`, over the file's
-  }
-  s.read.decimal_comma = im.decimal_comma.value_or(false);
-  s.read.resample = im.resample.value_or(false);
-  s.read.format = im.format.value_or("");
-  s.units = im.units.value_or("");
-  s.read.column_names = im.names;
-  return s;
+  io::ReadChoices c;  // as the reading flags give it (cli/read_flags.h)
+  c.rate_Hz = im.rate_Hz;
+  c.decimal_comma = im.decimal_comma.value_or(false);
+  c.resample = im.resample.value_or(false);
+  c.format = im.format.value_or("");
+  c.units = im.units.value_or("");
+  c.names = im.names;
+  return io::ImportSettingsFor(c);
 }
 }  // namespace
 

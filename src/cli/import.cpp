@@ -26,8 +26,7 @@ struct ImportCliOptions {
 };
 
 void RunImport(const ImportCliOptions& o, const Streams& io, const std::string& command) {
-  io::ImportSettings s;
-  ApplyReadFlags(o.read, s);
+  io::ImportSettings s = io::ImportSettingsFor(o.read);
   s.channels = o.channels;
   s.conflict = o.override_metadata ? io::MetadataConflict::kOverride : io::MetadataConflict::kError;
   auto num = [&](const char* key, const std::optional<double>& v, const char* flag) {

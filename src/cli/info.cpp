@@ -38,8 +38,7 @@ nlohmann::json ChannelsJson(const io::Record& r) {
 }
 
 void RunInfo(const InfoOptions& o, const Streams& io) {
-  io::ImportSettings s;
-  ApplyReadFlags(o.read, s);
+  io::ImportSettings s = io::ImportSettingsFor(o.read);
   const io::Record r = io::ReadRecord(o.file, s);
   if (o.json) {
     *io.out << nlohmann::json{{"format", r.source_format},

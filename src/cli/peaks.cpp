@@ -109,8 +109,7 @@ nlohmann::json RidgeJson(const signal::Ridge& r) {
 
 nlohmann::json AnalyseRecord(const std::string& file, const PeaksOptions& o,
                              std::vector<std::string>& lines) {
-  io::ImportSettings settings;
-  ApplyReadFlags(o.read, settings);
+  io::ImportSettings settings = io::ImportSettingsFor(o.read);
   const io::Record rec = io::ReadRecord(file, settings);
   const io::ChannelChoice choice =
       io::ChooseAnalysisChannel(rec, o.channel, file, "pass --channel NAME");

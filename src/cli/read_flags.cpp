@@ -26,17 +26,4 @@ void AddReadFlags(CLI::App* sub, ReadFlags& f) {
       ->delimiter(',');
 }
 
-void ApplyReadFlags(const ReadFlags& f, io::ImportSettings& s) {
-  if (f.rate_Hz) {
-    // One flag for both readers' notions: CSV's fallback rate and the binary formats' override.
-    s.read.rate_Hz = f.rate_Hz;
-    s.read.sample_rate_Hz = f.rate_Hz;
-  }
-  if (f.decimal_comma) s.read.decimal_comma = true;
-  if (f.resample) s.read.resample = true;
-  if (!f.format.empty()) s.read.format = f.format;
-  if (!f.units.empty()) s.units = f.units;
-  if (!f.names.empty()) s.read.column_names = f.names;
-}
-
 }  // namespace roughvib::cli

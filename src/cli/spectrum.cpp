@@ -142,8 +142,7 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
       rec.channels.push_back(std::move(c));
     }
   } else {
-    io::ImportSettings settings;
-    ApplyReadFlags(o.read, settings);
+    io::ImportSettings settings = io::ImportSettingsFor(o.read);
     rec = io::ReadRecord(o.file, settings);
   }
   const io::ChannelChoice choice =

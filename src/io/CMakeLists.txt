@@ -14,6 +14,7 @@ add_library(roughvib_io
   atomic_file.cpp
   record.cpp
   format.cpp
+  options.cpp
   metadata.cpp
   units.cpp
   hdf5_record.cpp

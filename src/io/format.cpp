@@ -60,6 +60,7 @@ std::string DetectFormat(const std::string& path) {
 
 Record ReadRecord(const std::string& path, const ImportOptions& options) {
   internal::CheckRegularFile(path);
+  options.Validate(path);
   const std::string name = options.format.empty() ? DetectFormat(path) : options.format;
   const auto& all = Formats();
   const auto it =

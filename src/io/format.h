@@ -9,41 +9,15 @@
 #include <string_view>
 #include <vector>
 
+#include "io/options.h"
 #include "io/record.h"
 
 namespace roughvib::io {
 
-struct ImportOptions {
-  // CSV/LVM text: decimal comma ("1,5") instead of point; only when the user says so.
-  bool decimal_comma = false;
-  // Resample a non-uniform explicit time column onto a uniform grid (linear interpolation)
-  // instead of rejecting it; recorded in the record's attributes.
-  bool resample = false;
-  // An explicit time column (CSV/LVM/UFF abscissa, MDF master, MAT time vector, TDMS timestamp
-  // channel) is a uniform time base when it increases and no time lies further than
-  // max_time_jitter * dt (plus half its printed resolution) from the least-squares grid
-  // t0 + i dt; the largest deviation is kept as `time_jitter_max_s`. 0.25: half the signature of
-  // one missing sample (io/internal/timebase.h). Beyond it: an error, or --resample.
-  double max_time_jitter = 0.25;
-  // WAV and other audio containers: physical units per full-scale (samples are [-1, 1)).
-  std::optional<double> calibration;  // e.g. 50e-6 m per full scale
-  std::string calibration_unit;       // SI unit after calibration, e.g. "m"
-  // Sample rate [Hz] for files that store samples without a time base (MAT files without a time
-  // vector or fs/dt variable, TDMS channels without wf_increment). When set it overrides what the
-  // file says (the record notes the override in its attributes). Must be > 0.
-  std::optional<double> sample_rate_Hz;
-  // Force a format instead of detecting it ("csv", "tdms", ...); empty = detect.
-  std::string format;
-  // CSV without a time column and without a `# rate_Hz:` / `# dt_s:` line: the sample rate [Hz].
-  std::optional<double> rate_Hz;
-  // CSV without a heading row: the column names (--names, campaign key "names"), one per column,
-  // read like headings ("gap [um]" gives the unit). Empty = col1..colN.
-  std::vector<std::string> column_names;
-};
-
 struct FormatReader {
   std::string name;                     // "csv", "tdms", ...
   std::vector<std::string> extensions;  // lower case, with dot: ".csv", ".tsv"
+  RateUse rate_use;                     // what ImportOptions::rate_Hz does for this format
   // Returns a confidence 0..100 that `head` (the first bytes of the file, up to 4 KiB) is this
   // format; `extension` is lower case with the dot. 0 = certainly not.
   int (*sniff)(std::span<const std::uint8_t> head, std::string_view extension);
@@ -59,9 +33,10 @@ struct FormatReader {
 // Every reader, in the order they are tried.
 const std::vector<FormatReader>& Formats();
 
-// Detects the format of `path` (or takes options.format) and reads it, then runs the checks
-// every record gets (CheckRecord). Throws roughvib::Error for unreadable, unsupported or
-// malformed files, naming the file and what was wrong.
+// Checks `options` (ImportOptions::Validate), detects the format of `path` (or takes
+// options.format) and reads it, then runs the checks every record gets (CheckRecord). Throws
+// roughvib::Error for unreadable, unsupported or malformed files, naming the file and what was
+// wrong.
 Record ReadRecord(const std::string& path, const ImportOptions& options = {});
 
 // Name of the detected format, or throws roughvib::Error listing the supported formats.

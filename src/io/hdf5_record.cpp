@@ -751,6 +751,8 @@ int SniffHdf5(std::span<const std::uint8_t> head, std::string_view) {
 Record ReadHdf5(const std::string& path, const ImportOptions&) { return ReadHdf5Record(path); }
 }  // namespace
 
-FormatReader Hdf5Format() { return {"hdf5", {".h5", ".hdf5"}, SniffHdf5, ReadHdf5, nullptr}; }
+FormatReader Hdf5Format() {
+  return {"hdf5", {".h5", ".hdf5"}, RateUse::kUnused, SniffHdf5, ReadHdf5, nullptr};
+}
 
 }  // namespace roughvib::io

@@ -66,6 +66,17 @@ std::vector<std::size_t> Selection(const Record& r, const ImportSettings& s) {
 
 }  // namespace
 
+ImportSettings ImportSettingsFor(const ReadChoices& c) {
+  ImportSettings s;
+  s.read.rate_Hz = c.rate_Hz;
+  s.read.decimal_comma = c.decimal_comma;
+  s.read.resample = c.resample;
+  s.read.format = c.format;
+  s.read.column_names = c.names;
+  s.units = c.units;
+  return s;
+}
+
 void ApplySettings(Record& r, const ImportSettings& s) {
   const std::vector<std::size_t> keep = Selection(r, s);
   // Bounded work: a record's channels become one dataset each, and a file of thousands of
@@ -114,6 +125,7 @@ ImportSummary ImportToHdf5(const std::string& path, const std::string& out,
     return sum;
   }
   // CSV: stream pieces of text -> parser -> appended HDF5 chunks.
+  s.read.Validate(path);
   sum.streamed = true;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");

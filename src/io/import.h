@@ -2,6 +2,7 @@
 // run. CSV streams (bounded memory, any size); other formats are read whole (ReadRecord).
 #pragma once
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,20 @@ struct ImportSettings {
   Hdf5WriteOptions write;
   std::size_t chunk_bytes = 8u << 20;  // CSV streaming: bytes of text per piece
 };
+
+// How to read a file, as a user says it: the reading flags every command shares
+// (cli/read_flags.h binds them) and a campaign's `import` block (campaign/record.cpp) are both
+// this, and ImportSettingsFor is the one place that turns it into settings. Unset, false or
+// empty: the reader's default.
+struct ReadChoices {
+  std::optional<double> rate_Hz;   // --rate-Hz, "rate_Hz": ImportOptions::rate_Hz
+  bool decimal_comma = false;      // --decimal-comma, "decimal_comma"
+  bool resample = false;           // --resample, "resample"
+  std::string format;              // --format, "format": force a reader
+  std::string units;               // --units, "units": unit of channels whose file states none
+  std::vector<std::string> names;  // --names, "names": column names of a headerless table
+};
+ImportSettings ImportSettingsFor(const ReadChoices& choices);
 
 struct ImportSummary {
   std::string format;

@@ -86,10 +86,6 @@ TEST(Csv, HeaderlessTablesAnyDelimiter) {
     EXPECT_EQ(r.channels[1].unit, "");
     EXPECT_EQ(r.channels[1].dt_s, 1.0 / 20480);
   }
-  // The binary readers' option gives the rate as well (import sets both from --rate-Hz).
-  ImportOptions s;
-  s.sample_rate_Hz = 100;
-  EXPECT_EQ(Csv("1\t2\n3\t4\n", s).channels[0].dt_s, 0.01);
   ExpectError(
       [&] { Csv("1\t2\n3\t4\n"); },
       "run.csv: no time column .* and no sample rate: add a '# rate_Hz: N' line or pass --rate-Hz "

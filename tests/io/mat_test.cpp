@@ -36,7 +36,7 @@ std::string Sci(const std::string& f) { return Peer("scipy-scipy/" + f); }
 
 Record Read(const std::string& path, std::optional<double> rate = 1.0) {
   ImportOptions o;
-  o.sample_rate_Hz = rate;
+  o.rate_Hz = rate;
   return MatFormat().read(path, o);
 }
 json Vars(const std::string& path, std::vector<std::string>* w = nullptr) {

@@ -110,7 +110,7 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   EXPECT_EQ(r.source_format, "mdf");
   // A user-given rate replaces the master channel.
   ImportOptions s;
-  s.sample_rate_Hz = 100;
+  s.rate_Hz = 100;
   EXPECT_DOUBLE_EQ(MdfFormat().read(p, s).channel("MAIN_CLOCK").dt_s, 0.01);
 }
 

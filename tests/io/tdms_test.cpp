@@ -21,6 +21,7 @@ using ::testing::DoubleEq;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
+using ::testing::ThrowsMessage;
 
 std::string Peer(const std::string& rel) {
   return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel;
@@ -169,13 +170,14 @@ TEST(TdmsPeers, NoTimeBaseNeedsSampleRate) {
     EXPECT_THAT(e.what(), HasSubstr("--rate-Hz, campaign key \"rate_Hz\""));
   }
   ImportOptions o;
-  o.sample_rate_Hz = 100;
+  o.rate_Hz = 100;
   Record r = Read(path, o);
   EXPECT_DOUBLE_EQ(r.channel("voltage").dt_s, 0.01);
   EXPECT_EQ(r.channel("voltage").attributes["sample_rate_override_Hz"], 100.0);
   EXPECT_EQ(r.channel("channel1").attributes["prop"], "error");
-  o.sample_rate_Hz = -1;
-  EXPECT_THROW(Read(path, o), Error);
+  o.rate_Hz = -1;  // ImportOptions::Validate, before any reader
+  EXPECT_THAT([&] { ReadRecord(path, o); },
+              ThrowsMessage<Error>(HasSubstr("step6.tdms: rate_Hz = -1: must be finite and > 0")));
 }
 
 TEST(TdmsPeers, NidaqmxTestDataInt32) {

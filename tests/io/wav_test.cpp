@@ -281,13 +281,15 @@ TEST(WavCalibration, FullScaleTimesCalibrationInSi) {
   r = Read(p, o);
   EXPECT_EQ(r.channels[0].unit, "m");
   EXPECT_DOUBLE_EQ(r.channels[0].si_scale, 50 * 0.0254);
+  // ImportOptions::Validate, before any reader.
   o.calibration_unit = "furlong";
   EXPECT_THAT(
-      [&] { Read(p, o); },
+      [&] { ReadRecord(p, o); },
       ThrowsMessage<Error>(HasSubstr("calibration unit \"furlong\" is not a unit roughvib knows")));
   o.calibration = 0;
   o.calibration_unit = "m";
-  EXPECT_THROW(Read(p, o), Error);
+  EXPECT_THAT([&] { ReadRecord(p, o); },
+              ThrowsMessage<Error>(HasSubstr("calibration = 0: must be finite and non-zero")));
 }
 
 TEST(WavSniff, ByMagic) {

@@ -18,6 +18,11 @@
 
 namespace roughvib::io {
 
+namespace {
+// A table may hold no time base: then --rate-Hz gives it.
+constexpr RateUse kCsvRateUse = RateUse::kWhenAbsent;
+}  // namespace
+
 namespace internal {
 
 namespace {
@@ -572,12 +577,14 @@ void CsvParser::Finish() {
                                          {"samples", rows_}};
     }
   } else {
-    if (record_.attributes.contains("dt_s")) {
+    const bool stated =
+        record_.attributes.contains("dt_s") || record_.attributes.contains("rate_Hz");
+    if (const auto given = GivenRate(options_, kCsvRateUse, stated)) {
+      dt = 1.0 / *given;
+    } else if (record_.attributes.contains("dt_s")) {
       dt = record_.attributes["dt_s"].get<double>();
     } else if (record_.attributes.contains("rate_Hz")) {
       dt = 1.0 / record_.attributes["rate_Hz"].get<double>();
-    } else if (options_.rate_Hz || options_.sample_rate_Hz) {
-      dt = 1.0 / (options_.rate_Hz ? *options_.rate_Hz : *options_.sample_rate_Hz);
     } else {
       throw Error(source_ +
                   ": no time column (named time, t or time_s) and no sample rate: add a "
@@ -649,7 +656,7 @@ Record ReadCsv(const std::string& path, const ImportOptions& options) {
 }  // namespace
 
 FormatReader CsvFormat() {
-  return {"csv", {".csv", ".tsv", ".txt", ".dat"}, SniffCsv, ReadCsv, ParseCsv};
+  return {"csv", {".csv", ".tsv", ".txt", ".dat"}, kCsvRateUse, SniffCsv, ReadCsv, ParseCsv};
 }
 
 }  // namespace roughvib::io

@@ -390,6 +390,8 @@ Record ParseLvm(std::string_view text, const std::string& source, const ImportOp
   return p.Parse();
 }
 
-FormatReader LvmFormat() { return {"lvm", {".lvm"}, SniffLvm, ReadLvm, ParseLvm}; }
+FormatReader LvmFormat() {
+  return {"lvm", {".lvm"}, RateUse::kUnused, SniffLvm, ReadLvm, ParseLvm};
+}
 
 }  // namespace roughvib::io

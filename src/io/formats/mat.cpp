@@ -44,6 +44,9 @@
 namespace roughvib::io {
 namespace {
 
+// --rate-Hz replaces every rate the file states (a time vector still gives t0).
+constexpr RateUse kMatRateUse = RateUse::kOverrides;
+
 // matio reports through a global log function; the default one aborts on errors. Ours records
 // the messages so the importer can throw them.
 thread_local std::vector<std::string>* g_mat_log = nullptr;
@@ -586,17 +589,12 @@ std::string List(const std::vector<std::string>& items) {
 
 // Adds the channels of every array to `rec`, each on the time base of the nearest scope that has
 // one: its own struct, then each enclosing struct, the top level last; the rate and the time
-// vector are looked up separately that way. options.sample_rate_Hz replaces every rate found.
+// vector are looked up separately that way. A given rate (--rate-Hz) replaces every rate found.
 // Time vectors are not channels. Throws, naming the arrays, when some have no time base.
 void AddAllChannels(const std::string& path, const ImportOptions& options, const Content& content,
                     Record& rec) {
   std::optional<Rate> given;
-  if (options.sample_rate_Hz) {
-    if (!(*options.sample_rate_Hz > 0) || !std::isfinite(*options.sample_rate_Hz))
-      throw Error(path + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) +
-                  " must be > 0");
-    given = Rate{*options.sample_rate_Hz, "--rate-Hz"};
-  }
+  if (const auto rate = GivenRate(options, kMatRateUse)) given = Rate{*rate, "--rate-Hz"};
   const std::map<std::string, Scope> scopes = TimeScopes(path, content, rec);
   std::map<std::pair<const Var*, std::string>, MatTime>
       bases;                                               // (time vector, rate source) -> base
@@ -786,6 +784,6 @@ nlohmann::json ReadMatVariables(const std::string& path, std::vector<std::string
 }
 }  // namespace mat
 
-FormatReader MatFormat() { return FormatReader{"mat", {".mat"}, &SniffMat, &ReadMat}; }
+FormatReader MatFormat() { return FormatReader{"mat", {".mat"}, kMatRateUse, &SniffMat, &ReadMat}; }
 
 }  // namespace roughvib::io

@@ -965,7 +965,7 @@ struct GroupTime {
   std::optional<double> jitter_max_s;  // from the master: its largest deviation from the grid [s]
 };
 
-// The time base of group `gi`: options.sample_rate_Hz, else the group's time master channel
+// The time base of group `gi`: the given rate (--rate-Hz), else the group's time master channel
 // in s, increasing and on a uniform grid within options.max_time_jitter (or marked for resampling
 // when options.resample). Says where it came from in `gj`. Returns nullopt, with a warning in
 // `rec`, when the master holds no complete record. Throws for a group without a time master,
@@ -978,8 +978,8 @@ std::optional<GroupTime> GroupTimeBase(const File& f, std::size_t gi, const Impo
   GroupTime tb;
   const bool time_master =
       g.master != static_cast<std::size_t>(-1) && chans[g.master].sync_type == 1;
-  if (options.sample_rate_Hz) {
-    tb.dt = 1.0 / *options.sample_rate_Hz;
+  if (const auto given = GivenRate(options, kRateUse)) {
+    tb.dt = 1.0 / *given;
     gj["time_base_from"] = "--rate-Hz (campaign key \"rate_Hz\")";
     return tb;
   }
@@ -1082,10 +1082,6 @@ Record ReadRecordFromFile(const File& f, const ImportOptions& options) {
   std::map<std::string, int> count;
   for (const auto& c : chans)
     if (!c.master) ++count[c.name];
-  if (options.sample_rate_Hz &&
-      !(*options.sample_rate_Hz > 0 && std::isfinite(*options.sample_rate_Hz)))
-    throw Error(f.name() + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) +
-                " must be > 0");
   nlohmann::json groups = nlohmann::json::array();
   for (std::size_t gi = 0; gi < f.groups().size(); ++gi) {
     const GroupInfo& g = f.groups()[gi];
@@ -1124,6 +1120,7 @@ Record ReadMdf(const std::string& path, const ImportOptions& options) {
 
 namespace roughvib::io {
 FormatReader MdfFormat() {
-  return FormatReader{"mdf", {".mf4", ".mdf", ".dat"}, &mdf::SniffMdf, &mdf::ReadMdf};
+  return FormatReader{
+      "mdf", {".mf4", ".mdf", ".dat"}, mdf::kRateUse, &mdf::SniffMdf, &mdf::ReadMdf};
 }
 }  // namespace roughvib::io

@@ -94,10 +94,13 @@ class File {
   std::vector<std::string> warnings_;
 };
 
+// --rate-Hz replaces every group's master channel as its time base.
+inline constexpr RateUse kRateUse = RateUse::kOverrides;
+
 // Record from an MDF file: per channel group, the master time channel must be uniform within
 // ImportOptions::max_time_jitter (else an error naming the group, the sample index and the
 // spacing, or linear resampling when ImportOptions::resample). Groups without a time master
-// need ImportOptions::sample_rate_Hz.
+// need ImportOptions::rate_Hz.
 Record ReadRecordFromFile(const File& file, const ImportOptions& options);
 
 }  // namespace roughvib::io::mdf

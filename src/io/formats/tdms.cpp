@@ -1059,6 +1059,7 @@ std::pair<std::string, double> SampleRateProperty(const ChannelInfo& ci,
 }  // namespace
 
 RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
+  const std::optional<double> given = GivenRate(options, kRateUse);
   const auto& chans = file.channels();
   RecordPlan plan;
   Record& rec = plan.header;
@@ -1084,9 +1085,7 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
   std::map<std::size_t, StampGrid> grids;
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const ChannelInfo& ci = chans[i];
-    if (!ci.numeric || ci.values < 2 || options.sample_rate_Hz ||
-        ci.properties.contains("wf_increment"))
-      continue;
+    if (!ci.numeric || ci.values < 2 || given || ci.properties.contains("wf_increment")) continue;
     const auto ts = TimeStampChannelFor(file, ci);
     if (!ts || grids.contains(*ts)) continue;
     StampGrid g;
@@ -1102,10 +1101,6 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     if (g.tb.bad != 0) g.t = std::move(t);
     grids.emplace(*ts, std::move(g));
   }
-  if (options.sample_rate_Hz &&
-      !(*options.sample_rate_Hz > 0 && std::isfinite(*options.sample_rate_Hz)))
-    throw Error(file.name() + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) +
-                " must be > 0");
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const ChannelInfo& ci = chans[i];
     if (!ci.numeric) {
@@ -1128,9 +1123,9 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     ch.attributes["tdms_path"] = ci.path;
     ch.attributes["tdms_data_type"] = DataTypeName(ci.data_type);
     const auto& p = ci.properties;
-    if (options.sample_rate_Hz) {
-      ch.dt_s = 1.0 / *options.sample_rate_Hz;
-      ch.attributes["sample_rate_override_Hz"] = *options.sample_rate_Hz;
+    if (given) {
+      ch.dt_s = 1.0 / *given;
+      ch.attributes["sample_rate_override_Hz"] = *given;
     } else if (auto it = p.find("wf_increment");
                it != p.end() && it->is_number() && it->get<double>() > 0) {
       ch.dt_s = it->get<double>();
@@ -1235,7 +1230,7 @@ Record ReadTdmsFile(const std::string& path, const ImportOptions& options) {
 namespace roughvib::io {
 
 FormatReader TdmsFormat() {
-  return FormatReader{"tdms", {".tdms"}, &tdms::SniffTdms, &tdms::ReadTdmsFile};
+  return FormatReader{"tdms", {".tdms"}, tdms::kRateUse, &tdms::SniffTdms, &tdms::ReadTdmsFile};
 }
 
 }  // namespace roughvib::io

@@ -132,6 +132,9 @@ class File {
   std::size_t segments_ = 0;
 };
 
+// --rate-Hz replaces every channel's time base (wf_increment, rate properties, timestamps).
+inline constexpr RateUse kRateUse = RateUse::kOverrides;
+
 // The importer behind TdmsFormat(): numeric channels on their wf_increment / wf_start_offset
 // time base, units from unit_string mapped to SI, properties into attributes.
 Record ReadRecordFromFile(const File& file, const ImportOptions& options);

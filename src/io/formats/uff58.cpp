@@ -427,7 +427,7 @@ Record ParseUff58(std::string_view data, const std::string& source, const Import
 }
 
 FormatReader Uff58Format() {
-  return {"uff58", {".uff", ".unv", ".uf"}, SniffUff, ReadUff, ParseUff58};
+  return {"uff58", {".uff", ".unv", ".uf"}, RateUse::kUnused, SniffUff, ReadUff, ParseUff58};
 }
 
 }  // namespace roughvib::io

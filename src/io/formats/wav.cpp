@@ -132,18 +132,9 @@ Record ReadWav(const std::string& path, const ImportOptions& options) {
 
   std::string unit, original = "full scale";
   double scale = 1.0, offset = 0.0;
-  if (options.calibration) {
-    if (!std::isfinite(*options.calibration) || *options.calibration == 0)
-      throw Error(path + ": calibration = " + std::to_string(*options.calibration) +
-                  " must be finite and non-zero");
-    const auto known = ToSi(options.calibration_unit);
-    if (!options.calibration_unit.empty() && !known)
-      throw Error(path + ": calibration unit \"" + options.calibration_unit +
-                  "\" is not a unit roughvib knows");
-    const SiConversion si = known.value_or(SiConversion{});  // no unit: SI unit "", scale 1
-    if (si.offset != 0)
-      throw Error(path + ": calibration unit \"" + options.calibration_unit +
-                  "\" has an offset; give it in an absolute unit");
+  if (options.calibration) {  // checked by ImportOptions::Validate: finite, known unit
+    const SiConversion si =
+        ToSi(options.calibration_unit).value_or(SiConversion{});  // no unit: SI unit "", scale 1
     unit = si.si_unit;
     scale = *options.calibration * si.scale;
     a["calibration"] = {{"per_full_scale", *options.calibration},
@@ -187,6 +178,7 @@ int SniffWav(std::span<const std::uint8_t> h, std::string_view ext) {
 FormatReader WavFormat() {
   return FormatReader{"wav",
                       {".wav", ".wave", ".rf64", ".w64", ".aif", ".aiff", ".flac", ".au", ".caf"},
+                      RateUse::kUnused,
                       &SniffWav,
                       &ReadWav};
 }

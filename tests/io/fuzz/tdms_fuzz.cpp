@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
     ImportOptions o;
-    o.sample_rate_Hz = 1.0;
+    o.rate_Hz = 1.0;
     bool small = true;
     for (const auto& c : f.channels()) small &= c.values <= (1u << 20);
     if (small) (void)tdms::ReadRecordFromFile(f, o);
