@@ -19,10 +19,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <span>
+#include <stdexcept>
 #include <string>
 
 #include "io/import.h"
-#include "io/internal/csv_parser.h"
 
 namespace {
 
@@ -151,20 +152,12 @@ void BM_ParseOnly(benchmark::State& state) {
     double rss = 0, cpu = 0;
     const double s = InChild(
         [&] {
-          roughvib::io::internal::CsvParser p(d.csv, {});
-          std::ifstream in(d.csv, std::ios::binary);
-          std::string buf(8u << 20, '\0'), carry;
-          std::vector<std::vector<double>> pieces;
-          while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
-            std::string_view v(buf.data(), static_cast<std::size_t>(in.gcount()));
-            const std::size_t nl = v.rfind('\n');
-            carry.append(v.substr(0, nl + 1));
-            p.Feed(carry);
-            carry.assign(v.substr(nl + 1));
-            p.TakeSamples(&pieces);
-          }
-          p.Feed(carry);
-          p.Finish();
+          // The reader interface, as `import` reads: each piece handed over, then dropped.
+          const auto source = roughvib::io::OpenRecord(d.csv);
+          if (!source->streams()) throw std::runtime_error("CSV source does not stream");
+          std::size_t n = 0;
+          source->Read([&](std::size_t, std::span<const double> piece) { n += piece.size(); });
+          benchmark::DoNotOptimize(n);
         },
         &rss, &cpu);
     Report(state, s, rss, cpu);

@@ -1,7 +1,8 @@
 // Chunked TDMS import throughput and peak memory on a generated file (default 1 GiB in /tmp,
-// deleted afterwards): every channel streamed in SI through tdms::PlanRecord + StreamChannel in
-// blocks, the access pattern of a streaming HDF5 writer. Reference in the same run: a plain pread
-// of the whole file (the I/O ceiling), so the figure that matters is the ratio.
+// deleted afterwards): every channel streamed in SI through the reader interface (OpenRecord,
+// RecordSource::Read) in pieces of `block` values, as `roughvib import` reads it. Reference in the
+// same run: a plain pread of the whole file (the I/O ceiling), so the figure that matters is the
+// ratio.
 //   ROUGHVIB_BENCH_TDMS_MIB=1024 build/bin/io_tdms_bench [--benchmark_format=json]
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
@@ -13,9 +14,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "io/format.h"
 #include "io/formats/tdms.h"
 #include "tests/io/tdms_writer.h"
 
@@ -79,14 +82,15 @@ void BM_TdmsChunkedRead(benchmark::State& state) {
   const std::size_t block = static_cast<std::size_t>(state.range(0));
   std::uint64_t samples = 0;
   double checksum = 0;
+  ImportOptions o;
+  o.piece_bytes = block * sizeof(double);
   for (auto _ : state) {
-    tdms::File f = tdms::File::Open(g_path);
-    tdms::RecordPlan plan = tdms::PlanRecord(f, {});
-    for (std::size_t c = 0; c < plan.header.channels.size(); ++c)
-      tdms::StreamChannel(f, plan, c, block, [&](std::span<const double> b) {
-        samples += b.size();
-        checksum += b.front();
-      });
+    const auto source = OpenRecord(g_path, o);  // the reader interface, as `import` reads
+    if (!source->streams()) throw std::runtime_error("TDMS source does not stream");
+    source->Read([&](std::size_t, std::span<const double> b) {
+      samples += b.size();
+      checksum += b.front();
+    });
   }
   benchmark::DoNotOptimize(checksum);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * g_bytes));

@@ -15,8 +15,9 @@ what they write, apart from provenance and timings:
              `simulate --json` on every shipped scene (short runs), `peaks --json` and
              `info --json` on the shipped records and on ../shared/data/real/ (where present),
              `info --json` on every peer file of ../shared/data/peers/ and the damaged files of
-             ../shared/data/repro/ (errors compared), `import` of one file per format (the
-             records compared with h5py), `synth` (campaign.json and its records),
+             ../shared/data/repro/ (errors compared), `import` of one file per format and of
+             every CSV and TDMS file (the streamed formats; and one of each with reading and
+             metadata flags), the records compared with h5py, `synth` (campaign.json and its records),
              `predict`, `reproduce`, `fit` on the shipped fit specs, `ensemble` (2 realisations).
 
 Text is compared with equation citations in one style (the old style `Eq. 40` read as `Eq. (40)`):
@@ -222,10 +223,11 @@ def compare_campaign(campaign, cached=False):
 
 def compare_import(path, extra=()):
     """`import FILE -o REC.h5` with both binaries: exit status, message, and the records (h5py)."""
-    name = f"import {path}"
+    name = " ".join(["import", path] + list(extra))
     files = {}
     for tag, exe in (("old", old), ("new", new)):
-        o = os.path.join(work, "import-" + re.sub(r"[^A-Za-z0-9]+", "_", path) + f"-{tag}.h5")
+        o = os.path.join(work, "import-" + re.sub(r"[^A-Za-z0-9]+", "_", " ".join([path] + list(extra)))
+                         + f"-{tag}.h5")
         if os.path.exists(o):
             os.remove(o)
         p, t = run(exe, ["import", path, "-o", o] + list(extra), root)
@@ -330,6 +332,20 @@ if a.suite == "all":
         by_format.setdefault(os.path.splitext(r)[1].lower(), r)
     for ext, r in sorted(by_format.items()):
         compare_import(r)
+    # The formats whose sources stream (CSV, TDMS) are written piece by piece: every readable file
+    # of them, and the reading and metadata flags on that path (errors compared too).
+    streamed = [r for r in readable if os.path.splitext(r)[1].lower() in (".csv", ".tsv", ".txt", ".tdms")]
+    for d in ("tests/io/data", "tests/cli/data"):  # the CLI tests' tables, damaged ones included
+        streamed += [f"{d}/{f}" for f in sorted(os.listdir(os.path.join(root, d))) if f.endswith(".csv")]
+    for r in streamed:
+        if r not in by_format.values():
+            compare_import(r)
+    for ext in (".csv", ".tdms"):
+        first = next((r for r in streamed if r.lower().endswith(ext)), None)
+        if first:
+            for extra in (["--rate-Hz", "1000"], ["--resample"], ["--units", "um"],
+                          ["--set", "gauge_range_m=1e-9"], ["--load-N", "0.5", "--override"]):
+                compare_import(first, extra)
 
 print("\ncommand: old wall [s], new wall [s], new / old")
 for n, t1, t2 in timings:

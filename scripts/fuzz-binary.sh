@@ -20,7 +20,7 @@ command -v "$cxx" >/dev/null || { echo "fuzz-binary: $cxx not found (apt-get ins
 mkdir -p "$work"
 
 common=("$root/src/io/formats/binary_common.cpp" "$root/src/io/internal/text.cpp" "$root/src/io/internal/timebase.cpp"
-        "$root/src/io/internal/time_names.cpp" "$root/src/io/units.cpp" "$root/src/io/options.cpp" "$root/src/io/metadata.cpp" "$root/src/io/record.cpp"
+        "$root/src/io/internal/time_names.cpp" "$root/src/io/units.cpp" "$root/src/io/options.cpp" "$root/src/io/source.cpp" "$root/src/io/metadata.cpp" "$root/src/io/record.cpp"
         "$root/src/common/format.cpp")
 flags=(-std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
        -I"$root/src" -DNDEBUG)

@@ -15,6 +15,7 @@ add_library(roughvib_io
   record.cpp
   format.cpp
   options.cpp
+  source.cpp
   metadata.cpp
   units.cpp
   hdf5_record.cpp

@@ -58,7 +58,7 @@ std::string DetectFormat(const std::string& path) {
   return best->name;
 }
 
-Record ReadRecord(const std::string& path, const ImportOptions& options) {
+std::unique_ptr<RecordSource> OpenRecord(const std::string& path, const ImportOptions& options) {
   internal::CheckRegularFile(path);
   options.Validate(path);
   const std::string name = options.format.empty() ? DetectFormat(path) : options.format;
@@ -68,9 +68,11 @@ Record ReadRecord(const std::string& path, const ImportOptions& options) {
   if (it == all.end())
     throw Error(path + ": format \"" + name + "\" is not supported (supported: " + Supported() +
                 ")");
-  Record record = it->read(path, options);
-  if (record.source_file.empty()) record.source_file = path;
-  if (record.source_format.empty()) record.source_format = it->name;
+  return it->open(path, options);
+}
+
+Record ReadRecord(const std::string& path, const ImportOptions& options) {
+  Record record = OpenRecord(path, options)->ReadAll();
   CheckRecord(record, path);
   return record;
 }
@@ -79,14 +81,9 @@ void CheckRecord(Record& record) { CheckRecord(record, record.source_file); }
 
 void CheckRecord(Record& record, const std::string& shown_as) {
   const std::string& file = shown_as;
-  if (record.channels.empty()) throw Error(file + ": no channels with data");
-  for (const Channel& c : record.channels) {
-    const std::string where = file + ": channel \"" + c.name + "\"";
-    if (c.samples.empty()) throw Error(where + ": no samples");
-    internal::CheckTimeBase(file, c);
-    if (!std::isfinite(c.t0_s))
-      throw Error(where + ": start time t0_s = " + FormatShortest(c.t0_s) + " is not finite");
-  }
+  std::vector<std::uint64_t> samples;
+  for (const Channel& c : record.channels) samples.push_back(c.samples.size());
+  internal::CheckChannels(record, samples, file);
   // A non-finite sample: the record's only channels with them are an error; beside good
   // channels they are left out with a warning (asammdf's ASAP2 demo: one -Inf in a channel
   // nobody analyses blocked the file), and recorded so that asking for one says why.
@@ -133,6 +130,19 @@ void CheckRecord(Record& record, const std::string& shown_as) {
 }
 
 namespace internal {
+
+void CheckChannels(const Record& r, std::span<const std::uint64_t> samples,
+                   const std::string& file) {
+  if (r.channels.empty()) throw Error(file + ": no channels with data");
+  for (std::size_t k = 0; k < r.channels.size(); ++k) {
+    const Channel& c = r.channels[k];
+    const std::string where = file + ": channel \"" + c.name + "\"";
+    if (samples[k] == 0) throw Error(where + ": no samples");
+    CheckTimeBase(file, c);
+    if (!std::isfinite(c.t0_s))
+      throw Error(where + ": start time t0_s = " + FormatShortest(c.t0_s) + " is not finite");
+  }
+}
 
 void CheckRegularFile(const std::string& path) {
   // A FIFO, device or socket would block the read (or never end): roughvib reads files.

@@ -1,8 +1,9 @@
 // Importers: one reader per file format, chosen by content (magic bytes / structure), with the
-// extension only as a tie-breaker. Each reader lives in formats/<name>.cpp and is listed in
-// formats/registry.cpp.
+// extension only as a tie-breaker. Each reader lives in formats/<name>.cpp, opens files as a
+// RecordSource (source.h) and is listed in formats/registry.cpp.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "io/options.h"
 #include "io/record.h"
+#include "io/source.h"
 
 namespace roughvib::io {
 
@@ -21,22 +23,30 @@ struct FormatReader {
   // Returns a confidence 0..100 that `head` (the first bytes of the file, up to 4 KiB) is this
   // format; `extension` is lower case with the dot. 0 = certainly not.
   int (*sniff)(std::span<const std::uint8_t> head, std::string_view extension);
-  // Reads the whole file. Throws roughvib::Error naming the file, byte offset or line, field
-  // and value on any malformed input; never returns a half-read record silently.
-  Record (*read)(const std::string& path, const ImportOptions& options);
-  // Optional in-memory entry point (text readers; used by the fuzz targets): parses `data` as
-  // the content of a file named `source`. nullptr when the reader only works on files.
-  Record (*parse)(std::string_view data, const std::string& source,
-                  const ImportOptions& options) = nullptr;
+  // Opens the file: reads what the header needs (a source that streams reads no more; the others
+  // read the whole record). `options` are valid (OpenRecord checked them). Throws roughvib::Error
+  // naming the file, byte offset or line, field and value on any malformed input; never gives a
+  // half-read record silently.
+  std::unique_ptr<RecordSource> (*open)(const std::string& path, const ImportOptions& options);
+  // Optional: a source over `data`, the content of a file named `name` (the fuzz targets and
+  // tests); `data` must outlive the source. nullptr for readers whose libraries read files only
+  // (MAT: libmatio, WAV: libsndfile, HDF5).
+  std::unique_ptr<RecordSource> (*open_bytes)(std::string_view data, const std::string& name,
+                                              const ImportOptions& options) = nullptr;
 };
 
 // Every reader, in the order they are tried.
 const std::vector<FormatReader>& Formats();
 
-// Checks `options` (ImportOptions::Validate), detects the format of `path` (or takes
-// options.format) and reads it, then runs the checks every record gets (CheckRecord). Throws
-// roughvib::Error for unreadable, unsupported or malformed files, naming the file and what was
-// wrong.
+// Where every record is made: checks `options` (ImportOptions::Validate, the only check of
+// them), detects the format of `path` (or takes options.format) and opens it with that reader.
+// Throws roughvib::Error for unreadable, unsupported or malformed files, naming the file and
+// what was wrong.
+std::unique_ptr<RecordSource> OpenRecord(const std::string& path,
+                                         const ImportOptions& options = {});
+
+// OpenRecord, read whole (RecordSource::ReadAll), then the checks every record gets
+// (CheckRecord).
 Record ReadRecord(const std::string& path, const ImportOptions& options = {});
 
 // Name of the detected format, or throws roughvib::Error listing the supported formats.

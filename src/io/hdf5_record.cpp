@@ -748,11 +748,16 @@ int SniffHdf5(std::span<const std::uint8_t> head, std::string_view) {
   static const std::uint8_t magic[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
   return head.size() >= 8 && std::memcmp(head.data(), magic, 8) == 0 ? 95 : 0;
 }
-Record ReadHdf5(const std::string& path, const ImportOptions&) { return ReadHdf5Record(path); }
+std::unique_ptr<RecordSource> OpenHdf5(const std::string& path, const ImportOptions&) {
+  Record r = ReadHdf5Record(path);
+  if (r.source_file.empty()) r.source_file = path;  // written by a tool that left them empty
+  if (r.source_format.empty()) r.source_format = "hdf5";
+  return WholeRecordSource(std::move(r), "hdf5");
+}
 }  // namespace
 
 FormatReader Hdf5Format() {
-  return {"hdf5", {".h5", ".hdf5"}, RateUse::kUnused, SniffHdf5, ReadHdf5, nullptr};
+  return {"hdf5", {".h5", ".hdf5"}, RateUse::kUnused, SniffHdf5, OpenHdf5, nullptr};
 }
 
 }  // namespace roughvib::io

@@ -165,7 +165,7 @@ bool ReadNumberAttr(hid_t obj, const char* name, double* v) {
   return H5Aread(a, H5T_NATIVE_DOUBLE, v) >= 0;
 }
 
-Id OpenRecord(const std::string& path) {
+Id OpenHdf5File(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(path + ": not an HDF5 file (or unreadable)");
   internal::CheckHdf5BeforeReading(path);  // before libhdf5 trusts them
@@ -187,7 +187,7 @@ struct Hdf5ChannelStream::Impl {
 };
 
 std::vector<std::string> Hdf5ChannelStream::ChannelNames(const std::string& path) {
-  Id f = OpenRecord(path);
+  Id f = OpenHdf5File(path);
   Id chans(H5Gopen2(f, "/channels", H5P_DEFAULT), H5Gclose);
   std::vector<std::string> names;
   for (const auto& g : internal::Members(chans)) {
@@ -204,7 +204,7 @@ Hdf5ChannelStream::Hdf5ChannelStream(const std::string& path, const std::string&
   Impl& m = *impl_;
   m.path = path;
   m.channel = channel;
-  m.file = OpenRecord(path);
+  m.file = OpenHdf5File(path);
   Id chans(H5Gopen2(m.file, "/channels", H5P_DEFAULT), H5Gclose);
   std::string names;
   for (const auto& g : internal::Members(chans)) {

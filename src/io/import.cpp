@@ -1,14 +1,14 @@
 #include "io/import.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <span>
 
 #include "common/errors.h"
 #include "io/atomic_file.h"
 #include "io/internal/checks.h"
-#include "io/internal/csv_parser.h"
 #include "io/units.h"
 
 namespace roughvib::io {
@@ -47,21 +47,146 @@ void ApplyMetadata(Record& r, const ImportSettings& s) {
     (void)r.channel(r.operating_point.rpm_channel);  // throws naming the known channels
 }
 
+// The channels kept (--channel, in the order asked; else all), at most kMaxRecordChannels.
 std::vector<std::size_t> Selection(const Record& r, const ImportSettings& s) {
   std::vector<std::size_t> keep;
   if (s.channels.empty()) {
     for (std::size_t k = 0; k < r.channels.size(); ++k) keep.push_back(k);
-    return keep;
+  } else {
+    for (const std::string& name : s.channels) {
+      if (auto d = r.attributes.find("dropped_channels");
+          d != r.attributes.end() && d->contains(name))
+        throw Error((*d)[name].get<std::string>());  // left out by CheckRecord: say why
+      (void)r.channel(name);                         // throws "no channel NAME (channels: ...)"
+      for (std::size_t k = 0; k < r.channels.size(); ++k)
+        if (r.channels[k].name == name) keep.push_back(k);
+    }
   }
-  for (const std::string& name : s.channels) {
-    if (auto d = r.attributes.find("dropped_channels");
-        d != r.attributes.end() && d->contains(name))
-      throw Error((*d)[name].get<std::string>());  // left out by CheckRecord: say why
-    (void)r.channel(name);                         // throws "no channel NAME (channels: ...)"
-    for (std::size_t k = 0; k < r.channels.size(); ++k)
-      if (r.channels[k].name == name) keep.push_back(k);
+  // Bounded work: a record's channels become one dataset each, and a file of thousands of
+  // variables (matio's test cases: 31,641 from 1.6 MB) would take minutes and a GB to write.
+  if (keep.size() > kMaxRecordChannels) {
+    std::string some;
+    for (std::size_t i = 0; i < 5 && i < keep.size(); ++i)
+      some += (i ? ", " : "") + ("\"" + r.channels[keep[i]].name + "\"");
+    throw Error(r.source_file + ": " + std::to_string(keep.size()) + " channels (" + some +
+                ", ...); a record holds at most " + std::to_string(kMaxRecordChannels) +
+                ": name the ones to keep with --channel NAME (repeatable)");
   }
   return keep;
+}
+
+// A record read whole, checked, with the settings applied: what ReadRecord and the import of a
+// source that does not stream make of it.
+Record Settle(Record r, const std::string& path, const ImportSettings& s) {
+  CheckRecord(r, path);
+  ApplySettings(r, s);
+  CheckRecord(r);  // again: metadata from flags (gauge range) may add clipping warnings
+  return r;
+}
+
+ImportSummary ImportWhole(RecordSource& src, const std::string& path, const std::string& out,
+                          const ImportSettings& s) {
+  ImportSummary sum;
+  sum.format = src.format();
+  Record r = Settle(src.ReadAll(), path, s);
+  std::sort(r.warnings.begin(), r.warnings.end());
+  r.warnings.erase(std::unique(r.warnings.begin(), r.warnings.end()), r.warnings.end());
+  WriteHdf5Record(r, out, s.write);
+  sum.channels = r.channels.size();
+  sum.samples = r.channels.empty() ? 0 : r.channels[0].samples.size();
+  sum.warnings = r.warnings;
+  return sum;
+}
+
+// Thrown by ImportStreamed at a non-finite sample (ImportToHdf5 then reads the file whole).
+struct NonFiniteSample {};
+
+void AddWarning(Record& r, std::string w) {
+  if (std::find(r.warnings.begin(), r.warnings.end(), w) == r.warnings.end())
+    r.warnings.push_back(std::move(w));
+}
+
+// A kept channel while streaming: as written (--units applied), the factor --units puts on its
+// samples, and its clipping scan when the gauge range is known and it is a length.
+struct StreamedChannel {
+  Channel channel;
+  double scale = 1, offset = 0;
+  std::optional<internal::ClipScanner> clip;
+};
+
+// The checks and settings of Settle, on a header and pieces instead of a whole record: the
+// header's checks first when it is final (as CheckRecord's come first), then channel selection
+// and --units, the samples appended as they come, and at the end the checks of the complete
+// header, the metadata and the warnings.
+ImportSummary ImportStreamed(RecordSource& src, const std::string& path, const std::string& out,
+                             const ImportSettings& s) {
+  const Record& h = src.header();
+  std::vector<std::uint64_t> counts(h.channels.size(), 0);
+  if (src.header_final()) {
+    for (std::size_t k = 0; k < counts.size(); ++k) counts[k] = src.sample_count(k).value_or(0);
+    internal::CheckChannels(h, counts, path);
+    std::fill(counts.begin(), counts.end(), 0);
+  }
+  const std::vector<std::size_t> keep = Selection(h, s);
+  std::vector<int> slot(h.channels.size(), -1);  // header channel -> kept position
+  Record probe;  // the gauge range may come from the file or from the user
+  probe.gauge = h.gauge;
+  for (const auto& m : s.metadata)
+    if (m.key == "gauge_range_m")
+      SetMetadata(probe, m.key, m.value, m.where, MetadataConflict::kOverride);
+  const std::optional<double> range = probe.gauge.range_m;
+  std::vector<StreamedChannel> kept;
+  for (std::size_t k : keep) {
+    StreamedChannel c;
+    c.channel = h.channels[k];
+    UnitChange(c.channel, s, path, &c.scale, &c.offset);
+    if (range && *range > 0 && c.channel.unit == "m")
+      c.clip.emplace(path, c.channel.name, *range, kClipRun);
+    slot[k] = static_cast<int>(kept.size());
+    kept.push_back(std::move(c));
+  }
+  ImportSummary sum;
+  sum.format = src.format();
+  sum.streamed = true;
+  WriteFileAtomicWith(out, [&](const std::string& tmp) {
+    Hdf5RecordWriter writer(tmp, s.write);
+    for (const StreamedChannel& c : kept) writer.AddChannel(c.channel);
+    std::vector<double> si;
+    src.Read([&](std::size_t k, std::span<const double> piece) {
+      counts[k] += piece.size();
+      for (double v : piece)
+        if (!std::isfinite(v)) throw NonFiniteSample{};
+      if (slot[k] < 0) return;
+      StreamedChannel& c = kept[static_cast<std::size_t>(slot[k])];
+      if (c.scale != 1.0 || c.offset != 0.0) {
+        si.assign(piece.begin(), piece.end());
+        for (double& v : si) v = v * c.scale + c.offset;
+        piece = si;
+      }
+      if (c.clip) c.clip->Feed(piece.data(), piece.size());
+      writer.Append(static_cast<std::size_t>(slot[k]), piece.data(), piece.size());
+    });
+    internal::CheckChannels(src.header(), counts, path);  // complete now
+    Record r = src.header();
+    r.channels.clear();
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      Channel c = src.header().channels[keep[i]];  // final time base and attributes
+      double scale, offset;
+      UnitChange(c, s, path, &scale, &offset);
+      r.channels.push_back(std::move(c));
+    }
+    ApplyMetadata(r, s);
+    for (StreamedChannel& c : kept)
+      if (c.clip)
+        for (auto& w : c.clip->Finish()) AddWarning(r, std::move(w));
+    for (const Channel& c : r.channels)
+      if (auto w = internal::UnknownUnitWarning(path, c)) AddWarning(r, std::move(*w));
+    writer.Finish(r);
+    sum.channels = keep.size();
+    sum.samples = keep.empty() ? 0 : counts[keep.front()];
+    sum.warnings = r.warnings;
+  });
+  return sum;
 }
 
 }  // namespace
@@ -79,16 +204,6 @@ ImportSettings ImportSettingsFor(const ReadChoices& c) {
 
 void ApplySettings(Record& r, const ImportSettings& s) {
   const std::vector<std::size_t> keep = Selection(r, s);
-  // Bounded work: a record's channels become one dataset each, and a file of thousands of
-  // variables (matio's test cases: 31,641 from 1.6 MB) would take minutes and a GB to write.
-  if (keep.size() > kMaxRecordChannels) {
-    std::string some;
-    for (std::size_t i = 0; i < 5 && i < keep.size(); ++i)
-      some += (i ? ", " : "") + ("\"" + r.channels[keep[i]].name + "\"");
-    throw Error(r.source_file + ": " + std::to_string(keep.size()) + " channels (" + some +
-                ", ...); a record holds at most " + std::to_string(kMaxRecordChannels) +
-                ": name the ones to keep with --channel NAME (repeatable)");
-  }
   std::vector<Channel> kept;
   for (std::size_t k : keep) kept.push_back(std::move(r.channels[k]));
   r.channels = std::move(kept);
@@ -101,129 +216,18 @@ void ApplySettings(Record& r, const ImportSettings& s) {
 }
 
 Record ReadRecord(const std::string& path, const ImportSettings& s) {
-  Record r = ReadRecord(path, s.read);
-  ApplySettings(r, s);
-  CheckRecord(r);  // again: metadata from flags (gauge range) may add clipping warnings
-  return r;
+  return Settle(OpenRecord(path, s.read)->ReadAll(), path, s);
 }
 
 ImportSummary ImportToHdf5(const std::string& path, const std::string& out,
                            const ImportSettings& s) {
-  internal::CheckRegularFile(path);
-  ImportSummary sum;
-  sum.format = s.read.format.empty() ? DetectFormat(path) : s.read.format;
-  if (sum.format != "csv" || s.read.resample) {
-    Record r = ReadRecord(path, s.read);
-    ApplySettings(r, s);
-    CheckRecord(r);  // again: metadata from flags (gauge range) may add clipping warnings
-    std::sort(r.warnings.begin(), r.warnings.end());
-    r.warnings.erase(std::unique(r.warnings.begin(), r.warnings.end()), r.warnings.end());
-    WriteHdf5Record(r, out, s.write);
-    sum.channels = r.channels.size();
-    sum.samples = r.channels.empty() ? 0 : r.channels[0].samples.size();
-    sum.warnings = r.warnings;
-    return sum;
+  const std::unique_ptr<RecordSource> src = OpenRecord(path, s.read);
+  if (!src->streams()) return ImportWhole(*src, path, out, s);
+  try {
+    return ImportStreamed(*src, path, out, s);
+  } catch (const NonFiniteSample&) {
+    return ImportWhole(*OpenRecord(path, s.read), path, out, s);
   }
-  // CSV: stream pieces of text -> parser -> appended HDF5 chunks.
-  s.read.Validate(path);
-  sum.streamed = true;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
-  WriteFileAtomicWith(out, [&](const std::string& tmp) {
-    internal::CsvParser parser(path, s.read);
-    std::unique_ptr<Hdf5RecordWriter> writer;
-    std::vector<std::size_t> keep;
-    std::vector<std::pair<double, double>> change;  // per kept channel: --units factor
-    std::vector<internal::ClipScanner> clips;
-    std::vector<char> clip_on;
-    std::vector<std::vector<double>> pieces;
-    std::string buf(s.chunk_bytes, '\0');
-    std::string carry;
-    auto flush = [&] {
-      if (!parser.started()) return;
-      Record& r = parser.record();
-      if (!writer) {
-        keep = Selection(r, s);
-        writer = std::make_unique<Hdf5RecordWriter>(tmp, s.write);
-        Record probe;  // gauge range may come from the file or from the user
-        probe.gauge = r.gauge;
-        for (const auto& m : s.metadata)
-          if (m.key == "gauge_range_m")
-            SetMetadata(probe, m.key, m.value, m.where, MetadataConflict::kOverride);
-        for (std::size_t k : keep) {
-          double scale, offset;
-          UnitChange(r.channels[k], s, path, &scale, &offset);
-          change.emplace_back(scale, offset);
-          writer->AddChannel(r.channels[k]);
-          const bool on =
-              probe.gauge.range_m && *probe.gauge.range_m > 0 && r.channels[k].unit == "m";
-          clips.emplace_back(path, r.channels[k].name, on ? *probe.gauge.range_m : 1.0, kClipRun);
-          clip_on.push_back(on);
-        }
-      }
-      parser.TakeSamples(&pieces);
-      for (std::size_t i = 0; i < keep.size(); ++i) {
-        std::vector<double>& p = pieces[keep[i]];
-        if (change[i].first != 1.0 || change[i].second != 0.0)
-          for (double& v : p) v = v * change[i].first + change[i].second;
-        if (clip_on[i]) clips[i].Feed(p.data(), p.size());
-        writer->Append(i, p.data(), p.size());
-      }
-    };
-    while (in) {
-      in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-      const std::size_t got = static_cast<std::size_t>(in.gcount());
-      sum.bytes_in += got;
-      if (got == 0) break;
-      std::string_view piece(buf.data(), got);
-      const std::size_t last_nl = piece.rfind('\n');
-      if (last_nl == std::string_view::npos) {
-        carry.append(piece);
-        continue;
-      }
-      if (!carry.empty()) {
-        carry.append(piece.substr(0, last_nl + 1));
-        parser.Feed(carry);
-        carry.clear();
-      } else {
-        parser.Feed(piece.substr(0, last_nl + 1));
-      }
-      carry.assign(piece.substr(last_nl + 1));
-      flush();
-    }
-    if (!carry.empty()) parser.Feed(carry);
-    parser.Finish();
-    flush();
-    if (!writer) throw Error(path + ": no data rows");
-    Record& r = parser.record();
-    ApplyMetadata(r, s);
-    for (std::size_t i = 0; i < clips.size(); ++i)
-      if (clip_on[i])
-        for (auto& w : clips[i].Finish()) r.warnings.push_back(std::move(w));
-    Record meta;
-    meta.operating_point = r.operating_point;
-    meta.surface = r.surface;
-    meta.slider = r.slider;
-    meta.gauge = r.gauge;
-    meta.source_file = r.source_file;
-    meta.source_format = r.source_format;
-    meta.attributes = r.attributes;
-    for (std::size_t k : keep) {
-      internal::CheckTimeBase(path, r.channels[k]);  // fixed by Finish(), as CheckRecord would
-      Channel c = r.channels[k];
-      c.samples.clear();
-      double scale, offset;
-      UnitChange(c, s, path, &scale, &offset);
-      if (auto w = internal::UnknownUnitWarning(path, c)) r.warnings.push_back(std::move(*w));
-      meta.channels.push_back(std::move(c));
-    }
-    meta.warnings = r.warnings;
-    writer->Finish(meta);
-    sum.channels = keep.size();
-    sum.samples = parser.rows();
-    sum.warnings = r.warnings;
-  });
-  return sum;
 }
 
 }  // namespace roughvib::io

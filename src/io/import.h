@@ -1,5 +1,6 @@
 // Import any supported file into a record file: what `roughvib import` and the I/O benchmark
-// run. CSV streams (bounded memory, any size); other formats are read whole (ReadRecord).
+// run. A source that streams (RecordSource::streams: CSV, TDMS) is written piece by piece, in
+// bounded memory whatever the file's size; the others are read whole, then written.
 #pragma once
 #include <cstddef>
 #include <optional>
@@ -28,7 +29,6 @@ struct ImportSettings {
   // --units against a unit the file states.
   MetadataConflict conflict = MetadataConflict::kError;
   Hdf5WriteOptions write;
-  std::size_t chunk_bytes = 8u << 20;  // CSV streaming: bytes of text per piece
 };
 
 // How to read a file, as a user says it: the reading flags every command shares
@@ -46,10 +46,9 @@ struct ReadChoices {
 ImportSettings ImportSettingsFor(const ReadChoices& choices);
 
 struct ImportSummary {
-  std::string format;
-  bool streamed = false;                  // true when the CSV streaming path ran
+  std::string format;                     // the reader's name (RecordSource::format)
+  bool streamed = false;                  // written piece by piece from a source that streams
   std::size_t channels = 0, samples = 0;  // samples per channel (first channel)
-  std::size_t bytes_in = 0;
   std::vector<std::string> warnings;
 };
 
@@ -63,7 +62,11 @@ void ApplySettings(Record& record, const ImportSettings& settings);
 Record ReadRecord(const std::string& path, const ImportSettings& settings);
 
 // Reads `path` and writes the canonical record to `out` atomically. Throws roughvib::Error
-// (naming file, line/offset, field, value) and leaves `out` untouched on failure.
+// (naming file, line/offset, field, value) and leaves `out` untouched on failure. Streamed or
+// read whole, the record is the same, checked as CheckRecord checks; its warnings are in the
+// order the file gives them when streamed, sorted when read whole. A non-finite sample met
+// while streaming makes it read the file again whole: CheckRecord's rule for it (leave the
+// channel out with a warning) needs the whole record.
 ImportSummary ImportToHdf5(const std::string& path, const std::string& out,
                            const ImportSettings& settings);
 

@@ -16,6 +16,7 @@ void ImportOptions::Validate(const std::string& file) const {
     fail("rate_Hz", *rate_Hz, "must be finite and > 0 (--rate-Hz, campaign key \"rate_Hz\")");
   if (!(std::isfinite(max_time_jitter) && max_time_jitter > 0))
     fail("max_time_jitter", max_time_jitter, "must be finite and > 0 (a fraction of dt)");
+  if (piece_bytes == 0) fail("piece_bytes", 0, "must be > 0");
   if (!calibration) return;
   if (!std::isfinite(*calibration) || *calibration == 0)
     fail("calibration", *calibration, "must be finite and non-zero");

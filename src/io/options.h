@@ -3,6 +3,7 @@
 // a campaign's `import` block) fill it through io::ImportSettingsFor (import.h); OpenRecord
 // (format.h) validates it once, and no reader checks a field again.
 #pragma once
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,9 @@ struct ImportOptions {
   // CSV without a heading row: the column names (--names, campaign key "names"), one per column,
   // read like headings ("gap [um]" gives the unit). Empty = col1..colN.
   std::vector<std::string> column_names;
+  // Streaming sources (RecordSource::streams): about how many bytes a piece holds, of text
+  // (CSV) or of samples (TDMS, 8 bytes each); > 0. Results do not depend on it, memory does.
+  std::size_t piece_bytes = 8u << 20;
 
   // Throws roughvib::Error "<file>: <field> = <value>: <rule>" for the first field that breaks
   // its rule above, naming the flag or key that sets it where there is one.

@@ -21,7 +21,7 @@ endif()
 set(FUZZ_FLAGS -std=c++20 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
     -I${PROJECT_SOURCE_DIR}/src)
 set(IO ${PROJECT_SOURCE_DIR}/src/io)
-set(FUZZ_SOURCES ${IO}/internal/text.cpp ${IO}/internal/timebase.cpp ${IO}/internal/time_names.cpp ${IO}/units.cpp ${IO}/options.cpp ${IO}/metadata.cpp
+set(FUZZ_SOURCES ${IO}/internal/text.cpp ${IO}/internal/timebase.cpp ${IO}/internal/time_names.cpp ${IO}/units.cpp ${IO}/options.cpp ${IO}/source.cpp ${IO}/metadata.cpp
     ${IO}/record.cpp ${IO}/formats/csv.cpp ${IO}/formats/lvm.cpp ${IO}/formats/uff58.cpp
     ${PROJECT_SOURCE_DIR}/src/common/format.cpp)
 set(FUZZ_OBJECTS)

@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.resample = (size & 1) != 0;
     o.rate_Hz = 1000;
     try {
-      (void)roughvib::io::ParseCsv(text, "fuzz.csv", o);
+      (void)roughvib::io::CsvFormat().open_bytes(text, "fuzz.csv", o)->ReadAll();
     } catch (const roughvib::Error&) {
     }
   }

@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.resample = (size & 1) != 0;
     o.rate_Hz = 1000;
     try {
-      (void)roughvib::io::ParseLvm(text, "fuzz.lvm", o);
+      (void)roughvib::io::LvmFormat().open_bytes(text, "fuzz.lvm", o)->ReadAll();
     } catch (const roughvib::Error&) {
     }
   }

@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.resample = (size & 1) != 0;
     o.rate_Hz = 1000;
     try {
-      (void)roughvib::io::ParseUff58(text, "fuzz.uff", o);
+      (void)roughvib::io::Uff58Format().open_bytes(text, "fuzz.uff", o)->ReadAll();
     } catch (const roughvib::Error&) {
     }
   }

@@ -9,7 +9,9 @@ namespace {
 
 using test::ExpectError;
 
-Record Csv(const std::string& text, ImportOptions o = {}) { return ParseCsv(text, "run.csv", o); }
+Record Csv(const std::string& text, ImportOptions o = {}) {
+  return test::ReadText(CsvFormat(), text, "run.csv", o);
+}
 
 TEST(Csv, UnitsInHeadingsConvertToSi) {
   const Record r = Csv("time_s,displacement [um],x (mm),v_m_s,force\n0,1,2,3,4\n0.5,5,6,7,8\n");
@@ -217,7 +219,7 @@ TEST(Csv, HeaderlessStreamedAndDetectedWithoutExtension) {
   const std::string in = d.File("2003.10.22.12.06.24", text);
   EXPECT_EQ(DetectFormat(in), "csv");
   ImportSettings s;
-  s.chunk_bytes = 700;
+  s.read.piece_bytes = 700;
   s.read.rate_Hz = 20480;
   const ImportSummary sum = ImportToHdf5(in, d.Path("x.h5"), s);
   EXPECT_TRUE(sum.streamed);
@@ -337,7 +339,7 @@ TEST(Csv, StreamingImportEqualsWholeRead) {
             "\n";
   const std::string in = d.File("big.csv", text);
   ImportSettings s;
-  s.chunk_bytes = 1000;  // many pieces, lines cut across them
+  s.read.piece_bytes = 1000;  // many pieces, lines cut across them
   const std::string out = d.Path("big.h5");
   const ImportSummary sum = ImportToHdf5(in, out, s);
   EXPECT_TRUE(sum.streamed);

@@ -9,8 +9,7 @@
 namespace roughvib::io {
 namespace {
 
-void Replay(const std::string& reader,
-            Record (*parse)(std::string_view, const std::string&, const ImportOptions&)) {
+void Replay(const std::string& reader, const FormatReader& format) {
   const std::filesystem::path dir =
       std::filesystem::path(ROUGHVIB_SOURCE_DIR) / "tests/fuzz/regressions" / reader;
   int n = 0;
@@ -24,7 +23,7 @@ void Replay(const std::string& reader,
       o.resample = (data.size() & 1) != 0;
       o.rate_Hz = 1000;
       try {
-        (void)parse(data, e.path().filename().string(), o);
+        (void)test::ReadText(format, data, e.path().filename().string(), o);
       } catch (const roughvib::Error&) {
       } catch (const std::exception& x) {
         ADD_FAILURE() << e.path() << ": " << x.what();
@@ -34,9 +33,9 @@ void Replay(const std::string& reader,
   std::cout << reader << ": " << n << " regression input(s) replayed\n";
 }
 
-TEST(FuzzRegression, Csv) { Replay("csv", ParseCsv); }
-TEST(FuzzRegression, Lvm) { Replay("lvm", ParseLvm); }
-TEST(FuzzRegression, Uff58) { Replay("uff", ParseUff58); }
+TEST(FuzzRegression, Csv) { Replay("csv", CsvFormat()); }
+TEST(FuzzRegression, Lvm) { Replay("lvm", LvmFormat()); }
+TEST(FuzzRegression, Uff58) { Replay("uff", Uff58Format()); }
 
 }  // namespace
 }  // namespace roughvib::io

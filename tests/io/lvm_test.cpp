@@ -151,7 +151,7 @@ TEST(Lvm, TwoSegmentsContinueOneChannel) {
       "Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***"
       "\t\n\n" +
       a + "\t1\n\t2\n\n" + b + "\t3\n\t4\n";
-  const Record r = ParseLvm(text, "mem.lvm", {});
+  const Record r = test::ReadText(LvmFormat(), text, "mem.lvm", {});
   ASSERT_EQ(r.channels.size(), 1u);
   EXPECT_EQ(r.channels[0].samples, (std::vector<double>{1e-6, 2e-6, 3e-6, 4e-6}));
   EXPECT_EQ(r.channels[0].dt_s, 0.5);
@@ -164,14 +164,14 @@ TEST(Lvm, CommaSeparatorAndDecimalConflict) {
       "Channels,2,\nY_Unit_Label,mm,V\nDelta_X,0.25,0.25\n***End_of_Header***,,\nX_Value,a,b,"
       "Comment\n"
       "0.00,1.5,-2\n0.25,2.5,-3\n0.50,3.5,-4\n";
-  const Record r = ParseLvm(text, "comma.lvm", {});
+  const Record r = test::ReadText(LvmFormat(), text, "comma.lvm", {});
   ASSERT_EQ(r.channels.size(), 2u);
   EXPECT_EQ(r.channel("a").samples, (std::vector<double>{1.5e-3, 2.5e-3, 3.5e-3}));
   EXPECT_EQ(r.channel("b").samples[2], -4.0);
   EXPECT_EQ(r.channel("b").dt_s, 0.25);
   ImportOptions comma;
   comma.decimal_comma = true;
-  ExpectError([&] { ParseLvm(text, "comma.lvm", comma); },
+  ExpectError([&] { test::ReadText(LvmFormat(), text, "comma.lvm", comma); },
               "comma.lvm:[0-9]+: --decimal-comma contradicts the file's Decimal_Separator");
 }
 
@@ -181,13 +181,16 @@ TEST(Lvm, BadNumberNamesLineChannelAndValue) {
       "Measurement\t\nSeparator\tTab\nDecimal_Separator\t.\nX_Columns\tNo\n***End_of_Header***"
       "\t\n\n"
       "Channels\t1\t\nDelta_X\t0.5\t\n***End_of_Header***\t\t\nX_Value\tgap\tComment\n\t1\n\t1,5\n";
-  ExpectError([&] { ParseLvm(text, "bad.lvm", {}); },
+  ExpectError([&] { test::ReadText(LvmFormat(), text, "bad.lvm", {}); },
               "bad.lvm:12: channel \"gap\" \\(column 2\\): \"1,5\" is not a number");
 }
 
 TEST(Lvm, TruncatedHeader) {
-  ExpectError([&] { ParseLvm("LabVIEW Measurement\t\nWriter_Version\t2\n", "cut.lvm", {}); },
-              "cut.lvm:2: file header not closed by \\*\\*\\*End_of_Header\\*\\*\\*");
+  ExpectError(
+      [&] {
+        test::ReadText(LvmFormat(), "LabVIEW Measurement\t\nWriter_Version\t2\n", "cut.lvm", {});
+      },
+      "cut.lvm:2: file header not closed by \\*\\*\\*End_of_Header\\*\\*\\*");
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ std::string Sci(const std::string& f) { return Peer("scipy-scipy/" + f); }
 Record Read(const std::string& path, std::optional<double> rate = 1.0) {
   ImportOptions o;
   o.rate_Hz = rate;
-  return MatFormat().read(path, o);
+  return MatFormat().open(path, o)->ReadAll();
 }
 json Vars(const std::string& path, std::vector<std::string>* w = nullptr) {
   return mat::ReadMatVariables(path, w);
@@ -421,7 +421,7 @@ TEST(MatTimeVector, UniformGivesTimeBaseNonUniformErrorsOrResamples) {
                         HasSubstr("--resample"))));
   ImportOptions o;
   o.resample = true;
-  Record rs = MatFormat().read(bad, o);
+  Record rs = MatFormat().open(bad, o)->ReadAll();
   EXPECT_DOUBLE_EQ(rs.channel("x").dt_s, 4.0 / 3);
   ExpectNear(rs.channel("x").samples, {0, 40.0 / 3, 80.0 / 3, 40}, 1e-12, "resampled");
   EXPECT_EQ(rs.attributes["resampled"]["from"], "t");

@@ -78,7 +78,7 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   // 0.01002 s steps): uniform by the 0.25 dt rule, its largest deviation recorded.
   auto p = Mdf("test_meas_4.10.mf4");
   REQUIRE_PEER(p);
-  Record u = MdfFormat().read(p, {});
+  Record u = MdfFormat().open(p, {})->ReadAll();
   const auto& cu = u.channel("MAIN_CLOCK");
   EXPECT_EQ(cu.samples.size(), 1483u);
   EXPECT_NEAR(cu.dt_s, (15.037571 - 0.186888) / 1482,
@@ -90,14 +90,14 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   // Stricter than the file's jitter: an error naming the group and --resample ...
   ImportOptions strict;
   strict.max_time_jitter = j / cu.dt_s / 2;
-  EXPECT_THAT([&] { MdfFormat().read(p, strict); },
+  EXPECT_THAT([&] { MdfFormat().open(p, strict)->ReadAll(); },
               ThrowsMessage<Error>(
                   AllOf(HasSubstr("test_meas_4.10.mf4: master channel \"t\" of group 0, sample "),
                         HasSubstr("time is not uniform"), HasSubstr("--resample"))));
   // ... which then resamples onto the span's grid.
   ImportOptions o = strict;
   o.resample = true;
-  Record r = MdfFormat().read(p, o);
+  Record r = MdfFormat().open(p, o)->ReadAll();
   ASSERT_EQ(r.channels.size(), 1u);
   const auto& c = r.channel("MAIN_CLOCK");
   EXPECT_EQ(c.samples.size(), 1483u);
@@ -111,7 +111,7 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   // A user-given rate replaces the master channel.
   ImportOptions s;
   s.rate_Hz = 100;
-  EXPECT_DOUBLE_EQ(MdfFormat().read(p, s).channel("MAIN_CLOCK").dt_s, 0.01);
+  EXPECT_DOUBLE_EQ(MdfFormat().open(p, s)->ReadAll().channel("MAIN_CLOCK").dt_s, 0.01);
 }
 
 TEST(MdfPeers, Asap2DemoDataListsAndConversions) {
@@ -148,7 +148,7 @@ TEST(MdfPeers, Asap2DemoDataListsAndConversions) {
   EXPECT_EQ(f.channels()[Find(f, "ASAM.M.SCALAR.UBYTE.FORM_X_PLUS_4")].conversion, "rational");
   ImportOptions o;
   o.resample = true;
-  Record r = MdfFormat().read(p, o);
+  Record r = MdfFormat().open(p, o)->ReadAll();
   EXPECT_THAT(r.warnings,
               ::testing::Contains(HasSubstr("\"$CalibrationLog\" (group 6) is not numeric")));
   EXPECT_EQ(r.channel("ASAM.M.SCALAR.SBYTE.LINEAR_MUL_2").unit, "m/s");

@@ -32,7 +32,7 @@ std::string Peer(const std::string& rel) {
   GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
 Record Read(const std::string& path, const ImportOptions& o = {}) {
-  return TdmsFormat().read(path, o);
+  return TdmsFormat().open(path, o)->ReadAll();
 }
 
 // Tolerance for values printed by npTDMS tests with 7-8 decimals.
@@ -447,7 +447,7 @@ TEST(TdmsSynthetic, ChunkedReadMatchesWholeRead) {
   EXPECT_EQ(y[2999], 49);
 }
 
-TEST(TdmsSynthetic, StreamingPlanMatchesWholeRecord) {
+TEST(TdmsSynthetic, StreamedSourceMatchesWholeRecord) {
   Segment s;
   s.objects.push_back(Obj::Channel("g", "a", tdms::DataType::kI16, 5000,
                                    {{"wf_increment", 0.5}, {"unit_string", "mV"}}));
@@ -457,21 +457,29 @@ TEST(TdmsSynthetic, StreamingPlanMatchesWholeRecord) {
     s.raw.put<std::int16_t>(static_cast<std::int16_t>(k - 2500), false);
   for (int k = 0; k < 5000; ++k) s.raw.put<float>(static_cast<float>(k) * 0.01f, false);
   auto bytes = s.bytes();
-  tdms::File f = tdms::File::FromBytes(bytes, "plan.tdms");
-  Record whole = tdms::ReadRecordFromFile(f, {});
-  tdms::RecordPlan plan = tdms::PlanRecord(f, {});
-  ASSERT_EQ(plan.header.channels.size(), 2u);
+  const std::string_view data(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const Record whole = TdmsFormat().open_bytes(data, "plan.tdms", {})->ReadAll();
+  ImportOptions o;
+  o.piece_bytes = 777 * sizeof(double);
+  const auto src = TdmsFormat().open_bytes(data, "plan.tdms", o);
+  ASSERT_TRUE(src->streams());
+  ASSERT_TRUE(src->header_final());
+  ASSERT_EQ(src->header().channels.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
-    EXPECT_TRUE(plan.header.channels[k].samples.empty());
-    EXPECT_EQ(plan.samples[k], 5000u);
-    EXPECT_EQ(plan.header.channels[k].unit, whole.channels[k].unit);
-    std::vector<double> got;
-    tdms::StreamChannel(f, plan, k, 777, [&](std::span<const double> b) {
-      EXPECT_LE(b.size(), 777u);
-      got.insert(got.end(), b.begin(), b.end());
-    });
-    EXPECT_EQ(got, whole.channels[k].samples) << k;
+    EXPECT_TRUE(src->header().channels[k].samples.empty());
+    EXPECT_EQ(src->sample_count(k), 5000u);
+    EXPECT_EQ(src->header().channels[k].unit, whole.channels[k].unit);
+    EXPECT_EQ(src->header().channels[k].dt_s, 0.5);
   }
+  std::vector<std::vector<double>> got(2);
+  std::size_t last = 0;
+  src->Read([&](std::size_t k, std::span<const double> b) {
+    EXPECT_LE(b.size(), 777u);
+    EXPECT_GE(k, last);  // channel after channel
+    last = k;
+    got[k].insert(got[k].end(), b.begin(), b.end());
+  });
+  for (std::size_t k = 0; k < 2; ++k) EXPECT_EQ(got[k], whole.channels[k].samples) << k;
   EXPECT_EQ(whole.channel("a").samples[0], -2.5);             // -2500 mV
   EXPECT_DOUBLE_EQ(whole.channel("t").samples[100], 274.15);  // 1 degC in K
 }
@@ -487,7 +495,7 @@ TEST(TdmsSynthetic, UnitsFormerlyKnownToTextImportersOnly) {
                                    {{"wf_increment", 0.5}, {"unit_string", "furlong"}}));
   for (double v : {3000.0, 3600.0, 2.0, 4.0, 1.0, 2.0}) s.raw.put<double>(v, false);
   auto bytes = s.bytes();
-  Record r = tdms::ReadRecordFromFile(tdms::File::FromBytes(bytes, "units.tdms"), {});
+  Record r = tdms::OpenSource(tdms::File::FromBytes(bytes, "units.tdms"), {})->ReadAll();
   EXPECT_EQ(r.channel("tach").unit, "1/s");
   EXPECT_EQ(r.channel("tach").original_unit, "RPM");
   // rpm -> rev/s as scale * value with scale = 1/60 (TDMS multiplies): a few ulp off the quotient.

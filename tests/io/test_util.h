@@ -9,8 +9,21 @@
 #include <string>
 
 #include "common/errors.h"
+#include "io/format.h"
 
 namespace roughvib::io::test {
+
+// The record `reader` makes of the file `path` (its source read whole; no CheckRecord, no
+// ImportOptions::Validate: what the reader itself does).
+inline Record ReadWith(const FormatReader& reader, const std::string& path,
+                       const ImportOptions& options = {}) {
+  return reader.open(path, options)->ReadAll();
+}
+// The same for `text` as the content of a file named `name` (readers with open_bytes).
+inline Record ReadText(const FormatReader& reader, std::string_view text, const std::string& name,
+                       const ImportOptions& options = {}) {
+  return reader.open_bytes(text, name, options)->ReadAll();
+}
 
 inline std::string Peer(const std::string& rel) {
   return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel;

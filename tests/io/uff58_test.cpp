@@ -190,7 +190,7 @@ TEST(Uff58, BinaryEveryByteOrderAndPrecision) {
   const std::vector<double> v = {0.0, -1.5, 3.25, 1e-7, -2.5e6, 0.1};
   for (int bo : {1, 2}) {
     for (int ord : {2, 4}) {
-      const Record r = ParseUff58(Make58b(bo, ord, v), "mem.uff", {});
+      const Record r = test::ReadText(Uff58Format(), Make58b(bo, ord, v), "mem.uff", {});
       ASSERT_EQ(r.channels.size(), 1u);
       const Channel& c = r.channels[0];
       EXPECT_EQ(c.attributes["uff58"]["byte_order"], bo == 1 ? "little" : "big");
@@ -211,7 +211,7 @@ TEST(Uff58, OrdinateUnitFormerlyKnownToBinaryImportersOnly) {
   const std::string um = "gap                  um  ";
   ASSERT_NE(s.find(um), std::string::npos);
   s.replace(s.find(um), um.size(), "gap                  kV  ");
-  const Record r = ParseUff58(s, "kv.uff", {});
+  const Record r = test::ReadText(Uff58Format(), s, "kv.uff", {});
   const Channel& c = r.channels.at(0);
   EXPECT_EQ(c.unit, "V");
   EXPECT_EQ(c.original_unit, "kV");
@@ -222,14 +222,14 @@ TEST(Uff58, TruncatedBinaryNamesByteOffset) {
   std::string s = Make58b(1, 4, {1, 2, 3, 4});
   s.resize(s.size() - 7 - 9);  // cut the delimiter and part of the last value
   ExpectError(
-      [&] { ParseUff58(s, "cut.uff", {}); },
+      [&] { test::ReadText(Uff58Format(), s, "cut.uff", {}); },
       "cut.uff: byte offset [0-9]+: truncated 58b data: header says 32 bytes, file holds 23");
 }
 
 TEST(Uff58, UnsupportedPrecisionIsAnError) {
   std::string s = Make58b(1, 4, {1, 2});
   s.replace(s.find("    58b     1     2"), 19, "    58b     1     1");
-  ExpectError([&] { ParseUff58(s, "vax.uff", {}); },
+  ExpectError([&] { test::ReadText(Uff58Format(), s, "vax.uff", {}); },
               "vax.uff:2: 58b floating-point format 1 is not supported");
 }
 
@@ -238,10 +238,10 @@ TEST(Uff58, TruncatedAscii) {
   REQUIRE_PEER(f);
   std::string s = internal::ReadFile(f);
   std::string at_line = s.substr(0, s.rfind('\n', s.size() / 2) + 1);
-  ExpectError([&] { ParseUff58(at_line, "half.uff", {}); },
+  ExpectError([&] { test::ReadText(Uff58Format(), at_line, "half.uff", {}); },
               "half.uff:[0-9]+: dataset 58 data not closed by .*truncated");
   s.resize(s.size() / 2 + 5);  // possibly mid-value
-  ExpectError([&] { ParseUff58(s, "half.uff", {}); },
+  ExpectError([&] { test::ReadText(Uff58Format(), s, "half.uff", {}); },
               "half.uff:[0-9]+: (data value [0-9]: .* is not a number|dataset 58 data not closed)");
 }
 

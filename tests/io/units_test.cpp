@@ -118,7 +118,7 @@ TEST(Units, HeadingSuffixesNameUnitsButNotRatios) {
   EXPECT_EQ(unit, "%");
 }
 
-Record Csv(const std::string& text) { return ParseCsv(text, "run.csv", {}); }
+Record Csv(const std::string& text) { return test::ReadText(CsvFormat(), text, "run.csv", {}); }
 
 // A tachometer column in Hz is a rotation speed in 1/s (as in TDMS and MDF), so the analysis
 // channel is the one other column.
@@ -163,7 +163,7 @@ TEST(Units, LvmFormerlyBinaryOnlySpellings) {
       "Channels\t3\t\t\nY_Unit_Label\tVolt\tAmps\tHz\t\nDelta_X\t0.5\t0.5\t0.5\t\n***End_of_Header*"
       "**\t\t\t\t\n"
       "X_Value\tu\ti\tf\tComment\n\t1\t2\t3\n\t4\t5\t6\n";
-  const Record r = ParseLvm(text, "mem.lvm", {});
+  const Record r = test::ReadText(LvmFormat(), text, "mem.lvm", {});
   EXPECT_EQ(r.channel("u").unit, "V");
   EXPECT_EQ(r.channel("u").original_unit, "Volt");
   EXPECT_EQ(r.channel("i").unit, "A");
@@ -174,13 +174,13 @@ TEST(Units, LvmFormerlyBinaryOnlySpellings) {
 TEST(Units, UnitsFlagKnowsFormerlyBinaryOnlySpellings) {
   ImportOptions o;
   o.rate_Hz = 10;
-  Record r = ParseCsv("x\n1\n2\n", "nounit.csv", o);
+  Record r = test::ReadText(CsvFormat(), "x\n1\n2\n", "nounit.csv", o);
   ImportSettings s;
   s.units = "Volt";
   ApplySettings(r, s);
   EXPECT_EQ(r.channels[0].unit, "V");
   EXPECT_EQ(r.channels[0].original_unit, "Volt");
-  Record bad = ParseCsv("x\n1\n2\n", "nounit.csv", o);
+  Record bad = test::ReadText(CsvFormat(), "x\n1\n2\n", "nounit.csv", o);
   s.units = "furlong";
   ExpectError([&] { ApplySettings(bad, s); }, "--units furlong: unknown unit \\(known: m, mm, um");
 }

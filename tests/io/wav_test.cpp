@@ -26,7 +26,7 @@ std::string Wav(const std::string& f) {
   GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
 Record Read(const std::string& path, const ImportOptions& o = {}) {
-  return WavFormat().read(path, o);
+  return WavFormat().open(path, o)->ReadAll();
 }
 
 // Full-scale value of a raw integer left-justified in a 32- or 64-bit word (scipy's convention).

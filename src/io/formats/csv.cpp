@@ -2,8 +2,11 @@
 // request, explicit time column checked for uniformity. Layout: data_schema/record.md#csv.
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <memory>
 
 #include "common/errors.h"
 #include "common/format.h"
@@ -543,6 +546,16 @@ void CsvParser::TakeSamples(std::vector<std::vector<double>>* out) {
   }
 }
 
+void CsvParser::ReturnSamples(std::vector<std::vector<double>>* taken) {
+  for (std::size_t k = 0; k < taken->size() && k < record_.channels.size(); ++k) {
+    std::vector<double>& c = record_.channels[k].samples;
+    std::vector<double>& t = (*taken)[k];
+    t.insert(t.end(), c.begin(), c.end());
+    c.swap(t);
+    t.clear();
+  }
+}
+
 void CsvParser::Finish() {
   if (rows_ == 0)
     throw Error(source_ + ": no data rows (" + std::to_string(line_) + " lines read)");
@@ -605,13 +618,6 @@ void CsvParser::Finish() {
 
 }  // namespace internal
 
-Record ParseCsv(std::string_view text, const std::string& source, const ImportOptions& options) {
-  internal::CsvParser p(source, options);
-  p.Feed(text);
-  p.Finish();
-  return std::move(p.record());
-}
-
 namespace {
 
 int SniffCsv(std::span<const std::uint8_t> head, std::string_view ext) {
@@ -649,14 +655,130 @@ int SniffCsv(std::span<const std::uint8_t> head, std::string_view ext) {
   return 30;
 }
 
-Record ReadCsv(const std::string& path, const ImportOptions& options) {
-  return ParseCsv(internal::ReadFile(path), path, options);
+// Line-aligned pieces of a text: a file read `piece_bytes` at a time (a line cut at the end of
+// one read is carried into the next piece), or a buffer given whole.
+class TextPieces {
+ public:
+  TextPieces(const std::string& path, std::size_t piece_bytes)
+      : in_(std::make_unique<std::ifstream>(path, std::ios::binary)), buf_(piece_bytes, '\0') {
+    if (!*in_) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+  }
+  explicit TextPieces(std::string_view text) : text_(text) {}
+
+  // The next piece, ending at a line end or at the end of the text; false after the last.
+  bool Next(std::string_view* piece) {
+    if (!in_) {
+      if (done_) return false;
+      done_ = true;
+      *piece = text_;
+      return true;
+    }
+    while (!done_) {
+      in_->read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+      const std::size_t got = static_cast<std::size_t>(in_->gcount());
+      if (!*in_) done_ = true;
+      const std::string_view read(buf_.data(), got);
+      const std::size_t last_nl = read.rfind('\n');
+      if (last_nl == std::string_view::npos) {
+        carry_.append(read);
+        continue;
+      }
+      if (carry_.empty()) {
+        *piece = read.substr(0, last_nl + 1);
+      } else {
+        joined_.assign(carry_).append(read.substr(0, last_nl + 1));
+        *piece = joined_;
+      }
+      carry_.assign(read.substr(last_nl + 1));
+      return true;
+    }
+    if (carry_.empty()) return false;
+    joined_ = std::move(carry_);
+    carry_.clear();
+    *piece = joined_;
+    return true;
+  }
+
+ private:
+  std::unique_ptr<std::ifstream> in_;
+  std::string buf_, carry_, joined_;
+  std::string_view text_;
+  bool done_ = false;
+};
+
+// CSV streams: the header once the first data row is parsed, then the samples piece by piece.
+// Everything the parser learns at the end (the time base fitted to the whole time column,
+// metadata lines between rows, the row count) completes the header in Read.
+class CsvSource final : public RecordSource {
+ public:
+  CsvSource(TextPieces pieces, const std::string& name, const ImportOptions& options)
+      : RecordSource("csv"), pieces_(std::move(pieces)), parser_(name, options) {
+    std::string_view piece;
+    while (!parser_.started() && pieces_.Next(&piece)) parser_.Feed(piece);
+    if (!parser_.started()) End();  // no data row: Finish says what the file lacks
+    parser_.TakeSamples(&pending_);
+  }
+  const Record& header() const override { return parser_.record(); }
+  bool header_final() const override { return ended_; }
+  std::optional<std::uint64_t> sample_count(std::size_t) const override {
+    return ended_ ? std::optional<std::uint64_t>(parser_.rows()) : std::nullopt;
+  }
+  bool streams() const override { return true; }
+  void Read(const SampleSink& sink) override {
+    auto deliver = [&] {
+      for (std::size_t k = 0; k < pending_.size(); ++k) sink(k, pending_[k]);
+    };
+    deliver();
+    std::string_view piece;
+    while (pieces_.Next(&piece)) {
+      parser_.Feed(piece);
+      parser_.TakeSamples(&pending_);
+      deliver();
+    }
+    End();
+    parser_.TakeSamples(&pending_);
+    deliver();
+  }
+  Record ReadAll() override {  // the parser keeps every sample: the one copy
+    parser_.ReturnSamples(&pending_);
+    std::string_view piece;
+    while (pieces_.Next(&piece)) parser_.Feed(piece);
+    End();
+    return std::move(parser_.record());
+  }
+
+ private:
+  void End() {
+    parser_.Finish();
+    ended_ = true;
+  }
+  TextPieces pieces_;
+  internal::CsvParser parser_;
+  std::vector<std::vector<double>> pending_;  // samples parsed, not yet delivered
+  bool ended_ = false;
+};
+
+// Resampling onto a uniform grid needs the whole time column and every sample: read whole.
+std::unique_ptr<RecordSource> Open(std::unique_ptr<CsvSource> source,
+                                   const ImportOptions& options) {
+  if (!options.resample) return source;
+  return WholeRecordSource(source->ReadAll(), "csv");
+}
+
+std::unique_ptr<RecordSource> OpenCsv(const std::string& path, const ImportOptions& options) {
+  return Open(std::make_unique<CsvSource>(TextPieces(path, options.piece_bytes), path, options),
+              options);
+}
+
+std::unique_ptr<RecordSource> OpenCsvBytes(std::string_view data, const std::string& name,
+                                           const ImportOptions& options) {
+  return Open(std::make_unique<CsvSource>(TextPieces(data), name, options), options);
 }
 
 }  // namespace
 
 FormatReader CsvFormat() {
-  return {"csv", {".csv", ".tsv", ".txt", ".dat"}, kCsvRateUse, SniffCsv, ReadCsv, ParseCsv};
+  return {"csv", {".csv", ".tsv", ".txt", ".dat"}, kCsvRateUse, SniffCsv, OpenCsv, OpenCsvBytes};
 }
 
 }  // namespace roughvib::io

@@ -379,19 +379,19 @@ int SniffLvm(std::span<const std::uint8_t> head, std::string_view ext) {
   return ext == ".lvm" && s.find(kEndOfHeader) != std::string_view::npos ? 40 : 0;
 }
 
-Record ReadLvm(const std::string& path, const ImportOptions& options) {
-  return ParseLvm(internal::ReadFile(path), path, options);
+std::unique_ptr<RecordSource> OpenLvmBytes(std::string_view text, const std::string& name,
+                                           const ImportOptions& options) {
+  return WholeRecordSource(LvmParser(text, name, options).Parse(), "lvm");
+}
+
+std::unique_ptr<RecordSource> OpenLvm(const std::string& path, const ImportOptions& options) {
+  return OpenLvmBytes(internal::ReadFile(path), path, options);  // the record keeps no view
 }
 
 }  // namespace
 
-Record ParseLvm(std::string_view text, const std::string& source, const ImportOptions& options) {
-  LvmParser p(text, source, options);
-  return p.Parse();
-}
-
 FormatReader LvmFormat() {
-  return {"lvm", {".lvm"}, RateUse::kUnused, SniffLvm, ReadLvm, ParseLvm};
+  return {"lvm", {".lvm"}, RateUse::kUnused, SniffLvm, OpenLvm, OpenLvmBytes};
 }
 
 }  // namespace roughvib::io

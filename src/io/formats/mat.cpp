@@ -784,6 +784,12 @@ nlohmann::json ReadMatVariables(const std::string& path, std::vector<std::string
 }
 }  // namespace mat
 
-FormatReader MatFormat() { return FormatReader{"mat", {".mat"}, kMatRateUse, &SniffMat, &ReadMat}; }
+namespace {
+std::unique_ptr<RecordSource> OpenMat(const std::string& path, const ImportOptions& options) {
+  return WholeRecordSource(ReadMat(path, options), "mat");
+}
+}  // namespace
+
+FormatReader MatFormat() { return FormatReader{"mat", {".mat"}, kMatRateUse, &SniffMat, &OpenMat}; }
 
 }  // namespace roughvib::io

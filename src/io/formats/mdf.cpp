@@ -1111,8 +1111,14 @@ int SniffMdf(std::span<const std::uint8_t> h, std::string_view ext) {
   return ext == ".mf4" || ext == ".mdf" ? 5 : 0;
 }
 
-Record ReadMdf(const std::string& path, const ImportOptions& options) {
-  return ReadRecordFromFile(File::Open(path), options);
+std::unique_ptr<RecordSource> OpenMdf(const std::string& path, const ImportOptions& options) {
+  return WholeRecordSource(ReadRecordFromFile(File::Open(path), options), "mdf");
+}
+
+std::unique_ptr<RecordSource> OpenMdfBytes(std::string_view data, const std::string& name,
+                                           const ImportOptions& options) {
+  const File f = File::FromBytes(std::vector<std::uint8_t>(data.begin(), data.end()), name);
+  return WholeRecordSource(ReadRecordFromFile(f, options), "mdf");
 }
 
 }  // namespace
@@ -1120,7 +1126,7 @@ Record ReadMdf(const std::string& path, const ImportOptions& options) {
 
 namespace roughvib::io {
 FormatReader MdfFormat() {
-  return FormatReader{
-      "mdf", {".mf4", ".mdf", ".dat"}, mdf::kRateUse, &mdf::SniffMdf, &mdf::ReadMdf};
+  return FormatReader{"mdf",         {".mf4", ".mdf", ".dat"}, mdf::kRateUse, &mdf::SniffMdf,
+                      &mdf::OpenMdf, &mdf::OpenMdfBytes};
 }
 }  // namespace roughvib::io

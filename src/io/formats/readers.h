@@ -1,5 +1,6 @@
 // The readers roughvib knows, one function per format (formats/<name>.cpp). The registry
-// (formats/registry.cpp) lists them in the order they are tried.
+// (formats/registry.cpp) lists them in the order they are tried. Readers with open_bytes (CSV,
+// LVM, UFF58, TDMS, MDF) also read bytes in memory: the fuzz targets' entry.
 #pragma once
 #include <string>
 #include <string_view>
@@ -12,12 +13,6 @@ FormatReader CsvFormat();    // formats/csv.cpp: CSV/TSV text
 FormatReader LvmFormat();    // formats/lvm.cpp: LabVIEW measurement text
 FormatReader Uff58Format();  // formats/uff58.cpp: Universal File Format dataset 58 / 58b
 FormatReader Hdf5Format();   // hdf5_record.cpp: roughvib's native record
-
-// In-memory entry points (same checks as the file readers; `source` names the input in
-// messages). Used by the fuzz targets.
-Record ParseCsv(std::string_view text, const std::string& source, const ImportOptions& options);
-Record ParseLvm(std::string_view text, const std::string& source, const ImportOptions& options);
-Record ParseUff58(std::string_view data, const std::string& source, const ImportOptions& options);
 
 // Binary formats (formats/tdms.cpp, mdf.cpp, mat.cpp, wav.cpp).
 FormatReader TdmsFormat();  // NI TDMS (".tdms")

@@ -1056,7 +1056,17 @@ std::pair<std::string, double> SampleRateProperty(const ChannelInfo& ci,
   }
   return {"", 0};
 }
-}  // namespace
+
+// The record without samples: channel k of `header` comes from file channel source_index[k] and
+// has samples[k] values.
+struct RecordPlan {
+  Record header;
+  std::vector<std::size_t> source_index;
+  std::vector<std::uint64_t> samples;
+  // Channel k is resampled onto its uniform grid from these times (s after the first stamp)
+  // when resample_times[k] is not empty (--resample with an irregular timestamp channel).
+  std::vector<std::vector<double>> resample_times;
+};
 
 RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
   const std::optional<double> given = GivenRate(options, kRateUse);
@@ -1169,6 +1179,8 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
   return plan;
 }
 
+// Streams channel k of `plan` in SI (scaled and unit-converted) in blocks of at most
+// `block_values`.
 void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k,
                    std::size_t block_values,
                    const std::function<void(std::span<const double>)>& sink) {
@@ -1194,19 +1206,29 @@ void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k,
   });
 }
 
-Record ReadRecordFromFile(const File& file, const ImportOptions& options) {
-  RecordPlan plan = PlanRecord(file, options);
-  for (std::size_t k = 0; k < plan.header.channels.size(); ++k) {
-    auto& samples = plan.header.channels[k].samples;
-    samples.reserve(plan.samples[k]);
-    StreamChannel(file, plan, k, 1 << 16, [&](std::span<const double> b) {
-      samples.insert(samples.end(), b.begin(), b.end());
-    });
+class TdmsSource final : public RecordSource {
+ public:
+  TdmsSource(File file, const ImportOptions& options)
+      : RecordSource("tdms"),
+        file_(std::move(file)),
+        plan_(PlanRecord(file_, options)),
+        block_(std::max<std::size_t>(1, options.piece_bytes / sizeof(double))) {}
+  const Record& header() const override { return plan_.header; }
+  bool header_final() const override { return true; }
+  std::optional<std::uint64_t> sample_count(std::size_t k) const override {
+    return plan_.samples.at(k);
   }
-  return std::move(plan.header);
-}
+  bool streams() const override { return true; }
+  void Read(const SampleSink& sink) override {
+    for (std::size_t k = 0; k < plan_.header.channels.size(); ++k)
+      StreamChannel(file_, plan_, k, block_, [&](std::span<const double> b) { sink(k, b); });
+  }
 
-namespace {
+ private:
+  File file_;
+  RecordPlan plan_;
+  std::size_t block_;
+};
 
 int SniffTdms(std::span<const std::uint8_t> head, std::string_view ext) {
   if (head.size() >= 4 && std::equal(head.begin(), head.begin() + 4, "TDSm")) return 100;
@@ -1214,23 +1236,35 @@ int SniffTdms(std::span<const std::uint8_t> head, std::string_view ext) {
   return ext == ".tdms" ? 5 : 0;
 }
 
-Record ReadTdmsFile(const std::string& path, const ImportOptions& options) {
+std::unique_ptr<RecordSource> OpenTdms(const std::string& path, const ImportOptions& options) {
   File f = File::Open(path);
   if (f.is_index_file())
     throw Error(path +
                 ": this is a TDMS index file (tag \"TDSh\", metadata only); read the .tdms data "
                 "file next to it instead");
-  return ReadRecordFromFile(f, options);
+  return OpenSource(std::move(f), options);
+}
+
+std::unique_ptr<RecordSource> OpenTdmsBytes(std::string_view data, const std::string& name,
+                                            const ImportOptions& options) {
+  return OpenSource(
+      File::FromBytes({reinterpret_cast<const std::uint8_t*>(data.data()), data.size()}, name),
+      options);
 }
 
 }  // namespace
+
+std::unique_ptr<RecordSource> OpenSource(File file, const ImportOptions& options) {
+  return std::make_unique<TdmsSource>(std::move(file), options);
+}
 
 }  // namespace roughvib::io::tdms
 
 namespace roughvib::io {
 
 FormatReader TdmsFormat() {
-  return FormatReader{"tdms", {".tdms"}, tdms::kRateUse, &tdms::SniffTdms, &tdms::ReadTdmsFile};
+  return FormatReader{"tdms",           {".tdms"},       tdms::kRateUse,
+                      &tdms::SniffTdms, &tdms::OpenTdms, &tdms::OpenTdmsBytes};
 }
 
 }  // namespace roughvib::io

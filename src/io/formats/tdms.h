@@ -5,7 +5,7 @@
 // scalers) with NI_Scale linear/polynomial scaling, properties of every type.
 //
 // File::Open parses only the metadata; samples are read on demand, in blocks, so a file of any
-// size is imported in bounded memory (ReadChannel with a callback).
+// size is imported in bounded memory (ReadChannel with a callback; OpenSource streams).
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -16,7 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/format.h"
+#include "io/options.h"
+#include "io/source.h"
 
 namespace roughvib::io::binary {
 class ByteSource;
@@ -135,26 +136,11 @@ class File {
 // --rate-Hz replaces every channel's time base (wf_increment, rate properties, timestamps).
 inline constexpr RateUse kRateUse = RateUse::kOverrides;
 
-// The importer behind TdmsFormat(): numeric channels on their wf_increment / wf_start_offset
-// time base, units from unit_string mapped to SI, properties into attributes.
-Record ReadRecordFromFile(const File& file, const ImportOptions& options);
-
-// Streaming import (bounded memory, for writers that store channel by channel): `header` is the
-// record ReadRecordFromFile would return but with empty `samples`; channel k of it comes from
-// file channel source_index[k] and has samples[k] values.
-struct RecordPlan {
-  Record header;
-  std::vector<std::size_t> source_index;
-  std::vector<std::uint64_t> samples;
-  // Channel k is resampled onto its uniform grid from these times (s after the first stamp)
-  // when resample_times[k] is not empty (--resample with an irregular timestamp channel).
-  std::vector<std::vector<double>> resample_times;
-};
-RecordPlan PlanRecord(const File& file, const ImportOptions& options);
-// Streams channel k of `plan` in SI (scaled and unit-converted, exactly the values
-// ReadRecordFromFile stores) in blocks of at most `block_values`.
-void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k,
-                   std::size_t block_values,
-                   const std::function<void(std::span<const double>)>& sink);
+// The source behind TdmsFormat(): numeric channels on their wf_increment / wf_start_offset time
+// base, units from unit_string mapped to SI, properties into attributes. It streams: the header
+// from the metadata, then each channel in SI (scaled and unit-converted) in pieces of
+// ImportOptions::piece_bytes, channel after channel, from the file as it is read (an irregular
+// timestamp base with --resample: each channel whole, interpolated onto its grid).
+std::unique_ptr<RecordSource> OpenSource(File file, const ImportOptions& options);
 
 }  // namespace roughvib::io::tdms

@@ -415,19 +415,19 @@ int SniffUff(std::span<const std::uint8_t> head, std::string_view ext) {
   return ext == ".uff" || ext == ".unv" ? 85 : 70;
 }
 
-Record ReadUff(const std::string& path, const ImportOptions& options) {
-  return ParseUff58(internal::ReadFile(path), path, options);
+std::unique_ptr<RecordSource> OpenUffBytes(std::string_view data, const std::string& name,
+                                           const ImportOptions& options) {
+  return WholeRecordSource(UffParser(data, name, options).Parse(), "uff58");
+}
+
+std::unique_ptr<RecordSource> OpenUff(const std::string& path, const ImportOptions& options) {
+  return OpenUffBytes(internal::ReadFile(path), path, options);  // the record keeps no view
 }
 
 }  // namespace
 
-Record ParseUff58(std::string_view data, const std::string& source, const ImportOptions& options) {
-  UffParser p(data, source, options);
-  return p.Parse();
-}
-
 FormatReader Uff58Format() {
-  return {"uff58", {".uff", ".unv", ".uf"}, RateUse::kUnused, SniffUff, ReadUff, ParseUff58};
+  return {"uff58", {".uff", ".unv", ".uf"}, RateUse::kUnused, SniffUff, OpenUff, OpenUffBytes};
 }
 
 }  // namespace roughvib::io

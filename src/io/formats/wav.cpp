@@ -180,7 +180,9 @@ FormatReader WavFormat() {
                       {".wav", ".wave", ".rf64", ".w64", ".aif", ".aiff", ".flac", ".au", ".caf"},
                       RateUse::kUnused,
                       &SniffWav,
-                      &ReadWav};
+                      [](const std::string& path, const ImportOptions& options) {
+                        return WholeRecordSource(ReadWav(path, options), "wav");
+                      }};
 }
 
 }  // namespace roughvib::io

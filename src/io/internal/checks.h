@@ -1,7 +1,10 @@
-// Gauge clipping detection, shared by CheckRecord and the streaming importer.
+// The checks every record gets, in the pieces CheckRecord (format.h) and the streaming importer
+// (import.cpp) share: channels and time bases, unknown units, gauge clipping.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -14,6 +17,13 @@ namespace roughvib::io::internal {
 // file property it came from (attribute "time_base_from"). CheckRecord and the streaming
 // importer both call it.
 void CheckTimeBase(const std::string& file, const Channel& c);
+
+// CheckRecord's first checks, on a record's channels whose samples are counted apart (a streamed
+// header): at least one channel, and each with samples (`samples[k]` for channel k), a time
+// base a record can hold (CheckTimeBase) and a finite t0_s. Throws roughvib::Error naming the
+// file and the channel.
+void CheckChannels(const Record& r, std::span<const std::uint64_t> samples,
+                   const std::string& file);
 
 // Throws roughvib::Error when `path` exists and is not a regular file (a FIFO would block the
 // read forever, a device never end). DetectFormat, ReadRecord and the streaming import call it.

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "io/format.h"
+#include "io/options.h"
 #include "io/record.h"
 #include "io/units.h"
 
@@ -28,8 +28,11 @@ class CsvParser {
   // Channels (time column excluded) with name/unit/scale set; `samples` hold what was parsed
   // since the last TakeSamples (all of it if never called).
   Record& record() { return record_; }
+  const Record& record() const { return record_; }
   // Moves the parsed samples out (streaming); channel k's samples go to out[k].
   void TakeSamples(std::vector<std::vector<double>>* out);
+  // Puts samples taken out back in front of the channels' (a whole read after a piece was taken).
+  void ReturnSamples(std::vector<std::vector<double>>* taken);
   std::size_t rows() const { return rows_; }
 
   // A `# key: value` header key that holds a quantity (or text, quantity_count 0): the record

@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.rate_Hz = 1.0;
     bool small = true;
     for (const auto& c : f.channels()) small &= c.values <= (1u << 20);
-    if (small) (void)tdms::ReadRecordFromFile(f, o);
+    if (small) (void)tdms::OpenSource(std::move(f), o)->ReadAll();
   } catch (const roughvib::Error&) {
   }
   return 0;
