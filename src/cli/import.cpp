@@ -11,6 +11,7 @@
 #include "cli/read_flags.h"
 #include "common/errors.h"
 #include "io/import.h"
+#include "io/metadata.h"
 
 namespace roughvib::cli {
 
@@ -19,8 +20,10 @@ namespace {
 struct ImportCliOptions {
   std::string file, output;
   std::vector<std::string> channels, set;
-  std::string surface;
-  std::optional<double> load_N, speed_m_s, rpm;
+  // The metadata keys' own flags (--load-N, ..., --surface), by io::MetadataKeys() index.
+  std::vector<std::optional<double>> numbers =
+      std::vector<std::optional<double>>(io::MetadataKeys().size());
+  std::vector<std::string> texts = std::vector<std::string>(io::MetadataKeys().size());
   ReadFlags read;
   bool override_metadata = false, json = false;
 };
@@ -29,13 +32,12 @@ void RunImport(const ImportCliOptions& o, const Streams& io, const std::string& 
   io::ImportSettings s = io::ImportSettingsFor(o.read);
   s.channels = o.channels;
   s.conflict = o.override_metadata ? io::MetadataConflict::kOverride : io::MetadataConflict::kError;
-  auto num = [&](const char* key, const std::optional<double>& v, const char* flag) {
-    if (v) s.metadata.push_back({key, FormatNumber(*v, 17), flag});
-  };
-  num("load_N", o.load_N, "--load-N");
-  num("speed_m_s", o.speed_m_s, "--speed-m-s");
-  num("spindle_rpm", o.rpm, "--rpm");
-  if (!o.surface.empty()) s.metadata.push_back({"surface", o.surface, "--surface"});
+  const auto keys = io::MetadataKeys();
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string key(keys[i].key), flag(keys[i].flag);
+    if (o.numbers[i]) s.metadata.push_back({key, FormatNumber(*o.numbers[i], 17), flag});
+    if (!o.texts[i].empty()) s.metadata.push_back({key, o.texts[i], flag});
+  }
   for (const std::string& kv : o.set) {
     const std::size_t eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw Error("--set " + kv + ": expected KEY=VALUE");
@@ -69,13 +71,19 @@ void SetupImport(CLI::App& app, const Streams& io) {
   sub->add_option("-o,--output", opt->output, "Record file to write (HDF5), written atomically")
       ->required();
   sub->add_option("--channel", opt->channels, "Keep only this channel (repeatable)");
-  sub->add_option("--load-N", opt->load_N, "Normal load [N]")
-      ->check(CLI::Validator(MustBePositive, "> 0"));
-  sub->add_option("--speed-m-s", opt->speed_m_s, "Sliding speed [m/s]")
-      ->check(CLI::Validator(MustBePositive, "> 0"));
-  sub->add_option("--rpm", opt->rpm, "Spindle speed [rpm]")
-      ->check(CLI::Validator(MustBePositive, "> 0"));
-  sub->add_option("--surface", opt->surface, "Surface label, e.g. SP400");
+  const auto keys = io::MetadataKeys();  // a flag for each key that has one
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const io::MetadataKey& k = keys[i];
+    if (k.flag.empty()) continue;
+    const std::string flag(k.flag), help(k.description);
+    if (!k.number) {
+      sub->add_option(flag, opt->texts[i], help);
+      continue;
+    }
+    CLI::Option* o =
+        sub->add_option(flag, opt->numbers[i], help + " [" + std::string(k.unit) + "]");
+    if (k.rule == io::MetadataRule::kPositive) o->check(CLI::Validator(MustBePositive, "> 0"));
+  }
   sub->add_option("--set", opt->set,
                   "Any metadata KEY=VALUE (gauge_range_m=50e-6, slider_mass_kg=4e-5, ...)");
   sub->add_flag("--override", opt->override_metadata,

@@ -23,6 +23,7 @@
 #include "io/internal/hdf5_id.h"
 #include "io/internal/hdf5_util.h"
 #include "io/internal/text.h"
+#include "io/metadata.h"
 #include "io/record_layout.h"  // generated: kRecordLayoutJson
 
 namespace roughvib::io {
@@ -364,31 +365,20 @@ void Hdf5RecordWriter::Finish(const Record& r) {
   AttrStr(m.file, "provenance", Provenance(m.options.command).dump(), f);
   AttrStr(m.file, "attributes", r.attributes.dump(), f);
   AttrStr(m.file, "warnings", nlohmann::json(r.warnings).dump(), f);
-  Id meta = Group(m.file, "metadata", f);
-  Id op = Group(meta, "operating_point", f);
-  if (r.operating_point.load_N) ScalarDouble(op, "load_N", *r.operating_point.load_N, "N", f);
-  if (r.operating_point.speed_m_s)
-    ScalarDouble(op, "speed_m_s", *r.operating_point.speed_m_s, "m/s", f);
-  if (r.operating_point.spindle_rpm)
-    ScalarDouble(op, "spindle_rpm", *r.operating_point.spindle_rpm, "rpm", f);
-  if (!r.operating_point.rpm_channel.empty())
-    ScalarString(op, "rpm_channel", r.operating_point.rpm_channel, f);
-  if (!r.surface.empty()) ScalarString(meta, "surface", r.surface, f);
-  Id slider = Group(meta, "slider", f);
-  if (r.slider.mass_kg) ScalarDouble(slider, "mass_kg", *r.slider.mass_kg, "kg", f);
-  if (r.slider.width_m) ScalarDouble(slider, "width_m", *r.slider.width_m, "m", f);
-  if (r.slider.height_m) ScalarDouble(slider, "height_m", *r.slider.height_m, "m", f);
-  Id gauge = Group(meta, "gauge", f);
-  if (!r.gauge.model.empty()) ScalarString(gauge, "model", r.gauge.model, f);
-  if (r.gauge.range_m) ScalarDouble(gauge, "range_m", *r.gauge.range_m, "m", f);
-  if (r.gauge.resolution_m) ScalarDouble(gauge, "resolution_m", *r.gauge.resolution_m, "m", f);
-  if (r.gauge.bandwidth_Hz) ScalarDouble(gauge, "bandwidth_Hz", *r.gauge.bandwidth_Hz, "Hz", f);
-  if (r.gauge.sensitivity_V_per_m)
-    ScalarDouble(gauge, "sensitivity_V_per_m", *r.gauge.sensitivity_V_per_m, "V/m", f);
-  gauge = Id();
-  slider = Id();
-  op = Id();
-  meta = Id();
+  {
+    Id meta = Group(m.file, "metadata", f);
+    std::map<std::string_view, Id> groups;  // /metadata/<group>, each present, empty or not
+    for (const char* g : {"operating_point", "slider", "gauge"}) groups[g] = Group(meta, g, f);
+    for (const MetadataKey& k : MetadataKeys()) {
+      const hid_t at = k.group.empty() ? hid_t(meta) : hid_t(groups.at(k.group));
+      const std::string field(k.field);
+      const nlohmann::json v = MetadataValue(k, r);  // null: absent, no dataset
+      if (v.is_number())
+        ScalarDouble(at, field.c_str(), v.get<double>(), std::string(k.unit).c_str(), f);
+      else if (v.is_string())
+        ScalarString(at, field.c_str(), v.get<std::string>(), f);
+    }
+  }
   m.chans.clear();
   m.channels = Id();
   CheckErr(H5Fflush(m.file, H5F_SCOPE_GLOBAL), f, "cannot flush");
@@ -491,19 +481,14 @@ Record ReadHdf5Record(const std::string& path) {
     }
     r.channels.push_back(std::move(c));
   }
-  r.operating_point.load_N = DatasetNumber(file, "/metadata/operating_point/load_N");
-  r.operating_point.speed_m_s = DatasetNumber(file, "/metadata/operating_point/speed_m_s");
-  r.operating_point.spindle_rpm = DatasetNumber(file, "/metadata/operating_point/spindle_rpm");
-  r.operating_point.rpm_channel = DatasetString(file, "/metadata/operating_point/rpm_channel");
-  r.surface = DatasetString(file, "/metadata/surface");
-  r.slider.mass_kg = DatasetNumber(file, "/metadata/slider/mass_kg");
-  r.slider.width_m = DatasetNumber(file, "/metadata/slider/width_m");
-  r.slider.height_m = DatasetNumber(file, "/metadata/slider/height_m");
-  r.gauge.model = DatasetString(file, "/metadata/gauge/model");
-  r.gauge.range_m = DatasetNumber(file, "/metadata/gauge/range_m");
-  r.gauge.resolution_m = DatasetNumber(file, "/metadata/gauge/resolution_m");
-  r.gauge.bandwidth_Hz = DatasetNumber(file, "/metadata/gauge/bandwidth_Hz");
-  r.gauge.sensitivity_V_per_m = DatasetNumber(file, "/metadata/gauge/sensitivity_V_per_m");
+  for (const MetadataKey& k : MetadataKeys()) {
+    const std::string at =
+        "/metadata/" + (k.group.empty() ? "" : std::string(k.group) + "/") + std::string(k.field);
+    if (k.number)
+      *k.number(r) = DatasetNumber(file, at);
+    else
+      *k.text(r) = DatasetString(file, at);
+  }
   return r;
 }
 

@@ -11,36 +11,148 @@ namespace roughvib::io {
 
 namespace {
 
-struct NumericKey {
-  const char* key;
-  std::optional<double>& (*field)(Record&);
-};
-struct TextKey {
-  const char* key;
-  std::string& (*field)(Record&);
-};
+using R = Record;
+using Rule = MetadataRule;
 
-const NumericKey kNumeric[] = {
-    {"load_N", [](Record& r) -> std::optional<double>& { return r.operating_point.load_N; }},
-    {"speed_m_s", [](Record& r) -> std::optional<double>& { return r.operating_point.speed_m_s; }},
-    {"spindle_rpm",
-     [](Record& r) -> std::optional<double>& { return r.operating_point.spindle_rpm; }},
-    {"slider_mass_kg", [](Record& r) -> std::optional<double>& { return r.slider.mass_kg; }},
-    {"slider_width_m", [](Record& r) -> std::optional<double>& { return r.slider.width_m; }},
-    {"slider_height_m", [](Record& r) -> std::optional<double>& { return r.slider.height_m; }},
-    {"gauge_range_m", [](Record& r) -> std::optional<double>& { return r.gauge.range_m; }},
-    {"gauge_resolution_m",
-     [](Record& r) -> std::optional<double>& { return r.gauge.resolution_m; }},
-    {"gauge_bandwidth_Hz",
-     [](Record& r) -> std::optional<double>& { return r.gauge.bandwidth_Hz; }},
-    {"gauge_sensitivity_V_per_m",
-     [](Record& r) -> std::optional<double>& { return r.gauge.sensitivity_V_per_m; }},
-};
-const TextKey kText[] = {
-    {"rpm_channel", [](Record& r) -> std::string& { return r.operating_point.rpm_channel; }},
-    {"surface", [](Record& r) -> std::string& { return r.surface; }},
-    {"gauge_model", [](Record& r) -> std::string& { return r.gauge.model; }},
-};
+// The one table of record metadata keys (metadata.h says what each column drives).
+const std::vector<MetadataKey>& Keys() {
+  static const std::vector<MetadataKey> keys = {
+      {"load_N",
+       "N",
+       "operating_point",
+       "load_N",
+       Rule::kPositive,
+       "--load-N",
+       "Normal load",
+       {"load", "normal_load"},
+       false,
+       [](R& r) { return &r.operating_point.load_N; }},
+      {"speed_m_s",
+       "m/s",
+       "operating_point",
+       "speed_m_s",
+       Rule::kPositive,
+       "--speed-m-s",
+       "Sliding speed",
+       {"speed", "sliding_speed"},
+       false,
+       [](R& r) { return &r.operating_point.speed_m_s; }},
+      {"spindle_rpm",
+       "rpm",
+       "operating_point",
+       "spindle_rpm",
+       Rule::kPositive,
+       "--rpm",
+       "Spindle speed",
+       {"rpm", "spindle_speed", "shaft_speed"},
+       true,
+       [](R& r) { return &r.operating_point.spindle_rpm; }},
+      {"rpm_channel",
+       "",
+       "operating_point",
+       "rpm_channel",
+       Rule::kText,
+       "",
+       "Name of the tachometer channel (a spindle speed that varies: a run-up)",
+       {},
+       false,
+       nullptr,
+       [](R& r) { return &r.operating_point.rpm_channel; }},
+      {"surface",
+       "",
+       "",
+       "surface",
+       Rule::kText,
+       "--surface",
+       "Surface label, e.g. SP400",
+       {},
+       false,
+       nullptr,
+       [](R& r) { return &r.surface; }},
+      {"slider_mass_kg",
+       "kg",
+       "slider",
+       "mass_kg",
+       Rule::kPositive,
+       "",
+       "Slider mass",
+       {"slider_mass"},
+       false,
+       [](R& r) { return &r.slider.mass_kg; }},
+      {"slider_width_m",
+       "m",
+       "slider",
+       "width_m",
+       Rule::kPositive,
+       "",
+       "Slider width",
+       {"slider_width"},
+       false,
+       [](R& r) { return &r.slider.width_m; }},
+      {"slider_height_m",
+       "m",
+       "slider",
+       "height_m",
+       Rule::kPositive,
+       "",
+       "Slider height",
+       {"slider_height"},
+       false,
+       [](R& r) { return &r.slider.height_m; }},
+      {"gauge_model",
+       "",
+       "gauge",
+       "model",
+       Rule::kText,
+       "",
+       "Gauge model, e.g. ADE 3046",
+       {},
+       false,
+       nullptr,
+       [](R& r) { return &r.gauge.model; }},
+      {"gauge_range_m",
+       "m",
+       "gauge",
+       "range_m",
+       Rule::kPositive,
+       "",
+       "Gauge range, +- full scale (length channels pinned there are clipping)",
+       {"gauge_range"},
+       false,
+       [](R& r) { return &r.gauge.range_m; }},
+      {"gauge_resolution_m",
+       "m",
+       "gauge",
+       "resolution_m",
+       Rule::kPositive,
+       "",
+       "Gauge resolution",
+       {"gauge_resolution"},
+       false,
+       [](R& r) { return &r.gauge.resolution_m; }},
+      {"gauge_bandwidth_Hz",
+       "Hz",
+       "gauge",
+       "bandwidth_Hz",
+       Rule::kPositive,
+       "",
+       "Gauge bandwidth",
+       {"gauge_bandwidth"},
+       false,
+       [](R& r) { return &r.gauge.bandwidth_Hz; }},
+      {"gauge_sensitivity_V_per_m",
+       "V/m",
+       "gauge",
+       "sensitivity_V_per_m",
+       Rule::kNonzero,
+       "",
+       "Gauge sensitivity (signed: its polarity)",
+       {},
+       false,
+       [](R& r) { return &r.gauge.sensitivity_V_per_m; }},
+  };
+  return keys;
+}
 
 [[noreturn]] void Conflict(const std::string& where, std::string_view key, const std::string& old_v,
                            const std::string& new_v) {
@@ -55,14 +167,22 @@ void NoteOverride(Record& r, std::string_view key, nlohmann::json old_v, const s
 
 }  // namespace
 
-const std::vector<std::string>& MetadataKeys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k;
-    for (const auto& n : kNumeric) k.push_back(n.key);
-    for (const auto& t : kText) k.push_back(t.key);
-    return k;
-  }();
-  return keys;
+std::span<const MetadataKey> MetadataKeys() { return Keys(); }
+
+const MetadataKey* FindMetadataKey(std::string_view key) {
+  for (const MetadataKey& k : Keys())
+    if (k.key == key) return &k;
+  return nullptr;
+}
+
+nlohmann::json MetadataValue(const MetadataKey& k, const Record& record) {
+  Record& r = const_cast<Record&>(record);  // read only: the accessors serve both ways
+  if (k.number) {
+    const std::optional<double>& v = *k.number(r);
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  }
+  const std::string& t = *k.text(r);
+  return t.empty() ? nlohmann::json(nullptr) : nlohmann::json(t);
 }
 
 void SetMetadata(Record& record, std::string_view raw_key, std::string_view raw_value,
@@ -72,19 +192,16 @@ void SetMetadata(Record& record, std::string_view raw_key, std::string_view raw_
   const std::string key_text = internal::ToUtf8(raw_key), value_text = internal::ToUtf8(raw_value);
   const std::string_view key = key_text;
   std::string_view value = internal::Trim(value_text);
-  for (const auto& n : kNumeric) {
-    if (key != n.key) continue;
+  if (const MetadataKey* k = FindMetadataKey(key); k && k->number) {
     double v = 0;
     if (!internal::ParseDouble(value, false, &v) || !std::isfinite(v))
       throw Error(where + ": " + std::string(key) + " = \"" + std::string(value) +
                   "\" is not a finite number");
-    // Every numeric operating-point, slider and gauge value is a positive quantity (the
-    // campaign manifest's rule, Above(0)), except a sensitivity, which carries a polarity.
-    const bool signed_ok = key == "gauge_sensitivity_V_per_m";
+    const bool signed_ok = k->rule == MetadataRule::kNonzero;
     if (signed_ok ? v == 0 : !(v > 0))
       throw Error(where + ": " + std::string(key) + " = " + FormatShortest(v) + ": must be " +
                   (signed_ok ? "nonzero" : "> 0"));
-    std::optional<double>& f = n.field(record);
+    std::optional<double>& f = *k->number(record);
     if (f && *f != v) {
       if (conflict == MetadataConflict::kError)
         Conflict(where, key, FormatShortest(*f), FormatShortest(v));
@@ -92,10 +209,8 @@ void SetMetadata(Record& record, std::string_view raw_key, std::string_view raw_
     }
     f = v;
     return;
-  }
-  for (const auto& t : kText) {
-    if (key != t.key) continue;
-    std::string& f = t.field(record);
+  } else if (k) {
+    std::string& f = *k->text(record);
     const std::string v = internal::ToUtf8(value);
     if (!f.empty() && f != v) {
       if (conflict == MetadataConflict::kError)
@@ -121,33 +236,40 @@ void SetMetadata(Record& record, std::string_view raw_key, std::string_view raw_
 
 nlohmann::json MetadataJson(const Record& r) {
   nlohmann::json j = nlohmann::json::object();
-  auto put = [](nlohmann::json& o, const char* k, const std::optional<double>& v) {
-    if (v) o[k] = *v;
-  };
-  nlohmann::json op = nlohmann::json::object();
-  put(op, "load_N", r.operating_point.load_N);
-  put(op, "speed_m_s", r.operating_point.speed_m_s);
-  put(op, "spindle_rpm", r.operating_point.spindle_rpm);
-  if (!r.operating_point.rpm_channel.empty()) op["rpm_channel"] = r.operating_point.rpm_channel;
-  j["operating_point"] = op;
-  if (!r.surface.empty()) j["surface"] = r.surface;
-  nlohmann::json slider = nlohmann::json::object();
-  put(slider, "mass_kg", r.slider.mass_kg);
-  put(slider, "width_m", r.slider.width_m);
-  put(slider, "height_m", r.slider.height_m);
-  j["slider"] = slider;
-  nlohmann::json gauge = nlohmann::json::object();
-  if (!r.gauge.model.empty()) gauge["model"] = r.gauge.model;
-  put(gauge, "range_m", r.gauge.range_m);
-  put(gauge, "resolution_m", r.gauge.resolution_m);
-  put(gauge, "bandwidth_Hz", r.gauge.bandwidth_Hz);
-  put(gauge, "sensitivity_V_per_m", r.gauge.sensitivity_V_per_m);
-  j["gauge"] = gauge;
+  for (const char* group : {"operating_point", "slider", "gauge"})
+    j[group] = nlohmann::json::object();
+  for (const MetadataKey& k : Keys()) {
+    nlohmann::json v = MetadataValue(k, r);
+    if (v.is_null()) continue;
+    (k.group.empty() ? j : j[std::string(k.group)])[std::string(k.field)] = std::move(v);
+  }
   j["source_file"] = r.source_file;
   j["source_format"] = r.source_format;
   j["attributes"] = r.attributes;
   j["warnings"] = r.warnings;
   return j;
+}
+
+std::string MetadataKeysMarkdown() {
+  std::string md =
+      "| key | unit | sets | rule | flag | description | also spelled in text headers |\n"
+      "| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const MetadataKey& k : Keys()) {
+    std::string aliases;
+    for (std::string_view a : k.aliases)
+      aliases += (aliases.empty() ? "`" : ", `") + std::string(a) + "`";
+    if (k.aliases_imply_unit && !aliases.empty())
+      aliases += " (a bare number: " + std::string(k.unit) + ")";
+    const std::string sets =
+        (k.group.empty() ? "" : std::string(k.group) + ".") + std::string(k.field);
+    const char* rule = k.rule == MetadataRule::kPositive  ? "> 0"
+                       : k.rule == MetadataRule::kNonzero ? "!= 0"
+                                                          : "text";
+    md += "| `" + std::string(k.key) + "` | " + std::string(k.unit) + " | " + sets + " | " + rule +
+          " | " + (k.flag.empty() ? std::string() : "`" + std::string(k.flag) + "`") + " | " +
+          std::string(k.description) + " | " + aliases + " |\n";
+  }
+  return md;
 }
 
 }  // namespace roughvib::io

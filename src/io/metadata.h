@@ -1,5 +1,13 @@
-// Record metadata by key, as files (`# load_N: 0.45`) and the CLI (`--load-N 0.45`) give it.
+// Record metadata by key, as files (`# load_N: 0.45`) and the CLI (`--load-N 0.45`) give it. One
+// table of keys (MetadataKeys) says each key's unit, where it sets the record and what it means;
+// it drives SetMetadata, MetadataJson, the record file's /metadata group (hdf5_record.cpp),
+// the CSV header keys, binary files' properties (formats/binary_common.h), `roughvib import`'s
+// flags and the table in data_schema/record.md. To add a key: add a field to the record
+// (record.h), a row to kKeys in metadata.cpp, its object to data_schema/record.layout.json, and
+// regenerate the docs table (MetadataKeysMarkdown).
 #pragma once
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,20 +18,48 @@
 
 namespace roughvib::io {
 
+// What a key's value must be.
+enum class MetadataRule {
+  kPositive,  // a finite number > 0 (the campaign manifest's rule, Above(0))
+  kNonzero,   // a finite number != 0 (a sensitivity carries a polarity)
+  kText,      // any text (valid UTF-8 after repair)
+};
+
+struct MetadataKey {
+  std::string_view key;    // as files, --set KEY=VALUE and JSON properties spell it: "load_N"
+  std::string_view unit;   // of the value ("N", "rpm"; "V/m" is not in the unit table); "" text
+  std::string_view group;  // the record's part: "operating_point", "slider", "gauge"; "" = top
+  std::string_view field;  // its name in that part, in MetadataJson and /metadata/<group>/
+  MetadataRule rule;
+  std::string_view flag;         // `roughvib import`'s own flag; "" = --set KEY=VALUE only
+  std::string_view description;  // the flag's help (with " [unit]") and the docs' text
+  // Looser spellings a text header may use (`# Load [N]: 0.5`); with aliases_imply_unit a bare
+  // number under one of them is in `unit` (`# rpm: 3600`), else it needs its unit.
+  std::vector<std::string_view> aliases;
+  bool aliases_imply_unit = false;
+  // The record's field: `number` for numeric keys, `text` for kText.
+  std::optional<double>* (*number)(Record&) = nullptr;
+  std::string* (*text)(Record&) = nullptr;
+};
+
+// Every key of the canonical record, in record order (anything else lands in record.attributes);
+// data_schema/record.md shows them as MetadataKeysMarkdown writes them.
+std::span<const MetadataKey> MetadataKeys();
+// The key named `key` (exact spelling), or nullptr.
+const MetadataKey* FindMetadataKey(std::string_view key);
+
+// The value of `k` in `record` as JSON (a number or a string), or null when it is not set.
+nlohmann::json MetadataValue(const MetadataKey& k, const Record& record);
+
 // What happens when a key already holds a different value.
 enum class MetadataConflict {
   kError,     // throw roughvib::Error naming both sources and values (the default)
   kOverride,  // the new value wins; the replaced one is kept in attributes["overridden"]
 };
 
-// Keys of the canonical record (anything else lands in record.attributes):
-//   load_N, speed_m_s, spindle_rpm, rpm_channel, surface, slider_mass_kg, slider_width_m,
-//   slider_height_m, gauge_model, gauge_range_m, gauge_resolution_m, gauge_bandwidth_Hz,
-//   gauge_sensitivity_V_per_m.
-const std::vector<std::string>& MetadataKeys();
-
 // Sets `key` from text. `where` names the source ("run.csv:3", "--load-N"). Numeric keys must
-// parse completely as finite numbers; a value already set to something different is a conflict.
+// parse completely as finite numbers and follow their MetadataRule; a value already set to
+// something different is a conflict. Other keys become record.attributes (numbers stay numbers).
 // Throws roughvib::Error naming where, key and value.
 void SetMetadata(Record& record, std::string_view key, std::string_view value,
                  const std::string& where, MetadataConflict conflict = MetadataConflict::kError);
@@ -31,5 +67,8 @@ void SetMetadata(Record& record, std::string_view key, std::string_view value,
 // {"operating_point": {...}, "surface", "slider": {...}, "gauge": {...}, "source_file",
 //  "attributes": {...}, "warnings": [...]}: absent optionals are left out.
 nlohmann::json MetadataJson(const Record& record);
+
+// The keys as the Markdown table of data_schema/record.md ("Metadata keys").
+std::string MetadataKeysMarkdown();
 
 }  // namespace roughvib::io

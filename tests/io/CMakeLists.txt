@@ -1,4 +1,4 @@
-roughvib_gtest(io_tests format_test.cpp options_test.cpp record_test.cpp csv_test.cpp lvm_test.cpp uff58_test.cpp units_test.cpp hdf5_record_test.cpp
+roughvib_gtest(io_tests format_test.cpp options_test.cpp metadata_test.cpp record_test.cpp csv_test.cpp lvm_test.cpp uff58_test.cpp units_test.cpp hdf5_record_test.cpp
   fuzz_regression_test.cpp)
 target_link_libraries(io_tests PRIVATE roughvib_io)
 # hdf5_record_test.cpp calls io/internal/hdf5_util.h (libhdf5 types in its declarations).

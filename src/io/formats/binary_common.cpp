@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <optional>
 
+#include "io/metadata.h"
+
 namespace roughvib::io::binary {
 
 void Fail(const std::string& name, std::uint64_t offset, const std::string& message) {
@@ -117,19 +119,12 @@ void ApplyRecordMetadata(const nlohmann::json& p, const std::string& where, Reco
       throw Error(where + ": property " + key + " = " + it->dump() + " is not a string");
     dst = it->get<std::string>();
   };
-  num("load_N", r.operating_point.load_N);
-  num("speed_m_s", r.operating_point.speed_m_s);
-  num("spindle_rpm", r.operating_point.spindle_rpm);
-  str("rpm_channel", r.operating_point.rpm_channel);
-  str("surface", r.surface);
-  num("slider_mass_kg", r.slider.mass_kg);
-  num("slider_width_m", r.slider.width_m);
-  num("slider_height_m", r.slider.height_m);
-  str("gauge_model", r.gauge.model);
-  num("gauge_range_m", r.gauge.range_m);
-  num("gauge_resolution_m", r.gauge.resolution_m);
-  num("gauge_bandwidth_Hz", r.gauge.bandwidth_Hz);
-  num("gauge_sensitivity_V_per_m", r.gauge.sensitivity_V_per_m);
+  for (const MetadataKey& k : MetadataKeys()) {
+    if (k.number)
+      num(std::string(k.key).c_str(), *k.number(r));
+    else
+      str(std::string(k.key).c_str(), *k.text(r));
+  }
 }
 
 std::string UnixTimeToIso(std::int64_t seconds, double fraction_s) {

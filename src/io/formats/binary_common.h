@@ -111,11 +111,9 @@ class Cursor {
 std::string Lower(std::string_view s);
 using internal::SanitizeUtf8;  // io/internal/text.h
 
-// Copies metadata that a file names with the record's own field names (load_N, speed_m_s,
-// spindle_rpm, rpm_channel, surface, slider_mass_kg, slider_width_m, slider_height_m, gauge_model,
-// gauge_range_m, gauge_resolution_m, gauge_bandwidth_Hz, gauge_sensitivity_V_per_m) from a JSON
-// object of properties into `record`. Other keys are left alone; a key with the wrong JSON type
-// is an error naming `where`, the key and the value.
+// Copies metadata that a file names with the record's own keys (io::MetadataKeys(), metadata.h)
+// from a JSON object of properties into `record`, as stored (no MetadataRule check). Other keys are
+// left alone; a key with the wrong JSON type is an error naming `where`, the key and the value.
 void ApplyRecordMetadata(const nlohmann::json& properties, const std::string& where,
                          Record& record);
 

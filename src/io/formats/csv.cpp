@@ -82,75 +82,41 @@ std::string KeyForm(std::string_view s) {  // lower case, blanks as '_'
   return out;
 }
 
-using Q = Quantity;
-// Header keys with a quantity: the record's key and unit, the spellings it is found under
-// (compared in KeyForm), and the unit a bare number takes (only where the key implies one).
-const CsvParser::HeaderKey kSpindle{"spindle_rpm",
-                                    "rpm",
-                                    {Q::kRotationSpeed},
-                                    1,
-                                    "rpm",
-                                    "--rpm",
-                                    {"rpm", "spindle_speed", "shaft_speed"}};
-const CsvParser::HeaderKey kHeaderKeys[] = {
-    {"load_N", "N", {Q::kForce}, 1, "", "--load-N", {"load", "normal_load"}},
-    // a speed in a per-time unit (rpm, Hz) is the spindle's
-    {"speed_m_s",
-     "m/s",
-     {Q::kVelocity, Q::kRotationSpeed},
-     2,
-     "",
-     "--speed-m-s",
-     {"speed", "sliding_speed"},
-     false,
-     &kSpindle},
-    kSpindle,
-    {"slider_mass_kg", "kg", {Q::kMass}, 1, "", "--set slider_mass_kg=", {"slider_mass"}},
-    {"slider_width_m", "m", {Q::kDisplacement}, 1, "", "--set slider_width_m=", {"slider_width"}},
-    {"slider_height_m",
-     "m",
-     {Q::kDisplacement},
-     1,
-     "",
-     "--set slider_height_m=",
-     {"slider_height"}},
-    {"gauge_range_m", "m", {Q::kDisplacement}, 1, "", "--set gauge_range_m=", {"gauge_range"}},
-    {"gauge_resolution_m",
-     "m",
-     {Q::kDisplacement},
-     1,
-     "",
-     "--set gauge_resolution_m=",
-     {"gauge_resolution"}},
-    {"gauge_bandwidth_Hz",
-     "Hz",
-     {Q::kRotationSpeed},
-     1,
-     "",
-     "--set gauge_bandwidth_Hz=",
-     {"gauge_bandwidth"}},
-    {"rate_Hz",
-     "Hz",
-     {Q::kRotationSpeed},
-     1,
-     "Hz",
-     "--rate-Hz (campaign key \"rate_Hz\")",
-     {},
-     true},  // spelled as io/internal/time_names.h lists (FindHeaderKey)
-    {"dt_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {}, true},
-    {"t0_s",
-     "s",
-     {Q::kTime},
-     1,
-     "s",
-     "--rate-Hz (campaign key \"rate_Hz\")",
-     {"t0", "start_time"},
-     true},
-    // text keys
-    {"surface", "", {}, 0, "", "--surface", {}},
-    {"rpm_channel", "", {}, 0, "", "--set rpm_channel=", {}},
-    {"gauge_model", "", {}, 0, "", "--set gauge_model=", {}},
-};
+// The header keys: every record metadata key whose value has a quantity in the unit table, or is
+// text (MetadataKeys; gauge_sensitivity_V_per_m's V/m is neither: it goes to SetMetadata as
+// written), then the time-base keys, spelled as io/internal/time_names.h lists (FindHeaderKey).
+const std::vector<CsvParser::HeaderKey>& HeaderKeys() {
+  static const std::vector<CsvParser::HeaderKey> keys = [] {
+    std::vector<CsvParser::HeaderKey> v;
+    for (const MetadataKey& m : MetadataKeys()) {
+      CsvParser::HeaderKey k;
+      k.key = m.key;
+      k.unit = m.unit;
+      if (m.number) {
+        const auto q = QuantityOf(m.unit);
+        if (!q) continue;
+        k.quantities = {*q};
+      }
+      if (m.aliases_imply_unit) k.default_unit = m.unit;
+      k.flag = m.flag.empty() ? "--set " + std::string(m.key) + "=" : std::string(m.flag);
+      for (std::string_view alias : m.aliases) k.aliases.emplace_back(alias);
+      v.push_back(std::move(k));
+    }
+    const std::string rate_flag = "--rate-Hz (campaign key \"rate_Hz\")";
+    v.push_back({"rate_Hz", "Hz", {Quantity::kRotationSpeed}, "Hz", rate_flag, {}, true});
+    v.push_back({"dt_s", "s", {Quantity::kTime}, "s", rate_flag, {}, true});
+    v.push_back({"t0_s", "s", {Quantity::kTime}, "s", rate_flag, {"t0", "start_time"}, true});
+    // A speed in a per-time unit (rpm, Hz) is the spindle's.
+    for (auto& k : v)
+      if (k.key == "speed_m_s") {
+        k.quantities.push_back(Quantity::kRotationSpeed);
+        for (const auto& o : v)
+          if (o.key == "spindle_rpm") k.other = &o;
+      }
+    return v;
+  }();
+  return keys;
+}
 
 }  // namespace
 
@@ -161,7 +127,7 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
   *found = nullptr;
   unit->clear();
   const std::string form = KeyForm(key);
-  for (const HeaderKey& k : kHeaderKeys)
+  for (const HeaderKey& k : HeaderKeys())
     if (form == KeyForm(k.key)) {
       *found = &k;
       *unit = k.unit;
@@ -170,10 +136,9 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
   std::string name;
   SplitNameUnit(key, &name, unit);
   const std::string name_form = KeyForm(name);
-  for (const HeaderKey& k : kHeaderKeys) {
+  for (const HeaderKey& k : HeaderKeys()) {
     // The time-base keys go by the one list of sample-rate and interval names.
-    const bool rate = std::string_view(k.key) == "rate_Hz",
-               interval = std::string_view(k.key) == "dt_s";
+    const bool rate = k.key == "rate_Hz", interval = k.key == "dt_s";
     if (rate || interval) {
       auto named = [&](std::string_view n) {
         return rate ? IsSampleRateName(n) : IsSampleIntervalName(n);
@@ -185,8 +150,8 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
       }
       continue;
     }
-    for (const char* alias : k.aliases)
-      if (alias && (name_form == alias || (unit->empty() && form == alias))) {
+    for (const std::string& alias : k.aliases)
+      if (name_form == alias || (unit->empty() && form == alias)) {
         *found = &k;
         if (form == alias) unit->clear();
         return false;
@@ -275,7 +240,7 @@ void CsvParser::Comment(std::string_view line) {
     SetMetadata(record_, key, value, where);  // a record key or a free-form attribute
     return;
   }
-  if (hk->quantity_count == 0) {  // a text key ("Surface: SP400")
+  if (hk->quantities.empty()) {  // a text key ("Surface: SP400")
     SetMetadata(record_, hk->key, value, where);
     return;
   }
@@ -302,15 +267,15 @@ void CsvParser::Comment(std::string_view line) {
     const auto si = unit.empty() ? std::nullopt : ToSi(unit);
     const HeaderKey* target = nullptr;
     if (si)
-      for (int q = 0; q < hk->quantity_count; ++q)
-        if (si->quantity == hk->quantity[q]) target = q == 0 ? hk : hk->other;
+      for (std::size_t q = 0; q < hk->quantities.size(); ++q)
+        if (si->quantity == hk->quantities[q]) target = q == 0 ? hk : hk->other;
     if (unit.empty()) {
       why = "no unit: write it after the number, e.g. \"" + ToUtf8(value) + " " + hk->unit + "\"";
     } else if (!si) {
       why = "unit \"" + ToUtf8(unit) + "\" is not in the unit table";
     } else if (!target) {
       why = "\"" + ToUtf8(unit) + "\" is a unit of " + std::string(QuantityName(si->quantity)) +
-            ", not of " + std::string(QuantityName(hk->quantity[0]));
+            ", not of " + std::string(QuantityName(hk->quantities[0]));
     } else {
       // In the key's own unit (load_N in N, spindle_rpm in rpm): the value as written when the
       // units agree, else through SI (one rounding each way).
@@ -335,7 +300,7 @@ void CsvParser::SetHeaderValue(const HeaderKey& k, double v, const std::string& 
     SetMetadata(record_, k.key, FormatShortest(v), where);
     return;
   }
-  const std::string key(k.key);
+  const std::string& key = k.key;
   if (!(key == "t0_s" || v > 0))
     throw Error(where + ": " + key + " = " + FormatShortest(v) + ": expected a finite number > 0");
   if (record_.attributes.contains(key) && record_.attributes[key].get<double>() != v)

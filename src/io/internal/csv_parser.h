@@ -35,19 +35,17 @@ class CsvParser {
   void ReturnSamples(std::vector<std::vector<double>>* taken);
   std::size_t rows() const { return rows_; }
 
-  // A `# key: value` header key that holds a quantity (or text, quantity_count 0): the record
-  // key and its unit, the quantities a value's unit may measure (the second one, when given,
-  // redirects to `other`: a speed in rpm is the spindle's), the unit a bare number takes ("" =
-  // a bare number is ambiguous), the flag that gives it, and its looser spellings (KeyForm).
+  // A `# key: value` header key: a record metadata key (io/metadata.h: its unit, its looser
+  // spellings) or a time-base key (rate_Hz, dt_s, t0_s). `quantities`: what a value's unit may
+  // measure (the second, when given, redirects to `other`: a speed in rpm is the spindle's);
+  // none for a text key. `default_unit`: the unit of a bare number under a looser spelling ("" =
+  // ambiguous). `flag`: how the user gives it instead.
   struct HeaderKey {
-    const char* key;
-    const char* unit;
-    Quantity quantity[2];
-    int quantity_count;
-    const char* default_unit;
-    const char* flag;
-    const char* aliases[5];
-    bool time_base = false;  // rate_Hz, dt_s, t0_s: kept in record.attributes for Finish
+    std::string key, unit;
+    std::vector<Quantity> quantities;
+    std::string default_unit, flag;
+    std::vector<std::string> aliases;  // compared in KeyForm
+    bool time_base = false;            // rate_Hz, dt_s, t0_s: kept in record.attributes for Finish
     const HeaderKey* other = nullptr;
   };
 

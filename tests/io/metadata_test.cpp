@@ -1,0 +1,134 @@
+// The one table of record metadata keys (io/metadata.h) and what it drives: SetMetadata and its
+// rules, MetadataJson, the record file's /metadata group and its layout, the CSV header keys, and
+// the table in data_schema/record.md.
+#include "io/metadata.h"
+
+#include <fstream>
+#include <iterator>
+#include <set>
+
+#include "io/formats/readers.h"
+#include "io/hdf5_record.h"
+#include "test_util.h"
+
+namespace roughvib::io {
+namespace {
+
+using test::ExpectError;
+
+// A value of the key's kind: 2 (in its unit) or "SP400".
+std::string SampleValue(const MetadataKey& k) { return k.number ? "2" : "SP400"; }
+
+TEST(MetadataKeys, EachKeyOnceWithOneRecordField) {
+  std::set<std::string_view> keys;
+  std::set<std::string> fields;
+  for (const MetadataKey& k : MetadataKeys()) {
+    EXPECT_TRUE(keys.insert(k.key).second) << k.key;
+    EXPECT_TRUE(fields.insert(std::string(k.group) + "/" + std::string(k.field)).second) << k.key;
+    EXPECT_NE(k.number == nullptr, k.text == nullptr) << k.key;  // one accessor
+    EXPECT_EQ(k.text != nullptr, k.rule == MetadataRule::kText) << k.key;
+    EXPECT_EQ(k.unit.empty(), k.text != nullptr) << k.key;
+    EXPECT_FALSE(k.description.empty()) << k.key;
+    EXPECT_EQ(FindMetadataKey(k.key), &k);
+  }
+  EXPECT_EQ(keys.size(), 13u);
+  EXPECT_EQ(FindMetadataKey("Load_N"), nullptr);  // exact spelling only
+}
+
+// Every key through SetMetadata, MetadataJson and a record file written and read back: the table
+// is the only list they use.
+TEST(MetadataKeys, DriveSetMetadataJsonAndTheRecordFile) {
+  Record r;
+  Channel c;
+  c.name = "x";
+  c.samples = {1, 2};
+  c.dt_s = 0.5;
+  r.channels.push_back(c);
+  for (const MetadataKey& k : MetadataKeys())
+    SetMetadata(r, k.key, SampleValue(k), "--set " + std::string(k.key));
+  EXPECT_TRUE(r.attributes.empty());  // every key landed in the record, none in attributes
+  const nlohmann::json j = MetadataJson(r);
+  test::TempDir d;
+  WriteHdf5Record(r, d.Path("r.h5"));
+  const Record back = ReadHdf5Record(d.Path("r.h5"));
+  for (const MetadataKey& k : MetadataKeys()) {
+    const nlohmann::json want =
+        k.number ? nlohmann::json(2.0) : nlohmann::json(std::string("SP400"));
+    EXPECT_EQ(MetadataValue(k, r), want) << k.key;
+    EXPECT_EQ(MetadataValue(k, back), want) << k.key;
+    const nlohmann::json& at = k.group.empty() ? j : j.at(std::string(k.group));
+    EXPECT_EQ(at.at(std::string(k.field)), want) << k.key;
+  }
+  // Absent values are absent everywhere.
+  const nlohmann::json empty = MetadataJson(Record{});
+  for (const char* g : {"operating_point", "slider", "gauge"}) EXPECT_TRUE(empty.at(g).empty());
+  EXPECT_FALSE(empty.contains("surface"));
+}
+
+TEST(MetadataKeys, RulesAndMessages) {
+  Record r;
+  ExpectError([&] { SetMetadata(r, "load_N", "0", "--load-N"); },
+              "^--load-N: load_N = 0: must be > 0$");
+  ExpectError([&] { SetMetadata(r, "gauge_sensitivity_V_per_m", "0", "run.csv:3"); },
+              "^run.csv:3: gauge_sensitivity_V_per_m = 0: must be nonzero$");
+  SetMetadata(r, "gauge_sensitivity_V_per_m", "-2", "run.csv:3");  // a polarity
+  EXPECT_EQ(r.gauge.sensitivity_V_per_m, -2.0);
+  ExpectError([&] { SetMetadata(r, "slider_mass_kg", "heavy", "run.csv:4"); },
+              "^run.csv:4: slider_mass_kg = \"heavy\" is not a finite number$");
+  SetMetadata(r, "surface", "SP400", "run.csv:5");
+  ExpectError([&] { SetMetadata(r, "surface", "SP800", "--surface"); },
+              "^--surface: contradicting metadata: surface = \"SP800\", but the record already "
+              "has surface = \"SP400\"");
+  SetMetadata(r, "surface", "SP800", "--surface", MetadataConflict::kOverride);
+  EXPECT_EQ(r.attributes["overridden"]["surface"]["replaced"], "SP400");
+  SetMetadata(r, "operator", "JS", "run.csv:6");  // not a key: an attribute
+  EXPECT_EQ(r.attributes["operator"], "JS");
+}
+
+// The record layout (data_schema/record.layout.json, what `validate` checks) holds each key where
+// the writer puts it, with the table's unit.
+TEST(MetadataKeys, InTheRecordLayoutWithTheirUnits) {
+  std::map<std::string, nlohmann::json> objects;
+  for (const auto& o : RecordLayout().at("objects")) objects[o.at("path")] = o;
+  for (const MetadataKey& k : MetadataKeys()) {
+    const std::string path =
+        "/metadata/" + (k.group.empty() ? "" : std::string(k.group) + "/") + std::string(k.field);
+    ASSERT_TRUE(objects.contains(path)) << path;
+    const nlohmann::json& o = objects[path];
+    EXPECT_EQ(o.at("type"), k.number ? "float" : "string") << path;
+    if (k.number) EXPECT_EQ(o.at("attributes").at("units").at("const"), k.unit) << path;
+  }
+}
+
+// A CSV header line under each key's looser spelling, its value in the key's unit.
+TEST(MetadataKeys, TextHeadersTakeEveryLooserSpelling) {
+  for (const MetadataKey& k : MetadataKeys())
+    for (std::string_view alias : k.aliases) {
+      const std::string text =
+          "# " + std::string(alias) + ": 2 " + std::string(k.unit) + "\n# rate_Hz: 10\nx\n1\n2\n";
+      const Record r = test::ReadText(CsvFormat(), text, "run.csv");
+      EXPECT_EQ(MetadataValue(k, r), 2.0) << text;
+      EXPECT_TRUE(r.warnings.empty()) << text;
+      if (k.aliases_imply_unit) {  // a bare number is in the key's unit
+        const Record bare = test::ReadText(
+            CsvFormat(), "# " + std::string(alias) + ": 3\n# rate_Hz: 10\nx\n1\n2\n", "run.csv");
+        EXPECT_EQ(MetadataValue(k, bare), 3.0) << alias;
+      }
+    }
+}
+
+TEST(MetadataKeys, DocumentedInRecordMd) {
+  std::ifstream in(std::string(ROUGHVIB_SOURCE_DIR) + "/data_schema/record.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), {});
+  const std::string begin = "<!-- metadata-keys:", end = "<!-- end metadata-keys -->";
+  const std::size_t a = md.find(begin), b = md.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  const std::size_t table = md.find('\n', a) + 1;
+  EXPECT_EQ(md.substr(table, b - table), MetadataKeysMarkdown())
+      << "data_schema/record.md's table of metadata keys is out of date; replace it with:\n"
+      << MetadataKeysMarkdown();
+}
+
+}  // namespace
+}  // namespace roughvib::io
