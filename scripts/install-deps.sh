@@ -31,7 +31,7 @@ test_packages=(
   # test oracles
   python3 python3-numpy python3-scipy python3-jsonschema
   python3-h5py hdf5-tools  # record files read without roughvib (tests/io/cli_io_test.py)
-  # libFuzzer targets of the importers (tests/fuzz/, scripts/fuzz-binary.sh)
+  # libFuzzer targets of the readers (tests/io/fuzz/, scripts/fuzz.sh)
   clang libclang-rt-14-dev
   python3-lmfit      # peer of `roughvib fit` in bench/fit_vs_lmfit.py
   # peer for the LCP benchmark (bench/lcp_bench.cpp, bench/lcp_compare.py)

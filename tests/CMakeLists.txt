@@ -21,7 +21,6 @@ add_subdirectory(fit)
 add_subdirectory(study)
 add_subdirectory(campaign)
 add_subdirectory(report)
-add_subdirectory(fuzz)
 
 # Repository rules a compiler does not check: includes point one way (src/CMakeLists.txt's order),
 # no module reaches into another's internal/ headers, and equations are cited as Eq. (N).

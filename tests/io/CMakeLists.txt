@@ -1,28 +1,31 @@
-roughvib_gtest(io_tests format_test.cpp options_test.cpp metadata_test.cpp record_test.cpp csv_test.cpp lvm_test.cpp uff58_test.cpp units_test.cpp hdf5_record_test.cpp
-  fuzz_regression_test.cpp)
+roughvib_gtest(io_tests format_test.cpp options_test.cpp metadata_test.cpp record_test.cpp csv_test.cpp
+  lvm_test.cpp uff58_test.cpp units_test.cpp hdf5_record_test.cpp)
 target_link_libraries(io_tests PRIVATE roughvib_io)
 # hdf5_record_test.cpp calls io/internal/hdf5_util.h (libhdf5 types in its declarations).
 find_package(HDF5 REQUIRED COMPONENTS C)
 target_include_directories(io_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 
-# Binary importers (TDMS, MDF, MAT, WAV): tests call each FormatReader's read/sniff directly.
+# Binary importers (TDMS, MDF, MAT, WAV) and the reader interface: tests call each FormatReader's
+# open/sniff directly.
 roughvib_gtest(io_binary_tests source_test.cpp tdms_test.cpp wav_test.cpp mat_test.cpp mdf_test.cpp)
 target_link_libraries(io_binary_tests PRIVATE roughvib_io PkgConfig::MATIO)
 target_include_directories(io_binary_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
-# The libFuzzer entry points (tests/io/fuzz/, built with clang by scripts/fuzz-binary.sh) are
-# also compiled into the unit tests under other names, which replay every committed crash
-# input in tests/io/fuzz_regressions/<format>/.
-target_sources(io_binary_tests PRIVATE fuzz/tdms_fuzz.cpp fuzz/mdf_fuzz.cpp fuzz/wav_fuzz.cpp fuzz/mat_fuzz.cpp
-  fuzz/hdf5_fuzz.cpp fuzz_replay_test.cpp)
-foreach(pair tdms:Tdms mdf:Mdf wav:Wav mat:Mat hdf5:Hdf5)
+# The libFuzzer targets (tests/io/fuzz/: fuzz_<format>.cpp, built with clang, run by
+# scripts/fuzz.sh) are also compiled into the unit tests, each entry point under its own name
+# (<Format>FuzzOneInput), which replay every input in tests/io/fuzz/regressions/<format>/ and
+# corpus/<format>/ (fuzz_replay_test.cpp).
+set(_fuzz_targets csv:Csv lvm:Lvm uff58:Uff58 tdms:Tdms mdf:Mdf wav:Wav mat:Mat hdf5:Hdf5)
+foreach(pair ${_fuzz_targets})
   string(REPLACE ":" ";" pair ${pair})
   list(GET pair 0 file)
   list(GET pair 1 symbol)
-  set_source_files_properties(fuzz/${file}_fuzz.cpp PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=${symbol}FuzzOneInput)
+  target_sources(io_binary_tests PRIVATE fuzz/fuzz_${file}.cpp)
+  set_source_files_properties(fuzz/fuzz_${file}.cpp PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=${symbol}FuzzOneInput)
 endforeach()
-target_compile_definitions(io_binary_tests PRIVATE
-  ROUGHVIB_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions")
+target_sources(io_binary_tests PRIVATE fuzz_replay_test.cpp)
+target_compile_definitions(io_binary_tests PRIVATE ROUGHVIB_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+add_subdirectory(fuzz)
 
 # The six real MAT recordings (shared/data/real, MANIFEST.md #1-#6) against scipy.io.loadmat and
 # a numpy spectrum; each skips with a message when the files are absent. Needs numpy, scipy and

@@ -412,7 +412,7 @@ std::vector<std::uint8_t> ZlibStored(const std::vector<std::uint8_t>& d) {
 // Fuzz finding 3: a ##DZ transposition parameter of 4,177,526,793 columns on 288 bytes ran the
 // column loop 4e9 times with no row to move (2 s in release on a 3.5 KB file). A parameter wider
 // than the data transposes nothing: the records read as stored. (The old loop gave the same
-// values, only late; scripts/fuzz-binary.sh's 10 s per-input limit is what catches a relapse.)
+// values, only late; scripts/fuzz.sh mdf's 10 s per-input limit is what catches a relapse.)
 TEST(MdfFuzzRegressions, DzTranspositionWiderThanTheData) {
   Mdf4Builder plain;
   const std::uint64_t dt = plain.Dt(3);
@@ -431,14 +431,6 @@ TEST(MdfFuzzRegressions, DzTranspositionWiderThanTheData) {
   EXPECT_EQ(MdfFuzzOneInput(bytes.data(), bytes.size()), 0);
   mdf::File f = mdf::File::FromBytes(bytes, "wide.mf4");
   EXPECT_THAT(f.ReadPhysical(Find(f, "value")), ElementsAre(0, -3, -6));
-}
-
-TEST(MdfFuzzRegressions, ReplayCommittedInputs) {
-  for (const auto& e :
-       std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/mdf")) {
-    auto b = binary::ReadWholeFile(e.path().string());
-    EXPECT_EQ(MdfFuzzOneInput(b.data(), b.size()), 0) << e.path();
-  }
 }
 
 }  // namespace
@@ -568,7 +560,7 @@ TEST(MdfFuzzRegressions, Mdf3TableConversionWithoutEntries) {
 
 // Fuzz finding: a NaN sample through a one-entry table (key 1, value 0.5) passed both end tests
 // and read the table past its end. NaN stays NaN; other samples take the one value. (The read past
-// the end shows only under AddressSanitizer, as in scripts/fuzz-binary.sh; here the values.)
+// the end shows only under AddressSanitizer, as in scripts/fuzz.sh mdf; here the values.)
 TEST(MdfFuzzRegressions, Mdf3NanThroughAOneEntryTable) {
   std::vector<std::uint8_t> d;
   for (float v : {std::numeric_limits<float>::quiet_NaN(), 3.0f, -2.0f}) {

@@ -589,25 +589,3 @@ TEST(TdmsSynthetic, IrregularTimeStampsNeedResample) {
 
 }  // namespace
 }  // namespace roughvib::io
-
-extern "C" int TdmsFuzzOneInput(const std::uint8_t* data, std::size_t size);
-
-namespace roughvib::io {
-namespace {
-// Inputs that once crashed the fuzz target (scripts/fuzz-binary.sh) must now parse or throw;
-// the peers' files go through the same entry point.
-TEST(TdmsFuzzRegressions, ReplayCommittedInputsAndPeers) {
-  std::vector<std::string> files;
-  for (const auto& e :
-       std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/tdms"))
-    files.push_back(e.path().string());
-  for (const char* p : {"adamreeve-npTDMS/raw1.tdms", "ni-nidaqmx-python/data_ai.tdms"})
-    if (std::filesystem::exists(Peer(p))) files.push_back(Peer(p));
-  for (const auto& f : files) {
-    std::ifstream in(f, std::ios::binary);
-    std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(in)), {});
-    EXPECT_EQ(TdmsFuzzOneInput(b.data(), b.size()), 0) << f;
-  }
-}
-}  // namespace
-}  // namespace roughvib::io

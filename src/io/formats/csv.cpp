@@ -620,24 +620,44 @@ int SniffCsv(std::span<const std::uint8_t> head, std::string_view ext) {
   return 30;
 }
 
-// Line-aligned pieces of a text: a file read `piece_bytes` at a time (a line cut at the end of
-// one read is carried into the next piece), or a buffer given whole.
+// Line-aligned pieces of a text of about `piece_bytes` each: a file read that many bytes at a time
+// (a line cut at the end of one read is carried into the next piece), or a buffer cut at the last
+// line end within each `piece_bytes` (a longer line: at its end).
 class TextPieces {
  public:
-  TextPieces(const std::string& path, std::size_t piece_bytes)
-      : in_(std::make_unique<std::ifstream>(path, std::ios::binary)), buf_(piece_bytes, '\0') {
-    if (!*in_) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+  static TextPieces OfFile(const std::string& path, std::size_t piece_bytes) {
+    TextPieces p;
+    p.in_ = std::make_unique<std::ifstream>(path, std::ios::binary);
+    if (!*p.in_) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+    p.buf_.assign(piece_bytes, '\0');
+    return p;
   }
-  explicit TextPieces(std::string_view text) : text_(text) {}
+  // `text` must outlive the pieces.
+  static TextPieces OfText(std::string_view text, std::size_t piece_bytes) {
+    TextPieces p;
+    p.text_ = text;
+    p.piece_bytes_ = piece_bytes;
+    return p;
+  }
 
   // The next piece, ending at a line end or at the end of the text; false after the last.
-  bool Next(std::string_view* piece) {
-    if (!in_) {
-      if (done_) return false;
-      done_ = true;
-      *piece = text_;
-      return true;
+  bool Next(std::string_view* piece) { return in_ ? NextOfFile(piece) : NextOfText(piece); }
+
+ private:
+  TextPieces() = default;
+  bool NextOfText(std::string_view* piece) {
+    if (pos_ >= text_.size()) return false;
+    std::size_t end = std::min(text_.size(), pos_ + piece_bytes_);
+    if (end < text_.size()) {
+      std::size_t nl = text_.rfind('\n', end - 1);
+      if (nl == std::string_view::npos || nl < pos_) nl = text_.find('\n', end);
+      end = nl == std::string_view::npos ? text_.size() : nl + 1;
     }
+    *piece = text_.substr(pos_, end - pos_);
+    pos_ = end;
+    return true;
+  }
+  bool NextOfFile(std::string_view* piece) {
     while (!done_) {
       in_->read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
       const std::size_t got = static_cast<std::size_t>(in_->gcount());
@@ -664,10 +684,10 @@ class TextPieces {
     return true;
   }
 
- private:
   std::unique_ptr<std::ifstream> in_;
   std::string buf_, carry_, joined_;
   std::string_view text_;
+  std::size_t piece_bytes_ = 0, pos_ = 0;
   bool done_ = false;
 };
 
@@ -731,13 +751,16 @@ std::unique_ptr<RecordSource> Open(std::unique_ptr<CsvSource> source,
 }
 
 std::unique_ptr<RecordSource> OpenCsv(const std::string& path, const ImportOptions& options) {
-  return Open(std::make_unique<CsvSource>(TextPieces(path, options.piece_bytes), path, options),
-              options);
+  return Open(
+      std::make_unique<CsvSource>(TextPieces::OfFile(path, options.piece_bytes), path, options),
+      options);
 }
 
 std::unique_ptr<RecordSource> OpenCsvBytes(std::string_view data, const std::string& name,
                                            const ImportOptions& options) {
-  return Open(std::make_unique<CsvSource>(TextPieces(data), name, options), options);
+  return Open(
+      std::make_unique<CsvSource>(TextPieces::OfText(data, options.piece_bytes), name, options),
+      options);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// libFuzzer target for our HDF5 pre-check (scripts/fuzz-binary.sh): the global heap walk
+// libFuzzer target for our HDF5 pre-check (scripts/fuzz.sh hdf5): the global heap walk
 // (collections, objects, references) that runs before libhdf5 reads a record, on arbitrary
 // bytes. Any input must either pass or throw roughvib::Error; crashes, hangs, sanitizer reports
 // and other exceptions are bugs. Inputs that start like an HDF5 file keep the superblock so

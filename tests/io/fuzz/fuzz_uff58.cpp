@@ -1,5 +1,5 @@
-// libFuzzer target: the csv reader on arbitrary bytes. Bad input must end in roughvib::Error;
-// anything else (crash, sanitizer report, other exception, hang) is a bug.
+// libFuzzer target (scripts/fuzz.sh uff58): the UFF58 reader on arbitrary bytes. Bad input must end
+// in roughvib::Error; anything else (crash, sanitizer report, other exception, hang) is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.resample = (size & 1) != 0;
     o.rate_Hz = 1000;
     try {
-      (void)roughvib::io::CsvFormat().open_bytes(text, "fuzz.csv", o)->ReadAll();
+      (void)roughvib::io::Uff58Format().open_bytes(text, "fuzz.uff", o)->ReadAll();
     } catch (const roughvib::Error&) {
     }
   }

@@ -1,5 +1,5 @@
-// libFuzzer target: the lvm reader on arbitrary bytes. Bad input must end in roughvib::Error;
-// anything else (crash, sanitizer report, other exception, hang) is a bug.
+// libFuzzer target (scripts/fuzz.sh lvm): the LVM reader on arbitrary bytes. Bad input must end in
+// roughvib::Error; anything else (crash, sanitizer report, other exception, hang) is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>

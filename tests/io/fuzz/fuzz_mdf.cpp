@@ -1,4 +1,4 @@
-// libFuzzer target for the MDF parser (scripts/fuzz-binary.sh): any input must either parse or
+// libFuzzer target for the MDF parser (scripts/fuzz.sh mdf): any input must either parse or
 // throw roughvib::Error; crashes, hangs, sanitizer reports and other exceptions are bugs.
 #include <cstdint>
 #include <vector>

@@ -1,4 +1,4 @@
-// libFuzzer target for our MAT pre-checks (scripts/fuzz-binary.sh): the v4/v5 element walk
+// libFuzzer target for our MAT pre-checks (scripts/fuzz.sh mat): the v4/v5 element walk
 // (zlib streams included) and, for v7.3 (HDF5) files, the global heap check, on arbitrary
 // bytes. Any input must either pass or throw roughvib::Error; crashes, hangs, sanitizer reports
 // and other exceptions are bugs.

@@ -1,4 +1,4 @@
-// libFuzzer target for the TDMS parser (scripts/fuzz-binary.sh): any input must either parse
+// libFuzzer target for the TDMS parser (scripts/fuzz.sh tdms): any input must either parse
 // or throw roughvib::Error; crashes, hangs, sanitizer reports and other exceptions are bugs.
 #include <cstdint>
 #include <span>

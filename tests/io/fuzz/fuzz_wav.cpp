@@ -1,4 +1,4 @@
-// libFuzzer target for our WAV pre-check (scripts/fuzz-binary.sh): the RIFF chunk walk and the
+// libFuzzer target for our WAV pre-check (scripts/fuzz.sh wav): the RIFF chunk walk and the
 // wide-PCM decoder on arbitrary bytes. Any input must either pass or throw roughvib::Error;
 // crashes, hangs, sanitizer reports and other exceptions are bugs.
 #include <cstdint>
