@@ -326,12 +326,9 @@ struct File::Parser4 {
     if (dtype <= 5) {
       L.type = dtype / 2;  // 0 uint, 1 int, 2 float
       L.big_endian = dtype % 2 == 1;
-      ci.numeric = (L.type == 2 ? (L.bits == 32 || L.bits == 64) && L.bit_offset == 0
-                                : L.bits >= 1 && L.bit_offset + L.bits <= 64) &&
-                   cn_type != 1 && cn_type != 3 && cn_type != 6;
-      if (cn_type == 3) ci.numeric = false;  // virtual master: record index
-      if (ci.numeric && (std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits >
-                         std::uint64_t{g.record_bytes} * 8))
+      // Not VLSD (1), a virtual master (3: the record index) or a virtual channel (6).
+      ci.numeric = L.numeric() && cn_type != 1 && cn_type != 3 && cn_type != 6;
+      if (ci.numeric && !L.fits(g.record_bytes))
         Fail(name, cn_off,
              "channel \"" + ci.name + "\": bits " +
                  std::to_string(L.byte_offset * 8 + L.bit_offset) + ".." +
@@ -674,10 +671,8 @@ struct File::Parser3 {
       default:
         L.type = 3;
     }
-    ci.numeric = L.type < 2 ? L.bits >= 1 && L.bit_offset + L.bits <= 64
-                            : L.type == 2 && (L.bits == 32 || L.bits == 64) && L.bit_offset == 0;
-    if (ci.numeric && std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits >
-                          std::uint64_t{g.record_bytes} * 8)
+    ci.numeric = L.numeric();
+    if (ci.numeric && !L.fits(g.record_bytes))
       Fail(name, cn_off,
            "channel \"" + ci.name + "\": bits lie outside the record of " +
                std::to_string(g.record_bytes) + " bytes");

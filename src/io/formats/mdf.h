@@ -72,6 +72,16 @@ class File {
     std::uint32_t bits = 0;
     int type = 0;  // 0 uint, 1 int, 2 float, 3 other
     bool big_endian = false;
+    // Readable as a number (MDF 3 and 4 alike): an integer of 1..64 bits within 8 bytes from
+    // its first, or a 32/64-bit float starting on a byte.
+    bool numeric() const {
+      return type < 2 ? bits >= 1 && bit_offset + bits <= 64
+                      : type == 2 && (bits == 32 || bits == 64) && bit_offset == 0;
+    }
+    // The value's bits lie within a record of `record_bytes` bytes.
+    bool fits(std::uint32_t record_bytes) const {
+      return std::uint64_t{byte_offset} * 8 + bit_offset + bits <= std::uint64_t{record_bytes} * 8;
+    }
   };
 
  private:
