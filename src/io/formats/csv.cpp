@@ -743,22 +743,23 @@ class CsvSource final : public RecordSource {
   bool ended_ = false;
 };
 
-// Resampling onto a uniform grid needs the whole time column and every sample: read whole.
-std::unique_ptr<RecordSource> Open(std::unique_ptr<CsvSource> source,
-                                   const ImportOptions& options) {
+// The source as it reads: streamed, or with --resample read whole (resampling onto a uniform grid
+// needs the whole time column and every sample).
+std::unique_ptr<RecordSource> StreamedUnlessResampled(std::unique_ptr<CsvSource> source,
+                                                      const ImportOptions& options) {
   if (!options.resample) return source;
   return WholeRecordSource(source->ReadAll(), "csv");
 }
 
 std::unique_ptr<RecordSource> OpenCsv(const std::string& path, const ImportOptions& options) {
-  return Open(
+  return StreamedUnlessResampled(
       std::make_unique<CsvSource>(TextPieces::OfFile(path, options.piece_bytes), path, options),
       options);
 }
 
 std::unique_ptr<RecordSource> OpenCsvBytes(std::string_view data, const std::string& name,
                                            const ImportOptions& options) {
-  return Open(
+  return StreamedUnlessResampled(
       std::make_unique<CsvSource>(TextPieces::OfText(data, options.piece_bytes), name, options),
       options);
 }
