@@ -99,9 +99,9 @@ void BM_TdmsChunkedRead(benchmark::State& state) {
       static_cast<double>(samples) / static_cast<double>(state.iterations());
   state.counters["peak_rss_MiB"] = PeakRssMiB();
 }
-BENCHMARK(BM_TdmsChunkedRead)
+BENCHMARK(BM_TdmsChunkedRead)  // values per piece; the source takes at most 1 << 16
+    ->Arg(1 << 12)
     ->Arg(1 << 16)
-    ->Arg(1 << 20)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();

@@ -53,7 +53,8 @@ struct ImportOptions {
   // read like headings ("gap [um]" gives the unit). Empty = col1..colN.
   std::vector<std::string> column_names;
   // Streaming sources (RecordSource::streams): about how many bytes a piece holds, of text
-  // (CSV) or of samples (TDMS, 8 bytes each); > 0. Results do not depend on it, memory does.
+  // (CSV) or of samples (TDMS, 8 bytes each, at most 512 KiB); > 0. Results do not depend on
+  // it, memory does.
   std::size_t piece_bytes = 8u << 20;
 
   // Throws roughvib::Error "<file>: <field> = <value>: <rule>" for the first field that breaks

@@ -1208,11 +1208,14 @@ void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k,
 
 class TdmsSource final : public RecordSource {
  public:
+  // Values per piece at most: 64 Ki (512 KiB) stay in the cache as they are scaled and handed on;
+  // pieces of 1 Mi read a file 3x slower (bench/io_tdms_bench.cpp, a 64 MiB file).
+  static constexpr std::size_t kMaxBlock = std::size_t{1} << 16;
   TdmsSource(File file, const ImportOptions& options)
       : RecordSource("tdms"),
         file_(std::move(file)),
         plan_(PlanRecord(file_, options)),
-        block_(std::max<std::size_t>(1, options.piece_bytes / sizeof(double))) {}
+        block_(std::clamp<std::size_t>(options.piece_bytes / sizeof(double), 1, kMaxBlock)) {}
   const Record& header() const override { return plan_.header; }
   bool header_final() const override { return true; }
   std::optional<std::uint64_t> sample_count(std::size_t k) const override {

@@ -139,8 +139,9 @@ inline constexpr RateUse kRateUse = RateUse::kOverrides;
 // The source behind TdmsFormat(): numeric channels on their wf_increment / wf_start_offset time
 // base, units from unit_string mapped to SI, properties into attributes. It streams: the header
 // from the metadata, then each channel in SI (scaled and unit-converted) in pieces of
-// ImportOptions::piece_bytes, channel after channel, from the file as it is read (an irregular
-// timestamp base with --resample: each channel whole, interpolated onto its grid).
+// ImportOptions::piece_bytes (at most 64 Ki values), channel after channel, from the file as it is
+// read (an irregular timestamp base with --resample: each channel whole, interpolated onto its
+// grid).
 std::unique_ptr<RecordSource> OpenSource(File file, const ImportOptions& options);
 
 }  // namespace roughvib::io::tdms
