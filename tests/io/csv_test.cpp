@@ -9,7 +9,9 @@ namespace {
 
 using test::ExpectError;
 
-Record Csv(const std::string& text, ImportOptions o = {}) { return ParseCsv(text, "run.csv", o); }
+Record Csv(const std::string& text, ImportOptions o = {}) {
+  return test::ReadText(CsvFormat(), text, "run.csv", o);
+}
 
 TEST(Csv, UnitsInHeadingsConvertToSi) {
   const Record r = Csv("time_s,displacement [um],x (mm),v_m_s,force\n0,1,2,3,4\n0.5,5,6,7,8\n");
@@ -86,10 +88,6 @@ TEST(Csv, HeaderlessTablesAnyDelimiter) {
     EXPECT_EQ(r.channels[1].unit, "");
     EXPECT_EQ(r.channels[1].dt_s, 1.0 / 20480);
   }
-  // The binary readers' option gives the rate as well (import sets both from --rate-Hz).
-  ImportOptions s;
-  s.sample_rate_Hz = 100;
-  EXPECT_EQ(Csv("1\t2\n3\t4\n", s).channels[0].dt_s, 0.01);
   ExpectError(
       [&] { Csv("1\t2\n3\t4\n"); },
       "run.csv: no time column .* and no sample rate: add a '# rate_Hz: N' line or pass --rate-Hz "
@@ -221,7 +219,7 @@ TEST(Csv, HeaderlessStreamedAndDetectedWithoutExtension) {
   const std::string in = d.File("2003.10.22.12.06.24", text);
   EXPECT_EQ(DetectFormat(in), "csv");
   ImportSettings s;
-  s.chunk_bytes = 700;
+  s.read.piece_bytes = 700;
   s.read.rate_Hz = 20480;
   const ImportSummary sum = ImportToHdf5(in, d.Path("x.h5"), s);
   EXPECT_TRUE(sum.streamed);
@@ -341,7 +339,7 @@ TEST(Csv, StreamingImportEqualsWholeRead) {
             "\n";
   const std::string in = d.File("big.csv", text);
   ImportSettings s;
-  s.chunk_bytes = 1000;  // many pieces, lines cut across them
+  s.read.piece_bytes = 1000;  // many pieces, lines cut across them
   const std::string out = d.Path("big.h5");
   const ImportSummary sum = ImportToHdf5(in, out, s);
   EXPECT_TRUE(sum.streamed);

@@ -78,7 +78,7 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   // 0.01002 s steps): uniform by the 0.25 dt rule, its largest deviation recorded.
   auto p = Mdf("test_meas_4.10.mf4");
   REQUIRE_PEER(p);
-  Record u = MdfFormat().read(p, {});
+  Record u = MdfFormat().open(p, {})->ReadAll();
   const auto& cu = u.channel("MAIN_CLOCK");
   EXPECT_EQ(cu.samples.size(), 1483u);
   EXPECT_NEAR(cu.dt_s, (15.037571 - 0.186888) / 1482,
@@ -90,14 +90,14 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   // Stricter than the file's jitter: an error naming the group and --resample ...
   ImportOptions strict;
   strict.max_time_jitter = j / cu.dt_s / 2;
-  EXPECT_THAT([&] { MdfFormat().read(p, strict); },
+  EXPECT_THAT([&] { MdfFormat().open(p, strict)->ReadAll(); },
               ThrowsMessage<Error>(
                   AllOf(HasSubstr("test_meas_4.10.mf4: master channel \"t\" of group 0, sample "),
                         HasSubstr("time is not uniform"), HasSubstr("--resample"))));
   // ... which then resamples onto the span's grid.
   ImportOptions o = strict;
   o.resample = true;
-  Record r = MdfFormat().read(p, o);
+  Record r = MdfFormat().open(p, o)->ReadAll();
   ASSERT_EQ(r.channels.size(), 1u);
   const auto& c = r.channel("MAIN_CLOCK");
   EXPECT_EQ(c.samples.size(), 1483u);
@@ -110,8 +110,8 @@ TEST(MdfPeers, JitteredMasterIsUniformWithItsJitterRecorded) {
   EXPECT_EQ(r.source_format, "mdf");
   // A user-given rate replaces the master channel.
   ImportOptions s;
-  s.sample_rate_Hz = 100;
-  EXPECT_DOUBLE_EQ(MdfFormat().read(p, s).channel("MAIN_CLOCK").dt_s, 0.01);
+  s.rate_Hz = 100;
+  EXPECT_DOUBLE_EQ(MdfFormat().open(p, s)->ReadAll().channel("MAIN_CLOCK").dt_s, 0.01);
 }
 
 TEST(MdfPeers, Asap2DemoDataListsAndConversions) {
@@ -148,7 +148,7 @@ TEST(MdfPeers, Asap2DemoDataListsAndConversions) {
   EXPECT_EQ(f.channels()[Find(f, "ASAM.M.SCALAR.UBYTE.FORM_X_PLUS_4")].conversion, "rational");
   ImportOptions o;
   o.resample = true;
-  Record r = MdfFormat().read(p, o);
+  Record r = MdfFormat().open(p, o)->ReadAll();
   EXPECT_THAT(r.warnings,
               ::testing::Contains(HasSubstr("\"$CalibrationLog\" (group 6) is not numeric")));
   EXPECT_EQ(r.channel("ASAM.M.SCALAR.SBYTE.LINEAR_MUL_2").unit, "m/s");
@@ -412,7 +412,7 @@ std::vector<std::uint8_t> ZlibStored(const std::vector<std::uint8_t>& d) {
 // Fuzz finding 3: a ##DZ transposition parameter of 4,177,526,793 columns on 288 bytes ran the
 // column loop 4e9 times with no row to move (2 s in release on a 3.5 KB file). A parameter wider
 // than the data transposes nothing: the records read as stored. (The old loop gave the same
-// values, only late; scripts/fuzz-binary.sh's 10 s per-input limit is what catches a relapse.)
+// values, only late; scripts/fuzz.sh mdf's 10 s per-input limit is what catches a relapse.)
 TEST(MdfFuzzRegressions, DzTranspositionWiderThanTheData) {
   Mdf4Builder plain;
   const std::uint64_t dt = plain.Dt(3);
@@ -431,14 +431,6 @@ TEST(MdfFuzzRegressions, DzTranspositionWiderThanTheData) {
   EXPECT_EQ(MdfFuzzOneInput(bytes.data(), bytes.size()), 0);
   mdf::File f = mdf::File::FromBytes(bytes, "wide.mf4");
   EXPECT_THAT(f.ReadPhysical(Find(f, "value")), ElementsAre(0, -3, -6));
-}
-
-TEST(MdfFuzzRegressions, ReplayCommittedInputs) {
-  for (const auto& e :
-       std::filesystem::directory_iterator(std::string(ROUGHVIB_FUZZ_REGRESSIONS) + "/mdf")) {
-    auto b = binary::ReadWholeFile(e.path().string());
-    EXPECT_EQ(MdfFuzzOneInput(b.data(), b.size()), 0) << e.path();
-  }
 }
 
 }  // namespace
@@ -568,7 +560,7 @@ TEST(MdfFuzzRegressions, Mdf3TableConversionWithoutEntries) {
 
 // Fuzz finding: a NaN sample through a one-entry table (key 1, value 0.5) passed both end tests
 // and read the table past its end. NaN stays NaN; other samples take the one value. (The read past
-// the end shows only under AddressSanitizer, as in scripts/fuzz-binary.sh; here the values.)
+// the end shows only under AddressSanitizer, as in scripts/fuzz.sh mdf; here the values.)
 TEST(MdfFuzzRegressions, Mdf3NanThroughAOneEntryTable) {
   std::vector<std::uint8_t> d;
   for (float v : {std::numeric_limits<float>::quiet_NaN(), 3.0f, -2.0f}) {

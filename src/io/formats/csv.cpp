@@ -2,8 +2,11 @@
 // request, explicit time column checked for uniformity. Layout: data_schema/record.md#csv.
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <memory>
 
 #include "common/errors.h"
 #include "common/format.h"
@@ -17,6 +20,11 @@
 #include "io/units.h"
 
 namespace roughvib::io {
+
+namespace {
+// A table may hold no time base: then --rate-Hz gives it.
+constexpr RateUse kCsvRateUse = RateUse::kWhenAbsent;
+}  // namespace
 
 namespace internal {
 
@@ -74,75 +82,41 @@ std::string KeyForm(std::string_view s) {  // lower case, blanks as '_'
   return out;
 }
 
-using Q = Quantity;
-// Header keys with a quantity: the record's key and unit, the spellings it is found under
-// (compared in KeyForm), and the unit a bare number takes (only where the key implies one).
-const CsvParser::HeaderKey kSpindle{"spindle_rpm",
-                                    "rpm",
-                                    {Q::kRotationSpeed},
-                                    1,
-                                    "rpm",
-                                    "--rpm",
-                                    {"rpm", "spindle_speed", "shaft_speed"}};
-const CsvParser::HeaderKey kHeaderKeys[] = {
-    {"load_N", "N", {Q::kForce}, 1, "", "--load-N", {"load", "normal_load"}},
-    // a speed in a per-time unit (rpm, Hz) is the spindle's
-    {"speed_m_s",
-     "m/s",
-     {Q::kVelocity, Q::kRotationSpeed},
-     2,
-     "",
-     "--speed-m-s",
-     {"speed", "sliding_speed"},
-     false,
-     &kSpindle},
-    kSpindle,
-    {"slider_mass_kg", "kg", {Q::kMass}, 1, "", "--set slider_mass_kg=", {"slider_mass"}},
-    {"slider_width_m", "m", {Q::kDisplacement}, 1, "", "--set slider_width_m=", {"slider_width"}},
-    {"slider_height_m",
-     "m",
-     {Q::kDisplacement},
-     1,
-     "",
-     "--set slider_height_m=",
-     {"slider_height"}},
-    {"gauge_range_m", "m", {Q::kDisplacement}, 1, "", "--set gauge_range_m=", {"gauge_range"}},
-    {"gauge_resolution_m",
-     "m",
-     {Q::kDisplacement},
-     1,
-     "",
-     "--set gauge_resolution_m=",
-     {"gauge_resolution"}},
-    {"gauge_bandwidth_Hz",
-     "Hz",
-     {Q::kRotationSpeed},
-     1,
-     "",
-     "--set gauge_bandwidth_Hz=",
-     {"gauge_bandwidth"}},
-    {"rate_Hz",
-     "Hz",
-     {Q::kRotationSpeed},
-     1,
-     "Hz",
-     "--rate-Hz (campaign key \"rate_Hz\")",
-     {},
-     true},  // spelled as io/internal/time_names.h lists (FindHeaderKey)
-    {"dt_s", "s", {Q::kTime}, 1, "s", "--rate-Hz (campaign key \"rate_Hz\")", {}, true},
-    {"t0_s",
-     "s",
-     {Q::kTime},
-     1,
-     "s",
-     "--rate-Hz (campaign key \"rate_Hz\")",
-     {"t0", "start_time"},
-     true},
-    // text keys
-    {"surface", "", {}, 0, "", "--surface", {}},
-    {"rpm_channel", "", {}, 0, "", "--set rpm_channel=", {}},
-    {"gauge_model", "", {}, 0, "", "--set gauge_model=", {}},
-};
+// The header keys: every record metadata key whose value has a quantity in the unit table, or is
+// text (MetadataKeys; gauge_sensitivity_V_per_m's V/m is neither: it goes to SetMetadata as
+// written), then the time-base keys, spelled as io/internal/time_names.h lists (FindHeaderKey).
+const std::vector<CsvParser::HeaderKey>& HeaderKeys() {
+  static const std::vector<CsvParser::HeaderKey> keys = [] {
+    std::vector<CsvParser::HeaderKey> v;
+    for (const MetadataKey& m : MetadataKeys()) {
+      CsvParser::HeaderKey k;
+      k.key = m.key;
+      k.unit = m.unit;
+      if (m.number) {
+        const auto q = QuantityOf(m.unit);
+        if (!q) continue;
+        k.quantities = {*q};
+      }
+      if (m.aliases_imply_unit) k.default_unit = m.unit;
+      k.flag = m.flag.empty() ? "--set " + std::string(m.key) + "=" : std::string(m.flag);
+      for (std::string_view alias : m.aliases) k.aliases.emplace_back(alias);
+      v.push_back(std::move(k));
+    }
+    const std::string rate_flag = "--rate-Hz (campaign key \"rate_Hz\")";
+    v.push_back({"rate_Hz", "Hz", {Quantity::kRotationSpeed}, "Hz", rate_flag, {}, true});
+    v.push_back({"dt_s", "s", {Quantity::kTime}, "s", rate_flag, {}, true});
+    v.push_back({"t0_s", "s", {Quantity::kTime}, "s", rate_flag, {"t0", "start_time"}, true});
+    // A speed in a per-time unit (rpm, Hz) is the spindle's.
+    for (auto& k : v)
+      if (k.key == "speed_m_s") {
+        k.quantities.push_back(Quantity::kRotationSpeed);
+        for (const auto& o : v)
+          if (o.key == "spindle_rpm") k.other = &o;
+      }
+    return v;
+  }();
+  return keys;
+}
 
 }  // namespace
 
@@ -153,7 +127,7 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
   *found = nullptr;
   unit->clear();
   const std::string form = KeyForm(key);
-  for (const HeaderKey& k : kHeaderKeys)
+  for (const HeaderKey& k : HeaderKeys())
     if (form == KeyForm(k.key)) {
       *found = &k;
       *unit = k.unit;
@@ -162,10 +136,9 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
   std::string name;
   SplitNameUnit(key, &name, unit);
   const std::string name_form = KeyForm(name);
-  for (const HeaderKey& k : kHeaderKeys) {
+  for (const HeaderKey& k : HeaderKeys()) {
     // The time-base keys go by the one list of sample-rate and interval names.
-    const bool rate = std::string_view(k.key) == "rate_Hz",
-               interval = std::string_view(k.key) == "dt_s";
+    const bool rate = k.key == "rate_Hz", interval = k.key == "dt_s";
     if (rate || interval) {
       auto named = [&](std::string_view n) {
         return rate ? IsSampleRateName(n) : IsSampleIntervalName(n);
@@ -177,8 +150,8 @@ bool CsvParser::FindHeaderKey(std::string_view key, const HeaderKey** found, std
       }
       continue;
     }
-    for (const char* alias : k.aliases)
-      if (alias && (name_form == alias || (unit->empty() && form == alias))) {
+    for (const std::string& alias : k.aliases)
+      if (name_form == alias || (unit->empty() && form == alias)) {
         *found = &k;
         if (form == alias) unit->clear();
         return false;
@@ -267,7 +240,7 @@ void CsvParser::Comment(std::string_view line) {
     SetMetadata(record_, key, value, where);  // a record key or a free-form attribute
     return;
   }
-  if (hk->quantity_count == 0) {  // a text key ("Surface: SP400")
+  if (hk->quantities.empty()) {  // a text key ("Surface: SP400")
     SetMetadata(record_, hk->key, value, where);
     return;
   }
@@ -294,15 +267,15 @@ void CsvParser::Comment(std::string_view line) {
     const auto si = unit.empty() ? std::nullopt : ToSi(unit);
     const HeaderKey* target = nullptr;
     if (si)
-      for (int q = 0; q < hk->quantity_count; ++q)
-        if (si->quantity == hk->quantity[q]) target = q == 0 ? hk : hk->other;
+      for (std::size_t q = 0; q < hk->quantities.size(); ++q)
+        if (si->quantity == hk->quantities[q]) target = q == 0 ? hk : hk->other;
     if (unit.empty()) {
       why = "no unit: write it after the number, e.g. \"" + ToUtf8(value) + " " + hk->unit + "\"";
     } else if (!si) {
       why = "unit \"" + ToUtf8(unit) + "\" is not in the unit table";
     } else if (!target) {
       why = "\"" + ToUtf8(unit) + "\" is a unit of " + std::string(QuantityName(si->quantity)) +
-            ", not of " + std::string(QuantityName(hk->quantity[0]));
+            ", not of " + std::string(QuantityName(hk->quantities[0]));
     } else {
       // In the key's own unit (load_N in N, spindle_rpm in rpm): the value as written when the
       // units agree, else through SI (one rounding each way).
@@ -327,7 +300,7 @@ void CsvParser::SetHeaderValue(const HeaderKey& k, double v, const std::string& 
     SetMetadata(record_, k.key, FormatShortest(v), where);
     return;
   }
-  const std::string key(k.key);
+  const std::string& key = k.key;
   if (!(key == "t0_s" || v > 0))
     throw Error(where + ": " + key + " = " + FormatShortest(v) + ": expected a finite number > 0");
   if (record_.attributes.contains(key) && record_.attributes[key].get<double>() != v)
@@ -538,6 +511,16 @@ void CsvParser::TakeSamples(std::vector<std::vector<double>>* out) {
   }
 }
 
+void CsvParser::ReturnSamples(std::vector<std::vector<double>>* taken) {
+  for (std::size_t k = 0; k < taken->size() && k < record_.channels.size(); ++k) {
+    std::vector<double>& c = record_.channels[k].samples;
+    std::vector<double>& t = (*taken)[k];
+    t.insert(t.end(), c.begin(), c.end());
+    c.swap(t);
+    t.clear();
+  }
+}
+
 void CsvParser::Finish() {
   if (rows_ == 0)
     throw Error(source_ + ": no data rows (" + std::to_string(line_) + " lines read)");
@@ -572,12 +555,14 @@ void CsvParser::Finish() {
                                          {"samples", rows_}};
     }
   } else {
-    if (record_.attributes.contains("dt_s")) {
+    const bool stated =
+        record_.attributes.contains("dt_s") || record_.attributes.contains("rate_Hz");
+    if (const auto given = GivenRate(options_, kCsvRateUse, stated)) {
+      dt = 1.0 / *given;
+    } else if (record_.attributes.contains("dt_s")) {
       dt = record_.attributes["dt_s"].get<double>();
     } else if (record_.attributes.contains("rate_Hz")) {
       dt = 1.0 / record_.attributes["rate_Hz"].get<double>();
-    } else if (options_.rate_Hz || options_.sample_rate_Hz) {
-      dt = 1.0 / (options_.rate_Hz ? *options_.rate_Hz : *options_.sample_rate_Hz);
     } else {
       throw Error(source_ +
                   ": no time column (named time, t or time_s) and no sample rate: add a "
@@ -597,13 +582,6 @@ void CsvParser::Finish() {
 }
 
 }  // namespace internal
-
-Record ParseCsv(std::string_view text, const std::string& source, const ImportOptions& options) {
-  internal::CsvParser p(source, options);
-  p.Feed(text);
-  p.Finish();
-  return std::move(p.record());
-}
 
 namespace {
 
@@ -642,14 +620,154 @@ int SniffCsv(std::span<const std::uint8_t> head, std::string_view ext) {
   return 30;
 }
 
-Record ReadCsv(const std::string& path, const ImportOptions& options) {
-  return ParseCsv(internal::ReadFile(path), path, options);
+// Line-aligned pieces of a text of about `piece_bytes` each: a file read that many bytes at a time
+// (a line cut at the end of one read is carried into the next piece), or a buffer cut at the last
+// line end within each `piece_bytes` (a longer line: at its end).
+class TextPieces {
+ public:
+  static TextPieces OfFile(const std::string& path, std::size_t piece_bytes) {
+    TextPieces p;
+    p.in_ = std::make_unique<std::ifstream>(path, std::ios::binary);
+    if (!*p.in_) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+    p.buf_.assign(piece_bytes, '\0');
+    return p;
+  }
+  // `text` must outlive the pieces.
+  static TextPieces OfText(std::string_view text, std::size_t piece_bytes) {
+    TextPieces p;
+    p.text_ = text;
+    p.piece_bytes_ = piece_bytes;
+    return p;
+  }
+
+  // The next piece, ending at a line end or at the end of the text; false after the last.
+  bool Next(std::string_view* piece) { return in_ ? NextOfFile(piece) : NextOfText(piece); }
+
+ private:
+  TextPieces() = default;
+  bool NextOfText(std::string_view* piece) {
+    if (pos_ >= text_.size()) return false;
+    std::size_t end = std::min(text_.size(), pos_ + piece_bytes_);
+    if (end < text_.size()) {
+      std::size_t nl = text_.rfind('\n', end - 1);
+      if (nl == std::string_view::npos || nl < pos_) nl = text_.find('\n', end);
+      end = nl == std::string_view::npos ? text_.size() : nl + 1;
+    }
+    *piece = text_.substr(pos_, end - pos_);
+    pos_ = end;
+    return true;
+  }
+  bool NextOfFile(std::string_view* piece) {
+    while (!done_) {
+      in_->read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+      const std::size_t got = static_cast<std::size_t>(in_->gcount());
+      if (!*in_) done_ = true;
+      const std::string_view read(buf_.data(), got);
+      const std::size_t last_nl = read.rfind('\n');
+      if (last_nl == std::string_view::npos) {
+        carry_.append(read);
+        continue;
+      }
+      if (carry_.empty()) {
+        *piece = read.substr(0, last_nl + 1);
+      } else {
+        joined_.assign(carry_).append(read.substr(0, last_nl + 1));
+        *piece = joined_;
+      }
+      carry_.assign(read.substr(last_nl + 1));
+      return true;
+    }
+    if (carry_.empty()) return false;
+    joined_ = std::move(carry_);
+    carry_.clear();
+    *piece = joined_;
+    return true;
+  }
+
+  std::unique_ptr<std::ifstream> in_;
+  std::string buf_, carry_, joined_;
+  std::string_view text_;
+  std::size_t piece_bytes_ = 0, pos_ = 0;
+  bool done_ = false;
+};
+
+// CSV streams: the header once the first data row is parsed, then the samples piece by piece.
+// Everything the parser learns at the end (the time base fitted to the whole time column,
+// metadata lines between rows, the row count) completes the header in Read.
+class CsvSource final : public RecordSource {
+ public:
+  CsvSource(TextPieces pieces, const std::string& name, const ImportOptions& options)
+      : RecordSource("csv"), pieces_(std::move(pieces)), parser_(name, options) {
+    std::string_view piece;
+    while (!parser_.started() && pieces_.Next(&piece)) parser_.Feed(piece);
+    if (!parser_.started()) End();  // no data row: Finish says what the file lacks
+    parser_.TakeSamples(&pending_);
+  }
+  const Record& header() const override { return parser_.record(); }
+  bool header_final() const override { return ended_; }
+  std::optional<std::uint64_t> sample_count(std::size_t) const override {
+    return ended_ ? std::optional<std::uint64_t>(parser_.rows()) : std::nullopt;
+  }
+  bool streams() const override { return true; }
+  void Read(const SampleSink& sink) override {
+    auto deliver = [&] {
+      for (std::size_t k = 0; k < pending_.size(); ++k) sink(k, pending_[k]);
+    };
+    deliver();
+    std::string_view piece;
+    while (pieces_.Next(&piece)) {
+      parser_.Feed(piece);
+      parser_.TakeSamples(&pending_);
+      deliver();
+    }
+    End();
+    parser_.TakeSamples(&pending_);
+    deliver();
+  }
+  Record ReadAll() override {  // the parser keeps every sample: the one copy
+    parser_.ReturnSamples(&pending_);
+    std::string_view piece;
+    while (pieces_.Next(&piece)) parser_.Feed(piece);
+    End();
+    return std::move(parser_.record());
+  }
+
+ private:
+  void End() {
+    parser_.Finish();
+    ended_ = true;
+  }
+  TextPieces pieces_;
+  internal::CsvParser parser_;
+  std::vector<std::vector<double>> pending_;  // samples parsed, not yet delivered
+  bool ended_ = false;
+};
+
+// The source as it reads: streamed, or with --resample read whole (resampling onto a uniform grid
+// needs the whole time column and every sample).
+std::unique_ptr<RecordSource> StreamedUnlessResampled(std::unique_ptr<CsvSource> source,
+                                                      const ImportOptions& options) {
+  if (!options.resample) return source;
+  return WholeRecordSource(source->ReadAll(), "csv");
+}
+
+std::unique_ptr<RecordSource> OpenCsv(const std::string& path, const ImportOptions& options) {
+  return StreamedUnlessResampled(
+      std::make_unique<CsvSource>(TextPieces::OfFile(path, options.piece_bytes), path, options),
+      options);
+}
+
+std::unique_ptr<RecordSource> OpenCsvBytes(std::string_view data, const std::string& name,
+                                           const ImportOptions& options) {
+  return StreamedUnlessResampled(
+      std::make_unique<CsvSource>(TextPieces::OfText(data, options.piece_bytes), name, options),
+      options);
 }
 
 }  // namespace
 
 FormatReader CsvFormat() {
-  return {"csv", {".csv", ".tsv", ".txt", ".dat"}, SniffCsv, ReadCsv, ParseCsv};
+  return {"csv", {".csv", ".tsv", ".txt", ".dat"}, kCsvRateUse, SniffCsv, OpenCsv, OpenCsvBytes};
 }
 
 }  // namespace roughvib::io

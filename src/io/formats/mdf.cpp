@@ -326,12 +326,9 @@ struct File::Parser4 {
     if (dtype <= 5) {
       L.type = dtype / 2;  // 0 uint, 1 int, 2 float
       L.big_endian = dtype % 2 == 1;
-      ci.numeric = (L.type == 2 ? (L.bits == 32 || L.bits == 64) && L.bit_offset == 0
-                                : L.bits >= 1 && L.bit_offset + L.bits <= 64) &&
-                   cn_type != 1 && cn_type != 3 && cn_type != 6;
-      if (cn_type == 3) ci.numeric = false;  // virtual master: record index
-      if (ci.numeric && (std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits >
-                         std::uint64_t{g.record_bytes} * 8))
+      // Not VLSD (1), a virtual master (3: the record index) or a virtual channel (6).
+      ci.numeric = L.numeric() && cn_type != 1 && cn_type != 3 && cn_type != 6;
+      if (ci.numeric && !L.fits(g.record_bytes))
         Fail(name, cn_off,
              "channel \"" + ci.name + "\": bits " +
                  std::to_string(L.byte_offset * 8 + L.bit_offset) + ".." +
@@ -674,10 +671,8 @@ struct File::Parser3 {
       default:
         L.type = 3;
     }
-    ci.numeric = L.type < 2 ? L.bits >= 1 && L.bit_offset + L.bits <= 64
-                            : L.type == 2 && (L.bits == 32 || L.bits == 64) && L.bit_offset == 0;
-    if (ci.numeric && std::uint64_t{L.byte_offset} * 8 + L.bit_offset + L.bits >
-                          std::uint64_t{g.record_bytes} * 8)
+    ci.numeric = L.numeric();
+    if (ci.numeric && !L.fits(g.record_bytes))
       Fail(name, cn_off,
            "channel \"" + ci.name + "\": bits lie outside the record of " +
                std::to_string(g.record_bytes) + " bytes");
@@ -965,7 +960,7 @@ struct GroupTime {
   std::optional<double> jitter_max_s;  // from the master: its largest deviation from the grid [s]
 };
 
-// The time base of group `gi`: options.sample_rate_Hz, else the group's time master channel
+// The time base of group `gi`: the given rate (--rate-Hz), else the group's time master channel
 // in s, increasing and on a uniform grid within options.max_time_jitter (or marked for resampling
 // when options.resample). Says where it came from in `gj`. Returns nullopt, with a warning in
 // `rec`, when the master holds no complete record. Throws for a group without a time master,
@@ -978,8 +973,8 @@ std::optional<GroupTime> GroupTimeBase(const File& f, std::size_t gi, const Impo
   GroupTime tb;
   const bool time_master =
       g.master != static_cast<std::size_t>(-1) && chans[g.master].sync_type == 1;
-  if (options.sample_rate_Hz) {
-    tb.dt = 1.0 / *options.sample_rate_Hz;
+  if (const auto given = GivenRate(options, kRateUse)) {
+    tb.dt = 1.0 / *given;
     gj["time_base_from"] = "--rate-Hz (campaign key \"rate_Hz\")";
     return tb;
   }
@@ -1082,10 +1077,6 @@ Record ReadRecordFromFile(const File& f, const ImportOptions& options) {
   std::map<std::string, int> count;
   for (const auto& c : chans)
     if (!c.master) ++count[c.name];
-  if (options.sample_rate_Hz &&
-      !(*options.sample_rate_Hz > 0 && std::isfinite(*options.sample_rate_Hz)))
-    throw Error(f.name() + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) +
-                " must be > 0");
   nlohmann::json groups = nlohmann::json::array();
   for (std::size_t gi = 0; gi < f.groups().size(); ++gi) {
     const GroupInfo& g = f.groups()[gi];
@@ -1115,8 +1106,14 @@ int SniffMdf(std::span<const std::uint8_t> h, std::string_view ext) {
   return ext == ".mf4" || ext == ".mdf" ? 5 : 0;
 }
 
-Record ReadMdf(const std::string& path, const ImportOptions& options) {
-  return ReadRecordFromFile(File::Open(path), options);
+std::unique_ptr<RecordSource> OpenMdf(const std::string& path, const ImportOptions& options) {
+  return WholeRecordSource(ReadRecordFromFile(File::Open(path), options), "mdf");
+}
+
+std::unique_ptr<RecordSource> OpenMdfBytes(std::string_view data, const std::string& name,
+                                           const ImportOptions& options) {
+  const File f = File::FromBytes(std::vector<std::uint8_t>(data.begin(), data.end()), name);
+  return WholeRecordSource(ReadRecordFromFile(f, options), "mdf");
 }
 
 }  // namespace
@@ -1124,6 +1121,7 @@ Record ReadMdf(const std::string& path, const ImportOptions& options) {
 
 namespace roughvib::io {
 FormatReader MdfFormat() {
-  return FormatReader{"mdf", {".mf4", ".mdf", ".dat"}, &mdf::SniffMdf, &mdf::ReadMdf};
+  return FormatReader{"mdf",         {".mf4", ".mdf", ".dat"}, mdf::kRateUse, &mdf::SniffMdf,
+                      &mdf::OpenMdf, &mdf::OpenMdfBytes};
 }
 }  // namespace roughvib::io

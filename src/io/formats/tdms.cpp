@@ -1056,9 +1056,20 @@ std::pair<std::string, double> SampleRateProperty(const ChannelInfo& ci,
   }
   return {"", 0};
 }
-}  // namespace
+
+// The record without samples: channel k of `header` comes from file channel source_index[k] and
+// has samples[k] values.
+struct RecordPlan {
+  Record header;
+  std::vector<std::size_t> source_index;
+  std::vector<std::uint64_t> samples;
+  // Channel k is resampled onto its uniform grid from these times (s after the first stamp)
+  // when resample_times[k] is not empty (--resample with an irregular timestamp channel).
+  std::vector<std::vector<double>> resample_times;
+};
 
 RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
+  const std::optional<double> given = GivenRate(options, kRateUse);
   const auto& chans = file.channels();
   RecordPlan plan;
   Record& rec = plan.header;
@@ -1084,9 +1095,7 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
   std::map<std::size_t, StampGrid> grids;
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const ChannelInfo& ci = chans[i];
-    if (!ci.numeric || ci.values < 2 || options.sample_rate_Hz ||
-        ci.properties.contains("wf_increment"))
-      continue;
+    if (!ci.numeric || ci.values < 2 || given || ci.properties.contains("wf_increment")) continue;
     const auto ts = TimeStampChannelFor(file, ci);
     if (!ts || grids.contains(*ts)) continue;
     StampGrid g;
@@ -1102,10 +1111,6 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     if (g.tb.bad != 0) g.t = std::move(t);
     grids.emplace(*ts, std::move(g));
   }
-  if (options.sample_rate_Hz &&
-      !(*options.sample_rate_Hz > 0 && std::isfinite(*options.sample_rate_Hz)))
-    throw Error(file.name() + ": sample_rate_Hz = " + std::to_string(*options.sample_rate_Hz) +
-                " must be > 0");
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const ChannelInfo& ci = chans[i];
     if (!ci.numeric) {
@@ -1128,9 +1133,9 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     ch.attributes["tdms_path"] = ci.path;
     ch.attributes["tdms_data_type"] = DataTypeName(ci.data_type);
     const auto& p = ci.properties;
-    if (options.sample_rate_Hz) {
-      ch.dt_s = 1.0 / *options.sample_rate_Hz;
-      ch.attributes["sample_rate_override_Hz"] = *options.sample_rate_Hz;
+    if (given) {
+      ch.dt_s = 1.0 / *given;
+      ch.attributes["sample_rate_override_Hz"] = *given;
     } else if (auto it = p.find("wf_increment");
                it != p.end() && it->is_number() && it->get<double>() > 0) {
       ch.dt_s = it->get<double>();
@@ -1174,6 +1179,8 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
   return plan;
 }
 
+// Streams channel k of `plan` in SI (scaled and unit-converted) in blocks of at most
+// `block_values`.
 void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k,
                    std::size_t block_values,
                    const std::function<void(std::span<const double>)>& sink) {
@@ -1199,19 +1206,32 @@ void StreamChannel(const File& file, const RecordPlan& plan, std::size_t k,
   });
 }
 
-Record ReadRecordFromFile(const File& file, const ImportOptions& options) {
-  RecordPlan plan = PlanRecord(file, options);
-  for (std::size_t k = 0; k < plan.header.channels.size(); ++k) {
-    auto& samples = plan.header.channels[k].samples;
-    samples.reserve(plan.samples[k]);
-    StreamChannel(file, plan, k, 1 << 16, [&](std::span<const double> b) {
-      samples.insert(samples.end(), b.begin(), b.end());
-    });
+class TdmsSource final : public RecordSource {
+ public:
+  // Values per piece at most: 64 Ki (512 KiB) stay in the cache as they are scaled and handed on;
+  // pieces of 1 Mi read a file 3x slower (bench/io_tdms_bench.cpp, a 64 MiB file).
+  static constexpr std::size_t kMaxBlock = std::size_t{1} << 16;
+  TdmsSource(File file, const ImportOptions& options)
+      : RecordSource("tdms"),
+        file_(std::move(file)),
+        plan_(PlanRecord(file_, options)),
+        block_(std::clamp<std::size_t>(options.piece_bytes / sizeof(double), 1, kMaxBlock)) {}
+  const Record& header() const override { return plan_.header; }
+  bool header_final() const override { return true; }
+  std::optional<std::uint64_t> sample_count(std::size_t k) const override {
+    return plan_.samples.at(k);
   }
-  return std::move(plan.header);
-}
+  bool streams() const override { return true; }
+  void Read(const SampleSink& sink) override {
+    for (std::size_t k = 0; k < plan_.header.channels.size(); ++k)
+      StreamChannel(file_, plan_, k, block_, [&](std::span<const double> b) { sink(k, b); });
+  }
 
-namespace {
+ private:
+  File file_;
+  RecordPlan plan_;
+  std::size_t block_;
+};
 
 int SniffTdms(std::span<const std::uint8_t> head, std::string_view ext) {
   if (head.size() >= 4 && std::equal(head.begin(), head.begin() + 4, "TDSm")) return 100;
@@ -1219,23 +1239,35 @@ int SniffTdms(std::span<const std::uint8_t> head, std::string_view ext) {
   return ext == ".tdms" ? 5 : 0;
 }
 
-Record ReadTdmsFile(const std::string& path, const ImportOptions& options) {
+std::unique_ptr<RecordSource> OpenTdms(const std::string& path, const ImportOptions& options) {
   File f = File::Open(path);
   if (f.is_index_file())
     throw Error(path +
                 ": this is a TDMS index file (tag \"TDSh\", metadata only); read the .tdms data "
                 "file next to it instead");
-  return ReadRecordFromFile(f, options);
+  return OpenSource(std::move(f), options);
+}
+
+std::unique_ptr<RecordSource> OpenTdmsBytes(std::string_view data, const std::string& name,
+                                            const ImportOptions& options) {
+  return OpenSource(
+      File::FromBytes({reinterpret_cast<const std::uint8_t*>(data.data()), data.size()}, name),
+      options);
 }
 
 }  // namespace
+
+std::unique_ptr<RecordSource> OpenSource(File file, const ImportOptions& options) {
+  return std::make_unique<TdmsSource>(std::move(file), options);
+}
 
 }  // namespace roughvib::io::tdms
 
 namespace roughvib::io {
 
 FormatReader TdmsFormat() {
-  return FormatReader{"tdms", {".tdms"}, &tdms::SniffTdms, &tdms::ReadTdmsFile};
+  return FormatReader{"tdms",           {".tdms"},       tdms::kRateUse,
+                      &tdms::SniffTdms, &tdms::OpenTdms, &tdms::OpenTdmsBytes};
 }
 
 }  // namespace roughvib::io

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "io/format.h"
+#include "io/options.h"
 #include "io/record.h"
 #include "io/units.h"
 
@@ -28,23 +28,24 @@ class CsvParser {
   // Channels (time column excluded) with name/unit/scale set; `samples` hold what was parsed
   // since the last TakeSamples (all of it if never called).
   Record& record() { return record_; }
+  const Record& record() const { return record_; }
   // Moves the parsed samples out (streaming); channel k's samples go to out[k].
   void TakeSamples(std::vector<std::vector<double>>* out);
+  // Puts samples taken out back in front of the channels' (a whole read after a piece was taken).
+  void ReturnSamples(std::vector<std::vector<double>>* taken);
   std::size_t rows() const { return rows_; }
 
-  // A `# key: value` header key that holds a quantity (or text, quantity_count 0): the record
-  // key and its unit, the quantities a value's unit may measure (the second one, when given,
-  // redirects to `other`: a speed in rpm is the spindle's), the unit a bare number takes ("" =
-  // a bare number is ambiguous), the flag that gives it, and its looser spellings (KeyForm).
+  // A `# key: value` header key: a record metadata key (io/metadata.h: its unit, its looser
+  // spellings) or a time-base key (rate_Hz, dt_s, t0_s). `quantities`: what a value's unit may
+  // measure (the second, when given, redirects to `other`: a speed in rpm is the spindle's);
+  // none for a text key. `default_unit`: the unit of a bare number under a looser spelling ("" =
+  // ambiguous). `flag`: how the user gives it instead.
   struct HeaderKey {
-    const char* key;
-    const char* unit;
-    Quantity quantity[2];
-    int quantity_count;
-    const char* default_unit;
-    const char* flag;
-    const char* aliases[5];
-    bool time_base = false;  // rate_Hz, dt_s, t0_s: kept in record.attributes for Finish
+    std::string key, unit;
+    std::vector<Quantity> quantities;
+    std::string default_unit, flag;
+    std::vector<std::string> aliases;  // compared in KeyForm
+    bool time_base = false;            // rate_Hz, dt_s, t0_s: kept in record.attributes for Finish
     const HeaderKey* other = nullptr;
   };
 

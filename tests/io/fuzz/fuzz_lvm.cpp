@@ -1,5 +1,5 @@
-// libFuzzer target: the lvm reader on arbitrary bytes. Bad input must end in roughvib::Error;
-// anything else (crash, sanitizer report, other exception, hang) is a bug.
+// libFuzzer target (scripts/fuzz.sh lvm): the LVM reader on arbitrary bytes. Bad input must end in
+// roughvib::Error; anything else (crash, sanitizer report, other exception, hang) is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.resample = (size & 1) != 0;
     o.rate_Hz = 1000;
     try {
-      (void)roughvib::io::ParseLvm(text, "fuzz.lvm", o);
+      (void)roughvib::io::LvmFormat().open_bytes(text, "fuzz.lvm", o)->ReadAll();
     } catch (const roughvib::Error&) {
     }
   }

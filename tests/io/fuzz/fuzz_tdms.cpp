@@ -1,4 +1,4 @@
-// libFuzzer target for the TDMS parser (scripts/fuzz-binary.sh): any input must either parse
+// libFuzzer target for the TDMS parser (scripts/fuzz.sh tdms): any input must either parse
 // or throw roughvib::Error; crashes, hangs, sanitizer reports and other exceptions are bugs.
 #include <cstdint>
 #include <span>
@@ -20,10 +20,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
     ImportOptions o;
-    o.sample_rate_Hz = 1.0;
+    o.rate_Hz = 1.0;
     bool small = true;
     for (const auto& c : f.channels()) small &= c.values <= (1u << 20);
-    if (small) (void)tdms::ReadRecordFromFile(f, o);
+    if (small) (void)tdms::OpenSource(std::move(f), o)->ReadAll();
   } catch (const roughvib::Error&) {
   }
   return 0;
