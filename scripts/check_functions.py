@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""No function in src/ is longer than a limit (ctest: repo.functions; issue 26: 150 lines).
+"""No function in src/ is longer than a limit (ctest repo.functions: 150 lines, issue 26).
 
 usage: scripts/check_functions.py [--limit N] [--list N] [PATH ...]   (default: src, limit 150)
 

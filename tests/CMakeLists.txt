@@ -28,6 +28,9 @@ add_subdirectory(report)
 add_test(NAME repo.format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 if(Python3_Interpreter_FOUND)
+  # No function in src/ over 150 lines (scripts/check_functions.py, clang-tidy's count).
+  add_test(NAME repo.functions COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_functions.py
+           --limit 150 src WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   add_test(NAME repo.layout COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layout.py
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()

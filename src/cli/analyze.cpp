@@ -40,7 +40,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   campaign::AnalyzeOptions ao;
   ao.out_dir = o.out;
   ao.use_cache = !o.no_cache;
-  ao.progress = ProgressFor(io, !o.json);
+  const auto progress = ProgressFor(io, !o.json);
+  ao.progress = progress.get();
   ao.command = "analyze " + o.campaign;
   ao.read_flags = FlagsAsImport(o);
   report::CheckOutputFolder(campaign::OutputFolder(c, ao), c);  // before minutes of work

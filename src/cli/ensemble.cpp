@@ -38,7 +38,8 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
   if (!(eo.band_lo_Hz < eo.band_hi_Hz))
     throw Error("--band-hi-Hz " + FormatNumber(eo.band_hi_Hz) + " must be above --band-lo-Hz " +
                 FormatNumber(eo.band_lo_Hz));
-  eo.progress = ProgressFor(io);
+  const auto progress = ProgressFor(io);
+  eo.progress = progress.get();
   const study::RoughEnsembleResult r = study::RunRoughEnsemble(scene, eo);
   auto decorate = [&](nlohmann::json j) {
     j["scene"] = sim::SceneToJson(scene);

@@ -43,10 +43,9 @@ void TerminalProgress::Done(std::string_view task) {
   if (auto it = started_.find(task); it != started_.end()) started_.erase(it);
 }
 
-Progress* ProgressFor(const Streams& io, bool wanted) {
+std::unique_ptr<TerminalProgress> ProgressFor(const Streams& io, bool wanted) {
   if (!wanted || ::isatty(2) == 0) return nullptr;
-  static TerminalProgress terminal(*io.err);
-  return &terminal;
+  return std::make_unique<TerminalProgress>(*io.err);
 }
 
 }  // namespace roughvib::cli

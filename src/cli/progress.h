@@ -4,6 +4,7 @@
 #pragma once
 #include <chrono>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <ostream>
 #include <string>
@@ -29,8 +30,8 @@ class TerminalProgress final : public Progress {
   bool line_open_ = false;  // a redrawn line is on the terminal, not yet ended
 };
 
-// What a command passes to the libraries: a TerminalProgress on io.err when `wanted` and stderr
-// is a terminal, else null (silence). One per process.
-Progress* ProgressFor(const Streams& io, bool wanted = true);
+// What a command passes to the libraries (`.get()`): a TerminalProgress on io.err when `wanted`
+// and stderr is a terminal, else null (silence). The command holds it for its run.
+std::unique_ptr<TerminalProgress> ProgressFor(const Streams& io, bool wanted = true);
 
 }  // namespace roughvib::cli

@@ -76,7 +76,8 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
                 ": unsupported output type (expected RUN.h5, RUN.hdf5 or RUN.csv)");
   const sim::Scene scene = sim::ReadScene(o.scene, o.set);
   sim::SimulateOptions so;
-  so.progress = ProgressFor(io, !o.json);
+  const auto progress = ProgressFor(io, !o.json);
+  so.progress = progress.get();
   auto wants = [&](const char* c) {
     for (const auto& x : scene.output.channels)
       if (x == c) return true;

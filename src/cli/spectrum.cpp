@@ -188,7 +188,8 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
       if (stream) {
         signal::WelchStreamOptions st;
         st.chunk_samples = o.chunk_samples;
-        st.progress = ProgressFor(io);
+        const auto progress = ProgressFor(io);
+        st.progress = progress.get();
         signal::WelchStreamSummary sum;
         welch = signal::StreamWelchHdf5(o.file, ch.name, wo, st, &sum);
         streaming = {{"reads", sum.reads},

@@ -128,7 +128,8 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
                          : (mpi.active() ? std::max(1, ThreadCount(std::nullopt) /
                                                            EnvInt("OMPI_COMM_WORLD_LOCAL_SIZE", 1))
                                          : ThreadCount(std::nullopt));
-  ro.progress = ProgressFor(io, !o.json && mpi.rank() == 0);
+  const auto progress = ProgressFor(io, !o.json && mpi.rank() == 0);
+  ro.progress = progress.get();
   // A rank that fails reports its error through the gather, so no rank waits forever.
   nlohmann::json mine_json;
   try {

@@ -9,6 +9,7 @@
 #include "campaign/synth.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
+#include "common/format.h"
 
 namespace roughvib::cli {
 
@@ -52,7 +53,8 @@ void SetupSynth(CLI::App& app, const Streams& io) {
   sub->add_flag("!--no-run-up", o->run_up, "Leave out the run-up record");
   sub->add_flag("!--no-lifted", o->lifted, "Leave out the record without a bounce");
   sub->callback([o, io, sub] {
-    o->progress = ProgressFor(io);
+    const auto progress = ProgressFor(io);
+    o->progress = progress.get();
     // The command as given (every option set on the line), for the files' provenance.
     o->command = "roughvib synth";
     for (const CLI::Option* opt : sub->get_options()) {
@@ -63,8 +65,8 @@ void SetupSynth(CLI::App& app, const Streams& io) {
     }
     const auto s = campaign::SynthesizeCampaign(*o);
     for (const auto& l : s.lines) *io.out << l << "\n";
-    *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in " << s.wall_s
-            << " s\n";
+    *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in "
+            << FormatNumber(s.wall_s) << " s\n";
   });
 }
 
