@@ -71,7 +71,7 @@ struct Field {
   std::string description;
   Targets targets = kModelOnly;
   bool nullable = false;                 // null in JSON, NaN in a table, when there is no value
-  bool omit_empty = false;               // JSON: left out (not null, not []) when empty
+  bool omit_empty = false;               // JSON: left out (not null, [] or "") when empty
   std::string table_key;                 // its name in results.h5, when not `key`
   std::string condition;                 // results.h5: written only when the writer says it holds
   std::vector<std::string> enum_values;  // kString fields written from an enum
@@ -299,7 +299,9 @@ class Description {
     for (const auto& e : entries_) {
       if (!Reaches(e.field, to)) continue;
       nlohmann::json v = e.get(t, to);
-      if (e.field.omit_empty && (v.is_null() || (v.is_array() && v.empty()))) continue;
+      if (e.field.omit_empty && (v.is_null() || (v.is_array() && v.empty()) ||
+                                 (v.is_string() && v.get_ref<const std::string&>().empty())))
+        continue;
       j[e.field.key] = std::move(v);
     }
     return j;

@@ -6,8 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/binding.h"
 #include "common/format.h"
 #include "common/json_optional.h"
+#include "common/output.h"
 #include "common/root_finding.h"
 
 namespace roughvib::model {
@@ -91,17 +93,14 @@ RockingAngleSolution SolveRockingAngle(const SliderParameters& p) {
   return out;
 }
 
-const char* RegimeName(Regime r) {
-  switch (r) {
-    case Regime::kSteadyBouncing:
-      return "steady-bouncing";
-    case Regime::kLargeRocking:
-      return "large-rocking";
-    case Regime::kNoSteadyBouncing:
-      return "no-steady-bouncing";
-  }
-  return "?";
+const config::EnumNames<Regime>& RegimeNames() {
+  static const config::EnumNames<Regime> names{{Regime::kSteadyBouncing, "steady-bouncing"},
+                                               {Regime::kLargeRocking, "large-rocking"},
+                                               {Regime::kNoSteadyBouncing, "no-steady-bouncing"}};
+  return names;
 }
+
+const char* RegimeName(Regime r) { return RegimeNames().Name(r); }
 
 ClosedFormResult SolveClosedForm(const SliderParameters& p) {
   p.Validate();
@@ -197,39 +196,65 @@ ClosedFormResult SolveClosedForm(const SliderParameters& p) {
   return r;
 }
 
+const output::Description<SliderParameters>& SliderParameterFields() {
+  using P = SliderParameters;
+  using output::Doc;
+  static const auto d =
+      output::Description<P>("inputs", "The parameter set evaluated.", output::kSummary)
+          .Add("mass_kg", &P::mass_kg, Doc("Slider mass m.").Unit("kg"))
+          .Add("load_N", &P::load_N, Doc("Load F on the centre of mass.").Unit("N"))
+          .Add("speed_m_s", &P::speed_m_s, Doc("Sliding speed v_s.").Unit("m/s"))
+          .Add("xi_rad", &P::xi_rad, Doc("Sawtooth (roughness) angle xi.").Unit("rad"))
+          .Computed(
+              "xi_deg", [](const P& p) { return p.xi_deg(); }, Doc("xi in degrees.").Unit("deg"))
+          .Add("eps", &P::eps, Doc("Poisson coefficient of restitution, Eq. (5)."))
+          .Add("kl", &P::kl, Doc("k_l = l / w, Eq. (22)."))
+          .Add("kr", &P::kr, Doc("k_r = r / w, Eq. (22)."))
+          .Add("width_m", &P::width_m, Doc("Slider width w.").Unit("m"));
+  return d;
+}
+
+const output::Description<ClosedFormResult>& ClosedFormFields() {
+  using R = ClosedFormResult;
+  using output::Doc;
+  static const auto d =
+      output::Description<R>("closed forms",
+                             "Every closed form of Sections 2, 3 and 6 at one "
+                             "parameter set (null: none in this regime).",
+                             output::kSummary)
+          .Add("inputs", &R::inputs, SliderParameterFields(), Doc("The parameters."))
+          .Add("regime", &R::regime, RegimeNames(), Doc("Which steady orbit exists."))
+          .Add("regime_reason", &R::regime_reason,
+               Doc("Why the regime is not steady bouncing.").OmitEmpty())
+          .Add("warnings", &R::warnings, Doc("E.g. a rocking angle too large for Eqs. (22)-(28)."))
+          .Add("v_v_m_s", &R::v_v_m_s, Doc("Imposed vertical velocity, Eq. (1).").Unit("m/s"))
+          .Add("K_eps", &R::K_eps, Doc("Restitution factor, Eq. (5)."))
+          .Add("K_lr", &R::K_lr, Doc("Geometry factor, Eq. (23)."))
+          .Add("xdot_E_m_s", &R::xdot_E_m_s, Doc("Post-impact velocity, Eq. (4).").Unit("m/s"))
+          .Add("impulse_N_s", &R::impulse_N_s, Doc("Impulse, Eq. (6).").Unit("N s"))
+          .Add("bounce_height_m", &R::bounce_height_m, Doc("Bounce height, Eq. (7).").Unit("m"))
+          .Add("f_b_Hz", &R::f_b_Hz, Doc("Bouncing frequency, Eq. (8).").Unit("Hz"))
+          .Add("phi_E_rad", &R::phi_E_rad, Doc("Rocking angle, Eq. (21) exact.").Unit("rad"))
+          .Add("phi_E_roots_rad", &R::phi_E_roots_rad, Doc("Every root of Eq. (21).").Unit("rad"))
+          .Add("phi_E_small_angle_rad", &R::phi_E_small_angle_rad,
+               Doc("Rocking angle, Eq. (22).").Unit("rad"))
+          .Add("xdot_E_rocking_m_s", &R::xdot_E_rocking_m_s,
+               Doc("Post-impact velocity with rocking, Eq. (24).").Unit("m/s"))
+          .Add("phidot_E_rad_s", &R::phidot_E_rad_s,
+               Doc("Post-impact angular velocity, Eq. (25).").Unit("rad/s"))
+          .Add("f_c_Hz", &R::f_c_Hz, Doc("Bouncing frequency with rocking, Eq. (28).").Unit("Hz"))
+          .Add("f_m_Hz", &R::f_m_Hz, Doc("Measured-frequency reading, Eq. (40).").Unit("Hz"))
+          .Add("xdot_E_rocking_exact_m_s", &R::xdot_E_rocking_exact_m_s,
+               Doc("Eqs. (17)-(20) kept exact at the exact phi_E.").Unit("m/s"))
+          .Add("phidot_E_exact_rad_s", &R::phidot_E_exact_rad_s,
+               Doc("Its angular velocity.").Unit("rad/s"))
+          .Add("f_c_exact_Hz", &R::f_c_exact_Hz, Doc("Its frequency F / (2 m xdot_E).").Unit("Hz"))
+          .Add("x0_m", &R::x0_m, Doc("Section 4.3's initial x(0) = r sin(phi_E).").Unit("m"));
+  return d;
+}
+
 nlohmann::json ToJson(const ClosedFormResult& r) {
-  nlohmann::json j;
-  j["inputs"] = {{"mass_kg", r.inputs.mass_kg},
-                 {"load_N", r.inputs.load_N},
-                 {"speed_m_s", r.inputs.speed_m_s},
-                 {"xi_rad", r.inputs.xi_rad},
-                 {"xi_deg", r.inputs.xi_deg()},
-                 {"eps", r.inputs.eps},
-                 {"kl", r.inputs.kl},
-                 {"kr", r.inputs.kr},
-                 {"width_m", r.inputs.width_m}};
-  j["regime"] = RegimeName(r.regime);
-  if (!r.regime_reason.empty()) j["regime_reason"] = r.regime_reason;
-  j["warnings"] = r.warnings;
-  j["v_v_m_s"] = r.v_v_m_s;
-  j["K_eps"] = r.K_eps;
-  j["K_lr"] = r.K_lr;
-  j["xdot_E_m_s"] = JsonOrNull(r.xdot_E_m_s);
-  j["impulse_N_s"] = JsonOrNull(r.impulse_N_s);
-  j["bounce_height_m"] = JsonOrNull(r.bounce_height_m);
-  j["f_b_Hz"] = JsonOrNull(r.f_b_Hz);
-  j["phi_E_rad"] = JsonOrNull(r.phi_E_rad);
-  j["phi_E_roots_rad"] = r.phi_E_roots_rad;
-  j["phi_E_small_angle_rad"] = JsonOrNull(r.phi_E_small_angle_rad);
-  j["xdot_E_rocking_m_s"] = JsonOrNull(r.xdot_E_rocking_m_s);
-  j["phidot_E_rad_s"] = JsonOrNull(r.phidot_E_rad_s);
-  j["f_c_Hz"] = JsonOrNull(r.f_c_Hz);
-  j["f_m_Hz"] = JsonOrNull(r.f_m_Hz);
-  j["xdot_E_rocking_exact_m_s"] = JsonOrNull(r.xdot_E_rocking_exact_m_s);
-  j["phidot_E_exact_rad_s"] = JsonOrNull(r.phidot_E_exact_rad_s);
-  j["f_c_exact_Hz"] = JsonOrNull(r.f_c_exact_Hz);
-  j["x0_m"] = JsonOrNull(r.x0_m);
-  return j;
+  return ClosedFormFields().Write(r, output::kSummary);
 }
 
 }  // namespace roughvib::model

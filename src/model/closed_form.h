@@ -11,6 +11,15 @@
 #include "model/laws.h"
 #include "model/parameters.h"
 
+namespace roughvib::config {
+template <typename E>
+class EnumNames;  // common/binding.h
+}
+namespace roughvib::output {
+template <typename T>
+class Description;  // common/output.h
+}
+
 namespace roughvib::model {
 
 // Eqs. (1), (3)-(8) (v_v, K_eps, post-impact and launch velocity, impulse, height, frequency)
@@ -56,7 +65,8 @@ enum class Regime {
                       // the small-angle Eqs. (22)-(28) are meaningless there and are left empty
   kNoSteadyBouncing,  // eps -> 1 or overflowing inputs: no finite steady orbit
 };
-// "steady-bouncing" | "large-rocking" | "no-steady-bouncing"
+// "steady-bouncing" | "large-rocking" | "no-steady-bouncing": the one names table.
+const config::EnumNames<Regime>& RegimeNames();
 const char* RegimeName(Regime r);
 
 // Exact rocking angle beyond which the small-angle Section 3 results are withheld [rad].
@@ -100,10 +110,15 @@ struct ClosedFormResult {
 // Validates p (throws ParameterError) and evaluates every closed form.
 ClosedFormResult SolveClosedForm(const SliderParameters& p);
 
+// Every field of a result, described once (common/output.h): key, SI unit, the equation it
+// evaluates. It writes `roughvib predict --json` (output::kSummary) and is what a binding walks.
+const output::Description<SliderParameters>& SliderParameterFields();
+const output::Description<ClosedFormResult>& ClosedFormFields();
+
 // JSON object with the keys of the `roughvib predict --json` contract (README): v_v_m_s, K_eps,
 // K_lr, xdot_E_m_s, bounce_height_m, f_b_Hz, phi_E_rad, phi_E_small_angle_rad,
 // xdot_E_rocking_m_s, phidot_E_rad_s, f_c_Hz, f_m_Hz, plus inputs, regime and warnings. Missing
-// quantities are null.
+// quantities are null. ClosedFormFields().Write(r, output::kSummary).
 nlohmann::json ToJson(const ClosedFormResult& r);
 
 }  // namespace roughvib::model

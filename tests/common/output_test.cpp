@@ -124,6 +124,18 @@ TEST(OutputDescription, MissingValuesAreNullAndOmitEmptyLeavesTheKeyOut) {
   EXPECT_EQ(OuterFields().Write(o, kSummary)["extra"]["eps"], 0.1);
 }
 
+// OmitEmpty leaves out an empty string too ("regime_reason" of the closed forms), not only
+// null and [].
+TEST(OutputDescription, OmitEmptyLeavesAnEmptyStringOut) {
+  struct S {
+    std::string why;
+  };
+  static const auto d =
+      Description<S>("s", "", kSummary).Add("why", &S::why, Doc("Why.").OmitEmpty());
+  EXPECT_FALSE(d.Write(S{}, kSummary).contains("why"));
+  EXPECT_EQ(d.Write(S{"because"}, kSummary)["why"], "because");
+}
+
 TEST(OutputDescription, CacheEntryReadsBackEqual) {
   for (Outer o : {Full(), Outer{}}) {
     const nlohmann::json text = nlohmann::json::parse(OuterFields().Write(o, kCache).dump());

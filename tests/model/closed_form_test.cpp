@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "common/errors.h"
+#include "common/output.h"
 
 namespace roughvib::model {
 namespace {
@@ -223,6 +224,37 @@ TEST(ClosedForm, NearElasticStatesRegimeNotInfinity) {
   EXPECT_EQ(r.regime, Regime::kNoSteadyBouncing);
   EXPECT_FALSE(r.f_b_Hz.has_value());
   EXPECT_FALSE(r.regime_reason.empty());
+}
+
+// `predict --json` is written from ClosedFormFields(): every quantity with its SI unit, null where
+// the regime has none, and nothing else (the keys of the README's contract).
+TEST(ClosedFormFields, DescribeEveryQuantityOfPredictJson) {
+  const ClosedFormResult r = SolveClosedForm(Corrected());
+  const nlohmann::json j = ToJson(r);
+  for (const char* key : {"v_v_m_s", "K_eps", "K_lr", "xdot_E_m_s", "bounce_height_m", "f_b_Hz",
+                          "phi_E_rad", "phi_E_small_angle_rad", "xdot_E_rocking_m_s",
+                          "phidot_E_rad_s", "f_c_Hz", "f_m_Hz", "inputs", "regime", "warnings"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_FALSE(j.contains("regime_reason"));  // steady bouncing: no reason
+  EXPECT_EQ(j["regime"], "steady-bouncing");
+  EXPECT_EQ(j["f_m_Hz"].get<double>(), *r.f_m_Hz);
+  EXPECT_EQ(j["inputs"]["xi_deg"].get<double>(), r.inputs.xi_deg());
+  std::size_t n = 0;
+  ClosedFormFields().ForEach(r, [&](const output::Field& f, const nlohmann::json& v) {
+    ++n;
+    EXPECT_TRUE(j.contains(f.key) || f.key == "regime_reason") << f.key;
+    if (f.key.size() > 3 && f.key.substr(f.key.size() - 3) == "_Hz") EXPECT_EQ(f.unit, "Hz");
+    if (f.key != "regime_reason") EXPECT_EQ(v, j[f.key]) << f.key;
+  });
+  EXPECT_EQ(n, j.size() + 1);  // + the omitted regime_reason
+  // A large rocking angle: the small-angle quantities are null, the reason is said.
+  SliderParameters p = Corrected();
+  p.xi_rad = DegToRad(80);
+  p.kr = 0.5;
+  const nlohmann::json big = ToJson(SolveClosedForm(p));
+  EXPECT_EQ(big["regime"], "large-rocking");
+  EXPECT_TRUE(big["f_m_Hz"].is_null());
+  EXPECT_TRUE(big.contains("regime_reason"));
 }
 
 }  // namespace
