@@ -2,7 +2,9 @@
 
 #include <cctype>
 #include <cmath>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include "io/internal/channel_unit.h"
 
@@ -18,96 +20,84 @@ constexpr double kLbf = 4.4482216152605;          // pound-force [N] = 0.4535923
 constexpr double kDegree = 0.017453292519943295;  // pi/180 [rad], rounded to double
 constexpr double kZeroCelsius = 273.15;           // [K]
 
-// Exact spellings (after trimming). Case matters: "mm" vs "Mm", "g" (gravity) vs "G". Every
-// spelling an importer recognised before the importers shared this table is here, with the
-// factor it had ("Hz" and "kHz" are rotation speeds in 1/s, as the binary importers had them),
-// and every SI unit of the table as a spelling of its own.
-constexpr UnitSpelling kUnits[] = {
-    {"m", "m", 1.0, 0, Q::kDisplacement},
-    {"mm", "m", 1e-3, 0, Q::kDisplacement},
-    {"um", "m", 1e-6, 0, Q::kDisplacement},
-    {"µm", "m", 1e-6, 0, Q::kDisplacement},
-    {"μm", "m", 1e-6, 0, Q::kDisplacement},
-    {"micron", "m", 1e-6, 0, Q::kDisplacement},
-    {"nm", "m", 1e-9, 0, Q::kDisplacement},
-    {"cm", "m", 1e-2, 0, Q::kDisplacement},
-    {"in", "m", kInch, 0, Q::kDisplacement},
-    {"inch", "m", kInch, 0, Q::kDisplacement},
-    {"mil", "m", 25.4e-6, 0, Q::kDisplacement},
-    {"uin", "m", 25.4e-9, 0, Q::kDisplacement},
-    {"µin", "m", 25.4e-9, 0, Q::kDisplacement},
-    {"meters", "m", 1.0, 0, Q::kDisplacement},
-    {"m/s", "m/s", 1.0, 0, Q::kVelocity},
-    {"mm/s", "m/s", 1e-3, 0, Q::kVelocity},
-    {"um/s", "m/s", 1e-6, 0, Q::kVelocity},
-    {"µm/s", "m/s", 1e-6, 0, Q::kVelocity},
-    {"in/s", "m/s", kInch, 0, Q::kVelocity},
-    {"ips", "m/s", kInch, 0, Q::kVelocity},
-    {"km/h", "m/s", 1 / 3.6, 0, Q::kVelocity},
-    {"m/s^2", "m/s^2", 1.0, 0, Q::kAcceleration},
-    {"m/s²", "m/s^2", 1.0, 0, Q::kAcceleration},
-    {"m/s2", "m/s^2", 1.0, 0, Q::kAcceleration},
-    {"mm/s^2", "m/s^2", 1e-3, 0, Q::kAcceleration},
-    {"mm/s²", "m/s^2", 1e-3, 0, Q::kAcceleration},
-    {"g", "m/s^2", kG, 0, Q::kAcceleration},
-    {"N", "N", 1.0, 0, Q::kForce},
-    {"mN", "N", 1e-3, 0, Q::kForce},
-    {"kN", "N", 1e3, 0, Q::kForce},
-    {"Newtons", "N", 1.0, 0, Q::kForce},
-    {"newton", "N", 1.0, 0, Q::kForce},
-    {"lbf", "N", kLbf, 0, Q::kForce},
-    {"Nm", "N*m", 1.0, 0, Q::kTorque},
-    {"N*m", "N*m", 1.0, 0, Q::kTorque},
-    {"V", "V", 1.0, 0, Q::kVoltage},
-    {"mV", "V", 1e-3, 0, Q::kVoltage},
-    {"uV", "V", 1e-6, 0, Q::kVoltage},
-    {"µV", "V", 1e-6, 0, Q::kVoltage},
-    {"kV", "V", 1e3, 0, Q::kVoltage},
-    {"Volts", "V", 1.0, 0, Q::kVoltage},
-    {"volts", "V", 1.0, 0, Q::kVoltage},
-    {"Volt", "V", 1.0, 0, Q::kVoltage},
-    {"A", "A", 1.0, 0, Q::kCurrent},
-    {"mA", "A", 1e-3, 0, Q::kCurrent},
-    {"Amps", "A", 1.0, 0, Q::kCurrent},
-    {"s", "s", 1.0, 0, Q::kTime},
-    {"sec", "s", 1.0, 0, Q::kTime},
-    {"ms", "s", 1e-3, 0, Q::kTime},
-    {"us", "s", 1e-6, 0, Q::kTime},
-    {"µs", "s", 1e-6, 0, Q::kTime},
-    {"ns", "s", 1e-9, 0, Q::kTime},
-    {"min", "s", 60.0, 0, Q::kTime},
-    {"Hz", "1/s", 1.0, 0, Q::kRotationSpeed},
-    {"kHz", "1/s", 1e3, 0, Q::kRotationSpeed},
-    {"MHz", "1/s", 1e6, 0, Q::kRotationSpeed},
-    {"rpm", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed},
-    {"RPM", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed},
-    {"1/min", "1/s", 1.0 / 60.0, 0, Q::kRotationSpeed},
-    {"1/s", "1/s", 1.0, 0, Q::kRotationSpeed},
-    {"rad/s", "rad/s", 1.0, 0, Q::kAngularVelocity},
-    {"rad", "rad", 1.0, 0, Q::kAngle},
-    {"deg", "rad", kDegree, 0, Q::kAngle},
-    {"mrad", "rad", 1e-3, 0, Q::kAngle},
-    {"urad", "rad", 1e-6, 0, Q::kAngle},
-    {"µrad", "rad", 1e-6, 0, Q::kAngle},
-    {"Pa", "Pa", 1.0, 0, Q::kPressure},
-    {"kPa", "Pa", 1e3, 0, Q::kPressure},
-    {"MPa", "Pa", 1e6, 0, Q::kPressure},
-    {"bar", "Pa", 1e5, 0, Q::kPressure},
-    {"mbar", "Pa", 1e2, 0, Q::kPressure},
-    {"K", "K", 1.0, 0, Q::kTemperature},
-    {"degC", "K", 1.0, kZeroCelsius, Q::kTemperature},
-    {"°C", "K", 1.0, kZeroCelsius, Q::kTemperature},
-    {"deg C", "K", 1.0, kZeroCelsius, Q::kTemperature},
-    {"kg", "kg", 1.0, 0, Q::kMass},
-    {"mg", "kg", 1e-6, 0, Q::kMass},
-    {"m^3", "m^3", 1.0, 0, Q::kVolume},
-    {"ml", "m^3", 1e-6, 0, Q::kVolume},
-    {"l", "m^3", 1e-3, 0, Q::kVolume},
-    {"W", "W", 1.0, 0, Q::kPower},
-    {"%", "1", 0.01, 0, Q::kRatio},
-    {"-", "1", 1.0, 0, Q::kRatio},
-    {"1", "1", 1.0, 0, Q::kRatio},
+// Exact spellings (after trimming), one array per quantity and SI unit. Case matters: "mm" vs
+// "Mm", "g" (gravity) vs "G". Every spelling an importer recognised before the importers shared
+// this table is here, with the factor it had ("Hz" and "kHz" are rotation speeds in 1/s, as the
+// binary importers had them), and every SI unit of the table as a spelling of its own.
+struct Spelling {
+  std::string_view name;
+  double scale;  // value_SI = scale * value + offset
+  double offset = 0;
 };
+constexpr Spelling kLengthUnits[] = {
+    {"m", 1.0},       {"mm", 1e-3},     {"um", 1e-6},     {"µm", 1e-6},   {"μm", 1e-6},
+    {"micron", 1e-6}, {"nm", 1e-9},     {"cm", 1e-2},     {"in", kInch},  {"inch", kInch},
+    {"mil", 25.4e-6}, {"uin", 25.4e-9}, {"µin", 25.4e-9}, {"meters", 1.0}};
+constexpr Spelling kVelocityUnits[] = {{"m/s", 1.0},     {"mm/s", 1e-3},  {"um/s", 1e-6},
+                                       {"µm/s", 1e-6},   {"in/s", kInch}, {"ips", kInch},
+                                       {"km/h", 1 / 3.6}};
+constexpr Spelling kAccelerationUnits[] = {{"m/s^2", 1.0},   {"m/s²", 1.0},   {"m/s2", 1.0},
+                                           {"mm/s^2", 1e-3}, {"mm/s²", 1e-3}, {"g", kG}};
+constexpr Spelling kForceUnits[] = {{"N", 1.0},       {"mN", 1e-3},    {"kN", 1e3},
+                                    {"Newtons", 1.0}, {"newton", 1.0}, {"lbf", kLbf}};
+constexpr Spelling kTorqueUnits[] = {{"Nm", 1.0}, {"N*m", 1.0}};
+constexpr Spelling kVoltageUnits[] = {{"V", 1.0},  {"mV", 1e-3},   {"uV", 1e-6},   {"µV", 1e-6},
+                                      {"kV", 1e3}, {"Volts", 1.0}, {"volts", 1.0}, {"Volt", 1.0}};
+constexpr Spelling kCurrentUnits[] = {{"A", 1.0}, {"mA", 1e-3}, {"Amps", 1.0}};
+constexpr Spelling kTimeUnits[] = {{"s", 1.0},   {"sec", 1.0}, {"ms", 1e-3}, {"us", 1e-6},
+                                   {"µs", 1e-6}, {"ns", 1e-9}, {"min", 60.0}};
+constexpr Spelling kRotationUnits[] = {
+    {"Hz", 1.0},         {"kHz", 1e3},          {"MHz", 1e6}, {"rpm", 1.0 / 60.0},
+    {"RPM", 1.0 / 60.0}, {"1/min", 1.0 / 60.0}, {"1/s", 1.0}};
+constexpr Spelling kAngularVelocityUnits[] = {{"rad/s", 1.0}};
+constexpr Spelling kAngleUnits[] = {
+    {"rad", 1.0}, {"deg", kDegree}, {"mrad", 1e-3}, {"urad", 1e-6}, {"µrad", 1e-6}};
+constexpr Spelling kPressureUnits[] = {
+    {"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"bar", 1e5}, {"mbar", 1e2}};
+constexpr Spelling kTemperatureUnits[] = {{"K", 1.0},
+                                          {"degC", 1.0, kZeroCelsius},
+                                          {"°C", 1.0, kZeroCelsius},
+                                          {"deg C", 1.0, kZeroCelsius}};
+constexpr Spelling kMassUnits[] = {{"kg", 1.0}, {"mg", 1e-6}};
+constexpr Spelling kVolumeUnits[] = {{"m^3", 1.0}, {"ml", 1e-6}, {"l", 1e-3}};
+constexpr Spelling kPowerUnits[] = {{"W", 1.0}};
+constexpr Spelling kRatioUnits[] = {{"%", 0.01}, {"-", 1.0}, {"1", 1.0}};
+struct QuantityUnits {
+  Quantity quantity;
+  std::string_view si_unit;
+  std::span<const Spelling> spellings;
+};
+constexpr QuantityUnits kTable[] = {
+    {Q::kDisplacement, "m", kLengthUnits},
+    {Q::kVelocity, "m/s", kVelocityUnits},
+    {Q::kAcceleration, "m/s^2", kAccelerationUnits},
+    {Q::kForce, "N", kForceUnits},
+    {Q::kTorque, "N*m", kTorqueUnits},
+    {Q::kVoltage, "V", kVoltageUnits},
+    {Q::kCurrent, "A", kCurrentUnits},
+    {Q::kTime, "s", kTimeUnits},
+    {Q::kRotationSpeed, "1/s", kRotationUnits},
+    {Q::kAngularVelocity, "rad/s", kAngularVelocityUnits},
+    {Q::kAngle, "rad", kAngleUnits},
+    {Q::kPressure, "Pa", kPressureUnits},
+    {Q::kTemperature, "K", kTemperatureUnits},
+    {Q::kMass, "kg", kMassUnits},
+    {Q::kVolume, "m^3", kVolumeUnits},
+    {Q::kPower, "W", kPowerUnits},
+    {Q::kRatio, "1", kRatioUnits},
+};
+
+// The table flattened, in its order: what KnownUnits() lists and ToSi() searches.
+const std::vector<UnitSpelling>& Flat() {
+  static const std::vector<UnitSpelling> flat = [] {
+    std::vector<UnitSpelling> v;
+    for (const QuantityUnits& q : kTable)
+      for (const Spelling& s : q.spellings)
+        v.push_back({s.name, q.si_unit, s.scale, s.offset, q.quantity});
+    return v;
+  }();
+  return flat;
+}
 
 bool Space(char c) { return std::isspace(static_cast<unsigned char>(c)); }
 // Binary formats pad unit strings with NULs (MDF, TDMS); text formats never hold them.
@@ -167,7 +157,7 @@ std::string_view QuantityName(Quantity q) {
   return "?";
 }
 
-std::span<const UnitSpelling> KnownUnits() { return kUnits; }
+std::span<const UnitSpelling> KnownUnits() { return Flat(); }
 
 SiScaler::SiScaler(double scale, double offset) : mul_(scale), offset_(offset) {
   const double inv = std::round(1.0 / scale);
@@ -176,7 +166,7 @@ SiScaler::SiScaler(double scale, double offset) : mul_(scale), offset_(offset) {
 
 std::optional<SiConversion> ToSi(std::string_view unit) {
   unit = TrimBlank(unit, SpaceOrNul);
-  for (const UnitSpelling& k : kUnits)
+  for (const UnitSpelling& k : Flat())
     if (k.name == unit) return SiConversion{std::string(k.si_unit), k.scale, k.offset, k.quantity};
   return std::nullopt;
 }
