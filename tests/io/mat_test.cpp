@@ -15,6 +15,7 @@
 #include "common/errors.h"
 #include "io/formats/mat.h"
 #include "io/formats/readers.h"
+#include "test_util.h"
 
 namespace roughvib::io {
 namespace {
@@ -29,10 +30,6 @@ std::string Peer(const std::string& rel) {
   return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel;
 }
 std::string Sci(const std::string& f) { return Peer("scipy-scipy/" + f); }
-
-#define REQUIRE_PEER(path)            \
-  if (!std::filesystem::exists(path)) \
-  GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
 Record Read(const std::string& path, std::optional<double> rate = 1.0) {
   ImportOptions o;

@@ -13,6 +13,7 @@
 #include "io/formats/binary_common.h"
 #include "io/formats/mdf.h"
 #include "io/formats/readers.h"
+#include "test_util.h"
 
 namespace roughvib::io {
 namespace {
@@ -24,10 +25,6 @@ using ::testing::ThrowsMessage;
 std::string Mdf(const std::string& f) {
   return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/danielhrisca-asammdf/" + f;
 }
-
-#define REQUIRE_PEER(path)            \
-  if (!std::filesystem::exists(path)) \
-  GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
 std::size_t Find(const mdf::File& f, const std::string& name,
                  std::size_t group = static_cast<std::size_t>(-1)) {

@@ -60,7 +60,8 @@ TEST(MetadataKeys, DriveSetMetadataJsonAndTheRecordFile) {
     EXPECT_EQ(at.at(std::string(k.field)), want) << k.key;
   }
   // Absent values are absent everywhere.
-  const nlohmann::json empty = MetadataJson(Record{});
+  const Record none;  // (a temporary here made g++ 12 warn -Wmaybe-uninitialized)
+  const nlohmann::json empty = MetadataJson(none);
   for (const char* g : {"operating_point", "slider", "gauge"}) EXPECT_TRUE(empty.at(g).empty());
   EXPECT_FALSE(empty.contains("surface"));
 }
@@ -96,7 +97,9 @@ TEST(MetadataKeys, InTheRecordLayoutWithTheirUnits) {
     ASSERT_TRUE(objects.contains(path)) << path;
     const nlohmann::json& o = objects[path];
     EXPECT_EQ(o.at("type"), k.number ? "float" : "string") << path;
-    if (k.number) EXPECT_EQ(o.at("attributes").at("units").at("const"), k.unit) << path;
+    if (k.number) {
+      EXPECT_EQ(o.at("attributes").at("units").at("const"), k.unit) << path;
+    }
   }
 }
 

@@ -284,7 +284,9 @@ TEST(RateUse, OneRulePerFormatClass) {
   EXPECT_EQ(dt(mat, std::nullopt), 0.02);
   EXPECT_EQ(dt(mat, 1000), 1e-3);
   const std::string mf4 = test::Peer("danielhrisca-asammdf/test_meas_4.10.mf4");
-  if (std::filesystem::exists(mf4)) EXPECT_EQ(dt(mf4, 1000), 1e-3);
+  if (std::filesystem::exists(mf4)) {
+    EXPECT_EQ(dt(mf4, 1000), 1e-3);
+  }
   // kUnused: the time base is part of the format.
   for (const char* f : {"lvm", "uff58", "wav", "hdf5"})
     EXPECT_EQ(declared[f], RateUse::kUnused) << f;

@@ -12,6 +12,7 @@
 #include "common/errors.h"
 #include "io/formats/readers.h"
 #include "io/formats/tdms.h"
+#include "test_util.h"
 #include "tests/io/tdms_writer.h"
 
 namespace roughvib::io {
@@ -26,10 +27,6 @@ using ::testing::ThrowsMessage;
 std::string Peer(const std::string& rel) {
   return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel;
 }
-
-#define REQUIRE_PEER(path)            \
-  if (!std::filesystem::exists(path)) \
-  GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
 
 Record Read(const std::string& path, const ImportOptions& o = {}) {
   return TdmsFormat().open(path, o)->ReadAll();

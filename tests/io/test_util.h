@@ -29,9 +29,10 @@ inline std::string Peer(const std::string& rel) {
   return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/" + rel;
 }
 
-#define REQUIRE_PEER(path)            \
-  if (!std::filesystem::exists(path)) \
-  GTEST_SKIP() << "peer file " << path << " absent (../shared not mounted)"
+#define REQUIRE_PEER(path)             \
+  if (!std::filesystem::exists(path))  \
+  GTEST_SKIP() << "peer file " << path \
+               << " absent (../shared not mounted; or set ROUGHVIB_SHARED_DIR)"
 
 // A fresh temporary directory, removed with the object.
 class TempDir {

@@ -21,10 +21,6 @@ std::string Wav(const std::string& f) {
   return std::string(ROUGHVIB_SHARED_DIR) + "/data/peers/scipy-scipy/" + f;
 }
 
-#define REQUIRE_PEER(path)            \
-  if (!std::filesystem::exists(path)) \
-  GTEST_SKIP() << "peer file absent: " << path << " (set ROUGHVIB_SHARED_DIR)"
-
 Record Read(const std::string& path, const ImportOptions& o = {}) {
   return WavFormat().open(path, o)->ReadAll();
 }

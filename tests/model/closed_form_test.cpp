@@ -243,8 +243,12 @@ TEST(ClosedFormFields, DescribeEveryQuantityOfPredictJson) {
   ClosedFormFields().ForEach(r, [&](const output::Field& f, const nlohmann::json& v) {
     ++n;
     EXPECT_TRUE(j.contains(f.key) || f.key == "regime_reason") << f.key;
-    if (f.key.size() > 3 && f.key.substr(f.key.size() - 3) == "_Hz") EXPECT_EQ(f.unit, "Hz");
-    if (f.key != "regime_reason") EXPECT_EQ(v, j[f.key]) << f.key;
+    if (f.key.size() > 3 && f.key.substr(f.key.size() - 3) == "_Hz") {
+      EXPECT_EQ(f.unit, "Hz");
+    }
+    if (f.key != "regime_reason") {
+      EXPECT_EQ(v, j[f.key]) << f.key;
+    }
   });
   EXPECT_EQ(n, j.size() + 1);  // + the omitted regime_reason
   // A large rocking angle: the small-angle quantities are null, the reason is said.
