@@ -21,14 +21,19 @@ std::optional<RoughEnsembleBlock> RoughEnsembleOf(const CampaignResult& r) {
   const Campaign& c = r.campaign;
   if (!c.simulate.rough) return std::nullopt;
   const CampaignRoughEnsemble& RE = *c.simulate.rough;
-  // In RoughEnsembleBlock's order: status, scene (as named, resolved), realisations, wear
-  // cycles, duration, smoothing, the eps and xi run with, points (run, failed, reused), impacts.
-  return RoughEnsembleBlock{
-      r.rough_status,  RE.scene_file,  RE.scene,
-      RE.realisations, RE.wear_cycles, RE.duration_s.value_or(c.simulate.duration_s),
-      RE.smooth_Hz,    r.sim_eps,      r.sim_xi_deg,
-      r.rough_run,     r.rough_failed, r.rough_reused,
-      r.rough_impacts};
+  return RoughEnsembleBlock{.status = r.rough_status,
+                            .scene = RE.scene_file,
+                            .scene_path = RE.scene,
+                            .realisations = RE.realisations,
+                            .wear_cycles = RE.wear_cycles,
+                            .duration_s = RE.duration_s.value_or(c.simulate.duration_s),
+                            .smooth_Hz = RE.smooth_Hz,
+                            .eps = r.sim_eps,
+                            .xi_deg = r.sim_xi_deg,
+                            .points = r.rough_run,
+                            .failed = r.rough_failed,
+                            .reused = r.rough_reused,
+                            .impacts = r.rough_impacts};
 }
 
 // Every peak of every record, the main one by its index.
