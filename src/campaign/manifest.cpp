@@ -12,6 +12,7 @@
 #include "common/errors.h"
 #include "common/format.h"
 #include "io/atomic_file.h"
+#include "io/metadata.h"
 #include "signal/window.h"
 #include "sim/scene.h"
 
@@ -440,8 +441,9 @@ ResolvedPoint ResolveOperatingPoint(const Campaign& c, const CampaignRecording& 
     }
     if (required)
       throw Error(r.location + " (" + r.file + "): " + key + " [" + unit +
-                  "] is given neither in the manifest nor in the recording's metadata; add \"" +
-                  key + "\" to this recording");
+                  "] is given neither in the manifest nor in the recording's metadata" +
+                  io::MetadataNotUsedNote(rec, key) + "; add \"" + key + "\" to this recording" +
+                  (io::MetadataNotUsedOf(rec, key).empty() ? "" : " or correct it in the file"));
     return std::nullopt;
   };
   p.load_N = *pick("load_N", "N", r.load_N, rec.operating_point.load_N, true);

@@ -1,9 +1,11 @@
 #include "io/format.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "common/errors.h"
 #include "common/format.h"
@@ -28,6 +30,92 @@ std::string Supported() {
   return s;
 }
 
+// A format roughvib does not read, recognised so that the error can say how to convert it.
+struct ForeignFormat {
+  std::string_view name;  // "NumPy .npy array"
+  std::string_view how;   // a way to write a readable file from it
+};
+
+bool StartsWith(std::span<const std::uint8_t> h, std::string_view magic) {
+  return h.size() >= magic.size() &&
+         std::equal(magic.begin(), magic.end(), h.begin(),
+                    [](char m, std::uint8_t b) { return static_cast<std::uint8_t>(m) == b; });
+}
+
+bool Holds(std::span<const std::uint8_t> h, std::string_view text) {
+  return std::search(h.begin(), h.end(), text.begin(), text.end(), [](std::uint8_t b, char t) {
+           return b == static_cast<std::uint8_t>(t);
+         }) != h.end();
+}
+
+constexpr std::string_view kFromNumpy =
+    "in Python: a = numpy.load('FILE'); numpy.savetxt('FILE.csv', a, delimiter=',', "
+    "header='time [s],accel [m/s^2]', comments='') with one column per channel (a time column, "
+    "or a '# rate_Hz: ...' line), or scipy.io.savemat('FILE.mat', {'accel': a, 'fs': RATE})";
+// Recognises, by magic bytes where the format has them (else by extension and shape), a format
+// roughvib cannot read; nullopt for anything else (the readers' sniffers decide).
+std::optional<ForeignFormat> ForeignFormatOf(std::span<const std::uint8_t> h,
+                                             const std::string& ext) {
+  if (StartsWith(h, "\x93NUMPY")) return ForeignFormat{"NumPy .npy array", kFromNumpy};
+  if (StartsWith(h, "PK\x03\x04")) {  // a zip archive: .npz, .xlsx/.ods, or another zip
+    if (ext == ".npz" || Holds(h, ".npy"))
+      return ForeignFormat{"NumPy .npz archive (a zip of .npy arrays)",
+                           "in Python: z = numpy.load('FILE'); scipy.io.savemat('FILE.mat', "
+                           "dict(z, fs=RATE)) (the arrays as MATLAB variables beside their sample "
+                           "rate), or numpy.savetxt('FILE.csv', z['NAME'], delimiter=',', "
+                           "header='time [s],accel [m/s^2]', comments='') per array"};
+    if (ext == ".xlsx" || ext == ".xlsm" || Holds(h, "xl/"))
+      return ForeignFormat{"Excel workbook (.xlsx)",
+                           "in Excel: File > Save As > CSV (comma delimited), headings with units "
+                           "('time [s]', 'accel [m/s^2]'); or in Python pandas.read_excel('FILE')"
+                           ".to_csv('FILE.csv', index=False)"};
+    if (ext == ".ods")
+      return ForeignFormat{"OpenDocument spreadsheet (.ods)",
+                           "in LibreOffice: File > Save As > Text CSV, headings with units"};
+    return ForeignFormat{"zip archive", "unpack it (unzip FILE) and import the files inside"};
+  }
+  if (StartsWith(h, "\xD0\xCF\x11\xE0\xA1\xB1\x1A\xE1"))
+    return ForeignFormat{"Excel 97-2003 workbook (.xls, OLE2)",
+                         "in Excel: File > Save As > CSV (comma delimited), headings with units "
+                         "('time [s]', 'accel [m/s^2]'); or in Python pandas.read_excel('FILE')"
+                         ".to_csv('FILE.csv', index=False)"};
+  if (StartsWith(h, "PAR1"))
+    return ForeignFormat{"Apache Parquet table",
+                         "in Python: pandas.read_parquet('FILE').to_csv('FILE.csv', index=False), "
+                         "headings with units ('time [s]', 'accel [m/s^2]')"};
+  if (StartsWith(h, "ARROW1"))
+    return ForeignFormat{"Apache Arrow / Feather table",
+                         "in Python: pandas.read_feather('FILE').to_csv('FILE.csv', index=False), "
+                         "headings with units ('time [s]', 'accel [m/s^2]')"};
+  if (StartsWith(h, "\x89HDF\r\n\x1a\n")) return std::nullopt;  // HDF5: the record reader's
+  // Pickle protocol 2-5 opens with 0x80 and the protocol byte; 0x80 is weak alone (MAT v4 has no
+  // magic), so the extension must agree.
+  if (h.size() >= 2 && h[0] == 0x80 && h[1] >= 2 && h[1] <= 5 &&
+      (ext == ".pkl" || ext == ".pickle" || ext == ".p"))
+    return ForeignFormat{
+        "Python pickle",
+        "in Python: unpickle it and write the arrays with numpy.savetxt('FILE.csv',"
+        " a, delimiter=',', header='time [s],accel [m/s^2]', comments='') or "
+        "scipy.io.savemat"};
+  if (ext == ".json" || ext == ".geojson") {
+    std::size_t k = 0;
+    while (k < h.size() && std::isspace(h[k])) ++k;
+    if (k < h.size() && (h[k] == '{' || h[k] == '['))
+      return ForeignFormat{
+          "JSON document",
+          "write the samples as a CSV table with a time column (or a '# rate_Hz: "
+          "...' line) and headings with units, e.g. in Python pandas.json_normalize"
+          " or numpy.savetxt"};
+  }
+  return std::nullopt;
+}
+
+std::string ReadableFormats() {
+  return "CSV/TSV text tables, LabVIEW .lvm, UFF 58 .uff, NI TDMS .tdms, MATLAB .mat (v4, v5, "
+         "v7.3), WAV .wav, ASAM MDF .mf4/.mdf, roughvib records .h5 (" +
+         Supported() + ")";
+}
+
 }  // namespace
 
 std::string DetectFormat(const std::string& path) {
@@ -39,6 +127,20 @@ std::string DetectFormat(const std::string& path) {
   head.resize(static_cast<std::size_t>(f.gcount()));
   if (head.empty()) throw Error(path + ": empty file (0 bytes); nothing to import");
   const std::string ext = Extension(path);
+  if (const auto foreign = ForeignFormatOf(head, ext)) {
+    // 'FILE.csv' -> the file's stem with the new extension, 'FILE' -> the file's name.
+    const std::filesystem::path fp(path);
+    std::string how(foreign->how);
+    for (const auto& [from, to] :
+         {std::pair<std::string, std::string>{"FILE.", fp.stem().string() + "."},
+          {"FILE", fp.filename().string()}})
+      for (std::size_t p = how.find(from); p != std::string::npos;
+           p = how.find(from, p + to.size()))
+        how.replace(p, from.size(), to);
+    throw Error(path + ": recognised as " + std::string(foreign->name) +
+                ", a format roughvib cannot read; convert it to one it reads: " + how +
+                ". roughvib reads " + ReadableFormats());
+  }
   const FormatReader* best = nullptr;
   int best_score = 0;
   bool best_ext = false;
@@ -54,7 +156,9 @@ std::string DetectFormat(const std::string& path) {
   }
   if (!best)
     throw Error(path + ": unsupported or unrecognised file format (content matches none of: " +
-                Supported() + ")");
+                Supported() + "); roughvib reads " + ReadableFormats() +
+                ": convert the file to one of them, e.g. a CSV table with a time column and "
+                "headings with units ('time [s],accel [m/s^2]')");
   return best->name;
 }
 

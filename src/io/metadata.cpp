@@ -1,5 +1,6 @@
 #include "io/metadata.h"
 
+#include <cctype>
 #include <cmath>
 #include <optional>
 
@@ -248,6 +249,84 @@ nlohmann::json MetadataJson(const Record& r) {
   j["attributes"] = r.attributes;
   j["warnings"] = r.warnings;
   return j;
+}
+
+double InKeyUnit(double v, const SiConversion& si, std::string_view key_unit) {
+  const auto ku = ToSi(key_unit);
+  if (!ku)
+    throw Error("internal: metadata key unit \"" + std::string(key_unit) +
+                "\" not in the unit table");
+  if (si.scale == ku->scale && si.offset == ku->offset) return v;
+  return SiScaler(1.0 / ku->scale, -ku->offset / ku->scale)(SiScaler(si.scale, si.offset)(v));
+}
+
+MetadataReading ReadMetadataNumber(const MetadataKey& k, std::string_view raw,
+                                   std::string_view implied_unit) {
+  MetadataReading r;
+  const std::string text = internal::ToUtf8(internal::Trim(raw));
+  const std::string_view t = text;
+  std::size_t end = 0;
+  while (end < t.size() && (std::isdigit(static_cast<unsigned char>(t[end])) ||
+                            std::string_view("+-.eE").find(t[end]) != std::string_view::npos))
+    ++end;
+  double v = 0;
+  if (end == 0 || !internal::ParseDouble(t.substr(0, end), false, &v) || !std::isfinite(v)) {
+    r.why = "\"" + text + "\" is not a finite number";
+    return r;
+  }
+  const std::string unit(internal::Trim(t.substr(end)).empty() ? implied_unit
+                                                               : internal::Trim(t.substr(end)));
+  const auto si = unit.empty() ? std::nullopt : ToSi(unit);
+  const auto want = QuantityOf(k.unit);
+  if (unit.empty())
+    r.why = "no unit: write it after the number, e.g. \"" + text + " " + std::string(k.unit) + "\"";
+  else if (!si)
+    r.why = "unit \"" + unit + "\" is not in the unit table";
+  else if (!want || si->quantity != *want)
+    r.why = "\"" + unit + "\" is a unit of " + std::string(QuantityName(si->quantity)) +
+            ", not of " + (want ? std::string(QuantityName(*want)) : std::string(k.unit));
+  else
+    r.value = InKeyUnit(v, *si, k.unit);
+  return r;
+}
+
+std::string MetadataNotUsedWarning(const MetadataNotUsed& n) {
+  return n.where + ": " + n.what + " looks like metadata but is not understood (" + n.reason +
+         "); not used";
+}
+
+void NoteMetadataNotUsed(Record& record, const MetadataNotUsed& n) {
+  record.attributes["metadata_not_used"].push_back(
+      {{"key", n.key}, {"where", n.where}, {"what", n.what}, {"reason", n.reason}});
+  record.warnings.push_back(MetadataNotUsedWarning(n));
+}
+
+std::vector<MetadataNotUsed> MetadataNotUsedOf(const Record& record, std::string_view key) {
+  std::vector<MetadataNotUsed> out;
+  const auto it = record.attributes.find("metadata_not_used");
+  if (it == record.attributes.end() || !it->is_array()) return out;
+  auto text = [](const nlohmann::json& e, const char* k) {
+    const auto f = e.find(k);
+    return f != e.end() && f->is_string() ? f->get<std::string>() : std::string();
+  };
+  for (const nlohmann::json& e : *it)
+    if (e.is_object() && text(e, "key") == key)
+      out.push_back({text(e, "key"), text(e, "where"), text(e, "what"), text(e, "reason")});
+  return out;
+}
+
+std::string MetadataNotUsedNote(const Record& record, std::string_view key) {
+  std::string note;
+  for (const MetadataNotUsed& n : MetadataNotUsedOf(record, key)) {
+    // "run.csv:2" -> " (line 2)"; a place without a line number is named by `what` alone.
+    std::string line;
+    if (const auto colon = n.where.rfind(':');
+        colon != std::string::npos && colon + 1 < n.where.size() &&
+        n.where.find_first_not_of("0123456789", colon + 1) == std::string::npos)
+      line = " (line " + n.where.substr(colon + 1) + ")";
+    note += "; the recording's " + n.what + line + " was not used: " + n.reason;
+  }
+  return note;
 }
 
 std::string MetadataKeysMarkdown() {

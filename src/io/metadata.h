@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/record.h"
+#include "io/units.h"
 
 namespace roughvib::io {
 
@@ -67,6 +68,46 @@ void SetMetadata(Record& record, std::string_view key, std::string_view value,
 // {"operating_point": {...}, "surface", "slider": {...}, "gauge": {...}, "source_file",
 //  "attributes": {...}, "warnings": [...]}: absent optionals are left out.
 nlohmann::json MetadataJson(const Record& record);
+
+// A number in unit `si` (from ToSi) expressed in `key_unit` (a key's unit, which must be in the
+// unit table): the value as written when the units agree, else through SI, value_SI = scale * v +
+// offset, then back (one rounding each way). Precondition: ToSi(key_unit) is of si's quantity.
+double InKeyUnit(double v, const SiConversion& si, std::string_view key_unit);
+
+// What a metadata value written as text ("450 mN", "16 m/s", "0.45") gives for numeric key `k`:
+// the number, then optionally its unit, converted to k.unit through the unit table. Without a
+// unit the number is in `implied_unit` (k.unit when the record's own spelling names it, "" for
+// a looser spelling such as `load`: then it is refused, "no unit"). `why` says why a value was
+// refused, in the words `roughvib info` shows: "no unit: write it after the number, e.g. ...",
+// "unit ... is not in the unit table", "... is a unit of ..., not of ...".
+struct MetadataReading {
+  std::optional<double> value;  // in k.unit
+  std::string why;              // when !value
+};
+MetadataReading ReadMetadataNumber(const MetadataKey& k, std::string_view text,
+                                   std::string_view implied_unit);
+
+// A metadata entry a file states but the record does not use, and why (a CSV header line
+// `# load: 450`, a MAT variable). Kept in record.attributes["metadata_not_used"] (a JSON array of
+// {"key", "where", "what", "reason"}: it survives the record file and the cache) and said as a
+// warning, so that `roughvib info` and the campaign's "is given neither ..." message give the same
+// reason (MetadataNotUsedNote).
+struct MetadataNotUsed {
+  std::string key;     // the record key it would have set ("load_N"); "" when none is known
+  std::string where;   // "run.csv:2", "run.mat"
+  std::string what;    // "header line "# load: 450"", "variable meta.load = "450""
+  std::string reason;  // "no unit: write it after the number, e.g. "450 N""
+};
+// Adds `n` to record.attributes["metadata_not_used"] and its warning (MetadataNotUsedWarning).
+void NoteMetadataNotUsed(Record& record, const MetadataNotUsed& n);
+// "<where>: <what> looks like metadata but is not understood (<reason>); not used"
+std::string MetadataNotUsedWarning(const MetadataNotUsed& n);
+// The entries of record.attributes["metadata_not_used"] for `key` (a malformed attribute, e.g.
+// from a hand-edited record file, gives none).
+std::vector<MetadataNotUsed> MetadataNotUsedOf(const Record& record, std::string_view key);
+// "" when the record refused nothing for `key`; else "; the recording's line 2 `# load: 450` was
+// not used: <reason>" (one clause per entry), for messages that say a key is missing.
+std::string MetadataNotUsedNote(const Record& record, std::string_view key);
 
 // The keys as the Markdown table of data_schema/record.md ("Metadata keys").
 std::string MetadataKeysMarkdown();

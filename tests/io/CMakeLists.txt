@@ -48,6 +48,14 @@ foreach(key uff lvm tdms)
   set_tests_properties(io.real_files.${key} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
+# A DAQ's own metadata (issue 27): MAT structs with unit fields and nested operating points, a
+# CSV header line analyze cannot use, formats roughvib cannot read; files written at test time.
+foreach(check mat-struct csv-load-unit foreign-format)
+  add_test(NAME io.daq.${check}
+           COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/daq_metadata_test.py $<TARGET_FILE:roughvib>
+                   ${check})
+endforeach()
+
 # The real headerless table (shared/data/real, MANIFEST.md #7, IMS) against numpy.loadtxt; skips
 # with a message when the file is absent.
 add_test(NAME io.real_csv.ims

@@ -2,6 +2,7 @@
 #include "io/format.h"
 #include "io/formats/readers.h"
 #include "io/import.h"
+#include "io/metadata.h"
 #include "test_util.h"
 
 namespace roughvib::io {
@@ -208,6 +209,19 @@ TEST(Csv, MetadataShapedLinesNotUnderstoodWarn) {
   EXPECT_THAT(r.warnings[3], ::testing::HasSubstr("\"bar\" is a unit of pressure, not of force"));
   EXPECT_FALSE(r.operating_point.load_N);
   EXPECT_FALSE(r.operating_point.speed_m_s);
+  // What was refused is kept per key, with the same reason (io::MetadataNotUsedOf).
+  const std::vector<MetadataNotUsed> load = MetadataNotUsedOf(r, "load_N");
+  ASSERT_EQ(load.size(), 2u);
+  EXPECT_EQ(load[0].where, "run.csv:2");
+  EXPECT_EQ(load[0].what, "header line \"# load: 7\"");
+  EXPECT_THAT(load[0].reason, ::testing::StartsWith("no unit: write it after the number"));
+  EXPECT_EQ(MetadataNotUsedWarning(load[0]), r.warnings[1]);
+  EXPECT_THAT(load[1].reason, ::testing::HasSubstr("\"bar\" is a unit of pressure"));
+  EXPECT_EQ(MetadataNotUsedOf(r, "speed_m_s").size(), 1u);
+  EXPECT_THAT(MetadataNotUsedNote(r, "load_N"),
+              ::testing::StartsWith("; the recording's header line \"# load: 7\" (line 2) was not "
+                                    "used: no unit: write it after the number, e.g. \"7 N\""));
+  EXPECT_EQ(MetadataNotUsedNote(r, "surface"), "");
   EXPECT_EQ(r.attributes["operator"], "JS");  // one word: a free-form attribute, as before
 }
 

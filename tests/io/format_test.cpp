@@ -33,6 +33,31 @@ TEST(Format, UnsupportedAndEmptyFiles) {
   ExpectError([&] { ReadRecord(d.File("f.csv", "1\n"), o); }, "format \"xyz\" is not supported");
 }
 
+// Formats roughvib cannot read are named, with a way to convert them (data_schema/record.md).
+TEST(Format, ForeignFormatsSayHowToConvert) {
+  test::TempDir d;
+  const std::string npy =
+      d.File("x.npy", std::string("\x93NUMPY\x01\x00v\x00{'descr': '<f8'}", 30));
+  ExpectError([&] { ReadRecord(npy); },
+              "x.npy: recognised as NumPy .npy array, a format roughvib cannot read; convert it.*"
+              "numpy.load\\('x.npy'\\); numpy.savetxt\\('x.csv', a, delimiter=','.*roughvib "
+              "reads CSV/TSV.*MATLAB .mat");
+  // Renamed: the magic bytes decide, not the extension.
+  ExpectError([&] { ReadRecord(d.File("y.csv", std::string("\x93NUMPY\x01\x00", 8))); },
+              "y.csv: recognised as NumPy .npy array");
+  ExpectError([&] { ReadRecord(d.File("z.dat", std::string("PAR1\x00\x00PAR1", 10))); },
+              "z.dat: recognised as Apache Parquet table");
+  // A lone 0x80 is not a pickle without the extension (a MAT v4 file may open with it).
+  const std::string p80 = d.File("q.bin", std::string("\x80\x04\x95\x00", 4));
+  ExpectError([&] { ReadRecord(p80); }, "q.bin: unsupported or unrecognised file format");
+  ExpectError([&] { ReadRecord(d.File("q.pkl", std::string("\x80\x04\x95\x00", 4))); },
+              "q.pkl: recognised as Python pickle");
+  ExpectError([&] { ReadRecord(d.File("j.json", " {\"a\": [1, 2]}")); },
+              "j.json: recognised as JSON document");
+  // A CSV named .json is still a CSV.
+  EXPECT_EQ(DetectFormat(d.File("k.json", "time,x\n0,1\n1,2\n")), "csv");
+}
+
 Record OneChannel(std::vector<double> s) {
   Record r;
   r.source_file = "rig.tdms";

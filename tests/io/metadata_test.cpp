@@ -133,5 +133,39 @@ TEST(MetadataKeys, DocumentedInRecordMd) {
       << MetadataKeysMarkdown();
 }
 
+// Values written as text with their unit (CSV headers, MAT strings): one rule.
+TEST(MetadataText, ReadMetadataNumber) {
+  const MetadataKey& load = *FindMetadataKey("load_N");
+  // 450 mN = 450 / 1000 N: SiScaler divides by 1000 (one rounding), so 0.45 exactly as printed.
+  EXPECT_EQ(ReadMetadataNumber(load, " 450 mN ", "").value, 0.45);
+  EXPECT_EQ(ReadMetadataNumber(load, "0.45", "N").value, 0.45);  // the key's own unit implied
+  EXPECT_EQ(ReadMetadataNumber(load, "0.45", "").why,
+            "no unit: write it after the number, e.g. \"0.45 N\"");
+  EXPECT_EQ(ReadMetadataNumber(load, "3 bar", "").why,
+            "\"bar\" is a unit of pressure, not of force");
+  EXPECT_EQ(ReadMetadataNumber(load, "3 zorks", "").why, "unit \"zorks\" is not in the unit table");
+  EXPECT_EQ(ReadMetadataNumber(load, "heavy", "N").why, "\"heavy\" is not a finite number");
+  // 1 lbf = 4.4482216152605 N exactly (NIST SP 811): one multiplication.
+  EXPECT_DOUBLE_EQ(*ReadMetadataNumber(load, "2 lbf", "").value, 2 * 4.4482216152605);
+  const MetadataKey& rpm = *FindMetadataKey("spindle_rpm");
+  EXPECT_DOUBLE_EQ(*ReadMetadataNumber(rpm, "60 Hz", "").value, 3600);
+}
+
+TEST(MetadataText, NotUsedSurvivesTheRecordFileAndIgnoresMalformedEntries) {
+  Record r;
+  NoteMetadataNotUsed(r, {"load_N", "x.mat", "variable meta.load = \"3 bar\"", "why"});
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0],
+            "x.mat: variable meta.load = \"3 bar\" looks like metadata but is not understood "
+            "(why); not used");
+  // No line number: the place is named by `what` alone.
+  EXPECT_EQ(MetadataNotUsedNote(r, "load_N"),
+            "; the recording's variable meta.load = \"3 bar\" was not used: why");
+  r.attributes["metadata_not_used"].push_back(42);  // a hand-edited record file
+  EXPECT_EQ(MetadataNotUsedOf(r, "load_N").size(), 1u);
+  r.attributes["metadata_not_used"] = "junk";
+  EXPECT_TRUE(MetadataNotUsedOf(r, "load_N").empty());
+}
+
 }  // namespace
 }  // namespace roughvib::io

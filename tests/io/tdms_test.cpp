@@ -506,6 +506,34 @@ TEST(TdmsSynthetic, UnitsFormerlyKnownToTextImportersOnly) {
             "stored, unit left empty");
 }
 
+// NI's custom scales (and DIAdem) state the unit as NI_UnitDescription; unit_string wins when
+// both are there (DAQmx writes unit_string; a scale's description is the same unit or absent).
+TEST(TdmsSynthetic, UnitFromNiUnitDescription) {
+  Segment s;
+  s.objects.push_back(Obj::Channel("g", "acc", tdms::DataType::kDouble, 2,
+                                   {{"wf_increment", 0.5}, {"NI_UnitDescription", "g"}}));
+  s.objects.push_back(
+      Obj::Channel("g", "both", tdms::DataType::kDouble, 2,
+                   {{"wf_increment", 0.5}, {"unit_string", "mm/s"}, {"NI_UnitDescription", "V"}}));
+  s.objects.push_back(Obj::Channel("g", "odd", tdms::DataType::kDouble, 2,
+                                   {{"wf_increment", 0.5}, {"NI_UnitDescription", "furlong"}}));
+  for (double v : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}) s.raw.put<double>(v, false);
+  auto bytes = s.bytes();
+  Record r = tdms::OpenSource(tdms::File::FromBytes(bytes, "nud.tdms"), {})->ReadAll();
+  EXPECT_EQ(r.channel("acc").unit, "m/s^2");
+  EXPECT_EQ(r.channel("acc").original_unit, "g");
+  // g = 9.80665 m/s^2 exactly (CGPM 1901); the importer multiplies: within one rounding.
+  EXPECT_DOUBLE_EQ(r.channel("acc").samples[1], 2 * 9.80665);
+  EXPECT_EQ(r.channel("both").unit, "m/s");
+  EXPECT_EQ(r.channel("both").original_unit, "mm/s");
+  EXPECT_DOUBLE_EQ(r.channel("both").samples[0], 3e-3);
+  EXPECT_EQ(r.channel("odd").unit, "");
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0],
+            "nud.tdms: channel /'g'/'odd': unit \"furlong\" (property NI_UnitDescription) not "
+            "recognised; samples kept as stored, unit left empty");
+}
+
 TEST(TdmsSynthetic, SniffByContent) {
   auto fmt = TdmsFormat();
   const std::uint8_t tdsm[] = {'T', 'D', 'S', 'm', 0, 0};

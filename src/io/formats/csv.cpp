@@ -222,14 +222,13 @@ void CsvParser::Comment(std::string_view line) {
   const KeyShape shape = ShapeOfKey(key);
   if (shape == KeyShape::kProse) return;
   const std::string where = source_ + ":" + std::to_string(line_);
-  auto not_understood = [&](const std::string& why) {
-    record_.warnings.push_back(where + ": header line \"" + ToUtf8(text) +
-                               "\" looks like metadata but is not understood (" + why +
-                               "); not used");
-  };
   const HeaderKey* hk = nullptr;
   std::string key_unit;
   const bool exact = FindHeaderKey(key, &hk, &key_unit);
+  auto not_understood = [&](const std::string& why) {
+    NoteMetadataNotUsed(record_, {hk && !hk->time_base ? hk->key : std::string(), where,
+                                  "header line \"" + ToUtf8(text) + "\"", why});
+  };
   if (!hk) {
     if (shape == KeyShape::kWords) {
       not_understood("\"" + ToUtf8(key) +
@@ -279,12 +278,7 @@ void CsvParser::Comment(std::string_view line) {
     } else {
       // In the key's own unit (load_N in N, spindle_rpm in rpm): the value as written when the
       // units agree, else through SI (one rounding each way).
-      const auto ku = ToSi(target->unit);
-      const double in_key_unit = si->scale == ku->scale && si->offset == ku->offset
-                                     ? v
-                                     : SiScaler(1.0 / ku->scale, -ku->offset / ku->scale)(
-                                           SiScaler(si->scale, si->offset)(v));
-      SetHeaderValue(*target, in_key_unit, where);
+      SetHeaderValue(*target, InKeyUnit(v, *si, target->unit), where);
       return;
     }
   }

@@ -35,11 +35,13 @@
 #include "io/formats/mat.h"
 #include "io/formats/mat_check.h"
 #include "io/formats/readers.h"
+#include "io/internal/channel_unit.h"
 #include "io/internal/hdf5_util.h"
 #include "io/internal/text.h"
 #include "io/internal/time_names.h"
 #include "io/internal/timebase.h"
 #include "io/metadata.h"
+#include "io/units.h"
 
 namespace roughvib::io {
 namespace {
@@ -716,6 +718,139 @@ void ApplySpeed(const std::string& path, const Content& content, Record& rec) {
   rec.attributes["spindle_rpm_from"] = src;
 }
 
+// A struct's unit field: `units`, `unit`, `Unit`, `Units` (any case) holding a string. It
+// applies to the numeric arrays of its own struct (NI-style `accel.data` beside
+// `accel.units = 'm/s^2'`), not to nested structs' nor to the top level's.
+bool IsUnitName(const std::string& leaf) {
+  const std::string l = binary::Lower(leaf);
+  return l == "unit" || l == "units";
+}
+
+// Sets the unit of every channel whose array lies directly in a struct with a unit field and
+// converts its samples to SI (value_SI = scale * value + offset, one rounding: SiScaler). An
+// unknown unit leaves the channel's unit empty and its samples as stored, with a warning naming
+// the file, the variable and the value (the binary formats' rule, data_schema/record.md).
+void ApplyUnitFields(const std::string& path, const Content& content, Record& rec) {
+  for (const auto& [k, val] : content.scalars.items()) {
+    if (!val.is_string() || Parent(k).empty() || !IsUnitName(Leaf(k))) continue;
+    const std::string unit = val.get<std::string>();
+    bool any = false, known = true;
+    for (Channel& ch : rec.channels) {
+      const auto var = ch.attributes.find("mat_variable");
+      if (var == ch.attributes.end() || Parent(var->get<std::string>()) != Parent(k)) continue;
+      any = true;
+      known = internal::SetChannelUnit(ch, unit, internal::UnknownUnit::kLeaveEmpty);
+      if (!known) continue;
+      const SiScaler to_si(ch.si_scale, ch.si_offset);
+      if (!to_si.identity())
+        for (double& x : ch.samples) x = to_si(x);
+      ch.attributes["unit_from"] = "variable " + k;
+    }
+    if (any && !known && !internal::Trim(unit).empty())
+      rec.warnings.push_back(path + ": variable " + k + " = \"" + unit +
+                             "\": not a unit roughvib knows (see data_schema/record.md, Units); "
+                             "the arrays of " +
+                             Parent(k) +
+                             " are kept as stored, unit left empty (give it with --units)");
+  }
+}
+
+// The record key a MAT scalar `leaf` names: the key itself in any case (`load_N`, `LOAD_N`), a
+// numeric key's field name (`mass_kg` for slider_mass_kg, `range_m`), or, with *loose set, one
+// of the looser spellings of text headers (`load`, `speed`). Speeds in rpm are ApplySpeed's.
+const MetadataKey* MatMetadataKey(const std::string& leaf, bool* loose) {
+  const std::string l = binary::Lower(leaf);
+  *loose = false;
+  for (const MetadataKey& k : MetadataKeys()) {
+    if (k.key == "spindle_rpm") continue;
+    if (l == binary::Lower(k.key) || (k.number && l == binary::Lower(k.field))) return &k;
+  }
+  for (const MetadataKey& k : MetadataKeys()) {
+    if (k.key == "spindle_rpm") continue;
+    for (std::string_view a : k.aliases)
+      if (l == a) {
+        *loose = true;
+        return &k;
+      }
+  }
+  return nullptr;
+}
+
+// The record's metadata from the file's scalars, at any depth: `load_N = 0.45` at the top level,
+// `info.load_N = 0.45`, `meta.load = '450 mN'`, `info.mass_kg`, `info.surface`. A number under the
+// key's own name is in the key's unit; a string is a number with its unit (ReadMetadataNumber, as
+// text headers are read). A looser spelling needs the unit in a string: without one (MFPT's
+// `bearing.load = '25'`) it stays in attributes["variables"] only. A refused value is noted
+// (NoteMetadataNotUsed); a bad value under the key's own name is an error, as in text headers.
+// Several variables for one key: agreeing ones set it, disagreeing ones set nothing and warn.
+// Where each value came from: attributes["<key>_from"].
+void ApplyStructMetadata(const std::string& path, const Content& content, Record& rec) {
+  struct Found {
+    std::string var;
+    nlohmann::json value;  // number in the key's unit, or text
+  };
+  std::map<const MetadataKey*, std::vector<Found>> found;
+  for (const auto& [k, val] : content.scalars.items()) {
+    bool loose = false;
+    const MetadataKey* key = MatMetadataKey(Leaf(k), &loose);
+    if (!key || !(val.is_number() || val.is_string())) continue;
+    if (!key->number) {
+      if (!loose && val.is_string()) found[key].push_back({k, val});
+      continue;
+    }
+    const std::string where = path + ": variable " + k;
+    if (val.is_number()) {
+      if (loose) continue;  // a bare number under a looser spelling: its unit is unknown
+      if (!std::isfinite(val.get<double>()))
+        throw Error(where + " = " + val.dump() + ": " + std::string(key->key) +
+                    " must be a finite number");
+      found[key].push_back({k, val});
+      continue;
+    }
+    const std::string text = val.get<std::string>();
+    const MetadataReading r = ReadMetadataNumber(*key, text, loose ? "" : key->unit);
+    if (r.value) {
+      found[key].push_back({k, *r.value});
+      continue;
+    }
+    if (loose && r.why.starts_with("no unit")) continue;  // MFPT's bearing.load = '25'
+    if (!loose) throw Error(where + " = \"" + text + "\": " + r.why);
+    NoteMetadataNotUsed(
+        rec, {std::string(key->key), path, "variable " + k + " = \"" + text + "\"",
+              r.why + "; for the record name it " + std::string(key->key) + " or write its unit"});
+  }
+  for (const auto& [key, list] : found) {
+    std::vector<std::string> all, from;
+    bool agree = true;
+    for (const Found& f : list) {
+      all.push_back(f.var + " = " +
+                    (f.value.is_number()
+                         ? FormatShortest(f.value.get<double>()) + " " + std::string(key->unit)
+                         : f.value.dump()));
+      from.push_back("variable " + f.var);
+      agree &= f.value.is_number() && list.front().value.is_number()
+                   ? std::abs(f.value.get<double>() - list.front().value.get<double>()) <=
+                         1e-9 * std::abs(list.front().value.get<double>())  // rounding only
+                   : f.value == list.front().value;
+    }
+    if (!agree) {
+      rec.warnings.push_back(
+          path + ": variables for " + std::string(key->key) + " disagree (" + List(all) + "); " +
+          std::string(key->key) + " not set (give it in the manifest or with " +
+          (key->flag.empty() ? "--set " + std::string(key->key) + "=" : std::string(key->flag)) +
+          ")");
+      continue;
+    }
+    const nlohmann::json& v = list.front().value;
+    SetMetadata(rec, key->key,
+                v.is_number() ? FormatShortest(v.get<double>()) : v.get<std::string>(),
+                path + ": variable " + list.front().var);
+    std::string src;
+    for (const std::string& f : from) src += (src.empty() ? "" : "; ") + f;
+    rec.attributes[std::string(key->key) + "_from"] = src;
+  }
+}
+
 Record ReadMat(const std::string& path, const ImportOptions& options) {
   Record rec;
   rec.source_file = path;
@@ -725,9 +860,10 @@ Record ReadMat(const std::string& path, const ImportOptions& options) {
   LoadContent(path, content, rec, names);
   for (auto& w : content.warnings) rec.warnings.push_back(path + ": " + w);
   rec.attributes["variables"] = content.scalars;
-  binary::ApplyRecordMetadata(content.scalars, path, rec);
+  ApplyStructMetadata(path, content, rec);
   ApplySpeed(path, content, rec);
   AddAllChannels(path, options, content, rec);
+  ApplyUnitFields(path, content, rec);
   if (rec.channels.empty())
     throw Error(path + ": no numeric variable with 2 or more elements to import as a channel");
   return rec;

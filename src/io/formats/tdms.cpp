@@ -1164,12 +1164,19 @@ RecordPlan PlanRecord(const File& file, const ImportOptions& options) {
     }
     if (auto it = p.find("wf_start_offset"); it != p.end() && it->is_number())
       ch.t0_s = it->get<double>();
-    std::string unit;
-    if (auto it = p.find("unit_string"); it != p.end() && it->is_string())
-      unit = it->get<std::string>();
+    // The unit: NI's `unit_string` (DAQmx, LabVIEW), else `NI_UnitDescription` (NI's custom
+    // scales, DIAdem); both stay in the channel's attributes with the other properties.
+    std::string unit, unit_from;
+    for (const char* key : {"unit_string", "NI_UnitDescription"})
+      if (auto it = p.find(key); unit.empty() && it != p.end() && it->is_string() &&
+                                 !internal::Trim(it->get<std::string>()).empty()) {
+        unit = it->get<std::string>();
+        unit_from = key;
+      }
     if (!internal::SetChannelUnit(ch, unit, internal::UnknownUnit::kLeaveEmpty) && !unit.empty())
-      rec.warnings.push_back(file.name() + ": channel " + ci.path + ": unit \"" + unit +
-                             "\" not recognised; samples kept as stored, unit left empty");
+      rec.warnings.push_back(file.name() + ": channel " + ci.path + ": unit \"" + unit + "\"" +
+                             (unit_from == "unit_string" ? "" : " (property " + unit_from + ")") +
+                             " not recognised; samples kept as stored, unit left empty");
     rec.channels.push_back(std::move(ch));
     plan.source_index.push_back(i);
     plan.samples.push_back(ci.values);
