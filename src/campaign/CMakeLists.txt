@@ -9,6 +9,7 @@ add_library(roughvib_campaign
   cache.cpp
   series.cpp
   lines.cpp
+  checks.cpp
   predictions.cpp
   analysis.cpp
   outputs.cpp

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "campaign/cache.h"
+#include "campaign/checks.h"
 #include "campaign/predictions.h"
 #include "campaign/series.h"
 #include "common/errors.h"
@@ -76,6 +77,9 @@ void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const Campai
 // Step 3: campaign-level labels, the series and their closed-form fit.
 void FitFrequencySeries(CampaignResult& R) {
   const auto t0 = Clock::now();
+  CheckRecordLengths(R.campaign, R.records, R.warnings);
+  // Mains first: its lines are constant too and would otherwise be taken as structural.
+  R.mains = LabelMains(R.campaign, R.records, R.warnings);
   R.structural_lines = LabelStructuralLines(R.campaign, R.records, R.warnings);
   CampaignSeries s = BuildSeries(R.campaign, R.records);
   R.points = std::move(s.points);
@@ -97,6 +101,13 @@ void FitFrequencySeries(CampaignResult& R) {
                            "): they do not follow the roughness law");
     }
   }
+  // Eq. (40) orders of magnitude from every line: a unit mistake, not fitted (checks.h).
+  if (const PlausibilityResult pl = CheckPlausibility(R.campaign, R.records); pl.implausible) {
+    R.fit_status = FitStatus::Implausible(pl.message);
+    R.warnings.push_back(R.fit_status.message);
+    R.stages.push_back({"series + fit", Since(t0)});
+    return;
+  }
   if (judged > 0 && follow == 0) {
     R.fit_status = FitStatus::NoLawFollowed();
     R.warnings.push_back(R.fit_status.message);
@@ -105,6 +116,7 @@ void FitFrequencySeries(CampaignResult& R) {
   }
   R.fit = FitSeries(R.campaign, R.series, &R.fit_status);
   if (!R.fit_status.message.empty()) R.warnings.push_back(R.fit_status.message);
+  if (R.fit && R.fit->ok()) WarnFitAtBound(*R.fit, R.warnings);
   R.stages.push_back({"series + fit", Since(t0)});
 }
 

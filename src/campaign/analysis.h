@@ -46,6 +46,7 @@ struct CampaignResult {
   Campaign campaign;
   std::vector<RecordResult> records;
   std::vector<OperatingPointResult> points;
+  std::optional<MainsFamily> mains;              // lines.h: k x 50 Hz or k x 60 Hz, if any
   std::vector<StructuralLine> structural_lines;  // lines.h: constant across loads and speeds
   std::vector<LawCheck> law_checks;              // lines.h: the main peaks against the law's signs
   std::vector<fit::Series> series;

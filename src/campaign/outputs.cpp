@@ -58,6 +58,7 @@ CampaignOutputs BuildOutputs(const CampaignResult& r, nlohmann::json provenance)
                          .operating_points = r.points,
                          .records = r.records,
                          .no_peak = r.no_peak,
+                         .mains = r.mains,
                          .structural_lines = r.structural_lines,
                          .law_checks = r.law_checks,
                          .warnings = r.warnings,

@@ -181,6 +181,7 @@ struct CampaignOutputs {
   std::vector<OperatingPointResult> operating_points;
   std::vector<RecordResult> records;
   std::vector<std::string> no_peak;  // "file: reason"
+  std::optional<MainsFamily> mains;  // none: no mains family
   std::vector<StructuralLine> structural_lines;
   std::vector<LawCheck> law_checks;
   std::vector<std::string> warnings;
@@ -236,6 +237,8 @@ inline const output::Description<CampaignOutputs>& SummaryFields() {
                output::Doc("One per recording: what was read."))
           .Add("no_peak", &CampaignOutputs::no_peak,
                output::Doc("\"file: reason\" of the recordings without a main peak."))
+          .Add("mains", &CampaignOutputs::mains, MainsFamilyFields(),
+               output::Doc("The mains family (null: none): never the main peak."))
           .Add("structural_lines", &CampaignOutputs::structural_lines, StructuralLineFields(),
                output::Doc("Lines constant across loads and speeds: never the main peak."))
           .Add("law_checks", &CampaignOutputs::law_checks, LawCheckFields(),

@@ -10,7 +10,8 @@ const config::EnumNames<FitOutcome>& FitOutcomeNames() {
       {FitOutcome::kNoPeaks, "no_peaks"},
       {FitOutcome::kTooFewPoints, "too_few_points"},
       {FitOutcome::kNoLawFollowed, "no_series_follows_law"},
-      {FitOutcome::kFailed, "failed"}};
+      {FitOutcome::kFailed, "failed"},
+      {FitOutcome::kImplausible, "implausible_inputs"}};
   return n;
 }
 
@@ -27,6 +28,10 @@ FitStatus FitStatus::NoLawFollowed() {
   return {FitOutcome::kNoLawFollowed,
           "no line follows the roughness law (frequency rising with load, falling with speed) in "
           "any series: not fitted"};
+}
+
+FitStatus FitStatus::Implausible(const std::string& reason) {
+  return {FitOutcome::kImplausible, "not fitted: " + reason};
 }
 
 FitStatus FitStatus::Failed(const std::string& reason) {

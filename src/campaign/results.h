@@ -21,7 +21,7 @@ namespace roughvib::campaign {
 // A spectral peak of a recording (signal/spectral_peaks.h), with its campaign label.
 struct RecordPeak {
   double frequency_Hz = 0, frequency_sigma_Hz = 0, amplitude = 0, snr_dB = 0, width_Hz = 0;
-  std::string label;  // order-K | structural | roughness | unknown
+  std::string label;  // order-K | structural | mains | roughness | unknown
   int order = 0;      // K for order labels, else 0
 };
 inline const output::Description<RecordPeak>& RecordPeakFields() {
@@ -36,7 +36,7 @@ inline const output::Description<RecordPeak>& RecordPeakFields() {
           .Add("snr_dB", &RecordPeak::snr_dB, output::Doc("Peak to noise floor.").Unit("dB"))
           .Add("width_Hz", &RecordPeak::width_Hz, output::Doc("Half-power width.").Unit("Hz"))
           .Add("label", &RecordPeak::label,
-               output::Doc("order-K | structural | roughness | unknown."))
+               output::Doc("order-K | structural | mains | roughness | unknown."))
           .Add("order", &RecordPeak::order, output::Doc("K for order labels, else 0."));
   return d;
 }
@@ -289,6 +289,44 @@ inline const output::Description<StructuralLine>& StructuralLineFields() {
   return d;
 }
 
+// The mains family (lines.h, LabelMains): lines at k x 50 Hz or k x 60 Hz in at least half the
+// steady recordings, labelled "mains" in every recording that has them, never the main peak.
+struct MainsLine {
+  double frequency_Hz = 0;  // k base_Hz
+  std::size_t records = 0;  // recordings that have it
+};
+inline const output::Description<MainsLine>& MainsLineFields() {
+  static const auto d =
+      output::Description<MainsLine>("mains line", "A line of the mains family.", output::kSummary)
+          .Add("frequency_Hz", &MainsLine::frequency_Hz, output::Doc("k x base_Hz.").Unit("Hz"))
+          .Add("records", &MainsLine::records, output::Doc("How many recordings have it."));
+  return d;
+}
+struct MainsFamily {
+  double base_Hz = 0;                // 50 or 60
+  std::vector<double> harmonics_Hz;  // k base_Hz of its lines, ascending
+  std::vector<MainsLine> lines;      // the same, each with its recordings
+  std::size_t records = 0;           // recordings with at least one of its lines
+  std::size_t of_records = 0;        // steady recordings
+  std::vector<std::string> files;    // those recordings
+};
+inline const output::Description<MainsFamily>& MainsFamilyFields() {
+  static const auto d =
+      output::Description<MainsFamily>(
+          "mains", "Mains hum: lines at k x 50 Hz or k x 60 Hz, never the main peak.",
+          output::kSummary)
+          .Add("base_Hz", &MainsFamily::base_Hz, output::Doc("The grid frequency.").Unit("Hz"))
+          .Add("harmonics_Hz", &MainsFamily::harmonics_Hz,
+               output::Doc("k x base_Hz of the lines found, ascending.").Unit("Hz"))
+          .Add("lines", &MainsFamily::lines, MainsLineFields(),
+               output::Doc("The same lines, each with how many recordings have it."))
+          .Add("records", &MainsFamily::records,
+               output::Doc("Recordings with at least one of its lines."))
+          .Add("of_records", &MainsFamily::of_records, output::Doc("Steady recordings."))
+          .Add("files", &MainsFamily::files, output::Doc("The recordings with its lines."));
+  return d;
+}
+
 // d ln f / d ln x of a series (x the load for a series at one speed, else the speed) and whether
 // its sign is the law's. Fewer than 2 distinct x: not judged (follows = true).
 struct LawCheck {
@@ -320,7 +358,7 @@ inline const output::Description<LawCheck>& LawCheckFields() {
 // ---- How each stage ended: an enum, its names and its message (results.cpp).
 
 // The closed-form fit of the series (CampaignResult::fit_status).
-enum class FitOutcome { kFitted, kNoPeaks, kTooFewPoints, kNoLawFollowed, kFailed };
+enum class FitOutcome { kFitted, kNoPeaks, kTooFewPoints, kNoLawFollowed, kFailed, kImplausible };
 const config::EnumNames<FitOutcome>& FitOutcomeNames();
 struct FitStatus {
   FitOutcome outcome = FitOutcome::kFitted;
@@ -330,6 +368,8 @@ struct FitStatus {
   static FitStatus TooFewPoints(std::size_t points, std::size_t free_parameters);
   static FitStatus NoLawFollowed();
   static FitStatus Failed(const std::string& reason);  // the solver's message
+  // Eq. (40) is orders of magnitude from every measured line (checks.h): the reason, with the fix.
+  static FitStatus Implausible(const std::string& reason);
 };
 
 // The simulator's predictions (CampaignResult::sim_status).

@@ -332,6 +332,13 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
     }
     h << ".</p>\n";
   }
+  if (R.mains) {  // issue 27: the mains family, once for the campaign (campaign/lines.h)
+    h << "<p id=\"mains\">Mains " << FormatNumber(R.mains->base_Hz) << " Hz family (labelled "
+      << "mains, never taken as the main peak): ";
+    for (std::size_t i = 0; i < R.mains->harmonics_Hz.size(); ++i)
+      h << (i ? ", " : "") << FormatNumber(R.mains->harmonics_Hz[i], 6) << " Hz";
+    h << " in " << R.mains->records << "/" << R.mains->of_records << " recordings.</p>\n";
+  }
   if (!R.warnings.empty()) Warnings(h, R);
   h << "</section>\n";
 }

@@ -61,8 +61,8 @@ HarmonicComb DetectHarmonicComb(const std::vector<SpectralPeak>& peaks,
 void LabelComb(std::vector<SpectralPeak>& peaks, const HarmonicComb& comb);
 
 // The main roughness-induced peak: among peaks inside `band` labelled "roughness" the one of
-// largest amplitude; if there is none, among the "unknown" ones (neither order nor structural)
-// the one of largest amplitude; nullopt when no peak qualifies.
+// largest amplitude; if there is none, among the "unknown" ones (neither order, structural nor
+// mains: campaign/lines.h) the one of largest amplitude; nullopt when no peak qualifies.
 std::optional<std::size_t> MainRoughnessPeak(const std::vector<SpectralPeak>& peaks,
                                              const Band& band = {});
 

@@ -4,7 +4,7 @@ set(CLITEST ${ROUGHVIB_PYTHON} ${PROJECT_SOURCE_DIR}/tests/cli/clitest.py $<TARG
 set(CAMPAIGN_TEST ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.py $<TARGET_FILE:roughvib>
     ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/campaign)
 foreach(check kappa cache chromium synth rough rough_failure chromium_rough peaks_agree user_csv structural leading_fit
-      mixed_units)
+      mixed_units mains mains60 short_record unit_mistake)
   add_test(NAME cli.campaign.${check} COMMAND ${CAMPAIGN_TEST} ${check})
 endforeach()
 set_tests_properties(cli.campaign.kappa PROPERTIES FIXTURES_SETUP campaign_report)
@@ -38,5 +38,6 @@ add_test(NAME readme.own_data
 # The campaign library's own C++ tests: the leading-fit rule, the result descriptions (each
 # output's fields once), the cache entry read back, BuildOutputs on a hand-made campaign, and
 # `roughvib synth` with the manifest writer (what synth writes, the campaign parser reads back).
-roughvib_gtest(campaign_tests analysis_test.cpp results_test.cpp outputs_test.cpp synth_test.cpp)
+roughvib_gtest(campaign_tests analysis_test.cpp results_test.cpp outputs_test.cpp synth_test.cpp
+               checks_test.cpp)
 target_link_libraries(campaign_tests PRIVATE roughvib_campaign)

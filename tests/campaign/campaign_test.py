@@ -33,6 +33,15 @@ usage: campaign_test.py ROUGHVIB SOURCE_DIR WORK_DIR CHECK
             holding the truth; with modes only, no fit and a warning saying why
   mixed_units  recordings in m and in m/s^2 in one campaign: results.h5 gives each /peaks row its
             unit (amplitude_units) and each record's spectrum its own @units
+  mains     (issue 27) accelerometer CSVs with mains hum at 50/150/250/350 Hz stronger than the
+            roughness line and a Q = 50 mode at 330 Hz: one mains family, reported once, labelled
+            mains in peaks.csv, never a main peak; the main peaks at the roughness lines; a spindle
+            order on a mains line said in a warning
+  mains60   the same with 60/180/300/420 Hz hum
+  short_record  a 0.2 s record in a 20..1000 Hz band: a warning with its 5 Hz bins and the
+            length it needs
+  unit_mistake  `# load_N: 450` (meant mN) on a 2 g slider: not fitted, the message names the
+            load and the fix `# load: 450 mN`
   rough_failure  a rough scene steep enough that the slider tips over at some points: the
             analysis still completes; exactly the failed points have no prediction and a warning;
             with one wear cycle the others also give the worn shape's prediction
@@ -771,5 +780,139 @@ elif check == "structural":
     if not any("no roughness-induced peak" in w or "no line follows the roughness law" in w for w in s2["warnings"]):
         fail(f"structural-only campaign: no warning says why: {s2['warnings']}")
     print("ok: a campaign of structural modes only is not fitted, and says why")
+elif check in ("mains", "mains60"):
+    # Issue 27: a lab's accelerometer campaign (as /work/lab/make_lab_campaign.py writes it): a
+    # roughness line following Eq. (40) with a 0.3% wander, mains hum at the odd harmonics of the
+    # grid frequency stronger than it, a Q = 50 mode at 330 Hz rung by noise.
+    import csv
+    import numpy as np
+    from scipy.signal import iirpeak, lfilter
+    base = 50.0 if check == "mains" else 60.0
+    hum = [(base * k, A) for k, A in ((1, 2.0), (3, 1.2), (5, 1.0), (7, 0.6))]
+    d = fresh_dir(check)
+    rng = np.random.default_rng(27 if base == 50 else 28)
+    fs, T = 5000.0, 4.0
+    t = np.arange(int(fs * T)) / fs
+    m, kl, kr, eps, xi = 2e-3, 0.2, 0.25, 0.1, np.radians(2.0)
+    K_lr = (1 + kl**2 + 12 * kr**2) / (1 + kl**2)  # Eq. (23)
+    K_eps = (1 - eps) / (1 + eps)                   # Eq. (5)
+    points = [(F, 16.0) for F in (0.3, 0.4, 0.45, 0.55, 0.65)] + [(0.45, v) for v in (10.0, 12.0, 14.0)]
+    recordings, truth = [], []
+    for i, (F, v) in enumerate(points):
+        f0 = K_lr * F * K_eps / (4 * m * v * np.tan(xi))  # Eq. (40), f_m = f_c / 2
+        truth.append(f0)
+        wander = 1 + 0.003 * np.sin(2 * np.pi * 0.3 * t + i)
+        a = 0.5 * np.sin(2 * np.pi * np.cumsum(f0 * wander) / fs)
+        for h, A in hum:
+            a += A * np.sin(2 * np.pi * h * t + rng.uniform(0, 6.28))
+        b, aa = iirpeak(330.0, 50.0, fs)
+        a += 20 * lfilter(b, aa, rng.normal(0, 0.2, t.size)) + rng.normal(0, 0.05, t.size)
+        name = f"run-{i + 1:02d}.csv"
+        with open(os.path.join(d, name), "w") as fh:
+            fh.write(f"# load_N: {F}\n# speed_m_s: {v}\ntime [s],accel [m/s^2]\n")
+            fh.writelines(f"{t[k]:.6f},{a[k]:.6g}\n" for k in range(t.size))
+        recordings.append({"file": name})
+    # A spindle at 3000 rpm (50 Hz) or 3600 rpm (60 Hz): every mains line is also an order there.
+    recordings[0]["spindle_rpm"] = 60.0 * base
+    manifest = {"slider": {"mass_kg": m, "kl": kl, "kr": kr, "width_m": 0.002},
+                "recordings": recordings, "analysis": {"band_lo_Hz": 20, "band_hi_Hz": 1000},
+                "fit": {"model": "eq40", "free": ["xi_deg"], "fixed": {"eps": eps}},
+                "simulate": {"enabled": False}}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    out = os.path.join(d, "analysis")
+    s = analysed(out, src_dir=d)
+    mains = s.get("mains")
+    want = [h for h, _ in hum]
+    if not mains or mains["base_Hz"] != base or mains["harmonics_Hz"] != want:
+        fail(f"mains family: {mains}, expected {base} Hz with {want}")
+    if mains["records"] != len(points) or mains["of_records"] != len(points):
+        fail(f"mains family in {mains['records']}/{mains['of_records']} records, expected {len(points)}")
+    family = [w for w in s["warnings"] if re.match(r"mains \d+ Hz family", w)]
+    text = (f"mains {base:g} Hz family: " + ", ".join(f"{h:g}" for h in want) +
+            f" Hz in {len(points)}/{len(points)} records, excluded")
+    if len(family) != 1 or not family[0].startswith(text):
+        fail(f"expected one warning starting {text!r}; got {family}")
+    if any("structural" in w and any(f"{h:g} Hz" in w for h in want) for w in s["warnings"]):
+        fail(f"a mains line is still called structural: {s['warnings']}")
+    coincide = [w for w in s["warnings"] if w.startswith("mains lines coincide with spindle orders")]
+    if len(coincide) != 1 or "run-01.csv" not in coincide[0]:
+        fail(f"the spindle orders on mains lines in run-01.csv are not said once: {s['warnings']}")
+    # Main peaks at the roughness line: the 0.3% wander averages out over 4 s (1.2 cycles of the
+    # 0.3 Hz wander leave < 0.1% bias); 0.5% of f0 allows that and the line's width.
+    for op, f0 in zip(s["operating_points"], truth):
+        if op["main_peak_Hz"] is None or abs(op["main_peak_Hz"] - f0) > 0.005 * f0:
+            fail(f"{op['file']}: main peak {op['main_peak_Hz']} Hz, the roughness line is at {f0:.3f} Hz")
+    rows = list(csv.DictReader(open(os.path.join(out, "peaks.csv"))))
+    labelled = 0
+    for r in rows:
+        f = float(r["frequency_Hz"])
+        on_mains = any(abs(f - h) <= 0.002 * h for h in want)  # lines.h kMainsTolerance
+        if on_mains and r["label"] != "mains":
+            fail(f"peaks.csv: {f} Hz is labelled {r['label']!r}, not mains")
+        if r["label"] == "mains":
+            labelled += 1
+            if r["main"] not in ("0", "false", "False"):
+                fail(f"peaks.csv: a mains line {f} Hz is a main peak")
+    if labelled < len(points) * len(want) // 2:
+        fail(f"only {labelled} peaks labelled mains in peaks.csv")
+    html = open(os.path.join(out, "report.html")).read()
+    if not re.search(r'id="mains"[^<]*' + f"{base:g}" + r' Hz family', html):
+        fail("report.html does not list the mains family")
+    print(f"ok: mains {base:g} Hz family {want} in {len(points)}/{len(points)} records, one warning; "
+          f"{labelled} peaks labelled mains; main peaks at the roughness lines")
+elif check == "short_record":
+    # Issue 27: a 0.2 s record (5 Hz bins) beside two 2 s ones, band 20..1000 Hz: at least
+    # kMinCyclesOfLowest = 20 periods of 20 Hz need 1 s (checks.h).
+    import numpy as np
+    d = fresh_dir("short-record")
+    rng = np.random.default_rng(271)
+    recordings = []
+    for i, (F, n) in enumerate(((0.3, 20000), (0.45, 2000), (0.6, 20000))):
+        write_gap_csv(os.path.join(d, f"p{i + 1}.csv"), F, 16.0, tone(80.0 + 40 * i, rng, n=n))
+        recordings.append({"file": f"p{i + 1}.csv"})
+    manifest = {"slider": {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25},
+                "recordings": recordings, "analysis": {"band_lo_Hz": 20, "band_hi_Hz": 1000},
+                "fit": {"model": "eq40", "free": ["xi_deg"], "fixed": {"eps": 0.1}},
+                "simulate": {"enabled": False}}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    s = analysed(os.path.join(d, "analysis"), src_dir=d)
+    short = [w for w in s["warnings"] if "too short for the band" in w]
+    if len(short) != 1:
+        fail(f"expected one warning about the 0.2 s record; got {s['warnings']}")
+    for part in ("1 record(s) too short for the band (p2.csv 0.2 s)", "0.2 s gives 5 Hz bins",
+                 "record at least 1 s (for 1 Hz bins), or raise analysis.band_lo_Hz to 100 Hz"):
+        if part not in short[0]:
+            fail(f"the short-record warning lacks {part!r}: {short[0]}")
+    print("ok: the 0.2 s record is warned of with its resolution and the length it needs")
+elif check == "unit_mistake":
+    # Issue 27: `# load_N: 450` written for 450 mN on a 2 g slider. At 450 N, eps fixed at 0.1,
+    # Eq. (40) is >= 4.9 kHz even at xi = 45 deg, while the lines are near 120 Hz (41x below).
+    import numpy as np
+    d = fresh_dir("unit-mistake")
+    rng = np.random.default_rng(272)
+    recordings = []
+    for i, (F_mN, v) in enumerate(((300, 16.0), (450, 16.0), (600, 16.0), (450, 12.0))):
+        f0 = 4267.0 * F_mN * 1e-3 / v  # Eq. (40) at xi ~ 2 deg for this slider (about 120 Hz)
+        write_gap_csv(os.path.join(d, f"p{i + 1}.csv"), F_mN, v, tone(f0, rng))
+        recordings.append({"file": f"p{i + 1}.csv"})
+    manifest = {"slider": {"mass_kg": 0.002, "width_m": 0.0109, "kl": 0.2, "kr": 0.25},
+                "recordings": recordings, "analysis": {"band_lo_Hz": 20, "band_hi_Hz": 1000},
+                "fit": {"model": "eq40", "free": ["xi_deg"], "fixed": {"eps": 0.1}},
+                "simulate": {"enabled": False}}
+    with open(os.path.join(d, "campaign.json"), "w") as fh:
+        json.dump(manifest, fh)
+    s = analysed(os.path.join(d, "analysis"), src_dir=d)
+    if s["fit"] is not None:
+        fail(f"a load 1000x too large was fitted: {s['fit']['parameters']['xi_deg']}")
+    msg = s["fit_message"]
+    for part in ("Eq. (40) cannot reach the measured lines", "p1.csv: load_N = 300 N from the file's metadata",
+                 "on a 2 g slider: did you mean 300 mN? write `# load: 300 mN`"):
+        if part not in msg:
+            fail(f"the fit message lacks {part!r}: {msg}")
+    if msg not in s["warnings"]:
+        fail("the implausible inputs are not among the warnings")
+    print("ok: 450 N for 450 mN is not fitted; the message names the load and the fix")
 else:
     fail("unknown check " + check)

@@ -70,7 +70,7 @@ TEST(ResultDescriptions, EachOutputGetsItsFieldsOnce) {
   EXPECT_EQ(Keys(*SummaryFields().schema(), kSummary),
             (std::set<std::string>{"provenance", "campaign", "truth", "fit", "fit_message",
                                    "fit_sim_corrected", "fit_sim_corrected_iterations",
-                                   "leading_fit", "operating_points", "records", "no_peak",
+                                   "leading_fit", "operating_points", "records", "no_peak", "mains",
                                    "structural_lines", "law_checks", "warnings", "simulator",
                                    "rough_ensemble", "cache", "timings"}));
   // Units are stated once, with the field: the rough columns say when they are written.
@@ -174,7 +174,7 @@ TEST(StageStatus, NamesAndMessages) {
               HasSubstr("no line follows the roughness law (frequency rising with load"));
   EXPECT_EQ(FitStatus::Failed("no convergence").message, "fit failed: no convergence");
   EXPECT_EQ(FitOutcomeNames().Joined(),
-            "fitted, no_peaks, too_few_points, no_series_follows_law, failed");
+            "fitted, no_peaks, too_few_points, no_series_follows_law, failed, implausible_inputs");
   EXPECT_EQ(Message(SimulatorStatus::kRan), "");
   EXPECT_EQ(Message(SimulatorStatus::kDisabled),
             "simulator prediction disabled in the manifest (simulate.enabled = false)");
