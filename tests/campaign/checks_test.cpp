@@ -159,5 +159,26 @@ TEST(Mains, OneHarmonicOrAnOffLineIsNoFamily) {
   EXPECT_TRUE(w.empty());
 }
 
+// A fit pressed against xi's upper bound (the 450 N case before the check) says so; a fixed
+// parameter at its value and a free one inside its range say nothing.
+TEST(FitAtBound, SaysWhichBoundAndWhatToCheck) {
+  fit::FitResult f;
+  fit::ParameterEstimate xi, eps;
+  xi.name = "xi_deg", xi.unit = "deg", xi.role = fit::ParameterEstimate::Role::kFree;
+  xi.value = 45, xi.lower = 0, xi.upper = 45, xi.at_bound = true;
+  eps.name = "eps", eps.role = fit::ParameterEstimate::Role::kFixed, eps.value = 0.1;
+  f.parameters = {xi, eps};
+  std::vector<std::string> w;
+  WarnFitAtBound(f, w);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_THAT(w[0],
+              HasSubstr("the fit ends at a bound: xi_deg = 45 deg at its upper bound 45 deg"));
+  EXPECT_THAT(w[0], HasSubstr("check the units of the load, the slider's mass and the speed"));
+  f.parameters[0].at_bound = false, f.parameters[0].value = 2;
+  w.clear();
+  WarnFitAtBound(f, w);
+  EXPECT_TRUE(w.empty());
+}
+
 }  // namespace
 }  // namespace roughvib::campaign
