@@ -12,6 +12,7 @@ add_library(roughvib_campaign
   predictions.cpp
   analysis.cpp
   outputs.cpp
+  warnings.cpp
   synth.cpp
 )
 target_include_directories(roughvib_campaign PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -8,6 +8,7 @@
 #include "common/format.h"
 #include "io/format.h"
 #include "io/import.h"
+#include "io/units.h"
 #include "signal/spectrogram.h"
 #include "signal/window.h"
 
@@ -113,9 +114,6 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr,
   out.filled = p.filled;
   out.format = rec.source_format;
   out.warnings = rec.warnings;
-  out.gauge_range_m = rec.gauge.range_m;
-  for (const auto& w : rec.warnings)
-    if (w.find("clipping") != std::string::npos) out.clipped = true;
   const std::string where = cr.location + " (" + cr.file + ")";
   const io::ChannelChoice choice = io::ChooseAnalysisChannel(rec, im.channel.value_or(""), where,
                                                              "add \"channel\" to this recording");
@@ -124,6 +122,15 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr,
   if (!im.channel && choice.reason != "the channel named displacement")
     out.warnings.push_back(cr.file + ": analysed channel \"" + ch.name + "\": " + choice.reason);
   out.unit = ch.unit;
+  // A gauge range bounds a displacement (a capacitance gauge's +-50 um); it means nothing for a
+  // velocity or an acceleration. Clipped: the import's clipping scan (length channels only,
+  // io/format.h) found the analysed channel pinned at the range.
+  if (io::QuantityOf(ch.unit) == io::Quantity::kDisplacement) {
+    out.gauge_range_m = rec.gauge.range_m;
+    for (const auto& w : rec.warnings)
+      if (w.find("channel \"" + ch.name + "\": gauge clipping") != std::string::npos)
+        out.clipped = true;
+  }
   const double fs = ch.rate_Hz();
   out.sample_rate_Hz = fs;
   out.samples = ch.samples.size();

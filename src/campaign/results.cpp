@@ -2,7 +2,15 @@
 // The texts are summary.json's fit_message, simulator.message and rough_ensemble.message.
 #include "campaign/results.h"
 
+#include "io/units.h"
+
 namespace roughvib::campaign {
+
+std::string ChannelQuantity(const std::string& unit) {
+  const std::optional<io::Quantity> q = io::QuantityOf(unit);
+  if (!q || *q == io::Quantity::kVoltage || *q == io::Quantity::kRatio) return kNoStatedQuantity;
+  return std::string(io::QuantityName(*q));
+}
 
 const config::EnumNames<FitOutcome>& FitOutcomeNames() {
   static const config::EnumNames<FitOutcome> n{

@@ -91,7 +91,8 @@ inline const output::Description<RecordRidge>& RecordRidgeFields() {
 // The report's plot data, reduced: 50 ms of the channel and its amplitude spectrum up to
 // 2 band_hi_Hz (<= 1200 points, each group's maximum); a run-up's spectrogram.
 struct RecordPlot {
-  std::vector<double> excerpt_t_s, excerpt_m;  // excerpt_m: in the channel's unit
+  std::vector<double> excerpt_t_s, excerpt_m;  // excerpt_m: in the channel's unit (any quantity,
+                                               // the key kept for the cache entries' sake)
   std::vector<double> spectrum_Hz, spectrum_amp;
   std::vector<double> sg_time_s, sg_freq_Hz, sg_amp;  // frames x bins, row-major
 };
@@ -120,6 +121,13 @@ inline const output::Description<RecordPlot>& RecordPlotFields() {
                output::Doc("Run-up: its amplitude, frames x bins, row-major.").ChannelUnit());
   return d;
 }
+
+// The quantity a channel of SI unit `unit` measures, as the outputs name it (records[].quantity):
+// "displacement" (m), "velocity" (m/s), "acceleration" (m/s^2), io::QuantityName for another
+// known unit (a force sensor's "force"), kNoStatedQuantity for volts, a ratio, no unit or one
+// not known (io/units.h).
+inline constexpr const char* kNoStatedQuantity = "signal (no stated quantity)";
+std::string ChannelQuantity(const std::string& unit);
 
 // What one recording gave.
 struct RecordResult {
@@ -161,7 +169,15 @@ inline const output::Description<RecordResult>& RecordFields() {
                output::Doc("The file format read.", output::kCache | output::kSummary))
           .Add("channel", &RecordResult::channel,
                output::Doc("The channel analysed.", output::kCache | output::kSummary))
-          .Add("unit", &RecordResult::unit, output::Doc("That channel's SI unit."))
+          .Add("unit", &RecordResult::unit,
+               output::Doc("That channel's SI unit: the unit of its amplitudes (peaks, spectrum).",
+                           output::kEverywhere))
+          .Computed(
+              "quantity", [](const RecordResult& r) { return ChannelQuantity(r.unit); },
+              output::Doc("What that channel measures: displacement | velocity | acceleration | "
+                          "signal (no stated quantity) (volts, unitless) | another quantity's "
+                          "name.",
+                          output::kSummary | output::kTable))
           .Add("mode", &RecordResult::mode, output::Doc("steady | run-up.", output::kEverywhere))
           .Add("samples", &RecordResult::samples,
                output::Doc("Samples of the channel.", output::kEverywhere))
@@ -181,9 +197,12 @@ inline const output::Description<RecordResult>& RecordFields() {
                            output::kCache | output::kSummary))
           .Add("warnings", &RecordResult::warnings,
                output::Doc("What reading it said.", output::kCache | output::kSummary))
-          .Add("clipped", &RecordResult::clipped, output::Doc("The gauge clipped."))
+          .Add("clipped", &RecordResult::clipped,
+               output::Doc("The gauge clipped (displacement channels only)."))
           .Add("gauge_range_m", &RecordResult::gauge_range_m,
-               output::Doc("The gauge's range (metadata; the simulator clips to it).").Unit("m"))
+               output::Doc("The gauge's range (metadata; displacement channels only; the "
+                           "simulator clips to it).")
+                   .Unit("m"))
           .Add("peaks", &RecordResult::peaks, RecordPeakFields(),
                output::Doc("Its spectral peaks."))
           .Computed(

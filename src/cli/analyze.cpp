@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "campaign/analysis.h"
+#include "campaign/warnings.h"
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "cli/progress.h"
@@ -137,7 +138,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
     os << "\npredictions at the fitted parameters:\n";
     pt.Print(os);
   }
-  for (const auto& w : r.warnings) os << "warning: " << w << "\n";
+  // The records' warnings and the campaign's, one repeating per record once (as report.html).
+  for (const auto& w : campaign::CampaignWarningLines(r)) os << "warning: " << w << "\n";
   os << "\ntime per stage:\n";
   for (const auto& s : out.timings)
     os << "  " << s.stage << ": " << FormatNumber(s.seconds, 3) << " s\n";

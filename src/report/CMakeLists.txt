@@ -7,6 +7,7 @@ add_library(roughvib_report
   results_doc.cpp
   run_file.cpp
   sweep_file.cpp
+  internal/display_unit.cpp
   internal/h5_table.cpp
   internal/html_text.cpp
   internal/svg_plot.cpp

@@ -56,11 +56,13 @@ std::string SeriesCsv(const CampaignOutputs& o) {
   return csv;
 }
 
-// peaks.csv: every peak of every record (the model's /peaks rows).
+// peaks.csv: every peak of every record (the model's /peaks rows). `amplitude` is in the
+// record's channel unit (SI), named by the last two columns: `unit` and `quantity`, the record's
+// (summary.json records[].unit, records[].quantity).
 std::string PeaksCsv(const CampaignOutputs& o) {
   std::string csv =
       "file,load_N,speed_m_s,spindle_rpm,frequency_Hz,frequency_sigma_Hz,amplitude,snr_dB,width_Hz,"
-      "label,order,main\n";
+      "label,order,main,unit,quantity\n";
   for (const campaign::PeakRow& row : o.peaks) {
     const campaign::RecordResult& r = o.records.at(row.record);
     const campaign::RecordPeak& p = row.peak;
@@ -69,7 +71,8 @@ std::string PeaksCsv(const CampaignOutputs& o) {
            FormatNumber(p.frequency_Hz, 10) + "," + FormatNumber(p.frequency_sigma_Hz, 6) + "," +
            FormatNumber(p.amplitude, 6) + "," + FormatNumber(p.snr_dB, 4) + "," +
            FormatNumber(p.width_Hz, 6) + "," + p.label + "," + std::to_string(p.order) + "," +
-           (row.main ? "1" : "0") + "\n";
+           (row.main ? "1" : "0") + "," + CsvField(r.unit) + "," +
+           CsvField(campaign::ChannelQuantity(r.unit)) + "\n";
   }
   return csv;
 }

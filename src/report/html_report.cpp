@@ -8,7 +8,9 @@
 #include <limits>
 #include <sstream>
 
+#include "campaign/warnings.h"
 #include "fit/frequency_model.h"
+#include "report/internal/display_unit.h"
 #include "report/internal/html_text.h"
 #include "report/internal/result_fields.h"
 #include "report/internal/svg_plot.h"
@@ -40,6 +42,7 @@ void EpsXiCurve(std::ostringstream& h, const CampaignResult& R);
 void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r);
 void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R);
 void RecordingsTable(std::ostringstream& h, const CampaignResult& R);
+std::string RecordsHeading(const CampaignResult& R);
 void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r);
 void RunAndTimings(std::ostringstream& h, const CampaignResult& R,
                    const std::vector<campaign::StageTime>& timings);
@@ -58,7 +61,7 @@ std::string RenderHtmlReport(const CampaignResult& R, const campaign::CampaignOu
   for (const auto& r : R.records) RunUpSpectrogram(h, r);
   OperatingPointsTable(h, R);
   RecordingsTable(h, R);
-  h << "<h2>Records: displacement and amplitude spectrum</h2>\n";
+  h << RecordsHeading(R);
   for (const auto& r : R.records) RecordPlots(h, R.campaign, r);
   RunAndTimings(h, R, o.timings);
   h << "</body></html>\n";
@@ -82,6 +85,14 @@ std::string WithSigma(const std::optional<double>& v, const std::optional<double
   return v ? FormatNumber(*v, 5, kNa) + (sigma ? " &plusmn; " + FormatNumber(*sigma, 2, kNa) : "")
            : std::string("&mdash;");
 }
+
+// What record r's channel measures, as a word for an axis ("signal" when no quantity is stated)
+// and in full for a caption (campaign::ChannelQuantity).
+std::string QuantityWord(const RecordResult& r) {
+  const std::string q = campaign::ChannelQuantity(r.unit);
+  return q == campaign::kNoStatedQuantity ? "signal" : q;
+}
+std::string QuantityText(const RecordResult& r) { return campaign::ChannelQuantity(r.unit); }
 
 // Peaks and ridges at a spindle order are labelled "order-K" (signal/orders.cpp).
 bool IsOrderLabel(const std::string& label) { return label.rfind("order", 0) == 0; }
@@ -260,22 +271,11 @@ void RoughSummary(std::ostringstream& h, const CampaignResult& R) {
       << ".</p>\n";
 }
 
-// The warnings, the gauge's clipping ones counted in one line.
-void Warnings(std::ostringstream& h, const CampaignResult& R) {
-  h << "<div class=\"warn\"><b>Warnings</b><ul>\n";
-  std::vector<std::string> clipped;
-  for (const auto& w : R.warnings) {
-    if (w.find("the gauge clipped") != std::string::npos) {
-      clipped.push_back(w.substr(0, w.find(':')));
-      continue;
-    }
-    h << "<li>" << Esc(w) << "</li>\n";
-  }
-  if (!clipped.empty())
-    h << "<li>The gauge clipped (samples at its range limit) in " << clipped.size() << " of "
-      << R.records.size()
-      << " recordings: frequencies are still read from the spectrum, amplitudes are not "
-         "reliable.</li>\n";
+// The campaign's and the records' warnings, each repeating one once (campaign::
+// CampaignWarningLines, as the terminal gives them).
+void Warnings(std::ostringstream& h, const std::vector<std::string>& lines) {
+  h << "<div class=\"warn\" id=\"warnings\"><b>Warnings</b><ul>\n";
+  for (const auto& w : lines) h << "<li>" << Esc(w) << "</li>\n";
   h << "</ul></div>\n";
 }
 
@@ -332,7 +332,7 @@ void Summary(std::ostringstream& h, const CampaignResult& R) {
     }
     h << ".</p>\n";
   }
-  if (!R.warnings.empty()) Warnings(h, R);
+  if (const auto lines = campaign::CampaignWarningLines(R); !lines.empty()) Warnings(h, lines);
   h << "</section>\n";
 }
 
@@ -670,10 +670,11 @@ void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
              {"other ridge", kColors[4]}});
   h << "<h2>Run-up: " << Esc(r.file) << "</h2>\n"
     << Figure("spectrogram", pl.Svg(),
-              "Spectrogram of the displacement (grey: amplitude, 50 dB range) with the tracked "
-              "ridges, classified by "
-              "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced "
-              "vibration falls (Eq. (40)).");
+              "Spectrogram of the " + QuantityText(r) +
+                  " (grey: amplitude, 50 dB range) with the tracked "
+                  "ridges, classified by "
+                  "d ln f / d ln(rpm): spindle orders rise with the speed, the roughness-induced "
+                  "vibration falls (Eq. (40)).");
   h << "<table class=\"ridges\"><tr><th>ridge</th><th>label</th><th>mean f [Hz]</th><th>slope d ln "
        "f / d ln rpm</th></tr>\n";
   for (std::size_t i = 0; i < r.ridges.size(); ++i)
@@ -743,20 +744,34 @@ void RecordingsTable(std::ostringstream& h, const CampaignResult& R) {
   h << "</table>\n";
 }
 
-// ---- Per record: displacement excerpt and spectrum.
+// ---- Per record: an excerpt of the channel and its spectrum, in its quantity's unit.
 
-std::string DisplacementSvg(const RecordResult& r) {
+// "Records: displacement and amplitude spectrum": the records' quantity when they share one,
+// else "signal".
+std::string RecordsHeading(const CampaignResult& R) {
+  std::string q = R.records.empty() ? "signal" : QuantityWord(R.records.front());
+  for (const auto& r : R.records)
+    if (QuantityWord(r) != q) q = "signal";
+  return "<h2>Records: " + Esc(q) + " and amplitude spectrum</h2>\n";
+}
+
+// The first 50 ms of the channel, in the display unit that fits its values (the unit of
+// r.plot.excerpt_m is r.unit, SI).
+std::string ExcerptSvg(const RecordResult& r) {
+  double vmax = 0;
+  for (double v : r.plot.excerpt_m) vmax = std::max(vmax, std::abs(v));
+  const internal::DisplayUnit u = internal::ChooseDisplayUnit(r.unit, vmax);
   Range yr;
-  std::vector<double> t_ms, x_um;
+  std::vector<double> t_ms, x;
   for (std::size_t i = 0; i < r.plot.excerpt_t_s.size(); ++i) {
     t_ms.push_back(1e3 * r.plot.excerpt_t_s[i]);
-    x_um.push_back(1e6 * r.plot.excerpt_m[i]);
-    yr.Add(x_um.back());
+    x.push_back(u.scale * r.plot.excerpt_m[i]);
+    yr.Add(x.back());
   }
   yr.Pad(0.05);
-  Plot xp(t_ms.front(), t_ms.back(), yr.lo, yr.hi, "time [ms]", "displacement [um]", false, 640,
-          220);
-  xp.Line(t_ms, x_um, kColors[0], 1);
+  Plot xp(t_ms.front(), t_ms.back(), yr.lo, yr.hi, "time [ms]",
+          internal::AxisLabel(QuantityWord(r), u), false, 640, 220);
+  xp.Line(t_ms, x, kColors[0], 1);
   return xp.Svg();
 }
 
@@ -766,17 +781,19 @@ std::string DisplacementSvg(const RecordResult& r) {
 std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
   const double x1 = std::min(r.plot.spectrum_Hz.back(), 1.25 * c.analysis.band_hi_Hz);
   double amax = 0, amin = std::numeric_limits<double>::infinity();
-  std::vector<double> f, amp_um;
+  std::vector<double> f, amp;  // amp: in r.unit (SI) until scaled below
   for (std::size_t i = 0; i < r.plot.spectrum_Hz.size() && r.plot.spectrum_Hz[i] <= x1; ++i) {
     const double v = r.plot.spectrum_amp[i];
     if (v > 0) amax = std::max(amax, v), amin = std::min(amin, v);
     f.push_back(r.plot.spectrum_Hz[i]);
-    amp_um.push_back(1e6 * v);
+    amp.push_back(v);
   }
-  Plot sp(0, x1, std::max(1e6 * amin, 1e6 * amax * 1e-5), 2e6 * amax, "frequency [Hz]",
-          "amplitude [um]", true, 640, 260);
+  const internal::DisplayUnit u = internal::ChooseDisplayUnit(r.unit, amax);
+  for (double& v : amp) v *= u.scale;
+  Plot sp(0, x1, std::max(u.scale * amin, u.scale * amax * 1e-5), 2 * u.scale * amax,
+          "frequency [Hz]", internal::AxisLabel("amplitude", u), true, 640, 260);
   sp.VBand(c.analysis.band_lo_Hz, c.analysis.band_hi_Hz, kColors[2], "analysis band");
-  sp.Line(f, amp_um, "#444", 1);
+  sp.Line(f, amp, "#444", 1);
   std::vector<std::size_t> order;  // the main peak first
   for (std::size_t i = 0; i < r.peaks.size(); ++i)
     if (r.IsMainPeak(i))
@@ -815,7 +832,8 @@ void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r
                    : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
       (r.clipped ? " The gauge clipped." : "");
   h << "<h3>" << Esc(r.file) << "</h3>\n"
-    << Figure("displacement", DisplacementSvg(r), "First 50 ms of the displacement. " + cap)
+    << Figure(Esc(QuantityWord(r)), ExcerptSvg(r),
+              "First 50 ms of the " + Esc(QuantityText(r)) + ". " + cap)
     << Figure("spectrum", SpectrumSvg(c, r),
               "Amplitude spectrum (" + Esc(signal::WindowName(c.analysis.window)) +
                   " window) with the peaks found; shaded: the "

@@ -89,6 +89,18 @@ states it in the column's `@units`; when its rows come from records of different
 column's `@units` is `per row: see NAME_units` and a string column `NAME_units` beside it gives
 each row's.
 
+Any vibration quantity is analysed as it was measured, never converted: a displacement gauge's
+amplitudes are in `m`, a velocity probe's in `m/s`, an accelerometer's in `m/s^2`, a channel in
+volts or without a unit in `V` or `1`. The contract: an `amplitude` (peaks, spectra) keeps its
+channel's SI unit, and its record's `unit` and `quantity` beside it say which (summary.json
+`records[].unit` and `records[].quantity`, results.h5 `/records/unit` and `/records/quantity`
+and the `@units` of the amplitudes, peaks.csv's last two columns `unit` and `quantity`).
+`quantity` is `displacement`, `velocity`, `acceleration`, `signal (no stated quantity)` (volts,
+unitless, or a unit not known) or another measured quantity's name. report.html plots each
+record in its quantity, scaled to a prefixed unit that fits its values (um or mm, mm/s,
+mm/s^2 or m/s^2, mV; stated on every axis). A gauge range (`gauge_range_m`, clipping) applies
+to displacement channels only.
+
 ## results.h5 (schema `roughvib.campaign-results` 1.1)
 
 ### `/`

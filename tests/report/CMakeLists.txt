@@ -1,7 +1,7 @@
 # The writers' internals (src/report/internal): the page's text rules, its SVG plot and the tables
 # of results.h5 (columns and units from the output descriptions). The files
 # themselves are checked end to end by tests/campaign (report.html in Chromium, results.h5).
-roughvib_gtest(report_tests h5_table_test.cpp html_text_test.cpp svg_plot_test.cpp)
+roughvib_gtest(report_tests h5_table_test.cpp html_text_test.cpp svg_plot_test.cpp warnings_test.cpp)
 target_link_libraries(report_tests PRIVATE roughvib_report)
 
 # Issue 17: analyze's outputs replaced as one set; its output folder never holds an input.

@@ -67,8 +67,9 @@ TEST(TableColumns, ConditionalColumns) {
 // /records: scalars are columns; the plot's arrays go to each record's group, renamed there.
 TEST(TableColumns, ArraysAreNotColumns) {
   const auto cols = TableColumns(*campaign::RecordFields().schema(), {}, 1);
-  EXPECT_THAT(Names(cols), ::testing::ElementsAre("file", "hash", "mode", "samples",
-                                                  "sample_rate_Hz", "duration_s", "spindle_rpm"));
+  EXPECT_THAT(Names(cols),
+              ::testing::ElementsAre("file", "hash", "unit", "quantity", "mode", "samples",
+                                     "sample_rate_Hz", "duration_s", "spindle_rpm"));
   bool renamed = false;
   for (const auto& f : campaign::RecordPlotFields().schema()->fields)
     renamed = renamed || (f.key == "spectrum_amp" && f.TableKey() == "spectrum_amplitude");
