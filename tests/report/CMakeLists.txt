@@ -10,3 +10,12 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_set_test.py $<TARGET_FILE:roughvib>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output-set)
 endif()
+
+# Issue 27: accelerometer, velocity and displacement records: the quantity and its unit on every
+# axis of report.html, in results.h5, summary.json and peaks.csv; a warning repeating per record
+# grouped on the terminal and in the report.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME report.quantity_units
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/quantity_units_test.py $<TARGET_FILE:roughvib>
+                   ${CMAKE_CURRENT_BINARY_DIR}/quantity-units)
+endif()
