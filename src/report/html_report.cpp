@@ -274,7 +274,7 @@ void RoughSummary(std::ostringstream& h, const CampaignResult& R) {
 // The campaign's and the records' warnings, each repeating one once (campaign::
 // CampaignWarningLines, as the terminal gives them).
 void Warnings(std::ostringstream& h, const std::vector<std::string>& lines) {
-  h << "<div class=\"warn\" id=\"warnings\"><b>Warnings</b><ul>\n";
+  h << "<div class=\"warn\"><b>Warnings</b><ul>\n";
   for (const auto& w : lines) h << "<li>" << Esc(w) << "</li>\n";
   h << "</ul></div>\n";
 }

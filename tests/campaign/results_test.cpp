@@ -37,7 +37,9 @@ TEST(ResultDescriptions, EachOutputGetsItsFieldsOnce) {
   EXPECT_EQ(Keys(rec, kSummary),
             (std::set<std::string>{"file", "format", "channel", "samples", "sample_rate_Hz",
                                    "duration_s", "mode", "spindle_rpm", "filled_from_file",
-                                   "warnings", "peaks", "from_cache", "hash"}));
+                                   "warnings", "peaks", "from_cache", "hash",
+                                   // issue 27: the channel's unit and quantity beside amplitudes
+                                   "unit", "quantity"}));
   EXPECT_EQ(Keys(rec, kCache),
             (std::set<std::string>{
                 "file",          "hash",        "format",           "channel",    "unit",
@@ -47,7 +49,7 @@ TEST(ResultDescriptions, EachOutputGetsItsFieldsOnce) {
                 "ridges",        "seconds"}));
   EXPECT_EQ(Keys(rec, kTable),
             (std::set<std::string>{"file", "mode", "hash", "sample_rate_Hz", "duration_s",
-                                   "spindle_rpm", "samples", "plot"}));
+                                   "spindle_rpm", "samples", "plot", "unit", "quantity"}));
   const auto& op = *OperatingPointFields().schema();
   const std::set<std::string> columns = {"file",
                                          "series",

@@ -139,7 +139,7 @@ for name, (heading, si, scale, shown) in variants.items():
     lines = [ln for ln in terminal.splitlines() if "is structural" in ln]
     if len(lines) != 1 or not want.search(lines[0]) or not lines[0].startswith("warning: "):
         fail(f"{name}: terminal structural warnings {lines}")
-    box = re.search(r'<div class="warn" id="warnings">(.*?)</div>', page, re.S)
+    box = re.search(r'<div class="warn">(.*?)</div>', page, re.S)
     items = re.findall(r"<li>(.*?)</li>", box.group(1) if box else "", re.S)
     if len([i for i in items if "is structural" in i]) != 1 or not any(want.search(html.unescape(i)) for i in items):
         fail(f"{name}: report warnings {items}")
