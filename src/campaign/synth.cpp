@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <utility>
 
@@ -13,7 +14,10 @@
 #include "campaign/manifest.h"
 #include "common/errors.h"
 #include "common/format.h"
+#include "io/atomic_file.h"
 #include "io/hdf5_record.h"
+#include "io/writers/lab_files.h"
+#include "model/closed_form.h"
 #include "sim/engine.h"
 #include "sim/scene_values.h"
 
@@ -142,6 +146,229 @@ void Write(const SynthCampaignOptions& o, io::Record& r, const std::string& name
   io::WriteHdf5Record(r, (fs::path(o.out_dir) / name).string(), w);
 }
 
+// ---- Lab-style records (see the header) ----
+
+bool LabStyle(const SynthCampaignOptions& o) {
+  return o.sensor != "displacement" || o.format != "hdf5" || o.daq_rate_Hz > 0 ||
+         o.tach != "none" || o.mains_Hz > 0 || o.mode_Hz > 0;
+}
+
+// What a lab's sensor measures: the derivative of x it is, the factor from SI to the unit it
+// writes, its column / struct name and quantity.
+struct LabSensor {
+  int derivative;
+  double si_to_unit;
+  std::string column, unit, si_unit;
+};
+LabSensor SensorOf(const std::string& s) {
+  if (s == "displacement") return {0, 1e6, "disp", "um", "m"};
+  if (s == "velocity") return {1, 1e3, "vel", "mm/s", "m/s"};
+  if (s == "acceleration") return {2, 1.0, "accel", "m/s^2", "m/s^2"};
+  throw Error("synth: --sensor \"" + s + "\": expected displacement, velocity or acceleration");
+}
+
+// d^order x / dt^order by finite differences (order 1: central, order 2: second difference; the
+// end samples repeat their neighbour's value).
+std::vector<double> Differentiate(const std::vector<double>& x, int order, double dt) {
+  const std::size_t n = x.size();
+  if (order == 0 || n < 3) return x;
+  std::vector<double> d(n);
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    d[k] = order == 1 ? (x[k + 1] - x[k - 1]) / (2 * dt)
+                      : (x[k + 1] - 2 * x[k] + x[k - 1]) / (dt * dt);
+  d[0] = d[1];
+  d[n - 1] = d[n - 2];
+  return d;
+}
+
+// The DAQ's anti-alias filter and decimation by M: y_j = sum_i h_i x_{jM + i - L}, h a Blackman
+// windowed sinc of 2L + 1 = 16 M + 1 taps with cutoff 0.4 / M of the input rate (0.4 of the
+// output rate: flat to 0.01 dB below 0.23 of it, below -74 dB above 0.57), unit gain at 0 Hz;
+// the signal is continued by its end values beyond its ends.
+std::vector<double> Decimate(const std::vector<double>& x, std::size_t M) {
+  if (M <= 1 || x.empty()) return x;
+  const long L = static_cast<long>(8 * M);
+  const double fc = 0.4 / static_cast<double>(M);  // cycles per input sample
+  std::vector<double> h(2 * L + 1);
+  double sum = 0;
+  for (long i = -L; i <= L; ++i) {
+    const double w = 0.42 + 0.5 * std::cos(kPi * i / L) + 0.08 * std::cos(2 * kPi * i / L);
+    const double sinc = i == 0 ? 2 * fc : std::sin(2 * kPi * fc * i) / (kPi * i);
+    h[i + L] = w * sinc;
+    sum += h[i + L];
+  }
+  for (double& v : h) v /= sum;
+  const long n = static_cast<long>(x.size());
+  std::vector<double> y;
+  y.reserve(x.size() / M + 1);
+  for (long c = 0; c < n; c += static_cast<long>(M)) {
+    double acc = 0;
+    for (long i = -L; i <= L; ++i) acc += h[i + L] * x[std::clamp(c + i, 0L, n - 1)];
+    y.push_back(acc);
+  }
+  return y;
+}
+
+// The strongest line of y (rate fs) in [lo_Hz, hi_Hz]: the Hann-windowed DFT on a grid of
+// 1 / (8 T) (T the duration; its scalloping below 0.3%), amplitude 2 |sum w_k y_k e^(-i w k)| /
+// sum w_k (a sine of amplitude A gives A), in y's unit.
+struct LabLine {
+  double f_Hz = 0, amplitude = 0;
+};
+LabLine StrongestLine(const std::vector<double>& y, double fs, double lo_Hz, double hi_Hz) {
+  const std::size_t n = y.size();
+  std::vector<double> wy(n);
+  double wsum = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double w = 0.5 - 0.5 * std::cos(2 * kPi * static_cast<double>(k) / n);
+    wy[k] = w * y[k];
+    wsum += w;
+  }
+  LabLine best;
+  const double step = fs / (8.0 * static_cast<double>(n));
+  for (double f = lo_Hz; f <= hi_Hz; f += step) {
+    // Goertzel: s_k = x_k + 2 cos(w) s_{k-1} - s_{k-2}; |X|^2 = s1^2 + s2^2 - 2 cos(w) s1 s2.
+    const double c = 2 * std::cos(2 * kPi * f / fs);
+    double s1 = 0, s2 = 0;
+    for (double v : wy) {
+      const double s0 = v + c * s1 - s2;
+      s2 = s1;
+      s1 = s0;
+    }
+    const double a = 2 * std::sqrt(std::max(0.0, s1 * s1 + s2 * s2 - c * s1 * s2)) / wsum;
+    if (a > best.amplitude) best = {f, a};
+  }
+  return best;
+}
+
+// Mains hum (harmonics 1, 3, 5, 7 of mains_Hz), the structural mode (white noise through the
+// resonator H(s) = (w0/Q) s / (s^2 + (w0/Q) s + w0^2), bilinear, scaled to its RMS) and the white
+// noise floor, added to y (rate fs) with amplitudes relative to `line` (see the header).
+void AddLabDisturbances(const SynthCampaignOptions& o, std::vector<double>& y, double fs,
+                        double line, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 2 * kPi);
+  std::normal_distribution<double> g(0.0, 1.0);
+  if (o.mains_Hz > 0)
+    for (std::size_t h = 0; h < o.mains_rel.size(); ++h) {
+      const double f = (2.0 * h + 1.0) * o.mains_Hz, phase = u(rng), a = o.mains_rel[h] * line;
+      for (std::size_t k = 0; k < y.size(); ++k)
+        y[k] += a * std::sin(2 * kPi * f * static_cast<double>(k) / fs + phase);
+    }
+  if (o.mode_Hz > 0) {
+    const double w0 = 2 * kPi * o.mode_Hz / fs, alpha = std::sin(w0) / (2 * o.mode_Q);
+    const double b0 = alpha / (1 + alpha), a1 = -2 * std::cos(w0) / (1 + alpha),
+                 a2 = (1 - alpha) / (1 + alpha);
+    // Settled: started 10 decay times (Q / (pi f0)) before the record.
+    const std::size_t warm = static_cast<std::size_t>(10 * o.mode_Q / (kPi * o.mode_Hz) * fs);
+    std::vector<double> m(y.size());
+    double x1 = 0, x2 = 0, y1 = 0, y2 = 0, ss = 0;
+    for (std::size_t k = 0; k < warm + y.size(); ++k) {
+      const double x0 = g(rng), v = b0 * (x0 - x2) - a1 * y1 - a2 * y2;
+      x2 = x1, x1 = x0, y2 = y1, y1 = v;
+      if (k >= warm) m[k - warm] = v, ss += v * v;
+    }
+    const double scale = o.mode_rel * line / std::sqrt(ss / std::max<std::size_t>(1, y.size()));
+    for (std::size_t k = 0; k < y.size(); ++k) y[k] += scale * m[k];
+  }
+  for (double& v : y) v += o.noise_rel * line * g(rng);
+}
+
+// The tach channel at rate fs for n samples of a spindle at `rpm`: an rpm column with jitter, or
+// a 0/5 V pulse high for tach_duty of each revolution from a random angle.
+std::optional<io::LabChannel> LabTach(const SynthCampaignOptions& o, double rpm, double fs,
+                                      std::size_t n, std::mt19937_64& rng) {
+  if (o.tach == "none") return std::nullopt;
+  io::LabChannel t;
+  t.name = "tach";
+  t.samples.resize(n);
+  if (o.tach == "rpm") {
+    t.unit = "rpm";
+    std::normal_distribution<double> jitter(0.0, o.tach_rpm_noise);
+    for (double& v : t.samples) v = rpm + jitter(rng);
+    return t;
+  }
+  if (o.tach != "pulse")
+    throw Error("synth: --tach \"" + o.tach + "\": expected none, rpm or pulse");
+  t.unit = "V";
+  const double rev0 = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double rev = rev0 + rpm / 60.0 * static_cast<double>(k) / fs;
+    t.samples[k] = rev - std::floor(rev) < o.tach_duty ? 5.0 : 0.0;
+  }
+  return t;
+}
+
+// Eq. (40)'s f_m [Hz] at (F, v_s) for the options' slider (model/closed_form.h).
+double Eq40Hz(const SynthCampaignOptions& o, double load_N, double speed_m_s) {
+  model::SliderParameters p;
+  p.mass_kg = o.mass_kg, p.load_N = load_N, p.speed_m_s = speed_m_s;
+  p.xi_rad = model::DegToRad(o.xi_deg), p.eps = o.eps, p.kl = o.kl, p.kr = o.kr;
+  p.width_m = o.width_m;
+  const auto r = model::SolveClosedForm(p);
+  if (!r.f_m_Hz)
+    throw RunFailed("synth: Eq. (40) has no frequency at F = " + FormatNumber(load_N) +
+                    " N, v_s = " + FormatNumber(speed_m_s) + " m/s (" + r.regime_reason + ")");
+  return *r.f_m_Hz;
+}
+
+// The decimation factor M = sample_rate_Hz / daq_rate_Hz (1 without a DAQ rate).
+std::size_t DecimationFactor(const SynthCampaignOptions& o) {
+  if (!(o.daq_rate_Hz > 0)) return 1;
+  const double r = o.sample_rate_Hz / o.daq_rate_Hz;
+  const long long M = std::llround(r);
+  if (M < 1 || std::abs(r - static_cast<double>(M)) > 1e-9 * r)
+    throw Error("synth: --daq-rate-Hz " + FormatNumber(o.daq_rate_Hz) +
+                ": expected the simulation rate " + FormatNumber(o.sample_rate_Hz) +
+                " Hz divided by a whole number (e.g. 10000 for 100000)");
+  return static_cast<std::size_t>(M);
+}
+
+// The file format of record `index`: "hdf5", "csv" or "mat".
+std::string LabFormat(const SynthCampaignOptions& o, std::size_t index) {
+  if (o.format == "mixed") return index % 2 == 0 ? "mat" : "csv";
+  if (o.format == "hdf5" || o.format == "csv" || o.format == "mat") return o.format;
+  throw Error("synth: --format \"" + o.format + "\": expected hdf5, csv, mat or mixed");
+}
+
+// A lab file as roughvib's own record (format hdf5): the channel in SI with its lab unit as the
+// original one, the tach beside it (rpm as 1/s), the operating point in the metadata.
+void WriteLabHdf5(const SynthCampaignOptions& o, const io::LabFile& f, const LabSensor& s,
+                  const std::string& name) {
+  io::Record r;
+  io::Channel c;
+  c.name = o.sensor;
+  c.unit = s.si_unit;
+  c.original_unit = s.unit;
+  c.si_scale = 1.0 / s.si_to_unit;
+  c.dt_s = 1.0 / f.rate_Hz;
+  for (double v : f.vibration.samples) c.samples.push_back(v / s.si_to_unit);
+  r.channels.push_back(std::move(c));
+  if (f.tach) {
+    io::Channel t;
+    t.name = f.tach->name;
+    t.dt_s = 1.0 / f.rate_Hz;
+    const bool rpm = f.tach->unit == "rpm";
+    t.unit = rpm ? "1/s" : "V";
+    t.original_unit = f.tach->unit;
+    t.si_scale = rpm ? 1.0 / 60.0 : 1.0;
+    for (double v : f.tach->samples) t.samples.push_back(v * t.si_scale);
+    r.channels.push_back(std::move(t));
+  }
+  r.operating_point.load_N = f.load_N;
+  r.operating_point.speed_m_s = f.speed_m_s;
+  r.surface = f.surface;
+  r.slider.mass_kg = o.mass_kg;
+  r.slider.width_m = o.width_m;
+  r.source_format = "hdf5";
+  r.source_file = name;
+  r.attributes["synthetic"] = true;
+  r.attributes["generator"] = "roughvib synth";
+  io::Hdf5WriteOptions w;
+  w.deflate_level = 9;
+  w.command = o.command;
+  io::WriteHdf5Record(r, (fs::path(o.out_dir) / name).string(), w);
+}
+
 // What the records made so far give: their files, a line each, and the manifest's entries.
 struct Made {
   const SynthCampaignOptions& o;
@@ -149,6 +376,7 @@ struct Made {
   SynthCampaignSummary summary;
   std::vector<CampaignRecording> recordings;
   std::size_t index = 0;  // of the next record (its generators are seeded from it)
+  nlohmann::json truth = nlohmann::json::array();  // lab-style records: truth.json's "files"
 
   // Writes `rec` as `name`, listed in the manifest as `entry`.
   void Add(io::Record& rec, const std::string& name, long clipped, CampaignRecording entry,
@@ -193,6 +421,88 @@ void SteadyRecord(Made& m, double load_N, double speed_m_s, bool in_manifest) {
         name + ": F = " + FormatNumber(load_N, 6) + " N, v_s = " + FormatNumber(speed_m_s, 6) +
             " m/s, spindle " + FormatNumber(rpm, 6) + " rpm, " + std::to_string(r.summary.impacts) +
             " impacts, " + std::to_string(g.clipped) + " clipped samples");
+}
+
+// A lab-style steady recording at (F, v_s): simulated as SteadyRecord does, measured by the lab
+// chain of the header, written as CSV, MAT or HDF5, its truth added to m.truth.
+void LabRecord(Made& m, double load_N, double speed_m_s) {
+  const SynthCampaignOptions& o = m.o;
+  const double dt = 1.0 / o.sample_rate_Hz;
+  std::mt19937_64 rng(o.seed + m.index);
+  double rpm = o.rpm_low;
+  if (speed_m_s / (2 * kPi * o.rpm_low / 60.0) > o.max_radius_m) rpm = o.rpm_high;
+  sim::Scene s = RigScene(o, load_N, speed_m_s, o.duration_s, {"x"});
+  const double lambda = o.tooth_height_m / std::tan(s.surface.xi_rad);
+  s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
+  const std::string format = LabFormat(o, m.index);
+  const std::string name = "rec-" + std::string(m.index < 9 ? "0" : "") +
+                           std::to_string(m.index + 1) + "-F" + FormatNumber(load_N, 3) + "N-v" +
+                           FormatNumber(speed_m_s, 3) + "ms." + (format == "hdf5" ? "h5" : format);
+  m.progress.Note(name + " ...");
+  const sim::SimulationResult r = sim::Simulate(s);
+  CheckBouncing(r, name);
+  std::vector<double> x = r.series.channels.at("x");
+  const std::vector<double> runout = Runout(o, std::vector<double>(x.size(), rpm), dt, rng);
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(std::max<std::size_t>(1, x.size()));
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = x[k] - mean + runout[k];
+  const LabSensor sensor = SensorOf(o.sensor);
+  const std::size_t M = DecimationFactor(o);
+  std::vector<double> y = Decimate(Differentiate(x, sensor.derivative, dt), M);
+  const double fs = o.sample_rate_Hz / static_cast<double>(M);
+  const double f40 = Eq40Hz(o, load_N, speed_m_s);
+  const LabLine line = StrongestLine(y, fs, 0.75 * f40, 1.25 * f40);
+  std::mt19937_64 lab_rng(o.seed * 104729 + m.index);
+  AddLabDisturbances(o, y, fs, line.amplitude, lab_rng);
+  for (double& v : y) v *= sensor.si_to_unit;
+  const std::size_t n_out = y.size();
+  io::LabFile f{fs,
+                {sensor.column, sensor.unit, std::move(y)},
+                LabTach(o, rpm, fs, n_out, lab_rng),
+                load_N,
+                speed_m_s,
+                o.surface};
+  const std::string path = (fs::path(o.out_dir) / name).string();
+  if (format == "csv")
+    io::WriteLabCsv(f, path);
+  else if (format == "mat")
+    io::WriteLabMat(f, path);
+  else
+    WriteLabHdf5(o, f, sensor, name);
+  nlohmann::json mains = nullptr;
+  if (o.mains_Hz > 0) {
+    mains = {{"base_Hz", o.mains_Hz},
+             {"harmonics_Hz", nlohmann::json::array()},
+             {"amplitudes", nlohmann::json::array()}};
+    for (std::size_t h = 0; h < o.mains_rel.size(); ++h) {
+      mains["harmonics_Hz"].push_back((2.0 * h + 1.0) * o.mains_Hz);
+      mains["amplitudes"].push_back(o.mains_rel[h] * line.amplitude * sensor.si_to_unit);
+    }
+  }
+  m.truth.push_back({{"file", name},
+                     {"format", format},
+                     {"load_N", load_N},
+                     {"speed_m_s", speed_m_s},
+                     {"spindle_rpm", rpm},
+                     {"f_eq40_Hz", f40},
+                     {"line_Hz", line.f_Hz},
+                     {"line_amplitude", line.amplitude * sensor.si_to_unit},
+                     {"impacts", r.summary.impacts},
+                     {"mains", mains},
+                     {"mode", o.mode_Hz > 0 ? nlohmann::json{{"f_Hz", o.mode_Hz}, {"Q", o.mode_Q}}
+                                            : nlohmann::json(nullptr)},
+                     {"tach", o.tach}});
+  CampaignRecording entry;
+  entry.file = name;
+  m.recordings.push_back(std::move(entry));
+  m.summary.files.push_back(name);
+  m.summary.lines.push_back(name + ": F = " + FormatNumber(load_N, 6) +
+                            " N, v_s = " + FormatNumber(speed_m_s, 6) + " m/s, spindle " +
+                            FormatNumber(rpm, 6) + " rpm, " + std::to_string(r.summary.impacts) +
+                            " impacts, Eq. (40) " + FormatNumber(f40, 6) + " Hz, simulated line " +
+                            FormatNumber(line.f_Hz, 6) + " Hz, " + o.sensor + " in " + sensor.unit);
+  ++m.index;
 }
 
 // The slider lifted off the disk: no bounce, runout and noise only.
@@ -348,6 +658,91 @@ const ManifestLayout& SynthLayout() {
   return layout;
 }
 
+// A lab-style campaign.json: the files, the slider and the fit's choice of parameters only (the
+// operating points are in the files; the analysis takes its defaults).
+Campaign LabManifest(const SynthCampaignOptions& o, std::vector<CampaignRecording> recordings) {
+  Campaign c;
+  c.name = o.name;
+  c.comment = "SYNTHETIC, not measured: lab-style " + o.sensor + " records made by `" +
+              (o.command.empty() ? std::string("roughvib synth") : o.command) +
+              "`; the true parameters are in truth.json";
+  c.slider = {o.mass_kg, o.width_m, o.kl, o.kr};
+  c.recordings = std::move(recordings);
+  // The fit needs eps fixed or free (eps and xi are not separately identifiable): the paper's
+  // choice, eps fixed, xi free.
+  c.fit.model = fit::ModelKind::kEq40;
+  c.fit.free = {"xi_deg"};
+  c.fit.fixed = {{"eps", o.eps}};
+  return c;
+}
+const ManifestLayout& LabLayout() {
+  static const ManifestLayout layout{"../../data_schema/campaign.schema.json",
+                                     {"fit.model", "fit.free", "fit.fixed"}};
+  return layout;
+}
+
+// truth.json: the generator's parameters and, per file, what it put in (the test's reference).
+nlohmann::json LabTruth(const SynthCampaignOptions& o, nlohmann::json files) {
+  const LabSensor s = SensorOf(o.sensor);
+  return {{"comment",
+           "what `roughvib synth` put into these files; f_eq40_Hz is Eq. (40)'s f_m = "
+           "f_c / 2 at each file's load and speed, line_Hz the strongest line of the "
+           "clean simulated signal within +-25% of it (before hum, mode and noise)"},
+          {"command", o.command.empty() ? std::string("roughvib synth") : o.command},
+          {"seed", o.seed},
+          {"sensor", o.sensor},
+          {"unit", s.unit},
+          {"differentiation",
+           s.derivative == 0 ? "none"
+           : s.derivative == 1
+               ? "central difference of x at the simulation rate, before the anti-alias filter"
+               : "second difference of x at the simulation rate, before the anti-alias filter"},
+          {"simulation_rate_Hz", o.sample_rate_Hz},
+          {"daq_rate_Hz", o.sample_rate_Hz / static_cast<double>(DecimationFactor(o))},
+          {"anti_alias", "Blackman windowed-sinc FIR, 16 M + 1 taps, cutoff 0.4 x DAQ rate"},
+          {"duration_s", o.duration_s},
+          {"surface", o.surface},
+          {"slider", {{"mass_kg", o.mass_kg}, {"width_m", o.width_m}, {"kl", o.kl}, {"kr", o.kr}}},
+          {"eps", o.eps},
+          {"xi_deg", o.xi_deg},
+          {"tooth_height_m", o.tooth_height_m},
+          {"mains_Hz", o.mains_Hz > 0 ? nlohmann::json(o.mains_Hz) : nlohmann::json(nullptr)},
+          {"mode", o.mode_Hz > 0 ? nlohmann::json{{"f_Hz", o.mode_Hz}, {"Q", o.mode_Q}}
+                                 : nlohmann::json(nullptr)},
+          {"tach", o.tach},
+          {"files", std::move(files)}};
+}
+
+// The lab-style campaign: the steady records, campaign.json and truth.json.
+void SynthesizeLab(const SynthCampaignOptions& o, Made& m) {
+  SensorOf(o.sensor);
+  DecimationFactor(o);
+  LabFormat(o, 0);
+  if (o.tach != "none" && o.tach != "rpm" && o.tach != "pulse")
+    throw Error("synth: --tach \"" + o.tach + "\": expected none, rpm or pulse");
+  CampaignRecording stand_in;
+  stand_in.file = "rec.h5";
+  CampaignBinding().Read(ManifestJson(LabManifest(o, {stand_in}), LabLayout()),
+                         {(fs::path(o.out_dir) / "campaign.json").string(), ""});
+  fs::create_directories(o.out_dir);
+  for (double F : o.loads_N) LabRecord(m, F, o.load_series_speed_m_s);
+  for (double v : o.speeds_m_s) LabRecord(m, o.speed_series_load_N, v);
+  if (o.lifted || o.run_up)
+    m.summary.lines.push_back("lab-style records: no lifted and no run-up record made");
+  io::WriteFileAtomic((fs::path(o.out_dir) / "truth.json").string(),
+                      LabTruth(o, std::move(m.truth)).dump(2) + "\n");
+  m.summary.files.push_back("truth.json");
+  // As WriteManifest, without the analysis and simulate objects (their defaults apply): what a
+  // user writes. Read back before it is written, as WriteManifest does.
+  const std::string manifest = (fs::path(o.out_dir) / "campaign.json").string();
+  nlohmann::json j = ManifestJson(LabManifest(o, std::move(m.recordings)), LabLayout());
+  j.erase("analysis");
+  j.erase("simulate");
+  CampaignFromJson(j, manifest);
+  io::WriteFileAtomic(manifest, j.dump(2) + "\n");
+  m.summary.files.push_back("campaign.json");
+}
+
 }  // namespace
 
 SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
@@ -371,6 +766,12 @@ SynthCampaignSummary SynthesizeCampaign(const SynthCampaignOptions& o) {
                          {(fs::path(o.out_dir) / "campaign.json").string(), ""});
   const auto t0 = std::chrono::steady_clock::now();
   const ProgressReporter progress(o.progress, "synth");
+  if (LabStyle(o)) {
+    Made m{o, progress, {}, {}, 0};
+    SynthesizeLab(o, m);
+    m.summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return m.summary;
+  }
   fs::create_directories(o.out_dir);
   Made m{o, progress, {}, {}, 0};
   for (double F : o.loads_N) SteadyRecord(m, F, o.load_series_speed_m_s, true);

@@ -64,6 +64,36 @@ struct SynthCampaignOptions {
   double run_up_start_speed_m_s = 12;
   bool lifted = true;                              // add the record without a bounce
   bool manifest_omits_speed_series_points = true;  // their operating point only in the files
+  // Lab-style records (the defaults keep the HDF5 capacitance-gauge records above, byte for
+  // byte). Any of sensor != "displacement", format != "hdf5", daq_rate_Hz > 0, tach != "none",
+  // mains_Hz > 0 or mode_Hz > 0 makes every steady record a lab's: the simulated x(t) [m] plus
+  // the spindle runout, differentiated by finite differences at the simulation rate (velocity:
+  // central difference, response sin(w dt)/dt; acceleration: second difference, response
+  // (2 sin(w dt/2)/dt)^2; both within 0.04% of w, w^2 below 2 kHz at 100 kHz), BEFORE the
+  // anti-alias filter (as the sensor sees it), then low-passed by a linear-phase FIR (Blackman
+  // windowed sinc, 16 M + 1 taps, cutoff 0.4 daq_rate_Hz) and decimated by M = sample_rate_Hz /
+  // daq_rate_Hz (an integer), then mains hum, the structural mode and the noise floor added at
+  // the DAQ rate, and written in the lab's unit: displacement in um, velocity in mm/s,
+  // acceleration in m/s^2. No gauge clipping or quantisation (those are the HDF5 gauge's). The
+  // amplitudes of hum, mode and noise are relative to the record's roughness line (the strongest
+  // line of the clean signal within +-25% of Eq. (40)), so a campaign looks alike in every
+  // sensor. Lab-style campaigns have no lifted and no run-up record (the summary says so), a
+  // campaign.json naming only the files, the slider and the fit (eps fixed, xi free), and a
+  // truth.json beside it.
+  std::string sensor = "displacement";  // displacement | velocity | acceleration
+  std::string format = "hdf5";          // hdf5 | csv | mat | mixed (MAT for records 1, 3, ...)
+  double daq_rate_Hz = 0;               // 0: the simulation rate, no decimation
+  std::string tach = "none";            // none | rpm (column in rpm) | pulse (1/rev TTL 0/5 V)
+  double tach_duty = 0.1;               // fraction of a revolution the pulse is high
+  double tach_rpm_noise = 0.2;          // RMS jitter of an rpm column [rpm]
+  double mains_Hz = 0;                  // 0: none; else the hum's base (50 or 60 Hz)
+  // Amplitudes of the hum's harmonics 1, 3, 5, 7 relative to the roughness line (issue 27's
+  // lab: 150/250/350 Hz stronger than the line).
+  std::vector<double> mains_rel = {1.0, 2.0, 1.6, 1.3};
+  double mode_Hz = 0;       // 0: none; else a structural mode rung by white noise
+  double mode_Q = 50;       // its quality factor (half-power bandwidth mode_Hz / Q)
+  double mode_rel = 0.5;    // its RMS relative to the roughness line's amplitude
+  double noise_rel = 0.02;  // white sensor noise RMS relative to the roughness line's amplitude
   std::uint64_t seed = 400;
   std::string command;           // provenance of the files
   Progress* progress = nullptr;  // a line per record (null: silent)

@@ -2,6 +2,7 @@
 // campaign from the simulator with stated true parameters (campaign::SynthesizeCampaign; the
 // header says what the gauge model does). The shipped examples/campaign-sp400/ is
 //   roughvib synth -o examples/campaign-sp400
+// and examples/campaign-lab/ (lab-style records) is made by the command in its README.md.
 
 #include <memory>
 #include <ostream>
@@ -49,6 +50,37 @@ void SetupSynth(CLI::App& app, const Streams& io) {
   sub->add_option("--gauge-noise-m", o->gauge_noise_m, "RMS gauge noise [m]")
       ->capture_default_str();
   sub->add_option("--run-up-duration-s", o->run_up_duration_s, "Duration of the run-up record [s]")
+      ->capture_default_str();
+  // Lab-style records (campaign/synth.h says how each is made).
+  sub->add_option("--sensor", o->sensor,
+                  "Lab-style: displacement (um) | velocity (mm/s) | acceleration (m/s^2)")
+      ->capture_default_str();
+  sub->add_option(
+         "--format", o->format,
+         "hdf5 (roughvib records) | csv | mat (MAT v5 structs) | mixed (half MAT, half CSV)")
+      ->capture_default_str();
+  sub->add_option("--daq-rate-Hz", o->daq_rate_Hz,
+                  "Lab-style: DAQ rate [Hz]: the simulation decimated to it through an anti-alias "
+                  "filter (0: the simulation rate)")
+      ->capture_default_str();
+  sub->add_option("--tach", o->tach,
+                  "Lab-style tach channel: none | rpm (column in rpm) | pulse (1/rev, 0/5 V)")
+      ->capture_default_str();
+  sub->add_option("--mains-Hz", o->mains_Hz,
+                  "Lab-style: mains hum base [Hz] (50 or 60) with harmonics 3, 5, 7 (0: none)")
+      ->capture_default_str();
+  sub->add_option("--mains-rel", o->mains_rel,
+                  "Amplitudes of hum harmonics 1, 3, 5, 7 relative to the roughness line")
+      ->capture_default_str();
+  sub->add_option("--mode-Hz", o->mode_Hz,
+                  "Lab-style: structural mode rung by noise [Hz] (0: none)")
+      ->capture_default_str();
+  sub->add_option("--mode-Q", o->mode_Q, "Quality factor of the structural mode")
+      ->capture_default_str();
+  sub->add_option("--mode-rel", o->mode_rel, "RMS of the mode relative to the roughness line")
+      ->capture_default_str();
+  sub->add_option("--noise-rel", o->noise_rel,
+                  "Lab-style: RMS of the sensor noise floor relative to the roughness line")
       ->capture_default_str();
   sub->add_flag("!--no-run-up", o->run_up, "Leave out the run-up record");
   sub->add_flag("!--no-lifted", o->lifted, "Leave out the record without a bounce");

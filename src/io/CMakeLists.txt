@@ -49,6 +49,7 @@ target_sources(roughvib_io PRIVATE
   formats/mat.cpp
   formats/mat_check.cpp
   formats/mdf.cpp
+  writers/lab_files.cpp
 )
 target_link_libraries(roughvib_io PRIVATE PkgConfig::MATIO PkgConfig::SNDFILE ZLIB::ZLIB)
 
