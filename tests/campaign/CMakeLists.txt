@@ -29,6 +29,15 @@ campaign_expect(rough_missing_scene "rough-missing-scene/campaign.json: simulate
 campaign_expect(bad_fit "fixed.eps: value 1.5 is outside the allowed range 0 <= eps < 1" bad-fit)
 cli_expect(campaign.not_a_campaign 2 "not a campaign: no campaign.json in this folder" analyze ${CAMPAIGN_BAD})
 
+# A lab's own recordings (issue 27): examples/campaign-lab (accelerometer, MAT structs with the
+# tach first and CSV with a tach column, mains, a structural mode) and two small campaigns synth
+# writes (velocity in mm/s, displacement in um) analysed end to end against synth's truth.json.
+foreach(variant acceleration velocity displacement)
+  add_test(NAME cli.campaign.lab_${variant}
+           COMMAND ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lab_test.py $<TARGET_FILE:roughvib>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/campaign-lab ${variant})
+endforeach()
+
 # The README's "Analyse your own recordings" section run as written (its campaign.json, header
 # keys, command and h5py snippet) on CSV recordings made with numpy.
 add_test(NAME readme.own_data
