@@ -22,6 +22,8 @@ import subprocess
 import sys
 
 import h5py
+import numpy as np
+import scipy.io
 
 roughvib, src, work, variant = sys.argv[1:5]
 failures = []
@@ -95,6 +97,57 @@ check(all(set(r) == {"file"} for r in manifest["recordings"]),
       "campaign.json's recordings name only their file (no load/speed/rpm)")
 formats = {t["format"] for t in files}
 check(formats == {"mat", "csv"}, f"the campaign mixes MAT and CSV files (got {sorted(formats)})")
+
+# ---- The files as a lab's DAQ writes them (read here with numpy / scipy, not roughvib).
+UNITS = {"acceleration": ("accel", "m/s^2"), "velocity": ("vel", "mm/s"), "displacement": ("disp", "um")}
+col, unit = UNITS[variant]
+
+
+def hann_amplitude(x, fs, f0):
+    """Amplitude of x at exactly f0: 2 |sum w_k x_k exp(-2 pi i f0 k / fs)| / sum w_k, w Hann
+    (a sine of amplitude A at f0 gives A), as the generator measured its line."""
+    w = np.hanning(len(x))
+    k = np.arange(len(x))
+    return 2 * abs(np.sum(w * (x - x.mean()) * np.exp(-2j * np.pi * f0 * k / fs))) / w.sum()
+
+
+for t in files:
+    path = os.path.join(campaign, t["file"])
+    if t["format"] == "mat":
+        order = [v[0] for v in scipy.io.whosmat(path)]
+        check(order == ["tach", col, "info"], f"{t['file']}: MAT variables in order tach, {col}, info ({order})")
+        m = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
+        check(m[col].units == unit and m["tach"].units in ("V", "rpm"),
+              f"{t['file']}: {col}.units {m[col].units!r} == {unit!r}, tach.units {m['tach'].units!r}")
+        check(m["info"].load_N == t["load_N"] and m["info"].speed_m_s == t["speed_m_s"],
+              f"{t['file']}: info.load_N {m['info'].load_N} N, info.speed_m_s {m['info'].speed_m_s} m/s")
+        fs, x, tach, tach_unit = float(m[col].fs), np.asarray(m[col].data), np.asarray(m["tach"].data), m["tach"].units
+    else:
+        head = open(path).read(400).splitlines()
+        want = [f"# load: {t['load_N'] * 1e3:g} mN", f"# speed: {t['speed_m_s']:g} m/s"]
+        check(head[:2] == want, f"{t['file']}: header {head[:2]} == {want}")
+        tach_unit = "rpm" if truth["tach"] == "rpm" else "V"
+        cols = f"time [s],{col} [{unit}],tach [{tach_unit}]"
+        check(head[3] == cols, f"{t['file']}: columns {head[3]!r} == {cols!r}")
+        a = np.loadtxt(path, delimiter=",", comments="#", skiprows=4)
+        fs = 1 / (a[1, 0] - a[0, 0])
+        x, tach = a[:, 1], a[:, 2]
+    # The tach: rpm from the column, or from the pulses' rising edges (one per revolution).
+    if tach_unit == "rpm":
+        rpm = tach.mean()
+    else:
+        edges = np.flatnonzero((tach[1:] > 2.5) & (tach[:-1] <= 2.5))
+        rpm = 60 * fs / np.diff(edges).mean()
+    # 0.5%: the pulse edges are quantised to 1 sample of the 167 (3600 rpm at 10 kHz) a turn,
+    # averaged over the record.
+    check(abs(rpm - t["spindle_rpm"]) <= 0.005 * t["spindle_rpm"], f"{t['file']}: tach gives {rpm:.1f} rpm")
+    # The line truth.json states is in the file; 150 Hz hum stronger than it (issue 27's lab). 3%:
+    # truth measured the clean signal; the noise floor (2% of the line, RMS, over the whole band)
+    # and the hum's and mode's leakage add under 1% at the line (measured: 0.0-0.6%).
+    a_line = hann_amplitude(x, fs, t["line_Hz"])
+    check(abs(a_line - t["line_amplitude"]) <= 0.03 * t["line_amplitude"],
+          f"{t['file']}: line at {t['line_Hz']:.2f} Hz has amplitude {a_line:.4g} {unit} (truth {t['line_amplitude']:.4g})")
+    check(hann_amplitude(x, fs, 150) > a_line, f"{t['file']}: the 150 Hz hum is stronger than the roughness line")
 
 out = os.path.join(work, f"out-{variant}")
 shutil.rmtree(out, ignore_errors=True)
