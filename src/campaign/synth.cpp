@@ -183,7 +183,8 @@ std::vector<double> Differentiate(const std::vector<double>& x, int order, doubl
 
 // The DAQ's anti-alias filter and decimation by M: y_j = sum_i h_i x_{jM + i - L}, h a Blackman
 // windowed sinc of 2L + 1 = 16 M + 1 taps with cutoff 0.4 / M of the input rate (0.4 of the
-// output rate: flat to 0.01 dB below 0.23 of it, below -74 dB above 0.57), unit gain at 0 Hz;
+// output rate: within 0.003 dB below 0.23 of it, -6 dB at 0.4, below -72 dB above 0.57,
+// computed for M = 10), unit gain at 0 Hz;
 // the signal is continued by its end values beyond its ends.
 std::vector<double> Decimate(const std::vector<double>& x, std::size_t M) {
   if (M <= 1 || x.empty()) return x;

@@ -69,7 +69,7 @@ struct SynthCampaignOptions {
   // mains_Hz > 0 or mode_Hz > 0 makes every steady record a lab's: the simulated x(t) [m] plus
   // the spindle runout, differentiated by finite differences at the simulation rate (velocity:
   // central difference, response sin(w dt)/dt; acceleration: second difference, response
-  // (2 sin(w dt/2)/dt)^2; both within 0.04% of w, w^2 below 2 kHz at 100 kHz), BEFORE the
+  // (2 sin(w dt/2)/dt)^2: within 0.27% and 0.14% of w, w^2 below 2 kHz at 100 kHz), BEFORE the
   // anti-alias filter (as the sensor sees it), then low-passed by a linear-phase FIR (Blackman
   // windowed sinc, 16 M + 1 taps, cutoff 0.4 daq_rate_Hz) and decimated by M = sample_rate_Hz /
   // daq_rate_Hz (an integer), then mains hum, the structural mode and the noise floor added at
