@@ -76,8 +76,9 @@ files = truth["files"]
 check(truth["sensor"] == variant, f"truth.json states the sensor {variant} (got {truth['sensor']})")
 
 # ---- The generator's truth against Eq. (40) recomputed here from the stated parameters:
-# K_eps = (1 - eps)/(1 + eps) (Eq. 5), v_v = v_s tan(xi) (Eq. 1), f_b = F K_eps / (2 m v_v)
-# (Eq. 8), K_lr = (1 + k_l^2 + 12 k_r^2)/(1 + k_l^2) (Eq. 23), f_m = K_lr f_b / 2 (Eqs. 28, 40).
+# K_eps = (1 - eps)/(1 + eps) by Eq. (5), v_v = v_s tan(xi) by Eq. (1), f_b = F K_eps / (2 m v_v)
+# by Eq. (8), K_lr = (1 + k_l^2 + 12 k_r^2)/(1 + k_l^2) by Eq. (23), f_m = K_lr f_b / 2 by
+# Eqs. (28) and (40).
 sl = truth["slider"]
 for t in files:
     K_eps = (1 - truth["eps"]) / (1 + truth["eps"])
