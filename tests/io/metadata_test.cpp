@@ -31,7 +31,7 @@ TEST(MetadataKeys, EachKeyOnceWithOneRecordField) {
     EXPECT_FALSE(k.description.empty()) << k.key;
     EXPECT_EQ(FindMetadataKey(k.key), &k);
   }
-  EXPECT_EQ(keys.size(), 13u);
+  EXPECT_EQ(keys.size(), 14u);
   EXPECT_EQ(FindMetadataKey("Load_N"), nullptr);  // exact spelling only
 }
 
