@@ -19,6 +19,7 @@ add_library(roughvib_signal
   line_scatter.cpp
   orders.cpp
   leakage.cpp
+  tacho.cpp
 )
 target_include_directories(roughvib_signal PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roughvib_signal

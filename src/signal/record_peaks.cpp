@@ -5,6 +5,7 @@
 
 #include "common/errors.h"
 #include "common/format.h"
+#include "signal/tacho.h"
 
 namespace roughvib::signal {
 
@@ -73,30 +74,82 @@ void RecordPeakOptions::Validate() const {
     throw Error("runup_segment_s = " + FormatNumber(runup_segment_s) + " s must be > 0");
 }
 
-RecordSpeed RecordSpindleSpeed(const io::Record& rec, std::optional<double> given_rpm) {
+namespace {
+// "file: " to start a warning, "" without a file.
+std::string Prefix(const std::string& where) { return where.empty() ? "" : where + ": "; }
+
+// The tachometer's speed: its samples [rpm] (rotation speed) or TachoRpm's profile (pulses),
+// with how it was found for the statement. nullopt with a warning when pulses give no speed.
+struct TachSpeed {
+  SpeedProfile profile;
+  double mean_rpm = 0;
+  std::string how;  // "rpm column", "pulse train, 1 pulse/rev, 239 pulses"
+};
+std::optional<TachSpeed> SpeedOfTachometer(const io::Record& rec, const io::Tachometer& tach,
+                                           const std::string& where, RecordSpeed& out) {
+  const io::Channel& ch = *tach.channel;
+  TachSpeed s;
+  if (tach.kind == io::TachometerKind::kRotationSpeed) {
+    // A rotation speed by the unit table (SI 1/s, or Hz, rpm as a record written elsewhere
+    // keeps them) to rpm: its SI value [1/s] x 60. A unit the table does not know (or none): rpm.
+    const auto si = io::ToSi(ch.unit);
+    const bool known = si && si->quantity == io::Quantity::kRotationSpeed;
+    const double to_rpm = known ? 60.0 * si->scale : 1.0;
+    s.profile.t0_s = ch.t0_s;
+    s.profile.dt_s = ch.dt_s;
+    double sum = 0;
+    for (double v : ch.samples) s.profile.rpm.push_back(v * to_rpm), sum += v * to_rpm;
+    s.mean_rpm = sum / static_cast<double>(ch.samples.size());
+    const std::string u = ch.original_unit.empty() ? ch.unit : ch.original_unit;
+    s.how = u.empty() ? "speed without a unit, read as rpm" : u + " column";
+    return s;
+  }
+  TachoOptions o;
+  o.pulses_per_rev = rec.operating_point.pulses_per_rev.value_or(1.0);
+  const TachoResult t = TachoRpm(ch.samples, ch.rate_Hz(), ch.t0_s, o);
+  if (!t.profile) {
+    out.warnings.push_back(Prefix(where) + "tachometer channel \"" + ch.name + "\" (" +
+                           tach.reason + ") gives no speed: " + t.message +
+                           "; give the speed (spindle_rpm) or name an rpm channel (rpm_channel)");
+    return std::nullopt;
+  }
+  s.profile = *t.profile;
+  s.mean_rpm = *t.mean_rpm;
+  s.how = "pulse train, " + FormatNumber(o.pulses_per_rev) + " pulse" +
+          (o.pulses_per_rev == 1 ? "" : "s") + "/rev, " + std::to_string(t.pulses()) + " pulses";
+  return s;
+}
+}  // namespace
+
+RecordSpeed RecordSpindleSpeed(const io::Record& rec, std::optional<double> given_rpm,
+                               const std::string& where) {
   RecordSpeed out;
   out.rpm = given_rpm;
-  const auto& name = rec.operating_point.rpm_channel;
-  if (name.empty() || !rec.has_channel(name)) return out;
-  const io::Channel& ch = rec.channel(name);
-  if (ch.samples.empty()) return out;
-  // A rotation speed by the unit table (SI 1/s, or Hz, rpm as a record written elsewhere keeps
-  // them) to rpm: its SI value [1/s] x 60. A unit the table does not know (or none): rpm.
-  const auto si = io::ToSi(ch.unit);
-  const double to_rpm = si && si->quantity == io::Quantity::kRotationSpeed ? 60.0 * si->scale : 1.0;
-  const auto [lo, hi] = std::minmax_element(ch.samples.begin(), ch.samples.end());
+  const std::optional<io::Tachometer> tach = io::FindTachometer(rec);
+  if (!tach || tach->channel->samples.empty()) return out;
+  const io::Channel& ch = *tach->channel;
+  const std::optional<TachSpeed> s = SpeedOfTachometer(rec, *tach, where, out);
+  if (!s) return out;
+  if (!(s->mean_rpm > 0) || !std::isfinite(s->mean_rpm)) {  // a stopped spindle, or NaN samples
+    out.warnings.push_back(Prefix(where) + "tachometer channel \"" + ch.name + "\" (" +
+                           tach->reason + ") has mean speed " + FormatNumber(s->mean_rpm) +
+                           " rpm: not used; give spindle_rpm or check the channel");
+    return out;
+  }
+  const auto [lo, hi] = std::minmax_element(s->profile.rpm.begin(), s->profile.rpm.end());
+  const std::string from = " from channel \"" + ch.name + "\" (" + s->how + ")";
   if (*lo > 0 && *hi / *lo > kRunUpSpeedRatio) {
-    SpeedProfile p;
-    p.t0_s = ch.t0_s;
-    p.dt_s = ch.dt_s;
-    for (double v : ch.samples) p.rpm.push_back(v * to_rpm);
-    out.run_up = std::move(p);
+    out.run_up = s->profile;  // no statement: a run-up fills no spindle_rpm
   } else if (!out.rpm) {
-    double s = 0;
-    for (double v : ch.samples) s += v;
-    out.rpm = s / static_cast<double>(ch.samples.size()) * to_rpm;
-    out.filled =
-        "spindle_rpm = " + FormatNumber(*out.rpm) + " rpm from channel \"" + ch.name + "\"";
+    out.rpm = s->mean_rpm;
+    out.filled = "spindle_rpm = " + FormatNumber(*out.rpm) + " rpm" + from;
+  } else if (std::abs(s->mean_rpm / *out.rpm - 1.0) > kTachAgreement) {
+    out.warnings.push_back(
+        Prefix(where) + "spindle_rpm = " + FormatNumber(*out.rpm) +
+        " rpm as given, but the tachometer gives " + FormatNumber(s->mean_rpm) + " rpm" + from +
+        ", " + FormatNumber(100.0 * (s->mean_rpm / *out.rpm - 1.0)) +
+        " %: the given value is used; correct it or leave it out to use the tachometer" +
+        (tach->kind == io::TachometerKind::kPulseTrain ? " (check pulses_per_rev)" : ""));
   }
   return out;
 }

@@ -2,9 +2,10 @@
 // the simulator's runs it predicts with) and `simulate` (the peaks of the simulated velocities)
 // all call, so that they give the same answer for the same samples and settings.
 //
-//  1. The spindle speed (RecordSpindleSpeed): a record whose rpm channel varies by more than 5%
-//     is a run-up; otherwise the speed given (a flag, the manifest, the record's metadata), else
-//     the rpm channel's mean, else none.
+//  1. The spindle speed (RecordSpindleSpeed): a record whose tachometer (io::FindTachometer: an
+//     rpm channel, or a pulse train through TachoRpm) varies by more than 5% is a run-up;
+//     otherwise the speed given (a flag, the manifest, the record's metadata), else the
+//     tachometer's mean, else none.
 //  2. Spectrum and peaks (FindSpectralPeaks: ML frequencies with their Cramer-Rao sigma). At a
 //     known constant speed the first kKeptOrders spindle orders that stand above the noise floor
 //     are kept whatever their prominence: they are what tells a roughness line from a rotation
@@ -55,12 +56,21 @@ inline constexpr double kRunUpSpeedRatio = 1.05;  // max / min rpm above which a
 // The spindle speed of a record (step 1).
 struct RecordSpeed {
   std::optional<double> rpm;           // constant speed (run-up: as given, unused)
-  std::optional<SpeedProfile> run_up;  // the rpm channel, when it varies
-  std::string filled;                  // "spindle_rpm = 3600 rpm from channel \"rpm\"" when
-                                       // the rpm channel's mean supplied the speed
+  std::optional<SpeedProfile> run_up;  // the tachometer's speed, when it varies
+  // "spindle_rpm = 3594 rpm from channel \"tach\" (rpm column)" or "(pulse train, 1 pulse/rev,
+  // 239 pulses)" when the tachometer's mean supplied the speed (a run-up fills none).
+  std::string filled;
+  // A given speed the tachometer contradicts by more than kTachAgreement, a pulse train that
+  // gives no speed: each names the channel, the values and what to change.
+  std::vector<std::string> warnings;
 };
-// `given_rpm`: what the caller knows (a flag, the manifest, the record's spindle_rpm).
-RecordSpeed RecordSpindleSpeed(const io::Record& record, std::optional<double> given_rpm);
+inline constexpr double kTachAgreement = 0.02;  // |tach / given - 1| above which it warns
+// `given_rpm`: what the caller knows (a flag, the manifest, the record's spindle_rpm); it wins
+// over a constant tachometer speed. The tachometer is io::FindTachometer's: a rotation speed is
+// used directly (SI 1/s, Hz or rpm by its unit; no unit: rpm), a pulse train through TachoRpm
+// with the record's pulses_per_rev (default 1). `where` starts the warnings (the file).
+RecordSpeed RecordSpindleSpeed(const io::Record& record, std::optional<double> given_rpm,
+                               const std::string& where = "");
 
 struct MainPeak {
   double frequency_Hz = 0, frequency_sigma_Hz = 0;  // sigma: the bound combined with the scatter

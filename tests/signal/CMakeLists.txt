@@ -9,6 +9,7 @@ roughvib_gtest(signal_tests
   spectral_peaks_test.cpp
   orders_test.cpp
   record_peaks_test.cpp
+  tacho_test.cpp
 )
 target_link_libraries(signal_tests PRIVATE roughvib_signal)
 
@@ -26,3 +27,11 @@ endif()
 add_test(NAME signal.snr_threshold
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/snr_threshold_test.py $<TARGET_FILE:roughvib>
                  ${PROJECT_SOURCE_DIR} ${ROUGHVIB_SHARED_DIR})
+
+# A lab's tachometer (rpm column, pulse train stored first) found and used by peaks and analyze.
+if(EXISTS /usr/bin/python3)
+  foreach(check csv-rpm mat-pulses)
+    add_test(NAME cli.signal.tach_${check}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tach_cli_test.py $<TARGET_FILE:roughvib> ${check})
+  endforeach()
+endif()

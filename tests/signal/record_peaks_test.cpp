@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "oracle.h"
 
 namespace roughvib::signal {
@@ -216,6 +217,51 @@ TEST(RecordSpindleSpeed, RpmChannelConvertedByItsUnit) {
   EXPECT_EQ(speed("kHz", 0.03), 60.0 * 1e3 * 0.03);
   EXPECT_EQ(speed("", 1800), 1800);
   EXPECT_EQ(speed("V", 1800), 1800);  // not a rotation speed: taken as rpm, as before
+}
+
+// A pulse-train tachometer found by its name and converted (signal/tacho.h), stated in `filled`;
+// a given speed wins, with a warning beyond 2 %.
+TEST(RecordSpindleSpeed, PulseTrainTachometerFoundAndStated) {
+  // 2 pulses/rev at 1800 rpm: a pulse every 1/60 s, 10 kHz: every 166.67 samples; 1 s.
+  const double fs = 10000, ppr = 2, rpm = 1800, period_s = 60 / (rpm * ppr);
+  io::Record r;
+  io::Channel tach;
+  tach.name = "Tach";
+  tach.unit = "V";
+  tach.dt_s = 1 / fs;
+  for (std::size_t k = 0; k < 10000; ++k) {
+    const double ph = std::fmod(static_cast<double>(k) / fs, period_s) / period_s;
+    tach.samples.push_back(ph > 0.5 && ph < 0.6 ? 5.0 : 0.0);
+  }
+  io::Channel acc;
+  acc.name = "acc";
+  acc.unit = "m/s^2";
+  acc.dt_s = 1 / fs;
+  acc.samples.assign(10000, 0.0);
+  acc.samples[3] = 1;
+  r.channels = {tach, acc};
+  r.operating_point.pulses_per_rev = ppr;
+  const RecordSpeed s = RecordSpindleSpeed(r, std::nullopt, "lab.mat");
+  ASSERT_TRUE(s.rpm);
+  // Hard edges: each crossing within half a sample, the mean over 59 periods (0.983 s) within
+  // 1e-4 s / 0.983 s = 1e-4 relative.
+  EXPECT_NEAR(*s.rpm / rpm, 1.0, 1e-4);
+  EXPECT_EQ(s.filled, "spindle_rpm = " + FormatNumber(*s.rpm) +
+                          " rpm from channel \"Tach\" (pulse train, 2 pulses/rev, 60 pulses)");
+  EXPECT_TRUE(s.warnings.empty());
+  const RecordSpeed near = RecordSpindleSpeed(r, 1800 * 1.01, "lab.mat");
+  EXPECT_EQ(*near.rpm, 1800 * 1.01);
+  EXPECT_TRUE(near.warnings.empty());  // 1 % apart
+  const RecordSpeed far = RecordSpindleSpeed(r, 1800 * 1.05, "lab.mat");
+  EXPECT_EQ(*far.rpm, 1800 * 1.05);  // the given value wins
+  ASSERT_EQ(far.warnings.size(), 1u);
+  EXPECT_NE(far.warnings[0].find("lab.mat: spindle_rpm = 1890 rpm as given, but the tachometer"),
+            std::string::npos)
+      << far.warnings[0];
+  EXPECT_NE(far.warnings[0].find("check pulses_per_rev"), std::string::npos);
+  // pulses_per_rev left out: 1, so twice the speed (the warning's hint).
+  r.operating_point.pulses_per_rev.reset();
+  EXPECT_NEAR(*RecordSpindleSpeed(r, std::nullopt).rpm / (2 * rpm), 1.0, 1e-4);
 }
 
 }  // namespace
