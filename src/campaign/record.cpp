@@ -117,12 +117,13 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr,
   for (const auto& w : rec.warnings)
     if (w.find("clipping") != std::string::npos) out.clipped = true;
   const std::string where = cr.location + " (" + cr.file + ")";
-  const io::ChannelChoice choice = io::ChooseAnalysisChannel(rec, im.channel.value_or(""), where,
-                                                             "add \"channel\" to this recording");
+  const io::ChannelChoice choice = io::ChooseAnalysisChannel(
+      rec, im.channel.value_or(""), where,
+      "add \"channel\": \"NAME\" to this recording in campaign.json (or pass --channel NAME)");
   const io::Channel& ch = *choice.channel;
   out.channel = ch.name;
-  if (!im.channel && choice.reason != "the channel named displacement")
-    out.warnings.push_back(cr.file + ": analysed channel \"" + ch.name + "\": " + choice.reason);
+  // Stated when there was a choice (several candidates, or a tachometer stored first).
+  if (!choice.warning.empty()) out.warnings.push_back(cr.file + ": " + choice.warning);
   out.unit = ch.unit;
   const double fs = ch.rate_Hz();
   out.sample_rate_Hz = fs;
@@ -137,8 +138,9 @@ RecordResult AnalyseRecording(const Campaign& c, const CampaignRecording& cr,
                 " Hz (sampled at " + FormatNumber(fs) +
                 " Hz): lower analysis.band_lo_Hz or record faster");
 
-  const signal::RecordSpeed speed = signal::RecordSpindleSpeed(rec, p.spindle_rpm);
+  const signal::RecordSpeed speed = signal::RecordSpindleSpeed(rec, p.spindle_rpm, cr.file);
   if (!speed.filled.empty()) out.filled.push_back(speed.filled);
+  for (const auto& w : speed.warnings) out.warnings.push_back(w);
   out.spindle_rpm = speed.rpm;
   out.mode = speed.run_up ? signal::kModeRunUp : signal::kModeSteady;
   signal::RecordPeaks res;
