@@ -48,7 +48,9 @@ bool Record::has_channel(const std::string& name) const { return FindChannel(*th
 
 StateLevels FindStateLevels(std::span<const double> x) {
   StateLevels out;
-  if (x.empty()) return out;
+  // Empty, or a NaN/inf sample (no histogram of it): not two-level.
+  if (x.empty() || !std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); }))
+    return out;
   const auto [lo_it, hi_it] = std::minmax_element(x.begin(), x.end());
   const double lo = *lo_it, hi = *hi_it;
   out.low = lo, out.high = hi;

@@ -64,7 +64,7 @@ TEST(Hdf5Record, MetadataAndSpecialValuesSurvive) {
   Record r;
   r.source_file = "rig/run 7.csv";
   r.source_format = "csv";
-  r.operating_point = {0.45, 16.0, 3600.0, ""};
+  r.operating_point = {0.45, 16.0, 3600.0, "", std::nullopt};
   r.surface = "SP400";
   r.slider = {4e-5, 1e-2, 2e-3};
   r.gauge = {"ADE 3046", 50e-6, 1e-6, 40e3, 2e5};

@@ -90,6 +90,7 @@ TEST(FindStateLevels, PulseTrainIsTwoLevelSineIsNot) {
   EXPECT_NEAR(s.fraction_near, 1 - 2 / 3.14159265358979 * std::asin(0.6), 0.03);  // 1000 samples
   EXPECT_FALSE(FindStateLevels(std::vector<double>(10, 3.0)).two_level);          // constant
   EXPECT_FALSE(FindStateLevels({}).two_level);
+  EXPECT_FALSE(FindStateLevels(std::vector<double>{0, 5, std::nan(""), 0, 5}).two_level);
 }
 
 // The lab's CSV `time [s],accel [m/s^2],tach [rpm]`: the rpm column is the tachometer by its unit
