@@ -52,8 +52,11 @@ foreach(src ${FUZZ_ALL})
   set(obj ${CMAKE_CURRENT_BINARY_DIR}/obj/${stem}.o)
   add_custom_command(OUTPUT ${obj}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/obj
-    COMMAND ${ROUGHVIB_CLANGXX} ${FUZZ_FLAGS} -c ${src} -o ${obj}
-    DEPENDS ${src} IMPLICIT_DEPENDS CXX ${src} COMMENT "clang (fuzz) ${rel}" VERBATIM)
+    COMMAND ${ROUGHVIB_CLANGXX} ${FUZZ_FLAGS} -MD -MF ${obj}.d -c ${src} -o ${obj}
+    # The headers each source includes, from clang's depfile: IMPLICIT_DEPENDS is honoured by
+    # the Makefile generators only, so under Ninja a changed header (io/record.h) left stale
+    # objects whose Record layout differed from the entry point's (a SEGV in ~Record).
+    DEPENDS ${src} DEPFILE ${obj}.d COMMENT "clang (fuzz) ${rel}" VERBATIM)
   set(OBJ_${stem} ${obj})
 endforeach()
 
@@ -68,8 +71,8 @@ foreach(t ${FUZZ_TARGETS})
   set(bin ${CMAKE_BINARY_DIR}/bin/fuzz_${t})
   set(entry ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.cpp)
   add_custom_command(OUTPUT ${bin}
-    COMMAND ${ROUGHVIB_CLANGXX} ${FUZZ_FLAGS} -fsanitize=fuzzer ${entry} ${objects} -lz -o ${bin}
-    DEPENDS ${entry} ${objects} IMPLICIT_DEPENDS CXX ${entry} COMMENT "clang (fuzz) fuzz_${t}" VERBATIM)
+    COMMAND ${ROUGHVIB_CLANGXX} ${FUZZ_FLAGS} -fsanitize=fuzzer -MD -MF ${bin}.d ${entry} ${objects} -lz -o ${bin}
+    DEPENDS ${entry} ${objects} DEPFILE ${bin}.d COMMENT "clang (fuzz) fuzz_${t}" VERBATIM)
   add_custom_target(fuzz_${t} DEPENDS ${bin})
 endforeach()
 
