@@ -798,7 +798,7 @@ std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
   const internal::DisplayUnit u = internal::ChooseDisplayUnit(r.unit, amax);
   for (double& v : amp) v *= u.scale;
   Plot sp(0, x1, std::max(u.scale * amin, u.scale * amax * 1e-5), 2 * u.scale * amax,
-          "frequency [Hz]", internal::AxisLabel("amplitude", u), true, 640, 260);
+          "frequency [Hz]", internal::AxisLabel(QuantityWord(r) + " amplitude", u), true, 640, 260);
   sp.VBand(c.analysis.band_lo_Hz, c.analysis.band_hi_Hz, kColors[2], "analysis band");
   sp.Line(f, amp, "#444", 1);
   std::vector<std::size_t> order;  // the main peak first

@@ -91,9 +91,9 @@ for t in files:
           f"{t['file']}: truth f_eq40_Hz {t['f_eq40_Hz']} = Eq. (40) recomputed {f_m}")
 
 # ---- campaign.json lists only the files and the slider.
-# The fit block says which of eps, xi is fixed (they are not separately identifiable).
-extra = set(manifest) - {"$schema", "name", "comment", "slider", "fit", "recordings"}
-check(not extra, f"campaign.json has only name/comment/slider/fit/recordings (extra: {sorted(extra)})")
+# As a lab writes it: the files and the slider (the fit takes its default, eps fixed at 0.1).
+extra = set(manifest) - {"$schema", "name", "comment", "slider", "recordings"}
+check(not extra, f"campaign.json has only name/comment/slider/recordings (extra: {sorted(extra)})")
 check(all(set(r) == {"file"} for r in manifest["recordings"]),
       "campaign.json's recordings name only their file (no load/speed/rpm)")
 formats = {t["format"] for t in files}
@@ -166,7 +166,6 @@ recs = {r["file"]: r for r in summary["records"]}
 # plus the simulator-vs-Eq. (40) difference of this very record (|line_Hz - f_eq40_Hz|: the
 # generator's clean line against the closed form, 0.2-2.5% on these campaigns) plus half the
 # generator's search grid (1/(8 T)).
-mains_hz = [50.0 * k for k in range(1, 41)]
 for f, t in by_file.items():
     o = ops.get(f)
     main = o and o.get("main_peak_Hz")
@@ -176,7 +175,11 @@ for f, t in by_file.items():
     tol = 4 * sigma + abs(t["line_Hz"] - t["f_eq40_Hz"]) + 1 / (16 * truth["duration_s"])
     check(abs(main - t["f_eq40_Hz"]) <= tol,
           f"{f}: main peak {main:.3f} Hz within {tol:.3f} Hz of Eq. (40)'s {t['f_eq40_Hz']:.3f} Hz")
-    check(all(abs(main - m) > 1.0 for m in mains_hz), f"{f}: main peak {main:.2f} Hz is no k x 50 Hz")
+    # Never a line of the hum the generator put in (its family, not every k x 50 Hz: a roughness
+    # line may lie near an even multiple the hum does not have, as rec-05's 199.3 Hz does).
+    hum = t["mains"]["harmonics_Hz"] if t.get("mains") else []
+    check(all(abs(main - m) > 1.0 for m in hum),
+          f"{f}: main peak {main:.2f} Hz is none of the hum's lines {hum}")
     check(abs(main - 330) > 3, f"{f}: main peak {main:.2f} Hz is not the 330 Hz mode")
 
 # ---- Spindle from the tach for every record, within 0.5% of the truth.

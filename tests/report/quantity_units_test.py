@@ -125,7 +125,7 @@ for name, (heading, si, scale, shown) in variants.items():
             fail(f"{name}: excerpt caption {cap[:80]!r}")
     for body in spectra:
         texts = svg_texts(body)
-        if f"amplitude [{shown}]" not in texts:
+        if f"{name} amplitude [{shown}]" not in texts:
             fail(f"{name}: spectrum axis labels {texts}")
     if f"<h2>Records: {name} and amplitude spectrum</h2>" not in page:
         fail(f"{name}: no records heading naming the quantity")
@@ -171,7 +171,7 @@ for name, (heading, si, scale, shown) in variants.items():
         want_range = 0.05 if name == "displacement" else None
         if e.get("gauge_range_m") != want_range:
             fail(f"{name}: cache {e['file']} gauge_range_m {e.get('gauge_range_m')!r}, want {want_range!r}")
-    print(f"ok {name}: axes '{name} [{shown}]', 'amplitude [{shown}]'; results.h5, summary.json, "
+    print(f"ok {name}: axes '{name} [{shown}]', '{name} amplitude [{shown}]'; results.h5, summary.json, "
           f"peaks.csv in {si}; one grouped structural warning")
 
 # The same numbers in three units: the SI amplitudes differ by the units' factors only. rtol: the
