@@ -17,7 +17,7 @@
 namespace roughvib::campaign {
 
 // Bump when an analysis changes, so old cache entries are not reused.
-inline constexpr const char* kCacheVersion = "campaign-record-5";
+inline constexpr const char* kCacheVersion = "campaign-record-6";
 
 std::uint64_t HashBytes(const void* data, std::size_t n);
 std::uint64_t HashFile(
