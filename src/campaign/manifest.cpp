@@ -302,7 +302,7 @@ void ReadFit(const nlohmann::json& j, Campaign& c) {
       throw ConfigError(manifest, "fit.series",
                         "not allowed in a campaign: the series are made from the recordings");
   } else {
-    fj = {{"model", "eq40"}, {"free", {"xi_deg"}}, {"fixed", {{"eps", 0.1}}}};
+    fj = DefaultFitJson();
   }
   if (!fj.contains("name")) fj["name"] = c.name;
   c.fit = fit::FitOptionsFromJson(fj, fit_source, c.dir);
@@ -395,6 +395,10 @@ Campaign ReadCampaign(const std::string& path) {
   return CampaignFromJson(config::ReadJsonFile(manifest), manifest);
 }
 
+nlohmann::json DefaultFitJson() {
+  return {{"model", "eq40"}, {"free", {"xi_deg"}}, {"fixed", {{"eps", 0.1}}}};
+}
+
 nlohmann::json ManifestJson(const Campaign& c, const ManifestLayout& layout) {
   nlohmann::json j = CampaignBinding().Write(c);
   std::map<std::string, std::set<std::string>> keep;  // object -> its stated keys
@@ -410,13 +414,25 @@ nlohmann::json ManifestJson(const Campaign& c, const ManifestLayout& layout) {
     for (auto it = o.begin(); it != o.end();)
       it = keys.count(it.key()) ? std::next(it) : o.erase(it);
   }
+  for (const auto& key : layout.defaulted) {
+    if (!j.contains(key))
+      throw Error("manifest layout: \"" + key + "\" is not a key the campaign writes");
+    j.erase(key);
+  }
   if (!layout.schema.empty()) j["$schema"] = layout.schema;
   return j;
 }
 
 void WriteManifest(const std::string& path, const Campaign& c, const ManifestLayout& layout) {
   const nlohmann::json j = ManifestJson(c, layout);
-  CampaignFromJson(j, path);
+  const Campaign back = CampaignFromJson(j, path);
+  // A key left out must read back as what `c` holds (the reader's default is that value).
+  const nlohmann::json wrote = CampaignBinding().Write(c), read = CampaignBinding().Write(back);
+  for (const auto& key : layout.defaulted)
+    if (read.value(key, nlohmann::json()) != wrote.value(key, nlohmann::json()))
+      throw Error(path + ": \"" + key + "\" left out, but its default " +
+                  read.value(key, nlohmann::json()).dump() + " is not the campaign's " +
+                  wrote.value(key, nlohmann::json()).dump());
   io::WriteFileAtomic(path, j.dump(2) + "\n");
 }
 

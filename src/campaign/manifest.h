@@ -116,6 +116,10 @@ nlohmann::json ImportJson(const CampaignImport& im);
 // that does not exist is an error naming its recordings[i] entry.
 Campaign ReadCampaign(const std::string& path);
 Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest);
+// The fit of a manifest with neither `fit` nor `fit_spec`: Eq. (40), eps fixed at 0.1, xi_deg
+// free (the paper's Section 6 choice; eps and xi are not separately identifiable), as fit-spec
+// JSON without name and series.
+nlohmann::json DefaultFitJson();
 // The manifest's layout (data_schema/campaign.schema.json): parses and documents a Campaign.
 const config::Binding<Campaign>& CampaignBinding();
 
@@ -124,10 +128,13 @@ const config::Binding<Campaign>& CampaignBinding();
 // (without series), `truth` as held. A manifest states some settings and leaves the others to
 // the reader's defaults, as a hand-written one does: `stated` lists key paths such as
 // "analysis.band_lo_Hz", and an object some of whose keys are listed is written with those keys
-// only (the others whole). Throws roughvib::Error for a listed key the campaign does not write.
+// only (the others whole); `defaulted` lists top-level keys left out altogether, as a lab's
+// manifest leaves out "fit" (WriteManifest checks the reader's default gives what `c` holds).
+// Throws roughvib::Error for a listed key the campaign does not write.
 struct ManifestLayout {
-  std::string schema;               // "$schema" reference ("" = none)
-  std::vector<std::string> stated;  // "object.key" paths
+  std::string schema;                  // "$schema" reference ("" = none)
+  std::vector<std::string> stated;     // "object.key" paths
+  std::vector<std::string> defaulted;  // top-level keys left to the reader's default
 };
 nlohmann::json ManifestJson(const Campaign& c, const ManifestLayout& layout);
 // ManifestJson(c, layout) written atomically to `path` (a campaign.json), once CampaignFromJson

@@ -659,8 +659,10 @@ const ManifestLayout& SynthLayout() {
   return layout;
 }
 
-// A lab-style campaign.json: the files, the slider and the fit's choice of parameters only (the
-// operating points are in the files; the analysis takes its defaults).
+// A lab-style campaign.json: the files and the slider only, as a lab writes it: the operating
+// points are in the files, and the analysis and fit take their defaults (Eq. (40), eps fixed at
+// 0.1, xi free: a lab does not know eps, and eps and xi are not separately identifiable; with
+// --eps other than 0.1 the fitted xi is conditional on the wrong eps, as a lab's would be).
 Campaign LabManifest(const SynthCampaignOptions& o, std::vector<CampaignRecording> recordings) {
   Campaign c;
   c.name = o.name;
@@ -669,16 +671,14 @@ Campaign LabManifest(const SynthCampaignOptions& o, std::vector<CampaignRecordin
               "`; the true parameters are in truth.json";
   c.slider = {o.mass_kg, o.width_m, o.kl, o.kr};
   c.recordings = std::move(recordings);
-  // The fit needs eps fixed or free (eps and xi are not separately identifiable): the paper's
-  // choice, eps fixed, xi free.
-  c.fit.model = fit::ModelKind::kEq40;
-  c.fit.free = {"xi_deg"};
-  c.fit.fixed = {{"eps", o.eps}};
+  nlohmann::json fit = DefaultFitJson();
+  fit["name"] = c.name;
+  c.fit = fit::FitOptionsFromJson(fit, "the default fit", "");
+  c.fit.slider = c.slider;
   return c;
 }
 const ManifestLayout& LabLayout() {
-  static const ManifestLayout layout{"../../data_schema/campaign.schema.json",
-                                     {"fit.model", "fit.free", "fit.fixed"}};
+  static const ManifestLayout layout{"../../data_schema/campaign.schema.json", {}, {"fit"}};
   return layout;
 }
 
