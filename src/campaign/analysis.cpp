@@ -130,6 +130,7 @@ void Predict(CampaignResult& R, const ResultCache& cache, const ProgressReporter
   if (fitted) {
     p = ReadFit(c, *R.fit);
     PredictClosedForm(c, *R.fit, p, R.points);
+    WarnLinesOnOrders(R.points, R.records, R.warnings);
   }
   R.sim_eps = p.eps, R.sim_xi_deg = p.xi_deg;  // the simulators': the corrected fit's, once made
   R.stages.push_back({"closed-form predictions", Since(t0)});

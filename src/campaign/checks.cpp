@@ -6,6 +6,7 @@
 
 #include "common/format.h"
 #include "model/laws.h"
+#include "signal/record_peaks.h"
 
 namespace roughvib::campaign {
 namespace {
@@ -221,6 +222,37 @@ void WarnFitAtBound(const fit::FitResult& f, std::vector<std::string>& warnings)
         ": the data ask for a value outside the model's range; check the units of the load, the "
         "slider's mass and the speed (Eq. (40): f proportional to F / (m v_s)), that the main "
         "peaks are the roughness line, and the fit's bounds");
+  }
+}
+
+void WarnLinesOnOrders(const std::vector<OperatingPointResult>& points,
+                       const std::vector<RecordResult>& records,
+                       std::vector<std::string>& warnings) {
+  double s2 = 0;
+  std::size_t n = 0;
+  for (const auto& op : points)
+    if (op.residual_Hz) s2 += *op.residual_Hz * *op.residual_Hz, ++n;
+  if (n == 0) return;
+  const double rms = std::sqrt(s2 / static_cast<double>(n));
+  for (const auto& op : points) {
+    if (op.main_peak_Hz || !op.predicted_closed_form_Hz || op.mode != signal::kModeSteady) continue;
+    const double f = *op.predicted_closed_form_Hz;
+    const RecordPeak* on = nullptr;
+    for (const RecordPeak& q : records.at(op.record).peaks) {
+      if (q.label.rfind("order", 0) != 0) continue;
+      const double tol = std::max(
+          {kOnOrderSigmas * rms, kOnOrderSigmas * q.frequency_sigma_Hz, kOnOrderMinFraction * f});
+      if (std::abs(q.frequency_Hz - f) <= tol &&
+          (!on || std::abs(q.frequency_Hz - f) < std::abs(on->frequency_Hz - f)))
+        on = &q;
+    }
+    if (!on) continue;
+    warnings.push_back(op.file + ": the fitted law puts its roughness line at " +
+                       FormatNumber(f, 5) + " Hz, on spindle " + on->label + " (" +
+                       FormatNumber(on->frequency_Hz, 6) +
+                       " Hz): a line on a spindle order cannot be told from it, so this point is "
+                       "not fitted; record it at a load or speed that moves the line off the "
+                       "orders (a few percent is enough)");
   }
 }
 

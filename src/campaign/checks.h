@@ -57,4 +57,16 @@ PlausibilityResult CheckPlausibility(const Campaign& campaign,
 // what to check (units of load, mass, speed; the band; the fit's bounds).
 void WarnFitAtBound(const fit::FitResult& fit, std::vector<std::string>& warnings);
 
+// A roughness line on a spindle order cannot be told from it: a steady point without a main peak
+// whose fitted closed-form prediction lies on one of its order-labelled peaks gets a warning
+// naming the order, its frequency and the prediction, and what to change (a load or speed that
+// moves the line off the order). "On" means within the larger of kOnOrderSigmas x the fit's RMS
+// residual over the fitted points (how well the law places a line in this campaign), the same
+// times the peak's own sigma, and kOnOrderMinFraction of the prediction.
+inline constexpr double kOnOrderSigmas = 3.0;
+inline constexpr double kOnOrderMinFraction = 0.005;
+void WarnLinesOnOrders(const std::vector<OperatingPointResult>& points,
+                       const std::vector<RecordResult>& records,
+                       std::vector<std::string>& warnings);
+
 }  // namespace roughvib::campaign

@@ -161,6 +161,31 @@ TEST(Mains, OneHarmonicOrAnOffLineIsNoFamily) {
 
 // A fit pressed against xi's upper bound (the 450 N case before the check) says so; a fixed
 // parameter at its value and a free one inside its range say nothing.
+// A point whose line the fitted law puts on a spindle order: said, with the order and the fix;
+// a point whose prediction is off every order (by more than 3 x the fit's RMS residual and 0.5 %)
+// and a point with a main peak are not.
+TEST(LinesOnOrders, PointWithoutPeakWhoseLineIsOnAnOrderIsNamed) {
+  std::vector<RecordResult> records(3);
+  records[0].file = "a.csv", records[0].mode = "steady";
+  records[0].peaks.push_back({119.9, 0.05, 1.0, 30, 0.5, "order-2", 2});  // 3597 rpm x 2 / 60
+  records[1].file = "b.csv", records[1].mode = "steady";
+  records[1].peaks.push_back({125.0, 0.05, 1.0, 30, 0.5, "order-2", 2});
+  records[2].file = "c.csv", records[2].mode = "steady";
+  std::vector<OperatingPointResult> points(3);
+  for (std::size_t i = 0; i < 3; ++i)
+    points[i].record = i, points[i].file = records[i].file, points[i].mode = "steady";
+  points[0].predicted_closed_form_Hz = 120.0;  // 0.1 Hz from the order: on it
+  points[1].predicted_closed_form_Hz = 120.0;  // 5 Hz (4 %) from it: off
+  points[2].main_peak_Hz = 160.0, points[2].predicted_closed_form_Hz = 160.2;
+  points[2].residual_Hz = -0.2;  // RMS 0.2 Hz: tolerance max(0.6, 0.15, 0.6) = 0.6 Hz
+  std::vector<std::string> warnings;
+  WarnLinesOnOrders(points, records, warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr("a.csv: the fitted law puts its roughness line at 120 Hz, "
+                                     "on spindle order-2 (119.9 Hz)"));
+  EXPECT_THAT(warnings[0], HasSubstr("moves the line off the orders"));
+}
+
 TEST(FitAtBound, SaysWhichBoundAndWhatToCheck) {
   fit::FitResult f;
   fit::ParameterEstimate xi, eps;
