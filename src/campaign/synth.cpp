@@ -391,24 +391,39 @@ struct Made {
   }
 };
 
+// Spindle: the 3600 rpm disk if the track v_s / (2 pi f_rot) fits it, else the 5400 rpm one.
+double SpindleRpm(const SynthCampaignOptions& o, double speed_m_s) {
+  return speed_m_s / (2 * kPi * o.rpm_low / 60.0) > o.max_radius_m ? o.rpm_high : o.rpm_low;
+}
+
+// "rec-NN-F<load>N-v<speed>ms.<ext>", NN the 1-based index.
+std::string RecordName(std::size_t index, double load_N, double speed_m_s, const std::string& ext) {
+  return "rec-" + std::string(index < 9 ? "0" : "") + std::to_string(index + 1) + "-F" +
+         FormatNumber(load_N, 3) + "N-v" + FormatNumber(speed_m_s, 3) + "ms." + ext;
+}
+
+// The slider at (F, v_s) on the sawtooth at a random phase (the first draw of `rng`), simulated
+// and checked to bounce.
+sim::SimulationResult SimulatePoint(Made& m, double load_N, double speed_m_s, std::mt19937_64& rng,
+                                    const std::string& name) {
+  sim::Scene s = RigScene(m.o, load_N, speed_m_s, m.o.duration_s, {"x"});
+  const double lambda = m.o.tooth_height_m / std::tan(s.surface.xi_rad);
+  s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
+  m.progress.Note(name + " ...");
+  sim::SimulationResult r = sim::Simulate(s);
+  CheckBouncing(r, name);
+  return r;
+}
+
 // A steady recording at (F, v_s); `in_manifest`: its operating point stated in campaign.json
 // too.
 void SteadyRecord(Made& m, double load_N, double speed_m_s, bool in_manifest) {
   const SynthCampaignOptions& o = m.o;
   const double dt = 1.0 / o.sample_rate_Hz;
   std::mt19937_64 rng(o.seed + m.index);
-  // Spindle: the 3600 rpm disk if the track fits it, else the 5400 rpm one.
-  double rpm = o.rpm_low;
-  if (speed_m_s / (2 * kPi * o.rpm_low / 60.0) > o.max_radius_m) rpm = o.rpm_high;
-  sim::Scene s = RigScene(o, load_N, speed_m_s, o.duration_s, {"x"});
-  const double lambda = o.tooth_height_m / std::tan(s.surface.xi_rad);
-  s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
-  const std::string name = "rec-" + std::string(m.index < 9 ? "0" : "") +
-                           std::to_string(m.index + 1) + "-F" + FormatNumber(load_N, 3) + "N-v" +
-                           FormatNumber(speed_m_s, 3) + "ms.h5";
-  m.progress.Note(name + " ...");
-  const sim::SimulationResult r = sim::Simulate(s);
-  CheckBouncing(r, name);
+  const double rpm = SpindleRpm(o, speed_m_s);
+  const std::string name = RecordName(m.index, load_N, speed_m_s, "h5");
+  const sim::SimulationResult r = SimulatePoint(m, load_N, speed_m_s, rng, name);
   std::vector<double> x = r.series.channels.at("x");
   const std::vector<double> runout = Runout(o, std::vector<double>(x.size(), rpm), dt, rng);
   Gauge g{o, std::mt19937_64(o.seed * 7919 + m.index), 0};
@@ -430,18 +445,10 @@ void LabRecord(Made& m, double load_N, double speed_m_s) {
   const SynthCampaignOptions& o = m.o;
   const double dt = 1.0 / o.sample_rate_Hz;
   std::mt19937_64 rng(o.seed + m.index);
-  double rpm = o.rpm_low;
-  if (speed_m_s / (2 * kPi * o.rpm_low / 60.0) > o.max_radius_m) rpm = o.rpm_high;
-  sim::Scene s = RigScene(o, load_N, speed_m_s, o.duration_s, {"x"});
-  const double lambda = o.tooth_height_m / std::tan(s.surface.xi_rad);
-  s.surface.phase_m = std::uniform_real_distribution<double>(0.0, lambda)(rng);
+  const double rpm = SpindleRpm(o, speed_m_s);
   const std::string format = LabFormat(o, m.index);
-  const std::string name = "rec-" + std::string(m.index < 9 ? "0" : "") +
-                           std::to_string(m.index + 1) + "-F" + FormatNumber(load_N, 3) + "N-v" +
-                           FormatNumber(speed_m_s, 3) + "ms." + (format == "hdf5" ? "h5" : format);
-  m.progress.Note(name + " ...");
-  const sim::SimulationResult r = sim::Simulate(s);
-  CheckBouncing(r, name);
+  const std::string name = RecordName(m.index, load_N, speed_m_s, format == "hdf5" ? "h5" : format);
+  const sim::SimulationResult r = SimulatePoint(m, load_N, speed_m_s, rng, name);
   std::vector<double> x = r.series.channels.at("x");
   const std::vector<double> runout = Runout(o, std::vector<double>(x.size(), rpm), dt, rng);
   double mean = 0;
