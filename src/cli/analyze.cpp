@@ -73,7 +73,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   t.Print(os);
   os << "cache: " << r.reused << " record(s) reused from " << r.out_dir << "/cache, " << r.analysed
      << " analysed\n";
-  for (const auto& s : r.no_peak) os << "no clear peak: " << s << "\n";
+  // Recordings without a clear peak are among the warnings below ("no clear roughness-induced
+  // peak: FILE: why"), grouped with the others: said once.
   // The fit's brief report, then the answer: the leading fit (campaign::ChooseLeadingFit's rule,
   // as in report.html) and the other one with why it was not chosen.
   auto values = [&os, &c](const fit::FitResult& f) {
