@@ -9,9 +9,11 @@ add_library(roughvib_campaign
   cache.cpp
   series.cpp
   lines.cpp
+  checks.cpp
   predictions.cpp
   analysis.cpp
   outputs.cpp
+  warnings.cpp
   synth.cpp
 )
 target_include_directories(roughvib_campaign PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -2,7 +2,15 @@
 // The texts are summary.json's fit_message, simulator.message and rough_ensemble.message.
 #include "campaign/results.h"
 
+#include "io/units.h"
+
 namespace roughvib::campaign {
+
+std::string ChannelQuantity(const std::string& unit) {
+  const std::optional<io::Quantity> q = io::QuantityOf(unit);
+  if (!q || *q == io::Quantity::kVoltage || *q == io::Quantity::kRatio) return kNoStatedQuantity;
+  return std::string(io::QuantityName(*q));
+}
 
 const config::EnumNames<FitOutcome>& FitOutcomeNames() {
   static const config::EnumNames<FitOutcome> n{
@@ -10,7 +18,8 @@ const config::EnumNames<FitOutcome>& FitOutcomeNames() {
       {FitOutcome::kNoPeaks, "no_peaks"},
       {FitOutcome::kTooFewPoints, "too_few_points"},
       {FitOutcome::kNoLawFollowed, "no_series_follows_law"},
-      {FitOutcome::kFailed, "failed"}};
+      {FitOutcome::kFailed, "failed"},
+      {FitOutcome::kImplausible, "implausible_inputs"}};
   return n;
 }
 
@@ -27,6 +36,10 @@ FitStatus FitStatus::NoLawFollowed() {
   return {FitOutcome::kNoLawFollowed,
           "no line follows the roughness law (frequency rising with load, falling with speed) in "
           "any series: not fitted"};
+}
+
+FitStatus FitStatus::Implausible(const std::string& reason) {
+  return {FitOutcome::kImplausible, "not fitted: " + reason};
 }
 
 FitStatus FitStatus::Failed(const std::string& reason) {

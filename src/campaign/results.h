@@ -21,7 +21,7 @@ namespace roughvib::campaign {
 // A spectral peak of a recording (signal/spectral_peaks.h), with its campaign label.
 struct RecordPeak {
   double frequency_Hz = 0, frequency_sigma_Hz = 0, amplitude = 0, snr_dB = 0, width_Hz = 0;
-  std::string label;  // order-K | structural | roughness | unknown
+  std::string label;  // order-K | structural | mains | roughness | unknown
   int order = 0;      // K for order labels, else 0
 };
 inline const output::Description<RecordPeak>& RecordPeakFields() {
@@ -36,7 +36,7 @@ inline const output::Description<RecordPeak>& RecordPeakFields() {
           .Add("snr_dB", &RecordPeak::snr_dB, output::Doc("Peak to noise floor.").Unit("dB"))
           .Add("width_Hz", &RecordPeak::width_Hz, output::Doc("Half-power width.").Unit("Hz"))
           .Add("label", &RecordPeak::label,
-               output::Doc("order-K | structural | roughness | unknown."))
+               output::Doc("order-K | structural | mains | roughness | unknown."))
           .Add("order", &RecordPeak::order, output::Doc("K for order labels, else 0."));
   return d;
 }
@@ -91,7 +91,8 @@ inline const output::Description<RecordRidge>& RecordRidgeFields() {
 // The report's plot data, reduced: 50 ms of the channel and its amplitude spectrum up to
 // 2 band_hi_Hz (<= 1200 points, each group's maximum); a run-up's spectrogram.
 struct RecordPlot {
-  std::vector<double> excerpt_t_s, excerpt_m;  // excerpt_m: in the channel's unit
+  std::vector<double> excerpt_t_s, excerpt_m;  // excerpt_m: in the channel's unit (any quantity,
+                                               // the key kept for the cache entries' sake)
   std::vector<double> spectrum_Hz, spectrum_amp;
   std::vector<double> sg_time_s, sg_freq_Hz, sg_amp;  // frames x bins, row-major
 };
@@ -120,6 +121,13 @@ inline const output::Description<RecordPlot>& RecordPlotFields() {
                output::Doc("Run-up: its amplitude, frames x bins, row-major.").ChannelUnit());
   return d;
 }
+
+// The quantity a channel of SI unit `unit` measures, as the outputs name it (records[].quantity):
+// "displacement" (m), "velocity" (m/s), "acceleration" (m/s^2), io::QuantityName for another
+// known unit (a force sensor's "force"), kNoStatedQuantity for volts, a ratio, no unit or one
+// not known (io/units.h).
+inline constexpr const char* kNoStatedQuantity = "signal (no stated quantity)";
+std::string ChannelQuantity(const std::string& unit);
 
 // What one recording gave.
 struct RecordResult {
@@ -161,7 +169,15 @@ inline const output::Description<RecordResult>& RecordFields() {
                output::Doc("The file format read.", output::kCache | output::kSummary))
           .Add("channel", &RecordResult::channel,
                output::Doc("The channel analysed.", output::kCache | output::kSummary))
-          .Add("unit", &RecordResult::unit, output::Doc("That channel's SI unit."))
+          .Add("unit", &RecordResult::unit,
+               output::Doc("That channel's SI unit: the unit of its amplitudes (peaks, spectrum).",
+                           output::kEverywhere))
+          .Computed(
+              "quantity", [](const RecordResult& r) { return ChannelQuantity(r.unit); },
+              output::Doc("What that channel measures: displacement | velocity | acceleration | "
+                          "signal (no stated quantity) (volts, unitless) | another quantity's "
+                          "name.",
+                          output::kSummary | output::kTable))
           .Add("mode", &RecordResult::mode, output::Doc("steady | run-up.", output::kEverywhere))
           .Add("samples", &RecordResult::samples,
                output::Doc("Samples of the channel.", output::kEverywhere))
@@ -181,9 +197,12 @@ inline const output::Description<RecordResult>& RecordFields() {
                            output::kCache | output::kSummary))
           .Add("warnings", &RecordResult::warnings,
                output::Doc("What reading it said.", output::kCache | output::kSummary))
-          .Add("clipped", &RecordResult::clipped, output::Doc("The gauge clipped."))
+          .Add("clipped", &RecordResult::clipped,
+               output::Doc("The gauge clipped (displacement channels only)."))
           .Add("gauge_range_m", &RecordResult::gauge_range_m,
-               output::Doc("The gauge's range (metadata; the simulator clips to it).").Unit("m"))
+               output::Doc("The gauge's range (metadata; displacement channels only; the "
+                           "simulator clips to it).")
+                   .Unit("m"))
           .Add("peaks", &RecordResult::peaks, RecordPeakFields(),
                output::Doc("Its spectral peaks."))
           .Computed(
@@ -289,6 +308,44 @@ inline const output::Description<StructuralLine>& StructuralLineFields() {
   return d;
 }
 
+// The mains family (lines.h, LabelMains): lines at k x 50 Hz or k x 60 Hz in at least half the
+// steady recordings, labelled "mains" in every recording that has them, never the main peak.
+struct MainsLine {
+  double frequency_Hz = 0;  // k base_Hz
+  std::size_t records = 0;  // recordings that have it
+};
+inline const output::Description<MainsLine>& MainsLineFields() {
+  static const auto d =
+      output::Description<MainsLine>("mains line", "A line of the mains family.", output::kSummary)
+          .Add("frequency_Hz", &MainsLine::frequency_Hz, output::Doc("k x base_Hz.").Unit("Hz"))
+          .Add("records", &MainsLine::records, output::Doc("How many recordings have it."));
+  return d;
+}
+struct MainsFamily {
+  double base_Hz = 0;                // 50 or 60
+  std::vector<double> harmonics_Hz;  // k base_Hz of its lines, ascending
+  std::vector<MainsLine> lines;      // the same, each with its recordings
+  std::size_t records = 0;           // recordings with at least one of its lines
+  std::size_t of_records = 0;        // steady recordings
+  std::vector<std::string> files;    // those recordings
+};
+inline const output::Description<MainsFamily>& MainsFamilyFields() {
+  static const auto d =
+      output::Description<MainsFamily>(
+          "mains", "Mains hum: lines at k x 50 Hz or k x 60 Hz, never the main peak.",
+          output::kSummary)
+          .Add("base_Hz", &MainsFamily::base_Hz, output::Doc("The grid frequency.").Unit("Hz"))
+          .Add("harmonics_Hz", &MainsFamily::harmonics_Hz,
+               output::Doc("k x base_Hz of the lines found, ascending.").Unit("Hz"))
+          .Add("lines", &MainsFamily::lines, MainsLineFields(),
+               output::Doc("The same lines, each with how many recordings have it."))
+          .Add("records", &MainsFamily::records,
+               output::Doc("Recordings with at least one of its lines."))
+          .Add("of_records", &MainsFamily::of_records, output::Doc("Steady recordings."))
+          .Add("files", &MainsFamily::files, output::Doc("The recordings with its lines."));
+  return d;
+}
+
 // d ln f / d ln x of a series (x the load for a series at one speed, else the speed) and whether
 // its sign is the law's. Fewer than 2 distinct x: not judged (follows = true).
 struct LawCheck {
@@ -320,7 +377,7 @@ inline const output::Description<LawCheck>& LawCheckFields() {
 // ---- How each stage ended: an enum, its names and its message (results.cpp).
 
 // The closed-form fit of the series (CampaignResult::fit_status).
-enum class FitOutcome { kFitted, kNoPeaks, kTooFewPoints, kNoLawFollowed, kFailed };
+enum class FitOutcome { kFitted, kNoPeaks, kTooFewPoints, kNoLawFollowed, kFailed, kImplausible };
 const config::EnumNames<FitOutcome>& FitOutcomeNames();
 struct FitStatus {
   FitOutcome outcome = FitOutcome::kFitted;
@@ -330,6 +387,8 @@ struct FitStatus {
   static FitStatus TooFewPoints(std::size_t points, std::size_t free_parameters);
   static FitStatus NoLawFollowed();
   static FitStatus Failed(const std::string& reason);  // the solver's message
+  // Eq. (40) is orders of magnitude from every measured line (checks.h): the reason, with the fix.
+  static FitStatus Implausible(const std::string& reason);
 };
 
 // The simulator's predictions (CampaignResult::sim_status).

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "campaign/analysis.h"
+#include "campaign/warnings.h"
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "cli/progress.h"
@@ -72,7 +73,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   t.Print(os);
   os << "cache: " << r.reused << " record(s) reused from " << r.out_dir << "/cache, " << r.analysed
      << " analysed\n";
-  for (const auto& s : r.no_peak) os << "no clear peak: " << s << "\n";
+  // Recordings without a clear peak are among the warnings below ("no clear roughness-induced
+  // peak: FILE: why"), grouped with the others: said once.
   // The fit's brief report, then the answer: the leading fit (campaign::ChooseLeadingFit's rule,
   // as in report.html) and the other one with why it was not chosen.
   auto values = [&os, &c](const fit::FitResult& f) {
@@ -137,7 +139,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
     os << "\npredictions at the fitted parameters:\n";
     pt.Print(os);
   }
-  for (const auto& w : r.warnings) os << "warning: " << w << "\n";
+  // The records' warnings and the campaign's, one repeating per record once (as report.html).
+  for (const auto& w : campaign::CampaignWarningLines(r)) os << "warning: " << w << "\n";
   os << "\ntime per stage:\n";
   for (const auto& s : out.timings)
     os << "  " << s.stage << ": " << FormatNumber(s.seconds, 3) << " s\n";

@@ -37,7 +37,9 @@ TEST(ResultDescriptions, EachOutputGetsItsFieldsOnce) {
   EXPECT_EQ(Keys(rec, kSummary),
             (std::set<std::string>{"file", "format", "channel", "samples", "sample_rate_Hz",
                                    "duration_s", "mode", "spindle_rpm", "filled_from_file",
-                                   "warnings", "peaks", "from_cache", "hash"}));
+                                   "warnings", "peaks", "from_cache", "hash",
+                                   // issue 27: the channel's unit and quantity beside amplitudes
+                                   "unit", "quantity"}));
   EXPECT_EQ(Keys(rec, kCache),
             (std::set<std::string>{
                 "file",          "hash",        "format",           "channel",    "unit",
@@ -47,7 +49,7 @@ TEST(ResultDescriptions, EachOutputGetsItsFieldsOnce) {
                 "ridges",        "seconds"}));
   EXPECT_EQ(Keys(rec, kTable),
             (std::set<std::string>{"file", "mode", "hash", "sample_rate_Hz", "duration_s",
-                                   "spindle_rpm", "samples", "plot"}));
+                                   "spindle_rpm", "samples", "plot", "unit", "quantity"}));
   const auto& op = *OperatingPointFields().schema();
   const std::set<std::string> columns = {"file",
                                          "series",
@@ -70,7 +72,7 @@ TEST(ResultDescriptions, EachOutputGetsItsFieldsOnce) {
   EXPECT_EQ(Keys(*SummaryFields().schema(), kSummary),
             (std::set<std::string>{"provenance", "campaign", "truth", "fit", "fit_message",
                                    "fit_sim_corrected", "fit_sim_corrected_iterations",
-                                   "leading_fit", "operating_points", "records", "no_peak",
+                                   "leading_fit", "operating_points", "records", "no_peak", "mains",
                                    "structural_lines", "law_checks", "warnings", "simulator",
                                    "rough_ensemble", "cache", "timings"}));
   // Units are stated once, with the field: the rough columns say when they are written.
@@ -174,7 +176,7 @@ TEST(StageStatus, NamesAndMessages) {
               HasSubstr("no line follows the roughness law (frequency rising with load"));
   EXPECT_EQ(FitStatus::Failed("no convergence").message, "fit failed: no convergence");
   EXPECT_EQ(FitOutcomeNames().Joined(),
-            "fitted, no_peaks, too_few_points, no_series_follows_law, failed");
+            "fitted, no_peaks, too_few_points, no_series_follows_law, failed, implausible_inputs");
   EXPECT_EQ(Message(SimulatorStatus::kRan), "");
   EXPECT_EQ(Message(SimulatorStatus::kDisabled),
             "simulator prediction disabled in the manifest (simulate.enabled = false)");

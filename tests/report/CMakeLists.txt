@@ -1,7 +1,7 @@
 # The writers' internals (src/report/internal): the page's text rules, its SVG plot and the tables
 # of results.h5 (columns and units from the output descriptions). The files
 # themselves are checked end to end by tests/campaign (report.html in Chromium, results.h5).
-roughvib_gtest(report_tests h5_table_test.cpp html_text_test.cpp svg_plot_test.cpp)
+roughvib_gtest(report_tests h5_table_test.cpp html_text_test.cpp svg_plot_test.cpp warnings_test.cpp)
 target_link_libraries(report_tests PRIVATE roughvib_report)
 
 # Issue 17: analyze's outputs replaced as one set; its output folder never holds an input.
@@ -9,4 +9,13 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME report.output_set_atomic
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_set_test.py $<TARGET_FILE:roughvib>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output-set)
+endif()
+
+# Issue 27: accelerometer, velocity and displacement records: the quantity and its unit on every
+# axis of report.html, in results.h5, summary.json and peaks.csv; a warning repeating per record
+# grouped on the terminal and in the report.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME report.quantity_units
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/quantity_units_test.py $<TARGET_FILE:roughvib>
+                   ${CMAKE_CURRENT_BINARY_DIR}/quantity-units)
 endif()
