@@ -51,3 +51,9 @@ endif()
 add_executable(rough_bench rough_bench.cpp)
 target_link_libraries(rough_bench PRIVATE roughvib_study nlohmann_json::nlohmann_json)
 target_compile_definitions(rough_bench PRIVATE ROUGHVIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Campaign-level steps against the number of recordings (issue 34): the structural-line step and
+# the whole chain after the record analysis on N synthetic recordings; run
+# build/bin/campaign_scale_bench [N ...] (JSON on stdout).
+add_executable(campaign_scale_bench campaign_scale_bench.cpp)
+target_link_libraries(campaign_scale_bench PRIVATE roughvib_campaign nlohmann_json::nlohmann_json)

@@ -11,7 +11,10 @@ what they write, apart from provenance and timings:
              `provenance`, `timings` and the fits' `solver.time_s`), series.csv and peaks.csv
              byte for byte, results.h5's datasets (h5py; attributes but provenance and timings),
              report.html byte for byte but its provenance line and its table of timings.
-  all        campaign, plus `analyze examples/campaign-sp400-rough --no-cache` (rough ensembles),
+  all        campaign, plus `analyze examples/campaign-sp400-rough --no-cache` (rough ensembles;
+             its recordings are outside its folder: both binaries read a copy of its manifest
+             without "allow_outside", the new one with --allow-outside),
+             `analyze examples/campaign-lab --no-cache` (a lab's MAT and CSV recordings),
              the campaign analysed twice with its cache (the second run reads every entry back),
              `simulate --json` on every shipped scene (short runs), `peaks --json` and
              `info --json` on the shipped records and on ../shared/data/real/ (where present),
@@ -197,16 +200,38 @@ def page(path):
 
 def compare_campaign(campaign, cached=False):
     name = os.path.basename(campaign) + (" (cache written, then read)" if cached else "")
+    # A manifest with "allow_outside" (recordings outside its folder, issue 34) is refused by a
+    # binary older than the key: both read a copy without it beside it (same folder, so the same
+    # relative paths), the new one with --allow-outside, which says the same.
+    target, extra = {"old": campaign, "new": campaign}, {"old": [], "new": []}
+    with open(os.path.join(root, campaign, "campaign.json")) as f:
+        manifest = json.load(f)
+    copy = None
+    if manifest.pop("allow_outside", False):
+        copy = os.path.join(campaign, "campaign.same-outputs.json")
+        with open(os.path.join(root, copy), "w") as f:
+            json.dump(manifest, f, indent=2)
+        target = {"old": copy, "new": copy}
+        extra["new"] = ["--allow-outside"]
+    try:
+        compare_campaign_outputs(campaign, name, cached, target, extra)
+    finally:
+        if copy:
+            os.remove(os.path.join(root, copy))
+
+
+def compare_campaign_outputs(campaign, name, cached, target, extra):
     outs = {}
     for tag, exe in (("old", old), ("new", new)):
         o = os.path.join(work, f"{os.path.basename(campaign)}{'-cached' if cached else ''}-{tag}")
         shutil.rmtree(o, ignore_errors=True)
+        args = ["analyze", target[tag]] + extra[tag]
         if cached:  # the first run fills o/cache, the second reads every entry back
-            p, t = run(exe, ["analyze", campaign, "-o", o], root)
+            p, t = run(exe, args + ["-o", o], root)
             if p.returncode == 0:
-                p, t = run(exe, ["analyze", campaign, "-o", o], root)
+                p, t = run(exe, args + ["-o", o], root)
         else:
-            p, t = run(exe, ["analyze", campaign, "--no-cache", "-o", o], root)
+            p, t = run(exe, args + ["--no-cache", "-o", o], root)
         if p.returncode != 0:
             differences.append(f"{name}: {tag} failed: {p.stderr.strip()[:300]}")
             print(f"FAILED  analyze {name} ({tag})")
@@ -291,6 +316,7 @@ compare_campaign("examples/campaign-sp400")
 if a.suite == "all":
     compare_campaign("examples/campaign-sp400", cached=True)
     compare_campaign("examples/campaign-sp400-rough")
+    compare_campaign("examples/campaign-lab")
     compare_synth()
     scenes = sorted(f for f in os.listdir(os.path.join(root, "examples/scenes")) if f.endswith(".json"))
     for s in scenes:

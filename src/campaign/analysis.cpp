@@ -6,6 +6,7 @@
 
 #include "campaign/cache.h"
 #include "campaign/checks.h"
+#include "campaign/internal/steps.h"
 #include "campaign/predictions.h"
 #include "campaign/series.h"
 #include "common/errors.h"
@@ -74,6 +75,55 @@ void AnalyseRecordings(CampaignResult& R, const ResultCache& cache, const Campai
                 " reused from the cache");
 }
 
+// Step 4: predictions from the closed form, the sawtooth simulator and the rough ensembles.
+void Predict(CampaignResult& R, const ResultCache& cache, const ProgressReporter& progress) {
+  const Campaign& c = R.campaign;
+  auto t0 = Clock::now();
+  const bool fitted = R.fit && R.fit->ok();
+  FittedParameters p;
+  p.kr = *c.slider.kr;
+  if (fitted) {
+    p = ReadFit(c, *R.fit);
+    PredictClosedForm(c, *R.fit, p, R.points);
+    WarnLinesOnOrders(R.points, R.records, R.warnings);
+  }
+  R.sim_eps = p.eps, R.sim_xi_deg = p.xi_deg;  // the simulators': the corrected fit's, once made
+  R.stages.push_back({"closed-form predictions", Since(t0)});
+
+  t0 = Clock::now();
+  std::size_t sim_reused = 0;
+  R.sim_status = !c.simulate.enabled           ? SimulatorStatus::kDisabled
+                 : !fitted                     ? SimulatorStatus::kNoFit
+                 : !p.eps_known || !p.xi_known ? SimulatorStatus::kNotIdentifiable
+                                               : SimulatorStatus::kRan;
+  if (R.sim_status == SimulatorStatus::kRan) PredictWithSimulator(R, p, cache, &sim_reused);
+  if (!Message(R.sim_status).empty()) R.warnings.push_back(Message(R.sim_status));
+  R.stages.push_back({"simulator predictions + simulator-corrected fit (" +
+                          std::to_string(R.corrected_iterations + 1) + " rounds of " +
+                          std::to_string(c.simulate.phases) + " phases x " +
+                          FormatNumber(c.simulate.duration_s) + " s per point; " +
+                          std::to_string(sim_reused) + " point runs from cache)",
+                      Since(t0)});
+
+  if (!c.simulate.rough) return;
+  t0 = Clock::now();
+  const auto& RE = *c.simulate.rough;
+  R.rough_status = !fitted                       ? RoughStatus::kNoFit
+                   : !p.eps_known || !p.xi_known ? RoughStatus::kNotIdentifiable
+                                                 : RoughStatus::kRan;
+  if (R.rough_status == RoughStatus::kRan) PredictWithRoughEnsembles(R, cache, progress);
+  if (!Message(R.rough_status).empty()) R.warnings.push_back(Message(R.rough_status));
+  R.stages.push_back({"rough-surface ensembles (" + std::to_string(RE.realisations) +
+                          " realisations x (1 + " + std::to_string(RE.wear_cycles) +
+                          " wear cycles) per point; " + std::to_string(R.rough_reused) +
+                          " point(s) from cache)",
+                      Since(t0)});
+}
+
+}  // namespace
+
+namespace internal {
+
 // Step 3: campaign-level labels, the series and their closed-form fit.
 void FitFrequencySeries(CampaignResult& R) {
   const auto t0 = Clock::now();
@@ -120,51 +170,6 @@ void FitFrequencySeries(CampaignResult& R) {
   R.stages.push_back({"series + fit", Since(t0)});
 }
 
-// Step 4: predictions from the closed form, the sawtooth simulator and the rough ensembles.
-void Predict(CampaignResult& R, const ResultCache& cache, const ProgressReporter& progress) {
-  const Campaign& c = R.campaign;
-  auto t0 = Clock::now();
-  const bool fitted = R.fit && R.fit->ok();
-  FittedParameters p;
-  p.kr = *c.slider.kr;
-  if (fitted) {
-    p = ReadFit(c, *R.fit);
-    PredictClosedForm(c, *R.fit, p, R.points);
-    WarnLinesOnOrders(R.points, R.records, R.warnings);
-  }
-  R.sim_eps = p.eps, R.sim_xi_deg = p.xi_deg;  // the simulators': the corrected fit's, once made
-  R.stages.push_back({"closed-form predictions", Since(t0)});
-
-  t0 = Clock::now();
-  std::size_t sim_reused = 0;
-  R.sim_status = !c.simulate.enabled           ? SimulatorStatus::kDisabled
-                 : !fitted                     ? SimulatorStatus::kNoFit
-                 : !p.eps_known || !p.xi_known ? SimulatorStatus::kNotIdentifiable
-                                               : SimulatorStatus::kRan;
-  if (R.sim_status == SimulatorStatus::kRan) PredictWithSimulator(R, p, cache, &sim_reused);
-  if (!Message(R.sim_status).empty()) R.warnings.push_back(Message(R.sim_status));
-  R.stages.push_back({"simulator predictions + simulator-corrected fit (" +
-                          std::to_string(R.corrected_iterations + 1) + " rounds of " +
-                          std::to_string(c.simulate.phases) + " phases x " +
-                          FormatNumber(c.simulate.duration_s) + " s per point; " +
-                          std::to_string(sim_reused) + " point runs from cache)",
-                      Since(t0)});
-
-  if (!c.simulate.rough) return;
-  t0 = Clock::now();
-  const auto& RE = *c.simulate.rough;
-  R.rough_status = !fitted                       ? RoughStatus::kNoFit
-                   : !p.eps_known || !p.xi_known ? RoughStatus::kNotIdentifiable
-                                                 : RoughStatus::kRan;
-  if (R.rough_status == RoughStatus::kRan) PredictWithRoughEnsembles(R, cache, progress);
-  if (!Message(R.rough_status).empty()) R.warnings.push_back(Message(R.rough_status));
-  R.stages.push_back({"rough-surface ensembles (" + std::to_string(RE.realisations) +
-                          " realisations x (1 + " + std::to_string(RE.wear_cycles) +
-                          " wear cycles) per point; " + std::to_string(R.rough_reused) +
-                          " point(s) from cache)",
-                      Since(t0)});
-}
-
 // Warnings from the records and the fit, after the predictions' own.
 void WarnAboutRecordsAndFit(CampaignResult& R) {
   for (const auto& r : R.records) {
@@ -205,7 +210,7 @@ void WarnAboutRecordsAndFit(CampaignResult& R) {
     R.warnings.push_back("the " + FitTitle(L.other_which) + " is not used: " + L.why_not);
 }
 
-}  // namespace
+}  // namespace internal
 
 std::optional<FrequencyLaw> LawOf(const fit::FitResult& f, std::optional<double> mass_kg) {
   if (f.pinned.empty() || !mass_kg || !(*mass_kg > 0)) return std::nullopt;
@@ -272,9 +277,9 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   const ResultCache cache((fs::path(R.out_dir) / "cache").string(), options.use_cache);
   const ProgressReporter progress(options.progress, "analyze");
   AnalyseRecordings(R, cache, options.read_flags, progress);
-  FitFrequencySeries(R);
+  internal::FitFrequencySeries(R);
   Predict(R, cache, progress);
-  WarnAboutRecordsAndFit(R);
+  internal::WarnAboutRecordsAndFit(R);
   return R;
 }
 

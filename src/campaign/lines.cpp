@@ -113,6 +113,116 @@ std::string HzList(const std::vector<double>& f) {
   return s + " Hz";
 }
 
+// The steady recordings' "unknown" peaks sorted by frequency, with a segment tree over them
+// holding, per range, how many are still unknown and the smallest and largest F / v_s of their
+// recordings. A seed's window |f - f0| <= tol is a contiguous range of the sorted peaks (|f - f0|
+// is monotone on each side of f0, rounded or not), so the two conditions a structural line needs
+// beyond its peaks, enough recordings and a wide enough F / v_s span, are bounded in O(log n):
+// the recordings with an unknown peak in the window are exactly the line's recordings (each
+// contributes its nearest peak), their F / v_s span is the tree's, and their number is at most
+// the tree's count. Only a window that passes both is walked peak by peak.
+class UnknownPeaks {
+ public:
+  struct Entry {
+    double f_Hz;
+    std::size_t r, p;
+  };
+  struct Summary {
+    std::size_t count = 0;                 // unknown peaks in the range
+    double lo = INFINITY, hi = -INFINITY;  // their recordings' F / v_s (NaN left out)
+  };
+
+  explicit UnknownPeaks(const std::vector<RecordResult>& records) {
+    offset_.assign(records.size() + 1, 0);
+    for (std::size_t r = 0; r < records.size(); ++r)
+      offset_[r + 1] = offset_[r] + records[r].peaks.size();
+    for (std::size_t r = 0; r < records.size(); ++r) {
+      if (records[r].mode != signal::kModeSteady) continue;
+      for (std::size_t p = 0; p < records[r].peaks.size(); ++p)
+        if (records[r].peaks[p].label == "unknown" &&
+            std::isfinite(records[r].peaks[p].frequency_Hz))
+          entries_.push_back({records[r].peaks[p].frequency_Hz, r, p});
+    }
+    std::sort(entries_.begin(), entries_.end(),
+              [](const Entry& a, const Entry& b) { return a.f_Hz < b.f_Hz; });
+    at_.assign(offset_.back(), kNone);
+    n_ = entries_.size();
+    tree_.assign(2 * n_, Summary{});
+    for (std::size_t i = 0; i < n_; ++i) {
+      const Entry& e = entries_[i];
+      at_[offset_[e.r] + e.p] = i;
+      const double ratio = records[e.r].load_N / records[e.r].speed_m_s;
+      tree_[n_ + i] = std::isnan(ratio) ? Summary{1} : Summary{1, ratio, ratio};
+    }
+    for (std::size_t i = n_; i-- > 1;) tree_[i] = Join(tree_[2 * i], tree_[2 * i + 1]);
+  }
+  // The window [first, last) of the peaks with |f - f0| <= tol (the test the labels use).
+  std::pair<std::size_t, std::size_t> Window(double f0, double tol) const {
+    const auto b = entries_.begin(), e = entries_.end();
+    const auto lo = std::partition_point(
+        b, e, [&](const Entry& x) { return x.f_Hz < f0 && std::abs(x.f_Hz - f0) > tol; });
+    const auto hi = std::partition_point(
+        lo, e, [&](const Entry& x) { return x.f_Hz <= f0 || std::abs(x.f_Hz - f0) <= tol; });
+    return {static_cast<std::size_t>(lo - b), static_cast<std::size_t>(hi - b)};
+  }
+  Summary Query(std::size_t first, std::size_t last) const {
+    Summary s;
+    for (first += n_, last += n_; first < last; first /= 2, last /= 2) {
+      if (first & 1) s = Join(s, tree_[first++]);
+      if (last & 1) s = Join(s, tree_[--last]);
+    }
+    return s;
+  }
+  const Entry& operator[](std::size_t i) const { return entries_[i]; }
+  // Peak p of record r is no longer unknown.
+  void Remove(std::size_t r, std::size_t p) {
+    std::size_t i = at_[offset_[r] + p];
+    if (i == kNone) return;
+    for (tree_[i += n_] = Summary{}; i > 1; i /= 2) tree_[i / 2] = Join(tree_[i], tree_[i ^ 1]);
+  }
+
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+ private:
+  static Summary Join(const Summary& a, const Summary& b) {
+    return {a.count + b.count, std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
+  }
+  std::vector<Entry> entries_;
+  std::vector<std::size_t> offset_, at_;  // record r's peak p is entries_[at_[offset_[r] + p]]
+  std::size_t n_ = 0;
+  std::vector<Summary> tree_;  // tree_[n_ + i]: entry i; tree_[k]: Join of 2k and 2k + 1
+};
+
+struct Ref {
+  std::size_t r, p;
+};
+
+// The line seed s would make: s, then per other recording with an unknown peak in the window
+// [first, last) its nearest to f0 (the lowest index when equally near), in recording order.
+// `best` (one kNone per recording) is scratch, left as it was found.
+std::vector<Ref> NearestPerRecord(const std::vector<RecordResult>& records,
+                                  const UnknownPeaks& index, std::size_t first, std::size_t last,
+                                  const Ref& s, std::vector<std::size_t>& best) {
+  const double f0 = records[s.r].peaks[s.p].frequency_Hz;
+  std::vector<std::size_t> touched;
+  for (std::size_t i = first; i < last; ++i) {
+    const auto& e = index[i];
+    if (e.r == s.r || records[e.r].peaks[e.p].label != "unknown") continue;
+    std::size_t& b = best[e.r];
+    if (b == UnknownPeaks::kNone) {
+      touched.push_back(e.r);
+      b = e.p;
+      continue;
+    }
+    const double d = std::abs(e.f_Hz - f0), db = std::abs(records[e.r].peaks[b].frequency_Hz - f0);
+    if (d < db || (d == db && e.p < b)) b = e.p;
+  }
+  std::sort(touched.begin(), touched.end());
+  std::vector<Ref> match{s};
+  for (std::size_t r : touched) match.push_back({r, best[r]}), best[r] = UnknownPeaks::kNone;
+  return match;
+}
+
 }  // namespace
 
 std::optional<MainsFamily> LabelMains(const Campaign& c, std::vector<RecordResult>& records,
@@ -194,44 +304,33 @@ std::vector<StructuralLine> LabelStructuralLines(const Campaign& c,
                                                  std::vector<std::string>& warnings) {
   std::vector<StructuralLine> lines;
   // Seeds in order of amplitude, largest first, over every steady recording's unknown peaks.
-  struct Ref {
-    std::size_t r, p;
-  };
   std::vector<Ref> seeds;
   std::size_t steady = 0;
   for (std::size_t r = 0; r < records.size(); ++r) {
     if (records[r].mode != signal::kModeSteady) continue;
     ++steady;
     for (std::size_t p = 0; p < records[r].peaks.size(); ++p)
-      if (records[r].peaks[p].label == "unknown") seeds.push_back({r, p});
+      if (records[r].peaks[p].label == "unknown" && std::isfinite(records[r].peaks[p].frequency_Hz))
+        seeds.push_back({r, p});
   }
   std::stable_sort(seeds.begin(), seeds.end(), [&](const Ref& a, const Ref& b) {
     return records[a.r].peaks[a.p].amplitude > records[b.r].peaks[b.p].amplitude;
   });
+  UnknownPeaks index(records);
+  std::vector<std::size_t> best(records.size(), UnknownPeaks::kNone);
+  auto enough = [&](std::size_t n) { return n >= kStructuralMinRecords && 2 * n >= steady; };
   for (const Ref& s : seeds) {
     const auto& seed = records[s.r].peaks[s.p];
     if (seed.label != "unknown") continue;  // taken by an earlier line
     const double f0 = seed.frequency_Hz, tol = kStructuralTolerance * f0;
-    std::vector<Ref> match{s};
-    for (std::size_t r = 0; r < records.size(); ++r) {
-      if (r == s.r || records[r].mode != signal::kModeSteady) continue;
-      std::optional<std::size_t> best;
-      for (std::size_t p = 0; p < records[r].peaks.size(); ++p) {
-        const auto& q = records[r].peaks[p];
-        if (q.label != "unknown" || std::abs(q.frequency_Hz - f0) > tol) continue;
-        if (!best ||
-            std::abs(q.frequency_Hz - f0) < std::abs(records[r].peaks[*best].frequency_Hz - f0))
-          best = p;
-      }
-      if (best) match.push_back({r, *best});
-    }
-    if (match.size() < kStructuralMinRecords || 2 * match.size() < steady) continue;
-    double lo = INFINITY, hi = 0;
-    for (const Ref& m : match) {
-      const double ratio = records[m.r].load_N / records[m.r].speed_m_s;
-      lo = std::min(lo, ratio), hi = std::max(hi, ratio);
-    }
+    const auto [first, last] = index.Window(f0, tol);
+    // The window's recordings are the line's: at most `count` of them, their F / v_s span exact.
+    const UnknownPeaks::Summary in = index.Query(first, last);
+    if (!enough(in.count)) continue;
+    const double lo = in.lo, hi = std::max(0.0, in.hi);
     if (!(hi >= kStructuralMinSpan * lo)) continue;
+    const std::vector<Ref> match = NearestPerRecord(records, index, first, last, s, best);
+    if (!enough(match.size())) continue;
     StructuralLine line;
     double sum = 0, s2 = 0, max_sigma = 0;
     for (const Ref& m : match) sum += records[m.r].peaks[m.p].frequency_Hz;
@@ -241,6 +340,7 @@ std::vector<StructuralLine> LabelStructuralLines(const Campaign& c,
       s2 += (q.frequency_Hz - line.frequency_Hz) * (q.frequency_Hz - line.frequency_Hz);
       max_sigma = std::max(max_sigma, q.frequency_sigma_Hz);
       records[m.r].peaks[m.p].label = kStructural;
+      index.Remove(m.r, m.p);
       line.files.push_back(records[m.r].file);
     }
     const double n = static_cast<double>(match.size());

@@ -7,6 +7,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "common/binding.h"
 #include "common/errors.h"
@@ -59,7 +60,8 @@ const Binding<CampaignRecording>& RecordingBinding() {
   static const auto b =
       Binding<CampaignRecording>("recording", "")
           .Add("file", &CampaignRecording::file,
-               Doc("Recording file relative to the campaign folder, any format roughvib imports.")
+               Doc("Recording file relative to the campaign folder, any format roughvib imports; "
+                   "outside the folder only with `allow_outside`.")
                    .Required())
           .Add("load_N", &CampaignRecording::load_N,
                Doc("Slider load F; default: the recording's metadata.").Unit("N").Above(0))
@@ -189,6 +191,19 @@ std::string InCampaign(const std::string& dir, const std::string& file) {
   return p.lexically_normal().string();
 }
 
+// "allow_outside": documented with its default, written only when true (a manifest that does not
+// need it never states it).
+config::Field AllowOutsideField() {
+  config::Field f = config::PlainField(
+      "allow_outside", config::Type::kBoolean,
+      "Read recordings that lie outside the campaign folder (a path with \"..\" or an absolute "
+      "path leading elsewhere, or a symbolic link in the folder leading out); default: such a "
+      "recording is an error (data_schema/campaign.md). `roughvib analyze --allow-outside` does "
+      "the same for one run.");
+  f.default_value = false;
+  return f;
+}
+
 // Throws ConfigError naming the manifest, the key, the name as written and where it was looked for.
 void RequireFile(const std::string& manifest, const std::string& key, const std::string& file,
                  const std::string& path) {
@@ -221,6 +236,14 @@ const config::Binding<Campaign>& CampaignBinding() {
              Doc("The slider the campaign ran.").Required())
         .Add("recordings", &Campaign::recordings, RecordingBinding(),
              Doc("The recordings, one per operating point (or run-up).").Required())
+        .Custom(
+            AllowOutsideField(),
+            [](const nlohmann::json& v, Campaign& out, const config::ReadContext&) {
+              out.allow_outside = v.get<bool>();
+            },
+            [](const Campaign& in, nlohmann::json& j) {
+              if (in.allow_outside) j["allow_outside"] = true;  // the default left out
+            })
         .Add("import", &Campaign::import, ImportBinding(),
              Doc("How the recordings are read (as `roughvib import`'s flags); a recording's "
                  "`import` overrides it."))
@@ -263,21 +286,59 @@ const config::Binding<Campaign>& CampaignBinding() {
 
 namespace {
 
-// The manifest's files: each recording's path (resolved against the campaign folder, present,
-// listed once) and location for messages.
-void ResolveRecordings(Campaign& c) {
+// `path` within `folder` (both absolute or both relative to the same place, and normalised)?
+bool Within(const fs::path& path, const fs::path& folder) {
+  const fs::path rel = path.lexically_relative(folder);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+// A folder as a lexical prefix: absolute, normalised, without a trailing separator.
+fs::path Folder(fs::path p) {
+  p = p.lexically_normal();
+  return p.has_filename() || p == p.root_path() ? p : p.parent_path();
+}
+
+// Why recording `cr` lies outside the campaign folder `dir` ("" = it does not). Two tests: its
+// path lexically normalised against the folder ("../x", "/abs/x"), then the path with every
+// symbolic link resolved (fs::weakly_canonical, of the folder too) so that a link inside the
+// folder leading elsewhere counts as outside. A path whose links cannot be resolved (no
+// permission) is judged by the first test alone; the file's own check follows.
+std::string OutsideWhy(const std::string& dir, const CampaignRecording& cr) {
+  const fs::path folder = Folder(fs::absolute(dir)), at = fs::absolute(cr.path).lexically_normal();
+  if (!Within(at, folder))
+    return "resolves to " + at.string() + ", outside the campaign folder " + folder.string();
+  std::error_code e1, e2;
+  const fs::path real_folder = Folder(fs::weakly_canonical(folder, e1));
+  const fs::path real = fs::weakly_canonical(at, e2);
+  if (e1 || e2 || Within(real, real_folder)) return "";
+  return "leads through a symbolic link to " + real.string() + ", outside the campaign folder " +
+         folder.string() + (real_folder == folder ? "" : " (" + real_folder.string() + ")");
+}
+
+// The manifest's files: each recording's path (resolved against the campaign folder, inside it
+// unless the manifest or `options` allow outside, present, listed once) and location for messages.
+void ResolveRecordings(Campaign& c, const CampaignReadOptions& options) {
   if (c.recordings.empty())
     throw ConfigError(c.manifest, "recordings", "empty: a campaign needs at least one recording");
+  std::unordered_map<std::string, std::size_t> first;  // path -> the recording that has it
   for (std::size_t i = 0; i < c.recordings.size(); ++i) {
     auto& cr = c.recordings[i];
+    const std::string key = "recordings[" + std::to_string(i) + "].file";
     cr.location = c.manifest + ": recordings[" + std::to_string(i) + "]";
     cr.path = InCampaign(c.dir, cr.file);
-    for (std::size_t k = 0; k < i; ++k)
-      if (c.recordings[k].path == cr.path)
-        throw ConfigError(
-            c.manifest, "recordings[" + std::to_string(i) + "].file",
-            "\"" + cr.file + "\" is listed twice (also at " + c.recordings[k].location + ")");
-    RequireFile(c.manifest, "recordings[" + std::to_string(i) + "].file", cr.file, cr.path);
+    if (const auto [it, fresh] = first.emplace(cr.path, i); !fresh)
+      throw ConfigError(c.manifest, key,
+                        "\"" + cr.file + "\" is listed twice (also at " +
+                            c.recordings[it->second].location + ")");
+    if (!c.allow_outside && !options.allow_outside)
+      if (const std::string why = OutsideWhy(c.dir, cr); !why.empty())
+        throw ConfigError(c.manifest, key,
+                          "\"" + cr.file + "\" " + why +
+                              ": a recording outside it is read only when asked; move it into "
+                              "the folder, or add \"allow_outside\": true at the top level of " +
+                              fs::path(c.manifest).filename().string() +
+                              ", or run `roughvib analyze --allow-outside`");
+    RequireFile(c.manifest, key, cr.file, cr.path);
   }
 }
 
@@ -357,7 +418,8 @@ CampaignImport EffectiveImport(const Campaign& c, const CampaignRecording& cr,
   return MergeImport(MergeImport(c.import.value_or(CampaignImport{}), own), flags);
 }
 
-Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) {
+Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest,
+                          const CampaignReadOptions& options) {
   Campaign c = CampaignBinding().Read(j, {manifest, ""});
   c.manifest = manifest;
   c.dir = fs::path(manifest).parent_path().string();
@@ -366,7 +428,7 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
   if (!j.contains("name"))
     c.name = fs::path(fs::absolute(c.dir)).lexically_normal().filename().string();
   if (c.name.empty()) c.name = "campaign";
-  ResolveRecordings(c);
+  ResolveRecordings(c, options);
   if (!(c.analysis.band_lo_Hz < c.analysis.band_hi_Hz))
     throw ConfigError(manifest, "analysis.band_hi_Hz",
                       "value " + FormatNumber(c.analysis.band_hi_Hz, 10) +
@@ -383,7 +445,7 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
   return c;
 }
 
-Campaign ReadCampaign(const std::string& path) {
+Campaign ReadCampaign(const std::string& path, const CampaignReadOptions& options) {
   std::string manifest = path;
   if (fs::is_directory(path)) {
     manifest = (fs::path(path) / "campaign.json").string();
@@ -392,7 +454,7 @@ Campaign ReadCampaign(const std::string& path) {
   } else if (!fs::exists(path)) {
     throw Error(path + ": no such campaign folder or manifest");
   }
-  return CampaignFromJson(config::ReadJsonFile(manifest), manifest);
+  return CampaignFromJson(config::ReadJsonFile(manifest), manifest, options);
 }
 
 nlohmann::json DefaultFitJson() {

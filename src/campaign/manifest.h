@@ -93,6 +93,8 @@ struct Campaign {
   std::string name, comment, surface;
   std::string manifest;  // path of campaign.json
   std::string dir;       // the campaign folder
+  // Recordings may lie outside `dir` ("allow_outside": true); default: an error naming the entry.
+  bool allow_outside = false;
   fit::Slider slider;
   std::vector<CampaignRecording> recordings;
   std::optional<CampaignImport> import;  // the campaign's `import` object (every recording)
@@ -111,11 +113,22 @@ CampaignImport EffectiveImport(const Campaign& c, const CampaignRecording& cr,
 // As campaign.json writes it ({} when nothing is set).
 nlohmann::json ImportJson(const CampaignImport& im);
 
+// How a manifest is read beyond what it says itself.
+struct CampaignReadOptions {
+  // `roughvib analyze --allow-outside`: recordings outside the campaign folder are read, as with
+  // "allow_outside": true in the manifest. Default false: such a recording is an error.
+  bool allow_outside = false;
+};
+
 // `path` is the campaign folder (reads path/campaign.json) or the manifest itself. Throws
 // roughvib::Error / ConfigError naming the manifest, key path, value and rule; a recording file
-// that does not exist is an error naming its recordings[i] entry.
-Campaign ReadCampaign(const std::string& path);
-Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest);
+// that does not exist is an error naming its recordings[i] entry, and so is one outside the
+// campaign folder unless allowed: outside lexically (its path normalised against the folder:
+// "../x", an absolute path elsewhere) or through a symbolic link (fs::weakly_canonical of it and of
+// the folder), data_schema/campaign.md.
+Campaign ReadCampaign(const std::string& path, const CampaignReadOptions& options = {});
+Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest,
+                          const CampaignReadOptions& options = {});
 // The fit of a manifest with neither `fit` nor `fit_spec`: Eq. (40), eps fixed at 0.1, xi_deg
 // free (the paper's Section 6 choice; eps and xi are not separately identifiable), as fit-spec
 // JSON without name and series.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <unordered_map>
 
 #include "common/errors.h"
 #include "common/format.h"
@@ -166,13 +167,12 @@ std::vector<fit::Series> CorrectedSeries(const CampaignResult& R,
   const Campaign& c = R.campaign;
   std::vector<fit::Series> cs = R.series;
   *dropped = 0;
+  std::unordered_map<std::string, const OperatingPointResult*> by_file;  // the last of a name
+  for (const auto& q : R.points) by_file[q.file] = &q;
   for (auto& se : cs) {
     std::vector<fit::SeriesPoint> kept;
     for (auto pt : se.points) {
-      const OperatingPointResult* op = nullptr;
-      for (const auto& q : R.points)
-        if (q.file == pt.record) op = &q;
-      const SimPrediction& sp = preds[op->record];
+      const SimPrediction& sp = preds[by_file.at(pt.record)->record];
       if (!sp.f_Hz) {  // no simulated peak here: the point is left out of the corrected fit
         ++*dropped;
         continue;

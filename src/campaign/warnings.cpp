@@ -6,6 +6,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace roughvib::campaign {
 namespace {
@@ -41,11 +44,50 @@ std::vector<std::string> Aliases(const RecordWarnings& r) {
   return a;
 }
 
-bool Names(const std::string& text, const std::vector<std::string>& aliases) {
-  for (const auto& n : aliases)
-    if (FindName(text, n) != std::string::npos) return true;
-  return false;
-}
+// Which recordings a campaign warning names (FindName's rule for each of their aliases), found by
+// looking up every substring that starts and ends where FindName accepts a name and has the length
+// of some alias: work per warning in its length times the number of distinct alias lengths, not in
+// the number of recordings.
+class NameIndex {
+ public:
+  explicit NameIndex(const std::vector<std::vector<std::string>>& aliases) {
+    for (std::size_t i = 0; i < aliases.size(); ++i)
+      for (const auto& a : aliases[i]) {
+        auto& of = records_[a];
+        if (of.empty() || of.back() != i) of.push_back(i);
+        lengths_.push_back(a.size());
+      }
+    std::sort(lengths_.begin(), lengths_.end());
+    lengths_.erase(std::unique(lengths_.begin(), lengths_.end()), lengths_.end());
+  }
+  // The recording `text` names when it names exactly one, else `none` (none or several).
+  std::size_t OnlyOne(const std::string& text, std::size_t none) const {
+    std::size_t named = none;
+    const std::string_view t(text);
+    for (std::size_t at = 0; at < t.size(); ++at) {
+      const char before = at ? t[at - 1] : ' ';
+      if (IsNameChar(before) || before == '/' || before == '.') continue;
+      for (std::size_t len : lengths_) {
+        const std::size_t end = at + len;
+        if (end > t.size()) break;
+        const char after = end < t.size() ? t[end] : ' ';
+        if (IsNameChar(after) || (after == '.' && end + 1 < t.size() && IsNameChar(t[end + 1])))
+          continue;
+        const auto it = records_.find(t.substr(at, len));
+        if (it == records_.end()) continue;
+        for (std::size_t i : it->second) {
+          if (named != none && named != i) return none;  // a second recording
+          named = i;
+        }
+      }
+    }
+    return named;
+  }
+
+ private:
+  std::unordered_map<std::string_view, std::vector<std::size_t>> records_;  // alias -> recordings
+  std::vector<std::size_t> lengths_;  // of the aliases, distinct, ascending
+};
 
 // `text` without the recording's name: "NAME: " (or "NAME" at the end) taken out, "NAME"
 // elsewhere written "the recording".
@@ -133,8 +175,13 @@ std::vector<WarningGroup> GroupWarnings(const std::vector<std::string>& campaign
                                         const std::vector<RecordWarnings>& records) {
   std::vector<std::vector<std::string>> aliases;
   for (const auto& r : records) aliases.push_back(Aliases(r));
+  const NameIndex names(aliases);
+  // A recording's file as the groups list it: by the first recording of that name.
+  std::unordered_map<std::string, std::size_t> first_of;
+  for (std::size_t i = 0; i < records.size(); ++i) first_of.emplace(records[i].file, i);
   std::vector<Gathering> groups;
-  std::map<std::string, std::size_t> index;  // key -> groups
+  std::vector<std::unordered_set<std::size_t>> listed;  // per group: first_of of its recordings
+  std::map<std::string, std::size_t> index;             // key -> groups
   // `record`: the recording the warning is about (records.size(): none).
   auto add = [&](const std::string& w, std::size_t record) {
     const bool of_record = record < records.size();
@@ -145,37 +192,28 @@ std::vector<WarningGroup> GroupWarnings(const std::vector<std::string>& campaign
       groups.push_back(
           {WarningGroup{}, sh, std::vector<std::vector<std::string>>(sh.numbers.size())});
       groups.back().group.first = w;
+      listed.emplace_back();
     }
     Gathering& g = groups[it->second];
     ++g.group.count;
     g.group.all_as_first = g.group.all_as_first && w == g.group.first;
     for (std::size_t k = 0; k < sh.numbers.size(); ++k) g.values[k].push_back(sh.numbers[k]);
-    if (of_record && std::find(g.group.records.begin(), g.group.records.end(),
-                               records[record].file) == g.group.records.end())
-      g.group.records.push_back(records[record].file);
+    if (of_record) listed[it->second].insert(first_of.at(records[record].file));
   };
   for (std::size_t i = 0; i < records.size(); ++i)
     for (const auto& w : records[i].warnings) add(w, i);
-  for (const auto& w : campaign_warnings) {
-    std::size_t named = records.size(), n = 0;
-    for (std::size_t i = 0; i < records.size(); ++i)
-      if (Names(w, aliases[i])) named = i, ++n;
-    add(w, n == 1 ? named : records.size());
-  }
+  for (const auto& w : campaign_warnings) add(w, names.OnlyOne(w, records.size()));
   std::vector<WarningGroup> out;
-  for (auto& g : groups) {
+  for (std::size_t n = 0; n < groups.size(); ++n) {
+    Gathering& g = groups[n];
     std::string text = g.shape.words.front();
     for (std::size_t k = 0; k < g.values.size(); ++k)
       text += Merged(g.values[k]) + g.shape.words[k + 1];
     g.group.text = text;
     // Campaign order of the recordings (a campaign warning may have come before a record's).
-    std::vector<std::string> ordered;
-    for (const auto& r : records)
-      if (std::find(g.group.records.begin(), g.group.records.end(), r.file) !=
-              g.group.records.end() &&
-          std::find(ordered.begin(), ordered.end(), r.file) == ordered.end())
-        ordered.push_back(r.file);
-    g.group.records = ordered;
+    std::vector<std::size_t> ordered(listed[n].begin(), listed[n].end());
+    std::sort(ordered.begin(), ordered.end());
+    for (std::size_t i : ordered) g.group.records.push_back(records[i].file);
     out.push_back(std::move(g.group));
   }
   return out;

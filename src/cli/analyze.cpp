@@ -20,6 +20,7 @@ namespace {
 struct AnalyzeCliOptions {
   std::string campaign, out, channel;
   bool json = false, no_cache = false;
+  bool allow_outside = false;  // --allow-outside: as "allow_outside": true in the manifest
   ReadFlags read;
 };
 
@@ -37,7 +38,8 @@ campaign::CampaignImport FlagsAsImport(const AnalyzeCliOptions& o) {
 }
 
 void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
-  const campaign::Campaign c = campaign::ReadCampaign(o.campaign);
+  const campaign::Campaign c =
+      campaign::ReadCampaign(o.campaign, {.allow_outside = o.allow_outside});
   campaign::AnalyzeOptions ao;
   ao.out_dir = o.out;
   ao.use_cache = !o.no_cache;
@@ -162,6 +164,9 @@ void SetupAnalyze(CLI::App& app, const Streams& io) {
                 "Print summary.json (keys fit, operating_points, warnings, ...)");
   sub->add_flag("--no-cache", opt->no_cache,
                 "Analyse every recording again (ignore and do not write the cache)");
+  sub->add_flag("--allow-outside", opt->allow_outside,
+                "Read recordings outside the campaign folder (as \"allow_outside\": true in "
+                "campaign.json); without it such a recording is an error");
   sub->add_option("--channel", opt->channel,
                   "Channel to analyse in every recording (over the manifest's)");
   AddReadFlags(sub, opt->read);  // over the manifest's `import` settings, for every recording

@@ -48,5 +48,11 @@ add_test(NAME readme.own_data
 # output's fields once), the cache entry read back, BuildOutputs on a hand-made campaign, and
 # `roughvib synth` with the manifest writer (what synth writes, the campaign parser reads back).
 roughvib_gtest(campaign_tests analysis_test.cpp results_test.cpp outputs_test.cpp synth_test.cpp
-               checks_test.cpp)
+               checks_test.cpp lines_scale_test.cpp)
 target_link_libraries(campaign_tests PRIVATE roughvib_campaign)
+
+# Recordings outside the campaign folder (issue 34): refused unless "allow_outside" or
+# --allow-outside, with the message pinned (data_schema/campaign.md).
+add_test(NAME cli.campaign.outside
+         COMMAND ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/outside_test.py $<TARGET_FILE:roughvib>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/outside)

@@ -521,6 +521,7 @@ elif check == "rough_failure":
     m = json.load(open(os.path.join(base, "campaign.json")))
     keep = ["rec-01-F0.3N-v16ms.h5", "rec-03-F0.45N-v16ms.h5", "rec-05-F0.65N-v16ms.h5"]
     m["recordings"] = [dict(r, file=os.path.join(base, r["file"])) for r in m["recordings"] if r["file"] in keep]
+    m["allow_outside"] = True  # the recordings stay in examples/campaign-sp400
     scene = json.load(open(os.path.join(src, "examples", "scenes", "rough-sp400.json")))
     scene["surface"]["profile"]["spacing_m"] = 2e-4   # 2.5x steeper: tips at the lower loads,
     scene["surface"]["profile"]["height_range_m"] = 1e-5  # the highest load holds the slider down
@@ -569,6 +570,7 @@ elif check == "peaks_agree":
         fail(f"the shipped campaign no longer has the recordings {kinds}")
     for r in manifest["recordings"]:
         r["file"] = os.path.join(campaign, r["file"])
+    manifest["allow_outside"] = True  # read from the shipped campaign's folder
     with open(os.path.join(d, "campaign.json"), "w") as f:
         json.dump(manifest, f)
     s = analysed(os.path.join(d, "analysis"), src_dir=d)
