@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <future>
 #include <memory>
 #include <ostream>
@@ -31,11 +32,16 @@ struct SimulateOptions {
   std::vector<std::string> set;
   std::string output;  // .h5: the run file (data_schema/run.md); .csv: the time series
   bool json = false;
+  // Bounded work (sim::SimulateOptions, sim/limits.h): the memory budget of everything the run
+  // keeps, the copies made after it included, and the wall time after which the run ends in
+  // regime wall-time-budget (issue 34: every run under 2 GiB and 60 s).
+  double max_memory_GiB = 2.0;
+  double max_wall_s = 50.0;
 };
 
-std::string SeriesCsv(const sim::SimulationResult& r) {
+// Writes the time series as CSV to `os`, row by row (a string of it would be ~3x the series).
+void WriteSeriesCsv(const sim::SimulationResult& r, std::ostream& os) {
   static const std::vector<std::string> kChannels = {"x", "phi", "xdot", "phidot"};
-  std::ostringstream os;
   os << "# roughvib simulate: time series, uniform dt = " << r.series.dt_s << " s\n";
   os << "time_s";
   std::vector<const std::vector<double>*> cols;
@@ -61,7 +67,20 @@ std::string SeriesCsv(const sim::SimulationResult& r) {
     }
     os << "\n";
   }
-  return os.str();
+}
+
+// Bytes of one channel's spectrum work (signal::AnalysePeaks) per byte of the channel.
+constexpr double kSpectrumCopies = 4.0;
+
+// Copies of the time series `simulate` makes after the run, for the memory budget
+// (sim::SimulateOptions::series_copies): the spectra of xdot and phidot (signal::AnalysePeaks:
+// measured MEASURED) and the run file's copy of every channel (report::WriteRunHdf5).
+double SeriesCopies(const sim::Scene& scene, bool run_file) {
+  double spectra = 0;
+  for (const auto& c : scene.output.channels)
+    if (c == "xdot" || c == "phidot") spectra += 1;
+  const double channels = static_cast<double>(std::max<std::size_t>(1, scene.output.channels.size()));
+  return kSpectrumCopies * spectra / channels + (run_file ? 1.0 : 0.0);
 }
 
 void RunSimulate(const SimulateOptions& o, const Streams& io) {
@@ -85,6 +104,9 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   };
   // The series is kept for the file and for the spectral peaks of xdot and phidot.
   so.keep_series = !o.output.empty() || wants("xdot") || wants("phidot");
+  so.max_memory_bytes = o.max_memory_GiB * double(1u << 30);
+  so.max_wall_s = o.max_wall_s;
+  so.series_copies = SeriesCopies(scene, !o.output.empty() && !csv);
   // The summary's FFT planning runs beside the engine (which uses one thread).
   std::future<void> planned;
   if (wants("xdot") || wants("phidot"))
@@ -97,7 +119,13 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   nlohmann::json j = study::RunSummaryJson(scene, r);
   j["peaks_wall_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_peaks).count();
-  if (csv) WriteFileAtomic(o.output, SeriesCsv(r));
+  if (csv)
+    io::WriteFileAtomicWith(o.output, [&r, &o](const std::string& tmp) {
+      std::ofstream f(tmp, std::ios::binary);
+      WriteSeriesCsv(r, f);
+      f.flush();
+      if (!f) throw Error("-o " + o.output + ": cannot write " + tmp);
+    });
   const bool failed = r.summary.regime == sim::Regime::kImpactCheckFailed;
   if (!o.output.empty() && !csv) {
     report::RunFileInfo info;
@@ -157,6 +185,16 @@ void SetupSimulate(CLI::App& app, const Streams& io) {
                   "Write the run (.h5: time series, impact log, summary; data_schema/run.md) or "
                   "the time series (.csv), atomically");
   sub->add_flag("--json", opt->json, "Print the run summary as JSON");
+  sub->add_option("--max-memory-GiB", opt->max_memory_GiB,
+                  "Memory budget of the run: time series, impact log and the copies made after "
+                  "it, checked before the run and counted during it (exit 2 naming the setting "
+                  "to change)")
+      ->default_val(2.0)
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-wall-s", opt->max_wall_s,
+                  "Wall time after which the run ends in regime wall-time-budget (0: no limit)")
+      ->default_val(50.0)
+      ->check(CLI::NonNegativeNumber);
   sub->callback([opt, io] { RunSimulate(*opt, io); });
 }
 

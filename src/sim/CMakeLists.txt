@@ -10,6 +10,7 @@ add_library(roughvib_sim
   scene_values.cpp
   paper_scenes.cpp
   engine.cpp
+  limits.cpp
   phases.cpp
   internal/event_loop.cpp
   internal/point_contacts.cpp

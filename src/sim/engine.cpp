@@ -7,6 +7,7 @@
 #include "common/json_optional.h"
 #include "model/closed_form.h"
 #include "sim/internal/contact_models.h"
+#include "sim/limits.h"
 #include "sim/rough.h"
 
 namespace roughvib::sim {
@@ -25,6 +26,8 @@ const char* RegimeName(Regime r) {
       return "unstable-rotation";
     case Regime::kImpactBudget:
       return "impact-budget";
+    case Regime::kWallBudget:
+      return "wall-time-budget";
     case Regime::kImpactCheckFailed:
       return "impact-check-failed";
   }
@@ -74,21 +77,7 @@ std::string OutputsBuilt(const Scene& scene) {
 
 SimulationResult Simulate(const Scene& scene, const SimulateOptions& options) {
   scene.Validate();
-  if (options.keep_series && !scene.output.channels.empty()) {
-    const double samples = scene.duration_s * scene.output.sample_rate_Hz;
-    const double bytes = samples * static_cast<double>(scene.output.channels.size()) * 8.0;
-    if (bytes > options.max_series_bytes)
-      throw ConfigError(
-          scene.source, "duration_s",
-          "duration_s = " + FormatNumber(scene.duration_s) + " s at output.sample_rate_Hz = " +
-              FormatNumber(scene.output.sample_rate_Hz) + " Hz is " + FormatNumber(samples, 3) +
-              " samples per channel, " + FormatNumber(bytes / (1u << 30), 3) + " GiB for " +
-              std::to_string(scene.output.channels.size()) + " channel(s), beyond the " +
-              FormatNumber(options.max_series_bytes / (1u << 30), 3) +
-              " GiB a run may hold: shorten duration_s, lower output.sample_rate_Hz or request "
-              "fewer "
-              "output.channels");
-  }
+  CheckRunLimits(scene, options);  // memory and fixed steps, before anything is kept
   const internal::Flight flight(scene.load_N / scene.body.mass_kg,
                                 scene.numerics.flight == FlightMethod::kRk4,
                                 scene.numerics.rk4_step_s);

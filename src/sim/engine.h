@@ -23,12 +23,13 @@ enum class Regime {
   kZeno,               // impacts accumulated: flights shrinking geometrically towards zero
   kUnstableRotation,   // |phi| exceeded pi/4: the slider tips over (paper: k_l > 0.5, mu > 0.5)
   kImpactBudget,       // numerics.max_impacts reached before duration_s
+  kWallBudget,         // SimulateOptions::max_wall_s reached before duration_s
   kImpactCheckFailed,  // a post-impact check failed (contact approaching, impulse < 0, friction
                        // outside the cone, an LCP Lemke could not solve); message dumps the state
 };
 const char* RegimeName(Regime r);  // "bouncing", "no-impacts", "persistent-contact", "zeno",
                                    // "unstable-rotation", "impact-budget",
-                                   // "impact-check-failed"
+                                   // "wall-time-budget", "impact-check-failed"
 
 // Zeno accumulation (impacts with flights shrinking geometrically towards zero, e.g. a corner
 // settling on a facet under the load):
@@ -48,9 +49,27 @@ enum class InfeasibleFrictionRule { kStop, kFrictionless };
 struct SimulateOptions {
   Progress* progress = nullptr;  // progress of the run (null: silent; the CLI draws it on a tty)
   bool keep_series = true;       // fill SimulationResult::series (else only the summary)
-  // Bounded work: a run whose time series would exceed this many bytes (duration_s x
-  // output.sample_rate_Hz x channels x 8) is refused before it starts, naming the three.
-  double max_series_bytes = 8.0 * (1u << 30);  // 8 GiB: a third of the test machine's memory
+  // Bounded work (issue 34; sim/limits.h). Memory: everything a run keeps (the time series,
+  // reserved before the run; the impact log, counted as it grows; kBaselineBytes for the
+  // process), estimated before the run from duration_s, output.sample_rate_Hz,
+  // output.channels and (where the closed form gives the impact rate) output.impacts; a run
+  // past this is refused before it starts, and a log that passes its share during the run
+  // ends it with roughvib::Error naming output.impacts. 2 GiB: issue 34's "under 2 GiB each".
+  double max_memory_bytes = 2.0 * (1u << 30);
+  // Copies of the series the caller makes after the run (the CLI's spectra and run file),
+  // counted in the budget as series_copies x the series' bytes.
+  double series_copies = 0;
+  // Fixed steps (RK4 flights, tolerance event searches: duration_s / numerics.rk4_step_s in
+  // all) a run may take; past this it is refused before it starts. 2e9 steps: ~10-20 s.
+  double max_steps = 2e9;
+  // Wall time [s] after which the run ends in regime wall-time-budget (0: no limit). The CLI's
+  // `simulate` sets 50 s (--max-wall-s); library callers (studies, ensembles) set their own.
+  double max_wall_s = 0;
+  // An impact rate that cannot reach duration_s within numerics.max_impacts ends the run
+  // early in regime impact-budget once this many impacts (or max_impacts / 1000, the larger)
+  // project past it: impacts x duration_s / t > max_impacts (a 1e-12 kg ball bouncing at
+  // 5e11 Hz stops in milliseconds rather than after 5e7 impacts).
+  long rate_check_impacts = 10'000;
   bool point_energy = false;  // rough scenes: book W_i per contact point (also on with wear)
   // Absent: the scene kind's default, kStop for single and pair contacts, kSustain for a rough
   // contact profile (and, for infeasible friction, kFrictionless there).

@@ -95,6 +95,12 @@ cli_expect(simulate.human 0 "impact period \\(2nd half\\): 8.39121743.e-05 s" si
            ${SCENES}/ball-ideal-corrected.json)
 cli_expect(simulate.persistent 0 "regime: zeno" simulate ${SCENES}/ball-sawtooth-corrected.json
            --set load_N=1e3 --set duration_s=1e-4)
+# Issue 34: every scene x 20 extreme settings, short, each within 60 s and 2 GiB, exit 0 with a
+# regime or exit 2 with a one-line message (tests/cli/extremes_matrix.py).
+add_test(NAME cli.simulate.extremes_matrix
+         COMMAND ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/extremes_matrix.py
+                 $<TARGET_FILE:roughvib> ${SCENES} --jobs 2)
+set_tests_properties(cli.simulate.extremes_matrix PROPERTIES LABELS "extremes;simulate" TIMEOUT 600)
 add_test(NAME cli.convergence.ball_ideal COMMAND ${CLITEST} convergence ${SCENES}/ball-ideal-corrected.json)
 cli_expect(convergence.human 0 "exact flight, exact events" convergence ${SCENES}/ball-sawtooth.json
            --repeats 1 --phases 2)

@@ -1,5 +1,5 @@
 roughvib_gtest(sim_tests engine_test.cpp extreme_test.cpp event_loop_test.cpp scene_values_test.cpp
-  phases_test.cpp paper_scenes_test.cpp)
+  phases_test.cpp paper_scenes_test.cpp limits_test.cpp)
 target_link_libraries(sim_tests PRIVATE roughvib_sim)
 roughvib_gtest(sim_lcp_tests
   lcp_test.cpp

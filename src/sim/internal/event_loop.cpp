@@ -7,9 +7,11 @@
 #include <numbers>
 #include <sstream>
 
+#include "common/errors.h"
 #include "common/format.h"
 #include "common/progress.h"
 #include "model/laws.h"
+#include "sim/limits.h"
 
 namespace roughvib::sim::internal {
 
@@ -24,6 +26,11 @@ class Sampler {
     series_->dt_s = 1.0 / scene.output.sample_rate_Hz;
     for (const auto& c : scene.output.channels) want_[c] = true;
     on_ = options.keep_series && !want_.empty();
+    // Reserved exactly (the budget counted these bytes, sim/limits.h): no growth by doubling,
+    // whose reallocation holds 3x the series at its peak. One more for the grid's rounding.
+    if (on_)
+      for (const auto& [c, on] : want_)
+        series_->channels[c].reserve(static_cast<std::size_t>(SeriesSamples(scene)) + 1);
   }
   // The samples in [t0, t1) of the flight from s0 at t0.
   void Flight(const State& s0, double t0, double t1) {
@@ -192,6 +199,70 @@ class ZenoHandling {
   long sustained_phases_ = 0, sustained_impacts_ = 0;
 };
 
+// The run's bounds while it goes (sim/limits.h): the impact log's share of the memory budget,
+// the impact rate against numerics.max_impacts, and the wall time.
+class Guards {
+ public:
+  using Clock = std::chrono::steady_clock;
+  Guards(const Scene& scene, const SimulateOptions& options, Clock::time_point wall0)
+      : scene_(scene),
+        options_(options),
+        wall0_(wall0),
+        log_share_(ImpactLogShareBytes(EstimateMemory(scene, options), options)),
+        rate_from_(std::max<double>(static_cast<double>(options.rate_check_impacts),
+                                    static_cast<double>(scene.numerics.max_impacts) / 1000.0)) {}
+
+  // After an impact record was kept: throws ConfigError (output.impacts) once the log passes
+  // its share, naming the count reached.
+  void Logged(const ImpactRecord& r, long records) {
+    log_bytes_ += ImpactRecordBytes(r.contacts.capacity());
+    if (log_bytes_ > log_share_)
+      throw ConfigError(scene_.source.empty() ? "scene" : scene_.source, "output.impacts",
+                        ImpactLogLimitMessage(records, log_bytes_, log_share_, options_));
+  }
+
+  // After impact number `impacts` at t_hit: a stop when the rate so far cannot reach duration_s
+  // within numerics.max_impacts (impacts x duration_s / t_hit past it), or the wall time is
+  // spent (checked every 256 impacts: a clock read costs ~20 ns, an impact ~0.1-10 us).
+  std::optional<Stop> After(long impacts, double t_hit) {
+    const double T = scene_.duration_s, n = static_cast<double>(impacts);
+    const auto budget = static_cast<double>(scene_.numerics.max_impacts);
+    if (n >= rate_from_ && n < budget && n * T > budget * t_hit) {
+      std::ostringstream m;
+      m << "numerics.max_impacts = " << scene_.numerics.max_impacts
+        << " cannot reach duration_s: " << impacts << " impacts in the first "
+        << FormatNumber(t_hit, 3) << " s (" << FormatNumber(n / t_hit, 3)
+        << " per second, mean flight " << FormatNumber(t_hit / n, 3) << " s) project to "
+        << FormatNumber(n * T / t_hit, 3) << " over duration_s = " << FormatNumber(T)
+        << " s; raise numerics.max_impacts or shorten duration_s";
+      return Stop{Regime::kImpactBudget, t_hit, m.str()};
+    }
+    if (impacts % 256 == 0) return WallStop(t_hit);
+    return std::nullopt;
+  }
+
+  // The wall-time stop (SimulateOptions::max_wall_s), at simulated time t.
+  std::optional<Stop> WallStop(double t) const {
+    if (!(options_.max_wall_s > 0)) return std::nullopt;
+    const double wall = std::chrono::duration<double>(Clock::now() - wall0_).count();
+    if (wall < options_.max_wall_s) return std::nullopt;
+    std::ostringstream m;
+    m << "the wall-time budget of " << FormatNumber(options_.max_wall_s) << " s was spent at t = "
+      << FormatNumber(t, 3) << " s of duration_s = " << FormatNumber(scene_.duration_s)
+      << " s; at this pace the run needs about "
+      << FormatNumber(wall * scene_.duration_s / std::max(t, 1e-300), 3)
+      << " s: shorten duration_s or raise the wall-time limit (simulate --max-wall-s)";
+    return Stop{Regime::kWallBudget, t, m.str()};
+  }
+
+ private:
+  const Scene& scene_;
+  const SimulateOptions& options_;
+  Clock::time_point wall0_;
+  double log_share_, rate_from_;
+  double log_bytes_ = 0;
+};
+
 // The interpenetration beyond which a run ends: 100 tolerances (1 um by default, a quarter of
 // the 4 um sawtooth's tooth, the height of the rough profiles' asperities). The contact model no
 // longer describes such a body: it has sunk into the surface (a load the sustained-contact step
@@ -208,26 +279,35 @@ std::string FailureMessage(const std::string& what, const State& s, double t,
   return m.str();
 }
 
-// Means over the impacts in the second half of the run (SimulationSummary).
-void SecondHalfStatistics(const std::vector<double>& impact_times,
-                          const std::vector<double>& xdot_after, SimulationSummary& sum) {
-  if (impact_times.size() >= 2) {
-    const double n = static_cast<double>(impact_times.size() - 1);
-    sum.impact_period_s = (impact_times.back() - impact_times.front()) / n;
-    double lo = kInf, hi = 0;
-    for (std::size_t i = 1; i < impact_times.size(); ++i) {
-      const double d = impact_times[i] - impact_times[i - 1];
-      lo = std::min(lo, d);
-      hi = std::max(hi, d);
+// Means over the impacts in the second half of the run (SimulationSummary), kept as running
+// sums: O(1) memory whatever the impact count (the same values, in the same order of
+// summation, as over stored lists).
+class SecondHalf {
+ public:
+  void Add(double t_s, double xdot_m_s) {
+    if (n_ > 0) {
+      const double d = t_s - last_;
+      lo_ = std::min(lo_, d);
+      hi_ = std::max(hi_, d);
+    } else {
+      first_ = t_s;
     }
-    sum.periodic = (hi - lo) <= 1e-6 * *sum.impact_period_s;
+    last_ = t_s;
+    acc_ += xdot_m_s;
+    ++n_;
   }
-  if (!xdot_after.empty()) {
-    double acc = 0;
-    for (double v : xdot_after) acc += v;
-    sum.xdot_E_m_s = acc / static_cast<double>(xdot_after.size());
+  void Finish(SimulationSummary& sum) const {
+    if (n_ >= 2) {
+      sum.impact_period_s = (last_ - first_) / static_cast<double>(n_ - 1);
+      sum.periodic = (hi_ - lo_) <= 1e-6 * *sum.impact_period_s;
+    }
+    if (n_ > 0) sum.xdot_E_m_s = acc_ / static_cast<double>(n_);
   }
-}
+
+ private:
+  long n_ = 0;
+  double first_ = 0, last_ = 0, lo_ = kInf, hi_ = 0, acc_ = 0;
+};
 
 // Poisson's law with Coulomb friction at the closed contacts; `rule` says what a multi-contact
 // impact whose frictional LCP has no solution becomes (InfeasibleFrictionRule).
@@ -350,8 +430,8 @@ std::optional<Stop> CheckPenetration(double deepest, double t_hit, const Scene& 
 // The run's end in the summary: how a run that met no stop rule ended, the second half's means,
 // the counters, the models' and the numerics' warnings, the wall time.
 void FinishSummary(const Scene& scene, ContactModel& model, const ZenoHandling& zeno,
-                   const std::vector<double>& impact_times, const std::vector<double>& xdot_after,
-                   double first_exceedance_s, SimulationResult& result) {
+                   const SecondHalf& second_half, double first_exceedance_s,
+                   SimulationResult& result) {
   auto& sum = result.summary;
   if (sum.regime == Regime::kBouncing) {
     sum.regime_time_s = scene.duration_s;
@@ -362,7 +442,7 @@ void FinishSummary(const Scene& scene, ContactModel& model, const ZenoHandling& 
       sum.message = "ran to duration_s";
     }
   }
-  SecondHalfStatistics(impact_times, xdot_after, sum);
+  second_half.Finish(sum);
   zeno.Count(sum);
   model.Finish(result);
   Warn(scene, zeno, first_exceedance_s, sum);
@@ -428,10 +508,12 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
   const double v_v = model::VerticalVelocity(scene.speed_m_s, scene.surface.xi_rad);  // Eq. (1)
   ZenoHandling zeno(policy.zeno, model.points(), scene.numerics.rk4_step_s);
   const ProgressReporter progress(options.progress, "simulate");
+  Guards guards(scene, options, wall0);
 
   State s = model.Initial();
   const double half = 0.5 * T;
-  std::vector<double> impact_times, xdot_after, gaps;
+  SecondHalf second_half;
+  std::vector<double> gaps;
   std::vector<int> active;
   double t = 0;
   int last_pct = -1;
@@ -500,15 +582,19 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
       s.x += deepest;
       sum.projected_m += deepest;  // adds F * projected_m of energy
     }
-    if (scene.output.impacts)
+    if (scene.output.impacts) {
       result.impacts.push_back(
           MakeImpactRecord(t_hit, active, out, deepest, pre, std::move(gaps), s.xd, s.phid));
-    if (t_hit >= half) {
-      impact_times.push_back(t_hit);
-      xdot_after.push_back(s.xd);
+      guards.Logged(result.impacts.back(), static_cast<long>(result.impacts.size()));
     }
+    if (t_hit >= half) second_half.Add(t_hit, s.xd);
     const double vref = std::fabs(v_v) + std::fabs(qd(0)) + 1e-300;
     if (auto st = zeno.After(tau, t, t_hit, active, out, vref, sum.impacts)) {
+      stop(*st);
+      t = t_hit;
+      break;
+    }
+    if (auto st = guards.After(sum.impacts, t_hit)) {
       stop(*st);
       t = t_hit;
       break;
@@ -531,7 +617,7 @@ SimulationResult RunEventLoop(const Scene& scene, const SimulateOptions& options
   progress.Update(T, T, std::to_string(sum.impacts) + " impacts");
   sample.Flight(s, t, t + 1e-300);  // a final sample exactly at T if the grid lands on it
   sum.simulated_s = t;
-  FinishSummary(scene, model, zeno, impact_times, xdot_after, first_exceedance_s, result);
+  FinishSummary(scene, model, zeno, second_half, first_exceedance_s, result);
   sum.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   return result;
 }
