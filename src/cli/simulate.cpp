@@ -20,6 +20,7 @@
 #include "model/model.h"
 #include "report/run_file.h"
 #include "sim/engine.h"
+#include "sim/limits.h"
 #include "sim/scene.h"
 #include "study/run_summary.h"
 
@@ -69,18 +70,19 @@ void WriteSeriesCsv(const sim::SimulationResult& r, std::ostream& os) {
   }
 }
 
-// Bytes of one channel's spectrum work (signal::AnalysePeaks) per byte of the channel.
-constexpr double kSpectrumCopies = 4.0;
+// Peak bytes of the spectral peaks' work (signal::AnalysePeaks, one channel at a time) per
+// byte of one channel: measured 7.0-7.5 (slider-ideal-corrected, 2 s at 2 MHz: 64 MiB of
+// series, peak RSS 310 MiB with xdot's spectrum, 21 MiB without the series).
+constexpr double kSpectrumCopies = 8.0;
 
-// Copies of the time series `simulate` makes after the run, for the memory budget
-// (sim::SimulateOptions::series_copies): the spectra of xdot and phidot (signal::AnalysePeaks:
-// measured MEASURED) and the run file's copy of every channel (report::WriteRunHdf5).
+// Copies of the time series `simulate` makes after the run, in units of the series' bytes, for
+// the memory budget (sim::SimulateOptions::series_copies): the spectra of xdot and phidot and
+// the run file's copy of every channel (report::WriteRunHdf5).
 double SeriesCopies(const sim::Scene& scene, bool run_file) {
-  double spectra = 0;
-  for (const auto& c : scene.output.channels)
-    if (c == "xdot" || c == "phidot") spectra += 1;
-  const double channels = static_cast<double>(std::max<std::size_t>(1, scene.output.channels.size()));
-  return kSpectrumCopies * spectra / channels + (run_file ? 1.0 : 0.0);
+  bool spectra = false;
+  for (const auto& c : scene.output.channels) spectra = spectra || c == "xdot" || c == "phidot";
+  const auto channels = static_cast<double>(std::max<std::size_t>(1, scene.output.channels.size()));
+  return (spectra ? kSpectrumCopies / channels : 0.0) + (run_file ? 1.0 : 0.0);
 }
 
 void RunSimulate(const SimulateOptions& o, const Streams& io) {
@@ -107,6 +109,8 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
   so.max_memory_bytes = o.max_memory_GiB * double(1u << 30);
   so.max_wall_s = o.max_wall_s;
   so.series_copies = SeriesCopies(scene, !o.output.empty() && !csv);
+  // The limits first (sim/limits.h): a run refused for its memory plans no spectrum either.
+  sim::CheckRunLimits(scene, so);
   // The summary's FFT planning runs beside the engine (which uses one thread).
   std::future<void> planned;
   if (wants("xdot") || wants("phidot"))

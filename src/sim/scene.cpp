@@ -7,6 +7,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/format.h"
 #include "model/parameters.h"
 
 namespace roughvib::sim {
@@ -309,6 +310,37 @@ void Scene::Validate() const {
     throw ConfigError(src, "surface.profile.file", "surface.kind \"profile\" needs a file name");
   if (numerics.flight == FlightMethod::kRk4 && numerics.rk4_step_s > duration_s)
     throw ConfigError(src, "numerics.rk4_step_s", "step longer than duration_s");
+  ValidateModelRange(src);
+}
+
+// The model's range (issue 34): settings the impact law or the contact search cannot represent,
+// refused before the run rather than ending in a failed post-impact check.
+void Scene::ValidateModelRange(const std::string& src) const {
+  if (surface.kind != SurfaceKind::kSawtooth) return;
+  // A point body (x only) on a ramp of angle xi: the facet's normal and tangent move x by cos xi
+  // and sin xi, so Poisson-Coulomb's slide case has the normal impulse -gN / (cos xi (cos xi -
+  // mu sin xi) / m): no consistent solution (a Painleve-like case: friction would pull the ball
+  // into the ramp more than the normal impulse lifts it) once mu tan(xi) >= 1.
+  if (body.kind == BodyKind::kPoint && friction > 0 && friction * std::tan(surface.xi_rad) >= 1)
+    throw ConfigError(src, "friction",
+                      "friction = " + FormatNumber(friction) + " with a point body on a sawtooth "
+                      "of xi = " + FormatNumber(surface.xi_rad * 180 / std::numbers::pi) +
+                          " deg: mu tan(xi) = " + FormatNumber(friction * std::tan(surface.xi_rad)) +
+                          " >= 1, where a 1-dof ball's frictional impact on the ramp has no "
+                          "solution; use friction < cot(xi) = " +
+                          FormatNumber(1 / std::tan(surface.xi_rad)) +
+                          " (Section 4.2's ball is frictionless) or body.kind \"slider\"");
+  // Teeth the contact search can resolve: a tooth 1000 x the contact tolerance high (the search
+  // places contacts on a ramp to the tolerance; smaller teeth close contacts nanometres above
+  // the surface, at rounding of the ramp's abscissa).
+  if (surface.tooth_height_m < 1e3 * numerics.contact_tolerance_m)
+    throw ConfigError(src, "surface.tooth_height_m",
+                      "tooth_height_m = " + FormatNumber(surface.tooth_height_m) +
+                          " m is below 1000 x numerics.contact_tolerance_m (" +
+                          FormatNumber(numerics.contact_tolerance_m) +
+                          " m), smaller than the contact search resolves: use taller teeth (the "
+                          "paper's are 1-4 um), a smaller contact_tolerance_m, or surface.kind "
+                          "\"ideal\"");
 }
 
 Scene SceneFromJson(nlohmann::json j, const std::string& source,

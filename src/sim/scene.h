@@ -125,6 +125,9 @@ struct Scene {
   // Throws ConfigError naming the key path for any inconsistency the schema cannot express
   // (e.g. a point body with a pair of contacts).
   void Validate() const;
+  // Part of Validate: the settings outside the model's range (a frictional point body on a
+  // sawtooth with mu tan(xi) >= 1; teeth below 1000 contact tolerances).
+  void ValidateModelRange(const std::string& src) const;
   int dof() const { return body.kind == BodyKind::kPoint ? 1 : 2; }
   bool rough() const { return contacts.kind == ContactsKind::kProfile; }
 };
