@@ -17,9 +17,7 @@ std::string GiB(double bytes) { return FormatNumber(bytes / kGiB, 3) + " GiB"; }
 
 // One heap block of `payload` bytes as malloc holds it: header added, rounded up to 16 bytes,
 // at least 32 (glibc's smallest chunk).
-double Block(double payload) {
-  return std::max(32.0, std::ceil((payload + 8.0) / 16.0) * 16.0);
-}
+double Block(double payload) { return std::max(32.0, std::ceil((payload + 8.0) / 16.0) * 16.0); }
 
 // The closed form's impact rate [Hz] on the idealised surface (Fig. 1c): Eq. (8)'s f_b for a
 // point, Eq. (28)'s f_c for the slider's rocking orbit. Absent where the closed form has no
@@ -92,11 +90,12 @@ void CheckRunLimits(const Scene& scene, const SimulateOptions& options) {
   if (e.baseline_bytes + series > budget)
     throw ConfigError(
         src, "duration_s",
-        "duration_s = " + FormatNumber(scene.duration_s) + " s at output.sample_rate_Hz = " +
-            FormatNumber(scene.output.sample_rate_Hz) + " Hz is " +
-            FormatNumber(e.series_samples, 3) + " samples per channel, " + GiB(series) + " for " +
-            FormatNumber(e.channels) + " channel(s)" +
-            (e.copies_bytes > 0 ? " with the copies made after the run" : "") +
+        "duration_s = " + FormatNumber(scene.duration_s) +
+            " s at output.sample_rate_Hz = " + FormatNumber(scene.output.sample_rate_Hz) +
+            " Hz is " + FormatNumber(e.series_samples, 3) + " samples per channel, " +
+            GiB(e.series_bytes) + " for " + FormatNumber(e.channels) + " channel(s)" +
+            (e.copies_bytes > 0 ? " (" + GiB(series) + " with the copies made after the run)"
+                                : "") +
             ", beyond the " + GiB(budget) +
             " memory budget: shorten duration_s, lower output.sample_rate_Hz or request fewer "
             "output.channels");
@@ -106,18 +105,18 @@ void CheckRunLimits(const Scene& scene, const SimulateOptions& options) {
         "the impact log of about " + FormatNumber(*e.expected_impacts, 3) + " impacts (" +
             (scene.body.kind == BodyKind::kPoint ? "Eq. (8)'s f_b = " : "Eq. (28)'s f_c = ") +
             FormatNumber(*e.impact_rate_Hz, 4) + " Hz x duration_s = " +
-            FormatNumber(scene.duration_s) +
-            " s, at most numerics.max_impacts) needs " + GiB(e.impact_log_bytes) +
-            ", beyond what the " + GiB(budget) + " memory budget leaves after the series (" +
-            GiB(ImpactLogShareBytes(e, options)) +
+            FormatNumber(scene.duration_s) + " s, at most numerics.max_impacts) needs " +
+            GiB(e.impact_log_bytes) + ", beyond what the " + GiB(budget) +
+            " memory budget leaves after the series (" + GiB(ImpactLogShareBytes(e, options)) +
             "): set output.impacts false, shorten duration_s or lower numerics.max_impacts");
   const double steps = FixedSteps(scene);
   if (steps > options.max_steps)
     throw ConfigError(src, "numerics.rk4_step_s",
                       "duration_s / numerics.rk4_step_s = " + FormatNumber(scene.duration_s) +
-                          " s / " + FormatNumber(scene.numerics.rk4_step_s) + " s = " +
-                          FormatNumber(steps, 3) + " fixed steps (RK4 flight or tolerance events), " +
-                          "more than the " + FormatNumber(options.max_steps, 3) +
+                          " s / " + FormatNumber(scene.numerics.rk4_step_s) +
+                          " s = " + FormatNumber(steps, 3) +
+                          " fixed steps (RK4 flight or tolerance events), " + "more than the " +
+                          FormatNumber(options.max_steps, 3) +
                           " a run may take: a longer numerics.rk4_step_s, a shorter duration_s, " +
                           "or numerics.flight and numerics.events \"exact\"");
 }

@@ -322,14 +322,17 @@ void Scene::ValidateModelRange(const std::string& src) const {
   // mu sin xi) / m): no consistent solution (a Painleve-like case: friction would pull the ball
   // into the ramp more than the normal impulse lifts it) once mu tan(xi) >= 1.
   if (body.kind == BodyKind::kPoint && friction > 0 && friction * std::tan(surface.xi_rad) >= 1)
-    throw ConfigError(src, "friction",
-                      "friction = " + FormatNumber(friction) + " with a point body on a sawtooth "
-                      "of xi = " + FormatNumber(surface.xi_rad * 180 / std::numbers::pi) +
-                          " deg: mu tan(xi) = " + FormatNumber(friction * std::tan(surface.xi_rad)) +
-                          " >= 1, where a 1-dof ball's frictional impact on the ramp has no "
-                          "solution; use friction < cot(xi) = " +
-                          FormatNumber(1 / std::tan(surface.xi_rad)) +
-                          " (Section 4.2's ball is frictionless) or body.kind \"slider\"");
+    throw ConfigError(
+        src, "friction",
+        "friction = " + FormatNumber(friction) +
+            " with a point body on a sawtooth "
+            "of xi = " +
+            FormatNumber(surface.xi_rad * 180 / std::numbers::pi) +
+            " deg: mu tan(xi) = " + FormatNumber(friction * std::tan(surface.xi_rad)) +
+            " >= 1, where a 1-dof ball's frictional impact on the ramp has no "
+            "solution; use friction < cot(xi) = " +
+            FormatNumber(1 / std::tan(surface.xi_rad)) +
+            " (Section 4.2's ball is frictionless) or body.kind \"slider\"");
   // Teeth the contact search can resolve: a tooth 1000 x the contact tolerance high (the search
   // places contacts on a ramp to the tolerance; smaller teeth close contacts nanometres above
   // the surface, at rounding of the ramp's abscissa).

@@ -290,7 +290,7 @@ cli_expect(import.load_in_file_negative 2 "negative-load.csv:2: load_N = -0.5: m
            ${CMAKE_CURRENT_SOURCE_DIR}/data/negative-load.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
 cli_expect(import.unknown_unit_warned 0 "unit .furlongs. is not one roughvib knows. its samples are kept as written"
            import ${CMAKE_CURRENT_SOURCE_DIR}/data/furlongs.csv -o ${CMAKE_CURRENT_BINARY_DIR}/furlongs.h5)
-cli_expect(simulate.unbounded_duration_refused 2 "is 2e.15 samples per channel, 2.98e.07 GiB for 2 channel.s., beyond the 8 GiB a run may hold"
+cli_expect(simulate.unbounded_duration_refused 2 "is 2e.15 samples per channel, 2.98e.07 GiB for 2 channel.s. .1.49e.08 GiB with the copies made after the run., beyond the 2 GiB memory budget"
            simulate ${SCENES}/ball-ideal.json --set duration_s=1e9 --json)
 # A damaged value's bytes in a message are escaped: the message stays one line (issue 17).
 cli_expect(info.control_bytes_escaped 2 "control-char.csv:4: .*\\\\xc2\\\\x85x" info ${CMAKE_CURRENT_SOURCE_DIR}/data/control-char.csv)

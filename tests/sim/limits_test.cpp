@@ -77,8 +77,7 @@ TEST(Limits, ExpectedImpactsFromEq8) {
   EXPECT_NEAR(*e.impact_rate_Hz, f_b, 1e-9 * f_b);  // rounding only
   EXPECT_EQ(*e.expected_impacts, std::floor(f_b * 0.01) + 1);
   EXPECT_EQ(e.impact_log_bytes, *e.expected_impacts * ImpactRecordBytes(1));
-  EXPECT_EQ(e.total_bytes(),
-            kBaselineBytes + e.series_bytes + e.copies_bytes + e.impact_log_bytes);
+  EXPECT_EQ(e.total_bytes(), kBaselineBytes + e.series_bytes + e.copies_bytes + e.impact_log_bytes);
   EXPECT_EQ(ErrorOf(s, {}), "");
 }
 

@@ -247,8 +247,9 @@ class Guards {
     const double wall = std::chrono::duration<double>(Clock::now() - wall0_).count();
     if (wall < options_.max_wall_s) return std::nullopt;
     std::ostringstream m;
-    m << "the wall-time budget of " << FormatNumber(options_.max_wall_s) << " s was spent at t = "
-      << FormatNumber(t, 3) << " s of duration_s = " << FormatNumber(scene_.duration_s)
+    m << "the wall-time budget of " << FormatNumber(options_.max_wall_s)
+      << " s was spent at t = " << FormatNumber(t, 3)
+      << " s of duration_s = " << FormatNumber(scene_.duration_s)
       << " s; at this pace the run needs about "
       << FormatNumber(wall * scene_.duration_s / std::max(t, 1e-300), 3)
       << " s: shorten duration_s or raise the wall-time limit (simulate --max-wall-s)";
