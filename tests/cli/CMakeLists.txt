@@ -95,6 +95,12 @@ cli_expect(simulate.human 0 "impact period \\(2nd half\\): 8.39121743.e-05 s" si
            ${SCENES}/ball-ideal-corrected.json)
 cli_expect(simulate.persistent 0 "regime: zeno" simulate ${SCENES}/ball-sawtooth-corrected.json
            --set load_N=1e3 --set duration_s=1e-4)
+# Issue 34: every scene x 20 extreme settings, short, each within 60 s and 2 GiB, exit 0 with a
+# regime or exit 2 with a one-line message (tests/cli/extremes_matrix.py).
+add_test(NAME cli.simulate.extremes_matrix
+         COMMAND ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/extremes_matrix.py
+                 $<TARGET_FILE:roughvib> ${SCENES} --jobs 2)
+set_tests_properties(cli.simulate.extremes_matrix PROPERTIES LABELS "extremes;simulate" TIMEOUT 600)
 add_test(NAME cli.convergence.ball_ideal COMMAND ${CLITEST} convergence ${SCENES}/ball-ideal-corrected.json)
 cli_expect(convergence.human 0 "exact flight, exact events" convergence ${SCENES}/ball-sawtooth.json
            --repeats 1 --phases 2)
@@ -284,7 +290,7 @@ cli_expect(import.load_in_file_negative 2 "negative-load.csv:2: load_N = -0.5: m
            ${CMAKE_CURRENT_SOURCE_DIR}/data/negative-load.csv -o ${CMAKE_CURRENT_BINARY_DIR}/never.h5)
 cli_expect(import.unknown_unit_warned 0 "unit .furlongs. is not one roughvib knows. its samples are kept as written"
            import ${CMAKE_CURRENT_SOURCE_DIR}/data/furlongs.csv -o ${CMAKE_CURRENT_BINARY_DIR}/furlongs.h5)
-cli_expect(simulate.unbounded_duration_refused 2 "is 2e.15 samples per channel, 2.98e.07 GiB for 2 channel.s., beyond the 8 GiB a run may hold"
+cli_expect(simulate.unbounded_duration_refused 2 "is 2e.15 samples per channel, 2.98e.07 GiB for 2 channel.s. .1.49e.08 GiB with the copies made after the run., beyond the 2 GiB memory budget"
            simulate ${SCENES}/ball-ideal.json --set duration_s=1e9 --json)
 # A damaged value's bytes in a message are escaped: the message stays one line (issue 17).
 cli_expect(info.control_bytes_escaped 2 "control-char.csv:4: .*\\\\xc2\\\\x85x" info ${CMAKE_CURRENT_SOURCE_DIR}/data/control-char.csv)
