@@ -200,6 +200,26 @@ std::optional<double> PointContacts::FirstContact(const ContactPoint& c, const S
   int guard = 0;
   while (tau < tau_to) {
     if (++guard > 1'000'000) return tau;  // unreachable in practice; never a hang
+    // Far above every tooth: advance against the teeth's envelope, the plane S = H/2, skipping
+    // teeth wholesale. Tooth by tooth, a ball launched 2.9 m high at v_s = 1e4 m/s over 14 um
+    // teeth would cross ~1e7 pieces in one flight and hit the guard above, which then reported
+    // a false contact metres above the surface (issue 34). Same conservative step as below,
+    // with the envelope's gap and its rate PZd (the envelope does not move); one tooth height
+    // of margin before the per-tooth search takes over again.
+    if (sawtooth_) {
+      const double env_gap = PZ(c, s) - 0.5 * saw_->height_m();
+      if (env_gap > saw_->height_m()) {
+        const double gd = PZd(c, s);
+        const double gp = env_gap - saw_->height_m();
+        const double step = K > 0 ? (gd + std::sqrt(gd * gd + 2 * K * gp)) / K
+                                  : (gd < 0 ? gp / -gd : kInf);
+        if (tau + step >= tau_to) return std::nullopt;
+        tau += std::max(step, 4e-16 * std::max(tau, 1e-300));
+        s = flight_(s0, tau);
+        tooth = saw_->Tooth(U(c, s, t0 + tau));
+        continue;
+      }
+    }
     // End of the smooth piece: the contact point leaves tooth `tooth`.
     double tau_piece = tau_to;
     if (sawtooth_) {
