@@ -211,8 +211,8 @@ std::optional<double> PointContacts::FirstContact(const ContactPoint& c, const S
       if (env_gap > saw_->height_m()) {
         const double gd = PZd(c, s);
         const double gp = env_gap - saw_->height_m();
-        const double step = K > 0 ? (gd + std::sqrt(gd * gd + 2 * K * gp)) / K
-                                  : (gd < 0 ? gp / -gd : kInf);
+        const double step =
+            K > 0 ? (gd + std::sqrt(gd * gd + 2 * K * gp)) / K : (gd < 0 ? gp / -gd : kInf);
         if (tau + step >= tau_to) return std::nullopt;
         tau += std::max(step, 4e-16 * std::max(tau, 1e-300));
         s = flight_(s0, tau);
