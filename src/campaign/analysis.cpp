@@ -267,6 +267,7 @@ CampaignResult AnalyzeCampaign(const Campaign& campaign, const AnalyzeOptions& o
   CampaignResult R;
   R.started = Clock::now();
   R.campaign = campaign;
+  R.warnings = campaign.warnings;  // the manifest's (a name cut, ...) first
   R.command = options.command;
   R.out_dir = OutputFolder(campaign, options);
   const ResultCache cache((fs::path(R.out_dir) / "cache").string(), options.use_cache);

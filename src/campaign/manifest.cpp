@@ -11,6 +11,7 @@
 #include "common/binding.h"
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/text.h"
 #include "io/atomic_file.h"
 #include "io/metadata.h"
 #include "signal/window.h"
@@ -366,6 +367,16 @@ Campaign CampaignFromJson(const nlohmann::json& j, const std::string& manifest) 
   if (!j.contains("name"))
     c.name = fs::path(fs::absolute(c.dir)).lexically_normal().filename().string();
   if (c.name.empty()) c.name = "campaign";
+  // The name goes into every output, several times (summary.json, results.h5, the fits' names):
+  // bounded, so that the outputs stay the size of the data, not of repeats of a huge name.
+  if (c.name.size() > kMaxStoredNameBytes) {
+    const std::size_t bytes = c.name.size();
+    c.name = std::string(CutUtf8(c.name, kMaxStoredNameBytes - 3)) + "\u2026";
+    c.warnings.push_back(manifest + ": name: " + std::to_string(bytes) +
+                         " bytes long, cut to its first " + std::to_string(c.name.size() - 3) +
+                         " and an ellipsis (the outputs keep at most " +
+                         std::to_string(kMaxStoredNameBytes) + " bytes of a name); shorten it");
+  }
   ResolveRecordings(c);
   if (!(c.analysis.band_lo_Hz < c.analysis.band_hi_Hz))
     throw ConfigError(manifest, "analysis.band_hi_Hz",

@@ -102,6 +102,9 @@ struct Campaign {
   CampaignSimulation simulate;
   nlohmann::json truth;  // synthetic campaigns: the generator's true parameters
   nlohmann::json json;   // the manifest as read
+  // Said while reading the manifest (CampaignFromJson), e.g. a name cut to kMaxStoredNameBytes;
+  // AnalyzeCampaign puts them first among the campaign's warnings.
+  std::vector<std::string> warnings;
 };
 
 // How recording `cr` of `c` is read: the campaign's import settings, the recording's over them,

@@ -75,6 +75,11 @@ CampaignOutputs BuildOutputs(const CampaignResult& r, nlohmann::json provenance)
                          .series = r.series};
 }
 
+// Names and messages are kept exactly as the inputs gave them, control characters and bidi
+// overrides included: JSON escapes the controls (\u001b), summary.json is machine output, and a
+// program matching records by file or channel name needs the user's exact text. The terminal,
+// report.html and the CSVs show the escaped, cut forms (common/text.h); the campaign name is
+// bounded when the manifest is read (kMaxStoredNameBytes, with a warning).
 nlohmann::json SummaryJson(const CampaignOutputs& o) {
   return SummaryFields().Write(o, output::kSummary);
 }

@@ -12,6 +12,7 @@
 #include "cli/progress.h"
 #include "cli/read_flags.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "report/campaign_outputs.h"
 
 namespace roughvib::cli {
@@ -53,8 +54,10 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
     return;
   }
   std::ostream& os = *io.out;
-  os << "campaign " << c.name << ": " << c.recordings.size() << " recording(s) from " << c.manifest
-     << "\n";
+  // Names and messages from the user's files through common/text.h (controls and bidi overrides
+  // escaped, names cut); the table does the same for its cells.
+  os << "campaign " << PrintableName(c.name) << ": " << c.recordings.size() << " recording(s) from "
+     << PrintableText(c.manifest) << "\n";
   Table t({"file", "format", "samples", "rate [Hz]", "mode", "load [N]", "speed [m/s]",
            "main peak [Hz]", "from file", "cache"},
           {Table::Align::kLeft, Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight,
@@ -71,8 +74,8 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
               filled.empty() ? "-" : filled, x.from_cache ? "reused" : "analysed"});
   }
   t.Print(os);
-  os << "cache: " << r.reused << " record(s) reused from " << r.out_dir << "/cache, " << r.analysed
-     << " analysed\n";
+  os << "cache: " << r.reused << " record(s) reused from " << PrintableText(r.out_dir) << "/cache, "
+     << r.analysed << " analysed\n";
   // Recordings without a clear peak are among the warnings below ("no clear roughness-induced
   // peak: FILE: why"), grouped with the others: said once.
   // The fit's brief report, then the answer: the leading fit (campaign::ChooseLeadingFit's rule,
@@ -97,20 +100,21 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
                                               : "")
            << "\n";
   };
-  if (r.fit) os << "\n" << r.fit->BriefReport() << "\n";
+  if (r.fit) os << "\n" << PrintableText(r.fit->BriefReport(), {.keep_newlines = true}) << "\n";
   const campaign::LeadingFit L = campaign::ChooseLeadingFit(r);
   if (L.fit) {
     os << "\nleading fit: " << campaign::FitTitle(L.which)
-       << (L.passes ? "" : " (NO fit passes its test)") << ", because " << L.why << "\n";
+       << (L.passes ? "" : " (NO fit passes its test)") << ", because " << PrintableMessage(L.why)
+       << "\n";
     values(*L.fit);
-    os << "  identifiability: " << L.fit->identifiability << "\n";
+    os << "  identifiability: " << PrintableMessage(L.fit->identifiability) << "\n";
     if (L.other) {
-      os << "other fit: " << campaign::FitTitle(L.other_which) << ", not chosen: " << L.why_not
-         << "\n";
+      os << "other fit: " << campaign::FitTitle(L.other_which)
+         << ", not chosen: " << PrintableMessage(L.why_not) << "\n";
       values(*L.other);
     }
   } else if (!r.fit) {
-    os << "no fit: " << r.fit_status.message << "\n";
+    os << "no fit: " << PrintableMessage(r.fit_status.message) << "\n";
   }
   {
     const bool rough = r.campaign.simulate.rough.has_value();
@@ -140,11 +144,12 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
     pt.Print(os);
   }
   // The records' warnings and the campaign's, one repeating per record once (as report.html).
-  for (const auto& w : campaign::CampaignWarningLines(r)) os << "warning: " << w << "\n";
+  for (const auto& w : campaign::CampaignWarningLines(r))
+    os << "warning: " << PrintableMessage(w) << "\n";
   os << "\ntime per stage:\n";
   for (const auto& s : out.timings)
     os << "  " << s.stage << ": " << FormatNumber(s.seconds, 3) << " s\n";
-  os << "wrote " << r.out_dir
+  os << "wrote " << PrintableText(r.out_dir)
      << "/{report.html, summary.json, series.csv, peaks.csv, results.h5}\n";
 }
 

@@ -7,46 +7,16 @@
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "common/provenance.h"
+#include "common/text.h"
 
 namespace roughvib::cli {
 
 namespace {
 
-// A message as one line of valid UTF-8: a damaged file's bytes quoted in it (a TDMS tag, a UFF
-// value holding a carriage return) must not break the line or the terminal.
-std::string OneLine(std::string_view m) {
-  std::string out;
-  out.reserve(m.size());
-  for (std::size_t i = 0; i < m.size(); ++i) {
-    const auto c = static_cast<unsigned char>(m[i]);
-    // Length of a valid UTF-8 sequence starting here (0: not valid).
-    int len = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
-    for (int k = 1; k < len; ++k)
-      if (i + k >= m.size() || (static_cast<unsigned char>(m[i + k]) >> 6) != 2) len = 0;
-    // C1 controls (U+0080-U+009F, NEL among them) and the Unicode line and paragraph
-    // separators (U+2028, U+2029) break lines too: escaped like C0 controls.
-    if (len == 2 && c == 0xc2 && static_cast<unsigned char>(m[i + 1]) < 0xa0) len = 0;
-    if (len == 3 && c == 0xe2 && static_cast<unsigned char>(m[i + 1]) == 0x80 &&
-        (static_cast<unsigned char>(m[i + 2]) == 0xa8 ||
-         static_cast<unsigned char>(m[i + 2]) == 0xa9))
-      len = 0;
-    if (len > 1) {
-      out.append(m.substr(i, static_cast<std::size_t>(len)));
-      i += static_cast<std::size_t>(len) - 1;
-    } else if (len == 1 && (c >= 0x20 && c != 0x7f)) {
-      out.push_back(static_cast<char>(c));
-    } else if (c == '\n' && i + 1 == m.size()) {
-      // a trailing newline is dropped
-    } else {
-      static const char* hex = "0123456789abcdef";
-      out += c == '\n'   ? std::string("\\n")
-             : c == '\r' ? std::string("\\r")
-             : c == '\t' ? std::string("\\t")
-                         : std::string("\\x") + hex[c >> 4] + hex[c & 15];
-    }
-  }
-  return out;
-}
+// A message as one line of valid UTF-8 (common/text.h, PrintableText): a damaged file's bytes
+// quoted in it (a TDMS tag, a UFF value holding a carriage return, a name with ESC or U+202E)
+// must not break the line or act on the terminal.
+std::string OneLine(std::string_view m) { return PrintableText(m); }
 
 }  // namespace
 

@@ -14,6 +14,7 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/json_optional.h"
+#include "common/text.h"
 #include "model/model.h"
 #include "study/convergence.h"
 #include "study/rough_convergence.h"
@@ -42,14 +43,16 @@ std::string Csv(const study::ConvergenceResult& r) {
     return v ? FormatNumber(*v, 17) : std::string("");
   };
   for (const auto& row : r.rows) {
-    os << '"' << row.setting << "\"," << FormatNumber(row.step_s, 17) << ","
+    // Text cells by common/text.h CsvTextCell (quoted when needed, formulas guarded).
+    os << CsvTextCell(row.setting, 0) << "," << FormatNumber(row.step_s, 17) << ","
        << FormatNumber(row.tolerance_m, 17) << "," << row.runs << "," << row.impacts << ","
        << o(row.period_s) << "," << o(row.period_rel_error) << ","
        << FormatNumber(row.period_rel_sem, 6) << "," << o(row.xdot_E_m_s) << ","
        << o(row.xdot_rel_error) << "," << FormatNumber(row.xdot_rel_sem, 6) << ","
        << FormatNumber(row.wall_s, 6) << "," << FormatNumber(row.max_penetration_m, 6) << ","
-       << row.regime << "," << o(row.early_time_error_s) << "," << o(row.xdot_peak_Hz) << ","
-       << FormatNumber(row.xdot_peak_sem_Hz, 6) << ",\"" << row.note << "\"\n";
+       << CsvTextCell(row.regime, 0) << "," << o(row.early_time_error_s) << ","
+       << o(row.xdot_peak_Hz) << "," << FormatNumber(row.xdot_peak_sem_Hz, 6) << ","
+       << CsvTextCell(row.note, 0) << "\n";
   }
   return os.str();
 }
@@ -78,7 +81,7 @@ void PrintRoughConvergence(const study::RoughConvergenceResult& r, const Converg
                   {"phidot_peak_Hz_rel_error", x.phidot_peak_Hz_rel_error},
                   {"phidot_peak_rad_s", x.phidot_peak_rad_s},
                   {"phidot_peak_rad_s_rel_error", x.phidot_peak_rad_s_rel_error}});
-    c << '"' << x.setting << "\"," << FormatNumber(x.step_s, 6) << ","
+    c << CsvTextCell(x.setting, 0) << "," << FormatNumber(x.step_s, 6) << ","
       << FormatNumber(x.tolerance_m, 6) << "," << FormatNumber(x.wall_s, 6) << "," << x.impacts
       << "," << FormatNumber(x.xdot_peak_Hz, 8) << "," << FormatNumber(x.xdot_peak_Hz_rel_error, 4)
       << "," << FormatNumber(x.xdot_peak_m_s, 8) << ","
@@ -104,7 +107,7 @@ void PrintRoughConvergence(const study::RoughConvergenceResult& r, const Converg
     return;
   }
   *io.out << "Error of the Fig. 11 peaks (initial shapes, " << r.realisations
-          << " realisations) against run time for " << o.scene << "\n"
+          << " realisations) against run time for " << PrintableText(o.scene) << "\n"
           << "statistical error of the reference (sem/peak): |Xdot| f "
           << FormatNumber(r.xdot_peak_Hz_rel_sem, 2) << ", height "
           << FormatNumber(r.xdot_peak_m_s_rel_sem, 2) << "; |Phidot| f "
@@ -167,7 +170,8 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
             << "\n";
     return;
   }
-  *io.out << "Error against run time for " << o.scene << "\nreference: " << r.reference
+  *io.out << "Error against run time for " << PrintableText(o.scene)
+          << "\nreference: " << PrintableMessage(r.reference)
           << "\nearly t err: largest error of the first " << co.early_impacts
           << " impact times against the exact run at the same phase (before chaotic runs part)\n"
           << "|Xdot| peak: the smoothed spectrum's maximum per run, mean +- sem over the runs\n\n";
@@ -197,7 +201,7 @@ void RunConvergenceCli(const ConvergenceCliOptions& o, const Streams& io) {
   }
   t.Print(*io.out);
   for (std::size_t i = 0; i < notes.size(); ++i)
-    *io.out << "[" << i + 1 << "] " << notes[i] << "\n";
+    *io.out << "[" << i + 1 << "] " << PrintableMessage(notes[i]) << "\n";
 }
 
 }  // namespace

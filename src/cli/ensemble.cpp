@@ -12,6 +12,7 @@
 #include "cli/output.h"
 #include "cli/progress.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "sim/scene.h"
 #include "study/rough_ensemble.h"
 
@@ -58,7 +59,8 @@ void RunEnsemble(const EnsembleOptions& o, const Streams& io) {
     *io.out << decorate(study::ToJson(r, false)).dump(2) << "\n";
     return;
   }
-  *io.out << "Rough-surface ensemble of " << o.scene << " (seed " << scene.seed << ")\n"
+  *io.out << "Rough-surface ensemble of " << PrintableText(o.scene) << " (seed " << scene.seed
+          << ")\n"
           << "  " << r.realisations.size() << " realisations x (1 initial + " << r.wear_cycles
           << " wear cycles) x " << FormatNumber(scene.duration_s) << " s = " << r.runs << " runs, "
           << r.impacts << " impacts, " << FormatNumber(r.wall_s, 3) << " s wall on " << r.threads

@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "io/io.h"
 
 namespace roughvib::cli {
@@ -44,7 +45,8 @@ void RunExport(const ExportOptions& o, const Streams& io) {
                   " samples) does not share the time base of \"" + first.name +
                   "\"; export them one at a time with --channel");
   std::string out = "time_s";
-  for (const io::Channel* c : chans) out += "," + Heading(*c);
+  // A channel named "=cmd" must not be a formula in a spreadsheet (common/text.h CsvTextCell).
+  for (const io::Channel* c : chans) out += "," + CsvTextCell(Heading(*c));
   out += "\n";
   char buf[40];
   for (std::size_t k = 0; k < first.samples.size(); ++k) {
@@ -57,8 +59,8 @@ void RunExport(const ExportOptions& o, const Streams& io) {
     out += '\n';
   }
   io::WriteFileAtomic(o.output, out);
-  *io.out << o.file << ": " << chans.size() << " channel(s) x " << first.samples.size()
-          << " samples -> " << o.output << "\n";
+  *io.out << PrintableText(o.file) << ": " << chans.size() << " channel(s) x "
+          << first.samples.size() << " samples -> " << PrintableText(o.output) << "\n";
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/provenance.h"
+#include "common/text.h"
 #include "fit/fit.h"
 #include "model/model.h"
 
@@ -144,10 +145,10 @@ void RunFit(const FitCliOptions& o, const Streams& io) {
     j["provenance"]["inputs"] = opts.series;
     text << j.dump(2) << "\n";
   } else {
-    text << r.FullReport();
+    text << r.FullReport();  // series and file names in it: escaped for the terminal below
   }
   if (o.output.empty())
-    *io.out << text.str();
+    *io.out << (o.json ? text.str() : PrintableText(text.str(), {.keep_newlines = true}) + "\n");
   else
     WriteFileAtomic(o.output, text.str());
   if (!r.ok()) throw Error("fit failed: " + r.message);

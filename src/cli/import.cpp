@@ -10,6 +10,7 @@
 #include "cli/output.h"
 #include "cli/read_flags.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "io/import.h"
 #include "io/metadata.h"
 
@@ -54,9 +55,9 @@ void RunImport(const ImportCliOptions& o, const Streams& io, const std::string& 
             << "\n";
     return;
   }
-  for (const auto& w : sum.warnings) *io.err << "warning: " << w << "\n";
-  *io.out << o.file << " (" << sum.format << "): " << sum.channels << " channel(s) x "
-          << sum.samples << " samples -> " << o.output << "\n";
+  for (const auto& w : sum.warnings) *io.err << "warning: " << PrintableMessage(w) << "\n";
+  *io.out << PrintableText(o.file) << " (" << sum.format << "): " << sum.channels
+          << " channel(s) x " << sum.samples << " samples -> " << PrintableText(o.output) << "\n";
 }
 
 }  // namespace

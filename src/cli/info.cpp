@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "cli/read_flags.h"
+#include "common/text.h"
 #include "io/import.h"
 #include "io/io.h"
 #include "io/metadata.h"
@@ -48,7 +49,10 @@ void RunInfo(const InfoOptions& o, const Streams& io) {
             << "\n";
     return;
   }
-  *io.out << o.file << ": " << r.source_format << ", " << r.channels.size() << " channel(s)\n\n";
+  // Names, metadata and warnings come from the file: shown through common/text.h (controls and
+  // bidi overrides escaped, names cut), the table's cells too.
+  *io.out << PrintableText(o.file) << ": " << r.source_format << ", " << r.channels.size()
+          << " channel(s)\n\n";
   Table t({"channel", "samples", "rate [Hz]", "unit", "file unit", "t0 [s]", "duration [s]"},
           {Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight, Table::Align::kLeft,
            Table::Align::kLeft, Table::Align::kRight, Table::Align::kRight});
@@ -61,14 +65,14 @@ void RunInfo(const InfoOptions& o, const Streams& io) {
   *io.out << "\nmetadata:\n";
   for (const char* group : {"operating_point", "slider", "gauge"})
     for (const auto& [k, v] : m[group].items())
-      *io.out << "  " << group << "." << k << " = " << v.dump() << "\n";
-  if (m.contains("surface")) *io.out << "  surface = " << m["surface"].dump() << "\n";
-  for (const auto& [k, v] : r.attributes.items()) {
-    std::string s = v.dump();
-    if (s.size() > 100) s = s.substr(0, 97) + "...";
-    *io.out << "  " << k << " = " << s << "\n";
-  }
-  for (const auto& w : r.warnings) *io.out << "warning: " << w << "\n";
+      *io.out << "  " << group << "." << PrintableName(k) << " = " << PrintableMessage(v.dump())
+              << "\n";
+  if (m.contains("surface"))
+    *io.out << "  surface = " << PrintableName(m["surface"].dump()) << "\n";
+  for (const auto& [k, v] : r.attributes.items())
+    *io.out << "  " << PrintableName(k) << " = " << PrintableText(v.dump(), {.max_chars = 100})
+            << "\n";
+  for (const auto& w : r.warnings) *io.out << "warning: " << PrintableMessage(w) << "\n";
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "common/binding.h"
+#include "common/text.h"
 #include "sim/lcp.h"
 #include "sim/siconos_dat.h"
 
@@ -30,12 +31,12 @@ constexpr int kMaxTableRows = 20;
 
 void PrintHuman(const LcpCliOptions& o, const sim::SiconosLcp& p, const sim::LcpResult& r,
                 std::ostream& os) {
-  os << "LCP " << o.file << ": n = " << p.q.size() << " (" << sim::StorageName(p.storage)
-     << " storage)\n"
+  os << "LCP " << PrintableText(o.file) << ": n = " << p.q.size() << " ("
+     << sim::StorageName(p.storage) << " storage)\n"
      << "  status: " << sim::LcpStatusName(r.status) << " after " << r.pivots << " pivots, "
      << "residual " << FormatNumber(r.residual, 3) << " (tolerance " << FormatNumber(o.tolerance, 3)
      << ")\n"
-     << "  pivot rule: " << o.pivot_rule << "; " << r.message << "\n\n";
+     << "  pivot rule: " << o.pivot_rule << "; " << PrintableMessage(r.message) << "\n\n";
   Table t({"i", "z", "w = Mz + q", "q"},
           {Table::Align::kRight, Table::Align::kRight, Table::Align::kRight, Table::Align::kRight});
   const Eigen::Index n = p.q.size();

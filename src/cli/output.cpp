@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 
+#include "common/text.h"
+
 namespace roughvib::cli {
 
 std::optional<double> ParseFinite(const std::string& text) {
@@ -41,6 +43,9 @@ Table::Table(std::vector<std::string> headers, std::vector<Align> align)
 
 void Table::AddRow(std::vector<std::string> cells) {
   cells.resize(headers_.size());
+  // Cells show names from the user's files: controls and bidi overrides escaped, cut to
+  // kNameDisplayChars (common/text.h), so that no cell acts on the terminal or floods it.
+  for (auto& c : cells) c = PrintableName(c);
   rows_.push_back(std::move(cells));
 }
 

@@ -28,6 +28,7 @@
 #include "cli/read_flags.h"
 #include "common/errors.h"
 #include "common/json_optional.h"
+#include "common/text.h"
 #include "io/import.h"
 #include "io/io.h"
 #include "signal/record_peaks.h"
@@ -223,7 +224,8 @@ void RunPeaks(const PeaksOptions& o, const Streams& io) {
   if (o.json) {
     *io.out << out.dump(2) << "\n";
   } else {
-    for (const auto& l : lines) *io.out << l << (l.empty() || l.back() != '\n' ? "\n" : "");
+    // The lines name files and channels: escaped on the terminal (common/text.h).
+    for (const auto& l : lines) *io.out << PrintableText(l, {.keep_newlines = true}) << "\n";
   }
 }
 

@@ -8,6 +8,7 @@
 #include "cli/output.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "model/model.h"
 
 namespace roughvib::cli {
@@ -73,7 +74,7 @@ model::SliderParameters Resolve(const PredictOptions& o, std::string* source) {
 
 void PrintHuman(const model::ClosedFormResult& r, const std::string& source, std::ostream& os) {
   const auto& p = r.inputs;
-  os << "Closed-form prediction (" << source << ")\n"
+  os << "Closed-form prediction (" << PrintableText(source) << ")\n"
      << "  m = " << FormatNumber(p.mass_kg) << " kg, F = " << FormatNumber(p.load_N)
      << " N, v_s = " << FormatNumber(p.speed_m_s) << " m/s, xi = " << FormatNumber(p.xi_deg())
      << " deg, eps = " << FormatNumber(p.eps) << ", k_l = " << FormatNumber(p.kl)
@@ -105,7 +106,7 @@ void PrintHuman(const model::ClosedFormResult& r, const std::string& source, std
   row("rocking frequency, exact angle", "f_c", "(17-21)", r.f_c_exact_Hz, "Hz");
   row("initial height on the orbit", "x(0)", "4.3", r.x0_m, "m");
   t.Print(os);
-  for (const auto& w : r.warnings) os << "warning: " << w << "\n";
+  for (const auto& w : r.warnings) os << "warning: " << PrintableMessage(w) << "\n";
 }
 
 void RunPredict(const PredictOptions& o, const Streams& io) {

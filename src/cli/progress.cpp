@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "common/format.h"
+#include "common/text.h"
 
 namespace roughvib::cli {
 
@@ -22,7 +23,8 @@ void TerminalProgress::Update(std::string_view task, double done, double total,
   const double frac = total > 0 ? std::clamp(done / total, 0.0, 1.0) : 0.0;
   std::string line =
       "\r" + std::string(task) + ": " + FormatNumber(std::floor(100 * frac), 3) + "%";
-  if (!detail.empty()) line += "  " + std::string(detail);
+  // The detail names a file or channel: escaped and cut (common/text.h), the line stays one.
+  if (!detail.empty()) line += "  " + PrintableName(detail);
   if (frac > 0 && frac < 1 && elapsed > 1)
     line += ", ETA " + FormatNumber(elapsed / frac * (1 - frac), 2) + " s";
   err_ << line << "   " << std::flush;
@@ -33,7 +35,7 @@ void TerminalProgress::Note(std::string_view task, std::string_view line) {
   std::lock_guard<std::mutex> lock(mu_);
   if (line_open_) err_ << "\n";
   line_open_ = false;
-  err_ << task << ": " << line << "\n" << std::flush;
+  err_ << task << ": " << PrintableMessage(line) << "\n" << std::flush;
 }
 
 void TerminalProgress::Done(std::string_view task) {

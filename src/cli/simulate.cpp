@@ -16,6 +16,7 @@
 #include "cli/progress.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "model/model.h"
 #include "report/run_file.h"
 #include "sim/engine.h"
@@ -115,8 +116,9 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
     return;
   }
   const auto& s = r.summary;
-  *io.out << "Simulation of " << o.scene << "\n"
-          << "  regime: " << sim::RegimeName(s.regime) << " (" << s.message << ")\n"
+  *io.out << "Simulation of " << PrintableText(o.scene) << "\n"
+          << "  regime: " << sim::RegimeName(s.regime) << " (" << PrintableMessage(s.message)
+          << ")\n"
           << "  impacts: " << s.impacts << " in " << FormatNumber(s.simulated_s) << " s simulated, "
           << FormatNumber(s.wall_s, 3) << " s wall\n"
           << "  impact period (2nd half): " << FormatNumber(s.impact_period_s, 10) << " s"
@@ -139,7 +141,7 @@ void RunSimulate(const SimulateOptions& o, const Streams& io) {
     for (const auto& f : j[key]) *io.out << " " << FormatNumber(f.get<double>(), 5);
     *io.out << "\n";
   }
-  for (const auto& w : s.warnings) *io.out << "warning: " << w << "\n";
+  for (const auto& w : s.warnings) *io.out << "warning: " << PrintableMessage(w) << "\n";
   if (failed) throw RunFailed(o.scene + ": " + s.message);
 }
 

@@ -16,6 +16,7 @@
 #include "cli/progress.h"
 #include "cli/read_flags.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "io/hdf5_tree.h"
 #include "io/import.h"
 #include "io/io.h"
@@ -232,8 +233,9 @@ void RunSpectrum(const SpectrumOptions& o, const Streams& io) {
     WriteSpectrumHdf5(o.output, prov, unit, amp ? &*amp : nullptr, welch ? &*welch : nullptr,
                       o.detrend, streaming);
   }
-  *io.out << o.file << ": channel \"" << ch.name << "\": " << what << ", " << bins << " bins"
-          << (stream ? " (streamed from HDF5)" : "") << " -> " << o.output << "\n";
+  *io.out << PrintableText(o.file) << ": channel \"" << PrintableName(ch.name) << "\": " << what
+          << ", " << bins << " bins" << (stream ? " (streamed from HDF5)" : "") << " -> "
+          << PrintableText(o.output) << "\n";
 }
 
 }  // namespace

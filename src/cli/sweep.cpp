@@ -23,6 +23,7 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/parallel.h"
+#include "common/text.h"
 #include "report/sweep_file.h"
 #include "study/run_summary.h"
 #include "study/sweep.h"
@@ -181,9 +182,10 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
     *io.out << j.dump(2) << "\n";
     return;
   }
-  *io.out << "Sweep " << o.sweep << ": " << n << " grid points of " << spec.scene_file << " on "
-          << mpi.size() << (mpi.size() == 1 ? " process" : " MPI ranks") << " x " << *ro.threads
-          << " threads, " << FormatNumber(wall, 3) << " s wall -> " << o.output << "\n";
+  *io.out << "Sweep " << PrintableText(o.sweep) << ": " << n << " grid points of "
+          << PrintableText(spec.scene_file) << " on " << mpi.size()
+          << (mpi.size() == 1 ? " process" : " MPI ranks") << " x " << *ro.threads << " threads, "
+          << FormatNumber(wall, 3) << " s wall -> " << PrintableText(o.output) << "\n";
   std::vector<std::string> heads;
   for (const auto& a : spec.axes) heads.push_back(a.key);
   for (const char* h : {"regime", "impacts", "peak xdot Hz", "peak phidot Hz", "wall s"})

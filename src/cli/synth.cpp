@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "common/format.h"
+#include "common/text.h"
 
 namespace roughvib::cli {
 
@@ -96,8 +97,8 @@ void SetupSynth(CLI::App& app, const Streams& io) {
         for (const auto& v : opt->results()) o->command += " " + v;
     }
     const auto s = campaign::SynthesizeCampaign(*o);
-    for (const auto& l : s.lines) *io.out << l << "\n";
-    *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in "
+    for (const auto& l : s.lines) *io.out << PrintableText(l) << "\n";
+    *io.out << "wrote " << s.files.size() << " files to " << PrintableText(o->out_dir) << " in "
             << FormatNumber(s.wall_s) << " s\n";
   });
 }

@@ -5,6 +5,7 @@
 
 #include "cli/commands.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "io/hdf5_record.h"
 
 namespace roughvib::cli {
@@ -26,8 +27,8 @@ void SetupValidate(CLI::App& app, const Streams& io) {
                      .dump(2)
               << "\n";
     } else if (problems.empty()) {
-      *io.out << *file << ": valid " << io::kRecordSchema << " " << io::kRecordSchemaVersion
-              << "\n";
+      *io.out << PrintableText(*file) << ": valid " << io::kRecordSchema << " "
+              << io::kRecordSchemaVersion << "\n";
     }
     if (!problems.empty()) {
       std::string all;

@@ -20,6 +20,7 @@ add_library(roughvib_common
   provenance.cpp
   root_finding.cpp
   statistics.cpp
+  text.cpp
 )
 target_include_directories(roughvib_common PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(roughvib_common roughvib_version)

@@ -12,6 +12,7 @@
 #include "common/binding.h"
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/text.h"
 
 namespace roughvib::fit {
 
@@ -57,7 +58,7 @@ std::string Trim(const std::string& s) {
 }
 
 // Cells split at commas; a cell in double quotes may hold commas and "" for a quote (as
-// `roughvib analyze` writes series names, report/campaign_outputs.cpp CsvField).
+// `roughvib analyze` writes series names, common/text.h CsvTextCell).
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> out;
   std::string cell;
@@ -275,14 +276,15 @@ std::vector<Series> SeriesListFromCsv(const std::string& text, const std::string
       p.load_sigma_N = get("load_sigma_N");
     if (col.count("speed_sigma_m_s") && !cells[col["speed_sigma_m_s"]].empty())
       p.speed_sigma_m_s = get("speed_sigma_m_s");
-    if (col.count("record")) p.record = cells[col["record"]];
-    if (col.count("file")) p.record = cells[col["file"]];
+    // Text cells as CsvTextCell wrote them: a formula guard's leading quote taken off.
+    if (col.count("record")) p.record = CsvTextValue(cells[col["record"]]);
+    if (col.count("file")) p.record = CsvTextValue(cells[col["file"]]);
     // model_Hz, residual_Hz, normalized_residual: a previous fit's output, not data; not read.
     if (!col.count("series")) {
       s.points.push_back(p);
       continue;
     }
-    const std::string& name = cells[col["series"]];
+    const std::string name = CsvTextValue(cells[col["series"]]);
     if (name.empty()) throw Error(where + ": column series is empty (each row names its series)");
     auto it =
         std::find_if(list.begin(), list.end(), [&](const Series& x) { return x.name == name; });
@@ -312,9 +314,11 @@ Series SeriesFromCsv(const std::string& text, const std::string& source) {
 std::string SeriesToCsv(const Series& s) {
   std::ostringstream o;
   const auto num = [](double v) { return FormatNumber(v, 10); };
-  if (!s.comment.empty()) o << "# comment: " << s.comment << "\n";
-  o << "# name: " << s.name << "\n";
-  if (!s.surface.empty()) o << "# surface: " << s.surface << "\n";
+  // Header lines and text cells through common/text.h: one line each (a newline in a name must
+  // not start a row), names cut to kNameDisplayChars, record cells guarded against formulas.
+  if (!s.comment.empty()) o << "# comment: " << PrintableText(s.comment) << "\n";
+  o << "# name: " << PrintableName(s.name) << "\n";
+  if (!s.surface.empty()) o << "# surface: " << PrintableName(s.surface) << "\n";
   if (s.slider.mass_kg) o << "# mass_kg: " << num(*s.slider.mass_kg) << "\n";
   if (s.slider.width_m) o << "# width_m: " << num(*s.slider.width_m) << "\n";
   if (s.slider.kl) o << "# kl: " << num(*s.slider.kl) << "\n";
@@ -332,7 +336,7 @@ std::string SeriesToCsv(const Series& s) {
       << num(p.frequency_sigma_Hz);
     if (load_sigma) o << "," << (p.load_sigma_N ? FormatNumber(*p.load_sigma_N, 12) : "");
     if (speed_sigma) o << "," << (p.speed_sigma_m_s ? FormatNumber(*p.speed_sigma_m_s, 12) : "");
-    if (record) o << "," << p.record;
+    if (record) o << "," << CsvTextCell(p.record);
     o << "\n";
   }
   return o.str();

@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/provenance.h"
+#include "common/text.h"
 #include "io/atomic_file.h"
 #include "report/html_report.h"
 #include "report/results_h5.h"
@@ -24,13 +25,9 @@ double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char ch : s) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return o + "\"";
-}
-
+// Text cells (names, labels, units) by CsvTextCell (common/text.h): printable, cut to
+// kNameDisplayChars, a leading formula character neutralised by a single quote (OWASP), quoted.
+// Number cells are FormatNumber's and stay numbers ("-0.5").
 std::string CsvNum(const std::optional<double>& v) {
   return v ? FormatNumber(*v, 10) : std::string();
 }
@@ -42,7 +39,7 @@ std::string SeriesCsv(const CampaignOutputs& o) {
       "normalized_residual\n";
   if (o.fit)
     for (const auto& p : o.fit->residuals)
-      csv += CsvField(o.fit->series_names.at(p.series)) + "," + CsvField(p.record) + "," +
+      csv += CsvTextCell(o.fit->series_names.at(p.series)) + "," + CsvTextCell(p.record) + "," +
              FormatNumber(p.load_N, 10) + "," + FormatNumber(p.speed_m_s, 10) + "," +
              FormatNumber(p.frequency_Hz, 10) + "," + FormatNumber(p.frequency_sigma_Hz, 10) + "," +
              FormatNumber(p.model_Hz, 10) + "," + FormatNumber(p.residual_Hz, 10) + "," +
@@ -50,9 +47,10 @@ std::string SeriesCsv(const CampaignOutputs& o) {
   else
     for (const auto& s : o.series)
       for (const auto& p : s.points)
-        csv += CsvField(s.name) + "," + CsvField(p.record) + "," + FormatNumber(p.load_N, 10) +
-               "," + FormatNumber(p.speed_m_s, 10) + "," + FormatNumber(p.frequency_Hz, 10) + "," +
-               FormatNumber(p.frequency_sigma_Hz, 10) + ",,,\n";
+        csv += CsvTextCell(s.name) + "," + CsvTextCell(p.record) + "," +
+               FormatNumber(p.load_N, 10) + "," + FormatNumber(p.speed_m_s, 10) + "," +
+               FormatNumber(p.frequency_Hz, 10) + "," + FormatNumber(p.frequency_sigma_Hz, 10) +
+               ",,,\n";
   return csv;
 }
 
@@ -66,13 +64,13 @@ std::string PeaksCsv(const CampaignOutputs& o) {
   for (const campaign::PeakRow& row : o.peaks) {
     const campaign::RecordResult& r = o.records.at(row.record);
     const campaign::RecordPeak& p = row.peak;
-    csv += CsvField(r.file) + "," + FormatNumber(r.load_N, 10) + "," +
+    csv += CsvTextCell(r.file) + "," + FormatNumber(r.load_N, 10) + "," +
            FormatNumber(r.speed_m_s, 10) + "," + CsvNum(r.spindle_rpm) + "," +
            FormatNumber(p.frequency_Hz, 10) + "," + FormatNumber(p.frequency_sigma_Hz, 6) + "," +
            FormatNumber(p.amplitude, 6) + "," + FormatNumber(p.snr_dB, 4) + "," +
-           FormatNumber(p.width_Hz, 6) + "," + p.label + "," + std::to_string(p.order) + "," +
-           (row.main ? "1" : "0") + "," + CsvField(r.unit) + "," +
-           CsvField(campaign::ChannelQuantity(r.unit)) + "\n";
+           FormatNumber(p.width_Hz, 6) + "," + CsvTextCell(p.label) + "," +
+           std::to_string(p.order) + "," + (row.main ? "1" : "0") + "," + CsvTextCell(r.unit) +
+           "," + CsvTextCell(campaign::ChannelQuantity(r.unit)) + "\n";
   }
   return csv;
 }

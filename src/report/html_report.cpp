@@ -23,6 +23,7 @@ using campaign::CampaignResult;
 using campaign::OperatingPointResult;
 using campaign::RecordResult;
 using internal::Esc;
+using internal::EscName;
 using internal::Figure;
 using internal::kColors;
 using internal::kNa;
@@ -103,7 +104,7 @@ void HeadAndTitle(std::ostringstream& h, const CampaignResult& R, const nlohmann
   const Campaign& c = R.campaign;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>roughvib campaign "
        "report: "
-    << Esc(c.name)
+    << EscName(c.name)
     << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1000px;margin:1em auto;padding:0 "
        "1em;color:#111;line-height:1.4}"
        "h1{font-size:1.6em;margin-bottom:0.2em}h2{border-bottom:1px solid #999;margin-top:1.6em}"
@@ -115,8 +116,9 @@ void HeadAndTitle(std::ostringstream& h, const CampaignResult& R, const nlohmann
        "0;page-break-inside:avoid}figcaption{font-size:0.9em;color:#333}"
        ".big{font-size:1.25em}.muted{color:#555;font-size:0.9em}"
        "@media print{body{max-width:none}}\n</style></head><body>\n";
-  h << "<h1>Campaign report: " << Esc(c.name) << "</h1>\n<p class=\"muted\">" << Esc(c.manifest)
-    << " &middot; surface " << Esc(c.surface.empty() ? "(not stated)" : c.surface) << " &middot; "
+  h << "<h1>Campaign report: " << EscName(c.name) << "</h1>\n<p class=\"muted\">"
+    << EscName(c.manifest) << " &middot; surface "
+    << EscName(c.surface.empty() ? "(not stated)" : c.surface) << " &middot; "
     << c.recordings.size() << " recordings &middot; " << Esc(prov.value("tool", "roughvib")) << " "
     << Esc(prov.value("version", "")) << " (" << Esc(prov.value("git", "")) << "), "
     << Esc(prov.value("date_utc", "")) << "</p>\n";
@@ -254,7 +256,7 @@ void RoughSummary(std::ostringstream& h, const CampaignResult& R) {
     const double q = *p.predicted_rough_Hz / *p.main_peak_Hz;
     lo = n ? std::min(lo, q) : q, hi = n ? std::max(hi, q) : q, sum += q, ++n;
   }
-  h << "<p>Rough-surface ensembles (scene " << Esc(RE.scene_file) << ", " << RE.realisations
+  h << "<p>Rough-surface ensembles (scene " << EscName(RE.scene_file) << ", " << RE.realisations
     << " realisations"
     << (RE.wear_cycles > 0 ? " x (1 + " + std::to_string(RE.wear_cycles) + " wear cycles)"
                            : std::string())
@@ -533,7 +535,7 @@ void ResidualsPlot(std::ostringstream& h, const fit::FitResult& F, const std::st
         pl.Point(by_load ? p.load_N : p.speed_m_s, p.normalized, 0, kColors[si % 6]);
     svgs += pl.Svg();
     names.push_back(
-        Esc(si < F.series_names.size() ? F.series_names[si] : "series " + std::to_string(si)));
+        EscName(si < F.series_names.size() ? F.series_names[si] : "series " + std::to_string(si)));
   }
   std::string panels = names.size() > 1 ? "from the left: " : "";
   for (std::size_t i = 0; i < names.size(); ++i) panels += (i ? "; " : "") + names[i];
@@ -675,7 +677,7 @@ void RunUpSpectrogram(std::ostringstream& h, const RecordResult& r) {
   pl.Legend({{"roughness ridge (slope ~ -1)", kColors[1]},
              {"spindle order (slope ~ +1)", kColors[0]},
              {"other ridge", kColors[4]}});
-  h << "<h2>Run-up: " << Esc(r.file) << "</h2>\n"
+  h << "<h2>Run-up: " << EscName(r.file) << "</h2>\n"
     << Figure("spectrogram", pl.Svg(),
               "Spectrogram of the " + QuantityText(r) +
                   " (grey: amplitude, 50 dB range) with the tracked "
@@ -706,7 +708,7 @@ void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R) {
     << "<th>residual [Hz]</th><th>series</th></tr>\n";
   for (std::size_t i = 0; i < R.points.size(); ++i) {
     const auto& p = R.points[i];
-    h << "<tr><td>" << i << "</td><td>" << Esc(p.file) << "</td><td>"
+    h << "<tr><td>" << i << "</td><td>" << EscName(p.file) << "</td><td>"
       << FormatNumber(p.load_N, 4, kNa) << "</td><td>" << FormatNumber(p.speed_m_s, 4, kNa)
       << "</td><td>" << OrDash(p.main_peak_Hz, 6) << "</td><td>" << OrDash(p.main_peak_sigma_Hz, 3)
       << "</td><td>" << OrDash(p.predicted_closed_form_Hz, 6) << "</td><td>"
@@ -715,10 +717,10 @@ void OperatingPointsTable(std::ostringstream& h, const CampaignResult& R) {
     if (worn)
       h << WithSigma(p.predicted_rough_worn_Hz, p.predicted_rough_worn_sigma_Hz) << "</td><td>";
     h << OrDash(p.residual_Hz, 3) << "</td><td>"
-      << Esc(p.series.empty()
-                 ? (R.records[p.record].mode == signal::kModeRunUp ? "run-up (not fitted)"
-                                                                   : "not fitted")
-                 : p.series)
+      << EscName(p.series.empty()
+                     ? (R.records[p.record].mode == signal::kModeRunUp ? "run-up (not fitted)"
+                                                                       : "not fitted")
+                     : p.series)
       << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -740,9 +742,10 @@ void RecordingsTable(std::ostringstream& h, const CampaignResult& R) {
   for (const auto& r : R.records) {
     std::string filled;
     for (const auto& f : r.filled) filled += (filled.empty() ? "" : "; ") + f;
-    h << "<tr><td>" << Esc(r.file) << "</td><td>" << Esc(r.format) << "</td><td>" << Esc(r.channel)
-      << "</td><td>" << r.samples << "</td><td>" << FormatNumber(r.sample_rate_Hz, 6, kNa)
-      << "</td><td>" << FormatNumber(r.duration_s, 4, kNa) << "</td><td>"
+    h << "<tr><td>" << EscName(r.file) << "</td><td>" << Esc(r.format) << "</td><td>"
+      << EscName(r.channel) << "</td><td>" << r.samples << "</td><td>"
+      << FormatNumber(r.sample_rate_Hz, 6, kNa) << "</td><td>" << FormatNumber(r.duration_s, 4, kNa)
+      << "</td><td>"
       << (r.spindle_rpm ? FormatNumber(*r.spindle_rpm, 5, kNa)
                         : std::string(r.mode == signal::kModeRunUp ? "channel" : "&mdash;"))
       << "</td><td>" << r.mode << "</td><td>" << r.peaks.size() << "</td><td>" << Esc(filled)
@@ -831,14 +834,14 @@ std::string SpectrumSvg(const Campaign& c, const RecordResult& r) {
 void RecordPlots(std::ostringstream& h, const Campaign& c, const RecordResult& r) {
   if (r.plot.excerpt_t_s.empty() || r.plot.spectrum_Hz.empty()) return;
   const std::string cap =
-      Esc(r.file) + ": F = " + FormatNumber(r.load_N, 4, kNa) +
+      EscName(r.file) + ": F = " + FormatNumber(r.load_N, 4, kNa) +
       " N, v_s = " + FormatNumber(r.speed_m_s, 4, kNa) + " m/s" +
       (r.spindle_rpm ? ", spindle " + FormatNumber(*r.spindle_rpm, 5, kNa) + " rpm" : "") + ". " +
       (r.main_peak ? "Main peak " + FormatNumber(r.main_peak->frequency_Hz, 6, kNa) + " &plusmn; " +
                          FormatNumber(r.main_peak->frequency_sigma_Hz, 2, kNa) + " Hz."
                    : "No clear roughness-induced peak: " + Esc(r.message) + ".") +
       (r.clipped ? " The gauge clipped." : "");
-  h << "<h3>" << Esc(r.file) << "</h3>\n"
+  h << "<h3>" << EscName(r.file) << "</h3>\n"
     << Figure(Esc(QuantityWord(r)), ExcerptSvg(r),
               "First 50 ms of the " + Esc(QuantityText(r)) + ". " + cap)
     << Figure("spectrum", SpectrumSvg(c, r),

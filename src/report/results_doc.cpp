@@ -101,6 +101,20 @@ record in its quantity, scaled to a prefixed unit that fits its values (um or mm
 mm/s^2 or m/s^2, mV; stated on every axis). A gauge range (`gauge_range_m`, clipping) applies
 to displacement channels only.
 
+Text in the outputs. summary.json and results.h5 keep the names and messages exactly as the
+inputs gave them (JSON and HDF5 store any text safely; a program reading them gets the user's
+exact names), except that a campaign name over 4096 bytes is cut to its first bytes and an
+ellipsis, with a warning, so that the outputs stay the size of the data. The terminal,
+report.html and the CSVs show text for people: control characters (ESC, BEL, NUL, ...), bytes
+that are not UTF-8, line separators and bidirectional overrides (U+202A-U+202E, U+2066-U+2069,
+U+200E, U+200F, U+061C) are written as visible escapes (`\x1b`, `\x07`, `\u202e`), and a name
+over 200 characters is cut with an ellipsis `…`. In peaks.csv and series.csv (and every CSV
+roughvib writes) a text cell (a file, series or channel name, a label, a unit; never a number)
+that starts with `=`, `+`, `-`, `@`, a tab or a carriage return, possibly after single quotes,
+gets a leading single quote `'` and is quoted, as OWASP advises against formula injection: a
+spreadsheet shows `'=HYPERLINK(...)` as text instead of running it. Number cells are unchanged
+(`-0.5` stays a number); `roughvib fit` reading series.csv back takes the added quote off.
+
 ## results.h5 (schema `roughvib.campaign-results` 1.1)
 
 ### `/`

@@ -19,3 +19,11 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/quantity_units_test.py $<TARGET_FILE:roughvib>
                    ${CMAKE_CURRENT_BINARY_DIR}/quantity-units)
 endif()
+
+# Issue 34 items 7 and 9: control characters and bidi overrides in names escaped on the terminal
+# and in report.html, CSV text cells guarded against formulas, a 5 MB campaign name bounded.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME report.hostile_text
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_text_test.py $<TARGET_FILE:roughvib>
+                   ${CMAKE_CURRENT_BINARY_DIR}/hostile-text)
+endif()

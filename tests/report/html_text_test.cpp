@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/format.h"
+#include "common/text.h"
 
 namespace roughvib::report::internal {
 namespace {
@@ -39,6 +40,13 @@ TEST(HtmlNumInterval, ShowsTheWidthAndGivesTheValueTheSameDecimals) {
 TEST(HtmlEsc, EscapesMarkupAndQuotes) {
   EXPECT_EQ(Esc("<a href=\"x\">R&D</a>"), "&lt;a href=&quot;x&quot;&gt;R&amp;D&lt;/a&gt;");
   EXPECT_EQ(Esc("rec-01 F=0.3N 'v16'"), "rec-01 F=0.3N 'v16'");
+}
+
+// Issue 34: controls and bidi overrides shown as visible escapes before the HTML escaping; names
+// cut to kNameDisplayChars.
+TEST(HtmlEsc, ShowsControlsAndBidiOverridesAsEscapes) {
+  EXPECT_EQ(Esc("a\x1b[31m<b>\a\u202e"), "a\\x1b[31m&lt;b&gt;\\x07\\u202e");
+  EXPECT_EQ(EscName(std::string(300, '&')).size(), (kNameDisplayChars - 1) * 5 + 3);
 }
 
 }  // namespace

@@ -5,11 +5,16 @@
 #include <cstdio>
 
 #include "common/format.h"
+#include "common/text.h"
 
 namespace roughvib::report::internal {
 
-std::string Esc(const std::string& s) {
+namespace {
+
+// <, >, & and " as entities.
+std::string HtmlEntities(const std::string& s) {
   std::string o;
+  o.reserve(s.size());
   for (char c : s) {
     if (c == '<')
       o += "&lt;";
@@ -24,6 +29,12 @@ std::string Esc(const std::string& s) {
   }
   return o;
 }
+
+}  // namespace
+
+std::string Esc(const std::string& s) { return HtmlEntities(PrintableMessage(s)); }
+
+std::string EscName(const std::string& s) { return HtmlEntities(PrintableName(s)); }
 
 IntervalEnds NumInterval(double lo, double hi, int significant) {
   IntervalEnds e;

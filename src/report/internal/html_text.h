@@ -7,8 +7,14 @@
 
 namespace roughvib::report::internal {
 
-// `s` with <, >, & and " as entities: safe as element text and inside a double-quoted attribute.
+// Text on the page, in two steps: first common/text.h's rule for user-provided text (C0/C1
+// controls, invalid UTF-8, line separators and bidi overrides such as U+202E as visible escapes
+// "\x1b", "\u202e", so that the DOM shows where they were and nothing reorders the page), then
+// <, >, & and " as entities: safe as element text and inside a double-quoted attribute.
+// Esc: a message or label, cut to kMessageDisplayChars (PrintableMessage).
+// EscName: a file, channel, campaign or series name, cut to kNameDisplayChars (PrintableName).
 std::string Esc(const std::string& s);
+std::string EscName(const std::string& s);
 
 // Numbers on the page: FormatNumber(v, significant, kNa) (common/format.h), "n/a" for a value
 // that is not finite: the page is for people, where summary.json and the CSVs keep nan/inf.
