@@ -19,7 +19,8 @@ Each mutant is one of:
   implausible      exit 0 but a channel without a finite positive rate, or no channels
   crash            killed by a signal (SIGSEGV, SIGABRT, ...), or a sanitizer report
   hang             still running at the time limit
-  unclear          any other exit code, or an error of several lines / a library stack
+  unclear          any other exit code, or an error of several lines / a library stack, or in a
+                   library's words (LIBRARY_WORDS: libsndfile's "Internal error", json.exception)
 The run prints the counts and every crash, hang, implausible or unclear mutant with the command
 that reproduces it, and exits 1 if there is any. The short form runs in ctest
 (`io.mutation_run_short`); the long form (5,000 mutants) is in the README.
@@ -42,6 +43,11 @@ INTERESTING = [b"\x00", b"\xff", b"\x7f", b"\x80", b"\x01",
                b"\x00" * 8, b"\xff" * 8, b"\xff\xff\xff\xff\xff\xff\xef\x7f", b"\x00\x00\x00\x00\x00\x00\xf0\x7f"]
 EXTENSIONS = (".csv", ".txt", ".lvm", ".uff", ".unv", ".tdms", ".mat", ".wav", ".mf4", ".mdf", ".dat", ".h5",
               ".hdf5", ".w64", ".rf64", ".aiff", ".flac")
+
+# A one-line message still not in roughvib's words: a library's own (libsndfile's "Internal error :
+# SF_INFO struct incomplete." for a rate field >= 2^31, issue 34), nlohmann::json's or
+# std::filesystem's exception text, an internal error.
+LIBRARY_WORDS = ("Internal error", "internal error", "json.exception", "filesystem error", "SF_INFO")
 
 
 SIGNATURES = [b"OHDR", b"OCHK", b"TREE", b"HEAP", b"GCOL", b"SNOD", b"BTHD", b"BTIN", b"BTLF", b"FRHP", b"FHDB",
@@ -176,7 +182,7 @@ def classify(roughvib, path, timeout_s):
     lines = p.stderr.strip().splitlines()
     if p.returncode == 2:
         if len(lines) == 1 and lines[0].startswith("roughvib: error: ") and "HDF5-DIAG" not in p.stderr \
-                and "#000" not in p.stderr:
+                and "#000" not in p.stderr and not any(w in lines[0] for w in LIBRARY_WORDS):
             return "clean-error", lines[0][:200]
         return "unclear", p.stderr[:300]
     if p.returncode != 0:

@@ -12,6 +12,7 @@
 #include "common/errors.h"
 #include "common/format.h"
 #include "io/atomic_file.h"
+#include "io/format.h"
 #include "io/metadata.h"
 #include "signal/window.h"
 #include "sim/scene.h"
@@ -192,6 +193,9 @@ std::string InCampaign(const std::string& dir, const std::string& file) {
 // Throws ConfigError naming the manifest, the key, the name as written and where it was looked for.
 void RequireFile(const std::string& manifest, const std::string& key, const std::string& file,
                  const std::string& path) {
+  if (const auto why = io::NotARegularFile(path))  // a FIFO, a device, a NUL in the name
+    throw ConfigError(manifest, key,
+                      "\"" + io::EscapeName(file) + "\" (" + io::EscapeName(path) + ") " + *why);
   if (!fs::is_regular_file(path))
     throw ConfigError(manifest, key, "\"" + file + "\": no such file (looked for " + path + ")");
 }

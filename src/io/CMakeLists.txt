@@ -26,6 +26,7 @@ add_library(roughvib_io
   internal/time_names.cpp
   internal/hdf5_precheck.cpp
   internal/hdf5_util.cpp
+  internal/hdf5_write.cpp
   formats/registry.cpp
   formats/csv.cpp
   formats/lvm.cpp

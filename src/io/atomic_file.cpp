@@ -1,5 +1,6 @@
 #include "io/atomic_file.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -9,7 +10,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <random>
 
 #include "common/errors.h"
@@ -58,6 +58,25 @@ fs::path TemporaryBeside(const fs::path& target) {
   return dir / (TemporaryPrefix(target) + std::to_string(::getpid()) + "-" + std::to_string(rd()));
 }
 
+// Inside a catch block: removes the temporary and rethrows; a roughvib::Error whose message
+// names the temporary (a writer only knows the name it writes to) is thrown again naming the
+// file the user asked for, so "out.h5: cannot write: No space left on device", not
+// ".out.h5.tmp...".
+[[noreturn]] void RemoveAndRethrow(const fs::path& tmp, const std::string& target) {
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  try {
+    throw;
+  } catch (const Error& e) {
+    std::string m = e.what();
+    const std::string t = tmp.string();
+    if (m.find(t) == std::string::npos) throw;
+    for (std::size_t p = m.find(t); p != std::string::npos; p = m.find(t, p + target.size()))
+      m.replace(p, t.size(), target);
+    throw Error(m + "; the original file is untouched");
+  }
+}
+
 }  // namespace
 
 void RemoveLiveTemporaries() noexcept {
@@ -95,9 +114,7 @@ void WriteFileAtomicWith(const std::string& path,
   try {
     write(tmp.string());
   } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
+    RemoveAndRethrow(tmp, path);
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
@@ -107,13 +124,33 @@ void WriteFileAtomicWith(const std::string& path,
   }
 }
 
+std::string WriteFailureCause(int error) {
+  if (error == EFBIG)
+    return std::string(std::strerror(error)) + " (the file size limit, ulimit -f, was reached)";
+  return std::strerror(error);
+}
+
 namespace {
+// write(2) directly, for its errno: a stream's failure does not say whether the disk was full.
 void WriteText(const std::string& path, const std::string& tmp, const std::string& content) {
-  std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-  if (!f) throw Error(path + ": cannot create temporary file " + tmp + ": " + std::strerror(errno));
-  f << content;
-  f.flush();
-  if (!f) throw Error(path + ": write failed (disk full?); the original file is untouched");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0)
+    throw Error(path + ": cannot create temporary file " + tmp + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  int error = 0;
+  while (done < content.size() && error == 0) {
+    const ssize_t w = ::write(fd, content.data() + done, content.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0)
+      error = w < 0 ? errno : EIO;
+    else
+      done += static_cast<std::size_t>(w);
+  }
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error)
+    throw Error(path + ": cannot write: " + WriteFailureCause(error) + " (after " +
+                std::to_string(done) + " of " + std::to_string(content.size()) +
+                " bytes); the original file is untouched");
 }
 }  // namespace
 
@@ -145,9 +182,7 @@ void StagedFiles::StageWith(const std::string& path,
   try {
     write(e.tmp);
   } catch (...) {
-    std::error_code ec;
-    fs::remove(e.tmp, ec);
-    throw;
+    RemoveAndRethrow(e.tmp, path);
   }
   entries_.push_back(std::move(e));
 }

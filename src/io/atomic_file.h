@@ -38,6 +38,11 @@ class StagedFiles {
   std::vector<Entry> entries_;
 };
 
+// The cause of a failed write (errno `error`) in words: strerror's ("No space left on device"),
+// and for EFBIG what it means here ("File too large (the file size limit, ulimit -f, was
+// reached)").
+std::string WriteFailureCause(int error);
+
 // For a SIGINT / SIGTERM handler: unlinks every temporary this process has open (async-signal-
 // safe: no allocation, no locks).
 void RemoveLiveTemporaries() noexcept;

@@ -1,5 +1,7 @@
 #include "io/format.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -249,16 +251,8 @@ void CheckChannels(const Record& r, std::span<const std::uint64_t> samples,
 }
 
 void CheckRegularFile(const std::string& path) {
-  // A FIFO, device or socket would block the read (or never end): roughvib reads files.
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
-    throw Error(path + ": not a regular file (" +
-                (std::filesystem::is_fifo(st)        ? std::string("a FIFO")
-                 : std::filesystem::is_directory(st) ? std::string("a folder")
-                 : std::filesystem::is_socket(st)    ? std::string("a socket")
-                                                     : std::string("a device")) +
-                "); roughvib reads recordings from files");
+  if (const auto why = NotARegularFile(path))
+    throw Error(EscapeName(path) + ": " + *why + "; roughvib reads recordings from regular files");
 }
 
 std::optional<std::string> UnknownUnitWarning(const std::string& file, const Channel& c) {
@@ -329,5 +323,36 @@ std::vector<std::string> ClipScanner::Finish() {
 }
 
 }  // namespace internal
+
+std::string EscapeName(std::string_view name) {
+  std::string out;
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c != 0x7f) {
+      out.push_back(ch);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += std::string("\\x") + hex[c >> 4] + hex[c & 15];
+    }
+  }
+  return out;
+}
+
+std::optional<std::string> NotARegularFile(const std::string& path) {
+  // std::string keeps a NUL; the system call would see the name cut there, another file.
+  if (const auto nul = path.find('\0'); nul != std::string::npos)
+    return "holds a NUL byte (at character " + std::to_string(nul) +
+           "), which no file name can: fix the name where it is written";
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return std::nullopt;  // missing: the caller says so
+  if (S_ISREG(st.st_mode)) return std::nullopt;
+  if (S_ISDIR(st.st_mode)) return std::string("is a folder, not a file");
+  const char* what = S_ISFIFO(st.st_mode)   ? "is a FIFO (named pipe)"
+                     : S_ISCHR(st.st_mode)  ? "is a character device"
+                     : S_ISBLK(st.st_mode)  ? "is a block device"
+                     : S_ISSOCK(st.st_mode) ? "is a socket"
+                                            : "is not a regular file";
+  return std::string(what) + ", not a regular file";
+}
 
 }  // namespace roughvib::io

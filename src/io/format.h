@@ -49,6 +49,17 @@ std::unique_ptr<RecordSource> OpenRecord(const std::string& path,
 // (CheckRecord).
 Record ReadRecord(const std::string& path, const ImportOptions& options = {});
 
+// `name` for a message: a NUL byte (which would end the message there) and the other C0 control
+// bytes and DEL written as \xNN; the rest as it is (the CLI escapes what remains when printing).
+std::string EscapeName(std::string_view name);
+
+// Why `path` cannot be read as a recording, in words, or nullopt when it is a regular file or
+// does not exist (a missing file is the caller's message): "holds a NUL byte (...)", "is a FIFO,
+// not a regular file", "is a character device, not a regular file", "is a block device, ...",
+// "is a socket, ...", "is a folder, not a file". stat() only: a FIFO is never opened (its open
+// blocks until a writer comes). OpenRecord and the campaign manifest ask it.
+std::optional<std::string> NotARegularFile(const std::string& path);
+
 // Name of the detected format, or throws roughvib::Error listing the supported formats.
 std::string DetectFormat(const std::string& path);
 

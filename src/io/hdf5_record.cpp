@@ -22,6 +22,7 @@
 #include "io/formats/readers.h"
 #include "io/internal/hdf5_id.h"
 #include "io/internal/hdf5_util.h"
+#include "io/internal/hdf5_write.h"
 #include "io/internal/text.h"
 #include "io/metadata.h"
 #include "io/record_layout.h"  // generated: kRecordLayoutJson
@@ -164,7 +165,8 @@ std::string ChannelGroupName(std::size_t k) {
 struct Hdf5RecordWriter::Impl {
   std::string path;
   Hdf5WriteOptions options;
-  Id file, channels;
+  internal::Hdf5WriteFile file;  // first: closed last, after every object in it (issue 34)
+  Id channels;
   struct Chan {
     Id group, data;
     hsize_t size = 0;             // samples appended
@@ -238,7 +240,8 @@ struct Hdf5RecordWriter::Impl {
     CheckErr(H5Dset_extent(c.data, dims), path, "cannot extend dataset");
     hsize_t offset[1] = {j.chunk * chunk()};
     CheckErr(H5Dwrite_chunk(c.data, H5P_DEFAULT, 0, offset, z.size(), z.data()), path,
-             "cannot write a chunk (disk full?)");
+             "cannot write a chunk");
+    file.Check();  // a full disk ends a long write at the chunk that met it
   }
 
   void Drain() {
@@ -253,8 +256,7 @@ Hdf5RecordWriter::Hdf5RecordWriter(const std::string& path, const Hdf5WriteOptio
   Quiet();
   impl_->path = path;
   impl_->options = options;
-  impl_->file = Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                      path, "cannot create HDF5 file");
+  impl_->file = internal::Hdf5WriteFile(path, internal::Hdf5WriteFile::Mode::kCreate);
   impl_->channels = Group(impl_->file, "channels", path);
   impl_->max_in_flight = 2 * std::max(1u, std::thread::hardware_concurrency());
 }
@@ -317,13 +319,15 @@ void Hdf5RecordWriter::Append(std::size_t channel, const double* samples, std::s
       q[k] = static_cast<std::int16_t>(v);
     }
     CheckErr(H5Dwrite(c.data, H5T_NATIVE_INT16, mspace, fspace, H5P_DEFAULT, q.data()), m.path,
-             "cannot write samples (disk full?)");
+             "cannot write samples");
     c.size += n;
+    m.file.Check();
     return;
   }
   CheckErr(H5Dwrite(c.data, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, samples), m.path,
-           "cannot write samples (disk full?)");
+           "cannot write samples");
   c.size += n;
+  m.file.Check();
 }
 
 void Hdf5RecordWriter::Finish(const Record& r) {
@@ -381,8 +385,7 @@ void Hdf5RecordWriter::Finish(const Record& r) {
   }
   m.chans.clear();
   m.channels = Id();
-  CheckErr(H5Fflush(m.file, H5F_SCOPE_GLOBAL), f, "cannot flush");
-  m.file = Id();
+  m.file.Close();  // writes the metadata; throws naming the cause of a failed write
 }
 
 void WriteHdf5Record(const Record& record, const std::string& path,

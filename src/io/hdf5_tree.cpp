@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "io/internal/hdf5_id.h"
 #include "io/internal/hdf5_util.h"
+#include "io/internal/hdf5_write.h"
 
 namespace roughvib::io {
 
@@ -19,7 +20,7 @@ using Id = internal::Hdf5Id;
 
 struct Hdf5Tree::Impl {
   std::string path;
-  Id file;
+  internal::Hdf5WriteFile file;  // writes that cannot leave libhdf5 inconsistent (issue 34)
 
   [[noreturn]] void Fail(const std::string& what) const { throw Error(path + ": " + what); }
   Id Open(const std::string& object) const {
@@ -35,6 +36,7 @@ struct Hdf5Tree::Impl {
     Id a(H5Acreate2(o, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     if (!a.valid() || H5Awrite(a, mem_type, value) < 0)
       Fail(object + ": cannot write attribute " + name);
+    file.Check();
   }
   void Dataset(const std::string& where, hid_t file_type, hid_t mem_type, const void* data,
                std::uint64_t count, const std::vector<std::uint64_t>& dims_in,
@@ -61,8 +63,9 @@ struct Hdf5Tree::Impl {
          H5Dclose);
     if (!d.valid()) Fail(where + ": cannot create dataset");
     if (count > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-      Fail(where + ": cannot write dataset (disk full?)");
+      Fail(where + ": cannot write dataset");
     d.Reset();
+    file.Check();  // a full disk ends the write here, named with its cause
     if (!units.empty()) {
       Id t = internal::Utf8StringType();
       const char* p = units.c_str();
@@ -80,24 +83,15 @@ struct Hdf5Tree::Impl {
 };
 
 Hdf5Tree::Hdf5Tree(const std::string& path, Mode mode) : impl_(std::make_unique<Impl>()) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   impl_->path = path;
-  const hid_t f = mode == Mode::kCreate
-                      ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
-                      : H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (f < 0)
-    impl_->Fail(mode == Mode::kCreate ? "cannot create HDF5 file"
-                                      : "cannot open HDF5 file for writing");
-  impl_->file = Id(f, H5Fclose);
+  impl_->file =
+      internal::Hdf5WriteFile(path, mode == Mode::kCreate ? internal::Hdf5WriteFile::Mode::kCreate
+                                                          : internal::Hdf5WriteFile::Mode::kAppend);
 }
 
 Hdf5Tree::~Hdf5Tree() = default;
 
-void Hdf5Tree::Close() {
-  if (!impl_->file.valid()) return;
-  if (H5Fflush(impl_->file, H5F_SCOPE_GLOBAL) < 0) impl_->Fail("cannot flush (disk full?)");
-  impl_->file.Reset();
-}
+void Hdf5Tree::Close() { impl_->file.Close(); }
 
 void Hdf5Tree::Group(const std::string& path) {
   Id g(H5Gcreate2(impl_->file, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);

@@ -95,3 +95,14 @@ add_test(NAME io.mutant_regressions
          COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/mutant_regression_test.py $<TARGET_FILE:roughvib>
                  ${ROUGHVIB_SHARED_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mutant-regressions)
 set_tests_properties(io.mutant_regressions PROPERTIES SKIP_RETURN_CODE 77)
+# Issue 34: a full disk or a file-size limit while writing HDF5 (import, spectrum, analyze): exit
+# 2, one line naming the file and the cause, the previous output intact, no temporaries; the
+# tmpfs form runs as root only.
+add_test(NAME io.full_disk
+         COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.py $<TARGET_FILE:roughvib>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/full-disk)
+set_tests_properties(io.full_disk PROPERTIES TIMEOUT 900)
+# Issue 34: FIFOs, devices and NUL bytes in names, on the command line and in a campaign.
+add_test(NAME io.special_files
+         COMMAND ${_real_mat_python} ${CMAKE_CURRENT_SOURCE_DIR}/special_files_test.py $<TARGET_FILE:roughvib>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/special-files)

@@ -1,10 +1,16 @@
 // Native HDF5 record: round trip of every reader's output (bit-identical samples), metadata,
 // validation against the compiled-in layout.
+#include <sys/resource.h>
+
+#include <csignal>
 #include <cstring>
+#include <filesystem>
+#include <random>
 
 #include "io/format.h"
 #include "io/formats/readers.h"
 #include "io/hdf5_record.h"
+#include "io/hdf5_tree.h"
 #include "io/import.h"
 #include "io/internal/hdf5_precheck.h"
 #include "io/internal/hdf5_util.h"
@@ -242,6 +248,124 @@ TEST(Hdf5Probe, ACrashOrAHangOfTheLibraryIsAnErrorNamingTheFile) {
   ASSERT_TRUE(std::filesystem::exists(probe)) << probe;
   EXPECT_NO_THROW(internal::ProbeHdf5Structure(rec, probe.string(), 10));
   EXPECT_EQ(ReadHdf5Record(rec).channels.at(0).samples, c.samples);
+}
+
+// Issue 34: a failed write (here the file-size limit, as a full disk fails it) made libhdf5's
+// H5Fclose fail, which left a freed file in its identifier table: SIGSEGV at exit, or at the
+// next call that walks the table. Now every failure is an Error naming the file and the cause,
+// and the library stays usable in the same process (this test's own exit runs H5_term_library:
+// a dangling file would crash the test binary there).
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead
+    getrlimit(RLIMIT_FSIZE, &old_);
+    rlimit l = old_;
+    l.rlim_cur = bytes;
+    setrlimit(RLIMIT_FSIZE, &l);
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &old_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  rlimit old_{};
+  void (*old_handler_)(int) = SIG_DFL;
+};
+
+Record NoiseRecord(std::size_t n) {  // noise: deflate cannot shrink it below the limits below
+  Record r;
+  r.source_file = "noise";
+  r.source_format = "test";
+  Channel c;
+  c.name = "gap";
+  c.unit = "m";
+  c.original_unit = "m";
+  c.dt_s = 1e-5;
+  std::mt19937_64 g(1);
+  std::normal_distribution<double> d;
+  for (std::size_t k = 0; k < n; ++k) c.samples.push_back(d(g));
+  r.channels.push_back(std::move(c));
+  return r;
+}
+
+TEST(Hdf5Write, FailedWritesAreErrorsAndLeaveTheLibrarySound) {
+  test::TempDir dir;
+  const std::string rec = dir.Path("rec.h5"), tree = dir.Path("tree.h5");
+  const Record big = NoiseRecord(1 << 18);  // 2 MiB of doubles
+  {
+    FileSizeLimit limit(256 << 10);
+    for (int attempt = 0; attempt < 2; ++attempt) {  // twice: the first left nothing behind
+      ExpectError([&] { WriteHdf5Record(big, rec); },
+                  "^" + rec +
+                      ": cannot write: File too large \\(the file size limit, ulimit -f, "
+                      "was reached\\) \\(a write at byte offset [0-9]+\\); the original file is "
+                      "untouched$");
+      ExpectError(
+          [&] {
+            Hdf5Tree t(tree);
+            t.Doubles("/x", big.channels[0].samples, "m");
+            t.Close();
+          },
+          "^" + tree + ": cannot write: File too large .*a write at byte offset");
+    }
+  }
+  {
+    // A file whose only write is the metadata flushed by the close: the failure is met inside
+    // H5Fclose itself, which is where libhdf5 could not recover.
+    FileSizeLimit limit(1024);
+    ExpectError(
+        [&] {
+          Hdf5Tree t(tree);
+          t.Attr("/", "long", std::string(4096, 'a'));
+          t.Close();
+        },
+        "^" + tree + ": cannot write: File too large");
+  }
+  EXPECT_FALSE(std::filesystem::exists(rec));
+  EXPECT_EQ(dir.Count(), 1u);  // tree.h5 (written in place), no temporary of rec.h5
+  // The same process writes and reads sound files afterwards.
+  const Record small = NoiseRecord(1000);
+  ExpectRoundTrip(small, rec);
+}
+
+TEST(Hdf5Write, TreeFilesAreOrdinaryHdf5) {
+  // Written through roughvib's own file driver; read back by the library's default one.
+  test::TempDir dir;
+  const std::string p = dir.Path("t.h5");
+  {
+    Hdf5Tree t(p);
+    t.Group("/g");
+    t.Attr("/g", "note", "written");
+    t.Doubles("/g/x", std::vector<double>(10000, 2.5), "m");
+    t.Close();
+  }
+  {
+    Hdf5Tree t(p, Hdf5Tree::Mode::kAppend);  // read-write through the driver
+    t.ScalarDouble("/g/y", 7.0, "s");
+    t.Close();
+  }
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  std::vector<double> x(10000);
+  const hid_t d = H5Dopen2(f, "/g/x", H5P_DEFAULT);
+  ASSERT_GE(d, 0);
+  EXPECT_GE(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()), 0);
+  EXPECT_EQ(x.front(), 2.5);
+  EXPECT_EQ(x.back(), 2.5);
+  double y = 0;
+  const hid_t s = H5Dopen2(f, "/g/y", H5P_DEFAULT);
+  ASSERT_GE(s, 0);
+  EXPECT_GE(H5Dread(s, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &y), 0);
+  EXPECT_EQ(y, 7.0);
+  EXPECT_EQ(internal::AttrString(H5Gopen2(f, "/g", H5P_DEFAULT), "note").value_or(""), "written");
+  H5Dclose(s);
+  H5Dclose(d);
+  H5Fclose(f);
 }
 
 }  // namespace

@@ -86,7 +86,7 @@ os.mkfifo(fifo)
 for args in (["info", fifo], ["import", fifo, "-o", os.path.join(work, "f.h5"), "--format", "csv"]):
     try:
         p = subprocess.run([roughvib] + args, capture_output=True, text=True, timeout=5)
-        if p.returncode != 2 or "not a regular file (a FIFO)" not in p.stderr:
+        if p.returncode != 2 or "is a FIFO (named pipe), not a regular file" not in p.stderr:
             failures.append(f"{args}: exit {p.returncode}: {p.stderr!r}")
     except subprocess.TimeoutExpired:
         failures.append(f"{args}: blocked on the FIFO")

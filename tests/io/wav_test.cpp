@@ -14,7 +14,9 @@
 namespace roughvib::io {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::ThrowsMessage;
 
 std::string Wav(const std::string& f) {
@@ -296,6 +298,73 @@ TEST(WavSniff, ByMagic) {
   EXPECT_EQ(f.sniff(std::span<const std::uint8_t>(riff), ".bin"), 100);
   EXPECT_EQ(f.sniff(std::span<const std::uint8_t>(rifx), ""), 100);
   EXPECT_EQ(f.sniff(std::span<const std::uint8_t>(tdms), ".tdms"), 0);
+}
+
+// Issue 34: a rate field of 2^31 Hz or more reached libsndfile, which keeps the rate in an int,
+// as a negative rate: "Internal error : SF_INFO struct incomplete." (7 mutants). The pre-check
+// refuses it naming the field's byte offset, the value and the range. Crafted 16-bit mono PCM,
+// 4 frames; `lead` bytes of a "junk" chunk before fmt move the field (offset 24 without).
+std::string CraftedWav(std::uint32_t rate, std::size_t lead = 0) {
+  std::string b;
+  auto u32 = [&](std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) b.push_back(static_cast<char>((v >> (8 * k)) & 0xFF));
+  };
+  auto u16 = [&](std::uint16_t v) {
+    b.push_back(static_cast<char>(v & 0xFF));
+    b.push_back(static_cast<char>(v >> 8));
+  };
+  b += "RIFF";
+  u32(0);  // patched below
+  b += "WAVE";
+  if (lead) {
+    b += "junk";
+    u32(static_cast<std::uint32_t>(lead));
+    b.append(lead, '\0');
+  }
+  b += "fmt ";
+  u32(16);
+  u16(1);         // PCM
+  u16(1);         // channels
+  u32(rate);      // nSamplesPerSec
+  u32(rate * 2);  // nAvgBytesPerSec (not checked: libsndfile ignores it too)
+  u16(2);         // blockAlign
+  u16(16);        // bits
+  b += "data";
+  u32(8);
+  for (std::int16_t v : {0, 1000, -1000, 32767}) u16(static_cast<std::uint16_t>(v));
+  const auto riff = static_cast<std::uint32_t>(b.size() - 8);
+  for (int k = 0; k < 4; ++k) b[4 + k] = static_cast<char>((riff >> (8 * k)) & 0xFF);
+  return b;
+}
+
+TEST(WavRate, RateFromTwoToThe31IsRefusedBeforeLibsndfile) {
+  test::TempDir dir;
+  for (const std::uint32_t rate : {0x80000000u, 0xFFFFFFFFu, 0x80000001u}) {
+    const std::string p = dir.File("r.wav", CraftedWav(rate));
+    EXPECT_THAT([&] { Read(p); },
+                ThrowsMessage<Error>(AllOf(
+                    HasSubstr("sample rate (nSamplesPerSec) = " + std::to_string(rate) + " Hz"),
+                    HasSubstr("expected 1 to 2147483647 Hz"), HasSubstr("at byte offset 24"),
+                    Not(HasSubstr("SF_INFO")))))
+        << rate;
+  }
+  // The field's offset follows the fmt chunk: after a 10-byte chunk before it, 24 + 18.
+  const std::string moved = dir.File("m.wav", CraftedWav(0x80000000u, 10));
+  EXPECT_THAT([&] { Read(moved); }, ThrowsMessage<Error>(HasSubstr("at byte offset 42")));
+  const std::string zero = dir.File("z.wav", CraftedWav(0));
+  EXPECT_THAT([&] { Read(zero); },
+              ThrowsMessage<Error>(AllOf(HasSubstr("sample rate (nSamplesPerSec) = 0 Hz"),
+                                         HasSubstr("at byte offset 24"))));
+}
+
+TEST(WavRate, LargestIntRateStillReads) {
+  // 2^31 - 1 Hz: libsndfile's largest; the record holds it (CheckTimeBase allows up to 1e12).
+  test::TempDir dir;
+  const Record r = Read(dir.File("max.wav", CraftedWav(0x7FFFFFFFu)));
+  ASSERT_EQ(r.channels.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.channels[0].rate_Hz(), 2147483647.0);
+  ASSERT_EQ(r.channels[0].samples.size(), 4u);
+  EXPECT_EQ(r.channels[0].samples[3], 32767 / 32768.0);  // full scale: value / 2^15
 }
 
 }  // namespace

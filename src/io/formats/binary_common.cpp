@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "io/format.h"
 #include "io/metadata.h"
 
 namespace roughvib::io::binary {
@@ -28,12 +29,15 @@ namespace {
 class FileSource final : public ByteSource {
  public:
   explicit FileSource(const std::string& path) : ByteSource(path) {
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (const auto why = NotARegularFile(path))  // before open: a FIFO's open blocks
+      throw Error(EscapeName(path) + ": " + *why);
+    // O_NONBLOCK: a FIFO put in its place since would not block the open either.
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd_ < 0) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
     struct stat st {};
     if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
       ::close(fd_);
-      throw Error(path + ": not a regular file");
+      throw Error(path + ": not a regular file (it changed while being opened)");
     }
     size_ = static_cast<std::uint64_t>(st.st_size);
   }

@@ -26,6 +26,50 @@ std::string Printable(std::string_view s) {
   return out;
 }
 
+namespace {
+
+// The fmt chunk's fields, each refused with the byte offset of the field (fmt chunk body + 0:
+// format tag, + 2: channels, + 4: sample rate, + 12: blockAlign, + 14: bits per sample).
+void CheckFmtFields(const RiffInfo& info, const std::string& name) {
+  const std::uint64_t at = info.fmt_offset + 8;
+  const std::uint16_t tag = info.format_tag == 0xFFFE ? info.sub_format : info.format_tag;
+  if (tag == 7 || tag == 6)
+    Fail(name, at,
+         std::string("unsupported wave format ") +
+             (tag == 7 ? "MULAW (mu-law, format tag 7)" : "ALAW (A-law, format tag 6)") +
+             ": companded 8-bit audio is not accepted as measurement data; store linear PCM or "
+             "float");
+  if (tag != 1 && tag != 3)
+    Fail(
+        name, at, "unknown wave file format tag 0x" + [&] {
+          char b[8];
+          std::snprintf(b, sizeof b, "%04X", tag);
+          return std::string(b);
+        }() + " (supported: PCM 1, IEEE float 3, extensible with either)");
+  if (info.channels == 0) Fail(name, at + 2, "fmt chunk declares 0 channels");
+  // libsndfile keeps the rate in an int: 2^31 and above would reach it negative and fail with
+  // its own "SF_INFO struct incomplete" (issue 34).
+  constexpr std::uint32_t kMaxRate = 0x7FFFFFFFu;
+  if (info.rate == 0 || info.rate > kMaxRate)
+    Fail(name, at + 4,
+         "fmt chunk field sample rate (nSamplesPerSec) = " + std::to_string(info.rate) +
+             " Hz; expected 1 to " + std::to_string(kMaxRate) +
+             " Hz (a damaged header; give the true rate by rewriting the file)");
+  if (info.bits == 0 || info.bits > 64)
+    Fail(name, at + 14, "fmt chunk declares " + std::to_string(info.bits) + " bits per sample");
+  const std::uint32_t container = (info.bits + 7u) / 8u;
+  if (info.block_align != info.channels * container)
+    Fail(name, at + 12,
+         "header is invalid: blockAlign " + std::to_string(info.block_align) + " but " +
+             std::to_string(info.channels) + " channels x " + std::to_string(container) +
+             " bytes per sample = " + std::to_string(info.channels * container));
+  if (tag == 3 && info.bits != 32 && info.bits != 64)
+    Fail(name, at + 14,
+         "IEEE float with " + std::to_string(info.bits) + " bits (expected 32 or 64)");
+}
+
+}  // namespace
+
 RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name) {
   RiffInfo info;
   if (f.size() < 12) return info;
@@ -61,6 +105,7 @@ RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name) {
       if (size < 16 || f.size() - body < 16)
         Fail(name, pos, "fmt chunk too short (" + std::to_string(size) + " bytes, needs 16)");
       const std::uint8_t* p = f.data() + body;
+      info.fmt_offset = pos;
       info.format_tag = binary::Load<std::uint16_t>(p, be);
       info.channels = binary::Load<std::uint16_t>(p + 2, be);
       info.rate = binary::Load<std::uint32_t>(p + 4, be);
@@ -105,32 +150,7 @@ RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name) {
           return s;
         }() + ")");
   if (!have_data) Fail(name, f.size(), "unexpected end of file: no data chunk after " + last);
-  const std::uint16_t tag = info.format_tag == 0xFFFE ? info.sub_format : info.format_tag;
-  if (tag == 7 || tag == 6)
-    Fail(name, 20,
-         std::string("unsupported wave format ") +
-             (tag == 7 ? "MULAW (mu-law, format tag 7)" : "ALAW (A-law, format tag 6)") +
-             ": companded 8-bit audio is not accepted as measurement data; store linear PCM or "
-             "float");
-  if (tag != 1 && tag != 3)
-    Fail(
-        name, 20, "unknown wave file format tag 0x" + [&] {
-          char b[8];
-          std::snprintf(b, sizeof b, "%04X", tag);
-          return std::string(b);
-        }() + " (supported: PCM 1, IEEE float 3, extensible with either)");
-  if (info.channels == 0) Fail(name, 22, "fmt chunk declares 0 channels");
-  if (info.rate == 0) Fail(name, 24, "fmt chunk declares sample rate 0");
-  if (info.bits == 0 || info.bits > 64)
-    Fail(name, 34, "fmt chunk declares " + std::to_string(info.bits) + " bits per sample");
-  const std::uint32_t container = (info.bits + 7u) / 8u;
-  if (info.block_align != info.channels * container)
-    Fail(name, 32,
-         "header is invalid: blockAlign " + std::to_string(info.block_align) + " but " +
-             std::to_string(info.channels) + " channels x " + std::to_string(container) +
-             " bytes per sample = " + std::to_string(info.channels * container));
-  if (tag == 3 && info.bits != 32 && info.bits != 64)
-    Fail(name, 34, "IEEE float with " + std::to_string(info.bits) + " bits (expected 32 or 64)");
+  CheckFmtFields(info, name);
   return info;
 }
 

@@ -21,6 +21,7 @@ struct RiffInfo {
   std::uint16_t block_align = 0;
   std::uint16_t bits = 0;
   std::uint16_t valid_bits = 0;
+  std::uint64_t fmt_offset = 0;  // byte offset of the fmt chunk's id (its fields follow at +8)
   std::uint64_t data_offset = 0;
   std::uint64_t data_declared = 0;
   std::uint64_t data_present = 0;
@@ -29,8 +30,9 @@ struct RiffInfo {
 
 // Walks the chunks of `f`; throws roughvib::Error naming `name`, the byte offset and what is
 // wrong (inconsistent blockAlign, missing fmt or data chunk, a chunk past the end before the
-// data, an incomplete chunk id, companded mu-law / A-law, an unknown format tag). A file that
-// is not RIFF-family returns riff_family = false.
+// data, an incomplete chunk id, companded mu-law / A-law, an unknown format tag, a sample rate
+// outside 1 .. 2^31 - 1 Hz, which libsndfile holds in an int). A file that is not RIFF-family
+// returns riff_family = false.
 RiffInfo ScanRiff(const std::vector<std::uint8_t>& f, const std::string& name);
 
 // `s` with every byte outside printable ASCII written as \xNN (chunk ids in messages).
