@@ -2,6 +2,7 @@
 // (campaign::AnalyzeCampaign, report::WriteCampaignOutputs): per-file import report, peaks, series,
 // fit, predictions, and OUTDIR/{summary.json, series.csv, peaks.csv, results.h5, report.html}.
 // --json prints summary.json (keys `fit`, `operating_points`, `warnings` are the issue-8 contract).
+#include <filesystem>
 #include <memory>
 #include <ostream>
 
@@ -12,6 +13,7 @@
 #include "cli/progress.h"
 #include "cli/read_flags.h"
 #include "common/errors.h"
+#include "io/atomic_file.h"
 #include "report/campaign_outputs.h"
 
 namespace roughvib::cli {
@@ -36,6 +38,20 @@ campaign::CampaignImport FlagsAsImport(const AnalyzeCliOptions& o) {
   return im;
 }
 
+// The default output folder (CAMPAIGN/analysis) as a symlink may be another campaign's outputs,
+// which analyze would replace: refused unless -o names it (issue 34).
+void RefuseLinkedDefaultFolder(const std::string& out_dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_symlink(out_dir, ec)) return;
+  const std::string to = std::filesystem::read_symlink(out_dir, ec).string();
+  throw Error("the default output folder " + out_dir + " is a symlink (to " + to +
+              "), perhaps to another campaign's outputs, which analyze would replace; to write "
+              "there, name it explicitly: -o " +
+              out_dir +
+              "; else remove the link or give "
+              "another -o");
+}
+
 void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   const campaign::Campaign c = campaign::ReadCampaign(o.campaign);
   campaign::AnalyzeOptions ao;
@@ -45,7 +61,13 @@ void RunAnalyze(const AnalyzeCliOptions& o, const Streams& io) {
   ao.progress = progress.get();
   ao.command = "analyze " + o.campaign;
   ao.read_flags = FlagsAsImport(o);
-  report::CheckOutputFolder(campaign::OutputFolder(c, ao), c);  // before minutes of work
+  const std::string out_dir = campaign::OutputFolder(c, ao);
+  if (o.out.empty()) RefuseLinkedDefaultFolder(out_dir);
+  // Before minutes of work: a folder that must not be written, then one that cannot be.
+  report::CheckOutputFolder(out_dir, c);
+  roughvib::io::EnsureOutputFolder(out_dir);
+  // Held until the outputs are committed: the cache and the set are this run's alone.
+  const roughvib::io::OutputFolderLock lock(out_dir);
   const campaign::CampaignResult r = campaign::AnalyzeCampaign(c, ao);
   const campaign::CampaignOutputs out = report::WriteCampaignOutputs(r);
   if (o.json) {

@@ -10,17 +10,28 @@
 
 namespace {
 
-// SIGINT / SIGTERM: remove the temporaries of outputs being written (the outputs themselves are
-// untouched: they are only ever replaced by a rename), say so, and die of the signal as the
-// shell expects. Async-signal-safe: unlink, write, signal, raise.
-void OnTerminate(int sig) {
-  roughvib::io::RemoveLiveTemporaries();
-  const char* msg =
-      sig == SIGINT
-          ? "\nroughvib: interrupted (SIGINT); temporary files removed, outputs unchanged\n"
-          : "roughvib: terminated (SIGTERM); temporary files removed, outputs unchanged\n";
-  ssize_t ignored = ::write(STDERR_FILENO, msg, std::strlen(msg));
+void Say(const char* text) {
+  ssize_t ignored = ::write(STDERR_FILENO, text, std::strlen(text));
   (void)ignored;
+}
+
+// SIGINT / SIGTERM: remove the temporaries of outputs being written, say what the outputs are
+// now, and die of the signal as the shell expects. Before analyze's one switch (and for every
+// single-file output: each is only ever replaced by a rename) the outputs are unchanged; after
+// it the new set is complete. During the switch (a few system calls) the signal is deferred and
+// raised again when it is done (io::DeferSignalDuringSwitch). Async-signal-safe: atomics,
+// unlink/getdents64/rmdir, write, signal, raise.
+void OnTerminate(int sig) {
+  if (roughvib::io::DeferSignalDuringSwitch(sig)) return;
+  roughvib::io::RemoveLiveTemporaries();
+  Say(sig == SIGINT ? "\nroughvib: interrupted (SIGINT); " : "roughvib: terminated (SIGTERM); ");
+  if (const char* folder = roughvib::io::CommittedOutputFolder()) {
+    Say("the new outputs were already switched into place: new outputs complete in ");
+    Say(folder);
+    Say("\n");
+  } else {
+    Say("temporary files removed, outputs unchanged\n");
+  }
   ::signal(sig, SIG_DFL);
   ::raise(sig);
 }

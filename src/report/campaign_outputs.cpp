@@ -79,15 +79,20 @@ std::string PeaksCsv(const CampaignOutputs& o) {
 
 }  // namespace
 
+namespace {
+constexpr const char* kOutputNames[] = {"report.html", "summary.json", "series.csv", "peaks.csv",
+                                        "results.h5"};
+}  // namespace
+
 CampaignOutputs WriteCampaignOutputs(const CampaignResult& R) {
   auto t0 = Clock::now();
   CampaignOutputs o = campaign::BuildOutputs(R, Provenance(R.command));
-  fs::create_directories(R.out_dir);
-  auto out = [&](const char* name) { return (fs::path(R.out_dir) / name).string(); };
-  io::StagedFiles set;
-  set.Stage(out("series.csv"), SeriesCsv(o));
-  set.Stage(out("peaks.csv"), PeaksCsv(o));
-  set.StageWith(out("results.h5"), [&](const std::string& tmp) { WriteResultsH5File(o, tmp); });
+  // One commit for the five files (io::StagedFolder: a new generation of the folder built beside
+  // it and switched into place with one rename; cache/ and anything else in it carried over).
+  io::StagedFolder set(R.out_dir, {std::begin(kOutputNames), std::end(kOutputNames)});
+  set.Stage("series.csv", SeriesCsv(o));
+  set.Stage("peaks.csv", PeaksCsv(o));
+  set.StageWith("results.h5", [&](const std::string& path) { WriteResultsH5File(o, path); });
   // Timings from here on: results.h5 (written above) carries none; report.html shows these.
   o.timings = R.stages;
   o.timings.push_back({"outputs (json, csv, h5)", Since(t0)});
@@ -95,16 +100,11 @@ CampaignOutputs WriteCampaignOutputs(const CampaignResult& R) {
   const std::string html = RenderHtmlReport(R, o);
   o.timings.push_back({"report.html", Since(t0)});
   o.timings.push_back({"total", Since(R.started)});
-  set.Stage(out("report.html"), html);
-  set.Stage(out("summary.json"), campaign::SummaryJson(o).dump(2) + "\n");
+  set.Stage("report.html", html);
+  set.Stage("summary.json", campaign::SummaryJson(o).dump(2) + "\n");
   set.Commit();
   return o;
 }
-
-namespace {
-constexpr const char* kOutputNames[] = {"report.html", "summary.json", "series.csv", "peaks.csv",
-                                        "results.h5"};
-}  // namespace
 
 void CheckOutputFolder(const std::string& out_dir, const campaign::Campaign& campaign) {
   std::error_code ec;

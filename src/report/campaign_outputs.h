@@ -11,8 +11,10 @@ namespace roughvib::report {
 // Writes the five files from the output model (campaign::BuildOutputs) and returns it, its
 // timings complete (r.stages, then the outputs', report.html and the total): summary.json is
 // campaign::SummaryJson() of it. Throws roughvib::Error naming the file. The five files are
-// written as one set (io::StagedFiles): all to temporaries first, then renamed into place, so a
-// failure (a full disk) leaves the previous set as it was.
+// committed as one set (io::StagedFolder): written and fsynced into a new generation of the
+// folder beside it, then switched into place with one rename, so a failure (a full disk) or a
+// signal leaves the previous set whole, and a reader sees all old or all new files. Run it under
+// an io::OutputFolderLock held since the analysis began (it writes cache/ in the same folder).
 campaign::CampaignOutputs WriteCampaignOutputs(const campaign::CampaignResult& r);
 
 // Refuses an output folder `analyze` must not write into, before any work: a path that exists
