@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "common/format.h"
+#include "io/atomic_file.h"
 
 namespace roughvib::cli {
 
@@ -95,6 +96,7 @@ void SetupSynth(CLI::App& app, const Streams& io) {
       if (opt->get_expected_min() > 0)
         for (const auto& v : opt->results()) o->command += " " + v;
     }
+    roughvib::io::EnsureOutputFolder(o->out_dir);  // a clear message for a folder it cannot write
     const auto s = campaign::SynthesizeCampaign(*o);
     for (const auto& l : s.lines) *io.out << l << "\n";
     *io.out << "wrote " << s.files.size() << " files to " << o->out_dir << " in "

@@ -554,27 +554,42 @@ OutputFolderLock::OutputFolderLock(const std::string& dir) {
                   ParentOf(target).string());
     throw Error(dir + ": cannot create its lock file " + lock.string() + ": " + std::strerror(err));
   }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
+  // Held: the holder's pid, read from the file. The holder writes it just after taking the lock
+  // and clears it before letting go (a SIGKILLed holder's pid is dead), so an empty or dead pid
+  // is a moment between two runs: try again for up to 2 s.
+  std::string who;
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) {
+      const std::string me = std::to_string(::getpid()) + "\n";
+      if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
+      }  // the pid is for the other run's message only
+      return;
+    }
+    if (errno != EWOULDBLOCK) {
+      const int err = errno;
+      ::close(fd_);
+      fd_ = -1;
+      throw Error(dir + ": cannot lock " + lock.string() + ": " + std::strerror(err));
+    }
     char pid[32] = {};
-    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
-    ::close(fd_);
-    fd_ = -1;
-    std::string who = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "";
-    while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
-    if (err == EWOULDBLOCK)
-      throw Error(dir + ": another roughvib run (pid " + (who.empty() ? "unknown" : who) +
-                  ") is writing this output folder (lock " + lock.string() +
-                  "); wait for it to end, or give another -o");
-    throw Error(dir + ": cannot lock " + lock.string() + ": " + std::strerror(err));
+    if (::pread(fd_, pid, sizeof pid - 1, 0) > 0 && std::atol(pid) > 0 && !Dead(std::atol(pid))) {
+      who = std::to_string(std::atol(pid));
+      break;
+    }
+    SleepMs(10);
   }
-  const std::string me = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
-  }  // the pid is for the other run's message only
+  ::close(fd_);
+  fd_ = -1;
+  throw Error(dir + ": another roughvib run (pid " + (who.empty() ? "unknown" : who) +
+              ") is writing this output folder (lock " + lock.string() +
+              "); wait for it to end, or give another -o");
 }
 
 OutputFolderLock::~OutputFolderLock() {
-  if (fd_ >= 0) ::close(fd_);  // releases the flock
+  if (fd_ < 0) return;
+  if (::ftruncate(fd_, 0) != 0) {
+  }              // no pid: the next run does not name a finished one
+  ::close(fd_);  // releases the flock
 }
 
 }  // namespace roughvib::io

@@ -114,7 +114,7 @@ void CheckOutputFolder(const std::string& out_dir, const campaign::Campaign& cam
     throw Error("-o " + out_dir +
                 ": exists and is not a folder; analyze writes a folder (report.html, summary.json, "
                 "series.csv, peaks.csv, results.h5, cache/): give a folder name");
-  // Inputs first: the one loss that cannot be undone.
+  // Inputs named like an output first: the one loss that cannot be undone.
   for (const auto& rec : campaign.recordings) {
     const fs::path p = fs::weakly_canonical(rec.path, ec);
     for (const char* name : kOutputNames)
@@ -124,23 +124,24 @@ void CheckOutputFolder(const std::string& out_dir, const campaign::Campaign& cam
                     ") is named like an output and would be replaced; write the analysis into "
                     "another folder");
   }
-  std::vector<std::string> foreign;
-  for (fs::directory_iterator it(out_dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    bool ours = name == "cache" && it->is_directory();
-    for (const char* o : kOutputNames)
-      ours = ours || name == o || name.rfind("." + std::string(o) + ".tmp", 0) == 0;
-    if (!ours) foreign.push_back(name);
-  }
-  if (foreign.empty()) return;
-  std::sort(foreign.begin(), foreign.end());
-  std::string some;
-  for (std::size_t i = 0; i < foreign.size() && i < 5; ++i) some += (i ? ", " : "") + foreign[i];
-  if (foreign.size() > 5) some += ", ... (" + std::to_string(foreign.size()) + " in all)";
-  throw Error("-o " + out_dir + ": holds files analyze did not write (" + some +
-              "); it writes report.html, summary.json, series.csv, peaks.csv, results.h5 and "
-              "cache/ there and "
-              "replaces files of those names: give a new or empty folder");
+  // The folder is replaced as one set (io::StagedFolder): other files in it (a user's notes) are
+  // kept, carried into each new generation, but it must not hold the campaign's inputs.
+  const fs::path dir = fs::weakly_canonical(out_dir, ec);
+  auto inside = [&](const std::string& input) {
+    std::error_code e;
+    const fs::path p = fs::weakly_canonical(input, e);
+    if (e || ec) return false;
+    const auto [d, q] = std::mismatch(dir.begin(), dir.end(), p.begin(), p.end());
+    return d == dir.end();
+  };
+  std::string held = inside(campaign.manifest) ? campaign.manifest : "";
+  for (std::size_t i = 0; held.empty() && i < campaign.recordings.size(); ++i)
+    if (inside(campaign.recordings[i].path)) held = campaign.recordings[i].file;
+  if (!held.empty())
+    throw Error("-o " + out_dir + ": holds the campaign's input " + held +
+                "; analyze replaces its output folder as a whole (a new generation switched into "
+                "place), which must not hold inputs: write the analysis into another folder "
+                "(default CAMPAIGN/analysis)");
 }
 
 }  // namespace roughvib::report

@@ -18,9 +18,10 @@ namespace roughvib::report {
 campaign::CampaignOutputs WriteCampaignOutputs(const campaign::CampaignResult& r);
 
 // Refuses an output folder `analyze` must not write into, before any work: a path that exists
-// and is not a folder, or a folder holding anything but the outputs, their temporaries and
-// cache/ (the campaign folder itself, a folder of recordings: an input named like an output
-// would be replaced). Throws roughvib::Error naming the folder and what is in the way.
+// and is not a folder, or a folder holding one of the campaign's inputs (campaign.json, a
+// recording: the campaign folder itself; a recording named like an output would be replaced).
+// Other files in it are kept (WriteCampaignOutputs carries them over). Throws roughvib::Error
+// naming the folder and what is in the way.
 void CheckOutputFolder(const std::string& out_dir, const campaign::Campaign& campaign);
 
 }  // namespace roughvib::report

@@ -19,3 +19,14 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/quantity_units_test.py $<TARGET_FILE:roughvib>
                    ${CMAKE_CURRENT_BINARY_DIR}/quantity-units)
 endif()
+
+# Issue 34: the five outputs are one commit (a signal before or after the switch, SIGKILL, 12
+# concurrent pairs into one folder: never a mixed set, the message true); -o under a file,
+# through a dangling symlink, on a read-only file system: exit 2 in roughvib's words; a symlinked
+# default analysis folder refused unless -o names it.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME report.output_commit
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_commit_test.py $<TARGET_FILE:roughvib>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output-commit)
+  set_tests_properties(report.output_commit PROPERTIES TIMEOUT 900)
+endif()
