@@ -501,12 +501,13 @@ std::string SwitchGeneration(const std::string& staging, const std::string& targ
   if (had && rc != 0 && (err == EINVAL || err == ENOSYS || err == ENOTSUP)) {
     previous = GenerationBeside(fs::path(target), kPrev).string();
     rc = ::rename(target.c_str(), previous.c_str());
-    if (rc == 0 && ::rename(staging.c_str(), target.c_str()) != 0) {
+    if (rc != 0) {
+      err = errno;
+    } else if (::rename(staging.c_str(), target.c_str()) != 0) {
       err = errno;
       ::rename(previous.c_str(), target.c_str());  // back: the previous set in place
       rc = -1;
     }
-    if (rc != 0 && err == 0) err = errno;
   }
   g_set_state.store(rc == 0 ? kSwitched : kStaging);
   if (const int sig = g_deferred_signal.exchange(0)) ::raise(sig);  // its message is true now
