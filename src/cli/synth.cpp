@@ -12,6 +12,7 @@
 #include "cli/progress.h"
 #include "common/format.h"
 #include "common/text.h"
+#include "io/atomic_file.h"
 
 namespace roughvib::cli {
 
@@ -96,6 +97,7 @@ void SetupSynth(CLI::App& app, const Streams& io) {
       if (opt->get_expected_min() > 0)
         for (const auto& v : opt->results()) o->command += " " + v;
     }
+    roughvib::io::EnsureOutputFolder(o->out_dir);  // a clear message for a folder it cannot write
     const auto s = campaign::SynthesizeCampaign(*o);
     for (const auto& l : s.lines) *io.out << PrintableText(l) << "\n";
     *io.out << "wrote " << s.files.size() << " files to " << PrintableText(o->out_dir) << " in "

@@ -10,7 +10,8 @@ namespace roughvib::report {
 
 // Throws roughvib::Error naming the path on failure; `path` is then untouched.
 void WriteResultsH5(const campaign::CampaignOutputs& o, const std::string& path);
-// The same file written directly at `path` (no temporary: for io::StagedFiles, which has one).
+// The same file written directly at `path` (no temporary: for io::StagedFolder, whose staging
+// folder is one).
 void WriteResultsH5File(const campaign::CampaignOutputs& o, const std::string& path);
 
 // data_schema/results.md: the layouts of results.h5, summary.json and the cache entry, from the
