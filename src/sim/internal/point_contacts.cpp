@@ -205,8 +205,12 @@ std::optional<double> PointContacts::FirstContact(const ContactPoint& c, const S
     // teeth would cross ~1e7 pieces in one flight and hit the guard above, which then reported
     // a false contact metres above the surface (issue 34). Same conservative step as below,
     // with the envelope's gap and its rate PZd (the envelope does not move); one tooth height
-    // of margin before the per-tooth search takes over again.
-    if (sawtooth_) {
+    // of margin before the per-tooth search takes over again. Only after 1,000 teeth of one
+    // search: a bounce is chaotic, so even a rounding-level change of where the search restarts
+    // moves a long run's statistics (skipping from the first tooth moved the shipped campaign's
+    // simulator-corrected C' by 6e-5 relative, a tenth of its interval); ordinary flights keep
+    // the per-tooth path exactly.
+    if (sawtooth_ && guard > 1000) {
       const double env_gap = PZ(c, s) - 0.5 * saw_->height_m();
       if (env_gap > saw_->height_m()) {
         const double gd = PZd(c, s);
