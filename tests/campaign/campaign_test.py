@@ -168,7 +168,9 @@ if check == "leading_fit":
             fail("the terminal does not lead with the closed form and warn about the corrected fit:\n" + terminal[-3000:])
     print("ok: the closed-form fit leads where it is exact; the corrected fit's failure is said")
 elif check == "kappa":
-    out = os.path.join(work, "kappa")
+    # Emptied first: its second run reads the cache, and a cache left by an older build of a
+    # persistent build folder is keyed by kCacheVersion, not by the code that made it.
+    out = fresh_dir("kappa")
     s = analysed(out, extra=["--no-cache"])
     for k in ["fit", "operating_points", "warnings"]:
         if k not in s:
