@@ -53,6 +53,11 @@ int main(int argc, char** argv) {
   sa.sa_handler = OnTerminate;
   sigemptyset(&sa.sa_mask);
   for (int sig : {SIGINT, SIGTERM}) ::sigaction(sig, &sa, nullptr);
+  // A file-size limit (ulimit -f) reached while writing: without this the kernel kills the
+  // process with SIGXFSZ (a core dump, no message); ignored, write(2) fails with EFBIG and the
+  // writer says "File too large (the file size limit, ulimit -f, was reached)", exit 2, the old
+  // output intact (io.full_disk).
+  ::signal(SIGXFSZ, SIG_IGN);
   // FFTW's planner remembered between runs (cli.h): 6-12 ms per process otherwise, more than a
   // short simulation's engine time.
   const roughvib::cli::FftWisdom wisdom = roughvib::cli::LoadFftWisdom();

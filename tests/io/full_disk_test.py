@@ -6,7 +6,8 @@ of SIGSEGV (rc 139): libhdf5 1.10's failed H5Fclose left a freed file that its e
 again (src/io/internal/hdf5_write.h says how the writers avoid it).
 
 usage: full_disk_test.py ROUGHVIB SOURCE_DIR WORKDIR
-1. RLIMIT_FSIZE (no root needed), SIGXFSZ ignored so that the write fails with EFBIG instead of
+1. RLIMIT_FSIZE (no root needed), SIGXFSZ at its default (subprocess restores it): roughvib
+   itself ignores it (src/cli/main.cpp), so the write fails with EFBIG instead of the kernel
    killing the process: the message says "file size limit".
 2. A 3 MiB tmpfs as the output folder, when running as root and mount is allowed (else skipped
    with a message): the message says "No space left on device".
@@ -15,7 +16,6 @@ import hashlib
 import os
 import resource
 import shutil
-import signal
 import subprocess
 import sys
 
@@ -32,7 +32,8 @@ def digest(folder):
 
 def run(args, limit=None, timeout=600):
     def pre():
-        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit fails with EFBIG
+        # SIGXFSZ left at the default subprocess restores (restore_signals): roughvib must
+        # ignore it itself, as under a shell's `ulimit -f`.
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
     return subprocess.run([roughvib] + args, capture_output=True, text=True, timeout=timeout,
                           preexec_fn=pre if limit else None)
