@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <vector>
 
+#include "common/config.h"
 #include "common/errors.h"
 #include "io/atomic_file.h"
 
@@ -71,8 +73,11 @@ std::optional<nlohmann::json> ResultCache::Load(const std::string& name) const {
   const fs::path entry = fs::path(dir_) / (name + ".json");
   if (!fs::is_regular_file(entry)) return std::nullopt;
   try {
-    std::ifstream in(entry);
-    return nlohmann::json::parse(in);
+    std::ifstream in(entry, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    // Under the limits of every JSON input: an entry nested too deep or holding 1e999 is damaged.
+    return config::ParseJson(text.str(), entry.string());
   } catch (const std::exception&) {
     return std::nullopt;  // damaged: recomputed and overwritten
   }

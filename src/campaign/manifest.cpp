@@ -431,8 +431,8 @@ void WriteManifest(const std::string& path, const Campaign& c, const ManifestLay
   for (const auto& key : layout.defaulted)
     if (read.value(key, nlohmann::json()) != wrote.value(key, nlohmann::json()))
       throw Error(path + ": \"" + key + "\" left out, but its default " +
-                  read.value(key, nlohmann::json()).dump() + " is not the campaign's " +
-                  wrote.value(key, nlohmann::json()).dump());
+                  config::ShortDump(read.value(key, nlohmann::json())) + " is not the campaign's " +
+                  config::ShortDump(wrote.value(key, nlohmann::json())));
   io::WriteFileAtomic(path, j.dump(2) + "\n");
 }
 

@@ -145,7 +145,7 @@ void RunSweep(const SweepOptions& o, const Streams& io) {
   std::vector<study::SweepPoint> points(n);
   nlohmann::json threads = nlohmann::json::array();
   for (const auto& s : gathered) {
-    const nlohmann::json j = nlohmann::json::parse(s);
+    const nlohmann::json j = config::ParseJson(s, "sweep: a rank's results");
     if (j.contains("error"))
       throw RunFailed(o.sweep + ": rank " + j["rank"].dump() + ": " +
                       j["error"].get<std::string>());

@@ -1,9 +1,15 @@
 #include "common/config.h"
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
+#include <string_view>
+#include <utility>
 
 #include "common/errors.h"
 #include "common/format.h"
@@ -49,14 +55,13 @@ bool HasType(const nlohmann::json& v, Type t) {
   return false;
 }
 
-std::string Join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
+// At most n bytes of s for a message: its first n - 3 and "..." when longer.
+std::string Cut(std::string_view s, std::size_t n) {
+  return s.size() <= n ? std::string(s) : std::string(s.substr(0, n - 3)) + "...";
 }
 
-std::string ShortDump(const nlohmann::json& v) {
-  std::string s = v.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
 }
 
 // min_length and pattern of a string (or of an array's string items).
@@ -65,9 +70,9 @@ void CheckString(const Field& f, const std::string& s, const std::string& source
   if (f.min_length && s.size() < *f.min_length)
     throw ConfigError(
         source, path,
-        "\"" + s + "\" is too short (at least " + std::to_string(*f.min_length) + " characters)");
+        ShortDump(s) + " is too short (at least " + std::to_string(*f.min_length) + " characters)");
   if (!f.pattern.empty() && !std::regex_search(s, std::regex(f.pattern)))
-    throw ConfigError(source, path, "\"" + s + "\" does not match " + f.pattern);
+    throw ConfigError(source, path, ShortDump(s) + " does not match " + f.pattern);
 }
 
 void CheckValue(const Field& f, const nlohmann::json& v, const std::string& source,
@@ -101,7 +106,7 @@ void CheckValue(const Field& f, const nlohmann::json& v, const std::string& sour
       found = found || e == s;
       allowed += (allowed.empty() ? "" : ", ") + e;
     }
-    if (!found) throw ConfigError(source, path, "\"" + s + "\" is not one of: " + allowed);
+    if (!found) throw ConfigError(source, path, ShortDump(s) + " is not one of: " + allowed);
   }
   if (f.type == Type::kObject && f.object) f.object->Check(v, source, path);
   if (f.type == Type::kArray) {
@@ -226,49 +231,248 @@ nlohmann::json SchemaDocument(const ObjectSpec& spec, const std::string& name) {
   return s;
 }
 
-nlohmann::json ParseJson(const std::string& text, const std::string& source) {
+namespace {
+
+// Compact JSON of `v` appended to `out` until `out` holds `budget` characters: the same text
+// as v.dump() for what it writes. Every call appends before it recurses, so the work is bounded
+// by the budget; `depth` bounds the stack (a value built in code is not depth-checked).
+void BoundedDump(const nlohmann::json& v, std::size_t budget, int depth, std::string& out) {
+  constexpr auto kReplace = nlohmann::json::error_handler_t::replace;
+  if (out.size() >= budget) return;
+  if (v.is_string()) {
+    const auto& str = v.get_ref<const std::string&>();
+    const std::size_t room = budget - out.size();
+    out += nlohmann::json(str.size() > room ? str.substr(0, room) : str)
+               .dump(-1, ' ', false, kReplace);
+    return;
+  }
+  if (!v.is_structured()) {
+    out += v.dump(-1, ' ', false, kReplace);
+    return;
+  }
+  const bool object = v.is_object();
+  out += object ? '{' : '[';
+  if (depth >= 32 && !v.empty()) {
+    out += "...";
+    return;
+  }
+  bool first = true;
+  for (auto it = v.begin(); it != v.end() && out.size() < budget; ++it) {
+    if (!first) out += ',';
+    first = false;
+    if (object) {
+      BoundedDump(nlohmann::json(it.key()), budget, depth + 1, out);
+      out += ':';
+    }
+    BoundedDump(*it, budget, depth + 1, out);
+  }
+  out += object ? '}' : ']';
+}
+
+// 1-based line and column of byte `byte` (0-based) of `text`.
+std::pair<std::size_t, std::size_t> LineColumn(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {line, col};
+}
+
+std::string Where(const std::string& text, const std::string& source, std::size_t byte) {
+  const auto [line, col] = LineColumn(text, byte);
+  return source + ":" + std::to_string(line) + ":" + std::to_string(col) + " (byte " +
+         std::to_string(byte) + ")";
+}
+
+// True when the JSON number `t` (as written: -?digits[.digits][e[+-]digits]) is beyond the
+// largest double. Called only when std::from_chars said "out of range", which is also what it
+// says for numbers too small for a double (1e-999, which reads as 0 like strtod does): the
+// decimal exponent of the leading digit tells the two apart.
+bool Overflows(std::string_view t) {
+  std::size_t i = t.empty() || t[0] != '-' ? 0 : 1;
+  bool seen = false, fraction = false;
+  long long lead = 0, after_point = 0;  // 123 -> 2, 0.001 -> -3
+  for (; i < t.size() && t[i] != 'e' && t[i] != 'E'; ++i) {
+    if (t[i] == '.') {
+      fraction = true;
+      continue;
+    }
+    if (fraction) ++after_point;
+    if (!seen && t[i] != '0') {
+      seen = true;
+      lead = fraction ? -after_point : 0;
+    } else if (seen && !fraction) {
+      ++lead;
+    }
+  }
+  if (!seen) return false;  // zero
+  long long exponent = 0;
+  if (i < t.size()) {
+    ++i;
+    const bool negative = i < t.size() && t[i] == '-';
+    if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+    for (;
+         i < t.size() && std::isdigit(static_cast<unsigned char>(t[i])) && exponent < 1'000'000'000;
+         ++i)
+      exponent = exponent * 10 + (t[i] - '0');
+    if (negative) exponent = -exponent;
+  }
+  return lead + exponent > 0;
+}
+
+// One container open at the scan's position: its key (objects) or index (arrays) so far.
+struct ScanFrame {
+  bool object = false;
+  bool want_key = false;  // objects: the next string is a key
+  std::string_view key;
+  std::size_t index = 0;
+};
+
+// "body.mass_kg", "recordings[3].file": the key path of the value the scan is at, each key cut
+// to 40 bytes and the middle of a long path left out, so that the message stays short.
+std::string ScanPath(const std::string& base, const std::vector<ScanFrame>& stack) {
+  std::string path = base;
+  const std::size_t n = stack.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (n > 8 && k == 3) {
+      path += "...(" + std::to_string(n - 7) + " more levels)...";
+      k = n - 4;
+    }
+    const ScanFrame& f = stack[k];
+    if (!f.object) {
+      path += "[" + std::to_string(f.index) + "]";
+    } else if (!f.want_key) {
+      path += (path.empty() ? "" : ".") + Cut(f.key, 40);
+    }
+  }
+  return path.empty() ? "(top level)" : path;
+}
+
+// One pass over `text` (O(n), no recursion) before nlohmann parses it: nesting deeper than
+// limits.max_depth and numbers beyond a double are errors here, with the byte offset and key
+// path of the value. Text that is not JSON is left to nlohmann's syntax errors.
+// base_path, base_depth: where the text goes in a larger value (a --set value under its key).
+void ScanJson(const std::string& text, const std::string& source, const JsonLimits& limits,
+              const std::string& base_path = "", std::size_t base_depth = 0) {
+  std::vector<ScanFrame> stack;
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      std::size_t j = i + 1;
+      while (j < n && text[j] != '"') j += text[j] == '\\' ? 2 : 1;
+      if (!stack.empty() && stack.back().object && stack.back().want_key) {
+        stack.back().key = std::string_view(text).substr(i + 1, std::min(j, n) - i - 1);
+        stack.back().want_key = false;
+      }
+      i = j;
+    } else if (c == '[' || c == '{') {
+      if (base_depth + stack.size() >= limits.max_depth)
+        throw Error(Where(text, source, i) + ": " + ScanPath(base_path, stack) +
+                    ": JSON nested deeper than " + std::to_string(limits.max_depth) +
+                    " levels (arrays and objects inside one another), the most roughvib reads; "
+                    "its layouts nest a few levels: is this file damaged or another kind?");
+      stack.push_back({c == '{', c == '{', {}, 0});
+    } else if (c == ']' || c == '}') {
+      if (!stack.empty()) stack.pop_back();
+    } else if (c == ',' && !stack.empty()) {
+      if (stack.back().object)
+        stack.back().want_key = true;
+      else
+        ++stack.back().index;
+    } else if (c == '-' || (c >= '0' && c <= '9')) {
+      std::size_t j = i;
+      while (j < n && (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '-' ||
+                       text[j] == '+' || text[j] == '.' || text[j] == 'e' || text[j] == 'E'))
+        ++j;
+      const std::string_view t = std::string_view(text).substr(i, j - i);
+      double x = 0;
+      const auto r = std::from_chars(t.data(), t.data() + t.size(), x);
+      if (r.ec == std::errc::result_out_of_range && Overflows(t)) {
+        const std::string shown = Cut(t, 40);
+        throw Error(Where(text, source, i) + ": " + ScanPath(base_path, stack) + ": number " +
+                    shown + " is beyond the range of a double (|x| <= " +
+                    FormatNumber(std::numeric_limits<double>::max(), 4) +
+                    "): expected a finite number");
+      }
+      i = j - 1;
+    }
+  }
+}
+
+}  // namespace
+
+std::string ShortDump(const nlohmann::json& v, std::size_t max_chars) {
+  std::string s;
+  // A few characters past the cut, so that a value of exactly max_chars is not cut.
+  BoundedDump(v, max_chars + 1, 0, s);
+  if (s.size() > max_chars) s = s.substr(0, max_chars > 3 ? max_chars - 3 : 0) + "...";
+  return s;
+}
+
+nlohmann::json ParseJson(const std::string& text, const std::string& source,
+                         const JsonLimits& limits) {
+  ScanJson(text, source, limits);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is 1-based; report line and column too.
     size_t byte = e.byte > 0 ? e.byte - 1 : 0;
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i < byte && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
     std::string what = e.what();
     auto pos = what.find("parse error");
-    throw Error(source + ":" + std::to_string(line) + ":" + std::to_string(col) + " (byte " +
-                std::to_string(byte) +
-                "): invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+    throw Error(Where(text, source, byte) +
+                ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // ScanJson refuses every number nlohmann would (406); kept so that none is "internal".
+    throw Error(source + ": invalid JSON: " + e.what());
   }
 }
 
-nlohmann::json ReadJsonFile(const std::string& path) {
+nlohmann::json ReadJsonFile(const std::string& path, const JsonLimits& limits) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open file for reading");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw Error(path + ": read error");
-  return ParseJson(ss.str(), path);
+  return ParseJson(ss.str(), path, limits);
 }
 
-void ApplyOverride(nlohmann::json& j, const std::string& assignment, const std::string& source) {
+void ApplyOverride(nlohmann::json& j, const std::string& assignment, const std::string& source_in) {
+  // The source names the assignment, which may be long: messages keep its first 160 bytes.
+  const std::string source = Cut(source_in, 160);
   auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError(source, assignment, "override must read key.path=value");
-  std::string path = assignment.substr(0, eq);
+    throw ConfigError(source, Cut(assignment, 60), "override must read key.path=value");
+  const std::string path = assignment.substr(0, eq), shown = Cut(path, 120);
   std::string text = assignment.substr(eq + 1);
+  // The value goes `levels` objects down (one per key): with its own nesting, the result must
+  // be within the one depth limit of every JSON input.
+  const std::size_t levels =
+      static_cast<std::size_t>(std::count(path.begin(), path.end(), '.')) + 1;
+  const std::size_t max_depth = JsonLimits{}.max_depth;
+  if (levels >= max_depth)
+    throw ConfigError(source, shown,
+                      "key path of " + std::to_string(levels) +
+                          " keys: the file would nest deeper than " + std::to_string(max_depth) +
+                          " levels, the most roughvib reads");
   nlohmann::json value;
+  // A value that starts like a number, array or object must be within ParseJson's limits
+  // (--set load_N=1e999 is an error, not the string "1e999"); text that is not JSON is a bare
+  // word, a string: --set surface.kind=sawtooth, --set name=3rd-run.
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos &&
+      (text[first] == '[' || text[first] == '{' || text[first] == '-' ||
+       std::isdigit(static_cast<unsigned char>(text[first]))))
+    ScanJson(text, source + " value", JsonLimits{}, shown, levels);
   try {
     value = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    value = text;  // bare words are strings: --set surface.kind=sawtooth
+  } catch (const nlohmann::json::exception&) {
+    value = text;
   }
   nlohmann::json* node = &j;
   std::string done;
@@ -277,9 +481,10 @@ void ApplyOverride(nlohmann::json& j, const std::string& assignment, const std::
     size_t dot = path.find('.', start);
     std::string key =
         path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (key.empty()) throw ConfigError(source, path, "empty key in override");
+    if (key.empty()) throw ConfigError(source, shown, "empty key in override");
     done = Join(done, key);
-    if (!node->is_object()) throw ConfigError(source, done, "cannot set a key inside a non-object");
+    if (!node->is_object())
+      throw ConfigError(source, Cut(done, 120), "cannot set a key inside a non-object");
     if (dot == std::string::npos) {
       (*node)[key] = value;
       return;

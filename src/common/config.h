@@ -60,14 +60,38 @@ nlohmann::json SchemaDocument(const ObjectSpec& spec, const std::string& name);
 // default and description (the docs' half of "one description").
 std::string MarkdownReference(const ObjectSpec& spec, const std::string& path = "");
 
+// The limits every JSON input of roughvib is read under (campaign.json, scenes, fit specs,
+// --params, --set values, sweep specs, the cache, JSON in HDF5 attributes): all of them go through
+// ParseJson. Both are checked by one linear scan of the text before nlohmann builds the value, so
+// nothing ever walks a value that breaks them.
+struct JsonLimits {
+  // Arrays and objects nested inside one another (the top-level value is depth 1). The code that
+  // walks a value (schema checks, dump, comparison) recurses once per level: a value nested
+  // 100,000 deep overflowed its stack. 256 is far beyond any layout roughvib reads (scenes and
+  // campaigns nest at most 5 deep) and far below the ~50,000 levels an 8 MiB stack holds.
+  std::size_t max_depth = 256;
+};
+
 // Reads and parses a JSON file. Throws roughvib::Error naming the file, line, column and byte
 // offset of a syntax error, or the reason the file cannot be read.
-nlohmann::json ReadJsonFile(const std::string& path);
-// Parses JSON text; `source` names it in error messages.
-nlohmann::json ParseJson(const std::string& text, const std::string& source);
+nlohmann::json ReadJsonFile(const std::string& path, const JsonLimits& limits = {});
+// Parses JSON text; `source` names it in error messages. Throws roughvib::Error naming source,
+// line, column and byte offset for: a syntax error; nesting deeper than limits.max_depth; a
+// number outside the range of a double (1e999, -1e999: |x| > 1.797e308; tiny numbers such as
+// 1e-999 read as 0, as strtod does), with the key path of the value and the number as written.
+nlohmann::json ParseJson(const std::string& text, const std::string& source,
+                         const JsonLimits& limits = {});
+
+// At most `max_chars` characters of `v` as compact JSON ("..." at the end when cut), for error
+// messages. Bounded in time and stack whatever `v` holds: it serialises only what it prints
+// (never dumps the whole value first) and stops descending 32 levels down. Strings are cut
+// before they are escaped; invalid UTF-8 is replaced (U+FFFD), never thrown on.
+std::string ShortDump(const nlohmann::json& v, std::size_t max_chars = 60);
 
 // Applies "a.b.c=value" overrides (value parsed as JSON, else taken as a string) to `j`.
-// Throws ConfigError for a malformed assignment.
+// Throws ConfigError for a malformed assignment, a key path deeper than JsonLimits::max_depth,
+// and a value that starts like a JSON number, array or object but breaks ParseJson's limits
+// (--set load_N=1e999 is an error, not the string "1e999").
 void ApplyOverride(nlohmann::json& j, const std::string& assignment, const std::string& source);
 
 // Human-readable rule of a field's range, e.g. "0 <= eps < 1".

@@ -194,7 +194,9 @@ void RecordSolution(const ceres::Solver::Summary& summary, Engine& eng, FitResul
   }
   if (!std::isfinite(R.objective)) {
     R.status = FitResult::Status::kFailed;
-    R.message = "the objective is not finite at the solution";
+    R.message =
+        "the objective is not finite at the solution (a residual (value - model) / sigma or "
+        "its square overflowed: check that the sigmas, the priors' too, are not tiny)";
   }
 }
 

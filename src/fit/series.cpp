@@ -49,6 +49,26 @@ void CheckPositive(const std::string& where, const char* field, double v, const 
                 (unit[0] ? std::string(" ") + unit : "") + " must be finite and > 0");
 }
 
+// A sigma below kMinRelativeSigma of its value states the value more precisely than a double
+// holds it (a double resolves 2.2e-16 of itself): the residual (value - model) / sigma then
+// measures round-off, and as sigma -> 0 its square overflows (sigma = 1e-300: the cost is inf
+// and every solver step fails). At 1e-15 or more, |residual| <= 1e15 |value - model| / value:
+// no overflow for any model value a double can hold.
+constexpr double kMinRelativeSigma = 1e-15;
+
+void CheckSigma(const std::string& where, const char* field, double sigma, const char* of,
+                double value, const char* unit) {
+  CheckPositive(where, field, sigma, unit);
+  const double floor = kMinRelativeSigma * std::abs(value);
+  if (sigma < floor)
+    throw Error(where + ": " + field + " = " + FormatNumber(sigma, 12) + " " + unit +
+                " is below 1e-15 x " + of + " (" + FormatNumber(floor, 3) + " " + unit +
+                "): a double holds " + of +
+                " only to 2.2e-16 of itself, so a smaller sigma measures round-off and "
+                "overflows the fit's cost; give the measurement's uncertainty (>= 1e-15 x " +
+                of + ")");
+}
+
 std::string Trim(const std::string& s) {
   size_t a = s.find_first_not_of(" \t\r\n");
   if (a == std::string::npos) return "";
@@ -175,9 +195,13 @@ void ValidatePoints(const Series& s) {
     CheckPositive(p.location, "load_N", p.load_N, "N");
     CheckPositive(p.location, "speed_m_s", p.speed_m_s, "m/s");
     CheckPositive(p.location, "frequency_Hz", p.frequency_Hz, "Hz");
-    CheckPositive(p.location, "frequency_sigma_Hz", p.frequency_sigma_Hz, "Hz");
-    if (p.load_sigma_N) CheckPositive(p.location, "load_sigma_N", *p.load_sigma_N, "N");
-    if (p.speed_sigma_m_s) CheckPositive(p.location, "speed_sigma_m_s", *p.speed_sigma_m_s, "m/s");
+    CheckSigma(p.location, "frequency_sigma_Hz", p.frequency_sigma_Hz, "frequency_Hz",
+               p.frequency_Hz, "Hz");
+    if (p.load_sigma_N)
+      CheckSigma(p.location, "load_sigma_N", *p.load_sigma_N, "load_N", p.load_N, "N");
+    if (p.speed_sigma_m_s)
+      CheckSigma(p.location, "speed_sigma_m_s", *p.speed_sigma_m_s, "speed_m_s", p.speed_m_s,
+                 "m/s");
   }
 }
 

@@ -1,5 +1,6 @@
 #include "fit/spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -212,6 +213,15 @@ void FitOptions::Validate() const {
     if (!std::isfinite(p.mean) || !std::isfinite(p.sigma) || !(p.sigma > 0))
       throw Error("prior on " + n + ": mean " + FormatNumber(p.mean, 12) + ", sigma " +
                   FormatNumber(p.sigma, 12) + ": both must be finite and sigma > 0");
+    // The prior's residual (x - mean) / sigma: the parameters are of order 1 in their units
+    // (eps, kr, scale dimensionless, xi in degrees), so below 1e-15 x max(|mean|, 1) sigma is
+    // round-off and its square can overflow the cost (as for the series' sigmas).
+    if (p.sigma < 1e-15 * std::max(std::abs(p.mean), 1.0))
+      throw Error("prior on " + n + ": sigma " + FormatNumber(p.sigma, 12) +
+                  " is below 1e-15 x max(|mean|, 1) = " +
+                  FormatNumber(1e-15 * std::max(std::abs(p.mean), 1.0), 3) +
+                  ": a double cannot resolve it and the fit's cost would overflow; give the "
+                  "prior's real width");
   }
   if (!(loss.scale > 0) || !std::isfinite(loss.scale))
     throw Error("loss scale = " + FormatNumber(loss.scale, 12) + " must be finite and > 0");

@@ -14,6 +14,7 @@
 #include <optional>
 #include <thread>
 
+#include "common/config.h"
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/provenance.h"
@@ -140,11 +141,9 @@ std::string DatasetString(hid_t loc, const std::string& path) {
 nlohmann::json ParseJsonAttr(hid_t obj, const char* name, const std::string& where) {
   const auto s = AttrString(obj, name);
   if (!s) return nlohmann::json::object();
-  try {
-    return nlohmann::json::parse(*s);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(where + ": attribute " + name + " is not valid JSON: " + e.what());
-  }
+  // Under the limits of every JSON input (nesting depth, finite numbers): the message names
+  // the attribute, the offset in its text and the limit.
+  return config::ParseJson(*s, where + ": attribute " + name + " (JSON text)");
 }
 
 std::string ChannelGroupName(std::size_t k) {
@@ -619,10 +618,9 @@ void CheckAttributes(hid_t obj, const std::string& p, const nlohmann::json& spec
             p, "attribute " + aname + " = \"" + v + "\", expected one of " + aspec["enum"].dump());
       if (aspec.value("json", false)) {
         try {
-          if (nlohmann::json::parse(v).is_discarded())
-            problems.Add(p, "attribute " + aname + " is not valid JSON");
-        } catch (const nlohmann::json::exception&) {
-          problems.Add(p, "attribute " + aname + " is not valid JSON");
+          config::ParseJson(v, "attribute " + aname + " (JSON text)");
+        } catch (const Error& e) {
+          problems.Add(p, e.what());
         }
       }
     } else {

@@ -288,3 +288,12 @@ cli_expect(simulate.unbounded_duration_refused 2 "is 2e.15 samples per channel, 
            simulate ${SCENES}/ball-ideal.json --set duration_s=1e9 --json)
 # A damaged value's bytes in a message are escaped: the message stays one line (issue 17).
 cli_expect(info.control_bytes_escaped 2 "control-char.csv:4: .*\\\\xc2\\\\x85x" info ${CMAKE_CURRENT_SOURCE_DIR}/data/control-char.csv)
+
+# Issue 34 (items 1, 8): one nesting limit and finite numbers for every JSON input; fit sigmas
+# that would overflow the cost refused, Ceres/glog silent (json_limits_test.py).
+foreach(check deep overflow sigma)
+  add_test(NAME cli.json_limits.${check}
+           COMMAND ${ROUGHVIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/json_limits_test.py
+                   $<TARGET_FILE:roughvib> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/json-limits-${check} ${check})
+endforeach()

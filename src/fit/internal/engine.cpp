@@ -2,10 +2,17 @@
 
 #include <glog/logging.h>
 
+#include <mutex>
+
 #include "common/format.h"
 #include "common/root_finding.h"
 
 namespace roughvib::fit::internal {
+
+void QuietCeresLogging() {
+  static std::once_flag once;
+  std::call_once(once, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
+}
 
 // Profile-likelihood interval of coordinate c (internal units): re-optimise the others at each
 // fixed value, step outward (doubling) until the objective rises by `threshold`, then find the
@@ -109,11 +116,8 @@ CovarianceOutcome ComputeCovariance(Engine& e) {
   for (size_t i = 0; i < fr.size(); ++i)
     for (size_t j = i; j < fr.size(); ++j) blocks.emplace_back(e.block(fr[i]), e.block(fr[j]));
   // Ceres logs its rank-deficiency diagnosis through glog at ERROR level; we report it ourselves
-  // (below and in the fit report), so glog is quietened for this call only.
-  const int saved_level = FLAGS_minloglevel;
-  FLAGS_minloglevel = google::GLOG_FATAL;
+  // (below and in the fit report); glog is quiet (QuietCeresLogging, from the Engine).
   const bool computed = cov.Compute(blocks, &e.problem());
-  FLAGS_minloglevel = saved_level;
   if (!computed) {
     out.message =
         "ceres::Covariance::Compute() (DENSE_SVD) returned false: the Jacobian is rank-deficient "

@@ -62,6 +62,12 @@ struct GaussianResidual {
   }
 };
 
+// Ceres reports through glog (residual blocks that evaluate to inf, invalid steps, rank
+// deficiency) on stderr, unasked: roughvib reports every outcome itself (FitResult::message,
+// warnings), so glog is set, once per process, to print nothing below FATAL. A FATAL (a Ceres
+// CHECK that failed) still prints: it aborts. Called by every Engine.
+void QuietCeresLogging();
+
 // One least-squares problem over all series. Not movable: Ceres holds pointers into it.
 class Engine {
  public:
@@ -69,6 +75,7 @@ class Engine {
          const std::array<CoordSetting, kNumCoords>& coords, bool kr_shared, const Loss& loss,
          bool eiv)
       : coords_(coords) {
+    QuietCeresLogging();
     ceres::Problem::Options po;
     po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_ = std::make_unique<ceres::Problem>(po);
