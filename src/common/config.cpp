@@ -71,6 +71,14 @@ void CheckString(const Field& f, const std::string& s, const std::string& source
     throw ConfigError(
         source, path,
         ShortDump(s) + " is too short (at least " + std::to_string(*f.min_length) + " characters)");
+  // std::regex (libstdc++) recurses once per character matched: a 100 KB string overflowed the
+  // stack. Strings checked against a pattern (key=value assignments) are short; longer ones are
+  // refused before the match.
+  if (!f.pattern.empty() && s.size() > kMaxPatternBytes)
+    throw ConfigError(source, path,
+                      ShortDump(s) + " is " + std::to_string(s.size()) + " bytes long, above the " +
+                          std::to_string(kMaxPatternBytes) + " a value matched against " +
+                          f.pattern + " may have");
   if (!f.pattern.empty() && !std::regex_search(s, std::regex(f.pattern)))
     throw ConfigError(source, path, ShortDump(s) + " does not match " + f.pattern);
 }

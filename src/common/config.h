@@ -15,6 +15,11 @@ namespace roughvib::config {
 
 enum class Type { kNumber, kInteger, kString, kBoolean, kObject, kArray };
 
+// The longest string ObjectSpec::Check matches against a Field::pattern: std::regex recurses per
+// character (a 100 KB string overflowed an 8 MiB stack; 20 KB did not), so longer ones are
+// refused before the match.
+constexpr std::size_t kMaxPatternBytes = 4096;
+
 struct ObjectSpec;
 
 // One key of a JSON object.
@@ -33,7 +38,8 @@ struct Field {
   std::optional<std::size_t> min_items;      // arrays
   std::optional<std::size_t> min_length;     // strings (and the string items of an array)
   std::string pattern;                       // strings (and string items): ECMAScript regex,
-                                             // matched in full, e.g. "^[^=]+=.*$"
+                                             // matched in full, e.g. "^[^=]+=.*$"; such strings
+                                             // may have at most kMaxPatternBytes
   nlohmann::json default_value;              // null = no default; documented in the schema
 };
 

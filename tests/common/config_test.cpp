@@ -162,6 +162,24 @@ TEST(Config, ShortDumpIsBounded) {
   EXPECT_EQ(ShortDump(wide, 10), "[0,1,2,...");
 }
 
+TEST(Config, PatternCheckedOnlyOnShortStrings) {
+  ObjectSpec spec;
+  Field set;
+  set.key = "set";
+  set.type = Type::kArray;
+  set.item_type = Type::kString;
+  set.pattern = "^[^=]+=.*$";
+  spec.fields = {set};
+  EXPECT_NO_THROW(spec.Check({{"set", {"a=" + std::string(kMaxPatternBytes - 2, 'x')}}}, "s"));
+  try {
+    spec.Check({{"set", {std::string(2'000'000, 'x')}}}, "sweep.json");  // crashed std::regex
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sweep.json: set[0]: \"xxx"));
+    EXPECT_THAT(e.what(), HasSubstr("is 2000000 bytes long, above the 4096"));
+  }
+}
+
 TEST(Config, OverrideValuesUnderTheLimits) {
   nlohmann::json j = {{"body", {{"mass_kg", 2e-5}}}};
   auto message = [&](const std::string& assignment) {
