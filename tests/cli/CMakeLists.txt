@@ -292,6 +292,13 @@ cli_expect(import.unknown_unit_warned 0 "unit .furlongs. is not one roughvib kno
            import ${CMAKE_CURRENT_SOURCE_DIR}/data/furlongs.csv -o ${CMAKE_CURRENT_BINARY_DIR}/furlongs.h5)
 cli_expect(simulate.unbounded_duration_refused 2 "is 2e.15 samples per channel, 2.98e.07 GiB for 2 channel.s. .1.49e.08 GiB with the copies made after the run., beyond the 2 GiB memory budget"
            simulate ${SCENES}/ball-ideal.json --set duration_s=1e9 --json)
+# Issue 34: at v_s = 1e4 m/s the steady start launches the ball ~2.9 m above 14 um teeth; one
+# flight crosses ~1e7 teeth, which made the search's piece guard report a false contact metres
+# above the surface (run failed, exit 1). The flight outlasts duration_s (v0 ~ 2.1e3 m/s against
+# F/m = 1e5 m/s^2: ~0.04 s), so no impact is the right answer.
+cli_expect(simulate.sawtooth_fast_flight 0 "regime: no-impacts"
+           simulate ${SCENES}/ball-sawtooth.json --set speed_m_s=1e4)
+set_tests_properties(cli.simulate.sawtooth_fast_flight PROPERTIES TIMEOUT 60)
 # A damaged value's bytes in a message are escaped: the message stays one line (issue 17).
 cli_expect(info.control_bytes_escaped 2 "control-char.csv:4: .*\\\\xc2\\\\x85x" info ${CMAKE_CURRENT_SOURCE_DIR}/data/control-char.csv)
 
