@@ -211,7 +211,7 @@ void RequireFile(const std::string& manifest, const std::string& key, const std:
                  const std::string& path) {
   if (const auto why = io::NotARegularFile(path))  // a FIFO, a device, a NUL in the name
     throw ConfigError(manifest, key,
-                      "\"" + io::EscapeName(file) + "\" (" + io::EscapeName(path) + ") " + *why);
+                      "\"" + PrintableText(file) + "\" (" + PrintableText(path) + ") " + *why);
   if (!fs::is_regular_file(path))
     throw ConfigError(manifest, key, "\"" + file + "\": no such file (looked for " + path + ")");
 }

@@ -11,6 +11,7 @@
 
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/text.h"
 #include "io/internal/checks.h"
 #include "io/internal/text.h"
 #include "io/units.h"
@@ -252,7 +253,8 @@ void CheckChannels(const Record& r, std::span<const std::uint64_t> samples,
 
 void CheckRegularFile(const std::string& path) {
   if (const auto why = NotARegularFile(path))
-    throw Error(EscapeName(path) + ": " + *why + "; roughvib reads recordings from regular files");
+    throw Error(PrintableText(path) + ": " + *why +
+                "; roughvib reads recordings from regular files");
 }
 
 std::optional<std::string> UnknownUnitWarning(const std::string& file, const Channel& c) {
@@ -323,20 +325,6 @@ std::vector<std::string> ClipScanner::Finish() {
 }
 
 }  // namespace internal
-
-std::string EscapeName(std::string_view name) {
-  std::string out;
-  for (const char ch : name) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c >= 0x20 && c != 0x7f) {
-      out.push_back(ch);
-    } else {
-      static const char* hex = "0123456789abcdef";
-      out += std::string("\\x") + hex[c >> 4] + hex[c & 15];
-    }
-  }
-  return out;
-}
 
 std::optional<std::string> NotARegularFile(const std::string& path) {
   // std::string keeps a NUL; the system call would see the name cut there, another file.

@@ -49,10 +49,6 @@ std::unique_ptr<RecordSource> OpenRecord(const std::string& path,
 // (CheckRecord).
 Record ReadRecord(const std::string& path, const ImportOptions& options = {});
 
-// `name` for a message: a NUL byte (which would end the message there) and the other C0 control
-// bytes and DEL written as \xNN; the rest as it is (the CLI escapes what remains when printing).
-std::string EscapeName(std::string_view name);
-
 // Why `path` cannot be read as a recording, in words, or nullopt when it is a regular file or
 // does not exist (a missing file is the caller's message): "holds a NUL byte (...)", "is a FIFO,
 // not a regular file", "is a character device, not a regular file", "is a block device, ...",

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "common/text.h"
 #include "io/format.h"
 #include "io/metadata.h"
 
@@ -30,7 +31,7 @@ class FileSource final : public ByteSource {
  public:
   explicit FileSource(const std::string& path) : ByteSource(path) {
     if (const auto why = NotARegularFile(path))  // before open: a FIFO's open blocks
-      throw Error(EscapeName(path) + ": " + *why);
+      throw Error(PrintableText(path) + ": " + *why);
     // O_NONBLOCK: a FIFO put in its place since would not block the open either.
     fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd_ < 0) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
